@@ -1,0 +1,1 @@
+target_sources(magfold_lib PRIVATE error.c alloc.c shape.c table.c)

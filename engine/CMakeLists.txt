@@ -1,0 +1,1 @@
+target_sources(magfold_lib PRIVATE mek.c linalg.c result.c)

@@ -1,0 +1,99 @@
+/* magfold engines behind one model interface (DESIGN §1):
+ *   pattern + parameters + list of fields  ->  predicted observables.
+ * fit, diagnose and design talk to this interface only.
+ * The engine does no I/O and never prints.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_ENGINE_H
+#define MF_ENGINE_H
+
+#include "mf_core.h"
+#include "mf_pattern.h"
+#include "mf_shape.h"
+#include "mf_table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { MF_ENGINE_MEK = 0, MF_ENGINE_FE = 1 } mf_engine_kind;
+
+/** Options of a model. Zero-initialise and set what you need (mf_model_options_default). */
+typedef struct {
+  mf_engine_kind engine;
+  int links;          /**< MEK: rigid links of a monolithic magnetic strip (default 100) */
+  double tol;         /**< scaled gradient tolerance of Newton (default 1e-11) */
+  int max_iter;       /**< Newton iterations per field step (default 100) */
+  int max_cutbacks;   /**< field-step halvings before giving up (default 12) */
+  double max_step_rad;/**< MEK: largest rotation change per continuation sub-step (default 0.2) */
+} mf_model_options;
+
+void mf_model_options_default(mf_model_options *o);
+
+/** Progress callback: done of total field steps; return non-zero to stop. */
+typedef int (*mf_progress_fn)(void *ctx, int done, int total);
+
+/** Results of a field sweep. Angles in rad, lengths in m, forces in N, fields in T.
+ *  All arrays are owned by the result (mf_result_destroy). Row r is field B[r]. */
+typedef struct {
+  int n_rows;        /**< rows solved (on a solver failure: the converged rows) */
+  int n_requested;   /**< rows asked for */
+  int n_creases;
+  int n_state;       /**< unknowns per state */
+  int has_force;     /**< 1 when a reaction force is an observable */
+  int force_component; /**< 0 = x, 1 = y (of <measure>) */
+  double *B;         /**< [n_rows] field magnitude along the pattern's field direction */
+  double *fold;      /**< [n_rows * n_creases] fold angles (DESIGN §2) */
+  double *tip;       /**< [2 n_rows] free-end mid-thickness point relative to the start */
+  double *tip_angle; /**< [n_rows] rotation of the free end */
+  double *force;     /**< [2 n_rows] reaction force exerted BY the structure ON the end support */
+  double *disp;      /**< [2 n_rows] prescribed end displacement (NaN components when free) */
+  double *energy;    /**< [n_rows] total potential energy, J */
+  double *min_eig;   /**< [n_rows] smallest eigenvalue of the (reduced) Hessian, scaled by the
+                          largest crease stiffness (N m/rad); < 0: unstable */
+  int *n_negative;   /**< [n_rows] number of negative eigenvalues */
+  int *iterations;   /**< [n_rows] Newton iterations spent */
+  double *state;     /**< [n_rows * n_state] converged unknowns */
+  int lost_stability_row; /**< first row where a stable branch was lost, -1 if never */
+} mf_result;
+
+void mf_result_destroy(mf_result **r);
+/** The result as a table in the recording format (DESIGN §4): B_mT, fold<k>_deg, tip_x_mm,
+ *  tip_y_mm, tip_angle_deg, [disp_mm, force_mN]. *out: mf_table_destroy. */
+int mf_result_to_table(const mf_result *r, mf_table **out);
+
+typedef struct mf_model mf_model;
+
+/** Bind an engine to a validated pattern (copied; the caller keeps its own). */
+int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model **out);
+void mf_model_destroy(mf_model **m);
+
+/** Solve the sweep B[0..n-1] (T, along the pattern's field direction), continuing from the
+ *  rest state through each field in turn (sub-stepping as needed). On a solver failure
+ *  returns MF_ERR_SOLVER with *out holding the converged rows (n_rows < n_requested) and
+ *  a message naming the field and the reason. progress may be NULL. */
+int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
+
+/** Geometry of a solved state (row of a result of this model). */
+int mf_model_shape(const mf_model *m, const mf_result *r, int row, mf_shape *out);
+
+/** Number of creases, and the number of unknowns of a state. */
+int mf_model_n_creases(const mf_model *m);
+int mf_model_n_state(const mf_model *m);
+
+/* ---- parameters (the vector the fit and design act on) ----
+ * "E": substrate Young's modulus (Pa; Mooney-Rivlin: scales C10 and C01 together);
+ * "M": remanence of every magnetic material (A/m), by a common scale;
+ * "g": gravity magnitude (m/s^2). Issue-specific names are added by the effect catalog. */
+int mf_model_get_param(const mf_model *m, const char *name, double *value);
+int mf_model_set_param(mf_model *m, const char *name, double value);
+
+/* ---- MEK internals exposed for tests and benchmarks ---- */
+
+/** Total potential energy, gradient [n] and Hessian [n*n] (row-major; NULL to skip) at state
+ *  x [n] and field B (T); for the free unknowns (angles, stretches) of the chain. */
+int mf_mek_energy(mf_model *m, double B, const double *x, double *energy, double *grad, double *hess);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,11 @@
+# The pattern schema is embedded in the library (generated at configure time; editing the
+# schema re-runs the configure step).
+set(MF_SCHEMA_RNG ${CMAKE_SOURCE_DIR}/io/schema/pattern-v1.rng)
+set(MF_SCHEMA_C ${CMAKE_BINARY_DIR}/generated/schema_embed.c)
+set(IN ${MF_SCHEMA_RNG})
+set(OUT ${MF_SCHEMA_C})
+include(${CMAKE_SOURCE_DIR}/io/embed.cmake)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MF_SCHEMA_RNG})
+target_sources(magfold_lib PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/pattern_xml.c ${CMAKE_CURRENT_SOURCE_DIR}/csv.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/atomic.c ${CMAKE_CURRENT_SOURCE_DIR}/plot.c ${MF_SCHEMA_C})

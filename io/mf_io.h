@@ -1,0 +1,69 @@
+/* magfold I/O: pattern files, recordings and results, pictures.
+ * Every reader reports bad input as MF_ERR_INPUT with a one-line message
+ * "FILE:LINE: <element or column> what was wrong, what was expected".
+ * Every writer writes a temporary file beside the target and renames it, so an output is
+ * never half-written; writers refuse to overwrite a file that was given as an input
+ * (the CLI checks that, with mf_same_file).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_IO_H
+#define MF_IO_H
+
+#include <stdio.h>
+
+#include "mf_core.h"
+#include "mf_pattern.h"
+#include "mf_shape.h"
+#include "mf_table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Largest pattern or recording file accepted (bytes). */
+#define MF_MAX_INPUT_BYTES (16L * 1024 * 1024)
+
+/* ---- pattern files (XML, DESIGN §3) ---- */
+
+/** Read and validate a pattern file (schema, then mf_pattern_validate with the pattern's
+ *  minimum crease width). *out: mf_pattern_destroy. */
+int mf_pattern_read(const char *path, mf_pattern **out);
+/** The same from memory; `name` is used as the file name in messages. */
+int mf_pattern_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out);
+/** Write a pattern as XML (format version 1, lengths in the pattern's units). Atomic. */
+int mf_pattern_write(const mf_pattern *p, const char *path);
+/** The RelaxNG schema of pattern format version 1 (a static string). */
+const char *mf_pattern_schema(void);
+
+/* ---- recordings and results (CSV, DESIGN §4) ---- */
+
+/** Read a recording: one header row, `#` comment lines anywhere before the data, empty
+ *  cells as NaN. Requires a B_mT column. *out: mf_table_destroy. */
+int mf_recording_read(const char *path, mf_table **out);
+int mf_recording_read_memory(const char *buf, size_t len, const char *name, mf_table **out);
+/** Write a table as CSV with optional comment lines (each prefixed "# "; may be NULL).
+ *  Numbers printed with 10 significant digits ("%.10g"), NaN as an empty cell. Atomic. */
+int mf_table_write_csv(const mf_table *t, const char *comment, const char *path);
+
+/* ---- atomic output ---- */
+
+/** Open "<path>.tmp.XXXXXX" beside path for writing. *tmp_path is mf_malloc'd. */
+int mf_atomic_open(const char *path, FILE **f, char **tmp_path);
+/** Close f and rename tmp over path (ok = 1) or remove tmp (ok = 0); frees tmp_path. */
+int mf_atomic_close(FILE *f, char *tmp_path, const char *path, int ok);
+/** 1 when a and b name the same existing file (same device and inode). */
+int mf_same_file(const char *a, const char *b);
+
+/* ---- pictures (cairo; PNG or SVG chosen by the extension of path) ---- */
+
+/** Fold angle vs field: one curve per fold<k>_deg column of `sim` (lines), the same
+ *  columns of `rec` as points when rec != NULL; tip or force columns are plotted instead
+ *  when there are no folds. Title may be NULL. Atomic. */
+int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, const char *path);
+/** Deformed strip at n states side by side or overlaid (substrate band, patches coloured by
+ *  polarity, magnetization arrows, field arrow, scale bar, B label). Atomic. */
+int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
