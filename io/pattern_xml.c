@@ -1,1 +1,1180 @@
-/* placeholder: being written */
+/* Pattern files, XML format version 1 (DESIGN §3; the user's description is
+ * docs/pattern-format.md, the schema io/schema/pattern-v1.rng).
+ *
+ * Reading: libxml2 without network, entity substitution or DTD loading; a document with
+ * a DOCTYPE is refused before its internal subset is parsed. The tree is validated
+ * against the embedded RelaxNG schema, then converted into the SI pattern model and
+ * checked with mf_pattern_validate. The reader's own checks implement every rule of the
+ * schema, so when the schema rejects a document the message comes from the first rule
+ * the reader finds broken (precise: element, attribute, value, what was expected); the
+ * schema's own text is the fallback. libxml2 never prints: its errors are caught by a
+ * structured handler installed for the duration of a call.
+ *
+ * Writing: format version 1 in the pattern's units, every number as the shortest
+ * decimal that reads back to the same double after the reader's unit conversion, so that
+ * write -> read reproduces the model exactly.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mf_io.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <libxml/parser.h>
+#include <libxml/relaxng.h>
+#include <libxml/tree.h>
+#include <libxml/xmlerror.h>
+
+extern const char mf_pattern_schema_text[];
+
+#if LIBXML_VERSION >= 21200
+#define MF_XML_ERROR const xmlError
+#else
+#define MF_XML_ERROR xmlError
+#endif
+
+#define DEG (MF_PI / 180.0) /* rad per degree: target angles */
+#define MILLI 1e-3          /* T per mT: field values */
+#define SHOW_MAX 60         /* attribute values longer than this are cut in messages */
+
+/* ---- tables ---- */
+
+typedef struct { const char *name; double metres; } unit_def;
+static const unit_def units_table[] = {{"mm", 1e-3}, {"cm", 1e-2}, {"m", 1.0}, {"um", 1e-6}};
+#define N_UNITS 4
+
+static const char *const model_names[] = {"neo-hookean", "mooney-rivlin", "linear-elastic", NULL};
+static const mf_material_model model_codes[] = {MF_MAT_NEO_HOOKEAN, MF_MAT_MOONEY_RIVLIN, MF_MAT_LINEAR_ELASTIC};
+
+/* the effect catalog (DESIGN §7); located effects take ":N" */
+typedef struct { const char *name; int located; const char *what; } effect_def;
+static const effect_def effect_table[] = {
+    {"gravity", 0, NULL},           {"induced-magnetization", 0, NULL}, {"hinge-stiffening", 0, NULL},
+    {"particle-rotation", 0, NULL}, {"field-gradient", 0, NULL},        {"patch-interaction", 0, NULL},
+    {"self-field", 0, NULL},        {"crease-stiffness", 1, "crease"},  {"patch-magnetization", 1, "patch"}};
+#define N_EFFECTS 9
+#define EFFECT_EXPECTED                                                                                      \
+  "gravity, induced-magnetization, hinge-stiffening, particle-rotation, field-gradient, patch-interaction, " \
+  "self-field, crease-stiffness:K or patch-magnetization:I"
+
+/* ---- the reader's state ---- */
+
+typedef struct {
+  const char *file;         /* name in messages, as the caller gave it */
+  double mpu;               /* metres per length unit of the file */
+  const char *units;        /* its name */
+  char head[96];            /* "<element>" or "<material id=\"...\">" of the current element */
+  int line;                 /* its line */
+  xmlParserCtxtPtr ctxt;    /* while parsing */
+  int doctype, doctype_line;
+  int xml_err, xml_line;    /* the first libxml2 error */
+  char xml_elem[64];
+  char xml_msg[400];
+} rd;
+
+static int node_line(const xmlNode *n) {
+  long l = n ? xmlGetLineNo(n) : 0;
+  return l > 0 && l < 2147483647L ? (int)l : 0;
+}
+
+static const char *nname(const xmlNode *n) { return (const char *)n->name; }
+
+static void enter(rd *r, const xmlNode *n) {
+  snprintf(r->head, sizeof r->head, "<%s>", nname(n));
+  r->line = node_line(n);
+}
+
+/* value for a message: cut long values */
+static const char *show(const char *s, char buf[SHOW_MAX + 8]) {
+  size_t n = strlen(s);
+  if (n <= SHOW_MAX) return s;
+  memcpy(buf, s, SHOW_MAX);
+  memcpy(buf + SHOW_MAX, "...", 4);
+  return buf;
+}
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 4, 5)))
+#endif
+static int bad_at(const rd *r, int src_line, const char *func, const char *fmt, ...) {
+  char msg[900];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return mf_error_set(MF_ERR_INPUT, __FILE__, src_line, func, "%s:%d: %s %s", r->file, r->line, r->head, msg);
+}
+#define BAD(r, ...) bad_at((r), __LINE__, __func__, __VA_ARGS__)
+
+/* "a, b or c" from a NULL-terminated list */
+static void join(char *buf, size_t n, const char *const *items, const char *last_sep) {
+  size_t k = 0;
+  buf[0] = '\0';
+  for (int i = 0; items[i]; ++i) {
+    const char *sep = i == 0 ? "" : (items[i + 1] ? ", " : last_sep);
+    int w = snprintf(buf + k, n - k, "%s%s", sep, items[i]);
+    if (w < 0 || (size_t)w >= n - k) return;
+    k += (size_t)w;
+  }
+}
+
+/* ---- attributes ---- */
+
+static int is_ws(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+/* the value of attribute `name` (no namespace) or NULL */
+static const char *attr(const xmlNode *n, const char *name) {
+  for (const xmlAttr *a = n->properties; a; a = a->next) {
+    if (a->ns || strcmp((const char *)a->name, name) != 0) continue;
+    if (a->children && a->children->type == XML_TEXT_NODE && a->children->content)
+      return (const char *)a->children->content;
+    return "";
+  }
+  return NULL;
+}
+
+/* every attribute of n must be in `allowed` (NULL-terminated) */
+static int check_attrs(const rd *r, const xmlNode *n, const char *const *allowed) {
+  char list[400], b[SHOW_MAX + 8];
+  for (const xmlAttr *a = n->properties; a; a = a->next) {
+    int ok = 0;
+    if (!a->ns)
+      for (int i = 0; allowed[i] && !ok; ++i) ok = strcmp((const char *)a->name, allowed[i]) == 0;
+    if (ok) continue;
+    join(list, sizeof list, allowed, ", ");
+    const char *v = a->children && a->children->content ? (const char *)a->children->content : "";
+    return BAD(r, "has an unknown attribute %s%s%s=\"%s\"; allowed: %s", a->ns && a->ns->prefix ? (const char *)a->ns->prefix : "",
+               a->ns && a->ns->prefix ? ":" : "", (const char *)a->name, show(v, b), allowed[0] ? list : "none");
+  }
+  return 0;
+}
+
+static int need(const rd *r, const xmlNode *n, const char *name, const char **v) {
+  *v = attr(n, name);
+  if (!*v) return BAD(r, "is missing the required attribute %s", name);
+  return 0;
+}
+
+/* ---- numbers ---- */
+
+/* the decimal syntax of the schema: [+-]?(d+(.d*)?|.d+)([eE][+-]?d+)? over [s, e) */
+static int decimal_syntax(const char *s, const char *e) {
+  int digits = 0;
+  if (s < e && (*s == '+' || *s == '-')) ++s;
+  while (s < e && *s >= '0' && *s <= '9') { ++s; ++digits; }
+  if (s < e && *s == '.') {
+    ++s;
+    while (s < e && *s >= '0' && *s <= '9') { ++s; ++digits; }
+  }
+  if (digits == 0) return 0;
+  if (s < e && (*s == 'e' || *s == 'E')) {
+    int ed = 0;
+    ++s;
+    if (s < e && (*s == '+' || *s == '-')) ++s;
+    while (s < e && *s >= '0' && *s <= '9') { ++s; ++ed; }
+    if (ed == 0) return 0;
+  }
+  return s == e;
+}
+
+/* parse the token [s, e): 0 ok, 1 not a number, 2 not finite */
+static int parse_token(const char *s, const char *e, double *v) {
+  char *end = NULL;
+  if (s == e) return 1;
+  errno = 0;
+  double x = strtod(s, &end);
+  if (end != e) return 1;
+  if (!isfinite(x)) return 2;
+  if (!decimal_syntax(s, e)) return 1;
+  *v = x;
+  return 0;
+}
+
+static void trim(const char *s, const char **b, const char **e) {
+  const char *end = s + strlen(s);
+  while (*s && is_ws(*s)) ++s;
+  while (end > s && is_ws(end[-1])) --end;
+  *b = s;
+  *e = end;
+}
+
+/* optional number attribute times scale; *present (may be NULL) says whether it was given */
+static int get_number(const rd *r, const xmlNode *n, const char *name, int required, double scale, double *v,
+                      int *present) {
+  char b[SHOW_MAX + 8];
+  const char *s = attr(n, name), *t0, *t1;
+  if (present) *present = s != NULL;
+  if (!s) {
+    if (required) return BAD(r, "is missing the required attribute %s", name);
+    return 0;
+  }
+  trim(s, &t0, &t1);
+  double x = 0;
+  int k = parse_token(t0, t1, &x);
+  if (k == 1) return BAD(r, "%s=\"%s\" is not a number", name, show(s, b));
+  if (k == 2) return BAD(r, "%s=\"%s\" is not a finite number", name, show(s, b));
+  *v = x * scale;
+  return 0;
+}
+
+static int count_tokens(const char *s) {
+  int n = 0;
+  while (*s) {
+    while (*s && is_ws(*s)) ++s;
+    if (!*s) break;
+    ++n;
+    while (*s && !is_ws(*s)) ++s;
+  }
+  return n;
+}
+
+/* parse the whitespace-separated list `full` of exactly n numbers into v (unscaled) */
+static int parse_list(const rd *r, const char *name, const char *full, double *v, int n) {
+  char b[SHOW_MAX + 8];
+  const char *s = full;
+  int i = 0;
+  while (*s && i < n) {
+    while (*s && is_ws(*s)) ++s;
+    if (!*s) break;
+    const char *t = s;
+    while (*s && !is_ws(*s)) ++s;
+    int k = parse_token(t, s, &v[i]);
+    if (k) {
+      char tok[SHOW_MAX + 8];
+      size_t len = (size_t)(s - t) < SHOW_MAX ? (size_t)(s - t) : SHOW_MAX;
+      memcpy(tok, t, len);
+      tok[len] = '\0';
+      return BAD(r, "%s=\"%s\" contains \"%s\", which is not a %s", name, show(full, b), tok,
+                 k == 1 ? "number" : "finite number");
+    }
+    ++i;
+  }
+  return 0;
+}
+
+/* a 2-vector "x y"; nonzero = 1 refuses the zero vector (directions) */
+static int get_vector(const rd *r, const xmlNode *n, const char *name, int required, int nonzero, double v[2],
+                      int *present) {
+  char b[SHOW_MAX + 8];
+  const char *s = attr(n, name);
+  if (present) *present = s != NULL;
+  if (!s) {
+    if (required) return BAD(r, "is missing the required attribute %s", name);
+    return 0;
+  }
+  if (count_tokens(s) != 2) return BAD(r, "%s=\"%s\" must be two numbers \"x y\"", name, show(s, b));
+  MF_CALL(parse_list(r, name, s, v, 2));
+  if (nonzero && v[0] == 0 && v[1] == 0)
+    return BAD(r, "%s=\"%s\" is a zero vector; expected a direction \"x y\" of non-zero length", name, show(s, b));
+  return 0;
+}
+
+/* a keyword from `keys` (NULL-terminated); *k receives its index, untouched when absent */
+static int get_keyword(const rd *r, const xmlNode *n, const char *name, int required, const char *const *keys,
+                       int *k, int *present) {
+  char b[SHOW_MAX + 8], list[400];
+  const char *s = attr(n, name), *t0, *t1;
+  if (present) *present = s != NULL;
+  if (!s) {
+    if (required) return BAD(r, "is missing the required attribute %s", name);
+    return 0;
+  }
+  trim(s, &t0, &t1);
+  for (int i = 0; keys[i]; ++i)
+    if (strlen(keys[i]) == (size_t)(t1 - t0) && strncmp(keys[i], t0, (size_t)(t1 - t0)) == 0) {
+      *k = i;
+      return 0;
+    }
+  join(list, sizeof list, keys, " or ");
+  return BAD(r, "%s=\"%s\" unknown; expected %s", name, show(s, b), list);
+}
+
+/* a positive integer [+]d+ in [1, INT_MAX] */
+static int parse_positive(const char *t0, const char *t1, int *v) {
+  long x = 0;
+  if (t0 < t1 && *t0 == '+') ++t0;
+  if (t0 == t1) return 1;
+  for (const char *c = t0; c < t1; ++c) {
+    if (*c < '0' || *c > '9') return 1;
+    x = 10 * x + (*c - '0');
+    if (x > 2147483647L) return 1;
+  }
+  if (x < 1) return 1;
+  *v = (int)x;
+  return 0;
+}
+
+/* an identifier: 1..MF_ID_MAX-1 bytes without white space (surrounding space ignored) */
+static int get_id(const rd *r, const xmlNode *n, const char *name, char id[MF_ID_MAX]) {
+  char b[SHOW_MAX + 8];
+  const char *s, *t0, *t1;
+  MF_CALL(need(r, n, name, &s));
+  trim(s, &t0, &t1);
+  int ok = t1 > t0 && (size_t)(t1 - t0) < MF_ID_MAX;
+  for (const char *c = t0; ok && c < t1; ++c) ok = !is_ws(*c);
+  if (!ok) return BAD(r, "%s=\"%s\" must be a name of 1 to %d characters without spaces", name, show(s, b), MF_ID_MAX - 1);
+  memcpy(id, t0, (size_t)(t1 - t0));
+  id[t1 - t0] = '\0';
+  return 0;
+}
+
+/* ---- children ---- */
+
+typedef struct { const char *name; int max; } kid_def; /* max 0: any number */
+
+/* the children of n: elements named in kids (at most max of each), comments, processing
+ * instructions, white space; counts[i] receives how many of kids[i] there are */
+static int check_kids(rd *r, const xmlNode *n, const kid_def *kids, int nk, const char *expected, int *counts) {
+  int first[8] = {0};
+  char b[SHOW_MAX + 8];
+  for (int i = 0; i < nk; ++i) counts[i] = 0;
+  for (const xmlNode *c = n->children; c; c = c->next) {
+    switch (c->type) {
+      case XML_ELEMENT_NODE: {
+        int i;
+        for (i = 0; i < nk; ++i)
+          if (strcmp(nname(c), kids[i].name) == 0) break;
+        if (c->ns) {
+          enter(r, c);
+          return BAD(r, "is in the namespace \"%s\"; pattern files use no namespace", (const char *)c->ns->href);
+        }
+        if (i == nk) {
+          enter(r, c);
+          return BAD(r, "is not allowed inside <%s>; expected %s", nname(n), expected);
+        }
+        if (counts[i]++ == 0) first[i] = node_line(c);
+        if (kids[i].max && counts[i] > kids[i].max) {
+          enter(r, c);
+          return BAD(r, "appears twice inside <%s> (first at line %d); at most one is allowed", nname(n), first[i]);
+        }
+        break;
+      }
+      case XML_TEXT_NODE:
+      case XML_CDATA_SECTION_NODE: {
+        const char *t = (const char *)c->content, *t0, *t1;
+        if (!t) break;
+        trim(t, &t0, &t1);
+        if (t0 == t1) break;
+        enter(r, n);
+        r->line = node_line(c) ? node_line(c) : r->line;
+        return BAD(r, "contains the text \"%s\"; only child elements are allowed", show(t0, b));
+      }
+      case XML_COMMENT_NODE:
+      case XML_PI_NODE:
+        break;
+      default:
+        enter(r, n);
+        return BAD(r, "has unsupported content (node type %d)", (int)c->type);
+    }
+  }
+  return 0;
+}
+
+static int check_empty(rd *r, const xmlNode *n) { return check_kids(r, n, NULL, 0, "no child elements", NULL); }
+
+/* ---- elements ---- */
+
+static int material_list(const mf_pattern *p, char *buf, size_t n) {
+  size_t k = 0;
+  buf[0] = '\0';
+  if (mf_pattern_n_materials(p) == 0) { snprintf(buf, n, "none"); return 0; }
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i) {
+    int w = snprintf(buf + k, n - k, "%s%s", i ? ", " : "", mf_pattern_material(p, i)->id);
+    if (w < 0 || (size_t)w >= n - k) break;
+    k += (size_t)w;
+  }
+  return 0;
+}
+
+/* a reference to a material; *index receives it */
+static int get_material_ref(const rd *r, const xmlNode *n, const mf_pattern *p, int *index) {
+  char id[MF_ID_MAX], list[400];
+  MF_CALL(get_id(r, n, "material", id));
+  *index = mf_pattern_find_material(p, id);
+  if (*index < 0) {
+    material_list(p, list, sizeof list);
+    return BAD(r, "material=\"%s\" is not defined; defined: %s", id, list);
+  }
+  return 0;
+}
+
+static int read_material(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const allowed[] = {"id", "model", "E", "nu", "C10", "C01", "K", "density", "remanence", NULL};
+  mf_material m;
+  int k = 0, has_e, has_nu, has_c10, has_c01, has_k;
+  memset(&m, 0, sizeof m);
+  enter(r, n);
+  m.line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(get_id(r, n, "id", m.id));
+  snprintf(r->head, sizeof r->head, "<material id=\"%s\">", m.id);
+  MF_CALL(get_keyword(r, n, "model", 1, model_names, &k, NULL));
+  m.model = model_codes[k];
+  MF_CALL(get_number(r, n, "E", 0, 1.0, &m.E, &has_e));
+  MF_CALL(get_number(r, n, "nu", 0, 1.0, &m.nu, &has_nu));
+  MF_CALL(get_number(r, n, "C10", 0, 1.0, &m.C10, &has_c10));
+  MF_CALL(get_number(r, n, "C01", 0, 1.0, &m.C01, &has_c01));
+  MF_CALL(get_number(r, n, "K", 0, 1.0, &m.K, &has_k));
+  MF_CALL(get_number(r, n, "density", 0, 1.0, &m.density, NULL));
+  MF_CALL(get_number(r, n, "remanence", 0, 1.0, &m.remanence, NULL));
+  if (m.model == MF_MAT_MOONEY_RIVLIN) {
+    if (has_e || has_nu)
+      return BAD(r, "%s does not apply to model=\"mooney-rivlin\"; it takes C10, C01 and optionally K", has_e ? "E" : "nu");
+    if (!has_c10 || !has_c01)
+      return BAD(r, "model=\"mooney-rivlin\" needs %s (Pa)", !has_c10 && !has_c01 ? "C10 and C01" : (!has_c10 ? "C10" : "C01"));
+  } else {
+    if (has_c10 || has_c01 || has_k)
+      return BAD(r, "%s does not apply to model=\"%s\"; it takes E and optionally nu", has_c10 ? "C10" : (has_c01 ? "C01" : "K"),
+                 model_names[k]);
+    if (!has_e) return BAD(r, "model=\"%s\" needs E (Young's modulus, Pa)", model_names[k]);
+    if (!has_nu) m.nu = 0.49;
+  }
+  int j = mf_pattern_find_material(p, m.id);
+  if (j >= 0) return BAD(r, "duplicates the id of line %d", mf_pattern_material(p, j)->line);
+  return mf_pattern_add_material(p, &m, NULL);
+}
+
+static int read_patch(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const allowed[] = {"at", "length", "thickness", "face", "material", "magnetization", NULL};
+  static const char *const faces[] = {"top", "bottom", NULL};
+  mf_patch q;
+  int face = 0;
+  memset(&q, 0, sizeof q);
+  enter(r, n);
+  q.line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(get_number(r, n, "at", 1, r->mpu, &q.at, NULL));
+  MF_CALL(get_number(r, n, "length", 1, r->mpu, &q.length, NULL));
+  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &q.thickness, NULL));
+  MF_CALL(get_keyword(r, n, "face", 0, faces, &face, NULL));
+  q.face = face ? MF_FACE_BOTTOM : MF_FACE_TOP;
+  MF_CALL(get_material_ref(r, n, p, &q.material));
+  MF_CALL(get_vector(r, n, "magnetization", 1, 1, q.magnetization, NULL));
+  return mf_pattern_add_patch(p, &q);
+}
+
+static int read_crease(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const allowed[] = {"index", "assignment", "target", NULL};
+  static const char *const assignments[] = {"valley", "mountain", "flat", NULL};
+  static const mf_assignment codes[] = {MF_ASSIGN_VALLEY, MF_ASSIGN_MOUNTAIN, MF_ASSIGN_FLAT};
+  mf_crease_label c;
+  char b[SHOW_MAX + 8];
+  const char *s, *t0, *t1;
+  int k = 0, has_a, has_t;
+  memset(&c, 0, sizeof c);
+  enter(r, n);
+  c.line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(need(r, n, "index", &s));
+  trim(s, &t0, &t1);
+  if (parse_positive(t0, t1, &c.index)) return BAD(r, "index=\"%s\" must be a positive integer (creases count from 1)", show(s, b));
+  MF_CALL(get_keyword(r, n, "assignment", 0, assignments, &k, &has_a));
+  c.assignment = has_a ? codes[k] : MF_ASSIGN_NONE;
+  c.target = NAN;
+  MF_CALL(get_number(r, n, "target", 0, DEG, &c.target, &has_t));
+  if (!has_a && !has_t) return BAD(r, "index=\"%d\" needs an assignment, a target or both", c.index);
+  return mf_pattern_add_crease_label(p, &c);
+}
+
+static int read_strip(rd *r, const xmlNode *n, mf_pattern *p, double *min_crease) {
+  static const char *const allowed[] = {"length", "thickness", "width", "material", "magnetization", "min-crease", NULL};
+  static const kid_def kids[] = {{"clamp", 0}, {"displace", 0}, {"measure", 0}, {"patch", 0}, {"crease", 0}};
+  static const char *const ends[] = {"start", "end", NULL};
+  static const char *const end_only[] = {"end", NULL};
+  static const char *const xy[] = {"x", "y", NULL};
+  mf_strip s;
+  mf_supports sup;
+  int counts[5], has_m, has_min, k = 0;
+  char b[SHOW_MAX + 8];
+  memset(&s, 0, sizeof s);
+  memset(&sup, 0, sizeof sup);
+  enter(r, n);
+  s.line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_kids(r, n, kids, 5, "clamp, displace, measure, patch or crease", counts));
+  enter(r, n);
+  MF_CALL(get_number(r, n, "length", 1, r->mpu, &s.length, NULL));
+  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &s.thickness, NULL));
+  MF_CALL(get_number(r, n, "width", 1, r->mpu, &s.width, NULL));
+  MF_CALL(get_material_ref(r, n, p, &s.material));
+  MF_CALL(get_vector(r, n, "magnetization", 0, 1, s.magnetization, &has_m));
+  const mf_material *sm = mf_pattern_material(p, s.material);
+  if (has_m && !(sm->remanence > 0))
+    return BAD(r, "magnetization=\"%s\" is given but material \"%s\" has no remanence; only a magnetic (monolithic) strip "
+               "takes a magnetization", show(attr(n, "magnetization"), b), sm->id);
+  *min_crease = MF_MIN_CREASE_DEFAULT;
+  MF_CALL(get_number(r, n, "min-crease", 0, r->mpu, min_crease, &has_min));
+  if (has_min && *min_crease < 0)
+    return BAD(r, "min-crease=\"%s\" must be a width >= 0 (%s)", show(attr(n, "min-crease"), b), r->units);
+  MF_CALL(mf_pattern_set_strip(p, &s));
+  for (const xmlNode *c = n->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    const char *name = nname(c);
+    if (strcmp(name, "patch") == 0) {
+      MF_CALL(read_patch(r, c, p));
+    } else if (strcmp(name, "crease") == 0) {
+      MF_CALL(read_crease(r, c, p));
+    } else if (strcmp(name, "clamp") == 0) {
+      static const char *const a_clamp[] = {"at", NULL};
+      enter(r, c);
+      MF_CALL(check_attrs(r, c, a_clamp));
+      MF_CALL(check_empty(r, c));
+      MF_CALL(get_keyword(r, c, "at", 1, ends, &k, NULL));
+      int *flag = k == 0 ? &sup.clamp_start : &sup.clamp_end;
+      int *line = k == 0 ? &sup.line_clamp_start : &sup.line_clamp_end;
+      if (*flag) return BAD(r, "at=\"%s\" is given twice (first at line %d)", ends[k], *line);
+      *flag = 1;
+      *line = r->line;
+    } else if (strcmp(name, "displace") == 0) {
+      static const char *const a_disp[] = {"at", "x", "y", NULL};
+      enter(r, c);
+      MF_CALL(check_attrs(r, c, a_disp));
+      MF_CALL(check_empty(r, c));
+      if (sup.displace) return BAD(r, "is given twice (first at line %d); one prescribed end displacement", sup.line_displace);
+      MF_CALL(get_keyword(r, c, "at", 1, end_only, &k, NULL));
+      MF_CALL(get_number(r, c, "x", 0, r->mpu, &sup.displace_value[0], &sup.displace_has[0]));
+      MF_CALL(get_number(r, c, "y", 0, r->mpu, &sup.displace_value[1], &sup.displace_has[1]));
+      if (!sup.displace_has[0] && !sup.displace_has[1])
+        return BAD(r, "needs x, y or both (the end displacement, %s)", r->units);
+      sup.displace = 1;
+      sup.line_displace = r->line;
+    } else { /* measure */
+      static const char *const a_meas[] = {"force", "at", NULL};
+      enter(r, c);
+      MF_CALL(check_attrs(r, c, a_meas));
+      MF_CALL(check_empty(r, c));
+      if (sup.measure) return BAD(r, "is given twice (first at line %d); one measured reaction", sup.line_measure);
+      MF_CALL(get_keyword(r, c, "force", 1, xy, &sup.measure_component, NULL));
+      MF_CALL(get_keyword(r, c, "at", 1, end_only, &k, NULL));
+      sup.measure = 1;
+      sup.line_measure = r->line;
+    }
+  }
+  return mf_pattern_set_supports(p, &sup);
+}
+
+/* the field values of sweep="from to step" (mT), into v (T) when v != NULL; *n the count */
+static int expand_sweep(const double fts[3], double *v, int *n) {
+  double from = fts[0], to = fts[1], step = fts[2];
+  if (step == 0) return 1;
+  double q = (to - from) / step;
+  if (q < -1e-9) return 2;
+  if (!isfinite(q) || q + 1e-9 >= (double)MF_MAX_FIELD_VALUES) return 3;
+  int count = (int)floor(q + 1e-9) + 1;
+  if (v)
+    for (int i = 0; i < count; ++i) {
+      double x = from + (double)i * step;
+      if (i == count - 1 && fabs(x - to) <= 1e-9 * fabs(step)) x = to;
+      v[i] = x * MILLI;
+    }
+  *n = count;
+  return 0;
+}
+
+static int read_field(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const allowed[] = {"direction", "sweep", "values", NULL};
+  double dir[2] = {0, 1}, fts[3];
+  double *v = NULL;
+  int err = 0, count = 0;
+  char b[SHOW_MAX + 8];
+  const char *sweep = attr(n, "sweep"), *values = attr(n, "values");
+  enter(r, n);
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(get_vector(r, n, "direction", 1, 1, dir, NULL));
+  if (sweep && values) return BAD(r, "has both sweep and values; give one of them");
+  if (sweep) {
+    if (count_tokens(sweep) != 3) return BAD(r, "sweep=\"%s\" must be three numbers \"from to step\" (mT)", show(sweep, b));
+    MF_CALL(parse_list(r, "sweep", sweep, fts, 3));
+    int k = expand_sweep(fts, NULL, &count);
+    if (k == 1) return BAD(r, "sweep=\"%s\" has step 0; the step must be non-zero", show(sweep, b));
+    if (k == 2)
+      return BAD(r, "sweep=\"%s\": step %.17g goes away from %.17g; expected a %s step", show(sweep, b), fts[2], fts[1],
+                 fts[2] > 0 ? "negative" : "positive");
+    if (k == 3) return BAD(r, "sweep=\"%s\" gives more than %d field values", show(sweep, b), MF_MAX_FIELD_VALUES);
+    MF_MALLOC_GOTO(v, count, double);
+    expand_sweep(fts, v, &count);
+  } else if (values) {
+    count = count_tokens(values);
+    if (count == 0) return BAD(r, "values=\"%s\" is empty; expected field magnitudes in mT", show(values, b));
+    if (count > MF_MAX_FIELD_VALUES)
+      return BAD(r, "values has %d numbers; at most %d field values are allowed", count, MF_MAX_FIELD_VALUES);
+    MF_MALLOC_GOTO(v, count, double);
+    MF_CALL_GOTO(parse_list(r, "values", values, v, count));
+    for (int i = 0; i < count; ++i) v[i] *= MILLI;
+  }
+  MF_CALL_GOTO(mf_pattern_set_field(p, dir, v, count, r->line));
+done:
+  mf_free(v);
+  return err;
+}
+
+static int read_gravity(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const allowed[] = {"vector", NULL};
+  double g[2] = {0, 0};
+  enter(r, n);
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(get_vector(r, n, "vector", 1, 0, g, NULL));
+  return mf_pattern_set_gravity(p, g, r->line);
+}
+
+static int read_effect(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const allowed[] = {"name", "value", NULL};
+  mf_effect e;
+  char b[SHOW_MAX + 8];
+  const char *s, *t0, *t1, *vals;
+  memset(&e, 0, sizeof e);
+  enter(r, n);
+  e.line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(need(r, n, "name", &s));
+  trim(s, &t0, &t1);
+  const char *colon = memchr(t0, ':', (size_t)(t1 - t0));
+  const char *base_end = colon ? colon : t1;
+  int k;
+  for (k = 0; k < N_EFFECTS; ++k)
+    if (strlen(effect_table[k].name) == (size_t)(base_end - t0) && strncmp(effect_table[k].name, t0, (size_t)(base_end - t0)) == 0)
+      break;
+  if (k == N_EFFECTS) return BAD(r, "name=\"%s\" unknown; expected %s", show(s, b), EFFECT_EXPECTED);
+  const effect_def *d = &effect_table[k];
+  if (d->located) {
+    if (!colon) return BAD(r, "name=\"%s\" needs a %s number: %s:N", show(s, b), d->what, d->name);
+    if (parse_positive(colon + 1, t1, &e.location))
+      return BAD(r, "name=\"%s\": the %s number after ':' must be a positive integer", show(s, b), d->what);
+  } else if (colon) {
+    return BAD(r, "name=\"%s\": %s takes no location (nothing after ':')", show(s, b), d->name);
+  }
+  snprintf(e.name, sizeof e.name, "%s", d->name);
+  vals = attr(n, "value");
+  if (vals) {
+    e.n_params = count_tokens(vals);
+    if (e.n_params == 0) return BAD(r, "value=\"%s\" is empty; give numbers or leave value out", show(vals, b));
+    if (e.n_params > MF_MAX_EFFECT_PARAMS)
+      return BAD(r, "value=\"%s\" has %d numbers; an effect takes at most %d", show(vals, b), e.n_params, MF_MAX_EFFECT_PARAMS);
+    MF_CALL(parse_list(r, "value", vals, e.params, e.n_params));
+  }
+  for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
+    const mf_effect *o = mf_pattern_effect(p, i);
+    if (strcmp(o->name, e.name) == 0 && o->location == e.location)
+      return BAD(r, "name=\"%s\" is given twice (first at line %d)", show(s, b), o->line);
+  }
+  return mf_pattern_add_effect(p, &e);
+}
+
+static int read_effects(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const none[] = {NULL};
+  static const kid_def kids[] = {{"effect", 0}};
+  int counts[1];
+  enter(r, n);
+  MF_CALL(check_attrs(r, n, none));
+  MF_CALL(check_kids(r, n, kids, 1, "effect", counts));
+  for (const xmlNode *c = n->children; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE) MF_CALL(read_effect(r, c, p));
+  return 0;
+}
+
+/* located effects must name an existing crease or patch (after validation) */
+static int check_effect_locations(rd *r, const mf_pattern *p) {
+  const mf_supports *sup = mf_pattern_supports(p);
+  int np = mf_pattern_n_patches(p);
+  int nc = np + (sup->clamp_end && np > 0 ? 1 : 0);
+  for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
+    const mf_effect *e = mf_pattern_effect(p, i);
+    int crease = strcmp(e->name, "crease-stiffness") == 0, patch = strcmp(e->name, "patch-magnetization") == 0;
+    snprintf(r->head, sizeof r->head, "<effect>");
+    r->line = e->line;
+    if (crease && e->location > nc)
+      return BAD(r, "name=\"%s:%d\" names no crease (the strip has %d)", e->name, e->location, nc);
+    if (patch && e->location > np)
+      return BAD(r, "name=\"%s:%d\" names no patch (the strip has %d)", e->name, e->location, np);
+  }
+  return 0;
+}
+
+/* the whole document into p */
+static int build(rd *r, const xmlNode *root, mf_pattern *p) {
+  static const char *const allowed[] = {"version", "name", "units", NULL};
+  static const kid_def kids[] = {{"material", 0}, {"strip", 1}, {"field", 1}, {"gravity", 1}, {"effects", 1}};
+  static const char *const unit_names[] = {"mm", "cm", "m", "um", NULL};
+  const char *s, *t0, *t1;
+  char b[SHOW_MAX + 8];
+  int counts[5], k = 0;
+  double min_crease = MF_MIN_CREASE_DEFAULT;
+  enter(r, root);
+  if (root->ns) return BAD(r, "is in the namespace \"%s\"; pattern files use no namespace", (const char *)root->ns->href);
+  if (strcmp(nname(root), "pattern") != 0) return BAD(r, "is not a magfold pattern: the root element must be <pattern>");
+  MF_CALL(check_attrs(r, root, allowed));
+  MF_CALL(need(r, root, "version", &s));
+  trim(s, &t0, &t1);
+  if (t1 - t0 != 1 || *t0 != '1') return BAD(r, "version=\"%s\" is not supported; this reader reads version 1", show(s, b));
+  MF_CALL(get_keyword(r, root, "units", 0, unit_names, &k, NULL));
+  r->mpu = units_table[k].metres;
+  r->units = units_table[k].name;
+  MF_CALL(mf_pattern_set_units(p, r->units, r->mpu));
+  s = attr(root, "name");
+  if (s) MF_CALL(mf_pattern_set_name(p, s));
+  MF_CALL(check_kids(r, root, kids, 5, "material, strip, field, gravity or effects", counts));
+  enter(r, root);
+  if (counts[1] == 0) return BAD(r, "has no <strip> element");
+  for (const xmlNode *c = root->children; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE && strcmp(nname(c), "material") == 0) MF_CALL(read_material(r, c, p));
+  for (const xmlNode *c = root->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    const char *name = nname(c);
+    if (strcmp(name, "strip") == 0) MF_CALL(read_strip(r, c, p, &min_crease));
+    else if (strcmp(name, "field") == 0) MF_CALL(read_field(r, c, p));
+    else if (strcmp(name, "gravity") == 0) MF_CALL(read_gravity(r, c, p));
+    else if (strcmp(name, "effects") == 0) MF_CALL(read_effects(r, c, p));
+  }
+  MF_CALL(mf_pattern_validate(p, min_crease));
+  return check_effect_locations(r, p);
+}
+
+/* ---- libxml2 plumbing ---- */
+
+static void on_xml_error(void *data, MF_XML_ERROR *e) {
+  rd *r = (rd *)data;
+  if (!r || !e || r->xml_err || e->level < XML_ERR_ERROR) return;
+  const xmlNode *n = (const xmlNode *)e->node;
+  r->xml_err = 1;
+  r->xml_line = e->line;
+  if (n && n->type == XML_ELEMENT_NODE) {
+    if (node_line(n)) r->xml_line = node_line(n);
+  } else if (r->ctxt && r->ctxt->node) {
+    n = r->ctxt->node;
+  } else {
+    n = NULL;
+  }
+  snprintf(r->xml_elem, sizeof r->xml_elem, "%s", n && n->name ? nname(n) : "pattern");
+  snprintf(r->xml_msg, sizeof r->xml_msg, "%s", e->message ? e->message : "unknown error");
+  size_t k = strlen(r->xml_msg);
+  while (k > 0 && (r->xml_msg[k - 1] == '\n' || r->xml_msg[k - 1] == ' ' || r->xml_msg[k - 1] == '.')) r->xml_msg[--k] = '\0';
+}
+
+static void on_generic_error(void *data, const char *msg, ...) {
+  (void)data;
+  (void)msg;
+}
+
+/* a DOCTYPE: stop before its internal subset is read */
+static void on_doctype(void *ctx, const xmlChar *name, const xmlChar *ext, const xmlChar *sys) {
+  xmlParserCtxtPtr c = (xmlParserCtxtPtr)ctx;
+  rd *r = (rd *)c->_private;
+  (void)name;
+  (void)ext;
+  (void)sys;
+  if (r && !r->doctype) {
+    r->doctype = 1;
+    r->doctype_line = c->input ? c->input->line : 1;
+  }
+  xmlStopParser(c);
+}
+
+/* validate doc against the schema: *valid = 1 or 0 */
+static int schema_validate(rd *r, xmlDocPtr doc, int *valid) {
+  int err = 0;
+  xmlRelaxNGParserCtxtPtr pc = NULL;
+  xmlRelaxNGPtr schema = NULL;
+  xmlRelaxNGValidCtxtPtr vc = NULL;
+  *valid = 0;
+  pc = xmlRelaxNGNewMemParserCtxt(mf_pattern_schema_text, (int)strlen(mf_pattern_schema_text));
+  MF_CHECK_GOTO(pc != NULL, MF_ERR_MEMORY, "out of memory reading the pattern schema");
+  xmlRelaxNGSetParserStructuredErrors(pc, on_xml_error, r);
+  schema = xmlRelaxNGParse(pc);
+  MF_CHECK_GOTO(schema != NULL, MF_ERR_INTERNAL, "the embedded pattern schema does not compile: %s", r->xml_msg);
+  r->xml_err = 0;
+  vc = xmlRelaxNGNewValidCtxt(schema);
+  MF_CHECK_GOTO(vc != NULL, MF_ERR_MEMORY, "out of memory validating against the pattern schema");
+  xmlRelaxNGSetValidStructuredErrors(vc, on_xml_error, r);
+  *valid = xmlRelaxNGValidateDoc(vc, doc) == 0;
+done:
+  xmlRelaxNGFreeValidCtxt(vc);
+  xmlRelaxNGFree(schema);
+  xmlRelaxNGFreeParserCtxt(pc);
+  return err;
+}
+
+int mf_pattern_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out) {
+  int err = 0, valid = 0;
+  rd r;
+  xmlParserCtxtPtr ctxt = NULL;
+  xmlDocPtr doc = NULL;
+  mf_pattern *p = NULL;
+  MF_CHECK(out != NULL, MF_ERR_USAGE, "mf_pattern_read_memory: out is NULL");
+  *out = NULL;
+  MF_CHECK(buf != NULL || len == 0, MF_ERR_USAGE, "mf_pattern_read_memory: buf is NULL");
+  if (!name) name = "(memory)";
+  MF_CHECK(len <= (size_t)MF_MAX_INPUT_BYTES, MF_ERR_INPUT, "%s: larger than the limit of %ld bytes for a pattern file",
+           name, (long)MF_MAX_INPUT_BYTES);
+  MF_CHECK(len > 0, MF_ERR_INPUT, "%s:1: <pattern> the file is empty; expected an XML pattern document", name);
+  memset(&r, 0, sizeof r);
+  r.file = name;
+  r.mpu = 1e-3;
+  r.units = "mm";
+
+  xmlInitParser();
+  xmlStructuredErrorFunc old_s = xmlStructuredError;
+  void *old_sctx = xmlStructuredErrorContext;
+  xmlGenericErrorFunc old_g = xmlGenericError;
+  void *old_gctx = xmlGenericErrorContext;
+  xmlSetStructuredErrorFunc(&r, on_xml_error);
+  xmlSetGenericErrorFunc(&r, on_generic_error);
+
+  ctxt = xmlNewParserCtxt();
+  MF_CHECK_GOTO(ctxt != NULL, MF_ERR_MEMORY, "out of memory creating an XML parser");
+  ctxt->_private = &r;
+  ctxt->sax->internalSubset = on_doctype;
+  r.ctxt = ctxt;
+  doc = xmlCtxtReadMemory(ctxt, buf, (int)len, NULL, NULL, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
+  r.ctxt = NULL;
+  if (r.doctype) {
+    r.line = r.doctype_line;
+    snprintf(r.head, sizeof r.head, "<!DOCTYPE>");
+    err = BAD(&r, "is not allowed: pattern files may not declare a DTD or entities");
+    goto done;
+  }
+  if (!doc || !ctxt->wellFormed) {
+    r.line = r.xml_line > 0 ? r.xml_line : 1;
+    snprintf(r.head, sizeof r.head, "<%s>", r.xml_err ? r.xml_elem : "pattern");
+    err = BAD(&r, "is not well-formed XML: %s", r.xml_err ? r.xml_msg : "the parser gave up");
+    goto done;
+  }
+  r.xml_err = 0;
+  MF_CALL_GOTO(schema_validate(&r, doc, &valid));
+  MF_CALL_GOTO(mf_pattern_create(&p));
+  MF_CALL_GOTO(mf_pattern_set_source(p, name));
+  err = build(&r, xmlDocGetRootElement(doc), p);
+  if (!valid && !err) { /* the schema saw what the reader's checks did not: report its words */
+    r.line = r.xml_line > 0 ? r.xml_line : 1;
+    snprintf(r.head, sizeof r.head, "<%s>", r.xml_err ? r.xml_elem : "pattern");
+    err = BAD(&r, "does not match the pattern schema: %s", r.xml_err ? r.xml_msg : "invalid document");
+  }
+  if (err) goto done;
+  *out = p;
+  p = NULL;
+done:
+  mf_pattern_destroy(&p);
+  xmlFreeDoc(doc);
+  xmlFreeParserCtxt(ctxt);
+  xmlSetStructuredErrorFunc(old_sctx, old_s);
+  xmlSetGenericErrorFunc(old_gctx, old_g);
+  return err;
+}
+
+int mf_pattern_read(const char *path, mf_pattern **out) {
+  int err = 0;
+  FILE *f = NULL;
+  char *buf = NULL;
+  size_t len = 0, cap = 0;
+  MF_CHECK(path != NULL && out != NULL, MF_ERR_USAGE, "mf_pattern_read: NULL argument");
+  *out = NULL;
+  f = fopen(path, "rb");
+  MF_CHECK(f != NULL, MF_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+  for (;;) {
+    if (len == cap) {
+      size_t ncap = cap ? 2 * cap : 65536;
+      if (ncap > (size_t)MF_MAX_INPUT_BYTES + 1) ncap = (size_t)MF_MAX_INPUT_BYTES + 1;
+      char *nb = (char *)mf_realloc(buf, ncap);
+      MF_CHECK_GOTO(nb != NULL, MF_ERR_MEMORY, "out of memory reading %s", path);
+      buf = nb;
+      cap = ncap;
+    }
+    size_t got = fread(buf + len, 1, cap - len, f);
+    len += got;
+    if (got == 0) {
+      MF_CHECK_GOTO(!ferror(f), MF_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+      break;
+    }
+    MF_CHECK_GOTO(len <= (size_t)MF_MAX_INPUT_BYTES, MF_ERR_INPUT, "%s: larger than the limit of %ld bytes for a pattern file",
+                  path, (long)MF_MAX_INPUT_BYTES);
+  }
+  err = mf_pattern_read_memory(buf, len, path, out);
+done:
+  mf_free(buf);
+  fclose(f);
+  return err;
+}
+
+const char *mf_pattern_schema(void) { return mf_pattern_schema_text; }
+
+/* ---- writing ---- */
+
+/* the shortest decimal d with strtod(d) * scale == si: what the reader gives back */
+static void fmt_scaled(char *buf, size_t n, double si, double scale) {
+  double u0 = si / scale, c[7];
+  int nc = 0;
+  c[nc++] = u0;
+  double up = u0, down = u0;
+  for (int k = 0; k < 3; ++k) {
+    up = nextafter(up, INFINITY);
+    down = nextafter(down, -INFINITY);
+    c[nc++] = up;
+    c[nc++] = down;
+  }
+  for (int prec = 1; prec <= 17; ++prec)
+    for (int i = 0; i < nc; ++i) {
+      snprintf(buf, n, "%.*g", prec, c[i]);
+      if (strtod(buf, NULL) * scale == si) return;
+    }
+  snprintf(buf, n, "%.17g", u0); /* no decimal maps back exactly (a value built in code) */
+}
+
+/* the normalisation of the pattern model (pattern.c normalise2) */
+static void unit2(const double v[2], double u[2]) {
+  double nrm = hypot(v[0], v[1]);
+  u[0] = v[0];
+  u[1] = v[1];
+  if (nrm > 0 && isfinite(nrm)) { u[0] /= nrm; u[1] /= nrm; }
+}
+
+static int same_after_unit(const char *a, const char *b, const double d[2]) {
+  double v[2] = {strtod(a, NULL), strtod(b, NULL)}, u[2];
+  unit2(v, u);
+  return u[0] == d[0] && u[1] == d[1];
+}
+
+/* "x y" for a unit direction d that the model normalises on reading: a pair whose
+ * normalisation is d exactly, the shortest first */
+static void fmt_direction(char *buf, size_t n, const double d[2]) {
+  char a[40], b[40];
+  for (int prec = 1; prec <= 17; ++prec) {
+    snprintf(a, sizeof a, "%.*g", prec, d[0]);
+    snprintf(b, sizeof b, "%.*g", prec, d[1]);
+    if (same_after_unit(a, b, d)) { snprintf(buf, n, "%s %s", a, b); return; }
+  }
+  for (int i = -4; i <= 4; ++i)
+    for (int j = -4; j <= 4; ++j) {
+      double x = d[0], y = d[1];
+      for (int k = 0; k < abs(i); ++k) x = nextafter(x, i > 0 ? INFINITY : -INFINITY);
+      for (int k = 0; k < abs(j); ++k) y = nextafter(y, j > 0 ? INFINITY : -INFINITY);
+      snprintf(a, sizeof a, "%.17g", x);
+      snprintf(b, sizeof b, "%.17g", y);
+      if (same_after_unit(a, b, d)) { snprintf(buf, n, "%s %s", a, b); return; }
+    }
+  snprintf(buf, n, "%.17g %.17g", d[0], d[1]); /* may differ in the last bit */
+}
+
+static void put_escaped(FILE *f, const char *s) {
+  for (; *s; ++s) {
+    switch (*s) {
+      case '&': fputs("&amp;", f); break;
+      case '<': fputs("&lt;", f); break;
+      case '>': fputs("&gt;", f); break;
+      case '"': fputs("&quot;", f); break;
+      case '\t': fputs("&#9;", f); break;
+      case '\n': fputs("&#10;", f); break;
+      case '\r': fputs("&#13;", f); break;
+      default:
+        if ((unsigned char)*s >= 0x20) fputc(*s, f);
+    }
+  }
+}
+
+static void put_num(FILE *f, const char *name, double si, double scale) {
+  char b[48];
+  fmt_scaled(b, sizeof b, si, scale);
+  fprintf(f, " %s=\"%s\"", name, b);
+}
+
+/* the shortest decimals of the field values and, when they form one, a sweep that the
+ * reader expands back to exactly the same values */
+static int put_field(FILE *f, const mf_field *fd) {
+  int err = 0, n = fd->n_values, count = 0;
+  char b[48];
+  double *v = NULL;
+  fmt_direction(b, sizeof b, fd->direction);
+  fprintf(f, "  <field direction=\"%s\"", b);
+  if (n >= 3) {
+    char s0[48], s1[48], s2[48];
+    double fts[3];
+    fmt_scaled(s0, sizeof s0, fd->values[0], MILLI);
+    fmt_scaled(s1, sizeof s1, fd->values[n - 1], MILLI);
+    fmt_scaled(s2, sizeof s2, fd->values[1] - fd->values[0], MILLI);
+    fts[0] = strtod(s0, NULL);
+    fts[1] = strtod(s1, NULL);
+    /* the step as a short decimal: the candidates of fmt_scaled ignore the exactness of
+     * a difference, so try the shortest decimals of the step in mT directly */
+    double step_mT = (fd->values[1] - fd->values[0]) / MILLI;
+    int ok = 0;
+    MF_MALLOC_GOTO(v, n, double);
+    for (int prec = 1; prec <= 17 && !ok; ++prec) {
+      snprintf(s2, sizeof s2, "%.*g", prec, step_mT);
+      fts[2] = strtod(s2, NULL);
+      if (expand_sweep(fts, NULL, &count) != 0 || count != n) continue;
+      expand_sweep(fts, v, &count);
+      ok = memcmp(v, fd->values, (size_t)n * sizeof *v) == 0;
+    }
+    if (ok) {
+      fprintf(f, " sweep=\"%s %s %s\"/>\n", s0, s1, s2);
+      goto done;
+    }
+  }
+  if (n > 0) {
+    fputs(" values=\"", f);
+    for (int i = 0; i < n; ++i) {
+      fmt_scaled(b, sizeof b, fd->values[i], MILLI);
+      fprintf(f, "%s%s", i ? " " : "", b);
+    }
+    fputc('"', f);
+  }
+  fputs("/>\n", f);
+done:
+  mf_free(v);
+  return err;
+}
+
+static const char *units_known(const mf_pattern *p, double *mpu) {
+  const char *u = mf_pattern_units(p, mpu);
+  for (int i = 0; i < N_UNITS; ++i)
+    if (strcmp(u, units_table[i].name) == 0) {
+      *mpu = units_table[i].metres;
+      return units_table[i].name;
+    }
+  return NULL;
+}
+
+static int write_body(FILE *f, const mf_pattern *p) {
+  int err = 0, nc = 0;
+  double mpu = 1e-3;
+  char b[96];
+  mf_crease *creases = NULL;
+  const char *units = units_known(p, &mpu);
+  const mf_strip *s = mf_pattern_strip(p);
+  const mf_supports *sup = mf_pattern_supports(p);
+  const mf_field *fd = mf_pattern_field(p);
+  static const char *const assign_names[] = {"", "valley", "mountain", "flat"};
+  MF_CHECK_GOTO(units != NULL, MF_ERR_USAGE, "cannot write units \"%s\"; the format knows mm, cm, m and um",
+                mf_pattern_units(p, NULL));
+  MF_CHECK_GOTO(s != NULL, MF_ERR_USAGE, "cannot write a pattern without a strip");
+  MF_CHECK_GOTO(mf_pattern_material(p, s->material) != NULL, MF_ERR_USAGE, "the strip's material %d does not exist", s->material);
+
+  fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<pattern version=\"1\"", f);
+  if (mf_pattern_name(p)[0]) {
+    fputs(" name=\"", f);
+    put_escaped(f, mf_pattern_name(p));
+    fputc('"', f);
+  }
+  fprintf(f, " units=\"%s\">\n", units);
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i) {
+    const mf_material *m = mf_pattern_material(p, i);
+    fputs("  <material id=\"", f);
+    put_escaped(f, m->id);
+    fprintf(f, "\" model=\"%s\"", m->model == MF_MAT_MOONEY_RIVLIN ? "mooney-rivlin"
+                                  : m->model == MF_MAT_LINEAR_ELASTIC ? "linear-elastic" : "neo-hookean");
+    if (m->model == MF_MAT_MOONEY_RIVLIN) {
+      put_num(f, "C10", m->C10, 1.0);
+      put_num(f, "C01", m->C01, 1.0);
+      if (m->K != 0) put_num(f, "K", m->K, 1.0);
+    } else {
+      put_num(f, "E", m->E, 1.0);
+      put_num(f, "nu", m->nu, 1.0);
+    }
+    if (m->density != 0) put_num(f, "density", m->density, 1.0);
+    if (m->remanence != 0) put_num(f, "remanence", m->remanence, 1.0);
+    fputs("/>\n", f);
+  }
+  fputs("  <strip", f);
+  put_num(f, "length", s->length, mpu);
+  put_num(f, "thickness", s->thickness, mpu);
+  put_num(f, "width", s->width, mpu);
+  fputs(" material=\"", f);
+  put_escaped(f, mf_pattern_material(p, s->material)->id);
+  fputc('"', f);
+  if (s->magnetization[0] != 0 || s->magnetization[1] != 0) {
+    fmt_direction(b, sizeof b, s->magnetization);
+    fprintf(f, " magnetization=\"%s\"", b);
+  }
+  /* the minimum crease width is a reader option, not part of the model: when a crease is
+   * narrower than the default, write a minimum that lets the file read back */
+  if (mf_pattern_n_patches(p) > 0) {
+    MF_CALL_GOTO(mf_pattern_creases(p, &creases, &nc));
+    double wmin = INFINITY;
+    for (int i = 0; i < nc; ++i) wmin = fmin(wmin, creases[i].length);
+    if (nc > 0 && wmin < MF_MIN_CREASE_DEFAULT) put_num(f, "min-crease", wmin > 0 ? wmin * (1 - 1e-9) : 0.0, mpu);
+  }
+  fputs(">\n", f);
+  if (sup->clamp_start) fputs("    <clamp at=\"start\"/>\n", f);
+  if (sup->clamp_end) fputs("    <clamp at=\"end\"/>\n", f);
+  if (sup->displace) {
+    fputs("    <displace at=\"end\"", f);
+    if (sup->displace_has[0]) put_num(f, "x", sup->displace_value[0], mpu);
+    if (sup->displace_has[1]) put_num(f, "y", sup->displace_value[1], mpu);
+    fputs("/>\n", f);
+  }
+  if (sup->measure) fprintf(f, "    <measure force=\"%s\" at=\"end\"/>\n", sup->measure_component ? "y" : "x");
+  for (int i = 0; i < mf_pattern_n_patches(p); ++i) {
+    const mf_patch *q = mf_pattern_patch(p, i);
+    const mf_material *m = mf_pattern_material(p, q->material);
+    MF_CHECK_GOTO(m != NULL, MF_ERR_USAGE, "patch %d: material %d does not exist", i + 1, q->material);
+    fputs("    <patch", f);
+    put_num(f, "at", q->at, mpu);
+    put_num(f, "length", q->length, mpu);
+    put_num(f, "thickness", q->thickness, mpu);
+    fprintf(f, " face=\"%s\" material=\"", q->face == MF_FACE_BOTTOM ? "bottom" : "top");
+    put_escaped(f, m->id);
+    fmt_direction(b, sizeof b, q->magnetization);
+    fprintf(f, "\" magnetization=\"%s\"/>\n", b);
+  }
+  for (int i = 0; i < mf_pattern_n_crease_labels(p); ++i) {
+    const mf_crease_label *c = mf_pattern_crease_label(p, i);
+    fprintf(f, "    <crease index=\"%d\"", c->index);
+    if (c->assignment != MF_ASSIGN_NONE) fprintf(f, " assignment=\"%s\"", assign_names[c->assignment]);
+    if (!isnan(c->target)) put_num(f, "target", c->target, DEG);
+    fputs("/>\n", f);
+  }
+  fputs("  </strip>\n", f);
+  if (fd->n_values > 0 || fd->direction[0] != 0 || fd->direction[1] != 1) MF_CALL_GOTO(put_field(f, fd));
+  double g[2];
+  if (mf_pattern_gravity(p, g, NULL)) {
+    char gx[48], gy[48];
+    fmt_scaled(gx, sizeof gx, g[0], 1.0);
+    fmt_scaled(gy, sizeof gy, g[1], 1.0);
+    fprintf(f, "  <gravity vector=\"%s %s\"/>\n", gx, gy);
+  }
+  if (mf_pattern_n_effects(p) > 0) {
+    fputs("  <effects>\n", f);
+    for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
+      const mf_effect *e = mf_pattern_effect(p, i);
+      fputs("    <effect name=\"", f);
+      put_escaped(f, e->name);
+      if (e->location > 0) fprintf(f, ":%d", e->location);
+      fputc('"', f);
+      if (e->n_params > 0) {
+        fputs(" value=\"", f);
+        for (int k = 0; k < e->n_params && k < MF_MAX_EFFECT_PARAMS; ++k) {
+          fmt_scaled(b, sizeof b, e->params[k], 1.0);
+          fprintf(f, "%s%s", k ? " " : "", b);
+        }
+        fputc('"', f);
+      }
+      fputs("/>\n", f);
+    }
+    fputs("  </effects>\n", f);
+  }
+  fputs("</pattern>\n", f);
+done:
+  mf_free(creases);
+  return err;
+}
+
+int mf_pattern_write(const mf_pattern *p, const char *path) {
+  int err = 0;
+  FILE *f = NULL;
+  char *tmp = NULL;
+  MF_CHECK(p != NULL && path != NULL, MF_ERR_USAGE, "mf_pattern_write: NULL argument");
+  MF_CALL(mf_atomic_open(path, &f, &tmp));
+  err = write_body(f, p);
+  if (!err && (fflush(f) != 0 || ferror(f)))
+    err = mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s: cannot write: %s", path, strerror(errno));
+  int e2 = mf_atomic_close(f, tmp, path, err == 0);
+  if (!err) err = e2;
+  return err;
+}
