@@ -1,1 +1,6 @@
-# cli
+add_executable(magfold main.c cmd_info.c cmd_simulate.c)
+target_link_libraries(magfold PRIVATE magfold_lib)
+target_compile_options(magfold PRIVATE ${MF_C_WARNINGS})
+target_compile_definitions(magfold PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# build/magfold, as the README says
+set_target_properties(magfold PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,1 +1,463 @@
-/* placeholder: being written */
+/* The minimum-energy kinematic (MEK) engine (DESIGN §5).
+ *
+ * Rigid segments joined by creases. A crease of rest length L between bodies of angles a
+ * and b is a circular arc: chord = L (1 + s) sinc((b - a)/2) e((a + b)/2), e(t) = (cos t, sin t),
+ * where s is its axial strain (an unknown only when the end position is prescribed, so that
+ * a closed chain can fold by stretching its creases). Energy
+ *   Pi = sum 1/2 k_k (theta_k - theta_(k-1))^2 + sum 1/2 E A L s^2 - sum m_i . B - sum m_q g . x_q
+ * with constraints tip(x) = target handled by Lagrange multipliers (the reaction force).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mek_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void mf_model_options_default(mf_model_options *o) {
+  memset(o, 0, sizeof *o);
+  o->engine = MF_ENGINE_MEK;
+  o->links = 100;
+  o->tol = 1e-11;
+  o->max_iter = 100;
+  o->max_cutbacks = 16;
+  o->max_step_rad = 0.2;
+}
+
+/* ---------------------------------------------------------------- building */
+
+typedef struct {
+  int cap_pieces, cap_points, cap_magnets, cap_springs, cap_stretches;
+} build_caps;
+
+static int grow_to(void **arr, int *cap, int n, size_t item) {
+  if (n < *cap) return 0;
+  int nc = *cap ? 2 * *cap : 16;
+  void *q = mf_realloc(*arr, (size_t)nc * item);
+  MF_CHECK(q != NULL, MF_ERR_MEMORY, "out of memory building the MEK chain");
+  *arr = q;
+  *cap = nc;
+  return 0;
+}
+
+static int add_piece(mf_model *m, build_caps *c, mf_piece_kind kind, int a, int b, int s, double L) {
+  MF_CALL(grow_to((void **)&m->pieces, &c->cap_pieces, m->n_pieces, sizeof(mf_piece)));
+  mf_piece *p = &m->pieces[m->n_pieces++];
+  p->kind = kind; p->a = a; p->b = b; p->s = s; p->L = L;
+  return 0;
+}
+
+static int add_point(mf_model *m, build_caps *c, int piece, int on_arc, int a, double dx, double dy, double mass) {
+  MF_CALL(grow_to((void **)&m->points, &c->cap_points, m->n_points, sizeof(mf_point)));
+  mf_point *q = &m->points[m->n_points++];
+  q->piece = piece; q->on_arc = on_arc; q->a = a; q->d[0] = dx; q->d[1] = dy; q->mass = mass;
+  return 0;
+}
+
+static int add_magnet(mf_model *m, build_caps *c, int a, double mx, double my, int patch, int point) {
+  MF_CALL(grow_to((void **)&m->magnets, &c->cap_magnets, m->n_magnets, sizeof(mf_magnet)));
+  mf_magnet *g = &m->magnets[m->n_magnets++];
+  g->a = a; g->m_ref[0] = mx; g->m_ref[1] = my; g->patch = patch; g->point = point;
+  return 0;
+}
+
+static int add_spring(mf_model *m, build_caps *c, int a, int b, double k) {
+  MF_CALL(grow_to((void **)&m->springs, &c->cap_springs, m->n_springs, sizeof(mf_spring)));
+  mf_spring *s = &m->springs[m->n_springs++];
+  s->a = a; s->b = b; s->k = k;
+  if (k > m->k_max) m->k_max = k;
+  return 0;
+}
+
+static int add_stretch(mf_model *m, build_caps *c, int s, double k) {
+  MF_CALL(grow_to((void **)&m->stretches, &c->cap_stretches, m->n_stretches, sizeof(mf_stretch)));
+  m->stretches[m->n_stretches].s = s;
+  m->stretches[m->n_stretches].k = k;
+  m->n_stretches++;
+  return 0;
+}
+
+/* The patterned strip: [s_1] theta_1 [s_2] theta_2 ... (stretches only for closed chains). */
+static int build_patched(mf_model *m, build_caps *c) {
+  const mf_pattern *p = m->pattern;
+  const mf_strip *st = mf_pattern_strip(p);
+  const mf_material *sm = mf_pattern_material(p, st->material);
+  mf_crease *cr = NULL;
+  int err = 0, nc = 0, np = mf_pattern_n_patches(p);
+  int extensible = m->n_con > 0;
+  double hs = st->thickness, w = st->width, rho_s = sm->density;
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  int prev = -1, var = 0;
+  for (int k = 0; k < nc; ++k) {
+    int s = extensible ? var++ : -1;
+    int b = (k < np) ? var++ : -1;          /* the crease after the last patch ends at the clamp */
+    MF_CALL_GOTO(add_piece(m, c, PIECE_ARC, prev, b, s, cr[k].length));
+    MF_CALL_GOTO(add_point(m, c, m->n_pieces - 1, 1, -1, 0, 0, rho_s * w * hs * cr[k].length));
+    MF_CALL_GOTO(add_spring(m, c, prev, b, cr[k].stiffness));
+    if (s >= 0) MF_CALL_GOTO(add_stretch(m, c, s, m->E0 * w * hs * cr[k].length));
+    if (k < np) {
+      const mf_patch *q = mf_pattern_patch(p, k);
+      const mf_material *pm = mf_pattern_material(p, q->material);
+      double ell = q->length;
+      if (k == np - 1 && !mf_pattern_supports(p)->clamp_end) ell = st->length - q->at;  /* + free flap */
+      MF_CALL_GOTO(add_piece(m, c, PIECE_RIGID, b, -1, -1, ell));
+      int piece = m->n_pieces - 1;
+      double yc = (q->face == MF_FACE_TOP ? 1.0 : -1.0) * 0.5 * (hs + q->thickness);
+      double vp = q->length * q->thickness * w;
+      MF_CALL_GOTO(add_point(m, c, piece, 0, b, 0.5 * q->length, yc, pm->density * vp));
+      MF_CALL_GOTO(add_magnet(m, c, b, pm->remanence * vp * q->magnetization[0], pm->remanence * vp * q->magnetization[1],
+                              k, m->n_points - 1));
+      MF_CALL_GOTO(add_point(m, c, piece, 0, b, 0.5 * ell, 0.0, rho_s * w * hs * ell));
+    }
+    prev = b;
+  }
+  m->n_var = var;
+  m->n_ang = np;
+  m->n_creases = nc;
+  m->tip_var = mf_pattern_supports(p)->clamp_end ? -1 : prev;
+  m->band = extensible ? 2 : 1;
+done:
+  mf_free(cr);
+  return err;
+}
+
+/* A monolithic magnetic strip: N rigid links joined at points (discrete elastica). */
+static int build_rod(mf_model *m, build_caps *c) {
+  const mf_pattern *p = m->pattern;
+  const mf_strip *st = mf_pattern_strip(p);
+  const mf_material *sm = mf_pattern_material(p, st->material);
+  int N = m->opt.links;
+  MF_CHECK(N >= 1 && N <= 1000000, MF_ERR_INPUT, "links=%d: a rod needs 1 to 10^6 links", N);
+  double h = st->length / N, A = st->thickness * st->width;
+  double EI = mf_material_youngs(sm) * st->width * pow(st->thickness, 3) / 12.0;
+  for (int j = 0; j < N; ++j) {
+    MF_CALL(add_piece(m, c, PIECE_RIGID, j, -1, -1, h));
+    MF_CALL(add_point(m, c, j, 0, j, 0.5 * h, 0.0, sm->density * A * h));
+    MF_CALL(add_magnet(m, c, j, sm->remanence * A * h * st->magnetization[0], sm->remanence * A * h * st->magnetization[1],
+                       -1, m->n_points - 1));
+    MF_CALL(add_spring(m, c, j - 1, j, (j == 0 ? 2.0 : 1.0) * EI / h));  /* clamp: half-link lever */
+  }
+  if (mf_pattern_supports(p)->clamp_end) MF_CALL(add_spring(m, c, N - 1, -1, 2.0 * EI / h));
+  m->n_var = N;
+  m->n_ang = N;
+  m->n_creases = 0;
+  m->tip_var = mf_pattern_supports(p)->clamp_end ? -1 : N - 1;
+  m->band = 1;
+  return 0;
+}
+
+/* Downstream masses per piece: the gravity energy is -g . sum_t piece_w[t] v_t - sum_rigid-points m g.R d */
+static void build_gravity_weights(mf_model *m) {
+  for (int t = 0; t < m->n_pieces; ++t) m->piece_w[t] = 0.0;
+  for (int q = 0; q < m->n_points; ++q) {
+    const mf_point *pt = &m->points[q];
+    for (int t = 0; t < pt->piece; ++t) m->piece_w[t] += pt->mass;
+    if (pt->on_arc) m->piece_w[pt->piece] += 0.5 * pt->mass;
+  }
+}
+
+int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model **out) {
+  int err = 0;
+  mf_model *m = NULL;
+  build_caps caps = {0, 0, 0, 0, 0};
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_model_create: NULL argument");
+  *out = NULL;
+  MF_MALLOC_GOTO(m, 1, mf_model);
+  if (opt) m->opt = *opt; else mf_model_options_default(&m->opt);
+  MF_CHECK_GOTO(m->opt.engine == MF_ENGINE_MEK, MF_ERR_INPUT, "engine %d is not available in this build",
+                (int)m->opt.engine);
+  MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
+  const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK_GOTO(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
+  const mf_material *sm = mf_pattern_material(p, st->material);
+  MF_CHECK_GOTO(sm != NULL, MF_ERR_INPUT, "%s: the strip has no material", mf_pattern_source(p));
+  const mf_supports *sup = mf_pattern_supports(p);
+  m->E0 = m->E = mf_material_youngs(sm);
+  m->M0 = m->M = 1.0;  /* remanence scale: the moments carry the pattern's remanence */
+  mf_pattern_gravity(p, m->gravity, NULL);
+  m->g0 = m->g = hypot(m->gravity[0], m->gravity[1]);
+  m->field_dir[0] = mf_pattern_field(p)->direction[0];
+  m->field_dir[1] = mf_pattern_field(p)->direction[1];
+  m->length = st->length;
+  m->rod = sm->remanence > 0 && mf_pattern_n_patches(p) == 0;
+  /* tip constraints */
+  if (sup->clamp_end) {
+    for (int c = 0; c < 2; ++c) {
+      m->con_comp[m->n_con] = c;
+      m->con_target[m->n_con] = (c == 0 ? st->length : 0.0) + (sup->displace && sup->displace_has[c] ? sup->displace_value[c] : 0.0);
+      m->n_con++;
+    }
+  } else if (sup->displace) {
+    for (int c = 0; c < 2; ++c)
+      if (sup->displace_has[c]) {
+        m->con_comp[m->n_con] = c;
+        m->con_target[m->n_con] = (c == 0 ? st->length : 0.0) + sup->displace_value[c];
+        m->n_con++;
+      }
+  }
+  m->has_force = m->n_con > 0;
+  m->force_comp = sup->measure ? sup->measure_component : (m->n_con ? m->con_comp[m->n_con - 1] : 1);
+  if (m->rod) MF_CALL_GOTO(build_rod(m, &caps));
+  else MF_CALL_GOTO(build_patched(m, &caps));
+  MF_CHECK_GOTO(m->n_var > 0, MF_ERR_INPUT, "%s: the strip has no moving segment (no patch, not magnetic)",
+                mf_pattern_source(p));
+  MF_CHECK_GOTO(m->n_var >= m->n_con, MF_ERR_INPUT,
+                "%s: %d prescribed end components but only %d unknowns: the chain cannot move",
+                mf_pattern_source(p), m->n_con, m->n_var);
+  MF_MALLOC_GOTO(m->piece_w, m->n_pieces, double);
+  build_gravity_weights(m);
+  MF_CALL_GOTO(mf_band_create(m->n_var, m->band, &m->H));
+  MF_CALL_GOTO(mf_band_create(m->n_var, m->band, &m->F));
+  MF_MALLOC_GOTO(m->work, (size_t)(8 + 2 * MF_MAX_CON) * (size_t)m->n_var, double);
+  *out = m;
+  m = NULL;
+done:
+  mf_model_destroy(&m);
+  return err;
+}
+
+void mf_model_destroy(mf_model **pm) {
+  if (!pm || !*pm) return;
+  mf_model *m = *pm;
+  mf_pattern_destroy(&m->pattern);
+  mf_free(m->pieces);
+  mf_free(m->points);
+  mf_free(m->magnets);
+  mf_free(m->springs);
+  mf_free(m->stretches);
+  mf_free(m->piece_w);
+  mf_band_free(&m->H);
+  mf_band_free(&m->F);
+  mf_free(m->work);
+  mf_free(m);
+  *pm = NULL;
+}
+
+int mf_model_n_creases(const mf_model *m) { return m->n_creases; }
+int mf_model_n_state(const mf_model *m) { return m->n_var; }
+
+int mf_model_get_param(const mf_model *m, const char *name, double *value) {
+  if (strcmp(name, "E") == 0) *value = m->E;
+  else if (strcmp(name, "M") == 0) {
+    /* the remanence of the first magnetic material, scaled */
+    const mf_pattern *p = m->pattern;
+    double M0 = 0.0;
+    for (int i = 0; i < mf_pattern_n_materials(p); ++i)
+      if (mf_pattern_material(p, i)->remanence > 0) { M0 = mf_pattern_material(p, i)->remanence; break; }
+    *value = M0 * m->M;
+  } else if (strcmp(name, "g") == 0) *value = m->g;
+  else return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g)", name);
+  return 0;
+}
+
+int mf_model_set_param(mf_model *m, const char *name, double value) {
+  MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
+  if (strcmp(name, "E") == 0) {
+    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
+    m->E = value;
+  } else if (strcmp(name, "M") == 0) {
+    double M0;
+    m->M = 1.0;
+    MF_CALL(mf_model_get_param(m, "M", &M0));
+    MF_CHECK(M0 > 0, MF_ERR_INPUT, "parameter M: the pattern has no magnetic material");
+    m->M = value / M0;
+  } else if (strcmp(name, "g") == 0) {
+    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter g = %g m/s^2 must be >= 0", value);
+    m->g = value;
+  } else
+    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g)", name);
+  return 0;
+}
+
+/* ---------------------------------------------------------------- kinematics */
+
+static double var(const double *x, int i) { return i >= 0 ? x[i] : 0.0; }
+
+/* sinc(u) = sin u / u and its first two derivatives */
+static void sinc3(double u, double *f, double *f1, double *f2) {
+  if (fabs(u) < 1e-3) {
+    double u2 = u * u;
+    *f = 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
+    *f1 = -u / 3.0 + u * u2 / 30.0;
+    *f2 = -1.0 / 3.0 + u2 / 10.0;
+  } else {
+    double s = sin(u), c = cos(u);
+    *f = s / u;
+    *f1 = (u * c - s) / (u * u);
+    *f2 = -*f - 2.0 * *f1 / u;
+  }
+}
+
+/* Vector of a piece and its derivatives w.r.t. its slots (a, b, s):
+ * v[2], dv[3][2], d2v[3][3][2]. Slots of fixed variables get zeros. */
+static void piece_vec(const mf_piece *p, const double *x, double v[2], double dv[3][2], double d2v[3][3][2]) {
+  memset(dv, 0, sizeof(double) * 6);
+  if (d2v) memset(d2v, 0, sizeof(double) * 18);
+  if (p->kind == PIECE_RIGID) {
+    double t = var(x, p->a), c = cos(t), s = sin(t);
+    v[0] = p->L * c; v[1] = p->L * s;
+    if (p->a >= 0) {
+      dv[0][0] = -p->L * s; dv[0][1] = p->L * c;
+      if (d2v) { d2v[0][0][0] = -v[0]; d2v[0][0][1] = -v[1]; }
+    }
+    return;
+  }
+  double a = var(x, p->a), b = var(x, p->b), st = var(x, p->s);
+  double D = b - a, mu = 0.5 * (a + b), u = p->L * (1.0 + st);
+  double f, f1, f2;
+  sinc3(0.5 * D, &f, &f1, &f2);
+  double S = f, S1 = 0.5 * f1, S2 = 0.25 * f2;       /* S(D) = sinc(D/2) */
+  double e[2] = {cos(mu), sin(mu)}, ep[2] = {-sin(mu), cos(mu)};
+  for (int k = 0; k < 2; ++k) {
+    v[k] = u * S * e[k];
+    double cD = u * S1 * e[k], cM = u * S * ep[k];     /* dc/dD, dc/dmu */
+    dv[0][k] = -cD + 0.5 * cM;                         /* d/da = -d/dD + 1/2 d/dmu */
+    dv[1][k] = cD + 0.5 * cM;
+    dv[2][k] = p->L * S * e[k];
+    if (d2v) {
+      double cDD = u * S2 * e[k], cDM = u * S1 * ep[k], cMM = -u * S * e[k];
+      d2v[0][0][k] = cDD - cDM + 0.25 * cMM;
+      d2v[1][1][k] = cDD + cDM + 0.25 * cMM;
+      d2v[0][1][k] = d2v[1][0][k] = -cDD + 0.25 * cMM;
+      d2v[0][2][k] = d2v[2][0][k] = p->L * (-S1 * e[k] + 0.5 * S * ep[k]);
+      d2v[1][2][k] = d2v[2][1][k] = p->L * (S1 * e[k] + 0.5 * S * ep[k]);
+    }
+  }
+  if (p->a < 0) for (int k = 0; k < 2; ++k) { dv[0][k] = 0; if (d2v) for (int j = 0; j < 3; ++j) d2v[0][j][k] = d2v[j][0][k] = 0; }
+  if (p->b < 0) for (int k = 0; k < 2; ++k) { dv[1][k] = 0; if (d2v) for (int j = 0; j < 3; ++j) d2v[1][j][k] = d2v[j][1][k] = 0; }
+  if (p->s < 0) for (int k = 0; k < 2; ++k) { dv[2][k] = 0; if (d2v) for (int j = 0; j < 3; ++j) d2v[2][j][k] = d2v[j][2][k] = 0; }
+}
+
+static void slots(const mf_piece *p, int idx[3]) {
+  idx[0] = p->a;
+  idx[1] = p->kind == PIECE_ARC ? p->b : -1;
+  idx[2] = p->kind == PIECE_ARC ? p->s : -1;
+}
+
+/* Add w . v(piece) to E, its gradient to g, its Hessian to H (any may be NULL). */
+static void add_piece_functional(const mf_piece *p, const double *x, const double w[2], double *E, double *g, mf_band *H) {
+  double v[2], dv[3][2], d2v[3][3][2];
+  int idx[3];
+  piece_vec(p, x, v, dv, H ? d2v : NULL);
+  slots(p, idx);
+  if (E) *E += w[0] * v[0] + w[1] * v[1];
+  for (int i = 0; i < 3; ++i) {
+    if (idx[i] < 0) continue;
+    if (g) g[idx[i]] += w[0] * dv[i][0] + w[1] * dv[i][1];
+    if (H)
+      for (int j = 0; j <= i; ++j)
+        if (idx[j] >= 0) mf_band_add(H, idx[i], idx[j], w[0] * d2v[i][j][0] + w[1] * d2v[i][j][1]);
+  }
+}
+
+/* Add w . R(theta_a) d */
+static void add_rot_functional(int a, const double d[2], const double *x, const double w[2], double *E, double *g, mf_band *H) {
+  double t = var(x, a), c = cos(t), s = sin(t);
+  double r[2] = {c * d[0] - s * d[1], s * d[0] + c * d[1]};   /* R d */
+  double rp[2] = {-r[1], r[0]};                               /* dR/dt d = J R d */
+  if (E) *E += w[0] * r[0] + w[1] * r[1];
+  if (a < 0) return;
+  if (g) g[a] += w[0] * rp[0] + w[1] * rp[1];
+  if (H) mf_band_add(H, a, a, -(w[0] * r[0] + w[1] * r[1]));
+}
+
+/* Pi, grad Pi, Hess Pi at field B (T). H is added to (zero it first). */
+void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H) {
+  double Es = m->E / m->E0;
+  if (E) *E = 0.0;
+  if (g) memset(g, 0, (size_t)m->n_var * sizeof *g);
+  if (parts & MF_PART_ELASTIC) {
+    for (int i = 0; i < m->n_springs; ++i) {
+      const mf_spring *s = &m->springs[i];
+      double k = Es * s->k, d = var(x, s->b) - var(x, s->a);
+      if (E) *E += 0.5 * k * d * d;                   /* 1/2 k (x_b - x_a)^2 */
+      if (g) { if (s->b >= 0) g[s->b] += k * d; if (s->a >= 0) g[s->a] -= k * d; }
+      if (H) {
+        if (s->b >= 0) mf_band_add(H, s->b, s->b, k);
+        if (s->a >= 0) mf_band_add(H, s->a, s->a, k);
+        if (s->a >= 0 && s->b >= 0) mf_band_add(H, s->a, s->b, -k);
+      }
+    }
+    for (int i = 0; i < m->n_stretches; ++i) {
+      const mf_stretch *s = &m->stretches[i];
+      double k = Es * s->k, e = x[s->s];
+      if (E) *E += 0.5 * k * e * e;
+      if (g) g[s->s] += k * e;
+      if (H) mf_band_add(H, s->s, s->s, k);
+    }
+  }
+  if (parts & MF_PART_MAGNETIC) {
+    double w[2] = {-B * m->field_dir[0], -B * m->field_dir[1]};   /* -m . B */
+    for (int i = 0; i < m->n_magnets; ++i) {
+      const mf_magnet *g2 = &m->magnets[i];
+      double d[2] = {m->M * g2->m_ref[0], m->M * g2->m_ref[1]};
+      add_rot_functional(g2->a, d, x, w, E, g, H);
+    }
+  }
+  if ((parts & MF_PART_GRAVITY) && m->g0 > 0) {
+    double gs = m->g / m->g0;
+    double w[2] = {-gs * m->gravity[0], -gs * m->gravity[1]};
+    for (int t = 0; t < m->n_pieces; ++t) {
+      double wt[2] = {w[0] * m->piece_w[t], w[1] * m->piece_w[t]};
+      if (m->piece_w[t] != 0.0) add_piece_functional(&m->pieces[t], x, wt, E, g, H);
+    }
+    for (int q = 0; q < m->n_points; ++q) {
+      const mf_point *pt = &m->points[q];
+      if (pt->on_arc || pt->mass == 0.0) continue;
+      double wq[2] = {w[0] * pt->mass, w[1] * pt->mass};
+      add_rot_functional(pt->a, pt->d, x, wq, E, g, H);
+    }
+  }
+}
+
+/* Tip constraints c_i = tip . e_comp - target, Jacobian rows J [n_con][n_var],
+ * and sum_i lam_i Hess c_i added to H (when lam and H are given). */
+void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *lam, double *c, double *J, mf_band *H) {
+  int n = m->n_var;
+  for (int i = 0; i < m->n_con; ++i) {
+    double w[2] = {m->con_comp[i] == 0 ? 1.0 : 0.0, m->con_comp[i] == 1 ? 1.0 : 0.0};
+    double val = 0.0;
+    double *Ji = J ? J + (size_t)i * (size_t)n : NULL;
+    if (Ji) memset(Ji, 0, (size_t)n * sizeof *Ji);
+    for (int t = 0; t < m->n_pieces; ++t) add_piece_functional(&m->pieces[t], x, w, &val, Ji, NULL);
+    if (c) c[i] = val - m->con_target[i];
+    if (H && lam) {
+      double wl[2] = {lam[i] * w[0], lam[i] * w[1]};
+      for (int t = 0; t < m->n_pieces; ++t) add_piece_functional(&m->pieces[t], x, wl, NULL, NULL, H);
+    }
+  }
+}
+
+int mf_mek_energy(mf_model *m, double B, const double *x, double *energy, double *grad, double *hess) {
+  int n = m->n_var;
+  double E = 0.0;
+  if (hess) mf_band_zero(&m->H);
+  mf_mek_eval_energy(m, B, x, MF_PART_ALL, &E, grad, hess ? &m->H : NULL);
+  if (energy) *energy = E;
+  if (hess)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) hess[i * n + j] = mf_band_get(&m->H, i, j);
+  return 0;
+}
+
+void mf_mek_tip(const mf_model *m, const double *x, double tip[2]) {
+  double dv[3][2], v[2];
+  tip[0] = tip[1] = 0.0;
+  for (int t = 0; t < m->n_pieces; ++t) {
+    piece_vec(&m->pieces[t], x, v, dv, NULL);
+    tip[0] += v[0];
+    tip[1] += v[1];
+  }
+}
+
+int mf_mek_positions(const mf_model *m, const double *x, double *nodes) {
+  double p[2] = {0.0, 0.0}, dv[3][2], v[2];
+  nodes[0] = nodes[1] = 0.0;
+  for (int t = 0; t < m->n_pieces; ++t) {
+    piece_vec(&m->pieces[t], x, v, dv, NULL);
+    p[0] += v[0];
+    p[1] += v[1];
+    nodes[2 * (t + 1)] = p[0];
+    nodes[2 * (t + 1) + 1] = p[1];
+  }
+  return 0;
+}

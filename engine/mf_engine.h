@@ -34,6 +34,14 @@ typedef int (*mf_progress_fn)(void *ctx, int done, int total);
 
 /** Results of a field sweep. Angles in rad, lengths in m, forces in N, fields in T.
  *  All arrays are owned by the result (mf_result_destroy). Row r is field B[r]. */
+/** Events on the way to a row of a sweep. */
+enum {
+  MF_EVENT_NONE = 0,
+  MF_EVENT_SNAP = 1,        /**< the stable branch ended (fold point): the state jumped */
+  MF_EVENT_BIFURCATION = 2, /**< the continued state became unstable; the stable branch was followed */
+  MF_EVENT_UNSTABLE = 3     /**< the state reported is an unstable equilibrium */
+};
+
 typedef struct {
   int n_rows;        /**< rows solved (on a solver failure: the converged rows) */
   int n_requested;   /**< rows asked for */
@@ -53,6 +61,8 @@ typedef struct {
   int *n_negative;   /**< [n_rows] number of negative eigenvalues */
   int *iterations;   /**< [n_rows] Newton iterations spent */
   double *state;     /**< [n_rows * n_state] converged unknowns */
+  double *multiplier;/**< [n_rows * 2] Lagrange multipliers of the end constraints (0 if none) */
+  int *event;        /**< [n_rows] MF_EVENT_*: what happened on the way to this row */
   int lost_stability_row; /**< first row where a stable branch was lost, -1 if never */
 } mf_result;
 

@@ -1,0 +1,6 @@
+add_executable(test_mek test_mek.c)
+target_link_libraries(test_mek PRIVATE magfold_lib)
+target_include_directories(test_mek PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_definitions(test_mek PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME unit.mek COMMAND test_mek)
+set_tests_properties(unit.mek PROPERTIES LABELS "unit;validation")

@@ -1,0 +1,33 @@
+/* The magfold command line: shared helpers of the verbs (module-private).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_CLI_H
+#define MF_CLI_H
+
+#include "mf_engine.h"
+#include "mf_io.h"
+
+/** Exit code of a library error code (DESIGN §10): 0, 1 usage, 2 bad input, 3 solver. */
+int cli_exit_code(int err);
+/** Print the last library error as one line on stderr and return its exit code. */
+int cli_fail(int err);
+/** Print "magfold: MESSAGE" on stderr and return 1 (usage). */
+int cli_usage_error(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+/** Parse "FROM:TO:STEP" (mT) into a malloc'd list of T values. */
+int cli_parse_sweep(const char *s, double **values, int *n);
+/** Parse "a,b,c" (mT) into a malloc'd list of T values. */
+int cli_parse_list(const char *s, double **values, int *n);
+/** Refuse to write `out` when it names one of the inputs (NULL-terminated list). */
+int cli_check_output(const char *out, const char *const *inputs);
+/** Path of a shipped pattern (patterns/NAME) for `demo`; static buffer. */
+const char *cli_shipped_pattern(const char *argv0, const char *name);
+
+int cmd_info(int argc, char **argv);
+int cmd_check(int argc, char **argv);
+int cmd_simulate(int argc, char **argv);
+int cmd_demo(int argc, char **argv);
+
+#endif

@@ -1,0 +1,235 @@
+/* magfold simulate, magfold demo.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#define _DEFAULT_SOURCE /* isatty */
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef struct {
+  const char *pattern, *out, *plot, *compare, *shape, *at, *field, *engine;
+  int links, quiet;
+} sim_args;
+
+static int progress_tty(void *ctx, int done, int total) {
+  (void)ctx;
+  fprintf(stderr, "\r  field %d/%d", done, total);
+  if (done == total) fputs("\n", stderr);
+  fflush(stderr);
+  return 0;
+}
+
+static int parse_sim_args(int argc, char **argv, sim_args *a) {
+  memset(a, 0, sizeof *a);
+  a->links = 100;
+  for (int i = 1; i < argc; ++i) {
+    const char *s = argv[i];
+    const char **dst = NULL;
+    if (strcmp(s, "-o") == 0) dst = &a->out;
+    else if (strcmp(s, "--plot") == 0) dst = &a->plot;
+    else if (strcmp(s, "--compare") == 0) dst = &a->compare;
+    else if (strcmp(s, "--shape") == 0) dst = &a->shape;
+    else if (strcmp(s, "--at") == 0) dst = &a->at;
+    else if (strcmp(s, "--field") == 0) dst = &a->field;
+    else if (strcmp(s, "--engine") == 0) dst = &a->engine;
+    else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
+    else if (strcmp(s, "--links") == 0) {
+      if (i + 1 >= argc) return cli_usage_error("--links needs a number");
+      char *end;
+      long v = strtol(argv[++i], &end, 10);
+      if (*end || v < 1 || v > 1000000) return cli_usage_error("--links %s: expected a whole number from 1 to 1000000", argv[i]);
+      a->links = (int)v;
+      continue;
+    } else if (s[0] == '-' && s[1]) return cli_usage_error("simulate: unknown option %s", s);
+    else if (!a->pattern) { a->pattern = s; continue; }
+    else return cli_usage_error("simulate: unexpected argument \"%s\"", s);
+    if (i + 1 >= argc) return cli_usage_error("%s needs a value", s);
+    *dst = argv[++i];
+  }
+  if (!a->pattern) return cli_usage_error("simulate needs a PATTERN file");
+  if (a->engine && strcmp(a->engine, "mek") != 0) {
+    if (strcmp(a->engine, "fe") == 0)
+      return cli_usage_error("--engine fe: the finite-element engine is not in this build yet; use --engine mek");
+    return cli_usage_error("--engine %s: expected mek or fe", a->engine);
+  }
+  return 0;
+}
+
+static void print_table(const mf_result *r, FILE *f) {
+  int nc = r->n_creases;
+  fprintf(f, "%8s", "B [mT]");
+  for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  fold%d [deg]", k + 1);
+  fprintf(f, "  %10s %10s", "tip x [mm]", "tip y [mm]");
+  if (r->has_force) fprintf(f, "  %10s", "F [mN]");
+  fprintf(f, "  %9s\n", "stability");
+  for (int i = 0; i < r->n_rows; ++i) {
+    fprintf(f, "%8.2f", r->B[i] * 1e3);
+    for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", r->fold[i * nc + k] * 180.0 / MF_PI);
+    fprintf(f, "  %10.3f %10.3f", r->tip[2 * i] * 1e3, r->tip[2 * i + 1] * 1e3);
+    if (r->has_force) fprintf(f, "  %10.4f", r->force[2 * i + r->force_component] * 1e3);
+    fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] ? " UNSTABLE" : "");
+  }
+  if (nc > 8) fprintf(f, "(%d more crease columns in the CSV)\n", nc - 8);
+}
+
+static void print_events(const mf_result *r) {
+  for (int i = 0; i < r->n_rows; ++i) {
+    double B = r->B[i] * 1e3, Bp = i > 0 ? r->B[i - 1] * 1e3 : 0.0;
+    switch (r->event[i]) {
+      case MF_EVENT_SNAP:
+        fprintf(stderr, "magfold: warning: the stable branch was lost between %.4g and %.4g mT: the strip snaps "
+                        "(the state jumps; smallest scaled Hessian eigenvalue after the jump %.3g)\n", Bp, B, r->min_eig[i]);
+        break;
+      case MF_EVENT_BIFURCATION:
+        fprintf(stderr, "magfold: warning: at %.4g mT the continued state became unstable (symmetric bifurcation); "
+                        "the stable branch was followed\n", B);
+        break;
+      case MF_EVENT_UNSTABLE:
+        fprintf(stderr, "magfold: warning: the state at %.4g mT is an unstable equilibrium (%d negative Hessian "
+                        "eigenvalue%s)\n", B, r->n_negative[i], r->n_negative[i] == 1 ? "" : "s");
+        break;
+      default: break;
+    }
+  }
+}
+
+/* Indices of the rows nearest to the requested fields (or first / middle / last). */
+static int pick_rows(const mf_result *r, const char *at, int *rows, int max) {
+  int n = 0;
+  if (at) {
+    double *v = NULL;
+    int nv = 0;
+    if (!cli_parse_list(at, &v, &nv)) return -1;
+    for (int j = 0; j < nv && n < max; ++j) {
+      int best = 0;
+      for (int i = 1; i < r->n_rows; ++i)
+        if (fabs(r->B[i] - v[j]) < fabs(r->B[best] - v[j])) best = i;
+      rows[n++] = best;
+    }
+    mf_free(v);
+  } else {
+    int cand[4] = {0, r->n_rows / 3, (2 * r->n_rows) / 3, r->n_rows - 1};
+    for (int j = 0; j < 4; ++j)
+      if (n == 0 || cand[j] != rows[n - 1]) rows[n++] = cand[j];
+  }
+  return n;
+}
+
+static int write_shapes(const mf_model *m, const mf_result *r, const char *at, const char *path, const char *title) {
+  int rows[16], err = 0, ns = 0;
+  mf_shape shapes[16];
+  int n = pick_rows(r, at, rows, 16);
+  if (n < 0) return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", at);
+  memset(shapes, 0, sizeof shapes);
+  for (int i = 0; i < n; ++i) {
+    MF_CALL_GOTO(mf_model_shape(m, r, rows[i], &shapes[i]));
+    ns++;
+  }
+  MF_CALL_GOTO(mf_plot_shapes(shapes, ns, title, path));
+done:
+  for (int i = 0; i < ns; ++i) mf_shape_free(&shapes[i]);
+  return err;
+}
+
+static int run_simulation(const sim_args *a, int print) {
+  int err = 0, solve_err = 0;
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  mf_table *t = NULL, *rec = NULL;
+  double *B = NULL;
+  int nB = 0;
+  const char *inputs[3] = {a->pattern, a->compare, NULL};
+  const char *outs[3] = {a->out, a->plot, a->shape};
+  for (int i = 0; i < 3; ++i)
+    if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
+  MF_CALL_GOTO(mf_pattern_read(a->pattern, &p));
+  if (a->compare) MF_CALL_GOTO(mf_recording_read(a->compare, &rec));
+  if (a->field) {
+    if (!cli_parse_sweep(a->field, &B, &nB)) {
+      err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--field %s: expected FROM:TO:STEP in mT", a->field);
+      goto done;
+    }
+  } else {
+    const mf_field *f = mf_pattern_field(p);
+    MF_CHECK_GOTO(f->n_values > 0, MF_ERR_INPUT, "%s: the pattern has no <field> values; give --field FROM:TO:STEP",
+                  a->pattern);
+    nB = f->n_values;
+    MF_MALLOC_GOTO(B, nB, double);
+    memcpy(B, f->values, (size_t)nB * sizeof *B);
+  }
+  mf_model_options opt;
+  mf_model_options_default(&opt);
+  opt.links = a->links;
+  MF_CALL_GOTO(mf_model_create(p, &opt, &m));
+  int tty = isatty(2) && !a->quiet;
+  solve_err = mf_model_solve(m, B, nB, tty ? progress_tty : NULL, NULL, &r);
+  if (solve_err && !r) { err = solve_err; goto done; }
+  mf_error err_copy = *mf_error_last();
+  if (print) print_table(r, stdout);
+  print_events(r);
+  MF_CALL_GOTO(mf_result_to_table(r, &t));
+  if (a->out) {
+    char comment[512];
+    snprintf(comment, sizeof comment, "magfold simulate %s (engine mek%s)%s", a->pattern,
+             mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
+             solve_err ? "; SOLVER FAILED: only the converged rows" : "");
+    MF_CALL_GOTO(mf_table_write_csv(t, comment, a->out));
+    if (print) printf("wrote %s (%d rows)\n", a->out, t->n_rows);
+  }
+  if (a->plot && r->n_rows > 0) {
+    MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot));
+    if (print) printf("wrote %s\n", a->plot);
+  }
+  if (a->shape && r->n_rows > 0) {
+    MF_CALL_GOTO(write_shapes(m, r, a->at, a->shape, mf_pattern_name(p)));
+    if (print) printf("wrote %s\n", a->shape);
+  }
+  if (solve_err) {
+    mf_error_set(err_copy.code, err_copy.file, err_copy.line, err_copy.func, "%s", err_copy.msg);
+    err = solve_err;
+    fprintf(stderr, "magfold: %d of %d fields converged%s%s\n", r->n_rows, r->n_requested,
+            a->out ? "; they were written to " : "", a->out ? a->out : "");
+  }
+done:
+  mf_free(B);
+  mf_table_destroy(&t);
+  mf_table_destroy(&rec);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+  return err;
+}
+
+int cmd_simulate(int argc, char **argv) {
+  sim_args a;
+  int rc = parse_sim_args(argc, argv, &a);
+  if (rc) return rc;
+  int err = run_simulation(&a, 1);
+  return err ? cli_fail(err) : 0;
+}
+
+int cmd_demo(int argc, char **argv) {
+  sim_args a;
+  memset(&a, 0, sizeof a);
+  a.links = 100;
+  const char *dir = ".";
+  for (int i = 1; i < argc; ++i) {
+    if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) dir = argv[++i];
+    else return cli_usage_error("demo: unexpected argument \"%s\" (demo [--out DIR])", argv[i]);
+  }
+  static char out[4096], plot[4096], shape[4096];
+  snprintf(out, sizeof out, "%s/demo-results.csv", dir);
+  snprintf(plot, sizeof plot, "%s/demo-folds.png", dir);
+  snprintf(shape, sizeof shape, "%s/demo-shape.png", dir);
+  a.pattern = cli_shipped_pattern(argv[0], "accordion4.xml");
+  a.out = out;
+  a.plot = plot;
+  a.shape = shape;
+  printf("magfold demo: the four-segment accordion of the seed paper (%s), MEK engine\n\n", a.pattern);
+  int err = run_simulation(&a, 1);
+  return err ? cli_fail(err) : 0;
+}

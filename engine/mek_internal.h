@@ -1,0 +1,84 @@
+/* MEK engine internals (module-private). The chain is a path of pieces from the start
+ * support to the free end; every energy is a sum of local terms on that path.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_MEK_INTERNAL_H
+#define MF_MEK_INTERNAL_H
+
+#include "mf_engine.h"
+#include "mf_linalg.h"
+
+#define MF_MAX_CON 2
+
+typedef enum { PIECE_RIGID = 0, PIECE_ARC = 1 } mf_piece_kind;
+
+/** A piece of the mid-line path. Variable indices -1 mean "fixed at 0". */
+typedef struct {
+  mf_piece_kind kind;
+  int a, b, s;   /**< rigid: angle a; arc: angles a (before), b (after), stretch s */
+  double L;      /**< m: rigid length, or rest length of the arc */
+} mf_piece;
+
+/** A point carried by the body of angle `a` at local offset d from the start of piece
+ *  `piece` (rigid), or the midpoint of the chord of arc piece `piece`. */
+typedef struct {
+  int piece, on_arc, a;
+  double d[2];
+  double mass;   /**< kg */
+} mf_point;
+
+/** A permanent moment on the body of angle a: m = Mscale * m_ref rotated by theta_a. */
+typedef struct {
+  int a;
+  double m_ref[2];  /**< A m^2 at the pattern's remanence */
+  int patch;        /**< 0-based patch, or -1 for a rod link */
+  int point;        /**< index of its centre among the points (for positions) */
+} mf_magnet;
+
+typedef struct { int a, b; double k; } mf_spring;       /**< 1/2 k (x_b - x_a)^2 (k at E0) */
+typedef struct { int s; double k; } mf_stretch;         /**< 1/2 k s^2, k = E A L (at E0) */
+
+struct mf_model {
+  mf_model_options opt;
+  mf_pattern *pattern;
+  int rod;                 /**< monolithic magnetic strip */
+  int n_var, n_ang;
+  int band;                /**< Hessian bandwidth */
+  mf_piece *pieces; int n_pieces;
+  mf_point *points; int n_points;
+  mf_magnet *magnets; int n_magnets;
+  mf_spring *springs; int n_springs;
+  mf_stretch *stretches; int n_stretches;
+  int n_creases;           /**< the first n_creases springs are the pattern's creases */
+  int tip_var;             /**< variable of the end rotation, -1 when fixed */
+  int n_con;               /**< tip position constraints (0..2) */
+  int con_comp[MF_MAX_CON];
+  double con_target[MF_MAX_CON];
+  int has_force, force_comp;
+  double field_dir[2];
+  double gravity[2];
+  double E0, E, M0, M, g0, g; /**< reference and current values of the parameters */
+  double length;
+  /* per-piece gravity weights, rebuilt when g or masses change */
+  double *piece_w;         /**< [n_pieces] downstream mass (+ half of arc-midpoint masses) */
+  double k_max;            /**< largest spring stiffness at E0 (for scaling) */
+  /* workspace */
+  mf_band H, F;
+  double *work;            /**< [ (6 + 2 MF_MAX_CON) n_var ] */
+};
+
+enum { MF_PART_ELASTIC = 1, MF_PART_MAGNETIC = 2, MF_PART_GRAVITY = 4, MF_PART_ALL = 7 };
+
+/** Pi, grad Pi and Hess Pi (added to H; zero it first) at field B (T) and state x, for the
+ *  energy parts selected; E, g, H may be NULL. */
+void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H);
+/** Tip constraints c [n_con], Jacobian J [n_con * n_var] and sum lam_i Hess c_i added to H. */
+void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *lam, double *c, double *J, mf_band *H);
+
+static inline double var_of(const double *x, int i) { return i >= 0 ? x[i] : 0.0; }
+/** Tip position (m) of state x. */
+void mf_mek_tip(const mf_model *m, const double *x, double tip[2]);
+
+/** Mid-line position and its derivatives for the points of the chain (for shapes). */
+int mf_mek_positions(const mf_model *m, const double *x, double *nodes /* [2 (n_pieces+1)] */);
+
+#endif

@@ -1,0 +1,35 @@
+/* Small dense and banded symmetric linear algebra for the engines (module-private).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_LINALG_H
+#define MF_LINALG_H
+
+/** Symmetric band matrix, lower storage: a[i*(b+1) + (i-j)] holds A(i,j), i-b <= j <= i. */
+typedef struct {
+  int n, b;
+  double *a;   /**< [n*(b+1)] */
+} mf_band;
+
+int mf_band_create(int n, int b, mf_band *m);
+void mf_band_free(mf_band *m);
+void mf_band_zero(mf_band *m);
+/** A(i,j) += v for |i-j| <= b (either triangle; stored once). */
+void mf_band_add(mf_band *m, int i, int j, double v);
+double mf_band_get(const mf_band *m, int i, int j);
+/** In-place LDL^T (no pivoting) of A + shift I into f (same shape, preallocated).
+ *  Returns the number of negative pivots, or -1 on a zero pivot. */
+int mf_band_ldlt(const mf_band *A, double shift, mf_band *f);
+/** Solve (L D L^T) x = rhs in place. */
+void mf_band_ldlt_solve(const mf_band *f, double *x);
+/** y = A x. */
+void mf_band_mult(const mf_band *A, const double *x, double *y);
+/** Gershgorin interval of the eigenvalues of A. */
+void mf_band_gershgorin(const mf_band *A, double *lo, double *hi);
+
+/** Eigenvalues of a dense symmetric n x n matrix a (row-major, destroyed) by cyclic Jacobi,
+ *  sorted ascending into w [n]. */
+int mf_sym_eigen(int n, double *a, double *w);
+/** Solve the dense n x n system A x = b by LU with partial pivoting (A and b destroyed;
+ *  x returned in b). Returns -1 when singular. */
+int mf_dense_solve(int n, double *A, double *b);
+
+#endif
