@@ -1,4 +1,6 @@
 add_executable(magfold main.c cmd_info.c cmd_simulate.c)
+# geometry and meshing verb (owned by the mesh work)
+target_sources(magfold PRIVATE cmd_mesh.c)
 target_link_libraries(magfold PRIVATE magfold_lib)
 target_compile_options(magfold PRIVATE ${MF_C_WARNINGS})
 target_compile_definitions(magfold PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

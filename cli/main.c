@@ -145,5 +145,6 @@ int main(int argc, char **argv) {
   if (strcmp(verb, "check") == 0) return cmd_check(argc - 1, argv + 1);
   if (strcmp(verb, "simulate") == 0) return cmd_simulate(argc - 1, argv + 1);
   if (strcmp(verb, "demo") == 0) return cmd_demo(argc - 1, argv + 1);
+  if (strcmp(verb, "mesh") == 0) return cmd_mesh(argc - 1, argv + 1);
   return cli_usage_error("unknown verb \"%s\"", verb);
 }
