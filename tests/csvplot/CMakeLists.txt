@@ -1,7 +1,9 @@
 # io tests: recordings CSV, atomic output, plots (label "io").
-add_executable(test_csv test_csv.c)
-target_link_libraries(test_csv PRIVATE magfold_lib)
-target_compile_options(test_csv PRIVATE ${MF_C_WARNINGS})
+foreach(t test_csv test_plot)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE magfold_lib)
+  target_compile_options(${t} PRIVATE ${MF_C_WARNINGS})
+endforeach()
 add_test(NAME io.csv COMMAND test_csv ${CMAKE_CURRENT_SOURCE_DIR}/bad ${CMAKE_CURRENT_BINARY_DIR})
-
-set_tests_properties(io.csv PROPERTIES LABELS io)
+add_test(NAME io.plot COMMAND test_plot ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(io.csv io.plot PROPERTIES LABELS io)
