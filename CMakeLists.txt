@@ -30,6 +30,10 @@ if(MF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(MF_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
