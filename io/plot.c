@@ -339,8 +339,9 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   if (!isfinite(ylo)) { ylo = 0; yhi = 1; }
   if (mode == 0) { ylo = fmin(ylo, 0); yhi = fmax(yhi, 0); } /* the flat state is the reference */
   {
-    double pad = 0.04 * (yhi - ylo);
-    ylo -= pad; yhi += pad;
+    double pad = 0.04 * (yhi - ylo), lo = ylo - pad, hi = yhi + pad;
+    ylo = (ylo >= 0 && lo < 0) ? 0 : lo; /* padding must not cross zero */
+    yhi = (yhi <= 0 && hi > 0) ? 0 : hi;
   }
   nice_axis(&xlo, &xhi, &xstep, 7);
   nice_axis(&ylo, &yhi, &ystep, 7);
@@ -438,6 +439,7 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     }
     cairo_stroke(cr);
   }
+  cairo_restore(cr); /* the markers lie inside the axis ranges: unclipped, so none is cut in half */
   for (int q = 0; rec && q < ns; ++q) {
     int bsd = mf_table_col(rec, "B_mT_sd");
     rgb col = series_colour(q, ns);
@@ -464,7 +466,6 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
       marker(cr, x, y, 5.2, col);
     }
   }
-  cairo_restore(cr);
 #undef XS
 #undef YS
 

@@ -7,3 +7,5 @@ endforeach()
 add_test(NAME io.csv COMMAND test_csv ${CMAKE_CURRENT_SOURCE_DIR}/bad ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME io.plot COMMAND test_plot ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(io.csv io.plot PROPERTIES LABELS io)
+set_tests_properties(io.plot PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")

@@ -375,6 +375,7 @@ int main(int argc, char **argv) {
   test_shapes();
   test_errors();
   test_alloc_failures();
+  cairo_debug_reset_static_data();
   printf("pictures in %s\n", dir);
   printf("%d passed, %d failed\n", n_pass, n_fail);
   return n_fail ? 1 : 0;
