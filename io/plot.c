@@ -484,8 +484,9 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     cairo_set_line_width(cr, 1);
     cairo_stroke(cr);
     font(cr, 17, 0, 0);
-    for (int q = 0; q < shown; ++q) {
-      double y = ly + 9 + row * (q + 0.5);
+    for (int e = 0; e < shown; ++e) { /* too many to list: evenly spaced ones, first and last included */
+      int q = shown < ns ? (int)lround((double)e * (ns - 1) / (shown - 1)) : e;
+      double y = ly + 9 + row * (e + 0.5);
       rgb col = series_colour(q, ns);
       if (s[q].sc >= 0) {
         set_rgb(cr, col);
@@ -498,7 +499,7 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
       text(cr, lx + 62, y, s[q].label, 0, 0.5);
     }
     if (shown < ns) {
-      snprintf(buf, sizeof buf, "+ %d more", ns - shown);
+      snprintf(buf, sizeof buf, "(%d of %d shown)", shown, ns);
       cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
       text(cr, lx + 62, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
     }

@@ -269,6 +269,46 @@ static void test_tips(void) {
   report("plot without fold columns falls back to tip_x_mm / tip_y_mm", ok);
 }
 
+/* 30 creases (gradient colours, a shortened legend) and a one-row table (degenerate range). */
+static void test_many_and_degenerate(void) {
+  int ok = 1;
+  char p[4200], why[200], names[31][MF_COLNAME_MAX];
+  const char *ptr[31];
+  mf_table *t = NULL, *one = NULL;
+  mf_shape s;
+  for (int j = 0; j < 31; ++j) {
+    if (j) snprintf(names[j], sizeof names[j], "fold%d_deg", j); else snprintf(names[j], sizeof names[j], "B_mT");
+    ptr[j] = names[j];
+  }
+  mf_table_create(31, ptr, &t);
+  for (int i = 0; i <= 20; ++i) {
+    double v[31];
+    v[0] = 10.0 * i;
+    for (int k = 1; k < 31; ++k) v[k] = (k % 2 ? 1 : -1) * (10.0 + 2.0 * k) * tanh(v[0] / 60.0);
+    mf_table_add_row(t, v, 0);
+  }
+  mf_table_create(2, ptr, &one);
+  {
+    double v[2] = {50, 12};
+    mf_table_add_row(one, v, 0);
+  }
+  path_of(p, sizeof p, "folds_many.png");
+  EXPECT(mf_plot_folds(t, NULL, "30 creases", p) == 0, "%s", mf_error_last()->msg);
+  EXPECT(check_png(p, 16, why, sizeof why), "folds_many.png: %s", why);
+  path_of(p, sizeof p, "folds_one_row.png");
+  EXPECT(mf_plot_folds(one, one, NULL, p) == 0, "%s", mf_error_last()->msg);
+  EXPECT(check_png(p, 4, why, sizeof why), "folds_one_row.png: %s", why);
+  accordion(&s, 40, 0.04);
+  s.n_arrows = 0;
+  path_of(p, sizeof p, "shape_no_arrows.png");
+  EXPECT(mf_plot_shapes(&s, 1, NULL, p) == 0, "%s", mf_error_last()->msg);
+  EXPECT(check_png(p, 8, why, sizeof why), "shape_no_arrows.png: %s", why);
+  mf_shape_free(&s);
+  mf_table_destroy(&t);
+  mf_table_destroy(&one);
+  report("plot 30 creases, a one-row table, a shape without arrows", ok);
+}
+
 static void test_shapes(void) {
   int ok = 1;
   char p[4200], why[200];
@@ -372,6 +412,7 @@ int main(int argc, char **argv) {
   mkdir(dir, 0755);
   test_folds();
   test_tips();
+  test_many_and_degenerate();
   test_shapes();
   test_errors();
   test_alloc_failures();
