@@ -360,7 +360,10 @@ static int check_kids(rd *r, const xmlNode *n, const kid_def *kids, int nk, cons
         if (t0 == t1) break;
         enter(r, n);
         r->line = node_line(c) ? node_line(c) : r->line;
-        return BAD(r, "contains the text \"%s\"; only child elements are allowed", show(t0, b));
+        size_t len = (size_t)(t1 - t0) < SHOW_MAX ? (size_t)(t1 - t0) : SHOW_MAX;
+        memcpy(b, t0, len);
+        memcpy(b + len, (size_t)(t1 - t0) > SHOW_MAX ? "..." : "", (size_t)(t1 - t0) > SHOW_MAX ? 4 : 1);
+        return BAD(r, "contains the text \"%s\"; only child elements are allowed", b);
       }
       case XML_COMMENT_NODE:
       case XML_PI_NODE:
@@ -709,8 +712,8 @@ static int build(rd *r, const xmlNode *root, mf_pattern *p) {
   int counts[5], k = 0;
   double min_crease = MF_MIN_CREASE_DEFAULT;
   enter(r, root);
-  if (root->ns) return BAD(r, "is in the namespace \"%s\"; pattern files use no namespace", (const char *)root->ns->href);
   if (strcmp(nname(root), "pattern") != 0) return BAD(r, "is not a magfold pattern: the root element must be <pattern>");
+  if (root->ns) return BAD(r, "is in the namespace \"%s\"; pattern files use no namespace", (const char *)root->ns->href);
   MF_CALL(check_attrs(r, root, allowed));
   MF_CALL(need(r, root, "version", &s));
   trim(s, &t0, &t1);
@@ -924,7 +927,15 @@ static void fmt_scaled(char *buf, size_t n, double si, double scale) {
       snprintf(buf, n, "%.*g", prec, c[i]);
       if (strtod(buf, NULL) * scale == si) return;
     }
-  snprintf(buf, n, "%.17g", u0); /* no decimal maps back exactly (a value built in code) */
+  /* no decimal maps back exactly (possible for a value built in code: not every double is
+   * a decimal times the unit): the closest, within one unit in the last place */
+  double best = INFINITY;
+  char tmp[48];
+  for (int i = 0; i < nc; ++i) {
+    snprintf(tmp, sizeof tmp, "%.17g", c[i]);
+    double dev = fabs(strtod(tmp, NULL) * scale - si);
+    if (dev < best) { best = dev; snprintf(buf, n, "%s", tmp); }
+  }
 }
 
 /* the normalisation of the pattern model (pattern.c normalise2) */
@@ -942,7 +953,9 @@ static int same_after_unit(const char *a, const char *b, const double d[2]) {
 }
 
 /* "x y" for a unit direction d that the model normalises on reading: a pair whose
- * normalisation is d exactly, the shortest first */
+ * normalisation is d exactly. The shortest decimals of d first; then multiples k d and
+ * their neighbours (a normalised vector need not be its own normalisation, but some
+ * scaled copy of the vector it came from is close to one of these). */
 static void fmt_direction(char *buf, size_t n, const double d[2]) {
   char a[40], b[40];
   for (int prec = 1; prec <= 17; ++prec) {
@@ -950,16 +963,17 @@ static void fmt_direction(char *buf, size_t n, const double d[2]) {
     snprintf(b, sizeof b, "%.*g", prec, d[1]);
     if (same_after_unit(a, b, d)) { snprintf(buf, n, "%s %s", a, b); return; }
   }
-  for (int i = -4; i <= 4; ++i)
-    for (int j = -4; j <= 4; ++j) {
-      double x = d[0], y = d[1];
-      for (int k = 0; k < abs(i); ++k) x = nextafter(x, i > 0 ? INFINITY : -INFINITY);
-      for (int k = 0; k < abs(j); ++k) y = nextafter(y, j > 0 ? INFINITY : -INFINITY);
-      snprintf(a, sizeof a, "%.17g", x);
-      snprintf(b, sizeof b, "%.17g", y);
-      if (same_after_unit(a, b, d)) { snprintf(buf, n, "%s %s", a, b); return; }
-    }
-  snprintf(buf, n, "%.17g %.17g", d[0], d[1]); /* may differ in the last bit */
+  for (int k = 1; k <= 256; ++k)
+    for (int i = -2; i <= 2; ++i)
+      for (int j = -2; j <= 2; ++j) {
+        double x = d[0] * k, y = d[1] * k;
+        for (int m = 0; m < abs(i); ++m) x = nextafter(x, i > 0 ? INFINITY : -INFINITY);
+        for (int m = 0; m < abs(j); ++m) y = nextafter(y, j > 0 ? INFINITY : -INFINITY);
+        snprintf(a, sizeof a, "%.17g", x);
+        snprintf(b, sizeof b, "%.17g", y);
+        if (same_after_unit(a, b, d)) { snprintf(buf, n, "%s %s", a, b); return; }
+      }
+  snprintf(buf, n, "%.17g %.17g", d[0], d[1]); /* not found: may differ in the last bit */
 }
 
 static void put_escaped(FILE *f, const char *s) {

@@ -1,0 +1,1 @@
+this is not a pattern file, just some text
