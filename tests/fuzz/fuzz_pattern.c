@@ -1,4 +1,22 @@
+/* Fuzz target: the pattern XML reader. Any input must give 0 or an error code with a
+ * one-line message, never crash, never leak (checked with the allocation hook).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mf_io.h"
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) { (void)data; (void)size; return 0; } /* placeholder */
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  mf_pattern *p = NULL;
+  long live = mf_alloc_live();
+  int e = mf_pattern_read_memory((const char *)data, size, "fuzz.xml", &p);
+  if (e != 0 && (p != NULL || strchr(mf_error_last()->msg, '\n') != NULL)) abort();
+  if (e == 0 && p == NULL) abort();
+  mf_pattern_destroy(&p);
+  if (mf_alloc_live() != live) abort(); /* a leak on some path */
+  return 0;
+}
