@@ -63,6 +63,34 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
  *  polarity, magnetization arrows, field arrow, scale bar, B label). Atomic. */
 int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char *path);
 
+/** Comparison of a recording with several models: one panel per observable column found in
+ *  `rec` (fold<k>_deg, tip_x_mm, tip_y_mm, tip_angle_deg, force_mN; "_sd" columns as error
+ *  bars), each panel showing the recording as points and every model table as a line
+ *  (models[i] labelled labels[i], e.g. "baseline (E fitted)", "with gravity"). Tables hold
+ *  the recording format; models may have extra columns. Atomic; PNG or SVG by extension. */
+int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const char *const *labels, int n_models,
+                   const char *title, const char *path);
+
+/* ---- JSON output (reports) ---- */
+
+/** A streaming JSON writer with pretty printing, writing atomically to a file.
+ *  Usage: mf_json_open(path, &j); mf_json_begin_object(j, NULL); mf_json_number(j, "rms", 1.2);
+ *  ... mf_json_end(j); mf_json_close(&j, ok). Keys are NULL inside arrays. Non-finite numbers
+ *  are written as null. Strings are escaped (UTF-8 passed through, control characters \uXXXX). */
+typedef struct mf_json mf_json;
+int mf_json_open(const char *path, mf_json **out);
+int mf_json_begin_object(mf_json *j, const char *key);
+int mf_json_begin_array(mf_json *j, const char *key);
+int mf_json_end(mf_json *j);                 /**< closes the innermost object or array */
+int mf_json_number(mf_json *j, const char *key, double v);
+int mf_json_int(mf_json *j, const char *key, long v);
+int mf_json_string(mf_json *j, const char *key, const char *s);
+int mf_json_bool(mf_json *j, const char *key, int v);
+int mf_json_null(mf_json *j, const char *key);
+/** Finish: ok = 1 renames the temporary file over the target (all containers must be closed);
+ *  ok = 0 discards it. Sets *j to NULL. */
+int mf_json_close(mf_json **j, int ok);
+
 #ifdef __cplusplus
 }
 #endif
