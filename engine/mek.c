@@ -10,6 +10,7 @@
 #include "mek_internal.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -53,10 +54,15 @@ static int add_point(mf_model *m, build_caps *c, int piece, int on_arc, int a, d
   return 0;
 }
 
-static int add_magnet(mf_model *m, build_caps *c, int a, double mx, double my, int patch, int point) {
+/* a magnet of remanence M, volume vol, easy axis e (unit) on the body of angle a */
+static int add_magnet(mf_model *m, build_caps *c, int a, int psi, double M, double vol, const double e[2], double len,
+                      int patch, int point) {
   MF_CALL(grow_to((void **)&m->magnets, &c->cap_magnets, m->n_magnets, sizeof(mf_magnet)));
   mf_magnet *g = &m->magnets[m->n_magnets++];
-  g->a = a; g->m_ref[0] = mx; g->m_ref[1] = my; g->patch = patch; g->point = point;
+  g->a = a; g->psi = psi;
+  g->m_ref[0] = M * vol * e[0]; g->m_ref[1] = M * vol * e[1];
+  g->e[0] = e[0]; g->e[1] = e[1];
+  g->vol = vol; g->len = len; g->patch = patch; g->point = point;
   return 0;
 }
 
@@ -90,6 +96,7 @@ static int build_patched(mf_model *m, build_caps *c) {
   for (int k = 0; k < nc; ++k) {
     int s = extensible ? var++ : -1;
     int b = (k < np) ? var++ : -1;          /* the crease after the last patch ends at the clamp */
+    int psi = (k < np && m->fx.rotation) ? var++ : -1;
     MF_CALL_GOTO(add_piece(m, c, PIECE_ARC, prev, b, s, cr[k].length));
     MF_CALL_GOTO(add_point(m, c, m->n_pieces - 1, 1, -1, 0, 0, rho_s * w * hs * cr[k].length));
     MF_CALL_GOTO(add_spring(m, c, prev, b, cr[k].stiffness));
@@ -104,8 +111,7 @@ static int build_patched(mf_model *m, build_caps *c) {
       double yc = (q->face == MF_FACE_TOP ? 1.0 : -1.0) * 0.5 * (hs + q->thickness);
       double vp = q->length * q->thickness * w;
       MF_CALL_GOTO(add_point(m, c, piece, 0, b, 0.5 * q->length, yc, pm->density * vp));
-      MF_CALL_GOTO(add_magnet(m, c, b, pm->remanence * vp * q->magnetization[0], pm->remanence * vp * q->magnetization[1],
-                              k, m->n_points - 1));
+      MF_CALL_GOTO(add_magnet(m, c, b, psi, pm->remanence, vp, q->magnetization, q->length, k, m->n_points - 1));
       MF_CALL_GOTO(add_point(m, c, piece, 0, b, 0.5 * ell, 0.0, rho_s * w * hs * ell));
     }
     prev = b;
@@ -114,7 +120,6 @@ static int build_patched(mf_model *m, build_caps *c) {
   m->n_ang = np;
   m->n_creases = nc;
   m->tip_var = mf_pattern_supports(p)->clamp_end ? -1 : prev;
-  m->band = extensible ? 2 : 1;
 done:
   mf_free(cr);
   return err;
@@ -129,19 +134,20 @@ static int build_rod(mf_model *m, build_caps *c) {
   MF_CHECK(N >= 1 && N <= 1000000, MF_ERR_INPUT, "links=%d: a rod needs 1 to 10^6 links", N);
   double h = st->length / N, A = st->thickness * st->width;
   double EI = mf_material_youngs(sm) * st->width * pow(st->thickness, 3) / 12.0;
+  int var = 0, prev = -1;
   for (int j = 0; j < N; ++j) {
-    MF_CALL(add_piece(m, c, PIECE_RIGID, j, -1, -1, h));
-    MF_CALL(add_point(m, c, j, 0, j, 0.5 * h, 0.0, sm->density * A * h));
-    MF_CALL(add_magnet(m, c, j, sm->remanence * A * h * st->magnetization[0], sm->remanence * A * h * st->magnetization[1],
-                       -1, m->n_points - 1));
-    MF_CALL(add_spring(m, c, j - 1, j, (j == 0 ? 2.0 : 1.0) * EI / h));  /* clamp: half-link lever */
+    int a = var++, psi = m->fx.rotation ? var++ : -1;
+    MF_CALL(add_piece(m, c, PIECE_RIGID, a, -1, -1, h));
+    MF_CALL(add_point(m, c, j, 0, a, 0.5 * h, 0.0, sm->density * A * h));
+    MF_CALL(add_magnet(m, c, a, psi, sm->remanence, A * h, st->magnetization, h, -1, m->n_points - 1));
+    MF_CALL(add_spring(m, c, prev, a, (j == 0 ? 2.0 : 1.0) * EI / h));  /* clamp: half-link lever */
+    prev = a;
   }
-  if (mf_pattern_supports(p)->clamp_end) MF_CALL(add_spring(m, c, N - 1, -1, 2.0 * EI / h));
-  m->n_var = N;
+  if (mf_pattern_supports(p)->clamp_end) MF_CALL(add_spring(m, c, prev, -1, 2.0 * EI / h));
+  m->n_var = var;
   m->n_ang = N;
   m->n_creases = 0;
-  m->tip_var = mf_pattern_supports(p)->clamp_end ? -1 : N - 1;
-  m->band = 1;
+  m->tip_var = mf_pattern_supports(p)->clamp_end ? -1 : prev;
   return 0;
 }
 
@@ -153,6 +159,24 @@ static void build_gravity_weights(mf_model *m) {
     for (int t = 0; t < pt->piece; ++t) m->piece_w[t] += pt->mass;
     if (pt->on_arc) m->piece_w[pt->piece] += 0.5 * pt->mass;
   }
+}
+
+/* Hessian bandwidth: the widest coupling of any term (dense for non-local effects). */
+static int bandwidth(const mf_model *m) {
+  int b = 0;
+  if (m->fx.gradient || m->fx.interaction) return m->n_var - 1;
+  for (int t = 0; t < m->n_pieces; ++t) {
+    int v[3] = {m->pieces[t].a, m->pieces[t].b, m->pieces[t].s};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (v[i] >= 0 && v[j] >= 0 && abs(v[i] - v[j]) > b) b = abs(v[i] - v[j]);
+  }
+  for (int i = 0; i < m->n_springs; ++i)
+    if (m->springs[i].a >= 0 && m->springs[i].b >= 0 && abs(m->springs[i].a - m->springs[i].b) > b)
+      b = abs(m->springs[i].a - m->springs[i].b);
+  for (int i = 0; i < m->n_magnets; ++i)
+    if (m->magnets[i].psi >= 0 && abs(m->magnets[i].psi - m->magnets[i].a) > b) b = abs(m->magnets[i].psi - m->magnets[i].a);
+  return b;
 }
 
 int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model **out) {
@@ -179,6 +203,7 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   m->field_dir[1] = mf_pattern_field(p)->direction[1];
   m->length = st->length;
   m->rod = sm->remanence > 0 && mf_pattern_n_patches(p) == 0;
+  MF_CALL_GOTO(mf_mek_effects_configure(m));
   /* tip constraints */
   if (sup->clamp_end) {
     for (int c = 0; c < 2; ++c) {
@@ -203,6 +228,7 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   MF_CHECK_GOTO(m->n_var >= m->n_con, MF_ERR_INPUT,
                 "%s: %d prescribed end components but only %d unknowns: the chain cannot move",
                 mf_pattern_source(p), m->n_con, m->n_var);
+  m->band = bandwidth(m);
   MF_MALLOC_GOTO(m->piece_w, m->n_pieces, double);
   build_gravity_weights(m);
   MF_CALL_GOTO(mf_band_create(m->n_var, m->band, &m->H));
@@ -225,6 +251,8 @@ void mf_model_destroy(mf_model **pm) {
   mf_free(m->springs);
   mf_free(m->stretches);
   mf_free(m->piece_w);
+  mf_free(m->fx.crease_factor);
+  mf_free(m->fx.patch_factor);
   mf_band_free(&m->H);
   mf_band_free(&m->F);
   mf_free(m->work);
@@ -236,6 +264,8 @@ int mf_model_n_creases(const mf_model *m) { return m->n_creases; }
 int mf_model_n_state(const mf_model *m) { return m->n_var; }
 
 int mf_model_get_param(const mf_model *m, const char *name, double *value) {
+  int rc = mf_mek_effect_param((mf_model *)(uintptr_t)m, name, value, NULL);
+  if (rc <= 0) return rc;
   if (strcmp(name, "E") == 0) *value = m->E;
   else if (strcmp(name, "M") == 0) {
     /* the remanence of the first magnetic material, scaled */
@@ -245,12 +275,14 @@ int mf_model_get_param(const mf_model *m, const char *name, double *value) {
       if (mf_pattern_material(p, i)->remanence > 0) { M0 = mf_pattern_material(p, i)->remanence; break; }
     *value = M0 * m->M;
   } else if (strcmp(name, "g") == 0) *value = m->g;
-  else return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g)", name);
+  else return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g, and the effects switched on)", name);
   return 0;
 }
 
 int mf_model_set_param(mf_model *m, const char *name, double value) {
   MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
+  int rc = mf_mek_effect_param(m, name, NULL, &value);
+  if (rc <= 0) return rc;
   if (strcmp(name, "E") == 0) {
     MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
     m->E = value;
@@ -264,7 +296,7 @@ int mf_model_set_param(mf_model *m, const char *name, double value) {
     MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter g = %g m/s^2 must be >= 0", value);
     m->g = value;
   } else
-    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g)", name);
+    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g, and the effects switched on)", name);
   return 0;
 }
 
@@ -334,7 +366,7 @@ static void slots(const mf_piece *p, int idx[3]) {
 }
 
 /* Add w . v(piece) to E, its gradient to g, its Hessian to H (any may be NULL). */
-static void add_piece_functional(const mf_piece *p, const double *x, const double w[2], double *E, double *g, mf_band *H) {
+void mf_mek_add_piece(const mf_piece *p, const double *x, const double w[2], double *E, double *g, mf_band *H) {
   double v[2], dv[3][2], d2v[3][3][2];
   int idx[3];
   piece_vec(p, x, v, dv, H ? d2v : NULL);
@@ -349,18 +381,23 @@ static void add_piece_functional(const mf_piece *p, const double *x, const doubl
   }
 }
 
-/* Add w . R(theta_a) d */
-static void add_rot_functional(int a, const double d[2], const double *x, const double w[2], double *E, double *g, mf_band *H) {
-  double t = var(x, a), c = cos(t), s = sin(t);
+/* Add w . R(t) d with t = x_a + x_b (either may be -1) */
+void mf_mek_add_rot(int a, int b, const double d[2], const double *x, const double w[2], double *E, double *g, mf_band *H) {
+  double t = var(x, a) + var(x, b), c = cos(t), s = sin(t);
   double r[2] = {c * d[0] - s * d[1], s * d[0] + c * d[1]};   /* R d */
   double rp[2] = {-r[1], r[0]};                               /* dR/dt d = J R d */
+  double v1 = w[0] * rp[0] + w[1] * rp[1], v2 = -(w[0] * r[0] + w[1] * r[1]);
   if (E) *E += w[0] * r[0] + w[1] * r[1];
-  if (a < 0) return;
-  if (g) g[a] += w[0] * rp[0] + w[1] * rp[1];
-  if (H) mf_band_add(H, a, a, -(w[0] * r[0] + w[1] * r[1]));
+  int idx[2] = {a, b};
+  for (int i = 0; i < 2; ++i) {
+    if (idx[i] < 0) continue;
+    if (g) g[idx[i]] += v1;
+    if (H)
+      for (int j = 0; j <= i; ++j)
+        if (idx[j] >= 0) mf_band_add(H, idx[i], idx[j], (i == j ? 1.0 : 1.0) * v2);
+  }
 }
 
-/* Pi, grad Pi, Hess Pi at field B (T). H is added to (zero it first). */
 void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H) {
   double Es = m->E / m->E0;
   if (E) *E = 0.0;
@@ -368,7 +405,8 @@ void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned p
   if (parts & MF_PART_ELASTIC) {
     for (int i = 0; i < m->n_springs; ++i) {
       const mf_spring *s = &m->springs[i];
-      double k = Es * s->k, d = var(x, s->b) - var(x, s->a);
+      double k = Es * s->k * (i < m->fx.n_crease_factor ? m->fx.crease_factor[i] : 1.0);
+      double d = var(x, s->b) - var(x, s->a);
       if (E) *E += 0.5 * k * d * d;                   /* 1/2 k (x_b - x_a)^2 */
       if (g) { if (s->b >= 0) g[s->b] += k * d; if (s->a >= 0) g[s->a] -= k * d; }
       if (H) {
@@ -389,22 +427,25 @@ void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned p
     double w[2] = {-B * m->field_dir[0], -B * m->field_dir[1]};   /* -m . B */
     for (int i = 0; i < m->n_magnets; ++i) {
       const mf_magnet *g2 = &m->magnets[i];
-      double d[2] = {m->M * g2->m_ref[0], m->M * g2->m_ref[1]};
-      add_rot_functional(g2->a, d, x, w, E, g, H);
+      double f = m->M * (g2->patch >= 0 && m->fx.patch_factor ? m->fx.patch_factor[g2->patch] : 1.0);
+      double d[2] = {f * g2->m_ref[0], f * g2->m_ref[1]};
+      mf_mek_add_rot(g2->a, g2->psi, d, x, w, E, g, H);
     }
   }
-  if ((parts & MF_PART_GRAVITY) && m->g0 > 0) {
-    double gs = m->g / m->g0;
+  if ((parts & MF_PART_MAGNETIC)) mf_mek_eval_effects(m, B, x, E, g, H);
+  if ((parts & MF_PART_GRAVITY) && (m->g0 > 0 || m->fx.gravity)) {
+    double gs = m->g0 > 0 ? m->g / m->g0 : 0.0;
     double w[2] = {-gs * m->gravity[0], -gs * m->gravity[1]};
+    if (m->fx.gravity) { w[0] = -m->g * cos(m->fx.g_angle); w[1] = -m->g * sin(m->fx.g_angle); }
     for (int t = 0; t < m->n_pieces; ++t) {
       double wt[2] = {w[0] * m->piece_w[t], w[1] * m->piece_w[t]};
-      if (m->piece_w[t] != 0.0) add_piece_functional(&m->pieces[t], x, wt, E, g, H);
+      if (m->piece_w[t] != 0.0) mf_mek_add_piece(&m->pieces[t], x, wt, E, g, H);
     }
     for (int q = 0; q < m->n_points; ++q) {
       const mf_point *pt = &m->points[q];
       if (pt->on_arc || pt->mass == 0.0) continue;
       double wq[2] = {w[0] * pt->mass, w[1] * pt->mass};
-      add_rot_functional(pt->a, pt->d, x, wq, E, g, H);
+      mf_mek_add_rot(pt->a, -1, pt->d, x, wq, E, g, H);
     }
   }
 }
@@ -418,11 +459,11 @@ void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *l
     double val = 0.0;
     double *Ji = J ? J + (size_t)i * (size_t)n : NULL;
     if (Ji) memset(Ji, 0, (size_t)n * sizeof *Ji);
-    for (int t = 0; t < m->n_pieces; ++t) add_piece_functional(&m->pieces[t], x, w, &val, Ji, NULL);
+    for (int t = 0; t < m->n_pieces; ++t) mf_mek_add_piece(&m->pieces[t], x, w, &val, Ji, NULL);
     if (c) c[i] = val - m->con_target[i];
     if (H && lam) {
       double wl[2] = {lam[i] * w[0], lam[i] * w[1]};
-      for (int t = 0; t < m->n_pieces; ++t) add_piece_functional(&m->pieces[t], x, wl, NULL, NULL, H);
+      for (int t = 0; t < m->n_pieces; ++t) mf_mek_add_piece(&m->pieces[t], x, wl, NULL, NULL, H);
     }
   }
 }

@@ -26,13 +26,32 @@ typedef struct {
   double mass;   /**< kg */
 } mf_point;
 
-/** A permanent moment on the body of angle a: m = Mscale * m_ref rotated by theta_a. */
+/** A permanent moment on the body of angle a: m = Mscale * factor * m_ref rotated by
+ *  theta_a + psi (psi: the particles' lag, an unknown with the particle-rotation effect). */
 typedef struct {
-  int a;
+  int a, psi;       /**< angle variable of its body; lag variable or -1 */
   double m_ref[2];  /**< A m^2 at the pattern's remanence */
+  double e[2];      /**< unit easy axis in the body frame */
+  double vol;       /**< m^3 */
+  double len;       /**< m, extent along the body (for sub-dipoles) */
   int patch;        /**< 0-based patch, or -1 for a rod link */
   int point;        /**< index of its centre among the points (for positions) */
 } mf_magnet;
+
+/** Effects of the catalog (DESIGN §7) switched on in the model, with their values. */
+typedef struct {
+  int gravity, induced, stiffening, rotation, gradient, interaction;
+  double g_angle;        /**< rad: direction of gravity (effect), from +x counterclockwise */
+  double chi;            /**< induced magnetization susceptibility (1) */
+  double beta;           /**< hinge stiffening (1/rad^2) */
+  double kappa;          /**< particle-rotation stiffness (Pa) */
+  double grad;           /**< field gradient (1/m) about the strip's middle */
+  double inter;          /**< patch-interaction scale (1 = physical) */
+  double *crease_factor; /**< [n_creases] stiffness factors (1 = as written) */
+  double *patch_factor;  /**< [n_patches] magnetization factors */
+  int n_crease_factor, n_patch_factor;
+  int located_crease, located_patch; /**< which located effects were switched on (bit sets not needed: lists) */
+} mf_effects;
 
 typedef struct { int a, b; double k; } mf_spring;       /**< 1/2 k (x_b - x_a)^2 (k at E0) */
 typedef struct { int s; double k; } mf_stretch;         /**< 1/2 k s^2, k = E A L (at E0) */
@@ -57,6 +76,7 @@ struct mf_model {
   double field_dir[2];
   double gravity[2];
   double E0, E, M0, M, g0, g; /**< reference and current values of the parameters */
+  mf_effects fx;
   double length;
   /* per-piece gravity weights, rebuilt when g or masses change */
   double *piece_w;         /**< [n_pieces] downstream mass (+ half of arc-midpoint masses) */
@@ -73,6 +93,17 @@ enum { MF_PART_ELASTIC = 1, MF_PART_MAGNETIC = 2, MF_PART_GRAVITY = 4, MF_PART_A
 void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H);
 /** Tip constraints c [n_con], Jacobian J [n_con * n_var] and sum lam_i Hess c_i added to H. */
 void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *lam, double *c, double *J, mf_band *H);
+
+/** Read the pattern's <effects> into m->fx (before the chain is built). */
+int mf_mek_effects_configure(mf_model *m);
+/** Effect energy terms (all but gravity and the remanent Zeeman term, which eval_energy has). */
+void mf_mek_eval_effects(const mf_model *m, double B, const double *x, double *E, double *g, mf_band *H);
+/** Get/set an effect parameter by name; returns 1 when the name is not an effect parameter. */
+int mf_mek_effect_param(mf_model *m, const char *name, double *get, const double *set);
+/** Add w . R(var a + var b) d (b may be -1) to E, g, H. */
+void mf_mek_add_rot(int a, int b, const double d[2], const double *x, const double w[2], double *E, double *g, mf_band *H);
+/** Add w . v(piece) */
+void mf_mek_add_piece(const mf_piece *p, const double *x, const double w[2], double *E, double *g, mf_band *H);
 
 static inline double var_of(const double *x, int i) { return i >= 0 ? x[i] : 0.0; }
 /** Tip position (m) of state x. */

@@ -97,6 +97,82 @@ int mf_model_n_state(const mf_model *m);
 int mf_model_get_param(const mf_model *m, const char *name, double *value);
 int mf_model_set_param(mf_model *m, const char *name, double value);
 
+/* ---- the effect catalog (DESIGN §7) ---- */
+
+typedef enum { MF_LOC_NONE = 0, MF_LOC_CREASE = 1, MF_LOC_PATCH = 2 } mf_location_kind;
+
+/** One physics term a simulation may have left out. Parameter k of effect NAME is addressed
+ *  as "NAME" (k = 0) or "NAME.PARAM"; a located effect as "NAME:LOC[.PARAM]". */
+typedef struct {
+  const char *name;         /**< catalog name, as used in reports and <effects> blocks */
+  mf_location_kind located; /**< crease- or patch-located effects are tried at every location */
+  int n_params;
+  const char *param[2];     /**< parameter names */
+  const char *unit[2];
+  double lo[2], hi[2];      /**< physical bounds (hi may be INFINITY) */
+  double start[2];          /**< a typical starting value for fitting */
+  double neutral[2];        /**< the value at which the effect vanishes */
+  const char *physics;      /**< one sentence for reports */
+} mf_effect_info;
+
+/** The catalog; *list is static. The MEK implements every entry but self-field. */
+void mf_effect_catalog(const mf_effect_info **list, int *n);
+/** Catalog entry by name (without location), or NULL. */
+const mf_effect_info *mf_effect_find(const char *name);
+
+/* ---- predictions and fitting (DESIGN §8) ---- */
+
+/** Predict the recording: solve at the recording's B_mT values in row order (continuation
+ *  along the recorded path) and return a table in the recording format with one row per
+ *  recording row. On a solver failure returns MF_ERR_SOLVER. */
+int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out);
+
+/** Weighted residuals (prediction - recording) / sd over every observable column present in
+ *  both tables (fold<k>_deg, tip_x_mm, tip_y_mm, tip_angle_deg, force_mN) and every row with
+ *  a value. sd from the "<column>_sd" column when present and > 0, else 1 (the column's own
+ *  unit). r may be NULL to count; *n receives the count; col[i] (may be NULL) the column of
+ *  residual i in `rec`, row[i] its row. *weighted = 1 when any _sd column was used. */
+int mf_residuals(const mf_table *pred, const mf_table *rec, double *r, int *col, int *row, int *n, int *weighted);
+
+typedef struct {
+  int max_iter;       /**< Levenberg-Marquardt iterations (default 60) */
+  double tol;         /**< relative cost change to stop (default 1e-10) */
+  int n_starts;       /**< starting points tried per parameter set (default 1) */
+} mf_fit_options;
+
+void mf_fit_options_default(mf_fit_options *o);
+
+/** Result of a least-squares fit. Arrays have n_params entries (corr: n_params^2). */
+typedef struct {
+  int n_params;
+  char (*names)[64];
+  double *value;      /**< fitted values in the parameter's unit */
+  double *sigma;      /**< standard errors (from J^T W J, scaled by the residual variance when
+                           the recording has no _sd columns) */
+  double *lo, *hi;    /**< bounds used */
+  int *at_bound;      /**< 1 when the value sits on a bound */
+  double *corr;       /**< correlation matrix */
+  int n_points;       /**< residuals */
+  int weighted;
+  double rms;         /**< sqrt(mean r^2) of the residuals (units of the observables, or sd) */
+  double rss;         /**< sum r^2 */
+  double bic;         /**< n ln(rss/n) + p ln n (unweighted), or rss + p ln n (weighted) */
+  double rms_start;   /**< rms before fitting */
+  int iterations, evaluations;
+  mf_table *prediction; /**< the fitted model's prediction of the recording's rows */
+} mf_fit_result;
+
+void mf_fit_result_destroy(mf_fit_result **r);
+
+/** Fit parameters `params[0..np-1]` (names as mf_model_set_param) of the model to the
+ *  recording by bounded Levenberg-Marquardt, from the model's current values. The model is
+ *  left at the fitted values. */
+int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, const mf_fit_options *opt,
+           mf_fit_result **out);
+
+/** Bounds of a parameter by name (E, M > 0; g >= 0; effect parameters from the catalog). */
+int mf_param_bounds(const char *name, double *lo, double *hi);
+
 /* ---- MEK internals exposed for tests and benchmarks ---- */
 
 /** Total potential energy, gradient [n] and Hessian [n*n] (row-major; NULL to skip) at state

@@ -173,6 +173,34 @@ static void test_derivatives(void) {
   p = build_strip(&s);
   fd_check(p, "closed chain with gravity", 0.1);
   mf_pattern_destroy(&p);
+  /* every effect of the catalog at once, open and closed chains */
+  for (int which = -1; which < 10; ++which) {   /* -1: all open; 0..7: one effect alone; 8, 9: all closed */
+    int closed = which >= 8;
+    strip_spec e = accordion(4, 0.3, 1.0);
+    e.clamp_end = closed;
+    e.length = closed ? 125e-3 : 119e-3;
+    p = build_strip(&e);
+    const char *names[] = {"gravity", "induced-magnetization", "hinge-stiffening", "particle-rotation", "field-gradient",
+                           "patch-interaction", "crease-stiffness", "patch-magnetization"};
+    double vals[][2] = {{9.81, 30}, {0.8, 0}, {1.5, 0}, {3e3, 0}, {4.0, 0}, {50.0, 0}, {1.7, 0}, {0.6, 0}};
+    int locs[] = {0, 0, 0, 0, 0, 0, 2, 3};
+    for (int i = 0; i < 8; ++i) {
+      if (which >= 0 && which < 8 && i != which) continue;
+      mf_effect ef;
+      memset(&ef, 0, sizeof ef);
+      strcpy(ef.name, names[i]);
+      ef.location = locs[i];
+      ef.params[0] = vals[i][0];
+      ef.params[1] = vals[i][1];
+      ef.n_params = i == 0 ? 2 : 1;
+      mf_pattern_add_effect(p, &ef);
+    }
+    char what[96];
+    snprintf(what, sizeof what, "%s chain with %s", closed ? "closed" : "open",
+             (which < 0 || which >= 8) ? "every effect" : names[which]);
+    fd_check(p, what, which == 9 ? 0.0 : 0.15);
+    mf_pattern_destroy(&p);
+  }
   strip_spec r;
   memset(&r, 0, sizeof r);
   r.length = 0.05; r.thickness = 1e-3; r.width = 5e-3; r.E_sub = 1e6; r.M = 1e5; r.rho_mae = 3000;

@@ -1,0 +1,409 @@
+/* The effect catalog (DESIGN §7) in the MEK engine: optional energy terms with analytic
+ * gradients and Hessians.
+ *   hinge-stiffening       1/4 k beta d^4 added to each crease's 1/2 k d^2
+ *   induced-magnetization  -1/2 (chi V / mu0) (B . R(phi) e)^2
+ *   particle-rotation      moments turn by psi_i relative to their body: 1/2 kappa V psi_i^2
+ *   field-gradient         B(x) = B (1 + g (x - L/2)) at each magnet's centre
+ *   patch-interaction      dipole-dipole energy between sub-dipoles of different patches
+ *   crease-stiffness:k     factor on crease k;  patch-magnetization:i  factor on patch i
+ *   gravity                g and its direction (the pattern's densities)
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mek_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const mf_effect_info catalog[] = {
+    {"gravity", MF_LOC_NONE, 2, {"g", "angle"}, {"m/s^2", "deg"}, {0.0, -360.0}, {100.0, 360.0}, {9.81, 0.0}, {0.0, 0.0},
+     "the self-weight of patches and substrate bends the strip"},
+    {"induced-magnetization", MF_LOC_NONE, 1, {"chi", NULL}, {"1", NULL}, {0.0, 0}, {50.0, 0}, {0.5, 0}, {0.0, 0},
+     "the field induces extra magnetization along the easy axis, so the torque grows faster than linearly with field"},
+    {"hinge-stiffening", MF_LOC_NONE, 1, {"beta", NULL}, {"1/rad^2", NULL}, {0.0, 0}, {100.0, 0}, {0.5, 0}, {0.0, 0},
+     "the creases stiffen at large fold angles (nonlinear elasticity of the hinge)"},
+    {"particle-rotation", MF_LOC_NONE, 1, {"kappa", NULL}, {"Pa", NULL}, {1.0, 0}, {1e9, 0}, {2e3, 0}, {INFINITY, 0},
+     "particles turn inside the matrix, so the magnetization lags its segment and the torque transfer saturates"},
+    {"field-gradient", MF_LOC_NONE, 1, {"g", NULL}, {"1/m", NULL}, {-1e3, 0}, {1e3, 0}, {1.0, 0}, {0.0, 0},
+     "the applied field varies along the strip, so patches see different fields"},
+    {"patch-interaction", MF_LOC_NONE, 1, {"scale", NULL}, {"1", NULL}, {0.0, 0}, {1e4, 0}, {1.0, 0}, {0.0, 0},
+     "the patches' own fields pull and twist their neighbours (dipole-dipole interaction)"},
+    {"self-field", MF_LOC_NONE, 1, {"factor", NULL}, {"1", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {0.0, 0},
+     "the demagnetizing field of the magnets reduces their effective magnetization (FE engine)"},
+    {"crease-stiffness", MF_LOC_CREASE, 1, {"factor", NULL}, {"1", NULL}, {0.01, 0}, {100.0, 0}, {1.0, 0}, {1.0, 0},
+     "one crease is stiffer or softer than the rest (adhesive in the gap, a cut, a different thickness)"},
+    {"patch-magnetization", MF_LOC_PATCH, 1, {"factor", NULL}, {"1", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {1.0, 0},
+     "one patch is weaker or stronger than the rest (partly demagnetized, misaligned, a different batch)"},
+};
+
+void mf_effect_catalog(const mf_effect_info **list, int *n) {
+  *list = catalog;
+  *n = (int)(sizeof catalog / sizeof *catalog);
+}
+
+const mf_effect_info *mf_effect_find(const char *name) {
+  for (size_t i = 0; i < sizeof catalog / sizeof *catalog; ++i)
+    if (strcmp(catalog[i].name, name) == 0) return &catalog[i];
+  return NULL;
+}
+
+/* value k of an effect record, or the catalog's default */
+static double eval_value(const mf_effect *e, const mf_effect_info *info, int k) {
+  if (k < e->n_params) return e->params[k];
+  return k == 0 ? info->start[0] : info->neutral[k];
+}
+
+int mf_mek_effects_configure(mf_model *m) {
+  const mf_pattern *p = m->pattern;
+  mf_effects *fx = &m->fx;
+  mf_crease *cr = NULL;
+  int nc = 0, err = 0, np = mf_pattern_n_patches(p);
+  fx->chi = 0.0; fx->beta = 0.0; fx->kappa = INFINITY; fx->grad = 0.0; fx->inter = 0.0;
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  fx->n_crease_factor = nc;
+  fx->n_patch_factor = np;
+  MF_MALLOC_GOTO(fx->crease_factor, nc, double);
+  MF_MALLOC_GOTO(fx->patch_factor, np, double);
+  for (int k = 0; k < nc; ++k) fx->crease_factor[k] = 1.0;
+  for (int i = 0; i < np; ++i) fx->patch_factor[i] = 1.0;
+  for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
+    const mf_effect *e = mf_pattern_effect(p, i);
+    const mf_effect_info *info = mf_effect_find(e->name);
+    MF_CHECK_GOTO(info != NULL, MF_ERR_INPUT, "%s:%d: <effect name=\"%s\"> is not in the catalog", mf_pattern_source(p),
+                  e->line, e->name);
+    double v0 = eval_value(e, info, 0);
+    MF_CHECK_GOTO(v0 >= info->lo[0] && v0 <= info->hi[0], MF_ERR_INPUT,
+                  "%s:%d: <effect name=\"%s\"> %s = %g lies outside its physical range [%g, %g] %s", mf_pattern_source(p),
+                  e->line, e->name, info->param[0], v0, info->lo[0], info->hi[0], info->unit[0]);
+    if (strcmp(e->name, "gravity") == 0) {
+      fx->gravity = 1;
+      m->g = m->g0 = v0;
+      fx->g_angle = eval_value(e, info, 1) * MF_PI / 180.0;
+    } else if (strcmp(e->name, "induced-magnetization") == 0) { fx->induced = 1; fx->chi = v0; }
+    else if (strcmp(e->name, "hinge-stiffening") == 0) { fx->stiffening = 1; fx->beta = v0; }
+    else if (strcmp(e->name, "particle-rotation") == 0) { fx->rotation = 1; fx->kappa = v0; }
+    else if (strcmp(e->name, "field-gradient") == 0) { fx->gradient = 1; fx->grad = v0; }
+    else if (strcmp(e->name, "patch-interaction") == 0) { fx->interaction = 1; fx->inter = v0; }
+    else if (strcmp(e->name, "self-field") == 0) {
+      err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
+                         "%s:%d: <effect name=\"self-field\"> needs the finite-element engine (--engine fe --method mss)",
+                         mf_pattern_source(p), e->line);
+      goto done;
+    } else if (strcmp(e->name, "crease-stiffness") == 0) {
+      MF_CHECK_GOTO(e->location >= 1 && e->location <= nc, MF_ERR_INPUT,
+                    "%s:%d: <effect name=\"crease-stiffness:%d\"> names no crease (the strip has %d)", mf_pattern_source(p),
+                    e->line, e->location, nc);
+      fx->crease_factor[e->location - 1] = v0;
+    } else if (strcmp(e->name, "patch-magnetization") == 0) {
+      MF_CHECK_GOTO(e->location >= 1 && e->location <= np, MF_ERR_INPUT,
+                    "%s:%d: <effect name=\"patch-magnetization:%d\"> names no patch (the strip has %d)",
+                    mf_pattern_source(p), e->line, e->location, np);
+      fx->patch_factor[e->location - 1] = v0;
+    }
+  }
+done:
+  mf_free(cr);
+  return err;
+}
+
+/* ---- parameters by name: "NAME[:LOC][.PARAM]" ---- */
+
+static int split_name(const char *full, char *base, size_t nb, int *loc, char *param, size_t npar) {
+  const char *dot = strchr(full, '.'), *colon = strchr(full, ':');
+  size_t lb = (size_t)((colon ? colon : dot ? dot : full + strlen(full)) - full);
+  if (lb == 0 || lb >= nb) return -1;
+  memcpy(base, full, lb);
+  base[lb] = '\0';
+  *loc = 0;
+  if (colon) {
+    char *end;
+    long v = strtol(colon + 1, &end, 10);
+    if (end == colon + 1 || (*end != '\0' && *end != '.') || v < 1 || v > 100000) return -1;
+    *loc = (int)v;
+  }
+  param[0] = '\0';
+  if (dot) {
+    if (strlen(dot + 1) >= npar) return -1;
+    strcpy(param, dot + 1);
+  }
+  return 0;
+}
+
+int mf_mek_effect_param(mf_model *m, const char *name, double *get, const double *set) {
+  char base[64], param[32];
+  int loc;
+  if (split_name(name, base, sizeof base, &loc, param, sizeof param) != 0) return 1;
+  const mf_effect_info *info = mf_effect_find(base);
+  if (!info) return 1;
+  int k = 0;
+  if (param[0]) {
+    k = -1;
+    for (int j = 0; j < info->n_params; ++j)
+      if (strcmp(param, info->param[j]) == 0) k = j;
+    MF_CHECK(k >= 0, MF_ERR_INPUT, "effect %s has no parameter \"%s\" (it has %s%s%s)", base, param, info->param[0],
+             info->n_params > 1 ? ", " : "", info->n_params > 1 ? info->param[1] : "");
+  }
+  MF_CHECK((info->located != MF_LOC_NONE) == (loc > 0), MF_ERR_INPUT, "parameter %s: %s", name,
+           info->located ? "give the location, e.g. NAME:2" : "this effect has no location");
+  mf_effects *fx = &m->fx;
+  double *slot = NULL;
+  int on = 1;
+  if (strcmp(base, "gravity") == 0) { slot = k == 0 ? &m->g : &fx->g_angle; on = fx->gravity; }
+  else if (strcmp(base, "induced-magnetization") == 0) { slot = &fx->chi; on = fx->induced; }
+  else if (strcmp(base, "hinge-stiffening") == 0) { slot = &fx->beta; on = fx->stiffening; }
+  else if (strcmp(base, "particle-rotation") == 0) { slot = &fx->kappa; on = fx->rotation; }
+  else if (strcmp(base, "field-gradient") == 0) { slot = &fx->grad; on = fx->gradient; }
+  else if (strcmp(base, "patch-interaction") == 0) { slot = &fx->inter; on = fx->interaction; }
+  else if (strcmp(base, "crease-stiffness") == 0) {
+    MF_CHECK(loc <= fx->n_crease_factor, MF_ERR_INPUT, "parameter %s: the strip has %d creases", name, fx->n_crease_factor);
+    slot = &fx->crease_factor[loc - 1];
+  } else if (strcmp(base, "patch-magnetization") == 0) {
+    MF_CHECK(loc <= fx->n_patch_factor, MF_ERR_INPUT, "parameter %s: the strip has %d patches", name, fx->n_patch_factor);
+    slot = &fx->patch_factor[loc - 1];
+  } else
+    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "parameter %s: not available in the MEK engine", name);
+  MF_CHECK(on, MF_ERR_INPUT, "parameter %s: the effect %s is not switched on in this model (add it to <effects>)", name, base);
+  double scale = (strcmp(base, "gravity") == 0 && k == 1) ? MF_PI / 180.0 : 1.0;   /* angles in degrees */
+  if (get) *get = *slot / scale;
+  if (set) {
+    MF_CHECK(*set >= info->lo[k] && *set <= info->hi[k], MF_ERR_INPUT, "parameter %s = %g lies outside [%g, %g] %s", name,
+             *set, info->lo[k], info->hi[k], info->unit[k]);
+    *slot = *set * scale;
+    if (strcmp(base, "gravity") == 0 && k == 0) m->g0 = m->g;
+  }
+  return 0;
+}
+
+/* ---- small forward-mode second-order AD for local functions of up to 4 scalars ---- */
+
+#define AD_N 4
+typedef struct { double v, g[AD_N], h[AD_N][AD_N]; } ad;
+
+static ad ad_const(double v) { ad a; memset(&a, 0, sizeof a); a.v = v; return a; }
+static ad ad_var(double v, int i) { ad a = ad_const(v); a.g[i] = 1.0; return a; }
+static ad ad_add(ad a, ad b) {
+  ad c;
+  c.v = a.v + b.v;
+  for (int i = 0; i < AD_N; ++i) { c.g[i] = a.g[i] + b.g[i]; for (int j = 0; j < AD_N; ++j) c.h[i][j] = a.h[i][j] + b.h[i][j]; }
+  return c;
+}
+static ad ad_scale(ad a, double s) {
+  a.v *= s;
+  for (int i = 0; i < AD_N; ++i) { a.g[i] *= s; for (int j = 0; j < AD_N; ++j) a.h[i][j] *= s; }
+  return a;
+}
+static ad ad_mul(ad a, ad b) {
+  ad c;
+  c.v = a.v * b.v;
+  for (int i = 0; i < AD_N; ++i) c.g[i] = a.g[i] * b.v + a.v * b.g[i];
+  for (int i = 0; i < AD_N; ++i)
+    for (int j = 0; j < AD_N; ++j) c.h[i][j] = a.h[i][j] * b.v + a.v * b.h[i][j] + a.g[i] * b.g[j] + a.g[j] * b.g[i];
+  return c;
+}
+/* f(a) with f, f', f'' given */
+static ad ad_chain(ad a, double f, double f1, double f2) {
+  ad c;
+  c.v = f;
+  for (int i = 0; i < AD_N; ++i) c.g[i] = f1 * a.g[i];
+  for (int i = 0; i < AD_N; ++i)
+    for (int j = 0; j < AD_N; ++j) c.h[i][j] = f1 * a.h[i][j] + f2 * a.g[i] * a.g[j];
+  return c;
+}
+static ad ad_cos(ad a) { return ad_chain(a, cos(a.v), -sin(a.v), -cos(a.v)); }
+static ad ad_sin(ad a) { return ad_chain(a, sin(a.v), cos(a.v), -sin(a.v)); }
+static ad ad_powr(ad a, double p) { return ad_chain(a, pow(a.v, p), p * pow(a.v, p - 1), p * (p - 1) * pow(a.v, p - 2)); }
+
+/* ---- kinematics of a point carried by the chain: p = sum of upstream pieces + R(theta_a) d ---- */
+
+typedef struct { int piece, a; double d[2]; } carried;
+
+static void carried_pos_jac(const mf_model *m, const double *x, const carried *c, double p[2], double *J /* [2 n] */) {
+  int n = m->n_var;
+  double zero[2] = {0, 0};
+  (void)zero;
+  memset(J, 0, (size_t)(2 * n) * sizeof *J);
+  p[0] = p[1] = 0.0;
+  double ex[2] = {1, 0}, ey[2] = {0, 1};
+  for (int t = 0; t < c->piece; ++t) {
+    double vx = 0, vy = 0;
+    mf_mek_add_piece(&m->pieces[t], x, ex, &vx, J, NULL);
+    mf_mek_add_piece(&m->pieces[t], x, ey, &vy, J + n, NULL);
+    p[0] += vx;
+    p[1] += vy;
+  }
+  double vx = 0, vy = 0;
+  mf_mek_add_rot(c->a, -1, c->d, x, ex, &vx, J, NULL);
+  mf_mek_add_rot(c->a, -1, c->d, x, ey, &vy, J + n, NULL);
+  p[0] += vx;
+  p[1] += vy;
+}
+
+/* H += w . d2p/dx2 */
+static void carried_hess(const mf_model *m, const double *x, const carried *c, const double w[2], mf_band *H) {
+  for (int t = 0; t < c->piece; ++t) mf_mek_add_piece(&m->pieces[t], x, w, NULL, NULL, H);
+  mf_mek_add_rot(c->a, -1, c->d, x, w, NULL, NULL, H);
+}
+
+/* Scatter a local function U(q_0..q_3) with dq_k/dx = Q[k] (dense rows of n), and
+ * d2q_k/dx2 supplied through callbacks, into g and H. */
+typedef struct { double *rows[AD_N]; int nq; } local_map;
+
+static void scatter(const mf_model *m, const ad *U, const local_map *L, double *E, double *g, mf_band *H) {
+  int n = m->n_var;
+  if (E) *E += U->v;
+  if (g)
+    for (int k = 0; k < L->nq; ++k)
+      for (int i = 0; i < n; ++i) g[i] += U->g[k] * L->rows[k][i];
+  if (H)
+    for (int k = 0; k < L->nq; ++k)
+      for (int l = 0; l < L->nq; ++l) {
+        double h = U->h[k][l];
+        if (h == 0.0) continue;
+        for (int i = 0; i < n; ++i) {
+          double a = h * L->rows[k][i];
+          if (a == 0.0) continue;
+          for (int j = 0; j <= i; ++j)
+            if (L->rows[l][j] != 0.0) mf_band_add(H, i, j, a * L->rows[l][j] * (i == j ? 1.0 : 1.0));
+        }
+      }
+}
+/* note on scatter's Hessian: sum_kl U_kl q_k,i q_l,j for i >= j covers each unordered pair once
+ * because the (k,l) sum is over all ordered pairs; mf_band_add stores (i,j) symmetric. */
+
+/* moment angle phi = theta_a + psi as a row */
+static void angle_row(const mf_model *m, const mf_magnet *g2, double *row) {
+  memset(row, 0, (size_t)m->n_var * sizeof *row);
+  if (g2->a >= 0) row[g2->a] = 1.0;
+  if (g2->psi >= 0) row[g2->psi] = 1.0;
+}
+
+static double magnet_factor(const mf_model *m, const mf_magnet *g2) {
+  return m->M * (g2->patch >= 0 && m->fx.patch_factor ? m->fx.patch_factor[g2->patch] : 1.0);
+}
+
+/* field gradient: -B (1 + g (x_c - L/2)) (m(phi) . d) - the uniform part is in eval_energy, so add
+ * only -B g (x_c - L/2) (m . d) here */
+static void eval_gradient(const mf_model *m, double B, const double *x, double *work, double *E, double *g, mf_band *H) {
+  int n = m->n_var;
+  double *J = work, *arow = work + 2 * n;
+  for (int i = 0; i < m->n_magnets; ++i) {
+    const mf_magnet *g2 = &m->magnets[i];
+    const mf_point *pt = &m->points[g2->point];
+    carried c = {pt->piece, pt->a, {pt->d[0], pt->d[1]}};
+    double p[2];
+    carried_pos_jac(m, x, &c, p, J);
+    angle_row(m, g2, arow);
+    double f = magnet_factor(m, g2);
+    double phi = var_of(x, g2->a) + var_of(x, g2->psi);
+    ad X = ad_var(p[0] - 0.5 * m->length, 0), P = ad_var(phi, 1);
+    /* m . d = f (cos phi (mr . d) + sin phi (J mr . d)) */
+    double mr[2] = {f * g2->m_ref[0], f * g2->m_ref[1]};
+    double a0 = mr[0] * m->field_dir[0] + mr[1] * m->field_dir[1];
+    double a1 = -mr[1] * m->field_dir[0] + mr[0] * m->field_dir[1];
+    ad md = ad_add(ad_scale(ad_cos(P), a0), ad_scale(ad_sin(P), a1));
+    ad U = ad_scale(ad_mul(X, md), -B * m->fx.grad);
+    local_map L = {{J, arow, NULL, NULL}, 2};
+    scatter(m, &U, &L, E, g, H);
+    if (H) { double w[2] = {U.g[0], 0.0}; carried_hess(m, x, &c, w, H); }
+  }
+}
+
+/* dipole-dipole interaction between sub-dipoles of different patches */
+#define N_SUB 4
+static void eval_interaction(const mf_model *m, const double *x, double *work, double *E, double *g, mf_band *H) {
+  int n = m->n_var;
+  double *J1 = work, *J2 = work + 2 * n, *r1 = work + 4 * n, *r2 = work + 5 * n, *rx = work + 6 * n, *ry = work + 7 * n;
+  const double k0 = m->fx.inter * MF_MU0 / (4.0 * MF_PI);
+  for (int i = 0; i < m->n_magnets; ++i)
+    for (int j = i + 1; j < m->n_magnets; ++j) {
+      const mf_magnet *A = &m->magnets[i], *Bm = &m->magnets[j];
+      if (A->patch < 0 || Bm->patch < 0) continue;
+      const mf_point *pa = &m->points[A->point], *pb = &m->points[Bm->point];
+      double fa = magnet_factor(m, A) / N_SUB, fb = magnet_factor(m, Bm) / N_SUB;
+      angle_row(m, A, r1);
+      angle_row(m, Bm, r2);
+      for (int sa = 0; sa < N_SUB; ++sa)
+        for (int sb = 0; sb < N_SUB; ++sb) {
+          carried ca = {pa->piece, pa->a, {pa->d[0] + A->len * ((sa + 0.5) / N_SUB - 0.5), pa->d[1]}};
+          carried cb = {pb->piece, pb->a, {pb->d[0] + Bm->len * ((sb + 0.5) / N_SUB - 0.5), pb->d[1]}};
+          double p1[2], p2[2];
+          carried_pos_jac(m, x, &ca, p1, J1);
+          carried_pos_jac(m, x, &cb, p2, J2);
+          for (int k = 0; k < n; ++k) { rx[k] = J2[k] - J1[k]; ry[k] = J2[n + k] - J1[n + k]; }
+          ad Rx = ad_var(p2[0] - p1[0], 0), Ry = ad_var(p2[1] - p1[1], 1);
+          ad Pa = ad_var(var_of(x, A->a) + var_of(x, A->psi), 2), Pb = ad_var(var_of(x, Bm->a) + var_of(x, Bm->psi), 3);
+          ad ca_ = ad_cos(Pa), sa_ = ad_sin(Pa), cb_ = ad_cos(Pb), sb_ = ad_sin(Pb);
+          /* m = f R(phi) m_ref */
+          ad m1x = ad_add(ad_scale(ca_, fa * A->m_ref[0]), ad_scale(sa_, -fa * A->m_ref[1]));
+          ad m1y = ad_add(ad_scale(sa_, fa * A->m_ref[0]), ad_scale(ca_, fa * A->m_ref[1]));
+          ad m2x = ad_add(ad_scale(cb_, fb * Bm->m_ref[0]), ad_scale(sb_, -fb * Bm->m_ref[1]));
+          ad m2y = ad_add(ad_scale(sb_, fb * Bm->m_ref[0]), ad_scale(cb_, fb * Bm->m_ref[1]));
+          ad r2_ = ad_add(ad_mul(Rx, Rx), ad_mul(Ry, Ry));
+          ad mm = ad_add(ad_mul(m1x, m2x), ad_mul(m1y, m2y));
+          ad m1r = ad_add(ad_mul(m1x, Rx), ad_mul(m1y, Ry)), m2r = ad_add(ad_mul(m2x, Rx), ad_mul(m2y, Ry));
+          /* U = k0 [ (m1.m2) / r^3 - 3 (m1.r)(m2.r) / r^5 ] */
+          ad U = ad_add(ad_mul(mm, ad_powr(r2_, -1.5)), ad_scale(ad_mul(ad_mul(m1r, m2r), ad_powr(r2_, -2.5)), -3.0));
+          U = ad_scale(U, k0);
+          local_map L = {{rx, ry, r1, r2}, 4};
+          scatter(m, &U, &L, E, g, H);
+          if (H) {
+            double w[2] = {U.g[0], U.g[1]}, wm[2] = {-U.g[0], -U.g[1]};
+            carried_hess(m, x, &cb, w, H);
+            carried_hess(m, x, &ca, wm, H);
+          }
+        }
+    }
+}
+
+void mf_mek_eval_effects(const mf_model *m, double B, const double *x, double *E, double *g, mf_band *H) {
+  const mf_effects *fx = &m->fx;
+  double Es = m->E / m->E0;
+  if (fx->stiffening && fx->beta != 0.0)
+    for (int i = 0; i < m->n_creases; ++i) {
+      const mf_spring *s = &m->springs[i];
+      double k = Es * s->k * fx->crease_factor[i] * fx->beta, d = var_of(x, s->b) - var_of(x, s->a);
+      double d2 = d * d;
+      if (E) *E += 0.25 * k * d2 * d2;                 /* 1/4 k beta d^4 */
+      if (g) { if (s->b >= 0) g[s->b] += k * d2 * d; if (s->a >= 0) g[s->a] -= k * d2 * d; }
+      if (H) {
+        double h = 3.0 * k * d2;
+        if (s->b >= 0) mf_band_add(H, s->b, s->b, h);
+        if (s->a >= 0) mf_band_add(H, s->a, s->a, h);
+        if (s->a >= 0 && s->b >= 0) mf_band_add(H, s->a, s->b, -h);
+      }
+    }
+  if (fx->induced && fx->chi != 0.0)
+    for (int i = 0; i < m->n_magnets; ++i) {
+      const mf_magnet *g2 = &m->magnets[i];
+      double c = 0.5 * fx->chi * g2->vol / MF_MU0;     /* E = -c (B . R(phi) e)^2 */
+      double phi = var_of(x, g2->a) + var_of(x, g2->psi), co = cos(phi), si = sin(phi);
+      double re[2] = {co * g2->e[0] - si * g2->e[1], si * g2->e[0] + co * g2->e[1]};
+      double u = B * (m->field_dir[0] * re[0] + m->field_dir[1] * re[1]);
+      double u1 = B * (-m->field_dir[0] * re[1] + m->field_dir[1] * re[0]);
+      if (E) *E -= c * u * u;
+      int idx[2] = {g2->a, g2->psi};
+      for (int a = 0; a < 2; ++a) {
+        if (idx[a] < 0) continue;
+        if (g) g[idx[a]] -= 2.0 * c * u * u1;
+        if (H)
+          for (int b = 0; b <= a; ++b)
+            if (idx[b] >= 0) mf_band_add(H, idx[a], idx[b], -2.0 * c * (u1 * u1 - u * u));
+      }
+    }
+  if (fx->rotation && isfinite(fx->kappa))
+    for (int i = 0; i < m->n_magnets; ++i) {
+      const mf_magnet *g2 = &m->magnets[i];
+      if (g2->psi < 0) continue;
+      double k = fx->kappa * g2->vol, psi = x[g2->psi];
+      if (E) *E += 0.5 * k * psi * psi;                /* 1/2 kappa V psi^2 */
+      if (g) g[g2->psi] += k * psi;
+      if (H) mf_band_add(H, g2->psi, g2->psi, k);
+    }
+  if ((fx->gradient && fx->grad != 0.0) || (fx->interaction && fx->inter != 0.0)) {
+    double *work = (double *)mf_malloc((size_t)(8 * m->n_var) * sizeof(double));
+    if (!work) return;  /* out of memory: the solver sees a wrong energy; guarded by the caller's workspace */
+    if (fx->gradient && fx->grad != 0.0) eval_gradient(m, B, x, work, E, g, H);
+    if (fx->interaction && fx->inter != 0.0) eval_interaction(m, x, work, E, g, H);
+    mf_free(work);
+  }
+}

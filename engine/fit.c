@@ -1,0 +1,280 @@
+/* Predictions of recordings and bounded Levenberg-Marquardt fitting (DESIGN §8).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mek_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+void mf_fit_options_default(mf_fit_options *o) {
+  o->max_iter = 60;
+  o->tol = 1e-10;
+  o->n_starts = 1;
+}
+
+int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
+  int err = 0, cb = mf_table_col(rec, "B_mT");
+  double *B = NULL;
+  mf_result *r = NULL;
+  *out = NULL;
+  MF_CHECK(cb >= 0, MF_ERR_INPUT, "the recording has no B_mT column");
+  MF_MALLOC_GOTO(B, rec->n_rows, double);
+  for (int i = 0; i < rec->n_rows; ++i) {
+    B[i] = mf_table_get(rec, i, cb) * 1e-3;
+    MF_CHECK_GOTO(isfinite(B[i]), MF_ERR_INPUT, "recording row %d (line %d): B_mT is empty", i + 1, rec->row_line[i]);
+  }
+  MF_CALL_GOTO(mf_model_solve(m, B, rec->n_rows, NULL, NULL, &r));
+  MF_CALL_GOTO(mf_result_to_table(r, out));
+done:
+  mf_result_destroy(&r);
+  mf_free(B);
+  return err;
+}
+
+static int is_observable(const char *name) {
+  int k;
+  char tail[8];
+  if (strcmp(name, "tip_x_mm") == 0 || strcmp(name, "tip_y_mm") == 0 || strcmp(name, "tip_angle_deg") == 0 ||
+      strcmp(name, "force_mN") == 0)
+    return 1;
+  return sscanf(name, "fold%d_de%1[g]", &k, tail) == 2 && k >= 1 && strlen(name) < 16;
+}
+
+int mf_residuals(const mf_table *pred, const mf_table *rec, double *r, int *col, int *row, int *n, int *weighted) {
+  int cnt = 0, w = 0;
+  MF_CHECK(pred->n_rows == rec->n_rows, MF_ERR_USAGE, "prediction has %d rows, the recording %d", pred->n_rows,
+           rec->n_rows);
+  for (int j = 0; j < rec->n_cols; ++j) {
+    if (!is_observable(rec->names[j])) continue;
+    int jp = mf_table_col(pred, rec->names[j]);
+    if (jp < 0) continue;
+    char sdname[MF_COLNAME_MAX + 4];
+    snprintf(sdname, sizeof sdname, "%s_sd", rec->names[j]);
+    int js = mf_table_col(rec, sdname);
+    for (int i = 0; i < rec->n_rows; ++i) {
+      double y = mf_table_get(rec, i, j), yp = mf_table_get(pred, i, jp);
+      if (!isfinite(y) || !isfinite(yp)) continue;
+      double sd = 1.0;
+      if (js >= 0 && isfinite(mf_table_get(rec, i, js)) && mf_table_get(rec, i, js) > 0) { sd = mf_table_get(rec, i, js); w = 1; }
+      if (r) r[cnt] = (yp - y) / sd;
+      if (col) col[cnt] = j;
+      if (row) row[cnt] = i;
+      cnt++;
+    }
+  }
+  *n = cnt;
+  if (weighted) *weighted = w;
+  return 0;
+}
+
+int mf_param_bounds(const char *name, double *lo, double *hi) {
+  if (strcmp(name, "E") == 0 || strcmp(name, "M") == 0) { *lo = 0.0; *hi = INFINITY; return 0; }
+  if (strcmp(name, "g") == 0) { *lo = 0.0; *hi = 100.0; return 0; }
+  char base[64];
+  size_t n = strcspn(name, ":.");
+  MF_CHECK(n < sizeof base, MF_ERR_INPUT, "parameter name \"%.60s\" is too long", name);
+  memcpy(base, name, n);
+  base[n] = '\0';
+  const mf_effect_info *info = mf_effect_find(base);
+  MF_CHECK(info != NULL, MF_ERR_INPUT, "unknown parameter \"%s\" (E, M, g or an effect of the catalog)", name);
+  int k = 0;
+  const char *dot = strchr(name, '.');
+  if (dot)
+    for (int j = 0; j < info->n_params; ++j)
+      if (strcmp(dot + 1, info->param[j]) == 0) k = j;
+  *lo = info->lo[k];
+  *hi = info->hi[k];
+  return 0;
+}
+
+void mf_fit_result_destroy(mf_fit_result **pr) {
+  if (!pr || !*pr) return;
+  mf_fit_result *r = *pr;
+  mf_free(r->names);
+  mf_free(r->value);
+  mf_free(r->sigma);
+  mf_free(r->lo);
+  mf_free(r->hi);
+  mf_free(r->at_bound);
+  mf_free(r->corr);
+  mf_table_destroy(&r->prediction);
+  mf_free(r);
+  *pr = NULL;
+}
+
+typedef struct {
+  mf_model *m;
+  const mf_table *rec;
+  const char *const *names;
+  int np, n;          /* parameters, residuals */
+  double *scale;      /* parameter scales: p = u * scale */
+  int evals;
+} fit_ctx;
+
+/* r(u): residuals at scaled parameters u; returns 0.5 |r|^2 or INFINITY on a solver failure */
+static double eval_cost(fit_ctx *c, const double *u, double *r) {
+  mf_table *pred = NULL;
+  int n = 0;
+  c->evals++;
+  for (int j = 0; j < c->np; ++j)
+    if (mf_model_set_param(c->m, c->names[j], u[j] * c->scale[j]) != 0) return INFINITY;
+  if (mf_model_predict(c->m, c->rec, &pred) != 0) { mf_table_destroy(&pred); return INFINITY; }
+  int err = mf_residuals(pred, c->rec, r, NULL, NULL, &n, NULL);
+  mf_table_destroy(&pred);
+  if (err || n != c->n) return INFINITY;
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += r[i] * r[i];
+  return isfinite(s) ? 0.5 * s : INFINITY;
+}
+
+/* central-difference Jacobian J [n x np] (one-sided at a bound) */
+static int jacobian(fit_ctx *c, const double *u, const double *lo, const double *hi, double *J, double *rp, double *rm,
+                    double *ut) {
+  int n = c->n, np = c->np;
+  memcpy(ut, u, (size_t)np * sizeof *ut);
+  for (int j = 0; j < np; ++j) {
+    double h = 1e-5 * fmax(fabs(u[j]), 1e-2), up = u[j] + h, um = u[j] - h;
+    if (up > hi[j]) up = u[j];
+    if (um < lo[j]) um = u[j];
+    if (up == um) return -1;
+    ut[j] = up;
+    double cp = eval_cost(c, ut, rp);
+    ut[j] = um;
+    double cm = eval_cost(c, ut, rm);
+    ut[j] = u[j];
+    if (!isfinite(cp) || !isfinite(cm)) return -1;
+    for (int i = 0; i < n; ++i) J[(size_t)i * np + j] = (rp[i] - rm[i]) / (up - um);
+  }
+  return 0;
+}
+
+int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, const mf_fit_options *opt,
+           mf_fit_result **out) {
+  int err = 0, n = 0, weighted = 0;
+  mf_fit_options o;
+  mf_fit_result *res = NULL;
+  mf_table *pred = NULL;
+  double *u = NULL, *ut = NULL, *lo = NULL, *hi = NULL, *r = NULL, *rt = NULL, *J = NULL, *rp = NULL, *rm = NULL;
+  double *A = NULL, *A2 = NULL, *gr = NULL, *d = NULL, *scale = NULL;
+  fit_ctx c;
+  if (opt) o = *opt; else mf_fit_options_default(&o);
+  MF_CHECK(out && np >= 1 && np <= 16, MF_ERR_USAGE, "mf_fit: %d parameters (1 to 16)", np);
+  *out = NULL;
+  /* residual count at the start */
+  MF_CALL_GOTO(mf_model_predict(m, rec, &pred));
+  MF_CALL_GOTO(mf_residuals(pred, rec, NULL, NULL, NULL, &n, &weighted));
+  mf_table_destroy(&pred);
+  MF_CHECK_GOTO(n > np, MF_ERR_INPUT, "the recording has %d usable observations for %d parameters: nothing to fit "
+                "(its columns must match the model's: fold<k>_deg, tip_x_mm, tip_y_mm, tip_angle_deg, force_mN)", n, np);
+  MF_MALLOC_GOTO(u, np, double); MF_MALLOC_GOTO(ut, np, double); MF_MALLOC_GOTO(lo, np, double);
+  MF_MALLOC_GOTO(hi, np, double); MF_MALLOC_GOTO(scale, np, double); MF_MALLOC_GOTO(gr, np, double);
+  MF_MALLOC_GOTO(d, np, double); MF_MALLOC_GOTO(A, np * np, double); MF_MALLOC_GOTO(A2, np * np, double);
+  MF_MALLOC_GOTO(r, n, double); MF_MALLOC_GOTO(rt, n, double); MF_MALLOC_GOTO(rp, n, double);
+  MF_MALLOC_GOTO(rm, n, double); MF_MALLOC_GOTO(J, (size_t)n * (size_t)np, double);
+  for (int j = 0; j < np; ++j) {
+    double v;
+    MF_CALL_GOTO(mf_model_get_param(m, params[j], &v));
+    MF_CALL_GOTO(mf_param_bounds(params[j], &lo[j], &hi[j]));
+    scale[j] = fabs(v) > 0 ? fabs(v) : 1.0;
+    if (!isfinite(scale[j])) scale[j] = 1.0;
+    u[j] = v / scale[j];
+    lo[j] /= scale[j];
+    hi[j] /= scale[j];
+  }
+  c.m = m; c.rec = rec; c.names = params; c.np = np; c.n = n; c.scale = scale; c.evals = 0;
+  double cost = eval_cost(&c, u, r), cost0 = cost, lambda = 1e-3;
+  MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the starting parameters: %s",
+                mf_error_last()->msg);
+  int it = 0, need_jac = 1;
+  for (it = 0; it < o.max_iter; ++it) {
+    if (need_jac) {
+      if (jacobian(&c, u, lo, hi, J, rp, rm, ut) != 0) break;
+      for (int a = 0; a < np; ++a) {
+        gr[a] = 0.0;
+        for (int i = 0; i < n; ++i) gr[a] += J[(size_t)i * np + a] * r[i];          /* J^T r */
+        for (int b = 0; b < np; ++b) {
+          double s = 0.0;
+          for (int i = 0; i < n; ++i) s += J[(size_t)i * np + a] * J[(size_t)i * np + b];  /* J^T J */
+          A[a * np + b] = s;
+        }
+      }
+      need_jac = 0;
+    }
+    for (int a = 0; a < np * np; ++a) A2[a] = A[a];
+    for (int a = 0; a < np; ++a) { A2[a * np + a] += lambda * (A[a * np + a] + 1e-12); d[a] = -gr[a]; }
+    if (mf_dense_solve(np, A2, d) != 0) { lambda *= 10; continue; }
+    double dmax = 0.0;
+    for (int a = 0; a < np; ++a) {
+      ut[a] = fmin(fmax(u[a] + d[a], lo[a]), hi[a]);                            /* projected step */
+      dmax = fmax(dmax, fabs(ut[a] - u[a]) / fmax(fabs(u[a]), 1e-3));
+    }
+    double ct = eval_cost(&c, ut, rt);
+    if (ct < cost) {
+      double drop = cost - ct;
+      memcpy(u, ut, (size_t)np * sizeof *u);
+      memcpy(r, rt, (size_t)n * sizeof *r);
+      cost = ct;
+      lambda = fmax(lambda / 3.0, 1e-12);
+      need_jac = 1;
+      if (drop <= o.tol * cost || dmax < 1e-10) { ++it; break; }
+    } else {
+      lambda *= 4.0;
+      if (lambda > 1e12 || dmax < 1e-12) break;
+    }
+  }
+  /* final state, statistics */
+  cost = eval_cost(&c, u, r);
+  MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the fitted parameters");
+  MF_MALLOC_GOTO(res, 1, mf_fit_result);
+  res->n_params = np;
+  res->names = (char (*)[64])mf_calloc((size_t)np, 64);
+  MF_CHECK_GOTO(res->names != NULL, MF_ERR_MEMORY, "out of memory");
+  MF_MALLOC_GOTO(res->value, np, double); MF_MALLOC_GOTO(res->sigma, np, double);
+  MF_MALLOC_GOTO(res->lo, np, double); MF_MALLOC_GOTO(res->hi, np, double);
+  MF_MALLOC_GOTO(res->at_bound, np, int); MF_MALLOC_GOTO(res->corr, np * np, double);
+  res->n_points = n;
+  res->weighted = weighted;
+  res->rss = 2.0 * cost;
+  res->rms = sqrt(res->rss / n);
+  res->rms_start = sqrt(2.0 * cost0 / n);
+  res->bic = (weighted ? res->rss : n * log(fmax(res->rss, 1e-300) / n)) + np * log((double)n);
+  res->iterations = it;
+  int jac_ok = jacobian(&c, u, lo, hi, J, rp, rm, ut) == 0;
+  cost = eval_cost(&c, u, r);   /* leave the model at the fitted values */
+  double s2 = (!weighted && n > np) ? res->rss / (n - np) : 1.0;
+  for (int a = 0; a < np; ++a)
+    for (int b = 0; b < np; ++b) {
+      double s = 0.0;
+      for (int i = 0; jac_ok && i < n; ++i) s += J[(size_t)i * np + a] * J[(size_t)i * np + b];
+      A[a * np + b] = s;
+    }
+  for (int a = 0; a < np; ++a) {                                                 /* C = (J^T J)^-1 s2 */
+    for (int b = 0; b < np * np; ++b) A2[b] = A[b];
+    for (int b = 0; b < np; ++b) d[b] = a == b ? 1.0 : 0.0;
+    int sing = !jac_ok || mf_dense_solve(np, A2, d) != 0;
+    for (int b = 0; b < np; ++b) res->corr[b * np + a] = sing ? NAN : d[b] * s2;
+  }
+  for (int a = 0; a < np; ++a) {
+    snprintf(res->names[a], 64, "%s", params[a]);
+    res->value[a] = u[a] * scale[a];
+    res->sigma[a] = sqrt(fabs(res->corr[a * np + a])) * scale[a];
+    res->lo[a] = lo[a] * scale[a];
+    res->hi[a] = hi[a] * scale[a];
+    double tolb = 1e-4 * fmax(fabs(u[a]), 1e-2);
+    res->at_bound[a] = (u[a] - lo[a] <= tolb) || (hi[a] - u[a] <= tolb);
+  }
+  for (int a = 0; a < np; ++a)
+    for (int b = 0; b < np; ++b)
+      if (a != b) res->corr[a * np + b] /= sqrt(fabs(res->corr[a * np + a] * res->corr[b * np + b]));
+  for (int a = 0; a < np; ++a) res->corr[a * np + a] = 1.0;
+  res->evaluations = c.evals;
+  MF_CALL_GOTO(mf_model_predict(m, rec, &res->prediction));
+  *out = res;
+  res = NULL;
+done:
+  mf_fit_result_destroy(&res);
+  mf_table_destroy(&pred);
+  mf_free(u); mf_free(ut); mf_free(lo); mf_free(hi); mf_free(scale); mf_free(gr); mf_free(d);
+  mf_free(A); mf_free(A2); mf_free(r); mf_free(rt); mf_free(rp); mf_free(rm); mf_free(J);
+  return err;
+}
