@@ -30,5 +30,8 @@ int cmd_check(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
 int cmd_mesh(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
+int cmd_diagnose(int argc, char **argv);
+int cmd_synth(int argc, char **argv);
 
 #endif

@@ -21,6 +21,11 @@ static const char usage[] =
     "  simulate PATTERN [--engine mek] [--field FROM:TO:STEP] [--links N]\n"
     "           [-o results.csv] [--plot folds.png|svg] [--compare REC]\n"
     "           [--shape strip.png|svg] [--at B1,B2,...]\n"
+    "  mesh     PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png] ...\n"
+    "  fit      PATTERN RECORDING --param E|M|g|EFFECT[,...] [-o fitted.xml] [--plot fit.png]\n"
+    "  diagnose PATTERN RECORDING [--report report.json] [--plot diag.png] [--baseline E|M]\n"
+    "  synth    PATTERN --effect NAME[:LOC][=V[,V]] ... [--noise DEG] [--noise-mm MM]\n"
+    "           [--seed N] [--field FROM:TO:STEP] [--columns folds|tip|all] -o recording.csv\n"
     "\n"
     "Fields in mT. Exit codes: 0 success, 1 usage, 2 bad input, 3 solver failure.\n"
     "See docs/cli.md for every verb.\n";
@@ -146,5 +151,8 @@ int main(int argc, char **argv) {
   if (strcmp(verb, "simulate") == 0) return cmd_simulate(argc - 1, argv + 1);
   if (strcmp(verb, "demo") == 0) return cmd_demo(argc - 1, argv + 1);
   if (strcmp(verb, "mesh") == 0) return cmd_mesh(argc - 1, argv + 1);
+  if (strcmp(verb, "fit") == 0) return cmd_fit(argc - 1, argv + 1);
+  if (strcmp(verb, "diagnose") == 0) return cmd_diagnose(argc - 1, argv + 1);
+  if (strcmp(verb, "synth") == 0) return cmd_synth(argc - 1, argv + 1);
   return cli_usage_error("unknown verb \"%s\"", verb);
 }

@@ -1,1 +1,1 @@
-target_sources(magfold_lib PRIVATE mek.c mek_solve.c mek_shape.c effects.c fit.c linalg.c result.c)
+target_sources(magfold_lib PRIVATE mek.c mek_solve.c mek_shape.c effects.c fit.c diagnose.c linalg.c result.c)

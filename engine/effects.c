@@ -213,35 +213,75 @@ static ad ad_cos(ad a) { return ad_chain(a, cos(a.v), -sin(a.v), -cos(a.v)); }
 static ad ad_sin(ad a) { return ad_chain(a, sin(a.v), cos(a.v), -sin(a.v)); }
 static ad ad_powr(ad a, double p) { return ad_chain(a, pow(a.v, p), p * pow(a.v, p - 1), p * (p - 1) * pow(a.v, p - 2)); }
 
-/* ---- kinematics of a point carried by the chain: p = sum of upstream pieces + R(theta_a) d ---- */
+/* ---- kinematics of points carried by the chain: p = node(piece) + R(theta_a) d ----
+ * The node positions (prefix sums of the piece vectors) and their Jacobians are computed once
+ * per evaluation; second derivatives are gathered as weights per node and applied per piece. */
 
 typedef struct { int piece, a; double d[2]; } carried;
 
-static void carried_pos_jac(const mf_model *m, const double *x, const carried *c, double p[2], double *J /* [2 n] */) {
-  int n = m->n_var;
-  double zero[2] = {0, 0};
-  (void)zero;
-  memset(J, 0, (size_t)(2 * n) * sizeof *J);
-  p[0] = p[1] = 0.0;
+typedef struct {
+  int n, np;
+  double *P;   /* [2 (np+1)] node positions */
+  double *J;   /* [(np+1) 2 n] node Jacobians: J[(t*2 + k)*n + i] */
+  double *W;   /* [2 (np+1)] Hessian weights per node */
+  double *scratch; /* [10 n] */
+} chain_cache;
+
+static void cache_build(const mf_model *m, const double *x, chain_cache *c) {
+  int n = m->n_var, np = m->n_pieces;
+  c->n = n;
+  c->np = np;
+  c->P = m->fx_work;
+  c->W = c->P + 2 * (np + 1);
+  c->J = c->W + 2 * (np + 1);
+  c->scratch = c->J + (size_t)(np + 1) * 2 * n;
+  memset(c->P, 0, 2 * sizeof(double));
+  memset(c->W, 0, (size_t)(2 * (np + 1)) * sizeof(double));
+  memset(c->J, 0, (size_t)(2 * n) * sizeof(double));
   double ex[2] = {1, 0}, ey[2] = {0, 1};
-  for (int t = 0; t < c->piece; ++t) {
+  for (int t = 0; t < np; ++t) {
+    double *Jt = c->J + (size_t)t * 2 * n, *Jn = Jt + 2 * n;
+    memcpy(Jn, Jt, (size_t)(2 * n) * sizeof(double));
     double vx = 0, vy = 0;
-    mf_mek_add_piece(&m->pieces[t], x, ex, &vx, J, NULL);
-    mf_mek_add_piece(&m->pieces[t], x, ey, &vy, J + n, NULL);
-    p[0] += vx;
-    p[1] += vy;
+    mf_mek_add_piece(&m->pieces[t], x, ex, &vx, Jn, NULL);
+    mf_mek_add_piece(&m->pieces[t], x, ey, &vy, Jn + n, NULL);
+    c->P[2 * (t + 1)] = c->P[2 * t] + vx;
+    c->P[2 * (t + 1) + 1] = c->P[2 * t + 1] + vy;
   }
-  double vx = 0, vy = 0;
-  mf_mek_add_rot(c->a, -1, c->d, x, ex, &vx, J, NULL);
-  mf_mek_add_rot(c->a, -1, c->d, x, ey, &vy, J + n, NULL);
-  p[0] += vx;
-  p[1] += vy;
 }
 
-/* H += w . d2p/dx2 */
-static void carried_hess(const mf_model *m, const double *x, const carried *c, const double w[2], mf_band *H) {
-  for (int t = 0; t < c->piece; ++t) mf_mek_add_piece(&m->pieces[t], x, w, NULL, NULL, H);
-  mf_mek_add_rot(c->a, -1, c->d, x, w, NULL, NULL, H);
+/* position and Jacobian rows (Jx, Jy: n each) of a carried point */
+static void carried_pos_jac(const mf_model *m, const double *x, const chain_cache *c, const carried *q, double p[2],
+                            double *Jx, double *Jy) {
+  int n = c->n;
+  memcpy(Jx, c->J + (size_t)q->piece * 2 * n, (size_t)n * sizeof(double));
+  memcpy(Jy, c->J + (size_t)q->piece * 2 * n + n, (size_t)n * sizeof(double));
+  double th = var_of(x, q->a), co = cos(th), si = sin(th);
+  p[0] = c->P[2 * q->piece] + co * q->d[0] - si * q->d[1];
+  p[1] = c->P[2 * q->piece + 1] + si * q->d[0] + co * q->d[1];
+  if (q->a >= 0) {
+    Jx[q->a] += -si * q->d[0] - co * q->d[1];
+    Jy[q->a] += co * q->d[0] - si * q->d[1];
+  }
+  (void)m;
+}
+
+/* H += w . d2p/dx2 of a carried point: local part now, chain part gathered at its node */
+static void carried_hess(const mf_model *m, const double *x, chain_cache *c, const carried *q, const double w[2], mf_band *H) {
+  c->W[2 * q->piece] += w[0];
+  c->W[2 * q->piece + 1] += w[1];
+  mf_mek_add_rot(q->a, -1, q->d, x, w, NULL, NULL, H);
+  (void)m;
+}
+
+/* apply the gathered weights: a piece t feels the weights of every node after it */
+static void cache_flush(const mf_model *m, const double *x, chain_cache *c, mf_band *H) {
+  double acc[2] = {0, 0};
+  for (int t = c->np - 1; t >= 0; --t) {
+    acc[0] += c->W[2 * (t + 1)];
+    acc[1] += c->W[2 * (t + 1) + 1];
+    if (acc[0] != 0.0 || acc[1] != 0.0) mf_mek_add_piece(&m->pieces[t], x, acc, NULL, NULL, H);
+  }
 }
 
 /* Scatter a local function U(q_0..q_3) with dq_k/dx = Q[k] (dense rows of n), and
@@ -283,15 +323,15 @@ static double magnet_factor(const mf_model *m, const mf_magnet *g2) {
 
 /* field gradient: -B (1 + g (x_c - L/2)) (m(phi) . d) - the uniform part is in eval_energy, so add
  * only -B g (x_c - L/2) (m . d) here */
-static void eval_gradient(const mf_model *m, double B, const double *x, double *work, double *E, double *g, mf_band *H) {
+static void eval_gradient(const mf_model *m, double B, const double *x, chain_cache *cc, double *E, double *g, mf_band *H) {
   int n = m->n_var;
-  double *J = work, *arow = work + 2 * n;
+  double *Jx = cc->scratch, *Jy = Jx + n, *arow = Jy + n;
   for (int i = 0; i < m->n_magnets; ++i) {
     const mf_magnet *g2 = &m->magnets[i];
     const mf_point *pt = &m->points[g2->point];
     carried c = {pt->piece, pt->a, {pt->d[0], pt->d[1]}};
     double p[2];
-    carried_pos_jac(m, x, &c, p, J);
+    carried_pos_jac(m, x, cc, &c, p, Jx, Jy);
     angle_row(m, g2, arow);
     double f = magnet_factor(m, g2);
     double phi = var_of(x, g2->a) + var_of(x, g2->psi);
@@ -302,17 +342,18 @@ static void eval_gradient(const mf_model *m, double B, const double *x, double *
     double a1 = -mr[1] * m->field_dir[0] + mr[0] * m->field_dir[1];
     ad md = ad_add(ad_scale(ad_cos(P), a0), ad_scale(ad_sin(P), a1));
     ad U = ad_scale(ad_mul(X, md), -B * m->fx.grad);
-    local_map L = {{J, arow, NULL, NULL}, 2};
+    local_map L = {{Jx, arow, NULL, NULL}, 2};
     scatter(m, &U, &L, E, g, H);
-    if (H) { double w[2] = {U.g[0], 0.0}; carried_hess(m, x, &c, w, H); }
+    if (H) { double w[2] = {U.g[0], 0.0}; carried_hess(m, x, cc, &c, w, H); }
   }
 }
 
 /* dipole-dipole interaction between sub-dipoles of different patches */
 #define N_SUB 4
-static void eval_interaction(const mf_model *m, const double *x, double *work, double *E, double *g, mf_band *H) {
+static void eval_interaction(const mf_model *m, const double *x, chain_cache *cc, double *E, double *g, mf_band *H) {
   int n = m->n_var;
-  double *J1 = work, *J2 = work + 2 * n, *r1 = work + 4 * n, *r2 = work + 5 * n, *rx = work + 6 * n, *ry = work + 7 * n;
+  double *J1x = cc->scratch, *J1y = J1x + n, *J2x = J1y + n, *J2y = J2x + n, *r1 = J2y + n, *r2 = r1 + n;
+  double *rx = r2 + n, *ry = rx + n;
   const double k0 = m->fx.inter * MF_MU0 / (4.0 * MF_PI);
   for (int i = 0; i < m->n_magnets; ++i)
     for (int j = i + 1; j < m->n_magnets; ++j) {
@@ -322,24 +363,24 @@ static void eval_interaction(const mf_model *m, const double *x, double *work, d
       double fa = magnet_factor(m, A) / N_SUB, fb = magnet_factor(m, Bm) / N_SUB;
       angle_row(m, A, r1);
       angle_row(m, Bm, r2);
+      ad Pa = ad_var(var_of(x, A->a) + var_of(x, A->psi), 2), Pb = ad_var(var_of(x, Bm->a) + var_of(x, Bm->psi), 3);
+      ad ca_ = ad_cos(Pa), sa_ = ad_sin(Pa), cb_ = ad_cos(Pb), sb_ = ad_sin(Pb);
+      /* m = f R(phi) m_ref */
+      ad m1x = ad_add(ad_scale(ca_, fa * A->m_ref[0]), ad_scale(sa_, -fa * A->m_ref[1]));
+      ad m1y = ad_add(ad_scale(sa_, fa * A->m_ref[0]), ad_scale(ca_, fa * A->m_ref[1]));
+      ad m2x = ad_add(ad_scale(cb_, fb * Bm->m_ref[0]), ad_scale(sb_, -fb * Bm->m_ref[1]));
+      ad m2y = ad_add(ad_scale(sb_, fb * Bm->m_ref[0]), ad_scale(cb_, fb * Bm->m_ref[1]));
+      ad mm = ad_add(ad_mul(m1x, m2x), ad_mul(m1y, m2y));
       for (int sa = 0; sa < N_SUB; ++sa)
         for (int sb = 0; sb < N_SUB; ++sb) {
           carried ca = {pa->piece, pa->a, {pa->d[0] + A->len * ((sa + 0.5) / N_SUB - 0.5), pa->d[1]}};
           carried cb = {pb->piece, pb->a, {pb->d[0] + Bm->len * ((sb + 0.5) / N_SUB - 0.5), pb->d[1]}};
           double p1[2], p2[2];
-          carried_pos_jac(m, x, &ca, p1, J1);
-          carried_pos_jac(m, x, &cb, p2, J2);
-          for (int k = 0; k < n; ++k) { rx[k] = J2[k] - J1[k]; ry[k] = J2[n + k] - J1[n + k]; }
+          carried_pos_jac(m, x, cc, &ca, p1, J1x, J1y);
+          carried_pos_jac(m, x, cc, &cb, p2, J2x, J2y);
+          for (int k = 0; k < n; ++k) { rx[k] = J2x[k] - J1x[k]; ry[k] = J2y[k] - J1y[k]; }
           ad Rx = ad_var(p2[0] - p1[0], 0), Ry = ad_var(p2[1] - p1[1], 1);
-          ad Pa = ad_var(var_of(x, A->a) + var_of(x, A->psi), 2), Pb = ad_var(var_of(x, Bm->a) + var_of(x, Bm->psi), 3);
-          ad ca_ = ad_cos(Pa), sa_ = ad_sin(Pa), cb_ = ad_cos(Pb), sb_ = ad_sin(Pb);
-          /* m = f R(phi) m_ref */
-          ad m1x = ad_add(ad_scale(ca_, fa * A->m_ref[0]), ad_scale(sa_, -fa * A->m_ref[1]));
-          ad m1y = ad_add(ad_scale(sa_, fa * A->m_ref[0]), ad_scale(ca_, fa * A->m_ref[1]));
-          ad m2x = ad_add(ad_scale(cb_, fb * Bm->m_ref[0]), ad_scale(sb_, -fb * Bm->m_ref[1]));
-          ad m2y = ad_add(ad_scale(sb_, fb * Bm->m_ref[0]), ad_scale(cb_, fb * Bm->m_ref[1]));
           ad r2_ = ad_add(ad_mul(Rx, Rx), ad_mul(Ry, Ry));
-          ad mm = ad_add(ad_mul(m1x, m2x), ad_mul(m1y, m2y));
           ad m1r = ad_add(ad_mul(m1x, Rx), ad_mul(m1y, Ry)), m2r = ad_add(ad_mul(m2x, Rx), ad_mul(m2y, Ry));
           /* U = k0 [ (m1.m2) / r^3 - 3 (m1.r)(m2.r) / r^5 ] */
           ad U = ad_add(ad_mul(mm, ad_powr(r2_, -1.5)), ad_scale(ad_mul(ad_mul(m1r, m2r), ad_powr(r2_, -2.5)), -3.0));
@@ -348,8 +389,8 @@ static void eval_interaction(const mf_model *m, const double *x, double *work, d
           scatter(m, &U, &L, E, g, H);
           if (H) {
             double w[2] = {U.g[0], U.g[1]}, wm[2] = {-U.g[0], -U.g[1]};
-            carried_hess(m, x, &cb, w, H);
-            carried_hess(m, x, &ca, wm, H);
+            carried_hess(m, x, cc, &cb, w, H);
+            carried_hess(m, x, cc, &ca, wm, H);
           }
         }
     }
@@ -400,10 +441,10 @@ void mf_mek_eval_effects(const mf_model *m, double B, const double *x, double *E
       if (H) mf_band_add(H, g2->psi, g2->psi, k);
     }
   if ((fx->gradient && fx->grad != 0.0) || (fx->interaction && fx->inter != 0.0)) {
-    double *work = (double *)mf_malloc((size_t)(8 * m->n_var) * sizeof(double));
-    if (!work) return;  /* out of memory: the solver sees a wrong energy; guarded by the caller's workspace */
-    if (fx->gradient && fx->grad != 0.0) eval_gradient(m, B, x, work, E, g, H);
-    if (fx->interaction && fx->inter != 0.0) eval_interaction(m, x, work, E, g, H);
-    mf_free(work);
+    chain_cache cc;
+    cache_build(m, x, &cc);                            /* m->fx_work is allocated with the model */
+    if (fx->gradient && fx->grad != 0.0) eval_gradient(m, B, x, &cc, E, g, H);
+    if (fx->interaction && fx->inter != 0.0) eval_interaction(m, x, &cc, E, g, H);
+    if (H) cache_flush(m, x, &cc, H);
   }
 }

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void mf_fit_options_default(mf_fit_options *o) {
@@ -182,6 +183,8 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
     hi[j] /= scale[j];
   }
   c.m = m; c.rec = rec; c.names = params; c.np = np; c.n = n; c.scale = scale; c.evals = 0;
+  int keep_min_eig = m->opt.min_eig;
+  m->opt.min_eig = 0;                                  /* the fit needs states, not spectra */
   double cost = eval_cost(&c, u, r), cost0 = cost, lambda = 1e-3;
   MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the starting parameters: %s",
                 mf_error_last()->msg);
@@ -268,6 +271,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
       if (a != b) res->corr[a * np + b] /= sqrt(fabs(res->corr[a * np + a] * res->corr[b * np + b]));
   for (int a = 0; a < np; ++a) res->corr[a * np + a] = 1.0;
   res->evaluations = c.evals;
+  m->opt.min_eig = keep_min_eig;
   MF_CALL_GOTO(mf_model_predict(m, rec, &res->prediction));
   *out = res;
   res = NULL;
@@ -277,4 +281,79 @@ done:
   mf_free(u); mf_free(ut); mf_free(lo); mf_free(hi); mf_free(scale); mf_free(gr); mf_free(d);
   mf_free(A); mf_free(A2); mf_free(r); mf_free(rt); mf_free(rp); mf_free(rm); mf_free(J);
   return err;
+}
+
+static int apply_effect(mf_pattern *p, const char *name, double value) {
+  char base[64];
+  int loc = 0, k = 0;
+  size_t nb = strcspn(name, ":.");
+  MF_CHECK(nb < sizeof base, MF_ERR_INPUT, "parameter name \"%.60s\" is too long", name);
+  memcpy(base, name, nb);
+  base[nb] = '\0';
+  const mf_effect_info *info = mf_effect_find(base);
+  MF_CHECK(info != NULL, MF_ERR_INPUT, "unknown parameter \"%s\"", name);
+  const char *colon = strchr(name, ':'), *dot = strchr(name, '.');
+  if (colon) loc = atoi(colon + 1);
+  if (dot)
+    for (int j = 0; j < info->n_params; ++j)
+      if (strcmp(dot + 1, info->param[j]) == 0) k = j;
+  int ne = mf_pattern_n_effects(p), found = -1;
+  mf_effect *all = (mf_effect *)mf_malloc((size_t)(ne + 1) * sizeof *all);
+  MF_CHECK(all != NULL, MF_ERR_MEMORY, "out of memory");
+  for (int i = 0; i < ne; ++i) {
+    all[i] = *mf_pattern_effect(p, i);
+    if (strcmp(all[i].name, base) == 0 && all[i].location == loc) found = i;
+  }
+  if (found < 0) {
+    found = ne++;
+    memset(&all[found], 0, sizeof all[found]);
+    snprintf(all[found].name, sizeof all[found].name, "%s", base);
+    all[found].location = loc;
+    for (int j = 0; j < info->n_params; ++j) all[found].params[j] = j == 0 ? info->start[0] : info->neutral[j];
+    all[found].n_params = info->n_params;
+  }
+  if (all[found].n_params <= k) {
+    for (int j = all[found].n_params; j < info->n_params; ++j) all[found].params[j] = info->neutral[j];
+    all[found].n_params = info->n_params;
+  }
+  all[found].params[k] = value;
+  int err = mf_pattern_clear_effects(p);
+  for (int i = 0; !err && i < ne; ++i) err = mf_pattern_add_effect(p, &all[i]);
+  mf_free(all);
+  return err;
+}
+
+int mf_pattern_apply_params(mf_pattern *p, const char *const *names, const double *values, int n) {
+  for (int j = 0; j < n; ++j) {
+    const char *nm = names[j];
+    double v = values[j];
+    if (strcmp(nm, "E") == 0) {
+      const mf_strip *s = mf_pattern_strip(p);
+      MF_CHECK(s != NULL, MF_ERR_INPUT, "the pattern has no strip");
+      mf_material mat = *mf_pattern_material(p, s->material);
+      double E0 = mf_material_youngs(&mat);
+      if (mat.model == MF_MAT_MOONEY_RIVLIN) { mat.C10 *= v / E0; mat.C01 *= v / E0; }
+      else mat.E = v;
+      MF_CALL(mf_pattern_set_material(p, s->material, &mat));
+    } else if (strcmp(nm, "M") == 0) {
+      double M0 = 0.0;
+      for (int i = 0; i < mf_pattern_n_materials(p) && M0 == 0.0; ++i) M0 = mf_pattern_material(p, i)->remanence;
+      MF_CHECK(M0 > 0, MF_ERR_INPUT, "parameter M: the pattern has no magnetic material");
+      for (int i = 0; i < mf_pattern_n_materials(p); ++i) {
+        mf_material mat = *mf_pattern_material(p, i);
+        mat.remanence *= v / M0;
+        MF_CALL(mf_pattern_set_material(p, i, &mat));
+      }
+    } else if (strcmp(nm, "g") == 0) {
+      double g[2];
+      int line;
+      if (mf_pattern_gravity(p, g, &line)) {
+        double gn = hypot(g[0], g[1]);
+        g[0] *= v / gn;
+        g[1] *= v / gn;
+        MF_CALL(mf_pattern_set_gravity(p, g, line));
+      } else MF_CALL(apply_effect(p, "gravity", v));
+    } else MF_CALL(apply_effect(p, nm, v));
+  }
+  return 0;
 }

@@ -22,6 +22,7 @@ void mf_model_options_default(mf_model_options *o) {
   o->max_iter = 100;
   o->max_cutbacks = 16;
   o->max_step_rad = 0.2;
+  o->min_eig = 1;
 }
 
 /* ---------------------------------------------------------------- building */
@@ -234,6 +235,8 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   MF_CALL_GOTO(mf_band_create(m->n_var, m->band, &m->H));
   MF_CALL_GOTO(mf_band_create(m->n_var, m->band, &m->F));
   MF_MALLOC_GOTO(m->work, (size_t)(8 + 2 * MF_MAX_CON) * (size_t)m->n_var, double);
+  if (m->fx.gradient || m->fx.interaction)
+    MF_MALLOC_GOTO(m->fx_work, (size_t)(m->n_pieces + 1) * (size_t)(4 + 2 * m->n_var) + 10 * (size_t)m->n_var, double);
   *out = m;
   m = NULL;
 done:
@@ -256,6 +259,7 @@ void mf_model_destroy(mf_model **pm) {
   mf_band_free(&m->H);
   mf_band_free(&m->F);
   mf_free(m->work);
+  mf_free(m->fx_work);
   mf_free(m);
   *pm = NULL;
 }

@@ -84,6 +84,7 @@ struct mf_model {
   /* workspace */
   mf_band H, F;
   double *work;            /**< [ (6 + 2 MF_MAX_CON) n_var ] */
+  double *fx_work;         /**< non-local effects: node positions, Jacobians, weights */
 };
 
 enum { MF_PART_ELASTIC = 1, MF_PART_MAGNETIC = 2, MF_PART_GRAVITY = 4, MF_PART_ALL = 7 };

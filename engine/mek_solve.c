@@ -171,6 +171,7 @@ static void stability(mf_model *m, double B, const double *x, const double *lam,
   work_views(m, &w);
   assemble(m, &w, B, x, lam, c);
   *n_neg = count_below(m, &w, 0.0);
+  if (!m->opt.min_eig) { *min_eig = NAN; return; }
   double lo, hi;
   mf_band_gershgorin(&m->H, &lo, &hi);
   double tolb = 1e-10 * fmax(fabs(lo), fabs(hi)) + 1e-300;

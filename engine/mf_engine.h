@@ -25,6 +25,8 @@ typedef struct {
   int max_iter;       /**< Newton iterations per field step (default 100) */
   int max_cutbacks;   /**< field-step halvings before giving up (default 12) */
   double max_step_rad;/**< MEK: largest rotation change per continuation sub-step (default 0.2) */
+  int min_eig;        /**< 1: compute the smallest Hessian eigenvalue of every row (default);
+                           0: only count the negative ones (fitting does not need more) */
 } mf_model_options;
 
 void mf_model_options_default(mf_model_options *o);
@@ -170,8 +172,68 @@ void mf_fit_result_destroy(mf_fit_result **r);
 int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, const mf_fit_options *opt,
            mf_fit_result **out);
 
+/** Write fitted parameter values into a pattern: "E" sets the substrate modulus (Mooney-Rivlin:
+ *  C10 and C01 scaled together), "M" scales every remanence, "g" the gravity magnitude, effect
+ *  parameters set (or add) the effect in the pattern's <effects>. */
+int mf_pattern_apply_params(mf_pattern *p, const char *const *names, const double *values, int n);
+
 /** Bounds of a parameter by name (E, M > 0; g >= 0; effect parameters from the catalog). */
 int mf_param_bounds(const char *name, double *lo, double *hi);
+
+/* ---- diagnosis: which physics did the model leave out? (DESIGN §8) ---- */
+
+/** A candidate explanation: the baseline plus one catalog effect (at one location). */
+typedef struct {
+  char effect[64];      /**< catalog name */
+  int location;         /**< crease or patch number, 0 when not located */
+  int n_params;         /**< effect parameters (the baseline scale is refitted too) */
+  char pname[2][64];    /**< full parameter names, e.g. "crease-stiffness:3" */
+  double value[2], sigma[2];
+  double baseline_value;/**< the refitted baseline parameter */
+  double rms, bic, delta_bic;  /**< delta_bic = bic - baseline bic (< 0: better) */
+  int on_bound;         /**< a parameter sits on a physical bound */
+  int failed;           /**< the fit did not converge / the model had no solution */
+  int rejected;         /**< not eligible for the verdict (reason says why) */
+  char reason[160];
+  mf_table *prediction; /**< prediction at the recording's rows */
+} mf_candidate;
+
+typedef struct {
+  const char *baseline_param; /**< the one scale parameter of the baseline (default "E") */
+  double min_delta_bic;       /**< clear margin: a verdict needs delta_bic below -this (default 10) */
+  double noise;               /**< known noise in the observables' units; 0: estimate it */
+  mf_progress_fn progress;    /**< called after each candidate (may be NULL) */
+  void *ctx;
+} mf_diagnose_options;
+
+void mf_diagnose_options_default(mf_diagnose_options *o);
+
+typedef struct {
+  int n_points;
+  double noise;               /**< estimated (or given) noise */
+  int noise_estimated;        /**< 1: from the data's third differences, 0: from _sd or given */
+  char baseline_param[16];
+  double baseline_value, baseline_sigma, baseline_rms, baseline_bic;
+  mf_table *baseline_prediction;
+  int n_obs;                  /**< observables in the recording */
+  char (*obs_names)[48];
+  double *obs_rms;            /**< baseline rms per observable */
+  double field_range[2];      /**< mT: where the baseline misses by more than twice the noise */
+  char where[256];            /**< e.g. "creases 2-3, grows with field" */
+  int n_candidates;
+  mf_candidate *candidates;   /**< sorted best (lowest BIC) first */
+  int verdict;                /**< index of the winning candidate, -1 for none */
+  double rms_before, rms_after;
+  char explanation[768];
+} mf_diagnosis;
+
+void mf_diagnosis_destroy(mf_diagnosis **d);
+
+/** Diagnose a recording against a pattern: fit the baseline, locate the mismatch, fit every
+ *  catalog effect (every location for located ones) on top, rank by BIC, reject fits on a
+ *  bound or within noise, name the winner or "none". */
+int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
+                mf_diagnosis **out);
 
 /* ---- MEK internals exposed for tests and benchmarks ---- */
 

@@ -126,6 +126,8 @@ int mf_pattern_set_name(mf_pattern *p, const char *name);
 int mf_pattern_set_units(mf_pattern *p, const char *units_name, double metres_per_unit);
 /** Add a material; *index receives its index (may be NULL). Copied. */
 int mf_pattern_add_material(mf_pattern *p, const mf_material *m, int *index);
+/** Replace material i (copied). */
+int mf_pattern_set_material(mf_pattern *p, int i, const mf_material *m);
 /** Find a material by id; returns its index or -1. */
 int mf_pattern_find_material(const mf_pattern *p, const char *id);
 int mf_pattern_set_strip(mf_pattern *p, const mf_strip *s);

@@ -127,6 +127,13 @@ int mf_pattern_add_material(mf_pattern *p, const mf_material *m, int *index) {
   return 0;
 }
 
+int mf_pattern_set_material(mf_pattern *p, int i, const mf_material *m) {
+  MF_CHECK(i >= 0 && i < p->n_materials, MF_ERR_USAGE, "material %d out of range (%d materials)", i, p->n_materials);
+  p->materials[i] = *m;
+  p->materials[i].id[MF_ID_MAX - 1] = '\0';
+  return 0;
+}
+
 int mf_pattern_find_material(const mf_pattern *p, const char *id) {
   for (int i = 0; i < p->n_materials; ++i)
     if (strcmp(p->materials[i].id, id) == 0) return i;

@@ -1,0 +1,492 @@
+/* magfold fit, magfold diagnose, magfold synth: recordings against simulation.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#define _DEFAULT_SOURCE /* isatty */
+#include "cli.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef struct {
+  const char *pattern, *recording, *out, *plot, *report, *params, *baseline, *field, *columns;
+  const char *effects[32];
+  int n_effects, links, seed, quiet;
+  double noise, noise_mm, noise_mN, given_noise;
+} rec_args;
+
+static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec, rec_args *a) {
+  memset(a, 0, sizeof *a);
+  a->links = 100;
+  a->seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    const char *s = argv[i];
+    const char **dst = NULL;
+    double *num = NULL;
+    if (strcmp(s, "-o") == 0) dst = &a->out;
+    else if (strcmp(s, "--plot") == 0) dst = &a->plot;
+    else if (strcmp(s, "--report") == 0) dst = &a->report;
+    else if (strcmp(s, "--param") == 0) dst = &a->params;
+    else if (strcmp(s, "--baseline") == 0) dst = &a->baseline;
+    else if (strcmp(s, "--field") == 0) dst = &a->field;
+    else if (strcmp(s, "--columns") == 0) dst = &a->columns;
+    else if (strcmp(s, "--noise") == 0) num = strcmp(verb, "diagnose") == 0 ? &a->given_noise : &a->noise;
+    else if (strcmp(s, "--noise-mm") == 0) num = &a->noise_mm;
+    else if (strcmp(s, "--noise-mN") == 0) num = &a->noise_mN;
+    else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
+    else if (strcmp(s, "--engine") == 0) {
+      if (i + 1 >= argc) return cli_usage_error("--engine needs mek or fe");
+      if (strcmp(argv[++i], "mek") != 0)
+        return cli_usage_error("--engine %s: only the MEK engine is in this build", argv[i]);
+      continue;
+    } else if (strcmp(s, "--effect") == 0) {
+      if (i + 1 >= argc) return cli_usage_error("--effect needs NAME[=VALUE[,VALUE]]");
+      if (a->n_effects == 32) return cli_usage_error("at most 32 --effect options");
+      a->effects[a->n_effects++] = argv[++i];
+      continue;
+    } else if (strcmp(s, "--links") == 0 || strcmp(s, "--seed") == 0) {
+      if (i + 1 >= argc) return cli_usage_error("%s needs a whole number", s);
+      char *end;
+      long v = strtol(argv[++i], &end, 10);
+      if (*end || v < (s[2] == 'l' ? 1 : 0) || v > 1000000000)
+        return cli_usage_error("%s %s: expected a whole number", s, argv[i]);
+      if (s[2] == 'l') a->links = (int)v; else a->seed = (int)v;
+      continue;
+    } else if (s[0] == '-' && s[1]) return cli_usage_error("%s: unknown option %s", verb, s);
+    else if (!a->pattern) { a->pattern = s; continue; }
+    else if (need_rec && !a->recording) { a->recording = s; continue; }
+    else return cli_usage_error("%s: unexpected argument \"%s\"", verb, s);
+    if (i + 1 >= argc) return cli_usage_error("%s needs a value", s);
+    if (dst) *dst = argv[++i];
+    if (num) {
+      char *end;
+      *num = strtod(argv[++i], &end);
+      if (*end || !(*num >= 0) || !isfinite(*num)) return cli_usage_error("%s %s: expected a number >= 0", s, argv[i]);
+    }
+  }
+  if (!a->pattern || (need_rec && !a->recording))
+    return cli_usage_error("usage: magfold %s PATTERN%s ...", verb, need_rec ? " RECORDING" : "");
+  return 0;
+}
+
+/* a fine, sorted field grid over the recording's range, for smooth model lines in plots */
+static int fine_table(const mf_table *rec, mf_table **out) {
+  int cb = mf_table_col(rec, "B_mT");
+  double lo = 0.0, hi = 0.0;
+  for (int i = 0; i < rec->n_rows; ++i) { lo = fmin(lo, mf_table_get(rec, i, cb)); hi = fmax(hi, mf_table_get(rec, i, cb)); }
+  const char *names[1] = {"B_mT"};
+  MF_CALL(mf_table_create(1, names, out));
+  for (int i = 0; i <= 100; ++i) {
+    double B = lo + (hi - lo) * i / 100.0;
+    MF_CALL(mf_table_add_row(*out, &B, 0));
+  }
+  return 0;
+}
+
+/* the model's prediction on the fine grid */
+static int smooth_prediction(const mf_pattern *p, const mf_model_options *mo, const char *const *names, const double *vals,
+                             int n, const mf_table *rec, mf_table **out) {
+  int err = 0;
+  mf_model *m = NULL;
+  mf_table *grid = NULL;
+  *out = NULL;
+  MF_CALL_GOTO(mf_model_create(p, mo, &m));
+  for (int j = 0; j < n; ++j) MF_CALL_GOTO(mf_model_set_param(m, names[j], vals[j]));
+  MF_CALL_GOTO(fine_table(rec, &grid));
+  MF_CALL_GOTO(mf_model_predict(m, grid, out));
+done:
+  mf_table_destroy(&grid);
+  mf_model_destroy(&m);
+  return err;
+}
+
+static int split_params(const char *s, char names[][64], int max) {
+  int n = 0;
+  const char *c = s;
+  while (*c && n < max) {
+    size_t len = strcspn(c, ",");
+    if (len == 0 || len >= 64) return -1;
+    memcpy(names[n], c, len);
+    names[n][len] = '\0';
+    n++;
+    c += len;
+    if (*c == ',') c++;
+  }
+  return n;
+}
+
+/* ---- fit ---- */
+
+int cmd_fit(int argc, char **argv) {
+  rec_args a;
+  int rc = parse_rec_args("fit", argc, argv, 1, &a), err = 0;
+  if (rc) return rc;
+  if (!a.params) return cli_usage_error("fit needs --param E|M|g|<effect parameter>[,...]");
+  mf_pattern *p = NULL, *fitted = NULL;
+  mf_table *rec = NULL, *fine = NULL;
+  mf_model *m = NULL;
+  mf_fit_result *fr = NULL;
+  char names[16][64];
+  const char *nptr[16];
+  int np = split_params(a.params, names, 16);
+  if (np <= 0) return cli_usage_error("--param %s: expected NAME[,NAME...]", a.params);
+  for (int j = 0; j < np; ++j) nptr[j] = names[j];
+  const char *inputs[3] = {a.pattern, a.recording, NULL};
+  if (a.out) MF_CALL_GOTO(cli_check_output(a.out, inputs));
+  if (a.plot) MF_CALL_GOTO(cli_check_output(a.plot, inputs));
+  MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
+  MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
+  mf_model_options mo;
+  mf_model_options_default(&mo);
+  mo.links = a.links;
+  MF_CALL_GOTO(mf_pattern_clone(p, &fitted));
+  /* effect parameters not yet in the pattern are switched on at their catalog start */
+  for (int j = 0; j < np; ++j)
+    if (strcmp(names[j], "E") && strcmp(names[j], "M") && strcmp(names[j], "g")) {
+      mf_model *probe = NULL;
+      double v;
+      int have = mf_model_create(fitted, &mo, &probe) == 0 && mf_model_get_param(probe, names[j], &v) == 0;
+      mf_model_destroy(&probe);
+      if (!have) {
+        double lo, hi;
+        MF_CALL_GOTO(mf_param_bounds(names[j], &lo, &hi));
+        char base[64];
+        snprintf(base, sizeof base, "%.*s", (int)strcspn(names[j], ":."), names[j]);
+        const mf_effect_info *info = mf_effect_find(base);
+        double start = info ? info->start[0] : 1.0;
+        const char *one[1] = {names[j]};
+        MF_CALL_GOTO(mf_pattern_apply_params(fitted, one, &start, 1));
+      }
+    }
+  MF_CALL_GOTO(mf_model_create(fitted, &mo, &m));
+  MF_CALL_GOTO(mf_fit(m, rec, nptr, np, NULL, &fr));
+  printf("fit of %s to %s: %d observations, %s\n", a.pattern, a.recording, fr->n_points,
+         fr->weighted ? "weighted by the _sd columns" : "unweighted (no _sd columns)");
+  printf("\n  %-28s %14s %14s %24s\n", "parameter", "value", "std. error", "95% interval");
+  for (int j = 0; j < np; ++j) {
+    printf("  %-28s %14.6g %14.3g   [%10.5g, %10.5g]%s\n", fr->names[j], fr->value[j], fr->sigma[j],
+           fr->value[j] - 1.96 * fr->sigma[j], fr->value[j] + 1.96 * fr->sigma[j], fr->at_bound[j] ? "  AT BOUND" : "");
+  }
+  if (np > 1) {
+    printf("\n  correlation\n");
+    for (int i = 0; i < np; ++i) {
+      printf("  %-28s", fr->names[i]);
+      for (int j = 0; j < np; ++j) printf(" %7.3f", fr->corr[i * np + j]);
+      printf("\n");
+    }
+  }
+  printf("\n  rms %.4g -> %.4g (%d iterations, %d model evaluations), BIC %.2f\n", fr->rms_start, fr->rms,
+         fr->iterations, fr->evaluations, fr->bic);
+  MF_CALL_GOTO(mf_pattern_apply_params(fitted, nptr, fr->value, np));
+  if (a.out) {
+    MF_CALL_GOTO(mf_pattern_write(fitted, a.out));
+    printf("wrote %s\n", a.out);
+  }
+  if (a.plot) {
+    MF_CALL_GOTO(smooth_prediction(fitted, &mo, NULL, NULL, 0, rec, &fine));
+    const mf_table *models[1] = {fine};
+    const char *labels[1] = {"fit"};
+    char title[256];
+    snprintf(title, sizeof title, "%s: fit of %s", mf_pattern_name(p), a.params);
+    MF_CALL_GOTO(mf_plot_panels(rec, models, labels, 1, title, a.plot));
+    printf("wrote %s\n", a.plot);
+  }
+done:
+  mf_fit_result_destroy(&fr);
+  mf_model_destroy(&m);
+  mf_table_destroy(&rec);
+  mf_table_destroy(&fine);
+  mf_pattern_destroy(&fitted);
+  mf_pattern_destroy(&p);
+  return err ? cli_fail(err) : 0;
+}
+
+/* ---- diagnose ---- */
+
+static int progress_tty(void *ctx, int done, int total) {
+  (void)ctx;
+  fprintf(stderr, "\r  candidate %d/%d", done, total);
+  if (done == total) fputs("\n", stderr);
+  return 0;
+}
+
+static int write_report(const mf_diagnosis *d, const char *path) {
+  mf_json *j = NULL;
+  int err = 0;
+  MF_CALL(mf_json_open(path, &j));
+  MF_CALL_GOTO(mf_json_begin_object(j, NULL));
+  MF_CALL_GOTO(mf_json_string(j, "engine", "mek"));
+  MF_CALL_GOTO(mf_json_int(j, "n_points", d->n_points));
+  MF_CALL_GOTO(mf_json_number(j, "noise_deg", d->noise));
+  MF_CALL_GOTO(mf_json_bool(j, "noise_estimated", d->noise_estimated));
+  MF_CALL_GOTO(mf_json_begin_object(j, "baseline"));
+  MF_CALL_GOTO(mf_json_begin_object(j, "parameters"));
+  MF_CALL_GOTO(mf_json_number(j, d->baseline_param, d->baseline_value));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_number(j, "sigma", d->baseline_sigma));
+  MF_CALL_GOTO(mf_json_number(j, "rms", d->baseline_rms));
+  MF_CALL_GOTO(mf_json_number(j, "bic", d->baseline_bic));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_begin_object(j, "mismatch"));
+  MF_CALL_GOTO(mf_json_begin_object(j, "by_observable"));
+  for (int k = 0; k < d->n_obs; ++k) MF_CALL_GOTO(mf_json_number(j, d->obs_names[k], d->obs_rms[k]));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_begin_array(j, "field_range_mT"));
+  MF_CALL_GOTO(mf_json_number(j, NULL, d->field_range[0]));
+  MF_CALL_GOTO(mf_json_number(j, NULL, d->field_range[1]));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_string(j, "where", d->where));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_begin_array(j, "candidates"));
+  for (int i = 0; i < d->n_candidates; ++i) {
+    const mf_candidate *c = &d->candidates[i];
+    MF_CALL_GOTO(mf_json_begin_object(j, NULL));
+    MF_CALL_GOTO(mf_json_string(j, "effect", c->effect));
+    if (c->location) MF_CALL_GOTO(mf_json_int(j, "location", c->location));
+    else MF_CALL_GOTO(mf_json_null(j, "location"));
+    MF_CALL_GOTO(mf_json_begin_object(j, "parameters"));
+    for (int k = 0; k < c->n_params; ++k) MF_CALL_GOTO(mf_json_number(j, c->pname[k], c->value[k]));
+    MF_CALL_GOTO(mf_json_number(j, d->baseline_param, c->baseline_value));
+    MF_CALL_GOTO(mf_json_end(j));
+    MF_CALL_GOTO(mf_json_begin_object(j, "sigma"));
+    for (int k = 0; k < c->n_params; ++k) MF_CALL_GOTO(mf_json_number(j, c->pname[k], c->sigma[k]));
+    MF_CALL_GOTO(mf_json_end(j));
+    MF_CALL_GOTO(mf_json_number(j, "rms", c->rms));
+    MF_CALL_GOTO(mf_json_number(j, "bic", c->bic));
+    MF_CALL_GOTO(mf_json_number(j, "delta_bic", c->delta_bic));
+    MF_CALL_GOTO(mf_json_bool(j, "rejected", c->rejected));
+    MF_CALL_GOTO(mf_json_string(j, "reason", c->reason));
+    MF_CALL_GOTO(mf_json_end(j));
+  }
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_begin_object(j, "verdict"));
+  const mf_candidate *v = d->verdict >= 0 ? &d->candidates[d->verdict] : NULL;
+  MF_CALL_GOTO(mf_json_string(j, "effect", v ? v->effect : "none"));
+  if (v && v->location) MF_CALL_GOTO(mf_json_int(j, "location", v->location));
+  else MF_CALL_GOTO(mf_json_null(j, "location"));
+  if (v) {
+    MF_CALL_GOTO(mf_json_begin_object(j, "parameters"));
+    for (int k = 0; k < v->n_params; ++k) MF_CALL_GOTO(mf_json_number(j, v->pname[k], v->value[k]));
+    MF_CALL_GOTO(mf_json_end(j));
+  }
+  MF_CALL_GOTO(mf_json_number(j, "rms_before", d->rms_before));
+  MF_CALL_GOTO(mf_json_number(j, "rms_after", d->rms_after));
+  MF_CALL_GOTO(mf_json_string(j, "explanation", d->explanation));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_end(j));
+  return mf_json_close(&j, 1);
+done:
+  mf_json_close(&j, 0);
+  return err;
+}
+
+int cmd_diagnose(int argc, char **argv) {
+  rec_args a;
+  int rc = parse_rec_args("diagnose", argc, argv, 1, &a), err = 0;
+  if (rc) return rc;
+  mf_pattern *p = NULL, *aug = NULL;
+  mf_table *rec = NULL, *fine_base = NULL, *fine_aug = NULL;
+  mf_diagnosis *d = NULL;
+  const char *inputs[3] = {a.pattern, a.recording, NULL};
+  if (a.report) MF_CALL_GOTO(cli_check_output(a.report, inputs));
+  if (a.plot) MF_CALL_GOTO(cli_check_output(a.plot, inputs));
+  MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
+  MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
+  mf_model_options mo;
+  mf_model_options_default(&mo);
+  mo.links = a.links;
+  mf_diagnose_options o;
+  mf_diagnose_options_default(&o);
+  if (a.baseline) {
+    if (strcmp(a.baseline, "E") && strcmp(a.baseline, "M")) return cli_usage_error("--baseline %s: expected E or M", a.baseline);
+    o.baseline_param = a.baseline;
+  }
+  o.noise = a.given_noise;
+  if (isatty(2) && !a.quiet) o.progress = progress_tty;
+  MF_CALL_GOTO(mf_diagnose(p, &mo, rec, &o, &d));
+  printf("diagnosis of %s against %s (MEK engine, %d observations)\n\n", a.recording, a.pattern, d->n_points);
+  printf("Baseline: the pattern as written with %s fitted (%.4g +- %.2g) misses the recording by rms %.3g; "
+         "the noise is %.3g (%s).\n", d->baseline_param, d->baseline_value, d->baseline_sigma, d->baseline_rms, d->noise,
+         d->noise_estimated ? "estimated from the data" : "from the _sd columns or --noise");
+  if (d->baseline_rms > 1.5 * d->noise)
+    printf("The mismatch: %s, between %.4g and %.4g mT.\n", d->where, d->field_range[0], d->field_range[1]);
+  else
+    printf("The baseline fits within the noise.\n");
+  printf("\n  %-26s %9s %10s %10s  %s\n", "candidate", "rms", "BIC", "dBIC", "");
+  for (int i = 0; i < d->n_candidates && i < 10; ++i) {
+    const mf_candidate *c = &d->candidates[i];
+    char nm[80];
+    if (c->location) snprintf(nm, sizeof nm, "%s:%d", c->effect, c->location);
+    else snprintf(nm, sizeof nm, "%s", c->effect);
+    printf("  %-26s %9.4g %10.2f %10.2f  %s\n", nm, c->rms, c->bic, c->delta_bic, c->rejected ? c->reason : "eligible");
+  }
+  if (d->n_candidates > 10) printf("  (%d more in the report)\n", d->n_candidates - 10);
+  printf("\nVerdict: %s\n", d->explanation);
+  if (a.report) {
+    MF_CALL_GOTO(write_report(d, a.report));
+    printf("wrote %s\n", a.report);
+  }
+  if (a.plot) {
+    const char *bn[1] = {d->baseline_param};
+    MF_CALL_GOTO(smooth_prediction(p, &mo, bn, &d->baseline_value, 1, rec, &fine_base));
+    const mf_table *models[2] = {fine_base, NULL};
+    char lab0[96], lab1[128];
+    snprintf(lab0, sizeof lab0, "baseline (%s fitted)", d->baseline_param);
+    const char *labels[2] = {lab0, lab1};
+    int nm = 1;
+    if (d->verdict >= 0) {
+      const mf_candidate *c = &d->candidates[d->verdict];
+      const char *names[3] = {d->baseline_param, c->pname[0], c->pname[1]};
+      double vals[3] = {c->baseline_value, c->value[0], c->value[1]};
+      MF_CALL_GOTO(mf_pattern_clone(p, &aug));
+      MF_CALL_GOTO(mf_pattern_apply_params(aug, names + 1, vals + 1, c->n_params));
+      MF_CALL_GOTO(smooth_prediction(aug, &mo, names, vals, 1, rec, &fine_aug));
+      models[1] = fine_aug;
+      snprintf(lab1, sizeof lab1, "with %s%s%.0d", c->effect, c->location ? ":" : "", c->location);
+      nm = 2;
+    }
+    char title[256];
+    snprintf(title, sizeof title, "diagnosis: %s", d->verdict >= 0 ? d->candidates[d->verdict].effect : "none");
+    MF_CALL_GOTO(mf_plot_panels(rec, models, labels, nm, title, a.plot));
+    printf("wrote %s\n", a.plot);
+  }
+done:
+  mf_diagnosis_destroy(&d);
+  mf_table_destroy(&rec);
+  mf_table_destroy(&fine_base);
+  mf_table_destroy(&fine_aug);
+  mf_pattern_destroy(&aug);
+  mf_pattern_destroy(&p);
+  return err ? cli_fail(err) : 0;
+}
+
+/* ---- synth ---- */
+
+static uint64_t rng_state;
+static double urand(void) {                              /* splitmix64 */
+  uint64_t z = (rng_state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
+}
+static double gauss(void) { return sqrt(-2.0 * log(urand())) * cos(2.0 * MF_PI * urand()); }  /* Box-Muller */
+
+static int add_effect_arg(mf_pattern *p, const char *arg) {
+  char name[96];
+  const char *eq = strchr(arg, '=');
+  size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
+  MF_CHECK(len > 0 && len < sizeof name, MF_ERR_USAGE, "--effect %s: expected NAME[:LOC][=VALUE[,VALUE]]", arg);
+  memcpy(name, arg, len);
+  name[len] = '\0';
+  char base[64];
+  snprintf(base, sizeof base, "%.*s", (int)strcspn(name, ":"), name);
+  const mf_effect_info *info = mf_effect_find(base);
+  MF_CHECK(info != NULL, MF_ERR_USAGE, "--effect %s: unknown effect \"%s\" (see magfold help effects)", arg, base);
+  double vals[2] = {info->start[0], info->n_params > 1 ? info->neutral[1] : 0.0};
+  if (eq) {
+    const char *c = eq + 1;
+    for (int k = 0; k < info->n_params && *c; ++k) {
+      char *end;
+      vals[k] = strtod(c, &end);
+      MF_CHECK(end != c && (*end == '\0' || *end == ','), MF_ERR_USAGE, "--effect %s: \"%s\" is not a number", arg, c);
+      c = *end ? end + 1 : end;
+    }
+    MF_CHECK(*c == '\0', MF_ERR_USAGE, "--effect %s: %s takes %d value%s", arg, base, info->n_params,
+             info->n_params > 1 ? "s" : "");
+  }
+  for (int k = 0; k < info->n_params; ++k) {
+    char full[128];
+    snprintf(full, sizeof full, "%s%s%s", name, k ? "." : "", k ? info->param[k] : "");
+    const char *one[1] = {full};
+    MF_CALL(mf_pattern_apply_params(p, one, &vals[k], 1));
+  }
+  return 0;
+}
+
+/* The columns a lab would record: the folds (default when there are creases), or the tip
+ * (a rod), or everything. */
+static int select_columns(const mf_table *full, const char *which, mf_table **out) {
+  int has_fold = mf_table_col(full, "fold1_deg") >= 0;
+  const char *w = which ? which : (has_fold ? "folds" : "tip");
+  const char *names[512];
+  int idx[512], n = 0;
+  for (int j = 0; j < full->n_cols && n < 512; ++j) {
+    const char *nm = full->names[j];
+    int keep = strcmp(nm, "B_mT") == 0 || strcmp(w, "all") == 0 ||
+               (strcmp(w, "folds") == 0 && strncmp(nm, "fold", 4) == 0) ||
+               (strcmp(w, "tip") == 0 && strncmp(nm, "tip_", 4) == 0) ||
+               strcmp(nm, "disp_mm") == 0 || strcmp(nm, "force_mN") == 0;
+    if (keep) { idx[n] = j; names[n++] = nm; }
+  }
+  MF_CALL(mf_table_create(n, names, out));
+  double row[512];
+  for (int i = 0; i < full->n_rows; ++i) {
+    for (int k = 0; k < n; ++k) row[k] = mf_table_get(full, i, idx[k]);
+    MF_CALL(mf_table_add_row(*out, row, 0));
+  }
+  return 0;
+}
+
+int cmd_synth(int argc, char **argv) {
+  rec_args a;
+  int rc = parse_rec_args("synth", argc, argv, 0, &a), err = 0;
+  if (rc) return rc;
+  if (!a.out) return cli_usage_error("synth needs -o RECORDING.csv");
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  mf_table *t = NULL, *full = NULL;
+  double *B = NULL;
+  int nB = 0;
+  const char *inputs[2] = {a.pattern, NULL};
+  if (a.columns && strcmp(a.columns, "all") && strcmp(a.columns, "folds") && strcmp(a.columns, "tip"))
+    return cli_usage_error("--columns %s: expected folds, tip or all", a.columns);
+  MF_CALL_GOTO(cli_check_output(a.out, inputs));
+  MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
+  for (int i = 0; i < a.n_effects; ++i) MF_CALL_GOTO(add_effect_arg(p, a.effects[i]));
+  if (a.field) {
+    if (!cli_parse_sweep(a.field, &B, &nB)) return cli_usage_error("--field %s: expected FROM:TO:STEP in mT", a.field);
+  } else {
+    const mf_field *f = mf_pattern_field(p);
+    MF_CHECK_GOTO(f->n_values > 0, MF_ERR_INPUT, "%s: the pattern has no <field> values; give --field", a.pattern);
+    nB = f->n_values;
+    MF_MALLOC_GOTO(B, nB, double);
+    memcpy(B, f->values, (size_t)nB * sizeof *B);
+  }
+  mf_model_options mo;
+  mf_model_options_default(&mo);
+  mo.links = a.links;
+  MF_CALL_GOTO(mf_model_create(p, &mo, &m));
+  MF_CALL_GOTO(mf_model_solve(m, B, nB, NULL, NULL, &r));
+  MF_CALL_GOTO(mf_result_to_table(r, &full));
+  MF_CALL_GOTO(select_columns(full, a.columns, &t));
+  rng_state = (uint64_t)a.seed * 0x2545F4914F6CDD1Dull + 1;
+  for (int j = 0; j < t->n_cols; ++j) {
+    const char *nm = t->names[j];
+    double s = 0.0;
+    if (strstr(nm, "_deg")) s = a.noise;
+    else if (strstr(nm, "tip_") && strstr(nm, "_mm")) s = a.noise_mm;
+    else if (strcmp(nm, "force_mN") == 0) s = a.noise_mN;
+    if (s > 0)
+      for (int i = 0; i < t->n_rows; ++i) t->data[i * t->n_cols + j] += s * gauss();
+  }
+  char comment[1024];
+  size_t len = (size_t)snprintf(comment, sizeof comment, "magfold synth %s, seed %d, noise %g deg %g mm %g mN; effects:",
+                                a.pattern, a.seed, a.noise, a.noise_mm, a.noise_mN);
+  for (int i = 0; i < a.n_effects && len < sizeof comment - 64; ++i)
+    len += (size_t)snprintf(comment + len, sizeof comment - len, " %s", a.effects[i]);
+  if (a.n_effects == 0) snprintf(comment + len, sizeof comment - len, " none");
+  MF_CALL_GOTO(mf_table_write_csv(t, comment, a.out));
+  if (!a.quiet) printf("wrote %s (%d rows, %d columns)\n", a.out, t->n_rows, t->n_cols);
+done:
+  mf_free(B);
+  mf_table_destroy(&t);
+  mf_table_destroy(&full);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+  return err ? cli_fail(err) : 0;
+}

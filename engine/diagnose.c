@@ -1,0 +1,411 @@
+/* Diagnosis: fit the baseline, locate the mismatch, try every effect of the catalog on top,
+ * rank by BIC and name the physics that was left out (DESIGN §8).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mek_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void mf_diagnose_options_default(mf_diagnose_options *o) {
+  memset(o, 0, sizeof *o);
+  o->baseline_param = "E";
+  o->min_delta_bic = 10.0;
+}
+
+void mf_diagnosis_destroy(mf_diagnosis **pd) {
+  if (!pd || !*pd) return;
+  mf_diagnosis *d = *pd;
+  mf_table_destroy(&d->baseline_prediction);
+  for (int i = 0; i < d->n_candidates; ++i) mf_table_destroy(&d->candidates[i].prediction);
+  mf_free(d->candidates);
+  mf_free(d->obs_names);
+  mf_free(d->obs_rms);
+  mf_free(d);
+  *pd = NULL;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* Robust noise from third differences along B of each observable column:
+ * for white noise var(D3 y) = 20 sigma^2; the median of |D3 y| is 0.6745 sqrt(20) sigma. */
+static double estimate_noise(const mf_table *rec) {
+  int cb = mf_table_col(rec, "B_mT"), n = rec->n_rows, cnt = 0;
+  double *d = (double *)mf_malloc((size_t)(n * rec->n_cols + 1) * sizeof(double));
+  int *ord = (int *)mf_malloc((size_t)(n + 1) * sizeof(int));
+  double *y = (double *)mf_malloc((size_t)(n + 1) * sizeof(double));
+  double sigma = 0.0;
+  if (!d || !ord || !y) goto done;
+  for (int i = 0; i < n; ++i) ord[i] = i;
+  for (int i = 1; i < n; ++i)                              /* rows by B (insertion sort, stable) */
+    for (int j = i; j > 0 && mf_table_get(rec, ord[j], cb) < mf_table_get(rec, ord[j - 1], cb); --j) {
+      int t = ord[j]; ord[j] = ord[j - 1]; ord[j - 1] = t;
+    }
+  int have_deg = 0;
+  for (int c = 0; c < rec->n_cols; ++c)
+    if (strstr(rec->names[c], "_deg") && !strstr(rec->names[c], "_sd")) have_deg = 1;
+  for (int c = 0; c < rec->n_cols; ++c) {
+    const char *nm = rec->names[c];
+    if (c == cb || strstr(nm, "_sd") || (strncmp(nm, "fold", 4) != 0 && strncmp(nm, "tip_", 4) != 0 && strcmp(nm, "force_mN") != 0))
+      continue;
+    if (have_deg && !strstr(nm, "_deg")) continue;     /* noise in degrees when angles are recorded */
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      double v = mf_table_get(rec, ord[i], c);
+      if (isfinite(v)) y[m++] = v;
+    }
+    for (int i = 0; i + 3 < m; ++i) d[cnt++] = fabs(y[i + 3] - 3 * y[i + 2] + 3 * y[i + 1] - y[i]);
+  }
+  if (cnt >= 3) {
+    qsort(d, (size_t)cnt, sizeof *d, cmp_double);
+    sigma = d[cnt / 2] / (0.6745 * sqrt(20.0));
+  }
+done:
+  mf_free(d);
+  mf_free(ord);
+  mf_free(y);
+  return sigma;
+}
+
+/* noise from _sd columns: their median */
+static double sd_noise(const mf_table *rec) {
+  double s[4096];
+  int cnt = 0;
+  for (int c = 0; c < rec->n_cols; ++c)
+    if (strstr(rec->names[c], "_sd"))
+      for (int i = 0; i < rec->n_rows && cnt < 4096; ++i)
+        if (isfinite(mf_table_get(rec, i, c)) && mf_table_get(rec, i, c) > 0) s[cnt++] = mf_table_get(rec, i, c);
+  if (cnt == 0) return 0.0;
+  qsort(s, (size_t)cnt, sizeof *s, cmp_double);
+  return s[cnt / 2];
+}
+
+/* fit the given parameters from several starts; keep the best */
+static int fit_multistart(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const char *const *names,
+                          int np, const double *starts, int n_starts, double E_start, const char *bparam,
+                          mf_fit_result **best) {
+  int err = 0;
+  *best = NULL;
+  for (int s = 0; s < n_starts; ++s) {
+    mf_model *m = NULL;
+    mf_fit_result *fr = NULL;
+    err = mf_model_create(p, mo, &m);
+    if (!err) err = mf_model_set_param(m, bparam, E_start);
+    for (int j = 1; !err && j < np; ++j) err = mf_model_set_param(m, names[j], starts[s * 2 + (j - 1)]);
+    if (!err) err = mf_fit(m, rec, names, np, NULL, &fr);
+    mf_model_destroy(&m);
+    if (err == MF_ERR_MEMORY) return err;
+    if (err) { err = 0; continue; }
+    if (!*best || fr->rss < (*best)->rss) { mf_fit_result_destroy(best); *best = fr; }
+    else mf_fit_result_destroy(&fr);
+  }
+  return *best ? 0 : MF_ERR_SOLVER;
+}
+
+/* starting points for an effect's parameters (pairs: param 0, param 1) */
+static int effect_starts(const mf_effect_info *info, const mf_pattern *p, const mf_table *rec, double *st) {
+  const mf_strip *s = mf_pattern_strip(p);
+  int cb = mf_table_col(rec, "B_mT");
+  double Bmax = 0.0, Mmax = 0.0;
+  for (int i = 0; i < rec->n_rows; ++i) Bmax = fmax(Bmax, fabs(mf_table_get(rec, i, cb)) * 1e-3);
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i) Mmax = fmax(Mmax, mf_pattern_material(p, i)->remanence);
+  if (strcmp(info->name, "gravity") == 0) {
+    for (int k = 0; k < 4; ++k) { st[2 * k] = 9.81; st[2 * k + 1] = 90.0 * k; }
+    return 4;
+  }
+  if (strcmp(info->name, "particle-rotation") == 0) {
+    double k0 = Mmax * fmax(Bmax, 1e-3) / 0.3;             /* a lag of about 0.3 rad at the top field */
+    st[0] = fmin(fmax(k0, 2.0), 1e8);
+    st[2] = fmin(fmax(5.0 * k0, 2.0), 1e8);
+    return 2;
+  }
+  if (strcmp(info->name, "field-gradient") == 0) {
+    st[0] = 2.0 / s->length;
+    st[2] = -2.0 / s->length;
+    return 2;
+  }
+  if (info->located) {
+    st[0] = 0.7;
+    st[2] = 1.5;
+    return 2;
+  }
+  st[0] = info->start[0];
+  st[2] = 4.0 * info->start[0];
+  return 2;
+}
+
+/* describe where the baseline misses */
+static void locate(mf_diagnosis *d, const mf_table *rec, const double *r, const int *col, const int *row, int n) {
+  int cb = mf_table_col(rec, "B_mT");
+  double Bmin = INFINITY, Bmax = -INFINITY;
+  for (int i = 0; i < rec->n_rows; ++i) {
+    Bmin = fmin(Bmin, mf_table_get(rec, i, cb));
+    Bmax = fmax(Bmax, mf_table_get(rec, i, cb));
+  }
+  double thr = fmax(2.0 * d->noise, 1e-12), lo = INFINITY, hi = -INFINITY, rmax = 0.0;
+  double band_ss[3] = {0, 0, 0};
+  int band_n[3] = {0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    double B = mf_table_get(rec, row[i], cb);
+    rmax = fmax(rmax, fabs(r[i]));
+    if (fabs(r[i]) > thr) { lo = fmin(lo, B); hi = fmax(hi, B); }
+    int b = Bmax > Bmin ? (int)fmin(2.0, floor(3.0 * (B - Bmin) / (Bmax - Bmin + 1e-300))) : 0;
+    band_ss[b] += r[i] * r[i];
+    band_n[b]++;
+  }
+  d->field_range[0] = isfinite(lo) ? lo : NAN;
+  d->field_range[1] = isfinite(hi) ? hi : NAN;
+  /* which creases */
+  int fold_cols[256], nf = 0, big[256], nb = 0;
+  double worst = 0.0;
+  for (int k = 0; k < d->n_obs; ++k) worst = fmax(worst, d->obs_rms[k]);
+  for (int k = 0; k < d->n_obs && nf < 256; ++k) {
+    int c;
+    if (sscanf(d->obs_names[k], "fold%d_deg", &c) == 1) {
+      fold_cols[nf++] = c;
+      if (d->obs_rms[k] > 0.5 * worst && d->obs_rms[k] > thr / 2) big[nb++] = c;
+    }
+  }
+  char who[128] = "";
+  if (nf > 0 && nb == 1) snprintf(who, sizeof who, "only crease %d", big[0]);
+  else if (nf > 0 && nb == nf) snprintf(who, sizeof who, "all creases (1-%d)", fold_cols[nf - 1]);
+  else if (nb > 1) {
+    int contiguous = 1;
+    for (int i = 1; i < nb; ++i) contiguous &= big[i] == big[i - 1] + 1;
+    if (contiguous) snprintf(who, sizeof who, "creases %d-%d", big[0], big[nb - 1]);
+    else {
+      size_t len = (size_t)snprintf(who, sizeof who, "creases");
+      for (int i = 0; i < nb && len + 8 < sizeof who; ++i) len += (size_t)snprintf(who + len, sizeof who - len, "%s%d", i ? "," : " ", big[i]);
+    }
+  } else if (d->n_obs > 0) {
+    int kk = 0;
+    for (int k = 1; k < d->n_obs; ++k) if (d->obs_rms[k] > d->obs_rms[kk]) kk = k;
+    snprintf(who, sizeof who, "mostly %s", d->obs_names[kk]);
+  }
+  double rl = band_n[0] ? sqrt(band_ss[0] / band_n[0]) : 0, rh = band_n[2] ? sqrt(band_ss[2] / band_n[2]) : 0;
+  const char *trend = "spread over the field range";
+  if (rh > 2.0 * rl && rh > thr / 2) trend = "grows with field";
+  else if (rl > 2.0 * rh && rl > thr / 2) trend = "largest at low field";
+  /* at zero field? */
+  for (int i = 0; i < n; ++i)
+    if (fabs(mf_table_get(rec, row[i], cb)) < 1e-9 && fabs(r[i]) > thr) { trend = "present at zero field"; break; }
+  if (rmax <= thr) snprintf(d->where, sizeof d->where, "nowhere beyond noise");
+  else snprintf(d->where, sizeof d->where, "%s, %s", who, trend);
+  (void)col;
+}
+
+static int observables(mf_diagnosis *d, const mf_table *rec, const double *r, const int *col, int n) {
+  int err = 0;
+  double *ss = NULL;
+  int *cnt = NULL;
+  d->obs_names = (char (*)[48])mf_calloc((size_t)rec->n_cols, 48);
+  MF_CHECK_GOTO(d->obs_names != NULL, MF_ERR_MEMORY, "out of memory");
+  MF_MALLOC_GOTO(d->obs_rms, rec->n_cols, double);
+  MF_MALLOC_GOTO(ss, rec->n_cols, double);
+  MF_MALLOC_GOTO(cnt, rec->n_cols, int);
+  for (int i = 0; i < n; ++i) { ss[col[i]] += r[i] * r[i]; cnt[col[i]]++; }
+  for (int c = 0; c < rec->n_cols; ++c)
+    if (cnt[c] > 0) {
+      snprintf(d->obs_names[d->n_obs], 48, "%s", rec->names[c]);
+      d->obs_rms[d->n_obs++] = sqrt(ss[c] / cnt[c]);
+    }
+done:
+  mf_free(ss);
+  mf_free(cnt);
+  return err;
+}
+
+static int cmp_candidate(const void *a, const void *b) {
+  const mf_candidate *x = (const mf_candidate *)a, *y = (const mf_candidate *)b;
+  if (x->failed != y->failed) return x->failed - y->failed;
+  return (x->bic > y->bic) - (x->bic < y->bic);
+}
+
+static int try_candidate(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *o,
+                         const mf_diagnosis *d, const mf_effect_info *info, int loc, mf_candidate *c) {
+  int err = 0, np = 1 + info->n_params;
+  mf_pattern *q = NULL;
+  mf_fit_result *fr = NULL;
+  char names[3][64];
+  const char *nptr[3];
+  double starts[16];
+  memset(c, 0, sizeof *c);
+  snprintf(c->effect, sizeof c->effect, "%s", info->name);
+  c->location = loc;
+  c->n_params = info->n_params;
+  snprintf(names[0], 64, "%s", o->baseline_param);
+  for (int k = 0; k < info->n_params; ++k) {
+    if (loc) snprintf(names[1 + k], 64, "%s:%d%s%s", info->name, loc, k ? "." : "", k ? info->param[k] : "");
+    else snprintf(names[1 + k], 64, "%s%s%s", info->name, k ? "." : "", k ? info->param[k] : "");
+    snprintf(c->pname[k], 64, "%s", names[1 + k]);
+  }
+  for (int k = 0; k < np; ++k) nptr[k] = names[k];
+  MF_CALL_GOTO(mf_pattern_clone(p, &q));
+  mf_effect e;
+  memset(&e, 0, sizeof e);
+  snprintf(e.name, sizeof e.name, "%s", info->name);
+  e.location = loc;
+  e.params[0] = info->start[0];
+  e.params[1] = info->n_params > 1 ? info->start[1] : 0.0;
+  e.n_params = info->n_params;
+  MF_CALL_GOTO(mf_pattern_add_effect(q, &e));
+  int ns = effect_starts(info, p, rec, starts);
+  err = fit_multistart(q, mo, rec, nptr, np, starts, ns, d->baseline_value, o->baseline_param, &fr);
+  if (err == MF_ERR_MEMORY) goto done;
+  if (err) {
+    err = 0;
+    c->failed = c->rejected = 1;
+    c->rms = c->bic = c->delta_bic = INFINITY;
+    snprintf(c->reason, sizeof c->reason, "the fit found no equilibrium at some field");
+    goto done;
+  }
+  c->baseline_value = fr->value[0];
+  for (int k = 0; k < info->n_params; ++k) {
+    c->value[k] = fr->value[1 + k];
+    c->sigma[k] = fr->sigma[1 + k];
+    if (fr->at_bound[1 + k] && !(strcmp(info->name, "gravity") == 0 && k == 1)) c->on_bound = 1;
+  }
+  c->rms = fr->rms;
+  c->bic = fr->bic;
+  c->delta_bic = fr->bic - d->baseline_bic;
+  c->prediction = fr->prediction;
+  fr->prediction = NULL;
+  if (c->on_bound) { c->rejected = 1; snprintf(c->reason, sizeof c->reason, "a parameter sits on its physical bound"); }
+  else if (c->delta_bic > -o->min_delta_bic) {
+    c->rejected = 1;
+    snprintf(c->reason, sizeof c->reason, "no clear improvement (delta BIC %.1f > -%g)", c->delta_bic, o->min_delta_bic);
+  } else if (d->noise > 0 && d->baseline_rms - c->rms < 0.25 * d->noise) {
+    c->rejected = 1;
+    snprintf(c->reason, sizeof c->reason, "improves the rms by less than a quarter of the noise");
+  }
+done:
+  mf_fit_result_destroy(&fr);
+  mf_pattern_destroy(&q);
+  return err;
+}
+
+static int effect_on(const mf_pattern *p, const char *name, int loc) {
+  for (int i = 0; i < mf_pattern_n_effects(p); ++i)
+    if (strcmp(mf_pattern_effect(p, i)->name, name) == 0 && mf_pattern_effect(p, i)->location == loc) return 1;
+  return 0;
+}
+
+static void explain(mf_diagnosis *d, const mf_diagnose_options *o) {
+  if (d->verdict < 0) {
+    const char *why = d->baseline_rms <= 1.5 * d->noise
+                          ? "the baseline already fits within the noise"
+                          : "no effect of the catalog improves the fit by a clear margin";
+    snprintf(d->explanation, sizeof d->explanation,
+             "none: %s (baseline rms %.3g, noise %.3g%s). The pattern as written, with %s = %.4g, explains the recording.",
+             why, d->baseline_rms, d->noise, d->noise_estimated ? ", estimated from the data" : "", d->baseline_param,
+             d->baseline_value);
+    return;
+  }
+  const mf_candidate *c = &d->candidates[d->verdict];
+  const mf_effect_info *info = mf_effect_find(c->effect);
+  char loc[48] = "";
+  if (c->location) snprintf(loc, sizeof loc, " at %s %d", info->located == MF_LOC_CREASE ? "crease" : "patch", c->location);
+  char vals[160] = "";
+  size_t len = 0;
+  for (int k = 0; k < c->n_params; ++k)
+    len += (size_t)snprintf(vals + len, sizeof vals - len, "%s%s = %.3g +- %.2g %s", k ? ", " : "", info->param[k],
+                            c->value[k], c->sigma[k], info->unit[k]);
+  snprintf(d->explanation, sizeof d->explanation,
+           "%s%s: %s. Fitted %s (with %s = %.4g). The rms falls from %.3g to %.3g (noise %.3g); "
+           "delta BIC %.1f against the baseline.",
+           c->effect, loc, info->physics, vals, o->baseline_param, c->baseline_value, d->rms_before, d->rms_after, d->noise,
+           c->delta_bic);
+}
+
+int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
+                mf_diagnosis **out) {
+  int err = 0, n = 0, weighted = 0, ncand = 0, total = 0;
+  mf_diagnose_options o;
+  mf_diagnosis *d = NULL;
+  mf_model *m = NULL;
+  mf_fit_result *fr = NULL;
+  double *r = NULL;
+  int *col = NULL, *row = NULL;
+  mf_crease *cr = NULL;
+  int nc = 0;
+  if (opt) o = *opt; else mf_diagnose_options_default(&o);
+  if (!o.baseline_param) o.baseline_param = "E";
+  MF_CHECK(out != NULL, MF_ERR_USAGE, "mf_diagnose: out is NULL");
+  *out = NULL;
+  MF_MALLOC_GOTO(d, 1, mf_diagnosis);
+  d->verdict = -1;
+  snprintf(d->baseline_param, sizeof d->baseline_param, "%s", o.baseline_param);
+  /* 1. baseline */
+  MF_CALL_GOTO(mf_model_create(p, mo, &m));
+  const char *bp[1] = {o.baseline_param};
+  MF_CALL_GOTO(mf_fit(m, rec, bp, 1, NULL, &fr));
+  d->baseline_value = fr->value[0];
+  d->baseline_sigma = fr->sigma[0];
+  d->baseline_rms = d->rms_before = d->rms_after = fr->rms;
+  d->baseline_bic = fr->bic;
+  d->n_points = fr->n_points;
+  d->baseline_prediction = fr->prediction;
+  fr->prediction = NULL;
+  weighted = fr->weighted;
+  /* noise */
+  if (o.noise > 0) d->noise = o.noise;
+  else if (weighted) d->noise = 1.0;        /* residuals are in units of sd */
+  else { d->noise = estimate_noise(rec); d->noise_estimated = 1; }
+  if (!weighted && sd_noise(rec) > 0 && o.noise <= 0) { d->noise = sd_noise(rec); d->noise_estimated = 0; }
+  /* 2. locate */
+  MF_CALL_GOTO(mf_residuals(d->baseline_prediction, rec, NULL, NULL, NULL, &n, NULL));
+  MF_MALLOC_GOTO(r, n, double);
+  MF_MALLOC_GOTO(col, n, int);
+  MF_MALLOC_GOTO(row, n, int);
+  MF_CALL_GOTO(mf_residuals(d->baseline_prediction, rec, r, col, row, &n, NULL));
+  MF_CALL_GOTO(observables(d, rec, r, col, n));
+  locate(d, rec, r, col, row, n);
+  /* 3. candidates */
+  const mf_effect_info *cat;
+  int ncat;
+  mf_effect_catalog(&cat, &ncat);
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  int np = mf_pattern_n_patches(p);
+  for (int i = 0; i < ncat; ++i) {
+    if (strcmp(cat[i].name, "self-field") == 0) continue;          /* FE engine only */
+    if (cat[i].located == MF_LOC_CREASE) total += nc;
+    else if (cat[i].located == MF_LOC_PATCH) total += np;
+    else total++;
+  }
+  MF_MALLOC_GOTO(d->candidates, total, mf_candidate);
+  for (int i = 0; i < ncat; ++i) {
+    if (strcmp(cat[i].name, "self-field") == 0) continue;
+    int nl = cat[i].located == MF_LOC_CREASE ? nc : cat[i].located == MF_LOC_PATCH ? np : 1;
+    for (int l = 0; l < nl; ++l) {
+      int loc = cat[i].located ? l + 1 : 0;
+      if (effect_on(p, cat[i].name, loc)) continue;
+      if (strcmp(cat[i].name, "patch-interaction") == 0 && np < 2) continue;
+      MF_CALL_GOTO(try_candidate(p, mo, rec, &o, d, &cat[i], loc, &d->candidates[ncand]));
+      ncand++;
+      d->n_candidates = ncand;
+      if (o.progress) o.progress(o.ctx, ncand, total);
+    }
+  }
+  qsort(d->candidates, (size_t)ncand, sizeof *d->candidates, cmp_candidate);
+  /* 4. verdict */
+  int mismatch = d->noise <= 0 || d->baseline_rms > 1.5 * d->noise;
+  for (int i = 0; i < ncand && mismatch; ++i)
+    if (!d->candidates[i].rejected) { d->verdict = i; break; }
+  if (d->verdict >= 0) d->rms_after = d->candidates[d->verdict].rms;
+  explain(d, &o);
+  *out = d;
+  d = NULL;
+done:
+  mf_diagnosis_destroy(&d);
+  mf_fit_result_destroy(&fr);
+  mf_model_destroy(&m);
+  mf_free(r);
+  mf_free(col);
+  mf_free(row);
+  mf_free(cr);
+  return err;
+}
