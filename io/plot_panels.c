@@ -157,6 +157,29 @@ static void nice_axis(double *lo, double *hi, double *step, int n) {
   *hi = ceil(*hi / *step - 1e-9) * *step;
 }
 
+/* Axis of a small panel: the step 1, 2 or 5 x 10^k with 4..max_ticks ticks whose frame
+ * wastes the least room (a coarse step can leave most of an outer interval empty). */
+static void panel_axis(double *lo, double *hi, double *step, int max_ticks) {
+  static const double mult[] = {1, 2, 5};
+  double r, base, best = -INFINITY, blo = 0, bhi = 0, bstep = 0;
+  if (!(*hi > *lo)) {
+    nice_axis(lo, hi, step, 6);
+    return;
+  }
+  r = *hi - *lo;
+  base = pow(10, floor(log10(r)) - 2);
+  for (int e = 0; e < 4; ++e, base *= 10)
+    for (int m = 0; m < 3; ++m) {
+      double s = mult[m] * base, a = floor(*lo / s + 1e-9) * s, b = ceil(*hi / s - 1e-9) * s;
+      int n = (int)lround((b - a) / s) + 1;
+      double score = r / (b - a) - 0.025 * n;
+      if (n < 4 || n > max_ticks || !(score > best)) continue;
+      best = score; blo = a; bhi = b; bstep = s;
+    }
+  if (bstep > 0) { *lo = blo; *hi = bhi; *step = bstep; }
+  else nice_axis(lo, hi, step, 6);
+}
+
 static void tick_label(char *buf, size_t cap, double v, double step) {
   int dec = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
   if (fabs(v) < 1e-12 * step) v = 0;
@@ -440,11 +463,11 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
     }
     if (P->is_fold) { ylo = fmin(ylo, 0); yhi = fmax(yhi, 0); } /* the flat state is the reference */
     {
-      double pad = 0.05 * (yhi - ylo), lo = ylo - pad, hi = yhi + pad;
+      double pad = 0.03 * (yhi - ylo), lo = ylo - pad, hi = yhi + pad;
       ylo = (ylo >= 0 && lo < 0) ? 0 : lo; /* padding must not cross zero */
       yhi = (yhi <= 0 && hi > 0) ? 0 : hi;
     }
-    nice_axis(&ylo, &yhi, &ystep, 6);
+    panel_axis(&ylo, &yhi, &ystep, 9);
 
 #define XS(v) (L + ((v) - xlo) / (xhi - xlo) * (R - L))
 #define YS(v) (B - ((v) - ylo) / (yhi - ylo) * (B - T))
