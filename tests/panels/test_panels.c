@@ -293,6 +293,39 @@ static void test_edge_cases(void) {
   report("panels: no models, a model missing a column, NULL label, a single row, a one-row model", ok);
 }
 
+/* Six models with long labels: the legend strip wraps to a second row, dashes cycle. */
+static void test_many_models(void) {
+  int ok = 1;
+  char p[4200], why[300], lab[6][80];
+  png_info in, in2;
+  mf_table *rec = recording(), *ms[6];
+  const mf_table *cms[6];
+  const char *labels[6];
+  for (int m = 0; m < 6; ++m) {
+    const char *n[] = {"B_mT", "fold1_deg", "fold2_deg", "tip_y_mm"};
+    ms[m] = NULL;
+    mf_table_create(4, n, &ms[m]);
+    for (int i = 0; i <= 30; ++i) {
+      double B = 3.0 * i, amp = 0.75 + 0.06 * m, sat = 20 + 4 * m;
+      double v[4] = {B, truth(0, B, sat, amp), truth(1, B, sat, amp), tip_y(B, sat, amp)};
+      mf_table_add_row(ms[m], v, 0);
+    }
+    snprintf(lab[m], sizeof lab[m], "variant %d: shear lag %d, with gravity and %s", m + 1, m, m % 2 ? "drag" : "no drag");
+    cms[m] = ms[m];
+    labels[m] = lab[m];
+  }
+  path_of(p, sizeof p, "six_models.png");
+  EXPECT(mf_plot_panels(rec, cms, labels, 6, "six model variants", p) == 0, "%s", mf_error_last()->msg);
+  EXPECT(read_png(p, &in, why, sizeof why), "%s", why);
+  path_of(p, sizeof p, "two_models.png");
+  EXPECT(mf_plot_panels(rec, cms, labels, 2, "two model variants", p) == 0, "%s", mf_error_last()->msg);
+  EXPECT(read_png(p, &in2, why, sizeof why), "%s", why);
+  EXPECT(in.h > in2.h, "a wrapped legend adds height: %d vs %d", in.h, in2.h);
+  mf_table_destroy(&rec);
+  for (int m = 0; m < 6; ++m) mf_table_destroy(&ms[m]);
+  report("panels: six models with long labels, the legend wraps", ok);
+}
+
 static void test_errors(void) {
   int ok = 1, rc;
   char p[4200];
@@ -396,6 +429,7 @@ int main(int argc, char **argv) {
   test_figure();
   test_layout();
   test_edge_cases();
+  test_many_models();
   test_errors();
   test_alloc_failures();
   cairo_debug_reset_static_data();
