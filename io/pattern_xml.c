@@ -650,8 +650,9 @@ static int read_effect(rd *r, const xmlNode *n, mf_pattern *p) {
   const effect_def *d = &effect_table[k];
   if (d->located) {
     if (!colon) return BAD(r, "name=\"%s\" needs a %s number: %s:N", show(s, b), d->what, d->name);
-    if (parse_positive(colon + 1, t1, &e.location))
-      return BAD(r, "name=\"%s\": the %s number after ':' must be a positive integer", show(s, b), d->what);
+    if (colon + 1 >= t1 || colon[1] < '1' || colon[1] > '9' || parse_positive(colon + 1, t1, &e.location))
+      return BAD(r, "name=\"%s\": the %s number after ':' must be a positive integer without sign or leading zero",
+                 show(s, b), d->what);
   } else if (colon) {
     return BAD(r, "name=\"%s\": %s takes no location (nothing after ':')", show(s, b), d->name);
   }
@@ -743,13 +744,17 @@ static int build(rd *r, const xmlNode *root, mf_pattern *p) {
 
 /* ---- libxml2 plumbing ---- */
 
+/* keep the first error; a later one that names an element replaces a first one that
+ * names none (libxml2's RelaxNG reports some errors without their node) */
 static void on_xml_error(void *data, MF_XML_ERROR *e) {
   rd *r = (rd *)data;
-  if (!r || !e || r->xml_err || e->level < XML_ERR_ERROR) return;
+  if (!r || !e || e->level < XML_ERR_ERROR) return;
   const xmlNode *n = (const xmlNode *)e->node;
-  r->xml_err = 1;
+  int has_node = n && n->type == XML_ELEMENT_NODE;
+  if (r->xml_err == 2 || (r->xml_err == 1 && !has_node)) return;
+  r->xml_err = has_node || r->ctxt ? 2 : 1;
   r->xml_line = e->line;
-  if (n && n->type == XML_ELEMENT_NODE) {
+  if (has_node) {
     if (node_line(n)) r->xml_line = node_line(n);
   } else if (r->ctxt && r->ctxt->node) {
     n = r->ctxt->node;

@@ -16,6 +16,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int e = mf_pattern_read_memory((const char *)data, size, "fuzz.xml", &p);
   if (e != 0 && (p != NULL || strchr(mf_error_last()->msg, '\n') != NULL)) abort();
   if (e == 0 && p == NULL) abort();
+  if (e == MF_ERR_INPUT && strncmp(mf_error_last()->msg, "fuzz.xml:", 9) != 0) abort(); /* names the file */
+  /* the reader's own checks implement every schema rule: the schema's fallback message
+   * means the two disagree */
+  if (e == MF_ERR_INPUT) {
+    const char *m = strstr(mf_error_last()->msg, ": <"), *gt = m ? strchr(m, '>') : NULL;
+    if (gt && strncmp(gt, "> does not match the pattern schema", 35) == 0) abort();
+  }
   mf_pattern_destroy(&p);
   if (mf_alloc_live() != live) abort(); /* a leak on some path */
   return 0;
