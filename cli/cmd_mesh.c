@@ -1,9 +1,155 @@
-/* magfold mesh (placeholder until the geometry/meshing work lands).
+/* magfold mesh PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--no-air] [--order 1|2] [--quads]
+ *                      [--dof-density D] [--air-box RX,RY] [--plot mesh.png|svg]
+ * Mesh a strip pattern's cross-section (CGAL partition + gmsh), print a quality summary.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli.h"
 
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mf_mesh.h"
+#include "mf_mesh_io.h"
+
+static const char mesh_usage[] =
+    "usage: magfold mesh PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png|svg]\n"
+    "                    [--no-air] [--order 1|2] [--quads] [--q8] [--dof-density D]\n"
+    "                    [--air-box RX,RY] [--interface-factor F] [--crease-factor F]\n"
+    "  Meshes the 2D cross-section (x along the strip, y through the thickness) with an\n"
+    "  air box; defaults from the seed paper's Table 3. D: nodes (DoFs of one P2 field)\n"
+    "  per mm^2 in the structure. See docs/mesh.md.\n";
+
+static int num_arg(const char *opt, const char *s, double lo, double hi, double *v) {
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  if (end == s || *end || errno || !isfinite(*v) || *v < lo || *v > hi)
+    return cli_usage_error("mesh: %s %s: expected a number in [%g, %g]", opt, s, lo, hi);
+  return 0;
+}
+
+static void print_groups(const mf_mesh *m) {
+  mf_mesh_data d;
+  mf_mesh_view(m, &d);
+  printf("  regions      ");
+  for (int r = 0; r < d.n_regions; ++r) {
+    int n = 0;
+    for (int e = 0; e < d.n_elements; ++e) n += d.elem_region[e] == r;
+    printf("%s%s (%d)", r ? ", " : "", d.region_name[r], n);
+  }
+  printf("\n  pieces       ");
+  for (int p = 0; p < d.n_pieces; ++p) printf("%s%s", p ? ", " : "", d.piece_name[p]);
+  printf("\n  edge groups  ");
+  for (int g = 0; g < d.n_groups; ++g) {
+    int n = 0;
+    for (int i = 0; i < d.n_edges; ++i) n += d.edge_group[i] == g;
+    printf("%s%s (%d)", g ? ", " : "", d.group_name[g], n);
+  }
+  printf("\n");
+}
+
 int cmd_mesh(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  return cli_usage_error("mesh: not available in this build yet");
+  int err = 0, rc = 0;
+  const char *pattern_path = NULL, *msh = NULL, *vtu = NULL, *png = NULL;
+  mf_pattern *p = NULL;
+  mf_mesh *m = NULL;
+  mf_mesh_options o;
+  mf_mesh_info info;
+  mf_mesh_stats s;
+  mf_mesh_options_default(&o);
+  for (int i = 1; i < argc; ++i) {
+    const char *a = argv[i];
+    int has = i + 1 < argc;
+    double v;
+    if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) { fputs(mesh_usage, stdout); return 0; }
+    else if (strcmp(a, "-o") == 0 && has) msh = argv[++i];
+    else if (strcmp(a, "--vtu") == 0 && has) vtu = argv[++i];
+    else if (strcmp(a, "--plot") == 0 && has) png = argv[++i];
+    else if (strcmp(a, "--no-air") == 0) o.no_air = 1;
+    else if (strcmp(a, "--quads") == 0) o.quads = 1;
+    else if (strcmp(a, "--q8") == 0) { o.quads = 1; o.serendipity = 1; }
+    else if (strcmp(a, "--order") == 0 && has) {
+      const char *s2 = argv[++i];
+      if (strcmp(s2, "1") && strcmp(s2, "2")) return cli_usage_error("mesh: --order %s: expected 1 or 2", s2);
+      o.order = s2[0] - '0';
+    } else if (strcmp(a, "--dof-density") == 0 && has) {
+      if ((rc = num_arg(a, argv[++i], 1e-3, 1e4, &v))) return rc;
+      o.dof_density = v;
+    } else if (strcmp(a, "--interface-factor") == 0 && has) {
+      if ((rc = num_arg(a, argv[++i], 0.05, 1, &v))) return rc;
+      o.interface_factor = v;
+    } else if (strcmp(a, "--crease-factor") == 0 && has) {
+      if ((rc = num_arg(a, argv[++i], 0.05, 1, &v))) return rc;
+      o.crease_factor = v;
+    } else if (strcmp(a, "--air-box") == 0 && has) {
+      const char *s2 = argv[++i];
+      char *end;
+      errno = 0;
+      double rx = strtod(s2, &end), ry;
+      if (end == s2 || *end != ',') return cli_usage_error("mesh: --air-box %s: expected RX,RY (box / model size)", s2);
+      const char *s3 = end + 1;
+      ry = strtod(s3, &end);
+      if (end == s3 || *end || errno || !(rx >= 1 && rx <= 1000) || !(ry > 1 && ry <= 1000))
+        return cli_usage_error("mesh: --air-box %s: expected RX,RY with RX in [1, 1000], RY in (1, 1000]", s2);
+      o.air_ratio[0] = rx;
+      o.air_ratio[1] = ry;
+    } else if (a[0] == '-' && a[1]) return cli_usage_error("mesh: unknown or incomplete option %s", a);
+    else if (!pattern_path) pattern_path = a;
+    else return cli_usage_error("mesh: more than one pattern (%s, %s)", pattern_path, a);
+  }
+  if (!pattern_path) { fputs(mesh_usage, stderr); return 1; }
+  const char *inputs[] = {pattern_path, NULL};
+  const char *outs[] = {msh, vtu, png};
+  for (int k = 0; k < 3; ++k)
+    if (outs[k]) MF_CALL_GOTO(cli_check_output(outs[k], inputs));
+  MF_CALL_GOTO(mf_pattern_read(pattern_path, &p));
+  MF_CALL_GOTO(mf_mesh_build(p, &o, &m, &info));
+  MF_CALL_GOTO(mf_mesh_quality(m, &s));
+  if (msh) MF_CALL_GOTO(mf_mesh_write_msh(m, msh));
+  if (vtu) MF_CALL_GOTO(mf_mesh_write_vtu(m, vtu));
+  if (png) {
+    char title[200];
+    snprintf(title, sizeof title, "%s: %s %s mesh", mf_pattern_name(p), s.order == 2 ? "quadratic" : "linear",
+             o.quads ? "quadrilateral" : "triangle");
+    MF_CALL_GOTO(mf_mesh_plot(m, title, png));
+  }
+  {
+    double rdef[2], ddef;
+    mf_mesh_defaults(p, o.quads, &ddef, rdef);
+    const char *et = s.n_quad ? (s.order == 2 ? (o.serendipity ? "Q8 quadrilaterals" : "Q2 (9-node) quadrilaterals") : "Q1 quadrilaterals")
+                              : (s.order == 2 ? "P2 triangles" : "P1 triangles");
+    printf("%s (%s): %s\n", mf_pattern_name(p), pattern_path, et);
+    printf("  geometry     %d faces in the planar partition (CGAL, exact)", info.n_faces);
+    if (!o.no_air)
+      printf("; air box %.1f x %.1f mm (x %g, y %g of the strip)", (info.box[2] - info.box[0]) * 1e3,
+             (info.box[3] - info.box[1]) * 1e3, o.air_ratio[0] > 0 ? o.air_ratio[0] : rdef[0],
+             o.air_ratio[1] > 0 ? o.air_ratio[1] : rdef[1]);
+    printf("\n  sizes        structure %.3f mm, magnetic interfaces %.3f mm, creases %.3f mm", info.h_structure * 1e3,
+           info.h_structure * o.interface_factor * 1e3, info.h_structure * o.crease_factor * 1e3);
+    if (!o.no_air) printf(", far air %.2f mm", info.h_far * 1e3);
+    printf("\n  elements     %d (%d triangles, %d quadrilaterals)\n", s.n_tri + s.n_quad, s.n_tri, s.n_quad);
+    printf("  nodes        %d (%d corner nodes); structure %d\n", s.n_nodes, s.n_corner_nodes, s.n_structure_nodes);
+    printf("  density      %.2f nodes/mm^2 in the structure (target %g%s), %d pass%s\n", info.achieved_density,
+           info.dof_density, o.dof_density > 0 ? "" : ", Table 3", info.passes, info.passes == 1 ? "" : "es");
+    if (s.order == 2)
+      printf("  DoFs         mechanics P2/P1 %ld (2 x %d P2 + %d P1, structure only), magnetics P2 %ld (all regions)\n",
+             s.dofs_mechanics, s.n_structure_nodes, s.n_structure_corners, s.dofs_magnetics);
+    else
+      printf("  DoFs         mechanics P1 %ld (2 x %d, structure only), magnetics P1 %ld (all regions)\n", s.dofs_mechanics,
+             s.n_structure_nodes, s.dofs_magnetics);
+    printf("  quality      min %.3f, mean %.3f (%s), %d below 0.2; angles %.1f .. %.1f deg\n", s.q_min, s.q_mean,
+           s.n_quad ? "scaled Jacobian / radius ratio" : "radius ratio 2r/R", s.n_bad, s.min_angle_deg, s.max_angle_deg);
+    printf("  areas        structure %.4f mm^2, air %.2f mm^2\n", s.area_structure * 1e6, s.area_air * 1e6);
+    print_groups(m);
+    printf("  time         %.3f s\n", info.seconds);
+    if (msh) printf("  wrote        %s\n", msh);
+    if (vtu) printf("  wrote        %s\n", vtu);
+    if (png) printf("  wrote        %s\n", png);
+  }
+done:
+  mf_mesh_destroy(&m);
+  mf_pattern_destroy(&p);
+  return err ? cli_fail(err) : 0;
 }

@@ -12,3 +12,6 @@ target_sources(magfold_lib PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/plot_panels.c ${CMAKE_CURRENT_SOURCE_DIR}/json.c ${MF_SCHEMA_C})
 # bytes >= 0x80 (UTF-8 in the schema's comments) do not fit a signed char literal cleanly
 set_source_files_properties(${MF_SCHEMA_C} TARGET_DIRECTORY magfold_lib PROPERTIES COMPILE_OPTIONS -Wno-conversion)
+# meshes: gmsh .msh, VTU, mesh pictures (issue 5)
+target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msh.c ${CMAKE_CURRENT_SOURCE_DIR}/vtu.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesh_plot.c)

@@ -1,0 +1,261 @@
+/* Picture of a mesh with cairo: regions coloured, element edges drawn; three panels (the
+ * whole model, the structure, a zoom on a crease) so the elements stay visible.
+ * PNG or SVG by the extension; written atomically.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#define _POSIX_C_SOURCE 200809L
+
+#include "mf_mesh_io.h"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mf_io.h"
+
+#define W 1600.0
+#define MARGIN 20.0
+
+typedef struct { double r, g, b; } col;
+
+static col hexc(unsigned v) { col c = {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0}; return c; }
+
+static col region_colour(const char *name, int *is_air) {
+  *is_air = 0;
+  if (strcmp(name, "air") == 0) { *is_air = 1; return hexc(0xe4edf5); }
+  if (strcmp(name, "substrate") == 0) return hexc(0xf3d9a4);
+  if (strncmp(name, "mae:", 4) == 0) {
+    int i = 0;
+    sscanf(name + 4, "%d", &i);
+    return i % 2 ? hexc(0xe07a6e) : hexc(0x6f8fe0);
+  }
+  return hexc(0xbbbbbb);
+}
+
+static cairo_status_t stream_write(void *closure, const unsigned char *data, unsigned int length) {
+  return fwrite(data, 1, length, (FILE *)closure) == length ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+static int ext_is(const char *path, const char *ext) {
+  const char *dot = strrchr(path, '.');
+  const char *slash = strrchr(path, '/');
+  if (!dot || (slash && slash > dot)) return 0;
+  ++dot;
+  for (; *dot && *ext; ++dot, ++ext) {
+    char c = (*dot >= 'A' && *dot <= 'Z') ? (char)(*dot - 'A' + 'a') : *dot;
+    if (c != *ext) return 0;
+  }
+  return !*dot && !*ext;
+}
+
+typedef struct {
+  double px, py, pw, ph;   /* panel in pixels */
+  double wx0, wy0, wx1, wy1; /* window in m */
+  double s, ox, oy;        /* pixel = o + s * (x - wx0), y flipped */
+} view;
+
+static void view_fit(view *v) {
+  double sx = v->pw / (v->wx1 - v->wx0), sy = v->ph / (v->wy1 - v->wy0);
+  v->s = sx < sy ? sx : sy;
+  v->ox = v->px + 0.5 * (v->pw - v->s * (v->wx1 - v->wx0));
+  v->oy = v->py + 0.5 * (v->ph + v->s * (v->wy1 - v->wy0));
+}
+static double X(const view *v, double x) { return v->ox + v->s * (x - v->wx0); }
+static double Y(const view *v, double y) { return v->oy - v->s * (y - v->wy0); }
+
+/* Element outline through its corners (edges are straight). */
+static void elem_path(cairo_t *cr, const view *v, const mf_mesh_data *d, int e) {
+  const int *c = d->elem_node + d->elem_start[e];
+  int nc = mf_elem_n_corners(d->elem_type[e]);
+  for (int i = 0; i < nc; ++i) {
+    const double *p = d->xy + 2 * c[i];
+    if (i == 0) cairo_move_to(cr, X(v, p[0]), Y(v, p[1]));
+    else cairo_line_to(cr, X(v, p[0]), Y(v, p[1]));
+  }
+  cairo_close_path(cr);
+}
+
+static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const char *label, int midpoints) {
+  cairo_save(cr);
+  cairo_rectangle(cr, v->px, v->py, v->pw, v->ph);
+  cairo_clip(cr);
+  double line = v->s * 1e-3 > 40 ? 0.9 : v->s * 1e-3 > 8 ? 0.5 : 0.3;
+  for (int pass = 0; pass < 2; ++pass) /* air first, structure on top */
+    for (int e = 0; e < d->n_elements; ++e) {
+      int air;
+      col c = region_colour(d->region_name[d->elem_region[e]], &air);
+      if (air != (pass == 0)) continue;
+      const int *n = d->elem_node + d->elem_start[e];
+      double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
+      for (int k = 0; k < mf_elem_n_corners(d->elem_type[e]); ++k) {
+        const double *p = d->xy + 2 * n[k];
+        bx0 = fmin(bx0, p[0]); bx1 = fmax(bx1, p[0]); by0 = fmin(by0, p[1]); by1 = fmax(by1, p[1]);
+      }
+      if (bx1 < v->wx0 || bx0 > v->wx1 || by1 < v->wy0 || by0 > v->wy1) continue;
+      elem_path(cr, v, d, e);
+      cairo_set_source_rgb(cr, c.r, c.g, c.b);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgba(cr, 0.15, 0.15, 0.2, air ? 0.55 : 0.8);
+      cairo_set_line_width(cr, line);
+      cairo_stroke(cr);
+      if (midpoints && mf_elem_n_nodes(d->elem_type[e]) > mf_elem_n_corners(d->elem_type[e])) {
+        cairo_set_source_rgba(cr, 0.1, 0.1, 0.1, 0.7);
+        for (int k = mf_elem_n_corners(d->elem_type[e]); k < mf_elem_n_nodes(d->elem_type[e]); ++k) {
+          const double *p = d->xy + 2 * n[k];
+          cairo_arc(cr, X(v, p[0]), Y(v, p[1]), 1.3, 0, 2 * MF_PI);
+          cairo_fill(cr);
+        }
+      }
+    }
+  /* interfaces and supports */
+  for (int i = 0; i < d->n_edges; ++i) {
+    const char *g = d->group_name[d->edge_group[i]];
+    int itf = strncmp(g, "interface:", 10) == 0, sup = strcmp(g, "clamp") == 0 || strcmp(g, "end") == 0;
+    if (!itf && !sup) continue;
+    const double *a = d->xy + 2 * d->edge_node[3 * i], *b = d->xy + 2 * d->edge_node[3 * i + 1];
+    cairo_move_to(cr, X(v, a[0]), Y(v, a[1]));
+    cairo_line_to(cr, X(v, b[0]), Y(v, b[1]));
+    if (sup) cairo_set_source_rgb(cr, 0.1, 0.6, 0.2); else cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
+    cairo_set_line_width(cr, sup ? 3 * line + 1 : 2 * line + 0.3);
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, v->px + 0.5, v->py + 0.5, v->pw - 1, v->ph - 1);
+  cairo_stroke(cr);
+  /* label and scale bar */
+  cairo_set_font_size(cr, 14);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_move_to(cr, v->px + 6, v->py - 6);
+  cairo_show_text(cr, label);
+  double span = (v->wx1 - v->wx0) * 1e3, bar = pow(10, floor(log10(span / 4)));
+  if (bar * 5 < span / 4) bar *= 5; else if (bar * 2 < span / 4) bar *= 2;
+  double bx = v->px + v->pw - 20 - bar * 1e-3 * v->s, by = v->py + v->ph - 12;
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 3);
+  cairo_move_to(cr, bx, by);
+  cairo_line_to(cr, bx + bar * 1e-3 * v->s, by);
+  cairo_stroke(cr);
+  char buf[64];
+  snprintf(buf, sizeof buf, "%g mm", bar);
+  cairo_set_font_size(cr, 12);
+  cairo_move_to(cr, bx, by - 5);
+  cairo_show_text(cr, buf);
+}
+
+int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path) {
+  int err = 0;
+  FILE *f = NULL;
+  char *tmp = NULL;
+  cairo_surface_t *sf = NULL;
+  cairo_t *cr = NULL;
+  mf_mesh_data d;
+  MF_CHECK(m && path, MF_ERR_USAGE, "mf_mesh_plot: no mesh or path");
+  int svg = ext_is(path, "svg");
+  MF_CHECK(svg || ext_is(path, "png"), MF_ERR_USAGE, "%s: cannot tell the picture type; use a .png or .svg name", path);
+  mf_mesh_view(m, &d);
+  MF_CHECK(d.n_elements > 0, MF_ERR_INPUT, "%s: the mesh has no elements to draw", path);
+  /* bounding boxes of the model and of the structure */
+  double mx0 = 1e300, mx1 = -1e300, my0 = 1e300, my1 = -1e300, sx0 = 1e300, sx1 = -1e300, sy0 = 1e300, sy1 = -1e300;
+  for (int e = 0; e < d.n_elements; ++e) {
+    int air = strcmp(d.region_name[d.elem_region[e]], "air") == 0;
+    for (int k = d.elem_start[e]; k < d.elem_start[e + 1]; ++k) {
+      const double *p = d.xy + 2 * d.elem_node[k];
+      mx0 = fmin(mx0, p[0]); mx1 = fmax(mx1, p[0]); my0 = fmin(my0, p[1]); my1 = fmax(my1, p[1]);
+      if (!air) { sx0 = fmin(sx0, p[0]); sx1 = fmax(sx1, p[0]); sy0 = fmin(sy0, p[1]); sy1 = fmax(sy1, p[1]); }
+    }
+  }
+  if (sx0 > sx1) { sx0 = mx0; sx1 = mx1; sy0 = my0; sy1 = my1; }
+  double sh = sy1 - sy0, sw = sx1 - sx0;
+  /* zoom: centred on crease 2 (between the first two patches), else crease 1, else the start */
+  double zc = sx0 + fmin(sw, 4 * sh) / 2;
+  const char *zname = "start of the structure";
+  for (int pass = 0; pass < 2; ++pass) {
+    int pc = mf_mesh_find_piece(m, pass == 0 ? "crease:2" : "crease:1");
+    if (pc < 0) continue;
+    double a = 1e300, b = -1e300;
+    for (int e = 0; e < d.n_elements; ++e)
+      if (d.elem_piece[e] == pc)
+        for (int k = d.elem_start[e]; k < d.elem_start[e + 1]; ++k) {
+          a = fmin(a, d.xy[2 * d.elem_node[k]]);
+          b = fmax(b, d.xy[2 * d.elem_node[k]]);
+        }
+    if (a <= b) { zc = 0.5 * (a + b); zname = pass == 0 ? "crease 2" : "crease 1"; break; }
+  }
+  double zh = sh * 1.6, zw = zh * 4;
+  if (zw > sw + sh) zw = sw + sh;
+  if (zc - zw / 2 < sx0 - 0.5 * sh) zc = sx0 - 0.5 * sh + zw / 2; /* keep the zoom on the model */
+  if (zc + zw / 2 > sx1 + 0.5 * sh) zc = sx1 + 0.5 * sh - zw / 2;
+  double pw = W - 2 * MARGIN;
+  view v1 = {MARGIN, 0, pw, 0, mx0, my0, mx1, my1, 0, 0, 0};
+  v1.ph = fmin(360, pw * (my1 - my0) / (mx1 - mx0));
+  view v2 = {MARGIN, 0, pw, 0, sx0 - 0.03 * sw, sy0 - 0.5 * sh, sx1 + 0.03 * sw, sy1 + 0.5 * sh, 0, 0, 0};
+  v2.ph = fmin(300, pw * (v2.wy1 - v2.wy0) / (v2.wx1 - v2.wx0));
+  view v3 = {MARGIN, 0, pw, 0, zc - zw / 2, sy0 - 0.3 * sh, zc + zw / 2, sy1 + 0.3 * sh, 0, 0, 0};
+  v3.ph = fmin(560, pw * (v3.wy1 - v3.wy0) / (v3.wx1 - v3.wx0));
+  double top = title ? 56 : 30;
+  v1.py = top;
+  v2.py = v1.py + v1.ph + 34;
+  v3.py = v2.py + v2.ph + 34;
+  double H = v3.py + v3.ph + 40;
+  view_fit(&v1);
+  view_fit(&v2);
+  view_fit(&v3);
+
+  MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
+  sf = svg ? cairo_svg_surface_create_for_stream(stream_write, f, W, H) : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)W, (int)H);
+  MF_CHECK_GOTO(cairo_surface_status(sf) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
+                cairo_status_to_string(cairo_surface_status(sf)));
+  cr = cairo_create(sf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  if (title) {
+    cairo_set_font_size(cr, 18);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, MARGIN, 28);
+    cairo_show_text(cr, title);
+  }
+  char l1[160], l2[160], l3[200];
+  snprintf(l1, sizeof l1, "whole model: %.1f x %.1f mm, %d elements, %d nodes", (mx1 - mx0) * 1e3, (my1 - my0) * 1e3,
+           d.n_elements, d.n_nodes);
+  snprintf(l2, sizeof l2, "structure: %.1f x %.2f mm", sw * 1e3, sh * 1e3);
+  snprintf(l3, sizeof l3, "zoom on %s (dots: mid-side nodes; black: magnetic interfaces; green: clamp / end)", zname);
+  draw_panel(cr, &v1, &d, l1, 0);
+  draw_panel(cr, &v2, &d, l2, 0);
+  draw_panel(cr, &v3, &d, l3, 1);
+  /* legend */
+  {
+    double lx = MARGIN, ly = H - 14;
+    cairo_set_font_size(cr, 13);
+    for (int r = 0; r < d.n_regions && r < 12; ++r) {
+      int air;
+      col c = region_colour(d.region_name[r], &air);
+      cairo_rectangle(cr, lx, ly - 11, 14, 14);
+      cairo_set_source_rgb(cr, c.r, c.g, c.b);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+      cairo_set_line_width(cr, 1);
+      cairo_stroke(cr);
+      cairo_move_to(cr, lx + 20, ly);
+      cairo_show_text(cr, d.region_name[r]);
+      lx += 40 + 9.0 * (double)strlen(d.region_name[r]);
+    }
+  }
+  cairo_status_t st = cairo_status(cr);
+  if (st == CAIRO_STATUS_SUCCESS) {
+    if (svg) { cairo_surface_finish(sf); st = cairo_surface_status(sf); }
+    else st = cairo_surface_write_to_png_stream(sf, stream_write, f);
+  }
+  MF_CHECK_GOTO(st == CAIRO_STATUS_SUCCESS, MF_ERR_IO, "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
+done:
+  if (cr) cairo_destroy(cr);
+  if (sf) cairo_surface_destroy(sf);
+  if (f) {
+    int e = mf_atomic_close(f, tmp, path, !err);
+    if (!err) err = e;
+  }
+  return err;
+}

@@ -1,0 +1,105 @@
+/* VTK UnstructuredGrid (.vtu, ASCII XML) of an mf_mesh, for ParaView.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#define _POSIX_C_SOURCE 200809L
+
+#include "mf_mesh_io.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mf_io.h"
+
+static int vtk_type(int t) {
+  switch (t) {
+    case MF_ELEM_TRI3: return 5;   /* VTK_TRIANGLE */
+    case MF_ELEM_TRI6: return 22;  /* VTK_QUADRATIC_TRIANGLE */
+    case MF_ELEM_QUAD4: return 9;  /* VTK_QUAD */
+    case MF_ELEM_QUAD8: return 23; /* VTK_QUADRATIC_QUAD */
+    case MF_ELEM_QUAD9: return 28; /* VTK_BIQUADRATIC_QUAD */
+    default: return 0;
+  }
+}
+
+/* Shape quality of one element (as mf_mesh_quality: radius ratio or min scaled Jacobian). */
+static double elem_quality(const mf_mesh_data *d, int e) {
+  const int *c = d->elem_node + d->elem_start[e];
+  int nc = mf_elem_n_corners(d->elem_type[e]);
+  if (nc == 3) {
+    const double *a = d->xy + 2 * c[0], *b = d->xy + 2 * c[1], *p = d->xy + 2 * c[2];
+    double la = hypot(b[0] - p[0], b[1] - p[1]), lb = hypot(a[0] - p[0], a[1] - p[1]), lc = hypot(a[0] - b[0], a[1] - b[1]);
+    double ar = 0.5 * ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1]));
+    if (ar <= 0) return 0;
+    return 2 * (ar / (0.5 * (la + lb + lc))) / (la * lb * lc / (4 * ar));
+  }
+  double q = 1;
+  for (int i = 0; i < 4; ++i) {
+    const double *p = d->xy + 2 * c[i], *a = d->xy + 2 * c[(i + 1) % 4], *b = d->xy + 2 * c[(i + 3) % 4];
+    double ux = a[0] - p[0], uy = a[1] - p[1], vx = b[0] - p[0], vy = b[1] - p[1];
+    double sj = (ux * vy - uy * vx) / (hypot(ux, uy) * hypot(vx, vy));
+    if (sj < q) q = sj;
+  }
+  return q;
+}
+
+static void xml_text(FILE *f, const char *s) {
+  for (; *s; ++s) {
+    if (*s == '<') fputs("&lt;", f);
+    else if (*s == '>') fputs("&gt;", f);
+    else if (*s == '&') fputs("&amp;", f);
+    else fputc(*s, f);
+  }
+}
+
+int mf_mesh_write_vtu(const mf_mesh *m, const char *path) {
+  int err = 0;
+  FILE *f = NULL;
+  char *tmp = NULL;
+  mf_mesh_data d;
+  MF_CHECK(m && path, MF_ERR_USAGE, "mf_mesh_write_vtu: no mesh or path");
+  mf_mesh_view(m, &d);
+  MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
+  fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+             "<UnstructuredGrid>\n<FieldData>\n");
+  fprintf(f, "<Array type=\"String\" Name=\"region_names\" NumberOfTuples=\"%d\" format=\"ascii\">\n", d.n_regions);
+  /* VTK string arrays in ASCII: each string as its bytes (decimal) followed by 0 */
+  for (int r = 0; r < d.n_regions; ++r) {
+    for (const char *c = d.region_name[r]; *c; ++c) fprintf(f, "%d ", (unsigned char)*c);
+    fprintf(f, "0\n");
+  }
+  fprintf(f, "</Array>\n<Array type=\"String\" Name=\"piece_names\" NumberOfTuples=\"%d\" format=\"ascii\">\n", d.n_pieces);
+  for (int p = 0; p < d.n_pieces; ++p) {
+    for (const char *c = d.piece_name[p]; *c; ++c) fprintf(f, "%d ", (unsigned char)*c);
+    fprintf(f, "0\n");
+  }
+  fprintf(f, "</Array>\n</FieldData>\n");
+  fprintf(f, "<Piece NumberOfPoints=\"%d\" NumberOfCells=\"%d\">\n", d.n_nodes, d.n_elements);
+  fprintf(f, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+  for (int i = 0; i < d.n_nodes; ++i) fprintf(f, "%.17g %.17g 0\n", d.xy[2 * i], d.xy[2 * i + 1]);
+  fprintf(f, "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
+  for (int e = 0; e < d.n_elements; ++e) {
+    for (int k = d.elem_start[e]; k < d.elem_start[e + 1]; ++k) fprintf(f, "%d ", d.elem_node[k]);
+    fputc('\n', f);
+  }
+  fprintf(f, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+  for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%d\n", d.elem_start[e + 1]);
+  fprintf(f, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
+  for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%d\n", vtk_type(d.elem_type[e]));
+  fprintf(f, "</DataArray>\n</Cells>\n<CellData Scalars=\"region\">\n");
+  fprintf(f, "<DataArray type=\"Int32\" Name=\"region\" format=\"ascii\">\n");
+  for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%d\n", d.elem_region[e]);
+  fprintf(f, "</DataArray>\n<DataArray type=\"Int32\" Name=\"piece\" format=\"ascii\">\n");
+  for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%d\n", d.elem_piece[e]);
+  fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"quality\" format=\"ascii\">\n");
+  for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%.6g\n", elem_quality(&d, e));
+  fprintf(f, "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n");
+  fprintf(f, "<!-- regions:");
+  for (int r = 0; r < d.n_regions; ++r) { fprintf(f, " %d=", r); xml_text(f, d.region_name[r]); }
+  fprintf(f, " -->\n</VTKFile>\n");
+done:
+  if (f) {
+    int e = mf_atomic_close(f, tmp, path, !err);
+    if (!err) err = e;
+  }
+  return err;
+}

@@ -1,0 +1,1046 @@
+/* magfold meshes: the mf_mesh container, quality figures, and meshing a strip pattern
+ * with the geometry kernel (mf_geom.h) and the gmsh C API.
+ *
+ * gmsh is initialised and finalised inside every mf_mesh_build call, with its terminal
+ * output off (General.Terminal 0) and its messages captured by its logger, so that the
+ * pattern layer never prints; a gmsh error becomes MF_ERR_INTERNAL with gmsh's message.
+ *
+ * Copyright (C) 2026 the magfold developers. SPDX-License-Identifier: GPL-3.0-or-later */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
+
+#include "mesh_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <gmshc.h>
+
+#include "mf_geom.h"
+
+/* ---------------------------------------------------------------- the container */
+
+int mf_elem_n_nodes(int type) {
+  switch (type) {
+    case MF_ELEM_TRI3: return 3;
+    case MF_ELEM_TRI6: return 6;
+    case MF_ELEM_QUAD4: return 4;
+    case MF_ELEM_QUAD8: return 8;
+    case MF_ELEM_QUAD9: return 9;
+    default: return 0;
+  }
+}
+
+int mf_elem_n_corners(int type) {
+  switch (type) {
+    case MF_ELEM_TRI3: case MF_ELEM_TRI6: return 3;
+    case MF_ELEM_QUAD4: case MF_ELEM_QUAD8: case MF_ELEM_QUAD9: return 4;
+    default: return 0;
+  }
+}
+
+static void free_names(char **names, int n) {
+  if (!names) return;
+  for (int i = 0; i < n; ++i) mf_free(names[i]);
+  mf_free(names);
+}
+
+void mf_mesh_destroy(mf_mesh **pm) {
+  if (!pm || !*pm) return;
+  mf_mesh *m = *pm;
+  mf_free(m->xy);
+  mf_free(m->elem_type);
+  mf_free(m->elem_start);
+  mf_free(m->elem_node);
+  mf_free(m->elem_region);
+  mf_free(m->elem_piece);
+  free_names(m->region_name, m->n_regions);
+  free_names(m->piece_name, m->n_pieces);
+  mf_free(m->edge_node);
+  mf_free(m->edge_group);
+  free_names(m->group_name, m->n_groups);
+  mf_free(m);
+  *pm = NULL;
+}
+
+static int copy_names(const char *const *in, int n, const char *what, char ***out) {
+  int err = 0;
+  char **names = NULL;
+  *out = NULL;
+  MF_MALLOC_GOTO(names, n, char *);
+  for (int i = 0; i < n; ++i) {
+    MF_CHECK_GOTO(in && in[i] && in[i][0], MF_ERR_INPUT, "mesh: %s name %d is empty", what, i);
+    for (int j = 0; j < i; ++j)
+      MF_CHECK_GOTO(strcmp(in[i], in[j]) != 0, MF_ERR_INPUT, "mesh: %s name \"%s\" appears twice", what, in[i]);
+    names[i] = mf_strdup(in[i]);
+    MF_CHECK_GOTO(names[i] != NULL, MF_ERR_MEMORY, "mesh: out of memory copying names");
+  }
+  *out = names;
+  names = NULL;
+done:
+  free_names(names, n);
+  return err;
+}
+
+int mf_mesh_create(const mf_mesh_data *d, mf_mesh **out) {
+  int err = 0;
+  mf_mesh *m = NULL;
+  MF_CHECK(d && out, MF_ERR_USAGE, "mf_mesh_create: no data or output pointer");
+  *out = NULL;
+  MF_CHECK(d->n_nodes >= 0 && d->n_elements >= 0 && d->n_edges >= 0 && d->n_regions >= 0 && d->n_pieces >= 0 &&
+               d->n_groups >= 0,
+           MF_ERR_INPUT, "mesh: negative counts");
+  MF_CHECK(d->n_nodes == 0 || d->xy, MF_ERR_USAGE, "mf_mesh_create: no node coordinates");
+  MF_CHECK(d->n_elements == 0 || (d->elem_type && d->elem_start && d->elem_node && d->elem_region), MF_ERR_USAGE,
+           "mf_mesh_create: missing element arrays");
+  MF_CHECK(d->n_edges == 0 || (d->edge_node && d->edge_group), MF_ERR_USAGE, "mf_mesh_create: missing edge arrays");
+  m = (mf_mesh *)mf_calloc(1, sizeof *m);
+  MF_CHECK(m != NULL, MF_ERR_MEMORY, "mesh: out of memory");
+  for (int i = 0; i < 2 * d->n_nodes; ++i)
+    MF_CHECK_GOTO(isfinite(d->xy[i]), MF_ERR_INPUT, "mesh: node %d has a non-finite coordinate", i / 2);
+  int nconn = d->n_elements ? d->elem_start[d->n_elements] : 0;
+  MF_CHECK_GOTO(d->n_elements == 0 || d->elem_start[0] == 0, MF_ERR_INPUT, "mesh: element offsets must start at 0");
+  for (int e = 0; e < d->n_elements; ++e) {
+    int nn = mf_elem_n_nodes(d->elem_type[e]);
+    MF_CHECK_GOTO(nn > 0, MF_ERR_INPUT, "mesh: element %d has unknown type %d", e, d->elem_type[e]);
+    MF_CHECK_GOTO(d->elem_start[e + 1] - d->elem_start[e] == nn, MF_ERR_INPUT,
+                  "mesh: element %d of type %d has %d nodes, expected %d", e, d->elem_type[e],
+                  d->elem_start[e + 1] - d->elem_start[e], nn);
+    for (int k = d->elem_start[e]; k < d->elem_start[e + 1]; ++k)
+      MF_CHECK_GOTO(d->elem_node[k] >= 0 && d->elem_node[k] < d->n_nodes, MF_ERR_INPUT,
+                    "mesh: element %d refers to node %d of %d", e, d->elem_node[k], d->n_nodes);
+    MF_CHECK_GOTO(d->elem_region[e] >= 0 && d->elem_region[e] < d->n_regions, MF_ERR_INPUT,
+                  "mesh: element %d has region %d of %d", e, d->elem_region[e], d->n_regions);
+    if (d->elem_piece)
+      MF_CHECK_GOTO(d->elem_piece[e] >= -1 && d->elem_piece[e] < d->n_pieces, MF_ERR_INPUT,
+                    "mesh: element %d has piece %d of %d", e, d->elem_piece[e], d->n_pieces);
+  }
+  for (int e = 0; e < d->n_edges; ++e) {
+    for (int k = 0; k < 3; ++k)
+      MF_CHECK_GOTO(d->edge_node[3 * e + k] >= (k == 2 ? -1 : 0) && d->edge_node[3 * e + k] < d->n_nodes,
+                    MF_ERR_INPUT, "mesh: edge %d refers to node %d of %d", e, d->edge_node[3 * e + k], d->n_nodes);
+    MF_CHECK_GOTO(d->edge_group[e] >= 0 && d->edge_group[e] < d->n_groups, MF_ERR_INPUT,
+                  "mesh: edge %d has group %d of %d", e, d->edge_group[e], d->n_groups);
+  }
+  m->n_nodes = d->n_nodes;
+  m->n_elements = d->n_elements;
+  m->n_edges = d->n_edges;
+  MF_MALLOC_GOTO(m->xy, 2 * d->n_nodes, double);
+  MF_MALLOC_GOTO(m->elem_type, d->n_elements, int);
+  MF_MALLOC_GOTO(m->elem_start, d->n_elements + 1, int);
+  MF_MALLOC_GOTO(m->elem_node, nconn, int);
+  MF_MALLOC_GOTO(m->elem_region, d->n_elements, int);
+  MF_MALLOC_GOTO(m->elem_piece, d->n_elements, int);
+  MF_MALLOC_GOTO(m->edge_node, 3 * d->n_edges, int);
+  MF_MALLOC_GOTO(m->edge_group, d->n_edges, int);
+  if (d->n_nodes) memcpy(m->xy, d->xy, 2 * (size_t)d->n_nodes * sizeof(double));
+  if (d->n_elements) {
+    memcpy(m->elem_type, d->elem_type, (size_t)d->n_elements * sizeof(int));
+    memcpy(m->elem_start, d->elem_start, (size_t)(d->n_elements + 1) * sizeof(int));
+    memcpy(m->elem_node, d->elem_node, (size_t)nconn * sizeof(int));
+    memcpy(m->elem_region, d->elem_region, (size_t)d->n_elements * sizeof(int));
+    for (int e = 0; e < d->n_elements; ++e) m->elem_piece[e] = d->elem_piece ? d->elem_piece[e] : -1;
+  }
+  if (d->n_edges) {
+    memcpy(m->edge_node, d->edge_node, 3 * (size_t)d->n_edges * sizeof(int));
+    memcpy(m->edge_group, d->edge_group, (size_t)d->n_edges * sizeof(int));
+  }
+  MF_CALL_GOTO(copy_names(d->region_name, d->n_regions, "region", &m->region_name));
+  m->n_regions = d->n_regions;
+  MF_CALL_GOTO(copy_names(d->piece_name, d->n_pieces, "piece", &m->piece_name));
+  m->n_pieces = d->n_pieces;
+  MF_CALL_GOTO(copy_names(d->group_name, d->n_groups, "group", &m->group_name));
+  m->n_groups = d->n_groups;
+  *out = m;
+  m = NULL;
+done:
+  mf_mesh_destroy(&m);
+  return err;
+}
+
+void mf_mesh_view(const mf_mesh *m, mf_mesh_data *v) {
+  memset(v, 0, sizeof *v);
+  if (!m) return;
+  v->n_nodes = m->n_nodes;
+  v->xy = m->xy;
+  v->n_elements = m->n_elements;
+  v->elem_type = m->elem_type;
+  v->elem_start = m->elem_start;
+  v->elem_node = m->elem_node;
+  v->elem_region = m->elem_region;
+  v->elem_piece = m->elem_piece;
+  v->n_regions = m->n_regions;
+  v->region_name = (const char *const *)m->region_name;
+  v->n_pieces = m->n_pieces;
+  v->piece_name = (const char *const *)m->piece_name;
+  v->n_edges = m->n_edges;
+  v->edge_node = m->edge_node;
+  v->edge_group = m->edge_group;
+  v->n_groups = m->n_groups;
+  v->group_name = (const char *const *)m->group_name;
+}
+
+int mf_mesh_n_nodes(const mf_mesh *m) { return m ? m->n_nodes : 0; }
+int mf_mesh_n_elements(const mf_mesh *m) { return m ? m->n_elements : 0; }
+
+static int find_name(char **names, int n, const char *name) {
+  for (int i = 0; i < n; ++i)
+    if (strcmp(names[i], name) == 0) return i;
+  return -1;
+}
+int mf_mesh_find_region(const mf_mesh *m, const char *name) { return m && name ? find_name(m->region_name, m->n_regions, name) : -1; }
+int mf_mesh_find_piece(const mf_mesh *m, const char *name) { return m && name ? find_name(m->piece_name, m->n_pieces, name) : -1; }
+int mf_mesh_find_group(const mf_mesh *m, const char *name) { return m && name ? find_name(m->group_name, m->n_groups, name) : -1; }
+
+/* ---------------------------------------------------------------- quality */
+
+double mf_mesh_element_area(const mf_mesh *m, int e) {
+  if (!m || e < 0 || e >= m->n_elements) return 0;
+  int nc = mf_elem_n_corners(m->elem_type[e]);
+  const int *c = m->elem_node + m->elem_start[e];
+  double a = 0;
+  for (int i = 0; i < nc; ++i) {
+    const double *p = m->xy + 2 * c[i], *q = m->xy + 2 * c[(i + 1) % nc];
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return 0.5 * a;
+}
+
+/* Radius ratio 2 r / R of a triangle (1 equilateral, 0 degenerate). */
+static double tri_quality(const double *a, const double *b, const double *c) {
+  double la = hypot(b[0] - c[0], b[1] - c[1]), lb = hypot(a[0] - c[0], a[1] - c[1]), lc = hypot(a[0] - b[0], a[1] - b[1]);
+  double area = 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
+  if (area <= 0 || la * lb * lc == 0) return area < 0 ? -1 : 0;
+  double s = 0.5 * (la + lb + lc);
+  double r = area / s, R = la * lb * lc / (4 * area);
+  return 2 * r / R;
+}
+
+int mf_mesh_quality(const mf_mesh *m, mf_mesh_stats *s) {
+  int err = 0;
+  char *used = NULL, *sused = NULL, *scorner = NULL, *corner = NULL;
+  MF_CHECK(m && s, MF_ERR_USAGE, "mf_mesh_quality: no mesh or stats");
+  memset(s, 0, sizeof *s);
+  MF_MALLOC_GOTO(used, m->n_nodes, char);
+  MF_MALLOC_GOTO(sused, m->n_nodes, char);
+  MF_MALLOC_GOTO(scorner, m->n_nodes, char);
+  MF_MALLOC_GOTO(corner, m->n_nodes, char);
+  int air = mf_mesh_find_region(m, "air");
+  s->q_min = 1;
+  s->min_angle_deg = 180;
+  s->order = 1;
+  double qsum = 0;
+  for (int e = 0; e < m->n_elements; ++e) {
+    int t = m->elem_type[e], nc = mf_elem_n_corners(t), nn = mf_elem_n_nodes(t);
+    const int *c = m->elem_node + m->elem_start[e];
+    int structure = m->elem_region[e] != air;
+    if (nn > nc) s->order = 2;
+    if (nc == 3) s->n_tri++; else s->n_quad++;
+    for (int k = 0; k < nn; ++k) {
+      used[c[k]] = 1;
+      if (k < nc) corner[c[k]] = 1;
+      if (structure) { sused[c[k]] = 1; if (k < nc) scorner[c[k]] = 1; }
+    }
+    double area = mf_mesh_element_area(m, e);
+    if (structure) s->area_structure += area; else s->area_air += area;
+    double q;
+    if (nc == 3) {
+      q = tri_quality(m->xy + 2 * c[0], m->xy + 2 * c[1], m->xy + 2 * c[2]);
+    } else {
+      q = 1; /* min scaled Jacobian at the corners: sin of the corner angle */
+      for (int i = 0; i < 4; ++i) {
+        const double *p = m->xy + 2 * c[i], *a = m->xy + 2 * c[(i + 1) % 4], *b = m->xy + 2 * c[(i + 3) % 4];
+        double ux = a[0] - p[0], uy = a[1] - p[1], vx = b[0] - p[0], vy = b[1] - p[1];
+        double sj = (ux * vy - uy * vx) / (hypot(ux, uy) * hypot(vx, vy));
+        if (sj < q) q = sj;
+      }
+    }
+    for (int i = 0; i < nc; ++i) {
+      const double *p = m->xy + 2 * c[i], *a = m->xy + 2 * c[(i + 1) % nc], *b = m->xy + 2 * c[(i + nc - 1) % nc];
+      double ang = atan2((a[0] - p[0]) * (b[1] - p[1]) - (a[1] - p[1]) * (b[0] - p[0]),
+                         (a[0] - p[0]) * (b[0] - p[0]) + (a[1] - p[1]) * (b[1] - p[1])) * 180 / MF_PI;
+      if (ang < s->min_angle_deg) s->min_angle_deg = ang;
+      if (ang > s->max_angle_deg) s->max_angle_deg = ang;
+    }
+    if (q < s->q_min) s->q_min = q;
+    if (q < 0.2) s->n_bad++;
+    qsum += q;
+  }
+  s->q_mean = m->n_elements ? qsum / m->n_elements : 0;
+  if (!m->n_elements) s->q_min = s->min_angle_deg = 0;
+  for (int i = 0; i < m->n_nodes; ++i) {
+    s->n_nodes += used[i];
+    s->n_corner_nodes += corner[i];
+    s->n_structure_nodes += sused[i];
+    s->n_structure_corners += scorner[i];
+  }
+  s->dofs_mechanics = 2L * s->n_structure_nodes + (s->order == 2 ? s->n_structure_corners : 0);
+  s->dofs_magnetics = s->n_nodes;
+done:
+  mf_free(used);
+  mf_free(sused);
+  mf_free(scorner);
+  mf_free(corner);
+  return err;
+}
+
+/* ---------------------------------------------------------------- defaults */
+
+void mf_mesh_options_default(mf_mesh_options *o) {
+  memset(o, 0, sizeof *o);
+  o->order = 2;
+  o->interface_factor = 0.5;
+  o->crease_factor = 0.7;
+  o->growth = 0.3;
+}
+
+void mf_mesh_defaults(const mf_pattern *p, int quads, double *dof_density, double air_ratio[2]) {
+  int np = p ? mf_pattern_n_patches(p) : 0;
+  double d = 12.9, rx = 4, ry = 16;
+  if (np == 0) { d = 11.1; rx = 1; ry = 16; }  /* cantilever: (16 B, 2 D), 2 D = 50 mm = L */
+  else if (np == 2) d = 14.2;                  /* two-segment accordion: (4 G', 16 F') */
+  else d = quads ? 11.7 : 12.9;                /* four-segment accordion: (4 G'', 16 F'') */
+  if (dof_density) *dof_density = d;
+  if (air_ratio) { air_ratio[0] = rx; air_ratio[1] = ry; }
+}
+
+/* ---------------------------------------------------------------- the strip's geometry */
+
+enum { KIND_AIR, KIND_SUBSTRATE, KIND_MAE };
+
+/* A piece of the partition input: one polygon. */
+typedef struct {
+  int kind;        /* KIND_* */
+  int patch;       /* patch index (0-based) for KIND_MAE and for substrate under a patch */
+  int crease;      /* crease index (1-based) for a crease piece, 0 otherwise */
+  double x0, x1, y0, y1;
+  char name[48];   /* piece name: "air", "mae:<i>", "crease:<k>", "under:<i>", "flap" */
+} piece_t;
+
+typedef struct {
+  piece_t *piece;
+  int n;
+} pieces_t;
+
+static double now_seconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* Snap v to a value of the sorted list cuts within tol, else return v. */
+static double snap_to(const double *cuts, int n, double v, double tol) {
+  for (int i = 0; i < n; ++i)
+    if (fabs(cuts[i] - v) <= tol) return cuts[i];
+  return v;
+}
+
+static const char *src_of(const mf_pattern *p) {
+  const char *s = mf_pattern_source(p);
+  return s && *s ? s : "pattern";
+}
+
+/* Refuse a patch off the strip with a clear message; flush ends (within tol) are fine. */
+static int check_patches(const mf_pattern *p, double tol) {
+  const mf_strip *st = mf_pattern_strip(p);
+  int np = mf_pattern_n_patches(p);
+  for (int i = 0; i < np; ++i) {
+    const mf_patch *q = mf_pattern_patch(p, i);
+    double a = q->at, b = q->at + q->length;
+    MF_CHECK(q->length > tol && q->thickness > tol, MF_ERR_INPUT,
+             "%s:%d: <patch> %d has length %g mm and thickness %g mm; both must be positive", src_of(p), q->line,
+             i + 1, q->length * 1e3, q->thickness * 1e3);
+    MF_CHECK(a >= -tol, MF_ERR_INPUT, "%s:%d: <patch> %d starts at %g mm, before the strip start at 0; a patch must lie on the strip",
+             src_of(p), q->line, i + 1, a * 1e3);
+    MF_CHECK(b <= st->length + tol, MF_ERR_INPUT,
+             "%s:%d: <patch> %d ends at %g mm, past the strip end at %g mm (it is %g mm longer than the strip allows); a patch must lie on the strip",
+             src_of(p), q->line, i + 1, b * 1e3, st->length * 1e3, (b - st->length) * 1e3);
+  }
+  return 0;
+}
+
+/* Build the pieces: air box, substrate pieces between cut positions, patches. */
+static int make_pieces(const mf_pattern *p, const mf_mesh_options *o, const double ratio[2], double tol,
+                       pieces_t *out, double box[4]) {
+  int err = 0;
+  const mf_strip *st = mf_pattern_strip(p);
+  int np = mf_pattern_n_patches(p), nc = 0, ncut = 0;
+  double *cuts = NULL, L = st->length, h = st->thickness;
+  mf_crease *cr = NULL;
+  piece_t *pc = NULL;
+  int n = 0;
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  MF_MALLOC_GOTO(cuts, 2 * np + 2, double);
+  cuts[ncut++] = 0;
+  cuts[ncut++] = L;
+  for (int i = 0; i < np; ++i) {
+    const mf_patch *q = mf_pattern_patch(p, i);
+    cuts[ncut++] = fmin(fmax(q->at, 0), L);
+    cuts[ncut++] = fmin(fmax(q->at + q->length, 0), L);
+  }
+  qsort(cuts, (size_t)ncut, sizeof(double), cmp_double);
+  { /* merge cut positions closer than tol (keep 0 and L exact) */
+    int k = 0;
+    for (int i = 0; i < ncut; ++i) {
+      if (k > 0 && cuts[i] - cuts[k - 1] <= tol) {
+        if (cuts[i] == L) cuts[k - 1] = L;
+        continue;
+      }
+      cuts[k++] = cuts[i];
+    }
+    ncut = k;
+  }
+  MF_MALLOC_GOTO(pc, 1 + ncut + np, piece_t);
+  /* structure bounding box in y */
+  double ylo = -h / 2, yhi = h / 2;
+  for (int i = 0; i < np; ++i) {
+    const mf_patch *q = mf_pattern_patch(p, i);
+    if (q->face == MF_FACE_TOP) yhi = fmax(yhi, h / 2 + q->thickness);
+    else ylo = fmin(ylo, -h / 2 - q->thickness);
+  }
+  memset(box, 0, 4 * sizeof(double));
+  if (!o->no_air) {
+    double bw = ratio[0] * L, bh = ratio[1] * h, cy = 0.5 * (ylo + yhi);
+    MF_CHECK_GOTO(bw >= L * (1 - 1e-12) && bh > (yhi - ylo), MF_ERR_INPUT,
+                  "%s: air box %g x %g mm (ratios %g, %g) does not contain the structure (%g x %g mm)", src_of(p),
+                  bw * 1e3, bh * 1e3, ratio[0], ratio[1], L * 1e3, (yhi - ylo) * 1e3);
+    box[0] = 0.5 * L - 0.5 * bw;
+    box[2] = 0.5 * L + 0.5 * bw;
+    if (fabs(box[0]) <= tol) box[0] = 0;
+    if (fabs(box[2] - L) <= tol) box[2] = L;
+    box[1] = cy - 0.5 * bh;
+    box[3] = cy + 0.5 * bh;
+    piece_t *a = &pc[n++];
+    a->kind = KIND_AIR;
+    a->patch = -1;
+    a->x0 = box[0]; a->x1 = box[2]; a->y0 = box[1]; a->y1 = box[3];
+    snprintf(a->name, sizeof a->name, "air");
+  }
+  for (int i = 0; i + 1 < ncut; ++i) {
+    piece_t *s = &pc[n++];
+    double xm = 0.5 * (cuts[i] + cuts[i + 1]);
+    s->kind = KIND_SUBSTRATE;
+    s->patch = -1;
+    s->x0 = cuts[i]; s->x1 = cuts[i + 1]; s->y0 = -h / 2; s->y1 = h / 2;
+    for (int j = 0; j < np && s->patch < 0; ++j) {
+      const mf_patch *q = mf_pattern_patch(p, j);
+      if (xm > q->at && xm < q->at + q->length) s->patch = j;
+    }
+    for (int k = 0; k < nc && !s->crease && s->patch < 0; ++k)
+      if (xm > cr[k].x0 && xm < cr[k].x1) s->crease = cr[k].index;
+    if (s->patch >= 0) snprintf(s->name, sizeof s->name, "under:%d", s->patch + 1);
+    else if (s->crease) snprintf(s->name, sizeof s->name, "crease:%d", s->crease);
+    else if (np == 0) snprintf(s->name, sizeof s->name, "strip");
+    else snprintf(s->name, sizeof s->name, "flap");
+  }
+  /* two pieces of one name (a patch split by another's end): suffix them */
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1, dup = 1; j < n; ++j)
+      if (strcmp(pc[i].name, pc[j].name) == 0) {
+        char nm[48];
+        snprintf(nm, sizeof nm, "%.30s.%d", pc[j].name, ++dup);
+        memcpy(pc[j].name, nm, sizeof nm);
+      }
+  for (int i = 0; i < np; ++i) {
+    const mf_patch *q = mf_pattern_patch(p, i);
+    piece_t *m = &pc[n++];
+    m->kind = KIND_MAE;
+    m->patch = i;
+    m->x0 = snap_to(cuts, ncut, q->at, tol);
+    m->x1 = snap_to(cuts, ncut, q->at + q->length, tol);
+    if (q->face == MF_FACE_TOP) { m->y0 = h / 2; m->y1 = h / 2 + q->thickness; }
+    else { m->y0 = -h / 2 - q->thickness; m->y1 = -h / 2; }
+    snprintf(m->name, sizeof m->name, "mae:%d", i + 1);
+  }
+  out->piece = pc;
+  out->n = n;
+  pc = NULL;
+done:
+  mf_free(pc);
+  mf_free(cuts);
+  mf_free(cr);
+  return err;
+}
+
+/* ---------------------------------------------------------------- gmsh */
+
+#define GMSH_OK(call)                                                                                     \
+  do {                                                                                                    \
+    int ierr_ = 0;                                                                                        \
+    call;                                                                                                 \
+    if (ierr_) { err = gmsh_error(#call, __LINE__); goto done; }                                          \
+  } while (0)
+#define IERR (&ierr_)
+
+static int gmsh_error(const char *what, int line) {
+  char *msg = NULL;
+  int ierr = 0;
+  gmshLoggerGetLastError(&msg, &ierr);
+  int e = mf_error_set(MF_ERR_INTERNAL, __FILE__, line, "mf_mesh_build", "gmsh failed in %.60s: %s", what,
+                       msg && *msg ? msg : "(no message)");
+  if (msg) gmshFree(msg);
+  return e;
+}
+
+/* Boundary groups: names and, per partition edge, membership. */
+typedef struct {
+  char name[48];
+  int *tags;   /* gmsh curve tags */
+  int n;
+} group_t;
+
+typedef struct {
+  group_t *g;
+  int n, cap;
+} groups_t;
+
+static int group_add(groups_t *gs, const char *name, int tag) {
+  int i;
+  for (i = 0; i < gs->n; ++i)
+    if (strcmp(gs->g[i].name, name) == 0) break;
+  if (i == gs->n) {
+    if (gs->n == gs->cap) {
+      int cap = gs->cap ? 2 * gs->cap : 16;
+      group_t *ng = (group_t *)mf_realloc(gs->g, (size_t)cap * sizeof(group_t));
+      MF_CHECK(ng != NULL, MF_ERR_MEMORY, "mesh: out of memory");
+      gs->g = ng;
+      gs->cap = cap;
+    }
+    memset(&gs->g[gs->n], 0, sizeof(group_t));
+    snprintf(gs->g[gs->n].name, sizeof gs->g[gs->n].name, "%s", name);
+    gs->n++;
+  }
+  group_t *g = &gs->g[i];
+  int *nt = (int *)mf_realloc(g->tags, (size_t)(g->n + 1) * sizeof(int));
+  MF_CHECK(nt != NULL, MF_ERR_MEMORY, "mesh: out of memory");
+  g->tags = nt;
+  g->tags[g->n++] = tag;
+  return 0;
+}
+
+static void groups_free(groups_t *gs) {
+  for (int i = 0; i < gs->n; ++i) mf_free(gs->g[i].tags);
+  mf_free(gs->g);
+  memset(gs, 0, sizeof *gs);
+}
+
+static int region_of_piece(const piece_t *pc) {
+  /* regions: 0 substrate, 1 air, 2 + patch = mae:<patch+1> */
+  if (pc->kind == KIND_SUBSTRATE) return 0;
+  if (pc->kind == KIND_AIR) return 1;
+  return 2 + pc->patch;
+}
+
+/* Classify the partition's edges into boundary groups. */
+static int classify_edges(const mf_pattern *p, const mf_geom_partition *part, const pieces_t *ps, const double box[4],
+                          int no_air, groups_t *gs) {
+  const mf_strip *st = mf_pattern_strip(p);
+  const mf_material *smat = mf_pattern_material(p, st->material);
+  int magnetic_strip = smat && smat->remanence > 0;
+  double L = st->length;
+  for (int e = 0; e < part->n_edges; ++e) {
+    int tag = e + 1;
+    const double *a = part->xy + 2 * part->edge_v[2 * e], *b = part->xy + 2 * part->edge_v[2 * e + 1];
+    int f[2] = {part->edge_face[2 * e], part->edge_face[2 * e + 1]};
+    const piece_t *pc[2] = {NULL, NULL};
+    for (int s = 0; s < 2; ++s)
+      if (f[s] >= 0 && part->face_label[f[s]] >= 0) pc[s] = &ps->piece[part->face_label[f[s]]];
+    int reg[2] = {pc[0] ? region_of_piece(pc[0]) : -1, pc[1] ? region_of_piece(pc[1]) : -1};
+    int str[2] = {reg[0] == 0 || reg[0] >= 2, reg[1] == 0 || reg[1] >= 2};
+    if (reg[0] == reg[1]) continue; /* inside one region (between substrate pieces) */
+    int on_start = a[0] == 0 && b[0] == 0, on_end = a[0] == L && b[0] == L;
+    if ((str[0] || str[1]) && !(str[0] && str[1])) {
+      if (on_start) MF_CALL(group_add(gs, "clamp", tag));
+      else if (on_end) MF_CALL(group_add(gs, "end", tag));
+      else MF_CALL(group_add(gs, "surface", tag));
+    }
+    for (int s = 0; s < 2; ++s) {
+      char nm[48];
+      if (reg[s] >= 2) {
+        snprintf(nm, sizeof nm, "interface:%d", reg[s] - 1);
+        MF_CALL(group_add(gs, nm, tag));
+      } else if (reg[s] == 0 && magnetic_strip && !str[1 - s]) {
+        MF_CALL(group_add(gs, "interface:substrate", tag));
+      }
+    }
+    if (!no_air && (reg[0] == 1 || reg[1] == 1) && (reg[0] < 0 || reg[1] < 0)) {
+      if (a[0] == box[0] && b[0] == box[0]) MF_CALL(group_add(gs, "air:left", tag));
+      else if (a[0] == box[2] && b[0] == box[2]) MF_CALL(group_add(gs, "air:right", tag));
+      else if (a[1] == box[1] && b[1] == box[1]) MF_CALL(group_add(gs, "air:bottom", tag));
+      else if (a[1] == box[3] && b[1] == box[3]) MF_CALL(group_add(gs, "air:top", tag));
+    }
+  }
+  return 0;
+}
+
+/* Explain an overlap: a face covered by two structure polygons. */
+static int check_overlaps(const mf_pattern *p, const mf_geom_partition *part, const pieces_t *ps) {
+  for (int f = 0; f < part->n_faces; ++f) {
+    int first = -1;
+    for (int k = part->face_cover_start[f]; k < part->face_cover_start[f + 1]; ++k) {
+      int c = part->face_cover[k];
+      if (ps->piece[c].kind == KIND_AIR) continue;
+      if (first < 0) { first = c; continue; }
+      const piece_t *a = &ps->piece[first], *b = &ps->piece[c];
+      if (a->kind == KIND_MAE && b->kind == KIND_MAE) {
+        const mf_patch *qa = mf_pattern_patch(p, a->patch), *qb = mf_pattern_patch(p, b->patch);
+        MF_CHECK(0, MF_ERR_INPUT,
+                 "%s:%d: <patch> %d [%g, %g] mm overlaps <patch> %d [%g, %g] mm on the %s face (overlap %g mm long); patches may touch but not overlap",
+                 src_of(p), qb->line, b->patch + 1, qb->at * 1e3, (qb->at + qb->length) * 1e3, a->patch + 1,
+                 qa->at * 1e3, (qa->at + qa->length) * 1e3, qa->face == MF_FACE_TOP ? "top" : "bottom",
+                 (fmin(qa->at + qa->length, qb->at + qb->length) - fmax(qa->at, qb->at)) * 1e3);
+      }
+      MF_CHECK(0, MF_ERR_INTERNAL, "mesh: pieces %s and %s overlap", a->name, b->name);
+    }
+  }
+  return 0;
+}
+
+static double h_from_density(double per_mm2, int order, int quads) {
+  /* nodes per unit area of a uniform mesh of size h (mm): triangles (equilateral, vertex
+   * density 2/(sqrt 3 h^2)); P2 has ~4 nodes per vertex; quads h^-2, Q2 ~4 per vertex */
+  double vert = quads ? 1.0 : 2.0 / sqrt(3.0);
+  double per_vertex = order == 2 ? 4.0 : 1.0;
+  return sqrt(vert * per_vertex / per_mm2) * 1e-3; /* m */
+}
+
+static int gmsh_elem_type(int gt) {
+  switch (gt) {
+    case 2: return MF_ELEM_TRI3;
+    case 9: return MF_ELEM_TRI6;
+    case 3: return MF_ELEM_QUAD4;
+    case 16: return MF_ELEM_QUAD8;
+    case 10: return MF_ELEM_QUAD9;
+    default: return 0;
+  }
+}
+
+typedef struct { char s[48]; } name48;
+
+/* One meshing pass with structure size hs (m); fills *out. */
+static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geom_partition *part, const pieces_t *ps,
+                     const groups_t *gs, const double box[4], double hs, double hfar, mf_mesh **out) {
+  int err = 0;
+  int *loops = NULL, *ntag = NULL, *etype = NULL, *estart = NULL, *enode = NULL, *ereg = NULL, *epiece = NULL;
+  int *edn = NULL, *edg = NULL, *crv = NULL, *fields = NULL;
+  double *xy = NULL;
+  size_t *nodeTags = NULL, nodeTags_n = 0, coord_n = 0, pc_n = 0;
+  double *coord = NULL, *pcoord = NULL;
+  const char **rnames = NULL, **pnames = NULL, **gnames = NULL;
+  name48 *rbuf = NULL;
+  int np = mf_pattern_n_patches(p), nreg = 2 + np;
+  const mf_strip *st = mf_pattern_strip(p);
+  const mf_material *smat = mf_pattern_material(p, st->material);
+  int magnetic_strip = smat && smat->remanence > 0;
+  int ne = 0, ncon = 0, ned = 0, cap_e = 0, cap_c = 0, cap_d = 0, nf = 0;
+  double scale = 1e3; /* gmsh works in mm: sizes and coordinates of order 1 */
+  *out = NULL;
+
+  GMSH_OK(gmshModelAdd("magfold", IERR));
+  for (int v = 0; v < part->n_vertices; ++v)
+    GMSH_OK(gmshModelGeoAddPoint(part->xy[2 * v] * scale, part->xy[2 * v + 1] * scale, 0, 0, v + 1, IERR));
+  for (int e = 0; e < part->n_edges; ++e)
+    GMSH_OK(gmshModelGeoAddLine(part->edge_v[2 * e] + 1, part->edge_v[2 * e + 1] + 1, e + 1, IERR));
+  MF_MALLOC_GOTO(loops, part->n_loops + 1, int);
+  for (int l = 0; l < part->n_loops; ++l) {
+    GMSH_OK(gmshModelGeoAddCurveLoop(part->loop_edge + part->loop_start[l],
+                                     (size_t)(part->loop_start[l + 1] - part->loop_start[l]), l + 1, 0, IERR));
+  }
+  for (int f = 0; f < part->n_faces; ++f) {
+    if (part->face_label[f] < 0) continue;
+    int nl = part->face_loop_start[f + 1] - part->face_loop_start[f];
+    for (int k = 0; k < nl; ++k) loops[k] = part->face_loop_start[f] + k + 1;
+    GMSH_OK(gmshModelGeoAddPlaneSurface(loops, (size_t)nl, f + 1, IERR));
+  }
+  GMSH_OK(gmshModelGeoSynchronize(IERR));
+  if (o->quads)
+    for (int f = 0; f < part->n_faces; ++f)
+      if (part->face_label[f] >= 0) GMSH_OK(gmshModelMeshSetRecombine(2, f + 1, IERR));
+
+  /* size fields: structure box, growth into the air, interfaces, creases */
+  {
+    const double big = 1e22;
+    double sx0 = 0, sx1 = st->length * scale, sy0 = 1e300, sy1 = -1e300;
+    int nfield = 0, nint = 0, nsurf = 0;
+    MF_MALLOC_GOTO(fields, 8 + ps->n, int);
+    MF_MALLOC_GOTO(crv, 2 * part->n_edges + 1, int);
+    for (int i = 0; i < ps->n; ++i)
+      if (ps->piece[i].kind != KIND_AIR) { sy0 = fmin(sy0, ps->piece[i].y0 * scale); sy1 = fmax(sy1, ps->piece[i].y1 * scale); }
+    int fb;
+    GMSH_OK(fb = gmshModelMeshFieldAdd("Box", -1, IERR));
+    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "VIn", hs * scale, IERR));
+    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "VOut", big, IERR));
+    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "XMin", sx0, IERR));
+    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "XMax", sx1, IERR));
+    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "YMin", sy0, IERR));
+    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "YMax", sy1, IERR));
+    fields[nfield++] = fb;
+    /* distance to the structure's outline and to the magnetic interfaces */
+    for (int i = 0; i < gs->n; ++i) {
+      const group_t *g = &gs->g[i];
+      int is_int = strncmp(g->name, "interface:", 10) == 0;
+      int is_surf = is_int || strcmp(g->name, "surface") == 0 || strcmp(g->name, "clamp") == 0 || strcmp(g->name, "end") == 0;
+      for (int k = 0; k < g->n; ++k) {
+        if (is_int) crv[nint++] = g->tags[k];
+        if (is_surf) crv[part->n_edges + nsurf++] = g->tags[k];
+      }
+    }
+    if (!o->no_air && nsurf > 0) {
+      int fd, ft;
+      double *tags = NULL;
+      MF_MALLOC_GOTO(tags, nsurf, double);
+      for (int k = 0; k < nsurf; ++k) tags[k] = crv[part->n_edges + k];
+      GMSH_OK(fd = gmshModelMeshFieldAdd("Distance", -1, IERR));
+      int ierr2 = 0;
+      gmshModelMeshFieldSetNumbers(fd, "CurvesList", tags, (size_t)nsurf, &ierr2);
+      mf_free(tags);
+      if (ierr2) { err = gmsh_error("Distance field", __LINE__); goto done; }
+      GMSH_OK(gmshModelMeshFieldSetNumber(fd, "NumPointsPerCurve", 200, IERR));
+      GMSH_OK(ft = gmshModelMeshFieldAdd("Threshold", -1, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "InField", fd, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMin", hs * scale, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMax", hfar * scale, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMin", 0, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMax", (hfar - hs) / o->growth * scale, IERR));
+      fields[nfield++] = ft;
+    }
+    if (nint > 0 && o->interface_factor < 1) {
+      int fd, ft;
+      double *tags = NULL;
+      MF_MALLOC_GOTO(tags, nint, double);
+      for (int k = 0; k < nint; ++k) tags[k] = crv[k];
+      GMSH_OK(fd = gmshModelMeshFieldAdd("Distance", -1, IERR));
+      int ierr2 = 0;
+      gmshModelMeshFieldSetNumbers(fd, "CurvesList", tags, (size_t)nint, &ierr2);
+      mf_free(tags);
+      if (ierr2) { err = gmsh_error("Distance field", __LINE__); goto done; }
+      GMSH_OK(gmshModelMeshFieldSetNumber(fd, "NumPointsPerCurve", 400, IERR));
+      GMSH_OK(ft = gmshModelMeshFieldAdd("Threshold", -1, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "InField", fd, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMin", o->interface_factor * hs * scale, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMax", hs * scale, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMin", 0.5 * o->interface_factor * hs * scale, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMax", 3 * hs * scale, IERR));
+      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "StopAtDistMax", 1, IERR)); /* no constraint beyond */
+      fields[nfield++] = ft;
+    }
+    if (o->crease_factor < 1)
+      for (int i = 0; i < ps->n; ++i) {
+        const piece_t *c = &ps->piece[i];
+        if (c->kind != KIND_SUBSTRATE || !c->crease) continue;
+        int fc;
+        GMSH_OK(fc = gmshModelMeshFieldAdd("Box", -1, IERR));
+        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "VIn", o->crease_factor * hs * scale, IERR));
+        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "VOut", big, IERR));
+        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "XMin", c->x0 * scale, IERR));
+        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "XMax", c->x1 * scale, IERR));
+        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "YMin", c->y0 * scale, IERR));
+        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "YMax", c->y1 * scale, IERR));
+        fields[nfield++] = fc;
+      }
+    double *fl = NULL;
+    int fm;
+    MF_MALLOC_GOTO(fl, nfield, double);
+    for (int k = 0; k < nfield; ++k) fl[k] = fields[k];
+    GMSH_OK(fm = gmshModelMeshFieldAdd("Min", -1, IERR));
+    int ierr2 = 0;
+    gmshModelMeshFieldSetNumbers(fm, "FieldsList", fl, (size_t)nfield, &ierr2);
+    mf_free(fl);
+    if (ierr2) { err = gmsh_error("Min field", __LINE__); goto done; }
+    GMSH_OK(gmshModelMeshFieldSetAsBackgroundMesh(fm, IERR));
+  }
+  GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeExtendFromBoundary", 0, IERR));
+  GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeFromPoints", 0, IERR));
+  GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeFromCurvature", 0, IERR));
+  GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeMax", (o->no_air ? hs : hfar) * scale, IERR));
+  GMSH_OK(gmshOptionSetNumber("Mesh.Algorithm", o->quads ? 8 : 6, IERR));
+  if (o->quads) {
+    GMSH_OK(gmshOptionSetNumber("Mesh.RecombineAll", 1, IERR));
+    GMSH_OK(gmshOptionSetNumber("Mesh.RecombinationAlgorithm", 3, IERR)); /* blossom full-quad */
+  }
+  GMSH_OK(gmshOptionSetNumber("Mesh.SecondOrderIncomplete", o->serendipity ? 1 : 0, IERR));
+  GMSH_OK(gmshOptionSetNumber("Mesh.Smoothing", 5, IERR));
+  if (getenv("MF_MESH_DEBUG_GEO")) GMSH_OK(gmshWrite(getenv("MF_MESH_DEBUG_GEO"), IERR));
+  GMSH_OK(gmshModelMeshGenerate(2, IERR));
+  if (o->order == 2) GMSH_OK(gmshModelMeshSetOrder(2, IERR));
+
+  /* nodes */
+  GMSH_OK(gmshModelMeshGetNodes(&nodeTags, &nodeTags_n, &coord, &coord_n, &pcoord, &pc_n, -1, -1, 0, 0, IERR));
+  size_t maxtag = 0;
+  for (size_t i = 0; i < nodeTags_n; ++i) if (nodeTags[i] > maxtag) maxtag = nodeTags[i];
+  MF_MALLOC_GOTO(ntag, maxtag + 1, int);
+  for (size_t i = 0; i <= maxtag; ++i) ntag[i] = -1;
+  for (size_t i = 0; i < nodeTags_n; ++i) ntag[nodeTags[i]] = (int)i;
+
+  /* elements per surface */
+  MF_MALLOC_GOTO(estart, 1, int);
+  for (int f = 0; f < part->n_faces; ++f) {
+    if (part->face_label[f] < 0) continue;
+    const piece_t *pc = &ps->piece[part->face_label[f]];
+    int *types = NULL;
+    size_t types_n = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **entags = NULL, *entags_n = NULL, entags_nn = 0;
+    int ierr_ = 0;
+    gmshModelMeshGetElements(&types, &types_n, &etags, &etags_n, &etags_nn, &entags, &entags_n, &entags_nn, 2, f + 1, &ierr_);
+    int bad = ierr_ != 0, oom = 0;
+    for (size_t t = 0; !bad && !oom && t < types_n; ++t) {
+      int mt = gmsh_elem_type(types[t]), nn = mf_elem_n_nodes(mt);
+      if (!mt) { bad = 2; break; }
+      size_t cnt = etags_n[t];
+      if (ne + (int)cnt > cap_e) {
+        int cap = 2 * (ne + (int)cnt) + 16;
+        int *a = (int *)mf_realloc(etype, (size_t)cap * sizeof(int)), *b = NULL, *c = NULL, *s = NULL;
+        if (a) etype = a;
+        b = a ? (int *)mf_realloc(ereg, (size_t)cap * sizeof(int)) : NULL;
+        if (b) ereg = b;
+        c = b ? (int *)mf_realloc(epiece, (size_t)cap * sizeof(int)) : NULL;
+        if (c) epiece = c;
+        s = c ? (int *)mf_realloc(estart, (size_t)(cap + 1) * sizeof(int)) : NULL;
+        if (s) estart = s;
+        if (!s) { oom = 1; break; }
+        cap_e = cap;
+      }
+      if (ncon + (int)cnt * nn > cap_c) {
+        int cap = 2 * (ncon + (int)cnt * nn) + 64;
+        int *a = (int *)mf_realloc(enode, (size_t)cap * sizeof(int));
+        if (!a) { oom = 1; break; }
+        enode = a;
+        cap_c = cap;
+      }
+      for (size_t k = 0; k < cnt; ++k) {
+        etype[ne] = mt;
+        ereg[ne] = region_of_piece(pc);
+        epiece[ne] = part->face_label[f];
+        estart[ne] = ncon;
+        for (int j = 0; j < nn; ++j) enode[ncon++] = ntag[entags[t][k * (size_t)nn + (size_t)j]];
+        ne++;
+      }
+    }
+    for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
+    for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
+    gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
+    if (bad == 1) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
+    MF_CHECK_GOTO(bad != 2, MF_ERR_INTERNAL, "mesh: gmsh made an element type magfold does not handle");
+    MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting elements");
+  }
+  estart[ne] = ncon;
+
+  /* boundary edges per group */
+  for (int gi = 0; gi < gs->n; ++gi) {
+    const group_t *g = &gs->g[gi];
+    for (int k = 0; k < g->n; ++k) {
+      int *types = NULL;
+      size_t types_n = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **entags = NULL, *entags_n = NULL, entags_nn = 0;
+      int ierr_ = 0, oom = 0;
+      gmshModelMeshGetElements(&types, &types_n, &etags, &etags_n, &etags_nn, &entags, &entags_n, &entags_nn, 1, g->tags[k], &ierr_);
+      for (size_t t = 0; !ierr_ && t < types_n; ++t) {
+        int nn = types[t] == 1 ? 2 : types[t] == 8 ? 3 : 0;
+        if (!nn) continue;
+        size_t cnt = etags_n[t];
+        if (ned + (int)cnt > cap_d) {
+          int cap = 2 * (ned + (int)cnt) + 16;
+          int *a = (int *)mf_realloc(edn, 3 * (size_t)cap * sizeof(int));
+          if (a) edn = a;
+          int *b = a ? (int *)mf_realloc(edg, (size_t)cap * sizeof(int)) : NULL;
+          if (b) edg = b;
+          if (!b) { oom = 1; break; }
+          cap_d = cap;
+        }
+        for (size_t q = 0; q < cnt; ++q) {
+          edn[3 * ned] = ntag[entags[t][q * (size_t)nn]];
+          edn[3 * ned + 1] = ntag[entags[t][q * (size_t)nn + 1]];
+          edn[3 * ned + 2] = nn == 3 ? ntag[entags[t][q * (size_t)nn + 2]] : -1;
+          edg[ned++] = gi;
+        }
+      }
+      for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
+      for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
+      gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
+      if (ierr_) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
+      MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting edges");
+    }
+  }
+
+  /* compact the node numbering to the nodes elements use, in gmsh order */
+  {
+    int *newid = NULL, nn = 0;
+    MF_MALLOC_GOTO(newid, nodeTags_n, int);
+    for (size_t i = 0; i < nodeTags_n; ++i) newid[i] = -1;
+    for (int k = 0; k < ncon; ++k) newid[enode[k]] = 0;
+    for (size_t i = 0; i < nodeTags_n; ++i) if (newid[i] == 0) newid[i] = nn++;
+    xy = (double *)mf_malloc((size_t)(2 * nn + 1) * sizeof(double));
+    if (!xy) { mf_free(newid); MF_CHECK_GOTO(0, MF_ERR_MEMORY, "mesh: out of memory"); }
+    for (size_t i = 0; i < nodeTags_n; ++i)
+      if (newid[i] >= 0) {
+        xy[2 * newid[i]] = coord[3 * i] / scale;
+        xy[2 * newid[i] + 1] = coord[3 * i + 1] / scale;
+      }
+    for (int k = 0; k < ncon; ++k) enode[k] = newid[enode[k]];
+    int bad = 0;
+    for (int k = 0; k < 3 * ned; ++k) {
+      if (edn[k] < 0) continue;
+      edn[k] = newid[edn[k]];
+      if (edn[k] < 0) bad = 1;
+    }
+    mf_free(newid);
+    MF_CHECK_GOTO(!bad, MF_ERR_INTERNAL, "mesh: a boundary edge uses a node no element uses");
+    nf = nn;
+  }
+
+  /* names */
+  MF_MALLOC_GOTO(rbuf, nreg, name48);
+  MF_MALLOC_GOTO(rnames, nreg, const char *);
+  MF_MALLOC_GOTO(pnames, ps->n, const char *);
+  MF_MALLOC_GOTO(gnames, gs->n, const char *);
+  snprintf(rbuf[0].s, 48, "substrate");
+  snprintf(rbuf[1].s, 48, "air");
+  for (int i = 0; i < np; ++i) snprintf(rbuf[2 + i].s, 48, "mae:%d", i + 1);
+  for (int i = 0; i < nreg; ++i) rnames[i] = rbuf[i].s;
+  for (int i = 0; i < ps->n; ++i) pnames[i] = ps->piece[i].name;
+  for (int i = 0; i < gs->n; ++i) gnames[i] = gs->g[i].name;
+  (void)magnetic_strip;
+  (void)box;
+  {
+    mf_mesh_data d;
+    memset(&d, 0, sizeof d);
+    d.n_nodes = nf;
+    d.xy = xy;
+    d.n_elements = ne;
+    d.elem_type = etype;
+    d.elem_start = estart;
+    d.elem_node = enode;
+    d.elem_region = ereg;
+    d.elem_piece = epiece;
+    d.n_regions = nreg;
+    d.region_name = rnames;
+    d.n_pieces = ps->n;
+    d.piece_name = pnames;
+    d.n_edges = ned;
+    d.edge_node = edn;
+    d.edge_group = edg;
+    d.n_groups = gs->n;
+    d.group_name = gnames;
+    MF_CALL_GOTO(mf_mesh_create(&d, out));
+  }
+done:
+  if (nodeTags) gmshFree(nodeTags);
+  if (coord) gmshFree(coord);
+  if (pcoord) gmshFree(pcoord);
+  mf_free(loops); mf_free(ntag); mf_free(etype); mf_free(estart); mf_free(enode); mf_free(ereg); mf_free(epiece);
+  mf_free(edn); mf_free(edg); mf_free(crv); mf_free(fields); mf_free(xy);
+  mf_free(rnames); mf_free(pnames); mf_free(gnames); mf_free(rbuf);
+  {
+    int ierr = 0;
+    gmshModelRemove(&ierr);
+  }
+  return err;
+}
+
+#define MESH_MAX_PASSES 4
+
+/* Nodes per mm^2 of the structure. */
+static double structure_density(const mf_mesh *m) {
+  mf_mesh_stats s;
+  if (mf_mesh_quality(m, &s) || s.area_structure <= 0) return 0;
+  return s.n_structure_nodes / (s.area_structure * 1e6);
+}
+
+int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out, mf_mesh_info *info) {
+  int err = 0, gmsh_up = 0;
+  mf_geom *g = NULL;
+  mf_geom_partition *part = NULL;
+  pieces_t ps = {NULL, 0};
+  groups_t gs = {NULL, 0, 0};
+  mf_mesh *m = NULL;
+  mf_mesh_options o;
+  double t0 = now_seconds(), ratio[2], density, box[4];
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_mesh_build: no pattern or output pointer");
+  *out = NULL;
+  if (info) memset(info, 0, sizeof *info);
+  if (opt) o = *opt; else mf_mesh_options_default(&o);
+  const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no <strip>; only strips can be meshed", src_of(p));
+  MF_CHECK(st->length > 0 && st->thickness > 0, MF_ERR_INPUT, "%s:%d: <strip> length %g mm and thickness %g mm must be positive",
+           src_of(p), st->line, st->length * 1e3, st->thickness * 1e3);
+  MF_CHECK(o.order == 1 || o.order == 2, MF_ERR_USAGE, "mesh: order %d must be 1 or 2", o.order);
+  mf_mesh_defaults(p, o.quads, &density, ratio);
+  if (o.dof_density > 0) density = o.dof_density;
+  MF_CHECK(density > 0 && density < 1e5, MF_ERR_USAGE, "mesh: DoF density %g per mm^2 out of range", density);
+  if (o.air_ratio[0] > 0) ratio[0] = o.air_ratio[0];
+  if (o.air_ratio[1] > 0) ratio[1] = o.air_ratio[1];
+  if (o.interface_factor <= 0) o.interface_factor = 0.5;
+  if (o.crease_factor <= 0) o.crease_factor = 0.7;
+  if (o.growth <= 0) o.growth = 0.3;
+  double tol = 1e-9 * st->length;
+  MF_CALL_GOTO(check_patches(p, tol));
+  MF_CALL_GOTO(make_pieces(p, &o, ratio, tol, &ps, box));
+
+  /* the planar partition */
+  MF_CALL_GOTO(mf_geom_create(tol, &g));
+  for (int i = 0; i < ps.n; ++i) {
+    const piece_t *c = &ps.piece[i];
+    double xy[8] = {c->x0, c->y0, c->x1, c->y0, c->x1, c->y1, c->x0, c->y1};
+    MF_CALL_GOTO(mf_geom_add_polygon(g, xy, 4, i, c->name, NULL));
+  }
+  MF_CALL_GOTO(mf_geom_build(g, &part));
+  MF_CALL_GOTO(check_overlaps(p, part, &ps));
+  MF_CALL_GOTO(classify_edges(p, part, &ps, box, o.no_air, &gs));
+
+  double hs = h_from_density(density, o.order, o.quads);
+  double hfar = o.far_size > 0 ? o.far_size : fmax(hs, 0.125 * fmin(box[2] - box[0], box[3] - box[1]));
+  int ierr = 0;
+  gmshInitialize(0, NULL, 0, &ierr);
+  MF_CHECK_GOTO(!ierr, MF_ERR_INTERNAL, "mesh: gmsh could not be initialised");
+  gmsh_up = 1;
+  GMSH_OK(gmshOptionSetNumber("General.Terminal", 0, IERR));
+  GMSH_OK(gmshOptionSetNumber("General.Verbosity", 1, IERR));
+  GMSH_OK(gmshLoggerStart(IERR));
+  int pass;
+  double achieved = 0, h_prev = 0, d_prev = 0;
+  hs *= 1.4; /* the refinements add about this much density (measured on the paper's strips) */
+  for (pass = 1; pass <= MESH_MAX_PASSES; ++pass) {
+    mf_mesh_destroy(&m);
+    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, box, hs, hfar, &m));
+    achieved = structure_density(m);
+    if (achieved <= 0 || fabs(achieved / density - 1) < 0.05 || pass == MESH_MAX_PASSES) break;
+    /* density ~ h^k: k = -2 at first, then the secant slope of the last two passes */
+    double k = -2;
+    if (d_prev > 0 && h_prev > 0 && h_prev != hs) {
+      k = log(achieved / d_prev) / log(hs / h_prev);
+      if (!(k < -0.5 && k > -4)) k = -2;
+    }
+    h_prev = hs;
+    d_prev = achieved;
+    hs *= pow(density / achieved, 1 / k);
+  }
+  if (info) {
+    info->h_structure = hs;
+    info->h_far = hfar;
+    memcpy(info->box, box, sizeof box);
+    info->dof_density = density;
+    info->achieved_density = achieved;
+    info->passes = pass > MESH_MAX_PASSES ? MESH_MAX_PASSES : pass;
+    info->n_faces = part->n_faces;
+  }
+  *out = m;
+  m = NULL;
+done:
+  if (gmsh_up) {
+    int e2 = 0;
+    gmshLoggerStop(&e2);
+    gmshFinalize(&e2);
+  }
+  if (info) info->seconds = now_seconds() - t0;
+  mf_mesh_destroy(&m);
+  mf_geom_free_partition(&part);
+  mf_geom_destroy(&g);
+  mf_free(ps.piece);
+  groups_free(&gs);
+  return err;
+}
