@@ -82,14 +82,31 @@ double signed_area(const std::vector<double> &xy) {
 struct Snapped {
   std::vector<double> v;                 /* 2 per vertex */
   std::vector<std::vector<int>> chain;   /* per input curve: vertex ids from start to end */
+  std::vector<double> rx, ry;            /* cluster values of x and y */
 };
 
+/* Snap each coordinate to a cluster value: values within tol of a cluster's first
+ * (smallest) value take that value, so points that differ by rounding coincide exactly. */
+std::vector<double> cluster_values(std::vector<double> v, double tol) {
+  std::sort(v.begin(), v.end());
+  std::vector<double> rep;
+  for (double x : v)
+    if (rep.empty() || x - rep.back() > tol) rep.push_back(x);
+  return rep;
+}
+
+double snap_value(const std::vector<double> &rep, double x, double tol) {
+  auto it = std::upper_bound(rep.begin(), rep.end(), x);
+  if (it != rep.begin() && x - *(it - 1) <= tol) return *(it - 1);
+  return x;
+}
+
 int snap_vertex(Snapped &s, double x, double y, double tol) {
+  x = snap_value(s.rx, x, tol);
+  y = snap_value(s.ry, y, tol);
   size_t n = s.v.size() / 2;
-  for (size_t i = 0; i < n; ++i) {
-    double dx = s.v[2 * i] - x, dy = s.v[2 * i + 1] - y;
-    if (dx * dx + dy * dy <= tol * tol) return (int)i;
-  }
+  for (size_t i = 0; i < n; ++i)
+    if (s.v[2 * i] == x && s.v[2 * i + 1] == y) return (int)i;
   s.v.push_back(x);
   s.v.push_back(y);
   return (int)n;
@@ -109,6 +126,14 @@ Snapped snap_input(const mf_geom &g) {
   Snapped s;
   s.chain.resize(g.curves.size());
   double tol = g.snap;
+  {
+    std::vector<double> xs, ys;
+    for (const Poly &p : g.polys)
+      for (size_t i = 0; i < p.xy.size() / 2; ++i) { xs.push_back(p.xy[2 * i]); ys.push_back(p.xy[2 * i + 1]); }
+    for (const Seg &sg : g.segs) { xs.push_back(sg.xy[0]); xs.push_back(sg.xy[2]); ys.push_back(sg.xy[1]); ys.push_back(sg.xy[3]); }
+    s.rx = cluster_values(xs, tol);
+    s.ry = cluster_values(ys, tol);
+  }
   for (const Poly &p : g.polys) {
     size_t n = p.xy.size() / 2;
     std::vector<int> ids(n);

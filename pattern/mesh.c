@@ -563,6 +563,7 @@ static int classify_edges(const mf_pattern *p, const mf_geom_partition *part, co
     }
     for (int s = 0; s < 2; ++s) {
       char nm[48];
+      if (!no_air && reg[1 - s] < 0) continue; /* on the box's outer boundary: no air beyond */
       if (reg[s] >= 2) {
         snprintf(nm, sizeof nm, "interface:%d", reg[s] - 1);
         MF_CALL(group_add(gs, nm, tag));
@@ -624,6 +625,13 @@ static int gmsh_elem_type(int gt) {
 
 typedef struct { char s[48]; } name48;
 
+/* Index of piece i among the substrate pieces (the mesh's pieces are those only). */
+static int sub_index_of(const pieces_t *ps, int i) {
+  int k = 0;
+  for (int j = 0; j < i; ++j) k += ps->piece[j].kind == KIND_SUBSTRATE;
+  return k;
+}
+
 /* One meshing pass with structure size hs (m); fills *out. */
 static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geom_partition *part, const pieces_t *ps,
                      const groups_t *gs, const double box[4], double hs, double hfar, mf_mesh **out) {
@@ -670,7 +678,9 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
     double sx0 = 0, sx1 = st->length * scale, sy0 = 1e300, sy1 = -1e300;
     int nfield = 0, nint = 0, nsurf = 0;
     MF_MALLOC_GOTO(fields, 8 + ps->n, int);
-    MF_MALLOC_GOTO(crv, 2 * part->n_edges + 1, int);
+    int nmember = 0;
+    for (int i = 0; i < gs->n; ++i) nmember += gs->g[i].n;
+    MF_MALLOC_GOTO(crv, 2 * nmember + 1, int);
     for (int i = 0; i < ps->n; ++i)
       if (ps->piece[i].kind != KIND_AIR) { sy0 = fmin(sy0, ps->piece[i].y0 * scale); sy1 = fmax(sy1, ps->piece[i].y1 * scale); }
     int fb;
@@ -689,14 +699,14 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
       int is_surf = is_int || strcmp(g->name, "surface") == 0 || strcmp(g->name, "clamp") == 0 || strcmp(g->name, "end") == 0;
       for (int k = 0; k < g->n; ++k) {
         if (is_int) crv[nint++] = g->tags[k];
-        if (is_surf) crv[part->n_edges + nsurf++] = g->tags[k];
+        if (is_surf) crv[nmember + nsurf++] = g->tags[k];
       }
     }
     if (!o->no_air && nsurf > 0) {
       int fd, ft;
       double *tags = NULL;
       MF_MALLOC_GOTO(tags, nsurf, double);
-      for (int k = 0; k < nsurf; ++k) tags[k] = crv[part->n_edges + k];
+      for (int k = 0; k < nsurf; ++k) tags[k] = crv[nmember + k];
       GMSH_OK(fd = gmshModelMeshFieldAdd("Distance", -1, IERR));
       int ierr2 = 0;
       gmshModelMeshFieldSetNumbers(fd, "CurvesList", tags, (size_t)nsurf, &ierr2);
@@ -760,14 +770,13 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
   GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeFromPoints", 0, IERR));
   GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeFromCurvature", 0, IERR));
   GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeMax", (o->no_air ? hs : hfar) * scale, IERR));
-  GMSH_OK(gmshOptionSetNumber("Mesh.Algorithm", o->quads ? 8 : 6, IERR));
+  GMSH_OK(gmshOptionSetNumber("Mesh.Algorithm", 6, IERR)); /* Frontal-Delaunay (8 crashes in gmsh 4.8) */
   if (o->quads) {
     GMSH_OK(gmshOptionSetNumber("Mesh.RecombineAll", 1, IERR));
     GMSH_OK(gmshOptionSetNumber("Mesh.RecombinationAlgorithm", 3, IERR)); /* blossom full-quad */
   }
   GMSH_OK(gmshOptionSetNumber("Mesh.SecondOrderIncomplete", o->serendipity ? 1 : 0, IERR));
   GMSH_OK(gmshOptionSetNumber("Mesh.Smoothing", 5, IERR));
-  if (getenv("MF_MESH_DEBUG_GEO")) GMSH_OK(gmshWrite(getenv("MF_MESH_DEBUG_GEO"), IERR));
   GMSH_OK(gmshModelMeshGenerate(2, IERR));
   if (o->order == 2) GMSH_OK(gmshModelMeshSetOrder(2, IERR));
 
@@ -816,7 +825,7 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
       for (size_t k = 0; k < cnt; ++k) {
         etype[ne] = mt;
         ereg[ne] = region_of_piece(pc);
-        epiece[ne] = part->face_label[f];
+        epiece[ne] = pc->kind == KIND_SUBSTRATE ? sub_index_of(ps, part->face_label[f]) : -1;
         estart[ne] = ncon;
         for (int j = 0; j < nn; ++j) enode[ncon++] = ntag[entags[t][k * (size_t)nn + (size_t)j]];
         ne++;
@@ -902,7 +911,9 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
   snprintf(rbuf[1].s, 48, "air");
   for (int i = 0; i < np; ++i) snprintf(rbuf[2 + i].s, 48, "mae:%d", i + 1);
   for (int i = 0; i < nreg; ++i) rnames[i] = rbuf[i].s;
-  for (int i = 0; i < ps->n; ++i) pnames[i] = ps->piece[i].name;
+  int nsubp = 0;
+  for (int i = 0; i < ps->n; ++i)
+    if (ps->piece[i].kind == KIND_SUBSTRATE) pnames[nsubp++] = ps->piece[i].name;
   for (int i = 0; i < gs->n; ++i) gnames[i] = gs->g[i].name;
   (void)magnetic_strip;
   (void)box;
@@ -919,7 +930,7 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
     d.elem_piece = epiece;
     d.n_regions = nreg;
     d.region_name = rnames;
-    d.n_pieces = ps->n;
+    d.n_pieces = nsubp;
     d.piece_name = pnames;
     d.n_edges = ned;
     d.edge_node = edn;
@@ -942,7 +953,7 @@ done:
   return err;
 }
 
-#define MESH_MAX_PASSES 4
+#define MESH_MAX_PASSES 5
 
 /* Nodes per mm^2 of the structure. */
 static double structure_density(const mf_mesh *m) {
@@ -1004,10 +1015,20 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   int pass;
   double achieved = 0, h_prev = 0, d_prev = 0;
   hs *= 1.4; /* the refinements add about this much density (measured on the paper's strips) */
+  if (o.quads) hs *= 2; /* blossom full-quad recombination splits every element once */
+  mf_mesh *best = NULL;
+  double best_h = hs, best_d = 0;
   for (pass = 1; pass <= MESH_MAX_PASSES; ++pass) {
     mf_mesh_destroy(&m);
     MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, box, hs, hfar, &m));
     achieved = structure_density(m);
+    if (!best || fabs(log(achieved / density)) < fabs(log(best_d / density))) {
+      mf_mesh_destroy(&best);
+      best = m;
+      m = NULL;
+      best_h = hs;
+      best_d = achieved;
+    }
     if (achieved <= 0 || fabs(achieved / density - 1) < 0.05 || pass == MESH_MAX_PASSES) break;
     /* density ~ h^k: k = -2 at first, then the secant slope of the last two passes */
     double k = -2;
@@ -1019,6 +1040,10 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
     d_prev = achieved;
     hs *= pow(density / achieved, 1 / k);
   }
+  mf_mesh_destroy(&m);
+  m = best;
+  hs = best_h;
+  achieved = best_d;
   if (info) {
     info->h_structure = hs;
     info->h_far = hfar;

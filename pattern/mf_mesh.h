@@ -119,7 +119,7 @@ typedef struct {
 /** Mesh a strip pattern (SI units). The planar partition comes from the geometry kernel:
  *  substrate pieces (each crease, each stretch under a patch, a free flap), patches, the
  *  air box; gmsh meshes it conformingly with size fields refined along magnetic
- *  interfaces and in creases; the structure size is calibrated (at most 4 passes) so that
+ *  interfaces and in creases; the structure size is calibrated (at most 5 passes) so that
  *  the structure's node density matches the target within 5 %. Bad geometry (a patch
  *  off the strip, overlapping patches) is MF_ERR_INPUT with "source:line: ..." messages.
  *  info may be NULL. *out: mf_mesh_destroy. */
