@@ -89,13 +89,23 @@ static int fit_multistart(const mf_pattern *p, const mf_model_options *mo, const
                           int np, const double *starts, int n_starts, double E_start, const char *bparam,
                           mf_fit_result **best) {
   int err = 0;
+  double nominal = NAN;
   *best = NULL;
-  for (int s = 0; s < n_starts; ++s) {
+  {                                                      /* the pattern's own value of the baseline parameter */
+    mf_model *m0 = NULL;
+    if (mf_model_create(p, mo, &m0) == 0) mf_model_get_param(m0, bparam, &nominal);
+    mf_model_destroy(&m0);
+  }
+  /* when the baseline had to move its parameter far (it was compensating for the missing
+   * physics), also start the candidate from the pattern's value */
+  int n_base = (isfinite(nominal) && nominal > 0 && (E_start > 3 * nominal || E_start < nominal / 3)) ? 2 : 1;
+  for (int s = 0; s < n_starts * n_base; ++s) {
     mf_model *m = NULL;
     mf_fit_result *fr = NULL;
+    double b0 = s < n_starts ? E_start : nominal;
     err = mf_model_create(p, mo, &m);
-    if (!err) err = mf_model_set_param(m, bparam, E_start);
-    for (int j = 1; !err && j < np; ++j) err = mf_model_set_param(m, names[j], starts[s * 2 + (j - 1)]);
+    if (!err) err = mf_model_set_param(m, bparam, b0);
+    for (int j = 1; !err && j < np; ++j) err = mf_model_set_param(m, names[j], starts[(s % n_starts) * 2 + (j - 1)]);
     if (!err) err = mf_fit(m, rec, names, np, NULL, &fr);
     mf_model_destroy(&m);
     if (err == MF_ERR_MEMORY) return err;
