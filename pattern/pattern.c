@@ -395,8 +395,9 @@ int mf_pattern_validate(const mf_pattern *p, double min_crease) {
       else if (p->supports.clamp_end) { x1 = s->length; line = p->supports.line_clamp_end; }
       else break;
       if (x1 - x < min_crease * (1 - 1e-12))
-        return BAD(0, "%s:%d: crease %d (from x=%g to %g %s) is %g %s wide, narrower than the minimum %g %s", src,
-                   line ? line : prev_line, i + 1, x / mpu, x1 / mpu, u, (x1 - x) / mpu, u, min_crease / mpu, u);
+        return BAD(0, "%s:%d: <%s> leaves crease %d (from x=%g to %g %s) %g %s wide, narrower than the minimum %g %s", src,
+                   line ? line : prev_line, i < p->n_patches ? "patch" : "clamp", i + 1, x / mpu, x1 / mpu, u,
+                   (x1 - x) / mpu, u, min_crease / mpu, u);
       if (i < p->n_patches) { x = p->patches[i].at + p->patches[i].length; prev_line = p->patches[i].line; }
     }
   }
