@@ -211,7 +211,10 @@ static ad ad_chain(ad a, double f, double f1, double f2) {
 }
 static ad ad_cos(ad a) { return ad_chain(a, cos(a.v), -sin(a.v), -cos(a.v)); }
 static ad ad_sin(ad a) { return ad_chain(a, sin(a.v), cos(a.v), -sin(a.v)); }
-static ad ad_powr(ad a, double p) { return ad_chain(a, pow(a.v, p), p * pow(a.v, p - 1), p * (p - 1) * pow(a.v, p - 2)); }
+static ad ad_powr(ad a, double p) {
+  double f = pow(a.v, p), f1 = p * f / a.v;                /* one pow: f' = p f / a, f'' = (p - 1) f' / a */
+  return ad_chain(a, f, f1, (p - 1.0) * f1 / a.v);
+}
 
 /* ---- kinematics of points carried by the chain: p = node(piece) + R(theta_a) d ----
  * The node positions (prefix sums of the piece vectors) and their Jacobians are computed once
@@ -349,7 +352,7 @@ static void eval_gradient(const mf_model *m, double B, const double *x, chain_ca
 }
 
 /* dipole-dipole interaction between sub-dipoles of different patches */
-#define N_SUB 4
+#define N_SUB 3
 static void eval_interaction(const mf_model *m, const double *x, chain_cache *cc, double *E, double *g, mf_band *H) {
   int n = m->n_var;
   double *J1x = cc->scratch, *J1y = J1x + n, *J2x = J1y + n, *J2y = J2x + n, *r1 = J2y + n, *r2 = r1 + n;
@@ -371,6 +374,21 @@ static void eval_interaction(const mf_model *m, const double *x, chain_cache *cc
       ad m2x = ad_add(ad_scale(cb_, fb * Bm->m_ref[0]), ad_scale(sb_, -fb * Bm->m_ref[1]));
       ad m2y = ad_add(ad_scale(sb_, fb * Bm->m_ref[0]), ad_scale(cb_, fb * Bm->m_ref[1]));
       ad mm = ad_add(ad_mul(m1x, m2x), ad_mul(m1y, m2y));
+      if (!g && !H) {                                  /* energy only (line searches): plain doubles */
+        for (int sa = 0; sa < N_SUB; ++sa)
+          for (int sb = 0; sb < N_SUB; ++sb) {
+            carried ca = {pa->piece, pa->a, {pa->d[0] + A->len * ((sa + 0.5) / N_SUB - 0.5), pa->d[1]}};
+            carried cb = {pb->piece, pb->a, {pb->d[0] + Bm->len * ((sb + 0.5) / N_SUB - 0.5), pb->d[1]}};
+            double p1[2], p2[2];
+            carried_pos_jac(m, x, cc, &ca, p1, J1x, J1y);
+            carried_pos_jac(m, x, cc, &cb, p2, J2x, J2y);
+            double rxv = p2[0] - p1[0], ryv = p2[1] - p1[1], rr = rxv * rxv + ryv * ryv;
+            double a1 = m1x.v * rxv + m1y.v * ryv, a2 = m2x.v * rxv + m2y.v * ryv;
+            double ir3 = 1.0 / (rr * sqrt(rr));
+            if (E) *E += k0 * ir3 * (mm.v - 3.0 * a1 * a2 / rr);
+          }
+        continue;
+      }
       for (int sa = 0; sa < N_SUB; ++sa)
         for (int sb = 0; sb < N_SUB; ++sb) {
           carried ca = {pa->piece, pa->a, {pa->d[0] + A->len * ((sa + 0.5) / N_SUB - 0.5), pa->d[1]}};
