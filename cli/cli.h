@@ -33,5 +33,6 @@ int cmd_mesh(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_diagnose(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
+int cmd_design(int argc, char **argv);
 
 #endif

@@ -26,6 +26,9 @@ static const char usage[] =
     "  diagnose PATTERN RECORDING [--report report.json] [--plot diag.png] [--baseline E|M]\n"
     "  synth    PATTERN --effect NAME[:LOC][=V[,V]] ... [--noise DEG] [--noise-mm MM]\n"
     "           [--seed N] [--field FROM:TO:STEP] [--columns folds|tip|all] -o recording.csv\n"
+    "  design   PATTERN --target \"fold1=30,fold2=-60\" --field MT [--target @MT:foldK=DEG] [-o designed.xml]\n"
+    "           [--free polarity,face] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
+    "           [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
     "\n"
     "Fields in mT. Exit codes: 0 success, 1 usage, 2 bad input, 3 solver failure.\n"
     "See docs/cli.md for every verb.\n";
@@ -154,5 +157,6 @@ int main(int argc, char **argv) {
   if (strcmp(verb, "fit") == 0) return cmd_fit(argc - 1, argv + 1);
   if (strcmp(verb, "diagnose") == 0) return cmd_diagnose(argc - 1, argv + 1);
   if (strcmp(verb, "synth") == 0) return cmd_synth(argc - 1, argv + 1);
+  if (strcmp(verb, "design") == 0) return cmd_design(argc - 1, argv + 1);
   return cli_usage_error("unknown verb \"%s\"", verb);
 }

@@ -15,3 +15,5 @@ set_source_files_properties(${MF_SCHEMA_C} TARGET_DIRECTORY magfold_lib PROPERTI
 # meshes: gmsh .msh, VTU, mesh pictures (issue 5)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msh.c ${CMAKE_CURRENT_SOURCE_DIR}/vtu.c
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh_plot.c)
+# design verb: before/after picture (issue 4)
+target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_design.c)

@@ -15,6 +15,7 @@
  * write -> read reproduces the model exactly.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mf_io.h"
+#include "mf_design_io.h"
 
 #include <errno.h>
 #include <math.h>
@@ -73,6 +74,8 @@ typedef struct {
   int xml_err, xml_line;    /* the first libxml2 error */
   char xml_elem[64];
   char xml_msg[400];
+  mf_layout_crease *lay;    /* creases given by position (crease layouts, docs/pattern-format.md) */
+  int n_lay, cap_lay;
 } rd;
 
 static int node_line(const xmlNode *n) {
@@ -462,7 +465,7 @@ static int read_patch(rd *r, const xmlNode *n, mf_pattern *p) {
 }
 
 static int read_crease(rd *r, const xmlNode *n, mf_pattern *p) {
-  static const char *const allowed[] = {"index", "assignment", "target", NULL};
+  static const char *const allowed[] = {"index", "assignment", "target", "at", "width", NULL};
   static const char *const assignments[] = {"valley", "mountain", "flat", NULL};
   static const mf_assignment codes[] = {MF_ASSIGN_VALLEY, MF_ASSIGN_MOUNTAIN, MF_ASSIGN_FLAT};
   mf_crease_label c;
@@ -482,6 +485,30 @@ static int read_crease(rd *r, const xmlNode *n, mf_pattern *p) {
   c.target = NAN;
   MF_CALL(get_number(r, n, "target", 0, DEG, &c.target, &has_t));
   if (!has_a && !has_t) return BAD(r, "index=\"%d\" needs an assignment, a target or both", c.index);
+  double at = 0.0, width = 0.0;
+  int has_at = 0, has_w = 0;
+  MF_CALL(get_number(r, n, "at", 0, r->mpu, &at, &has_at));
+  MF_CALL(get_number(r, n, "width", 0, r->mpu, &width, &has_w));
+  if (has_at != has_w) return BAD(r, "index=\"%d\": at= and width= position a crease together; give both or neither", c.index);
+  if (has_at) { /* a crease layout (design --from-assignment): kept beside the model, not as a label */
+    if (!(at >= 0) || !(width > 0))
+      return BAD(r, "index=\"%d\" at=%g width=%g %s: need at >= 0 and width > 0", c.index, at / r->mpu, width / r->mpu, r->units);
+    if (r->n_lay == r->cap_lay) {
+      int nc = r->cap_lay ? 2 * r->cap_lay : 8;
+      mf_layout_crease *q = (mf_layout_crease *)mf_realloc(r->lay, (size_t)nc * sizeof *q);
+      MF_CHECK(q != NULL, MF_ERR_MEMORY, "out of memory reading crease positions");
+      r->lay = q;
+      r->cap_lay = nc;
+    }
+    mf_layout_crease *l = &r->lay[r->n_lay++];
+    l->index = c.index;
+    l->at = at;
+    l->width = width;
+    l->assignment = c.assignment;
+    l->target = c.target;
+    l->line = c.line;
+    return 0;
+  }
   return mf_pattern_add_crease_label(p, &c);
 }
 
@@ -703,6 +730,29 @@ static int check_effect_locations(rd *r, const mf_pattern *p) {
   return 0;
 }
 
+/* creases given by position: only on a strip without patches, numbered 1..n along the strip */
+static int check_layout(rd *r, const mf_pattern *p) {
+  const mf_strip *s = mf_pattern_strip(p);
+  for (int i = 0; i < r->n_lay; ++i) {
+    const mf_layout_crease *l = &r->lay[i];
+    r->line = l->line;
+    snprintf(r->head, sizeof r->head, "<crease>");
+    if (mf_pattern_n_patches(p) > 0)
+      return BAD(r, "index=\"%d\" at= positions a crease, which only a strip without patches may do (this strip has %d "
+                 "patches: their gaps are the creases)", l->index, mf_pattern_n_patches(p));
+    if (l->index != i + 1)
+      return BAD(r, "index=\"%d\" is crease %d along the file; positioned creases are numbered 1, 2, ... in order", l->index,
+                 i + 1);
+    if (l->at + l->width > s->length * (1 + 1e-12))
+      return BAD(r, "index=\"%d\" at=%g width=%g %s ends beyond the strip (length %g %s)", l->index, l->at / r->mpu,
+                 l->width / r->mpu, r->units, s->length / r->mpu, r->units);
+    if (i > 0 && l->at <= r->lay[i - 1].at + r->lay[i - 1].width)
+      return BAD(r, "index=\"%d\" at=%g %s starts before crease %d ends (%g %s): leave room for a patch between them",
+                 l->index, l->at / r->mpu, r->units, i, (r->lay[i - 1].at + r->lay[i - 1].width) / r->mpu, r->units);
+  }
+  return 0;
+}
+
 /* the whole document into p */
 static int build(rd *r, const xmlNode *root, mf_pattern *p) {
   static const char *const allowed[] = {"version", "name", "units", NULL};
@@ -739,6 +789,7 @@ static int build(rd *r, const xmlNode *root, mf_pattern *p) {
     else if (strcmp(name, "effects") == 0) MF_CALL(read_effects(r, c, p));
   }
   MF_CALL(mf_pattern_validate(p, min_crease));
+  MF_CALL(check_layout(r, p));
   return check_effect_locations(r, p);
 }
 
@@ -810,7 +861,8 @@ done:
   return err;
 }
 
-int mf_pattern_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out) {
+static int read_memory(const char *buf, size_t len, const char *name, mf_pattern **out, mf_layout_crease **lay,
+                       int *n_lay) {
   int err = 0, valid = 0;
   rd r;
   xmlParserCtxtPtr ctxt = NULL;
@@ -868,7 +920,13 @@ int mf_pattern_read_memory(const char *buf, size_t len, const char *name, mf_pat
   if (err) goto done;
   *out = p;
   p = NULL;
+  if (lay) {
+    *lay = r.lay;
+    *n_lay = r.n_lay;
+    r.lay = NULL;
+  }
 done:
+  mf_free(r.lay);
   mf_pattern_destroy(&p);
   xmlFreeDoc(doc);
   xmlFreeParserCtxt(ctxt);
@@ -877,7 +935,19 @@ done:
   return err;
 }
 
-int mf_pattern_read(const char *path, mf_pattern **out) {
+int mf_pattern_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out) {
+  return read_memory(buf, len, name, out, NULL, NULL);
+}
+
+int mf_pattern_read_layout_memory(const char *buf, size_t len, const char *name, mf_pattern **out,
+                                  mf_layout_crease **creases, int *n) {
+  MF_CHECK(creases != NULL && n != NULL, MF_ERR_USAGE, "mf_pattern_read_layout_memory: NULL argument");
+  *creases = NULL;
+  *n = 0;
+  return read_memory(buf, len, name, out, creases, n);
+}
+
+static int read_file(const char *path, mf_pattern **out, mf_layout_crease **lay, int *n_lay) {
   int err = 0;
   FILE *f = NULL;
   char *buf = NULL;
@@ -904,11 +974,20 @@ int mf_pattern_read(const char *path, mf_pattern **out) {
     MF_CHECK_GOTO(len <= (size_t)MF_MAX_INPUT_BYTES, MF_ERR_INPUT, "%s: larger than the limit of %ld bytes for a pattern file",
                   path, (long)MF_MAX_INPUT_BYTES);
   }
-  err = mf_pattern_read_memory(buf, len, path, out);
+  err = read_memory(buf, len, path, out, lay, n_lay);
 done:
   mf_free(buf);
   fclose(f);
   return err;
+}
+
+int mf_pattern_read(const char *path, mf_pattern **out) { return read_file(path, out, NULL, NULL); }
+
+int mf_pattern_read_layout(const char *path, mf_pattern **out, mf_layout_crease **creases, int *n) {
+  MF_CHECK(creases != NULL && n != NULL, MF_ERR_USAGE, "mf_pattern_read_layout: NULL argument");
+  *creases = NULL;
+  *n = 0;
+  return read_file(path, out, creases, n);
 }
 
 const char *mf_pattern_schema(void) { return mf_pattern_schema_text; }

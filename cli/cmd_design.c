@@ -1,0 +1,378 @@
+/* magfold design: place patches so that chosen folds reach target angles (DESIGN §9).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#define _DEFAULT_SOURCE /* isatty */
+#include "cli.h"
+#include "mf_design.h"
+#include "mf_design_io.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define DEG (MF_PI / 180.0)
+#define MAX_TARGET_ARGS 64
+#define MAX_TARGETS 1024
+
+typedef struct {
+  const char *pattern, *out, *plot, *field, *free_, *min_crease, *length, *verify, *patch_thickness;
+  const char *targets[MAX_TARGET_ARGS];
+  int n_target_args, from_assignment, quiet;
+} design_args;
+
+static int parse_design_args(int argc, char **argv, design_args *a) {
+  memset(a, 0, sizeof *a);
+  for (int i = 1; i < argc; ++i) {
+    const char *s = argv[i];
+    const char **dst = NULL;
+    if (strcmp(s, "-o") == 0) dst = &a->out;
+    else if (strcmp(s, "--plot") == 0) dst = &a->plot;
+    else if (strcmp(s, "--field") == 0) dst = &a->field;
+    else if (strcmp(s, "--free") == 0) dst = &a->free_;
+    else if (strcmp(s, "--min-crease") == 0) dst = &a->min_crease;
+    else if (strcmp(s, "--length") == 0) dst = &a->length;
+    else if (strcmp(s, "--verify") == 0) dst = &a->verify;
+    else if (strcmp(s, "--patch-thickness") == 0) dst = &a->patch_thickness;
+    else if (strcmp(s, "--target") == 0) {
+      if (i + 1 >= argc) return cli_usage_error("--target needs a value, e.g. \"fold1=30,fold2=-60\" or @80:fold2=-90");
+      if (a->n_target_args >= MAX_TARGET_ARGS) return cli_usage_error("at most %d --target options", MAX_TARGET_ARGS);
+      a->targets[a->n_target_args++] = argv[++i];
+      continue;
+    } else if (strcmp(s, "--from-assignment") == 0) { a->from_assignment = 1; continue; }
+    else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
+    else if (s[0] == '-' && s[1]) return cli_usage_error("design: unknown option %s", s);
+    else if (!a->pattern) { a->pattern = s; continue; }
+    else return cli_usage_error("design: unexpected argument \"%s\"", s);
+    if (i + 1 >= argc) return cli_usage_error("%s needs a value", s);
+    *dst = argv[++i];
+  }
+  if (!a->pattern) return cli_usage_error("design needs a PATTERN file");
+  if (a->verify && strcmp(a->verify, "mek") != 0) {
+    if (strcmp(a->verify, "fe") == 0)
+      return cli_usage_error("--verify fe: the finite-element engine is not in this build yet; the default --verify mek "
+                             "checks the design with a finer MEK (every crease split into 8 sub-links)");
+    return cli_usage_error("--verify %s: expected mek (fe once the finite-element engine exists)", a->verify);
+  }
+  return 0;
+}
+
+static int parse_num(const char *s, double *v) {
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  return end != s && *end == '\0' && errno == 0 && isfinite(*v);
+}
+
+/* "[@B:]foldK=DEG,foldK=DEG,..." (B in mT; without @ the --field value) */
+static int parse_target(const char *spec, double Bdefault, mf_design_target *t, int *n) {
+  char buf[4096];
+  double B = Bdefault;
+  MF_CHECK(strlen(spec) < sizeof buf, MF_ERR_USAGE, "--target: too long");
+  strcpy(buf, spec);
+  char *p = buf;
+  if (*p == '@') {
+    char *colon = strchr(p, ':');
+    MF_CHECK(colon != NULL, MF_ERR_USAGE, "--target %s: expected @B:foldK=DEG,... (B in mT)", spec);
+    *colon = '\0';
+    MF_CHECK(parse_num(p + 1, &B) && B > 0, MF_ERR_USAGE, "--target %s: field \"%s\" must be a positive number of mT", spec,
+             p + 1);
+    B *= 1e-3;
+    p = colon + 1;
+  }
+  MF_CHECK(!isnan(B), MF_ERR_USAGE, "--target %s: give the field with --field MT or as @MT:...", spec);
+  for (char *tok = strtok(p, ","); tok; tok = strtok(NULL, ",")) {
+    int k;
+    char *eq = strchr(tok, '=');
+    MF_CHECK(eq && strncmp(tok, "fold", 4) == 0, MF_ERR_USAGE, "--target %s: \"%s\" should read foldK=DEG", spec, tok);
+    *eq = '\0';
+    char *end;
+    long kk = strtol(tok + 4, &end, 10);
+    MF_CHECK(end != tok + 4 && *end == '\0' && kk >= 1 && kk <= 100000, MF_ERR_USAGE,
+             "--target %s: \"%s\" should be fold1, fold2, ...", spec, tok);
+    k = (int)kk;
+    double deg;
+    MF_CHECK(parse_num(eq + 1, &deg), MF_ERR_USAGE, "--target %s: fold%d=\"%s\" is not a number of degrees", spec, k, eq + 1);
+    MF_CHECK(*n < MAX_TARGETS, MF_ERR_USAGE, "--target: at most %d targets", MAX_TARGETS);
+    t[*n].crease = k;
+    t[*n].B = B;
+    t[*n].angle = deg * DEG;
+    (*n)++;
+  }
+  return 0;
+}
+
+static int parse_range_mm(const char *s, double *lo, double *hi) {
+  char buf[128];
+  if (strlen(s) >= sizeof buf) return 0;
+  strcpy(buf, s);
+  char *c = strchr(buf, ':');
+  if (!c) return 0;
+  *c = '\0';
+  if (!parse_num(buf, lo) || !parse_num(c + 1, hi) || *lo <= 0 || *hi < *lo) return 0;
+  *lo *= 1e-3;
+  *hi *= 1e-3;
+  return 1;
+}
+
+static int progress_tty(void *ctx, int done, int total) {
+  (void)ctx;
+  (void)total;
+  fprintf(stderr, "\r  design iteration %d", done);
+  fflush(stderr);
+  return 0;
+}
+
+/* shapes at rest and at each distinct target field, for the before/after plot */
+static int shapes_of(const mf_pattern *p, const double *B, int nB, mf_shape *sh) {
+  int err = 0;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double *Bs = NULL;
+  MF_MALLOC_GOTO(Bs, nB + 1, double);
+  Bs[0] = 0.0;
+  memcpy(Bs + 1, B, (size_t)nB * sizeof *B);
+  MF_CALL_GOTO(mf_model_create(p, NULL, &m));
+  MF_CALL_GOTO(mf_model_solve(m, Bs, nB + 1, NULL, NULL, &r));
+  for (int i = 0; i <= nB; ++i) MF_CALL_GOTO(mf_model_shape(m, r, i, &sh[i]));
+done:
+  mf_free(Bs);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  return err;
+}
+
+static int write_plot(const mf_pattern *before, const mf_design_result *R, const char *path, const char *title) {
+  int err = 0, nB = 0, nnotes = R->n_targets < 12 ? R->n_targets : 12;
+  double B[64];
+  mf_shape sb[65], sa[65];
+  char (*nb)[96] = NULL, (*na)[96] = NULL;
+  const char *pb[12], *pa[12];
+  memset(sb, 0, sizeof sb);
+  memset(sa, 0, sizeof sa);
+  for (int j = 0; j < R->n_targets && nB < 64; ++j)
+    if (nB == 0 || R->targets[j].B != B[nB - 1]) B[nB++] = R->targets[j].B;
+  MF_CALL_GOTO(shapes_of(before, B, nB, sb));
+  MF_CALL_GOTO(shapes_of(R->pattern, B, nB, sa));
+  nb = mf_calloc((size_t)nnotes + 1, sizeof *nb);
+  na = mf_calloc((size_t)nnotes + 1, sizeof *na);
+  MF_CHECK_GOTO(nb && na, MF_ERR_MEMORY, "out of memory for plot notes");
+  for (int j = 0; j < nnotes; ++j) {
+    const mf_design_target *t = &R->targets[j];
+    snprintf(nb[j], 96, "fold%d at %g mT: %.2f deg (target %.2f)", t->crease, t->B * 1e3, R->initial[j] / DEG, t->angle / DEG);
+    snprintf(na[j], 96, "fold%d at %g mT: %.2f deg (target %.2f)", t->crease, t->B * 1e3, R->achieved[j] / DEG, t->angle / DEG);
+    pb[j] = nb[j];
+    pa[j] = na[j];
+  }
+  MF_CALL_GOTO(mf_plot_design(sb, sa, nB + 1, pb, pa, nnotes, title, path));
+done:
+  for (int i = 0; i <= nB; ++i) { mf_shape_free(&sb[i]); mf_shape_free(&sa[i]); }
+  mf_free(nb);
+  mf_free(na);
+  return err;
+}
+
+static void print_report(const design_args *a, const mf_pattern *in, const mf_design_result *R) {
+  int nt = R->n_targets, nv = R->n_vars;
+  printf("magfold design: %s, %d patches, %d target%s; free: start and length%s%s\n", a->pattern, R->n_patches, nt,
+         nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
+         a->free_ && strstr(a->free_, "face") ? ", face" : "");
+  printf("  constraints: creases >= %.4g mm, patch lengths in [%.4g, %.4g] mm, patches inside the strip\n",
+         R->min_crease * 1e3, R->len_min * 1e3, R->len_max * 1e3);
+  printf("\n%-8s %8s %12s %12s %12s %10s %12s\n", "target", "B [mT]", "target", "before", "achieved", "error", "finer MEK");
+  for (int j = 0; j < nt; ++j) {
+    const mf_design_target *t = &R->targets[j];
+    char name[32];
+    snprintf(name, sizeof name, "fold%d", t->crease);
+    printf("%-8s %8.4g %12.3f %12.3f %12.3f %10.4f %12.3f\n", name, t->B * 1e3, t->angle / DEG, R->initial[j] / DEG,
+           R->achieved[j] / DEG, (R->achieved[j] - t->angle) / DEG, R->verify[j] / DEG);
+  }
+  printf("  (degrees; valley positive)\n\n");
+  if (R->reached)
+    printf("reached: every target within 0.2 deg (largest error %.4f deg)\n", R->max_error / DEG);
+  else
+    printf("NOT REACHED: largest error %.3f deg; %s; the closest design found is written\n", R->max_error / DEG,
+           R->blocking);
+  printf("\n%-6s %14s %14s %16s %16s %9s %7s\n", "patch", "at before", "at after", "length before", "length after",
+         "polarity", "face");
+  for (int i = 0; i < R->n_patches; ++i) {
+    const mf_patch *q = mf_pattern_patch(in, i);
+    printf("%-6d %11.3f mm %11.3f mm %13.3f mm %13.3f mm %9s %7s\n", i + 1, q->at * 1e3, R->x[2 * i] * 1e3,
+           q->length * 1e3, R->x[2 * i + 1] * 1e3, R->flipped[i] ? "flipped" : "kept",
+           R->face[i] == MF_FACE_BOTTOM ? "bottom" : "top");
+  }
+  printf("\nactive constraints:");
+  if (R->n_active == 0) printf(" none");
+  printf("\n");
+  for (int i = 0; i < R->n_active; ++i) printf("  %s%s\n", R->active[i], R->active_blocks[i] ? "  (holds a target back)" : "");
+  printf("\nsensitivity of each achieved angle [deg/mm]:\n%-8s", "");
+  for (int v = 0; v < nv; ++v) printf(" %8s", R->var_name[v]);
+  printf("\n");
+  for (int j = 0; j < nt; ++j) {
+    char name[48];
+    snprintf(name, sizeof name, "fold%d@%g", R->targets[j].crease, R->targets[j].B * 1e3);
+    printf("%-8s", name);
+    for (int v = 0; v < nv; ++v) printf(" %8.3f", R->sens[j * nv + v] / DEG * 1e-3);
+    printf("\n");
+  }
+  printf("\nverification: ");
+  if (R->verify_sub > 0 && isfinite(R->verify_max_diff))
+    printf("finer MEK (every crease split into %d sub-links, effects from the pattern's <effects>): largest difference "
+           "%.4f deg\n", R->verify_sub, R->verify_max_diff / DEG);
+  else if (R->verify_sub > 0) printf("the finer MEK found no equilibrium\n");
+  else printf("none\n");
+  printf("simulate check: the written pattern's own sweep gives the achieved angles to %.2g deg\n",
+         R->simulate_max_diff / DEG);
+  printf("work: %d LM iterations, %d equilibrium sweeps, %d start%s\n", R->iterations, R->evaluations, R->starts,
+         R->starts == 1 ? "" : "s");
+}
+
+static int run_design(const design_args *a) {
+  int err = 0, nt = 0, nlay = 0;
+  mf_pattern *p = NULL, *proposed = NULL;
+  mf_layout_crease *lay = NULL;
+  mf_design_crease *dc = NULL;
+  mf_design_target *t = NULL;
+  mf_design_result *R = NULL;
+  double *fold = NULL;
+  mf_design_options o;
+  const char *inputs[2] = {a->pattern, NULL};
+  const char *outs[2] = {a->out, a->plot};
+  for (int i = 0; i < 2; ++i)
+    if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
+  mf_design_options_default(&o);
+  double Bfield = NAN;
+  if (a->field) {
+    MF_CHECK_GOTO(parse_num(a->field, &Bfield) && Bfield > 0, MF_ERR_USAGE, "--field %s: expected a positive field in mT",
+                  a->field);
+    Bfield *= 1e-3;
+  }
+  if (a->free_) {
+    char buf[256];
+    MF_CHECK_GOTO(strlen(a->free_) < sizeof buf, MF_ERR_USAGE, "--free: too long");
+    strcpy(buf, a->free_);
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+      if (strcmp(tok, "polarity") == 0) o.free |= MF_DESIGN_FREE_POLARITY;
+      else if (strcmp(tok, "face") == 0) o.free |= MF_DESIGN_FREE_FACE;
+      else {
+        err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--free %s: expected polarity, face or both", a->free_);
+        goto done;
+      }
+    }
+  }
+  if (a->min_crease) {
+    double w;
+    MF_CHECK_GOTO(parse_num(a->min_crease, &w) && w >= 0, MF_ERR_USAGE, "--min-crease %s: expected a width >= 0 in mm",
+                  a->min_crease);
+    o.min_crease = w * 1e-3;
+  }
+  if (a->length)
+    MF_CHECK_GOTO(parse_range_mm(a->length, &o.len_min, &o.len_max), MF_ERR_USAGE,
+                  "--length %s: expected MIN:MAX in mm with 0 < MIN <= MAX", a->length);
+  MF_MALLOC_GOTO(t, MAX_TARGETS, mf_design_target);
+  for (int i = 0; i < a->n_target_args; ++i) MF_CALL_GOTO(parse_target(a->targets[i], Bfield, t, &nt));
+
+  if (a->from_assignment) {
+    MF_CALL_GOTO(mf_pattern_read_layout(a->pattern, &p, &lay, &nlay));
+    MF_CHECK_GOTO(nlay > 0, MF_ERR_INPUT, "%s: --from-assignment needs creases with at= and width= (docs/pattern-format.md)",
+                  a->pattern);
+    double Bmax = Bfield;
+    for (int j = 0; j < nt; ++j) Bmax = isnan(Bmax) ? t[j].B : fmax(Bmax, t[j].B);
+    MF_CHECK_GOTO(!isnan(Bmax), MF_ERR_USAGE, "--from-assignment needs --field MT (the field of the M/V sequence)");
+    MF_MALLOC_GOTO(dc, nlay, mf_design_crease);
+    MF_MALLOC_GOTO(fold, nlay, double);
+    for (int k = 0; k < nlay; ++k) {
+      dc[k].index = lay[k].index;
+      dc[k].at = lay[k].at;
+      dc[k].width = lay[k].width;
+      dc[k].assignment = lay[k].assignment;
+      dc[k].target = lay[k].target;
+    }
+    mf_assign_options ao;
+    mf_assign_options_default(&ao);
+    ao.B = Bmax;
+    if (a->patch_thickness) {
+      double th;
+      MF_CHECK_GOTO(parse_num(a->patch_thickness, &th) && th > 0, MF_ERR_USAGE,
+                    "--patch-thickness %s: expected a positive thickness in mm", a->patch_thickness);
+      ao.patch_thickness = th * 1e-3;
+    }
+    int match = 0;
+    MF_CALL_GOTO(mf_design_from_assignment(p, dc, nlay, &ao, &proposed, fold, &match));
+    printf("magfold design --from-assignment: %s, %d creases; field %g mT along (%g, %g)\n", a->pattern, nlay, Bmax * 1e3,
+           mf_pattern_field(p)->direction[0], mf_pattern_field(p)->direction[1]);
+    printf("%-8s %10s %10s %12s %12s\n", "crease", "at [mm]", "width", "assignment", "fold [deg]");
+    for (int k = 0; k < nlay; ++k) {
+      static const char *const names[] = {"-", "valley", "mountain", "flat"};
+      printf("fold%-4d %10.3f %10.3f %12s %12.3f\n", k + 1, dc[k].at * 1e3, dc[k].width * 1e3, names[dc[k].assignment],
+             fold[k] / DEG);
+    }
+    printf("%-6s %10s %10s %14s\n", "patch", "at [mm]", "length", "magnetization");
+    for (int i = 0; i < mf_pattern_n_patches(proposed); ++i) {
+      const mf_patch *q = mf_pattern_patch(proposed, i);
+      printf("%-6d %10.3f %10.3f %7.3g %6.3g\n", i + 1, q->at * 1e3, q->length * 1e3, q->magnetization[0],
+             q->magnetization[1]);
+    }
+    if (match) printf("M/V sequence realised at %g mT by the polarities above\n", Bmax * 1e3);
+    else printf("NOT REACHED: no polarity combination folds every crease as assigned at %g mT; the closest is proposed\n",
+                Bmax * 1e3);
+    /* then targets, if any: from --target or from the layout's target= */
+    if (nt == 0)
+      for (int k = 0; k < nlay; ++k)
+        if (!isnan(dc[k].target)) { t[nt].crease = k + 1; t[nt].B = Bmax; t[nt].angle = dc[k].target; nt++; }
+    mf_pattern_destroy(&p);
+    p = proposed;
+    proposed = NULL;
+    if (nt == 0) {
+      if (a->out) {
+        MF_CALL_GOTO(mf_pattern_write(p, a->out));
+        printf("wrote %s\n", a->out);
+      }
+      goto done;
+    }
+    printf("\nthen the patch layout is designed for the target angles:\n\n");
+  } else {
+    MF_CALL_GOTO(mf_pattern_read(a->pattern, &p));
+    if (nt == 0) {
+      MF_CHECK_GOTO(!isnan(Bfield), MF_ERR_USAGE, "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> "
+                    "labels and --field MT");
+      for (int i = 0; i < mf_pattern_n_crease_labels(p); ++i) {
+        const mf_crease_label *l = mf_pattern_crease_label(p, i);
+        if (!isnan(l->target)) { t[nt].crease = l->index; t[nt].B = Bfield; t[nt].angle = l->target; nt++; }
+      }
+      MF_CHECK_GOTO(nt > 0, MF_ERR_USAGE, "%s: no --target given and no <crease target=...> label", a->pattern);
+    }
+  }
+  if (isatty(2) && !a->quiet) { o.progress = progress_tty; }
+  MF_CALL_GOTO(mf_design(p, t, nt, &o, &R));
+  if (o.progress) fputs("\n", stderr);
+  print_report(a, p, R);
+  if (a->out) {
+    MF_CALL_GOTO(mf_pattern_write(R->pattern, a->out));
+    printf("wrote %s\n", a->out);
+  }
+  if (a->plot) {
+    char title[256];
+    snprintf(title, sizeof title, "%s: before and after design", mf_pattern_name(p)[0] ? mf_pattern_name(p) : a->pattern);
+    MF_CALL_GOTO(write_plot(p, R, a->plot, title));
+    printf("wrote %s\n", a->plot);
+  }
+done:
+  mf_design_result_destroy(&R);
+  mf_pattern_destroy(&p);
+  mf_pattern_destroy(&proposed);
+  mf_free(lay);
+  mf_free(dc);
+  mf_free(t);
+  mf_free(fold);
+  return err;
+}
+
+int cmd_design(int argc, char **argv) {
+  design_args a;
+  int rc = parse_design_args(argc, argv, &a);
+  if (rc) return rc;
+  int err = run_design(&a);
+  return err ? cli_fail(err) : 0;
+}

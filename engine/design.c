@@ -1,0 +1,1161 @@
+/* The design optimizer (DESIGN §9): projected Levenberg-Marquardt on patch starts and
+ * lengths, fold-angle Jacobian by the implicit-function theorem on the MEK equilibrium,
+ * multi-start over polarities and faces, verification by a finer MEK.
+ *
+ * Notation: x = (at_1, len_1, ..., at_n, len_n) in m (the optimizer works in mm, residuals
+ * in degrees, so that the damping is well scaled); theta(x) the equilibrium reached by
+ * continuation from zero field through the sweep up to each target field. At a converged
+ * state grad_theta Pi(theta, x) = 0, hence
+ *   H dtheta/dx = - d(grad_theta Pi)/dx           (implicit-function theorem)
+ * with H the analytic banded Hessian and the mixed derivative a central difference of the
+ * analytic gradient between models rebuilt at x +- h e_v with the state held fixed (no
+ * re-solve; truncation O(h^2), h = 1e-5 L).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mf_design.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mek_internal.h"
+
+#define RAD2DEG (180.0 / MF_PI)
+#define MAX_PATCHES 64
+
+typedef char name32[32];
+typedef char phrase160[160];
+
+void mf_design_options_default(mf_design_options *o) {
+  memset(o, 0, sizeof *o);
+  o->min_crease = -1.0;
+  o->tol = 0.001 / RAD2DEG;
+  o->accept = 0.2 / RAD2DEG;
+  o->max_iter = 80;
+  o->max_starts = 4;
+  o->verify_sub = 8;
+  mf_model_options_default(&o->model);
+}
+
+void mf_assign_options_default(mf_assign_options *o) {
+  memset(o, 0, sizeof *o);
+  o->material = -1;
+  o->margin = 1.0 / RAD2DEG;
+  mf_model_options_default(&o->model);
+}
+
+void mf_design_result_destroy(mf_design_result **pr) {
+  if (!pr || !*pr) return;
+  mf_design_result *r = *pr;
+  mf_free(r->targets);
+  mf_free(r->initial);
+  mf_free(r->achieved);
+  mf_free(r->verify);
+  mf_free(r->var_name);
+  mf_free(r->x0);
+  mf_free(r->x);
+  mf_free(r->sens);
+  mf_free(r->flipped);
+  mf_free(r->face);
+  mf_free(r->face_changed);
+  mf_free(r->active);
+  mf_free(r->active_blocks);
+  mf_pattern_destroy(&r->pattern);
+  mf_free(r);
+  *pr = NULL;
+}
+
+/* ---------------------------------------------------------------- context */
+
+typedef struct {
+  const mf_pattern *base;
+  mf_model_options mo;
+  int np, nv, nt, nB;
+  mf_patch patch0[MAX_PATCHES];     /* the input patches (material, thickness, direction) */
+  int sign[MAX_PATCHES];            /* polarity relative to the input */
+  int face[MAX_PATCHES];
+  const mf_design_target *t;        /* sorted by B then crease */
+  double *Bs;                       /* [nB] the sweep solved: pattern fields up to max target, and the targets */
+  int *trow;                        /* [nt] row of each target in the sweep */
+  double h;                         /* m: step of the mixed derivative */
+  int evaluations;
+} dctx;
+
+static int cmp_target(const void *a, const void *b) {
+  const mf_design_target *x = (const mf_design_target *)a, *y = (const mf_design_target *)b;
+  if (x->B != y->B) return x->B < y->B ? -1 : 1;
+  return x->crease - y->crease;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* 1 when the pattern's field values increase (a plain sweep up) */
+static int field_monotone(const mf_field *f) {
+  for (int i = 1; i < f->n_values; ++i)
+    if (!(f->values[i] > f->values[i - 1])) return 0;
+  return 1;
+}
+
+/* Sweep = sorted union of the pattern's field values in (0, Bmax] (when they increase) and the
+ * target fields; trow[j] = row of target j. */
+static int build_sweep(dctx *c) {
+  int err = 0;
+  const mf_field *f = mf_pattern_field(c->base);
+  double Bmax = c->t[c->nt - 1].B;
+  int cap = c->nt + (field_monotone(f) ? f->n_values : 0), n = 0;
+  MF_MALLOC_GOTO(c->Bs, cap, double);
+  MF_MALLOC_GOTO(c->trow, c->nt, int);
+  if (field_monotone(f))
+    for (int i = 0; i < f->n_values; ++i)
+      if (f->values[i] > 0 && f->values[i] < Bmax * (1 - 1e-12)) c->Bs[n++] = f->values[i];
+  for (int j = 0; j < c->nt; ++j) c->Bs[n++] = c->t[j].B;
+  qsort(c->Bs, (size_t)n, sizeof(double), cmp_double);
+  int u = 0;
+  for (int i = 0; i < n; ++i)
+    if (u == 0 || c->Bs[i] - c->Bs[u - 1] > 1e-12 * Bmax) c->Bs[u++] = c->Bs[i];
+  c->nB = u;
+  for (int j = 0; j < c->nt; ++j) {
+    int best = 0;
+    for (int i = 1; i < u; ++i)
+      if (fabs(c->Bs[i] - c->t[j].B) < fabs(c->Bs[best] - c->t[j].B)) best = i;
+    c->trow[j] = best;
+  }
+done:
+  return err;
+}
+
+/* The pattern with patches at x (m), the context's polarities and faces. */
+static int make_pattern(const dctx *c, const double *x, mf_pattern **out) {
+  int err = 0;
+  mf_pattern *p = NULL;
+  MF_CALL_GOTO(mf_pattern_clone(c->base, &p));
+  MF_CALL_GOTO(mf_pattern_clear_patches(p));
+  for (int i = 0; i < c->np; ++i) {
+    mf_patch q = c->patch0[i];
+    q.at = x[2 * i];
+    q.length = x[2 * i + 1];
+    q.magnetization[0] *= c->sign[i];
+    q.magnetization[1] *= c->sign[i];
+    q.face = (mf_face)c->face[i];
+    MF_CALL_GOTO(mf_pattern_add_patch(p, &q));
+  }
+  *out = p;
+  p = NULL;
+done:
+  mf_pattern_destroy(&p);
+  return err;
+}
+
+static double fold_of(const mf_model *m, const double *state, int crease) {
+  const mf_spring *s = &m->springs[crease - 1];
+  return var_of(state, s->b) - var_of(state, s->a);
+}
+
+/* Solve the sweep for design x; fold[nt] (rad). The model and result are returned when asked. */
+static int evaluate(dctx *c, const double *x, double *fold, mf_model **mout, mf_result **rout) {
+  int err = 0;
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  c->evaluations++;
+  MF_CALL_GOTO(make_pattern(c, x, &p));
+  MF_CALL_GOTO(mf_model_create(p, &c->mo, &m));
+  MF_CALL_GOTO(mf_model_solve(m, c->Bs, c->nB, NULL, NULL, &r));
+  for (int j = 0; j < c->nt; ++j) fold[j] = fold_of(m, r->state + (size_t)c->trow[j] * (size_t)m->n_var, c->t[j].crease);
+  if (mout) { *mout = m; m = NULL; }
+  if (rout) { *rout = r; r = NULL; }
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+  return err;
+}
+
+/* IFT Jacobian J [nt * nv] (rad/m) at the solved state of (m, r) for design x. */
+static int ift_jacobian(dctx *c, const double *x, mf_model *m, const mf_result *r, double *J) {
+  int err = 0, n = m->n_var, nv = c->nv;
+  double *dg = NULL, *g = NULL, *xp = NULL;
+  mf_pattern *p = NULL;
+  mf_model *mp = NULL;
+  MF_MALLOC_GOTO(dg, (size_t)nv * (size_t)c->nB * (size_t)n, double);
+  MF_MALLOC_GOTO(g, n, double);
+  MF_MALLOC_GOTO(xp, nv, double);
+  for (int v = 0; v < nv; ++v) {
+    for (int sg = -1; sg <= 1; sg += 2) {
+      memcpy(xp, x, (size_t)nv * sizeof *xp);
+      xp[v] += sg * c->h;
+      MF_CALL_GOTO(make_pattern(c, xp, &p));
+      MF_CALL_GOTO(mf_model_create(p, &c->mo, &mp));
+      MF_CHECK_GOTO(mp->n_var == n, MF_ERR_INTERNAL, "design: perturbed model has %d unknowns, not %d", mp->n_var, n);
+      for (int s = 0; s < c->nB; ++s) {
+        double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)n;
+        mf_mek_eval_energy(mp, c->Bs[s], r->state + (size_t)s * (size_t)n, MF_PART_ALL, NULL, g, NULL);
+        for (int i = 0; i < n; ++i) d[i] += sg * g[i] / (2.0 * c->h);   /* d(grad Pi)/dx_v */
+      }
+      mf_model_destroy(&mp);
+      mf_pattern_destroy(&p);
+    }
+  }
+  for (int s = 0; s < c->nB; ++s) {
+    int used = 0;
+    for (int j = 0; j < c->nt; ++j) used |= c->trow[j] == s;
+    if (!used) continue;
+    const double *xs = r->state + (size_t)s * (size_t)n;
+    mf_band_zero(&m->H);
+    mf_mek_eval_energy(m, c->Bs[s], xs, MF_PART_ALL, NULL, g, &m->H);
+    MF_CHECK_GOTO(mf_band_ldlt(&m->H, 0.0, &m->F) >= 0, MF_ERR_SOLVER,
+                  "design: singular Hessian at B = %g mT (a fold point): no sensitivity", c->Bs[s] * 1e3);
+    for (int v = 0; v < nv; ++v) {
+      double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)n;
+      mf_band_ldlt_solve(&m->F, d);                                       /* H^-1 dg */
+      for (int j = 0; j < c->nt; ++j)
+        if (c->trow[j] == s) {
+          const mf_spring *sp = &m->springs[c->t[j].crease - 1];
+          J[j * nv + v] = -(var_of(d, sp->b) - var_of(d, sp->a));          /* dfold = -(H^-1 dg)_b + (H^-1 dg)_a */
+        }
+    }
+  }
+done:
+  mf_model_destroy(&mp);
+  mf_pattern_destroy(&p);
+  mf_free(dg);
+  mf_free(g);
+  mf_free(xp);
+  return err;
+}
+
+/* ---------------------------------------------------------------- constraints */
+
+typedef struct {
+  int m;            /* constraints: A y <= b (y in mm) */
+  double *A, *b;    /* [m * nv], [m] */
+  int *kind, *who;  /* 0 crease width (who = crease), 1 end, 2 len min, 3 len max (who = patch) */
+} lincon;
+
+static void lincon_free(lincon *L) {
+  mf_free(L->A);
+  mf_free(L->b);
+  mf_free(L->kind);
+  mf_free(L->who);
+  memset(L, 0, sizeof *L);
+}
+
+static int lincon_build(int np, double L_mm, double w_mm, double lmin_mm, double lmax_mm, lincon *C) {
+  int err = 0, nv = 2 * np, m = np + 1 + 2 * np;
+  memset(C, 0, sizeof *C);
+  MF_MALLOC_GOTO(C->A, (size_t)m * (size_t)nv, double);
+  MF_MALLOC_GOTO(C->b, m, double);
+  MF_MALLOC_GOTO(C->kind, m, int);
+  MF_MALLOC_GOTO(C->who, m, int);
+  int k = 0;
+  for (int i = 0; i < np; ++i, ++k) {          /* crease i+1 width: at_i - end_(i-1) >= w */
+    C->A[k * nv + 2 * i] = -1.0;
+    if (i > 0) { C->A[k * nv + 2 * (i - 1)] = 1.0; C->A[k * nv + 2 * (i - 1) + 1] = 1.0; }
+    C->b[k] = -w_mm;
+    C->kind[k] = 0; C->who[k] = i + 1;
+  }
+  C->A[k * nv + 2 * (np - 1)] = 1.0;           /* the last patch ends inside the strip */
+  C->A[k * nv + 2 * (np - 1) + 1] = 1.0;
+  C->b[k] = L_mm;
+  C->kind[k] = 1; C->who[k] = np;
+  k++;
+  for (int i = 0; i < np; ++i) {
+    C->A[k * nv + 2 * i + 1] = -1.0; C->b[k] = -lmin_mm; C->kind[k] = 2; C->who[k] = i + 1; k++;
+    C->A[k * nv + 2 * i + 1] = 1.0; C->b[k] = lmax_mm; C->kind[k] = 3; C->who[k] = i + 1; k++;
+  }
+  C->m = k;
+done:
+  if (err) lincon_free(C);
+  return err;
+}
+
+static double con_slack(const lincon *C, int i, int nv, const double *y) {
+  double s = C->b[i];
+  for (int v = 0; v < nv; ++v) s -= C->A[i * nv + v] * y[v];
+  return s;
+}
+
+static void con_phrase(const lincon *C, int i, double w_mm, double lmin, double lmax, char *buf, size_t n) {
+  switch (C->kind[i]) {
+    case 0: snprintf(buf, n, "crease %d at the minimum width %.4g mm", C->who[i], w_mm); break;
+    case 1: snprintf(buf, n, "patch %d reaches the free end of the strip", C->who[i]); break;
+    case 2: snprintf(buf, n, "patch %d at the minimum length %.4g mm", C->who[i], lmin); break;
+    default: snprintf(buf, n, "patch %d at the maximum length %.4g mm", C->who[i], lmax); break;
+  }
+}
+
+/* ---------------------------------------------------------------- the QP of one LM step */
+
+/* min 1/2 d'Gd + g'd  s.t.  A d <= s (s >= 0: slacks at d = 0), primal active set from d = 0.
+ * n variables, m constraints; d [n] out. Returns 0 (d possibly only improved) or an error. */
+static int qp_solve(int n, const double *G, const double *g, int m, const double *A, const double *s, double *d) {
+  int err = 0, nw = 0;
+  int *W = NULL, *inW = NULL;
+  double *K = NULL, *rhs = NULL, *p = NULL;
+  MF_MALLOC_GOTO(W, m, int);
+  MF_MALLOC_GOTO(inW, m, int);
+  MF_MALLOC_GOTO(K, (size_t)(n + m) * (size_t)(n + m), double);
+  MF_MALLOC_GOTO(rhs, n + m, double);
+  MF_MALLOC_GOTO(p, n, double);
+  memset(d, 0, (size_t)n * sizeof *d);
+  for (int it = 0; it < 4 * (n + m) + 20; ++it) {
+    int N = n + nw;
+    memset(K, 0, (size_t)N * (size_t)N * sizeof *K);
+    for (int i = 0; i < n; ++i) {
+      double q = g[i];
+      for (int j = 0; j < n; ++j) { K[i * N + j] = G[i * n + j]; q += G[i * n + j] * d[j]; }
+      rhs[i] = -q;                                                   /* -(G d + g) */
+    }
+    for (int a = 0; a < nw; ++a) {
+      for (int j = 0; j < n; ++j) { K[(n + a) * N + j] = A[W[a] * n + j]; K[j * N + n + a] = A[W[a] * n + j]; }
+      rhs[n + a] = 0.0;
+    }
+    if (mf_dense_solve(N, K, rhs) != 0) break;                       /* degenerate working set: keep d */
+    double pn = 0.0, dn = 0.0;
+    for (int i = 0; i < n; ++i) { p[i] = rhs[i]; pn = fmax(pn, fabs(p[i])); dn = fmax(dn, fabs(d[i])); }
+    if (pn <= 1e-13 * (1.0 + dn)) {
+      int worst = -1;
+      double lmin = -1e-14;
+      for (int a = 0; a < nw; ++a)
+        if (rhs[n + a] < lmin) { lmin = rhs[n + a]; worst = a; }
+      if (worst < 0) break;                                          /* KKT point: multipliers >= 0 */
+      inW[W[worst]] = 0;
+      W[worst] = W[--nw];
+      continue;
+    }
+    double alpha = 1.0;
+    int block = -1;
+    for (int i = 0; i < m; ++i) {
+      if (inW[i]) continue;
+      double ap = 0.0, ad = 0.0;
+      for (int j = 0; j < n; ++j) { ap += A[i * n + j] * p[j]; ad += A[i * n + j] * d[j]; }
+      if (ap > 1e-15) {
+        double room = fmax(s[i] - ad, 0.0) / ap;
+        if (room < alpha) { alpha = room; block = i; }
+      }
+    }
+    for (int j = 0; j < n; ++j) d[j] += alpha * p[j];
+    if (block >= 0) { W[nw++] = block; inW[block] = 1; }
+  }
+done:
+  mf_free(W);
+  mf_free(inW);
+  mf_free(K);
+  mf_free(rhs);
+  mf_free(p);
+  return err;
+}
+
+/* ---------------------------------------------------------------- Levenberg-Marquardt */
+
+typedef struct {
+  double L_mm, w_mm, lmin_mm, lmax_mm;
+  lincon C;
+  const mf_design_options *o;
+  int iterations;
+} lmctx;
+
+static double cost_of(int nt, const double *fold, const mf_design_target *t, double *r_deg) {
+  double c = 0.0;
+  for (int j = 0; j < nt; ++j) {
+    double r = (fold[j] - t[j].angle) * RAD2DEG;
+    if (r_deg) r_deg[j] = r;
+    c += 0.5 * r * r;
+  }
+  return c;
+}
+
+static double max_abs(int n, const double *v) {
+  double m = 0.0;
+  for (int i = 0; i < n; ++i) m = fmax(m, fabs(v[i]));
+  return m;
+}
+
+/* One LM run from y (mm, feasible; updated). *cost receives 1/2 sum r^2 (deg^2), INFINITY when
+ * the start has no equilibrium. */
+static int lm_run(dctx *c, lmctx *L, double *y, double *cost) {
+  int err = 0, nv = c->nv, nt = c->nt, rc;
+  double *x = NULL, *fold = NULL, *r = NULL, *J = NULL, *G = NULL, *g = NULL, *d = NULL, *s = NULL, *yt = NULL, *rt = NULL;
+  mf_model *m = NULL;
+  mf_result *res = NULL;
+  MF_MALLOC_GOTO(x, nv, double);
+  MF_MALLOC_GOTO(fold, nt, double);
+  MF_MALLOC_GOTO(r, nt, double);
+  MF_MALLOC_GOTO(rt, nt, double);
+  MF_MALLOC_GOTO(J, (size_t)nt * (size_t)nv, double);
+  MF_MALLOC_GOTO(G, (size_t)nv * (size_t)nv, double);
+  MF_MALLOC_GOTO(g, nv, double);
+  MF_MALLOC_GOTO(d, nv, double);
+  MF_MALLOC_GOTO(s, L->C.m, double);
+  MF_MALLOC_GOTO(yt, nv, double);
+  for (int v = 0; v < nv; ++v) x[v] = y[v] * 1e-3;
+  *cost = INFINITY;
+  rc = evaluate(c, x, fold, &m, &res);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); goto done; }
+  MF_CALL_GOTO(rc);
+  *cost = cost_of(nt, fold, c->t, r);
+  double mu = -1.0, tol = L->o->tol * RAD2DEG, cap = 0.1 * L->L_mm;
+  int need_J = 1, stall = 0;
+  for (int it = 0; it < L->o->max_iter; ++it) {
+    if (max_abs(nt, r) <= tol) break;
+    if (need_J) {
+      rc = ift_jacobian(c, x, m, res, J);
+      if (rc == MF_ERR_SOLVER) { mf_error_clear(); break; }
+      MF_CALL_GOTO(rc);
+      for (int k = 0; k < nt * nv; ++k) J[k] *= RAD2DEG * 1e-3;          /* rad/m -> deg/mm */
+      need_J = 0;
+    }
+    double dmax = 0.0;
+    for (int a = 0; a < nv; ++a) {
+      g[a] = 0.0;
+      for (int j = 0; j < nt; ++j) g[a] += J[j * nv + a] * r[j];
+      for (int b = 0; b < nv; ++b) {
+        double v = 0.0;
+        for (int j = 0; j < nt; ++j) v += J[j * nv + a] * J[j * nv + b];
+        G[a * nv + b] = v;
+      }
+      dmax = fmax(dmax, G[a * nv + a]);
+    }
+    if (mu < 0) mu = 1e-3 * (dmax > 0 ? dmax : 1.0);
+    for (int a = 0; a < nv; ++a) G[a * nv + a] += mu;
+    for (int i = 0; i < L->C.m; ++i) s[i] = fmax(con_slack(&L->C, i, nv, y), 0.0);
+    MF_CALL_GOTO(qp_solve(nv, G, g, L->C.m, L->C.A, s, d));
+    double dn = max_abs(nv, d);
+    if (dn > cap) for (int a = 0; a < nv; ++a) d[a] *= cap / dn;
+    if (dn < 1e-10) break;                                               /* constrained stationary point */
+    for (int a = 0; a < nv; ++a) { yt[a] = y[a] + d[a]; x[a] = yt[a] * 1e-3; }
+    mf_model *mt = NULL;
+    mf_result *rest = NULL;
+    rc = evaluate(c, x, fold, &mt, &rest);
+    double ct = INFINITY;
+    if (rc == 0) ct = cost_of(nt, fold, c->t, rt);
+    else if (rc == MF_ERR_SOLVER) mf_error_clear();
+    else { err = rc; goto done; }
+    L->iterations++;
+    if (L->o->progress) L->o->progress(L->o->ctx, L->iterations, 0);
+    if (ct < *cost) {
+      stall = (*cost - ct) < 1e-12 * *cost ? stall + 1 : 0;
+      *cost = ct;
+      memcpy(y, yt, (size_t)nv * sizeof *y);
+      memcpy(r, rt, (size_t)nt * sizeof *r);
+      mf_model_destroy(&m);
+      mf_result_destroy(&res);
+      m = mt;
+      res = rest;
+      need_J = 1;
+      mu = fmax(mu * 0.3, 1e-12 * (dmax > 0 ? dmax : 1.0));
+      if (stall >= 3) break;
+    } else {
+      mf_model_destroy(&mt);
+      mf_result_destroy(&rest);
+      for (int a = 0; a < nv; ++a) x[a] = y[a] * 1e-3;
+      mu *= 4.0;
+      if (mu > 1e10 * (dmax > 0 ? dmax : 1.0)) break;
+    }
+  }
+done:
+  mf_model_destroy(&m);
+  mf_result_destroy(&res);
+  mf_free(x);
+  mf_free(fold);
+  mf_free(r);
+  mf_free(rt);
+  mf_free(J);
+  mf_free(G);
+  mf_free(g);
+  mf_free(d);
+  mf_free(s);
+  mf_free(yt);
+  return err;
+}
+
+/* ---------------------------------------------------------------- setup helpers */
+
+static int check_targets(const mf_pattern *p, const mf_design_target *t, int nt, int nc) {
+  for (int j = 0; j < nt; ++j) {
+    MF_CHECK(t[j].crease >= 1 && t[j].crease <= nc, MF_ERR_INPUT, "%s: target fold%d: the strip has %d creases",
+             mf_pattern_source(p), t[j].crease, nc);
+    MF_CHECK(isfinite(t[j].B) && t[j].B > 0, MF_ERR_INPUT,
+             "%s: target fold%d at %g mT: the field must be positive (reverse the pattern's field direction instead)",
+             mf_pattern_source(p), t[j].crease, t[j].B * 1e3);
+    MF_CHECK(isfinite(t[j].angle) && fabs(t[j].angle) < MF_PI, MF_ERR_INPUT,
+             "%s: target fold%d = %g deg must lie strictly between -180 and 180 deg", mf_pattern_source(p), t[j].crease,
+             t[j].angle * RAD2DEG);
+    for (int i = 0; i < j; ++i)
+      MF_CHECK(!(t[i].crease == t[j].crease && fabs(t[i].B - t[j].B) <= 1e-12), MF_ERR_INPUT,
+               "%s: target fold%d at %g mT is given twice", mf_pattern_source(p), t[j].crease, t[j].B * 1e3);
+  }
+  return 0;
+}
+
+/* Common checks and the context of a pattern whose patches are the design. */
+static int ctx_init(dctx *c, const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
+                    mf_design_target **sorted) {
+  int err = 0, nc = 0;
+  mf_crease *cr = NULL;
+  memset(c, 0, sizeof *c);
+  *sorted = NULL;
+  const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
+  const mf_supports *sup = mf_pattern_supports(p);
+  MF_CHECK(!sup->clamp_end && !sup->displace, MF_ERR_INPUT,
+           "%s: design supports a strip clamped at the start with a free end (this one has %s)", mf_pattern_source(p),
+           sup->clamp_end ? "an end clamp" : "a prescribed end displacement");
+  c->np = mf_pattern_n_patches(p);
+  MF_CHECK(c->np >= 1, MF_ERR_INPUT, "%s: the strip has no patches to move (use --from-assignment for a bare strip)",
+           mf_pattern_source(p));
+  MF_CHECK(c->np <= MAX_PATCHES, MF_ERR_INPUT, "%s: %d patches; design handles at most %d", mf_pattern_source(p), c->np,
+           MAX_PATCHES);
+  MF_CHECK(nt >= 1 && t != NULL, MF_ERR_INPUT, "%s: no targets: give --target or <crease target=...> labels",
+           mf_pattern_source(p));
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  MF_CALL_GOTO(check_targets(p, t, nt, nc));
+  c->base = p;
+  if (mo) c->mo = *mo; else mf_model_options_default(&c->mo);
+  if (c->mo.max_iter == 0) mf_model_options_default(&c->mo);
+  c->mo.min_eig = 0;
+  c->nv = 2 * c->np;
+  c->nt = nt;
+  for (int i = 0; i < c->np; ++i) {
+    c->patch0[i] = *mf_pattern_patch(p, i);
+    c->sign[i] = 1;
+    c->face[i] = (int)c->patch0[i].face;
+  }
+  MF_MALLOC_GOTO(*sorted, nt, mf_design_target);
+  memcpy(*sorted, t, (size_t)nt * sizeof **sorted);
+  qsort(*sorted, (size_t)nt, sizeof **sorted, cmp_target);
+  c->t = *sorted;
+  c->h = 1e-5 * st->length;
+  MF_CALL_GOTO(build_sweep(c));
+done:
+  mf_free(cr);
+  if (err) { mf_free(*sorted); *sorted = NULL; mf_free(c->Bs); mf_free(c->trow); c->Bs = NULL; c->trow = NULL; }
+  return err;
+}
+
+static void ctx_free(dctx *c) {
+  mf_free(c->Bs);
+  mf_free(c->trow);
+  c->Bs = NULL;
+  c->trow = NULL;
+}
+
+int mf_design_sensitivity(const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
+                          double *fold, double *J) {
+  int err = 0;
+  dctx c;
+  mf_design_target *ts = NULL;
+  double *x = NULL, *fs = NULL, *Js = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  MF_CHECK(p && t && fold, MF_ERR_USAGE, "mf_design_sensitivity: NULL argument");
+  MF_CALL(ctx_init(&c, p, t, nt, mo, &ts));
+  MF_MALLOC_GOTO(x, c.nv, double);
+  MF_MALLOC_GOTO(fs, nt, double);
+  MF_MALLOC_GOTO(Js, (size_t)nt * (size_t)c.nv, double);
+  for (int i = 0; i < c.np; ++i) { x[2 * i] = c.patch0[i].at; x[2 * i + 1] = c.patch0[i].length; }
+  MF_CALL_GOTO(evaluate(&c, x, fs, &m, &r));
+  if (J) MF_CALL_GOTO(ift_jacobian(&c, x, m, r, Js));
+  /* back to the caller's target order */
+  for (int j = 0; j < nt; ++j)
+    for (int k = 0; k < nt; ++k)
+      if (ts[k].crease == t[j].crease && ts[k].B == t[j].B) {
+        fold[j] = fs[k];
+        if (J) memcpy(J + (size_t)j * (size_t)c.nv, Js + (size_t)k * (size_t)c.nv, (size_t)c.nv * sizeof *J);
+      }
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_free(x);
+  mf_free(fs);
+  mf_free(Js);
+  mf_free(ts);
+  ctx_free(&c);
+  return err;
+}
+
+/* ---------------------------------------------------------------- finer MEK */
+
+int mf_design_verify_fine(const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
+                          int n_sub, double *fold) {
+  int err = 0, nc = 0, np = mf_pattern_n_patches(p), ihinge = 0;
+  mf_crease *cr = NULL;
+  mf_pattern *q = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double *Bs = NULL;
+  mf_model_options opt;
+  MF_CHECK(p && t && fold && nt > 0, MF_ERR_USAGE, "mf_design_verify_fine: bad arguments");
+  MF_CHECK(n_sub >= 1 && n_sub <= 64, MF_ERR_USAGE, "mf_design_verify_fine: %d sub-links per crease (1 to 64)", n_sub);
+  MF_CHECK(!mf_pattern_supports(p)->clamp_end && !mf_pattern_supports(p)->displace, MF_ERR_INPUT,
+           "%s: the finer MEK verifies open chains only", mf_pattern_source(p));
+  if (mo) opt = *mo; else mf_model_options_default(&opt);
+  opt.min_eig = 0;
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  MF_CALL_GOTO(mf_pattern_clone(p, &q));
+  /* a massless, non-magnetic hinge material for the joints between sub-links */
+  mf_material hm;
+  memset(&hm, 0, sizeof hm);
+  snprintf(hm.id, sizeof hm.id, "design-verify-hinge");
+  hm.model = MF_MAT_LINEAR_ELASTIC;
+  hm.E = 1.0;
+  hm.nu = 0.3;
+  MF_CALL_GOTO(mf_pattern_add_material(q, &hm, &ihinge));
+  double eps = 1e-9 * mf_pattern_strip(p)->length;
+  for (int k = 0; k < nc; ++k) {
+    for (int j = 1; j < n_sub; ++j) {
+      mf_patch h;
+      memset(&h, 0, sizeof h);
+      h.at = cr[k].x0 + (cr[k].x1 - cr[k].x0) * j / n_sub;
+      h.length = eps;
+      h.thickness = eps;
+      h.face = MF_FACE_TOP;
+      h.material = ihinge;
+      h.magnetization[0] = 1.0;
+      MF_CALL_GOTO(mf_pattern_add_patch(q, &h));
+    }
+  }
+  /* effects with a location: renumber (crease k -> its n_sub sub-creases; patch i -> i n_sub) */
+  MF_CALL_GOTO(mf_pattern_clear_effects(q));
+  for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
+    mf_effect e = *mf_pattern_effect(p, i);
+    if (strcmp(e.name, "crease-stiffness") == 0) {
+      int k = e.location;
+      for (int j = 1; j <= n_sub; ++j) {
+        e.location = (k - 1) * n_sub + j;
+        MF_CALL_GOTO(mf_pattern_add_effect(q, &e));
+      }
+      continue;
+    }
+    if (strcmp(e.name, "patch-magnetization") == 0) e.location *= n_sub;
+    MF_CALL_GOTO(mf_pattern_add_effect(q, &e));
+  }
+  MF_CHECK_GOTO(mf_pattern_n_patches(q) == np + nc * (n_sub - 1), MF_ERR_INTERNAL, "finer MEK: %d patches, expected %d",
+                mf_pattern_n_patches(q), np + nc * (n_sub - 1));
+  MF_CALL_GOTO(mf_model_create(q, &opt, &m));
+  m->fx.beta *= (double)n_sub * n_sub;  /* sum_j 1/4 (n k) beta' (D/n)^4 = 1/4 k beta D^4 */
+  {
+    dctx c;
+    mf_design_target *ts = NULL;
+    MF_CALL_GOTO(ctx_init(&c, p, t, nt, mo, &ts));
+    err = mf_model_solve(m, c.Bs, c.nB, NULL, NULL, &r);
+    if (!err)
+      for (int jt = 0; jt < nt; ++jt) {
+        int row = -1;
+        for (int s = 0; s < c.nB; ++s)
+          if (fabs(c.Bs[s] - t[jt].B) <= 1e-12 * fabs(t[jt].B)) row = s;
+        double f = 0.0;
+        for (int j = 1; j <= n_sub; ++j)
+          f += fold_of(m, r->state + (size_t)row * (size_t)m->n_var, (t[jt].crease - 1) * n_sub + j);
+        fold[jt] = f;
+      }
+    mf_free(ts);
+    ctx_free(&c);
+  }
+done:
+  mf_free(Bs);
+  mf_free(cr);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&q);
+  return err;
+}
+
+/* ---------------------------------------------------------------- output pattern */
+
+/* A copy of p without its crease labels (the model has no label setter). */
+static int copy_without_labels(const mf_pattern *p, mf_pattern **out) {
+  int err = 0;
+  mf_pattern *q = NULL;
+  double mpu = 1e-3, g[2];
+  int gl = 0;
+  MF_CALL_GOTO(mf_pattern_create(&q));
+  MF_CALL_GOTO(mf_pattern_set_source(q, mf_pattern_source(p)));
+  MF_CALL_GOTO(mf_pattern_set_name(q, mf_pattern_name(p)));
+  const char *u = mf_pattern_units(p, &mpu);
+  MF_CALL_GOTO(mf_pattern_set_units(q, u, mpu));
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i) MF_CALL_GOTO(mf_pattern_add_material(q, mf_pattern_material(p, i), NULL));
+  MF_CALL_GOTO(mf_pattern_set_strip(q, mf_pattern_strip(p)));
+  for (int i = 0; i < mf_pattern_n_patches(p); ++i) MF_CALL_GOTO(mf_pattern_add_patch(q, mf_pattern_patch(p, i)));
+  MF_CALL_GOTO(mf_pattern_set_supports(q, mf_pattern_supports(p)));
+  const mf_field *f = mf_pattern_field(p);
+  MF_CALL_GOTO(mf_pattern_set_field(q, f->direction, f->values, f->n_values, f->line));
+  if (mf_pattern_gravity(p, g, &gl)) MF_CALL_GOTO(mf_pattern_set_gravity(q, g, gl));
+  for (int i = 0; i < mf_pattern_n_effects(p); ++i) MF_CALL_GOTO(mf_pattern_add_effect(q, mf_pattern_effect(p, i)));
+  *out = q;
+  q = NULL;
+done:
+  mf_pattern_destroy(&q);
+  return err;
+}
+
+/* The designed pattern: patches at x, labels with the achieved M/V sense (and the targets when
+ * they are all at one field), field values including every target field. */
+static int output_pattern(dctx *c, const double *x, const double *achieved, mf_pattern **out) {
+  int err = 0, nc = 0;
+  mf_pattern *d = NULL, *q = NULL;
+  mf_crease *cr = NULL;
+  double *vals = NULL;
+  MF_CALL_GOTO(make_pattern(c, x, &d));
+  MF_CALL_GOTO(copy_without_labels(d, &q));
+  MF_CALL_GOTO(mf_pattern_creases(q, &cr, &nc));
+  int one_field = c->t[0].B == c->t[c->nt - 1].B;
+  for (int k = 1; k <= nc; ++k) {
+    const mf_crease_label *old = mf_pattern_find_crease_label(c->base, k);
+    int last = -1;
+    for (int j = 0; j < c->nt; ++j)
+      if (c->t[j].crease == k) last = j;
+    if (!old && last < 0) continue;
+    mf_crease_label l;
+    memset(&l, 0, sizeof l);
+    if (old) l = *old;
+    l.index = k;
+    l.target = old ? old->target : NAN;
+    if (last >= 0) {
+      l.assignment = fabs(achieved[last]) < 1e-3 ? MF_ASSIGN_FLAT : achieved[last] > 0 ? MF_ASSIGN_VALLEY : MF_ASSIGN_MOUNTAIN;
+      l.target = one_field ? c->t[last].angle : NAN;
+    }
+    if (l.assignment == MF_ASSIGN_NONE && isnan(l.target)) continue;
+    MF_CALL_GOTO(mf_pattern_add_crease_label(q, &l));
+  }
+  /* every target field must be a row of `magfold simulate` */
+  const mf_field *f = mf_pattern_field(q);
+  int missing = 0;
+  for (int j = 0; j < c->nt; ++j) {
+    int found = 0;
+    for (int i = 0; i < f->n_values; ++i) found |= fabs(f->values[i] - c->t[j].B) <= 1e-12 * c->t[j].B;
+    missing += !found;
+  }
+  if (missing) {
+    int n = 0;
+    MF_MALLOC_GOTO(vals, f->n_values + c->nt, double);
+    if (field_monotone(f)) for (int i = 0; i < f->n_values; ++i) vals[n++] = f->values[i];
+    for (int j = 0; j < c->nt; ++j) vals[n++] = c->t[j].B;
+    qsort(vals, (size_t)n, sizeof(double), cmp_double);
+    int u = 0;
+    for (int i = 0; i < n; ++i)
+      if (u == 0 || vals[i] - vals[u - 1] > 1e-12 * fabs(vals[n - 1])) vals[u++] = vals[i];
+    double dir[2] = {f->direction[0], f->direction[1]};
+    MF_CALL_GOTO(mf_pattern_set_field(q, dir, vals, u, f->line));
+  }
+  *out = q;
+  q = NULL;
+done:
+  mf_free(vals);
+  mf_free(cr);
+  mf_pattern_destroy(&d);
+  mf_pattern_destroy(&q);
+  return err;
+}
+
+/* Folds at the targets when the pattern is simulated as `magfold simulate` does: the pattern's
+ * own field values from rest, rows picked by field. */
+static int simulate_like_cli(const mf_pattern *p, const dctx *c, double *fold) {
+  int err = 0;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  const mf_field *f = mf_pattern_field(p);
+  MF_CALL_GOTO(mf_model_create(p, &c->mo, &m));
+  MF_CALL_GOTO(mf_model_solve(m, f->values, f->n_values, NULL, NULL, &r));
+  for (int j = 0; j < c->nt; ++j) {
+    int row = -1;
+    for (int i = 0; i < r->n_rows && row < 0; ++i)
+      if (fabs(r->B[i] - c->t[j].B) <= 1e-12 * c->t[j].B) row = i;
+    MF_CHECK_GOTO(row >= 0, MF_ERR_INTERNAL, "design: field %g mT missing from the output sweep", c->t[j].B * 1e3);
+    fold[j] = r->fold[row * r->n_creases + c->t[j].crease - 1];
+  }
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  return err;
+}
+
+/* ---------------------------------------------------------------- the driver */
+
+/* Make y (mm) feasible: lengths clipped, total shrunk to fit, creases pushed apart. */
+static int project_feasible(int np, double *y, double L, double w, double lmin, double lmax, const char *src) {
+  double need = np * (w + lmin);
+  MF_CHECK(need <= L * (1 + 1e-12), MF_ERR_INPUT,
+           "%s: %d patches of at least %g mm with creases of at least %g mm need %g mm; the strip is %g mm", src, np, lmin, w,
+           need, L);
+  double tot = np * w;
+  for (int i = 0; i < np; ++i) { y[2 * i + 1] = fmin(fmax(y[2 * i + 1], lmin), lmax); tot += y[2 * i + 1]; }
+  if (tot > L) {
+    double excess = 0.0;
+    for (int i = 0; i < np; ++i) excess += y[2 * i + 1] - lmin;
+    double f = excess > 0 ? fmax(0.0, 1.0 - (tot - L) / excess) * (1 - 1e-12) : 0.0;
+    for (int i = 0; i < np; ++i) y[2 * i + 1] = lmin + (y[2 * i + 1] - lmin) * f;
+  }
+  double prev = 0.0;
+  for (int i = 0; i < np; ++i) { y[2 * i] = fmax(y[2 * i], prev + w); prev = y[2 * i] + y[2 * i + 1]; }
+  double next = L;
+  for (int i = np - 1; i >= 0; --i) { y[2 * i] = fmin(y[2 * i], next - y[2 * i + 1]); next = y[2 * i] - w; }
+  return 0;
+}
+
+typedef struct { double cost; int sign[MAX_PATCHES]; } cand;
+
+static int cmp_cand(const void *a, const void *b) {
+  double x = ((const cand *)a)->cost, y = ((const cand *)b)->cost;
+  return x < y ? -1 : x > y;
+}
+
+int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *opt,
+              mf_design_result **out) {
+  int err = 0, nc = 0;
+  dctx c;
+  lmctx L;
+  mf_design_options o;
+  mf_design_target *ts = NULL;
+  mf_design_result *R = NULL;
+  mf_crease *cr = NULL;
+  cand *cands = NULL;
+  double *y = NULL, *ybest = NULL, *x = NULL, *fold = NULL, *J = NULL, *G = NULL, *gv = NULL, *dgn = NULL;
+  mf_model *m = NULL;
+  mf_result *res = NULL;
+  int best_sign[MAX_PATCHES], best_face[MAX_PATCHES];
+  memset(&c, 0, sizeof c);
+  memset(&L, 0, sizeof L);
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_design: NULL argument");
+  *out = NULL;
+  if (opt) o = *opt; else mf_design_options_default(&o);
+  if (o.tol <= 0) o.tol = 0.001 / RAD2DEG;
+  if (o.accept <= 0) o.accept = 0.2 / RAD2DEG;
+  if (o.max_iter <= 0) o.max_iter = 80;
+  if (o.max_starts <= 0) o.max_starts = 4;
+  MF_CALL_GOTO(ctx_init(&c, p, t, nt, o.model.max_iter ? &o.model : NULL, &ts));
+  int np = c.np, nv = c.nv;
+  const mf_strip *st = mf_pattern_strip(p);
+  double Lmm = st->length * 1e3;
+  /* bounds */
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  double wmin = INFINITY, lshort = INFINITY, llong = 0.0;
+  for (int k = 0; k < nc; ++k) wmin = fmin(wmin, cr[k].length);
+  for (int i = 0; i < np; ++i) { lshort = fmin(lshort, c.patch0[i].length); llong = fmax(llong, c.patch0[i].length); }
+  double w = o.min_crease >= 0 ? o.min_crease : fmax(wmin, MF_MIN_CREASE_DEFAULT);
+  double lmin = o.len_min > 0 ? o.len_min : 0.5 * lshort;
+  double lmax = o.len_max > 0 ? o.len_max : fmin(1.5 * llong, st->length);
+  MF_CHECK_GOTO(lmin <= lmax, MF_ERR_INPUT, "--length %g:%g mm: the minimum exceeds the maximum", lmin * 1e3, lmax * 1e3);
+  L.o = &o;
+  L.L_mm = Lmm; L.w_mm = w * 1e3; L.lmin_mm = lmin * 1e3; L.lmax_mm = lmax * 1e3;
+  MF_CALL_GOTO(lincon_build(np, Lmm, L.w_mm, L.lmin_mm, L.lmax_mm, &L.C));
+
+  MF_MALLOC_GOTO(R, 1, mf_design_result);
+  R->n_targets = nt;
+  R->n_patches = np;
+  R->n_vars = nv;
+  R->min_crease = w; R->len_min = lmin; R->len_max = lmax;
+  MF_MALLOC_GOTO(R->targets, nt, mf_design_target);
+  memcpy(R->targets, ts, (size_t)nt * sizeof *ts);
+  MF_MALLOC_GOTO(R->initial, nt, double);
+  MF_MALLOC_GOTO(R->achieved, nt, double);
+  MF_MALLOC_GOTO(R->verify, nt, double);
+  MF_MALLOC_GOTO(R->var_name, nv, name32);
+  MF_MALLOC_GOTO(R->x0, nv, double);
+  MF_MALLOC_GOTO(R->x, nv, double);
+  MF_MALLOC_GOTO(R->sens, (size_t)nt * (size_t)nv, double);
+  MF_MALLOC_GOTO(R->flipped, np, int);
+  MF_MALLOC_GOTO(R->face, np, int);
+  MF_MALLOC_GOTO(R->face_changed, np, int);
+  MF_MALLOC_GOTO(y, nv, double);
+  MF_MALLOC_GOTO(ybest, nv, double);
+  MF_MALLOC_GOTO(x, nv, double);
+  MF_MALLOC_GOTO(fold, nt, double);
+  for (int i = 0; i < np; ++i) {
+    snprintf(R->var_name[2 * i], 32, "at%d", i + 1);
+    snprintf(R->var_name[2 * i + 1], 32, "len%d", i + 1);
+    x[2 * i] = c.patch0[i].at;
+    x[2 * i + 1] = c.patch0[i].length;
+  }
+  /* the input as written */
+  int rc = evaluate(&c, x, R->initial, NULL, NULL);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int j = 0; j < nt; ++j) R->initial[j] = NAN; }
+  else MF_CALL_GOTO(rc);
+  for (int v = 0; v < nv; ++v) y[v] = x[v] * 1e3;
+  MF_CALL_GOTO(project_feasible(np, y, Lmm, L.w_mm, L.lmin_mm, L.lmax_mm, mf_pattern_source(p)));
+  for (int v = 0; v < nv; ++v) R->x0[v] = y[v] * 1e-3;
+
+  /* polarity candidates, ranked by the cost at the start layout */
+  int ncand = 1;
+  if ((o.free & MF_DESIGN_FREE_POLARITY) && np <= 10) ncand = 1 << np;
+  else if (o.free & MF_DESIGN_FREE_POLARITY) ncand = 1 + np;        /* single flips */
+  MF_MALLOC_GOTO(cands, ncand, cand);
+  for (int k = 0; k < ncand; ++k) {
+    for (int i = 0; i < np; ++i)
+      cands[k].sign[i] = np <= 10 ? (((k >> i) & 1) ? -1 : 1) : (k == i + 1 ? -1 : 1);
+    memcpy(c.sign, cands[k].sign, sizeof c.sign);
+    rc = evaluate(&c, R->x0, fold, NULL, NULL);
+    if (rc == MF_ERR_SOLVER) { mf_error_clear(); cands[k].cost = INFINITY; continue; }
+    MF_CALL_GOTO(rc);
+    cands[k].cost = cost_of(nt, fold, c.t, NULL) * (k == 0 ? 1.0 - 1e-9 : 1.0);  /* ties: keep the input */
+  }
+  qsort(cands, (size_t)ncand, sizeof *cands, cmp_cand);
+  double best = INFINITY;
+  for (int i = 0; i < np; ++i) { best_sign[i] = 1; best_face[i] = c.face[i]; }
+  memcpy(ybest, y, (size_t)nv * sizeof *y);
+  int nstart = ncand < o.max_starts ? ncand : o.max_starts;
+  for (int k = 0; k < nstart; ++k) {
+    if (!isfinite(cands[k].cost) && k > 0) break;
+    memcpy(c.sign, cands[k].sign, sizeof c.sign);
+    for (int v = 0; v < nv; ++v) y[v] = R->x0[v] * 1e3;
+    double cost;
+    MF_CALL_GOTO(lm_run(&c, &L, y, &cost));
+    R->starts++;
+    if (cost < best) {
+      best = cost;
+      memcpy(best_sign, c.sign, sizeof best_sign);
+      memcpy(ybest, y, (size_t)nv * sizeof *y);
+    }
+    if (sqrt(2.0 * best) < o.tol * RAD2DEG) break;
+  }
+  memcpy(c.sign, best_sign, sizeof c.sign);
+  /* faces: one flip at a time, kept when it helps */
+  if (o.free & MF_DESIGN_FREE_FACE) {
+    for (int i = 0; i < np && max_abs(1, &best) > 0; ++i) {
+      if (sqrt(2.0 * best) <= o.tol * RAD2DEG) break;
+      c.face[i] = 1 - c.face[i];
+      memcpy(y, ybest, (size_t)nv * sizeof *y);
+      double cost;
+      MF_CALL_GOTO(lm_run(&c, &L, y, &cost));
+      R->starts++;
+      if (cost < best * (1 - 1e-6)) { best = cost; memcpy(ybest, y, (size_t)nv * sizeof *y); }
+      else c.face[i] = 1 - c.face[i];
+    }
+  }
+  memcpy(best_face, c.face, sizeof best_face);
+  MF_CHECK_GOTO(isfinite(best), MF_ERR_SOLVER, "%s: no equilibrium could be followed to %g mT for any start design",
+                mf_pattern_source(p), c.t[nt - 1].B * 1e3);
+
+  /* the final design: folds, sensitivities, constraints */
+  for (int v = 0; v < nv; ++v) { R->x[v] = ybest[v] * 1e-3; }
+  MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, &m, &res));
+  rc = ift_jacobian(&c, R->x, m, res, R->sens);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN; }
+  else MF_CALL_GOTO(rc);
+  R->max_error = 0.0;
+  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(R->achieved[j] - c.t[j].angle));
+  R->reached = R->max_error <= o.accept;
+  for (int i = 0; i < np; ++i) {
+    R->flipped[i] = best_sign[i] < 0;
+    R->face[i] = best_face[i];
+    R->face_changed[i] = best_face[i] != (int)c.patch0[i].face;
+  }
+  MF_MALLOC_GOTO(R->active, L.C.m, phrase160);
+  MF_MALLOC_GOTO(R->active_blocks, L.C.m, int);
+  /* min-norm Gauss-Newton step, to tell which active constraints hold the targets back */
+  MF_MALLOC_GOTO(J, (size_t)nt * (size_t)nv, double);
+  MF_MALLOC_GOTO(G, (size_t)nv * (size_t)nv, double);
+  MF_MALLOC_GOTO(gv, nv, double);
+  MF_MALLOC_GOTO(dgn, nv, double);
+  {
+    double dmax = 0.0;
+    for (int k = 0; k < nt * nv; ++k) J[k] = isfinite(R->sens[k]) ? R->sens[k] * RAD2DEG * 1e-3 : 0.0;
+    for (int a = 0; a < nv; ++a) {
+      gv[a] = 0.0;
+      for (int j = 0; j < nt; ++j) gv[a] -= J[j * nv + a] * (R->achieved[j] - c.t[j].angle) * RAD2DEG;
+      for (int b = 0; b < nv; ++b) {
+        double s = 0.0;
+        for (int j = 0; j < nt; ++j) s += J[j * nv + a] * J[j * nv + b];
+        G[a * nv + b] = s;
+      }
+      dmax = fmax(dmax, G[a * nv + a]);
+    }
+    for (int a = 0; a < nv; ++a) G[a * nv + a] += 1e-9 * (dmax > 0 ? dmax : 1.0);
+    memcpy(dgn, gv, (size_t)nv * sizeof *dgn);
+    if (mf_dense_solve(nv, G, dgn) != 0) memset(dgn, 0, (size_t)nv * sizeof *dgn);
+  }
+  int nblock = 0;
+  for (int i = 0; i < L.C.m; ++i) {
+    if (con_slack(&L.C, i, nv, ybest) > 1e-7 * Lmm) continue;
+    double ad = 0.0;
+    for (int v = 0; v < nv; ++v) ad += L.C.A[i * nv + v] * dgn[v];
+    con_phrase(&L.C, i, L.w_mm, L.lmin_mm, L.lmax_mm, R->active[R->n_active], 160);
+    R->active_blocks[R->n_active] = !R->reached && ad > 1e-9 * (1.0 + max_abs(nv, dgn));
+    nblock += R->active_blocks[R->n_active];
+    R->n_active++;
+  }
+  if (!R->reached) {
+    size_t used = 0;
+    R->blocking[0] = '\0';
+    if (nblock) {
+      used += (size_t)snprintf(R->blocking, sizeof R->blocking, "blocked by: ");
+      int first = 1;
+      for (int i = 0; i < R->n_active && used < sizeof R->blocking; ++i)
+        if (R->active_blocks[i]) {
+          used += (size_t)snprintf(R->blocking + used, sizeof R->blocking - used, "%s%s", first ? "" : "; ", R->active[i]);
+          first = 0;
+        }
+    } else {
+      int wrong_sign = 0;
+      for (int j = 0; j < nt; ++j) wrong_sign |= R->achieved[j] * c.t[j].angle < 0;
+      snprintf(R->blocking, sizeof R->blocking,
+               "no layout constraint is active: the field and moments cannot produce these folds with %s%s",
+               (o.free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities",
+               (!(o.free & MF_DESIGN_FREE_POLARITY) && wrong_sign) ? " (a fold has the wrong sense: try --free polarity)" : "");
+    }
+  }
+  R->iterations = L.iterations;
+  R->evaluations = c.evaluations;
+  MF_CALL_GOTO(output_pattern(&c, R->x, R->achieved, &R->pattern));
+  MF_CALL_GOTO(simulate_like_cli(R->pattern, &c, fold));
+  R->simulate_max_diff = 0.0;
+  for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(fold[j] - R->achieved[j]));
+  R->verify_sub = o.verify_sub;
+  R->verify_max_diff = NAN;
+  for (int j = 0; j < nt; ++j) R->verify[j] = NAN;
+  if (o.verify_sub > 0) {
+    rc = mf_design_verify_fine(R->pattern, c.t, nt, &c.mo, o.verify_sub, R->verify);
+    if (rc == MF_ERR_SOLVER) mf_error_clear();
+    else MF_CALL_GOTO(rc);
+    if (rc == 0) {
+      R->verify_max_diff = 0.0;
+      for (int j = 0; j < nt; ++j) R->verify_max_diff = fmax(R->verify_max_diff, fabs(R->verify[j] - R->achieved[j]));
+    }
+  }
+  *out = R;
+  R = NULL;
+done:
+  mf_design_result_destroy(&R);
+  mf_result_destroy(&res);
+  mf_model_destroy(&m);
+  lincon_free(&L.C);
+  mf_free(cands);
+  mf_free(cr);
+  mf_free(ts);
+  mf_free(y);
+  mf_free(ybest);
+  mf_free(x);
+  mf_free(fold);
+  mf_free(J);
+  mf_free(G);
+  mf_free(gv);
+  mf_free(dgn);
+  ctx_free(&c);
+  return err;
+}
+
+/* ---------------------------------------------------------------- crease layout -> patches */
+
+int mf_design_from_assignment(const mf_pattern *strip, const mf_design_crease *cl, int n, const mf_assign_options *opt,
+                              mf_pattern **out, double *fold_out, int *all_match) {
+  int err = 0, mat = -1;
+  mf_pattern *base = NULL, *q = NULL, *bestp = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double *fold = NULL;
+  mf_assign_options o;
+  MF_CHECK(strip && cl && out && n >= 1, MF_ERR_USAGE, "mf_design_from_assignment: bad arguments");
+  *out = NULL;
+  if (all_match) *all_match = 0;
+  if (opt) o = *opt; else mf_assign_options_default(&o);
+  if (o.model.max_iter == 0) mf_model_options_default(&o.model);
+  o.model.min_eig = 0;
+  const char *src = mf_pattern_source(strip);
+  const mf_strip *st = mf_pattern_strip(strip);
+  MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", src);
+  MF_CHECK(mf_pattern_n_patches(strip) == 0, MF_ERR_INPUT,
+           "%s: --from-assignment takes a strip without patches (this one has %d); use plain design", src,
+           mf_pattern_n_patches(strip));
+  MF_CHECK(!mf_pattern_supports(strip)->clamp_end && !mf_pattern_supports(strip)->displace, MF_ERR_INPUT,
+           "%s: --from-assignment supports a strip clamped at the start with a free end", src);
+  MF_CHECK(n <= 14, MF_ERR_INPUT, "%s: %d creases; --from-assignment tries every polarity and handles at most 14", src, n);
+  MF_CHECK(isfinite(o.B) && o.B > 0, MF_ERR_INPUT, "%s: --from-assignment needs a positive --field (got %g mT)", src,
+           o.B * 1e3);
+  mat = o.material;
+  if (mat < 0)
+    for (int i = 0; i < mf_pattern_n_materials(strip) && mat < 0; ++i)
+      if (mf_pattern_material(strip, i)->remanence > 0) mat = i;
+  MF_CHECK(mat >= 0 && mat < mf_pattern_n_materials(strip) && mf_pattern_material(strip, mat)->remanence > 0,
+           MF_ERR_INPUT, "%s: --from-assignment needs a magnetic <material> (with remanence) for the patches", src);
+  for (int k = 0; k < n; ++k) {
+    MF_CHECK(cl[k].index == k + 1, MF_ERR_INPUT, "%s: crease %d is listed as index %d: give creases 1, 2, ... in order",
+             src, k + 1, cl[k].index);
+    MF_CHECK(cl[k].width > 0 && cl[k].at >= 0, MF_ERR_INPUT, "%s: <crease index=\"%d\"> at=%g width=%g mm: need at >= 0, width > 0",
+             src, k + 1, cl[k].at * 1e3, cl[k].width * 1e3);
+    double end = k + 1 < n ? cl[k + 1].at : st->length;
+    MF_CHECK(cl[k].at + cl[k].width < end, MF_ERR_INPUT,
+             "%s: <crease index=\"%d\"> ends at %g mm, leaving no room for a patch before %g mm", src, k + 1,
+             (cl[k].at + cl[k].width) * 1e3, end * 1e3);
+  }
+  double th = o.patch_thickness > 0 ? o.patch_thickness : st->thickness;
+  const double *bd = mf_pattern_field(strip)->direction;
+  double e[2] = {bd[1], -bd[0]};                          /* perpendicular to the field: largest torque at rest */
+  MF_CALL_GOTO(copy_without_labels(strip, &base));
+  for (int k = 0; k < n; ++k) {
+    mf_crease_label l;
+    memset(&l, 0, sizeof l);
+    l.index = k + 1;
+    l.assignment = cl[k].assignment;
+    l.target = cl[k].target;
+    if (l.assignment != MF_ASSIGN_NONE || !isnan(l.target)) MF_CALL_GOTO(mf_pattern_add_crease_label(base, &l));
+  }
+  MF_MALLOC_GOTO(fold, n, double);
+  double best = -INFINITY;
+  for (int combo = 0; combo < (1 << n); ++combo) {
+    MF_CALL_GOTO(mf_pattern_clone(base, &q));
+    for (int k = 0; k < n; ++k) {
+      mf_patch pa;
+      memset(&pa, 0, sizeof pa);
+      pa.at = cl[k].at + cl[k].width;
+      pa.length = (k + 1 < n ? cl[k + 1].at : st->length) - pa.at;
+      pa.thickness = th;
+      pa.face = MF_FACE_TOP;
+      pa.material = mat;
+      double sg = ((combo >> k) & 1) ? -1.0 : 1.0;
+      pa.magnetization[0] = sg * e[0];
+      pa.magnetization[1] = sg * e[1];
+      MF_CALL_GOTO(mf_pattern_add_patch(q, &pa));
+    }
+    double Bs[1] = {o.B};
+    MF_CALL_GOTO(mf_model_create(q, &o.model, &m));
+    int rc = mf_model_solve(m, Bs, 1, NULL, NULL, &r);
+    if (rc == 0) {
+      /* score: smallest signed margin over the labelled creases (targets count by their sign) */
+      double score = INFINITY, dev = 0.0;
+      for (int k = 0; k < n; ++k) {
+        double f = r->fold[k];
+        int want = cl[k].assignment == MF_ASSIGN_VALLEY ? 1 : cl[k].assignment == MF_ASSIGN_MOUNTAIN ? -1 : 0;
+        if (!want && !isnan(cl[k].target)) want = cl[k].target > 0 ? 1 : -1;
+        if (want) score = fmin(score, want * f);
+        if (!isnan(cl[k].target)) dev += fabs(f - cl[k].target);
+      }
+      if (!isfinite(score)) score = 0.0;
+      score -= 1e-3 * dev;                                 /* among equal margins, nearer the targets */
+      if (score > best) {
+        best = score;
+        mf_pattern_destroy(&bestp);
+        bestp = q;
+        q = NULL;
+        for (int k = 0; k < n; ++k) fold[k] = r->fold[k];
+      }
+    } else if (rc == MF_ERR_SOLVER) mf_error_clear();
+    else { err = rc; goto done; }
+    mf_result_destroy(&r);
+    mf_model_destroy(&m);
+    mf_pattern_destroy(&q);
+  }
+  MF_CHECK_GOTO(bestp != NULL, MF_ERR_SOLVER, "%s: no polarity combination has an equilibrium at %g mT", src, o.B * 1e3);
+  if (all_match) {
+    int ok = 1;
+    for (int k = 0; k < n; ++k) {
+      int want = cl[k].assignment == MF_ASSIGN_VALLEY ? 1 : cl[k].assignment == MF_ASSIGN_MOUNTAIN ? -1 : 0;
+      if (!want && !isnan(cl[k].target)) want = cl[k].target > 0 ? 1 : -1;
+      if (want && want * fold[k] < o.margin) ok = 0;
+    }
+    *all_match = ok;
+  }
+  if (fold_out) memcpy(fold_out, fold, (size_t)n * sizeof *fold_out);
+  *out = bestp;
+  bestp = NULL;
+done:
+  mf_free(fold);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&q);
+  mf_pattern_destroy(&bestp);
+  mf_pattern_destroy(&base);
+  return err;
+}
