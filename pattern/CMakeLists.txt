@@ -6,3 +6,13 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/geom_cgal.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mesh.c)
 target_include_directories(magfold_lib SYSTEM PUBLIC ${GMSH_INCLUDE_DIR})
 target_link_libraries(magfold_lib PUBLIC CGAL::CGAL ${GMSH_LIBRARY})
+# GCC reports a false -Wmaybe-uninitialized inside CGAL's Epic_converter (inlined from the
+# system headers) when the sanitizers are on; and UBSan's vptr check flags the static
+# downcasts CGAL's arrangement DCEL makes by design (Arrangement_2_iterators.h). Both are
+# CGAL's code, not ours: silence them for this one translation unit only.
+set(MF_GEOM_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+if(MF_SANITIZE)
+  list(APPEND MF_GEOM_OPTIONS -fno-sanitize=vptr)
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geom_cgal.cpp TARGET_DIRECTORY magfold_lib PROPERTIES
+  COMPILE_OPTIONS "${MF_GEOM_OPTIONS}")

@@ -9,5 +9,5 @@ add_test(NAME mesh.cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FI
 set_tests_properties(mesh.unit mesh.cli PROPERTIES LABELS mesh)
 if(MF_SANITIZE)
   set_tests_properties(mesh.unit mesh.cli PROPERTIES ENVIRONMENT
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endif()
