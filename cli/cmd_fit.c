@@ -271,6 +271,10 @@ static int write_report(const mf_diagnosis *d, const char *path) {
     for (int k = 0; k < v->n_params; ++k) MF_CALL_GOTO(mf_json_number(j, v->pname[k], v->value[k]));
     MF_CALL_GOTO(mf_json_end(j));
   }
+  if (d->runner_up >= 0) {
+    MF_CALL_GOTO(mf_json_string(j, "not_distinguishable_from", d->candidates[d->runner_up].effect));
+    MF_CALL_GOTO(mf_json_number(j, "runner_up_delta_bic", d->candidates[d->runner_up].bic - v->bic));
+  }
   MF_CALL_GOTO(mf_json_number(j, "rms_before", d->rms_before));
   MF_CALL_GOTO(mf_json_number(j, "rms_after", d->rms_after));
   MF_CALL_GOTO(mf_json_string(j, "explanation", d->explanation));

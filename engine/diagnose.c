@@ -324,11 +324,18 @@ static void explain(mf_diagnosis *d, const mf_diagnose_options *o) {
   for (int k = 0; k < c->n_params; ++k)
     len += (size_t)snprintf(vals + len, sizeof vals - len, "%s%s = %.3g +- %.2g %s", k ? ", " : "", info->param[k],
                             c->value[k], c->sigma[k], info->unit[k]);
+  char tie[256] = "";
+  if (d->runner_up >= 0) {
+    const mf_candidate *t = &d->candidates[d->runner_up];
+    snprintf(tie, sizeof tie, " Not clearly distinguishable from %s%s%.0d (BIC %.1f higher only): record more (a wider "
+             "field range, the field reversed, the strip turned) to tell them apart.", t->effect, t->location ? ":" : "",
+             t->location, t->bic - c->bic);
+  }
   snprintf(d->explanation, sizeof d->explanation,
            "%s%s: %s. Fitted %s (with %s = %.4g). The rms falls from %.3g to %.3g (noise %.3g); "
-           "delta BIC %.1f against the baseline.",
+           "delta BIC %.1f against the baseline.%s",
            c->effect, loc, info->physics, vals, o->baseline_param, c->baseline_value, d->rms_before, d->rms_after, d->noise,
-           c->delta_bic);
+           c->delta_bic, tie);
 }
 
 int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
@@ -405,7 +412,15 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
   int mismatch = d->noise <= 0 || d->baseline_rms > 1.5 * d->noise;
   for (int i = 0; i < ncand && mismatch; ++i)
     if (!d->candidates[i].rejected) { d->verdict = i; break; }
-  if (d->verdict >= 0) d->rms_after = d->candidates[d->verdict].rms;
+  d->runner_up = -1;
+  if (d->verdict >= 0) {
+    d->rms_after = d->candidates[d->verdict].rms;
+    for (int i = d->verdict + 1; i < ncand; ++i)
+      if (!d->candidates[i].rejected && d->candidates[i].bic - d->candidates[d->verdict].bic < 2.0) {
+        d->runner_up = i;
+        break;
+      }
+  }
   explain(d, &o);
   *out = d;
   d = NULL;

@@ -27,6 +27,13 @@ typedef struct {
   double max_step_rad;/**< MEK: largest rotation change per continuation sub-step (default 0.2) */
   int min_eig;        /**< 1: compute the smallest Hessian eigenvalue of every row (default);
                            0: only count the negative ones (fitting does not need more) */
+  /* FE engine (issue 6); zero = default */
+  int fe_plane_stress;     /**< FE: 1 = plane stress (displacement form), 0 = plane strain (default) */
+  int fe_follow;           /**< FE: magnetization follows 0 = the stretch, -(F M~).B (default); 1 = the
+                                rotation, -(R M~).B */
+  int fe_displacement;     /**< FE: 1 = plain P2 displacement elements; 0 = mixed P2/P1 (default) */
+  double fe_dof_density;   /**< FE: mesh nodes per mm^2 (0 = the seed paper's Table 3 default) */
+  const struct mf_mesh *fe_mesh; /**< FE: a mesh to use (copied) instead of meshing the pattern */
 } mf_model_options;
 
 void mf_model_options_default(mf_model_options *o);
@@ -223,8 +230,10 @@ typedef struct {
   int n_candidates;
   mf_candidate *candidates;   /**< sorted best (lowest BIC) first */
   int verdict;                /**< index of the winning candidate, -1 for none */
+  int runner_up;              /**< an eligible candidate within 2 of the winner's BIC (the data
+                                   cannot tell them apart), -1 when the verdict is clear */
   double rms_before, rms_after;
-  char explanation[768];
+  char explanation[1024];
 } mf_diagnosis;
 
 void mf_diagnosis_destroy(mf_diagnosis **d);
@@ -234,6 +243,26 @@ void mf_diagnosis_destroy(mf_diagnosis **d);
  *  bound or within noise, name the winner or "none". */
 int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
                 mf_diagnosis **out);
+
+/* ---- FE fields for VTU output (issue 6) ---- */
+
+/** Fields of one solved FE state on the P2 mesh. Arrays owned by the struct: mf_fe_fields_free. */
+typedef struct {
+  int n_nodes, n_elements;  /**< elements are P2 triangles, 6 nodes (VTK quadratic triangle order) */
+  double *xy;          /**< [2 n_nodes] reference positions, m */
+  double *u;           /**< [2 n_nodes] displacements, m */
+  double *p;           /**< [n_nodes] pressure, Pa (mixed form: P1 field; else -tr(sigma)/3) */
+  double *sigma;       /**< [9 n_nodes] Cauchy stress (row-major 3x3, nodal averages), Pa */
+  double *mdir;        /**< [2 n_nodes] current magnetization direction (0 where not magnetic) */
+  int *conn;           /**< [6 n_elements] */
+  int *region;         /**< [n_elements] 0 substrate, i = patch i */
+  double B;            /**< T */
+} mf_fe_fields;
+
+/** Fields of row `row` of a result of an FE model; MF_ERR_USAGE for an MEK model. */
+int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields *out);
+/** Free the arrays of fields and zero the struct; safe on a zeroed struct. */
+void mf_fe_fields_free(mf_fe_fields *f);
 
 /* ---- MEK internals exposed for tests and benchmarks ---- */
 

@@ -22,9 +22,13 @@
     (Lambda = 31.6 at 50 mT).
   No density, no <gravity>: the orientation of gravity in the experiment is not known
     (data/README.md).
+  Density: not given in data/README.md; 2200 kg/m^3 is an estimate for about 17 vol %
+    NdFeB (7500 kg/m^3) in silicone (1070 kg/m^3). It matters only to the gravity effect,
+    whose magnitude diagnose fits anyway (the fitted g absorbs an error in this density);
+    the pattern has no <gravity> because its orientation in the experiment is unknown.
 -->
 <pattern version="1" name="Zhao 2019 hard-magnetic cantilever" units="mm">
-  <material id="ndfeb-silicone" model="neo-hookean" E="908700" nu="0.4995" remanence="114000"/>
+  <material id="ndfeb-silicone" model="neo-hookean" E="908700" nu="0.4995" remanence="114000" density="2200"/>
   <strip length="17.2" thickness="0.84" width="5" material="ndfeb-silicone" magnetization="1 0">
     <clamp at="start"/>
   </strip>
