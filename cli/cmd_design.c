@@ -315,23 +315,38 @@ static int run_design(const design_args *a) {
              q->magnetization[1]);
     }
     if (match) printf("M/V sequence realised at %g mT by the polarities above\n", Bmax * 1e3);
-    else printf("NOT REACHED: no polarity combination folds every crease as assigned at %g mT; the closest is proposed\n",
-                Bmax * 1e3);
-    /* then targets, if any: from --target or from the layout's target= */
-    if (nt == 0)
-      for (int k = 0; k < nlay; ++k)
-        if (!isnan(dc[k].target)) { t[nt].crease = k + 1; t[nt].B = Bmax; t[nt].angle = dc[k].target; nt++; }
+    else printf("polarities alone do not fold every crease as assigned at %g mT (the closest is shown)\n", Bmax * 1e3);
+    /* then the layout is designed when there are targets (--target or target=) or the sequence
+     * is not realised yet: every labelled crease gets a target - its own, else its fold when
+     * that already has the assigned sense (by 1 deg or more), else 10 deg of that sense */
+    int explicit_targets = nt;
+    for (int k = 0; k < nlay; ++k) {
+      int given = 0;
+      for (int j = 0; j < explicit_targets; ++j) given |= t[j].crease == k + 1;
+      if (given || nt >= MAX_TARGETS) continue;
+      int want = dc[k].assignment == MF_ASSIGN_VALLEY ? 1 : dc[k].assignment == MF_ASSIGN_MOUNTAIN ? -1 : 0;
+      if (!isnan(dc[k].target)) { explicit_targets++; t[nt].angle = dc[k].target; }
+      else if (want && want * fold[k] >= ao.margin) t[nt].angle = fold[k];
+      else if (want) t[nt].angle = want * 10.0 * DEG;
+      else continue;
+      t[nt].crease = k + 1;
+      t[nt].B = Bmax;
+      nt++;
+    }
+    if (!match) o.free |= MF_DESIGN_FREE_POLARITY;
     mf_pattern_destroy(&p);
     p = proposed;
     proposed = NULL;
-    if (nt == 0) {
+    if (explicit_targets == 0 && match) {
       if (a->out) {
         MF_CALL_GOTO(mf_pattern_write(p, a->out));
         printf("wrote %s\n", a->out);
       }
       goto done;
     }
-    printf("\nthen the patch layout is designed for the target angles:\n\n");
+    printf("\nthen the patch layout is designed for %s:\n\n",
+           match ? "the target angles (the other labelled creases keep their folds)"
+                 : "the assigned senses (unmatched creases aim at 10 deg, polarities free)");
   } else {
     MF_CALL_GOTO(mf_pattern_read(a->pattern, &p));
     if (nt == 0) {

@@ -1,0 +1,146 @@
+#!/usr/bin/env python3
+"""magfold design end to end: the designed pattern simulates to the targets (0.2 deg), on the
+shipped accordion and on strips the optimizer has never seen; exit codes and messages.
+usage: test_design_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
+import csv
+import os
+import subprocess
+import sys
+
+magfold, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
+os.makedirs(work, exist_ok=True)
+passed = failed = 0
+
+
+def check(cond, what):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL:", what)
+
+
+def run(*args):
+    p = subprocess.run([magfold, *args], capture_output=True, text=True, cwd=work)
+    return p.returncode, p.stdout, p.stderr
+
+
+def write(name, text):
+    path = os.path.join(work, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def simulate_folds(pattern, B_mT):
+    out = os.path.join(work, "sim.csv")
+    rc, so, se = run("simulate", pattern, "-o", out, "-q")
+    check(rc == 0, "simulate %s: rc %d %s" % (pattern, rc, se))
+    with open(out) as f:
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    head, data = rows[0], rows[1:]
+    for r in data:
+        if abs(float(r[0]) - B_mT) < 1e-9:
+            return {h: float(v) for h, v in zip(head, r) if v}
+    check(False, "%s: no row at %g mT" % (pattern, B_mT))
+    return {}
+
+
+def design_and_check(name, pattern, targets, B_mT, extra=()):
+    out = os.path.join(work, name + "-designed.xml")
+    plot = os.path.join(work, name + ".png")
+    spec = ",".join("fold%d=%g" % kv for kv in targets.items())
+    rc, so, se = run("design", pattern, "--target", spec, "--field", str(B_mT), "-o", out, "--plot", plot, *extra)
+    check(rc == 0 and "reached: every target within 0.2 deg" in so, "%s: design rc %d\n%s%s" % (name, rc, so, se))
+    check(os.path.exists(plot) and os.path.getsize(plot) > 1000, name + ": plot written")
+    if rc != 0:
+        return
+    row = simulate_folds(out, B_mT)
+    worst = max(abs(row.get("fold%d_deg" % k, 1e9) - v) for k, v in targets.items())
+    check(worst <= 0.2, "%s: simulate of the designed pattern misses a target by %.4f deg" % (name, worst))
+    print("%-24s magfold simulate of the design: largest |fold - target| = %.5f deg" % (name, worst))
+
+
+acc4 = os.path.join(src, "patterns", "accordion4.xml")
+design_and_check("accordion4", acc4, {1: 30, 2: -40, 3: 25, 4: -30}, 100)
+design_and_check("accordion4-50mT", acc4, {2: -25, 4: -20}, 50)
+design_and_check("zigzag6", os.path.join(src, "patterns", "zigzag6.xml"), {1: 20, 2: -30, 3: 30, 4: -30, 5: 30, 6: -45}, 60)
+
+# a strip the optimizer has never seen: cm, a bottom patch, field tilted, gravity oblique, target field not in the sweep
+unseen = write("unseen.xml", """<?xml version="1.0"?>
+<pattern version="1" name="unseen five-patch strip" units="cm">
+  <material id="sil" model="mooney-rivlin" C10="120000" C01="30000" density="1070"/>
+  <material id="ndfeb" model="neo-hookean" E="2000000" nu="0.45" density="3300" remanence="90000"/>
+  <strip length="9" thickness="0.15" width="1.2" material="sil">
+    <clamp at="start"/>
+    <patch at="0.4" length="1.2" thickness="0.1" face="top" material="ndfeb" magnetization="1 0"/>
+    <patch at="2.1" length="1.2" thickness="0.1" face="bottom" material="ndfeb" magnetization="-1 0"/>
+    <patch at="3.8" length="1.2" thickness="0.1" face="top" material="ndfeb" magnetization="1 0"/>
+    <patch at="5.5" length="1.2" thickness="0.1" face="top" material="ndfeb" magnetization="-1 0"/>
+    <patch at="7.2" length="1.2" thickness="0.1" face="top" material="ndfeb" magnetization="1 0"/>
+  </strip>
+  <field direction="0.3 1" sweep="0 40 4"/>
+  <gravity vector="9.81 -1"/>
+</pattern>
+""")
+design_and_check("unseen", unseen, {1: 6, 2: -18, 3: 16, 4: -14, 5: 18}, 22)
+
+# a schedule of two fields
+out = os.path.join(work, "schedule.xml")
+rc, so, se = run("design", acc4, "--target", "@40:fold2=-16", "--target", "@80:fold2=-31,fold4=-40", "-o", out)
+check(rc == 0 and "reached" in so, "schedule: rc %d\n%s%s" % (rc, so, se))
+if rc == 0:
+    r40, r80 = simulate_folds(out, 40), simulate_folds(out, 80)
+    worst = max(abs(r40["fold2_deg"] + 16), abs(r80["fold2_deg"] + 31), abs(r80["fold4_deg"] + 40))
+    check(worst <= 0.2, "schedule: simulate misses by %.4f deg" % worst)
+    print("%-24s magfold simulate of the design: largest |fold - target| = %.5f deg" % ("schedule 40/80 mT", worst))
+
+# targets from the pattern's <crease target=...> labels
+labelled = write("labelled.xml", open(acc4).read().replace(
+    '<crease index="2" assignment="mountain"/>', '<crease index="2" assignment="mountain" target="-35"/>'))
+rc, so, se = run("design", labelled, "--field", "100", "-o", os.path.join(work, "labelled-out.xml"))
+check(rc == 0 and "reached" in so and "fold2" in so, "targets from labels: rc %d %s%s" % (rc, so, se))
+
+# infeasible: exit 0, a clear "not reached" line naming the constraint, the closest design written
+inf = os.path.join(work, "infeasible.xml")
+rc, so, se = run("design", os.path.join(src, "patterns", "single-hinge.xml"), "--target", "fold1=120", "--field", "10", "-o", inf)
+check(rc == 0 and "NOT REACHED" in so and "free end" in so and os.path.exists(inf), "infeasible: rc %d\n%s%s" % (rc, so, se))
+
+# crease layout -> patches
+lay = write("layout.xml", """<?xml version="1.0"?>
+<pattern version="1" name="layout" units="mm">
+  <material id="pdms" model="neo-hookean" E="1200000" nu="0.49" density="1040"/>
+  <material id="mae" model="neo-hookean" E="1450000" nu="0.49" density="2354" remanence="60000"/>
+  <strip length="80" thickness="1.0" width="10" material="pdms">
+    <clamp at="start"/>
+    <crease index="1" at="0" width="3" assignment="valley"/>
+    <crease index="2" at="15" width="4" assignment="mountain"/>
+    <crease index="3" at="31" width="4" assignment="valley"/>
+    <crease index="4" at="47" width="4" assignment="mountain"/>
+  </strip>
+  <field direction="0 1" sweep="0 60 5"/>
+</pattern>
+""")
+lay_out = os.path.join(work, "layout-out.xml")
+rc, so, se = run("design", lay, "--from-assignment", "--field", "40", "-o", lay_out)
+check(rc == 0 and "M/V sequence realised" in so, "from-assignment: rc %d\n%s%s" % (rc, so, se))
+if rc == 0:
+    row = simulate_folds(lay_out, 40)
+    signs = [1, -1, 1, -1]
+    check(all(s * row["fold%d_deg" % (k + 1)] > 1 for k, s in enumerate(signs)), "from-assignment: V M V M in simulate %s" % row)
+
+# usage and bad input
+rc, so, se = run("design", acc4, "--target", "fold1=30", "--field", "50", "--verify", "fe")
+check(rc == 1 and "finite-element engine is not in this build yet" in se, "--verify fe: rc %d %s" % (rc, se))
+rc, so, se = run("design", acc4, "--target", "fold1=30", "--field", "50", "-o", acc4)
+check(rc == 2 and "refusing to overwrite an input file" in se, "overwrite refused: rc %d %s" % (rc, se))
+rc, so, se = run("design", acc4, "--target", "fold9=30", "--field", "50")
+check(rc == 2 and "fold9" in se, "fold9: rc %d %s" % (rc, se))
+rc, so, se = run("design", acc4, "--target", "fold1=thirty", "--field", "50")
+check(rc == 1, "bad target syntax: rc %d %s" % (rc, se))
+rc, so, se = run("design", os.path.join(src, "patterns", "accordion2.xml"), "--target", "fold1=10", "--field", "20")
+check(rc == 2 and "end clamp" in se, "closed chain: rc %d %s" % (rc, se))
+
+print("%d passed, %d failed" % (passed, failed))
+sys.exit(1 if failed else 0)
