@@ -8,6 +8,7 @@
  * with constraints tip(x) = target handled by Lagrange multipliers (the reaction force).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
+#include "fe/mf_fe.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -188,6 +189,14 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   *out = NULL;
   MF_MALLOC_GOTO(m, 1, mf_model);
   if (opt) m->opt = *opt; else mf_model_options_default(&m->opt);
+  if (m->opt.engine == MF_ENGINE_FE) {
+    MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
+    MF_CALL_GOTO(mf_fe_create(p, &m->opt, (const mf_mesh *)m->opt.fe_mesh, &m->fe));
+    m->opt.fe_mesh = NULL;
+    *out = m;
+    m = NULL;
+    goto done;
+  }
   MF_CHECK_GOTO(m->opt.engine == MF_ENGINE_MEK, MF_ERR_INPUT, "engine %d is not available in this build",
                 (int)m->opt.engine);
   MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
@@ -247,6 +256,7 @@ done:
 void mf_model_destroy(mf_model **pm) {
   if (!pm || !*pm) return;
   mf_model *m = *pm;
+  mf_fe_destroy(&m->fe);
   mf_pattern_destroy(&m->pattern);
   mf_free(m->pieces);
   mf_free(m->points);
@@ -264,10 +274,17 @@ void mf_model_destroy(mf_model **pm) {
   *pm = NULL;
 }
 
-int mf_model_n_creases(const mf_model *m) { return m->n_creases; }
-int mf_model_n_state(const mf_model *m) { return m->n_var; }
+int mf_model_n_creases(const mf_model *m) {
+  if (m->fe) return mf_fe_n_creases(m->fe);
+  return m->n_creases;
+}
+int mf_model_n_state(const mf_model *m) {
+  if (m->fe) return mf_fe_n_state(m->fe);
+  return m->n_var;
+}
 
 int mf_model_get_param(const mf_model *m, const char *name, double *value) {
+  if (m->fe) return mf_fe_get_param(m->fe, name, value);
   int rc = mf_mek_effect_param((mf_model *)(uintptr_t)m, name, value, NULL);
   if (rc <= 0) return rc;
   if (strcmp(name, "E") == 0) *value = m->E;
@@ -284,6 +301,7 @@ int mf_model_get_param(const mf_model *m, const char *name, double *value) {
 }
 
 int mf_model_set_param(mf_model *m, const char *name, double value) {
+  if (m->fe) return mf_fe_set_param(m->fe, name, value);
   MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
   int rc = mf_mek_effect_param(m, name, NULL, &value);
   if (rc <= 0) return rc;

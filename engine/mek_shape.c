@@ -1,6 +1,7 @@
 /* Geometry of a solved MEK state for pictures and exports.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
+#include "fe/mf_fe.h"
 
 #include <math.h>
 #include <string.h>
@@ -18,6 +19,7 @@ static void arc_point(const mf_piece *p, const double *x, double t, const double
 }
 
 int mf_model_shape(const mf_model *m, const mf_result *r, int row, mf_shape *out) {
+  if (m && m->fe) return mf_fe_shape(m->fe, r, row, out);
   int err = 0;
   double *seg_start = NULL;
   MF_CHECK(m && r && out && row >= 0 && row < r->n_rows, MF_ERR_USAGE, "mf_model_shape: row %d of %d", row,
@@ -114,4 +116,10 @@ done:
   mf_free(seg_start);
   if (err) mf_shape_free(out);
   return err;
+}
+
+int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields *out) {
+  MF_CHECK(m && out, MF_ERR_USAGE, "mf_model_fields: NULL argument");
+  MF_CHECK(m->fe != NULL, MF_ERR_USAGE, "mf_model_fields: fields exist for the FE engine only");
+  return mf_fe_get_fields(m->fe, r, row, out);
 }

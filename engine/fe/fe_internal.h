@@ -1,0 +1,97 @@
+/* FE engine internals shared by the engine/fe sources.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_FE_INTERNAL_H
+#define MF_FE_INTERNAL_H
+
+#include <suitesparse/cholmod.h>
+
+#include "mf_fe.h"
+
+#define FE_NQ 6      /* quadrature points per triangle (degree 4) */
+#define FE_NU 12     /* displacement DoFs per element */
+#define FE_ND 15     /* + 3 pressure DoFs */
+
+enum { FE_FREE = 0, FE_CLAMP = 1, FE_PRESCRIBED = 2 };
+
+struct mf_fe {
+  mf_model_options opt;
+  mf_pattern *pattern;
+  mf_mesh *mesh;
+  int n_nodes, n_elem;
+  const double *X;          /* [2 n_nodes] reference positions (the mesh's) */
+  int *en;                  /* [6 n_elem] nodes (gmsh/VTK order) */
+  int *emat;                /* [n_elem] material: 0 substrate, 1 + i patch i */
+  int n_mat;
+  fe_material *mat0, *mat;  /* as written / with the current parameters */
+  double *gw;               /* [n_elem FE_NQ] w detJ (m^2) */
+  double *dN;               /* [n_elem FE_NQ 12] dN_i/dX_b */
+  double *t33;              /* [n_elem FE_NQ] plane-stress thickness stretch (NULL in plane strain) */
+  int mixed, plane_stress, follow;
+  int n_p;                  /* pressure DoFs (corner nodes), 0 in displacement form */
+  int *pidx;                /* [n_nodes] pressure index or -1 */
+  int n_state;              /* 2 n_nodes + n_p */
+  int *fix;                 /* [n_state] FE_FREE / FE_CLAMP / FE_PRESCRIBED */
+  double *presc;            /* [n_state] full prescribed value (m) of FE_PRESCRIBED DoFs */
+  int n_free;
+  int *fmap;                /* [n_state] free index or -1 */
+  int *fdof;                /* [n_free] state index */
+  double width;             /* m: out-of-plane depth */
+  double field_dir[2];
+  double gravity[2];        /* m/s^2 as written */
+  double g0, g;             /* gravity magnitude as written / current */
+  double E0, E;             /* substrate modulus as written / current */
+  double Mscale;            /* remanence scale (1 = as written) */
+  double M0;                /* remanence of the first magnetic material */
+  double load;              /* load factor of gravity and prescribed displacement */
+  double G_ref, h_ref, A_struct; /* scales: smallest shear modulus, mean element size, area */
+  /* linear algebra */
+  cholmod_common cc;
+  int cc_started;
+  cholmod_sparse *A;
+  cholmod_factor *L;
+  int *emap;                /* [n_elem FE_ND FE_ND] position in A->x, or -1 */
+  /* observables */
+  int n_creases, n_seg;
+  int *eseg;                /* [n_elem] segment (patch) or -1 */
+  int *crease_a, *crease_b; /* [n_creases] segments before/after (-1: a support) */
+  int n_end;                /* nodes of the end face */
+  int *end_nodes;
+  int tip_e[3];             /* nodes of the end edge holding y = 0 (ends, midpoint) */
+  double tip_s;             /* its local coordinate of y = 0, in [-1, 1] */
+  int end_bot, end_top;     /* lowest and highest node of the end face */
+  int has_tip;
+  int has_force, force_comp;
+  mf_fe_body_fn body;       /* test hook: body force */
+  void *body_ctx;
+  /* workspace */
+  double *R, *Rabs, *dx, *xt, *rt, *Rt;
+  mf_fe_stats st;
+};
+
+/** Element kernel: energy, gradient Re [FE_ND] and tangent Ke [FE_ND^2] (any may be NULL;
+ *  Rabs: sum of |contributions| per DoF, for scales). Returns -1 on an inverted element. */
+int fe_element(mf_fe *fe, int e, const double Bv[2], const double *x, double *Ee, double *Re, double *Rabs,
+               double *Ke);
+/** Global DoFs (state indices) of element e: [FE_ND], -1 for absent pressure DoFs. */
+void fe_element_dofs(const mf_fe *fe, int e, int *dofs);
+/** Assemble Pi, the full gradient R [n_state], Rabs and (want_K) the free-free tangent in A.
+ *  Returns -1 on an inverted element. */
+int fe_assemble(mf_fe *fe, double B, const double *x, double *E, double *R, double *Rabs, int want_K);
+/** Build the sparsity pattern, the element maps and the symbolic factorization. */
+int fe_sparse_setup(mf_fe *fe);
+/** Factorize A (numeric LDL^T); *neg receives the number of negative pivots. */
+int fe_factor(mf_fe *fe, int *neg);
+/** Solve A y = b in place (b [n_free]). */
+int fe_backsolve(mf_fe *fe, double *b);
+void fe_sparse_free(mf_fe *fe);
+
+/** P2 shape functions at (xi, eta) of the reference triangle: N [6], dN [6][2]. */
+void fe_p2_shape(double xi, double eta, double N[6], double dN[12]);
+extern const double fe_qp[FE_NQ][3]; /* xi, eta, weight (reference area 1/2 included) */
+
+/** Mean rotation of segment s (rad, in (-pi, pi]) at state x. */
+double fe_segment_rotation(const mf_fe *fe, int s, const double *x);
+/** Tip position (m, relative to the start's mid-thickness point) and end-face rotation. */
+void fe_tip(const mf_fe *fe, const double *x, double tip[2], double *angle);
+
+#endif

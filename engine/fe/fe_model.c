@@ -1,0 +1,482 @@
+/* FE model: materials and regions from the pattern, mesh, DoF maps, boundary conditions,
+ * observables' geometry, parameters.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "fe_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define K_OVER_G_DEFAULT 1000.0  /* bulk modulus when the pattern gives none (or nu = 0.5): K = 1000 G */
+
+static int material_from(const mf_pattern *p, int imat, const double *mdir, fe_material *out) {
+  const mf_material *m = mf_pattern_material(p, imat);
+  MF_CHECK(m != NULL, MF_ERR_INPUT, "%s: material %d missing", mf_pattern_source(p), imat);
+  memset(out, 0, sizeof *out);
+  if (m->model == MF_MAT_MOONEY_RIVLIN) {
+    out->model = FE_MAT_MR;
+    out->C10 = m->C10;
+    out->C01 = m->C01;
+    out->G = 2.0 * (m->C10 + m->C01);
+    out->K = m->K > 0 ? m->K : K_OVER_G_DEFAULT * out->G;
+  } else {
+    out->model = m->model == MF_MAT_LINEAR_ELASTIC ? FE_MAT_LIN : FE_MAT_NH;
+    out->G = m->E / (2.0 * (1.0 + m->nu));
+    out->K = m->nu < 0.5 - 1e-12 ? m->E / (3.0 * (1.0 - 2.0 * m->nu)) : K_OVER_G_DEFAULT * out->G;
+    out->C10 = 0.5 * out->G;
+  }
+  MF_CHECK(out->G > 0 && out->K > 0, MF_ERR_INPUT, "%s:%d: material \"%s\": shear modulus %g Pa and bulk modulus %g Pa must be positive",
+           mf_pattern_source(p), m->line, m->id, out->G, out->K);
+  out->rho = m->density;
+  if (mdir && m->remanence > 0) {
+    out->M[0] = m->remanence * mdir[0];
+    out->M[1] = m->remanence * mdir[1];
+  }
+  return 0;
+}
+
+static void scale_material(fe_material *m, const fe_material *m0, double s) {
+  m->C10 = s * m0->C10;
+  m->C01 = s * m0->C01;
+  m->G = s * m0->G;
+  m->K = s * m0->K;
+}
+
+static int copy_mesh(const mf_mesh *src, mf_mesh **out) {
+  mf_mesh_data d;
+  mf_mesh_view(src, &d);
+  return mf_mesh_create(&d, out);
+}
+
+int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh *mesh, mf_fe **out) {
+  int err = 0;
+  mf_fe *fe = NULL;
+  mf_crease *cr = NULL;
+  int *regmat = NULL, *used = NULL;
+  int ncr = 0;
+  MF_CHECK(p && opt && out, MF_ERR_USAGE, "mf_fe_create: NULL argument");
+  *out = NULL;
+  MF_MALLOC_GOTO(fe, 1, mf_fe);
+  fe->opt = *opt;
+  fe->opt.fe_mesh = NULL;
+  MF_CALL_GOTO(mf_pattern_clone(p, &fe->pattern));
+  const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK_GOTO(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
+  const mf_supports *sup = mf_pattern_supports(p);
+  MF_CHECK_GOTO(sup->clamp_start, MF_ERR_INPUT, "%s: the FE engine needs a clamp at the start of the strip",
+                mf_pattern_source(p));
+  int np = mf_pattern_n_patches(p);
+  fe->plane_stress = opt->fe_plane_stress != 0;
+  fe->mixed = !opt->fe_displacement && !fe->plane_stress;
+  fe->follow = opt->fe_follow != 0;
+  fe->width = st->width;
+  fe->field_dir[0] = mf_pattern_field(p)->direction[0];
+  fe->field_dir[1] = mf_pattern_field(p)->direction[1];
+  mf_pattern_gravity(p, fe->gravity, NULL);
+  fe->g0 = fe->g = hypot(fe->gravity[0], fe->gravity[1]);
+  fe->E0 = fe->E = mf_material_youngs(mf_pattern_material(p, st->material));
+  fe->Mscale = 1.0;
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i)
+    if (mf_pattern_material(p, i)->remanence > 0) { fe->M0 = mf_pattern_material(p, i)->remanence; break; }
+  fe->load = 1.0;
+  /* materials: 0 substrate, 1 + i patch i */
+  fe->n_mat = 1 + np;
+  MF_MALLOC_GOTO(fe->mat0, fe->n_mat, fe_material);
+  MF_MALLOC_GOTO(fe->mat, fe->n_mat, fe_material);
+  MF_CALL_GOTO(material_from(p, st->material, np == 0 ? st->magnetization : NULL, &fe->mat0[0]));
+  for (int i = 0; i < np; ++i) {
+    const mf_patch *q = mf_pattern_patch(p, i);
+    MF_CALL_GOTO(material_from(p, q->material, q->magnetization, &fe->mat0[1 + i]));
+  }
+  memcpy(fe->mat, fe->mat0, (size_t)fe->n_mat * sizeof *fe->mat);
+  /* mesh */
+  if (mesh) MF_CALL_GOTO(copy_mesh(mesh, &fe->mesh));
+  else {
+    mf_mesh_options mo;
+    mf_mesh_options_default(&mo);
+    mo.no_air = 1;
+    mo.order = 2;
+    if (opt->fe_dof_density > 0) mo.dof_density = opt->fe_dof_density;
+    MF_CALL_GOTO(mf_mesh_build(p, &mo, &fe->mesh, NULL));
+  }
+  mf_mesh_data v;
+  mf_mesh_view(fe->mesh, &v);
+  fe->n_nodes = v.n_nodes;
+  fe->X = v.xy;
+  MF_MALLOC_GOTO(regmat, v.n_regions, int);
+  for (int r = 0; r < v.n_regions; ++r) {
+    int i = 0;
+    regmat[r] = -1;
+    if (strcmp(v.region_name[r], "substrate") == 0) regmat[r] = 0;
+    else if (sscanf(v.region_name[r], "mae:%d", &i) == 1 && i >= 1 && i <= np) regmat[r] = i;
+  }
+  int ne = 0;
+  for (int e = 0; e < v.n_elements; ++e) ne += regmat[v.elem_region[e]] >= 0;
+  fe->n_elem = ne;
+  MF_MALLOC_GOTO(fe->en, 6 * ne, int);
+  MF_MALLOC_GOTO(fe->emat, ne, int);
+  MF_MALLOC_GOTO(fe->eseg, ne, int);
+  ne = 0;
+  for (int e = 0; e < v.n_elements; ++e) {
+    int mt = regmat[v.elem_region[e]];
+    if (mt < 0) continue;
+    MF_CHECK_GOTO(v.elem_type[e] == MF_ELEM_TRI6, MF_ERR_INPUT,
+                  "FE engine: element %d has type %d; only P2 triangles (6 nodes) are supported", e + 1, v.elem_type[e]);
+    memcpy(fe->en + 6 * ne, v.elem_node + v.elem_start[e], 6 * sizeof(int));
+    fe->emat[ne] = mt;
+    int seg = mt >= 1 ? mt - 1 : -1, k = 0;
+    if (seg < 0 && v.elem_piece && v.elem_piece[e] >= 0 &&
+        sscanf(v.piece_name[v.elem_piece[e]], "under:%d", &k) == 1 && k >= 1 && k <= np)
+      seg = k - 1;
+    fe->eseg[ne] = seg;
+    ne++;
+  }
+  MF_CHECK_GOTO(ne > 0, MF_ERR_INPUT, "%s: the FE mesh has no element in the structure", mf_pattern_source(p));
+  /* geometry at the quadrature points */
+  MF_MALLOC_GOTO(fe->gw, (size_t)ne * FE_NQ, double);
+  MF_MALLOC_GOTO(fe->dN, (size_t)ne * FE_NQ * 12, double);
+  if (fe->plane_stress) {
+    MF_MALLOC_GOTO(fe->t33, (size_t)ne * FE_NQ, double);
+    for (long i = 0; i < (long)ne * FE_NQ; ++i) fe->t33[i] = 1.0;
+  }
+  double area = 0.0;
+  for (int e = 0; e < ne; ++e) {
+    const int *n = fe->en + 6 * e;
+    for (int q = 0; q < FE_NQ; ++q) {
+      double N[6], dr[12], J[4] = {0, 0, 0, 0};
+      fe_p2_shape(fe_qp[q][0], fe_qp[q][1], N, dr);
+      for (int a = 0; a < 6; ++a) {
+        const double *x = fe->X + 2 * n[a];
+        J[0] += x[0] * dr[2 * a]; J[1] += x[0] * dr[2 * a + 1];             /* J = dX/dxi */
+        J[2] += x[1] * dr[2 * a]; J[3] += x[1] * dr[2 * a + 1];
+      }
+      double det = J[0] * J[3] - J[1] * J[2];
+      MF_CHECK_GOTO(det > 0, MF_ERR_INPUT, "FE mesh: element %d is inverted or degenerate (det J = %g)", e + 1, det);
+      double *g = fe->dN + ((size_t)e * FE_NQ + q) * 12;
+      for (int a = 0; a < 6; ++a) {                                         /* grad N = J^-T dN/dxi */
+        g[2 * a] = (J[3] * dr[2 * a] - J[2] * dr[2 * a + 1]) / det;
+        g[2 * a + 1] = (-J[1] * dr[2 * a] + J[0] * dr[2 * a + 1]) / det;
+      }
+      fe->gw[(size_t)e * FE_NQ + q] = fe_qp[q][2] * det;
+      area += fe_qp[q][2] * det;
+    }
+  }
+  fe->A_struct = area;
+  fe->h_ref = sqrt(area / ne);
+  fe->G_ref = INFINITY;
+  for (int i = 0; i < fe->n_mat; ++i) fe->G_ref = fmin(fe->G_ref, fe->mat[i].G);
+  /* DoFs: u of every node, p of corner nodes of structure elements */
+  MF_MALLOC_GOTO(used, fe->n_nodes, int);
+  MF_MALLOC_GOTO(fe->pidx, fe->n_nodes, int);
+  for (int i = 0; i < fe->n_nodes; ++i) fe->pidx[i] = -1;
+  for (int e = 0; e < ne; ++e)
+    for (int a = 0; a < 6; ++a) {
+      used[fe->en[6 * e + a]] = 1;
+      if (a < 3 && fe->mixed && fe->pidx[fe->en[6 * e + a]] < 0) fe->pidx[fe->en[6 * e + a]] = fe->n_p++;
+    }
+  fe->n_state = 2 * fe->n_nodes + fe->n_p;
+  MF_MALLOC_GOTO(fe->fix, fe->n_state, int);
+  MF_MALLOC_GOTO(fe->presc, fe->n_state, double);
+  for (int i = 0; i < fe->n_nodes; ++i)
+    if (!used[i]) fe->fix[2 * i] = fe->fix[2 * i + 1] = FE_CLAMP;
+  int gclamp = mf_mesh_find_group(fe->mesh, "clamp"), gend = mf_mesh_find_group(fe->mesh, "end");
+  MF_CHECK_GOTO(gclamp >= 0, MF_ERR_INPUT, "FE mesh: no \"clamp\" boundary group");
+  MF_CHECK_GOTO(gend >= 0, MF_ERR_INPUT, "FE mesh: no \"end\" boundary group");
+  int end_fix[2] = {0, 0};
+  double end_val[2] = {0, 0};
+  if (sup->clamp_end) { end_fix[0] = end_fix[1] = 1; }
+  if (sup->displace)
+    for (int c = 0; c < 2; ++c)
+      if (sup->displace_has[c]) { end_fix[c] = 1; end_val[c] = sup->displace_value[c]; }
+  fe->has_force = end_fix[0] || end_fix[1];
+  fe->force_comp = sup->measure ? sup->measure_component : (end_fix[1] ? 1 : 0);
+  /* end nodes */
+  memset(used, 0, (size_t)fe->n_nodes * sizeof *used);
+  double best = INFINITY;
+  fe->end_bot = fe->end_top = -1;
+  for (int k = 0; k < v.n_edges; ++k) {
+    const int *en = v.edge_node + 3 * k;
+    if (v.edge_group[k] == gclamp)
+      for (int j = 0; j < 3; ++j)
+        if (en[j] >= 0) fe->fix[2 * en[j]] = fe->fix[2 * en[j] + 1] = FE_CLAMP;
+    if (v.edge_group[k] != gend) continue;
+    for (int j = 0; j < 3; ++j) {
+      int nd = en[j];
+      if (nd < 0) continue;
+      if (!used[nd]) { used[nd] = 1; fe->n_end++; }
+      if (fe->end_bot < 0 || fe->X[2 * nd + 1] < fe->X[2 * fe->end_bot + 1]) fe->end_bot = nd;
+      if (fe->end_top < 0 || fe->X[2 * nd + 1] > fe->X[2 * fe->end_top + 1]) fe->end_top = nd;
+    }
+    double y0 = fe->X[2 * en[0] + 1], y1 = fe->X[2 * en[1] + 1];
+    double d = fmax(0.0, fmax(fmin(y0, y1), -fmax(y0, y1)));               /* distance of y = 0 from the edge */
+    if (en[2] >= 0 && d < best) {
+      best = d;
+      fe->tip_e[0] = en[0]; fe->tip_e[1] = en[1]; fe->tip_e[2] = en[2];
+      fe->tip_s = fabs(y1 - y0) > 0 ? 2.0 * (0.0 - y0) / (y1 - y0) - 1.0 : 0.0;
+      fe->has_tip = 1;
+    }
+  }
+  MF_CHECK_GOTO(fe->has_tip && fe->end_bot >= 0, MF_ERR_INPUT, "FE mesh: the \"end\" group has no quadratic edge");
+  MF_MALLOC_GOTO(fe->end_nodes, fe->n_end, int);
+  fe->n_end = 0;
+  for (int i = 0; i < fe->n_nodes; ++i)
+    if (used[i]) {
+      fe->end_nodes[fe->n_end++] = i;
+      for (int c = 0; c < 2; ++c)
+        if (end_fix[c] && fe->fix[2 * i + c] != FE_CLAMP) { fe->fix[2 * i + c] = FE_PRESCRIBED; fe->presc[2 * i + c] = end_val[c]; }
+    }
+  mf_free(used);
+  used = NULL;
+  MF_MALLOC_GOTO(fe->fmap, fe->n_state, int);
+  for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = fe->fix[i] == FE_FREE ? fe->n_free++ : -1;
+  MF_MALLOC_GOTO(fe->fdof, fe->n_free, int);
+  for (int i = 0; i < fe->n_state; ++i)
+    if (fe->fmap[i] >= 0) fe->fdof[fe->fmap[i]] = i;
+  /* creases */
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &ncr));
+  fe->n_seg = np;
+  fe->n_creases = np > 0 ? ncr : 0;
+  MF_MALLOC_GOTO(fe->crease_a, fe->n_creases, int);
+  MF_MALLOC_GOTO(fe->crease_b, fe->n_creases, int);
+  for (int k = 0; k < fe->n_creases; ++k) { fe->crease_a[k] = cr[k].left_patch; fe->crease_b[k] = cr[k].right_patch; }
+  /* workspace and the sparse factorization */
+  MF_MALLOC_GOTO(fe->R, fe->n_state, double);
+  MF_MALLOC_GOTO(fe->Rabs, fe->n_state, double);
+  MF_MALLOC_GOTO(fe->Rt, fe->n_state, double);
+  MF_MALLOC_GOTO(fe->xt, fe->n_state, double);
+  MF_MALLOC_GOTO(fe->dx, fe->n_free, double);
+  MF_MALLOC_GOTO(fe->rt, fe->n_free, double);
+  cholmod_start(&fe->cc);
+  fe->cc_started = 1;
+  fe->cc.print = 0;
+  fe->cc.error_handler = NULL;
+  MF_CALL_GOTO(fe_sparse_setup(fe));
+  fe->st.dofs = fe->n_state;
+  fe->st.free_dofs = fe->n_free;
+  *out = fe;
+  fe = NULL;
+done:
+  mf_free(cr);
+  mf_free(regmat);
+  mf_free(used);
+  mf_fe_destroy(&fe);
+  return err;
+}
+
+void mf_fe_destroy(mf_fe **pfe) {
+  if (!pfe || !*pfe) return;
+  mf_fe *fe = *pfe;
+  fe_sparse_free(fe);
+  mf_pattern_destroy(&fe->pattern);
+  mf_mesh_destroy(&fe->mesh);
+  mf_free(fe->en); mf_free(fe->emat); mf_free(fe->eseg);
+  mf_free(fe->mat0); mf_free(fe->mat);
+  mf_free(fe->gw); mf_free(fe->dN); mf_free(fe->t33);
+  mf_free(fe->pidx); mf_free(fe->fix); mf_free(fe->presc); mf_free(fe->fmap); mf_free(fe->fdof);
+  mf_free(fe->emap);
+  mf_free(fe->crease_a); mf_free(fe->crease_b); mf_free(fe->end_nodes);
+  mf_free(fe->R); mf_free(fe->Rabs); mf_free(fe->Rt); mf_free(fe->xt); mf_free(fe->dx); mf_free(fe->rt);
+  mf_free(fe);
+  *pfe = NULL;
+}
+
+int mf_fe_n_creases(const mf_fe *fe) { return fe->n_creases; }
+int mf_fe_n_state(const mf_fe *fe) { return fe->n_state; }
+const mf_mesh *mf_fe_mesh(const mf_fe *fe) { return fe->mesh; }
+void mf_fe_get_stats(const mf_fe *fe, mf_fe_stats *s) { *s = fe->st; }
+
+int mf_fe_free_dofs(const mf_fe *fe, int *idx) {
+  if (idx) memcpy(idx, fe->fdof, (size_t)fe->n_free * sizeof *idx);
+  return fe->n_free;
+}
+
+int mf_fe_get_param(const mf_fe *fe, const char *name, double *value) {
+  MF_CHECK(name && value, MF_ERR_USAGE, "mf_model_get_param: NULL argument");
+  if (strcmp(name, "E") == 0) *value = fe->E;
+  else if (strcmp(name, "M") == 0) *value = fe->M0 * fe->Mscale;
+  else if (strcmp(name, "g") == 0) *value = fe->g;
+  else return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
+                           "unknown parameter \"%s\" (the FE engine knows E, M and g)", name);
+  return 0;
+}
+
+int mf_fe_set_param(mf_fe *fe, const char *name, double value) {
+  MF_CHECK(name != NULL, MF_ERR_USAGE, "mf_model_set_param: NULL name");
+  MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
+  if (strcmp(name, "E") == 0) {
+    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
+    fe->E = value;
+    scale_material(&fe->mat[0], &fe->mat0[0], value / fe->E0);
+  } else if (strcmp(name, "M") == 0) {
+    MF_CHECK(fe->M0 > 0, MF_ERR_INPUT, "parameter M: the pattern has no magnetic material");
+    fe->Mscale = value / fe->M0;
+  } else if (strcmp(name, "g") == 0) {
+    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter g = %g m/s^2 must be >= 0", value);
+    fe->g = value;
+  } else
+    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
+                        "unknown parameter \"%s\" (the FE engine knows E, M and g)", name);
+  return 0;
+}
+
+/* ---------------------------------------------------------------- observables */
+
+double fe_segment_rotation(const mf_fe *fe, int s, const double *x) {
+  double A = 0, X[2] = {0, 0}, U[2] = {0, 0}, XxU = 0, XdU = 0, XdX = 0;
+  for (int e = 0; e < fe->n_elem; ++e) {
+    if (fe->eseg[e] != s) continue;
+    const int *n = fe->en + 6 * e;
+    for (int q = 0; q < FE_NQ; ++q) {
+      double N[6], dr[12], p[2] = {0, 0}, u[2] = {0, 0}, w = fe->gw[(size_t)e * FE_NQ + q];
+      fe_p2_shape(fe_qp[q][0], fe_qp[q][1], N, dr);
+      for (int a = 0; a < 6; ++a) {
+        p[0] += N[a] * fe->X[2 * n[a]]; p[1] += N[a] * fe->X[2 * n[a] + 1];
+        u[0] += N[a] * x[2 * n[a]];     u[1] += N[a] * x[2 * n[a] + 1];
+      }
+      A += w;
+      X[0] += w * p[0]; X[1] += w * p[1]; U[0] += w * u[0]; U[1] += w * u[1];
+      XxU += w * (p[0] * u[1] - p[1] * u[0]);
+      XdU += w * (p[0] * u[0] + p[1] * u[1]);
+      XdX += w * (p[0] * p[0] + p[1] * p[1]);
+    }
+  }
+  if (!(A > 0)) return 0.0;
+  /* Procrustes: theta = atan2(int (X - Xc) x (x - xc), int (X - Xc) . (x - xc)), x = X + u */
+  double cross = XxU - (X[0] * U[1] - X[1] * U[0]) / A;
+  double dot = (XdX - (X[0] * X[0] + X[1] * X[1]) / A) + XdU - (X[0] * U[0] + X[1] * U[1]) / A;
+  return atan2(cross, dot);
+}
+
+void fe_tip(const mf_fe *fe, const double *x, double tip[2], double *angle) {
+  double s = fe->tip_s, N[3] = {0.5 * s * (s - 1.0), 0.5 * s * (s + 1.0), 1.0 - s * s};
+  tip[0] = tip[1] = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    int nd = fe->tip_e[j];
+    tip[0] += N[j] * (fe->X[2 * nd] + x[2 * nd]);
+    tip[1] += N[j] * (fe->X[2 * nd + 1] + x[2 * nd + 1]);
+  }
+  int b = fe->end_bot, t = fe->end_top;
+  double dx = fe->X[2 * t] + x[2 * t] - fe->X[2 * b] - x[2 * b];
+  double dy = fe->X[2 * t + 1] + x[2 * t + 1] - fe->X[2 * b + 1] - x[2 * b + 1];
+  *angle = atan2(-dx, dy);                                                  /* rotation of the end face */
+}
+
+/* ---------------------------------------------------------------- structured meshes */
+
+int mf_fe_rect_mesh(double L, double h, int nx, int ny, mf_mesh **out) {
+  int err = 0;
+  MF_CHECK(L > 0 && h > 0 && nx >= 1 && ny >= 1 && (long)nx * ny < 50000000L, MF_ERR_USAGE,
+           "mf_fe_rect_mesh: L %g, h %g, %d x %d cells", L, h, nx, ny);
+  int NX = 2 * nx + 1, NY = 2 * ny + 1, nn = NX * NY, ne = 2 * nx * ny, ned = 2 * ny;
+  double *xy = NULL;
+  int *type = NULL, *start = NULL, *node = NULL, *reg = NULL, *enode = NULL, *egrp = NULL;
+  MF_MALLOC_GOTO(xy, 2 * nn, double);
+  MF_MALLOC_GOTO(type, ne, int);
+  MF_MALLOC_GOTO(start, ne + 1, int);
+  MF_MALLOC_GOTO(node, 6 * ne, int);
+  MF_MALLOC_GOTO(reg, ne, int);
+  MF_MALLOC_GOTO(enode, 3 * ned, int);
+  MF_MALLOC_GOTO(egrp, ned, int);
+  for (int j = 0; j < NY; ++j)
+    for (int i = 0; i < NX; ++i) {
+      xy[2 * (j * NX + i)] = L * i / (NX - 1);
+      xy[2 * (j * NX + i) + 1] = -0.5 * h + h * j / (NY - 1);
+    }
+#define ND(i, j) ((j) * NX + (i))
+  int e = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      int I = 2 * i, J = 2 * j;
+      int c00 = ND(I, J), c20 = ND(I + 2, J), c02 = ND(I, J + 2), c22 = ND(I + 2, J + 2);
+      int t[2][6];
+      if ((i + j) % 2 == 0) {                                               /* diagonal 00-22 */
+        int a[6] = {c00, c20, c22, ND(I + 1, J), ND(I + 2, J + 1), ND(I + 1, J + 1)};
+        int b[6] = {c00, c22, c02, ND(I + 1, J + 1), ND(I + 1, J + 2), ND(I, J + 1)};
+        memcpy(t[0], a, sizeof a); memcpy(t[1], b, sizeof b);
+      } else {                                                              /* diagonal 20-02 */
+        int a[6] = {c00, c20, c02, ND(I + 1, J), ND(I + 1, J + 1), ND(I, J + 1)};
+        int b[6] = {c20, c22, c02, ND(I + 2, J + 1), ND(I + 1, J + 2), ND(I + 1, J + 1)};
+        memcpy(t[0], a, sizeof a); memcpy(t[1], b, sizeof b);
+      }
+      for (int k = 0; k < 2; ++k, ++e) {
+        type[e] = MF_ELEM_TRI6;
+        start[e] = 6 * e;
+        memcpy(node + 6 * e, t[k], sizeof t[k]);
+        reg[e] = 0;
+      }
+    }
+  start[ne] = 6 * ne;
+  for (int j = 0; j < ny; ++j) {
+    int J = 2 * j;
+    enode[3 * j] = ND(0, J); enode[3 * j + 1] = ND(0, J + 2); enode[3 * j + 2] = ND(0, J + 1); egrp[j] = 0;
+    int k = ny + j;
+    enode[3 * k] = ND(NX - 1, J); enode[3 * k + 1] = ND(NX - 1, J + 2); enode[3 * k + 2] = ND(NX - 1, J + 1); egrp[k] = 1;
+  }
+#undef ND
+  const char *rname[1] = {"substrate"}, *gname[2] = {"clamp", "end"};
+  mf_mesh_data d;
+  memset(&d, 0, sizeof d);
+  d.n_nodes = nn; d.xy = xy;
+  d.n_elements = ne; d.elem_type = type; d.elem_start = start; d.elem_node = node; d.elem_region = reg;
+  d.n_regions = 1; d.region_name = rname;
+  d.n_edges = ned; d.edge_node = enode; d.edge_group = egrp;
+  d.n_groups = 2; d.group_name = gname;
+  err = mf_mesh_create(&d, out);
+done:
+  mf_free(xy); mf_free(type); mf_free(start); mf_free(node); mf_free(reg); mf_free(enode); mf_free(egrp);
+  return err;
+}
+
+/* ---------------------------------------------------------------- test hooks */
+
+void mf_fe_set_body_force(mf_fe *fe, mf_fe_body_fn fn, void *ctx) {
+  fe->body = fn;
+  fe->body_ctx = ctx;
+}
+
+int mf_fe_set_dirichlet(mf_fe *fe, const int *fixed, const double *values) {
+  for (int i = 0; i < fe->n_state; ++i) {
+    if (fe->fix[i] == FE_CLAMP && fe->pidx && i < 2 * fe->n_nodes && fe->fmap[i] < 0 && !fixed[i]) {
+      /* unused nodes stay clamped */
+      int nd = i / 2, used = 0;
+      for (int e = 0; e < fe->n_elem && !used; ++e)
+        for (int a = 0; a < 6; ++a) used |= fe->en[6 * e + a] == nd;
+      if (!used) continue;
+    }
+    fe->fix[i] = fixed[i] ? FE_PRESCRIBED : FE_FREE;
+    fe->presc[i] = fixed[i] ? values[i] : 0.0;
+  }
+  fe->n_free = 0;
+  for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = fe->fix[i] == FE_FREE ? fe->n_free++ : -1;
+  mf_free(fe->fdof);
+  mf_free(fe->emap);
+  fe->emap = NULL;
+  fe->fdof = mf_calloc((size_t)fe->n_free + 1, sizeof(int));
+  MF_CHECK(fe->fdof != NULL, MF_ERR_MEMORY, "out of memory");
+  for (int i = 0; i < fe->n_state; ++i)
+    if (fe->fmap[i] >= 0) fe->fdof[fe->fmap[i]] = i;
+  cholmod_free_factor(&fe->L, &fe->cc);
+  cholmod_free_sparse(&fe->A, &fe->cc);
+  fe->st.free_dofs = fe->n_free;
+  return fe_sparse_setup(fe);
+}
+
+void mf_fe_l2_error(const mf_fe *fe, const double *x, mf_fe_exact_fn fn, void *ctx, double *err, double *norm) {
+  double e2 = 0.0, n2 = 0.0;
+  for (int e = 0; e < fe->n_elem; ++e) {
+    const int *n = fe->en + 6 * e;
+    for (int q = 0; q < FE_NQ; ++q) {
+      double N[6], dr[12], X[2] = {0, 0}, u[2] = {0, 0}, ue[2], w = fe->gw[(size_t)e * FE_NQ + q];
+      fe_p2_shape(fe_qp[q][0], fe_qp[q][1], N, dr);
+      for (int a = 0; a < 6; ++a) {
+        X[0] += N[a] * fe->X[2 * n[a]]; X[1] += N[a] * fe->X[2 * n[a] + 1];
+        u[0] += N[a] * x[2 * n[a]];     u[1] += N[a] * x[2 * n[a] + 1];
+      }
+      fn(ctx, X, ue);
+      e2 += w * ((u[0] - ue[0]) * (u[0] - ue[0]) + (u[1] - ue[1]) * (u[1] - ue[1]));
+      n2 += w * (ue[0] * ue[0] + ue[1] * ue[1]);
+    }
+  }
+  *err = sqrt(e2);
+  *norm = sqrt(n2);
+}

@@ -1,0 +1,270 @@
+/* FE equilibria: Newton-Raphson with a residual line search, load stepping with automatic
+ * cut-back and growth (gravity and prescribed displacement ramped first at B = 0, then the
+ * field sweep), the observables of every converged row (DESIGN §2, §4).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "fe_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define FE_TOL_MIN 1e-9    /* scaled residual: |R_i| against the sum of |contributions| to R_i */
+#define FE_MAX_NEWTON 40
+
+/* residual test: max of |R| / (sum |contributions| + floor) over free u and p DoFs */
+static double scaled_residual(const mf_fe *fe, const double *R, const double *Rabs) {
+  double ru = 0, au = 0, rp = 0, ap = 0, nu2 = 2 * (double)fe->n_nodes;
+  for (int k = 0; k < fe->n_free; ++k) {
+    int i = fe->fdof[k];
+    if (i < nu2) { ru = fmax(ru, fabs(R[i])); au = fmax(au, Rabs[i]); }
+    else { rp = fmax(rp, fabs(R[i])); ap = fmax(ap, Rabs[i]); }
+  }
+  double fu = 1e-12 * fe->G_ref * fe->width * fe->h_ref, fp = 1e-12 * fe->width * fe->h_ref * fe->h_ref;
+  return fmax(ru / (au + fu), rp / (ap + fp));
+}
+
+/* line-search merit: sum (R_i / s_i)^2, s = G w h (u) or w h^2 (p) */
+static double merit(const mf_fe *fe, const double *R) {
+  double su = 1.0 / (fe->G_ref * fe->width * fe->h_ref), sp = 1.0 / (fe->width * fe->h_ref * fe->h_ref), m = 0.0;
+  int nu2 = 2 * fe->n_nodes;
+  for (int k = 0; k < fe->n_free; ++k) {
+    int i = fe->fdof[k];
+    double r = R[i] * (i < nu2 ? su : sp);
+    m += r * r;
+  }
+  return m;
+}
+
+static void apply_dirichlet(const mf_fe *fe, double *x) {
+  for (int i = 0; i < fe->n_state; ++i) {
+    if (fe->fix[i] == FE_CLAMP) x[i] = 0.0;
+    else if (fe->fix[i] == FE_PRESCRIBED) x[i] = fe->load * fe->presc[i];
+  }
+}
+
+/* Newton at field B from x (in place). why: reason on failure. */
+static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, char *why, size_t nwhy) {
+  double tol = fmax(fe->opt.tol, FE_TOL_MIN);
+  int maxit = fe->opt.max_iter > 0 && fe->opt.max_iter < FE_MAX_NEWTON ? fe->opt.max_iter : FE_MAX_NEWTON;
+  apply_dirichlet(fe, x);
+  *iters = 0;
+  for (int it = 0; it <= maxit; ++it) {
+    double E;
+    if (fe_assemble(fe, B, x, &E, fe->R, fe->Rabs, 1)) { snprintf(why, nwhy, "an element inverted"); return -1; }
+    *res = scaled_residual(fe, fe->R, fe->Rabs);
+    if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return -1; }
+    if (*res <= tol) { *iters = it; return 0; }
+    if (it == maxit) break;
+    int neg;
+    if (fe_factor(fe, &neg)) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
+    for (int k = 0; k < fe->n_free; ++k) fe->dx[k] = -fe->R[fe->fdof[k]];
+    if (fe_backsolve(fe, fe->dx)) { snprintf(why, nwhy, "out of memory in the solve"); return MF_ERR_MEMORY; }
+    fe->st.newton_iters++;
+    double m0 = merit(fe, fe->R), alpha = 1.0;
+    int ok = 0;
+    for (int ls = 0; ls < 14; ++ls, alpha *= 0.5) {
+      memcpy(fe->xt, x, (size_t)fe->n_state * sizeof *x);
+      for (int k = 0; k < fe->n_free; ++k) fe->xt[fe->fdof[k]] += alpha * fe->dx[k];
+      if (fe_assemble(fe, B, fe->xt, NULL, fe->Rt, NULL, 0)) continue;        /* inverted: shorter step */
+      double mt = merit(fe, fe->Rt);
+      if (isfinite(mt) && mt <= (1.0 - 1e-4 * alpha) * m0) { ok = 1; break; }
+    }
+    if (!ok) { snprintf(why, nwhy, "the line search found no decrease of the residual"); *iters = it + 1; return -1; }
+    memcpy(x, fe->xt, (size_t)fe->n_state * sizeof *x);
+  }
+  *iters = maxit;
+  snprintf(why, nwhy, "no convergence in %d Newton iterations", maxit);
+  return -1;
+}
+
+typedef struct {
+  double *x, *xs;
+  int iters, event;
+  double last_res;
+} fstate;
+
+/* continue from `from` to `to` (field B, or the load factor at B = Bfix) with cut-back/growth */
+static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to, double Bfix, double hmin) {
+  double pos = from, h = to - from;
+  char why[160] = "";
+  while (pos != to) {
+    double step = h;
+    if ((to - pos) * (to - pos - step) <= 0.0 || fabs(to - pos - step) < 1e-12 * fabs(to - from)) step = to - pos;
+    double next = pos + step;
+    memcpy(s->xs, s->x, (size_t)fe->n_state * sizeof *s->x);
+    if (is_load) fe->load = next;
+    int it = 0;
+    double res = 0.0;
+    int rc = newton(fe, is_load ? Bfix : next, s->xs, &it, &res, why, sizeof why);
+    s->iters += it;
+    s->last_res = res;
+    fe->st.load_steps++;
+    if (rc == MF_ERR_MEMORY) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "FE: out of memory");
+    if (rc == 0) {
+      memcpy(s->x, s->xs, (size_t)fe->n_state * sizeof *s->x);
+      pos = next;
+      h = 2.0 * step;
+      if (fabs(h) > fabs(to - from)) h = to - from;
+      continue;
+    }
+    fe->st.cutbacks++;
+    if (fabs(step) <= hmin) {
+      if (is_load) fe->load = pos;
+      return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                          "FE: no equilibrium found past %s = %.6g%s: %s (scaled residual %.2e after %d cut-backs)",
+                          is_load ? "load factor" : "B", is_load ? pos : pos * 1e3, is_load ? "" : " mT", why, res,
+                          fe->opt.max_cutbacks);
+    }
+    h = 0.5 * step;
+  }
+  return 0;
+}
+
+static int result_alloc(const mf_fe *fe, int n, mf_result **out) {
+  int err = 0;
+  mf_result *r = NULL;
+  MF_MALLOC_GOTO(r, 1, mf_result);
+  r->n_requested = n;
+  r->n_creases = fe->n_creases;
+  r->n_state = fe->n_state;
+  r->has_force = fe->has_force;
+  r->force_component = fe->force_comp;
+  r->lost_stability_row = -1;
+  MF_MALLOC_GOTO(r->B, n, double);
+  MF_MALLOC_GOTO(r->fold, (size_t)n * (size_t)(fe->n_creases > 0 ? fe->n_creases : 1), double);
+  MF_MALLOC_GOTO(r->tip, 2 * n, double);
+  MF_MALLOC_GOTO(r->tip_angle, n, double);
+  MF_MALLOC_GOTO(r->force, 2 * n, double);
+  MF_MALLOC_GOTO(r->disp, 2 * n, double);
+  MF_MALLOC_GOTO(r->energy, n, double);
+  MF_MALLOC_GOTO(r->min_eig, n, double);
+  MF_MALLOC_GOTO(r->n_negative, n, int);
+  MF_MALLOC_GOTO(r->iterations, n, int);
+  MF_MALLOC_GOTO(r->state, (size_t)n * (size_t)fe->n_state, double);
+  MF_MALLOC_GOTO(r->multiplier, 2 * n, double);
+  MF_MALLOC_GOTO(r->event, n, int);
+  *out = r;
+  return 0;
+done:
+  mf_result_destroy(&r);
+  return err;
+}
+
+static double unwrap(double a, double ref) {
+  while (a - ref > MF_PI) a -= 2.0 * MF_PI;
+  while (a - ref < -MF_PI) a += 2.0 * MF_PI;
+  return a;
+}
+
+static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, double *theta) {
+  double E;
+  const double *x = s->x;
+  if (fe_assemble(fe, B, x, &E, fe->R, NULL, 1)) return -1;
+  r->B[row] = B;
+  for (int i = 0; i < fe->n_seg; ++i) {
+    double prev = row > 0 ? theta[i] : 0.0;
+    theta[i] = unwrap(fe_segment_rotation(fe, i, x), prev);
+  }
+  for (int k = 0; k < fe->n_creases; ++k) {
+    double ta = fe->crease_a[k] >= 0 ? theta[fe->crease_a[k]] : 0.0, tb = fe->crease_b[k] >= 0 ? theta[fe->crease_b[k]] : 0.0;
+    r->fold[row * fe->n_creases + k] = tb - ta;
+  }
+  double tip[2], ang;
+  fe_tip(fe, x, tip, &ang);
+  r->tip[2 * row] = tip[0];
+  r->tip[2 * row + 1] = tip[1];
+  r->tip_angle[row] = unwrap(ang, row > 0 ? r->tip_angle[row - 1] : 0.0);
+  const mf_supports *sup = mf_pattern_supports(fe->pattern);
+  for (int c = 0; c < 2; ++c) {
+    double f = 0.0;
+    int any = 0;
+    for (int j = 0; j < fe->n_end; ++j) {
+      int i = 2 * fe->end_nodes[j] + c;
+      if (fe->fix[i] == FE_PRESCRIBED) { f -= fe->R[i]; any = 1; }     /* force BY the structure ON the support */
+    }
+    r->force[2 * row + c] = any ? f : NAN;
+    r->multiplier[2 * row + c] = any ? f : 0.0;
+    r->disp[2 * row + c] = any ? (sup->displace && sup->displace_has[c] ? fe->load * sup->displace_value[c] : 0.0) : NAN;
+  }
+  r->energy[row] = E;
+  int neg = 0;
+  if (fe_factor(fe, &neg) == 0) r->n_negative[row] = neg - fe->n_p;       /* inertia: n_p negative pivots are -C */
+  else r->n_negative[row] = -1;
+  r->min_eig[row] = NAN;
+  r->iterations[row] = s->iters;
+  if (r->n_negative[row] > 0) s->event = MF_EVENT_UNSTABLE;
+  r->event[row] = s->event;
+  if (s->event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
+  memcpy(r->state + (size_t)row * fe->n_state, x, (size_t)fe->n_state * sizeof *x);
+  r->n_rows = row + 1;
+  return 0;
+}
+
+int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+  int err = 0;
+  mf_result *r = NULL;
+  fstate s = {NULL, NULL, 0, 0, 0.0};
+  double *theta = NULL;
+  MF_CHECK(out != NULL && (n == 0 || B != NULL) && n >= 0, MF_ERR_USAGE, "mf_model_solve: bad arguments");
+  *out = NULL;
+  for (int i = 0; i < n; ++i) MF_CHECK(isfinite(B[i]), MF_ERR_INPUT, "field value %d is not finite", i + 1);
+  MF_CALL_GOTO(result_alloc(fe, n, &r));
+  MF_MALLOC_GOTO(s.x, fe->n_state, double);
+  MF_MALLOC_GOTO(s.xs, fe->n_state, double);
+  MF_MALLOC_GOTO(theta, fe->n_seg, double);
+  if (fe->t33)
+    for (long i = 0; i < (long)fe->n_elem * FE_NQ; ++i) fe->t33[i] = 1.0;
+  int maxcut = fe->opt.max_cutbacks > 0 ? fe->opt.max_cutbacks : 16;
+  double bscale = 0.0;
+  for (int i = 0; i < n; ++i) bscale = fmax(bscale, fabs(B[i]));
+  double hminB = fmax(bscale, 1e-3) * ldexp(1.0, -maxcut);
+  int need_ramp = fe->g > 0;
+  for (int i = 0; i < fe->n_state; ++i)
+    if (fe->fix[i] == FE_PRESCRIBED && fe->presc[i] != 0.0) need_ramp = 1;
+  if (need_ramp) {
+    fe->load = 0.0;
+    err = continue_to(fe, &s, 1, 0.0, 1.0, 0.0, ldexp(1.0, -maxcut));
+    if (err) goto done;
+  }
+  fe->load = 1.0;
+  double Bcur = 0.0;
+  for (int row = 0; row < n; ++row) {
+    s.iters = 0;
+    s.event = MF_EVENT_NONE;
+    err = continue_to(fe, &s, 0, Bcur, B[row], 0.0, hminB);
+    if (err) goto done;
+    Bcur = B[row];
+    if (record_row(fe, r, row, Bcur, &s, theta)) {
+      err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "FE: the state at B = %.6g mT is inverted", Bcur * 1e3);
+      goto done;
+    }
+    if (progress && progress(ctx, row + 1, n)) {
+      err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "stopped by the caller after %d of %d fields",
+                         row + 1, n);
+      goto done;
+    }
+  }
+done:
+  fe->load = 1.0;
+  mf_free(s.x);
+  mf_free(s.xs);
+  mf_free(theta);
+  *out = r;
+  return err;
+}
+
+int mf_fe_energy(mf_fe *fe, double B, const double *x, double *E, double *g, double *K) {
+  if (fe_assemble(fe, B, x, E, g, NULL, K != NULL)) return -1;
+  if (K) {
+    int nf = fe->n_free;
+    const int *Ap = fe->A->p, *Ai = fe->A->i;
+    const double *Ax = fe->A->x;
+    memset(K, 0, (size_t)nf * (size_t)nf * sizeof *K);
+    for (int j = 0; j < nf; ++j)
+      for (int p = Ap[j]; p < Ap[j + 1]; ++p) {
+        K[(size_t)Ai[p] * nf + j] = Ax[p];
+        K[(size_t)j * nf + Ai[p]] = Ax[p];
+      }
+  }
+  return 0;
+}

@@ -1,0 +1,10 @@
+# FE engine tests (issue 6). Labels: fe, unit (kernel), validation, slow.
+add_executable(test_fe test_fe.c)
+target_link_libraries(test_fe PRIVATE magfold_lib)
+target_include_directories(test_fe PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/unit)
+target_compile_options(test_fe PRIVATE ${MF_C_WARNINGS})
+target_compile_definitions(test_fe PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+foreach(g kernel patch mms)
+  add_test(NAME fe.${g} COMMAND test_fe ${g} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fe.${g} PROPERTIES LABELS "fe;unit")
+endforeach()

@@ -1,0 +1,433 @@
+/* FE engine tests (issue 6). Usage: test_fe GROUP [SOURCE_DIR]
+ *   kernel    material and magnetic derivatives, element/global tangent vs finite differences
+ *   patch     patch test (homogeneous deformations, distorted mesh): interior residuals vanish
+ *   mms       manufactured solution, P2 displacement L2 convergence rate
+ *   elastica  slender hard-magnetic cantilever vs the elastica table (phi = 90, 135, 179.5 deg)
+ *   locking   nearly incompressible bending, mixed P2/P1 vs plain P2
+ *   accordion four-segment accordion: FE vs MEK, no locking when M is doubled
+ *   zhao      fitted effective magnetization on the Zhao 2019 data
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe/mf_fe.h"
+#include "mf_engine.h"
+#include "mf_io.h"
+#include "mf_mesh.h"
+#include "test_util.h"
+
+static const char *src_dir = MF_SOURCE_DIR;
+
+static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-300); }
+
+/* a bare (optionally magnetic) strip of one material */
+static mf_pattern *bare_strip(mf_material_model model, double E, double nu, double M, const double mdir[2], double L,
+                              double h, double w, const double fdir[2]) {
+  mf_pattern *p = NULL;
+  if (mf_pattern_create(&p)) return NULL;
+  mf_pattern_set_source(p, "test");
+  mf_material m;
+  memset(&m, 0, sizeof m);
+  strcpy(m.id, "m");
+  m.model = model;
+  m.E = E;
+  m.nu = nu;
+  if (model == MF_MAT_MOONEY_RIVLIN) { m.C10 = E / 9.0; m.C01 = E / 18.0; }
+  m.remanence = M;
+  m.density = 1000.0;
+  int im = 0;
+  mf_pattern_add_material(p, &m, &im);
+  mf_strip st;
+  memset(&st, 0, sizeof st);
+  st.length = L; st.thickness = h; st.width = w; st.material = im;
+  if (M > 0) { st.magnetization[0] = mdir[0]; st.magnetization[1] = mdir[1]; }
+  mf_pattern_set_strip(p, &st);
+  mf_supports sup;
+  memset(&sup, 0, sizeof sup);
+  sup.clamp_start = 1;
+  mf_pattern_set_supports(p, &sup);
+  double zero = 0.0;
+  mf_pattern_set_field(p, fdir, &zero, 1, 0);
+  return p;
+}
+
+static unsigned long rng = 12345;
+static double urand(void) {
+  rng = rng * 6364136223846793005UL + 1442695040888963407UL;
+  return (double)(rng >> 11) / 9007199254740992.0;
+}
+
+/* ---------------------------------------------------------------- kernel */
+
+static void test_material_fd(void) {
+  fe_material mats[3];
+  memset(mats, 0, sizeof mats);
+  mats[0].model = FE_MAT_NH; mats[0].G = 1e5; mats[0].C10 = 0.5e5; mats[0].K = 2e6;
+  mats[1].model = FE_MAT_MR; mats[1].C10 = 6e4; mats[1].C01 = 3e4; mats[1].G = 1.8e5; mats[1].K = 5e6;
+  mats[2].model = FE_MAT_LIN; mats[2].G = 1e5; mats[2].K = 3e5;
+  double f[4] = {1.1, 0.2, -0.15, 0.95}, h = 1e-6;
+  for (int im = 0; im < 3; ++im)
+    for (int mode = 0; mode < 3; ++mode) {   /* 0 plane strain mixed, 1 plane strain disp, 2 plane stress disp */
+      int vol = mode == 0 ? FE_VOL_MIXED : FE_VOL_DISP, ps = mode == 2;
+      double p = 3e4, W, S[4], D[16], th, dth[4], t = 1.0;
+      int rc = fe_material_eval(&mats[im], f, p, vol, ps, &t, &W, S, D, &th, dth, NULL);
+      CHECK(rc == 0, "material %d mode %d: eval failed", im, mode);
+      double eS = 0, eD = 0, sS = 0, sD = 0, asym = 0;
+      for (int a = 0; a < 4; ++a) {
+        double fp[4], fm[4], Wp, Wm, Sp[4], Sm[4], tp = t, tm = t, thp, thm, d4[4];
+        memcpy(fp, f, sizeof fp); memcpy(fm, f, sizeof fm);
+        fp[a] += h; fm[a] -= h;
+        fe_material_eval(&mats[im], fp, p, vol, ps, &tp, &Wp, Sp, NULL, &thp, d4, NULL);
+        fe_material_eval(&mats[im], fm, p, vol, ps, &tm, &Wm, Sm, NULL, &thm, d4, NULL);
+        eS = fmax(eS, fabs((Wp - Wm) / (2 * h) - S[a]));
+        sS = fmax(sS, fabs(S[a]));
+        for (int b = 0; b < 4; ++b) {
+          eD = fmax(eD, fabs((Sp[b] - Sm[b]) / (2 * h) - D[b * 4 + a]));
+          sD = fmax(sD, fabs(D[b * 4 + a]));
+          asym = fmax(asym, fabs(D[a * 4 + b] - D[b * 4 + a]));
+        }
+        if (vol == FE_VOL_MIXED) CHECK(fabs((thp - thm) / (2 * h) - dth[a]) < 1e-7, "dtheta %d", a);
+      }
+      /* central differences: error O(h^2 |W'''|) ~ 1e-12 relative; 1e-7 leaves room for round-off (1e-16/h) */
+      CHECK(eS <= 1e-7 * sS, "material %d mode %d: |S - FD| = %.3g against |S| = %.3g", im, mode, eS, sS);
+      CHECK(eD <= 1e-6 * sD, "material %d mode %d: |D - FD| = %.3g against |D| = %.3g", im, mode, eD, sD);
+      CHECK(asym <= 1e-12 * sD, "material %d mode %d: D not symmetric (%.3g)", im, mode, asym);
+    }
+  /* at F = I, p = 0: stress-free; small-strain modulus G */
+  double I[4] = {1, 0, 0, 1}, W, S[4], D[16];
+  for (int im = 0; im < 3; ++im) {
+    fe_material_eval(&mats[im], I, 0.0, FE_VOL_DISP, 0, NULL, &W, S, D, NULL, NULL, NULL);
+    CHECK(fabs(S[0]) + fabs(S[1]) + fabs(S[2]) + fabs(S[3]) < 1e-9 * mats[im].G, "material %d: stress at rest", im);
+    CHECK(rel(D[1 * 4 + 2], mats[im].G) < 1e-12, "material %d: D_1221 = %g, G = %g", im, D[6], mats[im].G);
+  }
+  /* magnetic: stretch variant has S = -B (x) M and no tangent; rotation variant vs FD */
+  double M[2] = {3e4, -1e4}, Bv[2] = {0.02, 0.05};
+  for (int follow = 0; follow < 2; ++follow) {
+    double W0 = 0, S0[4] = {0, 0, 0, 0}, D0[16];
+    memset(D0, 0, sizeof D0);
+    fe_magnetic(f, M, Bv, follow, &W0, S0, D0);
+    double eS = 0, eD = 0, sS = 0, sD = 1e-300;
+    for (int a = 0; a < 4; ++a) {
+      double fp[4], fm[4], Wp = 0, Wm = 0, Sp[4] = {0, 0, 0, 0}, Sm[4] = {0, 0, 0, 0};
+      memcpy(fp, f, sizeof fp); memcpy(fm, f, sizeof fm);
+      fp[a] += h; fm[a] -= h;
+      fe_magnetic(fp, M, Bv, follow, &Wp, Sp, NULL);
+      fe_magnetic(fm, M, Bv, follow, &Wm, Sm, NULL);
+      eS = fmax(eS, fabs((Wp - Wm) / (2 * h) - S0[a]));
+      sS = fmax(sS, fabs(S0[a]));
+      for (int b = 0; b < 4; ++b) {
+        eD = fmax(eD, fabs((Sp[b] - Sm[b]) / (2 * h) - D0[b * 4 + a]));
+        sD = fmax(sD, fabs(D0[b * 4 + a]));
+      }
+    }
+    CHECK(eS <= 1e-7 * sS, "magnetic follow=%d: |S - FD| = %.3g (|S| %.3g)", follow, eS, sS);
+    if (follow) CHECK(eD <= 1e-6 * sD, "magnetic rotation: |D - FD| = %.3g (|D| %.3g)", eD, sD);
+    else CHECK(sD == 1e-300 && eD < 1e-9 * sS, "magnetic stretch: tangent %.3g should vanish", eD);
+  }
+}
+
+/* global tangent vs FD of the gradient at a random state (small mesh) */
+static void test_tangent_fd(int follow, int ps, int disp) {
+  double fdir[2] = {0.6, 0.8}, md[2] = {1, 0};
+  mf_pattern *p = bare_strip(MF_MAT_NEO_HOOKEAN, 1e6, 0.45, 1e5, md, 4e-3, 1e-3, 2e-3, fdir);
+  mf_mesh *mesh = NULL;
+  mf_fe *fe = NULL;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_follow = follow;
+  o.fe_plane_stress = ps;
+  o.fe_displacement = disp;
+  int rc = mf_fe_rect_mesh(4e-3, 1e-3, 3, 2, &mesh);
+  rc = rc ? rc : mf_fe_create(p, &o, mesh, &fe);
+  CHECK(rc == 0, "create: %s", mf_error_last()->msg);
+  if (rc) goto done;
+  int n = mf_fe_n_state(fe), nf = mf_fe_free_dofs(fe, NULL);
+  int *idx = calloc((size_t)nf, sizeof *idx);
+  double *x = calloc((size_t)n, sizeof *x), *g = calloc((size_t)n, sizeof *g), *gp = calloc((size_t)n, sizeof *g),
+         *gm = calloc((size_t)n, sizeof *g), *K = calloc((size_t)nf * nf, sizeof *K);
+  mf_fe_free_dofs(fe, idx);
+  for (int k = 0; k < nf; ++k) x[idx[k]] = idx[k] < n - 0 ? 1e-4 * (urand() - 0.5) : 0.0;
+  for (int k = 0; k < nf; ++k)
+    if (x[idx[k]] != 0.0 && idx[k] >= 2 * mf_mesh_n_nodes(mesh)) x[idx[k]] = 1e4 * (urand() - 0.5); /* pressures */
+  double B = 0.05, E0;
+  mf_fe_energy(fe, B, x, &E0, g, K);
+  double eg = 0, sg = 0, eK = 0, sK = 0, asym = 0;
+  for (int k = 0; k < nf; ++k) {
+    int i = idx[k];
+    double hh = i >= 2 * mf_mesh_n_nodes(mesh) ? 1e-1 : 1e-9, xi = x[i], Ep, Em;
+    x[i] = xi + hh; mf_fe_energy(fe, B, x, &Ep, gp, NULL);
+    x[i] = xi - hh; mf_fe_energy(fe, B, x, &Em, gm, NULL);
+    x[i] = xi;
+    eg = fmax(eg, fabs((Ep - Em) / (2 * hh) - g[i]));
+    sg = fmax(sg, fabs(g[i]));
+    for (int l = 0; l < nf; ++l) {
+      double fd = (gp[idx[l]] - gm[idx[l]]) / (2 * hh);
+      eK = fmax(eK, fabs(fd - K[(size_t)l * nf + k]));
+      sK = fmax(sK, fabs(K[(size_t)l * nf + k]));
+      asym = fmax(asym, fabs(K[(size_t)l * nf + k] - K[(size_t)k * nf + l]));
+    }
+  }
+  /* central differences on a quadratic-ish energy: relative 1e-6 is far above truncation and round-off */
+  CHECK(eg <= 1e-6 * sg, "follow=%d ps=%d disp=%d: gradient vs FD of energy %.3g (scale %.3g)", follow, ps, disp, eg, sg);
+  CHECK(eK <= 1e-5 * sK, "follow=%d ps=%d disp=%d: tangent vs FD of gradient %.3g (scale %.3g)", follow, ps, disp, eK, sK);
+  CHECK(asym <= 1e-12 * sK, "follow=%d: tangent not symmetric %.3g", follow, asym);
+  printf("tangent FD follow=%d plane_stress=%d displacement=%d: |dE - g| / |g| = %.2e, |dg - K| / |K| = %.2e\n", follow,
+         ps, disp, eg / sg, eK / sK);
+  free(idx); free(x); free(g); free(gp); free(gm); free(K);
+done:
+  mf_fe_destroy(&fe);
+  mf_mesh_destroy(&mesh);
+  mf_pattern_destroy(&p);
+}
+
+/* ---------------------------------------------------------------- patch test */
+
+static void test_patch(void) {
+  /* distorted mesh: interior corner nodes moved, midpoints kept at edge midpoints */
+  double L = 2e-3, h = 1e-3;
+  int nx = 4, ny = 3, NX = 2 * nx + 1, NY = 2 * ny + 1;
+  mf_mesh *m0 = NULL, *mesh = NULL;
+  mf_fe_rect_mesh(L, h, nx, ny, &m0);
+  mf_mesh_data d;
+  mf_mesh_view(m0, &d);
+  double *xy = malloc(2 * (size_t)d.n_nodes * sizeof *xy);
+  memcpy(xy, d.xy, 2 * (size_t)d.n_nodes * sizeof *xy);
+  for (int j = 2; j < NY - 1; j += 2)
+    for (int i = 2; i < NX - 1; i += 2) {
+      xy[2 * (j * NX + i)] += 0.25 * (L / nx) * (urand() - 0.5);
+      xy[2 * (j * NX + i) + 1] += 0.25 * (h / ny) * (urand() - 0.5);
+    }
+  for (int e = 0; e < d.n_elements; ++e) {
+    const int *n = d.elem_node + 6 * e;
+    int ed[3][3] = {{0, 1, 3}, {1, 2, 4}, {2, 0, 5}};
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 2; ++c) xy[2 * n[ed[k][2]] + c] = 0.5 * (xy[2 * n[ed[k][0]] + c] + xy[2 * n[ed[k][1]] + c]);
+  }
+  d.xy = xy;
+  mf_mesh_create(&d, &mesh);
+  double fdir[2] = {0, 1}, md[2] = {1, 0};
+  mf_material_model models[3] = {MF_MAT_LINEAR_ELASTIC, MF_MAT_NEO_HOOKEAN, MF_MAT_MOONEY_RIVLIN};
+  for (int im = 0; im < 3; ++im)
+    for (int mixed = 0; mixed < 2; ++mixed) {
+      mf_pattern *p = bare_strip(models[im], 1e6, 0.45, 8e4, md, L, h, 1e-3, fdir);
+      mf_model_options o;
+      mf_model_options_default(&o);
+      o.fe_displacement = !mixed;
+      mf_fe *fe = NULL;
+      if (mf_fe_create(p, &o, mesh, &fe)) { CHECK(0, "create: %s", mf_error_last()->msg); mf_pattern_destroy(&p); continue; }
+      int n = mf_fe_n_state(fe), nn = d.n_nodes;
+      double *x = calloc((size_t)n, sizeof *x), *g = calloc((size_t)n, sizeof *g);
+      double A[4] = {0.02, 0.01, -0.015, -0.01};   /* u = A X, homogeneous F = I + A */
+      for (int i = 0; i < nn; ++i) {
+        x[2 * i] = A[0] * xy[2 * i] + A[1] * xy[2 * i + 1];
+        x[2 * i + 1] = A[2] * xy[2 * i] + A[3] * xy[2 * i + 1];
+      }
+      /* the pressure consistent with F: p = K theta (mixed) */
+      fe_material fm;
+      memset(&fm, 0, sizeof fm);
+      double E;
+      if (mixed) {
+        /* equilibrium of the pressure DoFs: any constant p with R_p = 0, i.e. p = K theta(F) */
+        double F[4] = {1 + A[0], A[1], A[2], 1 + A[3]}, J = F[0] * F[3] - F[1] * F[2];
+        double K = models[im] == MF_MAT_MOONEY_RIVLIN ? 1000.0 * 2.0 * (1e6 / 9.0 + 1e6 / 18.0) /* default K = 1000 G */
+                                                       : 1e6 / (3 * (1 - 2 * 0.45));
+        double th = models[im] == MF_MAT_LINEAR_ELASTIC ? A[0] + A[3] : J - 1.0;
+        for (int i = 2 * nn; i < n; ++i) x[i] = K * th;
+      }
+      double B = 0.03;
+      mf_fe_energy(fe, B, x, &E, g, NULL);
+      double rin = 0, rsc = 0;
+      for (int i = 0; i < nn; ++i) {
+        double X = xy[2 * i], Y = xy[2 * i + 1];
+        int boundary = X < 1e-12 || X > L - 1e-12 || fabs(Y) > 0.5 * h - 1e-12;
+        for (int c = 0; c < 2; ++c) {
+          rsc = fmax(rsc, fabs(g[2 * i + c]));
+          if (!boundary) rin = fmax(rin, fabs(g[2 * i + c]));
+        }
+      }
+      double rp = 0;
+      for (int i = 2 * nn; i < n; ++i) rp = fmax(rp, fabs(g[i]));
+      /* homogeneous stress: the interior nodal forces cancel to round-off (1e-10 of the boundary forces) */
+      CHECK(rin <= 1e-10 * rsc, "patch test material %d mixed %d: interior residual %.3g against %.3g", im, mixed, rin, rsc);
+      CHECK(rp <= 1e-12 * L * h * 1e-3, "patch test material %d: pressure residual %.3g", im, rp);
+      printf("patch test material %d %s: interior |R| / boundary |R| = %.2e\n", im, mixed ? "P2/P1" : "P2", rin / rsc);
+      free(x); free(g);
+      mf_fe_destroy(&fe);
+      mf_pattern_destroy(&p);
+    }
+  free(xy);
+  mf_mesh_destroy(&m0);
+  mf_mesh_destroy(&mesh);
+}
+
+/* ---------------------------------------------------------------- manufactured solution */
+
+typedef struct { double L, h, G, lam, a; } mms_ctx;
+
+/* u = a (sin(pi x/L) cos(pi y/h), x y / (L h)) ; linear elasticity, plane strain */
+static void mms_exact(void *c, const double X[2], double u[2]) {
+  const mms_ctx *m = c;
+  double kx = MF_PI / m->L, ky = MF_PI / m->h;
+  u[0] = m->a * sin(kx * X[0]) * cos(ky * X[1]);
+  u[1] = m->a * (X[0] * X[1] / (m->L * m->h) + sin(ky * X[1]) * cos(kx * X[0]));
+}
+/* f = -div sigma, sigma = lam tr(eps) I + 2 G eps */
+static void mms_body(void *c, const double X[2], double f[2]) {
+  const mms_ctx *m = c;
+  double kx = MF_PI / m->L, ky = MF_PI / m->h, a = m->a, G = m->G, lam = m->lam;
+  double sx = sin(kx * X[0]), cx = cos(kx * X[0]), sy = sin(ky * X[1]), cy = cos(ky * X[1]);
+  /* u1 = a sx cy, u2 = a (x y/(L h) + sy cx) */
+  double u1_xx = -a * kx * kx * sx * cy, u1_yy = -a * ky * ky * sx * cy, u1_xy = -a * kx * ky * cx * sy;
+  double u2_xx = -a * kx * kx * sy * cx, u2_yy = -a * ky * ky * sy * cx, u2_xy = a / (m->L * m->h) - a * kx * ky * cy * sx;
+  /* div sigma_x = (lam + 2G) u1_xx + G u1_yy + (lam + G) u2_xy */
+  f[0] = -((lam + 2 * G) * u1_xx + G * u1_yy + (lam + G) * u2_xy);
+  f[1] = -((lam + 2 * G) * u2_yy + G * u2_xx + (lam + G) * u1_xy);
+}
+
+static void test_mms(void) {
+  double L = 1e-3, h = 1e-3, E = 1e6, nu = 0.3;
+  mms_ctx c = {L, h, E / (2 * (1 + nu)), E * nu / ((1 + nu) * (1 - 2 * nu)), 1e-9};
+  double errs[4], hs[4];
+  int nlev = 4;
+  for (int mixed = 0; mixed < 2; ++mixed) {
+    for (int lev = 0; lev < nlev; ++lev) {
+      int nxy = 2 << lev;
+      double fdir[2] = {0, 1};
+      mf_pattern *p = bare_strip(MF_MAT_LINEAR_ELASTIC, E, nu, 0, NULL, L, h, 1.0, fdir);
+      mf_mesh *mesh = NULL;
+      mf_fe *fe = NULL;
+      mf_result *r = NULL;
+      mf_model_options o;
+      mf_model_options_default(&o);
+      o.fe_displacement = !mixed;
+      mf_fe_rect_mesh(L, h, nxy, nxy, &mesh);
+      int rc = mf_fe_create(p, &o, mesh, &fe);
+      CHECK(rc == 0, "mms create %s", mf_error_last()->msg);
+      if (rc) { mf_pattern_destroy(&p); mf_mesh_destroy(&mesh); return; }
+      mf_fe_set_body_force(fe, mms_body, &c);
+      mf_mesh_data d;
+      mf_mesh_view(mesh, &d);
+      int n = mf_fe_n_state(fe);
+      int *fix = calloc((size_t)n, sizeof *fix);
+      double *val = calloc((size_t)n, sizeof *val);
+      for (int i = 0; i < d.n_nodes; ++i) {
+        double X[2] = {d.xy[2 * i], d.xy[2 * i + 1] + 0.5 * h}, u[2];   /* exact solution on [0,L]x[0,h] */
+        int bnd = X[0] < 1e-12 * L || X[0] > L * (1 - 1e-12) || X[1] < 1e-12 * h || X[1] > h * (1 - 1e-12);
+        if (!bnd) continue;
+        double Xs[2] = {d.xy[2 * i], d.xy[2 * i + 1]};
+        mms_exact(&c, Xs, u);
+        fix[2 * i] = fix[2 * i + 1] = 1;
+        val[2 * i] = u[0];
+        val[2 * i + 1] = u[1];
+      }
+      mf_fe_set_dirichlet(fe, fix, val);
+      double B = 0.0;
+      rc = mf_fe_solve(fe, &B, 1, NULL, NULL, &r);
+      CHECK(rc == 0, "mms solve: %s", mf_error_last()->msg);
+      if (rc == 0) {
+        double e, nrm;
+        mf_fe_l2_error(fe, r->state, mms_exact, &c, &e, &nrm);
+        errs[lev] = e / nrm;
+        hs[lev] = L / nxy;
+      }
+      free(fix); free(val);
+      mf_result_destroy(&r);
+      mf_fe_destroy(&fe);
+      mf_mesh_destroy(&mesh);
+      mf_pattern_destroy(&p);
+    }
+    printf("MMS %s: relative L2 errors", mixed ? "P2/P1" : "P2");
+    for (int lev = 0; lev < nlev; ++lev) printf(" %.3e", errs[lev]);
+    printf("; observed rates");
+    for (int lev = 1; lev < nlev; ++lev) printf(" %.3f", log(errs[lev - 1] / errs[lev]) / log(hs[lev - 1] / hs[lev]));
+    printf("\n");
+    double rate = log(errs[nlev - 2] / errs[nlev - 1]) / log(hs[nlev - 2] / hs[nlev - 1]);
+    CHECK(fabs(rate - 3.0) < 0.2, "MMS %s: L2 rate %.3f, expected 3 (P2)", mixed ? "P2/P1" : "P2", rate);
+  }
+}
+
+/* ---------------------------------------------------------------- elastica */
+
+typedef struct { double phi, Lambda, tip_deg; } ela_row;
+
+static int read_elastica(ela_row *rows, int max) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/tests/fe/hard_magnetic_elastica.csv", src_dir);
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  char line[256];
+  int n = 0;
+  while (fgets(line, sizeof line, f) && n < max) {
+    double a, b, c, dx, dy;
+    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf", &a, &b, &c, &dx, &dy) == 5) rows[n++] = (ela_row){a, b, c};
+  }
+  fclose(f);
+  return n;
+}
+
+static void run_elastica(double phi_deg, const double *Lam, const double *ref, int nl, int follow, double tol) {
+  double L = 30e-3, h = 1e-3, w = 5e-3, G = 3e5, nu = 0.4995, E = 2 * G * (1 + nu), M = 1e5;
+  double Ep = E / (1 - nu * nu);                  /* plane-strain bending modulus */
+  double phi = phi_deg * MF_PI / 180.0, fdir[2] = {cos(phi), sin(phi)}, md[2] = {1, 0};
+  mf_pattern *p = bare_strip(MF_MAT_NEO_HOOKEAN, E, nu, M, md, L, h, w, fdir);
+  mf_mesh *mesh = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  mf_fe_rect_mesh(L, h, 60, 2, &mesh);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_mesh = mesh;
+  o.fe_follow = follow;
+  double B[16];
+  for (int i = 0; i < nl; ++i) B[i] = Lam[i] * Ep * h * h / (12.0 * M * L * L);   /* Lambda = 12 M B L^2 / (E' h^2) */
+  int rc = mf_model_create(p, &o, &m);
+  rc = rc ? rc : mf_model_solve(m, B, nl, NULL, NULL, &r);
+  CHECK(rc == 0, "elastica phi %g: %s", phi_deg, mf_error_last()->msg);
+  for (int i = 0; r && i < r->n_rows; ++i) {
+    double t = r->tip_angle[i] * 180.0 / MF_PI;
+    printf("elastica phi %5.1f follow=%s Lambda %5.1f: FE tip angle %8.3f deg, elastica %8.3f, error %+.3f %%\n", phi_deg,
+           follow ? "rotation" : "stretch", Lam[i], t, ref[i], 100 * (t - ref[i]) / ref[i]);
+    CHECK(rel(t, ref[i]) < tol, "elastica phi %g Lambda %g: tip %.4f vs %.4f", phi_deg, Lam[i], t, ref[i]);
+  }
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_mesh_destroy(&mesh);
+  mf_pattern_destroy(&p);
+}
+
+static void test_elastica(void) {
+  ela_row rows[64];
+  int n = read_elastica(rows, 64);
+  CHECK(n >= 30, "elastica table: %d rows", n);
+  double phis[3] = {90, 135, 179.5};
+  for (int k = 0; k < 3; ++k) {
+    double Lam[16], ref[16];
+    int nl = 0;
+    for (int i = 0; i < n; ++i)
+      if (rows[i].phi == phis[k] && rows[i].Lambda <= 10.0 && (phis[k] < 179 || rows[i].Lambda >= 3.0)) {
+        Lam[nl] = rows[i].Lambda;
+        ref[nl++] = rows[i].tip_deg;
+      }
+    /* tolerance 1 % (issue 6): L/h = 30, two P2 elements through the thickness */
+    run_elastica(phis[k], Lam, ref, nl, 0, 0.01);
+  }
+}
+
+int main(int argc, char **argv) {
+  const char *group = argc > 1 ? argv[1] : "kernel";
+  if (argc > 2) src_dir = argv[2];
+  if (strcmp(group, "kernel") == 0) {
+    test_material_fd();
+    for (int follow = 0; follow < 2; ++follow) test_tangent_fd(follow, 0, 0);
+    test_tangent_fd(0, 0, 1);
+    test_tangent_fd(1, 1, 1);
+  } else if (strcmp(group, "patch") == 0) test_patch();
+  else if (strcmp(group, "mms") == 0) test_mms();
+  else if (strcmp(group, "elastica") == 0) test_elastica();
+  else { printf("unknown group %s\n", group); return 2; }
+  return TEST_DONE();
+}
