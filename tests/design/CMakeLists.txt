@@ -10,3 +10,6 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME design.cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_design_cli.py $<TARGET_FILE:magfold>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(design.cli PROPERTIES LABELS "design;e2e")
+# fontconfig's caches live until exit (cairo text in the before/after pictures)
+set_tests_properties(design.engine design.cli PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
