@@ -51,8 +51,8 @@ static int parse_design_args(int argc, char **argv, design_args *a) {
   if (!a->pattern) return cli_usage_error("design needs a PATTERN file");
   if (a->verify && strcmp(a->verify, "mek") != 0) {
     if (strcmp(a->verify, "fe") == 0)
-      return cli_usage_error("--verify fe: the finite-element engine is not in this build yet; the default --verify mek "
-                             "checks the design with a finer MEK (every crease split into 8 sub-links)");
+      return cli_usage_error("--verify fe: design cannot drive the finite-element engine yet (it is not wired into design); "
+                             "the default --verify mek checks the design with a finer MEK (every crease split into 8 sub-links)");
     return cli_usage_error("--verify %s: expected mek (fe once the finite-element engine exists)", a->verify);
   }
   return 0;

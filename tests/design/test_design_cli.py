@@ -132,7 +132,7 @@ if rc == 0:
 
 # usage and bad input
 rc, so, se = run("design", acc4, "--target", "fold1=30", "--field", "50", "--verify", "fe")
-check(rc == 1 and "finite-element engine is not in this build yet" in se, "--verify fe: rc %d %s" % (rc, se))
+check(rc == 1 and "cannot drive the finite-element engine yet" in se, "--verify fe: rc %d %s" % (rc, se))
 rc, so, se = run("design", acc4, "--target", "fold1=30", "--field", "50", "-o", acc4)
 check(rc == 2 and "refusing to overwrite an input file" in se, "overwrite refused: rc %d %s" % (rc, se))
 rc, so, se = run("design", acc4, "--target", "fold9=30", "--field", "50")
