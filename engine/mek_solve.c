@@ -208,6 +208,7 @@ static double max_diff(int n, const double *a, const double *b) {
 typedef struct {
   double *x, *lam;   /* current state */
   double *xs;        /* scratch state */
+  double *xb;        /* best state found off a saddle */
   int iters;         /* Newton iterations spent */
   int event;         /* MF_EVENT_* seen */
   double last_resid;
@@ -293,11 +294,11 @@ static void leave_saddle(mf_model *m, cstate *s, double B) {
     mf_mek_eval_energy(m, B, s->xs, MF_PART_ALL, &E, NULL, NULL);
     if (nn == 0 && E < best_E - 1e-14 * fabs(E)) {
       best_E = E;
-      memcpy(w.z, s->xs, (size_t)n * sizeof(double));
+      memcpy(s->xb, s->xs, (size_t)n * sizeof(double));
     }
   }
   if (isfinite(best_E)) {
-    memcpy(s->x, w.z, (size_t)n * sizeof(double));
+    memcpy(s->x, s->xb, (size_t)n * sizeof(double));
     s->event = MF_EVENT_BIFURCATION;
   }
 }
@@ -366,7 +367,7 @@ int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress,
   if (m && m->fe) return mf_fe_solve(m->fe, B, n, progress, ctx, out);
   int err = 0, nv = m->n_var;
   mf_result *r = NULL;
-  cstate s = {NULL, NULL, NULL, 0, 0, 0.0};
+  cstate s = {NULL, NULL, NULL, NULL, 0, 0, 0.0};
   double lam[MF_MAX_CON] = {0}, target_full[MF_MAX_CON];
   double g_full = m->g;
   MF_CHECK(out != NULL && (n == 0 || B != NULL) && n >= 0, MF_ERR_USAGE, "mf_model_solve: bad arguments");
@@ -376,6 +377,7 @@ int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress,
   MF_CALL_GOTO(result_alloc(m, n, &r));
   MF_MALLOC_GOTO(s.x, nv, double);
   MF_MALLOC_GOTO(s.xs, nv, double);
+  MF_MALLOC_GOTO(s.xb, nv, double);
   s.lam = lam;
   double bscale = 0.0;
   for (int i = 0; i < n; ++i) bscale = fmax(bscale, fabs(B[i]));
@@ -408,6 +410,7 @@ done:
   set_load(m, 1.0, target_full, g_full);
   mf_free(s.x);
   mf_free(s.xs);
+  mf_free(s.xb);
   *out = r;   /* also on failure: the converged rows */
   return err;
 }

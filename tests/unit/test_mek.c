@@ -334,6 +334,46 @@ static void test_elastica(void) {
   }
 }
 
+/* Stability: a rod in an antiparallel field stays straight until Lambda_c = pi^2/4 (theta'' +
+ * Lambda sin theta = 0, theta(0) = 0, theta'(1) = 0). The straight state's Hessian is linear in
+ * B, so the smallest eigenvalue extrapolated to zero from two fields below gives Lambda_c; past
+ * it the engine must report the bifurcation and follow the stable (buckled) branch. */
+static void test_buckling(void) {
+  strip_spec s;
+  memset(&s, 0, sizeof s);
+  s.length = 0.05; s.thickness = 1e-3; s.width = 5e-3; s.E_sub = 1.2e6; s.M = 100e3;
+  s.monolithic = 1; s.strip_mdir[0] = 1; s.field_dir[0] = -1; s.field_dir[1] = 0;
+  double EI = s.E_sub * s.width * pow(s.thickness, 3) / 12.0, A = s.thickness * s.width;
+  double BpL = EI / (s.M * A * s.length * s.length);
+  mf_pattern *p = build_strip(&s);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.links = 200;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double B[4] = {1.8 * BpL, 2.2 * BpL, 2.8 * BpL, 3.0 * BpL};
+  int ok = mf_model_create(p, &o, &m) == 0 && mf_model_solve(m, B, 4, NULL, NULL, &r) == 0;
+  CHECK(ok, "antiparallel rod solved: %s", ok ? "" : mf_error_last()->msg);
+  if (ok) {
+    double l1 = r->min_eig[0], l2 = r->min_eig[1];
+    double Lc = 1.8 + (2.2 - 1.8) * l1 / (l1 - l2);             /* linear in B: lambda_min(Lc) = 0 */
+    double exact = MF_PI * MF_PI / 4.0;
+    printf("buckling: Lambda_c = %.6f from the Hessian spectrum (N = 200), exact pi^2/4 = %.6f, rel. error %.1e; "
+           "event at Lambda 2.8: %d, tip angle %.2f deg, stable: %d\n", Lc, exact, fabs(Lc / exact - 1), r->event[2],
+           r->tip_angle[2] / DEG, r->n_negative[2] == 0);
+    /* discretization error ~ (1/N)^2 = 2.5e-5 */
+    CHECK(fabs(Lc / exact - 1) < 1e-3, "critical Lambda %.6f vs pi^2/4 (rel. tol 1e-3)", Lc);
+    CHECK(fabs(r->tip_angle[0]) < 1e-9 && fabs(r->tip_angle[1]) < 1e-9 && r->n_negative[1] == 0,
+          "straight and stable below Lambda_c");
+    CHECK(r->event[2] == MF_EVENT_BIFURCATION && r->lost_stability_row == 2, "the bifurcation is reported past Lambda_c");
+    CHECK(fabs(r->tip_angle[2]) > 30 * DEG && r->n_negative[2] == 0 && r->n_negative[3] == 0,
+          "the stable buckled branch is followed (tip %.1f deg)", r->tip_angle[2] / DEG);
+  }
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
 /* allocation failures: every failure point gives MF_ERR_MEMORY and leaks nothing */
 static void test_alloc_failures(void) {
   strip_spec s = accordion(4, 0, 1);
@@ -366,6 +406,7 @@ int main(void) {
   test_derivatives();
   test_closed_chain();
   test_elastica();
+  test_buckling();
   test_alloc_failures();
   return TEST_DONE();
 }
