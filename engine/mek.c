@@ -274,6 +274,8 @@ void mf_model_destroy(mf_model **pm) {
   *pm = NULL;
 }
 
+mf_fe *mf_model_fe(const mf_model *m) { return m ? m->fe : NULL; }
+
 int mf_model_n_creases(const mf_model *m) {
   if (m->fe) return mf_fe_n_creases(m->fe);
   return m->n_creases;

@@ -10,6 +10,7 @@
 
 #define FE_TOL_MIN 1e-9    /* scaled residual: |R_i| against the sum of |contributions| to R_i */
 #define FE_MAX_NEWTON 40
+#define FE_MERIT_GROWTH 1e12 /* largest accepted growth of the squared scaled residual in one step */
 
 /* residual test: max of |R| / (sum |contributions| + floor) over free u and p DoFs */
 static double scaled_residual(const mf_fe *fe, const double *R, const double *Rabs) {
@@ -43,20 +44,26 @@ static void apply_dirichlet(const mf_fe *fe, double *x) {
 }
 
 /* Newton at field B from x (in place). why: reason on failure. */
-static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, char *why, size_t nwhy) {
+static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy) {
   double tol = fmax(fe->opt.tol, FE_TOL_MIN);
   int maxit = fe->opt.max_iter > 0 && fe->opt.max_iter < FE_MAX_NEWTON ? fe->opt.max_iter : FE_MAX_NEWTON;
   apply_dirichlet(fe, x);
   *iters = 0;
+  *neg_out = -1;
   for (int it = 0; it <= maxit; ++it) {
     double E;
     if (fe_assemble(fe, B, x, &E, fe->R, fe->Rabs, 1)) { snprintf(why, nwhy, "an element inverted"); return -1; }
     *res = scaled_residual(fe, fe->R, fe->Rabs);
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return -1; }
-    if (*res <= tol) { *iters = it; return 0; }
+    if (*res <= tol) {
+      *iters = it;
+      if (*neg_out < 0 && fe_factor(fe, neg_out)) *neg_out = -1;            /* inertia at the state */
+      return 0;
+    }
     if (it == maxit) break;
     int neg;
     if (fe_factor(fe, &neg)) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
+    *neg_out = neg;
     for (int k = 0; k < fe->n_free; ++k) fe->dx[k] = -fe->R[fe->fdof[k]];
     if (fe_backsolve(fe, fe->dx)) { snprintf(why, nwhy, "out of memory in the solve"); return MF_ERR_MEMORY; }
     fe->st.newton_iters++;
@@ -67,9 +74,12 @@ static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, char 
       for (int k = 0; k < fe->n_free; ++k) fe->xt[fe->fdof[k]] += alpha * fe->dx[k];
       if (fe_assemble(fe, B, fe->xt, NULL, fe->Rt, NULL, 0)) continue;        /* inverted: shorter step */
       double mt = merit(fe, fe->Rt);
-      if (isfinite(mt) && mt <= (1.0 - 1e-4 * alpha) * m0) { ok = 1; break; }
+      /* Full Newton steps unless an element inverts or the residual explodes: a slender strip's
+       * residual norm grows on the way (membrane forces of the linearized bending step) while
+       * Newton converges; divergence is caught by the iteration limit and the load cut-back. */
+      if (isfinite(mt) && mt <= FE_MERIT_GROWTH * m0) { ok = 1; break; }
     }
-    if (!ok) { snprintf(why, nwhy, "the line search found no decrease of the residual"); *iters = it + 1; return -1; }
+    if (!ok) { snprintf(why, nwhy, "the Newton step diverged (inverted elements or residual growth beyond 1e6)"); *iters = it + 1; return -1; }
     memcpy(x, fe->xt, (size_t)fe->n_state * sizeof *x);
   }
   *iters = maxit;
@@ -81,6 +91,7 @@ typedef struct {
   double *x, *xs;
   int iters, event;
   double last_res;
+  int unstable;      /* the current state has negative modes */
 } fstate;
 
 /* continue from `from` to `to` (field B, or the load factor at B = Bfix) with cut-back/growth */
@@ -95,13 +106,23 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
     if (is_load) fe->load = next;
     int it = 0;
     double res = 0.0;
-    int rc = newton(fe, is_load ? Bfix : next, s->xs, &it, &res, why, sizeof why);
+    int neg = -1;
+    int rc = newton(fe, is_load ? Bfix : next, s->xs, &it, &res, &neg, why, sizeof why);
+    int unstable = neg >= 0 && neg - fe->n_p > 0;
+    /* a step that lands on an unstable equilibrium from a stable one is too long: the stable
+     * branch (an imperfect bifurcation) is followed by cutting back; at the smallest step the
+     * state is accepted and flagged (a fold: snap) */
+    if (rc == 0 && unstable && !s->unstable && fabs(step) > hmin) {
+      rc = -1;
+      snprintf(why, sizeof why, "the step left the stable branch");
+    } else if (rc == 0 && unstable && !s->unstable) s->event = MF_EVENT_SNAP;
     s->iters += it;
     s->last_res = res;
     fe->st.load_steps++;
     if (rc == MF_ERR_MEMORY) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "FE: out of memory");
     if (rc == 0) {
       memcpy(s->x, s->xs, (size_t)fe->n_state * sizeof *s->x);
+      s->unstable = unstable;
       pos = next;
       h = 2.0 * step;
       if (fabs(h) > fabs(to - from)) h = to - from;
@@ -203,7 +224,7 @@ static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, dou
 int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   int err = 0;
   mf_result *r = NULL;
-  fstate s = {NULL, NULL, 0, 0, 0.0};
+  fstate s = {NULL, NULL, 0, 0, 0.0, 0};
   double *theta = NULL;
   MF_CHECK(out != NULL && (n == 0 || B != NULL) && n >= 0, MF_ERR_USAGE, "mf_model_solve: bad arguments");
   *out = NULL;

@@ -96,6 +96,8 @@ typedef struct {
   double t_assemble, t_factor, t_solve, t_analyze; /**< s, totals */
 } mf_fe_stats;
 void mf_fe_get_stats(const mf_fe *fe, mf_fe_stats *s);
+/** The FE engine of a model (NULL for an MEK model). */
+mf_fe *mf_model_fe(const mf_model *m);
 
 /** A structured P2 mesh of the rectangle [0, L] x [-h/2, h/2] (nx by ny cells, each cut in
  *  two triangles along alternating diagonals), region "substrate", groups "clamp" (x = 0)

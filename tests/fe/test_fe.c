@@ -376,7 +376,8 @@ static void run_elastica(double phi_deg, const double *Lam, const double *ref, i
   mf_mesh *mesh = NULL;
   mf_model *m = NULL;
   mf_result *r = NULL;
-  mf_fe_rect_mesh(L, h, 60, 2, &mesh);
+  int nxe = getenv("MF_NX") ? atoi(getenv("MF_NX")) : 120, nye = getenv("MF_NY") ? atoi(getenv("MF_NY")) : 2;
+  mf_fe_rect_mesh(L, h, nxe, nye, &mesh);
   mf_model_options o;
   mf_model_options_default(&o);
   o.engine = MF_ENGINE_FE;
@@ -387,11 +388,18 @@ static void run_elastica(double phi_deg, const double *Lam, const double *ref, i
   int rc = mf_model_create(p, &o, &m);
   rc = rc ? rc : mf_model_solve(m, B, nl, NULL, NULL, &r);
   CHECK(rc == 0, "elastica phi %g: %s", phi_deg, mf_error_last()->msg);
+  if (getenv("MF_FE_VERBOSE")) {
+    mf_fe_stats s;
+    mf_fe_get_stats(mf_model_fe(m), &s);
+    printf("  %ld DoFs: %d Newton iterations, %d load steps, %d cut-backs; assembly %.3f s, factorization %.3f s\n", s.dofs,
+           s.newton_iters, s.load_steps, s.cutbacks, s.t_assemble, s.t_factor);
+  }
   for (int i = 0; r && i < r->n_rows; ++i) {
     double t = r->tip_angle[i] * 180.0 / MF_PI;
     printf("elastica phi %5.1f follow=%s Lambda %5.1f: FE tip angle %8.3f deg, elastica %8.3f, error %+.3f %%\n", phi_deg,
            follow ? "rotation" : "stretch", Lam[i], t, ref[i], 100 * (t - ref[i]) / ref[i]);
-    CHECK(rel(t, ref[i]) < tol, "elastica phi %g Lambda %g: tip %.4f vs %.4f", phi_deg, Lam[i], t, ref[i]);
+    if (phi_deg < 179 || Lam[i] >= 3.0) /* antiparallel: asserted past the bifurcation (Lambda_c = pi^2/4) */
+      CHECK(rel(t, ref[i]) < tol, "elastica phi %g Lambda %g: tip %.4f vs %.4f", phi_deg, Lam[i], t, ref[i]);
   }
   mf_result_destroy(&r);
   mf_model_destroy(&m);
@@ -408,7 +416,7 @@ static void test_elastica(void) {
     double Lam[16], ref[16];
     int nl = 0;
     for (int i = 0; i < n; ++i)
-      if (rows[i].phi == phis[k] && rows[i].Lambda <= 10.0 && (phis[k] < 179 || rows[i].Lambda >= 3.0)) {
+      if (rows[i].phi == phis[k] && rows[i].Lambda <= 10.0) {
         Lam[nl] = rows[i].Lambda;
         ref[nl++] = rows[i].tip_deg;
       }
