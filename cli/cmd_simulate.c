@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _DEFAULT_SOURCE /* isatty */
 #include "cli.h"
+#include "mf_fe_io.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,6 +13,7 @@
 typedef struct {
   const char *pattern, *out, *plot, *compare, *shape, *at, *field, *engine;
   int links, quiet;
+  const char *plane, *magnetization, *vtu, *dof_density;   /* FE engine */
 } sim_args;
 
 static int progress_tty(void *ctx, int done, int total) {
@@ -35,6 +37,10 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     else if (strcmp(s, "--at") == 0) dst = &a->at;
     else if (strcmp(s, "--field") == 0) dst = &a->field;
     else if (strcmp(s, "--engine") == 0) dst = &a->engine;
+    else if (strcmp(s, "--plane") == 0) dst = &a->plane;
+    else if (strcmp(s, "--magnetization") == 0) dst = &a->magnetization;
+    else if (strcmp(s, "--vtu") == 0) dst = &a->vtu;
+    else if (strcmp(s, "--dof-density") == 0) dst = &a->dof_density;
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
     else if (strcmp(s, "--links") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--links needs a number");
@@ -50,11 +56,20 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     *dst = argv[++i];
   }
   if (!a->pattern) return cli_usage_error("simulate needs a PATTERN file");
-  if (a->engine && strcmp(a->engine, "mek") != 0) {
-    if (strcmp(a->engine, "fe") == 0)
-      return cli_usage_error("--engine fe: the finite-element engine is not in this build yet; use --engine mek");
+  if (a->engine && strcmp(a->engine, "mek") != 0 && strcmp(a->engine, "fe") != 0)
     return cli_usage_error("--engine %s: expected mek or fe", a->engine);
+  int fe = a->engine && strcmp(a->engine, "fe") == 0;
+  if (a->plane && strcmp(a->plane, "strain") != 0 && strcmp(a->plane, "stress") != 0)
+    return cli_usage_error("--plane %s: expected strain or stress", a->plane);
+  if (a->magnetization && strcmp(a->magnetization, "follow=stretch") != 0 && strcmp(a->magnetization, "follow=rotation") != 0)
+    return cli_usage_error("--magnetization %s: expected follow=stretch or follow=rotation", a->magnetization);
+  if (a->dof_density) {
+    char *end;
+    double v = strtod(a->dof_density, &end);
+    if (*end || !(v > 0 && v < 1e5)) return cli_usage_error("--dof-density %s: expected nodes per mm^2 (0 to 1e5)", a->dof_density);
   }
+  if (!fe && (a->plane || a->magnetization || a->vtu || a->dof_density))
+    return cli_usage_error("--plane, --magnetization, --vtu and --dof-density need --engine fe");
   return 0;
 }
 
@@ -164,6 +179,13 @@ static int run_simulation(const sim_args *a, int print) {
   mf_model_options opt;
   mf_model_options_default(&opt);
   opt.links = a->links;
+  int fe = a->engine && strcmp(a->engine, "fe") == 0;
+  if (fe) {
+    opt.engine = MF_ENGINE_FE;
+    opt.fe_plane_stress = a->plane && strcmp(a->plane, "stress") == 0;
+    opt.fe_follow = a->magnetization && strcmp(a->magnetization, "follow=rotation") == 0;
+    if (a->dof_density) opt.fe_dof_density = strtod(a->dof_density, NULL);
+  }
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
   int tty = isatty(2) && !a->quiet;
   solve_err = mf_model_solve(m, B, nB, tty ? progress_tty : NULL, NULL, &r);
@@ -174,11 +196,15 @@ static int run_simulation(const sim_args *a, int print) {
   MF_CALL_GOTO(mf_result_to_table(r, &t));
   if (a->out) {
     char comment[512];
-    snprintf(comment, sizeof comment, "magfold simulate %s (engine mek%s)%s", a->pattern,
+    snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s)%s", a->pattern, fe ? "fe" : "mek",
              mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
              solve_err ? "; SOLVER FAILED: only the converged rows" : "");
     MF_CALL_GOTO(mf_table_write_csv(t, comment, a->out));
     if (print) printf("wrote %s (%d rows)\n", a->out, t->n_rows);
+  }
+  if (a->vtu && r->n_rows > 0) {
+    MF_CALL_GOTO(mf_fe_write_sweep(m, r, a->vtu));
+    if (print) printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
   if (a->plot && r->n_rows > 0) {
     MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot));

@@ -1,0 +1,83 @@
+/* FE fields as VTU files and a .pvd collection (issue 6).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#define _POSIX_C_SOURCE 200809L /* mkdir */
+#include "mf_fe_io.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "mf_io.h"
+
+static void vec_array(FILE *f, const char *name, int ncomp, const double *v, int n, int stride) {
+  fprintf(f, "<DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"ascii\">\n", name, ncomp);
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < ncomp; ++c) fprintf(f, "%.9g ", c < stride ? v[(size_t)i * stride + c] : 0.0);
+    fputc('\n', f);
+  }
+  fputs("</DataArray>\n", f);
+}
+
+int mf_fe_write_vtu(const mf_fe_fields *d, const char *path) {
+  int err = 0;
+  FILE *f = NULL;
+  char *tmp = NULL;
+  MF_CHECK(d && path, MF_ERR_USAGE, "mf_fe_write_vtu: NULL argument");
+  MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
+  fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+             "<UnstructuredGrid>\n<Piece NumberOfPoints=\"%d\" NumberOfCells=\"%d\">\n<Points>\n", d->n_nodes, d->n_elements);
+  vec_array(f, "reference", 3, d->xy, d->n_nodes, 2);
+  fputs("</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n", f);
+  for (int e = 0; e < d->n_elements; ++e) {
+    const int *c = d->conn + 6 * e;
+    fprintf(f, "%d %d %d %d %d %d\n", c[0], c[1], c[2], c[3], c[4], c[5]);
+  }
+  fputs("</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n", f);
+  for (int e = 0; e < d->n_elements; ++e) fprintf(f, "%d\n", 6 * (e + 1));
+  fputs("</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n", f);
+  for (int e = 0; e < d->n_elements; ++e) fputs("22\n", f);
+  fputs("</DataArray>\n</Cells>\n<PointData Vectors=\"displacement\">\n", f);
+  vec_array(f, "displacement", 3, d->u, d->n_nodes, 2);
+  vec_array(f, "pressure", 1, d->p, d->n_nodes, 1);
+  vec_array(f, "cauchy_stress", 9, d->sigma, d->n_nodes, 9);
+  vec_array(f, "magnetization_direction", 3, d->mdir, d->n_nodes, 2);
+  fputs("</PointData>\n<CellData>\n<DataArray type=\"Int32\" Name=\"region\" format=\"ascii\">\n", f);
+  for (int e = 0; e < d->n_elements; ++e) fprintf(f, "%d\n", d->region[e]);
+  fputs("</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n", f);
+done:
+  if (f) {
+    int e2 = mf_atomic_close(f, tmp, path, !err);
+    if (!err) err = e2;
+  }
+  return err;
+}
+
+int mf_fe_write_sweep(const mf_model *m, const mf_result *r, const char *dir) {
+  int err = 0;
+  FILE *f = NULL;
+  char *tmp = NULL, path[4096], pvd[4096];
+  mf_fe_fields fl;
+  memset(&fl, 0, sizeof fl);
+  MF_CHECK(m && r && dir, MF_ERR_USAGE, "mf_fe_write_sweep: NULL argument");
+  MF_CHECK(mkdir(dir, 0777) == 0 || errno == EEXIST, MF_ERR_IO, "%s: cannot create the directory: %s", dir, strerror(errno));
+  for (int i = 0; i < r->n_rows; ++i) {
+    snprintf(path, sizeof path, "%s/step_%04d.vtu", dir, i);
+    MF_CALL_GOTO(mf_model_fields(m, r, i, &fl));
+    MF_CALL_GOTO(mf_fe_write_vtu(&fl, path));
+    mf_fe_fields_free(&fl);
+  }
+  snprintf(pvd, sizeof pvd, "%s/fields.pvd", dir);
+  MF_CALL_GOTO(mf_atomic_open(pvd, &f, &tmp));
+  fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n", f);
+  for (int i = 0; i < r->n_rows; ++i)
+    fprintf(f, "<DataSet timestep=\"%.9g\" part=\"0\" file=\"step_%04d.vtu\"/>\n", r->B[i] * 1e3, i);
+  fputs("</Collection>\n</VTKFile>\n", f);
+done:
+  mf_fe_fields_free(&fl);
+  if (f) {
+    int e2 = mf_atomic_close(f, tmp, pvd, !err);
+    if (!err) err = e2;
+  }
+  return err;
+}
