@@ -425,6 +425,48 @@ static void test_elastica(void) {
   }
 }
 
+
+/* ---------------------------------------------------------------- locking */
+
+/* thin strip under its own weight (linear elastic, nu = 0.4995), two elements through the
+ * thickness: tip deflection vs the beam q L^4 / (8 E' I) + q L^2 / (2 kappa G A), E' = E/(1 - nu^2) */
+static void test_locking(void) {
+  double L = 30e-3, h = 1e-3, w = 1e-3, E = 1e6, nu = getenv("MF_NU") ? atof(getenv("MF_NU")) : 0.4995, rho = 1000.0, g = 1e-2;
+  double Ep = E / (1 - nu * nu), G = E / (2 * (1 + nu)), I = w * h * h * h / 12.0, A = w * h, q = rho * g * A;
+  double ref = q * pow(L, 4) / (8 * Ep * I) + q * L * L / (2 * 5.0 / 6.0 * G * A);
+  for (int disp = 0; disp < 2; ++disp) {
+    double fdir[2] = {0, 1}, gv[2] = {0, -g};
+    mf_pattern *p = bare_strip(MF_MAT_LINEAR_ELASTIC, E, nu, 0, NULL, L, h, w, fdir);
+    mf_pattern_set_gravity(p, gv, 0);
+    mf_mesh *mesh = NULL;
+    mf_model *m = NULL;
+    mf_result *r = NULL;
+    mf_fe_rect_mesh(L, h, 60, 2, &mesh);
+    mf_model_options o;
+    mf_model_options_default(&o);
+    o.engine = MF_ENGINE_FE;
+    o.fe_mesh = mesh;
+    o.fe_displacement = disp;
+    double B = 0.0;
+    int rc = mf_model_create(p, &o, &m);
+    rc = rc ? rc : mf_model_solve(m, &B, 1, NULL, NULL, &r);
+    /* the mixed form must converge; plain P2 is reported beside it (at nu = 0.4995 its Newton
+     * iteration does not reach the residual tolerance: an open item, see docs/fe.md) */
+    if (!disp) CHECK(rc == 0, "locking: %s", mf_error_last()->msg);
+    else if (rc) printf("locking nu = %g plain P2: no converged state (%s)\n", nu, mf_error_last()->msg);
+    if (rc == 0) {
+      double d = -r->tip[1];
+      printf("locking nu = %g, L/h = 30, 60 x 2 %s: tip deflection %.6g m, beam %.6g m, error %+.2f %%\n", nu,
+             disp ? "plain P2" : "P2/P1", d, ref, 100 * (d - ref) / ref);
+      if (!disp) CHECK(rel(d, ref) < 0.02, "mixed P2/P1 deflection %.6g vs beam %.6g", d, ref); /* issue 6: 2 % */
+    }
+    mf_result_destroy(&r);
+    mf_model_destroy(&m);
+    mf_mesh_destroy(&mesh);
+    mf_pattern_destroy(&p);
+  }
+}
+
 int main(int argc, char **argv) {
   const char *group = argc > 1 ? argv[1] : "kernel";
   if (argc > 2) src_dir = argv[2];
@@ -436,6 +478,7 @@ int main(int argc, char **argv) {
   } else if (strcmp(group, "patch") == 0) test_patch();
   else if (strcmp(group, "mms") == 0) test_mms();
   else if (strcmp(group, "elastica") == 0) test_elastica();
+  else if (strcmp(group, "locking") == 0) test_locking();
   else { printf("unknown group %s\n", group); return 2; }
   return TEST_DONE();
 }
