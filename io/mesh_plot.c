@@ -6,47 +6,27 @@
 
 #include "mf_mesh_io.h"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "mf_io.h"
+#include "plot_util.h"
 
 #define W 1600.0
 #define MARGIN 20.0
 
-typedef struct { double r, g, b; } col;
-
-static col hexc(unsigned v) { col c = {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0}; return c; }
-
-static col region_colour(const char *name, int *is_air) {
+static mf_rgb region_colour(const char *name, int *is_air) {
   *is_air = 0;
-  if (strcmp(name, "air") == 0) { *is_air = 1; return hexc(0xe4edf5); }
-  if (strcmp(name, "substrate") == 0) return hexc(0xf3d9a4);
+  if (strcmp(name, "air") == 0) { *is_air = 1; return mf_rgb_hex(0xe4edf5); }
+  if (strcmp(name, "substrate") == 0) return mf_rgb_hex(0xf3d9a4);
   if (strncmp(name, "mae:", 4) == 0) {
     int i = 0;
     sscanf(name + 4, "%d", &i);
-    return i % 2 ? hexc(0xe07a6e) : hexc(0x6f8fe0);
+    return i % 2 ? mf_rgb_hex(0xe07a6e) : mf_rgb_hex(0x6f8fe0);
   }
-  return hexc(0xbbbbbb);
-}
-
-static cairo_status_t stream_write(void *closure, const unsigned char *data, unsigned int length) {
-  return fwrite(data, 1, length, (FILE *)closure) == length ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
-}
-
-static int ext_is(const char *path, const char *ext) {
-  const char *dot = strrchr(path, '.');
-  const char *slash = strrchr(path, '/');
-  if (!dot || (slash && slash > dot)) return 0;
-  ++dot;
-  for (; *dot && *ext; ++dot, ++ext) {
-    char c = (*dot >= 'A' && *dot <= 'Z') ? (char)(*dot - 'A' + 'a') : *dot;
-    if (c != *ext) return 0;
-  }
-  return !*dot && !*ext;
+  return mf_rgb_hex(0xbbbbbb);
 }
 
 typedef struct {
@@ -84,7 +64,7 @@ static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const 
   for (int pass = 0; pass < 2; ++pass) /* air first, structure on top */
     for (int e = 0; e < d->n_elements; ++e) {
       int air;
-      col c = region_colour(d->region_name[d->elem_region[e]], &air);
+      mf_rgb c = region_colour(d->region_name[d->elem_region[e]], &air);
       if (air != (pass == 0)) continue;
       const int *n = d->elem_node + d->elem_start[e];
       double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
@@ -94,7 +74,7 @@ static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const 
       }
       if (bx1 < v->wx0 || bx0 > v->wx1 || by1 < v->wy0 || by0 > v->wy1) continue;
       elem_path(cr, v, d, e);
-      cairo_set_source_rgb(cr, c.r, c.g, c.b);
+      mf_plot_set_rgb(cr, c);
       cairo_fill_preserve(cr);
       cairo_set_source_rgba(cr, 0.15, 0.15, 0.2, air ? 0.55 : 0.8);
       cairo_set_line_width(cr, line);
@@ -147,14 +127,13 @@ static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const 
 
 int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path) {
   int err = 0;
-  FILE *f = NULL;
-  char *tmp = NULL;
-  cairo_surface_t *sf = NULL;
+  mf_canvas cv;
   cairo_t *cr = NULL;
   mf_mesh_data d;
+  memset(&cv, 0, sizeof cv);
   MF_CHECK(m && path, MF_ERR_USAGE, "mf_mesh_plot: no mesh or path");
-  int svg = ext_is(path, "svg");
-  MF_CHECK(svg || ext_is(path, "png"), MF_ERR_USAGE, "%s: cannot tell the picture type; use a .png or .svg name", path);
+  MF_CHECK(mf_canvas_ext_is(path, "svg") || mf_canvas_ext_is(path, "png"), MF_ERR_USAGE,
+           "%s: cannot tell the picture type; use a .png or .svg name", path);
   mf_mesh_view(m, &d);
   MF_CHECK(d.n_elements > 0, MF_ERR_INPUT, "%s: the mesh has no elements to draw", path);
   /* bounding boxes of the model and of the structure */
@@ -204,14 +183,8 @@ int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path) {
   view_fit(&v2);
   view_fit(&v3);
 
-  MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
-  sf = svg ? cairo_svg_surface_create_for_stream(stream_write, f, W, H) : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)W, (int)H);
-  MF_CHECK_GOTO(cairo_surface_status(sf) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
-                cairo_status_to_string(cairo_surface_status(sf)));
-  cr = cairo_create(sf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  MF_CALL_GOTO(mf_canvas_open(&cv, path, W, H, MF_CANVAS_PLAIN));
+  cr = cv.cr;
   if (title) {
     cairo_set_font_size(cr, 18);
     cairo_set_source_rgb(cr, 0, 0, 0);
@@ -232,9 +205,9 @@ int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path) {
     cairo_set_font_size(cr, 13);
     for (int r = 0; r < d.n_regions && r < 12; ++r) {
       int air;
-      col c = region_colour(d.region_name[r], &air);
+      mf_rgb c = region_colour(d.region_name[r], &air);
       cairo_rectangle(cr, lx, ly - 11, 14, 14);
-      cairo_set_source_rgb(cr, c.r, c.g, c.b);
+      mf_plot_set_rgb(cr, c);
       cairo_fill_preserve(cr);
       cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
       cairo_set_line_width(cr, 1);
@@ -244,17 +217,11 @@ int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path) {
       lx += 40 + 9.0 * (double)strlen(d.region_name[r]);
     }
   }
-  cairo_status_t st = cairo_status(cr);
-  if (st == CAIRO_STATUS_SUCCESS) {
-    if (svg) { cairo_surface_finish(sf); st = cairo_surface_status(sf); }
-    else st = cairo_surface_write_to_png_stream(sf, stream_write, f);
-  }
+  cairo_status_t st = cairo_status(cr); /* drawing errors: MF_ERR_IO here (mf_canvas_close says MF_ERR_INTERNAL) */
   MF_CHECK_GOTO(st == CAIRO_STATUS_SUCCESS, MF_ERR_IO, "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
 done:
-  if (cr) cairo_destroy(cr);
-  if (sf) cairo_surface_destroy(sf);
-  if (f) {
-    int e = mf_atomic_close(f, tmp, path, !err);
+  if (cv.f || cv.surface) {
+    int e = mf_canvas_close(&cv, path, err == 0);
     if (!err) err = e;
   }
   return err;

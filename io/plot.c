@@ -5,120 +5,23 @@
 
 #include "mf_io.h"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "plot_util.h"
+
 #define FIG_W 1200.0
 #define FIG_H 800.0
-#define FONT "sans"
-
-/* ================================================================ canvas */
-
-typedef struct {
-  cairo_surface_t *surface;
-  cairo_t *cr;
-  FILE *f;
-  char *tmp;
-  int svg;
-} canvas;
-
-static cairo_status_t stream_write(void *closure, const unsigned char *data, unsigned int length) {
-  return fwrite(data, 1, length, (FILE *)closure) == length ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
-}
-
-static int ext_is(const char *path, const char *ext) {
-  const char *dot = strrchr(path, '.');
-  const char *slash = strrchr(path, '/');
-  if (!dot || (slash && slash > dot)) return 0;
-  ++dot;
-  for (; *dot && *ext; ++dot, ++ext) {
-    char c = (*dot >= 'A' && *dot <= 'Z') ? (char)(*dot - 'A' + 'a') : *dot;
-    if (c != *ext) return 0;
-  }
-  return !*dot && !*ext;
-}
-
-/* Open the output file and a surface of w x h (px for PNG, pt = px for SVG). */
-static int canvas_open(canvas *c, const char *path, double w, double h) {
-  int err = 0;
-  memset(c, 0, sizeof *c);
-  MF_CHECK(path && *path, MF_ERR_USAGE, "plot: no output path");
-  c->svg = ext_is(path, "svg");
-  MF_CHECK(c->svg || ext_is(path, "png"), MF_ERR_USAGE, "%s: cannot tell the picture type; use a .png or .svg name",
-           path);
-  MF_CALL_GOTO(mf_atomic_open(path, &c->f, &c->tmp));
-  if (c->svg) {
-    c->surface = cairo_svg_surface_create_for_stream(stream_write, c->f, w, h);
-#if CAIRO_VERSION >= CAIRO_VERSION_ENCODE(1, 16, 0)
-    cairo_svg_surface_set_document_unit(c->surface, CAIRO_SVG_UNIT_PX);
-#endif
-  } else {
-    c->surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)w, (int)h);
-  }
-  MF_CHECK_GOTO(cairo_surface_status(c->surface) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
-                cairo_status_to_string(cairo_surface_status(c->surface)));
-  c->cr = cairo_create(c->surface);
-  MF_CHECK_GOTO(cairo_status(c->cr) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
-                cairo_status_to_string(cairo_status(c->cr)));
-  cairo_set_antialias(c->cr, CAIRO_ANTIALIAS_BEST);
-  cairo_set_source_rgb(c->cr, 1, 1, 1);
-  cairo_paint(c->cr);
-  cairo_select_font_face(c->cr, FONT, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-done:
-  return err;
-}
-
-/* Finish drawing and write (ok = 1) or discard (ok = 0). Always releases everything. */
-static int canvas_close(canvas *c, const char *path, int ok) {
-  int err = 0;
-  cairo_status_t st = CAIRO_STATUS_SUCCESS;
-  if (c->cr) {
-    st = cairo_status(c->cr);
-    cairo_destroy(c->cr);
-  }
-  if (c->surface) {
-    if (ok && st == CAIRO_STATUS_SUCCESS) {
-      if (c->svg) {
-        cairo_surface_finish(c->surface);
-        st = cairo_surface_status(c->surface);
-      } else {
-        st = cairo_surface_write_to_png_stream(c->surface, stream_write, c->f);
-      }
-    }
-    cairo_surface_destroy(c->surface);
-  }
-  if (ok && st != CAIRO_STATUS_SUCCESS)
-    err = mf_error_set(st == CAIRO_STATUS_WRITE_ERROR ? MF_ERR_IO : MF_ERR_INTERNAL, __FILE__, __LINE__, __func__,
-                       "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
-  if (c->f) {
-    int e = mf_atomic_close(c->f, c->tmp, path, ok && !err);
-    if (!err) err = e;
-  }
-  memset(c, 0, sizeof *c);
-  return err;
-}
 
 /* ================================================================ drawing helpers */
 
-typedef struct { double r, g, b; } rgb;
-
-static rgb hex(unsigned v) { rgb c = {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0}; return c; }
-
-static rgb mix(rgb a, rgb b, double t) {
-  rgb c = {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
-  return c;
-}
-
-static void set_rgb(cairo_t *cr, rgb c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
-
-static rgb hsl(double h, double s, double l) {
+static mf_rgb hsl(double h, double s, double l) {
   double c = (1 - fabs(2 * l - 1)) * s, hp = fmod(fmod(h, 360.0) + 360.0, 360.0) / 60.0;
   double x = c * (1 - fabs(fmod(hp, 2.0) - 1)), m = l - c / 2;
-  rgb o = {0, 0, 0};
+  mf_rgb o = {0, 0, 0};
   if (hp < 1) { o.r = c; o.g = x; }
   else if (hp < 2) { o.r = x; o.g = c; }
   else if (hp < 3) { o.g = c; o.b = x; }
@@ -131,43 +34,13 @@ static rgb hsl(double h, double s, double l) {
 
 /* Colour of a magnetization direction: a hue wheel with +x red, +y amber, -x blue,
  * -y purple (piecewise linear in the angle, so every direction has its own colour). */
-static rgb polarity_colour(double dx, double dy) {
+static mf_rgb polarity_colour(double dx, double dy) {
   static const double ang[] = {0, 90, 180, 270, 360}, hue[] = {0, 42, 215, 285, 360};
   double a = atan2(dy, dx) * 180.0 / MF_PI, h = 0;
   if (a < 0) a += 360.0;
   for (int i = 0; i < 4; ++i)
     if (a <= ang[i + 1]) { h = hue[i] + (hue[i + 1] - hue[i]) * (a - ang[i]) / (ang[i + 1] - ang[i]); break; }
   return hsl(h, 0.68, 0.52);
-}
-
-static void font(cairo_t *cr, double size, int bold, int italic) {
-  cairo_select_font_face(cr, FONT, italic ? CAIRO_FONT_SLANT_ITALIC : CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-}
-
-static double text_width(cairo_t *cr, const char *s) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s, &e);
-  return e.x_advance;
-}
-
-/* Text anchored at (x, y): ax = 0 left, 0.5 centre, 1 right; ay = 0 top, 0.5 middle, 1 baseline. */
-static void text(cairo_t *cr, double x, double y, const char *s, double ax, double ay) {
-  cairo_font_extents_t fe;
-  cairo_font_extents(cr, &fe);
-  double w = text_width(cr, s), cap = fe.ascent * 0.78; /* about the height of capitals */
-  double base = ay >= 1 ? y : y + cap * (1 - 2 * ay) + (ay > 0 ? cap * ay : 0);
-  cairo_move_to(cr, x - ax * w, base);
-  cairo_show_text(cr, s);
-}
-
-/* Replace a leading '-' by a typographic minus. */
-static void minus(char *s, size_t cap) {
-  if (s[0] == '-' && strlen(s) + 3 < cap) {
-    memmove(s + 3, s + 1, strlen(s));
-    s[0] = (char)0xE2; s[1] = (char)0x88; s[2] = (char)0x92;
-  }
 }
 
 /* Arrow from (x0, y0) to (x1, y1) in device units, head of size hs, filled. */
@@ -189,33 +62,6 @@ static void arrow(cairo_t *cr, double x0, double y0, double x1, double y1, doubl
   cairo_fill(cr);
 }
 
-/* Nice axis: about n ticks covering [lo, hi] (Heckbert, Graphics Gems 1990). */
-static double nice_num(double x, int round_it) {
-  double e = floor(log10(x)), f = x / pow(10, e), nf;
-  if (round_it) nf = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
-  else nf = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
-  return nf * pow(10, e);
-}
-
-static void nice_axis(double *lo, double *hi, double *step, int n) {
-  double range;
-  if (!(*hi > *lo)) {
-    double d = fabs(*lo) > 0 ? 0.1 * fabs(*lo) : 1.0;
-    *lo -= d; *hi += d;
-  }
-  range = nice_num(*hi - *lo, 0);
-  *step = nice_num(range / (n - 1), 1);
-  *lo = floor(*lo / *step + 1e-9) * *step;
-  *hi = ceil(*hi / *step - 1e-9) * *step;
-}
-
-static void tick_label(char *buf, size_t cap, double v, double step) {
-  int dec = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
-  if (fabs(v) < 1e-12 * step) v = 0;
-  snprintf(buf, cap, "%.*f", dec, v);
-  minus(buf, cap);
-}
-
 /* ================================================================ fold plot */
 
 typedef struct {
@@ -225,29 +71,13 @@ typedef struct {
   int sc, ssd, rc, rsd; /* columns in sim / rec (value, _sd), -1 when absent */
 } series;
 
-static int fold_number(const char *name) {
-  int k = 0, n = 0;
-  if (strncmp(name, "fold", 4) != 0) return 0;
-  if (sscanf(name + 4, "%d_deg%n", &k, &n) != 1 || n == 0 || name[4 + n] != '\0' || k < 1) return 0;
-  return k;
-}
-
-static int sd_col(const mf_table *t, const char *name) {
-  char buf[MF_COLNAME_MAX + 4];
-  if (!t) return -1;
-  snprintf(buf, sizeof buf, "%s_sd", name);
-  return mf_table_col(t, buf);
-}
-
 static int series_cmp(const void *a, const void *b) {
   const series *x = (const series *)a, *y = (const series *)b;
   return (x->k > y->k) - (x->k < y->k);
 }
 
-static rgb series_colour(int i, int n) {
-  static const unsigned pal[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e,
-                                 0x8c564b, 0xe377c2, 0x17becf, 0xbcbd22, 0x7f7f7f};
-  if (n <= 10) return hex(pal[i % 10]);
+static mf_rgb series_colour(int i, int n) {
+  if (n <= 10) return mf_plot_palette(i);
   return hsl(240.0 - 300.0 * i / (n - 1), 0.7, 0.45); /* many creases: a gradient along the strip */
 }
 
@@ -261,25 +91,16 @@ static void add_series(series *s, int *n, const mf_table *sim, const mf_table *r
   snprintf(e->name, sizeof e->name, "%s", name);
   snprintf(e->label, sizeof e->label, "%s", label);
   e->sc = sim ? mf_table_col(sim, name) : -1;
-  e->ssd = sd_col(sim, name);
+  e->ssd = mf_plot_sd_col(sim, name);
   e->rc = rec ? mf_table_col(rec, name) : -1;
-  e->rsd = sd_col(rec, name);
+  e->rsd = mf_plot_sd_col(rec, name);
   if (e->sc >= 0 || e->rc >= 0) ++*n;
-}
-
-static void marker(cairo_t *cr, double x, double y, double r, rgb c) {
-  cairo_arc(cr, x, y, r, 0, 2 * MF_PI);
-  set_rgb(cr, c);
-  cairo_fill_preserve(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_set_line_width(cr, 1.2);
-  cairo_stroke(cr);
 }
 
 int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, const char *path) {
   int err = 0, ns = 0, cap = 0, mode = 0; /* mode 0 folds, 1 tip, 2 force, 3 tip angle */
   series *s = NULL;
-  canvas c;
+  mf_canvas c;
   cairo_t *cr;
   const mf_table *tabs[2] = {sim, rec};
   int bcol[2] = {-1, -1};
@@ -300,7 +121,7 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   MF_MALLOC_GOTO(s, cap + 4, series);
   for (int t = 0; t < 2; ++t)
     for (int j = 0; tabs[t] && j < tabs[t]->n_cols; ++j) {
-      int k = fold_number(tabs[t]->names[j]);
+      int k = mf_plot_fold_number(tabs[t]->names[j]);
       if (k) {
         snprintf(buf, sizeof buf, "fold %d", k);
         add_series(s, &ns, sim, rec, tabs[t]->names[j], k, buf);
@@ -343,16 +164,16 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     ylo = (ylo >= 0 && lo < 0) ? 0 : lo; /* padding must not cross zero */
     yhi = (yhi <= 0 && hi > 0) ? 0 : hi;
   }
-  nice_axis(&xlo, &xhi, &xstep, 7);
-  nice_axis(&ylo, &yhi, &ystep, 7);
+  mf_plot_nice_axis(&xlo, &xhi, &xstep, 7);
+  mf_plot_nice_axis(&ylo, &yhi, &ystep, 7);
 
-  MF_CALL_GOTO(canvas_open(&c, path, FIG_W, FIG_H));
+  MF_CALL_GOTO(mf_canvas_open(&c, path, FIG_W, FIG_H, 0));
   cr = c.cr;
 
   /* legend width decides the plot width */
-  font(cr, 17, 0, 0);
-  for (int q = 0; q < ns && q < 16; ++q) legend_w = fmax(legend_w, text_width(cr, s[q].label));
-  legend_w = fmax(legend_w, text_width(cr, "simulation"));
+  mf_plot_font(cr, 17, 0, 0);
+  for (int q = 0; q < ns && q < 16; ++q) legend_w = fmax(legend_w, mf_plot_text_width(cr, s[q].label));
+  legend_w = fmax(legend_w, mf_plot_text_width(cr, "simulation"));
   legend_w += 80;
   R = FIG_W - legend_w - 45;
 
@@ -375,39 +196,39 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     cairo_stroke(cr);
   }
   if (mode == 0) {
-    font(cr, 15, 0, 1);
+    mf_plot_font(cr, 15, 0, 1);
     cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
-    if (yhi > 0) text(cr, L + 12, T + 14, "valley (+)", 0, 0.5);
-    if (ylo < 0) text(cr, L + 12, B - 14, "mountain (\xE2\x88\x92)", 0, 0.5);
+    if (yhi > 0) mf_plot_text(cr, L + 12, T + 14, "valley (+)", 0, 0.5);
+    if (ylo < 0) mf_plot_text(cr, L + 12, B - 14, "mountain (\xE2\x88\x92)", 0, 0.5);
   }
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_set_line_width(cr, 1.3);
   cairo_rectangle(cr, L, T, R - L, B - T);
   cairo_stroke(cr);
-  font(cr, 16, 0, 0);
+  mf_plot_font(cr, 16, 0, 0);
   for (double v = xlo; v <= xhi + 1e-9 * xstep; v += xstep) {
     double x = round(XS(v)) + 0.5;
     cairo_move_to(cr, x, B); cairo_line_to(cr, x, B + 6); cairo_stroke(cr);
-    tick_label(buf, sizeof buf, v, xstep);
-    text(cr, x, B + 20, buf, 0.5, 0.5);
+    mf_plot_tick_label(buf, sizeof buf, v, xstep);
+    mf_plot_text(cr, x, B + 20, buf, 0.5, 0.5);
   }
   for (double v = ylo; v <= yhi + 1e-9 * ystep; v += ystep) {
     double y = round(YS(v)) + 0.5;
     cairo_move_to(cr, L - 6, y); cairo_line_to(cr, L, y); cairo_stroke(cr);
-    tick_label(buf, sizeof buf, v, ystep);
-    text(cr, L - 11, y, buf, 1, 0.5);
+    mf_plot_tick_label(buf, sizeof buf, v, ystep);
+    mf_plot_text(cr, L - 11, y, buf, 1, 0.5);
   }
-  font(cr, 19, 0, 0);
-  text(cr, 0.5 * (L + R), B + 56, "applied field B (mT)", 0.5, 0.5);
+  mf_plot_font(cr, 19, 0, 0);
+  mf_plot_text(cr, 0.5 * (L + R), B + 56, "applied field B (mT)", 0.5, 0.5);
   cairo_save(cr);
   cairo_translate(cr, 30, 0.5 * (T + B));
   cairo_rotate(cr, -MF_PI / 2);
-  text(cr, 0, 0, ylabel[mode], 0.5, 0.5);
+  mf_plot_text(cr, 0, 0, ylabel[mode], 0.5, 0.5);
   cairo_restore(cr);
-  font(cr, 24, 1, 0);
+  mf_plot_font(cr, 24, 1, 0);
   cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
-  text(cr, 0.5 * (L + R), 38, title ? title : (mode == 0 ? "fold angles vs applied field" : "response vs applied field"),
-       0.5, 0.5);
+  mf_plot_text(cr, 0.5 * (L + R), 38,
+               title ? title : (mode == 0 ? "fold angles vs applied field" : "response vs applied field"), 0.5, 0.5);
 
   /* data, clipped to the frame */
   cairo_save(cr);
@@ -419,17 +240,17 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     int pen = 0;
     if (s[q].sc < 0) continue;
     if (s[q].ssd >= 0) { /* a band of +-sd about the simulated curve is rare; draw it lightly */
-      rgb lc = mix(series_colour(q, ns), hex(0xffffff), 0.75);
+      mf_rgb lc = mf_rgb_mix(series_colour(q, ns), mf_rgb_hex(0xffffff), 0.75);
       for (int i = 0; i < sim->n_rows; ++i) {
         double b = mf_table_get(sim, i, bcol[0]), v = mf_table_get(sim, i, s[q].sc), e = mf_table_get(sim, i, s[q].ssd);
         if (!isfinite(b) || !isfinite(v) || !isfinite(e)) continue;
-        set_rgb(cr, lc);
+        mf_plot_set_rgb(cr, lc);
         cairo_set_line_width(cr, 6);
         cairo_move_to(cr, XS(b), YS(v - e)); cairo_line_to(cr, XS(b), YS(v + e));
         cairo_stroke(cr);
       }
     }
-    set_rgb(cr, series_colour(q, ns));
+    mf_plot_set_rgb(cr, series_colour(q, ns));
     cairo_set_line_width(cr, 2.6);
     for (int i = 0; i < sim->n_rows; ++i) {
       double b = mf_table_get(sim, i, bcol[0]), v = mf_table_get(sim, i, s[q].sc);
@@ -442,13 +263,13 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   cairo_restore(cr); /* the markers lie inside the axis ranges: unclipped, so none is cut in half */
   for (int q = 0; rec && q < ns; ++q) {
     int bsd = mf_table_col(rec, "B_mT_sd");
-    rgb col = series_colour(q, ns);
+    mf_rgb col = series_colour(q, ns);
     if (s[q].rc < 0) continue;
     for (int i = 0; i < rec->n_rows; ++i) {
       double b = mf_table_get(rec, i, bcol[1]), v = mf_table_get(rec, i, s[q].rc), x, y;
       if (!isfinite(b) || !isfinite(v)) continue;
       x = XS(b); y = YS(v);
-      set_rgb(cr, mix(col, hex(0x000000), 0.2));
+      mf_plot_set_rgb(cr, mf_rgb_mix(col, mf_rgb_hex(0x000000), 0.2));
       cairo_set_line_width(cr, 1.4);
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
       if (s[q].rsd >= 0 && isfinite(mf_table_get(rec, i, s[q].rsd))) {
@@ -463,7 +284,7 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
         cairo_move_to(cr, XS(b - e), y); cairo_line_to(cr, XS(b + e), y);
         cairo_stroke(cr);
       }
-      marker(cr, x, y, 5.2, col);
+      mf_plot_marker(cr, x, y, 5.2, col);
     }
   }
 #undef XS
@@ -483,47 +304,47 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     cairo_set_source_rgb(cr, 0.75, 0.75, 0.75);
     cairo_set_line_width(cr, 1);
     cairo_stroke(cr);
-    font(cr, 17, 0, 0);
+    mf_plot_font(cr, 17, 0, 0);
     for (int e = 0; e < shown; ++e) { /* too many to list: evenly spaced ones, first and last included */
       int q = shown < ns ? (int)lround((double)e * (ns - 1) / (shown - 1)) : e;
       double y = ly + 9 + row * (e + 0.5);
-      rgb col = series_colour(q, ns);
+      mf_rgb col = series_colour(q, ns);
       if (s[q].sc >= 0) {
-        set_rgb(cr, col);
+        mf_plot_set_rgb(cr, col);
         cairo_set_line_width(cr, 2.6);
         cairo_move_to(cr, lx + 12, y); cairo_line_to(cr, lx + 50, y);
         cairo_stroke(cr);
       }
-      if (s[q].rc >= 0) marker(cr, lx + 31, y, 5.2, col);
+      if (s[q].rc >= 0) mf_plot_marker(cr, lx + 31, y, 5.2, col);
       cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-      text(cr, lx + 62, y, s[q].label, 0, 0.5);
+      mf_plot_text(cr, lx + 62, y, s[q].label, 0, 0.5);
     }
     if (shown < ns) {
       snprintf(buf, sizeof buf, "(%d of %d shown)", shown, ns);
       cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-      text(cr, lx + 62, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
+      mf_plot_text(cr, lx + 62, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
     }
     if (both) {
       double y = ly + 9 + row * (shown + (shown < ns) + 0.9);
-      rgb g = hex(0x444444);
+      mf_rgb g = mf_rgb_hex(0x444444);
       cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
       cairo_move_to(cr, lx + 10, y - row * 0.45); cairo_line_to(cr, lx + legend_w - 10, y - row * 0.45);
       cairo_set_line_width(cr, 1);
       cairo_stroke(cr);
-      set_rgb(cr, g);
+      mf_plot_set_rgb(cr, g);
       cairo_set_line_width(cr, 2.6);
       cairo_move_to(cr, lx + 12, y + 0.1 * row); cairo_line_to(cr, lx + 50, y + 0.1 * row);
       cairo_stroke(cr);
-      text(cr, lx + 62, y + 0.1 * row, "simulation", 0, 0.5);
-      marker(cr, lx + 31, y + 1.1 * row, 5.2, g);
-      set_rgb(cr, g);
-      text(cr, lx + 62, y + 1.1 * row, "recording", 0, 0.5);
+      mf_plot_text(cr, lx + 62, y + 0.1 * row, "simulation", 0, 0.5);
+      mf_plot_marker(cr, lx + 31, y + 1.1 * row, 5.2, g);
+      mf_plot_set_rgb(cr, g);
+      mf_plot_text(cr, lx + 62, y + 1.1 * row, "recording", 0, 0.5);
     }
   }
 
 done:
   if (c.f || c.surface) {
-    int e = canvas_close(&c, path, err == 0);
+    int e = mf_canvas_close(&c, path, err == 0);
     if (!err) err = e;
   }
   mf_free(s);
@@ -616,10 +437,10 @@ static void draw_clamp(cairo_t *cr, const xform *t, const mf_shape *sh, double L
   cairo_move_to(cr, X[0], Y[0]);
   for (int k = 1; k < 4; ++k) cairo_line_to(cr, X[k], Y[k]);
   cairo_close_path(cr);
-  set_rgb(cr, mix(hex(0xffffff), hex(0xd9d9d9), fade));
+  mf_plot_set_rgb(cr, mf_rgb_mix(mf_rgb_hex(0xffffff), mf_rgb_hex(0xd9d9d9), fade));
   cairo_fill_preserve(cr);
   cairo_clip_preserve(cr);
-  set_rgb(cr, mix(hex(0xffffff), hex(0x555555), fade));
+  mf_plot_set_rgb(cr, mf_rgb_mix(mf_rgb_hex(0xffffff), mf_rgb_hex(0x555555), fade));
   cairo_set_line_width(cr, 1.3);
   for (double d = -(y1 - y0); d < (x1 - x0) + (y1 - y0); d += 9) { /* 45-degree hatch */
     cairo_move_to(cr, x0 + d, y1);
@@ -627,7 +448,7 @@ static void draw_clamp(cairo_t *cr, const xform *t, const mf_shape *sh, double L
   }
   cairo_stroke(cr);
   cairo_restore(cr);
-  set_rgb(cr, mix(hex(0xffffff), hex(0x222222), fade));
+  mf_plot_set_rgb(cr, mf_rgb_mix(mf_rgb_hex(0xffffff), mf_rgb_hex(0x222222), fade));
   cairo_set_line_width(cr, 1.5);
   cairo_move_to(cr, X[0], Y[0]);
   for (int k = 1; k < 4; ++k) cairo_line_to(cr, X[k], Y[k]);
@@ -680,38 +501,38 @@ static void band_path(cairo_t *cr, const xform *t, const mf_shape *sh, double *w
   cairo_close_path(cr);
 }
 
-static rgb strip_colour(const mf_shape *sh) {
-  return mix(polarity_colour(sh->n_patches ? sh->patch_ref_dir[0] : 1, sh->n_patches ? sh->patch_ref_dir[1] : 0),
-             hex(0xffffff), 0.2);
+static mf_rgb strip_colour(const mf_shape *sh) {
+  return mf_rgb_mix(polarity_colour(sh->n_patches ? sh->patch_ref_dir[0] : 1, sh->n_patches ? sh->patch_ref_dir[1] : 0),
+                    mf_rgb_hex(0xffffff), 0.2);
 }
 
 /* One state. fade in (0, 1]: 1 full colour, smaller values lighter. */
 static void draw_state(cairo_t *cr, const xform *t, const mf_shape *sh, double La, double fade, int arrows,
                        double *work) {
-  rgb white = hex(0xffffff);
-  rgb band = sh->magnetic_strip ? strip_colour(sh) : hex(0xbdbdbd);
+  mf_rgb white = mf_rgb_hex(0xffffff);
+  mf_rgb band = sh->magnetic_strip ? strip_colour(sh) : mf_rgb_hex(0xbdbdbd);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   if (sh->n_center >= 2) {
     band_path(cr, t, sh, work);
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
-    set_rgb(cr, mix(white, band, fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, band, fade));
     cairo_fill_preserve(cr);
-    set_rgb(cr, mix(white, hex(0x5a5a5a), fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, mf_rgb_hex(0x5a5a5a), fade));
     cairo_set_line_width(cr, 1.2);
     cairo_stroke(cr);
   }
   for (int p = 0; p < sh->n_patches; ++p) {
     const double *q = sh->patch_corners + 8 * p;
-    rgb col = polarity_colour(sh->patch_ref_dir[2 * p], sh->patch_ref_dir[2 * p + 1]);
+    mf_rgb col = polarity_colour(sh->patch_ref_dir[2 * p], sh->patch_ref_dir[2 * p + 1]);
     for (int k = 0; k < 4; ++k) {
       double X, Y;
       map(t, q[2 * k], q[2 * k + 1], &X, &Y);
       if (k) cairo_line_to(cr, X, Y); else cairo_move_to(cr, X, Y);
     }
     cairo_close_path(cr);
-    set_rgb(cr, mix(white, col, fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, col, fade));
     cairo_fill_preserve(cr);
-    set_rgb(cr, mix(white, mix(col, hex(0x000000), 0.45), fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, mf_rgb_mix(col, mf_rgb_hex(0x000000), 0.45), fade));
     cairo_set_line_width(cr, 1.3);
     cairo_stroke(cr);
   }
@@ -724,9 +545,9 @@ static void draw_state(cairo_t *cr, const xform *t, const mf_shape *sh, double L
     map(t, bx - 0.5 * La * dx, by - 0.5 * La * dy, &X0, &Y0);
     map(t, bx + 0.5 * La * dx, by + 0.5 * La * dy, &X1, &Y1);
     hs = fmin(14.0, 0.35 * hypot(X1 - X0, Y1 - Y0));
-    set_rgb(cr, mix(white, white, fade)); /* white halo so that the arrow reads on any colour */
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, white, fade)); /* white halo so that the arrow reads on any colour */
     arrow(cr, X0, Y0, X1, Y1, 5.0, hs + 2.5);
-    set_rgb(cr, mix(white, hex(0x111111), fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, mf_rgb_hex(0x111111), fade));
     arrow(cr, X0, Y0, X1, Y1, 2.2, hs);
   }
 }
@@ -736,16 +557,16 @@ static void field_label(char *buf, size_t cap, double B_T) {
 }
 
 /* Field arrow of screen length len starting near (x, y), pointing along (dx, dy) (y up). */
-static void field_arrow(cairo_t *cr, double cx, double cy, double len, const double *dir, rgb col) {
+static void field_arrow(cairo_t *cr, double cx, double cy, double len, const double *dir, mf_rgb col) {
   double dx = dir[0], dy = dir[1], L = hypot(dx, dy);
   if (!(L > 0)) { dx = 0; dy = 1; L = 1; }
   dx /= L; dy /= L;
-  set_rgb(cr, col);
+  mf_plot_set_rgb(cr, col);
   arrow(cr, cx - 0.5 * len * dx, cy + 0.5 * len * dy, cx + 0.5 * len * dx, cy - 0.5 * len * dy, 3.2, 13);
 }
 
 static void scale_bar(cairo_t *cr, double s_px_per_mm, double x_right, double y, double max_px) {
-  double mm = nice_num(fmax(max_px / s_px_per_mm, 1e-9), 1), px;
+  double mm = mf_plot_nice_num(fmax(max_px / s_px_per_mm, 1e-9), 1), px;
   char buf[64];
   while (mm * s_px_per_mm > max_px) mm = mm / (mm / pow(10, floor(log10(mm))) > 1.5 ? 2.0 : 2.5); /* 5 -> 2 -> 1 */
   px = mm * s_px_per_mm;
@@ -759,8 +580,8 @@ static void scale_bar(cairo_t *cr, double s_px_per_mm, double x_right, double y,
   cairo_move_to(cr, x_right, y - 7); cairo_line_to(cr, x_right, y + 7);
   cairo_stroke(cr);
   snprintf(buf, sizeof buf, "%g mm", mm);
-  font(cr, 17, 0, 0);
-  text(cr, x_right - px / 2, y - 17, buf, 0.5, 0.5);
+  mf_plot_font(cr, 17, 0, 0);
+  mf_plot_text(cr, x_right - px / 2, y - 17, buf, 0.5, 0.5);
 }
 
 static int same_direction(const mf_shape *a, const mf_shape *b) {
@@ -771,16 +592,16 @@ static int same_direction(const mf_shape *a, const mf_shape *b) {
 
 /* Legend swatch of one state: a piece of band with a patch on it, in the state's shade. */
 static void state_swatch(cairo_t *cr, const mf_shape *sh, double x, double y, double fade) {
-  rgb white = hex(0xffffff), band = sh->magnetic_strip ? strip_colour(sh) : hex(0xbdbdbd);
+  mf_rgb white = mf_rgb_hex(0xffffff), band = sh->magnetic_strip ? strip_colour(sh) : mf_rgb_hex(0xbdbdbd);
   cairo_rectangle(cr, x, y - 2, 40, 7);
-  set_rgb(cr, mix(white, band, fade));
+  mf_plot_set_rgb(cr, mf_rgb_mix(white, band, fade));
   cairo_fill_preserve(cr);
-  set_rgb(cr, mix(white, hex(0x5a5a5a), fade));
+  mf_plot_set_rgb(cr, mf_rgb_mix(white, mf_rgb_hex(0x5a5a5a), fade));
   cairo_set_line_width(cr, 1);
   cairo_stroke(cr);
   if (sh->n_patches) {
     cairo_rectangle(cr, x + 9, y - 8, 22, 6);
-    set_rgb(cr, mix(white, polarity_colour(sh->patch_ref_dir[0], sh->patch_ref_dir[1]), fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, polarity_colour(sh->patch_ref_dir[0], sh->patch_ref_dir[1]), fade));
     cairo_fill(cr);
   }
 }
@@ -789,7 +610,7 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   int err = 0, maxc = 0, same = 1;
   int *order = NULL;
   double *work = NULL;
-  canvas c;
+  mf_canvas c;
   cairo_t *cr;
   double bb[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY}, Ls = 0, La = 0;
   double top = 92, left = 50, right = FIG_W - 50, legend_w = 0, row = 28, lx, ly, bw, bh, s, H, bottom;
@@ -836,10 +657,10 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   {
     cairo_surface_t *probe = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
     cairo_t *pc = cairo_create(probe);
-    font(pc, 17, 0, 0);
+    mf_plot_font(pc, 17, 0, 0);
     for (int i = 0; i < n; ++i) {
       field_label(buf, sizeof buf, shapes[i].B);
-      legend_w = fmax(legend_w, text_width(pc, buf));
+      legend_w = fmax(legend_w, mf_plot_text_width(pc, buf));
     }
     cairo_destroy(pc);
     cairo_surface_destroy(probe);
@@ -853,11 +674,11 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   if (H < 520) H = 520;
   bottom = H - 80;
 
-  MF_CALL_GOTO(canvas_open(&c, path, FIG_W, round(H)));
+  MF_CALL_GOTO(mf_canvas_open(&c, path, FIG_W, round(H), 0));
   cr = c.cr;
-  font(cr, 24, 1, 0);
+  mf_plot_font(cr, 24, 1, 0);
   cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
-  text(cr, FIG_W / 2, 40, title ? title : "deformed strip", 0.5, 0.5);
+  mf_plot_text(cr, FIG_W / 2, 40, title ? title : "deformed strip", 0.5, 0.5);
 
   t.s = s; t.bx = bb[0]; t.by = bb[1];
   t.ox = left + 0.5 * (lx - 30 - left - s * bw);
@@ -871,31 +692,31 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   /* legend: field direction, then one swatch per state */
   ly = top;
   if (same) {
-    font(cr, 17, 1, 0);
+    mf_plot_font(cr, 17, 1, 0);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    field_arrow(cr, lx + 20, ly + 24, 44, shapes[0].field_dir, hex(0x1a1a1a));
-    text(cr, lx + 48, ly + 24, "field B", 0, 0.5);
+    field_arrow(cr, lx + 20, ly + 24, 44, shapes[0].field_dir, mf_rgb_hex(0x1a1a1a));
+    mf_plot_text(cr, lx + 48, ly + 24, "field B", 0, 0.5);
     ly += 64;
   }
-  font(cr, 17, 0, 0);
+  mf_plot_font(cr, 17, 0, 0);
   for (int q = 0; q < n && q < 24; ++q) {
     int k = n <= 24 ? q : (int)lround((double)q * (n - 1) / 23.0);
     const mf_shape *sh = &shapes[order[k]];
     double fade = n == 1 ? 1.0 : 0.3 + 0.7 * k / (n - 1), y = ly + row * q, x = lx;
     if (!same) {
-      field_arrow(cr, x + 14, y, 24, sh->field_dir, mix(hex(0xffffff), hex(0x1a1a1a), fade));
+      field_arrow(cr, x + 14, y, 24, sh->field_dir, mf_rgb_mix(mf_rgb_hex(0xffffff), mf_rgb_hex(0x1a1a1a), fade));
       x += 36;
     }
     state_swatch(cr, sh, x, y, fade);
     field_label(buf, sizeof buf, sh->B);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, x + 50, y, buf, 0, 0.5);
+    mf_plot_text(cr, x + 50, y, buf, 0, 0.5);
   }
   scale_bar(cr, s, lx - 40, bottom + 40, 0.22 * (lx - left));
   { /* polarity key: colours of the magnetization directions present */
     double kx = left, ky = bottom + 40;
     int shown = 0;
-    font(cr, 15, 0, 0);
+    mf_plot_font(cr, 15, 0, 0);
     for (int p = 0; p < shapes[0].n_patches && shown < 6; ++p) {
       const double *d = shapes[0].patch_ref_dir + 2 * p;
       int dup = 0;
@@ -904,7 +725,7 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
         if (fabs(e[0] - d[0]) < 1e-6 && fabs(e[1] - d[1]) < 1e-6) dup = 1;
       }
       if (dup) continue;
-      set_rgb(cr, polarity_colour(d[0], d[1]));
+      mf_plot_set_rgb(cr, polarity_colour(d[0], d[1]));
       cairo_rectangle(cr, kx, ky - 8, 26, 16);
       cairo_fill(cr);
       {
@@ -914,15 +735,15 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
         else snprintf(buf, sizeof buf, "M at %.0f\xC2\xB0", ang);
       }
       cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-      text(cr, kx + 34, ky, buf, 0, 0.5);
-      kx += 34 + text_width(cr, buf) + 26;
+      mf_plot_text(cr, kx + 34, ky, buf, 0, 0.5);
+      kx += 34 + mf_plot_text_width(cr, buf) + 26;
       ++shown;
     }
   }
 
 done:
   if (c.f || c.surface) {
-    int e = canvas_close(&c, path, err == 0);
+    int e = mf_canvas_close(&c, path, err == 0);
     if (!err) err = e;
   }
   mf_free(order);

@@ -1,161 +1,23 @@
 /* Comparison panels: a recording (points with sd bars) against several model tables
  * (lines), one panel per observable, sharing the field axis and one legend strip.
- * Look (fonts, colours, ticks, markers) as io/plot.c, whose static helpers are copied here.
+ * Look (fonts, colours, ticks, markers) as io/plot.c, through the helpers of plot_util.h.
  * PNG or SVG by the extension of the output path; written atomically.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 200809L
 
 #include "mf_io.h"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "plot_util.h"
+
 #define FIG_W 1400.0
-#define FONT "sans"
 
-/* ================================================================ canvas (as io/plot.c) */
-
-typedef struct {
-  cairo_surface_t *surface;
-  cairo_t *cr;
-  FILE *f;
-  char *tmp;
-  int svg;
-} canvas;
-
-static cairo_status_t stream_write(void *closure, const unsigned char *data, unsigned int length) {
-  return fwrite(data, 1, length, (FILE *)closure) == length ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
-}
-
-static int ext_is(const char *path, const char *ext) {
-  const char *dot = strrchr(path, '.');
-  const char *slash = strrchr(path, '/');
-  if (!dot || (slash && slash > dot)) return 0;
-  ++dot;
-  for (; *dot && *ext; ++dot, ++ext) {
-    char c = (*dot >= 'A' && *dot <= 'Z') ? (char)(*dot - 'A' + 'a') : *dot;
-    if (c != *ext) return 0;
-  }
-  return !*dot && !*ext;
-}
-
-static int canvas_open(canvas *c, const char *path, double w, double h) {
-  int err = 0;
-  memset(c, 0, sizeof *c);
-  c->svg = ext_is(path, "svg");
-  MF_CALL_GOTO(mf_atomic_open(path, &c->f, &c->tmp));
-  if (c->svg) {
-    c->surface = cairo_svg_surface_create_for_stream(stream_write, c->f, w, h);
-#if CAIRO_VERSION >= CAIRO_VERSION_ENCODE(1, 16, 0)
-    cairo_svg_surface_set_document_unit(c->surface, CAIRO_SVG_UNIT_PX);
-#endif
-  } else {
-    c->surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)w, (int)h);
-  }
-  MF_CHECK_GOTO(cairo_surface_status(c->surface) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
-                cairo_status_to_string(cairo_surface_status(c->surface)));
-  c->cr = cairo_create(c->surface);
-  MF_CHECK_GOTO(cairo_status(c->cr) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
-                cairo_status_to_string(cairo_status(c->cr)));
-  cairo_set_antialias(c->cr, CAIRO_ANTIALIAS_BEST);
-  cairo_set_source_rgb(c->cr, 1, 1, 1);
-  cairo_paint(c->cr);
-  cairo_select_font_face(c->cr, FONT, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-done:
-  return err;
-}
-
-/* Finish drawing and write (ok = 1) or discard (ok = 0). Always releases everything. */
-static int canvas_close(canvas *c, const char *path, int ok) {
-  int err = 0;
-  cairo_status_t st = CAIRO_STATUS_SUCCESS;
-  if (c->cr) {
-    st = cairo_status(c->cr);
-    cairo_destroy(c->cr);
-  }
-  if (c->surface) {
-    if (ok && st == CAIRO_STATUS_SUCCESS) {
-      if (c->svg) {
-        cairo_surface_finish(c->surface);
-        st = cairo_surface_status(c->surface);
-      } else {
-        st = cairo_surface_write_to_png_stream(c->surface, stream_write, c->f);
-      }
-    }
-    cairo_surface_destroy(c->surface);
-  }
-  if (ok && st != CAIRO_STATUS_SUCCESS)
-    err = mf_error_set(st == CAIRO_STATUS_WRITE_ERROR ? MF_ERR_IO : MF_ERR_INTERNAL, __FILE__, __LINE__, __func__,
-                       "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
-  if (c->f) {
-    int e = mf_atomic_close(c->f, c->tmp, path, ok && !err);
-    if (!err) err = e;
-  }
-  memset(c, 0, sizeof *c);
-  return err;
-}
-
-/* ================================================================ drawing helpers (as io/plot.c) */
-
-typedef struct { double r, g, b; } rgb;
-
-static rgb hex(unsigned v) { rgb c = {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0}; return c; }
-
-static void set_rgb(cairo_t *cr, rgb c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
-
-static void font(cairo_t *cr, double size, int bold, int italic) {
-  cairo_select_font_face(cr, FONT, italic ? CAIRO_FONT_SLANT_ITALIC : CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-}
-
-static double text_width(cairo_t *cr, const char *s) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s, &e);
-  return e.x_advance;
-}
-
-/* Text anchored at (x, y): ax = 0 left, 0.5 centre, 1 right; ay = 0 top, 0.5 middle, 1 baseline. */
-static void text(cairo_t *cr, double x, double y, const char *s, double ax, double ay) {
-  cairo_font_extents_t fe;
-  cairo_font_extents(cr, &fe);
-  double w = text_width(cr, s), cap = fe.ascent * 0.78;
-  double base = ay >= 1 ? y : y + cap * (1 - 2 * ay) + (ay > 0 ? cap * ay : 0);
-  cairo_move_to(cr, x - ax * w, base);
-  cairo_show_text(cr, s);
-}
-
-/* Replace a leading '-' by a typographic minus. */
-static void minus(char *s, size_t cap) {
-  if (s[0] == '-' && strlen(s) + 3 < cap) {
-    memmove(s + 3, s + 1, strlen(s));
-    s[0] = (char)0xE2; s[1] = (char)0x88; s[2] = (char)0x92;
-  }
-}
-
-/* Nice axis: about n ticks covering [lo, hi] (Heckbert, Graphics Gems 1990). */
-static double nice_num(double x, int round_it) {
-  double e = floor(log10(x)), f = x / pow(10, e), nf;
-  if (round_it) nf = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
-  else nf = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
-  return nf * pow(10, e);
-}
-
-static void nice_axis(double *lo, double *hi, double *step, int n) {
-  double range;
-  if (!(*hi > *lo)) {
-    double d = fabs(*lo) > 0 ? 0.1 * fabs(*lo) : 1.0;
-    *lo -= d; *hi += d;
-  }
-  range = nice_num(*hi - *lo, 0);
-  *step = nice_num(range / (n - 1), 1);
-  *lo = floor(*lo / *step + 1e-9) * *step;
-  *hi = ceil(*hi / *step - 1e-9) * *step;
-}
+/* ================================================================ axes */
 
 /* Axis of a small panel: the step 1, 2 or 5 x 10^k with 4..max_ticks ticks whose frame
  * wastes the least room (a coarse step can leave most of an outer interval empty). */
@@ -163,7 +25,7 @@ static void panel_axis(double *lo, double *hi, double *step, int max_ticks) {
   static const double mult[] = {1, 2, 5};
   double r, base, best = -INFINITY, blo = 0, bhi = 0, bstep = 0;
   if (!(*hi > *lo)) {
-    nice_axis(lo, hi, step, 6);
+    mf_plot_nice_axis(lo, hi, step, 6);
     return;
   }
   r = *hi - *lo;
@@ -177,34 +39,12 @@ static void panel_axis(double *lo, double *hi, double *step, int max_ticks) {
       best = score; blo = a; bhi = b; bstep = s;
     }
   if (bstep > 0) { *lo = blo; *hi = bhi; *step = bstep; }
-  else nice_axis(lo, hi, step, 6);
-}
-
-static void tick_label(char *buf, size_t cap, double v, double step) {
-  int dec = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
-  if (fabs(v) < 1e-12 * step) v = 0;
-  snprintf(buf, cap, "%.*f", dec, v);
-  minus(buf, cap);
-}
-
-static void marker(cairo_t *cr, double x, double y, double r, rgb c) {
-  cairo_arc(cr, x, y, r, 0, 2 * MF_PI);
-  set_rgb(cr, c);
-  cairo_fill_preserve(cr);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_set_line_width(cr, 1.2);
-  cairo_stroke(cr);
+  else mf_plot_nice_axis(lo, hi, step, 6);
 }
 
 /* ================================================================ panels */
 
-/* Models: the palette of io/plot.c (blue, red, green, ...), each with its own dash. */
-static rgb model_colour(int i) {
-  static const unsigned pal[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e,
-                                 0x8c564b, 0xe377c2, 0x17becf, 0xbcbd22, 0x7f7f7f};
-  return hex(pal[i % 10]);
-}
-
+/* Models: the palette of io/plot.c (mf_plot_palette: blue, red, green, ...), each with its own dash. */
 static void model_dash(cairo_t *cr, int i) {
   static const double dashed[] = {11, 6}, dashdot[] = {12, 5, 2.5, 5}, dotted[] = {2.5, 5}, longd[] = {20, 6};
   cairo_set_line_cap(cr, (i % 5) == 3 ? CAIRO_LINE_CAP_ROUND : CAIRO_LINE_CAP_BUTT);
@@ -229,19 +69,6 @@ typedef struct {
   int is_fold;
 } panel;
 
-static int fold_number(const char *name) {
-  int k = 0, n = 0;
-  if (strncmp(name, "fold", 4) != 0) return 0;
-  if (sscanf(name + 4, "%d_deg%n", &k, &n) != 1 || n == 0 || name[4 + n] != '\0' || k < 1) return 0;
-  return k;
-}
-
-static int sd_col(const mf_table *t, const char *name) {
-  char buf[MF_COLNAME_MAX + 4];
-  snprintf(buf, sizeof buf, "%s_sd", name);
-  return mf_table_col(t, buf);
-}
-
 static int panel_cmp(const void *a, const void *b) {
   const panel *x = (const panel *)a, *y = (const panel *)b;
   return (x->order > y->order) - (x->order < y->order);
@@ -254,7 +81,7 @@ static int panel_kind(const char *name, panel *p) {
       {"tip_y_mm", "tip y", "tip y (mm)"},
       {"tip_angle_deg", "tip angle", "tip angle (\xC2\xB0)"},
       {"force_mN", "reaction force", "force (mN)"}};
-  int k = fold_number(name);
+  int k = mf_plot_fold_number(name);
   memset(p, 0, sizeof *p);
   snprintf(p->name, sizeof p->name, "%s", name);
   if (k) {
@@ -290,7 +117,7 @@ static const char *legend_text(const char *const *labels, int e, int any_sd, cha
 
 static double legend_entry_width(cairo_t *cr, const char *const *labels, int e, int any_sd) {
   char buf[64];
-  return LEGEND_SAMPLE + 10 + text_width(cr, legend_text(labels, e, any_sd, buf, sizeof buf));
+  return LEGEND_SAMPLE + 10 + mf_plot_text_width(cr, legend_text(labels, e, any_sd, buf, sizeof buf));
 }
 
 /* Draw entries [first, last) centred on one row at height y. */
@@ -302,7 +129,7 @@ static void legend_row(cairo_t *cr, const char *const *labels, int any_sd, int f
     double we = legend_entry_width(cr, labels, e, any_sd);
     if (e == 0) {
       double xm = x + LEGEND_SAMPLE / 2;
-      set_rgb(cr, hex(REC_COLOUR));
+      mf_plot_set_rgb(cr, mf_rgb_hex(REC_COLOUR));
       if (any_sd) {
         cairo_set_line_width(cr, 1.4);
         cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
@@ -311,9 +138,9 @@ static void legend_row(cairo_t *cr, const char *const *labels, int any_sd, int f
         cairo_move_to(cr, xm - 4, y + 10); cairo_line_to(cr, xm + 4, y + 10);
         cairo_stroke(cr);
       }
-      marker(cr, xm, y, MARKER_R, hex(REC_COLOUR));
+      mf_plot_marker(cr, xm, y, MARKER_R, mf_rgb_hex(REC_COLOUR));
     } else {
-      set_rgb(cr, model_colour(e - 1));
+      mf_plot_set_rgb(cr, mf_plot_palette(e - 1));
       cairo_set_line_width(cr, MODEL_LW);
       model_dash(cr, e - 1);
       cairo_move_to(cr, x, y); cairo_line_to(cr, x + LEGEND_SAMPLE, y);
@@ -321,7 +148,7 @@ static void legend_row(cairo_t *cr, const char *const *labels, int any_sd, int f
       cairo_set_dash(cr, NULL, 0, 0);
     }
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, x + LEGEND_SAMPLE + 10, y, legend_text(labels, e, any_sd, buf, sizeof buf), 0, 0.5);
+    mf_plot_text(cr, x + LEGEND_SAMPLE + 10, y, legend_text(labels, e, any_sd, buf, sizeof buf), 0, 0.5);
     x += we + LEGEND_GAP;
   }
 }
@@ -332,7 +159,7 @@ static int legend_strip(cairo_t *cr, const char *const *labels, int n_models, in
                         int draw) {
   int rows = 0, first = 0, n = n_models + 1;
   double width = 0, maxw = FIG_W - 120;
-  font(cr, 17, 0, 0);
+  mf_plot_font(cr, 17, 0, 0);
   for (int e = 0; e < n; ++e) {
     double we = legend_entry_width(cr, labels, e, any_sd);
     if (e > first && width + LEGEND_GAP + we > maxw) {
@@ -352,14 +179,14 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
   int err = 0, np = 0, rb, bsd, ncols, nrows, any_sd = 0, legend_rows = 1;
   panel *p = NULL;
   int *mcol = NULL, *mb = NULL; /* [np * n_models] model column per panel; [n_models] B_mT */
-  canvas c;
+  mf_canvas c;
   cairo_t *cr;
   double xlo = INFINITY, xhi = -INFINITY, xstep;
   double pw, ph, top, H, legend_row = 30;
   char buf[128];
   memset(&c, 0, sizeof c);
   MF_CHECK(path && *path, MF_ERR_USAGE, "mf_plot_panels: no output path");
-  MF_CHECK(ext_is(path, "svg") || ext_is(path, "png"), MF_ERR_USAGE,
+  MF_CHECK(mf_canvas_ext_is(path, "svg") || mf_canvas_ext_is(path, "png"), MF_ERR_USAGE,
            "%s: cannot tell the picture type; use a .png or .svg name", path);
   MF_CHECK(rec != NULL, MF_ERR_USAGE, "%s: mf_plot_panels: no recording", path);
   MF_CHECK(n_models >= 0 && (n_models == 0 || models), MF_ERR_USAGE, "%s: mf_plot_panels: %d models but no model array",
@@ -385,7 +212,7 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
       finite = isfinite(mf_table_get(rec, i, j)) && isfinite(mf_table_get(rec, i, rb));
     if (!finite) continue;
     p[np].rc = j;
-    p[np].rsd = sd_col(rec, rec->names[j]);
+    p[np].rsd = mf_plot_sd_col(rec, rec->names[j]);
     ++np;
   }
   MF_CHECK_GOTO(np > 0, MF_ERR_INPUT,
@@ -413,7 +240,7 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
       if (isfinite(b)) { xlo = fmin(xlo, b); xhi = fmax(xhi, b); }
     }
   if (xlo >= 0 && xhi > 0 && xlo < 0.25 * xhi) xlo = 0; /* a field sweep from (near) zero starts the axis at 0 */
-  nice_axis(&xlo, &xhi, &xstep, 7);
+  mf_plot_nice_axis(&xlo, &xhi, &xstep, 7);
 
   /* layout: title, legend strip, a grid of panels */
   ncols = np == 1 ? 1 : 2;
@@ -430,11 +257,11 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
   top = 70 + legend_rows * legend_row + 14;
   H = top + nrows * ph + 10;
 
-  MF_CALL_GOTO(canvas_open(&c, path, FIG_W, round(H)));
+  MF_CALL_GOTO(mf_canvas_open(&c, path, FIG_W, round(H), 0));
   cr = c.cr;
-  font(cr, 24, 1, 0);
+  mf_plot_font(cr, 24, 1, 0);
   cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
-  text(cr, FIG_W / 2, 36, title ? title : "recording and models", 0.5, 0.5);
+  mf_plot_text(cr, FIG_W / 2, 36, title ? title : "recording and models", 0.5, 0.5);
   legend_strip(cr, labels, n_models, any_sd, 62, legend_row, 1);
   cairo_set_source_rgb(cr, 0.8, 0.8, 0.8); /* rule under the legend */
   cairo_set_line_width(cr, 1);
@@ -491,35 +318,35 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
     cairo_set_line_width(cr, 1.3);
     cairo_rectangle(cr, L, T, R - L, B - T);
     cairo_stroke(cr);
-    font(cr, 16, 0, 0);
+    mf_plot_font(cr, 16, 0, 0);
     for (double v = xlo; v <= xhi + 1e-9 * xstep; v += xstep) {
       double x = round(XS(v)) + 0.5;
       cairo_move_to(cr, x, B); cairo_line_to(cr, x, B + 6); cairo_stroke(cr);
-      tick_label(buf, sizeof buf, v, xstep);
-      text(cr, x, B + 20, buf, 0.5, 0.5);
+      mf_plot_tick_label(buf, sizeof buf, v, xstep);
+      mf_plot_text(cr, x, B + 20, buf, 0.5, 0.5);
     }
     for (double v = ylo; v <= yhi + 1e-9 * ystep; v += ystep) {
       double y = round(YS(v)) + 0.5;
       cairo_move_to(cr, L - 6, y); cairo_line_to(cr, L, y); cairo_stroke(cr);
-      tick_label(buf, sizeof buf, v, ystep);
-      text(cr, L - 11, y, buf, 1, 0.5);
+      mf_plot_tick_label(buf, sizeof buf, v, ystep);
+      mf_plot_text(cr, L - 11, y, buf, 1, 0.5);
     }
-    font(cr, 19, 0, 0);
-    if (last_in_column) text(cr, 0.5 * (L + R), B + 56, "applied field B (mT)", 0.5, 0.5);
+    mf_plot_font(cr, 19, 0, 0);
+    if (last_in_column) mf_plot_text(cr, 0.5 * (L + R), B + 56, "applied field B (mT)", 0.5, 0.5);
     cairo_save(cr);
     cairo_translate(cr, ox + 30, 0.5 * (T + B));
     cairo_rotate(cr, -MF_PI / 2);
-    text(cr, 0, 0, P->ylabel, 0.5, 0.5);
+    mf_plot_text(cr, 0, 0, P->ylabel, 0.5, 0.5);
     cairo_restore(cr);
-    font(cr, 19, 1, 0); /* panel letter and heading */
+    mf_plot_font(cr, 19, 1, 0); /* panel letter and heading */
     cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
     if (np <= 26) {
       snprintf(buf, sizeof buf, "(%c)", 'a' + q);
-      text(cr, L, T - 18, buf, 0, 0.5);
-      font(cr, 19, 0, 0);
-      text(cr, L + text_width(cr, buf) + 10, T - 18, P->heading, 0, 0.5);
+      mf_plot_text(cr, L, T - 18, buf, 0, 0.5);
+      mf_plot_font(cr, 19, 0, 0);
+      mf_plot_text(cr, L + mf_plot_text_width(cr, buf) + 10, T - 18, P->heading, 0, 0.5);
     } else {
-      text(cr, L, T - 18, P->heading, 0, 0.5);
+      mf_plot_text(cr, L, T - 18, P->heading, 0, 0.5);
     }
 
     /* models, clipped to the frame */
@@ -531,7 +358,7 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
       int mc = mcol[q * n_models + m], pen = 0, npts = 0;
       const mf_table *t = models[m];
       if (mc < 0) continue; /* this model does not predict this observable */
-      set_rgb(cr, model_colour(m));
+      mf_plot_set_rgb(cr, mf_plot_palette(m));
       cairo_set_line_width(cr, MODEL_LW);
       model_dash(cr, m);
       for (int i = 0; i < t->n_rows; ++i) {
@@ -556,10 +383,10 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
     /* the recording on top, unclipped (all points lie inside the axis ranges) */
     for (int i = 0; i < rec->n_rows; ++i) {
       double b = mf_table_get(rec, i, rb), v = mf_table_get(rec, i, P->rc), x, y;
-      rgb rc = hex(REC_COLOUR);
+      mf_rgb rc = mf_rgb_hex(REC_COLOUR);
       if (!isfinite(b) || !isfinite(v)) continue;
       x = XS(b); y = YS(v);
-      set_rgb(cr, rc);
+      mf_plot_set_rgb(cr, rc);
       cairo_set_line_width(cr, 1.4);
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
       if (P->rsd >= 0 && isfinite(mf_table_get(rec, i, P->rsd))) {
@@ -574,7 +401,7 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
         cairo_move_to(cr, XS(b - e), y); cairo_line_to(cr, XS(b + e), y);
         cairo_stroke(cr);
       }
-      marker(cr, x, y, MARKER_R, rc);
+      mf_plot_marker(cr, x, y, MARKER_R, rc);
     }
 #undef XS
 #undef YS
@@ -582,7 +409,7 @@ int mf_plot_panels(const mf_table *rec, const mf_table *const *models, const cha
 
 done:
   if (c.f || c.surface) {
-    int e = canvas_close(&c, path, err == 0);
+    int e = mf_canvas_close(&c, path, err == 0);
     if (!err) err = e;
   }
   mf_free(p);

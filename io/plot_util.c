@@ -1,0 +1,190 @@
+/* Helpers shared by the cairo pictures (see plot_util.h): canvas, colours, text, axes.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#define _POSIX_C_SOURCE 200809L
+
+#include "plot_util.h"
+
+#include <cairo-svg.h>
+#include <math.h>
+#include <string.h>
+
+#include "mf_io.h"
+
+/* ================================================================ canvas */
+
+static cairo_status_t stream_write(void *closure, const unsigned char *data, unsigned int length) {
+  return fwrite(data, 1, length, (FILE *)closure) == length ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+int mf_canvas_ext_is(const char *path, const char *ext) {
+  const char *dot = strrchr(path, '.');
+  const char *slash = strrchr(path, '/');
+  if (!dot || (slash && slash > dot)) return 0;
+  ++dot;
+  for (; *dot && *ext; ++dot, ++ext) {
+    char c = (*dot >= 'A' && *dot <= 'Z') ? (char)(*dot - 'A' + 'a') : *dot;
+    if (c != *ext) return 0;
+  }
+  return !*dot && !*ext;
+}
+
+int mf_canvas_open(mf_canvas *c, const char *path, double w, double h, unsigned flags) {
+  int err = 0, plain = (flags & MF_CANVAS_PLAIN) != 0;
+  memset(c, 0, sizeof *c);
+  MF_CHECK(path && *path, MF_ERR_USAGE, "plot: no output path");
+  c->svg = mf_canvas_ext_is(path, "svg");
+  MF_CHECK(c->svg || mf_canvas_ext_is(path, "png"), MF_ERR_USAGE,
+           "%s: cannot tell the picture type; use a .png or .svg name", path);
+  MF_CALL_GOTO(mf_atomic_open(path, &c->f, &c->tmp));
+  if (c->svg) {
+    c->surface = cairo_svg_surface_create_for_stream(stream_write, c->f, w, h);
+#if CAIRO_VERSION >= CAIRO_VERSION_ENCODE(1, 16, 0)
+    if (!plain) cairo_svg_surface_set_document_unit(c->surface, CAIRO_SVG_UNIT_PX);
+#endif
+  } else {
+    c->surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)w, (int)h);
+  }
+  MF_CHECK_GOTO(cairo_surface_status(c->surface) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
+                cairo_status_to_string(cairo_surface_status(c->surface)));
+  c->cr = cairo_create(c->surface);
+  MF_CHECK_GOTO(cairo_status(c->cr) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
+                cairo_status_to_string(cairo_status(c->cr)));
+  if (!plain) cairo_set_antialias(c->cr, CAIRO_ANTIALIAS_BEST);
+  cairo_set_source_rgb(c->cr, 1, 1, 1);
+  cairo_paint(c->cr);
+  cairo_select_font_face(c->cr, MF_PLOT_FONT, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+done:
+  return err;
+}
+
+int mf_canvas_close(mf_canvas *c, const char *path, int ok) {
+  int err = 0;
+  cairo_status_t st = CAIRO_STATUS_SUCCESS;
+  if (c->cr) {
+    st = cairo_status(c->cr);
+    cairo_destroy(c->cr);
+  }
+  if (c->surface) {
+    if (ok && st == CAIRO_STATUS_SUCCESS) {
+      if (c->svg) {
+        cairo_surface_finish(c->surface);
+        st = cairo_surface_status(c->surface);
+      } else {
+        st = cairo_surface_write_to_png_stream(c->surface, stream_write, c->f);
+      }
+    }
+    cairo_surface_destroy(c->surface);
+  }
+  if (ok && st != CAIRO_STATUS_SUCCESS)
+    err = mf_error_set(st == CAIRO_STATUS_WRITE_ERROR ? MF_ERR_IO : MF_ERR_INTERNAL, __FILE__, __LINE__, __func__,
+                       "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
+  if (c->f) {
+    int e = mf_atomic_close(c->f, c->tmp, path, ok && !err);
+    if (!err) err = e;
+  }
+  memset(c, 0, sizeof *c);
+  return err;
+}
+
+/* ================================================================ colours */
+
+mf_rgb mf_rgb_hex(unsigned v) {
+  mf_rgb c = {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0};
+  return c;
+}
+
+mf_rgb mf_rgb_mix(mf_rgb a, mf_rgb b, double t) {
+  mf_rgb c = {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+  return c;
+}
+
+void mf_plot_set_rgb(cairo_t *cr, mf_rgb c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
+
+mf_rgb mf_plot_palette(int i) {
+  static const unsigned pal[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e,
+                                 0x8c564b, 0xe377c2, 0x17becf, 0xbcbd22, 0x7f7f7f};
+  return mf_rgb_hex(pal[i % 10]);
+}
+
+/* ================================================================ text */
+
+void mf_plot_font(cairo_t *cr, double size, int bold, int italic) {
+  cairo_select_font_face(cr, MF_PLOT_FONT, italic ? CAIRO_FONT_SLANT_ITALIC : CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+}
+
+double mf_plot_text_width(cairo_t *cr, const char *s) {
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s, &e);
+  return e.x_advance;
+}
+
+void mf_plot_text(cairo_t *cr, double x, double y, const char *s, double ax, double ay) {
+  cairo_font_extents_t fe;
+  cairo_font_extents(cr, &fe);
+  double w = mf_plot_text_width(cr, s), cap = fe.ascent * 0.78; /* about the height of capitals */
+  double base = ay >= 1 ? y : y + cap * (1 - 2 * ay) + (ay > 0 ? cap * ay : 0);
+  cairo_move_to(cr, x - ax * w, base);
+  cairo_show_text(cr, s);
+}
+
+void mf_plot_minus(char *s, size_t cap) {
+  if (s[0] == '-' && strlen(s) + 3 < cap) {
+    memmove(s + 3, s + 1, strlen(s));
+    s[0] = (char)0xE2; s[1] = (char)0x88; s[2] = (char)0x92;
+  }
+}
+
+/* ================================================================ axes and marks */
+
+double mf_plot_nice_num(double x, int round_it) {
+  double e = floor(log10(x)), f = x / pow(10, e), nf;
+  if (round_it) nf = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
+  else nf = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
+  return nf * pow(10, e);
+}
+
+void mf_plot_nice_axis(double *lo, double *hi, double *step, int n) {
+  double range;
+  if (!(*hi > *lo)) {
+    double d = fabs(*lo) > 0 ? 0.1 * fabs(*lo) : 1.0;
+    *lo -= d; *hi += d;
+  }
+  range = mf_plot_nice_num(*hi - *lo, 0);
+  *step = mf_plot_nice_num(range / (n - 1), 1);
+  *lo = floor(*lo / *step + 1e-9) * *step;
+  *hi = ceil(*hi / *step - 1e-9) * *step;
+}
+
+void mf_plot_tick_label(char *buf, size_t cap, double v, double step) {
+  int dec = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
+  if (fabs(v) < 1e-12 * step) v = 0;
+  snprintf(buf, cap, "%.*f", dec, v);
+  mf_plot_minus(buf, cap);
+}
+
+void mf_plot_marker(cairo_t *cr, double x, double y, double r, mf_rgb c) {
+  cairo_arc(cr, x, y, r, 0, 2 * MF_PI);
+  mf_plot_set_rgb(cr, c);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_set_line_width(cr, 1.2);
+  cairo_stroke(cr);
+}
+
+/* ================================================================ columns */
+
+int mf_plot_fold_number(const char *name) {
+  int k = 0, n = 0;
+  if (strncmp(name, "fold", 4) != 0) return 0;
+  if (sscanf(name + 4, "%d_deg%n", &k, &n) != 1 || n == 0 || name[4 + n] != '\0' || k < 1) return 0;
+  return k;
+}
+
+int mf_plot_sd_col(const mf_table *t, const char *name) {
+  char buf[MF_COLNAME_MAX + 4];
+  if (!t) return -1;
+  snprintf(buf, sizeof buf, "%s_sd", name);
+  return mf_table_col(t, buf);
+}

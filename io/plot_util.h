@@ -1,0 +1,82 @@
+/* Module-private helpers of the cairo pictures (io/plot.c, io/plot_panels.c,
+ * io/mesh_plot.c): the output canvas, colours, text, axes and markers. Not installed;
+ * nothing outside io/ includes this header.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_PLOT_UTIL_H
+#define MF_PLOT_UTIL_H
+
+#include <cairo.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "mf_table.h"
+
+/** Font family of every picture. */
+#define MF_PLOT_FONT "sans"
+
+/* ---- canvas ---- */
+
+/** An output picture being drawn: the surface, its context, the temporary file behind it. */
+typedef struct mf_canvas {
+  cairo_surface_t *surface;
+  cairo_t *cr;
+  FILE *f;   /**< temporary file of mf_atomic_open */
+  char *tmp; /**< its name, owned by the canvas */
+  int svg;   /**< 1 SVG, 0 PNG */
+} mf_canvas;
+
+/** mf_canvas_open flag: cairo's default antialiasing and SVG document unit (pt), as mf_mesh_plot draws. */
+#define MF_CANVAS_PLAIN 1u
+
+/** 1 when @p path ends in "." @p ext (lower-case @p ext, the path's extension in any case), else 0. */
+int mf_canvas_ext_is(const char *path, const char *ext);
+/** Open @p path (.png or .svg) through mf_atomic_open and a white w x h surface (px; pt = px in SVG unless
+ *  MF_CANVAS_PLAIN); on failure *c holds what to release with mf_canvas_close. */
+int mf_canvas_open(mf_canvas *c, const char *path, double w, double h, unsigned flags);
+/** Finish drawing and write (ok = 1) or discard (ok = 0) @p path; always releases everything and zeroes *c. */
+int mf_canvas_close(mf_canvas *c, const char *path, int ok);
+
+/* ---- colours ---- */
+
+/** A colour, components in [0, 1]. */
+typedef struct { double r, g, b; } mf_rgb;
+
+/** Colour of 0xRRGGBB. */
+mf_rgb mf_rgb_hex(unsigned v);
+/** a + (b - a) t, componentwise. */
+mf_rgb mf_rgb_mix(mf_rgb a, mf_rgb b, double t);
+/** Make @p c the source of @p cr. */
+void mf_plot_set_rgb(cairo_t *cr, mf_rgb c);
+/** Colour @p i of the ten-colour series palette (blue, red, green, ...), repeating. */
+mf_rgb mf_plot_palette(int i);
+
+/* ---- text ---- */
+
+/** Select MF_PLOT_FONT of @p size (px), bold and/or italic. */
+void mf_plot_font(cairo_t *cr, double size, int bold, int italic);
+/** Advance width of @p s in the current font (px). */
+double mf_plot_text_width(cairo_t *cr, const char *s);
+/** Text anchored at (x, y): ax = 0 left, 0.5 centre, 1 right; ay = 0 top, 0.5 middle, 1 baseline. */
+void mf_plot_text(cairo_t *cr, double x, double y, const char *s, double ax, double ay);
+/** Replace a leading '-' of @p s (buffer of @p cap bytes) by a typographic minus. */
+void mf_plot_minus(char *s, size_t cap);
+
+/* ---- axes and marks ---- */
+
+/** A nice number near x > 0: 1, 2, 5 or 10 x 10^k, rounded or not smaller (Heckbert, Graphics Gems 1990). */
+double mf_plot_nice_num(double x, int round_it);
+/** Widen [*lo, *hi] to multiples of a nice *step giving about n ticks; an empty range is widened first. */
+void mf_plot_nice_axis(double *lo, double *hi, double *step, int n);
+/** Label of tick @p v on an axis of @p step: as many decimals as the step needs, typographic minus. */
+void mf_plot_tick_label(char *buf, size_t cap, double v, double step);
+/** Data point: a disc of radius @p r filled with @p c, white rim. */
+void mf_plot_marker(cairo_t *cr, double x, double y, double r, mf_rgb c);
+
+/* ---- columns ---- */
+
+/** k of a column named "fold<k>_deg" (k >= 1), else 0. */
+int mf_plot_fold_number(const char *name);
+/** Column "<name>_sd" of @p t, -1 when absent or @p t is NULL. */
+int mf_plot_sd_col(const mf_table *t, const char *name);
+
+#endif
