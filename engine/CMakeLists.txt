@@ -7,5 +7,3 @@ target_sources(magfold_lib PRIVATE fe/fe_material.c fe/fe_assemble.c fe/fe_model
 target_include_directories(magfold_lib SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR}/..)
 target_link_libraries(magfold_lib PUBLIC ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 target_sources(magfold_lib PRIVATE design.c)  # inverse design (issue 4)
-# the FE engine's VTU/PVD writers live in io/ (no physics there); listed here with the engine they serve
-target_sources(magfold_lib PRIVATE ${CMAKE_SOURCE_DIR}/io/fe_vtu.c)

@@ -32,6 +32,9 @@ typedef struct {
   int fe_follow;           /**< FE: magnetization follows 0 = the stretch, -(F M~).B (default); 1 = the
                                 rotation, -(R M~).B */
   int fe_displacement;     /**< FE: 1 = plain P2 displacement elements; 0 = mixed P2/P1 (default) */
+  int fe_small_strain;     /**< FE: 1 = linear-elastic materials use the small-strain energy (for
+                                verification at small strain); 0 (default) = they are modelled as
+                                neo-Hookean with the same E and nu, objective at large rotation */
   double fe_dof_density;   /**< FE: mesh nodes per mm^2 (0 = the seed paper's Table 3 default) */
   const struct mf_mesh *fe_mesh; /**< FE: a mesh to use (copied) instead of meshing the pattern */
 } mf_model_options;

@@ -9,7 +9,10 @@
 
 #define K_OVER_G_DEFAULT 1000.0  /* bulk modulus when the pattern gives none (or nu = 0.5): K = 1000 G */
 
-static int material_from(const mf_pattern *p, int imat, const double *mdir, fe_material *out) {
+/* A linear-elastic material is the small-strain energy only when asked (verification); otherwise
+ * it is the neo-Hookean solid with the same E and nu: identical at small strain, and objective
+ * under the large rotations of folding, where the small-strain energy stiffens spuriously. */
+static int material_from(const mf_pattern *p, int imat, const double *mdir, int small_strain, fe_material *out) {
   const mf_material *m = mf_pattern_material(p, imat);
   MF_CHECK(m != NULL, MF_ERR_INPUT, "%s: material %d missing", mf_pattern_source(p), imat);
   memset(out, 0, sizeof *out);
@@ -20,7 +23,7 @@ static int material_from(const mf_pattern *p, int imat, const double *mdir, fe_m
     out->G = 2.0 * (m->C10 + m->C01);
     out->K = m->K > 0 ? m->K : K_OVER_G_DEFAULT * out->G;
   } else {
-    out->model = m->model == MF_MAT_LINEAR_ELASTIC ? FE_MAT_LIN : FE_MAT_NH;
+    out->model = (m->model == MF_MAT_LINEAR_ELASTIC && small_strain) ? FE_MAT_LIN : FE_MAT_NH;
     out->G = m->E / (2.0 * (1.0 + m->nu));
     out->K = m->nu < 0.5 - 1e-12 ? m->E / (3.0 * (1.0 - 2.0 * m->nu)) : K_OVER_G_DEFAULT * out->G;
     out->C10 = 0.5 * out->G;
@@ -83,10 +86,10 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   fe->n_mat = 1 + np;
   MF_MALLOC_GOTO(fe->mat0, fe->n_mat, fe_material);
   MF_MALLOC_GOTO(fe->mat, fe->n_mat, fe_material);
-  MF_CALL_GOTO(material_from(p, st->material, np == 0 ? st->magnetization : NULL, &fe->mat0[0]));
+  MF_CALL_GOTO(material_from(p, st->material, np == 0 ? st->magnetization : NULL, opt->fe_small_strain, &fe->mat0[0]));
   for (int i = 0; i < np; ++i) {
     const mf_patch *q = mf_pattern_patch(p, i);
-    MF_CALL_GOTO(material_from(p, q->material, q->magnetization, &fe->mat0[1 + i]));
+    MF_CALL_GOTO(material_from(p, q->material, q->magnetization, opt->fe_small_strain, &fe->mat0[1 + i]));
   }
   memcpy(fe->mat, fe->mat0, (size_t)fe->n_mat * sizeof *fe->mat);
   /* mesh */

@@ -216,6 +216,7 @@ static void test_patch(void) {
       mf_model_options o;
       mf_model_options_default(&o);
       o.fe_displacement = !mixed;
+      o.fe_small_strain = 1;            /* the small-strain energy is what is verified here */
       mf_fe *fe = NULL;
       if (mf_fe_create(p, &o, mesh, &fe)) { CHECK(0, "create: %s", mf_error_last()->msg); mf_pattern_destroy(&p); continue; }
       int n = mf_fe_n_state(fe), nn = d.n_nodes;
@@ -303,6 +304,7 @@ static void test_mms(void) {
       mf_model_options o;
       mf_model_options_default(&o);
       o.fe_displacement = !mixed;
+      o.fe_small_strain = 1;            /* the small-strain energy is what is verified here */
       mf_fe_rect_mesh(L, h, nxy, nxy, &mesh);
       int rc = mf_fe_create(p, &o, mesh, &fe);
       CHECK(rc == 0, "mms create %s", mf_error_last()->msg);
@@ -447,6 +449,7 @@ static void test_locking(void) {
     o.engine = MF_ENGINE_FE;
     o.fe_mesh = mesh;
     o.fe_displacement = disp;
+    o.fe_small_strain = 1;              /* linear elasticity against the beam solution */
     double B = 0.0;
     int rc = mf_model_create(p, &o, &m);
     rc = rc ? rc : mf_model_solve(m, &B, 1, NULL, NULL, &r);
