@@ -470,6 +470,111 @@ static void test_locking(void) {
   }
 }
 
+/* ---------------------------------------------------------------- accordion */
+
+/* rows of a sweep as |fold| in deg */
+static int accordion_sweep(mf_model *m, const double *B, int n, mf_result **r) {
+  int rc = mf_model_solve(m, B, n, NULL, NULL, r);
+  CHECK(rc == 0 && *r && (*r)->n_rows == n, "accordion sweep: %s", rc ? mf_error_last()->msg : "");
+  return rc;
+}
+
+/* four-segment accordion (patterns/accordion4.xml, plane strain, Table 3 mesh density, F-based
+ * Zeeman): FE fold angles vs the MEK with the crease stiffness the FE implies (E replaced by the
+ * plane-strain modulus E/(1 - nu^2), nu of K = 1000 G), 0 ... 200 mT; and the locking check: with
+ * 2 M every |fold| is strictly larger than with M and keeps growing with the field. */
+static void test_accordion(void) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src_dir);
+  mf_pattern *p = NULL;
+  mf_model *fe = NULL, *mek = NULL;
+  mf_result *rf = NULL, *rm = NULL, *r2 = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "accordion4: %s", mf_error_last()->msg);
+  if (!p) return;
+  const mf_field *f = mf_pattern_field(p);
+  int n = f->n_values, nc = 0;
+  const double *B = f->values;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  CHECK(mf_model_create(p, &o, &fe) == 0, "accordion FE model: %s", mf_error_last()->msg);
+  mf_model_options_default(&o);
+  o.min_eig = 0;
+  CHECK(mf_model_create(p, &o, &mek) == 0, "accordion MEK model: %s", mf_error_last()->msg);
+  if (!fe || !mek) goto done;
+  double E = 0.0, M = 0.0, nu = (3.0 * 1000.0 - 2.0) / (2.0 * (3.0 * 1000.0 + 1.0)); /* K = 1000 G */
+  CHECK(mf_model_get_param(mek, "E", &E) == 0 && mf_model_set_param(mek, "E", E / (1.0 - nu * nu)) == 0,
+        "MEK E: %s", mf_error_last()->msg);
+  printf("accordion: MEK E %.6g Pa -> plane strain %.6g Pa (nu %.5f)\n", E, E / (1.0 - nu * nu), nu);
+  if (accordion_sweep(fe, B, n, &rf) || accordion_sweep(mek, B, n, &rm)) goto done;
+  nc = rf->n_creases;
+  CHECK(nc == 4 && rm->n_creases == 4, "accordion: %d / %d creases", nc, rm->n_creases);
+  if (nc != 4) goto done;
+  /* Beam vs continuum (measured): the FE crease is more compliant than the MEK hinge E' I / L
+   * because the continuum adds the root rotation of the thick patch/substrate bilayer at each end
+   * of a short crease (L/h = 3.0, 1.5 at the clamp) and the patches bend; the ratio
+   * |FE| / |MEK| for B >= 100 mT (folds 10 ... 83 deg) measured 1.27-1.34, 1.22-1.23, 1.35-1.45,
+   * 1.22-1.25 for creases 1-4 (an effective hinge length L + 0.3-0.7 h per compliant end).
+   * Asserted: 1 < ratio < 1.5 for B >= 100 mT, and the FE follows the MEK into large folds: the
+   * ratio at 200 mT within 10 % of that at 100 mT (measured -5.0, +0.5, -6.9, -2.9 %). */
+  double rlo = INFINITY, rhi = 0.0, r100[4] = {0, 0, 0, 0}, r200[4] = {0, 0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    printf("  B %5.0f mT  FE", 1e3 * B[i]);
+    for (int k = 0; k < nc; ++k) printf(" %8.2f", rf->fold[i * nc + k] * 180 / MF_PI);
+    printf("  MEK");
+    for (int k = 0; k < nc; ++k) printf(" %8.2f", rm->fold[i * nc + k] * 180 / MF_PI);
+    printf("  |FE|/|MEK|");
+    for (int k = 0; k < nc; ++k) {
+      double a = rf->fold[i * nc + k], b = rm->fold[i * nc + k], q = fabs(a) / fmax(fabs(b), 1e-300);
+      printf(" %6.3f", q);
+      /* sign (valley/mountain) must agree at every nonzero field */
+      if (B[i] > 0) CHECK(a * b > 0, "accordion B %g mT crease %d: FE %g vs MEK %g deg: signs differ", 1e3 * B[i], k + 1,
+                          a * 180 / MF_PI, b * 180 / MF_PI);
+      if (B[i] >= 0.1 - 1e-9) {
+        rlo = fmin(rlo, q);
+        rhi = fmax(rhi, q);
+        CHECK(q > 1.0 && q < 1.5, "accordion B %g mT crease %d: |FE|/|MEK| = %.3f outside (1, 1.5)", 1e3 * B[i], k + 1, q);
+      }
+      if (fabs(B[i] - 0.1) < 1e-9) r100[k] = q;
+      if (fabs(B[i] - 0.2) < 1e-9) r200[k] = q;
+    }
+    printf("\n");
+  }
+  printf("accordion: |FE|/|MEK| for B >= 100 mT in [%.3f, %.3f]; ratio change 100 -> 200 mT:", rlo, rhi);
+  for (int k = 0; k < nc; ++k) {
+    double c = r100[k] > 0 ? r200[k] / r100[k] - 1.0 : NAN;
+    printf(" %+.1f%%", 100 * c);
+    CHECK(fabs(c) < 0.1, "accordion crease %d: |FE|/|MEK| %.3f at 100 mT, %.3f at 200 mT (change > 10 %%)", k + 1, r100[k],
+          r200[k]);
+  }
+  printf("\n");
+  /* locking check (DESIGN §6): with 2 M every fold keeps growing */
+  CHECK(mf_model_get_param(fe, "M", &M) == 0 && mf_model_set_param(fe, "M", 2.0 * M) == 0, "FE M: %s",
+        mf_error_last()->msg);
+  if (accordion_sweep(fe, B, n, &r2)) goto done;
+  int grow_fail = 0, more_fail = 0;
+  for (int i = 1; i < n; ++i)
+    for (int k = 0; k < nc; ++k) {
+      double a2 = fabs(r2->fold[i * nc + k]), a2p = fabs(r2->fold[(i - 1) * nc + k]), a1 = fabs(rf->fold[i * nc + k]);
+      if (!(a2 > a2p)) grow_fail++;
+      if (!(a2 > a1)) more_fail++;
+    }
+  printf("accordion 2 M at 200 mT:");
+  for (int k = 0; k < nc; ++k) printf(" %8.2f", r2->fold[(n - 1) * nc + k] * 180 / MF_PI);
+  printf("  (M:");
+  for (int k = 0; k < nc; ++k) printf(" %8.2f", rf->fold[(n - 1) * nc + k] * 180 / MF_PI);
+  printf(")\n");
+  CHECK(grow_fail == 0, "accordion 2 M: |fold| not strictly growing with B at %d (row, crease) pairs", grow_fail);
+  CHECK(more_fail == 0, "accordion 2 M: |fold| not larger than with M at %d (row, crease) pairs", more_fail);
+done:
+  mf_result_destroy(&rf);
+  mf_result_destroy(&rm);
+  mf_result_destroy(&r2);
+  mf_model_destroy(&fe);
+  mf_model_destroy(&mek);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   const char *group = argc > 1 ? argv[1] : "kernel";
   if (argc > 2) src_dir = argv[2];
@@ -482,6 +587,7 @@ int main(int argc, char **argv) {
   else if (strcmp(group, "mms") == 0) test_mms();
   else if (strcmp(group, "elastica") == 0) test_elastica();
   else if (strcmp(group, "locking") == 0) test_locking();
+  else if (strcmp(group, "accordion") == 0) test_accordion();
   else { printf("unknown group %s\n", group); return 2; }
   return TEST_DONE();
 }
