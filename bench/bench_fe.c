@@ -96,6 +96,7 @@ int main(int argc, char **argv) {
   mf_fe_get_stats(mf_model_fe(m), &s);
   printf("\naccordion4, Table 3 density: %ld DoFs (%ld free), %d fields: mesh+setup %.2f s, sweep %.2f s (rc %d)\n", s.dofs,
          s.free_dofs, f->n_values, t1 - t0, t2 - t1, rc);
+  printf("  nnz(L) %ld\n", s.nnz_L);
   printf("  %d Newton iterations, %d factorizations, %d load steps, %d cut-backs; assembly %.2f s, factorization %.2f s, "
          "solve %.2f s, analysis %.3f s; peak %.1f MB\n", s.newton_iters, s.factorizations, s.load_steps, s.cutbacks,
          s.t_assemble, s.t_factor, s.t_solve, s.t_analyze, (double)peak_kb() / 1024.0);

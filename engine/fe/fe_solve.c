@@ -10,6 +10,8 @@
 
 #define FE_TOL_MIN 1e-9    /* scaled residual: |R_i| against the sum of |contributions| to R_i */
 #define FE_MAX_NEWTON 40
+#define FE_STALL_ITER 12   /* Newton iterations after which a residual above FE_STALL_RES means stagnation */
+#define FE_STALL_RES 1e-3
 #define FE_MERIT_GROWTH 1e12 /* largest accepted growth of the squared scaled residual in one step */
 
 /* residual test: max of |R| / (sum |contributions| + floor) over free u and p DoFs */
@@ -50,17 +52,27 @@ static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
   apply_dirichlet(fe, x);
   *iters = 0;
   *neg_out = -1;
+  int have = 0;                                    /* R, Rabs and the tangent are at x (from the line search) */
   for (int it = 0; it <= maxit; ++it) {
-    double E;
-    if (fe_assemble(fe, B, x, &E, fe->R, fe->Rabs, 1)) { snprintf(why, nwhy, "an element inverted"); return -1; }
+    if (!have && fe_assemble(fe, B, x, NULL, fe->R, fe->Rabs, 1)) { snprintf(why, nwhy, "an element inverted"); return -1; }
+    have = 0;
     *res = scaled_residual(fe, fe->R, fe->Rabs);
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return -1; }
     if (*res <= tol) {
       *iters = it;
-      if (*neg_out < 0 && fe_factor(fe, neg_out)) *neg_out = -1;            /* inertia at the state */
+      /* inertia: from the last Newton factorisation (at the previous iterate, one converged step
+       * away), or a factorisation here when the start already satisfied the tolerance */
+      if (*neg_out < 0 && fe_factor(fe, neg_out)) *neg_out = -1;
       return 0;
     }
     if (it == maxit) break;
+    /* stagnation: Newton that converges here is in its quadratic phase within a few iterations;
+     * far from it after FE_STALL_ITER iterations, the step is cut back instead of iterating on */
+    if (it >= FE_STALL_ITER && *res > FE_STALL_RES) {
+      snprintf(why, nwhy, "Newton stagnated (scaled residual %.2e after %d iterations)", *res, it);
+      *iters = it;
+      return -1;
+    }
     int neg;
     if (fe_factor(fe, &neg)) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
     *neg_out = neg;
@@ -72,7 +84,8 @@ static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
     for (int ls = 0; ls < 14; ++ls, alpha *= 0.5) {
       memcpy(fe->xt, x, (size_t)fe->n_state * sizeof *x);
       for (int k = 0; k < fe->n_free; ++k) fe->xt[fe->fdof[k]] += alpha * fe->dx[k];
-      if (fe_assemble(fe, B, fe->xt, NULL, fe->Rt, NULL, 0)) continue;        /* inverted: shorter step */
+      /* the trial is assembled with its tangent: an accepted trial is the next iterate */
+      if (fe_assemble(fe, B, fe->xt, NULL, fe->Rt, fe->Rabs, 1)) continue;   /* inverted: shorter step */
       double mt = merit(fe, fe->Rt);
       /* Full Newton steps unless an element inverts or the residual explodes: a slender strip's
        * residual norm grows on the way (membrane forces of the linearized bending step) while
@@ -81,6 +94,8 @@ static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
     }
     if (!ok) { snprintf(why, nwhy, "the Newton step diverged (inverted elements or residual growth beyond 1e6)"); *iters = it + 1; return -1; }
     memcpy(x, fe->xt, (size_t)fe->n_state * sizeof *x);
+    memcpy(fe->R, fe->Rt, (size_t)fe->n_state * sizeof *fe->R);
+    have = 1;
   }
   *iters = maxit;
   snprintf(why, nwhy, "no convergence in %d Newton iterations", maxit);
@@ -92,6 +107,9 @@ typedef struct {
   int iters, event;
   double last_res;
   int unstable;      /* the current state has negative modes */
+  int neg;           /* negative pivots of the last Newton factorisation of the accepted state */
+  double *xp, Bp;    /* previous accepted field state and its field, for the secant predictor */
+  int has_prev;
 } fstate;
 
 /* continue from `from` to `to` (field B, or the load factor at B = Bfix) with cut-back/growth */
@@ -102,12 +120,23 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
     double step = h;
     if ((to - pos) * (to - pos - step) <= 0.0 || fabs(to - pos - step) < 1e-12 * fabs(to - from)) step = to - pos;
     double next = pos + step;
-    memcpy(s->xs, s->x, (size_t)fe->n_state * sizeof *s->x);
     if (is_load) fe->load = next;
-    int it = 0;
+    int it = 0, it0 = 0;
     double res = 0.0;
-    int neg = -1;
-    int rc = newton(fe, is_load ? Bfix : next, s->xs, &it, &res, &neg, why, sizeof why);
+    int neg = -1, rc = -1;
+    if (!is_load && s->has_prev && pos != s->Bp) {
+      /* secant predictor from the last two accepted field states; on failure, from the state */
+      double c = (next - pos) / (pos - s->Bp);
+      for (int i = 0; i < fe->n_state; ++i) s->xs[i] = s->x[i] + c * (s->x[i] - s->xp[i]);
+      rc = newton(fe, next, s->xs, &it0, &res, &neg, why, sizeof why);
+      if (rc == MF_ERR_MEMORY) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "FE: out of memory");
+    }
+    if (rc != 0) {
+      memcpy(s->xs, s->x, (size_t)fe->n_state * sizeof *s->x);
+      neg = -1;
+      rc = newton(fe, is_load ? Bfix : next, s->xs, &it, &res, &neg, why, sizeof why);
+    }
+    it += it0;
     int unstable = neg >= 0 && neg - fe->n_p > 0;
     /* a step that lands on an unstable equilibrium from a stable one is too long: the stable
      * branch (an imperfect bifurcation) is followed by cutting back; at the smallest step the
@@ -121,8 +150,14 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
     fe->st.load_steps++;
     if (rc == MF_ERR_MEMORY) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "FE: out of memory");
     if (rc == 0) {
+      if (!is_load) {
+        memcpy(s->xp, s->x, (size_t)fe->n_state * sizeof *s->x);
+        s->Bp = pos;
+        s->has_prev = 1;
+      }
       memcpy(s->x, s->xs, (size_t)fe->n_state * sizeof *s->x);
       s->unstable = unstable;
+      s->neg = neg;
       pos = next;
       h = 2.0 * step;
       if (fabs(h) > fabs(to - from)) h = to - from;
@@ -180,7 +215,7 @@ static double unwrap(double a, double ref) {
 static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, double *theta) {
   double E;
   const double *x = s->x;
-  if (fe_assemble(fe, B, x, &E, fe->R, NULL, 1)) return -1;
+  if (fe_assemble(fe, B, x, &E, fe->R, NULL, 0)) return -1;
   r->B[row] = B;
   for (int i = 0; i < fe->n_seg; ++i) {
     double prev = row > 0 ? theta[i] : 0.0;
@@ -208,9 +243,8 @@ static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, dou
     r->disp[2 * row + c] = any ? (sup->displace && sup->displace_has[c] ? fe->load * sup->displace_value[c] : 0.0) : NAN;
   }
   r->energy[row] = E;
-  int neg = 0;
-  if (fe_factor(fe, &neg) == 0) r->n_negative[row] = neg - fe->n_p;       /* inertia: n_p negative pivots are -C */
-  else r->n_negative[row] = -1;
+  /* inertia of the last Newton factorisation at the state: n_p negative pivots are -C */
+  r->n_negative[row] = s->neg >= 0 ? s->neg - fe->n_p : -1;
   r->min_eig[row] = NAN;
   r->iterations[row] = s->iters;
   if (r->n_negative[row] > 0) s->event = MF_EVENT_UNSTABLE;
@@ -224,7 +258,7 @@ static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, dou
 int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   int err = 0;
   mf_result *r = NULL;
-  fstate s = {NULL, NULL, 0, 0, 0.0, 0};
+  fstate s = {NULL, NULL, 0, 0, 0.0, 0, -1, NULL, 0.0, 0};
   double *theta = NULL;
   MF_CHECK(out != NULL && (n == 0 || B != NULL) && n >= 0, MF_ERR_USAGE, "mf_model_solve: bad arguments");
   *out = NULL;
@@ -232,6 +266,7 @@ int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void
   MF_CALL_GOTO(result_alloc(fe, n, &r));
   MF_MALLOC_GOTO(s.x, fe->n_state, double);
   MF_MALLOC_GOTO(s.xs, fe->n_state, double);
+  MF_MALLOC_GOTO(s.xp, fe->n_state, double);
   MF_MALLOC_GOTO(theta, fe->n_seg, double);
   if (fe->t33)
     for (long i = 0; i < (long)fe->n_elem * FE_NQ; ++i) fe->t33[i] = 1.0;
@@ -269,6 +304,7 @@ done:
   fe->load = 1.0;
   mf_free(s.x);
   mf_free(s.xs);
+  mf_free(s.xp);
   mf_free(theta);
   *out = r;
   return err;
