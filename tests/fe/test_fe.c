@@ -575,6 +575,59 @@ done:
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- zhao */
+
+/* fit of M on the Zhao 2019 perpendicular-field cantilever data (13 points, weighted by the
+ * digitising sd) through mf_fit with the MEK and the FE model (Table 3 density), plane strain and
+ * plane stress. Measured: MEK 108 748 A/m (rms 1.085), FE plane stress 108 842 (+0.09 %, rms
+ * 1.017), FE plane strain 146 405 (rms 1.029) = 1.0104 / (1 - nu^2) times the MEK's (plane strain
+ * bends with E' = E / (1 - nu^2), so M ~ E' at a given deflection). Asserted: plane stress within
+ * 1 % of the MEK (the elastica checks put the FE within 1 % of the beam at L/h = 30; here L/h =
+ * 20.5), plane strain / MEK within 2 % of 1/(1 - nu^2), every rms < 1.5 sd. */
+static void test_zhao(void) {
+  char path[4096];
+  mf_pattern *p = NULL;
+  mf_table *rec = NULL;
+  snprintf(path, sizeof path, "%s/patterns/zhao2019-rod.xml", src_dir);
+  CHECK(mf_pattern_read(path, &p) == 0, "zhao pattern: %s", mf_error_last()->msg);
+  snprintf(path, sizeof path, "%s/docs/data/zhao2019_perpendicular.csv", src_dir);
+  CHECK(mf_recording_read(path, &rec) == 0, "zhao recording: %s", mf_error_last()->msg);
+  if (!p || !rec) goto done;
+  double Mfit[3] = {NAN, NAN, NAN}, nu = 0.4995; /* nu of patterns/zhao2019-rod.xml */
+  for (int eng = 0; eng < 3; ++eng) {
+    mf_model_options o;
+    mf_model_options_default(&o);
+    o.engine = eng ? MF_ENGINE_FE : MF_ENGINE_MEK;
+    o.fe_plane_stress = eng == 2;
+    o.min_eig = 0;
+    mf_model *m = NULL;
+    mf_fit_result *fr = NULL;
+    const char *par[1] = {"M"};
+    mf_fit_options fo;
+    mf_fit_options_default(&fo);
+    int rc = mf_model_create(p, &o, &m);
+    rc = rc ? rc : mf_fit(m, rec, par, 1, &fo, &fr);
+    CHECK(rc == 0, "zhao fit (%s): %s", eng ? "FE" : "MEK", mf_error_last()->msg);
+    if (rc == 0) {
+      Mfit[eng] = fr->value[0];
+      CHECK(fr->rms < 1.5, "zhao fit engine %d: rms %.3g sd", eng, fr->rms);
+    }
+    if (rc == 0)
+      printf("zhao fit %s: M = %.6g +- %.3g A/m, rms %.4g (start %.4g), %d points, %d iterations, %d evaluations\n",
+             eng == 2 ? "FE plane stress" : eng ? "FE plane strain" : "MEK", fr->value[0], fr->sigma[0], fr->rms, fr->rms_start, fr->n_points, fr->iterations,
+             fr->evaluations);
+    mf_fit_result_destroy(&fr);
+    mf_model_destroy(&m);
+  }
+  double ps = Mfit[2] / Mfit[0], pe = Mfit[1] / Mfit[0] * (1.0 - nu * nu);
+  printf("zhao: M(FE plane stress) / M(MEK) = %.4f; M(FE plane strain) / M(MEK) * (1 - nu^2) = %.4f\n", ps, pe);
+  CHECK(fabs(ps - 1.0) < 0.01, "zhao: FE plane-stress M / MEK M = %.4f (tolerance 1 %%)", ps);
+  CHECK(fabs(pe - 1.0) < 0.02, "zhao: FE plane-strain M / MEK M * (1 - nu^2) = %.4f (tolerance 2 %%)", pe);
+done:
+  mf_table_destroy(&rec);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   const char *group = argc > 1 ? argv[1] : "kernel";
   if (argc > 2) src_dir = argv[2];
@@ -588,6 +641,7 @@ int main(int argc, char **argv) {
   else if (strcmp(group, "elastica") == 0) test_elastica();
   else if (strcmp(group, "locking") == 0) test_locking();
   else if (strcmp(group, "accordion") == 0) test_accordion();
+  else if (strcmp(group, "zhao") == 0) test_zhao();
   else { printf("unknown group %s\n", group); return 2; }
   return TEST_DONE();
 }
