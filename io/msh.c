@@ -361,7 +361,7 @@ int mf_mesh_read_msh_memory(const char *buf, size_t len, const char *name, mf_me
   L.line = 1;
   MF_CALL_GOTO(lex_expect(&L, "$MeshFormat"));
   {
-    double ver;
+    double ver = 0.0;
     int ftype, dsize;
     MF_CALL_GOTO(lex_double(&L, "format version", &ver));
     MF_CHECK_GOTO(ver == 4.1, MF_ERR_INPUT, "%s:%d: MSH format version %g is not supported; expected 4.1 (gmsh: File > Export, Version 4 ASCII)",
