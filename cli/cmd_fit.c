@@ -13,7 +13,7 @@
 typedef struct {
   const char *pattern, *recording, *out, *plot, *report, *params, *baseline, *field, *columns;
   const char *effects[32];
-  int n_effects, links, seed, quiet;
+  int n_effects, links, seed, quiet, fe, plane_stress;
   double noise, noise_mm, noise_mN, given_noise;
 } rec_args;
 
@@ -36,10 +36,18 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
     else if (strcmp(s, "--noise-mm") == 0) num = &a->noise_mm;
     else if (strcmp(s, "--noise-mN") == 0) num = &a->noise_mN;
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
-    else if (strcmp(s, "--engine") == 0) {
+    else if (strcmp(s, "--plane") == 0) {
+      if (i + 1 >= argc || (strcmp(argv[i + 1], "strain") && strcmp(argv[i + 1], "stress")))
+        return cli_usage_error("--plane needs strain or stress");
+      a->plane_stress = strcmp(argv[++i], "stress") == 0;
+      continue;
+    } else if (strcmp(s, "--engine") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--engine needs mek or fe");
-      if (strcmp(argv[++i], "mek") != 0)
-        return cli_usage_error("--engine %s: only the MEK engine is in this build", argv[i]);
+      ++i;
+      if (strcmp(argv[i], "fe") == 0 && strcmp(verb, "fit") == 0) { a->fe = 1; continue; }
+      if (strcmp(argv[i], "mek") != 0)
+        return cli_usage_error("--engine %s: %s works with the MEK engine%s", argv[i], verb,
+                               strcmp(verb, "fit") == 0 ? " or fe" : " (the effect catalog is MEK-only so far)");
       continue;
     } else if (strcmp(s, "--effect") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--effect needs NAME[=VALUE[,VALUE]]");
@@ -141,6 +149,8 @@ int cmd_fit(int argc, char **argv) {
   mf_model_options mo;
   mf_model_options_default(&mo);
   mo.links = a.links;
+  if (a.fe) mo.engine = MF_ENGINE_FE;
+  mo.fe_plane_stress = a.plane_stress;
   MF_CALL_GOTO(mf_pattern_clone(p, &fitted));
   /* effect parameters not yet in the pattern are switched on at their catalog start */
   for (int j = 0; j < np; ++j)

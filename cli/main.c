@@ -25,6 +25,7 @@ static const char usage[] =
     "               [--dof-density D] [--vtu DIR]\n"
     "  mesh     PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png] ...\n"
     "  fit      PATTERN RECORDING --param E|M|g|EFFECT[,...] [-o fitted.xml] [--plot fit.png]\n"
+    "           [--engine mek|fe [--plane strain|stress]]\n"
     "  diagnose PATTERN RECORDING [--report report.json] [--plot diag.png] [--baseline E|M]\n"
     "  synth    PATTERN --effect NAME[:LOC][=V[,V]] ... [--noise DEG] [--noise-mm MM]\n"
     "           [--seed N] [--field FROM:TO:STEP] [--columns folds|tip|all] -o recording.csv\n"
