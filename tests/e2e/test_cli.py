@@ -112,5 +112,15 @@ rc, so, se = run("diagnose", pat, r, "--report", "rep.json", "--plot", "diag.png
 check(rc == 0 and "Verdict: crease-stiffness at crease 2" in so, f"diagnose names crease-stiffness:2: {so[-400:]!r}")
 check(os.path.getsize(os.path.join(work, "diag.png")) > 10000, "diagnosis plot written")
 
+# 7. fit with the FE engine (plane stress) agrees with the MEK on the Zhao cantilever
+zp, zr = os.path.join(src, "patterns", "zhao2019-rod.xml"), os.path.join(src, "docs", "data", "zhao2019_perpendicular.csv")
+vals = {}
+for eng in (["--engine", "mek"], ["--engine", "fe", "--plane", "stress"]):
+    rc, so, se = run("fit", zp, zr, "--param", "M", *eng)
+    m = re.search(r"^\s+M\s+([0-9.e+-]+)", so, re.M)
+    check(rc == 0 and m is not None, f"fit {' '.join(eng)} exit 0 ({se})")
+    vals[eng[1]] = float(m.group(1)) if m else float("nan")
+check(abs(vals["fe"] / vals["mek"] - 1) < 0.01, f"FE plane-stress M {vals['fe']} within 1 % of the MEK's {vals['mek']}")
+
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
