@@ -303,36 +303,6 @@ static void leave_saddle(mf_model *m, cstate *s, double B) {
   }
 }
 
-static int result_alloc(const mf_model *m, int n, mf_result **out) {
-  int err = 0;
-  mf_result *r = NULL;
-  MF_MALLOC_GOTO(r, 1, mf_result);
-  r->n_requested = n;
-  r->n_creases = m->n_creases;
-  r->n_state = m->n_var;
-  r->has_force = m->has_force;
-  r->force_component = m->force_comp;
-  r->lost_stability_row = -1;
-  MF_MALLOC_GOTO(r->B, n, double);
-  MF_MALLOC_GOTO(r->fold, (size_t)n * (size_t)(m->n_creases > 0 ? m->n_creases : 1), double);
-  MF_MALLOC_GOTO(r->tip, 2 * n, double);
-  MF_MALLOC_GOTO(r->tip_angle, n, double);
-  MF_MALLOC_GOTO(r->force, 2 * n, double);
-  MF_MALLOC_GOTO(r->disp, 2 * n, double);
-  MF_MALLOC_GOTO(r->energy, n, double);
-  MF_MALLOC_GOTO(r->min_eig, n, double);
-  MF_MALLOC_GOTO(r->n_negative, n, int);
-  MF_MALLOC_GOTO(r->iterations, n, int);
-  MF_MALLOC_GOTO(r->state, (size_t)n * (size_t)m->n_var, double);
-  MF_MALLOC_GOTO(r->multiplier, 2 * n, double);
-  MF_MALLOC_GOTO(r->event, n, int);
-  *out = r;
-  return 0;
-done:
-  mf_result_destroy(&r);
-  return err;
-}
-
 static void record_row(mf_model *m, mf_result *r, int row, double B, const cstate *s, const double *target_full) {
   int n = m->n_var;
   r->B[row] = B;
@@ -374,7 +344,7 @@ int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress,
   *out = NULL;
   for (int i = 0; i < n; ++i) MF_CHECK(isfinite(B[i]), MF_ERR_INPUT, "field value %d is not finite", i + 1);
   memcpy(target_full, m->con_target, sizeof target_full);
-  MF_CALL_GOTO(result_alloc(m, n, &r));
+  MF_CALL_GOTO(mf_result_create(n, m->n_creases, m->n_var, m->has_force, m->force_comp, &r));
   MF_MALLOC_GOTO(s.x, nv, double);
   MF_MALLOC_GOTO(s.xs, nv, double);
   MF_MALLOC_GOTO(s.xb, nv, double);

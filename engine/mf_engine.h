@@ -78,6 +78,9 @@ typedef struct {
   int lost_stability_row; /**< first row where a stable branch was lost, -1 if never */
 } mf_result;
 
+/** Allocate a result of n rows for an engine (rows filled by the engine; n_rows starts at 0).
+ *  *out: mf_result_destroy. */
+int mf_result_create(int n, int n_creases, int n_state, int has_force, int force_component, mf_result **out);
 void mf_result_destroy(mf_result **r);
 /** The result as a table in the recording format (DESIGN §4): B_mT, fold<k>_deg, tip_x_mm,
  *  tip_y_mm, tip_angle_deg, [disp_mm, force_mN]. *out: mf_table_destroy. */

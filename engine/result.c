@@ -25,6 +25,37 @@ void mf_result_destroy(mf_result **pr) {
   *pr = NULL;
 }
 
+int mf_result_create(int n, int n_creases, int n_state, int has_force, int force_component, mf_result **out) {
+  int err = 0;
+  mf_result *r = NULL;
+  MF_CHECK(out && n >= 0 && n_creases >= 0 && n_state >= 0, MF_ERR_USAGE, "mf_result_create: bad sizes");
+  MF_MALLOC_GOTO(r, 1, mf_result);
+  r->n_requested = n;
+  r->n_creases = n_creases;
+  r->n_state = n_state;
+  r->has_force = has_force;
+  r->force_component = force_component;
+  r->lost_stability_row = -1;
+  MF_MALLOC_GOTO(r->B, n, double);
+  MF_MALLOC_GOTO(r->fold, (size_t)n * (size_t)(n_creases > 0 ? n_creases : 1), double);
+  MF_MALLOC_GOTO(r->tip, 2 * n, double);
+  MF_MALLOC_GOTO(r->tip_angle, n, double);
+  MF_MALLOC_GOTO(r->force, 2 * n, double);
+  MF_MALLOC_GOTO(r->disp, 2 * n, double);
+  MF_MALLOC_GOTO(r->energy, n, double);
+  MF_MALLOC_GOTO(r->min_eig, n, double);
+  MF_MALLOC_GOTO(r->n_negative, n, int);
+  MF_MALLOC_GOTO(r->iterations, n, int);
+  MF_MALLOC_GOTO(r->state, (size_t)n * (size_t)n_state, double);
+  MF_MALLOC_GOTO(r->multiplier, 2 * n, double);
+  MF_MALLOC_GOTO(r->event, n, int);
+  *out = r;
+  return 0;
+done:
+  mf_result_destroy(&r);
+  return err;
+}
+
 #define RAD2DEG (180.0 / MF_PI)
 
 typedef char colname[MF_COLNAME_MAX];

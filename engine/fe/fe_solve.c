@@ -176,36 +176,6 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
   return 0;
 }
 
-static int result_alloc(const mf_fe *fe, int n, mf_result **out) {
-  int err = 0;
-  mf_result *r = NULL;
-  MF_MALLOC_GOTO(r, 1, mf_result);
-  r->n_requested = n;
-  r->n_creases = fe->n_creases;
-  r->n_state = fe->n_state;
-  r->has_force = fe->has_force;
-  r->force_component = fe->force_comp;
-  r->lost_stability_row = -1;
-  MF_MALLOC_GOTO(r->B, n, double);
-  MF_MALLOC_GOTO(r->fold, (size_t)n * (size_t)(fe->n_creases > 0 ? fe->n_creases : 1), double);
-  MF_MALLOC_GOTO(r->tip, 2 * n, double);
-  MF_MALLOC_GOTO(r->tip_angle, n, double);
-  MF_MALLOC_GOTO(r->force, 2 * n, double);
-  MF_MALLOC_GOTO(r->disp, 2 * n, double);
-  MF_MALLOC_GOTO(r->energy, n, double);
-  MF_MALLOC_GOTO(r->min_eig, n, double);
-  MF_MALLOC_GOTO(r->n_negative, n, int);
-  MF_MALLOC_GOTO(r->iterations, n, int);
-  MF_MALLOC_GOTO(r->state, (size_t)n * (size_t)fe->n_state, double);
-  MF_MALLOC_GOTO(r->multiplier, 2 * n, double);
-  MF_MALLOC_GOTO(r->event, n, int);
-  *out = r;
-  return 0;
-done:
-  mf_result_destroy(&r);
-  return err;
-}
-
 static double unwrap(double a, double ref) {
   while (a - ref > MF_PI) a -= 2.0 * MF_PI;
   while (a - ref < -MF_PI) a += 2.0 * MF_PI;
@@ -263,7 +233,7 @@ int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void
   MF_CHECK(out != NULL && (n == 0 || B != NULL) && n >= 0, MF_ERR_USAGE, "mf_model_solve: bad arguments");
   *out = NULL;
   for (int i = 0; i < n; ++i) MF_CHECK(isfinite(B[i]), MF_ERR_INPUT, "field value %d is not finite", i + 1);
-  MF_CALL_GOTO(result_alloc(fe, n, &r));
+  MF_CALL_GOTO(mf_result_create(n, fe->n_creases, fe->n_state, fe->has_force, fe->force_comp, &r));
   MF_MALLOC_GOTO(s.x, fe->n_state, double);
   MF_MALLOC_GOTO(s.xs, fe->n_state, double);
   MF_MALLOC_GOTO(s.xp, fe->n_state, double);
