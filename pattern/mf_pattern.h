@@ -14,6 +14,7 @@
 #define MF_PATTERN_H
 
 #include "mf_core.h"
+#include "mf_sheet.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -81,7 +82,9 @@ typedef struct {
 
 /** The applied field: a direction and a list of magnitudes. */
 typedef struct {
-  double direction[2];  /**< unit vector (normalised on set) */
+  double direction[2];  /**< unit vector (normalised on set); for a sheet, the x-y projection of
+                             direction3 (normalised; (0,0) when the field is along z) */
+  double direction3[3]; /**< unit 3D direction (sheets; (direction, 0) for strips) */
   double *values;       /**< T, count n_values; owned by the pattern */
   int n_values;
   int line;
@@ -143,6 +146,12 @@ int mf_pattern_set_supports(mf_pattern *p, const mf_supports *s);
 int mf_pattern_set_field(mf_pattern *p, const double direction[2], const double *values, int n, int line);
 /** Gravity vector in m/s^2 (the <gravity> element); line 0 when built in code. */
 int mf_pattern_set_gravity(mf_pattern *p, const double g[2], int line);
+/** 3D field direction (sheets), normalised here; n values in T (copied). */
+int mf_pattern_set_field3(mf_pattern *p, const double direction[3], const double *values, int n, int line);
+/** 3D gravity vector in m/s^2 (sheets). */
+int mf_pattern_set_gravity3(mf_pattern *p, const double g[3], int line);
+/** Attach a sheet (issue 8): the pattern takes ownership of *s and sets *s to NULL. */
+int mf_pattern_set_sheet(mf_pattern *p, mf_sheet **s);
 int mf_pattern_add_effect(mf_pattern *p, const mf_effect *e);
 /** Remove effects (all of them). */
 int mf_pattern_clear_effects(mf_pattern *p);
@@ -165,6 +174,12 @@ const mf_supports *mf_pattern_supports(const mf_pattern *p);
 const mf_field *mf_pattern_field(const mf_pattern *p);
 /** 1 and the vector when <gravity> was given, else 0 (g zeroed). */
 int mf_pattern_gravity(const mf_pattern *p, double g[2], int *line);
+/** 3D gravity (the 2D vector padded with z = 0 for strips); returns 1 when given. */
+int mf_pattern_gravity3(const mf_pattern *p, double g[3], int *line);
+/** The sheet, or NULL for a strip pattern. */
+const mf_sheet *mf_pattern_sheet(const mf_pattern *p);
+/** The sheet for modification (design moves patches), or NULL. */
+mf_sheet *mf_pattern_sheet_mutable(mf_pattern *p);
 int mf_pattern_n_effects(const mf_pattern *p);
 const mf_effect *mf_pattern_effect(const mf_pattern *p, int i);
 

@@ -20,8 +20,9 @@ struct mf_pattern {
   int n_labels, cap_labels;
   mf_supports supports;
   mf_field field;
-  double gravity[2];
+  double gravity[2], gravity_z;
   int has_gravity, line_gravity;
+  mf_sheet *sheet;
   mf_effect *effects;
   int n_effects, cap_effects;
 };
@@ -44,6 +45,7 @@ int mf_pattern_create(mf_pattern **out) {
   strcpy(p->units, "mm");
   p->metres_per_unit = 1e-3;
   p->field.direction[1] = 1.0;
+  p->field.direction3[1] = 1.0;
   *out = p;
   return 0;
 }
@@ -58,6 +60,7 @@ void mf_pattern_destroy(mf_pattern **pp) {
   mf_free(p->labels);
   mf_free(p->field.values);
   mf_free(p->effects);
+  mf_sheet_destroy(&p->sheet);
   mf_free(p);
   *pp = NULL;
 }
@@ -81,6 +84,8 @@ int mf_pattern_clone(const mf_pattern *p, mf_pattern **out) {
   q->source = q->name = NULL;
   q->materials = NULL; q->patches = NULL; q->labels = NULL; q->effects = NULL;
   q->field.values = NULL;
+  q->sheet = NULL;
+  if (p->sheet) MF_CALL_GOTO(mf_sheet_clone(p->sheet, &q->sheet));
   if (p->source) { q->source = mf_strdup(p->source); MF_CHECK_GOTO(q->source, MF_ERR_MEMORY, "out of memory"); }
   if (p->name) { q->name = mf_strdup(p->name); MF_CHECK_GOTO(q->name, MF_ERR_MEMORY, "out of memory"); }
   MF_CALL_GOTO(dup_array((void **)&q->materials, p->materials, p->n_materials, sizeof(mf_material)));
@@ -198,8 +203,43 @@ int mf_pattern_set_field(mf_pattern *p, const double direction[2], const double 
   p->field.direction[0] = direction[0];
   p->field.direction[1] = direction[1];
   normalise2(p->field.direction);
+  p->field.direction3[0] = p->field.direction[0];
+  p->field.direction3[1] = p->field.direction[1];
+  p->field.direction3[2] = 0.0;
   p->field.line = line;
   return 0;
+}
+
+int mf_pattern_set_field3(mf_pattern *p, const double direction[3], const double *values, int n, int line) {
+  double d[2] = {direction[0], direction[1]};
+  MF_CALL(mf_pattern_set_field(p, d, values, n, line));
+  double m = sqrt(direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
+  for (int k = 0; k < 3; ++k) p->field.direction3[k] = (m > 0 && isfinite(m)) ? direction[k] / m : direction[k];
+  if (hypot(direction[0], direction[1]) == 0) p->field.direction[0] = p->field.direction[1] = 0.0;
+  return 0;
+}
+
+int mf_pattern_set_gravity3(mf_pattern *p, const double g[3], int line) {
+  MF_CALL(mf_pattern_set_gravity(p, g, line));
+  p->gravity_z = g[2];
+  return 0;
+}
+
+int mf_pattern_set_sheet(mf_pattern *p, mf_sheet **s) {
+  MF_CHECK(s && *s, MF_ERR_USAGE, "mf_pattern_set_sheet: no sheet");
+  mf_sheet_destroy(&p->sheet);
+  p->sheet = *s;
+  *s = NULL;
+  return 0;
+}
+
+const mf_sheet *mf_pattern_sheet(const mf_pattern *p) { return p->sheet; }
+mf_sheet *mf_pattern_sheet_mutable(mf_pattern *p) { return p->sheet; }
+
+int mf_pattern_gravity3(const mf_pattern *p, double g[3], int *line) {
+  int has = mf_pattern_gravity(p, g, line);
+  g[2] = has ? p->gravity_z : 0.0;
+  return has;
 }
 
 int mf_pattern_set_gravity(mf_pattern *p, const double g[2], int line) {
@@ -337,6 +377,21 @@ static int check_material(const mf_pattern *p, const mf_material *m) {
   return 0;
 }
 
+/* a sheet pattern: the sheet's own structure, then field and gravity in 3D */
+static int validate_sheet_pattern(const mf_pattern *p) {
+  const char *src = mf_pattern_source(p);
+  MF_CALL(mf_sheet_validate(p->sheet, src, p->n_materials, p->metres_per_unit, p->units));
+  const double *d = p->field.direction3;
+  if (!isfinite(d[0]) || !isfinite(d[1]) || !isfinite(d[2]) || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] == 0)
+    return BAD(0, "%s:%d: <field> direction must be a non-zero 3-vector", src, p->field.line);
+  for (int i = 0; i < p->field.n_values; ++i)
+    if (!isfinite(p->field.values[i]))
+      return BAD(0, "%s:%d: <field> value %d is not a finite number", src, p->field.line, i + 1);
+  if (p->has_gravity && (!isfinite(p->gravity[0]) || !isfinite(p->gravity[1]) || !isfinite(p->gravity_z)))
+    return BAD(0, "%s:%d: <gravity> vector must be finite", src, p->line_gravity);
+  return 0;
+}
+
 int mf_pattern_validate(const mf_pattern *p, double min_crease) {
   const char *src = mf_pattern_source(p);
   double mpu = p->metres_per_unit;
@@ -348,7 +403,9 @@ int mf_pattern_validate(const mf_pattern *p, double min_crease) {
         return BAD(0, "%s:%d: <material id=\"%s\"> duplicates the id of line %d", src, p->materials[i].line,
                    p->materials[i].id, p->materials[j].line);
   }
-  if (!p->has_strip) return BAD(0, "%s:1: <pattern> has no <strip> element", src);
+  if (p->sheet && p->has_strip) return BAD(0, "%s:1: <pattern> has both a <strip> and a <sheet>: give one", src);
+  if (p->sheet) return validate_sheet_pattern(p);
+  if (!p->has_strip) return BAD(0, "%s:1: <pattern> has no <strip> or <sheet> element", src);
   const mf_strip *s = &p->strip;
   if (!finite_pos(s->length) || !finite_pos(s->thickness) || !finite_pos(s->width))
     return BAD(0, "%s:%d: <strip> length=%g, thickness=%g, width=%g %s must all be positive", src, s->line,

@@ -1,0 +1,178 @@
+/* magfold sheet model: a 2D crease pattern that folds in 3D (issue 8).
+ *
+ * A sheet is the flat crease pattern of an origami structure: vertices in the plane,
+ * edges (creases with an assignment, boundary edges, cuts), the faces they bound, MAE
+ * patches bonded to faces, and supports. It lives inside a pattern (mf_pattern_set_sheet)
+ * beside the pattern's materials, field and gravity; a pattern has a strip or a sheet.
+ *
+ * Frame (DESIGN §2 extended to sheets): the flat sheet lies in the x-y plane, z is the
+ * normal of its *top* face. Lengths in m, angles in rad inside the model (readers convert).
+ * Fold angle of a crease: the signed angle between the two faces' normals, valley
+ * positive (the top faces close together), mountain negative, the FOLD convention
+ * (edges_foldAngle); 0 = flat, +-pi = fully folded.
+ *
+ * Creases are numbered 1, 2, ... in edge order over the edges that can fold (assignment
+ * M, V, F or U); recordings and results use fold<k>_deg for crease k.
+ *
+ * The pattern file element (io/pattern_xml.c; docs/pattern-format.md):
+ *
+ *   <sheet thickness="0.5" material="pdms">
+ *     <vertex id="a" x="0" y="0"/> ...                       (mm, the pattern's units)
+ *     <crease from="a" to="b" assignment="M|V|B|F|U|C" target="-90"/>   (deg, optional)
+ *     <face vertices="a b c d"/>      (optional: computed from the creases when absent)
+ *     <patch points="x y x y ..." thickness="1" material="mae" magnetization="0 0 1"
+ *            face="3"/>               (face optional: found by containment)
+ *     <fix vertex="a"/>  <fix face="0"/>
+ *   </sheet>
+ *   <field direction="0 0 1" sweep="0 100 5"/>   (a 3-vector for sheets)
+ *
+ * Storage: plain records in growable arrays, owned by the sheet. Pointers returned by
+ * the getters stay valid until the sheet is modified or destroyed.
+ *
+ * Copyright (C) 2026 the magfold developers. SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_SHEET_H
+#define MF_SHEET_H
+
+#include "mf_core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Edge assignments (FOLD edges_assignment letters in brackets). */
+typedef enum {
+  MF_EDGE_BOUNDARY = 0,  /**< [B] sheet boundary */
+  MF_EDGE_MOUNTAIN,      /**< [M] folds mountain (negative) */
+  MF_EDGE_VALLEY,        /**< [V] folds valley (positive) */
+  MF_EDGE_FLAT,          /**< [F] a crease that stays flat (a stiff hinge, target 0) */
+  MF_EDGE_UNASSIGNED,    /**< [U] a crease that may fold either way */
+  MF_EDGE_CUT            /**< [C] a cut: the faces on its two sides are not joined */
+} mf_edge_kind;
+
+/** The FOLD letter of an assignment ('B', 'M', 'V', 'F', 'U', 'C'). */
+char mf_edge_kind_letter(mf_edge_kind k);
+/** Assignment from a FOLD letter (either case); returns 0, or MF_ERR_INPUT (no message). */
+int mf_edge_kind_from_letter(char c, mf_edge_kind *k);
+/** 1 when an edge of this kind is a crease that folds (M, V, F, U). */
+int mf_edge_kind_folds(mf_edge_kind k);
+
+/** An edge between two vertices (0-based indices). */
+typedef struct {
+  int v[2];
+  mf_edge_kind kind;
+  double target;  /**< rad, valley positive; NaN = none (F: 0) */
+  int line;       /**< source line (0 = built in code) */
+} mf_sheet_edge;
+
+#define MF_SHEET_POLY_MAX 32
+
+/** An MAE patch bonded to the top of one face, as a polygon in the flat sheet. */
+typedef struct {
+  int n;                            /**< polygon vertices, 3 .. MF_SHEET_POLY_MAX */
+  double xy[MF_SHEET_POLY_MAX][2];  /**< m, flat-sheet coordinates (either orientation) */
+  int face;                         /**< 0-based face it lies on; -1 = find by containment */
+  double thickness;                 /**< m, added to the substrate's */
+  int material;                     /**< index into the pattern's materials */
+  double magnetization[3];          /**< unit remanence direction in the flat reference frame
+                                         (normalised on add); it turns with its face */
+  int line;
+} mf_sheet_patch;
+
+typedef struct mf_sheet mf_sheet;
+
+/* ---- life cycle ---- */
+
+/** Create an empty sheet. *out: mf_sheet_destroy. */
+int mf_sheet_create(mf_sheet **out);
+/** Free the sheet and set *s to NULL; safe on NULL. */
+void mf_sheet_destroy(mf_sheet **s);
+/** Deep copy. *out: mf_sheet_destroy. */
+int mf_sheet_clone(const mf_sheet *s, mf_sheet **out);
+
+/* ---- building ---- */
+
+/** Substrate: thickness (m, > 0), material index into the pattern, source line. */
+int mf_sheet_set_substrate(mf_sheet *s, double thickness, int material, int line);
+/** Add a vertex at (x, y) m with an optional id (copied; NULL or "" = none); *index may be NULL. */
+int mf_sheet_add_vertex(mf_sheet *s, double x, double y, const char *id, int line, int *index);
+/** Move vertex i (used by geometry snapping). */
+int mf_sheet_set_vertex(mf_sheet *s, int i, double x, double y);
+/** Add an edge (copied); *index may be NULL. Vertex indices are checked by validate. */
+int mf_sheet_add_edge(mf_sheet *s, const mf_sheet_edge *e, int *index);
+/** Replace every edge by the n given (used when the arrangement splits edges). */
+int mf_sheet_set_edges(mf_sheet *s, const mf_sheet_edge *e, int n);
+/** Add a face: n >= 3 vertex indices in order around it (either orientation: stored CCW). */
+int mf_sheet_add_face(mf_sheet *s, const int *v, int n, int line, int *index);
+/** Remove every face (and the triangulation). */
+int mf_sheet_clear_faces(mf_sheet *s);
+/** Add a patch (copied, magnetization normalised); *index may be NULL. */
+int mf_sheet_add_patch(mf_sheet *s, const mf_sheet_patch *p, int *index);
+/** Replace patch i (design moves patches). */
+int mf_sheet_set_patch(mf_sheet *s, int i, const mf_sheet_patch *p);
+/** Supports: vertex i fixed in space / every vertex of face f fixed. */
+int mf_sheet_fix_vertex(mf_sheet *s, int vertex, int line);
+int mf_sheet_fix_face(mf_sheet *s, int face, int line);
+/** Triangles of the faces (3 vertex indices each, CCW in the flat sheet) and the face of each;
+ *  copied. Set by the geometry (mf_sheet_triangulate) or by a reader. */
+int mf_sheet_set_triangles(mf_sheet *s, const int *tri, const int *tri_face, int n);
+
+/* ---- reading ---- */
+
+double mf_sheet_thickness(const mf_sheet *s);      /**< m */
+int mf_sheet_material(const mf_sheet *s);          /**< material index, -1 when unset */
+int mf_sheet_line(const mf_sheet *s);
+int mf_sheet_n_vertices(const mf_sheet *s);
+/** Flat coordinates of vertex i (m) into xy[2]; its id ("" when none) and source line. */
+int mf_sheet_vertex(const mf_sheet *s, int i, double xy[2]);
+const char *mf_sheet_vertex_id(const mf_sheet *s, int i);
+int mf_sheet_vertex_line(const mf_sheet *s, int i);
+/** Vertex index by id, or -1. */
+int mf_sheet_find_vertex(const mf_sheet *s, const char *id);
+int mf_sheet_n_edges(const mf_sheet *s);
+const mf_sheet_edge *mf_sheet_edge_get(const mf_sheet *s, int i);
+int mf_sheet_n_faces(const mf_sheet *s);
+/** Vertices of face f: *v points at *n indices (CCW), owned by the sheet. */
+int mf_sheet_face(const mf_sheet *s, int f, const int **v, int *n);
+int mf_sheet_face_line(const mf_sheet *s, int f);
+int mf_sheet_n_patches(const mf_sheet *s);
+const mf_sheet_patch *mf_sheet_patch_get(const mf_sheet *s, int i);
+int mf_sheet_n_fixed_vertices(const mf_sheet *s);
+/** Fixed vertex k (index) and its source line (may be NULL). */
+int mf_sheet_fixed_vertex(const mf_sheet *s, int k, int *line);
+int mf_sheet_n_fixed_faces(const mf_sheet *s);
+int mf_sheet_fixed_face(const mf_sheet *s, int k, int *line);
+/** Triangles: *tri [3 n] and *tri_face [n] owned by the sheet (NULL, 0 before triangulation). */
+int mf_sheet_triangles(const mf_sheet *s, const int **tri, const int **tri_face, int *n);
+
+/* ---- creases (folding edges) ---- */
+
+/** Number of creases (edges of kind M, V, F, U). */
+int mf_sheet_n_creases(const mf_sheet *s);
+/** Edge index of crease k (1-based), or -1. */
+int mf_sheet_crease_edge(const mf_sheet *s, int k);
+
+/* ---- derived geometry (plain C, no CGAL) ---- */
+
+/** Signed area of face f (m^2; > 0 as stored CCW) and its centroid (may be NULL). */
+int mf_sheet_face_area(const mf_sheet *s, int f, double *area, double centroid[2]);
+/** Face containing point (x, y) (m), or -1 (on a boundary: either face). */
+int mf_sheet_locate_point(const mf_sheet *s, double x, double y);
+/** Give every patch with face = -1 the face containing its centroid; error (MF_ERR_INPUT,
+ *  "source:line: <patch> ...") when a patch lies on no face or straddles a crease. */
+int mf_sheet_locate_patches(mf_sheet *s, const char *source);
+/** Triangulate every simple face by ear clipping (no new vertices) and store the result
+ *  (mf_sheet_set_triangles). Faces with holes need the CGAL geometry (pattern/sheet_geom). */
+int mf_sheet_triangulate_simple(mf_sheet *s);
+/** The two faces on the sides of edge e (-1 = none), from the face loops. */
+int mf_sheet_edge_faces(const mf_sheet *s, int e, int *left, int *right);
+
+/** Structural validation (indices, lengths, duplicate edges, patches, supports, thickness,
+ *  material index < n_materials). Messages "source:line: <element> ...", MF_ERR_INPUT.
+ *  Geometric checks (crossing edges, flat-foldability lints) are the geometry module's. */
+int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, double metres_per_unit,
+                      const char *units);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,577 @@
+/* The sheet model container (mf_sheet.h): plain records, validation, plain-C geometry.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mf_sheet.h"
+
+#include <math.h>
+#include <string.h>
+
+typedef struct {
+  double xy[2];
+  char id[64];
+  int line;
+} sheet_vertex;
+
+struct mf_sheet {
+  double thickness;
+  int material, line;
+  sheet_vertex *vtx;
+  int n_vtx, cap_vtx;
+  mf_sheet_edge *edges;
+  int n_edges, cap_edges;
+  int *face_ptr;          /* [n_faces + 1] into face_v */
+  int *face_v;
+  int *face_line;
+  int n_faces, cap_faces, cap_face_v;
+  mf_sheet_patch *patches;
+  int n_patches, cap_patches;
+  int *fixv, *fixv_line, n_fixv, cap_fixv;
+  int *fixf, *fixf_line, n_fixf, cap_fixf;
+  int *tri, *tri_face, n_tri;
+};
+
+static int grow(void **arr, int *cap, int need, size_t item) {
+  if (need <= *cap) return 0;
+  int ncap = *cap ? *cap : 8;
+  while (ncap < need) ncap *= 2;
+  void *q = mf_realloc(*arr, (size_t)ncap * item);
+  MF_CHECK(q != NULL, MF_ERR_MEMORY, "out of memory growing a sheet array to %d items", ncap);
+  *arr = q;
+  *cap = ncap;
+  return 0;
+}
+
+/* grow two parallel int arrays sharing one capacity */
+static int grow2(int **a, int **b, int *cap, int need) {
+  if (need <= *cap) return 0;
+  int c1 = *cap, c2 = *cap;
+  MF_CALL(grow((void **)a, &c1, need, sizeof(int)));
+  MF_CALL(grow((void **)b, &c2, need, sizeof(int)));
+  *cap = c1 < c2 ? c1 : c2;
+  return 0;
+}
+
+char mf_edge_kind_letter(mf_edge_kind k) {
+  static const char letters[] = "BMVFUC";
+  return (unsigned)k < 6u ? letters[k] : '?';
+}
+
+int mf_edge_kind_from_letter(char c, mf_edge_kind *k) {
+  switch (c) {
+    case 'B': case 'b': *k = MF_EDGE_BOUNDARY; return 0;
+    case 'M': case 'm': *k = MF_EDGE_MOUNTAIN; return 0;
+    case 'V': case 'v': *k = MF_EDGE_VALLEY; return 0;
+    case 'F': case 'f': *k = MF_EDGE_FLAT; return 0;
+    case 'U': case 'u': *k = MF_EDGE_UNASSIGNED; return 0;
+    case 'C': case 'c': *k = MF_EDGE_CUT; return 0;
+    default: return MF_ERR_INPUT;
+  }
+}
+
+int mf_edge_kind_folds(mf_edge_kind k) {
+  return k == MF_EDGE_MOUNTAIN || k == MF_EDGE_VALLEY || k == MF_EDGE_FLAT || k == MF_EDGE_UNASSIGNED;
+}
+
+/* ---- life cycle ---- */
+
+int mf_sheet_create(mf_sheet **out) {
+  MF_CHECK(out != NULL, MF_ERR_USAGE, "mf_sheet_create: out is NULL");
+  mf_sheet *s = (mf_sheet *)mf_calloc(1, sizeof *s);
+  MF_CHECK(s != NULL, MF_ERR_MEMORY, "out of memory creating a sheet");
+  s->material = -1;
+  s->face_ptr = (int *)mf_calloc(1, sizeof(int));
+  if (!s->face_ptr) {
+    mf_free(s);
+    MF_CHECK(0, MF_ERR_MEMORY, "out of memory creating a sheet");
+  }
+  s->cap_faces = 0;
+  *out = s;
+  return 0;
+}
+
+void mf_sheet_destroy(mf_sheet **ps) {
+  if (!ps || !*ps) return;
+  mf_sheet *s = *ps;
+  mf_free(s->vtx);
+  mf_free(s->edges);
+  mf_free(s->face_ptr);
+  mf_free(s->face_v);
+  mf_free(s->face_line);
+  mf_free(s->patches);
+  mf_free(s->fixv);
+  mf_free(s->fixv_line);
+  mf_free(s->fixf);
+  mf_free(s->fixf_line);
+  mf_free(s->tri);
+  mf_free(s->tri_face);
+  mf_free(s);
+  *ps = NULL;
+}
+
+static int dup(void **dst, const void *src, int n, size_t item) {
+  *dst = NULL;
+  if (n <= 0 || !src) return 0;
+  *dst = mf_malloc((size_t)n * item);
+  MF_CHECK(*dst != NULL, MF_ERR_MEMORY, "out of memory copying a sheet");
+  memcpy(*dst, src, (size_t)n * item);
+  return 0;
+}
+
+int mf_sheet_clone(const mf_sheet *s, mf_sheet **out) {
+  int err = 0;
+  mf_sheet *q = NULL;
+  MF_CHECK(s && out, MF_ERR_USAGE, "mf_sheet_clone: NULL argument");
+  q = (mf_sheet *)mf_calloc(1, sizeof *q);
+  MF_CHECK(q != NULL, MF_ERR_MEMORY, "out of memory cloning a sheet");
+  *q = *s;
+  q->vtx = NULL; q->edges = NULL; q->face_ptr = q->face_v = q->face_line = NULL; q->patches = NULL;
+  q->fixv = q->fixv_line = q->fixf = q->fixf_line = q->tri = q->tri_face = NULL;
+  MF_CALL_GOTO(dup((void **)&q->vtx, s->vtx, s->n_vtx, sizeof *s->vtx));
+  q->cap_vtx = s->n_vtx;
+  MF_CALL_GOTO(dup((void **)&q->edges, s->edges, s->n_edges, sizeof *s->edges));
+  q->cap_edges = s->n_edges;
+  MF_CALL_GOTO(dup((void **)&q->face_ptr, s->face_ptr, s->n_faces + 1, sizeof(int)));
+  MF_CALL_GOTO(dup((void **)&q->face_v, s->face_v, s->face_ptr[s->n_faces], sizeof(int)));
+  MF_CALL_GOTO(dup((void **)&q->face_line, s->face_line, s->n_faces, sizeof(int)));
+  q->cap_faces = s->n_faces;
+  q->cap_face_v = s->face_ptr[s->n_faces];
+  MF_CALL_GOTO(dup((void **)&q->patches, s->patches, s->n_patches, sizeof *s->patches));
+  q->cap_patches = s->n_patches;
+  MF_CALL_GOTO(dup((void **)&q->fixv, s->fixv, s->n_fixv, sizeof(int)));
+  MF_CALL_GOTO(dup((void **)&q->fixv_line, s->fixv_line, s->n_fixv, sizeof(int)));
+  q->cap_fixv = s->n_fixv;
+  MF_CALL_GOTO(dup((void **)&q->fixf, s->fixf, s->n_fixf, sizeof(int)));
+  MF_CALL_GOTO(dup((void **)&q->fixf_line, s->fixf_line, s->n_fixf, sizeof(int)));
+  q->cap_fixf = s->n_fixf;
+  MF_CALL_GOTO(dup((void **)&q->tri, s->tri, 3 * s->n_tri, sizeof(int)));
+  MF_CALL_GOTO(dup((void **)&q->tri_face, s->tri_face, s->n_tri, sizeof(int)));
+  if (!q->face_ptr) {
+    q->face_ptr = (int *)mf_calloc(1, sizeof(int));
+    MF_CHECK_GOTO(q->face_ptr != NULL, MF_ERR_MEMORY, "out of memory cloning a sheet");
+  }
+  *out = q;
+  return 0;
+done:
+  mf_sheet_destroy(&q);
+  return err;
+}
+
+/* ---- building ---- */
+
+int mf_sheet_set_substrate(mf_sheet *s, double thickness, int material, int line) {
+  s->thickness = thickness;
+  s->material = material;
+  s->line = line;
+  return 0;
+}
+
+int mf_sheet_add_vertex(mf_sheet *s, double x, double y, const char *id, int line, int *index) {
+  MF_CHECK(!id || strlen(id) < sizeof s->vtx[0].id, MF_ERR_INPUT, "vertex id \"%.40s...\" is longer than %zu characters",
+           id ? id : "", sizeof s->vtx[0].id - 1);
+  MF_CALL(grow((void **)&s->vtx, &s->cap_vtx, s->n_vtx + 1, sizeof *s->vtx));
+  sheet_vertex *v = &s->vtx[s->n_vtx];
+  v->xy[0] = x;
+  v->xy[1] = y;
+  strcpy(v->id, id ? id : "");
+  v->line = line;
+  if (index) *index = s->n_vtx;
+  s->n_vtx++;
+  return 0;
+}
+
+int mf_sheet_set_vertex(mf_sheet *s, int i, double x, double y) {
+  MF_CHECK(i >= 0 && i < s->n_vtx, MF_ERR_USAGE, "vertex %d out of range (%d vertices)", i, s->n_vtx);
+  s->vtx[i].xy[0] = x;
+  s->vtx[i].xy[1] = y;
+  return 0;
+}
+
+int mf_sheet_add_edge(mf_sheet *s, const mf_sheet_edge *e, int *index) {
+  MF_CALL(grow((void **)&s->edges, &s->cap_edges, s->n_edges + 1, sizeof *s->edges));
+  s->edges[s->n_edges] = *e;
+  if (e->kind == MF_EDGE_FLAT && isnan(e->target)) s->edges[s->n_edges].target = 0.0;
+  if (index) *index = s->n_edges;
+  s->n_edges++;
+  return 0;
+}
+
+int mf_sheet_set_edges(mf_sheet *s, const mf_sheet_edge *e, int n) {
+  MF_CHECK(n >= 0, MF_ERR_USAGE, "mf_sheet_set_edges: n = %d", n);
+  s->n_edges = 0;
+  for (int i = 0; i < n; ++i) MF_CALL(mf_sheet_add_edge(s, &e[i], NULL));
+  return 0;
+}
+
+static double loop_area(const sheet_vertex *vtx, const int *v, int n) {
+  double a = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double *p = vtx[v[i]].xy, *q = vtx[v[(i + 1) % n]].xy;
+    a += p[0] * q[1] - q[0] * p[1];                       /* shoelace */
+  }
+  return 0.5 * a;
+}
+
+int mf_sheet_add_face(mf_sheet *s, const int *v, int n, int line, int *index) {
+  MF_CHECK(v && n >= 3, MF_ERR_INPUT, "a face needs at least 3 vertices (got %d)", n);
+  for (int i = 0; i < n; ++i)
+    MF_CHECK(v[i] >= 0 && v[i] < s->n_vtx, MF_ERR_INPUT, "face vertex %d is not a vertex of the sheet (%d vertices)", v[i],
+             s->n_vtx);
+  int nv = s->face_ptr[s->n_faces];
+  int cap_ptr = s->cap_faces + 1, cap_line = s->cap_faces;
+  MF_CALL(grow((void **)&s->face_ptr, &cap_ptr, s->n_faces + 2, sizeof(int)));
+  MF_CALL(grow((void **)&s->face_line, &cap_line, s->n_faces + 1, sizeof(int)));
+  s->cap_faces = (cap_ptr - 1 < cap_line) ? cap_ptr - 1 : cap_line;
+  MF_CALL(grow((void **)&s->face_v, &s->cap_face_v, nv + n, sizeof(int)));
+  int ccw = loop_area(s->vtx, v, n) >= 0.0;
+  for (int i = 0; i < n; ++i) s->face_v[nv + i] = ccw ? v[i] : v[n - 1 - i];
+  s->face_line[s->n_faces] = line;
+  s->face_ptr[s->n_faces + 1] = nv + n;
+  if (index) *index = s->n_faces;
+  s->n_faces++;
+  return 0;
+}
+
+int mf_sheet_clear_faces(mf_sheet *s) {
+  s->n_faces = 0;
+  s->face_ptr[0] = 0;
+  s->n_tri = 0;
+  return 0;
+}
+
+int mf_sheet_add_patch(mf_sheet *s, const mf_sheet_patch *p, int *index) {
+  MF_CALL(grow((void **)&s->patches, &s->cap_patches, s->n_patches + 1, sizeof *s->patches));
+  if (index) *index = s->n_patches;
+  s->n_patches++;
+  return mf_sheet_set_patch(s, s->n_patches - 1, p);
+}
+
+int mf_sheet_set_patch(mf_sheet *s, int i, const mf_sheet_patch *p) {
+  MF_CHECK(i >= 0 && i < s->n_patches, MF_ERR_USAGE, "patch %d out of range (%d patches)", i, s->n_patches);
+  mf_sheet_patch *q = &s->patches[i];
+  *q = *p;
+  double m = sqrt(q->magnetization[0] * q->magnetization[0] + q->magnetization[1] * q->magnetization[1] +
+                  q->magnetization[2] * q->magnetization[2]);
+  if (m > 0 && isfinite(m))
+    for (int k = 0; k < 3; ++k) q->magnetization[k] /= m;
+  return 0;
+}
+
+int mf_sheet_fix_vertex(mf_sheet *s, int vertex, int line) {
+  MF_CALL(grow2(&s->fixv, &s->fixv_line, &s->cap_fixv, s->n_fixv + 1));
+  s->fixv[s->n_fixv] = vertex;
+  s->fixv_line[s->n_fixv++] = line;
+  return 0;
+}
+
+int mf_sheet_fix_face(mf_sheet *s, int face, int line) {
+  MF_CALL(grow2(&s->fixf, &s->fixf_line, &s->cap_fixf, s->n_fixf + 1));
+  s->fixf[s->n_fixf] = face;
+  s->fixf_line[s->n_fixf++] = line;
+  return 0;
+}
+
+int mf_sheet_set_triangles(mf_sheet *s, const int *tri, const int *tri_face, int n) {
+  int err = 0;
+  int *t = NULL, *f = NULL;
+  MF_CHECK(n >= 0 && (n == 0 || (tri && tri_face)), MF_ERR_USAGE, "mf_sheet_set_triangles: bad arguments");
+  MF_MALLOC_GOTO(t, 3 * n, int);
+  MF_MALLOC_GOTO(f, n, int);
+  for (int i = 0; i < 3 * n; ++i) {
+    MF_CHECK_GOTO(tri[i] >= 0 && tri[i] < s->n_vtx, MF_ERR_USAGE, "triangle %d: vertex %d out of range", i / 3, tri[i]);
+    t[i] = tri[i];
+  }
+  for (int i = 0; i < n; ++i) f[i] = tri_face[i];
+  mf_free(s->tri);
+  mf_free(s->tri_face);
+  s->tri = t;
+  s->tri_face = f;
+  s->n_tri = n;
+  t = f = NULL;
+done:
+  mf_free(t);
+  mf_free(f);
+  return err;
+}
+
+/* ---- reading ---- */
+
+double mf_sheet_thickness(const mf_sheet *s) { return s->thickness; }
+int mf_sheet_material(const mf_sheet *s) { return s->material; }
+int mf_sheet_line(const mf_sheet *s) { return s->line; }
+int mf_sheet_n_vertices(const mf_sheet *s) { return s->n_vtx; }
+
+int mf_sheet_vertex(const mf_sheet *s, int i, double xy[2]) {
+  MF_CHECK(i >= 0 && i < s->n_vtx, MF_ERR_USAGE, "vertex %d out of range (%d vertices)", i, s->n_vtx);
+  xy[0] = s->vtx[i].xy[0];
+  xy[1] = s->vtx[i].xy[1];
+  return 0;
+}
+
+const char *mf_sheet_vertex_id(const mf_sheet *s, int i) { return (i >= 0 && i < s->n_vtx) ? s->vtx[i].id : ""; }
+int mf_sheet_vertex_line(const mf_sheet *s, int i) { return (i >= 0 && i < s->n_vtx) ? s->vtx[i].line : 0; }
+
+int mf_sheet_find_vertex(const mf_sheet *s, const char *id) {
+  if (!id || !*id) return -1;
+  for (int i = 0; i < s->n_vtx; ++i)
+    if (strcmp(s->vtx[i].id, id) == 0) return i;
+  return -1;
+}
+
+int mf_sheet_n_edges(const mf_sheet *s) { return s->n_edges; }
+const mf_sheet_edge *mf_sheet_edge_get(const mf_sheet *s, int i) {
+  return (i >= 0 && i < s->n_edges) ? &s->edges[i] : NULL;
+}
+int mf_sheet_n_faces(const mf_sheet *s) { return s->n_faces; }
+
+int mf_sheet_face(const mf_sheet *s, int f, const int **v, int *n) {
+  MF_CHECK(f >= 0 && f < s->n_faces, MF_ERR_USAGE, "face %d out of range (%d faces)", f, s->n_faces);
+  *v = s->face_v + s->face_ptr[f];
+  *n = s->face_ptr[f + 1] - s->face_ptr[f];
+  return 0;
+}
+
+int mf_sheet_face_line(const mf_sheet *s, int f) { return (f >= 0 && f < s->n_faces) ? s->face_line[f] : 0; }
+int mf_sheet_n_patches(const mf_sheet *s) { return s->n_patches; }
+const mf_sheet_patch *mf_sheet_patch_get(const mf_sheet *s, int i) {
+  return (i >= 0 && i < s->n_patches) ? &s->patches[i] : NULL;
+}
+int mf_sheet_n_fixed_vertices(const mf_sheet *s) { return s->n_fixv; }
+int mf_sheet_fixed_vertex(const mf_sheet *s, int k, int *line) {
+  if (k < 0 || k >= s->n_fixv) return -1;
+  if (line) *line = s->fixv_line[k];
+  return s->fixv[k];
+}
+int mf_sheet_n_fixed_faces(const mf_sheet *s) { return s->n_fixf; }
+int mf_sheet_fixed_face(const mf_sheet *s, int k, int *line) {
+  if (k < 0 || k >= s->n_fixf) return -1;
+  if (line) *line = s->fixf_line[k];
+  return s->fixf[k];
+}
+
+int mf_sheet_triangles(const mf_sheet *s, const int **tri, const int **tri_face, int *n) {
+  *tri = s->tri;
+  *tri_face = s->tri_face;
+  *n = s->n_tri;
+  return 0;
+}
+
+int mf_sheet_n_creases(const mf_sheet *s) {
+  int n = 0;
+  for (int i = 0; i < s->n_edges; ++i) n += mf_edge_kind_folds(s->edges[i].kind);
+  return n;
+}
+
+int mf_sheet_crease_edge(const mf_sheet *s, int k) {
+  for (int i = 0; i < s->n_edges; ++i)
+    if (mf_edge_kind_folds(s->edges[i].kind) && --k == 0) return i;
+  return -1;
+}
+
+/* ---- derived geometry ---- */
+
+int mf_sheet_face_area(const mf_sheet *s, int f, double *area, double centroid[2]) {
+  const int *v;
+  int n;
+  MF_CALL(mf_sheet_face(s, f, &v, &n));
+  double a = 0, cx = 0, cy = 0;
+  for (int i = 0; i < n; ++i) {
+    const double *p = s->vtx[v[i]].xy, *q = s->vtx[v[(i + 1) % n]].xy;
+    double c = p[0] * q[1] - q[0] * p[1];
+    a += c;
+    cx += (p[0] + q[0]) * c;                                /* centroid: sum (p+q)(p x q) / 6A */
+    cy += (p[1] + q[1]) * c;
+  }
+  a *= 0.5;
+  if (area) *area = a;
+  if (centroid) {
+    centroid[0] = a != 0 ? cx / (6 * a) : s->vtx[v[0]].xy[0];
+    centroid[1] = a != 0 ? cy / (6 * a) : s->vtx[v[0]].xy[1];
+  }
+  return 0;
+}
+
+/* winding-number test of (x, y) against the loop of face f */
+static int inside_face(const mf_sheet *s, int f, double x, double y) {
+  int n = s->face_ptr[f + 1] - s->face_ptr[f];
+  const int *v = s->face_v + s->face_ptr[f];
+  int wn = 0;
+  for (int i = 0; i < n; ++i) {
+    const double *p = s->vtx[v[i]].xy, *q = s->vtx[v[(i + 1) % n]].xy;
+    double c = (q[0] - p[0]) * (y - p[1]) - (x - p[0]) * (q[1] - p[1]);
+    if (p[1] <= y) {
+      if (q[1] > y && c > 0) ++wn;
+    } else if (q[1] <= y && c < 0) {
+      --wn;
+    }
+  }
+  return wn != 0;
+}
+
+int mf_sheet_locate_point(const mf_sheet *s, double x, double y) {
+  for (int f = 0; f < s->n_faces; ++f)
+    if (inside_face(s, f, x, y)) return f;
+  return -1;
+}
+
+int mf_sheet_locate_patches(mf_sheet *s, const char *source) {
+  const char *src = source ? source : "";
+  for (int i = 0; i < s->n_patches; ++i) {
+    mf_sheet_patch *p = &s->patches[i];
+    /* centroid of the patch polygon */
+    double a = 0, cx = 0, cy = 0;
+    for (int k = 0; k < p->n; ++k) {
+      const double *u = p->xy[k], *w = p->xy[(k + 1) % p->n];
+      double c = u[0] * w[1] - w[0] * u[1];
+      a += c; cx += (u[0] + w[0]) * c; cy += (u[1] + w[1]) * c;
+    }
+    MF_CHECK(a != 0, MF_ERR_INPUT, "%s:%d: <patch> polygon has zero area", src, p->line);
+    cx /= 3 * a; cy /= 3 * a;
+    if (p->face < 0) p->face = mf_sheet_locate_point(s, cx, cy);
+    MF_CHECK(p->face >= 0 && p->face < s->n_faces, MF_ERR_INPUT,
+             "%s:%d: <patch> (centroid %g, %g m) lies on no face of the sheet", src, p->line, cx, cy);
+    /* every patch corner must lie in (or on the boundary of) its face: test points pulled
+       slightly toward the centroid */
+    for (int k = 0; k < p->n; ++k) {
+      double x = p->xy[k][0] + 1e-6 * (cx - p->xy[k][0]), y = p->xy[k][1] + 1e-6 * (cy - p->xy[k][1]);
+      MF_CHECK(inside_face(s, p->face, x, y), MF_ERR_INPUT,
+               "%s:%d: <patch> corner %d (%g, %g m) lies outside face %d: a patch must not cross a crease", src,
+               p->line, k + 1, p->xy[k][0], p->xy[k][1], p->face);
+    }
+  }
+  return 0;
+}
+
+/* ear clipping of one simple CCW loop; appends triangles */
+static int ear_clip(const mf_sheet *s, const int *loop, int n, int face, int *tri, int *tri_face, int *nt) {
+  int err = 0;
+  int *idx = NULL;
+  MF_MALLOC_GOTO(idx, n, int);
+  for (int i = 0; i < n; ++i) idx[i] = i;
+  int m = n, guard = 0;
+  while (m > 3) {
+    int found = 0;
+    for (int i = 0; i < m && !found; ++i) {
+      int ia = idx[(i + m - 1) % m], ib = idx[i], ic = idx[(i + 1) % m];
+      const double *a = s->vtx[loop[ia]].xy, *b = s->vtx[loop[ib]].xy, *c = s->vtx[loop[ic]].xy;
+      double cr = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+      if (cr <= 0) continue;                                   /* reflex or degenerate corner */
+      int ok = 1;
+      for (int j = 0; j < m && ok; ++j) {
+        int ij = idx[j];
+        if (ij == ia || ij == ib || ij == ic) continue;
+        const double *q = s->vtx[loop[ij]].xy;
+        double d1 = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]);
+        double d2 = (c[0] - b[0]) * (q[1] - b[1]) - (c[1] - b[1]) * (q[0] - b[0]);
+        double d3 = (a[0] - c[0]) * (q[1] - c[1]) - (a[1] - c[1]) * (q[0] - c[0]);
+        if (d1 >= 0 && d2 >= 0 && d3 >= 0) ok = 0;             /* another vertex inside the ear */
+      }
+      if (!ok) continue;
+      tri[3 * *nt] = loop[ia]; tri[3 * *nt + 1] = loop[ib]; tri[3 * *nt + 2] = loop[ic];
+      tri_face[*nt] = face;
+      ++*nt;
+      for (int j = i; j < m - 1; ++j) idx[j] = idx[j + 1];
+      --m;
+      found = 1;
+    }
+    MF_CHECK_GOTO(found && ++guard < 4 * n, MF_ERR_INPUT,
+                  "face %d is not a simple polygon (ear clipping found no ear): it needs the CGAL triangulation", face);
+  }
+  tri[3 * *nt] = loop[idx[0]]; tri[3 * *nt + 1] = loop[idx[1]]; tri[3 * *nt + 2] = loop[idx[2]];
+  tri_face[*nt] = face;
+  ++*nt;
+done:
+  mf_free(idx);
+  return err;
+}
+
+int mf_sheet_triangulate_simple(mf_sheet *s) {
+  int err = 0;
+  int *tri = NULL, *tf = NULL, nt = 0;
+  int total = 0;
+  for (int f = 0; f < s->n_faces; ++f) total += s->face_ptr[f + 1] - s->face_ptr[f] - 2;
+  MF_MALLOC_GOTO(tri, 3 * total, int);
+  MF_MALLOC_GOTO(tf, total, int);
+  for (int f = 0; f < s->n_faces; ++f)
+    MF_CALL_GOTO(ear_clip(s, s->face_v + s->face_ptr[f], s->face_ptr[f + 1] - s->face_ptr[f], f, tri, tf, &nt));
+  MF_CALL_GOTO(mf_sheet_set_triangles(s, tri, tf, nt));
+done:
+  mf_free(tri);
+  mf_free(tf);
+  return err;
+}
+
+int mf_sheet_edge_faces(const mf_sheet *s, int e, int *left, int *right) {
+  MF_CHECK(e >= 0 && e < s->n_edges, MF_ERR_USAGE, "edge %d out of range (%d edges)", e, s->n_edges);
+  int a = s->edges[e].v[0], b = s->edges[e].v[1];
+  *left = *right = -1;
+  for (int f = 0; f < s->n_faces; ++f) {
+    const int *v = s->face_v + s->face_ptr[f];
+    int n = s->face_ptr[f + 1] - s->face_ptr[f];
+    for (int i = 0; i < n; ++i) {
+      int p = v[i], q = v[(i + 1) % n];
+      if (p == a && q == b) *left = f;     /* CCW face traverses a -> b: it lies on the left */
+      else if (p == b && q == a) *right = f;
+    }
+  }
+  return 0;
+}
+
+/* ---- validation ---- */
+
+#define BAD(...) mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, __VA_ARGS__)
+
+int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, double metres_per_unit,
+                      const char *units) {
+  const char *src = source ? source : "";
+  double mpu = metres_per_unit > 0 ? metres_per_unit : 1.0;
+  const char *u = units ? units : "m";
+  if (!(isfinite(s->thickness) && s->thickness > 0))
+    return BAD("%s:%d: <sheet> thickness=%g must be a positive length", src, s->line, s->thickness / mpu);
+  if (s->material < 0 || s->material >= n_materials)
+    return BAD("%s:%d: <sheet> needs a material defined by a <material> element", src, s->line);
+  if (s->n_vtx < 3) return BAD("%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, s->line, s->n_vtx);
+  for (int i = 0; i < s->n_vtx; ++i)
+    if (!isfinite(s->vtx[i].xy[0]) || !isfinite(s->vtx[i].xy[1]))
+      return BAD("%s:%d: <vertex> coordinates must be finite numbers", src, s->vtx[i].line);
+  for (int i = 0; i < s->n_edges; ++i) {
+    const mf_sheet_edge *e = &s->edges[i];
+    if (e->v[0] < 0 || e->v[0] >= s->n_vtx || e->v[1] < 0 || e->v[1] >= s->n_vtx)
+      return BAD("%s:%d: <crease> names a vertex the sheet does not have (%d vertices)", src, e->line, s->n_vtx);
+    if (e->v[0] == e->v[1]) return BAD("%s:%d: <crease> runs from a vertex to itself", src, e->line);
+    const double *p = s->vtx[e->v[0]].xy, *q = s->vtx[e->v[1]].xy;
+    if (hypot(q[0] - p[0], q[1] - p[1]) <= 1e-12 * (1 + hypot(p[0], p[1])))
+      return BAD("%s:%d: <crease> has zero length (its two vertices coincide)", src, e->line);
+    if (!isnan(e->target) && !(isfinite(e->target) && fabs(e->target) <= MF_PI * (1 + 1e-12)))
+      return BAD("%s:%d: <crease> target=%g deg must lie in [-180, 180]", src, e->line, e->target * 180 / MF_PI);
+    for (int j = 0; j < i; ++j) {
+      const mf_sheet_edge *g = &s->edges[j];
+      if ((g->v[0] == e->v[0] && g->v[1] == e->v[1]) || (g->v[0] == e->v[1] && g->v[1] == e->v[0]))
+        return BAD("%s:%d: <crease> joins the same two vertices as the edge of line %d", src, e->line, g->line);
+    }
+  }
+  for (int i = 0; i < s->n_patches; ++i) {
+    const mf_sheet_patch *p = &s->patches[i];
+    if (p->n < 3 || p->n > MF_SHEET_POLY_MAX)
+      return BAD("%s:%d: <patch> needs 3 to %d polygon points (got %d)", src, p->line, MF_SHEET_POLY_MAX, p->n);
+    for (int k = 0; k < p->n; ++k)
+      if (!isfinite(p->xy[k][0]) || !isfinite(p->xy[k][1]))
+        return BAD("%s:%d: <patch> points must be finite numbers", src, p->line);
+    if (!(isfinite(p->thickness) && p->thickness > 0))
+      return BAD("%s:%d: <patch> thickness=%g %s must be positive", src, p->line, p->thickness / mpu, u);
+    if (p->material < 0 || p->material >= n_materials)
+      return BAD("%s:%d: <patch> needs a material defined by a <material> element", src, p->line);
+    double m2 = p->magnetization[0] * p->magnetization[0] + p->magnetization[1] * p->magnetization[1] +
+                p->magnetization[2] * p->magnetization[2];
+    if (!(isfinite(m2) && fabs(m2 - 1) < 1e-9))
+      return BAD("%s:%d: <patch> magnetization must be a non-zero 3-vector", src, p->line);
+    if (p->face >= s->n_faces)
+      return BAD("%s:%d: <patch> face=%d names no face (the sheet has %d)", src, p->line, p->face, s->n_faces);
+  }
+  for (int k = 0; k < s->n_fixv; ++k)
+    if (s->fixv[k] < 0 || s->fixv[k] >= s->n_vtx)
+      return BAD("%s:%d: <fix vertex> names no vertex of the sheet", src, s->fixv_line[k]);
+  for (int k = 0; k < s->n_fixf; ++k)
+    if (s->fixf[k] < 0 || s->fixf[k] >= s->n_faces)
+      return BAD("%s:%d: <fix face=\"%d\"> names no face (the sheet has %d)", src, s->fixf_line[k], s->fixf[k],
+                 s->n_faces);
+  return 0;
+}
