@@ -16,9 +16,10 @@
  *
  * The pattern file element (io/pattern_xml.c; docs/pattern-format.md):
  *
- *   <sheet thickness="0.5" material="pdms">
+ *   <sheet thickness="0.5" material="pdms" crease-width="2">
  *     <vertex id="a" x="0" y="0"/> ...                       (mm, the pattern's units)
- *     <crease from="a" to="b" assignment="M|V|B|F|U|C" target="-90"/>   (deg, optional)
+ *     <crease from="a" to="b" assignment="M|V|B|F|U|C" target="-90" width="2"/>
+ *                                     (target deg, optional; width mm, optional)
  *     <face vertices="a b c d"/>      (optional: computed from the creases when absent)
  *     <patch points="x y x y ..." thickness="1" material="mae" magnetization="0 0 1"
  *            face="3"/>               (face optional: found by containment)
@@ -61,6 +62,8 @@ typedef struct {
   int v[2];
   mf_edge_kind kind;
   double target;  /**< rad, valley positive; NaN = none (F: 0) */
+  double width;   /**< m: width of the compliant crease strip (bare substrate) across the line;
+                       0 = the sheet's default crease width */
   int line;       /**< source line (0 = built in code) */
 } mf_sheet_edge;
 
@@ -93,6 +96,8 @@ int mf_sheet_clone(const mf_sheet *s, mf_sheet **out);
 
 /** Substrate: thickness (m, > 0), material index into the pattern, source line. */
 int mf_sheet_set_substrate(mf_sheet *s, double thickness, int material, int line);
+/** Default width (m, > 0) of the compliant strip of every crease without its own width. */
+int mf_sheet_set_crease_width(mf_sheet *s, double width);
 /** Add a vertex at (x, y) m with an optional id (copied; NULL or "" = none); *index may be NULL. */
 int mf_sheet_add_vertex(mf_sheet *s, double x, double y, const char *id, int line, int *index);
 /** Move vertex i (used by geometry snapping). */
@@ -121,6 +126,9 @@ int mf_sheet_set_triangles(mf_sheet *s, const int *tri, const int *tri_face, int
 double mf_sheet_thickness(const mf_sheet *s);      /**< m */
 int mf_sheet_material(const mf_sheet *s);          /**< material index, -1 when unset */
 int mf_sheet_line(const mf_sheet *s);
+double mf_sheet_crease_width(const mf_sheet *s);   /**< m, the default (0 when unset) */
+/** Width of edge e's crease strip (m): its own, else the sheet default. */
+double mf_sheet_edge_width(const mf_sheet *s, int e);
 int mf_sheet_n_vertices(const mf_sheet *s);
 /** Flat coordinates of vertex i (m) into xy[2]; its id ("" when none) and source line. */
 int mf_sheet_vertex(const mf_sheet *s, int i, double xy[2]);

@@ -12,7 +12,7 @@ typedef struct {
 } sheet_vertex;
 
 struct mf_sheet {
-  double thickness;
+  double thickness, crease_width;
   int material, line;
   sheet_vertex *vtx;
   int n_vtx, cap_vtx;
@@ -164,6 +164,11 @@ int mf_sheet_set_substrate(mf_sheet *s, double thickness, int material, int line
   return 0;
 }
 
+int mf_sheet_set_crease_width(mf_sheet *s, double width) {
+  s->crease_width = width;
+  return 0;
+}
+
 int mf_sheet_add_vertex(mf_sheet *s, double x, double y, const char *id, int line, int *index) {
   MF_CHECK(!id || strlen(id) < sizeof s->vtx[0].id, MF_ERR_INPUT, "vertex id \"%.40s...\" is longer than %zu characters",
            id ? id : "", sizeof s->vtx[0].id - 1);
@@ -297,6 +302,11 @@ done:
 double mf_sheet_thickness(const mf_sheet *s) { return s->thickness; }
 int mf_sheet_material(const mf_sheet *s) { return s->material; }
 int mf_sheet_line(const mf_sheet *s) { return s->line; }
+double mf_sheet_crease_width(const mf_sheet *s) { return s->crease_width; }
+double mf_sheet_edge_width(const mf_sheet *s, int e) {
+  if (e < 0 || e >= s->n_edges) return 0.0;
+  return s->edges[e].width > 0 ? s->edges[e].width : s->crease_width;
+}
 int mf_sheet_n_vertices(const mf_sheet *s) { return s->n_vtx; }
 
 int mf_sheet_vertex(const mf_sheet *s, int i, double xy[2]) {
@@ -528,6 +538,8 @@ int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, do
     return BAD("%s:%d: <sheet> thickness=%g must be a positive length", src, s->line, s->thickness / mpu);
   if (s->material < 0 || s->material >= n_materials)
     return BAD("%s:%d: <sheet> needs a material defined by a <material> element", src, s->line);
+  if (!(isfinite(s->crease_width) && s->crease_width >= 0))
+    return BAD("%s:%d: <sheet> crease-width=%g must be a positive length", src, s->line, s->crease_width / mpu);
   if (s->n_vtx < 3) return BAD("%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, s->line, s->n_vtx);
   for (int i = 0; i < s->n_vtx; ++i)
     if (!isfinite(s->vtx[i].xy[0]) || !isfinite(s->vtx[i].xy[1]))
@@ -542,6 +554,11 @@ int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, do
       return BAD("%s:%d: <crease> has zero length (its two vertices coincide)", src, e->line);
     if (!isnan(e->target) && !(isfinite(e->target) && fabs(e->target) <= MF_PI * (1 + 1e-12)))
       return BAD("%s:%d: <crease> target=%g deg must lie in [-180, 180]", src, e->line, e->target * 180 / MF_PI);
+    if (!(isfinite(e->width) && e->width >= 0))
+      return BAD("%s:%d: <crease> width=%g must be a positive length", src, e->line, e->width / mpu);
+    if (mf_edge_kind_folds(e->kind) && e->width == 0 && s->crease_width == 0)
+      return BAD("%s:%d: <crease> needs a width (or a crease-width on <sheet>): its fold stiffness depends on it",
+                 src, e->line);
     for (int j = 0; j < i; ++j) {
       const mf_sheet_edge *g = &s->edges[j];
       if ((g->v[0] == e->v[0] && g->v[1] == e->v[1]) || (g->v[0] == e->v[1] && g->v[1] == e->v[0]))

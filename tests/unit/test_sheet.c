@@ -18,10 +18,11 @@ static int build_l(mf_sheet **out) {
   static const double xy[7][2] = {{0, 0}, {10, 0}, {20, 0}, {20, 10}, {10, 10}, {10, 20}, {0, 20}};
   MF_CALL_GOTO(mf_sheet_create(&s));
   MF_CALL_GOTO(mf_sheet_set_substrate(s, 0.5e-3, 0, 2));
+  MF_CALL_GOTO(mf_sheet_set_crease_width(s, 2e-3));
   for (int i = 0; i < 7; ++i) MF_CALL_GOTO(mf_sheet_add_vertex(s, xy[i][0] * 1e-3, xy[i][1] * 1e-3, NULL, 3 + i, NULL));
   static const int ev[8][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 0}, {1, 4}};
   for (int i = 0; i < 8; ++i) {
-    mf_sheet_edge e = {{ev[i][0], ev[i][1]}, i == 7 ? MF_EDGE_VALLEY : MF_EDGE_BOUNDARY, NAN, 20 + i};
+    mf_sheet_edge e = {{ev[i][0], ev[i][1]}, i == 7 ? MF_EDGE_VALLEY : MF_EDGE_BOUNDARY, NAN, 0, 20 + i};
     MF_CALL_GOTO(mf_sheet_add_edge(s, &e, NULL));
   }
   static const int left[5] = {0, 1, 4, 5, 6};
@@ -105,17 +106,23 @@ static void test_validate(void) {
   mf_sheet *s = NULL;
   if (build_l(&s)) return;
   CHECK(mf_sheet_validate(s, "l.xml", 2, 1e-3, "mm") == 0, "valid: %s", mf_error_last()->msg);
+  CHECK(fabs(mf_sheet_edge_width(s, 7) - 2e-3) < 1e-18, "default crease width");
+  mf_sheet_set_crease_width(s, 0);
+  CHECK(mf_sheet_validate(s, "l.xml", 2, 1e-3, "mm") == MF_ERR_INPUT &&
+            strstr(mf_error_last()->msg, "l.xml:27: <crease> needs a width"),
+        "crease without width: %s", mf_error_last()->msg);
+  mf_sheet_set_crease_width(s, 2e-3);
   CHECK(mf_sheet_validate(s, "l.xml", 0, 1e-3, "mm") == MF_ERR_INPUT &&
             strcmp(mf_error_last()->msg, "l.xml:2: <sheet> needs a material defined by a <material> element") == 0,
         "material: %s", mf_error_last()->msg);
-  mf_sheet_edge dup = {{4, 1}, MF_EDGE_MOUNTAIN, NAN, 50};
+  mf_sheet_edge dup = {{4, 1}, MF_EDGE_MOUNTAIN, NAN, 0, 50};
   mf_sheet_add_edge(s, &dup, NULL);
   CHECK(mf_sheet_validate(s, "l.xml", 2, 1e-3, "mm") == MF_ERR_INPUT &&
             strcmp(mf_error_last()->msg, "l.xml:50: <crease> joins the same two vertices as the edge of line 27") == 0,
         "duplicate: %s", mf_error_last()->msg);
   mf_sheet_destroy(&s);
   if (build_l(&s)) return;
-  mf_sheet_edge self = {{3, 3}, MF_EDGE_VALLEY, NAN, 51};
+  mf_sheet_edge self = {{3, 3}, MF_EDGE_VALLEY, NAN, 0, 51};
   mf_sheet_add_edge(s, &self, NULL);
   CHECK(mf_sheet_validate(s, "l.xml", 2, 1e-3, "mm") == MF_ERR_INPUT && strstr(mf_error_last()->msg, "l.xml:51:"),
         "self edge: %s", mf_error_last()->msg);
