@@ -14,59 +14,15 @@
 #include <unistd.h>
 
 #include "mf_io.h"
+#include "test_files.h"
 
-static int n_pass, n_fail;
 static char work[4096];
-
-#define EXPECT(cond, ...)                                                   \
-  do {                                                                      \
-    if (!(cond)) {                                                          \
-      printf("  FAIL %s:%d: ", __FILE__, __LINE__);                         \
-      printf(__VA_ARGS__);                                                  \
-      printf("\n");                                                         \
-      ok = 0;                                                               \
-    }                                                                       \
-  } while (0)
-
-static void report(const char *name, int ok) {
-  printf("%s - %s\n", ok ? "ok" : "FAIL", name);
-  if (ok) ++n_pass; else ++n_fail;
-}
-
-static void join(char *out, size_t cap, const char *a, const char *b) { snprintf(out, cap, "%s/%s", a, b); }
 
 static int write_file(const char *path, const char *data, size_t n) {
   FILE *f = fopen(path, "wb");
   if (!f) return -1;
   if (n && fwrite(data, 1, n, f) != n) { fclose(f); return -1; }
   return fclose(f);
-}
-
-static char *slurp(const char *path, size_t *n) {
-  FILE *f = fopen(path, "rb");
-  char *buf;
-  long len;
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  buf = malloc((size_t)len + 1);
-  *n = fread(buf, 1, (size_t)len, f);
-  buf[*n] = '\0';
-  fclose(f);
-  return buf;
-}
-
-/* Number of entries in dir whose name contains ".tmp." */
-static int count_temp_files(const char *dir) {
-  DIR *d = opendir(dir);
-  struct dirent *e;
-  int n = 0;
-  if (!d) return -1;
-  while ((e = readdir(d)))
-    if (strstr(e->d_name, ".tmp.")) ++n;
-  closedir(d);
-  return n;
 }
 
 static int same_value(double a, double b) { return (isnan(a) && isnan(b)) || a == b; }
@@ -91,10 +47,10 @@ static void test_round_trip(void) {
   mf_table *t = sample_table(), *r = NULL;
   size_t n = 0;
   char *text = NULL;
-  join(path, sizeof path, work, "round_trip.csv");
+  path_join(path, sizeof path, work, "round_trip.csv");
   EXPECT(t != NULL, "sample table");
   EXPECT(mf_table_write_csv(t, "magfold test\n\nsecond line\n", path) == 0, "write: %s", mf_error_last()->msg);
-  text = slurp(path, &n);
+  text = slurp_file(path, &n);
   EXPECT(text && strncmp(text, "# magfold test\n#\n# second line\nB_mT,fold1_deg,", 46) == 0, "file starts: %.60s",
          text ? text : "(none)");
   EXPECT(text && strstr(text, "\n10,12.5,-11.25,0.5,118.25,\n"), "row 2 with an empty cell: %s", text ? text : "");
@@ -112,7 +68,7 @@ static void test_round_trip(void) {
     }
     EXPECT(signbit(mf_table_get(r, 3, 1)), "-0 keeps its sign");
   }
-  EXPECT(count_temp_files(work) == 0, "temporary files left in %s", work);
+  EXPECT(count_temp_files_in(work) == 0, "temporary files left in %s", work);
   free(text);
   mf_table_destroy(&t);
   mf_table_destroy(&r);
@@ -125,7 +81,7 @@ static void test_round_trip_precision(void) {
   char path[4200];
   const char *names[] = {"B_mT", "fold1_deg"};
   mf_table *t = NULL, *r = NULL;
-  join(path, sizeof path, work, "precision.csv");
+  path_join(path, sizeof path, work, "precision.csv");
   mf_table_create(2, names, &t);
   for (int i = 0; i < 50; ++i) {
     double v[2] = {i / 3.0, sin(i) * 1e3 / 7.0};
@@ -207,7 +163,7 @@ static void test_bad_corpus(const char *dir) {
   char path[4200], line[2048];
   FILE *f;
   char cwd[4096];
-  join(path, sizeof path, dir, "expected.txt");
+  path_join(path, sizeof path, dir, "expected.txt");
   f = fopen(path, "r");
   EXPECT(f != NULL, "cannot open %s", path);
   if (!f) { report("bad csv corpus", 0); return; }
@@ -233,7 +189,7 @@ static void test_bad_corpus(const char *dir) {
     EXPECT(t == NULL, "%s: table returned on failure", name);
     EXPECT(strcmp(mf_error_last()->msg, msg) == 0, "%s:\n     got  \"%s\"\n     want \"%s\"", name, mf_error_last()->msg, msg);
     mf_table_destroy(&t);
-    data = slurp(name, &len);
+    data = slurp_file(name, &len);
     err = mf_recording_read_memory(data, len, name, &t);
     EXPECT(err != 0 && strcmp(mf_error_last()->msg, msg) == 0, "%s from memory: \"%s\"", name, mf_error_last()->msg);
     free(data);
@@ -252,14 +208,14 @@ static void test_io_errors(void) {
   char path[4200], want[4400];
   mf_table *t = NULL;
   FILE *f;
-  join(path, sizeof path, work, "does-not-exist.csv");
+  path_join(path, sizeof path, work, "does-not-exist.csv");
   EXPECT(mf_recording_read(path, &t) == MF_ERR_IO && !t, "missing file");
   snprintf(want, sizeof want, "%s: cannot read: No such file or directory", path);
   EXPECT(strcmp(mf_error_last()->msg, want) == 0, "message \"%s\"", mf_error_last()->msg);
   EXPECT(mf_recording_read(work, &t) == MF_ERR_IO && !t, "directory");
   snprintf(want, sizeof want, "%s: cannot read: Is a directory", work);
   EXPECT(strcmp(mf_error_last()->msg, want) == 0, "message \"%s\"", mf_error_last()->msg);
-  join(path, sizeof path, work, "big.csv");
+  path_join(path, sizeof path, work, "big.csv");
   f = fopen(path, "wb");
   if (f) {
     fputs("B_mT\n", f);
@@ -317,7 +273,7 @@ static void test_alloc_failures(void) {
     EXPECT(mf_alloc_live() == live && !t, "bad n=%d: leak", n);
     if (err == MF_ERR_INPUT) break;
   }
-  join(path, sizeof path, work, "alloc.csv");
+  path_join(path, sizeof path, work, "alloc.csv");
   write_file(path, good, sizeof good - 1);
   for (n = 1; n < 1000; ++n) {
     mf_alloc_fail_after(n);
@@ -339,10 +295,10 @@ static void test_alloc_failures(void) {
     mf_alloc_fail_after(0);
     if (!err) break;
     EXPECT(err == MF_ERR_MEMORY, "write n=%d: %s", n, mf_error_name(err));
-    text = slurp(path, &m);
+    text = slurp_file(path, &m);
     EXPECT(text && m == sizeof good - 1 && memcmp(text, good, m) == 0, "write n=%d clobbered the target", n);
     free(text);
-    EXPECT(count_temp_files(work) == 0, "write n=%d: temporary file left", n);
+    EXPECT(count_temp_files_in(work) == 0, "write n=%d: temporary file left", n);
     EXPECT(mf_alloc_live() == live, "write n=%d: leak", n);
   }
   EXPECT(!err, "write never succeeded");
@@ -360,9 +316,9 @@ static void test_atomic(void) {
   FILE *f = NULL;
   char *tmp = NULL;
   static const char keep[] = "B_mT\n1\n";
-  join(dir, sizeof dir, work, "atomic");
+  path_join(dir, sizeof dir, work, "atomic");
   mkdir(dir, 0755);
-  join(path, sizeof path, dir, "out.csv");
+  path_join(path, sizeof path, dir, "out.csv");
   write_file(path, keep, sizeof keep - 1);
 
   /* refused before opening (infinite value): target untouched */
@@ -373,7 +329,7 @@ static void test_atomic(void) {
            path);
   EXPECT(strcmp(mf_error_last()->msg, want) == 0, "message \"%s\"", mf_error_last()->msg);
   t->data[1] = 0;
-  text = slurp(path, &m);
+  text = slurp_file(path, &m);
   EXPECT(text && strcmp(text, keep) == 0, "target clobbered");
   free(text);
 
@@ -382,38 +338,38 @@ static void test_atomic(void) {
   if (f) {
     EXPECT(strncmp(tmp, path, strlen(path)) == 0 && strstr(tmp, ".tmp."), "temp name %s", tmp);
     fputs("half a file", f);
-    EXPECT(count_temp_files(dir) == 1, "temp file not beside the target");
+    EXPECT(count_temp_files_in(dir) == 1, "temp file not beside the target");
     EXPECT(mf_atomic_close(f, tmp, path, 0) == 0, "close(ok = 0)");
   }
-  text = slurp(path, &m);
+  text = slurp_file(path, &m);
   EXPECT(text && strcmp(text, keep) == 0, "target clobbered by a failed write");
   free(text);
-  EXPECT(count_temp_files(dir) == 0, "temp file left after failure");
+  EXPECT(count_temp_files_in(dir) == 0, "temp file left after failure");
 
   /* missing directory */
-  join(path, sizeof path, work, "no-such-dir/out.csv");
+  path_join(path, sizeof path, work, "no-such-dir/out.csv");
   err = mf_table_write_csv(t, NULL, path);
   snprintf(want, sizeof want, "%s: cannot write: No such file or directory", path);
   EXPECT(err == MF_ERR_IO && strcmp(mf_error_last()->msg, want) == 0, "missing dir: %s", mf_error_last()->msg);
 
   /* the target is a directory: rename fails, temp removed, directory intact */
-  join(path, sizeof path, dir, "sub");
+  path_join(path, sizeof path, dir, "sub");
   mkdir(path, 0755);
   err = mf_table_write_csv(t, NULL, path);
   snprintf(want, sizeof want, "%s: cannot write: Is a directory", path);
   EXPECT(err == MF_ERR_IO && strcmp(mf_error_last()->msg, want) == 0, "target dir: %s", mf_error_last()->msg);
   EXPECT(stat(path, &st) == 0 && S_ISDIR(st.st_mode), "directory replaced");
-  EXPECT(count_temp_files(dir) == 0, "temp file left after a failed rename");
+  EXPECT(count_temp_files_in(dir) == 0, "temp file left after a failed rename");
 
   /* unwritable directory (meaningless as root, who may write anywhere) */
-  join(path, sizeof path, dir, "out.csv");
+  path_join(path, sizeof path, dir, "out.csv");
   if (geteuid() != 0) {
     chmod(dir, 0555);
     err = mf_table_write_csv(t, NULL, path);
     snprintf(want, sizeof want, "%s: cannot write: Permission denied", path);
     EXPECT(err == MF_ERR_IO && strcmp(mf_error_last()->msg, want) == 0, "read-only dir: %s", mf_error_last()->msg);
     chmod(dir, 0755);
-    text = slurp(path, &m);
+    text = slurp_file(path, &m);
     EXPECT(text && strcmp(text, keep) == 0, "target clobbered in a read-only directory");
     free(text);
   } else {
@@ -422,18 +378,18 @@ static void test_atomic(void) {
 
   /* success: replaced, no temp, mode not mkstemp's 0600 */
   EXPECT(mf_table_write_csv(t, NULL, path) == 0, "write: %s", mf_error_last()->msg);
-  text = slurp(path, &m);
+  text = slurp_file(path, &m);
   EXPECT(text && strncmp(text, "B_mT,fold1_deg", 14) == 0, "target not replaced");
   free(text);
-  EXPECT(count_temp_files(dir) == 0, "temp file left after success");
+  EXPECT(count_temp_files_in(dir) == 0, "temp file left after success");
   EXPECT(stat(path, &st) == 0 && (st.st_mode & 0777) != 0600, "mode %o", (unsigned)(st.st_mode & 0777));
 
   /* mf_same_file */
   snprintf(want, sizeof want, "%s/./out.csv", dir);
   EXPECT(mf_same_file(path, want) == 1, "same file by two names");
-  join(want, sizeof want, dir, "sub");
+  path_join(want, sizeof want, dir, "sub");
   EXPECT(mf_same_file(path, want) == 0, "different files");
-  join(want, sizeof want, dir, "missing.csv");
+  path_join(want, sizeof want, dir, "missing.csv");
   EXPECT(mf_same_file(path, want) == 0 && mf_same_file(want, want) == 0, "missing file");
   mf_table_destroy(&t);
   report("atomic writer: no temp file left, target kept on failure, mode, mf_same_file", ok);
@@ -454,6 +410,5 @@ int main(int argc, char **argv) {
   test_io_errors();
   test_alloc_failures();
   test_atomic();
-  printf("%d passed, %d failed\n", n_pass, n_fail);
-  return n_fail ? 1 : 0;
+  return report_done();
 }

@@ -15,35 +15,9 @@
 #include <sys/stat.h>
 
 #include "mf_io.h"
+#include "test_files.h"
 
-static int n_pass, n_fail;
 static char dir[4096];
-
-#define EXPECT(cond, ...)                                   \
-  do {                                                      \
-    if (!(cond)) {                                          \
-      printf("  FAIL %s:%d: ", __FILE__, __LINE__);         \
-      printf(__VA_ARGS__);                                  \
-      printf("\n");                                         \
-      ok = 0;                                               \
-    }                                                       \
-  } while (0)
-
-static void report(const char *name, int ok) {
-  printf("%s - %s\n", ok ? "ok" : "FAIL", name);
-  if (ok) ++n_pass; else ++n_fail;
-}
-
-static int count_temp_files(void) {
-  DIR *d = opendir(dir);
-  struct dirent *e;
-  int n = 0;
-  if (!d) return -1;
-  while ((e = readdir(d)))
-    if (strstr(e->d_name, ".tmp.")) ++n;
-  closedir(d);
-  return n;
-}
 
 /* PNG: magic bytes, loads, size about 1200x800, at least `colours` distinct pixel values
  * and at least 2% of the pixels not white. */
@@ -228,29 +202,27 @@ static void cantilever(mf_shape *s, double phi, double B_T) {
 
 /* ---------------------------------------------------------------- tests */
 
-static void path_of(char *out, size_t cap, const char *name) { snprintf(out, cap, "%s/%s", dir, name); }
-
 static void test_folds(void) {
   int ok = 1;
   char p[4200], why[200];
   mf_table *sim = fold_table(0), *rec = fold_table(1);
   long live = mf_alloc_live();
-  path_of(p, sizeof p, "folds.png");
+  path_join(p, sizeof p, dir, "folds.png");
   EXPECT(mf_plot_folds(sim, rec, "four-segment accordion: simulation and recording", p) == 0, "%s",
          mf_error_last()->msg);
   EXPECT(check_png(p, 12, why, sizeof why), "folds.png: %s", why);
   printf("  folds.png: %s\n", why);
-  path_of(p, sizeof p, "folds.svg");
+  path_join(p, sizeof p, dir, "folds.svg");
   EXPECT(mf_plot_folds(sim, rec, "four-segment accordion: simulation and recording", p) == 0, "%s",
          mf_error_last()->msg);
   EXPECT(check_svg(p, why, sizeof why), "folds.svg: %s", why);
-  path_of(p, sizeof p, "folds_sim_only.png");
+  path_join(p, sizeof p, dir, "folds_sim_only.png");
   EXPECT(mf_plot_folds(sim, NULL, NULL, p) == 0, "sim only: %s", mf_error_last()->msg);
   EXPECT(check_png(p, 8, why, sizeof why), "folds_sim_only.png: %s", why);
-  path_of(p, sizeof p, "folds_rec_only.png");
+  path_join(p, sizeof p, dir, "folds_rec_only.png");
   EXPECT(mf_plot_folds(NULL, rec, "recording only", p) == 0, "rec only: %s", mf_error_last()->msg);
   EXPECT(check_png(p, 8, why, sizeof why), "folds_rec_only.png: %s", why);
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   EXPECT(mf_alloc_live() == live, "leak");
   mf_table_destroy(&sim);
   mf_table_destroy(&rec);
@@ -261,7 +233,7 @@ static void test_tips(void) {
   int ok = 1;
   char p[4200], why[200];
   mf_table *sim = tip_table(0), *rec = tip_table(1);
-  path_of(p, sizeof p, "tip.png");
+  path_join(p, sizeof p, dir, "tip.png");
   EXPECT(mf_plot_folds(sim, rec, "MAE cantilever: tip position", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_png(p, 8, why, sizeof why), "tip.png: %s", why);
   mf_table_destroy(&sim);
@@ -292,15 +264,15 @@ static void test_many_and_degenerate(void) {
     double v[2] = {50, 12};
     mf_table_add_row(one, v, 0);
   }
-  path_of(p, sizeof p, "folds_many.png");
+  path_join(p, sizeof p, dir, "folds_many.png");
   EXPECT(mf_plot_folds(t, NULL, "30 creases", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_png(p, 16, why, sizeof why), "folds_many.png: %s", why);
-  path_of(p, sizeof p, "folds_one_row.png");
+  path_join(p, sizeof p, dir, "folds_one_row.png");
   EXPECT(mf_plot_folds(one, one, NULL, p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_png(p, 4, why, sizeof why), "folds_one_row.png: %s", why);
   accordion(&s, 40, 0.04);
   s.n_arrows = 0;
-  path_of(p, sizeof p, "shape_no_arrows.png");
+  path_join(p, sizeof p, dir, "shape_no_arrows.png");
   EXPECT(mf_plot_shapes(&s, 1, NULL, p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_png(p, 8, why, sizeof why), "shape_no_arrows.png: %s", why);
   mf_shape_free(&s);
@@ -316,23 +288,23 @@ static void test_shapes(void) {
   const double ang[3] = {0, 25, 55}, Bs[3] = {0, 0.025, 0.05};
   for (int i = 0; i < 3; ++i) accordion(&s[i], ang[i], Bs[i]);
   for (int i = 0; i < 6; ++i) cantilever(&cs[i], 1.4 * i / 5.0, 0.01 * i);
-  path_of(p, sizeof p, "accordion.png");
+  path_join(p, sizeof p, dir, "accordion.png");
   EXPECT(mf_plot_shapes(s, 3, "four-segment accordion, alternating polarity", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_png(p, 16, why, sizeof why), "accordion.png: %s", why);
   printf("  accordion.png: %s\n", why);
-  path_of(p, sizeof p, "accordion.svg");
+  path_join(p, sizeof p, dir, "accordion.svg");
   EXPECT(mf_plot_shapes(s, 3, "four-segment accordion, alternating polarity", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_svg(p, why, sizeof why), "accordion.svg: %s", why);
-  path_of(p, sizeof p, "accordion_one.png");
+  path_join(p, sizeof p, dir, "accordion_one.png");
   EXPECT(mf_plot_shapes(&s[2], 1, NULL, p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_png(p, 16, why, sizeof why), "accordion_one.png: %s", why);
-  path_of(p, sizeof p, "cantilever.png");
+  path_join(p, sizeof p, dir, "cantilever.png");
   EXPECT(mf_plot_shapes(cs, 6, "MAE cantilever in a transverse field", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_png(p, 16, why, sizeof why), "cantilever.png: %s", why);
-  path_of(p, sizeof p, "cantilever.svg");
+  path_join(p, sizeof p, dir, "cantilever.svg");
   EXPECT(mf_plot_shapes(cs, 6, "MAE cantilever in a transverse field", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(check_svg(p, why, sizeof why), "cantilever.svg: %s", why);
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   for (int i = 0; i < 3; ++i) mf_shape_free(&s[i]);
   for (int i = 0; i < 6; ++i) mf_shape_free(&cs[i]);
   report("plot shapes: accordion (4 patches, 3 fields) and cantilever (6 fields) overlaid, PNG + SVG", ok);
@@ -349,19 +321,19 @@ static void test_errors(void) {
   mf_shape s;
   mf_table_create(2, names, &none);
   mf_table_add_row(none, v, 0);
-  path_of(p, sizeof p, "folds.jpg");
+  path_join(p, sizeof p, dir, "folds.jpg");
   EXPECT(mf_plot_folds(sim, NULL, NULL, p) == MF_ERR_USAGE && stat(p, &st) != 0, "jpg accepted");
   EXPECT(strstr(mf_error_last()->msg, "use a .png or .svg name") != NULL, "message \"%s\"", mf_error_last()->msg);
-  path_of(p, sizeof p, "none.png");
+  path_join(p, sizeof p, dir, "none.png");
   EXPECT(mf_plot_folds(none, NULL, NULL, p) == MF_ERR_INPUT && stat(p, &st) != 0, "nothing to plot accepted");
   EXPECT(strstr(mf_error_last()->msg, "no fold<k>_deg, tip_x_mm") != NULL, "message \"%s\"", mf_error_last()->msg);
-  path_of(p, sizeof p, "no-such-dir/x.png");
+  path_join(p, sizeof p, dir, "no-such-dir/x.png");
   EXPECT(mf_plot_folds(sim, NULL, NULL, p) == MF_ERR_IO, "missing directory: %s", mf_error_last()->msg);
   accordion(&s, 30, 0.03);
-  path_of(p, sizeof p, "no-such-dir/x.svg");
+  path_join(p, sizeof p, dir, "no-such-dir/x.svg");
   EXPECT(mf_plot_shapes(&s, 1, NULL, p) == MF_ERR_IO, "missing directory: %s", mf_error_last()->msg);
   EXPECT(mf_plot_shapes(&s, 0, NULL, p) == MF_ERR_USAGE, "zero shapes accepted");
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   mf_shape_free(&s);
   mf_table_destroy(&sim);
   mf_table_destroy(&none);
@@ -376,7 +348,7 @@ static void test_alloc_failures(void) {
   long live;
   for (int i = 0; i < 3; ++i) accordion(&s[i], 20.0 * i, 0.02 * i);
   live = mf_alloc_live();
-  path_of(p, sizeof p, "alloc_folds.png");
+  path_join(p, sizeof p, dir, "alloc_folds.png");
   for (n = 1; n < 100; ++n) {
     mf_alloc_fail_after(n);
     err = mf_plot_folds(sim, rec, NULL, p);
@@ -386,7 +358,7 @@ static void test_alloc_failures(void) {
     EXPECT(mf_alloc_live() == live, "folds n=%d: leak", n);
   }
   EXPECT(!err, "folds never succeeded");
-  path_of(p, sizeof p, "alloc_shapes.svg");
+  path_join(p, sizeof p, dir, "alloc_shapes.svg");
   for (n = 1; n < 100; ++n) {
     mf_alloc_fail_after(n);
     err = mf_plot_shapes(s, 3, NULL, p);
@@ -396,7 +368,7 @@ static void test_alloc_failures(void) {
     EXPECT(mf_alloc_live() == live, "shapes n=%d: leak", n);
   }
   EXPECT(!err, "shapes never succeeded");
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   for (int i = 0; i < 3; ++i) mf_shape_free(&s[i]);
   mf_table_destroy(&sim);
   mf_table_destroy(&rec);
@@ -418,6 +390,5 @@ int main(int argc, char **argv) {
   test_alloc_failures();
   cairo_debug_reset_static_data();
   printf("pictures in %s\n", dir);
-  printf("%d passed, %d failed\n", n_pass, n_fail);
-  return n_fail ? 1 : 0;
+  return report_done();
 }

@@ -2,6 +2,7 @@
 add_executable(test_mesh test_mesh.c)
 target_link_libraries(test_mesh PRIVATE magfold_lib)
 target_compile_options(test_mesh PRIVATE ${MF_C_WARNINGS})
+target_include_directories(test_mesh PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 add_test(NAME mesh.unit COMMAND test_mesh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 # the verb end to end: outputs, exit 2 with one FILE:LINE line on bad input, inputs never overwritten
 add_test(NAME mesh.cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR}

@@ -12,18 +12,8 @@
 #include "mf_io.h"
 #include "mf_mesh.h"
 #include "mf_mesh_io.h"
+#include "test_util.h"
 
-static int t_pass, t_fail;
-#define CHECK(cond, ...)                                          \
-  do {                                                            \
-    if (cond) t_pass++;                                           \
-    else {                                                        \
-      t_fail++;                                                   \
-      printf("FAIL %s:%d: ", __FILE__, __LINE__);                 \
-      printf(__VA_ARGS__);                                        \
-      printf("\n");                                               \
-    }                                                             \
-  } while (0)
 
 static const char *src_dir = ".", *work_dir = ".";
 
@@ -649,6 +639,5 @@ int main(int argc, char **argv) {
   test_refinement();
   test_meshing();
   test_roundtrip();
-  printf("%d passed, %d failed\n", t_pass, t_fail);
-  return t_fail ? 1 : 0;
+  return TEST_DONE();
 }

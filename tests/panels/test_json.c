@@ -13,58 +13,9 @@
 #include <sys/stat.h>
 
 #include "mf_io.h"
+#include "test_files.h"
 
-static int n_pass, n_fail;
 static char dir[4096];
-
-#define EXPECT(cond, ...)                                   \
-  do {                                                      \
-    if (!(cond)) {                                          \
-      printf("  FAIL %s:%d: ", __FILE__, __LINE__);         \
-      printf(__VA_ARGS__);                                  \
-      printf("\n");                                         \
-      ok = 0;                                               \
-    }                                                       \
-  } while (0)
-
-static void report(const char *name, int ok) {
-  printf("%s - %s\n", ok ? "ok" : "FAIL", name);
-  if (ok) ++n_pass; else ++n_fail;
-}
-
-static void path_of(char *out, size_t cap, const char *name) { snprintf(out, cap, "%s/%s", dir, name); }
-
-static int count_temp_files(void) {
-  DIR *d = opendir(dir);
-  struct dirent *e;
-  int n = 0;
-  if (!d) return -1;
-  while ((e = readdir(d)))
-    if (strstr(e->d_name, ".tmp.")) ++n;
-  closedir(d);
-  return n;
-}
-
-static int exists(const char *path) {
-  struct stat st;
-  return stat(path, &st) == 0;
-}
-
-/* Whole file as a NUL-terminated string (malloc'd), NULL when unreadable. */
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  char *buf;
-  long n;
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  buf = (char *)malloc((size_t)n + 1);
-  if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) { free(buf); buf = NULL; }
-  if (buf) buf[n] = '\0';
-  fclose(f);
-  return buf;
-}
 
 static int msg_has(const char *s) { return strstr(mf_error_last()->msg, s) != NULL; }
 
@@ -165,15 +116,15 @@ static void test_report(void) {
   char p[4200];
   char *got;
   long live = mf_alloc_live();
-  path_of(p, sizeof p, "report.json");
+  path_join(p, sizeof p, dir, "report.json");
   EXPECT(write_report(p) == 0, "%s", mf_error_last()->msg);
-  got = slurp(p);
+  got = slurp_file(p, NULL);
   EXPECT(got != NULL, "report.json not written");
   if (got && strcmp(got, expected_report) != 0) {
     EXPECT(0, "report.json differs; got:\n%s", got);
   }
   free(got);
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   EXPECT(mf_alloc_live() == live, "leak: %ld blocks", mf_alloc_live() - live);
   report("json: nested report equals the expected text byte for byte", ok);
 }
@@ -190,7 +141,7 @@ static void test_escapes(void) {
       "  \"utf8\": \"B = 5 \xC2\xB5T, \xE2\x88\x92" "1\xC2\xB0\",\n"
       "  \"del\": \"\x7f\"\n"
       "}\n";
-  path_of(p, sizeof p, "escapes.json");
+  path_join(p, sizeof p, dir, "escapes.json");
   err |= mf_json_open(p, &j);
   err |= mf_json_begin_object(j, NULL);
   err |= mf_json_string(j, "say \"hi\"", "a\\b \"q\" /");
@@ -200,7 +151,7 @@ static void test_escapes(void) {
   err |= mf_json_end(j);
   err |= mf_json_close(&j, 1);
   EXPECT(err == 0, "%s", mf_error_last()->msg);
-  got = slurp(p);
+  got = slurp_file(p, NULL);
   EXPECT(got && strcmp(got, expected) == 0, "escapes.json differs; got:\n%s", got ? got : "(none)");
   free(got);
   report("json: quotes, backslashes, control characters escaped in keys and values; UTF-8 passed through", ok);
@@ -257,7 +208,7 @@ static void test_misuse(void) {
     int ok = 1, rc;
     mf_json *j = NULL;
     char name[200];
-    path_of(p, sizeof p, "misuse.json");
+    path_join(p, sizeof p, dir, "misuse.json");
     remove(p);
     EXPECT(mf_json_open(p, &j) == 0, "%s", mf_error_last()->msg);
     mf_error_clear();
@@ -269,14 +220,14 @@ static void test_misuse(void) {
     EXPECT(rc == MF_ERR_USAGE && msg_has("an earlier call on this writer failed"), "%s: close(ok=1) %d \"%s\"",
            cases[c].name, rc, mf_error_last()->msg);
     EXPECT(j == NULL, "%s: writer not reset", cases[c].name);
-    EXPECT(!exists(p), "%s: file written after misuse", cases[c].name);
+    EXPECT(!file_exists(p), "%s: file written after misuse", cases[c].name);
     snprintf(name, sizeof name, "json misuse: %s -> MF_ERR_USAGE, close(ok=1) refuses, no file", cases[c].name);
     report(name, ok);
   }
   {
     int ok = 1, rc;
     mf_json *j = NULL;
-    path_of(p, sizeof p, "open.json");
+    path_join(p, sizeof p, dir, "open.json");
     EXPECT(mf_json_open(p, &j) == 0, "%s", mf_error_last()->msg);
     mf_json_begin_object(j, NULL);
     mf_json_begin_array(j, "a");
@@ -284,13 +235,13 @@ static void test_misuse(void) {
     rc = mf_json_close(&j, 1);
     EXPECT(rc == MF_ERR_USAGE && msg_has("JSON not written: 2 object(s) or array(s) still open"), "close %d \"%s\"",
            rc, mf_error_last()->msg);
-    EXPECT(!exists(p), "file written with containers open");
-    path_of(p, sizeof p, "nothing.json");
+    EXPECT(!file_exists(p), "file written with containers open");
+    path_join(p, sizeof p, dir, "nothing.json");
     EXPECT(mf_json_open(p, &j) == 0, "%s", mf_error_last()->msg);
     rc = mf_json_close(&j, 1);
     EXPECT(rc == MF_ERR_USAGE && msg_has("JSON not written: no value was written"), "close %d \"%s\"", rc,
            mf_error_last()->msg);
-    EXPECT(!exists(p), "file written without a value");
+    EXPECT(!file_exists(p), "file written without a value");
     report("json: close(ok=1) with containers still open or no value -> MF_ERR_USAGE, no file", ok);
   }
   {
@@ -305,14 +256,14 @@ static void test_misuse(void) {
     EXPECT(mf_json_close(&j, 0) == 0, "close(NULL, 0)");
     EXPECT(mf_json_close(&j, 1) == MF_ERR_USAGE, "close(NULL, 1)");
     EXPECT(mf_json_close(NULL, 0) == MF_ERR_USAGE, "close(no pointer)");
-    path_of(p, sizeof p, "no/such/dir/r.json");
+    path_join(p, sizeof p, dir, "no/such/dir/r.json");
     EXPECT(mf_json_open(p, &j) == MF_ERR_IO && j == NULL, "missing directory: %s", mf_error_last()->msg);
     EXPECT(msg_has("cannot write"), "message \"%s\"", mf_error_last()->msg);
     report("json: NULL arguments -> MF_ERR_USAGE; missing directory -> MF_ERR_IO", ok);
   }
   {
     int ok = 1;
-    EXPECT(count_temp_files() == 0, "temporary files left");
+    EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
     EXPECT(mf_alloc_live() == live, "leak: %ld blocks", mf_alloc_live() - live);
     report("json misuse: no temporary file, no leak", ok);
   }
@@ -324,29 +275,29 @@ static void test_discard(void) {
   char *got;
   mf_json *j = NULL;
   FILE *f;
-  path_of(p, sizeof p, "discard.json");
+  path_join(p, sizeof p, dir, "discard.json");
   remove(p);
   EXPECT(mf_json_open(p, &j) == 0, "%s", mf_error_last()->msg);
   mf_json_begin_object(j, NULL);
   mf_json_int(j, "a", 1);
   mf_json_end(j);
   EXPECT(mf_json_close(&j, 0) == 0, "close(ok=0): %s", mf_error_last()->msg);
-  EXPECT(!exists(p), "ok=0 left a file");
+  EXPECT(!file_exists(p), "ok=0 left a file");
   /* an existing report stays as it was */
   f = fopen(p, "wb");
   if (f) { fputs("{\"old\": 1}\n", f); fclose(f); }
   EXPECT(mf_json_open(p, &j) == 0, "%s", mf_error_last()->msg);
   mf_json_begin_object(j, NULL);
   mf_json_int(j, "new", 2);
-  got = slurp(p);
+  got = slurp_file(p, NULL);
   EXPECT(got && strcmp(got, "{\"old\": 1}\n") == 0, "target changed while writing");
   free(got);
   mf_json_end(j);
   EXPECT(mf_json_close(&j, 0) == 0, "close(ok=0): %s", mf_error_last()->msg);
-  got = slurp(p);
+  got = slurp_file(p, NULL);
   EXPECT(got && strcmp(got, "{\"old\": 1}\n") == 0, "ok=0 changed the existing file: %s", got ? got : "(gone)");
   free(got);
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   report("json: ok=0 leaves no file and an existing file untouched", ok);
 }
 
@@ -354,7 +305,7 @@ static void test_alloc_failures(void) {
   int ok = 1, err = -1, n;
   char p[4200];
   long live = mf_alloc_live();
-  path_of(p, sizeof p, "alloc.json");
+  path_join(p, sizeof p, dir, "alloc.json");
   for (n = 1; n < 100; ++n) {
     remove(p);
     mf_alloc_fail_after(n);
@@ -363,10 +314,10 @@ static void test_alloc_failures(void) {
     EXPECT(mf_alloc_live() == live, "n=%d: leak of %ld blocks", n, mf_alloc_live() - live);
     if (!err) break;
     EXPECT(err == MF_ERR_MEMORY, "n=%d: %d %s", n, err, mf_error_last()->msg);
-    EXPECT(!exists(p), "n=%d: file written after a failure", n);
+    EXPECT(!file_exists(p), "n=%d: file written after a failure", n);
   }
   EXPECT(!err, "never succeeded");
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   printf("  succeeded from n=%d\n", n);
   report("json: allocation-failure injection -> MF_ERR_MEMORY, no leak, no file", ok);
 }
@@ -383,6 +334,5 @@ int main(int argc, char **argv) {
   test_misuse();
   test_discard();
   test_alloc_failures();
-  printf("%d passed, %d failed\n", n_pass, n_fail);
-  return n_fail ? 1 : 0;
+  return report_done();
 }

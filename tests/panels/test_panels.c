@@ -17,42 +17,9 @@
 #include <sys/stat.h>
 
 #include "mf_io.h"
+#include "test_files.h"
 
-static int n_pass, n_fail;
 static char dir[4096];
-
-#define EXPECT(cond, ...)                                   \
-  do {                                                      \
-    if (!(cond)) {                                          \
-      printf("  FAIL %s:%d: ", __FILE__, __LINE__);         \
-      printf(__VA_ARGS__);                                  \
-      printf("\n");                                         \
-      ok = 0;                                               \
-    }                                                       \
-  } while (0)
-
-static void report(const char *name, int ok) {
-  printf("%s - %s\n", ok ? "ok" : "FAIL", name);
-  if (ok) ++n_pass; else ++n_fail;
-}
-
-static void path_of(char *out, size_t cap, const char *name) { snprintf(out, cap, "%s/%s", dir, name); }
-
-static int count_temp_files(void) {
-  DIR *d = opendir(dir);
-  struct dirent *e;
-  int n = 0;
-  if (!d) return -1;
-  while ((e = readdir(d)))
-    if (strstr(e->d_name, ".tmp.")) ++n;
-  closedir(d);
-  return n;
-}
-
-static int exists(const char *path) {
-  struct stat st;
-  return stat(path, &st) == 0;
-}
 
 static int msg_has(const char *s) { return strstr(mf_error_last()->msg, s) != NULL; }
 
@@ -184,7 +151,7 @@ static void test_figure(void) {
   const mf_table *ms[2] = {base, aug};
   const char *labels[2] = {"baseline (E fitted)", "augmented (E fitted, with gravity)"};
   long live = mf_alloc_live();
-  path_of(p, sizeof p, "panels.png");
+  path_join(p, sizeof p, dir, "panels.png");
   EXPECT(mf_plot_panels(rec, ms, labels, 2, "three-crease accordion: data, baseline and augmented model", p) == 0,
          "%s", mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why), "panels.png: %s", why);
@@ -193,13 +160,13 @@ static void test_figure(void) {
   EXPECT(in.h > 700 && in.h < 1300, "4 panels in 2 rows: height %d", in.h);
   EXPECT(in.distinct >= 32 && in.nonwhite > 0.03, "looks blank: %s", why);
   EXPECT(in.near[0] > 2000 && in.near[1] > 2000, "model lines missing: %s", why);
-  path_of(p, sizeof p, "panels.svg");
+  path_join(p, sizeof p, dir, "panels.svg");
   EXPECT(mf_plot_panels(rec, ms, labels, 2, "three-crease accordion: data, baseline and augmented model", p) == 0,
          "%s", mf_error_last()->msg);
   EXPECT(check_svg(p, why, sizeof why), "panels.svg: %s", why);
-  path_of(p, sizeof p, "PANELS_UPPER.PNG");
+  path_join(p, sizeof p, dir, "PANELS_UPPER.PNG");
   EXPECT(mf_plot_panels(rec, ms, labels, 2, NULL, p) == 0, "upper-case extension: %s", mf_error_last()->msg);
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   EXPECT(mf_alloc_live() == live, "leak: %ld blocks", mf_alloc_live() - live);
   mf_table_destroy(&rec);
   mf_table_destroy(&base);
@@ -226,16 +193,16 @@ static void test_layout(void) {
     mf_table_add_row(five, v, 0);
     mf_table_add_row(one, w, 0);
   }
-  path_of(p, sizeof p, "layout4.png");
+  path_join(p, sizeof p, dir, "layout4.png");
   EXPECT(mf_plot_panels(rec, ms, NULL, 1, NULL, p) == 0, "%s", mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why), "%s", why);
   h4 = in.h;
-  path_of(p, sizeof p, "layout5.png");
+  path_join(p, sizeof p, dir, "layout5.png");
   EXPECT(mf_plot_panels(five, ms, NULL, 1, "five observables, force not in the model", p) == 0, "%s",
          mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why), "%s", why);
   h5 = in.h;
-  path_of(p, sizeof p, "layout1.png");
+  path_join(p, sizeof p, dir, "layout1.png");
   EXPECT(mf_plot_panels(one, ms, NULL, 1, "one observable", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why), "%s", why);
   h1 = in.h;
@@ -266,24 +233,24 @@ static void test_edge_cases(void) {
     mf_table_add_row(m1, v, 0);
   }
   live = mf_alloc_live();
-  path_of(p, sizeof p, "no_models.png");
+  path_join(p, sizeof p, dir, "no_models.png");
   EXPECT(mf_plot_panels(rec, NULL, NULL, 0, "recording only", p) == 0, "no models: %s", mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why), "%s", why);
   EXPECT(in.near[0] < 50 && in.near[1] < 50 && in.distinct >= 16, "no models: %s", why);
-  path_of(p, sizeof p, "missing_column.png");
+  path_join(p, sizeof p, dir, "missing_column.png");
   EXPECT(mf_plot_panels(rec, ms, labels, 2, "baseline without tip_y_mm, second label NULL", p) == 0, "%s",
          mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why) && in.near[0] > 1000, "%s", why);
-  path_of(p, sizeof p, "one_row.png");
+  path_join(p, sizeof p, dir, "one_row.png");
   EXPECT(mf_plot_panels(row1, ms, labels, 2, "a single row", p) == 0, "single row: %s", mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why) && in.distinct >= 16, "%s", why);
   {
     const mf_table *one[1] = {m1};
-    path_of(p, sizeof p, "one_row_model.svg");
+    path_join(p, sizeof p, dir, "one_row_model.svg");
     EXPECT(mf_plot_panels(row1, one, NULL, 1, NULL, p) == 0, "single-row model: %s", mf_error_last()->msg);
     EXPECT(check_svg(p, why, sizeof why), "%s", why);
   }
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   EXPECT(mf_alloc_live() == live, "leak: %ld blocks", mf_alloc_live() - live);
   mf_table_destroy(&rec);
   mf_table_destroy(&base);
@@ -314,10 +281,10 @@ static void test_many_models(void) {
     cms[m] = ms[m];
     labels[m] = lab[m];
   }
-  path_of(p, sizeof p, "six_models.png");
+  path_join(p, sizeof p, dir, "six_models.png");
   EXPECT(mf_plot_panels(rec, cms, labels, 6, "six model variants", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(read_png(p, &in, why, sizeof why), "%s", why);
-  path_of(p, sizeof p, "two_models.png");
+  path_join(p, sizeof p, dir, "two_models.png");
   EXPECT(mf_plot_panels(rec, cms, labels, 2, "two model variants", p) == 0, "%s", mf_error_last()->msg);
   EXPECT(read_png(p, &in2, why, sizeof why), "%s", why);
   EXPECT(in.h > in2.h, "a wrapped legend adds height: %d vs %d", in.h, in2.h);
@@ -342,7 +309,7 @@ static void test_errors(void) {
   mf_table_add_row(noobs, v, 0);
   mf_table_add_row(allnan, v, 0);
   live = mf_alloc_live();
-  path_of(p, sizeof p, "err.png");
+  path_join(p, sizeof p, dir, "err.png");
   remove(p);
 
   rc = mf_plot_panels(rec, ms, labels, 1, NULL, "panels.pdf");
@@ -375,14 +342,14 @@ static void test_errors(void) {
          "no observables: %d \"%s\"", rc, mf_error_last()->msg);
   rc = mf_plot_panels(allnan, ms, labels, 1, NULL, p);
   EXPECT(rc == MF_ERR_INPUT && msg_has("with a finite value"), "all NaN: %d \"%s\"", rc, mf_error_last()->msg);
-  EXPECT(!exists(p), "a file was written on error");
+  EXPECT(!file_exists(p), "a file was written on error");
   {
     char q[4200];
-    path_of(q, sizeof q, "no/such/dir/p.png");
+    path_join(q, sizeof q, dir, "no/such/dir/p.png");
     rc = mf_plot_panels(rec, ms, labels, 1, NULL, q);
     EXPECT(rc == MF_ERR_IO && msg_has("cannot write"), "missing directory: %d \"%s\"", rc, mf_error_last()->msg);
   }
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   EXPECT(mf_alloc_live() == live, "leak: %ld blocks", mf_alloc_live() - live);
   mf_table_destroy(&rec);
   mf_table_destroy(&aug);
@@ -399,7 +366,7 @@ static void test_alloc_failures(void) {
   const mf_table *ms[2] = {base, aug};
   const char *labels[2] = {"baseline", "augmented"};
   long live = mf_alloc_live();
-  path_of(p, sizeof p, "alloc.png");
+  path_join(p, sizeof p, dir, "alloc.png");
   for (n = 1; n < 100; ++n) {
     remove(p);
     mf_alloc_fail_after(n);
@@ -408,10 +375,10 @@ static void test_alloc_failures(void) {
     EXPECT(mf_alloc_live() == live, "n=%d: leak of %ld blocks", n, mf_alloc_live() - live);
     if (!err) break;
     EXPECT(err == MF_ERR_MEMORY, "n=%d: %d %s", n, err, mf_error_last()->msg);
-    EXPECT(!exists(p), "n=%d: file written after a failure", n);
+    EXPECT(!file_exists(p), "n=%d: file written after a failure", n);
   }
   EXPECT(!err, "never succeeded");
-  EXPECT(count_temp_files() == 0, "temporary files left");
+  EXPECT(count_temp_files_in(dir) == 0, "temporary files left");
   printf("  succeeded from n=%d\n", n);
   mf_table_destroy(&rec);
   mf_table_destroy(&base);
@@ -434,6 +401,5 @@ int main(int argc, char **argv) {
   test_alloc_failures();
   cairo_debug_reset_static_data();
   printf("pictures in %s\n", dir);
-  printf("%d passed, %d failed\n", n_pass, n_fail);
-  return n_fail ? 1 : 0;
+  return report_done();
 }
