@@ -180,21 +180,8 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
 #define XS(v) (L + ((v) - xlo) / (xhi - xlo) * (R - L))
 #define YS(v) (B - ((v) - ylo) / (yhi - ylo) * (B - T))
   /* grid, zero line, frame, ticks */
-  cairo_set_line_width(cr, 1);
-  cairo_set_source_rgb(cr, 0.91, 0.91, 0.91);
-  for (double v = xlo; v <= xhi + 1e-9 * xstep; v += xstep) {
-    cairo_move_to(cr, round(XS(v)) + 0.5, T); cairo_line_to(cr, round(XS(v)) + 0.5, B);
-  }
-  for (double v = ylo; v <= yhi + 1e-9 * ystep; v += ystep) {
-    cairo_move_to(cr, L, round(YS(v)) + 0.5); cairo_line_to(cr, R, round(YS(v)) + 0.5);
-  }
-  cairo_stroke(cr);
-  if (ylo < 0 && yhi > 0) {
-    cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
-    cairo_set_line_width(cr, 1.2);
-    cairo_move_to(cr, L, round(YS(0)) + 0.5); cairo_line_to(cr, R, round(YS(0)) + 0.5);
-    cairo_stroke(cr);
-  }
+  mf_plot_axes ax = {L, T, R, B, xlo, xhi, xstep, ylo, yhi, ystep};
+  mf_plot_axes_draw(cr, &ax);
   if (mode == 0) {
     mf_plot_font(cr, 15, 0, 1);
     cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
@@ -202,22 +189,6 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     if (ylo < 0) mf_plot_text(cr, L + 12, B - 14, "mountain (\xE2\x88\x92)", 0, 0.5);
   }
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-  cairo_set_line_width(cr, 1.3);
-  cairo_rectangle(cr, L, T, R - L, B - T);
-  cairo_stroke(cr);
-  mf_plot_font(cr, 16, 0, 0);
-  for (double v = xlo; v <= xhi + 1e-9 * xstep; v += xstep) {
-    double x = round(XS(v)) + 0.5;
-    cairo_move_to(cr, x, B); cairo_line_to(cr, x, B + 6); cairo_stroke(cr);
-    mf_plot_tick_label(buf, sizeof buf, v, xstep);
-    mf_plot_text(cr, x, B + 20, buf, 0.5, 0.5);
-  }
-  for (double v = ylo; v <= yhi + 1e-9 * ystep; v += ystep) {
-    double y = round(YS(v)) + 0.5;
-    cairo_move_to(cr, L - 6, y); cairo_line_to(cr, L, y); cairo_stroke(cr);
-    mf_plot_tick_label(buf, sizeof buf, v, ystep);
-    mf_plot_text(cr, L - 11, y, buf, 1, 0.5);
-  }
   mf_plot_font(cr, 19, 0, 0);
   mf_plot_text(cr, 0.5 * (L + R), B + 56, "applied field B (mT)", 0.5, 0.5);
   cairo_save(cr);

@@ -164,6 +164,48 @@ void mf_plot_tick_label(char *buf, size_t cap, double v, double step) {
   mf_plot_minus(buf, cap);
 }
 
+double mf_plot_axes_x(const mf_plot_axes *a, double v) { return a->L + (v - a->xlo) / (a->xhi - a->xlo) * (a->R - a->L); }
+double mf_plot_axes_y(const mf_plot_axes *a, double v) { return a->B - (v - a->ylo) / (a->yhi - a->ylo) * (a->B - a->T); }
+
+void mf_plot_axes_draw(cairo_t *cr, const mf_plot_axes *a) {
+  char buf[64];
+  cairo_set_line_width(cr, 1);
+  cairo_set_source_rgb(cr, 0.91, 0.91, 0.91);                       /* grid */
+  for (double v = a->xlo; v <= a->xhi + 1e-9 * a->xstep; v += a->xstep) {
+    double x = round(mf_plot_axes_x(a, v)) + 0.5;
+    cairo_move_to(cr, x, a->T); cairo_line_to(cr, x, a->B);
+  }
+  for (double v = a->ylo; v <= a->yhi + 1e-9 * a->ystep; v += a->ystep) {
+    double y = round(mf_plot_axes_y(a, v)) + 0.5;
+    cairo_move_to(cr, a->L, y); cairo_line_to(cr, a->R, y);
+  }
+  cairo_stroke(cr);
+  if (a->ylo < 0 && a->yhi > 0) {                                   /* zero line */
+    double y = round(mf_plot_axes_y(a, 0)) + 0.5;
+    cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
+    cairo_set_line_width(cr, 1.2);
+    cairo_move_to(cr, a->L, y); cairo_line_to(cr, a->R, y);
+    cairo_stroke(cr);
+  }
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);                          /* frame */
+  cairo_set_line_width(cr, 1.3);
+  cairo_rectangle(cr, a->L, a->T, a->R - a->L, a->B - a->T);
+  cairo_stroke(cr);
+  mf_plot_font(cr, 16, 0, 0);                                        /* ticks and labels */
+  for (double v = a->xlo; v <= a->xhi + 1e-9 * a->xstep; v += a->xstep) {
+    double x = round(mf_plot_axes_x(a, v)) + 0.5;
+    cairo_move_to(cr, x, a->B); cairo_line_to(cr, x, a->B + 6); cairo_stroke(cr);
+    mf_plot_tick_label(buf, sizeof buf, v, a->xstep);
+    mf_plot_text(cr, x, a->B + 20, buf, 0.5, 0.5);
+  }
+  for (double v = a->ylo; v <= a->yhi + 1e-9 * a->ystep; v += a->ystep) {
+    double y = round(mf_plot_axes_y(a, v)) + 0.5;
+    cairo_move_to(cr, a->L - 6, y); cairo_line_to(cr, a->L, y); cairo_stroke(cr);
+    mf_plot_tick_label(buf, sizeof buf, v, a->ystep);
+    mf_plot_text(cr, a->L - 11, y, buf, 1, 0.5);
+  }
+}
+
 void mf_plot_marker(cairo_t *cr, double x, double y, double r, mf_rgb c) {
   cairo_arc(cr, x, y, r, 0, 2 * MF_PI);
   mf_plot_set_rgb(cr, c);

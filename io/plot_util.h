@@ -69,6 +69,18 @@ double mf_plot_nice_num(double x, int round_it);
 void mf_plot_nice_axis(double *lo, double *hi, double *step, int n);
 /** Label of tick @p v on an axis of @p step: as many decimals as the step needs, typographic minus. */
 void mf_plot_tick_label(char *buf, size_t cap, double v, double step);
+/** An axes box: the plot rectangle (device units: left, top, right, bottom) showing data
+ *  [xlo, xhi] x [ylo, yhi] with ticks every xstep / ystep: light grid, the y = 0 line when
+ *  the range spans it, the frame, ticks and tick labels. */
+typedef struct {
+  double L, T, R, B;
+  double xlo, xhi, xstep, ylo, yhi, ystep;
+} mf_plot_axes;
+/** Device x / y of data value v on the axes. */
+double mf_plot_axes_x(const mf_plot_axes *a, double v);
+double mf_plot_axes_y(const mf_plot_axes *a, double v);
+/** Draw grid, zero line, frame, ticks and tick labels of the axes. */
+void mf_plot_axes_draw(cairo_t *cr, const mf_plot_axes *a);
 /** Data point: a disc of radius @p r filled with @p c, white rim. */
 void mf_plot_marker(cairo_t *cr, double x, double y, double r, mf_rgb c);
 
