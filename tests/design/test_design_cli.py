@@ -4,33 +4,14 @@ shipped accordion and on strips the optimizer has never seen; exit codes and mes
 usage: test_design_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
 import csv
 import os
-import subprocess
 import sys
 
-magfold, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
-os.makedirs(work, exist_ok=True)
-passed = failed = 0
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import clitest  # noqa: E402
 
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    p = subprocess.run([magfold, *args], capture_output=True, text=True, cwd=work)
-    return p.returncode, p.stdout, p.stderr
-
-
-def write(name, text):
-    path = os.path.join(work, name)
-    with open(path, "w") as f:
-        f.write(text)
-    return path
+T = clitest.Harness(sys.argv)
+magfold, src, work = T.magfold, T.src, T.work
+check, run, write = T.check, T.run, T.write
 
 
 def simulate_folds(pattern, B_mT):
@@ -142,5 +123,4 @@ check(rc == 1, "bad target syntax: rc %d %s" % (rc, se))
 rc, so, se = run("design", os.path.join(src, "patterns", "accordion2.xml"), "--target", "fold1=10", "--field", "20")
 check(rc == 2 and "end clamp" in se, "closed chain: rc %d %s" % (rc, se))
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+sys.exit(T.done())

@@ -4,33 +4,14 @@ usage: test_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
 import csv
 import os
 import re
-import subprocess
 import sys
 
-magfold, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
-os.makedirs(work, exist_ok=True)
-passed = failed = 0
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import clitest  # noqa: E402
 
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    p = subprocess.run([magfold, *args], capture_output=True, text=True, cwd=work)
-    return p.returncode, p.stdout, p.stderr
-
-
-def write(name, text):
-    path = os.path.join(work, name)
-    with open(path, "w") as f:
-        f.write(text)
-    return path
+T = clitest.Harness(sys.argv)
+magfold, src, work = T.magfold, T.src, T.work
+check, run, write = T.check, T.run, T.write
 
 
 def read_csv(path):
@@ -122,5 +103,4 @@ for eng in (["--engine", "mek"], ["--engine", "fe", "--plane", "stress"]):
     vals[eng[1]] = float(m.group(1)) if m else float("nan")
 check(abs(vals["fe"] / vals["mek"] - 1) < 0.01, f"FE plane-stress M {vals['fe']} within 1 % of the MEK's {vals['mek']}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+sys.exit(T.done())
