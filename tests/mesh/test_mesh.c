@@ -12,6 +12,7 @@
 #include "mf_io.h"
 #include "mf_mesh.h"
 #include "mf_mesh_io.h"
+#include "build_pattern.h"
 #include "test_util.h"
 
 
@@ -29,54 +30,32 @@ typedef struct {
   int monolithic;
 } spec;
 
+/* the strip of a spec through the shared builder (tests/unit/build_pattern.h) */
 static mf_pattern *make_strip(const spec *s) {
-  mf_pattern *p = NULL;
-  if (mf_pattern_create(&p)) return NULL;
-  mf_pattern_set_source(p, "test.xml");
-  mf_pattern_set_name(p, "test strip");
-  mf_material sub, mae;
-  memset(&sub, 0, sizeof sub);
-  memset(&mae, 0, sizeof mae);
-  strcpy(sub.id, "sub");
-  sub.model = MF_MAT_NEO_HOOKEAN;
-  sub.E = 5e5;
-  sub.nu = 0.49;
-  strcpy(mae.id, "mae");
-  mae.model = MF_MAT_NEO_HOOKEAN;
-  mae.E = 1.45e6;
-  mae.nu = 0.49;
-  mae.remanence = 35000;
-  if (s->monolithic) sub.remanence = 55000;
-  int isub = 0, imae = 0;
-  mf_pattern_add_material(p, &sub, &isub);
-  mf_pattern_add_material(p, &mae, &imae);
-  mf_strip st;
-  memset(&st, 0, sizeof st);
-  st.length = s->L;
-  st.thickness = s->h;
-  st.width = 0.01;
-  st.material = isub;
-  if (s->monolithic) st.magnetization[1] = 1;
-  st.line = 3;
-  mf_pattern_set_strip(p, &st);
+  strip_spec b;
+  memset(&b, 0, sizeof b);
+  b.length = s->L;
+  b.thickness = s->h;
+  b.width = 0.01;
+  b.E_sub = 5e5;
+  b.E_mae = 1.45e6;
+  b.M = s->monolithic ? 55000 : 35000;
+  b.monolithic = s->monolithic;
+  b.strip_mdir[1] = 1;
+  b.n = s->n;
   for (int i = 0; i < s->n; ++i) {
-    mf_patch q;
-    memset(&q, 0, sizeof q);
-    q.at = s->at[i];
-    q.length = s->len[i];
-    q.thickness = s->t[i];
-    q.face = s->bottom[i] ? MF_FACE_BOTTOM : MF_FACE_TOP;
-    q.material = imae;
-    q.magnetization[0] = i % 2 ? -1 : 1;
-    q.line = 10 + i;
-    mf_pattern_add_patch(p, &q);
+    b.at[i] = s->at[i];
+    b.len[i] = s->len[i];
+    b.thick[i] = s->t[i];
+    b.face[i] = s->bottom[i];
+    b.mdir[i][0] = i % 2 ? -1 : 1;
   }
-  mf_supports sup;
-  memset(&sup, 0, sizeof sup);
-  sup.clamp_start = 1;
-  mf_pattern_set_supports(p, &sup);
-  double dir[2] = {0, 1}, zero = 0;
-  mf_pattern_set_field(p, dir, &zero, 1, 0);
+  b.field_dir[1] = 1;
+  mf_pattern *p = build_strip(&b);
+  if (p) {
+    mf_pattern_set_source(p, "test.xml");
+    mf_pattern_set_name(p, "test strip");
+  }
   return p;
 }
 
