@@ -7,3 +7,4 @@ target_sources(magfold_lib PRIVATE fe/fe_material.c fe/fe_assemble.c fe/fe_model
 target_include_directories(magfold_lib SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR}/..)
 target_link_libraries(magfold_lib PUBLIC ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 target_sources(magfold_lib PRIVATE design.c)  # inverse design (issue 4)
+target_sources(magfold_lib PRIVATE fe/fe_magnetostatics.c)  # magnetostatics and MSS (issue 7)

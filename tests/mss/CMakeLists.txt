@@ -1,0 +1,12 @@
+# Magnetostatics and Maxwell surface stress tests (issue 7). Labels: mss, unit, validation, slow.
+add_executable(test_mss test_mss.c)
+target_link_libraries(test_mss PRIVATE magfold_lib)
+target_include_directories(test_mss PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/unit)
+target_compile_options(test_mss PRIVATE ${MF_C_WARNINGS})
+target_compile_definitions(test_mss PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME mss.uniform COMMAND test_mss uniform ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.uniform PROPERTIES LABELS "mss;unit")
+add_test(NAME mss.rect COMMAND test_mss rect ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.rect PROPERTIES LABELS "mss;validation")
+add_test(NAME mss.torque COMMAND test_mss torque ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.torque PROPERTIES LABELS "mss;validation")
