@@ -206,7 +206,12 @@ static int run_simulation(const sim_args *a, int print) {
     MF_CALL_GOTO(mf_fe_write_sweep(m, r, a->vtu));
     if (print) printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
-  if (a->plot && r->n_rows > 0) {
+  if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
+    int rows[16], nr = pick_rows(r, a->at, rows, 16);
+    MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
+    MF_CALL_GOTO(mf_plot_fe_rows(m, r, rows, nr, mf_pattern_field(p)->direction, t, rec, mf_pattern_name(p), a->plot));
+    if (print) printf("wrote %s\n", a->plot);
+  } else if (a->plot && r->n_rows > 0) {
     MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   }

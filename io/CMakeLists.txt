@@ -11,7 +11,7 @@ target_sources(magfold_lib PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/atomic.c ${CMAKE_CURRENT_SOURCE_DIR}/plot.c
   ${CMAKE_CURRENT_SOURCE_DIR}/plot_util.c # helpers of plot.c, plot_panels.c, mesh_plot.c
   ${CMAKE_CURRENT_SOURCE_DIR}/plot_panels.c ${CMAKE_CURRENT_SOURCE_DIR}/json.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/fe_vtu.c ${MF_SCHEMA_C})
+  ${CMAKE_CURRENT_SOURCE_DIR}/fe_vtu.c ${CMAKE_CURRENT_SOURCE_DIR}/fe_plot.c ${MF_SCHEMA_C})
 # bytes >= 0x80 (UTF-8 in the schema's comments) do not fit a signed char literal cleanly
 set_source_files_properties(${MF_SCHEMA_C} TARGET_DIRECTORY magfold_lib PROPERTIES COMPILE_OPTIONS -Wno-conversion)
 # meshes: gmsh .msh, VTU, mesh pictures (issue 5)

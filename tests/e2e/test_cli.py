@@ -103,4 +103,22 @@ for eng in (["--engine", "mek"], ["--engine", "fe", "--plane", "stress"]):
     vals[eng[1]] = float(m.group(1)) if m else float("nan")
 check(abs(vals["fe"] / vals["mek"] - 1) < 0.01, f"FE plane-stress M {vals['fe']} within 1 % of the MEK's {vals['mek']}")
 
+# 8. simulate --engine fe --plot: the deformed-mesh picture, --at chooses the panels
+def png_size(name):
+    with open(os.path.join(work, name), "rb") as f:
+        head = f.read(24)
+    return (int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")) if head[:4] == b"\x89PNG" else (0, 0)
+
+
+rc, so, se = run("simulate", zp, "--engine", "fe", "--plane", "stress", "--plot", "rod-fe.png", "-q")
+check(rc == 0 and "wrote rod-fe.png" in so, f"simulate --engine fe --plot exit 0 ({se})")
+w4, h4 = png_size("rod-fe.png")
+rc, so, se = run("simulate", zp, "--engine", "fe", "--plane", "stress", "--plot", "rod-fe2.png", "--at", "0,50", "-q")
+w2, h2 = png_size("rod-fe2.png")
+check(rc == 0 and w4 == w2 == 1400 and 0 < h2 < h4, f"FE plot: 4 default panels {w4}x{h4}, --at 0,50 two panels {w2}x{h2}")
+rc, so, se = run("simulate", zp, "--engine", "fe", "--plane", "stress", "--plot", "rod-fe.svg", "-q")
+check(rc == 0 and os.path.getsize(os.path.join(work, "rod-fe.svg")) > 10000, f"FE plot as SVG ({se})")
+rc, so, se = run("simulate", zp, "--engine", "fe", "--plot", "rod-fe.gif", "-q")
+check(rc == 1 and "rod-fe.gif: cannot tell the picture type; use a .png or .svg name" in se, f"FE plot .gif: usage error, exit 1 as the MEK plot ({rc}, {se!r})")
+
 sys.exit(T.done())
