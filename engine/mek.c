@@ -9,6 +9,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
 #include "fe/mf_fe.h"
+#include "sheet/mf_bh.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -189,6 +190,16 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   *out = NULL;
   MF_MALLOC_GOTO(m, 1, mf_model);
   if (opt) m->opt = *opt; else mf_model_options_default(&m->opt);
+  if (mf_pattern_sheet(p)) {
+    MF_CHECK_GOTO(m->opt.engine == MF_ENGINE_MEK, MF_ERR_INPUT,
+                  "%s: a sheet pattern is solved by the sheet (bar-and-hinge) engine; --engine fe takes strips only",
+                  mf_pattern_source(p));
+    MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
+    MF_CALL_GOTO(mf_bh_create(p, &m->opt, &m->sheet));
+    *out = m;
+    m = NULL;
+    goto done;
+  }
   if (m->opt.engine == MF_ENGINE_FE) {
     MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
     MF_CALL_GOTO(mf_fe_create(p, &m->opt, (const mf_mesh *)m->opt.fe_mesh, &m->fe));
@@ -257,6 +268,7 @@ void mf_model_destroy(mf_model **pm) {
   if (!pm || !*pm) return;
   mf_model *m = *pm;
   mf_fe_destroy(&m->fe);
+  mf_bh_destroy(&m->sheet);
   mf_pattern_destroy(&m->pattern);
   mf_free(m->pieces);
   mf_free(m->points);
@@ -275,18 +287,22 @@ void mf_model_destroy(mf_model **pm) {
 }
 
 mf_fe *mf_model_fe(const mf_model *m) { return m ? m->fe : NULL; }
+mf_bh *mf_model_bh(const mf_model *m) { return m ? m->sheet : NULL; }
 
 int mf_model_n_creases(const mf_model *m) {
   if (m->fe) return mf_fe_n_creases(m->fe);
+  if (m->sheet) return mf_bh_n_creases(m->sheet);
   return m->n_creases;
 }
 int mf_model_n_state(const mf_model *m) {
   if (m->fe) return mf_fe_n_state(m->fe);
+  if (m->sheet) return mf_bh_n_state(m->sheet);
   return m->n_var;
 }
 
 int mf_model_get_param(const mf_model *m, const char *name, double *value) {
   if (m->fe) return mf_fe_get_param(m->fe, name, value);
+  if (m->sheet) return mf_bh_get_param(m->sheet, name, value);
   int rc = mf_mek_effect_param((mf_model *)(uintptr_t)m, name, value, NULL);
   if (rc <= 0) return rc;
   if (strcmp(name, "E") == 0) *value = m->E;
@@ -304,6 +320,7 @@ int mf_model_get_param(const mf_model *m, const char *name, double *value) {
 
 int mf_model_set_param(mf_model *m, const char *name, double value) {
   if (m->fe) return mf_fe_set_param(m->fe, name, value);
+  if (m->sheet) return mf_bh_set_param(m->sheet, name, value);
   MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
   int rc = mf_mek_effect_param(m, name, NULL, &value);
   if (rc <= 0) return rc;

@@ -57,10 +57,12 @@ typedef struct { int a, b; double k; } mf_spring;       /**< 1/2 k (x_b - x_a)^2
 typedef struct { int s; double k; } mf_stretch;         /**< 1/2 k s^2, k = E A L (at E0) */
 
 struct mf_fe;
+struct mf_bh;
 
 struct mf_model {
   mf_model_options opt;
   struct mf_fe *fe;        /**< the FE engine (issue 6) when opt.engine == MF_ENGINE_FE, else NULL */
+  struct mf_bh *sheet;     /**< the sheet engine (issue 8) when the pattern has a sheet, else NULL */
   mf_pattern *pattern;
   int rod;                 /**< monolithic magnetic strip */
   int n_var, n_ang;

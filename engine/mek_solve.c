@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
 #include "fe/mf_fe.h"
+#include "sheet/mf_bh.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -335,6 +336,7 @@ static void record_row(mf_model *m, mf_result *r, int row, double B, const cstat
 
 int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   if (m && m->fe) return mf_fe_solve(m->fe, B, n, progress, ctx, out);
+  if (m && m->sheet) return mf_bh_solve(m->sheet, B, n, progress, ctx, out);
   int err = 0, nv = m->n_var;
   mf_result *r = NULL;
   cstate s = {NULL, NULL, NULL, NULL, 0, 0, 0.0};

@@ -270,6 +270,19 @@ int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields
 /** Free the arrays of fields and zero the struct; safe on a zeroed struct. */
 void mf_fe_fields_free(mf_fe_fields *f);
 
+/* ---- sheets (issue 8): the bar-and-hinge engine ---- */
+
+/** 1 when the model is a sheet's (mf_model_create on a pattern with a sheet). */
+int mf_model_is_sheet(const mf_model *m);
+/** Number of sheet vertices (0 for a strip model). */
+int mf_model_sheet_n_vertices(const mf_model *m);
+/** 3D positions (m) of every sheet vertex in row `row` of a result of this sheet model, in the
+ *  sheet's frame (flat sheet in x-y, z the top-face normal): xyz [3 n_vertices], caller-owned.
+ *  MF_ERR_USAGE for a strip model. */
+int mf_model_sheet_coords(const mf_model *m, const mf_result *r, int row, double *xyz);
+/** The model's sheet (triangulated; owned by the model), or NULL for a strip model. */
+const struct mf_sheet *mf_model_sheet(const mf_model *m);
+
 /* ---- MEK internals exposed for tests and benchmarks ---- */
 
 /** Total potential energy, gradient [n] and Hessian [n*n] (row-major; NULL to skip) at state

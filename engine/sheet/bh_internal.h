@@ -1,0 +1,58 @@
+/* Sheet engine internals (module-private). SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_BH_INTERNAL_H
+#define MF_BH_INTERNAL_H
+
+#include <suitesparse/cholmod.h>
+#include <string.h>
+
+#include "bh_ad.h"
+#include "mf_bh.h"
+#include "mf_sheet.h"
+
+typedef struct { int v[2]; double L, k; } bh_bar;   /**< 1/2 k (l - L)^2, k at E0 (N/m) */
+/** Hinge i | j-k | l: v = {i, j, k, l}, i left of j->k in the flat sheet. 1/2 k (rho - rho0)^2. */
+typedef struct { int v[4]; double k, rho0; int crease; /**< 1-based crease, 0 = panel hinge */ } bh_hinge;
+/** A patch's moment on the triad of triangle v: m = sum_i c_i t_i (A m^2 at M0). */
+typedef struct { int v[3]; double c[3]; int patch; } bh_magnet;
+
+struct mf_bh {
+  mf_model_options opt;
+  mf_sheet *sheet;           /**< the model's triangulated copy */
+  int nv, nt, nf;
+  double *X0;                /**< [3 nv] flat positions */
+  int *tri, *tri_face, *face_tri;
+  bh_bar *bars; int n_bars;
+  bh_hinge *hinges; int n_hinges, n_panel;
+  bh_magnet *magnets; int n_magnets, n_patches;
+  double *rho_ref;           /**< [n_hinges] angle unwrapping reference (the last accepted state) */
+  int n_creases;
+  int *crease_hinge;         /**< [n_creases] hinge of crease k+1 (-1 when none) */
+  double *crease_factor, *patch_factor, *M_ref;
+  double *mass;              /**< [nv] kg */
+  int *fixed, *fmap, n_free; /**< fmap [3 nv]: free index or -1 */
+  double E0, E, M, g0, g, g_dir[3], field_dir[3];
+  double bar_factor, panel_factor;
+  double kb_max, kf_max, m_total, m_weight, L_ref;
+  /* sparse Hessian over the free DoFs (upper triangle CSC) and its LDL^T */
+  cholmod_common cc;
+  int cc_started;
+  cholmod_sparse *A;
+  cholmod_factor *L;
+  long nnz_H;
+  mf_bh_stats st;
+};
+
+/** Where assembly puts its derivatives: full gradient [3 nv], dense [3 nv]^2 and/or the sparse
+ *  upper-triangle values over the free DoFs (pattern Ap, Ai). */
+typedef struct {
+  double *g, *dense, *sparse;
+  const int *Ap, *Ai;
+} bh_sink;
+
+void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink *s);
+double bh_hinge_angle(const mf_bh *bh, const double *x, int h);
+double bh_unwrap(double raw, double ref);
+int bh_sparse_setup(mf_bh *bh);
+void bh_sparse_free(mf_bh *bh);
+
+#endif

@@ -1,0 +1,680 @@
+/* The sheet engine's bar-and-hinge model: building from a sheet, parameters, and the energy
+ * with its exact gradient and Hessian (formulas in mf_bh.h and docs/sheet.md).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bh_internal.h"
+
+/* ---------------------------------------------------------------- geometry helpers */
+
+static void sub3(const double *a, const double *b, double *c) { c[0] = a[0] - b[0]; c[1] = a[1] - b[1]; c[2] = a[2] - b[2]; }
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void cross3(const double *a, const double *b, double *c) {
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+static double norm3(const double *a) { return sqrt(dot3(a, a)); }
+
+static double tri_area2d(const double *a, const double *b, const double *c) {
+  return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+}
+
+static double poly_area(const mf_sheet_patch *q) {
+  double A = 0.0;
+  for (int i = 0; i < q->n; ++i) {
+    int j = (i + 1) % q->n;
+    A += q->xy[i][0] * q->xy[j][1] - q->xy[j][0] * q->xy[i][1];
+  }
+  return 0.5 * fabs(A);
+}
+
+/* ---------------------------------------------------------------- hinge angle */
+
+/* Raw fold angle in (-pi, pi] of the hinge i | j-k | l (i on the left of j->k in the flat
+ * sheet, l on the right): valley positive. cos rho = -m.n/|m||n|, sin rho = (m x n).r_kj/(|m||n||r_kj|),
+ * m = r_ij x r_kj, n = r_kj x r_kl (Liu & Paulino 2017 with rho = pi - theta). */
+static double hinge_raw(const double *xi, const double *xj, const double *xk, const double *xl) {
+  double rij[3], rkj[3], rkl[3], m[3], n[3], mn[3];
+  sub3(xi, xj, rij); sub3(xk, xj, rkj); sub3(xk, xl, rkl);
+  cross3(rij, rkj, m); cross3(rkj, rkl, n); cross3(m, n, mn);
+  return atan2(dot3(mn, rkj) / norm3(rkj), -dot3(m, n));
+}
+
+double bh_unwrap(double raw, double ref) { return raw + 2.0 * MF_PI * floor((ref - raw) / (2.0 * MF_PI) + 0.5); }
+
+double bh_hinge_angle(const mf_bh *bh, const double *x, int h) {
+  const bh_hinge *g = &bh->hinges[h];
+  double raw = hinge_raw(x + 3 * g->v[0], x + 3 * g->v[1], x + 3 * g->v[2], x + 3 * g->v[3]);
+  return bh_unwrap(raw, bh->rho_ref[h]);
+}
+
+/* Gradient G [12] of rho (order i, j, k, l) as dual numbers: G[a].d[b] = d2 rho / dx_a dx_b. */
+static void hinge_grad(const double *xi, const double *xj, const double *xk, const double *xl, bh_dual G[12]) {
+  bh_dual X[4][3];
+  const double *xs[4] = {xi, xj, xk, xl};
+  for (int a = 0; a < 4; ++a)
+    for (int c = 0; c < 3; ++c) {
+      X[a][c] = bd_const(xs[a][c]);
+      X[a][c].d[3 * a + c] = 1.0;
+    }
+  bh_dual rij[3], rkj[3], rkl[3], m[3], n[3];
+  for (int c = 0; c < 3; ++c) {
+    rij[c] = bd_sub(X[0][c], X[1][c]);
+    rkj[c] = bd_sub(X[2][c], X[1][c]);
+    rkl[c] = bd_sub(X[2][c], X[3][c]);
+  }
+  bd_cross(rij, rkj, m);
+  bd_cross(rkj, rkl, n);
+  bh_dual mm = bd_dot(m, m), nn = bd_dot(n, n), kj2 = bd_dot(rkj, rkj), kj = bd_sqrt(kj2);
+  bh_dual fi = bd_scale(bd_div(kj, mm), -1.0), fl = bd_div(kj, nn);
+  bh_dual A = bd_div(bd_dot(rij, rkj), kj2), Bq = bd_div(bd_dot(rkl, rkj), kj2);
+  bh_dual one = bd_const(1.0);
+  for (int c = 0; c < 3; ++c) {
+    bh_dual gi = bd_mul(fi, m[c]), gl = bd_mul(fl, n[c]);
+    G[c] = gi;
+    G[9 + c] = gl;
+    G[3 + c] = bd_sub(bd_mul(bd_sub(A, one), gi), bd_mul(Bq, gl));   /* dtheta/dx_j (LP eq. 2.12) */
+    G[6 + c] = bd_sub(bd_mul(bd_sub(Bq, one), gl), bd_mul(A, gi));   /* dtheta/dx_k */
+  }
+}
+
+/* ---------------------------------------------------------------- Zeeman of a face triad */
+
+/* f = sum_i c_i t_i . B with the deformed triad of triangle (a, b, c):
+ * t1 = u/|u|, t3 = (u x v)/|u x v|, t2 = t3 x t1, u = x_b - x_a, v = x_c - x_a. */
+static bh_jet triad_dot(const double *xa, const double *xb, const double *xc, const double c[3], const double B[3]) {
+  bh_jet X[3][3];
+  const double *xs[3] = {xa, xb, xc};
+  for (int a = 0; a < 3; ++a)
+    for (int k = 0; k < 3; ++k) {
+      X[a][k] = bj_const(xs[a][k]);
+      X[a][k].d[3 * a + k] = 1.0;
+    }
+  bh_jet u[3], v[3], w[3], t1[3], t2[3], t3[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = bj_sub(X[1][k], &X[0][k]);
+    v[k] = bj_sub(X[2][k], &X[0][k]);
+  }
+  bj_cross(u, v, w);
+  bh_jet uu = bj_dot(u, u), ww = bj_dot(w, w);
+  bh_jet iu = bj_rsqrt(&uu), iw = bj_rsqrt(&ww);
+  for (int k = 0; k < 3; ++k) {
+    t1[k] = bj_mul(&u[k], &iu);
+    t3[k] = bj_mul(&w[k], &iw);
+  }
+  bj_cross(t3, t1, t2);
+  bh_jet f = bj_const(0.0);
+  for (int k = 0; k < 3; ++k) {
+    bh_jet s = bj_scale(t1[k], c[0] * B[k]);
+    f = bj_add(f, &s);
+    s = bj_scale(t2[k], c[1] * B[k]);
+    f = bj_add(f, &s);
+    s = bj_scale(t3[k], c[2] * B[k]);
+    f = bj_add(f, &s);
+  }
+  return f;
+}
+
+/* ---------------------------------------------------------------- assembly */
+
+/* Add a local Hessian block (nl nodes, matrix [3 nl x 3 nl] row-major) and gradient. */
+static void add_local(const mf_bh *bh, bh_sink *s, const int *nodes, int nl, const double *gl, const double *Hl) {
+  int n3 = 3 * nl;
+  if (s->g)
+    for (int a = 0; a < nl; ++a)
+      for (int c = 0; c < 3; ++c) s->g[3 * nodes[a] + c] += gl[3 * a + c];
+  if (!Hl) return;
+  if (s->dense) {
+    int N = 3 * bh->nv;
+    for (int a = 0; a < n3; ++a)
+      for (int b = 0; b < n3; ++b) s->dense[(size_t)(3 * nodes[a / 3] + a % 3) * N + 3 * nodes[b / 3] + b % 3] += Hl[a * n3 + b];
+  }
+  if (s->sparse) {
+    for (int a = 0; a < n3; ++a) {
+      int fa = bh->fmap[3 * nodes[a / 3] + a % 3];
+      if (fa < 0) continue;
+      for (int b = 0; b < n3; ++b) {
+        int fb = bh->fmap[3 * nodes[b / 3] + b % 3];
+        if (fb < 0 || fa > fb) continue;
+        /* upper triangle: row fa of column fb */
+        int lo = s->Ap[fb], hi = s->Ap[fb + 1] - 1;
+        while (lo <= hi) {
+          int mid = (lo + hi) >> 1;
+          if (s->Ai[mid] < fa) lo = mid + 1;
+          else if (s->Ai[mid] > fa) hi = mid - 1;
+          else { s->sparse[mid] += Hl[a * n3 + b]; break; }
+        }
+      }
+    }
+  }
+}
+
+void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink *s) {
+  double Et = 0.0;
+  int want = s && (s->g || s->dense || s->sparse);
+  int wantH = s && (s->dense || s->sparse);
+  double Bv[3] = {B * bh->field_dir[0], B * bh->field_dir[1], B * bh->field_dir[2]};
+  double Es = bh->E / bh->E0;
+  /* bars */
+  for (int b = 0; b < bh->n_bars; ++b) {
+    const bh_bar *r = &bh->bars[b];
+    double d[3];
+    sub3(x + 3 * r->v[1], x + 3 * r->v[0], d);
+    double l = norm3(d), k = Es * bh->bar_factor * r->k, dl = l - r->L;
+    Et += 0.5 * k * dl * dl;
+    if (!want) continue;
+    double e[3] = {d[0] / l, d[1] / l, d[2] / l}, gl[6], Hl[36];
+    for (int c = 0; c < 3; ++c) { gl[c] = -k * dl * e[c]; gl[3 + c] = k * dl * e[c]; }
+    if (wantH) {
+      double t = k * dl / l;
+      for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) {
+          double kk = k * e[p] * e[q] + t * ((p == q) - e[p] * e[q]);
+          Hl[p * 6 + q] = kk; Hl[(p + 3) * 6 + q + 3] = kk;
+          Hl[p * 6 + q + 3] = -kk; Hl[(p + 3) * 6 + q] = -kk;
+        }
+    }
+    add_local(bh, s, r->v, 2, gl, wantH ? Hl : NULL);
+  }
+  /* hinges */
+  for (int h = 0; h < bh->n_hinges; ++h) {
+    const bh_hinge *g = &bh->hinges[h];
+    double k = Es * g->k * (g->crease > 0 ? bh->crease_factor[g->crease - 1] : bh->panel_factor);
+    double rho = bh_hinge_angle(bh, x, h), dr = rho - g->rho0;
+    Et += 0.5 * k * dr * dr;
+    if (!want) continue;
+    bh_dual G[12];
+    hinge_grad(x + 3 * g->v[0], x + 3 * g->v[1], x + 3 * g->v[2], x + 3 * g->v[3], G);
+    double gl[12], Hl[144];
+    for (int a = 0; a < 12; ++a) gl[a] = k * dr * G[a].v;
+    if (wantH)
+      for (int a = 0; a < 12; ++a)
+        for (int b = 0; b < 12; ++b)
+          Hl[a * 12 + b] = k * G[a].v * G[b].v + k * dr * 0.5 * (G[a].d[b] + G[b].d[a]);
+    add_local(bh, s, g->v, 4, gl, wantH ? Hl : NULL);
+  }
+  /* Zeeman: -M V (R m~) . B = -sum_i c_i t_i . B */
+  if (B != 0.0)
+    for (int q = 0; q < bh->n_magnets; ++q) {
+      const bh_magnet *mg = &bh->magnets[q];
+      double sc = -bh->M * bh->patch_factor[mg->patch];
+      if (sc == 0.0) continue;
+      bh_jet f = triad_dot(x + 3 * mg->v[0], x + 3 * mg->v[1], x + 3 * mg->v[2], mg->c, Bv);
+      Et += sc * f.v;
+      if (!want) continue;
+      double gl[9], Hl[81];
+      for (int a = 0; a < 9; ++a) gl[a] = sc * f.d[a];
+      for (int a = 0; a < 81; ++a) Hl[a] = sc * f.h[a];
+      add_local(bh, s, mg->v, 3, gl, wantH ? Hl : NULL);
+    }
+  /* gravity: -sum m_n g . x_n (linear) */
+  if (bh->g != 0.0)
+    for (int n = 0; n < bh->nv; ++n)
+      for (int c = 0; c < 3; ++c) {
+        double w = bh->mass[n] * bh->g * bh->g_dir[c];
+        Et -= w * x[3 * n + c];
+        if (s && s->g) s->g[3 * n + c] -= w;
+      }
+  if (E) *E = Et;
+}
+
+int mf_bh_energy(mf_bh *bh, double B, const double *x, double *E, double *g, double *H) {
+  MF_CHECK(bh && x, MF_ERR_USAGE, "mf_bh_energy: NULL argument");
+  int N = 3 * bh->nv;
+  bh_sink s = {0};
+  s.g = g;
+  s.dense = H;
+  if (g) memset(g, 0, (size_t)N * sizeof *g);
+  if (H) memset(H, 0, (size_t)N * (size_t)N * sizeof *H);
+  bh_assemble(bh, B, x, E, &s);
+  return 0;
+}
+
+double mf_bh_fold(const mf_bh *bh, const double *x, int k) {
+  if (k < 1 || k > bh->n_creases || bh->crease_hinge[k - 1] < 0) return NAN;
+  return bh_hinge_angle(bh, x, bh->crease_hinge[k - 1]);
+}
+
+/* ---------------------------------------------------------------- building */
+
+typedef struct { int a, b, t0, t1, c0, c1; } tri_edge;  /* a < b; triangles and their third vertices */
+
+static int cmp_edge(const void *p, const void *q) {
+  const int *x = p, *y = q;
+  if (x[0] != y[0]) return (x[0] > y[0]) - (x[0] < y[0]);
+  return (x[1] > y[1]) - (x[1] < y[1]);
+}
+
+int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) {
+  int err = 0;
+  mf_bh *bh = NULL;
+  mf_sheet *sh = NULL;
+  int *ed = NULL;   /* [5 * 3 nt]: a, b, tri, third vertex, sheet edge (sorted by a, b) */
+  tri_edge *te = NULL;
+  double *tface = NULL;
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_bh_create: NULL argument");
+  *out = NULL;
+  const mf_sheet *s0 = mf_pattern_sheet(p);
+  MF_CHECK(s0 != NULL, MF_ERR_INPUT, "%s: the pattern has no sheet", mf_pattern_source(p));
+  MF_MALLOC_GOTO(bh, 1, mf_bh);
+  if (opt) bh->opt = *opt; else mf_model_options_default(&bh->opt);
+  MF_CALL_GOTO(mf_sheet_clone(s0, &sh));
+  const int *tri, *tf;
+  int nt;
+  mf_sheet_triangles(sh, &tri, &tf, &nt);
+  if (nt == 0) {
+    MF_CALL_GOTO(mf_sheet_triangulate_simple(sh));
+    mf_sheet_triangles(sh, &tri, &tf, &nt);
+  }
+  MF_CHECK_GOTO(nt > 0, MF_ERR_INPUT, "%s: the sheet has no faces to fold", mf_pattern_source(p));
+  const mf_material *sm = mf_pattern_material(p, mf_sheet_material(sh));
+  MF_CHECK_GOTO(sm != NULL, MF_ERR_INPUT, "%s: the sheet has no substrate material", mf_pattern_source(p));
+  int nv = bh->nv = mf_sheet_n_vertices(sh), nf = mf_sheet_n_faces(sh);
+  double t = mf_sheet_thickness(sh);
+  bh->E0 = bh->E = mf_material_youngs(sm);
+  bh->M = 1.0;
+  bh->bar_factor = bh->panel_factor = 1.0;
+  double g3[3];
+  mf_pattern_gravity3(p, g3, NULL);
+  bh->g0 = bh->g = norm3(g3);
+  for (int c = 0; c < 3; ++c) bh->g_dir[c] = bh->g > 0 ? g3[c] / bh->g : 0.0;
+  const mf_field *fd = mf_pattern_field(p);
+  for (int c = 0; c < 3; ++c) bh->field_dir[c] = fd->direction3[c];
+  if (norm3(bh->field_dir) == 0.0) { bh->field_dir[0] = fd->direction[0]; bh->field_dir[1] = fd->direction[1]; }
+  MF_CHECK_GOTO(norm3(bh->field_dir) > 0.5, MF_ERR_INPUT, "%s: the field has no direction", mf_pattern_source(p));
+  MF_MALLOC_GOTO(bh->X0, 3 * (size_t)nv, double);
+  for (int i = 0; i < nv; ++i) {
+    double xy[2];
+    mf_sheet_vertex(sh, i, xy);
+    bh->X0[3 * i] = xy[0]; bh->X0[3 * i + 1] = xy[1]; bh->X0[3 * i + 2] = 0.0;
+  }
+  MF_MALLOC_GOTO(bh->tri, 3 * (size_t)nt, int);
+  MF_MALLOC_GOTO(bh->tri_face, nt, int);
+  memcpy(bh->tri, tri, 3 * (size_t)nt * sizeof(int));
+  memcpy(bh->tri_face, tf, (size_t)nt * sizeof(int));
+  bh->nt = nt;
+  bh->nf = nf;
+  /* face thickness: substrate + thickest patch on it (panel bending) */
+  MF_MALLOC_GOTO(tface, nf, double);
+  for (int f = 0; f < nf; ++f) tface[f] = t;
+  MF_CALL_GOTO(mf_sheet_locate_patches(sh, mf_pattern_source(p)));
+  int npatch = mf_sheet_n_patches(sh);
+  for (int q = 0; q < npatch; ++q) {
+    const mf_sheet_patch *pq = mf_sheet_patch_get(sh, q);
+    if (pq->face >= 0 && pq->face < nf && t + pq->thickness > tface[pq->face]) tface[pq->face] = t + pq->thickness;
+  }
+  /* triangle edges, sorted, matched in pairs */
+  MF_MALLOC_GOTO(ed, 5 * 3 * (size_t)nt, int);
+  for (int k = 0; k < nt; ++k)
+    for (int e = 0; e < 3; ++e) {
+      int a = tri[3 * k + e], b = tri[3 * k + (e + 1) % 3], c = tri[3 * k + (e + 2) % 3];
+      int *r = ed + 5 * (3 * k + e);
+      r[0] = a < b ? a : b; r[1] = a < b ? b : a; r[2] = k; r[3] = c; r[4] = a;  /* r[4]: start of the CCW edge */
+    }
+  qsort(ed, 3 * (size_t)nt, 5 * sizeof(int), cmp_edge);
+  MF_MALLOC_GOTO(te, 3 * (size_t)nt, tri_edge);
+  int nte = 0;
+  for (int i = 0; i < 3 * nt;) {
+    int *r = ed + 5 * i;
+    tri_edge *q = &te[nte++];
+    q->a = r[0]; q->b = r[1]; q->t0 = r[2]; q->c0 = r[3]; q->t1 = -1; q->c1 = -1;
+    int j = i + 1;
+    if (j < 3 * nt && ed[5 * j] == r[0] && ed[5 * j + 1] == r[1]) {
+      /* orient: t0 has the CCW edge a -> b (its third vertex on the left of a->b) */
+      int *s2 = ed + 5 * j;
+      if (r[4] == q->a) { q->t1 = s2[2]; q->c1 = s2[3]; }
+      else { q->t0 = s2[2]; q->c0 = s2[3]; q->t1 = r[2]; q->c1 = r[3]; }
+      j++;
+      MF_CHECK_GOTO(!(j < 3 * nt && ed[5 * j] == r[0] && ed[5 * j + 1] == r[1]), MF_ERR_INPUT,
+                    "%s: vertices %d-%d: an edge of more than two triangles (the faces overlap)", mf_pattern_source(p), r[0], r[1]);
+    } else if (r[4] != q->a) {
+      /* single triangle with the edge b -> a: swap a, b so that t0 has a -> b */
+      int tmp = q->a; q->a = q->b; q->b = tmp;
+    }
+    i = j;
+  }
+  /* bars: k = E t sum_tri A_tri / L^2 (exact for an equilateral triangular lattice: E_2D = E t, nu = 1/3) */
+  MF_MALLOC_GOTO(bh->bars, nte, bh_bar);
+  MF_MALLOC_GOTO(bh->hinges, nte, bh_hinge);
+  int ncr = bh->n_creases = mf_sheet_n_creases(sh);
+  MF_MALLOC_GOTO(bh->crease_hinge, ncr > 0 ? ncr : 1, int);
+  MF_MALLOC_GOTO(bh->crease_factor, ncr > 0 ? ncr : 1, double);
+  for (int k = 0; k < ncr; ++k) { bh->crease_hinge[k] = -1; bh->crease_factor[k] = 1.0; }
+  int ne = mf_sheet_n_edges(sh);
+  for (int i = 0; i < nte; ++i) {
+    tri_edge *q = &te[i];
+    const double *Xa = bh->X0 + 3 * q->a, *Xb = bh->X0 + 3 * q->b;
+    double d[3];
+    sub3(Xb, Xa, d);
+    double L = norm3(d), A = 0.0;
+    MF_CHECK_GOTO(L > 0, MF_ERR_INPUT, "%s: vertices %d and %d coincide", mf_pattern_source(p), q->a, q->b);
+    int tt[2] = {q->t0, q->t1};
+    for (int z = 0; z < 2; ++z)
+      if (tt[z] >= 0) A += fabs(tri_area2d(bh->X0 + 3 * tri[3 * tt[z]], bh->X0 + 3 * tri[3 * tt[z] + 1], bh->X0 + 3 * tri[3 * tt[z] + 2]));
+    bh_bar *b = &bh->bars[bh->n_bars++];
+    b->v[0] = q->a; b->v[1] = q->b; b->L = L; b->k = bh->E0 * t * A / (L * L);
+    if (b->k > bh->kb_max) bh->kb_max = b->k;
+    if (q->t1 < 0) continue;
+    /* which sheet edge is it? */
+    int se = -1;
+    for (int e = 0; e < ne && se < 0; ++e) {
+      const mf_sheet_edge *E = mf_sheet_edge_get(sh, e);
+      if ((E->v[0] == q->a && E->v[1] == q->b) || (E->v[0] == q->b && E->v[1] == q->a)) se = e;
+    }
+    int crease = 0;
+    double k;
+    if (se >= 0) {
+      const mf_sheet_edge *E = mf_sheet_edge_get(sh, se);
+      if (E->kind == MF_EDGE_CUT || E->kind == MF_EDGE_BOUNDARY) continue;
+      for (int c = 1; c <= ncr; ++c)
+        if (mf_sheet_crease_edge(sh, c) == se) crease = c;
+      double w = mf_sheet_edge_width(sh, se);
+      MF_CHECK_GOTO(w > 0, MF_ERR_INPUT, "%s:%d: crease %d has no width (set crease-width on the sheet)",
+                    mf_pattern_source(p), E->line, crease);
+      k = L * bh->E0 * t * t * t / (12.0 * w);                      /* E I / L per crease */
+      if (k > bh->kf_max) bh->kf_max = k;
+    } else {
+      /* a diagonal inside a face: panel bending over the mean height of its two triangles */
+      int f = tf[q->t0];
+      double h = 0.0;
+      int tt2[2] = {q->t0, q->t1};
+      for (int z = 0; z < 2; ++z) {
+        int *v = bh->tri + 3 * tt2[z];
+        h += 0.5 * 2.0 * fabs(tri_area2d(bh->X0 + 3 * v[0], bh->X0 + 3 * v[1], bh->X0 + 3 * v[2])) / L;
+      }
+      double tp = tface[f];
+      k = L * bh->E0 * tp * tp * tp / (12.0 * h);
+    }
+    bh_hinge *g = &bh->hinges[bh->n_hinges];
+    g->v[0] = q->c0; g->v[1] = q->a; g->v[2] = q->b; g->v[3] = q->c1;
+    g->k = k; g->rho0 = 0.0; g->crease = crease;
+    if (crease > 0) bh->crease_hinge[crease - 1] = bh->n_hinges; else bh->n_panel++;
+    bh->n_hinges++;
+  }
+  MF_MALLOC_GOTO(bh->rho_ref, bh->n_hinges > 0 ? bh->n_hinges : 1, double);
+  for (int h = 0; h < bh->n_hinges; ++h) bh->rho_ref[h] = 0.0;
+  /* masses: substrate lumped per triangle, patches on their face's reference triangle */
+  MF_MALLOC_GOTO(bh->mass, nv, double);
+  for (int i = 0; i < nv; ++i) bh->mass[i] = 0.0;
+  for (int k = 0; k < nt; ++k) {
+    int *v = bh->tri + 3 * k;
+    double A = fabs(tri_area2d(bh->X0 + 3 * v[0], bh->X0 + 3 * v[1], bh->X0 + 3 * v[2]));
+    for (int z = 0; z < 3; ++z) bh->mass[v[z]] += sm->density * t * A / 3.0;
+  }
+  /* reference triangle of each face: its largest */
+  MF_MALLOC_GOTO(bh->face_tri, nf > 0 ? nf : 1, int);
+  for (int f = 0; f < nf; ++f) bh->face_tri[f] = -1;
+  {
+    double *best = tface;  /* reuse as the best area */
+    for (int f = 0; f < nf; ++f) best[f] = -1.0;
+    for (int k = 0; k < nt; ++k) {
+      int *v = bh->tri + 3 * k;
+      double A = fabs(tri_area2d(bh->X0 + 3 * v[0], bh->X0 + 3 * v[1], bh->X0 + 3 * v[2]));
+      if (A > best[tf[k]]) { best[tf[k]] = A; bh->face_tri[tf[k]] = k; }
+    }
+  }
+  /* magnets */
+  bh->n_patches = npatch;
+  MF_MALLOC_GOTO(bh->magnets, npatch > 0 ? npatch : 1, bh_magnet);
+  MF_MALLOC_GOTO(bh->patch_factor, npatch > 0 ? npatch : 1, double);
+  MF_MALLOC_GOTO(bh->M_ref, npatch > 0 ? npatch : 1, double);
+  for (int q = 0; q < npatch; ++q) {
+    const mf_sheet_patch *pq = mf_sheet_patch_get(sh, q);
+    const mf_material *pm = mf_pattern_material(p, pq->material);
+    bh->patch_factor[q] = 1.0;
+    bh->M_ref[q] = pm ? pm->remanence : 0.0;
+    MF_CHECK_GOTO(pm != NULL && pq->face >= 0 && pq->face < nf && bh->face_tri[pq->face] >= 0, MF_ERR_INPUT,
+                  "%s:%d: <patch> lies on no face", mf_pattern_source(p), pq->line);
+    double V = poly_area(pq) * pq->thickness;
+    int k = bh->face_tri[pq->face], *v = bh->tri + 3 * k;
+    for (int z = 0; z < 3; ++z) bh->mass[v[z]] += pm->density * V / 3.0;
+    bh->m_total += pm->remanence * V;
+    if (pm->remanence <= 0) continue;
+    bh_magnet *mg = &bh->magnets[bh->n_magnets++];
+    mg->v[0] = v[0]; mg->v[1] = v[1]; mg->v[2] = v[2];
+    mg->patch = q;
+    double e1[3], e2[3], e3[3] = {0, 0, 1};
+    sub3(bh->X0 + 3 * v[1], bh->X0 + 3 * v[0], e1);
+    double l = norm3(e1);
+    for (int c = 0; c < 3; ++c) e1[c] /= l;
+    cross3(e3, e1, e2);
+    mg->c[0] = pm->remanence * V * dot3(pq->magnetization, e1);
+    mg->c[1] = pm->remanence * V * dot3(pq->magnetization, e2);
+    mg->c[2] = pm->remanence * V * dot3(pq->magnetization, e3);
+  }
+  for (int i = 0; i < nv; ++i) bh->m_weight += bh->mass[i];
+  /* supports */
+  MF_MALLOC_GOTO(bh->fixed, nv, int);
+  for (int i = 0; i < nv; ++i) bh->fixed[i] = 0;
+  for (int k = 0; k < mf_sheet_n_fixed_vertices(sh); ++k) bh->fixed[mf_sheet_fixed_vertex(sh, k, NULL)] = 1;
+  for (int k = 0; k < mf_sheet_n_fixed_faces(sh); ++k) {
+    const int *fv;
+    int n;
+    mf_sheet_face(sh, mf_sheet_fixed_face(sh, k, NULL), &fv, &n);
+    for (int z = 0; z < n; ++z) bh->fixed[fv[z]] = 1;
+  }
+  {
+    /* three non-collinear fixed vertices stop the rigid motions */
+    int i0 = -1, i1 = -1, ok = 0;
+    double area_scale = 0.0;
+    for (int k = 0; k < nt; ++k) {
+      int *v = bh->tri + 3 * k;
+      area_scale += fabs(tri_area2d(bh->X0 + 3 * v[0], bh->X0 + 3 * v[1], bh->X0 + 3 * v[2]));
+    }
+    bh->L_ref = sqrt(area_scale);
+    for (int i = 0; i < nv && !ok; ++i) {
+      if (!bh->fixed[i]) continue;
+      if (i0 < 0) { i0 = i; continue; }
+      if (i1 < 0) { i1 = i; continue; }
+      if (fabs(tri_area2d(bh->X0 + 3 * i0, bh->X0 + 3 * i1, bh->X0 + 3 * i)) > 1e-6 * area_scale) ok = 1;
+    }
+    MF_CHECK_GOTO(ok, MF_ERR_INPUT,
+                  "%s: the sheet needs a <fix face=..> or three fixed vertices not on a line (it would float freely)",
+                  mf_pattern_source(p));
+  }
+  MF_MALLOC_GOTO(bh->fmap, 3 * (size_t)nv, int);
+  bh->n_free = 0;
+  for (int i = 0; i < nv; ++i)
+    for (int c = 0; c < 3; ++c) bh->fmap[3 * i + c] = bh->fixed[i] ? -1 : bh->n_free++;
+  MF_CHECK_GOTO(bh->n_free > 0, MF_ERR_INPUT, "%s: every vertex of the sheet is fixed", mf_pattern_source(p));
+  mf_free(tface);
+  tface = NULL;
+  MF_CALL_GOTO(bh_sparse_setup(bh));
+  bh->sheet = sh;
+  sh = NULL;
+  *out = bh;
+  bh = NULL;
+done:
+  mf_free(tface);
+  mf_free(ed);
+  mf_free(te);
+  mf_sheet_destroy(&sh);
+  mf_bh_destroy(&bh);
+  return err;
+}
+
+void mf_bh_destroy(mf_bh **pb) {
+  if (!pb || !*pb) return;
+  mf_bh *bh = *pb;
+  bh_sparse_free(bh);
+  mf_sheet_destroy(&bh->sheet);
+  mf_free(bh->X0); mf_free(bh->tri); mf_free(bh->tri_face); mf_free(bh->face_tri);
+  mf_free(bh->bars); mf_free(bh->hinges); mf_free(bh->magnets); mf_free(bh->rho_ref);
+  mf_free(bh->crease_hinge); mf_free(bh->crease_factor); mf_free(bh->patch_factor); mf_free(bh->M_ref);
+  mf_free(bh->mass); mf_free(bh->fixed); mf_free(bh->fmap);
+  mf_free(bh);
+  *pb = NULL;
+}
+
+/* ---------------------------------------------------------------- sparsity */
+
+int bh_sparse_setup(mf_bh *bh) {
+  int err = 0, nf = bh->n_free;
+  int *pairs = NULL, *cnt = NULL, *start = NULL, *adj = NULL;
+  long np = 0, cap = 6L * bh->n_bars + 16L * bh->n_hinges + 9L * bh->n_magnets + bh->nv;
+  cholmod_start(&bh->cc);
+  bh->cc_started = 1;
+  bh->cc.print = 0;
+  bh->cc.error_handler = NULL;
+  MF_MALLOC_GOTO(pairs, 2 * cap, int);
+#define PAIR(p, q) do { pairs[2 * np] = (p); pairs[2 * np + 1] = (q); np++; } while (0)
+  for (int i = 0; i < bh->nv; ++i) PAIR(i, i);
+  for (int b = 0; b < bh->n_bars; ++b) { PAIR(bh->bars[b].v[0], bh->bars[b].v[1]); PAIR(bh->bars[b].v[1], bh->bars[b].v[0]); }
+  for (int h = 0; h < bh->n_hinges; ++h)
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 4; ++c)
+        if (a != c) PAIR(bh->hinges[h].v[a], bh->hinges[h].v[c]);
+  for (int q = 0; q < bh->n_magnets; ++q)
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c)
+        if (a != c) PAIR(bh->magnets[q].v[a], bh->magnets[q].v[c]);
+#undef PAIR
+  qsort(pairs, (size_t)np, 2 * sizeof(int), cmp_edge);
+  /* unique node adjacency */
+  MF_MALLOC_GOTO(start, bh->nv + 1, int);
+  MF_MALLOC_GOTO(adj, np, int);
+  long na = 0;
+  for (int i = 0; i <= bh->nv; ++i) start[i] = 0;
+  for (long k = 0; k < np; ++k) {
+    if (k > 0 && pairs[2 * k] == pairs[2 * k - 2] && pairs[2 * k + 1] == pairs[2 * k - 1]) continue;
+    adj[na++] = pairs[2 * k + 1];
+    start[pairs[2 * k] + 1]++;
+  }
+  for (int i = 0; i < bh->nv; ++i) start[i + 1] += start[i];
+  /* upper-triangle CSC over the free DoFs: column f (node q, comp c), rows of adjacent nodes <= f */
+  long nnz = 0;
+  MF_MALLOC_GOTO(cnt, nf + 1, int);
+  for (int pass = 0; pass < 2; ++pass) {
+    nnz = 0;
+    int *Ap = pass ? bh->A->p : NULL, *Ai = pass ? bh->A->i : NULL;
+    for (int q = 0; q < bh->nv; ++q)
+      for (int c = 0; c < 3; ++c) {
+        int f = bh->fmap[3 * q + c];
+        if (f < 0) continue;
+        if (pass) Ap[f] = (int)nnz;
+        for (int k = start[q]; k < start[q + 1]; ++k)   /* adjacency sorted by node: rows ascending */
+          for (int d = 0; d < 3; ++d) {
+            int r = bh->fmap[3 * adj[k] + d];
+            if (r < 0 || r > f) continue;
+            if (pass) Ai[nnz] = r;
+            nnz++;
+          }
+      }
+    if (!pass) {
+      bh->A = cholmod_allocate_sparse((size_t)nf, (size_t)nf, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, &bh->cc);
+      MF_CHECK_GOTO(bh->A != NULL, MF_ERR_MEMORY, "out of memory for the sheet Hessian (%ld entries)", nnz);
+    } else
+      ((int *)bh->A->p)[nf] = (int)nnz;
+  }
+  bh->nnz_H = nnz;
+  bh->cc.supernodal = CHOLMOD_SIMPLICIAL;
+  bh->cc.final_ll = 0;
+  bh->L = cholmod_analyze(bh->A, &bh->cc);
+  MF_CHECK_GOTO(bh->L != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the sheet Hessian failed (status %d)", bh->cc.status);
+done:
+  mf_free(pairs);
+  mf_free(cnt);
+  mf_free(start);
+  mf_free(adj);
+  return err;
+}
+
+void bh_sparse_free(mf_bh *bh) {
+  if (!bh->cc_started) return;
+  cholmod_free_factor(&bh->L, &bh->cc);
+  cholmod_free_sparse(&bh->A, &bh->cc);
+  cholmod_finish(&bh->cc);
+  bh->cc_started = 0;
+}
+
+/* ---------------------------------------------------------------- small accessors */
+
+int mf_bh_n_creases(const mf_bh *bh) { return bh->n_creases; }
+int mf_bh_n_state(const mf_bh *bh) { return 3 * bh->nv; }
+int mf_bh_n_vertices(const mf_bh *bh) { return bh->nv; }
+const struct mf_sheet *mf_bh_sheet(const mf_bh *bh) { return bh->sheet; }
+
+void mf_bh_counts(const mf_bh *bh, int *n_bars, int *n_folds, int *n_panel, int *n_magnets) {
+  if (n_bars) *n_bars = bh->n_bars;
+  if (n_folds) *n_folds = bh->n_hinges - bh->n_panel;
+  if (n_panel) *n_panel = bh->n_panel;
+  if (n_magnets) *n_magnets = bh->n_magnets;
+}
+
+int mf_bh_scale_stiffness(mf_bh *bh, double fb, double fp) {
+  MF_CHECK(fb > 0 && fp > 0, MF_ERR_USAGE, "stiffness factors %g, %g must be positive", fb, fp);
+  bh->bar_factor = fb;
+  bh->panel_factor = fp;
+  return 0;
+}
+
+int mf_bh_track(mf_bh *bh, const double *x) {
+  MF_CHECK(bh && x, MF_ERR_USAGE, "mf_bh_track: NULL argument");
+  for (int h = 0; h < bh->n_hinges; ++h) bh->rho_ref[h] = bh_hinge_angle(bh, x, h);
+  return 0;
+}
+
+void mf_bh_get_stats(const mf_bh *bh, mf_bh_stats *st) { *st = bh->st; }
+
+/* "crease-stiffness:k" and "patch-magnetization:i" (factors) */
+static int located(const char *name, const char *base, int *loc) {
+  size_t n = strlen(base);
+  if (strncmp(name, base, n) != 0 || name[n] != ':') return 0;
+  char *end;
+  long v = strtol(name + n + 1, &end, 10);
+  if (*end != '\0' && strcmp(end, ".factor") != 0) return 0;
+  *loc = (int)v;
+  return 1;
+}
+
+int mf_bh_get_param(const mf_bh *bh, const char *name, double *value) {
+  int loc;
+  if (strcmp(name, "E") == 0) *value = bh->E;
+  else if (strcmp(name, "M") == 0) {
+    double M0 = 0.0;
+    for (int q = 0; q < bh->n_patches && M0 == 0.0; ++q) M0 = bh->M_ref[q];
+    *value = M0 * bh->M;
+  } else if (strcmp(name, "g") == 0) *value = bh->g;
+  else if (located(name, "crease-stiffness", &loc)) {
+    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d creases", name, bh->n_creases);
+    *value = bh->crease_factor[loc - 1];
+  } else if (located(name, "patch-magnetization", &loc)) {
+    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patches", name, bh->n_patches);
+    *value = bh->patch_factor[loc - 1];
+  } else
+    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
+                        "unknown parameter \"%s\" for a sheet (known: E, M, g, crease-stiffness:k, patch-magnetization:i)", name);
+  return 0;
+}
+
+int mf_bh_set_param(mf_bh *bh, const char *name, double value) {
+  int loc;
+  MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
+  if (strcmp(name, "E") == 0) {
+    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
+    bh->E = value;
+  } else if (strcmp(name, "M") == 0) {
+    double M0 = 0.0;
+    for (int q = 0; q < bh->n_patches && M0 == 0.0; ++q) M0 = bh->M_ref[q];
+    MF_CHECK(M0 > 0, MF_ERR_INPUT, "parameter M: the sheet has no magnetic patch");
+    bh->M = value / M0;
+  } else if (strcmp(name, "g") == 0) {
+    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter g = %g m/s^2 must be >= 0", value);
+    bh->g = value;
+    if (bh->g_dir[0] == 0 && bh->g_dir[1] == 0 && bh->g_dir[2] == 0) bh->g_dir[2] = -1.0;
+  } else if (located(name, "crease-stiffness", &loc)) {
+    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d creases", name, bh->n_creases);
+    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter %s = %g must be positive", name, value);
+    bh->crease_factor[loc - 1] = value;
+  } else if (located(name, "patch-magnetization", &loc)) {
+    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patches", name, bh->n_patches);
+    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter %s = %g must be >= 0", name, value);
+    bh->patch_factor[loc - 1] = value;
+  } else
+    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
+                        "unknown parameter \"%s\" for a sheet (known: E, M, g, crease-stiffness:k, patch-magnetization:i)", name);
+  return 0;
+}
