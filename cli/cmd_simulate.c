@@ -14,6 +14,7 @@ typedef struct {
   const char *pattern, *out, *plot, *compare, *shape, *at, *field, *engine;
   int links, quiet;
   const char *plane, *magnetization, *vtu, *dof_density;   /* FE engine */
+  const char *method, *air_box, *mss_tol;                    /* FE: Maxwell surface stress (issue 7) */
 } sim_args;
 
 static int progress_tty(void *ctx, int done, int total) {
@@ -41,6 +42,9 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     else if (strcmp(s, "--magnetization") == 0) dst = &a->magnetization;
     else if (strcmp(s, "--vtu") == 0) dst = &a->vtu;
     else if (strcmp(s, "--dof-density") == 0) dst = &a->dof_density;
+    else if (strcmp(s, "--method") == 0) dst = &a->method;
+    else if (strcmp(s, "--air-box") == 0) dst = &a->air_box;
+    else if (strcmp(s, "--mss-tol") == 0) dst = &a->mss_tol;
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
     else if (strcmp(s, "--links") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--links needs a number");
@@ -70,6 +74,22 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
   }
   if (!fe && (a->plane || a->magnetization || a->vtu || a->dof_density))
     return cli_usage_error("--plane, --magnetization, --vtu and --dof-density need --engine fe");
+  if (a->method && strcmp(a->method, "zeeman") != 0 && strcmp(a->method, "mss") != 0)
+    return cli_usage_error("--method %s: expected zeeman or mss", a->method);
+  if (a->method && !fe) return cli_usage_error("--method needs --engine fe");
+  int mss = a->method && strcmp(a->method, "mss") == 0;
+  if ((a->air_box || a->mss_tol) && !mss) return cli_usage_error("--air-box and --mss-tol need --engine fe --method mss");
+  if (a->air_box) {
+    double rx, ry;
+    char c;
+    if (sscanf(a->air_box, "%lf,%lf%c", &rx, &ry, &c) != 2 || !(rx > 1 && rx < 1e3 && ry > 1 && ry < 1e4))
+      return cli_usage_error("--air-box %s: expected RX,RY (box / strip length > 1, box / thickness > 1)", a->air_box);
+  }
+  if (a->mss_tol) {
+    char *end;
+    double v = strtod(a->mss_tol, &end);
+    if (*end || !(v > 0 && v < 1)) return cli_usage_error("--mss-tol %s: expected a relative force change in (0, 1)", a->mss_tol);
+  }
   return 0;
 }
 
@@ -185,6 +205,11 @@ static int run_simulation(const sim_args *a, int print) {
     opt.fe_plane_stress = a->plane && strcmp(a->plane, "stress") == 0;
     opt.fe_follow = a->magnetization && strcmp(a->magnetization, "follow=rotation") == 0;
     if (a->dof_density) opt.fe_dof_density = strtod(a->dof_density, NULL);
+    if (a->method && strcmp(a->method, "mss") == 0) {
+      opt.fe_method = MF_FE_MSS;
+      if (a->air_box) sscanf(a->air_box, "%lf,%lf", &opt.fe_air_box[0], &opt.fe_air_box[1]);
+      if (a->mss_tol) opt.fe_mss_tol = strtod(a->mss_tol, NULL);
+    }
   }
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
   int tty = isatty(2) && !a->quiet;

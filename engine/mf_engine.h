@@ -37,7 +37,19 @@ typedef struct {
                                 neo-Hookean with the same E and nu, objective at large rotation */
   double fe_dof_density;   /**< FE: mesh nodes per mm^2 (0 = the seed paper's Table 3 default) */
   const struct mf_mesh *fe_mesh; /**< FE: a mesh to use (copied) instead of meshing the pattern */
+  /* FE magnetic method (issue 7); zero = default */
+  int fe_method;           /**< FE: MF_FE_ZEEMAN (default: the energy method, a body couple, no air) or
+                                MF_FE_MSS (magnetostatics in an air box, Maxwell-stress forces) */
+  double fe_mss_tol;       /**< FE MSS: relative change of the magnetic forces that ends the staggered
+                                iteration of a field step (default 1e-4) */
+  double fe_mss_relax;     /**< FE MSS: first relaxation factor of the staggered iteration, then
+                                Aitken's (default 1) */
+  int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
+  double fe_air_box[2];    /**< FE MSS: air box / strip length and / thickness (0: Table 3, but at
+                                least 3 strip lengths along x and 2.5 along y: room to bend) */
 } mf_model_options;
+
+enum { MF_FE_ZEEMAN = 0, MF_FE_MSS = 1 };
 
 void mf_model_options_default(mf_model_options *o);
 

@@ -75,7 +75,7 @@ int fe_element(mf_fe *fe, int e, const double Bv[2], const double *x, double *Ee
     double *t33 = fe->t33 ? &fe->t33[(size_t)e * FE_NQ + q] : NULL;
     if (fe_material_eval(mat, F, p, vol, fe->plane_stress, t33, &W, S, Ke ? D : NULL, fe->mixed ? &th : NULL, dth, NULL))
       return -1;
-    if (fe_magnetic(F, M, Bv, fe->follow, &W, S, Ke ? D : NULL)) return -1;
+    if (!fe->mss && fe_magnetic(F, M, Bv, fe->follow, &W, S, Ke ? D : NULL)) return -1;
     double rho = mat->rho, bf[2] = {0, 0};
     W -= rho * (gv[0] * u[0] + gv[1] * u[1]);                                /* - rho g . u */
     if (fe->body) {
@@ -152,6 +152,12 @@ int fe_assemble(mf_fe *fe, double B, const double *x, double *E, double *R, doub
           if (map[a * FE_ND + b] >= 0) Ax[map[a * FE_ND + b]] += Ke[a * FE_ND + b];
     }
   }
+  if (fe->f_ext && rc == 0)                                                 /* MSS: frozen magnetic forces, - f . u */
+    for (int i = 0; i < 2 * fe->n_nodes; ++i) {
+      Et -= fe->f_ext[i] * x[i];
+      if (R) R[i] -= fe->f_ext[i];
+      if (Rabs) Rabs[i] += fabs(fe->f_ext[i]);
+    }
   if (E) *E = Et;
   fe->st.t_assemble += now() - t0;
   return rc;

@@ -66,7 +66,25 @@ struct mf_fe {
   /* workspace */
   double *R, *Rabs, *dx, *xt, *rt, *Rt;
   mf_fe_stats st;
+  /* Maxwell surface stress method (issue 7, fe_mss.c) */
+  struct fe_mss *mss;       /* NULL with the energy method */
+  const double *f_ext;      /* [2 n_nodes] external nodal forces (N), frozen per staggered iteration, or NULL */
+  int *elem_full;           /* [n_elem] element of the mesh (with air) */
 };
+
+/** Newton on the mechanics alone (the Zeeman term, external forces f_ext) at field B from x
+ *  (in place); why: the reason on failure. 0, -1 (no convergence), MF_ERR_MEMORY. */
+int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy);
+/** MSS: set up (magnetostatics on the mesh with air, mesh motion); free. */
+int fe_mss_create(mf_fe *fe);
+void fe_mss_destroy(mf_fe *fe);
+/** MSS: the staggered equilibrium at field B from x (same contract as fe_newton_mech). */
+int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy);
+/** MSS: a row of the sweep was recorded (staggered iterations are attributed to it). */
+void fe_mss_row(mf_fe *fe, int row);
+/** MSS parameters ("self-field"): 0 handled, 1 not an MSS parameter, < 0 error. */
+int fe_mss_get_param(const mf_fe *fe, const char *name, double *value);
+int fe_mss_set_param(mf_fe *fe, const char *name, double value);
 
 /** Element kernel: energy, gradient Re [FE_ND] and tangent Ke [FE_ND^2] (any may be NULL;
  *  Rabs: sum of |contributions| per DoF, for scales). Returns -1 on an inverted element. */

@@ -50,6 +50,11 @@ struct mf_ms {
   int cc_started;
   cholmod_sparse *K;
   cholmod_factor *L;
+  /* mesh motion (harmonic extension) */
+  int *xfmap, *xemap, xn_free;
+  char *xfixed;
+  cholmod_sparse *xK;
+  cholmod_factor *xL;
   /* interface output */
   int n_if;
   double *if_mid, *if_n, *if_t;
@@ -194,11 +199,14 @@ void mf_ms_destroy(mf_ms **pms) {
   if (ms->cc_started) {
     cholmod_free_factor(&ms->L, &ms->cc);
     cholmod_free_sparse(&ms->K, &ms->cc);
+    cholmod_free_factor(&ms->xL, &ms->cc);
+    cholmod_free_sparse(&ms->xK, &ms->cc);
     cholmod_finish(&ms->cc);
   }
   mf_free(ms->X); mf_free(ms->x); mf_free(ms->en); mf_free(ms->side); mf_free(ms->be); mf_free(ms->ie);
   mf_free(ms->fmap); mf_free(ms->emap); mf_free(ms->A); mf_free(ms->rhs);
   mf_free(ms->if_mid); mf_free(ms->if_n); mf_free(ms->if_t);
+  mf_free(ms->xfmap); mf_free(ms->xemap); mf_free(ms->xfixed);
   mf_free(ms);
   *pms = NULL;
 }
@@ -208,27 +216,18 @@ static int cmp_int(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* Dirichlet sides for mode, the free map, the sparsity and the symbolic factorization */
-static int ms_setup(mf_ms *ms, int mode) {
-  int err = 0, n = ms->n_nodes, ne = ms->n_elem;
-  int *cnt = NULL, *colp = NULL, *rows = NULL, *fill = NULL;
-  cholmod_free_factor(&ms->L, &ms->cc);
-  cholmod_free_sparse(&ms->K, &ms->cc);
-  mf_free(ms->emap);
-  ms->emap = NULL;
-  mf_free(ms->rhs);
-  ms->rhs = NULL;
-  int dmask = mode == 0 ? (SIDE_L | SIDE_R) : (SIDE_B | SIDE_T);
-  ms->n_free = 0;
-  for (int i = 0; i < n; ++i) ms->fmap[i] = (ms->side[i] & dmask) ? -1 : ms->n_free++;
-  int nf = ms->n_free;
+/* sparsity of the P2 scalar system on the free nodes fmap (nf of them), the element maps
+ * and the symbolic factorization */
+static int ms_build(mf_ms *ms, const int *fmap, int nf, cholmod_sparse **Kout, cholmod_factor **Lout, int **emap_out) {
+  int err = 0, ne = ms->n_elem;
+  int *cnt = NULL, *colp = NULL, *rows = NULL, *fill = NULL, *emap = NULL;
+  cholmod_sparse *K = NULL;
   MF_CHECK(nf > 0, MF_ERR_INPUT, "magnetostatics: no free node");
-  MF_MALLOC_GOTO(ms->rhs, nf, double);
   MF_MALLOC_GOTO(cnt, nf + 1, int);
   for (int e = 0; e < ne; ++e)
     for (int a = 0; a < 6; ++a)
       for (int b = 0; b < 6; ++b) {
-        int fa = ms->fmap[ms->en[6 * e + a]], fb = ms->fmap[ms->en[6 * e + b]];
+        int fa = fmap[ms->en[6 * e + a]], fb = fmap[ms->en[6 * e + b]];
         if (fa >= 0 && fb >= 0 && fa <= fb) cnt[fb]++;
       }
   MF_MALLOC_GOTO(colp, nf + 1, int);
@@ -240,7 +239,7 @@ static int ms_setup(mf_ms *ms, int mode) {
   for (int e = 0; e < ne; ++e)
     for (int a = 0; a < 6; ++a)
       for (int b = 0; b < 6; ++b) {
-        int fa = ms->fmap[ms->en[6 * e + a]], fb = ms->fmap[ms->en[6 * e + b]];
+        int fa = fmap[ms->en[6 * e + a]], fb = fmap[ms->en[6 * e + b]];
         if (fa >= 0 && fb >= 0 && fa <= fb) rows[colp[fb] + fill[fb]++] = fa;
       }
   long nnz = 0;
@@ -252,9 +251,9 @@ static int ms_setup(mf_ms *ms, int mode) {
     cnt[j] = k;
     nnz += k;
   }
-  ms->K = cholmod_allocate_sparse((size_t)nf, (size_t)nf, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, &ms->cc);
-  MF_CHECK_GOTO(ms->K != NULL, MF_ERR_MEMORY, "out of memory for the magnetostatic matrix (%ld entries)", nnz);
-  int *Kp = ms->K->p, *Ki = ms->K->i;
+  K = cholmod_allocate_sparse((size_t)nf, (size_t)nf, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, &ms->cc);
+  MF_CHECK_GOTO(K != NULL, MF_ERR_MEMORY, "out of memory for the magnetostatic matrix (%ld entries)", nnz);
+  int *Kp = K->p, *Ki = K->i;
   long pos = 0;
   for (int j = 0; j < nf; ++j) {
     Kp[j] = (int)pos;
@@ -262,11 +261,12 @@ static int ms_setup(mf_ms *ms, int mode) {
     pos += cnt[j];
   }
   Kp[nf] = (int)pos;
-  MF_MALLOC_GOTO(ms->emap, (size_t)ne * 36, int);
+  memset(K->x, 0, (size_t)pos * sizeof(double));
+  MF_MALLOC_GOTO(emap, (size_t)ne * 36, int);
   for (int e = 0; e < ne; ++e)
     for (int a = 0; a < 6; ++a)
       for (int b = 0; b < 6; ++b) {
-        int fa = ms->fmap[ms->en[6 * e + a]], fb = ms->fmap[ms->en[6 * e + b]], at = -1;
+        int fa = fmap[ms->en[6 * e + a]], fb = fmap[ms->en[6 * e + b]], at = -1;
         if (fa >= 0 && fb >= 0 && fa <= fb) {
           int lo = Kp[fb], hi = Kp[fb + 1] - 1;
           while (lo <= hi) {
@@ -276,20 +276,126 @@ static int ms_setup(mf_ms *ms, int mode) {
             else { at = mid; break; }
           }
         }
-        ms->emap[(size_t)e * 36 + (size_t)(a * 6 + b)] = at;
+        emap[(size_t)e * 36 + (size_t)(a * 6 + b)] = at;
       }
   ms->cc.supernodal = CHOLMOD_AUTO;
-  ms->L = cholmod_analyze(ms->K, &ms->cc);
-  MF_CHECK_GOTO(ms->L != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the magnetostatic matrix failed (status %d)",
+  *Lout = cholmod_analyze(K, &ms->cc);
+  MF_CHECK_GOTO(*Lout != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the magnetostatic matrix failed (status %d)",
                 ms->cc.status);
-  ms->mode = mode;
-  ms->st.n_free = nf;
+  *Kout = K;
+  K = NULL;
+  *emap_out = emap;
+  emap = NULL;
   ms->st.analyses++;
 done:
+  cholmod_free_sparse(&K, &ms->cc);
   mf_free(cnt);
   mf_free(colp);
   mf_free(rows);
   mf_free(fill);
+  mf_free(emap);
+  return err;
+}
+
+/* Dirichlet sides for mode, the free map, the sparsity and the symbolic factorization */
+static int ms_setup(mf_ms *ms, int mode) {
+  int n = ms->n_nodes;
+  cholmod_free_factor(&ms->L, &ms->cc);
+  cholmod_free_sparse(&ms->K, &ms->cc);
+  mf_free(ms->emap);
+  ms->emap = NULL;
+  mf_free(ms->rhs);
+  ms->rhs = NULL;
+  ms->mode = -1;
+  int dmask = mode == 0 ? (SIDE_L | SIDE_R) : (SIDE_B | SIDE_T);
+  ms->n_free = 0;
+  for (int i = 0; i < n; ++i) ms->fmap[i] = (ms->side[i] & dmask) ? -1 : ms->n_free++;
+  ms->rhs = mf_calloc((size_t)ms->n_free + 1, sizeof(double));
+  MF_CHECK(ms->rhs != NULL, MF_ERR_MEMORY, "out of memory (magnetostatic right-hand side)");
+  MF_CALL(ms_build(ms, ms->fmap, ms->n_free, &ms->K, &ms->L, &ms->emap));
+  ms->mode = mode;
+  ms->st.n_free = ms->n_free;
+  return 0;
+}
+
+/* ---------------------------------------------------------------- harmonic extension */
+
+int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
+  int err = 0, n = ms->n_nodes, ne = ms->n_elem;
+  cholmod_dense *bd = NULL, *y = NULL;
+  MF_CHECK(ms && fixed && u, MF_ERR_USAGE, "mf_ms_extend: NULL argument");
+  if (!ms->xL) {
+    MF_MALLOC_GOTO(ms->xfmap, n, int);
+    ms->xn_free = 0;
+    for (int i = 0; i < n; ++i) ms->xfmap[i] = (fixed[i] || ms->side[i]) ? -1 : ms->xn_free++;
+    MF_MALLOC_GOTO(ms->xfixed, n, char);
+    memcpy(ms->xfixed, fixed, (size_t)n);
+    if (ms->xn_free == 0) return 0;
+    MF_CALL_GOTO(ms_build(ms, ms->xfmap, ms->xn_free, &ms->xK, &ms->xL, &ms->xemap));
+    /* weighted Laplacian on the reference mesh, weight 1 / area: small elements (at the
+     * structure) move nearly rigidly, large ones far out take up the deformation */
+    double *Kx = ms->xK->x;
+    for (int e = 0; e < ne; ++e) {
+      const int *en = ms->en + 6 * e;
+      double Ke[36], area = 0.0;
+      memset(Ke, 0, sizeof Ke);
+      for (int q = 0; q < FE_NQ; ++q) {
+        double N[6], g[12], det;
+        MF_CHECK_GOTO(elem_geom(en, ms->X, fe_qp[q][0], fe_qp[q][1], N, g, &det) == 0, MF_ERR_INPUT,
+                      "magnetostatics: element %d of the mesh is inverted", e + 1);
+        double w = fe_qp[q][2] * det;
+        area += w;
+        for (int a = 0; a < 6; ++a)
+          for (int b = 0; b < 6; ++b) Ke[a * 6 + b] += (g[2 * a] * g[2 * b] + g[2 * a + 1] * g[2 * b + 1]) * w;
+      }
+      const int *map = ms->xemap + (size_t)e * 36;
+      for (int k = 0; k < 36; ++k)
+        if (map[k] >= 0) Kx[map[k]] += Ke[k] / area;
+    }
+    MF_CHECK_GOTO(cholmod_factorize(ms->xK, ms->xL, &ms->cc) && ms->cc.status == CHOLMOD_OK, MF_ERR_INTERNAL,
+                  "mesh motion: the Laplacian is not positive definite (CHOLMOD status %d)", ms->cc.status);
+  } else {
+    for (int i = 0; i < n; ++i)
+      MF_CHECK(!fixed[i] == !ms->xfixed[i], MF_ERR_USAGE, "mf_ms_extend: the fixed set changed (node %d)", i + 1);
+  }
+  if (ms->xn_free == 0) return 0;
+  for (int i = 0; i < n; ++i)
+    if (ms->side[i] && !fixed[i]) u[2 * i] = u[2 * i + 1] = 0.0;
+  bd = cholmod_zeros((size_t)ms->xn_free, 2, CHOLMOD_REAL, &ms->cc);
+  MF_CHECK_GOTO(bd != NULL, MF_ERR_MEMORY, "out of memory (mesh motion)");
+  double *b = bd->x;
+  for (int e = 0; e < ne; ++e) {
+    const int *en = ms->en + 6 * e;
+    int any_f = 0, any_x = 0;
+    for (int a = 0; a < 6; ++a) { any_f |= ms->xfmap[en[a]] >= 0; any_x |= ms->xfixed[en[a]] != 0; }
+    if (!any_f || !any_x) continue;
+    double Ke[36], area = 0.0;
+    memset(Ke, 0, sizeof Ke);
+    for (int q = 0; q < FE_NQ; ++q) {
+      double N[6], g[12], det;
+      if (elem_geom(en, ms->X, fe_qp[q][0], fe_qp[q][1], N, g, &det)) continue;
+      double w = fe_qp[q][2] * det;
+      area += w;
+      for (int a = 0; a < 6; ++a)
+        for (int c = 0; c < 6; ++c) Ke[a * 6 + c] += (g[2 * a] * g[2 * c] + g[2 * a + 1] * g[2 * c + 1]) * w;
+    }
+    for (int a = 0; a < 6; ++a) {
+      int fa = ms->xfmap[en[a]];
+      if (fa < 0) continue;
+      for (int c = 0; c < 6; ++c)
+        if (ms->xfmap[en[c]] < 0)
+          for (int d = 0; d < 2; ++d) b[(size_t)d * (size_t)ms->xn_free + (size_t)fa] -= Ke[a * 6 + c] / area * u[2 * en[c] + d];
+    }
+  }
+  y = cholmod_solve(CHOLMOD_A, ms->xL, bd, &ms->cc);
+  MF_CHECK_GOTO(y != NULL, MF_ERR_MEMORY, "out of memory (mesh motion)");
+  const double *yx = y->x;
+  for (int i = 0; i < n; ++i)
+    if (ms->xfmap[i] >= 0)
+      for (int d = 0; d < 2; ++d) u[2 * i + d] = yx[(size_t)d * (size_t)ms->xn_free + (size_t)ms->xfmap[i]];
+done:
+  cholmod_free_dense(&bd, &ms->cc);
+  cholmod_free_dense(&y, &ms->cc);
   return err;
 }
 

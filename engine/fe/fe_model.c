@@ -97,9 +97,18 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   else {
     mf_mesh_options mo;
     mf_mesh_options_default(&mo);
-    mo.no_air = 1;
+    mo.no_air = opt->fe_method != MF_FE_MSS;
     mo.order = 2;
     if (opt->fe_dof_density > 0) mo.dof_density = opt->fe_dof_density;
+    if (!mo.no_air) {
+      /* MSS: air all around the strip, and room for it to bend: at least 3 strip lengths
+       * along x and 2.5 along y (Table 3's boxes are for small deflections) */
+      mf_mesh_defaults(p, 0, NULL, mo.air_ratio);
+      mo.air_ratio[0] = fmax(mo.air_ratio[0], 3.0);
+      mo.air_ratio[1] = fmax(mo.air_ratio[1], 2.5 * st->length / st->thickness);
+      for (int c = 0; c < 2; ++c)
+        if (opt->fe_air_box[c] > 0) mo.air_ratio[c] = opt->fe_air_box[c];
+    }
     MF_CALL_GOTO(mf_mesh_build(p, &mo, &fe->mesh, NULL));
   }
   mf_mesh_data v;
@@ -119,6 +128,7 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   MF_MALLOC_GOTO(fe->en, 6 * ne, int);
   MF_MALLOC_GOTO(fe->emat, ne, int);
   MF_MALLOC_GOTO(fe->eseg, ne, int);
+  MF_MALLOC_GOTO(fe->elem_full, ne, int);
   ne = 0;
   for (int e = 0; e < v.n_elements; ++e) {
     int mt = regmat[v.elem_region[e]];
@@ -127,6 +137,7 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
                   "FE engine: element %d has type %d; only P2 triangles (6 nodes) are supported", e + 1, v.elem_type[e]);
     memcpy(fe->en + 6 * ne, v.elem_node + v.elem_start[e], 6 * sizeof(int));
     fe->emat[ne] = mt;
+    fe->elem_full[ne] = e;
     int seg = mt >= 1 ? mt - 1 : -1, k = 0;
     if (seg < 0 && v.elem_piece && v.elem_piece[e] >= 0 &&
         sscanf(v.piece_name[v.elem_piece[e]], "under:%d", &k) == 1 && k >= 1 && k <= np)
@@ -254,6 +265,7 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   fe->cc.print = 0;
   fe->cc.error_handler = NULL;
   MF_CALL_GOTO(fe_sparse_setup(fe));
+  if (opt->fe_method == MF_FE_MSS) MF_CALL_GOTO(fe_mss_create(fe));
   fe->st.dofs = fe->n_state;
   fe->st.free_dofs = fe->n_free;
   *out = fe;
@@ -269,10 +281,11 @@ done:
 void mf_fe_destroy(mf_fe **pfe) {
   if (!pfe || !*pfe) return;
   mf_fe *fe = *pfe;
+  fe_mss_destroy(fe);
   fe_sparse_free(fe);
   mf_pattern_destroy(&fe->pattern);
   mf_mesh_destroy(&fe->mesh);
-  mf_free(fe->en); mf_free(fe->emat); mf_free(fe->eseg);
+  mf_free(fe->en); mf_free(fe->emat); mf_free(fe->eseg); mf_free(fe->elem_full);
   mf_free(fe->mat0); mf_free(fe->mat);
   mf_free(fe->gw); mf_free(fe->dN); mf_free(fe->t33);
   mf_free(fe->pidx); mf_free(fe->fix); mf_free(fe->presc); mf_free(fe->fmap); mf_free(fe->fdof);
@@ -295,6 +308,8 @@ int mf_fe_free_dofs(const mf_fe *fe, int *idx) {
 
 int mf_fe_get_param(const mf_fe *fe, const char *name, double *value) {
   MF_CHECK(name && value, MF_ERR_USAGE, "mf_model_get_param: NULL argument");
+  int mrc = fe_mss_get_param(fe, name, value);
+  if (mrc <= 0) return mrc;
   if (strcmp(name, "E") == 0) *value = fe->E;
   else if (strcmp(name, "M") == 0) *value = fe->M0 * fe->Mscale;
   else if (strcmp(name, "g") == 0) *value = fe->g;
@@ -306,6 +321,8 @@ int mf_fe_get_param(const mf_fe *fe, const char *name, double *value) {
 int mf_fe_set_param(mf_fe *fe, const char *name, double value) {
   MF_CHECK(name != NULL, MF_ERR_USAGE, "mf_model_set_param: NULL name");
   MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
+  int mrc = fe_mss_set_param(fe, name, value);
+  if (mrc <= 0) return mrc;
   if (strcmp(name, "E") == 0) {
     MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
     fe->E = value;

@@ -167,7 +167,7 @@ int mf_fe_get_fields(const mf_fe *fe, const mf_result *r, int row, mf_fe_fields 
       if (fe_material_eval(mat, F, pk, fe->mixed ? FE_VOL_MIXED : FE_VOL_DISP, fe->plane_stress, &t, &W, S, NULL,
                            fe->mixed ? &th : NULL, dth, &S33))
         continue;
-      fe_magnetic(F, M, Bv, fe->follow, NULL, S, NULL);
+      if (!fe->mss) fe_magnetic(F, M, Bv, fe->follow, NULL, S, NULL);
       double Jd = (F[0] * F[3] - F[1] * F[2]) * t;
       double sg[9] = {(S[0] * F[0] + S[1] * F[1]) / Jd, (S[0] * F[2] + S[1] * F[3]) / Jd, 0,   /* sigma = P F^T / J */
                       (S[2] * F[0] + S[3] * F[1]) / Jd, (S[2] * F[2] + S[3] * F[3]) / Jd, 0,

@@ -46,7 +46,7 @@ static void apply_dirichlet(const mf_fe *fe, double *x) {
 }
 
 /* Newton at field B from x (in place). why: reason on failure. */
-static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy) {
+int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy) {
   double tol = fmax(fe->opt.tol, FE_TOL_MIN);
   int maxit = fe->opt.max_iter > 0 && fe->opt.max_iter < FE_MAX_NEWTON ? fe->opt.max_iter : FE_MAX_NEWTON;
   apply_dirichlet(fe, x);
@@ -100,6 +100,12 @@ static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
   *iters = maxit;
   snprintf(why, nwhy, "no convergence in %d Newton iterations", maxit);
   return -1;
+}
+
+/* an equilibrium: the mechanics alone (energy method), or the staggered MSS iteration */
+static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy) {
+  if (fe->mss) return fe_mss_newton(fe, B, x, iters, res, neg_out, why, nwhy);
+  return fe_newton_mech(fe, B, x, iters, res, neg_out, why, nwhy);
 }
 
 typedef struct {
@@ -222,6 +228,7 @@ static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, dou
   if (s->event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
   memcpy(r->state + (size_t)row * fe->n_state, x, (size_t)fe->n_state * sizeof *x);
   r->n_rows = row + 1;
+  if (fe->mss) fe_mss_row(fe, row);
   return 0;
 }
 

@@ -99,6 +99,40 @@ void mf_fe_get_stats(const mf_fe *fe, mf_fe_stats *s);
 /** The FE engine of a model (NULL for an MEK model). */
 mf_fe *mf_model_fe(const mf_model *m);
 
+/* ---- the Maxwell surface stress method (issue 7, --method mss; docs/mss.md) ---- */
+
+/** Counts and timings of an MSS model's solves (totals since creation). */
+typedef struct {
+  long staggered_iters;    /**< mechanics solves of the staggered iteration */
+  int max_staggered;       /**< most staggered iterations of one equilibrium */
+  int equilibria;          /**< equilibria attempted (field sub-steps and retries) */
+  int n_rows;              /**< rows of the last sweep */
+  const int *row_iters;    /**< [n_rows] staggered iterations spent on the way to each row */
+  double t_field;          /**< s: mesh motion, magnetostatics and forces */
+  double t_mech;           /**< s: the mechanics solves */
+  int field_solves;
+  long field_nodes;
+  double self;             /**< the self-field factor */
+} mf_fe_mss_info;
+int mf_fe_mss_stats(const mf_fe *fe, mf_fe_mss_info *s);
+
+struct mf_ms;
+/** The field of a solved row: the magnetostatic solver holding it (B anywhere through
+ *  mf_ms_field, interface tractions through mf_ms_interface_tractions), node positions of
+ *  the moved mesh xy [2 n_nodes] (m), the Maxwell nodal forces force [2 n_nodes] (N, on the
+ *  structure), the magnetization m [2 n_elem nq] (A/m), structure [n_elem] (FE element or
+ *  -1 for air) and the connectivity of every element. Everything is owned by the model and
+ *  valid until its next solve or view. */
+typedef struct {
+  const struct mf_ms *ms;
+  int n_nodes, n_elem;
+  const double *xy, *force, *m;
+  const int *structure;
+  const int *elem_node, *elem_start;
+  double B, field_dir[2], width, self;
+} mf_fe_mss_view;
+int mf_fe_mss_state(mf_fe *fe, const mf_result *r, int row, mf_fe_mss_view *out);
+
 /** A structured P2 mesh of the rectangle [0, L] x [-h/2, h/2] (nx by ny cells, each cut in
  *  two triangles along alternating diagonals), region "substrate", groups "clamp" (x = 0)
  *  and "end" (x = L). For tests and benchmarks. */

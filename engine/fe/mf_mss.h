@@ -44,6 +44,11 @@ int mf_ms_field(const mf_ms *ms, int e, double xi, double eta, double B[2], doub
 /** Element containing point x [2] of the configuration of the last solve (straight-sided
  *  corner triangles), its local coordinates; -1 when outside the mesh. */
 int mf_ms_locate(const mf_ms *ms, const double x[2], double *xi, double *eta);
+/** Harmonic extension (mesh motion): u [2 n_nodes] holds displacements (m) at the nodes with
+ *  fixed[i] != 0 (the structure); the others get the solution of a Laplace problem weighted
+ *  by 1 / element area on the reference mesh, zero on the box. The fixed set is taken at the
+ *  first call (factorized once) and must not change. */
+int mf_ms_extend(mf_ms *ms, const char *fixed, double *u);
 /** Timings and counts (s, totals since creation). */
 typedef struct {
   long n_nodes, n_free, nnz_L;

@@ -289,6 +289,87 @@ static void test_torque(void) {
   mf_mesh_destroy(&mesh);
 }
 
+/* ---------------------------------------------------------------- cantilever */
+
+/* a bare magnetic strip clamped at the start: L x h, width w, remanence M along x, field along y */
+static mf_pattern *magnetic_strip(double L, double h, double w, double E, double M) {
+  mf_pattern *p = NULL;
+  if (mf_pattern_create(&p)) return NULL;
+  mf_pattern_set_source(p, "test");
+  mf_material m;
+  memset(&m, 0, sizeof m);
+  strcpy(m.id, "mae");
+  m.model = MF_MAT_NEO_HOOKEAN;
+  m.E = E;
+  m.nu = 0.45;
+  m.remanence = M;
+  m.density = 1000.0;
+  int im = 0;
+  mf_pattern_add_material(p, &m, &im);
+  mf_strip st;
+  memset(&st, 0, sizeof st);
+  st.length = L; st.thickness = h; st.width = w; st.material = im;
+  st.magnetization[0] = 1.0;
+  mf_pattern_set_strip(p, &st);
+  mf_supports sup;
+  memset(&sup, 0, sizeof sup);
+  sup.clamp_start = 1;
+  mf_pattern_set_supports(p, &sup);
+  double fdir[2] = {0, 1}, zero = 0.0;
+  mf_pattern_set_field(p, fdir, &zero, 1, 0);
+  return p;
+}
+
+static int tip_sweep(const mf_pattern *p, int method, double self, const double *B, int n, double *tip_y, int *stag) {
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_method = method;
+  o.fe_dof_density = getenv("MSS_DOF") ? atof(getenv("MSS_DOF")) : 60.0;
+  if (method == MF_FE_MSS && getenv("MSS_BX")) { o.fe_air_box[0] = atof(getenv("MSS_BX")); o.fe_air_box[1] = atof(getenv("MSS_BY")); }
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  int err = mf_model_create(p, &o, &m);
+  if (!err && method == MF_FE_MSS) err = mf_model_set_param(m, "self-field", self);
+  if (!err) err = mf_model_solve(m, B, n, NULL, NULL, &r);
+  if (!err)
+    for (int i = 0; i < n; ++i) tip_y[i] = r->tip[2 * i + 1];
+  if (!err && method == MF_FE_MSS) {
+    mf_fe_mss_info info;
+    mf_fe_mss_stats(mf_model_fe(m), &info);
+    *stag = (int)info.staggered_iters;
+  }
+  if (err) printf("sweep (method %d, self %g): %s\n", method, self, mf_error_last()->msg);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  return err;
+}
+
+static void test_cantilever(void) {
+  /* L / h = 20: slender; beta = 12 M B L^2 / (E h^2) = 0.6 at 25 mT, 1.2 at 50 mT; the
+   * magnet's own field mu0 M = 126 mT is comparable with B_a as in the seed paper's
+   * structures (its self-field grows with mu0 M / B_a, see docs/mss.md) */
+  double L = 20e-3, h = 1e-3, w = 5e-3, E = 2e7, M = 1e5;
+  mf_pattern *p = magnetic_strip(L, h, w, E, M);
+  CHECK(p != NULL, "pattern");
+  double B[2] = {25e-3, 50e-3}, tz[2], t0[2], t1[2];
+  int s0 = 0, s1 = 0, dummy = 0;
+  CHECK(tip_sweep(p, MF_FE_ZEEMAN, 0.0, B, 2, tz, &dummy) == 0, "energy method");
+  CHECK(tip_sweep(p, MF_FE_MSS, 0.0, B, 2, t0, &s0) == 0, "MSS, applied field only");
+  CHECK(tip_sweep(p, MF_FE_MSS, 1.0, B, 2, t1, &s1) == 0, "MSS, full");
+  for (int i = 0; i < 2; ++i) {
+    double e0 = fabs(t0[i] - tz[i]) / fabs(tz[i]), e1 = fabs(t1[i] - tz[i]) / fabs(tz[i]);
+    printf("cantilever B = %.1f mT: tip deflection energy method %.4f mm, MSS applied-only %.4f mm (%.2f %%), MSS full %.4f mm (%.2f %%)\n",
+           B[i] * 1e3, tz[i] * 1e3, t0[i] * 1e3, 100 * e0, t1[i] * 1e3, 100 * e1);
+    /* the issue's bar: MSS and the energy method within 5 %; at self-field 0 the two are the
+     * same physics (the couple m x B_a) and differ by the discretisation (air mesh) only */
+    CHECK(e1 < 0.05, "full MSS vs energy method at %g mT: %.2f %%", B[i] * 1e3, 100 * e1);
+    CHECK(e0 < 0.01, "MSS (self-field 0) vs energy method at %g mT: %.2f %%", B[i] * 1e3, 100 * e0);
+  }
+  printf("cantilever: staggered iterations %d (self 0), %d (self 1) for 2 field rows\n", s0, s1);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: test_mss GROUP [SOURCE_DIR]\n");
@@ -300,6 +381,7 @@ int main(int argc, char **argv) {
   if (strcmp(g, "uniform") == 0) test_uniform();
   else if (strcmp(g, "rect") == 0) test_rect();
   else if (strcmp(g, "torque") == 0) test_torque();
+  else if (strcmp(g, "cantilever") == 0) test_cantilever();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
