@@ -20,6 +20,13 @@ static double now(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* CPU time of this process (s): less inflated than wall time on a shared machine */
+static double cpu_now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static long peak_kb(void) {
   struct rusage u;
   getrusage(RUSAGE_SELF, &u);
@@ -90,12 +97,13 @@ int main(int argc, char **argv) {
   double t1 = now();
   const mf_field *f = mf_pattern_field(p);
   mf_result *r = NULL;
+  double c1 = cpu_now();
   int rc = mf_model_solve(m, f->values, f->n_values, NULL, NULL, &r);
-  double t2 = now();
+  double t2 = now(), c2 = cpu_now();
   mf_fe_stats s;
   mf_fe_get_stats(mf_model_fe(m), &s);
-  printf("\naccordion4, Table 3 density: %ld DoFs (%ld free), %d fields: mesh+setup %.2f s, sweep %.2f s (rc %d)\n", s.dofs,
-         s.free_dofs, f->n_values, t1 - t0, t2 - t1, rc);
+  printf("\naccordion4, Table 3 density: %ld DoFs (%ld free), %d fields: mesh+setup %.2f s, sweep %.2f s wall, %.2f s CPU (rc %d)\n",
+         s.dofs, s.free_dofs, f->n_values, t1 - t0, t2 - t1, c2 - c1, rc);
   printf("  nnz(L) %ld\n", s.nnz_L);
   printf("  %d Newton iterations, %d factorizations, %d load steps, %d cut-backs; assembly %.2f s, factorization %.2f s, "
          "solve %.2f s, analysis %.3f s; peak %.1f MB\n", s.newton_iters, s.factorizations, s.load_steps, s.cutbacks,

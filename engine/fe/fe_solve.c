@@ -13,6 +13,8 @@
 #define FE_STALL_ITER 12   /* Newton iterations after which a residual above FE_STALL_RES means stagnation */
 #define FE_STALL_RES 1e-3
 #define FE_MERIT_GROWTH 1e12 /* largest accepted growth of the squared scaled residual in one step */
+#define FE_CHORD_RES 1e-5  /* below this scaled residual, Newton steps reuse the last factorisation ... */
+#define FE_CHORD_RATE 0.05 /* ... as long as each such step reduces the residual by this factor */
 
 /* residual test: max of |R| / (sum |contributions| + floor) over free u and p DoFs */
 static double scaled_residual(const mf_fe *fe, const double *R, const double *Rabs) {
@@ -53,6 +55,9 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
   *iters = 0;
   *neg_out = -1;
   int have = 0;                                    /* R, Rabs and the tangent are at x (from the line search) */
+  int factored = 0;                                /* a factorisation of this Newton run is in fe->L */
+  int chord = 0;                                   /* the last step used an older factorisation */
+  double res_prev = INFINITY;
   for (int it = 0; it <= maxit; ++it) {
     if (!have && fe_assemble(fe, B, x, NULL, fe->R, fe->Rabs, 1)) { snprintf(why, nwhy, "an element inverted"); return -1; }
     have = 0;
@@ -60,7 +65,7 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return -1; }
     if (*res <= tol) {
       *iters = it;
-      /* inertia: from the last Newton factorisation (at the previous iterate, one converged step
+      /* inertia: from the last Newton factorisation (at an iterate at most a few converged steps
        * away), or a factorisation here when the start already satisfied the tolerance */
       if (*neg_out < 0 && fe_factor(fe, neg_out)) *neg_out = -1;
       return 0;
@@ -73,9 +78,21 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
       *iters = it;
       return -1;
     }
-    int neg;
-    if (fe_factor(fe, &neg)) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
-    *neg_out = neg;
+    /* Near the solution the tangent changes little from one iterate to the next: a step with the
+     * factorisation of an earlier iterate (a chord / modified-Newton step) contracts the residual
+     * by about the relative change of the tangent, i.e. by the size of the last step. It is taken
+     * when the residual is already small and, after a chord step, only while the contraction stays
+     * below FE_CHORD_RATE; otherwise a new factorisation (full Newton). The converged state and the
+     * tolerance are those of full Newton. */
+    int reuse = factored && *res <= FE_CHORD_RES && (!chord || *res <= FE_CHORD_RATE * res_prev);
+    if (!reuse) {
+      int neg;
+      if (fe_factor(fe, &neg)) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
+      *neg_out = neg;
+      factored = 1;
+    }
+    chord = reuse;
+    res_prev = *res;
     for (int k = 0; k < fe->n_free; ++k) fe->dx[k] = -fe->R[fe->fdof[k]];
     if (fe_backsolve(fe, fe->dx)) { snprintf(why, nwhy, "out of memory in the solve"); return MF_ERR_MEMORY; }
     fe->st.newton_iters++;
@@ -120,7 +137,12 @@ typedef struct {
 
 /* continue from `from` to `to` (field B, or the load factor at B = Bfix) with cut-back/growth */
 static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to, double Bfix, double hmin) {
-  double pos = from, h = to - from;
+  /* The load ramp (gravity, prescribed displacement) starts with half the load: from the
+   * unstressed state the tangent lacks the geometric stiffness of the tension the load builds
+   * up, and on a hanging strip (accordion4, gravity along it) the full linearised step
+   * overshoots the bending about five-fold (17 mm vs 3.7 mm at the tip); full-step Newton then
+   * oscillates until the stagnation test cuts the step back to half anyway (12 iterations). */
+  double pos = from, h = is_load ? 0.5 * (to - from) : to - from;
   char why[160] = "";
   while (pos != to) {
     double step = h;
