@@ -3,6 +3,7 @@
 #define _DEFAULT_SOURCE /* isatty */
 #include "cli.h"
 #include "mf_fe_io.h"
+#include "mf_sheet_io.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -72,8 +73,8 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     double v = strtod(a->dof_density, &end);
     if (*end || !(v > 0 && v < 1e5)) return cli_usage_error("--dof-density %s: expected nodes per mm^2 (0 to 1e5)", a->dof_density);
   }
-  if (!fe && (a->plane || a->magnetization || a->vtu || a->dof_density))
-    return cli_usage_error("--plane, --magnetization, --vtu and --dof-density need --engine fe");
+  if (!fe && (a->plane || a->magnetization || a->dof_density))
+    return cli_usage_error("--plane, --magnetization and --dof-density need --engine fe");
   if (a->method && strcmp(a->method, "zeeman") != 0 && strcmp(a->method, "mss") != 0)
     return cli_usage_error("--method %s: expected zeeman or mss", a->method);
   if (a->method && !fe) return cli_usage_error("--method needs --engine fe");
@@ -94,16 +95,16 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
 }
 
 static void print_table(const mf_result *r, FILE *f) {
-  int nc = r->n_creases;
+  int nc = r->n_creases, tip = r->n_rows == 0 || !isnan(r->tip[0]);  /* sheets have no tip */
   fprintf(f, "%8s", "B [mT]");
   for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  fold%d [deg]", k + 1);
-  fprintf(f, "  %10s %10s", "tip x [mm]", "tip y [mm]");
+  if (tip) fprintf(f, "  %10s %10s", "tip x [mm]", "tip y [mm]");
   if (r->has_force) fprintf(f, "  %10s", "F [mN]");
   fprintf(f, "  %9s\n", "stability");
   for (int i = 0; i < r->n_rows; ++i) {
     fprintf(f, "%8.2f", r->B[i] * 1e3);
     for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", r->fold[i * nc + k] * 180.0 / MF_PI);
-    fprintf(f, "  %10.3f %10.3f", r->tip[2 * i] * 1e3, r->tip[2 * i + 1] * 1e3);
+    if (tip) fprintf(f, "  %10.3f %10.3f", r->tip[2 * i] * 1e3, r->tip[2 * i + 1] * 1e3);
     if (r->has_force) fprintf(f, "  %10.4f", r->force[2 * i + r->force_component] * 1e3);
     fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] ? " UNSTABLE" : "");
   }
@@ -212,6 +213,8 @@ static int run_simulation(const sim_args *a, int print) {
     }
   }
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
+  int sheet = mf_model_is_sheet(m);
+  MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
   int tty = isatty(2) && !a->quiet;
   solve_err = mf_model_solve(m, B, nB, tty ? progress_tty : NULL, NULL, &r);
   if (solve_err && !r) { err = solve_err; goto done; }
@@ -221,17 +224,35 @@ static int run_simulation(const sim_args *a, int print) {
   MF_CALL_GOTO(mf_result_to_table(r, &t));
   if (a->out) {
     char comment[512];
-    snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s)%s", a->pattern, fe ? "fe" : "mek",
+    snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s)%s", a->pattern, fe ? "fe" : sheet ? "sheet" : "mek",
              mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
              solve_err ? "; SOLVER FAILED: only the converged rows" : "");
     MF_CALL_GOTO(mf_table_write_csv(t, comment, a->out));
     if (print) printf("wrote %s (%d rows)\n", a->out, t->n_rows);
   }
-  if (a->vtu && r->n_rows > 0) {
+  if (a->vtu && r->n_rows > 0 && sheet) {
+    MF_CALL_GOTO(mf_sheet_write_vtu(mf_model_sheet(m), r->state, r->B, r->n_rows, a->vtu));
+    if (print) printf("wrote %s/sheet.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
+  } else if (a->vtu && r->n_rows > 0) {
     MF_CALL_GOTO(mf_fe_write_sweep(m, r, a->vtu));
     if (print) printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
-  if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
+  if ((a->plot || a->shape) && r->n_rows > 0 && sheet) { /* sheet: the folded sheet at the --at fields */
+    int rows[12], nr = pick_rows(r, a->at, rows, 12);
+    MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
+    const double *xs[12];
+    double Bs[12];
+    for (int i = 0; i < nr; ++i) {
+      xs[i] = r->state + (size_t)rows[i] * (size_t)r->n_state;
+      Bs[i] = r->B[rows[i]];
+    }
+    const char *paths[2] = {a->plot, a->shape};
+    for (int j = 0; j < 2; ++j)
+      if (paths[j]) {
+        MF_CALL_GOTO(mf_plot_sheet(mf_model_sheet(m), xs, Bs, nr, mf_pattern_field(p)->direction3, mf_pattern_name(p), paths[j]));
+        if (print) printf("wrote %s\n", paths[j]);
+      }
+  } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
     int rows[16], nr = pick_rows(r, a->at, rows, 16);
     MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
     MF_CALL_GOTO(mf_plot_fe_rows(m, r, rows, nr, mf_pattern_field(p)->direction, t, rec, mf_pattern_name(p), a->plot));
@@ -240,7 +261,7 @@ static int run_simulation(const sim_args *a, int print) {
     MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   }
-  if (a->shape && r->n_rows > 0) {
+  if (a->shape && r->n_rows > 0 && !sheet) {
     MF_CALL_GOTO(write_shapes(m, r, a->at, a->shape, mf_pattern_name(p)));
     if (print) printf("wrote %s\n", a->shape);
   }

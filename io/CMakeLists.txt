@@ -19,3 +19,5 @@ target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msh.c ${CMAKE_CUR
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh_plot.c)
 # design verb: before/after picture (issue 4)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_design.c)
+# folded sheets: pictures and VTU (issue 8)
+target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sheet_plot.c ${CMAKE_CURRENT_SOURCE_DIR}/sheet_vtu.c)

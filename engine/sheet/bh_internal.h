@@ -32,7 +32,7 @@ struct mf_bh {
   int *fixed, *fmap, n_free; /**< fmap [3 nv]: free index or -1 */
   double E0, E, M, g0, g, g_dir[3], field_dir[3];
   double bar_factor, panel_factor;
-  double kb_max, kf_max, m_total, m_weight, L_ref;
+  double kb_max, kf_max, m_total, m_weight, L_ref, L_min;
   /* sparse Hessian over the free DoFs (upper triangle CSC) and its LDL^T */
   cholmod_common cc;
   int cc_started;

@@ -118,6 +118,18 @@ static bh_jet triad_dot(const double *xa, const double *xb, const double *xc, co
   return f;
 }
 
+/* the same value in plain arithmetic (energy-only evaluations: line searches) */
+static double triad_dot_value(const double *xa, const double *xb, const double *xc, const double c[3], const double B[3]) {
+  double u[3], v[3], w[3], t2[3];
+  sub3(xb, xa, u);
+  sub3(xc, xa, v);
+  cross3(u, v, w);
+  double lu = norm3(u), lw = norm3(w);
+  for (int k = 0; k < 3; ++k) { u[k] /= lu; w[k] /= lw; }
+  cross3(w, u, t2);
+  return c[0] * dot3(u, B) + c[1] * dot3(t2, B) + c[2] * dot3(w, B);
+}
+
 /* ---------------------------------------------------------------- assembly */
 
 /* Add a local Hessian block (nl nodes, matrix [3 nl x 3 nl] row-major) and gradient. */
@@ -202,6 +214,10 @@ void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink 
       const bh_magnet *mg = &bh->magnets[q];
       double sc = -bh->M * bh->patch_factor[mg->patch];
       if (sc == 0.0) continue;
+      if (!want) {
+        Et += sc * triad_dot_value(x + 3 * mg->v[0], x + 3 * mg->v[1], x + 3 * mg->v[2], mg->c, Bv);
+        continue;
+      }
       bh_jet f = triad_dot(x + 3 * mg->v[0], x + 3 * mg->v[1], x + 3 * mg->v[2], mg->c, Bv);
       Et += sc * f.v;
       if (!want) continue;
@@ -356,6 +372,7 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
       if (tt[z] >= 0) A += fabs(tri_area2d(bh->X0 + 3 * tri[3 * tt[z]], bh->X0 + 3 * tri[3 * tt[z] + 1], bh->X0 + 3 * tri[3 * tt[z] + 2]));
     bh_bar *b = &bh->bars[bh->n_bars++];
     b->v[0] = q->a; b->v[1] = q->b; b->L = L; b->k = bh->E0 * t * A / (L * L);
+    if (bh->L_min == 0.0 || L < bh->L_min) bh->L_min = L;
     if (b->k > bh->kb_max) bh->kb_max = b->k;
     if (q->t1 < 0) continue;
     /* which sheet edge is it? */

@@ -93,7 +93,7 @@ static int newton(mf_bh *bh, double B, double *x, double *w, int *iters) {
   int N = 3 * bh->nv, nf = bh->n_free;
   double *gfull = w, *xt = w + N, *dxf = w + 2 * N, *gf = w + 2 * N + nf;
   double tolF = force_scale(bh, B), E;
-  double step_cap = 0.5 * bh->L_ref;
+  double step_cap = 0.25 * bh->L_min;  /* no vertex moves more than a quarter of the shortest edge per step */
   *iters = 0;
   for (int it = 0; it < bh->opt.max_iter; ++it) {
     assemble(bh, B, x, &E, gfull, gf, 1);
@@ -171,7 +171,7 @@ static double min_eig(mf_bh *bh, double *v) {
 int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   int err = 0, N = 3 * bh->nv, nf = bh->n_free, nc = bh->n_creases;
   mf_result *r = NULL;
-  double *x = NULL, *xs = NULL, *rs = NULL, *w = NULL;
+  double *x = NULL, *xs = NULL, *rs = NULL, *w = NULL, *xp = NULL;
   double t_start = now();
   MF_CHECK(B && n > 0 && out, MF_ERR_USAGE, "mf_bh_solve: no fields");
   *out = NULL;
@@ -181,6 +181,7 @@ int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void
   MF_CALL_GOTO(mf_result_create(n, nc, N, 0, 1, &r));
   MF_MALLOC_GOTO(x, N, double);
   MF_MALLOC_GOTO(xs, N, double);
+  MF_MALLOC_GOTO(xp, N, double);
   MF_MALLOC_GOTO(rs, bh->n_hinges + 1, double);
   MF_MALLOC_GOTO(w, 3 * (size_t)N + 2 * (size_t)nf, double);
   memcpy(x, bh->X0, (size_t)N * sizeof *x);
@@ -189,7 +190,7 @@ int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void
   double Bmax = 0.0;
   for (int i = 0; i < n; ++i) Bmax = fmax(Bmax, fabs(B[i]));
   double h_min = ldexp(fmax(Bmax, 1e-6), -bh->opt.max_cutbacks - 4);
-  int first = 1;
+  int first = 1, have_prev = 0, predict = 1;
   for (int row = 0; row < n; ++row) {
     int iters_row = 0, event = MF_EVENT_NONE, cut = 0;
     MF_CHECK_GOTO(isfinite(B[row]), MF_ERR_INPUT, "field %d is not finite", row + 1);
@@ -200,12 +201,25 @@ int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void
       if ((h > 0 && Bt > B[row]) || (h < 0 && Bt < B[row])) Bt = B[row];
       memcpy(xs, x, (size_t)N * sizeof *x);
       memcpy(rs, bh->rho_ref, (size_t)bh->n_hinges * sizeof *rs);
+      int used_prediction = 0;
+      if (predict && have_prev && h_last != 0.0 && Bt != Bc) {  /* secant predictor along the path */
+        double s = (Bt - Bc) / h_last;
+        for (int i = 0; i < N; ++i) x[i] += s * (x[i] - xp[i]);
+        used_prediction = 1;
+      }
       int it = 0, bad = newton(bh, Bt, x, w, &it);
       iters_row += it;
       double dmax = 0.0;
       if (!bad)
         for (int k = 0; k < nc; ++k)
           if (bh->crease_hinge[k] >= 0) dmax = fmax(dmax, fabs(bh->rho_ref[bh->crease_hinge[k]] - rs[bh->crease_hinge[k]]));
+      if ((bad || dmax > bh->opt.max_step_rad) && used_prediction) {  /* retry from the state itself */
+        memcpy(x, xs, (size_t)N * sizeof *x);
+        memcpy(bh->rho_ref, rs, (size_t)bh->n_hinges * sizeof *rs);
+        predict = 0;
+        continue;
+      }
+      predict = 1;
       if (bad || dmax > bh->opt.max_step_rad) {
         if (fabs(h) > h_min && cut < 4 * bh->opt.max_cutbacks + 8) {
           memcpy(x, xs, (size_t)N * sizeof *x);
@@ -226,7 +240,11 @@ int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void
       }
       bh->st.substeps++;
       first = 0;
-      if (Bt != Bc) h_last = Bt - Bc;
+      if (Bt != Bc) {
+        h_last = Bt - Bc;
+        memcpy(xp, xs, (size_t)N * sizeof *x);
+        have_prev = 1;
+      }
       Bc = Bt;
       if (Bc == B[row]) break;
       if (fabs(B[row] - Bc) < 1e-15 * fmax(Bmax, 1e-12)) { Bc = B[row]; break; }
@@ -262,6 +280,7 @@ done:
   bh->st.t_total = now() - t_start;
   mf_free(x);
   mf_free(xs);
+  mf_free(xp);
   mf_free(rs);
   mf_free(w);
   if (r && (r->n_rows > 0 || err == 0)) *out = r;
