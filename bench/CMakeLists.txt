@@ -23,3 +23,8 @@ target_link_libraries(bench_fe PRIVATE magfold_lib)
 target_include_directories(bench_fe PRIVATE ${CMAKE_SOURCE_DIR}/engine)
 target_compile_options(bench_fe PRIVATE ${MF_C_WARNINGS})
 target_compile_definitions(bench_fe PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# sheet engine (issue 8): 20 x 20 Miura sweep
+add_executable(bench_sheet bench_sheet.c)
+target_link_libraries(bench_sheet PRIVATE magfold_lib)
+target_include_directories(bench_sheet PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/sheet)
+target_compile_options(bench_sheet PRIVATE ${MF_C_WARNINGS})

@@ -1,7 +1,8 @@
 /* Small forward-mode automatic differentiation types for the sheet engine (module-private).
  *   bh_dual: value + 12 first derivatives (the Hessian of a hinge angle as the exact
  *            derivative of Liu & Paulino's closed-form gradient);
- *   bh_jet:  value + 9 first + 9 x 9 second derivatives (the Zeeman energy of a face triad).
+ *   bh_jet:  value + 6 first + 6 x 6 second derivatives (the Zeeman energy of a face triad, in
+ *            the two edge vectors u = x_b - x_a, v = x_c - x_a).
  * Exact to rounding: no finite differences. SPDX-License-Identifier: GPL-3.0-or-later */
 #ifndef MF_BH_AD_H
 #define MF_BH_AD_H
@@ -39,7 +40,7 @@ static inline bh_dual bd_dot(const bh_dual a[3], const bh_dual b[3]) {
   return bd_add(bd_add(bd_mul(a[0], b[0]), bd_mul(a[1], b[1])), bd_mul(a[2], b[2]));
 }
 
-#define BH_NJ 9
+#define BH_NJ 6
 typedef struct { double v, d[BH_NJ], h[BH_NJ * BH_NJ]; } bh_jet;
 
 static inline bh_jet bj_const(double v) { bh_jet r; memset(&r, 0, sizeof r); r.v = v; return r; }

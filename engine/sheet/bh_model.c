@@ -85,18 +85,14 @@ static void hinge_grad(const double *xi, const double *xj, const double *xk, con
 
 /* f = sum_i c_i t_i . B with the deformed triad of triangle (a, b, c):
  * t1 = u/|u|, t3 = (u x v)/|u x v|, t2 = t3 x t1, u = x_b - x_a, v = x_c - x_a. */
+/* (derivatives with respect to u [0..2] and v [3..5]) */
 static bh_jet triad_dot(const double *xa, const double *xb, const double *xc, const double c[3], const double B[3]) {
-  bh_jet X[3][3];
-  const double *xs[3] = {xa, xb, xc};
-  for (int a = 0; a < 3; ++a)
-    for (int k = 0; k < 3; ++k) {
-      X[a][k] = bj_const(xs[a][k]);
-      X[a][k].d[3 * a + k] = 1.0;
-    }
   bh_jet u[3], v[3], w[3], t1[3], t2[3], t3[3];
   for (int k = 0; k < 3; ++k) {
-    u[k] = bj_sub(X[1][k], &X[0][k]);
-    v[k] = bj_sub(X[2][k], &X[0][k]);
+    u[k] = bj_const(xb[k] - xa[k]);
+    u[k].d[k] = 1.0;
+    v[k] = bj_const(xc[k] - xa[k]);
+    v[k].d[3 + k] = 1.0;
   }
   bj_cross(u, v, w);
   bh_jet uu = bj_dot(u, u), ww = bj_dot(w, w);
@@ -221,9 +217,20 @@ void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink 
       bh_jet f = triad_dot(x + 3 * mg->v[0], x + 3 * mg->v[1], x + 3 * mg->v[2], mg->c, Bv);
       Et += sc * f.v;
       if (!want) continue;
+      /* x_a, x_b, x_c from (u, v): d/dx_a = -(d/du + d/dv), d/dx_b = d/du, d/dx_c = d/dv */
       double gl[9], Hl[81];
-      for (int a = 0; a < 9; ++a) gl[a] = sc * f.d[a];
-      for (int a = 0; a < 81; ++a) Hl[a] = sc * f.h[a];
+      static const double T[3][2] = {{-1, -1}, {1, 0}, {0, 1}};
+      for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 3; ++k) gl[3 * a + k] = sc * (T[a][0] * f.d[k] + T[a][1] * f.d[3 + k]);
+      for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 3; ++k)
+          for (int b = 0; b < 3; ++b)
+            for (int l = 0; l < 3; ++l) {
+              double h = 0;
+              for (int p2 = 0; p2 < 2; ++p2)
+                for (int q2 = 0; q2 < 2; ++q2) h += T[a][p2] * T[b][q2] * f.h[(3 * p2 + k) * BH_NJ + 3 * q2 + l];
+              Hl[(3 * a + k) * 9 + 3 * b + l] = sc * h;
+            }
       add_local(bh, s, mg->v, 3, gl, wantH ? Hl : NULL);
     }
   /* gravity: -sum m_n g . x_n (linear) */

@@ -137,7 +137,7 @@ static double urand(unsigned *st) {
  *    |H - H_fd|_inf / |H|_inf with central differences of the energy (gradient) and of the
  *    analytic gradient (Hessian), step 1e-7 of the size: truncation ~ h^2 ~ 1e-10 relative,
  *    rounding ~ eps E / (h |g|). Asserted 1e-6 (gradient) and 1e-6 (Hessian). */
-static void test_derivatives_at(double bar_factor) {
+static void test_derivatives_at(double bar_factor, double hinge_factor) {
   mf_pattern *p = NULL;
   mf_bh *bh = NULL;
   double *x = NULL, *g = NULL, *H = NULL, *gp = NULL, *gm = NULL;
@@ -171,7 +171,8 @@ static void test_derivatives_at(double bar_factor) {
     x[3 * i + 2] += dx * sin(2.1);
   }
   mf_bh_track(bh, x);
-  mf_bh_scale_stiffness(bh, bar_factor, 1.0);
+  mf_bh_scale_stiffness(bh, bar_factor, hinge_factor);
+  mf_bh_set_param(bh, "crease-stiffness:1", hinge_factor);
   double B = 0.04, E;
   mf_bh_energy(bh, B, x, &E, g, H);
   double h = 1e-7 * 10 * MM, gerr = 0, gmax = 0, herr = 0, hmax = 0;
@@ -192,8 +193,8 @@ static void test_derivatives_at(double bar_factor) {
   double asym = 0;
   for (int a = 0; a < N; ++a)
     for (int b = 0; b < N; ++b) asym = fmax(asym, fabs(H[(size_t)a * N + b] - H[(size_t)b * N + a]));
-  printf("derivatives (bars x %g): |dg|/|g| = %.2e, |dH|/|H| = %.2e, asymmetry %.1e (|g| %.3e N, |H| %.3e N/m)\n", bar_factor,
-         gerr / gmax, herr / hmax, asym / hmax, gmax, hmax);
+  printf("derivatives (bars x %g, hinges x %g): |dg|/|g| = %.2e, |dH|/|H| = %.2e, asymmetry %.1e (|g| %.3e N, |H| %.3e N/m)\n", bar_factor,
+         hinge_factor, gerr / gmax, herr / hmax, asym / hmax, gmax, hmax);
   CHECK(gerr <= 1e-6 * gmax, "gradient vs FD: %.3e of %.3e", gerr, gmax);
   CHECK(herr <= 1e-6 * hmax, "Hessian vs FD: %.3e of %.3e", herr, hmax);
   CHECK(asym <= 1e-12 * hmax, "Hessian symmetric: %.3e", asym);
@@ -357,8 +358,9 @@ static void test_degree4(void) {
 }
 
 int main(void) {
-  test_derivatives_at(1.0);
-  test_derivatives_at(1e-7);  /* bars soft: the hinge and Zeeman terms dominate the check */
+  test_derivatives_at(1.0, 1.0);
+  test_derivatives_at(1e-7, 1.0);   /* bars soft: the hinge terms dominate the check */
+  test_derivatives_at(1e-9, 1e-6);  /* bars and hinges soft: the Zeeman and gravity terms dominate */
   test_unwrap();
   test_single_fold();
   test_degree4();
