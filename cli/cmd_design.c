@@ -49,12 +49,8 @@ static int parse_design_args(int argc, char **argv, design_args *a) {
     *dst = argv[++i];
   }
   if (!a->pattern) return cli_usage_error("design needs a PATTERN file");
-  if (a->verify && strcmp(a->verify, "mek") != 0) {
-    if (strcmp(a->verify, "fe") == 0)
-      return cli_usage_error("--verify fe: design cannot drive the finite-element engine yet (it is not wired into design); "
-                             "the default --verify mek checks the design with a finer MEK (every crease split into 8 sub-links)");
-    return cli_usage_error("--verify %s: expected mek (fe once the finite-element engine exists)", a->verify);
-  }
+  if (a->verify && strcmp(a->verify, "mek") != 0 && strcmp(a->verify, "fe") != 0)
+    return cli_usage_error("--verify %s: expected mek or fe", a->verify);
   return 0;
 }
 
@@ -228,6 +224,57 @@ static void print_report(const design_args *a, const mf_pattern *in, const mf_de
          R->starts == 1 ? "" : "s");
 }
 
+/* --verify fe: the designed pattern through the finite-element engine (P2/P1, plane strain, the
+ * Table 3 density) at the target fields; target vs MEK design vs FE per target. */
+static int verify_fe(const mf_pattern *designed, const mf_design_result *R) {
+  int err = 0, nB = 0, nt = R->n_targets;
+  double *B = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  mf_model_options o;
+  MF_MALLOC_GOTO(B, nt, double);
+  for (int j = 0; j < nt; ++j) {                                   /* the distinct target fields, ascending */
+    int k = 0;
+    while (k < nB && B[k] < R->targets[j].B) ++k;
+    if (k < nB && B[k] == R->targets[j].B) continue;
+    memmove(B + k + 1, B + k, (size_t)(nB - k) * sizeof *B);
+    B[k] = R->targets[j].B;
+    nB++;
+  }
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  MF_CALL_GOTO(mf_model_create(designed, &o, &m));
+  int solve_err = mf_model_solve(m, B, nB, NULL, NULL, &r);
+  if (solve_err && !r) { err = solve_err; goto done; }
+  printf("\nFE check (finite elements, P2/P1 plane strain, Table 3 density, the written pattern):\n");
+  printf("%-8s %8s %12s %12s %12s %12s\n", "target", "B [mT]", "target", "MEK design", "FE", "FE - target");
+  double worst = 0.0;
+  for (int j = 0; j < nt; ++j) {
+    const mf_design_target *t = &R->targets[j];
+    int row = -1;
+    for (int i = 0; i < r->n_rows; ++i)
+      if (r->B[i] == t->B) row = i;
+    double fe = row >= 0 && t->crease >= 1 && t->crease <= r->n_creases ? r->fold[row * r->n_creases + t->crease - 1] : NAN;
+    char name[32];
+    snprintf(name, sizeof name, "fold%d", t->crease);
+    printf("%-8s %8.4g %12.3f %12.3f %12.3f %12.3f\n", name, t->B * 1e3, t->angle / DEG, R->achieved[j] / DEG, fe / DEG,
+           (fe - t->angle) / DEG);
+    if (isfinite(fe)) worst = fmax(worst, fabs(fe - R->achieved[j]));
+  }
+  printf("  largest FE - MEK difference %.3f deg (the MEK hinge is E I / L; the plane-strain FE bends with\n"
+         "  E' = E / (1 - nu^2) but its short creases are 22-45 %% more compliant than E' I / L, docs/fe.md: on accordion4\n"
+         "  the two nearly cancel, to a few per cent)\n", worst / DEG);
+  if (solve_err) {
+    printf("  the FE found no equilibrium at every target field (%d of %d converged)\n", r->n_rows, nB);
+    err = solve_err;
+  }
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_free(B);
+  return err;
+}
+
 static int run_design(const design_args *a) {
   int err = 0, nt = 0, nlay = 0;
   mf_pattern *p = NULL, *proposed = NULL;
@@ -373,6 +420,7 @@ static int run_design(const design_args *a) {
     MF_CALL_GOTO(write_plot(p, R, a->plot, title));
     printf("wrote %s\n", a->plot);
   }
+  if (a->verify && strcmp(a->verify, "fe") == 0) MF_CALL_GOTO(verify_fe(R->pattern, R));
 done:
   mf_design_result_destroy(&R);
   mf_pattern_destroy(&p);

@@ -299,6 +299,20 @@ void mf_fe_destroy(mf_fe **pfe) {
 int mf_fe_n_creases(const mf_fe *fe) { return fe->n_creases; }
 int mf_fe_n_state(const mf_fe *fe) { return fe->n_state; }
 const mf_mesh *mf_fe_mesh(const mf_fe *fe) { return fe->mesh; }
+
+void mf_fe_elements(const mf_fe *fe, int *n_elem, const int **conn, const int **mat, const int **seg) {
+  *n_elem = fe->n_elem;
+  *conn = fe->en;
+  *mat = fe->emat;
+  *seg = fe->eseg;
+}
+
+int mf_fe_material_get(const mf_fe *fe, int i, fe_material *out) {
+  int err = 0;
+  MF_CHECK(i >= 0 && i < fe->n_mat, MF_ERR_USAGE, "mf_fe_material_get: material %d of %d", i, fe->n_mat);
+  *out = fe->mat[i];
+  return err;
+}
 void mf_fe_get_stats(const mf_fe *fe, mf_fe_stats *s) { *s = fe->st; }
 
 int mf_fe_free_dofs(const mf_fe *fe, int *idx) {

@@ -76,6 +76,13 @@ int mf_fe_energy(mf_fe *fe, double B, const double *x, double *E, double *g, dou
 int mf_fe_free_dofs(const mf_fe *fe, int *idx);
 /** Mesh of the model (owned by it). */
 const mf_mesh *mf_fe_mesh(const mf_fe *fe);
+/** Structure elements of the model, to hand the same problem to another code (bench/fenics):
+ *  *n_elem; conn [6 n_elem] mesh node indices (VTK order), mat [n_elem] material (0 substrate,
+ *  i patch i), seg [n_elem] segment of the fold observables (-1: none). Owned by the model. */
+void mf_fe_elements(const mf_fe *fe, int *n_elem, const int **conn, const int **mat, const int **seg);
+/** Material i (0 substrate, i patch i) as used by the model (moduli scaled by the parameters).
+ *  MF_ERR_USAGE for an i out of range. */
+int mf_fe_material_get(const mf_fe *fe, int i, fe_material *out);
 
 /* ---- hooks for verification tests (manufactured solutions) ---- */
 

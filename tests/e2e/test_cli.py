@@ -121,4 +121,13 @@ check(rc == 0 and os.path.getsize(os.path.join(work, "rod-fe.svg")) > 10000, f"F
 rc, so, se = run("simulate", zp, "--engine", "fe", "--plot", "rod-fe.gif", "-q")
 check(rc == 1 and "rod-fe.gif: cannot tell the picture type; use a .png or .svg name" in se, f"FE plot .gif: usage error, exit 1 as the MEK plot ({rc}, {se!r})")
 
+# 9. design --verify fe: the designed pattern through the FE; on accordion4 the FE and the MEK
+# agree to a few per cent (docs/fe.md: plane-strain E' and the compliant FE creases nearly cancel)
+rc, so, se = run("design", pat, "--target", "fold4=-50", "--field", "100", "--verify", "fe", "-q")
+m = re.search(r"^fold4\s+100\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)$", so, re.M)
+check(rc == 0 and "FE check" in so and m is not None, f"design --verify fe exit 0 with an FE table ({se}{so[-300:]})")
+if m:
+    tgt, mek, fe = float(m.group(1)), float(m.group(2)), float(m.group(3))
+    check(abs(mek - tgt) < 0.2 and abs(fe / mek - 1) < 0.05, f"design --verify fe: target {tgt}, MEK {mek}, FE {fe} (within 5 %)")
+
 sys.exit(T.done())
