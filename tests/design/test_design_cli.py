@@ -112,8 +112,8 @@ if rc == 0:
     check(all(s * row["fold%d_deg" % (k + 1)] > 1 for k, s in enumerate(signs)), "from-assignment: V M V M in simulate %s" % row)
 
 # usage and bad input
-rc, so, se = run("design", acc4, "--target", "fold1=30", "--field", "50", "--verify", "fe")
-check(rc == 1 and "cannot drive the finite-element engine yet" in se, "--verify fe: rc %d %s" % (rc, se))
+rc, so, se = run("design", acc4, "--target", "fold1=30", "--field", "50", "--verify", "fem")
+check(rc == 1 and "--verify fem: expected mek or fe" in se, "--verify fem: rc %d %s" % (rc, se))
 rc, so, se = run("design", acc4, "--target", "fold1=30", "--field", "50", "-o", acc4)
 check(rc == 2 and "refusing to overwrite an input file" in se, "overwrite refused: rc %d %s" % (rc, se))
 rc, so, se = run("design", acc4, "--target", "fold9=30", "--field", "50")
