@@ -454,7 +454,25 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
                   "%s:%d: <patch> lies on no face", mf_pattern_source(p), pq->line);
     double V = poly_area(pq) * pq->thickness;
     int k = bh->face_tri[pq->face], *v = bh->tri + 3 * k;
-    for (int z = 0; z < 3; ++z) bh->mass[v[z]] += pm->density * V / 3.0;
+    {
+      /* the patch's mass on its face's reference triangle with the barycentric weights of its
+       * centroid: total and first moment exact, so the weight's potential is exact for a rigid face */
+      double cx = 0, cy = 0, A2 = 0;
+      for (int i = 0; i < pq->n; ++i) {
+        int j = (i + 1) % pq->n;
+        double c = pq->xy[i][0] * pq->xy[j][1] - pq->xy[j][0] * pq->xy[i][1];
+        A2 += c;
+        cx += (pq->xy[i][0] + pq->xy[j][0]) * c;
+        cy += (pq->xy[i][1] + pq->xy[j][1]) * c;
+      }
+      cx /= 3 * A2; cy /= 3 * A2;
+      const double *a = bh->X0 + 3 * v[0], *b = bh->X0 + 3 * v[1], *c = bh->X0 + 3 * v[2];
+      double d = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+      double w1 = ((cx - a[0]) * (c[1] - a[1]) - (cy - a[1]) * (c[0] - a[0])) / d;
+      double w2 = ((b[0] - a[0]) * (cy - a[1]) - (b[1] - a[1]) * (cx - a[0])) / d;
+      double w[3] = {1 - w1 - w2, w1, w2};
+      for (int z = 0; z < 3; ++z) bh->mass[v[z]] += pm->density * V * w[z];
+    }
     bh->m_total += pm->remanence * V;
     if (pm->remanence <= 0) continue;
     bh_magnet *mg = &bh->magnets[bh->n_magnets++];
