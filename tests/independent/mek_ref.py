@@ -6,7 +6,7 @@ Written from the model statement only, without looking at the C engine, to cross
 it.  Pure Python 3, standard library only.
 
     mek_ref.py PATTERN.xml [-o OUT.csv] [--links N] [--field FROM:TO:STEP]
-    mek_ref.py --classify PATTERN.xml        # prints "open" or "closed"
+    mek_ref.py --classify PATTERN.xml        # prints "open", "closed" or "sheet"
 
 Output: the CSV of `magfold simulate` (DESIGN §4): B_mT, fold<k>_deg, tip_x_mm, tip_y_mm,
 tip_angle_deg.  Closed chains (clamp at the end, prescribed displacement) are out of scope:
@@ -84,6 +84,11 @@ class Material:
             raise PatternError("material %s: unknown model %r" % (self.id, self.model))
         self.density = float(_attr(el, "density", "0"))
         self.remanence = float(_attr(el, "remanence", "0"))
+
+
+def is_sheet(path):
+    """True for a <sheet> pattern (issue 8): a crease pattern in 3D, outside the strip MEK's scope."""
+    return ET.parse(path).getroot().find("sheet") is not None
 
 
 class Pattern:
@@ -583,6 +588,9 @@ def main(argv=None):
                     help='print "open" or "closed" and exit')
     a = ap.parse_args(argv)
     try:
+        if a.classify and is_sheet(a.pattern):
+            print("sheet")  # not registered for comparison
+            return 0
         pat = Pattern(a.pattern)
         if a.classify:
             print("closed" if pat.closed() else "open")

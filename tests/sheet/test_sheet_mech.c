@@ -262,6 +262,7 @@ static void test_single_fold(void) {
     CHECK(r->n_negative[i] == 0, "row %d stable", i);
   }
   CHECK(r->n_rows == 6, "rows %d", r->n_rows);
+  printf("single fold: worst |rho - closed form| = %.2e deg\n", worst / DEG);
   /* bar flexibility perturbs the angle by ~ (moment / L) / (E t L) ~ 1e-5 rad here */
   CHECK(worst < 0.01 * DEG, "single fold within 0.01 deg of k rho = m B cos rho: worst %.2e deg", worst / DEG);
 done:
