@@ -358,6 +358,48 @@ static void test_degree4(void) {
   CHECK(r2 < r1 / 5 && r2 > r1 / 20, "residual scales with the bar compliance: %.3e -> %.3e", r1, r2);
 }
 
+/* 5. fitting through the model interface: a recording made by the sheet model at M = 100 kA/m
+ *    and E = 1 MPa is refitted from M = 60 kA/m (fit of M), and a crease factor of 1.7 from 1
+ *    (fit of crease-stiffness:1); both must return the values that made the recording (1e-6). */
+static void test_fit(void) {
+  const double fz[3] = {0, 0, 1}, mx[3] = {1, 0, 0};
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  mf_table *rec = NULL;
+  mf_fit_result *fr = NULL;
+  double Bs[5] = {0.0, 0.02, 0.05, 0.1, 0.15};
+  CHECK(build_fold(&p, fz, mx, 0) == 0 && mf_model_create(p, NULL, &m) == 0, "model: %s", mf_error_last()->msg);
+  if (!m) goto done;
+  CHECK(mf_model_set_param(m, "crease-stiffness:1", 1.7) == 0, "set crease factor: %s", mf_error_last()->msg);
+  CHECK(mf_model_solve(m, Bs, 5, NULL, NULL, &r) == 0 && mf_result_to_table(r, &rec) == 0, "recording: %s",
+        mf_error_last()->msg);
+  if (!rec) goto done;
+  mf_fit_options fo;
+  mf_fit_options_default(&fo);
+  const char *pm[1] = {"M"}, *pk[1] = {"crease-stiffness:1"};
+  mf_model_set_param(m, "M", 6e4);
+  CHECK(mf_fit(m, rec, pm, 1, &fo, &fr) == 0, "fit M: %s", mf_error_last()->msg);
+  if (fr) {
+    printf("fit on a sheet: M = %.6g A/m (made with 1e5), rms %.2e deg\n", fr->value[0], fr->rms);
+    CHECK(fabs(fr->value[0] / 1e5 - 1) < 1e-6, "fitted M %.9g", fr->value[0]);
+  }
+  mf_fit_result_destroy(&fr);
+  mf_model_set_param(m, "M", 1e5);
+  mf_model_set_param(m, "crease-stiffness:1", 1.0);
+  CHECK(mf_fit(m, rec, pk, 1, &fo, &fr) == 0, "fit crease factor: %s", mf_error_last()->msg);
+  if (fr) {
+    printf("fit on a sheet: crease-stiffness:1 = %.6g (made with 1.7)\n", fr->value[0]);
+    CHECK(fabs(fr->value[0] / 1.7 - 1) < 1e-6, "fitted crease factor %.9g", fr->value[0]);
+  }
+done:
+  mf_fit_result_destroy(&fr);
+  mf_table_destroy(&rec);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
 int main(void) {
   test_derivatives_at(1.0, 1.0);
   test_derivatives_at(1e-7, 1.0);   /* bars soft: the hinge terms dominate the check */
@@ -365,5 +407,6 @@ int main(void) {
   test_unwrap();
   test_single_fold();
   test_degree4();
+  test_fit();
   return TEST_DONE();
 }
