@@ -237,6 +237,15 @@ static int run_simulation(const sim_args *a, int print) {
     MF_CALL_GOTO(mf_fe_write_sweep(m, r, a->vtu));
     if (print) printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
+  int mss = fe && a->method && strcmp(a->method, "mss") == 0;
+  if (mss && print) {
+    char line[512];
+    if (mf_mss_summary(m, line, sizeof line) == 0) printf("%s\n", line);
+  }
+  if (a->vtu && r->n_rows > 0 && mss) {
+    MF_CALL_GOTO(mf_mss_write_sweep(m, r, a->vtu));
+    if (print) printf("wrote %s/field.pvd (%d VTU steps of B, H and the Maxwell forces, air included)\n", a->vtu, r->n_rows);
+  }
   if ((a->plot || a->shape) && r->n_rows > 0 && sheet) { /* sheet: the folded sheet at the --at fields */
     int rows[12], nr = pick_rows(r, a->at, rows, 12);
     MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
@@ -252,6 +261,12 @@ static int run_simulation(const sim_args *a, int print) {
         MF_CALL_GOTO(mf_plot_sheet(mf_model_sheet(m), xs, Bs, nr, mf_pattern_field(p)->direction3, mf_pattern_name(p), paths[j]));
         if (print) printf("wrote %s\n", paths[j]);
       }
+  } else if (a->plot && r->n_rows > 0 && mss) { /* MSS: field lines, magnetization and tractions at the --at fields */
+    int rows[16];
+    int nr = pick_rows(r, a->at, rows, 16);
+    if (nr < 0) { err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", a->at); goto done; }
+    MF_CALL_GOTO(mf_plot_mss_rows(m, r, rows, nr, mf_pattern_name(p), a->plot));
+    if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
     int rows[16], nr = pick_rows(r, a->at, rows, 16);
     MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");

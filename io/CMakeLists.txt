@@ -21,3 +21,5 @@ target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msh.c ${CMAKE_CUR
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_design.c)
 # folded sheets: pictures and VTU (issue 8)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sheet_plot.c ${CMAKE_CURRENT_SOURCE_DIR}/sheet_vtu.c)
+# Maxwell-surface-stress pictures and field VTU (issue 7)
+target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_field.c)

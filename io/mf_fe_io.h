@@ -33,6 +33,24 @@ int mf_plot_fe(const mf_fe_fields *f, int n, const double *field_dir, const mf_t
 int mf_plot_fe_rows(const mf_model *m, const mf_result *r, const int *rows, int n, const double *field_dir,
                     const mf_table *sim, const mf_table *rec, const char *title, const char *path);
 
+/* ---- the Maxwell-surface-stress method (issue 7, io/plot_field.c) ---- */
+
+/** Picture (PNG or SVG, atomic) of rows [n] (0-based, 1 to 16) of the result r of an FE model
+ *  made with fe_method = MF_FE_MSS: per row, on the deformed structure, the field lines
+ *  (level lines of A_z), |B| shading, the magnetization arrows and the Maxwell traction
+ *  arrows on the magnetic interfaces (figures 6, 8, 10 of the seed paper). The field of each
+ *  row is solved again on its configuration. */
+int mf_plot_mss_rows(mf_model *m, const mf_result *r, const int *rows, int n, const char *title, const char *path);
+
+/** Write the field of every row of an MSS result into DIR (created if missing) as
+ *  field_NNNN.vtu (whole mesh with air, deformed: A_z, nodal B (T) and H (A/m), Maxwell nodal
+ *  forces (N), cell region and magnetization (A/m)) and DIR/field.pvd ("timestep" = mT). */
+int mf_mss_write_sweep(mf_model *m, const mf_result *r, const char *dir);
+
+/** One line on the staggered iterations and the field-solve share of an MSS model's last
+ *  sweep into buf [n]; 0, or MF_ERR_USAGE when the model does not use the MSS. */
+int mf_mss_summary(const mf_model *m, char *buf, size_t n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -52,6 +52,9 @@ struct mf_ms {
   cholmod_factor *L;
   /* mesh motion (harmonic extension) */
   int *xfmap, *xemap, xn_free;
+  double aref;         /* mean element area (m^2), the scale of the motion weights */
+  double *xb, *xw;     /* base configuration of the motion [2 n], element weights [ne] */
+  int xdirty;          /* the motion matrix must be refactorized on xb */
   char *xfixed;
   cholmod_sparse *xK;
   cholmod_factor *xL;
@@ -206,7 +209,7 @@ void mf_ms_destroy(mf_ms **pms) {
   mf_free(ms->X); mf_free(ms->x); mf_free(ms->en); mf_free(ms->side); mf_free(ms->be); mf_free(ms->ie);
   mf_free(ms->fmap); mf_free(ms->emap); mf_free(ms->A); mf_free(ms->rhs);
   mf_free(ms->if_mid); mf_free(ms->if_n); mf_free(ms->if_t);
-  mf_free(ms->xfmap); mf_free(ms->xemap); mf_free(ms->xfixed);
+  mf_free(ms->xfmap); mf_free(ms->xemap); mf_free(ms->xfixed); mf_free(ms->xb); mf_free(ms->xw);
   mf_free(ms);
   *pms = NULL;
 }
@@ -320,45 +323,72 @@ static int ms_setup(mf_ms *ms, int mode) {
 
 /* ---------------------------------------------------------------- harmonic extension */
 
+/* Jacobian-based stiffening of the mesh motion (Stein, Tezduyar and Benney 2003): weight
+ * (A_ref / A_e)^chi; chi = 2 keeps the small elements at the structure nearly rigid */
+#define MOTION_CHI 2.0
+static double motion_weight(double area, double aref) { return pow(aref / area, MOTION_CHI); }
+
+/* assemble and factorize the weighted Laplacian on the base geometry xb */
+static int motion_factor(mf_ms *ms) {
+  int ne = ms->n_elem;
+  double *Kx = ms->xK->x;
+  memset(Kx, 0, (size_t)((int *)ms->xK->p)[ms->xn_free] * sizeof(double));
+  for (int e = 0; e < ne; ++e) {
+    const int *en = ms->en + 6 * e;
+    double Ke[36], area = 0.0;
+    memset(Ke, 0, sizeof Ke);
+    for (int q = 0; q < FE_NQ; ++q) {
+      double N[6], g[12], det;
+      MF_CHECK(elem_geom(en, ms->xb, fe_qp[q][0], fe_qp[q][1], N, g, &det) == 0, MF_ERR_SOLVER,
+               "mesh motion: element %d of the base configuration is inverted", e + 1);
+      double w = fe_qp[q][2] * det;
+      area += w;
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b) Ke[a * 6 + b] += (g[2 * a] * g[2 * b] + g[2 * a + 1] * g[2 * b + 1]) * w;
+    }
+    ms->xw[e] = motion_weight(area, ms->aref);
+    const int *map = ms->xemap + (size_t)e * 36;
+    for (int k = 0; k < 36; ++k)
+      if (map[k] >= 0) Kx[map[k]] += Ke[k] * ms->xw[e];
+  }
+  MF_CHECK(cholmod_factorize(ms->xK, ms->xL, &ms->cc) && ms->cc.status == CHOLMOD_OK, MF_ERR_INTERNAL,
+           "mesh motion: the Laplacian is not positive definite (CHOLMOD status %d)", ms->cc.status);
+  ms->xdirty = 0;
+  return 0;
+}
+
+int mf_ms_motion_rebase(mf_ms *ms, const double *u) {
+  MF_CHECK(ms && u, MF_ERR_USAGE, "mf_ms_motion_rebase: NULL argument");
+  if (!ms->xb) return 0;                                                    /* no extension yet */
+  for (int i = 0; i < 2 * ms->n_nodes; ++i) ms->xb[i] = ms->X[i] + u[i];
+  ms->xdirty = 1;
+  return 0;
+}
+
 int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
   int err = 0, n = ms->n_nodes, ne = ms->n_elem;
   cholmod_dense *bd = NULL, *y = NULL;
   MF_CHECK(ms && fixed && u, MF_ERR_USAGE, "mf_ms_extend: NULL argument");
-  if (!ms->xL) {
+  if (!ms->xK) {
+    ms->aref = (ms->box[2] - ms->box[0]) * (ms->box[3] - ms->box[1]) / ne;
     MF_MALLOC_GOTO(ms->xfmap, n, int);
     ms->xn_free = 0;
     for (int i = 0; i < n; ++i) ms->xfmap[i] = (fixed[i] || ms->side[i]) ? -1 : ms->xn_free++;
     MF_MALLOC_GOTO(ms->xfixed, n, char);
     memcpy(ms->xfixed, fixed, (size_t)n);
+    MF_MALLOC_GOTO(ms->xb, 2 * n, double);
+    memcpy(ms->xb, ms->X, (size_t)(2 * n) * sizeof(double));
+    MF_MALLOC_GOTO(ms->xw, ne, double);
     if (ms->xn_free == 0) return 0;
     MF_CALL_GOTO(ms_build(ms, ms->xfmap, ms->xn_free, &ms->xK, &ms->xL, &ms->xemap));
-    /* weighted Laplacian on the reference mesh, weight 1 / area: small elements (at the
-     * structure) move nearly rigidly, large ones far out take up the deformation */
-    double *Kx = ms->xK->x;
-    for (int e = 0; e < ne; ++e) {
-      const int *en = ms->en + 6 * e;
-      double Ke[36], area = 0.0;
-      memset(Ke, 0, sizeof Ke);
-      for (int q = 0; q < FE_NQ; ++q) {
-        double N[6], g[12], det;
-        MF_CHECK_GOTO(elem_geom(en, ms->X, fe_qp[q][0], fe_qp[q][1], N, g, &det) == 0, MF_ERR_INPUT,
-                      "magnetostatics: element %d of the mesh is inverted", e + 1);
-        double w = fe_qp[q][2] * det;
-        area += w;
-        for (int a = 0; a < 6; ++a)
-          for (int b = 0; b < 6; ++b) Ke[a * 6 + b] += (g[2 * a] * g[2 * b] + g[2 * a + 1] * g[2 * b + 1]) * w;
-      }
-      const int *map = ms->xemap + (size_t)e * 36;
-      for (int k = 0; k < 36; ++k)
-        if (map[k] >= 0) Kx[map[k]] += Ke[k] / area;
-    }
-    MF_CHECK_GOTO(cholmod_factorize(ms->xK, ms->xL, &ms->cc) && ms->cc.status == CHOLMOD_OK, MF_ERR_INTERNAL,
-                  "mesh motion: the Laplacian is not positive definite (CHOLMOD status %d)", ms->cc.status);
+    ms->xdirty = 1;
   } else {
     for (int i = 0; i < n; ++i)
       MF_CHECK(!fixed[i] == !ms->xfixed[i], MF_ERR_USAGE, "mf_ms_extend: the fixed set changed (node %d)", i + 1);
   }
   if (ms->xn_free == 0) return 0;
+  if (ms->xdirty) MF_CALL_GOTO(motion_factor(ms));
+  /* increments from the base: du = u - (xb - X) at the fixed nodes, 0 on the box */
   for (int i = 0; i < n; ++i)
     if (ms->side[i] && !fixed[i]) u[2 * i] = u[2 * i + 1] = 0.0;
   bd = cholmod_zeros((size_t)ms->xn_free, 2, CHOLMOD_REAL, &ms->cc);
@@ -369,22 +399,26 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
     int any_f = 0, any_x = 0;
     for (int a = 0; a < 6; ++a) { any_f |= ms->xfmap[en[a]] >= 0; any_x |= ms->xfixed[en[a]] != 0; }
     if (!any_f || !any_x) continue;
-    double Ke[36], area = 0.0;
+    double Ke[36];
     memset(Ke, 0, sizeof Ke);
     for (int q = 0; q < FE_NQ; ++q) {
       double N[6], g[12], det;
-      if (elem_geom(en, ms->X, fe_qp[q][0], fe_qp[q][1], N, g, &det)) continue;
+      if (elem_geom(en, ms->xb, fe_qp[q][0], fe_qp[q][1], N, g, &det)) continue;
       double w = fe_qp[q][2] * det;
-      area += w;
       for (int a = 0; a < 6; ++a)
         for (int c = 0; c < 6; ++c) Ke[a * 6 + c] += (g[2 * a] * g[2 * c] + g[2 * a + 1] * g[2 * c + 1]) * w;
     }
     for (int a = 0; a < 6; ++a) {
       int fa = ms->xfmap[en[a]];
       if (fa < 0) continue;
-      for (int c = 0; c < 6; ++c)
-        if (ms->xfmap[en[c]] < 0)
-          for (int d = 0; d < 2; ++d) b[(size_t)d * (size_t)ms->xn_free + (size_t)fa] -= Ke[a * 6 + c] / area * u[2 * en[c] + d];
+      for (int c = 0; c < 6; ++c) {
+        int nc = en[c];
+        if (ms->xfmap[nc] >= 0 || !ms->xfixed[nc]) continue;
+        for (int d = 0; d < 2; ++d) {
+          double du = u[2 * nc + d] - (ms->xb[2 * nc + d] - ms->X[2 * nc + d]);
+          b[(size_t)d * (size_t)ms->xn_free + (size_t)fa] -= Ke[a * 6 + c] * ms->xw[e] * du;
+        }
+      }
     }
   }
   y = cholmod_solve(CHOLMOD_A, ms->xL, bd, &ms->cc);
@@ -392,7 +426,8 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
   const double *yx = y->x;
   for (int i = 0; i < n; ++i)
     if (ms->xfmap[i] >= 0)
-      for (int d = 0; d < 2; ++d) u[2 * i + d] = yx[(size_t)d * (size_t)ms->xn_free + (size_t)ms->xfmap[i]];
+      for (int d = 0; d < 2; ++d)
+        u[2 * i + d] = ms->xb[2 * i + d] - ms->X[2 * i + d] + yx[(size_t)d * (size_t)ms->xn_free + (size_t)ms->xfmap[i]];
 done:
   cholmod_free_dense(&bd, &ms->cc);
   cholmod_free_dense(&y, &ms->cc);

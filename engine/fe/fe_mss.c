@@ -223,8 +223,10 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
     double nr = sqrt(dot(s->r, s->r, n2)), nf = sqrt(dot(s->fn, s->fn, n2));
     change = nr / (nf + floor);
     if (nr <= s->tol * (nf + floor)) {
-      /* converged: x is the equilibrium under forces within tol of those of x; keep them */
+      /* converged: x is the equilibrium under forces within tol of those of x; keep them,
+       * and move the base of the mesh motion to this (valid) air mesh */
       memcpy(s->f, s->fn, (size_t)n2 * sizeof *s->f);
+      mf_ms_motion_rebase(s->ms, s->u);
       if (k > s->max_iters) s->max_iters = k;
       return 0;
     }

@@ -46,9 +46,15 @@ int mf_ms_field(const mf_ms *ms, int e, double xi, double eta, double B[2], doub
 int mf_ms_locate(const mf_ms *ms, const double x[2], double *xi, double *eta);
 /** Harmonic extension (mesh motion): u [2 n_nodes] holds displacements (m) at the nodes with
  *  fixed[i] != 0 (the structure); the others get the solution of a Laplace problem weighted
- *  by 1 / element area on the reference mesh, zero on the box. The fixed set is taken at the
+ *  by (mean area / element area)^2 on the reference mesh (Jacobian-based stiffening), zero on
+ *  the box. The fixed set is taken at the
  *  first call (factorized once) and must not change. */
 int mf_ms_extend(mf_ms *ms, const char *fixed, double *u);
+/** Make the configuration X + u (u [2 n_nodes], m, e.g. of the last mf_ms_extend) the base of
+ *  later extensions: they then solve for the increment from it on its geometry (updated
+ *  Lagrangian mesh motion, refactorized once per rebase); large rotations go farther before
+ *  an air element inverts. */
+int mf_ms_motion_rebase(mf_ms *ms, const double *u);
 /** Timings and counts (s, totals since creation). */
 typedef struct {
   long n_nodes, n_free, nnz_L;

@@ -12,3 +12,7 @@ add_test(NAME mss.torque COMMAND test_mss torque ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.torque PROPERTIES LABELS "mss;validation")
 add_test(NAME mss.cantilever COMMAND test_mss cantilever ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.cantilever PROPERTIES LABELS "mss;validation")
+# the issue's "done when": field lines, tractions and the reaction force of the two-segment accordion
+add_test(NAME mss.cli COMMAND magfold simulate ${CMAKE_SOURCE_DIR}/patterns/accordion2.xml --engine fe --method mss
+         --field 0:45:15 --at 0,45 --plot ${CMAKE_CURRENT_BINARY_DIR}/mss_accordion2.png --vtu ${CMAKE_CURRENT_BINARY_DIR}/mss_vtu)
+set_tests_properties(mss.cli PROPERTIES LABELS "mss;e2e" PASS_REGULAR_EXPRESSION "MSS: self-field 1;.*field.pvd.*wrote [^ ]*mss_accordion2.png")
