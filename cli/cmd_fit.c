@@ -14,6 +14,7 @@ typedef struct {
   const char *pattern, *recording, *out, *plot, *report, *params, *baseline, *field, *columns;
   const char *effects[32];
   int n_effects, links, seed, quiet, fe, plane_stress;
+  double dof_density;  /* FE mesh nodes per mm^2 (0: Table 3) */
   double noise, noise_mm, noise_mN, given_noise;
 } rec_args;
 
@@ -32,6 +33,7 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
     else if (strcmp(s, "--baseline") == 0) dst = &a->baseline;
     else if (strcmp(s, "--field") == 0) dst = &a->field;
     else if (strcmp(s, "--columns") == 0) dst = &a->columns;
+    else if (strcmp(s, "--dof-density") == 0) num = &a->dof_density;
     else if (strcmp(s, "--noise") == 0) num = strcmp(verb, "diagnose") == 0 ? &a->given_noise : &a->noise;
     else if (strcmp(s, "--noise-mm") == 0) num = &a->noise_mm;
     else if (strcmp(s, "--noise-mN") == 0) num = &a->noise_mN;
@@ -44,10 +46,10 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
     } else if (strcmp(s, "--engine") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--engine needs mek or fe");
       ++i;
-      if (strcmp(argv[i], "fe") == 0 && strcmp(verb, "fit") == 0) { a->fe = 1; continue; }
+      if (strcmp(argv[i], "fe") == 0 && strcmp(verb, "synth") != 0) { a->fe = 1; continue; }
       if (strcmp(argv[i], "mek") != 0)
         return cli_usage_error("--engine %s: %s works with the MEK engine%s", argv[i], verb,
-                               strcmp(verb, "fit") == 0 ? " or fe" : " (the effect catalog is MEK-only so far)");
+                               strcmp(verb, "synth") != 0 ? " or fe" : " (synth: MEK only)");
       continue;
     } else if (strcmp(s, "--effect") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--effect needs NAME[=VALUE[,VALUE]]");
@@ -151,6 +153,7 @@ int cmd_fit(int argc, char **argv) {
   mo.links = a.links;
   if (a.fe) mo.engine = MF_ENGINE_FE;
   mo.fe_plane_stress = a.plane_stress;
+  mo.fe_dof_density = a.dof_density;
   MF_CALL_GOTO(mf_pattern_clone(p, &fitted));
   /* effect parameters not yet in the pattern are switched on at their catalog start */
   for (int j = 0; j < np; ++j)
@@ -311,6 +314,9 @@ int cmd_diagnose(int argc, char **argv) {
   mf_model_options mo;
   mf_model_options_default(&mo);
   mo.links = a.links;
+  if (a.fe) mo.engine = MF_ENGINE_FE;
+  mo.fe_plane_stress = a.plane_stress;
+  mo.fe_dof_density = a.dof_density;
   mf_diagnose_options o;
   mf_diagnose_options_default(&o);
   if (a.baseline) {
@@ -320,7 +326,8 @@ int cmd_diagnose(int argc, char **argv) {
   o.noise = a.given_noise;
   if (isatty(2) && !a.quiet) o.progress = progress_tty;
   MF_CALL_GOTO(mf_diagnose(p, &mo, rec, &o, &d));
-  printf("diagnosis of %s against %s (MEK engine, %d observations)\n\n", a.recording, a.pattern, d->n_points);
+  printf("diagnosis of %s against %s (%s engine, %d observations)\n\n", a.recording, a.pattern,
+         a.fe ? (a.plane_stress ? "FE plane-stress" : "FE plane-strain") : "MEK", d->n_points);
   printf("Baseline: the pattern as written with %s fitted (%.4g +- %.2g) misses the recording by rms %.3g; "
          "the noise is %.3g (%s).\n", d->baseline_param, d->baseline_value, d->baseline_sigma, d->baseline_rms, d->noise,
          d->noise_estimated ? "estimated from the data" : "from the _sd columns or --noise");

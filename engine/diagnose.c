@@ -388,14 +388,14 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
   MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
   int np = mf_pattern_n_patches(p);
   for (int i = 0; i < ncat; ++i) {
-    if (strcmp(cat[i].name, "self-field") == 0) continue;          /* FE engine only */
+    if (!mf_model_has_effect(m, cat[i].name)) continue;           /* not in this engine */
     if (cat[i].located == MF_LOC_CREASE) total += nc;
     else if (cat[i].located == MF_LOC_PATCH) total += np;
     else total++;
   }
   MF_MALLOC_GOTO(d->candidates, total, mf_candidate);
   for (int i = 0; i < ncat; ++i) {
-    if (strcmp(cat[i].name, "self-field") == 0) continue;
+    if (!mf_model_has_effect(m, cat[i].name)) continue;
     int nl = cat[i].located == MF_LOC_CREASE ? nc : cat[i].located == MF_LOC_PATCH ? np : 1;
     for (int l = 0; l < nl; ++l) {
       int loc = cat[i].located ? l + 1 : 0;

@@ -123,6 +123,10 @@ int mf_model_n_state(const mf_model *m);
  * "g": gravity magnitude (m/s^2). Issue-specific names are added by the effect catalog. */
 int mf_model_get_param(const mf_model *m, const char *name, double *value);
 int mf_model_set_param(mf_model *m, const char *name, double value);
+/** 1 when the model's engine implements catalog effect `name` (DESIGN §7: the MEK all but
+ *  self-field; the FE gravity, crease-stiffness, patch-magnetization, self-field with --method
+ *  mss), else 0. diagnose tries only these. */
+int mf_model_has_effect(const mf_model *m, const char *name);
 
 /* ---- the effect catalog (DESIGN §7) ---- */
 

@@ -44,7 +44,8 @@ void fe_element_dofs(const mf_fe *fe, int e, int *dofs) {
 int fe_element(mf_fe *fe, int e, const double Bv[2], const double *x, double *Ee, double *Re, double *Rabs,
                double *Ke) {
   const int *n = fe->en + 6 * e;
-  const fe_material *mat = &fe->mat[fe->emat[e]];
+  fe_material tmp;
+  const fe_material *mat = fe_element_material(fe, e, &tmp);
   double ue[12], pe[3] = {0, 0, 0};
   int nd = fe->mixed ? FE_ND : FE_NU;
   for (int a = 0; a < 6; ++a) { ue[2 * a] = x[2 * n[a]]; ue[2 * a + 1] = x[2 * n[a] + 1]; }
@@ -54,8 +55,8 @@ int fe_element(mf_fe *fe, int e, const double Bv[2], const double *x, double *Ee
   if (Re) memset(Re, 0, FE_ND * sizeof *Re);
   if (Rabs) memset(Rabs, 0, FE_ND * sizeof *Rabs);
   if (Ke) memset(Ke, 0, FE_ND * FE_ND * sizeof *Ke);
-  double gv[2] = {fe->load * fe->gravity[0] * (fe->g0 > 0 ? fe->g / fe->g0 : 0.0),
-                  fe->load * fe->gravity[1] * (fe->g0 > 0 ? fe->g / fe->g0 : 0.0)};
+  double gv[2];
+  fe_gravity_vector(fe, gv);
   double M[2] = {fe->Mscale * mat->M[0], fe->Mscale * mat->M[1]};
   int vol = fe->mixed ? FE_VOL_MIXED : FE_VOL_DISP;
   for (int q = 0; q < FE_NQ; ++q) {

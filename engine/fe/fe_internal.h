@@ -66,6 +66,13 @@ struct mf_fe {
   /* workspace */
   double *R, *Rabs, *dx, *xt, *rt, *Rt;
   mf_fe_stats st;
+  /* effect catalog (fe_effects.c) */
+  int *ecrease;             /* [n_elem] crease (0-based) of a bare substrate element, or -1 */
+  double *crease_factor;    /* [n_cfac] modulus factors of the creases */
+  int n_cfac;
+  double *mat_mfac;         /* [n_mat] remanence factors (patch-magnetization) */
+  int fx_gravity;           /* the gravity effect: g and g_angle replace the pattern's vector */
+  double g_angle;           /* rad */
   /* Maxwell surface stress method (issue 7, fe_mss.c) */
   struct fe_mss *mss;       /* NULL with the energy method */
   const double *f_ext;      /* [2 n_nodes] external nodal forces (N), frozen per staggered iteration, or NULL */
@@ -76,6 +83,16 @@ struct mf_fe {
  *  (in place); why: the reason on failure. 0, -1 (no convergence), MF_ERR_MEMORY. */
 int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy);
 /** MSS: set up (magnetostatics on the mesh with air, mesh motion); free. */
+/* effect catalog (fe_effects.c) */
+int fe_effects_create(mf_fe *fe);
+void fe_effects_destroy(mf_fe *fe);
+/** get or set an effect parameter "NAME[:LOC][.PARAM]"; 1 when name is not an FE effect */
+int fe_effects_param(mf_fe *fe, const char *name, double *get, const double *set);
+/** material of element e with the effect factors applied (tmp: storage when they differ from 1) */
+const fe_material *fe_element_material(const mf_fe *fe, int e, fe_material *tmp);
+/** body-force acceleration (m/s^2) at the current load factor */
+void fe_gravity_vector(const mf_fe *fe, double gv[2]);
+
 int fe_mss_create(mf_fe *fe);
 void fe_mss_destroy(mf_fe *fe);
 /** MSS: the staggered equilibrium at field B from x (same contract as fe_newton_mech). */

@@ -4,6 +4,7 @@
 #include "fe_internal.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -266,6 +267,7 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   fe->cc.error_handler = NULL;
   MF_CALL_GOTO(fe_sparse_setup(fe));
   if (opt->fe_method == MF_FE_MSS) MF_CALL_GOTO(fe_mss_create(fe));
+  MF_CALL_GOTO(fe_effects_create(fe));
   fe->st.dofs = fe->n_state;
   fe->st.free_dofs = fe->n_free;
   *out = fe;
@@ -286,6 +288,7 @@ void mf_fe_destroy(mf_fe **pfe) {
   mf_pattern_destroy(&fe->pattern);
   mf_mesh_destroy(&fe->mesh);
   mf_free(fe->en); mf_free(fe->emat); mf_free(fe->eseg); mf_free(fe->elem_full);
+  fe_effects_destroy(fe);
   mf_free(fe->mat0); mf_free(fe->mat);
   mf_free(fe->gw); mf_free(fe->dN); mf_free(fe->t33);
   mf_free(fe->pidx); mf_free(fe->fix); mf_free(fe->presc); mf_free(fe->fmap); mf_free(fe->fdof);
@@ -324,6 +327,8 @@ int mf_fe_get_param(const mf_fe *fe, const char *name, double *value) {
   MF_CHECK(name && value, MF_ERR_USAGE, "mf_model_get_param: NULL argument");
   int mrc = fe_mss_get_param(fe, name, value);
   if (mrc <= 0) return mrc;
+  mrc = fe_effects_param((mf_fe *)(uintptr_t)fe, name, value, NULL);
+  if (mrc <= 0) return mrc;
   if (strcmp(name, "E") == 0) *value = fe->E;
   else if (strcmp(name, "M") == 0) *value = fe->M0 * fe->Mscale;
   else if (strcmp(name, "g") == 0) *value = fe->g;
@@ -336,6 +341,8 @@ int mf_fe_set_param(mf_fe *fe, const char *name, double value) {
   MF_CHECK(name != NULL, MF_ERR_USAGE, "mf_model_set_param: NULL name");
   MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
   int mrc = fe_mss_set_param(fe, name, value);
+  if (mrc <= 0) return mrc;
+  mrc = fe_effects_param(fe, name, NULL, &value);
   if (mrc <= 0) return mrc;
   if (strcmp(name, "E") == 0) {
     MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);

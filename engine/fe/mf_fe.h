@@ -103,6 +103,8 @@ typedef struct {
   double t_assemble, t_factor, t_solve, t_analyze; /**< s, totals */
 } mf_fe_stats;
 void mf_fe_get_stats(const mf_fe *fe, mf_fe_stats *s);
+/** 1 when the FE model implements catalog effect `name` (DESIGN §7), else 0. */
+int mf_fe_has_effect(const mf_fe *fe, const char *name);
 /** The FE engine of a model (NULL for an MEK model). */
 mf_fe *mf_model_fe(const mf_model *m);
 

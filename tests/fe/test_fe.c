@@ -628,6 +628,100 @@ done:
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- effects */
+
+/* folds (rad) of accordion4 (coarse mesh) with the effects e [ne] added, at fields B [nB] */
+static int effect_folds(const mf_effect *e, int ne, const char *pname, double pval, const double *B, int nB, double *fold) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src_dir);
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  int rc = mf_pattern_read(path, &p);
+  for (int i = 0; !rc && i < ne; ++i) rc = mf_pattern_add_effect(p, &e[i]);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_dof_density = 2.0;                    /* coarse: the identities below hold on any mesh */
+  if (!rc) rc = mf_model_create(p, &o, &m);
+  if (!rc && pname) rc = mf_model_set_param(m, pname, pval);
+  if (!rc) rc = mf_model_solve(m, B, nB, NULL, NULL, &r);
+  if (!rc) memcpy(fold, r->fold, (size_t)(nB * r->n_creases) * sizeof *fold);
+  if (rc) printf("effect_folds: %s\n", mf_error_last()->msg);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+  return rc;
+}
+
+static mf_effect effect(const char *name, int loc, double v0, double v1, int np) {
+  mf_effect e;
+  memset(&e, 0, sizeof e);
+  snprintf(e.name, sizeof e.name, "%s", name);
+  e.location = loc;
+  e.params[0] = v0;
+  e.params[1] = v1;
+  e.n_params = np;
+  return e;
+}
+
+/* The FE's catalog effects against identities that hold exactly, and the sign of a local change. */
+static void test_effects(void) {
+  double B[2] = {0.05, 0.1}, base[8], a[8], b[8];
+  CHECK(effect_folds(NULL, 0, NULL, 0, B, 2, base) == 0, "effects: base run");
+  /* patch-magnetization:i = 2 on every patch == M doubled */
+  mf_effect pm[4];
+  for (int i = 0; i < 4; ++i) pm[i] = effect("patch-magnetization", i + 1, 2.0, 0, 1);
+  CHECK(effect_folds(pm, 4, NULL, 0, B, 2, a) == 0 && effect_folds(NULL, 0, "M", 70000.0, B, 2, b) == 0, "effects: pm runs");
+  double d = 0;
+  for (int i = 0; i < 8; ++i) d = fmax(d, fabs(a[i] - b[i]));
+  printf("patch-magnetization:1..4 = 2 vs M = 2 x 35000 A/m: largest fold difference %.2e rad\n", d);
+  CHECK(d < 1e-9, "patch-magnetization x2 on every patch vs M x2: %.3e rad", d);
+  /* the gravity effect with the pattern's own vector (9.81 m/s^2 along +x: angle 0) == the pattern's gravity */
+  mf_effect gr = effect("gravity", 0, 9.81, 0.0, 2);
+  CHECK(effect_folds(&gr, 1, NULL, 0, B, 2, a) == 0, "effects: gravity run");
+  d = 0;
+  for (int i = 0; i < 8; ++i) d = fmax(d, fabs(a[i] - base[i]));
+  printf("gravity effect (9.81, 0 deg) vs the pattern's <gravity vector=\"9.81 0\">: %.2e rad\n", d);
+  CHECK(d < 1e-9, "gravity effect with the pattern's vector: %.3e rad", d);
+  /* ... and turned by 180 deg it pushes instead of pulling: the folds change */
+  CHECK(effect_folds(&gr, 1, "gravity.angle", 180.0, B, 2, a) == 0, "effects: gravity 180 run");
+  d = 0;
+  for (int i = 0; i < 8; ++i) d = fmax(d, fabs(a[i] - base[i]));
+  CHECK(d > 1e-3, "gravity turned by 180 deg changes the folds (%.3e rad)", d);
+  /* crease-stiffness:2 = 3: crease 2 stiffer, so |fold 2| smaller; the parameter and the effect agree */
+  mf_effect cs = effect("crease-stiffness", 2, 3.0, 0, 1);
+  CHECK(effect_folds(&cs, 1, NULL, 0, B, 2, a) == 0, "effects: crease run");
+  mf_effect cs1 = effect("crease-stiffness", 2, 1.0, 0, 1);
+  CHECK(effect_folds(&cs1, 1, "crease-stiffness:2", 3.0, B, 2, b) == 0, "effects: crease param run");
+  for (int r = 0; r < 2; ++r) {
+    printf("B %g mT: fold2 %.3f deg, with crease-stiffness:2 = 3: %.3f deg (fold1 %.3f -> %.3f)\n", B[r] * 1e3,
+           base[4 * r + 1] / MF_PI * 180, a[4 * r + 1] / MF_PI * 180, base[4 * r] / MF_PI * 180, a[4 * r] / MF_PI * 180);
+    CHECK(fabs(a[4 * r + 1]) < 0.8 * fabs(base[4 * r + 1]), "crease 2 three times stiffer: |fold2| %.4f vs %.4f",
+          a[4 * r + 1], base[4 * r + 1]);
+  }
+  d = 0;
+  for (int i = 0; i < 8; ++i) d = fmax(d, fabs(a[i] - b[i]));
+  CHECK(d < 1e-9, "crease-stiffness:2 by <effect> and by set_param: %.3e rad", d);
+  /* effects the FE does not implement are refused */
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src_dir);
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_pattern_read(path, &p);
+  mf_effect hs = effect("hinge-stiffening", 0, 0.5, 0, 1);
+  mf_pattern_add_effect(p, &hs);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_dof_density = 2.0;
+  int rc = mf_model_create(p, &o, &m);
+  CHECK(rc == MF_ERR_INPUT && strstr(mf_error_last()->msg, "is not implemented in the FE engine"), "hinge-stiffening refused: %s",
+        mf_error_last()->msg);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   const char *group = argc > 1 ? argv[1] : "kernel";
   if (argc > 2) src_dir = argv[2];
@@ -642,6 +736,7 @@ int main(int argc, char **argv) {
   else if (strcmp(group, "locking") == 0) test_locking();
   else if (strcmp(group, "accordion") == 0) test_accordion();
   else if (strcmp(group, "zhao") == 0) test_zhao();
+  else if (strcmp(group, "effects") == 0) test_effects();
   else { printf("unknown group %s\n", group); return 2; }
   return TEST_DONE();
 }
