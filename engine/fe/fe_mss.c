@@ -213,7 +213,6 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
     double t0 = now();
     rc = fe_newton_mech(fe, B, x, &it, res, neg_out, why, nwhy);
     s->t_mech += now() - t0;
-    fe->f_ext = NULL;
     *iters += it;
     s->total_iters++;
     if (rc) return rc;
@@ -227,6 +226,7 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
        * and move the base of the mesh motion to this (valid) air mesh */
       memcpy(s->f, s->fn, (size_t)n2 * sizeof *s->f);
       mf_ms_motion_rebase(s->ms, s->u);
+      /* f_ext stays set: the row's residual (reactions at the supports) holds these forces */
       if (k > s->max_iters) s->max_iters = k;
       return 0;
     }

@@ -16,3 +16,5 @@ set_tests_properties(mss.cantilever PROPERTIES LABELS "mss;validation")
 add_test(NAME mss.cli COMMAND magfold simulate ${CMAKE_SOURCE_DIR}/patterns/accordion2.xml --engine fe --method mss
          --field 0:45:15 --at 0,45 --plot ${CMAKE_CURRENT_BINARY_DIR}/mss_accordion2.png --vtu ${CMAKE_CURRENT_BINARY_DIR}/mss_vtu)
 set_tests_properties(mss.cli PROPERTIES LABELS "mss;e2e" PASS_REGULAR_EXPRESSION "MSS: self-field 1;.*field.pvd.*wrote [^ ]*mss_accordion2.png")
+add_test(NAME mss.reaction COMMAND test_mss reaction ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.reaction PROPERTIES LABELS "mss;validation")

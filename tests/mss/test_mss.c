@@ -370,6 +370,41 @@ static void test_cantilever(void) {
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- reaction */
+
+/* the seed paper's cantilever force test (tip held 5 mm across): the reaction holds the
+ * magnetic forces on the held end (regression: they were missing from the recorded rows) */
+static void test_reaction(void) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/cantilever.xml", src_dir);
+  mf_pattern *p = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  double B[2] = {0.0, 40e-3}, F[2][2];
+  for (int method = 0; method < 2; ++method) {
+    mf_model_options o;
+    mf_model_options_default(&o);
+    o.engine = MF_ENGINE_FE;
+    o.fe_method = method;
+    o.fe_dof_density = 4.0;
+    mf_model *m = NULL;
+    mf_result *r = NULL;
+    int err = mf_model_create(p, &o, &m);
+    if (!err) err = mf_model_solve(m, B, 2, NULL, NULL, &r);
+    CHECK(err == 0, "cantilever, method %d: %s", method, mf_error_last()->msg);
+    for (int i = 0; i < 2 && !err; ++i) F[method][i] = r->force[2 * i + 1];
+    mf_result_destroy(&r);
+    mf_model_destroy(&m);
+  }
+  double dz = F[0][1] - F[0][0], dm = F[1][1] - F[1][0];
+  printf("cantilever reaction: energy method %.2f -> %.2f mN, MSS %.2f -> %.2f mN (magnetic part %.2f vs %.2f mN, %.2f %%)\n",
+         F[0][0] * 1e3, F[0][1] * 1e3, F[1][0] * 1e3, F[1][1] * 1e3, dz * 1e3, dm * 1e3, 100 * fabs(dm - dz) / fabs(dz));
+  /* the magnetic part of the reaction (blocked-force-like, M B h w = 220 mN): the two
+   * methods within 5 % (self-field and discretisation; measured 1.6 % at 4 / mm^2) */
+  CHECK(fabs(dm - dz) < 0.05 * fabs(dz), "magnetic reaction: MSS %.2f mN vs energy %.2f mN", dm * 1e3, dz * 1e3);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: test_mss GROUP [SOURCE_DIR]\n");
@@ -382,6 +417,7 @@ int main(int argc, char **argv) {
   else if (strcmp(g, "rect") == 0) test_rect();
   else if (strcmp(g, "torque") == 0) test_torque();
   else if (strcmp(g, "cantilever") == 0) test_cantilever();
+  else if (strcmp(g, "reaction") == 0) test_reaction();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
