@@ -74,6 +74,9 @@ typedef struct {
   int xml_err, xml_line;    /* the first libxml2 error */
   char xml_elem[64];
   char xml_msg[400];
+  int sheet;                /* the document has a <sheet> (3-vectors allowed) */
+  double field_z, gravity_z; /* z components of <field direction> and <gravity vector> */
+  int field_line, gravity_line;
   mf_layout_crease *lay;    /* creases given by position (crease layouts, docs/pattern-format.md) */
   int n_lay, cap_lay;
 } rd;
@@ -272,6 +275,21 @@ static int get_vector(const rd *r, const xmlNode *n, const char *name, int requi
   MF_CALL(parse_list(r, name, s, v, 2));
   if (nonzero && v[0] == 0 && v[1] == 0)
     return BAD(r, "%s=\"%s\" is a zero vector; expected a direction \"x y\" of non-zero length", name, show(s, b));
+  return 0;
+}
+
+/* "x y" or "x y z" into v[3] (z = 0 when absent); nonzero = 1 refuses the zero vector */
+static int get_vector3(const rd *r, const xmlNode *n, const char *name, int nonzero, double v[3]) {
+  char b[SHOW_MAX + 8];
+  const char *s;
+  MF_CALL(need(r, n, name, &s));
+  int k = count_tokens(s);
+  if (k != 2 && k != 3)
+    return BAD(r, "%s=\"%s\" must be two or three numbers \"x y\" or \"x y z\"", name, show(s, b));
+  v[2] = 0.0;
+  MF_CALL(parse_list(r, name, s, v, k));
+  if (nonzero && v[0] == 0 && v[1] == 0 && v[2] == 0)
+    return BAD(r, "%s=\"%s\" is a zero vector; expected a direction of non-zero length", name, show(s, b));
   return 0;
 }
 
@@ -589,6 +607,246 @@ static int read_strip(rd *r, const xmlNode *n, mf_pattern *p, double *min_crease
   return mf_pattern_set_supports(p, &sup);
 }
 
+/* ---- sheets (issue 8; pattern/mf_sheet.h) ---- */
+
+/* assignment keywords: FOLD letters or words */
+static const char *const sheet_assign_names[] = {"B", "M", "V", "F", "U", "C", "boundary", "mountain", "valley",
+                                                 "flat", "unassigned", "cut", NULL};
+#define SHEET_ASSIGN_EXPECTED "M, V, B, F, U or C (or mountain, valley, boundary, flat, unassigned, cut)"
+
+/* a vertex reference by id */
+static int get_vertex_ref(const rd *r, const xmlNode *n, const char *name, const mf_sheet *s, int *index) {
+  char id[MF_ID_MAX];
+  MF_CALL(get_id(r, n, name, id));
+  *index = mf_sheet_find_vertex(s, id);
+  if (*index < 0) return BAD(r, "%s=\"%s\" names no <vertex> (vertices must be defined before they are used)", name, id);
+  return 0;
+}
+
+/* a non-negative integer token [+]d+ */
+static int parse_index(const char *t0, const char *t1, int *v) {
+  if (t0 < t1 && t1 - t0 == 1 && *t0 == '0') { *v = 0; return 0; }
+  return parse_positive(t0, t1, v);
+}
+
+static int read_sheet_vertex(rd *r, const xmlNode *n, mf_sheet *s) {
+  static const char *const allowed[] = {"id", "x", "y", NULL};
+  char id[MF_ID_MAX];
+  double x = 0, y = 0;
+  enter(r, n);
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(get_id(r, n, "id", id));
+  snprintf(r->head, sizeof r->head, "<vertex id=\"%s\">", id);
+  MF_CALL(get_number(r, n, "x", 1, r->mpu, &x, NULL));
+  MF_CALL(get_number(r, n, "y", 1, r->mpu, &y, NULL));
+  int j = mf_sheet_find_vertex(s, id);
+  if (j >= 0) return BAD(r, "duplicates the id of line %d", mf_sheet_vertex_line(s, j));
+  return mf_sheet_add_vertex(s, x, y, id, r->line, NULL);
+}
+
+static int read_sheet_crease(rd *r, const xmlNode *n, mf_sheet *s) {
+  static const char *const allowed[] = {"from", "to", "assignment", "target", "width", NULL};
+  mf_sheet_edge e;
+  int k = 0, has_t = 0, has_w = 0;
+  char b[SHOW_MAX + 8];
+  memset(&e, 0, sizeof e);
+  enter(r, n);
+  e.line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(get_vertex_ref(r, n, "from", s, &e.v[0]));
+  MF_CALL(get_vertex_ref(r, n, "to", s, &e.v[1]));
+  const char *as = attr(n, "assignment");
+  if (!as) return BAD(r, "is missing the required attribute assignment (" SHEET_ASSIGN_EXPECTED ")");
+  {
+    const char *t0, *t1;
+    trim(as, &t0, &t1);
+    for (k = 0; sheet_assign_names[k]; ++k)
+      if (strlen(sheet_assign_names[k]) == (size_t)(t1 - t0) && strncmp(sheet_assign_names[k], t0, (size_t)(t1 - t0)) == 0)
+        break;
+    if (!sheet_assign_names[k]) return BAD(r, "assignment=\"%s\" unknown; expected " SHEET_ASSIGN_EXPECTED, show(as, b));
+  }
+  static const mf_edge_kind kinds[6] = {MF_EDGE_BOUNDARY, MF_EDGE_MOUNTAIN, MF_EDGE_VALLEY,
+                                        MF_EDGE_FLAT,     MF_EDGE_UNASSIGNED, MF_EDGE_CUT};
+  e.kind = kinds[k % 6];
+  e.target = NAN;
+  MF_CALL(get_number(r, n, "target", 0, DEG, &e.target, &has_t));
+  MF_CALL(get_number(r, n, "width", 0, r->mpu, &e.width, &has_w));
+  if (e.v[0] == e.v[1]) return BAD(r, "from=\"%s\" and to= name the same vertex; a crease joins two vertices", mf_sheet_vertex_id(s, e.v[0]));
+  if (has_t && !mf_edge_kind_folds(e.kind))
+    return BAD(r, "target=\"%s\" is given on a %s edge; only creases that fold (M, V, F, U) take a target",
+               show(attr(n, "target"), b), e.kind == MF_EDGE_CUT ? "cut (C)" : "boundary (B)");
+  if (has_w && !mf_edge_kind_folds(e.kind))
+    return BAD(r, "width=\"%s\" is given on a %s edge; only creases that fold (M, V, F, U) have a width",
+               show(attr(n, "width"), b), e.kind == MF_EDGE_CUT ? "cut (C)" : "boundary (B)");
+  if (has_t && !(fabs(e.target) <= MF_PI * (1 + 1e-12)))
+    return BAD(r, "target=\"%s\" must lie in [-180, 180] degrees", show(attr(n, "target"), b));
+  if (has_t && e.kind == MF_EDGE_MOUNTAIN && e.target > 0)
+    return BAD(r, "target=\"%s\" is positive (valley) but assignment=\"%s\" folds mountain (negative target)",
+               show(attr(n, "target"), b), show(as, b));
+  if (has_t && e.kind == MF_EDGE_VALLEY && e.target < 0)
+    return BAD(r, "target=\"%s\" is negative (mountain) but assignment=\"%s\" folds valley (positive target)",
+               show(attr(n, "target"), b), show(as, b));
+  if (has_t && e.kind == MF_EDGE_FLAT && e.target != 0)
+    return BAD(r, "target=\"%s\" on a flat (F) crease: a flat crease stays at 0; use U or M/V to fold it",
+               show(attr(n, "target"), b));
+  if (has_w && !(e.width > 0)) return BAD(r, "width=\"%s\" must be a positive width (%s)", show(attr(n, "width"), b), r->units);
+  for (int j = 0; j < mf_sheet_n_edges(s); ++j) {
+    const mf_sheet_edge *g = mf_sheet_edge_get(s, j);
+    if ((g->v[0] == e.v[0] && g->v[1] == e.v[1]) || (g->v[0] == e.v[1] && g->v[1] == e.v[0]))
+      return BAD(r, "joins the same two vertices as the <crease> of line %d", g->line);
+  }
+  return mf_sheet_add_edge(s, &e, NULL);
+}
+
+static int read_sheet_face(rd *r, const xmlNode *n, mf_sheet *s) {
+  static const char *const allowed[] = {"vertices", NULL};
+  int v[MF_SHEET_POLY_MAX * 8], nv = 0;
+  char b[SHOW_MAX + 8];
+  const char *list;
+  enter(r, n);
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(need(r, n, "vertices", &list));
+  int count = count_tokens(list);
+  if (count < 3) return BAD(r, "vertices=\"%s\" names %d vertices; a face needs at least 3", show(list, b), count);
+  if (count > (int)(sizeof v / sizeof v[0]))
+    return BAD(r, "vertices=\"%s\" names %d vertices; a face has at most %d", show(list, b), count, (int)(sizeof v / sizeof v[0]));
+  for (const char *c = list; *c;) {
+    while (*c && is_ws(*c)) ++c;
+    if (!*c) break;
+    const char *t = c;
+    while (*c && !is_ws(*c)) ++c;
+    char id[MF_ID_MAX];
+    size_t len = (size_t)(c - t);
+    if (len >= MF_ID_MAX) return BAD(r, "vertices=\"%s\" contains a name longer than %d characters", show(list, b), MF_ID_MAX - 1);
+    memcpy(id, t, len);
+    id[len] = '\0';
+    int k = mf_sheet_find_vertex(s, id);
+    if (k < 0) return BAD(r, "vertices=\"%s\": \"%s\" names no <vertex>", show(list, b), id);
+    for (int j = 0; j < nv; ++j)
+      if (v[j] == k) return BAD(r, "vertices=\"%s\" names vertex \"%s\" twice; a face is a simple loop", show(list, b), id);
+    v[nv++] = k;
+  }
+  return mf_sheet_add_face(s, v, nv, r->line, NULL);
+}
+
+static int read_sheet_patch(rd *r, const xmlNode *n, const mf_pattern *p, mf_sheet *s) {
+  static const char *const allowed[] = {"points", "thickness", "material", "magnetization", "face", NULL};
+  mf_sheet_patch q;
+  double xy[2 * MF_SHEET_POLY_MAX], m[3];
+  char b[SHOW_MAX + 8];
+  const char *pts, *ms, *fs;
+  memset(&q, 0, sizeof q);
+  enter(r, n);
+  q.line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  MF_CALL(need(r, n, "points", &pts));
+  int count = count_tokens(pts);
+  if (count % 2 != 0 || count < 6 || count > 2 * MF_SHEET_POLY_MAX)
+    return BAD(r, "points=\"%s\" has %d numbers; expected \"x y x y ...\" with 3 to %d corners", show(pts, b), count,
+               MF_SHEET_POLY_MAX);
+  MF_CALL(parse_list(r, "points", pts, xy, count));
+  q.n = count / 2;
+  for (int k = 0; k < q.n; ++k) {
+    q.xy[k][0] = xy[2 * k] * r->mpu;
+    q.xy[k][1] = xy[2 * k + 1] * r->mpu;
+  }
+  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &q.thickness, NULL));
+  if (!(q.thickness > 0)) return BAD(r, "thickness=\"%s\" must be positive (%s)", show(attr(n, "thickness"), b), r->units);
+  MF_CALL(get_material_ref(r, n, p, &q.material));
+  MF_CALL(need(r, n, "magnetization", &ms));
+  if (count_tokens(ms) != 3) return BAD(r, "magnetization=\"%s\" must be three numbers \"x y z\"", show(ms, b));
+  MF_CALL(parse_list(r, "magnetization", ms, m, 3));
+  if (m[0] == 0 && m[1] == 0 && m[2] == 0)
+    return BAD(r, "magnetization=\"%s\" is a zero vector; expected a direction \"x y z\" of non-zero length", show(ms, b));
+  for (int k = 0; k < 3; ++k) q.magnetization[k] = m[k];
+  q.face = -1;
+  fs = attr(n, "face");
+  if (fs) {
+    const char *t0, *t1;
+    trim(fs, &t0, &t1);
+    if (parse_index(t0, t1, &q.face))
+      return BAD(r, "face=\"%s\" must be a face number 0, 1, ... (or leave it out: the face is found by containment)",
+                 show(fs, b));
+  }
+  return mf_sheet_add_patch(s, &q, NULL);
+}
+
+static int read_sheet_fix(rd *r, const xmlNode *n, mf_sheet *s) {
+  static const char *const allowed[] = {"vertex", "face", NULL};
+  char b[SHOW_MAX + 8];
+  enter(r, n);
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_empty(r, n));
+  const char *fv = attr(n, "vertex"), *ff = attr(n, "face");
+  if ((fv != NULL) == (ff != NULL)) return BAD(r, "needs exactly one of vertex=\"ID\" or face=\"N\"");
+  if (fv) {
+    int k;
+    MF_CALL(get_vertex_ref(r, n, "vertex", s, &k));
+    for (int j = 0; j < mf_sheet_n_fixed_vertices(s); ++j) {
+      int line = 0;
+      if (mf_sheet_fixed_vertex(s, j, &line) == k) return BAD(r, "vertex=\"%s\" is fixed twice (first at line %d)", mf_sheet_vertex_id(s, k), line);
+    }
+    return mf_sheet_fix_vertex(s, k, r->line);
+  }
+  const char *t0, *t1;
+  int f = 0;
+  trim(ff, &t0, &t1);
+  if (parse_index(t0, t1, &f)) return BAD(r, "face=\"%s\" must be a face number 0, 1, ...", show(ff, b));
+  for (int j = 0; j < mf_sheet_n_fixed_faces(s); ++j) {
+    int line = 0;
+    if (mf_sheet_fixed_face(s, j, &line) == f) return BAD(r, "face=\"%d\" is fixed twice (first at line %d)", f, line);
+  }
+  return mf_sheet_fix_face(s, f, r->line);
+}
+
+static int read_sheet(rd *r, const xmlNode *n, mf_pattern *p) {
+  static const char *const allowed[] = {"thickness", "material", "crease-width", NULL};
+  static const kid_def kids[] = {{"vertex", 0}, {"crease", 0}, {"face", 0}, {"patch", 0}, {"fix", 0}};
+  int err = 0, counts[5], mat = -1, has_cw = 0;
+  double h = 0, cw = 0;
+  char b[SHOW_MAX + 8];
+  mf_sheet *s = NULL;
+  enter(r, n);
+  int line = r->line;
+  MF_CALL(check_attrs(r, n, allowed));
+  MF_CALL(check_kids(r, n, kids, 5, "vertex, crease, face, patch or fix", counts));
+  enter(r, n);
+  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &h, NULL));
+  if (!(h > 0)) return BAD(r, "thickness=\"%s\" must be positive (%s)", show(attr(n, "thickness"), b), r->units);
+  MF_CALL(get_material_ref(r, n, p, &mat));
+  MF_CALL(get_number(r, n, "crease-width", 0, r->mpu, &cw, &has_cw));
+  if (has_cw && !(cw > 0))
+    return BAD(r, "crease-width=\"%s\" must be a positive width (%s)", show(attr(n, "crease-width"), b), r->units);
+  if (counts[0] < 3) return BAD(r, "has %d <vertex> elements; a sheet needs at least 3", counts[0]);
+  MF_CALL(mf_sheet_create(&s));
+  MF_CALL_GOTO(mf_sheet_set_substrate(s, h, mat, line));
+  MF_CALL_GOTO(mf_sheet_set_crease_width(s, cw));
+  /* vertices first (creases and faces name them by id, wherever they stand) */
+  for (const xmlNode *c = n->children; c; c = c->next)
+    if (c->type == XML_ELEMENT_NODE && strcmp(nname(c), "vertex") == 0) MF_CALL_GOTO(read_sheet_vertex(r, c, s));
+  for (const xmlNode *c = n->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    const char *name = nname(c);
+    if (strcmp(name, "crease") == 0) MF_CALL_GOTO(read_sheet_crease(r, c, s));
+    else if (strcmp(name, "face") == 0) MF_CALL_GOTO(read_sheet_face(r, c, s));
+    else if (strcmp(name, "patch") == 0) MF_CALL_GOTO(read_sheet_patch(r, c, p, s));
+    else if (strcmp(name, "fix") == 0) MF_CALL_GOTO(read_sheet_fix(r, c, s));
+  }
+  enter(r, n);
+  if (mf_sheet_n_edges(s) < 3) {
+    err = BAD(r, "has %d <crease> elements; a sheet needs at least its boundary edges (assignment=\"B\")", mf_sheet_n_edges(s));
+    goto done;
+  }
+  MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
+done:
+  mf_sheet_destroy(&s);
+  return err;
+}
+
 /* the field values of sweep="from to step" (mT), into v (T) when v != NULL; *n the count */
 static int expand_sweep(const double fts[3], double *v, int *n) {
   double from = fts[0], to = fts[1], step = fts[2];
@@ -609,7 +867,7 @@ static int expand_sweep(const double fts[3], double *v, int *n) {
 
 static int read_field(rd *r, const xmlNode *n, mf_pattern *p) {
   static const char *const allowed[] = {"direction", "sweep", "values", NULL};
-  double dir[2] = {0, 1}, fts[3];
+  double dir[3] = {0, 1, 0}, fts[3];
   double *v = NULL;
   int err = 0, count = 0;
   char b[SHOW_MAX + 8];
@@ -617,7 +875,23 @@ static int read_field(rd *r, const xmlNode *n, mf_pattern *p) {
   enter(r, n);
   MF_CALL(check_attrs(r, n, allowed));
   MF_CALL(check_empty(r, n));
-  MF_CALL(get_vector(r, n, "direction", 1, 1, dir, NULL));
+  if (r->sheet) {
+    MF_CALL(get_vector3(r, n, "direction", 1, dir));
+  } else {
+    const char *ds = attr(n, "direction");
+    if (ds && count_tokens(ds) == 3) { /* "x y 0" is accepted on a strip; a z component is not */
+      MF_CALL(get_vector3(r, n, "direction", 1, dir));
+      if (dir[2] != 0)
+        return BAD(r, "direction=\"%s\" has a z component; a strip folds in its x-y plane, so its field direction is "
+                   "\"x y\" (or \"x y 0\"); 3D directions are for <sheet> patterns", show(ds, b));
+      if (dir[0] == 0 && dir[1] == 0)
+        return BAD(r, "direction=\"%s\" is a zero vector; expected a direction \"x y\" of non-zero length", show(ds, b));
+    } else {
+      MF_CALL(get_vector(r, n, "direction", 1, 1, dir, NULL));
+    }
+  }
+  r->field_line = r->line;
+  r->field_z = dir[2];
   if (sweep && values) return BAD(r, "has both sweep and values; give one of them");
   if (sweep) {
     if (count_tokens(sweep) != 3) return BAD(r, "sweep=\"%s\" must be three numbers \"from to step\" (mT)", show(sweep, b));
@@ -639,7 +913,8 @@ static int read_field(rd *r, const xmlNode *n, mf_pattern *p) {
     MF_CALL_GOTO(parse_list(r, "values", values, v, count));
     for (int i = 0; i < count; ++i) v[i] *= MILLI;
   }
-  MF_CALL_GOTO(mf_pattern_set_field(p, dir, v, count, r->line));
+  if (r->sheet) MF_CALL_GOTO(mf_pattern_set_field3(p, dir, v, count, r->line));
+  else MF_CALL_GOTO(mf_pattern_set_field(p, dir, v, count, r->line));
 done:
   mf_free(v);
   return err;
@@ -647,11 +922,21 @@ done:
 
 static int read_gravity(rd *r, const xmlNode *n, mf_pattern *p) {
   static const char *const allowed[] = {"vector", NULL};
-  double g[2] = {0, 0};
+  double g[3] = {0, 0, 0};
+  char b[SHOW_MAX + 8];
   enter(r, n);
   MF_CALL(check_attrs(r, n, allowed));
   MF_CALL(check_empty(r, n));
-  MF_CALL(get_vector(r, n, "vector", 1, 0, g, NULL));
+  const char *gs = attr(n, "vector");
+  if (r->sheet || (gs && count_tokens(gs) == 3)) {
+    MF_CALL(get_vector3(r, n, "vector", 0, g));
+    if (!r->sheet && g[2] != 0)
+      return BAD(r, "vector=\"%s\" has a z component; a strip lives in its x-y plane, so gravity is \"x y\" (or \"x y "
+                 "0\"); 3D vectors are for <sheet> patterns", show(gs, b));
+  } else {
+    MF_CALL(get_vector(r, n, "vector", 1, 0, g, NULL));
+  }
+  if (r->sheet) return mf_pattern_set_gravity3(p, g, r->line);
   return mf_pattern_set_gravity(p, g, r->line);
 }
 
@@ -715,17 +1000,19 @@ static int read_effects(rd *r, const xmlNode *n, mf_pattern *p) {
 /* located effects must name an existing crease or patch (after validation) */
 static int check_effect_locations(rd *r, const mf_pattern *p) {
   const mf_supports *sup = mf_pattern_supports(p);
-  int np = mf_pattern_n_patches(p);
-  int nc = np + (sup->clamp_end && np > 0 ? 1 : 0);
+  const mf_sheet *sh = mf_pattern_sheet(p);
+  int np = sh ? mf_sheet_n_patches(sh) : mf_pattern_n_patches(p);
+  int nc = sh ? mf_sheet_n_creases(sh) : np + (sup->clamp_end && np > 0 ? 1 : 0);
+  const char *what = sh ? "sheet" : "strip";
   for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
     const mf_effect *e = mf_pattern_effect(p, i);
     int crease = strcmp(e->name, "crease-stiffness") == 0, patch = strcmp(e->name, "patch-magnetization") == 0;
     snprintf(r->head, sizeof r->head, "<effect>");
     r->line = e->line;
     if (crease && e->location > nc)
-      return BAD(r, "name=\"%s:%d\" names no crease (the strip has %d)", e->name, e->location, nc);
+      return BAD(r, "name=\"%s:%d\" names no crease (the %s has %d)", e->name, e->location, what, nc);
     if (patch && e->location > np)
-      return BAD(r, "name=\"%s:%d\" names no patch (the strip has %d)", e->name, e->location, np);
+      return BAD(r, "name=\"%s:%d\" names no patch (the %s has %d)", e->name, e->location, what, np);
   }
   return 0;
 }
@@ -756,11 +1043,11 @@ static int check_layout(rd *r, const mf_pattern *p) {
 /* the whole document into p */
 static int build(rd *r, const xmlNode *root, mf_pattern *p) {
   static const char *const allowed[] = {"version", "name", "units", NULL};
-  static const kid_def kids[] = {{"material", 0}, {"strip", 1}, {"field", 1}, {"gravity", 1}, {"effects", 1}};
+  static const kid_def kids[] = {{"material", 0}, {"strip", 1}, {"field", 1}, {"gravity", 1}, {"effects", 1}, {"sheet", 1}};
   static const char *const unit_names[] = {"mm", "cm", "m", "um", NULL};
   const char *s, *t0, *t1;
   char b[SHOW_MAX + 8];
-  int counts[5], k = 0;
+  int counts[6], k = 0;
   double min_crease = MF_MIN_CREASE_DEFAULT;
   enter(r, root);
   if (strcmp(nname(root), "pattern") != 0) return BAD(r, "is not a magfold pattern: the root element must be <pattern>");
@@ -775,19 +1062,27 @@ static int build(rd *r, const xmlNode *root, mf_pattern *p) {
   MF_CALL(mf_pattern_set_units(p, r->units, r->mpu));
   s = attr(root, "name");
   if (s) MF_CALL(mf_pattern_set_name(p, s));
-  MF_CALL(check_kids(r, root, kids, 5, "material, strip, field, gravity or effects", counts));
+  MF_CALL(check_kids(r, root, kids, 6, "material, strip, sheet, field, gravity or effects", counts));
   enter(r, root);
-  if (counts[1] == 0) return BAD(r, "has no <strip> element");
+  if (counts[1] == 0 && counts[5] == 0) return BAD(r, "has no <strip> or <sheet> element");
+  if (counts[1] > 0 && counts[5] > 0) {
+    for (const xmlNode *c = root->children; c; c = c->next)
+      if (c->type == XML_ELEMENT_NODE && strcmp(nname(c), "sheet") == 0) enter(r, c);
+    return BAD(r, "is given beside a <strip>; a pattern has a strip or a sheet, not both");
+  }
+  r->sheet = counts[5] > 0;
   for (const xmlNode *c = root->children; c; c = c->next)
     if (c->type == XML_ELEMENT_NODE && strcmp(nname(c), "material") == 0) MF_CALL(read_material(r, c, p));
   for (const xmlNode *c = root->children; c; c = c->next) {
     if (c->type != XML_ELEMENT_NODE) continue;
     const char *name = nname(c);
     if (strcmp(name, "strip") == 0) MF_CALL(read_strip(r, c, p, &min_crease));
+    else if (strcmp(name, "sheet") == 0) MF_CALL(read_sheet(r, c, p));
     else if (strcmp(name, "field") == 0) MF_CALL(read_field(r, c, p));
     else if (strcmp(name, "gravity") == 0) MF_CALL(read_gravity(r, c, p));
     else if (strcmp(name, "effects") == 0) MF_CALL(read_effects(r, c, p));
   }
+  if (r->sheet) MF_CALL(mf_sheet_build(mf_pattern_sheet_mutable(p), mf_pattern_source(p))); /* faces, triangles, patches */
   MF_CALL(mf_pattern_validate(p, min_crease));
   MF_CALL(check_layout(r, p));
   return check_effect_locations(r, p);
@@ -1084,11 +1379,14 @@ static void put_num(FILE *f, const char *name, double si, double scale) {
 
 /* the shortest decimals of the field values and, when they form one, a sweep that the
  * reader expands back to exactly the same values */
-static int put_field(FILE *f, const mf_field *fd) {
+static void fmt_direction3(char *buf, size_t n, const double d[3], const double *d2);
+
+static int put_field(FILE *f, const mf_field *fd, int three) {
   int err = 0, n = fd->n_values, count = 0;
-  char b[48];
+  char b[160];
   double *v = NULL;
-  fmt_direction(b, sizeof b, fd->direction);
+  if (three) fmt_direction3(b, sizeof b, fd->direction3, fd->direction);
+  else fmt_direction(b, sizeof b, fd->direction);
   fprintf(f, "  <field direction=\"%s\"", b);
   if (n >= 3) {
     char s0[48], s1[48], s2[48];
@@ -1129,6 +1427,146 @@ done:
   return err;
 }
 
+/* "x y z" for a unit 3-direction d that mf_pattern_set_field3 normalises on reading: decimals
+ * whose normalisation gives d back exactly (and, when `d2` is given, whose x-y projection
+ * normalises to d2 exactly), searched as fmt_direction does */
+static int same_after_unit3(const char *a, const char *b, const char *c, const double d[3], const double *d2) {
+  double v[3] = {strtod(a, NULL), strtod(b, NULL), strtod(c, NULL)};
+  double m = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(m > 0)) return 0;
+  for (int k = 0; k < 3; ++k)
+    if (v[k] / m != d[k]) return 0;
+  if (d2) {
+    double u[2];
+    unit2(v, u);
+    if (hypot(v[0], v[1]) == 0) u[0] = u[1] = 0.0;
+    if (u[0] != d2[0] || u[1] != d2[1]) return 0;
+  }
+  return 1;
+}
+
+static void fmt_direction3(char *buf, size_t n, const double d[3], const double *d2) {
+  char a[40], b[40], c[40];
+  for (int prec = 1; prec <= 17; ++prec) {
+    snprintf(a, sizeof a, "%.*g", prec, d[0]);
+    snprintf(b, sizeof b, "%.*g", prec, d[1]);
+    snprintf(c, sizeof c, "%.*g", prec, d[2]);
+    if (same_after_unit3(a, b, c, d, d2)) { snprintf(buf, n, "%s %s %s", a, b, c); return; }
+  }
+  for (int k = 1; k <= 64; ++k)
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        for (int l = -1; l <= 1; ++l) {
+          double x = d[0] * k, y = d[1] * k, z = d[2] * k;
+          if (i) x = nextafter(x, i > 0 ? INFINITY : -INFINITY);
+          if (j) y = nextafter(y, j > 0 ? INFINITY : -INFINITY);
+          if (l) z = nextafter(z, l > 0 ? INFINITY : -INFINITY);
+          snprintf(a, sizeof a, "%.17g", x);
+          snprintf(b, sizeof b, "%.17g", y);
+          snprintf(c, sizeof c, "%.17g", z);
+          if (same_after_unit3(a, b, c, d, d2)) { snprintf(buf, n, "%s %s %s", a, b, c); return; }
+        }
+  snprintf(buf, n, "%.17g %.17g %.17g", d[0], d[1], d[2]); /* not found: may differ in the last bit */
+}
+
+/* a vertex name for writing: its id, or "v<i>" (made unique) when it has none */
+static void vertex_name(const mf_sheet *s, int i, char *buf, size_t n) {
+  const char *id = mf_sheet_vertex_id(s, i);
+  if (id[0]) { snprintf(buf, n, "%s", id); return; }
+  snprintf(buf, n, "v%d", i);
+  for (int k = 0; mf_sheet_find_vertex(s, buf) >= 0; ++k) snprintf(buf, n, "v%d_%d", i, k);
+}
+
+static int write_sheet(FILE *f, const mf_pattern *p, const mf_sheet *s, double mpu) {
+  char b[160];
+  const mf_material *sm = mf_pattern_material(p, mf_sheet_material(s));
+  MF_CHECK(sm != NULL, MF_ERR_USAGE, "the sheet's material %d does not exist", mf_sheet_material(s));
+  fputs("  <sheet", f);
+  put_num(f, "thickness", mf_sheet_thickness(s), mpu);
+  fputs(" material=\"", f);
+  put_escaped(f, sm->id);
+  fputc('"', f);
+  if (mf_sheet_crease_width(s) > 0) put_num(f, "crease-width", mf_sheet_crease_width(s), mpu);
+  fputs(">\n", f);
+  for (int i = 0; i < mf_sheet_n_vertices(s); ++i) {
+    double xy[2];
+    MF_CALL(mf_sheet_vertex(s, i, xy));
+    vertex_name(s, i, b, sizeof b);
+    fputs("    <vertex id=\"", f);
+    put_escaped(f, b);
+    fputc('"', f);
+    put_num(f, "x", xy[0], mpu);
+    put_num(f, "y", xy[1], mpu);
+    fputs("/>\n", f);
+  }
+  for (int i = 0; i < mf_sheet_n_edges(s); ++i) {
+    const mf_sheet_edge *e = mf_sheet_edge_get(s, i);
+    fputs("    <crease from=\"", f);
+    vertex_name(s, e->v[0], b, sizeof b);
+    put_escaped(f, b);
+    fputs("\" to=\"", f);
+    vertex_name(s, e->v[1], b, sizeof b);
+    put_escaped(f, b);
+    fprintf(f, "\" assignment=\"%c\"", mf_edge_kind_letter(e->kind));
+    if (!isnan(e->target) && !(e->kind == MF_EDGE_FLAT && e->target == 0)) put_num(f, "target", e->target, DEG);
+    if (e->width > 0) put_num(f, "width", e->width, mpu);
+    fputs("/>\n", f);
+  }
+  /* faces given in the file (line > 0) are written; computed faces are computed again */
+  int given = 0;
+  for (int fc = 0; fc < mf_sheet_n_faces(s); ++fc) given += mf_sheet_face_line(s, fc) > 0;
+  if (given > 0)
+    for (int fc = 0; fc < mf_sheet_n_faces(s); ++fc) {
+      const int *v;
+      int nv;
+      MF_CALL(mf_sheet_face(s, fc, &v, &nv));
+      fputs("    <face vertices=\"", f);
+      for (int k = 0; k < nv; ++k) {
+        vertex_name(s, v[k], b, sizeof b);
+        if (k) fputc(' ', f);
+        put_escaped(f, b);
+      }
+      fputs("\"/>\n", f);
+    }
+  for (int i = 0; i < mf_sheet_n_patches(s); ++i) {
+    const mf_sheet_patch *q = mf_sheet_patch_get(s, i);
+    const mf_material *m = mf_pattern_material(p, q->material);
+    MF_CHECK(m != NULL, MF_ERR_USAGE, "sheet patch %d: material %d does not exist", i + 1, q->material);
+    fputs("    <patch points=\"", f);
+    for (int k = 0; k < q->n; ++k) {
+      char x[48], y[48];
+      fmt_scaled(x, sizeof x, q->xy[k][0], mpu);
+      fmt_scaled(y, sizeof y, q->xy[k][1], mpu);
+      fprintf(f, "%s%s %s", k ? " " : "", x, y);
+    }
+    fputc('"', f);
+    put_num(f, "thickness", q->thickness, mpu);
+    fputs(" material=\"", f);
+    put_escaped(f, m->id);
+    fmt_direction3(b, sizeof b, q->magnetization, NULL);
+    fprintf(f, "\" magnetization=\"%s\"", b);
+    /* the face only when containment would not find it again */
+    double a = 0, cx = 0, cy = 0;
+    for (int k = 0; k < q->n; ++k) {
+      const double *u = q->xy[k], *w = q->xy[(k + 1) % q->n];
+      double c = u[0] * w[1] - w[0] * u[1];
+      a += c; cx += (u[0] + w[0]) * c; cy += (u[1] + w[1]) * c;
+    }
+    int located = a != 0 ? mf_sheet_locate_point(s, cx / (3 * a), cy / (3 * a)) : -1;
+    if (q->face >= 0 && (given > 0 || located != q->face)) fprintf(f, " face=\"%d\"", q->face);
+    fputs("/>\n", f);
+  }
+  for (int k = 0; k < mf_sheet_n_fixed_vertices(s); ++k) {
+    vertex_name(s, mf_sheet_fixed_vertex(s, k, NULL), b, sizeof b);
+    fputs("    <fix vertex=\"", f);
+    put_escaped(f, b);
+    fputs("\"/>\n", f);
+  }
+  for (int k = 0; k < mf_sheet_n_fixed_faces(s); ++k) fprintf(f, "    <fix face=\"%d\"/>\n", mf_sheet_fixed_face(s, k, NULL));
+  fputs("  </sheet>\n", f);
+  return 0;
+}
+
 static const char *units_known(const mf_pattern *p, double *mpu) {
   const char *u = mf_pattern_units(p, mpu);
   for (int i = 0; i < N_UNITS; ++i)
@@ -1151,8 +1589,10 @@ static int write_body(FILE *f, const mf_pattern *p) {
   static const char *const assign_names[] = {"", "valley", "mountain", "flat"};
   MF_CHECK_GOTO(units != NULL, MF_ERR_USAGE, "cannot write units \"%s\"; the format knows mm, cm, m and um",
                 mf_pattern_units(p, NULL));
-  MF_CHECK_GOTO(s != NULL, MF_ERR_USAGE, "cannot write a pattern without a strip");
-  MF_CHECK_GOTO(mf_pattern_material(p, s->material) != NULL, MF_ERR_USAGE, "the strip's material %d does not exist", s->material);
+  const mf_sheet *sh = mf_pattern_sheet(p);
+  MF_CHECK_GOTO(s != NULL || sh != NULL, MF_ERR_USAGE, "cannot write a pattern without a strip or a sheet");
+  MF_CHECK_GOTO(sh != NULL || mf_pattern_material(p, s->material) != NULL, MF_ERR_USAGE, "the strip's material %d does not exist",
+                s->material);
 
   fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<pattern version=\"1\"", f);
   if (mf_pattern_name(p)[0]) {
@@ -1178,6 +1618,10 @@ static int write_body(FILE *f, const mf_pattern *p) {
     if (m->density != 0) put_num(f, "density", m->density, 1.0);
     if (m->remanence != 0) put_num(f, "remanence", m->remanence, 1.0);
     fputs("/>\n", f);
+  }
+  if (sh) {
+    MF_CALL_GOTO(write_sheet(f, p, sh, mpu));
+    goto tail;
   }
   fputs("  <strip", f);
   put_num(f, "length", s->length, mpu);
@@ -1229,9 +1673,21 @@ static int write_body(FILE *f, const mf_pattern *p) {
     fputs("/>\n", f);
   }
   fputs("  </strip>\n", f);
-  if (fd->n_values > 0 || fd->direction[0] != 0 || fd->direction[1] != 1) MF_CALL_GOTO(put_field(f, fd));
-  double g[2];
-  if (mf_pattern_gravity(p, g, NULL)) {
+tail:
+  if (sh) {
+    if (fd->n_values > 0 || fd->direction3[0] != 0 || fd->direction3[1] != 1 || fd->direction3[2] != 0)
+      MF_CALL_GOTO(put_field(f, fd, 1));
+  } else if (fd->n_values > 0 || fd->direction[0] != 0 || fd->direction[1] != 1) {
+    MF_CALL_GOTO(put_field(f, fd, 0));
+  }
+  double g[3];
+  if (sh && mf_pattern_gravity3(p, g, NULL)) {
+    char gx[48], gy[48], gz[48];
+    fmt_scaled(gx, sizeof gx, g[0], 1.0);
+    fmt_scaled(gy, sizeof gy, g[1], 1.0);
+    fmt_scaled(gz, sizeof gz, g[2], 1.0);
+    fprintf(f, "  <gravity vector=\"%s %s %s\"/>\n", gx, gy, gz);
+  } else if (!sh && mf_pattern_gravity(p, g, NULL)) {
     char gx[48], gy[48];
     fmt_scaled(gx, sizeof gx, g[0], 1.0);
     fmt_scaled(gy, sizeof gy, g[1], 1.0);

@@ -11,6 +11,9 @@
 #include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
 
@@ -461,6 +464,56 @@ void mf_geom_free_partition(mf_geom_partition **pp) {
   mf_free(p->face_area);
   mf_free(p);
   *pp = NULL;
+}
+
+/* ---- constrained Delaunay triangulation (sheets: faces with holes and slits) ---- */
+
+namespace {
+typedef CGAL::Exact_predicates_inexact_constructions_kernel Kc;
+typedef CGAL::Triangulation_vertex_base_with_info_2<int, Kc> Cdt_vb;
+typedef CGAL::Constrained_triangulation_face_base_2<Kc> Cdt_fb;
+typedef CGAL::Triangulation_data_structure_2<Cdt_vb, Cdt_fb> Cdt_tds;
+typedef CGAL::Constrained_Delaunay_triangulation_2<Kc, Cdt_tds, CGAL::No_constraint_intersection_tag> Cdt;
+}  // namespace
+
+int mf_geom_triangulate(const double *xy, int n, const int *seg, int n_seg, int **tri, int *n_tri) {
+  MF_CHECK(xy && tri && n_tri && n >= 3 && n_seg >= 0 && (n_seg == 0 || seg), MF_ERR_USAGE,
+           "mf_geom_triangulate: bad arguments (n = %d, n_seg = %d)", n, n_seg);
+  *tri = NULL;
+  *n_tri = 0;
+  for (int i = 0; i < 2 * n; ++i)
+    MF_CHECK(std::isfinite(xy[i]), MF_ERR_INPUT, "triangulation: vertex %d is not finite", i / 2);
+  for (int i = 0; i < 2 * n_seg; ++i)
+    MF_CHECK(seg[i] >= 0 && seg[i] < n, MF_ERR_USAGE, "triangulation: segment %d names vertex %d of %d", i / 2, seg[i], n);
+  GEOM_GUARD_BEGIN
+  Cdt cdt;
+  std::vector<Cdt::Vertex_handle> vh((size_t)n);
+  for (int i = 0; i < n; ++i) {
+    size_t before = cdt.number_of_vertices();
+    vh[(size_t)i] = cdt.insert(Kc::Point_2(xy[2 * i], xy[2 * i + 1]));
+    if (cdt.number_of_vertices() == before)
+      throw Geom_error(MF_ERR_INPUT, "triangulation: vertex " + std::to_string(i) + " coincides with vertex " +
+                                         std::to_string(vh[(size_t)i]->info()));
+    vh[(size_t)i]->info() = i;
+  }
+  for (int k = 0; k < n_seg; ++k) {
+    try {
+      cdt.insert_constraint(vh[(size_t)seg[2 * k]], vh[(size_t)seg[2 * k + 1]]);
+    } catch (const Cdt::Intersection_of_constraints_exception &) {
+      throw Geom_error(MF_ERR_INPUT, "triangulation: segment " + std::to_string(seg[2 * k]) + "-" +
+                                         std::to_string(seg[2 * k + 1]) + " crosses another segment");
+    }
+  }
+  std::vector<int> t;
+  for (Cdt::Finite_faces_iterator f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    for (int k = 0; k < 3; ++k) t.push_back(f->vertex(k)->info());
+  int *out = (int *)mf_malloc((t.empty() ? 1 : t.size()) * sizeof(int));
+  if (!out) throw std::bad_alloc();
+  std::copy(t.begin(), t.end(), out);
+  *tri = out;
+  *n_tri = (int)(t.size() / 3);
+  return 0;
+  GEOM_GUARD_END
 }
 
 }  /* extern "C" */

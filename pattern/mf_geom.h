@@ -95,6 +95,13 @@ int mf_geom_build(const mf_geom *g, mf_geom_partition **out);
 /** Free a partition and set *p to NULL; safe on NULL. */
 void mf_geom_free_partition(mf_geom_partition **p);
 
+/** Constrained Delaunay triangulation of n distinct points xy[2n] with n_seg constraint
+ *  segments seg[2 n_seg] (vertex index pairs) that may touch only at their ends (a point on
+ *  a segment splits it; crossing segments are refused, MF_ERR_INPUT). No points are added.
+ *  *tri receives [3 *n_tri] vertex indices, every finite triangle of the convex hull, CCW;
+ *  free it with mf_free. Exact predicates (Epick). */
+int mf_geom_triangulate(const double *xy, int n, const int *seg, int n_seg, int **tri, int *n_tri);
+
 #ifdef __cplusplus
 }
 #endif

@@ -174,6 +174,18 @@ int mf_sheet_triangulate_simple(mf_sheet *s);
 /** The two faces on the sides of edge e (-1 = none), from the face loops. */
 int mf_sheet_edge_faces(const mf_sheet *s, int e, int *left, int *right);
 
+/* ---- geometry (pattern/sheet_geom.c: CGAL arrangement and constrained triangulation) ---- */
+
+/** Prepare a sheet for the engine: split edges at their crossings, overlaps and T-junctions
+ *  (exact arrangement, snap tolerance 1e-9 of the sheet's size; new vertices appended, named
+ *  v<index>; the pieces of an edge replace it in place), compute the faces when none are
+ *  given (inside = reached across an odd number of B edges from outside; every bounded face
+ *  when there is no B edge; holes joined to the outer loop by a bridge), triangulate every
+ *  face (constrained Delaunay, no new vertices) and locate patches. With faces given, edges
+ *  that would be split are refused. Errors "source:line: <element> ...", MF_ERR_INPUT.
+ *  Called by the readers (pattern XML, FOLD, SVG); call it after building a sheet in code. */
+int mf_sheet_build(mf_sheet *s, const char *source);
+
 /** Structural validation (indices, lengths, duplicate edges, patches, supports, thickness,
  *  material index < n_materials). Messages "source:line: <element> ...", MF_ERR_INPUT.
  *  Geometric checks (crossing edges, flat-foldability lints) are the geometry module's. */

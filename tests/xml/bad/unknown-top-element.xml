@@ -8,6 +8,6 @@
     <patch at="34.595" length="20.3" thickness="3.18" face="top" material="mae" magnetization="-1 0"/>
     <crease index="1" assignment="valley"/>
   </strip>
-  <sheet/>
+  <surface/>
   <field direction="0 1" sweep="0 200 10"/>
 </pattern>

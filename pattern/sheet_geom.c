@@ -1,0 +1,505 @@
+/* Sheet geometry (mf_sheet.h, "geometry"): the arrangement of the crease segments, the faces
+ * of the sheet, their triangulation, patch location.
+ *
+ * mf_sheet_build:
+ *  1. Every edge becomes a segment of an exact planar arrangement (pattern/mf_geom.h, CGAL
+ *     Epeck, with the kernel's snapping: vertices closer than 1e-9 of the sheet's size merge,
+ *     a vertex that close to an edge lands on it). Edges that cross, overlap or touch another
+ *     edge's interior (T-junctions) are split there; the new vertices are appended after the
+ *     sheet's own (whose indices never change) and named v<index>. The pieces of an edge
+ *     replace it in place, in order along it, so crease numbers shift only when a crease is
+ *     split. Overlapping edges of different assignments are refused.
+ *  2. Faces, when the sheet has none: the bounded faces of the arrangement that lie inside
+ *     the sheet — crossing a boundary (B) edge toggles inside/outside, any other edge does
+ *     not (a breadth-first walk from the unbounded face), so a boundary loop inside the
+ *     sheet bounds a hole. Without any B edge every bounded face is inside. A face with
+ *     holes is stored as one loop: each hole (clockwise) is joined to the outer loop by a
+ *     bridge from the outer loop's first vertex traversed there and back, which leaves the
+ *     shoelace area, the centroid and the winding-number point test exact. A crease that
+ *     ends inside a face (a slit) appears in its loop there and back. Faces are put in a
+ *     canonical order (by smallest vertex, then its successor), each loop starting at its
+ *     smallest vertex, so that building again from the written file gives the same faces.
+ *     With faces given (<face>, FOLD faces_vertices) the faces are kept, and an edge that
+ *     the arrangement would split is refused.
+ *  3. Triangles: a constrained Delaunay triangulation of the vertices with every edge (and
+ *     every given face's sides) as a constraint, no new vertices; each triangle takes the
+ *     face on whose side (left of the directed loop edge) it lies, spread to neighbours across
+ *     unconstrained sides; triangles outside every face are dropped. The triangle areas of
+ *     each face must add up to its area (rel. 1e-9), which catches overlapping given faces.
+ *  4. Patches with face -1 are located by containment (mf_sheet_locate_patches).
+ *
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mf_geom.h"
+#include "mf_sheet.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define BADI(...) mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, __VA_ARGS__)
+
+/* ---- a small open-addressing map from an ordered vertex pair to an int ---- */
+
+typedef struct {
+  long long *key; /* a * 2^31 + b, -1 = empty */
+  int *val;
+  size_t cap;     /* power of two */
+} pair_map;
+
+static int pm_init(pair_map *m, size_t n) {
+  m->cap = 16;
+  while (m->cap < 2 * n + 16) m->cap *= 2;
+  m->key = (long long *)mf_malloc(m->cap * sizeof *m->key);
+  m->val = (int *)mf_malloc(m->cap * sizeof *m->val);
+  MF_CHECK(m->key && m->val, MF_ERR_MEMORY, "out of memory for a vertex-pair table of %zu entries", m->cap);
+  for (size_t i = 0; i < m->cap; ++i) m->key[i] = -1;
+  return 0;
+}
+
+static void pm_free(pair_map *m) {
+  mf_free(m->key);
+  mf_free(m->val);
+  m->key = NULL;
+  m->val = NULL;
+}
+
+static size_t pm_slot(const pair_map *m, long long k) {
+  unsigned long long h = (unsigned long long)k * 0x9E3779B97F4A7C15ull;
+  size_t i = (size_t)(h >> 20) & (m->cap - 1);
+  while (m->key[i] != -1 && m->key[i] != k) i = (i + 1) & (m->cap - 1);
+  return i;
+}
+
+static long long pm_key(int a, int b) { return (long long)a * 2147483648LL + b; }
+
+/* insert (a, b) -> v when absent; *old receives the existing value (or v) */
+static void pm_put(pair_map *m, int a, int b, int v, int *old) {
+  size_t i = pm_slot(m, pm_key(a, b));
+  if (m->key[i] == -1) {
+    m->key[i] = pm_key(a, b);
+    m->val[i] = v;
+  }
+  if (old) *old = m->val[i];
+}
+
+static int pm_get(const pair_map *m, int a, int b) {
+  size_t i = pm_slot(m, pm_key(a, b));
+  return m->key[i] == -1 ? -1 : m->val[i];
+}
+
+/* ---- helpers ---- */
+
+static void edge_what(const mf_sheet *s, const char *src, int e, char *buf, size_t n) {
+  const mf_sheet_edge *g = mf_sheet_edge_get(s, e);
+  if (g->line > 0) snprintf(buf, n, "%s:%d: <crease>", src, g->line);
+  else snprintf(buf, n, "%s: edge %d", src, e);
+}
+
+static void where(const char *src, int line, const char *elem, char *buf, size_t n) {
+  if (line > 0) snprintf(buf, n, "%s:%d: %s", src, line, elem);
+  else snprintf(buf, n, "%s: %s", src, elem);
+}
+
+typedef struct {
+  int piece_v[2];
+  double t;        /* midpoint parameter along the original edge */
+  int orig;
+} piece;
+
+static int cmp_piece(const void *a, const void *b) {
+  const piece *p = (const piece *)a, *q = (const piece *)b;
+  if (p->orig != q->orig) return p->orig < q->orig ? -1 : 1;
+  return p->t < q->t ? -1 : (p->t > q->t ? 1 : 0);
+}
+
+typedef struct {
+  int m, next; /* smallest vertex of the outer loop and its successor */
+  int f;
+} face_key;
+
+static int cmp_face_key(const void *a, const void *b) {
+  const face_key *p = (const face_key *)a, *q = (const face_key *)b;
+  if (p->m != q->m) return p->m < q->m ? -1 : 1;
+  if (p->next != q->next) return p->next < q->next ? -1 : 1;
+  return p->f < q->f ? -1 : (p->f > q->f);
+}
+
+/* vertex sequence of signed loop l of the partition, mapped through vmap, into out (n) */
+static int loop_vertices(const mf_geom_partition *P, int l, const int *vmap, int *out) {
+  int n = 0;
+  for (int k = P->loop_start[l]; k < P->loop_start[l + 1]; ++k) {
+    int se = P->loop_edge[k], e = (se > 0 ? se : -se) - 1;
+    out[n++] = vmap[P->edge_v[2 * e + (se > 0 ? 0 : 1)]];
+  }
+  return n;
+}
+
+/* ---- the build ---- */
+
+int mf_sheet_build(mf_sheet *s, const char *source) {
+  int err = 0;
+  const char *src = source ? source : "";
+  mf_geom *g = NULL;
+  mf_geom_partition *P = NULL;
+  int *vmap = NULL, *owner = NULL, *inside = NULL, *queue = NULL, *loopbuf = NULL;
+  int *fverts = NULL, *tri = NULL, *tri_face = NULL, *keep_tri = NULL, *keep_face = NULL;
+  int *seg = NULL, *used = NULL, *cdt_index = NULL, *cdt_vertex = NULL;
+  double *cxy = NULL, *farea = NULL;
+  piece *pieces = NULL;
+  mf_sheet_edge *edges = NULL;
+  face_key *keys = NULL;
+  pair_map dirmap = {0}, conmap = {0}, trimap = {0};
+  char what[400], w2[400];
+  MF_CHECK(s != NULL, MF_ERR_USAGE, "mf_sheet_build: no sheet");
+  int nv0 = mf_sheet_n_vertices(s), ne0 = mf_sheet_n_edges(s), given_faces = mf_sheet_n_faces(s) > 0;
+  MF_CHECK(nv0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, mf_sheet_line(s), nv0);
+  MF_CHECK(ne0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d edges; a sheet needs at least its boundary", src, mf_sheet_line(s),
+           ne0);
+
+  /* size and snap tolerance */
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (int i = 0; i < nv0; ++i) {
+    double p[2];
+    mf_sheet_vertex(s, i, p);
+    MF_CHECK(isfinite(p[0]) && isfinite(p[1]), MF_ERR_INPUT, "%s:%d: <vertex> coordinates must be finite numbers", src,
+             mf_sheet_vertex_line(s, i));
+    for (int k = 0; k < 2; ++k) { lo[k] = fmin(lo[k], p[k]); hi[k] = fmax(hi[k], p[k]); }
+  }
+  double size = hypot(hi[0] - lo[0], hi[1] - lo[1]);
+  MF_CHECK(size > 0, MF_ERR_INPUT, "%s:%d: <sheet> all its vertices coincide", src, mf_sheet_line(s));
+  double snap = 1e-9 * size;
+
+  /* 1. the arrangement */
+  MF_CALL_GOTO(mf_geom_create(snap, &g));
+  for (int e = 0; e < ne0; ++e) {
+    const mf_sheet_edge *ed = mf_sheet_edge_get(s, e);
+    MF_CHECK_GOTO(ed->v[0] >= 0 && ed->v[0] < nv0 && ed->v[1] >= 0 && ed->v[1] < nv0, MF_ERR_INPUT,
+                  "%s:%d: <crease> names a vertex the sheet does not have (%d vertices)", src, ed->line, nv0);
+    double a[2], b[2], xy[4];
+    mf_sheet_vertex(s, ed->v[0], a);
+    mf_sheet_vertex(s, ed->v[1], b);
+    xy[0] = a[0]; xy[1] = a[1]; xy[2] = b[0]; xy[3] = b[1];
+    edge_what(s, src, e, what, sizeof what);
+    int c = 0;
+    MF_CALL_GOTO(mf_geom_add_segment(g, xy, e, what, &c));
+    MF_CHECK_GOTO(c == e, MF_ERR_INTERNAL, "geometry: curve %d for edge %d", c, e);
+  }
+  MF_CALL_GOTO(mf_geom_build(g, &P));
+
+  /* partition vertices -> sheet vertices (originals keep their index) */
+  MF_MALLOC_GOTO(vmap, P->n_vertices, int);
+  MF_MALLOC_GOTO(owner, nv0, int);
+  for (int i = 0; i < nv0; ++i) owner[i] = -1;
+  {
+    int n_new = 0;
+    for (int i = 0; i < P->n_vertices; ++i) {
+      vmap[i] = -1;
+      double x = P->xy[2 * i], y = P->xy[2 * i + 1];
+      for (int j = 0; j < nv0; ++j) {
+        double p[2];
+        mf_sheet_vertex(s, j, p);
+        if (hypot(p[0] - x, p[1] - y) > 2 * snap) continue;
+        if (vmap[i] >= 0) {
+          snprintf(what, sizeof what, "%s", mf_sheet_vertex_id(s, vmap[i]));
+          err = BADI("%s:%d: <vertex id=\"%s\"> lies within %g m of <vertex id=\"%s\"> (line %d): merge the two", src,
+                     mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j), hypot(p[0] - x, p[1] - y), what,
+                     mf_sheet_vertex_line(s, vmap[i]));
+          goto done;
+        }
+        vmap[i] = j;
+      }
+      if (vmap[i] >= 0) {
+        owner[vmap[i]] = i;
+        continue;
+      }
+      char id[64];
+      int k = nv0 + n_new;
+      snprintf(id, sizeof id, "v%d", k);
+      for (int t = 0; mf_sheet_find_vertex(s, id) >= 0; ++t) snprintf(id, sizeof id, "v%d_%d", k, t);
+      MF_CALL_GOTO(mf_sheet_add_vertex(s, x, y, id, 0, &vmap[i]));
+      ++n_new;
+    }
+  }
+  for (int j = 0; j < nv0; ++j)
+    MF_CHECK_GOTO(owner[j] >= 0, MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> is on no edge; every vertex must end a crease or a "
+                  "boundary edge", src, mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j));
+
+  /* edges: pieces of the originals, in order along each */
+  MF_MALLOC_GOTO(pieces, P->n_edges, piece);
+  for (int pe = 0; pe < P->n_edges; ++pe) {
+    int s0 = P->edge_src_start[pe], s1 = P->edge_src_start[pe + 1];
+    MF_CHECK_GOTO(s1 > s0, MF_ERR_INTERNAL, "geometry: partition edge %d has no source", pe);
+    int o = P->edge_src[s0]; /* ascending: the first edge of the file */
+    const mf_sheet_edge *eo = mf_sheet_edge_get(s, o);
+    for (int k = s0 + 1; k < s1; ++k) {
+      const mf_sheet_edge *eq = mf_sheet_edge_get(s, P->edge_src[k]);
+      if (eq->kind != eo->kind) {
+        edge_what(s, src, P->edge_src[k], what, sizeof what);
+        err = BADI("%s overlaps the edge of line %d, which has assignment %c, not %c: overlapping edges must agree", what,
+                   eo->line, mf_edge_kind_letter(eo->kind), mf_edge_kind_letter(eq->kind));
+        goto done;
+      }
+      MF_CHECK_GOTO(!given_faces, MF_ERR_INPUT, "%s:%d: <crease> overlaps the edge of line %d (with faces given, edges "
+                    "must meet only at vertices)", src, eq->line, eo->line);
+    }
+    double a[2], b[2], pa[2], pb[2];
+    mf_sheet_vertex(s, eo->v[0], a);
+    mf_sheet_vertex(s, eo->v[1], b);
+    int va = P->edge_v[2 * pe], vb = P->edge_v[2 * pe + 1];
+    pa[0] = P->xy[2 * va]; pa[1] = P->xy[2 * va + 1];
+    pb[0] = P->xy[2 * vb]; pb[1] = P->xy[2 * vb + 1];
+    double d[2] = {b[0] - a[0], b[1] - a[1]};
+    double ta = (pa[0] - a[0]) * d[0] + (pa[1] - a[1]) * d[1], tb = (pb[0] - a[0]) * d[0] + (pb[1] - a[1]) * d[1];
+    pieces[pe].orig = o;
+    pieces[pe].t = 0.5 * (ta + tb);
+    pieces[pe].piece_v[0] = ta <= tb ? vmap[va] : vmap[vb];
+    pieces[pe].piece_v[1] = ta <= tb ? vmap[vb] : vmap[va];
+  }
+  qsort(pieces, (size_t)P->n_edges, sizeof *pieces, cmp_piece);
+  if (given_faces) /* every edge must come back whole */
+    for (int k = 0; k + 1 < P->n_edges; ++k)
+      if (pieces[k].orig == pieces[k + 1].orig) {
+        double x[2];
+        mf_sheet_vertex(s, pieces[k].piece_v[1], x);
+        edge_what(s, src, pieces[k].orig, what, sizeof what);
+        err = BADI("%s is crossed or touched by another edge at (%g, %g) m; with <face> elements given, edges must meet "
+                   "only at their end vertices (leave the faces out to have them computed)", what, x[0], x[1]);
+        goto done;
+      }
+  MF_MALLOC_GOTO(edges, P->n_edges, mf_sheet_edge);
+  for (int k = 0; k < P->n_edges; ++k) {
+    edges[k] = *mf_sheet_edge_get(s, pieces[k].orig);
+    edges[k].v[0] = pieces[k].piece_v[0];
+    edges[k].v[1] = pieces[k].piece_v[1];
+  }
+  if (!given_faces) MF_CALL_GOTO(mf_sheet_set_edges(s, edges, P->n_edges));
+
+  /* 2. faces from the arrangement */
+  if (!given_faces) {
+    int nf = P->n_faces, any_b = 0;
+    MF_MALLOC_GOTO(inside, nf + 1, int); /* index f + 1; 0 = the unbounded face */
+    MF_MALLOC_GOTO(queue, nf + 1, int);
+    for (int pe = 0; pe < P->n_edges; ++pe) any_b |= mf_sheet_edge_get(s, P->edge_src[P->edge_src_start[pe]])->kind == MF_EDGE_BOUNDARY;
+    for (int f = 0; f <= nf; ++f) inside[f] = any_b ? -1 : (f > 0);
+    if (any_b) { /* walk from the outside: a B edge toggles */
+      int qh = 0, qt = 0;
+      inside[0] = 0;
+      queue[qt++] = 0;
+      while (qh < qt) {
+        int f = queue[qh++];
+        for (int pe = 0; pe < P->n_edges; ++pe) {
+          int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
+          if (l == r || (l != f && r != f)) continue;
+          int o = l == f ? r : l;
+          int b = mf_sheet_edge_get(s, P->edge_src[P->edge_src_start[pe]])->kind == MF_EDGE_BOUNDARY;
+          int want = b ? !inside[f] : inside[f];
+          if (inside[o] < 0) {
+            inside[o] = want;
+            queue[qt++] = o;
+          } else if (inside[o] != want) {
+            edge_what(s, src, P->edge_src[P->edge_src_start[pe]], what, sizeof what);
+            err = BADI("%s: the boundary (B) edges do not close into loops around the sheet: a region is both inside "
+                       "and outside here", what);
+            goto done;
+          }
+        }
+      }
+    }
+    /* faces inside: the loops as vertex lists, holes bridged */
+    int total = 0, nin = 0;
+    for (int f = 0; f < nf; ++f)
+      if (inside[f + 1] == 1) {
+        ++nin;
+        for (int l = P->face_loop_start[f]; l < P->face_loop_start[f + 1]; ++l)
+          total += P->loop_start[l + 1] - P->loop_start[l] + 2;
+      }
+    MF_CHECK_GOTO(nin > 0, MF_ERR_INPUT, "%s:%d: <sheet> its edges enclose no face", src, mf_sheet_line(s));
+    MF_MALLOC_GOTO(loopbuf, total + 1, int);
+    MF_MALLOC_GOTO(fverts, total + 1, int);
+    MF_MALLOC_GOTO(keys, nin, face_key);
+    int nk = 0;
+    for (int f = 0; f < nf; ++f) {
+      if (inside[f + 1] != 1) continue;
+      int l0 = P->face_loop_start[f];
+      int n = loop_vertices(P, l0, vmap, loopbuf);
+      int m = 0;
+      for (int i = 1; i < n; ++i)
+        if (loopbuf[i] < loopbuf[m]) m = i;
+      keys[nk].m = loopbuf[m];
+      keys[nk].next = loopbuf[(m + 1) % n];
+      keys[nk].f = f;
+      ++nk;
+    }
+    qsort(keys, (size_t)nk, sizeof *keys, cmp_face_key);
+    MF_CALL_GOTO(mf_sheet_clear_faces(s));
+    for (int k = 0; k < nk; ++k) {
+      int f = keys[k].f, l0 = P->face_loop_start[f];
+      int n = loop_vertices(P, l0, vmap, loopbuf), m = 0, nfv = 0;
+      for (int i = 1; i < n; ++i)
+        if (loopbuf[i] < loopbuf[m]) m = i;
+      for (int i = 0; i < n; ++i) fverts[nfv++] = loopbuf[(m + i) % n];
+      int anchor = fverts[0];
+      for (int l = l0 + 1; l < P->face_loop_start[f + 1]; ++l) { /* a hole: bridge anchor -> h0 ... h0 -> anchor */
+        int nh = loop_vertices(P, l, vmap, loopbuf);
+        for (int i = 0; i < nh; ++i) fverts[nfv++] = loopbuf[i];
+        fverts[nfv++] = loopbuf[0];
+        fverts[nfv++] = anchor;
+      }
+      /* mf_sheet_add_face stores CCW; the outer loop is CCW and the bridged holes keep the sign */
+      MF_CALL_GOTO(mf_sheet_add_face(s, fverts, nfv, 0, NULL));
+    }
+  }
+
+  /* 3. triangles: CDT of the vertices with the edges (and given faces' sides) as constraints */
+  int nv = mf_sheet_n_vertices(s), nf = mf_sheet_n_faces(s), ne = mf_sheet_n_edges(s);
+  int nfv_total = 0;
+  for (int f = 0; f < nf; ++f) {
+    const int *v;
+    int n;
+    mf_sheet_face(s, f, &v, &n);
+    nfv_total += n;
+  }
+  MF_CALL_GOTO(pm_init(&dirmap, (size_t)nfv_total));
+  MF_CALL_GOTO(pm_init(&conmap, (size_t)(ne + nfv_total)));
+  MF_MALLOC_GOTO(used, nv, int);
+  MF_MALLOC_GOTO(seg, 2 * (ne + nfv_total), int);
+  int nseg = 0;
+  for (int e = 0; e < ne; ++e) {
+    const mf_sheet_edge *ed = mf_sheet_edge_get(s, e);
+    int a = ed->v[0] < ed->v[1] ? ed->v[0] : ed->v[1], b = ed->v[0] < ed->v[1] ? ed->v[1] : ed->v[0], old;
+    pm_put(&conmap, a, b, 1, &old);
+    seg[2 * nseg] = a;
+    seg[2 * nseg + 1] = b;
+    ++nseg;
+    used[a] = used[b] = 1;
+  }
+  for (int f = 0; f < nf; ++f) {
+    const int *v;
+    int n;
+    mf_sheet_face(s, f, &v, &n);
+    for (int i = 0; i < n; ++i) {
+      int a = v[i], b = v[(i + 1) % n], old;
+      if (a == b) continue;
+      pm_put(&dirmap, a, b, f, &old);
+      if (old != f) {
+        where(src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
+        err = BADI("%s overlaps the face of line %d (both run along the side %s-%s the same way)", what,
+                   mf_sheet_face_line(s, old), mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b));
+        goto done;
+      }
+      used[a] = 1;
+      if (given_faces) {
+        int lo2 = a < b ? a : b, hi2 = a < b ? b : a;
+        if (pm_get(&conmap, lo2, hi2) < 0) {
+          pm_put(&conmap, lo2, hi2, 1, &old);
+          seg[2 * nseg] = lo2;
+          seg[2 * nseg + 1] = hi2;
+          ++nseg;
+        }
+      }
+    }
+  }
+  int ncdt = 0;
+  MF_MALLOC_GOTO(cdt_index, nv, int);
+  MF_MALLOC_GOTO(cdt_vertex, nv, int);
+  MF_MALLOC_GOTO(cxy, 2 * nv, double);
+  for (int i = 0; i < nv; ++i) {
+    cdt_index[i] = -1;
+    if (!used[i]) continue;
+    double p[2];
+    mf_sheet_vertex(s, i, p);
+    cdt_index[i] = ncdt;
+    cdt_vertex[ncdt] = i;
+    cxy[2 * ncdt] = p[0];
+    cxy[2 * ncdt + 1] = p[1];
+    ++ncdt;
+  }
+  for (int k = 0; k < 2 * nseg; ++k) seg[k] = cdt_index[seg[k]];
+  int nt = 0;
+  MF_CALL_GOTO(mf_geom_triangulate(cxy, ncdt, seg, nseg, &tri, &nt));
+  for (int k = 0; k < 3 * nt; ++k) tri[k] = cdt_vertex[tri[k]];
+  MF_CALL_GOTO(pm_init(&trimap, (size_t)(3 * nt)));
+  MF_MALLOC_GOTO(tri_face, nt, int);
+  mf_free(queue);
+  MF_MALLOC_GOTO(queue, nt, int);
+  int qh = 0, qt = 0;
+  for (int t = 0; t < nt; ++t) {
+    tri_face[t] = -1;
+    for (int k = 0; k < 3; ++k) pm_put(&trimap, tri[3 * t + k], tri[3 * t + (k + 1) % 3], t, NULL);
+  }
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      int f = pm_get(&dirmap, tri[3 * t + k], tri[3 * t + (k + 1) % 3]);
+      if (f < 0) continue;
+      if (tri_face[t] < 0) {
+        tri_face[t] = f;
+        queue[qt++] = t;
+      } else if (tri_face[t] != f) {
+        where(src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
+        where(src, mf_sheet_face_line(s, tri_face[t]), "<face>", w2, sizeof w2);
+        err = BADI("%s overlaps %s: the faces must tile the sheet without overlapping", what, w2);
+        goto done;
+      }
+    }
+  while (qh < qt) { /* spread across unconstrained sides */
+    int t = queue[qh++];
+    for (int k = 0; k < 3; ++k) {
+      int a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3];
+      if (pm_get(&conmap, a < b ? a : b, a < b ? b : a) >= 0) continue;
+      int u = pm_get(&trimap, b, a);
+      if (u < 0) continue;
+      if (tri_face[u] < 0) {
+        tri_face[u] = tri_face[t];
+        queue[qt++] = u;
+      } else if (tri_face[u] != tri_face[t]) {
+        where(src, mf_sheet_face_line(s, tri_face[t]), "<face>", what, sizeof what);
+        where(src, mf_sheet_face_line(s, tri_face[u]), "<face>", w2, sizeof w2);
+        err = BADI("%s and %s are not separated by edges: give the edges between faces as <crease> elements", what, w2);
+        goto done;
+      }
+    }
+  }
+  MF_MALLOC_GOTO(keep_tri, 3 * nt, int);
+  MF_MALLOC_GOTO(keep_face, nt, int);
+  MF_MALLOC_GOTO(farea, nf, double);
+  int nk = 0;
+  for (int t = 0; t < nt; ++t) {
+    if (tri_face[t] < 0) continue;
+    double p[3][2];
+    for (int k = 0; k < 3; ++k) mf_sheet_vertex(s, tri[3 * t + k], p[k]);
+    farea[tri_face[t]] += 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
+    for (int k = 0; k < 3; ++k) keep_tri[3 * nk + k] = tri[3 * t + k];
+    keep_face[nk++] = tri_face[t];
+  }
+  for (int f = 0; f < nf; ++f) {
+    double a = 0;
+    mf_sheet_face_area(s, f, &a, NULL);
+    if (!(fabs(farea[f] - a) <= 1e-9 * fabs(a) + 1e-12 * size * size)) {
+      where(src, mf_sheet_face_line(s, f), given_faces ? "<face>" : "face", what, sizeof what);
+      err = BADI("%s %d: its triangles cover %g m^2 but it has area %g m^2: faces overlap or leave gaps, or an edge "
+                 "crosses a face", what, f, farea[f], a);
+      goto done;
+    }
+  }
+  MF_CALL_GOTO(mf_sheet_set_triangles(s, keep_tri, keep_face, nk));
+
+  /* 4. patches */
+  for (int i = 0; i < mf_sheet_n_patches(s); ++i) {
+    const mf_sheet_patch *q = mf_sheet_patch_get(s, i);
+    MF_CHECK_GOTO(q->face < nf, MF_ERR_INPUT, "%s:%d: <patch> face=\"%d\" names no face (the sheet has %d, numbered 0 to %d)",
+                  src, q->line, q->face, nf, nf - 1);
+  }
+  MF_CALL_GOTO(mf_sheet_locate_patches(s, src));
+done:
+  mf_geom_free_partition(&P);
+  mf_geom_destroy(&g);
+  pm_free(&dirmap);
+  pm_free(&conmap);
+  pm_free(&trimap);
+  mf_free(vmap); mf_free(owner); mf_free(inside); mf_free(queue); mf_free(loopbuf);
+  mf_free(fverts); mf_free(tri); mf_free(tri_face); mf_free(keep_tri); mf_free(keep_face);
+  mf_free(seg); mf_free(used); mf_free(cdt_index); mf_free(cdt_vertex); mf_free(cxy); mf_free(farea);
+  mf_free(pieces); mf_free(edges); mf_free(keys);
+  return err;
+}
