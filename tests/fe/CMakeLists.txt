@@ -10,9 +10,10 @@ foreach(g kernel patch mms)
 endforeach()
 add_test(NAME fe.elastica COMMAND test_fe elastica ${CMAKE_SOURCE_DIR})
 set_tests_properties(fe.elastica PROPERTIES LABELS "fe;validation")
-# the FE's catalog effects: exact identities (patch factors vs M, gravity effect vs <gravity>) on a coarse accordion
+# the FE's catalog effects: exact identities (patch factors vs M, gravity effect vs <gravity>) on a coarse accordion;
+# 6 s in a release build but 155 s under the sanitizers (passes there when run by hand): labelled slow
 add_test(NAME fe.effects COMMAND test_fe effects ${CMAKE_SOURCE_DIR})
-set_tests_properties(fe.effects PROPERTIES LABELS "fe;unit")
+set_tests_properties(fe.effects PROPERTIES LABELS "fe;unit;slow")
 add_test(NAME fe.locking COMMAND test_fe locking ${CMAKE_SOURCE_DIR})
 set_tests_properties(fe.locking PROPERTIES LABELS "fe;validation")
 # the four-segment accordion at the Table 3 density: three sweeps of 21 fields (FE, MEK, FE at 2 M)
