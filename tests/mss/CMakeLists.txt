@@ -18,3 +18,5 @@ add_test(NAME mss.cli COMMAND magfold simulate ${CMAKE_SOURCE_DIR}/patterns/acco
 set_tests_properties(mss.cli PROPERTIES LABELS "mss;e2e" PASS_REGULAR_EXPRESSION "MSS: self-field 1;.*field.pvd.*wrote [^ ]*mss_accordion2.png")
 add_test(NAME mss.reaction COMMAND test_mss reaction ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.reaction PROPERTIES LABELS "mss;validation")
+add_test(NAME mss.boxsize COMMAND test_mss boxsize ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.boxsize PROPERTIES LABELS "mss;validation")

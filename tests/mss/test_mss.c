@@ -2,8 +2,9 @@
  *   uniform   empty box, any field direction: the uniform field is reproduced exactly
  *   rect      uniformly magnetized rectangle vs its closed form (surface charges), refinement
  *   torque    rigid magnet: integrated interface tractions give F = 0 and T = (m x B_a) area
- *   boxsize   the torque and the field change < 1 % past the default box
+ *   boxsize   two-segment accordion: the reaction changes < 1 % past the default box
  *   cantilever  slender cantilever: MSS (full and applied-field-only) vs the energy method
+ *   reaction  the paper's cantilever force test: the magnetic part of the reaction, MSS vs energy
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -405,6 +406,42 @@ static void test_reaction(void) {
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- boxsize */
+
+/* the two-segment accordion's reaction at 45 mT: default box vs a box 1.5 and 2 times as
+ * large in both directions (the issue's bar: results change less than 1 % past the default) */
+static void test_boxsize(void) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/accordion2.xml", src_dir);
+  mf_pattern *p = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  double B[1] = {45e-3}, F[3] = {0, 0, 0}, scale[3] = {1.0, 1.5, 2.0};
+  double def[2] = {4.0, 2.5 * 52.0 / 2.8};                                   /* the MSS default box of this pattern */
+  for (int k = 0; k < 3; ++k) {
+    mf_model_options o;
+    mf_model_options_default(&o);
+    o.engine = MF_ENGINE_FE;
+    o.fe_method = MF_FE_MSS;
+    o.fe_air_box[0] = def[0] * scale[k];
+    o.fe_air_box[1] = def[1] * scale[k];
+    mf_model *m = NULL;
+    mf_result *r = NULL;
+    int err = mf_model_create(p, &o, &m);
+    if (!err) err = mf_model_solve(m, B, 1, NULL, NULL, &r);
+    CHECK(err == 0, "box x %g: %s", scale[k], mf_error_last()->msg);
+    if (!err) F[k] = r->force[0];
+    mf_result_destroy(&r);
+    mf_model_destroy(&m);
+    printf("box %.1f x the default (%.1f L, %.1f h): reaction %.4f mN, change %+.3f %%\n", scale[k], o.fe_air_box[0],
+           o.fe_air_box[1], F[k] * 1e3, 100 * (F[k] - F[0]) / fabs(F[0]));
+  }
+  for (int k = 1; k < 3; ++k)
+    CHECK(fabs(F[k] - F[0]) < 0.01 * fabs(F[0]), "box x %g: reaction changes by %.3f %%", scale[k],
+          100 * (F[k] - F[0]) / fabs(F[0]));
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: test_mss GROUP [SOURCE_DIR]\n");
@@ -418,6 +455,7 @@ int main(int argc, char **argv) {
   else if (strcmp(g, "torque") == 0) test_torque();
   else if (strcmp(g, "cantilever") == 0) test_cantilever();
   else if (strcmp(g, "reaction") == 0) test_reaction();
+  else if (strcmp(g, "boxsize") == 0) test_boxsize();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
