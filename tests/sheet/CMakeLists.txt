@@ -12,3 +12,8 @@ add_executable(test_sheet_accordion test_sheet_accordion.c)
 target_link_libraries(test_sheet_accordion PRIVATE magfold_lib)
 add_test(NAME sheet.accordion COMMAND test_sheet_accordion ${CMAKE_SOURCE_DIR})
 set_tests_properties(sheet.accordion PROPERTIES LABELS "sheet")
+# simulate on the shipped sheet patterns (needs the <sheet> reader)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME sheet.cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sheet_cli.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set_tests_properties(sheet.cli PROPERTIES LABELS "sheet;e2e")

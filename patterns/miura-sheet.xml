@@ -1,0 +1,104 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  miura-sheet.xml - a 4 x 4-panel Miura sheet with an MAE patch on every panel that folds in a
+  field along z (issue 8; docs/sheet.md).
+  Geometry (Schenk & Guest 2013 notation): a = 10 mm along the straight creases (x), b = 10 mm the
+  zigzag side, gamma = 60 deg the panel angle; vertex (i, j) at (i a + (j odd ? b cos gamma : 0),
+  j b sin gamma). Straight creases alternate M/V along their length, zigzag creases are all M or
+  all V, alternating from column to column (Maekawa: 3 + 1 at every vertex).
+  Substrate 0.5 mm, E = 1 MPa; crease width 2 mm. Patches: 60 % of each panel, 0.5 mm, remanence
+  100 kA/m, magnetized in-plane along (-(-1)^i, (-1)^(i+j)): the direction that rises in the
+  Miura mode, so a field along +z folds the sheet that way. Panel (0, 0) is fixed.
+  With these soft panels (0.5 mm PDMS, the patches only 0.5 mm) the faces bend as well: the
+  fold is Miura-like, not rigid (tests/sheet/test_sheet_miura.c stiffens the panels to check
+  the rigid kinematics).
+-->
+<pattern version="1" name="Miura sheet 4 x 4" units="mm">
+  <material id="pdms" model="linear-elastic" E="1e6" nu="0.45" density="1000"/>
+  <material id="mae" model="linear-elastic" E="1e6" nu="0.45" density="2000" remanence="100000"/>
+  <sheet thickness="0.5" material="pdms" crease-width="2">
+    <vertex id="v0_0" x="0.000000" y="0.000000"/>
+    <vertex id="v1_0" x="10.000000" y="0.000000"/>
+    <vertex id="v2_0" x="20.000000" y="0.000000"/>
+    <vertex id="v3_0" x="30.000000" y="0.000000"/>
+    <vertex id="v4_0" x="40.000000" y="0.000000"/>
+    <vertex id="v0_1" x="5.000000" y="8.660254"/>
+    <vertex id="v1_1" x="15.000000" y="8.660254"/>
+    <vertex id="v2_1" x="25.000000" y="8.660254"/>
+    <vertex id="v3_1" x="35.000000" y="8.660254"/>
+    <vertex id="v4_1" x="45.000000" y="8.660254"/>
+    <vertex id="v0_2" x="0.000000" y="17.320508"/>
+    <vertex id="v1_2" x="10.000000" y="17.320508"/>
+    <vertex id="v2_2" x="20.000000" y="17.320508"/>
+    <vertex id="v3_2" x="30.000000" y="17.320508"/>
+    <vertex id="v4_2" x="40.000000" y="17.320508"/>
+    <vertex id="v0_3" x="5.000000" y="25.980762"/>
+    <vertex id="v1_3" x="15.000000" y="25.980762"/>
+    <vertex id="v2_3" x="25.000000" y="25.980762"/>
+    <vertex id="v3_3" x="35.000000" y="25.980762"/>
+    <vertex id="v4_3" x="45.000000" y="25.980762"/>
+    <vertex id="v0_4" x="0.000000" y="34.641016"/>
+    <vertex id="v1_4" x="10.000000" y="34.641016"/>
+    <vertex id="v2_4" x="20.000000" y="34.641016"/>
+    <vertex id="v3_4" x="30.000000" y="34.641016"/>
+    <vertex id="v4_4" x="40.000000" y="34.641016"/>
+    <crease from="v0_0" to="v1_0" assignment="B"/>
+    <crease from="v1_0" to="v2_0" assignment="B"/>
+    <crease from="v2_0" to="v3_0" assignment="B"/>
+    <crease from="v3_0" to="v4_0" assignment="B"/>
+    <crease from="v0_1" to="v1_1" assignment="M"/>
+    <crease from="v1_1" to="v2_1" assignment="V"/>
+    <crease from="v2_1" to="v3_1" assignment="M"/>
+    <crease from="v3_1" to="v4_1" assignment="V"/>
+    <crease from="v0_2" to="v1_2" assignment="V"/>
+    <crease from="v1_2" to="v2_2" assignment="M"/>
+    <crease from="v2_2" to="v3_2" assignment="V"/>
+    <crease from="v3_2" to="v4_2" assignment="M"/>
+    <crease from="v0_3" to="v1_3" assignment="M"/>
+    <crease from="v1_3" to="v2_3" assignment="V"/>
+    <crease from="v2_3" to="v3_3" assignment="M"/>
+    <crease from="v3_3" to="v4_3" assignment="V"/>
+    <crease from="v0_4" to="v1_4" assignment="B"/>
+    <crease from="v1_4" to="v2_4" assignment="B"/>
+    <crease from="v2_4" to="v3_4" assignment="B"/>
+    <crease from="v3_4" to="v4_4" assignment="B"/>
+    <crease from="v0_0" to="v0_1" assignment="B"/>
+    <crease from="v0_1" to="v0_2" assignment="B"/>
+    <crease from="v0_2" to="v0_3" assignment="B"/>
+    <crease from="v0_3" to="v0_4" assignment="B"/>
+    <crease from="v1_0" to="v1_1" assignment="V"/>
+    <crease from="v1_1" to="v1_2" assignment="V"/>
+    <crease from="v1_2" to="v1_3" assignment="V"/>
+    <crease from="v1_3" to="v1_4" assignment="V"/>
+    <crease from="v2_0" to="v2_1" assignment="M"/>
+    <crease from="v2_1" to="v2_2" assignment="M"/>
+    <crease from="v2_2" to="v2_3" assignment="M"/>
+    <crease from="v2_3" to="v2_4" assignment="M"/>
+    <crease from="v3_0" to="v3_1" assignment="V"/>
+    <crease from="v3_1" to="v3_2" assignment="V"/>
+    <crease from="v3_2" to="v3_3" assignment="V"/>
+    <crease from="v3_3" to="v3_4" assignment="V"/>
+    <crease from="v4_0" to="v4_1" assignment="B"/>
+    <crease from="v4_1" to="v4_2" assignment="B"/>
+    <crease from="v4_2" to="v4_3" assignment="B"/>
+    <crease from="v4_3" to="v4_4" assignment="B"/>
+    <patch points="3.000000 1.732051 9.000000 1.732051 12.000000 6.928203 6.000000 6.928203" thickness="0.5" material="mae" magnetization="-1 1 0"/>
+    <patch points="13.000000 1.732051 19.000000 1.732051 22.000000 6.928203 16.000000 6.928203" thickness="0.5" material="mae" magnetization="1 -1 0"/>
+    <patch points="23.000000 1.732051 29.000000 1.732051 32.000000 6.928203 26.000000 6.928203" thickness="0.5" material="mae" magnetization="-1 1 0"/>
+    <patch points="33.000000 1.732051 39.000000 1.732051 42.000000 6.928203 36.000000 6.928203" thickness="0.5" material="mae" magnetization="1 -1 0"/>
+    <patch points="6.000000 10.392305 12.000000 10.392305 9.000000 15.588457 3.000000 15.588457" thickness="0.5" material="mae" magnetization="-1 -1 0"/>
+    <patch points="16.000000 10.392305 22.000000 10.392305 19.000000 15.588457 13.000000 15.588457" thickness="0.5" material="mae" magnetization="1 1 0"/>
+    <patch points="26.000000 10.392305 32.000000 10.392305 29.000000 15.588457 23.000000 15.588457" thickness="0.5" material="mae" magnetization="-1 -1 0"/>
+    <patch points="36.000000 10.392305 42.000000 10.392305 39.000000 15.588457 33.000000 15.588457" thickness="0.5" material="mae" magnetization="1 1 0"/>
+    <patch points="3.000000 19.052559 9.000000 19.052559 12.000000 24.248711 6.000000 24.248711" thickness="0.5" material="mae" magnetization="-1 1 0"/>
+    <patch points="13.000000 19.052559 19.000000 19.052559 22.000000 24.248711 16.000000 24.248711" thickness="0.5" material="mae" magnetization="1 -1 0"/>
+    <patch points="23.000000 19.052559 29.000000 19.052559 32.000000 24.248711 26.000000 24.248711" thickness="0.5" material="mae" magnetization="-1 1 0"/>
+    <patch points="33.000000 19.052559 39.000000 19.052559 42.000000 24.248711 36.000000 24.248711" thickness="0.5" material="mae" magnetization="1 -1 0"/>
+    <patch points="6.000000 27.712813 12.000000 27.712813 9.000000 32.908965 3.000000 32.908965" thickness="0.5" material="mae" magnetization="-1 -1 0"/>
+    <patch points="16.000000 27.712813 22.000000 27.712813 19.000000 32.908965 13.000000 32.908965" thickness="0.5" material="mae" magnetization="1 1 0"/>
+    <patch points="26.000000 27.712813 32.000000 27.712813 29.000000 32.908965 23.000000 32.908965" thickness="0.5" material="mae" magnetization="-1 -1 0"/>
+    <patch points="36.000000 27.712813 42.000000 27.712813 39.000000 32.908965 33.000000 32.908965" thickness="0.5" material="mae" magnetization="1 1 0"/>
+    <fix vertex="v0_0"/> <fix vertex="v1_0"/> <fix vertex="v1_1"/> <fix vertex="v0_1"/>
+  </sheet>
+  <field direction="0 0 1" sweep="0 100 5"/>
+</pattern>

@@ -1,0 +1,42 @@
+"""magfold simulate on the shipped sheet patterns (issue 8): exit codes, the CSV in the recording
+format (fold<k>_deg per crease, empty tip), the picture, VTU + .pvd; accordion4-sheet.xml
+against the strip accordion's MEK folds without gravity is in sheet.accordion (C).
+Usage: test_sheet_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
+import csv
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import clitest  # noqa: E402
+
+t = clitest.Harness(sys.argv)
+pat = lambda n: os.path.join(t.src, "patterns", n)
+
+for name, ncrease in (("miura-sheet.xml", 24), ("waterbomb.xml", 8), ("accordion4-sheet.xml", 4)):
+    base = name[:-4]
+    code, out, err = t.run("simulate", pat(name), "-o", base + ".csv", "--plot", base + ".png", "--vtu", base + "-vtu", "-q")
+    t.check(code == 0, "%s: simulate exits 0 (%d): %s" % (name, code, err))
+    if code != 0:
+        continue
+    with open(os.path.join(t.work, base + ".csv")) as f:
+        rows = [r for r in csv.reader(l for l in f if not l.startswith("#"))]
+    head, body = rows[0], rows[1:]
+    folds = [h for h in head if h.startswith("fold") and h.endswith("_deg")]
+    t.check(len(folds) == ncrease, "%s: %d fold columns (expected %d)" % (name, len(folds), ncrease))
+    t.check(len(body) >= 10, "%s: %d rows" % (name, len(body)))
+    last = [float(v) for v in (body[-1][head.index(c)] for c in folds)]
+    t.check(max(abs(v) for v in last) > 10, "%s: the sheet folds (largest |fold| %.1f deg at the last field)" % (name, max(abs(v) for v in last)))
+    t.check(os.path.getsize(os.path.join(t.work, base + ".png")) > 10000, "%s: picture" % name)
+    t.check(os.path.exists(os.path.join(t.work, base + "-vtu", "sheet.pvd")), "%s: sheet.pvd" % name)
+
+# accordion4-sheet: the folds' signs follow the assignments V M V M
+code, out, err = t.run("simulate", pat("accordion4-sheet.xml"), "-q")
+t.check(code == 0, "accordion4-sheet table: " + err)
+lines = [l.split() for l in out.splitlines() if l.strip() and l.split()[0] == "200.00"]
+t.check(len(lines) == 1 and [math.copysign(1, float(v)) for v in lines[0][1:5]] == [1, -1, 1, -1],
+        "accordion4-sheet at 200 mT folds V M V M: %s" % lines)
+# a sheet pattern refuses the FE engine
+code, out, err = t.run("simulate", pat("waterbomb.xml"), "--engine", "fe")
+t.check(code == 2 and "sheet" in err, "--engine fe on a sheet: exit 2 naming the sheet (%d): %s" % (code, err))
+sys.exit(t.done())
