@@ -379,8 +379,8 @@ int mf_sheet_crease_edge(const mf_sheet *s, int k) {
 /* ---- derived geometry ---- */
 
 int mf_sheet_face_area(const mf_sheet *s, int f, double *area, double centroid[2]) {
-  const int *v;
-  int n;
+  const int *v = NULL;
+  int n = 0;
   MF_CALL(mf_sheet_face(s, f, &v, &n));
   double a = 0, cx = 0, cy = 0;
   for (int i = 0; i < n; ++i) {
