@@ -1,6 +1,8 @@
 add_executable(magfold main.c cmd_info.c cmd_simulate.c cmd_fit.c cmd_design.c)
 # geometry and meshing verb (owned by the mesh work)
 target_sources(magfold PRIVATE cmd_mesh.c)
+# sheet formats (issue 8)
+target_sources(magfold PRIVATE cmd_convert.c cmd_sheet_info.c)
 target_link_libraries(magfold PRIVATE magfold_lib)
 target_compile_options(magfold PRIVATE ${MF_C_WARNINGS})
 target_compile_definitions(magfold PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

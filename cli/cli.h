@@ -34,5 +34,9 @@ int cmd_fit(int argc, char **argv);
 int cmd_diagnose(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 int cmd_design(int argc, char **argv);
+int cmd_convert(int argc, char **argv);
+/** Sheet patterns in info and check (cmd_sheet_info.c). */
+void cli_sheet_info(const mf_pattern *p);
+int cli_sheet_check(const mf_pattern *p, const char *src, int *warnings);
 
 #endif

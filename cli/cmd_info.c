@@ -1,6 +1,7 @@
 /* magfold info, magfold check.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli.h"
+#include "mf_sheet_io.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -20,6 +21,19 @@ static const char *assign_name(mf_assignment a) {
     case MF_ASSIGN_MOUNTAIN: return "mountain";
     case MF_ASSIGN_FLAT: return "flat";
     default: return "-";
+  }
+}
+
+static void print_materials(const mf_pattern *p) {
+  printf("pattern \"%s\" (%s, units %s)\n\n", mf_pattern_name(p), mf_pattern_source(p), mf_pattern_units(p, NULL));
+  printf("materials\n");
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i) {
+    const mf_material *m = mf_pattern_material(p, i);
+    printf("  %-10s %-15s E = %.4g kPa, G = %.4g kPa", m->id, model_name(m->model), mf_material_youngs(m) * 1e-3,
+           mf_material_shear(m) * 1e-3);
+    if (m->density > 0) printf(", rho = %g kg/m^3", m->density);
+    if (m->remanence > 0) printf(", M = %.4g kA/m (mu0 M = %.4g mT)", m->remanence * 1e-3, m->remanence * MF_MU0 * 1e3);
+    printf("\n");
   }
 }
 
@@ -97,9 +111,14 @@ int cmd_info(int argc, char **argv) {
   if (argc != 2) return cli_usage_error("usage: magfold info PATTERN");
   mf_pattern *p = NULL;
   mf_crease *cr = NULL;
-  int nc = 0, err = mf_pattern_read(argv[1], &p);
-  if (!err) err = mf_pattern_creases(p, &cr, &nc);
-  if (!err) print_info(p, cr, nc);
+  int nc = 0, err = mf_pattern_read_any(argv[1], &p);
+  if (!err && mf_pattern_sheet(p)) {
+    print_materials(p);
+    cli_sheet_info(p);
+  } else {
+    if (!err) err = mf_pattern_creases(p, &cr, &nc);
+    if (!err) print_info(p, cr, nc);
+  }
   mf_free(cr);
   mf_pattern_destroy(&p);
   return err ? cli_fail(err) : 0;
@@ -187,11 +206,15 @@ int cmd_check(int argc, char **argv) {
   mf_pattern *p = NULL;
   mf_crease *cr = NULL;
   int nc = 0, warnings = 0;
-  int err = mf_pattern_read(argv[1], &p);
-  if (!err) err = mf_pattern_creases(p, &cr, &nc);
-  if (!err) {
-    lint_geometry(p, cr, nc, argv[1], &warnings);
-    err = lint_labels(p, argv[1], &warnings);
+  int err = mf_pattern_read_any(argv[1], &p);
+  if (!err && mf_pattern_sheet(p)) {
+    err = cli_sheet_check(p, argv[1], &warnings);
+  } else {
+    if (!err) err = mf_pattern_creases(p, &cr, &nc);
+    if (!err) {
+      lint_geometry(p, cr, nc, argv[1], &warnings);
+      err = lint_labels(p, argv[1], &warnings);
+    }
   }
   if (!err) printf("%s: %d warning%s\n", argv[1], warnings, warnings == 1 ? "" : "s");
   mf_free(cr);

@@ -32,6 +32,7 @@ static const char usage[] =
     "  design   PATTERN --target \"fold1=30,fold2=-60\" --field MT [--target @MT:foldK=DEG] [-o designed.xml]\n"
     "           [--free polarity,face] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
     "           [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
+    "  convert  IN -o OUT [--template PATTERN.xml]   pattern XML <-> FOLD <-> SVG crease patterns\n"
     "\n"
     "Fields in mT. Exit codes: 0 success, 1 usage, 2 bad input, 3 solver failure.\n"
     "See docs/cli.md for every verb.\n";
@@ -161,5 +162,6 @@ int main(int argc, char **argv) {
   if (strcmp(verb, "diagnose") == 0) return cmd_diagnose(argc - 1, argv + 1);
   if (strcmp(verb, "synth") == 0) return cmd_synth(argc - 1, argv + 1);
   if (strcmp(verb, "design") == 0) return cmd_design(argc - 1, argv + 1);
+  if (strcmp(verb, "convert") == 0) return cmd_convert(argc - 1, argv + 1);
   return cli_usage_error("unknown verb \"%s\"", verb);
 }

@@ -17,6 +17,9 @@ set_source_files_properties(${MF_SCHEMA_C} TARGET_DIRECTORY magfold_lib PROPERTI
 # meshes: gmsh .msh, VTU, mesh pictures (issue 5)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msh.c ${CMAKE_CURRENT_SOURCE_DIR}/vtu.c
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh_plot.c)
+# sheet formats (issue 8): FOLD (with its JSON reader), SVG crease patterns, format dispatch
+target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fold.c ${CMAKE_CURRENT_SOURCE_DIR}/json_read.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/io_fmt.c ${CMAKE_CURRENT_SOURCE_DIR}/svg_import.c ${CMAKE_CURRENT_SOURCE_DIR}/sheet_formats.c)
 # design verb: before/after picture (issue 4)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_design.c)
 # folded sheets: pictures and VTU (issue 8)

@@ -4,6 +4,7 @@
 #define MF_SHEET_IO_H
 
 #include "mf_core.h"
+#include "mf_pattern.h"
 #include "mf_sheet.h"
 
 #ifdef __cplusplus
@@ -23,6 +24,48 @@ int mf_plot_sheet(const mf_sheet *s, const double *const *xyz, const double *B, 
  *  "face" and "patch" (patch index covering the triangle's centroid, -1 none)) and a
  *  DIR/sheet.pvd collection indexed by the field in mT. xyz: [n (3 n_vertices)] row-major. */
 int mf_sheet_write_vtu(const mf_sheet *s, const double *xyz, const double *B, int n, const char *dir);
+
+/* ---- crease-pattern formats (io/fold.c, io/svg_import.c, io/sheet_formats.c;
+ *      docs/sheet-format.md). Readers run mf_sheet_build and mf_pattern_validate. ---- */
+
+/** Import defaults for crease patterns without materials (FOLD and SVG from other tools). */
+#define MF_SHEET_DEFAULT_MATERIAL "pdms"      /* Mooney-Rivlin 63 / 31 kPa, 1050 kg/m^3 */
+#define MF_SHEET_DEFAULT_THICKNESS 1e-3       /* m */
+#define MF_SHEET_DEFAULT_CREASE_WIDTH 1e-3    /* m */
+/** Give s the default substrate (adding material "pdms" to p when missing) and p a field
+ *  along +z without values. */
+int mf_sheet_import_defaults(mf_pattern *p, mf_sheet *s);
+
+/** FOLD 1.1 (JSON): read a crease pattern (magfold: keys restore everything magfold wrote).
+ *  *out: mf_pattern_destroy. Errors "FILE:LINE: key[index] ...", MF_ERR_INPUT. */
+int mf_fold_read(const char *path, mf_pattern **out);
+int mf_fold_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out);
+/** Write a sheet pattern as FOLD (lossless with the magfold: keys). Atomic. */
+int mf_fold_write(const mf_pattern *p, const char *path);
+/** FOLD with folded states: the crease pattern as key frame and one file_frames entry per
+ *  field step (frame_title "B = .. mT", 3D vertices_coords, edges_foldAngle in degrees).
+ *  B [n_frames] T; xyz [n_frames][3 n_vertices] m; fold [n_frames][n_creases] rad (crease
+ *  order of mf_sheet_crease_edge). Atomic. */
+int mf_fold_write_frames(const char *path, const mf_pattern *p, int n_frames, const double *B, const double *xyz,
+                         const double *fold);
+
+/** SVG crease pattern (Origami Simulator colours): read (import defaults for the rest),
+ *  write (lines coloured by assignment, stroke-opacity = |target| / 180, mm units). */
+int mf_svg_read(const char *path, mf_pattern **out);
+int mf_svg_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out);
+int mf_svg_write(const mf_pattern *p, const char *path);
+
+typedef enum { MF_FORMAT_UNKNOWN = 0, MF_FORMAT_XML, MF_FORMAT_FOLD, MF_FORMAT_SVG } mf_pattern_format;
+/** Format of a file by its extension (.xml, .fold, .svg; any case). */
+mf_pattern_format mf_pattern_format_of(const char *path);
+/** Read a pattern in the format of its extension (XML for anything else). */
+int mf_pattern_read_any(const char *path, mf_pattern **out);
+/** Write a pattern in the format of the extension of path. */
+int mf_pattern_write_any(const mf_pattern *p, const char *path);
+/** Replace *p by its crease geometry (vertices, edges, fixed vertices) with everything else
+ *  (materials, substrate, crease width, patches, field, gravity, effects) from template t
+ *  (a sheet, or a strip: its materials, thickness, field, effects). */
+int mf_sheet_apply_template(mf_pattern **p, const mf_pattern *t);
 
 #ifdef __cplusplus
 }

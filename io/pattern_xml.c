@@ -14,6 +14,7 @@
  * decimal that reads back to the same double after the reader's unit conversion, so that
  * write -> read reproduces the model exactly.
  * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "io_fmt.h"
 #include "mf_io.h"
 #include "mf_design_io.h"
 
@@ -1289,34 +1290,6 @@ const char *mf_pattern_schema(void) { return mf_pattern_schema_text; }
 
 /* ---- writing ---- */
 
-/* the shortest decimal d with strtod(d) * scale == si: what the reader gives back */
-static void fmt_scaled(char *buf, size_t n, double si, double scale) {
-  double u0 = si / scale, c[7];
-  int nc = 0;
-  c[nc++] = u0;
-  double up = u0, down = u0;
-  for (int k = 0; k < 3; ++k) {
-    up = nextafter(up, INFINITY);
-    down = nextafter(down, -INFINITY);
-    c[nc++] = up;
-    c[nc++] = down;
-  }
-  for (int prec = 1; prec <= 17; ++prec)
-    for (int i = 0; i < nc; ++i) {
-      snprintf(buf, n, "%.*g", prec, c[i]);
-      if (strtod(buf, NULL) * scale == si) return;
-    }
-  /* no decimal maps back exactly (possible for a value built in code: not every double is
-   * a decimal times the unit): the closest, within one unit in the last place */
-  double best = INFINITY;
-  char tmp[48];
-  for (int i = 0; i < nc; ++i) {
-    snprintf(tmp, sizeof tmp, "%.17g", c[i]);
-    double dev = fabs(strtod(tmp, NULL) * scale - si);
-    if (dev < best) { best = dev; snprintf(buf, n, "%s", tmp); }
-  }
-}
-
 /* the normalisation of the pattern model (pattern.c normalise2) */
 static void unit2(const double v[2], double u[2]) {
   double nrm = hypot(v[0], v[1]);
@@ -1373,27 +1346,25 @@ static void put_escaped(FILE *f, const char *s) {
 
 static void put_num(FILE *f, const char *name, double si, double scale) {
   char b[48];
-  fmt_scaled(b, sizeof b, si, scale);
+  mf_io_fmt_scaled(b, sizeof b, si, scale);
   fprintf(f, " %s=\"%s\"", name, b);
 }
 
 /* the shortest decimals of the field values and, when they form one, a sweep that the
  * reader expands back to exactly the same values */
-static void fmt_direction3(char *buf, size_t n, const double d[3], const double *d2);
-
 static int put_field(FILE *f, const mf_field *fd, int three) {
   int err = 0, n = fd->n_values, count = 0;
   char b[160];
   double *v = NULL;
-  if (three) fmt_direction3(b, sizeof b, fd->direction3, fd->direction);
+  if (three) mf_io_fmt_direction3(b, sizeof b, fd->direction3, fd->direction);
   else fmt_direction(b, sizeof b, fd->direction);
   fprintf(f, "  <field direction=\"%s\"", b);
   if (n >= 3) {
     char s0[48], s1[48], s2[48];
     double fts[3];
-    fmt_scaled(s0, sizeof s0, fd->values[0], MILLI);
-    fmt_scaled(s1, sizeof s1, fd->values[n - 1], MILLI);
-    fmt_scaled(s2, sizeof s2, fd->values[1] - fd->values[0], MILLI);
+    mf_io_fmt_scaled(s0, sizeof s0, fd->values[0], MILLI);
+    mf_io_fmt_scaled(s1, sizeof s1, fd->values[n - 1], MILLI);
+    mf_io_fmt_scaled(s2, sizeof s2, fd->values[1] - fd->values[0], MILLI);
     fts[0] = strtod(s0, NULL);
     fts[1] = strtod(s1, NULL);
     /* the step as a short decimal: the candidates of fmt_scaled ignore the exactness of
@@ -1416,7 +1387,7 @@ static int put_field(FILE *f, const mf_field *fd, int three) {
   if (n > 0) {
     fputs(" values=\"", f);
     for (int i = 0; i < n; ++i) {
-      fmt_scaled(b, sizeof b, fd->values[i], MILLI);
+      mf_io_fmt_scaled(b, sizeof b, fd->values[i], MILLI);
       fprintf(f, "%s%s", i ? " " : "", b);
     }
     fputc('"', f);
@@ -1425,48 +1396,6 @@ static int put_field(FILE *f, const mf_field *fd, int three) {
 done:
   mf_free(v);
   return err;
-}
-
-/* "x y z" for a unit 3-direction d that mf_pattern_set_field3 normalises on reading: decimals
- * whose normalisation gives d back exactly (and, when `d2` is given, whose x-y projection
- * normalises to d2 exactly), searched as fmt_direction does */
-static int same_after_unit3(const char *a, const char *b, const char *c, const double d[3], const double *d2) {
-  double v[3] = {strtod(a, NULL), strtod(b, NULL), strtod(c, NULL)};
-  double m = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (!(m > 0)) return 0;
-  for (int k = 0; k < 3; ++k)
-    if (v[k] / m != d[k]) return 0;
-  if (d2) {
-    double u[2];
-    unit2(v, u);
-    if (hypot(v[0], v[1]) == 0) u[0] = u[1] = 0.0;
-    if (u[0] != d2[0] || u[1] != d2[1]) return 0;
-  }
-  return 1;
-}
-
-static void fmt_direction3(char *buf, size_t n, const double d[3], const double *d2) {
-  char a[40], b[40], c[40];
-  for (int prec = 1; prec <= 17; ++prec) {
-    snprintf(a, sizeof a, "%.*g", prec, d[0]);
-    snprintf(b, sizeof b, "%.*g", prec, d[1]);
-    snprintf(c, sizeof c, "%.*g", prec, d[2]);
-    if (same_after_unit3(a, b, c, d, d2)) { snprintf(buf, n, "%s %s %s", a, b, c); return; }
-  }
-  for (int k = 1; k <= 64; ++k)
-    for (int i = -1; i <= 1; ++i)
-      for (int j = -1; j <= 1; ++j)
-        for (int l = -1; l <= 1; ++l) {
-          double x = d[0] * k, y = d[1] * k, z = d[2] * k;
-          if (i) x = nextafter(x, i > 0 ? INFINITY : -INFINITY);
-          if (j) y = nextafter(y, j > 0 ? INFINITY : -INFINITY);
-          if (l) z = nextafter(z, l > 0 ? INFINITY : -INFINITY);
-          snprintf(a, sizeof a, "%.17g", x);
-          snprintf(b, sizeof b, "%.17g", y);
-          snprintf(c, sizeof c, "%.17g", z);
-          if (same_after_unit3(a, b, c, d, d2)) { snprintf(buf, n, "%s %s %s", a, b, c); return; }
-        }
-  snprintf(buf, n, "%.17g %.17g %.17g", d[0], d[1], d[2]); /* not found: may differ in the last bit */
 }
 
 /* a vertex name for writing: its id, or "v<i>" (made unique) when it has none */
@@ -1535,15 +1464,15 @@ static int write_sheet(FILE *f, const mf_pattern *p, const mf_sheet *s, double m
     fputs("    <patch points=\"", f);
     for (int k = 0; k < q->n; ++k) {
       char x[48], y[48];
-      fmt_scaled(x, sizeof x, q->xy[k][0], mpu);
-      fmt_scaled(y, sizeof y, q->xy[k][1], mpu);
+      mf_io_fmt_scaled(x, sizeof x, q->xy[k][0], mpu);
+      mf_io_fmt_scaled(y, sizeof y, q->xy[k][1], mpu);
       fprintf(f, "%s%s %s", k ? " " : "", x, y);
     }
     fputc('"', f);
     put_num(f, "thickness", q->thickness, mpu);
     fputs(" material=\"", f);
     put_escaped(f, m->id);
-    fmt_direction3(b, sizeof b, q->magnetization, NULL);
+    mf_io_fmt_direction3(b, sizeof b, q->magnetization, NULL);
     fprintf(f, "\" magnetization=\"%s\"", b);
     /* the face only when containment would not find it again */
     double a = 0, cx = 0, cy = 0;
@@ -1683,14 +1612,14 @@ tail:
   double g[3];
   if (sh && mf_pattern_gravity3(p, g, NULL)) {
     char gx[48], gy[48], gz[48];
-    fmt_scaled(gx, sizeof gx, g[0], 1.0);
-    fmt_scaled(gy, sizeof gy, g[1], 1.0);
-    fmt_scaled(gz, sizeof gz, g[2], 1.0);
+    mf_io_fmt_scaled(gx, sizeof gx, g[0], 1.0);
+    mf_io_fmt_scaled(gy, sizeof gy, g[1], 1.0);
+    mf_io_fmt_scaled(gz, sizeof gz, g[2], 1.0);
     fprintf(f, "  <gravity vector=\"%s %s %s\"/>\n", gx, gy, gz);
   } else if (!sh && mf_pattern_gravity(p, g, NULL)) {
     char gx[48], gy[48];
-    fmt_scaled(gx, sizeof gx, g[0], 1.0);
-    fmt_scaled(gy, sizeof gy, g[1], 1.0);
+    mf_io_fmt_scaled(gx, sizeof gx, g[0], 1.0);
+    mf_io_fmt_scaled(gy, sizeof gy, g[1], 1.0);
     fprintf(f, "  <gravity vector=\"%s %s\"/>\n", gx, gy);
   }
   if (mf_pattern_n_effects(p) > 0) {
@@ -1704,7 +1633,7 @@ tail:
       if (e->n_params > 0) {
         fputs(" value=\"", f);
         for (int k = 0; k < e->n_params && k < MF_MAX_EFFECT_PARAMS; ++k) {
-          fmt_scaled(b, sizeof b, e->params[k], 1.0);
+          mf_io_fmt_scaled(b, sizeof b, e->params[k], 1.0);
           fprintf(f, "%s%s", k ? " " : "", b);
         }
         fputc('"', f);

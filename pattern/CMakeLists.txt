@@ -1,4 +1,4 @@
-target_sources(magfold_lib PRIVATE pattern.c sheet.c sheet_geom.c)
+target_sources(magfold_lib PRIVATE pattern.c sheet.c sheet_geom.c sheet_lint.c)
 # geometry kernel (CGAL, one C++ translation unit) and meshing (gmsh C API): issue 5
 find_package(CGAL REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmshc.h REQUIRED)

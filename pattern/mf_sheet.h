@@ -102,6 +102,8 @@ int mf_sheet_set_crease_width(mf_sheet *s, double width);
 int mf_sheet_add_vertex(mf_sheet *s, double x, double y, const char *id, int line, int *index);
 /** Move vertex i (used by geometry snapping). */
 int mf_sheet_set_vertex(mf_sheet *s, int i, double x, double y);
+/** Rename vertex i (copied; used by the geometry to name unnamed vertices). */
+int mf_sheet_set_vertex_id(mf_sheet *s, int i, const char *id);
 /** Add an edge (copied); *index may be NULL. Vertex indices are checked by validate. */
 int mf_sheet_add_edge(mf_sheet *s, const mf_sheet_edge *e, int *index);
 /** Replace every edge by the n given (used when the arrangement splits edges). */
@@ -185,6 +187,18 @@ int mf_sheet_edge_faces(const mf_sheet *s, int e, int *left, int *right);
  *  that would be split are refused. Errors "source:line: <element> ...", MF_ERR_INPUT.
  *  Called by the readers (pattern XML, FOLD, SVG); call it after building a sheet in code. */
 int mf_sheet_build(mf_sheet *s, const char *source);
+
+/** Flat-foldability of one vertex (pattern/sheet_lint.c): `interior` = 1 when every edge at it
+ *  folds (M, V, F, U) and surrounds it (no gap of pi or more); flat (F) creases are merged away.
+ *  even_sum, odd_sum: the alternating sums of the sector angles between the folding creases
+ *  (rad; Kawasaki: pi each); kawasaki = |even_sum - pi|; counts of folding, M, V, U creases
+ *  (Maekawa: |M - V| = 2 when U = 0). */
+typedef struct {
+  int interior;
+  int n_folding, n_m, n_v, n_u;
+  double even_sum, odd_sum, kawasaki;
+} mf_sheet_flat_lint;
+int mf_sheet_vertex_lint(const mf_sheet *s, int v, mf_sheet_flat_lint *out);
 
 /** Structural validation (indices, lengths, duplicate edges, patches, supports, thickness,
  *  material index < n_materials). Messages "source:line: <element> ...", MF_ERR_INPUT.

@@ -190,6 +190,14 @@ int mf_sheet_set_vertex(mf_sheet *s, int i, double x, double y) {
   return 0;
 }
 
+int mf_sheet_set_vertex_id(mf_sheet *s, int i, const char *id) {
+  MF_CHECK(i >= 0 && i < s->n_vtx, MF_ERR_USAGE, "vertex %d out of range (%d vertices)", i, s->n_vtx);
+  MF_CHECK(id && strlen(id) < sizeof s->vtx[0].id, MF_ERR_INPUT, "vertex id \"%.40s...\" is longer than %zu characters",
+           id ? id : "", sizeof s->vtx[0].id - 1);
+  strcpy(s->vtx[i].id, id);
+  return 0;
+}
+
 int mf_sheet_add_edge(mf_sheet *s, const mf_sheet_edge *e, int *index) {
   MF_CALL(grow((void **)&s->edges, &s->cap_edges, s->n_edges + 1, sizeof *s->edges));
   s->edges[s->n_edges] = *e;

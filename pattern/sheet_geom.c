@@ -146,6 +146,7 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
   int *fverts = NULL, *tri = NULL, *tri_face = NULL, *keep_tri = NULL, *keep_face = NULL;
   int *seg = NULL, *used = NULL, *cdt_index = NULL, *cdt_vertex = NULL;
   double *cxy = NULL, *farea = NULL;
+  int *okind = NULL, *oline = NULL;
   piece *pieces = NULL;
   mf_sheet_edge *edges = NULL;
   face_key *keys = NULL;
@@ -171,6 +172,12 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
   double snap = 1e-9 * size;
 
   /* 1. the arrangement */
+  MF_MALLOC_GOTO(okind, ne0, int);
+  MF_MALLOC_GOTO(oline, ne0, int);
+  for (int e = 0; e < ne0; ++e) {
+    okind[e] = (int)mf_sheet_edge_get(s, e)->kind;
+    oline[e] = mf_sheet_edge_get(s, e)->line;
+  }
   MF_CALL_GOTO(mf_geom_create(snap, &g));
   for (int e = 0; e < ne0; ++e) {
     const mf_sheet_edge *ed = mf_sheet_edge_get(s, e);
@@ -221,6 +228,13 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
       ++n_new;
     }
   }
+  for (int j = 0; j < nv0; ++j) /* every vertex gets a name (v<index>), so that every format round-trips it */
+    if (!mf_sheet_vertex_id(s, j)[0]) {
+      char id[64];
+      snprintf(id, sizeof id, "v%d", j);
+      for (int t = 0; mf_sheet_find_vertex(s, id) >= 0; ++t) snprintf(id, sizeof id, "v%d_%d", j, t);
+      MF_CALL_GOTO(mf_sheet_set_vertex_id(s, j, id));
+    }
   for (int j = 0; j < nv0; ++j)
     MF_CHECK_GOTO(owner[j] >= 0, MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> is on no edge; every vertex must end a crease or a "
                   "boundary edge", src, mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j));
@@ -280,7 +294,7 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     int nf = P->n_faces, any_b = 0;
     MF_MALLOC_GOTO(inside, nf + 1, int); /* index f + 1; 0 = the unbounded face */
     MF_MALLOC_GOTO(queue, nf + 1, int);
-    for (int pe = 0; pe < P->n_edges; ++pe) any_b |= mf_sheet_edge_get(s, P->edge_src[P->edge_src_start[pe]])->kind == MF_EDGE_BOUNDARY;
+    for (int pe = 0; pe < P->n_edges; ++pe) any_b |= okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
     for (int f = 0; f <= nf; ++f) inside[f] = any_b ? -1 : (f > 0);
     if (any_b) { /* walk from the outside: a B edge toggles */
       int qh = 0, qt = 0;
@@ -292,13 +306,15 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
           int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
           if (l == r || (l != f && r != f)) continue;
           int o = l == f ? r : l;
-          int b = mf_sheet_edge_get(s, P->edge_src[P->edge_src_start[pe]])->kind == MF_EDGE_BOUNDARY;
+          int b = okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
           int want = b ? !inside[f] : inside[f];
           if (inside[o] < 0) {
             inside[o] = want;
             queue[qt++] = o;
           } else if (inside[o] != want) {
-            edge_what(s, src, P->edge_src[P->edge_src_start[pe]], what, sizeof what);
+            int oe = P->edge_src[P->edge_src_start[pe]];
+            if (oline[oe] > 0) snprintf(what, sizeof what, "%s:%d: <crease>", src, oline[oe]);
+            else snprintf(what, sizeof what, "%s: edge %d", src, oe);
             err = BADI("%s: the boundary (B) edges do not close into loops around the sheet: a region is both inside "
                        "and outside here", what);
             goto done;
@@ -314,6 +330,7 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
         for (int l = P->face_loop_start[f]; l < P->face_loop_start[f + 1]; ++l)
           total += P->loop_start[l + 1] - P->loop_start[l] + 2;
       }
+    for (int pe = 0; pe < P->n_edges; ++pe) total += 4 * (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]);
     MF_CHECK_GOTO(nin > 0, MF_ERR_INPUT, "%s:%d: <sheet> its edges enclose no face", src, mf_sheet_line(s));
     MF_MALLOC_GOTO(loopbuf, total + 1, int);
     MF_MALLOC_GOTO(fverts, total + 1, int);
@@ -340,12 +357,19 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
         if (loopbuf[i] < loopbuf[m]) m = i;
       for (int i = 0; i < n; ++i) fverts[nfv++] = loopbuf[(m + i) % n];
       int anchor = fverts[0];
-      for (int l = l0 + 1; l < P->face_loop_start[f + 1]; ++l) { /* a hole: bridge anchor -> h0 ... h0 -> anchor */
+      for (int l = l0 + 1; l < P->face_loop_start[f + 1]; ++l) { /* a hole: ... anchor, h0 ... hk, h0, (anchor) */
         int nh = loop_vertices(P, l, vmap, loopbuf);
+        fverts[nfv++] = anchor;
         for (int i = 0; i < nh; ++i) fverts[nfv++] = loopbuf[i];
         fverts[nfv++] = loopbuf[0];
-        fverts[nfv++] = anchor;
       }
+      for (int pe = 0; pe < P->n_edges; ++pe) /* a slit (the kernel leaves it out of the loops): ... anchor, p, q, p, (anchor) */
+        if (P->edge_face[2 * pe] == f && P->edge_face[2 * pe + 1] == f) {
+          fverts[nfv++] = anchor;
+          fverts[nfv++] = vmap[P->edge_v[2 * pe]];
+          fverts[nfv++] = vmap[P->edge_v[2 * pe + 1]];
+          fverts[nfv++] = vmap[P->edge_v[2 * pe]];
+        }
       /* mf_sheet_add_face stores CCW; the outer loop is CCW and the bridged holes keep the sign */
       MF_CALL_GOTO(mf_sheet_add_face(s, fverts, nfv, 0, NULL));
     }
@@ -389,17 +413,24 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
         goto done;
       }
       used[a] = 1;
-      if (given_faces) {
-        int lo2 = a < b ? a : b, hi2 = a < b ? b : a;
-        if (pm_get(&conmap, lo2, hi2) < 0) {
-          pm_put(&conmap, lo2, hi2, 1, &old);
-          seg[2 * nseg] = lo2;
-          seg[2 * nseg + 1] = hi2;
-          ++nseg;
-        }
-      }
     }
   }
+  if (given_faces) /* the sides of given faces are constraints, except bridges and slits (run both ways in one loop) */
+    for (int f = 0; f < nf; ++f) {
+      const int *v;
+      int n, old;
+      mf_sheet_face(s, f, &v, &n);
+      for (int i = 0; i < n; ++i) {
+        int a = v[i], b = v[(i + 1) % n];
+        if (a == b || pm_get(&dirmap, b, a) == f) continue;
+        int lo2 = a < b ? a : b, hi2 = a < b ? b : a;
+        if (pm_get(&conmap, lo2, hi2) >= 0) continue;
+        pm_put(&conmap, lo2, hi2, 1, &old);
+        seg[2 * nseg] = lo2;
+        seg[2 * nseg + 1] = hi2;
+        ++nseg;
+      }
+    }
   int ncdt = 0;
   MF_MALLOC_GOTO(cdt_index, nv, int);
   MF_MALLOC_GOTO(cdt_vertex, nv, int);
@@ -500,6 +531,6 @@ done:
   mf_free(vmap); mf_free(owner); mf_free(inside); mf_free(queue); mf_free(loopbuf);
   mf_free(fverts); mf_free(tri); mf_free(tri_face); mf_free(keep_tri); mf_free(keep_face);
   mf_free(seg); mf_free(used); mf_free(cdt_index); mf_free(cdt_vertex); mf_free(cxy); mf_free(farea);
-  mf_free(pieces); mf_free(edges); mf_free(keys);
+  mf_free(pieces); mf_free(edges); mf_free(keys); mf_free(okind); mf_free(oline);
   return err;
 }

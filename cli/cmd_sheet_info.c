@@ -1,0 +1,137 @@
+/* magfold info / check on sheet patterns (issue 8): the crease pattern, its faces and patches,
+ * and the flat-foldability lints (Kawasaki, Maekawa) at interior vertices.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define KAWASAKI_TOL_DEG 0.01 /* drawings round coordinates: 0.01 deg is far above double rounding */
+
+static const char *kind_name(mf_edge_kind k) {
+  switch (k) {
+    case MF_EDGE_BOUNDARY: return "boundary";
+    case MF_EDGE_MOUNTAIN: return "mountain";
+    case MF_EDGE_VALLEY: return "valley";
+    case MF_EDGE_FLAT: return "flat";
+    case MF_EDGE_UNASSIGNED: return "unassigned";
+    default: return "cut";
+  }
+}
+
+static void vname(const mf_sheet *s, int v, char *b, size_t n) {
+  const char *id = mf_sheet_vertex_id(s, v);
+  if (id[0]) snprintf(b, n, "%s", id);
+  else snprintf(b, n, "#%d", v);
+}
+
+void cli_sheet_info(const mf_pattern *p) {
+  double mpu;
+  const char *u = mf_pattern_units(p, &mpu);
+  const mf_sheet *s = mf_pattern_sheet(p);
+  const mf_material *sm = mf_pattern_material(p, mf_sheet_material(s));
+  int count[6] = {0};
+  for (int e = 0; e < mf_sheet_n_edges(s); ++e) count[mf_sheet_edge_get(s, e)->kind]++;
+  double area = 0;
+  for (int f = 0; f < mf_sheet_n_faces(s); ++f) {
+    double a;
+    mf_sheet_face_area(s, f, &a, NULL);
+    area += a;
+  }
+  const int *tri, *tf;
+  int nt;
+  mf_sheet_triangles(s, &tri, &tf, &nt);
+  printf("\nsheet  thickness %g %s, %s, crease width %g %s (default)\n", mf_sheet_thickness(s) / mpu, u, sm ? sm->id : "?",
+         mf_sheet_crease_width(s) / mpu, u);
+  printf("  %d vertices, %d edges: %d boundary, %d mountain, %d valley, %d flat, %d unassigned, %d cut\n",
+         mf_sheet_n_vertices(s), mf_sheet_n_edges(s), count[MF_EDGE_BOUNDARY], count[MF_EDGE_MOUNTAIN],
+         count[MF_EDGE_VALLEY], count[MF_EDGE_FLAT], count[MF_EDGE_UNASSIGNED], count[MF_EDGE_CUT]);
+  printf("  %d faces (area %.6g %s^2), %d triangles\n", mf_sheet_n_faces(s), area / (mpu * mpu), u, nt);
+  int nc = mf_sheet_n_creases(s);
+  if (nc > 0) {
+    printf("\ncreases (fold angle positive = valley)\n");
+    printf("  %6s %6s %8s %8s %12s %11s %11s %13s\n", "crease", "edge", "from", "to", "length", "width", "assignment",
+           "target [deg]");
+    for (int k = 1; k <= nc; ++k) {
+      int e = mf_sheet_crease_edge(s, k);
+      const mf_sheet_edge *g = mf_sheet_edge_get(s, e);
+      double a[2], b[2];
+      char na[64], nb[64];
+      mf_sheet_vertex(s, g->v[0], a);
+      mf_sheet_vertex(s, g->v[1], b);
+      vname(s, g->v[0], na, sizeof na);
+      vname(s, g->v[1], nb, sizeof nb);
+      char tg[32] = "-";
+      if (!isnan(g->target)) snprintf(tg, sizeof tg, "%+.4g", g->target * 180 / MF_PI);
+      printf("  %6d %6d %8s %8s %9.4g %s %8.4g %s %11s %13s\n", k, e, na, nb, hypot(b[0] - a[0], b[1] - a[1]) / mpu, u,
+             mf_sheet_edge_width(s, e) / mpu, u, kind_name(g->kind), tg);
+    }
+  }
+  if (mf_sheet_n_patches(s) > 0) {
+    printf("\npatches\n  %5s %5s %12s %10s %10s %22s %14s\n", "patch", "face", "area", "thick", "material", "magnetization",
+           "|m| [mA m^2]");
+    for (int i = 0; i < mf_sheet_n_patches(s); ++i) {
+      const mf_sheet_patch *q = mf_sheet_patch_get(s, i);
+      const mf_material *m = mf_pattern_material(p, q->material);
+      double a = 0;
+      for (int k = 0; k < q->n; ++k)
+        a += q->xy[k][0] * q->xy[(k + 1) % q->n][1] - q->xy[(k + 1) % q->n][0] * q->xy[k][1];
+      a = fabs(0.5 * a);
+      printf("  %5d %5d %8.4g %s^2 %7.4g %s %10s %6.3f %6.3f %6.3f %14.5g\n", i + 1, q->face, a / (mpu * mpu), u,
+             q->thickness / mpu, u, m ? m->id : "?", q->magnetization[0], q->magnetization[1], q->magnetization[2],
+             m ? m->remanence * a * q->thickness * 1e3 : 0.0);
+    }
+  }
+  printf("\nsupports:");
+  if (mf_sheet_n_fixed_vertices(s) + mf_sheet_n_fixed_faces(s) == 0) printf(" none");
+  for (int k = 0; k < mf_sheet_n_fixed_vertices(s); ++k) {
+    char b[64];
+    vname(s, mf_sheet_fixed_vertex(s, k, NULL), b, sizeof b);
+    printf(" vertex %s", b);
+  }
+  for (int k = 0; k < mf_sheet_n_fixed_faces(s); ++k) printf(" face %d", mf_sheet_fixed_face(s, k, NULL));
+  printf("\n");
+  const mf_field *f = mf_pattern_field(p);
+  printf("field direction (%.4g, %.4g, %.4g), ", f->direction3[0], f->direction3[1], f->direction3[2]);
+  if (f->n_values > 0) {
+    double lo = f->values[0], hi = f->values[0];
+    for (int i = 1; i < f->n_values; ++i) { lo = fmin(lo, f->values[i]); hi = fmax(hi, f->values[i]); }
+    printf("%d values from %g to %g mT\n", f->n_values, lo * 1e3, hi * 1e3);
+  } else {
+    printf("no values\n");
+  }
+  double g[3];
+  if (mf_pattern_gravity3(p, g, NULL)) printf("gravity (%g, %g, %g) m/s^2\n", g[0], g[1], g[2]);
+}
+
+int cli_sheet_check(const mf_pattern *p, const char *src, int *warnings) {
+  const mf_sheet *s = mf_pattern_sheet(p);
+  for (int v = 0; v < mf_sheet_n_vertices(s); ++v) {
+    mf_sheet_flat_lint l;
+    MF_CALL(mf_sheet_vertex_lint(s, v, &l));
+    if (!l.interior || l.n_folding == 0) continue;
+    char b[64];
+    vname(s, v, b, sizeof b);
+    int line = mf_sheet_vertex_line(s, v);
+    if (l.n_folding % 2 != 0) {
+      printf("%s:%d: warning: vertex %s has %d folding creases; a flat-foldable vertex has an even number (Kawasaki)\n", src,
+             line, b, l.n_folding);
+      (*warnings)++;
+      continue;
+    }
+    if (l.kawasaki * 180 / MF_PI > KAWASAKI_TOL_DEG) {
+      printf("%s:%d: warning: vertex %s is not flat-foldable (Kawasaki): alternate sector angles sum to %.4f and %.4f deg, "
+             "not 180 each (tolerance %g deg)\n", src, line, b, l.even_sum * 180 / MF_PI, l.odd_sum * 180 / MF_PI,
+             KAWASAKI_TOL_DEG);
+      (*warnings)++;
+    }
+    if (l.n_u == 0 && abs(l.n_m - l.n_v) != 2) {
+      printf("%s:%d: warning: vertex %s is not flat-foldable (Maekawa): %d mountain and %d valley creases, |M - V| = %d, "
+             "not 2\n", src, line, b, l.n_m, l.n_v, abs(l.n_m - l.n_v));
+      (*warnings)++;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,788 @@
+/* SVG crease patterns in and out (docs/sheet-format.md, "SVG").
+ *
+ * The colour convention of the common origami simulators (Ghassaei's Origami Simulator):
+ * stroke red = mountain, blue = valley, black = boundary, yellow or grey = flat facet crease,
+ * magenta = unassigned, green = cut; stroke-opacity x 180 deg = target angle of a mountain
+ * or valley crease (no stroke-opacity: no target). Colours are classified by hue (within
+ * 30 deg of the named hue, saturated) or, for unsaturated strokes, by lightness (dark =
+ * boundary, mid grey = flat); white, cyan and other hues are refused. Elements without a
+ * stroke (stroke="none" or none inherited) are not creases and are skipped, as are text and
+ * metadata.
+ *
+ * Geometry: <line>, <polyline>, <polygon>, <rect> (no rounded corners), <path> with
+ * M L H V Z (absolute and relative, implicit line-to after a move-to); curve commands
+ * (C S Q T A) and <circle>/<ellipse> are refused. Groups (<g>, <a>, <switch>, nested <svg>)
+ * nest, and every `transform` (matrix, translate, scale, rotate, skewX, skewY) composes.
+ * Presentation attributes and `style` declarations are read (style wins), inherited.
+ *
+ * Units: user units are mm when the root has width="..mm" (or cm, in) and a viewBox (the
+ * scale is width / viewBox width), else px = 25.4/96 mm. The SVG y axis points down; the
+ * sheet's y = -y_svg, so the drawing seen from the sheet's top (+z) looks as drawn; the
+ * sheet is shifted so that its bounding box starts at (0, 0). Endpoints closer than 1e-6 of
+ * the drawing's size are merged; crossings are split by mf_sheet_build.
+ *
+ * Parsing: libxml2 without network, DTD loading or entity substitution; a document that
+ * declares entities is refused. The SVG has no materials: the pattern gets the defaults of
+ * mf_sheet_import_defaults (or a template's, cmd_convert --template).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "io_fmt.h"
+#include "mf_io.h"
+#include "mf_sheet_io.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <libxml/parser.h>
+#include <libxml/tree.h>
+#include <libxml/xmlerror.h>
+
+#if LIBXML_VERSION >= 21200
+#define MF_XML_ERROR const xmlError
+#else
+#define MF_XML_ERROR xmlError
+#endif
+
+#define DEG (MF_PI / 180.0)
+#define SVG_NS "http://www.w3.org/2000/svg"
+#define MAX_DEPTH 64
+
+typedef struct { double a, b, c, d, e, f; } xform; /* x' = a x + c y + e, y' = b x + d y + f */
+
+typedef struct {
+  int has_stroke;      /* 0 unset (inherit), 1 a colour, 2 none */
+  int rgb[3];
+  int has_opacity;
+  double opacity;
+} paint;
+
+typedef struct {
+  double x0, y0, x1, y1; /* user units after transform (y down) */
+  mf_edge_kind kind;
+  double target;
+  int line;
+  char elem[16];
+} seg;
+
+typedef struct {
+  const char *file;
+  int line;
+  char head[40];
+  seg *s;
+  int n, cap;
+  int entity, entity_line;
+  int xml_err, xml_line;
+  char xml_msg[300];
+  double unit_mm; /* mm per user unit */
+} sr;
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static int sbad_at(const sr *r, int src_line, const char *fmt, ...) {
+  char msg[600];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return mf_error_set(MF_ERR_INPUT, __FILE__, src_line, "mf_svg_read", "%s:%d: %s %s", r->file, r->line, r->head, msg);
+}
+#define SBAD(r, ...) sbad_at((r), __LINE__, __VA_ARGS__)
+
+static int node_line(const xmlNode *n) {
+  long l = xmlGetLineNo(n);
+  return l > 0 && l < 2147483647L ? (int)l : 0;
+}
+
+static const char *sattr(const xmlNode *n, const char *name) {
+  for (const xmlAttr *a = n->properties; a; a = a->next) {
+    if (a->ns || strcmp((const char *)a->name, name) != 0) continue;
+    return a->children && a->children->content ? (const char *)a->children->content : "";
+  }
+  return NULL;
+}
+
+/* ---- numbers and lists ---- */
+
+static const char *skip_sep(const char *s) {
+  while (*s && (isspace((unsigned char)*s) || *s == ',')) ++s;
+  return s;
+}
+
+/* an SVG number at *s (sign, digits, fraction, exponent); advances *s; 0 ok */
+static int svg_number(const char **s, double *v) {
+  const char *p = *s, *q = p;
+  if (*q == '+' || *q == '-') ++q;
+  int digits = 0;
+  while (isdigit((unsigned char)*q)) { ++q; ++digits; }
+  if (*q == '.') {
+    ++q;
+    while (isdigit((unsigned char)*q)) { ++q; ++digits; }
+  }
+  if (!digits) return 1;
+  if (*q == 'e' || *q == 'E') {
+    const char *e = q + 1;
+    if (*e == '+' || *e == '-') ++e;
+    if (isdigit((unsigned char)*e)) {
+      while (isdigit((unsigned char)*e)) ++e;
+      q = e;
+    }
+  }
+  char tmp[80];
+  size_t n = (size_t)(q - p);
+  if (n >= sizeof tmp) return 1;
+  memcpy(tmp, p, n);
+  tmp[n] = '\0';
+  *v = strtod(tmp, NULL);
+  if (!isfinite(*v)) return 2;
+  *s = q;
+  return 0;
+}
+
+static int num_attr(sr *r, const xmlNode *n, const char *name, double def, double *v) {
+  const char *s = sattr(n, name);
+  *v = def;
+  if (!s) return 0;
+  const char *p = skip_sep(s);
+  int k = svg_number(&p, v);
+  if (k == 0 && (strcmp(p, "px") == 0 || *skip_sep(p) == '\0')) return 0;
+  return SBAD(r, "%s=\"%.40s\" is not a number (lengths in user units, optionally \"px\")", name, s);
+}
+
+/* ---- transforms ---- */
+
+static xform mul(xform p, xform q) { /* p * q: apply q first */
+  xform m;
+  m.a = p.a * q.a + p.c * q.b;
+  m.b = p.b * q.a + p.d * q.b;
+  m.c = p.a * q.c + p.c * q.d;
+  m.d = p.b * q.c + p.d * q.d;
+  m.e = p.a * q.e + p.c * q.f + p.e;
+  m.f = p.b * q.e + p.d * q.f + p.f;
+  return m;
+}
+
+static int parse_transform(sr *r, const char *s, xform *out) {
+  xform m = {1, 0, 0, 1, 0, 0};
+  const char *p = s;
+  for (;;) {
+    p = skip_sep(p);
+    if (!*p) break;
+    const char *name = p;
+    while (isalpha((unsigned char)*p)) ++p;
+    size_t ln = (size_t)(p - name);
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p != '(') return SBAD(r, "transform=\"%.60s\": expected a function such as translate(...)", s);
+    ++p;
+    double a[6];
+    int na = 0;
+    for (;;) {
+      p = skip_sep(p);
+      if (*p == ')') { ++p; break; }
+      if (na == 6 || svg_number(&p, &a[na])) return SBAD(r, "transform=\"%.60s\": bad numbers in %.*s(...)", s, (int)ln, name);
+      ++na;
+    }
+    xform t = {1, 0, 0, 1, 0, 0};
+#define IS(w) (ln == strlen(w) && strncmp(name, w, ln) == 0)
+    if (IS("matrix") && na == 6) {
+      t.a = a[0]; t.b = a[1]; t.c = a[2]; t.d = a[3]; t.e = a[4]; t.f = a[5];
+    } else if (IS("translate") && (na == 1 || na == 2)) {
+      t.e = a[0]; t.f = na == 2 ? a[1] : 0;
+    } else if (IS("scale") && (na == 1 || na == 2)) {
+      t.a = a[0]; t.d = na == 2 ? a[1] : a[0];
+    } else if (IS("rotate") && (na == 1 || na == 3)) {
+      double c = cos(a[0] * DEG), sn = sin(a[0] * DEG);
+      xform rot = {c, sn, -sn, c, 0, 0};
+      if (na == 3) {
+        xform to = {1, 0, 0, 1, a[1], a[2]}, back = {1, 0, 0, 1, -a[1], -a[2]};
+        t = mul(to, mul(rot, back));
+      } else {
+        t = rot;
+      }
+    } else if (IS("skewX") && na == 1) {
+      t.c = tan(a[0] * DEG);
+    } else if (IS("skewY") && na == 1) {
+      t.b = tan(a[0] * DEG);
+    } else {
+      return SBAD(r, "transform=\"%.60s\": %.*s with %d numbers is not an SVG transform (matrix 6, translate 1-2, scale "
+                  "1-2, rotate 1 or 3, skewX 1, skewY 1)", s, (int)ln, name, na);
+    }
+#undef IS
+    m = mul(m, t);
+  }
+  *out = m;
+  return 0;
+}
+
+/* ---- colours ---- */
+
+static int hexval(char c) {
+  return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+}
+
+/* 0 ok (rgb), 1 none, 2 unknown */
+static int parse_color(const char *s0, int rgb[3]) {
+  char s[64];
+  size_t n = 0;
+  while (*s0 && isspace((unsigned char)*s0)) ++s0;
+  while (s0[n] && n < sizeof s - 1) { s[n] = (char)tolower((unsigned char)s0[n]); ++n; }
+  while (n > 0 && isspace((unsigned char)s[n - 1])) --n;
+  s[n] = '\0';
+  if (strcmp(s, "none") == 0 || strcmp(s, "transparent") == 0) return 1;
+  if (s[0] == '#') {
+    if (n == 4 && hexval(s[1]) >= 0 && hexval(s[2]) >= 0 && hexval(s[3]) >= 0) {
+      for (int k = 0; k < 3; ++k) rgb[k] = 17 * hexval(s[1 + k]);
+      return 0;
+    }
+    if (n == 7) {
+      for (int k = 0; k < 3; ++k) {
+        int h = hexval(s[1 + 2 * k]), l = hexval(s[2 + 2 * k]);
+        if (h < 0 || l < 0) return 2;
+        rgb[k] = 16 * h + l;
+      }
+      return 0;
+    }
+    return 2;
+  }
+  if (strncmp(s, "rgb(", 4) == 0) {
+    const char *p = s + 4;
+    for (int k = 0; k < 3; ++k) {
+      double v;
+      p = skip_sep(p);
+      if (svg_number(&p, &v)) return 2;
+      if (*p == '%') { v *= 2.55; ++p; }
+      rgb[k] = (int)fmin(255, fmax(0, floor(v + 0.5)));
+    }
+    p = skip_sep(p);
+    return *p == ')' ? 0 : 2;
+  }
+  static const struct { const char *n; int c[3]; } names[] = {
+      {"red", {255, 0, 0}},        {"blue", {0, 0, 255}},      {"black", {0, 0, 0}},       {"yellow", {255, 255, 0}},
+      {"gray", {128, 128, 128}},   {"grey", {128, 128, 128}},  {"magenta", {255, 0, 255}}, {"fuchsia", {255, 0, 255}},
+      {"green", {0, 128, 0}},      {"lime", {0, 255, 0}},      {"white", {255, 255, 255}}, {"cyan", {0, 255, 255}},
+      {"aqua", {0, 255, 255}},     {"silver", {192, 192, 192}}, {"darkgray", {169, 169, 169}}, {"darkgrey", {169, 169, 169}},
+      {"lightgray", {211, 211, 211}}, {"lightgrey", {211, 211, 211}}, {"navy", {0, 0, 128}}, {"maroon", {128, 0, 0}},
+      {"orange", {255, 165, 0}},   {"purple", {128, 0, 128}}};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
+    if (strcmp(s, names[i].n) == 0) {
+      memcpy(rgb, names[i].c, sizeof names[i].c);
+      return 0;
+    }
+  return 2;
+}
+
+/* the assignment of a stroke colour, or -1 (with the reason) */
+static int classify(const int rgb[3], const char **why) {
+  double r = rgb[0] / 255.0, g = rgb[1] / 255.0, b = rgb[2] / 255.0;
+  double mx = fmax(r, fmax(g, b)), mn = fmin(r, fmin(g, b)), c = mx - mn;
+  *why = NULL;
+  if (c < 0.25) { /* unsaturated */
+    if (mx < 0.25) return MF_EDGE_BOUNDARY;
+    if (mx <= 0.85) return MF_EDGE_FLAT;
+    *why = "white or a very light grey";
+    return -1;
+  }
+  double h;
+  if (mx == r) h = 60 * fmod((g - b) / c + 6, 6);
+  else if (mx == g) h = 60 * ((b - r) / c + 2);
+  else h = 60 * ((r - g) / c + 4);
+  static const struct { double h; int kind; } hues[] = {
+      {0, MF_EDGE_MOUNTAIN}, {360, MF_EDGE_MOUNTAIN}, {60, MF_EDGE_FLAT}, {120, MF_EDGE_CUT}, {240, MF_EDGE_VALLEY},
+      {300, MF_EDGE_UNASSIGNED}};
+  for (size_t i = 0; i < sizeof hues / sizeof hues[0]; ++i)
+    if (fabs(h - hues[i].h) <= 30) return hues[i].kind;
+  *why = h < 210 ? "cyan-like (hue 180)" : "not near a crease colour";
+  return -1;
+}
+
+/* ---- style ---- */
+
+static int apply_decl(sr *r, const char *name, size_t ln, const char *val, paint *pt) {
+  char v[80];
+  size_t n = strlen(val);
+  if (n >= sizeof v) n = sizeof v - 1;
+  memcpy(v, val, n);
+  v[n] = '\0';
+  if (ln == 6 && strncmp(name, "stroke", 6) == 0) {
+    int k = parse_color(v, pt->rgb);
+    if (k == 2) return SBAD(r, "stroke colour \"%.40s\" is not understood (give #rgb, #rrggbb, rgb(...) or a colour name)", v);
+    pt->has_stroke = k == 0 ? 1 : 2;
+  } else if (ln == 14 && strncmp(name, "stroke-opacity", 14) == 0) {
+    const char *p = skip_sep(v);
+    double o;
+    if (svg_number(&p, &o) || *skip_sep(p)) return SBAD(r, "stroke-opacity \"%.40s\" is not a number", v);
+    if (!(o >= 0 && o <= 1)) return SBAD(r, "stroke-opacity %g must lie in [0, 1] (x 180 deg = the target angle)", o);
+    pt->has_opacity = 1;
+    pt->opacity = o;
+  }
+  return 0;
+}
+
+static int read_paint(sr *r, const xmlNode *n, paint *pt) {
+  const char *s = sattr(n, "stroke");
+  if (s) MF_CALL(apply_decl(r, "stroke", 6, s, pt));
+  s = sattr(n, "stroke-opacity");
+  if (s) MF_CALL(apply_decl(r, "stroke-opacity", 14, s, pt));
+  s = sattr(n, "style");
+  if (!s) return 0;
+  char buf[512];
+  snprintf(buf, sizeof buf, "%s", s);
+  for (char *d = strtok(buf, ";"); d; d = strtok(NULL, ";")) {
+    char *colon = strchr(d, ':');
+    if (!colon) continue;
+    *colon = '\0';
+    char *name = d, *val = colon + 1;
+    while (isspace((unsigned char)*name)) ++name;
+    size_t ln = strlen(name);
+    while (ln > 0 && isspace((unsigned char)name[ln - 1])) --ln;
+    char *imp = strstr(val, "!important");
+    if (imp) *imp = '\0';
+    MF_CALL(apply_decl(r, name, ln, val, pt));
+  }
+  return 0;
+}
+
+/* ---- segments ---- */
+
+static int add_seg(sr *r, const xform *m, double x0, double y0, double x1, double y1, const paint *pt, const char *elem) {
+  if (pt->has_stroke != 1) return 0;
+  const char *why;
+  int kind = classify(pt->rgb, &why);
+  if (kind < 0)
+    return SBAD(r, "stroke #%02x%02x%02x is %s; crease colours: red mountain, blue valley, black boundary, yellow or grey "
+                "flat, magenta unassigned, green cut", pt->rgb[0], pt->rgb[1], pt->rgb[2], why);
+  if (r->n == r->cap) {
+    int nc = r->cap ? 2 * r->cap : 64;
+    seg *q = (seg *)mf_realloc(r->s, (size_t)nc * sizeof *q);
+    MF_CHECK(q != NULL, MF_ERR_MEMORY, "out of memory reading SVG segments");
+    r->s = q;
+    r->cap = nc;
+  }
+  seg *s = &r->s[r->n++];
+  s->x0 = m->a * x0 + m->c * y0 + m->e;
+  s->y0 = m->b * x0 + m->d * y0 + m->f;
+  s->x1 = m->a * x1 + m->c * y1 + m->e;
+  s->y1 = m->b * x1 + m->d * y1 + m->f;
+  s->kind = (mf_edge_kind)kind;
+  s->target = NAN;
+  if (pt->has_opacity && (kind == MF_EDGE_MOUNTAIN || kind == MF_EDGE_VALLEY))
+    s->target = (kind == MF_EDGE_MOUNTAIN ? -1 : 1) * pt->opacity * MF_PI;
+  s->line = r->line;
+  snprintf(s->elem, sizeof s->elem, "%s", elem);
+  return 0;
+}
+
+static int points_list(sr *r, const xmlNode *n, const xform *m, const paint *pt, int closed) {
+  const char *s = sattr(n, "points");
+  if (!s) return SBAD(r, "is missing the attribute points");
+  const char *p = s;
+  double first[2] = {0, 0}, prev[2] = {0, 0}, x, y;
+  int k = 0;
+  for (;;) {
+    p = skip_sep(p);
+    if (!*p) break;
+    if (svg_number(&p, &x)) return SBAD(r, "points=\"%.60s\" has something that is not a number", s);
+    p = skip_sep(p);
+    if (svg_number(&p, &y)) return SBAD(r, "points=\"%.60s\" has an odd count of numbers or a non-number", s);
+    if (k == 0) { first[0] = x; first[1] = y; }
+    else MF_CALL(add_seg(r, m, prev[0], prev[1], x, y, pt, (const char *)n->name));
+    prev[0] = x;
+    prev[1] = y;
+    ++k;
+  }
+  if (k < 2) return SBAD(r, "points=\"%.60s\" has fewer than two points", s);
+  if (closed && k > 2) MF_CALL(add_seg(r, m, prev[0], prev[1], first[0], first[1], pt, (const char *)n->name));
+  return 0;
+}
+
+static int path_d(sr *r, const xmlNode *n, const xform *m, const paint *pt) {
+  const char *d = sattr(n, "d");
+  if (!d) return SBAD(r, "is missing the attribute d");
+  const char *p = d;
+  double cx = 0, cy = 0, sx = 0, sy = 0;
+  char cmd = 0;
+  int have = 0;
+  for (;;) {
+    p = skip_sep(p);
+    if (!*p) break;
+    if (isalpha((unsigned char)*p)) {
+      cmd = *p++;
+      if (strchr("CcSsQqTtAa", cmd))
+        return SBAD(r, "d uses the curve command '%c'; crease patterns are straight segments (M, L, H, V, Z): flatten the "
+                    "curves in the drawing program first", cmd);
+      if (!strchr("MmLlHhVvZz", cmd)) return SBAD(r, "d has the unknown command '%c'", cmd);
+      if (cmd == 'Z' || cmd == 'z') {
+        if (have && (cx != sx || cy != sy)) MF_CALL(add_seg(r, m, cx, cy, sx, sy, pt, "path"));
+        cx = sx;
+        cy = sy;
+      } else if (!have && cmd != 'M' && cmd != 'm') {
+        return SBAD(r, "d=\"%.40s\" must start with a move-to (M or m)", d);
+      }
+      continue;
+    } else if (!cmd) {
+      return SBAD(r, "d=\"%.40s\" must start with a move-to (M or m)", d);
+    }
+    if (cmd == 'Z' || cmd == 'z') return SBAD(r, "d has numbers after Z");
+    double a, b = 0;
+    if (svg_number(&p, &a)) return SBAD(r, "d=\"%.60s\": expected a number after '%c'", d, cmd);
+    if (strchr("MmLl", cmd)) {
+      p = skip_sep(p);
+      if (svg_number(&p, &b)) return SBAD(r, "d=\"%.60s\": '%c' needs x and y", d, cmd);
+    }
+    double nx = cx, ny = cy;
+    switch (cmd) {
+      case 'M': case 'L': nx = a; ny = b; break;
+      case 'm': case 'l': nx = cx + a; ny = cy + b; if (!have) { nx = a; ny = b; } break;
+      case 'H': nx = a; break;
+      case 'h': nx = cx + a; break;
+      case 'V': ny = a; break;
+      case 'v': ny = cy + a; break;
+      default: break;
+    }
+    if (cmd == 'M' || cmd == 'm') {
+      sx = nx;
+      sy = ny;
+      cmd = cmd == 'M' ? 'L' : 'l'; /* further pairs are line-tos */
+    } else {
+      if (!have) return SBAD(r, "d=\"%.40s\" must start with a move-to (M or m)", d);
+      MF_CALL(add_seg(r, m, cx, cy, nx, ny, pt, "path"));
+    }
+    cx = nx;
+    cy = ny;
+    have = 1;
+  }
+  return 0;
+}
+
+static int walk(sr *r, const xmlNode *n, xform m, paint pt, int depth) {
+  for (const xmlNode *c = n->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) continue;
+    if (c->ns && strcmp((const char *)c->ns->href, SVG_NS) != 0) continue; /* foreign (Inkscape, sodipodi) */
+    const char *name = (const char *)c->name;
+    r->line = node_line(c);
+    snprintf(r->head, sizeof r->head, "<%.30s>", name);
+    if (strcmp(name, "defs") == 0 || strcmp(name, "symbol") == 0 || strcmp(name, "clipPath") == 0 ||
+        strcmp(name, "mask") == 0 || strcmp(name, "marker") == 0 || strcmp(name, "pattern") == 0 ||
+        strcmp(name, "title") == 0 || strcmp(name, "desc") == 0 || strcmp(name, "metadata") == 0 ||
+        strcmp(name, "style") == 0 || strcmp(name, "text") == 0 || strcmp(name, "image") == 0 ||
+        strcmp(name, "linearGradient") == 0 || strcmp(name, "radialGradient") == 0 || strcmp(name, "filter") == 0)
+      continue;
+    const char *disp = sattr(c, "display");
+    if (disp && strcmp(disp, "none") == 0) continue;
+    xform cm = m;
+    const char *t = sattr(c, "transform");
+    if (t) {
+      xform tt;
+      MF_CALL(parse_transform(r, t, &tt));
+      cm = mul(m, tt);
+    }
+    paint cp = pt;
+    MF_CALL(read_paint(r, c, &cp));
+    if (strcmp(name, "g") == 0 || strcmp(name, "a") == 0 || strcmp(name, "switch") == 0 || strcmp(name, "svg") == 0) {
+      if (depth >= MAX_DEPTH) return SBAD(r, "groups nest deeper than %d levels", MAX_DEPTH);
+      MF_CALL(walk(r, c, cm, cp, depth + 1));
+    } else if (strcmp(name, "line") == 0) {
+      double x1, y1, x2, y2;
+      MF_CALL(num_attr(r, c, "x1", 0, &x1));
+      MF_CALL(num_attr(r, c, "y1", 0, &y1));
+      MF_CALL(num_attr(r, c, "x2", 0, &x2));
+      MF_CALL(num_attr(r, c, "y2", 0, &y2));
+      MF_CALL(add_seg(r, &cm, x1, y1, x2, y2, &cp, "line"));
+    } else if (strcmp(name, "polyline") == 0 || strcmp(name, "polygon") == 0) {
+      MF_CALL(points_list(r, c, &cm, &cp, name[4] == 'g'));
+    } else if (strcmp(name, "rect") == 0) {
+      double x, y, w, h, rx, ry;
+      MF_CALL(num_attr(r, c, "x", 0, &x));
+      MF_CALL(num_attr(r, c, "y", 0, &y));
+      MF_CALL(num_attr(r, c, "width", 0, &w));
+      MF_CALL(num_attr(r, c, "height", 0, &h));
+      MF_CALL(num_attr(r, c, "rx", 0, &rx));
+      MF_CALL(num_attr(r, c, "ry", 0, &ry));
+      if (rx > 0 || ry > 0) return SBAD(r, "has rounded corners (rx, ry): curves are not crease lines");
+      if (!(w > 0 && h > 0)) continue;
+      MF_CALL(add_seg(r, &cm, x, y, x + w, y, &cp, "rect"));
+      MF_CALL(add_seg(r, &cm, x + w, y, x + w, y + h, &cp, "rect"));
+      MF_CALL(add_seg(r, &cm, x + w, y + h, x, y + h, &cp, "rect"));
+      MF_CALL(add_seg(r, &cm, x, y + h, x, y, &cp, "rect"));
+    } else if (strcmp(name, "path") == 0) {
+      MF_CALL(path_d(r, c, &cm, &cp));
+    } else if (strcmp(name, "circle") == 0 || strcmp(name, "ellipse") == 0) {
+      if (cp.has_stroke == 1) return SBAD(r, "is a curve; crease patterns are straight segments (line, polyline, polygon, rect, path)");
+    }
+    /* anything else (use, foreignObject, ...) draws no creases */
+  }
+  return 0;
+}
+
+/* ---- units of the root ---- */
+
+static int root_units(sr *r, const xmlNode *root) {
+  const char *w = sattr(root, "width"), *vb = sattr(root, "viewBox");
+  r->unit_mm = 25.4 / 96;
+  if (!w || !vb) return 0;
+  const char *p = skip_sep(w);
+  double width, v[4];
+  if (svg_number(&p, &width)) return 0;
+  double mm_per = 0;
+  if (strcmp(p, "mm") == 0) mm_per = 1;
+  else if (strcmp(p, "cm") == 0) mm_per = 10;
+  else if (strcmp(p, "in") == 0) mm_per = 25.4;
+  else if (strcmp(p, "pt") == 0) mm_per = 25.4 / 72;
+  else if (strcmp(p, "px") == 0 || *p == '\0') mm_per = 25.4 / 96;
+  else return 0;
+  p = vb;
+  for (int k = 0; k < 4; ++k) {
+    p = skip_sep(p);
+    if (svg_number(&p, &v[k])) {
+      r->line = node_line(root);
+      snprintf(r->head, sizeof r->head, "<svg>");
+      return SBAD(r, "viewBox=\"%.40s\" must be four numbers", vb);
+    }
+  }
+  if (v[2] > 0 && width > 0) r->unit_mm = width * mm_per / v[2];
+  return 0;
+}
+
+/* ---- segments into a sheet ---- */
+
+static int find_or_add(mf_sheet *s, double x, double y, double tol, int line, int *idx) {
+  int n = mf_sheet_n_vertices(s);
+  for (int i = 0; i < n; ++i) {
+    double p[2];
+    mf_sheet_vertex(s, i, p);
+    if (fabs(p[0] - x) <= tol && fabs(p[1] - y) <= tol) { *idx = i; return 0; }
+  }
+  return mf_sheet_add_vertex(s, x, y, NULL, line, idx);
+}
+
+static int build_sheet(sr *r, mf_pattern *p) {
+  int err = 0;
+  mf_sheet *s = NULL;
+  MF_CHECK(r->n > 0, MF_ERR_INPUT, "%s:1: <svg> has no stroked lines in crease colours; nothing to read", r->file);
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (int i = 0; i < r->n; ++i) {
+    const seg *g = &r->s[i];
+    double xs[2] = {g->x0, g->x1}, ys[2] = {-g->y0, -g->y1};
+    for (int k = 0; k < 2; ++k) {
+      lo[0] = fmin(lo[0], xs[k]); hi[0] = fmax(hi[0], xs[k]);
+      lo[1] = fmin(lo[1], ys[k]); hi[1] = fmax(hi[1], ys[k]);
+    }
+  }
+  double mm = r->unit_mm * 1e-3; /* m per user unit */
+  double size = hypot(hi[0] - lo[0], hi[1] - lo[1]) * mm, tol = 1e-6 * size;
+  MF_CALL(mf_sheet_create(&s));
+  MF_CALL_GOTO(mf_sheet_import_defaults(p, s));
+  for (int i = 0; i < r->n; ++i) {
+    const seg *g = &r->s[i];
+    mf_sheet_edge e;
+    memset(&e, 0, sizeof e);
+    double x0 = (g->x0 - lo[0]) * mm, y0 = (-g->y0 - lo[1]) * mm, x1 = (g->x1 - lo[0]) * mm, y1 = (-g->y1 - lo[1]) * mm;
+    if (fabs(x1 - x0) <= tol && fabs(y1 - y0) <= tol) continue; /* a dot */
+    MF_CALL_GOTO(find_or_add(s, x0, y0, tol, g->line, &e.v[0]));
+    MF_CALL_GOTO(find_or_add(s, x1, y1, tol, g->line, &e.v[1]));
+    e.kind = g->kind;
+    e.target = g->target;
+    e.line = g->line;
+    int dup = -1;
+    for (int j = 0; j < mf_sheet_n_edges(s) && dup < 0; ++j) {
+      const mf_sheet_edge *o = mf_sheet_edge_get(s, j);
+      if ((o->v[0] == e.v[0] && o->v[1] == e.v[1]) || (o->v[0] == e.v[1] && o->v[1] == e.v[0])) dup = j;
+    }
+    if (dup >= 0) {
+      const mf_sheet_edge *o = mf_sheet_edge_get(s, dup);
+      if (o->kind != e.kind)
+        MF_CHECK_GOTO(0, MF_ERR_INPUT, "%s:%d: <%s> draws the segment of line %d again in another crease colour (%c, not %c)",
+                      r->file, g->line, g->elem, o->line, mf_edge_kind_letter(e.kind), mf_edge_kind_letter(o->kind));
+      continue; /* drawn twice in the same colour */
+    }
+    MF_CALL_GOTO(mf_sheet_add_edge(s, &e, NULL));
+  }
+  MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
+done:
+  mf_sheet_destroy(&s);
+  return err;
+}
+
+/* ---- libxml2 plumbing ---- */
+
+static void on_error(void *data, MF_XML_ERROR *e) {
+  sr *r = (sr *)data;
+  if (!r || !e || e->level < XML_ERR_ERROR || r->xml_err) return;
+  r->xml_err = 1;
+  r->xml_line = e->line;
+  snprintf(r->xml_msg, sizeof r->xml_msg, "%s", e->message ? e->message : "unknown error");
+  size_t k = strlen(r->xml_msg);
+  while (k > 0 && (r->xml_msg[k - 1] == '\n' || r->xml_msg[k - 1] == '.' || r->xml_msg[k - 1] == ' ')) r->xml_msg[--k] = '\0';
+}
+
+static void on_generic(void *data, const char *msg, ...) {
+  (void)data;
+  (void)msg;
+}
+
+static void on_entity(void *ctx, const xmlChar *name, int type, const xmlChar *pub, const xmlChar *sys, xmlChar *content) {
+  xmlParserCtxtPtr c = (xmlParserCtxtPtr)ctx;
+  sr *r = (sr *)c->_private;
+  (void)name; (void)type; (void)pub; (void)sys; (void)content;
+  if (r && !r->entity) {
+    r->entity = 1;
+    r->entity_line = c->input ? c->input->line : 1;
+  }
+  xmlStopParser(c);
+}
+
+int mf_svg_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out) {
+  int err = 0;
+  sr r;
+  xmlParserCtxtPtr ctxt = NULL;
+  xmlDocPtr doc = NULL;
+  mf_pattern *p = NULL;
+  MF_CHECK(out != NULL, MF_ERR_USAGE, "mf_svg_read_memory: out is NULL");
+  *out = NULL;
+  memset(&r, 0, sizeof r);
+  r.file = name ? name : "(memory)";
+  MF_CHECK(len <= (size_t)MF_MAX_INPUT_BYTES, MF_ERR_INPUT, "%s: larger than the limit of %ld bytes for an SVG file", r.file,
+           (long)MF_MAX_INPUT_BYTES);
+  MF_CHECK(len > 0 && len < 2147483647u, MF_ERR_INPUT, "%s:1: <svg> the file is empty; expected an SVG drawing", r.file);
+  xmlInitParser();
+  xmlStructuredErrorFunc old_s = xmlStructuredError;
+  void *old_sctx = xmlStructuredErrorContext;
+  xmlGenericErrorFunc old_g = xmlGenericError;
+  void *old_gctx = xmlGenericErrorContext;
+  xmlSetStructuredErrorFunc(&r, on_error);
+  xmlSetGenericErrorFunc(&r, on_generic);
+  ctxt = xmlNewParserCtxt();
+  MF_CHECK_GOTO(ctxt != NULL, MF_ERR_MEMORY, "out of memory creating an XML parser");
+  ctxt->_private = &r;
+  ctxt->sax->entityDecl = on_entity;
+  doc = xmlCtxtReadMemory(ctxt, buf, (int)len, NULL, NULL, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
+  if (r.entity) {
+    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <!ENTITY> is not allowed: SVG crease patterns may "
+                       "not declare entities", r.file, r.entity_line);
+    goto done;
+  }
+  if (!doc || !ctxt->wellFormed) {
+    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <svg> is not well-formed XML: %s", r.file,
+                       r.xml_line > 0 ? r.xml_line : 1, r.xml_err ? r.xml_msg : "the parser gave up");
+    goto done;
+  }
+  const xmlNode *root = xmlDocGetRootElement(doc);
+  if (!root || strcmp((const char *)root->name, "svg") != 0 || (root->ns && strcmp((const char *)root->ns->href, SVG_NS) != 0)) {
+    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <%.30s> is not an SVG drawing: the root element "
+                       "must be <svg>", r.file, root ? node_line(root) : 1, root ? (const char *)root->name : "");
+    goto done;
+  }
+  MF_CALL_GOTO(root_units(&r, root));
+  xform id = {1, 0, 0, 1, 0, 0};
+  paint pt;
+  memset(&pt, 0, sizeof pt);
+  r.line = node_line(root);
+  snprintf(r.head, sizeof r.head, "<svg>");
+  MF_CALL_GOTO(read_paint(&r, root, &pt));
+  const char *t = sattr(root, "transform");
+  if (t) MF_CALL_GOTO(parse_transform(&r, t, &id));
+  MF_CALL_GOTO(walk(&r, root, id, pt, 0));
+  MF_CALL_GOTO(mf_pattern_create(&p));
+  MF_CALL_GOTO(mf_pattern_set_source(p, r.file));
+  MF_CALL_GOTO(mf_pattern_set_units(p, "mm", 1e-3));
+  MF_CALL_GOTO(build_sheet(&r, p));
+  MF_CALL_GOTO(mf_sheet_build(mf_pattern_sheet_mutable(p), r.file));
+  MF_CALL_GOTO(mf_pattern_validate(p, MF_MIN_CREASE_DEFAULT));
+  *out = p;
+  p = NULL;
+done:
+  mf_free(r.s);
+  mf_pattern_destroy(&p);
+  xmlFreeDoc(doc);
+  xmlFreeParserCtxt(ctxt);
+  xmlSetStructuredErrorFunc(old_sctx, old_s);
+  xmlSetGenericErrorFunc(old_gctx, old_g);
+  return err;
+}
+
+int mf_svg_read(const char *path, mf_pattern **out) {
+  int err = 0;
+  char *buf = NULL;
+  size_t len = 0;
+  MF_CHECK(path != NULL && out != NULL, MF_ERR_USAGE, "mf_svg_read: NULL argument");
+  MF_CALL(mf_io_slurp(path, "SVG", &buf, &len));
+  err = mf_svg_read_memory(buf, len, path, out);
+  mf_free(buf);
+  return err;
+}
+
+/* ---- writing ---- */
+
+static const char *stroke_of(mf_edge_kind k) {
+  switch (k) {
+    case MF_EDGE_MOUNTAIN: return "#ff0000";
+    case MF_EDGE_VALLEY: return "#0000ff";
+    case MF_EDGE_FLAT: return "#ffff00";
+    case MF_EDGE_UNASSIGNED: return "#ff00ff";
+    case MF_EDGE_CUT: return "#00ff00";
+    default: return "#000000";
+  }
+}
+
+static int write_svg(FILE *f, const mf_pattern *p) {
+  const mf_sheet *s = mf_pattern_sheet(p);
+  MF_CHECK(s != NULL, MF_ERR_USAGE, "SVG export needs a sheet pattern (this pattern is a strip)");
+  int nv = mf_sheet_n_vertices(s);
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (int i = 0; i < nv; ++i) {
+    double xy[2];
+    mf_sheet_vertex(s, i, xy);
+    for (int k = 0; k < 2; ++k) { lo[k] = fmin(lo[k], xy[k]); hi[k] = fmax(hi[k], xy[k]); }
+  }
+  double W = (hi[0] - lo[0]) * 1e3, H = (hi[1] - lo[1]) * 1e3; /* mm */
+  double sw = fmax(W, H) * 0.004;
+  fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+  fprintf(f, "<!-- magfold crease pattern (docs/sheet-format.md): red mountain, blue valley, black boundary, yellow flat, "
+             "magenta unassigned, green cut; stroke-opacity x 180 deg = target angle. 1 user unit = 1 mm. -->\n");
+  fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.17gmm\" height=\"%.17gmm\" viewBox=\"0 0 %.17g %.17g\">\n", W,
+          H, W, H);
+  fprintf(f, "  <g fill=\"none\" stroke-width=\"%.3g\" stroke-linecap=\"round\">\n", sw);
+  for (int i = 0; i < mf_sheet_n_edges(s); ++i) {
+    const mf_sheet_edge *e = mf_sheet_edge_get(s, i);
+    double a[2], b[2];
+    mf_sheet_vertex(s, e->v[0], a);
+    mf_sheet_vertex(s, e->v[1], b);
+    fprintf(f, "    <line x1=\"%.17g\" y1=\"%.17g\" x2=\"%.17g\" y2=\"%.17g\" stroke=\"%s\"", (a[0] - lo[0]) * 1e3,
+            (hi[1] - a[1]) * 1e3, (b[0] - lo[0]) * 1e3, (hi[1] - b[1]) * 1e3, stroke_of(e->kind));
+    if (!isnan(e->target) && (e->kind == MF_EDGE_MOUNTAIN || e->kind == MF_EDGE_VALLEY))
+      fprintf(f, " stroke-opacity=\"%.17g\"", fabs(e->target) / MF_PI);
+    fputs("/>\n", f);
+  }
+  fputs("  </g>\n", f);
+  if (mf_sheet_n_patches(s) > 0) { /* patches for the eye only: no stroke, so not read back as creases */
+    fputs("  <g id=\"magfold-patches\" stroke=\"none\" fill=\"#f0a030\" fill-opacity=\"0.5\">\n", f);
+    for (int i = 0; i < mf_sheet_n_patches(s); ++i) {
+      const mf_sheet_patch *q = mf_sheet_patch_get(s, i);
+      fputs("    <polygon points=\"", f);
+      for (int k = 0; k < q->n; ++k)
+        fprintf(f, "%s%.10g %.10g", k ? " " : "", (q->xy[k][0] - lo[0]) * 1e3, (hi[1] - q->xy[k][1]) * 1e3);
+      fputs("\"/>\n", f);
+    }
+    fputs("  </g>\n", f);
+  }
+  fputs("</svg>\n", f);
+  return 0;
+}
+
+int mf_svg_write(const mf_pattern *p, const char *path) {
+  int err = 0;
+  FILE *f = NULL;
+  char *tmp = NULL;
+  MF_CHECK(p != NULL && path != NULL, MF_ERR_USAGE, "mf_svg_write: NULL argument");
+  MF_CALL(mf_atomic_open(path, &f, &tmp));
+  err = write_svg(f, p);
+  if (!err && (fflush(f) != 0 || ferror(f)))
+    err = mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s: cannot write: %s", path, strerror(errno));
+  int e2 = mf_atomic_close(f, tmp, path, err == 0);
+  if (!err) err = e2;
+  return err;
+}
