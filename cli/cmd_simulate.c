@@ -16,6 +16,7 @@ typedef struct {
   int links, quiet;
   const char *plane, *magnetization, *vtu, *dof_density;   /* FE engine */
   const char *method, *air_box, *mss_tol;                    /* FE: Maxwell surface stress (issue 7) */
+  const char *fold;                                          /* sheets: FOLD frames of the folded states */
 } sim_args;
 
 static int progress_tty(void *ctx, int done, int total) {
@@ -24,6 +25,21 @@ static int progress_tty(void *ctx, int done, int total) {
   if (done == total) fputs("\n", stderr);
   fflush(stderr);
   return 0;
+}
+
+/* FOLD file with the crease pattern and one frame per solved row (3D vertices, fold angles). */
+static int write_fold_frames(const mf_model *m, const mf_pattern *p, const mf_result *r, const char *path, int print) {
+  int err = 0, nv = mf_model_sheet_n_vertices(m);
+  double *xyz = NULL;
+  MF_CHECK(nv == mf_sheet_n_vertices(mf_pattern_sheet(p)), MF_ERR_INTERNAL,
+           "--fold: the model has %d vertices, the pattern %d", nv, mf_sheet_n_vertices(mf_pattern_sheet(p)));
+  MF_MALLOC_GOTO(xyz, (size_t)r->n_rows * 3 * (size_t)nv, double);
+  for (int i = 0; i < r->n_rows; ++i) MF_CALL_GOTO(mf_model_sheet_coords(m, r, i, xyz + (size_t)i * 3 * (size_t)nv));
+  MF_CALL_GOTO(mf_fold_write_frames(path, p, r->n_rows, r->B, xyz, r->fold));
+  if (print) printf("wrote %s (%d folded frames)\n", path, r->n_rows);
+done:
+  mf_free(xyz);
+  return err;
 }
 
 static int parse_sim_args(int argc, char **argv, sim_args *a) {
@@ -42,6 +58,7 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     else if (strcmp(s, "--plane") == 0) dst = &a->plane;
     else if (strcmp(s, "--magnetization") == 0) dst = &a->magnetization;
     else if (strcmp(s, "--vtu") == 0) dst = &a->vtu;
+    else if (strcmp(s, "--fold") == 0) dst = &a->fold;
     else if (strcmp(s, "--dof-density") == 0) dst = &a->dof_density;
     else if (strcmp(s, "--method") == 0) dst = &a->method;
     else if (strcmp(s, "--air-box") == 0) dst = &a->air_box;
@@ -179,10 +196,10 @@ static int run_simulation(const sim_args *a, int print) {
   double *B = NULL;
   int nB = 0;
   const char *inputs[3] = {a->pattern, a->compare, NULL};
-  const char *outs[3] = {a->out, a->plot, a->shape};
-  for (int i = 0; i < 3; ++i)
+  const char *outs[4] = {a->out, a->plot, a->shape, a->fold};
+  for (int i = 0; i < 4; ++i)
     if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
-  MF_CALL_GOTO(mf_pattern_read(a->pattern, &p));
+  MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &p));
   if (a->compare) MF_CALL_GOTO(mf_recording_read(a->compare, &rec));
   if (a->field) {
     if (!cli_parse_sweep(a->field, &B, &nB)) {
@@ -215,6 +232,7 @@ static int run_simulation(const sim_args *a, int print) {
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
   int sheet = mf_model_is_sheet(m);
   MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
+  MF_CHECK_GOTO(!a->fold || sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
   int tty = isatty(2) && !a->quiet;
   solve_err = mf_model_solve(m, B, nB, tty ? progress_tty : NULL, NULL, &r);
   if (solve_err && !r) { err = solve_err; goto done; }
@@ -237,6 +255,7 @@ static int run_simulation(const sim_args *a, int print) {
     MF_CALL_GOTO(mf_fe_write_sweep(m, r, a->vtu));
     if (print) printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
+  if (a->fold && r->n_rows > 0) MF_CALL_GOTO(write_fold_frames(m, p, r, a->fold, print));
   int mss = fe && a->method && strcmp(a->method, "mss") == 0;
   if (mss && print) {
     char line[512];
