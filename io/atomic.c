@@ -85,3 +85,15 @@ int mf_same_file(const char *a, const char *b) {
   if (stat(a, &sa) != 0 || stat(b, &sb) != 0) return 0;
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
+
+int mf_atomic_write(const char *path, mf_write_body_fn body, const void *ctx) {
+  FILE *f = NULL;
+  char *tmp = NULL;
+  MF_CHECK(path != NULL && body != NULL, MF_ERR_USAGE, "mf_atomic_write: NULL argument");
+  MF_CALL(mf_atomic_open(path, &f, &tmp));
+  int err = body(f, ctx);
+  if (!err && (fflush(f) != 0 || ferror(f)))
+    err = mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s: cannot write: %s", path, strerror(errno));
+  int e2 = mf_atomic_close(f, tmp, path, err == 0);
+  return err ? err : e2;
+}

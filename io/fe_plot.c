@@ -32,23 +32,6 @@ static mf_rgb substrate_colour(void) { return mf_rgb_hex(0xf3d9a4); }
 /* patch colour alternating with the patch number (as io/mesh_plot.c) */
 static mf_rgb patch_colour(int region) { return region % 2 ? mf_rgb_hex(0xe07a6e) : mf_rgb_hex(0x6f8fe0); }
 
-static void arrow(cairo_t *cr, double x0, double y0, double x1, double y1, double lw, double hs) {
-  double dx = x1 - x0, dy = y1 - y0, L = hypot(dx, dy);
-  if (L < 1e-9) return;
-  double ux = dx / L, uy = dy / L;
-  if (hs > 0.8 * L) hs = 0.8 * L;
-  cairo_set_line_width(cr, lw);
-  cairo_move_to(cr, x0, y0);
-  cairo_line_to(cr, x1 - ux * hs * 0.8, y1 - uy * hs * 0.8);
-  cairo_stroke(cr);
-  cairo_move_to(cr, x1, y1);
-  cairo_line_to(cr, x1 - ux * hs - uy * hs * 0.45, y1 - uy * hs + ux * hs * 0.45);
-  cairo_line_to(cr, x1 - ux * hs * 0.75, y1 - uy * hs * 0.75);
-  cairo_line_to(cr, x1 - ux * hs + uy * hs * 0.45, y1 - uy * hs - ux * hs * 0.45);
-  cairo_close_path(cr);
-  cairo_fill(cr);
-}
-
 /* outline of element e through its six nodes (corner, mid-side, corner, ...): the P2
  * edges drawn as two chords each; deformed (def = 1) or reference */
 static void elem_path(cairo_t *cr, const fe_view *v, const mf_fe_fields *f, int e, int def) {
@@ -167,9 +150,9 @@ static int draw_state(cairo_t *cr, const fe_view *v, const mf_fe_fields *f, int 
       mx /= L; my /= L;
       double ax0 = x - 0.5 * len * mx, ay0 = y + 0.5 * len * my, ax1 = x + 0.5 * len * mx, ay1 = y - 0.5 * len * my;
       cairo_set_source_rgb(cr, 1, 1, 1);
-      arrow(cr, ax0, ay0, ax1, ay1, 5.0, 13.0);
+      mf_plot_arrow(cr, ax0, ay0, ax1, ay1, 5.0, 13.0, 1);
       cairo_set_source_rgb(cr, 0.07, 0.07, 0.07);
-      arrow(cr, ax0, ay0, ax1, ay1, 2.2, 10.5);
+      mf_plot_arrow(cr, ax0, ay0, ax1, ay1, 2.2, 10.5, 1);
     }
   }
 done:
@@ -355,7 +338,7 @@ int mf_plot_fe(const mf_fe_fields *f, int n, const double *field_dir, const mf_t
       double d = hypot(field_dir[0], field_dir[1]), dx = field_dir[0] / d, dy = field_dir[1] / d;
       double ax = px + 8 + mf_plot_text_width(cr, buf) + 30, ay = py + 0.5 * lab;
       cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-      arrow(cr, ax - 14 * dx, ay + 14 * dy, ax + 14 * dx, ay - 14 * dy, 2.6, 9);
+      mf_plot_arrow(cr, ax - 14 * dx, ay + 14 * dy, ax + 14 * dx, ay - 14 * dy, 2.6, 9, 1);
     }
   }
   { /* key and scale bar */

@@ -811,19 +811,22 @@ static int write_fold(FILE *f, const mf_pattern *p, int n_frames, const double *
   return 0;
 }
 
+typedef struct {
+  const mf_pattern *p;
+  int n_frames;
+  const double *B, *xyz, *fold;
+} fold_job;
+
+static int fold_body(FILE *f, const void *ctx) {
+  const fold_job *j = (const fold_job *)ctx;
+  return write_fold(f, j->p, j->n_frames, j->B, j->xyz, j->fold);
+}
+
 static int write_file(const char *path, const mf_pattern *p, int n_frames, const double *B, const double *xyz,
                       const double *fold) {
-  int err = 0;
-  FILE *f = NULL;
-  char *tmp = NULL;
   MF_CHECK(p != NULL && path != NULL, MF_ERR_USAGE, "mf_fold_write: NULL argument");
-  MF_CALL(mf_atomic_open(path, &f, &tmp));
-  err = write_fold(f, p, n_frames, B, xyz, fold);
-  if (!err && (fflush(f) != 0 || ferror(f)))
-    err = mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s: cannot write: %s", path, strerror(errno));
-  int e2 = mf_atomic_close(f, tmp, path, err == 0);
-  if (!err) err = e2;
-  return err;
+  fold_job j = {p, n_frames, B, xyz, fold};
+  return mf_atomic_write(path, fold_body, &j);
 }
 
 int mf_fold_write(const mf_pattern *p, const char *path) { return write_file(path, p, 0, NULL, NULL, NULL); }

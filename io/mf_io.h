@@ -50,6 +50,10 @@ int mf_table_write_csv(const mf_table *t, const char *comment, const char *path)
 int mf_atomic_open(const char *path, FILE **f, char **tmp_path);
 /** Close f and rename tmp over path (ok = 1) or remove tmp (ok = 0); frees tmp_path. */
 int mf_atomic_close(FILE *f, char *tmp_path, const char *path, int ok);
+/** Write a whole file atomically: body(f, ctx) writes the content to a temporary file beside
+ *  path, which replaces path only when body returned 0 and every write succeeded. */
+typedef int (*mf_write_body_fn)(FILE *f, const void *ctx);
+int mf_atomic_write(const char *path, mf_write_body_fn body, const void *ctx);
 /** 1 when a and b name the same existing file (same device and inode). */
 int mf_same_file(const char *a, const char *b);
 

@@ -43,25 +43,6 @@ static mf_rgb polarity_colour(double dx, double dy) {
   return hsl(h, 0.68, 0.52);
 }
 
-/* Arrow from (x0, y0) to (x1, y1) in device units, head of size hs, filled. */
-static void arrow(cairo_t *cr, double x0, double y0, double x1, double y1, double lw, double hs) {
-  double dx = x1 - x0, dy = y1 - y0, L = hypot(dx, dy), ux, uy;
-  if (L < 1e-9) return;
-  ux = dx / L; uy = dy / L;
-  if (hs > 0.8 * L) hs = 0.8 * L;
-  cairo_set_line_width(cr, lw);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  cairo_move_to(cr, x0, y0);
-  cairo_line_to(cr, x1 - ux * hs * 0.8, y1 - uy * hs * 0.8);
-  cairo_stroke(cr);
-  cairo_move_to(cr, x1, y1);
-  cairo_line_to(cr, x1 - ux * hs - uy * hs * 0.45, y1 - uy * hs + ux * hs * 0.45);
-  cairo_line_to(cr, x1 - ux * hs * 0.75, y1 - uy * hs * 0.75);
-  cairo_line_to(cr, x1 - ux * hs + uy * hs * 0.45, y1 - uy * hs - ux * hs * 0.45);
-  cairo_close_path(cr);
-  cairo_fill(cr);
-}
-
 /* ================================================================ fold plot */
 
 typedef struct {
@@ -517,9 +498,9 @@ static void draw_state(cairo_t *cr, const xform *t, const mf_shape *sh, double L
     map(t, bx + 0.5 * La * dx, by + 0.5 * La * dy, &X1, &Y1);
     hs = fmin(14.0, 0.35 * hypot(X1 - X0, Y1 - Y0));
     mf_plot_set_rgb(cr, mf_rgb_mix(white, white, fade)); /* white halo so that the arrow reads on any colour */
-    arrow(cr, X0, Y0, X1, Y1, 5.0, hs + 2.5);
+    mf_plot_arrow(cr, X0, Y0, X1, Y1, 5.0, hs + 2.5, 1);
     mf_plot_set_rgb(cr, mf_rgb_mix(white, mf_rgb_hex(0x111111), fade));
-    arrow(cr, X0, Y0, X1, Y1, 2.2, hs);
+    mf_plot_arrow(cr, X0, Y0, X1, Y1, 2.2, hs, 1);
   }
 }
 
@@ -533,7 +514,7 @@ static void field_arrow(cairo_t *cr, double cx, double cy, double len, const dou
   if (!(L > 0)) { dx = 0; dy = 1; L = 1; }
   dx /= L; dy /= L;
   mf_plot_set_rgb(cr, col);
-  arrow(cr, cx - 0.5 * len * dx, cy + 0.5 * len * dy, cx + 0.5 * len * dx, cy - 0.5 * len * dy, 3.2, 13);
+  mf_plot_arrow(cr, cx - 0.5 * len * dx, cy + 0.5 * len * dy, cx + 0.5 * len * dx, cy - 0.5 * len * dy, 3.2, 13, 1);
 }
 
 static void scale_bar(cairo_t *cr, double s_px_per_mm, double x_right, double y, double max_px) {

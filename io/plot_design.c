@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "mf_design_io.h"
+#include "plot_util.h"
 #include "mf_io.h"
 
 #include <cairo-svg.h>
@@ -68,20 +69,9 @@ static void bbox_of(const mf_shape *sh, double *bb) {
   }
 }
 
+/* the design figure's arrows: head size from the line width */
 static void arrow(cairo_t *cr, double x0, double y0, double x1, double y1, double lw) {
-  double dx = x1 - x0, dy = y1 - y0, L = hypot(dx, dy);
-  if (L < 1e-9) return;
-  dx /= L; dy /= L;
-  double hs = 3.2 * lw + 4;
-  cairo_set_line_width(cr, lw);
-  cairo_move_to(cr, x0, y0);
-  cairo_line_to(cr, x1 - dx * hs * 0.8, y1 - dy * hs * 0.8);
-  cairo_stroke(cr);
-  cairo_move_to(cr, x1, y1);
-  cairo_line_to(cr, x1 - dx * hs - dy * hs * 0.5, y1 - dy * hs + dx * hs * 0.5);
-  cairo_line_to(cr, x1 - dx * hs + dy * hs * 0.5, y1 - dy * hs - dx * hs * 0.5);
-  cairo_close_path(cr);
-  cairo_fill(cr);
+  mf_plot_arrow(cr, x0, y0, x1, y1, lw, 3.2 * lw + 4, 0);
 }
 
 static void draw_shape(cairo_t *cr, const tf *t, const mf_shape *sh, double f, int arrows) {

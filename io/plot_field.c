@@ -34,22 +34,6 @@ typedef struct { double s, ox, oy, cx, cy; } view_t;
 static double VX(const view_t *v, double x) { return v->ox + v->s * (x - v->cx); }
 static double VY(const view_t *v, double y) { return v->oy - v->s * (y - v->cy); }
 
-static void arrow(cairo_t *cr, double x0, double y0, double x1, double y1, double lw, double hs) {
-  double dx = x1 - x0, dy = y1 - y0, L = hypot(dx, dy);
-  if (L < 1e-9) return;
-  double ux = dx / L, uy = dy / L;
-  if (hs > 0.6 * L) hs = 0.6 * L;
-  cairo_set_line_width(cr, lw);
-  cairo_move_to(cr, x0, y0);
-  cairo_line_to(cr, x1 - ux * hs * 0.8, y1 - uy * hs * 0.8);
-  cairo_stroke(cr);
-  cairo_move_to(cr, x1, y1);
-  cairo_line_to(cr, x1 - ux * hs - uy * hs * 0.45, y1 - uy * hs + ux * hs * 0.45);
-  cairo_line_to(cr, x1 - ux * hs + uy * hs * 0.45, y1 - uy * hs - ux * hs * 0.45);
-  cairo_close_path(cr);
-  cairo_fill(cr);
-}
-
 /* the four linear sub-triangles of a P2 triangle (local node indices) */
 static const int sub[4][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}};
 
@@ -197,7 +181,7 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_mesh *mesh
     double L = hypot(mx, my);
     if (!(L > 0) || mf_ms_field(v->ms, e, 1.0 / 3, 1.0 / 3, B, c)) continue;
     double sx = VX(&vw, c[0]), sy = VY(&vw, c[1]), ux = mx / L, uy = -my / L;
-    arrow(cr, sx - 0.5 * alen * ux, sy - 0.5 * alen * uy, sx + 0.5 * alen * ux, sy + 0.5 * alen * uy, 1.4, 6.0);
+    mf_plot_arrow(cr, sx - 0.5 * alen * ux, sy - 0.5 * alen * uy, sx + 0.5 * alen * ux, sy + 0.5 * alen * uy, 1.4, 6.0, 0);
   }
   /* traction arrows on the magnetic interfaces (edge midpoints) */
   const double *mid, *nrm, *tr;
@@ -210,7 +194,7 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_mesh *mesh
   for (int i = 0; i < nif && tmax > 0; i += tstride) {
     double sx = VX(&vw, mid[2 * i]), sy = VY(&vw, mid[2 * i + 1]);
     double ex = sx + tlen * tr[2 * i] / tmax, ey = sy - tlen * tr[2 * i + 1] / tmax;
-    arrow(cr, sx, sy, ex, ey, 1.0, 4.0);
+    mf_plot_arrow(cr, sx, sy, ex, ey, 1.0, 4.0, 0);
   }
   cairo_restore(cr);
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);

@@ -230,3 +230,21 @@ int mf_plot_sd_col(const mf_table *t, const char *name) {
   snprintf(buf, sizeof buf, "%s_sd", name);
   return mf_table_col(t, buf);
 }
+
+void mf_plot_arrow(cairo_t *cr, double x0, double y0, double x1, double y1, double lw, double hs, int notch) {
+  double dx = x1 - x0, dy = y1 - y0, L = hypot(dx, dy);
+  if (L < 1e-9) return;
+  double ux = dx / L, uy = dy / L;
+  if (hs > 0.8 * L) hs = 0.8 * L;
+  cairo_set_line_width(cr, lw);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_move_to(cr, x0, y0);
+  cairo_line_to(cr, x1 - ux * hs * 0.8, y1 - uy * hs * 0.8);                   /* shaft into the head */
+  cairo_stroke(cr);
+  cairo_move_to(cr, x1, y1);
+  cairo_line_to(cr, x1 - ux * hs - uy * hs * 0.45, y1 - uy * hs + ux * hs * 0.45);
+  if (notch) cairo_line_to(cr, x1 - ux * hs * 0.75, y1 - uy * hs * 0.75);
+  cairo_line_to(cr, x1 - ux * hs + uy * hs * 0.45, y1 - uy * hs - ux * hs * 0.45);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+}

@@ -81,6 +81,9 @@ double mf_plot_axes_x(const mf_plot_axes *a, double v);
 double mf_plot_axes_y(const mf_plot_axes *a, double v);
 /** Draw grid, zero line, frame, ticks and tick labels of the axes. */
 void mf_plot_axes_draw(cairo_t *cr, const mf_plot_axes *a);
+/** Arrow from (x0, y0) to (x1, y1) in device units: a butt-capped shaft of width lw and a filled
+ *  head of length hs (at most 0.8 of the arrow), notched when notch = 1. In the current colour. */
+void mf_plot_arrow(cairo_t *cr, double x0, double y0, double x1, double y1, double lw, double hs, int notch);
 /** Data point: a disc of radius @p r filled with @p c, white rim. */
 void mf_plot_marker(cairo_t *cr, double x, double y, double r, mf_rgb c);
 

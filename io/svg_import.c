@@ -773,16 +773,9 @@ static int write_svg(FILE *f, const mf_pattern *p) {
   return 0;
 }
 
+static int write_svg_body(FILE *f, const void *ctx) { return write_svg(f, (const mf_pattern *)ctx); }
+
 int mf_svg_write(const mf_pattern *p, const char *path) {
-  int err = 0;
-  FILE *f = NULL;
-  char *tmp = NULL;
   MF_CHECK(p != NULL && path != NULL, MF_ERR_USAGE, "mf_svg_write: NULL argument");
-  MF_CALL(mf_atomic_open(path, &f, &tmp));
-  err = write_svg(f, p);
-  if (!err && (fflush(f) != 0 || ferror(f)))
-    err = mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s: cannot write: %s", path, strerror(errno));
-  int e2 = mf_atomic_close(f, tmp, path, err == 0);
-  if (!err) err = e2;
-  return err;
+  return mf_atomic_write(path, write_svg_body, p);
 }
