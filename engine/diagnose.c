@@ -134,8 +134,9 @@ static int effect_starts(const mf_effect_info *info, const mf_pattern *p, const 
     return 2;
   }
   if (strcmp(info->name, "field-gradient") == 0) {
-    st[0] = 2.0 / s->length;
-    st[2] = -2.0 / s->length;
+    double L = s ? s->length : 0.1;                        /* a strip's length (sheets: 0.1 m) */
+    st[0] = 2.0 / L;
+    st[2] = -2.0 / L;
     return 2;
   }
   if (info->located) {
@@ -385,8 +386,14 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
   const mf_effect_info *cat;
   int ncat;
   mf_effect_catalog(&cat, &ncat);
-  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
-  int np = mf_pattern_n_patches(p);
+  int np;
+  if (mf_pattern_sheet(p)) {                         /* sheets: creases and patches of the sheet */
+    nc = mf_model_n_creases(m);
+    np = mf_sheet_n_patches(mf_pattern_sheet(p));
+  } else {
+    MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+    np = mf_pattern_n_patches(p);
+  }
   for (int i = 0; i < ncat; ++i) {
     if (!mf_model_has_effect(m, cat[i].name)) continue;           /* not in this engine */
     if (cat[i].located == MF_LOC_CREASE) total += nc;

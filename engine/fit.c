@@ -329,12 +329,14 @@ int mf_pattern_apply_params(mf_pattern *p, const char *const *names, const doubl
     double v = values[j];
     if (strcmp(nm, "E") == 0) {
       const mf_strip *s = mf_pattern_strip(p);
-      MF_CHECK(s != NULL, MF_ERR_INPUT, "the pattern has no strip");
-      mf_material mat = *mf_pattern_material(p, s->material);
+      const mf_sheet *sh = mf_pattern_sheet(p);
+      MF_CHECK(s != NULL || sh != NULL, MF_ERR_INPUT, "the pattern has no strip or sheet");
+      int imat = s ? s->material : mf_sheet_material(sh);
+      mf_material mat = *mf_pattern_material(p, imat);
       double E0 = mf_material_youngs(&mat);
       if (mat.model == MF_MAT_MOONEY_RIVLIN) { mat.C10 *= v / E0; mat.C01 *= v / E0; }
       else mat.E = v;
-      MF_CALL(mf_pattern_set_material(p, s->material, &mat));
+      MF_CALL(mf_pattern_set_material(p, imat, &mat));
     } else if (strcmp(nm, "M") == 0) {
       double M0 = 0.0;
       for (int i = 0; i < mf_pattern_n_materials(p) && M0 == 0.0; ++i) M0 = mf_pattern_material(p, i)->remanence;

@@ -291,7 +291,8 @@ mf_fe *mf_model_fe(const mf_model *m) { return m ? m->fe : NULL; }
 int mf_model_has_effect(const mf_model *m, const char *name) {
   if (!m || !name || !mf_effect_find(name)) return 0;
   if (m->fe) return mf_fe_has_effect(m->fe, name);
-  if (m->sheet) return 0;                                       /* sheets: no effect catalog */
+  if (m->sheet)                                                 /* sheets: the two located factors */
+    return strcmp(name, "crease-stiffness") == 0 || strcmp(name, "patch-magnetization") == 0;
   return strcmp(name, "self-field") != 0;
 }
 mf_bh *mf_model_bh(const mf_model *m) { return m ? m->sheet : NULL; }

@@ -271,6 +271,25 @@ static int cmp_edge(const void *p, const void *q) {
   return (x[1] > y[1]) - (x[1] < y[1]);
 }
 
+static int bh_set_located(mf_bh *bh, const char *base, int loc, double value);
+
+/* The pattern's <effects>: the sheet engine implements crease-stiffness:k and
+ * patch-magnetization:i (factors); any other effect is refused rather than ignored. */
+static int apply_effects(mf_bh *bh, const mf_pattern *p) {
+  const char *src = mf_pattern_source(p);
+  for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
+    const mf_effect *e = mf_pattern_effect(p, i);
+    int known = strcmp(e->name, "crease-stiffness") == 0 || strcmp(e->name, "patch-magnetization") == 0;
+    MF_CHECK(known, MF_ERR_INPUT,
+             "%s:%d: <effect name=\"%s\"> is not implemented by the sheet engine (it has crease-stiffness and "
+             "patch-magnetization; gravity comes from <gravity vector=\"x y z\">)", src, e->line, e->name);
+    double v = e->n_params > 0 ? e->params[0] : mf_effect_find(e->name)->start[0];
+    int rc = bh_set_located(bh, e->name, e->location, v);
+    MF_CHECK(rc == 0, MF_ERR_INPUT, "%s:%d: <effect name=\"%s\">: %s", src, e->line, e->name, mf_error_last()->msg);
+  }
+  return 0;
+}
+
 int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) {
   int err = 0;
   mf_bh *bh = NULL;
@@ -525,6 +544,7 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
   mf_free(tface);
   tface = NULL;
   MF_CALL_GOTO(bh_sparse_setup(bh));
+  MF_CALL_GOTO(apply_effects(bh, p));
   bh->sheet = sh;
   sh = NULL;
   *out = bh;
@@ -719,4 +739,10 @@ int mf_bh_set_param(mf_bh *bh, const char *name, double value) {
     return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
                         "unknown parameter \"%s\" for a sheet (known: E, M, g, crease-stiffness:k, patch-magnetization:i)", name);
   return 0;
+}
+
+static int bh_set_located(mf_bh *bh, const char *base, int loc, double value) {
+  char name[80];
+  snprintf(name, sizeof name, "%s:%d", base, loc);
+  return mf_bh_set_param(bh, name, value);
 }

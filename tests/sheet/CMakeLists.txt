@@ -17,3 +17,8 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME sheet.cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sheet_cli.py $<TARGET_FILE:magfold>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli)
 set_tests_properties(sheet.cli PROPERTIES LABELS "sheet;e2e")
+add_executable(test_sheet_diagnose test_sheet_diagnose.c)
+target_link_libraries(test_sheet_diagnose PRIVATE magfold_lib)
+target_include_directories(test_sheet_diagnose PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+add_test(NAME sheet.diagnose COMMAND test_sheet_diagnose ${CMAKE_SOURCE_DIR})
+set_tests_properties(sheet.diagnose PROPERTIES LABELS "sheet;validation")
