@@ -11,9 +11,9 @@
 #include <unistd.h>
 
 typedef struct {
-  const char *pattern, *recording, *out, *plot, *report, *params, *baseline, *field, *columns;
+  const char *pattern, *recording, *out, *plot, *report, *params, *baseline, *field, *columns, *only;
   const char *effects[32];
-  int n_effects, links, seed, quiet, fe, plane_stress;
+  int n_effects, links, seed, quiet, fe, plane_stress, mss;
   double dof_density;  /* FE mesh nodes per mm^2 (0: Table 3) */
   double noise, noise_mm, noise_mN, given_noise;
 } rec_args;
@@ -33,6 +33,7 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
     else if (strcmp(s, "--baseline") == 0) dst = &a->baseline;
     else if (strcmp(s, "--field") == 0) dst = &a->field;
     else if (strcmp(s, "--columns") == 0) dst = &a->columns;
+    else if (strcmp(s, "--try") == 0 && strcmp(verb, "diagnose") == 0) dst = &a->only;
     else if (strcmp(s, "--dof-density") == 0) num = &a->dof_density;
     else if (strcmp(s, "--noise") == 0) num = strcmp(verb, "diagnose") == 0 ? &a->given_noise : &a->noise;
     else if (strcmp(s, "--noise-mm") == 0) num = &a->noise_mm;
@@ -46,10 +47,13 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
     } else if (strcmp(s, "--engine") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--engine needs mek or fe");
       ++i;
-      if (strcmp(argv[i], "fe") == 0 && strcmp(verb, "synth") != 0) { a->fe = 1; continue; }
-      if (strcmp(argv[i], "mek") != 0)
-        return cli_usage_error("--engine %s: %s works with the MEK engine%s", argv[i], verb,
-                               strcmp(verb, "synth") != 0 ? " or fe" : " (synth: MEK only)");
+      if (strcmp(argv[i], "fe") == 0) { a->fe = 1; continue; }
+      if (strcmp(argv[i], "mek") != 0) return cli_usage_error("--engine %s: expected mek or fe", argv[i]);
+      continue;
+    } else if (strcmp(s, "--method") == 0) {
+      if (i + 1 >= argc || (strcmp(argv[i + 1], "zeeman") && strcmp(argv[i + 1], "mss")))
+        return cli_usage_error("--method needs zeeman or mss (with --engine fe)");
+      a->mss = strcmp(argv[++i], "mss") == 0;
       continue;
     } else if (strcmp(s, "--effect") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--effect needs NAME[=VALUE[,VALUE]]");
@@ -78,7 +82,25 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
   }
   if (!a->pattern || (need_rec && !a->recording))
     return cli_usage_error("usage: magfold %s PATTERN%s ...", verb, need_rec ? " RECORDING" : "");
+  if (a->mss && !a->fe) return cli_usage_error("--method mss needs --engine fe");
   return 0;
+}
+
+/* the model options the arguments ask for */
+static void rec_model_options(const rec_args *a, mf_model_options *mo) {
+  mf_model_options_default(mo);
+  mo->links = a->links;
+  if (a->fe) mo->engine = MF_ENGINE_FE;
+  mo->fe_plane_stress = a->plane_stress;
+  mo->fe_dof_density = a->dof_density;
+  mo->fe_method = a->mss ? MF_FE_MSS : MF_FE_ZEEMAN;
+}
+
+/* "mek", "fe plane-strain", "fe plane-stress mss", ... */
+static const char *engine_name(const rec_args *a) {
+  if (!a->fe) return "MEK";
+  if (a->mss) return a->plane_stress ? "FE plane-stress, Maxwell stress" : "FE plane-strain, Maxwell stress";
+  return a->plane_stress ? "FE plane-stress" : "FE plane-strain";
 }
 
 /* a fine, sorted field grid over the recording's range, for smooth model lines in plots */
@@ -149,11 +171,7 @@ int cmd_fit(int argc, char **argv) {
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
   MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
   mf_model_options mo;
-  mf_model_options_default(&mo);
-  mo.links = a.links;
-  if (a.fe) mo.engine = MF_ENGINE_FE;
-  mo.fe_plane_stress = a.plane_stress;
-  mo.fe_dof_density = a.dof_density;
+  rec_model_options(&a, &mo);
   MF_CALL_GOTO(mf_pattern_clone(p, &fitted));
   /* effect parameters not yet in the pattern are switched on at their catalog start */
   for (int j = 0; j < np; ++j)
@@ -225,12 +243,13 @@ static int progress_tty(void *ctx, int done, int total) {
   return 0;
 }
 
-static int write_report(const mf_diagnosis *d, const char *path) {
+static int write_report(const mf_diagnosis *d, const rec_args *a, const char *path) {
   mf_json *j = NULL;
   int err = 0;
   MF_CALL(mf_json_open(path, &j));
   MF_CALL_GOTO(mf_json_begin_object(j, NULL));
-  MF_CALL_GOTO(mf_json_string(j, "engine", "mek"));
+  MF_CALL_GOTO(mf_json_string(j, "engine", a->fe ? "fe" : "mek"));
+  if (a->fe) MF_CALL_GOTO(mf_json_string(j, "method", a->mss ? "mss" : "zeeman"));
   MF_CALL_GOTO(mf_json_int(j, "n_points", d->n_points));
   MF_CALL_GOTO(mf_json_number(j, "noise_deg", d->noise));
   MF_CALL_GOTO(mf_json_bool(j, "noise_estimated", d->noise_estimated));
@@ -312,11 +331,7 @@ int cmd_diagnose(int argc, char **argv) {
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
   MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
   mf_model_options mo;
-  mf_model_options_default(&mo);
-  mo.links = a.links;
-  if (a.fe) mo.engine = MF_ENGINE_FE;
-  mo.fe_plane_stress = a.plane_stress;
-  mo.fe_dof_density = a.dof_density;
+  rec_model_options(&a, &mo);
   mf_diagnose_options o;
   mf_diagnose_options_default(&o);
   if (a.baseline) {
@@ -324,10 +339,11 @@ int cmd_diagnose(int argc, char **argv) {
     o.baseline_param = a.baseline;
   }
   o.noise = a.given_noise;
+  o.only = a.only;
   if (isatty(2) && !a.quiet) o.progress = progress_tty;
   MF_CALL_GOTO(mf_diagnose(p, &mo, rec, &o, &d));
-  printf("diagnosis of %s against %s (%s engine, %d observations)\n\n", a.recording, a.pattern,
-         a.fe ? (a.plane_stress ? "FE plane-stress" : "FE plane-strain") : "MEK", d->n_points);
+  printf("diagnosis of %s against %s (%s engine, %d observations)\n\n", a.recording, a.pattern, engine_name(&a),
+         d->n_points);
   printf("Baseline: the pattern as written with %s fitted (%.4g +- %.2g) misses the recording by rms %.3g; "
          "the noise is %.3g (%s).\n", d->baseline_param, d->baseline_value, d->baseline_sigma, d->baseline_rms, d->noise,
          d->noise_estimated ? "estimated from the data" : "from the _sd columns or --noise");
@@ -346,7 +362,7 @@ int cmd_diagnose(int argc, char **argv) {
   if (d->n_candidates > 10) printf("  (%d more in the report)\n", d->n_candidates - 10);
   printf("\nVerdict: %s\n", d->explanation);
   if (a.report) {
-    MF_CALL_GOTO(write_report(d, a.report));
+    MF_CALL_GOTO(write_report(d, &a, a.report));
     printf("wrote %s\n", a.report);
   }
   if (a.plot) {
@@ -478,8 +494,7 @@ int cmd_synth(int argc, char **argv) {
     memcpy(B, f->values, (size_t)nB * sizeof *B);
   }
   mf_model_options mo;
-  mf_model_options_default(&mo);
-  mo.links = a.links;
+  rec_model_options(&a, &mo);
   MF_CALL_GOTO(mf_model_create(p, &mo, &m));
   MF_CALL_GOTO(mf_model_solve(m, B, nB, NULL, NULL, &r));
   MF_CALL_GOTO(mf_result_to_table(r, &full));
@@ -495,8 +510,8 @@ int cmd_synth(int argc, char **argv) {
       for (int i = 0; i < t->n_rows; ++i) t->data[i * t->n_cols + j] += s * gauss();
   }
   char comment[1024];
-  size_t len = (size_t)snprintf(comment, sizeof comment, "magfold synth %s, seed %d, noise %g deg %g mm %g mN; effects:",
-                                a.pattern, a.seed, a.noise, a.noise_mm, a.noise_mN);
+  size_t len = (size_t)snprintf(comment, sizeof comment, "magfold synth %s (%s engine), seed %d, noise %g deg %g mm %g mN; effects:",
+                                a.pattern, engine_name(&a), a.seed, a.noise, a.noise_mm, a.noise_mN);
   for (int i = 0; i < a.n_effects && len < sizeof comment - 64; ++i)
     len += (size_t)snprintf(comment + len, sizeof comment - len, " %s", a.effects[i]);
   if (a.n_effects == 0) snprintf(comment + len, sizeof comment - len, " none");

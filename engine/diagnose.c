@@ -139,6 +139,11 @@ static int effect_starts(const mf_effect_info *info, const mf_pattern *p, const 
     st[2] = -2.0 / L;
     return 2;
   }
+  if (strcmp(info->name, "self-field") == 0) {             /* the full Maxwell stress, and half of it */
+    st[0] = 1.0;
+    st[2] = 0.5;
+    return 2;
+  }
   if (info->located) {
     st[0] = 0.7;
     st[2] = 1.5;
@@ -299,6 +304,19 @@ done:
   return err;
 }
 
+/* 1 when `name` is in the comma-separated list (NULL: every name) */
+static int in_list(const char *list, const char *name) {
+  if (!list) return 1;
+  size_t n = strlen(name);
+  for (const char *c = list; *c;) {
+    size_t len = strcspn(c, ",");
+    if (len == n && strncmp(c, name, n) == 0) return 1;
+    c += len;
+    if (*c == ',') c++;
+  }
+  return 0;
+}
+
 static int effect_on(const mf_pattern *p, const char *name, int loc) {
   for (int i = 0; i < mf_pattern_n_effects(p); ++i)
     if (strcmp(mf_pattern_effect(p, i)->name, name) == 0 && mf_pattern_effect(p, i)->location == loc) return 1;
@@ -339,6 +357,25 @@ static void explain(mf_diagnosis *d, const mf_diagnose_options *o) {
            c->delta_bic, tie);
 }
 
+/* The Maxwell-stress method runs the full stress (self-field factor 1) unless the pattern
+ * says otherwise; the diagnosis's baseline is the catalog's neutral, s = 0: the interaction
+ * of the magnetization with the applied field only, the energy method's physics
+ * (docs/mss.md). *out = a copy of p with <effect name="self-field" value="0"/>, or NULL
+ * when p is used as it is (not an MSS model, or the pattern sets the self-field itself). */
+static int neutral_self_field(const mf_pattern *p, const mf_model_options *mo, mf_pattern **out) {
+  *out = NULL;
+  if (!mo || mo->engine != MF_ENGINE_FE || mo->fe_method != MF_FE_MSS || effect_on(p, "self-field", 0)) return 0;
+  mf_effect e;
+  memset(&e, 0, sizeof e);
+  snprintf(e.name, sizeof e.name, "self-field");
+  e.n_params = 1;
+  e.params[0] = 0.0;
+  MF_CALL(mf_pattern_clone(p, out));
+  int err = mf_pattern_add_effect(*out, &e);
+  if (err) mf_pattern_destroy(out);
+  return err;
+}
+
 int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
                 mf_diagnosis **out) {
   int err = 0, n = 0, weighted = 0, ncand = 0, total = 0;
@@ -350,15 +387,18 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
   int *col = NULL, *row = NULL;
   mf_crease *cr = NULL;
   int nc = 0;
+  mf_pattern *pn = NULL;
   if (opt) o = *opt; else mf_diagnose_options_default(&o);
   if (!o.baseline_param) o.baseline_param = "E";
   MF_CHECK(out != NULL, MF_ERR_USAGE, "mf_diagnose: out is NULL");
   *out = NULL;
+  MF_CALL_GOTO(neutral_self_field(p, mo, &pn));
+  const mf_pattern *pb = pn ? pn : p;              /* the baseline's pattern */
   MF_MALLOC_GOTO(d, 1, mf_diagnosis);
   d->verdict = -1;
   snprintf(d->baseline_param, sizeof d->baseline_param, "%s", o.baseline_param);
   /* 1. baseline */
-  MF_CALL_GOTO(mf_model_create(p, mo, &m));
+  MF_CALL_GOTO(mf_model_create(pb, mo, &m));
   const char *bp[1] = {o.baseline_param};
   MF_CALL_GOTO(mf_fit(m, rec, bp, 1, NULL, &fr));
   d->baseline_value = fr->value[0];
@@ -394,21 +434,33 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
     MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
     np = mf_pattern_n_patches(p);
   }
+  for (const char *c = o.only; c && *c;) {                        /* names in the list exist */
+    size_t len = strcspn(c, ",");
+    char nm[64];
+    snprintf(nm, sizeof nm, "%.*s", (int)(len < 63 ? len : 63), c);
+    MF_CHECK_GOTO(len > 0 && len < 63 && mf_effect_find(nm), MF_ERR_INPUT, "unknown effect \"%s\" in the list of effects to try", nm);
+    MF_CHECK_GOTO(mf_model_has_effect(m, nm), MF_ERR_INPUT, "effect \"%s\" is not implemented by this engine%s", nm,
+                  strcmp(nm, "self-field") == 0 ? " (it needs --engine fe --method mss)" : "");
+    c += len;
+    if (*c == ',') c++;
+  }
   for (int i = 0; i < ncat; ++i) {
-    if (!mf_model_has_effect(m, cat[i].name)) continue;           /* not in this engine */
+    if (!mf_model_has_effect(m, cat[i].name) || !in_list(o.only, cat[i].name)) continue;  /* not in this engine / not asked */
     if (cat[i].located == MF_LOC_CREASE) total += nc;
     else if (cat[i].located == MF_LOC_PATCH) total += np;
     else total++;
   }
   MF_MALLOC_GOTO(d->candidates, total, mf_candidate);
   for (int i = 0; i < ncat; ++i) {
-    if (!mf_model_has_effect(m, cat[i].name)) continue;
+    if (!mf_model_has_effect(m, cat[i].name) || !in_list(o.only, cat[i].name)) continue;
     int nl = cat[i].located == MF_LOC_CREASE ? nc : cat[i].located == MF_LOC_PATCH ? np : 1;
     for (int l = 0; l < nl; ++l) {
       int loc = cat[i].located ? l + 1 : 0;
       if (effect_on(p, cat[i].name, loc)) continue;
       if (strcmp(cat[i].name, "patch-interaction") == 0 && np < 2) continue;
-      MF_CALL_GOTO(try_candidate(p, mo, rec, &o, d, &cat[i], loc, &d->candidates[ncand]));
+      /* self-field is tried on the pattern as written (the baseline holds it at 0) */
+      const mf_pattern *pc = strcmp(cat[i].name, "self-field") == 0 ? p : pb;
+      MF_CALL_GOTO(try_candidate(pc, mo, rec, &o, d, &cat[i], loc, &d->candidates[ncand]));
       ncand++;
       d->n_candidates = ncand;
       if (o.progress) o.progress(o.ctx, ncand, total);
@@ -439,5 +491,6 @@ done:
   mf_free(col);
   mf_free(row);
   mf_free(cr);
+  mf_pattern_destroy(&pn);
   return err;
 }

@@ -29,7 +29,7 @@ static const mf_effect_info catalog[] = {
     {"patch-interaction", MF_LOC_NONE, 1, {"scale", NULL}, {"1", NULL}, {0.0, 0}, {1e4, 0}, {1.0, 0}, {0.0, 0},
      "the patches' own fields pull and twist their neighbours (dipole-dipole interaction)"},
     {"self-field", MF_LOC_NONE, 1, {"factor", NULL}, {"1", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {0.0, 0},
-     "the demagnetizing field of the magnets reduces their effective magnetization (FE engine)"},
+     "the magnets' own field acts on them (demagnetization, forces between the patches): the full Maxwell stress, left out by the energy method (FE, --method mss)"},
     {"crease-stiffness", MF_LOC_CREASE, 1, {"factor", NULL}, {"1", NULL}, {0.01, 0}, {100.0, 0}, {1.0, 0}, {1.0, 0},
      "one crease is stiffer or softer than the rest (adhesive in the gap, a cut, a different thickness)"},
     {"patch-magnetization", MF_LOC_PATCH, 1, {"factor", NULL}, {"1", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {1.0, 0},

@@ -231,6 +231,8 @@ typedef struct {
   const char *baseline_param; /**< the one scale parameter of the baseline (default "E") */
   double min_delta_bic;       /**< clear margin: a verdict needs delta_bic below -this (default 10) */
   double noise;               /**< known noise in the observables' units; 0: estimate it */
+  const char *only;           /**< comma-separated catalog names: try only these (NULL: every effect
+                                   the engine implements) */
   mf_progress_fn progress;    /**< called after each candidate (may be NULL) */
   void *ctx;
 } mf_diagnose_options;

@@ -99,6 +99,9 @@ void fe_mss_destroy(mf_fe *fe);
 int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy);
 /** MSS: a row of the sweep was recorded (staggered iterations are attributed to it). */
 void fe_mss_row(mf_fe *fe, int row);
+/** Start of a sweep: the air mesh motion back to the reference mesh, statistics zeroed (a
+ *  model solved again, as by a fit, starts where a fresh one does). */
+void fe_mss_begin(mf_fe *fe);
 /** MSS parameters ("self-field"): 0 handled, 1 not an MSS parameter, < 0 error. */
 int fe_mss_get_param(const mf_fe *fe, const char *name, double *value);
 int fe_mss_set_param(mf_fe *fe, const char *name, double value);

@@ -249,6 +249,17 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
   return -1;
 }
 
+void fe_mss_begin(mf_fe *fe) {
+  struct fe_mss *s = fe->mss;
+  int n2 = 2 * fe->n_nodes;
+  memset(s->u, 0, (size_t)n2 * sizeof *s->u);           /* the air mesh back to its reference: a sweep */
+  mf_ms_motion_rebase(s->ms, s->u);                      /* starts from the undeformed structure */
+  memset(s->f, 0, (size_t)n2 * sizeof *s->f);
+  s->total_iters = s->mark = 0;
+  s->max_iters = s->calls = s->n_rows = 0;
+  s->t_field = s->t_mech = 0.0;
+}
+
 void fe_mss_row(mf_fe *fe, int row) {
   struct fe_mss *s = fe->mss;
   if (row >= s->cap_rows) {

@@ -269,6 +269,7 @@ int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void
   MF_MALLOC_GOTO(theta, fe->n_seg, double);
   if (fe->t33)
     for (long i = 0; i < (long)fe->n_elem * FE_NQ; ++i) fe->t33[i] = 1.0;
+  if (fe->mss) fe_mss_begin(fe);
   int maxcut = fe->opt.max_cutbacks > 0 ? fe->opt.max_cutbacks : 16;
   double bscale = 0.0;
   for (int i = 0; i < n; ++i) bscale = fmax(bscale, fabs(B[i]));

@@ -1,4 +1,5 @@
 # Magnetostatics and Maxwell surface stress tests (issue 7). Labels: mss, unit, validation, slow.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_executable(test_mss test_mss.c)
 target_link_libraries(test_mss PRIVATE magfold_lib)
 target_include_directories(test_mss PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/unit)
@@ -20,3 +21,10 @@ add_test(NAME mss.reaction COMMAND test_mss reaction ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.reaction PROPERTIES LABELS "mss;validation")
 add_test(NAME mss.boxsize COMMAND test_mss boxsize ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.boxsize PROPERTIES LABELS "mss;validation")
+add_test(NAME mss.resolve COMMAND test_mss resolve ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.resolve PROPERTIES LABELS "mss;unit")
+# issue 7 deliverable 4: diagnose --engine fe --method mss tells self-field from gravity (two synthesized
+# recordings of accordion4, coarse mesh; ~2-4 min Release: slow, skipped by the sanitizer pass)
+add_test(NAME mss.diagnose COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mss_diagnose.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/diagnose)
+set_tests_properties(mss.diagnose PROPERTIES LABELS "mss;validation;slow" TIMEOUT 900 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")

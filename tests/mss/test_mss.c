@@ -442,6 +442,50 @@ static void test_boxsize(void) {
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- resolve */
+
+/* A model solved twice gives the same sweep (a fit solves one model many times). Regression:
+ * the air mesh motion kept the last sweep's deformed air as its base, so a second sweep from
+ * the flat state started on an air mesh wrapped around the folded structure (inverted
+ * elements or different answers). */
+static void test_resolve(void) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src_dir);
+  mf_pattern *p = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_method = MF_FE_MSS;
+  o.fe_dof_density = 0.5;
+  double B[3] = {0.0, 100e-3, 200e-3};
+  mf_model *m = NULL;
+  mf_result *r[3] = {NULL, NULL, NULL};
+  int err = mf_model_create(p, &o, &m);
+  for (int k = 0; k < 3 && !err; ++k) {
+    if (k == 2) err = mf_model_set_param(m, "E", 1.1 * 568000.0);     /* a fit's next trial */
+    if (!err) err = mf_model_solve(m, B, 3, NULL, NULL, &r[k]);
+  }
+  CHECK(err == 0, "three sweeps of one MSS model: %s", mf_error_last()->msg);
+  if (!err) {
+    double d = 0.0, scale = 0.0;
+    for (int i = 0; i < 3; ++i)
+      for (int c = 0; c < r[0]->n_creases; ++c) {
+        d = fmax(d, fabs(r[1]->fold[i * r[0]->n_creases + c] - r[0]->fold[i * r[0]->n_creases + c]));
+        scale = fmax(scale, fabs(r[0]->fold[i * r[0]->n_creases + c]));
+      }
+    printf("resolve: largest fold difference between two sweeps of one model %.2e rad (folds up to %.1f deg)\n", d,
+           scale * 180 / MF_PI);
+    /* the same arithmetic from the same start: equal up to rounding in the staggered iteration */
+    CHECK(d <= 1e-9 * scale, "second sweep differs by %.3e rad", d);
+    CHECK(r[2]->fold[2 * r[0]->n_creases + 3] != r[0]->fold[2 * r[0]->n_creases + 3], "E changed, the folds did not");
+  }
+  for (int k = 0; k < 3; ++k) mf_result_destroy(&r[k]);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: test_mss GROUP [SOURCE_DIR]\n");
@@ -456,6 +500,7 @@ int main(int argc, char **argv) {
   else if (strcmp(g, "cantilever") == 0) test_cantilever();
   else if (strcmp(g, "reaction") == 0) test_reaction();
   else if (strcmp(g, "boxsize") == 0) test_boxsize();
+  else if (strcmp(g, "resolve") == 0) test_resolve();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
