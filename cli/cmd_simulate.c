@@ -17,6 +17,8 @@ typedef struct {
   const char *plane, *magnetization, *vtu, *dof_density;   /* FE engine */
   const char *method, *air_box, *mss_tol;                    /* FE: Maxwell surface stress (issue 7) */
   const char *fold;                                          /* sheets: FOLD frames of the folded states */
+  int arc_length;                                            /* sheets: pseudo-arc-length continuation */
+  const char *arc_step, *arc_max_steps;
 } sim_args;
 
 static int progress_tty(void *ctx, int done, int total) {
@@ -63,6 +65,9 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     else if (strcmp(s, "--method") == 0) dst = &a->method;
     else if (strcmp(s, "--air-box") == 0) dst = &a->air_box;
     else if (strcmp(s, "--mss-tol") == 0) dst = &a->mss_tol;
+    else if (strcmp(s, "--arc-step") == 0) dst = &a->arc_step;
+    else if (strcmp(s, "--arc-max-steps") == 0) dst = &a->arc_max_steps;
+    else if (strcmp(s, "--arc-length") == 0) { a->arc_length = 1; continue; }
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
     else if (strcmp(s, "--links") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--links needs a number");
@@ -108,7 +113,39 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     double v = strtod(a->mss_tol, &end);
     if (*end || !(v > 0 && v < 1)) return cli_usage_error("--mss-tol %s: expected a relative force change in (0, 1)", a->mss_tol);
   }
+  if ((a->arc_step || a->arc_max_steps) && !a->arc_length) return cli_usage_error("--arc-step and --arc-max-steps need --arc-length");
+  if (a->arc_step) {
+    char *end;
+    double v = strtod(a->arc_step, &end);
+    if (*end || !(v > 0 && v <= 1)) return cli_usage_error("--arc-step %s: expected a scaled arc step in (0, 1]", a->arc_step);
+  }
+  if (a->arc_max_steps) {
+    char *end;
+    long v = strtol(a->arc_max_steps, &end, 10);
+    if (*end || v < 1 || v > 1000000) return cli_usage_error("--arc-max-steps %s: expected a whole number from 1 to 1000000", a->arc_max_steps);
+  }
   return 0;
+}
+
+/* arc-length path: the limit points (field, crease angles), bifurcation hints and the path's end */
+static void print_arc_summary(const mf_result *r, double B_end, FILE *f) {
+  int nc = r->n_creases, n_lim = 0, n_unst = 0;
+  for (int i = 0; i < r->n_rows; ++i) {
+    n_unst += r->n_negative[i] > 0;
+    if (r->event[i] == MF_EVENT_LIMIT) {
+      fprintf(f, "limit point %d at B = %.6g mT (dB/ds changes sign: under a field sweep the sheet snaps here):", ++n_lim,
+              r->B[i] * 1e3);
+      for (int k = 0; k < nc && k < 8; ++k) fprintf(f, " fold%d %.4f deg", k + 1, r->fold[i * nc + k] * 180.0 / MF_PI);
+      fprintf(f, "%s\n", nc > 8 ? " ..." : "");
+    } else if (r->event[i] == MF_EVENT_BRANCH && i > 0)
+      fprintf(f, "bifurcation hint between B = %.6g and %.6g mT: the Hessian's negative eigenvalues went from %d to %d "
+                 "without a limit point\n", r->B[i - 1] * 1e3, r->B[i] * 1e3, r->n_negative[i - 1], r->n_negative[i]);
+  }
+  fprintf(f, "arc-length path: %d points in path order, %d limit point%s, %d unstable point%s", r->n_rows, n_lim,
+          n_lim == 1 ? "" : "s", n_unst, n_unst == 1 ? "" : "s");
+  if (r->n_rows > 0 && r->B[r->n_rows - 1] != B_end)
+    fprintf(f, "; stopped at B = %.6g mT before the end field %.6g mT (--arc-max-steps)", r->B[r->n_rows - 1] * 1e3, B_end * 1e3);
+  fputs("\n", f);
 }
 
 static void print_table(const mf_result *r, FILE *f) {
@@ -229,6 +266,11 @@ static int run_simulation(const sim_args *a, int print) {
       if (a->mss_tol) opt.fe_mss_tol = strtod(a->mss_tol, NULL);
     }
   }
+  if (a->arc_length) {
+    opt.arc_length = 1;
+    if (a->arc_step) opt.arc_step = strtod(a->arc_step, NULL);
+    if (a->arc_max_steps) opt.arc_max_steps = (int)strtol(a->arc_max_steps, NULL, 10);
+  }
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
   int sheet = mf_model_is_sheet(m);
   MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
@@ -238,12 +280,16 @@ static int run_simulation(const sim_args *a, int print) {
   if (solve_err && !r) { err = solve_err; goto done; }
   mf_error err_copy = *mf_error_last();
   if (print) print_table(r, stdout);
-  print_events(r);
+  if (a->arc_length) {
+    if (print) print_arc_summary(r, B[nB - 1], stdout);
+  } else
+    print_events(r);
   MF_CALL_GOTO(mf_result_to_table(r, &t));
   if (a->out) {
     char comment[512];
-    snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s)%s", a->pattern, fe ? "fe" : sheet ? "sheet" : "mek",
+    snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s%s)%s", a->pattern, fe ? "fe" : sheet ? "sheet" : "mek",
              mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
+             a->arc_length ? ", arc-length path: rows in path order" : "",
              solve_err ? "; SOLVER FAILED: only the converged rows" : "");
     MF_CALL_GOTO(mf_table_write_csv(t, comment, a->out));
     if (print) printf("wrote %s (%d rows)\n", a->out, t->n_rows);
@@ -302,8 +348,12 @@ static int run_simulation(const sim_args *a, int print) {
   if (solve_err) {
     mf_error_set(err_copy.code, err_copy.file, err_copy.line, err_copy.func, "%s", err_copy.msg);
     err = solve_err;
-    fprintf(stderr, "magfold: %d of %d fields converged%s%s\n", r->n_rows, r->n_requested,
-            a->out ? "; they were written to " : "", a->out ? a->out : "");
+    if (a->arc_length)
+      fprintf(stderr, "magfold: the arc-length path stopped after %d points%s%s\n", r->n_rows,
+              a->out ? "; they were written to " : "", a->out ? a->out : "");
+    else
+      fprintf(stderr, "magfold: %d of %d fields converged%s%s\n", r->n_rows, r->n_requested,
+              a->out ? "; they were written to " : "", a->out ? a->out : "");
   }
 done:
   mf_free(B);

@@ -9,4 +9,4 @@ target_link_libraries(magfold_lib PUBLIC ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_
 target_sources(magfold_lib PRIVATE design.c)  # inverse design (issue 4)
 target_sources(magfold_lib PRIVATE fe/fe_magnetostatics.c fe/fe_mss.c)  # magnetostatics and MSS (issue 7)
 # sheet engine (issue 8): bar-and-hinge model, CHOLMOD
-target_sources(magfold_lib PRIVATE sheet/bh_model.c sheet/bh_solve.c)
+target_sources(magfold_lib PRIVATE sheet/bh_model.c sheet/bh_solve.c sheet/bh_arc.c)

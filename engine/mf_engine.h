@@ -47,6 +47,14 @@ typedef struct {
   int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
   double fe_air_box[2];    /**< FE MSS: air box / strip length and / thickness (0: Table 3, but at
                                 least 3 strip lengths along x and 2.5 along y: room to bend) */
+  /* sheets: pseudo-arc-length continuation (issue 8); zero = off / default */
+  int arc_length;          /**< sheets: 1 = trace the equilibrium path in (state, B) by pseudo-arc-length
+                                continuation from the sweep's first field to its last, through limit
+                                points; the rows are the path's points in path order (B may go back
+                                and forth). Strips refuse it (MF_ERR_INPUT) */
+  double arc_step;         /**< sheets: first arc step in the scaled (RMS vertex displacement / sheet
+                                size, B / sweep span) norm (default 0.02); adapted from there */
+  int arc_max_steps;       /**< sheets: arc steps before the path stops short of the end (default 2000) */
 } mf_model_options;
 
 enum { MF_FE_ZEEMAN = 0, MF_FE_MSS = 1 };
@@ -63,7 +71,11 @@ enum {
   MF_EVENT_NONE = 0,
   MF_EVENT_SNAP = 1,        /**< the stable branch ended (fold point): the state jumped */
   MF_EVENT_BIFURCATION = 2, /**< the continued state became unstable; the stable branch was followed */
-  MF_EVENT_UNSTABLE = 3     /**< the state reported is an unstable equilibrium */
+  MF_EVENT_UNSTABLE = 3,    /**< the state reported is an unstable equilibrium */
+  MF_EVENT_LIMIT = 4,       /**< arc-length: this row is a limit point of the path (dB/ds = 0: the field
+                                 turns back; under a field sweep the state snaps here) */
+  MF_EVENT_BRANCH = 5       /**< arc-length: the count of negative Hessian eigenvalues changed since the
+                                 previous row without a limit point: a bifurcation point lies between */
 };
 
 typedef struct {

@@ -47,6 +47,7 @@ struct mf_bh {
 typedef struct {
   double *g, *dense, *sparse;
   const int *Ap, *Ai;
+  int zeeman_only;   /**< 1: only the Zeeman terms (at B = 1: the derivative of g with respect to B) */
 } bh_sink;
 
 void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink *s);
@@ -54,5 +55,21 @@ double bh_hinge_angle(const mf_bh *bh, const double *x, int h);
 double bh_unwrap(double raw, double ref);
 int bh_sparse_setup(mf_bh *bh);
 void bh_sparse_free(mf_bh *bh);
+
+/* bh_solve.c: the pieces the arc-length continuation (bh_arc.c) shares with the field continuation */
+int bh_field_solve(mf_bh *bh, const double *B, int n, mf_result **out);
+double bh_now(void);
+/** E, the free gradient gf [n_free] (gfull [3 nv] workspace) and, when H, the sparse Hessian at (x, B). */
+void bh_solve_assemble(mf_bh *bh, double B, const double *x, double *E, double *gfull, double *gf, int H);
+/** LDL^T of H + shift I; *neg = negative pivots. 0, or -1 on a zero or non-finite pivot. */
+int bh_solve_factor(mf_bh *bh, double shift, int *neg);
+/** b := (LDL^T)^-1 b over the free DoFs. */
+int bh_solve_backsolve(mf_bh *bh, double *b);
+/** Newton's force tolerance (N) at field B. */
+double bh_solve_force_scale(const mf_bh *bh, double B);
+/** Smallest eigenvalue of the factored (positive definite) H; v: workspace [2 n_free]. */
+double bh_solve_min_eig(mf_bh *bh, double *v);
+/* bh_arc.c: pseudo-arc-length continuation (mf_model_options.arc_length) */
+int bh_arc_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
 
 #endif

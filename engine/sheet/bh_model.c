@@ -166,8 +166,9 @@ void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink 
   int wantH = s && (s->dense || s->sparse);
   double Bv[3] = {B * bh->field_dir[0], B * bh->field_dir[1], B * bh->field_dir[2]};
   double Es = bh->E / bh->E0;
+  int mech = !(s && s->zeeman_only);
   /* bars */
-  for (int b = 0; b < bh->n_bars; ++b) {
+  for (int b = 0; mech && b < bh->n_bars; ++b) {
     const bh_bar *r = &bh->bars[b];
     double d[3];
     sub3(x + 3 * r->v[1], x + 3 * r->v[0], d);
@@ -188,7 +189,7 @@ void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink 
     add_local(bh, s, r->v, 2, gl, wantH ? Hl : NULL);
   }
   /* hinges */
-  for (int h = 0; h < bh->n_hinges; ++h) {
+  for (int h = 0; mech && h < bh->n_hinges; ++h) {
     const bh_hinge *g = &bh->hinges[h];
     double k = Es * g->k * (g->crease > 0 ? bh->crease_factor[g->crease - 1] : bh->panel_factor);
     double rho = bh_hinge_angle(bh, x, h), dr = rho - g->rho0;
@@ -234,7 +235,7 @@ void bh_assemble(const mf_bh *bh, double B, const double *x, double *E, bh_sink 
       add_local(bh, s, mg->v, 3, gl, wantH ? Hl : NULL);
     }
   /* gravity: -sum m_n g . x_n (linear) */
-  if (bh->g != 0.0)
+  if (bh->g != 0.0 && mech)
     for (int n = 0; n < bh->nv; ++n)
       for (int c = 0; c < 3; ++c) {
         double w = bh->mass[n] * bh->g * bh->g_dir[c];

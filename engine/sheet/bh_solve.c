@@ -168,7 +168,8 @@ static double min_eig(mf_bh *bh, double *v) {
   return lam;
 }
 
-int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+/* field continuation through B[0..n-1] from the flat state */
+static int field_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   int err = 0, N = 3 * bh->nv, nf = bh->n_free, nc = bh->n_creases;
   mf_result *r = NULL;
   double *x = NULL, *xs = NULL, *rs = NULL, *w = NULL, *xp = NULL;
@@ -287,3 +288,19 @@ done:
   else mf_result_destroy(&r);
   return err;
 }
+
+int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+  if (bh && bh->opt.arc_length) return bh_arc_solve(bh, B, n, progress, ctx, out);
+  return field_solve(bh, B, n, progress, ctx, out);
+}
+
+/* the solver's pieces for the arc-length continuation (bh_arc.c) */
+int bh_field_solve(mf_bh *bh, const double *B, int n, mf_result **out) { return field_solve(bh, B, n, NULL, NULL, out); }
+double bh_now(void) { return now(); }
+void bh_solve_assemble(mf_bh *bh, double B, const double *x, double *E, double *gfull, double *gf, int H) {
+  assemble(bh, B, x, E, gfull, gf, H);
+}
+int bh_solve_factor(mf_bh *bh, double shift, int *neg) { return factor(bh, shift, neg); }
+int bh_solve_backsolve(mf_bh *bh, double *b) { return backsolve(bh, b); }
+double bh_solve_force_scale(const mf_bh *bh, double B) { return force_scale(bh, B); }
+double bh_solve_min_eig(mf_bh *bh, double *v) { return min_eig(bh, v); }
