@@ -23,6 +23,7 @@ static const char usage[] =
     "           [--shape strip.png|svg] [--at B1,B2,...]\n"
     "           FE: [--plane strain|stress] [--magnetization follow=stretch|rotation]\n"
     "               [--dof-density D] [--vtu DIR]\n"
+    "           sheets: [--arc-length [--arc-step S] [--arc-max-steps N]] (through snap-through)\n"
     "  mesh     PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png] ...\n"
     "  fit      PATTERN RECORDING --param E|M|g|EFFECT[,...] [-o fitted.xml] [--plot fit.png]\n"
     "           [--engine mek|fe [--plane strain|stress]]\n"

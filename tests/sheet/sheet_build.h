@@ -104,4 +104,44 @@ done:
   return err;
 }
 
+/* The single fold of test_sheet_mech.c: two triangles hinged on the valley crease (0,0)-(0,10) mm,
+ * the left apex (-8,5) and its face fixed, the right apex (8,5) carrying a 4 x 3 mm trapezoidal
+ * patch ((2,3.5) (6,4.5) (6,5.5) (2,6.5) mm, 1 mm thick) magnetized mdir; t = 0.5 mm, crease
+ * width 2 mm; field along fdir, gravity g along -z (0: none). */
+static inline int sb_fold(mf_pattern **out, const double fdir[3], const double mdir[3], double g) {
+  int err = 0;
+  mf_pattern *p = NULL;
+  mf_sheet *s = NULL;
+  MF_CALL_GOTO(sb_pattern(&p, fdir, g));
+  MF_CALL_GOTO(mf_sheet_create(&s));
+  MF_CALL_GOTO(mf_sheet_set_substrate(s, 0.5e-3, 0, 0));
+  MF_CALL_GOTO(mf_sheet_set_crease_width(s, 2e-3));
+  const double v[4][2] = {{0, 0}, {0, 10}, {-8, 5}, {8, 5}};
+  for (int i = 0; i < 4; ++i) MF_CALL_GOTO(mf_sheet_add_vertex(s, v[i][0] * 1e-3, v[i][1] * 1e-3, NULL, 0, NULL));
+  const int ed[5][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {3, 1}};
+  for (int i = 0; i < 5; ++i) {
+    mf_sheet_edge e = {{ed[i][0], ed[i][1]}, i == 0 ? MF_EDGE_VALLEY : MF_EDGE_BOUNDARY, NAN, 0, 0};
+    MF_CALL_GOTO(mf_sheet_add_edge(s, &e, NULL));
+  }
+  const int f0[3] = {0, 1, 2}, f1[3] = {0, 3, 1};
+  MF_CALL_GOTO(mf_sheet_add_face(s, f0, 3, 0, NULL));
+  MF_CALL_GOTO(mf_sheet_add_face(s, f1, 3, 0, NULL));
+  mf_sheet_patch q;
+  memset(&q, 0, sizeof q);
+  const double pq[4][2] = {{2, 3.5}, {6, 4.5}, {6, 5.5}, {2, 6.5}};
+  q.n = 4;
+  for (int i = 0; i < 4; ++i) { q.xy[i][0] = pq[i][0] * 1e-3; q.xy[i][1] = pq[i][1] * 1e-3; }
+  q.face = -1; q.thickness = 1e-3; q.material = 1;
+  memcpy(q.magnetization, mdir, sizeof q.magnetization);
+  MF_CALL_GOTO(mf_sheet_add_patch(s, &q, NULL));
+  MF_CALL_GOTO(mf_sheet_fix_face(s, 0, 0));
+  MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
+  *out = p;
+  p = NULL;
+done:
+  mf_sheet_destroy(&s);
+  mf_pattern_destroy(&p);
+  return err;
+}
+
 #endif
