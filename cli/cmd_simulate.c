@@ -133,7 +133,7 @@ static void print_arc_summary(const mf_result *r, double B_end, FILE *f) {
   for (int i = 0; i < r->n_rows; ++i) {
     n_unst += r->n_negative[i] > 0;
     if (r->event[i] == MF_EVENT_LIMIT) {
-      fprintf(f, "limit point %d at B = %.6g mT (dB/ds changes sign: under a field sweep the sheet snaps here):", ++n_lim,
+      fprintf(f, "limit point %d at B = %.6g mT (dB/ds changes sign: the path turns back in field; a sweep past it snaps):", ++n_lim,
               r->B[i] * 1e3);
       for (int k = 0; k < nc && k < 8; ++k) fprintf(f, " fold%d %.4f deg", k + 1, r->fold[i * nc + k] * 180.0 / MF_PI);
       fprintf(f, "%s\n", nc > 8 ? " ..." : "");

@@ -39,4 +39,32 @@ t.check(len(lines) == 1 and [math.copysign(1, float(v)) for v in lines[0][1:5]] 
 # a sheet pattern refuses the FE engine
 code, out, err = t.run("simulate", pat("waterbomb.xml"), "--engine", "fe")
 t.check(code == 2 and "sheet" in err, "--engine fe on a sheet: exit 2 naming the sheet (%d): %s" % (code, err))
+# --arc-length: the snap-through fold (tests/sheet/data/snap-fold.xml) traced through both limit points
+snap = os.path.join(t.src, "tests", "sheet", "data", "snap-fold.xml")
+code, out, err = t.run("simulate", snap, "--arc-length", "-o", "snap-arc.csv", "-q")
+t.check(code == 0, "snap-fold --arc-length exits 0 (%d): %s" % (code, err))
+if code == 0:
+    # the rigid flap's closed form: B(rho) = (k rho + W cos rho) / (m sin(g - rho))
+    k0 = 0.01 * 1e6 * 0.5e-3 ** 3 / (12 * 2e-3)
+    W = 9.81 * (1000 * 0.5e-3 * 40e-6 * 8e-3 / 3 + 2000 * 8e-9 * 11e-3 / 3)
+    k, m, g = 0.009588829090909091 * k0, 1e5 * 8e-9, math.radians(118)
+    Bf = lambda r: (k * r + W * math.cos(r)) / (m * math.sin(g - r))
+    rs = [math.radians(-61 + 0.0001 * i) for i in range(int(180 / 0.0001))]
+    ext = []
+    for i in range(1, len(rs) - 1):
+        if rs[i] < g - 1e-3 and (Bf(rs[i]) - Bf(rs[i - 1])) * (Bf(rs[i + 1]) - Bf(rs[i])) < 0:
+            ext.append(Bf(rs[i]) * 1e3)
+    lims = [l for l in out.splitlines() if l.startswith("limit point")]
+    got = [float(l.split("B = ")[1].split()[0]) for l in lims]
+    t.check(len(got) == 2 and len(ext) == 2 and all(abs(a / b - 1) < 2e-4 for a, b in zip(got, ext)),
+            "snap-fold: limit points at %s mT, closed form %s mT (bars' compliance ~7e-5)" % (got, ext))
+    with open(os.path.join(t.work, "snap-arc.csv")) as f:
+        rows = [r for r in csv.reader(l for l in f if not l.startswith("#"))]
+    Bs = [float(r[0]) for r in rows[1:]]
+    t.check(any(b < a for a, b in zip(Bs, Bs[1:])) and abs(Bs[-1] - 3.0) < 1e-12,
+            "snap-fold: the CSV rows in path order go back in field and end at 3 mT (%d rows)" % len(Bs))
+code, out, err = t.run("simulate", pat("accordion4.xml"), "--arc-length")
+t.check(code == 2 and "--arc-length is for sheets" in err, "a strip refuses --arc-length with exit 2 (%d): %s" % (code, err))
+code, out, err = t.run("simulate", pat("miura-sheet.xml"), "--arc-step", "0.05")
+t.check(code == 1 and "--arc-length" in err, "--arc-step without --arc-length: usage error (%d): %s" % (code, err))
 sys.exit(t.done())
