@@ -17,7 +17,8 @@
  * The step adapts to the corrector's iterations and to the largest hinge rotation per step
  * (max_step_rad). A limit point is where t_B changes sign; it is located by Illinois regula falsi
  * on t_B(s) and reported as a row of its own (MF_EVENT_LIMIT). A change in the number of negative
- * pivots of D (the inertia of H) without a limit point hints at a bifurcation (MF_EVENT_BRANCH).
+ * pivots of D (the inertia of H) without a limit point hints at a bifurcation: it is bracketed by
+ * bisection on s to 1e-7 of the step and the first point past it is a row (MF_EVENT_BRANCH).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdlib.h>
@@ -253,6 +254,29 @@ static int locate_limit(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double ds
   return 0;
 }
 
+/* A change of inertia between p0 (s = 0) and p1 (s = ds) without a limit point: bisection on s for
+ * the first point past it (the count of negative pivots differs from p0's), into q. */
+static int locate_branch(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double ds, arc_pt *q) {
+  double sl = 0.0, sh = ds;
+  int have = 0;
+  while (sh - sl > 1e-7 * ds) {
+    double s = 0.5 * (sl + sh);
+    int rc = arc_step(w, p0, s, q);
+    if (rc < 0) return rc;
+    if (rc) break;
+    MF_CALL(tangent_from(w, p0, q));
+    if (q->neg == p0->neg) sl = s;
+    else { sh = s; have = 1; }
+  }
+  if (!have || q->neg == p0->neg) {  /* q must be past the change: take the bracket's end */
+    int rc = arc_step(w, p0, sh, q);
+    if (rc < 0) return rc;
+    if (rc) pt_copy(w, q, p1);
+    else MF_CALL(tangent_from(w, p0, q));
+  }
+  return 0;
+}
+
 int bh_arc_solve(mf_bh *bh, const double *Bs, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   int err = 0, cap = 64;
   mf_result *r = NULL, *r0 = NULL;
@@ -323,11 +347,14 @@ int bh_arc_solve(mf_bh *bh, const double *Bs, int n, mf_progress_fn progress, vo
     MF_CALL_GOTO(tangent_from(&w, p0, p1));
     int lim = p0->tB * p1->tB < 0.0;
     if (lim) MF_CALL_GOTO(locate_limit(&w, p0, p1, ds, pl));
-    int ev1 = MF_EVENT_NONE;
-    if (p0->neg >= 0 && p1->neg >= 0 && abs(p1->neg - p0->neg) != lim) ev1 = MF_EVENT_BRANCH;
+    /* the inertia changes by one at a limit point; any other change hints at a bifurcation */
+    int ev1 = MF_EVENT_NONE, branch = p0->neg >= 0 && p1->neg >= 0 && abs(p1->neg - p0->neg) != lim;
+    if (branch && !lim) MF_CALL_GOTO(locate_branch(&w, p0, p1, ds, pl));
+    else if (branch) ev1 = MF_EVENT_BRANCH;
     const arc_pt *cand[2];
     int cev[2], ncand = 0;
     if (lim) { cand[ncand] = pl; cev[ncand++] = MF_EVENT_LIMIT; }
+    else if (branch) { cand[ncand] = pl; cev[ncand++] = MF_EVENT_BRANCH; }
     cand[ncand] = p1; cev[ncand++] = ev1;
     const arc_pt *prev = p0;
     for (int c = 0; c < ncand && !finished; ++c) {

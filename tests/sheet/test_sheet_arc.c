@@ -5,7 +5,9 @@
  *     continuation at the same fields jumps across;
  *  2. a Miura sheet (patterns/miura-sheet.xml), where the path has no limit point: the
  *     arc-length path and field continuation at the path's own fields give the same folds, and the
- *     path interpolated at the pattern's sweep fields matches field continuation there.
+ *     path interpolated at the pattern's sweep fields matches field continuation there;
+ *  3. a symmetric pitchfork: the bifurcation hint at B_c = k / m, no limit point;
+ *  4. strips refuse the option.
  *
  * 1. The fold of test_sheet_mech.c (sheet_build.h sb_fold): face 0 fixed, the flap (right
  * triangle) rotates by the fold angle rho about the crease (the y axis), valley positive: a flap
@@ -290,7 +292,53 @@ done:
   mf_pattern_destroy(&p);
 }
 
-/* 3. strips refuse the option (bad input, exit 2 on the command line) */
+/* 3. a symmetric pitchfork: the flap's moment along +x, the field along -x, no gravity. The flat
+ * state is an equilibrium at every field (no torque); its out-of-plane stiffness is
+ * k - m B (Pi = 1/2 k rho^2 + m B cos rho about rho = 0; the bars do not act to first order at
+ * the flat state), so H loses positive definiteness at B_c = k / m without a limit point: the path
+ * (which stays on the flat branch) must report one bifurcation hint, bracketing B_c. */
+static void test_bifurcation(void) {
+  const double fdir[3] = {-1, 0, 0}, mdir[3] = {1, 0, 0};
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double k = 10 * MM * 1e6 * pow(0.5 * MM, 3) / (12 * 2 * MM), mm = 1e5 * (0.5 * 4 * (3 + 1)) * MM * MM * 1 * MM;
+  double Bc = k / mm;
+  CHECK(sb_fold(&p, fdir, mdir, 0) == 0, "build: %s", mf_error_last()->msg);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.arc_length = 1;
+  CHECK(p && mf_model_create(p, &o, &m) == 0, "model: %s", mf_error_last()->msg);
+  if (!m) goto done;
+  const double Bs[2] = {0.0, 0.1};
+  CHECK(mf_model_solve(m, Bs, 2, NULL, NULL, &r) == 0, "arc-length solve: %s", mf_error_last()->msg);
+  if (!r) goto done;
+  int hint = -1, nh = 0, nlim = 0;
+  double worst = 0;
+  for (int i = 0; i < r->n_rows; ++i) {
+    if (r->event[i] == MF_EVENT_BRANCH) { hint = i; nh++; }
+    if (r->event[i] == MF_EVENT_LIMIT) nlim++;
+    worst = fmax(worst, fabs(r->fold[i]));
+  }
+  CHECK(nh == 1 && nlim == 0, "one bifurcation hint (%d), no limit point (%d)", nh, nlim);
+  if (hint > 0) {
+    printf("pitchfork: hint between B = %.7f and %.7f mT (closed form B_c = k / m = %.7f mT): negative eigenvalues %d -> %d; "
+           "|fold| <= %.1e deg on the path\n", r->B[hint - 1] * 1e3, r->B[hint] * 1e3, Bc * 1e3, r->n_negative[hint - 1],
+           r->n_negative[hint], worst / DEG);
+    CHECK(r->B[hint - 1] < Bc && r->B[hint] > Bc, "the hint brackets B_c = k/m");
+    /* the hint row is the first point past the inertia change, bisected to 1e-7 of an arc step */
+    CHECK(fabs(r->B[hint] / Bc - 1) < 1e-6, "the hint row within 1e-6 of B_c: %.2e", r->B[hint] / Bc - 1);
+    CHECK(r->n_negative[hint - 1] == 0 && r->n_negative[hint] == 1, "one eigenvalue turns negative");
+  }
+  CHECK(worst < 1e-9, "the path stays on the flat branch: |fold| %.2e rad", worst);
+  CHECK(r->B[r->n_rows - 1] == 0.1, "the path ends at 100 mT");
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
+/* 4. strips refuse the option (bad input, exit 2 on the command line) */
 static void test_refuse(const char *src) {
   char path[4096];
   snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src);
@@ -316,6 +364,7 @@ int main(int argc, char **argv) {
   printf("limit-field error: %.2e (bars x 10), %.2e (bars x 100): ratio %.2f (expected 10)\n", e10, e100, e10 / e100);
   CHECK(e10 / e100 > 7 && e10 / e100 < 13, "limit-field error falls as 1/(bar stiffness): ratio %.2f", e10 / e100);
   test_miura(src);
+  test_bifurcation();
   test_refuse(src);
   return TEST_DONE();
 }
