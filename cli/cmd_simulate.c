@@ -19,6 +19,7 @@ typedef struct {
   const char *fold;                                          /* sheets: FOLD frames of the folded states */
   int arc_length;                                            /* sheets: pseudo-arc-length continuation */
   const char *arc_step, *arc_max_steps;
+  const char *plot_folds;                                    /* fold angles vs field (sheets: --plot is the sheet) */
 } sim_args;
 
 static int progress_tty(void *ctx, int done, int total) {
@@ -66,6 +67,7 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     else if (strcmp(s, "--air-box") == 0) dst = &a->air_box;
     else if (strcmp(s, "--mss-tol") == 0) dst = &a->mss_tol;
     else if (strcmp(s, "--arc-step") == 0) dst = &a->arc_step;
+    else if (strcmp(s, "--plot-folds") == 0) dst = &a->plot_folds;
     else if (strcmp(s, "--arc-max-steps") == 0) dst = &a->arc_max_steps;
     else if (strcmp(s, "--arc-length") == 0) { a->arc_length = 1; continue; }
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
@@ -233,8 +235,8 @@ static int run_simulation(const sim_args *a, int print) {
   double *B = NULL;
   int nB = 0;
   const char *inputs[3] = {a->pattern, a->compare, NULL};
-  const char *outs[4] = {a->out, a->plot, a->shape, a->fold};
-  for (int i = 0; i < 4; ++i)
+  const char *outs[5] = {a->out, a->plot, a->shape, a->fold, a->plot_folds};
+  for (int i = 0; i < 5; ++i)
     if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
   MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &p));
   if (a->compare) MF_CALL_GOTO(mf_recording_read(a->compare, &rec));
@@ -340,6 +342,10 @@ static int run_simulation(const sim_args *a, int print) {
   } else if (a->plot && r->n_rows > 0) {
     MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
+  }
+  if (a->plot_folds && r->n_rows > 0) {  /* the fold angles vs field, rows joined in order (an arc-length path as traced) */
+    MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot_folds));
+    if (print) printf("wrote %s\n", a->plot_folds);
   }
   if (a->shape && r->n_rows > 0 && !sheet) {
     MF_CALL_GOTO(write_shapes(m, r, a->at, a->shape, mf_pattern_name(p)));

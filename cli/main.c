@@ -24,6 +24,7 @@ static const char usage[] =
     "           FE: [--plane strain|stress] [--magnetization follow=stretch|rotation]\n"
     "               [--dof-density D] [--vtu DIR]\n"
     "           sheets: [--arc-length [--arc-step S] [--arc-max-steps N]] (through snap-through)\n"
+    "           [--plot-folds folds.png|svg] (fold angles vs field; for sheets --plot is the sheet)\n"
     "  mesh     PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png] ...\n"
     "  fit      PATTERN RECORDING --param E|M|g|EFFECT[,...] [-o fitted.xml] [--plot fit.png]\n"
     "           [--engine mek|fe [--plane strain|stress]]\n"

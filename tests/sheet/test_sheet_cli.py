@@ -41,7 +41,7 @@ code, out, err = t.run("simulate", pat("waterbomb.xml"), "--engine", "fe")
 t.check(code == 2 and "sheet" in err, "--engine fe on a sheet: exit 2 naming the sheet (%d): %s" % (code, err))
 # --arc-length: the snap-through fold (tests/sheet/data/snap-fold.xml) traced through both limit points
 snap = os.path.join(t.src, "tests", "sheet", "data", "snap-fold.xml")
-code, out, err = t.run("simulate", snap, "--arc-length", "-o", "snap-arc.csv", "-q")
+code, out, err = t.run("simulate", snap, "--arc-length", "-o", "snap-arc.csv", "--plot-folds", "snap-arc.png", "-q")
 t.check(code == 0, "snap-fold --arc-length exits 0 (%d): %s" % (code, err))
 if code == 0:
     # the rigid flap's closed form: B(rho) = (k rho + W cos rho) / (m sin(g - rho))
@@ -63,6 +63,7 @@ if code == 0:
     Bs = [float(r[0]) for r in rows[1:]]
     t.check(any(b < a for a, b in zip(Bs, Bs[1:])) and abs(Bs[-1] - 3.0) < 1e-12,
             "snap-fold: the CSV rows in path order go back in field and end at 3 mT (%d rows)" % len(Bs))
+    t.check(os.path.getsize(os.path.join(t.work, "snap-arc.png")) > 10000, "snap-fold: the path picture (--plot-folds)")
 code, out, err = t.run("simulate", pat("accordion4.xml"), "--arc-length")
 t.check(code == 2 and "--arc-length is for sheets" in err, "a strip refuses --arc-length with exit 2 (%d): %s" % (code, err))
 code, out, err = t.run("simulate", pat("miura-sheet.xml"), "--arc-step", "0.05")
