@@ -1,7 +1,8 @@
 /* Sheet engine benchmark (issue 8): a 20 x 20-panel Miura sheet (441 vertices) with a patch on
  * every panel, folded through a 21-step field sweep (0 .. 100 mT along z), physical stiffnesses.
  * Prints wall and CPU time, DoFs, Newton iterations, the assembly / factorisation / solve split,
- * nnz of the Hessian and of L, and peak memory. Usage: bench_sheet [NX NY]
+ * nnz of the Hessian and of L, and peak memory. Usage: bench_sheet [NX NY] [--arc-length]
+ * (--arc-length: the same sweep by pseudo-arc-length continuation; rows = the path's points)
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -32,12 +33,17 @@ static long peak_kb(void) {
 }
 
 int main(int argc, char **argv) {
+  int arc = argc > 1 && strcmp(argv[argc - 1], "--arc-length") == 0;
+  if (arc) argc--;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.arc_length = arc;
   int nx = argc > 2 ? atoi(argv[1]) : 20, ny = argc > 2 ? atoi(argv[2]) : 20;
   mf_pattern *p = NULL;
   mf_model *m = NULL;
   mf_result *r = NULL;
   double t0 = now(), c0 = cpu_now();
-  if (sb_miura(&p, nx, ny, 10e-3, 10e-3, 60.0 * MF_PI / 180.0, 0.5e-3, 2e-3) || mf_model_create(p, NULL, &m)) {
+  if (sb_miura(&p, nx, ny, 10e-3, 10e-3, 60.0 * MF_PI / 180.0, 0.5e-3, 2e-3) || mf_model_create(p, &o, &m)) {
     fprintf(stderr, "bench_sheet: %s\n", mf_error_last()->msg);
     return 1;
   }
@@ -53,8 +59,8 @@ int main(int argc, char **argv) {
   mf_bh_counts(mf_model_bh(m), &nb, &nf, &np, &nm);
   printf("bench_sheet: Miura %d x %d panels, %d vertices, %d DoFs (%d free); %d bars, %d fold hinges, %d panel hinges, %d patches\n",
          nx, ny, mf_model_sheet_n_vertices(m), 3 * mf_model_sheet_n_vertices(m), st.free_dofs, nb, nf, np, nm);
-  printf("  build %.3f s; sweep of 21 fields (0 .. 100 mT): wall %.3f s, CPU %.3f s (%s, %d rows)\n", t_build, t_solve, c_solve,
-         rc ? "FAILED" : "ok", r ? r->n_rows : 0);
+  printf("  build %.3f s; sweep of 21 fields (0 .. 100 mT)%s: wall %.3f s, CPU %.3f s (%s, %d rows)\n", t_build, arc ? " by arc length" : "", t_solve,
+         c_solve, rc ? "FAILED" : "ok", r ? r->n_rows : 0);
   printf("  Newton iterations %d, sub-steps %d, assemblies %d, factorisations %d\n", st.newton, st.substeps, st.assemblies,
          st.factorizations);
   printf("  assembly %.3f s (%.0f %%), factorisation %.3f s (%.0f %%), solves %.3f s; nnz(H upper) %ld, nnz(L) %ld\n",

@@ -30,6 +30,14 @@ static int progress_tty(void *ctx, int done, int total) {
   return 0;
 }
 
+static int progress_arc(void *ctx, int done, int total) {
+  (void)ctx;
+  (void)total;
+  fprintf(stderr, "\r  arc step %d", done);
+  fflush(stderr);
+  return 0;
+}
+
 /* FOLD file with the crease pattern and one frame per solved row (3D vertices, fold angles). */
 static int write_fold_frames(const mf_model *m, const mf_pattern *p, const mf_result *r, const char *path, int print) {
   int err = 0, nv = mf_model_sheet_n_vertices(m);
@@ -278,7 +286,8 @@ static int run_simulation(const sim_args *a, int print) {
   MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
   MF_CHECK_GOTO(!a->fold || sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
   int tty = isatty(2) && !a->quiet;
-  solve_err = mf_model_solve(m, B, nB, tty ? progress_tty : NULL, NULL, &r);
+  solve_err = mf_model_solve(m, B, nB, tty ? (a->arc_length ? progress_arc : progress_tty) : NULL, NULL, &r);
+  if (tty && a->arc_length) fputs("\n", stderr);
   if (solve_err && !r) { err = solve_err; goto done; }
   mf_error err_copy = *mf_error_last();
   if (print) print_table(r, stdout);
