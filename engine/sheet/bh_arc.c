@@ -277,8 +277,88 @@ static int locate_branch(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double d
   return 0;
 }
 
+/* Trace the path from P[0] (a converged point: x, B, rref) to the field B1, appending the points
+ * to r (from P[0] on) when r is not NULL; without r the landed end point is left in P[0]. *steps
+ * counts the arc steps (up to max_steps). P[1..4] are workspace points. */
+static int trace(arc_ws *w, arc_pt *P, double B1, mf_result *r, int *cap, int first_event, int max_steps,
+                 mf_progress_fn progress, void *ctx, int *steps) {
+  int err = 0, finished = 0;
+  mf_bh *bh = w->bh;
+  int N = w->N, nf = w->nf;
+  arc_pt *p0 = &P[0], *p1 = &P[1], *pl = &P[2], *pe = &P[3];
+  double dirB = B1 > p0->B ? 1.0 : -1.0;
+  w->sB2 = (B1 - p0->B) * (B1 - p0->B);
+  memset(w->xp, 0, (size_t)nf * sizeof *w->xp);
+  MF_CALL(point_tangent(w, p0, w->xp, dirB));  /* the first tangent: towards the end field */
+  if (r) MF_CALL(append_row(w, r, cap, p0, first_event));
+  double ds0 = bh->opt.arc_step > 0 ? bh->opt.arc_step : 0.02;
+  double ds = ds0, ds_max = 4.0 * ds0, ds_min = ldexp(ds0, -bh->opt.max_cutbacks - 4);
+  while (*steps < max_steps && !finished) {
+    int rc = arc_step(w, p0, ds, p1);
+    if (rc < 0) return rc;
+    if (rc) {
+      ds *= 0.5;
+      if (ds < ds_min)
+        return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                            "sheet arc-length: the corrector did not converge from B = %g mT (arc step %.3g below the "
+                            "smallest %.3g)", p0->B * 1e3, ds, ds_min);
+      continue;
+    }
+    (*steps)++;
+    MF_CALL(tangent_from(w, p0, p1));
+    int lim = p0->tB * p1->tB < 0.0;
+    if (lim) MF_CALL(locate_limit(w, p0, p1, ds, pl));
+    /* the inertia changes by one at a limit point; any other change hints at a bifurcation */
+    int ev1 = MF_EVENT_NONE, branch = p0->neg >= 0 && p1->neg >= 0 && abs(p1->neg - p0->neg) != lim;
+    if (branch && !lim) MF_CALL(locate_branch(w, p0, p1, ds, pl));
+    else if (branch) ev1 = MF_EVENT_BRANCH;
+    const arc_pt *cand[2];
+    int cev[2], ncand = 0;
+    if (lim) { cand[ncand] = pl; cev[ncand++] = MF_EVENT_LIMIT; }
+    else if (branch) { cand[ncand] = pl; cev[ncand++] = MF_EVENT_BRANCH; }
+    cand[ncand] = p1; cev[ncand++] = ev1;
+    const arc_pt *prev = p0;
+    for (int c = 0; c < ncand && !finished; ++c) {
+      if ((cand[c]->B - B1) * dirB >= 0.0) {  /* the end field is reached between prev and cand: land on it */
+        double th = (B1 - prev->B) / (cand[c]->B - prev->B);
+        for (int i = 0; i < N; ++i) pe->x[i] = prev->x[i] + th * (cand[c]->x[i] - prev->x[i]);
+        pe->B = B1;
+        memcpy(bh->rho_ref, prev->rref, (size_t)w->nh * sizeof *bh->rho_ref);
+        for (int h = 0; h < bh->n_hinges; ++h) bh->rho_ref[h] = bh_hinge_angle(bh, pe->x, h);
+        double *zero = P[4].tu;
+        memset(zero, 0, (size_t)nf * sizeof *zero);
+        int it = 0;
+        rc = corrector(w, pe, zero, 1.0, B1, &it);
+        if (rc < 0) return rc;
+        if (rc)
+          return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                              "sheet arc-length: Newton did not converge at the end field %g mT", B1 * 1e3);
+        pe->iters = it;
+        memcpy(pe->rref, bh->rho_ref, (size_t)w->nh * sizeof *pe->rref);
+        MF_CALL(tangent_from(w, prev, pe));
+        if (r) MF_CALL(append_row(w, r, cap, pe, cev[c] == MF_EVENT_BRANCH ? MF_EVENT_BRANCH : MF_EVENT_NONE));
+        else pt_copy(w, p0, pe);
+        finished = 1;
+        break;
+      }
+      if (r) MF_CALL(append_row(w, r, cap, cand[c], cev[c]));
+      prev = cand[c];
+    }
+    if (finished) break;
+    if (p1->iters <= 3) ds = fmin(1.5 * ds, ds_max);
+    else if (p1->iters >= 8) ds *= 0.7;
+    pt_swap(p0, p1);
+    if (progress && progress(ctx, *steps, max_steps)) break;
+  }
+  if (!r && !finished)
+    return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                        "sheet arc-length: the path from the rest state did not reach the first field %g mT in %d steps",
+                        B1 * 1e3, max_steps);
+  return err;
+}
+
 int bh_arc_solve(mf_bh *bh, const double *Bs, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
-  int err = 0, cap = 64;
+  int err = 0, cap = 64, steps = 0;
   mf_result *r = NULL, *r0 = NULL;
   arc_ws w;
   arc_pt P[5];
@@ -288,17 +368,17 @@ int bh_arc_solve(mf_bh *bh, const double *Bs, int n, mf_progress_fn progress, vo
   MF_CHECK(bh && Bs && n > 0 && out, MF_ERR_USAGE, "arc-length continuation: no fields");
   *out = NULL;
   for (int i = 0; i < n; ++i) MF_CHECK(isfinite(Bs[i]), MF_ERR_INPUT, "field %d is not finite", i + 1);
-  double B0 = Bs[0], B1 = Bs[n - 1];
+  double B0 = Bs[0], B1 = Bs[n - 1], Bzero = 0.0;
   MF_CHECK(B1 != B0, MF_ERR_INPUT,
            "arc-length continuation runs from the sweep's first field to its last: both are %g mT", B0 * 1e3);
   double t_start = bh_now();
-  /* the path's first point: field continuation from the flat state to B0 */
-  err = bh_field_solve(bh, Bs, 1, &r0);
-  if (err) { *out = r0; return err; }
+  /* the path's first point: the rest state at B = 0 (field continuation: Newton from the flat
+   * sheet), then, when the sweep starts elsewhere, the path from it to B0 (its first crossing) */
+  err = bh_field_solve(bh, B0 == 0.0 ? Bs : &Bzero, 1, &r0);
+  if (err) { if (B0 == 0.0) *out = r0; else mf_result_destroy(&r0); return err; }
   int N = 3 * bh->nv, nf = bh->n_free, nh = bh->n_hinges > 0 ? bh->n_hinges : 1;
   w.bh = bh; w.N = N; w.nf = nf; w.nh = bh->n_hinges;
   w.su2 = bh->L_ref * bh->L_ref * fmax(1.0, nf / 3.0);
-  w.sB2 = (B1 - B0) * (B1 - B0);
   size_t per = (size_t)N + (size_t)nf + (size_t)nh;
   MF_MALLOC_GOTO(pool, 5 * per + 2 * (size_t)N + 6 * (size_t)nf, double);
   for (int k = 0; k < 5; ++k) {
@@ -313,85 +393,23 @@ int bh_arc_solve(mf_bh *bh, const double *Bs, int n, mf_progress_fn progress, vo
   w.a = w.gB + nf;
   w.b = w.a + nf;
   w.v = w.b + nf;  /* [2 nf] */
+  memcpy(P[0].x, r0->state, (size_t)N * sizeof *P[0].x);
+  P[0].B = 0.0;
+  memcpy(P[0].rref, bh->rho_ref, (size_t)w.nh * sizeof *P[0].rref);
+  P[0].iters = r0->iterations[0];
+  int max_steps = bh->opt.arc_max_steps > 0 ? bh->opt.arc_max_steps : 2000;
+  if (B0 != 0.0) {
+    MF_CALL_GOTO(trace(&w, P, B0, NULL, NULL, MF_EVENT_NONE, max_steps, NULL, NULL, &steps));
+    P[0].iters = 0;
+    steps = 0;
+  }
   MF_CALL_GOTO(mf_result_create(cap, bh->n_creases, N, 0, 1, &r));
   r->n_requested = 0;
-  arc_pt *p0 = &P[0], *p1 = &P[1], *pl = &P[2], *pe = &P[3];
-  memcpy(p0->x, r0->state, (size_t)N * sizeof *p0->x);
-  p0->B = B0;
-  memcpy(p0->rref, bh->rho_ref, (size_t)w.nh * sizeof *p0->rref);
-  p0->iters = r0->iterations[0];
-  double dirB = B1 > B0 ? 1.0 : -1.0;
-  memset(w.xp, 0, (size_t)nf * sizeof *w.xp);
-  {
-    double *zero = w.xp;
-    MF_CALL_GOTO(point_tangent(&w, p0, zero, dirB));
-  }
-  MF_CALL_GOTO(append_row(&w, r, &cap, p0, r0->event[0] == MF_EVENT_SNAP ? MF_EVENT_SNAP : MF_EVENT_NONE));
-  double ds0 = bh->opt.arc_step > 0 ? bh->opt.arc_step : 0.02;
-  double ds = ds0, ds_max = 4.0 * ds0, ds_min = ldexp(ds0, -bh->opt.max_cutbacks - 4);
-  int max_steps = bh->opt.arc_max_steps > 0 ? bh->opt.arc_max_steps : 2000, steps = 0, finished = 0;
-  while (steps < max_steps && !finished) {
-    int rc = arc_step(&w, p0, ds, p1);
-    if (rc < 0) { err = rc; goto done; }
-    if (rc) {
-      ds *= 0.5;
-      if (ds < ds_min) {
-        err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                           "sheet arc-length: the corrector did not converge from B = %g mT (arc step %.3g below the "
-                           "smallest %.3g)", p0->B * 1e3, ds, ds_min);
-        goto done;
-      }
-      continue;
-    }
-    steps++;
-    MF_CALL_GOTO(tangent_from(&w, p0, p1));
-    int lim = p0->tB * p1->tB < 0.0;
-    if (lim) MF_CALL_GOTO(locate_limit(&w, p0, p1, ds, pl));
-    /* the inertia changes by one at a limit point; any other change hints at a bifurcation */
-    int ev1 = MF_EVENT_NONE, branch = p0->neg >= 0 && p1->neg >= 0 && abs(p1->neg - p0->neg) != lim;
-    if (branch && !lim) MF_CALL_GOTO(locate_branch(&w, p0, p1, ds, pl));
-    else if (branch) ev1 = MF_EVENT_BRANCH;
-    const arc_pt *cand[2];
-    int cev[2], ncand = 0;
-    if (lim) { cand[ncand] = pl; cev[ncand++] = MF_EVENT_LIMIT; }
-    else if (branch) { cand[ncand] = pl; cev[ncand++] = MF_EVENT_BRANCH; }
-    cand[ncand] = p1; cev[ncand++] = ev1;
-    const arc_pt *prev = p0;
-    for (int c = 0; c < ncand && !finished; ++c) {
-      if ((cand[c]->B - B1) * dirB >= 0.0) {  /* the end field is reached between prev and cand: land on it */
-        double th = (B1 - prev->B) / (cand[c]->B - prev->B);
-        for (int i = 0; i < N; ++i) pe->x[i] = prev->x[i] + th * (cand[c]->x[i] - prev->x[i]);
-        pe->B = B1;
-        memcpy(bh->rho_ref, prev->rref, (size_t)w.nh * sizeof *bh->rho_ref);
-        for (int h = 0; h < bh->n_hinges; ++h) bh->rho_ref[h] = bh_hinge_angle(bh, pe->x, h);
-        double *zero = P[4].tu;
-        memset(zero, 0, (size_t)nf * sizeof *zero);
-        int it = 0;
-        rc = corrector(&w, pe, zero, 1.0, B1, &it);
-        if (rc < 0) { err = rc; goto done; }
-        if (rc) {
-          err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                             "sheet arc-length: Newton did not converge at the end field %g mT", B1 * 1e3);
-          goto done;
-        }
-        pe->iters = it;
-        memcpy(pe->rref, bh->rho_ref, (size_t)w.nh * sizeof *pe->rref);
-        MF_CALL_GOTO(tangent_from(&w, prev, pe));
-        MF_CALL_GOTO(append_row(&w, r, &cap, pe, cev[c] == MF_EVENT_BRANCH ? MF_EVENT_BRANCH : MF_EVENT_NONE));
-        finished = 1;
-        break;
-      }
-      MF_CALL_GOTO(append_row(&w, r, &cap, cand[c], cev[c]));
-      prev = cand[c];
-    }
-    if (p1->iters <= 3) ds = fmin(1.5 * ds, ds_max);
-    else if (p1->iters >= 8) ds *= 0.7;
-    pt_swap(p0, p1);
-    if (progress && progress(ctx, steps, max_steps)) break;
-  }
-  r->n_requested = r->n_rows;
+  r->n_rows = 0;
+  err = trace(&w, P, B1, r, &cap, B0 == 0.0 && r0->event[0] == MF_EVENT_SNAP ? MF_EVENT_SNAP : MF_EVENT_NONE, max_steps,
+              progress, ctx, &steps);
+  r->n_requested = err ? r->n_rows + 1 : r->n_rows;
 done:
-  if (r && err) r->n_requested = r->n_rows + 1;
   bh->st.t_total = bh_now() - t_start;
   mf_result_destroy(&r0);
   mf_free(pool);

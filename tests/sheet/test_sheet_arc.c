@@ -174,6 +174,27 @@ static void test_snap(double fb, int full, double *err_B) {
   }
 
   if (!full) goto done;
+  /* 1c. the sweep reversed, 3 mT -> 0: the path is traced from the rest state to 3 mT first (no
+   * rows), then back through the minimum and the maximum to the rest state */
+  {
+    const double Brev[2] = {Bend, 0.0};
+    mf_result *rr = NULL;
+    CHECK(mf_model_solve(ma, Brev, 2, NULL, NULL, &rr) == 0 && rr, "reversed sweep: %s", mf_error_last()->msg);
+    if (rr) {
+      int lr[4], nlr = 0, m1 = rr->n_rows - 1;
+      for (int i = 0; i < rr->n_rows; ++i)
+        if (rr->event[i] == MF_EVENT_LIMIT && nlr < 4) lr[nlr++] = i;
+      CHECK(rr->B[0] == Bend && rr->fold[0] > lim_rho[1] && rr->B[m1] == 0.0, "reversed: from the far branch at 3 mT to 0");
+      CHECK(fabs(rr->fold[m1] - rho_rest) < 1e-5, "reversed: back at the rest state: %.6f deg (closed form %.6f)",
+            rr->fold[m1] / DEG, rho_rest / DEG);
+      CHECK(nlr == 2 && fabs(rr->B[lr[0]] / lim_B[1] - 1) < 2e-6 && fabs(rr->B[lr[1]] / lim_B[0] - 1) < 2e-6,
+            "reversed: the minimum then the maximum (%d limit points)", nlr);
+      if (nlr == 2)
+        printf("reversed sweep: %d points; limit points at %.7f and %.7f mT; end %.5f deg (rest %.5f)\n", rr->n_rows,
+               rr->B[lr[0]] * 1e3, rr->B[lr[1]] * 1e3, rr->fold[m1] / DEG, rho_rest / DEG);
+    }
+    mf_result_destroy(&rr);
+  }
   /* 1b. field continuation at fixed field steps jumps across the limit point */
   mf_model_options oc;
   mf_model_options_default(&oc);
