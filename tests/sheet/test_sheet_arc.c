@@ -7,7 +7,8 @@
  *     arc-length path and field continuation at the path's own fields give the same folds, and the
  *     path interpolated at the pattern's sweep fields matches field continuation there;
  *  3. a symmetric pitchfork: the bifurcation hint at B_c = k / m, no limit point;
- *  4. strips refuse the option.
+ *  4. strips refuse the option;
+ *  5. allocation failures injected one by one leave no leak.
  *
  * 1. The fold of test_sheet_mech.c (sheet_build.h sb_fold): face 0 fixed, the flap (right
  * triangle) rotates by the fold angle rho about the crease (the y axis), valley positive: a flap
@@ -376,6 +377,39 @@ static void test_refuse(const char *src) {
   mf_pattern_destroy(&p);
 }
 
+/* 5. every allocation of an arc-length solve made to fail in turn: MF_ERR_MEMORY, nothing leaks
+ * (the pitchfork's fold with small steps, so the result grows past its first 64 rows) */
+static void test_alloc_failures(void) {
+  const double fdir[3] = {-1, 0, 0}, mdir[3] = {1, 0, 0}, Bs[2] = {0.0, 0.1};
+  mf_pattern *p = NULL;
+  CHECK(sb_fold(&p, fdir, mdir, 0) == 0, "build: %s", mf_error_last()->msg);
+  if (!p) return;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.arc_length = 1;
+  o.arc_step = 0.002;
+  long live0 = mf_alloc_live();
+  int failures = 0, ok = 0, bad = 0, rows = 0;
+  for (long k = 1; k < 2000 && !ok; ++k) {
+    mf_model *m = NULL;
+    mf_result *r = NULL;
+    mf_alloc_fail_after(k);
+    int err = mf_model_create(p, &o, &m);
+    if (!err) err = mf_model_solve(m, Bs, 2, NULL, NULL, &r);
+    mf_alloc_fail_after(0);
+    if (err == 0) { ok = 1; rows = r ? r->n_rows : 0; }
+    else if (err == MF_ERR_MEMORY) failures++;
+    else bad++;
+    mf_result_destroy(&r);
+    mf_model_destroy(&m);
+    if (mf_alloc_live() != live0) { bad++; break; }
+  }
+  printf("allocation failures: %d injected, then a clean solve of %d rows\n", failures, rows);
+  CHECK(ok && bad == 0 && rows > 64, "allocation failures: %d injected, all clean (MF_ERR_MEMORY, no leak); bad %d; rows %d",
+        failures, bad, rows);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   const char *src = argc > 1 ? argv[1] : ".";
   double e100 = NAN, e10 = NAN;
@@ -387,5 +421,6 @@ int main(int argc, char **argv) {
   test_miura(src);
   test_bifurcation();
   test_refuse(src);
+  test_alloc_failures();
   return TEST_DONE();
 }
