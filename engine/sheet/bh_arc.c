@@ -58,7 +58,7 @@ static void field_gradient(arc_ws *w, const double *x) {
     if (bh->fmap[i] >= 0) w->gB[bh->fmap[i]] = w->gfull[i];
 }
 
-/* <(u1, B1), (u2, B2)> over the free DoFs; u1 free-indexed, u2 full [N] differences or free */
+/* <(u1, B1), (u2, B2)>, u1 and u2 free-indexed [nf] */
 static double sdot_free(const arc_ws *w, const double *u1, double B1, const double *u2, double B2) {
   double s = 0.0;
   for (int i = 0; i < w->nf; ++i) s += u1[i] * u2[i];
@@ -224,22 +224,22 @@ static void pt_swap(arc_pt *a, arc_pt *b) {
 }
 
 /* The limit point between p0 (s = 0) and p1 (s = ds) where t_B changes sign, into q, by Illinois
- * regula falsi on t_B(s) along steps from p0. q is left as the best point found. */
-static int locate_limit(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double ds, arc_pt *q) {
-  double sl = 0.0, sh = ds, fl = p0->tB, fh = p1->tB, sB = sqrt(w->sB2);
-  int side = 0, have = 0;
-  double best = INFINITY;
+ * regula falsi on t_B(s) along steps from p0 (tmp: workspace). q: the evaluated point with the
+ * smallest |t_B| (p0 or p1 if no step between converged). */
+static int locate_limit(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double ds, arc_pt *q, arc_pt *tmp) {
+  double sl = 0.0, sh = ds, fl = p0->tB, fh = p1->tB, sB = sqrt(w->sB2), best = INFINITY;
+  int side = 0;
+  pt_copy(w, q, fabs(p0->tB) < fabs(p1->tB) ? p0 : p1);
   for (int it = 0; it < 60; ++it) {
     double s = (sl * fh - sh * fl) / (fh - fl);
     if (!(s > sl && s < sh)) s = 0.5 * (sl + sh);
-    int rc = arc_step(w, p0, s, q);
+    int rc = arc_step(w, p0, s, tmp);
     if (rc < 0) return rc;
     if (rc) break;
-    MF_CALL(tangent_from(w, p0, q));
-    have = 1;
-    double f = q->tB;
-    best = fabs(f) / sB;
-    if (best <= 1e-10 || (sh - sl) <= 1e-12 * ds) break;
+    MF_CALL(tangent_from(w, p0, tmp));
+    double f = tmp->tB;
+    if (fabs(f) < best) { best = fabs(f); pt_copy(w, q, tmp); }
+    if (fabs(f) / sB <= 1e-10 || (sh - sl) <= 1e-12 * ds) break;
     if ((f > 0) == (fl > 0)) {
       sl = s; fl = f;
       if (side == -1) fh *= 0.5;
@@ -250,29 +250,23 @@ static int locate_limit(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double ds
       side = 1;
     }
   }
-  if (!have || !isfinite(best)) pt_copy(w, q, fabs(p0->tB) < fabs(p1->tB) ? p0 : p1);
   return 0;
 }
 
 /* A change of inertia between p0 (s = 0) and p1 (s = ds) without a limit point: bisection on s for
- * the first point past it (the count of negative pivots differs from p0's), into q. */
-static int locate_branch(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double ds, arc_pt *q) {
+ * the first point past it (negative pivots differ from p0's), into q (p1 if no step between
+ * converged); tmp: workspace. */
+static int locate_branch(arc_ws *w, const arc_pt *p0, const arc_pt *p1, double ds, arc_pt *q, arc_pt *tmp) {
   double sl = 0.0, sh = ds;
-  int have = 0;
+  pt_copy(w, q, p1);
   while (sh - sl > 1e-7 * ds) {
     double s = 0.5 * (sl + sh);
-    int rc = arc_step(w, p0, s, q);
+    int rc = arc_step(w, p0, s, tmp);
     if (rc < 0) return rc;
     if (rc) break;
-    MF_CALL(tangent_from(w, p0, q));
-    if (q->neg == p0->neg) sl = s;
-    else { sh = s; have = 1; }
-  }
-  if (!have || q->neg == p0->neg) {  /* q must be past the change: take the bracket's end */
-    int rc = arc_step(w, p0, sh, q);
-    if (rc < 0) return rc;
-    if (rc) pt_copy(w, q, p1);
-    else MF_CALL(tangent_from(w, p0, q));
+    MF_CALL(tangent_from(w, p0, tmp));
+    if (tmp->neg == p0->neg) sl = s;
+    else { sh = s; pt_copy(w, q, tmp); }
   }
   return 0;
 }
@@ -307,10 +301,10 @@ static int trace(arc_ws *w, arc_pt *P, double B1, mf_result *r, int *cap, int fi
     (*steps)++;
     MF_CALL(tangent_from(w, p0, p1));
     int lim = p0->tB * p1->tB < 0.0;
-    if (lim) MF_CALL(locate_limit(w, p0, p1, ds, pl));
+    if (lim) MF_CALL(locate_limit(w, p0, p1, ds, pl, pe));
     /* the inertia changes by one at a limit point; any other change hints at a bifurcation */
     int ev1 = MF_EVENT_NONE, branch = p0->neg >= 0 && p1->neg >= 0 && abs(p1->neg - p0->neg) != lim;
-    if (branch && !lim) MF_CALL(locate_branch(w, p0, p1, ds, pl));
+    if (branch && !lim) MF_CALL(locate_branch(w, p0, p1, ds, pl, pe));
     else if (branch) ev1 = MF_EVENT_BRANCH;
     const arc_pt *cand[2];
     int cev[2], ncand = 0;

@@ -21,8 +21,12 @@
  * k = c L E t^3 / (12 w) with the crease factor c set so that W = 2.2 k. The softening of the
  * gravity-loaded flap past horizontal (k - W sin rho < 0) gives B(rho) a maximum (the snap field,
  * reached from the drooping rest state) and a minimum (the snap back): an S-shaped path.
- * Bars x 1e3: a bar's strain ~ (W / 8 mm) / (k_bar L) ~ 1e-8, so the rigid closed form holds to
- * ~1e-7 in relative torque; the checks below allow 1e-5 (rad of crease rotation equivalent).
+ * The bars' compliance is what separates the model from the rigid closed form: with the bars
+ * x 100 a bar's strain is ~ (W / 8 mm) / (k_bar L) ~ 1e-7 and the limit fields come within 6.6e-7;
+ * the test runs bars x 10 as well and checks that the error grows 10-fold (it is the compliance,
+ * not the continuation). Path points: the torque residual Pi'/k (the crease rotation the residual
+ * torque would cause) < 1e-5 rad, above Newton's force floor (~5e-6 rad at bars x 100: the
+ * rounding level of the stiffened bar forces).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
