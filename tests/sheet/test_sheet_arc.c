@@ -25,8 +25,8 @@
  * x 100 a bar's strain is ~ (W / 8 mm) / (k_bar L) ~ 1e-7 and the limit fields come within 6.6e-7;
  * the test runs bars x 10 as well and checks that the error grows 10-fold (it is the compliance,
  * not the continuation). Path points: the torque residual Pi'/k (the crease rotation the residual
- * torque would cause) < 1e-5 rad, above Newton's force floor (~5e-6 rad at bars x 100: the
- * rounding level of the stiffened bar forces).
+ * torque would cause) < 2e-5 rad, above Newton's force floor (1.3e-5 rad at bars x 100: the
+ * rounding level of the stiffened bar forces; 4.5e-6 measured).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
@@ -151,9 +151,12 @@ static void test_snap(double fb, int full, double *err_B) {
   printf("arc (bars x %g): %d rows; worst torque residual / k = %.2e rad; worst |B - B(rho)| / B_max = %.2e (where "
          "|sin(g - rho)| > 0.2)\n", fb, n, worst_res, worst_B);
   if (full) {
-    /* bars x 100: compliance ~1e-6 of the torque; Newton's force floor ~5e-6 rad of crease rotation */
-    CHECK(worst_res < 1e-5, "every path point on the closed-form curve: torque residual / k %.2e rad", worst_res);
-    CHECK(worst_B < 5e-6, "every path point on B(rho): %.2e", worst_B);
+    /* bars x 100: compliance ~1e-6 of the torque; Newton stops at the rounding floor of the bar
+     * forces, 1e4 eps k_bar L_ref = 7.9e-10 N on the apex (k_bar = 100 E t A / L^2 = 4e4 N/m for
+     * the crease bar, L_ref = 8.9 mm), i.e. 6.3e-12 N m = 1.3e-5 rad of crease rotation; in B
+     * that is 1.3e-5 k / (m B_max |sin(g - rho)|) <= 2.5e-5 of B_max where |sin| > 0.2 */
+    CHECK(worst_res < 2e-5, "every path point on the closed-form curve: torque residual / k %.2e rad", worst_res);
+    CHECK(worst_B < 3e-5, "every path point on B(rho): %.2e", worst_B);
   }
   CHECK(nl == 2, "two limit points reported: %d", nl);
   CHECK(branch == 0, "no bifurcation hint on a path with limit points only: %d", branch);
