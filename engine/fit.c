@@ -19,6 +19,8 @@ int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
   mf_result *r = NULL;
   *out = NULL;
   MF_CHECK(cb >= 0, MF_ERR_INPUT, "the recording has no B_mT column");
+  MF_CHECK(!m->opt.arc_length, MF_ERR_INPUT, "predictions at a recording's fields need field continuation: the "
+           "arc-length path has rows of its own (switch arc_length off to fit, diagnose or design)");
   MF_MALLOC_GOTO(B, rec->n_rows, double);
   for (int i = 0; i < rec->n_rows; ++i) {
     B[i] = mf_table_get(rec, i, cb) * 1e-3;
