@@ -180,8 +180,12 @@ static void print_events(const mf_result *r) {
     double B = r->B[i] * 1e3, Bp = i > 0 ? r->B[i - 1] * 1e3 : 0.0;
     switch (r->event[i]) {
       case MF_EVENT_SNAP:
-        fprintf(stderr, "magfold: warning: the stable branch was lost between %.4g and %.4g mT: the strip snaps "
-                        "(the state jumps; smallest scaled Hessian eigenvalue after the jump %.3g)\n", Bp, B, r->min_eig[i]);
+        if (i == 0)
+          fprintf(stderr, "magfold: note: at the first field (%.4g mT) the equilibrium lies far from the undeformed "
+                          "state (reached by load stepping; smallest scaled Hessian eigenvalue %.3g)\n", B, r->min_eig[i]);
+        else
+          fprintf(stderr, "magfold: warning: the stable branch was lost between %.4g and %.4g mT: the structure snaps "
+                          "(the state jumps; smallest scaled Hessian eigenvalue after the jump %.3g)\n", Bp, B, r->min_eig[i]);
         break;
       case MF_EVENT_BIFURCATION:
         fprintf(stderr, "magfold: warning: at %.4g mT the continued state became unstable (symmetric bifurcation); "
@@ -366,9 +370,13 @@ static int run_simulation(const sim_args *a, int print) {
     if (a->arc_length)
       fprintf(stderr, "magfold: the arc-length path stopped after %d points%s%s\n", r->n_rows,
               a->out ? "; they were written to " : "", a->out ? a->out : "");
-    else
+    else {
       fprintf(stderr, "magfold: %d of %d fields converged%s%s\n", r->n_rows, r->n_requested,
               a->out ? "; they were written to " : "", a->out ? a->out : "");
+      if (mf_model_is_sheet(m))
+        fprintf(stderr, "magfold: hint: if the sheet snaps through there, --arc-length traces the path through the "
+                        "limit point\n");
+    }
   }
 done:
   mf_free(B);
