@@ -36,6 +36,8 @@ struct fe_mss {
   long total_iters, mark;
   int max_iters, calls;
   int *row_iters, n_rows, cap_rows;
+  double *row_u;       /* [cap_u][2 n] the air displacement of each recorded row (pictures) */
+  int cap_u;
   double t_field, t_mech;
   double state_B;      /* field of the state last put into ms (for views) */
 };
@@ -115,7 +117,7 @@ void fe_mss_destroy(mf_fe *fe) {
   if (!s) return;
   mf_ms_destroy(&s->ms);
   mf_free(s->fe_of); mf_free(s->cls); mf_free(s->emask); mf_free(s->snode); mf_free(s->m); mf_free(s->u); mf_free(s->y);
-  mf_free(s->fw); mf_free(s->f); mf_free(s->fn); mf_free(s->r); mf_free(s->rp); mf_free(s->row_iters);
+  mf_free(s->fw); mf_free(s->f); mf_free(s->fn); mf_free(s->r); mf_free(s->rp); mf_free(s->row_iters); mf_free(s->row_u);
   mf_free(s);
   fe->mss = NULL;
   fe->f_ext = NULL;
@@ -257,6 +259,7 @@ void fe_mss_begin(mf_fe *fe) {
   memset(s->f, 0, (size_t)n2 * sizeof *s->f);
   s->total_iters = s->mark = 0;
   s->max_iters = s->calls = s->n_rows = 0;
+  if (s->cap_u < 0) s->cap_u = 0;
   s->t_field = s->t_mech = 0.0;
 }
 
@@ -272,6 +275,15 @@ void fe_mss_row(mf_fe *fe, int row) {
   s->row_iters[row] = (int)(s->total_iters - s->mark);
   s->mark = s->total_iters;
   s->n_rows = row + 1;
+  size_t n2 = 2 * (size_t)fe->n_nodes;                     /* the row's converged air mesh, so that */
+  if (row >= s->cap_u) {                                    /* its picture is drawn on the same mesh */
+    int cap = row + 16;
+    double *a = mf_realloc(s->row_u, (size_t)cap * n2 * sizeof *a);
+    if (!a) { s->cap_u = -1; return; }                      /* pictures fall back to the last base */
+    s->row_u = a;
+    s->cap_u = cap;
+  }
+  if (s->cap_u > row) memcpy(s->row_u + (size_t)row * n2, s->u, n2 * sizeof *s->u);
 }
 
 int fe_mss_get_param(const mf_fe *fe, const char *name, double *value) {
@@ -319,6 +331,8 @@ int mf_fe_mss_state(mf_fe *fe, const mf_result *r, int row, mf_fe_mss_view *out)
   struct fe_mss *s = fe->mss;
   char why[512] = "";
   const double *x = r->state + (size_t)row * (size_t)fe->n_state;
+  if (r->n_rows == s->n_rows && row < s->cap_u)            /* the row's own air mesh (else: from the last one) */
+    MF_CALL(mf_ms_motion_rebase(s->ms, s->row_u + (size_t)row * 2 * (size_t)fe->n_nodes));
   int rc = forces(fe, r->B[row], x, s->fn, why, sizeof why);
   if (rc) return mf_error_set(rc == MF_ERR_MEMORY ? rc : MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
                               "MSS field at row %d (B = %g mT): %s", row + 1, r->B[row] * 1e3, why);

@@ -23,6 +23,8 @@ add_test(NAME mss.boxsize COMMAND test_mss boxsize ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.boxsize PROPERTIES LABELS "mss;validation")
 add_test(NAME mss.resolve COMMAND test_mss resolve ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.resolve PROPERTIES LABELS "mss;unit")
+add_test(NAME mss.state COMMAND test_mss state ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.state PROPERTIES LABELS "mss;unit")
 # issue 7 deliverable 4: diagnose --engine fe --method mss tells self-field from gravity (two synthesized
 # recordings of accordion4, coarse mesh; ~2-4 min Release: slow, skipped by the sanitizer pass)
 add_test(NAME mss.diagnose COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mss_diagnose.py $<TARGET_FILE:magfold>

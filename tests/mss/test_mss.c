@@ -486,6 +486,48 @@ static void test_resolve(void) {
   mf_pattern_destroy(&p);
 }
 
+/* The picture of a row (mf_fe_mss_state) is drawn on that row's own air mesh: the field and
+ * forces of row 0 after a sweep to 200 mT equal those of a model solved at 0 mT only.
+ * Regression: the air was extended from the last row's mesh, which at the Table 3 density
+ * inverted elements (the picture failed) and elsewhere gave a slightly different field. */
+static void test_state(void) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src_dir);
+  mf_pattern *p = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_method = MF_FE_MSS;
+  o.fe_dof_density = 0.5;
+  double B[3] = {0.0, 100e-3, 200e-3};
+  mf_model *m[2] = {NULL, NULL};
+  mf_result *r[2] = {NULL, NULL};
+  double *f0 = NULL, fscale = 0.0, d = 0.0;
+  int n2 = 0, err = 0;
+  for (int k = 0; k < 2 && !err; ++k) {
+    err = mf_model_create(p, &o, &m[k]);
+    if (!err) err = mf_model_solve(m[k], B, k == 0 ? 1 : 3, NULL, NULL, &r[k]);
+    mf_fe_mss_view v;
+    if (!err) err = mf_fe_mss_state(mf_model_fe(m[k]), r[k], 0, &v);
+    if (err) break;
+    if (k == 0) {
+      n2 = 2 * v.n_nodes;
+      f0 = malloc((size_t)n2 * sizeof *f0);
+      memcpy(f0, v.force, (size_t)n2 * sizeof *f0);
+    } else
+      for (int i = 0; i < n2; ++i) { d = fmax(d, fabs(v.force[i] - f0[i])); fscale = fmax(fscale, fabs(f0[i])); }
+  }
+  CHECK(err == 0, "sweeps and row states: %s", mf_error_last()->msg);
+  printf("state: row 0's forces after a sweep to 200 mT vs a model solved at 0 mT only: max difference %.2e of %.2e N\n", d,
+         fscale);
+  CHECK(fscale > 0 && d <= 1e-9 * fscale, "row 0 picture forces differ by %.3e (scale %.3e)", d, fscale);
+  free(f0);
+  for (int k = 0; k < 2; ++k) { mf_result_destroy(&r[k]); mf_model_destroy(&m[k]); }
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: test_mss GROUP [SOURCE_DIR]\n");
@@ -501,6 +543,7 @@ int main(int argc, char **argv) {
   else if (strcmp(g, "reaction") == 0) test_reaction();
   else if (strcmp(g, "boxsize") == 0) test_boxsize();
   else if (strcmp(g, "resolve") == 0) test_resolve();
+  else if (strcmp(g, "state") == 0) test_state();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
