@@ -371,15 +371,31 @@ static void test_cantilever(void) {
   mf_pattern_destroy(&p);
 }
 
+/* a shipped pattern (patterns/NAME), or NULL after a failed check */
+static mf_pattern *shipped(const char *name) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/%s", src_dir, name);
+  mf_pattern *p = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  return p;
+}
+
+/* FE options with the given magnetic method and mesh density (0: Table 3) */
+static mf_model_options fe_options(int method, double density) {
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_method = method;
+  o.fe_dof_density = density;
+  return o;
+}
+
 /* ---------------------------------------------------------------- reaction */
 
 /* the seed paper's cantilever force test (tip held 5 mm across): the reaction holds the
  * magnetic forces on the held end (regression: they were missing from the recorded rows) */
 static void test_reaction(void) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s/patterns/cantilever.xml", src_dir);
-  mf_pattern *p = NULL;
-  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  mf_pattern *p = shipped("cantilever.xml");
   if (!p) return;
   double B[2] = {0.0, 40e-3}, F[2][2];
   for (int method = 0; method < 2; ++method) {
@@ -411,10 +427,7 @@ static void test_reaction(void) {
 /* the two-segment accordion's reaction at 45 mT: default box vs a box 1.5 and 2 times as
  * large in both directions (the issue's bar: results change less than 1 % past the default) */
 static void test_boxsize(void) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s/patterns/accordion2.xml", src_dir);
-  mf_pattern *p = NULL;
-  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  mf_pattern *p = shipped("accordion2.xml");
   if (!p) return;
   double B[1] = {45e-3}, F[3] = {0, 0, 0}, scale[3] = {1.0, 1.5, 2.0};
   double def[2] = {4.0, 2.5 * 52.0 / 2.8};                                   /* the MSS default box of this pattern */
@@ -449,16 +462,9 @@ static void test_boxsize(void) {
  * the flat state started on an air mesh wrapped around the folded structure (inverted
  * elements or different answers). */
 static void test_resolve(void) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src_dir);
-  mf_pattern *p = NULL;
-  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  mf_pattern *p = shipped("accordion4.xml");
   if (!p) return;
-  mf_model_options o;
-  mf_model_options_default(&o);
-  o.engine = MF_ENGINE_FE;
-  o.fe_method = MF_FE_MSS;
-  o.fe_dof_density = 0.5;
+  mf_model_options o = fe_options(MF_FE_MSS, 0.5);
   double B[3] = {0.0, 100e-3, 200e-3};
   mf_model *m = NULL;
   mf_result *r[3] = {NULL, NULL, NULL};
@@ -491,16 +497,9 @@ static void test_resolve(void) {
  * Regression: the air was extended from the last row's mesh, which at the Table 3 density
  * inverted elements (the picture failed) and elsewhere gave a slightly different field. */
 static void test_state(void) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src_dir);
-  mf_pattern *p = NULL;
-  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  mf_pattern *p = shipped("accordion4.xml");
   if (!p) return;
-  mf_model_options o;
-  mf_model_options_default(&o);
-  o.engine = MF_ENGINE_FE;
-  o.fe_method = MF_FE_MSS;
-  o.fe_dof_density = 0.5;
+  mf_model_options o = fe_options(MF_FE_MSS, 0.5);
   double B[3] = {0.0, 100e-3, 200e-3};
   mf_model *m[2] = {NULL, NULL};
   mf_result *r[2] = {NULL, NULL};
