@@ -260,7 +260,9 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   MF_CALL_GOTO(mf_json_number(j, "sigma", d->baseline_sigma));
   MF_CALL_GOTO(mf_json_number(j, "rms", d->baseline_rms));
   MF_CALL_GOTO(mf_json_number(j, "bic", d->baseline_bic));
+  MF_CALL_GOTO(mf_json_number(j, "holdout_rms", d->baseline_holdout_rms));
   MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_int(j, "n_holdout_rows", d->n_holdout));
   MF_CALL_GOTO(mf_json_begin_object(j, "mismatch"));
   MF_CALL_GOTO(mf_json_begin_object(j, "by_observable"));
   for (int k = 0; k < d->n_obs; ++k) MF_CALL_GOTO(mf_json_number(j, d->obs_names[k], d->obs_rms[k]));
@@ -288,6 +290,7 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
     MF_CALL_GOTO(mf_json_number(j, "rms", c->rms));
     MF_CALL_GOTO(mf_json_number(j, "bic", c->bic));
     MF_CALL_GOTO(mf_json_number(j, "delta_bic", c->delta_bic));
+    MF_CALL_GOTO(mf_json_number(j, "holdout_rms", c->holdout_rms));
     MF_CALL_GOTO(mf_json_bool(j, "rejected", c->rejected));
     MF_CALL_GOTO(mf_json_string(j, "reason", c->reason));
     MF_CALL_GOTO(mf_json_end(j));
@@ -351,13 +354,18 @@ int cmd_diagnose(int argc, char **argv) {
     printf("The mismatch: %s, between %.4g and %.4g mT.\n", d->where, d->field_range[0], d->field_range[1]);
   else
     printf("The baseline fits within the noise.\n");
-  printf("\n  %-26s %9s %10s %10s  %s\n", "candidate", "rms", "BIC", "dBIC", "");
+  if (d->n_holdout > 0)
+    printf("Held out: every third row (%d), the rest fitted: the baseline predicts them with rms %.3g.\n", d->n_holdout,
+           d->baseline_holdout_rms);
+  printf("\n  %-26s %9s %10s %10s %9s  %s\n", "candidate", "rms", "BIC", "dBIC", "held-out", "");
   for (int i = 0; i < d->n_candidates && i < 10; ++i) {
     const mf_candidate *c = &d->candidates[i];
-    char nm[80];
+    char nm[80], ho[32] = "-";
     if (c->location) snprintf(nm, sizeof nm, "%s:%d", c->effect, c->location);
     else snprintf(nm, sizeof nm, "%s", c->effect);
-    printf("  %-26s %9.4g %10.2f %10.2f  %s\n", nm, c->rms, c->bic, c->delta_bic, c->rejected ? c->reason : "eligible");
+    if (isfinite(c->holdout_rms)) snprintf(ho, sizeof ho, "%.4g", c->holdout_rms);
+    printf("  %-26s %9.4g %10.2f %10.2f %9s  %s\n", nm, c->rms, c->bic, c->delta_bic, ho,
+           c->rejected ? c->reason : "eligible");
   }
   if (d->n_candidates > 10) printf("  (%d more in the report)\n", d->n_candidates - 10);
   printf("\nVerdict: %s\n", d->explanation);
@@ -367,7 +375,7 @@ int cmd_diagnose(int argc, char **argv) {
   }
   if (a.plot) {
     const char *bn[1] = {d->baseline_param};
-    MF_CALL_GOTO(smooth_prediction(p, &mo, bn, &d->baseline_value, 1, rec, &fine_base));
+    MF_CALL_GOTO(smooth_prediction(d->baseline_pattern, &mo, bn, &d->baseline_value, 1, rec, &fine_base));
     const mf_table *models[2] = {fine_base, NULL};
     char lab0[96], lab1[128];
     snprintf(lab0, sizeof lab0, "baseline (%s fitted)", d->baseline_param);
@@ -377,7 +385,7 @@ int cmd_diagnose(int argc, char **argv) {
       const mf_candidate *c = &d->candidates[d->verdict];
       const char *names[3] = {d->baseline_param, c->pname[0], c->pname[1]};
       double vals[3] = {c->baseline_value, c->value[0], c->value[1]};
-      MF_CALL_GOTO(mf_pattern_clone(p, &aug));
+      MF_CALL_GOTO(mf_pattern_clone(d->baseline_pattern, &aug));   /* self-field: its 0 becomes the fitted s */
       MF_CALL_GOTO(mf_pattern_apply_params(aug, names + 1, vals + 1, c->n_params));
       MF_CALL_GOTO(smooth_prediction(aug, &mo, names, vals, 1, rec, &fine_aug));
       models[1] = fine_aug;

@@ -22,6 +22,7 @@ void mf_diagnosis_destroy(mf_diagnosis **pd) {
   mf_free(d->candidates);
   mf_free(d->obs_names);
   mf_free(d->obs_rms);
+  mf_pattern_destroy(&d->baseline_pattern);
   mf_free(d);
   *pd = NULL;
 }
@@ -357,6 +358,112 @@ static void explain(mf_diagnosis *d, const mf_diagnose_options *o) {
            c->delta_bic, tie);
 }
 
+/* ---- hold-out: every third row of the recording (rows 2, 5, 8, ... in its order) ---- */
+
+static int is_held(int row) { return row % 3 == 2; }
+
+/* the recording without its held-out rows */
+static int training_rows(const mf_table *rec, mf_table **out) {
+  const char *names[256];
+  MF_CHECK(rec->n_cols <= 256, MF_ERR_INPUT, "the recording has %d columns (at most 256)", rec->n_cols);
+  for (int j = 0; j < rec->n_cols; ++j) names[j] = rec->names[j];
+  MF_CALL(mf_table_create(rec->n_cols, names, out));
+  for (int i = 0; i < rec->n_rows; ++i)
+    if (!is_held(i)) MF_CALL(mf_table_add_row(*out, rec->data + (size_t)i * (size_t)rec->n_cols, rec->row_line[i]));
+  return 0;
+}
+
+/* Fit parameters names [np] of pattern q (from the values v [np]) on the training rows, then
+ * the rms of the residuals at the held-out rows of rec; NaN when the fit or the prediction has
+ * no solution (MF_ERR_MEMORY is passed on). */
+static int holdout_rms(const mf_pattern *q, const mf_model_options *mo, const mf_table *rec, const mf_table *train,
+                       const char *const *names, const double *v, int np, double *out) {
+  int err = 0, n = 0;
+  mf_model *m = NULL;
+  mf_fit_result *fr = NULL;
+  mf_table *pred = NULL;
+  double *r = NULL;
+  int *row = NULL;
+  *out = NAN;
+  MF_CALL_GOTO(mf_model_create(q, mo, &m));
+  for (int k = 0; k < np; ++k) MF_CALL_GOTO(mf_model_set_param(m, names[k], v[k]));
+  if (mf_fit(m, train, names, np, NULL, &fr) != 0) goto solver;
+  for (int k = 0; k < np; ++k) MF_CALL_GOTO(mf_model_set_param(m, names[k], fr->value[k]));
+  if (mf_model_predict(m, rec, &pred) != 0) goto solver;
+  MF_CALL_GOTO(mf_residuals(pred, rec, NULL, NULL, NULL, &n, NULL));
+  MF_MALLOC_GOTO(r, n, double);
+  MF_MALLOC_GOTO(row, n, int);
+  MF_CALL_GOTO(mf_residuals(pred, rec, r, NULL, row, &n, NULL));
+  double ss = 0.0;
+  int cnt = 0;
+  for (int i = 0; i < n; ++i)
+    if (is_held(row[i])) { ss += r[i] * r[i]; cnt++; }
+  if (cnt > 0) *out = sqrt(ss / cnt);
+  goto done;
+solver:
+  if (mf_error_last()->code == MF_ERR_MEMORY) err = MF_ERR_MEMORY;
+done:
+  mf_fit_result_destroy(&fr);
+  mf_table_destroy(&pred);
+  mf_model_destroy(&m);
+  mf_free(r);
+  mf_free(row);
+  return err;
+}
+
+/* a candidate's pattern: p with its effect at the fitted values */
+static int candidate_pattern(const mf_pattern *p, const mf_candidate *c, mf_pattern **out) {
+  const mf_effect_info *info = mf_effect_find(c->effect);
+  mf_effect e;
+  memset(&e, 0, sizeof e);
+  snprintf(e.name, sizeof e.name, "%s", c->effect);
+  e.location = c->location;
+  e.n_params = info->n_params;
+  for (int k = 0; k < info->n_params; ++k) e.params[k] = c->value[k];
+  MF_CALL(mf_pattern_clone(p, out));
+  int err = mf_pattern_add_effect(*out, &e);
+  if (err) mf_pattern_destroy(out);
+  return err;
+}
+
+/* Hold-out check of the baseline and of the eligible candidates (the first `limit` of them by
+ * BIC; all when limit <= 0): an eligible candidate must predict the held-out rows better than
+ * the baseline, by a quarter of the noise. */
+static int holdout_check(mf_diagnosis *d, const mf_pattern *p, const mf_pattern *pb, const mf_model_options *mo,
+                         const mf_table *rec, const mf_diagnose_options *o, int limit) {
+  int err = 0;
+  mf_table *train = NULL;
+  mf_pattern *q = NULL;
+  d->baseline_holdout_rms = NAN;
+  for (int i = 0; i < d->n_candidates; ++i) d->candidates[i].holdout_rms = NAN;
+  if (rec->n_rows < 9) return 0;                                  /* too few rows to spare a third */
+  d->n_holdout = rec->n_rows / 3;
+  MF_CALL_GOTO(training_rows(rec, &train));
+  const char *bn[1] = {o->baseline_param};
+  MF_CALL_GOTO(holdout_rms(pb, mo, rec, train, bn, &d->baseline_value, 1, &d->baseline_holdout_rms));
+  if (!isfinite(d->baseline_holdout_rms)) goto done;
+  for (int i = 0, tried = 0; i < d->n_candidates && (limit <= 0 || tried < limit); ++i) {
+    mf_candidate *c = &d->candidates[i];
+    if (c->rejected) continue;
+    tried++;
+    const char *names[3] = {o->baseline_param, c->pname[0], c->pname[1]};
+    double v[3] = {c->baseline_value, c->value[0], c->value[1]};
+    MF_CALL_GOTO(candidate_pattern(strcmp(c->effect, "self-field") == 0 ? p : pb, c, &q));
+    MF_CALL_GOTO(holdout_rms(q, mo, rec, train, names, v, 1 + c->n_params, &c->holdout_rms));
+    mf_pattern_destroy(&q);
+    double margin = d->noise > 0 ? 0.25 * d->noise : 0.0;
+    if (!isfinite(c->holdout_rms) || c->holdout_rms > d->baseline_holdout_rms - margin) {
+      c->rejected = 1;
+      snprintf(c->reason, sizeof c->reason, "fitted without every third row, it predicts those no better than the "
+               "baseline (%.3g vs %.3g)", c->holdout_rms, d->baseline_holdout_rms);
+    }
+  }
+done:
+  mf_table_destroy(&train);
+  mf_pattern_destroy(&q);
+  return err;
+}
+
 /* The Maxwell-stress method runs the full stress (self-field factor 1) unless the pattern
  * says otherwise; the diagnosis's baseline is the catalog's neutral, s = 0: the interaction
  * of the magnetization with the applied field only, the energy method's physics
@@ -467,7 +574,9 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
     }
   }
   qsort(d->candidates, (size_t)ncand, sizeof *d->candidates, cmp_candidate);
-  /* 4. verdict */
+  /* 4. hold-out: the MEK checks every eligible candidate, the FE (minutes per fit) the best two */
+  MF_CALL_GOTO(holdout_check(d, p, pb, mo, rec, &o, mo && mo->engine == MF_ENGINE_FE ? 2 : 0));
+  /* 5. verdict */
   int mismatch = d->noise <= 0 || d->baseline_rms > 1.5 * d->noise;
   for (int i = 0; i < ncand && mismatch; ++i)
     if (!d->candidates[i].rejected) { d->verdict = i; break; }
@@ -481,6 +590,7 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
       }
   }
   explain(d, &o);
+  MF_CALL_GOTO(mf_pattern_clone(pb, &d->baseline_pattern));
   *out = d;
   d = NULL;
 done:

@@ -234,6 +234,7 @@ typedef struct {
   double rms, bic, delta_bic;  /**< delta_bic = bic - baseline bic (< 0: better) */
   int on_bound;         /**< a parameter sits on a physical bound */
   int failed;           /**< the fit did not converge / the model had no solution */
+  double holdout_rms;   /**< rms at the held-out rows after fitting the others (NaN: not computed) */
   int rejected;         /**< not eligible for the verdict (reason says why) */
   char reason[160];
   mf_table *prediction; /**< prediction at the recording's rows */
@@ -269,6 +270,10 @@ typedef struct {
   int runner_up;              /**< an eligible candidate within 2 of the winner's BIC (the data
                                    cannot tell them apart), -1 when the verdict is clear */
   double rms_before, rms_after;
+  int n_holdout;              /**< recording rows held out (every third; 0 when fewer than 9 rows) */
+  double baseline_holdout_rms;/**< the baseline's rms at those rows, fitted on the others (NaN: none) */
+  mf_pattern *baseline_pattern; /**< the pattern the baseline ran on (owned): the input, or with
+                                     --method mss the input with self-field 0 */
   char explanation[1024];
 } mf_diagnosis;
 
@@ -276,7 +281,9 @@ void mf_diagnosis_destroy(mf_diagnosis **d);
 
 /** Diagnose a recording against a pattern: fit the baseline, locate the mismatch, fit every
  *  catalog effect (every location for located ones) on top, rank by BIC, reject fits on a
- *  bound or within noise, name the winner or "none". */
+ *  bound or within noise, check the eligible ones on held-out rows (every third row of a
+ *  recording of 9 or more: fitted on the rest, they must predict those better than the
+ *  baseline does), name the winner or "none". */
 int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
                 mf_diagnosis **out);
 

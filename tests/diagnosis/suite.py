@@ -156,6 +156,14 @@ def draw_case(magfold, work, idx, rng, effect):
         ok = got == effect and (loc is None or got_loc == loc)
     else:
         ok = got == "none"
+    # the verdict predicts the held-out rows (every third, fitted on the rest) better than the
+    # baseline does: the report carries both numbers (recordings here have 11 or more rows)
+    if got != "none":
+        win = [c for c in r["candidates"] if c["effect"] == got and c["location"] == got_loc][0]
+        bho, cho = r["baseline"]["holdout_rms"], win["holdout_rms"]
+        if r["n_holdout_rows"] < 3 or bho is None or cho is None or not cho < bho:
+            print(f"case {idx}: hold-out check missing or failed: baseline {bho}, verdict {cho}")
+            ok = False
     return dict(idx=idx, effect=effect or "none", arg=arg or "-", loc=loc, n=g["n"], noise=noise,
                 bmax=g["bmax"], got=got, got_loc=got_loc, ok=ok, base_rms=r["baseline"]["rms"],
                 after=r["verdict"]["rms_after"], noise_est=r["noise_deg"], matters=(not arg) or r["baseline"]["rms"] >= 3 * noise)
