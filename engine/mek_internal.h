@@ -100,6 +100,19 @@ void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned p
 /** Tip constraints c [n_con], Jacobian J [n_con * n_var] and sum lam_i Hess c_i added to H. */
 void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *lam, double *c, double *J, mf_band *H);
 
+/* Sensitivities of a converged equilibrium (design, implicit-function theorem). With end
+ * constraints c(x) = 0 the equilibrium is g + J^T lam = 0, and for a change dp of a parameter
+ *   [K J^T; J 0] [dx; dlam] = -[b; dc],  K = Hess Pi + sum lam Hess c,
+ *   b = d(g + J^T lam)/dp, dc = dc/dp;  dx = -z - Y S^-1 (dc - J z), z = K^-1 b, Y = K^-1 J^T,
+ *   S = J K^-1 J^T (without constraints: dx = -K^-1 b). */
+/** Multipliers lam [n_con] of a converged state x at field B (least squares of g + J^T lam = 0). */
+int mf_mek_multipliers(mf_model *m, double B, const double *x, double *lam);
+/** Factor K at (B, x, lam) into m->F, keep J and Y in the model's workspace, S [n_con^2] out.
+ *  Valid until the model is assembled or solved again. */
+int mf_mek_sens_factor(mf_model *m, double B, const double *x, const double *lam, double *S);
+/** d [n_var]: b in, dx/dp out (after mf_mek_sens_factor); dc [n_con] may be NULL (0). */
+int mf_mek_sens_solve(mf_model *m, const double *S, double *d, const double *dc);
+
 /** Read the pattern's <effects> into m->fx (before the chain is built). */
 int mf_mek_effects_configure(mf_model *m);
 /** Effect energy terms (all but gravity and the remanent Zeeman term, which eval_energy has). */

@@ -386,3 +386,76 @@ done:
   *out = r;   /* also on failure: the converged rows */
   return err;
 }
+
+/* ---------------------------------------------------------------- sensitivities */
+
+int mf_mek_multipliers(mf_model *m, double B, const double *x, double *lam) {
+  int n = m->n_var, nc = m->n_con;
+  nwork w;
+  work_views(m, &w);
+  double c[MF_MAX_CON], A[MF_MAX_CON * MF_MAX_CON] = {0}, rhs[MF_MAX_CON] = {0};
+  for (int j = 0; j < nc; ++j) lam[j] = 0.0;
+  if (nc == 0) return 0;
+  mf_mek_eval_energy(m, B, x, MF_PART_ALL, NULL, w.g, NULL);
+  mf_mek_eval_constraints(m, x, NULL, c, w.J, NULL);
+  for (int i = 0; i < nc; ++i) {                               /* (J J^T) lam = -J g: least squares */
+    const double *Ji = w.J + (size_t)i * n;
+    for (int k = 0; k < n; ++k) rhs[i] -= Ji[k] * w.g[k];
+    for (int j = 0; j < nc; ++j) {
+      const double *Jj = w.J + (size_t)j * n;
+      for (int k = 0; k < n; ++k) A[i * nc + j] += Ji[k] * Jj[k];
+    }
+  }
+  MF_CHECK(mf_dense_solve(nc, A, rhs) == 0, MF_ERR_SOLVER, "the end constraints are dependent at this state");
+  for (int j = 0; j < nc; ++j) lam[j] = rhs[j];
+  return 0;
+}
+
+int mf_mek_sens_factor(mf_model *m, double B, const double *x, const double *lam, double *S) {
+  int n = m->n_var, nc = m->n_con;
+  nwork w;
+  work_views(m, &w);
+  double c[MF_MAX_CON];
+  mf_band_zero(&m->H);
+  mf_mek_eval_energy(m, B, x, MF_PART_ALL, NULL, w.g, &m->H);
+  if (nc) mf_mek_eval_constraints(m, x, lam, c, w.J, &m->H);   /* K = Hess Pi + sum lam Hess c */
+  MF_CHECK(mf_band_ldlt(&m->H, 0.0, &m->F) >= 0, MF_ERR_SOLVER,
+           "singular Hessian at B = %g mT (a fold point): no sensitivity", B * 1e3);
+  for (int i = 0; i < nc; ++i) {
+    double *Yi = w.Y + (size_t)i * n;
+    memcpy(Yi, w.J + (size_t)i * n, (size_t)n * sizeof(double));
+    mf_band_ldlt_solve(&m->F, Yi);                             /* Y_i = K^-1 J_i^T */
+  }
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j < nc; ++j) {
+      double s = 0.0;
+      for (int k = 0; k < n; ++k) s += w.J[(size_t)i * n + k] * w.Y[(size_t)j * n + k];
+      S[i * nc + j] = s;                                       /* S = J K^-1 J^T */
+    }
+  return 0;
+}
+
+int mf_mek_sens_solve(mf_model *m, const double *S, double *d, const double *dc) {
+  int n = m->n_var, nc = m->n_con;
+  nwork w;
+  work_views(m, &w);
+  mf_band_ldlt_solve(&m->F, d);                                /* z = K^-1 b */
+  if (nc == 0) {
+    for (int i = 0; i < n; ++i) d[i] = -d[i];                  /* dx = -z */
+    return 0;
+  }
+  double Sc[MF_MAX_CON * MF_MAX_CON], r[MF_MAX_CON];
+  for (int i = 0; i < nc; ++i) {
+    double jz = 0.0;
+    for (int k = 0; k < n; ++k) jz += w.J[(size_t)i * n + k] * d[k];
+    r[i] = (dc ? dc[i] : 0.0) - jz;                            /* S dlam = dc - J z */
+  }
+  memcpy(Sc, S, (size_t)(nc * nc) * sizeof *Sc);
+  MF_CHECK(mf_dense_solve(nc, Sc, r) == 0, MF_ERR_SOLVER, "the end constraints are dependent at this state");
+  for (int k = 0; k < n; ++k) {
+    double s = d[k];
+    for (int j = 0; j < nc; ++j) s += w.Y[(size_t)j * n + k] * r[j];
+    d[k] = -s;                                                 /* dx = -z - Y dlam */
+  }
+  return 0;
+}
