@@ -18,10 +18,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "design_internal.h"
 #include "mek_internal.h"
 
-#define RAD2DEG (180.0 / MF_PI)
-#define MAX_PATCHES 64
+#define RAD2DEG MF_DESIGN_RAD2DEG
+#define MAX_PATCHES MF_DESIGN_MAX_PATCHES
 
 typedef char name32[32];
 typedef char phrase160[160];
@@ -229,27 +230,40 @@ done:
 
 /* ---------------------------------------------------------------- constraints */
 
-typedef struct {
-  int m;            /* constraints: A y <= b (y in mm) */
-  double *A, *b;    /* [m * nv], [m] */
-  int *kind, *who;  /* 0 crease width (who = crease), 1 end, 2 len min, 3 len max (who = patch) */
-} lincon;
+/* rows: kind 0 crease width (who = crease), 1 end, 2 len min, 3 len max (who = patch); y in mm */
 
-static void lincon_free(lincon *L) {
-  mf_free(L->A);
-  mf_free(L->b);
-  mf_free(L->kind);
-  mf_free(L->who);
-  memset(L, 0, sizeof *L);
+int mf_design_lincon_alloc(mf_design_lincon *C, int cap, int nv) {
+  int err = 0;
+  memset(C, 0, sizeof *C);
+  C->cap = cap > 0 ? cap : 1;
+  C->nv = nv;
+  C->A = mf_calloc((size_t)C->cap * (size_t)(nv > 0 ? nv : 1), sizeof *C->A);
+  C->b = mf_calloc((size_t)C->cap, sizeof *C->b);
+  C->kind = mf_calloc((size_t)C->cap, sizeof *C->kind);
+  C->who = mf_calloc((size_t)C->cap, sizeof *C->who);
+  MF_CHECK_GOTO(C->A && C->b && C->kind && C->who, MF_ERR_MEMORY, "out of memory for %d design constraints", cap);
+done:
+  if (err) mf_design_lincon_free(C);
+  return err;
 }
 
-static int lincon_build(int np, double L_mm, double w_mm, double lmin_mm, double lmax_mm, lincon *C) {
-  int err = 0, nv = 2 * np, m = np + 1 + 2 * np;
+void mf_design_lincon_free(mf_design_lincon *C) {
+  mf_free(C->A);
+  mf_free(C->b);
+  mf_free(C->kind);
+  mf_free(C->who);
   memset(C, 0, sizeof *C);
-  MF_MALLOC_GOTO(C->A, (size_t)m * (size_t)nv, double);
-  MF_MALLOC_GOTO(C->b, m, double);
-  MF_MALLOC_GOTO(C->kind, m, int);
-  MF_MALLOC_GOTO(C->who, m, int);
+}
+
+double mf_design_lincon_slack(const mf_design_lincon *C, int i, const double *y) {
+  double s = C->b[i];
+  for (int v = 0; v < C->nv; ++v) s -= C->A[i * C->nv + v] * y[v];
+  return s;
+}
+
+static int lincon_build(int np, double L_mm, double w_mm, double lmin_mm, double lmax_mm, mf_design_lincon *C) {
+  int nv = 2 * np;
+  MF_CALL(mf_design_lincon_alloc(C, np + 1 + 2 * np, nv));
   int k = 0;
   for (int i = 0; i < np; ++i, ++k) {          /* crease i+1 width: at_i - end_(i-1) >= w */
     C->A[k * nv + 2 * i] = -1.0;
@@ -267,18 +281,10 @@ static int lincon_build(int np, double L_mm, double w_mm, double lmin_mm, double
     C->A[k * nv + 2 * i + 1] = 1.0; C->b[k] = lmax_mm; C->kind[k] = 3; C->who[k] = i + 1; k++;
   }
   C->m = k;
-done:
-  if (err) lincon_free(C);
-  return err;
+  return 0;
 }
 
-static double con_slack(const lincon *C, int i, int nv, const double *y) {
-  double s = C->b[i];
-  for (int v = 0; v < nv; ++v) s -= C->A[i * nv + v] * y[v];
-  return s;
-}
-
-static void con_phrase(const lincon *C, int i, double w_mm, double lmin, double lmax, char *buf, size_t n) {
+static void con_phrase(const mf_design_lincon *C, int i, double w_mm, double lmin, double lmax, char *buf, size_t n) {
   switch (C->kind[i]) {
     case 0: snprintf(buf, n, "crease %d at the minimum width %.4g mm", C->who[i], w_mm); break;
     case 1: snprintf(buf, n, "patch %d reaches the free end of the strip", C->who[i]); break;
@@ -289,9 +295,8 @@ static void con_phrase(const lincon *C, int i, double w_mm, double lmin, double 
 
 /* ---------------------------------------------------------------- the QP of one LM step */
 
-/* min 1/2 d'Gd + g'd  s.t.  A d <= s (s >= 0: slacks at d = 0), primal active set from d = 0.
- * n variables, m constraints; d [n] out. Returns 0 (d possibly only improved) or an error. */
-static int qp_solve(int n, const double *G, const double *g, int m, const double *A, const double *s, double *d) {
+/* Returns 0 (d possibly only improved) or an error (design_internal.h). */
+int mf_design_qp(int n, const double *G, const double *g, int m, const double *A, const double *s, double *d) {
   int err = 0, nw = 0;
   int *W = NULL, *inW = NULL;
   double *K = NULL, *rhs = NULL, *p = NULL;
@@ -353,12 +358,12 @@ done:
 
 typedef struct {
   double L_mm, w_mm, lmin_mm, lmax_mm;
-  lincon C;
+  mf_design_lincon C;
   const mf_design_options *o;
   int iterations;
 } lmctx;
 
-static double cost_of(int nt, const double *fold, const mf_design_target *t, double *r_deg) {
+double mf_design_cost(int nt, const double *fold, const mf_design_target *t, double *r_deg) {
   double c = 0.0;
   for (int j = 0; j < nt; ++j) {
     double r = (fold[j] - t[j].angle) * RAD2DEG;
@@ -368,20 +373,16 @@ static double cost_of(int nt, const double *fold, const mf_design_target *t, dou
   return c;
 }
 
-static double max_abs(int n, const double *v) {
+double mf_design_max_abs(int n, const double *v) {
   double m = 0.0;
   for (int i = 0; i < n; ++i) m = fmax(m, fabs(v[i]));
   return m;
 }
 
-/* One LM run from y (mm, feasible; updated). *cost receives 1/2 sum r^2 (deg^2), INFINITY when
- * the start has no equilibrium. */
-static int lm_run(dctx *c, lmctx *L, double *y, double *cost) {
-  int err = 0, nv = c->nv, nt = c->nt, rc;
-  double *x = NULL, *fold = NULL, *r = NULL, *J = NULL, *G = NULL, *g = NULL, *d = NULL, *s = NULL, *yt = NULL, *rt = NULL;
-  mf_model *m = NULL;
-  mf_result *res = NULL;
-  MF_MALLOC_GOTO(x, nv, double);
+int mf_design_lm_run(const mf_design_lm *L, double *y, double *cost) {
+  int err = 0, nv = L->nv, nt = L->nt, rc;
+  double *fold = NULL, *r = NULL, *J = NULL, *G = NULL, *g = NULL, *d = NULL, *s = NULL, *yt = NULL, *rt = NULL;
+  void *st = NULL, *stt = NULL;
   MF_MALLOC_GOTO(fold, nt, double);
   MF_MALLOC_GOTO(r, nt, double);
   MF_MALLOC_GOTO(rt, nt, double);
@@ -389,23 +390,21 @@ static int lm_run(dctx *c, lmctx *L, double *y, double *cost) {
   MF_MALLOC_GOTO(G, (size_t)nv * (size_t)nv, double);
   MF_MALLOC_GOTO(g, nv, double);
   MF_MALLOC_GOTO(d, nv, double);
-  MF_MALLOC_GOTO(s, L->C.m, double);
+  MF_MALLOC_GOTO(s, L->C->m > 0 ? L->C->m : 1, double);
   MF_MALLOC_GOTO(yt, nv, double);
-  for (int v = 0; v < nv; ++v) x[v] = y[v] * 1e-3;
   *cost = INFINITY;
-  rc = evaluate(c, x, fold, &m, &res);
+  rc = L->eval(L->ctx, y, fold, &st);
   if (rc == MF_ERR_SOLVER) { mf_error_clear(); goto done; }
   MF_CALL_GOTO(rc);
-  *cost = cost_of(nt, fold, c->t, r);
-  double mu = -1.0, tol = L->o->tol * RAD2DEG, cap = 0.1 * L->L_mm;
+  *cost = mf_design_cost(nt, fold, L->t, r);
+  double mu = -1.0;
   int need_J = 1, stall = 0;
-  for (int it = 0; it < L->o->max_iter; ++it) {
-    if (max_abs(nt, r) <= tol) break;
+  for (int it = 0; it < L->max_iter; ++it) {
+    if (mf_design_max_abs(nt, r) <= L->tol_deg) break;
     if (need_J) {
-      rc = ift_jacobian(c, x, m, res, J);
+      rc = L->jac(L->ctx, y, st, J);
       if (rc == MF_ERR_SOLVER) { mf_error_clear(); break; }
       MF_CALL_GOTO(rc);
-      for (int k = 0; k < nt * nv; ++k) J[k] *= RAD2DEG * 1e-3;          /* rad/m -> deg/mm */
       need_J = 0;
     }
     double dmax = 0.0;
@@ -420,46 +419,40 @@ static int lm_run(dctx *c, lmctx *L, double *y, double *cost) {
       dmax = fmax(dmax, G[a * nv + a]);
     }
     if (mu < 0) mu = 1e-3 * (dmax > 0 ? dmax : 1.0);
-    for (int a = 0; a < nv; ++a) G[a * nv + a] += mu;
-    for (int i = 0; i < L->C.m; ++i) s[i] = fmax(con_slack(&L->C, i, nv, y), 0.0);
-    MF_CALL_GOTO(qp_solve(nv, G, g, L->C.m, L->C.A, s, d));
-    double dn = max_abs(nv, d);
-    if (dn > cap) for (int a = 0; a < nv; ++a) d[a] *= cap / dn;
+    for (int a = 0; a < nv; ++a) G[a * nv + a] += mu;     /* zero columns (no sensitivity) stay damped */
+    for (int i = 0; i < L->C->m; ++i) s[i] = fmax(mf_design_lincon_slack(L->C, i, y), 0.0);
+    MF_CALL_GOTO(mf_design_qp(nv, G, g, L->C->m, L->C->A, s, d));
+    double dn = mf_design_max_abs(nv, d);
+    if (dn > L->cap) for (int a = 0; a < nv; ++a) d[a] *= L->cap / dn;
     if (dn < 1e-10) break;                                               /* constrained stationary point */
-    for (int a = 0; a < nv; ++a) { yt[a] = y[a] + d[a]; x[a] = yt[a] * 1e-3; }
-    mf_model *mt = NULL;
-    mf_result *rest = NULL;
-    rc = evaluate(c, x, fold, &mt, &rest);
+    for (int a = 0; a < nv; ++a) yt[a] = y[a] + d[a];
+    rc = L->eval(L->ctx, yt, fold, &stt);
     double ct = INFINITY;
-    if (rc == 0) ct = cost_of(nt, fold, c->t, rt);
+    if (rc == 0) ct = mf_design_cost(nt, fold, L->t, rt);
     else if (rc == MF_ERR_SOLVER) mf_error_clear();
     else { err = rc; goto done; }
-    L->iterations++;
-    if (L->o->progress) L->o->progress(L->o->ctx, L->iterations, 0);
+    if (L->iterations) (*L->iterations)++;
+    if (L->progress) L->progress(L->pctx, L->iterations ? *L->iterations : it + 1, 0);
     if (ct < *cost) {
       stall = (*cost - ct) < 1e-12 * *cost ? stall + 1 : 0;
       *cost = ct;
       memcpy(y, yt, (size_t)nv * sizeof *y);
       memcpy(r, rt, (size_t)nt * sizeof *r);
-      mf_model_destroy(&m);
-      mf_result_destroy(&res);
-      m = mt;
-      res = rest;
+      L->drop(&st);
+      st = stt;
+      stt = NULL;
       need_J = 1;
       mu = fmax(mu * 0.3, 1e-12 * (dmax > 0 ? dmax : 1.0));
       if (stall >= 3) break;
     } else {
-      mf_model_destroy(&mt);
-      mf_result_destroy(&rest);
-      for (int a = 0; a < nv; ++a) x[a] = y[a] * 1e-3;
+      L->drop(&stt);
       mu *= 4.0;
       if (mu > 1e10 * (dmax > 0 ? dmax : 1.0)) break;
     }
   }
 done:
-  mf_model_destroy(&m);
-  mf_result_destroy(&res);
-  mf_free(x);
+  L->drop(&st);
+  L->drop(&stt);
   mf_free(fold);
   mf_free(r);
   mf_free(rt);
@@ -469,6 +462,115 @@ done:
   mf_free(d);
   mf_free(s);
   mf_free(yt);
+  return err;
+}
+
+/* the strip's callbacks: y in mm, the state a solved model and its sweep */
+typedef struct { mf_model *m; mf_result *r; } strip_state;
+
+static void strip_drop(void **st) {
+  strip_state *s = (strip_state *)*st;
+  if (!s) return;
+  mf_model_destroy(&s->m);
+  mf_result_destroy(&s->r);
+  mf_free(s);
+  *st = NULL;
+}
+
+static int strip_eval(void *ctx, const double *y, double *fold, void **st) {
+  int err = 0;
+  dctx *c = (dctx *)ctx;
+  double x[2 * MAX_PATCHES];
+  strip_state *s = NULL;
+  for (int v = 0; v < c->nv; ++v) x[v] = y[v] * 1e-3;
+  MF_MALLOC_GOTO(s, 1, strip_state);
+  s->m = NULL;
+  s->r = NULL;
+  MF_CALL_GOTO(evaluate(c, x, fold, &s->m, &s->r));
+  *st = s;
+  s = NULL;
+done:
+  if (s) { void *v = s; strip_drop(&v); }
+  return err;
+}
+
+static int strip_jac(void *ctx, const double *y, void *st, double *J) {
+  dctx *c = (dctx *)ctx;
+  strip_state *s = (strip_state *)st;
+  double x[2 * MAX_PATCHES];
+  for (int v = 0; v < c->nv; ++v) x[v] = y[v] * 1e-3;
+  MF_CALL(ift_jacobian(c, x, s->m, s->r, J));
+  for (int k = 0; k < c->nt * c->nv; ++k) J[k] *= RAD2DEG * 1e-3;          /* rad/m -> deg/mm */
+  return 0;
+}
+
+/* One LM run from y (mm, feasible; updated). */
+static int lm_run(dctx *c, lmctx *L, double *y, double *cost) {
+  mf_design_lm lm;
+  memset(&lm, 0, sizeof lm);
+  lm.nv = c->nv;
+  lm.nt = c->nt;
+  lm.t = c->t;
+  lm.C = &L->C;
+  lm.cap = 0.1 * L->L_mm;
+  lm.tol_deg = L->o->tol * RAD2DEG;
+  lm.max_iter = L->o->max_iter;
+  lm.eval = strip_eval;
+  lm.jac = strip_jac;
+  lm.drop = strip_drop;
+  lm.ctx = c;
+  lm.progress = L->o->progress;
+  lm.pctx = L->o->ctx;
+  lm.iterations = &L->iterations;
+  return mf_design_lm_run(&lm, y, cost);
+}
+
+int mf_design_blocking(const mf_design_lincon *C, int nt, const double *J, const double *r, const double *y,
+                       double act_tol, int reached, int *active, int *blocks) {
+  int err = 0, nv = C->nv;
+  double *G = NULL, *gv = NULL, *Jc = NULL;
+  MF_MALLOC_GOTO(G, (size_t)nv * (size_t)nv, double);
+  MF_MALLOC_GOTO(gv, nv, double);
+  MF_MALLOC_GOTO(Jc, (size_t)nt * (size_t)nv, double);
+  for (int k = 0; k < nt * nv; ++k) Jc[k] = isfinite(J[k]) ? J[k] : 0.0;
+  double dmax = 0.0;
+  for (int a = 0; a < nv; ++a) {
+    gv[a] = 0.0;
+    for (int j = 0; j < nt; ++j) gv[a] -= Jc[j * nv + a] * r[j];
+    for (int b = 0; b < nv; ++b) {
+      double s = 0.0;
+      for (int j = 0; j < nt; ++j) s += Jc[j * nv + a] * Jc[j * nv + b];
+      G[a * nv + b] = s;
+    }
+    dmax = fmax(dmax, G[a * nv + a]);
+  }
+  for (int a = 0; a < nv; ++a) G[a * nv + a] += 1e-9 * (dmax > 0 ? dmax : 1.0);
+  if (mf_dense_solve(nv, G, gv) != 0) memset(gv, 0, (size_t)nv * sizeof *gv);    /* gv: the min-norm GN step */
+  double dn = mf_design_max_abs(nv, gv);
+  for (int i = 0; i < C->m; ++i) {
+    active[i] = mf_design_lincon_slack(C, i, y) <= act_tol;
+    double ad = 0.0;
+    for (int v = 0; v < nv; ++v) ad += C->A[i * nv + v] * gv[v];
+    blocks[i] = active[i] && !reached && ad > 1e-9 * (1.0 + dn);
+  }
+done:
+  mf_free(G);
+  mf_free(gv);
+  mf_free(Jc);
+  return err;
+}
+
+int mf_design_polarity_candidates(int np, int free_polarity, int **sign, int *n) {
+  int err = 0, nc = 1;
+  *sign = NULL;
+  if (free_polarity && np <= 10) nc = 1 << np;
+  else if (free_polarity) nc = 1 + np;                               /* single flips */
+  MF_MALLOC_GOTO(*sign, (size_t)nc * MAX_PATCHES, int);
+  for (int k = 0; k < nc; ++k)
+    for (int i = 0; i < MAX_PATCHES; ++i)
+      (*sign)[k * MAX_PATCHES + i] = i >= np ? 1 : np <= 10 ? (((k >> i) & 1) ? -1 : 1) : (k == i + 1 ? -1 : 1);
+  *n = nc;
+done:
   return err;
 }
 
@@ -813,7 +915,8 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   mf_design_result *R = NULL;
   mf_crease *cr = NULL;
   cand *cands = NULL;
-  double *y = NULL, *ybest = NULL, *x = NULL, *fold = NULL, *J = NULL, *G = NULL, *gv = NULL, *dgn = NULL;
+  double *y = NULL, *ybest = NULL, *x = NULL, *fold = NULL, *J = NULL, *gv = NULL;
+  int *isact = NULL, *isblk = NULL, *signs = NULL;
   mf_model *m = NULL;
   mf_result *res = NULL;
   int best_sign[MAX_PATCHES], best_face[MAX_PATCHES];
@@ -880,17 +983,15 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
 
   /* polarity candidates, ranked by the cost at the start layout */
   int ncand = 1;
-  if ((o.free & MF_DESIGN_FREE_POLARITY) && np <= 10) ncand = 1 << np;
-  else if (o.free & MF_DESIGN_FREE_POLARITY) ncand = 1 + np;        /* single flips */
+  MF_CALL_GOTO(mf_design_polarity_candidates(np, (o.free & MF_DESIGN_FREE_POLARITY) != 0, &signs, &ncand));
   MF_MALLOC_GOTO(cands, ncand, cand);
   for (int k = 0; k < ncand; ++k) {
-    for (int i = 0; i < np; ++i)
-      cands[k].sign[i] = np <= 10 ? (((k >> i) & 1) ? -1 : 1) : (k == i + 1 ? -1 : 1);
+    memcpy(cands[k].sign, signs + k * MAX_PATCHES, sizeof cands[k].sign);
     memcpy(c.sign, cands[k].sign, sizeof c.sign);
     rc = evaluate(&c, R->x0, fold, NULL, NULL);
     if (rc == MF_ERR_SOLVER) { mf_error_clear(); cands[k].cost = INFINITY; continue; }
     MF_CALL_GOTO(rc);
-    cands[k].cost = cost_of(nt, fold, c.t, NULL) * (k == 0 ? 1.0 - 1e-9 : 1.0);  /* ties: keep the input */
+    cands[k].cost = mf_design_cost(nt, fold, c.t, NULL) * (k == 0 ? 1.0 - 1e-9 : 1.0);  /* ties: keep the input */
   }
   qsort(cands, (size_t)ncand, sizeof *cands, cmp_cand);
   double best = INFINITY;
@@ -914,7 +1015,7 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   memcpy(c.sign, best_sign, sizeof c.sign);
   /* faces: one flip at a time, kept when it helps */
   if (o.free & MF_DESIGN_FREE_FACE) {
-    for (int i = 0; i < np && max_abs(1, &best) > 0; ++i) {
+    for (int i = 0; i < np && mf_design_max_abs(1, &best) > 0; ++i) {
       if (sqrt(2.0 * best) <= o.tol * RAD2DEG) break;
       c.face[i] = 1 - c.face[i];
       memcpy(y, ybest, (size_t)nv * sizeof *y);
@@ -945,36 +1046,20 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   }
   MF_MALLOC_GOTO(R->active, L.C.m, phrase160);
   MF_MALLOC_GOTO(R->active_blocks, L.C.m, int);
-  /* min-norm Gauss-Newton step, to tell which active constraints hold the targets back */
+  /* which active constraints hold the targets back */
   MF_MALLOC_GOTO(J, (size_t)nt * (size_t)nv, double);
-  MF_MALLOC_GOTO(G, (size_t)nv * (size_t)nv, double);
-  MF_MALLOC_GOTO(gv, nv, double);
-  MF_MALLOC_GOTO(dgn, nv, double);
-  {
-    double dmax = 0.0;
-    for (int k = 0; k < nt * nv; ++k) J[k] = isfinite(R->sens[k]) ? R->sens[k] * RAD2DEG * 1e-3 : 0.0;
-    for (int a = 0; a < nv; ++a) {
-      gv[a] = 0.0;
-      for (int j = 0; j < nt; ++j) gv[a] -= J[j * nv + a] * (R->achieved[j] - c.t[j].angle) * RAD2DEG;
-      for (int b = 0; b < nv; ++b) {
-        double s = 0.0;
-        for (int j = 0; j < nt; ++j) s += J[j * nv + a] * J[j * nv + b];
-        G[a * nv + b] = s;
-      }
-      dmax = fmax(dmax, G[a * nv + a]);
-    }
-    for (int a = 0; a < nv; ++a) G[a * nv + a] += 1e-9 * (dmax > 0 ? dmax : 1.0);
-    memcpy(dgn, gv, (size_t)nv * sizeof *dgn);
-    if (mf_dense_solve(nv, G, dgn) != 0) memset(dgn, 0, (size_t)nv * sizeof *dgn);
-  }
+  MF_MALLOC_GOTO(gv, nt, double);
+  MF_MALLOC_GOTO(isact, L.C.m, int);
+  MF_MALLOC_GOTO(isblk, L.C.m, int);
+  for (int k = 0; k < nt * nv; ++k) J[k] = R->sens[k] * RAD2DEG * 1e-3;
+  for (int j = 0; j < nt; ++j) gv[j] = (R->achieved[j] - c.t[j].angle) * RAD2DEG;
+  MF_CALL_GOTO(mf_design_blocking(&L.C, nt, J, gv, ybest, 1e-7 * Lmm, R->reached, isact, isblk));
   int nblock = 0;
   for (int i = 0; i < L.C.m; ++i) {
-    if (con_slack(&L.C, i, nv, ybest) > 1e-7 * Lmm) continue;
-    double ad = 0.0;
-    for (int v = 0; v < nv; ++v) ad += L.C.A[i * nv + v] * dgn[v];
+    if (!isact[i]) continue;
     con_phrase(&L.C, i, L.w_mm, L.lmin_mm, L.lmax_mm, R->active[R->n_active], 160);
-    R->active_blocks[R->n_active] = !R->reached && ad > 1e-9 * (1.0 + max_abs(nv, dgn));
-    nblock += R->active_blocks[R->n_active];
+    R->active_blocks[R->n_active] = isblk[i];
+    nblock += isblk[i];
     R->n_active++;
   }
   if (!R->reached) {
@@ -1021,7 +1106,7 @@ done:
   mf_design_result_destroy(&R);
   mf_result_destroy(&res);
   mf_model_destroy(&m);
-  lincon_free(&L.C);
+  mf_design_lincon_free(&L.C);
   mf_free(cands);
   mf_free(cr);
   mf_free(ts);
@@ -1030,9 +1115,10 @@ done:
   mf_free(x);
   mf_free(fold);
   mf_free(J);
-  mf_free(G);
   mf_free(gv);
-  mf_free(dgn);
+  mf_free(isact);
+  mf_free(isblk);
+  mf_free(signs);
   ctx_free(&c);
   return err;
 }

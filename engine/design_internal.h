@@ -1,0 +1,72 @@
+/* Pieces shared by the strip designer (design.c) and the sheet designer (design_sheet.c):
+ * linear constraints, the convex QP of one projected Levenberg-Marquardt step, the LM loop
+ * itself over caller-supplied evaluation and Jacobian callbacks, the "what holds a target
+ * back" analysis and the polarity start candidates. Module-private (engine/).
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_DESIGN_INTERNAL_H
+#define MF_DESIGN_INTERNAL_H
+
+#include "mf_design.h"
+
+#define MF_DESIGN_RAD2DEG (180.0 / MF_PI)
+#define MF_DESIGN_MAX_PATCHES 64
+
+/** Linear constraints A y <= b over nv optimizer variables; kind/who describe each row for
+ *  the report (meaning chosen by the designer). */
+typedef struct {
+  int m, nv, cap;
+  double *A, *b;   /**< [cap * nv], [cap] */
+  int *kind, *who; /**< [cap] */
+} mf_design_lincon;
+
+/** Room for cap rows over nv variables (rows zeroed, m = 0). */
+int mf_design_lincon_alloc(mf_design_lincon *C, int cap, int nv);
+void mf_design_lincon_free(mf_design_lincon *C);
+/** b_i - A_i y. */
+double mf_design_lincon_slack(const mf_design_lincon *C, int i, const double *y);
+
+/** min 1/2 d'Gd + g'd  s.t.  A d <= s (s >= 0: slacks at d = 0), primal active set from d = 0.
+ *  G [n * n], A [m * n] row-major; d [n] out. */
+int mf_design_qp(int n, const double *G, const double *g, int m, const double *A, const double *s, double *d);
+
+/** 1/2 sum r^2 with r = (fold - target) in degrees; r_deg [nt] may be NULL. */
+double mf_design_cost(int nt, const double *fold, const mf_design_target *t, double *r_deg);
+double mf_design_max_abs(int n, const double *v);
+
+/** One projected LM run (the designer's problem behind callbacks). y is in optimizer units
+ *  (mm for lengths), the residuals in degrees. eval: folds [nt] (rad) at y and an opaque
+ *  state for jac (MF_ERR_SOLVER: no equilibrium there); jac: J [nt * nv] in deg per unit at
+ *  the state of y; drop frees a state (safe on NULL). */
+typedef struct {
+  int nv, nt;
+  const mf_design_target *t;
+  const mf_design_lincon *C;
+  double cap;       /**< largest step (max norm, optimizer units) */
+  double tol_deg;   /**< stop when every |r| is below */
+  int max_iter;
+  int (*eval)(void *ctx, const double *y, double *fold, void **state);
+  int (*jac)(void *ctx, const double *y, void *state, double *J);
+  void (*drop)(void **state);
+  void *ctx;
+  mf_progress_fn progress;
+  void *pctx;
+  int *iterations;  /**< incremented per trial step */
+} mf_design_lm;
+
+/** From a feasible y (updated to the best point found); *cost = 1/2 sum r^2 (deg^2), INFINITY
+ *  when the start has no equilibrium. */
+int mf_design_lm_run(const mf_design_lm *L, double *y, double *cost);
+
+/** Which active rows of C (slack <= act_tol at y) the min-norm Gauss-Newton step d = argmin
+ *  |J d + r| pushes against when the targets are not reached. J [nt * nv] deg per unit (NaN
+ *  read as 0), r [nt] deg. active[i] = 1 for active rows, blocks[i] = 1 when it holds a
+ *  target back (only when reached == 0). Arrays [C->m]. */
+int mf_design_blocking(const mf_design_lincon *C, int nt, const double *J, const double *r, const double *y,
+                       double act_tol, int reached, int *active, int *blocks);
+
+/** Polarity start candidates: every sign vector when np <= 10, else the input and each single
+ *  flip; *n of them into sign [n * MF_DESIGN_MAX_PATCHES] (+-1), *sign allocated here
+ *  (mf_free). Without polarity freedom: the input only. */
+int mf_design_polarity_candidates(int np, int free_polarity, int **sign, int *n);
+
+#endif
