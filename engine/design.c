@@ -101,32 +101,41 @@ static int field_monotone(const mf_field *f) {
 }
 
 /* Sweep = sorted union of the pattern's field values in (0, Bmax] (when they increase) and the
- * target fields; trow[j] = row of target j. */
-static int build_sweep(dctx *c) {
+ * target fields (t sorted); trow[j] = row of target j. */
+int mf_design_sweep(const mf_field *f, const mf_design_target *t, int nt, double **Bs_out, int *nB, int **trow_out) {
   int err = 0;
-  const mf_field *f = mf_pattern_field(c->base);
-  double Bmax = c->t[c->nt - 1].B;
-  int cap = c->nt + (field_monotone(f) ? f->n_values : 0), n = 0;
-  MF_MALLOC_GOTO(c->Bs, cap, double);
-  MF_MALLOC_GOTO(c->trow, c->nt, int);
+  double *Bs = NULL;
+  int *trow = NULL;
+  double Bmax = t[nt - 1].B;
+  int cap = nt + (field_monotone(f) ? f->n_values : 0), n = 0;
+  MF_MALLOC_GOTO(Bs, cap, double);
+  MF_MALLOC_GOTO(trow, nt, int);
   if (field_monotone(f))
     for (int i = 0; i < f->n_values; ++i)
-      if (f->values[i] > 0 && f->values[i] < Bmax * (1 - 1e-12)) c->Bs[n++] = f->values[i];
-  for (int j = 0; j < c->nt; ++j) c->Bs[n++] = c->t[j].B;
-  qsort(c->Bs, (size_t)n, sizeof(double), cmp_double);
+      if (f->values[i] > 0 && f->values[i] < Bmax * (1 - 1e-12)) Bs[n++] = f->values[i];
+  for (int j = 0; j < nt; ++j) Bs[n++] = t[j].B;
+  qsort(Bs, (size_t)n, sizeof(double), cmp_double);
   int u = 0;
   for (int i = 0; i < n; ++i)
-    if (u == 0 || c->Bs[i] - c->Bs[u - 1] > 1e-12 * Bmax) c->Bs[u++] = c->Bs[i];
-  c->nB = u;
-  for (int j = 0; j < c->nt; ++j) {
+    if (u == 0 || Bs[i] - Bs[u - 1] > 1e-12 * Bmax) Bs[u++] = Bs[i];
+  *nB = u;
+  for (int j = 0; j < nt; ++j) {
     int best = 0;
     for (int i = 1; i < u; ++i)
-      if (fabs(c->Bs[i] - c->t[j].B) < fabs(c->Bs[best] - c->t[j].B)) best = i;
-    c->trow[j] = best;
+      if (fabs(Bs[i] - t[j].B) < fabs(Bs[best] - t[j].B)) best = i;
+    trow[j] = best;
   }
+  *Bs_out = Bs;
+  *trow_out = trow;
+  Bs = NULL;
+  trow = NULL;
 done:
+  mf_free(Bs);
+  mf_free(trow);
   return err;
 }
+
+static int build_sweep(dctx *c) { return mf_design_sweep(mf_pattern_field(c->base), c->t, c->nt, &c->Bs, &c->nB, &c->trow); }
 
 /* The pattern with patches at x (m), the context's polarities and faces. */
 static int make_pattern(const dctx *c, const double *x, mf_pattern **out) {
@@ -576,10 +585,12 @@ done:
 
 /* ---------------------------------------------------------------- setup helpers */
 
-static int check_targets(const mf_pattern *p, const mf_design_target *t, int nt, int nc) {
+int mf_design_sort_targets(const mf_pattern *p, const mf_design_target *t, int nt, int nc, const char *what,
+                           mf_design_target **sorted) {
+  *sorted = NULL;
   for (int j = 0; j < nt; ++j) {
-    MF_CHECK(t[j].crease >= 1 && t[j].crease <= nc, MF_ERR_INPUT, "%s: target fold%d: the strip has %d creases",
-             mf_pattern_source(p), t[j].crease, nc);
+    MF_CHECK(t[j].crease >= 1 && t[j].crease <= nc, MF_ERR_INPUT, "%s: target fold%d: the %s has %d creases",
+             mf_pattern_source(p), t[j].crease, what, nc);
     MF_CHECK(isfinite(t[j].B) && t[j].B > 0, MF_ERR_INPUT,
              "%s: target fold%d at %g mT: the field must be positive (reverse the pattern's field direction instead)",
              mf_pattern_source(p), t[j].crease, t[j].B * 1e3);
@@ -590,6 +601,10 @@ static int check_targets(const mf_pattern *p, const mf_design_target *t, int nt,
       MF_CHECK(!(t[i].crease == t[j].crease && fabs(t[i].B - t[j].B) <= 1e-12), MF_ERR_INPUT,
                "%s: target fold%d at %g mT is given twice", mf_pattern_source(p), t[j].crease, t[j].B * 1e3);
   }
+  *sorted = mf_malloc((size_t)nt * sizeof **sorted);
+  MF_CHECK(*sorted != NULL, MF_ERR_MEMORY, "out of memory for %d targets", nt);
+  memcpy(*sorted, t, (size_t)nt * sizeof **sorted);
+  qsort(*sorted, (size_t)nt, sizeof **sorted, cmp_target);
   return 0;
 }
 
@@ -614,7 +629,7 @@ static int ctx_init(dctx *c, const mf_pattern *p, const mf_design_target *t, int
   MF_CHECK(nt >= 1 && t != NULL, MF_ERR_INPUT, "%s: no targets: give --target or <crease target=...> labels",
            mf_pattern_source(p));
   MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
-  MF_CALL_GOTO(check_targets(p, t, nt, nc));
+  MF_CALL_GOTO(mf_design_sort_targets(p, t, nt, nc, "strip", sorted));
   c->base = p;
   if (mo) c->mo = *mo; else mf_model_options_default(&c->mo);
   if (c->mo.max_iter == 0) mf_model_options_default(&c->mo);
@@ -626,9 +641,6 @@ static int ctx_init(dctx *c, const mf_pattern *p, const mf_design_target *t, int
     c->sign[i] = 1;
     c->face[i] = (int)c->patch0[i].face;
   }
-  MF_MALLOC_GOTO(*sorted, nt, mf_design_target);
-  memcpy(*sorted, t, (size_t)nt * sizeof **sorted);
-  qsort(*sorted, (size_t)nt, sizeof **sorted, cmp_target);
   c->t = *sorted;
   c->h = 1e-5 * st->length;
   MF_CALL_GOTO(build_sweep(c));
@@ -794,13 +806,42 @@ done:
   return err;
 }
 
+/* Every target field made a row of `magfold simulate` (the field values extended when needed). */
+int mf_design_add_target_fields(mf_pattern *q, const mf_design_target *t, int nt) {
+  int err = 0, missing = 0, n = 0;
+  double *vals = NULL;
+  const mf_field *f = mf_pattern_field(q);
+  for (int j = 0; j < nt; ++j) {
+    int found = 0;
+    for (int i = 0; i < f->n_values; ++i) found |= fabs(f->values[i] - t[j].B) <= 1e-12 * t[j].B;
+    missing += !found;
+  }
+  if (!missing) return 0;
+  MF_MALLOC_GOTO(vals, f->n_values + nt, double);
+  if (field_monotone(f)) for (int i = 0; i < f->n_values; ++i) vals[n++] = f->values[i];
+  for (int j = 0; j < nt; ++j) vals[n++] = t[j].B;
+  qsort(vals, (size_t)n, sizeof(double), cmp_double);
+  int u = 0;
+  for (int i = 0; i < n; ++i)
+    if (u == 0 || vals[i] - vals[u - 1] > 1e-12 * fabs(vals[n - 1])) vals[u++] = vals[i];
+  if (mf_pattern_sheet(q)) {
+    double dir3[3] = {f->direction3[0], f->direction3[1], f->direction3[2]};
+    MF_CALL_GOTO(mf_pattern_set_field3(q, dir3, vals, u, f->line));
+  } else {
+    double dir[2] = {f->direction[0], f->direction[1]};
+    MF_CALL_GOTO(mf_pattern_set_field(q, dir, vals, u, f->line));
+  }
+done:
+  mf_free(vals);
+  return err;
+}
+
 /* The designed pattern: patches at x, labels with the achieved M/V sense (and the targets when
  * they are all at one field), field values including every target field. */
 static int output_pattern(dctx *c, const double *x, const double *achieved, mf_pattern **out) {
   int err = 0, nc = 0;
   mf_pattern *d = NULL, *q = NULL;
   mf_crease *cr = NULL;
-  double *vals = NULL;
   MF_CALL_GOTO(make_pattern(c, x, &d));
   MF_CALL_GOTO(copy_without_labels(d, &q));
   MF_CALL_GOTO(mf_pattern_creases(q, &cr, &nc));
@@ -823,30 +864,10 @@ static int output_pattern(dctx *c, const double *x, const double *achieved, mf_p
     if (l.assignment == MF_ASSIGN_NONE && isnan(l.target)) continue;
     MF_CALL_GOTO(mf_pattern_add_crease_label(q, &l));
   }
-  /* every target field must be a row of `magfold simulate` */
-  const mf_field *f = mf_pattern_field(q);
-  int missing = 0;
-  for (int j = 0; j < c->nt; ++j) {
-    int found = 0;
-    for (int i = 0; i < f->n_values; ++i) found |= fabs(f->values[i] - c->t[j].B) <= 1e-12 * c->t[j].B;
-    missing += !found;
-  }
-  if (missing) {
-    int n = 0;
-    MF_MALLOC_GOTO(vals, f->n_values + c->nt, double);
-    if (field_monotone(f)) for (int i = 0; i < f->n_values; ++i) vals[n++] = f->values[i];
-    for (int j = 0; j < c->nt; ++j) vals[n++] = c->t[j].B;
-    qsort(vals, (size_t)n, sizeof(double), cmp_double);
-    int u = 0;
-    for (int i = 0; i < n; ++i)
-      if (u == 0 || vals[i] - vals[u - 1] > 1e-12 * fabs(vals[n - 1])) vals[u++] = vals[i];
-    double dir[2] = {f->direction[0], f->direction[1]};
-    MF_CALL_GOTO(mf_pattern_set_field(q, dir, vals, u, f->line));
-  }
+  MF_CALL_GOTO(mf_design_add_target_fields(q, c->t, c->nt));
   *out = q;
   q = NULL;
 done:
-  mf_free(vals);
   mf_free(cr);
   mf_pattern_destroy(&d);
   mf_pattern_destroy(&q);
@@ -855,19 +876,20 @@ done:
 
 /* Folds at the targets when the pattern is simulated as `magfold simulate` does: the pattern's
  * own field values from rest, rows picked by field. */
-static int simulate_like_cli(const mf_pattern *p, const dctx *c, double *fold) {
+int mf_design_simulate_check(const mf_pattern *p, const mf_model_options *mo, const mf_design_target *t, int nt,
+                             double *fold) {
   int err = 0;
   mf_model *m = NULL;
   mf_result *r = NULL;
   const mf_field *f = mf_pattern_field(p);
-  MF_CALL_GOTO(mf_model_create(p, &c->mo, &m));
+  MF_CALL_GOTO(mf_model_create(p, mo, &m));
   MF_CALL_GOTO(mf_model_solve(m, f->values, f->n_values, NULL, NULL, &r));
-  for (int j = 0; j < c->nt; ++j) {
+  for (int j = 0; j < nt; ++j) {
     int row = -1;
     for (int i = 0; i < r->n_rows && row < 0; ++i)
-      if (fabs(r->B[i] - c->t[j].B) <= 1e-12 * c->t[j].B) row = i;
-    MF_CHECK_GOTO(row >= 0, MF_ERR_INTERNAL, "design: field %g mT missing from the output sweep", c->t[j].B * 1e3);
-    fold[j] = r->fold[row * r->n_creases + c->t[j].crease - 1];
+      if (fabs(r->B[i] - t[j].B) <= 1e-12 * t[j].B) row = i;
+    MF_CHECK_GOTO(row >= 0, MF_ERR_INTERNAL, "design: field %g mT missing from the output sweep", t[j].B * 1e3);
+    fold[j] = r->fold[row * r->n_creases + t[j].crease - 1];
   }
 done:
   mf_result_destroy(&r);
@@ -1085,7 +1107,7 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   R->iterations = L.iterations;
   R->evaluations = c.evaluations;
   MF_CALL_GOTO(output_pattern(&c, R->x, R->achieved, &R->pattern));
-  MF_CALL_GOTO(simulate_like_cli(R->pattern, &c, fold));
+  MF_CALL_GOTO(mf_design_simulate_check(R->pattern, &c.mo, c.t, nt, fold));
   R->simulate_max_diff = 0.0;
   for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(fold[j] - R->achieved[j]));
   R->verify_sub = o.verify_sub;

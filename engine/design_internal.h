@@ -69,4 +69,19 @@ int mf_design_blocking(const mf_design_lincon *C, int nt, const double *J, const
  *  (mf_free). Without polarity freedom: the input only. */
 int mf_design_polarity_candidates(int np, int free_polarity, int **sign, int *n);
 
+/** Targets checked against nc creases (what: "strip" or "sheet" for the message), copied and
+ *  sorted by field then crease into *sorted (mf_free). */
+int mf_design_sort_targets(const mf_pattern *p, const mf_design_target *t, int nt, int nc, const char *what,
+                           mf_design_target **sorted);
+/** The sweep solved for sorted targets t: the pattern's increasing field values below the
+ *  largest target field and every target field; trow [nt] = row of each target. *Bs, *trow:
+ *  mf_free. */
+int mf_design_sweep(const mf_field *f, const mf_design_target *t, int nt, double **Bs, int *nB, int **trow);
+/** Extend q's field values so that every target field is a row of `magfold simulate`. */
+int mf_design_add_target_fields(mf_pattern *q, const mf_design_target *t, int nt);
+/** Folds at the targets [nt] when p is simulated as `magfold simulate` does (its own field
+ *  values from rest). */
+int mf_design_simulate_check(const mf_pattern *p, const mf_model_options *mo, const mf_design_target *t, int nt,
+                             double *fold);
+
 #endif
