@@ -7,6 +7,7 @@ target_sources(magfold_lib PRIVATE fe/fe_material.c fe/fe_assemble.c fe/fe_model
 target_include_directories(magfold_lib SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR}/..)
 target_link_libraries(magfold_lib PUBLIC ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 target_sources(magfold_lib PRIVATE design.c)  # inverse design (issue 4)
+target_sources(magfold_lib PRIVATE design_sheet.c)  # inverse design on sheets (issue 8)
 target_sources(magfold_lib PRIVATE fe/fe_magnetostatics.c fe/fe_mss.c)  # magnetostatics and MSS (issue 7)
 # sheet engine (issue 8): bar-and-hinge model, CHOLMOD
 target_sources(magfold_lib PRIVATE sheet/bh_model.c sheet/bh_solve.c)

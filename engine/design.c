@@ -61,6 +61,9 @@ void mf_design_result_destroy(mf_design_result **pr) {
   mf_free(r->face_changed);
   mf_free(r->active);
   mf_free(r->active_blocks);
+  mf_free(r->var_patch);
+  mf_free(r->var_kind);
+  mf_free(r->position_fixed);
   mf_pattern_destroy(&r->pattern);
   mf_free(r);
   *pr = NULL;
@@ -946,6 +949,7 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   memset(&L, 0, sizeof L);
   MF_CHECK(p && out, MF_ERR_USAGE, "mf_design: NULL argument");
   *out = NULL;
+  if (mf_pattern_sheet(p)) return mf_design_sheet(p, t, nt, opt, out);
   if (opt) o = *opt; else mf_design_options_default(&o);
   if (o.tol <= 0) o.tol = 0.001 / RAD2DEG;
   if (o.accept <= 0) o.accept = 0.2 / RAD2DEG;

@@ -84,4 +84,8 @@ int mf_design_add_target_fields(mf_pattern *q, const mf_design_target *t, int nt
 int mf_design_simulate_check(const mf_pattern *p, const mf_model_options *mo, const mf_design_target *t, int nt,
                              double *fold);
 
+/** The sheet designer (design_sheet.c), called by mf_design for a pattern with a sheet. */
+int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *o,
+                    mf_design_result **out);
+
 #endif

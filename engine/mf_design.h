@@ -29,7 +29,8 @@ typedef struct {
   double angle;   /**< rad, valley positive */
 } mf_design_target;
 
-enum { MF_DESIGN_FREE_POLARITY = 1, MF_DESIGN_FREE_FACE = 2 };
+enum { MF_DESIGN_FREE_POLARITY = 1, MF_DESIGN_FREE_FACE = 2,
+       MF_DESIGN_FREE_DIRECTION = 4 /**< sheets: the in-plane direction of each patch's magnetization */ };
 
 typedef struct {
   double min_crease;   /**< m; < 0: the narrowest crease of the input (at least 0.1 mm) */
@@ -43,6 +44,8 @@ typedef struct {
   mf_model_options model; /**< MEK options (mf_model_options_default when zeroed) */
   mf_progress_fn progress; /**< called after each LM iteration (done = iterations so far) */
   void *ctx;
+  double margin;       /**< sheets, m: clearance of a patch from its face's edges beyond the half
+                            width of a crease (the compliant strip stays bare); default 0 */
 } mf_design_options;
 
 void mf_design_options_default(mf_design_options *o);
@@ -73,12 +76,21 @@ typedef struct {
   double min_crease, len_min, len_max; /**< m: the bounds used */
   int iterations, evaluations, starts;
   mf_pattern *pattern; /**< the designed pattern (labels updated) */
+  /* sheets (a pattern with a <sheet>; docs/sheet.md "Design on sheets"): the variables are, per
+   * patch, its translation dx, dy (m) within its face and, with MF_DESIGN_FREE_DIRECTION, the
+   * in-plane turn phi (rad) of its magnetization, all relative to the input (x0 = 0); face[i]
+   * is the 0-based sheet face; sens in rad/m and rad/rad. NULL / 0 for strips. */
+  int sheet;
+  int *var_patch;      /**< [n_vars] 0-based patch of each variable */
+  int *var_kind;       /**< [n_vars] 0 dx, 1 dy, 2 phi */
+  int *position_fixed; /**< [n_patches] 1 when the face is not convex: the patch keeps its place */
+  double margin;       /**< m: the clearance beyond the crease half widths */
 } mf_design_result;
 
 void mf_design_result_destroy(mf_design_result **r);
 
-/** Design the patches of pattern p (an open chain: clamp at the start, free end) so that the
- *  targets are reached. *out is allocated also when the targets are not reached (closest
+/** Design the patches of pattern p (a strip: an open chain, clamp at the start, free end; or a
+ *  sheet: see mf_design_result's sheet fields) so that the targets are reached. *out is allocated also when the targets are not reached (closest
  *  design found, reached = 0); on a hard error *out is NULL. */
 int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *o,
               mf_design_result **out);
@@ -88,6 +100,13 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
  *  The patches of p are the design; mo may be NULL. */
 int mf_design_sensitivity(const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
                           double *fold, double *J);
+
+/** Sheets: folds at the targets [nt] (rad) and their sensitivities J [nt * nvar] (row-major,
+ *  may be NULL) at the input design to the sheet design variables, per patch in order
+ *  dx, dy (rad/m) and, when with_direction, phi (rad/rad): implicit-function theorem on the
+ *  bar-and-hinge equilibrium, nvar = (2 + with_direction) n_patches. mo may be NULL. */
+int mf_design_sheet_sensitivity(const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
+                                int with_direction, double *fold, double *J);
 
 /** Folds at the targets by a finer MEK: every crease split into n_sub sub-links (joined by
  *  massless non-magnetic hinges), effects from the pattern's <effects> (hinge-stiffening

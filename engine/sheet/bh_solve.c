@@ -287,3 +287,27 @@ done:
   else mf_result_destroy(&r);
   return err;
 }
+
+int mf_bh_hessian_solve(mf_bh *bh, double B, const double *x, int nrhs, double *rhs, int *neg_out) {
+  int err = 0, N = 3 * bh->nv, nf = bh->n_free, neg = 0;
+  double *gfull = NULL, *gf = NULL, E;
+  MF_CHECK(x && rhs && nrhs >= 0, MF_ERR_USAGE, "mf_bh_hessian_solve: bad arguments");
+  MF_MALLOC_GOTO(gfull, N, double);
+  MF_MALLOC_GOTO(gf, nf, double);
+  MF_CALL_GOTO(mf_bh_track(bh, x));
+  assemble(bh, B, x, &E, gfull, gf, 1);
+  MF_CHECK_GOTO(factor(bh, 0.0, &neg) == 0, MF_ERR_SOLVER,
+                "sheet: singular Hessian at B = %g mT (a fold point): no sensitivity", B * 1e3);
+  for (int k = 0; k < nrhs; ++k) {
+    double *y = rhs + (size_t)k * (size_t)N;
+    for (int i = 0; i < N; ++i)
+      if (bh->fmap[i] >= 0) gf[bh->fmap[i]] = y[i];
+    MF_CALL_GOTO(backsolve(bh, gf));
+    for (int i = 0; i < N; ++i) y[i] = bh->fmap[i] >= 0 ? gf[bh->fmap[i]] : 0.0;    /* H_ff^-1 rhs_f */
+  }
+  if (neg_out) *neg_out = neg;
+done:
+  mf_free(gfull);
+  mf_free(gf);
+  return err;
+}

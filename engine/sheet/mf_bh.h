@@ -53,6 +53,12 @@ double mf_bh_fold(const mf_bh *bh, const double *x, int k);
 /** Set the angle-unwrapping references from positions x [3 nv] (as after an accepted step). */
 int mf_bh_track(mf_bh *bh, const double *x);
 
+/** Solve H y = rhs over the free DoFs, H the Hessian at field B and positions x [3 nv] (angle
+ *  references set from x, as mf_bh_track): rhs [nrhs * 3 nv] full-length vectors (fixed
+ *  entries ignored), overwritten by y (fixed entries 0). MF_ERR_SOLVER when H is singular at x.
+ *  *neg (may be NULL): negative pivots of H (0 at a stable state). For design sensitivities. */
+int mf_bh_hessian_solve(mf_bh *bh, double B, const double *x, int nrhs, double *rhs, int *neg);
+
 /** Counts: bars, fold hinges, panel hinges, magnets (patches); any may be NULL. */
 void mf_bh_counts(const mf_bh *bh, int *n_bars, int *n_folds, int *n_panel, int *n_magnets);
 /** Stiffness multipliers for tests of the rigid-panel limit: bars x fb, panel hinges x fp. */

@@ -1,0 +1,706 @@
+/* Inverse design on sheets (issue 8; docs/sheet.md "Design on sheets"): move MAE patches
+ * within their faces and choose their polarities (optionally turn their in-plane
+ * magnetization) so that chosen crease folds reach target angles at chosen fields.
+ *
+ * Variables, per patch i, relative to the input: a translation (dx_i, dy_i) of its polygon
+ * in the flat sheet, kept inside its (convex) face by linear constraints (every polygon
+ * vertex at least half the crease width + margin from each folding edge of the face, margin
+ * from boundary and cut edges; patches sharing a face kept on their sides of a separating
+ * line); optionally phi_i, the turn of its magnetization about the sheet normal (|phi| <=
+ * 180 deg); its polarity (the moment flipped) by multi-start. In the bar-and-hinge model a
+ * patch's moment turns with its face's reference triangle, so without gravity its position
+ * inside a rigid face changes no torque: the position acts through the weight's lever arm
+ * (the patch's mass sits on its face with the barycentric weights of its centroid). Those
+ * zero columns of the Jacobian are damped by the LM and do not break the optimiser.
+ *
+ * Sensitivities (implicit-function theorem): at an equilibrium g(x, p) = 0 of the free
+ * vertex coordinates x, dx/dp = -H^-1 dg/dp; dg/dp is a central difference of the analytic
+ * gradient between models rebuilt at p +- h e_v with the state held fixed (gravity and
+ * Zeeman are linear in the patch's position and smooth in phi: exact up to O(h^2)), H the
+ * analytic sparse Hessian (CHOLMOD), d fold = grad rho . dx by a central directional
+ * difference of the hinge angle. The optimiser is the strip designer's projected
+ * Levenberg-Marquardt (design_internal.h). SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "design_internal.h"
+#include "mf_sheet.h"
+#include "sheet/mf_bh.h"
+
+#define RAD2DEG MF_DESIGN_RAD2DEG
+#define NPMAX MF_DESIGN_MAX_PATCHES
+#define PHI_UNIT 0.1   /* rad: the optimiser's unit of phi (positions in mm) */
+
+typedef char phrase160[160];
+
+typedef struct {
+  mf_pattern *base;                 /* the input, patches located (owned) */
+  const char *src;
+  mf_model_options mo;
+  int np, nv, nt, nB, nc;
+  mf_sheet_patch patch0[NPMAX];
+  int sign[NPMAX];
+  int fixed_pos[NPMAX];             /* 1: non-convex face, no translation variables */
+  int vpatch[3 * NPMAX], vkind[3 * NPMAX];
+  const mf_design_target *t;        /* sorted */
+  double *Bs;
+  int *trow;
+  double hpos;                      /* m: step of the mixed derivative in position (1e-4 L) */
+  double Lref;                      /* m: sqrt of the sheet's area */
+  int evaluations;
+  mf_design_lincon C;
+  phrase160 *phrase;                /* [C.cap] */
+} sctx;
+
+/* x (SI) of variable v from the optimiser's y */
+static double si_of(const sctx *c, int v, double y) { return c->vkind[v] == 2 ? y * PHI_UNIT : y * 1e-3; }
+
+/* The sheet pattern with the design x (SI, [nv]) and the context's polarities. */
+static int make_pattern(const sctx *c, const double *x, mf_pattern **out) {
+  int err = 0;
+  mf_pattern *p = NULL;
+  MF_CALL_GOTO(mf_pattern_clone(c->base, &p));
+  mf_sheet *s = mf_pattern_sheet_mutable(p);
+  double d[NPMAX][3];
+  memset(d, 0, sizeof d);
+  for (int v = 0; v < c->nv; ++v) d[c->vpatch[v]][c->vkind[v]] = x[v];
+  for (int i = 0; i < c->np; ++i) {
+    mf_sheet_patch q = c->patch0[i];
+    for (int k = 0; k < q.n; ++k) { q.xy[k][0] += d[i][0]; q.xy[k][1] += d[i][1]; }
+    double co = cos(d[i][2]), si = sin(d[i][2]), mx = q.magnetization[0], my = q.magnetization[1];
+    q.magnetization[0] = c->sign[i] * (co * mx - si * my);                  /* turned about the normal */
+    q.magnetization[1] = c->sign[i] * (si * mx + co * my);
+    q.magnetization[2] *= c->sign[i];
+    MF_CALL_GOTO(mf_sheet_set_patch(s, i, &q));
+  }
+  *out = p;
+  p = NULL;
+done:
+  mf_pattern_destroy(&p);
+  return err;
+}
+
+typedef struct { mf_model *m; mf_result *r; } sstate;
+
+static void state_drop(void **st) {
+  sstate *s = (sstate *)*st;
+  if (!s) return;
+  mf_model_destroy(&s->m);
+  mf_result_destroy(&s->r);
+  mf_free(s);
+  *st = NULL;
+}
+
+/* Solve the sweep for design x (SI); fold [nt] (rad); *st (may be NULL) the model and result. */
+static int evaluate(sctx *c, const double *x, double *fold, sstate **st) {
+  int err = 0;
+  mf_pattern *p = NULL;
+  sstate *s = NULL;
+  c->evaluations++;
+  MF_MALLOC_GOTO(s, 1, sstate);
+  s->m = NULL;
+  s->r = NULL;
+  MF_CALL_GOTO(make_pattern(c, x, &p));
+  MF_CALL_GOTO(mf_model_create(p, &c->mo, &s->m));
+  MF_CALL_GOTO(mf_model_solve(s->m, c->Bs, c->nB, NULL, NULL, &s->r));
+  for (int j = 0; j < c->nt; ++j) fold[j] = s->r->fold[c->trow[j] * s->r->n_creases + c->t[j].crease - 1];
+  if (st) { *st = s; s = NULL; }
+done:
+  if (s) { void *v = s; state_drop(&v); }
+  mf_pattern_destroy(&p);
+  return err;
+}
+
+/* IFT Jacobian J [nt * nv] (rad per SI unit) at the solved state st of design x (SI). */
+static int ift_jacobian(sctx *c, const double *x, sstate *st, double *J) {
+  int err = 0, nv = c->nv;
+  mf_bh *bh = mf_model_bh(st->m);
+  int N = mf_bh_n_state(bh);
+  double *dg = NULL, *g = NULL, *xp = NULL, *xs = NULL, *rhs = NULL, E;
+  mf_pattern *p = NULL;
+  mf_model *mp = NULL;
+  MF_CHECK(bh != NULL, MF_ERR_INTERNAL, "design: the sheet model has no bar-and-hinge engine");
+  MF_MALLOC_GOTO(dg, (size_t)nv * (size_t)c->nB * (size_t)N, double);
+  MF_MALLOC_GOTO(g, N, double);
+  MF_MALLOC_GOTO(xp, nv, double);
+  MF_MALLOC_GOTO(xs, N, double);
+  MF_MALLOC_GOTO(rhs, (size_t)nv * (size_t)N, double);
+  memset(dg, 0, (size_t)nv * (size_t)c->nB * (size_t)N * sizeof *dg);
+  for (int v = 0; v < nv; ++v) {
+    double h = c->vkind[v] == 2 ? 1e-5 : c->hpos;
+    for (int sg = -1; sg <= 1; sg += 2) {
+      memcpy(xp, x, (size_t)nv * sizeof *xp);
+      xp[v] += sg * h;
+      MF_CALL_GOTO(make_pattern(c, xp, &p));
+      MF_CALL_GOTO(mf_model_create(p, &c->mo, &mp));
+      mf_bh *bp = mf_model_bh(mp);
+      MF_CHECK_GOTO(bp && mf_bh_n_state(bp) == N, MF_ERR_INTERNAL, "design: perturbed sheet model differs");
+      for (int s = 0; s < c->nB; ++s) {
+        int used = 0;
+        for (int j = 0; j < c->nt; ++j) used |= c->trow[j] == s;
+        if (!used) continue;
+        const double *xst = st->r->state + (size_t)s * (size_t)N;
+        double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)N;
+        MF_CALL_GOTO(mf_bh_track(bp, xst));
+        MF_CALL_GOTO(mf_bh_energy(bp, c->Bs[s], xst, &E, g, NULL));
+        for (int i = 0; i < N; ++i) d[i] += sg * g[i] / (2.0 * h);             /* d(grad Pi)/dp_v at fixed x */
+      }
+      mf_model_destroy(&mp);
+      mf_pattern_destroy(&p);
+    }
+  }
+  for (int s = 0; s < c->nB; ++s) {
+    int used = 0;
+    for (int j = 0; j < c->nt; ++j) used |= c->trow[j] == s;
+    if (!used) continue;
+    const double *xst = st->r->state + (size_t)s * (size_t)N;
+    /* y_v = H^-1 dg_v for every v: one factorization, nv solves */
+    for (int v = 0; v < nv; ++v)
+      memcpy(rhs + (size_t)v * (size_t)N, dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)N, (size_t)N * sizeof *rhs);
+    MF_CALL_GOTO(mf_bh_hessian_solve(bh, c->Bs[s], xst, nv, rhs, NULL));
+    for (int v = 0; v < nv; ++v) {
+      double *d = rhs + (size_t)v * (size_t)N;
+      double ymax = 0.0;
+      for (int i = 0; i < N; ++i) ymax = fmax(ymax, fabs(d[i]));
+      for (int j = 0; j < c->nt; ++j) {
+        if (c->trow[j] != s) continue;
+        double df = 0.0;
+        if (ymax > 0) {
+          double eps = 1e-6 * c->Lref / ymax, fp, fm;                          /* a 1e-6 L move of the sheet */
+          for (int i = 0; i < N; ++i) xs[i] = xst[i] + eps * d[i];
+          fp = mf_bh_fold(bh, xs, c->t[j].crease);
+          for (int i = 0; i < N; ++i) xs[i] = xst[i] - eps * d[i];
+          fm = mf_bh_fold(bh, xs, c->t[j].crease);
+          df = (fp - fm) / (2.0 * eps);                                        /* grad rho . H^-1 dg */
+        }
+        J[j * nv + v] = -df;                                                   /* dfold/dp = -grad rho H^-1 dg/dp */
+      }
+    }
+  }
+done:
+  mf_model_destroy(&mp);
+  mf_pattern_destroy(&p);
+  mf_free(dg);
+  mf_free(g);
+  mf_free(xp);
+  mf_free(xs);
+  mf_free(rhs);
+  return err;
+}
+
+/* ---------------------------------------------------------------- LM callbacks (y: mm, 0.1 rad) */
+
+static int cb_eval(void *ctx, const double *y, double *fold, void **st) {
+  sctx *c = (sctx *)ctx;
+  double x[3 * NPMAX];
+  sstate *s = NULL;
+  for (int v = 0; v < c->nv; ++v) x[v] = si_of(c, v, y[v]);
+  int rc = evaluate(c, x, fold, &s);
+  *st = s;
+  return rc;
+}
+
+static int cb_jac(void *ctx, const double *y, void *st, double *J) {
+  sctx *c = (sctx *)ctx;
+  double x[3 * NPMAX];
+  for (int v = 0; v < c->nv; ++v) x[v] = si_of(c, v, y[v]);
+  MF_CALL(ift_jacobian(c, x, (sstate *)st, J));
+  for (int j = 0; j < c->nt; ++j)
+    for (int v = 0; v < c->nv; ++v) J[j * c->nv + v] *= RAD2DEG * si_of(c, v, 1.0);  /* rad/SI -> deg/unit */
+  return 0;
+}
+
+/* ---------------------------------------------------------------- geometry and constraints */
+
+static int face_convex(const mf_sheet *s, int f) {
+  const int *fv;
+  int n;
+  double a[2], b[2], q[2], area = 0.0;
+  mf_sheet_face(s, f, &fv, &n);
+  mf_sheet_face_area(s, f, &area, NULL);
+  for (int k = 0; k < n; ++k) {
+    mf_sheet_vertex(s, fv[k], a);
+    mf_sheet_vertex(s, fv[(k + 1) % n], b);
+    mf_sheet_vertex(s, fv[(k + 2) % n], q);
+    double cr = (b[0] - a[0]) * (q[1] - b[1]) - (b[1] - a[1]) * (q[0] - b[0]);
+    if (cr < -1e-9 * fabs(area)) return 0;                                     /* a reflex corner (CCW loop) */
+  }
+  return 1;
+}
+
+/* the sheet edge joining vertices a and b, or -1 */
+static int edge_of(const mf_sheet *s, int a, int b) {
+  for (int e = 0; e < mf_sheet_n_edges(s); ++e) {
+    const mf_sheet_edge *E = mf_sheet_edge_get(s, e);
+    if ((E->v[0] == a && E->v[1] == b) || (E->v[0] == b && E->v[1] == a)) return e;
+  }
+  return -1;
+}
+
+static int add_row(sctx *c, int k, double bmm, int vx, int vy, double ax, double ay) {
+  mf_design_lincon *C = &c->C;
+  MF_CHECK(C->m < C->cap, MF_ERR_INTERNAL, "design: %d constraints overflow", C->m);
+  int r = C->m++;
+  if (vx >= 0) C->A[r * C->nv + vx] = ax;
+  if (vy >= 0) C->A[r * C->nv + vy] = ay;
+  C->b[r] = bmm;
+  C->kind[r] = k;
+  return r;
+}
+
+/* Clearance rows of patch i (variables vx, vy) in its face: n.(p + d - a) >= clearance. */
+static int face_rows(sctx *c, const mf_sheet *s, int i, int vx, int vy, double margin) {
+  const mf_sheet_patch *q = &c->patch0[i];
+  const int *fv;
+  int n;
+  mf_sheet_face(s, q->face, &fv, &n);
+  for (int k = 0; k < n; ++k) {
+    double a[2], b[2];
+    mf_sheet_vertex(s, fv[k], a);
+    mf_sheet_vertex(s, fv[(k + 1) % n], b);
+    double ex = b[0] - a[0], ey = b[1] - a[1], l = hypot(ex, ey);
+    if (l <= 0) continue;
+    double nx = -ey / l, ny = ex / l;                                          /* inward normal of a CCW loop */
+    int e = edge_of(s, fv[k], fv[(k + 1) % n]);
+    double clear = margin;
+    const char *what = "boundary";
+    if (e >= 0 && mf_edge_kind_folds(mf_sheet_edge_get(s, e)->kind)) {
+      clear += 0.5 * mf_sheet_edge_width(s, e);
+      what = "crease";
+    } else if (e >= 0 && mf_sheet_edge_get(s, e)->kind == MF_EDGE_CUT) what = "cut";
+    double dmin = INFINITY;
+    for (int z = 0; z < q->n; ++z) dmin = fmin(dmin, nx * (q->xy[z][0] - a[0]) + ny * (q->xy[z][1] - a[1]));
+    int crease = 0;
+    for (int k2 = 1; k2 <= c->nc && e >= 0; ++k2)
+      if (mf_sheet_crease_edge(s, k2) == e) crease = k2;
+    MF_CHECK(dmin >= clear - 1e-9 * c->Lref, MF_ERR_INPUT,
+             "%s:%d: <patch> %d is %.4g mm from the %s %s-%s of its face %d; design keeps patches %.4g mm away "
+             "(half the crease width + --margin): move it inward or lower --margin", c->src, q->line, i + 1,
+             dmin * 1e3, what, mf_sheet_vertex_id(s, fv[k]), mf_sheet_vertex_id(s, fv[(k + 1) % n]), q->face,
+             clear * 1e3);
+    if (vx < 0) continue;
+    int r = add_row(c, 0, (dmin - clear) * 1e3, vx, vy, -nx, -ny);             /* -n.d <= n.(p - a) - clear */
+    c->C.who[r] = i + 1;
+    if (crease)
+      snprintf(c->phrase[r], 160, "patch %d at %.4g mm from crease %d (%s-%s)", i + 1, clear * 1e3, crease,
+               mf_sheet_vertex_id(s, fv[k]), mf_sheet_vertex_id(s, fv[(k + 1) % n]));
+    else
+      snprintf(c->phrase[r], 160, "patch %d at %.4g mm from the %s edge %s-%s", i + 1, clear * 1e3, what,
+               mf_sheet_vertex_id(s, fv[k]), mf_sheet_vertex_id(s, fv[(k + 1) % n]));
+  }
+  return 0;
+}
+
+/* Two patches on one face: a separating line along an edge normal of either polygon
+ * (separating-axis test); each stays on its side of the line's middle. */
+static int separation_rows(sctx *c, int i, int j, const int *vx, const int *vy) {
+  const mf_sheet_patch *P[2] = {&c->patch0[i], &c->patch0[j]};
+  double best = -INFINITY, bn[2] = {0, 0}, bhi = 0, blo = 0;
+  for (int w = 0; w < 2; ++w)
+    for (int k = 0; k < P[w]->n; ++k) {
+      int k1 = (k + 1) % P[w]->n;
+      double ex = P[w]->xy[k1][0] - P[w]->xy[k][0], ey = P[w]->xy[k1][1] - P[w]->xy[k][1], l = hypot(ex, ey);
+      if (l <= 0) continue;
+      double nx = -ey / l, ny = ex / l, lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+      for (int u = 0; u < 2; ++u)
+        for (int z = 0; z < P[u]->n; ++z) {
+          double pr = nx * P[u]->xy[z][0] + ny * P[u]->xy[z][1];
+          lo[u] = fmin(lo[u], pr);
+          hi[u] = fmax(hi[u], pr);
+        }
+      double gap = lo[1] - hi[0], gap2 = lo[0] - hi[1];              /* i below j, or j below i */
+      if (gap2 > gap) { gap = gap2; nx = -nx; ny = -ny; double t0 = lo[0]; lo[0] = -hi[0]; hi[0] = -t0; t0 = lo[1]; lo[1] = -hi[1]; hi[1] = -t0; }
+      if (gap > best) { best = gap; bn[0] = nx; bn[1] = ny; bhi = hi[0]; blo = lo[1]; }
+    }
+  MF_CHECK(best >= 0, MF_ERR_INPUT, "%s:%d: <patch> %d overlaps patch %d (line %d) on face %d", c->src, P[1]->line, j + 1,
+           i + 1, P[0]->line, P[0]->face);
+  double mid = 0.5 * (bhi + blo);
+  if (vx[i] >= 0) {
+    int r = add_row(c, 1, (mid - bhi) * 1e3, vx[i], vy[i], bn[0], bn[1]);      /* n.(p_i + d_i) <= mid */
+    c->C.who[r] = i + 1;
+    snprintf(c->phrase[r], 160, "patch %d against the line it shares with patch %d", i + 1, j + 1);
+  }
+  if (vx[j] >= 0) {
+    int r = add_row(c, 1, (blo - mid) * 1e3, vx[j], vy[j], -bn[0], -bn[1]);    /* n.(p_j + d_j) >= mid */
+    c->C.who[r] = j + 1;
+    snprintf(c->phrase[r], 160, "patch %d against the line it shares with patch %d", j + 1, i + 1);
+  }
+  return 0;
+}
+
+static void sctx_free(sctx *c) {
+  mf_pattern_destroy(&c->base);
+  mf_free(c->Bs);
+  mf_free(c->trow);
+  mf_free(c->phrase);
+  mf_design_lincon_free(&c->C);
+  c->Bs = NULL;
+  c->trow = NULL;
+  c->phrase = NULL;
+}
+
+/* The context: variables (dx, dy per patch on a convex face, phi when asked), constraints
+ * (only when build_constraints), targets, sweep. */
+static int sctx_init(sctx *c, const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
+                     int with_direction, int build_constraints, double margin, mf_design_target **sorted) {
+  int err = 0;
+  memset(c, 0, sizeof *c);
+  *sorted = NULL;
+  c->src = mf_pattern_source(p);
+  MF_CHECK(mf_pattern_sheet(p) != NULL, MF_ERR_INPUT, "%s: the pattern has no sheet", c->src);
+  MF_CALL(mf_pattern_clone(p, &c->base));
+  mf_sheet *s = mf_pattern_sheet_mutable(c->base);
+  MF_CALL_GOTO(mf_sheet_locate_patches(s, c->src));
+  c->np = mf_sheet_n_patches(s);
+  c->nc = mf_sheet_n_creases(s);
+  MF_CHECK_GOTO(c->np >= 1, MF_ERR_INPUT, "%s: the sheet has no patches to move", c->src);
+  MF_CHECK_GOTO(c->np <= NPMAX, MF_ERR_INPUT, "%s: %d patches; design handles at most %d", c->src, c->np, NPMAX);
+  MF_CHECK_GOTO(nt >= 1 && t != NULL, MF_ERR_INPUT, "%s: no targets: give --target or <crease target=...>", c->src);
+  MF_CALL_GOTO(mf_design_sort_targets(p, t, nt, c->nc, "sheet", sorted));
+  c->t = *sorted;
+  c->nt = nt;
+  if (mo) c->mo = *mo; else mf_model_options_default(&c->mo);
+  if (c->mo.max_iter == 0) mf_model_options_default(&c->mo);
+  c->mo.min_eig = 0;
+  double area = 0.0;
+  for (int f = 0; f < mf_sheet_n_faces(s); ++f) {
+    double a;
+    mf_sheet_face_area(s, f, &a, NULL);
+    area += fabs(a);
+  }
+  c->Lref = sqrt(area);
+  c->hpos = 1e-4 * c->Lref;   /* gravity is linear in a patch's place: no truncation, less rounding */
+  int vx[NPMAX], vy[NPMAX];
+  for (int i = 0; i < c->np; ++i) {
+    c->patch0[i] = *mf_sheet_patch_get(s, i);
+    c->sign[i] = 1;
+    c->fixed_pos[i] = build_constraints && !face_convex(s, c->patch0[i].face);
+    vx[i] = vy[i] = -1;
+    if (!c->fixed_pos[i]) {
+      vx[i] = c->nv; c->vpatch[c->nv] = i; c->vkind[c->nv++] = 0;
+      vy[i] = c->nv; c->vpatch[c->nv] = i; c->vkind[c->nv++] = 1;
+    }
+    if (with_direction) { c->vpatch[c->nv] = i; c->vkind[c->nv++] = 2; }
+  }
+  MF_CHECK_GOTO(c->nv > 0, MF_ERR_INPUT, "%s: no design variable: every patch is on a non-convex face (try --free direction)",
+                c->src);
+  MF_CALL_GOTO(mf_design_sweep(mf_pattern_field(p), c->t, nt, &c->Bs, &c->nB, &c->trow));
+  {
+    /* the sweep starts at zero field, as `magfold simulate` does: under gravity the flat sheet is
+     * no equilibrium, and the rest state is then found in one solve, not by continuation cutbacks */
+    double *B2 = mf_realloc(c->Bs, (size_t)(c->nB + 1) * sizeof *B2);
+    MF_CHECK_GOTO(B2 != NULL, MF_ERR_MEMORY, "out of memory for the design sweep");
+    c->Bs = B2;
+    memmove(c->Bs + 1, c->Bs, (size_t)c->nB * sizeof *c->Bs);
+    c->Bs[0] = 0.0;
+    c->nB++;
+    for (int j = 0; j < nt; ++j) c->trow[j]++;
+  }
+  if (!build_constraints) goto done;
+  /* constraints: face edges, pairs on one face, |phi| <= 180 deg */
+  int cap = 2 * c->nv + 2;
+  for (int i = 0; i < c->np; ++i) {
+    const int *fv;
+    int n;
+    mf_sheet_face(s, c->patch0[i].face, &fv, &n);
+    cap += n + 2 * c->np;
+  }
+  MF_CALL_GOTO(mf_design_lincon_alloc(&c->C, cap, c->nv));
+  c->phrase = mf_calloc((size_t)cap, sizeof *c->phrase);
+  MF_CHECK_GOTO(c->phrase != NULL, MF_ERR_MEMORY, "out of memory for %d constraint phrases", cap);
+  for (int i = 0; i < c->np; ++i) MF_CALL_GOTO(face_rows(c, s, i, vx[i], vy[i], margin));
+  for (int i = 0; i < c->np; ++i)
+    for (int j = i + 1; j < c->np; ++j)
+      if (c->patch0[i].face == c->patch0[j].face) MF_CALL_GOTO(separation_rows(c, i, j, vx, vy));
+  for (int v = 0; v < c->nv; ++v) {
+    if (c->vkind[v] != 2) continue;
+    for (int sg = -1; sg <= 1; sg += 2) {
+      int r = add_row(c, 2, MF_PI / PHI_UNIT, v, -1, sg, 0.0);               /* +-phi <= 180 deg */
+      c->C.who[r] = c->vpatch[v] + 1;
+      snprintf(c->phrase[r], 160, "patch %d: magnetization turned by %s180 deg", c->vpatch[v] + 1, sg > 0 ? "+" : "-");
+    }
+  }
+done:
+  if (err) { mf_free(*sorted); *sorted = NULL; sctx_free(c); }
+  return err;
+}
+
+int mf_design_sheet_sensitivity(const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
+                                int with_direction, double *fold, double *J) {
+  int err = 0;
+  sctx c;
+  mf_design_target *ts = NULL;
+  double *x = NULL, *fs = NULL, *Js = NULL;
+  sstate *st = NULL;
+  MF_CHECK(p && t && fold, MF_ERR_USAGE, "mf_design_sheet_sensitivity: NULL argument");
+  MF_CALL(sctx_init(&c, p, t, nt, mo, with_direction != 0, 0, 0.0, &ts));
+  MF_MALLOC_GOTO(x, c.nv, double);
+  MF_MALLOC_GOTO(fs, nt, double);
+  MF_MALLOC_GOTO(Js, (size_t)nt * (size_t)c.nv, double);
+  for (int v = 0; v < c.nv; ++v) x[v] = 0.0;
+  MF_CALL_GOTO(evaluate(&c, x, fs, &st));
+  if (J) MF_CALL_GOTO(ift_jacobian(&c, x, st, Js));
+  for (int j = 0; j < nt; ++j)                                                 /* the caller's target order */
+    for (int k = 0; k < nt; ++k)
+      if (ts[k].crease == t[j].crease && ts[k].B == t[j].B) {
+        fold[j] = fs[k];
+        if (J) memcpy(J + (size_t)j * (size_t)c.nv, Js + (size_t)k * (size_t)c.nv, (size_t)c.nv * sizeof *J);
+      }
+done:
+  { void *v = st; state_drop(&v); }
+  mf_free(x);
+  mf_free(fs);
+  mf_free(Js);
+  mf_free(ts);
+  sctx_free(&c);
+  return err;
+}
+
+/* ---------------------------------------------------------------- output */
+
+/* The designed pattern: patches moved/turned/flipped, every targeted M/V/U crease assigned the
+ * sense it folds to (its target set when all targets share one field), target fields added. */
+static int output_pattern(sctx *c, const double *x, const double *achieved, mf_pattern **out) {
+  int err = 0;
+  mf_pattern *q = NULL;
+  mf_sheet_edge *ed = NULL;
+  MF_CALL_GOTO(make_pattern(c, x, &q));
+  mf_sheet *s = mf_pattern_sheet_mutable(q);
+  int ne = mf_sheet_n_edges(s), one_field = c->t[0].B == c->t[c->nt - 1].B;
+  MF_MALLOC_GOTO(ed, ne > 0 ? ne : 1, mf_sheet_edge);
+  for (int e = 0; e < ne; ++e) ed[e] = *mf_sheet_edge_get(s, e);
+  for (int j = 0; j < c->nt; ++j) {
+    int e = mf_sheet_crease_edge(s, c->t[j].crease);
+    if (e < 0 || ed[e].kind == MF_EDGE_FLAT) continue;
+    if (fabs(achieved[j]) >= 1e-3) ed[e].kind = achieved[j] > 0 ? MF_EDGE_VALLEY : MF_EDGE_MOUNTAIN;
+    ed[e].target = one_field ? c->t[j].angle : NAN;
+  }
+  MF_CALL_GOTO(mf_sheet_set_edges(s, ed, ne));
+  MF_CALL_GOTO(mf_design_add_target_fields(q, c->t, c->nt));
+  *out = q;
+  q = NULL;
+done:
+  mf_free(ed);
+  mf_pattern_destroy(&q);
+  return err;
+}
+
+/* ---------------------------------------------------------------- the driver */
+
+static int result_alloc(const sctx *c, const mf_design_target *ts, mf_design_result **out) {
+  int err = 0, nt = c->nt, nv = c->nv, np = c->np;
+  mf_design_result *R = mf_calloc(1, sizeof *R);
+  MF_CHECK(R != NULL, MF_ERR_MEMORY, "out of memory for the design result");
+  R->sheet = 1;
+  R->n_targets = nt;
+  R->n_patches = np;
+  R->n_vars = nv;
+  R->min_crease = R->len_min = R->len_max = NAN;
+  MF_MALLOC_GOTO(R->targets, nt, mf_design_target);
+  memcpy(R->targets, ts, (size_t)nt * sizeof *ts);
+  MF_MALLOC_GOTO(R->initial, nt, double);
+  MF_MALLOC_GOTO(R->achieved, nt, double);
+  MF_MALLOC_GOTO(R->verify, nt, double);
+  R->var_name = mf_calloc((size_t)nv, sizeof *R->var_name);
+  MF_CHECK_GOTO(R->var_name != NULL, MF_ERR_MEMORY, "out of memory for %d variable names", nv);
+  MF_MALLOC_GOTO(R->x0, nv, double);
+  MF_MALLOC_GOTO(R->x, nv, double);
+  MF_MALLOC_GOTO(R->sens, (size_t)nt * (size_t)nv, double);
+  MF_MALLOC_GOTO(R->var_patch, nv, int);
+  MF_MALLOC_GOTO(R->var_kind, nv, int);
+  MF_MALLOC_GOTO(R->flipped, np, int);
+  MF_MALLOC_GOTO(R->face, np, int);
+  MF_MALLOC_GOTO(R->face_changed, np, int);
+  MF_MALLOC_GOTO(R->position_fixed, np, int);
+  static const char *const kn[3] = {"dx", "dy", "phi"};
+  for (int v = 0; v < nv; ++v) {
+    snprintf(R->var_name[v], 32, "%s%d", kn[c->vkind[v]], c->vpatch[v] + 1);
+    R->var_patch[v] = c->vpatch[v];
+    R->var_kind[v] = c->vkind[v];
+    R->x0[v] = 0.0;
+  }
+  for (int i = 0; i < np; ++i) {
+    R->face[i] = c->patch0[i].face;
+    R->face_changed[i] = 0;
+    R->position_fixed[i] = c->fixed_pos[i];
+  }
+  for (int j = 0; j < nt; ++j) R->verify[j] = NAN;
+  R->verify_max_diff = NAN;
+  *out = R;
+  R = NULL;
+done:
+  mf_design_result_destroy(&R);
+  return err;
+}
+
+typedef struct { double cost; int k; } scand;
+
+static int cmp_scand(const void *a, const void *b) {
+  double x = ((const scand *)a)->cost, y = ((const scand *)b)->cost;
+  return x < y ? -1 : x > y;
+}
+
+int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *opt,
+                    mf_design_result **out) {
+  int err = 0, ncand = 0, rc;
+  sctx c;
+  mf_design_options o;
+  mf_design_target *ts = NULL;
+  mf_design_result *R = NULL;
+  int *signs = NULL, *isact = NULL, *isblk = NULL, iterations = 0, best_sign[NPMAX];
+  scand *cands = NULL;
+  double *y = NULL, *ybest = NULL, *x = NULL, *fold = NULL, *J = NULL, *r = NULL;
+  sstate *st = NULL;
+  memset(&c, 0, sizeof c);
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_design: NULL argument");
+  *out = NULL;
+  if (opt) o = *opt; else mf_design_options_default(&o);
+  if (o.tol <= 0) o.tol = 0.001 / RAD2DEG;
+  if (o.accept <= 0) o.accept = 0.2 / RAD2DEG;
+  if (o.max_iter <= 0) o.max_iter = 80;
+  if (o.max_starts <= 0) o.max_starts = 4;
+  MF_CHECK(!(o.free & MF_DESIGN_FREE_FACE), MF_ERR_INPUT,
+           "%s: --free face: moving patches between faces of a sheet is not implemented (positions within the face, "
+           "polarity and direction are)", mf_pattern_source(p));
+  MF_CHECK(isfinite(o.margin) && o.margin >= 0, MF_ERR_INPUT, "--margin %g mm must be >= 0", o.margin * 1e3);
+  MF_CALL_GOTO(sctx_init(&c, p, t, nt, o.model.max_iter ? &o.model : NULL, (o.free & MF_DESIGN_FREE_DIRECTION) != 0, 1,
+                         o.margin, &ts));
+  int nv = c.nv, np = c.np;
+  MF_CALL_GOTO(result_alloc(&c, ts, &R));
+  R->margin = o.margin;
+  MF_MALLOC_GOTO(y, nv, double);
+  MF_MALLOC_GOTO(ybest, nv, double);
+  MF_MALLOC_GOTO(x, nv, double);
+  MF_MALLOC_GOTO(fold, nt, double);
+  for (int v = 0; v < nv; ++v) x[v] = y[v] = 0.0;
+  rc = evaluate(&c, x, R->initial, NULL);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int j = 0; j < nt; ++j) R->initial[j] = NAN; }
+  else MF_CALL_GOTO(rc);
+
+  /* polarity starts ranked by their cost at the input layout */
+  MF_CALL_GOTO(mf_design_polarity_candidates(np, (o.free & MF_DESIGN_FREE_POLARITY) != 0, &signs, &ncand));
+  MF_MALLOC_GOTO(cands, ncand, scand);
+  for (int k = 0; k < ncand; ++k) {
+    cands[k].k = k;
+    memcpy(c.sign, signs + k * NPMAX, sizeof c.sign);
+    if (k == 0 && ncand == 1) { cands[k].cost = 0.0; break; }
+    rc = evaluate(&c, x, fold, NULL);
+    if (rc == MF_ERR_SOLVER) { mf_error_clear(); cands[k].cost = INFINITY; continue; }
+    MF_CALL_GOTO(rc);
+    cands[k].cost = mf_design_cost(nt, fold, c.t, NULL) * (k == 0 ? 1.0 - 1e-9 : 1.0);   /* ties: the input */
+  }
+  qsort(cands, (size_t)ncand, sizeof *cands, cmp_scand);
+  mf_design_lm lm;
+  memset(&lm, 0, sizeof lm);
+  lm.nv = nv;
+  lm.nt = nt;
+  lm.t = c.t;
+  lm.C = &c.C;
+  lm.cap = fmax(0.1 * c.Lref * 1e3, 1.0);
+  lm.tol_deg = o.tol * RAD2DEG;
+  lm.max_iter = o.max_iter;
+  lm.eval = cb_eval;
+  lm.jac = cb_jac;
+  lm.drop = state_drop;
+  lm.ctx = &c;
+  lm.progress = o.progress;
+  lm.pctx = o.ctx;
+  lm.iterations = &iterations;
+  double best = INFINITY;
+  for (int i = 0; i < NPMAX; ++i) best_sign[i] = 1;
+  memset(ybest, 0, (size_t)nv * sizeof *ybest);
+  for (int k = 0; k < ncand && k < o.max_starts; ++k) {
+    if (k > 0 && !isfinite(cands[k].cost)) break;
+    memcpy(c.sign, signs + cands[k].k * NPMAX, sizeof c.sign);
+    memset(y, 0, (size_t)nv * sizeof *y);
+    double cost;
+    MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
+    R->starts++;
+    if (cost < best) {
+      best = cost;
+      memcpy(best_sign, c.sign, sizeof best_sign);
+      memcpy(ybest, y, (size_t)nv * sizeof *y);
+    }
+    if (sqrt(2.0 * best) < o.tol * RAD2DEG) break;
+  }
+  MF_CHECK_GOTO(isfinite(best), MF_ERR_SOLVER, "%s: no equilibrium could be followed to %g mT for any start design",
+                c.src, c.t[nt - 1].B * 1e3);
+  memcpy(c.sign, best_sign, sizeof c.sign);
+
+  /* the final design: folds, sensitivities, constraints */
+  for (int v = 0; v < nv; ++v) R->x[v] = si_of(&c, v, ybest[v]);
+  MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, &st));
+  rc = ift_jacobian(&c, R->x, st, R->sens);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN; }
+  else MF_CALL_GOTO(rc);
+  R->max_error = 0.0;
+  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(R->achieved[j] - c.t[j].angle));
+  R->reached = R->max_error <= o.accept;
+  for (int i = 0; i < np; ++i) R->flipped[i] = best_sign[i] < 0;
+  MF_MALLOC_GOTO(R->active, c.C.m > 0 ? c.C.m : 1, phrase160);
+  MF_MALLOC_GOTO(R->active_blocks, c.C.m > 0 ? c.C.m : 1, int);
+  MF_MALLOC_GOTO(J, (size_t)nt * (size_t)nv, double);
+  MF_MALLOC_GOTO(r, nt, double);
+  MF_MALLOC_GOTO(isact, c.C.m > 0 ? c.C.m : 1, int);
+  MF_MALLOC_GOTO(isblk, c.C.m > 0 ? c.C.m : 1, int);
+  for (int j = 0; j < nt; ++j) {
+    r[j] = (R->achieved[j] - c.t[j].angle) * RAD2DEG;
+    for (int v = 0; v < nv; ++v) J[j * nv + v] = R->sens[j * nv + v] * RAD2DEG * si_of(&c, v, 1.0);
+  }
+  MF_CALL_GOTO(mf_design_blocking(&c.C, nt, J, r, ybest, 1e-7 * c.Lref * 1e3, R->reached, isact, isblk));
+  int nblock = 0;
+  for (int i = 0; i < c.C.m; ++i) {
+    if (!isact[i]) continue;
+    snprintf(R->active[R->n_active], 160, "%s", c.phrase[i]);
+    R->active_blocks[R->n_active] = isblk[i];
+    nblock += isblk[i];
+    R->n_active++;
+  }
+  if (!R->reached) {
+    if (nblock) {
+      size_t used = (size_t)snprintf(R->blocking, sizeof R->blocking, "blocked by: ");
+      for (int i = 0, first = 1; i < R->n_active && used < sizeof R->blocking; ++i)
+        if (R->active_blocks[i]) {
+          used += (size_t)snprintf(R->blocking + used, sizeof R->blocking - used, "%s%s", first ? "" : "; ", R->active[i]);
+          first = 0;
+        }
+    } else {
+      int wrong_sign = 0, grav = 0;
+      double g3[3];
+      for (int j = 0; j < nt; ++j) wrong_sign |= R->achieved[j] * c.t[j].angle < 0;
+      grav = mf_pattern_gravity3(p, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
+      snprintf(R->blocking, sizeof R->blocking, "no layout constraint is active: the field and moments cannot produce these "
+               "folds with %s%s%s",
+               (o.free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities",
+               (!(o.free & MF_DESIGN_FREE_POLARITY) && wrong_sign) ? " (a fold has the wrong sense: try --free polarity)" : "",
+               (!grav && !(o.free & MF_DESIGN_FREE_DIRECTION))
+                   ? " (without gravity a patch's place in its face changes no torque: try --free direction)" : "");
+    }
+  }
+  R->iterations = iterations;
+  R->evaluations = c.evaluations;
+  MF_CALL_GOTO(output_pattern(&c, R->x, R->achieved, &R->pattern));
+  MF_CALL_GOTO(mf_design_simulate_check(R->pattern, &c.mo, c.t, nt, fold));
+  R->simulate_max_diff = 0.0;
+  for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(fold[j] - R->achieved[j]));
+  *out = R;
+  R = NULL;
+done:
+  { void *v = st; state_drop(&v); }
+  mf_design_result_destroy(&R);
+  mf_free(signs);
+  mf_free(cands);
+  mf_free(isact);
+  mf_free(isblk);
+  mf_free(y);
+  mf_free(ybest);
+  mf_free(x);
+  mf_free(fold);
+  mf_free(J);
+  mf_free(r);
+  mf_free(ts);
+  sctx_free(&c);
+  return err;
+}
