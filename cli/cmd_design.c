@@ -4,6 +4,8 @@
 #include "cli.h"
 #include "mf_design.h"
 #include "mf_design_io.h"
+#include "mf_sheet.h"
+#include "mf_sheet_io.h"
 
 #include <errno.h>
 #include <math.h>
@@ -17,7 +19,7 @@
 #define MAX_TARGETS 1024
 
 typedef struct {
-  const char *pattern, *out, *plot, *field, *free_, *min_crease, *length, *verify, *patch_thickness;
+  const char *pattern, *out, *plot, *field, *free_, *min_crease, *length, *verify, *patch_thickness, *margin;
   const char *targets[MAX_TARGET_ARGS];
   int n_target_args, from_assignment, quiet;
 } design_args;
@@ -35,6 +37,7 @@ static int parse_design_args(int argc, char **argv, design_args *a) {
     else if (strcmp(s, "--length") == 0) dst = &a->length;
     else if (strcmp(s, "--verify") == 0) dst = &a->verify;
     else if (strcmp(s, "--patch-thickness") == 0) dst = &a->patch_thickness;
+    else if (strcmp(s, "--margin") == 0) dst = &a->margin;
     else if (strcmp(s, "--target") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--target needs a value, e.g. \"fold1=30,fold2=-60\" or @80:fold2=-90");
       if (a->n_target_args >= MAX_TARGET_ARGS) return cli_usage_error("at most %d --target options", MAX_TARGET_ARGS);
@@ -275,6 +278,119 @@ done:
   return err;
 }
 
+/* ---- sheets (docs/sheet.md "Design on sheets") ---- */
+
+/* options that only mean something on a strip are refused on a sheet */
+static int sheet_options_ok(const design_args *a, const mf_pattern *p) {
+  const char *bad = a->min_crease ? "--min-crease" : a->length ? "--length" : a->patch_thickness ? "--patch-thickness"
+                    : a->verify ? "--verify" : NULL;
+  MF_CHECK(bad == NULL, MF_ERR_INPUT,
+           "%s: %s applies to strips; on a sheet patches keep their shape, move within their faces (--margin MM) and the "
+           "design is verified by a full simulate sweep of the written pattern", mf_pattern_source(p), bad);
+  return 0;
+}
+
+/* targets from the sheet's <crease ... target="DEG"> (M, V, U creases) at --field */
+static int sheet_label_targets(const design_args *a, const mf_pattern *p, double B, mf_design_target *t, int *nt) {
+  const mf_sheet *s = mf_pattern_sheet(p);
+  MF_CHECK(!isnan(B), MF_ERR_USAGE, "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> and --field MT");
+  for (int k = 1; k <= mf_sheet_n_creases(s) && *nt < MAX_TARGETS; ++k) {
+    const mf_sheet_edge *e = mf_sheet_edge_get(s, mf_sheet_crease_edge(s, k));
+    if (e->kind == MF_EDGE_FLAT || isnan(e->target)) continue;
+    t[*nt].crease = k;
+    t[*nt].B = B;
+    t[*nt].angle = e->target;
+    (*nt)++;
+  }
+  MF_CHECK(*nt > 0, MF_ERR_USAGE, "%s: no --target given and no <crease ... target=...> on the sheet", a->pattern);
+  return 0;
+}
+
+/* a printed value that rounds to zero shows as 0, not -0 */
+static double z4(double v) { return fabs(v) < 5e-5 ? 0.0 : v; }
+
+static void print_sheet_report(const design_args *a, const mf_pattern *in, const mf_design_result *R) {
+  int nt = R->n_targets, nv = R->n_vars, dir = 0;
+  for (int v = 0; v < nv; ++v) dir |= R->var_kind[v] == 2;
+  printf("magfold design: %s (sheet), %d patches, %d target%s; free: place within the face%s%s\n", a->pattern,
+         R->n_patches, nt, nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
+         dir ? ", magnetization direction" : "");
+  double g3[3];
+  int grav = mf_pattern_gravity3(in, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
+  printf("  constraints: patches inside their faces, %.4g mm + half the crease width from each crease, %.4g mm from "
+         "boundaries%s\n", R->margin * 1e3, R->margin * 1e3, dir ? "; turns within +-180 deg" : "");
+  if (!grav)
+    printf("  (no gravity: a patch's place inside its face changes no torque, only polarity%s can change the folds)\n",
+           dir ? " and direction" : "");
+  printf("\n%-8s %8s %12s %12s %12s %10s\n", "target", "B [mT]", "target", "before", "achieved", "error");
+  for (int j = 0; j < nt; ++j) {
+    const mf_design_target *t = &R->targets[j];
+    char name[32];
+    snprintf(name, sizeof name, "fold%d", t->crease);
+    printf("%-8s %8.4g %12.3f %12.3f %12.3f %10.4f\n", name, t->B * 1e3, t->angle / DEG, R->initial[j] / DEG,
+           R->achieved[j] / DEG, (R->achieved[j] - t->angle) / DEG);
+  }
+  printf("  (degrees; valley positive)\n\n");
+  if (R->reached)
+    printf("reached: every target within 0.2 deg (largest error %.4f deg)\n", R->max_error / DEG);
+  else
+    printf("NOT REACHED: largest error %.3f deg; %s; the closest design found is written\n", R->max_error / DEG,
+           R->blocking);
+  printf("\n%-6s %6s %11s %11s %10s %9s  %s\n", "patch", "face", "dx [mm]", "dy [mm]", "turn [deg]", "polarity",
+         "magnetization after");
+  for (int i = 0; i < R->n_patches; ++i) {
+    double d[3] = {0, 0, 0};
+    for (int v = 0; v < nv; ++v)
+      if (R->var_patch[v] == i) d[R->var_kind[v]] = R->x[v];
+    const mf_sheet_patch *q = mf_sheet_patch_get(mf_pattern_sheet(R->pattern), i);
+    printf("%-6d %6d %11.4f %11.4f %10.3f %9s  (%.4f, %.4f, %.4f)%s\n", i + 1, R->face[i], z4(d[0] * 1e3), z4(d[1] * 1e3),
+           z4(d[2] / DEG), R->flipped[i] ? "flipped" : "kept", z4(q->magnetization[0]), z4(q->magnetization[1]),
+           z4(q->magnetization[2]),
+           R->position_fixed[i] ? "  (face not convex: place kept)" : "");
+  }
+  printf("\nactive constraints:");
+  if (R->n_active == 0) printf(" none");
+  printf("\n");
+  for (int i = 0; i < R->n_active; ++i) printf("  %s%s\n", R->active[i], R->active_blocks[i] ? "  (holds a target back)" : "");
+  printf("\nsensitivity of each achieved angle [deg/mm; turns deg/deg]:\n%-9s", "");
+  for (int j = 0; j < nt; ++j) {
+    char name[48];
+    snprintf(name, sizeof name, "fold%d@%g", R->targets[j].crease, R->targets[j].B * 1e3);
+    printf(" %11s", name);
+  }
+  printf("\n");
+  for (int v = 0; v < nv; ++v) {
+    printf("%-9s", R->var_name[v]);
+    for (int j = 0; j < nt; ++j) printf(" %11.4f", z4(R->sens[j * nv + v] * (R->var_kind[v] == 2 ? 1.0 : 1e-3 / DEG)));
+    printf("\n");
+  }
+  printf("\nsimulate check: the written pattern's own sweep gives the achieved angles to %.2g deg\n",
+         R->simulate_max_diff / DEG);
+  printf("work: %d LM iterations, %d equilibrium sweeps, %d start%s\n", R->iterations, R->evaluations, R->starts,
+         R->starts == 1 ? "" : "s");
+}
+
+/* the designed sheet folded at rest and at each distinct target field (at most 11) */
+static int write_sheet_plot(const mf_design_result *R, const char *path) {
+  int err = 0, nB = 1;
+  double B[12] = {0.0};
+  const double *xs[12];
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  for (int j = 0; j < R->n_targets && nB < 12; ++j)
+    if (R->targets[j].B != B[nB - 1]) B[nB++] = R->targets[j].B;
+  MF_CALL_GOTO(mf_model_create(R->pattern, NULL, &m));
+  MF_CALL_GOTO(mf_model_solve(m, B, nB, NULL, NULL, &r));
+  for (int i = 0; i < nB; ++i) xs[i] = r->state + (size_t)i * (size_t)r->n_state;
+  char title[256];
+  snprintf(title, sizeof title, "%s: designed", mf_pattern_name(R->pattern));
+  MF_CALL_GOTO(mf_plot_sheet(mf_model_sheet(m), xs, B, nB, mf_pattern_field(R->pattern)->direction3, title, path));
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  return err;
+}
+
 static int run_design(const design_args *a) {
   int err = 0, nt = 0, nlay = 0;
   mf_pattern *p = NULL, *proposed = NULL;
@@ -302,8 +418,10 @@ static int run_design(const design_args *a) {
     for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
       if (strcmp(tok, "polarity") == 0) o.free |= MF_DESIGN_FREE_POLARITY;
       else if (strcmp(tok, "face") == 0) o.free |= MF_DESIGN_FREE_FACE;
+      else if (strcmp(tok, "direction") == 0) o.free |= MF_DESIGN_FREE_DIRECTION;
       else {
-        err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--free %s: expected polarity, face or both", a->free_);
+        err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__,
+                           "--free %s: expected polarity, face, direction (sheets) or a comma list", a->free_);
         goto done;
       }
     }
@@ -317,6 +435,12 @@ static int run_design(const design_args *a) {
   if (a->length)
     MF_CHECK_GOTO(parse_range_mm(a->length, &o.len_min, &o.len_max), MF_ERR_USAGE,
                   "--length %s: expected MIN:MAX in mm with 0 < MIN <= MAX", a->length);
+  if (a->margin) {
+    double mm;
+    MF_CHECK_GOTO(parse_num(a->margin, &mm) && mm >= 0, MF_ERR_USAGE, "--margin %s: expected a clearance >= 0 in mm",
+                  a->margin);
+    o.margin = mm * 1e-3;
+  }
   MF_MALLOC_GOTO(t, MAX_TARGETS, mf_design_target);
   for (int i = 0; i < a->n_target_args; ++i) MF_CALL_GOTO(parse_target(a->targets[i], Bfield, t, &nt));
 
@@ -396,6 +520,14 @@ static int run_design(const design_args *a) {
                  : "the assigned senses (unmatched creases aim at 10 deg, polarities free)");
   } else {
     MF_CALL_GOTO(mf_pattern_read(a->pattern, &p));
+    if (mf_pattern_sheet(p)) {
+      MF_CALL_GOTO(sheet_options_ok(a, p));
+      if (nt == 0) MF_CALL_GOTO(sheet_label_targets(a, p, Bfield, t, &nt));
+    } else {
+      MF_CHECK_GOTO(!(o.free & MF_DESIGN_FREE_DIRECTION) && !a->margin, MF_ERR_USAGE,
+                    "%s: %s applies to sheets (a strip's patches keep their magnetization along the strip)", a->pattern,
+                    a->margin ? "--margin" : "--free direction");
+    }
     if (nt == 0) {
       MF_CHECK_GOTO(!isnan(Bfield), MF_ERR_USAGE, "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> "
                     "labels and --field MT");
@@ -409,12 +541,16 @@ static int run_design(const design_args *a) {
   if (isatty(2) && !a->quiet) { o.progress = progress_tty; }
   MF_CALL_GOTO(mf_design(p, t, nt, &o, &R));
   if (o.progress) fputs("\n", stderr);
-  print_report(a, p, R);
+  if (R->sheet) print_sheet_report(a, p, R);
+  else print_report(a, p, R);
   if (a->out) {
     MF_CALL_GOTO(mf_pattern_write(R->pattern, a->out));
     printf("wrote %s\n", a->out);
   }
-  if (a->plot) {
+  if (a->plot && R->sheet) {
+    MF_CALL_GOTO(write_sheet_plot(R, a->plot));
+    printf("wrote %s\n", a->plot);
+  } else if (a->plot) {
     char title[256];
     snprintf(title, sizeof title, "%s: before and after design", mf_pattern_name(p)[0] ? mf_pattern_name(p) : a->pattern);
     MF_CALL_GOTO(write_plot(p, R, a->plot, title));

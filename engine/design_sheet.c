@@ -70,9 +70,9 @@ static int make_pattern(const sctx *c, const double *x, mf_pattern **out) {
     mf_sheet_patch q = c->patch0[i];
     for (int k = 0; k < q.n; ++k) { q.xy[k][0] += d[i][0]; q.xy[k][1] += d[i][1]; }
     double co = cos(d[i][2]), si = sin(d[i][2]), mx = q.magnetization[0], my = q.magnetization[1];
-    q.magnetization[0] = c->sign[i] * (co * mx - si * my);                  /* turned about the normal */
-    q.magnetization[1] = c->sign[i] * (si * mx + co * my);
-    q.magnetization[2] *= c->sign[i];
+    q.magnetization[0] = c->sign[i] * (co * mx - si * my) + 0.0;            /* turned about the normal (+0: no -0) */
+    q.magnetization[1] = c->sign[i] * (si * mx + co * my) + 0.0;
+    q.magnetization[2] = c->sign[i] * q.magnetization[2] + 0.0;
     MF_CALL_GOTO(mf_sheet_set_patch(s, i, &q));
   }
   *out = p;
@@ -118,23 +118,44 @@ static int ift_jacobian(sctx *c, const double *x, sstate *st, double *J) {
   int err = 0, nv = c->nv;
   mf_bh *bh = mf_model_bh(st->m);
   int N = mf_bh_n_state(bh);
-  double *dg = NULL, *g = NULL, *xp = NULL, *xs = NULL, *rhs = NULL, E;
+  double *dg = NULL, *gpm = NULL, *g0 = NULL, *xp = NULL, *xs = NULL, *rhs = NULL, E;
   mf_pattern *p = NULL;
   mf_model *mp = NULL;
   MF_CHECK(bh != NULL, MF_ERR_INTERNAL, "design: the sheet model has no bar-and-hinge engine");
   MF_MALLOC_GOTO(dg, (size_t)nv * (size_t)c->nB * (size_t)N, double);
-  MF_MALLOC_GOTO(g, N, double);
+  MF_MALLOC_GOTO(gpm, 2 * (size_t)c->nB * (size_t)N, double);
+  MF_MALLOC_GOTO(g0, (size_t)c->nB * (size_t)N, double);
   MF_MALLOC_GOTO(xp, nv, double);
   MF_MALLOC_GOTO(xs, N, double);
   MF_MALLOC_GOTO(rhs, (size_t)nv * (size_t)N, double);
   memset(dg, 0, (size_t)nv * (size_t)c->nB * (size_t)N * sizeof *dg);
+  memset(gpm, 0, 2 * (size_t)c->nB * (size_t)N * sizeof *gpm);
+  memset(g0, 0, (size_t)c->nB * (size_t)N * sizeof *g0);
+  /* g0: the gradient of the design itself at each used row (for one-sided differences) */
+  for (int s = 0; s < c->nB; ++s) {
+    int used = 0;
+    for (int j = 0; j < c->nt; ++j) used |= c->trow[j] == s;
+    if (!used) continue;
+    const double *xst = st->r->state + (size_t)s * (size_t)N;
+    MF_CALL_GOTO(mf_bh_track(bh, xst));
+    MF_CALL_GOTO(mf_bh_energy(bh, c->Bs[s], xst, &E, g0 + (size_t)s * (size_t)N, NULL));
+  }
   for (int v = 0; v < nv; ++v) {
     double h = c->vkind[v] == 2 ? 1e-5 : c->hpos;
-    for (int sg = -1; sg <= 1; sg += 2) {
+    int ok[2] = {0, 0};
+    for (int side = 0; side < 2; ++side) {
+      int sg = side ? 1 : -1;
       memcpy(xp, x, (size_t)nv * sizeof *xp);
       xp[v] += sg * h;
       MF_CALL_GOTO(make_pattern(c, xp, &p));
-      MF_CALL_GOTO(mf_model_create(p, &c->mo, &mp));
+      int rc = mf_model_create(p, &c->mo, &mp);
+      if (rc == MF_ERR_INPUT && c->vkind[v] != 2) {     /* a patch against its face's edge: that side is outside */
+        mf_error_clear();
+        mf_pattern_destroy(&p);
+        continue;
+      }
+      MF_CALL_GOTO(rc);
+      ok[side] = 1;
       mf_bh *bp = mf_model_bh(mp);
       MF_CHECK_GOTO(bp && mf_bh_n_state(bp) == N, MF_ERR_INTERNAL, "design: perturbed sheet model differs");
       for (int s = 0; s < c->nB; ++s) {
@@ -142,13 +163,21 @@ static int ift_jacobian(sctx *c, const double *x, sstate *st, double *J) {
         for (int j = 0; j < c->nt; ++j) used |= c->trow[j] == s;
         if (!used) continue;
         const double *xst = st->r->state + (size_t)s * (size_t)N;
-        double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)N;
+        double *d = gpm + ((size_t)side * (size_t)c->nB + (size_t)s) * (size_t)N;
         MF_CALL_GOTO(mf_bh_track(bp, xst));
-        MF_CALL_GOTO(mf_bh_energy(bp, c->Bs[s], xst, &E, g, NULL));
-        for (int i = 0; i < N; ++i) d[i] += sg * g[i] / (2.0 * h);             /* d(grad Pi)/dp_v at fixed x */
+        MF_CALL_GOTO(mf_bh_energy(bp, c->Bs[s], xst, &E, d, NULL));
       }
       mf_model_destroy(&mp);
       mf_pattern_destroy(&p);
+    }
+    MF_CHECK_GOTO(ok[0] || ok[1], MF_ERR_INPUT, "design: patch %d has no room to move by %g m either way",
+                  c->vpatch[v] + 1, h);
+    for (int s = 0; s < c->nB; ++s) {
+      double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)N;
+      const double *gm = gpm + (size_t)s * (size_t)N, *gp = gpm + ((size_t)c->nB + (size_t)s) * (size_t)N,
+                   *gz = g0 + (size_t)s * (size_t)N;
+      for (int i = 0; i < N; ++i)                                              /* d(grad Pi)/dp_v at fixed x */
+        d[i] = ok[0] && ok[1] ? (gp[i] - gm[i]) / (2.0 * h) : ok[1] ? (gp[i] - gz[i]) / h : (gz[i] - gm[i]) / h;
     }
   }
   for (int s = 0; s < c->nB; ++s) {
@@ -183,7 +212,8 @@ done:
   mf_model_destroy(&mp);
   mf_pattern_destroy(&p);
   mf_free(dg);
-  mf_free(g);
+  mf_free(gpm);
+  mf_free(g0);
   mf_free(xp);
   mf_free(xs);
   mf_free(rhs);
