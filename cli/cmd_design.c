@@ -346,7 +346,8 @@ static void print_sheet_report(const design_args *a, const mf_pattern *in, const
     printf("%-6d %6d %11.4f %11.4f %10.3f %9s  (%.4f, %.4f, %.4f)%s\n", i + 1, R->face[i], z4(d[0] * 1e3), z4(d[1] * 1e3),
            z4(d[2] / DEG), R->flipped[i] ? "flipped" : "kept", z4(q->magnetization[0]), z4(q->magnetization[1]),
            z4(q->magnetization[2]),
-           R->position_fixed[i] ? "  (face not convex: place kept)" : "");
+           R->position_fixed[i] == 1 ? "  (face not convex: place kept)"
+           : R->position_fixed[i] == 2 ? "  (no room in its face: place kept)" : "");
   }
   printf("\nactive constraints:");
   if (R->n_active == 0) printf(" none");

@@ -42,7 +42,7 @@ typedef struct {
   int np, nv, nt, nB, nc;
   mf_sheet_patch patch0[NPMAX];
   int sign[NPMAX];
-  int fixed_pos[NPMAX];             /* 1: non-convex face, no translation variables */
+  int fixed_pos[NPMAX];             /* 1: non-convex face, 2: no room: no translation variables */
   int vpatch[3 * NPMAX], vkind[3 * NPMAX];
   const mf_design_target *t;        /* sorted */
   double *Bs;
@@ -310,7 +310,7 @@ static int face_rows(sctx *c, const mf_sheet *s, int i, int vx, int vy, double m
              "(half the crease width + --margin): move it inward or lower --margin", c->src, q->line, i + 1,
              dmin * 1e3, what, mf_sheet_vertex_id(s, fv[k]), mf_sheet_vertex_id(s, fv[(k + 1) % n]), q->face,
              clear * 1e3);
-    if (vx < 0) continue;
+    if (vx < 0 && vy < 0) continue;
     int r = add_row(c, 0, (dmin - clear) * 1e3, vx, vy, -nx, -ny);             /* -n.d <= n.(p - a) - clear */
     c->C.who[r] = i + 1;
     if (crease)
@@ -347,12 +347,12 @@ static int separation_rows(sctx *c, int i, int j, const int *vx, const int *vy) 
   MF_CHECK(best >= 0, MF_ERR_INPUT, "%s:%d: <patch> %d overlaps patch %d (line %d) on face %d", c->src, P[1]->line, j + 1,
            i + 1, P[0]->line, P[0]->face);
   double mid = 0.5 * (bhi + blo);
-  if (vx[i] >= 0) {
+  if (vx[i] >= 0 || vy[i] >= 0) {
     int r = add_row(c, 1, (mid - bhi) * 1e3, vx[i], vy[i], bn[0], bn[1]);      /* n.(p_i + d_i) <= mid */
     c->C.who[r] = i + 1;
     snprintf(c->phrase[r], 160, "patch %d against the line it shares with patch %d", i + 1, j + 1);
   }
-  if (vx[j] >= 0) {
+  if (vx[j] >= 0 || vy[j] >= 0) {
     int r = add_row(c, 1, (blo - mid) * 1e3, vx[j], vy[j], -bn[0], -bn[1]);    /* n.(p_j + d_j) >= mid */
     c->C.who[r] = j + 1;
     snprintf(c->phrase[r], 160, "patch %d against the line it shares with patch %d", j + 1, i + 1);
@@ -369,6 +369,48 @@ static void sctx_free(sctx *c) {
   c->Bs = NULL;
   c->trow = NULL;
   c->phrase = NULL;
+}
+
+/* Variables (dx, dy of every patch on a convex face unless locked, phi when asked) and, when
+ * asked, the constraint rows; rebuilt from scratch on every call. */
+static int build_vars(sctx *c, const mf_sheet *s, int with_direction, int rows, double margin, int lock[][2]) {
+  int err = 0, vx[NPMAX], vy[NPMAX];
+  mf_design_lincon_free(&c->C);
+  mf_free(c->phrase);
+  c->phrase = NULL;
+  c->nv = 0;
+  for (int i = 0; i < c->np; ++i) {
+    vx[i] = vy[i] = -1;
+    if (!c->fixed_pos[i] && !lock[i][0]) { vx[i] = c->nv; c->vpatch[c->nv] = i; c->vkind[c->nv++] = 0; }
+    if (!c->fixed_pos[i] && !lock[i][1]) { vy[i] = c->nv; c->vpatch[c->nv] = i; c->vkind[c->nv++] = 1; }
+    if (with_direction) { c->vpatch[c->nv] = i; c->vkind[c->nv++] = 2; }
+  }
+  if (!rows) return 0;
+  /* constraints: face edges, pairs on one face, |phi| <= 180 deg */
+  int cap = 2 * c->nv + 2;
+  for (int i = 0; i < c->np; ++i) {
+    const int *fv;
+    int n;
+    mf_sheet_face(s, c->patch0[i].face, &fv, &n);
+    cap += n + 2 * c->np;
+  }
+  MF_CALL_GOTO(mf_design_lincon_alloc(&c->C, cap, c->nv > 0 ? c->nv : 1));
+  c->phrase = mf_calloc((size_t)cap, sizeof *c->phrase);
+  MF_CHECK_GOTO(c->phrase != NULL, MF_ERR_MEMORY, "out of memory for %d constraint phrases", cap);
+  for (int i = 0; i < c->np; ++i) MF_CALL_GOTO(face_rows(c, s, i, vx[i], vy[i], margin));
+  for (int i = 0; i < c->np; ++i)
+    for (int j = i + 1; j < c->np; ++j)
+      if (c->patch0[i].face == c->patch0[j].face) MF_CALL_GOTO(separation_rows(c, i, j, vx, vy));
+  for (int v = 0; v < c->nv; ++v) {
+    if (c->vkind[v] != 2) continue;
+    for (int sg = -1; sg <= 1; sg += 2) {
+      int r = add_row(c, 2, MF_PI / PHI_UNIT, v, -1, sg, 0.0);               /* +-phi <= 180 deg */
+      c->C.who[r] = c->vpatch[v] + 1;
+      snprintf(c->phrase[r], 160, "patch %d: magnetization turned by %s180 deg", c->vpatch[v] + 1, sg > 0 ? "+" : "-");
+    }
+  }
+done:
+  return err;
 }
 
 /* The context: variables (dx, dy per patch on a convex face, phi when asked), constraints
@@ -402,20 +444,11 @@ static int sctx_init(sctx *c, const mf_pattern *p, const mf_design_target *t, in
   }
   c->Lref = sqrt(area);
   c->hpos = 1e-4 * c->Lref;   /* gravity is linear in a patch's place: no truncation, less rounding */
-  int vx[NPMAX], vy[NPMAX];
   for (int i = 0; i < c->np; ++i) {
     c->patch0[i] = *mf_sheet_patch_get(s, i);
     c->sign[i] = 1;
     c->fixed_pos[i] = build_constraints && !face_convex(s, c->patch0[i].face);
-    vx[i] = vy[i] = -1;
-    if (!c->fixed_pos[i]) {
-      vx[i] = c->nv; c->vpatch[c->nv] = i; c->vkind[c->nv++] = 0;
-      vy[i] = c->nv; c->vpatch[c->nv] = i; c->vkind[c->nv++] = 1;
-    }
-    if (with_direction) { c->vpatch[c->nv] = i; c->vkind[c->nv++] = 2; }
   }
-  MF_CHECK_GOTO(c->nv > 0, MF_ERR_INPUT, "%s: no design variable: every patch is on a non-convex face (try --free direction)",
-                c->src);
   MF_CALL_GOTO(mf_design_sweep(mf_pattern_field(p), c->t, nt, &c->Bs, &c->nB, &c->trow));
   {
     /* the sweep starts at zero field, as `magfold simulate` does: under gravity the flat sheet is
@@ -428,29 +461,25 @@ static int sctx_init(sctx *c, const mf_pattern *p, const mf_design_target *t, in
     c->nB++;
     for (int j = 0; j < nt; ++j) c->trow[j]++;
   }
-  if (!build_constraints) goto done;
-  /* constraints: face edges, pairs on one face, |phi| <= 180 deg */
-  int cap = 2 * c->nv + 2;
-  for (int i = 0; i < c->np; ++i) {
-    const int *fv;
-    int n;
-    mf_sheet_face(s, c->patch0[i].face, &fv, &n);
-    cap += n + 2 * c->np;
-  }
-  MF_CALL_GOTO(mf_design_lincon_alloc(&c->C, cap, c->nv));
-  c->phrase = mf_calloc((size_t)cap, sizeof *c->phrase);
-  MF_CHECK_GOTO(c->phrase != NULL, MF_ERR_MEMORY, "out of memory for %d constraint phrases", cap);
-  for (int i = 0; i < c->np; ++i) MF_CALL_GOTO(face_rows(c, s, i, vx[i], vy[i], margin));
-  for (int i = 0; i < c->np; ++i)
-    for (int j = i + 1; j < c->np; ++j)
-      if (c->patch0[i].face == c->patch0[j].face) MF_CALL_GOTO(separation_rows(c, i, j, vx, vy));
-  for (int v = 0; v < c->nv; ++v) {
-    if (c->vkind[v] != 2) continue;
-    for (int sg = -1; sg <= 1; sg += 2) {
-      int r = add_row(c, 2, MF_PI / PHI_UNIT, v, -1, sg, 0.0);               /* +-phi <= 180 deg */
-      c->C.who[r] = c->vpatch[v] + 1;
-      snprintf(c->phrase[r], 160, "patch %d: magnetization turned by %s180 deg", c->vpatch[v] + 1, sg > 0 ? "+" : "-");
+  int lock[NPMAX][2];
+  memset(lock, 0, sizeof lock);
+  MF_CALL_GOTO(build_vars(c, s, with_direction, build_constraints, margin, lock));
+  if (build_constraints) {
+    /* a patch with less than the difference step of room both ways along x (y) keeps that coordinate */
+    int any = 0;
+    for (int v = 0; v < c->nv; ++v) {
+      if (c->vkind[v] == 2) continue;
+      double up = INFINITY, dn = INFINITY;
+      for (int r = 0; r < c->C.m; ++r) {
+        double a = c->C.A[r * c->C.nv + v];
+        if (a > 0) up = fmin(up, c->C.b[r] / a);
+        if (a < 0) dn = fmin(dn, -c->C.b[r] / a);
+      }
+      if (up < c->hpos * 1e3 && dn < c->hpos * 1e3) { lock[c->vpatch[v]][c->vkind[v]] = 1; any = 1; }
     }
+    if (any) MF_CALL_GOTO(build_vars(c, s, with_direction, build_constraints, margin, lock));
+    for (int i = 0; i < c->np; ++i)
+      if (!c->fixed_pos[i] && lock[i][0] && lock[i][1]) c->fixed_pos[i] = 2;
   }
 done:
   if (err) { mf_free(*sorted); *sorted = NULL; sctx_free(c); }
@@ -598,6 +627,9 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   MF_CALL_GOTO(sctx_init(&c, p, t, nt, o.model.max_iter ? &o.model : NULL, (o.free & MF_DESIGN_FREE_DIRECTION) != 0, 1,
                          o.margin, &ts));
   int nv = c.nv, np = c.np;
+  MF_CHECK_GOTO(nv > 0 || (o.free & MF_DESIGN_FREE_POLARITY), MF_ERR_INPUT,
+                "%s: no design variable: every patch fills its face (no room to move with the clearances of half the "
+                "crease width + --margin) or sits on a non-convex face; try --free polarity or --free direction", c.src);
   MF_CALL_GOTO(result_alloc(&c, ts, &R));
   R->margin = o.margin;
   MF_MALLOC_GOTO(y, nv, double);
@@ -645,8 +677,8 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
     if (k > 0 && !isfinite(cands[k].cost)) break;
     memcpy(c.sign, signs + cands[k].k * NPMAX, sizeof c.sign);
     memset(y, 0, (size_t)nv * sizeof *y);
-    double cost;
-    MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
+    double cost = cands[k].cost;                                               /* nothing continuous: the start */
+    if (nv > 0) MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
     R->starts++;
     if (cost < best) {
       best = cost;

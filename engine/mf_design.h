@@ -83,7 +83,8 @@ typedef struct {
   int sheet;
   int *var_patch;      /**< [n_vars] 0-based patch of each variable */
   int *var_kind;       /**< [n_vars] 0 dx, 1 dy, 2 phi */
-  int *position_fixed; /**< [n_patches] 1 when the face is not convex: the patch keeps its place */
+  int *position_fixed; /**< [n_patches] the patch keeps its place: 1 its face is not convex, 2 it has no
+                            room in its face (less than 1e-4 of the sheet's size either way along x and y) */
   double margin;       /**< m: the clearance beyond the crease half widths */
 } mf_design_result;
 
