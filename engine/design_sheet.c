@@ -143,6 +143,7 @@ static int ift_jacobian(sctx *c, const double *x, sstate *st, double *J) {
   for (int v = 0; v < nv; ++v) {
     double h = c->vkind[v] == 2 ? 1e-5 : c->hpos;
     int ok[2] = {0, 0};
+    for (int tries = 0; tries < 4 && !ok[0] && !ok[1]; ++tries, h *= (ok[0] || ok[1]) ? 1.0 : 0.1)
     for (int side = 0; side < 2; ++side) {
       int sg = side ? 1 : -1;
       memcpy(xp, x, (size_t)nv * sizeof *xp);
@@ -170,14 +171,14 @@ static int ift_jacobian(sctx *c, const double *x, sstate *st, double *J) {
       mf_model_destroy(&mp);
       mf_pattern_destroy(&p);
     }
-    MF_CHECK_GOTO(ok[0] || ok[1], MF_ERR_INPUT, "design: patch %d has no room to move by %g m either way",
-                  c->vpatch[v] + 1, h);
+    /* no room even for 1e-7 L either way (a corner of the feasible set, thinner than that): the
+     * constraints hold this variable, its column is left 0 */
     for (int s = 0; s < c->nB; ++s) {
       double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)N;
       const double *gm = gpm + (size_t)s * (size_t)N, *gp = gpm + ((size_t)c->nB + (size_t)s) * (size_t)N,
                    *gz = g0 + (size_t)s * (size_t)N;
       for (int i = 0; i < N; ++i)                                              /* d(grad Pi)/dp_v at fixed x */
-        d[i] = ok[0] && ok[1] ? (gp[i] - gm[i]) / (2.0 * h) : ok[1] ? (gp[i] - gz[i]) / h : (gz[i] - gm[i]) / h;
+        d[i] = ok[0] && ok[1] ? (gp[i] - gm[i]) / (2.0 * h) : ok[1] ? (gp[i] - gz[i]) / h : ok[0] ? (gz[i] - gm[i]) / h : 0.0;
     }
   }
   for (int s = 0; s < c->nB; ++s) {
@@ -721,6 +722,10 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
     R->n_active++;
   }
   if (!R->reached) {
+    int wrong_sign = 0;
+    for (int j = 0; j < nt; ++j) wrong_sign |= R->achieved[j] * c.t[j].angle < 0;
+    const char *flip_hint = (!(o.free & MF_DESIGN_FREE_POLARITY) && wrong_sign)
+                                ? " (a fold has the wrong sense: try --free polarity)" : "";
     if (nblock) {
       size_t used = (size_t)snprintf(R->blocking, sizeof R->blocking, "blocked by: ");
       for (int i = 0, first = 1; i < R->n_active && used < sizeof R->blocking; ++i)
@@ -728,15 +733,14 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
           used += (size_t)snprintf(R->blocking + used, sizeof R->blocking - used, "%s%s", first ? "" : "; ", R->active[i]);
           first = 0;
         }
+      if (used < sizeof R->blocking) snprintf(R->blocking + used, sizeof R->blocking - used, "%s", flip_hint);
     } else {
-      int wrong_sign = 0, grav = 0;
+      int grav = 0;
       double g3[3];
-      for (int j = 0; j < nt; ++j) wrong_sign |= R->achieved[j] * c.t[j].angle < 0;
       grav = mf_pattern_gravity3(p, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
       snprintf(R->blocking, sizeof R->blocking, "no layout constraint is active: the field and moments cannot produce these "
                "folds with %s%s%s",
-               (o.free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities",
-               (!(o.free & MF_DESIGN_FREE_POLARITY) && wrong_sign) ? " (a fold has the wrong sense: try --free polarity)" : "",
+               (o.free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities", flip_hint,
                (!grav && !(o.free & MF_DESIGN_FREE_DIRECTION))
                    ? " (without gravity a patch's place in its face changes no torque: try --free direction)" : "");
     }

@@ -29,3 +29,6 @@ target_include_directories(test_sheet_design PRIVATE ${CMAKE_SOURCE_DIR}/tests/u
 target_compile_options(test_sheet_design PRIVATE ${MF_C_WARNINGS})
 add_test(NAME sheet.design_sens COMMAND test_sheet_design ${CMAKE_SOURCE_DIR})
 set_tests_properties(sheet.design_sens PROPERTIES LABELS "sheet;validation;design")
+add_test(NAME sheet.design_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sheet_design_cli.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/design-cli)
+set_tests_properties(sheet.design_cli PROPERTIES LABELS "sheet;design;e2e")

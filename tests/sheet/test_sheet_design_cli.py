@@ -1,0 +1,150 @@
+"""magfold design on sheets (issue 8; docs/sheet.md "Design on sheets"), end to end.
+
+1. tests/sheet/data/design-flaps.xml (gravity on): targets the input misses by 1 and 0.4 deg are
+   reached by moving the patches; the written pattern is simulated independently (a full
+   `magfold simulate` sweep from rest) and its folds at the target field must equal the
+   design's claimed folds to 0.001 deg (the report prints 3 decimals: rounding 0.0005 deg, the
+   CSV 10 digits; same engine, same fields from rest: the rest is Newton's 1e-11 tolerance) and
+   the targets within the 0.2 deg acceptance. The patches stay in their faces with the crease
+   clearance (the written pattern is re-read and checked here by geometry).
+2. A target of the opposite sign (fold2 = +10 deg where the input folds -20.6 deg) needs a
+   polarity flip: without --free polarity it is not reached (and the report says so), with it
+   the designer finds the flip, checked by simulate; on the shipped Miura sheet (no gravity:
+   places change nothing) fold1 = +10 deg (input -14.1) with --free polarity,direction.
+3. Bad input: exit 2 (or 1 for usage) with a message naming the file (and line for patches).
+Usage: test_sheet_design_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
+import csv
+import os
+import re
+import sys
+import xml.etree.ElementTree as ET
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import clitest  # noqa: E402
+
+t = clitest.Harness(sys.argv)
+flaps = os.path.join(t.src, "tests", "sheet", "data", "design-flaps.xml")
+miura = os.path.join(t.src, "patterns", "miura-sheet.xml")
+
+
+def report_rows(out):
+    """{(crease, B): (target, before, achieved)} from the report's target table."""
+    rows = {}
+    for line in out.splitlines():
+        m = re.match(r"^fold(\d+)\s+([-\d.e]+)\s+([-\d.]+)\s+([-\d.na]+)\s+([-\d.]+)\s+[-\d.]+\s*$", line)
+        if m:
+            rows[(int(m.group(1)), float(m.group(2)))] = (float(m.group(3)), float(m.group(4)), float(m.group(5)))
+    return rows
+
+
+def simulate_folds(path, csvname):
+    """{(crease, B): fold} of `magfold simulate PATH` (the written pattern's own sweep)."""
+    code, out, err = t.run("simulate", path, "-o", csvname, "-q")
+    t.check(code == 0, "simulate %s exits 0 (%d): %s" % (path, code, err))
+    res = {}
+    if code != 0:
+        return res
+    with open(os.path.join(t.work, csvname)) as f:
+        rows = list(csv.reader(l for l in f if not l.startswith("#")))
+    head = rows[0]
+    for r in rows[1:]:
+        B = float(r[0])
+        for i, h in enumerate(head):
+            m = re.match(r"fold(\d+)_deg", h)
+            if m:
+                res[(int(m.group(1)), B)] = float(r[i])
+    return res
+
+
+def check_design(name, args, expect_flip=None):
+    """Run a design, check 'reached', simulate the written pattern, compare. Returns stdout."""
+    out_xml = name + ".xml"
+    code, out, err = t.run("design", *args, "-o", out_xml, "-q")
+    t.check(code == 0, "%s: design exits 0 (%d): %s" % (name, code, err))
+    t.check("reached: every target within 0.2 deg" in out, "%s: reached\n%s" % (name, out))
+    rows = report_rows(out)
+    t.check(len(rows) > 0, "%s: target table parsed" % name)
+    sim = simulate_folds(os.path.join(t.work, out_xml), name + ".csv")
+    for (k, B), (target, before, achieved) in rows.items():
+        s = sim.get((k, B))
+        t.check(s is not None, "%s: simulate has fold%d at %g mT" % (name, k, B))
+        if s is None:
+            continue
+        print("%s: fold%d@%g target %.3f before %.3f design %.3f simulate %.6f" % (name, k, B, target, before, achieved, s))
+        t.check(abs(s - achieved) <= 0.001, "%s: simulate %.6f vs the design's %.3f deg" % (name, s, achieved))
+        t.check(abs(s - target) <= 0.2, "%s: simulate %.4f within 0.2 deg of the target %.3f" % (name, s, target))
+        t.check(abs(before - target) > 0.3, "%s: the input missed fold%d (%.3f vs %.3f)" % (name, k, before, target))
+    if expect_flip is not None:
+        pl = [l.split() for l in out.splitlines() if re.match(r"^\d+\s+\d+\s+[-\d.]+\s+[-\d.]+\s+[-\d.]+\s+(kept|flipped)", l)]
+        flipped = [int(p[0]) for p in pl if p[5] == "flipped"]
+        t.check(expect_flip in flipped, "%s: patch %d flipped (flipped: %s)" % (name, expect_flip, flipped))
+    t.check(not [f for f in os.listdir(t.work) if f.startswith(out_xml) and f != out_xml],
+            "%s: no temporary file left beside %s" % (name, out_xml))
+    return out
+
+
+# 1. places (gravity): the input folds -24.003 / -20.608 deg at 40 mT
+out = check_design("flaps", [flaps, "--target", "@40:fold1=-23,fold2=-21"])
+t.check("active constraints: none" in out, "flaps: an interior design (no constraint active)")
+# the written patches keep 1 mm (half the crease width) from the creases x = 20, 40 and stay in 0..60 x 0..12
+root = ET.parse(os.path.join(t.work, "flaps.xml")).getroot()
+moved = 0.0
+for i, p in enumerate(root.iter("patch")):
+    xy = [float(v) for v in p.get("points").split()]
+    xs, ys = xy[0::2], xy[1::2]
+    lo, hi = (21, 39) if i == 0 else (41, 60)
+    t.check(min(xs) >= lo - 1e-6 and max(xs) <= hi + 1e-6 and min(ys) >= -1e-6 and max(ys) <= 12 + 1e-6,
+            "patch %d inside its face with the crease clearance: x %.4f..%.4f y %.4f..%.4f" % (i + 1, min(xs), max(xs), min(ys), max(ys)))
+    moved = max(moved, abs(min(xs) - (26 if i == 0 else 46)))
+t.check(moved > 0.5, "the design moved a patch (%.3f mm)" % moved)
+crease_a1 = [c for c in root.iter("crease") if c.get("from") == "a1" and c.get("to") == "b1"]
+t.check(crease_a1 and crease_a1[0].get("assignment") == "M" and crease_a1[0].get("target") == "-23",
+        "crease 1 relabelled as it folds (M) with its target: %s" % (crease_a1[0].attrib if crease_a1 else None))
+
+# 2. polarity: fold2 = +10 deg needs patch 2 flipped
+code, out, err = t.run("design", flaps, "--target", "@40:fold2=10", "-q")
+t.check(code == 0 and "NOT REACHED" in out and "try --free polarity" in out,
+        "fold2 = +10 without --free polarity: not reached, the report suggests --free polarity (%d)\n%s%s" % (code, out, err))
+check_design("flaps-flip", [flaps, "--target", "@40:fold2=10", "--free", "polarity"], expect_flip=2)
+check_design("miura-flip", [miura, "--target", "@100:fold1=10", "--free", "polarity,direction"], expect_flip=10)
+
+# 3. bad input
+with open(flaps) as f:
+    text = f.read()
+PATCH1_LINE = 1 + text[:text.index('points="26 3')].count("\n")
+bad = [
+    (["--target", "@40:fold3=10"], 2, r"design-flaps\.xml: target fold3: the sheet has 2 creases"),
+    (["--target", "@40:fold1=190"], 2, r"design-flaps\.xml: target fold1 = 190 deg must lie strictly between"),
+    (["--target", "@40:fold1=10", "--free", "face"], 2, r"design-flaps\.xml: --free face: moving patches between faces"),
+    (["--target", "@40:fold1=10", "--length", "5:10"], 2, r"design-flaps\.xml: --length applies to strips"),
+    (["--target", "@40:fold1=10", "--verify", "fe"], 2, r"design-flaps\.xml: --verify applies to strips"),
+    (["--target", "@40:fold1=10", "--margin", "-1"], 1, r"--margin -1: expected a clearance >= 0"),
+    (["--target", "@40:fold1=10", "--margin", "3.5"], 2, r"design-flaps\.xml:%d: <patch> 1 is 3 mm from the boundary "
+     r"(a1-a2|b2-b1) of its face 1; design keeps patches 3\.5 mm away" % PATCH1_LINE),
+    (["--field", "40"], 1, r"no --target given and no <crease \.\.\. target=\.\.\.> on the sheet"),
+]
+for args, want, msg in bad:
+    code, out, err = t.run("design", flaps, *args)
+    t.check(code == want and re.search(msg, err), "design %s: exit %d (got %d), message /%s/: %s" % (" ".join(args), want, code, msg, err.strip()))
+# a patch inside a crease's compliant strip, two patches overlapping, --free direction on a strip
+inside = t.write("flaps-inside.xml", text.replace('points="26 3 34 3 34 9 26 9"', 'points="20.5 3 28.5 3 28.5 9 20.5 9"'))
+code, out, err = t.run("design", inside, "--target", "@40:fold1=10")
+t.check(code == 2 and re.search(r"flaps-inside\.xml:%d: <patch> 1 is 0\.5 mm from the crease (a1-b1|b1-a1) of its face 1; "
+                                r"design keeps patches 1 mm away" % PATCH1_LINE, err),
+        "a patch in a crease strip: exit 2 with file:line (%d): %s" % (code, err.strip()))
+overlap = t.write("flaps-overlap.xml", text.replace('<patch points="46 3', '<patch points="30 4 33 4 33 8 30 8" thickness="1" '
+                                                    'material="mae" magnetization="0 1 0"/>\n    <patch points="46 3'))
+code, out, err = t.run("design", overlap, "--target", "@40:fold1=10")
+t.check(code == 2 and re.search(r"flaps-overlap\.xml:\d+: <patch> 2 overlaps patch 1 \(line \d+\) on face 1", err),
+        "overlapping patches: exit 2 with file:line (%d): %s" % (code, err.strip()))
+code, out, err = t.run("design", os.path.join(t.src, "patterns", "accordion4.xml"), "--target", "@100:fold1=20",
+                       "--free", "direction")
+t.check(code == 1 and "--free direction applies to sheets" in err, "--free direction on a strip: exit 1 (%d): %s" % (code, err.strip()))
+# targets from the sheet's <crease target=...> at --field
+labelled = t.write("flaps-labelled.xml", text.replace('<crease from="a1" to="b1" assignment="V"/>',
+                                                      '<crease from="a1" to="b1" assignment="M" target="-23.5"/>'))
+code, out, err = t.run("design", labelled, "--field", "40", "-q")
+rows = report_rows(out)
+t.check(code == 0 and list(rows.keys()) == [(1, 40.0)] and rows[(1, 40.0)][0] == -23.5 and "reached" in out,
+        "targets from <crease target=>: %s %s" % (rows, err))
+sys.exit(t.done())
