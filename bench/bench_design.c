@@ -1,6 +1,8 @@
 /* Design benchmark: wall time of `mf_design` (best of several repeats) for the seed paper's
  * four-segment accordion (gravity) and the six-crease zigzag, with the LM iterations and
- * equilibrium sweeps spent; also with free polarities (multi-start over 2^n candidates).
+ * equilibrium sweeps spent; also with free polarities (multi-start over 2^n candidates); and on
+ * sheets (bar-and-hinge engine): the two-flap test sheet under gravity (patch places), the
+ * shipped Miura sheet and waterbomb (polarities and magnetization turns).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _DEFAULT_SOURCE /* clock_gettime */
 #include <math.h>
@@ -22,7 +24,7 @@ static double now(void) {
 static int bench(const char *file, const double *deg, int n, double B_mT, unsigned free_bits, const char *label) {
   char path[1024];
   mf_pattern *p = NULL;
-  snprintf(path, sizeof path, "%s/patterns/%s", MF_SOURCE_DIR, file);
+  snprintf(path, sizeof path, "%s/%s", MF_SOURCE_DIR, file);
   if (mf_pattern_read(path, &p)) { printf("%s: %s\n", path, mf_error_last()->msg); return 1; }
   mf_design_target t[16];
   for (int j = 0; j < n; ++j) { t[j].crease = j + 1; t[j].B = B_mT * 1e-3; t[j].angle = deg[j] * DEG; }
@@ -48,9 +50,15 @@ int main(void) {
   static const double acc[4] = {30, -40, 25, -30};
   static const double zz[6] = {20, -30, 30, -30, 30, -45};
   int rc = 0;
-  rc |= bench("accordion4.xml", acc, 4, 100, 0, "accordion4 @100 mT");
-  rc |= bench("zigzag6.xml", zz, 6, 60, 0, "zigzag6 (6 creases) @60 mT");
-  rc |= bench("accordion4.xml", acc, 4, 100, MF_DESIGN_FREE_POLARITY, "accordion4, polarities free");
-  rc |= bench("zigzag6.xml", zz, 6, 60, MF_DESIGN_FREE_POLARITY, "zigzag6, polarities free");
+  static const double flaps[2] = {-23, -21}, mi[1] = {10}, wb[2] = {20, -30};
+  rc |= bench("patterns/accordion4.xml", acc, 4, 100, 0, "accordion4 @100 mT");
+  rc |= bench("patterns/zigzag6.xml", zz, 6, 60, 0, "zigzag6 (6 creases) @60 mT");
+  rc |= bench("patterns/accordion4.xml", acc, 4, 100, MF_DESIGN_FREE_POLARITY, "accordion4, polarities free");
+  rc |= bench("patterns/zigzag6.xml", zz, 6, 60, MF_DESIGN_FREE_POLARITY, "zigzag6, polarities free");
+  rc |= bench("tests/sheet/data/design-flaps.xml", flaps, 2, 40, 0, "sheet: two flaps (gravity) @40 mT");
+  rc |= bench("patterns/miura-sheet.xml", mi, 1, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION,
+              "sheet: Miura 4x4 @100, pol.+direction");
+  rc |= bench("patterns/waterbomb.xml", wb, 2, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION,
+              "sheet: waterbomb @100, pol.+direction");
   return rc;
 }

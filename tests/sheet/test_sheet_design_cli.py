@@ -147,4 +147,35 @@ code, out, err = t.run("design", labelled, "--field", "40", "-q")
 rows = report_rows(out)
 t.check(code == 0 and list(rows.keys()) == [(1, 40.0)] and rows[(1, 40.0)][0] == -23.5 and "reached" in out,
         "targets from <crease target=>: %s %s" % (rows, err))
+# a patch on a non-convex (L-shaped) face keeps its place; the flap's patch still moves
+lshape = t.write("lshape.xml", """<?xml version="1.0" encoding="UTF-8"?>
+<pattern version="1" name="L and flap" units="mm">
+  <material id="pdms" model="linear-elastic" E="1e6" nu="0.45" density="1000"/>
+  <material id="mae" model="linear-elastic" E="1e6" nu="0.45" density="4000" remanence="50000"/>
+  <sheet thickness="0.8" material="pdms" crease-width="2">
+    <vertex id="o" x="0" y="0"/> <vertex id="a" x="20" y="0"/> <vertex id="b" x="20" y="10"/>
+    <vertex id="c" x="10" y="10"/> <vertex id="d" x="10" y="20"/> <vertex id="e" x="0" y="20"/>
+    <vertex id="f" x="40" y="0"/> <vertex id="g" x="40" y="10"/>
+    <crease from="o" to="a" assignment="B"/> <crease from="b" to="c" assignment="B"/>
+    <crease from="c" to="d" assignment="B"/> <crease from="d" to="e" assignment="B"/>
+    <crease from="e" to="o" assignment="B"/> <crease from="a" to="f" assignment="B"/>
+    <crease from="f" to="g" assignment="B"/> <crease from="g" to="b" assignment="B"/>
+    <crease from="a" to="b" assignment="V"/>
+    <patch points="2 2 8 2 8 8 2 8" thickness="1" material="mae" magnetization="1 0 0"/>
+    <patch points="26 2 34 2 34 8 26 8" thickness="1" material="mae" magnetization="1 0 0"/>
+    <fix vertex="o"/> <fix vertex="e"/> <fix vertex="d"/>
+  </sheet>
+  <field direction="0 0 1" sweep="0 40 10"/>
+  <gravity vector="0 0 -9.81"/>
+</pattern>
+""")
+code, out, err = t.run("simulate", lshape, "-q")
+f40 = [float(l.split()[1]) for l in out.splitlines() if l.split() and l.split()[0] == "40.00"]
+t.check(code == 0 and len(f40) == 1, "L-shaped sheet simulates (%d): %s" % (code, err))
+if f40:
+    code, out, err = t.run("design", lshape, "--target", "@40:fold1=%.3f" % (f40[0] + 0.5), "-q")
+    pl = {l.split()[0]: l for l in out.splitlines() if re.match(r"^[12]\s+\d+\s", l)}
+    t.check(code == 0 and "reached" in out and "face not convex: place kept" in pl.get("1", "")
+            and "place kept" not in pl.get("2", "") and "dx1" not in out and "dx2" in out,
+            "a patch on a non-convex face keeps its place, the other moves (%d):\n%s%s" % (code, out, err))
 sys.exit(t.done())
