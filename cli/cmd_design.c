@@ -447,6 +447,9 @@ static int run_design(const design_args *a) {
 
   if (a->from_assignment) {
     MF_CALL_GOTO(mf_pattern_read_layout(a->pattern, &p, &lay, &nlay));
+    MF_CHECK_GOTO(!mf_pattern_sheet(p), MF_ERR_INPUT,
+                  "%s: --from-assignment applies to strips; on a sheet give the patches and design their places and "
+                  "polarities (docs/sheet.md)", a->pattern);
     MF_CHECK_GOTO(nlay > 0, MF_ERR_INPUT, "%s: --from-assignment needs creases with at= and width= (docs/pattern-format.md)",
                   a->pattern);
     double Bmax = Bfield;

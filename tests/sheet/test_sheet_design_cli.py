@@ -121,6 +121,7 @@ bad = [
     (["--target", "@40:fold1=10", "--margin", "-1"], 1, r"--margin -1: expected a clearance >= 0"),
     (["--target", "@40:fold1=10", "--margin", "3.5"], 2, r"design-flaps\.xml:%d: <patch> 1 is 3 mm from the boundary "
      r"(a1-a2|b2-b1) of its face 1; design keeps patches 3\.5 mm away" % PATCH1_LINE),
+    (["--from-assignment", "--field", "40"], 2, r"design-flaps\.xml: --from-assignment applies to strips"),
     (["--field", "40"], 1, r"no --target given and no <crease \.\.\. target=\.\.\.> on the sheet"),
 ]
 for args, want, msg in bad:
