@@ -9,6 +9,10 @@
  * constraints, solved by a primal active-set method); the Jacobian of the fold angles by
  * the implicit-function theorem on the MEK equilibrium, dx/dp = -H^-1 d(grad Pi)/dp, with
  * x the equilibrium reached by continuation from zero field (mf_model_solve).
+ * Sheets (a pattern with a <sheet>, engine/design_sheet.c): per patch its translation within
+ * its face, its polarity and optionally its in-plane magnetization turn (mf_design_result's
+ * sheet fields; docs/sheet.md "Design on sheets"); the same LM and QP, the Jacobian by the IFT
+ * on the bar-and-hinge equilibrium.
  * The engine does no I/O and never prints. All quantities SI (m, T, rad).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #ifndef MF_DESIGN_H
