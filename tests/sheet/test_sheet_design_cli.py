@@ -84,7 +84,9 @@ def check_design(name, args, expect_flip=None):
 
 
 # 1. places (gravity): the input folds -24.003 / -20.608 deg at 40 mT
-out = check_design("flaps", [flaps, "--target", "@40:fold1=-23,fold2=-21"])
+out = check_design("flaps", [flaps, "--target", "@40:fold1=-23,fold2=-21", "--plot", "flaps.png"])
+png = os.path.join(t.work, "flaps.png")
+t.check(os.path.exists(png) and os.path.getsize(png) > 10000, "--plot: the designed sheet rendered")
 t.check("active constraints: none" in out, "flaps: an interior design (no constraint active)")
 # the written patches keep 1 mm (half the crease width) from the creases x = 20, 40 and stay in 0..60 x 0..12
 root = ET.parse(os.path.join(t.work, "flaps.xml")).getroot()
