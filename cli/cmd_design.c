@@ -306,15 +306,21 @@ static int sheet_label_targets(const design_args *a, const mf_pattern *p, double
   return 0;
 }
 
+/* the face patch i of the input pattern lies on */
+static int q0face(const mf_pattern *in, int i) {
+  const mf_sheet_patch *q = mf_sheet_patch_get(mf_pattern_sheet(in), i);
+  return q ? q->face : -1;
+}
+
 /* a printed value that rounds to zero shows as 0, not -0 */
 static double z4(double v) { return fabs(v) < 5e-5 ? 0.0 : v; }
 
 static void print_sheet_report(const design_args *a, const mf_pattern *in, const mf_design_result *R) {
   int nt = R->n_targets, nv = R->n_vars, dir = 0;
   for (int v = 0; v < nv; ++v) dir |= R->var_kind[v] == 2;
-  printf("magfold design: %s (sheet), %d patches, %d target%s; free: place within the face%s%s\n", a->pattern,
+  printf("magfold design: %s (sheet), %d patches, %d target%s; free: place within the face%s%s%s\n", a->pattern,
          R->n_patches, nt, nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
-         dir ? ", magnetization direction" : "");
+         dir ? ", magnetization direction" : "", a->free_ && strstr(a->free_, "face") ? ", face" : "");
   double g3[3];
   int grav = mf_pattern_gravity3(in, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
   printf("  constraints: patches inside their faces, %.4g mm + half the crease width from each crease, %.4g mm from "
@@ -348,6 +354,7 @@ static void print_sheet_report(const design_args *a, const mf_pattern *in, const
            z4(q->magnetization[2]),
            R->position_fixed[i] == 1 ? "  (face not convex: place kept)"
            : R->position_fixed[i] == 2 ? "  (no room in its face: place kept)" : "");
+    if (R->face_changed[i]) printf("       moved from face %d (dx, dy from its input place)\n", q0face(in, i));
   }
   printf("\nactive constraints:");
   if (R->n_active == 0) printf(" none");

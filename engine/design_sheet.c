@@ -281,6 +281,40 @@ static int add_row(sctx *c, int k, double bmm, int vx, int vy, double ax, double
   return r;
 }
 
+/* Edge k of face f: start a, inward unit normal n, clearance (margin + half the crease width for a
+ * folding edge), crease number (0 none) and kind word. Returns 0 for a zero-length edge. */
+static int face_edge(const sctx *c, const mf_sheet *s, int f, int k, double margin, double a[2], double n[2],
+                     double *clear, int *crease, const char **what) {
+  const int *fv;
+  int nf;
+  double b[2];
+  mf_sheet_face(s, f, &fv, &nf);
+  mf_sheet_vertex(s, fv[k], a);
+  mf_sheet_vertex(s, fv[(k + 1) % nf], b);
+  double ex = b[0] - a[0], ey = b[1] - a[1], l = hypot(ex, ey);
+  if (l <= 0) return 0;
+  n[0] = -ey / l;                                                              /* inward normal of a CCW loop */
+  n[1] = ex / l;
+  int e = edge_of(s, fv[k], fv[(k + 1) % nf]);
+  *clear = margin;
+  *what = "boundary";
+  *crease = 0;
+  if (e >= 0 && mf_edge_kind_folds(mf_sheet_edge_get(s, e)->kind)) {
+    *clear += 0.5 * mf_sheet_edge_width(s, e);
+    *what = "crease";
+    for (int k2 = 1; k2 <= c->nc; ++k2)
+      if (mf_sheet_crease_edge(s, k2) == e) *crease = k2;
+  } else if (e >= 0 && mf_sheet_edge_get(s, e)->kind == MF_EDGE_CUT) *what = "cut";
+  return 1;
+}
+
+/* smallest distance of polygon q's vertices from the line (a, n), inward positive */
+static double poly_dmin(const mf_sheet_patch *q, const double a[2], const double n[2]) {
+  double dmin = INFINITY;
+  for (int z = 0; z < q->n; ++z) dmin = fmin(dmin, n[0] * (q->xy[z][0] - a[0]) + n[1] * (q->xy[z][1] - a[1]));
+  return dmin;
+}
+
 /* Clearance rows of patch i (variables vx, vy) in its face: n.(p + d - a) >= clearance. */
 static int face_rows(sctx *c, const mf_sheet *s, int i, int vx, int vy, double margin) {
   const mf_sheet_patch *q = &c->patch0[i];
@@ -288,40 +322,54 @@ static int face_rows(sctx *c, const mf_sheet *s, int i, int vx, int vy, double m
   int n;
   mf_sheet_face(s, q->face, &fv, &n);
   for (int k = 0; k < n; ++k) {
-    double a[2], b[2];
-    mf_sheet_vertex(s, fv[k], a);
-    mf_sheet_vertex(s, fv[(k + 1) % n], b);
-    double ex = b[0] - a[0], ey = b[1] - a[1], l = hypot(ex, ey);
-    if (l <= 0) continue;
-    double nx = -ey / l, ny = ex / l;                                          /* inward normal of a CCW loop */
-    int e = edge_of(s, fv[k], fv[(k + 1) % n]);
-    double clear = margin;
-    const char *what = "boundary";
-    if (e >= 0 && mf_edge_kind_folds(mf_sheet_edge_get(s, e)->kind)) {
-      clear += 0.5 * mf_sheet_edge_width(s, e);
-      what = "crease";
-    } else if (e >= 0 && mf_sheet_edge_get(s, e)->kind == MF_EDGE_CUT) what = "cut";
-    double dmin = INFINITY;
-    for (int z = 0; z < q->n; ++z) dmin = fmin(dmin, nx * (q->xy[z][0] - a[0]) + ny * (q->xy[z][1] - a[1]));
-    int crease = 0;
-    for (int k2 = 1; k2 <= c->nc && e >= 0; ++k2)
-      if (mf_sheet_crease_edge(s, k2) == e) crease = k2;
+    double a[2], nn[2], clear;
+    int crease;
+    const char *what;
+    if (!face_edge(c, s, q->face, k, margin, a, nn, &clear, &crease, &what)) continue;
+    double dmin = poly_dmin(q, a, nn);
+    const char *v0 = mf_sheet_vertex_id(s, fv[k]), *v1 = mf_sheet_vertex_id(s, fv[(k + 1) % n]);
     MF_CHECK(dmin >= clear - 1e-9 * c->Lref, MF_ERR_INPUT,
              "%s:%d: <patch> %d is %.4g mm from the %s %s-%s of its face %d; design keeps patches %.4g mm away "
              "(half the crease width + --margin): move it inward or lower --margin", c->src, q->line, i + 1,
-             dmin * 1e3, what, mf_sheet_vertex_id(s, fv[k]), mf_sheet_vertex_id(s, fv[(k + 1) % n]), q->face,
-             clear * 1e3);
+             dmin * 1e3, what, v0, v1, q->face, clear * 1e3);
     if (vx < 0 && vy < 0) continue;
-    int r = add_row(c, 0, (dmin - clear) * 1e3, vx, vy, -nx, -ny);             /* -n.d <= n.(p - a) - clear */
+    int r = add_row(c, 0, (dmin - clear) * 1e3, vx, vy, -nn[0], -nn[1]);       /* -n.d <= n.(p - a) - clear */
     c->C.who[r] = i + 1;
-    if (crease)
-      snprintf(c->phrase[r], 160, "patch %d at %.4g mm from crease %d (%s-%s)", i + 1, clear * 1e3, crease,
-               mf_sheet_vertex_id(s, fv[k]), mf_sheet_vertex_id(s, fv[(k + 1) % n]));
-    else
-      snprintf(c->phrase[r], 160, "patch %d at %.4g mm from the %s edge %s-%s", i + 1, clear * 1e3, what,
-               mf_sheet_vertex_id(s, fv[k]), mf_sheet_vertex_id(s, fv[(k + 1) % n]));
+    if (crease) snprintf(c->phrase[r], 160, "patch %d at %.4g mm from crease %d (%s-%s)", i + 1, clear * 1e3, crease, v0, v1);
+    else snprintf(c->phrase[r], 160, "patch %d at %.4g mm from the %s edge %s-%s", i + 1, clear * 1e3, what, v0, v1);
   }
   return 0;
+}
+
+/* Patch q moved onto face f, centroid on the face's centroid, same orientation: 1 and *out
+ * when it keeps every clearance there. */
+static int place_on_face(const sctx *c, const mf_sheet *s, const mf_sheet_patch *q, int f, double margin,
+                         mf_sheet_patch *out) {
+  double fa, fc[2], A2 = 0, cx = 0, cy = 0;
+  const int *fv;
+  int n;
+  mf_sheet_face_area(s, f, &fa, fc);
+  mf_sheet_face(s, f, &fv, &n);
+  for (int i = 0; i < q->n; ++i) {
+    int j = (i + 1) % q->n;
+    double cr = q->xy[i][0] * q->xy[j][1] - q->xy[j][0] * q->xy[i][1];
+    A2 += cr;
+    cx += (q->xy[i][0] + q->xy[j][0]) * cr;
+    cy += (q->xy[i][1] + q->xy[j][1]) * cr;
+  }
+  if (A2 == 0) return 0;
+  cx /= 3 * A2;
+  cy /= 3 * A2;
+  *out = *q;
+  out->face = f;
+  for (int z = 0; z < q->n; ++z) { out->xy[z][0] += fc[0] - cx; out->xy[z][1] += fc[1] - cy; }
+  for (int k = 0; k < n; ++k) {
+    double a[2], nn[2], clear;
+    int crease;
+    const char *what;
+    if (face_edge(c, s, f, k, margin, a, nn, &clear, &crease, &what) && poly_dmin(out, a, nn) < clear) return 0;
+  }
+  return 1;
 }
 
 /* Two patches on one face: a separating line along an edge normal of either polygon
@@ -414,6 +462,32 @@ done:
   return err;
 }
 
+/* Variables and constraints for the current patch0: a patch on a non-convex face keeps its
+ * place; a patch with less than the difference step of room both ways along x (y) keeps that
+ * coordinate. */
+static int setup_vars(sctx *c, const mf_sheet *s, int with_direction, int rows, double margin) {
+  int lock[NPMAX][2];
+  memset(lock, 0, sizeof lock);
+  for (int i = 0; i < c->np; ++i) c->fixed_pos[i] = rows && !face_convex(s, c->patch0[i].face);
+  MF_CALL(build_vars(c, s, with_direction, rows, margin, lock));
+  if (!rows) return 0;
+  int any = 0;
+  for (int v = 0; v < c->nv; ++v) {
+    if (c->vkind[v] == 2) continue;
+    double up = INFINITY, dn = INFINITY;
+    for (int r = 0; r < c->C.m; ++r) {
+      double a = c->C.A[r * c->C.nv + v];
+      if (a > 0) up = fmin(up, c->C.b[r] / a);
+      if (a < 0) dn = fmin(dn, -c->C.b[r] / a);
+    }
+    if (up < c->hpos * 1e3 && dn < c->hpos * 1e3) { lock[c->vpatch[v]][c->vkind[v]] = 1; any = 1; }
+  }
+  if (any) MF_CALL(build_vars(c, s, with_direction, rows, margin, lock));
+  for (int i = 0; i < c->np; ++i)
+    if (!c->fixed_pos[i] && lock[i][0] && lock[i][1]) c->fixed_pos[i] = 2;
+  return 0;
+}
+
 /* The context: variables (dx, dy per patch on a convex face, phi when asked), constraints
  * (only when build_constraints), targets, sweep. */
 static int sctx_init(sctx *c, const mf_pattern *p, const mf_design_target *t, int nt, const mf_model_options *mo,
@@ -448,7 +522,6 @@ static int sctx_init(sctx *c, const mf_pattern *p, const mf_design_target *t, in
   for (int i = 0; i < c->np; ++i) {
     c->patch0[i] = *mf_sheet_patch_get(s, i);
     c->sign[i] = 1;
-    c->fixed_pos[i] = build_constraints && !face_convex(s, c->patch0[i].face);
   }
   MF_CALL_GOTO(mf_design_sweep(mf_pattern_field(p), c->t, nt, &c->Bs, &c->nB, &c->trow));
   {
@@ -462,26 +535,7 @@ static int sctx_init(sctx *c, const mf_pattern *p, const mf_design_target *t, in
     c->nB++;
     for (int j = 0; j < nt; ++j) c->trow[j]++;
   }
-  int lock[NPMAX][2];
-  memset(lock, 0, sizeof lock);
-  MF_CALL_GOTO(build_vars(c, s, with_direction, build_constraints, margin, lock));
-  if (build_constraints) {
-    /* a patch with less than the difference step of room both ways along x (y) keeps that coordinate */
-    int any = 0;
-    for (int v = 0; v < c->nv; ++v) {
-      if (c->vkind[v] == 2) continue;
-      double up = INFINITY, dn = INFINITY;
-      for (int r = 0; r < c->C.m; ++r) {
-        double a = c->C.A[r * c->C.nv + v];
-        if (a > 0) up = fmin(up, c->C.b[r] / a);
-        if (a < 0) dn = fmin(dn, -c->C.b[r] / a);
-      }
-      if (up < c->hpos * 1e3 && dn < c->hpos * 1e3) { lock[c->vpatch[v]][c->vkind[v]] = 1; any = 1; }
-    }
-    if (any) MF_CALL_GOTO(build_vars(c, s, with_direction, build_constraints, margin, lock));
-    for (int i = 0; i < c->np; ++i)
-      if (!c->fixed_pos[i] && lock[i][0] && lock[i][1]) c->fixed_pos[i] = 2;
-  }
+  MF_CALL_GOTO(setup_vars(c, s, with_direction, build_constraints, margin));
 done:
   if (err) { mf_free(*sorted); *sorted = NULL; sctx_free(c); }
   return err;
@@ -611,7 +665,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   mf_design_result *R = NULL;
   int *signs = NULL, *isact = NULL, *isblk = NULL, iterations = 0, best_sign[NPMAX];
   scand *cands = NULL;
-  double *y = NULL, *ybest = NULL, *x = NULL, *fold = NULL, *J = NULL, *r = NULL;
+  double *y = NULL, *ybest = NULL, *x = NULL, *fold = NULL, *J = NULL, *r = NULL, *init = NULL;
   sstate *st = NULL;
   memset(&c, 0, sizeof c);
   MF_CHECK(p && out, MF_ERR_USAGE, "mf_design: NULL argument");
@@ -621,25 +675,22 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   if (o.accept <= 0) o.accept = 0.2 / RAD2DEG;
   if (o.max_iter <= 0) o.max_iter = 80;
   if (o.max_starts <= 0) o.max_starts = 4;
-  MF_CHECK(!(o.free & MF_DESIGN_FREE_FACE), MF_ERR_INPUT,
-           "%s: --free face: moving patches between faces of a sheet is not implemented (positions within the face, "
-           "polarity and direction are)", mf_pattern_source(p));
   MF_CHECK(isfinite(o.margin) && o.margin >= 0, MF_ERR_INPUT, "--margin %g mm must be >= 0", o.margin * 1e3);
-  MF_CALL_GOTO(sctx_init(&c, p, t, nt, o.model.max_iter ? &o.model : NULL, (o.free & MF_DESIGN_FREE_DIRECTION) != 0, 1,
-                         o.margin, &ts));
-  int nv = c.nv, np = c.np;
-  MF_CHECK_GOTO(nv > 0 || (o.free & MF_DESIGN_FREE_POLARITY), MF_ERR_INPUT,
+  int dir = (o.free & MF_DESIGN_FREE_DIRECTION) != 0;
+  MF_CALL_GOTO(sctx_init(&c, p, t, nt, o.model.max_iter ? &o.model : NULL, dir, 1, o.margin, &ts));
+  int np = c.np, starts = 0, face_in[NPMAX];
+  double off[NPMAX][2];
+  MF_CHECK_GOTO(c.nv > 0 || (o.free & (MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_FACE)), MF_ERR_INPUT,
                 "%s: no design variable: every patch fills its face (no room to move with the clearances of half the "
                 "crease width + --margin) or sits on a non-convex face; try --free polarity or --free direction", c.src);
-  MF_CALL_GOTO(result_alloc(&c, ts, &R));
-  R->margin = o.margin;
-  MF_MALLOC_GOTO(y, nv, double);
-  MF_MALLOC_GOTO(ybest, nv, double);
-  MF_MALLOC_GOTO(x, nv, double);
+  MF_MALLOC_GOTO(y, 3 * NPMAX, double);
+  MF_MALLOC_GOTO(ybest, 3 * NPMAX, double);
+  MF_MALLOC_GOTO(x, 3 * NPMAX, double);
   MF_MALLOC_GOTO(fold, nt, double);
-  for (int v = 0; v < nv; ++v) x[v] = y[v] = 0.0;
-  rc = evaluate(&c, x, R->initial, NULL);
-  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int j = 0; j < nt; ++j) R->initial[j] = NAN; }
+  MF_MALLOC_GOTO(init, nt, double);
+  for (int i = 0; i < np; ++i) { face_in[i] = c.patch0[i].face; off[i][0] = off[i][1] = 0.0; }
+  rc = evaluate(&c, x, init, NULL);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int j = 0; j < nt; ++j) init[j] = NAN; }
   else MF_CALL_GOTO(rc);
 
   /* polarity starts ranked by their cost at the input layout */
@@ -648,7 +699,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   for (int k = 0; k < ncand; ++k) {
     cands[k].k = k;
     memcpy(c.sign, signs + k * NPMAX, sizeof c.sign);
-    if (k == 0 && ncand == 1) { cands[k].cost = 0.0; break; }
+    if (k == 0 && ncand == 1 && c.nv > 0) { cands[k].cost = 0.0; break; }
     rc = evaluate(&c, x, fold, NULL);
     if (rc == MF_ERR_SOLVER) { mf_error_clear(); cands[k].cost = INFINITY; continue; }
     MF_CALL_GOTO(rc);
@@ -657,7 +708,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   qsort(cands, (size_t)ncand, sizeof *cands, cmp_scand);
   mf_design_lm lm;
   memset(&lm, 0, sizeof lm);
-  lm.nv = nv;
+  lm.nv = c.nv;
   lm.nt = nt;
   lm.t = c.t;
   lm.C = &c.C;
@@ -673,18 +724,18 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   lm.iterations = &iterations;
   double best = INFINITY;
   for (int i = 0; i < NPMAX; ++i) best_sign[i] = 1;
-  memset(ybest, 0, (size_t)nv * sizeof *ybest);
+  memset(ybest, 0, 3 * NPMAX * sizeof *ybest);
   for (int k = 0; k < ncand && k < o.max_starts; ++k) {
     if (k > 0 && !isfinite(cands[k].cost)) break;
     memcpy(c.sign, signs + cands[k].k * NPMAX, sizeof c.sign);
-    memset(y, 0, (size_t)nv * sizeof *y);
+    memset(y, 0, 3 * NPMAX * sizeof *y);
     double cost = cands[k].cost;                                               /* nothing continuous: the start */
-    if (nv > 0) MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
-    R->starts++;
+    if (c.nv > 0) MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
+    starts++;
     if (cost < best) {
       best = cost;
       memcpy(best_sign, c.sign, sizeof best_sign);
-      memcpy(ybest, y, (size_t)nv * sizeof *y);
+      memcpy(ybest, y, (size_t)c.nv * sizeof *y);
     }
     if (sqrt(2.0 * best) < o.tol * RAD2DEG) break;
   }
@@ -692,16 +743,91 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
                 c.src, c.t[nt - 1].B * 1e3);
   memcpy(c.sign, best_sign, sizeof c.sign);
 
+  /* faces: a patch moved (centred, same orientation) onto a free face it fits, one at a time,
+   * kept when the LM from there does better */
+  if (o.free & MF_DESIGN_FREE_FACE) {
+    const mf_sheet *s = mf_pattern_sheet(c.base);
+    int nf = mf_sheet_n_faces(s), nfix = 0, fixv[4096];
+    for (int k = 0; k < mf_sheet_n_fixed_vertices(s) && nfix < 4096; ++k) fixv[nfix++] = mf_sheet_fixed_vertex(s, k, NULL);
+    for (int k = 0; k < mf_sheet_n_fixed_faces(s); ++k) {
+      const int *fv;
+      int n;
+      mf_sheet_face(s, mf_sheet_fixed_face(s, k, NULL), &fv, &n);
+      for (int z = 0; z < n && nfix < 4096; ++z) fixv[nfix++] = fv[z];
+    }
+    for (int i = 0; i < np && sqrt(2.0 * best) > o.tol * RAD2DEG; ++i)
+      for (int f = 0; f < nf; ++f) {
+        int skip = f == c.patch0[i].face || !face_convex(s, f), immobile = 1;
+        for (int j = 0; j < np; ++j) skip |= c.patch0[j].face == f;                 /* faces without a patch */
+        const int *fv;
+        int n;
+        mf_sheet_face(s, f, &fv, &n);
+        for (int z = 0; z < n && immobile; ++z) {
+          int fx = 0;
+          for (int k = 0; k < nfix; ++k) fx |= fixv[k] == fv[z];
+          immobile = fx;
+        }
+        mf_sheet_patch q, keep = c.patch0[i];
+        if (skip || immobile || !place_on_face(&c, s, &keep, f, o.margin, &q)) continue;
+        int ovp[3 * NPMAX], ovk[3 * NPMAX], onv = c.nv;
+        memcpy(ovp, c.vpatch, sizeof ovp);
+        memcpy(ovk, c.vkind, sizeof ovk);
+        c.patch0[i] = q;
+        MF_CALL_GOTO(setup_vars(&c, s, dir, 1, o.margin));
+        for (int v = 0; v < c.nv; ++v) {                                          /* the others where they were */
+          y[v] = 0.0;
+          for (int u = 0; u < onv; ++u)
+            if (ovp[u] == c.vpatch[v] && ovk[u] == c.vkind[v] && (c.vpatch[v] != i || c.vkind[v] == 2)) y[v] = ybest[u];
+        }
+        lm.nv = c.nv;
+        double cost = INFINITY;
+        if (c.nv > 0) MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
+        else {
+          rc = evaluate(&c, x, fold, NULL);
+          if (rc == 0) cost = mf_design_cost(nt, fold, c.t, NULL);
+          else if (rc == MF_ERR_SOLVER) mf_error_clear();
+          else MF_CALL_GOTO(rc);
+        }
+        starts++;
+        if (cost < best * (1 - 1e-6)) {
+          best = cost;
+          memcpy(ybest, y, (size_t)c.nv * sizeof *y);
+          off[i][0] += q.xy[0][0] - keep.xy[0][0];
+          off[i][1] += q.xy[0][1] - keep.xy[0][1];
+        } else {
+          double yb[3 * NPMAX];
+          memcpy(yb, ybest, sizeof yb);
+          c.patch0[i] = keep;
+          MF_CALL_GOTO(setup_vars(&c, s, dir, 1, o.margin));
+          for (int v = 0; v < c.nv; ++v) {                                        /* ybest is the old layout's */
+            ybest[v] = 0.0;
+            for (int u = 0; u < onv; ++u)
+              if (ovp[u] == c.vpatch[v] && ovk[u] == c.vkind[v]) ybest[v] = yb[u];
+          }
+          lm.nv = c.nv;
+        }
+      }
+  }
+  int nv = c.nv;
+
   /* the final design: folds, sensitivities, constraints */
-  for (int v = 0; v < nv; ++v) R->x[v] = si_of(&c, v, ybest[v]);
-  MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, &st));
-  rc = ift_jacobian(&c, R->x, st, R->sens);
+  MF_CALL_GOTO(result_alloc(&c, ts, &R));
+  R->margin = o.margin;
+  R->starts = starts;
+  memcpy(R->initial, init, (size_t)nt * sizeof *init);
+  for (int v = 0; v < nv; ++v) x[v] = si_of(&c, v, ybest[v]);
+  for (int v = 0; v < nv; ++v) R->x[v] = x[v] + (c.vkind[v] < 2 ? off[c.vpatch[v]][c.vkind[v]] : 0.0);
+  MF_CALL_GOTO(evaluate(&c, x, R->achieved, &st));
+  rc = ift_jacobian(&c, x, st, R->sens);
   if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN; }
   else MF_CALL_GOTO(rc);
   R->max_error = 0.0;
   for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(R->achieved[j] - c.t[j].angle));
   R->reached = R->max_error <= o.accept;
-  for (int i = 0; i < np; ++i) R->flipped[i] = best_sign[i] < 0;
+  for (int i = 0; i < np; ++i) {
+    R->flipped[i] = best_sign[i] < 0;
+    R->face_changed[i] = c.patch0[i].face != face_in[i];
+  }
   MF_MALLOC_GOTO(R->active, c.C.m > 0 ? c.C.m : 1, phrase160);
   MF_MALLOC_GOTO(R->active_blocks, c.C.m > 0 ? c.C.m : 1, int);
   MF_MALLOC_GOTO(J, (size_t)nt * (size_t)nv, double);
@@ -747,7 +873,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   }
   R->iterations = iterations;
   R->evaluations = c.evaluations;
-  MF_CALL_GOTO(output_pattern(&c, R->x, R->achieved, &R->pattern));
+  MF_CALL_GOTO(output_pattern(&c, x, R->achieved, &R->pattern));
   MF_CALL_GOTO(mf_design_simulate_check(R->pattern, &c.mo, c.t, nt, fold));
   R->simulate_max_diff = 0.0;
   for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(fold[j] - R->achieved[j]));
@@ -764,6 +890,7 @@ done:
   mf_free(ybest);
   mf_free(x);
   mf_free(fold);
+  mf_free(init);
   mf_free(J);
   mf_free(r);
   mf_free(ts);

@@ -117,7 +117,6 @@ PATCH1_LINE = 1 + text[:text.index('points="26 3')].count("\n")
 bad = [
     (["--target", "@40:fold3=10"], 2, r"design-flaps\.xml: target fold3: the sheet has 2 creases"),
     (["--target", "@40:fold1=190"], 2, r"design-flaps\.xml: target fold1 = 190 deg must lie strictly between"),
-    (["--target", "@40:fold1=10", "--free", "face"], 2, r"design-flaps\.xml: --free face: moving patches between faces"),
     (["--target", "@40:fold1=10", "--length", "5:10"], 2, r"design-flaps\.xml: --length applies to strips"),
     (["--target", "@40:fold1=10", "--verify", "fe"], 2, r"design-flaps\.xml: --verify applies to strips"),
     (["--target", "@40:fold1=10", "--margin", "-1"], 1, r"--margin -1: expected a clearance >= 0"),
@@ -150,6 +149,14 @@ code, out, err = t.run("design", labelled, "--field", "40", "-q")
 rows = report_rows(out)
 t.check(code == 0 and list(rows.keys()) == [(1, 40.0)] and rows[(1, 40.0)][0] == -23.5 and "reached" in out,
         "targets from <crease target=>: %s %s" % (rows, err))
+# --free face: with one patch, on panel 1, fold2 = +13.5 deg needs it on panel 2 (centred there
+# fold1, fold2 = -7.96, +12.94 deg); without --free face it is not reached
+one = t.write("one.xml", re.sub(r'    <patch points="46 3.*\n', "", text))
+code, out, err = t.run("design", one, "--target", "@40:fold1=-7.5,fold2=13.5", "-q")
+t.check(code == 0 and "NOT REACHED" in out, "one patch, fold2 = +13.5 without --free face: not reached (%d)\n%s%s" % (code, out, err))
+out = check_design("one-face", [one, "--target", "@40:fold1=-7.5,fold2=13.5", "--free", "face"])
+t.check(re.search(r"^1\s+2\s", out, re.M) and "moved from face 1" in out, "the patch moved to face 2:\n" + out)
+
 # a patch on a non-convex (L-shaped) face keeps its place; the flap's patch still moves
 lshape = t.write("lshape.xml", """<?xml version="1.0" encoding="UTF-8"?>
 <pattern version="1" name="L and flap" units="mm">
