@@ -32,7 +32,7 @@ static const char usage[] =
     "  design   PATTERN --target \"fold1=30,fold2=-60\" --field MT [--target @MT:foldK=DEG] [-o designed.xml]\n"
     "           [--free polarity,face] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
     "           [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
-    "           sheets: [--free polarity,direction] [--margin MM]   (patches move within their faces)\n"
+    "           sheets: [--free polarity,direction,face] [--margin MM]   (patches move within their faces)\n"
     "  convert  IN -o OUT [--template PATTERN.xml]   pattern XML <-> FOLD <-> SVG crease patterns\n"
     "\n"
     "Fields in mT. Exit codes: 0 success, 1 usage, 2 bad input, 3 solver failure.\n"
