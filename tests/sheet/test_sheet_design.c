@@ -5,7 +5,8 @@
  *    central differences of fully re-solved equilibria of patterns moved here, by hand;
  * 2. without gravity the position columns vanish (a patch's moment turns with its face: its
  *    place in a rigid face changes no torque) while phi still acts;
- * 3. mf_design on the sheet reaches a target the input misses (fold1 +1 deg at 40 mT).
+ * 3. mf_design on the sheet reaches a target the input misses (fold1 +1 deg at 40 mT);
+ * 4. allocation failures anywhere in a sheet design give MF_ERR_MEMORY and leak nothing.
  * Usage: test_sheet_design SOURCE_DIR
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
@@ -157,6 +158,37 @@ int main(int argc, char **argv) {
       CHECK(R->simulate_max_diff < 1e-6 * DEG, "the written pattern's sweep agrees (%.3g deg)", R->simulate_max_diff / DEG);
     }
     mf_design_result_destroy(&R);
+  }
+  /* 4. allocation failures (150 spread over a whole design with every freedom: polarity starts,
+   * LM, face moves, the final checks) give MF_ERR_MEMORY, no result and no leak */
+  {
+    mf_design_target tg[2] = {{1, 40e-3, f0[2] + 1.0 * DEG}, {2, 40e-3, 10.0 * DEG}};
+    mf_design_options o;
+    mf_design_result *R = NULL;
+    long live0 = mf_alloc_live(), n0 = mf_alloc_count();
+    mf_design_options_default(&o);
+    o.free = MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION | MF_DESIGN_FREE_FACE;
+    rc = mf_design(p, tg, 2, &o, &R);
+    long total = mf_alloc_count() - n0, step = total / 150 + 1;
+    mf_design_result_destroy(&R);
+    printf("a sheet design with every freedom: %ld allocations (rc %d); failing one in %ld\n", total, rc, step);
+    int ok = 1, n_inj = 0;
+    for (long k = 1; k < total; k += step) {
+      mf_design_options_default(&o);
+      o.free = MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION | MF_DESIGN_FREE_FACE;
+      mf_alloc_fail_after(k);
+      rc = mf_design(p, tg, 2, &o, &R);
+      mf_alloc_fail_after(0);
+      if (rc == 0) { mf_design_result_destroy(&R); break; }
+      n_inj++;
+      if (rc != MF_ERR_MEMORY || R != NULL) {
+        if (ok) printf("allocation %ld: rc %d (%s)\n", k, rc, mf_error_last()->msg);
+        ok = 0;
+      }
+    }
+    CHECK(ok && n_inj > 10, "allocation failures give MF_ERR_MEMORY (%d injections)", n_inj);
+    CHECK(mf_alloc_live() == live0, "no leak after allocation failures (%ld live blocks, %ld before)", mf_alloc_live(),
+          live0);
   }
   mf_pattern_destroy(&p);
   return TEST_DONE();
