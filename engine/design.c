@@ -477,17 +477,29 @@ done:
   return err;
 }
 
-/* the strip's callbacks: y in mm, the state a solved model and its sweep */
-typedef struct { mf_model *m; mf_result *r; } strip_state;
-
-static void strip_drop(void **st) {
-  strip_state *s = (strip_state *)*st;
+void mf_design_state_drop(void **st) {
+  mf_design_state *s = (mf_design_state *)*st;
   if (!s) return;
   mf_model_destroy(&s->m);
   mf_result_destroy(&s->r);
   mf_free(s);
   *st = NULL;
 }
+
+size_t mf_design_blocking_phrase(mf_design_result *R) {
+  size_t used = (size_t)snprintf(R->blocking, sizeof R->blocking, "blocked by: ");
+  int first = 1;
+  for (int i = 0; i < R->n_active && used < sizeof R->blocking; ++i)
+    if (R->active_blocks[i]) {
+      used += (size_t)snprintf(R->blocking + used, sizeof R->blocking - used, "%s%s", first ? "" : "; ", R->active[i]);
+      first = 0;
+    }
+  return used;
+}
+
+/* the strip's callbacks: y in mm, the state a solved model and its sweep */
+typedef mf_design_state strip_state;
+#define strip_drop mf_design_state_drop
 
 static int strip_eval(void *ctx, const double *y, double *fold, void **st) {
   int err = 0;
@@ -1089,16 +1101,9 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
     R->n_active++;
   }
   if (!R->reached) {
-    size_t used = 0;
     R->blocking[0] = '\0';
     if (nblock) {
-      used += (size_t)snprintf(R->blocking, sizeof R->blocking, "blocked by: ");
-      int first = 1;
-      for (int i = 0; i < R->n_active && used < sizeof R->blocking; ++i)
-        if (R->active_blocks[i]) {
-          used += (size_t)snprintf(R->blocking + used, sizeof R->blocking - used, "%s%s", first ? "" : "; ", R->active[i]);
-          first = 0;
-        }
+      mf_design_blocking_phrase(R);
     } else {
       int wrong_sign = 0;
       for (int j = 0; j < nt; ++j) wrong_sign |= R->achieved[j] * c.t[j].angle < 0;

@@ -84,6 +84,14 @@ int mf_design_add_target_fields(mf_pattern *q, const mf_design_target *t, int nt
 int mf_design_simulate_check(const mf_pattern *p, const mf_model_options *mo, const mf_design_target *t, int nt,
                              double *fold);
 
+/** An LM state of either designer: a solved model and its sweep; drop frees it (safe on NULL). */
+typedef struct { mf_model *m; mf_result *r; } mf_design_state;
+void mf_design_state_drop(void **st);
+
+/** R->blocking = "blocked by: <phrase>; <phrase>" over the active constraints that hold a target
+ *  back (R->active, R->active_blocks); returns the characters written. */
+size_t mf_design_blocking_phrase(mf_design_result *R);
+
 /** The sheet designer (design_sheet.c), called by mf_design for a pattern with a sheet. */
 int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *o,
                     mf_design_result **out);

@@ -82,16 +82,8 @@ done:
   return err;
 }
 
-typedef struct { mf_model *m; mf_result *r; } sstate;
-
-static void state_drop(void **st) {
-  sstate *s = (sstate *)*st;
-  if (!s) return;
-  mf_model_destroy(&s->m);
-  mf_result_destroy(&s->r);
-  mf_free(s);
-  *st = NULL;
-}
+typedef mf_design_state sstate;
+#define state_drop mf_design_state_drop
 
 /* Solve the sweep for design x (SI); fold [nt] (rad); *st (may be NULL) the model and result. */
 static int evaluate(sctx *c, const double *x, double *fold, sstate **st) {
@@ -853,12 +845,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
     const char *flip_hint = (!(o.free & MF_DESIGN_FREE_POLARITY) && wrong_sign)
                                 ? " (a fold has the wrong sense: try --free polarity)" : "";
     if (nblock) {
-      size_t used = (size_t)snprintf(R->blocking, sizeof R->blocking, "blocked by: ");
-      for (int i = 0, first = 1; i < R->n_active && used < sizeof R->blocking; ++i)
-        if (R->active_blocks[i]) {
-          used += (size_t)snprintf(R->blocking + used, sizeof R->blocking - used, "%s%s", first ? "" : "; ", R->active[i]);
-          first = 0;
-        }
+      size_t used = mf_design_blocking_phrase(R);
       if (used < sizeof R->blocking) snprintf(R->blocking + used, sizeof R->blocking - used, "%s", flip_hint);
     } else {
       int grav = 0;
