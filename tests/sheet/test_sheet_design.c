@@ -2,7 +2,8 @@
  * tests/sheet/data/design-flaps.xml (two dense patches on a drooping sheet, gravity on):
  * 1. the implicit-function-theorem Jacobian of mf_design_sheet_sensitivity (fold of both
  *    creases at 20 and 40 mT w.r.t. each patch's dx, dy and magnetization turn phi) against
- *    central differences of fully re-solved equilibria of patterns moved here, by hand;
+ *    central differences of fully re-solved equilibria of patterns moved here, by hand; the phi
+ *    columns again with both magnetizations turned by 30 deg (first order there);
  * 2. without gravity the position columns vanish (a patch's moment turns with its face: its
  *    place in a rigid face changes no torque) while phi still acts;
  * 3. mf_design on the sheet reaches a target the input misses (fold1 +1 deg at 40 mT);
@@ -114,6 +115,37 @@ int main(int argc, char **argv) {
     if (kind == 0) gscale = scale * u;
   }
   CHECK(scale > 0, "phi acts");
+
+  /* 1b. at phi = 0 the in-plane turn is nearly stationary (the x moment's torque about the crease
+   * goes as cos phi); turned by 30 deg first, the phi columns are first order: check them there */
+  {
+    mf_pattern *q = NULL;
+    mf_pattern_clone(p, &q);
+    mf_sheet *s = mf_pattern_sheet_mutable(q);
+    for (int i = 0; i < 2; ++i) {
+      mf_sheet_patch a = *mf_sheet_patch_get(s, i);
+      double mx = a.magnetization[0], my = a.magnetization[1], c30 = cos(30 * DEG), s30 = sin(30 * DEG);
+      a.magnetization[0] = c30 * mx - s30 * my;
+      a.magnetization[1] = s30 * mx + c30 * my;
+      mf_sheet_set_patch(s, i, &a);
+    }
+    double Jq[NT * NV], fq[NT], big = 0.0, diff = 0.0;
+    rc = mf_design_sheet_sensitivity(q, t, NT, NULL, 1, fq, Jq);
+    CHECK(rc == 0, "sensitivity at 30 deg: %s", mf_error_last()->msg);
+    for (int i = 0; i < 2; ++i) {
+      double fp[NT], fm[NT];
+      CHECK(folds_moved(q, i, 0, 0, hphi, t, NT, fp) == 0 && folds_moved(q, i, 0, 0, -hphi, t, NT, fm) == 0,
+            "re-solve at 30 deg: %s", mf_error_last()->msg);
+      for (int j = 0; j < NT; ++j) {
+        double fd = (fp[j] - fm[j]) / (2 * hphi);
+        big = fmax(big, fabs(fd));
+        diff = fmax(diff, fabs(fd - Jq[j * NV + 3 * i + 2]));
+      }
+    }
+    printf("  phi columns at a 30 deg turn: largest |IFT - FD| %.3g of largest entry %.3g (deg/deg)\n", diff, big);
+    CHECK(big > 0.05 && diff <= 1e-2 * big, "phi columns at 30 deg: IFT vs FD differ by %.3g of %.3g", diff, big);
+    mf_pattern_destroy(&q);
+  }
 
   /* 2. no gravity: the position columns vanish, phi does not */
   {
