@@ -371,15 +371,31 @@ static void test_cantilever(void) {
   mf_pattern_destroy(&p);
 }
 
+/* a shipped pattern (patterns/NAME), or NULL after a failed check */
+static mf_pattern *shipped(const char *name) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/%s", src_dir, name);
+  mf_pattern *p = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  return p;
+}
+
+/* FE options with the given magnetic method and mesh density (0: Table 3) */
+static mf_model_options fe_options(int method, double density) {
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_method = method;
+  o.fe_dof_density = density;
+  return o;
+}
+
 /* ---------------------------------------------------------------- reaction */
 
 /* the seed paper's cantilever force test (tip held 5 mm across): the reaction holds the
  * magnetic forces on the held end (regression: they were missing from the recorded rows) */
 static void test_reaction(void) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s/patterns/cantilever.xml", src_dir);
-  mf_pattern *p = NULL;
-  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  mf_pattern *p = shipped("cantilever.xml");
   if (!p) return;
   double B[2] = {0.0, 40e-3}, F[2][2];
   for (int method = 0; method < 2; ++method) {
@@ -411,10 +427,7 @@ static void test_reaction(void) {
 /* the two-segment accordion's reaction at 45 mT: default box vs a box 1.5 and 2 times as
  * large in both directions (the issue's bar: results change less than 1 % past the default) */
 static void test_boxsize(void) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s/patterns/accordion2.xml", src_dir);
-  mf_pattern *p = NULL;
-  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  mf_pattern *p = shipped("accordion2.xml");
   if (!p) return;
   double B[1] = {45e-3}, F[3] = {0, 0, 0}, scale[3] = {1.0, 1.5, 2.0};
   double def[2] = {4.0, 2.5 * 52.0 / 2.8};                                   /* the MSS default box of this pattern */
@@ -442,6 +455,78 @@ static void test_boxsize(void) {
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- resolve */
+
+/* A model solved twice gives the same sweep (a fit solves one model many times). Regression:
+ * the air mesh motion kept the last sweep's deformed air as its base, so a second sweep from
+ * the flat state started on an air mesh wrapped around the folded structure (inverted
+ * elements or different answers). */
+static void test_resolve(void) {
+  mf_pattern *p = shipped("accordion4.xml");
+  if (!p) return;
+  mf_model_options o = fe_options(MF_FE_MSS, 0.5);
+  double B[3] = {0.0, 100e-3, 200e-3};
+  mf_model *m = NULL;
+  mf_result *r[3] = {NULL, NULL, NULL};
+  int err = mf_model_create(p, &o, &m);
+  for (int k = 0; k < 3 && !err; ++k) {
+    if (k == 2) err = mf_model_set_param(m, "E", 1.1 * 568000.0);     /* a fit's next trial */
+    if (!err) err = mf_model_solve(m, B, 3, NULL, NULL, &r[k]);
+  }
+  CHECK(err == 0, "three sweeps of one MSS model: %s", mf_error_last()->msg);
+  if (!err) {
+    double d = 0.0, scale = 0.0;
+    for (int i = 0; i < 3; ++i)
+      for (int c = 0; c < r[0]->n_creases; ++c) {
+        d = fmax(d, fabs(r[1]->fold[i * r[0]->n_creases + c] - r[0]->fold[i * r[0]->n_creases + c]));
+        scale = fmax(scale, fabs(r[0]->fold[i * r[0]->n_creases + c]));
+      }
+    printf("resolve: largest fold difference between two sweeps of one model %.2e rad (folds up to %.1f deg)\n", d,
+           scale * 180 / MF_PI);
+    /* the same arithmetic from the same start: equal up to rounding in the staggered iteration */
+    CHECK(d <= 1e-9 * scale, "second sweep differs by %.3e rad", d);
+    CHECK(r[2]->fold[2 * r[0]->n_creases + 3] != r[0]->fold[2 * r[0]->n_creases + 3], "E changed, the folds did not");
+  }
+  for (int k = 0; k < 3; ++k) mf_result_destroy(&r[k]);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
+/* The picture of a row (mf_fe_mss_state) is drawn on that row's own air mesh: the field and
+ * forces of row 0 after a sweep to 200 mT equal those of a model solved at 0 mT only.
+ * Regression: the air was extended from the last row's mesh, which at the Table 3 density
+ * inverted elements (the picture failed) and elsewhere gave a slightly different field. */
+static void test_state(void) {
+  mf_pattern *p = shipped("accordion4.xml");
+  if (!p) return;
+  mf_model_options o = fe_options(MF_FE_MSS, 0.5);
+  double B[3] = {0.0, 100e-3, 200e-3};
+  mf_model *m[2] = {NULL, NULL};
+  mf_result *r[2] = {NULL, NULL};
+  double *f0 = NULL, fscale = 0.0, d = 0.0;
+  int n2 = 0, err = 0;
+  for (int k = 0; k < 2 && !err; ++k) {
+    err = mf_model_create(p, &o, &m[k]);
+    if (!err) err = mf_model_solve(m[k], B, k == 0 ? 1 : 3, NULL, NULL, &r[k]);
+    mf_fe_mss_view v;
+    if (!err) err = mf_fe_mss_state(mf_model_fe(m[k]), r[k], 0, &v);
+    if (err) break;
+    if (k == 0) {
+      n2 = 2 * v.n_nodes;
+      f0 = malloc((size_t)n2 * sizeof *f0);
+      memcpy(f0, v.force, (size_t)n2 * sizeof *f0);
+    } else
+      for (int i = 0; i < n2; ++i) { d = fmax(d, fabs(v.force[i] - f0[i])); fscale = fmax(fscale, fabs(f0[i])); }
+  }
+  CHECK(err == 0, "sweeps and row states: %s", mf_error_last()->msg);
+  printf("state: row 0's forces after a sweep to 200 mT vs a model solved at 0 mT only: max difference %.2e of %.2e N\n", d,
+         fscale);
+  CHECK(fscale > 0 && d <= 1e-9 * fscale, "row 0 picture forces differ by %.3e (scale %.3e)", d, fscale);
+  free(f0);
+  for (int k = 0; k < 2; ++k) { mf_result_destroy(&r[k]); mf_model_destroy(&m[k]); }
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: test_mss GROUP [SOURCE_DIR]\n");
@@ -456,6 +541,8 @@ int main(int argc, char **argv) {
   else if (strcmp(g, "cantilever") == 0) test_cantilever();
   else if (strcmp(g, "reaction") == 0) test_reaction();
   else if (strcmp(g, "boxsize") == 0) test_boxsize();
+  else if (strcmp(g, "resolve") == 0) test_resolve();
+  else if (strcmp(g, "state") == 0) test_state();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
