@@ -7,7 +7,8 @@
  * vertex at least half the crease width + margin from each folding edge of the face, margin
  * from boundary and cut edges; patches sharing a face kept on their sides of a separating
  * line); optionally phi_i, the turn of its magnetization about the sheet normal (|phi| <=
- * 180 deg); its polarity (the moment flipped) by multi-start. In the bar-and-hinge model a
+ * 180 deg); its polarity (the moment flipped) by multi-start; its face (moved onto a free
+ * face where it fits, greedy, with --free face). In the bar-and-hinge model a
  * patch's moment turns with its face's reference triangle, so without gravity its position
  * inside a rigid face changes no torque: the position acts through the weight's lever arm
  * (the patch's mass sits on its face with the barycentric weights of its centroid). Those
@@ -15,8 +16,8 @@
  *
  * Sensitivities (implicit-function theorem): at an equilibrium g(x, p) = 0 of the free
  * vertex coordinates x, dx/dp = -H^-1 dg/dp; dg/dp is a central difference of the analytic
- * gradient between models rebuilt at p +- h e_v with the state held fixed (gravity and
- * Zeeman are linear in the patch's position and smooth in phi: exact up to O(h^2)), H the
+ * gradient between models rebuilt at p +- h e_v with the state held fixed (gravity is linear
+ * in a patch's place: exact but for rounding; Zeeman is smooth in phi: O(h^2)), H the
  * analytic sparse Hessian (CHOLMOD), d fold = grad rho . dx by a central directional
  * difference of the hinge angle. The optimiser is the strip designer's projected
  * Levenberg-Marquardt (design_internal.h). SPDX-License-Identifier: GPL-3.0-or-later */
@@ -109,11 +110,11 @@ done:
 static int ift_jacobian(sctx *c, const double *x, sstate *st, double *J) {
   int err = 0, nv = c->nv;
   mf_bh *bh = mf_model_bh(st->m);
+  MF_CHECK(bh != NULL, MF_ERR_INTERNAL, "design: the sheet model has no bar-and-hinge engine");
   int N = mf_bh_n_state(bh);
   double *dg = NULL, *gpm = NULL, *g0 = NULL, *xp = NULL, *xs = NULL, *rhs = NULL, E;
   mf_pattern *p = NULL;
   mf_model *mp = NULL;
-  MF_CHECK(bh != NULL, MF_ERR_INTERNAL, "design: the sheet model has no bar-and-hinge engine");
   MF_MALLOC_GOTO(dg, (size_t)nv * (size_t)c->nB * (size_t)N, double);
   MF_MALLOC_GOTO(gpm, 2 * (size_t)c->nB * (size_t)N, double);
   MF_MALLOC_GOTO(g0, (size_t)c->nB * (size_t)N, double);
