@@ -189,24 +189,38 @@ done:
 
 /* IFT Jacobian J [nt * nv] (rad/m) at the solved state of (m, r) for design x. */
 static int ift_jacobian(dctx *c, const double *x, mf_model *m, const mf_result *r, double *J) {
-  int err = 0, n = m->n_var, nv = c->nv;
-  double *dg = NULL, *g = NULL, *xp = NULL;
+  int err = 0, n = m->n_var, nv = c->nv, nc = m->n_con;
+  double *dg = NULL, *g = NULL, *xp = NULL, *Jc = NULL, *lam = NULL, *dc = NULL;
   mf_pattern *p = NULL;
   mf_model *mp = NULL;
   MF_MALLOC_GOTO(dg, (size_t)nv * (size_t)c->nB * (size_t)n, double);
+  MF_MALLOC_GOTO(dc, (size_t)nv * (size_t)c->nB * MF_MAX_CON, double);
+  MF_MALLOC_GOTO(lam, (size_t)c->nB * MF_MAX_CON, double);
   MF_MALLOC_GOTO(g, n, double);
+  MF_MALLOC_GOTO(Jc, (size_t)MF_MAX_CON * (size_t)n, double);
   MF_MALLOC_GOTO(xp, nv, double);
+  for (int s = 0; s < c->nB; ++s)                                          /* end-clamp multipliers */
+    MF_CALL_GOTO(mf_mek_multipliers(m, c->Bs[s], r->state + (size_t)s * (size_t)n, lam + (size_t)s * MF_MAX_CON));
   for (int v = 0; v < nv; ++v) {
     for (int sg = -1; sg <= 1; sg += 2) {
       memcpy(xp, x, (size_t)nv * sizeof *xp);
       xp[v] += sg * c->h;
       MF_CALL_GOTO(make_pattern(c, xp, &p));
       MF_CALL_GOTO(mf_model_create(p, &c->mo, &mp));
-      MF_CHECK_GOTO(mp->n_var == n, MF_ERR_INTERNAL, "design: perturbed model has %d unknowns, not %d", mp->n_var, n);
+      MF_CHECK_GOTO(mp->n_var == n && mp->n_con == nc, MF_ERR_INTERNAL,
+                    "design: perturbed model has %d unknowns and %d constraints, not %d and %d", mp->n_var, mp->n_con, n, nc);
       for (int s = 0; s < c->nB; ++s) {
-        double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)n;
-        mf_mek_eval_energy(mp, c->Bs[s], r->state + (size_t)s * (size_t)n, MF_PART_ALL, NULL, g, NULL);
-        for (int i = 0; i < n; ++i) d[i] += sg * g[i] / (2.0 * c->h);   /* d(grad Pi)/dx_v */
+        const double *xs = r->state + (size_t)s * (size_t)n, *ls = lam + (size_t)s * MF_MAX_CON;
+        double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)n, cv[MF_MAX_CON];
+        double *e = dc + ((size_t)v * (size_t)c->nB + (size_t)s) * MF_MAX_CON;
+        mf_mek_eval_energy(mp, c->Bs[s], xs, MF_PART_ALL, NULL, g, NULL);
+        if (nc) mf_mek_eval_constraints(mp, xs, NULL, cv, Jc, NULL);
+        for (int i = 0; i < n; ++i) {
+          double gi = g[i];
+          for (int k = 0; k < nc; ++k) gi += Jc[(size_t)k * n + i] * ls[k];   /* grad Pi + J^T lam */
+          d[i] += sg * gi / (2.0 * c->h);                                   /* b = d(...)/dx_v */
+        }
+        for (int k = 0; k < nc; ++k) e[k] += sg * cv[k] / (2.0 * c->h);     /* dc/dx_v */
       }
       mf_model_destroy(&mp);
       mf_pattern_destroy(&p);
@@ -216,18 +230,18 @@ static int ift_jacobian(dctx *c, const double *x, mf_model *m, const mf_result *
     int used = 0;
     for (int j = 0; j < c->nt; ++j) used |= c->trow[j] == s;
     if (!used) continue;
-    const double *xs = r->state + (size_t)s * (size_t)n;
-    mf_band_zero(&m->H);
-    mf_mek_eval_energy(m, c->Bs[s], xs, MF_PART_ALL, NULL, g, &m->H);
-    MF_CHECK_GOTO(mf_band_ldlt(&m->H, 0.0, &m->F) >= 0, MF_ERR_SOLVER,
-                  "design: singular Hessian at B = %g mT (a fold point): no sensitivity", c->Bs[s] * 1e3);
+    double S[MF_MAX_CON * MF_MAX_CON];
+    if (mf_mek_sens_factor(m, c->Bs[s], r->state + (size_t)s * (size_t)n, lam + (size_t)s * MF_MAX_CON, S) != 0) {
+      err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "design: %s", mf_error_last()->msg);
+      goto done;
+    }
     for (int v = 0; v < nv; ++v) {
       double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)n;
-      mf_band_ldlt_solve(&m->F, d);                                       /* H^-1 dg */
+      MF_CALL_GOTO(mf_mek_sens_solve(m, S, d, dc + ((size_t)v * (size_t)c->nB + (size_t)s) * MF_MAX_CON));  /* dx/dx_v */
       for (int j = 0; j < c->nt; ++j)
         if (c->trow[j] == s) {
           const mf_spring *sp = &m->springs[c->t[j].crease - 1];
-          J[j * nv + v] = -(var_of(d, sp->b) - var_of(d, sp->a));          /* dfold = -(H^-1 dg)_b + (H^-1 dg)_a */
+          J[j * nv + v] = var_of(d, sp->b) - var_of(d, sp->a);              /* dfold = dx_b - dx_a */
         }
     }
   }
@@ -235,7 +249,10 @@ done:
   mf_model_destroy(&mp);
   mf_pattern_destroy(&p);
   mf_free(dg);
+  mf_free(dc);
+  mf_free(lam);
   mf_free(g);
+  mf_free(Jc);
   mf_free(xp);
   return err;
 }
@@ -632,10 +649,8 @@ static int ctx_init(dctx *c, const mf_pattern *p, const mf_design_target *t, int
   *sorted = NULL;
   const mf_strip *st = mf_pattern_strip(p);
   MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
-  const mf_supports *sup = mf_pattern_supports(p);
-  MF_CHECK(!sup->clamp_end && !sup->displace, MF_ERR_INPUT,
-           "%s: design supports a strip clamped at the start with a free end (this one has %s)", mf_pattern_source(p),
-           sup->clamp_end ? "an end clamp" : "a prescribed end displacement");
+  MF_CHECK(mf_pattern_supports(p)->clamp_start, MF_ERR_INPUT,
+           "%s: design needs the strip clamped at its start (<clamp at=\"start\"/>)", mf_pattern_source(p));
   c->np = mf_pattern_n_patches(p);
   MF_CHECK(c->np >= 1, MF_ERR_INPUT, "%s: the strip has no patches to move (use --from-assignment for a bare strip)",
            mf_pattern_source(p));
@@ -719,8 +734,6 @@ int mf_design_verify_fine(const mf_pattern *p, const mf_design_target *t, int nt
   mf_model_options opt;
   MF_CHECK(p && t && fold && nt > 0, MF_ERR_USAGE, "mf_design_verify_fine: bad arguments");
   MF_CHECK(n_sub >= 1 && n_sub <= 64, MF_ERR_USAGE, "mf_design_verify_fine: %d sub-links per crease (1 to 64)", n_sub);
-  MF_CHECK(!mf_pattern_supports(p)->clamp_end && !mf_pattern_supports(p)->displace, MF_ERR_INPUT,
-           "%s: the finer MEK verifies open chains only", mf_pattern_source(p));
   if (mo) opt = *mo; else mf_model_options_default(&opt);
   opt.min_eig = 0;
   MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));

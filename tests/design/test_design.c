@@ -274,6 +274,34 @@ static void test_gradients(void) {
   { int c[2] = {1, 2}; double d[2] = {0}; set_targets(t, 2, c, d, 150); }
   if (p) gradient_check("bottom-face (gravity across)", p, t, 2);
   mf_pattern_destroy(&p);
+  /* both ends clamped (a closed chain): the constrained implicit-function theorem, the KKT
+   * system [K J^T; J 0] with the end multipliers (engine/mek_solve.c) */
+  p = shipped("accordion2.xml");
+  { int c[3] = {1, 2, 3}; double d[3] = {0}; set_targets(t, 3, c, d, 40); }
+  t[2].B = 20e-3;
+  if (p) gradient_check("accordion2 (both ends clamped)", p, t, 3);
+  mf_pattern_destroy(&p);
+}
+
+/* design on a strip clamped at both ends: targets made by a known layout of accordion2,
+ * reached from the shipped one */
+static void test_closed_chain(void) {
+  mf_pattern *known = shipped("accordion2.xml"), *start = shipped("accordion2.xml");
+  if (!known || !start) return;
+  for (int i = 0; i < 2; ++i) {
+    mf_patch pa = *mf_pattern_patch(known, i);
+    pa.at += (i ? -1.5e-3 : 1.0e-3);
+    pa.length += (i ? 3.0e-3 : -2.0e-3);
+    mf_pattern_set_patch(known, i, &pa);
+  }
+  mf_design_target t[2] = {{1, 40e-3, 0.0}, {2, 40e-3, 0.0}};
+  double fold[2];
+  int rc = mf_design_sensitivity(known, t, 2, NULL, fold, NULL);
+  CHECK(rc == 0, "closed chain: the known layout solves: %s", mf_error_last()->msg);
+  for (int j = 0; j < 2; ++j) t[j].angle = fold[j];
+  design_case("accordion2 (both ends clamped)", start, t, 2, 0, NULL);
+  mf_pattern_destroy(&known);
+  mf_pattern_destroy(&start);
 }
 
 /* the finer MEK: no distributed load on a crease -> the same arcs; gravity -> a small difference */
@@ -372,8 +400,14 @@ static void test_bad_input(void) {
   mf_pattern *p = shipped("accordion2.xml");
   mf_design_target t = {1, 20e-3, 10 * DEG};
   mf_design_result *R = NULL;
+  if (p) {                                                   /* clamped at the end only */
+    mf_supports sup = *mf_pattern_supports(p);
+    sup.clamp_start = 0;
+    mf_pattern_set_supports(p, &sup);
+  }
   int rc = p ? mf_design(p, &t, 1, NULL, &R) : -99;
-  CHECK(rc == MF_ERR_INPUT && strstr(mf_error_last()->msg, "end clamp"), "closed chain refused: %s", mf_error_last()->msg);
+  CHECK(rc == MF_ERR_INPUT && strstr(mf_error_last()->msg, "clamped at its start"), "no start clamp refused: %s",
+        mf_error_last()->msg);
   mf_pattern_destroy(&p);
   p = shipped("zigzag6.xml");
   t.crease = 9;
@@ -415,6 +449,7 @@ int main(void) {
   test_infeasible();
   test_free_polarity();
   test_gradients();
+  test_closed_chain();
   test_verify_fine();
   test_from_assignment();
   test_bad_input();

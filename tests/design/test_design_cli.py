@@ -120,7 +120,17 @@ rc, so, se = run("design", acc4, "--target", "fold9=30", "--field", "50")
 check(rc == 2 and "fold9" in se, "fold9: rc %d %s" % (rc, se))
 rc, so, se = run("design", acc4, "--target", "fold1=thirty", "--field", "50")
 check(rc == 1, "bad target syntax: rc %d %s" % (rc, se))
-rc, so, se = run("design", os.path.join(src, "patterns", "accordion2.xml"), "--target", "fold1=10", "--field", "20")
-check(rc == 2 and "end clamp" in se, "closed chain: rc %d %s" % (rc, se))
+# a closed chain (both ends clamped): designed, and the written pattern simulates to the achieved folds
+a2_out = os.path.join(work, "a2-out.xml")
+rc, so, se = run("design", os.path.join(src, "patterns", "accordion2.xml"), "--target", "fold1=6,fold2=-12", "--field", "40",
+                 "-o", a2_out)
+check(rc == 0 and "reached: every target" in so, "closed chain designed: rc %d\n%s%s" % (rc, so, se))
+if rc == 0:
+    row = simulate_folds(a2_out, 40)
+    check(abs(row["fold1_deg"] - 6) < 0.2 and abs(row["fold2_deg"] + 12) < 0.2, "closed chain simulates to its targets: %s" % row)
+# a strip with no start clamp
+noclamp = write("noclamp.xml", open(os.path.join(src, "patterns", "accordion2.xml")).read().replace('<clamp at="start"/>', ''))
+rc, so, se = run("design", noclamp, "--target", "fold1=10", "--field", "20")
+check(rc == 2 and 'needs <clamp at="start"/>' in se, "no start clamp: rc %d %s" % (rc, se))
 
 sys.exit(T.done())
