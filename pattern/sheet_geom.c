@@ -137,6 +137,30 @@ static int loop_vertices(const mf_geom_partition *P, int l, const int *vmap, int
 
 /* ---- the build ---- */
 
+static int cmp_xy(const void *a, const void *b) {
+  const double *p = (const double *)a, *q = (const double *)b;
+  if (p[0] != q[0]) return p[0] < q[0] ? -1 : 1;
+  return (p[1] > q[1]) - (p[1] < q[1]);
+}
+
+/* Two vertices at the same position (exactly, as doubles: distinct points of an exact
+ * arrangement can round to one) cannot both be triangulated: say which, in the file's names. */
+static int distinct_points(const mf_sheet *s, const char *src, const double *xy, const int *vertex, int n) {
+  int err = 0;
+  double *t = NULL;
+  MF_MALLOC_GOTO(t, 3 * (size_t)n, double);
+  for (int i = 0; i < n; ++i) { t[3 * i] = xy[2 * i]; t[3 * i + 1] = xy[2 * i + 1]; t[3 * i + 2] = vertex[i]; }
+  qsort(t, (size_t)n, 3 * sizeof *t, cmp_xy);
+  for (int i = 1; i < n && !err; ++i)
+    if (t[3 * i] == t[3 * i - 3] && t[3 * i + 1] == t[3 * i - 2])
+      err = BADI("%s: vertices %s and %s lie at the same point (%.9g, %.9g) mm%s: merge them or move one", src,
+                 mf_sheet_vertex_id(s, (int)t[3 * i - 1]), mf_sheet_vertex_id(s, (int)t[3 * i + 2]), 1e3 * t[3 * i], 1e3 * t[3 * i + 1],
+                 " (two crease ends or crossings closer than the precision of a double)");
+done:
+  mf_free(t);
+  return err;
+}
+
 int mf_sheet_build(mf_sheet *s, const char *source) {
   int err = 0;
   const char *src = source ? source : "";
@@ -447,8 +471,16 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     ++ncdt;
   }
   for (int k = 0; k < 2 * nseg; ++k) seg[k] = cdt_index[seg[k]];
+  MF_CALL_GOTO(distinct_points(s, src, cxy, cdt_vertex, ncdt));
   int nt = 0;
-  MF_CALL_GOTO(mf_geom_triangulate(cxy, ncdt, seg, nseg, &tri, &nt));
+  err = mf_geom_triangulate(cxy, ncdt, seg, nseg, &tri, &nt);
+  if (err == MF_ERR_INPUT) {                          /* in the file's terms */
+    char msg[1024];
+    memcpy(msg, mf_error_last()->msg, sizeof msg);
+    msg[sizeof msg - 1] = '\0';
+    err = BADI("%s: the sheet cannot be triangulated (%s): creases that cross must meet at a vertex", src, msg);
+  }
+  if (err) goto done;
   for (int k = 0; k < 3 * nt; ++k) tri[k] = cdt_vertex[tri[k]];
   MF_CALL_GOTO(pm_init(&trimap, (size_t)(3 * nt)));
   MF_MALLOC_GOTO(tri_face, nt, int);
