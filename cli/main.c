@@ -149,7 +149,16 @@ const char *cli_shipped_pattern(const char *argv0, const char *name) {
   return path;
 }
 
+/* OpenBLAS, behind CHOLMOD's supernodal factorisations, runs a thread per core that spins
+ * between calls; magfold's factorisations are small and come by the thousand (a fit is
+ * hundreds of sweeps), so one thread is faster on the machines it runs on: a two-parameter
+ * MSS fit of accordion4 took 8.8 s of CPU (3.5 s of it system time) with the default and
+ * 7.6 s with one thread. OPENBLAS_NUM_THREADS, when set, is left to OpenBLAS. The symbol is
+ * weak: with another BLAS it is absent and nothing is called. */
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+
 int main(int argc, char **argv) {
+  if (openblas_set_num_threads && !getenv("OPENBLAS_NUM_THREADS")) openblas_set_num_threads(1);
   if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
     fputs(usage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 1 : 0;
