@@ -904,6 +904,17 @@ done:
 
 /* Folds at the targets when the pattern is simulated as `magfold simulate` does: the pattern's
  * own field values from rest, rows picked by field. */
+int mf_design_finish(mf_design_result *R, int rc_sens, const mf_design_target *t, int nt, int nv, double accept) {
+  if (rc_sens == MF_ERR_SOLVER) {                            /* at a fold point: no sensitivity */
+    mf_error_clear();
+    for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN;
+  } else if (rc_sens) return rc_sens;
+  R->max_error = 0.0;
+  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(R->achieved[j] - t[j].angle));
+  R->reached = R->max_error <= accept;
+  return 0;
+}
+
 int mf_design_simulate_check(const mf_pattern *p, const mf_model_options *mo, const mf_design_target *t, int nt,
                              double *fold) {
   int err = 0;
@@ -1084,12 +1095,7 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   /* the final design: folds, sensitivities, constraints */
   for (int v = 0; v < nv; ++v) { R->x[v] = ybest[v] * 1e-3; }
   MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, &m, &res));
-  rc = ift_jacobian(&c, R->x, m, res, R->sens);
-  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN; }
-  else MF_CALL_GOTO(rc);
-  R->max_error = 0.0;
-  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(R->achieved[j] - c.t[j].angle));
-  R->reached = R->max_error <= o.accept;
+  MF_CALL_GOTO(mf_design_finish(R, ift_jacobian(&c, R->x, m, res, R->sens), c.t, nt, nv, o.accept));
   for (int i = 0; i < np; ++i) {
     R->flipped[i] = best_sign[i] < 0;
     R->face[i] = best_face[i];

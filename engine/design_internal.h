@@ -84,6 +84,11 @@ int mf_design_add_target_fields(mf_pattern *q, const mf_design_target *t, int nt
 int mf_design_simulate_check(const mf_pattern *p, const mf_model_options *mo, const mf_design_target *t, int nt,
                              double *fold);
 
+/** The final design's figures: R->sens [nt * nv] NaN when the sensitivity failed on a solver
+ *  error (rc_sens == MF_ERR_SOLVER; cleared), R->max_error and R->reached from R->achieved and
+ *  the targets. Returns rc_sens when it is another error, else 0. */
+int mf_design_finish(mf_design_result *R, int rc_sens, const mf_design_target *t, int nt, int nv, double accept);
+
 /** An LM state of either designer: a solved model and its sweep; drop frees it (safe on NULL). */
 typedef struct { mf_model *m; mf_result *r; } mf_design_state;
 void mf_design_state_drop(void **st);

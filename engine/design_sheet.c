@@ -811,12 +811,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   for (int v = 0; v < nv; ++v) x[v] = si_of(&c, v, ybest[v]);
   for (int v = 0; v < nv; ++v) R->x[v] = x[v] + (c.vkind[v] < 2 ? off[c.vpatch[v]][c.vkind[v]] : 0.0);
   MF_CALL_GOTO(evaluate(&c, x, R->achieved, &st));
-  rc = ift_jacobian(&c, x, st, R->sens);
-  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN; }
-  else MF_CALL_GOTO(rc);
-  R->max_error = 0.0;
-  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(R->achieved[j] - c.t[j].angle));
-  R->reached = R->max_error <= o.accept;
+  MF_CALL_GOTO(mf_design_finish(R, ift_jacobian(&c, x, st, R->sens), c.t, nt, nv, o.accept));
   for (int i = 0; i < np; ++i) {
     R->flipped[i] = best_sign[i] < 0;
     R->face_changed[i] = c.patch0[i].face != face_in[i];
