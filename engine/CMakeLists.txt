@@ -6,6 +6,21 @@ find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 target_sources(magfold_lib PRIVATE fe/fe_material.c fe/fe_assemble.c fe/fe_model.c fe/fe_solve.c fe/fe_output.c fe/fe_effects.c)
 target_include_directories(magfold_lib SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR}/..)
 target_link_libraries(magfold_lib PUBLIC ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+# The single-threaded OpenBLAS (Debian's libopenblas0-serial) when it is there: the threaded
+# one starts a pool of spinning threads when it is loaded, before main() can ask for one
+# thread, and under a virtual-memory limit a worker retrying its buffer's mmap blocks the
+# exit forever. Linked directly (so these sonames are loaded first and CHOLMOD's libblas.so.3
+# and liblapack.so.3 resolve to them) with an RPATH that also covers their own dependency.
+set(MF_OPENBLAS_SERIAL_DIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-serial")
+if(EXISTS "${MF_OPENBLAS_SERIAL_DIR}/libopenblas.so.0")
+  target_link_libraries(magfold_lib PUBLIC "${MF_OPENBLAS_SERIAL_DIR}/libopenblas.so.0"
+    "${MF_OPENBLAS_SERIAL_DIR}/libblas.so.3" "${MF_OPENBLAS_SERIAL_DIR}/liblapack.so.3")
+  target_link_options(magfold_lib PUBLIC "LINKER:--no-as-needed" "LINKER:--disable-new-dtags"
+    "LINKER:-rpath,${MF_OPENBLAS_SERIAL_DIR}")
+  message(STATUS "BLAS: single-threaded OpenBLAS from ${MF_OPENBLAS_SERIAL_DIR}")
+else()
+  message(WARNING "libopenblas0-serial not found: the BLAS CHOLMOD loads may start threads")
+endif()
 target_sources(magfold_lib PRIVATE design.c)  # inverse design (issue 4)
 target_sources(magfold_lib PRIVATE design_sheet.c)  # inverse design on sheets (issue 8)
 target_sources(magfold_lib PRIVATE fe/fe_magnetostatics.c fe/fe_mss.c)  # magnetostatics and MSS (issue 7)

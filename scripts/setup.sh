@@ -12,13 +12,13 @@ cd "$(dirname "$0")/.."
 #  libxml2-dev        pattern files (XML, RelaxNG schema validation)
 #  libcairo2-dev      plots and pictures (PNG, SVG)
 #  libsuitesparse-dev CHOLMOD/UMFPACK for the finite-element engine
-#  libopenblas0-pthread  a fast BLAS for SuiteSparse (not the reference BLAS)
+#  libopenblas0-serial  a fast single-threaded BLAS for SuiteSparse (no thread pool: see engine/CMakeLists.txt)
 #  libgmsh-dev        meshing through the gmsh C API
 #  libcgal-dev libgmp-dev libmpfr-dev  exact geometry (CGAL and its number types)
 #  python3            the independent reference implementation used by the tests
 #  clang libclang-rt-14-dev  libFuzzer targets in CI
 pkgs=(build-essential cmake ninja-build pkg-config libxml2-dev libcairo2-dev libsuitesparse-dev
-      libopenblas0-pthread libgmsh-dev libcgal-dev libgmp-dev libmpfr-dev python3 clang libclang-rt-14-dev)
+      libopenblas0-serial libgmsh-dev libcgal-dev libgmp-dev libmpfr-dev python3 clang libclang-rt-14-dev)
 for f in scripts/packages-*.txt; do
   [ -f "$f" ] || continue
   while read -r p; do [ -n "$p" ] && [ "${p#\#}" = "$p" ] && pkgs+=("$p"); done < "$f"
