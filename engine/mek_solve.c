@@ -2,6 +2,7 @@
  * stability from the inertia of the (reduced) Hessian.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
+#include "cont_step.h"
 #include "fe/mf_fe.h"
 #include "sheet/mf_bh.h"
 
@@ -231,10 +232,14 @@ static int continue_to(mf_model *m, cstate *s, int is_load, double from, double 
   int n = m->n_var, nc = m->n_con;
   double pos = from, h = to - from, lam_s[MF_MAX_CON];
   double max_step = m->opt.max_step_rad;
-  while (pos != to) {
+  for (long trial = 0; pos != to; ++trial) {
+    if (trial == MF_CONT_MAX_TRIALS)
+      return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                          "continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps", is_load ? "load factor" : "B",
+                          is_load ? from : from * 1e3, is_load ? to : to * 1e3, is_load ? "" : " mT", is_load ? pos : pos * 1e3,
+                          MF_CONT_MAX_TRIALS);
     double step = h;
-    if ((to - pos) * (to - pos - step) <= 0.0 || fabs(to - pos - step) < 1e-12 * fabs(to - from)) step = to - pos;
-    double next = pos + step;
+    double next = mf_cont_next(pos, to, from, &step);
     memcpy(s->xs, s->x, (size_t)n * sizeof(double));
     memcpy(lam_s, s->lam, (size_t)nc * sizeof(double));
     if (is_load) set_load(m, next, target_full, g_full);

@@ -16,7 +16,7 @@
 #include <string.h>
 #include <time.h>
 
-#include <gmshc.h>
+#include "gmsh_dl.h"
 
 #include "mf_geom.h"
 
@@ -470,6 +470,33 @@ done:
 }
 
 /* ---------------------------------------------------------------- gmsh */
+
+/* gmsh's functions through the table of the loaded library (gmsh_dl.h); set by mf_mesh_build */
+static const mf_gmsh_api *gmsh_;
+#define MF_GMSH_ROUTE(name) gmsh_->name
+#define gmshInitialize MF_GMSH_ROUTE(Initialize)
+#define gmshFinalize MF_GMSH_ROUTE(Finalize)
+#define gmshFree MF_GMSH_ROUTE(Free)
+#define gmshOptionSetNumber MF_GMSH_ROUTE(OptionSetNumber)
+#define gmshLoggerStart MF_GMSH_ROUTE(LoggerStart)
+#define gmshLoggerStop MF_GMSH_ROUTE(LoggerStop)
+#define gmshLoggerGetLastError MF_GMSH_ROUTE(LoggerGetLastError)
+#define gmshModelAdd MF_GMSH_ROUTE(ModelAdd)
+#define gmshModelRemove MF_GMSH_ROUTE(ModelRemove)
+#define gmshModelGeoAddPoint MF_GMSH_ROUTE(ModelGeoAddPoint)
+#define gmshModelGeoAddLine MF_GMSH_ROUTE(ModelGeoAddLine)
+#define gmshModelGeoAddCurveLoop MF_GMSH_ROUTE(ModelGeoAddCurveLoop)
+#define gmshModelGeoAddPlaneSurface MF_GMSH_ROUTE(ModelGeoAddPlaneSurface)
+#define gmshModelGeoSynchronize MF_GMSH_ROUTE(ModelGeoSynchronize)
+#define gmshModelMeshSetRecombine MF_GMSH_ROUTE(ModelMeshSetRecombine)
+#define gmshModelMeshFieldAdd MF_GMSH_ROUTE(ModelMeshFieldAdd)
+#define gmshModelMeshFieldSetNumber MF_GMSH_ROUTE(ModelMeshFieldSetNumber)
+#define gmshModelMeshFieldSetNumbers MF_GMSH_ROUTE(ModelMeshFieldSetNumbers)
+#define gmshModelMeshFieldSetAsBackgroundMesh MF_GMSH_ROUTE(ModelMeshFieldSetAsBackgroundMesh)
+#define gmshModelMeshGenerate MF_GMSH_ROUTE(ModelMeshGenerate)
+#define gmshModelMeshSetOrder MF_GMSH_ROUTE(ModelMeshSetOrder)
+#define gmshModelMeshGetNodes MF_GMSH_ROUTE(ModelMeshGetNodes)
+#define gmshModelMeshGetElements MF_GMSH_ROUTE(ModelMeshGetElements)
 
 #define GMSH_OK(call)                                                                                     \
   do {                                                                                                    \
@@ -1006,6 +1033,7 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   double hs = h_from_density(density, o.order, o.quads);
   double hfar = o.far_size > 0 ? o.far_size : fmax(hs, 0.125 * fmin(box[2] - box[0], box[3] - box[1]));
   int ierr = 0;
+  MF_CALL_GOTO(mf_gmsh_load(&gmsh_));
   gmshInitialize(0, NULL, 0, &ierr);
   MF_CHECK_GOTO(!ierr, MF_ERR_INTERNAL, "mesh: gmsh could not be initialised");
   gmsh_up = 1;

@@ -3,6 +3,7 @@
  * field sweep), the observables of every converged row (DESIGN §2, §4).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "fe_internal.h"
+#include "../cont_step.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -16,6 +17,14 @@
 #define FE_CHORD_RES 1e-5  /* below this scaled residual, Newton steps reuse the last factorisation ... */
 #define FE_CHORD_RATE 0.05 /* ... as long as each such step reduces the residual by this factor */
 
+/* The floor of the scaled residual, relative to an element's natural force G w h (u) and
+ * volume w h^2 (p). Near the reference state the stress terms cancel (F - F^-T, det F - 1):
+ * their rounding error is ~1e-16 of that scale whatever the strain, so a relative test of
+ * 1e-9 can only be met where the contributions exceed ~1e-7 of it. Below strains of 1e-5
+ * (an unloaded strip coming back from a bent state, B -> 0) the floor takes over: a residual
+ * of FE_TOL_MIN x 1e-5 = 1e-14 of the element's force is rounding, not imbalance. */
+#define FE_RES_FLOOR 1e-5
+
 /* residual test: max of |R| / (sum |contributions| + floor) over free u and p DoFs */
 static double scaled_residual(const mf_fe *fe, const double *R, const double *Rabs) {
   double ru = 0, au = 0, rp = 0, ap = 0, nu2 = 2 * (double)fe->n_nodes;
@@ -24,7 +33,7 @@ static double scaled_residual(const mf_fe *fe, const double *R, const double *Ra
     if (i < nu2) { ru = fmax(ru, fabs(R[i])); au = fmax(au, Rabs[i]); }
     else { rp = fmax(rp, fabs(R[i])); ap = fmax(ap, Rabs[i]); }
   }
-  double fu = 1e-12 * fe->G_ref * fe->width * fe->h_ref, fp = 1e-12 * fe->width * fe->h_ref * fe->h_ref;
+  double fu = FE_RES_FLOOR * fe->G_ref * fe->width * fe->h_ref, fp = FE_RES_FLOOR * fe->width * fe->h_ref * fe->h_ref;
   return fmax(ru / (au + fu), rp / (ap + fp));
 }
 
@@ -144,10 +153,14 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
    * oscillates until the stagnation test cuts the step back to half anyway (12 iterations). */
   double pos = from, h = is_load ? 0.5 * (to - from) : to - from;
   char why[160] = "";
-  while (pos != to) {
+  for (long trial = 0; pos != to; ++trial) {
+    if (trial == MF_CONT_MAX_TRIALS)
+      return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                          "FE: continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps",
+                          is_load ? "load factor" : "B", is_load ? from : from * 1e3, is_load ? to : to * 1e3,
+                          is_load ? "" : " mT", is_load ? pos : pos * 1e3, MF_CONT_MAX_TRIALS);
     double step = h;
-    if ((to - pos) * (to - pos - step) <= 0.0 || fabs(to - pos - step) < 1e-12 * fabs(to - from)) step = to - pos;
-    double next = pos + step;
+    double next = mf_cont_next(pos, to, from, &step);
     if (is_load) fe->load = next;
     int it = 0, it0 = 0;
     double res = 0.0;

@@ -7,6 +7,7 @@
     sys.exit(t.done())
 """
 import os
+import resource
 import subprocess
 
 
@@ -24,9 +25,18 @@ class Harness:
             self.failed += 1
             print("FAIL:", what)
 
-    def run(self, *args):
-        """Run magfold with args in the work directory: (exit code, stdout, stderr)."""
-        p = subprocess.run([self.magfold, *args], capture_output=True, text=True, cwd=self.work)
+    def run(self, *args, timeout=None, address_space=None):
+        """Run magfold with args in the work directory: (exit code, stdout, stderr).
+        timeout: seconds, after which the run is killed and reported as exit code "timeout";
+        address_space: a limit in bytes on the run's virtual memory (ulimit -v)."""
+        def limit():
+            resource.setrlimit(resource.RLIMIT_AS, (address_space, address_space))
+        try:
+            p = subprocess.run([self.magfold, *args], capture_output=True, text=True, cwd=self.work,
+                               timeout=timeout, preexec_fn=limit if address_space else None)
+        except subprocess.TimeoutExpired as e:
+            text = [x.decode(errors="replace") if isinstance(x, bytes) else (x or "") for x in (e.stdout, e.stderr)]
+            return "timeout", text[0], text[1]
         return p.returncode, p.stdout, p.stderr
 
     def write(self, name, text):

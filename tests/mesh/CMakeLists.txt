@@ -1,6 +1,6 @@
 # Geometry, meshing and mesh I/O (label "mesh"); issue 5.
 add_executable(test_mesh test_mesh.c)
-target_link_libraries(test_mesh PRIVATE magfold_lib)
+target_link_libraries(test_mesh PRIVATE magfold_lib ${GMSH_LIBRARY})  # it also opens files with gmsh itself
 target_compile_options(test_mesh PRIVATE ${MF_C_WARNINGS})
 target_include_directories(test_mesh PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 add_test(NAME mesh.unit COMMAND test_mesh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,34 @@
+/* gmsh, loaded on first use (private to pattern/).
+ *
+ * gmsh brings OpenCASCADE, FLTK and OpenGL: about 100 MB of shared libraries that every run
+ * would map at start-up although only meshing needs them. magfold links none of it; the first
+ * mesh loads libgmsh with dlopen and resolves the functions below. A run that never meshes
+ * (the MEK, sheets, --version) then starts faster and fits in a smaller address space.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_GMSH_DL_H
+#define MF_GMSH_DL_H
+
+#include <gmshc.h>
+
+/* Every gmsh function magfold calls. */
+#define MF_GMSH_FUNCTIONS(X)                                                                       \
+  X(Initialize) X(Finalize) X(Free) X(OptionSetNumber) X(LoggerStart) X(LoggerStop)               \
+  X(LoggerGetLastError) X(ModelAdd) X(ModelRemove) X(ModelGeoAddPoint) X(ModelGeoAddLine)         \
+  X(ModelGeoAddCurveLoop) X(ModelGeoAddPlaneSurface) X(ModelGeoSynchronize)                        \
+  X(ModelMeshSetRecombine) X(ModelMeshFieldAdd) X(ModelMeshFieldSetNumber)                         \
+  X(ModelMeshFieldSetNumbers) X(ModelMeshFieldSetAsBackgroundMesh) X(ModelMeshGenerate)            \
+  X(ModelMeshSetOrder) X(ModelMeshGetNodes) X(ModelMeshGetElements)
+
+/* The functions, with the exact types of gmshc.h. */
+typedef struct {
+#define MF_GMSH_MEMBER(name) __typeof__(gmsh##name) *name;
+  MF_GMSH_FUNCTIONS(MF_GMSH_MEMBER)
+#undef MF_GMSH_MEMBER
+} mf_gmsh_api;
+
+/* Load gmsh once (later calls return the same table). On failure (library missing, out of
+ * address space) returns MF_ERR_MEMORY or MF_ERR_INTERNAL with the loader's message set.
+ * The table is the library's, valid until exit. */
+int mf_gmsh_load(const mf_gmsh_api **api);
+
+#endif

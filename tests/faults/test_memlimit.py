@@ -1,0 +1,33 @@
+#!/usr/bin/env python3
+"""magfold under a virtual-memory limit (ulimit -v): a clean exit, never a hang or a crash.
+
+--version and a small MEK simulate must succeed at every limit (magfold maps about 95 MB of
+shared libraries at start; gmsh's ~100 MB are loaded only when a mesh is made). A small FE
+run either succeeds or exits 3 with one "out of memory" line: never a signal or a time-out.
+usage: test_memlimit.py MAGFOLD SOURCE_DIR WORKDIR"""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import clitest  # noqa: E402
+
+T = clitest.Harness(sys.argv)
+check, run = T.check, T.run
+hinge = os.path.join(T.src, "patterns", "single-hinge.xml")
+MB = 1 << 20
+
+for limit in (150, 250, 350, 1000):
+    rc, so, se = run("--version", timeout=30, address_space=limit * MB)
+    check(rc == 0 and so.startswith("magfold "), f"--version under {limit} MB: exit 0 (got {rc}: {se.strip()[:200]})")
+    rc, so, se = run("simulate", hinge, "--field", "0:20:10", "-o", f"mek{limit}.csv", timeout=60, address_space=limit * MB)
+    check(rc == 0 and os.path.exists(os.path.join(T.work, f"mek{limit}.csv")),
+          f"MEK simulate under {limit} MB: exit 0 and the CSV (got {rc}: {se.strip()[:200]})")
+    rc, so, se = run("simulate", hinge, "--engine", "fe", "--field", "0:10:5", "-o", f"fe{limit}.csv", timeout=300,
+                     address_space=limit * MB)
+    lines = se.strip().splitlines()
+    clean = rc == 0 or (rc == 3 and len(lines) >= 1 and "out of memory" in lines[-1])
+    check(clean, f"FE simulate under {limit} MB: exit 0, or exit 3 saying out of memory (got {rc}: {se.strip()[-300:]})")
+    if limit >= 250:
+        check(rc == 0, f"FE simulate of a single hinge fits in {limit} MB (got {rc})")
+
+sys.exit(T.done())
