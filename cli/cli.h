@@ -35,6 +35,9 @@ int cmd_diagnose(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 int cmd_design(int argc, char **argv);
 int cmd_convert(int argc, char **argv);
+/** Read a recording (CSV) and check its columns and values against what the model of pattern
+ *  p predicts (mf_recording_check); *out: free with mf_table_destroy. */
+int cli_read_recording(const char *path, const mf_pattern *p, mf_table **out);
 /** Sheet patterns in info and check (cmd_sheet_info.c). */
 void cli_sheet_info(const mf_pattern *p);
 int cli_sheet_check(const mf_pattern *p, const char *src, int *warnings);

@@ -149,6 +149,26 @@ static int split_params(const char *s, char names[][64], int max) {
   return n;
 }
 
+/* Read a recording and check it against what the pattern's model predicts, before any solve.
+ * The columns a model predicts depend on the pattern only (creases, supports, strip or sheet),
+ * so the check uses the MEK model, which is cheap to build whatever engine will solve. */
+int cli_read_recording(const char *path, const mf_pattern *p, mf_table **out) {
+  int err = 0;
+  mf_table *rec = NULL;
+  mf_model *m = NULL;
+  mf_model_options mo;
+  mf_model_options_default(&mo);
+  MF_CALL_GOTO(mf_recording_read(path, &rec));
+  MF_CALL_GOTO(mf_model_create(p, &mo, &m));
+  MF_CALL_GOTO(mf_recording_check(m, rec));
+  *out = rec;
+  rec = NULL;
+done:
+  mf_model_destroy(&m);
+  mf_table_destroy(&rec);
+  return err;
+}
+
 /* ---- fit ---- */
 
 int cmd_fit(int argc, char **argv) {
@@ -169,7 +189,7 @@ int cmd_fit(int argc, char **argv) {
   if (a.out) MF_CALL_GOTO(cli_check_output(a.out, inputs));
   if (a.plot) MF_CALL_GOTO(cli_check_output(a.plot, inputs));
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
-  MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
+  MF_CALL_GOTO(cli_read_recording(a.recording, p, &rec));
   mf_model_options mo;
   rec_model_options(&a, &mo);
   MF_CALL_GOTO(mf_pattern_clone(p, &fitted));
@@ -198,7 +218,7 @@ int cmd_fit(int argc, char **argv) {
   printf("\n  %-28s %14s %14s %24s\n", "parameter", "value", "std. error", "95% interval");
   for (int j = 0; j < np; ++j) {
     printf("  %-28s %14.6g %14.3g   [%10.5g, %10.5g]%s\n", fr->names[j], fr->value[j], fr->sigma[j],
-           fr->value[j] - 1.96 * fr->sigma[j], fr->value[j] + 1.96 * fr->sigma[j], fr->at_bound[j] ? "  AT BOUND" : "");
+           fr->ci_lo[j], fr->ci_hi[j], fr->at_bound[j] ? "  AT BOUND" : "");
   }
   if (np > 1) {
     printf("\n  correlation\n");
@@ -332,7 +352,7 @@ int cmd_diagnose(int argc, char **argv) {
   if (a.report) MF_CALL_GOTO(cli_check_output(a.report, inputs));
   if (a.plot) MF_CALL_GOTO(cli_check_output(a.plot, inputs));
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
-  MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
+  MF_CALL_GOTO(cli_read_recording(a.recording, p, &rec));
   mf_model_options mo;
   rec_model_options(&a, &mo);
   mf_diagnose_options o;

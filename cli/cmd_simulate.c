@@ -251,7 +251,7 @@ static int run_simulation(const sim_args *a, int print) {
   for (int i = 0; i < 5; ++i)
     if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
   MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &p));
-  if (a->compare) MF_CALL_GOTO(mf_recording_read(a->compare, &rec));
+  if (a->compare) MF_CALL_GOTO(cli_read_recording(a->compare, p, &rec));
   if (a->field) {
     if (!cli_parse_sweep(a->field, &B, &nB)) {
       err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--field %s: expected FROM:TO:STEP in mT", a->field);

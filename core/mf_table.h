@@ -17,6 +17,8 @@ typedef struct {
   double *data;                  /**< [n_rows * n_cols], row-major */
   int *row_line;                 /**< [n_rows] source line of each row (0 when built in code) */
   int cap_rows;
+  int header_line;               /**< source line of the header row (0 when built in code) */
+  char source[256];              /**< the file it was read from, for messages ("" when built in code) */
 } mf_table;
 
 /** Create a table with the given columns and no rows. *out: free with mf_table_destroy. */

@@ -43,6 +43,85 @@ static int is_observable(const char *name) {
   return sscanf(name, "fold%d_de%1[g]", &k, tail) == 2 && k >= 1 && strlen(name) < 16;
 }
 
+/* Largest plausible magnitude of a value of column `name` (base name, no _sd), and its unit. */
+static double plausible_max(const char *name, const char **unit) {
+  size_t n = strlen(name);
+  *unit = "";
+  if (strcmp(name, "B_mT") == 0) { *unit = " mT"; return 1e5; }                       /* 100 T: beyond any magnet */
+  if (n > 4 && strcmp(name + n - 4, "_deg") == 0) { *unit = " deg"; return 36000.0; }  /* a hundred turns */
+  if (n > 3 && strcmp(name + n - 3, "_mm") == 0) { *unit = " mm"; return 1e6; }        /* a kilometre */
+  if (n > 3 && strcmp(name + n - 3, "_mN") == 0) { *unit = " mN"; return 1e9; }        /* a thousand tonnes */
+  return INFINITY;
+}
+
+/* Why the model does not predict observable `name`, or NULL when it does. */
+static const char *not_predicted(const mf_model *m, const char *name, char *why, size_t nwhy) {
+  int k, nc = mf_model_n_creases(m), sheet = mf_model_is_sheet(m);
+  char tail[8];
+  if (sscanf(name, "fold%d_de%1[g]", &k, tail) == 2) {
+    if (k <= nc) return NULL;
+    if (nc == 0) snprintf(why, nwhy, "the pattern has no creases");
+    else if (nc == 1) snprintf(why, nwhy, "the pattern has 1 crease (fold1_deg)");
+    else snprintf(why, nwhy, "the pattern has %d creases (fold1_deg to fold%d_deg)", nc, nc);
+    return why;
+  }
+  if (strncmp(name, "tip_", 4) == 0) {
+    if (!sheet) return NULL;
+    snprintf(why, nwhy, "a sheet has no tip (its observables are the fold angles)");
+    return why;
+  }
+  if (strcmp(name, "force_mN") == 0 || strcmp(name, "disp_mm") == 0) {
+    if (mf_model_has_force(m)) return NULL;
+    snprintf(why, nwhy, "the pattern has no support at both ends, so no reaction force or end displacement");
+    return why;
+  }
+  return NULL;
+}
+
+int mf_recording_check(const mf_model *m, const mf_table *rec) {
+  const char *file = rec->source[0] ? rec->source : "recording";
+  int hl = rec->header_line;
+  char why[160];
+  for (int j = 0; j < rec->n_cols; ++j) {
+    const char *name = rec->names[j];
+    char base[MF_COLNAME_MAX];
+    size_t n = strlen(name);
+    int sd = n > 3 && strcmp(name + n - 3, "_sd") == 0;
+    snprintf(base, sizeof base, "%.*s", (int)(sd ? n - 3 : n), name);
+    int jb = sd ? mf_table_col(rec, base) : j;
+    if (sd && is_observable(base)) {
+      MF_CHECK(jb >= 0, MF_ERR_INPUT, "%s:%d: column \"%s\" is the standard deviation of \"%s\", which the recording "
+               "does not have", file, hl, name, base);
+    }
+    if (!sd && is_observable(name)) {
+      const char *no = not_predicted(m, name, why, sizeof why);
+      MF_CHECK(!no, MF_ERR_INPUT, "%s:%d: column \"%s\": %s", file, hl, name, no);
+    }
+    if (!(sd ? is_observable(base) : is_observable(name) || strcmp(name, "B_mT") == 0)) continue;
+    const char *unit;
+    double big = plausible_max(base, &unit);
+    for (int i = 0; i < rec->n_rows; ++i) {
+      double v = mf_table_get(rec, i, j);
+      int line = rec->row_line[i];
+      if (!sd) {
+        MF_CHECK(!(fabs(v) > big), MF_ERR_INPUT, "%s:%d: column \"%s\": %g is not a plausible value (|value| > %g%s)",
+                 file, line, name, v, big, unit);
+        continue;
+      }
+      if (!isfinite(mf_table_get(rec, i, jb))) continue;                    /* nothing observed: no weight */
+      MF_CHECK(isfinite(v), MF_ERR_INPUT, "%s:%d: column \"%s\" is empty where \"%s\" has a value: a standard "
+               "deviation is needed for every observation (or none in the column)", file, line, name, base);
+      MF_CHECK(v > 0, MF_ERR_INPUT, "%s:%d: column \"%s\": %g is not a standard deviation (it must be positive)", file,
+               line, name, v);
+      MF_CHECK(v >= 1e-9, MF_ERR_INPUT, "%s:%d: column \"%s\": %g is below any measurement's uncertainty (at least "
+               "1e-9 in the column's unit)", file, line, name, v);
+      MF_CHECK(v <= big, MF_ERR_INPUT, "%s:%d: column \"%s\": %g is not a plausible standard deviation (> %g%s)",
+               file, line, name, v, big, unit);
+    }
+  }
+  return 0;
+}
+
 int mf_residuals(const mf_table *pred, const mf_table *rec, double *r, int *col, int *row, int *n, int *weighted) {
   int cnt = 0, w = 0;
   MF_CHECK(pred->n_rows == rec->n_rows, MF_ERR_USAGE, "prediction has %d rows, the recording %d", pred->n_rows,
@@ -98,6 +177,8 @@ void mf_fit_result_destroy(mf_fit_result **pr) {
   mf_free(r->sigma);
   mf_free(r->lo);
   mf_free(r->hi);
+  mf_free(r->ci_lo);
+  mf_free(r->ci_hi);
   mf_free(r->at_bound);
   mf_free(r->corr);
   mf_table_destroy(&r->prediction);
@@ -149,6 +230,39 @@ static int jacobian(fit_ctx *c, const double *u, const double *lo, const double 
     for (int i = 0; i < n; ++i) J[(size_t)i * np + j] = (rp[i] - rm[i]) / (up - um);
   }
   return 0;
+}
+
+/* 95 % interval of p = v +- sigma that stays inside [lo, hi]: the normal interval of a
+ * transformed parameter t with the whole real line as its range (delta method, sigma_t =
+ * sigma |dt/dp|), mapped back. t = log(p - lo) for a lower bound alone (a modulus: the interval
+ * is v * exp(+-1.96 sigma / v), never below 0), log(hi - p) for an upper bound alone, and
+ * logit((p - lo) / (hi - lo)) between two. For sigma << the distance to the bounds it is
+ * v +- 1.96 sigma. On a bound the interval is one-sided: [lo, v + 1.96 sigma]. */
+static void interval95(double v, double sigma, double lo, double hi, double *clo, double *chi) {
+  const double z = 1.96;
+  int has_lo = isfinite(lo), has_hi = isfinite(hi);
+  if (!isfinite(sigma)) { *clo = has_lo ? lo : -INFINITY; *chi = has_hi ? hi : INFINITY; return; }
+  if ((has_lo && v <= lo) || (has_hi && v >= hi)) {
+    *clo = fmax(v - z * sigma, has_lo ? lo : -INFINITY);
+    *chi = fmin(v + z * sigma, has_hi ? hi : INFINITY);
+    return;
+  }
+  if (has_lo && has_hi) {                                       /* t = log((p - lo) / (hi - p)) */
+    double t = log((v - lo) / (hi - v)), st = sigma * (hi - lo) / ((v - lo) * (hi - v));
+    *clo = lo + (hi - lo) / (1.0 + exp(-(t - z * st)));
+    *chi = lo + (hi - lo) / (1.0 + exp(-(t + z * st)));
+  } else if (has_lo) {                                          /* t = log(p - lo) */
+    double d = v - lo;
+    *clo = lo + d * exp(-z * sigma / d);
+    *chi = lo + d * exp(z * sigma / d);
+  } else if (has_hi) {                                          /* t = log(hi - p) */
+    double d = hi - v;
+    *clo = hi - d * exp(z * sigma / d);
+    *chi = hi - d * exp(-z * sigma / d);
+  } else {
+    *clo = v - z * sigma;
+    *chi = v + z * sigma;
+  }
 }
 
 int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, const mf_fit_options *opt,
@@ -236,6 +350,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
   MF_CHECK_GOTO(res->names != NULL, MF_ERR_MEMORY, "out of memory");
   MF_MALLOC_GOTO(res->value, np, double); MF_MALLOC_GOTO(res->sigma, np, double);
   MF_MALLOC_GOTO(res->lo, np, double); MF_MALLOC_GOTO(res->hi, np, double);
+  MF_MALLOC_GOTO(res->ci_lo, np, double); MF_MALLOC_GOTO(res->ci_hi, np, double);
   MF_MALLOC_GOTO(res->at_bound, np, int); MF_MALLOC_GOTO(res->corr, np * np, double);
   res->n_points = n;
   res->weighted = weighted;
@@ -267,6 +382,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
     res->hi[a] = hi[a] * scale[a];
     double tolb = 1e-4 * fmax(fabs(u[a]), 1e-2);
     res->at_bound[a] = (u[a] - lo[a] <= tolb) || (hi[a] - u[a] <= tolb);
+    interval95(res->value[a], res->sigma[a], res->lo[a], res->hi[a], &res->ci_lo[a], &res->ci_hi[a]);
   }
   for (int a = 0; a < np; ++a)
     for (int b = 0; b < np; ++b)

@@ -304,6 +304,11 @@ int mf_model_n_creases(const mf_model *m) {
   if (m->sheet) return mf_bh_n_creases(m->sheet);
   return m->n_creases;
 }
+int mf_model_has_force(const mf_model *m) {
+  if (m->fe) return mf_fe_has_force(m->fe);
+  if (m->sheet) return 0;
+  return m->has_force;
+}
 int mf_model_n_state(const mf_model *m) {
   if (m->fe) return mf_fe_n_state(m->fe);
   if (m->sheet) return mf_bh_n_state(m->sheet);

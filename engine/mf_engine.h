@@ -128,6 +128,8 @@ int mf_model_shape(const mf_model *m, const mf_result *r, int row, mf_shape *out
 /** Number of creases, and the number of unknowns of a state. */
 int mf_model_n_creases(const mf_model *m);
 int mf_model_n_state(const mf_model *m);
+/** 1 when the model predicts a reaction force (force_mN, disp_mm): supports at both ends. */
+int mf_model_has_force(const mf_model *m);
 
 /* ---- parameters (the vector the fit and design act on) ----
  * "E": substrate Young's modulus (Pa; Mooney-Rivlin: scales C10 and C01 together);
@@ -170,6 +172,16 @@ const mf_effect_info *mf_effect_find(const char *name);
  *  recording row. On a solver failure returns MF_ERR_SOLVER. */
 int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out);
 
+/** Check a recording against what the model predicts, before any solve: every column is B_mT,
+ *  an observable of the model (fold<k>_deg for k up to its creases, tip_x_mm, tip_y_mm,
+ *  tip_angle_deg on strips, force_mN and disp_mm with a two-end support), the "_sd" of one
+ *  present, or a column of the user's own that magfold does not know (ignored); every
+ *  standard deviation of an observed value is positive and finite (and present: a row is
+ *  weighted only as a whole); every value is of a plausible size (|B| <= 1e5 mT, angles
+ *  <= 36000 deg, lengths <= 1e6 mm, forces <= 1e9 mN; sd >= 1e-9 of the column's unit).
+ *  MF_ERR_INPUT with "FILE:LINE: ..." (the table's source and lines) on the first problem. */
+int mf_recording_check(const mf_model *m, const mf_table *rec);
+
 /** Weighted residuals (prediction - recording) / sd over every observable column present in
  *  both tables (fold<k>_deg, tip_x_mm, tip_y_mm, tip_angle_deg, force_mN) and every row with
  *  a value. sd from the "<column>_sd" column when present and > 0, else 1 (the column's own
@@ -193,6 +205,9 @@ typedef struct {
   double *sigma;      /**< standard errors (from J^T W J, scaled by the residual variance when
                            the recording has no _sd columns) */
   double *lo, *hi;    /**< bounds used */
+  double *ci_lo, *ci_hi; /**< 95 % intervals, inside the bounds: +-1.96 sigma on log(p - lo) for
+                              p > lo (log(hi - p) for p < hi, logit between two bounds), mapped
+                              back; +-1.96 sigma on p itself when unbounded */
   int *at_bound;      /**< 1 when the value sits on a bound */
   double *corr;       /**< correlation matrix */
   int n_points;       /**< residuals */

@@ -209,6 +209,11 @@ static int parse_csv(char *buf, size_t len, const char *file, mf_table **out) {
                         "%s:%d: column \"%s\" appears twice (columns %d and %d)", file, line, shown, i + 1, j + 1);
         if (strcmp(cells[j], "B_mT") == 0) b_col = j;
       }
+      if (b_col < 0 && n_cols == 1) {
+        char sep = strchr(cells[0], ';') ? ';' : strchr(cells[0], '\t') ? '\t' : 0;
+        MF_CHECK_GOTO(!sep, MF_ERR_INPUT, "%s:%d: the separator is %s: magfold reads comma-separated values "
+                      "(B_mT,fold1_deg,...)", file, line, sep == ';' ? "';'" : "a tab");
+      }
       if (b_col < 0) {
         char list[400];
         size_t used = 0;
@@ -223,6 +228,8 @@ static int parse_csv(char *buf, size_t len, const char *file, mf_table **out) {
       MF_MALLOC_GOTO(names, n_cols, const char *);
       for (int j = 0; j < n_cols; ++j) names[j] = cells[j];
       MF_CALL_GOTO(mf_table_create(n_cols, names, &t));
+      t->header_line = line;
+      snprintf(t->source, sizeof t->source, "%s", file);
       MF_MALLOC_GOTO(row, n_cols, double);
       continue;
     }

@@ -300,6 +300,7 @@ void mf_fe_destroy(mf_fe **pfe) {
 }
 
 int mf_fe_n_creases(const mf_fe *fe) { return fe->n_creases; }
+int mf_fe_has_force(const mf_fe *fe) { return fe->has_force; }
 int mf_fe_n_state(const mf_fe *fe) { return fe->n_state; }
 const mf_mesh *mf_fe_mesh(const mf_fe *fe) { return fe->mesh; }
 

@@ -62,6 +62,7 @@ void mf_fe_destroy(mf_fe **fe);
 int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
 int mf_fe_shape(const mf_fe *fe, const mf_result *r, int row, mf_shape *out);
 int mf_fe_n_creases(const mf_fe *fe);
+int mf_fe_has_force(const mf_fe *fe);
 int mf_fe_n_state(const mf_fe *fe);
 int mf_fe_get_param(const mf_fe *fe, const char *name, double *value);
 int mf_fe_set_param(mf_fe *fe, const char *name, double value);

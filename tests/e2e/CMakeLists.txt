@@ -6,3 +6,6 @@ set_tests_properties(e2e.cli PROPERTIES LABELS e2e)
 add_test(NAME e2e.miura_svg COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_miura_svg.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-miura)
 set_tests_properties(e2e.miura_svg PROPERTIES LABELS "e2e;sheet")
+add_test(NAME e2e.recordings COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_recordings.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-recordings)
+set_tests_properties(e2e.recordings PROPERTIES LABELS e2e)
