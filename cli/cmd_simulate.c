@@ -38,6 +38,17 @@ static int progress_arc(void *ctx, int done, int total) {
   return 0;
 }
 
+/* The --vtu directory as one set: written into a new directory that then replaces dir whole,
+ * so an interrupted run leaves the old set and a shorter run leaves no steps of a longer one. */
+static int write_vtu_set(mf_model *m, const mf_result *r, const char *dir, int sheet, int mss) {
+  char *tmp = NULL;
+  MF_CALL(mf_atomic_dir_begin(dir, &tmp));
+  int err = sheet ? mf_sheet_write_vtu(mf_model_sheet(m), r->state, r->B, r->n_rows, tmp) : mf_fe_write_sweep(m, r, tmp);
+  if (!err && mss) err = mf_mss_write_sweep(m, r, tmp);
+  int e2 = mf_atomic_dir_end(tmp, dir, err == 0);
+  return err ? err : e2;
+}
+
 /* FOLD file with the crease pattern and one frame per solved row (3D vertices, fold angles). */
 static int write_fold_frames(const mf_model *m, const mf_pattern *p, const mf_result *r, const char *path, int print) {
   int err = 0, nv = mf_model_sheet_n_vertices(m);
@@ -309,23 +320,19 @@ static int run_simulation(const sim_args *a, int print) {
     MF_CALL_GOTO(mf_table_write_csv(t, comment, a->out));
     if (print) printf("wrote %s (%d rows)\n", a->out, t->n_rows);
   }
-  if (a->vtu && r->n_rows > 0 && sheet) {
-    MF_CALL_GOTO(mf_sheet_write_vtu(mf_model_sheet(m), r->state, r->B, r->n_rows, a->vtu));
-    if (print) printf("wrote %s/sheet.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
-  } else if (a->vtu && r->n_rows > 0) {
-    MF_CALL_GOTO(mf_fe_write_sweep(m, r, a->vtu));
-    if (print) printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
+  int mss = fe && a->method && strcmp(a->method, "mss") == 0;
+  if (a->vtu && r->n_rows > 0) MF_CALL_GOTO(write_vtu_set(m, r, a->vtu, sheet, mss));
+  if (a->vtu && r->n_rows > 0 && print) {
+    if (sheet) printf("wrote %s/sheet.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
+    else printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
   if (a->fold && r->n_rows > 0) MF_CALL_GOTO(write_fold_frames(m, p, r, a->fold, print));
-  int mss = fe && a->method && strcmp(a->method, "mss") == 0;
   if (mss && print) {
     char line[512];
     if (mf_mss_summary(m, line, sizeof line) == 0) printf("%s\n", line);
   }
-  if (a->vtu && r->n_rows > 0 && mss) {
-    MF_CALL_GOTO(mf_mss_write_sweep(m, r, a->vtu));
-    if (print) printf("wrote %s/field.pvd (%d VTU steps of B, H and the Maxwell forces, air included)\n", a->vtu, r->n_rows);
-  }
+  if (a->vtu && r->n_rows > 0 && mss && print)
+    printf("wrote %s/field.pvd (%d VTU steps of B, H and the Maxwell forces, air included)\n", a->vtu, r->n_rows);
   if ((a->plot || a->shape) && r->n_rows > 0 && sheet) { /* sheet: the folded sheet at the --at fields */
     int rows[12], nr = pick_rows(r, a->at, rows, 12);
     MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");

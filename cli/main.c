@@ -1,11 +1,12 @@
 /* magfold: design and simulation of magnetically actuated origami.
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#define _DEFAULT_SOURCE /* readlink, access, PATH_MAX */
+#define _DEFAULT_SOURCE /* readlink, access, PATH_MAX, sigaction */
 #include "cli.h"
 
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -157,8 +158,51 @@ const char *cli_shipped_pattern(const char *argv0, const char *name) {
  * weak: with another BLAS it is absent and nothing is called. */
 extern void openblas_set_num_threads(int n) __attribute__((weak));
 
+/* SIGINT, SIGTERM, SIGHUP: remove the outputs being written (their temporary files), say so,
+ * and exit 128 + the signal's number, as a shell reports it (130 for ^C, 143 for kill). */
+static void on_signal(int sig) {
+  static const char msg[] = "magfold: interrupted\n";
+  mf_atomic_cleanup_signal();
+  ssize_t w = write(2, msg, sizeof msg - 1);
+  (void)w;
+  _exit(128 + sig);
+}
+
+/* An output named "-" (-o -, --plot -) is the data on standard output: the verb's messages
+ * (its table, "wrote ...") then go to standard error, so a pipe receives the data alone. */
+static void route_standard_output(int argc, char **argv) {
+  int dash = 0;
+  for (int i = 2; i < argc; ++i)
+    if (strcmp(argv[i], "-") == 0 && argv[i - 1][0] == '-' && argv[i - 1][1]) dash = 1;
+  if (!dash) return;
+  fflush(stdout);
+  int data = dup(1);
+  FILE *f = data >= 0 ? fdopen(data, "wb") : NULL;
+  if (!f || dup2(2, 1) < 0) { if (f) fclose(f); return; }
+  mf_atomic_set_stdout(f);
+}
+
+static void install_signal_handlers(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaddset(&sa.sa_mask, SIGINT);
+  sigaddset(&sa.sa_mask, SIGTERM);
+  sigaddset(&sa.sa_mask, SIGHUP);
+  const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+  for (int i = 0; i < 3; ++i) {
+    struct sigaction old;
+    /* a signal the parent set to be ignored (nohup) stays ignored */
+    if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaction(sigs[i], &sa, NULL);
+  }
+}
+
 int main(int argc, char **argv) {
   if (openblas_set_num_threads && !getenv("OPENBLAS_NUM_THREADS")) openblas_set_num_threads(1);
+  install_signal_handlers();
+  route_standard_output(argc, argv);
   if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
     fputs(usage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 1 : 0;

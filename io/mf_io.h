@@ -46,10 +46,28 @@ int mf_table_write_csv(const mf_table *t, const char *comment, const char *path)
 
 /* ---- atomic output ---- */
 
-/** Open "<path>.tmp.XXXXXX" beside path for writing. *tmp_path is mf_malloc'd. */
+/** Open path for writing. A regular file (or a symbolic link to one: its target is replaced)
+ *  is written to "<name>.tmp.<pid>.XXXXXX" in the target's directory, after the temporary
+ *  files of that target left by dead processes are removed; a device, FIFO, terminal or
+ *  anything under /dev or /proc is written in place; "-" is standard output. *tmp_path is
+ *  mf_malloc'd ("" when written in place); pass f and it to mf_atomic_close. */
 int mf_atomic_open(const char *path, FILE **f, char **tmp_path);
-/** Close f and rename tmp over path (ok = 1) or remove tmp (ok = 0); frees tmp_path. */
+/** Close f; rename the temporary file over the target (ok = 1) or remove it (ok = 0); frees
+ *  tmp_path. Standard output is flushed, not closed. */
 int mf_atomic_close(FILE *f, char *tmp_path, const char *path, int ok);
+/** A set of files written as a whole (a --vtu directory): the caller writes into *tmp_dir (a
+ *  new directory beside dir, mf_malloc'd) and mf_atomic_dir_end swaps it in for dir in one
+ *  step (the old set removed) when ok, or removes it. Readers see the old set or the new. */
+int mf_atomic_dir_begin(const char *dir, char **tmp_dir);
+int mf_atomic_dir_end(char *tmp_dir, const char *dir, int ok);
+/** Remove a file or a directory tree; 0 on success (also when it did not exist). */
+int mf_remove_tree(const char *path);
+/** Where an output named "-" goes (default: stdout). The command line sends its own messages
+ *  to stderr when data goes to standard output, and the data here. */
+void mf_atomic_set_stdout(FILE *f);
+/** Remove every temporary file and directory being written now. Async-signal-safe: for a
+ *  SIGINT/SIGTERM handler that then exits. */
+void mf_atomic_cleanup_signal(void);
 /** Write a whole file atomically: body(f, ctx) writes the content to a temporary file beside
  *  path, which replaces path only when body returned 0 and every write succeeded. */
 typedef int (*mf_write_body_fn)(FILE *f, const void *ctx);
