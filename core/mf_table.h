@@ -10,6 +10,8 @@ extern "C" {
 #endif
 
 #define MF_COLNAME_MAX 48
+/** Most columns a table holds: a fold angle per crease of the largest patterns and then some. */
+#define MF_TABLE_MAX_COLS 1000000
 
 typedef struct {
   int n_rows, n_cols;

@@ -7,7 +7,8 @@
 int mf_table_create(int n_cols, const char *const *names, mf_table **out) {
   int err = 0;
   mf_table *t = NULL;
-  MF_CHECK(out && n_cols > 0 && n_cols < 10000, MF_ERR_USAGE, "mf_table_create: %d columns", n_cols);
+  MF_CHECK(out && n_cols > 0 && n_cols <= MF_TABLE_MAX_COLS, MF_ERR_USAGE, "mf_table_create: %d columns (1 to %d)", n_cols,
+           MF_TABLE_MAX_COLS);
   MF_MALLOC_GOTO(t, 1, mf_table);
   t->n_cols = n_cols;
   t->names = (char (*)[MF_COLNAME_MAX])mf_calloc((size_t)n_cols, MF_COLNAME_MAX);

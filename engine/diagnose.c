@@ -364,10 +364,16 @@ static int is_held(int row) { return row % 3 == 2; }
 
 /* the recording without its held-out rows */
 static int training_rows(const mf_table *rec, mf_table **out) {
-  const char *names[256];
-  MF_CHECK(rec->n_cols <= 256, MF_ERR_INPUT, "the recording has %d columns (at most 256)", rec->n_cols);
+  int err = 0;
+  const char **names = NULL;
+  MF_MALLOC_GOTO(names, rec->n_cols, const char *);
   for (int j = 0; j < rec->n_cols; ++j) names[j] = rec->names[j];
-  MF_CALL(mf_table_create(rec->n_cols, names, out));
+  err = mf_table_create(rec->n_cols, names, out);
+done:
+  mf_free(names);
+  if (err) return err;
+  (*out)->header_line = rec->header_line;
+  memcpy((*out)->source, rec->source, sizeof rec->source);
   for (int i = 0; i < rec->n_rows; ++i)
     if (!is_held(i)) MF_CALL(mf_table_add_row(*out, rec->data + (size_t)i * (size_t)rec->n_cols, rec->row_line[i]));
   return 0;

@@ -18,7 +18,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define CSV_MAX_COLS 9999 /* mf_table_create's limit */
+#define CSV_MAX_COLS MF_TABLE_MAX_COLS
 #define CSV_SHOW 40       /* characters of a bad cell quoted in a message */
 
 /* ---------------------------------------------------------------- helpers */
