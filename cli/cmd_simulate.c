@@ -311,7 +311,7 @@ static int run_simulation(const sim_args *a, int print) {
   } else
     print_events(r);
   MF_CALL_GOTO(mf_result_to_table(r, &t));
-  if (a->out) {
+  if (a->out && t->n_rows > 0) {   /* nothing converged: no file (a header alone is no recording) */
     char comment[512];
     snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s%s)%s", a->pattern, fe ? "fe" : sheet ? "sheet" : "mek",
              mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
@@ -379,7 +379,8 @@ static int run_simulation(const sim_args *a, int print) {
               a->out ? "; they were written to " : "", a->out ? a->out : "");
     else {
       fprintf(stderr, "magfold: %d of %d fields converged%s%s\n", r->n_rows, r->n_requested,
-              a->out ? "; they were written to " : "", a->out ? a->out : "");
+              !a->out ? "" : r->n_rows ? "; they were written to " : "; nothing was written to ",
+              a->out ? a->out : "");
       if (mf_model_is_sheet(m))
         fprintf(stderr, "magfold: hint: if the sheet snaps through there, --arc-length traces the path through the "
                         "limit point\n");

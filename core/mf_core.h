@@ -71,6 +71,11 @@ long mf_alloc_count(void);
 /** Number of live blocks (allocated and not yet freed) (for leak tests). */
 long mf_alloc_live(void);
 
+/** Bytes this process can still use: the smaller of what its address-space limit (RLIMIT_AS,
+ *  less what is mapped now) and the machine's available memory leave; INFINITY when neither is
+ *  known. *which (may be NULL) names the one that binds. */
+double mf_memory_headroom(const char **which);
+
 /** Allocate and check: sets err and jumps to done on failure. */
 #define MF_MALLOC_GOTO(ptr, n, type) \
   do { (ptr) = (type *)mf_calloc((size_t)(n) > 0 ? (size_t)(n) : 1, sizeof(type)); \

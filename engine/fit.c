@@ -80,8 +80,11 @@ static const char *not_predicted(const mf_model *m, const char *name, char *why,
 
 int mf_recording_check(const mf_model *m, const mf_table *rec) {
   const char *file = rec->source[0] ? rec->source : "recording";
-  int hl = rec->header_line;
+  int hl = rec->header_line, n_obs = 0;
   char why[160];
+  for (int j = 0; j < rec->n_cols; ++j) n_obs += is_observable(rec->names[j]);
+  MF_CHECK(n_obs > 0, MF_ERR_INPUT, "%s:%d: no column the model can compare with (fold<k>_deg, tip_x_mm, tip_y_mm, "
+           "tip_angle_deg, force_mN)", file, hl);
   for (int j = 0; j < rec->n_cols; ++j) {
     const char *name = rec->names[j];
     char base[MF_COLNAME_MAX];

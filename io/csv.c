@@ -162,6 +162,8 @@ static int parse_csv(char *buf, size_t len, const char *file, mf_table **out) {
     MF_CHECK_GOTO(0, MF_ERR_INPUT, "%s:%d: contains a NUL byte; a recording is a text file", file, l);
   }
   if (len >= 3 && (unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB && (unsigned char)p[2] == 0xBF) p += 3;
+  for (char *q = p; q < stop; ++q)     /* a lone CR ends a line too (classic Mac OS, some loggers) */
+    if (*q == '\r' && (q + 1 == stop || q[1] != '\n')) *q = '\n';
 
   while (p < stop) {
     char *s = p, *eol = (char *)memchr(p, '\n', (size_t)(stop - p));

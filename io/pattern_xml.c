@@ -227,6 +227,21 @@ static int get_number(const rd *r, const xmlNode *n, const char *name, int requi
   return 0;
 }
 
+/* A size of the structure (a strip's or patch's length, thickness, width; a sheet's thickness):
+ * a required number between 1 um and 100 m. Outside that range the geometry degenerates in the
+ * exact kernel and the mesher, and the value is most likely in the wrong unit. */
+#define MF_SIZE_MIN 1e-6
+#define MF_SIZE_MAX 1e2
+static int get_size(const rd *r, const xmlNode *n, const char *name, double *v) {
+  char b[SHOW_MAX + 8];
+  MF_CALL(get_number(r, n, name, 1, r->mpu, v, NULL));
+  if (!(*v > 0)) return BAD(r, "%s=\"%s\" must be positive (%s)", name, show(attr(n, name), b), r->units);
+  if (*v < MF_SIZE_MIN || *v > MF_SIZE_MAX)
+    return BAD(r, "%s=\"%s\" (%s) is %g m: a size must be between 1 um and 100 m (is the unit right?)", name,
+               show(attr(n, name), b), r->units, *v);
+  return 0;
+}
+
 static int count_tokens(const char *s) {
   int n = 0;
   while (*s) {
@@ -474,8 +489,8 @@ static int read_patch(rd *r, const xmlNode *n, mf_pattern *p) {
   MF_CALL(check_attrs(r, n, allowed));
   MF_CALL(check_empty(r, n));
   MF_CALL(get_number(r, n, "at", 1, r->mpu, &q.at, NULL));
-  MF_CALL(get_number(r, n, "length", 1, r->mpu, &q.length, NULL));
-  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &q.thickness, NULL));
+  MF_CALL(get_size(r, n, "length", &q.length));
+  MF_CALL(get_size(r, n, "thickness", &q.thickness));
   MF_CALL(get_keyword(r, n, "face", 0, faces, &face, NULL));
   q.face = face ? MF_FACE_BOTTOM : MF_FACE_TOP;
   MF_CALL(get_material_ref(r, n, p, &q.material));
@@ -548,9 +563,9 @@ static int read_strip(rd *r, const xmlNode *n, mf_pattern *p, double *min_crease
   MF_CALL(check_attrs(r, n, allowed));
   MF_CALL(check_kids(r, n, kids, 5, "clamp, displace, measure, patch or crease", counts));
   enter(r, n);
-  MF_CALL(get_number(r, n, "length", 1, r->mpu, &s.length, NULL));
-  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &s.thickness, NULL));
-  MF_CALL(get_number(r, n, "width", 1, r->mpu, &s.width, NULL));
+  MF_CALL(get_size(r, n, "length", &s.length));
+  MF_CALL(get_size(r, n, "thickness", &s.thickness));
+  MF_CALL(get_size(r, n, "width", &s.width));
   MF_CALL(get_material_ref(r, n, p, &s.material));
   MF_CALL(get_vector(r, n, "magnetization", 0, 1, s.magnetization, &has_m));
   const mf_material *sm = mf_pattern_material(p, s.material);
@@ -755,8 +770,7 @@ static int read_sheet_patch(rd *r, const xmlNode *n, const mf_pattern *p, mf_she
     q.xy[k][0] = xy[2 * k] * r->mpu;
     q.xy[k][1] = xy[2 * k + 1] * r->mpu;
   }
-  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &q.thickness, NULL));
-  if (!(q.thickness > 0)) return BAD(r, "thickness=\"%s\" must be positive (%s)", show(attr(n, "thickness"), b), r->units);
+  MF_CALL(get_size(r, n, "thickness", &q.thickness));
   MF_CALL(get_material_ref(r, n, p, &q.material));
   MF_CALL(need(r, n, "magnetization", &ms));
   if (count_tokens(ms) != 3) return BAD(r, "magnetization=\"%s\" must be three numbers \"x y z\"", show(ms, b));
@@ -816,8 +830,7 @@ static int read_sheet(rd *r, const xmlNode *n, mf_pattern *p) {
   MF_CALL(check_attrs(r, n, allowed));
   MF_CALL(check_kids(r, n, kids, 5, "vertex, crease, face, patch or fix", counts));
   enter(r, n);
-  MF_CALL(get_number(r, n, "thickness", 1, r->mpu, &h, NULL));
-  if (!(h > 0)) return BAD(r, "thickness=\"%s\" must be positive (%s)", show(attr(n, "thickness"), b), r->units);
+  MF_CALL(get_size(r, n, "thickness", &h));
   MF_CALL(get_material_ref(r, n, p, &mat));
   MF_CALL(get_number(r, n, "crease-width", 0, r->mpu, &cw, &has_cw));
   if (has_cw && !(cw > 0))

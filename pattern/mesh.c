@@ -469,10 +469,41 @@ done:
   return err;
 }
 
-/* ---------------------------------------------------------------- gmsh */
-
 /* gmsh's functions through the table of the loaded library (gmsh_dl.h); set by mf_mesh_build */
 static const mf_gmsh_api *gmsh_;
+
+/* ---------------------------------------------------------------- memory */
+
+/* Peak bytes per structure node, measured (maximum resident set of `magfold mesh`, of
+ * `simulate --engine fe` on accordion4 at 20 and 80 nodes/mm^2, less the run at 5): meshing
+ * 0.3 kB (gmsh, air included); a Taylor-Hood FE sweep 4.2-4.7 kB (the CHOLMOD factor of
+ * 2.3 DoFs per node dominates). The checks take 2-3 times that: a refusal must be sure. */
+#define MESH_BYTES_PER_NODE 1024.0
+#define GMSH_LIBRARY_BYTES 120e6   /* address space gmsh and OpenCASCADE map when first loaded */
+
+double mf_mesh_estimate_nodes(const mf_pattern *p, double density) {
+  const mf_strip *st = mf_pattern_strip(p);
+  if (!st) return 0;
+  double area = st->length * st->thickness;                             /* m^2 */
+  for (int i = 0; i < mf_pattern_n_patches(p); ++i)
+    area += mf_pattern_patch(p, i)->length * mf_pattern_patch(p, i)->thickness;
+  return density * area * 1e6;                                         /* density per mm^2 */
+}
+
+int mf_mesh_check_memory(const mf_pattern *p, double density, double bytes_per_node, const char *what) {
+  const char *which;
+  const mf_gmsh_api *loaded = gmsh_;
+  double nodes = mf_mesh_estimate_nodes(p, density);
+  double need = nodes * bytes_per_node + (loaded ? 0.0 : GMSH_LIBRARY_BYTES);
+  double room = mf_memory_headroom(&which);
+  MF_CHECK(need <= room, MF_ERR_INPUT,
+           "%s: %s at %g nodes/mm^2 would have about %.3g structure nodes and need about %.0f MB; %s leaves %.0f MB: "
+           "lower --dof-density", src_of(p), what, density, nodes, need / 1e6, which, room / 1e6);
+  return 0;
+}
+
+/* ---------------------------------------------------------------- gmsh */
+
 #define MF_GMSH_ROUTE(name) gmsh_->name
 #define gmshInitialize MF_GMSH_ROUTE(Initialize)
 #define gmshFinalize MF_GMSH_ROUTE(Finalize)
@@ -1015,6 +1046,7 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   if (o.interface_factor <= 0) o.interface_factor = 0.5;
   if (o.crease_factor <= 0) o.crease_factor = 0.7;
   if (o.growth <= 0) o.growth = 0.3;
+  MF_CALL_GOTO(mf_mesh_check_memory(p, density, MESH_BYTES_PER_NODE, "the mesh"));
   double tol = 1e-9 * st->length;
   MF_CALL_GOTO(check_patches(p, tol));
   MF_CALL_GOTO(make_pieces(p, &o, ratio, tol, &ps, box));

@@ -125,6 +125,14 @@ typedef struct {
  *  info may be NULL. *out: mf_mesh_destroy. */
 int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *o, mf_mesh **out, mf_mesh_info *info);
 
+/** Structure nodes a mesh of pattern p at `density` nodes per mm^2 will have (the density
+ *  times the strip's and patches' area; mf_mesh_build meets the density within 5 %). */
+double mf_mesh_estimate_nodes(const mf_pattern *p, double density);
+/** Refuse (MF_ERR_INPUT, with the estimate, the limit and the way out) work on a mesh of p at
+ *  `density` that needs bytes_per_node per structure node (plus gmsh itself when it is not
+ *  loaded yet) beyond what mf_memory_headroom leaves. what: "the mesh", "the FE model". */
+int mf_mesh_check_memory(const mf_pattern *p, double density, double bytes_per_node, const char *what);
+
 /** Quality and size figures of a mesh. */
 typedef struct {
   int n_tri, n_quad, n_nodes, n_corner_nodes;

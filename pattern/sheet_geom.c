@@ -161,6 +161,12 @@ done:
   return err;
 }
 
+#define SHEET_COORD_MAX 1e4 /* m */
+
+/* the line that names the sheet: its element, or the file's first line when the file is the
+ * sheet (FOLD, SVG) */
+static int sheet_line(const mf_sheet *s) { return mf_sheet_line(s) > 0 ? mf_sheet_line(s) : 1; }
+
 int mf_sheet_build(mf_sheet *s, const char *source) {
   int err = 0;
   const char *src = source ? source : "";
@@ -178,8 +184,8 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
   char what[400], w2[400];
   MF_CHECK(s != NULL, MF_ERR_USAGE, "mf_sheet_build: no sheet");
   int nv0 = mf_sheet_n_vertices(s), ne0 = mf_sheet_n_edges(s), given_faces = mf_sheet_n_faces(s) > 0;
-  MF_CHECK(nv0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, mf_sheet_line(s), nv0);
-  MF_CHECK(ne0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d edges; a sheet needs at least its boundary", src, mf_sheet_line(s),
+  MF_CHECK(nv0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, sheet_line(s), nv0);
+  MF_CHECK(ne0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d edges; a sheet needs at least its boundary", src, sheet_line(s),
            ne0);
 
   /* size and snap tolerance */
@@ -189,10 +195,14 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     mf_sheet_vertex(s, i, p);
     MF_CHECK(isfinite(p[0]) && isfinite(p[1]), MF_ERR_INPUT, "%s:%d: <vertex> coordinates must be finite numbers", src,
              mf_sheet_vertex_line(s, i));
+    /* the exact kernel's snap rounding and the mesher need coordinates of a sane scale */
+    MF_CHECK(fabs(p[0]) <= SHEET_COORD_MAX && fabs(p[1]) <= SHEET_COORD_MAX, MF_ERR_INPUT,
+             "%s:%d: a vertex at (%g, %g) m lies beyond %g km of the origin: no sheet is that large (is the unit right?)",
+             src, mf_sheet_vertex_line(s, i), p[0], p[1], SHEET_COORD_MAX / 1e3);
     for (int k = 0; k < 2; ++k) { lo[k] = fmin(lo[k], p[k]); hi[k] = fmax(hi[k], p[k]); }
   }
   double size = hypot(hi[0] - lo[0], hi[1] - lo[1]);
-  MF_CHECK(size > 0, MF_ERR_INPUT, "%s:%d: <sheet> all its vertices coincide", src, mf_sheet_line(s));
+  MF_CHECK(size > 0, MF_ERR_INPUT, "%s:%d: <sheet> all its vertices coincide", src, sheet_line(s));
   double snap = 1e-9 * size;
 
   /* 1. the arrangement */
@@ -355,7 +365,7 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
           total += P->loop_start[l + 1] - P->loop_start[l] + 2;
       }
     for (int pe = 0; pe < P->n_edges; ++pe) total += 4 * (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]);
-    MF_CHECK_GOTO(nin > 0, MF_ERR_INPUT, "%s:%d: <sheet> its edges enclose no face", src, mf_sheet_line(s));
+    MF_CHECK_GOTO(nin > 0, MF_ERR_INPUT, "%s:%d: <sheet> its edges enclose no face", src, sheet_line(s));
     MF_MALLOC_GOTO(loopbuf, total + 1, int);
     MF_MALLOC_GOTO(fverts, total + 1, int);
     MF_MALLOC_GOTO(keys, nin, face_key);

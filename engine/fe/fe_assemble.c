@@ -263,6 +263,7 @@ int fe_factor(mf_fe *fe, int *neg) {
   int ok = cholmod_factorize(fe->A, fe->L, cc);
   fe->st.t_factor += now() - t0;
   fe->st.factorizations++;
+  if (cc->status == CHOLMOD_OUT_OF_MEMORY) return MF_ERR_MEMORY;
   if (!ok || cc->status == CHOLMOD_NOT_POSDEF || fe->L->minor < fe->L->n) return -1;
   const int *Lp = fe->L->p;
   const double *Lx = fe->L->x;

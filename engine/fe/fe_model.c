@@ -110,6 +110,11 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
       for (int c = 0; c < 2; ++c)
         if (opt->fe_air_box[c] > 0) mo.air_ratio[c] = opt->fe_air_box[c];
     }
+    double density = mo.dof_density;
+    if (!(density > 0)) mf_mesh_defaults(p, 0, &density, NULL);
+    /* a Taylor-Hood sweep peaks at 4.2-4.7 kB per structure node (pattern/mesh.c); MSS adds
+     * the magnetostatics on the air's nodes */
+    MF_CALL_GOTO(mf_mesh_check_memory(p, density, mo.no_air ? 10e3 : 14e3, "the FE model"));
     MF_CALL_GOTO(mf_mesh_build(p, &mo, &fe->mesh, NULL));
   }
   mf_mesh_data v;

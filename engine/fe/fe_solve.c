@@ -96,7 +96,9 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
     int reuse = factored && *res <= FE_CHORD_RES && (!chord || *res <= FE_CHORD_RATE * res_prev);
     if (!reuse) {
       int neg;
-      if (fe_factor(fe, &neg)) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
+      int rc = fe_factor(fe, &neg);
+      if (rc == MF_ERR_MEMORY) { snprintf(why, nwhy, "out of memory in the factorisation"); return MF_ERR_MEMORY; }
+      if (rc) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
       *neg_out = neg;
       factored = 1;
     }
