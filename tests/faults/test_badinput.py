@@ -57,7 +57,7 @@ check(rc == 0 and "3 observations" in so, f"a CR-only recording reads as 3 rows 
 
 # memory: a mesh that cannot fit is refused at once, with the estimate and the way out
 # (a sanitizer reserves terabytes of address space: there only the machine's memory binds)
-cases = ((None, 100000),) if os.environ.get("MF_TEST_SANITIZED") else ((1000, 10000), (350, 100))
+cases = ((None, 90000),) if os.environ.get("MF_TEST_SANITIZED") else ((1000, 10000), (350, 100))
 for limit, density in cases:
     t0 = time.monotonic()
     rc, so, se = run("simulate", acc4, "--engine", "fe", "--dof-density", str(density), "--field", "0:10:10",
