@@ -549,14 +549,74 @@ static int root_units(sr *r, const xmlNode *root) {
 
 /* ---- segments into a sheet ---- */
 
-static int find_or_add(mf_sheet *s, double x, double y, double tol, int line, int *idx) {
-  int n = mf_sheet_n_vertices(s);
-  for (int i = 0; i < n; ++i) {
-    double p[2];
-    mf_sheet_vertex(s, i, p);
-    if (fabs(p[0] - x) <= tol && fabs(p[1] - y) <= tol) { *idx = i; return 0; }
+/* Endpoints and segments by hash, so that reading n segments costs O(n), not O(n^2).
+ * Vertices: a grid of cells of the merge tolerance; a point within tol (in each coordinate)
+ * of a vertex lies in the vertex's cell or a neighbour, and the lowest-numbered such vertex is
+ * the one merged with, as a scan in order would find. Edges: by their vertex pair. */
+typedef struct {
+  int nb;          /* buckets (a power of two) */
+  int *head;       /* [nb] first item of each bucket, -1 */
+  int *next;       /* [cap] next item in its bucket */
+  int cap;
+} chain_hash;
+
+static int chain_create(chain_hash *h, int cap) {
+  int err = 0;
+  h->nb = 1;
+  while (h->nb < 2 * cap) h->nb *= 2;
+  h->cap = cap;
+  MF_MALLOC_GOTO(h->head, h->nb, int);
+  MF_MALLOC_GOTO(h->next, cap, int);
+  for (int i = 0; i < h->nb; ++i) h->head[i] = -1;
+done:
+  return err;
+}
+
+static void chain_free(chain_hash *h) {
+  mf_free(h->head);
+  mf_free(h->next);
+  h->head = h->next = NULL;
+}
+
+static unsigned mix2(long long a, long long b) {
+  unsigned long long k = (unsigned long long)a * 0x9E3779B97F4A7C15ull ^ ((unsigned long long)b + 0x632BE59BD9B4E019ull);
+  k ^= k >> 31;
+  k *= 0xBF58476D1CE4E5B9ull;
+  return (unsigned)(k ^ (k >> 29));
+}
+
+static void chain_add(chain_hash *h, unsigned key, int item) {
+  int b = (int)(key & (unsigned)(h->nb - 1));
+  h->next[item] = h->head[b];
+  h->head[b] = item;
+}
+
+static int find_or_add(mf_sheet *s, chain_hash *grid, double x, double y, double tol, int line, int *idx) {
+  long long cx = (long long)floor(x / tol), cy = (long long)floor(y / tol);
+  int best = -1;
+  for (long long dx = -1; dx <= 1; ++dx)
+    for (long long dy = -1; dy <= 1; ++dy) {
+      int b = (int)(mix2(cx + dx, cy + dy) & (unsigned)(grid->nb - 1));
+      for (int i = grid->head[b]; i >= 0; i = grid->next[i]) {
+        double p[2];
+        mf_sheet_vertex(s, i, p);
+        if (fabs(p[0] - x) <= tol && fabs(p[1] - y) <= tol && (best < 0 || i < best)) best = i;
+      }
+    }
+  if (best >= 0) { *idx = best; return 0; }
+  MF_CALL(mf_sheet_add_vertex(s, x, y, NULL, line, idx));
+  chain_add(grid, mix2(cx, cy), *idx);
+  return 0;
+}
+
+/* the first edge joining a and b (either way), or -1 */
+static int find_edge(const mf_sheet *s, const chain_hash *eh, int a, int b) {
+  int lo = a < b ? a : b, hi = a < b ? b : a;
+  for (int j = eh->head[mix2(lo, hi) & (unsigned)(eh->nb - 1)], best = -1;; j = eh->next[j]) {
+    if (j < 0) return best;
+    const mf_sheet_edge *o = mf_sheet_edge_get(s, j);
+    if (((o->v[0] == a && o->v[1] == b) || (o->v[0] == b && o->v[1] == a)) && (best < 0 || j < best)) best = j;
   }
-  return mf_sheet_add_vertex(s, x, y, NULL, line, idx);
 }
 
 static int build_sheet(sr *r, mf_pattern *p) {
@@ -574,24 +634,23 @@ static int build_sheet(sr *r, mf_pattern *p) {
   }
   double mm = r->unit_mm * 1e-3; /* m per user unit */
   double size = hypot(hi[0] - lo[0], hi[1] - lo[1]) * mm, tol = 1e-6 * size;
+  chain_hash grid = {0, NULL, NULL, 0}, eh = {0, NULL, NULL, 0};
   MF_CALL(mf_sheet_create(&s));
   MF_CALL_GOTO(mf_sheet_import_defaults(p, s));
+  MF_CALL_GOTO(chain_create(&grid, 2 * r->n));
+  MF_CALL_GOTO(chain_create(&eh, r->n));
   for (int i = 0; i < r->n; ++i) {
     const seg *g = &r->s[i];
     mf_sheet_edge e;
     memset(&e, 0, sizeof e);
     double x0 = (g->x0 - lo[0]) * mm, y0 = (-g->y0 - lo[1]) * mm, x1 = (g->x1 - lo[0]) * mm, y1 = (-g->y1 - lo[1]) * mm;
     if (fabs(x1 - x0) <= tol && fabs(y1 - y0) <= tol) continue; /* a dot */
-    MF_CALL_GOTO(find_or_add(s, x0, y0, tol, g->line, &e.v[0]));
-    MF_CALL_GOTO(find_or_add(s, x1, y1, tol, g->line, &e.v[1]));
+    MF_CALL_GOTO(find_or_add(s, &grid, x0, y0, tol, g->line, &e.v[0]));
+    MF_CALL_GOTO(find_or_add(s, &grid, x1, y1, tol, g->line, &e.v[1]));
     e.kind = g->kind;
     e.target = g->target;
     e.line = g->line;
-    int dup = -1;
-    for (int j = 0; j < mf_sheet_n_edges(s) && dup < 0; ++j) {
-      const mf_sheet_edge *o = mf_sheet_edge_get(s, j);
-      if ((o->v[0] == e.v[0] && o->v[1] == e.v[1]) || (o->v[0] == e.v[1] && o->v[1] == e.v[0])) dup = j;
-    }
+    int dup = find_edge(s, &eh, e.v[0], e.v[1]);
     if (dup >= 0) {
       const mf_sheet_edge *o = mf_sheet_edge_get(s, dup);
       if (o->kind != e.kind)
@@ -599,10 +658,14 @@ static int build_sheet(sr *r, mf_pattern *p) {
                       r->file, g->line, g->elem, o->line, mf_edge_kind_letter(e.kind), mf_edge_kind_letter(o->kind));
       continue; /* drawn twice in the same colour */
     }
-    MF_CALL_GOTO(mf_sheet_add_edge(s, &e, NULL));
+    int k;
+    MF_CALL_GOTO(mf_sheet_add_edge(s, &e, &k));
+    chain_add(&eh, mix2(e.v[0] < e.v[1] ? e.v[0] : e.v[1], e.v[0] < e.v[1] ? e.v[1] : e.v[0]), k);
   }
   MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
 done:
+  chain_free(&grid);
+  chain_free(&eh);
   mf_sheet_destroy(&s);
   return err;
 }

@@ -82,10 +82,33 @@ double signed_area(const std::vector<double> &xy) {
 
 /* Snapped input: one vertex table shared by every curve, each input curve a chain of
  * vertex ids (a polygon edge split where other vertices lie on it within the tolerance). */
+/* a key of two 64-bit words (exact coordinates, or a grid cell) */
+struct Key2 {
+  long long a, b;
+  bool operator==(const Key2 &o) const { return a == o.a && b == o.b; }
+};
+struct Key2_hash {
+  size_t operator()(const Key2 &k) const {
+    unsigned long long h = (unsigned long long)k.a * 0x9E3779B97F4A7C15ull ^ ((unsigned long long)k.b + 0x632BE59BD9B4E019ull);
+    h ^= h >> 31;
+    h *= 0xBF58476D1CE4E5B9ull;
+    return (size_t)(h ^ (h >> 29));
+  }
+};
+Key2 bits_of(double x, double y) {
+  Key2 k;
+  x += 0.0; /* -0 and 0 are one point */
+  y += 0.0;
+  std::memcpy(&k.a, &x, sizeof x);
+  std::memcpy(&k.b, &y, sizeof y);
+  return k;
+}
+
 struct Snapped {
   std::vector<double> v;                 /* 2 per vertex */
   std::vector<std::vector<int>> chain;   /* per input curve: vertex ids from start to end */
   std::vector<double> rx, ry;            /* cluster values of x and y */
+  std::unordered_map<Key2, int, Key2_hash> at; /* vertex of each exact (snapped) point */
 };
 
 /* Snap each coordinate to a cluster value: values within tol of a cluster's first
@@ -108,8 +131,8 @@ int snap_vertex(Snapped &s, double x, double y, double tol) {
   x = snap_value(s.rx, x, tol);
   y = snap_value(s.ry, y, tol);
   size_t n = s.v.size() / 2;
-  for (size_t i = 0; i < n; ++i)
-    if (s.v[2 * i] == x && s.v[2 * i + 1] == y) return (int)i;
+  auto hit = s.at.emplace(bits_of(x, y), (int)n);
+  if (!hit.second) return hit.first->second;
   s.v.push_back(x);
   s.v.push_back(y);
   return (int)n;
@@ -145,16 +168,44 @@ Snapped snap_input(const mf_geom &g) {
   }
   for (const Seg &sg : g.segs)
     s.chain[(size_t)sg.curve] = {snap_vertex(s, sg.xy[0], sg.xy[1], tol), snap_vertex(s, sg.xy[2], sg.xy[3], tol)};
-  /* a vertex within tol of an edge (not at its ends) is put on it */
+  /* a vertex within tol of an edge (not at its ends) is put on it. The candidates come from a
+   * grid of cells of size h >= tol (about one vertex per cell): samples h/2 apart along the
+   * edge, and the 3 x 3 cells around each; a vertex within tol of the edge is within
+   * tol + h/4 < 2 h of the nearest sample, so in that block. O(total edge length / h). */
   size_t nv = s.v.size() / 2;
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (size_t i = 0; i < nv; ++i)
+    for (int k = 0; k < 2; ++k) { lo[k] = std::min(lo[k], s.v[2 * i + k]); hi[k] = std::max(hi[k], s.v[2 * i + k]); }
+  double ext = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  double h = std::max(2.0 * tol, ext / std::sqrt((double)std::max<size_t>(nv, 1)));
+  if (!(h > 0)) h = 1.0;
+  std::unordered_map<Key2, std::vector<int>, Key2_hash> cell;
+  auto cell_of = [&](double x, double y) { return Key2{(long long)std::floor((x - lo[0]) / h), (long long)std::floor((y - lo[1]) / h)}; };
+  for (size_t i = 0; i < nv; ++i) cell[cell_of(s.v[2 * i], s.v[2 * i + 1])].push_back((int)i);
+  std::vector<size_t> seen(nv, (size_t)-1);
+  size_t chain_no = 0;
   for (auto &ch : s.chain) {
+    ++chain_no;
     int a = ch.front(), b = ch.back();
     if (a == b) continue;
     std::vector<std::pair<double, int>> on;
-    for (size_t i = 0; i < nv; ++i) {
-      if ((int)i == a || (int)i == b) continue;
-      double t, d = seg_dist(&s.v[2 * i], &s.v[2 * (size_t)a], &s.v[2 * (size_t)b], &t);
-      if (d <= tol && t > 0 && t < 1) on.push_back({t, (int)i});
+    const double *pa = &s.v[2 * (size_t)a], *pb = &s.v[2 * (size_t)b];
+    double len = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
+    size_t ns = (size_t)std::ceil(len / (0.5 * h)) + 1;
+    for (size_t k = 0; k <= ns; ++k) {
+      double u = (double)k / (double)ns, x = pa[0] + u * (pb[0] - pa[0]), y = pa[1] + u * (pb[1] - pa[1]);
+      Key2 c = cell_of(x, y);
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy) {
+          auto it = cell.find(Key2{c.a + dx, c.b + dy});
+          if (it == cell.end()) continue;
+          for (int i : it->second) {
+            if (i == a || i == b || seen[(size_t)i] == chain_no) continue;
+            seen[(size_t)i] = chain_no;
+            double t, d = seg_dist(&s.v[2 * (size_t)i], pa, pb, &t);
+            if (d <= tol && t > 0 && t < 1) on.push_back({t, i});
+          }
+        }
     }
     if (on.empty()) continue;
     std::sort(on.begin(), on.end());
