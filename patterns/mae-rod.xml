@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   mae-rod.xml - a slender monolithic hard-magnetic rod for the hard-magnetic elastica
-  check (DESIGN §11, reference/hard_magnetic_elastica.csv, phi = 90 deg).
+  check (docs/data/hard_magnetic_elastica.csv, phi = 90 deg).
 
   Not from the seed paper; numbers chosen so that the sweep runs through Lambda = 0..10.
 

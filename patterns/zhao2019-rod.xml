@@ -2,10 +2,10 @@
 <!--
   zhao2019-rod.xml - the hard-magnetic soft cantilever of Zhao, Kim, Chester, Sharma and
   Zhao, J. Mech. Phys. Solids 124 (2019) 244-263, whose digitized deflections are in
-  data/zhao2019_cantilever_perpendicular.csv (see data/README.md): field perpendicular
+  docs/data/zhao2019_perpendicular.csv (see docs/data/README.md): field perpendicular
   to the magnetization.
 
-  WHERE EVERY NUMBER COMES FROM (data/README.md)
+  WHERE EVERY NUMBER COMES FROM (docs/data/README.md)
     free length L = 17.2 mm, thickness h = 0.84 mm (in-plane), width 5 mm (out of plane);
     L/h = 20.5.
     shear modulus G = 303 kPa, bulk modulus K ~ 1000 G in that study.
@@ -21,8 +21,8 @@
   Elastica parameter Lambda = 12 M B L^2 / (E h^2) = 631.2 * B[T] = 0.631 per mT
     (Lambda = 31.6 at 50 mT).
   No density, no <gravity>: the orientation of gravity in the experiment is not known
-    (data/README.md).
-  Density: not given in data/README.md; 2200 kg/m^3 is an estimate for about 17 vol %
+    (docs/data/README.md).
+  Density: not given in docs/data/README.md; 2200 kg/m^3 is an estimate for about 17 vol %
     NdFeB (7500 kg/m^3) in silicone (1070 kg/m^3). It matters only to the gravity effect,
     whose magnitude diagnose fits anyway (the fitted g absorbs an error in this density);
     the pattern has no <gravity> because its orientation in the experiment is unknown.

@@ -1,4 +1,6 @@
-# Test tree: one folder per owner. Labels: unit, validation, io, e2e, fuzz, slow.
+# Test tree: one folder per owner. Labels: unit, validation, io, e2e, fuzz, slow, repo;
+# data: the tests that read files of the repository's docs/data/ (and the path check),
+# which CI runs again in a copy of the tracked tree with nothing beside it.
 add_subdirectory(unit)
 add_subdirectory(independent)
 add_subdirectory(fuzz)
@@ -13,3 +15,4 @@ add_subdirectory(design)
 add_subdirectory(mss)
 add_subdirectory(sheet)
 add_subdirectory(sheetio)
+add_subdirectory(repo)

@@ -1,8 +1,8 @@
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME e2e.cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py $<TARGET_FILE:magfold>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
-set_tests_properties(e2e.cli PROPERTIES LABELS e2e)
-# issue 8's done-when: an SVG Miura + patches in the XML folds; FOLD frames and VTU read back
+set_tests_properties(e2e.cli PROPERTIES LABELS "e2e;data")
+# an SVG Miura + patches in the XML folds; FOLD frames and VTU read back
 add_test(NAME e2e.miura_svg COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_miura_svg.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-miura)
 set_tests_properties(e2e.miura_svg PROPERTIES LABELS "e2e;sheet")

@@ -357,7 +357,7 @@ typedef struct { double phi, Lambda, tip_deg; } ela_row;
 
 static int read_elastica(ela_row *rows, int max) {
   char path[4096];
-  snprintf(path, sizeof path, "%s/tests/fe/hard_magnetic_elastica.csv", src_dir);
+  snprintf(path, sizeof path, "%s/docs/data/hard_magnetic_elastica.csv", src_dir);
   FILE *f = fopen(path, "r");
   if (!f) return 0;
   char line[256];

@@ -13,11 +13,10 @@ endif()
 set(MF_IND_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(MF_PATTERN_DIR ${PROJECT_SOURCE_DIR}/patterns)
 
-# check_ref.py looks for reference/hard_magnetic_elastica.csv in $MF_REFERENCE_DIR, the
-# repository, and the project's shared folder; set MF_REFERENCE_DIR to point elsewhere.
+# check_ref.py reads the elastica table docs/data/hard_magnetic_elastica.csv (--reference FILE).
 add_test(NAME validation.mek_ref.closed_forms
          COMMAND ${Python3_EXECUTABLE} ${MF_IND_DIR}/check_ref.py --patterns ${MF_PATTERN_DIR})
-set_tests_properties(validation.mek_ref.closed_forms PROPERTIES LABELS "validation" TIMEOUT 300)
+set_tests_properties(validation.mek_ref.closed_forms PROPERTIES LABELS "validation;data" TIMEOUT 300)
 
 # One comparison per shipped open-chain pattern; closed chains (clamp at the end,
 # prescribed displacement) are outside the reference's scope.

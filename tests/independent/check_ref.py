@@ -13,7 +13,7 @@ is trusted to judge the C engine.
      literal energy, with a positive definite Hessian;
   4. the discrete rod (patterns/mae-rod.xml) against the hard-magnetic elastica
      theta'' + Lambda sin(phi - theta) = 0, theta(0) = 0, theta'(1) = 0: the elastica is
-     solved here by shooting (RK4), checked against reference/hard_magnetic_elastica.csv
+     solved here by shooting (RK4), checked against docs/data/hard_magnetic_elastica.csv
      to the table's printed digits, and the rod's tip-angle error must fall like 1/N^2.
 
     check_ref.py [--patterns DIR] [--reference FILE]
@@ -266,26 +266,14 @@ def check_elastica(pdir, refpath):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--patterns", default=os.path.join(ROOT, "patterns"))
-    ap.add_argument("--reference", default=None)
+    ap.add_argument("--reference", default=os.path.join(ROOT, "docs", "data", "hard_magnetic_elastica.csv"))
     a = ap.parse_args()
-    ref = None
-    cands = [a.reference] if a.reference else []
-    if os.environ.get("MF_REFERENCE_DIR"):
-        cands.append(os.path.join(os.environ["MF_REFERENCE_DIR"], "hard_magnetic_elastica.csv"))
-    cands += [os.path.join(ROOT, "reference", "hard_magnetic_elastica.csv"),
-              "/work/shared/reference/hard_magnetic_elastica.csv"]
-    for c in cands:
-        if c and os.path.exists(c):
-            ref = c
-            break
+    check(os.path.exists(a.reference), "elastica table %s exists" % a.reference)
     check_single_hinge(a.patterns)
     paths = open_patterns(a.patterns)
     check_decomposition(paths)
     check_stationary(paths)
-    if not ref:
-        print("note  reference/hard_magnetic_elastica.csv not found: the elastica is checked "
-              "by shooting and 1/N^2 convergence only")
-    check_elastica(a.patterns, ref)
+    check_elastica(a.patterns, a.reference if os.path.exists(a.reference) else None)
     print("%d failure(s)" % len(FAIL))
     return 1 if FAIL else 0
 

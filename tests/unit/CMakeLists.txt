@@ -3,7 +3,7 @@ target_link_libraries(test_mek PRIVATE magfold_lib)
 target_include_directories(test_mek PRIVATE ${CMAKE_SOURCE_DIR}/engine)
 target_compile_definitions(test_mek PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME unit.mek COMMAND test_mek)
-set_tests_properties(unit.mek PROPERTIES LABELS "unit;validation")
+set_tests_properties(unit.mek PROPERTIES LABELS "unit;validation;data")
 
 add_executable(test_sheet test_sheet.c)
 target_link_libraries(test_sheet PRIVATE magfold_lib)

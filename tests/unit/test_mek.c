@@ -250,7 +250,7 @@ typedef struct { double phi, Lambda, tip_deg, x, y; } elastica_row;
 
 static int read_elastica(elastica_row *rows, int max) {
   char path[1024];
-  snprintf(path, sizeof path, "%s/../shared/reference/hard_magnetic_elastica.csv", MF_SOURCE_DIR);
+  snprintf(path, sizeof path, "%s/docs/data/hard_magnetic_elastica.csv", MF_SOURCE_DIR);
   FILE *f = fopen(path, "r");
   if (!f) return 0;
   char line[256];
