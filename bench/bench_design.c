@@ -1,4 +1,4 @@
-/* Design benchmark: wall time of `mf_design` (best of several repeats) for the seed paper's
+/* Design benchmark: wall time of `mf_design` (best of several repeats) for the MAE-composites paper's
  * four-segment accordion (gravity) and the six-crease zigzag, with the LM iterations and
  * equilibrium sweeps spent; also with free polarities (multi-start over 2^n candidates); and on
  * sheets (bar-and-hinge engine): the two-flap test sheet under gravity (patch places), the

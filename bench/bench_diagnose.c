@@ -1,4 +1,4 @@
-/* Diagnosis benchmark: 4 creases x 11 fields with the whole effect catalog (issue 3: < 2 s
+/* Diagnosis benchmark: 4 creases x 11 fields with the whole effect catalog (target: < 2 s
  * on one core). The recording is synthesised in code: hinge stiffening, 0.5 deg noise.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _DEFAULT_SOURCE /* clock_gettime */

@@ -1,6 +1,6 @@
-/* FE engine benchmark (issue 6): time per Newton iteration split into assembly,
+/* FE engine benchmark: time per Newton iteration split into assembly,
  * factorization and solve for ~10k, 50k, 200k DoFs (P2/P1 strips), peak memory, and the
- * four-segment accordion sweep (21 fields) at the seed paper's DoF density.
+ * four-segment accordion sweep (21 fields) at the MAE-composites paper's DoF density.
  * Usage: bench_fe [SOURCE_DIR]
  *        bench_fe --export DIR [SOURCE_DIR]: write the two problems of the FEniCS comparison
  *          (bench/fenics: the accordion sweep and a slender rod to Lambda = 10) as DIR/<name>.problem

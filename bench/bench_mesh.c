@@ -1,4 +1,4 @@
-/* Meshing benchmark: the seed paper's three structures at Table 3 densities.
+/* Meshing benchmark: the MAE-composites paper's three structures at Table 3 densities.
  * Usage: bench_mesh [SOURCE_DIR]. Prints one line per structure and element kind.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* Maxwell-surface-stress method (issue 7): the paper's three structures with the energy
+/* Maxwell-surface-stress method: the paper's three structures with the energy
  * method beside, the air-box study, the field solve's share and staggered iterations.
  * Usage: bench_mss [SOURCE_DIR]   (run by hand; minutes on the shared machine)
  * SPDX-License-Identifier: GPL-3.0-or-later */

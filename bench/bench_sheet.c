@@ -1,4 +1,4 @@
-/* Sheet engine benchmark (issue 8): a 20 x 20-panel Miura sheet (441 vertices) with a patch on
+/* Sheet engine benchmark: a 20 x 20-panel Miura sheet (441 vertices) with a patch on
  * every panel, folded through a 21-step field sweep (0 .. 100 mT along z), physical stiffnesses.
  * Prints wall and CPU time, DoFs, Newton iterations, the assembly / factorisation / solve split,
  * nnz of the Hessian and of L, and peak memory. Usage: bench_sheet [NX NY] [--arc-length]

@@ -1,7 +1,7 @@
 add_executable(magfold main.c cmd_info.c cmd_simulate.c cmd_fit.c cmd_design.c)
-# geometry and meshing verb (owned by the mesh work)
+# geometry and meshing verb
 target_sources(magfold PRIVATE cmd_mesh.c)
-# sheet formats (issue 8)
+# sheet formats
 target_sources(magfold PRIVATE cmd_convert.c cmd_sheet_info.c)
 target_link_libraries(magfold PRIVATE magfold_lib)
 target_compile_options(magfold PRIVATE ${MF_C_WARNINGS})

@@ -6,7 +6,7 @@
 #include "mf_engine.h"
 #include "mf_io.h"
 
-/** Exit code of a library error code (DESIGN §10): 0, 1 usage, 2 bad input, 3 solver. */
+/** Exit code of a library error code (docs/cli.md): 0, 1 usage, 2 bad input, 3 solver. */
 int cli_exit_code(int err);
 /** Print the last library error as one line on stderr and return its exit code. */
 int cli_fail(int err);

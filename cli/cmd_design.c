@@ -1,4 +1,4 @@
-/* magfold design: place patches so that chosen folds reach target angles (DESIGN §9).
+/* magfold design: place patches so that chosen folds reach target angles (docs/design.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _DEFAULT_SOURCE /* isatty */
 #include "cli.h"

@@ -1,4 +1,4 @@
-/* magfold info / check on sheet patterns (issue 8): the crease pattern, its faces and patches,
+/* magfold info / check on sheet patterns: the crease pattern, its faces and patches,
  * and the flat-foldability lints (Kawasaki, Maekawa) at interior vertices.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli.h"

@@ -7,7 +7,7 @@
 extern "C" {
 #endif
 
-/** Geometry of one deformed state. All lengths in m, in the pattern frame (DESIGN §2).
+/** Geometry of one deformed state. All lengths in m, in the pattern frame (docs/architecture.md).
  *  Arrays are owned by the shape: free with mf_shape_free. */
 typedef struct {
   int n_center;        /**< points on the substrate's mid-thickness line */

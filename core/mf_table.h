@@ -1,4 +1,4 @@
-/* A table of named numeric columns: recordings and results (DESIGN §4).
+/* A table of named numeric columns: recordings and results (docs/recording-format.md).
  * Values are in the recording units of their column name (B_mT in mT, fold<k>_deg in
  * degrees, tip_*_mm in mm, force_mN in mN); empty cells are NaN.
  * SPDX-License-Identifier: GPL-3.0-or-later */

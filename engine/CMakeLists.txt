@@ -1,5 +1,5 @@
 target_sources(magfold_lib PRIVATE mek.c mek_solve.c mek_shape.c effects.c fit.c diagnose.c linalg.c result.c)
-# FE engine (issue 6): SuiteSparse CHOLMOD (+ OpenBLAS through it)
+# FE engine: SuiteSparse CHOLMOD (+ OpenBLAS through it)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
@@ -21,8 +21,8 @@ if(EXISTS "${MF_OPENBLAS_SERIAL_DIR}/libopenblas.so.0")
 else()
   message(WARNING "libopenblas0-serial not found: the BLAS CHOLMOD loads may start threads")
 endif()
-target_sources(magfold_lib PRIVATE design.c)  # inverse design (issue 4)
-target_sources(magfold_lib PRIVATE design_sheet.c)  # inverse design on sheets (issue 8)
-target_sources(magfold_lib PRIVATE fe/fe_magnetostatics.c fe/fe_mss.c)  # magnetostatics and MSS (issue 7)
-# sheet engine (issue 8): bar-and-hinge model, CHOLMOD
+target_sources(magfold_lib PRIVATE design.c)  # inverse design
+target_sources(magfold_lib PRIVATE design_sheet.c)  # inverse design on sheets
+target_sources(magfold_lib PRIVATE fe/fe_magnetostatics.c fe/fe_mss.c)  # magnetostatics and MSS
+# sheet engine: bar-and-hinge model, CHOLMOD
 target_sources(magfold_lib PRIVATE sheet/bh_model.c sheet/bh_solve.c sheet/bh_arc.c)

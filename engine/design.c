@@ -1,4 +1,4 @@
-/* The design optimizer (DESIGN §9): projected Levenberg-Marquardt on patch starts and
+/* The design optimizer (docs/design.md): projected Levenberg-Marquardt on patch starts and
  * lengths, fold-angle Jacobian by the implicit-function theorem on the MEK equilibrium,
  * multi-start over polarities and faces, verification by a finer MEK.
  *

@@ -1,4 +1,4 @@
-/* Inverse design on sheets (issue 8; docs/sheet.md "Design on sheets"): move MAE patches
+/* Inverse design on sheets (docs/sheet.md "Design on sheets"): move MAE patches
  * within their faces and choose their polarities (optionally turn their in-plane
  * magnetization) so that chosen crease folds reach target angles at chosen fields.
  *

@@ -1,5 +1,5 @@
 /* Diagnosis: fit the baseline, locate the mismatch, try every effect of the catalog on top,
- * rank by BIC and name the physics that was left out (DESIGN §8).
+ * rank by BIC and name the physics that was left out (docs/physics.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
 

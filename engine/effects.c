@@ -1,4 +1,4 @@
-/* The effect catalog (DESIGN §7) in the MEK engine: optional energy terms with analytic
+/* The effect catalog (docs/physics.md) in the MEK engine: optional energy terms with analytic
  * gradients and Hessians.
  *   hinge-stiffening       1/4 k beta d^4 added to each crease's 1/2 k d^2
  *   induced-magnetization  -1/2 (chi V / mu0) (B . R(phi) e)^2

@@ -1,4 +1,4 @@
-/* Predictions of recordings and bounded Levenberg-Marquardt fitting (DESIGN §8).
+/* Predictions of recordings and bounded Levenberg-Marquardt fitting (docs/physics.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
 

@@ -1,4 +1,4 @@
-/* The minimum-energy kinematic (MEK) engine (DESIGN §5).
+/* The minimum-energy kinematic (MEK) engine (docs/physics.md).
  *
  * Rigid segments joined by creases. A crease of rest length L between bodies of angles a
  * and b is a circular arc: chord = L (1 + s) sinc((b - a)/2) e((a + b)/2), e(t) = (cos t, sin t),

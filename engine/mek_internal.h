@@ -38,7 +38,7 @@ typedef struct {
   int point;        /**< index of its centre among the points (for positions) */
 } mf_magnet;
 
-/** Effects of the catalog (DESIGN §7) switched on in the model, with their values. */
+/** Effects of the catalog (docs/physics.md) switched on in the model, with their values. */
 typedef struct {
   int gravity, induced, stiffening, rotation, gradient, interaction;
   double g_angle;        /**< rad: direction of gravity (effect), from +x counterclockwise */
@@ -61,8 +61,8 @@ struct mf_bh;
 
 struct mf_model {
   mf_model_options opt;
-  struct mf_fe *fe;        /**< the FE engine (issue 6) when opt.engine == MF_ENGINE_FE, else NULL */
-  struct mf_bh *sheet;     /**< the sheet engine (issue 8) when the pattern has a sheet, else NULL */
+  struct mf_fe *fe;        /**< the FE engine when opt.engine == MF_ENGINE_FE, else NULL */
+  struct mf_bh *sheet;     /**< the sheet engine when the pattern has a sheet, else NULL */
   mf_pattern *pattern;
   int rod;                 /**< monolithic magnetic strip */
   int n_var, n_ang;

@@ -1,4 +1,4 @@
-/* magfold design optimizer (DESIGN §9): move patches so that chosen fold angles are reached
+/* magfold design optimizer (docs/design.md): move patches so that chosen fold angles are reached
  * at chosen fields.
  *
  * Design variables: each patch's start `at` and `length` (continuous), optionally each
@@ -28,7 +28,7 @@ extern "C" {
 
 /** One target: fold angle of crease `crease` (1-based) at field B. */
 typedef struct {
-  int crease;     /**< 1-based (DESIGN §2) */
+  int crease;     /**< 1-based (docs/architecture.md) */
   double B;       /**< T, along the pattern's field direction */
   double angle;   /**< rad, valley positive */
 } mf_design_target;

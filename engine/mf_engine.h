@@ -1,4 +1,4 @@
-/* magfold engines behind one model interface (DESIGN §1):
+/* magfold engines behind one model interface (docs/architecture.md):
  *   pattern + parameters + list of fields  ->  predicted observables.
  * fit, diagnose and design talk to this interface only.
  * The engine does no I/O and never prints.
@@ -27,7 +27,7 @@ typedef struct {
   double max_step_rad;/**< MEK: largest rotation change per continuation sub-step (default 0.2) */
   int min_eig;        /**< 1: compute the smallest Hessian eigenvalue of every row (default);
                            0: only count the negative ones (fitting does not need more) */
-  /* FE engine (issue 6); zero = default */
+  /* FE engine; zero = default */
   int fe_plane_stress;     /**< FE: 1 = plane stress (displacement form), 0 = plane strain (default) */
   int fe_follow;           /**< FE: magnetization follows 0 = the stretch, -(F M~).B (default); 1 = the
                                 rotation, -(R M~).B */
@@ -35,9 +35,9 @@ typedef struct {
   int fe_small_strain;     /**< FE: 1 = linear-elastic materials use the small-strain energy (for
                                 verification at small strain); 0 (default) = they are modelled as
                                 neo-Hookean with the same E and nu, objective at large rotation */
-  double fe_dof_density;   /**< FE: mesh nodes per mm^2 (0 = the seed paper's Table 3 default) */
+  double fe_dof_density;   /**< FE: mesh nodes per mm^2 (0 = the MAE-composites paper's Table 3 default) */
   const struct mf_mesh *fe_mesh; /**< FE: a mesh to use (copied) instead of meshing the pattern */
-  /* FE magnetic method (issue 7); zero = default */
+  /* FE magnetic method; zero = default */
   int fe_method;           /**< FE: MF_FE_ZEEMAN (default: the energy method, a body couple, no air) or
                                 MF_FE_MSS (magnetostatics in an air box, Maxwell-stress forces) */
   double fe_mss_tol;       /**< FE MSS: relative change of the magnetic forces that ends the staggered
@@ -47,7 +47,7 @@ typedef struct {
   int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
   double fe_air_box[2];    /**< FE MSS: air box / strip length and / thickness (0: Table 3, but at
                                 least 3 strip lengths along x and 2.5 along y: room to bend) */
-  /* sheets: pseudo-arc-length continuation (issue 8); zero = off / default */
+  /* sheets: pseudo-arc-length continuation; zero = off / default */
   int arc_length;          /**< sheets: 1 = trace the equilibrium path in (state, B) by pseudo-arc-length
                                 continuation from the sweep's first field to its last, through limit
                                 points; the rows are the path's points in path order (B may go back
@@ -86,7 +86,7 @@ typedef struct {
   int has_force;     /**< 1 when a reaction force is an observable */
   int force_component; /**< 0 = x, 1 = y (of <measure>) */
   double *B;         /**< [n_rows] field magnitude along the pattern's field direction */
-  double *fold;      /**< [n_rows * n_creases] fold angles (DESIGN §2) */
+  double *fold;      /**< [n_rows * n_creases] fold angles (docs/architecture.md) */
   double *tip;       /**< [2 n_rows] free-end mid-thickness point relative to the start */
   double *tip_angle; /**< [n_rows] rotation of the free end */
   double *force;     /**< [2 n_rows] reaction force exerted BY the structure ON the end support */
@@ -106,7 +106,7 @@ typedef struct {
  *  *out: mf_result_destroy. */
 int mf_result_create(int n, int n_creases, int n_state, int has_force, int force_component, mf_result **out);
 void mf_result_destroy(mf_result **r);
-/** The result as a table in the recording format (DESIGN §4): B_mT, fold<k>_deg, tip_x_mm,
+/** The result as a table in the recording format (docs/recording-format.md): B_mT, fold<k>_deg, tip_x_mm,
  *  tip_y_mm, tip_angle_deg, [disp_mm, force_mN]. *out: mf_table_destroy. */
 int mf_result_to_table(const mf_result *r, mf_table **out);
 
@@ -132,15 +132,15 @@ int mf_model_n_state(const mf_model *m);
 /* ---- parameters (the vector the fit and design act on) ----
  * "E": substrate Young's modulus (Pa; Mooney-Rivlin: scales C10 and C01 together);
  * "M": remanence of every magnetic material (A/m), by a common scale;
- * "g": gravity magnitude (m/s^2). Issue-specific names are added by the effect catalog. */
+ * "g": gravity magnitude (m/s^2). The effect catalog adds the names of its parameters. */
 int mf_model_get_param(const mf_model *m, const char *name, double *value);
 int mf_model_set_param(mf_model *m, const char *name, double value);
-/** 1 when the model's engine implements catalog effect `name` (DESIGN §7: the MEK all but
+/** 1 when the model's engine implements catalog effect `name` (docs/physics.md: the MEK all but
  *  self-field; the FE gravity, crease-stiffness, patch-magnetization, self-field with --method
  *  mss), else 0. diagnose tries only these. */
 int mf_model_has_effect(const mf_model *m, const char *name);
 
-/* ---- the effect catalog (DESIGN §7) ---- */
+/* ---- the effect catalog (docs/physics.md) ---- */
 
 typedef enum { MF_LOC_NONE = 0, MF_LOC_CREASE = 1, MF_LOC_PATCH = 2 } mf_location_kind;
 
@@ -163,7 +163,7 @@ void mf_effect_catalog(const mf_effect_info **list, int *n);
 /** Catalog entry by name (without location), or NULL. */
 const mf_effect_info *mf_effect_find(const char *name);
 
-/* ---- predictions and fitting (DESIGN §8) ---- */
+/* ---- predictions and fitting (docs/physics.md) ---- */
 
 /** Predict the recording: solve at the recording's B_mT values in row order (continuation
  *  along the recorded path) and return a table in the recording format with one row per
@@ -221,7 +221,7 @@ int mf_pattern_apply_params(mf_pattern *p, const char *const *names, const doubl
 /** Bounds of a parameter by name (E, M > 0; g >= 0; effect parameters from the catalog). */
 int mf_param_bounds(const char *name, double *lo, double *hi);
 
-/* ---- diagnosis: which physics did the model leave out? (DESIGN §8) ---- */
+/* ---- diagnosis: which physics did the model leave out? (docs/physics.md) ---- */
 
 /** A candidate explanation: the baseline plus one catalog effect (at one location). */
 typedef struct {
@@ -287,7 +287,7 @@ void mf_diagnosis_destroy(mf_diagnosis **d);
 int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
                 mf_diagnosis **out);
 
-/* ---- FE fields for VTU output (issue 6) ---- */
+/* ---- FE fields for VTU output ---- */
 
 /** Fields of one solved FE state on the P2 mesh. Arrays owned by the struct: mf_fe_fields_free. */
 typedef struct {
@@ -307,7 +307,7 @@ int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields
 /** Free the arrays of fields and zero the struct; safe on a zeroed struct. */
 void mf_fe_fields_free(mf_fe_fields *f);
 
-/* ---- sheets (issue 8): the bar-and-hinge engine ---- */
+/* ---- sheets: the bar-and-hinge engine ---- */
 
 /** 1 when the model is a sheet's (mf_model_create on a pattern with a sheet). */
 int mf_model_is_sheet(const mf_model *m);

@@ -1,4 +1,4 @@
-/* Results of a sweep, as arrays and as a table in the recording format (DESIGN §4).
+/* Results of a sweep, as arrays and as a table in the recording format (docs/recording-format.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mf_engine.h"
 

@@ -14,15 +14,15 @@ target_sources(magfold_lib PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/fe_vtu.c ${CMAKE_CURRENT_SOURCE_DIR}/fe_plot.c ${MF_SCHEMA_C})
 # bytes >= 0x80 (UTF-8 in the schema's comments) do not fit a signed char literal cleanly
 set_source_files_properties(${MF_SCHEMA_C} TARGET_DIRECTORY magfold_lib PROPERTIES COMPILE_OPTIONS -Wno-conversion)
-# meshes: gmsh .msh, VTU, mesh pictures (issue 5)
+# meshes: gmsh .msh, VTU, mesh pictures
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/msh.c ${CMAKE_CURRENT_SOURCE_DIR}/vtu.c
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh_plot.c)
-# sheet formats (issue 8): FOLD (with its JSON reader), SVG crease patterns, format dispatch
+# sheet formats: FOLD (with its JSON reader), SVG crease patterns, format dispatch
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fold.c ${CMAKE_CURRENT_SOURCE_DIR}/json_read.c
   ${CMAKE_CURRENT_SOURCE_DIR}/io_fmt.c ${CMAKE_CURRENT_SOURCE_DIR}/svg_import.c ${CMAKE_CURRENT_SOURCE_DIR}/sheet_formats.c)
-# design verb: before/after picture (issue 4)
+# design verb: before/after picture
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_design.c)
-# folded sheets: pictures and VTU (issue 8)
+# folded sheets: pictures and VTU
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sheet_plot.c ${CMAKE_CURRENT_SOURCE_DIR}/sheet_vtu.c)
-# Maxwell-surface-stress pictures and field VTU (issue 7)
+# Maxwell-surface-stress pictures and field VTU
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_field.c)

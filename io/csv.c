@@ -1,4 +1,4 @@
-/* Recordings and results as CSV (DESIGN §4): reader and writer.
+/* Recordings and results as CSV (docs/recording-format.md): reader and writer.
  *
  * Reader: an optional UTF-8 byte-order mark; `#` comment lines and blank lines before the
  * header and between the header and the first data row (blank lines also later); one
@@ -109,7 +109,7 @@ static int split_cells(char *s, char **cells, int max, int *bad) {
   return n;
 }
 
-/* The columns of DESIGN §4 (fold<k>_deg apart), for the case check. */
+/* The columns of docs/recording-format.md (fold<k>_deg apart), for the case check. */
 static const char *const known_columns[] = {"B_mT", "tip_x_mm", "tip_y_mm", "tip_angle_deg", "disp_mm", "force_mN"};
 
 /* When `name` is, ignoring case and a trailing "_sd", a known column, write its canonical

@@ -1,4 +1,4 @@
-/* Picture of FE states with cairo (issue 6, `simulate --engine fe --plot`): the deformed P2
+/* Picture of FE states with cairo (`simulate --engine fe --plot`): the deformed P2
  * triangles at the chosen fields, one panel per field on a common scale (regions coloured,
  * magnetization arrows of every patch in its deformed direction, the undeformed outline
  * faint, the field value and direction), and below them the fold angles against the field

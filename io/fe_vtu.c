@@ -1,4 +1,4 @@
-/* FE fields as VTU files and a .pvd collection (issue 6).
+/* FE fields as VTU files and a .pvd collection.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 200809L /* mkdir */
 #include "mf_fe_io.h"

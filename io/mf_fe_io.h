@@ -1,4 +1,4 @@
-/* FE output files (issue 6): VTU per field step and a ParaView .pvd collection.
+/* FE output files: VTU per field step and a ParaView .pvd collection.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #ifndef MF_FE_IO_H
 #define MF_FE_IO_H
@@ -33,12 +33,12 @@ int mf_plot_fe(const mf_fe_fields *f, int n, const double *field_dir, const mf_t
 int mf_plot_fe_rows(const mf_model *m, const mf_result *r, const int *rows, int n, const double *field_dir,
                     const mf_table *sim, const mf_table *rec, const char *title, const char *path);
 
-/* ---- the Maxwell-surface-stress method (issue 7, io/plot_field.c) ---- */
+/* ---- the Maxwell-surface-stress method (io/plot_field.c) ---- */
 
 /** Picture (PNG or SVG, atomic) of rows [n] (0-based, 1 to 16) of the result r of an FE model
  *  made with fe_method = MF_FE_MSS: per row, on the deformed structure, the field lines
  *  (level lines of A_z), |B| shading, the magnetization arrows and the Maxwell traction
- *  arrows on the magnetic interfaces (figures 6, 8, 10 of the seed paper). The field of each
+ *  arrows on the magnetic interfaces (figures 6, 8, 10 of the MAE-composites paper). The field of each
  *  row is solved again on its configuration. */
 int mf_plot_mss_rows(mf_model *m, const mf_result *r, const int *rows, int n, const char *title, const char *path);
 

@@ -22,7 +22,7 @@ extern "C" {
 /** Largest pattern or recording file accepted (bytes). */
 #define MF_MAX_INPUT_BYTES (16L * 1024 * 1024)
 
-/* ---- pattern files (XML, DESIGN §3) ---- */
+/* ---- pattern files (XML, docs/pattern-format.md) ---- */
 
 /** Read and validate a pattern file (schema, then mf_pattern_validate with the pattern's
  *  minimum crease width). *out: mf_pattern_destroy. */
@@ -34,7 +34,7 @@ int mf_pattern_write(const mf_pattern *p, const char *path);
 /** The RelaxNG schema of pattern format version 1 (a static string). */
 const char *mf_pattern_schema(void);
 
-/* ---- recordings and results (CSV, DESIGN §4) ---- */
+/* ---- recordings and results (CSV, docs/recording-format.md) ---- */
 
 /** Read a recording: one header row, `#` comment lines anywhere before the data, empty
  *  cells as NaN. Requires a B_mT column. *out: mf_table_destroy. */

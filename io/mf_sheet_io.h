@@ -1,4 +1,4 @@
-/* Pictures and VTU files of folded sheets (issue 8). Plain geometry in, files out: no physics.
+/* Pictures and VTU files of folded sheets. Plain geometry in, files out: no physics.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #ifndef MF_SHEET_IO_H
 #define MF_SHEET_IO_H

@@ -1,4 +1,4 @@
-/* Pattern files, XML format version 1 (DESIGN §3; the user's description is
+/* Pattern files, XML format version 1 (docs/pattern-format.md; the user's description is
  * docs/pattern-format.md, the schema io/schema/pattern-v1.rng).
  *
  * Reading: libxml2 without network, entity substitution or DTD loading; a document with
@@ -51,7 +51,7 @@ static const unit_def units_table[] = {{"mm", 1e-3}, {"cm", 1e-2}, {"m", 1.0}, {
 static const char *const model_names[] = {"neo-hookean", "mooney-rivlin", "linear-elastic", NULL};
 static const mf_material_model model_codes[] = {MF_MAT_NEO_HOOKEAN, MF_MAT_MOONEY_RIVLIN, MF_MAT_LINEAR_ELASTIC};
 
-/* the effect catalog (DESIGN §7); located effects take ":N" */
+/* the effect catalog (docs/physics.md); located effects take ":N" */
 typedef struct { const char *name; int located; const char *what; } effect_def;
 static const effect_def effect_table[] = {
     {"gravity", 0, NULL},           {"induced-magnetization", 0, NULL}, {"hinge-stiffening", 0, NULL},
@@ -608,7 +608,7 @@ static int read_strip(rd *r, const xmlNode *n, mf_pattern *p, double *min_crease
   return mf_pattern_set_supports(p, &sup);
 }
 
-/* ---- sheets (issue 8; pattern/mf_sheet.h) ---- */
+/* ---- sheets (pattern/mf_sheet.h) ---- */
 
 /* assignment keywords: FOLD letters or words */
 static const char *const sheet_assign_names[] = {"B", "M", "V", "F", "U", "C", "boundary", "mountain", "valley",

@@ -1,5 +1,5 @@
-/* Pictures and VTU of the Maxwell-surface-stress method (issue 7, `simulate --engine fe
- * --method mss --plot / --vtu`), like the seed paper's figures 6, 8 and 10: on the deformed
+/* Pictures and VTU of the Maxwell-surface-stress method (`simulate --engine fe
+ * --method mss --plot / --vtu`), like the MAE-composites paper's figures 6, 8 and 10: on the deformed
  * structure, the field lines (streamlines of B: in 2D the level lines of A_z, equally
  * spaced in A so that their density is |B|) over a shading of |B|, the magnetization
  * arrows, and the Maxwell-stress traction arrows on the magnetic interfaces. One panel per

@@ -1,4 +1,4 @@
-/* Pictures of folded sheets (issue 8): axonometric projection, faces shaded by their normal in
+/* Pictures of folded sheets: axonometric projection, faces shaded by their normal in
  * painter's order, creases coloured by assignment, patches with their magnetization arrows, an
  * axis triad and the field arrow; one panel per state. Geometry only.
  * SPDX-License-Identifier: GPL-3.0-or-later */

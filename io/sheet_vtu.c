@@ -1,4 +1,4 @@
-/* Folded sheets as VTU files (one per state) and a .pvd collection (issue 8).
+/* Folded sheets as VTU files (one per state) and a .pvd collection.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 200809L /* mkdir */
 #include <errno.h>

@@ -1,5 +1,5 @@
 target_sources(magfold_lib PRIVATE pattern.c sheet.c sheet_geom.c sheet_lint.c)
-# geometry kernel (CGAL, one C++ translation unit) and meshing (gmsh C API): issue 5
+# geometry kernel (CGAL, one C++ translation unit) and meshing (gmsh C API)
 find_package(CGAL REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmshc.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)

@@ -3,7 +3,7 @@
  * mf_mesh is opaque. It holds nodes (x, y in m), elements (linear or quadratic triangles
  * and quadrilaterals, node order of gmsh = VTK), one region per element (named:
  * "substrate", "mae:<i>", "air"), an optional piece per element (named: "crease:<k>",
- * "under:<i>", "flap", DESIGN §2 numbering, 1-based), and boundary edges tagged with
+ * "under:<i>", "flap", the crease numbering of docs/architecture.md, 1-based), and boundary edges tagged with
  * group names ("clamp", "end", "air:left", "air:right", "air:top", "air:bottom",
  * "interface:<i>", "interface:substrate", "surface"); an edge appears once per group
  * it belongs to.
@@ -97,7 +97,7 @@ typedef struct {
 
 void mf_mesh_options_default(mf_mesh_options *o);
 
-/** The seed paper's Table 3 defaults for this pattern: DoF density (per mm^2) and air box
+/** The MAE-composites paper's Table 3 defaults for this pattern: DoF density (per mm^2) and air box
  *  ratios. Monolithic magnetic strip (the cantilever): 11.1, (1, 16) — the box is (16 B,
  *  2 D) with 2 D = 50 mm = the beam length; two patches (two-segment accordion): 14.2,
  *  (4, 16); otherwise (four-segment accordion): 12.9 with triangles, 11.7 with quads,

@@ -5,7 +5,7 @@
  * getters. All quantities are SI (m, Pa, kg/m^3, A/m, T, m/s^2, rad) once inside
  * the model: converting the file's units is the reader's job.
  *
- * Frame (DESIGN §2): x along the strip from its supported start, y through the
+ * Frame (docs/architecture.md): x along the strip from its supported start, y through the
  * thickness toward the top face. Fold angle of crease k = theta_k - theta_(k-1),
  * counterclockwise positive; positive = valley.
  *
@@ -59,7 +59,7 @@ typedef struct {
 
 typedef enum { MF_ASSIGN_NONE = 0, MF_ASSIGN_VALLEY, MF_ASSIGN_MOUNTAIN, MF_ASSIGN_FLAT } mf_assignment;
 
-/** Optional label on crease `index` (1-based, DESIGN §2). */
+/** Optional label on crease `index` (1-based, docs/architecture.md). */
 typedef struct {
   int index;
   mf_assignment assignment;
@@ -90,7 +90,7 @@ typedef struct {
   int line;
 } mf_field;
 
-/** An optional physics term (DESIGN §7) switched on in an <effects> block. */
+/** An optional physics term (docs/physics.md) switched on in an <effects> block. */
 typedef struct {
   char name[MF_ID_MAX];      /**< catalog name, e.g. "gravity", "crease-stiffness" */
   int location;              /**< crease or patch number for located effects, 0 otherwise */
@@ -150,7 +150,7 @@ int mf_pattern_set_gravity(mf_pattern *p, const double g[2], int line);
 int mf_pattern_set_field3(mf_pattern *p, const double direction[3], const double *values, int n, int line);
 /** 3D gravity vector in m/s^2 (sheets). */
 int mf_pattern_set_gravity3(mf_pattern *p, const double g[3], int line);
-/** Attach a sheet (issue 8): the pattern takes ownership of *s and sets *s to NULL. */
+/** Attach a sheet: the pattern takes ownership of *s and sets *s to NULL. */
 int mf_pattern_set_sheet(mf_pattern *p, mf_sheet **s);
 int mf_pattern_add_effect(mf_pattern *p, const mf_effect *e);
 /** Remove effects (all of them). */
@@ -190,7 +190,7 @@ double mf_material_youngs(const mf_material *m);
 /** Small-strain shear modulus (Pa): E / (2 (1 + nu)), or 2 (C10 + C01). */
 double mf_material_shear(const mf_material *m);
 
-/** The creases of the strip (DESIGN §2): bare stretches between the start support and
+/** The creases of the strip (docs/architecture.md): bare stretches between the start support and
  *  the first patch, between neighbouring patches, and (with a clamp at the end) between
  *  the last patch and the end. *out is allocated with mf_malloc (free with mf_free);
  *  *n receives the count. A monolithic strip has no creases. */

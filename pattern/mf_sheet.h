@@ -1,11 +1,11 @@
-/* magfold sheet model: a 2D crease pattern that folds in 3D (issue 8).
+/* magfold sheet model: a 2D crease pattern that folds in 3D.
  *
  * A sheet is the flat crease pattern of an origami structure: vertices in the plane,
  * edges (creases with an assignment, boundary edges, cuts), the faces they bound, MAE
  * patches bonded to faces, and supports. It lives inside a pattern (mf_pattern_set_sheet)
  * beside the pattern's materials, field and gravity; a pattern has a strip or a sheet.
  *
- * Frame (DESIGN §2 extended to sheets): the flat sheet lies in the x-y plane, z is the
+ * Frame (docs/architecture.md): the flat sheet lies in the x-y plane, z is the
  * normal of its *top* face. Lengths in m, angles in rad inside the model (readers convert).
  * Fold angle of a crease: the signed angle between the two faces' normals, valley
  * positive (the top faces close together), mountain negative, the FOLD convention

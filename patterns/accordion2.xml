@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  accordion2.xml - the seed paper's two-segment accordion ("prime" column of Table 1;
+  accordion2.xml - the MAE-composites paper's two-segment accordion ("prime" column of Table 1;
   Table 2; figures 1(B), 3, 8, 9).  Clamped at both ends; the lower end is held by the
   Shimpo force gauge, which records the axial force.
 

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  accordion4.xml - the seed paper's four-segment accordion ("double prime" column of
+  accordion4.xml - the MAE-composites paper's four-segment accordion ("double prime" column of
   Table 1; Table 2; the MEK section; figures 1(C), 4, 11-13).
 
   WHERE EVERY NUMBER COMES FROM
@@ -37,7 +37,7 @@
   Polarities: in-plane remanence along the strip, alternating from patch to patch
     (figures 1(C), 10(a), 12 and eq. 19 "north poles oriented in an alternating
     fashion"): "1 0", "-1 0", "1 0", "-1 0".  Note eq. 19 as printed flips only the
-    x-component of m_i; the moment must flip as a whole (DESIGN §5).
+    x-component of m_i; the moment must flip as a whole (docs/physics.md).
   Field: perpendicular to the remanence ("the magnetic field and magnetization of the
     MAEs were perpendicular", H = [0, H] in eq. 18): direction "0 1".
     Range: Table 2, 0-200 mT; steps of 10 mT (figure 11's last point is at 175 mT).
@@ -46,7 +46,7 @@
     Mooney-Rivlin constants": 2 (C10 + C01) = 188 kPa, which is the small-strain SHEAR
     modulus, not Young's modulus.  The small-strain Young's modulus of an incompressible
     Mooney-Rivlin solid is 6 (C10 + C01) = 564 kPa, and that is what magfold uses for
-    E I / L (DESIGN §3).  The paper's MEK (and its best fit, E = 122 kPa) therefore used
+    E I / L (docs/physics.md).  The paper's MEK (and its best fit, E = 122 kPa) therefore used
     a crease stiffness 3x (4.6x) lower than magfold's from these constants; fit "E" to
     recover it.
     Density: 1050 kg/m^3 (estimate; PDMS is 1030-1050; not in the paper).

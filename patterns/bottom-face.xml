@@ -4,14 +4,14 @@
   BOTTOM face, under self-weight acting through the thickness, so that the face of a
   patch matters (its centroid sits at -(h_s + h_p)/2 below the mid-thickness line).
 
-  Not from the seed paper.
+  Not from the MAE-composites paper.
   Geometry (mm): strip 50 long, 2.0 thick (in-plane), 10 wide (out of plane).
     crease 1 [0, 6] (L = 6), patch 1 [6, 18] on the TOP face, 1.5 thick,
     crease 2 [18, 24] (L = 6), patch 2 [24, 36] on the BOTTOM face, 3.0 thick,
     free flap [36, 50] = 14 (carried rigidly by segment 2 in the MEK).
   Substrate: neo-hookean E = 2.0 MPa, nu = 0.49 (a stiff silicone), density 1040 (PDMS
     estimate).  I = 10 * 2^3 / 12 = 6.667 mm^4; k = E I / L = 2.222e-3 N m/rad per crease.
-  MAE: remanence 60 000 A/m (the seed paper's measured mu0 M = 75.4 mT), density 2354
+  MAE: remanence 60 000 A/m (the MAE-composites paper's measured mu0 M = 75.4 mT), density 2354
     (estimate 0.3 * 5280 + 0.7 * 1100).  Patch moments: 12*1.5*10 mm^3 -> 1.08e-2 A m^2,
     12*3*10 mm^3 -> 2.16e-2 A m^2.
   Polarities: patch 1 "1 0", patch 2 "-1 0" (opposite, as in an accordion); field "0 1"

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  cantilever.xml - the seed paper's monolithic MAE cantilever (first column of Tables 1
+  cantilever.xml - the MAE-composites paper's monolithic MAE cantilever (first column of Tables 1
   and 2; figures 1(A), 2, 6, 7), as a force test: the free end is held at a prescribed
   transverse displacement and the transverse reaction force is measured.
 

@@ -3,7 +3,7 @@
   mae-rod.xml - a slender monolithic hard-magnetic rod for the hard-magnetic elastica
   check (docs/data/hard_magnetic_elastica.csv, phi = 90 deg).
 
-  Not from the seed paper; numbers chosen so that the sweep runs through Lambda = 0..10.
+  Not from the MAE-composites paper; numbers chosen so that the sweep runs through Lambda = 0..10.
 
   Rod: L = 40 mm, h = 1.0 mm (in-plane thickness), w = 5 mm (out of plane): L/h = 40 >= 20.
   Material: neo-hookean E = 1.2 MPa, nu = 0.49 (a hard-magnetic silicone composite),

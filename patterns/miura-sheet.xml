@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   miura-sheet.xml - a 4 x 4-panel Miura sheet with an MAE patch on every panel that folds in a
-  field along z (issue 8; docs/sheet.md).
+  field along z (docs/sheet.md).
   Geometry (Schenk & Guest 2013 notation): a = 10 mm along the straight creases (x), b = 10 mm the
   zigzag side, gamma = 60 deg the panel angle; vertex (i, j) at (i a + (j odd ? b cos gamma : 0),
   j b sin gamma). Straight creases alternate M/V along their length, zigzag creases are all M or

@@ -4,7 +4,7 @@
   soft substrate, one crease between the clamp and the patch, the field perpendicular
   to the patch's remanence.
 
-  Not from the seed paper; numbers chosen so that the closed form is easy to read.
+  Not from the MAE-composites paper; numbers chosen so that the closed form is easy to read.
 
   Geometry (mm): strip 30 long, 1.0 thick (in-plane, y), 10 wide (out of plane, z).
     crease 1 = bare substrate x in [0, 10]: L = 10 mm.
@@ -13,7 +13,7 @@
     curing ratio), nu = 0.49.
     I = w h^3 / 12 = 10 * 1^3 / 12 = 0.8333 mm^4 = 8.333e-13 m^4
     k = E I / L = 1.0e6 * 8.333e-13 / 0.010 = 8.333e-5 N m/rad
-  Patch: remanence M = 60 000 A/m (mu0 M = 75.4 mT, the value measured in the seed paper's
+  Patch: remanence M = 60 000 A/m (mu0 M = 75.4 mT, the value measured in the MAE-composites paper's
     MEK section), magnetization "1 0" (along the strip), so the field "0 1" is
     perpendicular to it.
     V = 20 * 1 * 10 mm^3 = 2.0e-7 m^3,  m = V M = 0.012 A m^2

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  waterbomb.xml - a waterbomb base (issue 8; docs/sheet.md): a 20 mm square, the four half
+  waterbomb.xml - a waterbomb base (docs/sheet.md): a 20 mm square, the four half
   diagonals mountain, the four half midlines valley, eight triangular faces, an MAE patch on
   each, magnetized in-plane across its face from the midline side towards the diagonal side:
   a field along +z lifts the diagonal side of every face, so the diagonals become ridges

@@ -1,4 +1,4 @@
-/* The effect catalog (DESIGN §7) in the FE engine: the effects with a clean continuum meaning.
+/* The effect catalog (docs/physics.md) in the FE engine: the effects with a clean continuum meaning.
  *   gravity                g and its direction angle: the body force rho g (cos a, sin a)
  *                          replaces the pattern's <gravity> vector (as the MEK's effect)
  *   crease-stiffness:k     factor on the moduli (C10, C01, G, K: nu kept) of the bare substrate

@@ -73,7 +73,7 @@ struct mf_fe {
   double *mat_mfac;         /* [n_mat] remanence factors (patch-magnetization) */
   int fx_gravity;           /* the gravity effect: g and g_angle replace the pattern's vector */
   double g_angle;           /* rad */
-  /* Maxwell surface stress method (issue 7, fe_mss.c) */
+  /* Maxwell surface stress method (fe_mss.c) */
   struct fe_mss *mss;       /* NULL with the energy method */
   const double *f_ext;      /* [2 n_nodes] external nodal forces (N), frozen per staggered iteration, or NULL */
   int *elem_full;           /* [n_elem] element of the mesh (with air) */

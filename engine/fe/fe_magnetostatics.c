@@ -1,5 +1,5 @@
 /* 2D magnetostatics (A_z, P2) in an air box and the Maxwell surface stress on interfaces
- * (issue 7; formulation in mf_mss.h and docs/mss.md).
+ * (formulation in mf_mss.h and docs/mss.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>

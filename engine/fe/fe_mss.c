@@ -1,4 +1,4 @@
-/* The Maxwell surface stress (MSS) coupling of the FE engine (issue 7, docs/mss.md):
+/* The Maxwell surface stress (MSS) coupling of the FE engine (docs/mss.md):
  * per field step a staggered iteration
  *   field on the current configuration -> Maxwell-stress nodal forces -> mechanics with the
  *   forces frozen -> air mesh moved by harmonic extension of the structure's displacement,

@@ -1,6 +1,6 @@
 /* FE equilibria: Newton-Raphson with a residual line search, load stepping with automatic
  * cut-back and growth (gravity and prescribed displacement ramped first at B = 0, then the
- * field sweep), the observables of every converged row (DESIGN §2, §4).
+ * field sweep), the observables of every converged row (docs/architecture.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "fe_internal.h"
 

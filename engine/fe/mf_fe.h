@@ -1,4 +1,4 @@
-/* The finite-element engine (DESIGN §6, issue 6): module-private interface.
+/* The finite-element engine (docs/fe.md): module-private interface.
  *
  * 2D finite-deformation hyperelasticity on P2 triangles, plane strain (default) or plane
  * stress; mixed P2/P1 Taylor-Hood displacement-pressure form (perturbed Lagrangian
@@ -103,12 +103,12 @@ typedef struct {
   double t_assemble, t_factor, t_solve, t_analyze; /**< s, totals */
 } mf_fe_stats;
 void mf_fe_get_stats(const mf_fe *fe, mf_fe_stats *s);
-/** 1 when the FE model implements catalog effect `name` (DESIGN §7), else 0. */
+/** 1 when the FE model implements catalog effect `name` (docs/physics.md), else 0. */
 int mf_fe_has_effect(const mf_fe *fe, const char *name);
 /** The FE engine of a model (NULL for an MEK model). */
 mf_fe *mf_model_fe(const mf_model *m);
 
-/* ---- the Maxwell surface stress method (issue 7, --method mss; docs/mss.md) ---- */
+/* ---- the Maxwell surface stress method (--method mss; docs/mss.md) ---- */
 
 /** Counts and timings of an MSS model's solves (totals since creation). */
 typedef struct {

@@ -1,5 +1,5 @@
-/* The finite-element engine II (issue 7): 2D magnetostatics in an air box and the Maxwell
- * surface stress (MSS) coupling (DESIGN §6, method 2; docs/mss.md).
+/* The finite-element engine II: 2D magnetostatics in an air box and the Maxwell
+ * surface stress (MSS) coupling (docs/fe.md, method 2; docs/mss.md).
  *
  * Magnetostatics: A = A_z (T m) on P2 triangles of the whole mesh (structure + air),
  *   B = curl(A e_z) = (dA/dy, -dA/dx),  H = B / mu0 - m,  curl H = 0:

@@ -1,4 +1,4 @@
-/* The sheet engine (issue 8): a bar-and-hinge model of a crease pattern folding in 3D.
+/* The sheet engine: a bar-and-hinge model of a crease pattern folding in 3D.
  * Module-private interface (the public one is mf_engine.h's mf_model with a sheet pattern).
  *
  * Formulation (docs/sheet.md; Schenk & Guest 2011, Filipov, Liu, Tachi, Schenk & Paulino

@@ -1,4 +1,4 @@
-# Design optimizer (issue 4): engine tests and the command line end to end.
+# Design optimizer: engine tests and the command line end to end.
 add_executable(test_design test_design.c)
 target_link_libraries(test_design PRIVATE magfold_lib)
 target_include_directories(test_design PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)

@@ -93,7 +93,7 @@ static void set_targets(mf_design_target *t, int n, const int *crease, const dou
 
 static void test_five_strips(void) {
   mf_design_target t[8];
-  /* 1. the seed paper's four-segment accordion (gravity along the strip) */
+  /* 1. the MAE-composites paper's four-segment accordion (gravity along the strip) */
   mf_pattern *p = shipped("accordion4.xml");
   { int c[4] = {1, 2, 3, 4}; double d[4] = {30, -40, 25, -30}; set_targets(t, 4, c, d, 100); }
   if (p) design_case("accordion4 @100 mT", p, t, 4, 0, NULL);

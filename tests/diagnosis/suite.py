@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Diagnosis on concealed data (issue 3 / DESIGN §8).
+"""Diagnosis on concealed data (docs/diagnosis.md, docs/physics.md).
 
 Cases are drawn at random from a fixed seed: a strip geometry (3-6 creases, lengths and
 spacings, moduli, remanence), a field range, a noise level (0.3-1 deg) and an effect with a

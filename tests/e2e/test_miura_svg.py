@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 8's done-when, end to end: a Miura crease pattern drawn as SVG (patterns/miura-cp.svg,
+"""The designer's way with a sheet, end to end: a Miura crease pattern drawn as SVG (patterns/miura-cp.svg,
 Origami Simulator colours) is converted to a pattern file, MAE patches and a field are added in
 the XML, and the sheet folds in the field; the folded frames are written as FOLD (for origami
 viewers) and VTU (ParaView), and both are read back and checked.

@@ -1,4 +1,4 @@
-# FE engine tests (issue 6). Labels: fe, unit (kernel), validation, slow.
+# FE engine tests. Labels: fe, unit (kernel), validation, slow.
 add_executable(test_fe test_fe.c)
 target_link_libraries(test_fe PRIVATE magfold_lib)
 target_include_directories(test_fe PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/unit)

@@ -1,4 +1,4 @@
-/* FE engine tests (issue 6). Usage: test_fe GROUP [SOURCE_DIR]
+/* FE engine tests. Usage: test_fe GROUP [SOURCE_DIR]
  *   kernel    material and magnetic derivatives, element/global tangent vs finite differences
  *   patch     patch test (homogeneous deformations, distorted mesh): interior residuals vanish
  *   mms       manufactured solution, P2 displacement L2 convergence rate
@@ -422,7 +422,7 @@ static void test_elastica(void) {
         Lam[nl] = rows[i].Lambda;
         ref[nl++] = rows[i].tip_deg;
       }
-    /* tolerance 1 % (issue 6): L/h = 30, two P2 elements through the thickness */
+    /* tolerance 1 %: L/h = 30, two P2 elements through the thickness */
     run_elastica(phis[k], Lam, ref, nl, 0, 0.01);
   }
 }
@@ -461,7 +461,7 @@ static void test_locking(void) {
       double d = -r->tip[1];
       printf("locking nu = %g, L/h = 30, 60 x 2 %s: tip deflection %.6g m, beam %.6g m, error %+.2f %%\n", nu,
              disp ? "plain P2" : "P2/P1", d, ref, 100 * (d - ref) / ref);
-      if (!disp) CHECK(rel(d, ref) < 0.02, "mixed P2/P1 deflection %.6g vs beam %.6g", d, ref); /* issue 6: 2 % */
+      if (!disp) CHECK(rel(d, ref) < 0.02, "mixed P2/P1 deflection %.6g vs beam %.6g", d, ref); /* 2 % */
     }
     mf_result_destroy(&r);
     mf_model_destroy(&m);
@@ -548,7 +548,7 @@ static void test_accordion(void) {
           r200[k]);
   }
   printf("\n");
-  /* locking check (DESIGN §6): with 2 M every fold keeps growing */
+  /* locking check (docs/fe.md): with 2 M every fold keeps growing */
   CHECK(mf_model_get_param(fe, "M", &M) == 0 && mf_model_set_param(fe, "M", 2.0 * M) == 0, "FE M: %s",
         mf_error_last()->msg);
   if (accordion_sweep(fe, B, n, &r2)) goto done;

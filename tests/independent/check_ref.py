@@ -88,7 +88,7 @@ def open_patterns(pdir):
     for f in sorted(os.listdir(pdir)):
         if f.endswith(".xml"):
             if mek_ref.is_sheet(os.path.join(pdir, f)):
-                continue  # sheets (issue 8) are the bar-and-hinge engine's
+                continue  # sheets are the bar-and-hinge engine's
             pat = mek_ref.Pattern(os.path.join(pdir, f))
             if not pat.closed():
                 out.append(os.path.join(pdir, f))

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Independent reference implementation of magfold's MEK model (DESIGN §5).
+"""Independent reference implementation of magfold's MEK model (docs/physics.md).
 
 Written from the model statement only, without looking at the C engine, to cross-check
 it.  Pure Python 3, standard library only.
@@ -8,7 +8,7 @@ it.  Pure Python 3, standard library only.
     mek_ref.py PATTERN.xml [-o OUT.csv] [--links N] [--field FROM:TO:STEP]
     mek_ref.py --classify PATTERN.xml        # prints "open", "closed" or "sheet"
 
-Output: the CSV of `magfold simulate` (DESIGN §4): B_mT, fold<k>_deg, tip_x_mm, tip_y_mm,
+Output: the CSV of `magfold simulate` (docs/recording-format.md): B_mT, fold<k>_deg, tip_x_mm, tip_y_mm,
 tip_angle_deg.  Closed chains (clamp at the end, prescribed displacement) are out of scope:
 the program exits with status 3 for them.
 
@@ -87,7 +87,7 @@ class Material:
 
 
 def is_sheet(path):
-    """True for a <sheet> pattern (issue 8): a crease pattern in 3D, outside the strip MEK's scope."""
+    """True for a <sheet> pattern: a crease pattern in 3D, outside the strip MEK's scope."""
     return ET.parse(path).getroot().find("sheet") is not None
 
 

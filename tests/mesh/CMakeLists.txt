@@ -1,4 +1,4 @@
-# Geometry, meshing and mesh I/O (label "mesh"); issue 5.
+# Geometry, meshing and mesh I/O (label "mesh").
 add_executable(test_mesh test_mesh.c)
 target_link_libraries(test_mesh PRIVATE magfold_lib)
 target_compile_options(test_mesh PRIVATE ${MF_C_WARNINGS})

@@ -1,4 +1,4 @@
-/* Magnetostatics and Maxwell surface stress tests (issue 7). Usage: test_mss GROUP [SOURCE_DIR]
+/* Magnetostatics and Maxwell surface stress tests. Usage: test_mss GROUP [SOURCE_DIR]
  *   uniform   empty box, any field direction: the uniform field is reproduced exactly
  *   rect      uniformly magnetized rectangle vs its closed form (surface charges), refinement
  *   torque    rigid magnet: integrated interface tractions give F = 0 and T = (m x B_a) area
@@ -216,7 +216,7 @@ static void test_rect(void) {
     mf_ms_destroy(&ms);
     mf_mesh_destroy(&mesh);
   }
-  /* the issue's bar: below 1 % away from the corners, and converging */
+  /* required: below 1 % away from the corners, and converging */
   CHECK(em[1] < 0.01 && em[2] < 0.01, "h = 0.125, 0.0625 mm: max error %.3e, %.3e >= 1 %%", em[1], em[2]);
   for (int k = 1; k < nrun; ++k) {
     double rate = log(er[k - 1] / er[k]) / log(2.0);
@@ -277,7 +277,7 @@ static void test_torque(void) {
         double eT = fabs(T - Texp) / (Mr * B0 * a * b), eF = hypot(F[0], F[1]) / Fs;
         printf("torque: M %3.0f deg, B_a %3.0f deg, %s: T = %+.6e N (exact %+.6e), rel. err %.2e, |F| / (M B b) = %.2e; edge jumps: err %.2e\n",
                mang[im], fang[k], full ? "full MSS   " : "applied only", T, Texp, eT, eF, fabs(Tj - Texp) / (Mr * B0 * a * b));
-        /* 1 % of the largest torque M B a b (the issue's bar); the self-field part must
+        /* 1 % of the largest torque M B a b (the required bound); the self-field part must
          * integrate to no force and no torque (measured 4e-4 to 1.6e-3 with h = 0.05 mm) */
         CHECK(eT < 0.01, "torque error %.3e >= 1 %% (M %g deg, B %g deg, self %d)", eT, mang[im], fang[k], full);
         CHECK(eF < 0.01, "net force %.3e >= 1 %% of M B b (M %g deg, B %g deg, self %d)", eF, mang[im], fang[k], full);
@@ -348,7 +348,7 @@ static int tip_sweep(const mf_pattern *p, int method, double self, const double 
 
 static void test_cantilever(void) {
   /* L / h = 20: slender; beta = 12 M B L^2 / (E h^2) = 0.6 at 25 mT, 1.2 at 50 mT; the
-   * magnet's own field mu0 M = 126 mT is comparable with B_a as in the seed paper's
+   * magnet's own field mu0 M = 126 mT is comparable with B_a as in the MAE-composites paper's
    * structures (its self-field grows with mu0 M / B_a, see docs/mss.md) */
   double L = 20e-3, h = 1e-3, w = 5e-3, E = 2e7, M = 1e5;
   mf_pattern *p = magnetic_strip(L, h, w, E, M);
@@ -362,7 +362,7 @@ static void test_cantilever(void) {
     double e0 = fabs(t0[i] - tz[i]) / fabs(tz[i]), e1 = fabs(t1[i] - tz[i]) / fabs(tz[i]);
     printf("cantilever B = %.1f mT: tip deflection energy method %.4f mm, MSS applied-only %.4f mm (%.2f %%), MSS full %.4f mm (%.2f %%)\n",
            B[i] * 1e3, tz[i] * 1e3, t0[i] * 1e3, 100 * e0, t1[i] * 1e3, 100 * e1);
-    /* the issue's bar: MSS and the energy method within 5 %; at self-field 0 the two are the
+    /* required: MSS and the energy method within 5 %; at self-field 0 the two are the
      * same physics (the couple m x B_a) and differ by the discretisation (air mesh) only */
     CHECK(e1 < 0.05, "full MSS vs energy method at %g mT: %.2f %%", B[i] * 1e3, 100 * e1);
     CHECK(e0 < 0.01, "MSS (self-field 0) vs energy method at %g mT: %.2f %%", B[i] * 1e3, 100 * e0);
@@ -392,8 +392,8 @@ static mf_model_options fe_options(int method, double density) {
 
 /* ---------------------------------------------------------------- reaction */
 
-/* the seed paper's cantilever force test (tip held 5 mm across): the reaction holds the
- * magnetic forces on the held end (regression: they were missing from the recorded rows) */
+/* the MAE-composites paper's cantilever force test (tip held 5 mm across): the reaction holds the
+ * magnetic forces on the held end, and the recorded rows carry them */
 static void test_reaction(void) {
   mf_pattern *p = shipped("cantilever.xml");
   if (!p) return;
@@ -425,7 +425,7 @@ static void test_reaction(void) {
 /* ---------------------------------------------------------------- boxsize */
 
 /* the two-segment accordion's reaction at 45 mT: default box vs a box 1.5 and 2 times as
- * large in both directions (the issue's bar: results change less than 1 % past the default) */
+ * large in both directions (required: results change less than 1 % past the default) */
 static void test_boxsize(void) {
   mf_pattern *p = shipped("accordion2.xml");
   if (!p) return;

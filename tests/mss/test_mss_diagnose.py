@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""mss.diagnose (issue 7, deliverable 4): `diagnose --engine fe --method mss` tells a
+"""mss.diagnose: `diagnose --engine fe --method mss` tells a
 recording that needs the magnets' own field (self-field) from one that needs gravity.
 
 Two recordings of the four-segment accordion are synthesized by the Maxwell-stress FE at a

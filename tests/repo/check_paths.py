@@ -4,10 +4,13 @@
 
 A clone of magfold must build, test and read its documentation with nothing beside it,
 so no tracked file may name
-  * the parent folder's `shared` directory (`../shared`, `shared/data`, ...), or
-  * an absolute path of a machine (`/<word>/<word>...`, `~/...`, `C:\\...`),
+  * the `shared` folder beside the repository (up one level, or its subfolders data,
+    seed, reference and hooks), or
+  * an absolute path of a machine (a slash and two or more components, a home-relative
+    path, a Windows drive path),
 except the system paths in ALLOWED below, each of which is the same on every Debian
-machine magfold supports.
+machine magfold supports. Lines of this file that hold the patterns and the self-test's
+examples end with the marker EXAMPLE and are not scanned; nothing else is exempt.
 
     check_paths.py [ROOT]      scan the files `git ls-files` lists in ROOT (every file
                                under ROOT when ROOT is not a git work tree)
@@ -21,30 +24,35 @@ import sys
 
 # What legitimately stays absolute: each entry is a regular expression matched at the
 # start of an absolute path found in a file.
+SELF = "tests/repo/check_paths.py"
+EXAMPLE = "# path" + "-check: example"
 ALLOWED = [
-    r"/usr/bin/env\b",            # shebang lines
-    r"/bin/sh\b",                 # shebang lines
-    r"/usr/bin/python3\b",        # bench/fenics: Debian's python with python3-dolfin
-    r"/usr/lib/\$\{",             # CMake: /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/...
-    r"/dev/null\b",
-    r"/proc/self/exe\b",          # cli/main.c: where the running binary is
-    r"/tmp/[\w.+-]*XXXXXX",       # mktemp templates
+    r"/usr/bin/env\b",            # shebang lines  # path-check: example
+    r"/bin/sh\b",                 # shebang lines  # path-check: example
+    r"/usr/bin/python3\b",        # bench/fenics: Debian's python with python3-dolfin  # path-check: example
+    r"/usr/lib/\$\{",             # CMake: /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/...  # path-check: example
+    r"/dev/null\b",  # path-check: example
+    r"/proc/self/exe\b",          # cli/main.c: where the running binary is  # path-check: example
+    r"/tmp/[\w.+-]*XXXXXX",       # mktemp templates  # path-check: example
 ]
 ALLOWED_RE = [re.compile(a) for a in ALLOWED]
 
-# ../shared, or the shared folder's own subfolders and files named without it
-SHARED_RE = re.compile(r"\.\./shared\b|(?<![\w.-])shared/(?:data|seed|reference|hooks|DESIGN\.md|STYLE\.md|README\.md)")
+# ../shared, or the shared folder's own subfolders and files named without it  # path-check: example
+SHARED_RE = re.compile(r"\.\./shared\b|(?<![\w.-])shared/(?:data|seed|reference|hooks|DESIGN\.md|STYLE\.md|README\.md)")  # path-check: example
 # an absolute path: a slash not preceded by a word character, a dot, a closing brace or
 # parenthesis, a colon or another slash (so not a relative path, a CMake variable's
 # tail, a ratio or a URL), then two or more path components
-ABS_RE = re.compile(r"(?<![\w.~:/\\})\]>-])/[A-Za-z_][\w.+-]*/[\w.+${}-]+")
-HOME_RE = re.compile(r"(?<![\w.-])~/[\w.-]+")
-WIN_RE = re.compile(r"(?<![\w%\\])[A-Z]:\\\\?[A-Za-z][\w.-]*\\")   # C:\dir\...
+ABS_RE = re.compile(r"(?<![\w.~:/\\})\]>-])/[A-Za-z_][\w.+-]*/[\w.+${}-]+")  # path-check: example
+HOME_RE = re.compile(r"(?<![\w.-])~/[\w.-]+")  # path-check: example
+WIN_RE = re.compile(r"(?<![\w%\\])[A-Z]:\\\\?[A-Za-z][\w.-]*\\")  # path-check: example
 
 
-def scan_text(text):
-    """Yields (line number, what) for every reference to a path outside the repository."""
+def scan_text(text, examples=False):
+    """Yields (line number, what) for every reference to a path outside the repository;
+    with examples, lines that end with the EXAMPLE marker are skipped."""
     for n, line in enumerate(text.splitlines(), 1):
+        if examples and line.endswith(EXAMPLE):
+            continue
         for m in SHARED_RE.finditer(line):
             yield n, m.group(0)
         for m in ABS_RE.finditer(line):
@@ -69,15 +77,35 @@ def tracked_files(root):
 
 
 def self_test():
-    must = ["see ../shared/reference/x.csv", "read \"/work/shared/data/a.csv\"",
-            "in shared/data/README.md", "/home/user/magfold/patterns", "cd /root/p",
-            "~/magfold/build", "C:\\magfold\\build", "/opt/data/x.csv",
-            "snprintf(p, n, \"%s/../shared/r.csv\", dir)"]
-    ok = ["#!/usr/bin/env python3", "#!/bin/sh", ">/dev/null 2>&1", "readlink(\"/proc/self/exe\")",
-          "${CMAKE_SOURCE_DIR}/tests/unit", "$(PROJECT)/docs/data/a.csv", "docs/data/README.md",
-          "https://github.com/owner/repo/tree/main", "E / (1 - nu^2)", "1/N^2, kg/m^3, mT/s",
-          "\"/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-serial\"", "mktemp -d /tmp/x.XXXXXX",
-          "a shared machine", "the shared edges", "(F/L)/2", "printf(\"%s:\\n\", s)"]
+    must = [
+        "see ../shared/reference/x.csv",  # path-check: example
+        "read \"/work/shared/data/a.csv\"",  # path-check: example
+        "in shared/data/README.md",  # path-check: example
+        "/home/user/magfold/patterns",  # path-check: example
+        "cd /root/p",  # path-check: example
+        "~/magfold/build",  # path-check: example
+        "C:\\magfold\\build",  # path-check: example
+        "/opt/data/x.csv",  # path-check: example
+        "snprintf(p, n, \"%s/../shared/r.csv\", dir)",  # path-check: example
+    ]
+    ok = [
+        "#!/usr/bin/env python3",  # path-check: example
+        "#!/bin/sh",  # path-check: example
+        ">/dev/null 2>&1",  # path-check: example
+        "readlink(\"/proc/self/exe\")",  # path-check: example
+        "${CMAKE_SOURCE_DIR}/tests/unit",  # path-check: example
+        "$(PROJECT)/docs/data/a.csv",  # path-check: example
+        "docs/data/README.md",  # path-check: example
+        "https://github.com/owner/repo/tree/main",  # path-check: example
+        "E / (1 - nu^2)",  # path-check: example
+        "1/N^2, kg/m^3, mT/s",  # path-check: example
+        "\"/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-serial\"",  # path-check: example
+        "mktemp -d /tmp/x.XXXXXX",  # path-check: example
+        "a shared machine",  # path-check: example
+        "the shared edges",  # path-check: example
+        "(F/L)/2",  # path-check: example
+        "printf(\"%s:\\n\", s)",  # path-check: example
+    ]
     bad = 0
     for s in must:
         if not list(scan_text(s)):
@@ -106,7 +134,7 @@ def main(argv):
             continue
         if b"\0" in data[:8192]:
             continue                                   # binary (images)
-        for n, what in scan_text(data.decode("utf-8", "replace")):
+        for n, what in scan_text(data.decode("utf-8", "replace"), f == SELF):
             print("%s:%d: refers to a path outside the repository: %s" % (f, n, what))
             bad += 1
     print("%d file(s) scanned, %d reference(s) to paths outside the repository" % (len(files), bad))

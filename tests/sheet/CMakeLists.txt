@@ -1,4 +1,4 @@
-# The sheet engine (issue 8): validation against closed forms (docs/sheet.md)
+# The sheet engine: validation against closed forms (docs/sheet.md)
 add_executable(test_sheet_mech test_sheet_mech.c)
 target_link_libraries(test_sheet_mech PRIVATE magfold_lib)
 add_test(NAME sheet.mech COMMAND test_sheet_mech)

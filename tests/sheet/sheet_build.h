@@ -1,4 +1,4 @@
-/* Sheets built in code for the sheet tests and the bench (issue 8).
+/* Sheets built in code for the sheet tests and the bench.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #ifndef MF_TEST_SHEET_BUILD_H
 #define MF_TEST_SHEET_BUILD_H

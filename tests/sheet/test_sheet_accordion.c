@@ -1,6 +1,6 @@
-/* The strip accordion written as a sheet folds as the strip MEK does (issue 8).
+/* The strip accordion written as a sheet folds as the strip MEK does.
  *
- * patterns/accordion4.xml (the seed paper's four-segment accordion) is read as a strip and
+ * patterns/accordion4.xml (the MAE-composites paper's four-segment accordion) is read as a strip and
  * rewritten as a sheet: the strip's x stays x, its width becomes the sheet's y, its in-plane
  * thickness direction (the top face) becomes z. Each patch region becomes a face carrying the
  * patch (the free flap joins the last face); each bare stretch becomes a crease line at its

@@ -1,4 +1,4 @@
-/* Pseudo-arc-length continuation of the sheet engine (mf_model_options.arc_length, issue 8)
+/* Pseudo-arc-length continuation of the sheet engine (mf_model_options.arc_length)
  * against what it did not produce:
  *  1. snap-through of a single fold under a field, against the closed-form equilibrium curve
  *     B(rho) of the rigid-panel flap and the extrema of B(rho) (its limit points); plain field

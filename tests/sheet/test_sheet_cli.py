@@ -1,4 +1,4 @@
-"""magfold simulate on the shipped sheet patterns (issue 8): exit codes, the CSV in the recording
+"""magfold simulate on the shipped sheet patterns: exit codes, the CSV in the recording
 format (fold<k>_deg per crease, empty tip), the picture, VTU + .pvd; accordion4-sheet.xml
 against the strip accordion's MEK folds without gravity is in sheet.accordion (C).
 Usage: test_sheet_cli.py MAGFOLD SOURCE_DIR WORKDIR"""

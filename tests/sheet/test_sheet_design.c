@@ -1,4 +1,4 @@
-/* Design sensitivities on a sheet (issue 8, docs/sheet.md "Design on sheets").
+/* Design sensitivities on a sheet (docs/sheet.md "Design on sheets").
  * tests/sheet/data/design-flaps.xml (two dense patches on a drooping sheet, gravity on):
  * 1. the implicit-function-theorem Jacobian of mf_design_sheet_sensitivity (fold of both
  *    creases at 20 and 40 mT w.r.t. each patch's dx, dy and magnetization turn phi) against

@@ -1,4 +1,4 @@
-"""magfold design on sheets (issue 8; docs/sheet.md "Design on sheets"), end to end.
+"""magfold design on sheets (docs/sheet.md "Design on sheets"), end to end.
 
 1. tests/sheet/data/design-flaps.xml (gravity on): targets the input misses by 1 and 0.4 deg are
    reached by moving the patches; the written pattern is simulated independently (a full

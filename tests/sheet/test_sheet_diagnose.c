@@ -1,4 +1,4 @@
-/* Diagnosis on a sheet (issue 8: fit/diagnose work on sheets through the model interface).
+/* Diagnosis on a sheet (fit/diagnose work on sheets through the model interface).
  * The shipped accordion written as a sheet; a recording made by the sheet engine with crease 2
  * stiffer by 2.5 (plus 0.3 deg of seeded noise) must be diagnosed as crease-stiffness at crease
  * 2, and the clean recording of the pattern as written as "none" (no false alarm). A pattern

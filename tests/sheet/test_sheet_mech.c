@@ -1,4 +1,4 @@
-/* The sheet engine (engine/sheet, issue 8) against what it did not produce:
+/* The sheet engine (engine/sheet) against what it did not produce:
  *  1. gradient and Hessian of the total potential vs central finite differences of the energy
  *     (bars, fold and panel hinges, Zeeman on face triads, gravity) at a random 3D state;
  *  2. fold angles unwrapped continuously through +-180 deg along an imposed rotation;

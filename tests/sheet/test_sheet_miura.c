@@ -1,4 +1,4 @@
-/* A Miura sheet folded by its patches in a field along z (engine/sheet, issue 8):
+/* A Miura sheet folded by its patches in a field along z (engine/sheet):
  *  - it folds in the Miura mode (every crease folds with its assignment's sign);
  *  - the in-plane Poisson's ratio along the fold path against Schenk & Guest (2013, PNAS
  *    110:3276, eq. for nu_SL): nu_SL = -(dL/L)/(dS/S) = -cos^2(theta) tan^2(gamma), with

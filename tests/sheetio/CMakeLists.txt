@@ -1,4 +1,4 @@
-# Sheet formats and geometry (issue 8): XML/FOLD/SVG round trips, arrangements, lints. Label "sheet".
+# Sheet formats and geometry: XML/FOLD/SVG round trips, arrangements, lints. Label "sheet".
 add_executable(test_sheetio test_sheetio.c)
 target_compile_options(test_sheetio PRIVATE ${MF_C_WARNINGS})
 target_link_libraries(test_sheetio PRIVATE magfold_lib)

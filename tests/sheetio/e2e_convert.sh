@@ -1,5 +1,5 @@
 #!/bin/sh
-# e2e of magfold convert / info / check on the shipped Miura crease pattern (issue 8).
+# e2e of magfold convert / info / check on the shipped Miura crease pattern.
 # Usage: e2e_convert.sh MAGFOLD SRC_DIR PATTERNS_DIR SCRATCH_DIR
 set -eu
 M=$1; SRC=$2; PAT=$3; OUT=$4

@@ -1,4 +1,4 @@
-/* Sheet formats and geometry (issue 8): FOLD and SVG round trips, FOLD frames, the
+/* Sheet formats and geometry: FOLD and SVG round trips, FOLD frames, the
  * arrangement cases (T-junction, hole, snapping, overlap, slit), flat-foldability lints on
  * the shipped Miura crease pattern and on vertices that do not fold flat, the bad FOLD and
  * SVG corpora with exact messages.

@@ -1,4 +1,4 @@
-/* Sheet I/O and geometry (issue 8): pattern XML <sheet> read -> write -> read round trips,
+/* Sheet I/O and geometry: pattern XML <sheet> read -> write -> read round trips,
  * the arrangement (crossing creases split, T-junctions, a face with a hole), triangulation.
  * Usage: test_sheetio SRC_DIR SCRATCH_DIR   (SRC_DIR = tests/sheetio)
  * SPDX-License-Identifier: GPL-3.0-or-later */
