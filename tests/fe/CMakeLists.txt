@@ -1,4 +1,4 @@
-# FE engine tests (issue 6). Labels: fe, unit (kernel), validation, slow.
+# FE engine tests. Labels: fe, unit (kernel), validation, slow.
 add_executable(test_fe test_fe.c)
 target_link_libraries(test_fe PRIVATE magfold_lib)
 target_include_directories(test_fe PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/unit)
@@ -9,7 +9,7 @@ foreach(g kernel patch mms)
   set_tests_properties(fe.${g} PROPERTIES LABELS "fe;unit")
 endforeach()
 add_test(NAME fe.elastica COMMAND test_fe elastica ${CMAKE_SOURCE_DIR})
-set_tests_properties(fe.elastica PROPERTIES LABELS "fe;validation")
+set_tests_properties(fe.elastica PROPERTIES LABELS "fe;validation;data")
 # the FE's catalog effects: exact identities (patch factors vs M, gravity effect vs <gravity>) on a coarse accordion;
 # 6 s in a release build but 155 s under the sanitizers (passes there when run by hand): labelled slow
 add_test(NAME fe.effects COMMAND test_fe effects ${CMAKE_SOURCE_DIR})
@@ -21,4 +21,4 @@ add_test(NAME fe.accordion COMMAND test_fe accordion ${CMAKE_SOURCE_DIR})
 set_tests_properties(fe.accordion PROPERTIES LABELS "fe;validation;slow" TIMEOUT 600)
 # Zhao 2019 fit of M through mf_fit: MEK, FE plane strain, FE plane stress (~4 s; not run under sanitizers)
 add_test(NAME fe.zhao COMMAND test_fe zhao ${CMAKE_SOURCE_DIR})
-set_tests_properties(fe.zhao PROPERTIES LABELS "fe;validation;slow")
+set_tests_properties(fe.zhao PROPERTIES LABELS "fe;validation;slow;data")
