@@ -31,8 +31,8 @@ ALLOWED = [
     r"/bin/sh\b",                 # shebang lines  # path-check: example
     r"/usr/bin/python3\b",        # bench/fenics: Debian's python with python3-dolfin  # path-check: example
     r"/usr/lib/\$\{",             # CMake: /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/...  # path-check: example
-    r"/dev/null\b",  # path-check: example
-    r"/proc/self/exe\b",          # cli/main.c: where the running binary is  # path-check: example
+    r"/dev/(null|stdout|stderr|stdin|fd)\b",  # kernel interfaces, the same everywhere  # path-check: example
+    r"/proc/(self|meminfo)\b",    # /proc/self/exe, /proc/self/status, /proc/meminfo  # path-check: example
     r"/tmp/[\w.+-]*XXXXXX",       # mktemp templates  # path-check: example
 ]
 ALLOWED_RE = [re.compile(a) for a in ALLOWED]
@@ -93,6 +93,8 @@ def self_test():
         "#!/bin/sh",  # path-check: example
         ">/dev/null 2>&1",  # path-check: example
         "readlink(\"/proc/self/exe\")",  # path-check: example
+        "-o /dev/stdout",  # path-check: example
+        "fopen(\"/proc/meminfo\")",  # path-check: example
         "${CMAKE_SOURCE_DIR}/tests/unit",  # path-check: example
         "$(PROJECT)/docs/data/a.csv",  # path-check: example
         "docs/data/README.md",  # path-check: example
