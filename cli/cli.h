@@ -6,23 +6,63 @@
 #include "mf_engine.h"
 #include "mf_io.h"
 
+#include <stddef.h>
+#include <stdio.h>
+
 /** Exit code of a library error code (DESIGN §10): 0, 1 usage, 2 bad input, 3 solver. */
 int cli_exit_code(int err);
 /** Print the last library error as one line on stderr and return its exit code. */
 int cli_fail(int err);
-/** Print "magfold: MESSAGE" on stderr and return 1 (usage). */
+/** The verb being run (main sets it), named in usage errors: "(magfold VERB --help)". */
+void cli_set_verb(const char *verb);
+/** Print "magfold: MESSAGE (magfold VERB --help)" on stderr and return 1 (usage). */
 int cli_usage_error(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))
 #endif
     ;
-/** Parse "FROM:TO:STEP" (mT) into a malloc'd list of T values. */
-int cli_parse_sweep(const char *s, double **values, int *n);
+/** At most this many fields in one --field sweep. */
+#define CLI_MAX_FIELDS 100000
+/** Parse "FROM:TO:STEP" (mT) into a malloc'd list of T values (*values: mf_free). STEP may be
+ *  negative for a descending sweep; it must lead from FROM to TO. opt names the option in the
+ *  message ("--field"). Returns 0 or MF_ERR_USAGE with a message saying what is wrong. */
+int cli_parse_sweep(const char *opt, const char *s, double **values, int *n);
 /** Parse "a,b,c" (mT) into a malloc'd list of T values. */
 int cli_parse_list(const char *s, double **values, int *n);
 /** Refuse to write `out` when it names one of the inputs (NULL-terminated list). */
 int cli_check_output(const char *out, const char *const *inputs);
-/** Path of a shipped pattern (patterns/NAME) for `demo`; static buffer. */
+
+/** What an output path holds, which decides the extensions it may have. */
+typedef enum {
+  CLI_OUT_CSV,      /**< .csv: results, recordings */
+  CLI_OUT_PICTURE,  /**< .png or .svg */
+  CLI_OUT_XML,      /**< .xml: a pattern file */
+  CLI_OUT_PATTERN,  /**< .xml, .fold or .svg: a pattern in any of its formats */
+  CLI_OUT_FOLD,     /**< .fold */
+  CLI_OUT_JSON,     /**< .json */
+  CLI_OUT_MSH,      /**< .msh */
+  CLI_OUT_VTU,      /**< .vtu: one file */
+  CLI_OUT_DIR       /**< a folder (made when missing) */
+} cli_out_kind;
+
+/** One output of a verb: the option that names it ("-o", "--plot"), its path (NULL: not asked). */
+typedef struct {
+  const char *option, *path;
+  cli_out_kind kind;
+} cli_output;
+
+/** Check every output before any computation (one helper for every verb): it names no input
+ *  (`inputs`: NULL-terminated) and no other output, its extension fits its kind, its folder
+ *  exists or is made (and a DIR output is made), it is writable and not a folder (files).
+ *  Returns 0, MF_ERR_USAGE (a wrong extension), MF_ERR_INPUT (an input named) or MF_ERR_IO. */
+int cli_check_outputs(const cli_output *outs, int n, const char *const *inputs);
+
+/** The usage text of a verb (NULL: every verb in short), or NULL for an unknown verb. */
+const char *cli_verb_usage(const char *verb);
+/** The effect catalog as `magfold help effects` prints it. */
+void cli_print_effects(FILE *f);
+int cmd_help(int argc, char **argv);
+/** Path of a shipped pattern (patterns/NAME) for `demo`, resolved (no "build/.."); static buffer. */
 const char *cli_shipped_pattern(const char *argv0, const char *name);
 
 int cmd_info(int argc, char **argv);

@@ -7,34 +7,31 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char convert_usage[] =
-    "usage: magfold convert IN -o OUT [--template PATTERN.xml]\n"
-    "  IN, OUT: pattern XML (.xml), FOLD (.fold) or SVG crease pattern (.svg), by extension.\n"
-    "  --template: materials, substrate, crease width, patches, field, gravity and effects from\n"
-    "              a pattern file (for FOLD/SVG crease patterns, which have none of their own)";
-
 int cmd_convert(int argc, char **argv) {
   const char *in = NULL, *out = NULL, *tpl = NULL;
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "-o") == 0 && i + 1 < argc) out = argv[++i];
     else if (strcmp(argv[i], "--template") == 0 && i + 1 < argc) tpl = argv[++i];
-    else if (argv[i][0] == '-' && argv[i][1]) return cli_usage_error("convert: unknown option \"%s\"\n%s", argv[i], convert_usage);
+    else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--template") == 0)
+      return cli_usage_error("convert: %s needs a file name", argv[i]);
+    else if (argv[i][0] == '-' && argv[i][1]) return cli_usage_error("convert: unknown option \"%s\"", argv[i]);
     else if (!in) in = argv[i];
-    else return cli_usage_error("convert: more than one input (\"%s\", \"%s\")\n%s", in, argv[i], convert_usage);
+    else return cli_usage_error("convert: more than one input (\"%s\", \"%s\")", in, argv[i]);
   }
-  if (!in || !out) return cli_usage_error("convert: needs an input and -o OUT\n%s", convert_usage);
-  mf_pattern_format fi = mf_pattern_format_of(in), fo = mf_pattern_format_of(out);
+  if (!in || !out) return cli_usage_error("convert: needs an input and -o OUT");
+  mf_pattern_format fi = mf_pattern_format_of(in);
   if (fi == MF_FORMAT_UNKNOWN) return cli_usage_error("convert: \"%s\": unknown extension (expected .xml, .fold or .svg)", in);
-  if (fo == MF_FORMAT_UNKNOWN) return cli_usage_error("convert: \"%s\": unknown extension (expected .xml, .fold or .svg)", out);
   const char *inputs[] = {in, tpl, NULL};
-  int err = cli_check_output(out, inputs);
+  const cli_output outs[] = {{"-o", out, CLI_OUT_PATTERN}};
+  int err = cli_check_outputs(outs, 1, inputs);
   if (err) return cli_fail(err);
+  mf_pattern_format fo = mf_pattern_format_of(out);
   mf_pattern *p = NULL, *t = NULL;
   err = mf_pattern_read_any(in, &p);
   if (!err && tpl) err = mf_pattern_read_any(tpl, &t);
   if (!err && t) err = mf_sheet_apply_template(&p, t);
   if (!err && fo != MF_FORMAT_XML && !mf_pattern_sheet(p))
-    err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "convert: %s is a strip pattern; only sheets convert to "
+    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "convert: %s is a strip pattern; only sheets convert to "
                        "FOLD or SVG", in);
   if (!err) err = mf_pattern_write_any(p, out);
   if (!err) {

@@ -409,9 +409,8 @@ static int run_design(const design_args *a) {
   double *fold = NULL;
   mf_design_options o;
   const char *inputs[2] = {a->pattern, NULL};
-  const char *outs[2] = {a->out, a->plot};
-  for (int i = 0; i < 2; ++i)
-    if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
+  const cli_output outs[] = {{"-o", a->out, CLI_OUT_XML}, {"--plot", a->plot, CLI_OUT_PICTURE}};
+  MF_CALL_GOTO(cli_check_outputs(outs, 2, inputs));
   mf_design_options_default(&o);
   double Bfield = NAN;
   if (a->field) {

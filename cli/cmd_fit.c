@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _DEFAULT_SOURCE /* isatty */
 #include "cli.h"
+#include "mf_sheet_io.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -40,8 +41,9 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
     else if (strcmp(s, "--noise-mN") == 0) num = &a->noise_mN;
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
     else if (strcmp(s, "--plane") == 0) {
-      if (i + 1 >= argc || (strcmp(argv[i + 1], "strain") && strcmp(argv[i + 1], "stress")))
-        return cli_usage_error("--plane needs strain or stress");
+      if (i + 1 >= argc) return cli_usage_error("--plane needs strain or stress");
+      if (strcmp(argv[i + 1], "strain") && strcmp(argv[i + 1], "stress"))
+        return cli_usage_error("--plane %s: expected strain or stress", argv[i + 1]);
       a->plane_stress = strcmp(argv[++i], "stress") == 0;
       continue;
     } else if (strcmp(s, "--engine") == 0) {
@@ -51,8 +53,9 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
       if (strcmp(argv[i], "mek") != 0) return cli_usage_error("--engine %s: expected mek or fe", argv[i]);
       continue;
     } else if (strcmp(s, "--method") == 0) {
-      if (i + 1 >= argc || (strcmp(argv[i + 1], "zeeman") && strcmp(argv[i + 1], "mss")))
-        return cli_usage_error("--method needs zeeman or mss (with --engine fe)");
+      if (i + 1 >= argc) return cli_usage_error("--method needs zeeman or mss (with --engine fe)");
+      if (strcmp(argv[i + 1], "zeeman") && strcmp(argv[i + 1], "mss"))
+        return cli_usage_error("--method %s: expected zeeman or mss (with --engine fe)", argv[i + 1]);
       a->mss = strcmp(argv[++i], "mss") == 0;
       continue;
     } else if (strcmp(s, "--effect") == 0) {
@@ -166,8 +169,8 @@ int cmd_fit(int argc, char **argv) {
   if (np <= 0) return cli_usage_error("--param %s: expected NAME[,NAME...]", a.params);
   for (int j = 0; j < np; ++j) nptr[j] = names[j];
   const char *inputs[3] = {a.pattern, a.recording, NULL};
-  if (a.out) MF_CALL_GOTO(cli_check_output(a.out, inputs));
-  if (a.plot) MF_CALL_GOTO(cli_check_output(a.plot, inputs));
+  const cli_output outs[] = {{"-o", a.out, CLI_OUT_XML}, {"--plot", a.plot, CLI_OUT_PICTURE}};
+  MF_CALL_GOTO(cli_check_outputs(outs, 2, inputs));
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
   MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
   mf_model_options mo;
@@ -329,18 +332,17 @@ int cmd_diagnose(int argc, char **argv) {
   mf_table *rec = NULL, *fine_base = NULL, *fine_aug = NULL;
   mf_diagnosis *d = NULL;
   const char *inputs[3] = {a.pattern, a.recording, NULL};
-  if (a.report) MF_CALL_GOTO(cli_check_output(a.report, inputs));
-  if (a.plot) MF_CALL_GOTO(cli_check_output(a.plot, inputs));
+  const cli_output outs[] = {{"--report", a.report, CLI_OUT_JSON}, {"--plot", a.plot, CLI_OUT_PICTURE}};
+  if (a.baseline && strcmp(a.baseline, "E") && strcmp(a.baseline, "M"))
+    return cli_usage_error("--baseline %s: expected E or M", a.baseline);
+  MF_CALL_GOTO(cli_check_outputs(outs, 2, inputs));
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
   MF_CALL_GOTO(mf_recording_read(a.recording, &rec));
   mf_model_options mo;
   rec_model_options(&a, &mo);
   mf_diagnose_options o;
   mf_diagnose_options_default(&o);
-  if (a.baseline) {
-    if (strcmp(a.baseline, "E") && strcmp(a.baseline, "M")) return cli_usage_error("--baseline %s: expected E or M", a.baseline);
-    o.baseline_param = a.baseline;
-  }
+  if (a.baseline) o.baseline_param = a.baseline;
   o.noise = a.given_noise;
   o.only = a.only;
   if (isatty(2) && !a.quiet) o.progress = progress_tty;
@@ -419,29 +421,58 @@ static double urand(void) {                              /* splitmix64 */
 }
 static double gauss(void) { return sqrt(-2.0 * log(urand())) * cos(2.0 * MF_PI * urand()); }  /* Box-Muller */
 
+/* --effect NAME[:LOC]=V[,V]: the one parser of synth's effects; every part is checked against
+ * the catalog and the pattern before anything is computed */
 static int add_effect_arg(mf_pattern *p, const char *arg) {
-  char name[96];
+  char name[96], base[64];
   const char *eq = strchr(arg, '=');
   size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
-  MF_CHECK(len > 0 && len < sizeof name, MF_ERR_USAGE, "--effect %s: expected NAME[:LOC][=VALUE[,VALUE]]", arg);
+  MF_CHECK(len > 0 && len < sizeof name, MF_ERR_USAGE, "--effect %s: expected NAME[:LOC]=V[,V]", arg);
   memcpy(name, arg, len);
   name[len] = '\0';
-  char base[64];
-  snprintf(base, sizeof base, "%.*s", (int)strcspn(name, ":"), name);
+  size_t lb = strcspn(name, ":");
+  MF_CHECK(lb < sizeof base, MF_ERR_USAGE, "--effect %s: expected NAME[:LOC]=V[,V]", arg);
+  snprintf(base, sizeof base, "%.*s", (int)lb, name);
   const mf_effect_info *info = mf_effect_find(base);
   MF_CHECK(info != NULL, MF_ERR_USAGE, "--effect %s: unknown effect \"%s\" (see magfold help effects)", arg, base);
-  double vals[2] = {info->start[0], info->n_params > 1 ? info->neutral[1] : 0.0};
-  if (eq) {
-    const char *c = eq + 1;
-    for (int k = 0; k < info->n_params && *c; ++k) {
-      char *end;
-      vals[k] = strtod(c, &end);
-      MF_CHECK(end != c && (*end == '\0' || *end == ','), MF_ERR_USAGE, "--effect %s: \"%s\" is not a number", arg, c);
-      c = *end ? end + 1 : end;
+  const char *what = info->located == MF_LOC_CREASE ? "crease" : "patch", *letter = info->located == MF_LOC_CREASE ? "K" : "I";
+  if (info->located == MF_LOC_NONE)
+    MF_CHECK(name[lb] == '\0', MF_ERR_USAGE, "--effect %s: %s has no location: %s=V%s", arg, base, base,
+             info->n_params > 1 ? "[,V]" : "");
+  else {
+    MF_CHECK(name[lb] == ':', MF_ERR_USAGE, "--effect %s: %s needs a %s: %s:%s=V", arg, base, what, base, letter);
+    char *end;
+    long loc = strtol(name + lb + 1, &end, 10);
+    MF_CHECK(end != name + lb + 1 && *end == '\0' && loc >= 1, MF_ERR_USAGE,
+             "--effect %s: \"%s\" is not a %s number (1, 2, ...): %s:%s=V", arg, name + lb + 1, what, base, letter);
+    const mf_sheet *sh = mf_pattern_sheet(p);
+    int count = 0;
+    if (info->located == MF_LOC_PATCH) count = sh ? mf_sheet_n_patches(sh) : mf_pattern_n_patches(p);
+    else if (sh) count = mf_sheet_n_creases(sh);
+    else {
+      mf_crease *cr = NULL;
+      MF_CALL(mf_pattern_creases(p, &cr, &count));
+      mf_free(cr);
     }
-    MF_CHECK(*c == '\0', MF_ERR_USAGE, "--effect %s: %s takes %d value%s", arg, base, info->n_params,
-             info->n_params > 1 ? "s" : "");
+    MF_CHECK(loc <= count, MF_ERR_USAGE, "--effect %s: %s has %d %s%s", arg, mf_pattern_source(p), count, what,
+             count == 1 ? "" : info->located == MF_LOC_CREASE ? "s" : "es");
   }
+  MF_CHECK(eq && eq[1], MF_ERR_USAGE, "--effect %s: no value; give its %s: %s=V%s (%s = %g is neutral)", arg,
+           info->param[0], name, info->n_params > 1 ? "[,V]" : "", info->param[0], info->neutral[0]);
+  double vals[2] = {info->start[0], info->n_params > 1 ? info->neutral[1] : 0.0};
+  const char *c = eq + 1;
+  for (int k = 0; k < info->n_params && *c; ++k) {
+    char *end;
+    vals[k] = strtod(c, &end);
+    MF_CHECK(end != c && (*end == '\0' || *end == ',') && isfinite(vals[k]), MF_ERR_USAGE,
+             "--effect %s: \"%s\" is not a number", arg, c);
+    MF_CHECK(vals[k] >= info->lo[k] && vals[k] <= info->hi[k], MF_ERR_USAGE,
+             "--effect %s: %s = %g lies outside its physical bounds [%g, %g]%s%s", arg, info->param[k], vals[k], info->lo[k],
+             info->hi[k], info->unit[k][0] ? " " : "", info->unit[k]);
+    c = *end ? end + 1 : end;
+  }
+  MF_CHECK(*c == '\0', MF_ERR_USAGE, "--effect %s: %s takes %d value%s", arg, base, info->n_params,
+           info->n_params > 1 ? "s" : "");
   for (int k = 0; k < info->n_params; ++k) {
     char full[128];
     snprintf(full, sizeof full, "%s%s%s", name, k ? "." : "", k ? info->param[k] : "");
@@ -489,12 +520,12 @@ int cmd_synth(int argc, char **argv) {
   const char *inputs[2] = {a.pattern, NULL};
   if (a.columns && strcmp(a.columns, "all") && strcmp(a.columns, "folds") && strcmp(a.columns, "tip"))
     return cli_usage_error("--columns %s: expected folds, tip or all", a.columns);
-  MF_CALL_GOTO(cli_check_output(a.out, inputs));
+  const cli_output outs[] = {{"-o", a.out, CLI_OUT_CSV}};
+  if (a.field) MF_CALL_GOTO(cli_parse_sweep("--field", a.field, &B, &nB));
+  MF_CALL_GOTO(cli_check_outputs(outs, 1, inputs));
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
   for (int i = 0; i < a.n_effects; ++i) MF_CALL_GOTO(add_effect_arg(p, a.effects[i]));
-  if (a.field) {
-    if (!cli_parse_sweep(a.field, &B, &nB)) return cli_usage_error("--field %s: expected FROM:TO:STEP in mT", a.field);
-  } else {
+  if (!a.field) {
     const mf_field *f = mf_pattern_field(p);
     MF_CHECK_GOTO(f->n_values > 0, MF_ERR_INPUT, "%s: the pattern has no <field> values; give --field", a.pattern);
     nB = f->n_values;

@@ -13,14 +13,6 @@
 #include "mf_mesh.h"
 #include "mf_mesh_io.h"
 
-static const char mesh_usage[] =
-    "usage: magfold mesh PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png|svg]\n"
-    "                    [--no-air] [--order 1|2] [--quads] [--q8] [--dof-density D]\n"
-    "                    [--air-box RX,RY] [--interface-factor F] [--crease-factor F]\n"
-    "  Meshes the 2D cross-section (x along the strip, y through the thickness) with an\n"
-    "  air box; defaults from the seed paper's Table 3. D: nodes (DoFs of one P2 field)\n"
-    "  per mm^2 in the structure. See docs/mesh.md.\n";
-
 static int num_arg(const char *opt, const char *s, double lo, double hi, double *v) {
   char *end;
   errno = 0;
@@ -63,8 +55,7 @@ int cmd_mesh(int argc, char **argv) {
     const char *a = argv[i];
     int has = i + 1 < argc;
     double v;
-    if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) { fputs(mesh_usage, stdout); return 0; }
-    else if (strcmp(a, "-o") == 0 && has) msh = argv[++i];
+    if (strcmp(a, "-o") == 0 && has) msh = argv[++i];
     else if (strcmp(a, "--vtu") == 0 && has) vtu = argv[++i];
     else if (strcmp(a, "--plot") == 0 && has) png = argv[++i];
     else if (strcmp(a, "--no-air") == 0) o.no_air = 1;
@@ -99,11 +90,10 @@ int cmd_mesh(int argc, char **argv) {
     else if (!pattern_path) pattern_path = a;
     else return cli_usage_error("mesh: more than one pattern (%s, %s)", pattern_path, a);
   }
-  if (!pattern_path) { fputs(mesh_usage, stderr); return 1; }
+  if (!pattern_path) { fputs(cli_verb_usage("mesh"), stderr); return 1; }
   const char *inputs[] = {pattern_path, NULL};
-  const char *outs[] = {msh, vtu, png};
-  for (int k = 0; k < 3; ++k)
-    if (outs[k]) MF_CALL_GOTO(cli_check_output(outs[k], inputs));
+  const cli_output outs[] = {{"-o", msh, CLI_OUT_MSH}, {"--vtu", vtu, CLI_OUT_VTU}, {"--plot", png, CLI_OUT_PICTURE}};
+  MF_CALL_GOTO(cli_check_outputs(outs, 3, inputs));
   MF_CALL_GOTO(mf_pattern_read(pattern_path, &p));
   MF_CALL_GOTO(mf_mesh_build(p, &o, &m, &info));
   MF_CALL_GOTO(mf_mesh_quality(m, &s));

@@ -20,6 +20,7 @@ typedef struct {
   int arc_length;                                            /* sheets: pseudo-arc-length continuation */
   const char *arc_step, *arc_max_steps;
   const char *plot_folds;                                    /* fold angles vs field (sheets: --plot is the sheet) */
+  const char *verb;                                          /* "demo" for the demo (NULL: simulate) */
 } sim_args;
 
 static int progress_tty(void *ctx, int done, int total) {
@@ -158,6 +159,9 @@ static void print_arc_summary(const mf_result *r, double B_end, FILE *f) {
   fputs("\n", f);
 }
 
+/* v as printed with `decimals` decimals: a value that rounds to zero shows as 0, not -0 */
+static double z(double v, int decimals) { return fabs(v) < 0.5 * pow(10.0, -decimals) ? 0.0 : v; }
+
 static void print_table(const mf_result *r, FILE *f) {
   int nc = r->n_creases, tip = r->n_rows == 0 || !isnan(r->tip[0]);  /* sheets have no tip */
   fprintf(f, "%8s", "B [mT]");
@@ -166,10 +170,10 @@ static void print_table(const mf_result *r, FILE *f) {
   if (r->has_force) fprintf(f, "  %10s", "F [mN]");
   fprintf(f, "  %9s\n", "stability");
   for (int i = 0; i < r->n_rows; ++i) {
-    fprintf(f, "%8.2f", r->B[i] * 1e3);
-    for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", r->fold[i * nc + k] * 180.0 / MF_PI);
-    if (tip) fprintf(f, "  %10.3f %10.3f", r->tip[2 * i] * 1e3, r->tip[2 * i + 1] * 1e3);
-    if (r->has_force) fprintf(f, "  %10.4f", r->force[2 * i + r->force_component] * 1e3);
+    fprintf(f, "%8.2f", z(r->B[i] * 1e3, 2));
+    for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", z(r->fold[i * nc + k] * 180.0 / MF_PI, 3));
+    if (tip) fprintf(f, "  %10.3f %10.3f", z(r->tip[2 * i] * 1e3, 3), z(r->tip[2 * i + 1] * 1e3, 3));
+    if (r->has_force) fprintf(f, "  %10.4f", z(r->force[2 * i + r->force_component] * 1e3, 4));
     fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] ? " UNSTABLE" : "");
   }
   if (nc > 8) fprintf(f, "(%d more crease columns in the CSV)\n", nc - 8);
@@ -247,17 +251,14 @@ static int run_simulation(const sim_args *a, int print) {
   double *B = NULL;
   int nB = 0;
   const char *inputs[3] = {a->pattern, a->compare, NULL};
-  const char *outs[5] = {a->out, a->plot, a->shape, a->fold, a->plot_folds};
-  for (int i = 0; i < 5; ++i)
-    if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
+  const cli_output outs[] = {{"-o", a->out, CLI_OUT_CSV}, {"--plot", a->plot, CLI_OUT_PICTURE},
+                             {"--shape", a->shape, CLI_OUT_PICTURE}, {"--fold", a->fold, CLI_OUT_FOLD},
+                             {"--plot-folds", a->plot_folds, CLI_OUT_PICTURE}, {"--vtu", a->vtu, CLI_OUT_DIR}};
+  if (a->field) MF_CALL_GOTO(cli_parse_sweep("--field", a->field, &B, &nB));   /* the arguments, then the outputs */
+  MF_CALL_GOTO(cli_check_outputs(outs, (int)(sizeof outs / sizeof *outs), inputs));
   MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &p));
   if (a->compare) MF_CALL_GOTO(mf_recording_read(a->compare, &rec));
-  if (a->field) {
-    if (!cli_parse_sweep(a->field, &B, &nB)) {
-      err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--field %s: expected FROM:TO:STEP in mT", a->field);
-      goto done;
-    }
-  } else {
+  if (!a->field) {
     const mf_field *f = mf_pattern_field(p);
     MF_CHECK_GOTO(f->n_values > 0, MF_ERR_INPUT, "%s: the pattern has no <field> values; give --field FROM:TO:STEP",
                   a->pattern);
@@ -302,7 +303,8 @@ static int run_simulation(const sim_args *a, int print) {
   MF_CALL_GOTO(mf_result_to_table(r, &t));
   if (a->out) {
     char comment[512];
-    snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s%s)%s", a->pattern, fe ? "fe" : sheet ? "sheet" : "mek",
+    snprintf(comment, sizeof comment, "magfold %s %s (engine %s%s%s)%s", a->verb ? a->verb : "simulate", a->pattern,
+             fe ? "fe" : sheet ? "sheet" : "mek",
              mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
              a->arc_length ? ", arc-length path: rows in path order" : "",
              solve_err ? "; SOLVER FAILED: only the converged rows" : "");
@@ -311,10 +313,10 @@ static int run_simulation(const sim_args *a, int print) {
   }
   if (a->vtu && r->n_rows > 0 && sheet) {
     MF_CALL_GOTO(mf_sheet_write_vtu(mf_model_sheet(m), r->state, r->B, r->n_rows, a->vtu));
-    if (print) printf("wrote %s/sheet.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
+    if (print) printf("wrote %s/steps.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   } else if (a->vtu && r->n_rows > 0) {
     MF_CALL_GOTO(mf_fe_write_sweep(m, r, a->vtu));
-    if (print) printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
+    if (print) printf("wrote %s/steps.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
   if (a->fold && r->n_rows > 0) MF_CALL_GOTO(write_fold_frames(m, p, r, a->fold, print));
   int mss = fe && a->method && strcmp(a->method, "mss") == 0;
@@ -403,6 +405,7 @@ int cmd_demo(int argc, char **argv) {
   const char *dir = ".";
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) dir = argv[++i];
+    else if (strcmp(argv[i], "--out") == 0) return cli_usage_error("demo: --out needs a folder");
     else return cli_usage_error("demo: unexpected argument \"%s\" (demo [--out DIR])", argv[i]);
   }
   static char out[4096], plot[4096], shape[4096];
@@ -410,10 +413,15 @@ int cmd_demo(int argc, char **argv) {
   snprintf(plot, sizeof plot, "%s/demo-folds.png", dir);
   snprintf(shape, sizeof shape, "%s/demo-shape.png", dir);
   a.pattern = cli_shipped_pattern(argv[0], "accordion4.xml");
+  a.verb = "demo";
+  const cli_output folder[1] = {{"--out", dir, CLI_OUT_DIR}};
+  const char *none[1] = {NULL};
+  int err = cli_check_outputs(folder, 1, none);
+  if (err) return cli_fail(err);
   a.out = out;
   a.plot = plot;
   a.shape = shape;
   printf("magfold demo: the four-segment accordion of the seed paper (%s), MEK engine\n\n", a.pattern);
-  int err = run_simulation(&a, 1);
+  err = run_simulation(&a, 1);
   return err ? cli_fail(err) : 0;
 }

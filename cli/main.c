@@ -1,6 +1,6 @@
 /* magfold: design and simulation of magnetically actuated origami.
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#define _DEFAULT_SOURCE /* readlink, access, PATH_MAX */
+#define _DEFAULT_SOURCE /* readlink, access, realpath, mkdir, PATH_MAX */
 #include "cli.h"
 
 #include <errno.h>
@@ -10,35 +10,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
-
-static const char usage[] =
-    "usage: magfold VERB [ARGS]\n"
-    "\n"
-    "  demo                       the main job on the shipped four-segment accordion\n"
-    "  info     PATTERN           print the parsed pattern: creases, stiffnesses, moments\n"
-    "  check    PATTERN           lint: labels vs polarities, geometry, units\n"
-    "  simulate PATTERN [--engine mek|fe] [--field FROM:TO:STEP] [--links N]\n"
-    "           [-o results.csv] [--plot folds.png|svg] [--compare REC]\n"
-    "           [--shape strip.png|svg] [--at B1,B2,...]\n"
-    "           FE: [--plane strain|stress] [--magnetization follow=stretch|rotation]\n"
-    "               [--dof-density D] [--vtu DIR]\n"
-    "           sheets: [--arc-length [--arc-step S] [--arc-max-steps N]] (through snap-through)\n"
-    "           [--plot-folds folds.png|svg] (fold angles vs field; for sheets --plot is the sheet)\n"
-    "  mesh     PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png] ...\n"
-    "  fit      PATTERN RECORDING --param E|M|g|EFFECT[,...] [-o fitted.xml] [--plot fit.png]\n"
-    "           [--engine mek|fe [--plane strain|stress]]\n"
-    "  diagnose PATTERN RECORDING [--report report.json] [--plot diag.png] [--baseline E|M]\n"
-    "  synth    PATTERN --effect NAME[:LOC][=V[,V]] ... [--noise DEG] [--noise-mm MM]\n"
-    "           [--seed N] [--field FROM:TO:STEP] [--columns folds|tip|all] -o recording.csv\n"
-    "  design   PATTERN --target \"fold1=30,fold2=-60\" --field MT [--target @MT:foldK=DEG] [-o designed.xml]\n"
-    "           [--free polarity,face] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
-    "           [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
-    "           sheets: [--free polarity,direction,face] [--margin MM]   (patches move within their faces)\n"
-    "  convert  IN -o OUT [--template PATTERN.xml]   pattern XML <-> FOLD <-> SVG crease patterns\n"
-    "\n"
-    "Fields in mT. Exit codes: 0 success, 1 usage, 2 bad input, 3 solver failure.\n"
-    "See docs/cli.md for every verb.\n";
 
 int cli_exit_code(int err) {
   switch (err) {
@@ -50,11 +23,22 @@ int cli_exit_code(int err) {
   }
 }
 
+static const char *current_verb;
+
+void cli_set_verb(const char *verb) { current_verb = verb; }
+
+/* " (magfold VERB --help)": where the usage of the verb being run is */
+static void help_hint(void) {
+  if (current_verb) fprintf(stderr, " (magfold %s --help)\n", current_verb);
+  else fputs(" (magfold --help)\n", stderr);
+}
+
 int cli_fail(int err) {
   const mf_error *e = mf_error_last();
   if (err == MF_ERR_SOLVER) fprintf(stderr, "magfold: solver failure: %s\n", e->msg);
   else if (err == MF_ERR_MEMORY) fprintf(stderr, "magfold: out of memory: %s\n", e->msg);
   else if (err == MF_ERR_INTERNAL) fprintf(stderr, "magfold: internal error (%s:%d %s): %s\n", e->file, e->line, e->func, e->msg);
+  else if (err == MF_ERR_USAGE) { fprintf(stderr, "magfold: %s", e->msg); help_hint(); }
   else fprintf(stderr, "%s\n", e->msg);
   return cli_exit_code(err);
 }
@@ -65,7 +49,7 @@ int cli_usage_error(const char *fmt, ...) {
   va_start(ap, fmt);
   vfprintf(stderr, fmt, ap);
   va_end(ap);
-  fputs(" (magfold --help)\n", stderr);
+  help_hint();
   return 1;
 }
 
@@ -76,26 +60,37 @@ static int parse_num(const char *s, double *v) {
   return end != s && *end == '\0' && errno == 0 && isfinite(*v);
 }
 
-int cli_parse_sweep(const char *s, double **values, int *n) {
+#define USAGE(...) mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, __VA_ARGS__)
+
+int cli_parse_sweep(const char *opt, const char *s, double **values, int *n) {
   double a, b, st;
   char buf[256];
   *values = NULL;
   *n = 0;
-  if (strlen(s) >= sizeof buf) return 0;
+  if (strlen(s) >= sizeof buf) return USAGE("%s: too long; expected FROM:TO:STEP in mT", opt);
   strcpy(buf, s);
   char *p1 = strchr(buf, ':'), *p2 = p1 ? strchr(p1 + 1, ':') : NULL;
-  if (!p1 || !p2) return 0;
+  if (!p1 || !p2 || strchr(p2 + 1, ':')) return USAGE("%s %s: expected FROM:TO:STEP in mT (three numbers)", opt, s);
   *p1 = *p2 = '\0';
-  if (!parse_num(buf, &a) || !parse_num(p1 + 1, &b) || !parse_num(p2 + 1, &st)) return 0;
-  if (st == 0 || (b - a) / st < 0) return 0;
+  if (!parse_num(buf, &a) || !parse_num(p1 + 1, &b) || !parse_num(p2 + 1, &st))
+    return USAGE("%s %s: expected FROM:TO:STEP in mT; \"%s\" is not a number", opt, s,
+                 !parse_num(buf, &a) ? buf : !parse_num(p1 + 1, &b) ? p1 + 1 : p2 + 1);
+  if (st == 0) return USAGE("%s %s: STEP must be nonzero (> 0 from a lower to a higher field, < 0 down)", opt, s);
+  if (a > b && st > 0)
+    return USAGE("%s %s: FROM > TO with a positive STEP never reaches TO; a descending sweep has STEP < 0 (%s:%s:%g)", opt,
+                 s, buf, p1 + 1, -st);
+  if (a < b && st < 0)
+    return USAGE("%s %s: FROM < TO with a negative STEP never reaches TO; an ascending sweep has STEP > 0 (%s:%s:%g)", opt,
+                 s, buf, p1 + 1, -st);
   double cnt = floor((b - a) / st + 1e-9) + 1;
-  if (cnt > 1e5) return 0;
+  if (!(cnt <= CLI_MAX_FIELDS))
+    return USAGE("%s %s: %.0f fields; at most %d (a larger STEP)", opt, s, cnt, CLI_MAX_FIELDS);
   int m = (int)cnt;
   *values = (double *)mf_malloc((size_t)m * sizeof(double));
-  if (!*values) return 0;
+  if (!*values) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "%s: %d fields", opt, m);
   for (int i = 0; i < m; ++i) (*values)[i] = (a + i * st) * 1e-3;
   *n = m;
-  return 1;
+  return 0;
 }
 
 int cli_parse_list(const char *s, double **values, int *n) {
@@ -129,6 +124,97 @@ int cli_check_output(const char *out, const char *const *inputs) {
   return 0;
 }
 
+/* the extensions (lower case, without the dot) of each output kind, and how to say them */
+static const struct {
+  const char *ext[3], *what;
+} out_kinds[] = {
+    [CLI_OUT_CSV] = {{"csv"}, "a table is written as CSV: use a .csv name"},
+    [CLI_OUT_PICTURE] = {{"png", "svg"}, "a picture is PNG or SVG: use a .png or .svg name"},
+    [CLI_OUT_XML] = {{"xml"}, "a pattern is written as XML: use a .xml name"},
+    [CLI_OUT_PATTERN] = {{"xml", "fold", "svg"}, "a pattern is XML, FOLD or SVG: use a .xml, .fold or .svg name"},
+    [CLI_OUT_FOLD] = {{"fold"}, "FOLD frames: use a .fold name"},
+    [CLI_OUT_JSON] = {{"json"}, "a report is JSON: use a .json name"},
+    [CLI_OUT_MSH] = {{"msh"}, "a gmsh mesh: use a .msh name"},
+    [CLI_OUT_VTU] = {{"vtu"}, "a VTU mesh: use a .vtu name"},
+    [CLI_OUT_DIR] = {{NULL}, NULL},
+};
+
+static int ext_is(const char *path, const char *ext) {
+  const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+  if (!dot || (slash && slash > dot) || dot == path || dot[-1] == '/') return 0;
+  size_t n = strlen(ext);
+  if (strlen(dot + 1) != n) return 0;
+  for (size_t i = 0; i < n; ++i) {
+    char c = dot[1 + i];
+    if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
+    if (c != ext[i]) return 0;
+  }
+  return 1;
+}
+
+/* make folder `dir` and its missing parents (mkdir -p); 0 or MF_ERR_IO naming opt and the folder */
+static int make_folder(const char *opt, const char *path, const char *dir) {
+  char buf[PATH_MAX];
+  struct stat st;
+  if (strlen(dir) >= sizeof buf) return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: path too long", opt, path);
+  strcpy(buf, dir);
+  for (char *c = buf + 1;; ++c) {
+    if (*c != '/' && *c != '\0') continue;
+    char keep = *c;
+    *c = '\0';
+    if (stat(buf, &st) != 0) {
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+        return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: cannot create the folder %s: %s", opt, path, buf,
+                            strerror(errno));
+    } else if (!S_ISDIR(st.st_mode))
+      return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: %s is a file, not a folder", opt, path, buf);
+    *c = keep;
+    if (keep == '\0') break;
+  }
+  if (access(dir, W_OK | X_OK) != 0)
+    return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: cannot write in the folder %s: %s", opt, path, dir,
+                        strerror(errno));
+  return 0;
+}
+
+int cli_check_outputs(const cli_output *outs, int n, const char *const *inputs) {
+  struct stat st;
+  for (int i = 0; i < n; ++i) {
+    const cli_output *o = &outs[i];
+    if (!o->path) continue;
+    MF_CHECK(o->path[0] != '\0', MF_ERR_USAGE, "%s: the output name is empty", o->option);
+    MF_CALL(cli_check_output(o->path, inputs));
+    for (int j = 0; j < i; ++j)
+      MF_CHECK(!outs[j].path || strcmp(outs[j].path, o->path) != 0, MF_ERR_USAGE, "%s %s: the same file as %s", o->option,
+               o->path, outs[j].option);
+    if (o->kind == CLI_OUT_DIR) {
+      MF_CALL(make_folder(o->option, o->path, o->path));
+      continue;
+    }
+    int ok = 0;
+    for (int k = 0; k < 3 && out_kinds[o->kind].ext[k]; ++k) ok |= ext_is(o->path, out_kinds[o->kind].ext[k]);
+    if (!ok) {
+      const char *dot = strrchr(o->path, '.'), *slash = strrchr(o->path, '/');
+      if (dot && (!slash || dot > slash + 1))
+        return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "%s %s: unknown extension \"%s\"; %s", o->option,
+                            o->path, dot, out_kinds[o->kind].what);
+      return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "%s %s: no extension; %s", o->option, o->path,
+                          out_kinds[o->kind].what);
+    }
+    if (stat(o->path, &st) == 0) {
+      MF_CHECK(!S_ISDIR(st.st_mode), MF_ERR_IO, "%s %s: is a folder; give a file name", o->option, o->path);
+      MF_CHECK(access(o->path, W_OK) == 0, MF_ERR_IO, "%s %s: not writable: %s", o->option, o->path, strerror(errno));
+    }
+    char dir[PATH_MAX];
+    const char *slash = strrchr(o->path, '/');
+    if (!slash) snprintf(dir, sizeof dir, ".");
+    else if (slash == o->path) snprintf(dir, sizeof dir, "/");
+    else snprintf(dir, sizeof dir, "%.*s", (int)(slash - o->path), o->path);
+    MF_CALL(make_folder(o->option, o->path, dir));
+  }
+  return 0;
+}
+
 const char *cli_shipped_pattern(const char *argv0, const char *name) {
   static char path[PATH_MAX + 64];
   char exe[PATH_MAX / 2];
@@ -138,10 +224,11 @@ const char *cli_shipped_pattern(const char *argv0, const char *name) {
     char *slash = strrchr(exe, '/');
     if (slash) {
       *slash = '\0';
+      static char real[PATH_MAX];
       snprintf(path, sizeof path, "%s/../patterns/%s", exe, name);  /* build/magfold -> patterns/ */
-      if (access(path, R_OK) == 0) return path;
+      if (access(path, R_OK) == 0) return realpath(path, real) ? real : path;
       snprintf(path, sizeof path, "%s/../share/magfold/patterns/%s", exe, name);
-      if (access(path, R_OK) == 0) return path;
+      if (access(path, R_OK) == 0) return realpath(path, real) ? real : path;
     }
   }
   (void)argv0;
@@ -157,23 +244,30 @@ const char *cli_shipped_pattern(const char *argv0, const char *name) {
  * weak: with another BLAS it is absent and nothing is called. */
 extern void openblas_set_num_threads(int n) __attribute__((weak));
 
+static const struct {
+  const char *verb;
+  int (*run)(int argc, char **argv);
+} verbs[] = {
+    {"info", cmd_info},         {"check", cmd_check}, {"simulate", cmd_simulate}, {"demo", cmd_demo},
+    {"mesh", cmd_mesh},         {"fit", cmd_fit},     {"diagnose", cmd_diagnose}, {"synth", cmd_synth},
+    {"design", cmd_design},     {"convert", cmd_convert}, {"help", cmd_help},
+};
+
 int main(int argc, char **argv) {
   if (openblas_set_num_threads && !getenv("OPENBLAS_NUM_THREADS")) openblas_set_num_threads(1);
-  if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
-    fputs(usage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? 1 : 0;
-  }
+  if (argc < 2) { fputs(cli_verb_usage(NULL), stderr); return 1; }
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) { fputs(cli_verb_usage(NULL), stdout); return 0; }
   if (strcmp(argv[1], "--version") == 0) { puts("magfold 0.1.0"); return 0; }
   const char *verb = argv[1];
-  if (strcmp(verb, "info") == 0) return cmd_info(argc - 1, argv + 1);
-  if (strcmp(verb, "check") == 0) return cmd_check(argc - 1, argv + 1);
-  if (strcmp(verb, "simulate") == 0) return cmd_simulate(argc - 1, argv + 1);
-  if (strcmp(verb, "demo") == 0) return cmd_demo(argc - 1, argv + 1);
-  if (strcmp(verb, "mesh") == 0) return cmd_mesh(argc - 1, argv + 1);
-  if (strcmp(verb, "fit") == 0) return cmd_fit(argc - 1, argv + 1);
-  if (strcmp(verb, "diagnose") == 0) return cmd_diagnose(argc - 1, argv + 1);
-  if (strcmp(verb, "synth") == 0) return cmd_synth(argc - 1, argv + 1);
-  if (strcmp(verb, "design") == 0) return cmd_design(argc - 1, argv + 1);
-  if (strcmp(verb, "convert") == 0) return cmd_convert(argc - 1, argv + 1);
+  for (size_t i = 0; i < sizeof verbs / sizeof *verbs; ++i) {
+    if (strcmp(verb, verbs[i].verb) != 0) continue;
+    cli_set_verb(verb);
+    for (int j = 2; j < argc; ++j)     /* VERB ... --help anywhere: the verb's usage (a value is never "--help") */
+      if (strcmp(argv[j], "--help") == 0 || strcmp(argv[j], "-h") == 0) {
+        fputs(cli_verb_usage(verb), stdout);
+        return 0;
+      }
+    return verbs[i].run(argc - 1, argv + 1);
+  }
   return cli_usage_error("unknown verb \"%s\"", verb);
 }

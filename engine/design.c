@@ -621,8 +621,8 @@ int mf_design_sort_targets(const mf_pattern *p, const mf_design_target *t, int n
                            mf_design_target **sorted) {
   *sorted = NULL;
   for (int j = 0; j < nt; ++j) {
-    MF_CHECK(t[j].crease >= 1 && t[j].crease <= nc, MF_ERR_INPUT, "%s: target fold%d: the %s has %d creases",
-             mf_pattern_source(p), t[j].crease, what, nc);
+    MF_CHECK(t[j].crease >= 1 && t[j].crease <= nc, MF_ERR_INPUT, "%s: target fold%d: the %s has %d crease%s",
+             mf_pattern_source(p), t[j].crease, what, nc, nc == 1 ? "" : "s");
     MF_CHECK(isfinite(t[j].B) && t[j].B > 0, MF_ERR_INPUT,
              "%s: target fold%d at %g mT: the field must be positive (reverse the pattern's field direction instead)",
              mf_pattern_source(p), t[j].crease, t[j].B * 1e3);

@@ -342,8 +342,8 @@ static void explain(mf_diagnosis *d, const mf_diagnose_options *o) {
   char vals[160] = "";
   size_t len = 0;
   for (int k = 0; k < c->n_params; ++k)
-    len += (size_t)snprintf(vals + len, sizeof vals - len, "%s%s = %.3g +- %.2g %s", k ? ", " : "", info->param[k],
-                            c->value[k], c->sigma[k], info->unit[k]);
+    len += (size_t)snprintf(vals + len, sizeof vals - len, "%s%s = %.3g +- %.2g%s%s", k ? ", " : "", info->param[k],
+                            c->value[k], c->sigma[k], info->unit[k][0] ? " " : "", info->unit[k]);
   char tie[256] = "";
   if (d->runner_up >= 0) {
     const mf_candidate *t = &d->candidates[d->runner_up];

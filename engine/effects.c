@@ -17,23 +17,23 @@
 
 static const mf_effect_info catalog[] = {
     {"gravity", MF_LOC_NONE, 2, {"g", "angle"}, {"m/s^2", "deg"}, {0.0, -360.0}, {100.0, 360.0}, {9.81, 0.0}, {0.0, 0.0},
-     "the self-weight of patches and substrate bends the strip"},
-    {"induced-magnetization", MF_LOC_NONE, 1, {"chi", NULL}, {"1", NULL}, {0.0, 0}, {50.0, 0}, {0.5, 0}, {0.0, 0},
-     "the field induces extra magnetization along the easy axis, so the torque grows faster than linearly with field"},
+     "the self-weight of patches and substrate bends the strip", MF_EFFECT_IN_MEK | MF_EFFECT_IN_FE | MF_EFFECT_IN_FE_MSS},
+    {"induced-magnetization", MF_LOC_NONE, 1, {"chi", NULL}, {"", NULL}, {0.0, 0}, {50.0, 0}, {0.5, 0}, {0.0, 0},
+     "the field induces extra magnetization along the easy axis, so the torque grows faster than linearly with field", MF_EFFECT_IN_MEK},
     {"hinge-stiffening", MF_LOC_NONE, 1, {"beta", NULL}, {"1/rad^2", NULL}, {0.0, 0}, {100.0, 0}, {0.5, 0}, {0.0, 0},
-     "the creases stiffen at large fold angles (nonlinear elasticity of the hinge)"},
+     "the creases stiffen at large fold angles (nonlinear elasticity of the hinge)", MF_EFFECT_IN_MEK},
     {"particle-rotation", MF_LOC_NONE, 1, {"kappa", NULL}, {"Pa", NULL}, {1.0, 0}, {1e9, 0}, {2e3, 0}, {INFINITY, 0},
-     "particles turn inside the matrix, so the magnetization lags its segment and the torque transfer saturates"},
+     "particles turn inside the matrix, so the magnetization lags its segment and the torque transfer saturates", MF_EFFECT_IN_MEK},
     {"field-gradient", MF_LOC_NONE, 1, {"g", NULL}, {"1/m", NULL}, {-1e3, 0}, {1e3, 0}, {1.0, 0}, {0.0, 0},
-     "the applied field varies along the strip, so patches see different fields"},
-    {"patch-interaction", MF_LOC_NONE, 1, {"scale", NULL}, {"1", NULL}, {0.0, 0}, {1e4, 0}, {1.0, 0}, {0.0, 0},
-     "the patches' own fields pull and twist their neighbours (dipole-dipole interaction)"},
-    {"self-field", MF_LOC_NONE, 1, {"factor", NULL}, {"1", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {0.0, 0},
-     "the magnets' own field acts on them (demagnetization, forces between the patches): the full Maxwell stress, left out by the energy method (FE, --method mss)"},
-    {"crease-stiffness", MF_LOC_CREASE, 1, {"factor", NULL}, {"1", NULL}, {0.01, 0}, {100.0, 0}, {1.0, 0}, {1.0, 0},
-     "one crease is stiffer or softer than the rest (adhesive in the gap, a cut, a different thickness)"},
-    {"patch-magnetization", MF_LOC_PATCH, 1, {"factor", NULL}, {"1", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {1.0, 0},
-     "one patch is weaker or stronger than the rest (partly demagnetized, misaligned, a different batch)"},
+     "the applied field varies along the strip, so patches see different fields", MF_EFFECT_IN_MEK},
+    {"patch-interaction", MF_LOC_NONE, 1, {"scale", NULL}, {"", NULL}, {0.0, 0}, {1e4, 0}, {1.0, 0}, {0.0, 0},
+     "the patches' own fields pull and twist their neighbours (dipole-dipole interaction)", MF_EFFECT_IN_MEK},
+    {"self-field", MF_LOC_NONE, 1, {"factor", NULL}, {"", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {0.0, 0},
+     "the magnets' own field acts on them (demagnetization, forces between the patches): the full Maxwell stress, left out by the energy method (FE, --method mss)", MF_EFFECT_IN_FE_MSS},
+    {"crease-stiffness", MF_LOC_CREASE, 1, {"factor", NULL}, {"", NULL}, {0.01, 0}, {100.0, 0}, {1.0, 0}, {1.0, 0},
+     "one crease is stiffer or softer than the rest (adhesive in the gap, a cut, a different thickness)", MF_EFFECT_IN_MEK | MF_EFFECT_IN_FE | MF_EFFECT_IN_FE_MSS | MF_EFFECT_IN_SHEET},
+    {"patch-magnetization", MF_LOC_PATCH, 1, {"factor", NULL}, {"", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {1.0, 0},
+     "one patch is weaker or stronger than the rest (partly demagnetized, misaligned, a different batch)", MF_EFFECT_IN_MEK | MF_EFFECT_IN_FE | MF_EFFECT_IN_SHEET},
 };
 
 void mf_effect_catalog(const mf_effect_info **list, int *n) {
@@ -73,8 +73,9 @@ int mf_mek_effects_configure(mf_model *m) {
                   e->line, e->name);
     double v0 = eval_value(e, info, 0);
     MF_CHECK_GOTO(v0 >= info->lo[0] && v0 <= info->hi[0], MF_ERR_INPUT,
-                  "%s:%d: <effect name=\"%s\"> %s = %g lies outside its physical range [%g, %g] %s", mf_pattern_source(p),
-                  e->line, e->name, info->param[0], v0, info->lo[0], info->hi[0], info->unit[0]);
+                  "%s:%d: <effect name=\"%s\"> %s = %g lies outside its physical range [%g, %g]%s%s",
+                  mf_pattern_source(p), e->line, e->name, info->param[0], v0, info->lo[0], info->hi[0],
+                  info->unit[0][0] ? " " : "", info->unit[0]);
     if (strcmp(e->name, "gravity") == 0) {
       fx->gravity = 1;
       m->g = m->g0 = v0;
@@ -155,10 +156,12 @@ int mf_mek_effect_param(mf_model *m, const char *name, double *get, const double
   else if (strcmp(base, "field-gradient") == 0) { slot = &fx->grad; on = fx->gradient; }
   else if (strcmp(base, "patch-interaction") == 0) { slot = &fx->inter; on = fx->interaction; }
   else if (strcmp(base, "crease-stiffness") == 0) {
-    MF_CHECK(loc <= fx->n_crease_factor, MF_ERR_INPUT, "parameter %s: the strip has %d creases", name, fx->n_crease_factor);
+    MF_CHECK(loc <= fx->n_crease_factor, MF_ERR_INPUT, "parameter %s: the strip has %d crease%s", name, fx->n_crease_factor,
+             fx->n_crease_factor == 1 ? "" : "s");
     slot = &fx->crease_factor[loc - 1];
   } else if (strcmp(base, "patch-magnetization") == 0) {
-    MF_CHECK(loc <= fx->n_patch_factor, MF_ERR_INPUT, "parameter %s: the strip has %d patches", name, fx->n_patch_factor);
+    MF_CHECK(loc <= fx->n_patch_factor, MF_ERR_INPUT, "parameter %s: the strip has %d patch%s", name, fx->n_patch_factor,
+             fx->n_patch_factor == 1 ? "" : "es");
     slot = &fx->patch_factor[loc - 1];
   } else
     return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "parameter %s: not available in the MEK engine", name);
@@ -166,8 +169,8 @@ int mf_mek_effect_param(mf_model *m, const char *name, double *get, const double
   double scale = (strcmp(base, "gravity") == 0 && k == 1) ? MF_PI / 180.0 : 1.0;   /* angles in degrees */
   if (get) *get = *slot / scale;
   if (set) {
-    MF_CHECK(*set >= info->lo[k] && *set <= info->hi[k], MF_ERR_INPUT, "parameter %s = %g lies outside [%g, %g] %s", name,
-             *set, info->lo[k], info->hi[k], info->unit[k]);
+    MF_CHECK(*set >= info->lo[k] && *set <= info->hi[k], MF_ERR_INPUT, "parameter %s = %g lies outside [%g, %g]%s%s", name,
+             *set, info->lo[k], info->hi[k], info->unit[k][0] ? " " : "", info->unit[k]);
     *slot = *set * scale;
     if (strcmp(base, "gravity") == 0 && k == 0) m->g0 = m->g;
   }

@@ -291,11 +291,10 @@ void mf_model_destroy(mf_model **pm) {
 mf_fe *mf_model_fe(const mf_model *m) { return m ? m->fe : NULL; }
 
 int mf_model_has_effect(const mf_model *m, const char *name) {
-  if (!m || !name || !mf_effect_find(name)) return 0;
+  const mf_effect_info *info = m && name ? mf_effect_find(name) : NULL;
+  if (!info) return 0;
   if (m->fe) return mf_fe_has_effect(m->fe, name);
-  if (m->sheet)                                                 /* sheets: the two located factors */
-    return strcmp(name, "crease-stiffness") == 0 || strcmp(name, "patch-magnetization") == 0;
-  return strcmp(name, "self-field") != 0;
+  return (info->engines & (m->sheet ? MF_EFFECT_IN_SHEET : MF_EFFECT_IN_MEK)) != 0;   /* the catalog says which */
 }
 mf_bh *mf_model_bh(const mf_model *m) { return m ? m->sheet : NULL; }
 

@@ -144,6 +144,14 @@ int mf_model_has_effect(const mf_model *m, const char *name);
 
 typedef enum { MF_LOC_NONE = 0, MF_LOC_CREASE = 1, MF_LOC_PATCH = 2 } mf_location_kind;
 
+/** The engines that implement an effect (mf_effect_info.engines, a bit set). */
+enum {
+  MF_EFFECT_IN_MEK = 1,    /**< the MEK (strips) */
+  MF_EFFECT_IN_FE = 2,     /**< the FE, energy (Zeeman) method */
+  MF_EFFECT_IN_FE_MSS = 4, /**< the FE, Maxwell-stress method (--method mss) */
+  MF_EFFECT_IN_SHEET = 8   /**< the bar-and-hinge sheet engine */
+};
+
 /** One physics term a simulation may have left out. Parameter k of effect NAME is addressed
  *  as "NAME" (k = 0) or "NAME.PARAM"; a located effect as "NAME:LOC[.PARAM]". */
 typedef struct {
@@ -151,14 +159,15 @@ typedef struct {
   mf_location_kind located; /**< crease- or patch-located effects are tried at every location */
   int n_params;
   const char *param[2];     /**< parameter names */
-  const char *unit[2];
+  const char *unit[2];      /**< SI units; "" for a dimensionless parameter */
   double lo[2], hi[2];      /**< physical bounds (hi may be INFINITY) */
   double start[2];          /**< a typical starting value for fitting */
   double neutral[2];        /**< the value at which the effect vanishes */
   const char *physics;      /**< one sentence for reports */
+  unsigned engines;         /**< MF_EFFECT_IN_*: the engines that implement it (mf_model_has_effect) */
 } mf_effect_info;
 
-/** The catalog; *list is static. The MEK implements every entry but self-field. */
+/** The catalog; *list is static. Which engines implement each entry is its `engines`. */
 void mf_effect_catalog(const mf_effect_info **list, int *n);
 /** Catalog entry by name (without location), or NULL. */
 const mf_effect_info *mf_effect_find(const char *name);

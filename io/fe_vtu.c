@@ -67,7 +67,7 @@ int mf_fe_write_sweep(const mf_model *m, const mf_result *r, const char *dir) {
     MF_CALL_GOTO(mf_fe_write_vtu(&fl, path));
     mf_fe_fields_free(&fl);
   }
-  snprintf(pvd, sizeof pvd, "%s/fields.pvd", dir);
+  snprintf(pvd, sizeof pvd, "%s/steps.pvd", dir);
   MF_CALL_GOTO(mf_atomic_open(pvd, &f, &tmp));
   fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n", f);
   for (int i = 0; i < r->n_rows; ++i)

@@ -16,7 +16,7 @@ extern "C" {
 int mf_fe_write_vtu(const mf_fe_fields *f, const char *path);
 
 /** Write every row of an FE result into DIR (created if missing) as step_NNNN.vtu and a
- *  collection DIR/fields.pvd with the field in mT as "timestep". */
+ *  collection DIR/steps.pvd with the field in mT as "timestep". */
 int mf_fe_write_sweep(const mf_model *m, const mf_result *r, const char *dir);
 
 /** Picture (PNG or SVG by the extension of @p path, atomic) of FE states f [n] (n >= 1): one

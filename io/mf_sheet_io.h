@@ -22,7 +22,7 @@ int mf_plot_sheet(const mf_sheet *s, const double *const *xyz, const double *B, 
 
 /** Write one VTU per state (the folded triangles, point data "displacement" in m, cell data
  *  "face" and "patch" (patch index covering the triangle's centroid, -1 none)) and a
- *  DIR/sheet.pvd collection indexed by the field in mT. xyz: [n (3 n_vertices)] row-major. */
+ *  DIR/steps.pvd collection indexed by the field in mT. xyz: [n (3 n_vertices)] row-major. */
 int mf_sheet_write_vtu(const mf_sheet *s, const double *xyz, const double *B, int n, const char *dir);
 
 /* ---- crease-pattern formats (io/fold.c, io/svg_import.c, io/sheet_formats.c;

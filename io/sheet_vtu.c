@@ -82,7 +82,7 @@ int mf_sheet_write_vtu(const mf_sheet *s, const double *xyz, const double *B, in
     snprintf(path, sizeof path, "%s/step_%04d.vtu", dir, i);
     MF_CALL_GOTO(write_one(s, xyz + (size_t)i * 3 * (size_t)nv, patch_of, path));
   }
-  snprintf(pvd, sizeof pvd, "%s/sheet.pvd", dir);
+  snprintf(pvd, sizeof pvd, "%s/steps.pvd", dir);
   MF_CALL_GOTO(mf_atomic_open(pvd, &f, &tmp));
   fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n", f);
   for (int i = 0; i < n; ++i) fprintf(f, "<DataSet timestep=\"%.9g\" part=\"0\" file=\"step_%04d.vtu\"/>\n", B[i] * 1e3, i);

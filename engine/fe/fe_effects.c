@@ -15,11 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-int mf_fe_has_effect(const mf_fe *fe, const char *name) {
-  if (strcmp(name, "gravity") == 0 || strcmp(name, "crease-stiffness") == 0) return 1;
-  if (strcmp(name, "patch-magnetization") == 0) return fe->mss == NULL;   /* the MSS magnetization is its own */
-  if (strcmp(name, "self-field") == 0) return fe->mss != NULL;
-  return 0;
+int mf_fe_has_effect(const mf_fe *fe, const char *name) {   /* the catalog says which (the MSS magnetization is its own) */
+  const mf_effect_info *info = mf_effect_find(name);
+  return info && (info->engines & (fe->mss ? MF_EFFECT_IN_FE_MSS : MF_EFFECT_IN_FE)) != 0;
 }
 
 int fe_effects_create(mf_fe *fe) {
@@ -148,16 +146,17 @@ int fe_effects_param(mf_fe *fe, const char *name, double *get, const double *set
     slot = k == 0 ? &fe->g : &fe->g_angle;
     if (k == 1) scale = MF_PI / 180.0;                                    /* the angle in degrees */
   } else if (strcmp(base, "crease-stiffness") == 0) {
-    MF_CHECK(loc <= fe->n_cfac, MF_ERR_INPUT, "parameter %s: the strip has %d creases", name, fe->n_cfac);
+    MF_CHECK(loc <= fe->n_cfac, MF_ERR_INPUT, "parameter %s: the strip has %d crease%s", name, fe->n_cfac, fe->n_cfac == 1 ? "" : "s");
     slot = &fe->crease_factor[loc - 1];
   } else {
-    MF_CHECK(loc < fe->n_mat, MF_ERR_INPUT, "parameter %s: the strip has %d patches", name, fe->n_mat - 1);
+    MF_CHECK(loc < fe->n_mat, MF_ERR_INPUT, "parameter %s: the strip has %d patch%s", name, fe->n_mat - 1,
+             fe->n_mat == 2 ? "" : "es");
     slot = &fe->mat_mfac[loc];
   }
   if (get) *get = *slot / scale;
   if (set) {
-    MF_CHECK(*set >= info->lo[k] && *set <= info->hi[k], MF_ERR_INPUT, "parameter %s = %g lies outside [%g, %g] %s", name,
-             *set, info->lo[k], info->hi[k], info->unit[k]);
+    MF_CHECK(*set >= info->lo[k] && *set <= info->hi[k], MF_ERR_INPUT, "parameter %s = %g lies outside [%g, %g]%s%s", name,
+             *set, info->lo[k], info->hi[k], info->unit[k][0] ? " " : "", info->unit[k]);
     *slot = *set * scale;
   }
   return 0;

@@ -702,10 +702,12 @@ int mf_bh_get_param(const mf_bh *bh, const char *name, double *value) {
     *value = M0 * bh->M;
   } else if (strcmp(name, "g") == 0) *value = bh->g;
   else if (located(name, "crease-stiffness", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d creases", name, bh->n_creases);
+    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d crease%s", name, bh->n_creases,
+             bh->n_creases == 1 ? "" : "s");
     *value = bh->crease_factor[loc - 1];
   } else if (located(name, "patch-magnetization", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patches", name, bh->n_patches);
+    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patch%s", name, bh->n_patches,
+             bh->n_patches == 1 ? "" : "es");
     *value = bh->patch_factor[loc - 1];
   } else
     return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
@@ -729,11 +731,13 @@ int mf_bh_set_param(mf_bh *bh, const char *name, double value) {
     bh->g = value;
     if (bh->g_dir[0] == 0 && bh->g_dir[1] == 0 && bh->g_dir[2] == 0) bh->g_dir[2] = -1.0;
   } else if (located(name, "crease-stiffness", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d creases", name, bh->n_creases);
+    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d crease%s", name, bh->n_creases,
+             bh->n_creases == 1 ? "" : "s");
     MF_CHECK(value > 0, MF_ERR_INPUT, "parameter %s = %g must be positive", name, value);
     bh->crease_factor[loc - 1] = value;
   } else if (located(name, "patch-magnetization", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patches", name, bh->n_patches);
+    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patch%s", name, bh->n_patches,
+             bh->n_patches == 1 ? "" : "es");
     MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter %s = %g must be >= 0", name, value);
     bh->patch_factor[loc - 1] = value;
   } else

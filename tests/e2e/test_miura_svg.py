@@ -82,9 +82,9 @@ m_by_frame = [mean_fold(f) for f in frames]
 T.check(all(b > a for a, b in zip(m_by_frame, m_by_frame[1:])), "mean |fold| grows with the field: %s deg" %
         ", ".join("%.1f" % z for z in m_by_frame))
 # VTU: a ParaView collection with 11 steps, each a readable VTU
-pvd = ET.parse(os.path.join(T.work, "vtu", "sheet.pvd")).getroot()
+pvd = ET.parse(os.path.join(T.work, "vtu", "steps.pvd")).getroot()
 sets = pvd.findall(".//DataSet")
-T.check(len(sets) == 11, "sheet.pvd lists 11 steps (got %d)" % len(sets))
+T.check(len(sets) == 11, "steps.pvd lists 11 steps (got %d)" % len(sets))
 if sets:
     vtu = ET.parse(os.path.join(T.work, "vtu", sets[-1].get("file"))).getroot()
     piece = vtu.find(".//Piece")

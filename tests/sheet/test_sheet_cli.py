@@ -28,7 +28,7 @@ for name, ncrease in (("miura-sheet.xml", 24), ("waterbomb.xml", 8), ("accordion
     last = [float(v) for v in (body[-1][head.index(c)] for c in folds)]
     t.check(max(abs(v) for v in last) > 10, "%s: the sheet folds (largest |fold| %.1f deg at the last field)" % (name, max(abs(v) for v in last)))
     t.check(os.path.getsize(os.path.join(t.work, base + ".png")) > 10000, "%s: picture" % name)
-    t.check(os.path.exists(os.path.join(t.work, base + "-vtu", "sheet.pvd")), "%s: sheet.pvd" % name)
+    t.check(os.path.exists(os.path.join(t.work, base + "-vtu", "steps.pvd")), "%s: steps.pvd" % name)
 
 # accordion4-sheet: the folds' signs follow the assignments V M V M
 code, out, err = t.run("simulate", pat("accordion4-sheet.xml"), "-q")

@@ -115,7 +115,7 @@ int main(int argc, char **argv) {
     CHECK(stat(path, &st) == 0 && st.st_size > 10000, "picture written (%s)", path);
     snprintf(path, sizeof path, "%s/miura-vtu", outdir);
     CHECK(mf_sheet_write_vtu(s, r->state, r->B, r->n_rows, path) == 0, "vtu: %s", mf_error_last()->msg);
-    snprintf(path, sizeof path, "%s/miura-vtu/sheet.pvd", outdir);
+    snprintf(path, sizeof path, "%s/miura-vtu/steps.pvd", outdir);
     CHECK(stat(path, &st) == 0 && st.st_size > 100, "pvd written");
   }
 done:

@@ -1,0 +1,217 @@
+/* magfold help: the usage of every verb (magfold VERB --help, magfold help VERB) and the
+ * effect catalog (magfold help effects), printed from the engine's own catalog.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static const char usage_all[] =
+    "usage: magfold VERB [ARGS]        (magfold VERB --help, magfold help VERB: one verb in full)\n"
+    "\n"
+    "  demo                       the main job on the shipped four-segment accordion\n"
+    "  info     PATTERN           print the parsed pattern: creases, stiffnesses, moments\n"
+    "  check    PATTERN           lint: labels vs polarities, geometry, units\n"
+    "  simulate PATTERN [--engine mek|fe] [--field FROM:TO:STEP] [--links N]\n"
+    "           [-o results.csv] [--plot folds.png|svg] [--compare REC]\n"
+    "           [--shape strip.png|svg] [--at B1,B2,...]\n"
+    "           FE: [--plane strain|stress] [--magnetization follow=stretch|rotation]\n"
+    "               [--dof-density D] [--vtu DIR]\n"
+    "           sheets: [--arc-length [--arc-step S] [--arc-max-steps N]] (through snap-through)\n"
+    "           [--plot-folds folds.png|svg] (fold angles vs field; for sheets --plot is the sheet)\n"
+    "  mesh     PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png] ...\n"
+    "  fit      PATTERN RECORDING --param E|M|g|EFFECT[,...] [-o fitted.xml] [--plot fit.png]\n"
+    "           [--engine mek|fe [--plane strain|stress]]\n"
+    "  diagnose PATTERN RECORDING [--report report.json] [--plot diag.png] [--baseline E|M]\n"
+    "  synth    PATTERN --effect NAME[:LOC]=V[,V] ... [--noise DEG] [--noise-mm MM]\n"
+    "           [--seed N] [--field FROM:TO:STEP] [--columns folds|tip|all] -o recording.csv\n"
+    "  design   PATTERN --target \"fold1=30,fold2=-60\" --field MT [--target @MT:foldK=DEG] [-o designed.xml]\n"
+    "           [--free polarity,face] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
+    "           [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
+    "           sheets: [--free polarity,direction,face] [--margin MM]   (patches move within their faces)\n"
+    "  convert  IN -o OUT [--template PATTERN.xml]   pattern XML <-> FOLD <-> SVG crease patterns\n"
+    "  help     [VERB|effects]    this text, one verb in full, or the effect catalog\n"
+    "\n"
+    "Fields in mT, lengths in mm, angles in degrees. Exit codes: 0 success, 1 usage, 2 bad input,\n"
+    "3 solver failure, 4 design targets not reached. See docs/cli.md for every verb.\n";
+
+static const char usage_demo[] =
+    "usage: magfold demo [--out DIR]\n"
+    "  Simulates the shipped four-segment accordion (patterns/accordion4.xml) with the MEK engine\n"
+    "  from 0 to 200 mT, prints the table and writes DIR/demo-results.csv, DIR/demo-folds.png and\n"
+    "  DIR/demo-shape.png (DIR: default the current folder; created when missing).\n";
+
+static const char usage_info[] =
+    "usage: magfold info PATTERN\n"
+    "  Prints the parsed pattern: materials, the strip or sheet, supports, every crease (extent,\n"
+    "  length, E I, hinge stiffness k), every patch (magnetization, moment), the field, gravity and\n"
+    "  effects. On a sheet: vertices, edges by assignment, faces (vertices, area), creases (length,\n"
+    "  width, hinge stiffness, target) and patches. PATTERN: .xml, .fold or .svg.\n";
+
+static const char usage_check[] =
+    "usage: magfold check PATTERN\n"
+    "  Lints a valid pattern: creases shorter than the thickness, units, a field parallel to every\n"
+    "  magnetization, M/V labels against the folds the MEK predicts, targets the layout misses;\n"
+    "  on a sheet, flat-foldability (Kawasaki, Maekawa) at interior vertices. Exit 0 with the count\n"
+    "  of warnings.\n";
+
+static const char usage_simulate[] =
+    "usage: magfold simulate PATTERN [options]\n"
+    "  --engine mek|fe            the engine (default mek; a <sheet> uses the bar-and-hinge engine)\n"
+    "  --field FROM:TO:STEP       the sweep in mT (default the pattern's <field>); STEP < 0 sweeps down\n"
+    "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
+    "  -o results.csv             results in the recording format\n"
+    "  --plot F.png|F.svg         fold angle vs field (FE: the deformed mesh; sheets: the folded sheet)\n"
+    "  --plot-folds F.png|F.svg   fold angles vs field, the rows joined in order\n"
+    "  --shape F.png|F.svg        the deformed strip at the --at fields\n"
+    "  --at B1,B2,...             the fields (mT) of the pictures (default: spread over the sweep)\n"
+    "  --compare REC              overlay a recording on the fold plot\n"
+    "  --fold OUT.fold            sheets: one FOLD frame per field\n"
+    "  --vtu DIR                  FE or sheets: VTU per field step and DIR/steps.pvd\n"
+    "  FE: --plane strain|stress, --magnetization follow=stretch|rotation, --dof-density D,\n"
+    "      --method zeeman|mss [--air-box RX,RY] [--mss-tol T]\n"
+    "  sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
+    "  -q, --quiet                no progress on stderr\n";
+
+static const char usage_mesh[] =
+    "usage: magfold mesh PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png|svg]\n"
+    "                    [--no-air] [--order 1|2] [--quads] [--q8] [--dof-density D]\n"
+    "                    [--air-box RX,RY] [--interface-factor F] [--crease-factor F]\n"
+    "  Meshes the 2D cross-section (x along the strip, y through the thickness) with an\n"
+    "  air box; defaults from the seed paper's Table 3. D: nodes (DoFs of one P2 field)\n"
+    "  per mm^2 in the structure. See docs/mesh.md.\n";
+
+static const char usage_fit[] =
+    "usage: magfold fit PATTERN RECORDING --param P[,P...] [options]\n"
+    "  --param P[,P...]           E (Pa), M (A/m), g (m/s^2) or effect parameters: NAME, NAME.PARAM,\n"
+    "                             NAME:LOC for a located effect (magfold help effects)\n"
+    "  -o fitted.xml              the pattern with the fitted values\n"
+    "  --plot F.png|F.svg         data and fit, one panel per observable\n"
+    "  --engine mek|fe            the engine (default mek); FE: --plane strain|stress,\n"
+    "                             --dof-density D, --method zeeman|mss\n"
+    "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
+    "  -q, --quiet                no progress on stderr\n";
+
+static const char usage_diagnose[] =
+    "usage: magfold diagnose PATTERN RECORDING [options]\n"
+    "  --report report.json       everything as JSON\n"
+    "  --plot F.png|F.svg         data, baseline and the augmented model\n"
+    "  --baseline E|M             the one scale parameter of the baseline (default E)\n"
+    "  --try NAME[,NAME...]       try only these catalog effects (magfold help effects)\n"
+    "  --noise X                  the noise level, when known (default: _sd columns or estimated)\n"
+    "  --engine mek|fe            the engine (default mek); FE: --plane strain|stress,\n"
+    "                             --dof-density D, --method zeeman|mss\n"
+    "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
+    "  -q, --quiet                no progress on stderr\n";
+
+static const char usage_synth[] =
+    "usage: magfold synth PATTERN [--effect NAME[:LOC]=V[,V]] ... -o recording.csv [options]\n"
+    "  --effect NAME=V[,V]        switch a catalog effect on (repeatable); a located one names its\n"
+    "                             crease or patch: crease-stiffness:K=V (magfold help effects)\n"
+    "  -o recording.csv           the recording (required)\n"
+    "  --noise DEG                Gaussian noise on the angle columns\n"
+    "  --noise-mm MM, --noise-mN MN  noise on tip positions, on forces\n"
+    "  --seed N                   the random seed (default 1)\n"
+    "  --field FROM:TO:STEP       the sweep in mT (default the pattern's <field>)\n"
+    "  --columns folds|tip|all    what is recorded (default folds, the tip for a rod)\n"
+    "  --engine mek|fe            the engine (default mek); FE: --plane strain|stress,\n"
+    "                             --dof-density D, --method zeeman|mss\n"
+    "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
+    "  -q, --quiet                do not print what was written\n";
+
+static const char usage_design[] =
+    "usage: magfold design PATTERN --target \"[@MT:]foldK=DEG,...\" [--field MT] [options]\n"
+    "  --target SPEC              target fold angles (repeatable); @MT: gives their field\n"
+    "  --field MT                 the field of targets without @MT:\n"
+    "  -o designed.xml            the designed pattern\n"
+    "  --plot F.png|F.svg         before and after (sheets: the designed sheet)\n"
+    "  --free polarity,face       also free the polarities and faces; sheets: direction\n"
+    "  strips: --min-crease MM, --length MIN:MAX, --verify mek|fe,\n"
+    "          --from-assignment [--patch-thickness MM]   patches from the crease labels\n"
+    "  sheets: --margin MM        clearance of patches from their faces' edges\n"
+    "  -q, --quiet                no progress on stderr\n"
+    "  Exit 4 when a target is not reached (the closest design is written). See docs/design.md.\n";
+
+static const char usage_convert[] =
+    "usage: magfold convert IN -o OUT [--template PATTERN.xml]\n"
+    "  IN, OUT: pattern XML (.xml), FOLD (.fold) or SVG crease pattern (.svg), by extension.\n"
+    "  --template: materials, substrate, crease width, patches, field, gravity and effects from\n"
+    "              a pattern file (for FOLD/SVG crease patterns, which have none of their own)\n";
+
+static const char usage_help[] =
+    "usage: magfold help [VERB|effects]\n"
+    "  Without a topic, every verb in short; with a verb, its usage (= magfold VERB --help);\n"
+    "  effects: the effect catalog (names, locations, parameters, bounds, engines).\n";
+
+static const struct {
+  const char *verb, *text;
+} verb_usage[] = {
+    {"demo", usage_demo},         {"info", usage_info},         {"check", usage_check},
+    {"simulate", usage_simulate}, {"mesh", usage_mesh},         {"fit", usage_fit},
+    {"diagnose", usage_diagnose}, {"synth", usage_synth},       {"design", usage_design},
+    {"convert", usage_convert},   {"help", usage_help},
+};
+
+const char *cli_verb_usage(const char *verb) {
+  if (!verb) return usage_all;
+  for (size_t i = 0; i < sizeof verb_usage / sizeof *verb_usage; ++i)
+    if (strcmp(verb_usage[i].verb, verb) == 0) return verb_usage[i].text;
+  return NULL;
+}
+
+/* a bound as printed: "inf" for an unbounded side */
+static void fmt_bound(char *b, size_t n, double v) {
+  if (isinf(v)) snprintf(b, n, "%s", v > 0 ? "inf" : "-inf");
+  else snprintf(b, n, "%g", v);
+}
+
+void cli_print_effects(FILE *f) {
+  const mf_effect_info *cat;
+  int n;
+  mf_effect_catalog(&cat, &n);
+  static const struct {
+    unsigned flag;
+    const char *name;
+  } engines[] = {{MF_EFFECT_IN_MEK, "mek"},
+                 {MF_EFFECT_IN_FE, "fe"},
+                 {MF_EFFECT_IN_FE_MSS, "fe --method mss"},
+                 {MF_EFFECT_IN_SHEET, "sheet"}};
+  fprintf(f, "effect catalog (%d effects): switch one on with <effect name=\"NAME[:LOC]\" value=\"V\"/> in a\n"
+             "pattern's <effects>, synth --effect NAME[:LOC]=V[,V], fit --param NAME[:LOC][.PARAM];\n"
+             "diagnose tries each one (every location of a located one) in the engines that implement it.\n",
+          n);
+  for (int i = 0; i < n; ++i) {
+    const mf_effect_info *e = &cat[i];
+    const char *loc = e->located == MF_LOC_CREASE ? "crease" : e->located == MF_LOC_PATCH ? "patch" : "none";
+    fprintf(f, "\n%s  (location: %s%s)\n  %s\n", e->name, loc,
+            e->located == MF_LOC_CREASE ? ", written NAME:K" : e->located == MF_LOC_PATCH ? ", written NAME:I" : "",
+            e->physics);
+    fprintf(f, "  %-8s %-9s %10s %24s %10s\n", "param", "unit", "neutral", "physical bounds", "start");
+    for (int k = 0; k < e->n_params; ++k) {
+      char lo[32], hi[32], range[80];
+      fmt_bound(lo, sizeof lo, e->lo[k]);
+      fmt_bound(hi, sizeof hi, e->hi[k]);
+      snprintf(range, sizeof range, "[%s, %s]", lo, hi);
+      char neutral[32];
+      fmt_bound(neutral, sizeof neutral, e->neutral[k]);
+      fprintf(f, "  %-8s %-9s %10s %24s %10g\n", e->param[k], e->unit[k][0] ? e->unit[k] : "-", neutral, range,
+              k == 0 ? e->start[k] : e->neutral[k]);
+    }
+    fprintf(f, "  engines:");
+    int any = 0;
+    for (size_t j = 0; j < sizeof engines / sizeof *engines; ++j)
+      if (e->engines & engines[j].flag) fprintf(f, "%s %s", any++ ? "," : "", engines[j].name);
+    fprintf(f, "%s\n", any ? "" : " none");
+  }
+}
+
+int cmd_help(int argc, char **argv) {
+  if (argc < 2) { fputs(usage_all, stdout); return 0; }
+  if (argc > 2) return cli_usage_error("help takes one topic (a verb or effects), not \"%s\"", argv[2]);
+  if (strcmp(argv[1], "effects") == 0) { cli_print_effects(stdout); return 0; }
+  const char *u = cli_verb_usage(argv[1]);
+  if (!u) return cli_usage_error("help %s: no such topic; the topics are the verbs and effects", argv[1]);
+  fputs(u, stdout);
+  return 0;
+}
