@@ -76,7 +76,8 @@ int cmd_synth(int argc, char **argv);
 int cmd_design(int argc, char **argv);
 int cmd_convert(int argc, char **argv);
 /** Sheet patterns in info and check (cmd_sheet_info.c). */
-void cli_sheet_info(const mf_pattern *p);
+/** m: the sheet's model for the hinge stiffnesses (NULL: not shown). */
+void cli_sheet_info(const mf_pattern *p, const mf_model *m);
 int cli_sheet_check(const mf_pattern *p, const char *src, int *warnings);
 
 #endif

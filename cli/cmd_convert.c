@@ -37,8 +37,10 @@ int cmd_convert(int argc, char **argv) {
   if (!err) {
     const mf_sheet *s = mf_pattern_sheet(p);
     if (s)
-      printf("wrote %s (%d vertices, %d edges, %d creases, %d faces, %d patches)\n", out, mf_sheet_n_vertices(s),
-             mf_sheet_n_edges(s), mf_sheet_n_creases(s), mf_sheet_n_faces(s), mf_sheet_n_patches(s));
+      printf("wrote %s (%d vert%s, %d edge%s, %d crease%s, %d face%s, %d patch%s)\n", out, mf_sheet_n_vertices(s),
+             mf_sheet_n_vertices(s) == 1 ? "ex" : "ices", mf_sheet_n_edges(s), mf_sheet_n_edges(s) == 1 ? "" : "s",
+             mf_sheet_n_creases(s), mf_sheet_n_creases(s) == 1 ? "" : "s", mf_sheet_n_faces(s),
+             mf_sheet_n_faces(s) == 1 ? "" : "s", mf_sheet_n_patches(s), mf_sheet_n_patches(s) == 1 ? "" : "es");
     else
       printf("wrote %s\n", out);
   }

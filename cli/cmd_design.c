@@ -174,7 +174,8 @@ done:
 
 static void print_report(const design_args *a, const mf_pattern *in, const mf_design_result *R) {
   int nt = R->n_targets, nv = R->n_vars;
-  printf("magfold design: %s, %d patches, %d target%s; free: start and length%s%s\n", a->pattern, R->n_patches, nt,
+  printf("magfold design: %s, %d patch%s, %d target%s; free: start and length%s%s\n", a->pattern, R->n_patches,
+         R->n_patches == 1 ? "" : "es", nt,
          nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
          a->free_ && strstr(a->free_, "face") ? ", face" : "");
   printf("  constraints: creases >= %.4g mm, patch lengths in [%.4g, %.4g] mm, patches inside the strip\n",
@@ -318,8 +319,8 @@ static double z4(double v) { return fabs(v) < 5e-5 ? 0.0 : v; }
 static void print_sheet_report(const design_args *a, const mf_pattern *in, const mf_design_result *R) {
   int nt = R->n_targets, nv = R->n_vars, dir = 0;
   for (int v = 0; v < nv; ++v) dir |= R->var_kind[v] == 2;
-  printf("magfold design: %s (sheet), %d patches, %d target%s; free: place within the face%s%s%s\n", a->pattern,
-         R->n_patches, nt, nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
+  printf("magfold design: %s (sheet), %d patch%s, %d target%s; free: place within the face%s%s%s\n", a->pattern,
+         R->n_patches, R->n_patches == 1 ? "" : "es", nt, nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
          dir ? ", magnetization direction" : "", a->free_ && strstr(a->free_, "face") ? ", face" : "");
   double g3[3];
   int grav = mf_pattern_gravity3(in, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
@@ -481,7 +482,8 @@ static int run_design(const design_args *a) {
     }
     int match = 0;
     MF_CALL_GOTO(mf_design_from_assignment(p, dc, nlay, &ao, &proposed, fold, &match));
-    printf("magfold design --from-assignment: %s, %d creases; field %g mT along (%g, %g)\n", a->pattern, nlay, Bmax * 1e3,
+    printf("magfold design --from-assignment: %s, %d crease%s; field %g mT along (%g, %g)\n", a->pattern, nlay,
+           nlay == 1 ? "" : "s", Bmax * 1e3,
            mf_pattern_field(p)->direction[0], mf_pattern_field(p)->direction[1]);
     printf("%-8s %10s %10s %12s %12s\n", "crease", "at [mm]", "width", "assignment", "fold [deg]");
     for (int k = 0; k < nlay; ++k) {
@@ -492,8 +494,8 @@ static int run_design(const design_args *a) {
     printf("%-6s %10s %10s %14s\n", "patch", "at [mm]", "length", "magnetization");
     for (int i = 0; i < mf_pattern_n_patches(proposed); ++i) {
       const mf_patch *q = mf_pattern_patch(proposed, i);
-      printf("%-6d %10.3f %10.3f %7.3g %6.3g\n", i + 1, q->at * 1e3, q->length * 1e3, q->magnetization[0],
-             q->magnetization[1]);
+      printf("%-6d %10.3f %10.3f %7.3g %6.3g\n", i + 1, q->at * 1e3, q->length * 1e3, q->magnetization[0] + 0.0,
+             q->magnetization[1] + 0.0);   /* + 0.0: no -0 */
     }
     if (match) printf("M/V sequence realised at %g mT by the polarities above\n", Bmax * 1e3);
     else printf("polarities alone do not fold every crease as assigned at %g mT (the closest is shown)\n", Bmax * 1e3);

@@ -1,6 +1,7 @@
 /* magfold info, magfold check.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli.h"
+#include "mf_design_io.h"
 #include "mf_sheet_io.h"
 
 #include <math.h>
@@ -23,6 +24,9 @@ static const char *assign_name(mf_assignment a) {
     default: return "-";
   }
 }
+
+/* a value printed with 3 decimals: one that rounds to zero shows as 0.000, not -0.000 */
+static double z3(double v) { return fabs(v) < 5e-4 ? 0.0 : v; }
 
 static void print_materials(const mf_pattern *p) {
   printf("pattern \"%s\" (%s, units %s)\n\n", mf_pattern_name(p), mf_pattern_source(p), mf_pattern_units(p, NULL));
@@ -80,7 +84,7 @@ static void print_info(const mf_pattern *p, const mf_crease *cr, int nc) {
       const mf_material *pm = mf_pattern_material(p, q->material);
       double mom = pm->remanence * q->length * q->thickness * s->width;
       printf("  %5d %10.4g %10.4g %10.4g %7s %7.3f %7.3f %14.5g\n", i + 1, q->at / mpu, q->length / mpu,
-             q->thickness / mpu, q->face == MF_FACE_TOP ? "top" : "bottom", q->magnetization[0], q->magnetization[1],
+             q->thickness / mpu, q->face == MF_FACE_TOP ? "top" : "bottom", z3(q->magnetization[0]), z3(q->magnetization[1]),
              mom * 1e3);
     }
   } else if (sm->remanence > 0) {
@@ -107,19 +111,47 @@ static void print_info(const mf_pattern *p, const mf_crease *cr, int nc) {
   }
 }
 
+/* a crease layout (a strip without patches whose creases have at= and width=): its creases */
+static void print_layout(const char *path, const mf_pattern *p) {
+  mf_pattern *q = NULL;
+  mf_layout_crease *lay = NULL;
+  int n = 0;
+  double mpu;
+  const char *u = mf_pattern_units(p, &mpu);
+  if (mf_pattern_read_layout(path, &q, &lay, &n) == 0 && n > 0) {
+    printf("\ncrease layout: %d crease%s by position (magfold design --from-assignment places the patches)\n", n,
+           n == 1 ? "" : "s");
+    printf("  %5s %10s %10s %10s %13s\n", "crease", "at", "width", "label", "target [deg]");
+    for (int k = 0; k < n; ++k) {
+      char tg[32] = "-";
+      if (!isnan(lay[k].target)) snprintf(tg, sizeof tg, "%+.4g", lay[k].target * 180.0 / MF_PI);
+      printf("  %5d %10.4g %10.4g %10s %13s\n", lay[k].index, lay[k].at / mpu, lay[k].width / mpu,
+             assign_name(lay[k].assignment), tg);
+    }
+    printf("  (positions in %s)\n", u);
+  }
+  mf_error_clear();
+  mf_free(lay);
+  mf_pattern_destroy(&q);
+}
+
 int cmd_info(int argc, char **argv) {
-  if (argc != 2) return cli_usage_error("usage: magfold info PATTERN");
+  if (argc != 2) return cli_usage_error("info takes one PATTERN");
   mf_pattern *p = NULL;
+  mf_model *m = NULL;
   mf_crease *cr = NULL;
   int nc = 0, err = mf_pattern_read_any(argv[1], &p);
   if (!err && mf_pattern_sheet(p)) {
     print_materials(p);
-    cli_sheet_info(p);
+    if (mf_model_create(p, NULL, &m) != 0) mf_error_clear();   /* the hinge stiffnesses, when the sheet builds */
+    cli_sheet_info(p, m);
   } else {
     if (!err) err = mf_pattern_creases(p, &cr, &nc);
     if (!err) print_info(p, cr, nc);
+    if (!err && mf_pattern_n_patches(p) == 0) print_layout(argv[1], p);
   }
   mf_free(cr);
+  mf_model_destroy(&m);
   mf_pattern_destroy(&p);
   return err ? cli_fail(err) : 0;
 }
@@ -202,7 +234,7 @@ static void lint_geometry(const mf_pattern *p, const mf_crease *cr, int nc, cons
 }
 
 int cmd_check(int argc, char **argv) {
-  if (argc != 2) return cli_usage_error("usage: magfold check PATTERN");
+  if (argc != 2) return cli_usage_error("check takes one PATTERN");
   mf_pattern *p = NULL;
   mf_crease *cr = NULL;
   int nc = 0, warnings = 0;

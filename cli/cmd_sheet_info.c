@@ -21,13 +21,16 @@ static const char *kind_name(mf_edge_kind k) {
   }
 }
 
+/* a value printed with 3 decimals: one that rounds to zero shows as 0.000, not -0.000 */
+static double z3(double v) { return fabs(v) < 5e-4 ? 0.0 : v; }
+
 static void vname(const mf_sheet *s, int v, char *b, size_t n) {
   const char *id = mf_sheet_vertex_id(s, v);
   if (id[0]) snprintf(b, n, "%s", id);
   else snprintf(b, n, "#%d", v);
 }
 
-void cli_sheet_info(const mf_pattern *p) {
+void cli_sheet_info(const mf_pattern *p, const mf_model *m) {
   double mpu;
   const char *u = mf_pattern_units(p, &mpu);
   const mf_sheet *s = mf_pattern_sheet(p);
@@ -48,12 +51,31 @@ void cli_sheet_info(const mf_pattern *p) {
   printf("  %d vertices, %d edges: %d boundary, %d mountain, %d valley, %d flat, %d unassigned, %d cut\n",
          mf_sheet_n_vertices(s), mf_sheet_n_edges(s), count[MF_EDGE_BOUNDARY], count[MF_EDGE_MOUNTAIN],
          count[MF_EDGE_VALLEY], count[MF_EDGE_FLAT], count[MF_EDGE_UNASSIGNED], count[MF_EDGE_CUT]);
-  printf("  %d faces (area %.6g %s^2), %d triangles\n", mf_sheet_n_faces(s), area / (mpu * mpu), u, nt);
+  int nf = mf_sheet_n_faces(s);
+  printf("  %d face%s (area %.6g %s^2), %d triangle%s\n", nf, nf == 1 ? "" : "s", area / (mpu * mpu), u, nt,
+         nt == 1 ? "" : "s");
+  if (nf > 0) {
+    printf("\nfaces\n  %5s %14s  %s\n", "face", "area", "vertices");
+    for (int f = 0; f < nf; ++f) {
+      const int *v;
+      int n = 0;
+      double a = 0;
+      mf_sheet_face(s, f, &v, &n);
+      mf_sheet_face_area(s, f, &a, NULL);
+      printf("  %5d %9.4g %s^2  ", f, a / (mpu * mpu), u);
+      for (int j = 0; j < n; ++j) {
+        char b[64];
+        vname(s, v[j], b, sizeof b);
+        printf("%s%s", j ? " " : "", b);
+      }
+      printf("\n");
+    }
+  }
   int nc = mf_sheet_n_creases(s);
   if (nc > 0) {
     printf("\ncreases (fold angle positive = valley)\n");
-    printf("  %6s %6s %8s %8s %12s %11s %11s %13s\n", "crease", "edge", "from", "to", "length", "width", "assignment",
-           "target [deg]");
+    printf("  %6s %6s %8s %8s %12s %11s %16s %11s %13s\n", "crease", "edge", "from", "to", "length", "width",
+           "k [N mm/rad]", "assignment", "target [deg]");
     for (int k = 1; k <= nc; ++k) {
       int e = mf_sheet_crease_edge(s, k);
       const mf_sheet_edge *g = mf_sheet_edge_get(s, e);
@@ -65,8 +87,11 @@ void cli_sheet_info(const mf_pattern *p) {
       vname(s, g->v[1], nb, sizeof nb);
       char tg[32] = "-";
       if (!isnan(g->target)) snprintf(tg, sizeof tg, "%+.4g", g->target * 180 / MF_PI);
-      printf("  %6d %6d %8s %8s %9.4g %s %8.4g %s %11s %13s\n", k, e, na, nb, hypot(b[0] - a[0], b[1] - a[1]) / mpu, u,
-             mf_sheet_edge_width(s, e) / mpu, u, kind_name(g->kind), tg);
+      char ks[32] = "-";
+      double kk;
+      if (m && mf_model_crease_stiffness(m, k, &kk) == 0 && isfinite(kk)) snprintf(ks, sizeof ks, "%.5g", kk * 1e3);
+      printf("  %6d %6d %8s %8s %9.4g %s %8.4g %s %16s %11s %13s\n", k, e, na, nb, hypot(b[0] - a[0], b[1] - a[1]) / mpu, u,
+             mf_sheet_edge_width(s, e) / mpu, u, ks, kind_name(g->kind), tg);
     }
   }
   if (mf_sheet_n_patches(s) > 0) {
@@ -74,14 +99,14 @@ void cli_sheet_info(const mf_pattern *p) {
            "|m| [mA m^2]");
     for (int i = 0; i < mf_sheet_n_patches(s); ++i) {
       const mf_sheet_patch *q = mf_sheet_patch_get(s, i);
-      const mf_material *m = mf_pattern_material(p, q->material);
+      const mf_material *mat = mf_pattern_material(p, q->material);
       double a = 0;
       for (int k = 0; k < q->n; ++k)
         a += q->xy[k][0] * q->xy[(k + 1) % q->n][1] - q->xy[(k + 1) % q->n][0] * q->xy[k][1];
       a = fabs(0.5 * a);
       printf("  %5d %5d %8.4g %s^2 %7.4g %s %10s %6.3f %6.3f %6.3f %14.5g\n", i + 1, q->face, a / (mpu * mpu), u,
-             q->thickness / mpu, u, m ? m->id : "?", q->magnetization[0], q->magnetization[1], q->magnetization[2],
-             m ? m->remanence * a * q->thickness * 1e3 : 0.0);
+             q->thickness / mpu, u, mat ? mat->id : "?", z3(q->magnetization[0]), z3(q->magnetization[1]),
+             z3(q->magnetization[2]), mat ? mat->remanence * a * q->thickness * 1e3 : 0.0);
     }
   }
   printf("\nsupports:");

@@ -298,6 +298,16 @@ int mf_model_has_effect(const mf_model *m, const char *name) {
 }
 mf_bh *mf_model_bh(const mf_model *m) { return m ? m->sheet : NULL; }
 
+int mf_model_crease_stiffness(const mf_model *m, int k, double *stiffness) {
+  MF_CHECK(m && stiffness, MF_ERR_USAGE, "mf_model_crease_stiffness: NULL argument");
+  MF_CHECK(!m->fe, MF_ERR_USAGE, "crease stiffness: the FE engine has no hinge springs (its creases are elements)");
+  int nc = mf_model_n_creases(m);
+  MF_CHECK(k >= 1 && k <= nc, MF_ERR_USAGE, "crease %d: the model has %d crease%s", k, nc, nc == 1 ? "" : "s");
+  if (m->sheet) *stiffness = mf_bh_crease_stiffness(m->sheet, k);
+  else *stiffness = m->E / m->E0 * m->springs[k - 1].k * (k <= m->fx.n_crease_factor ? m->fx.crease_factor[k - 1] : 1.0);
+  return 0;
+}
+
 int mf_model_n_creases(const mf_model *m) {
   if (m->fe) return mf_fe_n_creases(m->fe);
   if (m->sheet) return mf_bh_n_creases(m->sheet);

@@ -231,7 +231,7 @@ static void draw_folds(cairo_t *cr, double L, double T, double R, double Bt, con
     mf_plot_text(cr, L - 8, FY(q), buf, 1.0, 0.5);
   }
   mf_plot_font(cr, 17, 0, 0);
-  mf_plot_text(cr, 0.5 * (L + R), Bt + 44, "B (mT)", 0.5, 0.5);
+  mf_plot_text(cr, 0.5 * (L + R), Bt + 44, "applied field B (mT)", 0.5, 0.5);
   cairo_save(cr);
   cairo_translate(cr, L - 62, 0.5 * (T + Bt));
   cairo_rotate(cr, -0.5 * MF_PI);

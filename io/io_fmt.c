@@ -73,8 +73,9 @@ static int same_after_unit3(const char *a, const char *b, const char *c, const d
   return 1;
 }
 
-void mf_io_fmt_direction3(char *buf, size_t n, const double d[3], const double *d2) {
+void mf_io_fmt_direction3(char *buf, size_t n, const double dir[3], const double *d2) {
   char a[40], b[40], c[40];
+  const double d[3] = {dir[0] == 0 ? 0.0 : dir[0], dir[1] == 0 ? 0.0 : dir[1], dir[2] == 0 ? 0.0 : dir[2]};   /* never "-0" */
   for (int prec = 1; prec <= 17; ++prec) {
     snprintf(a, sizeof a, "%.*g", prec, d[0]);
     snprintf(b, sizeof b, "%.*g", prec, d[1]);

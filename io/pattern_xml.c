@@ -1308,8 +1308,9 @@ static int same_after_unit(const char *a, const char *b, const double d[2]) {
  * normalisation is d exactly. The shortest decimals of d first; then multiples k d and
  * their neighbours (a normalised vector need not be its own normalisation, but some
  * scaled copy of the vector it came from is close to one of these). */
-static void fmt_direction(char *buf, size_t n, const double d[2]) {
+static void fmt_direction(char *buf, size_t n, const double dir[2]) {
   char a[40], b[40];
+  const double d[2] = {dir[0] == 0 ? 0.0 : dir[0], dir[1] == 0 ? 0.0 : dir[1]};   /* never "-0" */
   for (int prec = 1; prec <= 17; ++prec) {
     snprintf(a, sizeof a, "%.*g", prec, d[0]);
     snprintf(b, sizeof b, "%.*g", prec, d[1]);

@@ -257,6 +257,11 @@ int mf_bh_energy(mf_bh *bh, double B, const double *x, double *E, double *g, dou
   return 0;
 }
 
+double mf_bh_crease_stiffness(const mf_bh *bh, int k) {
+  if (k < 1 || k > bh->n_creases || bh->crease_hinge[k - 1] < 0) return NAN;
+  return bh->E / bh->E0 * bh->hinges[bh->crease_hinge[k - 1]].k * bh->crease_factor[k - 1];   /* as in the energy */
+}
+
 double mf_bh_fold(const mf_bh *bh, const double *x, int k) {
   if (k < 1 || k > bh->n_creases || bh->crease_hinge[k - 1] < 0) return NAN;
   return bh_hinge_angle(bh, x, bh->crease_hinge[k - 1]);

@@ -49,6 +49,9 @@ int mf_bh_set_param(mf_bh *bh, const char *name, double value);
 int mf_bh_energy(mf_bh *bh, double B, const double *x, double *E, double *g, double *H);
 /** Fold angle (rad) of crease k (1-based) at positions x, unwrapped against the reference. */
 double mf_bh_fold(const mf_bh *bh, const double *x, int k);
+/** Hinge stiffness of crease k (1-based) in N m/rad (L E t^3 / (12 w), with the crease-stiffness
+ *  factor), NAN when the crease has no hinge. */
+double mf_bh_crease_stiffness(const mf_bh *bh, int k);
 
 /** Set the angle-unwrapping references from positions x [3 nv] (as after an accepted step). */
 int mf_bh_track(mf_bh *bh, const double *x);
