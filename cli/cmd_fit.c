@@ -86,6 +86,10 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
   if (!a->pattern || (need_rec && !a->recording))
     return cli_usage_error("usage: magfold %s PATTERN%s ...", verb, need_rec ? " RECORDING" : "");
   if (a->mss && !a->fe) return cli_usage_error("--method mss needs --engine fe");
+  int diag = strcmp(verb, "diagnose") == 0, synth = strcmp(verb, "synth") == 0;   /* no output silently ignored */
+  if (a->report && !diag) return cli_usage_error("%s: --report is diagnose's (this verb writes -o)", verb);
+  if (a->out && diag) return cli_usage_error("diagnose writes --report FILE.json, not -o");
+  if (a->plot && synth) return cli_usage_error("synth writes no picture (--plot is simulate's, fit's and diagnose's)");
   return 0;
 }
 

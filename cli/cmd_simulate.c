@@ -255,8 +255,13 @@ static int run_simulation(const sim_args *a, int print) {
                              {"--shape", a->shape, CLI_OUT_PICTURE}, {"--fold", a->fold, CLI_OUT_FOLD},
                              {"--plot-folds", a->plot_folds, CLI_OUT_PICTURE}, {"--vtu", a->vtu, CLI_OUT_DIR}};
   if (a->field) MF_CALL_GOTO(cli_parse_sweep("--field", a->field, &B, &nB));   /* the arguments, then the outputs */
-  MF_CALL_GOTO(cli_check_outputs(outs, (int)(sizeof outs / sizeof *outs), inputs));
+  for (size_t i = 0; i < sizeof outs / sizeof *outs; ++i)   /* an input named as output: refused before reading */
+    if (outs[i].path) MF_CALL_GOTO(cli_check_output(outs[i].path, inputs));
   MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &p));
+  int fe = a->engine && strcmp(a->engine, "fe") == 0, sheet = mf_pattern_sheet(p) != NULL;
+  MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
+  MF_CHECK_GOTO(!a->fold || sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
+  MF_CALL_GOTO(cli_check_outputs(outs, (int)(sizeof outs / sizeof *outs), inputs));
   if (a->compare) MF_CALL_GOTO(mf_recording_read(a->compare, &rec));
   if (!a->field) {
     const mf_field *f = mf_pattern_field(p);
@@ -269,7 +274,6 @@ static int run_simulation(const sim_args *a, int print) {
   mf_model_options opt;
   mf_model_options_default(&opt);
   opt.links = a->links;
-  int fe = a->engine && strcmp(a->engine, "fe") == 0;
   if (fe) {
     opt.engine = MF_ENGINE_FE;
     opt.fe_plane_stress = a->plane && strcmp(a->plane, "stress") == 0;
@@ -287,9 +291,7 @@ static int run_simulation(const sim_args *a, int print) {
     if (a->arc_max_steps) opt.arc_max_steps = (int)strtol(a->arc_max_steps, NULL, 10);
   }
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
-  int sheet = mf_model_is_sheet(m);
-  MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
-  MF_CHECK_GOTO(!a->fold || sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
+  sheet = mf_model_is_sheet(m);
   int tty = isatty(2) && !a->quiet;
   solve_err = mf_model_solve(m, B, nB, tty ? (a->arc_length ? progress_arc : progress_tty) : NULL, NULL, &r);
   if (tty && a->arc_length) fputs("\n", stderr);
