@@ -60,7 +60,7 @@ m = re.search(r"Fitted factor = [0-9.e+-]+ \+- [0-9.e+-]+ \(with", so)
 check(rc == 0 and m is not None, f"the fitted factor has no unit: {rc} {so[-400:]!r} {se!r}")
 
 # 4. no -0 in tables, CSVs and written magnetizations
-rc, so, se = run("simulate", a2, "--field", "0:20:10", "-o", w("a2.csv"))
+rc, so, se = run("simulate", a2, "-o", w("a2.csv"))   # tip y at 5, 20, 45 mT printed "-0.000" before
 check(rc == 0 and not NEG0.search(so), f"no -0 in the simulate table: {so!r}")
 fields = [f for line in open(w("a2.csv")) if not line.startswith("#") for f in line.strip().split(",")]
 check(not [f for f in fields if NEG0.fullmatch(f)], f"no -0 in the CSV: {fields}")
