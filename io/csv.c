@@ -390,7 +390,7 @@ int mf_table_write_csv(const mf_table *t, const char *comment, const char *path)
     for (int j = 0; j < t->n_cols; ++j) {
       double v = mf_table_get(t, i, j);
       if (j) fputc(',', f);
-      if (!isnan(v)) fprintf(f, "%.10g", v == 0 ? 0.0 : v);   /* never "-0" */
+      if (!isnan(v)) fprintf(f, "%.10g", v);
     }
     fputc('\n', f);
   }

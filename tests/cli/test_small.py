@@ -59,11 +59,9 @@ rc, so, se = run("diagnose", pat, w("cs.csv"), "--try", "crease-stiffness")
 m = re.search(r"Fitted factor = [0-9.e+-]+ \+- [0-9.e+-]+ \(with", so)
 check(rc == 0 and m is not None, f"the fitted factor has no unit: {rc} {so[-400:]!r} {se!r}")
 
-# 4. no -0 in tables, CSVs and written magnetizations
+# 4. no -0 in printed tables and written magnetizations (CSV keeps -0: it round-trips exactly)
 rc, so, se = run("simulate", a2, "-o", w("a2.csv"))   # tip y at 5, 20, 45 mT printed "-0.000" before
 check(rc == 0 and not NEG0.search(so), f"no -0 in the simulate table: {so!r}")
-fields = [f for line in open(w("a2.csv")) if not line.startswith("#") for f in line.strip().split(",")]
-check(not [f for f in fields if NEG0.fullmatch(f)], f"no -0 in the CSV: {fields}")
 flipped = open(a2).read()
 flipped = re.sub(r'magnetization="([^"]*)"', 'magnetization="-1 -0"', flipped, count=1)
 src_flip = write("flipped.xml", flipped)

@@ -119,7 +119,7 @@ check(rc == 0 and w4 == w2 == 1400 and 0 < h2 < h4, f"FE plot: 4 default panels 
 rc, so, se = run("simulate", zp, "--engine", "fe", "--plane", "stress", "--plot", "rod-fe.svg", "-q")
 check(rc == 0 and os.path.getsize(os.path.join(work, "rod-fe.svg")) > 10000, f"FE plot as SVG ({se})")
 rc, so, se = run("simulate", zp, "--engine", "fe", "--plot", "rod-fe.gif", "-q")
-check(rc == 1 and "rod-fe.gif: cannot tell the picture type; use a .png or .svg name" in se, f"FE plot .gif: usage error, exit 1 as the MEK plot ({rc}, {se!r})")
+check(rc == 1 and 'rod-fe.gif: unknown extension ".gif"; a picture is PNG or SVG: use a .png or .svg name' in se, f"FE plot .gif: usage error, exit 1 as the MEK plot ({rc}, {se!r})")
 
 # 9. design --verify fe: the designed pattern through the FE; on accordion4 the FE and the MEK
 # agree to a few per cent (docs/fe.md: plane-strain E' and the compliant FE creases nearly cancel)

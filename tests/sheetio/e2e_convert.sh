@@ -30,7 +30,7 @@ set +e
 set -e
 [ "$rc" = 1 ] || fail "unknown extension: exit $rc, expected 1"
 # patches from a template, located on the Miura's faces
-"$M" convert "$PAT/miura-cp.svg" --template "$SRC/square.xml" -o miura-p.xml | grep -q "1 patches" || fail "template"
+"$M" convert "$PAT/miura-cp.svg" --template "$SRC/square.xml" -o miura-p.xml | grep -q "1 patch)" || fail "template"
 grep -q '<material id="mae"' miura-p.xml || fail "template materials"
 grep -q '<patch points="8 2 12 2 10 5"' miura-p.xml || fail "template patch"
 echo "e2e convert: ok"
