@@ -20,6 +20,7 @@ typedef struct {
   int arc_length;                                            /* sheets: pseudo-arc-length continuation */
   const char *arc_step, *arc_max_steps;
   const char *plot_folds;                                    /* fold angles vs field (sheets: --plot is the sheet) */
+  const char *verb;                                          /* "demo" for the demo (NULL: simulate) */
 } sim_args;
 
 static int progress_tty(void *ctx, int done, int total) {
@@ -169,6 +170,9 @@ static void print_arc_summary(const mf_result *r, double B_end, FILE *f) {
   fputs("\n", f);
 }
 
+/* v as printed with `decimals` decimals: a value that rounds to zero shows as 0, not -0 */
+static double z(double v, int decimals) { return fabs(v) < 0.5 * pow(10.0, -decimals) ? 0.0 : v; }
+
 static void print_table(const mf_result *r, FILE *f) {
   int nc = r->n_creases, tip = r->n_rows == 0 || !isnan(r->tip[0]);  /* sheets have no tip */
   fprintf(f, "%8s", "B [mT]");
@@ -177,10 +181,10 @@ static void print_table(const mf_result *r, FILE *f) {
   if (r->has_force) fprintf(f, "  %10s", "F [mN]");
   fprintf(f, "  %9s\n", "stability");
   for (int i = 0; i < r->n_rows; ++i) {
-    fprintf(f, "%8.2f", r->B[i] * 1e3);
-    for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", r->fold[i * nc + k] * 180.0 / MF_PI);
-    if (tip) fprintf(f, "  %10.3f %10.3f", r->tip[2 * i] * 1e3, r->tip[2 * i + 1] * 1e3);
-    if (r->has_force) fprintf(f, "  %10.4f", r->force[2 * i + r->force_component] * 1e3);
+    fprintf(f, "%8.2f", z(r->B[i] * 1e3, 2));
+    for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", z(r->fold[i * nc + k] * 180.0 / MF_PI, 3));
+    if (tip) fprintf(f, "  %10.3f %10.3f", z(r->tip[2 * i] * 1e3, 3), z(r->tip[2 * i + 1] * 1e3, 3));
+    if (r->has_force) fprintf(f, "  %10.4f", z(r->force[2 * i + r->force_component] * 1e3, 4));
     fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] ? " UNSTABLE" : "");
   }
   if (nc > 8) fprintf(f, "(%d more crease columns in the CSV)\n", nc - 8);
@@ -258,17 +262,19 @@ static int run_simulation(const sim_args *a, int print) {
   double *B = NULL;
   int nB = 0;
   const char *inputs[3] = {a->pattern, a->compare, NULL};
-  const char *outs[5] = {a->out, a->plot, a->shape, a->fold, a->plot_folds};
-  for (int i = 0; i < 5; ++i)
-    if (outs[i]) MF_CALL_GOTO(cli_check_output(outs[i], inputs));
+  const cli_output outs[] = {{"-o", a->out, CLI_OUT_CSV}, {"--plot", a->plot, CLI_OUT_PICTURE},
+                             {"--shape", a->shape, CLI_OUT_PICTURE}, {"--fold", a->fold, CLI_OUT_FOLD},
+                             {"--plot-folds", a->plot_folds, CLI_OUT_PICTURE}, {"--vtu", a->vtu, CLI_OUT_DIR}};
+  if (a->field) MF_CALL_GOTO(cli_parse_sweep("--field", a->field, &B, &nB));   /* the arguments, then the outputs */
+  for (size_t i = 0; i < sizeof outs / sizeof *outs; ++i)   /* an input named as output: refused before reading */
+    if (outs[i].path) MF_CALL_GOTO(cli_check_output(outs[i].path, inputs));
   MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &p));
+  int fe = a->engine && strcmp(a->engine, "fe") == 0, sheet = mf_pattern_sheet(p) != NULL;
+  MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
+  MF_CHECK_GOTO(!a->fold || sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
+  MF_CALL_GOTO(cli_check_outputs(outs, (int)(sizeof outs / sizeof *outs), inputs));
   if (a->compare) MF_CALL_GOTO(cli_read_recording(a->compare, p, &rec));
-  if (a->field) {
-    if (!cli_parse_sweep(a->field, &B, &nB)) {
-      err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--field %s: expected FROM:TO:STEP in mT", a->field);
-      goto done;
-    }
-  } else {
+  if (!a->field) {
     const mf_field *f = mf_pattern_field(p);
     MF_CHECK_GOTO(f->n_values > 0, MF_ERR_INPUT, "%s: the pattern has no <field> values; give --field FROM:TO:STEP",
                   a->pattern);
@@ -279,7 +285,6 @@ static int run_simulation(const sim_args *a, int print) {
   mf_model_options opt;
   mf_model_options_default(&opt);
   opt.links = a->links;
-  int fe = a->engine && strcmp(a->engine, "fe") == 0;
   if (fe) {
     opt.engine = MF_ENGINE_FE;
     opt.fe_plane_stress = a->plane && strcmp(a->plane, "stress") == 0;
@@ -297,9 +302,7 @@ static int run_simulation(const sim_args *a, int print) {
     if (a->arc_max_steps) opt.arc_max_steps = (int)strtol(a->arc_max_steps, NULL, 10);
   }
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
-  int sheet = mf_model_is_sheet(m);
-  MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
-  MF_CHECK_GOTO(!a->fold || sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
+  sheet = mf_model_is_sheet(m);
   int tty = isatty(2) && !a->quiet;
   solve_err = mf_model_solve(m, B, nB, tty ? (a->arc_length ? progress_arc : progress_tty) : NULL, NULL, &r);
   if (tty && a->arc_length) fputs("\n", stderr);
@@ -313,7 +316,8 @@ static int run_simulation(const sim_args *a, int print) {
   MF_CALL_GOTO(mf_result_to_table(r, &t));
   if (a->out && t->n_rows > 0) {   /* nothing converged: no file (a header alone is no recording) */
     char comment[512];
-    snprintf(comment, sizeof comment, "magfold simulate %s (engine %s%s%s)%s", a->pattern, fe ? "fe" : sheet ? "sheet" : "mek",
+    snprintf(comment, sizeof comment, "magfold %s %s (engine %s%s%s)%s", a->verb ? a->verb : "simulate", a->pattern,
+             fe ? "fe" : sheet ? "sheet" : "mek",
              mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
              a->arc_length ? ", arc-length path: rows in path order" : "",
              solve_err ? "; SOLVER FAILED: only the converged rows" : "");
@@ -323,8 +327,7 @@ static int run_simulation(const sim_args *a, int print) {
   int mss = fe && a->method && strcmp(a->method, "mss") == 0;
   if (a->vtu && r->n_rows > 0) MF_CALL_GOTO(write_vtu_set(m, r, a->vtu, sheet, mss));
   if (a->vtu && r->n_rows > 0 && print) {
-    if (sheet) printf("wrote %s/sheet.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
-    else printf("wrote %s/fields.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
+    printf("wrote %s/steps.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
   if (a->fold && r->n_rows > 0) MF_CALL_GOTO(write_fold_frames(m, p, r, a->fold, print));
   if (mss && print) {
@@ -411,6 +414,7 @@ int cmd_demo(int argc, char **argv) {
   const char *dir = ".";
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) dir = argv[++i];
+    else if (strcmp(argv[i], "--out") == 0) return cli_usage_error("demo: --out needs a folder");
     else return cli_usage_error("demo: unexpected argument \"%s\" (demo [--out DIR])", argv[i]);
   }
   static char out[4096], plot[4096], shape[4096];
@@ -418,10 +422,15 @@ int cmd_demo(int argc, char **argv) {
   snprintf(plot, sizeof plot, "%s/demo-folds.png", dir);
   snprintf(shape, sizeof shape, "%s/demo-shape.png", dir);
   a.pattern = cli_shipped_pattern(argv[0], "accordion4.xml");
+  a.verb = "demo";
+  const cli_output folder[1] = {{"--out", dir, CLI_OUT_DIR}};
+  const char *none[1] = {NULL};
+  int err = cli_check_outputs(folder, 1, none);
+  if (err) return cli_fail(err);
   a.out = out;
   a.plot = plot;
   a.shape = shape;
   printf("magfold demo: the four-segment accordion of the seed paper (%s), MEK engine\n\n", a.pattern);
-  int err = run_simulation(&a, 1);
+  err = run_simulation(&a, 1);
   return err ? cli_fail(err) : 0;
 }

@@ -3,7 +3,8 @@
 
 --version and a small MEK simulate must succeed at every limit (magfold maps about 95 MB of
 shared libraries at start; gmsh's ~100 MB are loaded only when a mesh is made). A small FE
-run either succeeds or exits 3 with one "out of memory" line: never a signal or a time-out.
+run either succeeds, is refused up front by the memory estimate (exit 2), or exits 3 with one
+"out of memory" line: never a signal or a time-out.
 usage: test_memlimit.py MAGFOLD SOURCE_DIR WORKDIR"""
 import os
 import sys
@@ -25,8 +26,10 @@ for limit in (150, 250, 350, 1000):
     rc, so, se = run("simulate", hinge, "--engine", "fe", "--field", "0:10:5", "-o", f"fe{limit}.csv", timeout=300,
                      address_space=limit * MB)
     lines = se.strip().splitlines()
-    clean = rc == 0 or (rc == 3 and len(lines) >= 1 and "out of memory" in lines[-1])
-    check(clean, f"FE simulate under {limit} MB: exit 0, or exit 3 saying out of memory (got {rc}: {se.strip()[-300:]})")
+    clean = (rc == 0 or (rc == 3 and len(lines) >= 1 and "out of memory" in lines[-1])
+             or (rc == 2 and len(lines) == 1 and "lower --dof-density" in lines[0]))
+    check(clean, f"FE simulate under {limit} MB: exit 0, exit 2 refusing with the memory estimate, or exit 3 saying "
+                 f"out of memory (got {rc}: {se.strip()[-300:]})")
     if limit >= 250:
         check(rc == 0, f"FE simulate of a single hinge fits in {limit} MB (got {rc})")
 

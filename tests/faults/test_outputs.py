@@ -117,7 +117,7 @@ os.unlink(live)
 def vtu_state(d):
     if not os.path.isdir(d):
         return None
-    with open(os.path.join(d, "sheet.pvd")) as f:
+    with open(os.path.join(d, "steps.pvd")) as f:
         listed = re.findall(r'file="([^"]+)"', f.read())
     steps = sorted(f for f in os.listdir(d) if f.endswith(".vtu"))
     return listed, steps
