@@ -27,7 +27,7 @@ static int bench(const char *file, const double *deg, int n, double B_mT, unsign
   snprintf(path, sizeof path, "%s/%s", MF_SOURCE_DIR, file);
   if (mf_pattern_read(path, &p)) { printf("%s: %s\n", path, mf_error_last()->msg); return 1; }
   mf_design_target t[16];
-  for (int j = 0; j < n; ++j) { t[j].crease = j + 1; t[j].B = B_mT * 1e-3; t[j].angle = deg[j] * DEG; }
+  for (int j = 0; j < n; ++j) { t[j].crease = j + 1; t[j].B = B_mT * 1e-3; t[j].angle = deg[j] * DEG; t[j].tol = 0; }
   mf_design_options o;
   mf_design_options_default(&o);
   o.free = free_bits;

@@ -17,9 +17,13 @@
 #define DEG (MF_PI / 180.0)
 #define MAX_TARGET_ARGS 64
 #define MAX_TARGETS 1024
+#define KEEP_TOL_DEG 2.0 /* --from-assignment: a crease that keeps its fold may move this far (docs/design.md) */
+#define EXIT_NOT_REACHED 4
+#define MF_STR2(x) #x
+#define MF_STR(x) MF_STR2(x)
 
 typedef struct {
-  const char *pattern, *out, *plot, *field, *free_, *min_crease, *length, *verify, *patch_thickness, *margin;
+  const char *pattern, *out, *plot, *field, *free_, *min_crease, *length, *verify, *patch_thickness, *margin, *precision;
   const char *targets[MAX_TARGET_ARGS];
   int n_target_args, from_assignment, quiet;
 } design_args;
@@ -38,6 +42,7 @@ static int parse_design_args(int argc, char **argv, design_args *a) {
     else if (strcmp(s, "--verify") == 0) dst = &a->verify;
     else if (strcmp(s, "--patch-thickness") == 0) dst = &a->patch_thickness;
     else if (strcmp(s, "--margin") == 0) dst = &a->margin;
+    else if (strcmp(s, "--precision") == 0) dst = &a->precision;
     else if (strcmp(s, "--target") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--target needs a value, e.g. \"fold1=30,fold2=-60\" or @80:fold2=-90");
       if (a->n_target_args >= MAX_TARGET_ARGS) return cli_usage_error("at most %d --target options", MAX_TARGET_ARGS);
@@ -97,6 +102,7 @@ static int parse_target(const char *spec, double Bdefault, mf_design_target *t, 
     t[*n].crease = k;
     t[*n].B = B;
     t[*n].angle = deg * DEG;
+    t[*n].tol = 0.0;
     (*n)++;
   }
   return 0;
@@ -172,11 +178,55 @@ done:
   return err;
 }
 
+/* a printed value that rounds to zero shows as 0, not -0 */
+static double z4(double v) { return fabs(v) < 5e-5 ? 0.0 : v; }
+
+/* the M/V word of a target's sign */
+static const char *sense_word(double angle) { return angle > 0 ? "valley" : "mountain"; }
+
+/* reached / NOT REACHED with its cause, the kept labels a target contradicts, the rounding, the soft
+ * targets and the relabelled creases */
+static void print_status(const mf_design_result *R) {
+  int nt = R->n_targets, nsoft = 0;
+  for (int j = 0; j < nt; ++j) nsoft += R->targets[j].tol > 0;
+  if (nsoft) {
+    printf("  soft targets (+-: creases that keep their folds, met anywhere in the band; error: beyond it)\n");
+  }
+  for (int j = 0; j < nt; ++j)
+    if (R->label_conflict[j])
+      printf("cannot be met: fold%d at %g mT = %+.3f deg is a %s fold but crease %d is labelled %s; labels are kept "
+             "(--free labels relabels it)\n", R->targets[j].crease, R->targets[j].B * 1e3, R->targets[j].angle / DEG,
+             sense_word(R->targets[j].angle), R->targets[j].crease, sense_word(-R->targets[j].angle));
+  if (R->reached)
+    printf("reached: every target within 0.2 deg (largest error %.4f deg)\n", R->max_error / DEG);
+  else if (R->n_label_conflicts)
+  {
+    char others[64] = "";
+    if (R->n_label_conflicts < nt) snprintf(others, sizeof others, " (largest error %.4f deg)", R->max_error / DEG);
+    printf("NOT REACHED: %d target%s against %s crease's label (above); %s%s; the closest design found is written\n",
+           R->n_label_conflicts, R->n_label_conflicts == 1 ? "" : "s", R->n_label_conflicts == 1 ? "its" : "their",
+           R->blocking, others);
+  }
+  else
+    printf("NOT REACHED: largest error %.3f deg; %s; the closest design found is written\n", R->max_error / DEG,
+           R->blocking);
+  if (R->precision > 0)
+    printf("positions rounded to %g mm: the figures are the rounded design's (largest error %.4f deg; %.4f deg before "
+           "rounding)\n", R->precision * 1e3, R->max_error / DEG, R->max_error_unrounded / DEG);
+  else
+    printf("positions not rounded (largest error %.4f deg)\n", R->max_error / DEG);
+  if (R->n_relabelled) {
+    printf("relabelled (--free labels):");
+    for (int i = 0; i < R->n_relabelled; ++i) printf("%s %s", i ? ";" : "", R->relabelled[i]);
+    printf("\n  (magfold check the written pattern: a relabelled crease can break a vertex's Maekawa count)\n");
+  }
+}
+
 static void print_report(const design_args *a, const mf_pattern *in, const mf_design_result *R) {
   int nt = R->n_targets, nv = R->n_vars;
-  printf("magfold design: %s, %d patches, %d target%s; free: start and length%s%s\n", a->pattern, R->n_patches, nt,
+  printf("magfold design: %s, %d patches, %d target%s; free: start and length%s%s%s\n", a->pattern, R->n_patches, nt,
          nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
-         a->free_ && strstr(a->free_, "face") ? ", face" : "");
+         a->free_ && strstr(a->free_, "face") ? ", face" : "", a->free_ && strstr(a->free_, "labels") ? ", labels" : "");
   printf("  constraints: creases >= %.4g mm, patch lengths in [%.4g, %.4g] mm, patches inside the strip\n",
          R->min_crease * 1e3, R->len_min * 1e3, R->len_max * 1e3);
   printf("\n%-8s %8s %12s %12s %12s %10s %12s\n", "target", "B [mT]", "target", "before", "achieved", "error", "finer MEK");
@@ -184,15 +234,17 @@ static void print_report(const design_args *a, const mf_pattern *in, const mf_de
     const mf_design_target *t = &R->targets[j];
     char name[32];
     snprintf(name, sizeof name, "fold%d", t->crease);
-    printf("%-8s %8.4g %12.3f %12.3f %12.3f %10.4f %12.3f\n", name, t->B * 1e3, t->angle / DEG, R->initial[j] / DEG,
-           R->achieved[j] / DEG, (R->achieved[j] - t->angle) / DEG, R->verify[j] / DEG);
+    char tg[32];                                                    /* a soft target: its band, the error beyond it */
+    if (t->tol > 0) snprintf(tg, sizeof tg, "%.3f+-%.3g", t->angle / DEG, t->tol / DEG);
+    else snprintf(tg, sizeof tg, "%.3f", t->angle / DEG);
+    double e = t->tol > 0 ? (fabs(R->achieved[j] - t->angle) <= t->tol ? 0.0
+                             : R->achieved[j] - t->angle - copysign(t->tol, R->achieved[j] - t->angle))
+                          : R->achieved[j] - t->angle;
+    printf("%-8s %8.4g %12s %12.3f %12.3f %10.4f %12.3f\n", name, t->B * 1e3, tg, R->initial[j] / DEG,
+           R->achieved[j] / DEG, z4(e / DEG), R->verify[j] / DEG);
   }
   printf("  (degrees; valley positive)\n\n");
-  if (R->reached)
-    printf("reached: every target within 0.2 deg (largest error %.4f deg)\n", R->max_error / DEG);
-  else
-    printf("NOT REACHED: largest error %.3f deg; %s; the closest design found is written\n", R->max_error / DEG,
-           R->blocking);
+  print_status(R);
   printf("\n%-6s %14s %14s %16s %16s %9s %7s\n", "patch", "at before", "at after", "length before", "length after",
          "polarity", "face");
   for (int i = 0; i < R->n_patches; ++i) {
@@ -293,12 +345,13 @@ static int sheet_options_ok(const design_args *a, const mf_pattern *p) {
 /* targets from the sheet's <crease ... target="DEG"> (M, V, U creases) at --field */
 static int sheet_label_targets(const design_args *a, const mf_pattern *p, double B, mf_design_target *t, int *nt) {
   const mf_sheet *s = mf_pattern_sheet(p);
-  MF_CHECK(!isnan(B), MF_ERR_USAGE, "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> and --field MT");
   for (int k = 1; k <= mf_sheet_n_creases(s) && *nt < MAX_TARGETS; ++k) {
     const mf_sheet_edge *e = mf_sheet_edge_get(s, mf_sheet_crease_edge(s, k));
     if (e->kind == MF_EDGE_FLAT || isnan(e->target)) continue;
+    MF_CHECK(!isnan(B) || e->target_field > 0, MF_ERR_USAGE,
+             "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> and --field MT");
     t[*nt].crease = k;
-    t[*nt].B = B;
+    t[*nt].B = e->target_field > 0 ? e->target_field : B;          /* the field it was designed for */
     t[*nt].angle = e->target;
     (*nt)++;
   }
@@ -312,15 +365,13 @@ static int q0face(const mf_pattern *in, int i) {
   return q ? q->face : -1;
 }
 
-/* a printed value that rounds to zero shows as 0, not -0 */
-static double z4(double v) { return fabs(v) < 5e-5 ? 0.0 : v; }
-
 static void print_sheet_report(const design_args *a, const mf_pattern *in, const mf_design_result *R) {
   int nt = R->n_targets, nv = R->n_vars, dir = 0;
   for (int v = 0; v < nv; ++v) dir |= R->var_kind[v] == 2;
-  printf("magfold design: %s (sheet), %d patches, %d target%s; free: place within the face%s%s%s\n", a->pattern,
+  printf("magfold design: %s (sheet), %d patches, %d target%s; free: place within the face%s%s%s%s\n", a->pattern,
          R->n_patches, nt, nt == 1 ? "" : "s", a->free_ && strstr(a->free_, "polarity") ? ", polarity" : "",
-         dir ? ", magnetization direction" : "", a->free_ && strstr(a->free_, "face") ? ", face" : "");
+         dir ? ", magnetization direction" : "", a->free_ && strstr(a->free_, "face") ? ", face" : "",
+         a->free_ && strstr(a->free_, "labels") ? ", labels" : "");
   double g3[3];
   int grav = mf_pattern_gravity3(in, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
   printf("  constraints: patches inside their faces, %.4g mm + half the crease width from each crease, %.4g mm from "
@@ -334,14 +385,10 @@ static void print_sheet_report(const design_args *a, const mf_pattern *in, const
     char name[32];
     snprintf(name, sizeof name, "fold%d", t->crease);
     printf("%-8s %8.4g %12.3f %12.3f %12.3f %10.4f\n", name, t->B * 1e3, t->angle / DEG, R->initial[j] / DEG,
-           R->achieved[j] / DEG, (R->achieved[j] - t->angle) / DEG);
+           R->achieved[j] / DEG, z4((R->achieved[j] - t->angle) / DEG));
   }
   printf("  (degrees; valley positive)\n\n");
-  if (R->reached)
-    printf("reached: every target within 0.2 deg (largest error %.4f deg)\n", R->max_error / DEG);
-  else
-    printf("NOT REACHED: largest error %.3f deg; %s; the closest design found is written\n", R->max_error / DEG,
-           R->blocking);
+  print_status(R);
   printf("\n%-6s %6s %11s %11s %10s %9s  %s\n", "patch", "face", "dx [mm]", "dy [mm]", "turn [deg]", "polarity",
          "magnetization after");
   for (int i = 0; i < R->n_patches; ++i) {
@@ -399,7 +446,7 @@ done:
   return err;
 }
 
-static int run_design(const design_args *a) {
+static int run_design(const design_args *a, int *not_reached) {
   int err = 0, nt = 0, nlay = 0;
   mf_pattern *p = NULL, *proposed = NULL;
   mf_layout_crease *lay = NULL;
@@ -427,9 +474,10 @@ static int run_design(const design_args *a) {
       if (strcmp(tok, "polarity") == 0) o.free |= MF_DESIGN_FREE_POLARITY;
       else if (strcmp(tok, "face") == 0) o.free |= MF_DESIGN_FREE_FACE;
       else if (strcmp(tok, "direction") == 0) o.free |= MF_DESIGN_FREE_DIRECTION;
+      else if (strcmp(tok, "labels") == 0) o.free |= MF_DESIGN_FREE_LABELS;
       else {
         err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__,
-                           "--free %s: expected polarity, face, direction (sheets) or a comma list", a->free_);
+                           "--free %s: expected polarity, face, labels, direction (sheets) or a comma list", a->free_);
         goto done;
       }
     }
@@ -443,13 +491,20 @@ static int run_design(const design_args *a) {
   if (a->length)
     MF_CHECK_GOTO(parse_range_mm(a->length, &o.len_min, &o.len_max), MF_ERR_USAGE,
                   "--length %s: expected MIN:MAX in mm with 0 < MIN <= MAX", a->length);
+  if (a->precision) {
+    double mm;
+    MF_CHECK_GOTO(parse_num(a->precision, &mm) && mm >= 0 && mm <= 10, MF_ERR_USAGE,
+                  "--precision %s: expected a fabrication precision in mm, 0 (none) to 10", a->precision);
+    o.precision = mm * 1e-3;
+  }
   if (a->margin) {
     double mm;
     MF_CHECK_GOTO(parse_num(a->margin, &mm) && mm >= 0, MF_ERR_USAGE, "--margin %s: expected a clearance >= 0 in mm",
                   a->margin);
     o.margin = mm * 1e-3;
   }
-  MF_MALLOC_GOTO(t, MAX_TARGETS, mf_design_target);
+  t = mf_calloc(MAX_TARGETS, sizeof *t);
+  MF_CHECK_GOTO(t != NULL, MF_ERR_MEMORY, "out of memory for %d targets", MAX_TARGETS);
   for (int i = 0; i < a->n_target_args; ++i) MF_CALL_GOTO(parse_target(a->targets[i], Bfield, t, &nt));
 
   if (a->from_assignment) {
@@ -493,23 +548,28 @@ static int run_design(const design_args *a) {
     printf("%-6s %10s %10s %14s\n", "patch", "at [mm]", "length", "magnetization");
     for (int i = 0; i < mf_pattern_n_patches(proposed); ++i) {
       const mf_patch *q = mf_pattern_patch(proposed, i);
-      printf("%-6d %10.3f %10.3f %7.3g %6.3g\n", i + 1, q->at * 1e3, q->length * 1e3, q->magnetization[0],
-             q->magnetization[1]);
+      printf("%-6d %10.3f %10.3f %7.3g %6.3g\n", i + 1, q->at * 1e3, q->length * 1e3, z4(q->magnetization[0]),
+             z4(q->magnetization[1]));
     }
     if (match) printf("M/V sequence realised at %g mT by the polarities above\n", Bmax * 1e3);
     else printf("polarities alone do not fold every crease as assigned at %g mT (the closest is shown)\n", Bmax * 1e3);
     /* then the layout is designed when there are targets (--target or target=) or the sequence
      * is not realised yet: every labelled crease gets a target - its own, else its fold when
-     * that already has the assigned sense (by 1 deg or more), else 10 deg of that sense */
+     * that already has the assigned sense (by 1 deg or more) as a soft target (met anywhere within
+     * KEEP_TOL_DEG of it and never closer to flat than the margin: "keep" is not "hold exactly",
+     * which would spend the layout's freedom on angles nobody asked for), else 10 deg of that sense */
     int explicit_targets = nt;
     for (int k = 0; k < nlay; ++k) {
       int given = 0;
       for (int j = 0; j < explicit_targets; ++j) given |= t[j].crease == k + 1;
       if (given || nt >= MAX_TARGETS) continue;
       int want = dc[k].assignment == MF_ASSIGN_VALLEY ? 1 : dc[k].assignment == MF_ASSIGN_MOUNTAIN ? -1 : 0;
+      t[nt].tol = 0.0;
       if (!isnan(dc[k].target)) { explicit_targets++; t[nt].angle = dc[k].target; }
-      else if (want && want * fold[k] >= ao.margin) t[nt].angle = fold[k];
-      else if (want) t[nt].angle = want * 10.0 * DEG;
+      else if (want && want * fold[k] >= ao.margin) {
+        t[nt].angle = fold[k];
+        t[nt].tol = fmin(KEEP_TOL_DEG * DEG, want * fold[k] - ao.margin);
+      } else if (want) t[nt].angle = want * 10.0 * DEG;
       else continue;
       t[nt].crease = k + 1;
       t[nt].B = Bmax;
@@ -527,7 +587,8 @@ static int run_design(const design_args *a) {
       goto done;
     }
     printf("\nthen the patch layout is designed for %s:\n\n",
-           match ? "the target angles (the other labelled creases keep their folds)"
+           match ? "the target angles (the other labelled creases keep their folds within +-" MF_STR(KEEP_TOL_DEG)
+                   " deg: soft targets)"
                  : "the assigned senses (unmatched creases aim at 10 deg, polarities free)");
   } else {
     MF_CALL_GOTO(mf_pattern_read(a->pattern, &p));
@@ -540,11 +601,15 @@ static int run_design(const design_args *a) {
                     a->margin ? "--margin" : "--free direction");
     }
     if (nt == 0) {
-      MF_CHECK_GOTO(!isnan(Bfield), MF_ERR_USAGE, "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> "
-                    "labels and --field MT");
       for (int i = 0; i < mf_pattern_n_crease_labels(p); ++i) {
         const mf_crease_label *l = mf_pattern_crease_label(p, i);
-        if (!isnan(l->target)) { t[nt].crease = l->index; t[nt].B = Bfield; t[nt].angle = l->target; nt++; }
+        if (isnan(l->target)) continue;
+        MF_CHECK_GOTO(!isnan(Bfield) || l->target_field > 0, MF_ERR_USAGE,
+                      "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> labels and --field MT");
+        t[nt].crease = l->index;
+        t[nt].B = l->target_field > 0 ? l->target_field : Bfield;   /* the field it was designed for */
+        t[nt].angle = l->target;
+        nt++;
       }
       MF_CHECK_GOTO(nt > 0, MF_ERR_USAGE, "%s: no --target given and no <crease target=...> label", a->pattern);
     }
@@ -552,6 +617,7 @@ static int run_design(const design_args *a) {
   if (isatty(2) && !a->quiet) { o.progress = progress_tty; }
   MF_CALL_GOTO(mf_design(p, t, nt, &o, &R));
   if (o.progress) fputs("\n", stderr);
+  *not_reached = !R->reached;
   if (R->sheet) print_sheet_report(a, p, R);
   else print_report(a, p, R);
   if (a->out) {
@@ -583,6 +649,6 @@ int cmd_design(int argc, char **argv) {
   design_args a;
   int rc = parse_design_args(argc, argv, &a);
   if (rc) return rc;
-  int err = run_design(&a);
-  return err ? cli_fail(err) : 0;
+  int not_reached = 0, err = run_design(&a, &not_reached);
+  return err ? cli_fail(err) : not_reached ? EXIT_NOT_REACHED : 0;
 }

@@ -154,9 +154,21 @@ static int lint_labels(const mf_pattern *p, const char *src, int *warnings) {
              "(%+.1f deg at %g mT)\n", src, l->line, l->index, assign_name(l->assignment), got, a, r->B[row] * 1e3);
       (*warnings)++;
     }
-    if (!isnan(l->target) && fabs(a - l->target * 180.0 / MF_PI) > 1.0) {
-      printf("%s:%d: note: crease %d reaches %+.1f deg at %g mT, target %+.1f deg (magfold design can place the patches)\n",
-             src, l->line, l->index, a, r->B[row] * 1e3, l->target * 180.0 / MF_PI);
+    if (!isnan(l->target)) {
+      /* a target is compared at its own field (target-field, written by design), else at the largest */
+      int trow = row;
+      if (l->target_field > 0) {
+        trow = 0;
+        for (int k = 1; k < r->n_rows; ++k)
+          if (fabs(r->B[k] - l->target_field) < fabs(r->B[trow] - l->target_field)) trow = k;
+      }
+      double at = r->fold[trow * r->n_creases + l->index - 1] * 180.0 / MF_PI;
+      if (l->target_field > 0 && fabs(r->B[trow] - l->target_field) > 1e-9 * l->target_field)
+        printf("%s:%d: note: crease %d: its target is for %g mT, not a field value of the pattern; compared at %g mT\n", src,
+               l->line, l->index, l->target_field * 1e3, r->B[trow] * 1e3);
+      if (fabs(at - l->target * 180.0 / MF_PI) > 1.0)
+        printf("%s:%d: note: crease %d reaches %+.1f deg at %g mT, target %+.1f deg (magfold design can place the patches)\n",
+               src, l->line, l->index, at, r->B[trow] * 1e3, l->target * 180.0 / MF_PI);
     }
   }
 done:

@@ -64,7 +64,9 @@ void cli_sheet_info(const mf_pattern *p) {
       vname(s, g->v[0], na, sizeof na);
       vname(s, g->v[1], nb, sizeof nb);
       char tg[32] = "-";
-      if (!isnan(g->target)) snprintf(tg, sizeof tg, "%+.4g", g->target * 180 / MF_PI);
+      if (!isnan(g->target) && g->target_field > 0)
+        snprintf(tg, sizeof tg, "%+.4g @%g mT", g->target * 180 / MF_PI, g->target_field * 1e3);
+      else if (!isnan(g->target)) snprintf(tg, sizeof tg, "%+.4g", g->target * 180 / MF_PI);
       printf("  %6d %6d %8s %8s %9.4g %s %8.4g %s %11s %13s\n", k, e, na, nb, hypot(b[0] - a[0], b[1] - a[1]) / mpu, u,
              mf_sheet_edge_width(s, e) / mpu, u, kind_name(g->kind), tg);
     }

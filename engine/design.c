@@ -35,6 +35,7 @@ void mf_design_options_default(mf_design_options *o) {
   o->max_iter = 80;
   o->max_starts = 4;
   o->verify_sub = 8;
+  o->precision = 1e-5;
   mf_model_options_default(&o->model);
 }
 
@@ -64,6 +65,8 @@ void mf_design_result_destroy(mf_design_result **pr) {
   mf_free(r->var_patch);
   mf_free(r->var_kind);
   mf_free(r->position_fixed);
+  mf_free(r->label_conflict);
+  mf_free(r->relabelled);
   mf_pattern_destroy(&r->pattern);
   mf_free(r);
   *pr = NULL;
@@ -392,10 +395,17 @@ typedef struct {
   int iterations;
 } lmctx;
 
+double mf_design_residual(const mf_design_target *t, double fold) {
+  double d = fold - t->angle;
+  if (!(t->tol > 0)) return d * RAD2DEG;
+  if (fabs(d) <= t->tol) return 0.0;                                 /* a soft target: inside its band */
+  return (d > 0 ? d - t->tol : d + t->tol) * RAD2DEG;                /* the distance beyond it */
+}
+
 double mf_design_cost(int nt, const double *fold, const mf_design_target *t, double *r_deg) {
   double c = 0.0;
   for (int j = 0; j < nt; ++j) {
-    double r = (fold[j] - t[j].angle) * RAD2DEG;
+    double r = mf_design_residual(&t[j], fold[j]);
     if (r_deg) r_deg[j] = r;
     c += 0.5 * r * r;
   }
@@ -435,6 +445,9 @@ int mf_design_lm_run(const mf_design_lm *L, double *y, double *cost) {
       if (rc == MF_ERR_SOLVER) { mf_error_clear(); break; }
       MF_CALL_GOTO(rc);
       need_J = 0;
+      for (int j = 0; j < nt; ++j)                                       /* inside a soft band: no pull */
+        if (L->t[j].tol > 0 && r[j] == 0.0)
+          for (int a = 0; a < nv; ++a) J[j * nv + a] = 0.0;
     }
     double dmax = 0.0;
     for (int a = 0; a < nv; ++a) {
@@ -866,14 +879,15 @@ done:
 
 /* The designed pattern: patches at x, labels with the achieved M/V sense (and the targets when
  * they are all at one field), field values including every target field. */
-static int output_pattern(dctx *c, const double *x, const double *achieved, mf_pattern **out) {
+static int output_pattern(dctx *c, const double *x, const double *achieved, int relabel, mf_design_result *R,
+                          mf_pattern **out) {
   int err = 0, nc = 0;
   mf_pattern *d = NULL, *q = NULL;
   mf_crease *cr = NULL;
   MF_CALL_GOTO(make_pattern(c, x, &d));
   MF_CALL_GOTO(copy_without_labels(d, &q));
   MF_CALL_GOTO(mf_pattern_creases(q, &cr, &nc));
-  int one_field = c->t[0].B == c->t[c->nt - 1].B;
+  static const char *const an[] = {"none", "valley", "mountain", "flat"};
   for (int k = 1; k <= nc; ++k) {
     const mf_crease_label *old = mf_pattern_find_crease_label(c->base, k);
     int last = -1;
@@ -885,9 +899,16 @@ static int output_pattern(dctx *c, const double *x, const double *achieved, mf_p
     if (old) l = *old;
     l.index = k;
     l.target = old ? old->target : NAN;
+    if (last >= 0 && (R->label_conflict[last] || c->t[last].tol > 0)) last = -1;  /* a kept label, a soft target:
+                                                                                      the old target stays */
     if (last >= 0) {
-      l.assignment = fabs(achieved[last]) < 1e-3 ? MF_ASSIGN_FLAT : achieved[last] > 0 ? MF_ASSIGN_VALLEY : MF_ASSIGN_MOUNTAIN;
-      l.target = one_field ? c->t[last].angle : NAN;
+      mf_assignment was = l.assignment;
+      if (relabel && fabs(achieved[last]) >= 1e-3)                     /* --free labels: the sense it folds */
+        l.assignment = achieved[last] > 0 ? MF_ASSIGN_VALLEY : MF_ASSIGN_MOUNTAIN;
+      if (was != MF_ASSIGN_NONE && was != l.assignment)
+        snprintf(R->relabelled[R->n_relabelled++], 64, "crease %d: %s -> %s", k, an[was], an[l.assignment]);
+      l.target = c->t[last].angle;                                      /* the target at the largest field, */
+      l.target_field = c->t[last].B;                                    /* with that field */
     }
     if (l.assignment == MF_ASSIGN_NONE && isnan(l.target)) continue;
     MF_CALL_GOTO(mf_pattern_add_crease_label(q, &l));
@@ -910,9 +931,48 @@ int mf_design_finish(mf_design_result *R, int rc_sens, const mf_design_target *t
     for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN;
   } else if (rc_sens) return rc_sens;
   R->max_error = 0.0;
-  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(R->achieved[j] - t[j].angle));
-  R->reached = R->max_error <= accept;
+  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(mf_design_residual(&t[j], R->achieved[j])) / RAD2DEG);
+  R->reached = R->max_error <= accept && R->n_label_conflicts == 0;
   return 0;
+}
+
+double mf_design_round(double x, double prec, double mpu) {
+  if (!(prec > 0) || !(mpu > 0) || !isfinite(x)) return x;
+  double step = prec / mpu;                                          /* in the file's units */
+  int nd = 0;
+  while (nd < 12 && fabs(step * pow(10.0, nd) - nearbyint(step * pow(10.0, nd))) > 1e-9 * step * pow(10.0, nd)) nd++;
+  char b[64];
+  snprintf(b, sizeof b, "%.*f", nd, nearbyint(x / prec) * step);     /* the decimals the file will hold */
+  double v = strtod(b, NULL);
+  return (v == 0.0 ? 0.0 : v) * mpu;                                 /* as the reader scales them; no -0 */
+}
+
+int mf_design_label_conflicts(const mf_design_target *t, int nt, const int *sense, int *conflict) {
+  int n = 0;
+  for (int j = 0; j < nt; ++j) {
+    int s = sense[j];
+    conflict[j] = (s > 0 && t[j].angle < 0) || (s < 0 && t[j].angle > 0);
+    n += conflict[j];
+  }
+  return n;
+}
+
+int mf_design_wrong_sense(mf_design_result *R, const mf_design_target *t, int nt, unsigned free_bits, char *buf,
+                          size_t n) {
+  int k = -1;
+  for (int j = 0; j < nt; ++j)
+    if (!R->label_conflict[j] && !(t[j].tol > 0) && R->achieved[j] * t[j].angle < 0 &&
+        fabs(R->achieved[j] - t[j].angle) > 0)
+      if (k < 0 || fabs(R->achieved[j] - t[j].angle) > fabs(R->achieved[k] - t[k].angle)) k = j;
+  if (k < 0) return 0;
+  if (free_bits & MF_DESIGN_FREE_POLARITY)
+    snprintf(buf, n, "fold%d folds %+.3f deg at %g mT but its target is %+.3f deg: no polarity tried folds it that way",
+             t[k].crease, R->achieved[k] * RAD2DEG, t[k].B * 1e3, t[k].angle * RAD2DEG);
+  else
+    snprintf(buf, n, "fold%d folds %+.3f deg at %g mT but its target is %+.3f deg: the wrong sign for the current "
+             "polarity (no place or length of the patches reverses it); try --free polarity", t[k].crease,
+             R->achieved[k] * RAD2DEG, t[k].B * 1e3, t[k].angle * RAD2DEG);
+  return 1;
 }
 
 int mf_design_simulate_check(const mf_pattern *p, const mf_model_options *mo, const mf_design_target *t, int nt,
@@ -937,6 +997,33 @@ done:
 }
 
 /* ---------------------------------------------------------------- the driver */
+
+/* x (m, [nv]) rounded to multiples of prec (mpu: the file's m per unit) keeping the linear
+ * constraints C (rows over y = x in mm): a coordinate whose rounding breaks a row is rounded the
+ * other way. Returns 1; 0 when no such choice is found (the continuous design stays). */
+static int round_feasible(const mf_design_lincon *C, int nv, double prec, double mpu, double *x) {
+  double y[2 * MAX_PATCHES], x0[2 * MAX_PATCHES];
+  memcpy(x0, x, (size_t)nv * sizeof *x);
+  for (int v = 0; v < nv; ++v) x[v] = mf_design_round(x0[v], prec, mpu);
+  for (int pass = 0; pass < 4 * nv + 4; ++pass) {
+    int bad = -1;
+    for (int v = 0; v < nv; ++v) y[v] = x[v] * 1e3;
+    for (int i = 0; i < C->m && bad < 0; ++i)
+      if (mf_design_lincon_slack(C, i, y) < -1e-9 * (1.0 + fabs(C->b[i]))) bad = i;
+    if (bad < 0) return 1;
+    int moved = 0;
+    for (int v = 0; v < nv && !moved; ++v) {                        /* the row's variables, moved a step its way */
+      double a = C->A[bad * C->nv + v];
+      if (a == 0.0) continue;
+      double down = a > 0 ? 1.0 : -1.0, t = x[v] - down * prec;
+      double cand = mf_design_round(t, prec, mpu);
+      if (fabs(cand - x0[v]) < 1.5 * prec) { x[v] = cand; moved = 1; }
+    }
+    if (!moved) break;
+  }
+  memcpy(x, x0, (size_t)nv * sizeof *x);
+  return 0;
+}
 
 /* Make y (mm) feasible: lengths clipped, total shrunk to fit, creases pushed apart. */
 static int project_feasible(int np, double *y, double L, double w, double lmin, double lmax, const char *src) {
@@ -1025,6 +1112,21 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   MF_MALLOC_GOTO(R->flipped, np, int);
   MF_MALLOC_GOTO(R->face, np, int);
   MF_MALLOC_GOTO(R->face_changed, np, int);
+  R->label_conflict = mf_calloc((size_t)nt, sizeof *R->label_conflict);
+  R->relabelled = mf_calloc((size_t)nc + 1, sizeof *R->relabelled);
+  MF_CHECK_GOTO(R->label_conflict && R->relabelled, MF_ERR_MEMORY, "out of memory for %d targets", nt);
+  /* kept M/V labels (no MF_DESIGN_FREE_LABELS): a target of the other sense is not designed for */
+  if (!(o.free & MF_DESIGN_FREE_LABELS)) {
+    int sense[4096];
+    MF_CHECK_GOTO(nt <= 4096, MF_ERR_INPUT, "%s: %d targets; design handles at most 4096", mf_pattern_source(p), nt);
+    for (int j = 0; j < nt; ++j) {
+      const mf_crease_label *l = mf_pattern_find_crease_label(p, ts[j].crease);
+      sense[j] = !l ? 0 : l->assignment == MF_ASSIGN_VALLEY ? 1 : l->assignment == MF_ASSIGN_MOUNTAIN ? -1 : 0;
+    }
+    R->n_label_conflicts = mf_design_label_conflicts(ts, nt, sense, R->label_conflict);
+    for (int j = 0; j < nt; ++j)
+      if (R->label_conflict[j]) ts[j].tol = INFINITY;                /* never pulls: not designed for */
+  }
   MF_MALLOC_GOTO(y, nv, double);
   MF_MALLOC_GOTO(ybest, nv, double);
   MF_MALLOC_GOTO(x, nv, double);
@@ -1092,8 +1194,19 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   MF_CHECK_GOTO(isfinite(best), MF_ERR_SOLVER, "%s: no equilibrium could be followed to %g mT for any start design",
                 mf_pattern_source(p), c.t[nt - 1].B * 1e3);
 
-  /* the final design: folds, sensitivities, constraints */
+  /* the final design, rounded to the fabrication precision: folds, sensitivities, constraints */
   for (int v = 0; v < nv; ++v) { R->x[v] = ybest[v] * 1e-3; }
+  MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, NULL, NULL));
+  R->max_error_unrounded = 0.0;
+  for (int j = 0; j < nt; ++j)
+    R->max_error_unrounded = fmax(R->max_error_unrounded, fabs(mf_design_residual(&c.t[j], R->achieved[j])) / RAD2DEG);
+  R->precision = o.precision > 0 ? o.precision : 0.0;
+  if (R->precision > 0) {
+    double mpu = 1e-3;
+    mf_pattern_units(p, &mpu);
+    if (!round_feasible(&L.C, nv, R->precision, mpu, R->x)) R->precision = 0.0;
+    for (int v = 0; v < nv; ++v) ybest[v] = R->x[v] * 1e3;
+  }
   MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, &m, &res));
   MF_CALL_GOTO(mf_design_finish(R, ift_jacobian(&c, R->x, m, res, R->sens), c.t, nt, nv, o.accept));
   for (int i = 0; i < np; ++i) {
@@ -1109,7 +1222,7 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   MF_MALLOC_GOTO(isact, L.C.m, int);
   MF_MALLOC_GOTO(isblk, L.C.m, int);
   for (int k = 0; k < nt * nv; ++k) J[k] = R->sens[k] * RAD2DEG * 1e-3;
-  for (int j = 0; j < nt; ++j) gv[j] = (R->achieved[j] - c.t[j].angle) * RAD2DEG;
+  mf_design_cost(nt, R->achieved, c.t, gv);                            /* residuals: soft bands, kept labels */
   MF_CALL_GOTO(mf_design_blocking(&L.C, nt, J, gv, ybest, 1e-7 * Lmm, R->reached, isact, isblk));
   int nblock = 0;
   for (int i = 0; i < L.C.m; ++i) {
@@ -1121,20 +1234,22 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   }
   if (!R->reached) {
     R->blocking[0] = '\0';
-    if (nblock) {
+    if (mf_design_wrong_sense(R, c.t, nt, o.free, R->blocking, sizeof R->blocking)) {
+      /* the sign is the cause: a layout constraint cannot be what holds it back */
+    } else if (R->max_error <= o.accept) {
+      snprintf(R->blocking, sizeof R->blocking, "%s", R->n_label_conflicts == nt ? "no target is left to design for"
+                                                                                : "every target the labels allow is reached");
+    } else if (nblock) {
       mf_design_blocking_phrase(R);
     } else {
-      int wrong_sign = 0;
-      for (int j = 0; j < nt; ++j) wrong_sign |= R->achieved[j] * c.t[j].angle < 0;
       snprintf(R->blocking, sizeof R->blocking,
-               "no layout constraint is active: the field and moments cannot produce these folds with %s%s",
-               (o.free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities",
-               (!(o.free & MF_DESIGN_FREE_POLARITY) && wrong_sign) ? " (a fold has the wrong sense: try --free polarity)" : "");
+               "no layout constraint is active: the field and moments cannot produce these folds with %s",
+               (o.free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities");
     }
   }
   R->iterations = L.iterations;
   R->evaluations = c.evaluations;
-  MF_CALL_GOTO(output_pattern(&c, R->x, R->achieved, &R->pattern));
+  MF_CALL_GOTO(output_pattern(&c, R->x, R->achieved, (o.free & MF_DESIGN_FREE_LABELS) != 0, R, &R->pattern));
   MF_CALL_GOTO(mf_design_simulate_check(R->pattern, &c.mo, c.t, nt, fold));
   R->simulate_max_diff = 0.0;
   for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(fold[j] - R->achieved[j]));

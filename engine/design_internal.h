@@ -29,7 +29,21 @@ double mf_design_lincon_slack(const mf_design_lincon *C, int i, const double *y)
  *  G [n * n], A [m * n] row-major; d [n] out. */
 int mf_design_qp(int n, const double *G, const double *g, int m, const double *A, const double *s, double *d);
 
-/** 1/2 sum r^2 with r = (fold - target) in degrees; r_deg [nt] may be NULL. */
+/** The residual of one target in degrees: fold - angle, for a soft target (tol > 0) the distance
+ *  beyond angle +- tol (0 inside the band; INFINITY tol: never pulls). */
+double mf_design_residual(const mf_design_target *t, double fold);
+/** x (m) rounded to a multiple of prec (m) as the file will hold it: the decimals of prec in the
+ *  file's units (mpu m per unit) parsed back and scaled (no 4.999999999999997); x when prec <= 0. */
+double mf_design_round(double x, double prec, double mpu);
+/** conflict[j] = 1 when target j's sign contradicts sense[j] (+1 valley label, -1 mountain, 0 none);
+ *  returns their number. */
+int mf_design_label_conflicts(const mf_design_target *t, int nt, const int *sense, int *conflict);
+/** When an exact target (not a label conflict) folds with the opposite sign: a phrase naming the worst
+ *  such target and what to do into buf; returns 1, else 0. */
+int mf_design_wrong_sense(mf_design_result *R, const mf_design_target *t, int nt, unsigned free_bits, char *buf,
+                          size_t n);
+
+/** 1/2 sum r^2 with r = mf_design_residual in degrees; r_deg [nt] may be NULL. */
 double mf_design_cost(int nt, const double *fold, const mf_design_target *t, double *r_deg);
 double mf_design_max_abs(int n, const double *v);
 

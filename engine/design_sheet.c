@@ -53,6 +53,7 @@ typedef struct {
   int evaluations;
   mf_design_lincon C;
   phrase160 *phrase;                /* [C.cap] */
+  double snap, mpu;                 /* m: when > 0, moved patch vertices rounded to it (the final design) */
 } sctx;
 
 /* x (SI) of variable v from the optimiser's y */
@@ -69,7 +70,11 @@ static int make_pattern(const sctx *c, const double *x, mf_pattern **out) {
   for (int v = 0; v < c->nv; ++v) d[c->vpatch[v]][c->vkind[v]] = x[v];
   for (int i = 0; i < c->np; ++i) {
     mf_sheet_patch q = c->patch0[i];
+    int moves = d[i][0] != 0.0 || d[i][1] != 0.0;                            /* a patch left in place keeps its vertices */
     for (int k = 0; k < q.n; ++k) { q.xy[k][0] += d[i][0]; q.xy[k][1] += d[i][1]; }
+    if (c->snap > 0 && (moves || q.face != mf_sheet_patch_get(s, i)->face))
+      for (int k = 0; k < q.n; ++k)
+        for (int a = 0; a < 2; ++a) q.xy[k][a] = mf_design_round(q.xy[k][a], c->snap, c->mpu);
     double co = cos(d[i][2]), si = sin(d[i][2]), mx = q.magnetization[0], my = q.magnetization[1];
     q.magnetization[0] = c->sign[i] * (co * mx - si * my) + 0.0;            /* turned about the normal (+0: no -0) */
     q.magnetization[1] = c->sign[i] * (si * mx + co * my) + 0.0;
@@ -569,20 +574,36 @@ done:
 
 /* The designed pattern: patches moved/turned/flipped, every targeted M/V/U crease assigned the
  * sense it folds to (its target set when all targets share one field), target fields added. */
-static int output_pattern(sctx *c, const double *x, const double *achieved, mf_pattern **out) {
+static int output_pattern(sctx *c, const double *x, const double *achieved, int relabel, mf_design_result *R,
+                          mf_pattern **out) {
   int err = 0;
   mf_pattern *q = NULL;
   mf_sheet_edge *ed = NULL;
   MF_CALL_GOTO(make_pattern(c, x, &q));
   mf_sheet *s = mf_pattern_sheet_mutable(q);
-  int ne = mf_sheet_n_edges(s), one_field = c->t[0].B == c->t[c->nt - 1].B;
+  int ne = mf_sheet_n_edges(s);
   MF_MALLOC_GOTO(ed, ne > 0 ? ne : 1, mf_sheet_edge);
   for (int e = 0; e < ne; ++e) ed[e] = *mf_sheet_edge_get(s, e);
-  for (int j = 0; j < c->nt; ++j) {
+  for (int j = 0; j < c->nt; ++j) {                                 /* sorted by field: the last one wins */
     int e = mf_sheet_crease_edge(s, c->t[j].crease);
-    if (e < 0 || ed[e].kind == MF_EDGE_FLAT) continue;
-    if (fabs(achieved[j]) >= 1e-3) ed[e].kind = achieved[j] > 0 ? MF_EDGE_VALLEY : MF_EDGE_MOUNTAIN;
-    ed[e].target = one_field ? c->t[j].angle : NAN;
+    if (e < 0 || ed[e].kind == MF_EDGE_FLAT || R->label_conflict[j] || c->t[j].tol > 0) continue;  /* kept */
+    if (relabel && fabs(achieved[j]) >= 1e-3) ed[e].kind = achieved[j] > 0 ? MF_EDGE_VALLEY : MF_EDGE_MOUNTAIN;
+    if ((ed[e].kind == MF_EDGE_MOUNTAIN && c->t[j].angle > 0) || (ed[e].kind == MF_EDGE_VALLEY && c->t[j].angle < 0)) {
+      ed[e].target = NAN;                                          /* relabelled against its target (not reached) */
+      ed[e].target_field = 0.0;
+    } else {
+      ed[e].target = c->t[j].angle;
+      ed[e].target_field = c->t[j].B;
+    }
+  }
+  for (int e = 0; e < ne; ++e) {
+    mf_edge_kind was = mf_sheet_edge_get(s, e)->kind;
+    if (ed[e].kind == was) continue;
+    int k = 0;
+    for (int k2 = 1; k2 <= c->nc; ++k2)
+      if (mf_sheet_crease_edge(s, k2) == e) k = k2;
+    snprintf(R->relabelled[R->n_relabelled++], 64, "crease %d (%s-%s): %c -> %c", k, mf_sheet_vertex_id(s, ed[e].v[0]),
+             mf_sheet_vertex_id(s, ed[e].v[1]), mf_edge_kind_letter(was), mf_edge_kind_letter(ed[e].kind));
   }
   MF_CALL_GOTO(mf_sheet_set_edges(s, ed, ne));
   MF_CALL_GOTO(mf_design_add_target_fields(q, c->t, c->nt));
@@ -621,6 +642,9 @@ static int result_alloc(const sctx *c, const mf_design_target *ts, mf_design_res
   MF_MALLOC_GOTO(R->face, np, int);
   MF_MALLOC_GOTO(R->face_changed, np, int);
   MF_MALLOC_GOTO(R->position_fixed, np, int);
+  R->label_conflict = mf_calloc((size_t)nt, sizeof *R->label_conflict);
+  R->relabelled = mf_calloc((size_t)mf_sheet_n_edges(mf_pattern_sheet(c->base)) + 1, sizeof *R->relabelled);
+  MF_CHECK_GOTO(R->label_conflict && R->relabelled, MF_ERR_MEMORY, "out of memory for %d targets", nt);
   static const char *const kn[3] = {"dx", "dy", "phi"};
   for (int v = 0; v < nv; ++v) {
     snprintf(R->var_name[v], 32, "%s%d", kn[c->vkind[v]], c->vpatch[v] + 1);
@@ -671,8 +695,24 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   MF_CHECK(isfinite(o.margin) && o.margin >= 0, MF_ERR_INPUT, "--margin %g mm must be >= 0", o.margin * 1e3);
   int dir = (o.free & MF_DESIGN_FREE_DIRECTION) != 0;
   MF_CALL_GOTO(sctx_init(&c, p, t, nt, o.model.max_iter ? &o.model : NULL, dir, 1, o.margin, &ts));
-  int np = c.np, starts = 0, face_in[NPMAX];
+  int np = c.np, starts = 0, face_in[NPMAX], conflict[4096], nconf = 0;
   double off[NPMAX][2];
+  MF_CHECK_GOTO(nt <= 4096, MF_ERR_INPUT, "%s: %d targets; design handles at most 4096", c.src, nt);
+  memset(conflict, 0, (size_t)nt * sizeof *conflict);
+  if (!(o.free & MF_DESIGN_FREE_LABELS)) {      /* kept M/V labels: a target of the other sense is not designed for */
+    const mf_sheet *s0 = mf_pattern_sheet(c.base);
+    int sense[4096];
+    for (int j = 0; j < nt; ++j) {
+      mf_edge_kind k = mf_sheet_edge_get(s0, mf_sheet_crease_edge(s0, ts[j].crease))->kind;
+      sense[j] = k == MF_EDGE_VALLEY ? 1 : k == MF_EDGE_MOUNTAIN ? -1 : 0;
+    }
+    nconf = mf_design_label_conflicts(ts, nt, sense, conflict);
+  }
+  double tol_in[4096];
+  for (int j = 0; j < nt; ++j) {
+    tol_in[j] = ts[j].tol;
+    if (conflict[j]) ts[j].tol = INFINITY;                                     /* never pulls */
+  }
   MF_CHECK_GOTO(c.nv > 0 || (o.free & (MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_FACE)), MF_ERR_INPUT,
                 "%s: no design variable: every patch fills its face (no room to move with the clearances of half the "
                 "crease width + --margin) or sits on a non-convex face; try --free polarity or --free direction", c.src);
@@ -805,13 +845,48 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
 
   /* the final design: folds, sensitivities, constraints */
   MF_CALL_GOTO(result_alloc(&c, ts, &R));
+  for (int j = 0; j < nt; ++j) R->targets[j].tol = tol_in[j];
+  memcpy(R->label_conflict, conflict, (size_t)nt * sizeof *conflict);
+  R->n_label_conflicts = nconf;
   R->margin = o.margin;
   R->starts = starts;
   memcpy(R->initial, init, (size_t)nt * sizeof *init);
   for (int v = 0; v < nv; ++v) x[v] = si_of(&c, v, ybest[v]);
+  MF_CALL_GOTO(evaluate(&c, x, R->achieved, NULL));
+  R->max_error_unrounded = 0.0;
+  for (int j = 0; j < nt; ++j)
+    R->max_error_unrounded = fmax(R->max_error_unrounded, fabs(mf_design_residual(&c.t[j], R->achieved[j])) / RAD2DEG);
+  /* the translations rounded to the fabrication precision (towards the input when rounding leaves the
+   * face), the moved vertices snapped to it; the figures below are the rounded design's */
+  R->precision = o.precision > 0 ? o.precision : 0.0;
+  if (R->precision > 0) {
+    c.mpu = 1e-3;
+    mf_pattern_units(p, &c.mpu);
+    c.snap = R->precision;
+    for (int v = 0; v < nv; ++v)
+      if (c.vkind[v] < 2) {
+        double r0 = nearbyint(x[v] / R->precision) * R->precision;
+        x[v] = r0;
+      }
+    for (int pass = 0; pass < 2 * nv + 2; ++pass) {
+      int bad = -1;
+      for (int v = 0; v < nv; ++v) ybest[v] = c.vkind[v] == 2 ? ybest[v] : x[v] * 1e3;
+      for (int i = 0; i < c.C.m && bad < 0; ++i)
+        if (mf_design_lincon_slack(&c.C, i, ybest) < -1e-9 * (1.0 + fabs(c.C.b[i]))) bad = i;
+      if (bad < 0) break;
+      for (int v = 0; v < nv; ++v)                                           /* one step towards the input */
+        if (c.vkind[v] < 2 && c.C.A[bad * c.C.nv + v] != 0.0 && x[v] != 0.0) {
+          x[v] -= (x[v] > 0 ? 1.0 : -1.0) * R->precision;
+          break;
+        }
+    }
+  }
   for (int v = 0; v < nv; ++v) R->x[v] = x[v] + (c.vkind[v] < 2 ? off[c.vpatch[v]][c.vkind[v]] : 0.0);
   MF_CALL_GOTO(evaluate(&c, x, R->achieved, &st));
-  MF_CALL_GOTO(mf_design_finish(R, ift_jacobian(&c, x, st, R->sens), c.t, nt, nv, o.accept));
+  c.snap = 0.0;                                  /* differences smaller than the precision: not snapped */
+  rc = ift_jacobian(&c, x, st, R->sens);
+  c.snap = R->precision;
+  MF_CALL_GOTO(mf_design_finish(R, rc, c.t, nt, nv, o.accept));
   for (int i = 0; i < np; ++i) {
     R->flipped[i] = best_sign[i] < 0;
     R->face_changed[i] = c.patch0[i].face != face_in[i];
@@ -822,8 +897,8 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   MF_MALLOC_GOTO(r, nt, double);
   MF_MALLOC_GOTO(isact, c.C.m > 0 ? c.C.m : 1, int);
   MF_MALLOC_GOTO(isblk, c.C.m > 0 ? c.C.m : 1, int);
+  mf_design_cost(nt, R->achieved, c.t, r);                                     /* residuals: bands, kept labels */
   for (int j = 0; j < nt; ++j) {
-    r[j] = (R->achieved[j] - c.t[j].angle) * RAD2DEG;
     for (int v = 0; v < nv; ++v) J[j * nv + v] = R->sens[j * nv + v] * RAD2DEG * si_of(&c, v, 1.0);
   }
   MF_CALL_GOTO(mf_design_blocking(&c.C, nt, J, r, ybest, 1e-7 * c.Lref * 1e3, R->reached, isact, isblk));
@@ -836,11 +911,13 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
     R->n_active++;
   }
   if (!R->reached) {
-    int wrong_sign = 0;
-    for (int j = 0; j < nt; ++j) wrong_sign |= R->achieved[j] * c.t[j].angle < 0;
-    const char *flip_hint = (!(o.free & MF_DESIGN_FREE_POLARITY) && wrong_sign)
-                                ? " (a fold has the wrong sense: try --free polarity)" : "";
-    if (nblock) {
+    const char *flip_hint = "";
+    if (mf_design_wrong_sense(R, c.t, nt, o.free, R->blocking, sizeof R->blocking)) {
+      /* the sign is the cause: no place in the face changes a fold's sense */
+    } else if (R->max_error <= o.accept) {
+      snprintf(R->blocking, sizeof R->blocking, "%s",
+               nconf == nt ? "no target is left to design for" : "every target the labels allow is reached");
+    } else if (nblock) {
       size_t used = mf_design_blocking_phrase(R);
       if (used < sizeof R->blocking) snprintf(R->blocking + used, sizeof R->blocking - used, "%s", flip_hint);
     } else {
@@ -856,7 +933,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   }
   R->iterations = iterations;
   R->evaluations = c.evaluations;
-  MF_CALL_GOTO(output_pattern(&c, x, R->achieved, &R->pattern));
+  MF_CALL_GOTO(output_pattern(&c, x, R->achieved, (o.free & MF_DESIGN_FREE_LABELS) != 0, R, &R->pattern));
   MF_CALL_GOTO(mf_design_simulate_check(R->pattern, &c.mo, c.t, nt, fold));
   R->simulate_max_diff = 0.0;
   for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(fold[j] - R->achieved[j]));

@@ -31,10 +31,15 @@ typedef struct {
   int crease;     /**< 1-based (DESIGN §2) */
   double B;       /**< T, along the pattern's field direction */
   double angle;   /**< rad, valley positive */
+  double tol;     /**< rad: a soft target, met anywhere in angle +- tol (the residual is the distance
+                       beyond it); 0: an exact target */
 } mf_design_target;
 
 enum { MF_DESIGN_FREE_POLARITY = 1, MF_DESIGN_FREE_FACE = 2,
-       MF_DESIGN_FREE_DIRECTION = 4 /**< sheets: the in-plane direction of each patch's magnetization */ };
+       MF_DESIGN_FREE_DIRECTION = 4, /**< sheets: the in-plane direction of each patch's magnetization */
+       MF_DESIGN_FREE_LABELS = 8     /**< a targeted crease may be relabelled M <-> V to the sense it folds;
+                                          without it every M/V label is kept and a target of the other
+                                          sense is not designed for (mf_design_result.label_conflict) */ };
 
 typedef struct {
   double min_crease;   /**< m; < 0: the narrowest crease of the input (at least 0.1 mm) */
@@ -50,6 +55,9 @@ typedef struct {
   void *ctx;
   double margin;       /**< sheets, m: clearance of a patch from its face's edges beyond the half
                             width of a crease (the compliant strip stays bare); default 0 */
+  double precision;    /**< m: fabrication precision; the designed positions (strips: starts and lengths;
+                            sheets: the translations dx, dy) are rounded to multiples of it and the design's
+                            figures are those of the rounded design (default 1e-5 = 0.01 mm; <= 0: none) */
 } mf_design_options;
 
 void mf_design_options_default(mf_design_options *o);
@@ -77,6 +85,14 @@ typedef struct {
   char (*active)[160]; /**< active constraints, one phrase each */
   int *active_blocks;  /**< [n_active] 1 when the constraint holds a target back */
   char blocking[640];  /**< when not reached: what blocks it */
+  int *label_conflict; /**< [n_targets] 1: the target's sense contradicts its crease's kept M/V label; it is
+                            not designed for and counts as not reached (without MF_DESIGN_FREE_LABELS) */
+  int n_label_conflicts;
+  int n_relabelled;
+  char (*relabelled)[64]; /**< [n_relabelled] "crease 1: M -> V" for every crease whose label the written
+                               pattern changes (with MF_DESIGN_FREE_LABELS) */
+  double precision;    /**< m: positions rounded to this (0: not rounded) */
+  double max_error_unrounded; /**< rad: the largest error of the continuous optimum before rounding */
   double min_crease, len_min, len_max; /**< m: the bounds used */
   int iterations, evaluations, starts;
   mf_pattern *pattern; /**< the designed pattern (labels updated) */

@@ -483,8 +483,19 @@ static int read_patch(rd *r, const xmlNode *n, mf_pattern *p) {
   return mf_pattern_add_patch(p, &q);
 }
 
+/* target-field="MT" (the field a target is for, written by design): positive, only beside a target */
+static int read_target_field(rd *r, const xmlNode *n, int has_target, double *B) {
+  char b[SHOW_MAX + 8];
+  int has = 0;
+  *B = 0.0;
+  MF_CALL(get_number(r, n, "target-field", 0, MILLI, B, &has));
+  if (has && !has_target) return BAD(r, "target-field=\"%s\" is given without a target", show(attr(n, "target-field"), b));
+  if (has && !(*B > 0)) return BAD(r, "target-field=\"%s\" must be a positive field (mT)", show(attr(n, "target-field"), b));
+  return 0;
+}
+
 static int read_crease(rd *r, const xmlNode *n, mf_pattern *p) {
-  static const char *const allowed[] = {"index", "assignment", "target", "at", "width", NULL};
+  static const char *const allowed[] = {"index", "assignment", "target", "target-field", "at", "width", NULL};
   static const char *const assignments[] = {"valley", "mountain", "flat", NULL};
   static const mf_assignment codes[] = {MF_ASSIGN_VALLEY, MF_ASSIGN_MOUNTAIN, MF_ASSIGN_FLAT};
   mf_crease_label c;
@@ -504,6 +515,7 @@ static int read_crease(rd *r, const xmlNode *n, mf_pattern *p) {
   c.target = NAN;
   MF_CALL(get_number(r, n, "target", 0, DEG, &c.target, &has_t));
   if (!has_a && !has_t) return BAD(r, "index=\"%d\" needs an assignment, a target or both", c.index);
+  MF_CALL(read_target_field(r, n, has_t, &c.target_field));
   double at = 0.0, width = 0.0;
   int has_at = 0, has_w = 0;
   MF_CALL(get_number(r, n, "at", 0, r->mpu, &at, &has_at));
@@ -647,7 +659,7 @@ static int read_sheet_vertex(rd *r, const xmlNode *n, mf_sheet *s) {
 }
 
 static int read_sheet_crease(rd *r, const xmlNode *n, mf_sheet *s) {
-  static const char *const allowed[] = {"from", "to", "assignment", "target", "width", NULL};
+  static const char *const allowed[] = {"from", "to", "assignment", "target", "target-field", "width", NULL};
   mf_sheet_edge e;
   int k = 0, has_t = 0, has_w = 0;
   char b[SHOW_MAX + 8];
@@ -674,6 +686,7 @@ static int read_sheet_crease(rd *r, const xmlNode *n, mf_sheet *s) {
   e.target = NAN;
   MF_CALL(get_number(r, n, "target", 0, DEG, &e.target, &has_t));
   MF_CALL(get_number(r, n, "width", 0, r->mpu, &e.width, &has_w));
+  MF_CALL(read_target_field(r, n, has_t, &e.target_field));
   if (e.v[0] == e.v[1]) return BAD(r, "from=\"%s\" and to= name the same vertex; a crease joins two vertices", mf_sheet_vertex_id(s, e.v[0]));
   if (has_t && !mf_edge_kind_folds(e.kind))
     return BAD(r, "target=\"%s\" is given on a %s edge; only creases that fold (M, V, F, U) take a target",
@@ -1437,7 +1450,10 @@ static int write_sheet(FILE *f, const mf_pattern *p, const mf_sheet *s, double m
     vertex_name(s, e->v[1], b, sizeof b);
     put_escaped(f, b);
     fprintf(f, "\" assignment=\"%c\"", mf_edge_kind_letter(e->kind));
-    if (!isnan(e->target) && !(e->kind == MF_EDGE_FLAT && e->target == 0)) put_num(f, "target", e->target, DEG);
+    if (!isnan(e->target) && !(e->kind == MF_EDGE_FLAT && e->target == 0)) {
+      put_num(f, "target", e->target, DEG);
+      if (e->target_field > 0) put_num(f, "target-field", e->target_field, MILLI);
+    }
     if (e->width > 0) put_num(f, "width", e->width, mpu);
     fputs("/>\n", f);
   }
@@ -1599,6 +1615,7 @@ static int write_body(FILE *f, const mf_pattern *p) {
     fprintf(f, "    <crease index=\"%d\"", c->index);
     if (c->assignment != MF_ASSIGN_NONE) fprintf(f, " assignment=\"%s\"", assign_names[c->assignment]);
     if (!isnan(c->target)) put_num(f, "target", c->target, DEG);
+    if (!isnan(c->target) && c->target_field > 0) put_num(f, "target-field", c->target_field, MILLI);
     fputs("/>\n", f);
   }
   fputs("  </strip>\n", f);

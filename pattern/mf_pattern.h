@@ -65,6 +65,8 @@ typedef struct {
   mf_assignment assignment;
   double target;   /**< target fold angle, rad; NaN = none */
   int line;
+  double target_field; /**< T: the field the target is for (target-field="MT"); 0 = not given: the
+                            pattern's largest field value */
 } mf_crease_label;
 
 /** Supports and prescribed motions. */

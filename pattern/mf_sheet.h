@@ -65,6 +65,7 @@ typedef struct {
   double width;   /**< m: width of the compliant crease strip (bare substrate) across the line;
                        0 = the sheet's default crease width */
   int line;       /**< source line (0 = built in code) */
+  double target_field; /**< T: the field the target is for (target-field="MT"); 0 = not given */
 } mf_sheet_edge;
 
 #define MF_SHEET_POLY_MAX 32

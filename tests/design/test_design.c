@@ -88,7 +88,7 @@ static void design_case(const char *what, mf_pattern *p, const mf_design_target 
 }
 
 static void set_targets(mf_design_target *t, int n, const int *crease, const double *deg, double B_mT) {
-  for (int j = 0; j < n; ++j) { t[j].crease = crease[j]; t[j].angle = deg[j] * DEG; t[j].B = B_mT * 1e-3; }
+  for (int j = 0; j < n; ++j) { t[j].crease = crease[j]; t[j].angle = deg[j] * DEG; t[j].B = B_mT * 1e-3; t[j].tol = 0; }
 }
 
 static void test_five_strips(void) {
@@ -139,7 +139,7 @@ static void test_recover(void) {
   mf_pattern *known = build_strip(&s);
   mf_design_target t[3];
   double fold[3];
-  for (int j = 0; j < 3; ++j) { t[j].crease = j + 1; t[j].B = 25e-3; t[j].angle = 0; }
+  for (int j = 0; j < 3; ++j) { t[j].crease = j + 1; t[j].B = 25e-3; t[j].angle = 0; t[j].tol = 0; }
   int rc = mf_design_sensitivity(known, t, 3, NULL, fold, NULL);
   CHECK(rc == 0, "recover: known layout solves: %s", mf_error_last()->msg);
   for (int j = 0; j < 3; ++j) t[j].angle = fold[j];
@@ -173,7 +173,7 @@ static void test_recover(void) {
 static void test_infeasible(void) {
   mf_pattern *p = shipped("single-hinge.xml");
   if (!p) { CHECK(0, "single-hinge.xml"); return; }
-  mf_design_target t = {1, 10e-3, 120 * DEG};
+  mf_design_target t = {1, 10e-3, 120 * DEG, 0};
   mf_design_options o;
   mf_design_result *R = NULL;
   mf_design_options_default(&o);
@@ -190,7 +190,7 @@ static void test_infeasible(void) {
   }
   mf_design_result_destroy(&R);
   /* a fold of the wrong sense with fixed polarities: no layout constraint blamed alone */
-  mf_design_target w = {1, 10e-3, -40 * DEG};
+  mf_design_target w = {1, 10e-3, -40 * DEG, 0};
   rc = mf_design(p, &w, 1, &o, &R);
   CHECK(rc == 0 && R && !R->reached, "wrong sense, polarity fixed: not reached");
   if (R) printf("wrong sense: achieved %.3f deg; %s\n", R->achieved[0] / DEG, R->blocking);
@@ -294,7 +294,7 @@ static void test_closed_chain(void) {
     pa.length += (i ? 3.0e-3 : -2.0e-3);
     mf_pattern_set_patch(known, i, &pa);
   }
-  mf_design_target t[2] = {{1, 40e-3, 0.0}, {2, 40e-3, 0.0}};
+  mf_design_target t[2] = {{1, 40e-3, 0.0, 0}, {2, 40e-3, 0.0, 0}};
   double fold[2];
   int rc = mf_design_sensitivity(known, t, 2, NULL, fold, NULL);
   CHECK(rc == 0, "closed chain: the known layout solves: %s", mf_error_last()->msg);
@@ -379,7 +379,7 @@ static void test_from_assignment(void) {
     printf("\n");
     /* then the target of crease 4 while keeping the senses */
     mf_design_target t[4];
-    for (int k = 0; k < 4; ++k) { t[k].crease = k + 1; t[k].B = 40e-3; t[k].angle = k == 3 ? -20 * DEG : fold[k]; }
+    for (int k = 0; k < 4; ++k) { t[k].crease = k + 1; t[k].B = 40e-3; t[k].angle = k == 3 ? -20 * DEG : fold[k]; t[k].tol = 0; }
     design_case("layout V M V M, fold4 = -20 deg", q, t, 4, 0, NULL);
   }
   mf_pattern_destroy(&q);
@@ -398,7 +398,7 @@ static void test_from_assignment(void) {
 
 static void test_bad_input(void) {
   mf_pattern *p = shipped("accordion2.xml");
-  mf_design_target t = {1, 20e-3, 10 * DEG};
+  mf_design_target t = {1, 20e-3, 10 * DEG, 0};
   mf_design_result *R = NULL;
   if (p) {                                                   /* clamped at the end only */
     mf_supports sup = *mf_pattern_supports(p);
@@ -425,7 +425,7 @@ static void test_bad_input(void) {
   /* allocation failures: clean error, nothing leaked */
   strip_spec s = three_patch();
   p = build_strip(&s);
-  mf_design_target tt[2] = {{1, 20e-3, 25 * DEG}, {3, 20e-3, 40 * DEG}};
+  mf_design_target tt[2] = {{1, 20e-3, 25 * DEG, 0}, {3, 20e-3, 40 * DEG, 0}};
   long live0 = mf_alloc_live();
   int ok = 1, n_inj = 0;
   for (long k = 1; k < 4000; k += 37) {

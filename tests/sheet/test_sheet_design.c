@@ -65,7 +65,7 @@ int main(int argc, char **argv) {
   CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
   if (!p) return TEST_DONE();
   enum { NT = 4, NV = 6 };
-  mf_design_target t[NT] = {{1, 20e-3, 0}, {2, 20e-3, 0}, {1, 40e-3, 0}, {2, 40e-3, 0}};
+  mf_design_target t[NT] = {{1, 20e-3, 0, 0}, {2, 20e-3, 0, 0}, {1, 40e-3, 0, 0}, {2, 40e-3, 0, 0}};
   double fold[NT], J[NT * NV], f0[NT];
 
   /* 1. IFT vs re-solved equilibria */
@@ -172,7 +172,7 @@ int main(int argc, char **argv) {
 
   /* 3. a design run reaches a target the input misses by 1 deg */
   {
-    mf_design_target tg[1] = {{1, 40e-3, f0[2] + 1.0 * DEG}};
+    mf_design_target tg[1] = {{1, 40e-3, f0[2] + 1.0 * DEG, 0}};
     mf_design_options o;
     mf_design_options_default(&o);
     mf_design_result *R = NULL;
@@ -194,12 +194,12 @@ int main(int argc, char **argv) {
   /* 4. allocation failures (150 spread over a whole design with every freedom: polarity starts,
    * LM, face moves, the final checks) give MF_ERR_MEMORY, no result and no leak */
   {
-    mf_design_target tg[2] = {{1, 40e-3, f0[2] + 1.0 * DEG}, {2, 40e-3, 10.0 * DEG}};
+    mf_design_target tg[2] = {{1, 40e-3, f0[2] + 1.0 * DEG, 0}, {2, 40e-3, 10.0 * DEG, 0}};
     mf_design_options o;
     mf_design_result *R = NULL;
     long live0 = mf_alloc_live(), n0 = mf_alloc_count();
     mf_design_options_default(&o);
-    o.free = MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION | MF_DESIGN_FREE_FACE;
+    o.free = MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION | MF_DESIGN_FREE_FACE | MF_DESIGN_FREE_LABELS;
     rc = mf_design(p, tg, 2, &o, &R);
     long total = mf_alloc_count() - n0, step = total / 150 + 1;
     mf_design_result_destroy(&R);
@@ -207,7 +207,7 @@ int main(int argc, char **argv) {
     int ok = 1, n_inj = 0;
     for (long k = 1; k < total; k += step) {
       mf_design_options_default(&o);
-      o.free = MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION | MF_DESIGN_FREE_FACE;
+      o.free = MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION | MF_DESIGN_FREE_FACE | MF_DESIGN_FREE_LABELS;
       mf_alloc_fail_after(k);
       rc = mf_design(p, tg, 2, &o, &R);
       mf_alloc_fail_after(0);

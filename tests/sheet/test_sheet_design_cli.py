@@ -11,7 +11,12 @@
    polarity flip: without --free polarity it is not reached (and the report says so), with it
    the designer finds the flip, checked by simulate; on the shipped Miura sheet (no gravity:
    places change nothing) fold1 = +10 deg (input -14.1) with --free polarity,direction.
+   Labels: a target of the other sense than its crease's M/V label is not designed for unless
+   --free labels (reported, exit 4, the label kept, `check` clean); with --free labels every
+   relabelled crease is listed. Written targets carry their field (target-field).
 3. Bad input: exit 2 (or 1 for usage) with a message naming the file (and line for patches).
+4. Positions rounded to --precision (0.01 mm): the written vertices carry at most 2 decimals
+   and the report's figures are the rounded design's (simulate agrees to 0.001 deg).
 Usage: test_sheet_design_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
 import csv
 import os
@@ -60,6 +65,12 @@ def check_design(name, args, expect_flip=None):
     """Run a design, check 'reached', simulate the written pattern, compare. Returns stdout."""
     out_xml = name + ".xml"
     code, out, err = t.run("design", *args, "-o", out_xml, "-q")
+    # the written numbers are rounded to the 0.01 mm fabrication precision: no 4.999999999999997
+    with open(os.path.join(t.work, out_xml)) as f:
+        written = f.read()
+    long_numbers = re.findall(r'points="[^"]*\d\.\d{7,}[^"]*"', written)          # the inputs hold at most 6 decimals
+    t.check(not long_numbers, "%s: written patch vertices rounded (no float noise): %s" % (name, long_numbers[:1]))
+    t.check("positions rounded to 0.01 mm" in out, "%s: the report says the positions are rounded\n%s" % (name, out))
     t.check(code == 0, "%s: design exits 0 (%d): %s" % (name, code, err))
     t.check("reached: every target within 0.2 deg" in out, "%s: reached\n%s" % (name, out))
     rows = report_rows(out)
@@ -99,16 +110,45 @@ for i, p in enumerate(root.iter("patch")):
             "patch %d inside its face with the crease clearance: x %.4f..%.4f y %.4f..%.4f" % (i + 1, min(xs), max(xs), min(ys), max(ys)))
     moved = max(moved, abs(min(xs) - (26 if i == 0 else 46)))
 t.check(moved > 0.5, "the design moved a patch (%.3f mm)" % moved)
+# the moved patches sit on the 0.01 mm fabrication grid (the input's vertices are whole mm)
+for p in root.iter("patch"):
+    bad = [v for v in p.get("points").split() if re.search(r"\.\d{3,}", v)]
+    t.check(not bad, "flaps.xml: patch vertices on the 0.01 mm grid: %s" % p.get("points"))
+code, out, err = t.run("design", flaps, "--target", "@40:fold1=-23,fold2=-21", "--precision", "0.5", "-o", "flaps-05.xml", "-q")
+t.check(code in (0, 4) and "positions rounded to 0.5 mm" in out, "--precision 0.5 (%d): %s%s" % (code, out, err))
+for p in ET.parse(os.path.join(t.work, "flaps-05.xml")).getroot().iter("patch"):
+    vals = [float(v) for v in p.get("points").split()]
+    t.check(all(abs(v * 2 - round(v * 2)) < 1e-9 for v in vals), "--precision 0.5: vertices on the 0.5 mm grid: %s" % vals)
 crease_a1 = [c for c in root.iter("crease") if c.get("from") == "a1" and c.get("to") == "b1"]
-t.check(crease_a1 and crease_a1[0].get("assignment") == "M" and crease_a1[0].get("target") == "-23",
-        "crease 1 relabelled as it folds (M) with its target: %s" % (crease_a1[0].attrib if crease_a1 else None))
+t.check(crease_a1 and crease_a1[0].get("assignment") == "M" and crease_a1[0].get("target") == "-23"
+        and crease_a1[0].get("target-field") == "40",
+        "crease 1 keeps its label (M), with its target and the field it is for: %s"
+        % (crease_a1[0].attrib if crease_a1 else None))
+# designing the written pattern again reads its targets at their own field (no --field)
+code, out, err = t.run("design", "flaps.xml", "-q")
+rows = report_rows(out)
+t.check(code == 0 and sorted(rows.keys()) == [(1, 40.0), (2, 40.0)], "targets read back at target-field (%d): %s %s"
+        % (code, rows, err))
 
-# 2. polarity: fold2 = +10 deg needs patch 2 flipped
-code, out, err = t.run("design", flaps, "--target", "@40:fold2=10", "-q")
-t.check(code == 0 and "NOT REACHED" in out and "try --free polarity" in out,
-        "fold2 = +10 without --free polarity: not reached, the report suggests --free polarity (%d)\n%s%s" % (code, out, err))
-check_design("flaps-flip", [flaps, "--target", "@40:fold2=10", "--free", "polarity"], expect_flip=2)
-check_design("miura-flip", [miura, "--target", "@100:fold1=10", "--free", "polarity,direction"], expect_flip=10)
+# 2. polarity: fold2 = +10 deg needs patch 2 flipped (crease 2 is labelled M: --free labels lets it fold V)
+code, out, err = t.run("design", flaps, "--target", "@40:fold2=10", "--free", "labels", "-q")
+t.check(code == 4 and "NOT REACHED" in out and "the wrong sign for the current polarity" in out
+        and "try --free polarity" in out,
+        "fold2 = +10 without --free polarity: exit 4, the report names the polarity and suggests --free polarity (%d)\n%s%s"
+        % (code, out, err))
+out = check_design("flaps-flip", [flaps, "--target", "@40:fold2=10", "--free", "polarity,labels"], expect_flip=2)
+t.check("relabelled (--free labels): crease 2 (a2-b2): M -> V" in out, "flaps-flip: the relabelled crease listed\n" + out)
+# labels kept by default: on the Miura sheet fold1 = +10 deg on a mountain crease cannot be met; the label stays
+# (check finds no Maekawa failure), the report says why, exit 4
+code, out, err = t.run("design", miura, "--target", "@100:fold1=10", "--free", "polarity,direction", "-o", "miura-kept.xml",
+                       "-q")
+t.check(code == 4 and "cannot be met: fold1 at 100 mT = +10.000 deg is a valley fold but crease 1 is labelled mountain" in out
+        and "--free labels relabels it" in out and "NOT REACHED: 1 target against its crease's label" in out,
+        "miura fold1 = +10 with labels kept: exit 4 and the reason (%d)\n%s%s" % (code, out, err))
+code, out, err = t.run("check", os.path.join(t.work, "miura-kept.xml"))
+t.check(code == 0 and "Maekawa" not in out and " 0 warnings" in out, "miura-kept.xml: check clean (%d)\n%s" % (code, out))
+out = check_design("miura-flip", [miura, "--target", "@100:fold1=10", "--free", "polarity,direction,labels"], expect_flip=10)
+t.check("relabelled (--free labels): crease 1 (v0_1-v1_1): M -> V" in out, "miura-flip: the relabelled crease listed\n" + out)
 
 # 3. bad input
 with open(flaps) as f:
@@ -143,7 +183,7 @@ code, out, err = t.run("design", os.path.join(t.src, "patterns", "accordion4.xml
                        "--free", "direction")
 t.check(code == 1 and "--free direction applies to sheets" in err, "--free direction on a strip: exit 1 (%d): %s" % (code, err.strip()))
 # targets from the sheet's <crease target=...> at --field
-labelled = t.write("flaps-labelled.xml", text.replace('<crease from="a1" to="b1" assignment="V"/>',
+labelled = t.write("flaps-labelled.xml", text.replace('<crease from="a1" to="b1" assignment="M"/>',
                                                       '<crease from="a1" to="b1" assignment="M" target="-23.5"/>'))
 code, out, err = t.run("design", labelled, "--field", "40", "-q")
 rows = report_rows(out)
@@ -152,9 +192,9 @@ t.check(code == 0 and list(rows.keys()) == [(1, 40.0)] and rows[(1, 40.0)][0] ==
 # --free face: with one patch, on panel 1, fold2 = +13.5 deg needs it on panel 2 (centred there
 # fold1, fold2 = -7.96, +12.94 deg); without --free face it is not reached
 one = t.write("one.xml", re.sub(r'    <patch points="46 3.*\n', "", text))
-code, out, err = t.run("design", one, "--target", "@40:fold1=-7.5,fold2=13.5", "-q")
-t.check(code == 0 and "NOT REACHED" in out, "one patch, fold2 = +13.5 without --free face: not reached (%d)\n%s%s" % (code, out, err))
-out = check_design("one-face", [one, "--target", "@40:fold1=-7.5,fold2=13.5", "--free", "face"])
+code, out, err = t.run("design", one, "--target", "@40:fold1=-7.5,fold2=13.5", "--free", "labels", "-q")
+t.check(code == 4 and "NOT REACHED" in out, "one patch, fold2 = +13.5 without --free face: not reached (%d)\n%s%s" % (code, out, err))
+out = check_design("one-face", [one, "--target", "@40:fold1=-7.5,fold2=13.5", "--free", "face,labels"])
 t.check(re.search(r"^1\s+2\s", out, re.M) and "moved from face 1" in out, "the patch moved to face 2:\n" + out)
 
 # a patch on a non-convex (L-shaped) face keeps its place; the flap's patch still moves

@@ -501,7 +501,7 @@ static mf_pattern *build_random(int kind) {
   double vals[37], dir[2] = {rnd() - 0.5, rnd() - 0.5};
   for (int i = 0; i < 37; ++i) vals[i] = kind ? 0.3 * rnd() - 0.1 : (300 * rnd() - 100) * 1e-3;
   mf_pattern_set_field(p, dir, vals, 37, 0);
-  mf_crease_label c = {3, MF_ASSIGN_MOUNTAIN, kind ? -1.234567 * rnd() : -90 * rnd() * (MF_PI / 180.0), 0};
+  mf_crease_label c = {3, MF_ASSIGN_MOUNTAIN, kind ? -1.234567 * rnd() : -90 * rnd() * (MF_PI / 180.0), 0, 0};
   mf_pattern_add_crease_label(p, &c);
   double g[2] = {rnd(), -9.81 * rnd()};
   mf_pattern_set_gravity(p, g, 0);

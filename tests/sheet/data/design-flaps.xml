@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   design-flaps.xml - a horizontal sheet of three 20 x 12 mm panels in a row along x (the first
-  fixed), creases at x = 20 (valley) and x = 40 (mountain), 2 mm wide; a dense MAE patch of
+  fixed), creases at x = 20 and x = 40, 2 mm wide, both mountains (the sheet droops: both fold
+  mountain, -24.0 and -20.6 deg at 40 mT, and design keeps these labels); a dense MAE patch of
   8 x 6 mm on the two free panels, magnetized along +x and -x; field along +z, gravity along -z.
   The sheet droops under its weight and the field lifts it. Each patch has 5 mm of room along
   x and 2 mm along y inside its panel (1 mm kept from each crease: half its width), so with
@@ -24,7 +25,7 @@
     <crease from="b2" to="b3" assignment="B"/>
     <crease from="a0" to="b0" assignment="B"/>
     <crease from="a3" to="b3" assignment="B"/>
-    <crease from="a1" to="b1" assignment="V"/>
+    <crease from="a1" to="b1" assignment="M"/>
     <crease from="a2" to="b2" assignment="M"/>
     <patch points="26 3 34 3 34 9 26 9" thickness="1" material="mae" magnetization="1 0 0"/>
     <patch points="46 3 54 3 54 9 46 9" thickness="1" material="mae" magnetization="-1 0 0"/>
