@@ -397,9 +397,17 @@ typedef struct {
 
 double mf_design_residual(const mf_design_target *t, double fold) {
   double d = fold - t->angle;
+  if (isinf(t->tol)) return 0.0;                                     /* not designed for */
   if (!(t->tol > 0)) return d * RAD2DEG;
-  if (fabs(d) <= t->tol) return 0.0;                                 /* a soft target: inside its band */
-  return (d > 0 ? d - t->tol : d + t->tol) * RAD2DEG;                /* the distance beyond it */
+  if (fabs(d) <= t->tol) return MF_DESIGN_SOFT_WEIGHT * d * RAD2DEG; /* a soft target: a gentle pull inside its band, */
+  return copysign(MF_DESIGN_SOFT_WEIGHT * t->tol + MF_DESIGN_SOFT_WALL * (fabs(d) - t->tol), d) * RAD2DEG; /* a wall */
+}
+
+double mf_design_error(const mf_design_target *t, double fold) {
+  double d = fold - t->angle;
+  if (isinf(t->tol)) return 0.0;
+  if (!(t->tol > 0)) return fabs(d);
+  return fabs(d) <= t->tol ? 0.0 : fabs(d) - t->tol;
 }
 
 double mf_design_cost(int nt, const double *fold, const mf_design_target *t, double *r_deg) {
@@ -445,9 +453,13 @@ int mf_design_lm_run(const mf_design_lm *L, double *y, double *cost) {
       if (rc == MF_ERR_SOLVER) { mf_error_clear(); break; }
       MF_CALL_GOTO(rc);
       need_J = 0;
-      for (int j = 0; j < nt; ++j)                                       /* inside a soft band: no pull */
-        if (L->t[j].tol > 0 && r[j] == 0.0)
-          for (int a = 0; a < nv; ++a) J[j * nv + a] = 0.0;
+      for (int j = 0; j < nt; ++j) {                                     /* d r_j / d fold_j */
+        double tj = L->t[j].tol;                                         /* inside the band: |r| <= w tol */
+        double w = isinf(tj) ? 0.0 : !(tj > 0) ? 1.0
+                   : fabs(r[j]) <= MF_DESIGN_SOFT_WEIGHT * tj * RAD2DEG * (1 + 1e-12) ? MF_DESIGN_SOFT_WEIGHT : MF_DESIGN_SOFT_WALL;
+        if (w != 1.0)
+          for (int a = 0; a < nv; ++a) J[j * nv + a] *= w;
+      }
     }
     double dmax = 0.0;
     for (int a = 0; a < nv; ++a) {
@@ -931,7 +943,7 @@ int mf_design_finish(mf_design_result *R, int rc_sens, const mf_design_target *t
     for (int k = 0; k < nt * nv; ++k) R->sens[k] = NAN;
   } else if (rc_sens) return rc_sens;
   R->max_error = 0.0;
-  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, fabs(mf_design_residual(&t[j], R->achieved[j])) / RAD2DEG);
+  for (int j = 0; j < nt; ++j) R->max_error = fmax(R->max_error, mf_design_error(&t[j], R->achieved[j]));
   R->reached = R->max_error <= accept && R->n_label_conflicts == 0;
   return 0;
 }
@@ -1199,7 +1211,7 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
   MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, NULL, NULL));
   R->max_error_unrounded = 0.0;
   for (int j = 0; j < nt; ++j)
-    R->max_error_unrounded = fmax(R->max_error_unrounded, fabs(mf_design_residual(&c.t[j], R->achieved[j])) / RAD2DEG);
+    R->max_error_unrounded = fmax(R->max_error_unrounded, mf_design_error(&c.t[j], R->achieved[j]));
   R->precision = o.precision > 0 ? o.precision : 0.0;
   if (R->precision > 0) {
     double mpu = 1e-3;

@@ -29,9 +29,18 @@ double mf_design_lincon_slack(const mf_design_lincon *C, int i, const double *y)
  *  G [n * n], A [m * n] row-major; d [n] out. */
 int mf_design_qp(int n, const double *G, const double *g, int m, const double *A, const double *s, double *d);
 
-/** The residual of one target in degrees: fold - angle, for a soft target (tol > 0) the distance
- *  beyond angle +- tol (0 inside the band; INFINITY tol: never pulls). */
+/** Weights of a soft target relative to an exact one: inside its band it still pulls towards its
+ *  angle (so a design that can keep it exactly does), but an exact target wins there; beyond the
+ *  band it counts as much as an exact target (a stiffer wall, 3 or 10, stalls the LM at the kink
+ *  and, 0.1, lets a kept crease flip its sense: docs/design.md). */
+#define MF_DESIGN_SOFT_WEIGHT 0.1
+#define MF_DESIGN_SOFT_WALL 1.0
+/** The LM residual of one target in degrees: fold - angle; for a soft target (tol > 0) w (fold -
+ *  angle) inside angle +- tol, continued with slope MF_DESIGN_SOFT_WALL beyond (w =
+ *  MF_DESIGN_SOFT_WEIGHT); INFINITY tol: 0 (not designed for). */
 double mf_design_residual(const mf_design_target *t, double fold);
+/** The error of one target (rad, >= 0): |fold - angle|; a soft target's distance beyond its band. */
+double mf_design_error(const mf_design_target *t, double fold);
 /** x (m) rounded to a multiple of prec (m) as the file will hold it: the decimals of prec in the
  *  file's units (mpu m per unit) parsed back and scaled (no 4.999999999999997); x when prec <= 0. */
 double mf_design_round(double x, double prec, double mpu);

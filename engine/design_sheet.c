@@ -855,7 +855,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
   MF_CALL_GOTO(evaluate(&c, x, R->achieved, NULL));
   R->max_error_unrounded = 0.0;
   for (int j = 0; j < nt; ++j)
-    R->max_error_unrounded = fmax(R->max_error_unrounded, fabs(mf_design_residual(&c.t[j], R->achieved[j])) / RAD2DEG);
+    R->max_error_unrounded = fmax(R->max_error_unrounded, mf_design_error(&c.t[j], R->achieved[j]));
   /* the translations rounded to the fabrication precision (towards the input when rounding leaves the
    * face), the moved vertices snapped to it; the figures below are the rounded design's */
   R->precision = o.precision > 0 ? o.precision : 0.0;
