@@ -1,9 +1,15 @@
 #!/usr/bin/env python3
 """magfold design end to end: the designed pattern simulates to the targets (0.2 deg), on the
 shipped accordion and on strips the optimizer has never seen; exit codes and messages.
+Also (issue 13, "design never surprises"): positions rounded to --precision (0.01 mm) with the
+figures of the rounded design; written targets carry their field (target-field) and `check`
+compares them there; exit 4 when a target is not reached, the true cause named (the wrong sign
+for the current polarity); M/V labels kept unless --free labels; --from-assignment keeps the
+other folds as soft targets (+-2 deg).
 usage: test_design_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
 import csv
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
@@ -41,6 +47,25 @@ def design_and_check(name, pattern, targets, B_mT, extra=()):
     worst = max(abs(row.get("fold%d_deg" % k, 1e9) - v) for k, v in targets.items())
     check(worst <= 0.2, "%s: simulate of the designed pattern misses a target by %.4f deg" % (name, worst))
     print("%-24s magfold simulate of the design: largest |fold - target| = %.5f deg" % (name, worst))
+    # rounded to the fabrication precision: every written start and length a multiple of 0.01 mm
+    # (in the file's units), and the report's achieved angles are those of the rounded design
+    check("positions rounded to 0.01 mm" in so, name + ": the report says the positions are rounded")
+    text = open(out).read()
+    mm = 10.0 if 'units="cm"' in text else 1.0
+    for a in re.findall(r'<patch at="([^"]+)" length="([^"]+)"', text):
+        for v in a:
+            check(abs(float(v) * mm * 100 - round(float(v) * mm * 100)) < 1e-6 and len(v) <= 8,
+                  "%s: written position %s on the 0.01 mm grid" % (name, v))
+    for k, v in targets.items():
+        m = re.search(r"^fold%d\s+\S+\s+\S+\s+\S+\s+(\S+)" % k, so, re.M)
+        check(m and abs(float(m.group(1)) - row["fold%d_deg" % k]) <= 0.001,
+              "%s: reported fold%d %s is the rounded design's (simulate %.5f)" % (name, k, m.group(1) if m else None,
+                                                                                 row.get("fold%d_deg" % k, 0)))
+    # targets written with their field; check compares them there (no note about its own targets)
+    check(all('target-field="%g"' % B_mT in l for l in text.splitlines() if "target=" in l),
+          name + ": written targets carry target-field=\"%g\"" % B_mT)
+    rc, co, ce = run("check", out)
+    check(rc == 0 and "note: crease" not in co, "%s: check on the designed pattern is quiet about its targets:\n%s" % (name, co))
 
 
 acc4 = os.path.join(src, "patterns", "accordion4.xml")
@@ -83,10 +108,38 @@ labelled = write("labelled.xml", open(acc4).read().replace(
 rc, so, se = run("design", labelled, "--field", "100", "-o", os.path.join(work, "labelled-out.xml"))
 check(rc == 0 and "reached" in so and "fold2" in so, "targets from labels: rc %d %s%s" % (rc, so, se))
 
-# infeasible: exit 0, a clear "not reached" line naming the constraint, the closest design written
+# infeasible: exit 4, a clear "not reached" line naming the constraint, the closest design written
+hinge = os.path.join(src, "patterns", "single-hinge.xml")
 inf = os.path.join(work, "infeasible.xml")
-rc, so, se = run("design", os.path.join(src, "patterns", "single-hinge.xml"), "--target", "fold1=120", "--field", "10", "-o", inf)
-check(rc == 0 and "NOT REACHED" in so and "free end" in so and os.path.exists(inf), "infeasible: rc %d\n%s%s" % (rc, so, se))
+rc, so, se = run("design", hinge, "--target", "fold1=120", "--field", "10", "-o", inf)
+check(rc == 4 and "NOT REACHED" in so and "free end" in so and os.path.exists(inf), "infeasible: rc %d\n%s%s" % (rc, so, se))
+# the wrong sign for the current polarity is named as the cause (not a length bound), --free polarity suggested
+bare = write("hinge-unlabelled.xml", open(hinge).read().replace('<crease index="1" assignment="valley"/>', ''))
+rc, so, se = run("design", bare, "--target", "fold1=-40", "--field", "10")
+check(rc == 4 and "NOT REACHED" in so and "the wrong sign for the current polarity" in so and "try --free polarity" in so
+      and "blocked by" not in so, "wrong sign: exit 4 and the polarity named as the cause: rc %d\n%s%s" % (rc, so, se))
+rc, so, se = run("design", bare, "--target", "fold1=-40", "--field", "10", "--free", "polarity")
+check(rc == 0 and "reached: every target" in so, "wrong sign, --free polarity: reached: rc %d\n%s%s" % (rc, so, se))
+# labels are kept: a mountain target on the valley crease is not designed for, said so, exit 4, the label written
+# unchanged; with --free labels the crease is relabelled and listed
+kept = os.path.join(work, "hinge-kept.xml")
+rc, so, se = run("design", hinge, "--target", "fold1=-40", "--field", "10", "--free", "polarity", "-o", kept)
+check(rc == 4 and "cannot be met: fold1 at 10 mT = -40.000 deg is a mountain fold but crease 1 is labelled valley" in so
+      and '<crease index="1" assignment="valley"/>' in open(kept).read(), "label kept: rc %d\n%s%s" % (rc, so, se))
+relab = os.path.join(work, "hinge-relabelled.xml")
+rc, so, se = run("design", hinge, "--target", "fold1=-40", "--field", "10", "--free", "polarity,labels", "-o", relab)
+check(rc == 0 and "relabelled (--free labels): crease 1: valley -> mountain" in so
+      and 'assignment="mountain" target="-40" target-field="10"' in open(relab).read(),
+      "--free labels: relabelled and listed: rc %d\n%s%s" % (rc, so, se))
+# --precision: 0.1 mm; bad values refused
+p01 = os.path.join(work, "precision01.xml")
+rc, so, se = run("design", acc4, "--target", "fold2=-25,fold4=-20", "--field", "50", "--precision", "0.1", "-o", p01)
+check(rc == 0 and "positions rounded to 0.1 mm" in so, "--precision 0.1: rc %d\n%s%s" % (rc, so, se))
+if rc == 0:
+    for a in re.findall(r'<patch at="([^"]+)" length="([^"]+)"', open(p01).read()):
+        check(all(abs(float(v) * 10 - round(float(v) * 10)) < 1e-9 and len(v) <= 6 for v in a), "--precision 0.1: %s" % (a,))
+rc, so, se = run("design", acc4, "--target", "fold2=-25", "--field", "50", "--precision", "-1")
+check(rc == 1 and "--precision -1: expected a fabrication precision in mm" in se, "--precision -1: rc %d %s" % (rc, se))
 
 # crease layout -> patches
 lay = write("layout.xml", """<?xml version="1.0"?>
@@ -106,6 +159,19 @@ lay = write("layout.xml", """<?xml version="1.0"?>
 lay_out = os.path.join(work, "layout-out.xml")
 rc, so, se = run("design", lay, "--from-assignment", "--field", "40", "-o", lay_out)
 check(rc == 0 and "M/V sequence realised" in so, "from-assignment: rc %d\n%s%s" % (rc, so, se))
+# then a target for crease 4: the other creases keep their folds as soft targets (+-2 deg), not exact ones
+polfold = {int(m.group(1)): float(m.group(2)) for m in re.finditer(r"^fold(\d+)\s+[\d.]+\s+[\d.]+\s+\w+\s+([-\d.]+)$", so, re.M)}
+lay4 = os.path.join(work, "layout-fold4.xml")
+rc, so, se = run("design", lay, "--from-assignment", "--field", "40", "--target", "fold4=-20", "-o", lay4)
+check(rc == 0 and "reached: every target" in so and "keep their folds within +-2.0 deg: soft targets" in so
+      and re.search(r"^fold1\s+40\s+[-\d.]+\+-2\s", so, re.M), "from-assignment soft targets: rc %d\n%s%s" % (rc, so, se))
+if rc == 0:
+    row = simulate_folds(lay4, 40)
+    check(abs(row["fold4_deg"] + 20) <= 0.2, "from-assignment: fold4 %.3f" % row["fold4_deg"])
+    for k in (1, 2, 3):
+        check(abs(row["fold%d_deg" % k] - polfold[k]) <= 2.0 + 0.2,
+              "from-assignment: fold%d %.3f kept within 2 deg of %.3f" % (k, row["fold%d_deg" % k], polfold[k]))
+    check(len(re.findall(r"target=", open(lay4).read())) == 1, "from-assignment: only the asked target is written")
 if rc == 0:
     row = simulate_folds(lay_out, 40)
     signs = [1, -1, 1, -1]

@@ -66,8 +66,10 @@ def check_design(name, args, expect_flip=None):
     out_xml = name + ".xml"
     code, out, err = t.run("design", *args, "-o", out_xml, "-q")
     # the written numbers are rounded to the 0.01 mm fabrication precision: no 4.999999999999997
-    with open(os.path.join(t.work, out_xml)) as f:
-        written = f.read()
+    written = ""
+    if os.path.exists(os.path.join(t.work, out_xml)):
+        with open(os.path.join(t.work, out_xml)) as f:
+            written = f.read()
     long_numbers = re.findall(r'points="[^"]*\d\.\d{7,}[^"]*"', written)          # the inputs hold at most 6 decimals
     t.check(not long_numbers, "%s: written patch vertices rounded (no float noise): %s" % (name, long_numbers[:1]))
     t.check("positions rounded to 0.01 mm" in out, "%s: the report says the positions are rounded\n%s" % (name, out))
@@ -116,7 +118,7 @@ for p in root.iter("patch"):
     t.check(not bad, "flaps.xml: patch vertices on the 0.01 mm grid: %s" % p.get("points"))
 code, out, err = t.run("design", flaps, "--target", "@40:fold1=-23,fold2=-21", "--precision", "0.5", "-o", "flaps-05.xml", "-q")
 t.check(code in (0, 4) and "positions rounded to 0.5 mm" in out, "--precision 0.5 (%d): %s%s" % (code, out, err))
-for p in ET.parse(os.path.join(t.work, "flaps-05.xml")).getroot().iter("patch"):
+for p in (ET.parse(os.path.join(t.work, "flaps-05.xml")).getroot().iter("patch") if code in (0, 4) else []):
     vals = [float(v) for v in p.get("points").split()]
     t.check(all(abs(v * 2 - round(v * 2)) < 1e-9 for v in vals), "--precision 0.5: vertices on the 0.5 mm grid: %s" % vals)
 crease_a1 = [c for c in root.iter("crease") if c.get("from") == "a1" and c.get("to") == "b1"]
