@@ -1037,6 +1037,40 @@ static int round_feasible(const mf_design_lincon *C, int nv, double prec, double
   return 0;
 }
 
+/* The rounded design x (m, on the grid of prec) improved on the grid: each start and length tried one
+ * step either way, kept when the cost drops and the constraints hold, until no step helps (at most
+ * 4 passes; a few sweeps per variable). fold [nt] workspace. */
+static int polish_on_grid(dctx *c, const mf_design_lincon *C, double mpu, double prec, double *x, double *fold) {
+  int nv = c->nv, rc;
+  double y[2 * MAX_PATCHES], cost;
+  rc = evaluate(c, x, fold, NULL, NULL);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); return 0; }
+  MF_CALL(rc);
+  cost = mf_design_cost(c->nt, fold, c->t, NULL);
+  for (int pass = 0; pass < 4; ++pass) {
+    int improved = 0;
+    for (int v = 0; v < nv; ++v)
+      for (int sg = -1; sg <= 1; sg += 2) {
+        double keep = x[v];
+        x[v] = mf_design_round(keep + sg * prec, prec, mpu);
+        int ok = 1;
+        for (int u = 0; u < nv; ++u) y[u] = x[u] * 1e3;
+        for (int i = 0; i < C->m && ok; ++i) ok = mf_design_lincon_slack(C, i, y) >= -1e-9 * (1.0 + fabs(C->b[i]));
+        double ct = INFINITY;
+        if (ok) {
+          rc = evaluate(c, x, fold, NULL, NULL);
+          if (rc == MF_ERR_SOLVER) mf_error_clear();
+          else MF_CALL(rc);
+          if (rc == 0) ct = mf_design_cost(c->nt, fold, c->t, NULL);
+        }
+        if (ct < cost * (1 - 1e-12)) { cost = ct; improved = 1; }
+        else x[v] = keep;
+      }
+    if (!improved) break;
+  }
+  return 0;
+}
+
 /* Make y (mm) feasible: lengths clipped, total shrunk to fit, creases pushed apart. */
 static int project_feasible(int np, double *y, double L, double w, double lmin, double lmax, const char *src) {
   double need = np * (w + lmin);
@@ -1217,6 +1251,7 @@ int mf_design(const mf_pattern *p, const mf_design_target *t, int nt, const mf_d
     double mpu = 1e-3;
     mf_pattern_units(p, &mpu);
     if (!round_feasible(&L.C, nv, R->precision, mpu, R->x)) R->precision = 0.0;
+    else MF_CALL_GOTO(polish_on_grid(&c, &L.C, mpu, R->precision, R->x, fold));
     for (int v = 0; v < nv; ++v) ybest[v] = R->x[v] * 1e3;
   }
   MF_CALL_GOTO(evaluate(&c, R->x, R->achieved, &m, &res));

@@ -189,16 +189,92 @@ static void test_infeasible(void) {
            R->initial[0] / DEG, R->blocking);
   }
   mf_design_result_destroy(&R);
-  /* a fold of the wrong sense with fixed polarities: no layout constraint blamed alone */
+  /* a fold of the wrong sense with fixed polarities: the polarity is named as the cause (no layout
+   * constraint blamed); the crease is labelled valley, so its label is freed here */
   mf_design_target w = {1, 10e-3, -40 * DEG, 0};
+  o.free = MF_DESIGN_FREE_LABELS;
   rc = mf_design(p, &w, 1, &o, &R);
-  CHECK(rc == 0 && R && !R->reached, "wrong sense, polarity fixed: not reached");
+  CHECK(rc == 0 && R && !R->reached && strstr(R->blocking, "the wrong sign for the current polarity") &&
+            strstr(R->blocking, "try --free polarity") && !strstr(R->blocking, "blocked by"),
+        "wrong sense, polarity fixed: not reached, the polarity named (\"%s\")", R ? R->blocking : "");
   if (R) printf("wrong sense: achieved %.3f deg; %s\n", R->achieved[0] / DEG, R->blocking);
   mf_design_result_destroy(&R);
-  o.free = MF_DESIGN_FREE_POLARITY;
+  o.free = MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_LABELS;
   rc = mf_design(p, &w, 1, &o, &R);
   CHECK(rc == 0 && R && R->reached && R->flipped[0], "wrong sense, --free polarity: reached by flipping the patch");
+  if (R) {
+    const mf_crease_label *l = mf_pattern_find_crease_label(R->pattern, 1);
+    CHECK(R->n_relabelled == 1 && strcmp(R->relabelled[0], "crease 1: valley -> mountain") == 0 && l &&
+              l->assignment == MF_ASSIGN_MOUNTAIN && fabs(l->target_field - 10e-3) < 1e-15,
+          "--free labels: crease 1 relabelled and listed (%d: %s)", R->n_relabelled, R->n_relabelled ? R->relabelled[0] : "");
+  }
   mf_design_result_destroy(&R);
+  /* labels kept (the default): the mountain target on the valley crease is not designed for */
+  o.free = MF_DESIGN_FREE_POLARITY;
+  rc = mf_design(p, &w, 1, &o, &R);
+  CHECK(rc == 0 && R && !R->reached && R->n_label_conflicts == 1 && R->label_conflict[0] == 1 && !R->flipped[0] &&
+            R->n_relabelled == 0, "labels kept: the target against the label is not designed for, no flip, no relabel");
+  if (R) {
+    const mf_crease_label *l = mf_pattern_find_crease_label(R->pattern, 1);
+    CHECK(l && l->assignment == MF_ASSIGN_VALLEY && isnan(l->target), "labels kept: crease 1 stays valley without the target");
+  }
+  mf_design_result_destroy(&R);
+  mf_pattern_destroy(&p);
+}
+
+/* positions rounded to the fabrication precision, the figures those of the rounded design; a soft
+ * target is met anywhere in its band */
+static void test_precision_soft(void) {
+  mf_pattern *p = shipped("accordion4.xml");
+  if (!p) { CHECK(0, "accordion4.xml"); return; }
+  mf_design_target t[4];
+  { int c[4] = {1, 2, 3, 4}; double d[4] = {30, -40, 25, -30}; set_targets(t, 4, c, d, 100); }
+  for (int k = 0; k < 3; ++k) {
+    double prec = k == 0 ? 1e-5 : k == 1 ? 1e-4 : 0.0;
+    mf_design_options o;
+    mf_design_result *R = NULL;
+    mf_design_options_default(&o);
+    CHECK(k > 0 || o.precision == 1e-5, "default precision 0.01 mm (%g)", o.precision);
+    o.precision = prec;
+    int rc = mf_design(p, t, 4, &o, &R);
+    CHECK(rc == 0 && R && R->reached, "precision %g mm: reached", prec * 1e3);
+    if (!R) continue;
+    int on_grid = 1;
+    for (int v = 0; v < R->n_vars && prec > 0; ++v) {
+      double n = R->x[v] / prec;
+      on_grid &= fabs(n - nearbyint(n)) < 1e-9 && R->x[v] == mf_pattern_patch(R->pattern, v / 2)->at * (v % 2 == 0) +
+                                                              mf_pattern_patch(R->pattern, v / 2)->length * (v % 2 == 1);
+    }
+    CHECK(on_grid, "precision %g mm: every start and length on the grid, as written", prec * 1e3);
+    double fold[4];
+    rc = mf_design_sensitivity(R->pattern, R->targets, 4, NULL, fold, NULL);
+    double d = 0.0;
+    for (int j = 0; j < 4; ++j) d = fmax(d, fabs(fold[j] - R->achieved[j]));
+    CHECK(rc == 0 && d < 1e-9, "precision %g mm: the achieved folds are the written design's (%.2g deg)", prec * 1e3, d / DEG);
+    CHECK(prec > 0 ? R->precision == prec : R->precision == 0 && R->max_error == R->max_error_unrounded,
+          "precision %g mm reported", prec * 1e3);
+    printf("precision %g mm: largest error %.5f deg (%.5f deg before rounding)\n", prec * 1e3, R->max_error / DEG,
+           R->max_error_unrounded / DEG);
+    mf_design_result_destroy(&R);
+  }
+  /* a soft target: fold2 anywhere in -40 +- 5 deg (the input folds -33.42: outside); inside the band it
+   * still pulls gently towards -40, so with freedom to spare the design ends near it */
+  {
+    mf_design_target s[2];
+    { int c[2] = {1, 2}; double d[2] = {30, -40}; set_targets(s, 2, c, d, 100); }
+    s[1].tol = 5 * DEG;
+    mf_design_options o;
+    mf_design_result *R = NULL;
+    mf_design_options_default(&o);
+    int rc = mf_design(p, s, 2, &o, &R);
+    CHECK(rc == 0 && R && R->reached, "soft target: reached");
+    if (R) {
+      CHECK(fabs(R->achieved[1] + 40 * DEG) <= 5.2 * DEG && fabs(R->achieved[0] - 30 * DEG) <= 0.2 * DEG,
+            "soft target: fold2 %.3f in -40 +- 5, fold1 %.3f at 30", R->achieved[1] / DEG, R->achieved[0] / DEG);
+      printf("soft target fold2 = -40 +- 5 deg: achieved %.3f (fold1 %.3f)\n", R->achieved[1] / DEG, R->achieved[0] / DEG);
+    }
+    mf_design_result_destroy(&R);
+  }
   mf_pattern_destroy(&p);
 }
 
@@ -448,6 +524,7 @@ int main(void) {
   test_recover();
   test_infeasible();
   test_free_polarity();
+  test_precision_soft();
   test_gradients();
   test_closed_chain();
   test_verify_fine();
