@@ -259,7 +259,8 @@ static void test_good_values(void) {
     c = mf_pattern_find_crease_label(p, 2);
     check(c && c->assignment == MF_ASSIGN_MOUNTAIN && isnan(c->target), "full: crease 2 target NaN");
     c = mf_pattern_find_crease_label(p, 3);
-    check(c && c->assignment == MF_ASSIGN_NONE && close_rel(c->target, -45.5 * MF_PI / 180, REL), "full: crease 3");
+    check(c && c->assignment == MF_ASSIGN_NONE && close_rel(c->target, -45.5 * MF_PI / 180, REL) &&
+              close_rel(c->target_field, 0.12, REL), "full: crease 3 (its target for 120 mT)");
     c = mf_pattern_find_crease_label(p, 4);
     check(c && c->assignment == MF_ASSIGN_FLAT, "full: crease 4");
     const mf_field *fd = mf_pattern_field(p);
@@ -390,7 +391,8 @@ static int same_pattern(const mf_pattern *a, const mf_pattern *b, const char *wh
   DIFF(mf_pattern_n_crease_labels(a) == mf_pattern_n_crease_labels(b), "n crease labels");
   for (int i = 0; i < mf_pattern_n_crease_labels(a) && i < mf_pattern_n_crease_labels(b); ++i) {
     const mf_crease_label *x = mf_pattern_crease_label(a, i), *y = mf_pattern_crease_label(b, i);
-    DIFF(x->index == y->index && x->assignment == y->assignment && same_d(x->target, y->target), "crease label %d", i);
+    DIFF(x->index == y->index && x->assignment == y->assignment && same_d(x->target, y->target) &&
+             same_d(x->target_field, y->target_field), "crease label %d", i);
   }
   const mf_supports *u = mf_pattern_supports(a), *v = mf_pattern_supports(b);
   DIFF(u->clamp_start == v->clamp_start && u->clamp_end == v->clamp_end && u->displace == v->displace &&

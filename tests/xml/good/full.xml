@@ -14,7 +14,7 @@
     <patch at="64.425" length="20.3" thickness="1.5" material="mae" magnetization="1 1"/>
     <crease index="1" assignment="valley" target="90"/>
     <crease index="2" assignment="mountain"/>
-    <crease index="3" target="-45.5"/>
+    <crease index="3" target="-45.5" target-field="120"/>
     <crease index="4" assignment="flat"/>
   </strip>
   <field direction="0 2" sweep="0 200 10"/>
