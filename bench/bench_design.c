@@ -58,7 +58,7 @@ int main(void) {
   rc |= bench("tests/sheet/data/design-flaps.xml", flaps, 2, 40, 0, "sheet: two flaps (gravity) @40 mT");
   rc |= bench("patterns/miura-sheet.xml", mi, 1, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION |
               MF_DESIGN_FREE_LABELS, "sheet: Miura 4x4 @100, pol.+direction");
-  rc |= bench("patterns/waterbomb.xml", wb, 2, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION |
-              MF_DESIGN_FREE_LABELS, "sheet: waterbomb @100, pol.+direction");
+  rc |= bench("patterns/waterbomb.xml", wb, 2, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION,
+              "sheet: waterbomb @100, pol.+direction");
   return rc;
 }

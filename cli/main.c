@@ -32,12 +32,13 @@ static const char usage[] =
     "  synth    PATTERN --effect NAME[:LOC][=V[,V]] ... [--noise DEG] [--noise-mm MM]\n"
     "           [--seed N] [--field FROM:TO:STEP] [--columns folds|tip|all] -o recording.csv\n"
     "  design   PATTERN --target \"fold1=30,fold2=-60\" --field MT [--target @MT:foldK=DEG] [-o designed.xml]\n"
-    "           [--free polarity,face] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
-    "           [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
+    "           [--free polarity,face,labels] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
+    "           [--precision MM] [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
     "           sheets: [--free polarity,direction,face] [--margin MM]   (patches move within their faces)\n"
     "  convert  IN -o OUT [--template PATTERN.xml]   pattern XML <-> FOLD <-> SVG crease patterns\n"
     "\n"
-    "Fields in mT. Exit codes: 0 success, 1 usage, 2 bad input, 3 solver failure.\n"
+    "Fields in mT. Exit codes: 0 success, 1 usage, 2 bad input, 3 solver failure,\n"
+    "4 design: a target not reached (the closest design is still written).\n"
     "See docs/cli.md for every verb.\n";
 
 int cli_exit_code(int err) {
