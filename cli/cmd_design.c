@@ -529,6 +529,7 @@ static int run_design(const design_args *a, int *not_reached) {
     mf_assign_options ao;
     mf_assign_options_default(&ao);
     ao.B = Bmax;
+    ao.precision = o.precision;
     if (a->patch_thickness) {
       double th;
       MF_CHECK_GOTO(parse_num(a->patch_thickness, &th) && th > 0, MF_ERR_USAGE,

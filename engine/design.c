@@ -43,6 +43,7 @@ void mf_assign_options_default(mf_assign_options *o) {
   memset(o, 0, sizeof *o);
   o->material = -1;
   o->margin = 1.0 / RAD2DEG;
+  o->precision = 1e-5;
   mf_model_options_default(&o->model);
 }
 
@@ -1378,9 +1379,10 @@ int mf_design_from_assignment(const mf_pattern *strip, const mf_design_crease *c
              "%s: <crease index=\"%d\"> ends at %g mm, leaving no room for a patch before %g mm", src, k + 1,
              (cl[k].at + cl[k].width) * 1e3, end * 1e3);
   }
-  double th = o.patch_thickness > 0 ? o.patch_thickness : st->thickness;
+  double th = o.patch_thickness > 0 ? o.patch_thickness : st->thickness, mpu = 1e-3;
+  mf_pattern_units(strip, &mpu);
   const double *bd = mf_pattern_field(strip)->direction;
-  double e[2] = {bd[1], -bd[0]};                          /* perpendicular to the field: largest torque at rest */
+  double e[2] = {bd[1], -bd[0] + 0.0};                    /* perpendicular to the field: largest torque at rest */
   MF_CALL_GOTO(copy_without_labels(strip, &base));
   for (int k = 0; k < n; ++k) {
     mf_crease_label l;
@@ -1397,14 +1399,17 @@ int mf_design_from_assignment(const mf_pattern *strip, const mf_design_crease *c
     for (int k = 0; k < n; ++k) {
       mf_patch pa;
       memset(&pa, 0, sizeof pa);
-      pa.at = cl[k].at + cl[k].width;
-      pa.length = (k + 1 < n ? cl[k + 1].at : st->length) - pa.at;
+      double end = k + 1 < n ? cl[k + 1].at : st->length;
+      pa.at = mf_design_round(cl[k].at + cl[k].width, o.precision, mpu);    /* no 11.999999999999996 */
+      pa.length = mf_design_round(end - pa.at, o.precision, mpu);
+      if (pa.at + pa.length > end + 1e-9 * st->length)                     /* rounded past the next crease */
+        pa.length = mf_design_round(end - pa.at - o.precision, o.precision, mpu);
       pa.thickness = th;
       pa.face = MF_FACE_TOP;
       pa.material = mat;
       double sg = ((combo >> k) & 1) ? -1.0 : 1.0;
-      pa.magnetization[0] = sg * e[0];
-      pa.magnetization[1] = sg * e[1];
+      pa.magnetization[0] = sg * e[0] + 0.0;               /* no -0 */
+      pa.magnetization[1] = sg * e[1] + 0.0;
       MF_CALL_GOTO(mf_pattern_add_patch(q, &pa));
     }
     double Bs[1] = {o.B};

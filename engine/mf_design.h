@@ -149,6 +149,7 @@ typedef struct {
   int material;           /**< patch material index; < 0: the first magnetic material */
   double margin;          /**< rad: smallest |fold| that counts as folded (default 1 deg) */
   mf_model_options model;
+  double precision;       /**< m: patch starts and lengths rounded to it (default 1e-5 = 0.01 mm; <= 0: none) */
 } mf_assign_options;
 
 void mf_assign_options_default(mf_assign_options *o);

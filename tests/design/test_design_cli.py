@@ -173,6 +173,11 @@ if rc == 0:
               "from-assignment: fold%d %.3f kept within 2 deg of %.3f" % (k, row["fold%d_deg" % k], polfold[k]))
     check(len(re.findall(r"target=", open(lay4).read())) == 1, "from-assignment: only the asked target is written")
 if rc == 0:
+    # the proposed patches fill the bare strip between the creases, written as the decimals of the layout
+    # (not 11.999999999999996) and without -0 in the magnetizations
+    text = open(lay_out).read()
+    check(re.findall(r'<patch at="([^"]+)" length="([^"]+)"', text) == [("3", "12"), ("19", "12"), ("35", "12"), ("51", "29")]
+          and "-0" not in text, "from-assignment: patches written as the layout's decimals:\n" + text)
     row = simulate_folds(lay_out, 40)
     signs = [1, -1, 1, -1]
     check(all(s * row["fold%d_deg" % (k + 1)] > 1 for k, s in enumerate(signs)), "from-assignment: V M V M in simulate %s" % row)
