@@ -67,10 +67,12 @@ typedef struct {
   int n_targets;
   mf_design_target *targets; /**< [n_targets] copy, sorted by field then crease */
   double *initial;     /**< [n_targets] rad: folds of the input design */
-  double *achieved;    /**< [n_targets] rad: folds of the designed pattern */
+  double *achieved;    /**< [n_targets] rad: folds of the designed pattern (rounded to `precision`) */
   double *verify;      /**< [n_targets] rad: folds by the finer MEK (NaN when not run) */
-  int reached;         /**< 1 when every |achieved - target| <= accept */
-  double max_error;    /**< rad */
+  int reached;         /**< 1 when every target is met within accept (a soft one: within its band + accept)
+                            and none contradicts a kept label */
+  double max_error;    /**< rad: the largest error of the rounded design over the targets designed for (a
+                            soft target's: beyond its band) */
   double verify_max_diff, simulate_max_diff; /**< rad: finer MEK vs design; full-sweep simulate vs design */
   int verify_sub;
   int n_patches;
