@@ -890,8 +890,10 @@ done:
   return err;
 }
 
-/* The designed pattern: patches at x, labels with the achieved M/V sense (and the targets when
- * they are all at one field), field values including every target field. */
+/* The designed pattern: patches at x; labels kept unless relabel (then a targeted crease takes the
+ * M/V sense it folds to, each change of a label listed in R->relabelled); each targeted crease's
+ * target with its field (none for a soft target or one against a kept label); field values
+ * including every target field. */
 static int output_pattern(dctx *c, const double *x, const double *achieved, int relabel, mf_design_result *R,
                           mf_pattern **out) {
   int err = 0, nc = 0;

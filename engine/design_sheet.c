@@ -572,8 +572,10 @@ done:
 
 /* ---------------------------------------------------------------- output */
 
-/* The designed pattern: patches moved/turned/flipped, every targeted M/V/U crease assigned the
- * sense it folds to (its target set when all targets share one field), target fields added. */
+/* The designed pattern: patches moved/turned/flipped; every label kept unless relabel (then every
+ * targeted M/V/U crease takes the sense it folds to, each change listed in R->relabelled); each
+ * targeted crease's target with its field (none for a soft target or one against a kept label);
+ * target fields added to the sweep. */
 static int output_pattern(sctx *c, const double *x, const double *achieved, int relabel, mf_design_result *R,
                           mf_pattern **out) {
   int err = 0;
@@ -864,10 +866,7 @@ int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, cons
     mf_pattern_units(p, &c.mpu);
     c.snap = R->precision;
     for (int v = 0; v < nv; ++v)
-      if (c.vkind[v] < 2) {
-        double r0 = nearbyint(x[v] / R->precision) * R->precision;
-        x[v] = r0;
-      }
+      if (c.vkind[v] < 2) x[v] = nearbyint(x[v] / R->precision) * R->precision;
     for (int pass = 0; pass < 2 * nv + 2; ++pass) {
       int bad = -1;
       for (int v = 0; v < nv; ++v) ybest[v] = c.vkind[v] == 2 ? ybest[v] : x[v] * 1e3;
