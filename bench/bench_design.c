@@ -27,7 +27,7 @@ static int bench(const char *file, const double *deg, int n, double B_mT, unsign
   snprintf(path, sizeof path, "%s/%s", MF_SOURCE_DIR, file);
   if (mf_pattern_read(path, &p)) { printf("%s: %s\n", path, mf_error_last()->msg); return 1; }
   mf_design_target t[16];
-  for (int j = 0; j < n; ++j) { t[j].crease = j + 1; t[j].B = B_mT * 1e-3; t[j].angle = deg[j] * DEG; }
+  for (int j = 0; j < n; ++j) { t[j].crease = j + 1; t[j].B = B_mT * 1e-3; t[j].angle = deg[j] * DEG; t[j].tol = 0; }
   mf_design_options o;
   mf_design_options_default(&o);
   o.free = free_bits;
@@ -56,8 +56,8 @@ int main(void) {
   rc |= bench("patterns/accordion4.xml", acc, 4, 100, MF_DESIGN_FREE_POLARITY, "accordion4, polarities free");
   rc |= bench("patterns/zigzag6.xml", zz, 6, 60, MF_DESIGN_FREE_POLARITY, "zigzag6, polarities free");
   rc |= bench("tests/sheet/data/design-flaps.xml", flaps, 2, 40, 0, "sheet: two flaps (gravity) @40 mT");
-  rc |= bench("patterns/miura-sheet.xml", mi, 1, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION,
-              "sheet: Miura 4x4 @100, pol.+direction");
+  rc |= bench("patterns/miura-sheet.xml", mi, 1, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION |
+              MF_DESIGN_FREE_LABELS, "sheet: Miura 4x4 @100, pol.+direction");
   rc |= bench("patterns/waterbomb.xml", wb, 2, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION,
               "sheet: waterbomb @100, pol.+direction");
   return rc;

@@ -86,7 +86,9 @@ void cli_sheet_info(const mf_pattern *p, const mf_model *m) {
       vname(s, g->v[0], na, sizeof na);
       vname(s, g->v[1], nb, sizeof nb);
       char tg[32] = "-";
-      if (!isnan(g->target)) snprintf(tg, sizeof tg, "%+.4g", g->target * 180 / MF_PI);
+      if (!isnan(g->target) && g->target_field > 0)
+        snprintf(tg, sizeof tg, "%+.4g @%g mT", g->target * 180 / MF_PI, g->target_field * 1e3);
+      else if (!isnan(g->target)) snprintf(tg, sizeof tg, "%+.4g", g->target * 180 / MF_PI);
       char ks[32] = "-";
       double kk;
       if (m && mf_model_crease_stiffness(m, k, &kk) == 0 && isfinite(kk)) snprintf(ks, sizeof ks, "%.5g", kk * 1e3);

@@ -31,10 +31,15 @@ typedef struct {
   int crease;     /**< 1-based (docs/architecture.md) */
   double B;       /**< T, along the pattern's field direction */
   double angle;   /**< rad, valley positive */
+  double tol;     /**< rad: a soft target, met anywhere in angle +- tol (the residual is the distance
+                       beyond it); 0: an exact target */
 } mf_design_target;
 
 enum { MF_DESIGN_FREE_POLARITY = 1, MF_DESIGN_FREE_FACE = 2,
-       MF_DESIGN_FREE_DIRECTION = 4 /**< sheets: the in-plane direction of each patch's magnetization */ };
+       MF_DESIGN_FREE_DIRECTION = 4, /**< sheets: the in-plane direction of each patch's magnetization */
+       MF_DESIGN_FREE_LABELS = 8     /**< a targeted crease may be relabelled M <-> V to the sense it folds;
+                                          without it every M/V label is kept and a target of the other
+                                          sense is not designed for (mf_design_result.label_conflict) */ };
 
 typedef struct {
   double min_crease;   /**< m; < 0: the narrowest crease of the input (at least 0.1 mm) */
@@ -50,6 +55,9 @@ typedef struct {
   void *ctx;
   double margin;       /**< sheets, m: clearance of a patch from its face's edges beyond the half
                             width of a crease (the compliant strip stays bare); default 0 */
+  double precision;    /**< m: fabrication precision; the designed positions (strips: starts and lengths;
+                            sheets: the translations dx, dy) are rounded to multiples of it and the design's
+                            figures are those of the rounded design (default 1e-5 = 0.01 mm; <= 0: none) */
 } mf_design_options;
 
 void mf_design_options_default(mf_design_options *o);
@@ -59,10 +67,12 @@ typedef struct {
   int n_targets;
   mf_design_target *targets; /**< [n_targets] copy, sorted by field then crease */
   double *initial;     /**< [n_targets] rad: folds of the input design */
-  double *achieved;    /**< [n_targets] rad: folds of the designed pattern */
+  double *achieved;    /**< [n_targets] rad: folds of the designed pattern (rounded to `precision`) */
   double *verify;      /**< [n_targets] rad: folds by the finer MEK (NaN when not run) */
-  int reached;         /**< 1 when every |achieved - target| <= accept */
-  double max_error;    /**< rad */
+  int reached;         /**< 1 when every target is met within accept (a soft one: within its band + accept)
+                            and none contradicts a kept label */
+  double max_error;    /**< rad: the largest error of the rounded design over the targets designed for (a
+                            soft target's: beyond its band) */
   double verify_max_diff, simulate_max_diff; /**< rad: finer MEK vs design; full-sweep simulate vs design */
   int verify_sub;
   int n_patches;
@@ -77,6 +87,14 @@ typedef struct {
   char (*active)[160]; /**< active constraints, one phrase each */
   int *active_blocks;  /**< [n_active] 1 when the constraint holds a target back */
   char blocking[640];  /**< when not reached: what blocks it */
+  int *label_conflict; /**< [n_targets] 1: the target's sense contradicts its crease's kept M/V label; it is
+                            not designed for and counts as not reached (without MF_DESIGN_FREE_LABELS) */
+  int n_label_conflicts;
+  int n_relabelled;
+  char (*relabelled)[64]; /**< [n_relabelled] "crease 1: M -> V" for every crease whose label the written
+                               pattern changes (with MF_DESIGN_FREE_LABELS) */
+  double precision;    /**< m: positions rounded to this (0: not rounded) */
+  double max_error_unrounded; /**< rad: the largest error of the continuous optimum before rounding */
   double min_crease, len_min, len_max; /**< m: the bounds used */
   int iterations, evaluations, starts;
   mf_pattern *pattern; /**< the designed pattern (labels updated) */
@@ -133,6 +151,7 @@ typedef struct {
   int material;           /**< patch material index; < 0: the first magnetic material */
   double margin;          /**< rad: smallest |fold| that counts as folded (default 1 deg) */
   mf_model_options model;
+  double precision;       /**< m: patch starts and lengths rounded to it (default 1e-5 = 0.01 mm; <= 0: none) */
 } mf_assign_options;
 
 void mf_assign_options_default(mf_assign_options *o);

@@ -259,7 +259,8 @@ static void test_good_values(void) {
     c = mf_pattern_find_crease_label(p, 2);
     check(c && c->assignment == MF_ASSIGN_MOUNTAIN && isnan(c->target), "full: crease 2 target NaN");
     c = mf_pattern_find_crease_label(p, 3);
-    check(c && c->assignment == MF_ASSIGN_NONE && close_rel(c->target, -45.5 * MF_PI / 180, REL), "full: crease 3");
+    check(c && c->assignment == MF_ASSIGN_NONE && close_rel(c->target, -45.5 * MF_PI / 180, REL) &&
+              close_rel(c->target_field, 0.12, REL), "full: crease 3 (its target for 120 mT)");
     c = mf_pattern_find_crease_label(p, 4);
     check(c && c->assignment == MF_ASSIGN_FLAT, "full: crease 4");
     const mf_field *fd = mf_pattern_field(p);
@@ -390,7 +391,8 @@ static int same_pattern(const mf_pattern *a, const mf_pattern *b, const char *wh
   DIFF(mf_pattern_n_crease_labels(a) == mf_pattern_n_crease_labels(b), "n crease labels");
   for (int i = 0; i < mf_pattern_n_crease_labels(a) && i < mf_pattern_n_crease_labels(b); ++i) {
     const mf_crease_label *x = mf_pattern_crease_label(a, i), *y = mf_pattern_crease_label(b, i);
-    DIFF(x->index == y->index && x->assignment == y->assignment && same_d(x->target, y->target), "crease label %d", i);
+    DIFF(x->index == y->index && x->assignment == y->assignment && same_d(x->target, y->target) &&
+             same_d(x->target_field, y->target_field), "crease label %d", i);
   }
   const mf_supports *u = mf_pattern_supports(a), *v = mf_pattern_supports(b);
   DIFF(u->clamp_start == v->clamp_start && u->clamp_end == v->clamp_end && u->displace == v->displace &&
@@ -501,7 +503,7 @@ static mf_pattern *build_random(int kind) {
   double vals[37], dir[2] = {rnd() - 0.5, rnd() - 0.5};
   for (int i = 0; i < 37; ++i) vals[i] = kind ? 0.3 * rnd() - 0.1 : (300 * rnd() - 100) * 1e-3;
   mf_pattern_set_field(p, dir, vals, 37, 0);
-  mf_crease_label c = {3, MF_ASSIGN_MOUNTAIN, kind ? -1.234567 * rnd() : -90 * rnd() * (MF_PI / 180.0), 0};
+  mf_crease_label c = {3, MF_ASSIGN_MOUNTAIN, kind ? -1.234567 * rnd() : -90 * rnd() * (MF_PI / 180.0), 0, 0};
   mf_pattern_add_crease_label(p, &c);
   double g[2] = {rnd(), -9.81 * rnd()};
   mf_pattern_set_gravity(p, g, 0);
