@@ -65,6 +65,17 @@ int cmd_help(int argc, char **argv);
 /** Path of a shipped pattern (patterns/NAME) for `demo`, resolved (no "build/.."); static buffer. */
 const char *cli_shipped_pattern(const char *argv0, const char *name);
 
+/** Progress on stderr (cli/progress.c): on only when stderr is a terminal and not quiet. */
+typedef struct {
+  const char *what;  /**< "field", "candidate", "LM iteration", ... */
+  int on, shown;
+  double t0, last;
+} cli_progress;
+void cli_progress_begin(cli_progress *p, const char *what, int quiet);
+/** An mf_progress_fn: ctx is the cli_progress; total <= 0 when the end is not known. */
+int cli_progress_update(void *ctx, int done, int total);
+void cli_progress_end(cli_progress *p);
+
 int cmd_info(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);

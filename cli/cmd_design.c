@@ -121,14 +121,6 @@ static int parse_range_mm(const char *s, double *lo, double *hi) {
   return 1;
 }
 
-static int progress_tty(void *ctx, int done, int total) {
-  (void)ctx;
-  (void)total;
-  fprintf(stderr, "\r  design iteration %d", done);
-  fflush(stderr);
-  return 0;
-}
-
 /* shapes at rest and at each distinct target field, for the before/after plot */
 static int shapes_of(const mf_pattern *p, const double *B, int nB, mf_shape *sh) {
   int err = 0;
@@ -616,9 +608,12 @@ static int run_design(const design_args *a, int *not_reached) {
       MF_CHECK_GOTO(nt > 0, MF_ERR_USAGE, "%s: no --target given and no <crease target=...> label", a->pattern);
     }
   }
-  if (isatty(2) && !a->quiet) { o.progress = progress_tty; }
-  MF_CALL_GOTO(mf_design(p, t, nt, &o, &R));
-  if (o.progress) fputs("\n", stderr);
+  cli_progress pg;
+  cli_progress_begin(&pg, "design iteration", a->quiet);
+  if (pg.on) { o.progress = cli_progress_update; o.ctx = &pg; }
+  err = mf_design(p, t, nt, &o, &R);
+  cli_progress_end(&pg);
+  MF_CALL_GOTO(err);
   *not_reached = !R->reached;
   if (R->sheet) print_sheet_report(a, p, R);
   else print_report(a, p, R);

@@ -219,7 +219,14 @@ int cmd_fit(int argc, char **argv) {
       }
     }
   MF_CALL_GOTO(mf_model_create(fitted, &mo, &m));
-  MF_CALL_GOTO(mf_fit(m, rec, nptr, np, NULL, &fr));
+  mf_fit_options fo;
+  mf_fit_options_default(&fo);
+  cli_progress pg;
+  cli_progress_begin(&pg, "LM iteration", a.quiet);
+  if (pg.on) { fo.progress = cli_progress_update; fo.ctx = &pg; }
+  err = mf_fit(m, rec, nptr, np, &fo, &fr);
+  cli_progress_end(&pg);
+  MF_CALL_GOTO(err);
   printf("fit of %s to %s: %d observations, %s\n", a.pattern, a.recording, fr->n_points,
          fr->weighted ? "weighted by the _sd columns" : "unweighted (no _sd columns)");
   printf("\n  %-28s %14s %14s %24s\n", "parameter", "value", "std. error", "95% interval");
@@ -262,13 +269,6 @@ done:
 }
 
 /* ---- diagnose ---- */
-
-static int progress_tty(void *ctx, int done, int total) {
-  (void)ctx;
-  fprintf(stderr, "\r  candidate %d/%d", done, total);
-  if (done == total) fputs("\n", stderr);
-  return 0;
-}
 
 static int write_report(const mf_diagnosis *d, const rec_args *a, const char *path) {
   mf_json *j = NULL;
@@ -369,8 +369,12 @@ int cmd_diagnose(int argc, char **argv) {
   if (a.baseline) o.baseline_param = a.baseline;
   o.noise = a.given_noise;
   o.only = a.only;
-  if (isatty(2) && !a.quiet) o.progress = progress_tty;
-  MF_CALL_GOTO(mf_diagnose(p, &mo, rec, &o, &d));
+  cli_progress pg;
+  cli_progress_begin(&pg, "candidate fits", a.quiet);
+  if (pg.on) { o.progress = cli_progress_update; o.ctx = &pg; }
+  err = mf_diagnose(p, &mo, rec, &o, &d);
+  cli_progress_end(&pg);
+  MF_CALL_GOTO(err);
   printf("diagnosis of %s against %s (%s engine, %d observations)\n\n", a.recording, a.pattern, engine_name(&a),
          d->n_points);
   printf("Baseline: the pattern as written with %s fitted (%.4g +- %.2g) misses the recording by rms %.3g; "

@@ -43,7 +43,7 @@ static void print_groups(const mf_mesh *m) {
 }
 
 int cmd_mesh(int argc, char **argv) {
-  int err = 0, rc = 0;
+  int err = 0, rc = 0, quiet = 0;
   const char *pattern_path = NULL, *msh = NULL, *vtu = NULL, *png = NULL;
   mf_pattern *p = NULL;
   mf_mesh *m = NULL;
@@ -59,6 +59,7 @@ int cmd_mesh(int argc, char **argv) {
     else if (strcmp(a, "--vtu") == 0 && has) vtu = argv[++i];
     else if (strcmp(a, "--plot") == 0 && has) png = argv[++i];
     else if (strcmp(a, "--no-air") == 0) o.no_air = 1;
+    else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) quiet = 1;
     else if (strcmp(a, "--quads") == 0) o.quads = 1;
     else if (strcmp(a, "--q8") == 0) { o.quads = 1; o.serendipity = 1; }
     else if (strcmp(a, "--order") == 0 && has) {
@@ -95,7 +96,12 @@ int cmd_mesh(int argc, char **argv) {
   const cli_output outs[] = {{"-o", msh, CLI_OUT_MSH}, {"--vtu", vtu, CLI_OUT_VTU}, {"--plot", png, CLI_OUT_PICTURE}};
   MF_CALL_GOTO(cli_check_outputs(outs, 3, inputs));
   MF_CALL_GOTO(mf_pattern_read(pattern_path, &p));
-  MF_CALL_GOTO(mf_mesh_build(p, &o, &m, &info));
+  cli_progress pg;
+  cli_progress_begin(&pg, "meshing pass (of at most)", quiet);
+  if (pg.on) { o.progress = cli_progress_update; o.ctx = &pg; }
+  err = mf_mesh_build(p, &o, &m, &info);
+  cli_progress_end(&pg);
+  MF_CALL_GOTO(err);
   MF_CALL_GOTO(mf_mesh_quality(m, &s));
   if (msh) MF_CALL_GOTO(mf_mesh_write_msh(m, msh));
   if (vtu) MF_CALL_GOTO(mf_mesh_write_vtu(m, vtu));

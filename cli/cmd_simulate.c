@@ -23,22 +23,6 @@ typedef struct {
   const char *verb;                                          /* "demo" for the demo (NULL: simulate) */
 } sim_args;
 
-static int progress_tty(void *ctx, int done, int total) {
-  (void)ctx;
-  fprintf(stderr, "\r  field %d/%d", done, total);
-  if (done == total) fputs("\n", stderr);
-  fflush(stderr);
-  return 0;
-}
-
-static int progress_arc(void *ctx, int done, int total) {
-  (void)ctx;
-  (void)total;
-  fprintf(stderr, "\r  arc step %d", done);
-  fflush(stderr);
-  return 0;
-}
-
 /* The --vtu directory as one set: written into a new directory that then replaces dir whole,
  * so an interrupted run leaves the old set and a shorter run leaves no steps of a longer one. */
 static int write_vtu_set(mf_model *m, const mf_result *r, const char *dir, int sheet, int mss) {
@@ -303,9 +287,10 @@ static int run_simulation(const sim_args *a, int print) {
   }
   MF_CALL_GOTO(mf_model_create(p, &opt, &m));
   sheet = mf_model_is_sheet(m);
-  int tty = isatty(2) && !a->quiet;
-  solve_err = mf_model_solve(m, B, nB, tty ? (a->arc_length ? progress_arc : progress_tty) : NULL, NULL, &r);
-  if (tty && a->arc_length) fputs("\n", stderr);
+  cli_progress pg;
+  cli_progress_begin(&pg, a->arc_length ? "arc step" : fe ? "field (FE)" : "field", a->quiet);
+  solve_err = mf_model_solve(m, B, nB, pg.on ? cli_progress_update : NULL, &pg, &r);
+  cli_progress_end(&pg);
   if (solve_err && !r) { err = solve_err; goto done; }
   mf_error err_copy = *mf_error_last();
   if (print) print_table(r, stdout);
@@ -430,7 +415,7 @@ int cmd_demo(int argc, char **argv) {
   a.out = out;
   a.plot = plot;
   a.shape = shape;
-  printf("magfold demo: the four-segment accordion of the seed paper (%s), MEK engine\n\n", a.pattern);
+  printf("magfold demo: the four-segment accordion of the MAE-composites paper (%s), MEK engine\n\n", a.pattern);
   err = run_simulation(&a, 1);
   return err ? cli_fail(err) : 0;
 }

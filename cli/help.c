@@ -77,9 +77,9 @@ static const char usage_simulate[] =
 static const char usage_mesh[] =
     "usage: magfold mesh PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png|svg]\n"
     "                    [--no-air] [--order 1|2] [--quads] [--q8] [--dof-density D]\n"
-    "                    [--air-box RX,RY] [--interface-factor F] [--crease-factor F]\n"
+    "                    [--air-box RX,RY] [--interface-factor F] [--crease-factor F] [-q]\n"
     "  Meshes the 2D cross-section (x along the strip, y through the thickness) with an\n"
-    "  air box; defaults from the seed paper's Table 3. D: nodes (DoFs of one P2 field)\n"
+    "  air box; defaults from the MAE-composites paper's Table 3. D: nodes (DoFs of one P2 field)\n"
     "  per mm^2 in the structure. See docs/mesh.md.\n";
 
 static const char usage_fit[] =

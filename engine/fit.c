@@ -11,6 +11,8 @@ void mf_fit_options_default(mf_fit_options *o) {
   o->max_iter = 60;
   o->tol = 1e-10;
   o->n_starts = 1;
+  o->progress = NULL;
+  o->ctx = NULL;
 }
 
 int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
@@ -309,6 +311,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
                 mf_error_last()->msg);
   int it = 0, need_jac = 1;
   for (it = 0; it < o.max_iter; ++it) {
+    if (o.progress) o.progress(o.ctx, it, 0);
     if (need_jac) {
       if (jacobian(&c, u, lo, hi, J, rp, rm, ut) != 0) break;
       for (int a = 0; a < np; ++a) {

@@ -207,6 +207,8 @@ typedef struct {
   int max_iter;       /**< Levenberg-Marquardt iterations (default 60) */
   double tol;         /**< relative cost change to stop (default 1e-10) */
   int n_starts;       /**< starting points tried per parameter set (default 1) */
+  mf_progress_fn progress; /**< called after each iteration (done = iterations, total = 0); may be NULL */
+  void *ctx;          /**< passed to progress */
 } mf_fit_options;
 
 void mf_fit_options_default(mf_fit_options *o);

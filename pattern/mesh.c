@@ -1081,6 +1081,7 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   for (pass = 1; pass <= MESH_MAX_PASSES; ++pass) {
     mf_mesh_destroy(&m);
     MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, box, hs, hfar, &m));
+    if (o.progress) o.progress(o.ctx, pass, MESH_MAX_PASSES);
     achieved = structure_density(m);
     if (!best || fabs(log(achieved / density)) < fabs(log(best_d / density))) {
       mf_mesh_destroy(&best);

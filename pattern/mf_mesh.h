@@ -93,6 +93,8 @@ typedef struct {
   double crease_factor;    /**< element size in creases / structure size (0.7) */
   double far_size;         /**< element size far out in the air, m; 0 = auto */
   double growth;           /**< size growth per unit distance into the air (0.3) */
+  int (*progress)(void *ctx, int pass, int max_passes); /**< after each meshing pass; may be NULL */
+  void *ctx;               /**< passed to progress */
 } mf_mesh_options;
 
 void mf_mesh_options_default(mf_mesh_options *o);

@@ -7,4 +7,6 @@ add_test(NAME cli.outputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_D
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-outputs)
 add_test(NAME cli.small COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_small.py $<TARGET_FILE:magfold>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-small)
-set_tests_properties(cli.help cli.outputs cli.small PROPERTIES LABELS "e2e;cli")
+add_test(NAME cli.progress COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-progress)
+set_tests_properties(cli.help cli.outputs cli.small cli.progress PROPERTIES LABELS "e2e;cli")
