@@ -170,7 +170,7 @@ static void print_table(const mf_result *r, FILE *f) {
     for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", r->fold[i * nc + k] * 180.0 / MF_PI);
     if (tip) fprintf(f, "  %10.3f %10.3f", r->tip[2 * i] * 1e3, r->tip[2 * i + 1] * 1e3);
     if (r->has_force) fprintf(f, "  %10.4f", r->force[2 * i + r->force_component] * 1e3);
-    fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] ? " UNSTABLE" : "");
+    fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] > 0 ? " UNSTABLE" : "");
   }
   if (nc > 8) fprintf(f, "(%d more crease columns in the CSV)\n", nc - 8);
 }

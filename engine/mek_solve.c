@@ -335,7 +335,10 @@ static void record_row(mf_model *m, mf_result *r, int row, double B, const cstat
 }
 
 int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
-  if (m && m->fe) return mf_fe_solve(m->fe, B, n, progress, ctx, out);
+  if (m && m->fe) {
+    mf_fe_set_min_eig(m->fe, m->opt.min_eig);                 /* a fit turns the spectra off */
+    return mf_fe_solve(m->fe, B, n, progress, ctx, out);
+  }
   if (m && m->sheet) return mf_bh_solve(m->sheet, B, n, progress, ctx, out);
   int err = 0, nv = m->n_var;
   mf_result *r = NULL;

@@ -61,6 +61,8 @@ struct mf_fe {
   int end_bot, end_top;     /* lowest and highest node of the end face */
   int has_tip;
   int has_force, force_comp;
+  double k_ref;             /* N m/rad at E0: the stiffest crease's E I / L (a bare strip: its own), the
+                               scale of the reported smallest eigenvalue (fe_stability.c) */
   mf_fe_body_fn body;       /* test hook: body force */
   void *body_ctx;
   /* workspace */
@@ -122,6 +124,10 @@ int fe_factor(mf_fe *fe, int *neg);
 /** Solve A y = b in place (b [n_free]). */
 int fe_backsolve(mf_fe *fe, double *b);
 void fe_sparse_free(mf_fe *fe);
+
+/** Gradient g [n_state] (rad/m; zero on pressure DoFs) of the mean rotation of segment s
+ *  (fe_segment_rotation) at state x; s = -1: of the end face's rotation (fe_tip). */
+void fe_rotation_grad(const mf_fe *fe, int s, const double *x, double *g);
 
 /** P2 shape functions at (xi, eta) of the reference triangle: N [6], dN [6][2]. */
 void fe_p2_shape(double xi, double eta, double N[6], double dN[12]);

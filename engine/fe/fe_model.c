@@ -254,6 +254,12 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   MF_MALLOC_GOTO(fe->crease_a, fe->n_creases, int);
   MF_MALLOC_GOTO(fe->crease_b, fe->n_creases, int);
   for (int k = 0; k < fe->n_creases; ++k) { fe->crease_a[k] = cr[k].left_patch; fe->crease_b[k] = cr[k].right_patch; }
+  fe->k_ref = 0.0;
+  for (int k = 0; k < ncr; ++k)
+    if (isfinite(cr[k].stiffness) && cr[k].stiffness > fe->k_ref) fe->k_ref = cr[k].stiffness;
+  if (!(fe->k_ref > 0))                                        /* a bare strip: E I / L of the whole strip */
+    fe->k_ref = mf_material_youngs(mf_pattern_material(p, st->material)) * st->width * pow(st->thickness, 3) / 12.0 /
+                st->length;
   /* workspace and the sparse factorization */
   MF_MALLOC_GOTO(fe->R, fe->n_state, double);
   MF_MALLOC_GOTO(fe->Rabs, fe->n_state, double);
@@ -386,6 +392,57 @@ double fe_segment_rotation(const mf_fe *fe, int s, const double *x) {
   double cross = XxU - (X[0] * U[1] - X[1] * U[0]) / A;
   double dot = (XdX - (X[0] * X[0] + X[1] * X[1]) / A) + XdU - (X[0] * U[0] + X[1] * U[1]) / A;
   return atan2(cross, dot);
+}
+
+void fe_rotation_grad(const mf_fe *fe, int s, const double *x, double *g) {
+  memset(g, 0, (size_t)fe->n_state * sizeof *g);
+  if (s < 0) {                                                 /* angle = atan2(-dx, dy) of the end face */
+    int b = fe->end_bot, t = fe->end_top;
+    double dx = fe->X[2 * t] + x[2 * t] - fe->X[2 * b] - x[2 * b];
+    double dy = fe->X[2 * t + 1] + x[2 * t + 1] - fe->X[2 * b + 1] - x[2 * b + 1], r2 = dx * dx + dy * dy;
+    if (!(r2 > 0)) return;
+    g[2 * t] = -dy / r2; g[2 * t + 1] = dx / r2;               /* d/d(dx) = -dy / r2, d/d(dy) = dx / r2 ... */
+    g[2 * b] = dy / r2; g[2 * b + 1] = -dx / r2;               /* ... of atan2(-dx, dy) */
+    return;
+  }
+  double A = 0, X[2] = {0, 0}, U[2] = {0, 0}, XxU = 0, XdU = 0, XdX = 0;
+  for (int e = 0; e < fe->n_elem; ++e) {                       /* the sums of fe_segment_rotation */
+    if (fe->eseg[e] != s) continue;
+    const int *n = fe->en + 6 * e;
+    for (int q = 0; q < FE_NQ; ++q) {
+      double N[6], dr[12], p[2] = {0, 0}, u[2] = {0, 0}, w = fe->gw[(size_t)e * FE_NQ + q];
+      fe_p2_shape(fe_qp[q][0], fe_qp[q][1], N, dr);
+      for (int a = 0; a < 6; ++a) {
+        p[0] += N[a] * fe->X[2 * n[a]]; p[1] += N[a] * fe->X[2 * n[a] + 1];
+        u[0] += N[a] * x[2 * n[a]];     u[1] += N[a] * x[2 * n[a] + 1];
+      }
+      A += w;
+      X[0] += w * p[0]; X[1] += w * p[1]; U[0] += w * u[0]; U[1] += w * u[1];
+      XxU += w * (p[0] * u[1] - p[1] * u[0]);
+      XdU += w * (p[0] * u[0] + p[1] * u[1]);
+      XdX += w * (p[0] * p[0] + p[1] * p[1]);
+    }
+  }
+  if (!(A > 0)) return;
+  double cross = XxU - (X[0] * U[1] - X[1] * U[0]) / A;
+  double dot = (XdX - (X[0] * X[0] + X[1] * X[1]) / A) + XdU - (X[0] * U[0] + X[1] * U[1]) / A;
+  double r2 = cross * cross + dot * dot, c[2] = {X[0] / A, X[1] / A};
+  if (!(r2 > 0)) return;
+  for (int e = 0; e < fe->n_elem; ++e) {
+    if (fe->eseg[e] != s) continue;
+    const int *n = fe->en + 6 * e;
+    for (int q = 0; q < FE_NQ; ++q) {
+      double N[6], dr[12], p[2] = {0, 0}, w = fe->gw[(size_t)e * FE_NQ + q];
+      fe_p2_shape(fe_qp[q][0], fe_qp[q][1], N, dr);
+      for (int a = 0; a < 6; ++a) { p[0] += N[a] * fe->X[2 * n[a]]; p[1] += N[a] * fe->X[2 * n[a] + 1]; }
+      double d0 = p[0] - c[0], d1 = p[1] - c[1];
+      for (int a = 0; a < 6; ++a) {                            /* d theta = (dot d cross - cross d dot) / r2 */
+        double wn = w * N[a] / r2;
+        g[2 * n[a]] += wn * (dot * -d1 - cross * d0);
+        g[2 * n[a] + 1] += wn * (dot * d0 - cross * d1);
+      }
+    }
+  }
 }
 
 void fe_tip(const mf_fe *fe, const double *x, double tip[2], double *angle) {

@@ -241,9 +241,16 @@ static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, dou
     r->disp[2 * row + c] = any ? (sup->displace && sup->displace_has[c] ? fe->load * sup->displace_value[c] : 0.0) : NAN;
   }
   r->energy[row] = E;
-  /* inertia of the last Newton factorisation at the state: n_p negative pivots are -C */
-  r->n_negative[row] = s->neg >= 0 ? s->neg - fe->n_p : -1;
+  /* stability at the recorded state (fe_stability.c); without the eigenvalue, the inertia of the
+   * last Newton factorisation (n_p negative pivots are -C) when there was one */
   r->min_eig[row] = NAN;
+  if (fe->opt.min_eig || s->neg < 0) {
+    int nn = -1;
+    if (mf_fe_stability(fe, B, x, fe->opt.min_eig, &nn, &r->min_eig[row], NULL))
+      nn = s->neg >= 0 ? s->neg - fe->n_p : -1;                /* singular here (a fold point): Newton's */
+    r->n_negative[row] = nn;
+  } else
+    r->n_negative[row] = s->neg - fe->n_p;
   r->iterations[row] = s->iters;
   if (r->n_negative[row] > 0) s->event = MF_EVENT_UNSTABLE;
   r->event[row] = s->event;
@@ -309,6 +316,8 @@ done:
   *out = r;
   return err;
 }
+
+void mf_fe_set_min_eig(mf_fe *fe, int on) { fe->opt.min_eig = on; }
 
 int mf_fe_energy(mf_fe *fe, double B, const double *x, double *E, double *g, double *K) {
   if (fe_assemble(fe, B, x, E, g, NULL, K != NULL)) return -1;

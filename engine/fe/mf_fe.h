@@ -72,6 +72,15 @@ int mf_fe_get_fields(const mf_fe *fe, const mf_result *r, int row, mf_fe_fields 
  *  tangent K (dense, n_free x n_free row-major, the free DoFs in their order; NULL to skip;
  *  for tests on small meshes). Returns -1 on an inverted element. */
 int mf_fe_energy(mf_fe *fe, double B, const double *x, double *E, double *g, double *K);
+/** Stability at state x [n_state] and field B (T): *n_neg the number of unstable modes (negative
+ *  LDL^T pivots of the free-free tangent less the n_p of the pressure block); want_eig: also
+ *  *min_eig, the smallest eigenvalue of the tangent condensed onto the segments' rotations (a
+ *  bare strip: the end face's), divided by the stiffest crease's E I / L, as the MEK reports it
+ *  (fe_stability.c; NaN when it cannot be told); mode [n_state] (may be NULL): its mode, with
+ *  unit rotation vector. Leaves the factorization of this tangent in the model. */
+int mf_fe_stability(mf_fe *fe, double B, const double *x, int want_eig, int *n_neg, double *min_eig, double *mode);
+/** Whether solves compute the smallest eigenvalue of every row (the model options' min_eig). */
+void mf_fe_set_min_eig(mf_fe *fe, int on);
 /** Free DoFs: their number, and the state index of each (idx [n_free], may be NULL). */
 int mf_fe_free_dofs(const mf_fe *fe, int *idx);
 /** Mesh of the model (owned by it). */

@@ -22,3 +22,6 @@ set_tests_properties(fe.accordion PROPERTIES LABELS "fe;validation;slow" TIMEOUT
 # Zhao 2019 fit of M through mf_fit: MEK, FE plane strain, FE plane stress (~4 s; not run under sanitizers)
 add_test(NAME fe.zhao COMMAND test_fe zhao ${CMAKE_SOURCE_DIR})
 set_tests_properties(fe.zhao PROPERTIES LABELS "fe;validation;slow")
+# stability like the MEK's: inertia and the condensed smallest eigenvalue vs dense solves (single-hinge, coarse)
+add_test(NAME fe.stability COMMAND test_fe stability ${CMAKE_SOURCE_DIR})
+set_tests_properties(fe.stability PROPERTIES LABELS "fe;unit")

@@ -6,13 +6,16 @@
  *   locking   nearly incompressible bending, mixed P2/P1 vs plain P2
  *   accordion four-segment accordion: FE vs MEK, no locking when M is doubled
  *   zhao      fitted effective magnetization on the Zhao 2019 data
+ *   stability inertia and smallest scaled eigenvalue vs dense solves, an unstable flat strip
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "fe/fe_internal.h"
 #include "fe/mf_fe.h"
+#include "mf_linalg.h"
 #include "mf_engine.h"
 #include "mf_io.h"
 #include "mf_mesh.h"
@@ -722,6 +725,199 @@ static void test_effects(void) {
   mf_pattern_destroy(&p);
 }
 
+
+/* smallest scaled eigenvalue of the condensed tangent by dense algebra (no CHOLMOD): K from
+ * mf_fe_energy, the rotation gradients by central differences of fe_segment_rotation, LU solves;
+ * the inertia from the dense eigenvalues (Jacobi). */
+static void dense_stability(mf_fe *fe, double B, const double *x, int *n_neg, double *lam) {
+  int nf = mf_fe_free_dofs(fe, NULL), ns = fe->n_state, nc = fe->n_seg;
+  int *idx = malloc((size_t)nf * sizeof *idx);
+  double *K = malloc((size_t)nf * nf * sizeof *K), *W = malloc((size_t)nf * nf * sizeof *W);
+  double *ev = malloc((size_t)nf * sizeof *ev), *g = malloc((size_t)ns * sizeof *g), *xp = malloc((size_t)ns * sizeof *xp);
+  double *T = malloc((size_t)nc * nf * sizeof *T), *Y = malloc((size_t)nc * nf * sizeof *Y), F[64];
+  mf_fe_free_dofs(fe, idx);
+  double E;
+  mf_fe_energy(fe, B, x, &E, g, K);
+  memcpy(W, K, (size_t)nf * nf * sizeof *W);
+  mf_sym_eigen(nf, W, ev);
+  *n_neg = 0;
+  for (int i = 0; i < nf; ++i) *n_neg += ev[i] < 0;
+  *n_neg -= fe->n_p;
+  memcpy(xp, x, (size_t)ns * sizeof *xp);
+  for (int c = 0; c < nc; ++c)
+    for (int k = 0; k < nf; ++k) {
+      int i = idx[k];
+      double hh = 1e-7 * fe->h_ref, v;
+      if (i >= 2 * fe->n_nodes) { T[(size_t)c * nf + k] = 0.0; continue; }
+      xp[i] = x[i] + hh; v = fe_segment_rotation(fe, c, xp);
+      xp[i] = x[i] - hh; v -= fe_segment_rotation(fe, c, xp);
+      xp[i] = x[i];
+      T[(size_t)c * nf + k] = v / (2 * hh);
+    }
+  for (int c = 0; c < nc; ++c) {
+    memcpy(W, K, (size_t)nf * nf * sizeof *W);
+    memcpy(Y + (size_t)c * nf, T + (size_t)c * nf, (size_t)nf * sizeof *Y);
+    mf_dense_solve(nf, W, Y + (size_t)c * nf);
+  }
+  for (int c = 0; c < nc; ++c)
+    for (int d = 0; d < nc; ++d) {
+      double sum = 0.0;
+      for (int k = 0; k < nf; ++k) sum += T[(size_t)c * nf + k] * Y[(size_t)d * nf + k];
+      F[c * nc + d] = sum;
+    }
+  double mu[8];
+  mf_sym_eigen(nc, F, mu);
+  *lam = 1.0 / mu[nc - 1] / (fe->k_ref * fe->E / fe->E0);     /* a stable state: 1 / the largest compliance */
+  free(idx); free(K); free(W); free(ev); free(g); free(xp); free(T); free(Y);
+}
+
+/* FE stability reported like the MEK's (fe_stability.c). single-hinge.xml at a coarse mesh:
+ * the flat unloaded state is stable with a finite positive value that the dense computation
+ * reproduces; the value along the mode from second differences of the energy; the MEK's value
+ * (1 at 0 mT: the crease alone, k / k_max) matched to the FE's crease compliance. A bare
+ * magnetic strip with the field against its magnetization (rotation-following Zeeman term:
+ * the flat state is an exact equilibrium) is stable below the elastica's buckling load
+ * Lambda_c = pi^2 / 4 and unstable above. */
+static void test_stability(void) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/single-hinge.xml", src_dir);
+  mf_pattern *p = NULL, *q = NULL;
+  mf_model *m = NULL, *mk = NULL;
+  mf_result *r = NULL, *rk = NULL;
+  double *mode = NULL, *xt = NULL;
+  CHECK(mf_pattern_read(path, &p) == 0, "single-hinge: %s", mf_error_last()->msg);
+  if (!p) return;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_dof_density = 1.0;
+  CHECK(mf_model_create(p, &o, &m) == 0, "single-hinge FE: %s", mf_error_last()->msg);
+  mf_model_options_default(&o);
+  CHECK(mf_model_create(p, &o, &mk) == 0, "single-hinge MEK: %s", mf_error_last()->msg);
+  if (!m || !mk) goto done;
+  double B[3] = {0.0, 5e-3, 10e-3};
+  CHECK(mf_model_solve(m, B, 3, NULL, NULL, &r) == 0 && r->n_rows == 3, "FE sweep: %s", mf_error_last()->msg);
+  CHECK(mf_model_solve(mk, B, 3, NULL, NULL, &rk) == 0 && rk->n_rows == 3, "MEK sweep: %s", mf_error_last()->msg);
+  if (!r || r->n_rows < 3 || !rk || rk->n_rows < 3) goto done;
+  mf_fe *fe = mf_model_fe(m);
+  int nf = mf_fe_free_dofs(fe, NULL);
+  printf("stability: single-hinge FE n_free %d (n_p %d), k_ref %.4g N m/rad\n", nf, fe->n_p, fe->k_ref);
+  for (int i = 0; i < 3; ++i)
+    printf("  B %4.1f mT  FE min_eig %.6f (n_neg %d)  MEK %.6f (n_neg %d)  fold FE %.3f MEK %.3f deg\n", B[i] * 1e3,
+           r->min_eig[i], r->n_negative[i], rk->min_eig[i], rk->n_negative[i], r->fold[i] * 180 / MF_PI,
+           rk->fold[i] * 180 / MF_PI);
+  for (int i = 0; i < 3; ++i)
+    CHECK(r->n_negative[i] == 0 && isfinite(r->min_eig[i]) && r->min_eig[i] > 0, "B %g mT: n_neg %d, min_eig %g",
+          B[i] * 1e3, r->n_negative[i], r->min_eig[i]);
+  /* the field stiffens the hinge (the patch pulled towards B): the value grows, as in the MEK */
+  CHECK(r->min_eig[1] > r->min_eig[0] && r->min_eig[2] > r->min_eig[1] && rk->min_eig[2] > rk->min_eig[0],
+        "min_eig not increasing with B");
+  /* FE vs MEK at 0 mT: the FE hinge's stiffness over E I / L; the accordion measured the FE crease
+   * 1.2-1.45 times as compliant as E' I / L, E' = E / (1 - nu^2) the plane-strain modulus */
+  {
+    double nu = 0.49, ratio = r->min_eig[0] * (1 - nu * nu) / rk->min_eig[0];
+    printf("  0 mT: FE / MEK %.4f, FE / (MEK E'/E) %.4f (crease compliance factor %.3f)\n", r->min_eig[0] / rk->min_eig[0],
+           ratio, 1.0 / ratio);
+    CHECK(ratio > 1.0 / 1.6 && ratio < 1.0, "FE hinge stiffness / (E' I / L) = %g, expected in (0.62, 1)", ratio);
+  }
+  for (int i = 0; i < 3; i += 2) {
+    const double *x = r->state + (size_t)i * fe->n_state;
+    int nn = -1, nd = -1;
+    double lam = NAN, ld = NAN;
+    mode = calloc((size_t)fe->n_state, sizeof *mode);
+    xt = calloc((size_t)fe->n_state, sizeof *xt);
+    CHECK(mf_fe_stability(fe, B[i], x, 1, &nn, &lam, mode) == 0, "mf_fe_stability: %s", mf_error_last()->msg);
+    dense_stability(fe, B[i], x, &nd, &ld);
+    printf("  B %4.1f mT  CHOLMOD %.10f (n_neg %d), dense %.10f (n_neg %d), rel %.2e\n", B[i] * 1e3, lam, nn, ld, nd,
+           rel(lam, ld));
+    CHECK(nn == 0 && nd == 0 && rel(lam, ld) < 1e-6, "B %g mT: min_eig %g (n_neg %d) vs dense %g (n_neg %d)", B[i] * 1e3,
+          lam, nn, ld, nd);
+    CHECK(lam == r->min_eig[i], "B %g mT: the solve's %g differs from mf_fe_stability's %g", B[i] * 1e3, r->min_eig[i], lam);
+    /* along the mode: (Pi(x + e v) - 2 Pi(x) + Pi(x - e v)) / e^2 = lambda k_ref |T v|^2, |T v| = 1 (the
+     * rotation by central differences); pressures follow (the mode carries them) */
+    double e = 1e-4, Ep, Em, E0, th[2];
+    for (int sgn = 0; sgn < 2; ++sgn) {
+      for (int k = 0; k < fe->n_state; ++k) xt[k] = x[k] + (sgn ? -e : e) * mode[k];
+      mf_fe_energy(fe, B[i], xt, sgn ? &Em : &Ep, NULL, NULL);
+      th[sgn] = fe_segment_rotation(fe, 0, xt);
+    }
+    mf_fe_energy(fe, B[i], x, &E0, NULL, NULL);
+    double dth = (th[0] - th[1]) / (2 * e), d2 = (Ep - 2 * E0 + Em) / (e * e), lfd = d2 / (dth * dth) / fe->k_ref;
+    printf("  B %4.1f mT  second difference along the mode %.6f (|T v| %.6f), rel %.2e\n", B[i] * 1e3, lfd, dth,
+           rel(lfd, lam));
+    CHECK(fabs(dth - 1.0) < 1e-5 && rel(lfd, lam) < 1e-4, "B %g mT: energy along the mode %g vs %g (|T v| %g)",
+          B[i] * 1e3, lfd, lam, dth);
+    free(mode); mode = NULL;
+    free(xt); xt = NULL;
+  }
+  /* the rotation gradient against central differences of the rotation */
+  {
+    const double *x = r->state + 2 * (size_t)fe->n_state;
+    double *g = calloc((size_t)fe->n_state, sizeof *g), *xp = malloc((size_t)fe->n_state * sizeof *xp), err = 0, gmax = 0;
+    memcpy(xp, x, (size_t)fe->n_state * sizeof *xp);
+    for (int sgi = 0; sgi < 2; ++sgi) {
+      int sg = sgi ? -1 : 0;
+      fe_rotation_grad(fe, sg, x, g);
+      for (int i = 0; i < 2 * fe->n_nodes; ++i) {
+        double hh = 1e-7 * fe->h_ref, a, b, ang;
+        xp[i] = x[i] + hh;
+        if (sg < 0) { double tp[2]; fe_tip(fe, xp, tp, &ang); a = ang; } else a = fe_segment_rotation(fe, sg, xp);
+        xp[i] = x[i] - hh;
+        if (sg < 0) { double tp[2]; fe_tip(fe, xp, tp, &ang); b = ang; } else b = fe_segment_rotation(fe, sg, xp);
+        xp[i] = x[i];
+        err = fmax(err, fabs((a - b) / (2 * hh) - g[i]));
+        gmax = fmax(gmax, fabs(g[i]));
+      }
+    }
+    printf("  rotation gradients vs central differences: max error %.2e of max %.2e\n", err, gmax);
+    CHECK(err < 1e-6 * gmax, "rotation gradient: error %g of %g", err, gmax);
+    free(g);
+    free(xp);
+  }
+  /* a truly unstable equilibrium: a bare strip magnetized along +x, the field along -x */
+  {
+    double L = 20e-3, h = 1e-3, w = 5e-3, E = 1e6, nu = 0.3, M = 50e3, md[2] = {1, 0}, fd[2] = {-1, 0};
+    q = bare_strip(MF_MAT_NEO_HOOKEAN, E, nu, M, md, L, h, w, fd);
+    mf_model *mb = NULL;
+    mf_model_options_default(&o);
+    o.engine = MF_ENGINE_FE;
+    o.fe_follow = 1;
+    o.fe_dof_density = 2.0;
+    CHECK(q && mf_model_create(q, &o, &mb) == 0, "bare strip FE: %s", mf_error_last()->msg);
+    if (!mb) goto done;
+    mf_fe *fb = mf_model_fe(mb);
+    /* Lambda = M B A L^2 / (E' I) with E' the plane-strain modulus */
+    double Ep = E / (1 - nu * nu), Bc = MF_PI * MF_PI / 4 * Ep * w * h * h * h / 12 / (M * w * h * L * L);
+    double *x0 = calloc((size_t)fb->n_state, sizeof *x0), *gr = calloc((size_t)fb->n_state, sizeof *gr), Eb;
+    double Bs[2] = {0.5 * Bc, 2.0 * Bc};
+    int nn[2];
+    double lm[2];
+    for (int i = 0; i < 2; ++i) {
+      mf_fe_energy(fb, Bs[i], x0, &Eb, gr, NULL);
+      double gm = 0;
+      for (int k = 0; k < fb->n_free; ++k) gm = fmax(gm, fabs(gr[fb->fdof[k]]));
+      CHECK(mf_fe_stability(fb, Bs[i], x0, 1, &nn[i], &lm[i], NULL) == 0, "bare strip: %s", mf_error_last()->msg);
+      printf("  bare strip, field against M, flat: B %.3f mT = %.1f Bc (Bc %.3f mT): |grad| %.1e N, n_neg %d, "
+             "min_eig %.5f\n", Bs[i] * 1e3, Bs[i] / Bc, Bc * 1e3, gm, nn[i], lm[i]);
+      CHECK(gm < 1e-12, "the flat strip is not an equilibrium (|grad| %g N)", gm);
+    }
+    CHECK(nn[0] == 0 && lm[0] > 0, "0.5 Bc: n_neg %d, min_eig %g (stable expected)", nn[0], lm[0]);
+    CHECK(nn[1] >= 1 && lm[1] < 0, "2 Bc: n_neg %d, min_eig %g (UNSTABLE expected)", nn[1], lm[1]);
+    free(x0);
+    free(gr);
+    mf_model_destroy(&mb);
+  }
+done:
+  free(mode);
+  free(xt);
+  mf_result_destroy(&r);
+  mf_result_destroy(&rk);
+  mf_model_destroy(&m);
+  mf_model_destroy(&mk);
+  mf_pattern_destroy(&p);
+  mf_pattern_destroy(&q);
+}
+
 int main(int argc, char **argv) {
   const char *group = argc > 1 ? argv[1] : "kernel";
   if (argc > 2) src_dir = argv[2];
@@ -737,6 +933,7 @@ int main(int argc, char **argv) {
   else if (strcmp(group, "accordion") == 0) test_accordion();
   else if (strcmp(group, "zhao") == 0) test_zhao();
   else if (strcmp(group, "effects") == 0) test_effects();
+  else if (strcmp(group, "stability") == 0) test_stability();
   else { printf("unknown group %s\n", group); return 2; }
   return TEST_DONE();
 }
