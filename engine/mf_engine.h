@@ -297,6 +297,10 @@ typedef struct {
   double *p;           /**< [n_nodes] pressure, Pa (mixed form: P1 field; else -tr(sigma)/3) */
   double *sigma;       /**< [9 n_nodes] Cauchy stress (row-major 3x3, nodal averages), Pa */
   double *mdir;        /**< [2 n_nodes] current magnetization direction (0 where not magnetic) */
+  double *mref;        /**< [2 n_elements] written (reference) magnetization direction, unit (0 0 where not
+                            magnetic): what the pictures colour by */
+  int *fixed;          /**< [n_nodes] 1 clamped, 2 moved by a prescribed end displacement, 0 free */
+  double gravity[2];   /**< m/s^2: the body-force acceleration acting (0 0 without gravity) */
   int *conn;           /**< [6 n_elements] */
   int *region;         /**< [n_elements] 0 substrate, i = patch i */
   double B;            /**< T */

@@ -27,10 +27,11 @@ typedef struct { double s, ox, oy, cx, cy; } fe_view; /* screen = o + s (x - c),
 static double VX(const fe_view *v, double x) { return v->ox + v->s * (x - v->cx); }
 static double VY(const fe_view *v, double y) { return v->oy - v->s * (y - v->cy); }
 
-static mf_rgb substrate_colour(void) { return mf_rgb_hex(0xf3d9a4); }
-
-/* patch colour alternating with the patch number (as io/mesh_plot.c) */
-static mf_rgb patch_colour(int region) { return region % 2 ? mf_rgb_hex(0xe07a6e) : mf_rgb_hex(0x6f8fe0); }
+/* fill of element e: its written magnetization direction (grey where not magnetic), the rule of
+ * every picture (mf_plot_mag_colour) */
+static mf_rgb elem_colour(const mf_fe_fields *f, int e) {
+  return f->mref ? mf_plot_mag_colour(f->mref[2 * e], f->mref[2 * e + 1]) : mf_plot_nonmagnetic();
+}
 
 /* outline of element e through its six nodes (corner, mid-side, corner, ...): the P2
  * edges drawn as two chords each; deformed (def = 1) or reference */
@@ -100,6 +101,26 @@ done:
   return err;
 }
 
+/* the clamps and end supports: a hatched wall on each group of fixed nodes (start and end
+ * face, told apart by the reference x), at the deformed face */
+static void draw_supports(cairo_t *cr, const fe_view *v, const mf_fe_fields *f) {
+  if (!f->fixed) return;
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (int n = 0; n < f->n_nodes; ++n) { x0 = fmin(x0, f->xy[2 * n]); x1 = fmax(x1, f->xy[2 * n]); }
+  for (int side = 0; side < 2; ++side) {
+    double sx = 0, sy = 0, ylo = INFINITY, yhi = -INFINITY, cnt = 0;
+    for (int n = 0; n < f->n_nodes; ++n) {
+      if (!f->fixed[n] || (f->xy[2 * n] > 0.5 * (x0 + x1)) != side) continue;
+      double y = f->xy[2 * n + 1] + f->u[2 * n + 1];
+      sx += f->xy[2 * n] + f->u[2 * n]; sy += y; cnt += 1;
+      ylo = fmin(ylo, y); yhi = fmax(yhi, y);
+    }
+    if (cnt == 0) continue;
+    double hh = fmax(0.5 * v->s * (yhi - ylo) + 4, 8);
+    mf_plot_clamp(cr, VX(v, sx / cnt), VY(v, sy / cnt), side ? 1.0 : -1.0, 0.0, hh);
+  }
+}
+
 /* one FE state in a panel: faint reference, coloured deformed triangles, boundary, arrows */
 static int draw_state(cairo_t *cr, const fe_view *v, const mf_fe_fields *f, int n_regions) {
   int err = 0;
@@ -110,13 +131,14 @@ static int draw_state(cairo_t *cr, const fe_view *v, const mf_fe_fields *f, int 
   double lw = v->s * 1e-3 > 6 ? 0.4 : 0.25;
   for (int e = 0; e < f->n_elements; ++e) {
     elem_path(cr, v, f, e, 1);
-    mf_plot_set_rgb(cr, f->region[e] > 0 ? patch_colour(f->region[e]) : substrate_colour());
+    mf_plot_set_rgb(cr, elem_colour(f, e));
     cairo_fill_preserve(cr);
     cairo_set_source_rgba(cr, 0.2, 0.2, 0.25, 0.45);
     cairo_set_line_width(cr, lw);
     cairo_stroke(cr);
   }
   MF_CALL_GOTO(draw_outline(cr, v, f, 1, 1.4, 0.9));
+  draw_supports(cr, v, f);
   /* magnetization arrows: per patch the mean current direction at its nodes, at its deformed
    * centroid; a magnetic substrate (monolithic rod) in FE_ROD_BINS pieces along x */
   {
@@ -344,16 +366,14 @@ int mf_plot_fe(const mf_fe_fields *f, int n, const double *field_dir, const mf_t
   { /* key and scale bar */
     double ky = head - 30, kx = PAD;
     mf_plot_font(cr, 15, 0, 0);
-    const char *lbl[3] = {"substrate", "patches 1, 3, ...", "patches 2, 4, ..."};
-    mf_rgb col[3] = {substrate_colour(), patch_colour(1), patch_colour(2)};
-    for (int k = 0; k < (n_regions > 1 ? 3 : n_regions + 1); ++k) {
-      mf_plot_set_rgb(cr, col[k]);
-      cairo_rectangle(cr, kx, ky - 7, 22, 14);
-      cairo_fill(cr);
-      cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-      mf_plot_text(cr, kx + 28, ky, lbl[k], 0.0, 0.5);
-      kx += 28 + mf_plot_text_width(cr, lbl[k]) + 22;
-    }
+    mf_plot_set_rgb(cr, mf_plot_nonmagnetic());
+    cairo_rectangle(cr, kx, ky - 7, 22, 14);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+    mf_plot_text(cr, kx + 28, ky, "not magnetic", 0.0, 0.5);
+    kx += 28 + mf_plot_text_width(cr, "not magnetic") + 22;
+    if (f[0].mref) kx = mf_plot_mag_key(cr, kx, ky, 15, f[0].mref, f[0].n_elements);
+    mf_plot_font(cr, 15, 0, 0);
     cairo_set_source_rgba(cr, 0.35, 0.35, 0.4, 0.8);
     double dash[2] = {5.0, 4.0};
     cairo_set_dash(cr, dash, 2, 0.0);
@@ -363,14 +383,8 @@ int mf_plot_fe(const mf_fe_fields *f, int n, const double *field_dir, const mf_t
     cairo_set_dash(cr, NULL, 0, 0.0);
     cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
     mf_plot_text(cr, kx + 32, ky, "undeformed; arrows: current M direction", 0.0, 0.5);
-    double mm = mf_plot_nice_num(fmax(0.18 * pw / best_s * 1e3, 1e-6), 1);
-    while (mm * 1e-3 * best_s > 0.25 * pw) mm *= 0.5;
-    double bx1 = FIG_W - PAD, bx0 = bx1 - mm * 1e-3 * best_s;
-    cairo_set_line_width(cr, 4);
-    cairo_move_to(cr, bx0, ky); cairo_line_to(cr, bx1, ky);
-    cairo_stroke(cr);
-    snprintf(buf, sizeof buf, "%g mm", mm);
-    mf_plot_text(cr, bx0 - 8, ky, buf, 1.0, 0.5);
+    mf_plot_scale_bar(cr, FIG_W - PAD, ky, best_s, 0.25 * pw, 15);
+    mf_plot_gravity(cr, FIG_W - PAD - 0.25 * pw - 130, ky, 40, f[0].gravity, 16);
   }
   if (sim) {
     double T = head + nrow * (ph + PAD) + 20;

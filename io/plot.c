@@ -18,30 +18,6 @@
 
 /* ================================================================ drawing helpers */
 
-static mf_rgb hsl(double h, double s, double l) {
-  double c = (1 - fabs(2 * l - 1)) * s, hp = fmod(fmod(h, 360.0) + 360.0, 360.0) / 60.0;
-  double x = c * (1 - fabs(fmod(hp, 2.0) - 1)), m = l - c / 2;
-  mf_rgb o = {0, 0, 0};
-  if (hp < 1) { o.r = c; o.g = x; }
-  else if (hp < 2) { o.r = x; o.g = c; }
-  else if (hp < 3) { o.g = c; o.b = x; }
-  else if (hp < 4) { o.g = x; o.b = c; }
-  else if (hp < 5) { o.r = x; o.b = c; }
-  else { o.r = c; o.b = x; }
-  o.r += m; o.g += m; o.b += m;
-  return o;
-}
-
-/* Colour of a magnetization direction: a hue wheel with +x red, +y amber, -x blue,
- * -y purple (piecewise linear in the angle, so every direction has its own colour). */
-static mf_rgb polarity_colour(double dx, double dy) {
-  static const double ang[] = {0, 90, 180, 270, 360}, hue[] = {0, 42, 215, 285, 360};
-  double a = atan2(dy, dx) * 180.0 / MF_PI, h = 0;
-  if (a < 0) a += 360.0;
-  for (int i = 0; i < 4; ++i)
-    if (a <= ang[i + 1]) { h = hue[i] + (hue[i + 1] - hue[i]) * (a - ang[i]) / (ang[i + 1] - ang[i]); break; }
-  return hsl(h, 0.68, 0.52);
-}
 
 /* ================================================================ fold plot */
 
@@ -59,7 +35,7 @@ static int series_cmp(const void *a, const void *b) {
 
 static mf_rgb series_colour(int i, int n) {
   if (n <= 10) return mf_plot_palette(i);
-  return hsl(240.0 - 300.0 * i / (n - 1), 0.7, 0.45); /* many creases: a gradient along the strip */
+  return mf_plot_hsl(240.0 - 300.0 * i / (n - 1), 0.7, 0.45); /* many creases: a gradient along the strip */
 }
 
 static void add_series(series *s, int *n, const mf_table *sim, const mf_table *rec, const char *name, int k,
@@ -454,7 +430,7 @@ static void band_path(cairo_t *cr, const xform *t, const mf_shape *sh, double *w
 }
 
 static mf_rgb strip_colour(const mf_shape *sh) {
-  return mf_rgb_mix(polarity_colour(sh->n_patches ? sh->patch_ref_dir[0] : 1, sh->n_patches ? sh->patch_ref_dir[1] : 0),
+  return mf_rgb_mix(mf_plot_mag_colour(sh->n_patches ? sh->patch_ref_dir[0] : 1, sh->n_patches ? sh->patch_ref_dir[1] : 0),
                     mf_rgb_hex(0xffffff), 0.2);
 }
 
@@ -475,7 +451,7 @@ static void draw_state(cairo_t *cr, const xform *t, const mf_shape *sh, double L
   }
   for (int p = 0; p < sh->n_patches; ++p) {
     const double *q = sh->patch_corners + 8 * p;
-    mf_rgb col = polarity_colour(sh->patch_ref_dir[2 * p], sh->patch_ref_dir[2 * p + 1]);
+    mf_rgb col = mf_plot_mag_colour(sh->patch_ref_dir[2 * p], sh->patch_ref_dir[2 * p + 1]);
     for (int k = 0; k < 4; ++k) {
       double X, Y;
       map(t, q[2 * k], q[2 * k + 1], &X, &Y);
@@ -553,7 +529,7 @@ static void state_swatch(cairo_t *cr, const mf_shape *sh, double x, double y, do
   cairo_stroke(cr);
   if (sh->n_patches) {
     cairo_rectangle(cr, x + 9, y - 8, 22, 6);
-    mf_plot_set_rgb(cr, mf_rgb_mix(white, polarity_colour(sh->patch_ref_dir[0], sh->patch_ref_dir[1]), fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, mf_plot_mag_colour(sh->patch_ref_dir[0], sh->patch_ref_dir[1]), fade));
     cairo_fill(cr);
   }
 }
@@ -665,33 +641,7 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
     mf_plot_text(cr, x + 50, y, buf, 0, 0.5);
   }
   scale_bar(cr, s, lx - 40, bottom + 40, 0.22 * (lx - left));
-  { /* polarity key: colours of the magnetization directions present */
-    double kx = left, ky = bottom + 40;
-    int shown = 0;
-    mf_plot_font(cr, 15, 0, 0);
-    for (int p = 0; p < shapes[0].n_patches && shown < 6; ++p) {
-      const double *d = shapes[0].patch_ref_dir + 2 * p;
-      int dup = 0;
-      for (int r = 0; r < p; ++r) {
-        const double *e = shapes[0].patch_ref_dir + 2 * r;
-        if (fabs(e[0] - d[0]) < 1e-6 && fabs(e[1] - d[1]) < 1e-6) dup = 1;
-      }
-      if (dup) continue;
-      mf_plot_set_rgb(cr, polarity_colour(d[0], d[1]));
-      cairo_rectangle(cr, kx, ky - 8, 26, 16);
-      cairo_fill(cr);
-      {
-        double ang = atan2(d[1], d[0]) * 180.0 / MF_PI;
-        if (fabs(d[1]) < 1e-9 * fabs(d[0])) snprintf(buf, sizeof buf, "M along %sx", d[0] > 0 ? "+" : "\xE2\x88\x92");
-        else if (fabs(d[0]) < 1e-9 * fabs(d[1])) snprintf(buf, sizeof buf, "M along %sy", d[1] > 0 ? "+" : "\xE2\x88\x92");
-        else snprintf(buf, sizeof buf, "M at %.0f\xC2\xB0", ang);
-      }
-      cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-      mf_plot_text(cr, kx + 34, ky, buf, 0, 0.5);
-      kx += 34 + mf_plot_text_width(cr, buf) + 26;
-      ++shown;
-    }
-  }
+  mf_plot_mag_key(cr, left, bottom + 40, 15, shapes[0].patch_ref_dir, shapes[0].n_patches);
 
 done:
   if (c.f || c.surface) {

@@ -106,6 +106,151 @@ mf_rgb mf_plot_palette(int i) {
   return mf_rgb_hex(pal[i % 10]);
 }
 
+mf_rgb mf_plot_hsl(double h, double s, double l) {
+  double c = (1 - fabs(2 * l - 1)) * s, hp = fmod(fmod(h, 360.0) + 360.0, 360.0) / 60.0;
+  double x = c * (1 - fabs(fmod(hp, 2.0) - 1)), m = l - c / 2;
+  mf_rgb o = {0, 0, 0};
+  if (hp < 1) { o.r = c; o.g = x; }
+  else if (hp < 2) { o.r = x; o.g = c; }
+  else if (hp < 3) { o.g = c; o.b = x; }
+  else if (hp < 4) { o.g = x; o.b = c; }
+  else if (hp < 5) { o.r = x; o.b = c; }
+  else { o.r = c; o.b = x; }
+  o.r += m; o.g += m; o.b += m;
+  return o;
+}
+
+/* ================================================================ magnetization */
+
+mf_rgb mf_plot_nonmagnetic(void) { return mf_rgb_hex(0xbdbdbd); }
+
+mf_rgb mf_plot_mag_colour(double dx, double dy) {
+  static const double ang[] = {0, 90, 180, 270, 360}, hue[] = {0, 42, 215, 285, 360};
+  if (!(hypot(dx, dy) > 0)) return mf_plot_nonmagnetic();
+  double a = atan2(dy, dx) * 180.0 / MF_PI, h = 0;
+  if (a < 0) a += 360.0;
+  for (int i = 0; i < 4; ++i)
+    if (a <= ang[i + 1]) { h = hue[i] + (hue[i + 1] - hue[i]) * (a - ang[i]) / (ang[i + 1] - ang[i]); break; }
+  return mf_plot_hsl(h, 0.68, 0.52);
+}
+
+void mf_plot_mag_label(char *buf, size_t cap, double dx, double dy) {
+  if (fabs(dy) < 1e-9 * fabs(dx)) snprintf(buf, cap, "M along %sx", dx > 0 ? "+" : "\xE2\x88\x92");
+  else if (fabs(dx) < 1e-9 * fabs(dy)) snprintf(buf, cap, "M along %sy", dy > 0 ? "+" : "\xE2\x88\x92");
+  else {
+    snprintf(buf, cap, "M at %.0f\xC2\xB0", atan2(dy, dx) * 180.0 / MF_PI);
+    mf_plot_minus(buf + 5, cap - 5);
+  }
+}
+
+int mf_plot_mag_distinct(const double *dirs, int n, double *out, int max) {
+  int k = 0;
+  for (int i = 0; i < n && k < max; ++i) {
+    double d = hypot(dirs[2 * i], dirs[2 * i + 1]);
+    if (!(d > 0)) continue;
+    double u[2] = {dirs[2 * i] / d, dirs[2 * i + 1] / d};
+    int dup = 0;
+    for (int j = 0; j < k && !dup; ++j) dup = fabs(out[2 * j] - u[0]) < 1e-6 && fabs(out[2 * j + 1] - u[1]) < 1e-6;
+    if (dup) continue;
+    out[2 * k] = u[0];
+    out[2 * k + 1] = u[1];
+    ++k;
+  }
+  return k;
+}
+
+#define KEY_MAX 8
+static double last_key[2 * KEY_MAX];
+static int last_key_n;
+static char notes[256];
+
+double mf_plot_mag_key(cairo_t *cr, double x, double y, double fs, const double *dirs, int n) {
+  char buf[64];
+  last_key_n = mf_plot_mag_distinct(dirs, n, last_key, KEY_MAX);
+  mf_plot_font(cr, fs, 0, 0);
+  for (int k = 0; k < last_key_n; ++k) {
+    const double *d = last_key + 2 * k;
+    double sw = 1.6 * fs, sh = 0.9 * fs;
+    mf_plot_set_rgb(cr, mf_plot_mag_colour(d[0], d[1]));
+    cairo_rectangle(cr, x, y - 0.5 * sh, sw, sh);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);                        /* the direction on the swatch */
+    double cx = x + 0.5 * sw, r = 0.4 * sh;
+    mf_plot_arrow(cr, cx - r * d[0], y + r * d[1], cx + r * d[0], y - r * d[1], 1.4, 0.35 * fs, 0);
+    mf_plot_mag_label(buf, sizeof buf, d[0], d[1]);
+    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+    mf_plot_text(cr, x + sw + 0.45 * fs, y, buf, 0, 0.5);
+    x += sw + 0.45 * fs + mf_plot_text_width(cr, buf) + 1.5 * fs;
+  }
+  mf_plot_note("magnetization key");
+  return x;
+}
+
+int mf_plot_last_key(double *out, int max) {
+  for (int k = 0; k < last_key_n && k < max; ++k) { out[2 * k] = last_key[2 * k]; out[2 * k + 1] = last_key[2 * k + 1]; }
+  return last_key_n;
+}
+
+void mf_plot_note(const char *what) {
+  if (strstr(notes, what)) return;
+  size_t n = strlen(notes);
+  snprintf(notes + n, sizeof notes - n, "%s%s", n ? "," : "", what);
+}
+const char *mf_plot_notes(void) { return notes; }
+void mf_plot_notes_reset(void) { notes[0] = 0; last_key_n = 0; }
+
+void mf_plot_scale_bar(cairo_t *cr, double x1, double y, double s, double max_px, double fs) {
+  char buf[32];
+  if (!(s > 0) || !(max_px > 0)) return;
+  double mm = mf_plot_nice_num(fmax(0.8 * max_px / s * 1e3, 1e-9), 1);
+  while (mm * 1e-3 * s > max_px) mm = mf_plot_nice_num(mm * 0.6, 1) < mm ? mf_plot_nice_num(mm * 0.6, 1) : mm * 0.5;
+  double x0 = x1 - mm * 1e-3 * s;
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  cairo_set_line_width(cr, 4);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_move_to(cr, x0, y); cairo_line_to(cr, x1, y);
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 1.5);
+  cairo_move_to(cr, x0, y - 6); cairo_line_to(cr, x0, y + 6);
+  cairo_move_to(cr, x1, y - 6); cairo_line_to(cr, x1, y + 6);
+  cairo_stroke(cr);
+  snprintf(buf, sizeof buf, "%g mm", mm);
+  mf_plot_font(cr, fs, 0, 0);
+  mf_plot_text(cr, x0 - 8, y, buf, 1.0, 0.5);
+  mf_plot_note("scale bar");
+}
+
+void mf_plot_gravity(cairo_t *cr, double x, double y, double len, const double gdir[2], double fs) {
+  double d = hypot(gdir[0], gdir[1]);
+  if (!(d > 0)) return;
+  double ux = gdir[0] / d, uy = -gdir[1] / d;                  /* device y points down */
+  cairo_set_source_rgb(cr, 0.1, 0.45, 0.2);
+  mf_plot_arrow(cr, x - 0.5 * len * ux, y - 0.5 * len * uy, x + 0.5 * len * ux, y + 0.5 * len * uy, 2.6, 0.3 * len, 0);
+  mf_plot_font(cr, fs, 1, 1);
+  mf_plot_text(cr, x - 0.5 * len * fabs(ux) - 0.3 * fs - 4, y, "g", 1, 0.5);
+  mf_plot_note("gravity");
+}
+
+void mf_plot_clamp(cairo_t *cr, double x, double y, double nx, double ny, double hh) {
+  double tx = -ny, ty = nx, dep = fmax(0.35 * hh, 6.0);         /* along the face; the wall behind it */
+  cairo_save(cr);
+  cairo_set_source_rgb(cr, 0.25, 0.25, 0.28);
+  cairo_set_line_width(cr, 2.5);
+  cairo_move_to(cr, x - hh * tx, y - hh * ty);
+  cairo_line_to(cr, x + hh * tx, y + hh * ty);
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 1.2);
+  int nh = (int)fmax(3, fmin(12, 2 * hh / 6));
+  for (int i = 0; i <= nh; ++i) {
+    double t = -hh + 2 * hh * i / nh, px = x + t * tx, py = y + t * ty;
+    cairo_move_to(cr, px, py);
+    cairo_line_to(cr, px - dep * nx - 0.6 * dep * tx, py - dep * ny - 0.6 * dep * ty);
+  }
+  cairo_stroke(cr);
+  cairo_restore(cr);
+  mf_plot_note("clamp");
+}
+
 /* ================================================================ text */
 
 void mf_plot_font(cairo_t *cr, double size, int bold, int italic) {

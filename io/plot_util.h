@@ -50,6 +50,45 @@ void mf_plot_set_rgb(cairo_t *cr, mf_rgb c);
 /** Colour @p i of the ten-colour series palette (blue, red, green, ...), repeating. */
 mf_rgb mf_plot_palette(int i);
 
+/** Colour of hue h (degrees), saturation s and lightness l in [0, 1]. */
+mf_rgb mf_plot_hsl(double h, double s, double l);
+
+/* ---- magnetization: one colour rule and one key for every picture ---- */
+
+/** Colour of a magnetization direction (dx, dy) (any length): a hue wheel with +x red, +y amber,
+ *  -x blue, -y purple, piecewise linear in the angle, so every direction has its own colour and
+ *  opposite directions are far apart. (0, 0): not magnetic, the grey of mf_plot_nonmagnetic. Every
+ *  picture that fills a magnetic patch (MEK shape, FE mesh, MSS field, mesh, sheet) uses it. */
+mf_rgb mf_plot_mag_colour(double dx, double dy);
+/** Fill of non-magnetic material (substrate) in every picture. */
+mf_rgb mf_plot_nonmagnetic(void);
+/** Key label of direction (dx, dy): "M along +x", "M along −y", "M at 30°". */
+void mf_plot_mag_label(char *buf, size_t cap, double dx, double dy);
+/** Distinct directions (unit, within 1e-6 rad) of dirs [2 n] in order of first appearance, zero
+ *  vectors skipped, at most max into out [2 max]; returns how many. */
+int mf_plot_mag_distinct(const double *dirs, int n, double *out, int max);
+/** Draw the magnetization key in a row from (x, y) (y: the row's middle) in font size fs: a swatch and
+ *  label per distinct direction of dirs [2 n] (at most 8). Returns the x after the last entry. The
+ *  entries are recorded for mf_plot_last_key. */
+double mf_plot_mag_key(cairo_t *cr, double x, double y, double fs, const double *dirs, int n);
+/** What the last picture drew (for tests): its key's directions (out [2 max]) and count, and the
+ *  marks it drew with mf_plot_note (a comma-separated list, e.g. "gravity,clamp,scale bar"). */
+int mf_plot_last_key(double *out, int max);
+/** Record that the picture drew mark @p what (test hook; see mf_plot_last_key). */
+void mf_plot_note(const char *what);
+/** The marks noted since mf_plot_notes_reset (never NULL). */
+const char *mf_plot_notes(void);
+void mf_plot_notes_reset(void);
+/** Scale bar of a nice length at most max_px long for s px per metre, drawn from its right end (x1, y)
+ *  leftwards with its label to the left; noted as "scale bar". */
+void mf_plot_scale_bar(cairo_t *cr, double x1, double y, double s, double max_px, double fs);
+/** The gravity vector (unit direction gdir of the picture's x, y-up frame), an arrow of length len px
+ *  centred on (x, y) with "g" beside it; noted as "gravity". Nothing for a zero vector. */
+void mf_plot_gravity(cairo_t *cr, double x, double y, double len, const double gdir[2], double fs);
+/** A clamp (hatched wall) at device (x, y) along the device direction (nx, ny) (outward normal of the
+ *  clamped face, unit) over half-height hh px; noted as "clamp". */
+void mf_plot_clamp(cairo_t *cr, double x, double y, double nx, double ny, double hh);
+
 /* ---- text ---- */
 
 /** Select MF_PLOT_FONT of @p size (px), bold and/or italic. */

@@ -107,7 +107,7 @@ done:
 
 void mf_fe_fields_free(mf_fe_fields *f) {
   if (!f) return;
-  mf_free(f->xy); mf_free(f->u); mf_free(f->p); mf_free(f->sigma); mf_free(f->mdir);
+  mf_free(f->xy); mf_free(f->u); mf_free(f->p); mf_free(f->sigma); mf_free(f->mdir); mf_free(f->mref); mf_free(f->fixed);
   mf_free(f->conn); mf_free(f->region);
   memset(f, 0, sizeof *f);
 }
@@ -128,6 +128,13 @@ int mf_fe_get_fields(const mf_fe *fe, const mf_result *r, int row, mf_fe_fields 
   MF_MALLOC_GOTO(out->p, nn, double);
   MF_MALLOC_GOTO(out->sigma, 9 * nn, double);
   MF_MALLOC_GOTO(out->mdir, 2 * nn, double);
+  MF_MALLOC_GOTO(out->mref, 2 * ne, double);
+  MF_MALLOC_GOTO(out->fixed, nn, int);
+  for (int i = 0; i < nn; ++i) {
+    int a = fe->fix[2 * i], b = fe->fix[2 * i + 1];
+    out->fixed[i] = a == FE_PRESCRIBED || b == FE_PRESCRIBED ? 2 : a == FE_CLAMP || b == FE_CLAMP ? 1 : 0;
+  }
+  fe_gravity_vector(fe, out->gravity);
   MF_MALLOC_GOTO(out->conn, 6 * ne, int);
   MF_MALLOC_GOTO(out->region, ne, int);
   MF_MALLOC_GOTO(cnt, nn, double);
@@ -141,6 +148,9 @@ int mf_fe_get_fields(const mf_fe *fe, const mf_result *r, int row, mf_fe_fields 
     const int *n = fe->en + 6 * e;
     const fe_material *mat = &fe->mat[fe->emat[e]];
     double M[2] = {fe->Mscale * mat->M[0], fe->Mscale * mat->M[1]};
+    double Mn = hypot(mat->M[0], mat->M[1]);
+    out->mref[2 * e] = Mn > 0 ? mat->M[0] / Mn : 0.0;
+    out->mref[2 * e + 1] = Mn > 0 ? mat->M[1] / Mn : 0.0;
     double pe[3] = {0, 0, 0};
     if (fe->mixed)
       for (int a = 0; a < 3; ++a) pe[a] = x[2 * nn + fe->pidx[n[a]]];
