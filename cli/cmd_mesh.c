@@ -113,7 +113,12 @@ int cmd_mesh(int argc, char **argv) {
     char title[200];
     snprintf(title, sizeof title, "%s: %s %s mesh", mf_pattern_name(p), s.order == 2 ? "quadratic" : "linear",
              o.quads ? "quadrilateral" : "triangle");
-    MF_CALL_GOTO(mf_mesh_plot(m, title, png));
+    double *md = NULL;
+    int nmd = 0;
+    MF_CALL_GOTO(mf_pattern_mag_dirs(p, &md, &nmd));
+    err = mf_mesh_plot(m, md, nmd, title, png);
+    mf_free(md);
+    if (err) goto done;
   }
   {
     double rdef[2], ddef;

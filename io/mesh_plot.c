@@ -17,16 +17,44 @@
 #define W 1600.0
 #define MARGIN 20.0
 
-static mf_rgb region_colour(const char *name, int *is_air) {
+/* the written magnetization direction of region `name` (0 0: not magnetic); -1 when not known */
+static int region_mdir(const char *name, const double *mdir, int n_mdir, double d[2]) {
+  int i = -1;
+  d[0] = d[1] = 0.0;
+  if (strcmp(name, "substrate") == 0) i = 0;
+  else if (sscanf(name, "mae:%d", &i) != 1) return 0;
+  if (!mdir || i < 0 || i >= n_mdir) return i > 0 ? -1 : 0;
+  d[0] = mdir[2 * i];
+  d[1] = mdir[2 * i + 1];
+  return 0;
+}
+
+static mf_rgb region_colour(const char *name, const double *mdir, int n_mdir, int *is_air) {
+  double d[2];
   *is_air = 0;
   if (strcmp(name, "air") == 0) { *is_air = 1; return mf_rgb_hex(0xe4edf5); }
-  if (strcmp(name, "substrate") == 0) return mf_rgb_hex(0xf3d9a4);
-  if (strncmp(name, "mae:", 4) == 0) {
-    int i = 0;
-    sscanf(name + 4, "%d", &i);
-    return i % 2 ? mf_rgb_hex(0xe07a6e) : mf_rgb_hex(0x6f8fe0);
+  if (region_mdir(name, mdir, n_mdir, d) < 0) return mf_rgb_hex(0xb07cc6);   /* magnetic, direction not given */
+  return mf_plot_mag_colour(d[0], d[1]);
+}
+
+int mf_pattern_mag_dirs(const mf_pattern *p, double **out, int *n) {
+  int np = mf_pattern_n_patches(p);
+  const mf_strip *st = mf_pattern_strip(p);
+  *out = NULL;
+  *n = 0;
+  if (!st) return 0;                                           /* not a strip: no directions */
+  double *d = mf_calloc((size_t)(2 * (np + 1)), sizeof *d);
+  MF_CHECK(d != NULL, MF_ERR_MEMORY, "out of memory");
+  const mf_material *sm = mf_pattern_material(p, st->material);
+  if (np == 0 && sm && sm->remanence > 0) { d[0] = st->magnetization[0]; d[1] = st->magnetization[1]; }
+  for (int i = 0; i < np; ++i) {
+    const mf_patch *q = mf_pattern_patch(p, i);
+    const mf_material *pm = mf_pattern_material(p, q->material);
+    if (pm && pm->remanence > 0) { d[2 * (i + 1)] = q->magnetization[0]; d[2 * (i + 1) + 1] = q->magnetization[1]; }
   }
-  return mf_rgb_hex(0xbbbbbb);
+  *out = d;
+  *n = np + 1;
+  return 0;
 }
 
 typedef struct {
@@ -56,7 +84,8 @@ static void elem_path(cairo_t *cr, const view *v, const mf_mesh_data *d, int e) 
   cairo_close_path(cr);
 }
 
-static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const char *label, int midpoints) {
+static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const double *mdir, int n_mdir,
+                       const char *label, int midpoints) {
   cairo_save(cr);
   cairo_rectangle(cr, v->px, v->py, v->pw, v->ph);
   cairo_clip(cr);
@@ -64,7 +93,7 @@ static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const 
   for (int pass = 0; pass < 2; ++pass) /* air first, structure on top */
     for (int e = 0; e < d->n_elements; ++e) {
       int air;
-      mf_rgb c = region_colour(d->region_name[d->elem_region[e]], &air);
+      mf_rgb c = region_colour(d->region_name[d->elem_region[e]], mdir, n_mdir, &air);
       if (air != (pass == 0)) continue;
       const int *n = d->elem_node + d->elem_start[e];
       double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
@@ -125,7 +154,7 @@ static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const 
   cairo_show_text(cr, buf);
 }
 
-int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path) {
+int mf_mesh_plot(const mf_mesh *m, const double *mdir, int n_mdir, const char *title, const char *path) {
   int err = 0;
   mf_canvas cv;
   cairo_t *cr = NULL;
@@ -196,26 +225,38 @@ int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path) {
            d.n_elements, d.n_nodes);
   snprintf(l2, sizeof l2, "structure: %.1f x %.2f mm", sw * 1e3, sh * 1e3);
   snprintf(l3, sizeof l3, "zoom on %s (dots: mid-side nodes; black: magnetic interfaces; green: clamp / end)", zname);
-  draw_panel(cr, &v1, &d, l1, 0);
-  draw_panel(cr, &v2, &d, l2, 0);
-  draw_panel(cr, &v3, &d, l3, 1);
-  /* legend */
+  draw_panel(cr, &v1, &d, mdir, n_mdir, l1, 0);
+  draw_panel(cr, &v2, &d, mdir, n_mdir, l2, 0);
+  draw_panel(cr, &v3, &d, mdir, n_mdir, l3, 1);
+  /* legend: air, non-magnetic material, the magnetization key of every picture */
   {
     double lx = MARGIN, ly = H - 14;
-    cairo_set_font_size(cr, 13);
-    for (int r = 0; r < d.n_regions && r < 12; ++r) {
-      int air;
-      mf_rgb c = region_colour(d.region_name[r], &air);
-      cairo_rectangle(cr, lx, ly - 11, 14, 14);
-      mf_plot_set_rgb(cr, c);
+    int has_air = 0, has_plain = 0, has_unknown = 0;
+    double dirs[2 * 64];
+    int nd = 0;
+    for (int r = 0; r < d.n_regions; ++r) {
+      double dd[2];
+      if (strcmp(d.region_name[r], "air") == 0) { has_air = 1; continue; }
+      if (region_mdir(d.region_name[r], mdir, n_mdir, dd) < 0) { has_unknown = 1; continue; }
+      if (dd[0] == 0.0 && dd[1] == 0.0) has_plain = 1;
+      else if (nd < 64) { dirs[2 * nd] = dd[0]; dirs[2 * nd + 1] = dd[1]; ++nd; }
+    }
+    const char *lbl[3] = {"air", "not magnetic", "magnetic (direction not given)"};
+    mf_rgb col[3] = {mf_rgb_hex(0xe4edf5), mf_plot_nonmagnetic(), mf_rgb_hex(0xb07cc6)};
+    int on[3] = {has_air, has_plain, has_unknown};
+    mf_plot_font(cr, 13, 0, 0);
+    for (int k = 0; k < 3; ++k) {
+      if (!on[k]) continue;
+      cairo_rectangle(cr, lx, ly - 7, 20, 14);
+      mf_plot_set_rgb(cr, col[k]);
       cairo_fill_preserve(cr);
       cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
       cairo_set_line_width(cr, 1);
       cairo_stroke(cr);
-      cairo_move_to(cr, lx + 20, ly);
-      cairo_show_text(cr, d.region_name[r]);
-      lx += 40 + 9.0 * (double)strlen(d.region_name[r]);
+      mf_plot_text(cr, lx + 26, ly, lbl[k], 0, 0.5);
+      lx += 26 + mf_plot_text_width(cr, lbl[k]) + 20;
     }
+    mf_plot_mag_key(cr, lx, ly, 13, dirs, nd);
   }
   cairo_status_t st = cairo_status(cr); /* drawing errors: MF_ERR_IO here (mf_canvas_close says MF_ERR_INTERNAL) */
   MF_CHECK_GOTO(st == CAIRO_STATUS_SUCCESS, MF_ERR_IO, "%s: cannot write the picture: %s", path, cairo_status_to_string(st));

@@ -34,9 +34,15 @@ int mf_mesh_read_msh_memory(const char *buf, size_t len, const char *name, mf_me
 int mf_mesh_write_vtu(const mf_mesh *m, const char *path);
 
 /** Draw the mesh, regions coloured, element edges drawn: the whole model on top, the
- *  structure below and a zoom on its first crease(s) so the elements are visible. PNG or
- *  SVG by the extension. title may be NULL. Atomic. */
-int mf_mesh_plot(const mf_mesh *m, const char *title, const char *path);
+ *  structure below and a zoom on its first crease(s) so the elements are visible. Regions are
+ *  coloured by their magnetization direction with the colour rule of every picture:
+ *  mdir [2 (n_mdir)] holds the written direction of the substrate (index 0; 0 0 when not
+ *  magnetic) and of patch i (region "mae:i", index i); NULL: every patch "magnetic, direction
+ *  not given". PNG or SVG by the extension. title may be NULL. Atomic. */
+int mf_mesh_plot(const mf_mesh *m, const double *mdir, int n_mdir, const char *title, const char *path);
+/** The written magnetization directions of a strip pattern's substrate and patches in the
+ *  layout of mf_mesh_plot: *out [2 (1 + patches)] (mf_free), *n = 1 + patches (NULL, 0 for a sheet). */
+int mf_pattern_mag_dirs(const mf_pattern *p, double **out, int *n);
 
 #ifdef __cplusplus
 }
