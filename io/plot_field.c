@@ -44,33 +44,45 @@ static mf_rgb bcolour(double t) {
   return t < 0.5 ? mf_rgb_mix(a, b, 2 * t) : mf_rgb_mix(b, c, 2 * t - 2 * 0.5);
 }
 
-static int region_kind(const mf_mesh_data *d, int e, int *patch) {
-  const char *nm = d->region_name[d->elem_region[e]];
-  *patch = 0;
-  if (strcmp(nm, "air") == 0) return 0;
-  if (sscanf(nm, "mae:%d", patch) == 1) return 2;
-  return 1;
+/* the view of every panel: the deformed structures' common bounding box, widened (bb [4]) */
+static void common_view(const mf_fe_fields *f, int n, double *bb) {
+  bb[0] = bb[1] = INFINITY;
+  bb[2] = bb[3] = -INFINITY;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 6 * f[i].n_elements; ++j) {              /* the structure's nodes (not the air's) */
+      int k = f[i].conn[j];
+      double x = f[i].xy[2 * k] + f[i].u[2 * k], y = f[i].xy[2 * k + 1] + f[i].u[2 * k + 1];
+      bb[0] = fmin(bb[0], x); bb[1] = fmin(bb[1], y); bb[2] = fmax(bb[2], x); bb[3] = fmax(bb[3], y);
+    }
+  double m = 0.15 * fmax(bb[2] - bb[0], bb[3] - bb[1]);
+  bb[0] -= m; bb[2] += m; bb[1] -= m; bb[3] += m;
 }
 
-static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_mesh *mesh, double x0, double y0, double W,
-                       double H, const char *label) {
-  mf_mesh_data d;
-  mf_mesh_view(mesh, &d);
+/* colour bar of |B| from 0 to Bmax (T) at (x, y), w x h px */
+static void colour_bar(cairo_t *cr, double x, double y, double w, double h, double Bmax) {
+  char buf[48];
+  for (int i = 0; i < 64; ++i) {
+    mf_plot_set_rgb(cr, bcolour((i + 0.5) / 64.0));
+    cairo_rectangle(cr, x + w * i / 64.0, y, w / 64.0 + 0.5, h);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_stroke(cr);
+  mf_plot_font(cr, 12, 0, 0);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  mf_plot_text(cr, x - 6, y + 0.5 * h, "|B|  0", 1, 0.5);
+  snprintf(buf, sizeof buf, "%.3g mT", Bmax * 1e3);
+  mf_plot_text(cr, x + w + 6, y + 0.5 * h, buf, 0, 0.5);
+  mf_plot_note("colour bar");
+}
+
+static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_fe_fields *f, const double *bbv, double x0,
+                       double y0, double W, double H, const char *label) {
   const double *xy = v->xy;
   const double *A = mf_ms_potential(v->ms);
-  /* view: the structure's bounding box, widened */
-  double bb[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
-  for (int e = 0; e < v->n_elem; ++e) {
-    if (v->structure[e] < 0) continue;
-    for (int k = 0; k < 6; ++k) {
-      int n = v->elem_node[v->elem_start[e] + k];
-      bb[0] = fmin(bb[0], xy[2 * n]); bb[1] = fmin(bb[1], xy[2 * n + 1]);
-      bb[2] = fmax(bb[2], xy[2 * n]); bb[3] = fmax(bb[3], xy[2 * n + 1]);
-    }
-  }
-  double w = bb[2] - bb[0], h = bb[3] - bb[1], m = 0.15 * fmax(w, h);
-  bb[0] -= m; bb[2] += m; bb[1] -= m; bb[3] += m;
-  w = bb[2] - bb[0]; h = bb[3] - bb[1];
+  double bb[4] = {bbv[0], bbv[1], bbv[2], bbv[3]}, w = bb[2] - bb[0], h = bb[3] - bb[1];
   double top = 30.0;
   view_t vw;
   vw.s = fmin((W - 2 * PAD) / w, (H - top - PAD) / h);
@@ -115,10 +127,10 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_mesh *mesh
       cairo_stroke(cr);
     }
   }
-  /* structure: regions on top of the shading, translucent */
+  /* structure: on top of the shading, translucent, coloured by the written magnetization */
   for (int e = 0; e < v->n_elem; ++e) {
-    int patch, kind = region_kind(&d, e, &patch);
-    if (kind == 0) continue;
+    int se = v->structure[e];
+    if (se < 0 || se >= f->n_elements) continue;
     const int *en = v->elem_node + v->elem_start[e];
     static const int ord[6] = {0, 3, 1, 4, 2, 5};
     for (int k = 0; k < 6; ++k) {
@@ -127,7 +139,7 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_mesh *mesh
       else cairo_line_to(cr, VX(&vw, xy[2 * n]), VY(&vw, xy[2 * n + 1]));
     }
     cairo_close_path(cr);
-    mf_rgb c = kind == 1 ? mf_rgb_hex(0xf3d9a4) : (patch % 2 ? mf_rgb_hex(0xe07a6e) : mf_rgb_hex(0x6f8fe0));
+    mf_rgb c = mf_plot_mag_colour(f->mref[2 * se], f->mref[2 * se + 1]);
     cairo_set_source_rgba(cr, c.r, c.g, c.b, 0.75);
     cairo_fill(cr);
   }
@@ -196,6 +208,23 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_mesh *mesh
     double ex = sx + tlen * tr[2 * i] / tmax, ey = sy - tlen * tr[2 * i + 1] / tmax;
     mf_plot_arrow(cr, sx, sy, ex, ey, 1.0, 4.0, 0);
   }
+  /* clamps and end supports (fixed nodes of the start and the end face), gravity */
+  if (f->fixed) {
+    double xa = INFINITY, xb = -INFINITY;
+    for (int j = 0; j < 6 * f->n_elements; ++j) { xa = fmin(xa, f->xy[2 * f->conn[j]]); xb = fmax(xb, f->xy[2 * f->conn[j]]); }
+    for (int side = 0; side < 2; ++side) {
+      double sx = 0, sy = 0, ylo = INFINITY, yhi = -INFINITY, cnt = 0;
+      for (int j = 0; j < 6 * f->n_elements; ++j) {           /* the structure's nodes (repeats weigh alike) */
+        int q = f->conn[j];
+        if (!f->fixed[q] || (f->xy[2 * q] > 0.5 * (xa + xb)) != side) continue;
+        double y = f->xy[2 * q + 1] + f->u[2 * q + 1];
+        sx += f->xy[2 * q] + f->u[2 * q]; sy += y; cnt += 1;
+        ylo = fmin(ylo, y); yhi = fmax(yhi, y);
+      }
+      if (cnt > 0) mf_plot_clamp(cr, VX(&vw, sx / cnt), VY(&vw, sy / cnt), side ? 1.0 : -1.0, 0.0, fmax(0.5 * vw.s * (yhi - ylo) + 4, 8));
+    }
+  }
+  mf_plot_gravity(cr, vx1 - 40, vy0 + 40, 40, f->gravity, 14);
   cairo_restore(cr);
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   cairo_set_line_width(cr, 1.0);
@@ -207,18 +236,25 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_mesh *mesh
   mf_plot_font(cr, 15, 1, 0);
   mf_plot_text(cr, x0 + PAD, y0 + 20, label, 0, 1);
   mf_plot_font(cr, 12, 0, 0);
-  snprintf(buf, sizeof buf, "|B| up to %.1f mT in view; field lines = level lines of A_z; red: Maxwell traction (max %.3g kPa); black: magnetization; self-field %g",
-           Bmax * 1e3, tmax * 1e-3, v->self);
+  snprintf(buf, sizeof buf, "field lines = level lines of A_z; red: Maxwell traction (max %.3g kPa); black: magnetization; self-field %g",
+           tmax * 1e-3, v->self);
   mf_plot_text(cr, x0 + W - PAD, y0 + 20, buf, 1, 1);
+  colour_bar(cr, vx0 + 60, vy1 - 24, 160, 12, Bmax);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+  cairo_rectangle(cr, vx1 - 0.22 * (vx1 - vx0) - 70, vy1 - 34, 0.22 * (vx1 - vx0) + 64, 28);
+  cairo_fill(cr);
+  mf_plot_scale_bar(cr, vx1 - 10, vy1 - 20, vw.s, 0.2 * (vx1 - vx0), 12);
 }
 
 int mf_plot_mss_rows(mf_model *m, const mf_result *r, const int *rows, int n, const char *title, const char *path) {
-  int err = 0;
+  int err = 0, nfl = 0;
+  mf_fe_fields fl[16];
+  memset(fl, 0, sizeof fl);
   mf_canvas c;
   memset(&c, 0, sizeof c);
   mf_fe *fe = mf_model_fe(m);
   MF_CHECK(fe && r && rows && n >= 1 && n <= 16 && path, MF_ERR_USAGE, "mf_plot_mss_rows: bad arguments");
-  double W = PANEL_W, H = 40.0 + n * PANEL_H;
+  double W = PANEL_W, H = 64.0 + n * PANEL_H;
   MF_CALL_GOTO(mf_canvas_open(&c, path, W, H, 0));
   cairo_t *cr = c.cr;
   cairo_set_source_rgb(cr, 0, 0, 0);
@@ -226,6 +262,12 @@ int mf_plot_mss_rows(mf_model *m, const mf_result *r, const int *rows, int n, co
   char buf[256];
   snprintf(buf, sizeof buf, "%s: Maxwell-stress method (FE, magnetostatics in an air box)", title ? title : "pattern");
   mf_plot_text(cr, PAD, 28, buf, 0, 1);
+  for (int i = 0; i < n; ++i) {
+    MF_CALL_GOTO(mf_model_fields(m, r, rows[i], &fl[i]));
+    nfl++;
+  }
+  double bb[4];
+  common_view(fl, n, bb);
   for (int i = 0; i < n; ++i) {
     mf_fe_mss_view v;
     MF_CALL_GOTO(mf_fe_mss_state(fe, r, rows[i], &v));
@@ -235,13 +277,17 @@ int mf_plot_mss_rows(mf_model *m, const mf_result *r, const int *rows, int n, co
       size_t l = strlen(label);
       snprintf(label + l, sizeof label - l, ", reaction %.3f mN", r->force[2 * rows[i] + r->force_component] * 1e3);
     }
-    draw_panel(cr, &v, mf_fe_mesh(fe), 0.0, 40.0 + i * PANEL_H, W, PANEL_H, label);
+    draw_panel(cr, &v, &fl[i], bb, 0.0, 64.0 + i * PANEL_H, W, PANEL_H, label);
+  }
+  if (fl[0].mref) {                                            /* the magnetization key of every picture */
+    mf_plot_mag_key(cr, PAD, 50, 14, fl[0].mref, fl[0].n_elements);
   }
 done:
   {
     int e2 = mf_canvas_close(&c, path, err == 0);
     if (!err) err = e2;
   }
+  for (int i = 0; i < nfl; ++i) mf_fe_fields_free(&fl[i]);
   return err;
 }
 
