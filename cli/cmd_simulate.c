@@ -158,7 +158,7 @@ static void print_arc_summary(const mf_result *r, double B_end, FILE *f) {
   fputs("\n", f);
 }
 
-static void print_table(const mf_result *r, FILE *f) {
+static void print_table(const mf_result *r, const char *csv, FILE *f) {
   int nc = r->n_creases, tip = r->n_rows == 0 || !isnan(r->tip[0]);  /* sheets have no tip */
   fprintf(f, "%8s", "B [mT]");
   for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  fold%d [deg]", k + 1);
@@ -172,7 +172,8 @@ static void print_table(const mf_result *r, FILE *f) {
     if (r->has_force) fprintf(f, "  %10.4f", r->force[2 * i + r->force_component] * 1e3);
     fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] > 0 ? " UNSTABLE" : "");
   }
-  if (nc > 8) fprintf(f, "(%d more crease columns in the CSV)\n", nc - 8);
+  if (nc > 8 && csv) fprintf(f, "(creases 9-%d: %d more columns in %s)\n", nc, nc - 8, csv);
+  else if (nc > 8) fprintf(f, "(creases 9-%d not shown: -o FILE.csv writes every crease)\n", nc);
 }
 
 static void print_events(const mf_result *r) {
@@ -294,7 +295,7 @@ static int run_simulation(const sim_args *a, int print) {
   if (tty && a->arc_length) fputs("\n", stderr);
   if (solve_err && !r) { err = solve_err; goto done; }
   mf_error err_copy = *mf_error_last();
-  if (print) print_table(r, stdout);
+  if (print) print_table(r, a->out, stdout);
   if (a->arc_length) {
     if (print) print_arc_summary(r, B[nB - 1], stdout);
   } else
