@@ -22,6 +22,8 @@ typedef struct {
   double *arrow_dir;   /**< [2 n_arrows] current unit magnetization direction */
   double field_dir[2]; /**< unit direction of the applied field */
   double B;            /**< field magnitude, T */
+  double gravity[2];   /**< m/s^2: the body-force acceleration acting (0 0 without gravity) */
+  int end_support;     /**< 1 when the free end is clamped or its displacement prescribed */
 } mf_shape;
 
 /** Free the arrays of a shape and zero it; safe on a zeroed shape. */

@@ -66,6 +66,14 @@ int mf_model_shape(const mf_model *m, const mf_result *r, int row, mf_shape *out
   out->field_dir[0] = m->field_dir[0];
   out->field_dir[1] = m->field_dir[1];
   out->B = r->B[row];
+  {
+    double gs = m->g0 > 0 ? m->g / m->g0 : 0.0;                /* as the energy's gravity term */
+    out->gravity[0] = gs * m->gravity[0];
+    out->gravity[1] = gs * m->gravity[1];
+    if (m->fx.gravity) { out->gravity[0] = m->g * cos(m->fx.g_angle); out->gravity[1] = m->g * sin(m->fx.g_angle); }
+    const mf_supports *sup = mf_pattern_supports(p);
+    out->end_support = sup->clamp_end || sup->displace;
+  }
   if (!m->rod) {
     out->n_patches = np;
     out->n_arrows = np;

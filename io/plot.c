@@ -302,10 +302,12 @@ static double strip_length_m(const mf_shape *sh) {
 }
 
 /* Clamp block at the start (m): rectangle behind centre[0] against the first segment. */
-static void clamp_geometry(const mf_shape *sh, double Ls, double q[8]) {
-  double x0 = sh->center[0], y0 = sh->center[1], dx = 1, dy = 0, w, h;
+/* the block of the clamp at the start (at_end = 0) or of the end support (at_end = 1) */
+static void clamp_geometry(const mf_shape *sh, double Ls, int at_end, double q[8]) {
+  int i0 = at_end ? sh->n_center - 1 : 0, i1 = at_end ? sh->n_center - 2 : 1;
+  double x0 = sh->center[2 * i0], y0 = sh->center[2 * i0 + 1], dx = at_end ? -1 : 1, dy = 0, w, h;
   if (sh->n_center > 1) {
-    double ex = sh->center[2] - x0, ey = sh->center[3] - y0, n = hypot(ex, ey);
+    double ex = sh->center[2 * i1] - x0, ey = sh->center[2 * i1 + 1] - y0, n = hypot(ex, ey);
     if (n > 0) { dx = ex / n; dy = ey / n; }
   }
   w = 0.05 * Ls;
@@ -349,14 +351,17 @@ static void shape_bbox(const mf_shape *sh, double Ls, double La, double *bb) {
       bbox_add(bb, 1e3 * (sh->arrow_base[2 * a] + sg * 0.5 * La * sh->arrow_dir[2 * a]),
                1e3 * (sh->arrow_base[2 * a + 1] + sg * 0.5 * La * sh->arrow_dir[2 * a + 1]));
   if (sh->n_center > 0) {
-    clamp_geometry(sh, Ls, q);
-    for (int k = 0; k < 4; ++k) bbox_add(bb, 1e3 * q[2 * k], 1e3 * q[2 * k + 1]);
+    for (int e = 0; e <= sh->end_support; ++e) {
+      clamp_geometry(sh, Ls, e, q);
+      for (int k = 0; k < 4; ++k) bbox_add(bb, 1e3 * q[2 * k], 1e3 * q[2 * k + 1]);
+    }
   }
 }
 
-static void draw_clamp(cairo_t *cr, const xform *t, const mf_shape *sh, double Ls, double fade) {
+static void draw_clamp(cairo_t *cr, const xform *t, const mf_shape *sh, double Ls, int at_end, double fade) {
   double q[8], X[4], Y[4], x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
-  clamp_geometry(sh, Ls, q);
+  clamp_geometry(sh, Ls, at_end, q);
+  mf_plot_note(at_end ? "end support" : "clamp");
   for (int k = 0; k < 4; ++k) {
     map(t, q[2 * k], q[2 * k + 1], &X[k], &Y[k]);
     x0 = fmin(x0, X[k]); x1 = fmax(x1, X[k]); y0 = fmin(y0, Y[k]); y1 = fmax(y1, Y[k]);
@@ -496,6 +501,7 @@ static void field_arrow(cairo_t *cr, double cx, double cy, double len, const dou
 static void scale_bar(cairo_t *cr, double s_px_per_mm, double x_right, double y, double max_px) {
   double mm = mf_plot_nice_num(fmax(max_px / s_px_per_mm, 1e-9), 1), px;
   char buf[64];
+  mf_plot_note("scale bar");
   while (mm * s_px_per_mm > max_px) mm = mm / (mm / pow(10, floor(log10(mm))) > 1.5 ? 2.0 : 2.5); /* 5 -> 2 -> 1 */
   px = mm * s_px_per_mm;
   cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
@@ -595,7 +601,7 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   }
   legend_w += same ? 62 : 98;
   lx = right - legend_w;
-  legend_h = (same ? 60 : 0) + row * (n < 24 ? n : 24);
+  legend_h = (same ? 60 : 0) + (hypot(shapes[0].gravity[0], shapes[0].gravity[1]) > 0 ? 50 : 0) + row * (n < 24 ? n : 24);
   s = (lx - 30 - left) / bw;
   H = top + fmax(s * bh, legend_h) + 80;
   if (H > FIG_H) { H = FIG_H; s = fmin(s, (H - top - 80) / bh); }
@@ -611,11 +617,13 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   t.s = s; t.bx = bb[0]; t.by = bb[1];
   t.ox = left + 0.5 * (lx - 30 - left - s * bw);
   t.oy = top + 0.5 * (bottom - top + s * bh);
-  draw_clamp(cr, &t, &shapes[order[0]], Ls, 1.0);
+  draw_clamp(cr, &t, &shapes[order[0]], Ls, 0, 1.0);
   for (int q = 0; q < n; ++q) {
     double fade = n == 1 ? 1.0 : 0.3 + 0.7 * q / (n - 1);
     draw_state(cr, &t, &shapes[order[q]], La, fade, q == n - 1 || n <= 4, work);
   }
+  for (int q = 0; q < n; ++q)                                  /* the end support of every state (it may move) */
+    if (shapes[order[q]].end_support) draw_clamp(cr, &t, &shapes[order[q]], Ls, 1, n == 1 ? 1.0 : 0.3 + 0.7 * q / (n - 1));
 
   /* legend: field direction, then one swatch per state */
   ly = top;
@@ -625,6 +633,13 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
     field_arrow(cr, lx + 20, ly + 24, 44, shapes[0].field_dir, mf_rgb_hex(0x1a1a1a));
     mf_plot_text(cr, lx + 48, ly + 24, "field B", 0, 0.5);
     ly += 64;
+  }
+  if (hypot(shapes[0].gravity[0], shapes[0].gravity[1]) > 0) {
+    mf_plot_gravity(cr, lx + 20, ly + 10, 40, shapes[0].gravity, 17);
+    mf_plot_font(cr, 17, 1, 0);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    mf_plot_text(cr, lx + 48, ly + 10, "gravity", 0, 0.5);
+    ly += 50;
   }
   mf_plot_font(cr, 17, 0, 0);
   for (int q = 0; q < n && q < 24; ++q) {

@@ -66,6 +66,8 @@ int mf_fe_shape(const mf_fe *fe, const mf_result *r, int row, mf_shape *out) {
   out->magnetic_strip = np == 0;
   out->field_dir[0] = fe->field_dir[0];
   out->field_dir[1] = fe->field_dir[1];
+  fe_gravity_vector(fe, out->gravity);
+  out->end_support = mf_pattern_supports(fe->pattern)->clamp_end || mf_pattern_supports(fe->pattern)->displace;
   out->B = r->B[row];
   if (np > 0) {
     out->n_patches = out->n_arrows = np;

@@ -14,6 +14,7 @@
 #include "mf_io.h"
 #include "mf_mesh.h"
 #include "mf_mesh_io.h"
+#include "mf_shape.h"
 #include "plot_util.h"
 #include "test_util.h"
 
@@ -92,6 +93,34 @@ int main(int argc, char **argv) {
     check_note("FE picture", "clamp", 1);
     check_note("FE picture", "gravity", 1);
     check_note("FE picture", "scale bar", 1);
+  }
+  /* MEK shapes: the key, the clamp, gravity, the scale bar; accordion2's end support too */
+  for (int pass = 0; pass < 2; ++pass) {
+    mf_pattern *pp = NULL;
+    mf_model *mm = NULL;
+    mf_result *rr = NULL;
+    mf_shape sh[2];
+    memset(sh, 0, sizeof sh);
+    snprintf(path, sizeof path, "%s/patterns/%s.xml", src, pass ? "accordion2" : "accordion4");
+    mf_model_options o;
+    mf_model_options_default(&o);
+    double B[2] = {0.0, 0.045};
+    CHECK(mf_pattern_read(path, &pp) == 0 && mf_model_create(pp, &o, &mm) == 0 &&
+          mf_model_solve(mm, B, 2, NULL, NULL, &rr) == 0 && mf_model_shape(mm, rr, 0, &sh[0]) == 0 &&
+          mf_model_shape(mm, rr, 1, &sh[1]) == 0, "%s MEK: %s", path, mf_error_last()->msg);
+    snprintf(png, sizeof png, "%s/pictures_mek%d.png", out, pass + 1);
+    mf_plot_notes_reset();
+    CHECK(rr && mf_plot_shapes(sh, 2, pass ? "accordion2" : "accordion4", png) == 0, "MEK picture: %s", mf_error_last()->msg);
+    check_key(pass ? "MEK accordion2" : "MEK accordion4", 2);
+    check_note("MEK picture", "clamp", 1);
+    check_note("MEK picture", "gravity", 1);
+    check_note("MEK picture", "scale bar", 1);
+    check_note("MEK picture", "end support", pass);
+    mf_shape_free(&sh[0]);
+    mf_shape_free(&sh[1]);
+    mf_result_destroy(&rr);
+    mf_model_destroy(&mm);
+    mf_pattern_destroy(&pp);
   }
   /* mesh picture: regions by their written direction */
   {
