@@ -134,6 +134,21 @@ mf_rgb mf_plot_mag_colour(double dx, double dy) {
   return mf_plot_hsl(h, 0.68, 0.52);
 }
 
+mf_rgb mf_plot_mag_colour3(const double d[3]) {
+  double n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(n > 0)) return mf_plot_nonmagnetic();
+  double z = d[2] / n;
+  mf_rgb c = hypot(d[0], d[1]) > 1e-12 * n ? mf_plot_mag_colour(d[0], d[1]) : mf_plot_nonmagnetic();
+  return mf_rgb_mix(c, z > 0 ? mf_rgb_hex(0x2e9d4a) : mf_rgb_hex(0x7a4a2a), fabs(z));
+}
+
+static void mag_label3(char *buf, size_t cap, const double d[3]) {
+  double n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (fabs(d[2]) < 1e-9 * n) { mf_plot_mag_label(buf, cap, d[0], d[1]); return; }
+  if (hypot(d[0], d[1]) < 1e-9 * n) { snprintf(buf, cap, "M along %sz", d[2] > 0 ? "+" : "\xE2\x88\x92"); return; }
+  snprintf(buf, cap, "M (%.2g, %.2g, %.2g)", d[0] / n, d[1] / n, d[2] / n);
+}
+
 void mf_plot_mag_label(char *buf, size_t cap, double dx, double dy) {
   if (fabs(dy) < 1e-9 * fabs(dx)) snprintf(buf, cap, "M along %sx", dx > 0 ? "+" : "\xE2\x88\x92");
   else if (fabs(dx) < 1e-9 * fabs(dy)) snprintf(buf, cap, "M along %sy", dy > 0 ? "+" : "\xE2\x88\x92");
@@ -164,26 +179,50 @@ static double last_key[2 * KEY_MAX];
 static int last_key_n;
 static char notes[256];
 
-double mf_plot_mag_key(cairo_t *cr, double x, double y, double fs, const double *dirs, int n) {
+/* the key of directions dirs [stride n] (stride 2 or 3) */
+static double mag_key(cairo_t *cr, double x, double y, double fs, const double *dirs, int n, int stride) {
   char buf[64];
-  last_key_n = mf_plot_mag_distinct(dirs, n, last_key, KEY_MAX);
+  double u3[3 * KEY_MAX];
+  int k3 = 0;
+  for (int i = 0; i < n && k3 < KEY_MAX; ++i) {
+    const double *e = dirs + (size_t)stride * i;
+    double d3[3] = {e[0], e[1], stride == 3 ? e[2] : 0.0}, nn = sqrt(d3[0] * d3[0] + d3[1] * d3[1] + d3[2] * d3[2]);
+    if (!(nn > 0)) continue;
+    int dup = 0;
+    for (int j = 0; j < k3 && !dup; ++j)
+      dup = fabs(u3[3 * j] - d3[0] / nn) < 1e-6 && fabs(u3[3 * j + 1] - d3[1] / nn) < 1e-6 && fabs(u3[3 * j + 2] - d3[2] / nn) < 1e-6;
+    if (dup) continue;
+    for (int c = 0; c < 3; ++c) u3[3 * k3 + c] = d3[c] / nn;
+    last_key[2 * k3] = u3[3 * k3];
+    last_key[2 * k3 + 1] = u3[3 * k3 + 1];
+    ++k3;
+  }
+  last_key_n = k3;
   mf_plot_font(cr, fs, 0, 0);
   for (int k = 0; k < last_key_n; ++k) {
-    const double *d = last_key + 2 * k;
+    const double *d = u3 + 3 * k;
     double sw = 1.6 * fs, sh = 0.9 * fs;
-    mf_plot_set_rgb(cr, mf_plot_mag_colour(d[0], d[1]));
+    mf_plot_set_rgb(cr, mf_plot_mag_colour3(d));
     cairo_rectangle(cr, x, y - 0.5 * sh, sw, sh);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 1, 1, 1);                        /* the direction on the swatch */
     double cx = x + 0.5 * sw, r = 0.4 * sh;
     mf_plot_arrow(cr, cx - r * d[0], y + r * d[1], cx + r * d[0], y - r * d[1], 1.4, 0.35 * fs, 0);
-    mf_plot_mag_label(buf, sizeof buf, d[0], d[1]);
+    mag_label3(buf, sizeof buf, d);
     cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
     mf_plot_text(cr, x + sw + 0.45 * fs, y, buf, 0, 0.5);
     x += sw + 0.45 * fs + mf_plot_text_width(cr, buf) + 1.5 * fs;
   }
   mf_plot_note("magnetization key");
   return x;
+}
+
+double mf_plot_mag_key(cairo_t *cr, double x, double y, double fs, const double *dirs, int n) {
+  return mag_key(cr, x, y, fs, dirs, n, 2);
+}
+
+double mf_plot_mag_key3(cairo_t *cr, double x, double y, double fs, const double *dirs, int n) {
+  return mag_key(cr, x, y, fs, dirs, n, 3);
 }
 
 int mf_plot_last_key(double *out, int max) {

@@ -60,6 +60,11 @@ mf_rgb mf_plot_hsl(double h, double s, double l);
  *  opposite directions are far apart. (0, 0): not magnetic, the grey of mf_plot_nonmagnetic. Every
  *  picture that fills a magnetic patch (MEK shape, FE mesh, MSS field, mesh, sheet) uses it. */
 mf_rgb mf_plot_mag_colour(double dx, double dy);
+/** The same rule for a 3D direction (sheets): the hue of its (x, y) part, mixed towards green (+z)
+ *  or brown (-z) by its z share; a direction in the x-y plane has the colour of mf_plot_mag_colour. */
+mf_rgb mf_plot_mag_colour3(const double d[3]);
+/** Key of 3D directions dirs [3 n] (sheets), as mf_plot_mag_key. */
+double mf_plot_mag_key3(cairo_t *cr, double x, double y, double fs, const double *dirs, int n);
 /** Fill of non-magnetic material (substrate) in every picture. */
 mf_rgb mf_plot_nonmagnetic(void);
 /** Key label of direction (dx, dy): "M along +x", "M along −y", "M at 30°". */

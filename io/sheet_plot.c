@@ -120,7 +120,7 @@ static void draw_panel(ctx_t *c, cairo_t *cr, const double *x, double B, const d
     ord[t].t = t;
   }
   qsort(ord, (size_t)c->nt, sizeof *ord, cmp_depth);
-  mf_rgb top = mf_rgb_hex(0xbcd3ea), bottom = mf_rgb_hex(0xe3c9a0), patch_col = mf_rgb_hex(0x5a5a5a);
+  mf_rgb top = mf_rgb_hex(0xbcd3ea), bottom = mf_rgb_hex(0xe3c9a0);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (int q = 0; q < c->nt; ++q) {
     int t = ord[q].t;
@@ -164,9 +164,40 @@ static void draw_panel(ctx_t *c, cairo_t *cr, const double *x, double B, const d
         else cairo_line_to(cr, ox + dx, oy + dy);
       }
       cairo_close_path(cr);
-      mf_plot_set_rgb(cr, mf_rgb_mix(patch_col, col, front ? 0.25 : 0.7));
+      mf_plot_set_rgb(cr, mf_rgb_mix(mf_plot_mag_colour3(pq->magnetization), col, front ? 0.15 : 0.6));
       cairo_fill(cr);
       cairo_restore(cr);
+    }
+    /* a fixed face: hatched */
+    int held = 0;                                              /* a fixed face, or a triangle of fixed vertices */
+    for (int k = 0; k < mf_sheet_n_fixed_faces(s) && !held; ++k) held = mf_sheet_fixed_face(s, k, NULL) == c->tf[t];
+    if (!held) {
+      int nfix = 0;
+      for (int k = 0; k < mf_sheet_n_fixed_vertices(s); ++k) {
+        int fv = mf_sheet_fixed_vertex(s, k, NULL);
+        nfix += fv == v[0] || fv == v[1] || fv == v[2];
+      }
+      held = nfix >= 3;
+    }
+    if (held) {
+      double bx0 = fmin(P[0][0], fmin(P[1][0], P[2][0])), bx1 = fmax(P[0][0], fmax(P[1][0], P[2][0]));
+      double by0 = fmin(P[0][1], fmin(P[1][1], P[2][1])), by1 = fmax(P[0][1], fmax(P[1][1], P[2][1]));
+      cairo_save(cr);
+      cairo_move_to(cr, ox + P[0][0], oy + P[0][1]);
+      cairo_line_to(cr, ox + P[1][0], oy + P[1][1]);
+      cairo_line_to(cr, ox + P[2][0], oy + P[2][1]);
+      cairo_close_path(cr);
+      cairo_clip(cr);
+      cairo_set_source_rgba(cr, 0.15, 0.15, 0.18, 0.75);
+      cairo_set_line_width(cr, 1.0);
+      double hw = by1 - by0;                                   /* 45-degree hatch every 6 px, in page coordinates */
+      for (double d = floor((ox + bx0 - hw) / 6) * 6; d < ox + bx1; d += 6) {
+        cairo_move_to(cr, d, oy + by1);
+        cairo_line_to(cr, d + hw, oy + by0);
+      }
+      cairo_stroke(cr);
+      cairo_restore(cr);
+      mf_plot_note("fixed face");
     }
     /* sheet edges along this triangle's sides */
     for (int k = 0; k < 3; ++k) {
@@ -311,6 +342,28 @@ int mf_plot_sheet(const mf_sheet *s, const double *const *xyz, const double *B, 
   arrow(cr, lx, ly, lx + 24, ly, mf_rgb_hex(0x7b2cbf), 2.6);
   mf_plot_set_rgb(cr, mf_rgb_hex(0x202020));
   mf_plot_text(cr, lx + 30, ly, "field", 0.0, 0.5);
+  lx += 44 + mf_plot_text_width(cr, "field");
+  if (strstr(mf_plot_notes(), "fixed face")) {
+    cairo_set_source_rgba(cr, 0.15, 0.15, 0.18, 0.75);
+    cairo_set_line_width(cr, 1.0);
+    for (int k = 0; k < 4; ++k) { cairo_move_to(cr, lx + 6 * k, ly + 6); cairo_line_to(cr, lx + 6 * k + 12, ly - 6); }
+    cairo_stroke(cr);
+    mf_plot_set_rgb(cr, mf_rgb_hex(0x202020));
+    mf_plot_text(cr, lx + 36, ly, "fixed face", 0.0, 0.5);
+    lx += 50 + mf_plot_text_width(cr, "fixed face");
+  }
+  {
+    int np = mf_sheet_n_patches(s);
+    double md[3 * 8];
+    int nd = 0;
+    for (int i = 0; i < np && nd < 8; ++i) {
+      const mf_sheet_patch *pq = mf_sheet_patch_get(s, i);
+      md[3 * nd] = pq->magnetization[0]; md[3 * nd + 1] = pq->magnetization[1]; md[3 * nd + 2] = pq->magnetization[2];
+      ++nd;
+    }
+    if (nd) mf_plot_mag_key3(cr, lx, ly, 12, md, nd);
+  }
+  mf_plot_scale_bar(cr, cols * CELL_W - 14, TITLE_H * 0.55, c.scale, 0.18 * CELL_W, 12);
 done:
   if (cv.cr || cv.f) {
     int e2 = mf_canvas_close(&cv, path, !err);
