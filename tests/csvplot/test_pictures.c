@@ -15,6 +15,7 @@
 #include "mf_mesh.h"
 #include "mf_mesh_io.h"
 #include "mf_shape.h"
+#include "mf_sheet_io.h"
 #include "plot_util.h"
 #include "test_util.h"
 
@@ -160,6 +161,38 @@ int main(int argc, char **argv) {
     check_note("MSS picture", "colour bar", 1);
     check_note("MSS picture", "clamp", 1);
     check_note("MSS picture", "scale bar", 1);
+  }
+  /* sheet picture: four directions of the Miura sheet, the fixed face */
+  {
+    mf_pattern *ps = NULL;
+    mf_model *mm = NULL;
+    mf_result *rr = NULL;
+    double *xyz = NULL;
+    snprintf(path, sizeof path, "%s/patterns/miura-sheet.xml", src);
+    mf_model_options o;
+    mf_model_options_default(&o);
+    double B[1] = {0.05};
+    CHECK(mf_pattern_read(path, &ps) == 0 && mf_model_create(ps, &o, &mm) == 0 &&
+          mf_model_solve(mm, B, 1, NULL, NULL, &rr) == 0, "miura: %s", mf_error_last()->msg);
+    if (rr) {
+      xyz = calloc(3 * (size_t)mf_model_sheet_n_vertices(mm), sizeof *xyz);
+      CHECK(mf_model_sheet_coords(mm, rr, 0, xyz) == 0, "miura coords: %s", mf_error_last()->msg);
+      const double *st[1] = {xyz};
+      snprintf(png, sizeof png, "%s/pictures_sheet.png", out);
+      mf_plot_notes_reset();
+      CHECK(mf_plot_sheet(mf_model_sheet(mm), st, B, 1, mf_pattern_field(ps)->direction3, "miura", png) == 0,
+            "sheet picture: %s", mf_error_last()->msg);
+      double k[16];
+      int nk = mf_plot_last_key(k, 8);
+      printf("sheet picture: key of %d directions, marks \"%s\"\n", nk, mf_plot_notes());
+      CHECK(nk == 4, "sheet picture: key of %d directions, expected the Miura's 4", nk);
+      check_note("sheet picture", "fixed face", 1);
+      check_note("sheet picture", "scale bar", 1);
+    }
+    free(xyz);
+    mf_result_destroy(&rr);
+    mf_model_destroy(&mm);
+    mf_pattern_destroy(&ps);
   }
 done:
   mf_free(md);
