@@ -26,6 +26,7 @@ typedef struct {
   char name[MF_COLNAME_MAX];
   char label[64];
   int sc, ssd, rc, rsd; /* columns in sim / rec (value, _sd), -1 when absent */
+  int mountain;       /* a fold that goes negative (mountain): drawn dashed */
 } series;
 
 static int series_cmp(const void *a, const void *b) {
@@ -94,6 +95,22 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   MF_CHECK_GOTO(ns > 0, MF_ERR_INPUT, "%s: no fold<k>_deg, tip_x_mm, tip_y_mm, force_mN or tip_angle_deg column to plot",
                 path);
   qsort(s, (size_t)ns, sizeof *s, series_cmp);
+  /* mountain or valley: the sign of the fold's largest magnitude (the table carries no labels) */
+  for (int q = 0; mode == 0 && q < ns; ++q) {
+    double big = 0.0;
+    for (int t = 0; t < 2; ++t) {
+      int col = t ? s[q].rc : s[q].sc;
+      for (int i = 0; tabs[t] && col >= 0 && i < tabs[t]->n_rows; ++i) {
+        double v = mf_table_get(tabs[t], i, col);
+        if (isfinite(v) && fabs(v) > fabs(big)) big = v;
+      }
+    }
+    s[q].mountain = big < 0;
+    if (s[q].mountain) {
+      snprintf(buf, sizeof buf, "dashed %s", s[q].label);
+      mf_plot_note(buf);
+    }
+  }
 
   /* data ranges */
   for (int t = 0; t < 2; ++t) {
@@ -132,6 +149,8 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   for (int q = 0; q < ns && q < 16; ++q) legend_w = fmax(legend_w, mf_plot_text_width(cr, s[q].label));
   legend_w = fmax(legend_w, mf_plot_text_width(cr, "simulation"));
   legend_w += 80;
+  legend_w = fmax(legend_w, mf_plot_text_width(cr, "dashed: mountain (\xE2\x88\x92)") + 30);
+  if (ns > 20) legend_w = fmax(legend_w, mf_plot_text_width(cr, "19 of 999 listed, all drawn") + 30);
   R = FIG_W - legend_w - 45;
 
 #define XS(v) (L + ((v) - xlo) / (xhi - xlo) * (R - L))
@@ -180,6 +199,10 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     }
     mf_plot_set_rgb(cr, series_colour(q, ns));
     cairo_set_line_width(cr, 2.6);
+    {
+      double dash[2] = {9.0, 6.0};
+      cairo_set_dash(cr, dash, s[q].mountain ? 2 : 0, 0.0);
+    }
     for (int i = 0; i < sim->n_rows; ++i) {
       double b = mf_table_get(sim, i, bcol[0]), v = mf_table_get(sim, i, s[q].sc);
       if (!isfinite(b) || !isfinite(v)) { pen = 0; continue; }
@@ -187,6 +210,7 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
       pen = 1;
     }
     cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0.0);
   }
   cairo_restore(cr); /* the markers lie inside the axis ranges: unclipped, so none is cut in half */
   for (int q = 0; rec && q < ns; ++q) {
@@ -224,8 +248,10 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     int any_sim = 0, any_rec = 0;
     for (int q = 0; q < ns; ++q) { any_sim |= s[q].sc >= 0; any_rec |= s[q].rc >= 0; }
     both = both && any_sim && any_rec;
+    int any_m = 0;
+    for (int q = 0; q < ns; ++q) any_m |= s[q].mountain;
     if (shown > 20) shown = 19;
-    h = row * (shown + (shown < ns) + (both ? 2.6 : 0)) + 18;
+    h = row * (shown + (shown < ns) + any_m + (both ? 2.6 : 0)) + 18;
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_rectangle(cr, lx, ly, legend_w, h);
     cairo_fill_preserve(cr);
@@ -238,22 +264,31 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
       double y = ly + 9 + row * (e + 0.5);
       mf_rgb col = series_colour(q, ns);
       if (s[q].sc >= 0) {
+        double dash[2] = {9.0, 6.0};
         mf_plot_set_rgb(cr, col);
         cairo_set_line_width(cr, 2.6);
+        cairo_set_dash(cr, dash, s[q].mountain ? 2 : 0, 0.0);
         cairo_move_to(cr, lx + 12, y); cairo_line_to(cr, lx + 50, y);
         cairo_stroke(cr);
+        cairo_set_dash(cr, NULL, 0, 0.0);
       }
+      snprintf(buf, sizeof buf, "legend %s", s[q].label);
+      mf_plot_note(buf);
       if (s[q].rc >= 0) mf_plot_marker(cr, lx + 31, y, 5.2, col);
       cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
       mf_plot_text(cr, lx + 62, y, s[q].label, 0, 0.5);
     }
     if (shown < ns) {
-      snprintf(buf, sizeof buf, "(%d of %d shown)", shown, ns);
+      snprintf(buf, sizeof buf, "%d of %d listed, all drawn", shown, ns);
       cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-      mf_plot_text(cr, lx + 62, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
+      mf_plot_text(cr, lx + 12, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
+    }
+    if (any_m) {
+      cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+      mf_plot_text(cr, lx + 12, ly + 9 + row * (shown + (shown < ns) + 0.5), "dashed: mountain (\xE2\x88\x92)", 0, 0.5);
     }
     if (both) {
-      double y = ly + 9 + row * (shown + (shown < ns) + 0.9);
+      double y = ly + 9 + row * (shown + (shown < ns) + any_m + 0.9);
       mf_rgb g = mf_rgb_hex(0x444444);
       cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
       cairo_move_to(cr, lx + 10, y - row * 0.45); cairo_line_to(cr, lx + legend_w - 10, y - row * 0.45);

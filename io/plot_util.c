@@ -177,7 +177,7 @@ int mf_plot_mag_distinct(const double *dirs, int n, double *out, int max) {
 #define KEY_MAX 8
 static double last_key[2 * KEY_MAX];
 static int last_key_n;
-static char notes[256];
+static char notes[4096];
 
 /* the key of directions dirs [stride n] (stride 2 or 3) */
 static double mag_key(cairo_t *cr, double x, double y, double fs, const double *dirs, int n, int stride) {

@@ -62,6 +62,46 @@ static void check_note(const char *what, const char *mark, int want) {
   CHECK(has == want, "%s: %s %s", what, mark, want ? "not drawn" : "drawn");
 }
 
+/* many-crease fold plot: 30 creases, the even ones mountains; mountains dashed, valleys solid, the
+ * legend lists first and last among evenly spaced ones and says so */
+static void test_many_folds(const char *out) {
+  char names[31][24], png[4096];
+  const char *ptr[31];
+  mf_table *t = NULL;
+  snprintf(names[0], sizeof names[0], "B_mT");
+  ptr[0] = names[0];
+  for (int k = 1; k <= 30; ++k) { snprintf(names[k], sizeof names[k], "fold%d_deg", k); ptr[k] = names[k]; }
+  CHECK(mf_table_create(31, ptr, &t) == 0, "table");
+  if (!t) return;
+  for (int i = 0; i <= 10; ++i) {
+    double row[31];
+    row[0] = 5.0 * i;
+    for (int k = 1; k <= 30; ++k) row[k] = (k % 2 ? 1.0 : -1.0) * i * (1.0 + 0.1 * k);
+    mf_table_add_row(t, row, i + 2);
+  }
+  snprintf(png, sizeof png, "%s/pictures_folds30.png", out);
+  mf_plot_notes_reset();
+  CHECK(mf_plot_folds(t, NULL, "30 creases", png) == 0, "fold plot: %s", mf_error_last()->msg);
+  const char *n = mf_plot_notes();
+  int dashed_even = 1, solid_odd = 1, listed = 0;
+  for (int k = 1; k <= 30; ++k) {
+    char d[40], l[40];
+    snprintf(d, sizeof d, "dashed fold %d,", k);
+    snprintf(l, sizeof l, "legend fold %d,", k);
+    char nn[4200];
+    snprintf(nn, sizeof nn, "%s,", n);                         /* every entry ends with ',' */
+    int has = strstr(nn, d) != NULL;
+    if (k % 2 == 0 && !has) dashed_even = 0;
+    if (k % 2 == 1 && has) solid_odd = 0;
+    listed += strstr(nn, l) != NULL;
+    if ((k == 1 || k == 30) && !strstr(nn, l)) CHECK(0, "fold %d not in the legend", k);
+  }
+  printf("30-crease fold plot: %d creases listed in the legend\n", listed);
+  CHECK(dashed_even && solid_odd, "mountains (even creases) dashed, valleys solid: %s", n);
+  CHECK(listed == 19, "%d creases listed, expected 19 of 30", listed);
+  mf_table_destroy(&t);
+}
+
 int main(int argc, char **argv) {
   const char *src = argc > 1 ? argv[1] : ".", *out = argc > 2 ? argv[2] : ".";
   char path[4096], png[4096];
@@ -71,6 +111,7 @@ int main(int argc, char **argv) {
   mf_mesh *mesh = NULL;
   double *md = NULL;
   test_colour_rule();
+  test_many_folds(out);
   snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src);
   CHECK(mf_pattern_read(path, &p) == 0, "%s: %s", path, mf_error_last()->msg);
   if (!p) goto done;
