@@ -172,8 +172,13 @@ static void print_table(const mf_result *r, const char *csv, FILE *f) {
     if (r->has_force) fprintf(f, "  %10.4f", r->force[2 * i + r->force_component] * 1e3);
     fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] > 0 ? " UNSTABLE" : "");
   }
-  if (nc > 8 && csv) fprintf(f, "(creases 9-%d: %d more columns in %s)\n", nc, nc - 8, csv);
-  else if (nc > 8) fprintf(f, "(creases 9-%d not shown: -o FILE.csv writes every crease)\n", nc);
+  if (nc > 8) {
+    char which[32];
+    if (nc == 9) snprintf(which, sizeof which, "crease 9");
+    else snprintf(which, sizeof which, "creases 9-%d", nc);
+    if (csv) fprintf(f, "(%s: in %s)\n", which, csv);
+    else fprintf(f, "(%s not shown: -o FILE.csv writes every crease)\n", which);
+  }
 }
 
 static void print_events(const mf_result *r) {
@@ -202,17 +207,26 @@ static void print_events(const mf_result *r) {
 }
 
 /* Indices of the rows nearest to the requested fields (or first / middle / last). */
-static int pick_rows(const mf_result *r, const char *at, int *rows, int max) {
+/* Rows to draw: the nearest solved field to each --at value (else four spread over the sweep).
+ * note (may be NULL): where to say which fields were drawn when they differ from those asked for. */
+static int pick_rows(const mf_result *r, const char *at, int *rows, int max, FILE *note) {
   int n = 0;
   if (at) {
     double *v = NULL;
-    int nv = 0;
+    int nv = 0, differ = 0;
     if (!cli_parse_list(at, &v, &nv)) return -1;
     for (int j = 0; j < nv && n < max; ++j) {
       int best = 0;
       for (int i = 1; i < r->n_rows; ++i)
         if (fabs(r->B[i] - v[j]) < fabs(r->B[best] - v[j])) best = i;
       rows[n++] = best;
+      differ |= fabs(r->B[best] - v[j]) > 1e-9 * fmax(fabs(v[j]), 1e-3);
+    }
+    if (note && (differ || nv > max)) {
+      fprintf(note, "--at %s: drew B =", at);
+      for (int j = 0; j < n; ++j) fprintf(note, "%s %.4g", j ? "," : "", r->B[rows[j]] * 1e3);
+      if (nv > max) fprintf(note, " mT (the nearest solved fields; the first %d of %d)\n", max, nv);
+      else fprintf(note, " mT (the nearest solved fields)\n");
     }
     mf_free(v);
   } else {
@@ -223,10 +237,11 @@ static int pick_rows(const mf_result *r, const char *at, int *rows, int max) {
   return n;
 }
 
-static int write_shapes(const mf_model *m, const mf_result *r, const char *at, const char *path, const char *title) {
+static int write_shapes(const mf_model *m, const mf_result *r, const char *at, const char *path, const char *title,
+                        FILE *note) {
   int rows[16], err = 0, ns = 0;
   mf_shape shapes[16];
-  int n = pick_rows(r, at, rows, 16);
+  int n = pick_rows(r, at, rows, 16, note);
   if (n < 0) return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", at);
   memset(shapes, 0, sizeof shapes);
   for (int i = 0; i < n; ++i) {
@@ -328,7 +343,7 @@ static int run_simulation(const sim_args *a, int print) {
     if (print) printf("wrote %s/field.pvd (%d VTU steps of B, H and the Maxwell forces, air included)\n", a->vtu, r->n_rows);
   }
   if ((a->plot || a->shape) && r->n_rows > 0 && sheet) { /* sheet: the folded sheet at the --at fields */
-    int rows[12], nr = pick_rows(r, a->at, rows, 12);
+    int rows[12], nr = pick_rows(r, a->at, rows, 12, print ? stdout : NULL);
     MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
     const double *xs[12];
     double Bs[12];
@@ -344,12 +359,12 @@ static int run_simulation(const sim_args *a, int print) {
       }
   } else if (a->plot && r->n_rows > 0 && mss) { /* MSS: field lines, magnetization and tractions at the --at fields */
     int rows[16];
-    int nr = pick_rows(r, a->at, rows, 16);
+    int nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
     if (nr < 0) { err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", a->at); goto done; }
     MF_CALL_GOTO(mf_plot_mss_rows(m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
-    int rows[16], nr = pick_rows(r, a->at, rows, 16);
+    int rows[16], nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
     MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
     MF_CALL_GOTO(mf_plot_fe_rows(m, r, rows, nr, mf_pattern_field(p)->direction, t, rec, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
@@ -362,7 +377,7 @@ static int run_simulation(const sim_args *a, int print) {
     if (print) printf("wrote %s\n", a->plot_folds);
   }
   if (a->shape && r->n_rows > 0 && !sheet) {
-    MF_CALL_GOTO(write_shapes(m, r, a->at, a->shape, mf_pattern_name(p)));
+    MF_CALL_GOTO(write_shapes(m, r, a->at, a->shape, mf_pattern_name(p), print && !(a->plot && (fe || mss)) ? stdout : NULL));
     if (print) printf("wrote %s\n", a->shape);
   }
   if (solve_err) {

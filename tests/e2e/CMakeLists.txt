@@ -6,3 +6,7 @@ set_tests_properties(e2e.cli PROPERTIES LABELS e2e)
 add_test(NAME e2e.miura_svg COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_miura_svg.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-miura)
 set_tests_properties(e2e.miura_svg PROPERTIES LABELS "e2e;sheet")
+# issue 13 sections 6-7: the FE stability column, --at naming the fields drawn, the table's note on crease columns
+add_test(NAME e2e.pictures COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_pictures_cli.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-pictures)
+set_tests_properties(e2e.pictures PROPERTIES LABELS e2e)
