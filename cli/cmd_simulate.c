@@ -369,11 +369,11 @@ static int run_simulation(const sim_args *a, int print) {
     MF_CALL_GOTO(mf_plot_fe_rows(m, r, rows, nr, mf_pattern_field(p)->direction, t, rec, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0) {
-    MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot));
+    MF_CALL_GOTO(mf_plot_folds_path(t, rec, r->n_negative, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   }
   if (a->plot_folds && r->n_rows > 0) {  /* the fold angles vs field, rows joined in order (an arc-length path as traced) */
-    MF_CALL_GOTO(mf_plot_folds(t, rec, mf_pattern_name(p), a->plot_folds));
+    MF_CALL_GOTO(mf_plot_folds_path(t, rec, r->n_negative, mf_pattern_name(p), a->plot_folds));
     if (print) printf("wrote %s\n", a->plot_folds);
   }
   if (a->shape && r->n_rows > 0 && !sheet) {

@@ -63,6 +63,11 @@ int mf_same_file(const char *a, const char *b);
  *  columns of `rec` as points when rec != NULL; tip or force columns are plotted instead
  *  when there are no folds. Title may be NULL. Atomic. */
 int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, const char *path);
+/** mf_plot_folds with the stability of the simulated rows: n_negative [sim rows] (NULL: not known), the
+ *  unstable modes of each row (an arc-length path's unstable branch is drawn dotted) and its limit
+ *  points (rows where B turns back) marked with rings. */
+int mf_plot_folds_path(const mf_table *sim, const mf_table *rec, const int *n_negative, const char *title,
+                       const char *path);
 /** Deformed strip at n states side by side or overlaid (substrate band, patches coloured by
  *  polarity, magnetization arrows, field arrow, scale bar, B label). Atomic. */
 int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char *path);

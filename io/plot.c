@@ -56,6 +56,11 @@ static void add_series(series *s, int *n, const mf_table *sim, const mf_table *r
 }
 
 int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, const char *path) {
+  return mf_plot_folds_path(sim, rec, NULL, title, path);
+}
+
+int mf_plot_folds_path(const mf_table *sim, const mf_table *rec, const int *n_negative, const char *title,
+                       const char *path) {
   int err = 0, ns = 0, cap = 0, mode = 0; /* mode 0 folds, 1 tip, 2 force, 3 tip angle */
   series *s = NULL;
   mf_canvas c;
@@ -64,6 +69,7 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   int bcol[2] = {-1, -1};
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY, xstep, ystep;
   double L = 105, T = 78, R, B = FIG_H - 88, legend_w = 0;
+  int any_limit = 0;
   char buf[128];
   static const char *ylabel[] = {"fold angle (\xC2\xB0)", "tip position (mm)", "reaction force (mN)",
                                  "tip angle (\xC2\xB0)"};
@@ -197,20 +203,53 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
         cairo_stroke(cr);
       }
     }
-    mf_plot_set_rgb(cr, series_colour(q, ns));
-    cairo_set_line_width(cr, 2.6);
-    {
-      double dash[2] = {9.0, 6.0};
-      cairo_set_dash(cr, dash, s[q].mountain ? 2 : 0, 0.0);
-    }
+    /* stable stretches: solid (valley) or dashed (mountain); unstable ones (either end unstable): dotted, light */
+    double px = 0, py = 0;
+    int style = -1;
     for (int i = 0; i < sim->n_rows; ++i) {
       double b = mf_table_get(sim, i, bcol[0]), v = mf_table_get(sim, i, s[q].sc);
       if (!isfinite(b) || !isfinite(v)) { pen = 0; continue; }
-      if (pen) cairo_line_to(cr, XS(b), YS(v)); else cairo_move_to(cr, XS(b), YS(v));
+      if (pen) {
+        int st = n_negative && (n_negative[i] > 0 || n_negative[i - 1] > 0);
+        if (st != style) {
+          if (style >= 0) cairo_stroke(cr);
+          double dash[2] = {9.0, 6.0}, dot[2] = {1.5, 5.0};
+          if (st) {
+            mf_plot_set_rgb(cr, mf_rgb_mix(series_colour(q, ns), mf_rgb_hex(0xffffff), 0.35));
+            cairo_set_line_width(cr, 2.0);
+            cairo_set_dash(cr, dot, 2, 0.0);
+            mf_plot_note("unstable branch");
+          } else {
+            mf_plot_set_rgb(cr, series_colour(q, ns));
+            cairo_set_line_width(cr, 2.6);
+            cairo_set_dash(cr, dash, s[q].mountain ? 2 : 0, 0.0);
+          }
+          style = st;
+          cairo_move_to(cr, px, py);
+        }
+        cairo_line_to(cr, XS(b), YS(v));
+      }
+      px = XS(b);
+      py = YS(v);
       pen = 1;
     }
-    cairo_stroke(cr);
+    if (style >= 0) cairo_stroke(cr);
     cairo_set_dash(cr, NULL, 0, 0.0);
+    /* limit points: B turns back along the path */
+    for (int i = 1; i + 1 < sim->n_rows; ++i) {
+      double b0 = mf_table_get(sim, i - 1, bcol[0]), b = mf_table_get(sim, i, bcol[0]), b1 = mf_table_get(sim, i + 1, bcol[0]);
+      double v = mf_table_get(sim, i, s[q].sc);
+      if (!isfinite(b0) || !isfinite(b) || !isfinite(b1) || !isfinite(v) || !((b - b0) * (b1 - b) < 0)) continue;
+      cairo_set_source_rgb(cr, 1, 1, 1);
+      cairo_new_path(cr);
+      cairo_arc(cr, XS(b), YS(v), 6.5, 0, 2 * MF_PI);
+      cairo_fill_preserve(cr);
+      mf_plot_set_rgb(cr, series_colour(q, ns));
+      cairo_set_line_width(cr, 2.2);
+      cairo_stroke(cr);
+      any_limit = 1;
+      mf_plot_note("limit point");
+    }
   }
   cairo_restore(cr); /* the markers lie inside the axis ranges: unclipped, so none is cut in half */
   for (int q = 0; rec && q < ns; ++q) {
@@ -248,10 +287,11 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     int any_sim = 0, any_rec = 0;
     for (int q = 0; q < ns; ++q) { any_sim |= s[q].sc >= 0; any_rec |= s[q].rc >= 0; }
     both = both && any_sim && any_rec;
-    int any_m = 0;
+    int any_m = 0, any_u = strstr(mf_plot_notes(), "unstable branch") != NULL;
     for (int q = 0; q < ns; ++q) any_m |= s[q].mountain;
     if (shown > 20) shown = 19;
-    h = row * (shown + (shown < ns) + any_m + (both ? 2.6 : 0)) + 18;
+    int extra = any_m + any_u + any_limit;
+    h = row * (shown + (shown < ns) + extra + (both ? 2.6 : 0)) + 18;
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_rectangle(cr, lx, ly, legend_w, h);
     cairo_fill_preserve(cr);
@@ -283,12 +323,30 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
       cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
       mf_plot_text(cr, lx + 12, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
     }
-    if (any_m) {
+    {
+      int r0 = shown + (shown < ns);
       cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-      mf_plot_text(cr, lx + 12, ly + 9 + row * (shown + (shown < ns) + 0.5), "dashed: mountain (\xE2\x88\x92)", 0, 0.5);
+      if (any_m) mf_plot_text(cr, lx + 12, ly + 9 + row * (r0++ + 0.5), "dashed: mountain (\xE2\x88\x92)", 0, 0.5);
+      if (any_u) {
+        double y = ly + 9 + row * (r0++ + 0.5), dot[2] = {1.5, 5.0};
+        cairo_set_line_width(cr, 2.0);
+        cairo_set_dash(cr, dot, 2, 0.0);
+        cairo_move_to(cr, lx + 12, y); cairo_line_to(cr, lx + 50, y);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, NULL, 0, 0.0);
+        mf_plot_text(cr, lx + 62, y, "unstable", 0, 0.5);
+      }
+      if (any_limit) {
+        double y = ly + 9 + row * (r0++ + 0.5);
+        cairo_set_line_width(cr, 2.2);
+        cairo_new_path(cr);
+        cairo_arc(cr, lx + 31, y, 6.5, 0, 2 * MF_PI);
+        cairo_stroke(cr);
+        mf_plot_text(cr, lx + 62, y, "limit point", 0, 0.5);
+      }
     }
     if (both) {
-      double y = ly + 9 + row * (shown + (shown < ns) + any_m + 0.9);
+      double y = ly + 9 + row * (shown + (shown < ns) + extra + 0.9);
       mf_rgb g = mf_rgb_hex(0x444444);
       cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
       cairo_move_to(cr, lx + 10, y - row * 0.45); cairo_line_to(cr, lx + legend_w - 10, y - row * 0.45);
