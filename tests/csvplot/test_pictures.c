@@ -235,6 +235,38 @@ int main(int argc, char **argv) {
     mf_model_destroy(&mm);
     mf_pattern_destroy(&ps);
   }
+  /* arc-length path of the snapping flap: the unstable branch dotted, the two limit points ringed */
+  {
+    mf_pattern *ps = NULL;
+    mf_model *mm = NULL;
+    mf_result *rr = NULL;
+    mf_table *tt = NULL;
+    snprintf(path, sizeof path, "%s/tests/sheet/data/snap-fold.xml", src);
+    mf_model_options o;
+    mf_model_options_default(&o);
+    o.arc_length = 1;
+    double B[2] = {0.0, 0.003};
+    CHECK(mf_pattern_read(path, &ps) == 0 && mf_model_create(ps, &o, &mm) == 0 &&
+          mf_model_solve(mm, B, 2, NULL, NULL, &rr) == 0 && mf_result_to_table(rr, &tt) == 0, "snap-fold arc: %s",
+          mf_error_last()->msg);
+    if (tt) {
+      int nu = 0;
+      for (int i = 0; i < rr->n_rows; ++i) nu += rr->n_negative[i] > 0;
+      snprintf(png, sizeof png, "%s/pictures_arc.png", out);
+      mf_plot_notes_reset();
+      CHECK(mf_plot_folds_path(tt, NULL, rr->n_negative, "snap fold", png) == 0, "arc plot: %s", mf_error_last()->msg);
+      printf("arc-length plot: %d rows, %d unstable; marks \"%s\"\n", rr->n_rows, nu, mf_plot_notes());
+      check_note("arc-length plot", "unstable branch", 1);
+      check_note("arc-length plot", "limit point", 1);
+      mf_plot_notes_reset();
+      CHECK(mf_plot_folds(tt, NULL, "snap fold", png) == 0, "arc plot: %s", mf_error_last()->msg);
+      check_note("fold plot without stability", "unstable branch", 0);
+    }
+    mf_table_destroy(&tt);
+    mf_result_destroy(&rr);
+    mf_model_destroy(&mm);
+    mf_pattern_destroy(&ps);
+  }
 done:
   mf_free(md);
   mf_mesh_destroy(&mesh);
