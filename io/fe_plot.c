@@ -201,6 +201,12 @@ static void draw_folds(cairo_t *cr, double L, double T, double R, double Bt, con
       if (k >= 1 && k <= MAX_FOLDS) { cols[t][k - 1] = j; nf = k > nf ? k : nf; }
     }
   }
+  int n_all = 0;                                               /* folds in the tables, drawn or not */
+  for (int t = 0; t < 2; ++t)
+    for (int j = 0; tabs[t] && j < tabs[t]->n_cols; ++j) {
+      int k = mf_plot_fold_number(tabs[t]->names[j]);
+      if (k > n_all) n_all = k;
+    }
   int tip = nf == 0; /* no creases (a rod): the tip angle instead */
   for (int t = 0; tip && t < 2; ++t)
     if (tabs[t] && (cols[t][0] = mf_table_col(tabs[t], "tip_angle_deg")) >= 0) nf = 1;
@@ -259,12 +265,22 @@ static void draw_folds(cairo_t *cr, double L, double T, double R, double Bt, con
   cairo_rotate(cr, -0.5 * MF_PI);
   mf_plot_text(cr, 0, 0, tip ? "tip angle (\xC2\xB0)" : "fold angle (\xC2\xB0)", 0.5, 0.5);
   cairo_restore(cr);
+  int any_m = 0;
   for (int k = 0; k < nf; ++k) {
     mf_rgb c = mf_plot_palette(k);
+    double big = 0.0, mdash[2] = {9.0, 6.0};                    /* a mountain (largest fold negative): dashed */
+    for (int t = 0; !tip && t < 2; ++t)
+      for (int i = 0; tabs[t] && cols[t][k] >= 0 && i < tabs[t]->n_rows; ++i) {
+        double a = mf_table_get(tabs[t], i, cols[t][k]);
+        if (isfinite(a) && fabs(a) > fabs(big)) big = a;
+      }
+    int mountain = big < 0;
+    any_m |= mountain;
     if (cols[0][k] >= 0 && bcol[0] >= 0) {
       int first = 1;
       mf_plot_set_rgb(cr, c);
       cairo_set_line_width(cr, 2.6);
+      cairo_set_dash(cr, mdash, mountain ? 2 : 0, 0.0);
       for (int i = 0; i < sim->n_rows; ++i) {
         double b = mf_table_get(sim, i, bcol[0]), a = mf_table_get(sim, i, cols[0][k]);
         if (!isfinite(b) || !isfinite(a)) { first = 1; continue; }
@@ -272,6 +288,7 @@ static void draw_folds(cairo_t *cr, double L, double T, double R, double Bt, con
         first = 0;
       }
       cairo_stroke(cr);
+      cairo_set_dash(cr, NULL, 0, 0.0);
     }
     if (rec && cols[1][k] >= 0 && bcol[1] >= 0)
       for (int i = 0; i < rec->n_rows; ++i) {
@@ -282,17 +299,26 @@ static void draw_folds(cairo_t *cr, double L, double T, double R, double Bt, con
     double ly = T + 20 + 24 * k;
     mf_plot_set_rgb(cr, c);
     cairo_set_line_width(cr, 3);
+    cairo_set_dash(cr, mdash, mountain ? 2 : 0, 0.0);
     cairo_move_to(cr, L + 14, ly); cairo_line_to(cr, L + 44, ly);
     cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0.0);
     if (tip) snprintf(buf, sizeof buf, "tip angle");
     else snprintf(buf, sizeof buf, "fold %d", k + 1);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     mf_plot_text(cr, L + 52, ly, buf, 0.0, 0.5);
   }
-  int any_rec = 0;
+  int any_rec = 0, extra = 0;
   for (int k = 0; rec && k < nf; ++k) any_rec |= cols[1][k] >= 0;
+  cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+  if (any_m) mf_plot_text(cr, L + 14, T + 20 + 24 * (nf + extra++), "dashed: mountain (\xE2\x88\x92)", 0.0, 0.5);
+  if (!tip && n_all > nf) {                                    /* say which folds the panel shows */
+    snprintf(buf, sizeof buf, "folds 1-%d of %d drawn", nf, n_all);
+    mf_plot_text(cr, L + 14, T + 20 + 24 * (nf + extra++), buf, 0.0, 0.5);
+    mf_plot_note("folds shown of");
+  }
   if (any_rec) {
-    double ly = T + 20 + 24 * nf;
+    double ly = T + 20 + 24 * (nf + extra);
     mf_plot_marker(cr, L + 29, ly, 5.0, mf_rgb_hex(0x555555));
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     mf_plot_text(cr, L + 52, ly, "recording", 0.0, 0.5);
