@@ -116,7 +116,8 @@ int cmd_mesh(int argc, char **argv) {
     double *md = NULL;
     int nmd = 0;
     MF_CALL_GOTO(mf_pattern_mag_dirs(p, &md, &nmd));
-    err = mf_mesh_plot(m, md, nmd, title, png);
+    const mf_supports *sup = mf_pattern_strip(p) ? mf_pattern_supports(p) : NULL;
+    err = mf_mesh_plot(m, md, nmd, sup && (sup->clamp_end || sup->displace), title, png);
     mf_free(md);
     if (err) goto done;
   }

@@ -85,7 +85,7 @@ static void elem_path(cairo_t *cr, const view *v, const mf_mesh_data *d, int e) 
 }
 
 static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const double *mdir, int n_mdir,
-                       const char *label, int midpoints) {
+                       int end_support, const char *label, int midpoints) {
   cairo_save(cr);
   cairo_rectangle(cr, v->px, v->py, v->pw, v->ph);
   cairo_clip(cr);
@@ -120,7 +120,8 @@ static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const 
   /* interfaces and supports */
   for (int i = 0; i < d->n_edges; ++i) {
     const char *g = d->group_name[d->edge_group[i]];
-    int itf = strncmp(g, "interface:", 10) == 0, sup = strcmp(g, "clamp") == 0 || strcmp(g, "end") == 0;
+    int itf = strncmp(g, "interface:", 10) == 0, sup = strcmp(g, "clamp") == 0 || (end_support && strcmp(g, "end") == 0);
+    if (sup) mf_plot_note(strcmp(g, "clamp") == 0 ? "clamp" : "end support");
     if (!itf && !sup) continue;
     const double *a = d->xy + 2 * d->edge_node[3 * i], *b = d->xy + 2 * d->edge_node[3 * i + 1];
     cairo_move_to(cr, X(v, a[0]), Y(v, a[1]));
@@ -154,7 +155,7 @@ static void draw_panel(cairo_t *cr, const view *v, const mf_mesh_data *d, const 
   cairo_show_text(cr, buf);
 }
 
-int mf_mesh_plot(const mf_mesh *m, const double *mdir, int n_mdir, const char *title, const char *path) {
+int mf_mesh_plot(const mf_mesh *m, const double *mdir, int n_mdir, int end_support, const char *title, const char *path) {
   int err = 0;
   mf_canvas cv;
   cairo_t *cr = NULL;
@@ -224,10 +225,10 @@ int mf_mesh_plot(const mf_mesh *m, const double *mdir, int n_mdir, const char *t
   snprintf(l1, sizeof l1, "whole model: %.1f x %.1f mm, %d elements, %d nodes", (mx1 - mx0) * 1e3, (my1 - my0) * 1e3,
            d.n_elements, d.n_nodes);
   snprintf(l2, sizeof l2, "structure: %.1f x %.2f mm", sw * 1e3, sh * 1e3);
-  snprintf(l3, sizeof l3, "zoom on %s (dots: mid-side nodes; black: magnetic interfaces; green: clamp / end)", zname);
-  draw_panel(cr, &v1, &d, mdir, n_mdir, l1, 0);
-  draw_panel(cr, &v2, &d, mdir, n_mdir, l2, 0);
-  draw_panel(cr, &v3, &d, mdir, n_mdir, l3, 1);
+  snprintf(l3, sizeof l3, "zoom on %s (dots: mid-side nodes; black: magnetic interfaces; green: supports)", zname);
+  draw_panel(cr, &v1, &d, mdir, n_mdir, end_support, l1, 0);
+  draw_panel(cr, &v2, &d, mdir, n_mdir, end_support, l2, 0);
+  draw_panel(cr, &v3, &d, mdir, n_mdir, end_support, l3, 1);
   /* legend: air, non-magnetic material, the magnetization key of every picture */
   {
     double lx = MARGIN, ly = H - 14;

@@ -38,8 +38,10 @@ int mf_mesh_write_vtu(const mf_mesh *m, const char *path);
  *  coloured by their magnetization direction with the colour rule of every picture:
  *  mdir [2 (n_mdir)] holds the written direction of the substrate (index 0; 0 0 when not
  *  magnetic) and of patch i (region "mae:i", index i); NULL: every patch "magnetic, direction
- *  not given". PNG or SVG by the extension. title may be NULL. Atomic. */
-int mf_mesh_plot(const mf_mesh *m, const double *mdir, int n_mdir, const char *title, const char *path);
+ *  not given". The clamp group is drawn as a support, the end group only when end_support (the end
+ *  is clamped or displaced; else it is a free face). PNG or SVG by the extension. title may be
+ *  NULL. Atomic. */
+int mf_mesh_plot(const mf_mesh *m, const double *mdir, int n_mdir, int end_support, const char *title, const char *path);
 /** The written magnetization directions of a strip pattern's substrate and patches in the
  *  layout of mf_mesh_plot: *out [2 (1 + patches)] (mf_free), *n = 1 + patches (NULL, 0 for a sheet). */
 int mf_pattern_mag_dirs(const mf_pattern *p, double **out, int *n);

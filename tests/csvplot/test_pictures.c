@@ -177,8 +177,10 @@ int main(int argc, char **argv) {
           "written directions of accordion4: substrate (%g %g), patches %g %g %g %g", md[0], md[1], md[2], md[4], md[6], md[8]);
     snprintf(png, sizeof png, "%s/pictures_mesh.png", out);
     mf_plot_notes_reset();
-    CHECK(mf_mesh_plot(mesh, md, nmd, "accordion mesh", png) == 0, "mesh picture: %s", mf_error_last()->msg);
+    CHECK(mf_mesh_plot(mesh, md, nmd, 0, "accordion mesh", png) == 0, "mesh picture: %s", mf_error_last()->msg);
     check_key("mesh picture", 2);
+    check_note("mesh picture", "clamp", 1);
+    check_note("mesh picture", "end support", 0);                /* accordion4's end is free */
   }
   /* MSS picture: the key, a colour bar of |B|, clamps at both ends of accordion2, scale bars */
   {

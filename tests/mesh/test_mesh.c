@@ -530,7 +530,7 @@ static void test_roundtrip(void) {
     CHECK(r && mf_mesh_write_msh(r, msh2) == 0 && mf_mesh_read_msh(msh2, &r2) == 0, "second round trip");
     if (r && r2) CHECK(same_mesh(r, r2, 0.2) == 0, "second round trip changes the mesh");
     CHECK(mf_mesh_write_vtu(m, vtu) == 0, "write vtu: %s", mf_error_last()->msg);
-    CHECK(mf_mesh_plot(m, NULL, 0, "round trip", png) == 0, "plot: %s", mf_error_last()->msg);
+    CHECK(mf_mesh_plot(m, NULL, 0, 0, "round trip", png) == 0, "plot: %s", mf_error_last()->msg);
     /* gmsh itself opens our file and sees the same elements */
     if (m) {
       int ierr = 0;
