@@ -354,7 +354,10 @@ static int run_simulation(const sim_args *a, int print) {
     const char *paths[2] = {a->plot, a->shape};
     for (int j = 0; j < 2; ++j)
       if (paths[j]) {
-        MF_CALL_GOTO(mf_plot_sheet(mf_model_sheet(m), xs, Bs, nr, mf_pattern_field(p)->direction3, mf_pattern_name(p), paths[j]));
+        double g3[3] = {0, 0, 0};
+        if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;
+        MF_CALL_GOTO(mf_plot_sheet_g(mf_model_sheet(m), xs, Bs, nr, mf_pattern_field(p)->direction3, g3,
+                                     mf_pattern_name(p), paths[j]));
         if (print) printf("wrote %s\n", paths[j]);
       }
   } else if (a->plot && r->n_rows > 0 && mss) { /* MSS: field lines, magnetization and tractions at the --at fields */

@@ -19,6 +19,10 @@ extern "C" {
  *  (T) of state i along fdir [3]; n: 1 .. 12 states. path: .png or .svg (written atomically). */
 int mf_plot_sheet(const mf_sheet *s, const double *const *xyz, const double *B, int n, const double fdir[3],
                   const char *title, const char *path);
+/** mf_plot_sheet with the gravity vector g [3] (m/s^2, sheet frame; NULL or zero: none) drawn beside
+ *  the field arrow of every panel. */
+int mf_plot_sheet_g(const mf_sheet *s, const double *const *xyz, const double *B, int n, const double fdir[3],
+                    const double *g, const char *title, const char *path);
 
 /** Write one VTU per state (the folded triangles, point data "displacement" in m, cell data
  *  "face" and "patch" (patch index covering the triangle's centroid, -1 none)) and a

@@ -279,6 +279,11 @@ static void draw_panel(ctx_t *c, cairo_t *cr, const double *x, double B, const d
 
 int mf_plot_sheet(const mf_sheet *s, const double *const *xyz, const double *B, int n, const double fdir[3],
                   const char *title, const char *path) {
+  return mf_plot_sheet_g(s, xyz, B, n, fdir, NULL, title, path);
+}
+
+int mf_plot_sheet_g(const mf_sheet *s, const double *const *xyz, const double *B, int n, const double fdir[3],
+                    const double *g, const char *title, const char *path) {
   int err = 0;
   mf_canvas cv;
   memset(&cv, 0, sizeof cv);
@@ -318,6 +323,16 @@ int mf_plot_sheet(const mf_sheet *s, const double *const *xyz, const double *B, 
     c.cx = 0.5 * CELL_W - c.scale * 0.5 * (ulo + uhi);
     c.cy = 0.5 * CELL_H + 15 + c.scale * 0.5 * (wlo + whi);
     draw_panel(&c, cr, xyz[k], B[k], fdir, ox, oy, ord);
+    if (g && sqrt(dot3(g, g)) > 0) {                           /* gravity, projected like the field arrow */
+      double gn = sqrt(dot3(g, g)), gd[2] = {dot3(g, c.v.ex) / gn, dot3(g, c.v.ey) / gn};
+      if (hypot(gd[0], gd[1]) > 1e-6) mf_plot_gravity(cr, ox + CELL_W - 130, oy + 70, 60 * hypot(gd[0], gd[1]), gd, 14);
+      else {
+        mf_plot_font(cr, 12, 1, 1);
+        cairo_set_source_rgb(cr, 0.1, 0.45, 0.2);
+        mf_plot_text(cr, ox + CELL_W - 130, oy + 70, "g along the view", 0.5, 0.5);
+        mf_plot_note("gravity");
+      }
+    }
   }
   /* legend */
   double ly = TITLE_H + rows * CELL_H + 12, lx = 14;
