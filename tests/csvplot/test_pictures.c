@@ -231,6 +231,12 @@ int main(int argc, char **argv) {
       CHECK(nk == 4, "sheet picture: key of %d directions, expected the Miura's 4", nk);
       check_note("sheet picture", "fixed face", 1);
       check_note("sheet picture", "scale bar", 1);
+      check_note("sheet picture", "gravity", 0);
+      double g3[3] = {9.81, 0, 0};
+      mf_plot_notes_reset();
+      CHECK(mf_plot_sheet_g(mf_model_sheet(mm), st, B, 1, mf_pattern_field(ps)->direction3, g3, "miura", png) == 0,
+            "sheet picture: %s", mf_error_last()->msg);
+      check_note("sheet picture with gravity", "gravity", 1);
     }
     free(xyz);
     mf_result_destroy(&rr);
