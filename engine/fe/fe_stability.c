@@ -20,9 +20,8 @@
 #include <math.h>
 #include <string.h>
 
-/* eigenvector of the symmetric nc x nc F for its eigenvalue mu (inverse iteration) */
-static void eigvec(int nc, const double *F, double mu, double scale, double *r) {
-  double A[64], b[8];
+/* eigenvector of the symmetric nc x nc F for its eigenvalue mu (inverse iteration); A [nc nc], b [nc] workspace */
+static void eigvec(int nc, const double *F, double mu, double scale, double *r, double *A, double *b) {
   for (int i = 0; i < nc; ++i) r[i] = 1.0 + 0.1 * i;
   double sigma = mu + 1e-9 * scale;                            /* shift just off mu: (F - sigma I)^-1 */
   for (int it = 0; it < 4; ++it) {
@@ -40,19 +39,21 @@ static void eigvec(int nc, const double *F, double mu, double scale, double *r) 
 int mf_fe_stability(mf_fe *fe, double B, const double *x, int want_eig, int *n_neg, double *min_eig, double *mode) {
   int err = 0, neg = 0, nf = fe->n_free;
   int nc = fe->n_seg > 0 ? fe->n_seg : (fe->has_tip ? 1 : 0);
-  double *T = NULL, *Y = NULL, *g = NULL, *F = NULL, *W = NULL;
+  double *T = NULL, *Y = NULL, *g = NULL, *F = NULL, *W = NULL, *mu = NULL, *r = NULL;
   *n_neg = -1;
   if (min_eig) *min_eig = NAN;
   if (mode) memset(mode, 0, (size_t)fe->n_state * sizeof *mode);
   MF_CHECK(fe_assemble(fe, B, x, NULL, fe->Rt, NULL, 1) == 0, MF_ERR_SOLVER, "FE: an element is inverted at the state");
   MF_CHECK(fe_factor(fe, &neg) == 0, MF_ERR_SOLVER, "FE: the tangent is singular at B = %.6g mT", B * 1e3);
   *n_neg = neg - fe->n_p;                                      /* n_p negative pivots are -C */
-  if (!want_eig || !min_eig || nc == 0 || nc > 8) goto done;
+  if (!want_eig || !min_eig || nc == 0) goto done;
   MF_MALLOC_GOTO(T, (size_t)nc * nf, double);
   MF_MALLOC_GOTO(Y, (size_t)nc * nf, double);
   MF_MALLOC_GOTO(g, fe->n_state, double);
   MF_MALLOC_GOTO(F, nc * nc, double);
   MF_MALLOC_GOTO(W, nc * nc, double);
+  MF_MALLOC_GOTO(mu, nc, double);
+  MF_MALLOC_GOTO(r, 2 * nc, double);
   for (int c = 0; c < nc; ++c) {
     fe_rotation_grad(fe, fe->n_seg > 0 ? c : -1, x, g);
     for (int k = 0; k < nf; ++k) T[(size_t)c * nf + k] = Y[(size_t)c * nf + k] = g[fe->fdof[k]];
@@ -66,7 +67,6 @@ int mf_fe_stability(mf_fe *fe, double B, const double *x, int want_eig, int *n_n
     }
   for (int c = 0; c < nc; ++c)
     for (int d = 0; d < c; ++d) F[c * nc + d] = F[d * nc + c] = 0.5 * (F[c * nc + d] + F[d * nc + c]);
-  double mu[8];
   memcpy(W, F, (size_t)(nc * nc) * sizeof *W);
   mf_sym_eigen(nc, W, mu);
   /* lambda = 1 / mu: the most negative lambda is the negative mu nearest 0, else 1 / the largest mu */
@@ -81,8 +81,8 @@ int mf_fe_stability(mf_fe *fe, double B, const double *x, int want_eig, int *n_n
   if (*n_neg > 0 && lam > 0) goto done;
   *min_eig = lam / kscale;
   if (mode) {                                                  /* u = K^-1 T^T S_c r: T u = r, |r| = 1 */
-    double r[8], z[8];
-    eigvec(nc, F, best, scale, r);
+    double *z = r + nc;
+    eigvec(nc, F, best, scale, r, W, z);
     for (int i = 0; i < nc; ++i) z[i] = r[i] / best;           /* S_c r = r / mu */
     for (int k = 0; k < nf; ++k) {
       double s = 0.0;
@@ -96,5 +96,7 @@ done:
   mf_free(g);
   mf_free(F);
   mf_free(W);
+  mf_free(mu);
+  mf_free(r);
   return err;
 }
