@@ -18,30 +18,6 @@
 
 /* ================================================================ drawing helpers */
 
-static mf_rgb hsl(double h, double s, double l) {
-  double c = (1 - fabs(2 * l - 1)) * s, hp = fmod(fmod(h, 360.0) + 360.0, 360.0) / 60.0;
-  double x = c * (1 - fabs(fmod(hp, 2.0) - 1)), m = l - c / 2;
-  mf_rgb o = {0, 0, 0};
-  if (hp < 1) { o.r = c; o.g = x; }
-  else if (hp < 2) { o.r = x; o.g = c; }
-  else if (hp < 3) { o.g = c; o.b = x; }
-  else if (hp < 4) { o.g = x; o.b = c; }
-  else if (hp < 5) { o.r = x; o.b = c; }
-  else { o.r = c; o.b = x; }
-  o.r += m; o.g += m; o.b += m;
-  return o;
-}
-
-/* Colour of a magnetization direction: a hue wheel with +x red, +y amber, -x blue,
- * -y purple (piecewise linear in the angle, so every direction has its own colour). */
-static mf_rgb polarity_colour(double dx, double dy) {
-  static const double ang[] = {0, 90, 180, 270, 360}, hue[] = {0, 42, 215, 285, 360};
-  double a = atan2(dy, dx) * 180.0 / MF_PI, h = 0;
-  if (a < 0) a += 360.0;
-  for (int i = 0; i < 4; ++i)
-    if (a <= ang[i + 1]) { h = hue[i] + (hue[i + 1] - hue[i]) * (a - ang[i]) / (ang[i + 1] - ang[i]); break; }
-  return hsl(h, 0.68, 0.52);
-}
 
 /* ================================================================ fold plot */
 
@@ -50,6 +26,7 @@ typedef struct {
   char name[MF_COLNAME_MAX];
   char label[64];
   int sc, ssd, rc, rsd; /* columns in sim / rec (value, _sd), -1 when absent */
+  int mountain;       /* a fold that goes negative (mountain): drawn dashed */
 } series;
 
 static int series_cmp(const void *a, const void *b) {
@@ -59,7 +36,7 @@ static int series_cmp(const void *a, const void *b) {
 
 static mf_rgb series_colour(int i, int n) {
   if (n <= 10) return mf_plot_palette(i);
-  return hsl(240.0 - 300.0 * i / (n - 1), 0.7, 0.45); /* many creases: a gradient along the strip */
+  return mf_plot_hsl(240.0 - 300.0 * i / (n - 1), 0.7, 0.45); /* many creases: a gradient along the strip */
 }
 
 static void add_series(series *s, int *n, const mf_table *sim, const mf_table *rec, const char *name, int k,
@@ -79,6 +56,11 @@ static void add_series(series *s, int *n, const mf_table *sim, const mf_table *r
 }
 
 int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, const char *path) {
+  return mf_plot_folds_path(sim, rec, NULL, title, path);
+}
+
+int mf_plot_folds_path(const mf_table *sim, const mf_table *rec, const int *n_negative, const char *title,
+                       const char *path) {
   int err = 0, ns = 0, cap = 0, mode = 0; /* mode 0 folds, 1 tip, 2 force, 3 tip angle */
   series *s = NULL;
   mf_canvas c;
@@ -87,6 +69,7 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   int bcol[2] = {-1, -1};
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY, xstep, ystep;
   double L = 105, T = 78, R, B = FIG_H - 88, legend_w = 0;
+  int any_limit = 0;
   char buf[128];
   static const char *ylabel[] = {"fold angle (\xC2\xB0)", "tip position (mm)", "reaction force (mN)",
                                  "tip angle (\xC2\xB0)"};
@@ -118,6 +101,22 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   MF_CHECK_GOTO(ns > 0, MF_ERR_INPUT, "%s: no fold<k>_deg, tip_x_mm, tip_y_mm, force_mN or tip_angle_deg column to plot",
                 path);
   qsort(s, (size_t)ns, sizeof *s, series_cmp);
+  /* mountain or valley: the sign of the fold's largest magnitude (the table carries no labels) */
+  for (int q = 0; mode == 0 && q < ns; ++q) {
+    double big = 0.0;
+    for (int t = 0; t < 2; ++t) {
+      int col = t ? s[q].rc : s[q].sc;
+      for (int i = 0; tabs[t] && col >= 0 && i < tabs[t]->n_rows; ++i) {
+        double v = mf_table_get(tabs[t], i, col);
+        if (isfinite(v) && fabs(v) > fabs(big)) big = v;
+      }
+    }
+    s[q].mountain = big < 0;
+    if (s[q].mountain) {
+      snprintf(buf, sizeof buf, "dashed %s", s[q].label);
+      mf_plot_note(buf);
+    }
+  }
 
   /* data ranges */
   for (int t = 0; t < 2; ++t) {
@@ -156,6 +155,8 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
   for (int q = 0; q < ns && q < 16; ++q) legend_w = fmax(legend_w, mf_plot_text_width(cr, s[q].label));
   legend_w = fmax(legend_w, mf_plot_text_width(cr, "simulation"));
   legend_w += 80;
+  legend_w = fmax(legend_w, mf_plot_text_width(cr, "dashed: mountain (\xE2\x88\x92)") + 30);
+  if (ns > 20) legend_w = fmax(legend_w, mf_plot_text_width(cr, "19 of 999 listed, all drawn") + 30);
   R = FIG_W - legend_w - 45;
 
 #define XS(v) (L + ((v) - xlo) / (xhi - xlo) * (R - L))
@@ -202,15 +203,53 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
         cairo_stroke(cr);
       }
     }
-    mf_plot_set_rgb(cr, series_colour(q, ns));
-    cairo_set_line_width(cr, 2.6);
+    /* stable stretches: solid (valley) or dashed (mountain); unstable ones (either end unstable): dotted, light */
+    double px = 0, py = 0;
+    int style = -1;
     for (int i = 0; i < sim->n_rows; ++i) {
       double b = mf_table_get(sim, i, bcol[0]), v = mf_table_get(sim, i, s[q].sc);
       if (!isfinite(b) || !isfinite(v)) { pen = 0; continue; }
-      if (pen) cairo_line_to(cr, XS(b), YS(v)); else cairo_move_to(cr, XS(b), YS(v));
+      if (pen) {
+        int st = n_negative && (n_negative[i] > 0 || n_negative[i - 1] > 0);
+        if (st != style) {
+          if (style >= 0) cairo_stroke(cr);
+          double dash[2] = {9.0, 6.0}, dot[2] = {1.5, 5.0};
+          if (st) {
+            mf_plot_set_rgb(cr, mf_rgb_mix(series_colour(q, ns), mf_rgb_hex(0xffffff), 0.35));
+            cairo_set_line_width(cr, 2.0);
+            cairo_set_dash(cr, dot, 2, 0.0);
+            mf_plot_note("unstable branch");
+          } else {
+            mf_plot_set_rgb(cr, series_colour(q, ns));
+            cairo_set_line_width(cr, 2.6);
+            cairo_set_dash(cr, dash, s[q].mountain ? 2 : 0, 0.0);
+          }
+          style = st;
+          cairo_move_to(cr, px, py);
+        }
+        cairo_line_to(cr, XS(b), YS(v));
+      }
+      px = XS(b);
+      py = YS(v);
       pen = 1;
     }
-    cairo_stroke(cr);
+    if (style >= 0) cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0.0);
+    /* limit points: B turns back along the path */
+    for (int i = 1; i + 1 < sim->n_rows; ++i) {
+      double b0 = mf_table_get(sim, i - 1, bcol[0]), b = mf_table_get(sim, i, bcol[0]), b1 = mf_table_get(sim, i + 1, bcol[0]);
+      double v = mf_table_get(sim, i, s[q].sc);
+      if (!isfinite(b0) || !isfinite(b) || !isfinite(b1) || !isfinite(v) || !((b - b0) * (b1 - b) < 0)) continue;
+      cairo_set_source_rgb(cr, 1, 1, 1);
+      cairo_new_path(cr);
+      cairo_arc(cr, XS(b), YS(v), 6.5, 0, 2 * MF_PI);
+      cairo_fill_preserve(cr);
+      mf_plot_set_rgb(cr, series_colour(q, ns));
+      cairo_set_line_width(cr, 2.2);
+      cairo_stroke(cr);
+      any_limit = 1;
+      mf_plot_note("limit point");
+    }
   }
   cairo_restore(cr); /* the markers lie inside the axis ranges: unclipped, so none is cut in half */
   for (int q = 0; rec && q < ns; ++q) {
@@ -248,8 +287,11 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
     int any_sim = 0, any_rec = 0;
     for (int q = 0; q < ns; ++q) { any_sim |= s[q].sc >= 0; any_rec |= s[q].rc >= 0; }
     both = both && any_sim && any_rec;
+    int any_m = 0, any_u = strstr(mf_plot_notes(), "unstable branch") != NULL;
+    for (int q = 0; q < ns; ++q) any_m |= s[q].mountain;
     if (shown > 20) shown = 19;
-    h = row * (shown + (shown < ns) + (both ? 2.6 : 0)) + 18;
+    int extra = any_m + any_u + any_limit;
+    h = row * (shown + (shown < ns) + extra + (both ? 2.6 : 0)) + 18;
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_rectangle(cr, lx, ly, legend_w, h);
     cairo_fill_preserve(cr);
@@ -262,22 +304,49 @@ int mf_plot_folds(const mf_table *sim, const mf_table *rec, const char *title, c
       double y = ly + 9 + row * (e + 0.5);
       mf_rgb col = series_colour(q, ns);
       if (s[q].sc >= 0) {
+        double dash[2] = {9.0, 6.0};
         mf_plot_set_rgb(cr, col);
         cairo_set_line_width(cr, 2.6);
+        cairo_set_dash(cr, dash, s[q].mountain ? 2 : 0, 0.0);
         cairo_move_to(cr, lx + 12, y); cairo_line_to(cr, lx + 50, y);
         cairo_stroke(cr);
+        cairo_set_dash(cr, NULL, 0, 0.0);
       }
+      snprintf(buf, sizeof buf, "legend %s", s[q].label);
+      mf_plot_note(buf);
       if (s[q].rc >= 0) mf_plot_marker(cr, lx + 31, y, 5.2, col);
       cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
       mf_plot_text(cr, lx + 62, y, s[q].label, 0, 0.5);
     }
     if (shown < ns) {
-      snprintf(buf, sizeof buf, "(%d of %d shown)", shown, ns);
+      snprintf(buf, sizeof buf, "%d of %d listed, all drawn", shown, ns);
       cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-      mf_plot_text(cr, lx + 62, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
+      mf_plot_text(cr, lx + 12, ly + 9 + row * (shown + 0.5), buf, 0, 0.5);
+    }
+    {
+      int r0 = shown + (shown < ns);
+      cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+      if (any_m) mf_plot_text(cr, lx + 12, ly + 9 + row * (r0++ + 0.5), "dashed: mountain (\xE2\x88\x92)", 0, 0.5);
+      if (any_u) {
+        double y = ly + 9 + row * (r0++ + 0.5), dot[2] = {1.5, 5.0};
+        cairo_set_line_width(cr, 2.0);
+        cairo_set_dash(cr, dot, 2, 0.0);
+        cairo_move_to(cr, lx + 12, y); cairo_line_to(cr, lx + 50, y);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, NULL, 0, 0.0);
+        mf_plot_text(cr, lx + 62, y, "unstable", 0, 0.5);
+      }
+      if (any_limit) {
+        double y = ly + 9 + row * (r0++ + 0.5);
+        cairo_set_line_width(cr, 2.2);
+        cairo_new_path(cr);
+        cairo_arc(cr, lx + 31, y, 6.5, 0, 2 * MF_PI);
+        cairo_stroke(cr);
+        mf_plot_text(cr, lx + 62, y, "limit point", 0, 0.5);
+      }
     }
     if (both) {
-      double y = ly + 9 + row * (shown + (shown < ns) + 0.9);
+      double y = ly + 9 + row * (shown + (shown < ns) + extra + 0.9);
       mf_rgb g = mf_rgb_hex(0x444444);
       cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
       cairo_move_to(cr, lx + 10, y - row * 0.45); cairo_line_to(cr, lx + legend_w - 10, y - row * 0.45);
@@ -326,10 +395,12 @@ static double strip_length_m(const mf_shape *sh) {
 }
 
 /* Clamp block at the start (m): rectangle behind centre[0] against the first segment. */
-static void clamp_geometry(const mf_shape *sh, double Ls, double q[8]) {
-  double x0 = sh->center[0], y0 = sh->center[1], dx = 1, dy = 0, w, h;
+/* the block of the clamp at the start (at_end = 0) or of the end support (at_end = 1) */
+static void clamp_geometry(const mf_shape *sh, double Ls, int at_end, double q[8]) {
+  int i0 = at_end ? sh->n_center - 1 : 0, i1 = at_end ? sh->n_center - 2 : 1;
+  double x0 = sh->center[2 * i0], y0 = sh->center[2 * i0 + 1], dx = at_end ? -1 : 1, dy = 0, w, h;
   if (sh->n_center > 1) {
-    double ex = sh->center[2] - x0, ey = sh->center[3] - y0, n = hypot(ex, ey);
+    double ex = sh->center[2 * i1] - x0, ey = sh->center[2 * i1 + 1] - y0, n = hypot(ex, ey);
     if (n > 0) { dx = ex / n; dy = ey / n; }
   }
   w = 0.05 * Ls;
@@ -373,14 +444,17 @@ static void shape_bbox(const mf_shape *sh, double Ls, double La, double *bb) {
       bbox_add(bb, 1e3 * (sh->arrow_base[2 * a] + sg * 0.5 * La * sh->arrow_dir[2 * a]),
                1e3 * (sh->arrow_base[2 * a + 1] + sg * 0.5 * La * sh->arrow_dir[2 * a + 1]));
   if (sh->n_center > 0) {
-    clamp_geometry(sh, Ls, q);
-    for (int k = 0; k < 4; ++k) bbox_add(bb, 1e3 * q[2 * k], 1e3 * q[2 * k + 1]);
+    for (int e = 0; e <= sh->end_support; ++e) {
+      clamp_geometry(sh, Ls, e, q);
+      for (int k = 0; k < 4; ++k) bbox_add(bb, 1e3 * q[2 * k], 1e3 * q[2 * k + 1]);
+    }
   }
 }
 
-static void draw_clamp(cairo_t *cr, const xform *t, const mf_shape *sh, double Ls, double fade) {
+static void draw_clamp(cairo_t *cr, const xform *t, const mf_shape *sh, double Ls, int at_end, double fade) {
   double q[8], X[4], Y[4], x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
-  clamp_geometry(sh, Ls, q);
+  clamp_geometry(sh, Ls, at_end, q);
+  mf_plot_note(at_end ? "end support" : "clamp");
   for (int k = 0; k < 4; ++k) {
     map(t, q[2 * k], q[2 * k + 1], &X[k], &Y[k]);
     x0 = fmin(x0, X[k]); x1 = fmax(x1, X[k]); y0 = fmin(y0, Y[k]); y1 = fmax(y1, Y[k]);
@@ -454,7 +528,7 @@ static void band_path(cairo_t *cr, const xform *t, const mf_shape *sh, double *w
 }
 
 static mf_rgb strip_colour(const mf_shape *sh) {
-  return mf_rgb_mix(polarity_colour(sh->n_patches ? sh->patch_ref_dir[0] : 1, sh->n_patches ? sh->patch_ref_dir[1] : 0),
+  return mf_rgb_mix(mf_plot_mag_colour(sh->n_patches ? sh->patch_ref_dir[0] : 1, sh->n_patches ? sh->patch_ref_dir[1] : 0),
                     mf_rgb_hex(0xffffff), 0.2);
 }
 
@@ -475,7 +549,7 @@ static void draw_state(cairo_t *cr, const xform *t, const mf_shape *sh, double L
   }
   for (int p = 0; p < sh->n_patches; ++p) {
     const double *q = sh->patch_corners + 8 * p;
-    mf_rgb col = polarity_colour(sh->patch_ref_dir[2 * p], sh->patch_ref_dir[2 * p + 1]);
+    mf_rgb col = mf_plot_mag_colour(sh->patch_ref_dir[2 * p], sh->patch_ref_dir[2 * p + 1]);
     for (int k = 0; k < 4; ++k) {
       double X, Y;
       map(t, q[2 * k], q[2 * k + 1], &X, &Y);
@@ -520,6 +594,7 @@ static void field_arrow(cairo_t *cr, double cx, double cy, double len, const dou
 static void scale_bar(cairo_t *cr, double s_px_per_mm, double x_right, double y, double max_px) {
   double mm = mf_plot_nice_num(fmax(max_px / s_px_per_mm, 1e-9), 1), px;
   char buf[64];
+  mf_plot_note("scale bar");
   while (mm * s_px_per_mm > max_px) mm = mm / (mm / pow(10, floor(log10(mm))) > 1.5 ? 2.0 : 2.5); /* 5 -> 2 -> 1 */
   px = mm * s_px_per_mm;
   cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
@@ -553,7 +628,7 @@ static void state_swatch(cairo_t *cr, const mf_shape *sh, double x, double y, do
   cairo_stroke(cr);
   if (sh->n_patches) {
     cairo_rectangle(cr, x + 9, y - 8, 22, 6);
-    mf_plot_set_rgb(cr, mf_rgb_mix(white, polarity_colour(sh->patch_ref_dir[0], sh->patch_ref_dir[1]), fade));
+    mf_plot_set_rgb(cr, mf_rgb_mix(white, mf_plot_mag_colour(sh->patch_ref_dir[0], sh->patch_ref_dir[1]), fade));
     cairo_fill(cr);
   }
 }
@@ -619,7 +694,7 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   }
   legend_w += same ? 62 : 98;
   lx = right - legend_w;
-  legend_h = (same ? 60 : 0) + row * (n < 24 ? n : 24);
+  legend_h = (same ? 60 : 0) + (hypot(shapes[0].gravity[0], shapes[0].gravity[1]) > 0 ? 50 : 0) + row * (n < 24 ? n : 24);
   s = (lx - 30 - left) / bw;
   H = top + fmax(s * bh, legend_h) + 80;
   if (H > FIG_H) { H = FIG_H; s = fmin(s, (H - top - 80) / bh); }
@@ -635,11 +710,13 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
   t.s = s; t.bx = bb[0]; t.by = bb[1];
   t.ox = left + 0.5 * (lx - 30 - left - s * bw);
   t.oy = top + 0.5 * (bottom - top + s * bh);
-  draw_clamp(cr, &t, &shapes[order[0]], Ls, 1.0);
+  draw_clamp(cr, &t, &shapes[order[0]], Ls, 0, 1.0);
   for (int q = 0; q < n; ++q) {
     double fade = n == 1 ? 1.0 : 0.3 + 0.7 * q / (n - 1);
     draw_state(cr, &t, &shapes[order[q]], La, fade, q == n - 1 || n <= 4, work);
   }
+  for (int q = 0; q < n; ++q)                                  /* the end support of every state (it may move) */
+    if (shapes[order[q]].end_support) draw_clamp(cr, &t, &shapes[order[q]], Ls, 1, n == 1 ? 1.0 : 0.3 + 0.7 * q / (n - 1));
 
   /* legend: field direction, then one swatch per state */
   ly = top;
@@ -649,6 +726,13 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
     field_arrow(cr, lx + 20, ly + 24, 44, shapes[0].field_dir, mf_rgb_hex(0x1a1a1a));
     mf_plot_text(cr, lx + 48, ly + 24, "field B", 0, 0.5);
     ly += 64;
+  }
+  if (hypot(shapes[0].gravity[0], shapes[0].gravity[1]) > 0) {
+    mf_plot_gravity(cr, lx + 20, ly + 10, 40, shapes[0].gravity, 17);
+    mf_plot_font(cr, 17, 1, 0);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    mf_plot_text(cr, lx + 48, ly + 10, "gravity", 0, 0.5);
+    ly += 50;
   }
   mf_plot_font(cr, 17, 0, 0);
   for (int q = 0; q < n && q < 24; ++q) {
@@ -665,33 +749,7 @@ int mf_plot_shapes(const mf_shape *shapes, int n, const char *title, const char 
     mf_plot_text(cr, x + 50, y, buf, 0, 0.5);
   }
   scale_bar(cr, s, lx - 40, bottom + 40, 0.22 * (lx - left));
-  { /* polarity key: colours of the magnetization directions present */
-    double kx = left, ky = bottom + 40;
-    int shown = 0;
-    mf_plot_font(cr, 15, 0, 0);
-    for (int p = 0; p < shapes[0].n_patches && shown < 6; ++p) {
-      const double *d = shapes[0].patch_ref_dir + 2 * p;
-      int dup = 0;
-      for (int r = 0; r < p; ++r) {
-        const double *e = shapes[0].patch_ref_dir + 2 * r;
-        if (fabs(e[0] - d[0]) < 1e-6 && fabs(e[1] - d[1]) < 1e-6) dup = 1;
-      }
-      if (dup) continue;
-      mf_plot_set_rgb(cr, polarity_colour(d[0], d[1]));
-      cairo_rectangle(cr, kx, ky - 8, 26, 16);
-      cairo_fill(cr);
-      {
-        double ang = atan2(d[1], d[0]) * 180.0 / MF_PI;
-        if (fabs(d[1]) < 1e-9 * fabs(d[0])) snprintf(buf, sizeof buf, "M along %sx", d[0] > 0 ? "+" : "\xE2\x88\x92");
-        else if (fabs(d[0]) < 1e-9 * fabs(d[1])) snprintf(buf, sizeof buf, "M along %sy", d[1] > 0 ? "+" : "\xE2\x88\x92");
-        else snprintf(buf, sizeof buf, "M at %.0f\xC2\xB0", ang);
-      }
-      cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-      mf_plot_text(cr, kx + 34, ky, buf, 0, 0.5);
-      kx += 34 + mf_plot_text_width(cr, buf) + 26;
-      ++shown;
-    }
-  }
+  mf_plot_mag_key(cr, left, bottom + 40, 15, shapes[0].patch_ref_dir, shapes[0].n_patches);
 
 done:
   if (c.f || c.surface) {

@@ -9,3 +9,7 @@ set_tests_properties(e2e.miura_svg PROPERTIES LABELS "e2e;sheet")
 add_test(NAME e2e.recordings COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_recordings.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-recordings)
 set_tests_properties(e2e.recordings PROPERTIES LABELS e2e)
+# the FE stability column, --at naming the fields drawn, the table's note on crease columns
+add_test(NAME e2e.pictures COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_pictures_cli.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-pictures)
+set_tests_properties(e2e.pictures PROPERTIES LABELS e2e)
