@@ -13,3 +13,7 @@ set_tests_properties(e2e.recordings PROPERTIES LABELS e2e)
 add_test(NAME e2e.pictures COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_pictures_cli.py $<TARGET_FILE:magfold>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-pictures)
 set_tests_properties(e2e.pictures PROPERTIES LABELS e2e)
+# the README's tour, run and compared line by line (slow: it runs the FE and MSS examples)
+add_test(NAME e2e.readme COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_readme.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-readme)
+set_tests_properties(e2e.readme PROPERTIES LABELS "e2e;slow" TIMEOUT 1800)
