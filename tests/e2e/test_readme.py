@@ -27,9 +27,19 @@ TIME = re.compile(r"\d+(\.\d+)? (s|ms)\b")
 
 def blocks(text):
     """(commands, quoted output lines) of each code block of the tour that runs magfold."""
-    out = []
-    for body in re.findall(r"^```\n(.*?)^```", text, re.S | re.M):
-        lines = body.rstrip("\n").split("\n")
+    out, bodies, cur = [], [], None
+    for ln in text.split("\n"):
+        if ln.startswith("```"):
+            if cur is None:
+                cur = []
+            else:
+                bodies.append(cur)
+                cur = None
+        elif cur is not None:
+            cur.append(ln)
+    for lines in bodies:
+        if not lines:
+            continue
         if lines[0].startswith("magfold demo:"):   # the demo's output, shown without its prompt
             lines = ["$ magfold demo"] + lines
         if not lines[0].startswith("$ "):
@@ -89,4 +99,5 @@ for lines in blocks(readme):
         if k is not None:
             at = k + 1
 print(f"{n_quoted} quoted output lines checked")
+check(n_quoted >= 50, f"the tour's quoted lines were found ({n_quoted}; the README quotes over 50)")
 sys.exit(T.done())
