@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The README is tested: every command its tour shows runs here, in order, and every output
 line it quotes appears in what the command printed, in the same order and to the digits shown.
-"..." in a quoted line stands for any text; times (a number followed by " s" or " ms") vary
-from run to run and are compared as "<time>". A README that goes stale fails this test.
+"..." in a quoted line stands for any text; times (a number followed by " s" or " ms", and
+the percentages of a time) vary from run to run and are compared as "<time>". A README that goes stale fails this test.
 usage: test_readme.py MAGFOLD SOURCE_DIR WORKDIR"""
 import os
 import re
@@ -22,7 +22,7 @@ for d in ("patterns", "docs", "tests"):           # the README's relative paths,
     if not os.path.lexists(link):
         os.symlink(os.path.join(src, d), link)
 
-TIME = re.compile(r"\d+(\.\d+)? (s|ms)\b")
+TIME = re.compile(r"\d+(\.\d+)? (s|ms)\b|\(\d+ %\)")   # times, and shares of a time
 
 
 def blocks(text):
