@@ -374,7 +374,10 @@ int mf_fe_set_param(mf_fe *fe, const char *name, double value) {
 
 /* ---------------------------------------------------------------- observables */
 
-double fe_segment_rotation(const mf_fe *fe, int s, const double *x) {
+/* Procrustes rotation of segment s at displacement x: theta = atan2(cross, dot) with
+ * cross = int (X - Xc) x (x - xc), dot = int (X - Xc) . (x - xc), x = X + u; c: the reference
+ * centroid Xc, for the gradient. Returns 0 when the segment has no elements. */
+static int segment_procrustes(const mf_fe *fe, int s, const double *x, double *cross, double *dot, double c[2]) {
   double A = 0, X[2] = {0, 0}, U[2] = {0, 0}, XxU = 0, XdU = 0, XdX = 0;
   for (int e = 0; e < fe->n_elem; ++e) {
     if (fe->eseg[e] != s) continue;
@@ -393,10 +396,17 @@ double fe_segment_rotation(const mf_fe *fe, int s, const double *x) {
       XdX += w * (p[0] * p[0] + p[1] * p[1]);
     }
   }
-  if (!(A > 0)) return 0.0;
-  /* Procrustes: theta = atan2(int (X - Xc) x (x - xc), int (X - Xc) . (x - xc)), x = X + u */
-  double cross = XxU - (X[0] * U[1] - X[1] * U[0]) / A;
-  double dot = (XdX - (X[0] * X[0] + X[1] * X[1]) / A) + XdU - (X[0] * U[0] + X[1] * U[1]) / A;
+  if (!(A > 0)) return 0;
+  *cross = XxU - (X[0] * U[1] - X[1] * U[0]) / A;
+  *dot = (XdX - (X[0] * X[0] + X[1] * X[1]) / A) + XdU - (X[0] * U[0] + X[1] * U[1]) / A;
+  c[0] = X[0] / A;
+  c[1] = X[1] / A;
+  return 1;
+}
+
+double fe_segment_rotation(const mf_fe *fe, int s, const double *x) {
+  double cross, dot, c[2];
+  if (!segment_procrustes(fe, s, x, &cross, &dot, c)) return 0.0;
   return atan2(cross, dot);
 }
 
@@ -411,28 +421,9 @@ void fe_rotation_grad(const mf_fe *fe, int s, const double *x, double *g) {
     g[2 * b] = dy / r2; g[2 * b + 1] = -dx / r2;               /* ... of atan2(-dx, dy) */
     return;
   }
-  double A = 0, X[2] = {0, 0}, U[2] = {0, 0}, XxU = 0, XdU = 0, XdX = 0;
-  for (int e = 0; e < fe->n_elem; ++e) {                       /* the sums of fe_segment_rotation */
-    if (fe->eseg[e] != s) continue;
-    const int *n = fe->en + 6 * e;
-    for (int q = 0; q < FE_NQ; ++q) {
-      double N[6], dr[12], p[2] = {0, 0}, u[2] = {0, 0}, w = fe->gw[(size_t)e * FE_NQ + q];
-      fe_p2_shape(fe_qp[q][0], fe_qp[q][1], N, dr);
-      for (int a = 0; a < 6; ++a) {
-        p[0] += N[a] * fe->X[2 * n[a]]; p[1] += N[a] * fe->X[2 * n[a] + 1];
-        u[0] += N[a] * x[2 * n[a]];     u[1] += N[a] * x[2 * n[a] + 1];
-      }
-      A += w;
-      X[0] += w * p[0]; X[1] += w * p[1]; U[0] += w * u[0]; U[1] += w * u[1];
-      XxU += w * (p[0] * u[1] - p[1] * u[0]);
-      XdU += w * (p[0] * u[0] + p[1] * u[1]);
-      XdX += w * (p[0] * p[0] + p[1] * p[1]);
-    }
-  }
-  if (!(A > 0)) return;
-  double cross = XxU - (X[0] * U[1] - X[1] * U[0]) / A;
-  double dot = (XdX - (X[0] * X[0] + X[1] * X[1]) / A) + XdU - (X[0] * U[0] + X[1] * U[1]) / A;
-  double r2 = cross * cross + dot * dot, c[2] = {X[0] / A, X[1] / A};
+  double cross, dot, c[2];
+  if (!segment_procrustes(fe, s, x, &cross, &dot, c)) return;
+  double r2 = cross * cross + dot * dot;
   if (!(r2 > 0)) return;
   for (int e = 0; e < fe->n_elem; ++e) {
     if (fe->eseg[e] != s) continue;
