@@ -75,7 +75,8 @@ out3 = os.path.join(work, "rod.csv")
 rc, so, se = run("simulate", rod, "-o", out3, "--links", "20")
 check(rc == 3, f"unreachable end displacement: exit 3 (got {rc})")
 check("solver failure" in se and "load factor" in se, f"the message says where: {se!r}")
-check(os.path.exists(out3), "the converged rows (none here) were written")
+# nothing converged: no file (a header alone would be a CSV that magfold refuses as a recording)
+check(not os.path.exists(out3) and "nothing was written to" in se, f"no header-only CSV when no row converged ({se!r})")
 
 # 5. check: the label lint
 lab = write("label.xml", open(pat).read().replace('<crease index="1" assignment="valley"/>',
