@@ -72,6 +72,8 @@ rod = write("rod.xml", '<?xml version="1.0"?>\n<pattern version="1" units="mm">\
             '    <clamp at="start"/>\n    <displace at="end" x="5"/>\n  </strip>\n'
             '  <field direction="0 1" sweep="0 10 1"/>\n</pattern>\n')
 out3 = os.path.join(work, "rod.csv")
+if os.path.exists(out3):
+    os.unlink(out3)
 rc, so, se = run("simulate", rod, "-o", out3, "--links", "20")
 check(rc == 3, f"unreachable end displacement: exit 3 (got {rc})")
 check("solver failure" in se and "load factor" in se, f"the message says where: {se!r}")
