@@ -248,7 +248,8 @@ int mf_plot_design(const mf_shape *before, const mf_shape *after, int n, const c
 done:
   if (cr) {
     if (!err && cairo_status(cr) != CAIRO_STATUS_SUCCESS)
-      err = mf_error_set(MF_ERR_INTERNAL, __FILE__, __LINE__, __func__, "%s: cannot draw: %s", path,
+      err = mf_error_set(cairo_status(cr) == CAIRO_STATUS_NO_MEMORY ? MF_ERR_MEMORY : MF_ERR_INTERNAL, __FILE__, __LINE__,
+                         __func__, "%s: cannot draw: %s", path,
                          cairo_status_to_string(cairo_status(cr)));
     cairo_destroy(cr);
   }

@@ -33,4 +33,32 @@ for limit in (150, 250, 350, 1000):
     if limit >= 250:
         check(rc == 0, f"FE simulate of a single hinge fits in {limit} MB (got {rc})")
 
+# pictures under a tightening limit: either the complete picture (the same bytes as without a
+# limit) and exit 0, or exit 3 "out of memory" and no picture: never "wrote" over a picture that
+# lost curves. The range brackets where cairo's allocations start to fail (about 101-105 MB
+# here, with ~95 MB of libraries mapped; below that the loader itself cannot start magfold,
+# exit 127); every limit in it must be clean.
+acc4 = os.path.join(T.src, "patterns", "accordion4.xml")
+rc, so, se = run("simulate", acc4, "--field", "0:200:20", "--plot", "full.png", "--shape", "full-shape.png")
+with open(os.path.join(T.work, "full.png"), "rb") as f:
+    full = f.read()
+outcomes = {"written": 0, "refused": 0}
+for limit in range(90, 132, 2):
+    png = os.path.join(T.work, "lim.png")
+    if os.path.exists(png):
+        os.unlink(png)
+    rc, so, se = run("simulate", acc4, "--field", "0:200:20", "--plot", "lim.png", "--shape", "lim-shape.png",
+                     timeout=60, address_space=limit * MB)
+    if rc == 0:
+        with open(png, "rb") as f:
+            check(f.read() == full and "wrote lim.png" in so, f"plot under {limit} MB: exit 0 with the complete picture")
+        outcomes["written"] += 1
+    else:
+        lines = se.strip().splitlines()
+        check(rc in (3, 127) and not os.path.exists(png) and (rc == 127 or "out of memory" in lines[-1]),
+              f"plot under {limit} MB: exit 3 'out of memory' and no picture (got {rc}: {se.strip()[-200:]})")
+        outcomes["refused"] += 1
+    check(not [f for f in os.listdir(T.work) if ".tmp." in f], f"plot under {limit} MB: no temporary files")
+print(f"pictures under 90-130 MB: {outcomes['written']} complete, {outcomes['refused']} refused")
+
 sys.exit(T.done())
