@@ -17,6 +17,14 @@
 
 typedef struct { double ex[3], ey[3], ed[3]; } view;
 
+/* the closed path of a projected triangle P (page units) offset by (ox, oy) */
+static void triangle_path(cairo_t *cr, double ox, double oy, const double P[3][2]) {
+  cairo_move_to(cr, ox + P[0][0], oy + P[0][1]);
+  cairo_line_to(cr, ox + P[1][0], oy + P[1][1]);
+  cairo_line_to(cr, ox + P[2][0], oy + P[2][1]);
+  cairo_close_path(cr);
+}
+
 static void make_view(view *v) {
   double az = -60.0 * MF_PI / 180.0, el = 32.0 * MF_PI / 180.0;
   v->ed[0] = cos(el) * cos(az); v->ed[1] = cos(el) * sin(az); v->ed[2] = sin(el);  /* towards the viewer */
@@ -135,10 +143,7 @@ static void draw_panel(ctx_t *c, cairo_t *cr, const double *x, double B, const d
     mf_rgb col = mf_rgb_mix(mf_rgb_hex(0x303030), front ? top : bottom, 0.45 + 0.55 * lam);
     for (int k = 0; k < 3; ++k) project(c, x + 3 * v[k], &P[k][0], &P[k][1]);
     cairo_new_path(cr);
-    cairo_move_to(cr, ox + P[0][0], oy + P[0][1]);
-    cairo_line_to(cr, ox + P[1][0], oy + P[1][1]);
-    cairo_line_to(cr, ox + P[2][0], oy + P[2][1]);
-    cairo_close_path(cr);
+    triangle_path(cr, ox, oy, P);
     mf_plot_set_rgb(cr, col);
     cairo_fill_preserve(cr);
     cairo_set_line_width(cr, 0.6);
@@ -149,10 +154,7 @@ static void draw_panel(ctx_t *c, cairo_t *cr, const double *x, double B, const d
       const mf_sheet_patch *pq = mf_sheet_patch_get(s, pi);
       if (pq->face != c->tf[t]) continue;
       cairo_save(cr);
-      cairo_move_to(cr, ox + P[0][0], oy + P[0][1]);
-      cairo_line_to(cr, ox + P[1][0], oy + P[1][1]);
-      cairo_line_to(cr, ox + P[2][0], oy + P[2][1]);
-      cairo_close_path(cr);
+      triangle_path(cr, ox, oy, P);
       cairo_clip(cr);
       for (int j = 0; j < pq->n; ++j) {
         double w[3], p3[3] = {0, 0, 0}, dx, dy;
@@ -183,10 +185,7 @@ static void draw_panel(ctx_t *c, cairo_t *cr, const double *x, double B, const d
       double bx0 = fmin(P[0][0], fmin(P[1][0], P[2][0])), bx1 = fmax(P[0][0], fmax(P[1][0], P[2][0]));
       double by0 = fmin(P[0][1], fmin(P[1][1], P[2][1])), by1 = fmax(P[0][1], fmax(P[1][1], P[2][1]));
       cairo_save(cr);
-      cairo_move_to(cr, ox + P[0][0], oy + P[0][1]);
-      cairo_line_to(cr, ox + P[1][0], oy + P[1][1]);
-      cairo_line_to(cr, ox + P[2][0], oy + P[2][1]);
-      cairo_close_path(cr);
+      triangle_path(cr, ox, oy, P);
       cairo_clip(cr);
       cairo_set_source_rgba(cr, 0.15, 0.15, 0.18, 0.75);
       cairo_set_line_width(cr, 1.0);
