@@ -52,6 +52,11 @@ const char *mf_error_name(int code);
 #define MF_CALL(expr) do { int mf_call_e_ = (expr); if (mf_call_e_) return mf_call_e_; } while (0)
 /** Propagate through `err` and `goto done`. */
 #define MF_CALL_GOTO(expr) do { err = (expr); if (err) goto done; } while (0)
+/** Fail unconditionally: return the error from the current function. */
+#define MF_FAIL(code, ...) return mf_error_set((code), __FILE__, __LINE__, __func__, __VA_ARGS__)
+/** Fail unconditionally through `err` and `goto done`. */
+#define MF_FAIL_GOTO(code, ...) \
+  do { err = mf_error_set((code), __FILE__, __LINE__, __func__, __VA_ARGS__); goto done; } while (0)
 
 /* ---- allocation: every allocation of the library goes through these ---- */
 
@@ -75,6 +80,9 @@ long mf_alloc_live(void);
  *  less what is mapped now) and the machine's available memory leave; INFINITY when neither is
  *  known. *which (may be NULL) names the one that binds. */
 double mf_memory_headroom(const char **which);
+
+/** Monotonic wall-clock time in seconds from an arbitrary origin (for timings and progress). */
+double mf_clock_seconds(void);
 
 /** Allocate and check: sets err and jumps to done on failure. */
 #define MF_MALLOC_GOTO(ptr, n, type) \
