@@ -172,13 +172,6 @@ void cli_print_effects(FILE *f) {
   const mf_effect_info *cat;
   int n;
   mf_effect_catalog(&cat, &n);
-  static const struct {
-    unsigned flag;
-    const char *name;
-  } engines[] = {{MF_EFFECT_IN_MEK, "mek"},
-                 {MF_EFFECT_IN_FE, "fe"},
-                 {MF_EFFECT_IN_FE_MSS, "fe --method mss"},
-                 {MF_EFFECT_IN_SHEET, "sheet"}};
   fprintf(f, "effect catalog (%d effects): switch one on with <effect name=\"NAME[:LOC]\" value=\"V\"/> in a\n"
              "pattern's <effects>, synth --effect NAME[:LOC]=V[,V], fit --param NAME[:LOC][.PARAM];\n"
              "diagnose tries each one (every location of a located one) in the engines that implement it.\n",
@@ -202,8 +195,12 @@ void cli_print_effects(FILE *f) {
     }
     fprintf(f, "  engines:");
     int any = 0;
-    for (size_t j = 0; j < sizeof engines / sizeof *engines; ++j)
-      if (e->engines & engines[j].flag) fprintf(f, "%s %s", any++ ? "," : "", engines[j].name);
+    for (int j = 0; j < mf_engine_count(); ++j) {
+      const char *label;
+      mf_effect_set has;
+      mf_engine_info(j, NULL, &label, NULL, &has);
+      if (has & MF_EFFECT_BIT(e->id)) fprintf(f, "%s %s", any++ ? "," : "", label);
+    }
     fprintf(f, "%s\n", any ? "" : " none");
   }
 }

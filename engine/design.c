@@ -166,7 +166,8 @@ done:
   return err;
 }
 
-static double fold_of(const mf_model *m, const double *state, int crease) {
+static double fold_of(const mf_model *model, const double *state, int crease) {
+  const mf_mek *m = mf_mek_of(model);
   const mf_spring *s = &m->springs[crease - 1];
   return var_of(state, s->b) - var_of(state, s->a);
 }
@@ -181,7 +182,7 @@ static int evaluate(dctx *c, const double *x, double *fold, mf_model **mout, mf_
   MF_CALL_GOTO(make_pattern(c, x, &p));
   MF_CALL_GOTO(mf_model_create(p, &c->mo, &m));
   MF_CALL_GOTO(mf_model_solve(m, c->Bs, c->nB, NULL, NULL, &r));
-  for (int j = 0; j < c->nt; ++j) fold[j] = fold_of(m, r->state + (size_t)c->trow[j] * (size_t)m->n_var, c->t[j].crease);
+  for (int j = 0; j < c->nt; ++j) fold[j] = fold_of(m, r->state + (size_t)c->trow[j] * (size_t)mf_model_n_state(m), c->t[j].crease);
   if (mout) { *mout = m; m = NULL; }
   if (rout) { *rout = r; r = NULL; }
 done:
@@ -192,11 +193,13 @@ done:
 }
 
 /* IFT Jacobian J [nt * nv] (rad/m) at the solved state of (m, r) for design x. */
-static int ift_jacobian(dctx *c, const double *x, mf_model *m, const mf_result *r, double *J) {
+static int ift_jacobian(dctx *c, const double *x, mf_model *model, const mf_result *r, double *J) {
+  mf_mek *m = mf_mek_of(model), *mp = NULL;
+  MF_CHECK(m != NULL, MF_ERR_INTERNAL, "design: the strip designer needs the MEK");
   int err = 0, n = m->n_var, nv = c->nv, nc = m->n_con;
   double *dg = NULL, *g = NULL, *xp = NULL, *Jc = NULL, *lam = NULL, *dc = NULL;
   mf_pattern *p = NULL;
-  mf_model *mp = NULL;
+  mf_model *mpm = NULL;
   MF_MALLOC_GOTO(dg, (size_t)nv * (size_t)c->nB * (size_t)n, double);
   MF_MALLOC_GOTO(dc, (size_t)nv * (size_t)c->nB * MF_MAX_CON, double);
   MF_MALLOC_GOTO(lam, (size_t)c->nB * MF_MAX_CON, double);
@@ -210,8 +213,9 @@ static int ift_jacobian(dctx *c, const double *x, mf_model *m, const mf_result *
       memcpy(xp, x, (size_t)nv * sizeof *xp);
       xp[v] += sg * c->h;
       MF_CALL_GOTO(make_pattern(c, xp, &p));
-      MF_CALL_GOTO(mf_model_create(p, &c->mo, &mp));
-      MF_CHECK_GOTO(mp->n_var == n && mp->n_con == nc, MF_ERR_INTERNAL,
+      MF_CALL_GOTO(mf_model_create(p, &c->mo, &mpm));
+      mp = mf_mek_of(mpm);
+      MF_CHECK_GOTO(mp && mp->n_var == n && mp->n_con == nc, MF_ERR_INTERNAL,
                     "design: perturbed model has %d unknowns and %d constraints, not %d and %d", mp->n_var, mp->n_con, n, nc);
       for (int s = 0; s < c->nB; ++s) {
         const double *xs = r->state + (size_t)s * (size_t)n, *ls = lam + (size_t)s * MF_MAX_CON;
@@ -226,7 +230,7 @@ static int ift_jacobian(dctx *c, const double *x, mf_model *m, const mf_result *
         }
         for (int k = 0; k < nc; ++k) e[k] += sg * cv[k] / (2.0 * c->h);     /* dc/dx_v */
       }
-      mf_model_destroy(&mp);
+      mf_model_destroy(&mpm);
       mf_pattern_destroy(&p);
     }
   }
@@ -250,7 +254,7 @@ static int ift_jacobian(dctx *c, const double *x, mf_model *m, const mf_result *
     }
   }
 done:
-  mf_model_destroy(&mp);
+  mf_model_destroy(&mpm);
   mf_pattern_destroy(&p);
   mf_free(dg);
   mf_free(dc);
@@ -790,7 +794,7 @@ int mf_design_verify_fine(const mf_pattern *p, const mf_design_target *t, int nt
   MF_CALL_GOTO(mf_pattern_clear_effects(q));
   for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
     mf_effect e = *mf_pattern_effect(p, i);
-    if (strcmp(e.name, "crease-stiffness") == 0) {
+    if (mf_effect_find(e.name) && mf_effect_find(e.name)->id == MF_EFFECT_CREASE_STIFFNESS) {
       int k = e.location;
       for (int j = 1; j <= n_sub; ++j) {
         e.location = (k - 1) * n_sub + j;
@@ -798,13 +802,13 @@ int mf_design_verify_fine(const mf_pattern *p, const mf_design_target *t, int nt
       }
       continue;
     }
-    if (strcmp(e.name, "patch-magnetization") == 0) e.location *= n_sub;
+    if (mf_effect_find(e.name) && mf_effect_find(e.name)->id == MF_EFFECT_PATCH_MAGNETIZATION) e.location *= n_sub;
     MF_CALL_GOTO(mf_pattern_add_effect(q, &e));
   }
   MF_CHECK_GOTO(mf_pattern_n_patches(q) == np + nc * (n_sub - 1), MF_ERR_INTERNAL, "finer MEK: %d patches, expected %d",
                 mf_pattern_n_patches(q), np + nc * (n_sub - 1));
   MF_CALL_GOTO(mf_model_create(q, &opt, &m));
-  m->fx.beta *= (double)n_sub * n_sub;  /* sum_j 1/4 (n k) beta' (D/n)^4 = 1/4 k beta D^4 */
+  mf_mek_of(m)->fx.beta *= (double)n_sub * n_sub;  /* sum_j 1/4 (n k) beta' (D/n)^4 = 1/4 k beta D^4 */
   {
     dctx c;
     mf_design_target *ts = NULL;
@@ -817,7 +821,7 @@ int mf_design_verify_fine(const mf_pattern *p, const mf_design_target *t, int nt
           if (fabs(c.Bs[s] - t[jt].B) <= 1e-12 * fabs(t[jt].B)) row = s;
         double f = 0.0;
         for (int j = 1; j <= n_sub; ++j)
-          f += fold_of(m, r->state + (size_t)row * (size_t)m->n_var, (t[jt].crease - 1) * n_sub + j);
+          f += fold_of(m, r->state + (size_t)row * (size_t)mf_model_n_state(m), (t[jt].crease - 1) * n_sub + j);
         fold[jt] = f;
       }
     mf_free(ts);

@@ -1,7 +1,7 @@
 /* Diagnosis: fit the baseline, locate the mismatch, try every effect of the catalog on top,
  * rank by BIC and name the physics that was left out (docs/physics.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#include "mek_internal.h"
+#include "mf_engine.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -124,23 +124,23 @@ static int effect_starts(const mf_effect_info *info, const mf_pattern *p, const 
   double Bmax = 0.0, Mmax = 0.0;
   for (int i = 0; i < rec->n_rows; ++i) Bmax = fmax(Bmax, fabs(mf_table_get(rec, i, cb)) * 1e-3);
   for (int i = 0; i < mf_pattern_n_materials(p); ++i) Mmax = fmax(Mmax, mf_pattern_material(p, i)->remanence);
-  if (strcmp(info->name, "gravity") == 0) {
+  if (info->id == MF_EFFECT_GRAVITY) {
     for (int k = 0; k < 4; ++k) { st[2 * k] = 9.81; st[2 * k + 1] = 90.0 * k; }
     return 4;
   }
-  if (strcmp(info->name, "particle-rotation") == 0) {
+  if (info->id == MF_EFFECT_PARTICLE_ROTATION) {
     double k0 = Mmax * fmax(Bmax, 1e-3) / 0.3;             /* a lag of about 0.3 rad at the top field */
     st[0] = fmin(fmax(k0, 2.0), 1e8);
     st[2] = fmin(fmax(5.0 * k0, 2.0), 1e8);
     return 2;
   }
-  if (strcmp(info->name, "field-gradient") == 0) {
+  if (info->id == MF_EFFECT_FIELD_GRADIENT) {
     double L = s ? s->length : 0.1;                        /* a strip's length (sheets: 0.1 m) */
     st[0] = 2.0 / L;
     st[2] = -2.0 / L;
     return 2;
   }
-  if (strcmp(info->name, "self-field") == 0) {             /* the full Maxwell stress, and half of it */
+  if (info->id == MF_EFFECT_SELF_FIELD) {             /* the full Maxwell stress, and half of it */
     st[0] = 1.0;
     st[2] = 0.5;
     return 2;
@@ -284,7 +284,7 @@ static int try_candidate(const mf_pattern *p, const mf_model_options *mo, const 
   for (int k = 0; k < info->n_params; ++k) {
     c->value[k] = fr->value[1 + k];
     c->sigma[k] = fr->sigma[1 + k];
-    if (fr->at_bound[1 + k] && !(strcmp(info->name, "gravity") == 0 && k == 1)) c->on_bound = 1;
+    if (fr->at_bound[1 + k] && !(info->id == MF_EFFECT_GRAVITY && k == 1)) c->on_bound = 1;
   }
   c->rms = fr->rms;
   c->bic = fr->bic;
@@ -454,7 +454,7 @@ static int holdout_check(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
     tried++;
     const char *names[3] = {o->baseline_param, c->pname[0], c->pname[1]};
     double v[3] = {c->baseline_value, c->value[0], c->value[1]};
-    MF_CALL_GOTO(candidate_pattern(strcmp(c->effect, "self-field") == 0 ? p : pb, c, &q));
+    MF_CALL_GOTO(candidate_pattern(mf_effect_find(c->effect)->id == MF_EFFECT_SELF_FIELD ? p : pb, c, &q));
     MF_CALL_GOTO(holdout_rms(q, mo, rec, train, names, v, 1 + c->n_params, &c->holdout_rms));
     mf_pattern_destroy(&q);
     double margin = d->noise > 0 ? 0.25 * d->noise : 0.0;
@@ -477,10 +477,10 @@ done:
  * when p is used as it is (not an MSS model, or the pattern sets the self-field itself). */
 static int neutral_self_field(const mf_pattern *p, const mf_model_options *mo, mf_pattern **out) {
   *out = NULL;
-  if (!mo || mo->engine != MF_ENGINE_FE || mo->fe_method != MF_FE_MSS || effect_on(p, "self-field", 0)) return 0;
+  if (!mo || mo->engine != MF_ENGINE_FE || mo->fe_method != MF_FE_MSS || effect_on(p, mf_effect_get(MF_EFFECT_SELF_FIELD)->name, 0)) return 0;
   mf_effect e;
   memset(&e, 0, sizeof e);
-  snprintf(e.name, sizeof e.name, "self-field");
+  snprintf(e.name, sizeof e.name, "%s", mf_effect_get(MF_EFFECT_SELF_FIELD)->name);
   e.n_params = 1;
   e.params[0] = 0.0;
   MF_CALL(mf_pattern_clone(p, out));
@@ -552,8 +552,9 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
     char nm[64];
     snprintf(nm, sizeof nm, "%.*s", (int)(len < 63 ? len : 63), c);
     MF_CHECK_GOTO(len > 0 && len < 63 && mf_effect_find(nm), MF_ERR_INPUT, "unknown effect \"%s\" in the list of effects to try", nm);
-    MF_CHECK_GOTO(mf_model_has_effect(m, nm), MF_ERR_INPUT, "effect \"%s\" is not implemented by this engine%s", nm,
-                  strcmp(nm, "self-field") == 0 ? " (it needs --engine fe --method mss)" : "");
+    const mf_effect_info *ni = mf_effect_find(nm);
+    MF_CHECK_GOTO(mf_model_has_effect(m, nm), MF_ERR_INPUT, "effect \"%s\" is not implemented by this engine%s%s%s", nm,
+                  ni->needs ? " (it needs " : "", ni->needs ? ni->needs : "", ni->needs ? ")" : "");
     c += len;
     if (*c == ',') c++;
   }
@@ -570,9 +571,9 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
     for (int l = 0; l < nl; ++l) {
       int loc = cat[i].located ? l + 1 : 0;
       if (effect_on(p, cat[i].name, loc)) continue;
-      if (strcmp(cat[i].name, "patch-interaction") == 0 && np < 2) continue;
+      if (cat[i].id == MF_EFFECT_PATCH_INTERACTION && np < 2) continue;
       /* self-field is tried on the pattern as written (the baseline holds it at 0) */
-      const mf_pattern *pc = strcmp(cat[i].name, "self-field") == 0 ? p : pb;
+      const mf_pattern *pc = cat[i].id == MF_EFFECT_SELF_FIELD ? p : pb;
       MF_CALL_GOTO(try_candidate(pc, mo, rec, &o, d, &cat[i], loc, &d->candidates[ncand]));
       ncand++;
       d->n_candidates = ncand;

@@ -15,45 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const mf_effect_info catalog[] = {
-    {"gravity", MF_LOC_NONE, 2, {"g", "angle"}, {"m/s^2", "deg"}, {0.0, -360.0}, {100.0, 360.0}, {9.81, 0.0}, {0.0, 0.0},
-     "the self-weight of patches and substrate bends the strip", MF_EFFECT_IN_MEK | MF_EFFECT_IN_FE | MF_EFFECT_IN_FE_MSS},
-    {"induced-magnetization", MF_LOC_NONE, 1, {"chi", NULL}, {"", NULL}, {0.0, 0}, {50.0, 0}, {0.5, 0}, {0.0, 0},
-     "the field induces extra magnetization along the easy axis, so the torque grows faster than linearly with field", MF_EFFECT_IN_MEK},
-    {"hinge-stiffening", MF_LOC_NONE, 1, {"beta", NULL}, {"1/rad^2", NULL}, {0.0, 0}, {100.0, 0}, {0.5, 0}, {0.0, 0},
-     "the creases stiffen at large fold angles (nonlinear elasticity of the hinge)", MF_EFFECT_IN_MEK},
-    {"particle-rotation", MF_LOC_NONE, 1, {"kappa", NULL}, {"Pa", NULL}, {1.0, 0}, {1e9, 0}, {2e3, 0}, {INFINITY, 0},
-     "particles turn inside the matrix, so the magnetization lags its segment and the torque transfer saturates", MF_EFFECT_IN_MEK},
-    {"field-gradient", MF_LOC_NONE, 1, {"g", NULL}, {"1/m", NULL}, {-1e3, 0}, {1e3, 0}, {1.0, 0}, {0.0, 0},
-     "the applied field varies along the strip, so patches see different fields", MF_EFFECT_IN_MEK},
-    {"patch-interaction", MF_LOC_NONE, 1, {"scale", NULL}, {"", NULL}, {0.0, 0}, {1e4, 0}, {1.0, 0}, {0.0, 0},
-     "the patches' own fields pull and twist their neighbours (dipole-dipole interaction)", MF_EFFECT_IN_MEK},
-    {"self-field", MF_LOC_NONE, 1, {"factor", NULL}, {"", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {0.0, 0},
-     "the magnets' own field acts on them (demagnetization, forces between the patches): the full Maxwell stress, left out by the energy method (FE, --method mss)", MF_EFFECT_IN_FE_MSS},
-    {"crease-stiffness", MF_LOC_CREASE, 1, {"factor", NULL}, {"", NULL}, {0.01, 0}, {100.0, 0}, {1.0, 0}, {1.0, 0},
-     "one crease is stiffer or softer than the rest (adhesive in the gap, a cut, a different thickness)", MF_EFFECT_IN_MEK | MF_EFFECT_IN_FE | MF_EFFECT_IN_FE_MSS | MF_EFFECT_IN_SHEET},
-    {"patch-magnetization", MF_LOC_PATCH, 1, {"factor", NULL}, {"", NULL}, {0.0, 0}, {10.0, 0}, {1.0, 0}, {1.0, 0},
-     "one patch is weaker or stronger than the rest (partly demagnetized, misaligned, a different batch)", MF_EFFECT_IN_MEK | MF_EFFECT_IN_FE | MF_EFFECT_IN_SHEET},
-};
-
-void mf_effect_catalog(const mf_effect_info **list, int *n) {
-  *list = catalog;
-  *n = (int)(sizeof catalog / sizeof *catalog);
-}
-
-const mf_effect_info *mf_effect_find(const char *name) {
-  for (size_t i = 0; i < sizeof catalog / sizeof *catalog; ++i)
-    if (strcmp(catalog[i].name, name) == 0) return &catalog[i];
-  return NULL;
-}
-
-/* value k of an effect record, or the catalog's default */
-static double eval_value(const mf_effect *e, const mf_effect_info *info, int k) {
-  if (k < e->n_params) return e->params[k];
-  return k == 0 ? info->start[0] : info->neutral[k];
-}
-
-int mf_mek_effects_configure(mf_model *m) {
+/* Read the pattern's <effects> into m->fx. The facade has checked each against the catalog
+ * (implemented here, values within bounds, locations in range). */
+int mf_mek_effects_configure(mf_mek *m) {
   const mf_pattern *p = m->pattern;
   mf_effects *fx = &m->fx;
   mf_crease *cr = NULL;
@@ -69,37 +33,25 @@ int mf_mek_effects_configure(mf_model *m) {
   for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
     const mf_effect *e = mf_pattern_effect(p, i);
     const mf_effect_info *info = mf_effect_find(e->name);
-    MF_CHECK_GOTO(info != NULL, MF_ERR_INPUT, "%s:%d: <effect name=\"%s\"> is not in the catalog", mf_pattern_source(p),
-                  e->line, e->name);
-    double v0 = eval_value(e, info, 0);
-    MF_CHECK_GOTO(v0 >= info->lo[0] && v0 <= info->hi[0], MF_ERR_INPUT,
-                  "%s:%d: <effect name=\"%s\"> %s = %g lies outside its physical range [%g, %g]%s%s",
-                  mf_pattern_source(p), e->line, e->name, info->param[0], v0, info->lo[0], info->hi[0],
-                  info->unit[0][0] ? " " : "", info->unit[0]);
-    if (strcmp(e->name, "gravity") == 0) {
+    double v0 = mf_effect_value(info, e->params, e->n_params, 0);
+    switch (info->id) {
+    case MF_EFFECT_GRAVITY:
       fx->gravity = 1;
       m->g = m->g0 = v0;
-      fx->g_angle = eval_value(e, info, 1) * MF_PI / 180.0;
-    } else if (strcmp(e->name, "induced-magnetization") == 0) { fx->induced = 1; fx->chi = v0; }
-    else if (strcmp(e->name, "hinge-stiffening") == 0) { fx->stiffening = 1; fx->beta = v0; }
-    else if (strcmp(e->name, "particle-rotation") == 0) { fx->rotation = 1; fx->kappa = v0; }
-    else if (strcmp(e->name, "field-gradient") == 0) { fx->gradient = 1; fx->grad = v0; }
-    else if (strcmp(e->name, "patch-interaction") == 0) { fx->interaction = 1; fx->inter = v0; }
-    else if (strcmp(e->name, "self-field") == 0) {
-      err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
-                         "%s:%d: <effect name=\"self-field\"> needs the finite-element engine (--engine fe --method mss)",
-                         mf_pattern_source(p), e->line);
-      goto done;
-    } else if (strcmp(e->name, "crease-stiffness") == 0) {
-      MF_CHECK_GOTO(e->location >= 1 && e->location <= nc, MF_ERR_INPUT,
-                    "%s:%d: <effect name=\"crease-stiffness:%d\"> names no crease (the strip has %d)", mf_pattern_source(p),
-                    e->line, e->location, nc);
-      fx->crease_factor[e->location - 1] = v0;
-    } else if (strcmp(e->name, "patch-magnetization") == 0) {
-      MF_CHECK_GOTO(e->location >= 1 && e->location <= np, MF_ERR_INPUT,
-                    "%s:%d: <effect name=\"patch-magnetization:%d\"> names no patch (the strip has %d)",
-                    mf_pattern_source(p), e->line, e->location, np);
-      fx->patch_factor[e->location - 1] = v0;
+      fx->g_angle = mf_effect_value(info, e->params, e->n_params, 1) * MF_PI / 180.0;
+      break;
+    case MF_EFFECT_INDUCED_MAGNETIZATION: fx->induced = 1; fx->chi = v0; break;
+    case MF_EFFECT_HINGE_STIFFENING: fx->stiffening = 1; fx->beta = v0; break;
+    case MF_EFFECT_PARTICLE_ROTATION: fx->rotation = 1; fx->kappa = v0; break;
+    case MF_EFFECT_FIELD_GRADIENT: fx->gradient = 1; fx->grad = v0; break;
+    case MF_EFFECT_PATCH_INTERACTION: fx->interaction = 1; fx->inter = v0; break;
+    case MF_EFFECT_CREASE_STIFFNESS:
+      if (e->location >= 1 && e->location <= nc) fx->crease_factor[e->location - 1] = v0;
+      break;
+    case MF_EFFECT_PATCH_MAGNETIZATION:
+      if (e->location >= 1 && e->location <= np) fx->patch_factor[e->location - 1] = v0;
+      break;
+    default: break;                                    /* not an MEK effect: refused by the facade */
     }
   }
 done:
@@ -107,72 +59,33 @@ done:
   return err;
 }
 
-/* ---- parameters by name: "NAME[:LOC][.PARAM]" ---- */
-
-static int split_name(const char *full, char *base, size_t nb, int *loc, char *param, size_t npar) {
-  const char *dot = strchr(full, '.'), *colon = strchr(full, ':');
-  size_t lb = (size_t)((colon ? colon : dot ? dot : full + strlen(full)) - full);
-  if (lb == 0 || lb >= nb) return -1;
-  memcpy(base, full, lb);
-  base[lb] = '\0';
-  *loc = 0;
-  if (colon) {
-    char *end;
-    long v = strtol(colon + 1, &end, 10);
-    if (end == colon + 1 || (*end != '\0' && *end != '.') || v < 1 || v > 100000) return -1;
-    *loc = (int)v;
+/* the storage of parameter k of an effect, and the factor from the catalog's unit to it */
+static double *effect_slot(mf_mek *m, const mf_effect_ref *r, double *scale) {
+  mf_effects *fx = &m->fx;
+  *scale = 1.0;
+  switch (r->info->id) {
+  case MF_EFFECT_GRAVITY:
+    if (r->param == 1) { *scale = MF_PI / 180.0; return &fx->g_angle; }   /* the angle in degrees */
+    return &m->g;
+  case MF_EFFECT_INDUCED_MAGNETIZATION: return &fx->chi;
+  case MF_EFFECT_HINGE_STIFFENING: return &fx->beta;
+  case MF_EFFECT_PARTICLE_ROTATION: return &fx->kappa;
+  case MF_EFFECT_FIELD_GRADIENT: return &fx->grad;
+  case MF_EFFECT_PATCH_INTERACTION: return &fx->inter;
+  case MF_EFFECT_CREASE_STIFFNESS: return &fx->crease_factor[r->location - 1];
+  case MF_EFFECT_PATCH_MAGNETIZATION: return &fx->patch_factor[r->location - 1];
+  default: return NULL;
   }
-  param[0] = '\0';
-  if (dot) {
-    if (strlen(dot + 1) >= npar) return -1;
-    strcpy(param, dot + 1);
-  }
-  return 0;
 }
 
-int mf_mek_effect_param(mf_model *m, const char *name, double *get, const double *set) {
-  char base[64], param[32];
-  int loc;
-  if (split_name(name, base, sizeof base, &loc, param, sizeof param) != 0) return 1;
-  const mf_effect_info *info = mf_effect_find(base);
-  if (!info) return 1;
-  int k = 0;
-  if (param[0]) {
-    k = -1;
-    for (int j = 0; j < info->n_params; ++j)
-      if (strcmp(param, info->param[j]) == 0) k = j;
-    MF_CHECK(k >= 0, MF_ERR_INPUT, "effect %s has no parameter \"%s\" (it has %s%s%s)", base, param, info->param[0],
-             info->n_params > 1 ? ", " : "", info->n_params > 1 ? info->param[1] : "");
-  }
-  MF_CHECK((info->located != MF_LOC_NONE) == (loc > 0), MF_ERR_INPUT, "parameter %s: %s", name,
-           info->located ? "give the location, e.g. NAME:2" : "this effect has no location");
-  mf_effects *fx = &m->fx;
-  double *slot = NULL;
-  int on = 1;
-  if (strcmp(base, "gravity") == 0) { slot = k == 0 ? &m->g : &fx->g_angle; on = fx->gravity; }
-  else if (strcmp(base, "induced-magnetization") == 0) { slot = &fx->chi; on = fx->induced; }
-  else if (strcmp(base, "hinge-stiffening") == 0) { slot = &fx->beta; on = fx->stiffening; }
-  else if (strcmp(base, "particle-rotation") == 0) { slot = &fx->kappa; on = fx->rotation; }
-  else if (strcmp(base, "field-gradient") == 0) { slot = &fx->grad; on = fx->gradient; }
-  else if (strcmp(base, "patch-interaction") == 0) { slot = &fx->inter; on = fx->interaction; }
-  else if (strcmp(base, "crease-stiffness") == 0) {
-    MF_CHECK(loc <= fx->n_crease_factor, MF_ERR_INPUT, "parameter %s: the strip has %d crease%s", name, fx->n_crease_factor,
-             fx->n_crease_factor == 1 ? "" : "s");
-    slot = &fx->crease_factor[loc - 1];
-  } else if (strcmp(base, "patch-magnetization") == 0) {
-    MF_CHECK(loc <= fx->n_patch_factor, MF_ERR_INPUT, "parameter %s: the strip has %d patch%s", name, fx->n_patch_factor,
-             fx->n_patch_factor == 1 ? "" : "es");
-    slot = &fx->patch_factor[loc - 1];
-  } else
-    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "parameter %s: not available in the MEK engine", name);
-  MF_CHECK(on, MF_ERR_INPUT, "parameter %s: the effect %s is not switched on in this model (add it to <effects>)", name, base);
-  double scale = (strcmp(base, "gravity") == 0 && k == 1) ? MF_PI / 180.0 : 1.0;   /* angles in degrees */
+int mf_mek_effect_param(mf_mek *m, const mf_effect_ref *r, double *get, const double *set) {
+  double scale;
+  double *slot = effect_slot(m, r, &scale);
+  MF_CHECK(slot != NULL, MF_ERR_INTERNAL, "parameter of %s: not an MEK effect", r->info->name);
   if (get) *get = *slot / scale;
   if (set) {
-    MF_CHECK(*set >= info->lo[k] && *set <= info->hi[k], MF_ERR_INPUT, "parameter %s = %g lies outside [%g, %g]%s%s", name,
-             *set, info->lo[k], info->hi[k], info->unit[k][0] ? " " : "", info->unit[k]);
     *slot = *set * scale;
-    if (strcmp(base, "gravity") == 0 && k == 0) m->g0 = m->g;
+    if (r->info->id == MF_EFFECT_GRAVITY && r->param == 0) m->g0 = m->g;
   }
   return 0;
 }
@@ -233,7 +146,7 @@ typedef struct {
   double *scratch; /* [10 n] */
 } chain_cache;
 
-static void cache_build(const mf_model *m, const double *x, chain_cache *c) {
+static void cache_build(const mf_mek *m, const double *x, chain_cache *c) {
   int n = m->n_var, np = m->n_pieces;
   c->n = n;
   c->np = np;
@@ -257,7 +170,7 @@ static void cache_build(const mf_model *m, const double *x, chain_cache *c) {
 }
 
 /* position and Jacobian rows (Jx, Jy: n each) of a carried point */
-static void carried_pos_jac(const mf_model *m, const double *x, const chain_cache *c, const carried *q, double p[2],
+static void carried_pos_jac(const mf_mek *m, const double *x, const chain_cache *c, const carried *q, double p[2],
                             double *Jx, double *Jy) {
   int n = c->n;
   memcpy(Jx, c->J + (size_t)q->piece * 2 * n, (size_t)n * sizeof(double));
@@ -273,7 +186,7 @@ static void carried_pos_jac(const mf_model *m, const double *x, const chain_cach
 }
 
 /* H += w . d2p/dx2 of a carried point: local part now, chain part gathered at its node */
-static void carried_hess(const mf_model *m, const double *x, chain_cache *c, const carried *q, const double w[2], mf_band *H) {
+static void carried_hess(const mf_mek *m, const double *x, chain_cache *c, const carried *q, const double w[2], mf_band *H) {
   c->W[2 * q->piece] += w[0];
   c->W[2 * q->piece + 1] += w[1];
   mf_mek_add_rot(q->a, -1, q->d, x, w, NULL, NULL, H);
@@ -281,7 +194,7 @@ static void carried_hess(const mf_model *m, const double *x, chain_cache *c, con
 }
 
 /* apply the gathered weights: a piece t feels the weights of every node after it */
-static void cache_flush(const mf_model *m, const double *x, chain_cache *c, mf_band *H) {
+static void cache_flush(const mf_mek *m, const double *x, chain_cache *c, mf_band *H) {
   double acc[2] = {0, 0};
   for (int t = c->np - 1; t >= 0; --t) {
     acc[0] += c->W[2 * (t + 1)];
@@ -294,7 +207,7 @@ static void cache_flush(const mf_model *m, const double *x, chain_cache *c, mf_b
  * d2q_k/dx2 supplied through callbacks, into g and H. */
 typedef struct { double *rows[AD_N]; int nq; } local_map;
 
-static void scatter(const mf_model *m, const ad *U, const local_map *L, double *E, double *g, mf_band *H) {
+static void scatter(const mf_mek *m, const ad *U, const local_map *L, double *E, double *g, mf_band *H) {
   int n = m->n_var;
   if (E) *E += U->v;
   if (g)
@@ -317,19 +230,19 @@ static void scatter(const mf_model *m, const ad *U, const local_map *L, double *
  * because the (k,l) sum is over all ordered pairs; mf_band_add stores (i,j) symmetric. */
 
 /* moment angle phi = theta_a + psi as a row */
-static void angle_row(const mf_model *m, const mf_magnet *g2, double *row) {
+static void angle_row(const mf_mek *m, const mf_magnet *g2, double *row) {
   memset(row, 0, (size_t)m->n_var * sizeof *row);
   if (g2->a >= 0) row[g2->a] = 1.0;
   if (g2->psi >= 0) row[g2->psi] = 1.0;
 }
 
-static double magnet_factor(const mf_model *m, const mf_magnet *g2) {
+static double magnet_factor(const mf_mek *m, const mf_magnet *g2) {
   return m->M * (g2->patch >= 0 && m->fx.patch_factor ? m->fx.patch_factor[g2->patch] : 1.0);
 }
 
 /* field gradient: -B (1 + g (x_c - L/2)) (m(phi) . d) - the uniform part is in eval_energy, so add
  * only -B g (x_c - L/2) (m . d) here */
-static void eval_gradient(const mf_model *m, double B, const double *x, chain_cache *cc, double *E, double *g, mf_band *H) {
+static void eval_gradient(const mf_mek *m, double B, const double *x, chain_cache *cc, double *E, double *g, mf_band *H) {
   int n = m->n_var;
   double *Jx = cc->scratch, *Jy = Jx + n, *arow = Jy + n;
   for (int i = 0; i < m->n_magnets; ++i) {
@@ -356,7 +269,7 @@ static void eval_gradient(const mf_model *m, double B, const double *x, chain_ca
 
 /* dipole-dipole interaction between sub-dipoles of different patches */
 #define N_SUB 3
-static void eval_interaction(const mf_model *m, const double *x, chain_cache *cc, double *E, double *g, mf_band *H) {
+static void eval_interaction(const mf_mek *m, const double *x, chain_cache *cc, double *E, double *g, mf_band *H) {
   int n = m->n_var;
   double *J1x = cc->scratch, *J1y = J1x + n, *J2x = J1y + n, *J2y = J2x + n, *r1 = J2y + n, *r2 = r1 + n;
   double *rx = r2 + n, *ry = rx + n;
@@ -417,7 +330,7 @@ static void eval_interaction(const mf_model *m, const double *x, chain_cache *cc
     }
 }
 
-void mf_mek_eval_effects(const mf_model *m, double B, const double *x, double *E, double *g, mf_band *H) {
+void mf_mek_eval_effects(const mf_mek *m, double B, const double *x, double *E, double *g, mf_band *H) {
   const mf_effects *fx = &m->fx;
   double Es = m->E / m->E0;
   if (fx->stiffening && fx->beta != 0.0)

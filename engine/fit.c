@@ -1,6 +1,7 @@
 /* Predictions of recordings and bounded Levenberg-Marquardt fitting (docs/physics.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#include "mek_internal.h"
+#include "mf_engine.h"
+#include "mf_linalg.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -21,7 +22,7 @@ int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
   mf_result *r = NULL;
   *out = NULL;
   MF_CHECK(cb >= 0, MF_ERR_INPUT, "the recording has no B_mT column");
-  MF_CHECK(!m->opt.arc_length, MF_ERR_INPUT, "predictions at a recording's fields need field continuation: the "
+  MF_CHECK(!mf_model_options_of(m)->arc_length, MF_ERR_INPUT, "predictions at a recording's fields need field continuation: the "
            "arc-length path has rows of its own (switch arc_length off to fit, diagnose or design)");
   MF_MALLOC_GOTO(B, rec->n_rows, double);
   for (int i = 0; i < rec->n_rows; ++i) {
@@ -154,25 +155,6 @@ int mf_residuals(const mf_table *pred, const mf_table *rec, double *r, int *col,
   return 0;
 }
 
-int mf_param_bounds(const char *name, double *lo, double *hi) {
-  if (strcmp(name, "E") == 0 || strcmp(name, "M") == 0) { *lo = 0.0; *hi = INFINITY; return 0; }
-  if (strcmp(name, "g") == 0) { *lo = 0.0; *hi = 100.0; return 0; }
-  char base[64];
-  size_t n = strcspn(name, ":.");
-  MF_CHECK(n < sizeof base, MF_ERR_INPUT, "parameter name \"%.60s\" is too long", name);
-  memcpy(base, name, n);
-  base[n] = '\0';
-  const mf_effect_info *info = mf_effect_find(base);
-  MF_CHECK(info != NULL, MF_ERR_INPUT, "unknown parameter \"%s\" (E, M, g or an effect of the catalog)", name);
-  int k = 0;
-  const char *dot = strchr(name, '.');
-  if (dot)
-    for (int j = 0; j < info->n_params; ++j)
-      if (strcmp(dot + 1, info->param[j]) == 0) k = j;
-  *lo = info->lo[k];
-  *hi = info->hi[k];
-  return 0;
-}
 
 void mf_fit_result_destroy(mf_fit_result **pr) {
   if (!pr || !*pr) return;
@@ -304,8 +286,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
     hi[j] /= scale[j];
   }
   c.m = m; c.rec = rec; c.names = params; c.np = np; c.n = n; c.scale = scale; c.evals = 0;
-  int keep_min_eig = m->opt.min_eig;
-  m->opt.min_eig = 0;                                  /* the fit needs states, not spectra */
+  int keep_min_eig = mf_model_set_spectra(m, 0);      /* the fit needs states, not spectra */
   double cost = eval_cost(&c, u, r), cost0 = cost, lambda = 1e-3;
   MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the starting parameters: %s",
                 mf_error_last()->msg);
@@ -395,7 +376,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
       if (a != b) res->corr[a * np + b] /= sqrt(fabs(res->corr[a * np + a] * res->corr[b * np + b]));
   for (int a = 0; a < np; ++a) res->corr[a * np + a] = 1.0;
   res->evaluations = c.evals;
-  m->opt.min_eig = keep_min_eig;
+  mf_model_set_spectra(m, keep_min_eig);
   MF_CALL_GOTO(mf_model_predict(m, rec, &res->prediction));
   *out = res;
   res = NULL;
@@ -408,19 +389,12 @@ done:
 }
 
 static int apply_effect(mf_pattern *p, const char *name, double value) {
-  char base[64];
-  int loc = 0, k = 0;
-  size_t nb = strcspn(name, ":.");
-  MF_CHECK(nb < sizeof base, MF_ERR_INPUT, "parameter name \"%.60s\" is too long", name);
-  memcpy(base, name, nb);
-  base[nb] = '\0';
-  const mf_effect_info *info = mf_effect_find(base);
-  MF_CHECK(info != NULL, MF_ERR_INPUT, "unknown parameter \"%s\"", name);
-  const char *colon = strchr(name, ':'), *dot = strchr(name, '.');
-  if (colon) loc = atoi(colon + 1);
-  if (dot)
-    for (int j = 0; j < info->n_params; ++j)
-      if (strcmp(dot + 1, info->param[j]) == 0) k = j;
+  mf_param_ref ref;
+  MF_CALL(mf_param_parse(name, &ref));
+  MF_CHECK(ref.base == MF_PARAM_NONE, MF_ERR_INPUT, "parameter %s is not an effect's", name);
+  const mf_effect_info *info = ref.effect.info;
+  const char *base = info->name;
+  int loc = ref.effect.location, k = ref.effect.param;
   int ne = mf_pattern_n_effects(p), found = -1;
   mf_effect *all = (mf_effect *)mf_malloc((size_t)(ne + 1) * sizeof *all);
   MF_CHECK(all != NULL, MF_ERR_MEMORY, "out of memory");
@@ -433,11 +407,10 @@ static int apply_effect(mf_pattern *p, const char *name, double value) {
     memset(&all[found], 0, sizeof all[found]);
     snprintf(all[found].name, sizeof all[found].name, "%s", base);
     all[found].location = loc;
-    for (int j = 0; j < info->n_params; ++j) all[found].params[j] = j == 0 ? info->start[0] : info->neutral[j];
-    all[found].n_params = info->n_params;
   }
-  if (all[found].n_params <= k) {
-    for (int j = all[found].n_params; j < info->n_params; ++j) all[found].params[j] = info->neutral[j];
+  if (all[found].n_params <= k) {                     /* the values the engine used for those not written */
+    for (int j = all[found].n_params; j < info->n_params; ++j)
+      all[found].params[j] = mf_effect_value(info, all[found].params, all[found].n_params, j);
     all[found].n_params = info->n_params;
   }
   all[found].params[k] = value;
@@ -478,7 +451,7 @@ int mf_pattern_apply_params(mf_pattern *p, const char *const *names, const doubl
         g[0] *= v / gn;
         g[1] *= v / gn;
         MF_CALL(mf_pattern_set_gravity(p, g, line));
-      } else MF_CALL(apply_effect(p, "gravity", v));
+      } else MF_CALL(apply_effect(p, mf_effect_get(MF_EFFECT_GRAVITY)->name, v));
     } else MF_CALL(apply_effect(p, nm, v));
   }
   return 0;

@@ -8,24 +8,12 @@
  * with constraints tip(x) = target handled by Lagrange multipliers (the reaction force).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
-#include "fe/mf_fe.h"
-#include "sheet/mf_bh.h"
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-void mf_model_options_default(mf_model_options *o) {
-  memset(o, 0, sizeof *o);
-  o->engine = MF_ENGINE_MEK;
-  o->links = 100;
-  o->tol = 1e-11;
-  o->max_iter = 100;
-  o->max_cutbacks = 16;
-  o->max_step_rad = 0.2;
-  o->min_eig = 1;
-}
 
 /* ---------------------------------------------------------------- building */
 
@@ -43,14 +31,14 @@ static int grow_to(void **arr, int *cap, int n, size_t item) {
   return 0;
 }
 
-static int add_piece(mf_model *m, build_caps *c, mf_piece_kind kind, int a, int b, int s, double L) {
+static int add_piece(mf_mek *m, build_caps *c, mf_piece_kind kind, int a, int b, int s, double L) {
   MF_CALL(grow_to((void **)&m->pieces, &c->cap_pieces, m->n_pieces, sizeof(mf_piece)));
   mf_piece *p = &m->pieces[m->n_pieces++];
   p->kind = kind; p->a = a; p->b = b; p->s = s; p->L = L;
   return 0;
 }
 
-static int add_point(mf_model *m, build_caps *c, int piece, int on_arc, int a, double dx, double dy, double mass) {
+static int add_point(mf_mek *m, build_caps *c, int piece, int on_arc, int a, double dx, double dy, double mass) {
   MF_CALL(grow_to((void **)&m->points, &c->cap_points, m->n_points, sizeof(mf_point)));
   mf_point *q = &m->points[m->n_points++];
   q->piece = piece; q->on_arc = on_arc; q->a = a; q->d[0] = dx; q->d[1] = dy; q->mass = mass;
@@ -58,7 +46,7 @@ static int add_point(mf_model *m, build_caps *c, int piece, int on_arc, int a, d
 }
 
 /* a magnet of remanence M, volume vol, easy axis e (unit) on the body of angle a */
-static int add_magnet(mf_model *m, build_caps *c, int a, int psi, double M, double vol, const double e[2], double len,
+static int add_magnet(mf_mek *m, build_caps *c, int a, int psi, double M, double vol, const double e[2], double len,
                       int patch, int point) {
   MF_CALL(grow_to((void **)&m->magnets, &c->cap_magnets, m->n_magnets, sizeof(mf_magnet)));
   mf_magnet *g = &m->magnets[m->n_magnets++];
@@ -69,7 +57,7 @@ static int add_magnet(mf_model *m, build_caps *c, int a, int psi, double M, doub
   return 0;
 }
 
-static int add_spring(mf_model *m, build_caps *c, int a, int b, double k) {
+static int add_spring(mf_mek *m, build_caps *c, int a, int b, double k) {
   MF_CALL(grow_to((void **)&m->springs, &c->cap_springs, m->n_springs, sizeof(mf_spring)));
   mf_spring *s = &m->springs[m->n_springs++];
   s->a = a; s->b = b; s->k = k;
@@ -77,7 +65,7 @@ static int add_spring(mf_model *m, build_caps *c, int a, int b, double k) {
   return 0;
 }
 
-static int add_stretch(mf_model *m, build_caps *c, int s, double k) {
+static int add_stretch(mf_mek *m, build_caps *c, int s, double k) {
   MF_CALL(grow_to((void **)&m->stretches, &c->cap_stretches, m->n_stretches, sizeof(mf_stretch)));
   m->stretches[m->n_stretches].s = s;
   m->stretches[m->n_stretches].k = k;
@@ -86,7 +74,7 @@ static int add_stretch(mf_model *m, build_caps *c, int s, double k) {
 }
 
 /* The patterned strip: [s_1] theta_1 [s_2] theta_2 ... (stretches only for closed chains). */
-static int build_patched(mf_model *m, build_caps *c) {
+static int build_patched(mf_mek *m, build_caps *c) {
   const mf_pattern *p = m->pattern;
   const mf_strip *st = mf_pattern_strip(p);
   const mf_material *sm = mf_pattern_material(p, st->material);
@@ -129,7 +117,7 @@ done:
 }
 
 /* A monolithic magnetic strip: N rigid links joined at points (discrete elastica). */
-static int build_rod(mf_model *m, build_caps *c) {
+static int build_rod(mf_mek *m, build_caps *c) {
   const mf_pattern *p = m->pattern;
   const mf_strip *st = mf_pattern_strip(p);
   const mf_material *sm = mf_pattern_material(p, st->material);
@@ -155,7 +143,7 @@ static int build_rod(mf_model *m, build_caps *c) {
 }
 
 /* Downstream masses per piece: the gravity energy is -g . sum_t piece_w[t] v_t - sum_rigid-points m g.R d */
-static void build_gravity_weights(mf_model *m) {
+static void build_gravity_weights(mf_mek *m) {
   for (int t = 0; t < m->n_pieces; ++t) m->piece_w[t] = 0.0;
   for (int q = 0; q < m->n_points; ++q) {
     const mf_point *pt = &m->points[q];
@@ -165,7 +153,7 @@ static void build_gravity_weights(mf_model *m) {
 }
 
 /* Hessian bandwidth: the widest coupling of any term (dense for non-local effects). */
-static int bandwidth(const mf_model *m) {
+static int bandwidth(const mf_mek *m) {
   int b = 0;
   if (m->fx.gradient || m->fx.interaction) return m->n_var - 1;
   for (int t = 0; t < m->n_pieces; ++t) {
@@ -182,42 +170,25 @@ static int bandwidth(const mf_model *m) {
   return b;
 }
 
-int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model **out) {
-  int err = 0;
-  mf_model *m = NULL;
-  build_caps caps = {0, 0, 0, 0, 0};
-  MF_CHECK(p && out, MF_ERR_USAGE, "mf_model_create: NULL argument");
-  *out = NULL;
-  MF_MALLOC_GOTO(m, 1, mf_model);
-  if (opt) m->opt = *opt; else mf_model_options_default(&m->opt);
-  if (mf_pattern_sheet(p)) {
-    MF_CHECK_GOTO(m->opt.engine == MF_ENGINE_MEK, MF_ERR_INPUT,
-                  "%s: a sheet pattern is solved by the sheet (bar-and-hinge) engine; --engine fe takes strips only",
-                  mf_pattern_source(p));
-    MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
-    MF_CALL_GOTO(mf_bh_create(p, &m->opt, &m->sheet));
-    *out = m;
-    m = NULL;
-    goto done;
+/* the tip constraints: a clamped end fixes both components, a displaced one those it gives */
+static void build_constraints(mf_mek *m, const mf_strip *st, const mf_supports *sup) {
+  for (int c = 0; c < 2; ++c) {
+    if (!sup->clamp_end && !(sup->displace && sup->displace_has[c])) continue;
+    m->con_comp[m->n_con] = c;
+    m->con_target[m->n_con] = (c == 0 ? st->length : 0.0) + (sup->displace && sup->displace_has[c] ? sup->displace_value[c] : 0.0);
+    m->n_con++;
   }
-  MF_CHECK_GOTO(!m->opt.arc_length, MF_ERR_INPUT,
-                "%s: --arc-length is for sheets (the bar-and-hinge engine); this pattern is a strip", mf_pattern_source(p));
-  if (m->opt.engine == MF_ENGINE_FE) {
-    MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
-    MF_CALL_GOTO(mf_fe_create(p, &m->opt, (const mf_mesh *)m->opt.fe_mesh, &m->fe));
-    m->opt.fe_mesh = NULL;
-    *out = m;
-    m = NULL;
-    goto done;
-  }
-  MF_CHECK_GOTO(m->opt.engine == MF_ENGINE_MEK, MF_ERR_INPUT, "engine %d is not available in this build",
-                (int)m->opt.engine);
-  MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
+  m->has_force = m->n_con > 0;
+  m->force_comp = sup->measure ? sup->measure_component : (m->n_con ? m->con_comp[m->n_con - 1] : 1);
+}
+
+/* the reference values of the parameters and what the chain is made of */
+static int read_strip(mf_mek *m) {
+  const mf_pattern *p = m->pattern;
   const mf_strip *st = mf_pattern_strip(p);
-  MF_CHECK_GOTO(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
+  MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
   const mf_material *sm = mf_pattern_material(p, st->material);
-  MF_CHECK_GOTO(sm != NULL, MF_ERR_INPUT, "%s: the strip has no material", mf_pattern_source(p));
-  const mf_supports *sup = mf_pattern_supports(p);
+  MF_CHECK(sm != NULL, MF_ERR_INPUT, "%s: the strip has no material", mf_pattern_source(p));
   m->E0 = m->E = mf_material_youngs(sm);
   m->M0 = m->M = 1.0;  /* remanence scale: the moments carry the pattern's remanence */
   mf_pattern_gravity(p, m->gravity, NULL);
@@ -226,31 +197,13 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   m->field_dir[1] = mf_pattern_field(p)->direction[1];
   m->length = st->length;
   m->rod = sm->remanence > 0 && mf_pattern_n_patches(p) == 0;
-  MF_CALL_GOTO(mf_mek_effects_configure(m));
-  /* tip constraints */
-  if (sup->clamp_end) {
-    for (int c = 0; c < 2; ++c) {
-      m->con_comp[m->n_con] = c;
-      m->con_target[m->n_con] = (c == 0 ? st->length : 0.0) + (sup->displace && sup->displace_has[c] ? sup->displace_value[c] : 0.0);
-      m->n_con++;
-    }
-  } else if (sup->displace) {
-    for (int c = 0; c < 2; ++c)
-      if (sup->displace_has[c]) {
-        m->con_comp[m->n_con] = c;
-        m->con_target[m->n_con] = (c == 0 ? st->length : 0.0) + sup->displace_value[c];
-        m->n_con++;
-      }
-  }
-  m->has_force = m->n_con > 0;
-  m->force_comp = sup->measure ? sup->measure_component : (m->n_con ? m->con_comp[m->n_con - 1] : 1);
-  if (m->rod) MF_CALL_GOTO(build_rod(m, &caps));
-  else MF_CALL_GOTO(build_patched(m, &caps));
-  MF_CHECK_GOTO(m->n_var > 0, MF_ERR_INPUT, "%s: the strip has no moving segment (no patch, not magnetic)",
-                mf_pattern_source(p));
-  MF_CHECK_GOTO(m->n_var >= m->n_con, MF_ERR_INPUT,
-                "%s: %d prescribed end components but only %d unknowns: the chain cannot move",
-                mf_pattern_source(p), m->n_con, m->n_var);
+  build_constraints(m, st, mf_pattern_supports(p));
+  return 0;
+}
+
+/* workspace sized by the chain */
+static int allocate_work(mf_mek *m) {
+  int err = 0;
   m->band = bandwidth(m);
   MF_MALLOC_GOTO(m->piece_w, m->n_pieces, double);
   build_gravity_weights(m);
@@ -259,19 +212,13 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   MF_MALLOC_GOTO(m->work, (size_t)(8 + 2 * MF_MAX_CON) * (size_t)m->n_var, double);
   if (m->fx.gradient || m->fx.interaction)
     MF_MALLOC_GOTO(m->fx_work, (size_t)(m->n_pieces + 1) * (size_t)(4 + 2 * m->n_var) + 10 * (size_t)m->n_var, double);
-  *out = m;
-  m = NULL;
 done:
-  mf_model_destroy(&m);
   return err;
 }
 
-void mf_model_destroy(mf_model **pm) {
-  if (!pm || !*pm) return;
-  mf_model *m = *pm;
-  mf_fe_destroy(&m->fe);
-  mf_bh_destroy(&m->sheet);
-  mf_pattern_destroy(&m->pattern);
+static void mek_destroy(void **impl) {
+  if (!impl || !*impl) return;
+  mf_mek *m = *impl;
   mf_free(m->pieces);
   mf_free(m->points);
   mf_free(m->magnets);
@@ -285,89 +232,120 @@ void mf_model_destroy(mf_model **pm) {
   mf_free(m->work);
   mf_free(m->fx_work);
   mf_free(m);
-  *pm = NULL;
+  *impl = NULL;
 }
 
-mf_fe *mf_model_fe(const mf_model *m) { return m ? m->fe : NULL; }
-
-int mf_model_has_effect(const mf_model *m, const char *name) {
-  const mf_effect_info *info = m && name ? mf_effect_find(name) : NULL;
-  if (!info) return 0;
-  if (m->fe) return mf_fe_has_effect(m->fe, name);
-  return (info->engines & (m->sheet ? MF_EFFECT_IN_SHEET : MF_EFFECT_IN_MEK)) != 0;   /* the catalog says which */
+static int mek_create(const mf_model *model, void **impl) {
+  int err = 0;
+  mf_mek *m = NULL;
+  build_caps caps = {0, 0, 0, 0, 0};
+  const mf_pattern *p = model->pattern;
+  MF_MALLOC_GOTO(m, 1, mf_mek);
+  memset(m, 0, sizeof *m);
+  m->opt = model->opt;
+  m->pattern = p;
+  MF_CALL_GOTO(read_strip(m));
+  MF_CALL_GOTO(mf_mek_effects_configure(m));
+  if (m->rod) MF_CALL_GOTO(build_rod(m, &caps));
+  else MF_CALL_GOTO(build_patched(m, &caps));
+  MF_CHECK_GOTO(m->n_var > 0, MF_ERR_INPUT, "%s: the strip has no moving segment (no patch, not magnetic)",
+                mf_pattern_source(p));
+  MF_CHECK_GOTO(m->n_var >= m->n_con, MF_ERR_INPUT,
+                "%s: %d prescribed end components but only %d unknowns: the chain cannot move",
+                mf_pattern_source(p), m->n_con, m->n_var);
+  MF_CALL_GOTO(allocate_work(m));
+  *impl = m;
+  m = NULL;
+done:
+  if (m) { void *v = m; mek_destroy(&v); }
+  return err;
 }
-mf_bh *mf_model_bh(const mf_model *m) { return m ? m->sheet : NULL; }
 
-int mf_model_crease_stiffness(const mf_model *m, int k, double *stiffness) {
-  MF_CHECK(m && stiffness, MF_ERR_USAGE, "mf_model_crease_stiffness: NULL argument");
-  MF_CHECK(!m->fe, MF_ERR_USAGE, "crease stiffness: the FE engine has no hinge springs (its creases are elements)");
-  int nc = mf_model_n_creases(m);
-  MF_CHECK(k >= 1 && k <= nc, MF_ERR_USAGE, "crease %d: the model has %d crease%s", k, nc, nc == 1 ? "" : "s");
-  if (m->sheet) *stiffness = mf_bh_crease_stiffness(m->sheet, k);
-  else *stiffness = m->E / m->E0 * m->springs[k - 1].k * (k <= m->fx.n_crease_factor ? m->fx.crease_factor[k - 1] : 1.0);
+static int mek_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
+  if (mf_pattern_sheet(p)) {
+    snprintf(why, n, "%s: a sheet pattern is solved by the sheet (bar-and-hinge) engine", mf_pattern_source(p));
+    return 0;
+  }
+  if (o->arc_length) {
+    snprintf(why, n, "%s: --arc-length is for sheets (the bar-and-hinge engine); this pattern is a strip",
+             mf_pattern_source(p));
+    return 0;
+  }
+  return 1;
+}
+
+mf_mek *mf_mek_of(const mf_model *model) { return mf_model_impl(model, &mf_mek_ops); }
+
+static int mek_crease_stiffness(const void *impl, int k, double *stiffness) {
+  const mf_mek *m = impl;
+  *stiffness = m->E / m->E0 * m->springs[k - 1].k * (k <= m->fx.n_crease_factor ? m->fx.crease_factor[k - 1] : 1.0);
   return 0;
 }
 
-int mf_model_n_creases(const mf_model *m) {
-  if (m->fe) return mf_fe_n_creases(m->fe);
-  if (m->sheet) return mf_bh_n_creases(m->sheet);
-  return m->n_creases;
-}
-int mf_model_has_force(const mf_model *m) {
-  if (m->fe) return mf_fe_has_force(m->fe);
-  if (m->sheet) return 0;
-  return m->has_force;
-}
-int mf_model_n_state(const mf_model *m) {
-  if (m->fe) return mf_fe_n_state(m->fe);
-  if (m->sheet) return mf_bh_n_state(m->sheet);
-  return m->n_var;
+static int mek_n_creases(const void *impl) { return ((const mf_mek *)impl)->n_creases; }
+static int mek_n_state(const void *impl) { return ((const mf_mek *)impl)->n_var; }
+static int mek_has_force(const void *impl) { return ((const mf_mek *)impl)->has_force; }
+static void mek_set_spectra(void *impl, int on) { ((mf_mek *)impl)->opt.min_eig = on; }
+
+/* the remanence of the first magnetic material (A/m) */
+static double first_remanence(const mf_pattern *p) {
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i)
+    if (mf_pattern_material(p, i)->remanence > 0) return mf_pattern_material(p, i)->remanence;
+  return 0.0;
 }
 
-int mf_model_get_param(const mf_model *m, const char *name, double *value) {
-  if (m->fe) return mf_fe_get_param(m->fe, name, value);
-  if (m->sheet) return mf_bh_get_param(m->sheet, name, value);
-  int rc = mf_mek_effect_param((mf_model *)(uintptr_t)m, name, value, NULL);
-  if (rc <= 0) return rc;
-  if (strcmp(name, "E") == 0) *value = m->E;
-  else if (strcmp(name, "M") == 0) {
-    /* the remanence of the first magnetic material, scaled */
-    const mf_pattern *p = m->pattern;
-    double M0 = 0.0;
-    for (int i = 0; i < mf_pattern_n_materials(p); ++i)
-      if (mf_pattern_material(p, i)->remanence > 0) { M0 = mf_pattern_material(p, i)->remanence; break; }
-    *value = M0 * m->M;
-  } else if (strcmp(name, "g") == 0) *value = m->g;
-  else return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g, and the effects switched on)", name);
-  return 0;
+static int mek_get_param(const void *impl, const mf_param_ref *p, double *value) {
+  const mf_mek *m = impl;
+  switch (p->base) {
+  case MF_PARAM_E: *value = m->E; return 0;
+  case MF_PARAM_M: *value = first_remanence(m->pattern) * m->M; return 0;
+  case MF_PARAM_G: *value = m->g; return 0;
+  default: return mf_mek_effect_param((mf_mek *)(uintptr_t)m, &p->effect, value, NULL);
+  }
 }
 
-int mf_model_set_param(mf_model *m, const char *name, double value) {
-  if (m->fe) return mf_fe_set_param(m->fe, name, value);
-  if (m->sheet) return mf_bh_set_param(m->sheet, name, value);
-  MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
-  int rc = mf_mek_effect_param(m, name, NULL, &value);
-  if (rc <= 0) return rc;
-  if (strcmp(name, "E") == 0) {
-    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
-    m->E = value;
-  } else if (strcmp(name, "M") == 0) {
-    double M0;
-    m->M = 1.0;
-    MF_CALL(mf_model_get_param(m, "M", &M0));
+static int mek_set_param(void *impl, const mf_param_ref *p, double value) {
+  mf_mek *m = impl;
+  switch (p->base) {
+  case MF_PARAM_E: m->E = value; return 0;
+  case MF_PARAM_M: {
+    double M0 = first_remanence(m->pattern);
     MF_CHECK(M0 > 0, MF_ERR_INPUT, "parameter M: the pattern has no magnetic material");
     m->M = value / M0;
-  } else if (strcmp(name, "g") == 0) {
-    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter g = %g m/s^2 must be >= 0", value);
-    m->g = value;
-  } else
-    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "unknown parameter \"%s\" (known: E, M, g, and the effects switched on)", name);
-  return 0;
+    return 0;
+  }
+  case MF_PARAM_G: m->g = value; return 0;
+  default: return mf_mek_effect_param(m, &p->effect, NULL, &value);
+  }
 }
 
-/* ---------------------------------------------------------------- kinematics */
+#define MEK_EFFECTS                                                                                        \
+  (MF_EFFECT_BIT(MF_EFFECT_GRAVITY) | MF_EFFECT_BIT(MF_EFFECT_INDUCED_MAGNETIZATION) |                      \
+   MF_EFFECT_BIT(MF_EFFECT_HINGE_STIFFENING) | MF_EFFECT_BIT(MF_EFFECT_PARTICLE_ROTATION) |                  \
+   MF_EFFECT_BIT(MF_EFFECT_FIELD_GRADIENT) | MF_EFFECT_BIT(MF_EFFECT_PATCH_INTERACTION) |                    \
+   MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION))
 
-static double var(const double *x, int i) { return i >= 0 ? x[i] : 0.0; }
+const mf_engine_ops mf_mek_ops = {
+    .name = "mek",
+    .label = "mek",
+    .title = "MEK",
+    .effects = MEK_EFFECTS,
+    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .accepts = mek_accepts,
+    .create = mek_create,
+    .destroy = mek_destroy,
+    .solve = mf_mek_solve,
+    .n_creases = mek_n_creases,
+    .n_state = mek_n_state,
+    .has_force = mek_has_force,
+    .get_param = mek_get_param,
+    .set_param = mek_set_param,
+    .set_spectra = mek_set_spectra,
+    .shape = mf_mek_shape,
+    .crease_stiffness = mek_crease_stiffness,
+};
+
+/* ---------------------------------------------------------------- kinematics */
 
 /* sinc(u) = sin u / u and its first two derivatives */
 static void sinc3(double u, double *f, double *f1, double *f2) {
@@ -390,7 +368,7 @@ static void piece_vec(const mf_piece *p, const double *x, double v[2], double dv
   memset(dv, 0, sizeof(double) * 6);
   if (d2v) memset(d2v, 0, sizeof(double) * 18);
   if (p->kind == PIECE_RIGID) {
-    double t = var(x, p->a), c = cos(t), s = sin(t);
+    double t = var_of(x, p->a), c = cos(t), s = sin(t);
     v[0] = p->L * c; v[1] = p->L * s;
     if (p->a >= 0) {
       dv[0][0] = -p->L * s; dv[0][1] = p->L * c;
@@ -398,7 +376,7 @@ static void piece_vec(const mf_piece *p, const double *x, double v[2], double dv
     }
     return;
   }
-  double a = var(x, p->a), b = var(x, p->b), st = var(x, p->s);
+  double a = var_of(x, p->a), b = var_of(x, p->b), st = var_of(x, p->s);
   double D = b - a, mu = 0.5 * (a + b), u = p->L * (1.0 + st);
   double f, f1, f2;
   sinc3(0.5 * D, &f, &f1, &f2);
@@ -448,7 +426,7 @@ void mf_mek_add_piece(const mf_piece *p, const double *x, const double w[2], dou
 
 /* Add w . R(t) d with t = x_a + x_b (either may be -1) */
 void mf_mek_add_rot(int a, int b, const double d[2], const double *x, const double w[2], double *E, double *g, mf_band *H) {
-  double t = var(x, a) + var(x, b), c = cos(t), s = sin(t);
+  double t = var_of(x, a) + var_of(x, b), c = cos(t), s = sin(t);
   double r[2] = {c * d[0] - s * d[1], s * d[0] + c * d[1]};   /* R d */
   double rp[2] = {-r[1], r[0]};                               /* dR/dt d = J R d */
   double v1 = w[0] * rp[0] + w[1] * rp[1], v2 = -(w[0] * r[0] + w[1] * r[1]);
@@ -463,7 +441,7 @@ void mf_mek_add_rot(int a, int b, const double d[2], const double *x, const doub
   }
 }
 
-void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H) {
+void mf_mek_eval_energy(const mf_mek *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H) {
   double Es = m->E / m->E0;
   if (E) *E = 0.0;
   if (g) memset(g, 0, (size_t)m->n_var * sizeof *g);
@@ -471,7 +449,7 @@ void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned p
     for (int i = 0; i < m->n_springs; ++i) {
       const mf_spring *s = &m->springs[i];
       double k = Es * s->k * (i < m->fx.n_crease_factor ? m->fx.crease_factor[i] : 1.0);
-      double d = var(x, s->b) - var(x, s->a);
+      double d = var_of(x, s->b) - var_of(x, s->a);
       if (E) *E += 0.5 * k * d * d;                   /* 1/2 k (x_b - x_a)^2 */
       if (g) { if (s->b >= 0) g[s->b] += k * d; if (s->a >= 0) g[s->a] -= k * d; }
       if (H) {
@@ -517,7 +495,7 @@ void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned p
 
 /* Tip constraints c_i = tip . e_comp - target, Jacobian rows J [n_con][n_var],
  * and sum_i lam_i Hess c_i added to H (when lam and H are given). */
-void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *lam, double *c, double *J, mf_band *H) {
+void mf_mek_eval_constraints(const mf_mek *m, const double *x, const double *lam, double *c, double *J, mf_band *H) {
   int n = m->n_var;
   for (int i = 0; i < m->n_con; ++i) {
     double w[2] = {m->con_comp[i] == 0 ? 1.0 : 0.0, m->con_comp[i] == 1 ? 1.0 : 0.0};
@@ -533,7 +511,9 @@ void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *l
   }
 }
 
-int mf_mek_energy(mf_model *m, double B, const double *x, double *energy, double *grad, double *hess) {
+int mf_mek_energy(mf_model *model, double B, const double *x, double *energy, double *grad, double *hess) {
+  mf_mek *m = mf_mek_of(model);
+  MF_CHECK(m != NULL, MF_ERR_USAGE, "mf_mek_energy: not an MEK model");
   int n = m->n_var;
   double E = 0.0;
   if (hess) mf_band_zero(&m->H);
@@ -545,7 +525,7 @@ int mf_mek_energy(mf_model *m, double B, const double *x, double *energy, double
   return 0;
 }
 
-void mf_mek_tip(const mf_model *m, const double *x, double tip[2]) {
+void mf_mek_tip(const mf_mek *m, const double *x, double tip[2]) {
   double dv[3][2], v[2];
   tip[0] = tip[1] = 0.0;
   for (int t = 0; t < m->n_pieces; ++t) {
@@ -555,15 +535,3 @@ void mf_mek_tip(const mf_model *m, const double *x, double tip[2]) {
   }
 }
 
-int mf_mek_positions(const mf_model *m, const double *x, double *nodes) {
-  double p[2] = {0.0, 0.0}, dv[3][2], v[2];
-  nodes[0] = nodes[1] = 0.0;
-  for (int t = 0; t < m->n_pieces; ++t) {
-    piece_vec(&m->pieces[t], x, v, dv, NULL);
-    p[0] += v[0];
-    p[1] += v[1];
-    nodes[2 * (t + 1)] = p[0];
-    nodes[2 * (t + 1) + 1] = p[1];
-  }
-  return 0;
-}

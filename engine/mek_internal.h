@@ -4,7 +4,7 @@
 #ifndef MF_MEK_INTERNAL_H
 #define MF_MEK_INTERNAL_H
 
-#include "mf_engine.h"
+#include "mf_engine_impl.h"
 #include "mf_linalg.h"
 
 #define MF_MAX_CON 2
@@ -56,14 +56,12 @@ typedef struct {
 typedef struct { int a, b; double k; } mf_spring;       /**< 1/2 k (x_b - x_a)^2 (k at E0) */
 typedef struct { int s; double k; } mf_stretch;         /**< 1/2 k s^2, k = E A L (at E0) */
 
-struct mf_fe;
-struct mf_bh;
+typedef struct mf_mek mf_mek;
 
-struct mf_model {
+/** The MEK engine's state (mf_model's impl when its ops are mf_mek_ops). */
+struct mf_mek {
   mf_model_options opt;
-  struct mf_fe *fe;        /**< the FE engine when opt.engine == MF_ENGINE_FE, else NULL */
-  struct mf_bh *sheet;     /**< the sheet engine when the pattern has a sheet, else NULL */
-  mf_pattern *pattern;
+  const mf_pattern *pattern; /**< the model's (borrowed) */
   int rod;                 /**< monolithic magnetic strip */
   int n_var, n_ang;
   int band;                /**< Hessian bandwidth */
@@ -96,9 +94,9 @@ enum { MF_PART_ELASTIC = 1, MF_PART_MAGNETIC = 2, MF_PART_GRAVITY = 4, MF_PART_A
 
 /** Pi, grad Pi and Hess Pi (added to H; zero it first) at field B (T) and state x, for the
  *  energy parts selected; E, g, H may be NULL. */
-void mf_mek_eval_energy(const mf_model *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H);
+void mf_mek_eval_energy(const mf_mek *m, double B, const double *x, unsigned parts, double *E, double *g, mf_band *H);
 /** Tip constraints c [n_con], Jacobian J [n_con * n_var] and sum lam_i Hess c_i added to H. */
-void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *lam, double *c, double *J, mf_band *H);
+void mf_mek_eval_constraints(const mf_mek *m, const double *x, const double *lam, double *c, double *J, mf_band *H);
 
 /* Sensitivities of a converged equilibrium (design, implicit-function theorem). With end
  * constraints c(x) = 0 the equilibrium is g + J^T lam = 0, and for a change dp of a parameter
@@ -106,19 +104,19 @@ void mf_mek_eval_constraints(const mf_model *m, const double *x, const double *l
  *   b = d(g + J^T lam)/dp, dc = dc/dp;  dx = -z - Y S^-1 (dc - J z), z = K^-1 b, Y = K^-1 J^T,
  *   S = J K^-1 J^T (without constraints: dx = -K^-1 b). */
 /** Multipliers lam [n_con] of a converged state x at field B (least squares of g + J^T lam = 0). */
-int mf_mek_multipliers(mf_model *m, double B, const double *x, double *lam);
+int mf_mek_multipliers(mf_mek *m, double B, const double *x, double *lam);
 /** Factor K at (B, x, lam) into m->F, keep J and Y in the model's workspace, S [n_con^2] out.
  *  Valid until the model is assembled or solved again. */
-int mf_mek_sens_factor(mf_model *m, double B, const double *x, const double *lam, double *S);
+int mf_mek_sens_factor(mf_mek *m, double B, const double *x, const double *lam, double *S);
 /** d [n_var]: b in, dx/dp out (after mf_mek_sens_factor); dc [n_con] may be NULL (0). */
-int mf_mek_sens_solve(mf_model *m, const double *S, double *d, const double *dc);
+int mf_mek_sens_solve(mf_mek *m, const double *S, double *d, const double *dc);
 
 /** Read the pattern's <effects> into m->fx (before the chain is built). */
-int mf_mek_effects_configure(mf_model *m);
+int mf_mek_effects_configure(mf_mek *m);
 /** Effect energy terms (all but gravity and the remanent Zeeman term, which eval_energy has). */
-void mf_mek_eval_effects(const mf_model *m, double B, const double *x, double *E, double *g, mf_band *H);
-/** Get/set an effect parameter by name; returns 1 when the name is not an effect parameter. */
-int mf_mek_effect_param(mf_model *m, const char *name, double *get, const double *set);
+void mf_mek_eval_effects(const mf_mek *m, double B, const double *x, double *E, double *g, mf_band *H);
+/** Get or set an effect parameter (resolved and checked by the facade), in the catalog's units. */
+int mf_mek_effect_param(mf_mek *m, const mf_effect_ref *r, double *get, const double *set);
 /** Add w . R(var a + var b) d (b may be -1) to E, g, H. */
 void mf_mek_add_rot(int a, int b, const double d[2], const double *x, const double w[2], double *E, double *g, mf_band *H);
 /** Add w . v(piece) */
@@ -126,9 +124,13 @@ void mf_mek_add_piece(const mf_piece *p, const double *x, const double w[2], dou
 
 static inline double var_of(const double *x, int i) { return i >= 0 ? x[i] : 0.0; }
 /** Tip position (m) of state x. */
-void mf_mek_tip(const mf_model *m, const double *x, double tip[2]);
+void mf_mek_tip(const mf_mek *m, const double *x, double tip[2]);
 
-/** Mid-line position and its derivatives for the points of the chain (for shapes). */
-int mf_mek_positions(const mf_model *m, const double *x, double *nodes /* [2 (n_pieces+1)] */);
+/** The MEK state of a model, or NULL when the model runs another engine. */
+mf_mek *mf_mek_of(const mf_model *model);
+
+/* the ops (engine/mek_solve.c, mek_shape.c) */
+int mf_mek_solve(void *impl, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
+int mf_mek_shape(const void *impl, const mf_result *r, int row, mf_shape *out);
 
 #endif

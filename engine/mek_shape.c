@@ -1,8 +1,6 @@
 /* Geometry of a solved MEK state for pictures and exports.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
-#include "fe/mf_fe.h"
-#include "sheet/mf_bh.h"
 
 #include <math.h>
 #include <string.h>
@@ -19,9 +17,8 @@ static void arc_point(const mf_piece *p, const double *x, double t, const double
   out[1] = p0[1] + len * sin(mu);
 }
 
-int mf_model_shape(const mf_model *m, const mf_result *r, int row, mf_shape *out) {
-  if (m && m->fe) return mf_fe_shape(m->fe, r, row, out);
-  MF_CHECK(!(m && m->sheet), MF_ERR_USAGE, "mf_model_shape: a sheet has no strip shape (mf_model_sheet_coords)");
+int mf_mek_shape(const void *impl, const mf_result *r, int row, mf_shape *out) {
+  const mf_mek *m = impl;
   int err = 0;
   double *seg_start = NULL;
   MF_CHECK(m && r && out && row >= 0 && row < r->n_rows, MF_ERR_USAGE, "mf_model_shape: row %d of %d", row,
@@ -128,26 +125,3 @@ done:
   return err;
 }
 
-int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields *out) {
-  MF_CHECK(m && out, MF_ERR_USAGE, "mf_model_fields: NULL argument");
-  MF_CHECK(m->fe != NULL, MF_ERR_USAGE, "mf_model_fields: fields exist for the FE engine only");
-  return mf_fe_get_fields(m->fe, r, row, out);
-}
-
-/* ---- sheets ---- */
-
-int mf_model_is_sheet(const mf_model *m) { return m && m->sheet ? 1 : 0; }
-int mf_model_sheet_n_vertices(const mf_model *m) { return m && m->sheet ? mf_bh_n_vertices(m->sheet) : 0; }
-
-int mf_model_sheet_coords(const mf_model *m, const mf_result *r, int row, double *xyz) {
-  MF_CHECK(m && m->sheet, MF_ERR_USAGE, "mf_model_sheet_coords: not a sheet model");
-  MF_CHECK(r && xyz && row >= 0 && row < r->n_rows, MF_ERR_USAGE, "mf_model_sheet_coords: row %d of %d", row,
-           r ? r->n_rows : 0);
-  int n = mf_bh_n_state(m->sheet);
-  MF_CHECK(r->n_state == n, MF_ERR_USAGE, "mf_model_sheet_coords: the result has %d unknowns per row, the sheet %d",
-           r->n_state, n);
-  memcpy(xyz, r->state + (size_t)row * (size_t)n, (size_t)n * sizeof *xyz);
-  return 0;
-}
-
-const struct mf_sheet *mf_model_sheet(const mf_model *m) { return m && m->sheet ? mf_bh_sheet(m->sheet) : NULL; }

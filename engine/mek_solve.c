@@ -3,8 +3,6 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
 #include "cont_step.h"
-#include "fe/mf_fe.h"
-#include "sheet/mf_bh.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -14,7 +12,7 @@ typedef struct {
   double *g, *dx, *xt, *z, *gt, *J, *Y, *Jt;  /* workspace views */
 } nwork;
 
-static void work_views(mf_model *m, nwork *w) {
+static void work_views(mf_mek *m, nwork *w) {
   int n = m->n_var;
   double *p = m->work;
   w->g = p; p += n;
@@ -28,7 +26,7 @@ static void work_views(mf_model *m, nwork *w) {
 }
 
 /* Scale of generalized forces at field B: what a residual is small against. */
-static double force_scale(const mf_model *m, double B) {
+static double force_scale(const mf_mek *m, double B) {
   double s = m->k_max * m->E / m->E0, mm = 0.0, mass = 0.0;
   for (int i = 0; i < m->n_magnets; ++i) mm += hypot(m->magnets[i].m_ref[0], m->magnets[i].m_ref[1]);
   for (int q = 0; q < m->n_points; ++q) mass += m->points[q].mass;
@@ -38,7 +36,7 @@ static double force_scale(const mf_model *m, double B) {
 
 /* Factor H + shift I and solve the KKT system for the Newton step.
  * Returns the number of negative eigenvalues of the (reduced) shifted Hessian, -1 on breakdown. */
-static int kkt_factor_solve(mf_model *m, nwork *w, double shift, const double *c, double *dx, double *newlam) {
+static int kkt_factor_solve(mf_mek *m, nwork *w, double shift, const double *c, double *dx, double *newlam) {
   int n = m->n_var, nc = m->n_con;
   int neg = mf_band_ldlt(&m->H, shift, &m->F);
   if (neg < 0) return -1;
@@ -82,7 +80,7 @@ static int kkt_factor_solve(mf_model *m, nwork *w, double shift, const double *c
 }
 
 /* Assemble g = grad Pi, H = Hess Pi + sum lam Hess c, c, J at x. Returns the energy. */
-static double assemble(mf_model *m, nwork *w, double B, const double *x, const double *lam, double *c) {
+static double assemble(mf_mek *m, nwork *w, double B, const double *x, const double *lam, double *c) {
   double E = 0.0;
   mf_band_zero(&m->H);
   mf_mek_eval_energy(m, B, x, MF_PART_ALL, &E, w->g, &m->H);
@@ -91,7 +89,7 @@ static double assemble(mf_model *m, nwork *w, double B, const double *x, const d
 }
 
 /* KKT residual (scaled): max of |grad Pi + J^T lam| / fscale and |c| / length */
-static double residual(const mf_model *m, const double *g, const double *J, const double *lam, const double *c,
+static double residual(const mf_mek *m, const double *g, const double *J, const double *lam, const double *c,
                        double fscale) {
   int n = m->n_var;
   double r = 0.0;
@@ -107,7 +105,7 @@ static double residual(const mf_model *m, const double *g, const double *J, cons
 }
 
 /* Newton for the equilibrium at field B from x (updated in place, with lam). */
-static int newton(mf_model *m, double B, double *x, double *lam, int *iters, double *resid) {
+static int newton(mf_mek *m, double B, double *x, double *lam, int *iters, double *resid) {
   nwork w;
   int n = m->n_var, nc = m->n_con;
   double c[MF_MAX_CON] = {0}, ct[MF_MAX_CON] = {0}, newlam[MF_MAX_CON] = {0}, lt[MF_MAX_CON];
@@ -160,7 +158,7 @@ static int newton(mf_model *m, double B, double *x, double *lam, int *iters, dou
 }
 
 /* Number of eigenvalues of the (reduced) Hessian below sigma, at the assembled H. */
-static int count_below(mf_model *m, nwork *w, double sigma) {
+static int count_below(mf_mek *m, nwork *w, double sigma) {
   double c[MF_MAX_CON] = {0}, nl[MF_MAX_CON];
   int neg = kkt_factor_solve(m, w, -sigma, c, w->dx, nl);
   if (neg < 0) neg = kkt_factor_solve(m, w, -sigma * (1 + 1e-12) - 1e-300, c, w->dx, nl);
@@ -168,7 +166,7 @@ static int count_below(mf_model *m, nwork *w, double sigma) {
 }
 
 /* Stability at a converged state: negative count and the smallest eigenvalue (bisection). */
-static void stability(mf_model *m, double B, const double *x, const double *lam, int *n_neg, double *min_eig) {
+static void stability(mf_mek *m, double B, const double *x, const double *lam, int *n_neg, double *min_eig) {
   nwork w;
   double c[MF_MAX_CON];
   work_views(m, &w);
@@ -188,7 +186,7 @@ static void stability(mf_model *m, double B, const double *x, const double *lam,
 }
 
 /* Unit eigenvector of the smallest eigenvalue (sigma just below it) by inverse iteration. */
-static void lowest_mode(mf_model *m, double sigma, double *v) {
+static void lowest_mode(mf_mek *m, double sigma, double *v) {
   int n = m->n_var;
   if (mf_band_ldlt(&m->H, -sigma, &m->F) < 0) { for (int i = 0; i < n; ++i) v[i] = 1.0; return; }
   for (int i = 0; i < n; ++i) v[i] = 1.0 + 0.01 * (double)i / n;
@@ -217,7 +215,7 @@ typedef struct {
 } cstate;
 
 /* Set the load factor t in [0, 1] of gravity and prescribed displacement. */
-static void set_load(mf_model *m, double t, const double *target_full, double g_full) {
+static void set_load(mf_mek *m, double t, const double *target_full, double g_full) {
   for (int j = 0; j < m->n_con; ++j) {
     double rest = m->con_comp[j] == 0 ? m->length : 0.0;
     m->con_target[j] = rest + t * (target_full[j] - rest);
@@ -227,7 +225,7 @@ static void set_load(mf_model *m, double t, const double *target_full, double g_
 
 /* Continue the state from parameter value `from` to `to` (field in T when load == NULL,
  * else the load factor at B = Bfix) with adaptive sub-steps. */
-static int continue_to(mf_model *m, cstate *s, int is_load, double from, double to, double Bfix,
+static int continue_to(mf_mek *m, cstate *s, int is_load, double from, double to, double Bfix,
                        const double *target_full, double g_full, double hmin) {
   int n = m->n_var, nc = m->n_con;
   double pos = from, h = to - from, lam_s[MF_MAX_CON];
@@ -273,7 +271,7 @@ static int continue_to(mf_model *m, cstate *s, int is_load, double from, double 
 }
 
 /* If the state is unstable and unconstrained, step off along the lowest mode and minimise. */
-static void leave_saddle(mf_model *m, cstate *s, double B) {
+static void leave_saddle(mf_mek *m, cstate *s, double B) {
   int n = m->n_var, nneg;
   double me;
   stability(m, B, s->x, s->lam, &nneg, &me);
@@ -309,7 +307,7 @@ static void leave_saddle(mf_model *m, cstate *s, double B) {
   }
 }
 
-static void record_row(mf_model *m, mf_result *r, int row, double B, const cstate *s, const double *target_full) {
+static void record_row(mf_mek *m, mf_result *r, int row, double B, const cstate *s, const double *target_full) {
   int n = m->n_var;
   r->B[row] = B;
   for (int k = 0; k < m->n_creases; ++k) {
@@ -339,12 +337,8 @@ static void record_row(mf_model *m, mf_result *r, int row, double B, const cstat
   r->n_rows = row + 1;
 }
 
-int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
-  if (m && m->fe) {
-    mf_fe_set_min_eig(m->fe, m->opt.min_eig);                 /* a fit turns the spectra off */
-    return mf_fe_solve(m->fe, B, n, progress, ctx, out);
-  }
-  if (m && m->sheet) return mf_bh_solve(m->sheet, B, n, progress, ctx, out);
+int mf_mek_solve(void *impl, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+  mf_mek *m = impl;
   int err = 0, nv = m->n_var;
   mf_result *r = NULL;
   cstate s = {NULL, NULL, NULL, NULL, 0, 0, 0.0};
@@ -397,7 +391,7 @@ done:
 
 /* ---------------------------------------------------------------- sensitivities */
 
-int mf_mek_multipliers(mf_model *m, double B, const double *x, double *lam) {
+int mf_mek_multipliers(mf_mek *m, double B, const double *x, double *lam) {
   int n = m->n_var, nc = m->n_con;
   nwork w;
   work_views(m, &w);
@@ -419,7 +413,7 @@ int mf_mek_multipliers(mf_model *m, double B, const double *x, double *lam) {
   return 0;
 }
 
-int mf_mek_sens_factor(mf_model *m, double B, const double *x, const double *lam, double *S) {
+int mf_mek_sens_factor(mf_mek *m, double B, const double *x, const double *lam, double *S) {
   int n = m->n_var, nc = m->n_con;
   nwork w;
   work_views(m, &w);
@@ -443,7 +437,7 @@ int mf_mek_sens_factor(mf_model *m, double B, const double *x, const double *lam
   return 0;
 }
 
-int mf_mek_sens_solve(mf_model *m, const double *S, double *d, const double *dc) {
+int mf_mek_sens_solve(mf_mek *m, const double *S, double *d, const double *dc) {
   int n = m->n_var, nc = m->n_con;
   nwork w;
   work_views(m, &w);

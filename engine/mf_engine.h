@@ -7,6 +7,7 @@
 #define MF_ENGINE_H
 
 #include "mf_core.h"
+#include "mf_effects.h"
 #include "mf_pattern.h"
 #include "mf_shape.h"
 #include "mf_table.h"
@@ -20,6 +21,8 @@ typedef enum { MF_ENGINE_MEK = 0, MF_ENGINE_FE = 1 } mf_engine_kind;
 /** Options of a model. Zero-initialise and set what you need (mf_model_options_default). */
 typedef struct {
   mf_engine_kind engine;
+  const char *engine_name; /**< a registered engine by name (mf_engine_count); NULL: chosen from
+                                `engine`, fe_method and the pattern (a sheet: "sheet") */
   int links;          /**< MEK: rigid links of a monolithic magnetic strip (default 100) */
   double tol;         /**< scaled gradient tolerance of Newton (default 1e-11) */
   int max_iter;       /**< Newton iterations per field step (default 100) */
@@ -147,37 +150,19 @@ int mf_model_set_param(mf_model *m, const char *name, double value);
  *  mss), else 0. diagnose tries only these. */
 int mf_model_has_effect(const mf_model *m, const char *name);
 
-/* ---- the effect catalog (docs/physics.md) ---- */
+/** The engine's title for reports ("MEK", "FE", "FE (Maxwell stress)", "sheet", ...). */
+const char *mf_model_engine_title(const mf_model *m);
+/** The options the model was created with. */
+const mf_model_options *mf_model_options_of(const mf_model *m);
+/** Compute each row's smallest Hessian eigenvalue (1) or only count the negative ones (0, what a
+ *  fit needs); returns the previous setting. */
+int mf_model_set_spectra(mf_model *m, int on);
 
-typedef enum { MF_LOC_NONE = 0, MF_LOC_CREASE = 1, MF_LOC_PATCH = 2 } mf_location_kind;
-
-/** The engines that implement an effect (mf_effect_info.engines, a bit set). */
-enum {
-  MF_EFFECT_IN_MEK = 1,    /**< the MEK (strips) */
-  MF_EFFECT_IN_FE = 2,     /**< the FE, energy (Zeeman) method */
-  MF_EFFECT_IN_FE_MSS = 4, /**< the FE, Maxwell-stress method (--method mss) */
-  MF_EFFECT_IN_SHEET = 8   /**< the bar-and-hinge sheet engine */
-};
-
-/** One physics term a simulation may have left out. Parameter k of effect NAME is addressed
- *  as "NAME" (k = 0) or "NAME.PARAM"; a located effect as "NAME:LOC[.PARAM]". */
-typedef struct {
-  const char *name;         /**< catalog name, as used in reports and <effects> blocks */
-  mf_location_kind located; /**< crease- or patch-located effects are tried at every location */
-  int n_params;
-  const char *param[2];     /**< parameter names */
-  const char *unit[2];      /**< SI units; "" for a dimensionless parameter */
-  double lo[2], hi[2];      /**< physical bounds (hi may be INFINITY) */
-  double start[2];          /**< a typical starting value for fitting */
-  double neutral[2];        /**< the value at which the effect vanishes */
-  const char *physics;      /**< one sentence for reports */
-  unsigned engines;         /**< MF_EFFECT_IN_*: the engines that implement it (mf_model_has_effect) */
-} mf_effect_info;
-
-/** The catalog; *list is static. Which engines implement each entry is its `engines`. */
-void mf_effect_catalog(const mf_effect_info **list, int *n);
-/** Catalog entry by name (without location), or NULL. */
-const mf_effect_info *mf_effect_find(const char *name);
+/** The registered engines: their number, and for engine i its name (as engine_name), how a user
+ *  selects it (e.g. "fe --method mss"), its report title and the catalog effects it implements.
+ *  Any output pointer may be NULL. MF_ERR_USAGE for i out of range. */
+int mf_engine_count(void);
+int mf_engine_info(int i, const char **name, const char **label, const char **title, mf_effect_set *effects);
 
 /* ---- predictions and fitting (docs/physics.md) ---- */
 
@@ -249,8 +234,6 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
  *  parameters set (or add) the effect in the pattern's <effects>. */
 int mf_pattern_apply_params(mf_pattern *p, const char *const *names, const double *values, int n);
 
-/** Bounds of a parameter by name (E, M > 0; g >= 0; effect parameters from the catalog). */
-int mf_param_bounds(const char *name, double *lo, double *hi);
 
 /* ---- diagnosis: which physics did the model leave out? (docs/physics.md) ---- */
 

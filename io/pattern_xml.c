@@ -15,6 +15,7 @@
  * write -> read reproduces the model exactly.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "io_fmt.h"
+#include "mf_effects.h"
 #include "mf_io.h"
 #include "mf_design_io.h"
 
@@ -50,17 +51,6 @@ static const unit_def units_table[] = {{"mm", 1e-3}, {"cm", 1e-2}, {"m", 1.0}, {
 
 static const char *const model_names[] = {"neo-hookean", "mooney-rivlin", "linear-elastic", NULL};
 static const mf_material_model model_codes[] = {MF_MAT_NEO_HOOKEAN, MF_MAT_MOONEY_RIVLIN, MF_MAT_LINEAR_ELASTIC};
-
-/* the effect catalog (docs/physics.md); located effects take ":N" */
-typedef struct { const char *name; int located; const char *what; } effect_def;
-static const effect_def effect_table[] = {
-    {"gravity", 0, NULL},           {"induced-magnetization", 0, NULL}, {"hinge-stiffening", 0, NULL},
-    {"particle-rotation", 0, NULL}, {"field-gradient", 0, NULL},        {"patch-interaction", 0, NULL},
-    {"self-field", 0, NULL},        {"crease-stiffness", 1, "crease"},  {"patch-magnetization", 1, "patch"}};
-#define N_EFFECTS 9
-#define EFFECT_EXPECTED                                                                                      \
-  "gravity, induced-magnetization, hinge-stiffening, particle-rotation, field-gradient, patch-interaction, " \
-  "self-field, crease-stiffness:K or patch-magnetization:I"
 
 /* ---- the reader's state ---- */
 
@@ -968,6 +958,18 @@ static int read_gravity(rd *r, const xmlNode *n, mf_pattern *p) {
   return mf_pattern_set_gravity(p, g, r->line);
 }
 
+/* "gravity, ..., crease-stiffness:K or patch-magnetization:I": the catalog's names */
+static void effect_expected(char *buf, size_t n) {
+  const mf_effect_info *cat;
+  int nc;
+  size_t at = 0;
+  mf_effect_catalog(&cat, &nc);
+  buf[0] = '\0';
+  for (int i = 0; i < nc && at < n; ++i)
+    at += (size_t)snprintf(buf + at, n - at, "%s%s%s", i == 0 ? "" : i == nc - 1 ? " or " : ", ", cat[i].name,
+                           cat[i].located == MF_LOC_CREASE ? ":K" : cat[i].located == MF_LOC_PATCH ? ":I" : "");
+}
+
 static int read_effect(rd *r, const xmlNode *n, mf_pattern *p) {
   static const char *const allowed[] = {"name", "value", NULL};
   mf_effect e;
@@ -980,22 +982,31 @@ static int read_effect(rd *r, const xmlNode *n, mf_pattern *p) {
   MF_CALL(check_empty(r, n));
   MF_CALL(need(r, n, "name", &s));
   trim(s, &t0, &t1);
-  const char *colon = memchr(t0, ':', (size_t)(t1 - t0));
-  const char *base_end = colon ? colon : t1;
-  int k;
-  for (k = 0; k < N_EFFECTS; ++k)
-    if (strlen(effect_table[k].name) == (size_t)(base_end - t0) && strncmp(effect_table[k].name, t0, (size_t)(base_end - t0)) == 0)
-      break;
-  if (k == N_EFFECTS) return BAD(r, "name=\"%s\" unknown; expected %s", show(s, b), EFFECT_EXPECTED);
-  const effect_def *d = &effect_table[k];
-  if (d->located) {
-    if (!colon) return BAD(r, "name=\"%s\" needs a %s number: %s:N", show(s, b), d->what, d->name);
-    if (colon + 1 >= t1 || colon[1] < '1' || colon[1] > '9' || parse_positive(colon + 1, t1, &e.location))
+  mf_effect_ref ref;
+  mf_effect_parse_status st = mf_effect_parse(t0, (size_t)(t1 - t0), 0, &ref);
+  const mf_effect_info *d = ref.info;
+  const char *what = d && d->located == MF_LOC_CREASE ? "crease" : "patch";
+  switch (st) {
+  case MF_EFFECT_PARSE_OK: break;
+  case MF_EFFECT_PARSE_NEEDS_LOC: return BAD(r, "name=\"%s\" needs a %s number: %s:N", show(s, b), what, d->name);
+  case MF_EFFECT_PARSE_NO_LOC: return BAD(r, "name=\"%s\": %s takes no location (nothing after ':')", show(s, b), d->name);
+  case MF_EFFECT_PARSE_BAD_LOC:
+    if (d && !d->located) return BAD(r, "name=\"%s\": %s takes no location (nothing after ':')", show(s, b), d->name);
+    if (d) return BAD(r, "name=\"%s\": the %s number after ':' must be a positive integer without sign or leading zero",
+                      show(s, b), what);
+    /* fall through */
+  case MF_EFFECT_PARSE_BAD_PARAM:
+    if (d && d->located && ref.location == 0 && memchr(t0, ':', (size_t)(t1 - t0)))
       return BAD(r, "name=\"%s\": the %s number after ':' must be a positive integer without sign or leading zero",
-                 show(s, b), d->what);
-  } else if (colon) {
-    return BAD(r, "name=\"%s\": %s takes no location (nothing after ':')", show(s, b), d->name);
+                 show(s, b), what);
+    /* fall through */
+  default: {
+    char expected[512];
+    effect_expected(expected, sizeof expected);
+    return BAD(r, "name=\"%s\" unknown; expected %s", show(s, b), expected);
   }
+  }
+  e.location = ref.location;
   snprintf(e.name, sizeof e.name, "%s", d->name);
   vals = attr(n, "value");
   if (vals) {
@@ -1034,7 +1045,8 @@ static int check_effect_locations(rd *r, const mf_pattern *p) {
   const char *what = sh ? "sheet" : "strip";
   for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
     const mf_effect *e = mf_pattern_effect(p, i);
-    int crease = strcmp(e->name, "crease-stiffness") == 0, patch = strcmp(e->name, "patch-magnetization") == 0;
+    const mf_effect_info *info = mf_effect_find(e->name);
+    int crease = info && info->located == MF_LOC_CREASE, patch = info && info->located == MF_LOC_PATCH;
     snprintf(r->head, sizeof r->head, "<effect>");
     r->line = e->line;
     if (crease && e->location > nc)

@@ -6,7 +6,7 @@
  *   patch-magnetization:i  factor on the remanence of patch i (energy method)
  *   self-field             the Maxwell-stress method's own (fe_mss.c, --method mss)
  * The others (induced magnetization, hinge stiffening, particle rotation, field gradient, patch
- * interaction) are refused with a message; mf_fe_has_effect tells diagnose which to try.
+ * interaction) are not in the FE's ops (mf_fe_ops.effects): the facade refuses them.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "fe_internal.h"
 
@@ -14,11 +14,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-int mf_fe_has_effect(const mf_fe *fe, const char *name) {   /* the catalog says which (the MSS magnetization is its own) */
-  const mf_effect_info *info = mf_effect_find(name);
-  return info && (info->engines & (fe->mss ? MF_EFFECT_IN_FE_MSS : MF_EFFECT_IN_FE)) != 0;
-}
 
 int fe_effects_create(mf_fe *fe) {
   int err = 0, nc = 0;
@@ -43,32 +38,20 @@ int fe_effects_create(mf_fe *fe) {
     const mf_effect *ef = mf_pattern_effect(p, i);
     const mf_effect_info *info = mf_effect_find(ef->name);
     MF_CHECK_GOTO(info != NULL, MF_ERR_INPUT, "%s:%d: unknown effect \"%s\"", mf_pattern_source(p), ef->line, ef->name);
-    double v0 = ef->n_params > 0 ? ef->params[0] : info->start[0];
-    if (strcmp(ef->name, "self-field") == 0) {
-      MF_CHECK_GOTO(fe->mss != NULL, MF_ERR_INPUT, "%s:%d: <effect name=\"self-field\"> needs --method mss",
-                    mf_pattern_source(p), ef->line);
-    } else if (strcmp(ef->name, "gravity") == 0) {
+    double v0 = mf_effect_value(info, ef->params, ef->n_params, 0);
+    switch (info->id) {
+    case MF_EFFECT_GRAVITY:
       fe->fx_gravity = 1;
       fe->g = fe->g0 = v0;
-      fe->g_angle = (ef->n_params > 1 ? ef->params[1] : info->neutral[1]) * MF_PI / 180.0;
-    } else if (strcmp(ef->name, "crease-stiffness") == 0) {
-      MF_CHECK_GOTO(ef->location >= 1 && ef->location <= nc, MF_ERR_INPUT,
-                    "%s:%d: <effect name=\"crease-stiffness:%d\"> names no crease (the strip has %d)", mf_pattern_source(p),
-                    ef->line, ef->location, nc);
-      fe->crease_factor[ef->location - 1] = v0;
-    } else if (strcmp(ef->name, "patch-magnetization") == 0) {
-      MF_CHECK_GOTO(fe->mss == NULL, MF_ERR_INPUT, "%s:%d: <effect name=\"patch-magnetization\"> is not available with "
-                    "--method mss", mf_pattern_source(p), ef->line);
-      MF_CHECK_GOTO(ef->location >= 1 && ef->location < fe->n_mat, MF_ERR_INPUT,
-                    "%s:%d: <effect name=\"patch-magnetization:%d\"> names no patch (the strip has %d)",
-                    mf_pattern_source(p), ef->line, ef->location, fe->n_mat - 1);
-      fe->mat_mfac[ef->location] = v0;
-    } else {
-      err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
-                         "%s:%d: <effect name=\"%s\"> is not implemented in the FE engine (it has gravity, "
-                         "crease-stiffness, patch-magnetization and, with --method mss, self-field); use --engine mek",
-                         mf_pattern_source(p), ef->line, ef->name);
-      goto done;
+      fe->g_angle = mf_effect_value(info, ef->params, ef->n_params, 1) * MF_PI / 180.0;
+      break;
+    case MF_EFFECT_CREASE_STIFFNESS:
+      if (ef->location >= 1 && ef->location <= nc) fe->crease_factor[ef->location - 1] = v0;
+      break;
+    case MF_EFFECT_PATCH_MAGNETIZATION:
+      if (ef->location >= 1 && ef->location < fe->n_mat) fe->mat_mfac[ef->location] = v0;
+      break;
+    default: break;          /* self-field: fe_mss.c; the rest is not in the FE's ops (the facade refuses it) */
     }
   }
 done:
@@ -106,58 +89,26 @@ void fe_gravity_vector(const mf_fe *fe, double gv[2]) {
   }
 }
 
-/* "NAME[:LOC][.PARAM]" of the effects above: get or set; 1 when name is not one of them */
-int fe_effects_param(mf_fe *fe, const char *name, double *get, const double *set) {
-  char base[64] = "", param[32] = "";
-  int loc = 0;
-  size_t lb = strcspn(name, ":.");
-  if (lb == 0 || lb >= sizeof base) return 1;
-  memcpy(base, name, lb);
-  base[lb] = '\0';
-  const char *rest = name + lb;
-  if (*rest == ':') {
-    char *end;
-    long v = strtol(rest + 1, &end, 10);
-    if (end == rest + 1 || v < 1 || v > 100000) return 1;
-    loc = (int)v;
-    rest = end;
+/* the storage of an effect parameter (resolved and checked by the facade) and the factor from
+ * the catalog's unit to it; NULL for self-field (fe_mss.c) */
+static double *effect_slot(mf_fe *fe, const mf_effect_ref *r, double *scale) {
+  *scale = 1.0;
+  switch (r->info->id) {
+  case MF_EFFECT_GRAVITY:
+    if (r->param == 1) { *scale = MF_PI / 180.0; return &fe->g_angle; }   /* the angle in degrees */
+    return &fe->g;
+  case MF_EFFECT_CREASE_STIFFNESS: return &fe->crease_factor[r->location - 1];
+  case MF_EFFECT_PATCH_MAGNETIZATION: return &fe->mat_mfac[r->location];
+  default: return NULL;
   }
-  if (*rest == '.') {
-    if (strlen(rest + 1) >= sizeof param) return 1;
-    strcpy(param, rest + 1);
-  } else if (*rest) return 1;
-  const mf_effect_info *info = mf_effect_find(base);
-  if (!info || strcmp(base, "self-field") == 0) return 1;
-  MF_CHECK(mf_fe_has_effect(fe, base), MF_ERR_INPUT, "parameter %s: the effect %s is not available in the FE engine", name,
-           base);
-  int k = 0;
-  if (param[0]) {
-    k = -1;
-    for (int j = 0; j < info->n_params; ++j)
-      if (strcmp(param, info->param[j]) == 0) k = j;
-    MF_CHECK(k >= 0, MF_ERR_INPUT, "effect %s has no parameter \"%s\"", base, param);
-  }
-  MF_CHECK((info->located != MF_LOC_NONE) == (loc > 0), MF_ERR_INPUT, "parameter %s: %s", name,
-           info->located ? "give the location, e.g. NAME:2" : "this effect has no location");
-  double *slot = NULL, scale = 1.0;
-  if (strcmp(base, "gravity") == 0) {
-    MF_CHECK(fe->fx_gravity, MF_ERR_INPUT, "parameter %s: the effect gravity is not switched on in this model (add it to "
-             "<effects>)", name);
-    slot = k == 0 ? &fe->g : &fe->g_angle;
-    if (k == 1) scale = MF_PI / 180.0;                                    /* the angle in degrees */
-  } else if (strcmp(base, "crease-stiffness") == 0) {
-    MF_CHECK(loc <= fe->n_cfac, MF_ERR_INPUT, "parameter %s: the strip has %d crease%s", name, fe->n_cfac, fe->n_cfac == 1 ? "" : "s");
-    slot = &fe->crease_factor[loc - 1];
-  } else {
-    MF_CHECK(loc < fe->n_mat, MF_ERR_INPUT, "parameter %s: the strip has %d patch%s", name, fe->n_mat - 1,
-             fe->n_mat == 2 ? "" : "es");
-    slot = &fe->mat_mfac[loc];
-  }
+}
+
+int fe_effects_param(mf_fe *fe, const mf_effect_ref *r, double *get, const double *set) {
+  if (r->info->id == MF_EFFECT_SELF_FIELD) return fe_mss_param(fe, get, set);
+  double scale;
+  double *slot = effect_slot(fe, r, &scale);
+  MF_CHECK(slot != NULL, MF_ERR_INTERNAL, "parameter of %s: not an FE effect", r->info->name);
   if (get) *get = *slot / scale;
-  if (set) {
-    MF_CHECK(*set >= info->lo[k] && *set <= info->hi[k], MF_ERR_INPUT, "parameter %s = %g lies outside [%g, %g]%s%s", name,
-             *set, info->lo[k], info->hi[k], info->unit[k][0] ? " " : "", info->unit[k]);
-    *slot = *set * scale;
-  }
+  if (set) *slot = *set * scale;
   return 0;
 }

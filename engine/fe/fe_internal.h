@@ -5,6 +5,7 @@
 
 #include <suitesparse/cholmod.h>
 
+#include "mf_engine_impl.h"
 #include "mf_fe.h"
 
 #define FE_NQ 6      /* quadrature points per triangle (degree 4) */
@@ -88,8 +89,8 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
 /* effect catalog (fe_effects.c) */
 int fe_effects_create(mf_fe *fe);
 void fe_effects_destroy(mf_fe *fe);
-/** get or set an effect parameter "NAME[:LOC][.PARAM]"; 1 when name is not an FE effect */
-int fe_effects_param(mf_fe *fe, const char *name, double *get, const double *set);
+/** get or set an effect parameter (resolved and checked by the facade), in the catalog's units */
+int fe_effects_param(mf_fe *fe, const mf_effect_ref *r, double *get, const double *set);
 /** material of element e with the effect factors applied (tmp: storage when they differ from 1) */
 const fe_material *fe_element_material(const mf_fe *fe, int e, fe_material *tmp);
 /** body-force acceleration (m/s^2) at the current load factor */
@@ -105,8 +106,8 @@ void fe_mss_row(mf_fe *fe, int row);
  *  model solved again, as by a fit, starts where a fresh one does). */
 void fe_mss_begin(mf_fe *fe);
 /** MSS parameters ("self-field"): 0 handled, 1 not an MSS parameter, < 0 error. */
-int fe_mss_get_param(const mf_fe *fe, const char *name, double *value);
-int fe_mss_set_param(mf_fe *fe, const char *name, double value);
+/** Get or set the self-field factor s (MF_ERR_INPUT without the Maxwell-stress method). */
+int fe_mss_param(mf_fe *fe, double *get, const double *set);
 
 /** Element kernel: energy, gradient Re [FE_ND] and tangent Ke [FE_ND^2] (any may be NULL;
  *  Rabs: sum of |contributions| per DoF, for scales). Returns -1 on an inverted element. */

@@ -335,41 +335,102 @@ int mf_fe_free_dofs(const mf_fe *fe, int *idx) {
   return fe->n_free;
 }
 
-int mf_fe_get_param(const mf_fe *fe, const char *name, double *value) {
-  MF_CHECK(name && value, MF_ERR_USAGE, "mf_model_get_param: NULL argument");
-  int mrc = fe_mss_get_param(fe, name, value);
-  if (mrc <= 0) return mrc;
-  mrc = fe_effects_param((mf_fe *)(uintptr_t)fe, name, value, NULL);
-  if (mrc <= 0) return mrc;
-  if (strcmp(name, "E") == 0) *value = fe->E;
-  else if (strcmp(name, "M") == 0) *value = fe->M0 * fe->Mscale;
-  else if (strcmp(name, "g") == 0) *value = fe->g;
-  else return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
-                           "unknown parameter \"%s\" (the FE engine knows E, M and g)", name);
+static int fe_get_param(const void *impl, const mf_param_ref *p, double *value) {
+  const mf_fe *fe = impl;
+  switch (p->base) {
+  case MF_PARAM_E: *value = fe->E; return 0;
+  case MF_PARAM_M: *value = fe->M0 * fe->Mscale; return 0;
+  case MF_PARAM_G: *value = fe->g; return 0;
+  default: return fe_effects_param((mf_fe *)(uintptr_t)fe, &p->effect, value, NULL);
+  }
+}
+
+static int fe_set_param(void *impl, const mf_param_ref *p, double value) {
+  mf_fe *fe = impl;
+  switch (p->base) {
+  case MF_PARAM_E:
+    fe->E = value;
+    scale_material(&fe->mat[0], &fe->mat0[0], value / fe->E0);
+    return 0;
+  case MF_PARAM_M:
+    MF_CHECK(fe->M0 > 0, MF_ERR_INPUT, "parameter M: the pattern has no magnetic material");
+    fe->Mscale = value / fe->M0;
+    return 0;
+  case MF_PARAM_G: fe->g = value; return 0;
+  default: return fe_effects_param(fe, &p->effect, NULL, &value);
+  }
+}
+
+/* ---------------------------------------------------------------- the engine's ops */
+
+static int fe_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
+  if (mf_pattern_sheet(p)) {
+    snprintf(why, n, "%s: a sheet pattern is solved by the sheet (bar-and-hinge) engine; --engine fe takes strips only",
+             mf_pattern_source(p));
+    return 0;
+  }
+  if (o->arc_length) {
+    snprintf(why, n, "%s: --arc-length is for sheets (the bar-and-hinge engine); this pattern is a strip",
+             mf_pattern_source(p));
+    return 0;
+  }
+  return 1;
+}
+
+static int fe_ops_create(const mf_model *m, void **impl) {
+  mf_fe *fe = NULL;
+  MF_CALL(mf_fe_create(m->pattern, &m->opt, m->mesh, &fe));
+  *impl = fe;
   return 0;
 }
 
-int mf_fe_set_param(mf_fe *fe, const char *name, double value) {
-  MF_CHECK(name != NULL, MF_ERR_USAGE, "mf_model_set_param: NULL name");
-  MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
-  int mrc = fe_mss_set_param(fe, name, value);
-  if (mrc <= 0) return mrc;
-  mrc = fe_effects_param(fe, name, NULL, &value);
-  if (mrc <= 0) return mrc;
-  if (strcmp(name, "E") == 0) {
-    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
-    fe->E = value;
-    scale_material(&fe->mat[0], &fe->mat0[0], value / fe->E0);
-  } else if (strcmp(name, "M") == 0) {
-    MF_CHECK(fe->M0 > 0, MF_ERR_INPUT, "parameter M: the pattern has no magnetic material");
-    fe->Mscale = value / fe->M0;
-  } else if (strcmp(name, "g") == 0) {
-    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter g = %g m/s^2 must be >= 0", value);
-    fe->g = value;
-  } else
-    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
-                        "unknown parameter \"%s\" (the FE engine knows E, M and g)", name);
-  return 0;
+static void fe_ops_destroy(void **impl) { mf_fe_destroy((mf_fe **)impl); }
+static int fe_ops_solve(void *impl, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+  return mf_fe_solve(impl, B, n, progress, ctx, out);
+}
+static int fe_ops_n_creases(const void *impl) { return mf_fe_n_creases(impl); }
+static int fe_ops_n_state(const void *impl) { return mf_fe_n_state(impl); }
+static int fe_ops_has_force(const void *impl) { return mf_fe_has_force(impl); }
+static void fe_ops_set_spectra(void *impl, int on) { mf_fe_set_min_eig(impl, on); }
+static int fe_ops_shape(const void *impl, const mf_result *r, int row, mf_shape *out) {
+  return mf_fe_shape(impl, r, row, out);
+}
+static int fe_ops_fields(const void *impl, const mf_result *r, int row, mf_fe_fields *out) {
+  return mf_fe_get_fields(impl, r, row, out);
+}
+
+#define FE_OPS_COMMON                                                                                    \
+  .accepts = fe_accepts, .create = fe_ops_create, .destroy = fe_ops_destroy, .solve = fe_ops_solve,       \
+  .n_creases = fe_ops_n_creases, .n_state = fe_ops_n_state, .has_force = fe_ops_has_force,                \
+  .get_param = fe_get_param, .set_param = fe_set_param, .set_spectra = fe_ops_set_spectra,                \
+  .shape = fe_ops_shape, .fields = fe_ops_fields
+
+/* the energy (Zeeman) method: a body couple, no air */
+const mf_engine_ops mf_fe_ops = {
+    .name = "fe",
+    .label = "fe",
+    .title = "FE",
+    .effects = MF_EFFECT_BIT(MF_EFFECT_GRAVITY) | MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) |
+               MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    FE_OPS_COMMON,
+};
+
+/* the Maxwell-stress method in an air box (fe_mss.c); the patches' remanence is the field
+ * problem's, so patch-magnetization is not among its effects */
+const mf_engine_ops mf_fe_mss_ops = {
+    .name = "fe-mss",
+    .label = "fe --method mss",
+    .title = "FE",
+    .effects = MF_EFFECT_BIT(MF_EFFECT_GRAVITY) | MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) |
+               MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),
+    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),
+    FE_OPS_COMMON,
+};
+
+mf_fe *mf_model_fe(const mf_model *m) {
+  mf_fe *fe = mf_model_impl(m, &mf_fe_ops);
+  return fe ? fe : mf_model_impl(m, &mf_fe_mss_ops);
 }
 
 /* ---------------------------------------------------------------- observables */

@@ -97,7 +97,8 @@ int fe_mss_create(mf_fe *fe) {
   s->self = 1.0;
   for (int i = 0; i < mf_pattern_n_effects(fe->pattern); ++i) {
     const mf_effect *ef = mf_pattern_effect(fe->pattern, i);
-    if (strcmp(ef->name, "self-field") == 0) s->self = ef->n_params > 0 ? ef->params[0] : 1.0;
+    const mf_effect_info *info = mf_effect_find(ef->name);
+    if (info && info->id == MF_EFFECT_SELF_FIELD) s->self = ef->n_params > 0 ? ef->params[0] : 1.0;
   }
   s->tol = fe->opt.fe_mss_tol > 0 ? fe->opt.fe_mss_tol : MSS_TOL_DEFAULT;
   s->relax = fe->opt.fe_mss_relax > 0 ? fe->opt.fe_mss_relax : 1.0;
@@ -286,18 +287,10 @@ void fe_mss_row(mf_fe *fe, int row) {
   if (s->cap_u > row) memcpy(s->row_u + (size_t)row * n2, s->u, n2 * sizeof *s->u);
 }
 
-int fe_mss_get_param(const mf_fe *fe, const char *name, double *value) {
-  if (strcmp(name, "self-field") != 0) return 1;
+int fe_mss_param(mf_fe *fe, double *get, const double *set) {
   MF_CHECK(fe->mss != NULL, MF_ERR_INPUT, "parameter self-field needs the Maxwell-stress method (--engine fe --method mss)");
-  *value = fe->mss->self;
-  return 0;
-}
-
-int fe_mss_set_param(mf_fe *fe, const char *name, double value) {
-  if (strcmp(name, "self-field") != 0) return 1;
-  MF_CHECK(fe->mss != NULL, MF_ERR_INPUT, "parameter self-field needs the Maxwell-stress method (--engine fe --method mss)");
-  MF_CHECK(value >= 0 && value <= 10, MF_ERR_INPUT, "parameter self-field = %g lies outside [0, 10]", value);
-  fe->mss->self = value;
+  if (get) *get = fe->mss->self;
+  if (set) fe->mss->self = *set;
   return 0;
 }
 

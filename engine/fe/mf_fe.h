@@ -64,8 +64,6 @@ int mf_fe_shape(const mf_fe *fe, const mf_result *r, int row, mf_shape *out);
 int mf_fe_n_creases(const mf_fe *fe);
 int mf_fe_has_force(const mf_fe *fe);
 int mf_fe_n_state(const mf_fe *fe);
-int mf_fe_get_param(const mf_fe *fe, const char *name, double *value);
-int mf_fe_set_param(mf_fe *fe, const char *name, double value);
 int mf_fe_get_fields(const mf_fe *fe, const mf_result *r, int row, mf_fe_fields *out);
 
 /** Total potential Pi (J) and its gradient g [n_state] at field B (T, along the pattern's
@@ -113,8 +111,6 @@ typedef struct {
   double t_assemble, t_factor, t_solve, t_analyze; /**< s, totals */
 } mf_fe_stats;
 void mf_fe_get_stats(const mf_fe *fe, mf_fe_stats *s);
-/** 1 when the FE model implements catalog effect `name` (docs/physics.md), else 0. */
-int mf_fe_has_effect(const mf_fe *fe, const char *name);
 /** The FE engine of a model (NULL for an MEK model). */
 mf_fe *mf_model_fe(const mf_model *m);
 

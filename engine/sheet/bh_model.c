@@ -2,10 +2,12 @@
  * with its exact gradient and Hessian (formulas in mf_bh.h and docs/sheet.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bh_internal.h"
+#include "mf_engine_impl.h"
 
 /* ---------------------------------------------------------------- geometry helpers */
 
@@ -277,21 +279,17 @@ static int cmp_edge(const void *p, const void *q) {
   return (x[1] > y[1]) - (x[1] < y[1]);
 }
 
-static int bh_set_located(mf_bh *bh, const char *base, int loc, double value);
 
-/* The pattern's <effects>: the sheet engine implements crease-stiffness:k and
- * patch-magnetization:i (factors); any other effect is refused rather than ignored. */
+/* The pattern's <effects>: crease-stiffness:k and patch-magnetization:i (factors); the facade has
+ * refused any other and checked values and locations. */
 static int apply_effects(mf_bh *bh, const mf_pattern *p) {
-  const char *src = mf_pattern_source(p);
   for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
     const mf_effect *e = mf_pattern_effect(p, i);
-    int known = strcmp(e->name, "crease-stiffness") == 0 || strcmp(e->name, "patch-magnetization") == 0;
-    MF_CHECK(known, MF_ERR_INPUT,
-             "%s:%d: <effect name=\"%s\"> is not implemented by the sheet engine (it has crease-stiffness and "
-             "patch-magnetization; gravity comes from <gravity vector=\"x y z\">)", src, e->line, e->name);
-    double v = e->n_params > 0 ? e->params[0] : mf_effect_find(e->name)->start[0];
-    int rc = bh_set_located(bh, e->name, e->location, v);
-    MF_CHECK(rc == 0, MF_ERR_INPUT, "%s:%d: <effect name=\"%s\">: %s", src, e->line, e->name, mf_error_last()->msg);
+    const mf_effect_info *info = mf_effect_find(e->name);
+    double v = mf_effect_value(info, e->params, e->n_params, 0);
+    int loc = e->location;
+    if (info->id == MF_EFFECT_CREASE_STIFFNESS && loc >= 1 && loc <= bh->n_creases) bh->crease_factor[loc - 1] = v;
+    if (info->id == MF_EFFECT_PATCH_MAGNETIZATION && loc >= 1 && loc <= bh->n_patches) bh->patch_factor[loc - 1] = v;
   }
   return 0;
 }
@@ -687,72 +685,136 @@ int mf_bh_track(mf_bh *bh, const double *x) {
 
 void mf_bh_get_stats(const mf_bh *bh, mf_bh_stats *st) { *st = bh->st; }
 
-/* "crease-stiffness:k" and "patch-magnetization:i" (factors) */
-static int located(const char *name, const char *base, int *loc) {
-  size_t n = strlen(base);
-  if (strncmp(name, base, n) != 0 || name[n] != ':') return 0;
-  char *end;
-  long v = strtol(name + n + 1, &end, 10);
-  if (*end != '\0' && strcmp(end, ".factor") != 0) return 0;
-  *loc = (int)v;
-  return 1;
+static double first_remanence(const mf_bh *bh) {
+  double M0 = 0.0;
+  for (int q = 0; q < bh->n_patches && M0 == 0.0; ++q) M0 = bh->M_ref[q];
+  return M0;
+}
+
+/* parameters resolved and checked by the facade (bounds, locations) */
+static int bh_get(const mf_bh *bh, const mf_param_ref *p, double *value) {
+  switch (p->base) {
+  case MF_PARAM_E: *value = bh->E; return 0;
+  case MF_PARAM_M: *value = first_remanence(bh) * bh->M; return 0;
+  case MF_PARAM_G: *value = bh->g; return 0;
+  default: break;
+  }
+  int loc = p->effect.location;
+  switch (p->effect.info->id) {
+  case MF_EFFECT_CREASE_STIFFNESS: *value = bh->crease_factor[loc - 1]; return 0;
+  case MF_EFFECT_PATCH_MAGNETIZATION: *value = bh->patch_factor[loc - 1]; return 0;
+  default: MF_FAIL(MF_ERR_INTERNAL, "parameter of %s: not a sheet effect", p->effect.info->name);
+  }
+}
+
+static int bh_set(mf_bh *bh, const mf_param_ref *p, double value) {
+  switch (p->base) {
+  case MF_PARAM_E: bh->E = value; return 0;
+  case MF_PARAM_M: {
+    double M0 = first_remanence(bh);
+    MF_CHECK(M0 > 0, MF_ERR_INPUT, "parameter M: the sheet has no magnetic patch");
+    bh->M = value / M0;
+    return 0;
+  }
+  case MF_PARAM_G:
+    bh->g = value;
+    if (bh->g_dir[0] == 0 && bh->g_dir[1] == 0 && bh->g_dir[2] == 0) bh->g_dir[2] = -1.0;
+    return 0;
+  default: break;
+  }
+  int loc = p->effect.location;
+  switch (p->effect.info->id) {
+  case MF_EFFECT_CREASE_STIFFNESS: bh->crease_factor[loc - 1] = value; return 0;
+  case MF_EFFECT_PATCH_MAGNETIZATION: bh->patch_factor[loc - 1] = value; return 0;
+  default: MF_FAIL(MF_ERR_INTERNAL, "parameter of %s: not a sheet effect", p->effect.info->name);
+  }
+}
+
+/* a name resolved for the engine-level calls (tests): the locations checked here */
+static int resolve(const mf_bh *bh, const char *name, mf_param_ref *p) {
+  MF_CALL(mf_param_parse(name, p));
+  if (p->base != MF_PARAM_NONE) return 0;
+  mf_effect_id id = p->effect.info->id;
+  int n = id == MF_EFFECT_CREASE_STIFFNESS ? bh->n_creases : id == MF_EFFECT_PATCH_MAGNETIZATION ? bh->n_patches : -1;
+  MF_CHECK(n >= 0, MF_ERR_INPUT, "parameter %s: the effect is not available in the sheet engine", name);
+  MF_CHECK(p->effect.location >= 1 && p->effect.location <= n, MF_ERR_INPUT, "parameter %s: the sheet has %d %s", name, n,
+           id == MF_EFFECT_CREASE_STIFFNESS ? "creases" : "patches");
+  return 0;
 }
 
 int mf_bh_get_param(const mf_bh *bh, const char *name, double *value) {
-  int loc;
-  if (strcmp(name, "E") == 0) *value = bh->E;
-  else if (strcmp(name, "M") == 0) {
-    double M0 = 0.0;
-    for (int q = 0; q < bh->n_patches && M0 == 0.0; ++q) M0 = bh->M_ref[q];
-    *value = M0 * bh->M;
-  } else if (strcmp(name, "g") == 0) *value = bh->g;
-  else if (located(name, "crease-stiffness", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d crease%s", name, bh->n_creases,
-             bh->n_creases == 1 ? "" : "s");
-    *value = bh->crease_factor[loc - 1];
-  } else if (located(name, "patch-magnetization", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patch%s", name, bh->n_patches,
-             bh->n_patches == 1 ? "" : "es");
-    *value = bh->patch_factor[loc - 1];
-  } else
-    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
-                        "unknown parameter \"%s\" for a sheet (known: E, M, g, crease-stiffness:k, patch-magnetization:i)", name);
-  return 0;
+  mf_param_ref p;
+  MF_CALL(resolve(bh, name, &p));
+  return bh_get(bh, &p, value);
 }
 
 int mf_bh_set_param(mf_bh *bh, const char *name, double value) {
-  int loc;
+  mf_param_ref p;
+  MF_CALL(resolve(bh, name, &p));
   MF_CHECK(isfinite(value), MF_ERR_INPUT, "parameter %s = %g is not finite", name, value);
-  if (strcmp(name, "E") == 0) {
-    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter E = %g Pa must be positive", value);
-    bh->E = value;
-  } else if (strcmp(name, "M") == 0) {
-    double M0 = 0.0;
-    for (int q = 0; q < bh->n_patches && M0 == 0.0; ++q) M0 = bh->M_ref[q];
-    MF_CHECK(M0 > 0, MF_ERR_INPUT, "parameter M: the sheet has no magnetic patch");
-    bh->M = value / M0;
-  } else if (strcmp(name, "g") == 0) {
-    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter g = %g m/s^2 must be >= 0", value);
-    bh->g = value;
-    if (bh->g_dir[0] == 0 && bh->g_dir[1] == 0 && bh->g_dir[2] == 0) bh->g_dir[2] = -1.0;
-  } else if (located(name, "crease-stiffness", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_creases, MF_ERR_INPUT, "parameter %s: the sheet has %d crease%s", name, bh->n_creases,
-             bh->n_creases == 1 ? "" : "s");
-    MF_CHECK(value > 0, MF_ERR_INPUT, "parameter %s = %g must be positive", name, value);
-    bh->crease_factor[loc - 1] = value;
-  } else if (located(name, "patch-magnetization", &loc)) {
-    MF_CHECK(loc >= 1 && loc <= bh->n_patches, MF_ERR_INPUT, "parameter %s: the sheet has %d patch%s", name, bh->n_patches,
-             bh->n_patches == 1 ? "" : "es");
-    MF_CHECK(value >= 0, MF_ERR_INPUT, "parameter %s = %g must be >= 0", name, value);
-    bh->patch_factor[loc - 1] = value;
-  } else
-    return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
-                        "unknown parameter \"%s\" for a sheet (known: E, M, g, crease-stiffness:k, patch-magnetization:i)", name);
+  return bh_set(bh, &p, value);
+}
+
+/* ---------------------------------------------------------------- the engine's ops */
+
+static int bh_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
+  (void)o;
+  if (mf_pattern_sheet(p)) return 1;
+  snprintf(why, n, "%s: the sheet engine takes a pattern with a <sheet>", mf_pattern_source(p));
   return 0;
 }
 
-static int bh_set_located(mf_bh *bh, const char *base, int loc, double value) {
-  char name[80];
-  snprintf(name, sizeof name, "%s:%d", base, loc);
-  return mf_bh_set_param(bh, name, value);
+static int bh_ops_create(const mf_model *m, void **impl) {
+  mf_bh *bh = NULL;
+  MF_CALL(mf_bh_create(m->pattern, &m->opt, &bh));
+  *impl = bh;
+  return 0;
 }
+
+static void bh_ops_destroy(void **impl) { mf_bh_destroy((mf_bh **)impl); }
+static int bh_ops_solve(void *impl, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+  return mf_bh_solve(impl, B, n, progress, ctx, out);
+}
+static int bh_ops_n_creases(const void *impl) { return mf_bh_n_creases(impl); }
+static int bh_ops_n_state(const void *impl) { return mf_bh_n_state(impl); }
+static int bh_ops_has_force(const void *impl) { (void)impl; return 0; }
+static int bh_ops_get(const void *impl, const mf_param_ref *p, double *v) { return bh_get(impl, p, v); }
+static int bh_ops_set(void *impl, const mf_param_ref *p, double v) { return bh_set(impl, p, v); }
+static void bh_ops_set_spectra(void *impl, int on) { ((mf_bh *)impl)->opt.min_eig = on; }
+static int bh_ops_crease_stiffness(const void *impl, int k, double *s) {
+  *s = mf_bh_crease_stiffness(impl, k);
+  return 0;
+}
+static int bh_ops_coords(const void *impl, const mf_result *r, int row, double *xyz) {
+  int n = mf_bh_n_state(impl);
+  MF_CHECK(r->n_state == n, MF_ERR_USAGE, "mf_model_sheet_coords: the result has %d unknowns per row, the sheet %d",
+           r->n_state, n);
+  memcpy(xyz, r->state + (size_t)row * (size_t)n, (size_t)n * sizeof *xyz);
+  return 0;
+}
+static int bh_ops_n_vertices(const void *impl) { return mf_bh_n_vertices(impl); }
+static const struct mf_sheet *bh_ops_sheet(const void *impl) { return mf_bh_sheet(impl); }
+
+const mf_engine_ops mf_sheet_ops = {
+    .name = "sheet",
+    .label = "sheet",
+    .title = "sheet",
+    .effects = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .accepts = bh_accepts,
+    .create = bh_ops_create,
+    .destroy = bh_ops_destroy,
+    .solve = bh_ops_solve,
+    .n_creases = bh_ops_n_creases,
+    .n_state = bh_ops_n_state,
+    .has_force = bh_ops_has_force,
+    .get_param = bh_ops_get,
+    .set_param = bh_ops_set,
+    .set_spectra = bh_ops_set_spectra,
+    .crease_stiffness = bh_ops_crease_stiffness,
+    .sheet_coords = bh_ops_coords,
+    .n_vertices = bh_ops_n_vertices,
+    .sheet = bh_ops_sheet,
+};
+
+mf_bh *mf_model_bh(const mf_model *m) { return mf_model_impl(m, &mf_sheet_ops); }

@@ -35,11 +35,11 @@ rc, so, se = run("help", "frobnicate")
 check(rc == 1 and se == "magfold: help frobnicate: no such topic; the topics are the verbs and effects (magfold help --help)\n",
       f"help of an unknown topic: exit {rc}, {se!r}")
 
-# 2. help effects: every catalog entry of engine/effects.c, with location, parameters, units,
-#    neutral value, bounds and engines
-cat = open(os.path.join(src, "engine", "effects.c")).read()
-names = re.findall(r'^\s*\{"([a-z-]+)", MF_LOC_', cat, re.M)
-check(len(names) >= 9, f"catalog names parsed from engine/effects.c: {names}")
+# 2. help effects: every catalog entry of pattern/effect_catalog.c, with location, parameters,
+#    units, neutral value, bounds and engines
+cat = open(os.path.join(src, "pattern", "effect_catalog.c")).read()
+names = re.findall(r'^\s*\[MF_EFFECT_[A-Z_]+\] = \{MF_EFFECT_[A-Z_]+, "([a-z-]+)", MF_LOC_', cat, re.M)
+check(len(names) >= 9, f"catalog names parsed from pattern/effect_catalog.c: {names}")
 rc, so, se = run("help", "effects")
 check(rc == 0 and se == "", f"help effects: exit {rc}, {se!r}")
 blocks = {}
@@ -49,7 +49,7 @@ for b in so.split("\n\n")[1:]:
 check(sorted(blocks) == sorted(names), f"help effects lists every catalog effect: {sorted(blocks)} vs {sorted(names)}")
 want = {
     "gravity": ("none", [("g", "m/s^2", "0", "[0, 100]"), ("angle", "deg", "0", "[-360, 360]")], "mek, fe, fe --method mss"),
-    "crease-stiffness": ("crease", [("factor", "-", "1", "[0.01, 100]")], "mek, fe, fe --method mss, sheet"),
+    "crease-stiffness": ("crease", [("factor", "-", "1", "[0.001, 100]")], "mek, fe, fe --method mss, sheet"),
     "patch-magnetization": ("patch", [("factor", "-", "1", "[0, 10]")], "mek, fe, sheet"),
     "self-field": ("none", [("factor", "-", "0", "[0, 10]")], "fe --method mss"),
     "particle-rotation": ("none", [("kappa", "Pa", "inf", "[1, 1e+09]")], "mek"),

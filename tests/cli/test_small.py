@@ -43,7 +43,7 @@ for arg, msg in [
     ("gravity:2=9.81", "gravity has no location: gravity=V[,V]"),
     ("gravity", "no value; give its g: gravity=V[,V] (g = 0 is neutral)"),
     ("gravity=500", "g = 500 lies outside its physical bounds [0, 100] m/s^2"),
-    ("crease-stiffness:2=1e3", "factor = 1000 lies outside its physical bounds [0.01, 100]"),
+    ("crease-stiffness:2=1e3", "factor = 1000 lies outside its physical bounds [0.001, 100]"),
     ("hinge-stiffening=2,3", "hinge-stiffening takes 1 value"),
     ("frobnication=1", "unknown effect \"frobnication\" (see magfold help effects)"),
 ]:

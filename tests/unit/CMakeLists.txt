@@ -9,3 +9,18 @@ add_executable(test_sheet test_sheet.c)
 target_link_libraries(test_sheet PRIVATE magfold_lib)
 add_test(NAME unit.sheet COMMAND test_sheet)
 set_tests_properties(unit.sheet PROPERTIES LABELS "unit")
+
+# the effect catalog: entries, the one parser, the schema, bounds refused alike by every engine
+add_executable(test_catalog test_catalog.c)
+target_link_libraries(test_catalog PRIVATE magfold_lib)
+target_compile_definitions(test_catalog PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME unit.catalog COMMAND test_catalog)
+set_tests_properties(unit.catalog PROPERTIES LABELS "unit;data")
+
+# a fourth engine registered through the ops table from this test alone
+add_executable(test_engine_plugin test_engine_plugin.c)
+target_link_libraries(test_engine_plugin PRIVATE magfold_lib)
+target_include_directories(test_engine_plugin PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_definitions(test_engine_plugin PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME unit.engine_plugin COMMAND test_engine_plugin)
+set_tests_properties(unit.engine_plugin PROPERTIES LABELS "unit;validation;data")

@@ -108,13 +108,14 @@ static void fd_check(mf_pattern *p, const char *what, double B) {
   mf_model *m = NULL;
   if (mf_model_create(p, NULL, &m)) { CHECK(0, "%s: create: %s", what, mf_error_last()->msg); return; }
   int n = mf_model_n_state(m);
+  mf_mek *k = mf_mek_of(m);
   double *x = calloc((size_t)n, sizeof *x), *g = calloc((size_t)n, sizeof *g), *H = calloc((size_t)(n * n), sizeof *H);
   double *gp = calloc((size_t)n, sizeof *gp), *gm = calloc((size_t)n, sizeof *gm);
   unsigned seed = 12345u;
   double worst_g = 0, worst_H = 0, worst_c = 0, worst_cH = 0;
   for (int trial = 0; trial < 5; ++trial) {
     for (int i = 0; i < n; ++i) x[i] = (frand(&seed) - 0.5) * 1.2;     /* angles within +-0.6 rad, strains too */
-    for (int i = 0; i < m->n_stretches; ++i) x[m->stretches[i].s] *= 0.05;
+    for (int i = 0; i < k->n_stretches; ++i) x[k->stretches[i].s] *= 0.05;
     double E0;
     mf_mek_energy(m, B, x, &E0, g, H);
     double gs = 0, Hs = 0;
@@ -128,22 +129,22 @@ static void fd_check(mf_pattern *p, const char *what, double B) {
       worst_g = fmax(worst_g, fabs((Ep - Em) / (2 * h) - g[i]) / gs);
       for (int j = 0; j < n; ++j) worst_H = fmax(worst_H, fabs((gp[j] - gm[j]) / (2 * h) - H[j * n + i]) / Hs);
     }
-    if (m->n_con) {   /* constraints: Jacobian and lambda-weighted Hessian */
+    if (k->n_con) {   /* constraints: Jacobian and lambda-weighted Hessian */
       double c[2], cp[2], cm2[2], lam[2] = {0.37, -1.3};
       double *J = calloc((size_t)(2 * n), sizeof *J), *Jp = calloc((size_t)(2 * n), sizeof *J),
              *Jm = calloc((size_t)(2 * n), sizeof *J);
-      mf_band_zero(&m->H);
-      mf_mek_eval_constraints(m, x, lam, c, J, &m->H);
+      mf_band_zero(&k->H);
+      mf_mek_eval_constraints(k, x, lam, c, J, &k->H);
       for (int i = 0; i < n; ++i) {
         double h = 1e-6, xi = x[i];
-        x[i] = xi + h; mf_mek_eval_constraints(m, x, NULL, cp, Jp, NULL);
-        x[i] = xi - h; mf_mek_eval_constraints(m, x, NULL, cm2, Jm, NULL);
+        x[i] = xi + h; mf_mek_eval_constraints(k, x, NULL, cp, Jp, NULL);
+        x[i] = xi - h; mf_mek_eval_constraints(k, x, NULL, cm2, Jm, NULL);
         x[i] = xi;
-        for (int k = 0; k < m->n_con; ++k) worst_c = fmax(worst_c, fabs((cp[k] - cm2[k]) / (2 * h) - J[k * n + i]) / m->length);
+        for (int q = 0; q < k->n_con; ++q) worst_c = fmax(worst_c, fabs((cp[q] - cm2[q]) / (2 * h) - J[q * n + i]) / k->length);
         for (int j = 0; j < n; ++j) {
           double fd = 0;
-          for (int k = 0; k < m->n_con; ++k) fd += lam[k] * (Jp[k * n + j] - Jm[k * n + j]) / (2 * h);
-          worst_cH = fmax(worst_cH, fabs(fd - mf_band_get(&m->H, i, j)) / m->length);
+          for (int q = 0; q < k->n_con; ++q) fd += lam[q] * (Jp[q * n + j] - Jm[q * n + j]) / (2 * h);
+          worst_cH = fmax(worst_cH, fabs(fd - mf_band_get(&k->H, i, j)) / k->length);
         }
       }
       free(J); free(Jp); free(Jm);
@@ -152,11 +153,11 @@ static void fd_check(mf_pattern *p, const char *what, double B) {
   /* central differences: error ~ h^2 f''' ~ 1e-12 relative, rounding ~ eps/h ~ 1e-10 */
   CHECK(worst_g < 1e-7, "%s: gradient vs central differences, scaled error %.2e", what, worst_g);
   CHECK(worst_H < 1e-7, "%s: Hessian vs central differences of the gradient, scaled error %.2e", what, worst_H);
-  if (m->n_con) {
+  if (k->n_con) {
     CHECK(worst_c < 1e-7, "%s: constraint Jacobian scaled error %.2e", what, worst_c);
     CHECK(worst_cH < 1e-7, "%s: constraint Hessian scaled error %.2e", what, worst_cH);
   }
-  printf("%s: FD scaled errors: gradient %.1e, Hessian %.1e%s\n", what, worst_g, worst_H, m->n_con ? " (+ constraints)" : "");
+  printf("%s: FD scaled errors: gradient %.1e, Hessian %.1e%s\n", what, worst_g, worst_H, k->n_con ? " (+ constraints)" : "");
   free(x); free(g); free(H); free(gp); free(gm);
   mf_model_destroy(&m);
 }
