@@ -105,7 +105,6 @@ void fe_mss_row(mf_fe *fe, int row);
 /** Start of a sweep: the air mesh motion back to the reference mesh, statistics zeroed (a
  *  model solved again, as by a fit, starts where a fresh one does). */
 void fe_mss_begin(mf_fe *fe);
-/** MSS parameters ("self-field"): 0 handled, 1 not an MSS parameter, < 0 error. */
 /** Get or set the self-field factor s (MF_ERR_INPUT without the Maxwell-stress method). */
 int fe_mss_param(mf_fe *fe, double *get, const double *set);
 
