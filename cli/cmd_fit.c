@@ -210,10 +210,9 @@ int cmd_fit(int argc, char **argv) {
       if (!have) {
         double lo, hi;
         MF_CALL_GOTO(mf_param_bounds(names[j], &lo, &hi));
-        char base[64];
-        snprintf(base, sizeof base, "%.*s", (int)strcspn(names[j], ":."), names[j]);
-        const mf_effect_info *info = mf_effect_find(base);
-        double start = info ? info->start[0] : 1.0;
+        mf_param_ref ref;
+        MF_CALL_GOTO(mf_param_parse(names[j], &ref));
+        double start = ref.base == MF_PARAM_NONE ? ref.effect.info->start[0] : 1.0;
         const char *one[1] = {names[j]};
         MF_CALL_GOTO(mf_pattern_apply_params(fitted, one, &start, 1));
       }
@@ -451,38 +450,52 @@ static double gauss(void) { return sqrt(-2.0 * log(urand())) * cos(2.0 * MF_PI *
 
 /* --effect NAME[:LOC]=V[,V]: the one parser of synth's effects; every part is checked against
  * the catalog and the pattern before anything is computed */
+/* the creases or patches a located effect may name in p */
+static int location_count(const mf_pattern *p, mf_location_kind kind, int *count) {
+  const mf_sheet *sh = mf_pattern_sheet(p);
+  *count = 0;
+  if (kind == MF_LOC_PATCH) *count = sh ? mf_sheet_n_patches(sh) : mf_pattern_n_patches(p);
+  else if (sh) *count = mf_sheet_n_creases(sh);
+  else {
+    mf_crease *cr = NULL;
+    MF_CALL(mf_pattern_creases(p, &cr, count));
+    mf_free(cr);
+  }
+  return 0;
+}
+
 static int add_effect_arg(mf_pattern *p, const char *arg) {
-  char name[96], base[64];
   const char *eq = strchr(arg, '=');
   size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
+  char name[96];
   MF_CHECK(len > 0 && len < sizeof name, MF_ERR_USAGE, "--effect %s: expected NAME[:LOC]=V[,V]", arg);
-  memcpy(name, arg, len);
-  name[len] = '\0';
-  size_t lb = strcspn(name, ":");
-  MF_CHECK(lb < sizeof base, MF_ERR_USAGE, "--effect %s: expected NAME[:LOC]=V[,V]", arg);
-  snprintf(base, sizeof base, "%.*s", (int)lb, name);
-  const mf_effect_info *info = mf_effect_find(base);
-  MF_CHECK(info != NULL, MF_ERR_USAGE, "--effect %s: unknown effect \"%s\" (see magfold help effects)", arg, base);
-  const char *what = info->located == MF_LOC_CREASE ? "crease" : "patch", *letter = info->located == MF_LOC_CREASE ? "K" : "I";
-  if (info->located == MF_LOC_NONE)
-    MF_CHECK(name[lb] == '\0', MF_ERR_USAGE, "--effect %s: %s has no location: %s=V%s", arg, base, base,
-             info->n_params > 1 ? "[,V]" : "");
-  else {
-    MF_CHECK(name[lb] == ':', MF_ERR_USAGE, "--effect %s: %s needs a %s: %s:%s=V", arg, base, what, base, letter);
-    char *end;
-    long loc = strtol(name + lb + 1, &end, 10);
-    MF_CHECK(end != name + lb + 1 && *end == '\0' && loc >= 1, MF_ERR_USAGE,
-             "--effect %s: \"%s\" is not a %s number (1, 2, ...): %s:%s=V", arg, name + lb + 1, what, base, letter);
-    const mf_sheet *sh = mf_pattern_sheet(p);
-    int count = 0;
-    if (info->located == MF_LOC_PATCH) count = sh ? mf_sheet_n_patches(sh) : mf_pattern_n_patches(p);
-    else if (sh) count = mf_sheet_n_creases(sh);
-    else {
-      mf_crease *cr = NULL;
-      MF_CALL(mf_pattern_creases(p, &cr, &count));
-      mf_free(cr);
-    }
-    MF_CHECK(loc <= count, MF_ERR_USAGE, "--effect %s: %s has %d %s%s", arg, mf_pattern_source(p), count, what,
+  snprintf(name, sizeof name, "%.*s", (int)len, arg);
+  mf_effect_ref ref;
+  mf_effect_parse_status st = mf_effect_parse(name, len, 0, &ref);
+  const mf_effect_info *info = ref.info;
+  const char *base = info ? info->name : name;
+  const char *what = info && info->located == MF_LOC_CREASE ? "crease" : "patch";
+  const char *letter = info && info->located == MF_LOC_CREASE ? "K" : "I";
+  switch (st) {
+  case MF_EFFECT_PARSE_OK: break;
+  case MF_EFFECT_PARSE_NO_LOC:
+    MF_FAIL(MF_ERR_USAGE, "--effect %s: %s has no location: %s=V%s", arg, base, base, info->n_params > 1 ? "[,V]" : "");
+  case MF_EFFECT_PARSE_NEEDS_LOC: MF_FAIL(MF_ERR_USAGE, "--effect %s: %s needs a %s: %s:%s=V", arg, base, what, base, letter);
+  case MF_EFFECT_PARSE_BAD_LOC:
+  case MF_EFFECT_PARSE_BAD_PARAM:
+    if (info && info->located)
+      MF_FAIL(MF_ERR_USAGE, "--effect %s: \"%s\" is not a %s number (1, 2, ...): %s:%s=V", arg, name + ref.name_len + 1,
+              what, base, letter);
+    if (info) MF_FAIL(MF_ERR_USAGE, "--effect %s: %s has no location: %s=V%s", arg, base, base, info->n_params > 1 ? "[,V]" : "");
+    /* fall through */
+  default:
+    MF_FAIL(MF_ERR_USAGE, "--effect %s: unknown effect \"%.*s\" (see magfold help effects)", arg,
+            (int)strcspn(name, ":."), name);
+  }
+  if (info->located) {
+    int count;
+    MF_CALL(location_count(p, info->located, &count));
+    MF_CHECK(ref.location <= count, MF_ERR_USAGE, "--effect %s: %s has %d %s%s", arg, mf_pattern_source(p), count, what,
              count == 1 ? "" : info->located == MF_LOC_CREASE ? "s" : "es");
   }
   MF_CHECK(eq && eq[1], MF_ERR_USAGE, "--effect %s: no value; give its %s: %s=V%s (%s = %g is neutral)", arg,
