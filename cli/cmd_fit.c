@@ -104,8 +104,8 @@ static void rec_model_options(const rec_args *a, mf_model_options *mo) {
 }
 
 /* "mek", "fe plane-strain", "fe plane-stress mss", ... */
-static const char *engine_name(const rec_args *a) {
-  if (!a->fe) return "MEK";
+static const char *engine_name(const rec_args *a, const mf_pattern *p) {
+  if (!a->fe) return p && mf_pattern_sheet(p) ? "sheet" : "MEK";
   if (a->mss) return a->plane_stress ? "FE plane-stress, Maxwell stress" : "FE plane-strain, Maxwell stress";
   return a->plane_stress ? "FE plane-stress" : "FE plane-strain";
 }
@@ -274,7 +274,7 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   int err = 0;
   MF_CALL(mf_json_open(path, &j));
   MF_CALL_GOTO(mf_json_begin_object(j, NULL));
-  MF_CALL_GOTO(mf_json_string(j, "engine", a->fe ? "fe" : "mek"));
+  MF_CALL_GOTO(mf_json_string(j, "engine", a->fe ? "fe" : mf_pattern_sheet(d->baseline_pattern) ? "sheet" : "mek"));
   if (a->fe) MF_CALL_GOTO(mf_json_string(j, "method", a->mss ? "mss" : "zeeman"));
   MF_CALL_GOTO(mf_json_int(j, "n_points", d->n_points));
   MF_CALL_GOTO(mf_json_number(j, "noise_deg", d->noise));
@@ -374,7 +374,7 @@ int cmd_diagnose(int argc, char **argv) {
   err = mf_diagnose(p, &mo, rec, &o, &d);
   cli_progress_end(&pg);
   MF_CALL_GOTO(err);
-  printf("diagnosis of %s against %s (%s engine, %d observations)\n\n", a.recording, a.pattern, engine_name(&a),
+  printf("diagnosis of %s against %s (%s engine, %d observations)\n\n", a.recording, a.pattern, engine_name(&a, p),
          d->n_points);
   printf("Baseline: the pattern as written with %s fitted (%.4g +- %.2g) misses the recording by rms %.3g; "
          "the noise is %.3g (%s).\n", d->baseline_param, d->baseline_value, d->baseline_sigma, d->baseline_rms, d->noise,
@@ -591,7 +591,7 @@ int cmd_synth(int argc, char **argv) {
   }
   char comment[1024];
   size_t len = (size_t)snprintf(comment, sizeof comment, "magfold synth %s (%s engine), seed %d, noise %g deg %g mm %g mN; effects:",
-                                a.pattern, engine_name(&a), a.seed, a.noise, a.noise_mm, a.noise_mN);
+                                a.pattern, engine_name(&a, p), a.seed, a.noise, a.noise_mm, a.noise_mN);
   for (int i = 0; i < a.n_effects && len < sizeof comment - 64; ++i)
     len += (size_t)snprintf(comment + len, sizeof comment - len, " %s", a.effects[i]);
   if (a.n_effects == 0) snprintf(comment + len, sizeof comment - len, " none");
