@@ -52,6 +52,9 @@ const char *mf_error_name(int code);
 #define MF_CALL(expr) do { int mf_call_e_ = (expr); if (mf_call_e_) return mf_call_e_; } while (0)
 /** Propagate through `err` and `goto done`. */
 #define MF_CALL_GOTO(expr) do { err = (expr); if (err) goto done; } while (0)
+/** The error as an expression (record it with this file, line and function; its value is code):
+ *  for an error kept in a variable on the way to the single exit. */
+#define MF_ERROR(code, ...) mf_error_set((code), __FILE__, __LINE__, __func__, __VA_ARGS__)
 /** Fail unconditionally: return the error from the current function. */
 #define MF_FAIL(code, ...) return mf_error_set((code), __FILE__, __LINE__, __func__, __VA_ARGS__)
 /** Fail unconditionally through `err` and `goto done`. */
