@@ -200,8 +200,9 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
     m = NULL;
     goto done;
   }
-  MF_CHECK_GOTO(!m->opt.arc_length, MF_ERR_INPUT,
-                "%s: --arc-length is for sheets (the bar-and-hinge engine); this pattern is a strip", mf_pattern_source(p));
+  MF_CHECK_GOTO(!(m->opt.arc_length && m->opt.engine == MF_ENGINE_FE), MF_ERR_INPUT,
+                "%s: --arc-length traces strips with the MEK (the default engine) and sheets; the FE engine does not "
+                "trace arc-length paths", mf_pattern_source(p));
   if (m->opt.engine == MF_ENGINE_FE) {
     MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
     MF_CALL_GOTO(mf_fe_create(p, &m->opt, (const mf_mesh *)m->opt.fe_mesh, &m->fe));

@@ -113,6 +113,15 @@ int mf_mek_sens_factor(mf_model *m, double B, const double *x, const double *lam
 /** d [n_var]: b in, dx/dp out (after mf_mek_sens_factor); dc [n_con] may be NULL (0). */
 int mf_mek_sens_solve(mf_model *m, const double *S, double *d, const double *dc);
 
+/* mek_arc.c: pseudo-arc-length continuation (mf_model_options.arc_length), and the pieces of
+ * mek_solve.c it uses */
+int mf_mek_arc_solve(mf_model *m, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
+/** Newton's scale of generalized forces at field B (what a residual is small against). */
+double mf_mek_force_scale(const mf_model *m, double B);
+/** Negative eigenvalues and the smallest one (scaled by the largest crease stiffness; NaN
+ *  without opt.min_eig) of the (reduced) Hessian at a converged (x, lam); uses m->H and m->F. */
+void mf_mek_stability(mf_model *m, double B, const double *x, const double *lam, int *n_neg, double *min_eig);
+
 /** Read the pattern's <effects> into m->fx (before the chain is built). */
 int mf_mek_effects_configure(mf_model *m);
 /** Effect energy terms (all but gravity and the remanent Zeeman term, which eval_energy has). */

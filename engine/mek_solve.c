@@ -345,6 +345,7 @@ int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress,
     return mf_fe_solve(m->fe, B, n, progress, ctx, out);
   }
   if (m && m->sheet) return mf_bh_solve(m->sheet, B, n, progress, ctx, out);
+  if (m && m->opt.arc_length) return mf_mek_arc_solve(m, B, n, progress, ctx, out);
   int err = 0, nv = m->n_var;
   mf_result *r = NULL;
   cstate s = {NULL, NULL, NULL, NULL, 0, 0, 0.0};
@@ -393,6 +394,12 @@ done:
   mf_free(s.xb);
   *out = r;   /* also on failure: the converged rows */
   return err;
+}
+
+/* the pieces the arc-length continuation (mek_arc.c) shares */
+double mf_mek_force_scale(const mf_model *m, double B) { return force_scale(m, B); }
+void mf_mek_stability(mf_model *m, double B, const double *x, const double *lam, int *n_neg, double *min_eig) {
+  stability(m, B, x, lam, n_neg, min_eig);
 }
 
 /* ---------------------------------------------------------------- sensitivities */

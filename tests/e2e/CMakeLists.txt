@@ -17,3 +17,8 @@ set_tests_properties(e2e.pictures PROPERTIES LABELS e2e)
 add_test(NAME e2e.readme COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_readme.py $<TARGET_FILE:magfold>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-readme)
 set_tests_properties(e2e.readme PROPERTIES LABELS "e2e;slow" TIMEOUT 1800)
+# simulate --arc-length on a strip: patterns/snap-strip.xml through its two limit points, against
+# the strip's equilibrium curve written from the model statement
+add_test(NAME e2e.arc_strip COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_arc_strip.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-arc-strip)
+set_tests_properties(e2e.arc_strip PROPERTIES LABELS e2e)

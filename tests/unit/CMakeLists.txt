@@ -9,3 +9,10 @@ add_executable(test_sheet test_sheet.c)
 target_link_libraries(test_sheet PRIVATE magfold_lib)
 add_test(NAME unit.sheet COMMAND test_sheet)
 set_tests_properties(unit.sheet PROPERTIES LABELS "unit")
+
+# arc-length continuation of a snapping strip (the MEK through engine/continuation.c) against the
+# MEK's own energy landscape
+add_executable(test_mek_arc test_mek_arc.c)
+target_link_libraries(test_mek_arc PRIVATE magfold_lib)
+add_test(NAME unit.mek_arc COMMAND test_mek_arc)
+set_tests_properties(unit.mek_arc PROPERTIES LABELS "unit;validation")
