@@ -18,7 +18,7 @@ static const char usage_all[] =
     "           [--shape strip.png|svg] [--at B1,B2,...]\n"
     "           FE: [--plane strain|stress] [--magnetization follow=stretch|rotation]\n"
     "               [--dof-density D] [--vtu DIR]\n"
-    "           sheets: [--arc-length [--arc-step S] [--arc-max-steps N]] (through snap-through)\n"
+    "           strips and sheets: [--arc-length [--arc-step S] [--arc-max-steps N]] (through snap-through)\n"
     "           [--plot-folds folds.png|svg] (fold angles vs field; for sheets --plot is the sheet)\n"
     "  mesh     PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png] ...\n"
     "  fit      PATTERN RECORDING --param E|M|g|EFFECT[,...] [-o fitted.xml] [--plot fit.png]\n"
@@ -71,7 +71,7 @@ static const char usage_simulate[] =
     "  --vtu DIR                  FE or sheets: VTU per field step and DIR/steps.pvd\n"
     "  FE: --plane strain|stress, --magnetization follow=stretch|rotation, --dof-density D,\n"
     "      --method zeeman|mss [--air-box RX,RY] [--mss-tol T]\n"
-    "  sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
+    "  strips and sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
     "  -q, --quiet                no progress on stderr\n";
 
 static const char usage_mesh[] =

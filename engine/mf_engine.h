@@ -47,14 +47,15 @@ typedef struct {
   int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
   double fe_air_box[2];    /**< FE MSS: air box / strip length and / thickness (0: Table 3, but at
                                 least 3 strip lengths along x and 2.5 along y: room to bend) */
-  /* sheets: pseudo-arc-length continuation; zero = off / default */
-  int arc_length;          /**< sheets: 1 = trace the equilibrium path in (state, B) by pseudo-arc-length
+  /* strips (MEK) and sheets: pseudo-arc-length continuation; zero = off / default */
+  int arc_length;          /**< 1 = trace the equilibrium path in (state, B) by pseudo-arc-length
                                 continuation from the sweep's first field to its last, through limit
                                 points; the rows are the path's points in path order (B may go back
-                                and forth). Strips refuse it (MF_ERR_INPUT) */
-  double arc_step;         /**< sheets: first arc step in the scaled (RMS vertex displacement / sheet
-                                size, B / sweep span) norm (default 0.02); adapted from there */
-  int arc_max_steps;       /**< sheets: arc steps before the path stops short of the end (default 2000) */
+                                and forth). The FE engine refuses it (MF_ERR_INPUT) */
+  double arc_step;         /**< first arc step in the scaled norm (sheets: RMS vertex displacement /
+                                sheet size; strips: RMS rotation / 1 rad; and B / sweep span; default
+                                0.02); adapted from there */
+  int arc_max_steps;       /**< arc steps before the path stops short of the end (default 2000) */
 } mf_model_options;
 
 enum { MF_FE_ZEEMAN = 0, MF_FE_MSS = 1 };
