@@ -22,7 +22,8 @@
  *   3. every row on the landscape's equilibrium curve, s consistent with the constraint;
  *   4. at fields from 5 to 35 mT, the path crosses each field as often as the landscape has
  *      equilibria there (3 between the folds, 1 above);
- *   5. the FE engine refuses --arc-length on a strip.
+ *   5. the FE engine refuses --arc-length on a strip;
+ *   6. allocation failures injected one by one leave no leak.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -232,7 +233,41 @@ done:
   mf_pattern_destroy(&p);
 }
 
+/* every allocation of a strip's arc-length solve (model creation included; steps of 0.002 so the
+ * result grows past its first 64 rows) made to fail in turn: MF_ERR_MEMORY, nothing leaks */
+static void test_alloc_failures(void) {
+  mf_pattern *p = snap_strip();
+  const double Bs[2] = {0.0, 40e-3};
+  CHECK(p != NULL, "build the strip");
+  if (!p) return;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.arc_length = 1;
+  o.arc_step = 0.002;
+  long live0 = mf_alloc_live();
+  int failures = 0, ok = 0, bad = 0, rows = 0;
+  for (long k = 1; k < 2000 && !ok; ++k) {
+    mf_model *m = NULL;
+    mf_result *r = NULL;
+    mf_alloc_fail_after(k);
+    int err = mf_model_create(p, &o, &m);
+    if (!err) err = mf_model_solve(m, Bs, 2, NULL, NULL, &r);
+    mf_alloc_fail_after(0);
+    if (err == 0) { ok = 1; rows = r ? r->n_rows : 0; }
+    else if (err == MF_ERR_MEMORY) failures++;
+    else bad++;
+    mf_result_destroy(&r);
+    mf_model_destroy(&m);
+    if (mf_alloc_live() != live0) { bad++; break; }
+  }
+  printf("allocation failures: %d injected, then a clean solve of %d rows\n", failures, rows);
+  CHECK(ok && bad == 0 && rows > 64, "allocation failures: %d injected, all clean (MF_ERR_MEMORY, no leak); bad %d; rows %d",
+        failures, bad, rows);
+  mf_pattern_destroy(&p);
+}
+
 int main(void) {
   test_snap();
+  test_alloc_failures();
   return TEST_DONE();
 }
