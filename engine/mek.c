@@ -266,11 +266,7 @@ static int mek_accepts(const mf_pattern *p, const mf_model_options *o, char *why
     snprintf(why, n, "%s: a sheet pattern is solved by the sheet (bar-and-hinge) engine", mf_pattern_source(p));
     return 0;
   }
-  if (o->arc_length) {
-    snprintf(why, n, "%s: --arc-length is for sheets (the bar-and-hinge engine); this pattern is a strip",
-             mf_pattern_source(p));
-    return 0;
-  }
+  (void)o;
   return 1;
 }
 

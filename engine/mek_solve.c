@@ -339,6 +339,7 @@ static void record_row(mf_mek *m, mf_result *r, int row, double B, const cstate 
 
 int mf_mek_solve(void *impl, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   mf_mek *m = impl;
+  if (m->opt.arc_length) return mf_mek_arc_solve(m, B, n, progress, ctx, out);
   int err = 0, nv = m->n_var;
   mf_result *r = NULL;
   cstate s = {NULL, NULL, NULL, NULL, 0, 0, 0.0};
@@ -387,6 +388,12 @@ done:
   mf_free(s.xb);
   *out = r;   /* also on failure: the converged rows */
   return err;
+}
+
+/* the pieces the arc-length continuation (mek_arc.c) shares */
+double mf_mek_force_scale(const mf_mek *m, double B) { return force_scale(m, B); }
+void mf_mek_stability(mf_mek *m, double B, const double *x, const double *lam, int *n_neg, double *min_eig) {
+  stability(m, B, x, lam, n_neg, min_eig);
 }
 
 /* ---------------------------------------------------------------- sensitivities */

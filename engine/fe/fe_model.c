@@ -370,8 +370,8 @@ static int fe_accepts(const mf_pattern *p, const mf_model_options *o, char *why,
     return 0;
   }
   if (o->arc_length) {
-    snprintf(why, n, "%s: --arc-length is for sheets (the bar-and-hinge engine); this pattern is a strip",
-             mf_pattern_source(p));
+    snprintf(why, n, "%s: --arc-length traces strips with the MEK (the default engine) and sheets; the FE engine does not "
+             "trace arc-length paths", mf_pattern_source(p));
     return 0;
   }
   return 1;

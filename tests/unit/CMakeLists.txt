@@ -24,3 +24,10 @@ target_include_directories(test_engine_plugin PRIVATE ${CMAKE_SOURCE_DIR}/engine
 target_compile_definitions(test_engine_plugin PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME unit.engine_plugin COMMAND test_engine_plugin)
 set_tests_properties(unit.engine_plugin PROPERTIES LABELS "unit;validation;data")
+
+# arc-length continuation of a snapping strip (the MEK through engine/continuation.c) against the
+# MEK's own energy landscape
+add_executable(test_mek_arc test_mek_arc.c)
+target_link_libraries(test_mek_arc PRIVATE magfold_lib)
+add_test(NAME unit.mek_arc COMMAND test_mek_arc)
+set_tests_properties(unit.mek_arc PROPERTIES LABELS "unit;validation")
