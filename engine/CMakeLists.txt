@@ -3,6 +3,7 @@ target_sources(magfold_lib PRIVATE mek.c mek_solve.c mek_shape.c effects.c fit.c
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+target_sources(magfold_lib PRIVATE sparse.c)  # the sparse symmetric kernel (CHOLMOD) of the FE and sheet engines
 target_sources(magfold_lib PRIVATE fe/fe_material.c fe/fe_assemble.c fe/fe_model.c fe/fe_solve.c fe/fe_output.c fe/fe_effects.c fe/fe_stability.c)
 target_include_directories(magfold_lib SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR}/..)
 target_link_libraries(magfold_lib PUBLIC ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})

@@ -1,12 +1,9 @@
-/* FE element kernel and global assembly; the sparse LDL^T (CHOLMOD, simplicial, no pivoting).
+/* FE element kernel and global assembly; the tangent's LDL^T (the sparse kernel, sparse.h).
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include "fe_internal.h"
 
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 /* Dunavant degree-4 rule, weights scaled by the reference area 1/2 */
 #define QA 0.445948490915965
@@ -15,12 +12,6 @@
 #define WB (0.5 * 0.109951743655322)
 const double fe_qp[FE_NQ][3] = {{QA, QA, WA}, {1 - 2 * QA, QA, WA}, {QA, 1 - 2 * QA, WA},
                                 {QB, QB, WB}, {1 - 2 * QB, QB, WB}, {QB, 1 - 2 * QB, WB}};
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 void fe_p2_shape(double xi, double eta, double N[6], double dN[12]) {
   double L0 = 1.0 - xi - eta, L1 = xi, L2 = eta;
@@ -128,15 +119,14 @@ int fe_element(mf_fe *fe, int e, const double Bv[2], const double *x, double *Ee
 }
 
 int fe_assemble(mf_fe *fe, double B, const double *x, double *E, double *R, double *Rabs, int want_K) {
-  double t0 = now();
+  double t0 = mf_clock_seconds();
   double Bv[2] = {B * fe->field_dir[0], B * fe->field_dir[1]};
   double Ee, Re[FE_ND], Ra[FE_ND], Ke[FE_ND * FE_ND];
   int dofs[FE_ND], rc = 0;
   double Et = 0.0;
   if (R) memset(R, 0, (size_t)fe->n_state * sizeof *R);
   if (Rabs) memset(Rabs, 0, (size_t)fe->n_state * sizeof *Rabs);
-  if (want_K) memset(fe->A->x, 0, ((int *)fe->A->p)[fe->A->ncol] * sizeof(double));
-  double *Ax = want_K ? (double *)fe->A->x : NULL;
+  if (want_K) mf_sparse_zero(fe->K);
   int nd = fe->mixed ? FE_ND : FE_NU;
   for (int e = 0; e < fe->n_elem; ++e) {
     if (fe_element(fe, e, Bv, x, &Ee, Re, Rabs ? Ra : NULL, want_K ? Ke : NULL)) { rc = -1; break; }
@@ -146,12 +136,7 @@ int fe_assemble(mf_fe *fe, double B, const double *x, double *E, double *R, doub
       if (R) R[dofs[a]] += Re[a];
       if (Rabs) Rabs[dofs[a]] += Ra[a];
     }
-    if (want_K) {
-      const int *map = fe->emap + (size_t)e * FE_ND * FE_ND;
-      for (int a = 0; a < nd; ++a)
-        for (int b = 0; b < nd; ++b)
-          if (map[a * FE_ND + b] >= 0) Ax[map[a * FE_ND + b]] += Ke[a * FE_ND + b];
-    }
+    if (want_K) mf_sparse_add_element(fe->K, e, Ke, FE_ND);
   }
   if (fe->f_ext && rc == 0)                                                 /* MSS: frozen magnetic forces, - f . u */
     for (int i = 0; i < 2 * fe->n_nodes; ++i) {
@@ -160,146 +145,57 @@ int fe_assemble(mf_fe *fe, double B, const double *x, double *E, double *R, doub
       if (Rabs) Rabs[i] += fabs(fe->f_ext[i]);
     }
   if (E) *E = Et;
-  fe->st.t_assemble += now() - t0;
+  fe->st.t_assemble += mf_clock_seconds() - t0;
   return rc;
 }
 
 /* ---------------------------------------------------------------- sparse LDL^T */
 
-static int cmp_int(const void *a, const void *b) {
-  int x = *(const int *)a, y = *(const int *)b;
-  return (x > y) - (x < y);
-}
-
 int fe_sparse_setup(mf_fe *fe) {
   int err = 0, nf = fe->n_free, nd = fe->mixed ? FE_ND : FE_NU;
-  int *cnt = NULL, *colp = NULL, *rows = NULL, *fill = NULL;
-  double t0 = now();
-  cholmod_common *cc = &fe->cc;
+  int *ptr = NULL, *len = NULL, *fd = NULL;
+  double t0 = mf_clock_seconds();
+  fe_sparse_free(fe);
   MF_CHECK(nf > 0, MF_ERR_INPUT, "the FE model has no free degree of freedom");
-  /* column counts of the upper triangle (with duplicates) */
-  MF_MALLOC_GOTO(cnt, nf + 1, int);
-  int dofs[FE_ND], fd[FE_ND];
-  for (int e = 0; e < fe->n_elem; ++e) {
+  MF_MALLOC_GOTO(ptr, fe->n_elem, int);
+  MF_MALLOC_GOTO(len, fe->n_elem, int);
+  MF_MALLOC_GOTO(fd, (size_t)fe->n_elem * (size_t)nd, int);
+  for (int e = 0; e < fe->n_elem; ++e) {                      /* element e couples the free indices of its DoFs */
+    int dofs[FE_ND];
     fe_element_dofs(fe, e, dofs);
-    for (int a = 0; a < nd; ++a) fd[a] = fe->fmap[dofs[a]];
-    for (int a = 0; a < nd; ++a)
-      for (int b = 0; b < nd; ++b)
-        if (fd[a] >= 0 && fd[b] >= 0 && fd[a] <= fd[b]) cnt[fd[b]]++;
+    ptr[e] = e * nd;
+    len[e] = nd;
+    for (int a = 0; a < nd; ++a) fd[(size_t)e * nd + a] = fe->fmap[dofs[a]];
   }
-  MF_MALLOC_GOTO(colp, nf + 1, int);
-  long tot = 0;
-  for (int j = 0; j < nf; ++j) { colp[j] = (int)tot; tot += cnt[j]; }
-  MF_CHECK_GOTO(tot < 2000000000L, MF_ERR_INPUT, "FE tangent too large (%ld entries)", tot);
-  colp[nf] = (int)tot;
-  MF_MALLOC_GOTO(rows, tot, int);
-  MF_MALLOC_GOTO(fill, nf, int);
-  for (int e = 0; e < fe->n_elem; ++e) {
-    fe_element_dofs(fe, e, dofs);
-    for (int a = 0; a < nd; ++a) fd[a] = fe->fmap[dofs[a]];
-    for (int a = 0; a < nd; ++a)
-      for (int b = 0; b < nd; ++b)
-        if (fd[a] >= 0 && fd[b] >= 0 && fd[a] <= fd[b]) rows[colp[fd[b]] + fill[fd[b]]++] = fd[a];
-  }
-  /* sort and unique per column */
-  long nnz = 0;
-  for (int j = 0; j < nf; ++j) {
-    int *r = rows + colp[j], m = fill[j], k = 0;
-    qsort(r, (size_t)m, sizeof *r, cmp_int);
-    for (int i = 0; i < m; ++i)
-      if (k == 0 || r[i] != r[k - 1]) r[k++] = r[i];
-    cnt[j] = k;
-    nnz += k;
-  }
-  fe->A = cholmod_allocate_sparse((size_t)nf, (size_t)nf, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, cc);
-  MF_CHECK_GOTO(fe->A != NULL, MF_ERR_MEMORY, "out of memory for the FE tangent (%ld entries)", nnz);
-  int *Ap = fe->A->p, *Ai = fe->A->i;
-  long pos = 0;
-  for (int j = 0; j < nf; ++j) {
-    Ap[j] = (int)pos;
-    memcpy(Ai + pos, rows + colp[j], (size_t)cnt[j] * sizeof(int));
-    pos += cnt[j];
-  }
-  Ap[nf] = (int)pos;
-  memset(fe->A->x, 0, (size_t)pos * sizeof(double));
-  /* element maps */
-  MF_MALLOC_GOTO(fe->emap, (size_t)fe->n_elem * FE_ND * FE_ND, int);
-  for (int e = 0; e < fe->n_elem; ++e) {
-    int *map = fe->emap + (size_t)e * FE_ND * FE_ND;
-    fe_element_dofs(fe, e, dofs);
-    for (int a = 0; a < FE_ND; ++a) fd[a] = (a < nd) ? fe->fmap[dofs[a]] : -1;
-    for (int a = 0; a < FE_ND; ++a)
-      for (int b = 0; b < FE_ND; ++b) {
-        map[a * FE_ND + b] = -1;
-        if (fd[a] < 0 || fd[b] < 0 || fd[a] > fd[b]) continue;
-        int lo = Ap[fd[b]], hi = Ap[fd[b] + 1] - 1;
-        while (lo <= hi) {
-          int mid = (lo + hi) / 2;
-          if (Ai[mid] < fd[a]) lo = mid + 1;
-          else if (Ai[mid] > fd[a]) hi = mid - 1;
-          else { map[a * FE_ND + b] = mid; break; }
-        }
-        MF_CHECK_GOTO(map[a * FE_ND + b] >= 0, MF_ERR_INTERNAL, "FE sparsity: entry (%d, %d) missing", fd[a], fd[b]);
-      }
-  }
-  /* symbolic factorization, once per mesh */
-  cc->supernodal = CHOLMOD_SIMPLICIAL;
-  cc->final_ll = 0;
-  fe->L = cholmod_analyze(fe->A, cc);
-  MF_CHECK_GOTO(fe->L != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the FE tangent failed (status %d)", cc->status);
-  fe->st.nnz_K = nnz;
-  fe->st.t_analyze = now() - t0;
+  MF_CALL_GOTO(mf_sparse_create_pattern(nf, fe->n_elem, ptr, len, fd, MF_SPARSE_LDL, "FE tangent", &fe->K));
+  fe->st.nnz_K = mf_sparse_nnz(fe->K);
+  fe->st.t_analyze = mf_clock_seconds() - t0;
 done:
-  mf_free(cnt);
-  mf_free(colp);
-  mf_free(rows);
-  mf_free(fill);
+  mf_free(ptr);
+  mf_free(len);
+  mf_free(fd);
   return err;
 }
 
 int fe_factor(mf_fe *fe, int *neg) {
-  double t0 = now();
-  cholmod_common *cc = &fe->cc;
-  int ok = cholmod_factorize(fe->A, fe->L, cc);
-  fe->st.t_factor += now() - t0;
+  double t0 = mf_clock_seconds();
+  int rc = mf_sparse_factor(fe->K, 0.0), n_neg, n_zero;
+  fe->st.t_factor += mf_clock_seconds() - t0;
   fe->st.factorizations++;
-  if (cc->status == CHOLMOD_OUT_OF_MEMORY) return MF_ERR_MEMORY;
-  if (!ok || cc->status == CHOLMOD_NOT_POSDEF || fe->L->minor < fe->L->n) return -1;
-  const int *Lp = fe->L->p;
-  const double *Lx = fe->L->x;
-  int n = 0;
-  for (size_t j = 0; j < fe->L->n; ++j) {
-    double d = Lx[Lp[j]];
-    if (!isfinite(d)) return -1;
-    n += d < 0.0;
-  }
-  long lnz = 0;
-  const int *Lnz = fe->L->nz;
-  for (size_t j = 0; j < fe->L->n; ++j) lnz += Lnz[j];
-  fe->st.nnz_L = lnz;
-  *neg = n;
+  if (rc == MF_ERR_MEMORY) return MF_ERR_MEMORY;
+  if (rc) return -1;
+  mf_sparse_inertia(fe->K, &n_neg, &n_zero);
+  if (n_zero) return -1;
+  fe->st.nnz_L = mf_sparse_nnz_L(fe->K);
+  *neg = n_neg;
   return 0;
 }
 
 int fe_backsolve(mf_fe *fe, double *b) {
-  double t0 = now();
-  cholmod_common *cc = &fe->cc;
-  cholmod_dense *bd = cholmod_allocate_dense((size_t)fe->n_free, 1, (size_t)fe->n_free, CHOLMOD_REAL, cc);
-  if (!bd) return MF_ERR_MEMORY;
-  memcpy(bd->x, b, (size_t)fe->n_free * sizeof(double));
-  cholmod_dense *y = cholmod_solve(CHOLMOD_A, fe->L, bd, cc);
-  cholmod_free_dense(&bd, cc);
-  if (!y) return MF_ERR_MEMORY;
-  memcpy(b, y->x, (size_t)fe->n_free * sizeof(double));
-  cholmod_free_dense(&y, cc);
-  fe->st.t_solve += now() - t0;
+  double t0 = mf_clock_seconds();
+  MF_CALL(mf_sparse_solve(fe->K, 1, b, fe->n_free));
+  fe->st.t_solve += mf_clock_seconds() - t0;
   return 0;
 }
 
-void fe_sparse_free(mf_fe *fe) {
-  if (!fe->cc_started) return;
-  cholmod_free_factor(&fe->L, &fe->cc);
-  cholmod_free_sparse(&fe->A, &fe->cc);
-  cholmod_finish(&fe->cc);
-  fe->cc_started = 0;
-}
+void fe_sparse_free(mf_fe *fe) { mf_sparse_destroy(&fe->K); }

@@ -3,9 +3,8 @@
 #ifndef MF_FE_INTERNAL_H
 #define MF_FE_INTERNAL_H
 
-#include <suitesparse/cholmod.h>
-
 #include "mf_fe.h"
+#include "sparse.h"
 
 #define FE_NQ 6      /* quadrature points per triangle (degree 4) */
 #define FE_NU 12     /* displacement DoFs per element */
@@ -44,12 +43,7 @@ struct mf_fe {
   double M0;                /* remanence of the first magnetic material */
   double load;              /* load factor of gravity and prescribed displacement */
   double G_ref, h_ref, A_struct; /* scales: smallest shear modulus, mean element size, area */
-  /* linear algebra */
-  cholmod_common cc;
-  int cc_started;
-  cholmod_sparse *A;
-  cholmod_factor *L;
-  int *emap;                /* [n_elem FE_ND FE_ND] position in A->x, or -1 */
+  mf_sparse *K;             /* the free-free tangent (elements: fe_element_dofs' free indices) and its LDL^T */
   /* observables */
   int n_creases, n_seg;
   int *eseg;                /* [n_elem] segment (patch) or -1 */
@@ -114,14 +108,16 @@ int fe_element(mf_fe *fe, int e, const double Bv[2], const double *x, double *Ee
                double *Ke);
 /** Global DoFs (state indices) of element e: [FE_ND], -1 for absent pressure DoFs. */
 void fe_element_dofs(const mf_fe *fe, int e, int *dofs);
-/** Assemble Pi, the full gradient R [n_state], Rabs and (want_K) the free-free tangent in A.
+/** Assemble Pi, the full gradient R [n_state], Rabs and (want_K) the free-free tangent in K.
  *  Returns -1 on an inverted element. */
 int fe_assemble(mf_fe *fe, double B, const double *x, double *E, double *R, double *Rabs, int want_K);
-/** Build the sparsity pattern, the element maps and the symbolic factorization. */
+/** Build K on the current free map: its pattern, scatter map and symbolic factorization
+ *  (a K already there is replaced). */
 int fe_sparse_setup(mf_fe *fe);
-/** Factorize A (numeric LDL^T); *neg receives the number of negative pivots. */
+/** Factorize K (numeric LDL^T); *neg receives the number of negative pivots. 0; MF_ERR_MEMORY;
+ *  -1 when a pivot is zero or not finite (sparse.h). */
 int fe_factor(mf_fe *fe, int *neg);
-/** Solve A y = b in place (b [n_free]). */
+/** Solve K y = b in place (b [n_free]) with the last factorization. 0 or MF_ERR_MEMORY. */
 int fe_backsolve(mf_fe *fe, double *b);
 void fe_sparse_free(mf_fe *fe);
 

@@ -1,16 +1,13 @@
 /* 2D magnetostatics (A_z, P2) in an air box and the Maxwell surface stress on interfaces
  * (formulation in mf_mss.h and docs/mss.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-#include <suitesparse/cholmod.h>
 
 #include "fe_internal.h"
 #include "mf_mss.h"
+#include "sparse.h"
 
 #define SIDE_L 1
 #define SIDE_R 2
@@ -42,22 +39,17 @@ struct mf_ms {
   int mode;            /* Dirichlet sides: 0 left/right, 1 bottom/top; -1 not set up */
   int n_free;
   int *fmap;           /* [n] free index or -1 */
-  int *emap;           /* [36 ne] position in A->x or -1 */
   double *A;           /* [n] potential */
   double *rhs;         /* [n_free] */
   double Ba[2];
-  cholmod_common cc;
-  int cc_started;
-  cholmod_sparse *K;
-  cholmod_factor *L;
+  mf_sparse *K;        /* the potential's matrix on the free nodes (element e: its 6 nodes) */
   /* mesh motion (harmonic extension) */
-  int *xfmap, *xemap, xn_free;
+  int *xfmap, xn_free;
   double aref;         /* mean element area (m^2), the scale of the motion weights */
   double *xb, *xw;     /* base configuration of the motion [2 n], element weights [ne] */
   int xdirty;          /* the motion matrix must be refactorized on xb */
   char *xfixed;
-  cholmod_sparse *xK;
-  cholmod_factor *xL;
+  mf_sparse *xK;       /* the weighted Laplacian on the moving nodes */
   /* interface output */
   int n_if;
   double *if_mid, *if_n, *if_t;
@@ -66,14 +58,7 @@ struct mf_ms {
   mf_ms_stats st;
 };
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 int mf_ms_n_qp(void) { return FE_NQ; }
-void mf_ms_qp(int q, double *xi, double *eta) { *xi = fe_qp[q][0]; *eta = fe_qp[q][1]; }
 
 static const double corner_ref[3][2] = {{0, 0}, {1, 0}, {0, 1}};
 /* local edge (corner i, corner j) -> midpoint node slot */
@@ -183,10 +168,6 @@ int mf_ms_create(const mf_mesh *mesh, mf_ms **out) {
     }
     k += m;
   }
-  cholmod_start(&ms->cc);
-  ms->cc_started = 1;
-  ms->cc.print = 0;
-  ms->cc.error_handler = NULL;
   ms->st.n_nodes = n;
   *out = ms;
   ms = NULL;
@@ -199,114 +180,52 @@ done:
 void mf_ms_destroy(mf_ms **pms) {
   if (!pms || !*pms) return;
   mf_ms *ms = *pms;
-  if (ms->cc_started) {
-    cholmod_free_factor(&ms->L, &ms->cc);
-    cholmod_free_sparse(&ms->K, &ms->cc);
-    cholmod_free_factor(&ms->xL, &ms->cc);
-    cholmod_free_sparse(&ms->xK, &ms->cc);
-    cholmod_finish(&ms->cc);
-  }
+  mf_sparse_destroy(&ms->K);
+  mf_sparse_destroy(&ms->xK);
   mf_free(ms->X); mf_free(ms->x); mf_free(ms->en); mf_free(ms->side); mf_free(ms->be); mf_free(ms->ie);
-  mf_free(ms->fmap); mf_free(ms->emap); mf_free(ms->A); mf_free(ms->rhs);
+  mf_free(ms->fmap); mf_free(ms->A); mf_free(ms->rhs);
   mf_free(ms->if_mid); mf_free(ms->if_n); mf_free(ms->if_t);
-  mf_free(ms->xfmap); mf_free(ms->xemap); mf_free(ms->xfixed); mf_free(ms->xb); mf_free(ms->xw);
+  mf_free(ms->xfmap); mf_free(ms->xfixed); mf_free(ms->xb); mf_free(ms->xw);
   mf_free(ms);
   *pms = NULL;
 }
 
-static int cmp_int(const void *a, const void *b) {
-  int x = *(const int *)a, y = *(const int *)b;
-  return (x > y) - (x < y);
-}
-
-/* sparsity of the P2 scalar system on the free nodes fmap (nf of them), the element maps
- * and the symbolic factorization */
-static int ms_build(mf_ms *ms, const int *fmap, int nf, cholmod_sparse **Kout, cholmod_factor **Lout, int **emap_out) {
+/* the P2 scalar system on the free nodes fmap (nf of them): pattern, scatter map and the
+ * symbolic factorization (positive definite: CHOLMOD may go supernodal) */
+static int ms_build(mf_ms *ms, const int *fmap, int nf, const char *name, mf_sparse **out) {
   int err = 0, ne = ms->n_elem;
-  int *cnt = NULL, *colp = NULL, *rows = NULL, *fill = NULL, *emap = NULL;
-  cholmod_sparse *K = NULL;
+  int *ptr = NULL, *len = NULL, *fd = NULL;
   MF_CHECK(nf > 0, MF_ERR_INPUT, "magnetostatics: no free node");
-  MF_MALLOC_GOTO(cnt, nf + 1, int);
-  for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b) {
-        int fa = fmap[ms->en[6 * e + a]], fb = fmap[ms->en[6 * e + b]];
-        if (fa >= 0 && fb >= 0 && fa <= fb) cnt[fb]++;
-      }
-  MF_MALLOC_GOTO(colp, nf + 1, int);
-  long tot = 0;
-  for (int j = 0; j < nf; ++j) { colp[j] = (int)tot; tot += cnt[j]; }
-  MF_CHECK_GOTO(tot < 2000000000L, MF_ERR_INPUT, "magnetostatics: matrix too large (%ld entries)", tot);
-  MF_MALLOC_GOTO(rows, tot, int);
-  MF_MALLOC_GOTO(fill, nf, int);
-  for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b) {
-        int fa = fmap[ms->en[6 * e + a]], fb = fmap[ms->en[6 * e + b]];
-        if (fa >= 0 && fb >= 0 && fa <= fb) rows[colp[fb] + fill[fb]++] = fa;
-      }
-  long nnz = 0;
-  for (int j = 0; j < nf; ++j) {
-    int *r = rows + colp[j], m = fill[j], k = 0;
-    qsort(r, (size_t)m, sizeof *r, cmp_int);
-    for (int i = 0; i < m; ++i)
-      if (k == 0 || r[i] != r[k - 1]) r[k++] = r[i];
-    cnt[j] = k;
-    nnz += k;
+  MF_MALLOC_GOTO(ptr, ne, int);
+  MF_MALLOC_GOTO(len, ne, int);
+  MF_MALLOC_GOTO(fd, (size_t)ne * 6, int);
+  for (int e = 0; e < ne; ++e) {
+    ptr[e] = 6 * e;
+    len[e] = 6;
+    for (int a = 0; a < 6; ++a) fd[6 * e + a] = fmap[ms->en[6 * e + a]];
   }
-  K = cholmod_allocate_sparse((size_t)nf, (size_t)nf, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, &ms->cc);
-  MF_CHECK_GOTO(K != NULL, MF_ERR_MEMORY, "out of memory for the magnetostatic matrix (%ld entries)", nnz);
-  int *Kp = K->p, *Ki = K->i;
-  long pos = 0;
-  for (int j = 0; j < nf; ++j) {
-    Kp[j] = (int)pos;
-    memcpy(Ki + pos, rows + colp[j], (size_t)cnt[j] * sizeof(int));
-    pos += cnt[j];
-  }
-  Kp[nf] = (int)pos;
-  memset(K->x, 0, (size_t)pos * sizeof(double));
-  MF_MALLOC_GOTO(emap, (size_t)ne * 36, int);
-  for (int e = 0; e < ne; ++e)
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b) {
-        int fa = fmap[ms->en[6 * e + a]], fb = fmap[ms->en[6 * e + b]], at = -1;
-        if (fa >= 0 && fb >= 0 && fa <= fb) {
-          int lo = Kp[fb], hi = Kp[fb + 1] - 1;
-          while (lo <= hi) {
-            int mid = (lo + hi) / 2;
-            if (Ki[mid] < fa) lo = mid + 1;
-            else if (Ki[mid] > fa) hi = mid - 1;
-            else { at = mid; break; }
-          }
-        }
-        emap[(size_t)e * 36 + (size_t)(a * 6 + b)] = at;
-      }
-  ms->cc.supernodal = CHOLMOD_AUTO;
-  *Lout = cholmod_analyze(K, &ms->cc);
-  MF_CHECK_GOTO(*Lout != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the magnetostatic matrix failed (status %d)",
-                ms->cc.status);
-  *Kout = K;
-  K = NULL;
-  *emap_out = emap;
-  emap = NULL;
+  MF_CALL_GOTO(mf_sparse_create_pattern(nf, ne, ptr, len, fd, MF_SPARSE_SPD, name, out));
   ms->st.analyses++;
 done:
-  cholmod_free_sparse(&K, &ms->cc);
-  mf_free(cnt);
-  mf_free(colp);
-  mf_free(rows);
-  mf_free(fill);
-  mf_free(emap);
+  mf_free(ptr);
+  mf_free(len);
+  mf_free(fd);
   return err;
+}
+
+/* factor a matrix that is positive definite by construction; name for the message */
+static int ms_factor_spd(mf_sparse *K, int code, const char *what) {
+  int neg, zero;
+  MF_CALL(mf_sparse_factor(K, 0.0));
+  mf_sparse_inertia(K, &neg, &zero);
+  MF_CHECK(neg == 0 && zero == 0, code, "%s is not positive definite (%d negative, %d zero pivots)", what, neg, zero);
+  return 0;
 }
 
 /* Dirichlet sides for mode, the free map, the sparsity and the symbolic factorization */
 static int ms_setup(mf_ms *ms, int mode) {
   int n = ms->n_nodes;
-  cholmod_free_factor(&ms->L, &ms->cc);
-  cholmod_free_sparse(&ms->K, &ms->cc);
-  mf_free(ms->emap);
-  ms->emap = NULL;
+  mf_sparse_destroy(&ms->K);
   mf_free(ms->rhs);
   ms->rhs = NULL;
   ms->mode = -1;
@@ -315,7 +234,7 @@ static int ms_setup(mf_ms *ms, int mode) {
   for (int i = 0; i < n; ++i) ms->fmap[i] = (ms->side[i] & dmask) ? -1 : ms->n_free++;
   ms->rhs = mf_calloc((size_t)ms->n_free + 1, sizeof(double));
   MF_CHECK(ms->rhs != NULL, MF_ERR_MEMORY, "out of memory (magnetostatic right-hand side)");
-  MF_CALL(ms_build(ms, ms->fmap, ms->n_free, &ms->K, &ms->L, &ms->emap));
+  MF_CALL(ms_build(ms, ms->fmap, ms->n_free, "magnetostatic matrix", &ms->K));
   ms->mode = mode;
   ms->st.n_free = ms->n_free;
   return 0;
@@ -331,8 +250,7 @@ static double motion_weight(double area, double aref) { return pow(aref / area, 
 /* assemble and factorize the weighted Laplacian on the base geometry xb */
 static int motion_factor(mf_ms *ms) {
   int ne = ms->n_elem;
-  double *Kx = ms->xK->x;
-  memset(Kx, 0, (size_t)((int *)ms->xK->p)[ms->xn_free] * sizeof(double));
+  mf_sparse_zero(ms->xK);
   for (int e = 0; e < ne; ++e) {
     const int *en = ms->en + 6 * e;
     double Ke[36], area = 0.0;
@@ -347,12 +265,10 @@ static int motion_factor(mf_ms *ms) {
         for (int b = 0; b < 6; ++b) Ke[a * 6 + b] += (g[2 * a] * g[2 * b] + g[2 * a + 1] * g[2 * b + 1]) * w;
     }
     ms->xw[e] = motion_weight(area, ms->aref);
-    const int *map = ms->xemap + (size_t)e * 36;
-    for (int k = 0; k < 36; ++k)
-      if (map[k] >= 0) Kx[map[k]] += Ke[k] * ms->xw[e];
+    for (int k = 0; k < 36; ++k) Ke[k] *= ms->xw[e];
+    mf_sparse_add_element(ms->xK, e, Ke, 6);
   }
-  MF_CHECK(cholmod_factorize(ms->xK, ms->xL, &ms->cc) && ms->cc.status == CHOLMOD_OK, MF_ERR_INTERNAL,
-           "mesh motion: the Laplacian is not positive definite (CHOLMOD status %d)", ms->cc.status);
+  MF_CALL(ms_factor_spd(ms->xK, MF_ERR_INTERNAL, "mesh motion: the Laplacian"));
   ms->xdirty = 0;
   return 0;
 }
@@ -367,7 +283,7 @@ int mf_ms_motion_rebase(mf_ms *ms, const double *u) {
 
 int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
   int err = 0, n = ms->n_nodes, ne = ms->n_elem;
-  cholmod_dense *bd = NULL, *y = NULL;
+  double *b = NULL;
   MF_CHECK(ms && fixed && u, MF_ERR_USAGE, "mf_ms_extend: NULL argument");
   if (!ms->xK) {
     ms->aref = (ms->box[2] - ms->box[0]) * (ms->box[3] - ms->box[1]) / ne;
@@ -380,7 +296,7 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
     memcpy(ms->xb, ms->X, (size_t)(2 * n) * sizeof(double));
     MF_MALLOC_GOTO(ms->xw, ne, double);
     if (ms->xn_free == 0) return 0;
-    MF_CALL_GOTO(ms_build(ms, ms->xfmap, ms->xn_free, &ms->xK, &ms->xL, &ms->xemap));
+    MF_CALL_GOTO(ms_build(ms, ms->xfmap, ms->xn_free, "mesh-motion Laplacian", &ms->xK));
     ms->xdirty = 1;
   } else {
     for (int i = 0; i < n; ++i)
@@ -391,9 +307,8 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
   /* increments from the base: du = u - (xb - X) at the fixed nodes, 0 on the box */
   for (int i = 0; i < n; ++i)
     if (ms->side[i] && !fixed[i]) u[2 * i] = u[2 * i + 1] = 0.0;
-  bd = cholmod_zeros((size_t)ms->xn_free, 2, CHOLMOD_REAL, &ms->cc);
-  MF_CHECK_GOTO(bd != NULL, MF_ERR_MEMORY, "out of memory (mesh motion)");
-  double *b = bd->x;
+  b = mf_calloc(2 * (size_t)ms->xn_free, sizeof *b);           /* two right-hand sides, x and y */
+  MF_CHECK_GOTO(b != NULL, MF_ERR_MEMORY, "out of memory (mesh motion)");
   for (int e = 0; e < ne; ++e) {
     const int *en = ms->en + 6 * e;
     int any_f = 0, any_x = 0;
@@ -421,34 +336,29 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
       }
     }
   }
-  y = cholmod_solve(CHOLMOD_A, ms->xL, bd, &ms->cc);
-  MF_CHECK_GOTO(y != NULL, MF_ERR_MEMORY, "out of memory (mesh motion)");
-  const double *yx = y->x;
+  MF_CALL_GOTO(mf_sparse_solve(ms->xK, 2, b, ms->xn_free));
   for (int i = 0; i < n; ++i)
     if (ms->xfmap[i] >= 0)
       for (int d = 0; d < 2; ++d)
-        u[2 * i + d] = ms->xb[2 * i + d] - ms->X[2 * i + d] + yx[(size_t)d * (size_t)ms->xn_free + (size_t)ms->xfmap[i]];
+        u[2 * i + d] = ms->xb[2 * i + d] - ms->X[2 * i + d] + b[(size_t)d * (size_t)ms->xn_free + (size_t)ms->xfmap[i]];
 done:
-  cholmod_free_dense(&bd, &ms->cc);
-  cholmod_free_dense(&y, &ms->cc);
+  mf_free(b);
   return err;
 }
 
 int mf_ms_solve(mf_ms *ms, const double *xy, const double *m, const double Ba[2]) {
-  int err = 0, n = ms->n_nodes, ne = ms->n_elem;
-  cholmod_dense *bd = NULL, *y = NULL;
+  int n = ms->n_nodes, ne = ms->n_elem;
   MF_CHECK(ms && Ba && isfinite(Ba[0]) && isfinite(Ba[1]), MF_ERR_USAGE, "mf_ms_solve: bad arguments");
   /* Dirichlet on the sides most nearly parallel to Ba: left/right when |Ba_y| >= |Ba_x| */
   int mode = fabs(Ba[1]) >= fabs(Ba[0]) ? 0 : 1;
   if (ms->mode != mode) MF_CALL(ms_setup(ms, mode));
-  double t0 = now();
+  double t0 = mf_clock_seconds();
   memcpy(ms->x, xy ? xy : ms->X, (size_t)(2 * n) * sizeof(double));
   ms->Ba[0] = Ba[0];
   ms->Ba[1] = Ba[1];
   ms->solved = 0;
   for (int i = 0; i < n; ++i) ms->A[i] = Ba[0] * ms->X[2 * i + 1] - Ba[1] * ms->X[2 * i];   /* uniform field on the box */
-  double *Kx = ms->K->x;
-  memset(Kx, 0, (size_t)((int *)ms->K->p)[ms->n_free] * sizeof(double));
+  mf_sparse_zero(ms->K);
   memset(ms->rhs, 0, (size_t)ms->n_free * sizeof(double));
   for (int e = 0; e < ne; ++e) {
     const int *en = ms->en + 6 * e;
@@ -468,18 +378,15 @@ int mf_ms_solve(mf_ms *ms, const double *xy, const double *m, const double Ba[2]
         if (mq) fe[a] += MF_MU0 * (mq[0] * g[2 * a + 1] - mq[1] * g[2 * a]) * w;                     /* mu0 (m x grad v) */
       }
     }
-    const int *map = ms->emap + (size_t)e * 36;
     for (int a = 0; a < 6; ++a) {
       int fa = ms->fmap[en[a]];
       if (fa < 0) continue;
       double r = fe[a];
-      for (int b = 0; b < 6; ++b) {
-        int fb = ms->fmap[en[b]];
-        if (fb < 0) r -= Ke[a * 6 + b] * ms->A[en[b]];                                              /* Dirichlet lift */
-        else if (map[a * 6 + b] >= 0) Kx[map[a * 6 + b]] += Ke[a * 6 + b];
-      }
+      for (int b = 0; b < 6; ++b)
+        if (ms->fmap[en[b]] < 0) r -= Ke[a * 6 + b] * ms->A[en[b]];                                 /* Dirichlet lift */
       ms->rhs[fa] += r;
     }
+    mf_sparse_add_element(ms->K, e, Ke, 6);
   }
   /* natural condition on the sides the field crosses: - int v B_a . t ds, t = e_z x n */
   int nmask = mode == 0 ? (SIDE_B | SIDE_T) : (SIDE_L | SIDE_R);
@@ -498,29 +405,19 @@ int mf_ms_solve(mf_ms *ms, const double *xy, const double *m, const double Ba[2]
       if (f >= 0) ms->rhs[f] -= Bt * wq[j];
     }
   }
-  double t1 = now();
+  double t1 = mf_clock_seconds();
   ms->st.t_assemble += t1 - t0;
-  int ok = cholmod_factorize(ms->K, ms->L, &ms->cc);
-  MF_CHECK(ok && ms->cc.status == CHOLMOD_OK, MF_ERR_SOLVER, "magnetostatics: the matrix is not positive definite (CHOLMOD status %d)",
-           ms->cc.status);
-  double t2 = now();
+  MF_CALL(ms_factor_spd(ms->K, MF_ERR_SOLVER, "magnetostatics: the matrix"));
+  double t2 = mf_clock_seconds();
   ms->st.t_factor += t2 - t1;
-  bd = cholmod_allocate_dense((size_t)ms->n_free, 1, (size_t)ms->n_free, CHOLMOD_REAL, &ms->cc);
-  MF_CHECK_GOTO(bd != NULL, MF_ERR_MEMORY, "out of memory in the magnetostatic solve");
-  memcpy(bd->x, ms->rhs, (size_t)ms->n_free * sizeof(double));
-  y = cholmod_solve(CHOLMOD_A, ms->L, bd, &ms->cc);
-  MF_CHECK_GOTO(y != NULL, MF_ERR_MEMORY, "out of memory in the magnetostatic solve");
-  const double *yx = y->x;
+  MF_CALL(mf_sparse_solve(ms->K, 1, ms->rhs, ms->n_free));       /* rhs := the free potentials */
   for (int i = 0; i < n; ++i)
-    if (ms->fmap[i] >= 0) ms->A[i] = yx[ms->fmap[i]];
-  ms->st.nnz_L = (long)ms->cc.lnz;
-  ms->st.t_solve += now() - t2;
+    if (ms->fmap[i] >= 0) ms->A[i] = ms->rhs[ms->fmap[i]];
+  ms->st.nnz_L = mf_sparse_nnz_L(ms->K);
+  ms->st.t_solve += mf_clock_seconds() - t2;
   ms->st.solves++;
   ms->solved = 1;
-done:
-  cholmod_free_dense(&bd, &ms->cc);
-  cholmod_free_dense(&y, &ms->cc);
-  return err;
+  return 0;
 }
 
 const double *mf_ms_potential(const mf_ms *ms) { return ms->A; }

@@ -272,10 +272,6 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   MF_MALLOC_GOTO(fe->xt, fe->n_state, double);
   MF_MALLOC_GOTO(fe->dx, fe->n_free, double);
   MF_MALLOC_GOTO(fe->rt, fe->n_free, double);
-  cholmod_start(&fe->cc);
-  fe->cc_started = 1;
-  fe->cc.print = 0;
-  fe->cc.error_handler = NULL;
   MF_CALL_GOTO(fe_sparse_setup(fe));
   if (opt->fe_method == MF_FE_MSS) MF_CALL_GOTO(fe_mss_create(fe));
   MF_CALL_GOTO(fe_effects_create(fe));
@@ -303,7 +299,6 @@ void mf_fe_destroy(mf_fe **pfe) {
   mf_free(fe->mat0); mf_free(fe->mat);
   mf_free(fe->gw); mf_free(fe->dN); mf_free(fe->t33);
   mf_free(fe->pidx); mf_free(fe->fix); mf_free(fe->presc); mf_free(fe->fmap); mf_free(fe->fdof);
-  mf_free(fe->emap);
   mf_free(fe->crease_a); mf_free(fe->crease_b); mf_free(fe->end_nodes);
   mf_free(fe->R); mf_free(fe->Rabs); mf_free(fe->Rt); mf_free(fe->xt); mf_free(fe->dx); mf_free(fe->rt);
   mf_free(fe);
@@ -544,14 +539,10 @@ int mf_fe_set_dirichlet(mf_fe *fe, const int *fixed, const double *values) {
   fe->n_free = 0;
   for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = fe->fix[i] == FE_FREE ? fe->n_free++ : -1;
   mf_free(fe->fdof);
-  mf_free(fe->emap);
-  fe->emap = NULL;
   fe->fdof = mf_calloc((size_t)fe->n_free + 1, sizeof(int));
   MF_CHECK(fe->fdof != NULL, MF_ERR_MEMORY, "out of memory");
   for (int i = 0; i < fe->n_state; ++i)
     if (fe->fmap[i] >= 0) fe->fdof[fe->fmap[i]] = i;
-  cholmod_free_factor(&fe->L, &fe->cc);
-  cholmod_free_sparse(&fe->A, &fe->cc);
   fe->st.free_dofs = fe->n_free;
   return fe_sparse_setup(fe);
 }

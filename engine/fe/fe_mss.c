@@ -4,11 +4,9 @@
  *   forces frozen -> air mesh moved by harmonic extension of the structure's displacement,
  * with Aitken relaxation, until the forces change by less than a tolerance.
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include "fe_internal.h"
 #include "mf_mss.h"
@@ -41,12 +39,6 @@ struct fe_mss {
   double t_field, t_mech;
   double state_B;      /* field of the state last put into ms (for views) */
 };
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 int fe_mss_create(mf_fe *fe) {
   int err = 0;
@@ -158,7 +150,7 @@ static void magnetization(const mf_fe *fe, const double *x, double *m) {
 static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy) {
   struct fe_mss *s = fe->mss;
   int n = fe->n_nodes;
-  double t0 = now();
+  double t0 = mf_clock_seconds();
   for (int i = 0; i < n; ++i) {
     s->u[2 * i] = s->snode[i] ? x[2 * i] : 0.0;
     s->u[2 * i + 1] = s->snode[i] ? x[2 * i + 1] : 0.0;
@@ -169,7 +161,7 @@ static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy
   magnetization(fe, x, s->m);
   double Ba[2] = {B * fe->field_dir[0], B * fe->field_dir[1]};
   rc = mf_ms_solve(s->ms, s->y, s->m, Ba);
-  s->t_field += now() - t0;
+  s->t_field += mf_clock_seconds() - t0;
   s->state_B = B;
   if (rc) {
     snprintf(why, nwhy, "%s (an air element inverted: the structure moved too far for the air mesh; remeshing is not implemented, enlarge the box or stop the sweep earlier)",
@@ -185,10 +177,10 @@ static int forces(mf_fe *fe, double B, const double *x, double *out, char *why, 
   int n = fe->n_nodes;
   int rc = field_at(fe, B, x, why, nwhy);
   if (rc) return rc;
-  double t0 = now();
+  double t0 = mf_clock_seconds();
   memset(s->fw, 0, (size_t)(2 * n) * sizeof *s->fw);
   rc = mf_ms_maxwell_forces(s->ms, s->emask, s->self, s->fw);
-  s->t_field += now() - t0;
+  s->t_field += mf_clock_seconds() - t0;
   if (rc) { snprintf(why, nwhy, "%s", mf_error_last()->msg); return -1; }
   for (int i = 0; i < 2 * n; ++i) out[i] = s->snode[i / 2] ? fe->width * s->fw[i] : 0.0;
   return 0;
@@ -212,9 +204,9 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
   for (int k = 1; k <= s->maxit; ++k) {
     int it = 0;
     fe->f_ext = s->f;
-    double t0 = now();
+    double t0 = mf_clock_seconds();
     rc = fe_newton_mech(fe, B, x, &it, res, neg_out, why, nwhy);
-    s->t_mech += now() - t0;
+    s->t_mech += mf_clock_seconds() - t0;
     *iters += it;
     s->total_iters++;
     if (rc) return rc;

@@ -64,7 +64,7 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
   *iters = 0;
   *neg_out = -1;
   int have = 0;                                    /* R, Rabs and the tangent are at x (from the line search) */
-  int factored = 0;                                /* a factorisation of this Newton run is in fe->L */
+  int factored = 0;                                /* a factorisation of this Newton run is in fe->K */
   int chord = 0;                                   /* the last step used an older factorisation */
   double res_prev = INFINITY;
   for (int it = 0; it <= maxit; ++it) {
@@ -338,8 +338,9 @@ int mf_fe_energy(mf_fe *fe, double B, const double *x, double *E, double *g, dou
   if (fe_assemble(fe, B, x, E, g, NULL, K != NULL)) return -1;
   if (K) {
     int nf = fe->n_free;
-    const int *Ap = fe->A->p, *Ai = fe->A->i;
-    const double *Ax = fe->A->x;
+    const int *Ap, *Ai;
+    const double *Ax = mf_sparse_values(fe->K);
+    mf_sparse_pattern(fe->K, &Ap, &Ai);
     memset(K, 0, (size_t)nf * (size_t)nf * sizeof *K);
     for (int j = 0; j < nf; ++j)
       for (int p = Ap[j]; p < Ap[j + 1]; ++p) {

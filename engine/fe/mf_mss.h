@@ -28,8 +28,6 @@ void mf_ms_destroy(mf_ms **ms);
 
 /** Number of quadrature points per element (the engine's degree-4 rule). */
 int mf_ms_n_qp(void);
-/** Local coordinates (xi, eta) of quadrature point q. */
-void mf_ms_qp(int q, double *xi, double *eta);
 
 /** Solve on configuration xy [2 n_nodes] (m; NULL: the mesh's reference positions) with the
  *  magnetization m [2 n_elem nq] (A/m per current volume at each element's quadrature

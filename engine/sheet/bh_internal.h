@@ -2,12 +2,12 @@
 #ifndef MF_BH_INTERNAL_H
 #define MF_BH_INTERNAL_H
 
-#include <suitesparse/cholmod.h>
 #include <string.h>
 
 #include "bh_ad.h"
 #include "mf_bh.h"
 #include "mf_sheet.h"
+#include "sparse.h"
 
 typedef struct { int v[2]; double L, k; } bh_bar;   /**< 1/2 k (l - L)^2, k at E0 (N/m) */
 /** Hinge i | j-k | l: v = {i, j, k, l}, i left of j->k in the flat sheet. 1/2 k (rho - rho0)^2. */
@@ -34,10 +34,7 @@ struct mf_bh {
   double bar_factor, panel_factor;
   double kb_max, kf_max, m_total, m_weight, L_ref, L_min;
   /* sparse Hessian over the free DoFs (upper triangle CSC) and its LDL^T */
-  cholmod_common cc;
-  int cc_started;
-  cholmod_sparse *A;
-  cholmod_factor *L;
+  mf_sparse *H;
   long nnz_H;
   mf_bh_stats st;
 };
@@ -61,7 +58,8 @@ int bh_field_solve(mf_bh *bh, const double *B, int n, mf_result **out);
 double bh_now(void);
 /** E, the free gradient gf [n_free] (gfull [3 nv] workspace) and, when H, the sparse Hessian at (x, B). */
 void bh_solve_assemble(mf_bh *bh, double B, const double *x, double *E, double *gfull, double *gf, int H);
-/** LDL^T of H + shift I; *neg = negative pivots. 0, or -1 on a zero or non-finite pivot. */
+/** LDL^T of H + shift I; *neg = negative pivots. 0, -1 on a zero or non-finite pivot (sparse.h),
+ *  MF_ERR_MEMORY. */
 int bh_solve_factor(mf_bh *bh, double shift, int *neg);
 /** b := (LDL^T)^-1 b over the free DoFs. */
 int bh_solve_backsolve(mf_bh *bh, double *b);

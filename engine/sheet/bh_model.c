@@ -2,6 +2,7 @@
  * with its exact gradient and Hessian (formulas in mf_bh.h and docs/sheet.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -579,84 +580,38 @@ void mf_bh_destroy(mf_bh **pb) {
 
 /* ---------------------------------------------------------------- sparsity */
 
+/* The Hessian couples the 3 DoFs of every vertex with those of the vertices it shares a bar,
+ * hinge or magnet triad with: one element per vertex (its diagonal block) and per term. */
 int bh_sparse_setup(mf_bh *bh) {
-  int err = 0, nf = bh->n_free;
-  int *pairs = NULL, *cnt = NULL, *start = NULL, *adj = NULL;
-  long np = 0, cap = 6L * bh->n_bars + 16L * bh->n_hinges + 9L * bh->n_magnets + bh->nv;
-  cholmod_start(&bh->cc);
-  bh->cc_started = 1;
-  bh->cc.print = 0;
-  bh->cc.error_handler = NULL;
-  MF_MALLOC_GOTO(pairs, 2 * cap, int);
-#define PAIR(p, q) do { pairs[2 * np] = (p); pairs[2 * np + 1] = (q); np++; } while (0)
-  for (int i = 0; i < bh->nv; ++i) PAIR(i, i);
-  for (int b = 0; b < bh->n_bars; ++b) { PAIR(bh->bars[b].v[0], bh->bars[b].v[1]); PAIR(bh->bars[b].v[1], bh->bars[b].v[0]); }
-  for (int h = 0; h < bh->n_hinges; ++h)
-    for (int a = 0; a < 4; ++a)
-      for (int c = 0; c < 4; ++c)
-        if (a != c) PAIR(bh->hinges[h].v[a], bh->hinges[h].v[c]);
-  for (int q = 0; q < bh->n_magnets; ++q)
-    for (int a = 0; a < 3; ++a)
-      for (int c = 0; c < 3; ++c)
-        if (a != c) PAIR(bh->magnets[q].v[a], bh->magnets[q].v[c]);
-#undef PAIR
-  qsort(pairs, (size_t)np, 2 * sizeof(int), cmp_edge);
-  /* unique node adjacency */
-  MF_MALLOC_GOTO(start, bh->nv + 1, int);
-  MF_MALLOC_GOTO(adj, np, int);
-  long na = 0;
-  for (int i = 0; i <= bh->nv; ++i) start[i] = 0;
-  for (long k = 0; k < np; ++k) {
-    if (k > 0 && pairs[2 * k] == pairs[2 * k - 2] && pairs[2 * k + 1] == pairs[2 * k - 1]) continue;
-    adj[na++] = pairs[2 * k + 1];
-    start[pairs[2 * k] + 1]++;
-  }
-  for (int i = 0; i < bh->nv; ++i) start[i + 1] += start[i];
-  /* upper-triangle CSC over the free DoFs: column f (node q, comp c), rows of adjacent nodes <= f */
-  long nnz = 0;
-  MF_MALLOC_GOTO(cnt, nf + 1, int);
-  for (int pass = 0; pass < 2; ++pass) {
-    nnz = 0;
-    int *Ap = pass ? bh->A->p : NULL, *Ai = pass ? bh->A->i : NULL;
-    for (int q = 0; q < bh->nv; ++q)
-      for (int c = 0; c < 3; ++c) {
-        int f = bh->fmap[3 * q + c];
-        if (f < 0) continue;
-        if (pass) Ap[f] = (int)nnz;
-        for (int k = start[q]; k < start[q + 1]; ++k)   /* adjacency sorted by node: rows ascending */
-          for (int d = 0; d < 3; ++d) {
-            int r = bh->fmap[3 * adj[k] + d];
-            if (r < 0 || r > f) continue;
-            if (pass) Ai[nnz] = r;
-            nnz++;
-          }
-      }
-    if (!pass) {
-      bh->A = cholmod_allocate_sparse((size_t)nf, (size_t)nf, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL, &bh->cc);
-      MF_CHECK_GOTO(bh->A != NULL, MF_ERR_MEMORY, "out of memory for the sheet Hessian (%ld entries)", nnz);
-    } else
-      ((int *)bh->A->p)[nf] = (int)nnz;
-  }
-  bh->nnz_H = nnz;
-  bh->cc.supernodal = CHOLMOD_SIMPLICIAL;
-  bh->cc.final_ll = 0;
-  bh->L = cholmod_analyze(bh->A, &bh->cc);
-  MF_CHECK_GOTO(bh->L != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the sheet Hessian failed (status %d)", bh->cc.status);
+  int err = 0, ne = bh->nv + bh->n_bars + bh->n_hinges + bh->n_magnets, e = 0;
+  int *ptr = NULL, *len = NULL, *dof = NULL;
+  long nd = 3L * bh->nv + 6L * bh->n_bars + 12L * bh->n_hinges + 9L * bh->n_magnets, at = 0;
+  MF_MALLOC_GOTO(ptr, ne, int);
+  MF_MALLOC_GOTO(len, ne, int);
+  MF_MALLOC_GOTO(dof, nd, int);
+#define ELEM(nodes, m)                                                              \
+  do {                                                                              \
+    ptr[e] = (int)at;                                                               \
+    len[e++] = 3 * (m);                                                             \
+    for (int a = 0; a < (m); ++a)                                                   \
+      for (int c = 0; c < 3; ++c) dof[at++] = bh->fmap[3 * (nodes)[a] + c];         \
+  } while (0)
+  for (int i = 0; i < bh->nv; ++i) ELEM(&i, 1);
+  for (int b = 0; b < bh->n_bars; ++b) ELEM(bh->bars[b].v, 2);
+  for (int h = 0; h < bh->n_hinges; ++h) ELEM(bh->hinges[h].v, 4);
+  for (int q = 0; q < bh->n_magnets; ++q) ELEM(bh->magnets[q].v, 3);
+#undef ELEM
+  MF_CALL_GOTO(mf_sparse_create_pattern(bh->n_free, ne, ptr, len, dof, MF_SPARSE_LDL | MF_SPARSE_NO_MAP,
+                                        "sheet Hessian", &bh->H));
+  bh->nnz_H = mf_sparse_nnz(bh->H);
 done:
-  mf_free(pairs);
-  mf_free(cnt);
-  mf_free(start);
-  mf_free(adj);
+  mf_free(ptr);
+  mf_free(len);
+  mf_free(dof);
   return err;
 }
 
-void bh_sparse_free(mf_bh *bh) {
-  if (!bh->cc_started) return;
-  cholmod_free_factor(&bh->L, &bh->cc);
-  cholmod_free_sparse(&bh->A, &bh->cc);
-  cholmod_finish(&bh->cc);
-  bh->cc_started = 0;
-}
+void bh_sparse_free(mf_bh *bh) { mf_sparse_destroy(&bh->H); }
 
 /* ---------------------------------------------------------------- small accessors */
 

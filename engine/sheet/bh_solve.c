@@ -2,23 +2,15 @@
  * shifted Newton where the Hessian is indefinite, adaptive field continuation, the
  * Hessian's inertia at every converged row (docs/sheet.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "bh_internal.h"
 
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Assemble E, the free gradient gf [n_free] and the sparse Hessian (when H != 0) at x. */
 static void assemble(mf_bh *bh, double B, const double *x, double *E, double *gfull, double *gf, int H) {
-  double t0 = now();
+  double t0 = mf_clock_seconds();
   bh_sink s = {0};
   int N = 3 * bh->nv;
   if (gf) {
@@ -26,53 +18,37 @@ static void assemble(mf_bh *bh, double B, const double *x, double *E, double *gf
     s.g = gfull;
   }
   if (H) {
-    memset(bh->A->x, 0, (size_t)bh->nnz_H * sizeof(double));
-    s.sparse = bh->A->x;
-    s.Ap = bh->A->p;
-    s.Ai = bh->A->i;
+    mf_sparse_zero(bh->H);
+    s.sparse = mf_sparse_values(bh->H);
+    mf_sparse_pattern(bh->H, &s.Ap, &s.Ai);
   }
   bh_assemble(bh, B, x, E, &s);
   if (gf)
     for (int i = 0; i < N; ++i)
       if (bh->fmap[i] >= 0) gf[bh->fmap[i]] = gfull[i];
   bh->st.assemblies++;
-  bh->st.t_assemble += now() - t0;
+  bh->st.t_assemble += mf_clock_seconds() - t0;
 }
 
-/* Factor A + shift I; *neg = negative pivots of D. Returns 0, or -1 on a zero/non-finite pivot. */
+/* Factor H + shift I; *neg = negative pivots of D. 0, -1 on a zero or non-finite pivot, MF_ERR_MEMORY. */
 static int factor(mf_bh *bh, double shift, int *neg) {
-  double t0 = now(), beta[2] = {shift, 0.0};
-  int ok = cholmod_factorize_p(bh->A, beta, NULL, 0, bh->L, &bh->cc);
-  bh->st.t_factor += now() - t0;
+  double t0 = mf_clock_seconds();
+  int rc = mf_sparse_factor(bh->H, shift), n_neg, n_zero;
+  bh->st.t_factor += mf_clock_seconds() - t0;
   bh->st.factorizations++;
-  if (!ok || bh->L->minor < bh->L->n) return -1;
-  const int *Lp = bh->L->p;
-  const double *Lx = bh->L->x;
-  int n = 0;
-  for (size_t j = 0; j < bh->L->n; ++j) {
-    double d = Lx[Lp[j]];
-    if (!isfinite(d) || d == 0.0) return -1;
-    n += d < 0.0;
-  }
-  long lnz = 0;
-  const int *Lnz = bh->L->nz;
-  for (size_t j = 0; j < bh->L->n; ++j) lnz += Lnz[j];
-  bh->st.nnz_L = lnz;
-  *neg = n;
+  if (rc == MF_ERR_MEMORY) return rc;
+  if (rc) return -1;
+  mf_sparse_inertia(bh->H, &n_neg, &n_zero);
+  if (n_zero) return -1;
+  bh->st.nnz_L = mf_sparse_nnz_L(bh->H);
+  *neg = n_neg;
   return 0;
 }
 
 static int backsolve(mf_bh *bh, double *b) {
-  double t0 = now();
-  cholmod_dense *bd = cholmod_allocate_dense((size_t)bh->n_free, 1, (size_t)bh->n_free, CHOLMOD_REAL, &bh->cc);
-  MF_CHECK(bd != NULL, MF_ERR_MEMORY, "out of memory solving the sheet Newton system");
-  memcpy(bd->x, b, (size_t)bh->n_free * sizeof(double));
-  cholmod_dense *y = cholmod_solve(CHOLMOD_A, bh->L, bd, &bh->cc);
-  cholmod_free_dense(&bd, &bh->cc);
-  MF_CHECK(y != NULL, MF_ERR_MEMORY, "out of memory solving the sheet Newton system");
-  memcpy(b, y->x, (size_t)bh->n_free * sizeof(double));
-  cholmod_free_dense(&y, &bh->cc);
-  bh->st.t_solve += now() - t0;
+  double t0 = mf_clock_seconds();
+  MF_CALL(mf_sparse_solve(bh->H, 1, b, bh->n_free));
+  bh->st.t_solve += mf_clock_seconds() - t0;
   return 0;
 }
 
@@ -105,15 +81,16 @@ static int newton(mf_bh *bh, double B, double *x, double *w, int *iters) {
     int neg = 0, ok = -1;
     double shift = 0.0, dscale = 0.0;
     {
-      const int *Ap = bh->A->p, *Ai = bh->A->i;
-      const double *Ax = bh->A->x;
+      const int *Ap, *Ai;
+      const double *Ax = mf_sparse_values(bh->H);
+      mf_sparse_pattern(bh->H, &Ap, &Ai);
       for (int j = 0; j < nf; ++j)
         for (int p = Ap[j]; p < Ap[j + 1]; ++p)
           if (Ai[p] == j) dscale = fmax(dscale, fabs(Ax[p]));
     }
     for (int tr = 0; tr < 30; ++tr) {
       ok = factor(bh, shift, &neg);
-      if (ok == 0 && neg == 0) break;
+      if ((ok == 0 && neg == 0) || ok == MF_ERR_MEMORY) break;
       shift = shift == 0.0 ? 1e-10 * dscale : 10.0 * shift;
     }
     if (ok != 0 || neg != 0) return 1;
@@ -173,7 +150,7 @@ static int field_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progres
   int err = 0, N = 3 * bh->nv, nf = bh->n_free, nc = bh->n_creases;
   mf_result *r = NULL;
   double *x = NULL, *xs = NULL, *rs = NULL, *w = NULL, *xp = NULL;
-  double t_start = now();
+  double t_start = mf_clock_seconds();
   MF_CHECK(B && n > 0 && out, MF_ERR_USAGE, "mf_bh_solve: no fields");
   *out = NULL;
   memset(&bh->st, 0, sizeof bh->st);
@@ -278,7 +255,7 @@ static int field_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progres
     if (progress && progress(ctx, row + 1, n)) break;
   }
 done:
-  bh->st.t_total = now() - t_start;
+  bh->st.t_total = mf_clock_seconds() - t_start;
   mf_free(x);
   mf_free(xs);
   mf_free(xp);
@@ -296,7 +273,7 @@ int mf_bh_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void
 
 /* the solver's pieces for the arc-length continuation (bh_arc.c) */
 int bh_field_solve(mf_bh *bh, const double *B, int n, mf_result **out) { return field_solve(bh, B, n, NULL, NULL, out); }
-double bh_now(void) { return now(); }
+double bh_now(void) { return mf_clock_seconds(); }
 void bh_solve_assemble(mf_bh *bh, double B, const double *x, double *E, double *gfull, double *gf, int H) {
   assemble(bh, B, x, E, gfull, gf, H);
 }

@@ -1,0 +1,82 @@
+/* The engines' one sparse symmetric kernel: a pattern from element connectivity, assembly by
+ * scatter, CHOLMOD's factorization (symbolic analysis once, numeric on every call), the inertia
+ * of D and solves. Internal to the library (not installed).
+ *
+ * Storage: the upper triangle of a symmetric n x n matrix in compressed columns (CHOLMOD's
+ * stype 1), rows sorted within each column, every entry any element couples. Each object owns
+ * its own cholmod_common (settings, workspace and the last status belong to one matrix; the
+ * objects of one model never share CHOLMOD state).
+ *
+ * Zero pivots. A pivot D(k,k) is zero when it is exactly 0.0 or not finite: no tolerance and
+ * no scale. This is CHOLMOD's own test in LDL^T (it stops at the first exact zero and sets
+ * every later pivot to zero, so those count as zero as well); non-finite pivots come from
+ * non-finite entries. Near-singularity is the caller's business (the sheet's Newton shifts,
+ * the smallest eigenvalue of a stability check): a relative threshold here would reclassify
+ * states near a fold point. A singular factorization is not an error of mf_sparse_factor: it
+ * returns 0 and mf_sparse_inertia reports n_zero >= 1; a solve with it returns MF_ERR_SOLVER.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_SPARSE_H
+#define MF_SPARSE_H
+
+#include "mf_core.h"
+
+typedef struct mf_sparse mf_sparse;
+
+/** Options of mf_sparse_create_pattern (bits). How the matrix is factored is fixed at
+ *  creation: CHOLMOD chooses the method in its analysis. */
+enum {
+  /** Simplicial LDL^T without pivoting (the default): the signs of D give the inertia
+   *  (Sylvester), for tangents and Hessians that may be indefinite. */
+  MF_SPARSE_LDL = 0,
+  /** CHOLMOD's choice of simplicial LDL^T or supernodal LL^T (faster on large meshes), for
+   *  matrices that are positive definite by construction (Laplacians). A supernodal LL^T stops
+   *  at the first pivot <= 0: it and the columns after it count as zero, none as negative. */
+  MF_SPARSE_SPD = 1,
+  /** No scatter map (it takes elem_len^2 ints per element): for callers that place entries
+   *  with mf_sparse_add or the pattern; mf_sparse_add_element is then not available. */
+  MF_SPARSE_NO_MAP = 2
+};
+
+/** The pattern of a symmetric n x n matrix assembled from n_elem elements: element e couples
+ *  the indices elem_dof[elem_ptr[e] + a], a < elem_len[e] (in [0, n), or negative for a degree
+ *  of freedom outside the system); every pair of them is an entry. name (copied) says what the
+ *  matrix is in messages ("FE tangent"). The symbolic analysis is done here, once.
+ *  MF_ERR_INPUT when the pattern exceeds 2^31 entries, MF_ERR_MEMORY. *out: mf_sparse_destroy. */
+int mf_sparse_create_pattern(int n, int n_elem, const int *elem_ptr, const int *elem_len, const int *elem_dof,
+                             int options, const char *name, mf_sparse **out);
+void mf_sparse_destroy(mf_sparse **s);
+
+/** Set every stored value to zero (the factorization, if any, is kept). */
+void mf_sparse_zero(mf_sparse *s);
+/** Add the symmetric element matrix Ke (row-major, elem_len[e] rows, leading dimension ld) of
+ *  element e through the scatter map: entry (a, b) goes to its upper-triangle slot, entries of
+ *  the lower triangle and of indices outside the system are skipped. */
+void mf_sparse_add_element(mf_sparse *s, int e, const double *Ke, int ld);
+/** Add v at (i, j) (either triangle; i, j in [0, n)). MF_ERR_USAGE when it is not in the pattern. */
+int mf_sparse_add(mf_sparse *s, int i, int j, double v);
+
+/** Order n, stored entries, and the pattern (column pointers [n + 1], row indices [nnz]) and
+ *  values [nnz] of the upper triangle, for callers that assemble or read the matrix directly. */
+int mf_sparse_n(const mf_sparse *s);
+long mf_sparse_nnz(const mf_sparse *s);
+void mf_sparse_pattern(const mf_sparse *s, const int **Ap, const int **Ai);
+double *mf_sparse_values(mf_sparse *s);
+
+/** Factor A + shift I (the current values) reusing the symbolic analysis. Returns 0 when the
+ *  numeric factorization ran, singular or not (see mf_sparse_inertia); MF_ERR_MEMORY when
+ *  CHOLMOD runs out of memory (no factorization is then held). */
+int mf_sparse_factor(mf_sparse *s, double shift);
+/** Of the last factorization: *n_neg negative and *n_zero zero pivots (header's policy), either
+ *  may be NULL. With n_zero == 0, n_neg is the number of negative eigenvalues of A + shift I;
+ *  with n_zero > 0, only the negative pivots before the first zero one are counted.
+ *  -1 for both when nothing has been factored. */
+void mf_sparse_inertia(const mf_sparse *s, int *n_neg, int *n_zero);
+/** Nonzeros of the last factorization's L (0 before one). */
+long mf_sparse_nnz_L(const mf_sparse *s);
+
+/** Solve (A + shift I) X = B with the last factorization, in place: b [ldb nrhs], column k at
+ *  b + k ldb, ldb >= n. MF_ERR_USAGE before a factorization, MF_ERR_SOLVER when it is singular,
+ *  MF_ERR_MEMORY. */
+int mf_sparse_solve(mf_sparse *s, int nrhs, double *b, int ldb);
+
+#endif
