@@ -14,6 +14,8 @@
  * the smallest eigenvalue of a stability check): a relative threshold here would reclassify
  * states near a fold point. A singular factorization is not an error of mf_sparse_factor: it
  * returns 0 and mf_sparse_inertia reports n_zero >= 1; a solve with it returns MF_ERR_SOLVER.
+ * Without pivoting, an indefinite matrix can meet an exact zero pivot and still be regular
+ * (tridiag(-1, 1, -1) eliminated from an end): it is reported the same way.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #ifndef MF_SPARSE_H
 #define MF_SPARSE_H
