@@ -70,7 +70,7 @@ double *mf_sparse_values(mf_sparse *s);
 int mf_sparse_factor(mf_sparse *s, double shift);
 /** Of the last factorization: *n_neg negative and *n_zero zero pivots (header's policy), either
  *  may be NULL. With n_zero == 0, n_neg is the number of negative eigenvalues of A + shift I;
- *  with n_zero > 0, only the negative pivots before the first zero one are counted.
+ *  with n_zero > 0 the factorization broke down and n_neg (the negative pivots met) is no inertia.
  *  -1 for both when nothing has been factored. */
 void mf_sparse_inertia(const mf_sparse *s, int *n_neg, int *n_zero);
 /** Nonzeros of the last factorization's L (0 before one). */
