@@ -1,4 +1,4 @@
-add_executable(magfold main.c help.c progress.c cmd_info.c cmd_simulate.c cmd_fit.c cmd_design.c)
+add_executable(magfold main.c cli_util.c model_opts.c help.c progress.c cmd_info.c cmd_simulate.c cmd_fit.c cmd_design.c)
 # geometry and meshing verb
 target_sources(magfold PRIVATE cmd_mesh.c)
 # sheet formats

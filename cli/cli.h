@@ -21,6 +21,8 @@ int cli_usage_error(const char *fmt, ...)
     __attribute__((format(printf, 1, 2)))
 #endif
     ;
+/** 1 when s is a whole finite number (strtod, nothing after it), *v its value. */
+int cli_parse_num(const char *s, double *v);
 /** At most this many fields in one --field sweep. */
 #define CLI_MAX_FIELDS 100000
 /** Parse "FROM:TO:STEP" (mT) into a malloc'd list of T values (*values: mf_free). STEP may be
@@ -56,6 +58,42 @@ typedef struct {
  *  exists or is made (and a DIR output is made), it is writable and not a folder (files).
  *  Returns 0, MF_ERR_USAGE (a wrong extension), MF_ERR_INPUT (an input named) or MF_ERR_IO. */
 int cli_check_outputs(const cli_output *outs, int n, const char *const *inputs);
+
+/** The model options of the command line (cli/model_opts.c): --engine, --plane, --method,
+ *  --magnetization, --dof-density, --air-box, --mss-tol, --links, --arc-length, --arc-step,
+ *  --arc-max-steps. The verbs that build a model come in two families, which take different
+ *  sets of these and word a bad value differently. */
+typedef enum {
+  CLI_MODEL_SIMULATE,  /**< simulate, demo: every model option; values checked after the arguments */
+  CLI_MODEL_RECORDING  /**< fit, diagnose, synth: --engine, --plane, --method, --dof-density, --links;
+                            each value checked as it is read */
+} cli_model_verbs;
+
+/** Number of model options that take a value (the size of cli_model_args.value). */
+#define CLI_MODEL_N_VALUES 10
+
+/** The model options of one command line: as given, and their checked values. */
+typedef struct {
+  cli_model_verbs verbs;
+  const char *value[CLI_MODEL_N_VALUES]; /**< each option's value as given (NULL: not given) */
+  int arc_length;                        /**< --arc-length given */
+  /* checked values (cli_model_arg, cli_model_check); 0 when not given */
+  int links;                             /**< --links (default 100) */
+  int fe, plane_stress, follow_rotation, mss, arc_max_steps;
+  double dof_density, air_box[2], mss_tol, arc_step;
+} cli_model_args;
+
+/** No model option given yet (links 100), for the verbs of the family `verbs`. */
+void cli_model_args_init(cli_model_args *m, cli_model_verbs verbs);
+/** argv[*i] when it is one of the family's model options: its value taken (*i advanced past it)
+ *  and returns 1, with *rc 0 or the exit code of the usage error printed (a missing value, or a
+ *  bad one when the family checks values as read). Returns 0 (and *rc 0) for any other argument. */
+int cli_model_arg(cli_model_args *m, int argc, char **argv, int *i, int *rc);
+/** After the arguments: the values not checked yet and the options' combinations (--method
+ *  needs --engine fe, ...). Returns 0 or the exit code of the usage error printed. */
+int cli_model_check(cli_model_args *m);
+/** The mf_model_options the checked options ask for (the defaults elsewhere). */
+void cli_model_options(const cli_model_args *m, mf_model_options *mo);
 
 /** The usage text of a verb (NULL: every verb in short), or NULL for an unknown verb. */
 const char *cli_verb_usage(const char *verb);

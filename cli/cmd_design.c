@@ -7,7 +7,6 @@
 #include "mf_sheet.h"
 #include "mf_sheet_io.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,13 +61,6 @@ static int parse_design_args(int argc, char **argv, design_args *a) {
   return 0;
 }
 
-static int parse_num(const char *s, double *v) {
-  char *end;
-  errno = 0;
-  *v = strtod(s, &end);
-  return end != s && *end == '\0' && errno == 0 && isfinite(*v);
-}
-
 /* "[@B:]foldK=DEG,foldK=DEG,..." (B in mT; without @ the --field value) */
 static int parse_target(const char *spec, double Bdefault, mf_design_target *t, int *n) {
   char buf[4096];
@@ -80,7 +72,7 @@ static int parse_target(const char *spec, double Bdefault, mf_design_target *t, 
     char *colon = strchr(p, ':');
     MF_CHECK(colon != NULL, MF_ERR_USAGE, "--target %s: expected @B:foldK=DEG,... (B in mT)", spec);
     *colon = '\0';
-    MF_CHECK(parse_num(p + 1, &B) && B > 0, MF_ERR_USAGE, "--target %s: field \"%s\" must be a positive number of mT", spec,
+    MF_CHECK(cli_parse_num(p + 1, &B) && B > 0, MF_ERR_USAGE, "--target %s: field \"%s\" must be a positive number of mT", spec,
              p + 1);
     B *= 1e-3;
     p = colon + 1;
@@ -97,7 +89,7 @@ static int parse_target(const char *spec, double Bdefault, mf_design_target *t, 
              "--target %s: \"%s\" should be fold1, fold2, ...", spec, tok);
     k = (int)kk;
     double deg;
-    MF_CHECK(parse_num(eq + 1, &deg), MF_ERR_USAGE, "--target %s: fold%d=\"%s\" is not a number of degrees", spec, k, eq + 1);
+    MF_CHECK(cli_parse_num(eq + 1, &deg), MF_ERR_USAGE, "--target %s: fold%d=\"%s\" is not a number of degrees", spec, k, eq + 1);
     MF_CHECK(*n < MAX_TARGETS, MF_ERR_USAGE, "--target: at most %d targets", MAX_TARGETS);
     t[*n].crease = k;
     t[*n].B = B;
@@ -115,7 +107,7 @@ static int parse_range_mm(const char *s, double *lo, double *hi) {
   char *c = strchr(buf, ':');
   if (!c) return 0;
   *c = '\0';
-  if (!parse_num(buf, lo) || !parse_num(c + 1, hi) || *lo <= 0 || *hi < *lo) return 0;
+  if (!cli_parse_num(buf, lo) || !cli_parse_num(c + 1, hi) || *lo <= 0 || *hi < *lo) return 0;
   *lo *= 1e-3;
   *hi *= 1e-3;
   return 1;
@@ -454,7 +446,7 @@ static int run_design(const design_args *a, int *not_reached) {
   mf_design_options_default(&o);
   double Bfield = NAN;
   if (a->field) {
-    MF_CHECK_GOTO(parse_num(a->field, &Bfield) && Bfield > 0, MF_ERR_USAGE, "--field %s: expected a positive field in mT",
+    MF_CHECK_GOTO(cli_parse_num(a->field, &Bfield) && Bfield > 0, MF_ERR_USAGE, "--field %s: expected a positive field in mT",
                   a->field);
     Bfield *= 1e-3;
   }
@@ -476,7 +468,7 @@ static int run_design(const design_args *a, int *not_reached) {
   }
   if (a->min_crease) {
     double w;
-    MF_CHECK_GOTO(parse_num(a->min_crease, &w) && w >= 0, MF_ERR_USAGE, "--min-crease %s: expected a width >= 0 in mm",
+    MF_CHECK_GOTO(cli_parse_num(a->min_crease, &w) && w >= 0, MF_ERR_USAGE, "--min-crease %s: expected a width >= 0 in mm",
                   a->min_crease);
     o.min_crease = w * 1e-3;
   }
@@ -485,13 +477,13 @@ static int run_design(const design_args *a, int *not_reached) {
                   "--length %s: expected MIN:MAX in mm with 0 < MIN <= MAX", a->length);
   if (a->precision) {
     double mm;
-    MF_CHECK_GOTO(parse_num(a->precision, &mm) && mm >= 0 && mm <= 10, MF_ERR_USAGE,
+    MF_CHECK_GOTO(cli_parse_num(a->precision, &mm) && mm >= 0 && mm <= 10, MF_ERR_USAGE,
                   "--precision %s: expected a fabrication precision in mm, 0 (none) to 10", a->precision);
     o.precision = mm * 1e-3;
   }
   if (a->margin) {
     double mm;
-    MF_CHECK_GOTO(parse_num(a->margin, &mm) && mm >= 0, MF_ERR_USAGE, "--margin %s: expected a clearance >= 0 in mm",
+    MF_CHECK_GOTO(cli_parse_num(a->margin, &mm) && mm >= 0, MF_ERR_USAGE, "--margin %s: expected a clearance >= 0 in mm",
                   a->margin);
     o.margin = mm * 1e-3;
   }
@@ -524,7 +516,7 @@ static int run_design(const design_args *a, int *not_reached) {
     ao.precision = o.precision;
     if (a->patch_thickness) {
       double th;
-      MF_CHECK_GOTO(parse_num(a->patch_thickness, &th) && th > 0, MF_ERR_USAGE,
+      MF_CHECK_GOTO(cli_parse_num(a->patch_thickness, &th) && th > 0, MF_ERR_USAGE,
                     "--patch-thickness %s: expected a positive thickness in mm", a->patch_thickness);
       ao.patch_thickness = th * 1e-3;
     }

@@ -14,19 +14,24 @@
 typedef struct {
   const char *pattern, *recording, *out, *plot, *report, *params, *baseline, *field, *columns, *only;
   const char *effects[32];
-  int n_effects, links, seed, quiet, fe, plane_stress, mss;
-  double dof_density;  /* FE mesh nodes per mm^2 (0: Table 3) */
+  int n_effects, seed, quiet;
+  cli_model_args model;  /* --engine, --plane, --method, --dof-density, --links */
   double noise, noise_mm, noise_mN, given_noise;
 } rec_args;
 
 static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec, rec_args *a) {
   memset(a, 0, sizeof *a);
-  a->links = 100;
+  cli_model_args_init(&a->model, CLI_MODEL_RECORDING);
   a->seed = 1;
   for (int i = 1; i < argc; ++i) {
     const char *s = argv[i];
     const char **dst = NULL;
     double *num = NULL;
+    int rc;
+    if (cli_model_arg(&a->model, argc, argv, &i, &rc)) {
+      if (rc) return rc;
+      continue;
+    }
     if (strcmp(s, "-o") == 0) dst = &a->out;
     else if (strcmp(s, "--plot") == 0) dst = &a->plot;
     else if (strcmp(s, "--report") == 0) dst = &a->report;
@@ -35,41 +40,21 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
     else if (strcmp(s, "--field") == 0) dst = &a->field;
     else if (strcmp(s, "--columns") == 0) dst = &a->columns;
     else if (strcmp(s, "--try") == 0 && strcmp(verb, "diagnose") == 0) dst = &a->only;
-    else if (strcmp(s, "--dof-density") == 0) num = &a->dof_density;
     else if (strcmp(s, "--noise") == 0) num = strcmp(verb, "diagnose") == 0 ? &a->given_noise : &a->noise;
     else if (strcmp(s, "--noise-mm") == 0) num = &a->noise_mm;
     else if (strcmp(s, "--noise-mN") == 0) num = &a->noise_mN;
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
-    else if (strcmp(s, "--plane") == 0) {
-      if (i + 1 >= argc) return cli_usage_error("--plane needs strain or stress");
-      if (strcmp(argv[i + 1], "strain") && strcmp(argv[i + 1], "stress"))
-        return cli_usage_error("--plane %s: expected strain or stress", argv[i + 1]);
-      a->plane_stress = strcmp(argv[++i], "stress") == 0;
-      continue;
-    } else if (strcmp(s, "--engine") == 0) {
-      if (i + 1 >= argc) return cli_usage_error("--engine needs mek or fe");
-      ++i;
-      if (strcmp(argv[i], "fe") == 0) { a->fe = 1; continue; }
-      if (strcmp(argv[i], "mek") != 0) return cli_usage_error("--engine %s: expected mek or fe", argv[i]);
-      continue;
-    } else if (strcmp(s, "--method") == 0) {
-      if (i + 1 >= argc) return cli_usage_error("--method needs zeeman or mss (with --engine fe)");
-      if (strcmp(argv[i + 1], "zeeman") && strcmp(argv[i + 1], "mss"))
-        return cli_usage_error("--method %s: expected zeeman or mss (with --engine fe)", argv[i + 1]);
-      a->mss = strcmp(argv[++i], "mss") == 0;
-      continue;
-    } else if (strcmp(s, "--effect") == 0) {
+    else if (strcmp(s, "--effect") == 0) {
       if (i + 1 >= argc) return cli_usage_error("--effect needs NAME[=VALUE[,VALUE]]");
       if (a->n_effects == 32) return cli_usage_error("at most 32 --effect options");
       a->effects[a->n_effects++] = argv[++i];
       continue;
-    } else if (strcmp(s, "--links") == 0 || strcmp(s, "--seed") == 0) {
-      if (i + 1 >= argc) return cli_usage_error("%s needs a whole number", s);
+    } else if (strcmp(s, "--seed") == 0) {
+      if (i + 1 >= argc) return cli_usage_error("--seed needs a whole number");
       char *end;
       long v = strtol(argv[++i], &end, 10);
-      if (*end || v < (s[2] == 'l' ? 1 : 0) || v > 1000000000)
-        return cli_usage_error("%s %s: expected a whole number", s, argv[i]);
-      if (s[2] == 'l') a->links = (int)v; else a->seed = (int)v;
+      if (*end || v < 0 || v > 1000000000) return cli_usage_error("--seed %s: expected a whole number", argv[i]);
+      a->seed = (int)v;
       continue;
     } else if (s[0] == '-' && s[1]) return cli_usage_error("%s: unknown option %s", verb, s);
     else if (!a->pattern) { a->pattern = s; continue; }
@@ -85,7 +70,8 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
   }
   if (!a->pattern || (need_rec && !a->recording))
     return cli_usage_error("usage: magfold %s PATTERN%s ...", verb, need_rec ? " RECORDING" : "");
-  if (a->mss && !a->fe) return cli_usage_error("--method mss needs --engine fe");
+  int rc = cli_model_check(&a->model);
+  if (rc) return rc;
   int diag = strcmp(verb, "diagnose") == 0, synth = strcmp(verb, "synth") == 0;   /* no output silently ignored */
   if (a->report && !diag) return cli_usage_error("%s: --report is diagnose's (this verb writes -o)", verb);
   if (a->out && diag) return cli_usage_error("diagnose writes --report FILE.json, not -o");
@@ -93,21 +79,12 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
   return 0;
 }
 
-/* the model options the arguments ask for */
-static void rec_model_options(const rec_args *a, mf_model_options *mo) {
-  mf_model_options_default(mo);
-  mo->links = a->links;
-  if (a->fe) mo->engine = MF_ENGINE_FE;
-  mo->fe_plane_stress = a->plane_stress;
-  mo->fe_dof_density = a->dof_density;
-  mo->fe_method = a->mss ? MF_FE_MSS : MF_FE_ZEEMAN;
-}
-
 /* "mek", "fe plane-strain", "fe plane-stress mss", ... */
 static const char *engine_name(const rec_args *a) {
-  if (!a->fe) return "MEK";
-  if (a->mss) return a->plane_stress ? "FE plane-stress, Maxwell stress" : "FE plane-strain, Maxwell stress";
-  return a->plane_stress ? "FE plane-stress" : "FE plane-strain";
+  const cli_model_args *m = &a->model;
+  if (!m->fe) return "MEK";
+  if (m->mss) return m->plane_stress ? "FE plane-stress, Maxwell stress" : "FE plane-strain, Maxwell stress";
+  return m->plane_stress ? "FE plane-stress" : "FE plane-strain";
 }
 
 /* a fine, sorted field grid over the recording's range, for smooth model lines in plots */
@@ -198,7 +175,7 @@ int cmd_fit(int argc, char **argv) {
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
   MF_CALL_GOTO(cli_read_recording(a.recording, p, &rec));
   mf_model_options mo;
-  rec_model_options(&a, &mo);
+  cli_model_options(&a.model, &mo);
   MF_CALL_GOTO(mf_pattern_clone(p, &fitted));
   /* effect parameters not yet in the pattern are switched on at their catalog start */
   for (int j = 0; j < np; ++j)
@@ -275,8 +252,8 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   int err = 0;
   MF_CALL(mf_json_open(path, &j));
   MF_CALL_GOTO(mf_json_begin_object(j, NULL));
-  MF_CALL_GOTO(mf_json_string(j, "engine", a->fe ? "fe" : "mek"));
-  if (a->fe) MF_CALL_GOTO(mf_json_string(j, "method", a->mss ? "mss" : "zeeman"));
+  MF_CALL_GOTO(mf_json_string(j, "engine", a->model.fe ? "fe" : "mek"));
+  if (a->model.fe) MF_CALL_GOTO(mf_json_string(j, "method", a->model.mss ? "mss" : "zeeman"));
   MF_CALL_GOTO(mf_json_int(j, "n_points", d->n_points));
   MF_CALL_GOTO(mf_json_number(j, "noise_deg", d->noise));
   MF_CALL_GOTO(mf_json_bool(j, "noise_estimated", d->noise_estimated));
@@ -363,7 +340,7 @@ int cmd_diagnose(int argc, char **argv) {
   MF_CALL_GOTO(mf_pattern_read(a.pattern, &p));
   MF_CALL_GOTO(cli_read_recording(a.recording, p, &rec));
   mf_model_options mo;
-  rec_model_options(&a, &mo);
+  cli_model_options(&a.model, &mo);
   mf_diagnose_options o;
   mf_diagnose_options_default(&o);
   if (a.baseline) o.baseline_param = a.baseline;
@@ -561,7 +538,7 @@ int cmd_synth(int argc, char **argv) {
     memcpy(B, f->values, (size_t)nB * sizeof *B);
   }
   mf_model_options mo;
-  rec_model_options(&a, &mo);
+  cli_model_options(&a.model, &mo);
   MF_CALL_GOTO(mf_model_create(p, &mo, &m));
   MF_CALL_GOTO(mf_model_solve(m, B, nB, NULL, NULL, &r));
   MF_CALL_GOTO(mf_result_to_table(r, &full));

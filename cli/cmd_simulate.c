@@ -12,13 +12,11 @@
 #include <unistd.h>
 
 typedef struct {
-  const char *pattern, *out, *plot, *compare, *shape, *at, *field, *engine;
-  int links, quiet;
-  const char *plane, *magnetization, *vtu, *dof_density;   /* FE engine */
-  const char *method, *air_box, *mss_tol;                    /* FE: Maxwell surface stress (issue 7) */
+  const char *pattern, *out, *plot, *compare, *shape, *at, *field;
+  int quiet;
+  cli_model_args model;                                      /* --engine, --links, FE and arc-length options */
+  const char *vtu;                                           /* FE, sheets: VTU steps */
   const char *fold;                                          /* sheets: FOLD frames of the folded states */
-  int arc_length;                                            /* sheets: pseudo-arc-length continuation */
-  const char *arc_step, *arc_max_steps;
   const char *plot_folds;                                    /* fold angles vs field (sheets: --plot is the sheet) */
   const char *verb;                                          /* "demo" for the demo (NULL: simulate) */
 } sim_args;
@@ -51,86 +49,33 @@ done:
 
 static int parse_sim_args(int argc, char **argv, sim_args *a) {
   memset(a, 0, sizeof *a);
-  a->links = 100;
+  cli_model_args_init(&a->model, CLI_MODEL_SIMULATE);
   for (int i = 1; i < argc; ++i) {
     const char *s = argv[i];
     const char **dst = NULL;
+    int rc;
+    if (cli_model_arg(&a->model, argc, argv, &i, &rc)) {
+      if (rc) return rc;
+      continue;
+    }
     if (strcmp(s, "-o") == 0) dst = &a->out;
     else if (strcmp(s, "--plot") == 0) dst = &a->plot;
     else if (strcmp(s, "--compare") == 0) dst = &a->compare;
     else if (strcmp(s, "--shape") == 0) dst = &a->shape;
     else if (strcmp(s, "--at") == 0) dst = &a->at;
     else if (strcmp(s, "--field") == 0) dst = &a->field;
-    else if (strcmp(s, "--engine") == 0) dst = &a->engine;
-    else if (strcmp(s, "--plane") == 0) dst = &a->plane;
-    else if (strcmp(s, "--magnetization") == 0) dst = &a->magnetization;
     else if (strcmp(s, "--vtu") == 0) dst = &a->vtu;
     else if (strcmp(s, "--fold") == 0) dst = &a->fold;
-    else if (strcmp(s, "--dof-density") == 0) dst = &a->dof_density;
-    else if (strcmp(s, "--method") == 0) dst = &a->method;
-    else if (strcmp(s, "--air-box") == 0) dst = &a->air_box;
-    else if (strcmp(s, "--mss-tol") == 0) dst = &a->mss_tol;
-    else if (strcmp(s, "--arc-step") == 0) dst = &a->arc_step;
     else if (strcmp(s, "--plot-folds") == 0) dst = &a->plot_folds;
-    else if (strcmp(s, "--arc-max-steps") == 0) dst = &a->arc_max_steps;
-    else if (strcmp(s, "--arc-length") == 0) { a->arc_length = 1; continue; }
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
-    else if (strcmp(s, "--links") == 0) {
-      if (i + 1 >= argc) return cli_usage_error("--links needs a number");
-      char *end;
-      long v = strtol(argv[++i], &end, 10);
-      if (*end || v < 1 || v > 1000000) return cli_usage_error("--links %s: expected a whole number from 1 to 1000000", argv[i]);
-      a->links = (int)v;
-      continue;
-    } else if (s[0] == '-' && s[1]) return cli_usage_error("simulate: unknown option %s", s);
+    else if (s[0] == '-' && s[1]) return cli_usage_error("simulate: unknown option %s", s);
     else if (!a->pattern) { a->pattern = s; continue; }
     else return cli_usage_error("simulate: unexpected argument \"%s\"", s);
     if (i + 1 >= argc) return cli_usage_error("%s needs a value", s);
     *dst = argv[++i];
   }
   if (!a->pattern) return cli_usage_error("simulate needs a PATTERN file");
-  if (a->engine && strcmp(a->engine, "mek") != 0 && strcmp(a->engine, "fe") != 0)
-    return cli_usage_error("--engine %s: expected mek or fe", a->engine);
-  int fe = a->engine && strcmp(a->engine, "fe") == 0;
-  if (a->plane && strcmp(a->plane, "strain") != 0 && strcmp(a->plane, "stress") != 0)
-    return cli_usage_error("--plane %s: expected strain or stress", a->plane);
-  if (a->magnetization && strcmp(a->magnetization, "follow=stretch") != 0 && strcmp(a->magnetization, "follow=rotation") != 0)
-    return cli_usage_error("--magnetization %s: expected follow=stretch or follow=rotation", a->magnetization);
-  if (a->dof_density) {
-    char *end;
-    double v = strtod(a->dof_density, &end);
-    if (*end || !(v > 0 && v < 1e5)) return cli_usage_error("--dof-density %s: expected nodes per mm^2 (0 to 1e5)", a->dof_density);
-  }
-  if (!fe && (a->plane || a->magnetization || a->dof_density))
-    return cli_usage_error("--plane, --magnetization and --dof-density need --engine fe");
-  if (a->method && strcmp(a->method, "zeeman") != 0 && strcmp(a->method, "mss") != 0)
-    return cli_usage_error("--method %s: expected zeeman or mss", a->method);
-  if (a->method && !fe) return cli_usage_error("--method needs --engine fe");
-  int mss = a->method && strcmp(a->method, "mss") == 0;
-  if ((a->air_box || a->mss_tol) && !mss) return cli_usage_error("--air-box and --mss-tol need --engine fe --method mss");
-  if (a->air_box) {
-    double rx, ry;
-    char c;
-    if (sscanf(a->air_box, "%lf,%lf%c", &rx, &ry, &c) != 2 || !(rx > 1 && rx < 1e3 && ry > 1 && ry < 1e4))
-      return cli_usage_error("--air-box %s: expected RX,RY (box / strip length > 1, box / thickness > 1)", a->air_box);
-  }
-  if (a->mss_tol) {
-    char *end;
-    double v = strtod(a->mss_tol, &end);
-    if (*end || !(v > 0 && v < 1)) return cli_usage_error("--mss-tol %s: expected a relative force change in (0, 1)", a->mss_tol);
-  }
-  if ((a->arc_step || a->arc_max_steps) && !a->arc_length) return cli_usage_error("--arc-step and --arc-max-steps need --arc-length");
-  if (a->arc_step) {
-    char *end;
-    double v = strtod(a->arc_step, &end);
-    if (*end || !(v > 0 && v <= 1)) return cli_usage_error("--arc-step %s: expected a scaled arc step in (0, 1]", a->arc_step);
-  }
-  if (a->arc_max_steps) {
-    char *end;
-    long v = strtol(a->arc_max_steps, &end, 10);
-    if (*end || v < 1 || v > 1000000) return cli_usage_error("--arc-max-steps %s: expected a whole number from 1 to 1000000", a->arc_max_steps);
-  }
-  return 0;
+  return cli_model_check(&a->model);
 }
 
 /* arc-length path: the limit points (field, crease angles), bifurcation hints and the path's end */
@@ -253,93 +198,121 @@ done:
   return err;
 }
 
-static int run_simulation(const sim_args *a, int print) {
-  int err = 0, solve_err = 0;
-  mf_pattern *p = NULL;
-  mf_model *m = NULL;
-  mf_result *r = NULL;
-  mf_table *t = NULL, *rec = NULL;
-  double *B = NULL;
-  int nB = 0;
+/* One run of simulate (or demo): its pattern, sweep, model, result and tables; sim_done frees them. */
+typedef struct {
+  const sim_args *a;
+  int print, fe, sheet, mss;
+  mf_pattern *p;
+  mf_model *m;
+  mf_result *r;
+  mf_table *t, *rec;
+  double *B;                 /* [nB] T: the fields asked for */
+  int nB;
+  int solve_err;             /* the solver failed after some rows: they are written, then this is returned */
+  mf_error solve_error;      /* its message */
+} sim_run;
+
+static int sim_done(sim_run *s, int err) {
+  mf_free(s->B);
+  mf_table_destroy(&s->t);
+  mf_table_destroy(&s->rec);
+  mf_result_destroy(&s->r);
+  mf_model_destroy(&s->m);
+  mf_pattern_destroy(&s->p);
+  return err;
+}
+
+/* The sweep parsed, the outputs checked, the pattern and the recording read, the fields. */
+static int sim_read(sim_run *s) {
+  int err = 0;
+  const sim_args *a = s->a;
   const char *inputs[3] = {a->pattern, a->compare, NULL};
   const cli_output outs[] = {{"-o", a->out, CLI_OUT_CSV}, {"--plot", a->plot, CLI_OUT_PICTURE},
                              {"--shape", a->shape, CLI_OUT_PICTURE}, {"--fold", a->fold, CLI_OUT_FOLD},
                              {"--plot-folds", a->plot_folds, CLI_OUT_PICTURE}, {"--vtu", a->vtu, CLI_OUT_DIR}};
-  if (a->field) MF_CALL_GOTO(cli_parse_sweep("--field", a->field, &B, &nB));   /* the arguments, then the outputs */
+  if (a->field) MF_CALL_GOTO(cli_parse_sweep("--field", a->field, &s->B, &s->nB));   /* the arguments, then the outputs */
   for (size_t i = 0; i < sizeof outs / sizeof *outs; ++i)   /* an input named as output: refused before reading */
     if (outs[i].path) MF_CALL_GOTO(cli_check_output(outs[i].path, inputs));
-  MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &p));
-  int fe = a->engine && strcmp(a->engine, "fe") == 0, sheet = mf_pattern_sheet(p) != NULL;
-  MF_CHECK_GOTO(!a->vtu || fe || sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
-  MF_CHECK_GOTO(!a->fold || sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
+  MF_CALL_GOTO(mf_pattern_read_any(a->pattern, &s->p));
+  s->fe = a->model.fe;
+  s->sheet = mf_pattern_sheet(s->p) != NULL;
+  MF_CHECK_GOTO(!a->vtu || s->fe || s->sheet, MF_ERR_USAGE, "--vtu needs --engine fe or a sheet pattern");
+  MF_CHECK_GOTO(!a->fold || s->sheet, MF_ERR_USAGE, "--fold needs a sheet pattern (FOLD frames of the folded sheet)");
   MF_CALL_GOTO(cli_check_outputs(outs, (int)(sizeof outs / sizeof *outs), inputs));
-  if (a->compare) MF_CALL_GOTO(cli_read_recording(a->compare, p, &rec));
+  if (a->compare) MF_CALL_GOTO(cli_read_recording(a->compare, s->p, &s->rec));
   if (!a->field) {
-    const mf_field *f = mf_pattern_field(p);
+    const mf_field *f = mf_pattern_field(s->p);
     MF_CHECK_GOTO(f->n_values > 0, MF_ERR_INPUT, "%s: the pattern has no <field> values; give --field FROM:TO:STEP",
                   a->pattern);
-    nB = f->n_values;
-    MF_MALLOC_GOTO(B, nB, double);
-    memcpy(B, f->values, (size_t)nB * sizeof *B);
+    s->nB = f->n_values;
+    MF_MALLOC_GOTO(s->B, s->nB, double);
+    memcpy(s->B, f->values, (size_t)s->nB * sizeof *s->B);
   }
+done:
+  return err;
+}
+
+/* The model built and the sweep solved; a solver failure after some rows keeps them (s->solve_err). */
+static int sim_solve(sim_run *s) {
+  const sim_args *a = s->a;
   mf_model_options opt;
-  mf_model_options_default(&opt);
-  opt.links = a->links;
-  if (fe) {
-    opt.engine = MF_ENGINE_FE;
-    opt.fe_plane_stress = a->plane && strcmp(a->plane, "stress") == 0;
-    opt.fe_follow = a->magnetization && strcmp(a->magnetization, "follow=rotation") == 0;
-    if (a->dof_density) opt.fe_dof_density = strtod(a->dof_density, NULL);
-    if (a->method && strcmp(a->method, "mss") == 0) {
-      opt.fe_method = MF_FE_MSS;
-      if (a->air_box) sscanf(a->air_box, "%lf,%lf", &opt.fe_air_box[0], &opt.fe_air_box[1]);
-      if (a->mss_tol) opt.fe_mss_tol = strtod(a->mss_tol, NULL);
-    }
-  }
-  if (a->arc_length) {
-    opt.arc_length = 1;
-    if (a->arc_step) opt.arc_step = strtod(a->arc_step, NULL);
-    if (a->arc_max_steps) opt.arc_max_steps = (int)strtol(a->arc_max_steps, NULL, 10);
-  }
-  MF_CALL_GOTO(mf_model_create(p, &opt, &m));
-  sheet = mf_model_is_sheet(m);
+  cli_model_options(&a->model, &opt);
+  MF_CALL(mf_model_create(s->p, &opt, &s->m));
+  s->sheet = mf_model_is_sheet(s->m);
   cli_progress pg;
-  cli_progress_begin(&pg, a->arc_length ? "arc step" : fe ? "field (FE)" : "field", a->quiet);
-  solve_err = mf_model_solve(m, B, nB, pg.on ? cli_progress_update : NULL, &pg, &r);
+  cli_progress_begin(&pg, a->model.arc_length ? "arc step" : s->fe ? "field (FE)" : "field", a->quiet);
+  s->solve_err = mf_model_solve(s->m, s->B, s->nB, pg.on ? cli_progress_update : NULL, &pg, &s->r);
   cli_progress_end(&pg);
-  if (solve_err && !r) { err = solve_err; goto done; }
-  mf_error err_copy = *mf_error_last();
+  if (s->solve_err && !s->r) return s->solve_err;
+  s->solve_error = *mf_error_last();
+  return 0;
+}
+
+/* The table and events printed; the CSV, VTU and FOLD outputs written. */
+static int sim_write(sim_run *s) {
+  const sim_args *a = s->a;
+  const mf_result *r = s->r;
+  int print = s->print;
   if (print) print_table(r, a->out, stdout);
-  if (a->arc_length) {
-    if (print) print_arc_summary(r, B[nB - 1], stdout);
+  if (a->model.arc_length) {
+    if (print) print_arc_summary(r, s->B[s->nB - 1], stdout);
   } else
     print_events(r);
-  MF_CALL_GOTO(mf_result_to_table(r, &t));
-  if (a->out && t->n_rows > 0) {   /* nothing converged: no file (a header alone is no recording) */
+  MF_CALL(mf_result_to_table(r, &s->t));
+  if (a->out && s->t->n_rows > 0) {   /* nothing converged: no file (a header alone is no recording) */
     char comment[512];
     snprintf(comment, sizeof comment, "magfold %s %s (engine %s%s%s)%s", a->verb ? a->verb : "simulate", a->pattern,
-             fe ? "fe" : sheet ? "sheet" : "mek",
-             mf_pattern_strip(p) && mf_pattern_n_patches(p) == 0 ? ", monolithic rod" : "",
-             a->arc_length ? ", arc-length path: rows in path order" : "",
-             solve_err ? "; SOLVER FAILED: only the converged rows" : "");
-    MF_CALL_GOTO(mf_table_write_csv(t, comment, a->out));
-    if (print) printf("wrote %s (%d rows)\n", a->out, t->n_rows);
+             s->fe ? "fe" : s->sheet ? "sheet" : "mek",
+             mf_pattern_strip(s->p) && mf_pattern_n_patches(s->p) == 0 ? ", monolithic rod" : "",
+             a->model.arc_length ? ", arc-length path: rows in path order" : "",
+             s->solve_err ? "; SOLVER FAILED: only the converged rows" : "");
+    MF_CALL(mf_table_write_csv(s->t, comment, a->out));
+    if (print) printf("wrote %s (%d rows)\n", a->out, s->t->n_rows);
   }
-  int mss = fe && a->method && strcmp(a->method, "mss") == 0;
-  if (a->vtu && r->n_rows > 0) MF_CALL_GOTO(write_vtu_set(m, r, a->vtu, sheet, mss));
+  s->mss = s->fe && a->model.mss;
+  if (a->vtu && r->n_rows > 0) MF_CALL(write_vtu_set(s->m, r, a->vtu, s->sheet, s->mss));
   if (a->vtu && r->n_rows > 0 && print) {
     printf("wrote %s/steps.pvd (%d VTU steps)\n", a->vtu, r->n_rows);
   }
-  if (a->fold && r->n_rows > 0) MF_CALL_GOTO(write_fold_frames(m, p, r, a->fold, print));
-  if (mss && print) {
+  if (a->fold && r->n_rows > 0) MF_CALL(write_fold_frames(s->m, s->p, r, a->fold, print));
+  if (s->mss && print) {
     char line[512];
-    if (mf_mss_summary(m, line, sizeof line) == 0) printf("%s\n", line);
+    if (mf_mss_summary(s->m, line, sizeof line) == 0) printf("%s\n", line);
   }
-  if (a->vtu && r->n_rows > 0 && mss && print)
+  if (a->vtu && r->n_rows > 0 && s->mss && print)
     printf("wrote %s/field.pvd (%d VTU steps of B, H and the Maxwell forces, air included)\n", a->vtu, r->n_rows);
-  if ((a->plot || a->shape) && r->n_rows > 0 && sheet) { /* sheet: the folded sheet at the --at fields */
+  return 0;
+}
+
+/* --plot, --plot-folds and --shape: what each draws depends on the engine and the pattern. */
+static int sim_plots(sim_run *s) {
+  const sim_args *a = s->a;
+  const mf_result *r = s->r;
+  const mf_pattern *p = s->p;
+  int print = s->print, fe = s->fe, mss = s->mss;
+  if ((a->plot || a->shape) && r->n_rows > 0 && s->sheet) { /* sheet: the folded sheet at the --at fields */
     int rows[12], nr = pick_rows(r, a->at, rows, 12, print ? stdout : NULL);
-    MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
+    MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
     const double *xs[12];
     double Bs[12];
     for (int i = 0; i < nr; ++i) {
@@ -351,56 +324,70 @@ static int run_simulation(const sim_args *a, int print) {
       if (paths[j]) {
         double g3[3] = {0, 0, 0};
         if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;
-        MF_CALL_GOTO(mf_plot_sheet_g(mf_model_sheet(m), xs, Bs, nr, mf_pattern_field(p)->direction3, g3,
-                                     mf_pattern_name(p), paths[j]));
+        MF_CALL(mf_plot_sheet_g(mf_model_sheet(s->m), xs, Bs, nr, mf_pattern_field(p)->direction3, g3,
+                                mf_pattern_name(p), paths[j]));
         if (print) printf("wrote %s\n", paths[j]);
       }
   } else if (a->plot && r->n_rows > 0 && mss) { /* MSS: field lines, magnetization and tractions at the --at fields */
     int rows[16];
     int nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
-    if (nr < 0) { err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", a->at); goto done; }
-    MF_CALL_GOTO(mf_plot_mss_rows(m, r, rows, nr, mf_pattern_name(p), a->plot));
+    if (nr < 0) return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", a->at);
+    MF_CALL(mf_plot_mss_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
     int rows[16], nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
-    MF_CHECK_GOTO(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
-    MF_CALL_GOTO(mf_plot_fe_rows(m, r, rows, nr, mf_pattern_field(p)->direction, t, rec, mf_pattern_name(p), a->plot));
+    MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
+    MF_CALL(mf_plot_fe_rows(s->m, r, rows, nr, mf_pattern_field(p)->direction, s->t, s->rec, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0) {
-    MF_CALL_GOTO(mf_plot_folds_path(t, rec, r->n_negative, mf_pattern_name(p), a->plot));
+    MF_CALL(mf_plot_folds_path(s->t, s->rec, r->n_negative, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   }
   if (a->plot_folds && r->n_rows > 0) {  /* the fold angles vs field, rows joined in order (an arc-length path as traced) */
-    MF_CALL_GOTO(mf_plot_folds_path(t, rec, r->n_negative, mf_pattern_name(p), a->plot_folds));
+    MF_CALL(mf_plot_folds_path(s->t, s->rec, r->n_negative, mf_pattern_name(p), a->plot_folds));
     if (print) printf("wrote %s\n", a->plot_folds);
   }
-  if (a->shape && r->n_rows > 0 && !sheet) {
-    MF_CALL_GOTO(write_shapes(m, r, a->at, a->shape, mf_pattern_name(p), print && !(a->plot && (fe || mss)) ? stdout : NULL));
+  if (a->shape && r->n_rows > 0 && !s->sheet) {
+    MF_CALL(write_shapes(s->m, r, a->at, a->shape, mf_pattern_name(p), print && !(a->plot && (fe || mss)) ? stdout : NULL));
     if (print) printf("wrote %s\n", a->shape);
   }
-  if (solve_err) {
-    mf_error_set(err_copy.code, err_copy.file, err_copy.line, err_copy.func, "%s", err_copy.msg);
-    err = solve_err;
-    if (a->arc_length)
-      fprintf(stderr, "magfold: the arc-length path stopped after %d points%s%s\n", r->n_rows,
-              a->out ? "; they were written to " : "", a->out ? a->out : "");
-    else {
-      fprintf(stderr, "magfold: %d of %d fields converged%s%s\n", r->n_rows, r->n_requested,
-              !a->out ? "" : r->n_rows ? "; they were written to " : "; nothing was written to ",
-              a->out ? a->out : "");
-      if (mf_model_is_sheet(m))
-        fprintf(stderr, "magfold: hint: if the sheet snaps through there, --arc-length traces the path through the "
-                        "limit point\n");
-    }
+  return 0;
+}
+
+/* After a solver failure with some rows written: the solver's error restored, what was kept said. */
+static int sim_partial(const sim_run *s) {
+  const sim_args *a = s->a;
+  const mf_result *r = s->r;
+  const mf_error *e = &s->solve_error;
+  if (!s->solve_err) return 0;
+  mf_error_set(e->code, e->file, e->line, e->func, "%s", e->msg);
+  if (a->model.arc_length)
+    fprintf(stderr, "magfold: the arc-length path stopped after %d points%s%s\n", r->n_rows,
+            a->out ? "; they were written to " : "", a->out ? a->out : "");
+  else {
+    fprintf(stderr, "magfold: %d of %d fields converged%s%s\n", r->n_rows, r->n_requested,
+            !a->out ? "" : r->n_rows ? "; they were written to " : "; nothing was written to ",
+            a->out ? a->out : "");
+    if (mf_model_is_sheet(s->m))
+      fprintf(stderr, "magfold: hint: if the sheet snaps through there, --arc-length traces the path through the "
+                      "limit point\n");
   }
+  return s->solve_err;
+}
+
+static int run_simulation(const sim_args *a, int print) {
+  int err = 0;
+  sim_run s;
+  memset(&s, 0, sizeof s);
+  s.a = a;
+  s.print = print;
+  MF_CALL_GOTO(sim_read(&s));
+  MF_CALL_GOTO(sim_solve(&s));
+  MF_CALL_GOTO(sim_write(&s));
+  MF_CALL_GOTO(sim_plots(&s));
+  err = sim_partial(&s);
 done:
-  mf_free(B);
-  mf_table_destroy(&t);
-  mf_table_destroy(&rec);
-  mf_result_destroy(&r);
-  mf_model_destroy(&m);
-  mf_pattern_destroy(&p);
-  return err;
+  return sim_done(&s, err);
 }
 
 int cmd_simulate(int argc, char **argv) {
@@ -414,7 +401,7 @@ int cmd_simulate(int argc, char **argv) {
 int cmd_demo(int argc, char **argv) {
   sim_args a;
   memset(&a, 0, sizeof a);
-  a.links = 100;
+  cli_model_args_init(&a.model, CLI_MODEL_SIMULATE);
   const char *dir = ".";
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) dir = argv[++i];
