@@ -431,207 +431,277 @@ done:
   return err;
 }
 
-static int run_design(const design_args *a, int *not_reached) {
-  int err = 0, nt = 0, nlay = 0;
-  mf_pattern *p = NULL, *proposed = NULL;
-  mf_layout_crease *lay = NULL;
-  mf_design_crease *dc = NULL;
-  mf_design_target *t = NULL;
-  mf_design_result *R = NULL;
-  double *fold = NULL;
+/* One run of design: the pattern (the proposed one with --from-assignment), its targets and the
+ * design; design_done frees them. */
+typedef struct {
+  const design_args *a;
   mf_design_options o;
-  const char *inputs[2] = {a->pattern, NULL};
-  const cli_output outs[] = {{"-o", a->out, CLI_OUT_XML}, {"--plot", a->plot, CLI_OUT_PICTURE}};
-  MF_CALL_GOTO(cli_check_outputs(outs, 2, inputs));
-  mf_design_options_default(&o);
-  double Bfield = NAN;
+  double Bfield;                  /* T: --field (NaN: not given) */
+  mf_pattern *p, *proposed;
+  mf_layout_crease *lay;          /* --from-assignment: the creases' layout [nlay] */
+  int nlay;
+  mf_design_crease *dc;           /* [nlay] */
+  double *fold;                   /* [nlay] rad: the proposal's folds */
+  mf_design_target *t;            /* [MAX_TARGETS], nt of them */
+  int nt;
+  mf_design_result *R;
+} design_run;
+
+static int design_done(design_run *d, int err) {
+  mf_design_result_destroy(&d->R);
+  mf_pattern_destroy(&d->p);
+  mf_pattern_destroy(&d->proposed);
+  mf_free(d->lay);
+  mf_free(d->dc);
+  mf_free(d->t);
+  mf_free(d->fold);
+  return err;
+}
+
+/* --field, --free, --min-crease, --length, --precision and --margin into d->o and d->Bfield;
+ * the --target options into d->t. */
+static int design_options(design_run *d) {
+  const design_args *a = d->a;
+  mf_design_options *o = &d->o;
+  mf_design_options_default(o);
+  d->Bfield = NAN;
   if (a->field) {
-    MF_CHECK_GOTO(cli_parse_num(a->field, &Bfield) && Bfield > 0, MF_ERR_USAGE, "--field %s: expected a positive field in mT",
-                  a->field);
-    Bfield *= 1e-3;
+    MF_CHECK(cli_parse_num(a->field, &d->Bfield) && d->Bfield > 0, MF_ERR_USAGE, "--field %s: expected a positive field in mT",
+             a->field);
+    d->Bfield *= 1e-3;
   }
   if (a->free_) {
     char buf[256];
-    MF_CHECK_GOTO(strlen(a->free_) < sizeof buf, MF_ERR_USAGE, "--free: too long");
+    MF_CHECK(strlen(a->free_) < sizeof buf, MF_ERR_USAGE, "--free: too long");
     strcpy(buf, a->free_);
     for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-      if (strcmp(tok, "polarity") == 0) o.free |= MF_DESIGN_FREE_POLARITY;
-      else if (strcmp(tok, "face") == 0) o.free |= MF_DESIGN_FREE_FACE;
-      else if (strcmp(tok, "direction") == 0) o.free |= MF_DESIGN_FREE_DIRECTION;
-      else if (strcmp(tok, "labels") == 0) o.free |= MF_DESIGN_FREE_LABELS;
-      else {
-        err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__,
-                           "--free %s: expected polarity, face, labels, direction (sheets) or a comma list", a->free_);
-        goto done;
-      }
+      if (strcmp(tok, "polarity") == 0) o->free |= MF_DESIGN_FREE_POLARITY;
+      else if (strcmp(tok, "face") == 0) o->free |= MF_DESIGN_FREE_FACE;
+      else if (strcmp(tok, "direction") == 0) o->free |= MF_DESIGN_FREE_DIRECTION;
+      else if (strcmp(tok, "labels") == 0) o->free |= MF_DESIGN_FREE_LABELS;
+      else
+        return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__,
+                            "--free %s: expected polarity, face, labels, direction (sheets) or a comma list", a->free_);
     }
   }
   if (a->min_crease) {
     double w;
-    MF_CHECK_GOTO(cli_parse_num(a->min_crease, &w) && w >= 0, MF_ERR_USAGE, "--min-crease %s: expected a width >= 0 in mm",
-                  a->min_crease);
-    o.min_crease = w * 1e-3;
+    MF_CHECK(cli_parse_num(a->min_crease, &w) && w >= 0, MF_ERR_USAGE, "--min-crease %s: expected a width >= 0 in mm",
+             a->min_crease);
+    o->min_crease = w * 1e-3;
   }
   if (a->length)
-    MF_CHECK_GOTO(parse_range_mm(a->length, &o.len_min, &o.len_max), MF_ERR_USAGE,
-                  "--length %s: expected MIN:MAX in mm with 0 < MIN <= MAX", a->length);
+    MF_CHECK(parse_range_mm(a->length, &o->len_min, &o->len_max), MF_ERR_USAGE,
+             "--length %s: expected MIN:MAX in mm with 0 < MIN <= MAX", a->length);
   if (a->precision) {
     double mm;
-    MF_CHECK_GOTO(cli_parse_num(a->precision, &mm) && mm >= 0 && mm <= 10, MF_ERR_USAGE,
-                  "--precision %s: expected a fabrication precision in mm, 0 (none) to 10", a->precision);
-    o.precision = mm * 1e-3;
+    MF_CHECK(cli_parse_num(a->precision, &mm) && mm >= 0 && mm <= 10, MF_ERR_USAGE,
+             "--precision %s: expected a fabrication precision in mm, 0 (none) to 10", a->precision);
+    o->precision = mm * 1e-3;
   }
   if (a->margin) {
     double mm;
-    MF_CHECK_GOTO(cli_parse_num(a->margin, &mm) && mm >= 0, MF_ERR_USAGE, "--margin %s: expected a clearance >= 0 in mm",
-                  a->margin);
-    o.margin = mm * 1e-3;
+    MF_CHECK(cli_parse_num(a->margin, &mm) && mm >= 0, MF_ERR_USAGE, "--margin %s: expected a clearance >= 0 in mm",
+             a->margin);
+    o->margin = mm * 1e-3;
   }
-  t = mf_calloc(MAX_TARGETS, sizeof *t);
-  MF_CHECK_GOTO(t != NULL, MF_ERR_MEMORY, "out of memory for %d targets", MAX_TARGETS);
-  for (int i = 0; i < a->n_target_args; ++i) MF_CALL_GOTO(parse_target(a->targets[i], Bfield, t, &nt));
+  d->t = mf_calloc(MAX_TARGETS, sizeof *d->t);
+  MF_CHECK(d->t != NULL, MF_ERR_MEMORY, "out of memory for %d targets", MAX_TARGETS);
+  for (int i = 0; i < a->n_target_args; ++i) MF_CALL(parse_target(a->targets[i], d->Bfield, d->t, &d->nt));
+  return 0;
+}
 
-  if (a->from_assignment) {
-    MF_CALL_GOTO(mf_pattern_read_layout(a->pattern, &p, &lay, &nlay));
-    MF_CHECK_GOTO(!mf_pattern_sheet(p), MF_ERR_INPUT,
-                  "%s: --from-assignment applies to strips; on a sheet give the patches and design their places and "
-                  "polarities (docs/sheet.md)", a->pattern);
-    MF_CHECK_GOTO(nlay > 0, MF_ERR_INPUT, "%s: --from-assignment needs creases with at= and width= (docs/pattern-format.md)",
-                  a->pattern);
-    double Bmax = Bfield;
-    for (int j = 0; j < nt; ++j) Bmax = isnan(Bmax) ? t[j].B : fmax(Bmax, t[j].B);
-    MF_CHECK_GOTO(!isnan(Bmax), MF_ERR_USAGE, "--from-assignment needs --field MT (the field of the M/V sequence)");
-    MF_MALLOC_GOTO(dc, nlay, mf_design_crease);
-    MF_MALLOC_GOTO(fold, nlay, double);
-    for (int k = 0; k < nlay; ++k) {
-      dc[k].index = lay[k].index;
-      dc[k].at = lay[k].at;
-      dc[k].width = lay[k].width;
-      dc[k].assignment = lay[k].assignment;
-      dc[k].target = lay[k].target;
-    }
-    mf_assign_options ao;
-    mf_assign_options_default(&ao);
-    ao.B = Bmax;
-    ao.precision = o.precision;
-    if (a->patch_thickness) {
-      double th;
-      MF_CHECK_GOTO(cli_parse_num(a->patch_thickness, &th) && th > 0, MF_ERR_USAGE,
-                    "--patch-thickness %s: expected a positive thickness in mm", a->patch_thickness);
-      ao.patch_thickness = th * 1e-3;
-    }
-    int match = 0;
-    MF_CALL_GOTO(mf_design_from_assignment(p, dc, nlay, &ao, &proposed, fold, &match));
-    printf("magfold design --from-assignment: %s, %d crease%s; field %g mT along (%g, %g)\n", a->pattern, nlay,
-           nlay == 1 ? "" : "s", Bmax * 1e3,
-           mf_pattern_field(p)->direction[0], mf_pattern_field(p)->direction[1]);
-    printf("%-8s %10s %10s %12s %12s\n", "crease", "at [mm]", "width", "assignment", "fold [deg]");
-    for (int k = 0; k < nlay; ++k) {
-      static const char *const names[] = {"-", "valley", "mountain", "flat"};
-      printf("fold%-4d %10.3f %10.3f %12s %12.3f\n", k + 1, dc[k].at * 1e3, dc[k].width * 1e3, names[dc[k].assignment],
-             fold[k] / DEG);
-    }
-    printf("%-6s %10s %10s %14s\n", "patch", "at [mm]", "length", "magnetization");
-    for (int i = 0; i < mf_pattern_n_patches(proposed); ++i) {
-      const mf_patch *q = mf_pattern_patch(proposed, i);
-      printf("%-6d %10.3f %10.3f %7.3g %6.3g\n", i + 1, q->at * 1e3, q->length * 1e3, z4(q->magnetization[0]),
-             z4(q->magnetization[1]));
-    }
-    if (match) printf("M/V sequence realised at %g mT by the polarities above\n", Bmax * 1e3);
-    else printf("polarities alone do not fold every crease as assigned at %g mT (the closest is shown)\n", Bmax * 1e3);
-    /* then the layout is designed when there are targets (--target or target=) or the sequence
-     * is not realised yet: every labelled crease gets a target - its own, else its fold when
-     * that already has the assigned sense (by 1 deg or more) as a soft target (met anywhere within
-     * KEEP_TOL_DEG of it and never closer to flat than the margin: "keep" is not "hold exactly",
-     * which would spend the layout's freedom on angles nobody asked for), else 10 deg of that sense */
-    int explicit_targets = nt;
-    for (int k = 0; k < nlay; ++k) {
-      int given = 0;
-      for (int j = 0; j < explicit_targets; ++j) given |= t[j].crease == k + 1;
-      if (given || nt >= MAX_TARGETS) continue;
-      int want = dc[k].assignment == MF_ASSIGN_VALLEY ? 1 : dc[k].assignment == MF_ASSIGN_MOUNTAIN ? -1 : 0;
-      t[nt].tol = 0.0;
-      if (!isnan(dc[k].target)) { explicit_targets++; t[nt].angle = dc[k].target; }
-      else if (want && want * fold[k] >= ao.margin) {
-        t[nt].angle = fold[k];
-        t[nt].tol = fmin(KEEP_TOL_DEG * DEG, want * fold[k] - ao.margin);
-      } else if (want) t[nt].angle = want * 10.0 * DEG;
-      else continue;
-      t[nt].crease = k + 1;
-      t[nt].B = Bmax;
-      nt++;
-    }
-    if (!match) o.free |= MF_DESIGN_FREE_POLARITY;
-    mf_pattern_destroy(&p);
-    p = proposed;
-    proposed = NULL;
-    if (explicit_targets == 0 && match) {
-      if (a->out) {
-        MF_CALL_GOTO(mf_pattern_write(p, a->out));
-        printf("wrote %s\n", a->out);
-      }
-      goto done;
-    }
-    printf("\nthen the patch layout is designed for %s:\n\n",
-           match ? "the target angles (the other labelled creases keep their folds within +-" MF_STR(KEEP_TOL_DEG)
-                   " deg: soft targets)"
-                 : "the assigned senses (unmatched creases aim at 10 deg, polarities free)");
-  } else {
-    MF_CALL_GOTO(mf_pattern_read(a->pattern, &p));
-    if (mf_pattern_sheet(p)) {
-      MF_CALL_GOTO(sheet_options_ok(a, p));
-      if (nt == 0) MF_CALL_GOTO(sheet_label_targets(a, p, Bfield, t, &nt));
-    } else {
-      MF_CHECK_GOTO(!(o.free & MF_DESIGN_FREE_DIRECTION) && !a->margin, MF_ERR_USAGE,
-                    "%s: %s applies to sheets (a strip's patches keep their magnetization along the strip)", a->pattern,
-                    a->margin ? "--margin" : "--free direction");
-    }
-    if (nt == 0) {
-      for (int i = 0; i < mf_pattern_n_crease_labels(p); ++i) {
-        const mf_crease_label *l = mf_pattern_crease_label(p, i);
-        if (isnan(l->target)) continue;
-        MF_CHECK_GOTO(!isnan(Bfield) || l->target_field > 0, MF_ERR_USAGE,
-                      "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> labels and --field MT");
-        t[nt].crease = l->index;
-        t[nt].B = l->target_field > 0 ? l->target_field : Bfield;   /* the field it was designed for */
-        t[nt].angle = l->target;
-        nt++;
-      }
-      MF_CHECK_GOTO(nt > 0, MF_ERR_USAGE, "%s: no --target given and no <crease target=...> label", a->pattern);
-    }
+/* --from-assignment, step 1: the strip's layout read and the patches proposed (polarities only)
+ * at *Bmax, printed; *match: the M/V sequence is realised; *margin (rad): how far from flat a
+ * fold counts as having its assigned sense. */
+static int assignment_propose(design_run *d, double *Bmax, int *match, double *margin) {
+  int err = 0;
+  const design_args *a = d->a;
+  MF_CALL_GOTO(mf_pattern_read_layout(a->pattern, &d->p, &d->lay, &d->nlay));
+  MF_CHECK_GOTO(!mf_pattern_sheet(d->p), MF_ERR_INPUT,
+                "%s: --from-assignment applies to strips; on a sheet give the patches and design their places and "
+                "polarities (docs/sheet.md)", a->pattern);
+  MF_CHECK_GOTO(d->nlay > 0, MF_ERR_INPUT, "%s: --from-assignment needs creases with at= and width= (docs/pattern-format.md)",
+                a->pattern);
+  *Bmax = d->Bfield;
+  for (int j = 0; j < d->nt; ++j) *Bmax = isnan(*Bmax) ? d->t[j].B : fmax(*Bmax, d->t[j].B);
+  MF_CHECK_GOTO(!isnan(*Bmax), MF_ERR_USAGE, "--from-assignment needs --field MT (the field of the M/V sequence)");
+  int nlay = d->nlay;
+  MF_MALLOC_GOTO(d->dc, nlay, mf_design_crease);
+  MF_MALLOC_GOTO(d->fold, nlay, double);
+  mf_design_crease *dc = d->dc;
+  for (int k = 0; k < nlay; ++k) {
+    dc[k].index = d->lay[k].index;
+    dc[k].at = d->lay[k].at;
+    dc[k].width = d->lay[k].width;
+    dc[k].assignment = d->lay[k].assignment;
+    dc[k].target = d->lay[k].target;
   }
+  mf_assign_options ao;
+  mf_assign_options_default(&ao);
+  ao.B = *Bmax;
+  ao.precision = d->o.precision;
+  if (a->patch_thickness) {
+    double th;
+    MF_CHECK_GOTO(cli_parse_num(a->patch_thickness, &th) && th > 0, MF_ERR_USAGE,
+                  "--patch-thickness %s: expected a positive thickness in mm", a->patch_thickness);
+    ao.patch_thickness = th * 1e-3;
+  }
+  MF_CALL_GOTO(mf_design_from_assignment(d->p, dc, nlay, &ao, &d->proposed, d->fold, match));
+  printf("magfold design --from-assignment: %s, %d crease%s; field %g mT along (%g, %g)\n", a->pattern, nlay,
+         nlay == 1 ? "" : "s", *Bmax * 1e3,
+         mf_pattern_field(d->p)->direction[0], mf_pattern_field(d->p)->direction[1]);
+  printf("%-8s %10s %10s %12s %12s\n", "crease", "at [mm]", "width", "assignment", "fold [deg]");
+  for (int k = 0; k < nlay; ++k) {
+    static const char *const names[] = {"-", "valley", "mountain", "flat"};
+    printf("fold%-4d %10.3f %10.3f %12s %12.3f\n", k + 1, dc[k].at * 1e3, dc[k].width * 1e3, names[dc[k].assignment],
+           d->fold[k] / DEG);
+  }
+  printf("%-6s %10s %10s %14s\n", "patch", "at [mm]", "length", "magnetization");
+  for (int i = 0; i < mf_pattern_n_patches(d->proposed); ++i) {
+    const mf_patch *q = mf_pattern_patch(d->proposed, i);
+    printf("%-6d %10.3f %10.3f %7.3g %6.3g\n", i + 1, q->at * 1e3, q->length * 1e3, z4(q->magnetization[0]),
+           z4(q->magnetization[1]));
+  }
+  if (*match) printf("M/V sequence realised at %g mT by the polarities above\n", *Bmax * 1e3);
+  else printf("polarities alone do not fold every crease as assigned at %g mT (the closest is shown)\n", *Bmax * 1e3);
+  *margin = ao.margin;
+done:
+  return err;
+}
+
+/* --from-assignment, step 2: the targets of the layout's design (docs/design.md). Then the layout
+ * is designed when there are targets (--target or target=) or the sequence is not realised yet:
+ * every labelled crease gets a target - its own, else its fold when that already has the
+ * assigned sense (by `margin` or more) as a soft target (met anywhere within KEEP_TOL_DEG of it
+ * and never closer to flat than the margin: "keep" is not "hold exactly", which would spend the
+ * layout's freedom on angles nobody asked for), else 10 deg of that sense. The proposal becomes
+ * the pattern designed; *finished: nothing is left to design (the proposal is written). */
+static int assignment_targets(design_run *d, double Bmax, int match, double margin, int *finished) {
+  const design_args *a = d->a;
+  mf_design_target *t = d->t;
+  const mf_design_crease *dc = d->dc;
+  const double *fold = d->fold;
+  int explicit_targets = d->nt, nt = d->nt;
+  *finished = 0;
+  for (int k = 0; k < d->nlay; ++k) {
+    int given = 0;
+    for (int j = 0; j < explicit_targets; ++j) given |= t[j].crease == k + 1;
+    if (given || nt >= MAX_TARGETS) continue;
+    int want = dc[k].assignment == MF_ASSIGN_VALLEY ? 1 : dc[k].assignment == MF_ASSIGN_MOUNTAIN ? -1 : 0;
+    t[nt].tol = 0.0;
+    if (!isnan(dc[k].target)) { explicit_targets++; t[nt].angle = dc[k].target; }
+    else if (want && want * fold[k] >= margin) {
+      t[nt].angle = fold[k];
+      t[nt].tol = fmin(KEEP_TOL_DEG * DEG, want * fold[k] - margin);
+    } else if (want) t[nt].angle = want * 10.0 * DEG;
+    else continue;
+    t[nt].crease = k + 1;
+    t[nt].B = Bmax;
+    nt++;
+  }
+  d->nt = nt;
+  if (!match) d->o.free |= MF_DESIGN_FREE_POLARITY;
+  mf_pattern_destroy(&d->p);
+  d->p = d->proposed;
+  d->proposed = NULL;
+  if (explicit_targets == 0 && match) {
+    if (a->out) {
+      MF_CALL(mf_pattern_write(d->p, a->out));
+      printf("wrote %s\n", a->out);
+    }
+    *finished = 1;
+    return 0;
+  }
+  printf("\nthen the patch layout is designed for %s:\n\n",
+         match ? "the target angles (the other labelled creases keep their folds within +-" MF_STR(KEEP_TOL_DEG)
+                 " deg: soft targets)"
+               : "the assigned senses (unmatched creases aim at 10 deg, polarities free)");
+  return 0;
+}
+
+/* Without --from-assignment: the pattern read, its options checked, targets from its labels when
+ * no --target is given. */
+static int pattern_targets(design_run *d) {
+  const design_args *a = d->a;
+  mf_design_target *t = d->t;
+  MF_CALL(mf_pattern_read(a->pattern, &d->p));
+  const mf_pattern *p = d->p;
+  if (mf_pattern_sheet(p)) {
+    MF_CALL(sheet_options_ok(a, p));
+    if (d->nt == 0) MF_CALL(sheet_label_targets(a, p, d->Bfield, t, &d->nt));
+  } else {
+    MF_CHECK(!(d->o.free & MF_DESIGN_FREE_DIRECTION) && !a->margin, MF_ERR_USAGE,
+             "%s: %s applies to sheets (a strip's patches keep their magnetization along the strip)", a->pattern,
+             a->margin ? "--margin" : "--free direction");
+  }
+  if (d->nt == 0) {
+    for (int i = 0; i < mf_pattern_n_crease_labels(p); ++i) {
+      const mf_crease_label *l = mf_pattern_crease_label(p, i);
+      if (isnan(l->target)) continue;
+      MF_CHECK(!isnan(d->Bfield) || l->target_field > 0, MF_ERR_USAGE,
+               "design needs --target \"fold1=30,...\" --field MT, or <crease target=...> labels and --field MT");
+      t[d->nt].crease = l->index;
+      t[d->nt].B = l->target_field > 0 ? l->target_field : d->Bfield;   /* the field it was designed for */
+      t[d->nt].angle = l->target;
+      d->nt++;
+    }
+    MF_CHECK(d->nt > 0, MF_ERR_USAGE, "%s: no --target given and no <crease target=...> label", a->pattern);
+  }
+  return 0;
+}
+
+/* The design run, its report printed, the pattern, the plot and the FE check written. */
+static int design_and_report(design_run *d, int *not_reached) {
+  const design_args *a = d->a;
+  int err;
   cli_progress pg;
   cli_progress_begin(&pg, "design iteration", a->quiet);
-  if (pg.on) { o.progress = cli_progress_update; o.ctx = &pg; }
-  err = mf_design(p, t, nt, &o, &R);
+  if (pg.on) { d->o.progress = cli_progress_update; d->o.ctx = &pg; }
+  err = mf_design(d->p, d->t, d->nt, &d->o, &d->R);
   cli_progress_end(&pg);
-  MF_CALL_GOTO(err);
+  MF_CALL(err);
+  const mf_design_result *R = d->R;
   *not_reached = !R->reached;
-  if (R->sheet) print_sheet_report(a, p, R);
-  else print_report(a, p, R);
+  if (R->sheet) print_sheet_report(a, d->p, R);
+  else print_report(a, d->p, R);
   if (a->out) {
-    MF_CALL_GOTO(mf_pattern_write(R->pattern, a->out));
+    MF_CALL(mf_pattern_write(R->pattern, a->out));
     printf("wrote %s\n", a->out);
   }
   if (a->plot && R->sheet) {
-    MF_CALL_GOTO(write_sheet_plot(R, a->plot));
+    MF_CALL(write_sheet_plot(R, a->plot));
     printf("wrote %s\n", a->plot);
   } else if (a->plot) {
     char title[256];
-    snprintf(title, sizeof title, "%s: before and after design", mf_pattern_name(p)[0] ? mf_pattern_name(p) : a->pattern);
-    MF_CALL_GOTO(write_plot(p, R, a->plot, title));
+    snprintf(title, sizeof title, "%s: before and after design", mf_pattern_name(d->p)[0] ? mf_pattern_name(d->p) : a->pattern);
+    MF_CALL(write_plot(d->p, R, a->plot, title));
     printf("wrote %s\n", a->plot);
   }
-  if (a->verify && strcmp(a->verify, "fe") == 0) MF_CALL_GOTO(verify_fe(R->pattern, R));
+  if (a->verify && strcmp(a->verify, "fe") == 0) MF_CALL(verify_fe(R->pattern, R));
+  return 0;
+}
+
+static int run_design(const design_args *a, int *not_reached) {
+  int err = 0;
+  design_run d;
+  memset(&d, 0, sizeof d);
+  d.a = a;
+  const char *inputs[2] = {a->pattern, NULL};
+  const cli_output outs[] = {{"-o", a->out, CLI_OUT_XML}, {"--plot", a->plot, CLI_OUT_PICTURE}};
+  MF_CALL_GOTO(cli_check_outputs(outs, 2, inputs));
+  MF_CALL_GOTO(design_options(&d));
+  if (a->from_assignment) {
+    double Bmax = NAN, margin = 0.0;
+    int match = 0, finished = 0;
+    MF_CALL_GOTO(assignment_propose(&d, &Bmax, &match, &margin));
+    MF_CALL_GOTO(assignment_targets(&d, Bmax, match, margin, &finished));
+    if (finished) goto done;
+  } else
+    MF_CALL_GOTO(pattern_targets(&d));
+  MF_CALL_GOTO(design_and_report(&d, not_reached));
 done:
-  mf_design_result_destroy(&R);
-  mf_pattern_destroy(&p);
-  mf_pattern_destroy(&proposed);
-  mf_free(lay);
-  mf_free(dc);
-  mf_free(t);
-  mf_free(fold);
-  return err;
+  return design_done(&d, err);
 }
 
 int cmd_design(int argc, char **argv) {
