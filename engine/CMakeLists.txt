@@ -21,7 +21,7 @@ if(EXISTS "${MF_OPENBLAS_SERIAL_DIR}/libopenblas.so.0")
 else()
   message(WARNING "libopenblas0-serial not found: the BLAS CHOLMOD loads may start threads")
 endif()
-target_sources(magfold_lib PRIVATE design.c)  # inverse design
+target_sources(magfold_lib PRIVATE design.c design_lm.c design_strip.c)  # inverse design: entry points, shared optimizer, strips
 target_sources(magfold_lib PRIVATE design_sheet.c)  # inverse design on sheets
 target_sources(magfold_lib PRIVATE fe/fe_magnetostatics.c fe/fe_mss.c)  # magnetostatics and MSS
 # sheet engine: bar-and-hinge model, CHOLMOD

@@ -1,7 +1,9 @@
-/* Pieces shared by the strip designer (design.c) and the sheet designer (design_sheet.c):
- * linear constraints, the convex QP of one projected Levenberg-Marquardt step, the LM loop
- * itself over caller-supplied evaluation and Jacobian callbacks, the "what holds a target
- * back" analysis and the polarity start candidates. Module-private (engine/).
+/* Inverse design's module-private header (engine/): the pieces both designers share, in
+ * design_lm.c (the sorted targets and their sweep, linear constraints, the convex QP of one
+ * projected Levenberg-Marquardt step, the LM loop itself over caller-supplied evaluation and
+ * Jacobian callbacks, the "what holds a target back" analysis, the polarity start candidates,
+ * the figures of a final design), and the two designers mf_design (design.c) chooses between:
+ * the strip's (design_strip.c) and the sheet's (design_sheet.c).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #ifndef MF_DESIGN_INTERNAL_H
 #define MF_DESIGN_INTERNAL_H
@@ -120,6 +122,9 @@ void mf_design_state_drop(void **st);
  *  back (R->active, R->active_blocks); returns the characters written. */
 size_t mf_design_blocking_phrase(mf_design_result *R);
 
+/** The strip designer (design_strip.c), called by mf_design for a pattern with a strip. */
+int mf_design_strip(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *o,
+                    mf_design_result **out);
 /** The sheet designer (design_sheet.c), called by mf_design for a pattern with a sheet. */
 int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *o,
                     mf_design_result **out);
