@@ -675,284 +675,382 @@ static int cmp_scand(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
-int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *opt,
-                    mf_design_result **out) {
-  int err = 0, ncand = 0, rc;
+/* One sheet design (mf_design_sheet): the problem (c), the LM over it, the starts, the final
+ * design's state and the result being built; sheet_done frees it. */
+typedef struct {
+  const mf_pattern *p;
   sctx c;
   mf_design_options o;
-  mf_design_target *ts = NULL;
-  mf_design_result *R = NULL;
-  int *signs = NULL, *isact = NULL, *isblk = NULL, iterations = 0, best_sign[NPMAX];
-  scand *cands = NULL;
-  double *y = NULL, *ybest = NULL, *x = NULL, *fold = NULL, *J = NULL, *r = NULL, *init = NULL;
-  sstate *st = NULL;
-  memset(&c, 0, sizeof c);
-  MF_CHECK(p && out, MF_ERR_USAGE, "mf_design: NULL argument");
-  *out = NULL;
-  if (opt) o = *opt; else mf_design_options_default(&o);
-  if (o.tol <= 0) o.tol = 0.001 / RAD2DEG;
-  if (o.accept <= 0) o.accept = 0.2 / RAD2DEG;
-  if (o.max_iter <= 0) o.max_iter = 80;
-  if (o.max_starts <= 0) o.max_starts = 4;
-  MF_CHECK(isfinite(o.margin) && o.margin >= 0, MF_ERR_INPUT, "--margin %g mm must be >= 0", o.margin * 1e3);
-  int dir = (o.free & MF_DESIGN_FREE_DIRECTION) != 0;
-  MF_CALL_GOTO(sctx_init(&c, p, t, nt, o.model.max_iter ? &o.model : NULL, dir, 1, o.margin, &ts));
-  int np = c.np, starts = 0, face_in[NPMAX], conflict[4096], nconf = 0;
-  double off[NPMAX][2];
-  MF_CHECK_GOTO(nt <= 4096, MF_ERR_INPUT, "%s: %d targets; design handles at most 4096", c.src, nt);
-  memset(conflict, 0, (size_t)nt * sizeof *conflict);
-  if (!(o.free & MF_DESIGN_FREE_LABELS)) {      /* kept M/V labels: a target of the other sense is not designed for */
-    const mf_sheet *s0 = mf_pattern_sheet(c.base);
+  int dir;                             /* MF_DESIGN_FREE_DIRECTION: phi variables */
+  mf_design_target *ts;                /* the targets sorted (c.t); a label conflict's tol made INFINITY */
+  double tol_in[4096];                 /* [nt] the targets' tolerances as given */
+  int conflict[4096], nconf;           /* [nt] 1: against its crease's kept label */
+  int face_in[NPMAX];                  /* the input's faces */
+  double off[NPMAX][2];                /* m: a patch moved to another face, its translation there */
+  double *y, *ybest, *x, *fold, *init; /* [3 NPMAX] optimiser units (a start, the best), SI; [nt], [nt] rad */
+  int *signs, ncand;                   /* the polarity candidates [ncand * NPMAX] */
+  scand *cands;                        /* [ncand] ranked by their cost at the input layout */
+  mf_design_lm lm;
+  int iterations, starts, best_sign[NPMAX];
+  double best;                         /* the best design's cost (deg^2) */
+  mf_design_result *R;
+  sstate *st;                          /* the final design's model and sweep */
+  double *J, *r;                       /* [nt * nv] deg per unit, [nt] deg: the blocking analysis */
+  int *isact, *isblk;                  /* [C.m]: active rows, rows that hold a target back */
+} sheet_run;
+
+static int sheet_done(sheet_run *d, int err) {
+  { void *v = d->st; state_drop(&v); }
+  mf_design_result_destroy(&d->R);
+  mf_free(d->signs);
+  mf_free(d->cands);
+  mf_free(d->isact);
+  mf_free(d->isblk);
+  mf_free(d->y);
+  mf_free(d->ybest);
+  mf_free(d->x);
+  mf_free(d->fold);
+  mf_free(d->init);
+  mf_free(d->J);
+  mf_free(d->r);
+  mf_free(d->ts);
+  sctx_free(&d->c);
+  return err;
+}
+
+/* The options completed, the problem's context, the targets a kept label contradicts, and the
+ * input's folds as written. */
+static int sheet_setup(sheet_run *d, const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *opt) {
+  int err = 0, rc;
+  mf_design_options *o = &d->o;
+  sctx *c = &d->c;
+  d->p = p;
+  if (opt) *o = *opt; else mf_design_options_default(o);
+  if (o->tol <= 0) o->tol = 0.001 / RAD2DEG;
+  if (o->accept <= 0) o->accept = 0.2 / RAD2DEG;
+  if (o->max_iter <= 0) o->max_iter = 80;
+  if (o->max_starts <= 0) o->max_starts = 4;
+  MF_CHECK(isfinite(o->margin) && o->margin >= 0, MF_ERR_INPUT, "--margin %g mm must be >= 0", o->margin * 1e3);
+  d->dir = (o->free & MF_DESIGN_FREE_DIRECTION) != 0;
+  MF_CALL_GOTO(sctx_init(c, p, t, nt, o->model.max_iter ? &o->model : NULL, d->dir, 1, o->margin, &d->ts));
+  mf_design_target *ts = d->ts;
+  MF_CHECK_GOTO(nt <= 4096, MF_ERR_INPUT, "%s: %d targets; design handles at most 4096", c->src, nt);
+  memset(d->conflict, 0, (size_t)nt * sizeof *d->conflict);
+  if (!(o->free & MF_DESIGN_FREE_LABELS)) {      /* kept M/V labels: a target of the other sense is not designed for */
+    const mf_sheet *s0 = mf_pattern_sheet(c->base);
     int sense[4096];
     for (int j = 0; j < nt; ++j) {
       mf_edge_kind k = mf_sheet_edge_get(s0, mf_sheet_crease_edge(s0, ts[j].crease))->kind;
       sense[j] = k == MF_EDGE_VALLEY ? 1 : k == MF_EDGE_MOUNTAIN ? -1 : 0;
     }
-    nconf = mf_design_label_conflicts(ts, nt, sense, conflict);
+    d->nconf = mf_design_label_conflicts(ts, nt, sense, d->conflict);
   }
-  double tol_in[4096];
   for (int j = 0; j < nt; ++j) {
-    tol_in[j] = ts[j].tol;
-    if (conflict[j]) ts[j].tol = INFINITY;                                     /* never pulls */
+    d->tol_in[j] = ts[j].tol;
+    if (d->conflict[j]) ts[j].tol = INFINITY;                                  /* never pulls */
   }
-  MF_CHECK_GOTO(c.nv > 0 || (o.free & (MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_FACE)), MF_ERR_INPUT,
+  MF_CHECK_GOTO(c->nv > 0 || (o->free & (MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_FACE)), MF_ERR_INPUT,
                 "%s: no design variable: every patch fills its face (no room to move with the clearances of half the "
-                "crease width + --margin) or sits on a non-convex face; try --free polarity or --free direction", c.src);
-  MF_MALLOC_GOTO(y, 3 * NPMAX, double);
-  MF_MALLOC_GOTO(ybest, 3 * NPMAX, double);
-  MF_MALLOC_GOTO(x, 3 * NPMAX, double);
-  MF_MALLOC_GOTO(fold, nt, double);
-  MF_MALLOC_GOTO(init, nt, double);
-  for (int i = 0; i < np; ++i) { face_in[i] = c.patch0[i].face; off[i][0] = off[i][1] = 0.0; }
-  rc = evaluate(&c, x, init, NULL);
-  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int j = 0; j < nt; ++j) init[j] = NAN; }
+                "crease width + --margin) or sits on a non-convex face; try --free polarity or --free direction", c->src);
+  MF_MALLOC_GOTO(d->y, 3 * NPMAX, double);
+  MF_MALLOC_GOTO(d->ybest, 3 * NPMAX, double);
+  MF_MALLOC_GOTO(d->x, 3 * NPMAX, double);
+  MF_MALLOC_GOTO(d->fold, nt, double);
+  MF_MALLOC_GOTO(d->init, nt, double);
+  for (int i = 0; i < c->np; ++i) { d->face_in[i] = c->patch0[i].face; d->off[i][0] = d->off[i][1] = 0.0; }
+  rc = evaluate(c, d->x, d->init, NULL);
+  if (rc == MF_ERR_SOLVER) { mf_error_clear(); for (int j = 0; j < nt; ++j) d->init[j] = NAN; }
   else MF_CALL_GOTO(rc);
+done:
+  return err;
+}
 
-  /* polarity starts ranked by their cost at the input layout */
-  MF_CALL_GOTO(mf_design_polarity_candidates(np, (o.free & MF_DESIGN_FREE_POLARITY) != 0, &signs, &ncand));
-  MF_MALLOC_GOTO(cands, ncand, scand);
-  for (int k = 0; k < ncand; ++k) {
+/* Polarity starts ranked by their cost at the input layout, an LM run from the best few
+ * (o.max_starts): d->best, d->best_sign, d->ybest; c.sign left at the best. */
+static int sheet_polarity_starts(sheet_run *d) {
+  int err = 0, rc, nt = d->c.nt, np = d->c.np;
+  sctx *c = &d->c;
+  const mf_design_options *o = &d->o;
+  mf_design_lm *lm = &d->lm;
+  MF_CALL_GOTO(mf_design_polarity_candidates(np, (o->free & MF_DESIGN_FREE_POLARITY) != 0, &d->signs, &d->ncand));
+  MF_MALLOC_GOTO(d->cands, d->ncand, scand);
+  scand *cands = d->cands;
+  for (int k = 0; k < d->ncand; ++k) {
     cands[k].k = k;
-    memcpy(c.sign, signs + k * NPMAX, sizeof c.sign);
-    if (k == 0 && ncand == 1 && c.nv > 0) { cands[k].cost = 0.0; break; }
-    rc = evaluate(&c, x, fold, NULL);
+    memcpy(c->sign, d->signs + k * NPMAX, sizeof c->sign);
+    if (k == 0 && d->ncand == 1 && c->nv > 0) { cands[k].cost = 0.0; break; }
+    rc = evaluate(c, d->x, d->fold, NULL);
     if (rc == MF_ERR_SOLVER) { mf_error_clear(); cands[k].cost = INFINITY; continue; }
     MF_CALL_GOTO(rc);
-    cands[k].cost = mf_design_cost(nt, fold, c.t, NULL) * (k == 0 ? 1.0 - 1e-9 : 1.0);   /* ties: the input */
+    cands[k].cost = mf_design_cost(nt, d->fold, c->t, NULL) * (k == 0 ? 1.0 - 1e-9 : 1.0);   /* ties: the input */
   }
-  qsort(cands, (size_t)ncand, sizeof *cands, cmp_scand);
-  mf_design_lm lm;
-  memset(&lm, 0, sizeof lm);
-  lm.nv = c.nv;
-  lm.nt = nt;
-  lm.t = c.t;
-  lm.C = &c.C;
-  lm.cap = fmax(0.1 * c.Lref * 1e3, 1.0);
-  lm.tol_deg = o.tol * RAD2DEG;
-  lm.max_iter = o.max_iter;
-  lm.eval = cb_eval;
-  lm.jac = cb_jac;
-  lm.drop = state_drop;
-  lm.ctx = &c;
-  lm.progress = o.progress;
-  lm.pctx = o.ctx;
-  lm.iterations = &iterations;
-  double best = INFINITY;
-  for (int i = 0; i < NPMAX; ++i) best_sign[i] = 1;
-  memset(ybest, 0, 3 * NPMAX * sizeof *ybest);
-  for (int k = 0; k < ncand && k < o.max_starts; ++k) {
+  qsort(cands, (size_t)d->ncand, sizeof *cands, cmp_scand);
+  memset(lm, 0, sizeof *lm);
+  lm->nv = c->nv;
+  lm->nt = nt;
+  lm->t = c->t;
+  lm->C = &c->C;
+  lm->cap = fmax(0.1 * c->Lref * 1e3, 1.0);
+  lm->tol_deg = o->tol * RAD2DEG;
+  lm->max_iter = o->max_iter;
+  lm->eval = cb_eval;
+  lm->jac = cb_jac;
+  lm->drop = state_drop;
+  lm->ctx = c;
+  lm->progress = o->progress;
+  lm->pctx = o->ctx;
+  lm->iterations = &d->iterations;
+  d->best = INFINITY;
+  for (int i = 0; i < NPMAX; ++i) d->best_sign[i] = 1;
+  memset(d->ybest, 0, 3 * NPMAX * sizeof *d->ybest);
+  for (int k = 0; k < d->ncand && k < o->max_starts; ++k) {
     if (k > 0 && !isfinite(cands[k].cost)) break;
-    memcpy(c.sign, signs + cands[k].k * NPMAX, sizeof c.sign);
-    memset(y, 0, 3 * NPMAX * sizeof *y);
+    memcpy(c->sign, d->signs + cands[k].k * NPMAX, sizeof c->sign);
+    memset(d->y, 0, 3 * NPMAX * sizeof *d->y);
     double cost = cands[k].cost;                                               /* nothing continuous: the start */
-    if (c.nv > 0) MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
-    starts++;
-    if (cost < best) {
-      best = cost;
-      memcpy(best_sign, c.sign, sizeof best_sign);
-      memcpy(ybest, y, (size_t)c.nv * sizeof *y);
+    if (c->nv > 0) MF_CALL_GOTO(mf_design_lm_run(lm, d->y, &cost));
+    d->starts++;
+    if (cost < d->best) {
+      d->best = cost;
+      memcpy(d->best_sign, c->sign, sizeof d->best_sign);
+      memcpy(d->ybest, d->y, (size_t)c->nv * sizeof *d->y);
     }
-    if (sqrt(2.0 * best) < o.tol * RAD2DEG) break;
+    if (sqrt(2.0 * d->best) < o->tol * RAD2DEG) break;
   }
-  MF_CHECK_GOTO(isfinite(best), MF_ERR_SOLVER, "%s: no equilibrium could be followed to %g mT for any start design",
-                c.src, c.t[nt - 1].B * 1e3);
-  memcpy(c.sign, best_sign, sizeof c.sign);
+  MF_CHECK_GOTO(isfinite(d->best), MF_ERR_SOLVER, "%s: no equilibrium could be followed to %g mT for any start design",
+                c->src, c->t[nt - 1].B * 1e3);
+  memcpy(c->sign, d->best_sign, sizeof c->sign);
+done:
+  return err;
+}
 
-  /* faces: a patch moved (centred, same orientation) onto a free face it fits, one at a time,
-   * kept when the LM from there does better */
-  if (o.free & MF_DESIGN_FREE_FACE) {
-    const mf_sheet *s = mf_pattern_sheet(c.base);
-    int nf = mf_sheet_n_faces(s), nfix = 0, fixv[4096];
-    for (int k = 0; k < mf_sheet_n_fixed_vertices(s) && nfix < 4096; ++k) fixv[nfix++] = mf_sheet_fixed_vertex(s, k, NULL);
-    for (int k = 0; k < mf_sheet_n_fixed_faces(s); ++k) {
-      const int *fv;
-      int n;
-      mf_sheet_face(s, mf_sheet_fixed_face(s, k, NULL), &fv, &n);
-      for (int z = 0; z < n && nfix < 4096; ++z) fixv[nfix++] = fv[z];
+/* 1 when patch i may be moved onto face f: convex, without a patch, with a vertex that is not
+ * fixed (fixv [nfix]: the fixed vertices and those of the fixed faces). */
+static int face_takes(const sctx *c, const mf_sheet *s, int i, int f, const int *fixv, int nfix) {
+  int skip = f == c->patch0[i].face || !face_convex(s, f), immobile = 1;
+  for (int j = 0; j < c->np; ++j) skip |= c->patch0[j].face == f;                 /* faces without a patch */
+  const int *fv;
+  int n;
+  mf_sheet_face(s, f, &fv, &n);
+  for (int z = 0; z < n && immobile; ++z) {
+    int fx = 0;
+    for (int k = 0; k < nfix; ++k) fx |= fixv[k] == fv[z];
+    immobile = fx;
+  }
+  return !skip && !immobile;
+}
+
+/* Patch i placed as q on another face (keep: where it was): the LM from the best design with
+ * it there, the other patches where they were; kept when it does better, else put back. */
+static int try_face(sheet_run *d, const mf_sheet *s, int i, const mf_sheet_patch *q, const mf_sheet_patch *keep) {
+  int rc, nt = d->c.nt;
+  sctx *c = &d->c;
+  const mf_design_options *o = &d->o;
+  int ovp[3 * NPMAX], ovk[3 * NPMAX], onv = c->nv;
+  memcpy(ovp, c->vpatch, sizeof ovp);
+  memcpy(ovk, c->vkind, sizeof ovk);
+  c->patch0[i] = *q;
+  MF_CALL(setup_vars(c, s, d->dir, 1, o->margin));
+  for (int v = 0; v < c->nv; ++v) {                                          /* the others where they were */
+    d->y[v] = 0.0;
+    for (int u = 0; u < onv; ++u)
+      if (ovp[u] == c->vpatch[v] && ovk[u] == c->vkind[v] && (c->vpatch[v] != i || c->vkind[v] == 2)) d->y[v] = d->ybest[u];
+  }
+  d->lm.nv = c->nv;
+  double cost = INFINITY;
+  if (c->nv > 0) MF_CALL(mf_design_lm_run(&d->lm, d->y, &cost));
+  else {
+    rc = evaluate(c, d->x, d->fold, NULL);
+    if (rc == 0) cost = mf_design_cost(nt, d->fold, c->t, NULL);
+    else if (rc == MF_ERR_SOLVER) mf_error_clear();
+    else MF_CALL(rc);
+  }
+  d->starts++;
+  if (cost < d->best * (1 - 1e-6)) {
+    d->best = cost;
+    memcpy(d->ybest, d->y, (size_t)c->nv * sizeof *d->y);
+    d->off[i][0] += q->xy[0][0] - keep->xy[0][0];
+    d->off[i][1] += q->xy[0][1] - keep->xy[0][1];
+  } else {
+    double yb[3 * NPMAX];
+    memcpy(yb, d->ybest, sizeof yb);
+    c->patch0[i] = *keep;
+    MF_CALL(setup_vars(c, s, d->dir, 1, o->margin));
+    for (int v = 0; v < c->nv; ++v) {                                        /* ybest is the old layout's */
+      d->ybest[v] = 0.0;
+      for (int u = 0; u < onv; ++u)
+        if (ovp[u] == c->vpatch[v] && ovk[u] == c->vkind[v]) d->ybest[v] = yb[u];
     }
-    for (int i = 0; i < np && sqrt(2.0 * best) > o.tol * RAD2DEG; ++i)
-      for (int f = 0; f < nf; ++f) {
-        int skip = f == c.patch0[i].face || !face_convex(s, f), immobile = 1;
-        for (int j = 0; j < np; ++j) skip |= c.patch0[j].face == f;                 /* faces without a patch */
-        const int *fv;
-        int n;
-        mf_sheet_face(s, f, &fv, &n);
-        for (int z = 0; z < n && immobile; ++z) {
-          int fx = 0;
-          for (int k = 0; k < nfix; ++k) fx |= fixv[k] == fv[z];
-          immobile = fx;
-        }
-        mf_sheet_patch q, keep = c.patch0[i];
-        if (skip || immobile || !place_on_face(&c, s, &keep, f, o.margin, &q)) continue;
-        int ovp[3 * NPMAX], ovk[3 * NPMAX], onv = c.nv;
-        memcpy(ovp, c.vpatch, sizeof ovp);
-        memcpy(ovk, c.vkind, sizeof ovk);
-        c.patch0[i] = q;
-        MF_CALL_GOTO(setup_vars(&c, s, dir, 1, o.margin));
-        for (int v = 0; v < c.nv; ++v) {                                          /* the others where they were */
-          y[v] = 0.0;
-          for (int u = 0; u < onv; ++u)
-            if (ovp[u] == c.vpatch[v] && ovk[u] == c.vkind[v] && (c.vpatch[v] != i || c.vkind[v] == 2)) y[v] = ybest[u];
-        }
-        lm.nv = c.nv;
-        double cost = INFINITY;
-        if (c.nv > 0) MF_CALL_GOTO(mf_design_lm_run(&lm, y, &cost));
-        else {
-          rc = evaluate(&c, x, fold, NULL);
-          if (rc == 0) cost = mf_design_cost(nt, fold, c.t, NULL);
-          else if (rc == MF_ERR_SOLVER) mf_error_clear();
-          else MF_CALL_GOTO(rc);
-        }
-        starts++;
-        if (cost < best * (1 - 1e-6)) {
-          best = cost;
-          memcpy(ybest, y, (size_t)c.nv * sizeof *y);
-          off[i][0] += q.xy[0][0] - keep.xy[0][0];
-          off[i][1] += q.xy[0][1] - keep.xy[0][1];
-        } else {
-          double yb[3 * NPMAX];
-          memcpy(yb, ybest, sizeof yb);
-          c.patch0[i] = keep;
-          MF_CALL_GOTO(setup_vars(&c, s, dir, 1, o.margin));
-          for (int v = 0; v < c.nv; ++v) {                                        /* ybest is the old layout's */
-            ybest[v] = 0.0;
-            for (int u = 0; u < onv; ++u)
-              if (ovp[u] == c.vpatch[v] && ovk[u] == c.vkind[v]) ybest[v] = yb[u];
-          }
-          lm.nv = c.nv;
-        }
+    d->lm.nv = c->nv;
+  }
+  return 0;
+}
+
+/* With MF_DESIGN_FREE_FACE: a patch moved (centred, same orientation) onto a free face it fits,
+ * one at a time, kept when the LM from there does better. */
+static int sheet_face_moves(sheet_run *d) {
+  sctx *c = &d->c;
+  const mf_design_options *o = &d->o;
+  if (!(o->free & MF_DESIGN_FREE_FACE)) return 0;
+  const mf_sheet *s = mf_pattern_sheet(c->base);
+  int nf = mf_sheet_n_faces(s), nfix = 0, fixv[4096];
+  for (int k = 0; k < mf_sheet_n_fixed_vertices(s) && nfix < 4096; ++k) fixv[nfix++] = mf_sheet_fixed_vertex(s, k, NULL);
+  for (int k = 0; k < mf_sheet_n_fixed_faces(s); ++k) {
+    const int *fv;
+    int n;
+    mf_sheet_face(s, mf_sheet_fixed_face(s, k, NULL), &fv, &n);
+    for (int z = 0; z < n && nfix < 4096; ++z) fixv[nfix++] = fv[z];
+  }
+  for (int i = 0; i < c->np && sqrt(2.0 * d->best) > o->tol * RAD2DEG; ++i)
+    for (int f = 0; f < nf; ++f) {
+      mf_sheet_patch q, keep = c->patch0[i];
+      if (!face_takes(c, s, i, f, fixv, nfix) || !place_on_face(c, s, &keep, f, o->margin, &q)) continue;
+      MF_CALL(try_face(d, s, i, &q, &keep));
+    }
+  return 0;
+}
+
+/* The best design's translations rounded to the fabrication precision (towards the input when
+ * rounding leaves the face), the moved vertices snapped to it (c.snap); x (SI) and ybest
+ * (optimiser units) updated. */
+static void sheet_round(sheet_run *d) {
+  sctx *c = &d->c;
+  mf_design_result *R = d->R;
+  double *x = d->x, *ybest = d->ybest;
+  int nv = c->nv;
+  c->mpu = 1e-3;
+  mf_pattern_units(d->p, &c->mpu);
+  c->snap = R->precision;
+  for (int v = 0; v < nv; ++v)
+    if (c->vkind[v] < 2) x[v] = nearbyint(x[v] / R->precision) * R->precision;
+  for (int pass = 0; pass < 2 * nv + 2; ++pass) {
+    int bad = -1;
+    for (int v = 0; v < nv; ++v) ybest[v] = c->vkind[v] == 2 ? ybest[v] : x[v] * 1e3;
+    for (int i = 0; i < c->C.m && bad < 0; ++i)
+      if (mf_design_lincon_slack(&c->C, i, ybest) < -1e-9 * (1.0 + fabs(c->C.b[i]))) bad = i;
+    if (bad < 0) break;
+    for (int v = 0; v < nv; ++v)                                           /* one step towards the input */
+      if (c->vkind[v] < 2 && c->C.A[bad * c->C.nv + v] != 0.0 && x[v] != 0.0) {
+        x[v] -= (x[v] > 0 ? 1.0 : -1.0) * R->precision;
+        break;
       }
   }
-  int nv = c.nv;
+}
 
-  /* the final design: folds, sensitivities, constraints */
-  MF_CALL_GOTO(result_alloc(&c, ts, &R));
-  for (int j = 0; j < nt; ++j) R->targets[j].tol = tol_in[j];
-  memcpy(R->label_conflict, conflict, (size_t)nt * sizeof *conflict);
-  R->n_label_conflicts = nconf;
-  R->margin = o.margin;
-  R->starts = starts;
-  memcpy(R->initial, init, (size_t)nt * sizeof *init);
-  for (int v = 0; v < nv; ++v) x[v] = si_of(&c, v, ybest[v]);
-  MF_CALL_GOTO(evaluate(&c, x, R->achieved, NULL));
+/* The final design, rounded to the fabrication precision: the result, its folds, sensitivities,
+ * polarities and faces. */
+static int sheet_final(sheet_run *d) {
+  int rc, nt = d->c.nt, nv = d->c.nv, np = d->c.np;
+  sctx *c = &d->c;
+  double *x = d->x;
+  MF_CALL(result_alloc(c, d->ts, &d->R));
+  mf_design_result *R = d->R;
+  for (int j = 0; j < nt; ++j) R->targets[j].tol = d->tol_in[j];
+  memcpy(R->label_conflict, d->conflict, (size_t)nt * sizeof *d->conflict);
+  R->n_label_conflicts = d->nconf;
+  R->margin = d->o.margin;
+  R->starts = d->starts;
+  memcpy(R->initial, d->init, (size_t)nt * sizeof *d->init);
+  for (int v = 0; v < nv; ++v) x[v] = si_of(c, v, d->ybest[v]);
+  MF_CALL(evaluate(c, x, R->achieved, NULL));
   R->max_error_unrounded = 0.0;
   for (int j = 0; j < nt; ++j)
-    R->max_error_unrounded = fmax(R->max_error_unrounded, mf_design_error(&c.t[j], R->achieved[j]));
-  /* the translations rounded to the fabrication precision (towards the input when rounding leaves the
-   * face), the moved vertices snapped to it; the figures below are the rounded design's */
-  R->precision = o.precision > 0 ? o.precision : 0.0;
-  if (R->precision > 0) {
-    c.mpu = 1e-3;
-    mf_pattern_units(p, &c.mpu);
-    c.snap = R->precision;
-    for (int v = 0; v < nv; ++v)
-      if (c.vkind[v] < 2) x[v] = nearbyint(x[v] / R->precision) * R->precision;
-    for (int pass = 0; pass < 2 * nv + 2; ++pass) {
-      int bad = -1;
-      for (int v = 0; v < nv; ++v) ybest[v] = c.vkind[v] == 2 ? ybest[v] : x[v] * 1e3;
-      for (int i = 0; i < c.C.m && bad < 0; ++i)
-        if (mf_design_lincon_slack(&c.C, i, ybest) < -1e-9 * (1.0 + fabs(c.C.b[i]))) bad = i;
-      if (bad < 0) break;
-      for (int v = 0; v < nv; ++v)                                           /* one step towards the input */
-        if (c.vkind[v] < 2 && c.C.A[bad * c.C.nv + v] != 0.0 && x[v] != 0.0) {
-          x[v] -= (x[v] > 0 ? 1.0 : -1.0) * R->precision;
-          break;
-        }
-    }
-  }
-  for (int v = 0; v < nv; ++v) R->x[v] = x[v] + (c.vkind[v] < 2 ? off[c.vpatch[v]][c.vkind[v]] : 0.0);
-  MF_CALL_GOTO(evaluate(&c, x, R->achieved, &st));
-  c.snap = 0.0;                                  /* differences smaller than the precision: not snapped */
-  rc = ift_jacobian(&c, x, st, R->sens);
-  c.snap = R->precision;
-  MF_CALL_GOTO(mf_design_finish(R, rc, c.t, nt, nv, o.accept));
+    R->max_error_unrounded = fmax(R->max_error_unrounded, mf_design_error(&c->t[j], R->achieved[j]));
+  R->precision = d->o.precision > 0 ? d->o.precision : 0.0;
+  if (R->precision > 0) sheet_round(d);                    /* the figures below are the rounded design's */
+  for (int v = 0; v < nv; ++v) R->x[v] = x[v] + (c->vkind[v] < 2 ? d->off[c->vpatch[v]][c->vkind[v]] : 0.0);
+  MF_CALL(evaluate(c, x, R->achieved, &d->st));
+  c->snap = 0.0;                                  /* differences smaller than the precision: not snapped */
+  rc = ift_jacobian(c, x, d->st, R->sens);
+  c->snap = R->precision;
+  MF_CALL(mf_design_finish(R, rc, c->t, nt, nv, d->o.accept));
   for (int i = 0; i < np; ++i) {
-    R->flipped[i] = best_sign[i] < 0;
-    R->face_changed[i] = c.patch0[i].face != face_in[i];
+    R->flipped[i] = d->best_sign[i] < 0;
+    R->face_changed[i] = c->patch0[i].face != d->face_in[i];
   }
-  MF_MALLOC_GOTO(R->active, c.C.m > 0 ? c.C.m : 1, phrase160);
-  MF_MALLOC_GOTO(R->active_blocks, c.C.m > 0 ? c.C.m : 1, int);
-  MF_MALLOC_GOTO(J, (size_t)nt * (size_t)nv, double);
-  MF_MALLOC_GOTO(r, nt, double);
-  MF_MALLOC_GOTO(isact, c.C.m > 0 ? c.C.m : 1, int);
-  MF_MALLOC_GOTO(isblk, c.C.m > 0 ? c.C.m : 1, int);
-  mf_design_cost(nt, R->achieved, c.t, r);                                     /* residuals: bands, kept labels */
+  return 0;
+}
+
+/* The active constraints, those that hold a target back, and R->blocking: why the targets are
+ * not reached. */
+static int sheet_blocking(sheet_run *d) {
+  int err = 0, nt = d->c.nt, nv = d->c.nv, m = d->c.C.m > 0 ? d->c.C.m : 1;
+  sctx *c = &d->c;
+  const mf_design_options *o = &d->o;
+  mf_design_result *R = d->R;
+  MF_MALLOC_GOTO(R->active, m, phrase160);
+  MF_MALLOC_GOTO(R->active_blocks, m, int);
+  MF_MALLOC_GOTO(d->J, (size_t)nt * (size_t)nv, double);
+  MF_MALLOC_GOTO(d->r, nt, double);
+  MF_MALLOC_GOTO(d->isact, m, int);
+  MF_MALLOC_GOTO(d->isblk, m, int);
+  mf_design_cost(nt, R->achieved, c->t, d->r);                                 /* residuals: bands, kept labels */
   for (int j = 0; j < nt; ++j) {
-    for (int v = 0; v < nv; ++v) J[j * nv + v] = R->sens[j * nv + v] * RAD2DEG * si_of(&c, v, 1.0);
+    for (int v = 0; v < nv; ++v) d->J[j * nv + v] = R->sens[j * nv + v] * RAD2DEG * si_of(c, v, 1.0);
   }
-  MF_CALL_GOTO(mf_design_blocking(&c.C, nt, J, r, ybest, 1e-7 * c.Lref * 1e3, R->reached, isact, isblk));
+  MF_CALL_GOTO(mf_design_blocking(&c->C, nt, d->J, d->r, d->ybest, 1e-7 * c->Lref * 1e3, R->reached, d->isact, d->isblk));
   int nblock = 0;
-  for (int i = 0; i < c.C.m; ++i) {
-    if (!isact[i]) continue;
-    snprintf(R->active[R->n_active], 160, "%s", c.phrase[i]);
-    R->active_blocks[R->n_active] = isblk[i];
-    nblock += isblk[i];
+  for (int i = 0; i < c->C.m; ++i) {
+    if (!d->isact[i]) continue;
+    snprintf(R->active[R->n_active], 160, "%s", c->phrase[i]);
+    R->active_blocks[R->n_active] = d->isblk[i];
+    nblock += d->isblk[i];
     R->n_active++;
   }
   if (!R->reached) {
     const char *flip_hint = "";
-    if (mf_design_wrong_sense(R, c.t, nt, o.free, R->blocking, sizeof R->blocking)) {
+    if (mf_design_wrong_sense(R, c->t, nt, o->free, R->blocking, sizeof R->blocking)) {
       /* the sign is the cause: no place in the face changes a fold's sense */
-    } else if (R->max_error <= o.accept) {
+    } else if (R->max_error <= o->accept) {
       snprintf(R->blocking, sizeof R->blocking, "%s",
-               nconf == nt ? "no target is left to design for" : "every target the labels allow is reached");
+               d->nconf == nt ? "no target is left to design for" : "every target the labels allow is reached");
     } else if (nblock) {
       size_t used = mf_design_blocking_phrase(R);
       if (used < sizeof R->blocking) snprintf(R->blocking + used, sizeof R->blocking - used, "%s", flip_hint);
     } else {
       int grav = 0;
       double g3[3];
-      grav = mf_pattern_gravity3(p, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
+      grav = mf_pattern_gravity3(d->p, g3, NULL) && (g3[0] != 0 || g3[1] != 0 || g3[2] != 0);
       snprintf(R->blocking, sizeof R->blocking, "no layout constraint is active: the field and moments cannot produce these "
                "folds with %s%s%s",
-               (o.free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities", flip_hint,
-               (!grav && !(o.free & MF_DESIGN_FREE_DIRECTION))
+               (o->free & MF_DESIGN_FREE_POLARITY) ? "any polarity tried" : "the input's polarities", flip_hint,
+               (!grav && !(o->free & MF_DESIGN_FREE_DIRECTION))
                    ? " (without gravity a patch's place in its face changes no torque: try --free direction)" : "");
     }
   }
-  R->iterations = iterations;
-  R->evaluations = c.evaluations;
-  MF_CALL_GOTO(output_pattern(&c, x, R->achieved, (o.free & MF_DESIGN_FREE_LABELS) != 0, R, &R->pattern));
-  MF_CALL_GOTO(mf_design_simulate_check(R->pattern, &c.mo, c.t, nt, fold));
-  R->simulate_max_diff = 0.0;
-  for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(fold[j] - R->achieved[j]));
-  *out = R;
-  R = NULL;
 done:
-  { void *v = st; state_drop(&v); }
-  mf_design_result_destroy(&R);
-  mf_free(signs);
-  mf_free(cands);
-  mf_free(isact);
-  mf_free(isblk);
-  mf_free(y);
-  mf_free(ybest);
-  mf_free(x);
-  mf_free(fold);
-  mf_free(init);
-  mf_free(J);
-  mf_free(r);
-  mf_free(ts);
-  sctx_free(&c);
   return err;
+}
+
+/* The designed pattern, checked by `magfold simulate`'s sweep. */
+static int sheet_checks(sheet_run *d) {
+  int nt = d->c.nt;
+  sctx *c = &d->c;
+  mf_design_result *R = d->R;
+  R->iterations = d->iterations;
+  R->evaluations = c->evaluations;
+  MF_CALL(output_pattern(c, d->x, R->achieved, (d->o.free & MF_DESIGN_FREE_LABELS) != 0, R, &R->pattern));
+  MF_CALL(mf_design_simulate_check(R->pattern, &c->mo, c->t, nt, d->fold));
+  R->simulate_max_diff = 0.0;
+  for (int j = 0; j < nt; ++j) R->simulate_max_diff = fmax(R->simulate_max_diff, fabs(d->fold[j] - R->achieved[j]));
+  return 0;
+}
+
+int mf_design_sheet(const mf_pattern *p, const mf_design_target *t, int nt, const mf_design_options *opt,
+                    mf_design_result **out) {
+  int err = 0;
+  sheet_run d;
+  memset(&d, 0, sizeof d);
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_design: NULL argument");
+  *out = NULL;
+  MF_CALL_GOTO(sheet_setup(&d, p, t, nt, opt));
+  MF_CALL_GOTO(sheet_polarity_starts(&d));
+  MF_CALL_GOTO(sheet_face_moves(&d));
+  MF_CALL_GOTO(sheet_final(&d));
+  MF_CALL_GOTO(sheet_blocking(&d));
+  MF_CALL_GOTO(sheet_checks(&d));
+  *out = d.R;
+  d.R = NULL;
+done:
+  return sheet_done(&d, err);
 }
