@@ -167,30 +167,50 @@ done:
  * sheet (FOLD, SVG) */
 static int sheet_line(const mf_sheet *s) { return mf_sheet_line(s) > 0 ? mf_sheet_line(s) : 1; }
 
-int mf_sheet_build(mf_sheet *s, const char *source) {
-  int err = 0;
-  const char *src = source ? source : "";
-  mf_geom *g = NULL;
-  mf_geom_partition *P = NULL;
-  int *vmap = NULL, *owner = NULL, *inside = NULL, *queue = NULL, *loopbuf = NULL;
-  int *fverts = NULL, *tri = NULL, *tri_face = NULL, *keep_tri = NULL, *keep_face = NULL;
-  int *seg = NULL, *used = NULL, *cdt_index = NULL, *cdt_vertex = NULL;
-  double *cxy = NULL, *farea = NULL;
-  int *okind = NULL, *oline = NULL;
-  piece *pieces = NULL;
-  mf_sheet_edge *edges = NULL;
-  face_key *keys = NULL;
-  pair_map dirmap = {0}, conmap = {0}, trimap = {0};
-  char what[400], w2[400];
-  MF_CHECK(s != NULL, MF_ERR_USAGE, "mf_sheet_build: no sheet");
-  int nv0 = mf_sheet_n_vertices(s), ne0 = mf_sheet_n_edges(s), given_faces = mf_sheet_n_faces(s) > 0;
-  MF_CHECK(nv0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, sheet_line(s), nv0);
-  MF_CHECK(ne0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d edges; a sheet needs at least its boundary", src, sheet_line(s),
-           ne0);
+/* The workspace of one mf_sheet_build; build_done frees it. */
+typedef struct {
+  mf_sheet *s;
+  const char *src;
+  int nv0, ne0, given_faces;     /* the sheet's own vertices and edges; faces given in the file */
+  double size, snap;             /* m: the sheet's diagonal, the arrangement's snap distance */
+  int *okind, *oline;            /* [ne0] the original edges' kinds and lines */
+  mf_geom *g;
+  mf_geom_partition *P;          /* the arrangement */
+  int *vmap, *owner;             /* [P->n_vertices] sheet vertex of a partition vertex; [nv0] the reverse */
+  piece *pieces;                 /* [P->n_edges] */
+  mf_sheet_edge *edges;          /* [P->n_edges] */
+  int *inside, *queue;           /* faces from the arrangement: [nf + 1] inside / outside, the walk's queue */
+  int *loopbuf, *fverts;         /* loop vertices, a face's bridged loop */
+  face_key *keys;                /* [faces inside] */
+  pair_map dirmap, conmap, trimap; /* directed face sides -> face, constraints, directed triangle sides -> triangle */
+  int *used, *seg, nseg;         /* [nv] vertex on an edge or face; [2 nseg] constraint segments */
+  int *cdt_index, *cdt_vertex;   /* [nv] sheet vertex -> triangulation vertex and back */
+  double *cxy;                   /* [2 ncdt] the triangulation's points */
+  int ncdt;
+  int *tri, *tri_face, nt;       /* [3 nt] the triangles, [nt] their faces (-1 outside) */
+  int *keep_tri, *keep_face;     /* the triangles inside a face */
+  double *farea;                 /* [nf] the area each face's triangles cover */
+} build_ws;
 
-  /* size and snap tolerance */
+static int build_done(build_ws *w, int err) {
+  mf_geom_free_partition(&w->P);
+  mf_geom_destroy(&w->g);
+  pm_free(&w->dirmap);
+  pm_free(&w->conmap);
+  pm_free(&w->trimap);
+  mf_free(w->vmap); mf_free(w->owner); mf_free(w->inside); mf_free(w->queue); mf_free(w->loopbuf);
+  mf_free(w->fverts); mf_free(w->tri); mf_free(w->tri_face); mf_free(w->keep_tri); mf_free(w->keep_face);
+  mf_free(w->seg); mf_free(w->used); mf_free(w->cdt_index); mf_free(w->cdt_vertex); mf_free(w->cxy); mf_free(w->farea);
+  mf_free(w->pieces); mf_free(w->edges); mf_free(w->keys); mf_free(w->okind); mf_free(w->oline);
+  return err;
+}
+
+/* The sheet's vertices checked (finite, of a sane scale), its size and the snap distance. */
+static int build_scale(build_ws *w) {
+  const mf_sheet *s = w->s;
+  const char *src = w->src;
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-  for (int i = 0; i < nv0; ++i) {
+  for (int i = 0; i < w->nv0; ++i) {
     double p[2];
     mf_sheet_vertex(s, i, p);
     MF_CHECK(isfinite(p[0]) && isfinite(p[1]), MF_ERR_INPUT, "%s:%d: <vertex> coordinates must be finite numbers", src,
@@ -201,18 +221,25 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
              src, mf_sheet_vertex_line(s, i), p[0], p[1], SHEET_COORD_MAX / 1e3);
     for (int k = 0; k < 2; ++k) { lo[k] = fmin(lo[k], p[k]); hi[k] = fmax(hi[k], p[k]); }
   }
-  double size = hypot(hi[0] - lo[0], hi[1] - lo[1]);
-  MF_CHECK(size > 0, MF_ERR_INPUT, "%s:%d: <sheet> all its vertices coincide", src, sheet_line(s));
-  double snap = 1e-9 * size;
+  w->size = hypot(hi[0] - lo[0], hi[1] - lo[1]);
+  MF_CHECK(w->size > 0, MF_ERR_INPUT, "%s:%d: <sheet> all its vertices coincide", src, sheet_line(s));
+  w->snap = 1e-9 * w->size;
+  return 0;
+}
 
-  /* 1. the arrangement */
-  MF_MALLOC_GOTO(okind, ne0, int);
-  MF_MALLOC_GOTO(oline, ne0, int);
+/* 1. Every edge a segment of the exact arrangement (w->P). */
+static int build_arrangement(build_ws *w) {
+  int err = 0, nv0 = w->nv0, ne0 = w->ne0;
+  const mf_sheet *s = w->s;
+  const char *src = w->src;
+  char what[400];
+  MF_MALLOC_GOTO(w->okind, ne0, int);
+  MF_MALLOC_GOTO(w->oline, ne0, int);
   for (int e = 0; e < ne0; ++e) {
-    okind[e] = (int)mf_sheet_edge_get(s, e)->kind;
-    oline[e] = mf_sheet_edge_get(s, e)->line;
+    w->okind[e] = (int)mf_sheet_edge_get(s, e)->kind;
+    w->oline[e] = mf_sheet_edge_get(s, e)->line;
   }
-  MF_CALL_GOTO(mf_geom_create(snap, &g));
+  MF_CALL_GOTO(mf_geom_create(w->snap, &w->g));
   for (int e = 0; e < ne0; ++e) {
     const mf_sheet_edge *ed = mf_sheet_edge_get(s, e);
     MF_CHECK_GOTO(ed->v[0] >= 0 && ed->v[0] < nv0 && ed->v[1] >= 0 && ed->v[1] < nv0, MF_ERR_INPUT,
@@ -223,44 +250,52 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     xy[0] = a[0]; xy[1] = a[1]; xy[2] = b[0]; xy[3] = b[1];
     edge_what(s, src, e, what, sizeof what);
     int c = 0;
-    MF_CALL_GOTO(mf_geom_add_segment(g, xy, e, what, &c));
+    MF_CALL_GOTO(mf_geom_add_segment(w->g, xy, e, what, &c));
     MF_CHECK_GOTO(c == e, MF_ERR_INTERNAL, "geometry: curve %d for edge %d", c, e);
   }
-  MF_CALL_GOTO(mf_geom_build(g, &P));
+  MF_CALL_GOTO(mf_geom_build(w->g, &w->P));
+done:
+  return err;
+}
 
-  /* partition vertices -> sheet vertices (originals keep their index) */
-  MF_MALLOC_GOTO(vmap, P->n_vertices, int);
-  MF_MALLOC_GOTO(owner, nv0, int);
+/* Partition vertices -> sheet vertices (originals keep their index, new ones appended and
+ * named v<index>); every vertex named and on an edge. */
+static int build_vertices(build_ws *w) {
+  int err = 0, nv0 = w->nv0, n_new = 0;
+  mf_sheet *s = w->s;
+  const mf_geom_partition *P = w->P;
+  const char *src = w->src;
+  char what[400];
+  MF_MALLOC_GOTO(w->vmap, P->n_vertices, int);
+  MF_MALLOC_GOTO(w->owner, nv0, int);
+  int *vmap = w->vmap, *owner = w->owner;
   for (int i = 0; i < nv0; ++i) owner[i] = -1;
-  {
-    int n_new = 0;
-    for (int i = 0; i < P->n_vertices; ++i) {
-      vmap[i] = -1;
-      double x = P->xy[2 * i], y = P->xy[2 * i + 1];
-      for (int j = 0; j < nv0; ++j) {
-        double p[2];
-        mf_sheet_vertex(s, j, p);
-        if (hypot(p[0] - x, p[1] - y) > 2 * snap) continue;
-        if (vmap[i] >= 0) {
-          snprintf(what, sizeof what, "%s", mf_sheet_vertex_id(s, vmap[i]));
-          err = BADI("%s:%d: <vertex id=\"%s\"> lies within %g m of <vertex id=\"%s\"> (line %d): merge the two", src,
-                     mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j), hypot(p[0] - x, p[1] - y), what,
-                     mf_sheet_vertex_line(s, vmap[i]));
-          goto done;
-        }
-        vmap[i] = j;
-      }
+  for (int i = 0; i < P->n_vertices; ++i) {
+    vmap[i] = -1;
+    double x = P->xy[2 * i], y = P->xy[2 * i + 1];
+    for (int j = 0; j < nv0; ++j) {
+      double p[2];
+      mf_sheet_vertex(s, j, p);
+      if (hypot(p[0] - x, p[1] - y) > 2 * w->snap) continue;
       if (vmap[i] >= 0) {
-        owner[vmap[i]] = i;
-        continue;
+        snprintf(what, sizeof what, "%s", mf_sheet_vertex_id(s, vmap[i]));
+        err = BADI("%s:%d: <vertex id=\"%s\"> lies within %g m of <vertex id=\"%s\"> (line %d): merge the two", src,
+                   mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j), hypot(p[0] - x, p[1] - y), what,
+                   mf_sheet_vertex_line(s, vmap[i]));
+        goto done;
       }
-      char id[64];
-      int k = nv0 + n_new;
-      snprintf(id, sizeof id, "v%d", k);
-      for (int t = 0; mf_sheet_find_vertex(s, id) >= 0; ++t) snprintf(id, sizeof id, "v%d_%d", k, t);
-      MF_CALL_GOTO(mf_sheet_add_vertex(s, x, y, id, 0, &vmap[i]));
-      ++n_new;
+      vmap[i] = j;
     }
+    if (vmap[i] >= 0) {
+      owner[vmap[i]] = i;
+      continue;
+    }
+    char id[64];
+    int k = nv0 + n_new;
+    snprintf(id, sizeof id, "v%d", k);
+    for (int t = 0; mf_sheet_find_vertex(s, id) >= 0; ++t) snprintf(id, sizeof id, "v%d_%d", k, t);
+    MF_CALL_GOTO(mf_sheet_add_vertex(s, x, y, id, 0, &vmap[i]));
+    ++n_new;
   }
   for (int j = 0; j < nv0; ++j) /* every vertex gets a name (v<index>), so that every format round-trips it */
     if (!mf_sheet_vertex_id(s, j)[0]) {
@@ -272,9 +307,21 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
   for (int j = 0; j < nv0; ++j)
     MF_CHECK_GOTO(owner[j] >= 0, MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> is on no edge; every vertex must end a crease or a "
                   "boundary edge", src, mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j));
+done:
+  return err;
+}
 
-  /* edges: pieces of the originals, in order along each */
-  MF_MALLOC_GOTO(pieces, P->n_edges, piece);
+/* The edges: the pieces of the originals, in order along each (overlapping edges must agree;
+ * with faces given every edge comes back whole); set on the sheet when its faces are computed. */
+static int build_edges(build_ws *w) {
+  int err = 0;
+  mf_sheet *s = w->s;
+  const mf_geom_partition *P = w->P;
+  const char *src = w->src;
+  const int *vmap = w->vmap;
+  char what[400];
+  MF_MALLOC_GOTO(w->pieces, P->n_edges, piece);
+  piece *pieces = w->pieces;
   for (int pe = 0; pe < P->n_edges; ++pe) {
     int s0 = P->edge_src_start[pe], s1 = P->edge_src_start[pe + 1];
     MF_CHECK_GOTO(s1 > s0, MF_ERR_INTERNAL, "geometry: partition edge %d has no source", pe);
@@ -288,7 +335,7 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
                    eo->line, mf_edge_kind_letter(eo->kind), mf_edge_kind_letter(eq->kind));
         goto done;
       }
-      MF_CHECK_GOTO(!given_faces, MF_ERR_INPUT, "%s:%d: <crease> overlaps the edge of line %d (with faces given, edges "
+      MF_CHECK_GOTO(!w->given_faces, MF_ERR_INPUT, "%s:%d: <crease> overlaps the edge of line %d (with faces given, edges "
                     "must meet only at vertices)", src, eq->line, eo->line);
     }
     double a[2], b[2], pa[2], pb[2];
@@ -305,7 +352,7 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     pieces[pe].piece_v[1] = ta <= tb ? vmap[vb] : vmap[va];
   }
   qsort(pieces, (size_t)P->n_edges, sizeof *pieces, cmp_piece);
-  if (given_faces) /* every edge must come back whole */
+  if (w->given_faces) /* every edge must come back whole */
     for (int k = 0; k + 1 < P->n_edges; ++k)
       if (pieces[k].orig == pieces[k + 1].orig) {
         double x[2];
@@ -315,101 +362,131 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
                    "only at their end vertices (leave the faces out to have them computed)", what, x[0], x[1]);
         goto done;
       }
-  MF_MALLOC_GOTO(edges, P->n_edges, mf_sheet_edge);
+  MF_MALLOC_GOTO(w->edges, P->n_edges, mf_sheet_edge);
   for (int k = 0; k < P->n_edges; ++k) {
-    edges[k] = *mf_sheet_edge_get(s, pieces[k].orig);
-    edges[k].v[0] = pieces[k].piece_v[0];
-    edges[k].v[1] = pieces[k].piece_v[1];
+    w->edges[k] = *mf_sheet_edge_get(s, pieces[k].orig);
+    w->edges[k].v[0] = pieces[k].piece_v[0];
+    w->edges[k].v[1] = pieces[k].piece_v[1];
   }
-  if (!given_faces) MF_CALL_GOTO(mf_sheet_set_edges(s, edges, P->n_edges));
+  if (!w->given_faces) MF_CALL_GOTO(mf_sheet_set_edges(s, w->edges, P->n_edges));
+done:
+  return err;
+}
 
-  /* 2. faces from the arrangement */
-  if (!given_faces) {
-    int nf = P->n_faces, any_b = 0;
-    MF_MALLOC_GOTO(inside, nf + 1, int); /* index f + 1; 0 = the unbounded face */
-    MF_MALLOC_GOTO(queue, nf + 1, int);
-    for (int pe = 0; pe < P->n_edges; ++pe) any_b |= okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
-    for (int f = 0; f <= nf; ++f) inside[f] = any_b ? -1 : (f > 0);
-    if (any_b) { /* walk from the outside: a B edge toggles */
-      int qh = 0, qt = 0;
-      inside[0] = 0;
-      queue[qt++] = 0;
-      while (qh < qt) {
-        int f = queue[qh++];
-        for (int pe = 0; pe < P->n_edges; ++pe) {
-          int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
-          if (l == r || (l != f && r != f)) continue;
-          int o = l == f ? r : l;
-          int b = okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
-          int want = b ? !inside[f] : inside[f];
-          if (inside[o] < 0) {
-            inside[o] = want;
-            queue[qt++] = o;
-          } else if (inside[o] != want) {
-            int oe = P->edge_src[P->edge_src_start[pe]];
-            if (oline[oe] > 0) snprintf(what, sizeof what, "%s:%d: <crease>", src, oline[oe]);
-            else snprintf(what, sizeof what, "%s: edge %d", src, oe);
-            err = BADI("%s: the boundary (B) edges do not close into loops around the sheet: a region is both inside "
-                       "and outside here", what);
-            goto done;
-          }
+/* 2a. Which faces of the arrangement lie inside the sheet (w->inside, index f + 1; 0 the
+ * unbounded face): a walk from the outside in which a B edge toggles; without B edges every
+ * bounded face. */
+static int build_inside(build_ws *w) {
+  int err = 0;
+  const mf_geom_partition *P = w->P;
+  const int *okind = w->okind;
+  int nf = P->n_faces, any_b = 0;
+  char what[400];
+  MF_MALLOC_GOTO(w->inside, nf + 1, int);
+  MF_MALLOC_GOTO(w->queue, nf + 1, int);
+  int *inside = w->inside, *queue = w->queue;
+  for (int pe = 0; pe < P->n_edges; ++pe) any_b |= okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
+  for (int f = 0; f <= nf; ++f) inside[f] = any_b ? -1 : (f > 0);
+  if (any_b) { /* walk from the outside: a B edge toggles */
+    int qh = 0, qt = 0;
+    inside[0] = 0;
+    queue[qt++] = 0;
+    while (qh < qt) {
+      int f = queue[qh++];
+      for (int pe = 0; pe < P->n_edges; ++pe) {
+        int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
+        if (l == r || (l != f && r != f)) continue;
+        int o = l == f ? r : l;
+        int b = okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
+        int want = b ? !inside[f] : inside[f];
+        if (inside[o] < 0) {
+          inside[o] = want;
+          queue[qt++] = o;
+        } else if (inside[o] != want) {
+          int oe = P->edge_src[P->edge_src_start[pe]];
+          if (w->oline[oe] > 0) snprintf(what, sizeof what, "%s:%d: <crease>", w->src, w->oline[oe]);
+          else snprintf(what, sizeof what, "%s: edge %d", w->src, oe);
+          err = BADI("%s: the boundary (B) edges do not close into loops around the sheet: a region is both inside "
+                     "and outside here", what);
+          goto done;
         }
       }
     }
-    /* faces inside: the loops as vertex lists, holes bridged */
-    int total = 0, nin = 0;
-    for (int f = 0; f < nf; ++f)
-      if (inside[f + 1] == 1) {
-        ++nin;
-        for (int l = P->face_loop_start[f]; l < P->face_loop_start[f + 1]; ++l)
-          total += P->loop_start[l + 1] - P->loop_start[l] + 2;
-      }
-    for (int pe = 0; pe < P->n_edges; ++pe) total += 4 * (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]);
-    MF_CHECK_GOTO(nin > 0, MF_ERR_INPUT, "%s:%d: <sheet> its edges enclose no face", src, sheet_line(s));
-    MF_MALLOC_GOTO(loopbuf, total + 1, int);
-    MF_MALLOC_GOTO(fverts, total + 1, int);
-    MF_MALLOC_GOTO(keys, nin, face_key);
-    int nk = 0;
-    for (int f = 0; f < nf; ++f) {
-      if (inside[f + 1] != 1) continue;
-      int l0 = P->face_loop_start[f];
-      int n = loop_vertices(P, l0, vmap, loopbuf);
-      int m = 0;
-      for (int i = 1; i < n; ++i)
-        if (loopbuf[i] < loopbuf[m]) m = i;
-      keys[nk].m = loopbuf[m];
-      keys[nk].next = loopbuf[(m + 1) % n];
-      keys[nk].f = f;
-      ++nk;
+  }
+done:
+  return err;
+}
+
+/* 2b. The faces inside as the sheet's faces: each loop from its smallest vertex, holes and slits
+ * bridged, in the canonical order. */
+static int build_faces(build_ws *w) {
+  int err = 0;
+  mf_sheet *s = w->s;
+  const mf_geom_partition *P = w->P;
+  const int *vmap = w->vmap, *inside = w->inside;
+  int nf = P->n_faces, total = 0, nin = 0;
+  for (int f = 0; f < nf; ++f)
+    if (inside[f + 1] == 1) {
+      ++nin;
+      for (int l = P->face_loop_start[f]; l < P->face_loop_start[f + 1]; ++l)
+        total += P->loop_start[l + 1] - P->loop_start[l] + 2;
     }
-    qsort(keys, (size_t)nk, sizeof *keys, cmp_face_key);
-    MF_CALL_GOTO(mf_sheet_clear_faces(s));
-    for (int k = 0; k < nk; ++k) {
-      int f = keys[k].f, l0 = P->face_loop_start[f];
-      int n = loop_vertices(P, l0, vmap, loopbuf), m = 0, nfv = 0;
-      for (int i = 1; i < n; ++i)
-        if (loopbuf[i] < loopbuf[m]) m = i;
-      for (int i = 0; i < n; ++i) fverts[nfv++] = loopbuf[(m + i) % n];
-      int anchor = fverts[0];
-      for (int l = l0 + 1; l < P->face_loop_start[f + 1]; ++l) { /* a hole: ... anchor, h0 ... hk, h0, (anchor) */
-        int nh = loop_vertices(P, l, vmap, loopbuf);
+  for (int pe = 0; pe < P->n_edges; ++pe) total += 4 * (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]);
+  MF_CHECK_GOTO(nin > 0, MF_ERR_INPUT, "%s:%d: <sheet> its edges enclose no face", w->src, sheet_line(s));
+  MF_MALLOC_GOTO(w->loopbuf, total + 1, int);
+  MF_MALLOC_GOTO(w->fverts, total + 1, int);
+  MF_MALLOC_GOTO(w->keys, nin, face_key);
+  int *loopbuf = w->loopbuf, *fverts = w->fverts;
+  face_key *keys = w->keys;
+  int nk = 0;
+  for (int f = 0; f < nf; ++f) {
+    if (inside[f + 1] != 1) continue;
+    int l0 = P->face_loop_start[f];
+    int n = loop_vertices(P, l0, vmap, loopbuf);
+    int m = 0;
+    for (int i = 1; i < n; ++i)
+      if (loopbuf[i] < loopbuf[m]) m = i;
+    keys[nk].m = loopbuf[m];
+    keys[nk].next = loopbuf[(m + 1) % n];
+    keys[nk].f = f;
+    ++nk;
+  }
+  qsort(keys, (size_t)nk, sizeof *keys, cmp_face_key);
+  MF_CALL_GOTO(mf_sheet_clear_faces(s));
+  for (int k = 0; k < nk; ++k) {
+    int f = keys[k].f, l0 = P->face_loop_start[f];
+    int n = loop_vertices(P, l0, vmap, loopbuf), m = 0, nfv = 0;
+    for (int i = 1; i < n; ++i)
+      if (loopbuf[i] < loopbuf[m]) m = i;
+    for (int i = 0; i < n; ++i) fverts[nfv++] = loopbuf[(m + i) % n];
+    int anchor = fverts[0];
+    for (int l = l0 + 1; l < P->face_loop_start[f + 1]; ++l) { /* a hole: ... anchor, h0 ... hk, h0, (anchor) */
+      int nh = loop_vertices(P, l, vmap, loopbuf);
+      fverts[nfv++] = anchor;
+      for (int i = 0; i < nh; ++i) fverts[nfv++] = loopbuf[i];
+      fverts[nfv++] = loopbuf[0];
+    }
+    for (int pe = 0; pe < P->n_edges; ++pe) /* a slit (the kernel leaves it out of the loops): ... anchor, p, q, p, (anchor) */
+      if (P->edge_face[2 * pe] == f && P->edge_face[2 * pe + 1] == f) {
         fverts[nfv++] = anchor;
-        for (int i = 0; i < nh; ++i) fverts[nfv++] = loopbuf[i];
-        fverts[nfv++] = loopbuf[0];
+        fverts[nfv++] = vmap[P->edge_v[2 * pe]];
+        fverts[nfv++] = vmap[P->edge_v[2 * pe + 1]];
+        fverts[nfv++] = vmap[P->edge_v[2 * pe]];
       }
-      for (int pe = 0; pe < P->n_edges; ++pe) /* a slit (the kernel leaves it out of the loops): ... anchor, p, q, p, (anchor) */
-        if (P->edge_face[2 * pe] == f && P->edge_face[2 * pe + 1] == f) {
-          fverts[nfv++] = anchor;
-          fverts[nfv++] = vmap[P->edge_v[2 * pe]];
-          fverts[nfv++] = vmap[P->edge_v[2 * pe + 1]];
-          fverts[nfv++] = vmap[P->edge_v[2 * pe]];
-        }
-      /* mf_sheet_add_face stores CCW; the outer loop is CCW and the bridged holes keep the sign */
-      MF_CALL_GOTO(mf_sheet_add_face(s, fverts, nfv, 0, NULL));
-    }
+    /* mf_sheet_add_face stores CCW; the outer loop is CCW and the bridged holes keep the sign */
+    MF_CALL_GOTO(mf_sheet_add_face(s, fverts, nfv, 0, NULL));
   }
+done:
+  return err;
+}
 
-  /* 3. triangles: CDT of the vertices with the edges (and given faces' sides) as constraints */
+/* 3a. The triangulation's constraints: every edge, and the sides of given faces but for bridges
+ * and slits (w->seg over sheet vertices); each face's directed sides (w->dirmap; two faces along
+ * one side the same way overlap). */
+static int build_constraints(build_ws *w) {
+  int err = 0, nseg = 0;
+  const mf_sheet *s = w->s;
+  char what[400];
   int nv = mf_sheet_n_vertices(s), nf = mf_sheet_n_faces(s), ne = mf_sheet_n_edges(s);
   int nfv_total = 0;
   for (int f = 0; f < nf; ++f) {
@@ -418,15 +495,15 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     mf_sheet_face(s, f, &v, &n);
     nfv_total += n;
   }
-  MF_CALL_GOTO(pm_init(&dirmap, (size_t)nfv_total));
-  MF_CALL_GOTO(pm_init(&conmap, (size_t)(ne + nfv_total)));
-  MF_MALLOC_GOTO(used, nv, int);
-  MF_MALLOC_GOTO(seg, 2 * (ne + nfv_total), int);
-  int nseg = 0;
+  MF_CALL_GOTO(pm_init(&w->dirmap, (size_t)nfv_total));
+  MF_CALL_GOTO(pm_init(&w->conmap, (size_t)(ne + nfv_total)));
+  MF_MALLOC_GOTO(w->used, nv, int);
+  MF_MALLOC_GOTO(w->seg, 2 * (ne + nfv_total), int);
+  int *used = w->used, *seg = w->seg;
   for (int e = 0; e < ne; ++e) {
     const mf_sheet_edge *ed = mf_sheet_edge_get(s, e);
     int a = ed->v[0] < ed->v[1] ? ed->v[0] : ed->v[1], b = ed->v[0] < ed->v[1] ? ed->v[1] : ed->v[0], old;
-    pm_put(&conmap, a, b, 1, &old);
+    pm_put(&w->conmap, a, b, 1, &old);
     seg[2 * nseg] = a;
     seg[2 * nseg + 1] = b;
     ++nseg;
@@ -439,9 +516,9 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     for (int i = 0; i < n; ++i) {
       int a = v[i], b = v[(i + 1) % n], old;
       if (a == b) continue;
-      pm_put(&dirmap, a, b, f, &old);
+      pm_put(&w->dirmap, a, b, f, &old);
       if (old != f) {
-        where(src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
+        where(w->src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
         err = BADI("%s overlaps the face of line %d (both run along the side %s-%s the same way)", what,
                    mf_sheet_face_line(s, old), mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b));
         goto done;
@@ -449,68 +526,90 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
       used[a] = 1;
     }
   }
-  if (given_faces) /* the sides of given faces are constraints, except bridges and slits (run both ways in one loop) */
+  if (w->given_faces) /* the sides of given faces are constraints, except bridges and slits (run both ways in one loop) */
     for (int f = 0; f < nf; ++f) {
       const int *v;
       int n, old;
       mf_sheet_face(s, f, &v, &n);
       for (int i = 0; i < n; ++i) {
         int a = v[i], b = v[(i + 1) % n];
-        if (a == b || pm_get(&dirmap, b, a) == f) continue;
+        if (a == b || pm_get(&w->dirmap, b, a) == f) continue;
         int lo2 = a < b ? a : b, hi2 = a < b ? b : a;
-        if (pm_get(&conmap, lo2, hi2) >= 0) continue;
-        pm_put(&conmap, lo2, hi2, 1, &old);
+        if (pm_get(&w->conmap, lo2, hi2) >= 0) continue;
+        pm_put(&w->conmap, lo2, hi2, 1, &old);
         seg[2 * nseg] = lo2;
         seg[2 * nseg + 1] = hi2;
         ++nseg;
       }
     }
-  int ncdt = 0;
-  MF_MALLOC_GOTO(cdt_index, nv, int);
-  MF_MALLOC_GOTO(cdt_vertex, nv, int);
-  MF_MALLOC_GOTO(cxy, 2 * nv, double);
+done:
+  w->nseg = nseg;
+  return err;
+}
+
+/* 3b. The constrained Delaunay triangulation of the vertices in use (w->tri over sheet vertices). */
+static int build_triangulation(build_ws *w) {
+  int err = 0, ncdt = 0;
+  const mf_sheet *s = w->s;
+  int nv = mf_sheet_n_vertices(s);
+  MF_MALLOC_GOTO(w->cdt_index, nv, int);
+  MF_MALLOC_GOTO(w->cdt_vertex, nv, int);
+  MF_MALLOC_GOTO(w->cxy, 2 * nv, double);
   for (int i = 0; i < nv; ++i) {
-    cdt_index[i] = -1;
-    if (!used[i]) continue;
+    w->cdt_index[i] = -1;
+    if (!w->used[i]) continue;
     double p[2];
     mf_sheet_vertex(s, i, p);
-    cdt_index[i] = ncdt;
-    cdt_vertex[ncdt] = i;
-    cxy[2 * ncdt] = p[0];
-    cxy[2 * ncdt + 1] = p[1];
+    w->cdt_index[i] = ncdt;
+    w->cdt_vertex[ncdt] = i;
+    w->cxy[2 * ncdt] = p[0];
+    w->cxy[2 * ncdt + 1] = p[1];
     ++ncdt;
   }
-  for (int k = 0; k < 2 * nseg; ++k) seg[k] = cdt_index[seg[k]];
-  MF_CALL_GOTO(distinct_points(s, src, cxy, cdt_vertex, ncdt));
-  int nt = 0;
-  err = mf_geom_triangulate(cxy, ncdt, seg, nseg, &tri, &nt);
+  w->ncdt = ncdt;
+  for (int k = 0; k < 2 * w->nseg; ++k) w->seg[k] = w->cdt_index[w->seg[k]];
+  MF_CALL_GOTO(distinct_points(s, w->src, w->cxy, w->cdt_vertex, ncdt));
+  err = mf_geom_triangulate(w->cxy, ncdt, w->seg, w->nseg, &w->tri, &w->nt);
   if (err == MF_ERR_INPUT) {                          /* in the file's terms */
     char msg[1024];
     memcpy(msg, mf_error_last()->msg, sizeof msg);
     msg[sizeof msg - 1] = '\0';
-    err = BADI("%s: the sheet cannot be triangulated (%s): creases that cross must meet at a vertex", src, msg);
+    err = BADI("%s: the sheet cannot be triangulated (%s): creases that cross must meet at a vertex", w->src, msg);
   }
   if (err) goto done;
-  for (int k = 0; k < 3 * nt; ++k) tri[k] = cdt_vertex[tri[k]];
-  MF_CALL_GOTO(pm_init(&trimap, (size_t)(3 * nt)));
-  MF_MALLOC_GOTO(tri_face, nt, int);
-  mf_free(queue);
-  MF_MALLOC_GOTO(queue, nt, int);
+  for (int k = 0; k < 3 * w->nt; ++k) w->tri[k] = w->cdt_vertex[w->tri[k]];
+done:
+  return err;
+}
+
+/* 3c. Each triangle's face: the face on whose side of a directed face side it lies, spread to
+ * neighbours across unconstrained sides (w->tri_face, -1: outside every face). */
+static int build_triangle_faces(build_ws *w) {
+  int err = 0, nt = w->nt;
+  const mf_sheet *s = w->s;
+  const int *tri = w->tri;
+  char what[400], w2[400];
+  MF_CALL_GOTO(pm_init(&w->trimap, (size_t)(3 * nt)));
+  MF_MALLOC_GOTO(w->tri_face, nt, int);
+  mf_free(w->queue);
+  w->queue = NULL;
+  MF_MALLOC_GOTO(w->queue, nt, int);
+  int *tri_face = w->tri_face, *queue = w->queue;
   int qh = 0, qt = 0;
   for (int t = 0; t < nt; ++t) {
     tri_face[t] = -1;
-    for (int k = 0; k < 3; ++k) pm_put(&trimap, tri[3 * t + k], tri[3 * t + (k + 1) % 3], t, NULL);
+    for (int k = 0; k < 3; ++k) pm_put(&w->trimap, tri[3 * t + k], tri[3 * t + (k + 1) % 3], t, NULL);
   }
   for (int t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) {
-      int f = pm_get(&dirmap, tri[3 * t + k], tri[3 * t + (k + 1) % 3]);
+      int f = pm_get(&w->dirmap, tri[3 * t + k], tri[3 * t + (k + 1) % 3]);
       if (f < 0) continue;
       if (tri_face[t] < 0) {
         tri_face[t] = f;
         queue[qt++] = t;
       } else if (tri_face[t] != f) {
-        where(src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
-        where(src, mf_sheet_face_line(s, tri_face[t]), "<face>", w2, sizeof w2);
+        where(w->src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
+        where(w->src, mf_sheet_face_line(s, tri_face[t]), "<face>", w2, sizeof w2);
         err = BADI("%s overlaps %s: the faces must tile the sheet without overlapping", what, w2);
         goto done;
       }
@@ -519,60 +618,97 @@ int mf_sheet_build(mf_sheet *s, const char *source) {
     int t = queue[qh++];
     for (int k = 0; k < 3; ++k) {
       int a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3];
-      if (pm_get(&conmap, a < b ? a : b, a < b ? b : a) >= 0) continue;
-      int u = pm_get(&trimap, b, a);
+      if (pm_get(&w->conmap, a < b ? a : b, a < b ? b : a) >= 0) continue;
+      int u = pm_get(&w->trimap, b, a);
       if (u < 0) continue;
       if (tri_face[u] < 0) {
         tri_face[u] = tri_face[t];
         queue[qt++] = u;
       } else if (tri_face[u] != tri_face[t]) {
-        where(src, mf_sheet_face_line(s, tri_face[t]), "<face>", what, sizeof what);
-        where(src, mf_sheet_face_line(s, tri_face[u]), "<face>", w2, sizeof w2);
+        where(w->src, mf_sheet_face_line(s, tri_face[t]), "<face>", what, sizeof what);
+        where(w->src, mf_sheet_face_line(s, tri_face[u]), "<face>", w2, sizeof w2);
         err = BADI("%s and %s are not separated by edges: give the edges between faces as <crease> elements", what, w2);
         goto done;
       }
     }
   }
-  MF_MALLOC_GOTO(keep_tri, 3 * nt, int);
-  MF_MALLOC_GOTO(keep_face, nt, int);
-  MF_MALLOC_GOTO(farea, nf, double);
-  int nk = 0;
+done:
+  return err;
+}
+
+/* 3d. The triangles inside a face set on the sheet, once the triangles of each face add up to
+ * its area. */
+static int build_keep_triangles(build_ws *w) {
+  int err = 0, nt = w->nt, nk = 0;
+  mf_sheet *s = w->s;
+  const int *tri = w->tri, *tri_face = w->tri_face;
+  int nf = mf_sheet_n_faces(s);
+  char what[400];
+  MF_MALLOC_GOTO(w->keep_tri, 3 * nt, int);
+  MF_MALLOC_GOTO(w->keep_face, nt, int);
+  MF_MALLOC_GOTO(w->farea, nf, double);
+  double *farea = w->farea;
   for (int t = 0; t < nt; ++t) {
     if (tri_face[t] < 0) continue;
     double p[3][2];
     for (int k = 0; k < 3; ++k) mf_sheet_vertex(s, tri[3 * t + k], p[k]);
     farea[tri_face[t]] += 0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]));
-    for (int k = 0; k < 3; ++k) keep_tri[3 * nk + k] = tri[3 * t + k];
-    keep_face[nk++] = tri_face[t];
+    for (int k = 0; k < 3; ++k) w->keep_tri[3 * nk + k] = tri[3 * t + k];
+    w->keep_face[nk++] = tri_face[t];
   }
   for (int f = 0; f < nf; ++f) {
     double a = 0;
     mf_sheet_face_area(s, f, &a, NULL);
-    if (!(fabs(farea[f] - a) <= 1e-9 * fabs(a) + 1e-12 * size * size)) {
-      where(src, mf_sheet_face_line(s, f), given_faces ? "<face>" : "face", what, sizeof what);
+    if (!(fabs(farea[f] - a) <= 1e-9 * fabs(a) + 1e-12 * w->size * w->size)) {
+      where(w->src, mf_sheet_face_line(s, f), w->given_faces ? "<face>" : "face", what, sizeof what);
       err = BADI("%s %d: its triangles cover %g m^2 but it has area %g m^2: faces overlap or leave gaps, or an edge "
                  "crosses a face", what, f, farea[f], a);
       goto done;
     }
   }
-  MF_CALL_GOTO(mf_sheet_set_triangles(s, keep_tri, keep_face, nk));
+  MF_CALL_GOTO(mf_sheet_set_triangles(s, w->keep_tri, w->keep_face, nk));
+done:
+  return err;
+}
 
-  /* 4. patches */
+/* 4. The patches' faces checked, those without one located. */
+static int build_patches(build_ws *w) {
+  mf_sheet *s = w->s;
+  int nf = mf_sheet_n_faces(s);
   for (int i = 0; i < mf_sheet_n_patches(s); ++i) {
     const mf_sheet_patch *q = mf_sheet_patch_get(s, i);
-    MF_CHECK_GOTO(q->face < nf, MF_ERR_INPUT, "%s:%d: <patch> face=\"%d\" names no face (the sheet has %d, numbered 0 to %d)",
-                  src, q->line, q->face, nf, nf - 1);
+    MF_CHECK(q->face < nf, MF_ERR_INPUT, "%s:%d: <patch> face=\"%d\" names no face (the sheet has %d, numbered 0 to %d)",
+             w->src, q->line, q->face, nf, nf - 1);
   }
-  MF_CALL_GOTO(mf_sheet_locate_patches(s, src));
+  return mf_sheet_locate_patches(s, w->src);
+}
+
+int mf_sheet_build(mf_sheet *s, const char *source) {
+  int err = 0;
+  build_ws w;
+  memset(&w, 0, sizeof w);
+  MF_CHECK(s != NULL, MF_ERR_USAGE, "mf_sheet_build: no sheet");
+  w.s = s;
+  w.src = source ? source : "";
+  w.nv0 = mf_sheet_n_vertices(s);
+  w.ne0 = mf_sheet_n_edges(s);
+  w.given_faces = mf_sheet_n_faces(s) > 0;
+  MF_CHECK(w.nv0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d vertices; a sheet needs at least 3", w.src, sheet_line(s), w.nv0);
+  MF_CHECK(w.ne0 >= 3, MF_ERR_INPUT, "%s:%d: <sheet> has %d edges; a sheet needs at least its boundary", w.src,
+           sheet_line(s), w.ne0);
+  MF_CALL_GOTO(build_scale(&w));
+  MF_CALL_GOTO(build_arrangement(&w));
+  MF_CALL_GOTO(build_vertices(&w));
+  MF_CALL_GOTO(build_edges(&w));
+  if (!w.given_faces) {
+    MF_CALL_GOTO(build_inside(&w));
+    MF_CALL_GOTO(build_faces(&w));
+  }
+  MF_CALL_GOTO(build_constraints(&w));
+  MF_CALL_GOTO(build_triangulation(&w));
+  MF_CALL_GOTO(build_triangle_faces(&w));
+  MF_CALL_GOTO(build_keep_triangles(&w));
+  MF_CALL_GOTO(build_patches(&w));
 done:
-  mf_geom_free_partition(&P);
-  mf_geom_destroy(&g);
-  pm_free(&dirmap);
-  pm_free(&conmap);
-  pm_free(&trimap);
-  mf_free(vmap); mf_free(owner); mf_free(inside); mf_free(queue); mf_free(loopbuf);
-  mf_free(fverts); mf_free(tri); mf_free(tri_face); mf_free(keep_tri); mf_free(keep_face);
-  mf_free(seg); mf_free(used); mf_free(cdt_index); mf_free(cdt_vertex); mf_free(cxy); mf_free(farea);
-  mf_free(pieces); mf_free(edges); mf_free(keys); mf_free(okind); mf_free(oline);
-  return err;
+  return build_done(&w, err);
 }
