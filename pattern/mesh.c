@@ -6,15 +6,12 @@
  * pattern layer never prints; a gmsh error becomes MF_ERR_INTERNAL with gmsh's message.
  *
  * Copyright (C) 2026 the magfold developers. SPDX-License-Identifier: GPL-3.0-or-later */
-#define _POSIX_C_SOURCE 200809L /* clock_gettime */
-
 #include "mesh_internal.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "gmsh_dl.h"
 
@@ -323,12 +320,6 @@ typedef struct {
   piece_t *piece;
   int n;
 } pieces_t;
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -690,31 +681,58 @@ static int sub_index_of(const pieces_t *ps, int i) {
   return k;
 }
 
-/* One meshing pass with structure size hs (m); fills *out. */
-static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geom_partition *part, const pieces_t *ps,
-                     const groups_t *gs, const double box[4], double hs, double hfar, mf_mesh **out) {
-  int err = 0;
-  int *loops = NULL, *ntag = NULL, *etype = NULL, *estart = NULL, *enode = NULL, *ereg = NULL, *epiece = NULL;
-  int *edn = NULL, *edg = NULL, *crv = NULL, *fields = NULL;
-  double *xy = NULL;
-  size_t *nodeTags = NULL, nodeTags_n = 0, coord_n = 0, pc_n = 0;
-  double *coord = NULL, *pcoord = NULL;
-  const char **rnames = NULL, **pnames = NULL, **gnames = NULL;
-  name48 *rbuf = NULL;
-  int np = mf_pattern_n_patches(p), nreg = 2 + np;
-  const mf_strip *st = mf_pattern_strip(p);
-  const mf_material *smat = mf_pattern_material(p, st->material);
-  int magnetic_strip = smat && smat->remanence > 0;
-  int ne = 0, ncon = 0, ned = 0, cap_e = 0, cap_c = 0, cap_d = 0, nf = 0;
-  double scale = 1e3; /* gmsh works in mm: sizes and coordinates of order 1 */
-  *out = NULL;
+/* gmsh works in mm: sizes and coordinates of order 1 */
+#define GMSH_MM_PER_M 1e3
 
+/* The workspace of one meshing pass (mesh_pass): its inputs, the size fields, gmsh's nodes, the
+ * elements and edges collected, the names; pass_done frees it and removes gmsh's model. */
+typedef struct {
+  const mf_pattern *p;
+  const mf_mesh_options *o;
+  const mf_geom_partition *part;
+  const pieces_t *ps;
+  const groups_t *gs;
+  double hs, hfar;                 /* m: the structure's and the far air's element size */
+  int *loops;                      /* a surface's curve loops */
+  int *fields, nfield;             /* the size fields, combined by a Min field */
+  int *crv, nmember;               /* the interface curves [nint], then the outline's [nsurf] from nmember */
+  size_t *nodeTags, nodeTags_n, coord_n, pc_n;
+  double *coord, *pcoord;          /* gmsh's nodes (mm) */
+  int *ntag;                       /* gmsh node tag -> index in nodeTags */
+  int *etype, *estart, *enode, *ereg, *epiece, ne, ncon, cap_e, cap_c;  /* the elements */
+  int *edn, *edg, ned, cap_d;      /* the boundary edges [3 ned] and their groups [ned] */
+  double *xy;                      /* [2 nf] m: the nodes elements use, in gmsh order */
+  int nf;
+  const char **rnames, **pnames, **gnames;
+  name48 *rbuf;
+} pass_ws;
+
+static int pass_done(pass_ws *w, int err) {
+  if (w->nodeTags) gmshFree(w->nodeTags);
+  if (w->coord) gmshFree(w->coord);
+  if (w->pcoord) gmshFree(w->pcoord);
+  mf_free(w->loops); mf_free(w->ntag); mf_free(w->etype); mf_free(w->estart); mf_free(w->enode); mf_free(w->ereg);
+  mf_free(w->epiece); mf_free(w->edn); mf_free(w->edg); mf_free(w->crv); mf_free(w->fields); mf_free(w->xy);
+  mf_free(w->rnames); mf_free(w->pnames); mf_free(w->gnames); mf_free(w->rbuf);
+  {
+    int ierr = 0;
+    gmshModelRemove(&ierr);
+  }
+  return err;
+}
+
+/* The partition as gmsh geometry: points, lines, curve loops, a plane surface per labelled face. */
+static int pass_geometry(pass_ws *w) {
+  int err = 0;
+  const mf_geom_partition *part = w->part;
+  const double scale = GMSH_MM_PER_M;
   GMSH_OK(gmshModelAdd("magfold", IERR));
   for (int v = 0; v < part->n_vertices; ++v)
     GMSH_OK(gmshModelGeoAddPoint(part->xy[2 * v] * scale, part->xy[2 * v + 1] * scale, 0, 0, v + 1, IERR));
   for (int e = 0; e < part->n_edges; ++e)
     GMSH_OK(gmshModelGeoAddLine(part->edge_v[2 * e] + 1, part->edge_v[2 * e + 1] + 1, e + 1, IERR));
-  MF_MALLOC_GOTO(loops, part->n_loops + 1, int);
+  MF_MALLOC_GOTO(w->loops, part->n_loops + 1, int);
+  int *loops = w->loops;
   for (int l = 0; l < part->n_loops; ++l) {
     GMSH_OK(gmshModelGeoAddCurveLoop(part->loop_edge + part->loop_start[l],
                                      (size_t)(part->loop_start[l + 1] - part->loop_start[l]), l + 1, 0, IERR));
@@ -726,104 +744,147 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
     GMSH_OK(gmshModelGeoAddPlaneSurface(loops, (size_t)nl, f + 1, IERR));
   }
   GMSH_OK(gmshModelGeoSynchronize(IERR));
-  if (o->quads)
+  if (w->o->quads)
     for (int f = 0; f < part->n_faces; ++f)
       if (part->face_label[f] >= 0) GMSH_OK(gmshModelMeshSetRecombine(2, f + 1, IERR));
+done:
+  return err;
+}
 
-  /* size fields: structure box, growth into the air, interfaces, creases */
-  {
-    const double big = 1e22;
-    double sx0 = 0, sx1 = st->length * scale, sy0 = 1e300, sy1 = -1e300;
-    int nfield = 0, nint = 0, nsurf = 0;
-    MF_MALLOC_GOTO(fields, 8 + ps->n, int);
-    int nmember = 0;
-    for (int i = 0; i < gs->n; ++i) nmember += gs->g[i].n;
-    MF_MALLOC_GOTO(crv, 2 * nmember + 1, int);
-    for (int i = 0; i < ps->n; ++i)
-      if (ps->piece[i].kind != KIND_AIR) { sy0 = fmin(sy0, ps->piece[i].y0 * scale); sy1 = fmax(sy1, ps->piece[i].y1 * scale); }
-    int fb;
-    GMSH_OK(fb = gmshModelMeshFieldAdd("Box", -1, IERR));
-    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "VIn", hs * scale, IERR));
-    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "VOut", big, IERR));
-    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "XMin", sx0, IERR));
-    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "XMax", sx1, IERR));
-    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "YMin", sy0, IERR));
-    GMSH_OK(gmshModelMeshFieldSetNumber(fb, "YMax", sy1, IERR));
-    fields[nfield++] = fb;
-    /* distance to the structure's outline and to the magnetic interfaces */
-    for (int i = 0; i < gs->n; ++i) {
-      const group_t *g = &gs->g[i];
-      int is_int = strncmp(g->name, "interface:", 10) == 0;
-      int is_surf = is_int || strcmp(g->name, "surface") == 0 || strcmp(g->name, "clamp") == 0 || strcmp(g->name, "end") == 0;
-      for (int k = 0; k < g->n; ++k) {
-        if (is_int) crv[nint++] = g->tags[k];
-        if (is_surf) crv[nmember + nsurf++] = g->tags[k];
-      }
+/* A Box field: size `size` (mm) inside [x0, x1] x [y0, y1] (mm), none outside; *tag the field. */
+static int box_field(double size, double x0, double x1, double y0, double y1, int *tag) {
+  int err = 0, fb;
+  const double big = 1e22;
+  GMSH_OK(fb = gmshModelMeshFieldAdd("Box", -1, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(fb, "VIn", size, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(fb, "VOut", big, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(fb, "XMin", x0, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(fb, "XMax", x1, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(fb, "YMin", y0, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(fb, "YMax", y1, IERR));
+  *tag = fb;
+done:
+  return err;
+}
+
+/* A Distance field to the curves crv [n] sampled at `points` per curve; *tag the field. */
+static int distance_field(const int *crv, int n, int points, int *tag) {
+  int err = 0, fd;
+  double *tags = NULL;
+  MF_MALLOC_GOTO(tags, n, double);
+  for (int k = 0; k < n; ++k) tags[k] = crv[k];
+  GMSH_OK(fd = gmshModelMeshFieldAdd("Distance", -1, IERR));
+  int ierr2 = 0;
+  gmshModelMeshFieldSetNumbers(fd, "CurvesList", tags, (size_t)n, &ierr2);
+  if (ierr2) { err = gmsh_error("Distance field", __LINE__); goto done; }
+  GMSH_OK(gmshModelMeshFieldSetNumber(fd, "NumPointsPerCurve", points, IERR));
+  *tag = fd;
+done:
+  mf_free(tags);
+  return err;
+}
+
+/* The structure's outline and magnetic interfaces (w->crv): the interface curves first
+ * (*nint), then the outline's from w->nmember (*nsurf). */
+static int outline_curves(pass_ws *w, int *nint, int *nsurf) {
+  int err = 0;
+  const groups_t *gs = w->gs;
+  w->nmember = 0;
+  for (int i = 0; i < gs->n; ++i) w->nmember += gs->g[i].n;
+  MF_MALLOC_GOTO(w->crv, 2 * w->nmember + 1, int);
+  *nint = *nsurf = 0;
+  for (int i = 0; i < gs->n; ++i) {
+    const group_t *g = &gs->g[i];
+    int is_int = strncmp(g->name, "interface:", 10) == 0;
+    int is_surf = is_int || strcmp(g->name, "surface") == 0 || strcmp(g->name, "clamp") == 0 || strcmp(g->name, "end") == 0;
+    for (int k = 0; k < g->n; ++k) {
+      if (is_int) w->crv[(*nint)++] = g->tags[k];
+      if (is_surf) w->crv[w->nmember + (*nsurf)++] = g->tags[k];
     }
-    if (!o->no_air && nsurf > 0) {
-      int fd, ft;
-      double *tags = NULL;
-      MF_MALLOC_GOTO(tags, nsurf, double);
-      for (int k = 0; k < nsurf; ++k) tags[k] = crv[nmember + k];
-      GMSH_OK(fd = gmshModelMeshFieldAdd("Distance", -1, IERR));
-      int ierr2 = 0;
-      gmshModelMeshFieldSetNumbers(fd, "CurvesList", tags, (size_t)nsurf, &ierr2);
-      mf_free(tags);
-      if (ierr2) { err = gmsh_error("Distance field", __LINE__); goto done; }
-      GMSH_OK(gmshModelMeshFieldSetNumber(fd, "NumPointsPerCurve", 200, IERR));
-      GMSH_OK(ft = gmshModelMeshFieldAdd("Threshold", -1, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "InField", fd, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMin", hs * scale, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMax", hfar * scale, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMin", 0, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMax", (hfar - hs) / o->growth * scale, IERR));
-      fields[nfield++] = ft;
-    }
-    if (nint > 0 && o->interface_factor < 1) {
-      int fd, ft;
-      double *tags = NULL;
-      MF_MALLOC_GOTO(tags, nint, double);
-      for (int k = 0; k < nint; ++k) tags[k] = crv[k];
-      GMSH_OK(fd = gmshModelMeshFieldAdd("Distance", -1, IERR));
-      int ierr2 = 0;
-      gmshModelMeshFieldSetNumbers(fd, "CurvesList", tags, (size_t)nint, &ierr2);
-      mf_free(tags);
-      if (ierr2) { err = gmsh_error("Distance field", __LINE__); goto done; }
-      GMSH_OK(gmshModelMeshFieldSetNumber(fd, "NumPointsPerCurve", 400, IERR));
-      GMSH_OK(ft = gmshModelMeshFieldAdd("Threshold", -1, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "InField", fd, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMin", o->interface_factor * hs * scale, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMax", hs * scale, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMin", 0.5 * o->interface_factor * hs * scale, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMax", 3 * hs * scale, IERR));
-      GMSH_OK(gmshModelMeshFieldSetNumber(ft, "StopAtDistMax", 1, IERR)); /* no constraint beyond */
-      fields[nfield++] = ft;
-    }
-    if (o->crease_factor < 1)
-      for (int i = 0; i < ps->n; ++i) {
-        const piece_t *c = &ps->piece[i];
-        if (c->kind != KIND_SUBSTRATE || !c->crease) continue;
-        int fc;
-        GMSH_OK(fc = gmshModelMeshFieldAdd("Box", -1, IERR));
-        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "VIn", o->crease_factor * hs * scale, IERR));
-        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "VOut", big, IERR));
-        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "XMin", c->x0 * scale, IERR));
-        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "XMax", c->x1 * scale, IERR));
-        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "YMin", c->y0 * scale, IERR));
-        GMSH_OK(gmshModelMeshFieldSetNumber(fc, "YMax", c->y1 * scale, IERR));
-        fields[nfield++] = fc;
-      }
-    double *fl = NULL;
-    int fm;
-    MF_MALLOC_GOTO(fl, nfield, double);
-    for (int k = 0; k < nfield; ++k) fl[k] = fields[k];
-    GMSH_OK(fm = gmshModelMeshFieldAdd("Min", -1, IERR));
-    int ierr2 = 0;
-    gmshModelMeshFieldSetNumbers(fm, "FieldsList", fl, (size_t)nfield, &ierr2);
-    mf_free(fl);
-    if (ierr2) { err = gmsh_error("Min field", __LINE__); goto done; }
-    GMSH_OK(gmshModelMeshFieldSetAsBackgroundMesh(fm, IERR));
   }
+done:
+  return err;
+}
+
+/* Growth from the structure's size at its outline to the far size in the air (nsurf outline curves). */
+static int growth_field(pass_ws *w, int nsurf) {
+  int err = 0, fd, ft;
+  const mf_mesh_options *o = w->o;
+  double hs = w->hs, hfar = w->hfar;
+  const double scale = GMSH_MM_PER_M;
+  MF_CALL_GOTO(distance_field(w->crv + w->nmember, nsurf, 200, &fd));
+  GMSH_OK(ft = gmshModelMeshFieldAdd("Threshold", -1, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "InField", fd, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMin", hs * scale, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMax", hfar * scale, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMin", 0, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMax", (hfar - hs) / o->growth * scale, IERR));
+  w->fields[w->nfield++] = ft;
+done:
+  return err;
+}
+
+/* The finer size at the magnetic interfaces (nint interface curves), up to 3 hs from them. */
+static int interface_field(pass_ws *w, int nint) {
+  int err = 0, fd, ft;
+  const mf_mesh_options *o = w->o;
+  double hs = w->hs;
+  const double scale = GMSH_MM_PER_M;
+  MF_CALL_GOTO(distance_field(w->crv, nint, 400, &fd));
+  GMSH_OK(ft = gmshModelMeshFieldAdd("Threshold", -1, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "InField", fd, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMin", o->interface_factor * hs * scale, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "LcMax", hs * scale, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMin", 0.5 * o->interface_factor * hs * scale, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "DistMax", 3 * hs * scale, IERR));
+  GMSH_OK(gmshModelMeshFieldSetNumber(ft, "StopAtDistMax", 1, IERR)); /* no constraint beyond */
+  w->fields[w->nfield++] = ft;
+done:
+  return err;
+}
+
+/* The size fields: the structure's box, growth into the air, the interfaces, the creases; their
+ * minimum as the background mesh. */
+static int pass_size_fields(pass_ws *w) {
+  int err = 0, nint = 0, nsurf = 0, fm;
+  const mf_mesh_options *o = w->o;
+  const pieces_t *ps = w->ps;
+  double hs = w->hs, sx0 = 0, sx1 = mf_pattern_strip(w->p)->length * GMSH_MM_PER_M, sy0 = 1e300, sy1 = -1e300;
+  const double scale = GMSH_MM_PER_M;
+  double *fl = NULL;
+  MF_MALLOC_GOTO(w->fields, 8 + ps->n, int);
+  MF_CALL_GOTO(outline_curves(w, &nint, &nsurf));
+  for (int i = 0; i < ps->n; ++i)
+    if (ps->piece[i].kind != KIND_AIR) { sy0 = fmin(sy0, ps->piece[i].y0 * scale); sy1 = fmax(sy1, ps->piece[i].y1 * scale); }
+  MF_CALL_GOTO(box_field(hs * scale, sx0, sx1, sy0, sy1, &w->fields[w->nfield++]));
+  if (!o->no_air && nsurf > 0) MF_CALL_GOTO(growth_field(w, nsurf));
+  if (nint > 0 && o->interface_factor < 1) MF_CALL_GOTO(interface_field(w, nint));
+  if (o->crease_factor < 1)
+    for (int i = 0; i < ps->n; ++i) {
+      const piece_t *c = &ps->piece[i];
+      if (c->kind != KIND_SUBSTRATE || !c->crease) continue;
+      MF_CALL_GOTO(box_field(o->crease_factor * hs * scale, c->x0 * scale, c->x1 * scale, c->y0 * scale, c->y1 * scale,
+                             &w->fields[w->nfield++]));
+    }
+  MF_MALLOC_GOTO(fl, w->nfield, double);
+  for (int k = 0; k < w->nfield; ++k) fl[k] = w->fields[k];
+  GMSH_OK(fm = gmshModelMeshFieldAdd("Min", -1, IERR));
+  int ierr2 = 0;
+  gmshModelMeshFieldSetNumbers(fm, "FieldsList", fl, (size_t)w->nfield, &ierr2);
+  if (ierr2) { err = gmsh_error("Min field", __LINE__); goto done; }
+  GMSH_OK(gmshModelMeshFieldSetAsBackgroundMesh(fm, IERR));
+done:
+  mf_free(fl);
+  return err;
+}
+
+/* The mesh generated: sizes from the fields only, Frontal-Delaunay, recombined to quadrilaterals
+ * when asked, then made second order when asked. */
+static int pass_generate(pass_ws *w) {
+  int err = 0;
+  const mf_mesh_options *o = w->o;
+  double hs = w->hs, hfar = w->hfar;
+  const double scale = GMSH_MM_PER_M;
   GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeExtendFromBoundary", 0, IERR));
   GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeFromPoints", 0, IERR));
   GMSH_OK(gmshOptionSetNumber("Mesh.MeshSizeFromCurvature", 0, IERR));
@@ -837,178 +898,231 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
   GMSH_OK(gmshOptionSetNumber("Mesh.Smoothing", 5, IERR));
   GMSH_OK(gmshModelMeshGenerate(2, IERR));
   if (o->order == 2) GMSH_OK(gmshModelMeshSetOrder(2, IERR));
+done:
+  return err;
+}
 
-  /* nodes */
-  GMSH_OK(gmshModelMeshGetNodes(&nodeTags, &nodeTags_n, &coord, &coord_n, &pcoord, &pc_n, -1, -1, 0, 0, IERR));
+/* gmsh's nodes, and the index of each node tag (w->ntag). */
+static int pass_nodes(pass_ws *w) {
+  int err = 0;
+  GMSH_OK(gmshModelMeshGetNodes(&w->nodeTags, &w->nodeTags_n, &w->coord, &w->coord_n, &w->pcoord, &w->pc_n, -1, -1, 0,
+                                0, IERR));
   size_t maxtag = 0;
-  for (size_t i = 0; i < nodeTags_n; ++i) if (nodeTags[i] > maxtag) maxtag = nodeTags[i];
-  MF_MALLOC_GOTO(ntag, maxtag + 1, int);
-  for (size_t i = 0; i <= maxtag; ++i) ntag[i] = -1;
-  for (size_t i = 0; i < nodeTags_n; ++i) ntag[nodeTags[i]] = (int)i;
+  for (size_t i = 0; i < w->nodeTags_n; ++i) if (w->nodeTags[i] > maxtag) maxtag = w->nodeTags[i];
+  MF_MALLOC_GOTO(w->ntag, maxtag + 1, int);
+  for (size_t i = 0; i <= maxtag; ++i) w->ntag[i] = -1;
+  for (size_t i = 0; i < w->nodeTags_n; ++i) w->ntag[w->nodeTags[i]] = (int)i;
+done:
+  return err;
+}
 
-  /* elements per surface */
-  MF_MALLOC_GOTO(estart, 1, int);
-  for (int f = 0; f < part->n_faces; ++f) {
-    if (part->face_label[f] < 0) continue;
-    const piece_t *pc = &ps->piece[part->face_label[f]];
-    int *types = NULL;
-    size_t types_n = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **entags = NULL, *entags_n = NULL, entags_nn = 0;
-    int ierr_ = 0;
-    gmshModelMeshGetElements(&types, &types_n, &etags, &etags_n, &etags_nn, &entags, &entags_n, &entags_nn, 2, f + 1, &ierr_);
-    int bad = ierr_ != 0, oom = 0;
-    for (size_t t = 0; !bad && !oom && t < types_n; ++t) {
-      int mt = gmsh_elem_type(types[t]), nn = mf_elem_n_nodes(mt);
-      if (!mt) { bad = 2; break; }
-      size_t cnt = etags_n[t];
-      if (ne + (int)cnt > cap_e) {
-        int cap = 2 * (ne + (int)cnt) + 16;
-        int *a = (int *)mf_realloc(etype, (size_t)cap * sizeof(int)), *b = NULL, *c = NULL, *s = NULL;
-        if (a) etype = a;
-        b = a ? (int *)mf_realloc(ereg, (size_t)cap * sizeof(int)) : NULL;
-        if (b) ereg = b;
-        c = b ? (int *)mf_realloc(epiece, (size_t)cap * sizeof(int)) : NULL;
-        if (c) epiece = c;
-        s = c ? (int *)mf_realloc(estart, (size_t)(cap + 1) * sizeof(int)) : NULL;
-        if (s) estart = s;
-        if (!s) { oom = 1; break; }
-        cap_e = cap;
-      }
-      if (ncon + (int)cnt * nn > cap_c) {
-        int cap = 2 * (ncon + (int)cnt * nn) + 64;
-        int *a = (int *)mf_realloc(enode, (size_t)cap * sizeof(int));
-        if (!a) { oom = 1; break; }
-        enode = a;
-        cap_c = cap;
-      }
-      for (size_t k = 0; k < cnt; ++k) {
-        etype[ne] = mt;
-        ereg[ne] = region_of_piece(pc);
-        epiece[ne] = pc->kind == KIND_SUBSTRATE ? sub_index_of(ps, part->face_label[f]) : -1;
-        estart[ne] = ncon;
-        for (int j = 0; j < nn; ++j) enode[ncon++] = ntag[entags[t][k * (size_t)nn + (size_t)j]];
-        ne++;
-      }
-    }
-    for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
-    for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
-    gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
-    if (bad == 1) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
-    MF_CHECK_GOTO(bad != 2, MF_ERR_INTERNAL, "mesh: gmsh made an element type magfold does not handle");
-    MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting elements");
+/* Room for cnt more elements of nn nodes; 0, or 1 when out of memory. */
+static int grow_elements(pass_ws *w, size_t cnt, int nn) {
+  if (w->ne + (int)cnt > w->cap_e) {
+    int cap = 2 * (w->ne + (int)cnt) + 16;
+    int *a = (int *)mf_realloc(w->etype, (size_t)cap * sizeof(int)), *b = NULL, *c = NULL, *s = NULL;
+    if (a) w->etype = a;
+    b = a ? (int *)mf_realloc(w->ereg, (size_t)cap * sizeof(int)) : NULL;
+    if (b) w->ereg = b;
+    c = b ? (int *)mf_realloc(w->epiece, (size_t)cap * sizeof(int)) : NULL;
+    if (c) w->epiece = c;
+    s = c ? (int *)mf_realloc(w->estart, (size_t)(cap + 1) * sizeof(int)) : NULL;
+    if (s) w->estart = s;
+    if (!s) return 1;
+    w->cap_e = cap;
   }
-  estart[ne] = ncon;
+  if (w->ncon + (int)cnt * nn > w->cap_c) {
+    int cap = 2 * (w->ncon + (int)cnt * nn) + 64;
+    int *a = (int *)mf_realloc(w->enode, (size_t)cap * sizeof(int));
+    if (!a) return 1;
+    w->enode = a;
+    w->cap_c = cap;
+  }
+  return 0;
+}
 
-  /* boundary edges per group */
-  for (int gi = 0; gi < gs->n; ++gi) {
-    const group_t *g = &gs->g[gi];
-    for (int k = 0; k < g->n; ++k) {
-      int *types = NULL;
-      size_t types_n = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **entags = NULL, *entags_n = NULL, entags_nn = 0;
-      int ierr_ = 0, oom = 0;
-      gmshModelMeshGetElements(&types, &types_n, &etags, &etags_n, &etags_nn, &entags, &entags_n, &entags_nn, 1, g->tags[k], &ierr_);
-      for (size_t t = 0; !ierr_ && t < types_n; ++t) {
-        int nn = types[t] == 1 ? 2 : types[t] == 8 ? 3 : 0;
-        if (!nn) continue;
-        size_t cnt = etags_n[t];
-        if (ned + (int)cnt > cap_d) {
-          int cap = 2 * (ned + (int)cnt) + 16;
-          int *a = (int *)mf_realloc(edn, 3 * (size_t)cap * sizeof(int));
-          if (a) edn = a;
-          int *b = a ? (int *)mf_realloc(edg, (size_t)cap * sizeof(int)) : NULL;
-          if (b) edg = b;
-          if (!b) { oom = 1; break; }
-          cap_d = cap;
-        }
-        for (size_t q = 0; q < cnt; ++q) {
-          edn[3 * ned] = ntag[entags[t][q * (size_t)nn]];
-          edn[3 * ned + 1] = ntag[entags[t][q * (size_t)nn + 1]];
-          edn[3 * ned + 2] = nn == 3 ? ntag[entags[t][q * (size_t)nn + 2]] : -1;
-          edg[ned++] = gi;
-        }
-      }
-      for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
-      for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
-      gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
-      if (ierr_) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
-      MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting edges");
+/* The elements of the surface of partition face f, with their region and substrate piece. */
+static int surface_elements(pass_ws *w, int f) {
+  int err = 0;
+  const mf_geom_partition *part = w->part;
+  const pieces_t *ps = w->ps;
+  const piece_t *pc = &ps->piece[part->face_label[f]];
+  int *types = NULL;
+  size_t types_n = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **entags = NULL, *entags_n = NULL, entags_nn = 0;
+  int ierr_ = 0;
+  gmshModelMeshGetElements(&types, &types_n, &etags, &etags_n, &etags_nn, &entags, &entags_n, &entags_nn, 2, f + 1, &ierr_);
+  int bad = ierr_ != 0, oom = 0;
+  for (size_t t = 0; !bad && !oom && t < types_n; ++t) {
+    int mt = gmsh_elem_type(types[t]), nn = mf_elem_n_nodes(mt);
+    if (!mt) { bad = 2; break; }
+    size_t cnt = etags_n[t];
+    if (grow_elements(w, cnt, nn)) { oom = 1; break; }
+    for (size_t k = 0; k < cnt; ++k) {
+      w->etype[w->ne] = mt;
+      w->ereg[w->ne] = region_of_piece(pc);
+      w->epiece[w->ne] = pc->kind == KIND_SUBSTRATE ? sub_index_of(ps, part->face_label[f]) : -1;
+      w->estart[w->ne] = w->ncon;
+      for (int j = 0; j < nn; ++j) w->enode[w->ncon++] = w->ntag[entags[t][k * (size_t)nn + (size_t)j]];
+      w->ne++;
     }
   }
+  for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
+  for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
+  gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
+  if (bad == 1) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
+  MF_CHECK_GOTO(bad != 2, MF_ERR_INTERNAL, "mesh: gmsh made an element type magfold does not handle");
+  MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting elements");
+done:
+  return err;
+}
 
-  /* compact the node numbering to the nodes elements use, in gmsh order */
-  {
-    int *newid = NULL, nn = 0;
-    MF_MALLOC_GOTO(newid, nodeTags_n, int);
-    for (size_t i = 0; i < nodeTags_n; ++i) newid[i] = -1;
-    for (int k = 0; k < ncon; ++k) newid[enode[k]] = 0;
-    for (size_t i = 0; i < nodeTags_n; ++i) if (newid[i] == 0) newid[i] = nn++;
-    xy = (double *)mf_malloc((size_t)(2 * nn + 1) * sizeof(double));
-    if (!xy) { mf_free(newid); MF_CHECK_GOTO(0, MF_ERR_MEMORY, "mesh: out of memory"); }
-    for (size_t i = 0; i < nodeTags_n; ++i)
-      if (newid[i] >= 0) {
-        xy[2 * newid[i]] = coord[3 * i] / scale;
-        xy[2 * newid[i] + 1] = coord[3 * i + 1] / scale;
-      }
-    for (int k = 0; k < ncon; ++k) enode[k] = newid[enode[k]];
-    int bad = 0;
-    for (int k = 0; k < 3 * ned; ++k) {
-      if (edn[k] < 0) continue;
-      edn[k] = newid[edn[k]];
-      if (edn[k] < 0) bad = 1;
+/* The line elements of curve `tag`, as edges of group gi. */
+static int curve_edges(pass_ws *w, int gi, int tag) {
+  int err = 0;
+  int *types = NULL;
+  size_t types_n = 0, **etags = NULL, *etags_n = NULL, etags_nn = 0, **entags = NULL, *entags_n = NULL, entags_nn = 0;
+  int ierr_ = 0, oom = 0;
+  gmshModelMeshGetElements(&types, &types_n, &etags, &etags_n, &etags_nn, &entags, &entags_n, &entags_nn, 1, tag, &ierr_);
+  for (size_t t = 0; !ierr_ && t < types_n; ++t) {
+    int nn = types[t] == 1 ? 2 : types[t] == 8 ? 3 : 0;
+    if (!nn) continue;
+    size_t cnt = etags_n[t];
+    if (w->ned + (int)cnt > w->cap_d) {
+      int cap = 2 * (w->ned + (int)cnt) + 16;
+      int *a = (int *)mf_realloc(w->edn, 3 * (size_t)cap * sizeof(int));
+      if (a) w->edn = a;
+      int *b = a ? (int *)mf_realloc(w->edg, (size_t)cap * sizeof(int)) : NULL;
+      if (b) w->edg = b;
+      if (!b) { oom = 1; break; }
+      w->cap_d = cap;
     }
-    mf_free(newid);
-    MF_CHECK_GOTO(!bad, MF_ERR_INTERNAL, "mesh: a boundary edge uses a node no element uses");
-    nf = nn;
+    for (size_t q = 0; q < cnt; ++q) {
+      int ned = w->ned;
+      w->edn[3 * ned] = w->ntag[entags[t][q * (size_t)nn]];
+      w->edn[3 * ned + 1] = w->ntag[entags[t][q * (size_t)nn + 1]];
+      w->edn[3 * ned + 2] = nn == 3 ? w->ntag[entags[t][q * (size_t)nn + 2]] : -1;
+      w->edg[w->ned++] = gi;
+    }
   }
+  for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
+  for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
+  gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
+  if (ierr_) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
+  MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting edges");
+done:
+  return err;
+}
 
-  /* names */
-  MF_MALLOC_GOTO(rbuf, nreg, name48);
-  MF_MALLOC_GOTO(rnames, nreg, const char *);
-  MF_MALLOC_GOTO(pnames, ps->n, const char *);
-  MF_MALLOC_GOTO(gnames, gs->n, const char *);
-  snprintf(rbuf[0].s, 48, "substrate");
-  snprintf(rbuf[1].s, 48, "air");
-  for (int i = 0; i < np; ++i) snprintf(rbuf[2 + i].s, 48, "mae:%d", i + 1);
-  for (int i = 0; i < nreg; ++i) rnames[i] = rbuf[i].s;
-  int nsubp = 0;
-  for (int i = 0; i < ps->n; ++i)
-    if (ps->piece[i].kind == KIND_SUBSTRATE) pnames[nsubp++] = ps->piece[i].name;
-  for (int i = 0; i < gs->n; ++i) gnames[i] = gs->g[i].name;
-  (void)magnetic_strip;
-  (void)box;
-  {
-    mf_mesh_data d;
-    memset(&d, 0, sizeof d);
-    d.n_nodes = nf;
-    d.xy = xy;
-    d.n_elements = ne;
-    d.elem_type = etype;
-    d.elem_start = estart;
-    d.elem_node = enode;
-    d.elem_region = ereg;
-    d.elem_piece = epiece;
-    d.n_regions = nreg;
-    d.region_name = rnames;
-    d.n_pieces = nsubp;
-    d.piece_name = pnames;
-    d.n_edges = ned;
-    d.edge_node = edn;
-    d.edge_group = edg;
-    d.n_groups = gs->n;
-    d.group_name = gnames;
-    MF_CALL_GOTO(mf_mesh_create(&d, out));
+/* The elements per surface and the boundary edges per group. */
+static int pass_elements(pass_ws *w) {
+  int err = 0;
+  const mf_geom_partition *part = w->part;
+  MF_MALLOC_GOTO(w->estart, 1, int);
+  for (int f = 0; f < part->n_faces; ++f)
+    if (part->face_label[f] >= 0) MF_CALL_GOTO(surface_elements(w, f));
+  w->estart[w->ne] = w->ncon;
+  for (int gi = 0; gi < w->gs->n; ++gi) {
+    const group_t *g = &w->gs->g[gi];
+    for (int k = 0; k < g->n; ++k) MF_CALL_GOTO(curve_edges(w, gi, g->tags[k]));
   }
 done:
-  if (nodeTags) gmshFree(nodeTags);
-  if (coord) gmshFree(coord);
-  if (pcoord) gmshFree(pcoord);
-  mf_free(loops); mf_free(ntag); mf_free(etype); mf_free(estart); mf_free(enode); mf_free(ereg); mf_free(epiece);
-  mf_free(edn); mf_free(edg); mf_free(crv); mf_free(fields); mf_free(xy);
-  mf_free(rnames); mf_free(pnames); mf_free(gnames); mf_free(rbuf);
-  {
-    int ierr = 0;
-    gmshModelRemove(&ierr);
-  }
   return err;
+}
+
+/* The node numbering compacted to the nodes elements use, in gmsh order (w->xy, w->nf). */
+static int pass_compact(pass_ws *w) {
+  int err = 0, *newid = NULL, nn = 0;
+  const double scale = GMSH_MM_PER_M;
+  size_t nodeTags_n = w->nodeTags_n;
+  MF_MALLOC_GOTO(newid, nodeTags_n, int);
+  for (size_t i = 0; i < nodeTags_n; ++i) newid[i] = -1;
+  for (int k = 0; k < w->ncon; ++k) newid[w->enode[k]] = 0;
+  for (size_t i = 0; i < nodeTags_n; ++i) if (newid[i] == 0) newid[i] = nn++;
+  w->xy = (double *)mf_malloc((size_t)(2 * nn + 1) * sizeof(double));
+  MF_CHECK_GOTO(w->xy != NULL, MF_ERR_MEMORY, "mesh: out of memory");
+  for (size_t i = 0; i < nodeTags_n; ++i)
+    if (newid[i] >= 0) {
+      w->xy[2 * newid[i]] = w->coord[3 * i] / scale;
+      w->xy[2 * newid[i] + 1] = w->coord[3 * i + 1] / scale;
+    }
+  for (int k = 0; k < w->ncon; ++k) w->enode[k] = newid[w->enode[k]];
+  int bad = 0;
+  for (int k = 0; k < 3 * w->ned; ++k) {
+    if (w->edn[k] < 0) continue;
+    w->edn[k] = newid[w->edn[k]];
+    if (w->edn[k] < 0) bad = 1;
+  }
+  MF_CHECK_GOTO(!bad, MF_ERR_INTERNAL, "mesh: a boundary edge uses a node no element uses");
+  w->nf = nn;
+done:
+  mf_free(newid);
+  return err;
+}
+
+/* The regions', pieces' and groups' names, and the mesh made of what was collected. */
+static int pass_create(pass_ws *w, mf_mesh **out) {
+  int err = 0, np = mf_pattern_n_patches(w->p), nreg = 2 + np;
+  const pieces_t *ps = w->ps;
+  const groups_t *gs = w->gs;
+  MF_MALLOC_GOTO(w->rbuf, nreg, name48);
+  MF_MALLOC_GOTO(w->rnames, nreg, const char *);
+  MF_MALLOC_GOTO(w->pnames, ps->n, const char *);
+  MF_MALLOC_GOTO(w->gnames, gs->n, const char *);
+  snprintf(w->rbuf[0].s, 48, "substrate");
+  snprintf(w->rbuf[1].s, 48, "air");
+  for (int i = 0; i < np; ++i) snprintf(w->rbuf[2 + i].s, 48, "mae:%d", i + 1);
+  for (int i = 0; i < nreg; ++i) w->rnames[i] = w->rbuf[i].s;
+  int nsubp = 0;
+  for (int i = 0; i < ps->n; ++i)
+    if (ps->piece[i].kind == KIND_SUBSTRATE) w->pnames[nsubp++] = ps->piece[i].name;
+  for (int i = 0; i < gs->n; ++i) w->gnames[i] = gs->g[i].name;
+  mf_mesh_data d;
+  memset(&d, 0, sizeof d);
+  d.n_nodes = w->nf;
+  d.xy = w->xy;
+  d.n_elements = w->ne;
+  d.elem_type = w->etype;
+  d.elem_start = w->estart;
+  d.elem_node = w->enode;
+  d.elem_region = w->ereg;
+  d.elem_piece = w->epiece;
+  d.n_regions = nreg;
+  d.region_name = w->rnames;
+  d.n_pieces = nsubp;
+  d.piece_name = w->pnames;
+  d.n_edges = w->ned;
+  d.edge_node = w->edn;
+  d.edge_group = w->edg;
+  d.n_groups = gs->n;
+  d.group_name = w->gnames;
+  MF_CALL_GOTO(mf_mesh_create(&d, out));
+done:
+  return err;
+}
+
+/* One meshing pass with structure size hs (m); fills *out. */
+static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geom_partition *part, const pieces_t *ps,
+                     const groups_t *gs, double hs, double hfar, mf_mesh **out) {
+  int err = 0;
+  pass_ws w;
+  memset(&w, 0, sizeof w);
+  w.p = p;
+  w.o = o;
+  w.part = part;
+  w.ps = ps;
+  w.gs = gs;
+  w.hs = hs;
+  w.hfar = hfar;
+  *out = NULL;
+  MF_CALL_GOTO(pass_geometry(&w));
+  MF_CALL_GOTO(pass_size_fields(&w));
+  MF_CALL_GOTO(pass_generate(&w));
+  MF_CALL_GOTO(pass_nodes(&w));
+  MF_CALL_GOTO(pass_elements(&w));
+  MF_CALL_GOTO(pass_compact(&w));
+  MF_CALL_GOTO(pass_create(&w, out));
+done:
+  return pass_done(&w, err);
 }
 
 #define MESH_MAX_PASSES 5
@@ -1028,7 +1142,7 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   groups_t gs = {NULL, 0, 0};
   mf_mesh *m = NULL;
   mf_mesh_options o;
-  double t0 = now_seconds(), ratio[2], density, box[4];
+  double t0 = mf_clock_seconds(), ratio[2], density, box[4];
   MF_CHECK(p && out, MF_ERR_USAGE, "mf_mesh_build: no pattern or output pointer");
   *out = NULL;
   if (info) memset(info, 0, sizeof *info);
@@ -1080,7 +1194,7 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   double best_h = hs, best_d = 0;
   for (pass = 1; pass <= MESH_MAX_PASSES; ++pass) {
     mf_mesh_destroy(&m);
-    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, box, hs, hfar, &m));
+    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, hs, hfar, &m));
     if (o.progress) o.progress(o.ctx, pass, MESH_MAX_PASSES);
     achieved = structure_density(m);
     if (!best || fabs(log(achieved / density)) < fabs(log(best_d / density))) {
@@ -1122,7 +1236,7 @@ done:
     gmshLoggerStop(&e2);
     gmshFinalize(&e2);
   }
-  if (info) info->seconds = now_seconds() - t0;
+  if (info) info->seconds = mf_clock_seconds() - t0;
   mf_mesh_destroy(&m);
   mf_geom_free_partition(&part);
   mf_geom_destroy(&g);
