@@ -54,170 +54,228 @@ static void write_name(FILE *f, int dim, int tag, const char *name) {
   fputs("\"\n", f);
 }
 
-int mf_mesh_write_msh(const mf_mesh *m, const char *path) {
-  int err = 0;
-  FILE *f = NULL;
-  char *tmp = NULL;
+/* The workspace of one mf_mesh_write_msh: the mesh's entities and curves, the open file;
+ * writer_done closes (keeps the file only without error) and frees it. */
+typedef struct {
   mf_mesh_data d;
-  int *sent = NULL, *ent_reg = NULL, *ent_piece = NULL, *node_ent = NULL;
-  wedge *we = NULL;
-  int *uniq = NULL, *cset = NULL, *cset_start = NULL, *curve_of = NULL;
-  int nse = 0, nue = 0, ncurve = 0;
-  MF_CHECK(m && path, MF_ERR_USAGE, "mf_mesh_write_msh: no mesh or path");
-  mf_mesh_view(m, &d);
-  /* surface entities: distinct (region, piece) pairs */
-  MF_MALLOC_GOTO(sent, d.n_elements, int);
-  MF_MALLOC_GOTO(ent_reg, d.n_elements + 1, int);
-  MF_MALLOC_GOTO(ent_piece, d.n_elements + 1, int);
-  for (int e = 0; e < d.n_elements; ++e) {
-    int k;
-    for (k = 0; k < nse; ++k)
-      if (ent_reg[k] == d.elem_region[e] && ent_piece[k] == d.elem_piece[e]) break;
-    if (k == nse) { ent_reg[nse] = d.elem_region[e]; ent_piece[nse] = d.elem_piece[e]; nse++; }
-    sent[e] = k;
-  }
-  /* node classification: the entity of the first element that uses the node */
-  MF_MALLOC_GOTO(node_ent, d.n_nodes, int);
-  for (int i = 0; i < d.n_nodes; ++i) node_ent[i] = -1;
-  for (int e = 0; e < d.n_elements; ++e)
-    for (int k = d.elem_start[e]; k < d.elem_start[e + 1]; ++k)
-      if (node_ent[d.elem_node[k]] < 0) node_ent[d.elem_node[k]] = sent[e];
-  for (int i = 0; i < d.n_nodes; ++i)
-    if (node_ent[i] < 0) node_ent[i] = 0;
-  /* edges: one line element per distinct edge; a curve entity per distinct group set */
-  MF_MALLOC_GOTO(we, d.n_edges, wedge);
-  for (int i = 0; i < d.n_edges; ++i) {
-    int a = d.edge_node[3 * i], b = d.edge_node[3 * i + 1];
-    we[i].a = a < b ? a : b;
-    we[i].b = a < b ? b : a;
-    we[i].mid = d.edge_node[3 * i + 2];
-    we[i].first = i;
-  }
-  qsort(we, (size_t)d.n_edges, sizeof(wedge), cmp_wedge);
-  MF_MALLOC_GOTO(uniq, d.n_edges + 1, int);   /* start of each distinct edge in we */
-  for (int i = 0; i < d.n_edges; ++i)
-    if (i == 0 || we[i].a != we[i - 1].a || we[i].b != we[i - 1].b) uniq[nue++] = i;
-  uniq[nue] = d.n_edges;
-  MF_MALLOC_GOTO(cset, d.n_edges + 1, int);
-  MF_MALLOC_GOTO(cset_start, nue + 2, int);
-  MF_MALLOC_GOTO(curve_of, nue + 1, int);
-  cset_start[0] = 0;
-  {
-    int *gbuf = NULL;
-    MF_MALLOC_GOTO(gbuf, d.n_groups + 1, int);
-    for (int u = 0; u < nue; ++u) {
-      int ng = 0;
-      for (int i = uniq[u]; i < uniq[u + 1]; ++i) {
-        int g = d.edge_group[we[i].first], dup = 0;
-        for (int j = 0; j < ng; ++j) dup |= gbuf[j] == g;
-        if (!dup) gbuf[ng++] = g;
-      }
-      qsort(gbuf, (size_t)ng, sizeof(int), cmp_int);
-      int c;
-      for (c = 0; c < ncurve; ++c)
-        if (cset_start[c + 1] - cset_start[c] == ng && memcmp(cset + cset_start[c], gbuf, (size_t)ng * sizeof(int)) == 0)
-          break;
-      if (c == ncurve) {
-        memcpy(cset + cset_start[ncurve], gbuf, (size_t)ng * sizeof(int));
-        cset_start[ncurve + 1] = cset_start[ncurve] + ng;
-        ncurve++;
-      }
-      curve_of[u] = c;
-    }
-    mf_free(gbuf);
-  }
+  const char *path;
+  FILE *f;
+  char *tmp;
+  int *sent, nse;                /* [n_elements] surface entity of each element; nse entities */
+  int *ent_reg, *ent_piece;      /* [nse] each entity's region and piece */
+  int *node_ent;                 /* [n_nodes] the entity a node is classified on */
+  wedge *we;                     /* [n_edges] the edges sorted by their corners */
+  int *uniq, nue;                /* [nue + 1] start of each distinct edge in we */
+  int *cset, *cset_start, ncurve; /* the group set of each curve entity */
+  int *curve_of;                 /* [nue] curve entity of each distinct edge */
+  int *gbuf;                     /* [n_groups] one edge's groups */
+} msh_writer;
 
-  MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
-  fprintf(f, "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
-  fprintf(f, "$Comments\nmagfold mesh, lengths in mm\n$EndComments\n");
-  fprintf(f, "$PhysicalNames\n%d\n", d.n_regions + d.n_pieces + d.n_groups);
-  for (int r = 0; r < d.n_regions; ++r) write_name(f, 2, r + 1, d.region_name[r]);
-  for (int p = 0; p < d.n_pieces; ++p) write_name(f, 2, d.n_regions + p + 1, d.piece_name[p]);
-  for (int g = 0; g < d.n_groups; ++g) write_name(f, 1, g + 1, d.group_name[g]);
-  fprintf(f, "$EndPhysicalNames\n$Entities\n0 %d %d 0\n", ncurve, nse);
-  for (int c = 0; c < ncurve; ++c) {
-    fprintf(f, "%d 0 0 0 0 0 0 %d", c + 1, cset_start[c + 1] - cset_start[c]);
-    for (int k = cset_start[c]; k < cset_start[c + 1]; ++k) fprintf(f, " %d", cset[k] + 1);
-    fprintf(f, " 0\n");
-  }
-  for (int s = 0; s < nse; ++s) {
-    if (ent_piece[s] >= 0) fprintf(f, "%d 0 0 0 0 0 0 2 %d %d 0\n", s + 1, ent_reg[s] + 1, d.n_regions + ent_piece[s] + 1);
-    else fprintf(f, "%d 0 0 0 0 0 0 1 %d 0\n", s + 1, ent_reg[s] + 1);
-  }
-  fprintf(f, "$EndEntities\n$Nodes\n");
-  {
-    int nblocks = 0;
-    for (int s = 0; s < nse; ++s) {
-      int cnt = 0;
-      for (int i = 0; i < d.n_nodes; ++i) cnt += node_ent[i] == s;
-      nblocks += cnt > 0;
-    }
-    fprintf(f, "%d %d %d %d\n", nblocks, d.n_nodes, d.n_nodes ? 1 : 0, d.n_nodes);
-    for (int s = 0; s < nse; ++s) {
-      int cnt = 0;
-      for (int i = 0; i < d.n_nodes; ++i) cnt += node_ent[i] == s;
-      if (!cnt) continue;
-      fprintf(f, "2 %d 0 %d\n", s + 1, cnt);
-      for (int i = 0; i < d.n_nodes; ++i)
-        if (node_ent[i] == s) fprintf(f, "%d\n", i + 1);
-      for (int i = 0; i < d.n_nodes; ++i)
-        if (node_ent[i] == s) fprintf(f, "%.17g %.17g 0\n", d.xy[2 * i] * MSH_SCALE, d.xy[2 * i + 1] * MSH_SCALE);
-    }
-  }
-  fprintf(f, "$EndNodes\n$Elements\n");
-  {
-    int nblocks = 0, types[] = {MF_ELEM_TRI3, MF_ELEM_TRI6, MF_ELEM_QUAD4, MF_ELEM_QUAD8, MF_ELEM_QUAD9};
-    for (int s = 0; s < nse; ++s)
-      for (int t = 0; t < 5; ++t) {
-        int cnt = 0;
-        for (int e = 0; e < d.n_elements && !cnt; ++e) cnt += sent[e] == s && d.elem_type[e] == types[t];
-        nblocks += cnt > 0;
-      }
-    for (int c = 0; c < ncurve; ++c)
-      for (int q = 2; q <= 3; ++q) {
-        int cnt = 0;
-        for (int u = 0; u < nue && !cnt; ++u) cnt += curve_of[u] == c && (we[uniq[u]].mid >= 0 ? 3 : 2) == q;
-        nblocks += cnt > 0;
-      }
-    int total = d.n_elements + nue;
-    fprintf(f, "%d %d %d %d\n", nblocks, total, total ? 1 : 0, total);
-    for (int s = 0; s < nse; ++s)
-      for (int t = 0; t < 5; ++t) {
-        int cnt = 0;
-        for (int e = 0; e < d.n_elements; ++e) cnt += sent[e] == s && d.elem_type[e] == types[t];
-        if (!cnt) continue;
-        fprintf(f, "2 %d %d %d\n", s + 1, gmsh_type(types[t]), cnt);
-        for (int e = 0; e < d.n_elements; ++e) {
-          if (sent[e] != s || d.elem_type[e] != types[t]) continue;
-          fprintf(f, "%d", e + 1);
-          for (int k = d.elem_start[e]; k < d.elem_start[e + 1]; ++k) fprintf(f, " %d", d.elem_node[k] + 1);
-          fputc('\n', f);
-        }
-      }
-    for (int c = 0; c < ncurve; ++c)
-      for (int q = 2; q <= 3; ++q) {
-        int cnt = 0;
-        for (int u = 0; u < nue; ++u) cnt += curve_of[u] == c && (we[uniq[u]].mid >= 0 ? 3 : 2) == q;
-        if (!cnt) continue;
-        fprintf(f, "1 %d %d %d\n", c + 1, q == 3 ? 8 : 1, cnt);
-        for (int u = 0; u < nue; ++u) {
-          if (curve_of[u] != c || (we[uniq[u]].mid >= 0 ? 3 : 2) != q) continue;
-          const int *en = d.edge_node + 3 * we[uniq[u]].first; /* keep the stored direction */
-          fprintf(f, "%d %d %d", d.n_elements + u + 1, en[0] + 1, en[1] + 1);
-          if (q == 3) fprintf(f, " %d", en[2] + 1);
-          fputc('\n', f);
-        }
-      }
-  }
-  fprintf(f, "$EndElements\n");
-done:
-  if (f) {
-    int e = mf_atomic_close(f, tmp, path, !err);
+static int writer_done(msh_writer *w, int err) {
+  if (w->f) {
+    int e = mf_atomic_close(w->f, w->tmp, w->path, !err);
     if (!err) err = e;
   }
-  mf_free(sent); mf_free(ent_reg); mf_free(ent_piece); mf_free(node_ent); mf_free(we);
-  mf_free(uniq); mf_free(cset); mf_free(cset_start); mf_free(curve_of);
+  mf_free(w->sent); mf_free(w->ent_reg); mf_free(w->ent_piece); mf_free(w->node_ent); mf_free(w->we);
+  mf_free(w->uniq); mf_free(w->cset); mf_free(w->cset_start); mf_free(w->curve_of); mf_free(w->gbuf);
   return err;
+}
+
+/* Surface entities: the distinct (region, piece) pairs; each node on the entity of the first
+ * element that uses it. */
+static int writer_surfaces(msh_writer *w) {
+  int err = 0;
+  const mf_mesh_data *d = &w->d;
+  MF_MALLOC_GOTO(w->sent, d->n_elements, int);
+  MF_MALLOC_GOTO(w->ent_reg, d->n_elements + 1, int);
+  MF_MALLOC_GOTO(w->ent_piece, d->n_elements + 1, int);
+  for (int e = 0; e < d->n_elements; ++e) {
+    int k;
+    for (k = 0; k < w->nse; ++k)
+      if (w->ent_reg[k] == d->elem_region[e] && w->ent_piece[k] == d->elem_piece[e]) break;
+    if (k == w->nse) { w->ent_reg[w->nse] = d->elem_region[e]; w->ent_piece[w->nse] = d->elem_piece[e]; w->nse++; }
+    w->sent[e] = k;
+  }
+  MF_MALLOC_GOTO(w->node_ent, d->n_nodes, int);
+  for (int i = 0; i < d->n_nodes; ++i) w->node_ent[i] = -1;
+  for (int e = 0; e < d->n_elements; ++e)
+    for (int k = d->elem_start[e]; k < d->elem_start[e + 1]; ++k)
+      if (w->node_ent[d->elem_node[k]] < 0) w->node_ent[d->elem_node[k]] = w->sent[e];
+  for (int i = 0; i < d->n_nodes; ++i)
+    if (w->node_ent[i] < 0) w->node_ent[i] = 0;
+done:
+  return err;
+}
+
+/* Edges: one line element per distinct edge; a curve entity per distinct set of groups. */
+static int writer_curves(msh_writer *w) {
+  int err = 0;
+  const mf_mesh_data *d = &w->d;
+  MF_MALLOC_GOTO(w->we, d->n_edges, wedge);
+  wedge *we = w->we;
+  for (int i = 0; i < d->n_edges; ++i) {
+    int a = d->edge_node[3 * i], b = d->edge_node[3 * i + 1];
+    we[i].a = a < b ? a : b;
+    we[i].b = a < b ? b : a;
+    we[i].mid = d->edge_node[3 * i + 2];
+    we[i].first = i;
+  }
+  qsort(we, (size_t)d->n_edges, sizeof(wedge), cmp_wedge);
+  MF_MALLOC_GOTO(w->uniq, d->n_edges + 1, int);   /* start of each distinct edge in we */
+  for (int i = 0; i < d->n_edges; ++i)
+    if (i == 0 || we[i].a != we[i - 1].a || we[i].b != we[i - 1].b) w->uniq[w->nue++] = i;
+  w->uniq[w->nue] = d->n_edges;
+  MF_MALLOC_GOTO(w->cset, d->n_edges + 1, int);
+  MF_MALLOC_GOTO(w->cset_start, w->nue + 2, int);
+  MF_MALLOC_GOTO(w->curve_of, w->nue + 1, int);
+  int *cset = w->cset, *cset_start = w->cset_start;
+  cset_start[0] = 0;
+  MF_MALLOC_GOTO(w->gbuf, d->n_groups + 1, int);
+  int *gbuf = w->gbuf;
+  for (int u = 0; u < w->nue; ++u) {
+    int ng = 0;
+    for (int i = w->uniq[u]; i < w->uniq[u + 1]; ++i) {
+      int g = d->edge_group[we[i].first], dup = 0;
+      for (int j = 0; j < ng; ++j) dup |= gbuf[j] == g;
+      if (!dup) gbuf[ng++] = g;
+    }
+    qsort(gbuf, (size_t)ng, sizeof(int), cmp_int);
+    int c;
+    for (c = 0; c < w->ncurve; ++c)
+      if (cset_start[c + 1] - cset_start[c] == ng && memcmp(cset + cset_start[c], gbuf, (size_t)ng * sizeof(int)) == 0)
+        break;
+    if (c == w->ncurve) {
+      memcpy(cset + cset_start[w->ncurve], gbuf, (size_t)ng * sizeof(int));
+      cset_start[w->ncurve + 1] = cset_start[w->ncurve] + ng;
+      w->ncurve++;
+    }
+    w->curve_of[u] = c;
+  }
+  mf_free(w->gbuf);
+  w->gbuf = NULL;
+done:
+  return err;
+}
+
+/* $MeshFormat, $Comments, $PhysicalNames (regions, pieces, groups) and $Entities. */
+static void write_header(const msh_writer *w) {
+  const mf_mesh_data *d = &w->d;
+  FILE *f = w->f;
+  fprintf(f, "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
+  fprintf(f, "$Comments\nmagfold mesh, lengths in mm\n$EndComments\n");
+  fprintf(f, "$PhysicalNames\n%d\n", d->n_regions + d->n_pieces + d->n_groups);
+  for (int r = 0; r < d->n_regions; ++r) write_name(f, 2, r + 1, d->region_name[r]);
+  for (int p = 0; p < d->n_pieces; ++p) write_name(f, 2, d->n_regions + p + 1, d->piece_name[p]);
+  for (int g = 0; g < d->n_groups; ++g) write_name(f, 1, g + 1, d->group_name[g]);
+  fprintf(f, "$EndPhysicalNames\n$Entities\n0 %d %d 0\n", w->ncurve, w->nse);
+  for (int c = 0; c < w->ncurve; ++c) {
+    fprintf(f, "%d 0 0 0 0 0 0 %d", c + 1, w->cset_start[c + 1] - w->cset_start[c]);
+    for (int k = w->cset_start[c]; k < w->cset_start[c + 1]; ++k) fprintf(f, " %d", w->cset[k] + 1);
+    fprintf(f, " 0\n");
+  }
+  for (int s = 0; s < w->nse; ++s) {
+    if (w->ent_piece[s] >= 0)
+      fprintf(f, "%d 0 0 0 0 0 0 2 %d %d 0\n", s + 1, w->ent_reg[s] + 1, d->n_regions + w->ent_piece[s] + 1);
+    else fprintf(f, "%d 0 0 0 0 0 0 1 %d 0\n", s + 1, w->ent_reg[s] + 1);
+  }
+  fprintf(f, "$EndEntities\n$Nodes\n");
+}
+
+/* The nodes, one block per surface entity. */
+static void write_nodes(const msh_writer *w) {
+  const mf_mesh_data *d = &w->d;
+  FILE *f = w->f;
+  int nblocks = 0;
+  for (int s = 0; s < w->nse; ++s) {
+    int cnt = 0;
+    for (int i = 0; i < d->n_nodes; ++i) cnt += w->node_ent[i] == s;
+    nblocks += cnt > 0;
+  }
+  fprintf(f, "%d %d %d %d\n", nblocks, d->n_nodes, d->n_nodes ? 1 : 0, d->n_nodes);
+  for (int s = 0; s < w->nse; ++s) {
+    int cnt = 0;
+    for (int i = 0; i < d->n_nodes; ++i) cnt += w->node_ent[i] == s;
+    if (!cnt) continue;
+    fprintf(f, "2 %d 0 %d\n", s + 1, cnt);
+    for (int i = 0; i < d->n_nodes; ++i)
+      if (w->node_ent[i] == s) fprintf(f, "%d\n", i + 1);
+    for (int i = 0; i < d->n_nodes; ++i)
+      if (w->node_ent[i] == s) fprintf(f, "%.17g %.17g 0\n", d->xy[2 * i] * MSH_SCALE, d->xy[2 * i + 1] * MSH_SCALE);
+  }
+  fprintf(f, "$EndNodes\n$Elements\n");
+}
+
+/* The nodes of distinct edge u: 3 with a midpoint, else 2. */
+static int edge_nodes(const msh_writer *w, int u) { return w->we[w->uniq[u]].mid >= 0 ? 3 : 2; }
+
+static const int surface_types[] = {MF_ELEM_TRI3, MF_ELEM_TRI6, MF_ELEM_QUAD4, MF_ELEM_QUAD8, MF_ELEM_QUAD9};
+
+/* The elements: a block per surface entity and type, then a block per curve entity and line
+ * type (the line elements numbered after the surface elements). */
+static void write_elements(const msh_writer *w) {
+  const mf_mesh_data *d = &w->d;
+  const int *types = surface_types;
+  FILE *f = w->f;
+  int nblocks = 0;
+  for (int s = 0; s < w->nse; ++s)
+    for (int t = 0; t < 5; ++t) {
+      int cnt = 0;
+      for (int e = 0; e < d->n_elements && !cnt; ++e) cnt += w->sent[e] == s && d->elem_type[e] == types[t];
+      nblocks += cnt > 0;
+    }
+  for (int c = 0; c < w->ncurve; ++c)
+    for (int q = 2; q <= 3; ++q) {
+      int cnt = 0;
+      for (int u = 0; u < w->nue && !cnt; ++u) cnt += w->curve_of[u] == c && edge_nodes(w, u) == q;
+      nblocks += cnt > 0;
+    }
+  int total = d->n_elements + w->nue;
+  fprintf(f, "%d %d %d %d\n", nblocks, total, total ? 1 : 0, total);
+  for (int s = 0; s < w->nse; ++s)
+    for (int t = 0; t < 5; ++t) {
+      int cnt = 0;
+      for (int e = 0; e < d->n_elements; ++e) cnt += w->sent[e] == s && d->elem_type[e] == types[t];
+      if (!cnt) continue;
+      fprintf(f, "2 %d %d %d\n", s + 1, gmsh_type(types[t]), cnt);
+      for (int e = 0; e < d->n_elements; ++e) {
+        if (w->sent[e] != s || d->elem_type[e] != types[t]) continue;
+        fprintf(f, "%d", e + 1);
+        for (int k = d->elem_start[e]; k < d->elem_start[e + 1]; ++k) fprintf(f, " %d", d->elem_node[k] + 1);
+        fputc('\n', f);
+      }
+    }
+  for (int c = 0; c < w->ncurve; ++c)
+    for (int q = 2; q <= 3; ++q) {
+      int cnt = 0;
+      for (int u = 0; u < w->nue; ++u) cnt += w->curve_of[u] == c && edge_nodes(w, u) == q;
+      if (!cnt) continue;
+      fprintf(f, "1 %d %d %d\n", c + 1, q == 3 ? 8 : 1, cnt);
+      for (int u = 0; u < w->nue; ++u) {
+        if (w->curve_of[u] != c || edge_nodes(w, u) != q) continue;
+        const int *en = d->edge_node + 3 * w->we[w->uniq[u]].first; /* keep the stored direction */
+        fprintf(f, "%d %d %d", d->n_elements + u + 1, en[0] + 1, en[1] + 1);
+        if (q == 3) fprintf(f, " %d", en[2] + 1);
+        fputc('\n', f);
+      }
+    }
+  fprintf(f, "$EndElements\n");
+}
+
+int mf_mesh_write_msh(const mf_mesh *m, const char *path) {
+  int err = 0;
+  msh_writer w;
+  memset(&w, 0, sizeof w);
+  MF_CHECK(m && path, MF_ERR_USAGE, "mf_mesh_write_msh: no mesh or path");
+  mf_mesh_view(m, &w.d);
+  w.path = path;
+  MF_CALL_GOTO(writer_surfaces(&w));
+  MF_CALL_GOTO(writer_curves(&w));
+  MF_CALL_GOTO(mf_atomic_open(path, &w.f, &w.tmp));
+  write_header(&w);
+  write_nodes(&w);
+  write_elements(&w);
+done:
+  return writer_done(&w, err);
 }
 
 /* ================================================================ reader */
@@ -337,310 +395,389 @@ static int find_tag(const tagidx *t, long n, long tag) {
   return -1;
 }
 
+/* The state of one mf_mesh_read_msh_memory: the lexer, the sections read so far, the elements
+ * and edges collected, the mesh's arrays in tag order; reader_done frees it. */
+typedef struct {
+  lexer L;
+  const char *name;
+  rentity *ents;                 /* [nents] $Entities */
+  int nents;
+  rphys *phys;                   /* [nphys] $PhysicalNames */
+  int nphys, nr, np, ng;         /* their regions, pieces and groups */
+  int have_nodes, have_elems;
+  tagidx *ntags;                 /* [nnodes] node tags, sorted, with their index in xy */
+  double *xy;                    /* [2 nnodes] m, in file order */
+  long nnodes;
+  ivec etype, estart, enode, ereg, epiece, etagv; /* surface elements, in file order */
+  ivec ednode, edgroup;          /* boundary edges [3 n], their groups [n] */
+  const char **rn, **pn, **gn;   /* the names of regions, pieces, groups */
+  tagidx *ord;                   /* elements in the order of their tags */
+  int *t2, *s2, *n2, *r2, *p2;   /* the elements' arrays in that order */
+  double *xy2;                   /* nodes in the order of their tags */
+  int *inv;                      /* file index of a node -> tag order */
+} msh_reader;
+
+static int reader_done(msh_reader *r, int err) {
+  for (int i = 0; i < r->nents; ++i) mf_free(r->ents[i].phys);
+  mf_free(r->ents);
+  mf_free(r->phys);
+  mf_free(r->ntags);
+  mf_free(r->xy);
+  mf_free(r->etype.a); mf_free(r->estart.a); mf_free(r->enode.a); mf_free(r->ereg.a); mf_free(r->epiece.a);
+  mf_free(r->etagv.a); mf_free(r->ednode.a); mf_free(r->edgroup.a);
+  mf_free(r->rn); mf_free(r->pn); mf_free(r->gn);
+  mf_free(r->ord); mf_free(r->t2); mf_free(r->s2); mf_free(r->n2); mf_free(r->r2); mf_free(r->p2);
+  mf_free(r->xy2); mf_free(r->inv);
+  return err;
+}
+
+/* $MeshFormat: version 4.1, ASCII. */
+static int read_format(msh_reader *r) {
+  lexer *L = &r->L;
+  double ver = 0.0;
+  int ftype, dsize;
+  MF_CALL(lex_expect(L, "$MeshFormat"));
+  MF_CALL(lex_double(L, "format version", &ver));
+  MF_CHECK(ver == 4.1, MF_ERR_INPUT, "%s:%d: MSH format version %g is not supported; expected 4.1 (gmsh: File > Export, Version 4 ASCII)",
+           r->name, L->line, ver);
+  MF_CALL(lex_int(L, 0, 1, "file type", &ftype));
+  MF_CHECK(ftype == 0, MF_ERR_INPUT, "%s:%d: binary MSH is not supported; save it as ASCII", r->name, L->line);
+  MF_CALL(lex_int(L, 1, 64, "data size", &dsize));
+  MF_CALL(lex_expect(L, "$EndMeshFormat"));
+  return 0;
+}
+
+/* $PhysicalNames: a 2D name is a region (substrate, air, mae:<i>) or a piece, a 1D name a group. */
+static int read_physical_names(msh_reader *r) {
+  int err = 0;
+  lexer *L = &r->L;
+  MF_CALL_GOTO(lex_int(L, 0, 1000000, "number of physical names", &r->nphys));
+  MF_MALLOC_GOTO(r->phys, r->nphys, rphys);
+  for (int i = 0; i < r->nphys; ++i) {
+    rphys *ph = &r->phys[i];
+    MF_CALL_GOTO(lex_int(L, 0, 3, "physical dimension", &ph->dim));
+    MF_CALL_GOTO(lex_int(L, 1, 2147483647L, "physical tag", &ph->tag));
+    MF_CALL_GOTO(lex_next(L));
+    snprintf(ph->name, sizeof ph->name, "%s", L->tok);
+    ph->index = -1;
+    ph->kind = ph->dim == 2 ? (is_region_name(L->tok) ? 0 : 1) : ph->dim == 1 ? 2 : 3;
+    if (ph->kind == 0) ph->index = r->nr++;
+    else if (ph->kind == 1) ph->index = r->np++;
+    else if (ph->kind == 2) ph->index = r->ng++;
+  }
+  MF_CALL_GOTO(lex_expect(L, "$EndPhysicalNames"));
+done:
+  return err;
+}
+
+/* $Entities: each entity's dimension, tag and physical tags (bounding boxes skipped). */
+static int read_entities(msh_reader *r) {
+  int err = 0, cnt[4], total;
+  lexer *L = &r->L;
+  for (int k = 0; k < 4; ++k) MF_CALL_GOTO(lex_int(L, 0, 10000000, "number of entities", &cnt[k]));
+  total = cnt[0] + cnt[1] + cnt[2] + cnt[3];
+  MF_MALLOC_GOTO(r->ents, total, rentity);
+  for (int dim = 0; dim < 4; ++dim)
+    for (int i = 0; i < cnt[dim]; ++i) {
+      rentity *en = &r->ents[r->nents++];
+      double bb;
+      int nb;
+      en->dim = dim;
+      MF_CALL_GOTO(lex_int(L, 1, 2147483647L, "entity tag", &en->tag));
+      for (int k = 0; k < (dim == 0 ? 3 : 6); ++k) MF_CALL_GOTO(lex_double(L, "bounding box", &bb));
+      MF_CALL_GOTO(lex_int(L, 0, 100000, "number of physical tags", &en->nphys));
+      MF_MALLOC_GOTO(en->phys, en->nphys, int);
+      for (int k = 0; k < en->nphys; ++k) MF_CALL_GOTO(lex_int(L, -2147483647L, 2147483647L, "physical tag", &en->phys[k]));
+      if (dim > 0) {
+        MF_CALL_GOTO(lex_int(L, 0, 100000000, "number of bounding entities", &nb));
+        for (int k = 0; k < nb; ++k) { long t; MF_CALL_GOTO(lex_long(L, -2147483647L, 2147483647L, "bounding entity", &t)); }
+      }
+    }
+  MF_CALL_GOTO(lex_expect(L, "$EndEntities"));
+done:
+  return err;
+}
+
+/* $Nodes: the tags and planar coordinates (mm in the file), tags checked unique. */
+static int read_nodes(msh_reader *r) {
+  int err = 0;
+  lexer *L = &r->L;
+  const char *name = r->name;
+  long nb, nn, mn, mx, k = 0;
+  MF_CHECK_GOTO(!r->have_nodes, MF_ERR_INPUT, "%s:%d: a second $Nodes section", name, L->line);
+  r->have_nodes = 1;
+  MF_CALL_GOTO(lex_long(L, 0, 100000000, "number of node blocks", &nb));
+  MF_CALL_GOTO(lex_long(L, 0, 100000000, "number of nodes", &nn));
+  MF_CALL_GOTO(lex_long(L, 0, 2147483647L, "minimum node tag", &mn));
+  MF_CALL_GOTO(lex_long(L, 0, 2147483647L, "maximum node tag", &mx));
+  r->nnodes = nn;
+  MF_MALLOC_GOTO(r->ntags, nn, tagidx);
+  MF_MALLOC_GOTO(r->xy, 2 * nn, double);
+  tagidx *ntags = r->ntags;
+  double *xy = r->xy;
+  for (long b = 0; b < nb; ++b) {
+    int edim, etag, par;
+    long cnt;
+    MF_CALL_GOTO(lex_int(L, 0, 3, "entity dimension", &edim));
+    MF_CALL_GOTO(lex_int(L, 0, 2147483647L, "entity tag", &etag));
+    MF_CALL_GOTO(lex_int(L, 0, 1, "parametric flag", &par));
+    MF_CALL_GOTO(lex_long(L, 0, nn - k, "nodes in block", &cnt));
+    for (long i = 0; i < cnt; ++i) {
+      MF_CALL_GOTO(lex_long(L, 1, 2147483647L, "node tag", &ntags[k + i].tag));
+      ntags[k + i].index = (int)(k + i);
+    }
+    for (long i = 0; i < cnt; ++i) {
+      double z, u;
+      MF_CALL_GOTO(lex_double(L, "node x", &xy[2 * (k + i)]));
+      MF_CALL_GOTO(lex_double(L, "node y", &xy[2 * (k + i) + 1]));
+      MF_CALL_GOTO(lex_double(L, "node z", &z));
+      MF_CHECK_GOTO(z == 0, MF_ERR_INPUT, "%s:%d: node %ld has z = %g; a magfold mesh is planar (z = 0)", name, L->line,
+                    ntags[k + i].tag, z);
+      xy[2 * (k + i)] /= MSH_SCALE;
+      xy[2 * (k + i) + 1] /= MSH_SCALE;
+      if (par)
+        for (int q = 0; q < edim; ++q) MF_CALL_GOTO(lex_double(L, "parametric coordinate", &u));
+    }
+    k += cnt;
+  }
+  MF_CHECK_GOTO(k == nn, MF_ERR_INPUT, "%s:%d: $Nodes announces %ld nodes but its blocks hold %ld", name, L->line, nn, k);
+  MF_CALL_GOTO(lex_expect(L, "$EndNodes"));
+  qsort(ntags, (size_t)nn, sizeof(tagidx), cmp_tagidx);
+  for (long i = 1; i < nn; ++i)
+    MF_CHECK_GOTO(ntags[i].tag != ntags[i - 1].tag, MF_ERR_INPUT, "%s:%d: node tag %ld appears twice", name, L->line,
+                  ntags[i].tag);
+  (void)mn;
+  (void)mx;
+done:
+  return err;
+}
+
+/* A gmsh element type: *mt the surface element (0 for a point or line) and *nn its nodes. */
+static int element_type(const msh_reader *r, int gt, int line0, int *mt, int *nn) {
+  *mt = 0;
+  *nn = 0;
+  switch (gt) {
+    case 15: *nn = 1; break;
+    case 1: *nn = 2; break;
+    case 8: *nn = 3; break;
+    case 2: *mt = MF_ELEM_TRI3; break;
+    case 9: *mt = MF_ELEM_TRI6; break;
+    case 3: *mt = MF_ELEM_QUAD4; break;
+    case 16: *mt = MF_ELEM_QUAD8; break;
+    case 10: *mt = MF_ELEM_QUAD9; break;
+    default:
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: element type %d is not supported (3/6-node triangles, 4/8/9-node quadrilaterals, 2/3-node lines)",
+              r->name, line0, gt);
+  }
+  if (*mt) *nn = mf_elem_n_nodes(*mt);
+  return 0;
+}
+
+/* One element of a block (nn node tags), kept as a surface element (mt: in region and piece)
+ * or as an edge of every 1D group of its entity en. */
+static int read_element(msh_reader *r, int mt, int nn, const rentity *en, int region, int piece) {
+  lexer *L = &r->L;
+  long et, nt[9];
+  MF_CALL(lex_long(L, 1, 2147483647L, "element tag", &et));
+  for (int k = 0; k < nn; ++k) {
+    MF_CALL(lex_long(L, 1, 2147483647L, "element node", &nt[k]));
+    int idx = find_tag(r->ntags, r->nnodes, nt[k]);
+    MF_CHECK(idx >= 0, MF_ERR_INPUT, "%s:%d: element %ld refers to node %ld, which $Nodes does not have", r->name,
+             L->line, et, nt[k]);
+    nt[k] = idx;
+  }
+  if (mt) {
+    MF_CALL(iv_push(&r->etype, mt));
+    for (int k = 0; k < nn; ++k) MF_CALL(iv_push(&r->enode, (int)nt[k]));
+    MF_CALL(iv_push(&r->estart, (int)r->enode.n));
+    MF_CALL(iv_push(&r->ereg, region));
+    MF_CALL(iv_push(&r->epiece, piece));
+    MF_CALL(iv_push(&r->etagv, (int)et));
+  } else if (nn >= 2 && en) {
+    for (int k = 0; k < en->nphys; ++k)
+      for (int q = 0; q < r->nphys; ++q)
+        if (r->phys[q].dim == 1 && r->phys[q].tag == abs(en->phys[k])) {
+          MF_CALL(iv_push(&r->ednode, (int)nt[0]));
+          MF_CALL(iv_push(&r->ednode, (int)nt[1]));
+          MF_CALL(iv_push(&r->ednode, nn == 3 ? (int)nt[2] : -1));
+          MF_CALL(iv_push(&r->edgroup, r->phys[q].index));
+        }
+  }
+  return 0;
+}
+
+/* One block of $Elements (ne elements in all): its entity's region and piece, its elements. */
+static int read_element_block(msh_reader *r, long ne) {
+  lexer *L = &r->L;
+  int edim, etag, gt, line0, mt, nn;
+  long cnt;
+  MF_CALL(lex_int(L, 0, 3, "entity dimension", &edim));
+  MF_CALL(lex_int(L, 0, 2147483647L, "entity tag", &etag));
+  line0 = L->line;
+  MF_CALL(lex_int(L, 1, 200, "element type", &gt));
+  MF_CALL(lex_long(L, 0, ne, "elements in block", &cnt));
+  MF_CALL(element_type(r, gt, line0, &mt, &nn));
+  MF_CHECK(!mt || edim == 2, MF_ERR_INPUT, "%s:%d: surface elements on an entity of dimension %d", r->name, line0, edim);
+  /* the entity's groups */
+  const rentity *en = NULL;
+  for (int i = 0; i < r->nents; ++i)
+    if (r->ents[i].dim == edim && r->ents[i].tag == etag) en = &r->ents[i];
+  int region = -1, piece = -1, nreg = 0;
+  if (en)
+    for (int k = 0; k < en->nphys; ++k)
+      for (int q = 0; q < r->nphys; ++q)
+        if (r->phys[q].dim == edim && r->phys[q].tag == abs(en->phys[k])) {
+          if (r->phys[q].kind == 0) { region = r->phys[q].index; nreg++; }
+          else if (r->phys[q].kind == 1) piece = r->phys[q].index;
+        }
+  if (mt) {
+    MF_CHECK(nreg == 1, MF_ERR_INPUT,
+             "%s:%d: surface %d is in %d region groups; every surface element needs exactly one 2D physical group named substrate, air or mae:<i>",
+             r->name, line0, etag, nreg);
+  }
+  for (long i = 0; i < cnt; ++i) MF_CALL(read_element(r, mt, nn, en, region, piece));
+  return 0;
+}
+
+/* $Elements: the surface elements and the boundary edges, block by block. */
+static int read_elements(msh_reader *r) {
+  lexer *L = &r->L;
+  long nb, ne, mn, mx;
+  MF_CHECK(r->have_nodes, MF_ERR_INPUT, "%s:%d: $Elements before $Nodes", r->name, L->line);
+  MF_CHECK(!r->have_elems, MF_ERR_INPUT, "%s:%d: a second $Elements section", r->name, L->line);
+  r->have_elems = 1;
+  MF_CALL(lex_long(L, 0, 100000000, "number of element blocks", &nb));
+  MF_CALL(lex_long(L, 0, 100000000, "number of elements", &ne));
+  MF_CALL(lex_long(L, 0, 2147483647L, "minimum element tag", &mn));
+  MF_CALL(lex_long(L, 0, 2147483647L, "maximum element tag", &mx));
+  for (long b = 0; b < nb; ++b) MF_CALL(read_element_block(r, ne));
+  MF_CALL(lex_expect(L, "$EndElements"));
+  (void)mn;
+  (void)mx;
+  return 0;
+}
+
+/* The sections up to the end of the file (unknown ones skipped). */
+static int read_sections(msh_reader *r) {
+  lexer *L = &r->L;
+  for (;;) {
+    /* next section or end of file */
+    while (L->p < L->end && (*L->p == ' ' || *L->p == '\t' || *L->p == '\r' || *L->p == '\n')) { if (*L->p == '\n') L->line++; L->p++; }
+    if (L->p >= L->end) break;
+    MF_CALL(lex_next(L));
+    MF_CHECK(L->tok[0] == '$', MF_ERR_INPUT, "%s:%d: expected a section ($Name), got \"%.40s\"", r->name, L->line, L->tok);
+    if (strcmp(L->tok, "$PhysicalNames") == 0) MF_CALL(read_physical_names(r));
+    else if (strcmp(L->tok, "$Entities") == 0) MF_CALL(read_entities(r));
+    else if (strcmp(L->tok, "$Nodes") == 0) MF_CALL(read_nodes(r));
+    else if (strcmp(L->tok, "$Elements") == 0) MF_CALL(read_elements(r));
+    else {
+      char sec[256];
+      snprintf(sec, sizeof sec, "%s", L->tok);
+      MF_CALL(lex_skip_section(L, sec));
+    }
+  }
+  return 0;
+}
+
+/* The mesh of what was read: elements and nodes in the order of their tags (the writer's order);
+ * a mesh the container refuses is the file's error, at its last line. */
+static int reader_mesh(msh_reader *r, mf_mesh **out) {
+  int err = 0;
+  long ne = r->etype.n, nnodes = r->nnodes;
+  MF_MALLOC_GOTO(r->rn, r->nr, const char *);
+  MF_MALLOC_GOTO(r->pn, r->np, const char *);
+  MF_MALLOC_GOTO(r->gn, r->ng, const char *);
+  for (int q = 0; q < r->nphys; ++q) {
+    if (r->phys[q].kind == 0) r->rn[r->phys[q].index] = r->phys[q].name;
+    else if (r->phys[q].kind == 1) r->pn[r->phys[q].index] = r->phys[q].name;
+    else if (r->phys[q].kind == 2) r->gn[r->phys[q].index] = r->phys[q].name;
+  }
+  r->ord = (tagidx *)mf_malloc((size_t)ne * sizeof(tagidx));
+  r->t2 = (int *)mf_malloc((size_t)ne * sizeof(int));
+  r->s2 = (int *)mf_malloc((size_t)(ne + 1) * sizeof(int));
+  r->n2 = (int *)mf_malloc((size_t)(r->enode.n + 1) * sizeof(int));
+  r->r2 = (int *)mf_malloc((size_t)ne * sizeof(int));
+  r->p2 = (int *)mf_malloc((size_t)ne * sizeof(int));
+  if (!(r->ord && r->t2 && r->s2 && r->n2 && r->r2 && r->p2)) {
+    err = mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "msh: out of memory");
+    goto done;
+  }
+  for (long e = 0; e < ne; ++e) { r->ord[e].tag = r->etagv.a[e]; r->ord[e].index = (int)e; }
+  qsort(r->ord, (size_t)ne, sizeof(tagidx), cmp_tagidx);
+  int c = 0;
+  r->s2[0] = 0;
+  for (long e = 0; e < ne; ++e) {
+    int o = r->ord[e].index;
+    r->t2[e] = r->etype.a[o];
+    r->r2[e] = r->ereg.a[o];
+    r->p2[e] = r->epiece.a[o];
+    for (int k = r->estart.a[o]; k < r->estart.a[o + 1]; ++k) r->n2[c++] = r->enode.a[k];
+    r->s2[e + 1] = c;
+  }
+  /* nodes in the order of their tags */
+  r->xy2 = (double *)mf_malloc((size_t)(2 * nnodes + 1) * sizeof(double));
+  r->inv = (int *)mf_malloc((size_t)(nnodes + 1) * sizeof(int));
+  if (!(r->xy2 && r->inv)) {
+    err = mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "msh: out of memory");
+    goto done;
+  }
+  for (long i = 0; i < nnodes; ++i) {
+    r->inv[r->ntags[i].index] = (int)i;
+    r->xy2[2 * i] = r->xy[2 * r->ntags[i].index];
+    r->xy2[2 * i + 1] = r->xy[2 * r->ntags[i].index + 1];
+  }
+  for (int k = 0; k < c; ++k) r->n2[k] = r->inv[r->n2[k]];
+  for (long k = 0; k < r->ednode.n; ++k) if (r->ednode.a[k] >= 0) r->ednode.a[k] = r->inv[r->ednode.a[k]];
+  mf_mesh_data d;
+  memset(&d, 0, sizeof d);
+  d.n_nodes = (int)nnodes;
+  d.xy = r->xy2;
+  d.n_elements = (int)ne;
+  d.elem_type = r->t2;
+  d.elem_start = r->s2;
+  d.elem_node = r->n2;
+  d.elem_region = r->r2;
+  d.elem_piece = r->p2;
+  d.n_regions = r->nr;
+  d.region_name = r->rn;
+  d.n_pieces = r->np;
+  d.piece_name = r->pn;
+  d.n_edges = (int)r->edgroup.n;
+  d.edge_node = r->ednode.a;
+  d.edge_group = r->edgroup.a;
+  d.n_groups = r->ng;
+  d.group_name = r->gn;
+  err = mf_mesh_create(&d, out);
+  if (err && err != MF_ERR_MEMORY) {
+    const mf_error *le = mf_error_last();
+    char msg[1100];
+    snprintf(msg, sizeof msg, "%s", le->msg);
+    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: %s", r->name, r->L.line, msg);
+  }
+done:
+  return err;
+}
+
 int mf_mesh_read_msh_memory(const char *buf, size_t len, const char *name, mf_mesh **out) {
   int err = 0;
-  lexer L;
-  rentity *ents = NULL;
-  rphys *phys = NULL;
-  int nents = 0, nphys = 0, have_nodes = 0, have_elems = 0;
-  tagidx *ntags = NULL;
-  double *xy = NULL;
-  long nnodes = 0;
-  ivec etype = {0}, estart = {0}, enode = {0}, ereg = {0}, epiece = {0}, etagv = {0};
-  ivec ednode = {0}, edgroup = {0};
-  const char **rn = NULL, **pn = NULL, **gn = NULL;
-  int nr = 0, np = 0, ng = 0;
-  int *order = NULL;
+  msh_reader r;
+  memset(&r, 0, sizeof r);
   MF_CHECK(buf && out, MF_ERR_USAGE, "mf_mesh_read_msh: no buffer or output pointer");
   *out = NULL;
   if (!name) name = "mesh";
-  memset(&L, 0, sizeof L);
-  L.buf = L.p = buf;
-  L.end = buf + len;
-  L.name = name;
-  L.line = 1;
-  MF_CALL_GOTO(lex_expect(&L, "$MeshFormat"));
-  {
-    double ver = 0.0;
-    int ftype, dsize;
-    MF_CALL_GOTO(lex_double(&L, "format version", &ver));
-    MF_CHECK_GOTO(ver == 4.1, MF_ERR_INPUT, "%s:%d: MSH format version %g is not supported; expected 4.1 (gmsh: File > Export, Version 4 ASCII)",
-                  name, L.line, ver);
-    MF_CALL_GOTO(lex_int(&L, 0, 1, "file type", &ftype));
-    MF_CHECK_GOTO(ftype == 0, MF_ERR_INPUT, "%s:%d: binary MSH is not supported; save it as ASCII", name, L.line);
-    MF_CALL_GOTO(lex_int(&L, 1, 64, "data size", &dsize));
-    MF_CALL_GOTO(lex_expect(&L, "$EndMeshFormat"));
-  }
-  estart.n = 0;
-  MF_CALL_GOTO(iv_push(&estart, 0));
-  for (;;) {
-    /* next section or end of file */
-    while (L.p < L.end && (*L.p == ' ' || *L.p == '\t' || *L.p == '\r' || *L.p == '\n')) { if (*L.p == '\n') L.line++; L.p++; }
-    if (L.p >= L.end) break;
-    MF_CALL_GOTO(lex_next(&L));
-    MF_CHECK_GOTO(L.tok[0] == '$', MF_ERR_INPUT, "%s:%d: expected a section ($Name), got \"%.40s\"", name, L.line, L.tok);
-    if (strcmp(L.tok, "$PhysicalNames") == 0) {
-      MF_CALL_GOTO(lex_int(&L, 0, 1000000, "number of physical names", &nphys));
-      MF_MALLOC_GOTO(phys, nphys, rphys);
-      for (int i = 0; i < nphys; ++i) {
-        MF_CALL_GOTO(lex_int(&L, 0, 3, "physical dimension", &phys[i].dim));
-        MF_CALL_GOTO(lex_int(&L, 1, 2147483647L, "physical tag", &phys[i].tag));
-        MF_CALL_GOTO(lex_next(&L));
-        snprintf(phys[i].name, sizeof phys[i].name, "%s", L.tok);
-        phys[i].index = -1;
-        phys[i].kind = phys[i].dim == 2 ? (is_region_name(L.tok) ? 0 : 1) : phys[i].dim == 1 ? 2 : 3;
-        if (phys[i].kind == 0) phys[i].index = nr++;
-        else if (phys[i].kind == 1) phys[i].index = np++;
-        else if (phys[i].kind == 2) phys[i].index = ng++;
-      }
-      MF_CALL_GOTO(lex_expect(&L, "$EndPhysicalNames"));
-    } else if (strcmp(L.tok, "$Entities") == 0) {
-      int cnt[4], total;
-      for (int k = 0; k < 4; ++k) MF_CALL_GOTO(lex_int(&L, 0, 10000000, "number of entities", &cnt[k]));
-      total = cnt[0] + cnt[1] + cnt[2] + cnt[3];
-      MF_MALLOC_GOTO(ents, total, rentity);
-      for (int dim = 0; dim < 4; ++dim)
-        for (int i = 0; i < cnt[dim]; ++i) {
-          rentity *en = &ents[nents++];
-          double bb;
-          int nb;
-          en->dim = dim;
-          MF_CALL_GOTO(lex_int(&L, 1, 2147483647L, "entity tag", &en->tag));
-          for (int k = 0; k < (dim == 0 ? 3 : 6); ++k) MF_CALL_GOTO(lex_double(&L, "bounding box", &bb));
-          MF_CALL_GOTO(lex_int(&L, 0, 100000, "number of physical tags", &en->nphys));
-          MF_MALLOC_GOTO(en->phys, en->nphys, int);
-          for (int k = 0; k < en->nphys; ++k) MF_CALL_GOTO(lex_int(&L, -2147483647L, 2147483647L, "physical tag", &en->phys[k]));
-          if (dim > 0) {
-            MF_CALL_GOTO(lex_int(&L, 0, 100000000, "number of bounding entities", &nb));
-            for (int k = 0; k < nb; ++k) { long t; MF_CALL_GOTO(lex_long(&L, -2147483647L, 2147483647L, "bounding entity", &t)); }
-          }
-        }
-      MF_CALL_GOTO(lex_expect(&L, "$EndEntities"));
-    } else if (strcmp(L.tok, "$Nodes") == 0) {
-      long nb, nn, mn, mx, k = 0;
-      MF_CHECK_GOTO(!have_nodes, MF_ERR_INPUT, "%s:%d: a second $Nodes section", name, L.line);
-      have_nodes = 1;
-      MF_CALL_GOTO(lex_long(&L, 0, 100000000, "number of node blocks", &nb));
-      MF_CALL_GOTO(lex_long(&L, 0, 100000000, "number of nodes", &nn));
-      MF_CALL_GOTO(lex_long(&L, 0, 2147483647L, "minimum node tag", &mn));
-      MF_CALL_GOTO(lex_long(&L, 0, 2147483647L, "maximum node tag", &mx));
-      nnodes = nn;
-      MF_MALLOC_GOTO(ntags, nn, tagidx);
-      MF_MALLOC_GOTO(xy, 2 * nn, double);
-      for (long b = 0; b < nb; ++b) {
-        int edim, etag, par;
-        long cnt;
-        MF_CALL_GOTO(lex_int(&L, 0, 3, "entity dimension", &edim));
-        MF_CALL_GOTO(lex_int(&L, 0, 2147483647L, "entity tag", &etag));
-        MF_CALL_GOTO(lex_int(&L, 0, 1, "parametric flag", &par));
-        MF_CALL_GOTO(lex_long(&L, 0, nn - k, "nodes in block", &cnt));
-        for (long i = 0; i < cnt; ++i) {
-          MF_CALL_GOTO(lex_long(&L, 1, 2147483647L, "node tag", &ntags[k + i].tag));
-          ntags[k + i].index = (int)(k + i);
-        }
-        for (long i = 0; i < cnt; ++i) {
-          double z, u;
-          MF_CALL_GOTO(lex_double(&L, "node x", &xy[2 * (k + i)]));
-          MF_CALL_GOTO(lex_double(&L, "node y", &xy[2 * (k + i) + 1]));
-          MF_CALL_GOTO(lex_double(&L, "node z", &z));
-          MF_CHECK_GOTO(z == 0, MF_ERR_INPUT, "%s:%d: node %ld has z = %g; a magfold mesh is planar (z = 0)", name, L.line,
-                        ntags[k + i].tag, z);
-          xy[2 * (k + i)] /= MSH_SCALE;
-          xy[2 * (k + i) + 1] /= MSH_SCALE;
-          if (par)
-            for (int q = 0; q < edim; ++q) MF_CALL_GOTO(lex_double(&L, "parametric coordinate", &u));
-        }
-        k += cnt;
-      }
-      MF_CHECK_GOTO(k == nn, MF_ERR_INPUT, "%s:%d: $Nodes announces %ld nodes but its blocks hold %ld", name, L.line, nn, k);
-      MF_CALL_GOTO(lex_expect(&L, "$EndNodes"));
-      qsort(ntags, (size_t)nn, sizeof(tagidx), cmp_tagidx);
-      for (long i = 1; i < nn; ++i)
-        MF_CHECK_GOTO(ntags[i].tag != ntags[i - 1].tag, MF_ERR_INPUT, "%s:%d: node tag %ld appears twice", name, L.line,
-                      ntags[i].tag);
-      (void)mn;
-      (void)mx;
-    } else if (strcmp(L.tok, "$Elements") == 0) {
-      long nb, ne, mn, mx;
-      MF_CHECK_GOTO(have_nodes, MF_ERR_INPUT, "%s:%d: $Elements before $Nodes", name, L.line);
-      MF_CHECK_GOTO(!have_elems, MF_ERR_INPUT, "%s:%d: a second $Elements section", name, L.line);
-      have_elems = 1;
-      MF_CALL_GOTO(lex_long(&L, 0, 100000000, "number of element blocks", &nb));
-      MF_CALL_GOTO(lex_long(&L, 0, 100000000, "number of elements", &ne));
-      MF_CALL_GOTO(lex_long(&L, 0, 2147483647L, "minimum element tag", &mn));
-      MF_CALL_GOTO(lex_long(&L, 0, 2147483647L, "maximum element tag", &mx));
-      for (long b = 0; b < nb; ++b) {
-        int edim, etag, gt, line0;
-        long cnt;
-        MF_CALL_GOTO(lex_int(&L, 0, 3, "entity dimension", &edim));
-        MF_CALL_GOTO(lex_int(&L, 0, 2147483647L, "entity tag", &etag));
-        line0 = L.line;
-        MF_CALL_GOTO(lex_int(&L, 1, 200, "element type", &gt));
-        MF_CALL_GOTO(lex_long(&L, 0, ne, "elements in block", &cnt));
-        int mt = 0, nn = 0;
-        switch (gt) {
-          case 15: nn = 1; break;
-          case 1: nn = 2; break;
-          case 8: nn = 3; break;
-          case 2: mt = MF_ELEM_TRI3; break;
-          case 9: mt = MF_ELEM_TRI6; break;
-          case 3: mt = MF_ELEM_QUAD4; break;
-          case 16: mt = MF_ELEM_QUAD8; break;
-          case 10: mt = MF_ELEM_QUAD9; break;
-          default:
-            MF_CHECK_GOTO(0, MF_ERR_INPUT, "%s:%d: element type %d is not supported (3/6-node triangles, 4/8/9-node quadrilaterals, 2/3-node lines)",
-                          name, line0, gt);
-        }
-        if (mt) nn = mf_elem_n_nodes(mt);
-        MF_CHECK_GOTO(!mt || edim == 2, MF_ERR_INPUT, "%s:%d: surface elements on an entity of dimension %d", name, line0, edim);
-        /* the entity's groups */
-        rentity *en = NULL;
-        for (int i = 0; i < nents; ++i)
-          if (ents[i].dim == edim && ents[i].tag == etag) en = &ents[i];
-        int region = -1, piece = -1, nreg = 0;
-        if (en)
-          for (int k = 0; k < en->nphys; ++k)
-            for (int q = 0; q < nphys; ++q)
-              if (phys[q].dim == edim && phys[q].tag == abs(en->phys[k])) {
-                if (phys[q].kind == 0) { region = phys[q].index; nreg++; }
-                else if (phys[q].kind == 1) piece = phys[q].index;
-              }
-        if (mt) {
-          MF_CHECK_GOTO(nreg == 1, MF_ERR_INPUT,
-                        "%s:%d: surface %d is in %d region groups; every surface element needs exactly one 2D physical group named substrate, air or mae:<i>",
-                        name, line0, etag, nreg);
-        }
-        for (long i = 0; i < cnt; ++i) {
-          long et, nt[9];
-          MF_CALL_GOTO(lex_long(&L, 1, 2147483647L, "element tag", &et));
-          for (int k = 0; k < nn; ++k) {
-            MF_CALL_GOTO(lex_long(&L, 1, 2147483647L, "element node", &nt[k]));
-            int idx = find_tag(ntags, nnodes, nt[k]);
-            MF_CHECK_GOTO(idx >= 0, MF_ERR_INPUT, "%s:%d: element %ld refers to node %ld, which $Nodes does not have", name,
-                          L.line, et, nt[k]);
-            nt[k] = idx;
-          }
-          if (mt) {
-            MF_CALL_GOTO(iv_push(&etype, mt));
-            for (int k = 0; k < nn; ++k) MF_CALL_GOTO(iv_push(&enode, (int)nt[k]));
-            MF_CALL_GOTO(iv_push(&estart, (int)enode.n));
-            MF_CALL_GOTO(iv_push(&ereg, region));
-            MF_CALL_GOTO(iv_push(&epiece, piece));
-            MF_CALL_GOTO(iv_push(&etagv, (int)et));
-          } else if (nn >= 2 && en) {
-            for (int k = 0; k < en->nphys; ++k)
-              for (int q = 0; q < nphys; ++q)
-                if (phys[q].dim == 1 && phys[q].tag == abs(en->phys[k])) {
-                  MF_CALL_GOTO(iv_push(&ednode, (int)nt[0]));
-                  MF_CALL_GOTO(iv_push(&ednode, (int)nt[1]));
-                  MF_CALL_GOTO(iv_push(&ednode, nn == 3 ? (int)nt[2] : -1));
-                  MF_CALL_GOTO(iv_push(&edgroup, phys[q].index));
-                }
-          }
-        }
-      }
-      MF_CALL_GOTO(lex_expect(&L, "$EndElements"));
-      (void)mn;
-      (void)mx;
-    } else {
-      char sec[256];
-      snprintf(sec, sizeof sec, "%s", L.tok);
-      MF_CALL_GOTO(lex_skip_section(&L, sec));
-    }
-  }
-  MF_CHECK_GOTO(have_nodes && have_elems, MF_ERR_INPUT, "%s:%d: no $Nodes or no $Elements section", name, L.line);
-  MF_CHECK_GOTO(etype.n > 0, MF_ERR_INPUT, "%s:%d: the mesh has no surface elements", name, L.line);
-  MF_MALLOC_GOTO(rn, nr, const char *);
-  MF_MALLOC_GOTO(pn, np, const char *);
-  MF_MALLOC_GOTO(gn, ng, const char *);
-  for (int q = 0; q < nphys; ++q) {
-    if (phys[q].kind == 0) rn[phys[q].index] = phys[q].name;
-    else if (phys[q].kind == 1) pn[phys[q].index] = phys[q].name;
-    else if (phys[q].kind == 2) gn[phys[q].index] = phys[q].name;
-  }
-  {
-    /* elements in the order of their tags (the writer's order) */
-    long ne = etype.n;
-    tagidx *ord = NULL;
-    int *t2 = NULL, *s2 = NULL, *n2 = NULL, *r2 = NULL, *p2 = NULL;
-    ord = (tagidx *)mf_malloc((size_t)ne * sizeof(tagidx));
-    t2 = (int *)mf_malloc((size_t)ne * sizeof(int));
-    s2 = (int *)mf_malloc((size_t)(ne + 1) * sizeof(int));
-    n2 = (int *)mf_malloc((size_t)(enode.n + 1) * sizeof(int));
-    r2 = (int *)mf_malloc((size_t)ne * sizeof(int));
-    p2 = (int *)mf_malloc((size_t)ne * sizeof(int));
-    if (ord && t2 && s2 && n2 && r2 && p2) {
-      for (long e = 0; e < ne; ++e) { ord[e].tag = etagv.a[e]; ord[e].index = (int)e; }
-      qsort(ord, (size_t)ne, sizeof(tagidx), cmp_tagidx);
-      int c = 0;
-      s2[0] = 0;
-      for (long e = 0; e < ne; ++e) {
-        int o = ord[e].index;
-        t2[e] = etype.a[o];
-        r2[e] = ereg.a[o];
-        p2[e] = epiece.a[o];
-        for (int k = estart.a[o]; k < estart.a[o + 1]; ++k) n2[c++] = enode.a[k];
-        s2[e + 1] = c;
-      }
-      mf_mesh_data d;
-      memset(&d, 0, sizeof d);
-      d.n_nodes = (int)nnodes;
-      d.xy = xy;
-      d.n_elements = (int)ne;
-      d.elem_type = t2;
-      d.elem_start = s2;
-      d.elem_node = n2;
-      d.elem_region = r2;
-      d.elem_piece = p2;
-      d.n_regions = nr;
-      d.region_name = rn;
-      d.n_pieces = np;
-      d.piece_name = pn;
-      d.n_edges = (int)edgroup.n;
-      d.edge_node = ednode.a;
-      d.edge_group = edgroup.a;
-      d.n_groups = ng;
-      d.group_name = gn;
-      /* nodes in the order of their tags */
-      double *xy2 = (double *)mf_malloc((size_t)(2 * nnodes + 1) * sizeof(double));
-      int *inv = (int *)mf_malloc((size_t)(nnodes + 1) * sizeof(int));
-      if (xy2 && inv) {
-        for (long i = 0; i < nnodes; ++i) {
-          inv[ntags[i].index] = (int)i;
-          xy2[2 * i] = xy[2 * ntags[i].index];
-          xy2[2 * i + 1] = xy[2 * ntags[i].index + 1];
-        }
-        for (int k = 0; k < c; ++k) n2[k] = inv[n2[k]];
-        for (long k = 0; k < ednode.n; ++k) if (ednode.a[k] >= 0) ednode.a[k] = inv[ednode.a[k]];
-        d.xy = xy2;
-        err = mf_mesh_create(&d, out);
-      } else {
-        err = mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "msh: out of memory");
-      }
-      mf_free(xy2);
-      mf_free(inv);
-    } else {
-      err = mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "msh: out of memory");
-    }
-    mf_free(ord); mf_free(t2); mf_free(s2); mf_free(n2); mf_free(r2); mf_free(p2);
-    if (err && err != MF_ERR_MEMORY) {
-      const mf_error *le = mf_error_last();
-      char msg[1100];
-      snprintf(msg, sizeof msg, "%s", le->msg);
-      err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: %s", name, L.line, msg);
-    }
-  }
+  r.name = name;
+  r.L.buf = r.L.p = buf;
+  r.L.end = buf + len;
+  r.L.name = name;
+  r.L.line = 1;
+  MF_CALL_GOTO(read_format(&r));
+  MF_CALL_GOTO(iv_push(&r.estart, 0));
+  MF_CALL_GOTO(read_sections(&r));
+  MF_CHECK_GOTO(r.have_nodes && r.have_elems, MF_ERR_INPUT, "%s:%d: no $Nodes or no $Elements section", name, r.L.line);
+  MF_CHECK_GOTO(r.etype.n > 0, MF_ERR_INPUT, "%s:%d: the mesh has no surface elements", name, r.L.line);
+  MF_CALL_GOTO(reader_mesh(&r, out));
 done:
-  for (int i = 0; i < nents; ++i) mf_free(ents[i].phys);
-  mf_free(ents);
-  mf_free(phys);
-  mf_free(ntags);
-  mf_free(xy);
-  mf_free(etype.a); mf_free(estart.a); mf_free(enode.a); mf_free(ereg.a); mf_free(epiece.a); mf_free(etagv.a);
-  mf_free(ednode.a); mf_free(edgroup.a);
-  mf_free(rn); mf_free(pn); mf_free(gn);
-  mf_free(order);
-  return err;
+  return reader_done(&r, err);
 }
 
 int mf_mesh_read_msh(const char *path, mf_mesh **out) {
