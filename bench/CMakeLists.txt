@@ -1,7 +1,7 @@
 # Benchmarks: built with the project, run by hand (`build/bench/bench_mek`).
 add_executable(bench_mek bench_mek.c)
 target_link_libraries(bench_mek PRIVATE magfold_lib)
-target_include_directories(bench_mek PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+target_include_directories(bench_mek PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
 target_compile_options(bench_mek PRIVATE ${MF_C_WARNINGS})
 # meshing of the paper's three structures at Table 3 densities
 add_executable(bench_mesh bench_mesh.c)
@@ -10,7 +10,7 @@ target_compile_options(bench_mesh PRIVATE ${MF_C_WARNINGS})
 target_compile_definitions(bench_mesh PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(bench_diagnose bench_diagnose.c)
 target_link_libraries(bench_diagnose PRIVATE magfold_lib)
-target_include_directories(bench_diagnose PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+target_include_directories(bench_diagnose PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
 target_compile_options(bench_diagnose PRIVATE ${MF_C_WARNINGS})
 # design optimizer
 add_executable(bench_design bench_design.c)
@@ -26,7 +26,7 @@ target_compile_definitions(bench_fe PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # sheet engine: 20 x 20 Miura sweep
 add_executable(bench_sheet bench_sheet.c)
 target_link_libraries(bench_sheet PRIVATE magfold_lib)
-target_include_directories(bench_sheet PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/sheet)
+target_include_directories(bench_sheet PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/common)
 target_compile_options(bench_sheet PRIVATE ${MF_C_WARNINGS})
 # Maxwell surface stress: the paper's structures, box study, field share
 add_executable(bench_mss bench_mss.c)

@@ -55,7 +55,7 @@ int main(void) {
   rc |= bench("patterns/zigzag6.xml", zz, 6, 60, 0, "zigzag6 (6 creases) @60 mT");
   rc |= bench("patterns/accordion4.xml", acc, 4, 100, MF_DESIGN_FREE_POLARITY, "accordion4, polarities free");
   rc |= bench("patterns/zigzag6.xml", zz, 6, 60, MF_DESIGN_FREE_POLARITY, "zigzag6, polarities free");
-  rc |= bench("tests/sheet/data/design-flaps.xml", flaps, 2, 40, 0, "sheet: two flaps (gravity) @40 mT");
+  rc |= bench("tests/engine/design/data/design-flaps.xml", flaps, 2, 40, 0, "sheet: two flaps (gravity) @40 mT");
   rc |= bench("patterns/miura-sheet.xml", mi, 1, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION |
               MF_DESIGN_FREE_LABELS, "sheet: Miura 4x4 @100, pol.+direction");
   rc |= bench("patterns/waterbomb.xml", wb, 2, 100, MF_DESIGN_FREE_POLARITY | MF_DESIGN_FREE_DIRECTION,

@@ -71,19 +71,6 @@ void mf_band_ldlt_solve(const mf_band *f, double *x) {
   }
 }
 
-void mf_band_mult(const mf_band *A, const double *x, double *y) {
-  int n = A->n, b = A->b, w = b + 1;
-  for (int i = 0; i < n; ++i) y[i] = 0.0;
-  for (int i = 0; i < n; ++i) {
-    y[i] += A->a[i * w] * x[i];
-    for (int k = (i - b > 0 ? i - b : 0); k < i; ++k) {
-      double v = A->a[i * w + (i - k)];
-      y[i] += v * x[k];
-      y[k] += v * x[i];
-    }
-  }
-}
-
 void mf_band_gershgorin(const mf_band *A, double *lo, double *hi) {
   int n = A->n;
   *lo = INFINITY;

@@ -20,8 +20,6 @@ double mf_band_get(const mf_band *m, int i, int j);
 int mf_band_ldlt(const mf_band *A, double shift, mf_band *f);
 /** Solve (L D L^T) x = rhs in place. */
 void mf_band_ldlt_solve(const mf_band *f, double *x);
-/** y = A x. */
-void mf_band_mult(const mf_band *A, const double *x, double *y);
 /** Gershgorin interval of the eigenvalues of A. */
 void mf_band_gershgorin(const mf_band *A, double *lo, double *hi);
 

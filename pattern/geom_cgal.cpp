@@ -457,15 +457,6 @@ int mf_geom_add_segment(mf_geom *g, const double xy[4], int label, const char *w
   GEOM_GUARD_END
 }
 
-int mf_geom_n_curves(const mf_geom *g) { return g ? (int)g->curves.size() : 0; }
-
-int mf_geom_polygon_curve(const mf_geom *g, int polygon, int k) {
-  if (!g || polygon < 0 || (size_t)polygon >= g->polys.size()) return -1;
-  const Poly &p = g->polys[(size_t)polygon];
-  if (k < 0 || (size_t)k >= p.xy.size() / 2) return -1;
-  return p.first_curve + k;
-}
-
 int mf_geom_curve_polygon(const mf_geom *g, int curve) {
   if (!g || curve < 0 || (size_t)curve >= g->curves.size()) return -1;
   return g->curves[(size_t)curve].polygon;

@@ -73,17 +73,14 @@ void mf_geom_destroy(mf_geom **g);
 
 /** Add a simple closed polygon of n >= 3 vertices xy[2n] (either orientation; it is
  *  reoriented CCW), with a region label (>= 0). Returns its polygon index in *index (may
- *  be NULL). Each of its n edges becomes an input curve (ids given by
- *  mf_geom_polygon_curve). A self-intersecting or degenerate polygon is refused
+ *  be NULL). Each of its n edges becomes an input curve (consecutive ids, edge 0 first;
+ *  mf_geom_curve_polygon maps an id back). A self-intersecting or degenerate polygon is refused
  *  (MF_ERR_INPUT) with a message naming `what` (e.g. "patch 2"), copied. */
 int mf_geom_add_polygon(mf_geom *g, const double *xy, int n, int label, const char *what, int *index);
 /** Add an open segment (x0,y0)-(x1,y1) of non-zero length with a curve label, e.g. a
  *  crease line; it cuts the faces it crosses. *curve receives its input curve id. */
 int mf_geom_add_segment(mf_geom *g, const double xy[4], int label, const char *what, int *curve);
 
-/** Number of input curves so far; the curve id of edge k of polygon p. */
-int mf_geom_n_curves(const mf_geom *g);
-int mf_geom_polygon_curve(const mf_geom *g, int polygon, int k);
 /** For an input curve id: the polygon it belongs to (-1 for a segment), and its label
  *  (the polygon's region label, or the segment's curve label). */
 int mf_geom_curve_polygon(const mf_geom *g, int curve);

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   accordion4-sheet.xml - the MAE-composites paper's four-segment accordion (patterns/accordion4.xml)
-  written as a sheet (docs/sheet.md, tests/sheet/test_sheet_accordion.c):
+  written as a sheet (docs/sheet.md, tests/engine/sheet/test_sheet_accordion.c):
   the strip's x stays x, its 15 mm width becomes y, its thickness direction (the top face) z.
   Each patch region becomes a face with its patch (the 4.445 mm free flap joins the last face);
   each bare stretch becomes a crease line at its middle with width = its length (4.765 mm for

@@ -10,7 +10,7 @@
   100 kA/m, magnetized in-plane along (-(-1)^i, (-1)^(i+j)): the direction that rises in the
   Miura mode, so a field along +z folds the sheet that way. Panel (0, 0) is fixed.
   With these soft panels (0.5 mm PDMS, the patches only 0.5 mm) the faces bend as well: the
-  fold is Miura-like, not rigid (tests/sheet/test_sheet_miura.c stiffens the panels to check
+  fold is Miura-like, not rigid (tests/engine/sheet/test_sheet_miura.c stiffens the panels to check
   the rigid kinematics).
 -->
 <pattern version="1" name="Miura sheet 4 x 4" units="mm">

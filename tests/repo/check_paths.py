@@ -95,7 +95,7 @@ def self_test():
         "readlink(\"/proc/self/exe\")",  # path-check: example
         "-o /dev/stdout",  # path-check: example
         "fopen(\"/proc/meminfo\")",  # path-check: example
-        "${CMAKE_SOURCE_DIR}/tests/unit",  # path-check: example
+        "${CMAKE_SOURCE_DIR}/tests/common",  # path-check: example
         "$(PROJECT)/docs/data/a.csv",  # path-check: example
         "docs/data/README.md",  # path-check: example
         "https://github.com/owner/repo/tree/main",  # path-check: example

@@ -1,0 +1,11 @@
+# Diagnosis (engine/diagnose.c). On concealed data: 32 effect cases and 8 controls drawn from a
+# fixed seed (suite.py); on a sheet: an effect located at the right crease (test_sheet_diagnose.c).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME diagnosis.suite
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/suite.py $<TARGET_FILE:magfold>
+          ${CMAKE_CURRENT_BINARY_DIR}/suite --table ${CMAKE_CURRENT_BINARY_DIR}/suite-table.md)
+set_tests_properties(diagnosis.suite PROPERTIES LABELS "validation;slow" TIMEOUT 900)
+add_executable(test_sheet_diagnose test_sheet_diagnose.c)
+target_link_libraries(test_sheet_diagnose PRIVATE magfold_lib)
+add_test(NAME sheet.diagnose COMMAND test_sheet_diagnose ${CMAKE_SOURCE_DIR})
+set_tests_properties(sheet.diagnose PROPERTIES LABELS "sheet;validation")

@@ -1,0 +1,11 @@
+# The MEK (engine/mek*.c): single hinge, symmetries, derivatives vs finite differences, closed
+# chains, the hard-magnetic elastica table, buckling, allocation failures.
+add_executable(test_mek test_mek.c)
+target_link_libraries(test_mek PRIVATE magfold_lib)
+target_include_directories(test_mek PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_definitions(test_mek PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME unit.mek COMMAND test_mek)
+set_tests_properties(unit.mek PROPERTIES LABELS "unit;validation;data")
+
+# the MEK against a pure-Python reimplementation (validation.mek_ref.*, validation.mek_vs_ref.*)
+add_subdirectory(independent)

@@ -1,0 +1,26 @@
+# The sheet engine (engine/sheet/, bar and hinge): validation against closed forms (docs/sheet.md).
+# Design and diagnosis on sheets are in tests/engine/design and tests/engine/diagnose.
+add_executable(test_sheet_mech test_sheet_mech.c)
+target_link_libraries(test_sheet_mech PRIVATE magfold_lib)
+add_test(NAME sheet.mech COMMAND test_sheet_mech)
+set_tests_properties(sheet.mech PROPERTIES LABELS "sheet")
+add_executable(test_sheet_miura test_sheet_miura.c)
+target_link_libraries(test_sheet_miura PRIVATE magfold_lib)
+target_include_directories(test_sheet_miura PRIVATE ${CMAKE_SOURCE_DIR}/io)
+add_test(NAME sheet.miura COMMAND test_sheet_miura ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(sheet.miura PROPERTIES LABELS "sheet")
+add_executable(test_sheet_accordion test_sheet_accordion.c)
+target_link_libraries(test_sheet_accordion PRIVATE magfold_lib)
+add_test(NAME sheet.accordion COMMAND test_sheet_accordion ${CMAKE_SOURCE_DIR})
+set_tests_properties(sheet.accordion PROPERTIES LABELS "sheet")
+# simulate on the shipped sheet patterns (needs the <sheet> reader)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME sheet.cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sheet_cli.py $<TARGET_FILE:magfold>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set_tests_properties(sheet.cli PROPERTIES LABELS "sheet;e2e")
+# pseudo-arc-length continuation: snap-through of a fold (data/snap-fold.xml) against its closed form, a Miura sheet
+add_executable(test_sheet_arc test_sheet_arc.c)
+target_link_libraries(test_sheet_arc PRIVATE magfold_lib)
+target_include_directories(test_sheet_arc PRIVATE ${CMAKE_SOURCE_DIR}/io)
+add_test(NAME sheet.arc COMMAND test_sheet_arc ${CMAKE_SOURCE_DIR})
+set_tests_properties(sheet.arc PROPERTIES LABELS "sheet;validation")

@@ -1,0 +1,71 @@
+"""magfold simulate on the shipped sheet patterns: exit codes, the CSV in the recording
+format (fold<k>_deg per crease, empty tip), the picture, VTU + .pvd; accordion4-sheet.xml
+against the strip accordion's MEK folds without gravity is in sheet.accordion (C).
+Usage: test_sheet_cli.py MAGFOLD SOURCE_DIR WORKDIR"""
+import csv
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "common"))
+import clitest  # noqa: E402
+
+t = clitest.Harness(sys.argv)
+pat = lambda n: os.path.join(t.src, "patterns", n)
+
+for name, ncrease in (("miura-sheet.xml", 24), ("waterbomb.xml", 8), ("accordion4-sheet.xml", 4)):
+    base = name[:-4]
+    code, out, err = t.run("simulate", pat(name), "-o", base + ".csv", "--plot", base + ".png", "--vtu", base + "-vtu", "-q")
+    t.check(code == 0, "%s: simulate exits 0 (%d): %s" % (name, code, err))
+    if code != 0:
+        continue
+    with open(os.path.join(t.work, base + ".csv")) as f:
+        rows = [r for r in csv.reader(l for l in f if not l.startswith("#"))]
+    head, body = rows[0], rows[1:]
+    folds = [h for h in head if h.startswith("fold") and h.endswith("_deg")]
+    t.check(len(folds) == ncrease, "%s: %d fold columns (expected %d)" % (name, len(folds), ncrease))
+    t.check(len(body) >= 10, "%s: %d rows" % (name, len(body)))
+    last = [float(v) for v in (body[-1][head.index(c)] for c in folds)]
+    t.check(max(abs(v) for v in last) > 10, "%s: the sheet folds (largest |fold| %.1f deg at the last field)" % (name, max(abs(v) for v in last)))
+    t.check(os.path.getsize(os.path.join(t.work, base + ".png")) > 10000, "%s: picture" % name)
+    t.check(os.path.exists(os.path.join(t.work, base + "-vtu", "steps.pvd")), "%s: steps.pvd" % name)
+
+# accordion4-sheet: the folds' signs follow the assignments V M V M
+code, out, err = t.run("simulate", pat("accordion4-sheet.xml"), "-q")
+t.check(code == 0, "accordion4-sheet table: " + err)
+lines = [l.split() for l in out.splitlines() if l.strip() and l.split()[0] == "200.00"]
+t.check(len(lines) == 1 and [math.copysign(1, float(v)) for v in lines[0][1:5]] == [1, -1, 1, -1],
+        "accordion4-sheet at 200 mT folds V M V M: %s" % lines)
+# a sheet pattern refuses the FE engine
+code, out, err = t.run("simulate", pat("waterbomb.xml"), "--engine", "fe")
+t.check(code == 2 and "sheet" in err, "--engine fe on a sheet: exit 2 naming the sheet (%d): %s" % (code, err))
+# --arc-length: the snap-through fold (tests/engine/sheet/data/snap-fold.xml) traced through both limit points
+snap = os.path.join(t.src, "tests", "engine", "sheet", "data", "snap-fold.xml")
+code, out, err = t.run("simulate", snap, "--arc-length", "-o", "snap-arc.csv", "--plot-folds", "snap-arc.png", "-q")
+t.check(code == 0, "snap-fold --arc-length exits 0 (%d): %s" % (code, err))
+if code == 0:
+    # the rigid flap's closed form: B(rho) = (k rho + W cos rho) / (m sin(g - rho))
+    k0 = 0.01 * 1e6 * 0.5e-3 ** 3 / (12 * 2e-3)
+    W = 9.81 * (1000 * 0.5e-3 * 40e-6 * 8e-3 / 3 + 2000 * 8e-9 * 11e-3 / 3)
+    k, m, g = 0.009588829090909091 * k0, 1e5 * 8e-9, math.radians(118)
+    Bf = lambda r: (k * r + W * math.cos(r)) / (m * math.sin(g - r))
+    rs = [math.radians(-61 + 0.0001 * i) for i in range(int(180 / 0.0001))]
+    ext = []
+    for i in range(1, len(rs) - 1):
+        if rs[i] < g - 1e-3 and (Bf(rs[i]) - Bf(rs[i - 1])) * (Bf(rs[i + 1]) - Bf(rs[i])) < 0:
+            ext.append(Bf(rs[i]) * 1e3)
+    lims = [l for l in out.splitlines() if l.startswith("limit point")]
+    got = [float(l.split("B = ")[1].split()[0]) for l in lims]
+    t.check(len(got) == 2 and len(ext) == 2 and all(abs(a / b - 1) < 2e-4 for a, b in zip(got, ext)),
+            "snap-fold: limit points at %s mT, closed form %s mT (bars' compliance ~7e-5)" % (got, ext))
+    with open(os.path.join(t.work, "snap-arc.csv")) as f:
+        rows = [r for r in csv.reader(l for l in f if not l.startswith("#"))]
+    Bs = [float(r[0]) for r in rows[1:]]
+    t.check(any(b < a for a, b in zip(Bs, Bs[1:])) and abs(Bs[-1] - 3.0) < 1e-12,
+            "snap-fold: the CSV rows in path order go back in field and end at 3 mT (%d rows)" % len(Bs))
+    t.check(os.path.getsize(os.path.join(t.work, "snap-arc.png")) > 10000, "snap-fold: the path picture (--plot-folds)")
+code, out, err = t.run("simulate", pat("accordion4.xml"), "--arc-length")
+t.check(code == 2 and "--arc-length is for sheets" in err, "a strip refuses --arc-length with exit 2 (%d): %s" % (code, err))
+code, out, err = t.run("simulate", pat("miura-sheet.xml"), "--arc-step", "0.05")
+t.check(code == 1 and "--arc-length" in err, "--arc-step without --arc-length: usage error (%d): %s" % (code, err))
+sys.exit(t.done())

@@ -1,0 +1,58 @@
+# io/: readers, writers and pictures. Data beside the tests: xml/ (pattern XML corpus, bad/ with
+# the exact messages and good/), csv/bad (recordings corpus, expected.txt), sheet/ (FOLD and
+# SVG corpus bad/, square.xml).
+
+# Pattern XML (io/pattern_xml.c): bad corpus with exact messages, SI values, round trips,
+# size limit, allocation-failure injection. Label "io".
+add_executable(test_pattern_xml test_pattern_xml.c)
+target_compile_options(test_pattern_xml PRIVATE ${MF_C_WARNINGS})
+target_link_libraries(test_pattern_xml PRIVATE magfold_lib)
+add_test(NAME io.pattern_xml
+         COMMAND test_pattern_xml ${CMAKE_CURRENT_SOURCE_DIR}/xml ${CMAKE_CURRENT_BINARY_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/xml)
+set_tests_properties(io.pattern_xml PROPERTIES LABELS io TIMEOUT 300)
+
+# recordings CSV (io/csv.c), atomic output (io/atomic.c), plots (io/plot.c), label "io"
+foreach(t test_csv test_plot)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE magfold_lib)
+  target_compile_options(${t} PRIVATE ${MF_C_WARNINGS})
+endforeach()
+add_test(NAME io.csv COMMAND test_csv ${CMAKE_CURRENT_SOURCE_DIR}/csv/bad ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME io.plot COMMAND test_plot ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(io.csv io.plot PROPERTIES LABELS io)
+# pictures: one magnetization colour rule and key in every picture, what acts drawn (PNGs left to look at)
+add_executable(test_pictures test_pictures.c)
+target_link_libraries(test_pictures PRIVATE magfold_lib)
+target_compile_options(test_pictures PRIVATE ${MF_C_WARNINGS})
+target_include_directories(test_pictures PRIVATE ${PROJECT_SOURCE_DIR}/io ${PROJECT_SOURCE_DIR}/engine)
+add_test(NAME io.pictures COMMAND test_pictures ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(io.pictures PROPERTIES LABELS io)
+
+# comparison panels (io/plot_panels.c) and the JSON report writer (io/json.c), label "io"
+foreach(t test_json test_panels)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE magfold_lib)
+  target_compile_options(${t} PRIVATE ${MF_C_WARNINGS})
+endforeach()
+add_test(NAME io.panels.json COMMAND test_json ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME io.panels.plot COMMAND test_panels ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(io.panels.json io.panels.plot PROPERTIES LABELS io)
+
+# Sheet formats and geometry (io/sheet_formats.c, fold.c, svg_import.c; pattern/sheet_geom.c,
+# sheet_lint.c): XML/FOLD/SVG round trips, arrangements, lints. Label "sheet".
+add_executable(test_sheetio test_sheetio.c)
+target_compile_options(test_sheetio PRIVATE ${MF_C_WARNINGS})
+target_link_libraries(test_sheetio PRIVATE magfold_lib)
+add_test(NAME sheet.io COMMAND test_sheetio ${CMAKE_CURRENT_SOURCE_DIR}/sheet ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(sheet.io PROPERTIES LABELS sheet TIMEOUT 120)
+add_executable(test_formats test_formats.c)
+target_compile_options(test_formats PRIVATE ${MF_C_WARNINGS})
+target_include_directories(test_formats PRIVATE ${CMAKE_SOURCE_DIR}/io)
+target_link_libraries(test_formats PRIVATE magfold_lib)
+add_test(NAME sheet.formats COMMAND test_formats ${CMAKE_CURRENT_SOURCE_DIR}/sheet ${CMAKE_CURRENT_BINARY_DIR}
+         ${CMAKE_SOURCE_DIR}/patterns WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/sheet)
+# magfold convert / info / check end to end on the shipped Miura crease pattern
+add_test(NAME sheet.convert COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/e2e_convert.sh $<TARGET_FILE:magfold>
+         ${CMAKE_CURRENT_SOURCE_DIR}/sheet ${CMAKE_SOURCE_DIR}/patterns ${CMAKE_CURRENT_BINARY_DIR}/convert)
+set_tests_properties(sheet.formats sheet.convert PROPERTIES LABELS sheet TIMEOUT 120)

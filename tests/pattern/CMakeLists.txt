@@ -1,0 +1,14 @@
+# pattern/: the sheet container (sheet.c), geometry, meshing and mesh I/O (label "mesh").
+add_executable(test_sheet test_sheet.c)
+target_link_libraries(test_sheet PRIVATE magfold_lib)
+add_test(NAME unit.sheet COMMAND test_sheet)
+set_tests_properties(unit.sheet PROPERTIES LABELS "unit")
+
+add_executable(test_mesh test_mesh.c)
+target_link_libraries(test_mesh PRIVATE magfold_lib ${GMSH_LIBRARY})  # it also opens files with gmsh itself
+target_compile_options(test_mesh PRIVATE ${MF_C_WARNINGS})
+add_test(NAME mesh.unit COMMAND test_mesh ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+# the verb end to end: outputs, exit 2 with one FILE:LINE line on bad input, inputs never overwritten
+add_test(NAME mesh.cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mesh_cli.sh $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(mesh.unit mesh.cli PROPERTIES LABELS mesh)

@@ -1,0 +1,45 @@
+#!/bin/sh
+# magfold mesh end to end. Usage: mesh_cli.sh MAGFOLD SOURCE_DIR WORK_DIR
+M=$1; S=$2; W=$3
+pass=0; fail=0
+ok() { pass=$((pass + 1)); }
+no() { fail=$((fail + 1)); echo "FAIL: $*"; }
+mkdir -p "$W/cli" && cd "$W/cli" || exit 1
+rm -f m.msh m.vtu m.png
+"$M" mesh "$S/patterns/accordion4.xml" -o m.msh --vtu m.vtu --plot m.png > out.txt 2> err.txt
+rc=$?
+[ $rc -eq 0 ] && ok || no "accordion4 exit $rc: $(cat err.txt)"
+for f in m.msh m.vtu m.png; do [ -s $f ] && ok || no "$f not written"; done
+grep -q "DoFs         mechanics P2/P1" out.txt && ok || no "no DoF line"
+grep -q "quality      min" out.txt && ok || no "no quality line"
+head -c 8 m.png | od -c | grep -q "P   N   G" && ok || no "m.png is not a PNG"
+grep -q 'type="UnstructuredGrid"' m.vtu && ok || no "m.vtu is not a VTU"
+# bad input: exit 2, one line FILE:LINE: ...
+cat > bad.xml <<'XML'
+<?xml version="1.0" encoding="UTF-8"?>
+<pattern version="1" name="bad" units="mm">
+  <material id="pdms" model="neo-hookean" E="500000" nu="0.49"/>
+  <material id="mae" model="neo-hookean" E="1450000" nu="0.49" remanence="35000"/>
+  <strip length="20" thickness="2" width="5" material="pdms">
+    <clamp at="start"/>
+    <patch at="5" length="30" thickness="2" face="top" material="mae" magnetization="1 0"/>
+  </strip>
+  <field direction="0 1" values="10"/>
+</pattern>
+XML
+"$M" mesh bad.xml -o bad.msh > /dev/null 2> err.txt
+rc=$?
+[ $rc -eq 2 ] && ok || no "bad pattern: exit $rc, expected 2"
+[ "$(wc -l < err.txt)" -eq 1 ] && grep -q "^bad.xml:[0-9]*: " err.txt && ok || no "bad pattern message: $(cat err.txt)"
+[ ! -e bad.msh ] && ok || no "bad.msh written on failure"
+# an output never overwrites an input
+cp "$S/patterns/accordion2.xml" a2.xml
+"$M" mesh a2.xml -o a2.xml > /dev/null 2> err.txt
+rc=$?
+[ $rc -eq 2 ] && cmp -s a2.xml "$S/patterns/accordion2.xml" && ok || no "overwrite input: exit $rc, $(cat err.txt)"
+"$M" mesh a2.xml --order 3 > /dev/null 2>&1
+[ $? -eq 1 ] && ok || no "--order 3 is a usage error"
+"$M" mesh a2.xml --quads --order 2 --dof-density 5 --no-air -o q.msh > out.txt 2> err.txt
+[ $? -eq 0 ] && grep -q "Q2 (9-node) quadrilaterals" out.txt && ok || no "quads: $(cat err.txt)"
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
