@@ -76,7 +76,10 @@ static mf_table *noisy_folds(const mf_table *t, double sd, unsigned seed) {
   const char *names[32];
   int cols[32], nc = 0;
   for (int j = 0; j < t->n_cols && nc < 32; ++j)
-    if (strcmp(t->names[j], "B_mT") == 0 || strncmp(t->names[j], "fold", 4) == 0) { names[nc] = t->names[j]; cols[nc++] = j; }
+    if (strcmp(t->names[j], "B_mT") == 0 || strncmp(t->names[j], "fold", 4) == 0) {
+      names[nc] = t->names[j];
+      cols[nc++] = j;
+    }
   mf_table *o = NULL;
   if (mf_table_create(nc, names, &o) != 0) return NULL;
   for (int i = 0; i < t->n_rows; ++i) {
