@@ -47,7 +47,7 @@ target_include_directories(magfold_lib PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/core ${CMAKE_CURRENT_SOURCE_DIR}/pattern
   ${CMAKE_CURRENT_SOURCE_DIR}/engine ${CMAKE_CURRENT_SOURCE_DIR}/io)
 target_link_libraries(magfold_lib PUBLIC PkgConfig::LIBXML2 PkgConfig::CAIRO m)
-target_compile_definitions(magfold_lib PRIVATE MF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(magfold_lib PRIVATE MF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MF_LIBRARY_BUILD)
 
 add_subdirectory(core)
 add_subdirectory(pattern)

@@ -1,3 +1,5 @@
+# benchmarks read engine internals (statistics, kernels): white-box like the tests
+add_compile_definitions(MF_WHITEBOX)
 # Benchmarks: built with the project, run by hand (`build/bench/bench_mek`).
 add_executable(bench_mek bench_mek.c)
 target_link_libraries(bench_mek PRIVATE magfold_lib)

@@ -3,6 +3,8 @@
 #ifndef MF_CONT_STEP_H
 #define MF_CONT_STEP_H
 
+#include "mf_private.h"
+
 #include <math.h>
 
 /* Trial steps one continuation from `from` to `to` may take: enough for every halving down to

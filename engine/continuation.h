@@ -13,6 +13,8 @@
 #ifndef MF_CONTINUATION_H
 #define MF_CONTINUATION_H
 
+#include "mf_private.h"
+
 #include "mf_engine.h"
 
 /** An engine's equilibrium problem. A stored state is nx doubles (the n unknowns and whatever

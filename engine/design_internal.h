@@ -8,6 +8,8 @@
 #ifndef MF_DESIGN_INTERNAL_H
 #define MF_DESIGN_INTERNAL_H
 
+#include "mf_private.h"
+
 #include "mf_design.h"
 
 #define MF_DESIGN_RAD2DEG (180.0 / MF_PI)

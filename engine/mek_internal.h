@@ -4,6 +4,8 @@
 #ifndef MF_MEK_INTERNAL_H
 #define MF_MEK_INTERNAL_H
 
+#include "mf_private.h"
+
 #include "mf_engine_impl.h"
 #include "mf_linalg.h"
 

@@ -8,6 +8,8 @@
 #ifndef MF_ENGINE_IMPL_H
 #define MF_ENGINE_IMPL_H
 
+#include "mf_private.h"
+
 #include "mf_effects.h"
 #include "mf_engine.h"
 

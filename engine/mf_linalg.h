@@ -3,6 +3,8 @@
 #ifndef MF_LINALG_H
 #define MF_LINALG_H
 
+#include "mf_private.h"
+
 /** Symmetric band matrix, lower storage: a[i*(b+1) + (i-j)] holds A(i,j), i-b <= j <= i. */
 typedef struct {
   int n, b;

@@ -20,6 +20,8 @@
 #ifndef MF_SPARSE_H
 #define MF_SPARSE_H
 
+#include "mf_private.h"
+
 #include "mf_core.h"
 
 typedef struct mf_sparse mf_sparse;

@@ -4,6 +4,8 @@
 #ifndef MF_IO_FMT_H
 #define MF_IO_FMT_H
 
+#include "mf_private.h"
+
 #include <stddef.h>
 
 /** The shortest decimal d with strtod(d) * scale == si (what a reader that multiplies by

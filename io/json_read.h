@@ -10,6 +10,8 @@
 #ifndef MF_JSON_READ_H
 #define MF_JSON_READ_H
 
+#include "mf_private.h"
+
 #include <stddef.h>
 
 #define MF_JSON_MAX_DEPTH 64

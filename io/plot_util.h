@@ -5,6 +5,8 @@
 #ifndef MF_PLOT_UTIL_H
 #define MF_PLOT_UTIL_H
 
+#include "mf_private.h"
+
 #include <cairo.h>
 #include <stddef.h>
 #include <stdio.h>

@@ -8,6 +8,8 @@
 #ifndef MF_GMSH_DL_H
 #define MF_GMSH_DL_H
 
+#include "mf_private.h"
+
 #include <gmshc.h>
 
 /* Every gmsh function magfold calls. */

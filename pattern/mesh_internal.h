@@ -3,6 +3,8 @@
 #ifndef MF_MESH_INTERNAL_H
 #define MF_MESH_INTERNAL_H
 
+#include "mf_private.h"
+
 #include "mf_mesh.h"
 
 struct mf_mesh {

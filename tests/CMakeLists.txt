@@ -7,6 +7,8 @@
 
 # the shared C harness (test_util.h, test_files.h) and in-code builders (build_pattern.h, sheet_build.h)
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/common)
+# tests are white-box: they may include the library's private headers (core/mf_private.h)
+add_compile_definitions(MF_WHITEBOX)
 
 # Under the sanitizers every test uses the one suppression file (system libraries that keep
 # memory until exit), unless the caller's environment sets LSAN_OPTIONS already (.ci/run does,

@@ -3,6 +3,8 @@
 #ifndef MF_FE_INTERNAL_H
 #define MF_FE_INTERNAL_H
 
+#include "mf_private.h"
+
 #include "mf_engine_impl.h"
 #include "mf_fe.h"
 #include "sparse.h"

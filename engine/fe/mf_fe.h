@@ -17,6 +17,8 @@
 #ifndef MF_FE_H
 #define MF_FE_H
 
+#include "mf_private.h"
+
 #include "mf_engine.h"
 #include "mf_mesh.h"
 

@@ -15,6 +15,8 @@
 #ifndef MF_MSS_H
 #define MF_MSS_H
 
+#include "mf_private.h"
+
 #include "mf_core.h"
 #include "mf_mesh.h"
 

@@ -7,6 +7,8 @@
 #ifndef MF_BH_AD_H
 #define MF_BH_AD_H
 
+#include "mf_private.h"
+
 #include <math.h>
 
 #define BH_ND 12

@@ -2,6 +2,8 @@
 #ifndef MF_BH_INTERNAL_H
 #define MF_BH_INTERNAL_H
 
+#include "mf_private.h"
+
 #include <string.h>
 
 #include "bh_ad.h"

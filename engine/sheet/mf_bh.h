@@ -22,6 +22,8 @@
 #ifndef MF_BH_H
 #define MF_BH_H
 
+#include "mf_private.h"
+
 #include "mf_engine.h"
 
 typedef struct mf_bh mf_bh;
