@@ -4,7 +4,7 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 target_sources(magfold_lib PRIVATE sparse.c)  # the sparse symmetric kernel (CHOLMOD) of the FE and sheet engines
-target_sources(magfold_lib PRIVATE fe/fe_material.c fe/fe_assemble.c fe/fe_model.c fe/fe_solve.c fe/fe_output.c fe/fe_effects.c fe/fe_stability.c)
+target_sources(magfold_lib PRIVATE fe/fe_material.c fe/fe_assemble.c fe/fe_model.c fe/fe_solve.c fe/fe_output.c fe/fe_effects.c fe/fe_stability.c fe/fe_arc.c)
 target_include_directories(magfold_lib SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR}/..)
 target_link_libraries(magfold_lib PUBLIC ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 # The single-threaded OpenBLAS (Debian's libopenblas0-serial) when it is there: the threaded

@@ -76,6 +76,21 @@ struct mf_fe {
   int *elem_full;           /* [n_elem] element of the mesh (with air) */
 };
 
+#define FE_TOL_MIN 1e-9    /* scaled residual: |R_i| against the sum of |contributions| to R_i */
+
+/** Newton's residual test: the largest |R| over the free displacement DoFs divided by their largest
+ *  Rabs plus a floor, the same for the pressure DoFs, the larger of the two; R and Rabs [n_state]
+ *  (fe_assemble's gradient and sum of |contributions|). Converged at max(opt.tol, FE_TOL_MIN). */
+double fe_scaled_residual(const mf_fe *fe, const double *R, const double *Rabs);
+/** The observables of row `row` of r at state x [n_state] and field B (T), as the field sweep
+ *  records them: B, fold angles (the segments' rotations unwrapped against theta [n_seg], the
+ *  previous row's, and stored there), tip, tip angle, reaction force, disp, multiplier, energy,
+ *  state; fe->R holds the gradient at x afterwards. -1 on an inverted element. */
+int fe_row_observables(mf_fe *fe, mf_result *r, int row, double B, const double *x, double *theta);
+/** Pseudo-arc-length continuation of the sweep's first field to its last (opt.arc_length, the
+ *  energy method; fe_arc.c): as mf_fe_solve, the rows in path order. */
+int fe_arc_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
+
 /** Newton on the mechanics alone (the Zeeman term, external forces f_ext) at field B from x
  *  (in place); why: the reason on failure. 0, -1 (no convergence), MF_ERR_MEMORY. */
 int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy);

@@ -358,15 +358,25 @@ static int fe_set_param(void *impl, const mf_param_ref *p, double value) {
 
 /* ---------------------------------------------------------------- the engine's ops */
 
+/* strips only; arc-length continuation with the energy method (fe_arc.c) */
 static int fe_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
+  (void)o;
   if (mf_pattern_sheet(p)) {
     snprintf(why, n, "%s: a sheet pattern is solved by the sheet (bar-and-hinge) engine; --engine fe takes strips only",
              mf_pattern_source(p));
     return 0;
   }
+  return 1;
+}
+
+/* as fe_accepts, without arc-length continuation: the staggered iteration between the field
+ * problem and the mechanics converges to an equilibrium but has no consistent tangent in B */
+static int fe_mss_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
+  if (!fe_accepts(p, o, why, n)) return 0;
   if (o->arc_length) {
-    snprintf(why, n, "%s: --arc-length traces strips with the MEK (the default engine) and sheets; the FE engine does not "
-             "trace arc-length paths", mf_pattern_source(p));
+    snprintf(why, n, "%s: --arc-length with the FE engine takes the energy method (--method zeeman): with --method mss "
+             "the staggered field/mechanics iteration has no consistent tangent in B, so the FE engine does not trace "
+             "arc-length paths with it", mf_pattern_source(p));
     return 0;
   }
   return 1;
@@ -395,7 +405,7 @@ static int fe_ops_fields(const void *impl, const mf_result *r, int row, mf_fe_fi
 }
 
 #define FE_OPS_COMMON                                                                                    \
-  .accepts = fe_accepts, .create = fe_ops_create, .destroy = fe_ops_destroy, .solve = fe_ops_solve,       \
+  .create = fe_ops_create, .destroy = fe_ops_destroy, .solve = fe_ops_solve,                              \
   .n_creases = fe_ops_n_creases, .n_state = fe_ops_n_state, .has_force = fe_ops_has_force,                \
   .get_param = fe_get_param, .set_param = fe_set_param, .set_spectra = fe_ops_set_spectra,                \
   .shape = fe_ops_shape, .fields = fe_ops_fields
@@ -405,6 +415,7 @@ const mf_engine_ops mf_fe_ops = {
     .name = "fe",
     .label = "fe",
     .title = "FE",
+    .accepts = fe_accepts,
     .effects = MF_EFFECT_BIT(MF_EFFECT_GRAVITY) | MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) |
                MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
     .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
@@ -417,6 +428,7 @@ const mf_engine_ops mf_fe_mss_ops = {
     .name = "fe-mss",
     .label = "fe --method mss",
     .title = "FE",
+    .accepts = fe_mss_accepts,
     .effects = MF_EFFECT_BIT(MF_EFFECT_GRAVITY) | MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) |
                MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),
     .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),

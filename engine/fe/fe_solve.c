@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#define FE_TOL_MIN 1e-9    /* scaled residual: |R_i| against the sum of |contributions| to R_i */
 #define FE_MAX_NEWTON 40
 #define FE_STALL_ITER 12   /* Newton iterations after which a residual above FE_STALL_RES means stagnation */
 #define FE_STALL_RES 1e-3
@@ -26,7 +25,7 @@
 #define FE_RES_FLOOR 1e-5
 
 /* residual test: max of |R| / (sum |contributions| + floor) over free u and p DoFs */
-static double scaled_residual(const mf_fe *fe, const double *R, const double *Rabs) {
+double fe_scaled_residual(const mf_fe *fe, const double *R, const double *Rabs) {
   double ru = 0, au = 0, rp = 0, ap = 0, nu2 = 2 * (double)fe->n_nodes;
   for (int k = 0; k < fe->n_free; ++k) {
     int i = fe->fdof[k];
@@ -70,7 +69,7 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
   for (int it = 0; it <= maxit; ++it) {
     if (!have && fe_assemble(fe, B, x, NULL, fe->R, fe->Rabs, 1)) { snprintf(why, nwhy, "an element inverted"); return -1; }
     have = 0;
-    *res = scaled_residual(fe, fe->R, fe->Rabs);
+    *res = fe_scaled_residual(fe, fe->R, fe->Rabs);
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return -1; }
     if (*res <= tol) {
       *iters = it;
@@ -225,9 +224,8 @@ static double unwrap(double a, double ref) {
   return a;
 }
 
-static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, double *theta) {
+int fe_row_observables(mf_fe *fe, mf_result *r, int row, double B, const double *x, double *theta) {
   double E;
-  const double *x = s->x;
   if (fe_assemble(fe, B, x, &E, fe->R, NULL, 0)) return -1;
   r->B[row] = B;
   for (int i = 0; i < fe->n_seg; ++i) {
@@ -256,6 +254,13 @@ static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, dou
     r->disp[2 * row + c] = any ? (sup->displace && sup->displace_has[c] ? fe->load * sup->displace_value[c] : 0.0) : NAN;
   }
   r->energy[row] = E;
+  memcpy(r->state + (size_t)row * fe->n_state, x, (size_t)fe->n_state * sizeof *x);
+  return 0;
+}
+
+static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, double *theta) {
+  const double *x = s->x;
+  if (fe_row_observables(fe, r, row, B, x, theta)) return -1;
   /* stability at the recorded state (fe_stability.c); without the eigenvalue, the inertia of the
    * last Newton factorisation (n_p negative pivots are -C) when there was one */
   r->min_eig[row] = NAN;
@@ -270,13 +275,13 @@ static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, dou
   if (r->n_negative[row] > 0) s->event = MF_EVENT_UNSTABLE;
   r->event[row] = s->event;
   if (s->event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
-  memcpy(r->state + (size_t)row * fe->n_state, x, (size_t)fe->n_state * sizeof *x);
   r->n_rows = row + 1;
   if (fe->mss) fe_mss_row(fe, row);
   return 0;
 }
 
 int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+  if (fe->opt.arc_length) return fe_arc_solve(fe, B, n, progress, ctx, out);
   int err = 0;
   mf_result *r = NULL;
   fstate s = {NULL, NULL, 0, 0, 0.0, 0, -1, NULL, 0.0, 0};

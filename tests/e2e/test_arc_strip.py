@@ -10,7 +10,8 @@ crease's mass at its chord's midpoint and on the patch's and the substrate's mas
 centres; the end held at x = L - d gives s(t) in closed form, leaving one degree of freedom:
   Pi(t; B) = 1/2 k t^2 + 1/2 E A Lc s(t)^2 - m B sin t + g sum m_q y_q(t),
   B(t) = P'(t) / (m cos t) on the equilibrium curve (P: Pi at B = 0, P' by the complex step);
-the limit points are the extrema of B(t).
+the limit points are the extrema of B(t). Then the FE energy method on the same pattern (its own
+limit fields, against its own field continuation) and the Maxwell-stress method's refusal.
 usage: test_arc_strip.py MAGFOLD SOURCE_DIR WORKDIR"""
 import cmath
 import csv
@@ -107,6 +108,36 @@ if rc == 0 and os.path.exists(path):
     for b, t in got:                                            # the limit points are rows of their own
         check(any(abs(r[0] / b - 1) < 1e-5 and abs(r[1] - t) < 1e-3 for r in body), f"a CSV row at the limit point {b} mT")
     check(all(abs(r[2] - 29.8) < 1e-8 for r in body), "the end stays at x = 29.8 mm on every row")
-rc, so, se = run("simulate", pat, "--arc-length", "--engine", "fe")
-check(rc == 2 and "FE engine" in se, f"--engine fe refuses --arc-length with exit 2 ({rc}: {se})")
+
+# The FE energy method through the same driver (fe.arc checks the path itself); 16 nodes/mm^2 as
+# there. Its limit fields are the FE's own: checked against the FE's field continuation, which
+# must stay on the lower branch up to the first limit field and be past the snap one step later.
+fe = ("--engine", "fe", "--dof-density", "16")
+rc, so, se = run("simulate", pat, "--arc-length", *fe, "-o", "snap-strip-fe-arc.csv", "-q")
+check(rc == 0, f"snap-strip --arc-length --engine fe exits 0 ({rc}: {se})")
+lims = [(float(b), float(t)) for b, t in re.findall(r"^limit point \d at B = (\S+) mT .*fold1 (\S+) deg$", so, re.M)]
+print("FE: limit points (B mT, fold deg) %s" % lims)
+check(len(lims) == 2 and lims[0][0] > lims[1][0] and lims[0][1] < lims[1][1],
+      f"FE: two limit points, the snap up at the higher field and the lower fold ({lims})")
+check(re.search(r"^arc-length path: \d+ points in path order, 2 limit points, \d+ unstable points$", so, re.M) is not None,
+      "FE: the path's summary line: " + so[-300:])
+path = os.path.join(T.work, "snap-strip-fe-arc.csv")
+if rc == 0 and os.path.exists(path) and len(lims) == 2:
+    with open(path) as f:
+        body = [[float(x) for x in r] for r in list(csv.reader(l for l in f if not l.startswith("#")))[1:]]
+    check(body[0][0] == 0 and body[-1][0] == 40, f"FE: the path runs from 0 to 40 mT ({body[0][0]}, {body[-1][0]})")
+    for b, t in lims:
+        check(any(abs(r[0] / b - 1) < 1e-5 and abs(r[1] - t) < 1e-3 for r in body), f"FE: a CSV row at the limit point {b} mT")
+    check(all(abs(r[2] - 29.8) < 1e-8 for r in body), "FE: the end stays at x = 29.8 mm on every row")
+    rc, so, se = run("simulate", pat, *fe, "--field", "0:40:0.25", "-o", "snap-strip-fe-sweep.csv", "-q")
+    with open(os.path.join(T.work, "snap-strip-fe-sweep.csv")) as f:
+        sweep = [[float(x) for x in r] for r in list(csv.reader(l for l in f if not l.startswith("#")))[1:]]
+    (B1, t1), (B2, t2) = lims
+    below = [r for r in sweep if r[0] < B1]
+    past = [r for r in sweep if r[0] >= B1]
+    check(rc == 0 and all(r[1] < t1 for r in below) and past and past[0][0] - B1 <= 0.25 and past[0][1] > t2,
+          f"FE field continuation: the lower branch up to {B1} mT, past the snap at {past[0][:2] if past else None}")
+    check(abs(sweep[-1][1] - body[-1][1]) < 1e-6, f"FE: the sweep and the path agree at 40 mT ({sweep[-1][1]}, {body[-1][1]} deg)")
+rc, so, se = run("simulate", pat, "--arc-length", "--engine", "fe", "--method", "mss")
+check(rc == 2 and "no consistent tangent in B" in se, f"--engine fe --method mss refuses --arc-length with exit 2 ({rc}: {se})")
 sys.exit(T.done())

@@ -7,7 +7,7 @@
  *     arc-length path and field continuation at the path's own fields give the same folds, and the
  *     path interpolated at the pattern's sweep fields matches field continuation there;
  *  3. a symmetric pitchfork: the bifurcation hint at B_c = k / m, no limit point;
- *  4. the FE engine refuses the option on a strip;
+ *  4. the FE engine's Maxwell-stress method refuses the option on a strip;
  *  5. allocation failures injected one by one leave no leak.
  *
  * 1. The fold of test_sheet_mech.c (sheet_build.h sb_fold): face 0 fixed, the flap (right
@@ -367,8 +367,8 @@ done:
   mf_pattern_destroy(&p);
 }
 
-/* 4. on a strip the FE engine refuses the option (bad input, exit 2 on the command line); the MEK
- * traces it (unit.mek_arc) */
+/* 4. on a strip the FE engine's Maxwell-stress method refuses the option (bad input, exit 2 on the
+ * command line); the MEK (unit.mek_arc) and the FE's energy method (fe.arc) trace it */
 static void test_refuse(const char *src) {
   char path[4096];
   snprintf(path, sizeof path, "%s/patterns/accordion4.xml", src);
@@ -379,9 +379,10 @@ static void test_refuse(const char *src) {
   mf_model_options_default(&o);
   o.arc_length = 1;
   o.engine = MF_ENGINE_FE;
+  o.fe_method = MF_FE_MSS;
   int rc = p ? mf_model_create(p, &o, &m) : 0;
   CHECK(rc == MF_ERR_INPUT && m == NULL && strstr(mf_error_last()->msg, "the FE engine does not trace arc-length paths"),
-        "the FE refuses --arc-length on a strip: rc %d, \"%s\"", rc, mf_error_last()->msg);
+        "the FE (--method mss) refuses --arc-length on a strip: rc %d, \"%s\"", rc, mf_error_last()->msg);
   mf_model_destroy(&m);
   mf_pattern_destroy(&p);
 }

@@ -64,8 +64,8 @@ if code == 0:
     t.check(any(b < a for a, b in zip(Bs, Bs[1:])) and abs(Bs[-1] - 3.0) < 1e-12,
             "snap-fold: the CSV rows in path order go back in field and end at 3 mT (%d rows)" % len(Bs))
     t.check(os.path.getsize(os.path.join(t.work, "snap-arc.png")) > 10000, "snap-fold: the path picture (--plot-folds)")
-code, out, err = t.run("simulate", pat("accordion4.xml"), "--arc-length", "--engine", "fe")
-t.check(code == 2 and "FE engine" in err, "the FE refuses --arc-length on a strip with exit 2 (%d): %s" % (code, err))
+code, out, err = t.run("simulate", pat("accordion4.xml"), "--arc-length", "--engine", "fe", "--method", "mss")
+t.check(code == 2 and "FE engine" in err, "the FE (--method mss) refuses --arc-length on a strip with exit 2 (%d): %s" % (code, err))
 code, out, err = t.run("simulate", pat("miura-sheet.xml"), "--arc-step", "0.05")
 t.check(code == 1 and "--arc-length" in err, "--arc-step without --arc-length: usage error (%d): %s" % (code, err))
 sys.exit(t.done())

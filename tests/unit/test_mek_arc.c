@@ -22,7 +22,8 @@
  *   3. every row on the landscape's equilibrium curve, s consistent with the constraint;
  *   4. at fields from 5 to 35 mT, the path crosses each field as often as the landscape has
  *      equilibria there (3 between the folds, 1 above);
- *   5. the FE engine refuses --arc-length on a strip;
+ *   5. the FE engine's Maxwell-stress method refuses --arc-length on a strip (the energy method
+ *      traces it: fe.arc);
  *   6. allocation failures injected one by one leave no leak.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
@@ -221,10 +222,11 @@ static void test_snap(void) {
     printf("B = %4.1f mT: the landscape has %d equilibria, the path crosses %d times\n", Bt[k] * 1e3, neq, cross);
     CHECK(neq == cross && neq == (Bt[k] < lB[0] ? 3 : 1), "B = %g mT: %d equilibria, %d crossings", Bt[k] * 1e3, neq, cross);
   }
-  /* 5. the FE engine refuses it */
+  /* 5. the FE's Maxwell-stress method refuses it (the energy method traces it: fe.arc) */
   o.engine = MF_ENGINE_FE;
+  o.fe_method = MF_FE_MSS;
   int rc = mf_model_create(p, &o, &mf);
-  CHECK(rc == MF_ERR_INPUT && mf == NULL && strstr(mf_error_last()->msg, "FE engine"), "the FE refuses --arc-length: %d \"%s\"", rc,
+  CHECK(rc == MF_ERR_INPUT && mf == NULL && strstr(mf_error_last()->msg, "FE engine"), "the FE (--method mss) refuses --arc-length: %d \"%s\"", rc,
         mf_error_last()->msg);
 done:
   mf_result_destroy(&r);
