@@ -32,6 +32,7 @@ typedef struct {
   double *Rm;     /* [n_state] the gradient at B - 1 T */
   double *theta;  /* [n_seg] the last row's segment rotations (unwrapping) */
   int bad;        /* the last eval met an inverted element */
+  int err;        /* an error of min_eig (which returns a value), returned by the next dgdB or row */
 } arc_ctx;
 
 static void fa_axpy(void *ctx, double *x, double a, const double *du) {
@@ -97,6 +98,7 @@ static int fa_solve(void *ctx, double *b) { return fe_backsolve(((arc_ctx *)ctx)
 static int fa_dgdB(void *ctx, const double *x, double B, double *gB) {
   arc_ctx *a = ctx;
   mf_fe *fe = a->fe;
+  if (a->err) return a->err;
   MF_CHECK(fe_assemble(fe, B + 1.0, x, NULL, a->Rp, NULL, 0) == 0 && fe_assemble(fe, B - 1.0, x, NULL, a->Rm, NULL, 0) == 0,
            MF_ERR_SOLVER, "FE arc-length: an element is inverted at B = %.6g mT", B * 1e3);
   for (int k = 0; k < fe->n_free; ++k) {
@@ -106,15 +108,17 @@ static int fa_dgdB(void *ctx, const double *x, double B, double *gB) {
   return 0;
 }
 
-/* the field sweep's smallest eigenvalue (fe_stability.c), which factors the tangent at (x, B) again */
+/* the field sweep's smallest eigenvalue (fe_stability.c), which factors the tangent at (x, B)
+ * again; NaN when it cannot be told (as in the sweep), out of memory kept for the next callback */
 static double fa_min_eig(void *ctx, const double *x, double B, int neg) {
-  mf_fe *fe = ((arc_ctx *)ctx)->fe;
+  arc_ctx *a = ctx;
   int nn = -1;
   double me = NAN;
   (void)neg;
-  if (!fe->opt.min_eig) return NAN;
-  if (mf_fe_stability(fe, B, x, 1, &nn, &me, NULL)) return NAN;
-  return me;
+  if (!a->fe->opt.min_eig) return NAN;
+  int rc = mf_fe_stability(a->fe, B, x, 1, &nn, &me, NULL);
+  if (rc == MF_ERR_MEMORY) a->err = rc;
+  return rc ? NAN : me;
 }
 
 /* at most a quarter of the mean element size on any displacement DoF per corrector iteration */
@@ -154,6 +158,7 @@ static int fa_row(void *ctx, mf_result *r, int row, const double *x, const doubl
   arc_ctx *a = ctx;
   double B = r->B[row];
   (void)aux;
+  if (a->err) return a->err;
   MF_CHECK(fe_row_observables(a->fe, r, row, B, x, a->theta) == 0, MF_ERR_SOLVER,
            "FE: the state at B = %.6g mT is inverted", B * 1e3);
   r->min_eig[row] = min_eig;

@@ -1,6 +1,6 @@
 /* Pseudo-arc-length continuation with the FE engine (energy method) on patterns/snap-strip.xml:
  * a single hinge with its free end held 0.2 mm closer to the clamp (y and rotation free),
- * gravity along -y, the field along +y. Usage: test_fe_arc [SOURCE_DIR]
+ * gravity along -y, the field along +y. Usage: test_fe_arc [SOURCE_DIR [alloc]]
  *
  * The FE path from 0 to 40 mT (plane strain, P2/P1, 16 nodes/mm^2: 1 910 DoFs, ~1.5 s) is checked
  *   a. every row an FE equilibrium: the stored state re-evaluated by mf_fe_energy's gradient
@@ -17,6 +17,7 @@
  *   d. the FE's limit fields against the MEK's (unit.mek_arc: 27.684 and -10.605 mT): two models
  *      of the crease, asserted only as far as argued at the check;
  *   e. the Maxwell-stress method refuses --arc-length (no consistent tangent in B).
+ * Usage test_fe_arc SOURCE_DIR alloc: every allocation of the solve made to fail in turn.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -281,8 +282,73 @@ done:
   mf_pattern_destroy(&p);
 }
 
+/* the same rows to the bit: fields, folds, smallest eigenvalues, counts and events */
+static int same_rows(const mf_result *a, const mf_result *b) {
+  if (!a || !b || a->n_rows != b->n_rows || a->n_creases != b->n_creases) return 0;
+  for (int i = 0; i < a->n_rows; ++i) {
+    if (a->B[i] != b->B[i] || a->n_negative[i] != b->n_negative[i] || a->event[i] != b->event[i]) return 0;
+    if (memcmp(&a->min_eig[i], &b->min_eig[i], sizeof a->min_eig[i]) != 0) return 0;
+    for (int k = 0; k < a->n_creases; ++k)
+      if (a->fold[i * a->n_creases + k] != b->fold[i * b->n_creases + k]) return 0;
+  }
+  return 1;
+}
+
+/* every allocation of an FE arc-length solve (after the model's creation) made to fail in turn,
+ * on a coarse mesh (1 node/mm^2): MF_ERR_MEMORY or the same rows, nothing leaks */
+static void test_alloc_failures(void) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/patterns/snap-strip.xml", src_dir);
+  mf_pattern *p = NULL;
+  const double Bs[2] = {0.0, 40e-3};
+  CHECK(mf_pattern_read(path, &p) == 0, "snap-strip: %s", mf_error_last()->msg);
+  if (!p) return;
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.fe_dof_density = 1.0;
+  o.arc_length = 1;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double t0 = mf_clock_seconds();
+  CHECK(mf_model_create(p, &o, &m) == 0, "coarse model: %s", mf_error_last()->msg);
+  mf_result *r0 = NULL;
+  int rows = 0, failures = 0, same = 0, bad = 0;
+  long calls = 0;
+  if (m) {
+    CHECK(mf_model_solve(m, Bs, 2, NULL, NULL, &r0) == 0 && r0, "coarse FE arc-length solve: %s", mf_error_last()->msg);
+    rows = r0 ? r0->n_rows : 0;
+    long c0 = mf_alloc_count();
+    CHECK(mf_model_solve(m, Bs, 2, NULL, NULL, &r) == 0 && same_rows(r, r0), "a second solve: the same rows");
+    calls = mf_alloc_count() - c0;                     /* allocations of a solve (none fails here) */
+    mf_result_destroy(&r);
+  }
+  long live0 = mf_alloc_live();
+  /* a failure either ends the solve with MF_ERR_MEMORY or is absorbed where the field sweep absorbs
+   * it (its smallest eigenvalue of the rest state, which the path recomputes): the same rows */
+  for (long k = 1; k <= calls && m; ++k) {
+    mf_alloc_fail_after(k);
+    int err = mf_model_solve(m, Bs, 2, NULL, NULL, &r);
+    mf_alloc_fail_after(0);
+    if (err == MF_ERR_MEMORY) failures++;
+    else if (err == 0 && same_rows(r, r0)) same++;
+    else bad++;
+    mf_result_destroy(&r);
+    if (mf_alloc_live() != live0) { bad++; break; }
+  }
+  printf("allocation failures: each of the %ld allocations of a solve of %d rows made to fail: %d MF_ERR_MEMORY, %d the same "
+         "rows, %d other (%.1f s)\n", calls, rows, failures, same, bad, mf_clock_seconds() - t0);
+  CHECK(calls > 0 && bad == 0 && failures + same == calls && failures > same,
+        "allocation failures: %d MF_ERR_MEMORY and %d the same rows of %ld, %d bad (a leak or another error)", failures, same,
+        calls, bad);
+  mf_result_destroy(&r0);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc > 1) src_dir = argv[1];
-  test_snap_strip();
+  if (argc > 2 && strcmp(argv[2], "alloc") == 0) test_alloc_failures();
+  else test_snap_strip();
   return TEST_DONE();
 }
