@@ -50,14 +50,14 @@ typedef struct {
   int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
   double fe_air_box[2];    /**< FE MSS: air box / strip length and / thickness (0: Table 3, but at
                                 least 3 strip lengths along x and 2.5 along y: room to bend) */
-  /* strips (MEK) and sheets: pseudo-arc-length continuation; zero = off / default */
+  /* strips (MEK, FE energy method) and sheets: pseudo-arc-length continuation; zero = off / default */
   int arc_length;          /**< 1 = trace the equilibrium path in (state, B) by pseudo-arc-length
                                 continuation from the sweep's first field to its last, through limit
                                 points; the rows are the path's points in path order (B may go back
-                                and forth). The FE engine refuses it (MF_ERR_INPUT) */
+                                and forth). The FE's Maxwell-stress method refuses it (MF_ERR_INPUT) */
   double arc_step;         /**< first arc step in the scaled norm (sheets: RMS vertex displacement /
-                                sheet size; strips: RMS rotation / 1 rad; and B / sweep span; default
-                                0.02); adapted from there */
+                                sheet size; strips: RMS rotation / 1 rad, FE: RMS displacement / strip
+                                thickness; and B / sweep span; default 0.02); adapted from there */
   int arc_max_steps;       /**< arc steps before the path stops short of the end (default 2000) */
 } mf_model_options;
 

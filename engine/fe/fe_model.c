@@ -374,9 +374,8 @@ static int fe_accepts(const mf_pattern *p, const mf_model_options *o, char *why,
 static int fe_mss_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
   if (!fe_accepts(p, o, why, n)) return 0;
   if (o->arc_length) {
-    snprintf(why, n, "%s: --arc-length with the FE engine takes the energy method (--method zeeman): with --method mss "
-             "the staggered field/mechanics iteration has no consistent tangent in B, so the FE engine does not trace "
-             "arc-length paths with it", mf_pattern_source(p));
+    snprintf(why, n, "%s: the FE engine does not trace arc-length paths with --method mss (its staggered field/mechanics "
+             "iteration has no consistent tangent in B); --method zeeman does", mf_pattern_source(p));
     return 0;
   }
   return 1;
