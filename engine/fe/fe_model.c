@@ -52,18 +52,9 @@ static int copy_mesh(const mf_mesh *src, mf_mesh **out) {
   return mf_mesh_create(&d, out);
 }
 
-int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh *mesh, mf_fe **out) {
+/* the options, parameters and materials of the pattern: 0 substrate, 1 + i patch i */
+static int fe_read_pattern(mf_fe *fe, const mf_pattern *p, const mf_model_options *opt) {
   int err = 0;
-  mf_fe *fe = NULL;
-  mf_crease *cr = NULL;
-  int *regmat = NULL, *used = NULL;
-  int ncr = 0;
-  MF_CHECK(p && opt && out, MF_ERR_USAGE, "mf_fe_create: NULL argument");
-  *out = NULL;
-  MF_MALLOC_GOTO(fe, 1, mf_fe);
-  fe->opt = *opt;
-  fe->opt.fe_mesh = NULL;
-  MF_CALL_GOTO(mf_pattern_clone(p, &fe->pattern));
   const mf_strip *st = mf_pattern_strip(p);
   MF_CHECK_GOTO(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
   const mf_supports *sup = mf_pattern_supports(p);
@@ -93,7 +84,14 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
     MF_CALL_GOTO(material_from(p, q->material, q->magnetization, opt->fe_small_strain, &fe->mat0[1 + i]));
   }
   memcpy(fe->mat, fe->mat0, (size_t)fe->n_mat * sizeof *fe->mat);
-  /* mesh */
+done:
+  return err;
+}
+
+/* the mesh: a copy of the caller's, or the pattern meshed (no air for the energy method) */
+static int fe_mesh_setup(mf_fe *fe, const mf_pattern *p, const mf_model_options *opt, const mf_mesh *mesh) {
+  int err = 0;
+  const mf_strip *st = mf_pattern_strip(p);
   if (mesh) MF_CALL_GOTO(copy_mesh(mesh, &fe->mesh));
   else {
     mf_mesh_options mo;
@@ -117,10 +115,16 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
     MF_CALL_GOTO(mf_mesh_check_memory(p, density, mo.no_air ? 10e3 : 14e3, "the FE model"));
     MF_CALL_GOTO(mf_mesh_build(p, &mo, &fe->mesh, NULL));
   }
-  mf_mesh_data v;
-  mf_mesh_view(fe->mesh, &v);
-  fe->n_nodes = v.n_nodes;
-  fe->X = v.xy;
+done:
+  return err;
+}
+
+/* the structure's elements (regions "substrate", "mae:<i>"; the air's are left out), their
+ * materials and the segment of the fold observables each belongs to */
+static int fe_elements(mf_fe *fe, const mf_pattern *p, const mf_mesh_data *vv) {
+  int err = 0, np = mf_pattern_n_patches(p);
+  int *regmat = NULL;
+  const mf_mesh_data v = *vv;
   MF_MALLOC_GOTO(regmat, v.n_regions, int);
   for (int r = 0; r < v.n_regions; ++r) {
     int i = 0;
@@ -152,7 +156,14 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
     ne++;
   }
   MF_CHECK_GOTO(ne > 0, MF_ERR_INPUT, "%s: the FE mesh has no element in the structure", mf_pattern_source(p));
-  /* geometry at the quadrature points */
+done:
+  mf_free(regmat);
+  return err;
+}
+
+/* reference geometry at the quadrature points: weights times det J, shape-function gradients */
+static int fe_geometry(mf_fe *fe) {
+  int err = 0, ne = fe->n_elem;
   MF_MALLOC_GOTO(fe->gw, (size_t)ne * FE_NQ, double);
   MF_MALLOC_GOTO(fe->dN, (size_t)ne * FE_NQ * 12, double);
   if (fe->plane_stress) {
@@ -185,7 +196,17 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   fe->h_ref = sqrt(area / ne);
   fe->G_ref = INFINITY;
   for (int i = 0; i < fe->n_mat; ++i) fe->G_ref = fmin(fe->G_ref, fe->mat[i].G);
-  /* DoFs: u of every node, p of corner nodes of structure elements */
+done:
+  return err;
+}
+
+/* the DoFs (u of every node, p of the corner nodes of structure elements), the clamp, the
+ * prescribed end and its nodes, the tip edge, the free DoFs' map */
+static int fe_dofs(mf_fe *fe, const mf_pattern *p, const mf_mesh_data *vv) {
+  int err = 0, ne = fe->n_elem;
+  int *used = NULL;
+  const mf_supports *sup = mf_pattern_supports(p);
+  const mf_mesh_data v = *vv;
   MF_MALLOC_GOTO(used, fe->n_nodes, int);
   MF_MALLOC_GOTO(fe->pidx, fe->n_nodes, int);
   for (int i = 0; i < fe->n_nodes; ++i) fe->pidx[i] = -1;
@@ -252,7 +273,16 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   MF_MALLOC_GOTO(fe->fdof, fe->n_free, int);
   for (int i = 0; i < fe->n_state; ++i)
     if (fe->fmap[i] >= 0) fe->fdof[fe->fmap[i]] = i;
-  /* creases */
+done:
+  mf_free(used);
+  return err;
+}
+
+/* the creases of the fold observables and the reference stiffness of the stability's scale */
+static int fe_creases(mf_fe *fe, const mf_pattern *p) {
+  int err = 0, ncr = 0, np = mf_pattern_n_patches(p);
+  mf_crease *cr = NULL;
+  const mf_strip *st = mf_pattern_strip(p);
   MF_CALL_GOTO(mf_pattern_creases(p, &cr, &ncr));
   fe->n_seg = np;
   fe->n_creases = np > 0 ? ncr : 0;
@@ -265,6 +295,30 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   if (!(fe->k_ref > 0))                                        /* a bare strip: E I / L of the whole strip */
     fe->k_ref = mf_material_youngs(mf_pattern_material(p, st->material)) * st->width * pow(st->thickness, 3) / 12.0 /
                 st->length;
+done:
+  mf_free(cr);
+  return err;
+}
+
+int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh *mesh, mf_fe **out) {
+  int err = 0;
+  mf_fe *fe = NULL;
+  MF_CHECK(p && opt && out, MF_ERR_USAGE, "mf_fe_create: NULL argument");
+  *out = NULL;
+  MF_MALLOC_GOTO(fe, 1, mf_fe);
+  fe->opt = *opt;
+  fe->opt.fe_mesh = NULL;
+  MF_CALL_GOTO(mf_pattern_clone(p, &fe->pattern));
+  MF_CALL_GOTO(fe_read_pattern(fe, p, opt));
+  MF_CALL_GOTO(fe_mesh_setup(fe, p, opt, mesh));
+  mf_mesh_data v;
+  mf_mesh_view(fe->mesh, &v);
+  fe->n_nodes = v.n_nodes;
+  fe->X = v.xy;
+  MF_CALL_GOTO(fe_elements(fe, p, &v));
+  MF_CALL_GOTO(fe_geometry(fe));
+  MF_CALL_GOTO(fe_dofs(fe, p, &v));
+  MF_CALL_GOTO(fe_creases(fe, p));
   /* workspace and the sparse factorization */
   MF_MALLOC_GOTO(fe->R, fe->n_state, double);
   MF_MALLOC_GOTO(fe->Rabs, fe->n_state, double);
@@ -280,9 +334,6 @@ int mf_fe_create(const mf_pattern *p, const mf_model_options *opt, const mf_mesh
   *out = fe;
   fe = NULL;
 done:
-  mf_free(cr);
-  mf_free(regmat);
-  mf_free(used);
   mf_fe_destroy(&fe);
   return err;
 }
