@@ -326,6 +326,53 @@ int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields
 /** Free the arrays of fields and zero the struct; safe on a zeroed struct. */
 void mf_fe_fields_free(mf_fe_fields *f);
 
+/* ---- the magnetic field of a Maxwell-stress model (pictures, VTU) ---- */
+
+/** The field of one solved row on the mesh of structure and air, as data: node positions of the
+ *  moved mesh xy [2 n_nodes] (m), the potential A [n_nodes] (A_z, T m), the Maxwell nodal forces
+ *  force [2 n_nodes] (N), the magnetization m
+ *  [2 n_elem n_qp] (A/m, at the engine's quadrature points), structure [n_elem] (the FE element
+ *  of the structure, -1 for air), the P2 connectivity (elem_node from elem_start[e], VTK order),
+ *  the interface edges between magnetization classes (mid, normal, traction: [2 n_interface]
+ *  each; m, unit, Pa), the mesh itself (reference positions) and the row's field. Everything is
+ *  owned by the model and valid until its next solve or view. */
+typedef struct {
+  int n_nodes, n_elem, n_qp;
+  const double *xy, *A, *force, *m;
+  const int *structure, *elem_node, *elem_start;
+  int n_interface;
+  const double *mid, *normal, *traction;
+  const struct mf_mesh *mesh;
+  double B;                  /**< T, along field_dir */
+  double field_dir[2], width;/**< the pattern's field direction; the strip's width (m) */
+  double self;               /**< the self-field factor */
+  const void *solver;        /**< for mf_field_view_B */
+} mf_field_view;
+
+/** The field of row `row` of a result of this model; MF_ERR_USAGE when its engine computes no
+ *  magnetic field (all but the FE's Maxwell-stress method). */
+int mf_model_field_view(mf_model *m, const mf_result *r, int row, mf_field_view *out);
+/** B (T) at local point (xi, eta) of element e of the view's mesh, and the point's position x
+ *  (m; may be NULL). MF_ERR_INPUT when e is out of range. */
+int mf_field_view_B(const mf_field_view *v, int e, double xi, double eta, double B[2], double x[2]);
+
+/** Counts and timings of a Maxwell-stress model's solves (totals since creation). */
+typedef struct {
+  long staggered_iters;    /**< mechanics solves of the staggered iteration */
+  int max_staggered;       /**< most staggered iterations of one equilibrium */
+  int equilibria;          /**< equilibria attempted (field sub-steps and retries) */
+  int n_rows;              /**< rows of the last sweep */
+  const int *row_iters;    /**< [n_rows] staggered iterations spent on the way to each row */
+  double t_field;          /**< s: mesh motion, magnetostatics and forces */
+  double t_mech;           /**< s: the mechanics solves */
+  int field_solves;
+  long field_nodes;
+  double self;             /**< the self-field factor */
+} mf_field_stats;
+
+/** The statistics of the field solves; MF_ERR_USAGE as mf_model_field_view. */
+int mf_model_field_stats(const mf_model *m, mf_field_stats *out);
+
 /* ---- sheets: the bar-and-hinge engine ---- */
 
 /** 1 when the model is a sheet's (mf_model_create on a pattern with a sheet). */

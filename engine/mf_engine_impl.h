@@ -51,6 +51,8 @@ struct mf_engine_ops {
   int (*sheet_coords)(const void *impl, const mf_result *r, int row, double *xyz);
   int (*n_vertices)(const void *impl);
   const struct mf_sheet *(*sheet)(const void *impl);
+  int (*field_view)(void *impl, const mf_result *r, int row, mf_field_view *out);
+  int (*field_stats)(const void *impl, mf_field_stats *out);
 };
 
 /** The common state every model has; the engine's own is behind impl. */

@@ -293,3 +293,18 @@ int mf_model_set_param(mf_model *m, const char *name, double value) {
   }
   return m->ops->set_param(m->impl, &p, value);
 }
+
+int mf_model_field_view(mf_model *m, const mf_result *r, int row, mf_field_view *out) {
+  MF_CHECK(m && r && out, MF_ERR_USAGE, "mf_model_field_view: NULL argument");
+  MF_CHECK(m->ops->field_view != NULL, MF_ERR_USAGE, "mf_model_field_view: the %s engine computes no magnetic field "
+           "(the FE's --method mss does)", mf_model_engine_title(m));
+  MF_CHECK(row >= 0 && row < r->n_rows, MF_ERR_USAGE, "mf_model_field_view: row %d of %d", row, r->n_rows);
+  return m->ops->field_view(m->impl, r, row, out);
+}
+
+int mf_model_field_stats(const mf_model *m, mf_field_stats *out) {
+  MF_CHECK(m && out, MF_ERR_USAGE, "mf_model_field_stats: NULL argument");
+  MF_CHECK(m->ops->field_stats != NULL, MF_ERR_USAGE, "mf_model_field_stats: the %s engine computes no magnetic field",
+           mf_model_engine_title(m));
+  return m->ops->field_stats(m->impl, out);
+}

@@ -4,7 +4,7 @@
  * spaced in A so that their density is |B|) over a shading of |B|, the magnetization
  * arrows, and the Maxwell-stress traction arrows on the magnetic interfaces. One panel per
  * chosen field. PNG or SVG by the extension; written atomically. No physics here: every
- * number comes from the model (mf_fe_mss_state).
+ * number comes from the model (mf_model_field_view).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 200809L
 
@@ -17,8 +17,6 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "fe/mf_fe.h"
-#include "fe/mf_mss.h"
 #include "mf_io.h"
 #include "mf_mesh.h"
 #include "plot_util.h"
@@ -78,10 +76,10 @@ static void colour_bar(cairo_t *cr, double x, double y, double w, double h, doub
   mf_plot_note("colour bar");
 }
 
-static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_fe_fields *f, const double *bbv, double x0,
+static void draw_panel(cairo_t *cr, const mf_field_view *v, const mf_fe_fields *f, const double *bbv, double x0,
                        double y0, double W, double H, const char *label) {
   const double *xy = v->xy;
-  const double *A = mf_ms_potential(v->ms);
+  const double *A = v->A;
   double bb[4] = {bbv[0], bbv[1], bbv[2], bbv[3]}, w = bb[2] - bb[0], h = bb[3] - bb[1];
   double top = 30.0;
   view_t vw;
@@ -105,7 +103,7 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_fe_fields 
     }
     if (!in) continue;
     double B[2];
-    if (mf_ms_field(v->ms, e, 1.0 / 3, 1.0 / 3, B, NULL) == 0) Bmax = fmax(Bmax, hypot(B[0], B[1]));
+    if (mf_field_view_B(v, e, 1.0 / 3, 1.0 / 3, B, NULL) == 0) Bmax = fmax(Bmax, hypot(B[0], B[1]));
     for (int k = 0; k < 6; ++k) { Amin = fmin(Amin, A[en[k]]); Amax = fmax(Amax, A[en[k]]); }
   }
   static const double loc[6][2] = {{0, 0}, {1, 0}, {0, 1}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
@@ -114,7 +112,7 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_fe_fields 
     for (int s = 0; s < 4; ++s) {
       double cxi = 0, ceta = 0, B[2];
       for (int k = 0; k < 3; ++k) { cxi += loc[sub[s][k]][0] / 3; ceta += loc[sub[s][k]][1] / 3; }
-      if (mf_ms_field(v->ms, e, cxi, ceta, B, NULL)) continue;
+      if (mf_field_view_B(v, e, cxi, ceta, B, NULL)) continue;
       mf_plot_set_rgb(cr, bcolour(Bmax > 0 ? hypot(B[0], B[1]) / Bmax : 0.0));
       for (int k = 0; k < 3; ++k) {
         int n = en[sub[s][k]];
@@ -176,7 +174,7 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_fe_fields 
     }
   }
   /* magnetization arrows: a subset of the magnetic elements, mean of the quadrature points */
-  int nmag = 0, nq = mf_ms_n_qp();
+  int nmag = 0, nq = v->n_qp;
   for (int e = 0; e < v->n_elem; ++e) {
     const double *me = v->m + (size_t)e * (size_t)nq * 2;
     nmag += me[0] != 0.0 || me[1] != 0.0;
@@ -191,13 +189,13 @@ static void draw_panel(cairo_t *cr, const mf_fe_mss_view *v, const mf_fe_fields 
     double mx = 0, my = 0, c[2], B[2];
     for (int q = 0; q < nq; ++q) { mx += me[2 * q]; my += me[2 * q + 1]; }
     double L = hypot(mx, my);
-    if (!(L > 0) || mf_ms_field(v->ms, e, 1.0 / 3, 1.0 / 3, B, c)) continue;
+    if (!(L > 0) || mf_field_view_B(v, e, 1.0 / 3, 1.0 / 3, B, c)) continue;
     double sx = VX(&vw, c[0]), sy = VY(&vw, c[1]), ux = mx / L, uy = -my / L;
     mf_plot_arrow(cr, sx - 0.5 * alen * ux, sy - 0.5 * alen * uy, sx + 0.5 * alen * ux, sy + 0.5 * alen * uy, 1.4, 6.0, 0);
   }
   /* traction arrows on the magnetic interfaces (edge midpoints) */
-  const double *mid, *nrm, *tr;
-  int nif = mf_ms_interface_tractions(v->ms, &mid, &nrm, &tr);
+  const double *mid = v->mid, *tr = v->traction;
+  int nif = v->n_interface;
   double tmax = 0.0;
   for (int i = 0; i < nif; ++i) tmax = fmax(tmax, hypot(tr[2 * i], tr[2 * i + 1]));
   double tlen = 0.05 * (vx1 - vx0);
@@ -252,8 +250,7 @@ int mf_plot_mss_rows(mf_model *m, const mf_result *r, const int *rows, int n, co
   memset(fl, 0, sizeof fl);
   mf_canvas c;
   memset(&c, 0, sizeof c);
-  mf_fe *fe = mf_model_fe(m);
-  MF_CHECK(fe && r && rows && n >= 1 && n <= 16 && path, MF_ERR_USAGE, "mf_plot_mss_rows: bad arguments");
+  MF_CHECK(m && r && rows && n >= 1 && n <= 16 && path, MF_ERR_USAGE, "mf_plot_mss_rows: bad arguments");
   double W = PANEL_W, H = 64.0 + n * PANEL_H;
   MF_CALL_GOTO(mf_canvas_open(&c, path, W, H, 0));
   cairo_t *cr = c.cr;
@@ -269,8 +266,8 @@ int mf_plot_mss_rows(mf_model *m, const mf_result *r, const int *rows, int n, co
   double bb[4];
   common_view(fl, n, bb);
   for (int i = 0; i < n; ++i) {
-    mf_fe_mss_view v;
-    MF_CALL_GOTO(mf_fe_mss_state(fe, r, rows[i], &v));
+    mf_field_view v;
+    MF_CALL_GOTO(mf_model_field_view(m, r, rows[i], &v));
     char label[128];
     snprintf(label, sizeof label, "B = %.1f mT", r->B[rows[i]] * 1e3);
     if (r->has_force) {
@@ -293,7 +290,7 @@ done:
 
 /* ---------------------------------------------------------------- VTU of the field */
 
-static int write_field_vtu(const mf_fe_mss_view *v, const mf_mesh *mesh, const char *path) {
+static int write_field_vtu(const mf_field_view *v, const mf_mesh *mesh, const char *path) {
   int err = 0;
   FILE *f = NULL;
   char *tmp = NULL;
@@ -301,7 +298,7 @@ static int write_field_vtu(const mf_fe_mss_view *v, const mf_mesh *mesh, const c
   int *cnt = NULL;
   mf_mesh_data d;
   mf_mesh_view(mesh, &d);
-  int nn = v->n_nodes, ne = v->n_elem, nq = mf_ms_n_qp();
+  int nn = v->n_nodes, ne = v->n_elem, nq = v->n_qp;
   MF_MALLOC_GOTO(Bn, 2 * nn, double);
   MF_MALLOC_GOTO(Hn, 2 * nn, double);
   MF_MALLOC_GOTO(cnt, nn, int);
@@ -313,7 +310,7 @@ static int write_field_vtu(const mf_fe_mss_view *v, const mf_mesh *mesh, const c
     for (int q = 0; q < nq; ++q) { mm[0] += me[2 * q] / nq; mm[1] += me[2 * q + 1] / nq; }
     for (int k = 0; k < 6; ++k) {
       double B[2];
-      if (mf_ms_field(v->ms, e, loc[k][0], loc[k][1], B, NULL)) continue;
+      if (mf_field_view_B(v, e, loc[k][0], loc[k][1], B, NULL)) continue;
       int n = en[k];
       Bn[2 * n] += B[0]; Bn[2 * n + 1] += B[1];
       Hn[2 * n] += B[0] / MF_MU0 - mm[0]; Hn[2 * n + 1] += B[1] / MF_MU0 - mm[1];  /* H = B / mu0 - m */
@@ -323,7 +320,7 @@ static int write_field_vtu(const mf_fe_mss_view *v, const mf_mesh *mesh, const c
   for (int i = 0; i < nn; ++i)
     if (cnt[i]) { Bn[2 * i] /= cnt[i]; Bn[2 * i + 1] /= cnt[i]; Hn[2 * i] /= cnt[i]; Hn[2 * i + 1] /= cnt[i]; }
   MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
-  const double *A = mf_ms_potential(v->ms);
+  const double *A = v->A;
   fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
   fprintf(f, "<!-- magfold MSS field at B = %.9g T, self-field %g: nodal averages of B (T) and H (A/m); Maxwell nodal forces (N) -->\n",
           v->B, v->self);
@@ -371,16 +368,15 @@ done:
 
 int mf_mss_write_sweep(mf_model *m, const mf_result *r, const char *dir) {
   int err = 0;
-  mf_fe *fe = mf_model_fe(m);
-  MF_CHECK(fe && r && dir, MF_ERR_USAGE, "mf_mss_write_sweep: bad arguments");
+  MF_CHECK(m && r && dir, MF_ERR_USAGE, "mf_mss_write_sweep: bad arguments");
   if (mkdir(dir, 0777) != 0 && errno != EEXIST)
     MF_CHECK(0, MF_ERR_IO, "%s: cannot create the directory (%s)", dir, strerror(errno));
   char path[4096];
   for (int row = 0; row < r->n_rows; ++row) {
-    mf_fe_mss_view v;
-    MF_CALL(mf_fe_mss_state(fe, r, row, &v));
+    mf_field_view v;
+    MF_CALL(mf_model_field_view(m, r, row, &v));
     snprintf(path, sizeof path, "%s/field_%04d.vtu", dir, row);
-    MF_CALL(write_field_vtu(&v, mf_fe_mesh(fe), path));
+    MF_CALL(write_field_vtu(&v, v.mesh, path));
   }
   FILE *f = NULL;
   char *tmp = NULL;
@@ -395,10 +391,9 @@ int mf_mss_write_sweep(mf_model *m, const mf_result *r, const char *dir) {
 }
 
 int mf_mss_summary(const mf_model *m, char *buf, size_t n) {
-  const mf_fe *fe = mf_model_fe(m);
-  mf_fe_mss_info s;
-  MF_CHECK(fe && buf && n > 0, MF_ERR_USAGE, "mf_mss_summary: not an FE model");
-  MF_CALL(mf_fe_mss_stats(fe, &s));
+  mf_field_stats s;
+  MF_CHECK(m && buf && n > 0, MF_ERR_USAGE, "mf_mss_summary: NULL argument");
+  MF_CALL(mf_model_field_stats(m, &s));
   int mx = 0;
   double mean = 0.0;
   for (int i = 0; i < s.n_rows; ++i) { mx = s.row_iters[i] > mx ? s.row_iters[i] : mx; mean += s.row_iters[i]; }

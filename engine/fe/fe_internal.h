@@ -116,6 +116,9 @@ void fe_mss_row(mf_fe *fe, int row);
 /** Start of a sweep: the air mesh motion back to the reference mesh, statistics zeroed (a
  *  model solved again, as by a fit, starts where a fresh one does). */
 void fe_mss_begin(mf_fe *fe);
+/** The public field view and statistics of an MSS model (mf_model_field_view, _field_stats). */
+int fe_mss_field_view(void *impl, const mf_result *r, int row, mf_field_view *out);
+int fe_mss_field_stats(const void *impl, mf_field_stats *out);
 /** Get or set the self-field factor s (MF_ERR_INPUT without the Maxwell-stress method). */
 int fe_mss_param(mf_fe *fe, double *get, const double *set);
 

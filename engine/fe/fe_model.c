@@ -483,6 +483,8 @@ const mf_engine_ops mf_fe_mss_ops = {
                MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),
     .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),
     FE_OPS_COMMON,
+    .field_view = fe_mss_field_view,
+    .field_stats = fe_mss_field_stats,
 };
 
 mf_fe *mf_model_fe(const mf_model *m) {

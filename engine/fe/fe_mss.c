@@ -341,3 +341,39 @@ int mf_fe_mss_state(mf_fe *fe, const mf_result *r, int row, mf_fe_mss_view *out)
   out->self = s->self;
   return 0;
 }
+
+/* ---------------------------------------------------------------- the public field view */
+
+int fe_mss_field_view(void *impl, const mf_result *r, int row, mf_field_view *out) {
+  mf_fe *fe = impl;
+  mf_fe_mss_view v;
+  MF_CALL(mf_fe_mss_state(fe, r, row, &v));
+  memset(out, 0, sizeof *out);
+  out->n_nodes = v.n_nodes;
+  out->n_elem = v.n_elem;
+  out->n_qp = mf_ms_n_qp();
+  out->xy = v.xy;
+  out->A = mf_ms_potential(v.ms);
+  out->force = v.force;
+  out->m = v.m;
+  out->structure = v.structure;
+  out->elem_node = v.elem_node;
+  out->elem_start = v.elem_start;
+  out->n_interface = mf_ms_interface_tractions(v.ms, &out->mid, &out->normal, &out->traction);
+  out->mesh = fe->mesh;
+  out->B = v.B;
+  out->field_dir[0] = v.field_dir[0];
+  out->field_dir[1] = v.field_dir[1];
+  out->width = v.width;
+  out->self = v.self;
+  out->solver = v.ms;
+  return 0;
+}
+
+int fe_mss_field_stats(const void *impl, mf_field_stats *out) { return mf_fe_mss_stats(impl, out); }
+
+int mf_field_view_B(const mf_field_view *v, int e, double xi, double eta, double B[2], double x[2]) {
+  MF_CHECK(v && v->solver && B, MF_ERR_USAGE, "mf_field_view_B: no view");
+  MF_CHECK(e >= 0 && e < v->n_elem, MF_ERR_INPUT, "mf_field_view_B: element %d of %d", e, v->n_elem);
+  return mf_ms_field((const mf_ms *)v->solver, e, xi, eta, B, x);
+}

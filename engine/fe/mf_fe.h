@@ -118,19 +118,8 @@ mf_fe *mf_model_fe(const mf_model *m);
 
 /* ---- the Maxwell surface stress method (--method mss; docs/mss.md) ---- */
 
-/** Counts and timings of an MSS model's solves (totals since creation). */
-typedef struct {
-  long staggered_iters;    /**< mechanics solves of the staggered iteration */
-  int max_staggered;       /**< most staggered iterations of one equilibrium */
-  int equilibria;          /**< equilibria attempted (field sub-steps and retries) */
-  int n_rows;              /**< rows of the last sweep */
-  const int *row_iters;    /**< [n_rows] staggered iterations spent on the way to each row */
-  double t_field;          /**< s: mesh motion, magnetostatics and forces */
-  double t_mech;           /**< s: the mechanics solves */
-  int field_solves;
-  long field_nodes;
-  double self;             /**< the self-field factor */
-} mf_fe_mss_info;
+/** Counts and timings of an MSS model's solves (the public mf_field_stats). */
+typedef mf_field_stats mf_fe_mss_info;
 int mf_fe_mss_stats(const mf_fe *fe, mf_fe_mss_info *s);
 
 struct mf_ms;
