@@ -294,41 +294,58 @@ static int apply_effects(mf_bh *bh, const mf_pattern *p) {
   return 0;
 }
 
-int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) {
-  int err = 0;
-  mf_bh *bh = NULL;
-  mf_sheet *sh = NULL;
-  int *ed = NULL;   /* [5 * 3 nt]: a, b, tri, third vertex, sheet edge (sorted by a, b) */
-  tri_edge *te = NULL;
-  double *tface = NULL;
-  MF_CHECK(p && out, MF_ERR_USAGE, "mf_bh_create: NULL argument");
-  *out = NULL;
-  const mf_sheet *s0 = mf_pattern_sheet(p);
-  MF_CHECK(s0 != NULL, MF_ERR_INPUT, "%s: the pattern has no sheet", mf_pattern_source(p));
-  MF_MALLOC_GOTO(bh, 1, mf_bh);
-  if (opt) bh->opt = *opt; else mf_model_options_default(&bh->opt);
-  MF_CALL_GOTO(mf_sheet_clone(s0, &sh));
+/* The build's workspace: the triangulated sheet (owned until it moves into the model), its
+ * counts, the face thicknesses and the triangle edges matched in pairs. */
+typedef struct {
+  const mf_pattern *p;
+  mf_sheet *sh;
+  const mf_material *sm;
   const int *tri, *tf;
-  int nt;
-  mf_sheet_triangles(sh, &tri, &tf, &nt);
-  if (nt == 0) {
+  int nt, nv, nf, npatch, nte;
+  double t;
+  double *tface;   /* [nf] substrate + thickest patch (panel bending); then the largest triangle's area */
+  int *ed;         /* [5 * 3 nt]: a, b, tri, third vertex, start of the CCW edge (sorted by a, b) */
+  tri_edge *te;    /* [nte] */
+  int *edge_order; /* [n_edges] sheet edges sorted by their vertex pair */
+} bh_build;
+
+static int bh_build_done(bh_build *bc, int err) {
+  mf_free(bc->tface);
+  mf_free(bc->ed);
+  mf_free(bc->te);
+  mf_free(bc->edge_order);
+  mf_sheet_destroy(&bc->sh);
+  return err;
+}
+
+/* the sheet (triangulated here when it has no triangles), parameters, directions, positions */
+static int bh_read(mf_bh *bh, bh_build *bc, const mf_model_options *opt) {
+  int err = 0;
+  const mf_pattern *p = bc->p;
+  if (opt) bh->opt = *opt; else mf_model_options_default(&bh->opt);
+  MF_CALL_GOTO(mf_sheet_clone(mf_pattern_sheet(p), &bc->sh));
+  mf_sheet *sh = bc->sh;
+  mf_sheet_triangles(sh, &bc->tri, &bc->tf, &bc->nt);
+  if (bc->nt == 0) {
     MF_CALL_GOTO(mf_sheet_triangulate_simple(sh));
-    mf_sheet_triangles(sh, &tri, &tf, &nt);
+    mf_sheet_triangles(sh, &bc->tri, &bc->tf, &bc->nt);
   }
+  int nt = bc->nt;
   MF_CHECK_GOTO(nt > 0, MF_ERR_INPUT, "%s: the sheet has no faces to fold", mf_pattern_source(p));
-  const mf_material *sm = mf_pattern_material(p, mf_sheet_material(sh));
-  MF_CHECK_GOTO(sm != NULL, MF_ERR_INPUT, "%s: the sheet has no substrate material", mf_pattern_source(p));
-  int nv = bh->nv = mf_sheet_n_vertices(sh), nf = mf_sheet_n_faces(sh);
-  double t = mf_sheet_thickness(sh);
-  bh->E0 = bh->E = mf_material_youngs(sm);
+  bc->sm = mf_pattern_material(p, mf_sheet_material(sh));
+  MF_CHECK_GOTO(bc->sm != NULL, MF_ERR_INPUT, "%s: the sheet has no substrate material", mf_pattern_source(p));
+  int nv = bc->nv = bh->nv = mf_sheet_n_vertices(sh);
+  bc->nf = mf_sheet_n_faces(sh);
+  bc->t = mf_sheet_thickness(sh);
+  bh->E0 = bh->E = mf_material_youngs(bc->sm);
   bh->M = 1.0;
   bh->bar_factor = bh->panel_factor = 1.0;
   double g3[3];
   mf_pattern_gravity3(p, g3, NULL);
   bh->g0 = bh->g = norm3(g3);
-  for (int c = 0; c < 3; ++c) bh->g_dir[c] = bh->g > 0 ? g3[c] / bh->g : 0.0;
+  for (int k = 0; k < 3; ++k) bh->g_dir[k] = bh->g > 0 ? g3[k] / bh->g : 0.0;
   const mf_field *fd = mf_pattern_field(p);
-  for (int c = 0; c < 3; ++c) bh->field_dir[c] = fd->direction3[c];
+  for (int k = 0; k < 3; ++k) bh->field_dir[k] = fd->direction3[k];
   if (norm3(bh->field_dir) == 0.0) { bh->field_dir[0] = fd->direction[0]; bh->field_dir[1] = fd->direction[1]; }
   MF_CHECK_GOTO(norm3(bh->field_dir) > 0.5, MF_ERR_INPUT, "%s: the field has no direction", mf_pattern_source(p));
   MF_MALLOC_GOTO(bh->X0, 3 * (size_t)nv, double);
@@ -339,21 +356,81 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
   }
   MF_MALLOC_GOTO(bh->tri, 3 * (size_t)nt, int);
   MF_MALLOC_GOTO(bh->tri_face, nt, int);
-  memcpy(bh->tri, tri, 3 * (size_t)nt * sizeof(int));
-  memcpy(bh->tri_face, tf, (size_t)nt * sizeof(int));
+  memcpy(bh->tri, bc->tri, 3 * (size_t)nt * sizeof(int));
+  memcpy(bh->tri_face, bc->tf, (size_t)nt * sizeof(int));
   bh->nt = nt;
-  bh->nf = nf;
-  /* face thickness: substrate + thickest patch on it (panel bending) */
-  MF_MALLOC_GOTO(tface, nf, double);
-  for (int f = 0; f < nf; ++f) tface[f] = t;
-  MF_CALL_GOTO(mf_sheet_locate_patches(sh, mf_pattern_source(p)));
-  int npatch = mf_sheet_n_patches(sh);
-  for (int q = 0; q < npatch; ++q) {
-    const mf_sheet_patch *pq = mf_sheet_patch_get(sh, q);
-    if (pq->face >= 0 && pq->face < nf && t + pq->thickness > tface[pq->face]) tface[pq->face] = t + pq->thickness;
+  bh->nf = bc->nf;
+done:
+  return err;
+}
+
+/* the supports, before anything large is built: fixed vertices (and those of fixed faces), three
+ * of them not on a line, the free DoFs' map */
+static int bh_supports(mf_bh *bh, bh_build *bc) {
+  int err = 0, nv = bc->nv, nt = bc->nt;
+  const mf_pattern *p = bc->p;
+  mf_sheet *sh = bc->sh;
+  MF_MALLOC_GOTO(bh->fixed, nv, int);
+  for (int i = 0; i < nv; ++i) bh->fixed[i] = 0;
+  for (int k = 0; k < mf_sheet_n_fixed_vertices(sh); ++k) bh->fixed[mf_sheet_fixed_vertex(sh, k, NULL)] = 1;
+  for (int k = 0; k < mf_sheet_n_fixed_faces(sh); ++k) {
+    const int *fv;
+    int n;
+    mf_sheet_face(sh, mf_sheet_fixed_face(sh, k, NULL), &fv, &n);
+    for (int z = 0; z < n; ++z) bh->fixed[fv[z]] = 1;
   }
-  /* triangle edges, sorted, matched in pairs */
-  MF_MALLOC_GOTO(ed, 5 * 3 * (size_t)nt, int);
+  {
+    /* three non-collinear fixed vertices stop the rigid motions */
+    int i0 = -1, i1 = -1, ok = 0;
+    double area_scale = 0.0;
+    for (int k = 0; k < nt; ++k) {
+      int *v = bh->tri + 3 * k;
+      area_scale += fabs(tri_area2d(bh->X0 + 3 * v[0], bh->X0 + 3 * v[1], bh->X0 + 3 * v[2]));
+    }
+    bh->L_ref = sqrt(area_scale);
+    for (int i = 0; i < nv && !ok; ++i) {
+      if (!bh->fixed[i]) continue;
+      if (i0 < 0) { i0 = i; continue; }
+      if (i1 < 0) { i1 = i; continue; }
+      if (fabs(tri_area2d(bh->X0 + 3 * i0, bh->X0 + 3 * i1, bh->X0 + 3 * i)) > 1e-6 * area_scale) ok = 1;
+    }
+    MF_CHECK_GOTO(ok, MF_ERR_INPUT,
+                  "%s: the sheet needs a <fix face=..> or three fixed vertices not on a line (it would float freely)",
+                  mf_pattern_source(p));
+  }
+  MF_MALLOC_GOTO(bh->fmap, 3 * (size_t)nv, int);
+  bh->n_free = 0;
+  for (int i = 0; i < nv; ++i)
+    for (int c = 0; c < 3; ++c) bh->fmap[3 * i + c] = bh->fixed[i] ? -1 : bh->n_free++;
+  MF_CHECK_GOTO(bh->n_free > 0, MF_ERR_INPUT, "%s: every vertex of the sheet is fixed", mf_pattern_source(p));
+done:
+  return err;
+}
+
+/* face thickness: substrate + thickest patch on it (panel bending) */
+static int bh_face_thickness(bh_build *bc) {
+  int err = 0, nf = bc->nf;
+  double t = bc->t;
+  mf_sheet *sh = bc->sh;
+  MF_MALLOC_GOTO(bc->tface, nf, double);
+  for (int f = 0; f < nf; ++f) bc->tface[f] = t;
+  MF_CALL_GOTO(mf_sheet_locate_patches(sh, mf_pattern_source(bc->p)));
+  bc->npatch = mf_sheet_n_patches(sh);
+  for (int q = 0; q < bc->npatch; ++q) {
+    const mf_sheet_patch *pq = mf_sheet_patch_get(sh, q);
+    if (pq->face >= 0 && pq->face < nf && t + pq->thickness > bc->tface[pq->face]) bc->tface[pq->face] = t + pq->thickness;
+  }
+done:
+  return err;
+}
+
+/* triangle edges, sorted, matched in pairs (t0 has the CCW edge a -> b) */
+static int bh_triangle_edges(bh_build *bc) {
+  int err = 0, nt = bc->nt;
+  const int *tri = bc->tri;
+  const mf_pattern *p = bc->p;
+  MF_MALLOC_GOTO(bc->ed, 5 * 3 * (size_t)nt, int);
+  int *ed = bc->ed;
   for (int k = 0; k < nt; ++k)
     for (int e = 0; e < 3; ++e) {
       int a = tri[3 * k + e], b = tri[3 * k + (e + 1) % 3], c = tri[3 * k + (e + 2) % 3];
@@ -361,7 +438,8 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
       r[0] = a < b ? a : b; r[1] = a < b ? b : a; r[2] = k; r[3] = c; r[4] = a;  /* r[4]: start of the CCW edge */
     }
   qsort(ed, 3 * (size_t)nt, 5 * sizeof(int), cmp_edge);
-  MF_MALLOC_GOTO(te, 3 * (size_t)nt, tri_edge);
+  MF_MALLOC_GOTO(bc->te, 3 * (size_t)nt, tri_edge);
+  tri_edge *te = bc->te;
   int nte = 0;
   for (int i = 0; i < 3 * nt;) {
     int *r = ed + 5 * i;
@@ -382,16 +460,67 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
     }
     i = j;
   }
-  /* bars: k = E t sum_tri A_tri / L^2 (exact for an equilateral triangular lattice: E_2D = E t, nu = 1/3) */
+  bc->nte = nte;
+done:
+  return err;
+}
+
+/* sheet edges sorted by (smaller, larger) vertex, ties by index: the first edge of a vertex pair */
+static const mf_sheet *edge_cmp_sheet;
+static void edge_key(int e, int *lo, int *hi) {
+  const mf_sheet_edge *E = mf_sheet_edge_get(edge_cmp_sheet, e);
+  *lo = E->v[0] < E->v[1] ? E->v[0] : E->v[1];
+  *hi = E->v[0] < E->v[1] ? E->v[1] : E->v[0];
+}
+static int cmp_sheet_edge(const void *x, const void *y) {
+  int a = *(const int *)x, b = *(const int *)y, la, ha, lb, hb;
+  edge_key(a, &la, &ha);
+  edge_key(b, &lb, &hb);
+  if (la != lb) return (la > lb) - (la < lb);
+  if (ha != hb) return (ha > hb) - (ha < hb);
+  return (a > b) - (a < b);
+}
+
+/* the sheet edge between vertices a and b, or -1 (binary search in edge_order) */
+static int find_sheet_edge(const bh_build *bc, int n_edges, int a, int b) {
+  int lo = a < b ? a : b, hi = a < b ? b : a, l = 0, r = n_edges;
+  edge_cmp_sheet = bc->sh;
+  while (l < r) {
+    int m = (l + r) / 2, ml, mh;
+    edge_key(bc->edge_order[m], &ml, &mh);
+    if (ml < lo || (ml == lo && mh < hi)) l = m + 1; else r = m;
+  }
+  if (l < n_edges) {
+    int ml, mh;
+    edge_key(bc->edge_order[l], &ml, &mh);
+    if (ml == lo && mh == hi) return bc->edge_order[l];
+  }
+  return -1;
+}
+
+/* bars: k = E t sum_tri A_tri / L^2 (exact for an equilateral triangular lattice: E_2D = E t,
+ * nu = 1/3); hinges: the sheet's creases (E I / L per crease) and the panels' diagonals */
+static int bh_bars_hinges(mf_bh *bh, bh_build *bc) {
+  int err = 0, nte = bc->nte;
+  const mf_pattern *p = bc->p;
+  mf_sheet *sh = bc->sh;
+  const int *tri = bc->tri, *tf = bc->tf;
+  const tri_edge *te = bc->te;
+  const double *tface = bc->tface;
+  double t = bc->t;
+  int n_edges = mf_sheet_n_edges(sh);
+  MF_MALLOC_GOTO(bc->edge_order, n_edges > 0 ? n_edges : 1, int);
+  for (int e = 0; e < n_edges; ++e) bc->edge_order[e] = e;
+  edge_cmp_sheet = sh;
+  qsort(bc->edge_order, (size_t)n_edges, sizeof *bc->edge_order, cmp_sheet_edge);
   MF_MALLOC_GOTO(bh->bars, nte, bh_bar);
   MF_MALLOC_GOTO(bh->hinges, nte, bh_hinge);
   int ncr = bh->n_creases = mf_sheet_n_creases(sh);
   MF_MALLOC_GOTO(bh->crease_hinge, ncr > 0 ? ncr : 1, int);
   MF_MALLOC_GOTO(bh->crease_factor, ncr > 0 ? ncr : 1, double);
   for (int k = 0; k < ncr; ++k) { bh->crease_hinge[k] = -1; bh->crease_factor[k] = 1.0; }
-  int ne = mf_sheet_n_edges(sh);
   for (int i = 0; i < nte; ++i) {
-    tri_edge *q = &te[i];
+    const tri_edge *q = &te[i];
     const double *Xa = bh->X0 + 3 * q->a, *Xb = bh->X0 + 3 * q->b;
     double d[3];
     sub3(Xb, Xa, d);
@@ -406,11 +535,7 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
     if (b->k > bh->kb_max) bh->kb_max = b->k;
     if (q->t1 < 0) continue;
     /* which sheet edge is it? */
-    int se = -1;
-    for (int e = 0; e < ne && se < 0; ++e) {
-      const mf_sheet_edge *E = mf_sheet_edge_get(sh, e);
-      if ((E->v[0] == q->a && E->v[1] == q->b) || (E->v[0] == q->b && E->v[1] == q->a)) se = e;
-    }
+    int se = find_sheet_edge(bc, n_edges, q->a, q->b);
     int crease = 0;
     double k;
     if (se >= 0) {
@@ -441,6 +566,16 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
     if (crease > 0) bh->crease_hinge[crease - 1] = bh->n_hinges; else bh->n_panel++;
     bh->n_hinges++;
   }
+done:
+  return err;
+}
+
+/* hinge references, lumped masses of the substrate, each face's reference triangle */
+static int bh_masses(mf_bh *bh, bh_build *bc) {
+  int err = 0, nv = bc->nv, nt = bc->nt, nf = bc->nf;
+  const int *tf = bc->tf;
+  const mf_material *sm = bc->sm;
+  double t = bc->t, *tface = bc->tface;
   MF_MALLOC_GOTO(bh->rho_ref, bh->n_hinges > 0 ? bh->n_hinges : 1, double);
   for (int h = 0; h < bh->n_hinges; ++h) bh->rho_ref[h] = 0.0;
   /* masses: substrate lumped per triangle, patches on their face's reference triangle */
@@ -463,7 +598,15 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
       if (A > best[tf[k]]) { best[tf[k]] = A; bh->face_tri[tf[k]] = k; }
     }
   }
-  /* magnets */
+done:
+  return err;
+}
+
+/* the patches: masses on their face's reference triangle, moments in its frame */
+static int bh_magnets(mf_bh *bh, bh_build *bc) {
+  int err = 0, nf = bc->nf, npatch = bc->npatch;
+  const mf_pattern *p = bc->p;
+  mf_sheet *sh = bc->sh;
   bh->n_patches = npatch;
   MF_MALLOC_GOTO(bh->magnets, npatch > 0 ? npatch : 1, bh_magnet);
   MF_MALLOC_GOTO(bh->patch_factor, npatch > 0 ? npatch : 1, double);
@@ -510,56 +653,37 @@ int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) 
     mg->c[1] = pm->remanence * V * dot3(pq->magnetization, e2);
     mg->c[2] = pm->remanence * V * dot3(pq->magnetization, e3);
   }
-  for (int i = 0; i < nv; ++i) bh->m_weight += bh->mass[i];
-  /* supports */
-  MF_MALLOC_GOTO(bh->fixed, nv, int);
-  for (int i = 0; i < nv; ++i) bh->fixed[i] = 0;
-  for (int k = 0; k < mf_sheet_n_fixed_vertices(sh); ++k) bh->fixed[mf_sheet_fixed_vertex(sh, k, NULL)] = 1;
-  for (int k = 0; k < mf_sheet_n_fixed_faces(sh); ++k) {
-    const int *fv;
-    int n;
-    mf_sheet_face(sh, mf_sheet_fixed_face(sh, k, NULL), &fv, &n);
-    for (int z = 0; z < n; ++z) bh->fixed[fv[z]] = 1;
-  }
-  {
-    /* three non-collinear fixed vertices stop the rigid motions */
-    int i0 = -1, i1 = -1, ok = 0;
-    double area_scale = 0.0;
-    for (int k = 0; k < nt; ++k) {
-      int *v = bh->tri + 3 * k;
-      area_scale += fabs(tri_area2d(bh->X0 + 3 * v[0], bh->X0 + 3 * v[1], bh->X0 + 3 * v[2]));
-    }
-    bh->L_ref = sqrt(area_scale);
-    for (int i = 0; i < nv && !ok; ++i) {
-      if (!bh->fixed[i]) continue;
-      if (i0 < 0) { i0 = i; continue; }
-      if (i1 < 0) { i1 = i; continue; }
-      if (fabs(tri_area2d(bh->X0 + 3 * i0, bh->X0 + 3 * i1, bh->X0 + 3 * i)) > 1e-6 * area_scale) ok = 1;
-    }
-    MF_CHECK_GOTO(ok, MF_ERR_INPUT,
-                  "%s: the sheet needs a <fix face=..> or three fixed vertices not on a line (it would float freely)",
-                  mf_pattern_source(p));
-  }
-  MF_MALLOC_GOTO(bh->fmap, 3 * (size_t)nv, int);
-  bh->n_free = 0;
-  for (int i = 0; i < nv; ++i)
-    for (int c = 0; c < 3; ++c) bh->fmap[3 * i + c] = bh->fixed[i] ? -1 : bh->n_free++;
-  MF_CHECK_GOTO(bh->n_free > 0, MF_ERR_INPUT, "%s: every vertex of the sheet is fixed", mf_pattern_source(p));
-  mf_free(tface);
-  tface = NULL;
+done:
+  return err;
+}
+
+int mf_bh_create(const mf_pattern *p, const mf_model_options *opt, mf_bh **out) {
+  int err = 0;
+  mf_bh *bh = NULL;
+  bh_build c;
+  memset(&c, 0, sizeof c);
+  c.p = p;
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_bh_create: NULL argument");
+  *out = NULL;
+  MF_CHECK(mf_pattern_sheet(p) != NULL, MF_ERR_INPUT, "%s: the pattern has no sheet", mf_pattern_source(p));
+  MF_MALLOC_GOTO(bh, 1, mf_bh);
+  MF_CALL_GOTO(bh_read(bh, &c, opt));
+  MF_CALL_GOTO(bh_supports(bh, &c));
+  MF_CALL_GOTO(bh_face_thickness(&c));
+  MF_CALL_GOTO(bh_triangle_edges(&c));
+  MF_CALL_GOTO(bh_bars_hinges(bh, &c));
+  MF_CALL_GOTO(bh_masses(bh, &c));
+  MF_CALL_GOTO(bh_magnets(bh, &c));
+  for (int i = 0; i < c.nv; ++i) bh->m_weight += bh->mass[i];
   MF_CALL_GOTO(bh_sparse_setup(bh));
   MF_CALL_GOTO(apply_effects(bh, p));
-  bh->sheet = sh;
-  sh = NULL;
+  bh->sheet = c.sh;
+  c.sh = NULL;
   *out = bh;
   bh = NULL;
 done:
-  mf_free(tface);
-  mf_free(ed);
-  mf_free(te);
-  mf_sheet_destroy(&sh);
   mf_bh_destroy(&bh);
-  return err;
+  return bh_build_done(&c, err);
 }
 
 void mf_bh_destroy(mf_bh **pb) {
