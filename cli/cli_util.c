@@ -61,7 +61,7 @@ int cli_parse_num(const char *s, double *v) {
   return end != s && *end == '\0' && errno == 0 && isfinite(*v);
 }
 
-#define USAGE(...) mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, __VA_ARGS__)
+#define USAGE(...) MF_ERROR(MF_ERR_USAGE, __VA_ARGS__)
 
 int cli_parse_sweep(const char *opt, const char *s, double **values, int *n) {
   double a, b, st;
@@ -88,7 +88,7 @@ int cli_parse_sweep(const char *opt, const char *s, double **values, int *n) {
     return USAGE("%s %s: %.0f fields; at most %d (a larger STEP)", opt, s, cnt, CLI_MAX_FIELDS);
   int m = (int)cnt;
   *values = (double *)mf_malloc((size_t)m * sizeof(double));
-  if (!*values) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "%s: %d fields", opt, m);
+  MF_CHECK(*values, MF_ERR_MEMORY, "%s: %d fields", opt, m);
   for (int i = 0; i < m; ++i) (*values)[i] = (a + i * st) * 1e-3;
   *n = m;
   return 0;
@@ -120,8 +120,7 @@ int cli_parse_list(const char *s, double **values, int *n) {
 int cli_check_output(const char *out, const char *const *inputs) {
   for (int i = 0; inputs[i]; ++i)
     if (strcmp(out, inputs[i]) == 0 || mf_same_file(out, inputs[i]))
-      return mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__,
-                          "%s: refusing to overwrite an input file; choose another output name", out);
+      MF_FAIL(MF_ERR_INPUT, "%s: refusing to overwrite an input file; choose another output name", out);
   return 0;
 }
 
@@ -164,7 +163,7 @@ static int ext_is(const char *path, const char *ext) {
 static int make_folder(const char *opt, const char *path, const char *dir) {
   char buf[PATH_MAX];
   struct stat st;
-  if (strlen(dir) >= sizeof buf) return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: path too long", opt, path);
+  MF_CHECK(strlen(dir) < sizeof buf, MF_ERR_IO, "%s %s: path too long", opt, path);
   strcpy(buf, dir);
   for (char *c = buf + 1;; ++c) {
     if (*c != '/' && *c != '\0') continue;
@@ -172,16 +171,14 @@ static int make_folder(const char *opt, const char *path, const char *dir) {
     *c = '\0';
     if (stat(buf, &st) != 0) {
       if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-        return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: cannot create the folder %s: %s", opt, path, buf,
-                            strerror(errno));
+        MF_FAIL(MF_ERR_IO, "%s %s: cannot create the folder %s: %s", opt, path, buf, strerror(errno));
     } else if (!S_ISDIR(st.st_mode))
-      return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: %s is a file, not a folder", opt, path, buf);
+      MF_FAIL(MF_ERR_IO, "%s %s: %s is a file, not a folder", opt, path, buf);
     *c = keep;
     if (keep == '\0') break;
   }
-  if (access(dir, W_OK | X_OK) != 0)
-    return mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s %s: cannot write in the folder %s: %s", opt, path, dir,
-                        strerror(errno));
+  MF_CHECK(access(dir, W_OK | X_OK) == 0, MF_ERR_IO, "%s %s: cannot write in the folder %s: %s", opt, path, dir,
+           strerror(errno));
   return 0;
 }
 
@@ -211,10 +208,9 @@ int cli_check_outputs(const cli_output *outs, int n, const char *const *inputs) 
     if (!ok) {
       const char *dot = strrchr(o->path, '.'), *slash = strrchr(o->path, '/');
       if (dot && (!slash || dot > slash + 1))
-        return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "%s %s: unknown extension \"%s\"; %s", o->option,
-                            o->path, dot, out_kinds[o->kind].what);
-      return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "%s %s: no extension; %s", o->option, o->path,
-                          out_kinds[o->kind].what);
+        MF_FAIL(MF_ERR_USAGE, "%s %s: unknown extension \"%s\"; %s", o->option, o->path, dot,
+                out_kinds[o->kind].what);
+      MF_FAIL(MF_ERR_USAGE, "%s %s: no extension; %s", o->option, o->path, out_kinds[o->kind].what);
     }
     if (stat(o->path, &st) == 0) {
       MF_CHECK(!S_ISDIR(st.st_mode), MF_ERR_IO, "%s %s: is a folder; give a file name", o->option, o->path);

@@ -31,8 +31,7 @@ int cmd_convert(int argc, char **argv) {
   if (!err && tpl) err = mf_pattern_read_any(tpl, &t);
   if (!err && t) err = mf_sheet_apply_template(&p, t);
   if (!err && fo != MF_FORMAT_XML && !mf_pattern_sheet(p))
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "convert: %s is a strip pattern; only sheets convert to "
-                       "FOLD or SVG", in);
+    err = MF_ERROR(MF_ERR_INPUT, "convert: %s is a strip pattern; only sheets convert to FOLD or SVG", in);
   if (!err) err = mf_pattern_write_any(p, out);
   if (!err) {
     const mf_sheet *s = mf_pattern_sheet(p);

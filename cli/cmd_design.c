@@ -480,8 +480,8 @@ static int design_options(design_run *d) {
       else if (strcmp(tok, "direction") == 0) o->free |= MF_DESIGN_FREE_DIRECTION;
       else if (strcmp(tok, "labels") == 0) o->free |= MF_DESIGN_FREE_LABELS;
       else
-        return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__,
-                            "--free %s: expected polarity, face, labels, direction (sheets) or a comma list", a->free_);
+        MF_FAIL(MF_ERR_USAGE, "--free %s: expected polarity, face, labels, direction (sheets) or a comma list",
+                a->free_);
     }
   }
   if (a->min_crease) {

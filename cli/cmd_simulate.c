@@ -186,7 +186,7 @@ static int write_shapes(const mf_model *m, const mf_result *r, const char *at, c
   int rows[16], err = 0, ns = 0;
   mf_shape shapes[16];
   int n = pick_rows(r, at, rows, 16, note);
-  if (n < 0) return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", at);
+  MF_CHECK(n >= 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", at);
   memset(shapes, 0, sizeof shapes);
   for (int i = 0; i < n; ++i) {
     MF_CALL_GOTO(mf_model_shape(m, r, rows[i], &shapes[i]));
@@ -331,7 +331,7 @@ static int sim_plots(sim_run *s) {
   } else if (a->plot && r->n_rows > 0 && mss) { /* MSS: field lines, magnetization and tractions at the --at fields */
     int rows[16];
     int nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
-    if (nr < 0) return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "--at %s: expected B1,B2,... in mT", a->at);
+    MF_CHECK(nr >= 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at);
     MF_CALL(mf_plot_mss_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */

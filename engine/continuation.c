@@ -255,9 +255,7 @@ static int land(cont_ws *w, const cont_pt *prev, const cont_pt *cand, double B1,
   if (pb->accept) pb->accept(pb->ctx, pe->x, 0);
   int it = 0, rc = corrector(w, pe, zero, 1.0, B1, &it);
   if (rc < 0) return rc;
-  if (rc)
-    return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                        "%s arc-length: Newton did not converge at the end field %g mT", pb->name, B1 * 1e3);
+  MF_CHECK(!rc, MF_ERR_SOLVER, "%s arc-length: Newton did not converge at the end field %g mT", pb->name, B1 * 1e3);
   pe->iters = it;
   if (pb->store) pb->store(pb->ctx, pe->aux);
   return tangent_from(w, prev, pe);
@@ -317,9 +315,8 @@ static int trace(cont_ws *w, cont_pt *P, double B1, mf_result *r, int *cap, int 
     if (rc) {
       ds *= 0.5;
       if (ds < ds_min)
-        return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                            "%s arc-length: the corrector did not converge from B = %g mT (arc step %.3g below the "
-                            "smallest %.3g)", pb->name, p0->B * 1e3, ds, ds_min);
+        MF_FAIL(MF_ERR_SOLVER, "%s arc-length: the corrector did not converge from B = %g mT (arc step %.3g below the "
+                "smallest %.3g)", pb->name, p0->B * 1e3, ds, ds_min);
       continue;
     }
     (*steps)++;
@@ -331,10 +328,9 @@ static int trace(cont_ws *w, cont_pt *P, double B1, mf_result *r, int *cap, int 
     pt_swap(p0, p1);
     if (progress && progress(ctx, *steps, max_steps)) break;
   }
-  if (!r && !finished)
-    return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                        "%s arc-length: the path from the rest state did not reach the first field %g mT in %d steps",
-                        pb->name, B1 * 1e3, max_steps);
+  MF_CHECK(r || finished, MF_ERR_SOLVER,
+           "%s arc-length: the path from the rest state did not reach the first field %g mT in %d steps", pb->name,
+           B1 * 1e3, max_steps);
   return 0;
 }
 

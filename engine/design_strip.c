@@ -140,10 +140,8 @@ static int ift_jacobian(dctx *c, const double *x, mf_model *model, const mf_resu
     for (int j = 0; j < c->nt; ++j) used |= c->trow[j] == s;
     if (!used) continue;
     double S[MF_MAX_CON * MF_MAX_CON];
-    if (mf_mek_sens_factor(m, c->Bs[s], r->state + (size_t)s * (size_t)n, lam + (size_t)s * MF_MAX_CON, S) != 0) {
-      err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "design: %s", mf_error_last()->msg);
-      goto done;
-    }
+    if (mf_mek_sens_factor(m, c->Bs[s], r->state + (size_t)s * (size_t)n, lam + (size_t)s * MF_MAX_CON, S) != 0)
+      MF_FAIL_GOTO(MF_ERR_SOLVER, "design: %s", mf_error_last()->msg);
     for (int v = 0; v < nv; ++v) {
       double *d = dg + ((size_t)v * (size_t)c->nB + (size_t)s) * (size_t)n;
       MF_CALL_GOTO(mf_mek_sens_solve(m, S, d, dc + ((size_t)v * (size_t)c->nB + (size_t)s) * MF_MAX_CON));  /* dx/dx_v */

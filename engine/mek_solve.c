@@ -232,10 +232,9 @@ static int continue_to(mf_mek *m, cstate *s, int is_load, double from, double to
   double max_step = m->opt.max_step_rad;
   for (long trial = 0; pos != to; ++trial) {
     if (trial == MF_CONT_MAX_TRIALS)
-      return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                          "continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps", is_load ? "load factor" : "B",
-                          is_load ? from : from * 1e3, is_load ? to : to * 1e3, is_load ? "" : " mT", is_load ? pos : pos * 1e3,
-                          MF_CONT_MAX_TRIALS);
+      MF_FAIL(MF_ERR_SOLVER, "continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps",
+              is_load ? "load factor" : "B", is_load ? from : from * 1e3, is_load ? to : to * 1e3, is_load ? "" : " mT",
+              is_load ? pos : pos * 1e3, MF_CONT_MAX_TRIALS);
     double step = h;
     double next = mf_cont_next(pos, to, from, &step);
     memcpy(s->xs, s->x, (size_t)n * sizeof(double));
@@ -260,10 +259,9 @@ static int continue_to(mf_mek *m, cstate *s, int is_load, double from, double to
     }
     if (tiny) {
       if (is_load) set_load(m, pos, target_full, g_full);
-      return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                          "no equilibrium found past %s = %.6g%s (Newton %s, scaled residual %.2e)",
-                          is_load ? "load factor" : "B", is_load ? pos : pos * 1e3, is_load ? "" : " mT",
-                          rc ? "diverged" : "converged but jumped", res);
+      MF_FAIL(MF_ERR_SOLVER, "no equilibrium found past %s = %.6g%s (Newton %s, scaled residual %.2e)",
+              is_load ? "load factor" : "B", is_load ? pos : pos * 1e3, is_load ? "" : " mT",
+              rc ? "diverged" : "converged but jumped", res);
     }
     h = 0.5 * step;
   }
@@ -375,11 +373,8 @@ int mf_mek_solve(void *impl, const double *B, int n, mf_progress_fn progress, vo
     Bcur = B[row];
     leave_saddle(m, &s, Bcur);
     record_row(m, r, row, Bcur, &s, target_full);
-    if (progress && progress(ctx, row + 1, n)) {
-      err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "stopped by the caller after %d of %d fields",
-                         row + 1, n);
-      goto done;
-    }
+    if (progress && progress(ctx, row + 1, n))
+      MF_FAIL_GOTO(MF_ERR_SOLVER, "stopped by the caller after %d of %d fields", row + 1, n);
   }
 done:
   set_load(m, 1.0, target_full, g_full);

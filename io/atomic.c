@@ -236,7 +236,7 @@ int mf_atomic_write(const char *path, mf_write_body_fn body, const void *ctx) {
   MF_CALL(mf_atomic_open(path, &f, &tmp));
   int err = body(f, ctx);
   if (!err && (fflush(f) != 0 || ferror(f)))
-    err = mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s: cannot write: %s", path, strerror(errno));
+    err = MF_ERROR(MF_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
   int e2 = mf_atomic_close(f, tmp, path, err == 0);
   return err ? err : e2;
 }

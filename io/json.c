@@ -190,14 +190,11 @@ int mf_json_close(mf_json **jp, int ok) {
   }
   if (ok) {
     if (j->failed)
-      err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__,
-                         "%s: JSON not written: an earlier call on this writer failed", j->path);
+      err = MF_ERROR(MF_ERR_USAGE, "%s: JSON not written: an earlier call on this writer failed", j->path);
     else if (j->depth > 0)
-      err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__,
-                         "%s: JSON not written: %d object(s) or array(s) still open", j->path, j->depth);
+      err = MF_ERROR(MF_ERR_USAGE, "%s: JSON not written: %d object(s) or array(s) still open", j->path, j->depth);
     else if (!j->root_done)
-      err = mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "%s: JSON not written: no value was written",
-                         j->path);
+      err = MF_ERROR(MF_ERR_USAGE, "%s: JSON not written: no value was written", j->path);
   }
   e = mf_atomic_close(j->f, j->tmp, j->path, ok && !err);
   if (!err) err = e;

@@ -698,10 +698,7 @@ static int reader_mesh(msh_reader *r, mf_mesh **out) {
   r->n2 = (int *)mf_malloc((size_t)(r->enode.n + 1) * sizeof(int));
   r->r2 = (int *)mf_malloc((size_t)ne * sizeof(int));
   r->p2 = (int *)mf_malloc((size_t)ne * sizeof(int));
-  if (!(r->ord && r->t2 && r->s2 && r->n2 && r->r2 && r->p2)) {
-    err = mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "msh: out of memory");
-    goto done;
-  }
+  MF_CHECK_GOTO(r->ord && r->t2 && r->s2 && r->n2 && r->r2 && r->p2, MF_ERR_MEMORY, "msh: out of memory");
   for (long e = 0; e < ne; ++e) { r->ord[e].tag = r->etagv.a[e]; r->ord[e].index = (int)e; }
   qsort(r->ord, (size_t)ne, sizeof(tagidx), cmp_tagidx);
   int c = 0;
@@ -717,10 +714,7 @@ static int reader_mesh(msh_reader *r, mf_mesh **out) {
   /* nodes in the order of their tags */
   r->xy2 = (double *)mf_malloc((size_t)(2 * nnodes + 1) * sizeof(double));
   r->inv = (int *)mf_malloc((size_t)(nnodes + 1) * sizeof(int));
-  if (!(r->xy2 && r->inv)) {
-    err = mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "msh: out of memory");
-    goto done;
-  }
+  MF_CHECK_GOTO(r->xy2 && r->inv, MF_ERR_MEMORY, "msh: out of memory");
   for (long i = 0; i < nnodes; ++i) {
     r->inv[r->ntags[i].index] = (int)i;
     r->xy2[2 * i] = r->xy[2 * r->ntags[i].index];
@@ -752,7 +746,7 @@ static int reader_mesh(msh_reader *r, mf_mesh **out) {
     const mf_error *le = mf_error_last();
     char msg[1100];
     snprintf(msg, sizeof msg, "%s", le->msg);
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: %s", r->name, r->L.line, msg);
+    err = MF_ERROR(MF_ERR_INPUT, "%s:%d: %s", r->name, r->L.line, msg);
   }
 done:
   return err;

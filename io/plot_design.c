@@ -248,9 +248,8 @@ int mf_plot_design(const mf_shape *before, const mf_shape *after, int n, const c
 done:
   if (cr) {
     if (!err && cairo_status(cr) != CAIRO_STATUS_SUCCESS)
-      err = mf_error_set(cairo_status(cr) == CAIRO_STATUS_NO_MEMORY ? MF_ERR_MEMORY : MF_ERR_INTERNAL, __FILE__, __LINE__,
-                         __func__, "%s: cannot draw: %s", path,
-                         cairo_status_to_string(cairo_status(cr)));
+      err = MF_ERROR(cairo_status(cr) == CAIRO_STATUS_NO_MEMORY ? MF_ERR_MEMORY : MF_ERR_INTERNAL,
+                     "%s: cannot draw: %s", path, cairo_status_to_string(cairo_status(cr)));
     cairo_destroy(cr);
   }
   if (surf) {
@@ -259,8 +258,7 @@ done:
       if (svg) { cairo_surface_finish(surf); st = cairo_surface_status(surf); }
       else st = cairo_surface_write_to_png_stream(surf, write_fn, f);
       if (st != CAIRO_STATUS_SUCCESS)
-        err = mf_error_set(MF_ERR_IO, __FILE__, __LINE__, __func__, "%s: cannot write the picture: %s", path,
-                           cairo_status_to_string(st));
+        err = MF_ERROR(MF_ERR_IO, "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
     }
     cairo_surface_destroy(surf);
   }

@@ -76,9 +76,9 @@ int mf_canvas_close(mf_canvas *c, const char *path, int ok) {
     cairo_surface_destroy(c->surface);
   }
   if (ok && st != CAIRO_STATUS_SUCCESS)
-    err = mf_error_set(st == CAIRO_STATUS_WRITE_ERROR ? MF_ERR_IO : st == CAIRO_STATUS_NO_MEMORY ? MF_ERR_MEMORY : MF_ERR_INTERNAL,
-                       __FILE__, __LINE__, __func__,
-                       "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
+    err = MF_ERROR(st == CAIRO_STATUS_WRITE_ERROR ? MF_ERR_IO
+                   : st == CAIRO_STATUS_NO_MEMORY ? MF_ERR_MEMORY : MF_ERR_INTERNAL,
+                   "%s: cannot write the picture: %s", path, cairo_status_to_string(st));
   if (c->f) {
     int e = mf_atomic_close(c->f, c->tmp, path, ok && !err);
     if (!err) err = e;

@@ -38,8 +38,7 @@ int mf_pattern_write_any(const mf_pattern *p, const char *path) {
     case MF_FORMAT_SVG: return mf_svg_write(p, path);
     case MF_FORMAT_XML: return mf_pattern_write(p, path);
     default:
-      return mf_error_set(MF_ERR_USAGE, __FILE__, __LINE__, __func__, "%s: unknown extension (expected .xml, .fold or .svg)",
-                          path);
+      MF_FAIL(MF_ERR_USAGE, "%s: unknown extension (expected .xml, .fold or .svg)", path);
   }
 }
 

@@ -723,22 +723,16 @@ int mf_svg_read_memory(const char *buf, size_t len, const char *name, mf_pattern
   ctxt->_private = &r;
   ctxt->sax->entityDecl = on_entity;
   doc = xmlCtxtReadMemory(ctxt, buf, (int)len, NULL, NULL, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
-  if (r.entity) {
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <!ENTITY> is not allowed: SVG crease patterns may "
-                       "not declare entities", r.file, r.entity_line);
-    goto done;
-  }
-  if (!doc || !ctxt->wellFormed) {
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <svg> is not well-formed XML: %s", r.file,
-                       r.xml_line > 0 ? r.xml_line : 1, r.xml_err ? r.xml_msg : "the parser gave up");
-    goto done;
-  }
+  if (r.entity)
+    MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <!ENTITY> is not allowed: SVG crease patterns may not declare entities", r.file,
+                 r.entity_line);
+  MF_CHECK_GOTO(doc && ctxt->wellFormed, MF_ERR_INPUT, "%s:%d: <svg> is not well-formed XML: %s", r.file,
+                r.xml_line > 0 ? r.xml_line : 1, r.xml_err ? r.xml_msg : "the parser gave up");
   const xmlNode *root = xmlDocGetRootElement(doc);
-  if (!root || strcmp((const char *)root->name, "svg") != 0 || (root->ns && strcmp((const char *)root->ns->href, SVG_NS) != 0)) {
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <%.30s> is not an SVG drawing: the root element "
-                       "must be <svg>", r.file, root ? node_line(root) : 1, root ? (const char *)root->name : "");
-    goto done;
-  }
+  if (!root || strcmp((const char *)root->name, "svg") != 0 ||
+      (root->ns && strcmp((const char *)root->ns->href, SVG_NS) != 0))
+    MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <%.30s> is not an SVG drawing: the root element must be <svg>", r.file,
+                 root ? node_line(root) : 1, root ? (const char *)root->name : "");
   MF_CALL_GOTO(root_units(&r, root));
   xform id = {1, 0, 0, 1, 0, 0};
   paint pt;

@@ -380,19 +380,15 @@ void build(const mf_geom &g, mf_geom_partition *out) {
   out->face_area = c_array(farea);
 }
 
-int fail_from(const char *func, int code, const std::string &msg) {
-  return mf_error_set(code, __FILE__, __LINE__, func, "%s", msg.c_str());
-}
-
 }  // namespace
 
 #define GEOM_GUARD_BEGIN try {
 #define GEOM_GUARD_END                                                                        \
   }                                                                                           \
-  catch (const Geom_error &e) { return fail_from(__func__, e.code, e.what()); }               \
-  catch (const std::bad_alloc &) { return fail_from(__func__, MF_ERR_MEMORY, "geometry: out of memory"); } \
-  catch (const std::exception &e) { return fail_from(__func__, MF_ERR_INTERNAL, std::string("geometry kernel: ") + e.what()); } \
-  catch (...) { return fail_from(__func__, MF_ERR_INTERNAL, "geometry kernel: unknown exception"); }
+  catch (const Geom_error &e) { MF_FAIL(e.code, "%s", e.what()); }                            \
+  catch (const std::bad_alloc &) { MF_FAIL(MF_ERR_MEMORY, "geometry: out of memory"); }       \
+  catch (const std::exception &e) { MF_FAIL(MF_ERR_INTERNAL, "geometry kernel: %s", e.what()); } \
+  catch (...) { MF_FAIL(MF_ERR_INTERNAL, "geometry kernel: unknown exception"); }
 
 extern "C" {
 
@@ -476,13 +472,13 @@ int mf_geom_build(const mf_geom *g, mf_geom_partition **out) {
   try {
     build(*g, p);
   } catch (const Geom_error &e) {
-    err = fail_from(__func__, e.code, e.what());
+    err = MF_ERROR(e.code, "%s", e.what());
   } catch (const std::bad_alloc &) {
-    err = fail_from(__func__, MF_ERR_MEMORY, "geometry: out of memory");
+    err = MF_ERROR(MF_ERR_MEMORY, "geometry: out of memory");
   } catch (const std::exception &e) {
-    err = fail_from(__func__, MF_ERR_INTERNAL, std::string("geometry kernel: ") + e.what());
+    err = MF_ERROR(MF_ERR_INTERNAL, "geometry kernel: %s", e.what());
   } catch (...) {
-    err = fail_from(__func__, MF_ERR_INTERNAL, "geometry kernel: unknown exception");
+    err = MF_ERROR(MF_ERR_INTERNAL, "geometry kernel: unknown exception");
   }
   if (err) { mf_geom_free_partition(&p); return err; }
   *out = p;

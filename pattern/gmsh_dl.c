@@ -19,18 +19,16 @@ int mf_gmsh_load(const mf_gmsh_api **api) {
   if (!h) {
     const char *why = dlerror();
     int out_of_memory = why && (strstr(why, "map segment") || strstr(why, "memory"));
-    return mf_error_set(out_of_memory ? MF_ERR_MEMORY : MF_ERR_INTERNAL, __FILE__, __LINE__, __func__,
-                        "meshing needs gmsh (%s), which could not be loaded: %s", MF_GMSH_SONAME,
-                        why ? why : "(no reason given)");
+    MF_FAIL(out_of_memory ? MF_ERR_MEMORY : MF_ERR_INTERNAL, "meshing needs gmsh (%s), which could not be loaded: %s",
+            MF_GMSH_SONAME, why ? why : "(no reason given)");
   }
   /* dlsym returns void *; POSIX guarantees it converts to a function pointer */
 #define MF_GMSH_RESOLVE(name)                                                                          \
   {                                                                                                    \
     void *f = dlsym(h, "gmsh" #name);                                                                  \
-    if (!f)                                                                                            \
-      return mf_error_set(MF_ERR_INTERNAL, __FILE__, __LINE__, __func__,                               \
-                          "%s has no function gmsh" #name " (a gmsh older than the one magfold was built with?)", \
-                          MF_GMSH_SONAME);                                                             \
+    MF_CHECK(f, MF_ERR_INTERNAL,                                                                       \
+             "%s has no function gmsh" #name " (a gmsh older than the one magfold was built with?)",   \
+             MF_GMSH_SONAME);                                                                          \
     memcpy(&api_.name, &f, sizeof f);                                                                  \
   }
   MF_GMSH_FUNCTIONS(MF_GMSH_RESOLVE)

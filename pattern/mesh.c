@@ -524,18 +524,24 @@ int mf_mesh_check_memory(const mf_pattern *p, double density, double bytes_per_n
   do {                                                                                                    \
     int ierr_ = 0;                                                                                        \
     call;                                                                                                 \
-    if (ierr_) { err = gmsh_error(#call, __LINE__); goto done; }                                          \
+    if (ierr_) GMSH_FAIL_GOTO(#call);                                                                     \
   } while (0)
 #define IERR (&ierr_)
+/* Fail through err and done with gmsh's last error message, naming the call that failed. */
+#define GMSH_FAIL_GOTO(what)                                                                              \
+  do {                                                                                                    \
+    char why_[1024];                                                                                      \
+    MF_FAIL_GOTO(MF_ERR_INTERNAL, "gmsh failed in %.60s: %s", (what), gmsh_why(why_, sizeof why_));       \
+  } while (0)
 
-static int gmsh_error(const char *what, int line) {
+/* gmsh's last error message (or "(no message)"), copied into buf; returns buf */
+static const char *gmsh_why(char *buf, size_t n) {
   char *msg = NULL;
   int ierr = 0;
   gmshLoggerGetLastError(&msg, &ierr);
-  int e = mf_error_set(MF_ERR_INTERNAL, __FILE__, line, "mf_mesh_build", "gmsh failed in %.60s: %s", what,
-                       msg && *msg ? msg : "(no message)");
+  snprintf(buf, n, "%s", msg && *msg ? msg : "(no message)");
   if (msg) gmshFree(msg);
-  return e;
+  return buf;
 }
 
 /* Boundary groups: names and, per partition edge, membership. */
@@ -776,7 +782,7 @@ static int distance_field(const int *crv, int n, int points, int *tag) {
   GMSH_OK(fd = gmshModelMeshFieldAdd("Distance", -1, IERR));
   int ierr2 = 0;
   gmshModelMeshFieldSetNumbers(fd, "CurvesList", tags, (size_t)n, &ierr2);
-  if (ierr2) { err = gmsh_error("Distance field", __LINE__); goto done; }
+  if (ierr2) GMSH_FAIL_GOTO("Distance field");
   GMSH_OK(gmshModelMeshFieldSetNumber(fd, "NumPointsPerCurve", points, IERR));
   *tag = fd;
 done:
@@ -871,7 +877,7 @@ static int pass_size_fields(pass_ws *w) {
   GMSH_OK(fm = gmshModelMeshFieldAdd("Min", -1, IERR));
   int ierr2 = 0;
   gmshModelMeshFieldSetNumbers(fm, "FieldsList", fl, (size_t)w->nfield, &ierr2);
-  if (ierr2) { err = gmsh_error("Min field", __LINE__); goto done; }
+  if (ierr2) GMSH_FAIL_GOTO("Min field");
   GMSH_OK(gmshModelMeshFieldSetAsBackgroundMesh(fm, IERR));
 done:
   mf_free(fl);
@@ -969,7 +975,7 @@ static int surface_elements(pass_ws *w, int f) {
   for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
   for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
   gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
-  if (bad == 1) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
+  if (bad == 1) GMSH_FAIL_GOTO("gmshModelMeshGetElements");
   MF_CHECK_GOTO(bad != 2, MF_ERR_INTERNAL, "mesh: gmsh made an element type magfold does not handle");
   MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting elements");
 done:
@@ -1007,7 +1013,7 @@ static int curve_edges(pass_ws *w, int gi, int tag) {
   for (size_t t = 0; t < etags_nn; ++t) gmshFree(etags[t]);
   for (size_t t = 0; t < entags_nn; ++t) gmshFree(entags[t]);
   gmshFree(etags); gmshFree(etags_n); gmshFree(entags); gmshFree(entags_n); gmshFree(types);
-  if (ierr_) { err = gmsh_error("gmshModelMeshGetElements", __LINE__); goto done; }
+  if (ierr_) GMSH_FAIL_GOTO("gmshModelMeshGetElements");
   MF_CHECK_GOTO(!oom, MF_ERR_MEMORY, "mesh: out of memory collecting edges");
 done:
   return err;

@@ -348,7 +348,7 @@ done:
 
 /* ---- validation ---- */
 
-#define BAD(line, ...) mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, __VA_ARGS__)
+#define BAD(line, ...) MF_ERROR(MF_ERR_INPUT, __VA_ARGS__)
 
 static int finite_pos(double v) { return isfinite(v) && v > 0; }
 

@@ -535,7 +535,7 @@ int mf_sheet_edge_faces(const mf_sheet *s, int e, int *left, int *right) {
 
 /* ---- validation ---- */
 
-#define BAD(...) mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, __VA_ARGS__)
+#define BAD(...) MF_ERROR(MF_ERR_INPUT, __VA_ARGS__)
 
 int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, double metres_per_unit,
                       const char *units) {

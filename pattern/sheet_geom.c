@@ -37,7 +37,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define BADI(...) mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, __VA_ARGS__)
+#define BADI(...) MF_ERROR(MF_ERR_INPUT, __VA_ARGS__)
 
 /* ---- a small open-addressing map from an ordered vertex pair to an int ---- */
 

@@ -490,7 +490,7 @@ int mf_ms_interface_forces(mf_ms *ms, const int *cls, double self, double *f) {
     const double *pa = ms->x + 2 * na, *pb = ms->x + 2 * nb, *pc = ms->x + 2 * enm[third];
     double cr = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0]);
     int flip = cr < 0;
-    if (if_grow(ms, ms->n_if + 1)) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "out of memory (interface tractions)");
+    MF_CHECK(if_grow(ms, ms->n_if + 1) == 0, MF_ERR_MEMORY, "out of memory (interface tractions)");
     double tmid[2] = {0, 0}, nmid[2] = {0, 0}, xmid[2] = {0, 0};
     for (int g = 0; g < 3; ++g) {
       double s = gs[g];
@@ -500,8 +500,8 @@ int mf_ms_interface_forces(mf_ms *ms, const int *cls, double self, double *f) {
         int which = side == 0 ? hi : lo, e = ie->e[which];
         const double *ra = corner_ref[ie->la[which]], *rb = corner_ref[ie->lb[which]];
         double xi = (1 - s) * ra[0] + s * rb[0], eta = (1 - s) * ra[1] + s * rb[1];
-        if (mf_ms_field(ms, e, xi, eta, B[side], side == 0 ? xg : NULL))
-          return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "MSS: element %d is degenerate", e + 1);
+        MF_CHECK(mf_ms_field(ms, e, xi, eta, B[side], side == 0 ? xg : NULL) == 0, MF_ERR_SOLVER,
+                 "MSS: element %d is degenerate", e + 1);
       }
       /* tangent dx/ds along the (oriented) edge: quadratic edge a - m - b */
       double ds = flip ? -1.0 : 1.0;
@@ -553,8 +553,8 @@ int mf_ms_maxwell_forces(const mf_ms *ms, const int *emask, double self, double 
     const int *en = ms->en + 6 * e;
     for (int q = 0; q < FE_NQ; ++q) {
       double N[6], g[12], det, B[2] = {0, 0};
-      if (elem_geom(en, ms->x, fe_qp[q][0], fe_qp[q][1], N, g, &det))
-        return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "MSS: element %d is inverted", e + 1);
+      MF_CHECK(elem_geom(en, ms->x, fe_qp[q][0], fe_qp[q][1], N, g, &det) == 0, MF_ERR_SOLVER,
+               "MSS: element %d is inverted", e + 1);
       for (int a = 0; a < 6; ++a) { B[0] += ms->A[en[a]] * g[2 * a + 1]; B[1] -= ms->A[en[a]] * g[2 * a]; }
       double b[2] = {B[0] - Ba[0], B[1] - Ba[1]}, ab = Ba[0] * b[0] + Ba[1] * b[1], bb = b[0] * b[0] + b[1] * b[1];
       double S[4];                                                          /* sigma - sigma(B_a), times mu0 */

@@ -319,8 +319,8 @@ int mf_fe_mss_state(mf_fe *fe, const mf_result *r, int row, mf_fe_mss_view *out)
   if (r->n_rows == s->n_rows && row < s->cap_u)            /* the row's own air mesh (else: from the last one) */
     MF_CALL(mf_ms_motion_rebase(s->ms, s->row_u + (size_t)row * 2 * (size_t)fe->n_nodes));
   int rc = forces(fe, r->B[row], x, s->fn, why, sizeof why);
-  if (rc) return mf_error_set(rc == MF_ERR_MEMORY ? rc : MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                              "MSS field at row %d (B = %g mT): %s", row + 1, r->B[row] * 1e3, why);
+  MF_CHECK(rc == 0, rc == MF_ERR_MEMORY ? rc : MF_ERR_SOLVER, "MSS field at row %d (B = %g mT): %s", row + 1,
+           r->B[row] * 1e3, why);
   MF_CALL(mf_ms_interface_forces(s->ms, s->cls, s->self, s->fw));  /* refresh the edge-traction cache (pictures) */
   mf_mesh_data v;
   mf_mesh_view(fe->mesh, &v);

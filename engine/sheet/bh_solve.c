@@ -209,10 +209,8 @@ static int field_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progres
         if (bad) {
           memcpy(x, xs, (size_t)N * sizeof *x);
           memcpy(bh->rho_ref, rs, (size_t)bh->n_hinges * sizeof *rs);
-          err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                             "sheet: Newton did not converge at B = %g mT (field %d of %d, step %.3g mT)", Bt * 1e3,
-                             row + 1, n, h * 1e3);
-          goto done;
+          MF_FAIL_GOTO(MF_ERR_SOLVER, "sheet: Newton did not converge at B = %g mT (field %d of %d, step %.3g mT)",
+                       Bt * 1e3, row + 1, n, h * 1e3);
         }
         event = MF_EVENT_SNAP;  /* a jump that no smaller step removes: the branch ended */
       }
