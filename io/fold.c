@@ -59,19 +59,25 @@ typedef struct {
   double mpu;  /* metres per file unit */
 } fr;
 
+#define FBAD_MAX 1024 /* the length of mf_error.msg */
+
+/* "FILE:LINE: what message" for JSON node `node` (-1: the file), into buf; returns buf */
 #if defined(__GNUC__)
 __attribute__((format(printf, 5, 6)))
 #endif
-static int fbad(const fr *r, int src_line, int node, const char *what, const char *fmt, ...) {
+static const char *at_node(const fr *r, char buf[FBAD_MAX], int node, const char *what, const char *fmt, ...) {
   char msg[600];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
   int line = node >= 0 ? r->d.v[node].line : 1;
-  return mf_error_set(MF_ERR_INPUT, __FILE__, src_line, "mf_fold_read", "%s:%d: %s %s", r->file, line, what, msg);
+  snprintf(buf, FBAD_MAX, "%s:%d: %s %s", r->file, line, what, msg);
+  return buf;
 }
-#define FBAD(r, node, what, ...) fbad((r), __LINE__, (node), (what), __VA_ARGS__)
+/* An input error at a node, recorded where it is found (the buffer is a compound literal). */
+#define FBAD(r, node, what, ...) \
+  MF_ERROR(MF_ERR_INPUT, "%s", at_node((r), (char[FBAD_MAX]){0}, (node), (what), __VA_ARGS__))
 
 static const mf_jnode *N(const fr *r, int i) { return &r->d.v[i]; }
 

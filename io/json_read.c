@@ -16,19 +16,23 @@ typedef struct {
   mf_jdoc *d;
 } jp;
 
-#define JBAD(P, ...) jbad((P), __LINE__, __VA_ARGS__)
+#define JBAD_MAX 1024 /* the length of mf_error.msg */
 
+/* "NAME:LINE: JSON message" at the parser's line, into buf; returns buf */
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
 #endif
-static int jbad(const jp *P, int src_line, const char *fmt, ...) {
+static const char *at_line(const jp *P, char buf[JBAD_MAX], const char *fmt, ...) {
   char msg[300];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return mf_error_set(MF_ERR_INPUT, __FILE__, src_line, "mf_jdoc_parse", "%s:%d: JSON %s", P->name, P->line, msg);
+  snprintf(buf, JBAD_MAX, "%s:%d: JSON %s", P->name, P->line, msg);
+  return buf;
 }
+/* A syntax error at the parser's line, recorded where it is found (the buffer is a compound literal). */
+#define JBAD(P, ...) MF_ERROR(MF_ERR_INPUT, "%s", at_line((P), (char[JBAD_MAX]){0}, __VA_ARGS__))
 
 static int new_node(jp *P, mf_jtype t, int *out) {
   mf_jdoc *d = P->d;

@@ -93,18 +93,24 @@ static const char *show(const char *s, char buf[SHOW_MAX + 8]) {
   return buf;
 }
 
+#define BAD_MAX 1024 /* the length of mf_error.msg */
+
+/* "FILE:LINE: <element> message" for the element being read, into buf; returns buf */
 #if defined(__GNUC__)
-__attribute__((format(printf, 4, 5)))
+__attribute__((format(printf, 3, 4)))
 #endif
-static int bad_at(const rd *r, int src_line, const char *func, const char *fmt, ...) {
+static const char *at_element(const rd *r, char buf[BAD_MAX], const char *fmt, ...) {
   char msg[900];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return mf_error_set(MF_ERR_INPUT, __FILE__, src_line, func, "%s:%d: %s %s", r->file, r->line, r->head, msg);
+  snprintf(buf, BAD_MAX, "%s:%d: %s %s", r->file, r->line, r->head, msg);
+  return buf;
 }
-#define BAD(r, ...) bad_at((r), __LINE__, __func__, __VA_ARGS__)
+/* An input error at the element being read, recorded where it is found (the buffer is a
+ * compound literal: it lives until the end of the enclosing block). */
+#define BAD(r, ...) MF_ERROR(MF_ERR_INPUT, "%s", at_element((r), (char[BAD_MAX]){0}, __VA_ARGS__))
 
 /* "a, b or c" from a NULL-terminated list */
 static void join(char *buf, size_t n, const char *const *items, const char *last_sep) {

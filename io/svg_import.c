@@ -80,18 +80,23 @@ typedef struct {
   double unit_mm; /* mm per user unit */
 } sr;
 
+#define SBAD_MAX 1024 /* the length of mf_error.msg */
+
+/* "FILE:LINE: <element> message" for the element being read, into buf; returns buf */
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
 #endif
-static int sbad_at(const sr *r, int src_line, const char *fmt, ...) {
+static const char *at_element(const sr *r, char buf[SBAD_MAX], const char *fmt, ...) {
   char msg[600];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return mf_error_set(MF_ERR_INPUT, __FILE__, src_line, "mf_svg_read", "%s:%d: %s %s", r->file, r->line, r->head, msg);
+  snprintf(buf, SBAD_MAX, "%s:%d: %s %s", r->file, r->line, r->head, msg);
+  return buf;
 }
-#define SBAD(r, ...) sbad_at((r), __LINE__, __VA_ARGS__)
+/* An input error at the element being read, recorded where it is found (the buffer is a compound literal). */
+#define SBAD(r, ...) MF_ERROR(MF_ERR_INPUT, "%s", at_element((r), (char[SBAD_MAX]){0}, __VA_ARGS__))
 
 static int node_line(const xmlNode *n) {
   long l = xmlGetLineNo(n);

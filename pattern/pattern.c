@@ -348,8 +348,6 @@ done:
 
 /* ---- validation ---- */
 
-#define BAD(line, ...) MF_ERROR(MF_ERR_INPUT, __VA_ARGS__)
-
 static int finite_pos(double v) { return isfinite(v) && v > 0; }
 
 static int check_material(const mf_pattern *p, const mf_material *m) {
@@ -357,23 +355,26 @@ static int check_material(const mf_pattern *p, const mf_material *m) {
   switch (m->model) {
     case MF_MAT_NEO_HOOKEAN:
     case MF_MAT_LINEAR_ELASTIC:
-      if (!finite_pos(m->E))
-        return BAD(m->line, "%s:%d: <material id=\"%s\"> E=%g must be a positive modulus in Pa", src, m->line, m->id, m->E);
+      MF_CHECK(finite_pos(m->E), MF_ERR_INPUT, "%s:%d: <material id=\"%s\"> E=%g must be a positive modulus in Pa", src,
+               m->line, m->id, m->E);
       if (!isfinite(m->nu) || m->nu <= -1.0 || m->nu >= 0.5)
-        return BAD(m->line, "%s:%d: <material id=\"%s\"> nu=%g must lie in (-1, 0.5)", src, m->line, m->id, m->nu);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <material id=\"%s\"> nu=%g must lie in (-1, 0.5)", src, m->line, m->id, m->nu);
       break;
     case MF_MAT_MOONEY_RIVLIN:
       if (!isfinite(m->C10) || !isfinite(m->C01) || m->C10 + m->C01 <= 0 || m->C10 < 0 || m->C01 < 0)
-        return BAD(m->line, "%s:%d: <material id=\"%s\"> C10=%g, C01=%g must be >= 0 with a positive sum (Pa)", src,
-                   m->line, m->id, m->C10, m->C01);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <material id=\"%s\"> C10=%g, C01=%g must be >= 0 with a positive sum (Pa)", src,
+                m->line, m->id, m->C10, m->C01);
       if (!isfinite(m->K) || m->K < 0)
-        return BAD(m->line, "%s:%d: <material id=\"%s\"> K=%g must be a positive bulk modulus in Pa", src, m->line, m->id, m->K);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <material id=\"%s\"> K=%g must be a positive bulk modulus in Pa", src, m->line,
+                m->id, m->K);
       break;
   }
   if (!isfinite(m->density) || m->density < 0)
-    return BAD(m->line, "%s:%d: <material id=\"%s\"> density=%g must be >= 0 (kg/m^3)", src, m->line, m->id, m->density);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <material id=\"%s\"> density=%g must be >= 0 (kg/m^3)", src, m->line, m->id,
+            m->density);
   if (!isfinite(m->remanence) || m->remanence < 0)
-    return BAD(m->line, "%s:%d: <material id=\"%s\"> remanence=%g must be >= 0 (A/m)", src, m->line, m->id, m->remanence);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <material id=\"%s\"> remanence=%g must be >= 0 (A/m)", src, m->line, m->id,
+            m->remanence);
   return 0;
 }
 
@@ -383,12 +384,12 @@ static int validate_sheet_pattern(const mf_pattern *p) {
   MF_CALL(mf_sheet_validate(p->sheet, src, p->n_materials, p->metres_per_unit, p->units));
   const double *d = p->field.direction3;
   if (!isfinite(d[0]) || !isfinite(d[1]) || !isfinite(d[2]) || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] == 0)
-    return BAD(0, "%s:%d: <field> direction must be a non-zero 3-vector", src, p->field.line);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <field> direction must be a non-zero 3-vector", src, p->field.line);
   for (int i = 0; i < p->field.n_values; ++i)
-    if (!isfinite(p->field.values[i]))
-      return BAD(0, "%s:%d: <field> value %d is not a finite number", src, p->field.line, i + 1);
+    MF_CHECK(isfinite(p->field.values[i]), MF_ERR_INPUT, "%s:%d: <field> value %d is not a finite number", src,
+             p->field.line, i + 1);
   if (p->has_gravity && (!isfinite(p->gravity[0]) || !isfinite(p->gravity[1]) || !isfinite(p->gravity_z)))
-    return BAD(0, "%s:%d: <gravity> vector must be finite", src, p->line_gravity);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <gravity> vector must be finite", src, p->line_gravity);
   return 0;
 }
 
@@ -400,45 +401,48 @@ int mf_pattern_validate(const mf_pattern *p, double min_crease) {
     MF_CALL(check_material(p, &p->materials[i]));
     for (int j = 0; j < i; ++j)
       if (strcmp(p->materials[i].id, p->materials[j].id) == 0)
-        return BAD(0, "%s:%d: <material id=\"%s\"> duplicates the id of line %d", src, p->materials[i].line,
-                   p->materials[i].id, p->materials[j].line);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <material id=\"%s\"> duplicates the id of line %d", src, p->materials[i].line,
+                p->materials[i].id, p->materials[j].line);
   }
-  if (p->sheet && p->has_strip) return BAD(0, "%s:1: <pattern> has both a <strip> and a <sheet>: give one", src);
+  if (p->sheet && p->has_strip)
+    MF_FAIL(MF_ERR_INPUT, "%s:1: <pattern> has both a <strip> and a <sheet>: give one", src);
   if (p->sheet) return validate_sheet_pattern(p);
-  if (!p->has_strip) return BAD(0, "%s:1: <pattern> has no <strip> or <sheet> element", src);
+  MF_CHECK(p->has_strip, MF_ERR_INPUT, "%s:1: <pattern> has no <strip> or <sheet> element", src);
   const mf_strip *s = &p->strip;
   if (!finite_pos(s->length) || !finite_pos(s->thickness) || !finite_pos(s->width))
-    return BAD(0, "%s:%d: <strip> length=%g, thickness=%g, width=%g %s must all be positive", src, s->line,
-               s->length / mpu, s->thickness / mpu, s->width / mpu, u);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <strip> length=%g, thickness=%g, width=%g %s must all be positive", src, s->line,
+            s->length / mpu, s->thickness / mpu, s->width / mpu, u);
   const mf_material *sm = mf_pattern_material(p, s->material);
-  if (!sm) return BAD(0, "%s:%d: <strip> refers to an unknown material", src, s->line);
+  MF_CHECK(sm, MF_ERR_INPUT, "%s:%d: <strip> refers to an unknown material", src, s->line);
   int strip_magnetic = sm->remanence > 0;
   if (strip_magnetic && hypot(s->magnetization[0], s->magnetization[1]) == 0)
-    return BAD(0, "%s:%d: <strip> material \"%s\" is magnetic: give its magnetization=\"x y\" direction", src, s->line, sm->id);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <strip> material \"%s\" is magnetic: give its magnetization=\"x y\" direction", src,
+            s->line, sm->id);
   if (strip_magnetic && p->n_patches > 0)
-    return BAD(0, "%s:%d: <strip> material \"%s\" is magnetic (a monolithic strip) and cannot carry patches", src,
-               s->line, sm->id);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <strip> material \"%s\" is magnetic (a monolithic strip) and cannot carry patches",
+            src, s->line, sm->id);
   for (int i = 0; i < p->n_patches; ++i) {
     const mf_patch *q = &p->patches[i];
     const mf_material *pm = mf_pattern_material(p, q->material);
     if (!isfinite(q->at) || !isfinite(q->length) || !isfinite(q->thickness))
-      return BAD(0, "%s:%d: <patch> at, length and thickness must be finite numbers", src, q->line);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> at, length and thickness must be finite numbers", src, q->line);
     if (q->length <= 0 || q->thickness <= 0)
-      return BAD(0, "%s:%d: <patch> length=%g and thickness=%g %s must be positive", src, q->line, q->length / mpu,
-                 q->thickness / mpu, u);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> length=%g and thickness=%g %s must be positive", src, q->line,
+              q->length / mpu, q->thickness / mpu, u);
     if (q->at < 0 || q->at + q->length > s->length * (1 + 1e-12))
-      return BAD(0, "%s:%d: <patch> at=%g length=%g lies outside the strip (length %g %s)", src, q->line, q->at / mpu,
-                 q->length / mpu, s->length / mpu, u);
-    if (!pm) return BAD(0, "%s:%d: <patch> refers to an unknown material", src, q->line);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> at=%g length=%g lies outside the strip (length %g %s)", src, q->line,
+              q->at / mpu, q->length / mpu, s->length / mpu, u);
+    MF_CHECK(pm, MF_ERR_INPUT, "%s:%d: <patch> refers to an unknown material", src, q->line);
     if (pm->remanence <= 0)
-      return BAD(0, "%s:%d: <patch> material \"%s\" has no remanence: a patch must be magnetic", src, q->line, pm->id);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> material \"%s\" has no remanence: a patch must be magnetic", src, q->line,
+              pm->id);
     if (hypot(q->magnetization[0], q->magnetization[1]) == 0)
-      return BAD(0, "%s:%d: <patch> magnetization must be a non-zero 2-vector", src, q->line);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> magnetization must be a non-zero 2-vector", src, q->line);
     if (i > 0) {
       const mf_patch *prev = &p->patches[i - 1];
       if (q->at < prev->at + prev->length)
-        return BAD(0, "%s:%d: <patch> at=%g overlaps the patch of line %d (which ends at %g %s)", src, q->line,
-                   q->at / mpu, prev->line, (prev->at + prev->length) / mpu, u);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> at=%g overlaps the patch of line %d (which ends at %g %s)", src, q->line,
+                q->at / mpu, prev->line, (prev->at + prev->length) / mpu, u);
     }
   }
   if (p->n_patches > 0) {
@@ -452,14 +456,15 @@ int mf_pattern_validate(const mf_pattern *p, double min_crease) {
       else if (p->supports.clamp_end) { x1 = s->length; line = p->supports.line_clamp_end; }
       else break;
       if (x1 - x < min_crease * (1 - 1e-12))
-        return BAD(0, "%s:%d: <%s> leaves crease %d (from x=%g to %g %s) %g %s wide, narrower than the minimum %g %s", src,
-                   line ? line : prev_line, i < p->n_patches ? "patch" : "clamp", i + 1, x / mpu, x1 / mpu, u,
-                   (x1 - x) / mpu, u, min_crease / mpu, u);
+        MF_FAIL(MF_ERR_INPUT,
+                "%s:%d: <%s> leaves crease %d (from x=%g to %g %s) %g %s wide, narrower than the minimum %g %s", src,
+                line ? line : prev_line, i < p->n_patches ? "patch" : "clamp", i + 1, x / mpu, x1 / mpu, u,
+                (x1 - x) / mpu, u, min_crease / mpu, u);
       if (i < p->n_patches) { x = p->patches[i].at + p->patches[i].length; prev_line = p->patches[i].line; }
     }
   }
-  if (!p->supports.clamp_start)
-    return BAD(0, "%s:%d: <strip> needs <clamp at=\"start\"/>: x runs from the supported end", src, s->line);
+  MF_CHECK(p->supports.clamp_start, MF_ERR_INPUT,
+           "%s:%d: <strip> needs <clamp at=\"start\"/>: x runs from the supported end", src, s->line);
   if (p->supports.displace && p->supports.clamp_end) {
     /* an end clamp with a prescribed displacement is allowed: a moved clamp */
   }
@@ -467,19 +472,20 @@ int mf_pattern_validate(const mf_pattern *p, double min_crease) {
     const mf_crease_label *c = &p->labels[i];
     int ncreases = p->n_patches + (p->supports.clamp_end && p->n_patches > 0 ? 1 : 0);
     if (c->index < 1 || c->index > ncreases)
-      return BAD(0, "%s:%d: <crease index=\"%d\"> names no crease (the strip has %d)", src, c->line, c->index, ncreases);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease index=\"%d\"> names no crease (the strip has %d)", src, c->line, c->index,
+              ncreases);
     for (int j = 0; j < i; ++j)
       if (p->labels[j].index == c->index)
-        return BAD(0, "%s:%d: <crease index=\"%d\"> is labelled twice (also line %d)", src, c->line, c->index,
-                   p->labels[j].line);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease index=\"%d\"> is labelled twice (also line %d)", src, c->line, c->index,
+                p->labels[j].line);
   }
   if (!isfinite(p->field.direction[0]) || !isfinite(p->field.direction[1]) ||
       hypot(p->field.direction[0], p->field.direction[1]) == 0)
-    return BAD(0, "%s:%d: <field> direction must be a non-zero 2-vector", src, p->field.line);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <field> direction must be a non-zero 2-vector", src, p->field.line);
   for (int i = 0; i < p->field.n_values; ++i)
-    if (!isfinite(p->field.values[i]))
-      return BAD(0, "%s:%d: <field> value %d is not a finite number", src, p->field.line, i + 1);
+    MF_CHECK(isfinite(p->field.values[i]), MF_ERR_INPUT, "%s:%d: <field> value %d is not a finite number", src,
+             p->field.line, i + 1);
   if (p->has_gravity && (!isfinite(p->gravity[0]) || !isfinite(p->gravity[1])))
-    return BAD(0, "%s:%d: <gravity> vector must be finite", src, p->line_gravity);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <gravity> vector must be finite", src, p->line_gravity);
   return 0;
 }

@@ -535,68 +535,73 @@ int mf_sheet_edge_faces(const mf_sheet *s, int e, int *left, int *right) {
 
 /* ---- validation ---- */
 
-#define BAD(...) MF_ERROR(MF_ERR_INPUT, __VA_ARGS__)
-
 int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, double metres_per_unit,
                       const char *units) {
   const char *src = source ? source : "";
   double mpu = metres_per_unit > 0 ? metres_per_unit : 1.0;
   const char *u = units ? units : "m";
-  if (!(isfinite(s->thickness) && s->thickness > 0))
-    return BAD("%s:%d: <sheet> thickness=%g must be a positive length", src, s->line, s->thickness / mpu);
+  MF_CHECK(isfinite(s->thickness) && s->thickness > 0, MF_ERR_INPUT,
+           "%s:%d: <sheet> thickness=%g must be a positive length", src, s->line, s->thickness / mpu);
   if (s->material < 0 || s->material >= n_materials)
-    return BAD("%s:%d: <sheet> needs a material defined by a <material> element", src, s->line);
-  if (!(isfinite(s->crease_width) && s->crease_width >= 0))
-    return BAD("%s:%d: <sheet> crease-width=%g must be a positive length", src, s->line, s->crease_width / mpu);
-  if (s->n_vtx < 3) return BAD("%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, s->line, s->n_vtx);
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <sheet> needs a material defined by a <material> element", src, s->line);
+  MF_CHECK(isfinite(s->crease_width) && s->crease_width >= 0, MF_ERR_INPUT,
+           "%s:%d: <sheet> crease-width=%g must be a positive length", src, s->line, s->crease_width / mpu);
+  if (s->n_vtx < 3)
+    MF_FAIL(MF_ERR_INPUT, "%s:%d: <sheet> has %d vertices; a sheet needs at least 3", src, s->line, s->n_vtx);
   for (int i = 0; i < s->n_vtx; ++i)
     if (!isfinite(s->vtx[i].xy[0]) || !isfinite(s->vtx[i].xy[1]))
-      return BAD("%s:%d: <vertex> coordinates must be finite numbers", src, s->vtx[i].line);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <vertex> coordinates must be finite numbers", src, s->vtx[i].line);
   for (int i = 0; i < s->n_edges; ++i) {
     const mf_sheet_edge *e = &s->edges[i];
     if (e->v[0] < 0 || e->v[0] >= s->n_vtx || e->v[1] < 0 || e->v[1] >= s->n_vtx)
-      return BAD("%s:%d: <crease> names a vertex the sheet does not have (%d vertices)", src, e->line, s->n_vtx);
-    if (e->v[0] == e->v[1]) return BAD("%s:%d: <crease> runs from a vertex to itself", src, e->line);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease> names a vertex the sheet does not have (%d vertices)", src, e->line,
+              s->n_vtx);
+    if (e->v[0] == e->v[1]) MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease> runs from a vertex to itself", src, e->line);
     const double *p = s->vtx[e->v[0]].xy, *q = s->vtx[e->v[1]].xy;
     if (hypot(q[0] - p[0], q[1] - p[1]) <= 1e-12 * (1 + hypot(p[0], p[1])))
-      return BAD("%s:%d: <crease> has zero length (its two vertices coincide)", src, e->line);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease> has zero length (its two vertices coincide)", src, e->line);
     if (!isnan(e->target) && !(isfinite(e->target) && fabs(e->target) <= MF_PI * (1 + 1e-12)))
-      return BAD("%s:%d: <crease> target=%g deg must lie in [-180, 180]", src, e->line, e->target * 180 / MF_PI);
-    if (!(isfinite(e->width) && e->width >= 0))
-      return BAD("%s:%d: <crease> width=%g must be a positive length", src, e->line, e->width / mpu);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease> target=%g deg must lie in [-180, 180]", src, e->line,
+              e->target * 180 / MF_PI);
+    MF_CHECK(isfinite(e->width) && e->width >= 0, MF_ERR_INPUT, "%s:%d: <crease> width=%g must be a positive length",
+             src, e->line, e->width / mpu);
     if (mf_edge_kind_folds(e->kind) && e->width == 0 && s->crease_width == 0)
-      return BAD("%s:%d: <crease> needs a width (or a crease-width on <sheet>): its fold stiffness depends on it",
-                 src, e->line);
+      MF_FAIL(MF_ERR_INPUT,
+              "%s:%d: <crease> needs a width (or a crease-width on <sheet>): its fold stiffness depends on it", src,
+              e->line);
     for (int j = 0; j < i; ++j) {
       const mf_sheet_edge *g = &s->edges[j];
       if ((g->v[0] == e->v[0] && g->v[1] == e->v[1]) || (g->v[0] == e->v[1] && g->v[1] == e->v[0]))
-        return BAD("%s:%d: <crease> joins the same two vertices as the edge of line %d", src, e->line, g->line);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease> joins the same two vertices as the edge of line %d", src, e->line,
+                g->line);
     }
   }
   for (int i = 0; i < s->n_patches; ++i) {
     const mf_sheet_patch *p = &s->patches[i];
     if (p->n < 3 || p->n > MF_SHEET_POLY_MAX)
-      return BAD("%s:%d: <patch> needs 3 to %d polygon points (got %d)", src, p->line, MF_SHEET_POLY_MAX, p->n);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> needs 3 to %d polygon points (got %d)", src, p->line, MF_SHEET_POLY_MAX,
+              p->n);
     for (int k = 0; k < p->n; ++k)
       if (!isfinite(p->xy[k][0]) || !isfinite(p->xy[k][1]))
-        return BAD("%s:%d: <patch> points must be finite numbers", src, p->line);
-    if (!(isfinite(p->thickness) && p->thickness > 0))
-      return BAD("%s:%d: <patch> thickness=%g %s must be positive", src, p->line, p->thickness / mpu, u);
+        MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> points must be finite numbers", src, p->line);
+    MF_CHECK(isfinite(p->thickness) && p->thickness > 0, MF_ERR_INPUT,
+             "%s:%d: <patch> thickness=%g %s must be positive", src, p->line, p->thickness / mpu, u);
     if (p->material < 0 || p->material >= n_materials)
-      return BAD("%s:%d: <patch> needs a material defined by a <material> element", src, p->line);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> needs a material defined by a <material> element", src, p->line);
     double m2 = p->magnetization[0] * p->magnetization[0] + p->magnetization[1] * p->magnetization[1] +
                 p->magnetization[2] * p->magnetization[2];
-    if (!(isfinite(m2) && fabs(m2 - 1) < 1e-9))
-      return BAD("%s:%d: <patch> magnetization must be a non-zero 3-vector", src, p->line);
+    MF_CHECK(isfinite(m2) && fabs(m2 - 1) < 1e-9, MF_ERR_INPUT,
+             "%s:%d: <patch> magnetization must be a non-zero 3-vector", src, p->line);
     if (p->face >= s->n_faces)
-      return BAD("%s:%d: <patch> face=%d names no face (the sheet has %d)", src, p->line, p->face, s->n_faces);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <patch> face=%d names no face (the sheet has %d)", src, p->line, p->face,
+              s->n_faces);
   }
   for (int k = 0; k < s->n_fixv; ++k)
     if (s->fixv[k] < 0 || s->fixv[k] >= s->n_vtx)
-      return BAD("%s:%d: <fix vertex> names no vertex of the sheet", src, s->fixv_line[k]);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <fix vertex> names no vertex of the sheet", src, s->fixv_line[k]);
   for (int k = 0; k < s->n_fixf; ++k)
     if (s->fixf[k] < 0 || s->fixf[k] >= s->n_faces)
-      return BAD("%s:%d: <fix face=\"%d\"> names no face (the sheet has %d)", src, s->fixf_line[k], s->fixf[k],
-                 s->n_faces);
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <fix face=\"%d\"> names no face (the sheet has %d)", src, s->fixf_line[k],
+              s->fixf[k], s->n_faces);
   return 0;
 }

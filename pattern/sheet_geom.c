@@ -37,8 +37,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define BADI(...) MF_ERROR(MF_ERR_INPUT, __VA_ARGS__)
-
 /* ---- a small open-addressing map from an ordered vertex pair to an int ---- */
 
 typedef struct {
@@ -151,11 +149,12 @@ static int distinct_points(const mf_sheet *s, const char *src, const double *xy,
   MF_MALLOC_GOTO(t, 3 * (size_t)n, double);
   for (int i = 0; i < n; ++i) { t[3 * i] = xy[2 * i]; t[3 * i + 1] = xy[2 * i + 1]; t[3 * i + 2] = vertex[i]; }
   qsort(t, (size_t)n, 3 * sizeof *t, cmp_xy);
-  for (int i = 1; i < n && !err; ++i)
+  for (int i = 1; i < n; ++i)
     if (t[3 * i] == t[3 * i - 3] && t[3 * i + 1] == t[3 * i - 2])
-      err = BADI("%s: vertices %s and %s lie at the same point (%.9g, %.9g) mm%s: merge them or move one", src,
-                 mf_sheet_vertex_id(s, (int)t[3 * i - 1]), mf_sheet_vertex_id(s, (int)t[3 * i + 2]), 1e3 * t[3 * i], 1e3 * t[3 * i + 1],
-                 " (two crease ends or crossings closer than the precision of a double)");
+      MF_FAIL_GOTO(MF_ERR_INPUT,
+                   "%s: vertices %s and %s lie at the same point (%.9g, %.9g) mm%s: merge them or move one", src,
+                   mf_sheet_vertex_id(s, (int)t[3 * i - 1]), mf_sheet_vertex_id(s, (int)t[3 * i + 2]), 1e3 * t[3 * i],
+                   1e3 * t[3 * i + 1], " (two crease ends or crossings closer than the precision of a double)");
 done:
   mf_free(t);
   return err;
@@ -279,10 +278,10 @@ static int build_vertices(build_ws *w) {
       if (hypot(p[0] - x, p[1] - y) > 2 * w->snap) continue;
       if (vmap[i] >= 0) {
         snprintf(what, sizeof what, "%s", mf_sheet_vertex_id(s, vmap[i]));
-        err = BADI("%s:%d: <vertex id=\"%s\"> lies within %g m of <vertex id=\"%s\"> (line %d): merge the two", src,
-                   mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j), hypot(p[0] - x, p[1] - y), what,
-                   mf_sheet_vertex_line(s, vmap[i]));
-        goto done;
+        MF_FAIL_GOTO(MF_ERR_INPUT,
+                     "%s:%d: <vertex id=\"%s\"> lies within %g m of <vertex id=\"%s\"> (line %d): merge the two", src,
+                     mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j), hypot(p[0] - x, p[1] - y), what,
+                     mf_sheet_vertex_line(s, vmap[i]));
       }
       vmap[i] = j;
     }
@@ -331,9 +330,9 @@ static int build_edges(build_ws *w) {
       const mf_sheet_edge *eq = mf_sheet_edge_get(s, P->edge_src[k]);
       if (eq->kind != eo->kind) {
         edge_what(s, src, P->edge_src[k], what, sizeof what);
-        err = BADI("%s overlaps the edge of line %d, which has assignment %c, not %c: overlapping edges must agree", what,
-                   eo->line, mf_edge_kind_letter(eo->kind), mf_edge_kind_letter(eq->kind));
-        goto done;
+        MF_FAIL_GOTO(MF_ERR_INPUT,
+                     "%s overlaps the edge of line %d, which has assignment %c, not %c: overlapping edges must agree",
+                     what, eo->line, mf_edge_kind_letter(eo->kind), mf_edge_kind_letter(eq->kind));
       }
       MF_CHECK_GOTO(!w->given_faces, MF_ERR_INPUT, "%s:%d: <crease> overlaps the edge of line %d (with faces given, edges "
                     "must meet only at vertices)", src, eq->line, eo->line);
@@ -358,9 +357,9 @@ static int build_edges(build_ws *w) {
         double x[2];
         mf_sheet_vertex(s, pieces[k].piece_v[1], x);
         edge_what(s, src, pieces[k].orig, what, sizeof what);
-        err = BADI("%s is crossed or touched by another edge at (%g, %g) m; with <face> elements given, edges must meet "
-                   "only at their end vertices (leave the faces out to have them computed)", what, x[0], x[1]);
-        goto done;
+        MF_FAIL_GOTO(MF_ERR_INPUT, "%s is crossed or touched by another edge at (%g, %g) m; with <face> elements "
+                     "given, edges must meet only at their end vertices (leave the faces out to have them computed)",
+                     what, x[0], x[1]);
       }
   MF_MALLOC_GOTO(w->edges, P->n_edges, mf_sheet_edge);
   for (int k = 0; k < P->n_edges; ++k) {
@@ -406,9 +405,8 @@ static int build_inside(build_ws *w) {
           int oe = P->edge_src[P->edge_src_start[pe]];
           if (w->oline[oe] > 0) snprintf(what, sizeof what, "%s:%d: <crease>", w->src, w->oline[oe]);
           else snprintf(what, sizeof what, "%s: edge %d", w->src, oe);
-          err = BADI("%s: the boundary (B) edges do not close into loops around the sheet: a region is both inside "
-                     "and outside here", what);
-          goto done;
+          MF_FAIL_GOTO(MF_ERR_INPUT, "%s: the boundary (B) edges do not close into loops around the sheet: a region "
+                       "is both inside and outside here", what);
         }
       }
     }
@@ -519,9 +517,8 @@ static int build_constraints(build_ws *w) {
       pm_put(&w->dirmap, a, b, f, &old);
       if (old != f) {
         where(w->src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
-        err = BADI("%s overlaps the face of line %d (both run along the side %s-%s the same way)", what,
-                   mf_sheet_face_line(s, old), mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b));
-        goto done;
+        MF_FAIL_GOTO(MF_ERR_INPUT, "%s overlaps the face of line %d (both run along the side %s-%s the same way)", what,
+                     mf_sheet_face_line(s, old), mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b));
       }
       used[a] = 1;
     }
@@ -574,7 +571,8 @@ static int build_triangulation(build_ws *w) {
     char msg[1024];
     memcpy(msg, mf_error_last()->msg, sizeof msg);
     msg[sizeof msg - 1] = '\0';
-    err = BADI("%s: the sheet cannot be triangulated (%s): creases that cross must meet at a vertex", w->src, msg);
+    err = MF_ERROR(MF_ERR_INPUT, "%s: the sheet cannot be triangulated (%s): creases that cross must meet at a vertex",
+                   w->src, msg);
   }
   if (err) goto done;
   for (int k = 0; k < 3 * w->nt; ++k) w->tri[k] = w->cdt_vertex[w->tri[k]];
@@ -610,8 +608,7 @@ static int build_triangle_faces(build_ws *w) {
       } else if (tri_face[t] != f) {
         where(w->src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
         where(w->src, mf_sheet_face_line(s, tri_face[t]), "<face>", w2, sizeof w2);
-        err = BADI("%s overlaps %s: the faces must tile the sheet without overlapping", what, w2);
-        goto done;
+        MF_FAIL_GOTO(MF_ERR_INPUT, "%s overlaps %s: the faces must tile the sheet without overlapping", what, w2);
       }
     }
   while (qh < qt) { /* spread across unconstrained sides */
@@ -627,8 +624,9 @@ static int build_triangle_faces(build_ws *w) {
       } else if (tri_face[u] != tri_face[t]) {
         where(w->src, mf_sheet_face_line(s, tri_face[t]), "<face>", what, sizeof what);
         where(w->src, mf_sheet_face_line(s, tri_face[u]), "<face>", w2, sizeof w2);
-        err = BADI("%s and %s are not separated by edges: give the edges between faces as <crease> elements", what, w2);
-        goto done;
+        MF_FAIL_GOTO(MF_ERR_INPUT,
+                     "%s and %s are not separated by edges: give the edges between faces as <crease> elements", what,
+                     w2);
       }
     }
   }
@@ -661,9 +659,8 @@ static int build_keep_triangles(build_ws *w) {
     mf_sheet_face_area(s, f, &a, NULL);
     if (!(fabs(farea[f] - a) <= 1e-9 * fabs(a) + 1e-12 * w->size * w->size)) {
       where(w->src, mf_sheet_face_line(s, f), w->given_faces ? "<face>" : "face", what, sizeof what);
-      err = BADI("%s %d: its triangles cover %g m^2 but it has area %g m^2: faces overlap or leave gaps, or an edge "
-                 "crosses a face", what, f, farea[f], a);
-      goto done;
+      MF_FAIL_GOTO(MF_ERR_INPUT, "%s %d: its triangles cover %g m^2 but it has area %g m^2: faces overlap or leave "
+                   "gaps, or an edge crosses a face", what, f, farea[f], a);
     }
   }
   MF_CALL_GOTO(mf_sheet_set_triangles(s, w->keep_tri, w->keep_face, nk));
