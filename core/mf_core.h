@@ -20,6 +20,15 @@ typedef enum {
   MF_ERR_INTERNAL = -6  /**< a broken invariant: a bug */
 } mf_errcode;
 
+/** Statuses: what an internal numerical step found that is not an error. Positive, so that a
+ *  status never reads as an mf_errcode (a bare -1 would be MF_ERR_USAGE): a helper returns 0,
+ *  a status or an error code, and its caller tests the status by name and, when it gives up,
+ *  records an error (MF_ERR_SOLVER with the reason). No public function returns a status. */
+typedef enum {
+  MF_NOT_CONVERGED = 1, /**< an iteration stopped without an equilibrium (cut the step back) */
+  MF_SINGULAR = 2       /**< a factorization met a zero or non-finite pivot */
+} mf_status;
+
 /** The last error recorded by MF_CHECK (thread-local). */
 typedef struct {
   int code;          /**< mf_errcode */

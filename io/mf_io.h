@@ -60,7 +60,9 @@ int mf_atomic_close(FILE *f, char *tmp_path, const char *path, int ok);
  *  step (the old set removed) when ok, or removes it. Readers see the old set or the new. */
 int mf_atomic_dir_begin(const char *dir, char **tmp_dir);
 int mf_atomic_dir_end(char *tmp_dir, const char *dir, int ok);
-/** Remove a file or a directory tree; 0 on success (also when it did not exist). */
+/** Remove a file or a directory tree, as far as it can: 0 on success (also when it did not
+ *  exist), else -1 with errno set (POSIX style, not an mf_errcode: it records no error, so that
+ *  a cleanup on a failure path keeps the error being reported; callers do not pass it up). */
 int mf_remove_tree(const char *path);
 /** Where an output named "-" goes (default: stdout). The command line sends its own messages
  *  to stderr when data goes to standard output, and the data here. */

@@ -183,9 +183,9 @@ int fe_factor(mf_fe *fe, int *neg) {
   fe->st.t_factor += mf_clock_seconds() - t0;
   fe->st.factorizations++;
   if (rc == MF_ERR_MEMORY) return MF_ERR_MEMORY;
-  if (rc) return -1;
+  if (rc) return MF_SINGULAR;
   mf_sparse_inertia(fe->K, &n_neg, &n_zero);
-  if (n_zero) return -1;
+  if (n_zero) return MF_SINGULAR;
   fe->st.nnz_L = mf_sparse_nnz_L(fe->K);
   *neg = n_neg;
   return 0;

@@ -147,7 +147,8 @@ static void magnetization(const mf_fe *fe, const double *x, double *m) {
   }
 }
 
-/* the field at state x and field B: mesh motion, magnetostatics; positions in s->y */
+/* the field at state x and field B: mesh motion, magnetostatics; positions in s->y.
+ * 0, MF_NOT_CONVERGED (an air element inverted; the reason in why), MF_ERR_MEMORY. */
 static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy) {
   struct fe_mss *s = fe->mss;
   int n = fe->n_nodes;
@@ -157,7 +158,10 @@ static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy
     s->u[2 * i + 1] = s->snode[i] ? x[2 * i + 1] : 0.0;
   }
   int rc = mf_ms_extend(s->ms, s->snode, s->u);
-  if (rc) { snprintf(why, nwhy, "mesh motion: %s", mf_error_last()->msg); return rc == MF_ERR_MEMORY ? rc : -1; }
+  if (rc) {
+    snprintf(why, nwhy, "mesh motion: %s", mf_error_last()->msg);
+    return rc == MF_ERR_MEMORY ? rc : MF_NOT_CONVERGED;
+  }
   for (int i = 0; i < 2 * n; ++i) s->y[i] = fe->X[i] + s->u[i];
   magnetization(fe, x, s->m);
   double Ba[2] = {B * fe->field_dir[0], B * fe->field_dir[1]};
@@ -167,12 +171,13 @@ static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy
   if (rc) {
     snprintf(why, nwhy, "%s (an air element inverted: the structure moved too far for the air mesh; remeshing is not implemented, enlarge the box or stop the sweep earlier)",
              mf_error_last()->msg);
-    return rc == MF_ERR_MEMORY ? rc : -1;
+    return rc == MF_ERR_MEMORY ? rc : MF_NOT_CONVERGED;
   }
   return 0;
 }
 
-/* Maxwell nodal forces (N) on the structure nodes at state x, field B, into out [2 n] */
+/* Maxwell nodal forces (N) on the structure nodes at state x, field B, into out [2 n].
+ * 0, MF_NOT_CONVERGED (the reason in why), MF_ERR_MEMORY. */
 static int forces(mf_fe *fe, double B, const double *x, double *out, char *why, size_t nwhy) {
   struct fe_mss *s = fe->mss;
   int n = fe->n_nodes;
@@ -182,7 +187,7 @@ static int forces(mf_fe *fe, double B, const double *x, double *out, char *why, 
   memset(s->fw, 0, (size_t)(2 * n) * sizeof *s->fw);
   rc = mf_ms_maxwell_forces(s->ms, s->emask, s->self, s->fw);
   s->t_field += mf_clock_seconds() - t0;
-  if (rc) { snprintf(why, nwhy, "%s", mf_error_last()->msg); return -1; }
+  if (rc) { snprintf(why, nwhy, "%s", mf_error_last()->msg); return MF_NOT_CONVERGED; }
   for (int i = 0; i < 2 * n; ++i) out[i] = s->snode[i / 2] ? fe->width * s->fw[i] : 0.0;
   return 0;
 }
@@ -241,7 +246,7 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
   }
   snprintf(why, nwhy, "the staggered field-mechanics iteration did not converge in %d iterations (force change %.2e > %.1e)",
            s->maxit, change, s->tol);
-  return -1;
+  return MF_NOT_CONVERGED;
 }
 
 void fe_mss_begin(mf_fe *fe) {

@@ -58,8 +58,8 @@ int bh_field_solve(mf_bh *bh, const double *B, int n, mf_result **out);
 double bh_now(void);
 /** E, the free gradient gf [n_free] (gfull [3 nv] workspace) and, when H, the sparse Hessian at (x, B). */
 void bh_solve_assemble(mf_bh *bh, double B, const double *x, double *E, double *gfull, double *gf, int H);
-/** LDL^T of H + shift I; *neg = negative pivots. 0, -1 on a zero or non-finite pivot (sparse.h),
- *  MF_ERR_MEMORY. */
+/** LDL^T of H + shift I; *neg = negative pivots. 0, MF_SINGULAR on a zero or non-finite pivot
+ *  (sparse.h), MF_ERR_MEMORY. */
 int bh_solve_factor(mf_bh *bh, double shift, int *neg);
 /** b := (LDL^T)^-1 b over the free DoFs. */
 int bh_solve_backsolve(mf_bh *bh, double *b);

@@ -30,16 +30,17 @@ static void assemble(mf_bh *bh, double B, const double *x, double *E, double *gf
   bh->st.t_assemble += mf_clock_seconds() - t0;
 }
 
-/* Factor H + shift I; *neg = negative pivots of D. 0, -1 on a zero or non-finite pivot, MF_ERR_MEMORY. */
+/* Factor H + shift I; *neg = negative pivots of D. 0, MF_SINGULAR on a zero or non-finite pivot (or
+ * when CHOLMOD could not factor), MF_ERR_MEMORY. */
 static int factor(mf_bh *bh, double shift, int *neg) {
   double t0 = mf_clock_seconds();
   int rc = mf_sparse_factor(bh->H, shift), n_neg, n_zero;
   bh->st.t_factor += mf_clock_seconds() - t0;
   bh->st.factorizations++;
   if (rc == MF_ERR_MEMORY) return rc;
-  if (rc) return -1;
+  if (rc) return MF_SINGULAR;
   mf_sparse_inertia(bh->H, &n_neg, &n_zero);
-  if (n_zero) return -1;
+  if (n_zero) return MF_SINGULAR;
   bh->st.nnz_L = mf_sparse_nnz_L(bh->H);
   *neg = n_neg;
   return 0;
