@@ -80,18 +80,23 @@ typedef struct {
   double unit_mm; /* mm per user unit */
 } sr;
 
+#define SBAD_MAX 1024 /* the length of mf_error.msg */
+
+/* "FILE:LINE: <element> message" for the element being read, into buf; returns buf */
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
 #endif
-static int sbad_at(const sr *r, int src_line, const char *fmt, ...) {
+static const char *at_element(const sr *r, char buf[SBAD_MAX], const char *fmt, ...) {
   char msg[600];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  return mf_error_set(MF_ERR_INPUT, __FILE__, src_line, "mf_svg_read", "%s:%d: %s %s", r->file, r->line, r->head, msg);
+  snprintf(buf, SBAD_MAX, "%s:%d: %s %s", r->file, r->line, r->head, msg);
+  return buf;
 }
-#define SBAD(r, ...) sbad_at((r), __LINE__, __VA_ARGS__)
+/* An input error at the element being read, recorded where it is found (the buffer is a compound literal). */
+#define SBAD(r, ...) MF_ERROR(MF_ERR_INPUT, "%s", at_element((r), (char[SBAD_MAX]){0}, __VA_ARGS__))
 
 static int node_line(const xmlNode *n) {
   long l = xmlGetLineNo(n);
@@ -723,22 +728,16 @@ int mf_svg_read_memory(const char *buf, size_t len, const char *name, mf_pattern
   ctxt->_private = &r;
   ctxt->sax->entityDecl = on_entity;
   doc = xmlCtxtReadMemory(ctxt, buf, (int)len, NULL, NULL, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
-  if (r.entity) {
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <!ENTITY> is not allowed: SVG crease patterns may "
-                       "not declare entities", r.file, r.entity_line);
-    goto done;
-  }
-  if (!doc || !ctxt->wellFormed) {
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <svg> is not well-formed XML: %s", r.file,
-                       r.xml_line > 0 ? r.xml_line : 1, r.xml_err ? r.xml_msg : "the parser gave up");
-    goto done;
-  }
+  if (r.entity)
+    MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <!ENTITY> is not allowed: SVG crease patterns may not declare entities", r.file,
+                 r.entity_line);
+  MF_CHECK_GOTO(doc && ctxt->wellFormed, MF_ERR_INPUT, "%s:%d: <svg> is not well-formed XML: %s", r.file,
+                r.xml_line > 0 ? r.xml_line : 1, r.xml_err ? r.xml_msg : "the parser gave up");
   const xmlNode *root = xmlDocGetRootElement(doc);
-  if (!root || strcmp((const char *)root->name, "svg") != 0 || (root->ns && strcmp((const char *)root->ns->href, SVG_NS) != 0)) {
-    err = mf_error_set(MF_ERR_INPUT, __FILE__, __LINE__, __func__, "%s:%d: <%.30s> is not an SVG drawing: the root element "
-                       "must be <svg>", r.file, root ? node_line(root) : 1, root ? (const char *)root->name : "");
-    goto done;
-  }
+  if (!root || strcmp((const char *)root->name, "svg") != 0 ||
+      (root->ns && strcmp((const char *)root->ns->href, SVG_NS) != 0))
+    MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <%.30s> is not an SVG drawing: the root element must be <svg>", r.file,
+                 root ? node_line(root) : 1, root ? (const char *)root->name : "");
   MF_CALL_GOTO(root_units(&r, root));
   xform id = {1, 0, 0, 1, 0, 0};
   paint pt;

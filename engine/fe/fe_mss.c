@@ -147,7 +147,8 @@ static void magnetization(const mf_fe *fe, const double *x, double *m) {
   }
 }
 
-/* the field at state x and field B: mesh motion, magnetostatics; positions in s->y */
+/* the field at state x and field B: mesh motion, magnetostatics; positions in s->y.
+ * 0, MF_NOT_CONVERGED (an air element inverted; the reason in why), MF_ERR_MEMORY. */
 static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy) {
   struct fe_mss *s = fe->mss;
   int n = fe->n_nodes;
@@ -157,7 +158,10 @@ static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy
     s->u[2 * i + 1] = s->snode[i] ? x[2 * i + 1] : 0.0;
   }
   int rc = mf_ms_extend(s->ms, s->snode, s->u);
-  if (rc) { snprintf(why, nwhy, "mesh motion: %s", mf_error_last()->msg); return rc == MF_ERR_MEMORY ? rc : -1; }
+  if (rc) {
+    snprintf(why, nwhy, "mesh motion: %s", mf_error_last()->msg);
+    return rc == MF_ERR_MEMORY ? rc : MF_NOT_CONVERGED;
+  }
   for (int i = 0; i < 2 * n; ++i) s->y[i] = fe->X[i] + s->u[i];
   magnetization(fe, x, s->m);
   double Ba[2] = {B * fe->field_dir[0], B * fe->field_dir[1]};
@@ -167,12 +171,13 @@ static int field_at(mf_fe *fe, double B, const double *x, char *why, size_t nwhy
   if (rc) {
     snprintf(why, nwhy, "%s (an air element inverted: the structure moved too far for the air mesh; remeshing is not implemented, enlarge the box or stop the sweep earlier)",
              mf_error_last()->msg);
-    return rc == MF_ERR_MEMORY ? rc : -1;
+    return rc == MF_ERR_MEMORY ? rc : MF_NOT_CONVERGED;
   }
   return 0;
 }
 
-/* Maxwell nodal forces (N) on the structure nodes at state x, field B, into out [2 n] */
+/* Maxwell nodal forces (N) on the structure nodes at state x, field B, into out [2 n].
+ * 0, MF_NOT_CONVERGED (the reason in why), MF_ERR_MEMORY. */
 static int forces(mf_fe *fe, double B, const double *x, double *out, char *why, size_t nwhy) {
   struct fe_mss *s = fe->mss;
   int n = fe->n_nodes;
@@ -182,7 +187,7 @@ static int forces(mf_fe *fe, double B, const double *x, double *out, char *why, 
   memset(s->fw, 0, (size_t)(2 * n) * sizeof *s->fw);
   rc = mf_ms_maxwell_forces(s->ms, s->emask, s->self, s->fw);
   s->t_field += mf_clock_seconds() - t0;
-  if (rc) { snprintf(why, nwhy, "%s", mf_error_last()->msg); return -1; }
+  if (rc) { snprintf(why, nwhy, "%s", mf_error_last()->msg); return MF_NOT_CONVERGED; }
   for (int i = 0; i < 2 * n; ++i) out[i] = s->snode[i / 2] ? fe->width * s->fw[i] : 0.0;
   return 0;
 }
@@ -241,7 +246,7 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
   }
   snprintf(why, nwhy, "the staggered field-mechanics iteration did not converge in %d iterations (force change %.2e > %.1e)",
            s->maxit, change, s->tol);
-  return -1;
+  return MF_NOT_CONVERGED;
 }
 
 void fe_mss_begin(mf_fe *fe) {
@@ -319,8 +324,8 @@ int mf_fe_mss_state(mf_fe *fe, const mf_result *r, int row, mf_fe_mss_view *out)
   if (r->n_rows == s->n_rows && row < s->cap_u)            /* the row's own air mesh (else: from the last one) */
     MF_CALL(mf_ms_motion_rebase(s->ms, s->row_u + (size_t)row * 2 * (size_t)fe->n_nodes));
   int rc = forces(fe, r->B[row], x, s->fn, why, sizeof why);
-  if (rc) return mf_error_set(rc == MF_ERR_MEMORY ? rc : MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                              "MSS field at row %d (B = %g mT): %s", row + 1, r->B[row] * 1e3, why);
+  MF_CHECK(rc == 0, rc == MF_ERR_MEMORY ? rc : MF_ERR_SOLVER, "MSS field at row %d (B = %g mT): %s", row + 1,
+           r->B[row] * 1e3, why);
   MF_CALL(mf_ms_interface_forces(s->ms, s->cls, s->self, s->fw));  /* refresh the edge-traction cache (pictures) */
   mf_mesh_data v;
   mf_mesh_view(fe->mesh, &v);
