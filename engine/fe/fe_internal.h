@@ -94,7 +94,7 @@ int fe_row_observables(mf_fe *fe, mf_result *r, int row, double B, const double 
 int fe_arc_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
 
 /** Newton on the mechanics alone (the Zeeman term, external forces f_ext) at field B from x
- *  (in place); why: the reason on failure. 0, -1 (no convergence), MF_ERR_MEMORY. */
+ *  (in place); why: the reason on failure. 0, MF_NOT_CONVERGED, MF_ERR_MEMORY. */
 int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int *neg_out, char *why, size_t nwhy);
 /** MSS: set up (magnetostatics on the mesh with air, mesh motion); free. */
 /* effect catalog (fe_effects.c) */
@@ -135,7 +135,7 @@ int fe_assemble(mf_fe *fe, double B, const double *x, double *E, double *R, doub
  *  (a K already there is replaced). */
 int fe_sparse_setup(mf_fe *fe);
 /** Factorize K (numeric LDL^T); *neg receives the number of negative pivots. 0; MF_ERR_MEMORY;
- *  -1 when a pivot is zero or not finite (sparse.h). */
+ *  MF_SINGULAR when a pivot is zero or not finite (sparse.h). */
 int fe_factor(mf_fe *fe, int *neg);
 /** Solve K y = b in place (b [n_free]) with the last factorization. 0 or MF_ERR_MEMORY. */
 int fe_backsolve(mf_fe *fe, double *b);

@@ -67,10 +67,13 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
   int chord = 0;                                   /* the last step used an older factorisation */
   double res_prev = INFINITY;
   for (int it = 0; it <= maxit; ++it) {
-    if (!have && fe_assemble(fe, B, x, NULL, fe->R, fe->Rabs, 1)) { snprintf(why, nwhy, "an element inverted"); return -1; }
+    if (!have && fe_assemble(fe, B, x, NULL, fe->R, fe->Rabs, 1)) {
+      snprintf(why, nwhy, "an element inverted");
+      return MF_NOT_CONVERGED;
+    }
     have = 0;
     *res = fe_scaled_residual(fe, fe->R, fe->Rabs);
-    if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return -1; }
+    if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return MF_NOT_CONVERGED; }
     if (*res <= tol) {
       *iters = it;
       /* inertia: from the last Newton factorisation (at an iterate at most a few converged steps
@@ -84,7 +87,7 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
     if (it >= FE_STALL_ITER && *res > FE_STALL_RES) {
       snprintf(why, nwhy, "Newton stagnated (scaled residual %.2e after %d iterations)", *res, it);
       *iters = it;
-      return -1;
+      return MF_NOT_CONVERGED;
     }
     /* Near the solution the tangent changes little from one iterate to the next: a step with the
      * factorisation of an earlier iterate (a chord / modified-Newton step) contracts the residual
@@ -97,7 +100,7 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
       int neg;
       int rc = fe_factor(fe, &neg);
       if (rc == MF_ERR_MEMORY) { snprintf(why, nwhy, "out of memory in the factorisation"); return MF_ERR_MEMORY; }
-      if (rc) { snprintf(why, nwhy, "the tangent is singular"); return -1; }
+      if (rc) { snprintf(why, nwhy, "the tangent is singular"); return MF_NOT_CONVERGED; }
       *neg_out = neg;
       factored = 1;
     }
@@ -119,14 +122,18 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
        * Newton converges; divergence is caught by the iteration limit and the load cut-back. */
       if (isfinite(mt) && mt <= FE_MERIT_GROWTH * m0) { ok = 1; break; }
     }
-    if (!ok) { snprintf(why, nwhy, "the Newton step diverged (inverted elements or residual growth beyond 1e6)"); *iters = it + 1; return -1; }
+    if (!ok) {
+      snprintf(why, nwhy, "the Newton step diverged (inverted elements or residual growth beyond 1e6)");
+      *iters = it + 1;
+      return MF_NOT_CONVERGED;
+    }
     memcpy(x, fe->xt, (size_t)fe->n_state * sizeof *x);
     memcpy(fe->R, fe->Rt, (size_t)fe->n_state * sizeof *fe->R);
     have = 1;
   }
   *iters = maxit;
   snprintf(why, nwhy, "no convergence in %d Newton iterations", maxit);
-  return -1;
+  return MF_NOT_CONVERGED;
 }
 
 /* an equilibrium: the mechanics alone (energy method), or the staggered MSS iteration */
@@ -156,10 +163,9 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
   char why[160] = "";
   for (long trial = 0; pos != to; ++trial) {
     if (trial == MF_CONT_MAX_TRIALS)
-      return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                          "FE: continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps",
-                          is_load ? "load factor" : "B", is_load ? from : from * 1e3, is_load ? to : to * 1e3,
-                          is_load ? "" : " mT", is_load ? pos : pos * 1e3, MF_CONT_MAX_TRIALS);
+      MF_FAIL(MF_ERR_SOLVER, "FE: continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps",
+              is_load ? "load factor" : "B", is_load ? from : from * 1e3, is_load ? to : to * 1e3,
+              is_load ? "" : " mT", is_load ? pos : pos * 1e3, MF_CONT_MAX_TRIALS);
     double step = h;
     double next = mf_cont_next(pos, to, from, &step);
     if (is_load) fe->load = next;
@@ -171,7 +177,7 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
       double c = (next - pos) / (pos - s->Bp);
       for (int i = 0; i < fe->n_state; ++i) s->xs[i] = s->x[i] + c * (s->x[i] - s->xp[i]);
       rc = newton(fe, next, s->xs, &it0, &res, &neg, why, sizeof why);
-      if (rc == MF_ERR_MEMORY) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "FE: out of memory");
+      if (rc == MF_ERR_MEMORY) MF_FAIL(MF_ERR_MEMORY, "FE: out of memory");
     }
     if (rc != 0) {
       memcpy(s->xs, s->x, (size_t)fe->n_state * sizeof *s->x);
@@ -190,7 +196,7 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
     s->iters += it;
     s->last_res = res;
     fe->st.load_steps++;
-    if (rc == MF_ERR_MEMORY) return mf_error_set(MF_ERR_MEMORY, __FILE__, __LINE__, __func__, "FE: out of memory");
+    if (rc == MF_ERR_MEMORY) MF_FAIL(MF_ERR_MEMORY, "FE: out of memory");
     if (rc == 0) {
       if (!is_load) {
         memcpy(s->xp, s->x, (size_t)fe->n_state * sizeof *s->x);
@@ -208,10 +214,9 @@ static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to
     fe->st.cutbacks++;
     if (fabs(step) <= hmin) {
       if (is_load) fe->load = pos;
-      return mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                          "FE: no equilibrium found past %s = %.6g%s: %s (scaled residual %.2e after %d cut-backs)",
-                          is_load ? "load factor" : "B", is_load ? pos : pos * 1e3, is_load ? "" : " mT", why, res,
-                          fe->opt.max_cutbacks);
+      MF_FAIL(MF_ERR_SOLVER, "FE: no equilibrium found past %s = %.6g%s: %s (scaled residual %.2e after %d cut-backs)",
+              is_load ? "load factor" : "B", is_load ? pos : pos * 1e3, is_load ? "" : " mT", why, res,
+              fe->opt.max_cutbacks);
     }
     h = 0.5 * step;
   }
@@ -317,15 +322,10 @@ int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void
     err = continue_to(fe, &s, 0, Bcur, B[row], 0.0, hminB);
     if (err) goto done;
     Bcur = B[row];
-    if (record_row(fe, r, row, Bcur, &s, theta)) {
-      err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "FE: the state at B = %.6g mT is inverted", Bcur * 1e3);
-      goto done;
-    }
-    if (progress && progress(ctx, row + 1, n)) {
-      err = mf_error_set(MF_ERR_SOLVER, __FILE__, __LINE__, __func__, "stopped by the caller after %d of %d fields",
-                         row + 1, n);
-      goto done;
-    }
+    if (record_row(fe, r, row, Bcur, &s, theta))
+      MF_FAIL_GOTO(MF_ERR_SOLVER, "FE: the state at B = %.6g mT is inverted", Bcur * 1e3);
+    if (progress && progress(ctx, row + 1, n))
+      MF_FAIL_GOTO(MF_ERR_SOLVER, "stopped by the caller after %d of %d fields", row + 1, n);
   }
 done:
   fe->load = 1.0;
