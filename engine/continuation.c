@@ -334,6 +334,14 @@ static int trace(cont_ws *w, cont_pt *P, double B1, mf_result *r, int *cap, int 
   return 0;
 }
 
+int mf_cont_check_sweep(const double *B, int n) {
+  MF_CHECK(B && n > 0, MF_ERR_USAGE, "arc-length continuation: no fields");
+  for (int i = 0; i < n; ++i) MF_CHECK(isfinite(B[i]), MF_ERR_INPUT, "field %d is not finite", i + 1);
+  MF_CHECK(B[n - 1] != B[0], MF_ERR_INPUT,
+           "arc-length continuation runs from the sweep's first field to its last: both are %g mT", B[0] * 1e3);
+  return 0;
+}
+
 int mf_cont_solve(const mf_cont_problem *pb, const mf_cont_start *start, double B0, double B1, mf_progress_fn progress,
                   void *pctx, mf_result **out) {
   int err = 0, cap = 64, steps = 0;

@@ -85,6 +85,10 @@ typedef struct {
  *  *out: the rows (mf_result_destroy), also the converged ones on MF_ERR_SOLVER (n_requested =
  *  n_rows + 1 then); a progress callback returning non-zero ends the path early without an
  *  error. */
+/** The sweep B[0..n-1] (T) an arc-length trace is asked for: n >= 1, every value finite, the first
+ *  and last fields different (the path runs from one to the other). MF_ERR_INPUT otherwise. For
+ *  the adapters, before they solve the path's first point. */
+int mf_cont_check_sweep(const double *B, int n);
 int mf_cont_solve(const mf_cont_problem *pb, const mf_cont_start *start, double B0, double B1, mf_progress_fn progress,
                   void *pctx, mf_result **out);
 

@@ -250,10 +250,8 @@ int mf_mek_arc_solve(mf_mek *m, const double *Bs, int n, mf_progress_fn progress
   memset(&a, 0, sizeof a);
   MF_CHECK(m && Bs && n > 0 && out, MF_ERR_USAGE, "arc-length continuation: no fields");
   *out = NULL;
-  for (int i = 0; i < n; ++i) MF_CHECK(isfinite(Bs[i]), MF_ERR_INPUT, "field %d is not finite", i + 1);
+  MF_CALL(mf_cont_check_sweep(Bs, n));
   double B0 = Bs[0], B1 = Bs[n - 1];
-  MF_CHECK(B1 != B0, MF_ERR_INPUT,
-           "arc-length continuation runs from the sweep's first field to its last: both are %g mT", B0 * 1e3);
   err = rest_state(m, Bs, &r0);
   if (err) { if (B0 == 0.0) *out = r0; else mf_result_destroy(&r0); return err; }
   a.m = m;

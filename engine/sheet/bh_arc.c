@@ -175,10 +175,8 @@ int bh_arc_solve(mf_bh *bh, const double *Bs, int n, mf_progress_fn progress, vo
   memset(&a, 0, sizeof a);
   MF_CHECK(bh && Bs && n > 0 && out, MF_ERR_USAGE, "arc-length continuation: no fields");
   *out = NULL;
-  for (int i = 0; i < n; ++i) MF_CHECK(isfinite(Bs[i]), MF_ERR_INPUT, "field %d is not finite", i + 1);
+  MF_CALL(mf_cont_check_sweep(Bs, n));
   double B0 = Bs[0], B1 = Bs[n - 1], Bzero = 0.0;
-  MF_CHECK(B1 != B0, MF_ERR_INPUT,
-           "arc-length continuation runs from the sweep's first field to its last: both are %g mT", B0 * 1e3);
   double t_start = bh_now();
   /* the path's first point: the rest state at B = 0 (field continuation: Newton from the flat
    * sheet), then, when the sweep starts elsewhere, the path from it to B0 (its first crossing) */
