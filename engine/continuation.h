@@ -1,6 +1,8 @@
-/* Pseudo-arc-length continuation of an engine's equilibrium path (private to the library).
+/* Continuation of an engine's equilibria (private to the library): the field sweep (natural-
+ * parameter continuation with adaptive steps, mf_cont_sweep, cont_sweep.c) and pseudo-arc-length
+ * continuation through limit points (mf_cont_solve, continuation.c).
  *
- * An engine describes its problem by callbacks: the residual g(x, B) of its n unknowns, the
+ * Arc-length: an engine describes its problem by callbacks: the residual g(x, B) of its n unknowns, the
  * tangent (Jacobian of g) at (x, B) factored and solved with, the inertia of the factor, dg/dB,
  * the scaled inner product of states. The driver (continuation.c) follows the path
  * z(s) = (x(s), B(s)) of g = 0 by Keller's pseudo-arclength method: predictor along the unit
@@ -91,5 +93,75 @@ typedef struct {
 int mf_cont_check_sweep(const double *B, int n);
 int mf_cont_solve(const mf_cont_problem *pb, const mf_cont_start *start, double B0, double B1, mf_progress_fn progress,
                   void *pctx, mf_result **out);
+
+
+/* ---- the field sweep ---- */
+
+/** What an engine makes of a converged trial step (mf_sweep_problem.judge). */
+typedef enum {
+  MF_STEP_ACCEPT = 0,  /**< take the step */
+  MF_STEP_SNAP = 1,    /**< take it and flag the row MF_EVENT_SNAP (a jump no smaller step removes) */
+  MF_STEP_REJECT = 2   /**< too long: cut it back */
+} mf_step_verdict;
+
+/** An engine's equilibria for a field sweep: the states are nx doubles (what the engine solves
+ *  for and keeps beside it, e.g. multipliers), the equilibrium at a field is the engine's own
+ *  Newton, and the engine judges each converged step. The policy fields say how the steps adapt;
+ *  they differ between engines for reasons given where each engine fills them in. */
+typedef struct {
+  const char *name;   /**< the engine's word for its structure: starts messages ("strip", "sheet") */
+  int nx;             /**< doubles per state */
+  void *ctx;          /**< passed to every callback */
+  /** Optional: set the load factor t in [0, 1] of the loads ramped up at zero field before the
+   *  sweep (gravity, prescribed displacement). NULL: nothing is ramped. */
+  void (*set_load)(void *ctx, double t);
+  /** Optional: 1 when there is a load to ramp (set_load is then called from 0 to 1 at B = 0). */
+  int ramp;
+  /** The equilibrium at field B (T) from x [nx], in place: 0 converged, MF_NOT_CONVERGED (why
+   *  [nwhy] says why, *res the last scaled residual), or an error code (with the error set).
+   *  *iters: the Newton iterations spent. */
+  int (*equilibrate)(void *ctx, double B, double *x, int *iters, double *res, char *why, size_t nwhy);
+  /** A converged trial from x0 to x1 [nx]: MF_STEP_ACCEPT, MF_STEP_SNAP or MF_STEP_REJECT (why
+   *  says why). tiny: the step is the smallest allowed; REJECT then ends the sweep. */
+  int (*judge)(void *ctx, const double *x0, const double *x1, int tiny, char *why, size_t nwhy);
+  /** Optional trial hooks: before a trial (save what equilibrate updates besides x, e.g. angle
+   *  references), after a rejected one (restore it), after an accepted one (commit what the
+   *  trial found, e.g. its inertia). */
+  void (*trial_begin)(void *ctx);
+  void (*trial_reject)(void *ctx);
+  void (*trial_accept)(void *ctx);
+  /** Row `row` of r at field B for the reached state x [nx] (the engine may move x, e.g. off a
+   *  saddle point), with the Newton iterations spent since the last row and the stepping's
+   *  event (MF_EVENT_SNAP or MF_EVENT_NONE; the engine may replace it). Sets r->n_rows. */
+  int (*row)(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event);
+  /* the step policy */
+  int secant;           /**< field steps start from the secant through the last two accepted states
+                             (a non-converged predicted trial is retried from the state) */
+  int retry_on_reject;  /**< a predicted trial judged SNAP or REJECT is retried from the state too */
+  int keep_step;        /**< a row's first step is at most twice the last accepted one (else the
+                             whole way to the row's field) */
+  int grow_after_cut;   /**< the step doubles after every accepted step (else only until a step
+                             of the row was cut back) */
+  int solve_first;      /**< solve at the first row's field even when it is the start (B = 0) */
+  double load_first;    /**< the ramp's first step, a fraction of it (0: the whole ramp) */
+  double hmin_field;    /**< T: the smallest field step */
+  double hmin_load;     /**< the smallest load-factor step */
+  int max_cuts;         /**< cut-backs per row before the step counts as the smallest (0: no limit) */
+} mf_sweep_problem;
+
+/** What a sweep spent. */
+typedef struct {
+  long trials;    /**< trial steps (load and field) */
+  long accepted;  /**< accepted ones */
+  long cutbacks;  /**< rejected ones (not converged or judged too long) */
+} mf_sweep_stats;
+
+/** The sweep through the fields B[0..n-1] (T), from the state x [nx] at zero field and no load
+ *  (updated in place: on return the last reached state). Rows go into r (created by the caller
+ *  with n rows); on MF_ERR_SOLVER r holds the converged rows and the message names the field
+ *  and the reason. A progress callback returning non-zero ends the sweep early, without an
+ *  error (r->n_rows < n). st may be NULL. */
+int mf_cont_sweep(const mf_sweep_problem *pb, double *x, const double *B, int n, mf_progress_fn progress, void *pctx,
+                  mf_result *r, mf_sweep_stats *st);
 
 #endif

@@ -2,7 +2,7 @@
  * stability from the inertia of the (reduced) Hessian.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mek_internal.h"
-#include "cont_step.h"
+#include "continuation.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -205,182 +205,165 @@ static double max_diff(int n, const double *a, const double *b) {
   return d;
 }
 
+/* The sweep's context: the model, the loads at full scale and scratch states. A sweep state is
+ * the n_var unknowns followed by the n_con multipliers of the end constraints. */
 typedef struct {
-  double *x, *lam;   /* current state */
-  double *xs;        /* scratch state */
-  double *xb;        /* best state found off a saddle */
-  int iters;         /* Newton iterations spent */
-  int event;         /* MF_EVENT_* seen */
-  double last_resid;
-} cstate;
+  mf_mek *m;
+  double target_full[MF_MAX_CON];  /* the constraint targets at load factor 1 */
+  double g_full;                   /* m/s^2: gravity at load factor 1 */
+  double *xs, *xb;                 /* [n_var] scratch states of leave_saddle */
+} msweep;
 
 /* Set the load factor t in [0, 1] of gravity and prescribed displacement. */
-static void set_load(mf_mek *m, double t, const double *target_full, double g_full) {
+static void set_load(void *ctx, double t) {
+  msweep *c = ctx;
+  mf_mek *m = c->m;
   for (int j = 0; j < m->n_con; ++j) {
     double rest = m->con_comp[j] == 0 ? m->length : 0.0;
-    m->con_target[j] = rest + t * (target_full[j] - rest);
+    m->con_target[j] = rest + t * (c->target_full[j] - rest);
   }
-  m->g = t * g_full;
+  m->g = t * c->g_full;
 }
 
-/* Continue the state from parameter value `from` to `to` (field in T when load == NULL,
- * else the load factor at B = Bfix) with adaptive sub-steps. */
-static int continue_to(mf_mek *m, cstate *s, int is_load, double from, double to, double Bfix,
-                       const double *target_full, double g_full, double hmin) {
-  int n = m->n_var, nc = m->n_con;
-  double pos = from, h = to - from, lam_s[MF_MAX_CON];
-  double max_step = m->opt.max_step_rad;
-  for (long trial = 0; pos != to; ++trial) {
-    if (trial == MF_CONT_MAX_TRIALS)
-      MF_FAIL(MF_ERR_SOLVER, "continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps",
-              is_load ? "load factor" : "B", is_load ? from : from * 1e3, is_load ? to : to * 1e3, is_load ? "" : " mT",
-              is_load ? pos : pos * 1e3, MF_CONT_MAX_TRIALS);
-    double step = h;
-    double next = mf_cont_next(pos, to, from, &step);
-    memcpy(s->xs, s->x, (size_t)n * sizeof(double));
-    memcpy(lam_s, s->lam, (size_t)nc * sizeof(double));
-    if (is_load) set_load(m, next, target_full, g_full);
-    double B = is_load ? Bfix : next;
-    int it = 0;
-    double res = 0.0;
-    int rc = newton(m, B, s->xs, lam_s, &it, &res);
-    s->iters += it;
-    s->last_resid = res;
-    double jump = max_diff(n, s->xs, s->x);
-    int tiny = fabs(step) <= hmin;
-    if (rc == 0 && (jump <= max_step || tiny)) {
-      if (jump > max_step) s->event = MF_EVENT_SNAP;
-      memcpy(s->x, s->xs, (size_t)n * sizeof(double));
-      memcpy(s->lam, lam_s, (size_t)nc * sizeof(double));
-      pos = next;
-      h = 2.0 * step;
-      if (fabs(h) > fabs(to - from)) h = to - from;
-      continue;
-    }
-    if (tiny) {
-      if (is_load) set_load(m, pos, target_full, g_full);
-      MF_FAIL(MF_ERR_SOLVER, "no equilibrium found past %s = %.6g%s (Newton %s, scaled residual %.2e)",
-              is_load ? "load factor" : "B", is_load ? pos : pos * 1e3, is_load ? "" : " mT",
-              rc ? "diverged" : "converged but jumped", res);
-    }
-    h = 0.5 * step;
-  }
-  return 0;
+static int sweep_equilibrate(void *ctx, double B, double *x, int *iters, double *res, char *why, size_t nwhy) {
+  msweep *c = ctx;
+  if (newton(c->m, B, x, x + c->m->n_var, iters, res) == 0) return 0;
+  snprintf(why, nwhy, "Newton did not converge");
+  return MF_NOT_CONVERGED;
+}
+
+/* A converged step may turn no variable by more than max_step_rad; at the smallest step a
+ * larger turn is the strip snapping to another branch. */
+static int sweep_judge(void *ctx, const double *x0, const double *x1, int tiny, char *why, size_t nwhy) {
+  msweep *c = ctx;
+  double jump = max_diff(c->m->n_var, x1, x0);
+  if (jump <= c->m->opt.max_step_rad) return MF_STEP_ACCEPT;
+  if (tiny) return MF_STEP_SNAP;
+  snprintf(why, nwhy, "a variable turned by %.3g rad in one step", jump);
+  return MF_STEP_REJECT;
 }
 
 /* If the state is unstable and unconstrained, step off along the lowest mode and minimise. */
-static void leave_saddle(mf_mek *m, cstate *s, double B) {
+static void leave_saddle(msweep *c, double *x, const double *lam, double B, int *iters, int *event) {
+  mf_mek *m = c->m;
   int n = m->n_var, nneg;
   double me;
-  stability(m, B, s->x, s->lam, &nneg, &me);
+  stability(m, B, x, lam, &nneg, &me);
   if (nneg == 0) return;
-  s->event = MF_EVENT_UNSTABLE;
+  *event = MF_EVENT_UNSTABLE;
   if (m->n_con > 0) return;
   double kscale = m->k_max * m->E / m->E0;
   nwork w;
-  double c[MF_MAX_CON];
+  double cc[MF_MAX_CON];
   work_views(m, &w);
-  assemble(m, &w, B, s->x, s->lam, c);
+  assemble(m, &w, B, x, lam, cc);
   double *v = w.gt;
   lowest_mode(m, me * kscale - 1e-6 * kscale, v);
   double best_E = INFINITY;
   for (int sign = 1; sign >= -1; sign -= 2) {
-    double lam[MF_MAX_CON] = {0}, res;
+    double l2[MF_MAX_CON] = {0}, res;
     int it;
-    for (int i = 0; i < n; ++i) s->xs[i] = s->x[i] + sign * 1e-2 * v[i];
-    if (newton(m, B, s->xs, lam, &it, &res) != 0) continue;
-    s->iters += it;
+    for (int i = 0; i < n; ++i) c->xs[i] = x[i] + sign * 1e-2 * v[i];
+    if (newton(m, B, c->xs, l2, &it, &res) != 0) continue;
+    *iters += it;
     int nn;
     double me2, E;
-    stability(m, B, s->xs, lam, &nn, &me2);
-    mf_mek_eval_energy(m, B, s->xs, MF_PART_ALL, &E, NULL, NULL);
+    stability(m, B, c->xs, l2, &nn, &me2);
+    mf_mek_eval_energy(m, B, c->xs, MF_PART_ALL, &E, NULL, NULL);
     if (nn == 0 && E < best_E - 1e-14 * fabs(E)) {
       best_E = E;
-      memcpy(s->xb, s->xs, (size_t)n * sizeof(double));
+      memcpy(c->xb, c->xs, (size_t)n * sizeof(double));
     }
   }
   if (isfinite(best_E)) {
-    memcpy(s->x, s->xb, (size_t)n * sizeof(double));
-    s->event = MF_EVENT_BIFURCATION;
+    memcpy(x, c->xb, (size_t)n * sizeof(double));
+    *event = MF_EVENT_BIFURCATION;
   }
 }
 
-static void record_row(mf_mek *m, mf_result *r, int row, double B, const cstate *s, const double *target_full) {
+/* The row at field B: off a saddle first, then folds, tip, support forces, energy, stability. */
+static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event) {
+  msweep *c = ctx;
+  mf_mek *m = c->m;
   int n = m->n_var;
+  const double *lam = x + n;
+  leave_saddle(c, x, lam, B, &iters, &event);
   r->B[row] = B;
   for (int k = 0; k < m->n_creases; ++k) {
     const mf_spring *sp = &m->springs[k];
-    r->fold[row * m->n_creases + k] = var_of(s->x, sp->b) - var_of(s->x, sp->a);
+    r->fold[row * m->n_creases + k] = var_of(x, sp->b) - var_of(x, sp->a);
   }
   double tip[2] = {0, 0};
-  mf_mek_tip(m, s->x, tip);
+  mf_mek_tip(m, x, tip);
   r->tip[2 * row] = tip[0];
   r->tip[2 * row + 1] = tip[1];
-  r->tip_angle[row] = var_of(s->x, m->tip_var);
+  r->tip_angle[row] = var_of(x, m->tip_var);
   r->force[2 * row] = r->force[2 * row + 1] = NAN;
   r->disp[2 * row] = r->disp[2 * row + 1] = NAN;
   r->multiplier[2 * row] = r->multiplier[2 * row + 1] = 0.0;
   for (int j = 0; j < m->n_con; ++j) {
     int cpt = m->con_comp[j];
-    r->force[2 * row + cpt] = s->lam[j];            /* force by the structure on the support */
-    r->disp[2 * row + cpt] = target_full[j] - (cpt == 0 ? m->length : 0.0);
-    r->multiplier[2 * row + j] = s->lam[j];
+    r->force[2 * row + cpt] = lam[j];               /* force by the structure on the support */
+    r->disp[2 * row + cpt] = c->target_full[j] - (cpt == 0 ? m->length : 0.0);
+    r->multiplier[2 * row + j] = lam[j];
   }
-  mf_mek_eval_energy(m, B, s->x, MF_PART_ALL, &r->energy[row], NULL, NULL);
-  stability(m, B, s->x, s->lam, &r->n_negative[row], &r->min_eig[row]);
-  r->iterations[row] = s->iters;
-  r->event[row] = s->event;
-  if (s->event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
-  memcpy(r->state + (size_t)row * n, s->x, (size_t)n * sizeof(double));
+  mf_mek_eval_energy(m, B, x, MF_PART_ALL, &r->energy[row], NULL, NULL);
+  stability(m, B, x, lam, &r->n_negative[row], &r->min_eig[row]);
+  r->iterations[row] = iters;
+  r->event[row] = event;
+  if (event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
+  memcpy(r->state + (size_t)row * n, x, (size_t)n * sizeof(double));
   r->n_rows = row + 1;
+  return 0;
+}
+
+/* The MEK's sweep policy: Newton from the last state (no predictor: the line-searched Newton
+ * minimises the energy and finds the branch the strip is on from there), a row's first step the
+ * whole way to its field, steps doubling after each accepted one. */
+static void sweep_problem(msweep *c, const double *B, int n, mf_sweep_problem *pb) {
+  mf_mek *m = c->m;
+  memset(pb, 0, sizeof *pb);
+  pb->name = "strip";
+  pb->nx = m->n_var + m->n_con;
+  pb->ctx = c;
+  pb->set_load = set_load;
+  pb->ramp = c->g_full > 0;
+  for (int j = 0; j < m->n_con; ++j)
+    if (c->target_full[j] != (m->con_comp[j] == 0 ? m->length : 0.0)) pb->ramp = 1;
+  pb->equilibrate = sweep_equilibrate;
+  pb->judge = sweep_judge;
+  pb->row = sweep_row;
+  pb->grow_after_cut = 1;
+  double bscale = 0.0;
+  for (int i = 0; i < n; ++i) bscale = fmax(bscale, fabs(B[i]));
+  pb->hmin_field = fmax(bscale, 1e-3) * ldexp(1.0, -m->opt.max_cutbacks);
+  pb->hmin_load = ldexp(1.0, -m->opt.max_cutbacks);
 }
 
 int mf_mek_solve(void *impl, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   mf_mek *m = impl;
   if (m->opt.arc_length) return mf_mek_arc_solve(m, B, n, progress, ctx, out);
-  int err = 0, nv = m->n_var;
+  int err = 0;
   mf_result *r = NULL;
-  cstate s = {NULL, NULL, NULL, NULL, 0, 0, 0.0};
-  double lam[MF_MAX_CON] = {0}, target_full[MF_MAX_CON];
-  double g_full = m->g;
+  msweep c;
+  mf_sweep_problem pb;
+  double *x = NULL;
+  memset(&c, 0, sizeof c);
   MF_CHECK(out != NULL && (n == 0 || B != NULL) && n >= 0, MF_ERR_USAGE, "mf_model_solve: bad arguments");
   *out = NULL;
-  for (int i = 0; i < n; ++i) MF_CHECK(isfinite(B[i]), MF_ERR_INPUT, "field value %d is not finite", i + 1);
-  memcpy(target_full, m->con_target, sizeof target_full);
+  c.m = m;
+  memcpy(c.target_full, m->con_target, sizeof c.target_full);
+  c.g_full = m->g;
   MF_CALL_GOTO(mf_result_create(n, m->n_creases, m->n_var, m->has_force, m->force_comp, &r));
-  MF_MALLOC_GOTO(s.x, nv, double);
-  MF_MALLOC_GOTO(s.xs, nv, double);
-  MF_MALLOC_GOTO(s.xb, nv, double);
-  s.lam = lam;
-  double bscale = 0.0;
-  for (int i = 0; i < n; ++i) bscale = fmax(bscale, fabs(B[i]));
-  double hminB = fmax(bscale, 1e-3) * ldexp(1.0, -m->opt.max_cutbacks);
-  int need_ramp = g_full > 0;
-  for (int j = 0; j < m->n_con; ++j)
-    if (target_full[j] != (m->con_comp[j] == 0 ? m->length : 0.0)) need_ramp = 1;
-  double Bcur = 0.0;
-  if (need_ramp) {
-    set_load(m, 0.0, target_full, g_full);
-    err = continue_to(m, &s, 1, 0.0, 1.0, 0.0, target_full, g_full, ldexp(1.0, -m->opt.max_cutbacks));
-    if (err) goto done;
-  }
-  set_load(m, 1.0, target_full, g_full);
-  for (int row = 0; row < n; ++row) {
-    s.iters = 0;
-    s.event = MF_EVENT_NONE;
-    err = continue_to(m, &s, 0, Bcur, B[row], 0.0, target_full, g_full, hminB);
-    if (err) goto done;
-    Bcur = B[row];
-    leave_saddle(m, &s, Bcur);
-    record_row(m, r, row, Bcur, &s, target_full);
-    if (progress && progress(ctx, row + 1, n))
-      MF_FAIL_GOTO(MF_ERR_SOLVER, "stopped by the caller after %d of %d fields", row + 1, n);
-  }
+  MF_MALLOC_GOTO(x, m->n_var + m->n_con, double);   /* the rest state, multipliers 0 */
+  MF_MALLOC_GOTO(c.xs, m->n_var, double);
+  MF_MALLOC_GOTO(c.xb, m->n_var, double);
+  sweep_problem(&c, B, n, &pb);
+  err = mf_cont_sweep(&pb, x, B, n, progress, ctx, r, NULL);
 done:
-  set_load(m, 1.0, target_full, g_full);
-  mf_free(s.x);
-  mf_free(s.xs);
-  mf_free(s.xb);
+  mf_free(x);
+  mf_free(c.xs);
+  mf_free(c.xb);
   *out = r;   /* also on failure: the converged rows */
   return err;
 }

@@ -123,7 +123,8 @@ void mf_model_destroy(mf_model **m);
 /** Solve the sweep B[0..n-1] (T, along the pattern's field direction), continuing from the
  *  rest state through each field in turn (sub-stepping as needed). On a solver failure
  *  returns MF_ERR_SOLVER with *out holding the converged rows (n_rows < n_requested) and
- *  a message naming the field and the reason. progress may be NULL. */
+ *  a message naming the field and the reason. progress may be NULL; when it returns non-zero
+ *  the sweep ends early without an error (n_rows < n). */
 int mf_model_solve(mf_model *m, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
 
 /** Geometry of a solved state (row of a result of this model). */

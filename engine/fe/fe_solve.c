@@ -3,7 +3,7 @@
  * field sweep), the observables of every converged row (docs/architecture.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "fe_internal.h"
-#include "../cont_step.h"
+#include "../continuation.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -142,85 +142,44 @@ static int newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
   return fe_newton_mech(fe, B, x, iters, res, neg_out, why, nwhy);
 }
 
+/* The sweep's context: the model, the stability of the state and of the last trial, and the
+ * segment rotations the rows unwrap against. */
 typedef struct {
-  double *x, *xs;
-  int iters, event;
-  double last_res;
-  int unstable;      /* the current state has negative modes */
-  int neg;           /* negative pivots of the last Newton factorisation of the accepted state */
-  double *xp, Bp;    /* previous accepted field state and its field, for the secant predictor */
-  int has_prev;
-} fstate;
+  mf_fe *fe;
+  int unstable;      /* the state has negative modes */
+  int neg;           /* negative pivots of the last Newton factorisation of the state (-1: none) */
+  int trial_neg;     /* the same for the last trial */
+  double *theta;     /* [n_seg] */
+} fsweep;
 
-/* continue from `from` to `to` (field B, or the load factor at B = Bfix) with cut-back/growth */
-static int continue_to(mf_fe *fe, fstate *s, int is_load, double from, double to, double Bfix, double hmin) {
-  /* The load ramp (gravity, prescribed displacement) starts with half the load: from the
-   * unstressed state the tangent lacks the geometric stiffness of the tension the load builds
-   * up, and on a hanging strip (accordion4, gravity along it) the full linearised step
-   * overshoots the bending about five-fold (17 mm vs 3.7 mm at the tip); full-step Newton then
-   * oscillates until the stagnation test cuts the step back to half anyway (12 iterations). */
-  double pos = from, h = is_load ? 0.5 * (to - from) : to - from;
-  char why[160] = "";
-  for (long trial = 0; pos != to; ++trial) {
-    if (trial == MF_CONT_MAX_TRIALS)
-      MF_FAIL(MF_ERR_SOLVER, "FE: continuation from %s = %.6g to %.6g%s stopped at %.6g after %d trial steps",
-              is_load ? "load factor" : "B", is_load ? from : from * 1e3, is_load ? to : to * 1e3,
-              is_load ? "" : " mT", is_load ? pos : pos * 1e3, MF_CONT_MAX_TRIALS);
-    double step = h;
-    double next = mf_cont_next(pos, to, from, &step);
-    if (is_load) fe->load = next;
-    int it = 0, it0 = 0;
-    double res = 0.0;
-    int neg = -1, rc = -1;
-    if (!is_load && s->has_prev && pos != s->Bp) {
-      /* secant predictor from the last two accepted field states; on failure, from the state */
-      double c = (next - pos) / (pos - s->Bp);
-      for (int i = 0; i < fe->n_state; ++i) s->xs[i] = s->x[i] + c * (s->x[i] - s->xp[i]);
-      rc = newton(fe, next, s->xs, &it0, &res, &neg, why, sizeof why);
-      if (rc == MF_ERR_MEMORY) MF_FAIL(MF_ERR_MEMORY, "FE: out of memory");
-    }
-    if (rc != 0) {
-      memcpy(s->xs, s->x, (size_t)fe->n_state * sizeof *s->x);
-      neg = -1;
-      rc = newton(fe, is_load ? Bfix : next, s->xs, &it, &res, &neg, why, sizeof why);
-    }
-    it += it0;
-    int unstable = neg >= 0 && neg - fe->n_p > 0;
-    /* a step that lands on an unstable equilibrium from a stable one is too long: the stable
-     * branch (an imperfect bifurcation) is followed by cutting back; at the smallest step the
-     * state is accepted and flagged (a fold: snap) */
-    if (rc == 0 && unstable && !s->unstable && fabs(step) > hmin) {
-      rc = -1;
-      snprintf(why, sizeof why, "the step left the stable branch");
-    } else if (rc == 0 && unstable && !s->unstable) s->event = MF_EVENT_SNAP;
-    s->iters += it;
-    s->last_res = res;
-    fe->st.load_steps++;
-    if (rc == MF_ERR_MEMORY) MF_FAIL(MF_ERR_MEMORY, "FE: out of memory");
-    if (rc == 0) {
-      if (!is_load) {
-        memcpy(s->xp, s->x, (size_t)fe->n_state * sizeof *s->x);
-        s->Bp = pos;
-        s->has_prev = 1;
-      }
-      memcpy(s->x, s->xs, (size_t)fe->n_state * sizeof *s->x);
-      s->unstable = unstable;
-      s->neg = neg;
-      pos = next;
-      h = 2.0 * step;
-      if (fabs(h) > fabs(to - from)) h = to - from;
-      continue;
-    }
-    fe->st.cutbacks++;
-    if (fabs(step) <= hmin) {
-      if (is_load) fe->load = pos;
-      MF_FAIL(MF_ERR_SOLVER, "FE: no equilibrium found past %s = %.6g%s: %s (scaled residual %.2e after %d cut-backs)",
-              is_load ? "load factor" : "B", is_load ? pos : pos * 1e3, is_load ? "" : " mT", why, res,
-              fe->opt.max_cutbacks);
-    }
-    h = 0.5 * step;
-  }
-  return 0;
+static void set_load(void *ctx, double t) { ((fsweep *)ctx)->fe->load = t; }
+
+static int sweep_equilibrate(void *ctx, double B, double *x, int *iters, double *res, char *why, size_t nwhy) {
+  fsweep *c = ctx;
+  c->trial_neg = -1;
+  int rc = newton(c->fe, B, x, iters, res, &c->trial_neg, why, nwhy);
+  if (rc == MF_ERR_MEMORY) MF_FAIL(MF_ERR_MEMORY, "FE: out of memory");
+  return rc;
+}
+
+/* A step that lands on an unstable equilibrium from a stable one is too long: the stable branch
+ * (an imperfect bifurcation) is followed by cutting back; at the smallest step the state is
+ * accepted and flagged (a fold: snap). */
+static int sweep_judge(void *ctx, const double *x0, const double *x1, int tiny, char *why, size_t nwhy) {
+  fsweep *c = ctx;
+  (void)x0;
+  (void)x1;
+  int unstable = c->trial_neg >= 0 && c->trial_neg - c->fe->n_p > 0;
+  if (!unstable || c->unstable) return MF_STEP_ACCEPT;
+  if (tiny) return MF_STEP_SNAP;
+  snprintf(why, nwhy, "the step left the stable branch");
+  return MF_STEP_REJECT;
+}
+
+static void sweep_accept(void *ctx) {
+  fsweep *c = ctx;
+  c->neg = c->trial_neg;
+  c->unstable = c->trial_neg >= 0 && c->trial_neg - c->fe->n_p > 0;
 }
 
 static double unwrap(double a, double ref) {
@@ -263,76 +222,87 @@ int fe_row_observables(mf_fe *fe, mf_result *r, int row, double B, const double 
   return 0;
 }
 
-static int record_row(mf_fe *fe, mf_result *r, int row, double B, fstate *s, double *theta) {
-  const double *x = s->x;
-  if (fe_row_observables(fe, r, row, B, x, theta)) return -1;
-  /* stability at the recorded state (fe_stability.c); without the eigenvalue, the inertia of the
-   * last Newton factorisation (n_p negative pivots are -C) when there was one */
+
+/* The row at field B: observables, stability (fe_stability.c; without the eigenvalue, the
+ * inertia of the last Newton factorisation, whose n_p negative pivots are -C), MSS data. */
+static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event) {
+  fsweep *c = ctx;
+  mf_fe *fe = c->fe;
+  if (fe_row_observables(fe, r, row, B, x, c->theta))
+    MF_FAIL(MF_ERR_SOLVER, "FE: the state at B = %.6g mT is inverted", B * 1e3);
   r->min_eig[row] = NAN;
-  if (fe->opt.min_eig || s->neg < 0) {
+  if (fe->opt.min_eig || c->neg < 0) {
     int nn = -1;
     if (mf_fe_stability(fe, B, x, fe->opt.min_eig, &nn, &r->min_eig[row], NULL))
-      nn = s->neg >= 0 ? s->neg - fe->n_p : -1;                /* singular here (a fold point): Newton's */
+      nn = c->neg >= 0 ? c->neg - fe->n_p : -1;                /* singular here (a fold point): Newton's */
     r->n_negative[row] = nn;
   } else
-    r->n_negative[row] = s->neg - fe->n_p;
-  r->iterations[row] = s->iters;
-  if (r->n_negative[row] > 0) s->event = MF_EVENT_UNSTABLE;
-  r->event[row] = s->event;
-  if (s->event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
+    r->n_negative[row] = c->neg - fe->n_p;
+  r->iterations[row] = iters;
+  if (r->n_negative[row] > 0) event = MF_EVENT_UNSTABLE;
+  r->event[row] = event;
+  if (event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
   r->n_rows = row + 1;
   if (fe->mss) fe_mss_row(fe, row);
   return 0;
+}
+
+/* The FE's sweep policy: field steps predicted by the secant of the last two states (a
+ * continuum strip's states move smoothly and full-step Newton from the old state needs more
+ * iterations), a non-converged predicted trial retried from the state, steps doubling after each
+ * accepted one. The load ramp (gravity, prescribed displacement) starts with half the load: from
+ * the unstressed state the tangent lacks the geometric stiffness of the tension the load builds
+ * up, and on a hanging strip (accordion4, gravity along it) the full linearised step overshoots
+ * the bending about five-fold (17 mm vs 3.7 mm at the tip); full-step Newton then oscillates
+ * until the stagnation test cuts the step back to half anyway (12 iterations). */
+static void sweep_problem(fsweep *c, const double *B, int n, mf_sweep_problem *pb) {
+  mf_fe *fe = c->fe;
+  memset(pb, 0, sizeof *pb);
+  pb->name = "FE";
+  pb->nx = fe->n_state;
+  pb->ctx = c;
+  pb->set_load = set_load;
+  pb->ramp = fe->g > 0;
+  for (int i = 0; i < fe->n_state; ++i)
+    if (fe->fix[i] == FE_PRESCRIBED && fe->presc[i] != 0.0) pb->ramp = 1;
+  pb->equilibrate = sweep_equilibrate;
+  pb->judge = sweep_judge;
+  pb->trial_accept = sweep_accept;
+  pb->row = sweep_row;
+  pb->secant = 1;
+  pb->grow_after_cut = 1;
+  pb->load_first = 0.5;
+  int maxcut = fe->opt.max_cutbacks > 0 ? fe->opt.max_cutbacks : 16;
+  double bscale = 0.0;
+  for (int i = 0; i < n; ++i) bscale = fmax(bscale, fabs(B[i]));
+  pb->hmin_field = fmax(bscale, 1e-3) * ldexp(1.0, -maxcut);
+  pb->hmin_load = ldexp(1.0, -maxcut);
 }
 
 int mf_fe_solve(mf_fe *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
   if (fe->opt.arc_length) return fe_arc_solve(fe, B, n, progress, ctx, out);
   int err = 0;
   mf_result *r = NULL;
-  fstate s = {NULL, NULL, 0, 0, 0.0, 0, -1, NULL, 0.0, 0};
-  double *theta = NULL;
+  fsweep c = {fe, 0, -1, -1, NULL};
+  mf_sweep_problem pb;
+  mf_sweep_stats st = {0, 0, 0};
+  double *x = NULL;
   MF_CHECK(out != NULL && (n == 0 || B != NULL) && n >= 0, MF_ERR_USAGE, "mf_model_solve: bad arguments");
   *out = NULL;
-  for (int i = 0; i < n; ++i) MF_CHECK(isfinite(B[i]), MF_ERR_INPUT, "field value %d is not finite", i + 1);
   MF_CALL_GOTO(mf_result_create(n, fe->n_creases, fe->n_state, fe->has_force, fe->force_comp, &r));
-  MF_MALLOC_GOTO(s.x, fe->n_state, double);
-  MF_MALLOC_GOTO(s.xs, fe->n_state, double);
-  MF_MALLOC_GOTO(s.xp, fe->n_state, double);
-  MF_MALLOC_GOTO(theta, fe->n_seg, double);
+  MF_MALLOC_GOTO(x, fe->n_state, double);               /* the reference configuration */
+  MF_MALLOC_GOTO(c.theta, fe->n_seg, double);
   if (fe->t33)
     for (long i = 0; i < (long)fe->n_elem * FE_NQ; ++i) fe->t33[i] = 1.0;
   if (fe->mss) fe_mss_begin(fe);
-  int maxcut = fe->opt.max_cutbacks > 0 ? fe->opt.max_cutbacks : 16;
-  double bscale = 0.0;
-  for (int i = 0; i < n; ++i) bscale = fmax(bscale, fabs(B[i]));
-  double hminB = fmax(bscale, 1e-3) * ldexp(1.0, -maxcut);
-  int need_ramp = fe->g > 0;
-  for (int i = 0; i < fe->n_state; ++i)
-    if (fe->fix[i] == FE_PRESCRIBED && fe->presc[i] != 0.0) need_ramp = 1;
-  if (need_ramp) {
-    fe->load = 0.0;
-    err = continue_to(fe, &s, 1, 0.0, 1.0, 0.0, ldexp(1.0, -maxcut));
-    if (err) goto done;
-  }
-  fe->load = 1.0;
-  double Bcur = 0.0;
-  for (int row = 0; row < n; ++row) {
-    s.iters = 0;
-    s.event = MF_EVENT_NONE;
-    err = continue_to(fe, &s, 0, Bcur, B[row], 0.0, hminB);
-    if (err) goto done;
-    Bcur = B[row];
-    if (record_row(fe, r, row, Bcur, &s, theta))
-      MF_FAIL_GOTO(MF_ERR_SOLVER, "FE: the state at B = %.6g mT is inverted", Bcur * 1e3);
-    if (progress && progress(ctx, row + 1, n))
-      MF_FAIL_GOTO(MF_ERR_SOLVER, "stopped by the caller after %d of %d fields", row + 1, n);
-  }
+  sweep_problem(&c, B, n, &pb);
+  err = mf_cont_sweep(&pb, x, B, n, progress, ctx, r, &st);
+  fe->st.load_steps += (int)st.trials;
+  fe->st.cutbacks += (int)st.cutbacks;
 done:
   fe->load = 1.0;
-  mf_free(s.x);
-  mf_free(s.xs);
-  mf_free(s.xp);
-  mf_free(theta);
+  mf_free(x);
+  mf_free(c.theta);
   *out = r;
   return err;
 }

@@ -3,10 +3,12 @@
  * Hessian's inertia at every converged row (docs/sheet.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bh_internal.h"
+#include "../continuation.h"
 
 /* Assemble E, the free gradient gf [n_free] and the sparse Hessian (when H != 0) at x. */
 static void assemble(mf_bh *bh, double B, const double *x, double *E, double *gfull, double *gf, int H) {
@@ -146,120 +148,134 @@ static double min_eig(mf_bh *bh, double *v) {
   return lam;
 }
 
+/* The sweep's context: the model, workspace and the hinge angles saved at a trial's start. */
+typedef struct {
+  mf_bh *bh;
+  double *w;   /* [3 (3 nv) + 2 n_free] Newton's workspace */
+  double *rs;  /* [n_hinges] rho_ref at the trial's start */
+} bsweep;
+
+static int sweep_equilibrate(void *ctx, double B, double *x, int *iters, double *res, char *why, size_t nwhy) {
+  bsweep *c = ctx;
+  *res = NAN;
+  if (newton(c->bh, B, x, c->w, iters) == 0) return 0;
+  snprintf(why, nwhy, "Newton did not converge");
+  return MF_NOT_CONVERGED;
+}
+
+/* No crease may turn by more than max_step_rad in one step; at the smallest step a larger turn is
+ * a jump that no smaller step removes (the branch ended): a snap. */
+static int sweep_judge(void *ctx, const double *x0, const double *x1, int tiny, char *why, size_t nwhy) {
+  bsweep *c = ctx;
+  mf_bh *bh = c->bh;
+  (void)x0;
+  (void)x1;
+  double dmax = 0.0;
+  for (int k = 0; k < bh->n_creases; ++k)
+    if (bh->crease_hinge[k] >= 0) dmax = fmax(dmax, fabs(bh->rho_ref[bh->crease_hinge[k]] - c->rs[bh->crease_hinge[k]]));
+  if (dmax <= bh->opt.max_step_rad) return MF_STEP_ACCEPT;
+  if (tiny) return MF_STEP_SNAP;
+  snprintf(why, nwhy, "a crease turned by %.3g rad in one step", dmax);
+  return MF_STEP_REJECT;
+}
+
+/* Newton moves the hinge angles' references with the state: saved before a trial, restored after
+ * a rejected one. */
+static void sweep_begin(void *ctx) {
+  bsweep *c = ctx;
+  memcpy(c->rs, c->bh->rho_ref, (size_t)c->bh->n_hinges * sizeof *c->rs);
+}
+
+static void sweep_reject(void *ctx) {
+  bsweep *c = ctx;
+  memcpy(c->bh->rho_ref, c->rs, (size_t)c->bh->n_hinges * sizeof *c->rs);
+}
+
+/* The row at field B: folds, energy, stability. */
+static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event) {
+  bsweep *c = ctx;
+  mf_bh *bh = c->bh;
+  int N = 3 * bh->nv, nf = bh->n_free, nc = bh->n_creases;
+  r->B[row] = B;
+  for (int k = 0; k < nc; ++k) r->fold[row * nc + k] = bh->crease_hinge[k] >= 0 ? bh->rho_ref[bh->crease_hinge[k]] : 0.0;
+  r->tip[2 * row] = r->tip[2 * row + 1] = NAN;
+  r->tip_angle[row] = NAN;
+  r->force[2 * row] = r->force[2 * row + 1] = NAN;
+  r->disp[2 * row] = r->disp[2 * row + 1] = NAN;
+  r->multiplier[2 * row] = r->multiplier[2 * row + 1] = 0.0;
+  memcpy(r->state + (size_t)row * N, x, (size_t)N * sizeof *x);
+  double E, *gfull = c->w, *gf = c->w + 2 * N + nf;
+  assemble(bh, B, x, &E, gfull, gf, 1);
+  r->energy[row] = E;
+  int neg = 0;
+  double lam = NAN;
+  if (factor(bh, 0.0, &neg) != 0) neg = -1;
+  if (neg == 0 && bh->opt.min_eig) lam = min_eig(bh, c->w + N);
+  double ks = (bh->E / bh->E0) * bh->kf_max / (bh->L_ref * bh->L_ref);
+  r->min_eig[row] = isfinite(lam) && ks > 0 ? lam / ks : NAN;
+  r->n_negative[row] = neg < 0 ? 1 : neg;
+  if (neg != 0 && event == MF_EVENT_NONE) event = MF_EVENT_UNSTABLE;
+  if (event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
+  r->iterations[row] = iters;
+  r->event[row] = event;
+  r->n_rows = row + 1;
+  return 0;
+}
+
+/* The sheet's sweep policy: field steps predicted by the secant of the last two states, a
+ * predicted trial that fails or turns a crease too far retried from the state, a row's first
+ * step at most twice the last accepted one (a sheet's Newton is costly near a fold, where the
+ * steps were cut), steps doubling only until one of the row was cut, and the flat state solved
+ * at the first field even at zero (the flat sheet is the start, not an equilibrium checked). */
+static void sweep_problem(bsweep *c, const double *B, int n, mf_sweep_problem *pb) {
+  mf_bh *bh = c->bh;
+  memset(pb, 0, sizeof *pb);
+  pb->name = "sheet";
+  pb->nx = 3 * bh->nv;
+  pb->ctx = c;
+  pb->equilibrate = sweep_equilibrate;
+  pb->judge = sweep_judge;
+  pb->trial_begin = sweep_begin;
+  pb->trial_reject = sweep_reject;
+  pb->row = sweep_row;
+  pb->secant = 1;
+  pb->retry_on_reject = 1;
+  pb->keep_step = 1;
+  pb->solve_first = 1;
+  double Bmax = 0.0;
+  for (int i = 0; i < n; ++i) Bmax = fmax(Bmax, fabs(B[i]));
+  pb->hmin_field = ldexp(fmax(Bmax, 1e-6), -bh->opt.max_cutbacks - 4);
+  pb->max_cuts = 4 * bh->opt.max_cutbacks + 8;
+}
+
 /* field continuation through B[0..n-1] from the flat state */
 static int field_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
-  int err = 0, N = 3 * bh->nv, nf = bh->n_free, nc = bh->n_creases;
+  int err = 0, N = 3 * bh->nv, nf = bh->n_free;
   mf_result *r = NULL;
-  double *x = NULL, *xs = NULL, *rs = NULL, *w = NULL, *xp = NULL;
+  bsweep c = {bh, NULL, NULL};
+  mf_sweep_problem pb;
+  mf_sweep_stats st = {0, 0, 0};
+  double *x = NULL;
   double t_start = mf_clock_seconds();
   MF_CHECK(B && n > 0 && out, MF_ERR_USAGE, "mf_bh_solve: no fields");
   *out = NULL;
   memset(&bh->st, 0, sizeof bh->st);
   bh->st.free_dofs = nf;
   bh->st.nnz_H = bh->nnz_H;
-  MF_CALL_GOTO(mf_result_create(n, nc, N, 0, 1, &r));
+  MF_CALL_GOTO(mf_result_create(n, bh->n_creases, N, 0, 1, &r));
   MF_MALLOC_GOTO(x, N, double);
-  MF_MALLOC_GOTO(xs, N, double);
-  MF_MALLOC_GOTO(xp, N, double);
-  MF_MALLOC_GOTO(rs, bh->n_hinges + 1, double);
-  MF_MALLOC_GOTO(w, 3 * (size_t)N + 2 * (size_t)nf, double);
+  MF_MALLOC_GOTO(c.rs, bh->n_hinges + 1, double);
+  MF_MALLOC_GOTO(c.w, 3 * (size_t)N + 2 * (size_t)nf, double);
   memcpy(x, bh->X0, (size_t)N * sizeof *x);
   for (int h = 0; h < bh->n_hinges; ++h) bh->rho_ref[h] = 0.0;
-  double Bc = 0.0, h_last = 0.0;
-  double Bmax = 0.0;
-  for (int i = 0; i < n; ++i) Bmax = fmax(Bmax, fabs(B[i]));
-  double h_min = ldexp(fmax(Bmax, 1e-6), -bh->opt.max_cutbacks - 4);
-  int first = 1, have_prev = 0, predict = 1;
-  for (int row = 0; row < n; ++row) {
-    int iters_row = 0, event = MF_EVENT_NONE, cut = 0;
-    MF_CHECK_GOTO(isfinite(B[row]), MF_ERR_INPUT, "field %d is not finite", row + 1);
-    double h = B[row] - Bc;
-    if (!first && h_last != 0.0 && fabs(h) > fabs(h_last) * 2.0) h = copysign(2.0 * fabs(h_last), h);
-    for (;;) {
-      double Bt = (first && h == 0.0) ? Bc : Bc + h;
-      if ((h > 0 && Bt > B[row]) || (h < 0 && Bt < B[row])) Bt = B[row];
-      memcpy(xs, x, (size_t)N * sizeof *x);
-      memcpy(rs, bh->rho_ref, (size_t)bh->n_hinges * sizeof *rs);
-      int used_prediction = 0;
-      if (predict && have_prev && h_last != 0.0 && Bt != Bc) {  /* secant predictor along the path */
-        double s = (Bt - Bc) / h_last;
-        for (int i = 0; i < N; ++i) x[i] += s * (x[i] - xp[i]);
-        used_prediction = 1;
-      }
-      int it = 0, bad = newton(bh, Bt, x, w, &it);
-      iters_row += it;
-      double dmax = 0.0;
-      if (!bad)
-        for (int k = 0; k < nc; ++k)
-          if (bh->crease_hinge[k] >= 0) dmax = fmax(dmax, fabs(bh->rho_ref[bh->crease_hinge[k]] - rs[bh->crease_hinge[k]]));
-      if ((bad || dmax > bh->opt.max_step_rad) && used_prediction) {  /* retry from the state itself */
-        memcpy(x, xs, (size_t)N * sizeof *x);
-        memcpy(bh->rho_ref, rs, (size_t)bh->n_hinges * sizeof *rs);
-        predict = 0;
-        continue;
-      }
-      predict = 1;
-      if (bad || dmax > bh->opt.max_step_rad) {
-        if (fabs(h) > h_min && cut < 4 * bh->opt.max_cutbacks + 8) {
-          memcpy(x, xs, (size_t)N * sizeof *x);
-          memcpy(bh->rho_ref, rs, (size_t)bh->n_hinges * sizeof *rs);
-          h *= 0.5;
-          cut++;
-          continue;
-        }
-        if (bad) {
-          memcpy(x, xs, (size_t)N * sizeof *x);
-          memcpy(bh->rho_ref, rs, (size_t)bh->n_hinges * sizeof *rs);
-          MF_FAIL_GOTO(MF_ERR_SOLVER, "sheet: Newton did not converge at B = %g mT (field %d of %d, step %.3g mT)",
-                       Bt * 1e3, row + 1, n, h * 1e3);
-        }
-        event = MF_EVENT_SNAP;  /* a jump that no smaller step removes: the branch ended */
-      }
-      bh->st.substeps++;
-      first = 0;
-      if (Bt != Bc) {
-        h_last = Bt - Bc;
-        memcpy(xp, xs, (size_t)N * sizeof *x);
-        have_prev = 1;
-      }
-      Bc = Bt;
-      if (Bc == B[row]) break;
-      if (fabs(B[row] - Bc) < 1e-15 * fmax(Bmax, 1e-12)) { Bc = B[row]; break; }
-      if (cut == 0) h *= 2.0;
-    }
-    /* the row: folds, energy, stability */
-    r->B[row] = B[row];
-    for (int k = 0; k < nc; ++k) r->fold[row * nc + k] = bh->crease_hinge[k] >= 0 ? bh->rho_ref[bh->crease_hinge[k]] : 0.0;
-    r->tip[2 * row] = r->tip[2 * row + 1] = NAN;
-    r->tip_angle[row] = NAN;
-    r->force[2 * row] = r->force[2 * row + 1] = NAN;
-    r->disp[2 * row] = r->disp[2 * row + 1] = NAN;
-    r->multiplier[2 * row] = r->multiplier[2 * row + 1] = 0.0;
-    memcpy(r->state + (size_t)row * N, x, (size_t)N * sizeof *x);
-    double E, *gfull = w, *gf = w + 2 * N + nf;
-    assemble(bh, B[row], x, &E, gfull, gf, 1);
-    r->energy[row] = E;
-    int neg = 0;
-    double lam = NAN;
-    if (factor(bh, 0.0, &neg) != 0) neg = -1;
-    if (neg == 0 && bh->opt.min_eig) lam = min_eig(bh, w + N);
-    double ks = (bh->E / bh->E0) * bh->kf_max / (bh->L_ref * bh->L_ref);
-    r->min_eig[row] = isfinite(lam) && ks > 0 ? lam / ks : NAN;
-    r->n_negative[row] = neg < 0 ? 1 : neg;
-    if (neg != 0 && event == MF_EVENT_NONE) event = MF_EVENT_UNSTABLE;
-    if (event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
-    r->iterations[row] = iters_row;
-    r->event[row] = event;
-    r->n_rows = row + 1;
-    if (progress && progress(ctx, row + 1, n)) break;
-  }
+  sweep_problem(&c, B, n, &pb);
+  err = mf_cont_sweep(&pb, x, B, n, progress, ctx, r, &st);
+  bh->st.substeps = (int)st.accepted;
 done:
   bh->st.t_total = mf_clock_seconds() - t_start;
   mf_free(x);
-  mf_free(xs);
-  mf_free(xp);
-  mf_free(rs);
-  mf_free(w);
+  mf_free(c.rs);
+  mf_free(c.w);
   if (r && (r->n_rows > 0 || err == 0)) *out = r;
   else mf_result_destroy(&r);
   return err;

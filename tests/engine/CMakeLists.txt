@@ -21,3 +21,10 @@ target_include_directories(test_engine_plugin PRIVATE ${CMAKE_SOURCE_DIR}/engine
 target_compile_definitions(test_engine_plugin PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME unit.engine_plugin COMMAND test_engine_plugin)
 set_tests_properties(unit.engine_plugin PROPERTIES LABELS "unit;validation")
+
+# the continuation driver's field sweep (engine/cont_sweep.c) against the roots of a cubic
+add_executable(test_cont_sweep test_cont_sweep.c)
+target_link_libraries(test_cont_sweep PRIVATE magfold_lib)
+target_include_directories(test_cont_sweep PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+add_test(NAME unit.cont_sweep COMMAND test_cont_sweep)
+set_tests_properties(unit.cont_sweep PROPERTIES LABELS "unit")
