@@ -145,6 +145,23 @@ static int analyze(mf_sparse *s) {
   return 0;
 }
 
+/* CHOLMOD allocates through the library's one hook (mf_malloc: counts, fault injection), set
+ * before its first allocation in the process and never reset, so that every block it frees was
+ * allocated through the same functions. */
+static void route_allocations(void) {
+#if SUITESPARSE_MAIN_VERSION >= 7
+  SuiteSparse_config_malloc_func_set(mf_malloc);
+  SuiteSparse_config_calloc_func_set(mf_calloc);
+  SuiteSparse_config_realloc_func_set(mf_realloc);
+  SuiteSparse_config_free_func_set(mf_free);
+#else
+  SuiteSparse_config.malloc_func = mf_malloc;
+  SuiteSparse_config.calloc_func = mf_calloc;
+  SuiteSparse_config.realloc_func = mf_realloc;
+  SuiteSparse_config.free_func = mf_free;
+#endif
+}
+
 int mf_sparse_create_pattern(int n, int n_elem, const int *elem_ptr, const int *elem_len, const int *elem_dof,
                              int options, const char *name, mf_sparse **out) {
   int err = 0;
@@ -162,6 +179,7 @@ int mf_sparse_create_pattern(int n, int n_elem, const int *elem_ptr, const int *
   s->n_elem = n_elem;
   s->n_neg = s->n_zero = s->first_zero = -1;
   snprintf(s->name, sizeof s->name, "%s", name ? name : "sparse matrix");
+  route_allocations();
   cholmod_start(&s->cc);
   s->cc_started = 1;
   s->cc.print = 0;

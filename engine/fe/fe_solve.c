@@ -78,7 +78,11 @@ int fe_newton_mech(mf_fe *fe, double B, double *x, int *iters, double *res, int 
       *iters = it;
       /* inertia: from the last Newton factorisation (at an iterate at most a few converged steps
        * away), or a factorisation here when the start already satisfied the tolerance */
-      if (*neg_out < 0 && fe_factor(fe, neg_out)) *neg_out = -1;
+      if (*neg_out < 0) {
+        int rf = fe_factor(fe, neg_out);
+        if (rf == MF_ERR_MEMORY) { snprintf(why, nwhy, "out of memory in the factorisation"); return MF_ERR_MEMORY; }
+        if (rf) *neg_out = -1;
+      }
       return 0;
     }
     if (it == maxit) break;
@@ -232,9 +236,9 @@ static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int 
     MF_FAIL(MF_ERR_SOLVER, "FE: the state at B = %.6g mT is inverted", B * 1e3);
   r->min_eig[row] = NAN;
   if (fe->opt.min_eig || c->neg < 0) {
-    int nn = -1;
-    if (mf_fe_stability(fe, B, x, fe->opt.min_eig, &nn, &r->min_eig[row], NULL))
-      nn = c->neg >= 0 ? c->neg - fe->n_p : -1;                /* singular here (a fold point): Newton's */
+    int nn = -1, rs = mf_fe_stability(fe, B, x, fe->opt.min_eig, &nn, &r->min_eig[row], NULL);
+    if (rs == MF_ERR_MEMORY) return rs;
+    if (rs) nn = c->neg >= 0 ? c->neg - fe->n_p : -1;          /* singular here (a fold point): Newton's */
     r->n_negative[row] = nn;
   } else
     r->n_negative[row] = c->neg - fe->n_p;

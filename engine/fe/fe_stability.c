@@ -44,7 +44,9 @@ int mf_fe_stability(mf_fe *fe, double B, const double *x, int want_eig, int *n_n
   if (min_eig) *min_eig = NAN;
   if (mode) memset(mode, 0, (size_t)fe->n_state * sizeof *mode);
   MF_CHECK(fe_assemble(fe, B, x, NULL, fe->Rt, NULL, 1) == 0, MF_ERR_SOLVER, "FE: an element is inverted at the state");
-  MF_CHECK(fe_factor(fe, &neg) == 0, MF_ERR_SOLVER, "FE: the tangent is singular at B = %.6g mT", B * 1e3);
+  int rf = fe_factor(fe, &neg);
+  MF_CHECK(rf != MF_ERR_MEMORY, MF_ERR_MEMORY, "FE: out of memory factoring the tangent at B = %.6g mT", B * 1e3);
+  MF_CHECK(rf == 0, MF_ERR_SOLVER, "FE: the tangent is singular at B = %.6g mT", B * 1e3);
   *n_neg = neg - fe->n_p;                                      /* n_p negative pivots are -C */
   if (!want_eig || !min_eig || nc == 0) goto done;
   MF_MALLOC_GOTO(T, (size_t)nc * nf, double);

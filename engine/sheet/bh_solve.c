@@ -67,7 +67,8 @@ static double force_scale(const mf_bh *bh, double B) {
   return fmax(f * bh->opt.tol, noise);
 }
 
-/* Newton from x at field B. w: workspace [3 (3 nv) + 2 n_free]. Returns 0 (converged), 1 (not). */
+/* Newton from x at field B. w: workspace [3 (3 nv) + 2 n_free]. Returns 0 (converged),
+ * MF_NOT_CONVERGED, or MF_ERR_MEMORY (from the factorisation or the solve). */
 static int newton(mf_bh *bh, double B, double *x, double *w, int *iters) {
   int N = 3 * bh->nv, nf = bh->n_free;
   double *gfull = w, *xt = w + N, *dxf = w + 2 * N, *gf = w + 2 * N + nf;
@@ -78,7 +79,7 @@ static int newton(mf_bh *bh, double B, double *x, double *w, int *iters) {
     assemble(bh, B, x, &E, gfull, gf, 1);
     double gmax = 0.0;
     for (int i = 0; i < nf; ++i) gmax = fmax(gmax, fabs(gf[i]));
-    if (!isfinite(gmax)) return 1;
+    if (!isfinite(gmax)) return MF_NOT_CONVERGED;
     if (gmax <= tolF) return 0;
     /* positive-definite (shifted where needed) Newton direction */
     int neg = 0, ok = -1;
@@ -96,9 +97,12 @@ static int newton(mf_bh *bh, double B, double *x, double *w, int *iters) {
       if ((ok == 0 && neg == 0) || ok == MF_ERR_MEMORY) break;
       shift = shift == 0.0 ? 1e-10 * dscale : 10.0 * shift;
     }
-    if (ok != 0 || neg != 0) return 1;
+    if (ok == MF_ERR_MEMORY) return ok;
+    if (ok != 0 || neg != 0) return MF_NOT_CONVERGED;
     for (int i = 0; i < nf; ++i) dxf[i] = -gf[i];
-    if (backsolve(bh, dxf)) return 1;
+    int rs = backsolve(bh, dxf);
+    if (rs == MF_ERR_MEMORY) return rs;
+    if (rs) return MF_NOT_CONVERGED;
     double dmax = 0.0, slope = 0.0;
     for (int i = 0; i < nf; ++i) { dmax = fmax(dmax, fabs(dxf[i])); slope += gf[i] * dxf[i]; }
     double alpha = dmax > step_cap ? step_cap / dmax : 1.0;
@@ -113,7 +117,7 @@ static int newton(mf_bh *bh, double B, double *x, double *w, int *iters) {
       if (isfinite(Et) && Et <= E + 1e-4 * alpha * slope + 1e-13 * fabs(E) + 1e-30) { accepted = 1; break; }
       alpha *= 0.5;
     }
-    if (!accepted) return 1;
+    if (!accepted) return MF_NOT_CONVERGED;
     memcpy(x, xt, (size_t)N * sizeof *x);
     accept_angles(bh, x);
     bh->st.newton++;
@@ -122,7 +126,7 @@ static int newton(mf_bh *bh, double B, double *x, double *w, int *iters) {
   assemble(bh, B, x, &E, gfull, gf, 0);
   double gmax = 0.0;
   for (int i = 0; i < nf; ++i) gmax = fmax(gmax, fabs(gf[i]));
-  return gmax <= tolF ? 0 : 1;
+  return gmax <= tolF ? 0 : MF_NOT_CONVERGED;
 }
 
 /* smallest eigenvalue of the (unshifted, positive definite) Hessian by inverse iteration */
@@ -158,7 +162,8 @@ typedef struct {
 static int sweep_equilibrate(void *ctx, double B, double *x, int *iters, double *res, char *why, size_t nwhy) {
   bsweep *c = ctx;
   *res = NAN;
-  if (newton(c->bh, B, x, c->w, iters) == 0) return 0;
+  int rc = newton(c->bh, B, x, c->w, iters);
+  if (rc <= 0) return rc;                         /* converged, or out of memory */
   snprintf(why, nwhy, "Newton did not converge");
   return MF_NOT_CONVERGED;
 }
@@ -209,8 +214,14 @@ static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int 
   r->energy[row] = E;
   int neg = 0;
   double lam = NAN;
-  if (factor(bh, 0.0, &neg) != 0) neg = -1;
-  if (neg == 0 && bh->opt.min_eig) lam = min_eig(bh, c->w + N);
+  int rc = factor(bh, 0.0, &neg);
+  if (rc == MF_ERR_MEMORY) return rc;
+  if (rc != 0) neg = -1;
+  if (neg == 0 && bh->opt.min_eig) {
+    mf_error_clear();
+    lam = min_eig(bh, c->w + N);
+    if (!isfinite(lam) && mf_error_last()->code == MF_ERR_MEMORY) return MF_ERR_MEMORY;
+  }
   double ks = (bh->E / bh->E0) * bh->kf_max / (bh->L_ref * bh->L_ref);
   r->min_eig[row] = isfinite(lam) && ks > 0 ? lam / ks : NAN;
   r->n_negative[row] = neg < 0 ? 1 : neg;

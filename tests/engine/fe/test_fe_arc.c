@@ -311,6 +311,7 @@ static void test_alloc_failures(void) {
   mf_model *m = NULL;
   mf_result *r = NULL;
   double t0 = mf_clock_seconds();
+  long live_before = mf_alloc_live();
   CHECK(mf_model_create(p, &o, &m) == 0, "coarse model: %s", mf_error_last()->msg);
   mf_result *r0 = NULL;
   int rows = 0, failures = 0, same = 0, bad = 0;
@@ -323,24 +324,32 @@ static void test_alloc_failures(void) {
     calls = mf_alloc_count() - c0;                     /* allocations of a solve (none fails here) */
     mf_result_destroy(&r);
   }
-  long live0 = mf_alloc_live();
-  /* a failure either ends the solve with MF_ERR_MEMORY or is absorbed where the field sweep absorbs
-   * it (its smallest eigenvalue of the rest state, which the path recomputes): the same rows */
-  for (long k = 1; k <= calls && m; ++k) {
+  /* A failure either ends the solve with MF_ERR_MEMORY or is absorbed where the field sweep absorbs
+   * it (its smallest eigenvalue of the rest state, which the path recomputes): the same rows. The
+   * model keeps CHOLMOD's factor between solves, and a failed factorisation may free its numeric
+   * part early, so the leak check is on the model's destruction at the end (live blocks back to
+   * what they were before it was created). CHOLMOD allocates through the library's hook: about 10^3
+   * allocations per solve; every one is made to fail with MF_ALLOC_ALL=1 in the environment, else
+   * every stride-th of them (stride = calls / 300, at least 1), still from the first. */
+  long stride = getenv("MF_ALLOC_ALL") ? 1 : calls / 300 > 1 ? calls / 300 : 1, tried = 0;
+  for (long k = 1; k <= calls && m; k += stride, ++tried) {
     mf_alloc_fail_after(k);
     int err = mf_model_solve(m, Bs, 2, NULL, NULL, &r);
     mf_alloc_fail_after(0);
     if (err == MF_ERR_MEMORY) failures++;
     else if (err == 0 && same_rows(r, r0)) same++;
-    else bad++;
+    else if (bad++ < 3) printf("allocation %ld of %ld: error %d (%s)\n", k, calls, err, mf_error_last()->msg);
     mf_result_destroy(&r);
-    if (mf_alloc_live() != live0) { bad++; break; }
   }
-  printf("allocation failures: each of the %ld allocations of a solve of %d rows made to fail: %d MF_ERR_MEMORY, %d the same "
-         "rows, %d other (%.1f s)\n", calls, rows, failures, same, bad, mf_clock_seconds() - t0);
-  CHECK(calls > 0 && bad == 0 && failures + same == calls && failures > same,
-        "allocation failures: %d MF_ERR_MEMORY and %d the same rows of %ld, %d bad (a leak or another error)", failures, same,
-        calls, bad);
+  mf_result_destroy(&r0);
+  mf_model_destroy(&m);
+  long leaked = mf_alloc_live() - live_before;
+  printf("allocation failures: %ld of the %ld allocations of a solve of %d rows made to fail (stride %ld): %d MF_ERR_MEMORY, "
+         "%d the same rows, %d other, %ld blocks leaked (%.1f s)\n", tried, calls, rows, stride, failures, same, bad, leaked,
+         mf_clock_seconds() - t0);
+  CHECK(calls > 0 && bad == 0 && leaked == 0 && failures + same == tried && failures > same,
+        "allocation failures: %d MF_ERR_MEMORY and %d the same rows of %ld, %d bad, %ld blocks leaked", failures, same, tried,
+        bad, leaked);
   mf_result_destroy(&r0);
   mf_model_destroy(&m);
   mf_pattern_destroy(&p);

@@ -24,3 +24,8 @@ target_link_libraries(test_sheet_arc PRIVATE magfold_lib)
 target_include_directories(test_sheet_arc PRIVATE ${CMAKE_SOURCE_DIR}/io)
 add_test(NAME sheet.arc COMMAND test_sheet_arc ${CMAKE_SOURCE_DIR})
 set_tests_properties(sheet.arc PROPERTIES LABELS "sheet;validation")
+# every allocation of a sheet sweep made to fail in turn: MF_ERR_MEMORY, never a solver failure
+add_executable(test_sheet_alloc test_sheet_alloc.c)
+target_link_libraries(test_sheet_alloc PRIVATE magfold_lib)
+add_test(NAME sheet.alloc COMMAND test_sheet_alloc ${CMAKE_SOURCE_DIR})
+set_tests_properties(sheet.alloc PROPERTIES LABELS "sheet;unit")
