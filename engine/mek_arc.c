@@ -177,30 +177,12 @@ static int mk_step_ok(void *ctx, const double *x0, const double *aux0, const dou
   return !(dmax > a->m->opt.max_step_rad);
 }
 
-/* the columns of a field continuation's row (mek_solve.c record_row) */
+/* the columns of a row, as the field sweep writes them (mf_mek_row_columns) */
 static int mk_row(void *ctx, mf_result *r, int row, const double *z, const double *aux, double min_eig) {
   const arc_ctx *a = ctx;
-  const mf_mek *m = a->m;
-  const double *lam = z + a->nv;
   (void)aux;
-  for (int k = 0; k < m->n_creases; ++k)
-    r->fold[row * m->n_creases + k] = var_of(z, m->springs[k].b) - var_of(z, m->springs[k].a);
-  double tip[2] = {0, 0};
-  mf_mek_tip(m, z, tip);
-  r->tip[2 * row] = tip[0];
-  r->tip[2 * row + 1] = tip[1];
-  r->tip_angle[row] = var_of(z, m->tip_var);
-  r->force[2 * row] = r->force[2 * row + 1] = NAN;
-  r->disp[2 * row] = r->disp[2 * row + 1] = NAN;
-  r->multiplier[2 * row] = r->multiplier[2 * row + 1] = 0.0;
-  for (int j = 0; j < a->nc; ++j) {
-    int cpt = m->con_comp[j];
-    r->force[2 * row + cpt] = lam[j];                    /* force by the structure on the support */
-    r->disp[2 * row + cpt] = a->target[j] - (cpt == 0 ? m->length : 0.0);
-    r->multiplier[2 * row + j] = lam[j];
-  }
+  mf_mek_row_columns(a->m, r, row, z, z + a->nv, a->target);
   r->min_eig[row] = min_eig;
-  memcpy(r->state + (size_t)row * a->nv, z, (size_t)a->nv * sizeof *z);
   return 0;
 }
 

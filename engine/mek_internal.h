@@ -121,6 +121,10 @@ double mf_mek_force_scale(const mf_mek *m, double B);
 /** Negative eigenvalues and the smallest one (scaled by the largest crease stiffness; NaN
  *  without opt.min_eig) of the (reduced) Hessian at a converged (x, lam); uses m->H and m->F. */
 void mf_mek_stability(mf_mek *m, double B, const double *x, const double *lam, int *n_neg, double *min_eig);
+/** The columns of row `row` of r for the state x [n_var] with the end multipliers lam [n_con]
+ *  and the end targets at full load target [n_con]: folds, tip, support forces, imposed end
+ *  displacements, multipliers, the state. */
+void mf_mek_row_columns(const mf_mek *m, mf_result *r, int row, const double *x, const double *lam, const double *target);
 
 /** Read the pattern's <effects> into m->fx (before the chain is built). */
 int mf_mek_effects_configure(mf_mek *m);

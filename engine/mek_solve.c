@@ -281,18 +281,13 @@ static void leave_saddle(msweep *c, double *x, const double *lam, double B, int 
   }
 }
 
-/* The row at field B: off a saddle first, then folds, tip, support forces, energy, stability. */
-static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event) {
-  msweep *c = ctx;
-  mf_mek *m = c->m;
+/* The columns of row `row` of r for the state x [n_var] with multipliers lam [n_con] and the end
+ * targets at full load: folds, tip, support forces and displacements, multipliers, the state
+ * (field continuation and arc-length alike). */
+void mf_mek_row_columns(const mf_mek *m, mf_result *r, int row, const double *x, const double *lam, const double *target) {
   int n = m->n_var;
-  const double *lam = x + n;
-  leave_saddle(c, x, lam, B, &iters, &event);
-  r->B[row] = B;
-  for (int k = 0; k < m->n_creases; ++k) {
-    const mf_spring *sp = &m->springs[k];
-    r->fold[row * m->n_creases + k] = var_of(x, sp->b) - var_of(x, sp->a);
-  }
+  for (int k = 0; k < m->n_creases; ++k)
+    r->fold[row * m->n_creases + k] = var_of(x, m->springs[k].b) - var_of(x, m->springs[k].a);
   double tip[2] = {0, 0};
   mf_mek_tip(m, x, tip);
   r->tip[2 * row] = tip[0];
@@ -304,15 +299,25 @@ static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int 
   for (int j = 0; j < m->n_con; ++j) {
     int cpt = m->con_comp[j];
     r->force[2 * row + cpt] = lam[j];               /* force by the structure on the support */
-    r->disp[2 * row + cpt] = c->target_full[j] - (cpt == 0 ? m->length : 0.0);
+    r->disp[2 * row + cpt] = target[j] - (cpt == 0 ? m->length : 0.0);
     r->multiplier[2 * row + j] = lam[j];
   }
+  memcpy(r->state + (size_t)row * n, x, (size_t)n * sizeof(double));
+}
+
+/* The row at field B: off a saddle first, then folds, tip, support forces, energy, stability. */
+static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event) {
+  msweep *c = ctx;
+  mf_mek *m = c->m;
+  const double *lam = x + m->n_var;
+  leave_saddle(c, x, lam, B, &iters, &event);
+  r->B[row] = B;
+  mf_mek_row_columns(m, r, row, x, lam, c->target_full);
   mf_mek_eval_energy(m, B, x, MF_PART_ALL, &r->energy[row], NULL, NULL);
   stability(m, B, x, lam, &r->n_negative[row], &r->min_eig[row]);
   r->iterations[row] = iters;
   r->event[row] = event;
   if (event != MF_EVENT_NONE && r->lost_stability_row < 0) r->lost_stability_row = row;
-  memcpy(r->state + (size_t)row * n, x, (size_t)n * sizeof(double));
   r->n_rows = row + 1;
   return 0;
 }

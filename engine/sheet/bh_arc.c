@@ -121,14 +121,7 @@ static int sh_step_ok(void *ctx, const double *x0, const double *aux0, const dou
 
 static int sh_row(void *ctx, mf_result *r, int row, const double *x, const double *aux, double lam) {
   const mf_bh *bh = ((arc_ctx *)ctx)->bh;
-  int nc = bh->n_creases;
-  for (int k = 0; k < nc; ++k) r->fold[row * nc + k] = bh->crease_hinge[k] >= 0 ? aux[bh->crease_hinge[k]] : 0.0;
-  r->tip[2 * row] = r->tip[2 * row + 1] = NAN;
-  r->tip_angle[row] = NAN;
-  r->force[2 * row] = r->force[2 * row + 1] = NAN;
-  r->disp[2 * row] = r->disp[2 * row + 1] = NAN;
-  r->multiplier[2 * row] = r->multiplier[2 * row + 1] = 0.0;
-  memcpy(r->state + (size_t)row * (size_t)r->n_state, x, (size_t)r->n_state * sizeof *x);
+  bh_row_columns(bh, r, row, x, aux);
   double ks = (bh->E / bh->E0) * bh->kf_max / (bh->L_ref * bh->L_ref);
   r->min_eig[row] = isfinite(lam) && ks > 0 ? lam / ks : NAN;
   return 0;

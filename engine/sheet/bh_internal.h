@@ -69,6 +69,9 @@ int bh_solve_backsolve(mf_bh *bh, double *b);
 double bh_solve_force_scale(const mf_bh *bh, double B);
 /** Smallest eigenvalue of the factored (positive definite) H; v: workspace [2 n_free]. */
 double bh_solve_min_eig(mf_bh *bh, double *v);
+/** The geometric columns of row `row` of r: the folds from the hinge angles rho [n_hinges]
+ *  (0 for a crease without a hinge), no tip, force or displacement, the state x [3 nv]. */
+void bh_row_columns(const mf_bh *bh, mf_result *r, int row, const double *x, const double *rho);
 /* bh_arc.c: pseudo-arc-length continuation (mf_model_options.arc_length) */
 int bh_arc_solve(mf_bh *bh, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
 

@@ -196,19 +196,24 @@ static void sweep_reject(void *ctx) {
   memcpy(c->bh->rho_ref, c->rs, (size_t)c->bh->n_hinges * sizeof *c->rs);
 }
 
-/* The row at field B: folds, energy, stability. */
-static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event) {
-  bsweep *c = ctx;
-  mf_bh *bh = c->bh;
-  int N = 3 * bh->nv, nf = bh->n_free, nc = bh->n_creases;
-  r->B[row] = B;
-  for (int k = 0; k < nc; ++k) r->fold[row * nc + k] = bh->crease_hinge[k] >= 0 ? bh->rho_ref[bh->crease_hinge[k]] : 0.0;
+void bh_row_columns(const mf_bh *bh, mf_result *r, int row, const double *x, const double *rho) {
+  int nc = bh->n_creases;
+  for (int k = 0; k < nc; ++k) r->fold[row * nc + k] = bh->crease_hinge[k] >= 0 ? rho[bh->crease_hinge[k]] : 0.0;
   r->tip[2 * row] = r->tip[2 * row + 1] = NAN;
   r->tip_angle[row] = NAN;
   r->force[2 * row] = r->force[2 * row + 1] = NAN;
   r->disp[2 * row] = r->disp[2 * row + 1] = NAN;
   r->multiplier[2 * row] = r->multiplier[2 * row + 1] = 0.0;
-  memcpy(r->state + (size_t)row * N, x, (size_t)N * sizeof *x);
+  memcpy(r->state + (size_t)row * (size_t)r->n_state, x, (size_t)r->n_state * sizeof *x);
+}
+
+/* The row at field B: folds, energy, stability. */
+static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int iters, int event) {
+  bsweep *c = ctx;
+  mf_bh *bh = c->bh;
+  int N = 3 * bh->nv, nf = bh->n_free;
+  r->B[row] = B;
+  bh_row_columns(bh, r, row, x, bh->rho_ref);
   double E, *gfull = c->w, *gf = c->w + 2 * N + nf;
   assemble(bh, B, x, &E, gfull, gf, 1);
   r->energy[row] = E;
