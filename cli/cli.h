@@ -70,7 +70,7 @@ typedef enum {
 } cli_model_verbs;
 
 /** Number of model options that take a value (the size of cli_model_args.value). */
-#define CLI_MODEL_N_VALUES 10
+#define CLI_MODEL_N_VALUES 11
 
 /** The model options of one command line: as given, and their checked values. */
 typedef struct {
@@ -80,6 +80,7 @@ typedef struct {
   /* checked values (cli_model_arg, cli_model_check); 0 when not given */
   int links;                             /**< --links (default 100) */
   int fe, plane_stress, follow_rotation, mss, arc_max_steps;
+  int layers;                            /**< --layers N: N (N > 0) or -1 (--layers 0: none) */
   double dof_density, air_box[2], mss_tol, arc_step;
 } cli_model_args;
 

@@ -75,6 +75,10 @@ int cmd_mesh(int argc, char **argv) {
     } else if (strcmp(a, "--crease-factor") == 0 && has) {
       if ((rc = num_arg(a, argv[++i], 0.05, 1, &v))) return rc;
       o.crease_factor = v;
+    } else if (strcmp(a, "--layers") == 0 && has) {
+      if ((rc = num_arg(a, argv[++i], 0, 64, &v))) return rc;
+      o.layers = (int)v;
+      if (o.layers != v) return cli_usage_error("mesh: --layers %s: expected a whole number from 0 to 64", argv[i]);
     } else if (strcmp(a, "--air-box") == 0 && has) {
       const char *s2 = argv[++i];
       char *end;
@@ -128,8 +132,12 @@ int cmd_mesh(int argc, char **argv) {
       printf("; air box %.1f x %.1f mm (x %g, y %g of the strip)", (info.box[2] - info.box[0]) * 1e3,
              (info.box[3] - info.box[1]) * 1e3, o.air_ratio[0] > 0 ? o.air_ratio[0] : rdef[0],
              o.air_ratio[1] > 0 ? o.air_ratio[1] : rdef[1]);
-    printf("\n  sizes        structure %.3f mm, magnetic interfaces %.3f mm, creases %.3f mm", info.h_structure * 1e3,
-           info.h_structure * o.interface_factor * 1e3, info.h_structure * o.crease_factor * 1e3);
+    if (info.layers)
+      printf("\n  sizes        structure %.3f mm (structured: %d layers through the thinnest part)", info.h_layer * 1e3,
+             info.layers);
+    else
+      printf("\n  sizes        structure %.3f mm, magnetic interfaces %.3f mm, creases %.3f mm", info.h_structure * 1e3,
+             info.h_structure * o.interface_factor * 1e3, info.h_structure * o.crease_factor * 1e3);
     if (!o.no_air) printf(", far air %.2f mm", info.h_far * 1e3);
     printf("\n  elements     %d (%d triangles, %d quadrilaterals)\n", s.n_tri + s.n_quad, s.n_tri, s.n_quad);
     printf("  nodes        %d (%d corner nodes); structure %d\n", s.n_nodes, s.n_corner_nodes, s.n_structure_nodes);

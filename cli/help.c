@@ -70,14 +70,14 @@ static const char usage_simulate[] =
     "  --fold OUT.fold            sheets: one FOLD frame per field\n"
     "  --vtu DIR                  FE or sheets: VTU per field step and DIR/steps.pvd\n"
     "  FE: --plane strain|stress, --magnetization follow=stretch|rotation, --dof-density D,\n"
-    "      --method zeeman|mss [--air-box RX,RY] [--mss-tol T]\n"
+    "      --method zeeman|mss [--air-box RX,RY] [--mss-tol T] [--layers N]\n"
     "  strips and sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
     "  -q, --quiet                no progress on stderr\n";
 
 static const char usage_mesh[] =
     "usage: magfold mesh PATTERN [-o mesh.msh] [--vtu mesh.vtu] [--plot mesh.png|svg]\n"
     "                    [--no-air] [--order 1|2] [--quads] [--q8] [--dof-density D]\n"
-    "                    [--air-box RX,RY] [--interface-factor F] [--crease-factor F] [-q]\n"
+    "                    [--air-box RX,RY] [--interface-factor F] [--crease-factor F] [--layers N] [-q]\n"
     "  Meshes the 2D cross-section (x along the strip, y through the thickness) with an\n"
     "  air box; defaults from the MAE-composites paper's Table 3. D: nodes (DoFs of one P2 field)\n"
     "  per mm^2 in the structure. See docs/mesh.md.\n";

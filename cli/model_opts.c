@@ -16,7 +16,7 @@
 
 enum {
   OPT_ENGINE, OPT_PLANE, OPT_METHOD, OPT_MAGNETIZATION, OPT_DOF_DENSITY, OPT_AIR_BOX, OPT_MSS_TOL, OPT_ARC_STEP,
-  OPT_ARC_MAX_STEPS, OPT_LINKS, OPT_N
+  OPT_ARC_MAX_STEPS, OPT_LAYERS, OPT_LINKS, OPT_N
 };
 
 #define SIM (1u << CLI_MODEL_SIMULATE)
@@ -38,6 +38,7 @@ static const struct {
     [OPT_MSS_TOL] = {"--mss-tol", SIM, {NULL, NULL}},
     [OPT_ARC_STEP] = {"--arc-step", SIM, {NULL, NULL}},
     [OPT_ARC_MAX_STEPS] = {"--arc-max-steps", SIM, {NULL, NULL}},
+    [OPT_LAYERS] = {"--layers", SIM, {NULL, NULL}},
     [OPT_LINKS] = {"--links", SIM | REC, {"--links needs a number", "--links needs a whole number"}},
 };
 
@@ -105,6 +106,13 @@ static int model_value(cli_model_args *m, int k) {
       m->arc_max_steps = (int)n;
       return 0;
     }
+    case OPT_LAYERS: {
+      long n = strtol(v, &end, 10);
+      if (*end || n < 0 || n > 64)
+        return cli_usage_error("--layers %s: expected elements through the thinnest part, 0 (none) to 64", v);
+      m->layers = n > 0 ? (int)n : -1;
+      return 0;
+    }
     default: {                                                          /* OPT_LINKS */
       long n = strtol(v, &end, 10);
       if (rec && (*end || n < 1 || n > 1000000000)) return cli_usage_error("--links %s: expected a whole number", v);
@@ -153,9 +161,10 @@ int cli_model_check(cli_model_args *m) {
     return cli_usage_error("--plane, --magnetization and --dof-density need --engine fe");
   if ((rc = given_value(m, OPT_METHOD))) return rc;
   if (v[OPT_METHOD] && !m->fe) return cli_usage_error("--method needs --engine fe");
-  if ((v[OPT_AIR_BOX] || v[OPT_MSS_TOL]) && !m->mss)
-    return cli_usage_error("--air-box and --mss-tol need --engine fe --method mss");
-  if ((rc = given_value(m, OPT_AIR_BOX)) || (rc = given_value(m, OPT_MSS_TOL))) return rc;
+  if ((v[OPT_AIR_BOX] || v[OPT_MSS_TOL] || v[OPT_LAYERS]) && !m->mss)
+    return cli_usage_error("--air-box, --mss-tol and --layers need --engine fe --method mss");
+  if ((rc = given_value(m, OPT_AIR_BOX)) || (rc = given_value(m, OPT_MSS_TOL)) || (rc = given_value(m, OPT_LAYERS)))
+    return rc;
   if ((v[OPT_ARC_STEP] || v[OPT_ARC_MAX_STEPS]) && !m->arc_length)
     return cli_usage_error("--arc-step and --arc-max-steps need --arc-length");
   if ((rc = given_value(m, OPT_ARC_STEP)) || (rc = given_value(m, OPT_ARC_MAX_STEPS))) return rc;
@@ -175,6 +184,7 @@ void cli_model_options(const cli_model_args *m, mf_model_options *mo) {
       mo->fe_air_box[0] = m->air_box[0];
       mo->fe_air_box[1] = m->air_box[1];
       mo->fe_mss_tol = m->mss_tol;
+      mo->fe_layers = m->layers;
     }
   }
   if (m->arc_length) {

@@ -48,6 +48,10 @@ typedef struct {
   double fe_mss_relax;     /**< FE MSS: first relaxation factor of the staggered iteration, then
                                 Aitken's (default 1) */
   int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
+  int fe_layers;           /**< FE MSS: elements through the thinnest part (substrate or patch) when the
+                                density's mesh has fewer: the structure in structured layers
+                                (mf_mesh_options.layers); 0 = default (4 when fe_dof_density is 0,
+                                none when it is given), < 0 = none */
   double fe_air_box[2];    /**< FE MSS: air box / strip length and / thickness (0: Table 3, but at
                                 least 3 strip lengths along x and 2.5 along y: room to bend) */
   /* strips (MEK, FE energy method) and sheets: pseudo-arc-length continuation; zero = off / default */

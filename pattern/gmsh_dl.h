@@ -19,7 +19,8 @@
   X(ModelGeoAddCurveLoop) X(ModelGeoAddPlaneSurface) X(ModelGeoSynchronize)                        \
   X(ModelMeshSetRecombine) X(ModelMeshFieldAdd) X(ModelMeshFieldSetNumber)                         \
   X(ModelMeshFieldSetNumbers) X(ModelMeshFieldSetAsBackgroundMesh) X(ModelMeshGenerate)            \
-  X(ModelMeshSetOrder) X(ModelMeshGetNodes) X(ModelMeshGetElements)
+  X(ModelMeshSetOrder) X(ModelMeshGetNodes) X(ModelMeshGetElements)                           \
+  X(ModelMeshSetTransfiniteCurve) X(ModelMeshSetTransfiniteSurface)
 
 /* The functions, with the exact types of gmshc.h. */
 typedef struct {

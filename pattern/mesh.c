@@ -519,6 +519,8 @@ int mf_mesh_check_memory(const mf_pattern *p, double density, double bytes_per_n
 #define gmshModelMeshSetOrder MF_GMSH_ROUTE(ModelMeshSetOrder)
 #define gmshModelMeshGetNodes MF_GMSH_ROUTE(ModelMeshGetNodes)
 #define gmshModelMeshGetElements MF_GMSH_ROUTE(ModelMeshGetElements)
+#define gmshModelMeshSetTransfiniteCurve MF_GMSH_ROUTE(ModelMeshSetTransfiniteCurve)
+#define gmshModelMeshSetTransfiniteSurface MF_GMSH_ROUTE(ModelMeshSetTransfiniteSurface)
 
 #define GMSH_OK(call)                                                                                     \
   do {                                                                                                    \
@@ -699,6 +701,7 @@ typedef struct {
   const pieces_t *ps;
   const groups_t *gs;
   double hs, hfar;                 /* m: the structure's and the far air's element size */
+  double hlayer;                   /* m: > 0: the structure in structured layers of this size */
   int *loops;                      /* a surface's curve loops */
   int *fields, nfield;             /* the size fields, combined by a Min field */
   int *crv, nmember;               /* the interface curves [nint], then the outline's [nsurf] from nmember */
@@ -724,6 +727,29 @@ static int pass_done(pass_ws *w, int err) {
     int ierr = 0;
     gmshModelRemove(&ierr);
   }
+  return err;
+}
+
+/* The structure's rectangles (faces of one loop of 4 edges) as transfinite surfaces: every edge
+ * split into ceil(length / hlayer) equal segments, alternating diagonals. Opposite sides of a
+ * rectangle have equal lengths, so their counts match; an edge shared with another face gets
+ * the same count from either side. Other faces stay unstructured (size fields). */
+static int pass_layers(pass_ws *w) {
+  int err = 0;
+  const mf_geom_partition *part = w->part;
+  for (int f = 0; f < part->n_faces; ++f) {
+    if (part->face_label[f] < 0 || w->ps->piece[part->face_label[f]].kind == KIND_AIR) continue;
+    int l = part->face_loop_start[f];
+    if (part->face_loop_start[f + 1] - l != 1 || part->loop_start[l + 1] - part->loop_start[l] != 4) continue;
+    for (int k = part->loop_start[l]; k < part->loop_start[l + 1]; ++k) {
+      int e = abs(part->loop_edge[k]) - 1;
+      const double *a = part->xy + 2 * part->edge_v[2 * e], *b = part->xy + 2 * part->edge_v[2 * e + 1];
+      double n = ceil(hypot(b[0] - a[0], b[1] - a[1]) / w->hlayer * (1 - 1e-9));
+      GMSH_OK(gmshModelMeshSetTransfiniteCurve(e + 1, 1 + (int)fmax(n, 1), "Progression", 1.0, IERR));
+    }
+    GMSH_OK(gmshModelMeshSetTransfiniteSurface(f + 1, "Alternate", NULL, 0, IERR));
+  }
+done:
   return err;
 }
 
@@ -753,6 +779,7 @@ static int pass_geometry(pass_ws *w) {
   if (w->o->quads)
     for (int f = 0; f < part->n_faces; ++f)
       if (part->face_label[f] >= 0) GMSH_OK(gmshModelMeshSetRecombine(2, f + 1, IERR));
+  if (w->hlayer > 0) MF_CALL_GOTO(pass_layers(w));
 done:
   return err;
 }
@@ -864,8 +891,9 @@ static int pass_size_fields(pass_ws *w) {
     if (ps->piece[i].kind != KIND_AIR) { sy0 = fmin(sy0, ps->piece[i].y0 * scale); sy1 = fmax(sy1, ps->piece[i].y1 * scale); }
   MF_CALL_GOTO(box_field(hs * scale, sx0, sx1, sy0, sy1, &w->fields[w->nfield++]));
   if (!o->no_air && nsurf > 0) MF_CALL_GOTO(growth_field(w, nsurf));
-  if (nint > 0 && o->interface_factor < 1) MF_CALL_GOTO(interface_field(w, nint));
-  if (o->crease_factor < 1)
+  /* layered: the structure's size is the layers' everywhere, the air grows from it */
+  if (nint > 0 && o->interface_factor < 1 && !(w->hlayer > 0)) MF_CALL_GOTO(interface_field(w, nint));
+  if (o->crease_factor < 1 && !(w->hlayer > 0))
     for (int i = 0; i < ps->n; ++i) {
       const piece_t *c = &ps->piece[i];
       if (c->kind != KIND_SUBSTRATE || !c->crease) continue;
@@ -1106,9 +1134,10 @@ done:
   return err;
 }
 
-/* One meshing pass with structure size hs (m); fills *out. */
+/* One meshing pass with structure size hs (m), in structured layers of that size when
+ * layered; fills *out. */
 static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geom_partition *part, const pieces_t *ps,
-                     const groups_t *gs, double hs, double hfar, mf_mesh **out) {
+                     const groups_t *gs, double hs, double hfar, int layered, mf_mesh **out) {
   int err = 0;
   pass_ws w;
   memset(&w, 0, sizeof w);
@@ -1119,6 +1148,7 @@ static int mesh_pass(const mf_pattern *p, const mf_mesh_options *o, const mf_geo
   w.gs = gs;
   w.hs = hs;
   w.hfar = hfar;
+  w.hlayer = layered ? hs : 0;
   *out = NULL;
   MF_CALL_GOTO(pass_geometry(&w));
   MF_CALL_GOTO(pass_size_fields(&w));
@@ -1132,6 +1162,19 @@ done:
 }
 
 #define MESH_MAX_PASSES 5
+
+/* m: the thickness of the thinnest part, the substrate or a patch */
+static double mesh_thinnest(const mf_pattern *p) {
+  double t = mf_pattern_strip(p)->thickness;
+  for (int i = 0; i < mf_pattern_n_patches(p); ++i) t = fmin(t, mf_pattern_patch(p, i)->thickness);
+  return t;
+}
+
+double mf_mesh_layer_density(const mf_pattern *p, int layers) {
+  if (!p || !mf_pattern_strip(p) || layers <= 0) return 0;
+  double h = mesh_thinnest(p) / layers * 1e3;                   /* mm */
+  return 4.0 * 2.0 / sqrt(3.0) / (h * h);                      /* P2 nodes per mm^2 at size h */
+}
 
 /* Nodes per mm^2 of the structure. */
 static double structure_density(const mf_mesh *m) {
@@ -1200,7 +1243,7 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   double best_h = hs, best_d = 0;
   for (pass = 1; pass <= MESH_MAX_PASSES; ++pass) {
     mf_mesh_destroy(&m);
-    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, hs, hfar, &m));
+    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, hs, hfar, 0, &m));
     if (o.progress) o.progress(o.ctx, pass, MESH_MAX_PASSES);
     achieved = structure_density(m);
     if (!best || fabs(log(achieved / density)) < fabs(log(best_d / density))) {
@@ -1225,13 +1268,30 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   m = best;
   hs = best_h;
   achieved = best_d;
+  int npass = pass > MESH_MAX_PASSES ? MESH_MAX_PASSES : pass, layered = 0;
+  double hl = o.layers > 0 ? mesh_thinnest(p) / o.layers : 0;
+  if (hl > 0 && hl < o.interface_factor * hs) {
+    /* the density's mesh has fewer than o.layers elements through the thinnest part */
+    MF_CALL_GOTO(mf_mesh_check_memory(p, mf_mesh_layer_density(p, o.layers), MESH_BYTES_PER_NODE, "the layered mesh"));
+    mf_mesh *lm = NULL;
+    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, hl, fmax(hfar, hl), 1, &lm));
+    if (o.progress) o.progress(o.ctx, MESH_MAX_PASSES, MESH_MAX_PASSES);
+    mf_mesh_destroy(&m);
+    m = lm;
+    hs = hl;
+    achieved = structure_density(m);
+    layered = 1;
+    npass++;
+  }
   if (info) {
     info->h_structure = hs;
     info->h_far = hfar;
     memcpy(info->box, box, sizeof box);
     info->dof_density = density;
     info->achieved_density = achieved;
-    info->passes = pass > MESH_MAX_PASSES ? MESH_MAX_PASSES : pass;
+    info->passes = npass;
+    info->layers = layered ? o.layers : 0;
+    info->h_layer = layered ? hl : 0;
     info->n_faces = part->n_faces;
   }
   *out = m;

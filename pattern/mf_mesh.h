@@ -93,6 +93,13 @@ typedef struct {
   double crease_factor;    /**< element size in creases / structure size (0.7) */
   double far_size;         /**< element size far out in the air, m; 0 = auto */
   double growth;           /**< size growth per unit distance into the air (0.3) */
+  int layers;              /**< >= 1: when the density's mesh has fewer than this many elements
+                                (at its magnetic-interface size) through the thinnest part
+                                (substrate or patch), the structure's rectangles are meshed in
+                                structured layers of size thinnest / layers (alternating
+                                diagonals, mirror-symmetric about the mid-plane for an even
+                                count), graded into the air; the density is then exceeded.
+                                0 = size fields only (default) */
   int (*progress)(void *ctx, int pass, int max_passes); /**< after each meshing pass; may be NULL */
   void *ctx;               /**< passed to progress */
 } mf_mesh_options;
@@ -113,7 +120,9 @@ typedef struct {
   double box[4];           /**< m: air box x0, y0, x1, y1 (zeros with no_air) */
   double dof_density;      /**< target, per mm^2 */
   double achieved_density; /**< nodes per mm^2 of the structure */
-  int passes;              /**< meshing passes (calibration of the size) */
+  int passes;              /**< meshing passes (calibration of the size, plus one for layers) */
+  int layers;              /**< elements through the thinnest part when layered, else 0 */
+  double h_layer;          /**< m: the layers' size (0 unless layered) */
   double seconds;          /**< wall time of geometry + meshing */
   int n_faces;             /**< faces of the geometric partition */
 } mf_mesh_info;
@@ -127,6 +136,10 @@ typedef struct {
  *  info may be NULL. *out: mf_mesh_destroy. */
 int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *o, mf_mesh **out, mf_mesh_info *info);
 
+/** Nodes per mm^2 of a uniform P2 triangle mesh whose size is the thinnest part's thickness
+ *  (substrate or patch) over `layers`: the density of mf_mesh_build's layered structure. 0 for
+ *  no strip or layers <= 0. */
+double mf_mesh_layer_density(const mf_pattern *p, int layers);
 /** Structure nodes a mesh of pattern p at `density` nodes per mm^2 will have (the density
  *  times the strip's and patches' area; mf_mesh_build meets the density within 5 %). */
 double mf_mesh_estimate_nodes(const mf_pattern *p, double density);

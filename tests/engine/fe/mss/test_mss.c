@@ -5,11 +5,14 @@
  *   boxsize   two-segment accordion: the reaction changes < 1 % past the default box
  *   cantilever  slender cantilever: MSS (full and applied-field-only) vs the energy method
  *   reaction  the paper's cantilever force test: the magnetic part of the reaction, MSS vs energy
+ *   thinrod   patterns/zhao2019-rod.xml: the MSS default mesh's layers through the thickness, the
+ *             symmetry of the self-field forces, the tip against finer layered meshes
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "fe/mf_fe.h"
 #include "fe/mf_mss.h"
@@ -527,6 +530,105 @@ static void test_state(void) {
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- thin rod */
+
+/* One MSS sweep of pattern p: layers through the thickness (0: the default mesh, -1: none, the
+ * Table 3 density only), self-field factor self; tip [2 n] (m), the structure's elements through
+ * the thickness at the clamp, the mesh's nodes and the CPU seconds. */
+static int rod_sweep(const mf_pattern *p, int layers, double self, const double *B, int n, double *tip, int *through,
+                     int *nodes, double *secs) {
+  mf_model_options o = fe_options(MF_FE_MSS, 0.0);
+  o.fe_layers = layers;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double t0 = (double)clock() / CLOCKS_PER_SEC;
+  int err = mf_model_create(p, &o, &m);
+  if (!err) err = mf_model_set_param(m, "self-field", self);
+  if (!err) err = mf_model_solve(m, B, n, NULL, NULL, &r);
+  *secs = (double)clock() / CLOCKS_PER_SEC - t0;
+  if (!err) {
+    memcpy(tip, r->tip, 2 * (size_t)n * sizeof *tip);
+    const mf_mesh *mesh = mf_fe_mesh(mf_model_fe(m));
+    mf_mesh_data v;
+    mf_mesh_view(mesh, &v);
+    int g = mf_mesh_find_group(mesh, "clamp");
+    *through = 0;
+    for (int e = 0; e < v.n_edges; ++e) *through += v.edge_group[e] == g;
+    *nodes = v.n_nodes;
+  }
+  if (err) printf("rod sweep (layers %d, self-field %g): %s\n", layers, self, mf_error_last()->msg);
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  return err;
+}
+
+/* |tip displacement of a - of b| / |tip displacement of b| at row i (tips relative to the start) */
+static double tip_error(const double *a, const double *b, int i, double L) {
+  return hypot(a[2 * i] - b[2 * i], a[2 * i + 1] - b[2 * i + 1]) / hypot(b[2 * i] - L, b[2 * i + 1]);
+}
+
+/* The thin rod of Zhao et al. 2019 (0.84 mm, L/h = 20.5, mu0 M = 143 mT; the magnet's own Maxwell
+ * stress mu0 M^2 / 2 = 8 kPa is 70 times the applied couple density M B at 1 mT). Checks: the
+ * default MSS mesh has >= 4 elements through the thickness; in a field along M (no bending by
+ * symmetry) its tip stays on the axis to 1 % of the bending in a perpendicular field; with the
+ * self-field factor 0 it is within 1 % of a mesh 3 times finer; with the full Maxwell stress it is
+ * closer to the finer meshes than the density-only (Table 3) mesh. The full-MSS differences are
+ * printed: they are not within 1 % (docs/mss.md, the thin rod's convergence table). A subset of
+ * the pattern's fields (every 5 mT to 50) keeps the test short. */
+static void test_thinrod(void) {
+  mf_pattern *p = shipped("zhao2019-rod.xml");
+  if (!p) return;
+  enum { NB = 11, NC = 3 };
+  double B[NB], L = mf_pattern_strip(p)->length;
+  for (int i = 0; i < NB; ++i) B[i] = 5e-3 * i;
+  const int cmp[NC] = {1, 4, 10};                               /* 5, 20, 50 mT */
+  const int layers[4] = {0, 8, 12, -1};                         /* default (4), finer, finer, Table 3 only */
+  const char *name[4] = {"default", "8 layers", "12 layers", "Table 3 density only"};
+  double tip[4][2 * NB], tip0[2][2 * NB], secs;
+  int through[4] = {0, 0, 0, 0}, nodes[4] = {0, 0, 0, 0}, th = 0, nn = 0, err = 0;
+  for (int k = 0; k < 4 && !err; ++k) {
+    err = rod_sweep(p, layers[k], 1.0, B, NB, tip[k], &through[k], &nodes[k], &secs);
+    if (!err)
+      printf("thin rod, full MSS, %s: %d element(s) through the thickness, %d nodes, %.1f s CPU; tip (mm) at 5/20/50 mT: "
+             "(%.3f, %.3f) (%.3f, %.3f) (%.3f, %.3f)\n", name[k], through[k], nodes[k], secs,
+             tip[k][2] * 1e3, tip[k][3] * 1e3, tip[k][8] * 1e3, tip[k][9] * 1e3, tip[k][20] * 1e3, tip[k][21] * 1e3);
+  }
+  CHECK(err == 0, "full-MSS sweeps of the thin rod");
+  if (err) { mf_pattern_destroy(&p); return; }
+  CHECK(through[0] >= 4, "default MSS mesh: %d elements through the thickness, expected >= 4", through[0]);
+  for (int c = 0; c < NC; ++c) {
+    int i = cmp[c];
+    double e8 = tip_error(tip[0], tip[1], i, L), e12 = tip_error(tip[0], tip[2], i, L), e0 = tip_error(tip[3], tip[2], i, L);
+    printf("thin rod, full MSS at %.0f mT: default vs 8 layers %.2f %%, vs 12 layers %.2f %%; 8 vs 12 layers %.2f %%; "
+           "Table 3 density only vs 12 layers %.2f %% (1 %% is not met on this rod: docs/mss.md)\n", B[i] * 1e3, 100 * e8, 100 * e12,
+           100 * tip_error(tip[1], tip[2], i, L), 100 * e0);
+    CHECK(e12 < e0, "at %.0f mT the layered default (%.2f %%) is not closer to 12 layers than Table 3 alone (%.2f %%)",
+          B[i] * 1e3, 100 * e12, 100 * e0);
+  }
+  /* the applied-field part: self-field factor 0, default vs 12 layers */
+  for (int k = 0; k < 2 && !err; ++k) err = rod_sweep(p, k ? 12 : 0, 0.0, B, NB, tip0[k], &th, &nn, &secs);
+  CHECK(err == 0, "self-field-0 sweeps of the thin rod");
+  for (int c = 0; c < NC && !err; ++c) {
+    double e = tip_error(tip0[0], tip0[1], cmp[c], L);
+    printf("thin rod, MSS self-field 0 at %.0f mT: default vs 12 layers %.3f %%\n", B[cmp[c]] * 1e3, 100 * e);
+    CHECK(e < 0.01, "self-field 0 at %.0f mT: default mesh %.3f %% from 12 layers", B[cmp[c]] * 1e3, 100 * e);
+  }
+  /* symmetry: the field along M bends nothing; the tip's offset from the axis on the default mesh
+   * (and on the Table 3 mesh) against the bending of the perpendicular field at 5 mT */
+  double par[2] = {1, 0}, Bp[2] = {0, 5e-3}, tp[2][4];
+  mf_pattern_set_field(p, par, &Bp[1], 1, 0);
+  for (int k = 0; k < 2 && !err; ++k) err = rod_sweep(p, k ? -1 : 0, 1.0, Bp, 2, tp[k], &th, &nn, &secs);
+  CHECK(err == 0, "sweeps in a field along the magnetization");
+  if (!err) {
+    double bend = hypot(tip[0][2] - L, tip[0][3]);
+    printf("thin rod, field along M at 5 mT: tip off the axis by %.4f mm (default), %.4f mm (Table 3 density only); "
+           "bending at 5 mT across: %.3f mm\n", tp[0][3] * 1e3, tp[1][3] * 1e3, bend * 1e3);
+    CHECK(fabs(tp[0][3]) < 0.01 * bend, "field along M: the default mesh bends the rod by %.4f mm (%.2f %% of %.3f mm)",
+          tp[0][3] * 1e3, 100 * fabs(tp[0][3]) / bend, bend * 1e3);
+  }
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     fprintf(stderr, "usage: test_mss GROUP [SOURCE_DIR]\n");
@@ -543,6 +645,7 @@ int main(int argc, char **argv) {
   else if (strcmp(g, "boxsize") == 0) test_boxsize();
   else if (strcmp(g, "resolve") == 0) test_resolve();
   else if (strcmp(g, "state") == 0) test_state();
+  else if (strcmp(g, "thinrod") == 0) test_thinrod();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
