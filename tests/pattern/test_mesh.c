@@ -609,6 +609,105 @@ static void test_msh_reader(void) {
   CHECK(leaks == 0 && failures > 10, "allocation failures in the reader: %d leaks, %d failed reads", leaks, failures);
 }
 
+/* structure nodes of m (used by a substrate or mae element), x y pairs sorted */
+static int cmp_xy(const void *a, const void *b) {
+  const double *u = a, *v = b;
+  return u[0] < v[0] ? -1 : u[0] > v[0] ? 1 : u[1] < v[1] ? -1 : u[1] > v[1];
+}
+
+/* the structure's nodes whose mirror image about y = 0 is not a structure node (tol, m) */
+static int mirror_misses(const mf_mesh *m, double tol) {
+  mf_mesh_data d;
+  mf_mesh_view(m, &d);
+  int air = mf_mesh_find_region(m, "air"), n = 0, miss = 0;
+  char *in = calloc((size_t)d.n_nodes, 1);
+  double *xy = malloc(2 * (size_t)d.n_nodes * sizeof *xy);
+  for (int e = 0; e < d.n_elements; ++e)
+    if (d.elem_region[e] != air)
+      for (int k = d.elem_start[e]; k < d.elem_start[e + 1]; ++k) in[d.elem_node[k]] = 1;
+  for (int i = 0; i < d.n_nodes; ++i)
+    if (in[i]) { xy[2 * n] = d.xy[2 * i]; xy[2 * n + 1] = d.xy[2 * i + 1]; n++; }
+  qsort(xy, (size_t)n, 2 * sizeof *xy, cmp_xy);
+  for (int i = 0; i < n; ++i) {
+    int lo = 0, hi = n - 1, found = 0;
+    double q[2] = {xy[2 * i], -xy[2 * i + 1]};
+    while (lo <= hi && !found) {                               /* nodes with |dx| <= tol are neighbours */
+      int mid = (lo + hi) / 2;
+      if (xy[2 * mid] < q[0] - tol) lo = mid + 1;
+      else if (xy[2 * mid] > q[0] + tol) hi = mid - 1;
+      else {
+        for (int j = mid; j >= 0 && xy[2 * j] >= q[0] - tol && !found; --j) found = fabs(xy[2 * j + 1] - q[1]) <= tol;
+        for (int j = mid; j < n && xy[2 * j] <= q[0] + tol && !found; ++j) found = fabs(xy[2 * j + 1] - q[1]) <= tol;
+        break;
+      }
+    }
+    miss += !found;
+  }
+  free(in);
+  free(xy);
+  return miss;
+}
+
+/* edges of group `name` */
+static int group_edges(const mf_mesh *m, const char *name) {
+  mf_mesh_data d;
+  mf_mesh_view(m, &d);
+  int g = mf_mesh_find_group(m, name), n = 0;
+  for (int e = 0; e < d.n_edges; ++e) n += d.edge_group[e] == g;
+  return n;
+}
+
+/* mf_mesh_options.layers: a thin strip meshed in structured layers (N elements through it, the
+ * structure mirror-symmetric about its mid-plane, areas and conformity as always); patches of
+ * different thickness end to end (faces that are not rectangles of 4 edges) still conform; a
+ * structure whose interface size already resolves its thinnest part is meshed as without. */
+static void test_layers(void) {
+  char path[1024];
+  mf_pattern *p = NULL;
+  snprintf(path, sizeof path, "%s/patterns/zhao2019-rod.xml", src_dir);
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  mf_mesh_options o;
+  mf_mesh_options_default(&o);
+  o.layers = 4;
+  test_areas_and_topology("zhao2019-rod.xml, 4 layers", p, &o);
+  mf_mesh *m = NULL;
+  mf_mesh_info info;
+  CHECK(mf_mesh_build(p, &o, &m, &info) == 0, "zhao2019-rod, 4 layers: %s", mf_error_last()->msg);
+  if (m) {
+    double h = mf_pattern_strip(p)->thickness;
+    CHECK(info.layers == 4 && fabs(info.h_layer - h / 4) < 1e-12, "layers %d of %g m, expected 4 of %g", info.layers,
+          info.h_layer, h / 4);
+    CHECK(group_edges(m, "clamp") == 4 && group_edges(m, "end") == 4, "clamp %d, end %d edges, expected 4",
+          group_edges(m, "clamp"), group_edges(m, "end"));
+    int miss = mirror_misses(m, 1e-9 * mf_pattern_strip(p)->length);
+    CHECK(miss == 0, "4 layers: %d structure nodes without a mirror image about the mid-plane", miss);
+  }
+  mf_mesh_destroy(&m);
+  mf_pattern_destroy(&p);
+  spec s = {0.03, 0.002, 4, {0, 0.01, 0.0199999999999999, 0.012}, {0.01, 0.0100000000000001, 0.0100000000000001, 0.018},
+            {0.002, 0.002, 0.001, 0.0015}, {0, 0, 0, 1}, 0};
+  p = make_strip(&s);
+  o.dof_density = 4;
+  o.layers = 2;
+  test_areas_and_topology("flush + touching + bottom, 2 layers", p, &o);
+  mf_pattern_destroy(&p);
+  snprintf(path, sizeof path, "%s/patterns/accordion2.xml", src_dir);
+  CHECK(mf_pattern_read(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  mf_mesh *m0 = NULL;
+  mf_mesh_options_default(&o);
+  int e0 = mf_mesh_build(p, &o, &m0, NULL);
+  o.layers = 4;
+  int e1 = mf_mesh_build(p, &o, &m, &info);
+  CHECK(!e0 && !e1 && info.layers == 0 && mf_mesh_n_nodes(m) == mf_mesh_n_nodes(m0),
+        "accordion2 (interface size below 2.8 mm / 4): layered %d, %d nodes against %d", info.layers, mf_mesh_n_nodes(m),
+        mf_mesh_n_nodes(m0));
+  mf_mesh_destroy(&m);
+  mf_mesh_destroy(&m0);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   if (argc > 1) src_dir = argv[1];
   if (argc > 2) work_dir = argv[2];
@@ -617,6 +716,7 @@ int main(int argc, char **argv) {
   test_bad_geometry();
   test_refinement();
   test_meshing();
+  test_layers();
   test_roundtrip();
   return TEST_DONE();
 }
