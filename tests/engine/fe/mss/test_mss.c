@@ -572,9 +572,10 @@ static double tip_error(const double *a, const double *b, int i, double L) {
  * default MSS mesh has >= 4 elements through the thickness; in a field along M (no bending by
  * symmetry) its tip stays on the axis to 1 % of the bending in a perpendicular field; with the
  * self-field factor 0 it is within 1 % of a mesh 3 times finer; with the full Maxwell stress it is
- * closer to the finer meshes than the density-only (Table 3) mesh. The full-MSS differences are
- * printed: they are not within 1 % (docs/mss.md, the thin rod's convergence table). A subset of
- * the pattern's fields (every 5 mT to 50) keeps the test short. */
+ * closer to 16 layers (within 1 % of 24 layers in docs/mss.md) than the density-only (Table 3)
+ * mesh is. The full-MSS differences are printed: the default's are not within 1 % (docs/mss.md,
+ * the thin rod's convergence table). A subset of the pattern's fields (every 5 mT to 50) keeps
+ * the test short. */
 static void test_thinrod(void) {
   mf_pattern *p = shipped("zhao2019-rod.xml");
   if (!p) return;
@@ -582,11 +583,11 @@ static void test_thinrod(void) {
   double B[NB], L = mf_pattern_strip(p)->length;
   for (int i = 0; i < NB; ++i) B[i] = 5e-3 * i;
   const int cmp[NC] = {1, 4, 10};                               /* 5, 20, 50 mT */
-  const int layers[4] = {0, 8, 12, -1};                         /* default (4), finer, finer, Table 3 only */
-  const char *name[4] = {"default", "8 layers", "12 layers", "Table 3 density only"};
-  double tip[4][2 * NB], tip0[2][2 * NB], secs;
-  int through[4] = {0, 0, 0, 0}, nodes[4] = {0, 0, 0, 0}, th = 0, nn = 0, err = 0;
-  for (int k = 0; k < 4 && !err; ++k) {
+  const int layers[3] = {0, 16, -1};                            /* default (4), reference, Table 3 only */
+  const char *name[3] = {"default", "16 layers", "Table 3 density only"};
+  double tip[3][2 * NB], tip0[2][2 * NB], secs;
+  int through[3] = {0, 0, 0}, nodes[3] = {0, 0, 0}, th = 0, nn = 0, err = 0;
+  for (int k = 0; k < 3 && !err; ++k) {
     err = rod_sweep(p, layers[k], 1.0, B, NB, tip[k], &through[k], &nodes[k], &secs);
     if (!err)
       printf("thin rod, full MSS, %s: %d element(s) through the thickness, %d nodes, %.1f s CPU; tip (mm) at 5/20/50 mT: "
@@ -598,12 +599,11 @@ static void test_thinrod(void) {
   CHECK(through[0] >= 4, "default MSS mesh: %d elements through the thickness, expected >= 4", through[0]);
   for (int c = 0; c < NC; ++c) {
     int i = cmp[c];
-    double e8 = tip_error(tip[0], tip[1], i, L), e12 = tip_error(tip[0], tip[2], i, L), e0 = tip_error(tip[3], tip[2], i, L);
-    printf("thin rod, full MSS at %.0f mT: default vs 8 layers %.2f %%, vs 12 layers %.2f %%; 8 vs 12 layers %.2f %%; "
-           "Table 3 density only vs 12 layers %.2f %% (1 %% is not met on this rod: docs/mss.md)\n", B[i] * 1e3, 100 * e8, 100 * e12,
-           100 * tip_error(tip[1], tip[2], i, L), 100 * e0);
-    CHECK(e12 < e0, "at %.0f mT the layered default (%.2f %%) is not closer to 12 layers than Table 3 alone (%.2f %%)",
-          B[i] * 1e3, 100 * e12, 100 * e0);
+    double e = tip_error(tip[0], tip[1], i, L), e0 = tip_error(tip[2], tip[1], i, L);
+    printf("thin rod, full MSS at %.0f mT: default vs 16 layers %.2f %%, Table 3 density only vs 16 layers %.2f %% "
+           "(the 1 %% goal is not met by the default: docs/mss.md)\n", B[i] * 1e3, 100 * e, 100 * e0);
+    CHECK(e < e0, "at %.0f mT the layered default (%.2f %%) is not closer to 16 layers than Table 3 alone (%.2f %%)",
+          B[i] * 1e3, 100 * e, 100 * e0);
   }
   /* the applied-field part: self-field factor 0, default vs 12 layers */
   for (int k = 0; k < 2 && !err; ++k) err = rod_sweep(p, k ? 12 : 0, 0.0, B, NB, tip0[k], &th, &nn, &secs);
