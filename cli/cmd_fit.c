@@ -246,6 +246,31 @@ done:
 
 /* ---- diagnose ---- */
 
+/* one effect of a verdict as {effect, location, parameters, std_errors}; inside an object
+ * already begun when key is given (the closest: all of the closest model's effects under
+ * "effects" too, and its rms) */
+static int write_effect_fields(mf_json *j, const mf_diag_effect *e) {
+  MF_CALL(mf_json_string(j, "effect", e->effect));
+  if (e->location) MF_CALL(mf_json_int(j, "location", e->location));
+  else MF_CALL(mf_json_null(j, "location"));
+  MF_CALL(mf_json_begin_object(j, "parameters"));
+  for (int k = 0; k < e->n_params; ++k) MF_CALL(mf_json_number(j, e->pname[k], e->value[k]));
+  MF_CALL(mf_json_end(j));
+  MF_CALL(mf_json_begin_object(j, "std_errors"));
+  for (int k = 0; k < e->n_params; ++k) MF_CALL(mf_json_number(j, e->pname[k], e->sigma[k]));
+  return mf_json_end(j);
+}
+
+static int write_effect(mf_json *j, const mf_diag_effect *e, const char *key, double rms) {
+  if (key) {
+    MF_CALL(write_effect_fields(j, e));
+    return mf_json_number(j, "rms", rms);
+  }
+  MF_CALL(mf_json_begin_object(j, NULL));
+  MF_CALL(write_effect_fields(j, e));
+  return mf_json_end(j);
+}
+
 static int write_report(const mf_diagnosis *d, const rec_args *a, const char *path) {
   mf_json *j = NULL;
   int err = 0;
@@ -254,7 +279,9 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   MF_CALL_GOTO(mf_json_string(j, "engine", a->model.fe ? "fe" : mf_pattern_sheet(d->baseline_pattern) ? "sheet" : "mek"));
   if (a->model.fe) MF_CALL_GOTO(mf_json_string(j, "method", a->model.mss ? "mss" : "zeeman"));
   MF_CALL_GOTO(mf_json_int(j, "n_points", d->n_points));
-  MF_CALL_GOTO(mf_json_number(j, "noise_deg", d->noise));
+  MF_CALL_GOTO(mf_json_string(j, "rms_units", d->rms_units));
+  MF_CALL_GOTO(mf_json_number(j, "noise", d->noise));
+  MF_CALL_GOTO(mf_json_number(j, "noise_deg", d->noise));   /* deprecated alias of "noise" */
   MF_CALL_GOTO(mf_json_bool(j, "noise_estimated", d->noise_estimated));
   MF_CALL_GOTO(mf_json_begin_object(j, "baseline"));
   MF_CALL_GOTO(mf_json_begin_object(j, "parameters"));
@@ -299,9 +326,29 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
     MF_CALL_GOTO(mf_json_end(j));
   }
   MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_begin_object(j, "best_model"));
+  MF_CALL_GOTO(mf_json_begin_array(j, "effects"));
+  for (int e = 0; e < d->n_model; ++e) MF_CALL_GOTO(write_effect(j, &d->model[e], NULL, NAN));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_number(j, d->baseline_param, d->model_baseline_value));
+  MF_CALL_GOTO(mf_json_number(j, "rms", d->model_rms));
+  MF_CALL_GOTO(mf_json_number(j, "bic", d->model_bic));
+  MF_CALL_GOTO(mf_json_number(j, "chi2", d->chi2));
+  MF_CALL_GOTO(mf_json_number(j, "chi2_limit", d->chi2_limit));
+  MF_CALL_GOTO(mf_json_number(j, "runs_z", d->runs_z));
+  MF_CALL_GOTO(mf_json_number(j, "explained_fraction", d->explained_fraction));
+  MF_CALL_GOTO(mf_json_string(j, "residual_where", d->residual_where));
+  MF_CALL_GOTO(mf_json_begin_array(j, "residual_field_range_mT"));
+  MF_CALL_GOTO(mf_json_number(j, NULL, d->residual_range[0]));
+  MF_CALL_GOTO(mf_json_number(j, NULL, d->residual_range[1]));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_end(j));
+  MF_CALL_GOTO(mf_json_number(j, "discretisation_error", d->discretisation_error));
+  if (d->fine_dof_density > 0) MF_CALL_GOTO(mf_json_number(j, "discretisation_dof_density", d->fine_dof_density));
   MF_CALL_GOTO(mf_json_begin_object(j, "verdict"));
-  const mf_candidate *v = d->verdict >= 0 ? &d->candidates[d->verdict] : NULL;
-  MF_CALL_GOTO(mf_json_string(j, "effect", v ? v->effect : "none"));
+  const mf_diag_effect *v = d->n_effects > 0 ? &d->effects[0] : NULL;
+  MF_CALL_GOTO(mf_json_string(j, "effect", v ? v->effect : d->unexplained ? "unexplained" : "none"));
+  MF_CALL_GOTO(mf_json_bool(j, "unexplained", d->unexplained));
   if (v && v->location) MF_CALL_GOTO(mf_json_int(j, "location", v->location));
   else MF_CALL_GOTO(mf_json_null(j, "location"));
   if (v) {
@@ -309,9 +356,23 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
     for (int k = 0; k < v->n_params; ++k) MF_CALL_GOTO(mf_json_number(j, v->pname[k], v->value[k]));
     MF_CALL_GOTO(mf_json_end(j));
   }
-  if (d->runner_up >= 0) {
+  MF_CALL_GOTO(mf_json_begin_array(j, "effects"));
+  for (int e = 0; e < d->n_effects; ++e) MF_CALL_GOTO(write_effect(j, &d->effects[e], NULL, NAN));
+  MF_CALL_GOTO(mf_json_end(j));
+  if (d->unexplained && d->n_model > 0) {
+    MF_CALL_GOTO(mf_json_begin_object(j, "closest"));
+    MF_CALL_GOTO(write_effect(j, &d->model[0], "closest", d->model_rms));
+    MF_CALL_GOTO(mf_json_begin_array(j, "effects"));        /* all of the closest model's effects */
+    for (int e = 0; e < d->n_model; ++e) MF_CALL_GOTO(write_effect(j, &d->model[e], NULL, NAN));
+    MF_CALL_GOTO(mf_json_end(j));
+    MF_CALL_GOTO(mf_json_end(j));
+  } else MF_CALL_GOTO(mf_json_null(j, "closest"));
+  MF_CALL_GOTO(mf_json_string(j, "where", d->unexplained ? d->residual_where : d->where));
+  MF_CALL_GOTO(mf_json_string(j, "advice", d->advice));
+  MF_CALL_GOTO(mf_json_bool(j, "model_form_suspect", d->model_form_suspect));
+  if (d->runner_up >= 0 && d->verdict >= 0) {
     MF_CALL_GOTO(mf_json_string(j, "not_distinguishable_from", d->candidates[d->runner_up].effect));
-    MF_CALL_GOTO(mf_json_number(j, "runner_up_delta_bic", d->candidates[d->runner_up].bic - v->bic));
+    MF_CALL_GOTO(mf_json_number(j, "runner_up_delta_bic", d->candidates[d->runner_up].bic - d->candidates[d->verdict].bic));
   }
   MF_CALL_GOTO(mf_json_number(j, "rms_before", d->rms_before));
   MF_CALL_GOTO(mf_json_number(j, "rms_after", d->rms_after));
@@ -353,9 +414,13 @@ int cmd_diagnose(int argc, char **argv) {
   MF_CALL_GOTO(err);
   printf("diagnosis of %s against %s (%s engine, %d observations)\n\n", a.recording, a.pattern, engine_name(&a, p),
          d->n_points);
-  printf("Baseline: the pattern as written with %s fitted (%.4g +- %.2g) misses the recording by rms %.3g; "
-         "the noise is %.3g (%s).\n", d->baseline_param, d->baseline_value, d->baseline_sigma, d->baseline_rms, d->noise,
-         d->noise_estimated ? "estimated from the data" : "from the _sd columns or --noise");
+  printf("Baseline: the pattern as written with %s fitted (%.4g +- %.2g) misses the recording by rms %.3g %s; "
+         "the noise is %.3g %s (%s).\n", d->baseline_param, d->baseline_value, d->baseline_sigma, d->baseline_rms,
+         d->rms_units, d->noise, d->rms_units,
+         d->noise_estimated ? "estimated from the data" : strcmp(d->rms_units, "sd") == 0 ? "residuals weighted by the _sd columns" : "from the _sd columns or --noise");
+  if (isfinite(d->discretisation_error))
+    printf("Discretisation error of the baseline (the same fit on a mesh 2x finer, %.3g nodes/mm^2): rms %.3g %s.\n",
+           d->fine_dof_density, d->discretisation_error, d->rms_units);
   if (d->baseline_rms > 1.5 * d->noise)
     printf("The mismatch: %s, between %.4g and %.4g mT.\n", d->where, d->field_range[0], d->field_range[1]);
   else
@@ -374,7 +439,14 @@ int cmd_diagnose(int argc, char **argv) {
            c->rejected ? c->reason : "eligible");
   }
   if (d->n_candidates > 10) printf("  (%d more in the report)\n", d->n_candidates - 10);
+  if (d->n_model > 1 || d->unexplained) {
+    printf("\n  best model (%s):", d->unexplained ? "the closest partial explanation" : "effects fitted jointly");
+    for (int e = 0; e < d->n_model; ++e) printf(" %s%s%.0d", d->model[e].effect, d->model[e].location ? ":" : "", d->model[e].location);
+    if (d->n_model == 0) printf(" none");
+    printf("; rms %.4g %s, chi2 %.1f (limit %.1f), runs z %.2f\n", d->model_rms, d->rms_units, d->chi2, d->chi2_limit, d->runs_z);
+  }
   printf("\nVerdict: %s\n", d->explanation);
+  if (d->advice[0]) printf("Advice: %s\n", d->advice);
   if (a.report) {
     MF_CALL_GOTO(write_report(d, &a, a.report));
     printf("wrote %s\n", a.report);
@@ -387,19 +459,28 @@ int cmd_diagnose(int argc, char **argv) {
     snprintf(lab0, sizeof lab0, "baseline (%s fitted)", d->baseline_param);
     const char *labels[2] = {lab0, lab1};
     int nm = 1;
-    if (d->verdict >= 0) {
-      const mf_candidate *c = &d->candidates[d->verdict];
-      const char *names[3] = {d->baseline_param, c->pname[0], c->pname[1]};
-      double vals[3] = {c->baseline_value, c->value[0], c->value[1]};
+    if (d->n_model > 0) {                     /* the verdict's model, or the closest partial explanation */
+      const char *names[1 + 2 * MF_DIAG_MAX_EFFECTS];
+      double vals[1 + 2 * MF_DIAG_MAX_EFFECTS];
+      int np = 0;
+      size_t len = (size_t)snprintf(lab1, sizeof lab1, "%s", d->unexplained ? "closest:" : "with");
+      names[np] = d->baseline_param;
+      vals[np++] = d->model_baseline_value;
+      for (int e = 0; e < d->n_model; ++e) {
+        const mf_diag_effect *x = &d->model[e];
+        for (int k = 0; k < x->n_params; ++k) { names[np] = x->pname[k]; vals[np++] = x->value[k]; }
+        if (len < sizeof lab1)
+          len += (size_t)snprintf(lab1 + len, sizeof lab1 - len, " %s%s%.0d", x->effect, x->location ? ":" : "", x->location);
+      }
       MF_CALL_GOTO(mf_pattern_clone(d->baseline_pattern, &aug));   /* self-field: its 0 becomes the fitted s */
-      MF_CALL_GOTO(mf_pattern_apply_params(aug, names + 1, vals + 1, c->n_params));
+      MF_CALL_GOTO(mf_pattern_apply_params(aug, names + 1, vals + 1, np - 1));
       MF_CALL_GOTO(smooth_prediction(aug, &mo, names, vals, 1, rec, &fine_aug));
       models[1] = fine_aug;
-      snprintf(lab1, sizeof lab1, "with %s%s%.0d", c->effect, c->location ? ":" : "", c->location);
       nm = 2;
     }
     char title[256];
-    snprintf(title, sizeof title, "diagnosis: %s", d->verdict >= 0 ? d->candidates[d->verdict].effect : "none");
+    snprintf(title, sizeof title, "diagnosis: %s",
+             d->n_effects > 0 ? d->effects[0].effect : d->unexplained ? "unexplained" : "none");
     MF_CALL_GOTO(mf_plot_panels(rec, models, labels, nm, title, a.plot));
     printf("wrote %s\n", a.plot);
   }

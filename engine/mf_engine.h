@@ -255,6 +255,19 @@ typedef struct {
   mf_table *prediction; /**< prediction at the recording's rows */
 } mf_candidate;
 
+/** One effect of a verdict (or of the closest partial explanation): a catalog effect at a
+ *  location with the values of the joint fit of the whole model. */
+typedef struct {
+  char effect[64];      /**< catalog name */
+  int location;         /**< crease or patch number, 0 when not located */
+  int n_params;
+  char pname[2][64];    /**< full parameter names, e.g. "crease-stiffness:3" */
+  double value[2], sigma[2];
+} mf_diag_effect;
+
+/** Effects a combined verdict may hold (forward selection stops there). */
+#define MF_DIAG_MAX_EFFECTS 3
+
 typedef struct {
   const char *baseline_param; /**< the one scale parameter of the baseline (default "E") */
   double min_delta_bic;       /**< clear margin: a verdict needs delta_bic below -this (default 10) */
@@ -290,6 +303,30 @@ typedef struct {
   mf_pattern *baseline_pattern; /**< the pattern the baseline ran on (owned): the input, or with
                                      --method mss the input with self-field 0 */
   char explanation[1024];
+  /* the best model: the baseline plus up to MF_DIAG_MAX_EFFECTS effects (forward selection
+   * by BIC with the hold-out check, then backward elimination), all parameters fitted jointly */
+  char rms_units[8];          /**< units of the rms and the noise: "deg", "mm", "mN" (unweighted;
+                                   "deg" whenever an angle is recorded) or "sd" (weighted by _sd) */
+  int n_effects;              /**< effects of the verdict: 0 for none and for unexplained */
+  mf_diag_effect effects[MF_DIAG_MAX_EFFECTS]; /**< in the order forward selection added them */
+  int n_model;                /**< effects of the best model (the verdict's, or the closest's) */
+  mf_diag_effect model[MF_DIAG_MAX_EFFECTS];
+  double model_baseline_value;/**< the baseline parameter refitted with the best model */
+  double model_rms, model_bic;/**< the best model's rms and BIC (the baseline's when n_model = 0) */
+  mf_table *model_prediction; /**< the best model's prediction (owned; NULL when n_model = 0) */
+  int unexplained;            /**< 1: the best model still misses clearly; no cause is named */
+  double chi2, chi2_limit;    /**< rss / noise^2 of the best model, and n_dof + 3 sqrt(2 n_dof) */
+  double runs_z;              /**< Wald-Wolfowitz runs test of the best model's residual signs along
+                                   B, pooled over the observables (z < -3: structured residual) */
+  char residual_where[256];   /**< where the best model's residual sits */
+  double residual_range[2];   /**< mT: where it exceeds twice the noise (NaN: nowhere) */
+  int model_form_suspect;     /**< 1: the MEK's rigid-link idealisation may explain the miss */
+  double explained_fraction;  /**< rms change of the prediction made by the effects / rms of the
+                                   recorded observables (NaN without effects) */
+  double discretisation_error;/**< FE: rms difference (rms units) of the fitted baseline on a mesh
+                                   2x finer in each direction; NaN when not estimated */
+  double fine_dof_density;    /**< the finer mesh's nodes per mm^2 (0 when not estimated) */
+  char advice[512];           /**< what to measure or change next ("" when nothing to say) */
 } mf_diagnosis;
 
 void mf_diagnosis_destroy(mf_diagnosis **d);
