@@ -337,6 +337,7 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   MF_CALL_GOTO(mf_json_number(j, "chi2_limit", d->chi2_limit));
   MF_CALL_GOTO(mf_json_number(j, "runs_z", d->runs_z));
   MF_CALL_GOTO(mf_json_number(j, "explained_fraction", d->explained_fraction));
+  MF_CALL_GOTO(mf_json_number(j, "model_form_gap", d->model_form_gap));
   MF_CALL_GOTO(mf_json_string(j, "residual_where", d->residual_where));
   MF_CALL_GOTO(mf_json_begin_array(j, "residual_field_range_mT"));
   MF_CALL_GOTO(mf_json_number(j, NULL, d->residual_range[0]));

@@ -850,6 +850,7 @@ static int assess_model(mf_diagnosis *d, const mf_table *rec, const mf_table *pr
     d->chi2_limit = ndof + 3.0 * sqrt(2.0 * ndof);
     double floor = d->noise_estimated ? 1.5 : 1.25;
     d->unexplained = d->chi2 > d->chi2_limit && (rms > floor * d->noise || (isfinite(d->runs_z) && d->runs_z < -4.0));
+    d->unexplained_by = d->unexplained ? 1 : 0;
   }
 done:
   mf_free(r);
@@ -912,19 +913,79 @@ static int is_mek(const mf_model_options *mo, const mf_pattern *p) {
   return (!mo || (mo->engine == MF_ENGINE_MEK && !mo->engine_name)) && !mf_pattern_sheet(p);
 }
 
-static void model_form_check(mf_diagnosis *d, const mf_model_options *mo, const mf_pattern *p, const double *res_obs_rms) {
+/* The gap between the MEK and the FE (energy method, default mesh) on the fitted baseline: one
+ * FE forward solve at the MEK's fitted baseline value; the difference, with its part along the
+ * baseline's own response removed (a rescaling that refitting the baseline scale absorbs), in
+ * the residuals' units. NaN when the FE cannot run the pattern. */
+static int mek_fe_gap(const mf_diagnosis *d, const mf_pattern *pb, const mf_model_options *mo, const mf_table *rec,
+                      double *gap) {
+  int err = 0, n0 = 0, n1 = 0, *c0 = NULL, *w0 = NULL, *c1 = NULL, *w1 = NULL;
+  double *r0 = NULL, *r1 = NULL;
+  mf_model *m = NULL;
+  mf_table *fe = NULL;
+  mf_model_options fo;
+  if (mo) fo = *mo; else mf_model_options_default(&fo);
+  fo.engine = MF_ENGINE_FE;
+  fo.engine_name = NULL;
+  fo.fe_method = MF_FE_ZEEMAN;
+  fo.min_eig = 0;
+  *gap = NAN;
+  if (mf_model_create(pb, &fo, &m) != 0 || mf_model_set_param(m, d->baseline_param, d->baseline_value) != 0 ||
+      mf_model_predict(m, rec, &fe) != 0) {
+    if (mf_error_last()->code == MF_ERR_MEMORY) err = MF_ERR_MEMORY;
+    goto done;
+  }
+  MF_CALL_GOTO(residuals_of(d->baseline_prediction, rec, &r0, &c0, &w0, &n0));
+  MF_CALL_GOTO(residuals_of(fe, rec, &r1, &c1, &w1, &n1));
+  if (n0 != n1 || n0 == 0) goto done;
+  double dt = 0.0, tt = 0.0, ss = 0.0;
+  for (int i = 0; i < n0; ++i) {           /* r1 - r0 = FE - MEK; the MEK's response: r0 + recorded */
+    char sdn[64];
+    snprintf(sdn, sizeof sdn, "%s_sd", rec->names[c0[i]]);
+    int cs = strcmp(d->rms_units, "sd") == 0 ? mf_table_col(rec, sdn) : -1;
+    double y = mf_table_get(rec, w0[i], c0[i]);
+    if (cs >= 0) y /= mf_table_get(rec, w0[i], cs);
+    r0[i] += y;                            /* the MEK's prediction */
+    r1[i] = r1[i] + y - r0[i];             /* FE - MEK */
+    dt += r1[i] * r0[i];
+    tt += r0[i] * r0[i];
+  }
+  double a = tt > 0 ? dt / tt : 0.0;
+  for (int i = 0; i < n0; ++i) ss += (r1[i] - a * r0[i]) * (r1[i] - a * r0[i]);
+  *gap = sqrt(ss / n0);
+done:
+  mf_model_destroy(&m);
+  mf_table_destroy(&fe);
+  mf_free(r0); mf_free(c0); mf_free(w0);
+  mf_free(r1); mf_free(c1); mf_free(w1);
+  return err;
+}
+
+/* The MEK's model-form suspicion: first the signs (a smooth residual, runs z < -3, on at least
+ * two thirds of the observables at over half the largest observable's rms, when the best model
+ * misses; or effects that change the prediction by less than MF_MODEL_FORM_FRACTION of the
+ * response), then one FE run to weigh it: the suspicion stands when the MEK-FE gap is at least
+ * half the baseline's mismatch beyond the noise, sqrt(rms^2 - noise^2) (or when the FE cannot
+ * run the pattern). */
+static int model_form_check(mf_diagnosis *d, const mf_model_options *mo, const mf_pattern *pb, const mf_table *rec,
+                            const double *res_obs_rms) {
   d->model_form_suspect = 0;
-  if (!is_mek(mo, p) || !(d->noise > 0)) return;
+  d->model_form_gap = NAN;
+  if (!is_mek(mo, pb) || !(d->noise > 0)) return 0;
   double worst = 0.0;
-  int nf = 0, on_all = 1;
+  int nf = 0, big = 0;
   for (int k = 0; k < d->n_obs; ++k) worst = fmax(worst, res_obs_rms[k]);
   for (int k = 0; k < d->n_obs; ++k) {
     nf++;
-    on_all &= res_obs_rms[k] > 0.5 * worst;
+    big += res_obs_rms[k] > 0.5 * worst;
   }
-  int smooth_everywhere = d->unexplained && nf > 0 && on_all && isfinite(d->runs_z) && d->runs_z < -3.0;
+  int smooth_everywhere = d->unexplained && nf > 0 && 3 * big >= 2 * nf && isfinite(d->runs_z) && d->runs_z < -3.0;
   int tiny = d->n_effects > 0 && isfinite(d->explained_fraction) && d->explained_fraction < MF_MODEL_FORM_FRACTION;
-  d->model_form_suspect = smooth_everywhere || tiny;
+  if (!smooth_everywhere && !tiny) return 0;
+  MF_CALL(mek_fe_gap(d, pb, mo, rec, &d->model_form_gap));
+  double excess = sqrt(fmax(d->baseline_rms * d->baseline_rms - d->noise * d->noise, 0.0));
+  d->model_form_suspect = !isfinite(d->model_form_gap) || d->model_form_gap >= 0.5 * excess;
+  return 0;
 }
 
 /* The discretisation error of an FE baseline: the fitted baseline once more on a mesh 2x finer
@@ -1111,11 +1172,21 @@ static void explain_more(mf_diagnosis *d) {
       effects_words(d->model, d->n_model, eff, sizeof eff);
       snprintf(cl, sizeof cl, " The closest partial explanation, %s, leaves rms %.3g.", eff, d->model_rms);
     }
+    char why[256];
+    if (d->unexplained_by == 2)
+      snprintf(why, sizeof why, "its effects change the prediction by only %.1f %% of the response, within the MEK's "
+               "own idealisation error (the MEK-FE gap on this pattern: rms %.3g %s)", 100.0 * d->explained_fraction,
+               d->model_form_gap, d->rms_units);
+    else if (d->unexplained_by == 3)
+      snprintf(why, sizeof why, "its improvement of the rms (%.3g %s) is smaller than the mesh's discretisation error "
+               "(%.3g %s)", d->baseline_rms - d->model_rms, d->rms_units, d->discretisation_error, d->rms_units);
+    else
+      snprintf(why, sizeof why, "the best model still misses it (rms %.3g %s against noise %.3g%s; chi2 %.0f > %.0f for "
+               "pure noise; runs z %.1f)", d->model_rms, d->rms_units, d->noise, d->noise_estimated ? ", estimated" : "",
+               d->chi2, d->chi2_limit, d->runs_z);
     snprintf(d->explanation, sizeof d->explanation,
-             "unexplained: no effect of the catalog, alone or combined, explains the recording: the best model still misses "
-             "it (rms %.3g %s against noise %.3g%s; chi2 %.0f > %.0f for pure noise; runs z %.1f). The residual sits at %s.%s%s",
-             d->model_rms, d->rms_units, d->noise, d->noise_estimated ? ", estimated" : "", d->chi2, d->chi2_limit, d->runs_z,
-             d->residual_where, cl,
+             "unexplained: no effect of the catalog, alone or combined, explains the recording with confidence: %s. Where "
+             "the residual sits: %s.%s%s", why, d->residual_where, cl,
              d->model_form_suspect ? " The MEK's rigid-link idealisation may be the cause: rerun with --engine fe." : "");
     return;
   }
@@ -1195,14 +1266,16 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
   MF_CALL_GOTO(mesh_guard(d, pb, mo, rec));
   if (d->n_effects > 0 && isfinite(d->discretisation_error) && d->baseline_rms - d->model_rms < d->discretisation_error) {
     d->unexplained = 1;
+    d->unexplained_by = 3;
     d->n_effects = 0;
     snprintf(d->advice, sizeof d->advice, "The named physics improves the rms by %.3g %s, less than the discretisation error "
              "of the mesh (%.3g %s): refine the mesh: --dof-density %.3g.", d->baseline_rms - d->model_rms, d->rms_units,
              d->discretisation_error, d->rms_units, d->fine_dof_density);
   }
-  model_form_check(d, mo, p, res_obs);
+  MF_CALL_GOTO(model_form_check(d, mo, pb, rec, res_obs));
   if (d->model_form_suspect && d->n_effects > 0 && d->explained_fraction < MF_MODEL_FORM_FRACTION) {
     d->unexplained = 1;        /* not a sample defect: the change is within the MEK's own error */
+    d->unexplained_by = 2;
     d->n_effects = 0;
   }
   if (d->unexplained) {

@@ -321,6 +321,11 @@ typedef struct {
   char residual_where[256];   /**< where the best model's residual sits */
   double residual_range[2];   /**< mT: where it exceeds twice the noise (NaN: nowhere) */
   int model_form_suspect;     /**< 1: the MEK's rigid-link idealisation may explain the miss */
+  double model_form_gap;      /**< rms gap between the MEK and the FE (energy method) on the fitted
+                                   baseline, its rescaling removed (rms units); NaN when not run:
+                                   the FE runs only when the residual suggests a model-form error */
+  int unexplained_by;         /**< why unexplained: 1 the best model misses (chi2), 2 its effects are
+                                   within the MEK's model-form error, 3 within the discretisation error */
   double explained_fraction;  /**< rms change of the prediction made by the effects / rms of the
                                    recorded observables (NaN without effects) */
   double discretisation_error;/**< FE: rms difference (rms units) of the fitted baseline on a mesh
