@@ -1038,15 +1038,21 @@ static int combo_solve(const mf_pattern *p, const mf_pattern *pb, const mf_model
   mf_model *m = NULL;
   mf_result *r = NULL;
   *out = NULL;
+  combo turned = *cb;                     /* turned over: a gravity effect's direction too */
+  turned.pred = NULL;
+  for (int e = 0; flip_g && e < turned.n; ++e)
+    if (turned.info[e]->id == MF_EFFECT_GRAVITY) turned.v[e][1] = fmod(turned.v[e][1] + 180.0, 360.0);
+  cb = &turned;
   int np = combo_params(cb, bparam, names, nptr, v);
   MF_CALL_GOTO(combo_pattern(p, pb, cb, &q));
   if (flip_g) {
     double g[2];
     int line = 0;
-    mf_pattern_gravity(q, g, &line);
-    g[0] = -g[0];
-    g[1] = -g[1];
-    MF_CALL_GOTO(mf_pattern_set_gravity(q, g, line));
+    if (mf_pattern_gravity(q, g, &line)) {
+      g[0] = -g[0];
+      g[1] = -g[1];
+      MF_CALL_GOTO(mf_pattern_set_gravity(q, g, line));
+    }
   }
   MF_CALL_GOTO(mf_model_create(q, mo, &m));
   for (int k = 0; k < np; ++k) MF_CALL_GOTO(mf_model_set_param(m, nptr[k], v[k]));
@@ -1102,6 +1108,8 @@ static int measurement_advice(mf_diagnosis *d, const mf_pattern *p, const mf_pat
   }
   double gv[2];
   int has_g = mf_pattern_gravity(p, gv, NULL) && hypot(gv[0], gv[1]) > 0;
+  for (int e = 0; e < best->n; ++e) has_g |= best->info[e]->id == MF_EFFECT_GRAVITY;
+  for (int e = 0; e < alt->n; ++e) has_g |= alt->info[e]->id == MF_EFFECT_GRAVITY;
   double diff[3] = {-1, -1, -1}, at[3] = {NAN, NAN, NAN};
   int obs[3] = {0, 0, 0};
   for (int w = 0; w < 3; ++w) {
@@ -1225,11 +1233,28 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
   d->model_bic = d->baseline_bic;
   int best_partial = -1;
   if (d->verdict >= 0) {
-    const mf_candidate *c = &d->candidates[d->verdict];
-    combo_from_candidate(c, &cur);
-    MF_CALL_GOTO(table_copy(c->prediction, &cur.pred));
-    MF_CALL_GOTO(forward_selection(d, p, pb, mo, rec, isfinite(cur.holdout) ? train : NULL, o, &cur));
-    MF_CALL_GOTO(backward_elimination(p, pb, mo, rec, o, &cur));
+    /* greedy selection from the single winner can get stuck on it when the winner is the
+     * best single stand-in for two effects (acc3.xml with crease-stiffness:1 and hinge-
+     * stiffening: particle-rotation wins alone); so it starts from each of the best
+     * n_starts eligible candidates and keeps the model of lowest BIC */
+    int n_starts = mo && mo->engine == MF_ENGINE_FE ? 1 : 3;
+    for (int i = d->verdict, started = 0; i < d->n_candidates && started < n_starts; ++i) {
+      const mf_candidate *c = &d->candidates[i];
+      if (c->rejected) continue;
+      started++;
+      combo_clear(&alt);
+      combo_from_candidate(c, &alt);
+      MF_CALL_GOTO(table_copy(c->prediction, &alt.pred));
+      MF_CALL_GOTO(forward_selection(d, p, pb, mo, rec, isfinite(alt.holdout) ? train : NULL, o, &alt));
+      MF_CALL_GOTO(backward_elimination(p, pb, mo, rec, o, &alt));
+      if (cur.n == 0 || alt.bic < cur.bic) {
+        combo_clear(&cur);
+        cur = alt;
+        alt.pred = NULL;
+      }
+    }
+    combo_clear(&alt);
+    memset(&alt, 0, sizeof alt);
   } else {                         /* the closest partial explanation: the best single fit */
     for (int i = 0; i < d->n_candidates && best_partial < 0; ++i)
       if (!d->candidates[i].failed && d->candidates[i].delta_bic < 0) best_partial = i;
@@ -1312,6 +1337,7 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
   }
 done:
   combo_clear(&cur);
+  combo_clear(&alt);
   mf_table_destroy(&train);
   mf_free(res_obs);
   return err;
