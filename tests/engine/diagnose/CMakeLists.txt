@@ -9,3 +9,13 @@ add_executable(test_sheet_diagnose test_sheet_diagnose.c)
 target_link_libraries(test_sheet_diagnose PRIVATE magfold_lib)
 add_test(NAME sheet.diagnose COMMAND test_sheet_diagnose ${CMAKE_SOURCE_DIR})
 set_tests_properties(sheet.diagnose PROPERTIES LABELS "sheet;validation")
+# Honest verdicts (honest.py): two concealed effects named together; FE-made recordings
+# diagnosed with the MEK (model-form flag, no sample defect); a field 10 deg off (unexplained);
+# an FE diagnosis on a coarse mesh (the discretisation-error guard).
+foreach(case two fe-made field mesh)
+  string(REPLACE "-" "_" tname ${case})
+  add_test(NAME diagnosis.honest.${tname}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/honest.py $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/honest-${case} --only ${case})
+  set_tests_properties(diagnosis.honest.${tname} PROPERTIES LABELS "validation" TIMEOUT 600)
+endforeach()
