@@ -368,6 +368,14 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
     MF_CALL_GOTO(mf_json_end(j));
     MF_CALL_GOTO(mf_json_end(j));
   } else MF_CALL_GOTO(mf_json_null(j, "closest"));
+  if (d->n_alt > 0 && d->n_effects > 0) {                   /* a rival within delta BIC 10 */
+    MF_CALL_GOTO(mf_json_begin_object(j, "alternative"));
+    MF_CALL_GOTO(mf_json_begin_array(j, "effects"));
+    for (int e = 0; e < d->n_alt; ++e) MF_CALL_GOTO(write_effect(j, &d->alt[e], NULL, NAN));
+    MF_CALL_GOTO(mf_json_end(j));
+    MF_CALL_GOTO(mf_json_number(j, "delta_bic", d->alt_delta_bic));
+    MF_CALL_GOTO(mf_json_end(j));
+  } else MF_CALL_GOTO(mf_json_null(j, "alternative"));
   MF_CALL_GOTO(mf_json_string(j, "where", d->unexplained ? d->residual_where : d->where));
   MF_CALL_GOTO(mf_json_string(j, "advice", d->advice));
   MF_CALL_GOTO(mf_json_bool(j, "model_form_suspect", d->model_form_suspect));

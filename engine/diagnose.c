@@ -627,6 +627,16 @@ static int combo_has(const combo *cb, const mf_candidate *c) {
   return 0;
 }
 
+static int same_effects(const combo *a, const combo *b) {
+  if (a->n != b->n) return 0;
+  for (int i = 0; i < a->n; ++i) {
+    int found = 0;
+    for (int j = 0; j < b->n; ++j) found |= a->info[i] == b->info[j] && a->loc[i] == b->loc[j];
+    if (!found) return 0;
+  }
+  return 1;
+}
+
 /* The single-effect candidates a second or third effect is drawn from. The first effect masks
  * the second in the single-effect ranking (in `synth accordion4 --effect crease-stiffness:1=2
  * --effect hinge-stiffening=2` the true crease-stiffness:1 ranks 10th of 14 alone, with a
@@ -638,8 +648,16 @@ static int second_effect_limit(const mf_model_options *mo) { return mo && mo->en
  * BIC most, provided it clears the margin (delta BIC < -min_delta_bic), sits on no bound,
  * improves the rms by a quarter of the noise and predicts the held-out rows better than the
  * current model by a quarter of the noise; up to MF_DIAG_MAX_EFFECTS effects. */
+static void keep_rival(combo *rival, const combo *t) {
+  if (rival->n == 0 || t->bic < rival->bic) {
+    *rival = *t;
+    rival->pred = NULL;
+  }
+}
+
 static int forward_selection(const mf_diagnosis *d, const mf_pattern *p, const mf_pattern *pb, const mf_model_options *mo,
-                             const mf_table *rec, const mf_table *train, const mf_diagnose_options *o, combo *cur) {
+                             const mf_table *rec, const mf_table *train, const mf_diagnose_options *o, combo *cur,
+                             combo *rival) {
   int err = 0, K = second_effect_limit(mo);
   combo *trial = NULL;
   int *order = NULL;
@@ -681,6 +699,8 @@ static int forward_selection(const mf_diagnosis *d, const mf_pattern *p, const m
       }
       pick = order[i];
     }
+    for (int i = 0; pick >= 0 && i < nt; ++i)       /* the best other addition: a rival model */
+      if (order[i] != pick && !trial[order[i]].on_bound) { keep_rival(rival, &trial[order[i]]); break; }
     if (pick >= 0) {
       combo_clear(cur);
       *cur = trial[pick];
@@ -1220,9 +1240,10 @@ static void explain_more(mf_diagnosis *d) {
 static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern *pb, const mf_model_options *mo,
                          const mf_table *rec, const mf_diagnose_options *o) {
   int err = 0;
-  combo cur, alt;
+  combo cur, alt, rival;
   memset(&cur, 0, sizeof cur);
   memset(&alt, 0, sizeof alt);
+  memset(&rival, 0, sizeof rival);
   mf_table *train = NULL;
   double *res_obs = NULL;
   const mf_table *mpred = d->baseline_prediction;
@@ -1245,13 +1266,14 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
       combo_clear(&alt);
       combo_from_candidate(c, &alt);
       MF_CALL_GOTO(table_copy(c->prediction, &alt.pred));
-      MF_CALL_GOTO(forward_selection(d, p, pb, mo, rec, isfinite(alt.holdout) ? train : NULL, o, &alt));
+      MF_CALL_GOTO(forward_selection(d, p, pb, mo, rec, isfinite(alt.holdout) ? train : NULL, o, &alt, &rival));
       MF_CALL_GOTO(backward_elimination(p, pb, mo, rec, o, &alt));
       if (cur.n == 0 || alt.bic < cur.bic) {
+        if (cur.n > 0) keep_rival(&rival, &cur);
         combo_clear(&cur);
         cur = alt;
         alt.pred = NULL;
-      }
+      } else if (!same_effects(&alt, &cur)) keep_rival(&rival, &alt);
     }
     combo_clear(&alt);
     memset(&alt, 0, sizeof alt);
@@ -1312,6 +1334,27 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
   }
   explain_more(d);
   /* two explanations within delta BIC 10: which measurement tells them apart */
+  combo best;
+  memset(&best, 0, sizeof best);
+  best.n = d->n_effects;
+  for (int e = 0; e < d->n_effects; ++e) {
+    best.info[e] = mf_effect_find(d->effects[e].effect);
+    best.loc[e] = d->effects[e].location;
+    memcpy(best.v[e], d->effects[e].value, sizeof best.v[e]);
+  }
+  best.E = d->model_baseline_value;
+  if (d->n_effects > 1 && rival.n > 0 && !same_effects(&rival, &best) && rival.bic - d->model_bic < o->min_delta_bic) {
+    d->n_alt = rival.n;
+    combo_to_effects(&rival, d->alt);
+    d->alt_delta_bic = rival.bic - d->model_bic;
+    char nm[256];
+    effects_words(d->alt, d->n_alt, nm, sizeof nm);
+    size_t len = strlen(nm);
+    snprintf(nm + len, sizeof nm - len, " (delta BIC %.1f)", d->alt_delta_bic);
+    MF_CALL_GOTO(measurement_advice(d, p, pb, mo, rec, &best, &rival, nm));
+    len = strlen(d->explanation);
+    snprintf(d->explanation + len, sizeof d->explanation - len, " Not clearly distinguishable from %s.", nm);
+  }
   if (d->n_effects > 0 && !d->advice[0]) {
     for (int i = 0; i < d->n_candidates; ++i) {
       const mf_candidate *c = &d->candidates[i];
@@ -1319,16 +1362,10 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
       int in = 0;
       for (int e = 0; e < d->n_effects; ++e) in |= strcmp(d->effects[e].effect, c->effect) == 0 && d->effects[e].location == c->location;
       if (in || c->bic - d->model_bic >= o->min_delta_bic) continue;
-      combo best;
-      memset(&best, 0, sizeof best);
-      best.n = d->n_effects;
-      for (int e = 0; e < d->n_effects; ++e) {
-        best.info[e] = mf_effect_find(d->effects[e].effect);
-        best.loc[e] = d->effects[e].location;
-        memcpy(best.v[e], d->effects[e].value, sizeof best.v[e]);
-      }
-      best.E = d->model_baseline_value;
       combo_from_candidate(c, &alt);
+      d->n_alt = 1;
+      combo_to_effects(&alt, d->alt);
+      d->alt_delta_bic = c->bic - d->model_bic;
       char nm[96];
       snprintf(nm, sizeof nm, "%s%s%.0d (delta BIC %.1f)", c->effect, c->location ? ":" : "", c->location, c->bic - d->model_bic);
       MF_CALL_GOTO(measurement_advice(d, p, pb, mo, rec, &best, &alt, nm));

@@ -332,6 +332,10 @@ typedef struct {
                                    2x finer in each direction; NaN when not estimated */
   double fine_dof_density;    /**< the finer mesh's nodes per mm^2 (0 when not estimated) */
   char advice[512];           /**< what to measure or change next ("" when nothing to say) */
+  int n_alt;                  /**< effects of the closest rival of the verdict's model (a model
+                                   within delta BIC min_delta_bic of it; 0: none that close) */
+  mf_diag_effect alt[MF_DIAG_MAX_EFFECTS];
+  double alt_delta_bic;       /**< the rival's BIC - the verdict model's BIC (>= 0) */
 } mf_diagnosis;
 
 void mf_diagnosis_destroy(mf_diagnosis **d);
