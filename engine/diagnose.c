@@ -844,6 +844,13 @@ static void units_of(mf_diagnosis *d, int weighted) {
   snprintf(d->rms_units, sizeof d->rms_units, "%s", weighted ? "sd" : deg ? "deg" : mm ? "mm" : "mN");
 }
 
+/* the chi2 test of assess_model on an rms alone (no residual structure) */
+static int fits_noise(const mf_diagnosis *d, double rms, int np_model) {
+  if (!(d->noise > 0) || d->n_points <= np_model) return 1;
+  double ndof = (double)(d->n_points - np_model), chi2 = rms * rms * d->n_points / (d->noise * d->noise);
+  return chi2 <= ndof + 3.0 * sqrt(2.0 * ndof) || rms <= (d->noise_estimated ? 1.5 : 1.25) * d->noise;
+}
+
 /* Does the best model (prediction pred, np_model parameters) still miss clearly?
  * chi2 = rss / noise^2 against its distribution for pure noise, chi2(n_dof) with mean n_dof and
  * sd sqrt(2 n_dof): a miss needs chi2 > n_dof + 3 sqrt(2 n_dof) (p ~ 0.002 for the n here) and
@@ -1274,6 +1281,9 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
         cur = alt;
         alt.pred = NULL;
       } else if (!same_effects(&alt, &cur)) keep_rival(&rival, &alt);
+      int npm = 1;
+      for (int e = 0; e < cur.n; ++e) npm += cur.info[e]->n_params;
+      if (fits_noise(d, cur.rms, npm)) break;     /* it fits at the noise: no other start needed */
     }
     combo_clear(&alt);
     memset(&alt, 0, sizeof alt);
