@@ -930,10 +930,11 @@ done:
 /* The model-form check of the MEK (rigid links joined by elastic hinges): a recording made by a
  * richer model leaves a smooth residual on every crease (runs z < -3 and each fold's residual
  * rms above half the largest), or is "explained" by an effect that changes the prediction by
- * less than the MEK's own idealisation error. That error, measured as the rms difference
- * between FE-made (magfold synth --engine fe, noise-free) and MEK-fitted responses of the
- * shipped patterns, is 0.5-3 % of the response (docs/diagnosis.md); an effect that changes the
- * prediction by less than MF_MODEL_FORM_FRACTION of the response is not told apart from it. */
+ * less than the MEK's own idealisation error. That error (the MEK-FE gap of mek_fe_gap below,
+ * over the rms of the recorded response about its mean) measured 1.4-2.3 % on accordion4,
+ * zigzag6 and acc3 and 15 % on the doubly clamped accordion2 (docs/diagnosis.md); an effect
+ * that changes the prediction by less than MF_MODEL_FORM_FRACTION of the response is not told
+ * apart from it. The single-effect suite's effects change it by 8.6 % or more. */
 #define MF_MODEL_FORM_FRACTION 0.03
 
 static int is_mek(const mf_model_options *mo, const mf_pattern *p) {
