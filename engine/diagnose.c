@@ -1242,6 +1242,57 @@ static void explain_more(mf_diagnosis *d) {
            d->model_form_suspect ? " The MEK's rigid-link idealisation may be the cause: rerun with --engine fe." : "");
 }
 
+/* Two explanations within delta BIC 10 of each other: which measurement tells them apart
+ * (the rival: a combined verdict's best other model, else the best other eligible single
+ * candidate). */
+static int advise_rival(mf_diagnosis *d, const mf_pattern *p, const mf_pattern *pb, const mf_model_options *mo,
+                        const mf_table *rec, const mf_diagnose_options *o, const combo *rivalp) {
+  int err = 0;
+  combo alt, rival = *rivalp;
+  memset(&alt, 0, sizeof alt);
+  rival.pred = NULL;
+  combo best;
+  memset(&best, 0, sizeof best);
+  best.n = d->n_effects;
+  for (int e = 0; e < d->n_effects; ++e) {
+    best.info[e] = mf_effect_find(d->effects[e].effect);
+    best.loc[e] = d->effects[e].location;
+    memcpy(best.v[e], d->effects[e].value, sizeof best.v[e]);
+  }
+  best.E = d->model_baseline_value;
+  if (d->n_effects > 1 && rival.n > 0 && !same_effects(&rival, &best) && rival.bic - d->model_bic < o->min_delta_bic) {
+    d->n_alt = rival.n;
+    combo_to_effects(&rival, d->alt);
+    d->alt_delta_bic = rival.bic - d->model_bic;
+    char nm[256];
+    effects_words(d->alt, d->n_alt, nm, sizeof nm);
+    size_t len = strlen(nm);
+    snprintf(nm + len, sizeof nm - len, " (delta BIC %.1f)", d->alt_delta_bic);
+    MF_CALL_GOTO(measurement_advice(d, p, pb, mo, rec, &best, &rival, nm));
+    len = strlen(d->explanation);
+    snprintf(d->explanation + len, sizeof d->explanation - len, " Not clearly distinguishable from %s.", nm);
+  }
+  if (d->n_effects > 0 && !d->advice[0]) {
+    for (int i = 0; i < d->n_candidates; ++i) {
+      const mf_candidate *c = &d->candidates[i];
+      if (c->rejected) continue;
+      int in = 0;
+      for (int e = 0; e < d->n_effects; ++e) in |= strcmp(d->effects[e].effect, c->effect) == 0 && d->effects[e].location == c->location;
+      if (in || c->bic - d->model_bic >= o->min_delta_bic) continue;
+      combo_from_candidate(c, &alt);
+      d->n_alt = 1;
+      combo_to_effects(&alt, d->alt);
+      d->alt_delta_bic = c->bic - d->model_bic;
+      char nm[96];
+      snprintf(nm, sizeof nm, "%s%s%.0d (delta BIC %.1f)", c->effect, c->location ? ":" : "", c->location, c->bic - d->model_bic);
+      MF_CALL_GOTO(measurement_advice(d, p, pb, mo, rec, &best, &alt, nm));
+      break;
+    }
+  }
+done:
+  return err;
+}
+
 /* The verdict beyond the single-effect ranking: forward selection and backward elimination
  * from the single winner, the best model's adequacy (chi2, runs), the model-form and mesh
  * guards, the measurement advice. */
@@ -1344,45 +1395,7 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
       snprintf(d->advice, sizeof d->advice, "The MEK's rigid-link idealisation may be the cause: rerun with --engine fe.");
   }
   explain_more(d);
-  /* two explanations within delta BIC 10: which measurement tells them apart */
-  combo best;
-  memset(&best, 0, sizeof best);
-  best.n = d->n_effects;
-  for (int e = 0; e < d->n_effects; ++e) {
-    best.info[e] = mf_effect_find(d->effects[e].effect);
-    best.loc[e] = d->effects[e].location;
-    memcpy(best.v[e], d->effects[e].value, sizeof best.v[e]);
-  }
-  best.E = d->model_baseline_value;
-  if (d->n_effects > 1 && rival.n > 0 && !same_effects(&rival, &best) && rival.bic - d->model_bic < o->min_delta_bic) {
-    d->n_alt = rival.n;
-    combo_to_effects(&rival, d->alt);
-    d->alt_delta_bic = rival.bic - d->model_bic;
-    char nm[256];
-    effects_words(d->alt, d->n_alt, nm, sizeof nm);
-    size_t len = strlen(nm);
-    snprintf(nm + len, sizeof nm - len, " (delta BIC %.1f)", d->alt_delta_bic);
-    MF_CALL_GOTO(measurement_advice(d, p, pb, mo, rec, &best, &rival, nm));
-    len = strlen(d->explanation);
-    snprintf(d->explanation + len, sizeof d->explanation - len, " Not clearly distinguishable from %s.", nm);
-  }
-  if (d->n_effects > 0 && !d->advice[0]) {
-    for (int i = 0; i < d->n_candidates; ++i) {
-      const mf_candidate *c = &d->candidates[i];
-      if (c->rejected) continue;
-      int in = 0;
-      for (int e = 0; e < d->n_effects; ++e) in |= strcmp(d->effects[e].effect, c->effect) == 0 && d->effects[e].location == c->location;
-      if (in || c->bic - d->model_bic >= o->min_delta_bic) continue;
-      combo_from_candidate(c, &alt);
-      d->n_alt = 1;
-      combo_to_effects(&alt, d->alt);
-      d->alt_delta_bic = c->bic - d->model_bic;
-      char nm[96];
-      snprintf(nm, sizeof nm, "%s%s%.0d (delta BIC %.1f)", c->effect, c->location ? ":" : "", c->location, c->bic - d->model_bic);
-      MF_CALL_GOTO(measurement_advice(d, p, pb, mo, rec, &best, &alt, nm));
-      break;
-    }
-  }
+  MF_CALL_GOTO(advise_rival(d, p, pb, mo, rec, o, &rival));
 done:
   combo_clear(&cur);
   combo_clear(&alt);
