@@ -294,7 +294,8 @@ typedef struct {
   char where[256];            /**< e.g. "creases 2-3, grows with field" */
   int n_candidates;
   mf_candidate *candidates;   /**< sorted best (lowest BIC) first */
-  int verdict;                /**< index of the winning candidate, -1 for none */
+  int verdict;                /**< index of the single candidate of the verdict's first effect, -1 for
+                                   none and unexplained (the verdict's effects: effects[]) */
   int runner_up;              /**< an eligible candidate within 2 of the winner's BIC (the data
                                    cannot tell them apart), -1 when the verdict is clear */
   double rms_before, rms_after;
@@ -344,7 +345,12 @@ void mf_diagnosis_destroy(mf_diagnosis **d);
  *  catalog effect (every location for located ones) on top, rank by BIC, reject fits on a
  *  bound or within noise, check the eligible ones on held-out rows (every third row of a
  *  recording of 9 or more: fitted on the rest, they must predict those better than the
- *  baseline does), name the winner or "none". */
+ *  baseline does). From the winner, forward selection adds effects (all parameters refitted
+ *  jointly, up to MF_DIAG_MAX_EFFECTS) and backward elimination drops those that no longer
+ *  earn their place; the best model is tested against the noise (chi2, runs test) and, for
+ *  the MEK, against its own model-form error, for the FE against the mesh's discretisation
+ *  error (one extra solve on a mesh 2x finer). The verdict: the effects, "none", or
+ *  unexplained with the closest partial explanation (docs/diagnosis.md). */
 int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
                 mf_diagnosis **out);
 
