@@ -260,6 +260,19 @@ typedef struct {
   mf_table *prediction; /**< prediction at the recording's rows */
 } mf_candidate;
 
+/** One effect of a verdict (or of the closest partial explanation): a catalog effect at a
+ *  location with the values of the joint fit of the whole model. */
+typedef struct {
+  char effect[64];      /**< catalog name */
+  int location;         /**< crease or patch number, 0 when not located */
+  int n_params;
+  char pname[2][64];    /**< full parameter names, e.g. "crease-stiffness:3" */
+  double value[2], sigma[2];
+} mf_diag_effect;
+
+/** Effects a combined verdict may hold (forward selection stops there). */
+#define MF_DIAG_MAX_EFFECTS 3
+
 typedef struct {
   const char *baseline_param; /**< the one scale parameter of the baseline (default "E") */
   double min_delta_bic;       /**< clear margin: a verdict needs delta_bic below -this (default 10) */
@@ -286,7 +299,8 @@ typedef struct {
   char where[256];            /**< e.g. "creases 2-3, grows with field" */
   int n_candidates;
   mf_candidate *candidates;   /**< sorted best (lowest BIC) first */
-  int verdict;                /**< index of the winning candidate, -1 for none */
+  int verdict;                /**< index of the single candidate of the verdict's first effect, -1 for
+                                   none and unexplained (the verdict's effects: effects[]) */
   int runner_up;              /**< an eligible candidate within 2 of the winner's BIC (the data
                                    cannot tell them apart), -1 when the verdict is clear */
   double rms_before, rms_after;
@@ -295,6 +309,39 @@ typedef struct {
   mf_pattern *baseline_pattern; /**< the pattern the baseline ran on (owned): the input, or with
                                      --method mss the input with self-field 0 */
   char explanation[1024];
+  /* the best model: the baseline plus up to MF_DIAG_MAX_EFFECTS effects (forward selection
+   * by BIC with the hold-out check, then backward elimination), all parameters fitted jointly */
+  char rms_units[8];          /**< units of the rms and the noise: "deg", "mm", "mN" (unweighted;
+                                   "deg" whenever an angle is recorded) or "sd" (weighted by _sd) */
+  int n_effects;              /**< effects of the verdict: 0 for none and for unexplained */
+  mf_diag_effect effects[MF_DIAG_MAX_EFFECTS]; /**< in the order forward selection added them */
+  int n_model;                /**< effects of the best model (the verdict's, or the closest's) */
+  mf_diag_effect model[MF_DIAG_MAX_EFFECTS];
+  double model_baseline_value;/**< the baseline parameter refitted with the best model */
+  double model_rms, model_bic;/**< the best model's rms and BIC (the baseline's when n_model = 0) */
+  mf_table *model_prediction; /**< the best model's prediction (owned; NULL when n_model = 0) */
+  int unexplained;            /**< 1: the best model still misses clearly; no cause is named */
+  double chi2, chi2_limit;    /**< rss / noise^2 of the best model, and n_dof + 3 sqrt(2 n_dof) */
+  double runs_z;              /**< Wald-Wolfowitz runs test of the best model's residual signs along
+                                   B, pooled over the observables (z < -3: structured residual) */
+  char residual_where[256];   /**< where the best model's residual sits */
+  double residual_range[2];   /**< mT: where it exceeds twice the noise (NaN: nowhere) */
+  int model_form_suspect;     /**< 1: the MEK's rigid-link idealisation may explain the miss */
+  double model_form_gap;      /**< rms gap between the MEK and the FE (energy method) on the fitted
+                                   baseline, its rescaling removed (rms units); NaN when not run:
+                                   the FE runs only when the residual suggests a model-form error */
+  int unexplained_by;         /**< why unexplained: 1 the best model misses (chi2), 2 its effects are
+                                   within the MEK's model-form error, 3 within the discretisation error */
+  double explained_fraction;  /**< rms change of the prediction made by the effects / rms of the
+                                   recorded observables (NaN without effects) */
+  double discretisation_error;/**< FE: rms difference (rms units) of the fitted baseline on a mesh
+                                   2x finer in each direction; NaN when not estimated */
+  double fine_dof_density;    /**< the finer mesh's nodes per mm^2 (0 when not estimated) */
+  char advice[512];           /**< what to measure or change next ("" when nothing to say) */
+  int n_alt;                  /**< effects of the closest rival of the verdict's model (a model
+                                   within delta BIC min_delta_bic of it; 0: none that close) */
+  mf_diag_effect alt[MF_DIAG_MAX_EFFECTS];
+  double alt_delta_bic;       /**< the rival's BIC - the verdict model's BIC (>= 0) */
 } mf_diagnosis;
 
 void mf_diagnosis_destroy(mf_diagnosis **d);
@@ -303,7 +350,12 @@ void mf_diagnosis_destroy(mf_diagnosis **d);
  *  catalog effect (every location for located ones) on top, rank by BIC, reject fits on a
  *  bound or within noise, check the eligible ones on held-out rows (every third row of a
  *  recording of 9 or more: fitted on the rest, they must predict those better than the
- *  baseline does), name the winner or "none". */
+ *  baseline does). From the winner, forward selection adds effects (all parameters refitted
+ *  jointly, up to MF_DIAG_MAX_EFFECTS) and backward elimination drops those that no longer
+ *  earn their place; the best model is tested against the noise (chi2, runs test) and, for
+ *  the MEK, against its own model-form error, for the FE against the mesh's discretisation
+ *  error (one extra solve on a mesh 2x finer). The verdict: the effects, "none", or
+ *  unexplained with the closest partial explanation (docs/diagnosis.md). */
 int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table *rec, const mf_diagnose_options *opt,
                 mf_diagnosis **out);
 
