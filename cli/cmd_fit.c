@@ -346,6 +346,7 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   MF_CALL_GOTO(mf_json_end(j));
   MF_CALL_GOTO(mf_json_number(j, "discretisation_error", d->discretisation_error));
   if (d->fine_dof_density > 0) MF_CALL_GOTO(mf_json_number(j, "discretisation_dof_density", d->fine_dof_density));
+  if (d->fine_layers > 0) MF_CALL_GOTO(mf_json_int(j, "discretisation_layers", d->fine_layers));
   MF_CALL_GOTO(mf_json_begin_object(j, "verdict"));
   const mf_diag_effect *v = d->n_effects > 0 ? &d->effects[0] : NULL;
   MF_CALL_GOTO(mf_json_string(j, "effect", v ? v->effect : d->unexplained ? "unexplained" : "none"));
@@ -428,8 +429,8 @@ int cmd_diagnose(int argc, char **argv) {
          d->rms_units, d->noise, d->rms_units,
          d->noise_estimated ? "estimated from the data" : strcmp(d->rms_units, "sd") == 0 ? "residuals weighted by the _sd columns" : "from the _sd columns or --noise");
   if (isfinite(d->discretisation_error))
-    printf("Discretisation error of the baseline (the same fit on a mesh 2x finer, %.3g nodes/mm^2): rms %.3g %s.\n",
-           d->fine_dof_density, d->discretisation_error, d->rms_units);
+    printf("Discretisation error of the baseline (the same fit on a mesh 2x finer, %.3g nodes/mm^2%s): rms %.3g %s.\n",
+           d->fine_dof_density, d->fine_layers > 0 ? ", twice the layers" : "", d->discretisation_error, d->rms_units);
   if (d->baseline_rms > 1.5 * d->noise)
     printf("The mismatch: %s, between %.4g and %.4g mT.\n", d->where, d->field_range[0], d->field_range[1]);
   else

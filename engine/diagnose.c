@@ -1026,6 +1026,7 @@ static int mesh_guard(mf_diagnosis *d, const mf_pattern *pb, const mf_model_opti
   mf_table *fine = NULL;
   d->discretisation_error = NAN;
   d->fine_dof_density = 0.0;
+  d->fine_layers = 0;
   if (!mo || mo->engine != MF_ENGINE_FE || mo->fe_mesh) return 0;
   double base = mo->fe_dof_density;
   if (!(base > 0)) mf_mesh_defaults(pb, 0, &base, NULL);
@@ -1033,6 +1034,10 @@ static int mesh_guard(mf_diagnosis *d, const mf_pattern *pb, const mf_model_opti
   mf_model_options fo = *mo;
   fo.fe_dof_density = 4.0 * base;
   d->fine_dof_density = fo.fe_dof_density;
+  /* an MSS mesh in layers through the thinnest part (the default, or asked for): twice the layers */
+  int layers = mo->fe_layers > 0 ? mo->fe_layers : mo->fe_layers == 0 && !(mo->fe_dof_density > 0) ? MF_FE_MSS_LAYERS : 0;
+  d->fine_layers = mo->fe_method == MF_FE_MSS && layers > 0 ? 2 * layers : 0;
+  if (d->fine_layers > 0) fo.fe_layers = d->fine_layers;
   if (mf_model_create(pb, &fo, &m) != 0 || mf_model_set_param(m, d->baseline_param, d->baseline_value) != 0 ||
       mf_model_predict(m, rec, &fine) != 0) {
     if (mf_error_last()->code == MF_ERR_MEMORY) err = MF_ERR_MEMORY;
@@ -1377,9 +1382,14 @@ static int verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern 
     d->unexplained = 1;
     d->unexplained_by = 3;
     d->n_effects = 0;
+    char fine[96];
+    if (d->fine_layers > 0)
+      snprintf(fine, sizeof fine, "%.3g nodes/mm^2 with %d elements through the thinnest part", d->fine_dof_density,
+               d->fine_layers);
+    else snprintf(fine, sizeof fine, "--dof-density %.3g", d->fine_dof_density);
     snprintf(d->advice, sizeof d->advice, "The named physics improves the rms by %.3g %s, less than the discretisation error "
-             "of the mesh (%.3g %s): refine the mesh: --dof-density %.3g.", d->baseline_rms - d->model_rms, d->rms_units,
-             d->discretisation_error, d->rms_units, d->fine_dof_density);
+             "of the mesh (%.3g %s): refine the mesh (%s).", d->baseline_rms - d->model_rms, d->rms_units,
+             d->discretisation_error, d->rms_units, fine);
   }
   MF_CALL_GOTO(model_form_check(d, mo, pb, rec, res_obs));
   if (d->model_form_suspect && d->n_effects > 0 && d->explained_fraction < MF_MODEL_FORM_FRACTION) {

@@ -50,8 +50,8 @@ typedef struct {
   int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
   int fe_layers;           /**< FE MSS: elements through the thinnest part (substrate or patch) when the
                                 density's mesh has fewer: the structure in structured layers
-                                (mf_mesh_options.layers); 0 = default (4 when fe_dof_density is 0,
-                                none when it is given), < 0 = none */
+                                (mf_mesh_options.layers); 0 = default (MF_FE_MSS_LAYERS when
+                                fe_dof_density is 0, none when it is given), < 0 = none */
   double fe_air_box[2];    /**< FE MSS: air box / strip length and / thickness (0: Table 3, but at
                                 least 3 strip lengths along x and 2.5 along y: room to bend) */
   /* strips (MEK, FE energy method) and sheets: pseudo-arc-length continuation; zero = off / default */
@@ -68,6 +68,9 @@ typedef struct {
 enum { MF_FE_ZEEMAN = 0, MF_FE_MSS = 1 };
 
 void mf_model_options_default(mf_model_options *o);
+
+/** The FE Maxwell-stress default mesh: P2 elements through the thinnest part (docs/mss.md). */
+#define MF_FE_MSS_LAYERS 4
 
 /** Progress callback: done of total field steps; return non-zero to stop. */
 typedef int (*mf_progress_fn)(void *ctx, int done, int total);
@@ -337,6 +340,7 @@ typedef struct {
   double discretisation_error;/**< FE: rms difference (rms units) of the fitted baseline on a mesh
                                    2x finer in each direction; NaN when not estimated */
   double fine_dof_density;    /**< the finer mesh's nodes per mm^2 (0 when not estimated) */
+  int fine_layers;            /**< the finer mesh's elements through the thinnest part (MSS; 0: none) */
   char advice[512];           /**< what to measure or change next ("" when nothing to say) */
   int n_alt;                  /**< effects of the closest rival of the verdict's model (a model
                                    within delta BIC min_delta_bic of it; 0: none that close) */

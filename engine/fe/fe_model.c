@@ -9,7 +9,6 @@
 #include <string.h>
 
 #define K_OVER_G_DEFAULT 1000.0  /* bulk modulus when the pattern gives none (or nu = 0.5): K = 1000 G */
-#define FE_MSS_LAYERS 4          /* MSS default mesh: P2 elements through the thinnest part (docs/mss.md) */
 
 /* A linear-elastic material is the small-strain energy only when asked (verification); otherwise
  * it is the neo-Hookean solid with the same E and nu: identical at small strain, and objective
@@ -110,7 +109,7 @@ static int fe_mesh_setup(mf_fe *fe, const mf_pattern *p, const mf_model_options 
         if (opt->fe_air_box[c] > 0) mo.air_ratio[c] = opt->fe_air_box[c];
       /* the Maxwell stress of the magnet's own field is large (mu0 M^2 / 2) and its imbalance
        * across an unresolved thickness bends a thin strip: the default resolves the thinnest part */
-      mo.layers = opt->fe_layers > 0 ? opt->fe_layers : (opt->fe_layers == 0 && !(opt->fe_dof_density > 0) ? FE_MSS_LAYERS : 0);
+      mo.layers = opt->fe_layers > 0 ? opt->fe_layers : (opt->fe_layers == 0 && !(opt->fe_dof_density > 0) ? MF_FE_MSS_LAYERS : 0);
     }
     double density = mo.dof_density;
     if (!(density > 0)) mf_mesh_defaults(p, 0, &density, NULL);
