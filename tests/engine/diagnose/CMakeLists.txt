@@ -19,3 +19,5 @@ foreach(case two fe-made field mesh)
             ${CMAKE_CURRENT_BINARY_DIR}/honest-${case} --only ${case})
   set_tests_properties(diagnosis.honest.${tname} PROPERTIES LABELS "validation" TIMEOUT 600)
 endforeach()
+# the two that run FE models (65 s and 21 s in a release build) are left out of the sanitizer stage
+set_tests_properties(diagnosis.honest.fe_made diagnosis.honest.mesh PROPERTIES LABELS "validation;slow")
