@@ -18,7 +18,8 @@ Classes
          clamp            the clamp rotates elastically: an extra soft crease at the clamp
                           followed by a 1 mm non-magnetic holder (the first crease keeps its
                           stiffness), the recorded fold 1 measured from the rigid clamp;
-         patch-offset     one patch sits 1-3 mm from its stated place;
+         patch-offset     one patch sits 1-3 mm from its stated place (raised, when it does
+                          not matter, up to the room its creases leave);
   control no effect.
 
 Every effect must matter: each effect alone must move the baseline rms (`magfold fit
@@ -31,8 +32,9 @@ uniform field without gravity (every load is a pure torque, so the bending momen
 two patches does not depend on where they sit): an elastic clamp acts on the fold angles
 exactly like crease-stiffness:1 with factor 1/(1 + k1/k_clamp), and a patch moved by d acts
 exactly like crease-stiffness at the creases on either side with factors w/(w +- d) (checked
-with `magfold synth`: the fold angles agree to 1e-9 deg). For those, naming exactly that
-equivalent with the rms at the noise (<= 2x) is a correct answer, not a false cause.
+with `magfold synth`: the fold angles agree to 1e-9 deg for the moved patch, to 0.01 deg for
+the clamp with its 1 mm holder). For those, naming exactly that equivalent with the rms at
+the noise (<= 2x) is a correct answer, not a false cause.
 
 Per class: "all" (every concealed effect named, with its location, nothing else), "subset"
 (some named, nothing wrong), "unexplained" (verdict unexplained), "none" (nothing found),
