@@ -475,12 +475,12 @@ def main():
         print(f"  {'met ' if ok else 'MISS'} {g}: {what}")
     if table:
         with open(table + ".tmp", "w") as f:
-            f.write("| class | cases | all named | subset | unexplained | none | wrong (rms > 2x noise) | exact equivalent | model form flagged | diagnose s (mean / max) |\n")
-            f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+            f.write("| class | cases | all named | subset | unexplained | none | wrong (rms > 2x noise) | exact equivalent | model form flagged | right (class rule) | diagnose CPU s (mean / max) |\n")
+            f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
             for name, n, c, nok, nbad, nflag, tmean, tmax in summary:
                 f.write(f"| {name} | {n} | {c['all']} | {c['subset']} | {c['unexplained']} | {c['none']} | "
-                        f"{c['wrong']} ({nbad}) | {c['equivalent'] + c['equivalent subset']} | {nflag} | {tmean:.1f} / {tmax:.1f} |\n")
-            f.write("\n| case | class | concealed (synth) | creases | noise (deg) | B max (mT) | baseline rms | verdict | rms after | result | s |\n")
+                        f"{c['wrong']} ({nbad}) | {c['equivalent'] + c['equivalent subset']} | {nflag} | {nok}/{n} | {tmean:.1f} / {tmax:.1f} |\n")
+            f.write("\n| case | class | concealed (synth) | creases | noise (deg) | B max (mT) | baseline rms | verdict | rms after | result | CPU s |\n")
             f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
             for r in rows:
                 v = r["got"] + (" (model form flagged)" if r["flagged"] else "")
