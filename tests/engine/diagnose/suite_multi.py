@@ -49,8 +49,12 @@ The report is read in the verdict.effects form (verdict.unexplained, verdict.clo
 verdict.model_form_suspect, top-level noise) and, for older reports, in the single-effect
 form (verdict.effect, verdict.location, verdict.rms_after, noise_deg).
 
+Like suite.py, diagnose estimates the noise itself; --known-noise passes the true noise
+(`diagnose --noise`) instead, to tell the noise estimate's share in the misses. "rms > 2x
+noise" always compares with the true noise of the synthesis.
+
 usage: suite_multi.py MAGFOLD WORKDIR [--two N] [--three N] [--ooc N] [--controls N]
-                      [--seed S] [--table FILE]
+                      [--seed S] [--table FILE] [--known-noise]
 """
 import json
 import math
@@ -139,10 +143,13 @@ def baseline_rms(magfold, pat, rec):
     return float(m.group(1))
 
 
-def diagnose(magfold, pat, rec, rep):
-    """the report and the CPU seconds the diagnosis took"""
+def diagnose(magfold, pat, rec, rep, noise=None):
+    """the report and the CPU seconds the diagnosis took; noise: tell diagnose the noise"""
     t0 = os.times()
-    p = subprocess.run([magfold, "diagnose", pat, rec, "--report", rep, "--quiet"], capture_output=True, text=True)
+    cmd = [magfold, "diagnose", pat, rec, "--report", rep, "--quiet"]
+    if noise is not None:
+        cmd += ["--noise", f"{noise:.6g}"]
+    p = subprocess.run(cmd, capture_output=True, text=True)
     t1 = os.times()
     if p.returncode != 0:
         raise RuntimeError(f"diagnose {rec} -> exit {p.returncode}: {p.stderr.strip()}")
@@ -408,7 +415,7 @@ def main():
         print(__doc__)
         return 1
     magfold, work = args[0], args[1]
-    n_two, n_three, n_ooc, n_ctl, seed, table = 15, 5, 8, 8, SEED, None
+    n_two, n_three, n_ooc, n_ctl, seed, table, known_noise = 15, 5, 8, 8, SEED, None, False
     i = 2
     while i < len(args):
         if args[i] == "--two": n_two = int(args[i + 1]); i += 2
@@ -417,6 +424,7 @@ def main():
         elif args[i] == "--controls": n_ctl = int(args[i + 1]); i += 2
         elif args[i] == "--seed": seed = int(args[i + 1]); i += 2
         elif args[i] == "--table": table = args[i + 1]; i += 2
+        elif args[i] == "--known-noise": known_noise = True; i += 1
         else: print("unknown argument", args[i]); return 1
     os.makedirs(work, exist_ok=True)
     rng = random.Random(seed)
@@ -433,7 +441,8 @@ def main():
             c = ooc_case(magfold, work, idx, rng, kind)
         else:
             c = control_case(magfold, work, idx, rng)
-        r, dt = diagnose(magfold, c["pat"], c["rec"], os.path.join(work, f"case{idx:02d}.json"))
+        r, dt = diagnose(magfold, c["pat"], c["rec"], os.path.join(work, f"case{idx:02d}.json"),
+                         c["noise"] if known_noise else None)
         v = read_verdict(r)
         cat, ok, bad = classify(cls, c, v)
         row = dict(idx=idx, cls=cls, kind=kind or "", desc=c["desc"], n=c["g"]["n"], noise=c["noise"],
