@@ -182,7 +182,16 @@ def read_verdict(r):
     noise = r.get("noise", r.get("noise_deg"))
     return dict(named=named, unexplained=unexplained, flagged=bool(v.get("model_form_suspect", False)),
                 rms=rms, noise=noise, base_rms=r["baseline"]["rms"],
-                closest=(closest or {}).get("effect"))
+                closest=closest_label(closest))
+
+
+def closest_label(closest):
+    """the closest partial explanation of an unexplained verdict: one effect or several"""
+    if not closest:
+        return None
+    if isinstance(closest.get("effects"), list) and closest["effects"]:
+        return label([(e["effect"], e.get("location")) for e in closest["effects"]])
+    return label([(closest["effect"], closest.get("location"))]) if closest.get("effect") else None
 
 
 def label(named):
