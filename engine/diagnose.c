@@ -34,20 +34,50 @@ static int cmp_double(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* Robust noise from third differences along B of each observable column:
- * for white noise var(D3 y) = 20 sigma^2; the median of |D3 y| is 0.6745 sqrt(20) sigma. */
-static double estimate_noise(const mf_table *rec) {
-  int cb = mf_table_col(rec, "B_mT"), n = rec->n_rows, cnt = 0;
-  double *d = (double *)mf_malloc((size_t)(n * rec->n_cols + 1) * sizeof(double));
-  int *ord = (int *)mf_malloc((size_t)(n + 1) * sizeof(int));
-  double *y = (double *)mf_malloc((size_t)(n + 1) * sizeof(double));
-  double sigma = 0.0;
-  if (!d || !ord || !y) goto done;
+/* The rows in the order the noise is estimated along, as runs: ord [< 2n] the rows, run_end [*n_runs]
+ * one past each run's last entry. The recording's own order when it is a few monotone sweeps
+ * (up, down, up again: each run at least 4 rows, and together at least three quarters of
+ * the rows), so that a hysteresis loop or a change between sweeps (a drift in time) is not
+ * taken for noise; else one run of all rows sorted by B. */
+static void noise_order(const mf_table *rec, int cb, int *ord, int *run_end, int *n_runs) {
+  int n = rec->n_rows, k = 0, covered = 0, start = 0;
+  for (int i = 0; i < n; ++i) ord[i] = i;
+  *n_runs = 0;
+  for (int i = 1; i <= n; ++i) {                           /* maximal strictly monotone runs */
+    double d0 = i - start >= 2 ? mf_table_get(rec, start + 1, cb) - mf_table_get(rec, start, cb) : 0.0;
+    double d = i < n ? mf_table_get(rec, i, cb) - mf_table_get(rec, i - 1, cb) : 0.0;
+    int goes_on = i < n && d != 0.0 && (i - start < 2 || d * d0 > 0.0);
+    if (goes_on) continue;
+    int len = i - start;
+    if (len >= 4) {                                        /* rows start .. i-1 */
+      for (int j = start; j < i; ++j) ord[k++] = j;
+      run_end[(*n_runs)++] = k;
+      covered += len;
+    }
+    start = i < n && d != 0.0 ? i - 1 : i;               /* a turning row starts the next run */
+  }
+  if (*n_runs > 0 && 4 * covered >= 3 * n) return;
   for (int i = 0; i < n; ++i) ord[i] = i;
   for (int i = 1; i < n; ++i)                              /* rows by B (insertion sort, stable) */
     for (int j = i; j > 0 && mf_table_get(rec, ord[j], cb) < mf_table_get(rec, ord[j - 1], cb); --j) {
       int t = ord[j]; ord[j] = ord[j - 1]; ord[j - 1] = t;
     }
+  run_end[0] = n;
+  *n_runs = 1;
+}
+
+/* Robust noise from third differences along B of each observable column, within each run of
+ * noise_order: for white noise var(D3 y) = 20 sigma^2; the median of |D3 y| is
+ * 0.6745 sqrt(20) sigma. */
+static double estimate_noise(const mf_table *rec) {
+  int cb = mf_table_col(rec, "B_mT"), n = rec->n_rows, cnt = 0, n_runs = 0;
+  double *d = (double *)mf_malloc((size_t)(n * rec->n_cols + 1) * sizeof(double));
+  int *ord = (int *)mf_malloc((size_t)(2 * n + 1) * sizeof(int));   /* a turning row is in two runs */
+  int *run_end = (int *)mf_malloc((size_t)(n + 1) * sizeof(int));
+  double *y = (double *)mf_malloc((size_t)(n + 1) * sizeof(double));
+  double sigma = 0.0;
+  if (!d || !ord || !run_end || !y) goto done;
+  noise_order(rec, cb, ord, run_end, &n_runs);
   int have_deg = 0;
   for (int c = 0; c < rec->n_cols; ++c)
     if (strstr(rec->names[c], "_deg") && !strstr(rec->names[c], "_sd")) have_deg = 1;
@@ -56,12 +86,14 @@ static double estimate_noise(const mf_table *rec) {
     if (c == cb || strstr(nm, "_sd") || (strncmp(nm, "fold", 4) != 0 && strncmp(nm, "tip_", 4) != 0 && strcmp(nm, "force_mN") != 0))
       continue;
     if (have_deg && !strstr(nm, "_deg")) continue;     /* noise in degrees when angles are recorded */
-    int m = 0;
-    for (int i = 0; i < n; ++i) {
-      double v = mf_table_get(rec, ord[i], c);
-      if (isfinite(v)) y[m++] = v;
+    for (int q = 0, from = 0; q < n_runs; from = run_end[q++]) {
+      int m = 0;
+      for (int i = from; i < run_end[q]; ++i) {
+        double v = mf_table_get(rec, ord[i], c);
+        if (isfinite(v)) y[m++] = v;
+      }
+      for (int i = 0; i + 3 < m; ++i) d[cnt++] = fabs(y[i + 3] - 3 * y[i + 2] + 3 * y[i + 1] - y[i]);
     }
-    for (int i = 0; i + 3 < m; ++i) d[cnt++] = fabs(y[i + 3] - 3 * y[i + 2] + 3 * y[i + 1] - y[i]);
   }
   if (cnt >= 3) {
     qsort(d, (size_t)cnt, sizeof *d, cmp_double);
@@ -70,6 +102,7 @@ static double estimate_noise(const mf_table *rec) {
 done:
   mf_free(d);
   mf_free(ord);
+  mf_free(run_end);
   mf_free(y);
   return sigma;
 }
