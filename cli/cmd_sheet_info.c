@@ -54,6 +54,11 @@ void cli_sheet_info(const mf_pattern *p, const mf_model *m) {
   int nf = mf_sheet_n_faces(s);
   printf("  %d face%s (area %.6g %s^2), %d triangle%s\n", nf, nf == 1 ? "" : "s", area / (mpu * mpu), u, nt,
          nt == 1 ? "" : "s");
+  mf_sheet_snap_stats st = mf_sheet_snap_get(s);
+  if (st.tol > 0)
+    printf("  drawing tolerance %.3g %s: %d vertices merged, %d ends snapped onto creases, %d segments dropped "
+           "(shorter than it or drawn twice); largest move %.3g %s\n", st.tol / mpu, u, st.merged, st.snapped, st.dropped,
+           st.max_move / mpu, u);
   if (nf > 0) {
     printf("\nfaces\n  %5s %14s  %s\n", "face", "area", "vertices");
     for (int f = 0; f < nf; ++f) {
@@ -133,30 +138,46 @@ void cli_sheet_info(const mf_pattern *p, const mf_model *m) {
   if (mf_pattern_gravity3(p, g, NULL)) printf("gravity (%g, %g, %g) m/s^2\n", g[0], g[1], g[2]);
 }
 
-int cli_sheet_check(const mf_pattern *p, const char *src, int *warnings) {
+int cli_sheet_check(const mf_pattern *p, const char *src0, int *warnings) {
   const mf_sheet *s = mf_pattern_sheet(p);
+  mf_sheet_snap_stats st = mf_sheet_snap_get(s);
+  if (st.tol > 0) {
+    printf("%s: drawing tolerance %.3g mm: %d vertices merged, %d ends snapped onto creases, %d segments dropped\n", src0,
+           st.tol * 1e3, st.merged, st.snapped, st.dropped);
+    if (st.max_move > 0.1 * st.tol) {
+      printf("%s: warning: the drawing tolerance moved a point by %.3g mm, more than a tenth of the tolerance %.3g mm: check "
+             "that the merges are intended (or give --snap)\n", src0, st.max_move * 1e3, st.tol * 1e3);
+      (*warnings)++;
+    }
+  }
   for (int v = 0; v < mf_sheet_n_vertices(s); ++v) {
     mf_sheet_flat_lint l;
     MF_CALL(mf_sheet_vertex_lint(s, v, &l));
     if (!l.interior || l.n_folding == 0) continue;
-    char b[64];
+    char b[64], src[1200];
     vname(s, v, b, sizeof b);
     int line = mf_sheet_vertex_line(s, v);
+    if (line > 0) snprintf(src, sizeof src, "%s:%d", src0, line);
+    else { /* a vertex the geometry made (a crossing): no line of its own, so its place */
+      double xy[2];
+      mf_sheet_vertex(s, v, xy);
+      snprintf(src, sizeof src, "%s: (%.6g, %.6g) mm", src0, xy[0] * 1e3, xy[1] * 1e3);
+    }
     if (l.n_folding % 2 != 0) {
-      printf("%s:%d: warning: vertex %s has %d folding creases; a flat-foldable vertex has an even number (Kawasaki)\n", src,
-             line, b, l.n_folding);
+      printf("%s: warning: vertex %s has %d folding creases; a flat-foldable vertex has an even number (Kawasaki)\n", src,
+             b, l.n_folding);
       (*warnings)++;
       continue;
     }
     if (l.kawasaki * 180 / MF_PI > KAWASAKI_TOL_DEG) {
-      printf("%s:%d: warning: vertex %s is not flat-foldable (Kawasaki): alternate sector angles sum to %.4f and %.4f deg, "
-             "not 180 each (tolerance %g deg)\n", src, line, b, l.even_sum * 180 / MF_PI, l.odd_sum * 180 / MF_PI,
+      printf("%s: warning: vertex %s is not flat-foldable (Kawasaki): alternate sector angles sum to %.4f and %.4f deg, "
+             "not 180 each (tolerance %g deg)\n", src, b, l.even_sum * 180 / MF_PI, l.odd_sum * 180 / MF_PI,
              KAWASAKI_TOL_DEG);
       (*warnings)++;
     }
     if (l.n_u == 0 && abs(l.n_m - l.n_v) != 2) {
-      printf("%s:%d: warning: vertex %s is not flat-foldable (Maekawa): %d mountain and %d valley creases, |M - V| = %d, "
-             "not 2\n", src, line, b, l.n_m, l.n_v, abs(l.n_m - l.n_v));
+      printf("%s: warning: vertex %s is not flat-foldable (Maekawa): %d mountain and %d valley creases, |M - V| = %d, "
+             "not 2\n", src, b, l.n_m, l.n_v, abs(l.n_m - l.n_v));
       (*warnings)++;
     }
   }

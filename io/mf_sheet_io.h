@@ -40,6 +40,12 @@ int mf_sheet_write_vtu(const mf_sheet *s, const double *xyz, const double *B, in
  *  along +z without values. */
 int mf_sheet_import_defaults(mf_pattern *p, mf_sheet *s);
 
+/** The drawing tolerance of the following imports of SVG and foreign FOLD files (process-wide;
+ *  docs/sheet-format.md, "Tolerance"): abs_m > 0 an absolute tolerance in m, else rel > 0 a
+ *  fraction of the drawing's bounding-box diagonal; both 0: the default MF_SHEET_SNAP_REL. */
+int mf_sheet_import_set_snap(double abs_m, double rel);
+/** The tolerance (m) for a drawing of bounding-box diagonal diag (m). */
+double mf_sheet_import_snap(double diag);
 /** FOLD 1.1 (JSON): read a crease pattern (magfold: keys restore everything magfold wrote).
  *  *out: mf_pattern_destroy. Errors "FILE:LINE: key[index] ...", MF_ERR_INPUT. */
 int mf_fold_read(const char *path, mf_pattern **out);

@@ -102,3 +102,20 @@ done:
   mf_pattern_destroy(&q);
   return err;
 }
+
+/* ---- the drawing tolerance of imports ---- */
+
+static double snap_abs, snap_rel; /* set by the command line before reading (mf_sheet_import_set_snap) */
+
+int mf_sheet_import_set_snap(double abs_m, double rel) {
+  MF_CHECK(isfinite(abs_m) && abs_m >= 0 && isfinite(rel) && rel >= 0 && rel < 1, MF_ERR_USAGE,
+           "snap tolerance %g m / %g of the diagonal must be >= 0 (and the fraction < 1)", abs_m, rel);
+  snap_abs = abs_m;
+  snap_rel = rel;
+  return 0;
+}
+
+double mf_sheet_import_snap(double diag) {
+  if (snap_abs > 0) return snap_abs;
+  return (snap_rel > 0 ? snap_rel : MF_SHEET_SNAP_REL) * diag;
+}

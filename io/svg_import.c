@@ -56,8 +56,10 @@ typedef struct { double a, b, c, d, e, f; } xform; /* x' = a x + c y + e, y' = b
 typedef struct {
   int has_stroke;      /* 0 unset (inherit), 1 a colour, 2 none */
   int rgb[3];
-  int has_opacity;
+  int has_opacity;      /* stroke-opacity (inherited) */
   double opacity;
+  int has_eopacity;     /* opacity of the element itself (not inherited, as in CSS) */
+  double eopacity;
 } paint;
 
 typedef struct {
@@ -316,13 +318,19 @@ static int apply_decl(sr *r, const char *name, size_t ln, const char *val, paint
     int k = parse_color(v, pt->rgb);
     if (k == 2) return SBAD(r, "stroke colour \"%.40s\" is not understood (give #rgb, #rrggbb, rgb(...) or a colour name)", v);
     pt->has_stroke = k == 0 ? 1 : 2;
-  } else if (ln == 14 && strncmp(name, "stroke-opacity", 14) == 0) {
+  } else if ((ln == 14 && strncmp(name, "stroke-opacity", 14) == 0) || (ln == 7 && strncmp(name, "opacity", 7) == 0)) {
     const char *p = skip_sep(v);
     double o;
-    if (svg_number(&p, &o) || *skip_sep(p)) return SBAD(r, "stroke-opacity \"%.40s\" is not a number", v);
-    if (!(o >= 0 && o <= 1)) return SBAD(r, "stroke-opacity %g must lie in [0, 1] (x 180 deg = the target angle)", o);
-    pt->has_opacity = 1;
-    pt->opacity = o;
+    if (svg_number(&p, &o) || *skip_sep(p)) return SBAD(r, "%.*s \"%.40s\" is not a number", (int)ln, name, v);
+    if (!(o >= 0 && o <= 1))
+      return SBAD(r, "%.*s %g must lie in [0, 1] (opacity x stroke-opacity x 180 deg = the target angle)", (int)ln, name, o);
+    if (ln == 7) {
+      pt->has_eopacity = 1;
+      pt->eopacity = o;
+    } else {
+      pt->has_opacity = 1;
+      pt->opacity = o;
+    }
   }
   return 0;
 }
@@ -332,6 +340,8 @@ static int read_paint(sr *r, const xmlNode *n, paint *pt) {
   if (s) MF_CALL(apply_decl(r, "stroke", 6, s, pt));
   s = sattr(n, "stroke-opacity");
   if (s) MF_CALL(apply_decl(r, "stroke-opacity", 14, s, pt));
+  s = sattr(n, "opacity");
+  if (s) MF_CALL(apply_decl(r, "opacity", 7, s, pt));
   s = sattr(n, "style");
   if (!s) return 0;
   char buf[512];
@@ -374,8 +384,9 @@ static int add_seg(sr *r, const xform *m, double x0, double y0, double x1, doubl
   s->y1 = m->b * x1 + m->d * y1 + m->f;
   s->kind = (mf_edge_kind)kind;
   s->target = NAN;
-  if (pt->has_opacity && (kind == MF_EDGE_MOUNTAIN || kind == MF_EDGE_VALLEY))
-    s->target = (kind == MF_EDGE_MOUNTAIN ? -1 : 1) * pt->opacity * MF_PI;
+  if ((pt->has_opacity || pt->has_eopacity) && (kind == MF_EDGE_MOUNTAIN || kind == MF_EDGE_VALLEY))
+    s->target = (kind == MF_EDGE_MOUNTAIN ? -1 : 1) * (pt->has_opacity ? pt->opacity : 1) *
+                (pt->has_eopacity ? pt->eopacity : 1) * MF_PI;
   s->line = r->line;
   snprintf(s->elem, sizeof s->elem, "%s", elem);
   return 0;
@@ -486,6 +497,7 @@ static int walk(sr *r, const xmlNode *n, xform m, paint pt, int depth) {
       cm = mul(m, tt);
     }
     paint cp = pt;
+    cp.has_eopacity = 0; /* opacity is not inherited (Origami Simulator reads the element's own) */
     MF_CALL(read_paint(r, c, &cp));
     if (strcmp(name, "g") == 0 || strcmp(name, "a") == 0 || strcmp(name, "switch") == 0 || strcmp(name, "svg") == 0) {
       if (depth >= MAX_DEPTH) return SBAD(r, "groups nest deeper than %d levels", MAX_DEPTH);
@@ -638,7 +650,9 @@ static int build_sheet(sr *r, mf_pattern *p) {
     }
   }
   double mm = r->unit_mm * 1e-3; /* m per user unit */
-  double size = hypot(hi[0] - lo[0], hi[1] - lo[1]) * mm, tol = 1e-6 * size;
+  /* points that are one to rounding (1e-12 of the size) are one vertex here; the drawing
+   * tolerance (mf_sheet_snap) merges and snaps the rest */
+  double size = hypot(hi[0] - lo[0], hi[1] - lo[1]) * mm, tol = 1e-12 * size;
   chain_hash grid = {0, NULL, NULL, 0}, eh = {0, NULL, NULL, 0};
   MF_CALL(mf_sheet_create(&s));
   MF_CALL_GOTO(mf_sheet_import_defaults(p, s));
@@ -667,6 +681,7 @@ static int build_sheet(sr *r, mf_pattern *p) {
     MF_CALL_GOTO(mf_sheet_add_edge(s, &e, &k));
     chain_add(&eh, mix2(e.v[0] < e.v[1] ? e.v[0] : e.v[1], e.v[0] < e.v[1] ? e.v[1] : e.v[0]), k);
   }
+  MF_CALL_GOTO(mf_sheet_snap(s, mf_sheet_import_snap(size), r->file));
   MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
 done:
   chain_free(&grid);

@@ -162,6 +162,30 @@ int mf_sheet_n_creases(const mf_sheet *s);
 /** Edge index of crease k (1-based), or -1. */
 int mf_sheet_crease_edge(const mf_sheet *s, int k);
 
+/* ---- drawing tolerance (imported crease patterns) ---- */
+
+/** What mf_sheet_snap did: the tolerance (m), vertices merged into another, crease ends put
+ *  onto a crease they nearly touch, segments dropped as shorter than the tolerance (or
+ *  drawn twice in one colour), and the largest distance a point moved (m). */
+typedef struct {
+  double tol;
+  int merged, snapped, dropped;
+  double max_move;
+} mf_sheet_snap_stats;
+
+/** The tolerance model of drawings (docs/sheet-format.md, "Tolerance"): vertices closer than
+ *  tol (m, > 0) merge into the lowest-numbered one (transitively), edges whose ends merged
+ *  are dropped, an edge drawn twice is kept once, and a vertex within tol of another edge's
+ *  interior moves onto it (mf_sheet_build then splits that edge exactly). Two edges of
+ *  different assignments that a merge would make one are refused (MF_ERR_INPUT, naming both
+ *  lines, `source` the file name). Call before mf_sheet_build, on a sheet without faces; the
+ *  statistics are kept on the sheet (mf_sheet_snap_get). */
+int mf_sheet_snap(mf_sheet *s, double tol, const char *source);
+/** The statistics of the last mf_sheet_snap (all zero when it was not called). */
+mf_sheet_snap_stats mf_sheet_snap_get(const mf_sheet *s);
+/** Default tolerance of imported drawings, relative to the drawing's bounding-box diagonal. */
+#define MF_SHEET_SNAP_REL 3e-5
+
 /* ---- derived geometry (plain C, no CGAL) ---- */
 
 /** Signed area of face f (m^2; > 0 as stored CCW) and its centroid (may be NULL). */

@@ -3,6 +3,7 @@
 #include "mf_sheet.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct {
@@ -27,6 +28,7 @@ struct mf_sheet {
   int *fixv, *fixv_line, n_fixv, cap_fixv;
   int *fixf, *fixf_line, n_fixf, cap_fixf;
   int *tri, *tri_face, n_tri;
+  mf_sheet_snap_stats snap;
 };
 
 static int grow(void **arr, int *cap, int need, size_t item) {
@@ -604,4 +606,222 @@ int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, do
       MF_FAIL(MF_ERR_INPUT, "%s:%d: <fix face=\"%d\"> names no face (the sheet has %d)", src, s->fixf_line[k],
               s->fixf[k], s->n_faces);
   return 0;
+}
+
+/* ---- the tolerance model of drawings (mf_sheet_snap) ---- */
+
+mf_sheet_snap_stats mf_sheet_snap_get(const mf_sheet *s) {
+  mf_sheet_snap_stats z;
+  memset(&z, 0, sizeof z);
+  return s ? s->snap : z;
+}
+
+static int uf_find(int *p, int i) {
+  while (p[i] != i) {
+    p[i] = p[p[i]];
+    i = p[i];
+  }
+  return i;
+}
+
+static void uf_union(int *p, int a, int b) {
+  a = uf_find(p, a);
+  b = uf_find(p, b);
+  if (a != b) p[a > b ? a : b] = a < b ? a : b;
+}
+
+typedef struct {
+  double x, y;
+  int i;
+} snap_pt;
+
+static int cmp_snap_pt(const void *a, const void *b) {
+  const snap_pt *p = (const snap_pt *)a, *q = (const snap_pt *)b;
+  if (p->x != q->x) return p->x < q->x ? -1 : 1;
+  return (p->y > q->y) - (p->y < q->y);
+}
+
+typedef struct {
+  int lo, hi, e;
+} snap_pair;
+
+static int cmp_snap_pair(const void *a, const void *b) {
+  const snap_pair *p = (const snap_pair *)a, *q = (const snap_pair *)b;
+  if (p->lo != q->lo) return p->lo < q->lo ? -1 : 1;
+  if (p->hi != q->hi) return p->hi < q->hi ? -1 : 1;
+  return (p->e > q->e) - (p->e < q->e);
+}
+
+/* Merge: rep[i] the lowest-numbered vertex of i's cluster (points closer than tol, transitively). */
+static int snap_clusters(const mf_sheet *s, double tol, int *rep) {
+  int err = 0, n = s->n_vtx;
+  snap_pt *p = NULL;
+  MF_MALLOC_GOTO(p, n, snap_pt);
+  for (int i = 0; i < n; ++i) {
+    p[i].x = s->vtx[i].xy[0];
+    p[i].y = s->vtx[i].xy[1];
+    p[i].i = i;
+    rep[i] = i;
+  }
+  qsort(p, (size_t)n, sizeof *p, cmp_snap_pt);
+  for (int a = 0; a < n; ++a)
+    for (int b = a - 1; b >= 0 && p[a].x - p[b].x <= tol; --b)
+      if (hypot(p[a].x - p[b].x, p[a].y - p[b].y) <= tol) uf_union(rep, p[a].i, p[b].i);
+  for (int i = 0; i < n; ++i) rep[i] = uf_find(rep, i);
+done:
+  mf_free(p);
+  return err;
+}
+
+/* The merged vertices: keep the representatives (renumbered), remap edges and supports. */
+static int snap_apply_merge(mf_sheet *s, const int *rep, int *newidx) {
+  int nk = 0;
+  for (int i = 0; i < s->n_vtx; ++i) {
+    if (rep[i] != i) continue;
+    newidx[i] = nk;
+    s->vtx[nk++] = s->vtx[i];
+  }
+  for (int i = 0; i < s->n_vtx; ++i) newidx[i] = newidx[rep[i]];
+  for (int e = 0; e < s->n_edges; ++e)
+    for (int k = 0; k < 2; ++k) s->edges[e].v[k] = newidx[s->edges[e].v[k]];
+  for (int k = 0; k < s->n_fixv; ++k) s->fixv[k] = newidx[s->fixv[k]];
+  s->n_vtx = nk;
+  return 0;
+}
+
+/* Edges whose ends merged are dropped, edges drawn twice kept once; two of different
+ * assignments between the same vertices are refused. */
+static int snap_edges(mf_sheet *s, const char *src) {
+  int err = 0, ne = s->n_edges, n = 0, nk = 0;
+  snap_pair *q = NULL;
+  char *drop = NULL;
+  MF_MALLOC_GOTO(q, ne > 0 ? ne : 1, snap_pair);
+  MF_MALLOC_GOTO(drop, ne > 0 ? ne : 1, char);
+  memset(drop, 0, (size_t)(ne > 0 ? ne : 1));
+  for (int e = 0; e < ne; ++e) {
+    const mf_sheet_edge *g = &s->edges[e];
+    if (g->v[0] == g->v[1]) {
+      drop[e] = 1;
+      continue;
+    }
+    q[n].lo = g->v[0] < g->v[1] ? g->v[0] : g->v[1];
+    q[n].hi = g->v[0] < g->v[1] ? g->v[1] : g->v[0];
+    q[n++].e = e;
+  }
+  qsort(q, (size_t)n, sizeof *q, cmp_snap_pair);
+  for (int k = 1; k < n; ++k) {
+    if (q[k].lo != q[k - 1].lo || q[k].hi != q[k - 1].hi) continue;
+    int first = q[k - 1].e; /* the kept one of this pair: its lowest index */
+    for (int j = k - 1; j >= 0 && q[j].lo == q[k].lo && q[j].hi == q[k].hi; --j) first = q[j].e;
+    const mf_sheet_edge *a = &s->edges[first], *b = &s->edges[q[k].e];
+    if (a->kind != b->kind) {
+      const double *x = s->vtx[a->v[0]].xy, *y = s->vtx[a->v[1]].xy;
+      MF_FAIL_GOTO(MF_ERR_INPUT,
+                   "%s:%d: the crease from (%.6g, %.6g) to (%.6g, %.6g) mm becomes the crease of line %d when ends "
+                   "closer than the tolerance %.3g mm merge, but one is %c and the other %c: move the ends apart or "
+                   "give a smaller --snap",
+                   src, b->line, 1e3 * x[0], 1e3 * x[1], 1e3 * y[0], 1e3 * y[1], a->line, 1e3 * s->snap.tol,
+                   mf_edge_kind_letter(b->kind), mf_edge_kind_letter(a->kind));
+    }
+    drop[q[k].e] = 1;
+  }
+  for (int e = 0; e < ne; ++e) {
+    if (drop[e]) {
+      ++s->snap.dropped;
+      continue;
+    }
+    s->edges[nk++] = s->edges[e];
+  }
+  s->n_edges = nk;
+done:
+  mf_free(q);
+  mf_free(drop);
+  return err;
+}
+
+/* Snap: a vertex within tol of an edge's interior (not one of its ends) moves onto the
+ * nearest such edge. Candidates from a sort by x: the vertices within the edge's x range
+ * widened by tol. */
+static int snap_onto_edges(mf_sheet *s, double tol) {
+  int err = 0, n = s->n_vtx;
+  snap_pt *p = NULL;
+  double *best = NULL, *to = NULL;
+  MF_MALLOC_GOTO(p, n, snap_pt);
+  MF_MALLOC_GOTO(best, n, double);
+  MF_MALLOC_GOTO(to, 2 * (size_t)n, double);
+  for (int i = 0; i < n; ++i) {
+    p[i].x = s->vtx[i].xy[0];
+    p[i].y = s->vtx[i].xy[1];
+    p[i].i = i;
+    best[i] = INFINITY;
+  }
+  qsort(p, (size_t)n, sizeof *p, cmp_snap_pt);
+  for (int e = 0; e < s->n_edges; ++e) {
+    const mf_sheet_edge *g = &s->edges[e];
+    const double *a = s->vtx[g->v[0]].xy, *b = s->vtx[g->v[1]].xy;
+    double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey;
+    double x0 = fmin(a[0], b[0]) - tol, x1 = fmax(a[0], b[0]) + tol;
+    double y0 = fmin(a[1], b[1]) - tol, y1 = fmax(a[1], b[1]) + tol;
+    int lo = 0, hi = n;
+    while (lo < hi) { /* first point with x >= x0 */
+      int mid = (lo + hi) / 2;
+      if (p[mid].x < x0) lo = mid + 1;
+      else hi = mid;
+    }
+    for (int k = lo; k < n && p[k].x <= x1; ++k) {
+      int v = p[k].i;
+      if (v == g->v[0] || v == g->v[1] || p[k].y < y0 || p[k].y > y1) continue;
+      double t = ((p[k].x - a[0]) * ex + (p[k].y - a[1]) * ey) / l2;
+      if (!(t > 0 && t < 1)) continue;
+      double qx = a[0] + t * ex, qy = a[1] + t * ey, d = hypot(qx - p[k].x, qy - p[k].y);
+      if (d > tol || d >= best[v]) continue;
+      best[v] = d;
+      to[2 * v] = qx;
+      to[2 * v + 1] = qy;
+    }
+  }
+  for (int v = 0; v < n; ++v) {
+    if (!(best[v] < INFINITY) || best[v] == 0) continue;
+    s->vtx[v].xy[0] = to[2 * v];
+    s->vtx[v].xy[1] = to[2 * v + 1];
+    ++s->snap.snapped;
+    if (best[v] > s->snap.max_move) s->snap.max_move = best[v];
+  }
+done:
+  mf_free(p);
+  mf_free(best);
+  mf_free(to);
+  return err;
+}
+
+int mf_sheet_snap(mf_sheet *s, double tol, const char *source) {
+  int err = 0;
+  int *rep = NULL, *newidx = NULL;
+  const char *src = source ? source : "";
+  MF_CHECK(s != NULL && isfinite(tol) && tol > 0, MF_ERR_USAGE, "mf_sheet_snap: no sheet or a tolerance %g that is not > 0",
+           tol);
+  MF_CHECK(s->n_faces == 0, MF_ERR_USAGE, "mf_sheet_snap: the sheet has faces (snap before the faces are built)");
+  memset(&s->snap, 0, sizeof s->snap);
+  s->snap.tol = tol;
+  for (int e = 0; e < s->n_edges; ++e)
+    MF_CHECK(s->edges[e].v[0] >= 0 && s->edges[e].v[0] < s->n_vtx && s->edges[e].v[1] >= 0 && s->edges[e].v[1] < s->n_vtx,
+             MF_ERR_INPUT, "%s:%d: <crease> names a vertex the sheet does not have (%d vertices)", src, s->edges[e].line,
+             s->n_vtx);
+  if (s->n_vtx == 0) return 0;
+  MF_MALLOC_GOTO(rep, s->n_vtx, int);
+  MF_MALLOC_GOTO(newidx, s->n_vtx, int);
+  MF_CALL_GOTO(snap_clusters(s, tol, rep));
+  for (int i = 0; i < s->n_vtx; ++i) {
+    if (rep[i] == i) continue;
+    ++s->snap.merged;
+    double d = hypot(s->vtx[i].xy[0] - s->vtx[rep[i]].xy[0], s->vtx[i].xy[1] - s->vtx[rep[i]].xy[1]);
+    if (d > s->snap.max_move) s->snap.max_move = d;
+  }
+  MF_CALL_GOTO(snap_apply_merge(s, rep, newidx));
+  MF_CALL_GOTO(snap_edges(s, src));
+  MF_CALL_GOTO(snap_onto_edges(s, tol));
+done:
+  mf_free(rep);
+  mf_free(newidx);
+  return err;
 }

@@ -128,8 +128,10 @@ static int loop_vertices(const mf_geom_partition *P, int l, const int *vmap, int
   int n = 0;
   for (int k = P->loop_start[l]; k < P->loop_start[l + 1]; ++k) {
     int se = P->loop_edge[k], e = (se > 0 ? se : -se) - 1;
-    out[n++] = vmap[P->edge_v[2 * e + (se > 0 ? 0 : 1)]];
+    int v = vmap[P->edge_v[2 * e + (se > 0 ? 0 : 1)]];
+    if (n == 0 || out[n - 1] != v) out[n++] = v; /* merged vertices appear once */
   }
+  while (n > 1 && out[n - 1] == out[0]) --n;
   return n;
 }
 
@@ -257,45 +259,75 @@ done:
   return err;
 }
 
+/* A name for vertex j in messages: its id, else v<j>. */
+static const char *vertex_name(const mf_sheet *s, int j, char *buf, size_t n) {
+  const char *id = mf_sheet_vertex_id(s, j);
+  if (id[0]) return id;
+  snprintf(buf, n, "v%d", j);
+  return buf;
+}
+
+typedef struct {
+  double x, y;
+  int i;
+} xy_index;
+
+static int cmp_xy_index(const void *a, const void *b) {
+  const xy_index *p = (const xy_index *)a, *q = (const xy_index *)b;
+  if (p->x != q->x) return p->x < q->x ? -1 : 1;
+  return (p->y > q->y) - (p->y < q->y);
+}
+
+static int root_of(int *p, int i) {
+  while (p[i] != i) {
+    p[i] = p[p[i]];
+    i = p[i];
+  }
+  return i;
+}
+
+/* Partition vertices closer than tol are one (clu[i], a representative): crossings of
+ * nearly concurrent creases, and exact crossings that round to one double. */
+static int cluster_partition(const mf_geom_partition *P, double tol, int *clu) {
+  int err = 0, n = P->n_vertices;
+  xy_index *q = NULL;
+  MF_MALLOC_GOTO(q, n > 0 ? n : 1, xy_index);
+  for (int i = 0; i < n; ++i) {
+    q[i].x = P->xy[2 * i];
+    q[i].y = P->xy[2 * i + 1];
+    q[i].i = i;
+    clu[i] = i;
+  }
+  qsort(q, (size_t)n, sizeof *q, cmp_xy_index);
+  for (int a = 0; a < n; ++a)
+    for (int b = a - 1; b >= 0 && q[a].x - q[b].x <= tol; --b)
+      if (hypot(q[a].x - q[b].x, q[a].y - q[b].y) <= tol) {
+        int ra = root_of(clu, q[a].i), rb = root_of(clu, q[b].i);
+        if (ra != rb) clu[ra > rb ? ra : rb] = ra < rb ? ra : rb;
+      }
+  for (int i = 0; i < n; ++i) clu[i] = root_of(clu, i);
+done:
+  mf_free(q);
+  return err;
+}
+
 /* Partition vertices -> sheet vertices (originals keep their index, new ones appended and
- * named v<index>); every vertex named and on an edge. */
+ * named v<index>); every vertex named and on an edge. Partition vertices within the merge
+ * distance (the drawing tolerance of an imported sheet, else twice the snap) are one sheet
+ * vertex; two original vertices may not become one. */
 static int build_vertices(build_ws *w) {
   int err = 0, nv0 = w->nv0, n_new = 0;
   mf_sheet *s = w->s;
   const mf_geom_partition *P = w->P;
   const char *src = w->src;
-  char what[400];
+  char n1[64], n2[64];
+  int *orig = NULL, *clu = NULL;
+  double tol = fmax(2 * w->snap, mf_sheet_snap_get(s).tol);
   MF_MALLOC_GOTO(w->vmap, P->n_vertices, int);
   MF_MALLOC_GOTO(w->owner, nv0, int);
+  MF_MALLOC_GOTO(orig, P->n_vertices > 0 ? P->n_vertices : 1, int);
+  MF_MALLOC_GOTO(clu, P->n_vertices > 0 ? P->n_vertices : 1, int);
   int *vmap = w->vmap, *owner = w->owner;
-  for (int i = 0; i < nv0; ++i) owner[i] = -1;
-  for (int i = 0; i < P->n_vertices; ++i) {
-    vmap[i] = -1;
-    double x = P->xy[2 * i], y = P->xy[2 * i + 1];
-    for (int j = 0; j < nv0; ++j) {
-      double p[2];
-      mf_sheet_vertex(s, j, p);
-      if (hypot(p[0] - x, p[1] - y) > 2 * w->snap) continue;
-      if (vmap[i] >= 0) {
-        snprintf(what, sizeof what, "%s", mf_sheet_vertex_id(s, vmap[i]));
-        MF_FAIL_GOTO(MF_ERR_INPUT,
-                     "%s:%d: <vertex id=\"%s\"> lies within %g m of <vertex id=\"%s\"> (line %d): merge the two", src,
-                     mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j), hypot(p[0] - x, p[1] - y), what,
-                     mf_sheet_vertex_line(s, vmap[i]));
-      }
-      vmap[i] = j;
-    }
-    if (vmap[i] >= 0) {
-      owner[vmap[i]] = i;
-      continue;
-    }
-    char id[64];
-    int k = nv0 + n_new;
-    snprintf(id, sizeof id, "v%d", k);
-    for (int t = 0; mf_sheet_find_vertex(s, id) >= 0; ++t) snprintf(id, sizeof id, "v%d_%d", k, t);
-    MF_CALL_GOTO(mf_sheet_add_vertex(s, x, y, id, 0, &vmap[i]));
-    ++n_new;
-  }
   for (int j = 0; j < nv0; ++j) /* every vertex gets a name (v<index>), so that every format round-trips it */
     if (!mf_sheet_vertex_id(s, j)[0]) {
       char id[64];
@@ -303,10 +335,61 @@ static int build_vertices(build_ws *w) {
       for (int t = 0; mf_sheet_find_vertex(s, id) >= 0; ++t) snprintf(id, sizeof id, "v%d_%d", j, t);
       MF_CALL_GOTO(mf_sheet_set_vertex_id(s, j, id));
     }
+  for (int i = 0; i < nv0; ++i) owner[i] = -1;
+  for (int i = 0; i < P->n_vertices; ++i) { /* the original at each partition vertex */
+    orig[i] = -1;
+    vmap[i] = -1;
+    double x = P->xy[2 * i], y = P->xy[2 * i + 1];
+    for (int j = 0; j < nv0; ++j) {
+      double p[2];
+      mf_sheet_vertex(s, j, p);
+      if (hypot(p[0] - x, p[1] - y) > 2 * w->snap) continue;
+      if (orig[i] >= 0) {
+        double q[2];
+        mf_sheet_vertex(s, orig[i], q);
+        MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> lies within %.3g mm of <vertex id=\"%s\"> (line %d), closer than "
+                     "the geometry's precision %.3g mm: merge the two", src, mf_sheet_vertex_line(s, j),
+                     vertex_name(s, j, n1, sizeof n1), 1e3 * hypot(p[0] - q[0], p[1] - q[1]),
+                     vertex_name(s, orig[i], n2, sizeof n2), mf_sheet_vertex_line(s, orig[i]), 2e3 * w->snap);
+      }
+      orig[i] = j;
+    }
+  }
+  MF_CALL_GOTO(cluster_partition(P, tol, clu));
+  for (int i = 0; i < P->n_vertices; ++i) { /* each cluster's original */
+    if (orig[i] < 0) continue;
+    int r = clu[i];
+    if (vmap[r] >= 0 && vmap[r] != orig[i]) {
+      double p[2], q[2];
+      mf_sheet_vertex(s, orig[i], p);
+      mf_sheet_vertex(s, vmap[r], q);
+      MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> at (%.6g, %.6g) mm and <vertex id=\"%s\"> (line %d) at (%.6g, %.6g) "
+                   "mm are joined by crossings closer than the tolerance %.3g mm: move them apart or give a smaller --snap",
+                   src, mf_sheet_vertex_line(s, orig[i]), vertex_name(s, orig[i], n1, sizeof n1), 1e3 * p[0], 1e3 * p[1],
+                   vertex_name(s, vmap[r], n2, sizeof n2), mf_sheet_vertex_line(s, vmap[r]), 1e3 * q[0], 1e3 * q[1],
+                   1e3 * tol);
+    }
+    vmap[r] = orig[i];
+  }
+  for (int i = 0; i < P->n_vertices; ++i) {
+    int r = clu[i];
+    if (vmap[r] < 0) { /* a new vertex (a crossing) at the cluster's first point */
+      char id[64];
+      int k = nv0 + n_new;
+      snprintf(id, sizeof id, "v%d", k);
+      for (int t = 0; mf_sheet_find_vertex(s, id) >= 0; ++t) snprintf(id, sizeof id, "v%d_%d", k, t);
+      MF_CALL_GOTO(mf_sheet_add_vertex(s, P->xy[2 * r], P->xy[2 * r + 1], id, 0, &vmap[r]));
+      ++n_new;
+    }
+    vmap[i] = vmap[r];
+    if (orig[i] >= 0) owner[orig[i]] = i;
+  }
   for (int j = 0; j < nv0; ++j)
     MF_CHECK_GOTO(owner[j] >= 0, MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> is on no edge; every vertex must end a crease or a "
                   "boundary edge", src, mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j));
 done:
+  mf_free(orig);
+  mf_free(clu);
   return err;
 }
 
@@ -319,6 +402,8 @@ static int build_edges(build_ws *w) {
   const char *src = w->src;
   const int *vmap = w->vmap;
   char what[400];
+  pair_map pairs = {NULL, NULL, 0};
+  int ne = 0;
   MF_MALLOC_GOTO(w->pieces, P->n_edges, piece);
   piece *pieces = w->pieces;
   for (int pe = 0; pe < P->n_edges; ++pe) {
@@ -362,13 +447,31 @@ static int build_edges(build_ws *w) {
                      what, x[0], x[1]);
       }
   MF_MALLOC_GOTO(w->edges, P->n_edges, mf_sheet_edge);
+  MF_CALL_GOTO(pm_init(&pairs, (size_t)P->n_edges));
   for (int k = 0; k < P->n_edges; ++k) {
-    w->edges[k] = *mf_sheet_edge_get(s, pieces[k].orig);
-    w->edges[k].v[0] = pieces[k].piece_v[0];
-    w->edges[k].v[1] = pieces[k].piece_v[1];
+    int a = pieces[k].piece_v[0], b = pieces[k].piece_v[1], old;
+    if (a == b) continue; /* its ends merged: shorter than the merge distance */
+    pm_put(&pairs, a < b ? a : b, a < b ? b : a, pieces[k].orig, &old);
+    if (old != pieces[k].orig) { /* two pieces merged into one: they must agree */
+      const mf_sheet_edge *eo = mf_sheet_edge_get(s, old), *eq = mf_sheet_edge_get(s, pieces[k].orig);
+      if (eo->kind != eq->kind) {
+        edge_what(s, src, pieces[k].orig, what, sizeof what);
+        MF_FAIL_GOTO(MF_ERR_INPUT, "%s and the edge of line %d become one between %s and %s when crossings closer than "
+                     "%.3g mm merge, but one is %c and the other %c: move them apart or give a smaller --snap", what,
+                     eo->line, mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b),
+                     1e3 * fmax(2 * w->snap, mf_sheet_snap_get(s).tol), mf_edge_kind_letter(eq->kind),
+                     mf_edge_kind_letter(eo->kind));
+      }
+      continue;
+    }
+    w->edges[ne] = *mf_sheet_edge_get(s, pieces[k].orig);
+    w->edges[ne].v[0] = a;
+    w->edges[ne].v[1] = b;
+    ++ne;
   }
-  if (!w->given_faces) MF_CALL_GOTO(mf_sheet_set_edges(s, w->edges, P->n_edges));
+  if (!w->given_faces) MF_CALL_GOTO(mf_sheet_set_edges(s, w->edges, ne));
 done:
+  pm_free(&pairs);
   return err;
 }
 
@@ -441,6 +544,7 @@ static int build_faces(build_ws *w) {
     if (inside[f + 1] != 1) continue;
     int l0 = P->face_loop_start[f];
     int n = loop_vertices(P, l0, vmap, loopbuf);
+    if (n < 3) continue; /* a sliver between crossings that merged */
     int m = 0;
     for (int i = 1; i < n; ++i)
       if (loopbuf[i] < loopbuf[m]) m = i;
@@ -460,6 +564,7 @@ static int build_faces(build_ws *w) {
     int anchor = fverts[0];
     for (int l = l0 + 1; l < P->face_loop_start[f + 1]; ++l) { /* a hole: ... anchor, h0 ... hk, h0, (anchor) */
       int nh = loop_vertices(P, l, vmap, loopbuf);
+      if (nh < 3) continue;
       fverts[nfv++] = anchor;
       for (int i = 0; i < nh; ++i) fverts[nfv++] = loopbuf[i];
       fverts[nfv++] = loopbuf[0];
