@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _DEFAULT_SOURCE /* readlink, access, realpath, mkdir, PATH_MAX */
 #include "cli.h"
+#include "mf_sheet_io.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -245,4 +246,31 @@ const char *cli_shipped_pattern(const char *argv0, const char *name) {
   (void)argv0;
   snprintf(path, sizeof path, "%s/patterns/%s", MF_SOURCE_DIR, name);
   return path;
+}
+
+int cli_take_snap(int *argc, char **argv) {
+  for (int i = 1; i < *argc; ++i) {
+    if (strcmp(argv[i], "--snap") != 0) continue;
+    if (i + 1 >= *argc) return cli_usage_error("--snap needs a tolerance: a length such as 0.01mm, or a fraction of the drawing's diagonal such as 1e-4");
+    const char *t = argv[i + 1];
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(t, &end);
+    static const struct { const char *u; double m; } units[] = {{"mm", 1e-3}, {"um", 1e-6}, {"cm", 1e-2}, {"m", 1}, {"in", 0.0254}};
+    double abs_m = 0, rel = 0;
+    if (end != t && errno == 0 && isfinite(v) && v > 0) {
+      if (*end == '\0') rel = v;
+      for (size_t k = 0; k < sizeof units / sizeof units[0]; ++k)
+        if (strcmp(end, units[k].u) == 0) abs_m = v * units[k].m;
+    }
+    if (!(abs_m > 0) && !(rel > 0 && rel < 1))
+      return cli_usage_error("--snap \"%s\": expected a positive length with its unit (0.01mm, 5um) or a fraction of the "
+                             "drawing's diagonal below 1 (1e-4)", t);
+    if (mf_sheet_import_set_snap(abs_m, rel) != 0) return cli_usage_error("--snap \"%s\": %s", t, mf_error_last()->msg);
+    for (int k = i; k + 2 < *argc; ++k) argv[k] = argv[k + 2];
+    *argc -= 2;
+    argv[*argc] = NULL;
+    return 0;
+  }
+  return 0;
 }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 int cmd_convert(int argc, char **argv) {
+  if (cli_take_snap(&argc, argv)) return 1;
   const char *in = NULL, *out = NULL, *tpl = NULL;
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "-o") == 0 && i + 1 < argc) out = argv[++i];

@@ -11,8 +11,8 @@ static const char usage_all[] =
     "usage: magfold VERB [ARGS]        (magfold VERB --help, magfold help VERB: one verb in full)\n"
     "\n"
     "  demo                       the main job on the shipped four-segment accordion\n"
-    "  info     PATTERN           print the parsed pattern: creases, stiffnesses, moments\n"
-    "  check    PATTERN           lint: labels vs polarities, geometry, units\n"
+    "  info     PATTERN [--snap TOL] print the parsed pattern: creases, stiffnesses, moments\n"
+    "  check    PATTERN [--snap TOL] lint: labels vs polarities, geometry, units\n"
     "  simulate PATTERN [--engine mek|fe] [--field FROM:TO:STEP] [--links N]\n"
     "           [-o results.csv] [--plot folds.png|svg] [--compare REC]\n"
     "           [--shape strip.png|svg] [--at B1,B2,...]\n"
@@ -30,7 +30,7 @@ static const char usage_all[] =
     "           [--free polarity,face,labels] [--min-crease MM] [--length MIN:MAX] [--plot before-after.png]\n"
     "           [--precision MM] [--verify mek] [--from-assignment [--patch-thickness MM]]\n"
     "           sheets: [--free polarity,direction,face] [--margin MM]   (patches move within their faces)\n"
-    "  convert  IN -o OUT [--template PATTERN.xml]   pattern XML <-> FOLD <-> SVG crease patterns\n"
+    "  convert  IN -o OUT [--template PATTERN.xml] [--snap TOL]   pattern XML <-> FOLD <-> SVG crease patterns\n"
     "  help     [VERB|effects]    this text, one verb in full, or the effect catalog\n"
     "\n"
     "Fields in mT, lengths in mm, angles in degrees. Exit codes: 0 success, 1 usage, 2 bad input,\n"
@@ -43,18 +43,26 @@ static const char usage_demo[] =
     "  DIR/demo-shape.png (DIR: default the current folder; created when missing).\n";
 
 static const char usage_info[] =
-    "usage: magfold info PATTERN\n"
+    "usage: magfold info PATTERN [--snap TOL]\n"
     "  Prints the parsed pattern: materials, the strip or sheet, supports, every crease (extent,\n"
     "  length, E I, hinge stiffness k), every patch (magnetization, moment), the field, gravity and\n"
     "  effects. On a sheet: vertices, edges by assignment, faces (vertices, area), creases (length,\n"
-    "  width, hinge stiffness, target) and patches. PATTERN: .xml, .fold or .svg.\n";
+    "  width, hinge stiffness, target) and patches. PATTERN: .xml, .fold or .svg.\n"
+    "  --snap TOL: the drawing tolerance of SVG and foreign FOLD files: ends closer than it merge,\n"
+    "              ends closer than it to a crease go onto it (a length: 0.01mm, 5um; or a\n"
+    "              fraction of the diagonal: 1e-4; default 3e-5, docs/sheet-format.md)\n";
+
 
 static const char usage_check[] =
-    "usage: magfold check PATTERN\n"
+    "usage: magfold check PATTERN [--snap TOL]\n"
     "  Lints a valid pattern: creases shorter than the thickness, units, a field parallel to every\n"
     "  magnetization, M/V labels against the folds the MEK predicts, targets the layout misses;\n"
-    "  on a sheet, flat-foldability (Kawasaki, Maekawa) at interior vertices. Exit 0 with the count\n"
-    "  of warnings.\n";
+    "  on a sheet, flat-foldability (Kawasaki, Maekawa) at interior vertices, and a drawing tolerance\n"
+    "  that moved a point by more than a tenth of itself. Exit 0 with the count of warnings.\n"
+    "  --snap TOL: the drawing tolerance of SVG and foreign FOLD files: ends closer than it merge,\n"
+    "              ends closer than it to a crease go onto it (a length: 0.01mm, 5um; or a\n"
+    "              fraction of the diagonal: 1e-4; default 3e-5, docs/sheet-format.md)\n";
+
 
 static const char usage_simulate[] =
     "usage: magfold simulate PATTERN [options]\n"
@@ -136,10 +144,14 @@ static const char usage_design[] =
     "  Exit 4 when a target is not reached (the closest design is written). See docs/design.md.\n";
 
 static const char usage_convert[] =
-    "usage: magfold convert IN -o OUT [--template PATTERN.xml]\n"
+    "usage: magfold convert IN -o OUT [--template PATTERN.xml] [--snap TOL]\n"
     "  IN, OUT: pattern XML (.xml), FOLD (.fold) or SVG crease pattern (.svg), by extension.\n"
     "  --template: materials, substrate, crease width, patches, field, gravity and effects from\n"
-    "              a pattern file (for FOLD/SVG crease patterns, which have none of their own)\n";
+    "              a pattern file (for FOLD/SVG crease patterns, which have none of their own)\n"
+    "  --snap TOL: the drawing tolerance of SVG and foreign FOLD files: ends closer than it merge,\n"
+    "              ends closer than it to a crease go onto it (a length: 0.01mm, 5um; or a\n"
+    "              fraction of the diagonal: 1e-4; default 3e-5, docs/sheet-format.md)\n";
+
 
 static const char usage_help[] =
     "usage: magfold help [VERB|effects]\n"

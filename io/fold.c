@@ -518,6 +518,44 @@ done:
   return err;
 }
 
+/* The drawing tolerance (mf_sheet_snap) on a FOLD file from another tool. */
+static int snap_foreign(mf_sheet *s, const char *file) {
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (int i = 0; i < mf_sheet_n_vertices(s); ++i) {
+    double p[2];
+    mf_sheet_vertex(s, i, p);
+    for (int k = 0; k < 2; ++k) { lo[k] = fmin(lo[k], p[k]); hi[k] = fmax(hi[k], p[k]); }
+  }
+  double diag = hypot(hi[0] - lo[0], hi[1] - lo[1]);
+  if (!(diag > 0 && isfinite(diag))) return 0; /* mf_sheet_build says what is wrong */
+  return mf_sheet_snap(s, mf_sheet_import_snap(diag), file);
+}
+
+/* A key frame that holds a folded state (frame_classes "foldedForm", or vertices with z != 0)
+ * is named as such: magfold reads the flat crease pattern. */
+static int refuse_folded_form(fr *r) {
+  int k, vc;
+  MF_CALL(member(r, 0, "frame_classes", &k));
+  if (k >= 0 && N(r, k)->type == MF_JARR)
+    for (int c = N(r, k)->first; c >= 0; c = N(r, c)->next)
+      if (N(r, c)->type == MF_JSTR && strcmp(mf_jdoc_str(&r->d, c), "foldedForm") == 0)
+        return FBAD(r, c, "frame_classes", "holds \"foldedForm\": this FOLD file is a folded state, not a crease pattern; "
+                    "magfold reads crease patterns (frame_classes \"creasePattern\", flat vertices_coords)");
+  MF_CALL(member(r, 0, "vertices_coords", &vc));
+  if (vc < 0 || N(r, vc)->type != MF_JARR) return 0;
+  int i = 0;
+  for (int c = N(r, vc)->first; c >= 0; c = N(r, c)->next, ++i) {
+    int z = child(r, c, 2);
+    if (N(r, c)->type == MF_JARR && N(r, c)->n == 3 && z >= 0 && N(r, z)->type == MF_JNUM && N(r, z)->num != 0) {
+      char what[64];
+      snprintf(what, sizeof what, "vertices_coords[%d]", i);
+      return FBAD(r, c, what, "has z = %g: this FOLD file is a folded state in 3D, not a crease pattern; magfold reads flat "
+                  "crease patterns (z = 0)", N(r, z)->num);
+    }
+  }
+  return 0;
+}
+
 int mf_fold_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out) {
   int err = 0, faces_given = 0, k;
   fr r;
@@ -551,6 +589,7 @@ int mf_fold_read_memory(const char *buf, size_t len, const char *name, mf_patter
     err = FBAD(&r, k, "magfold:version", "is not supported; this reader reads version 1");
     goto done;
   }
+  MF_CALL_GOTO(refuse_folded_form(&r));
   MF_CALL_GOTO(member(&r, 0, "file_frames", &k)); /* frames are results: the key frame is the crease pattern */
   MF_CALL_GOTO(mf_pattern_create(&p));
   MF_CALL_GOTO(mf_pattern_set_source(p, r.file));
@@ -564,6 +603,8 @@ int mf_fold_read_memory(const char *buf, size_t len, const char *name, mf_patter
   MF_CALL_GOTO(read_geometry(&r, 0, s, &faces_given));
   MF_CALL_GOTO(read_patches(&r, 0, p, s));
   MF_CALL_GOTO(read_fix(&r, 0, s));
+  MF_CALL_GOTO(member(&r, 0, "magfold:version", &k));
+  if (k < 0 && !faces_given) MF_CALL_GOTO(snap_foreign(s, r.file)); /* a drawing from another tool */
   MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
   MF_CALL_GOTO(read_field_gravity_effects(&r, 0, p));
   MF_CALL_GOTO(mf_sheet_build(mf_pattern_sheet_mutable(p), r.file));

@@ -347,10 +347,14 @@ static int build_vertices(build_ws *w) {
       if (orig[i] >= 0) {
         double q[2];
         mf_sheet_vertex(s, orig[i], q);
-        MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> lies within %.3g mm of <vertex id=\"%s\"> (line %d), closer than "
+        double d = hypot(p[0] - q[0], p[1] - q[1]);
+        char how[80];
+        if (d == 0) snprintf(how, sizeof how, "lies at the same point as");
+        else snprintf(how, sizeof how, "lies within %.3g mm of", 1e3 * d);
+        MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> at (%.6g, %.6g) mm %s <vertex id=\"%s\"> (line %d), closer than "
                      "the geometry's precision %.3g mm: merge the two", src, mf_sheet_vertex_line(s, j),
-                     vertex_name(s, j, n1, sizeof n1), 1e3 * hypot(p[0] - q[0], p[1] - q[1]),
-                     vertex_name(s, orig[i], n2, sizeof n2), mf_sheet_vertex_line(s, orig[i]), 2e3 * w->snap);
+                     vertex_name(s, j, n1, sizeof n1), 1e3 * p[0], 1e3 * p[1], how, vertex_name(s, orig[i], n2, sizeof n2),
+                     mf_sheet_vertex_line(s, orig[i]), 2e3 * w->snap);
       }
       orig[i] = j;
     }
