@@ -60,6 +60,7 @@ typedef struct {
   double opacity;
   int has_eopacity;     /* opacity of the element itself (not inherited, as in CSS) */
   double eopacity;
+  double alpha;         /* of an rgba() / hsla() stroke; 1 otherwise */
 } paint;
 
 typedef struct {
@@ -80,7 +81,17 @@ typedef struct {
   int xml_err, xml_line;
   char xml_msg[300];
   double unit_mm; /* mm per user unit */
+  struct css_rule *rules; /* of the <style> sheets */
+  int n_rules, cap_rules;
 } sr;
+
+/* One rule of a <style> sheet with a simple selector: an element name, classes and an id
+ * (any may be empty; "*" matches every element), with its declarations. */
+typedef struct css_rule {
+  char tag[32], cls[4][48], id[64];
+  int n_cls, spec, order;
+  char decls[400];
+} css_rule;
 
 #define SBAD_MAX 1024 /* the length of mf_error.msg */
 
@@ -231,14 +242,201 @@ static int hexval(char c) {
   return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
 }
 
-/* 0 ok (rgb), 1 none, 2 unknown */
-static int parse_color(const char *s0, int rgb[3]) {
+/* The 147 colour keywords of SVG 1.1 / CSS3 (alphabetical; gray and grey spellings both). */
+static const struct { const char *n; int c[3]; } svg_names[] = {
+    {"aliceblue", {240, 248, 255}},
+    {"antiquewhite", {250, 235, 215}},
+    {"aqua", {0, 255, 255}},
+    {"aquamarine", {127, 255, 212}},
+    {"azure", {240, 255, 255}},
+    {"beige", {245, 245, 220}},
+    {"bisque", {255, 228, 196}},
+    {"black", {0, 0, 0}},
+    {"blanchedalmond", {255, 235, 205}},
+    {"blue", {0, 0, 255}},
+    {"blueviolet", {138, 43, 226}},
+    {"brown", {165, 42, 42}},
+    {"burlywood", {222, 184, 135}},
+    {"cadetblue", {95, 158, 160}},
+    {"chartreuse", {127, 255, 0}},
+    {"chocolate", {210, 105, 30}},
+    {"coral", {255, 127, 80}},
+    {"cornflowerblue", {100, 149, 237}},
+    {"cornsilk", {255, 248, 220}},
+    {"crimson", {220, 20, 60}},
+    {"cyan", {0, 255, 255}},
+    {"darkblue", {0, 0, 139}},
+    {"darkcyan", {0, 139, 139}},
+    {"darkgoldenrod", {184, 134, 11}},
+    {"darkgray", {169, 169, 169}},
+    {"darkgreen", {0, 100, 0}},
+    {"darkgrey", {169, 169, 169}},
+    {"darkkhaki", {189, 183, 107}},
+    {"darkmagenta", {139, 0, 139}},
+    {"darkolivegreen", {85, 107, 47}},
+    {"darkorange", {255, 140, 0}},
+    {"darkorchid", {153, 50, 204}},
+    {"darkred", {139, 0, 0}},
+    {"darksalmon", {233, 150, 122}},
+    {"darkseagreen", {143, 188, 143}},
+    {"darkslateblue", {72, 61, 139}},
+    {"darkslategray", {47, 79, 79}},
+    {"darkslategrey", {47, 79, 79}},
+    {"darkturquoise", {0, 206, 209}},
+    {"darkviolet", {148, 0, 211}},
+    {"deeppink", {255, 20, 147}},
+    {"deepskyblue", {0, 191, 255}},
+    {"dimgray", {105, 105, 105}},
+    {"dimgrey", {105, 105, 105}},
+    {"dodgerblue", {30, 144, 255}},
+    {"firebrick", {178, 34, 34}},
+    {"floralwhite", {255, 250, 240}},
+    {"forestgreen", {34, 139, 34}},
+    {"fuchsia", {255, 0, 255}},
+    {"gainsboro", {220, 220, 220}},
+    {"ghostwhite", {248, 248, 255}},
+    {"gold", {255, 215, 0}},
+    {"goldenrod", {218, 165, 32}},
+    {"gray", {128, 128, 128}},
+    {"grey", {128, 128, 128}},
+    {"green", {0, 128, 0}},
+    {"greenyellow", {173, 255, 47}},
+    {"honeydew", {240, 255, 240}},
+    {"hotpink", {255, 105, 180}},
+    {"indianred", {205, 92, 92}},
+    {"indigo", {75, 0, 130}},
+    {"ivory", {255, 255, 240}},
+    {"khaki", {240, 230, 140}},
+    {"lavender", {230, 230, 250}},
+    {"lavenderblush", {255, 240, 245}},
+    {"lawngreen", {124, 252, 0}},
+    {"lemonchiffon", {255, 250, 205}},
+    {"lightblue", {173, 216, 230}},
+    {"lightcoral", {240, 128, 128}},
+    {"lightcyan", {224, 255, 255}},
+    {"lightgoldenrodyellow", {250, 250, 210}},
+    {"lightgray", {211, 211, 211}},
+    {"lightgreen", {144, 238, 144}},
+    {"lightgrey", {211, 211, 211}},
+    {"lightpink", {255, 182, 193}},
+    {"lightsalmon", {255, 160, 122}},
+    {"lightseagreen", {32, 178, 170}},
+    {"lightskyblue", {135, 206, 250}},
+    {"lightslategray", {119, 136, 153}},
+    {"lightslategrey", {119, 136, 153}},
+    {"lightsteelblue", {176, 196, 222}},
+    {"lightyellow", {255, 255, 224}},
+    {"lime", {0, 255, 0}},
+    {"limegreen", {50, 205, 50}},
+    {"linen", {250, 240, 230}},
+    {"magenta", {255, 0, 255}},
+    {"maroon", {128, 0, 0}},
+    {"mediumaquamarine", {102, 205, 170}},
+    {"mediumblue", {0, 0, 205}},
+    {"mediumorchid", {186, 85, 211}},
+    {"mediumpurple", {147, 112, 219}},
+    {"mediumseagreen", {60, 179, 113}},
+    {"mediumslateblue", {123, 104, 238}},
+    {"mediumspringgreen", {0, 250, 154}},
+    {"mediumturquoise", {72, 209, 204}},
+    {"mediumvioletred", {199, 21, 133}},
+    {"midnightblue", {25, 25, 112}},
+    {"mintcream", {245, 255, 250}},
+    {"mistyrose", {255, 228, 225}},
+    {"moccasin", {255, 228, 181}},
+    {"navajowhite", {255, 222, 173}},
+    {"navy", {0, 0, 128}},
+    {"oldlace", {253, 245, 230}},
+    {"olive", {128, 128, 0}},
+    {"olivedrab", {107, 142, 35}},
+    {"orange", {255, 165, 0}},
+    {"orangered", {255, 69, 0}},
+    {"orchid", {218, 112, 214}},
+    {"palegoldenrod", {238, 232, 170}},
+    {"palegreen", {152, 251, 152}},
+    {"paleturquoise", {175, 238, 238}},
+    {"palevioletred", {219, 112, 147}},
+    {"papayawhip", {255, 239, 213}},
+    {"peachpuff", {255, 218, 185}},
+    {"peru", {205, 133, 63}},
+    {"pink", {255, 192, 203}},
+    {"plum", {221, 160, 221}},
+    {"powderblue", {176, 224, 230}},
+    {"purple", {128, 0, 128}},
+    {"red", {255, 0, 0}},
+    {"rosybrown", {188, 143, 143}},
+    {"royalblue", {65, 105, 225}},
+    {"saddlebrown", {139, 69, 19}},
+    {"salmon", {250, 128, 114}},
+    {"sandybrown", {244, 164, 96}},
+    {"seagreen", {46, 139, 87}},
+    {"seashell", {255, 245, 238}},
+    {"sienna", {160, 82, 45}},
+    {"silver", {192, 192, 192}},
+    {"skyblue", {135, 206, 235}},
+    {"slateblue", {106, 90, 205}},
+    {"slategray", {112, 128, 144}},
+    {"slategrey", {112, 128, 144}},
+    {"snow", {255, 250, 250}},
+    {"springgreen", {0, 255, 127}},
+    {"steelblue", {70, 130, 180}},
+    {"tan", {210, 180, 140}},
+    {"teal", {0, 128, 128}},
+    {"thistle", {216, 191, 216}},
+    {"tomato", {255, 99, 71}},
+    {"turquoise", {64, 224, 208}},
+    {"violet", {238, 130, 238}},
+    {"wheat", {245, 222, 179}},
+    {"white", {255, 255, 255}},
+    {"whitesmoke", {245, 245, 245}},
+    {"yellow", {255, 255, 0}},
+    {"yellowgreen", {154, 205, 50}},
+};
+
+/* rgb(r, g, b), rgba(r, g, b, a), hsl(h, s%, l%), hsla(h, s%, l%, a) (commas or spaces, an
+ * optional "/ a"; percentages for r g b; h in degrees); *alpha in [0, 1]. 0 ok, 2 not a colour. */
+static int parse_color_fn(const char *s, int rgb[3], double *alpha) {
+  int hsl = s[0] == 'h';
+  const char *p = strchr(s, '(') + 1;
+  double v[4] = {0, 0, 0, 1};
+  int n = 0;
+  for (;;) {
+    p = skip_sep(p);
+    if (*p == '/') { ++p; continue; }
+    if (*p == ')') break;
+    if (n == 4 || svg_number(&p, &v[n])) return 2;
+    if (*p == '%') {
+      v[n] = n == 3 ? v[n] / 100 : hsl ? v[n] : v[n] * 2.55;
+      ++p;
+    } else if (hsl && n == 0 && strncmp(p, "deg", 3) == 0) {
+      p += 3;
+    }
+    ++n;
+  }
+  if (n < 3 || *skip_sep(p + 1) != '\0') return 2;
+  if (hsl) { /* CSS Color 3, HSL to RGB */
+    double h = fmod(fmod(v[0], 360) + 360, 360) / 60, sat = fmin(1, fmax(0, v[1] / 100)), l = fmin(1, fmax(0, v[2] / 100));
+    double c = (1 - fabs(2 * l - 1)) * sat, x = c * (1 - fabs(fmod(h, 2) - 1)), m = l - c / 2, rgbf[3] = {0, 0, 0};
+    int sector = (int)h;
+    static const int order[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {2, 1, 0}, {1, 2, 0}, {0, 2, 1}}; /* c x 0 */
+    double val[3] = {c, x, 0};
+    for (int k = 0; k < 3; ++k) rgbf[k] = val[order[sector % 6][k]];
+    for (int k = 0; k < 3; ++k) v[k] = 255 * (rgbf[k] + m);
+  }
+  for (int k = 0; k < 3; ++k) rgb[k] = (int)fmin(255, fmax(0, floor(v[k] + 0.5)));
+  *alpha = fmin(1, fmax(0, v[3]));
+  return 0;
+}
+
+/* 0 ok (rgb, *alpha: 1 unless rgba/hsla), 1 none, 2 unknown */
+static int parse_color(const char *s0, int rgb[3], double *alpha) {
   char s[64];
   size_t n = 0;
   while (*s0 && isspace((unsigned char)*s0)) ++s0;
   while (s0[n] && n < sizeof s - 1) { s[n] = (char)tolower((unsigned char)s0[n]); ++n; }
   while (n > 0 && isspace((unsigned char)s[n - 1])) --n;
   s[n] = '\0';
+  *alpha = 1;
   if (strcmp(s, "none") == 0 || strcmp(s, "transparent") == 0) return 1;
   if (s[0] == '#') {
     if (n == 4 && hexval(s[1]) >= 0 && hexval(s[2]) >= 0 && hexval(s[3]) >= 0) {
@@ -255,28 +453,12 @@ static int parse_color(const char *s0, int rgb[3]) {
     }
     return 2;
   }
-  if (strncmp(s, "rgb(", 4) == 0) {
-    const char *p = s + 4;
-    for (int k = 0; k < 3; ++k) {
-      double v;
-      p = skip_sep(p);
-      if (svg_number(&p, &v)) return 2;
-      if (*p == '%') { v *= 2.55; ++p; }
-      rgb[k] = (int)fmin(255, fmax(0, floor(v + 0.5)));
-    }
-    p = skip_sep(p);
-    return *p == ')' ? 0 : 2;
-  }
-  static const struct { const char *n; int c[3]; } names[] = {
-      {"red", {255, 0, 0}},        {"blue", {0, 0, 255}},      {"black", {0, 0, 0}},       {"yellow", {255, 255, 0}},
-      {"gray", {128, 128, 128}},   {"grey", {128, 128, 128}},  {"magenta", {255, 0, 255}}, {"fuchsia", {255, 0, 255}},
-      {"green", {0, 128, 0}},      {"lime", {0, 255, 0}},      {"white", {255, 255, 255}}, {"cyan", {0, 255, 255}},
-      {"aqua", {0, 255, 255}},     {"silver", {192, 192, 192}}, {"darkgray", {169, 169, 169}}, {"darkgrey", {169, 169, 169}},
-      {"lightgray", {211, 211, 211}}, {"lightgrey", {211, 211, 211}}, {"navy", {0, 0, 128}}, {"maroon", {128, 0, 0}},
-      {"orange", {255, 165, 0}},   {"purple", {128, 0, 128}}};
-  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
-    if (strcmp(s, names[i].n) == 0) {
-      memcpy(rgb, names[i].c, sizeof names[i].c);
+  if (strncmp(s, "rgb(", 4) == 0 || strncmp(s, "rgba(", 5) == 0 || strncmp(s, "hsl(", 4) == 0 ||
+      strncmp(s, "hsla(", 5) == 0)
+    return parse_color_fn(s, rgb, alpha);
+  for (size_t i = 0; i < sizeof svg_names / sizeof svg_names[0]; ++i)
+    if (strcmp(s, svg_names[i].n) == 0) {
+      memcpy(rgb, svg_names[i].c, sizeof svg_names[i].c);
       return 0;
     }
   return 2;
@@ -315,8 +497,10 @@ static int apply_decl(sr *r, const char *name, size_t ln, const char *val, paint
   memcpy(v, val, n);
   v[n] = '\0';
   if (ln == 6 && strncmp(name, "stroke", 6) == 0) {
-    int k = parse_color(v, pt->rgb);
-    if (k == 2) return SBAD(r, "stroke colour \"%.40s\" is not understood (give #rgb, #rrggbb, rgb(...) or a colour name)", v);
+    double a = 1;
+    int k = parse_color(v, pt->rgb, &a);
+    if (k == 0) pt->alpha = a;
+    if (k == 2) return SBAD(r, "stroke colour \"%.40s\" is not understood (give #rgb, #rrggbb, rgb(...), rgba(...), hsl(...) or an SVG colour name)", v);
     pt->has_stroke = k == 0 ? 1 : 2;
   } else if ((ln == 14 && strncmp(name, "stroke-opacity", 14) == 0) || (ln == 7 && strncmp(name, "opacity", 7) == 0)) {
     const char *p = skip_sep(v);
@@ -335,15 +519,8 @@ static int apply_decl(sr *r, const char *name, size_t ln, const char *val, paint
   return 0;
 }
 
-static int read_paint(sr *r, const xmlNode *n, paint *pt) {
-  const char *s = sattr(n, "stroke");
-  if (s) MF_CALL(apply_decl(r, "stroke", 6, s, pt));
-  s = sattr(n, "stroke-opacity");
-  if (s) MF_CALL(apply_decl(r, "stroke-opacity", 14, s, pt));
-  s = sattr(n, "opacity");
-  if (s) MF_CALL(apply_decl(r, "opacity", 7, s, pt));
-  s = sattr(n, "style");
-  if (!s) return 0;
+/* "name: value; ..." declarations into pt (the style attribute, a CSS rule's body). */
+static int apply_decls(sr *r, const char *s, paint *pt) {
   char buf[512];
   snprintf(buf, sizeof buf, "%s", s);
   for (char *d = strtok(buf, ";"); d; d = strtok(NULL, ";")) {
@@ -357,6 +534,157 @@ static int read_paint(sr *r, const xmlNode *n, paint *pt) {
     char *imp = strstr(val, "!important");
     if (imp) *imp = '\0';
     MF_CALL(apply_decl(r, name, ln, val, pt));
+  }
+  return 0;
+}
+
+/* 1 when the simple selector of rule u matches element n */
+static int css_match(const css_rule *u, const xmlNode *n) {
+  if (u->tag[0] && strcmp(u->tag, "*") != 0 && strcmp(u->tag, (const char *)n->name) != 0) return 0;
+  if (u->id[0]) {
+    const char *id = sattr(n, "id");
+    if (!id || strcmp(id, u->id) != 0) return 0;
+  }
+  const char *cl = sattr(n, "class");
+  for (int k = 0; k < u->n_cls; ++k) {
+    if (!cl) return 0;
+    size_t ln = strlen(u->cls[k]);
+    const char *p = cl;
+    int found = 0;
+    while (*p && !found) {
+      while (isspace((unsigned char)*p)) ++p;
+      const char *q = p;
+      while (*q && !isspace((unsigned char)*q)) ++q;
+      found = (size_t)(q - p) == ln && strncmp(p, u->cls[k], ln) == 0;
+      p = q;
+    }
+    if (!found) return 0;
+  }
+  return 1;
+}
+
+/* Presentation attributes, then the matching <style> rules (by specificity, then in document
+ * order), then the style attribute: CSS's cascade for the properties read here. */
+static int read_paint(sr *r, const xmlNode *n, paint *pt) {
+  const char *s = sattr(n, "stroke");
+  if (s) MF_CALL(apply_decl(r, "stroke", 6, s, pt));
+  s = sattr(n, "stroke-opacity");
+  if (s) MF_CALL(apply_decl(r, "stroke-opacity", 14, s, pt));
+  s = sattr(n, "opacity");
+  if (s) MF_CALL(apply_decl(r, "opacity", 7, s, pt));
+  int last_spec = -1, last_order = -1;
+  for (;;) { /* the next matching rule in (specificity, order) */
+    int best = -1;
+    for (int i = 0; i < r->n_rules; ++i) {
+      const css_rule *u = &r->rules[i];
+      if (u->spec < last_spec || (u->spec == last_spec && u->order <= last_order)) continue;
+      if (best >= 0 && (u->spec > r->rules[best].spec || (u->spec == r->rules[best].spec && u->order > r->rules[best].order)))
+        continue;
+      if (css_match(u, n)) best = i;
+    }
+    if (best < 0) break;
+    MF_CALL(apply_decls(r, r->rules[best].decls, pt));
+    last_spec = r->rules[best].spec;
+    last_order = r->rules[best].order;
+  }
+  s = sattr(n, "style");
+  return s ? apply_decls(r, s, pt) : 0;
+}
+
+/* One simple selector (trimmed) into u; 0 when it is not one this reader understands
+ * (descendant, child, attribute or pseudo-class selectors: such rules are left out). */
+static int css_selector(const char *sel, size_t ln, css_rule *u) {
+  memset(u, 0, sizeof *u);
+  size_t i = 0;
+  while (i < ln && (isalnum((unsigned char)sel[i]) || sel[i] == '-' || sel[i] == '_' || sel[i] == '*')) ++i;
+  if (i >= sizeof u->tag) return 0;
+  memcpy(u->tag, sel, i);
+  while (i < ln) {
+    char kind = sel[i++];
+    size_t j = i;
+    while (j < ln && (isalnum((unsigned char)sel[j]) || sel[j] == '-' || sel[j] == '_')) ++j;
+    if (j == i || (kind != '.' && kind != '#')) return 0;
+    if (kind == '.') {
+      if (u->n_cls == 4 || j - i >= sizeof u->cls[0]) return 0;
+      memcpy(u->cls[u->n_cls++], sel + i, j - i);
+    } else {
+      if (j - i >= sizeof u->id) return 0;
+      memcpy(u->id, sel + i, j - i);
+    }
+    i = j;
+  }
+  u->spec = 100 * (u->id[0] != 0) + 10 * u->n_cls + (u->tag[0] && strcmp(u->tag, "*") != 0);
+  return u->tag[0] || u->n_cls || u->id[0];
+}
+
+/* The rules of one <style> sheet's text (comments and @-rules skipped). */
+static int css_parse(sr *r, const char *text) {
+  const char *p = text;
+  while (*p) {
+    while (*p && (isspace((unsigned char)*p) || *p == '}' || *p == ';')) ++p;
+    if (strncmp(p, "/*", 2) == 0) {
+      const char *e = strstr(p + 2, "*/");
+      p = e ? e + 2 : p + strlen(p);
+      continue;
+    }
+    if (strncmp(p, "<!--", 4) == 0 || strncmp(p, "-->", 3) == 0) { p += p[0] == '<' ? 4 : 3; continue; }
+    if (!*p) break;
+    const char *open = strchr(p, '{');
+    if (!open) break;
+    const char *close = strchr(open, '}');
+    if (*p == '@') { /* @media, @font-face ...: skip the block, nested braces included */
+      int depth = 0;
+      const char *q = open;
+      for (; *q; ++q) {
+        if (*q == '{') ++depth;
+        else if (*q == '}' && --depth == 0) break;
+      }
+      p = *q ? q + 1 : q;
+      continue;
+    }
+    if (!close) break;
+    const char *sel = p;
+    while (sel < open) {
+      const char *comma = memchr(sel, ',', (size_t)(open - sel));
+      const char *end = comma ? comma : open, *a = sel, *b = end;
+      while (a < b && isspace((unsigned char)*a)) ++a;
+      while (b > a && isspace((unsigned char)b[-1])) --b;
+      css_rule u;
+      if (css_selector(a, (size_t)(b - a), &u)) {
+        size_t nd = (size_t)(close - open - 1);
+        if (nd >= sizeof u.decls) nd = sizeof u.decls - 1;
+        memcpy(u.decls, open + 1, nd);
+        u.decls[nd] = '\0';
+        u.order = r->n_rules;
+        if (r->n_rules == r->cap_rules) {
+          int nc = r->cap_rules ? 2 * r->cap_rules : 16;
+          css_rule *q = (css_rule *)mf_realloc(r->rules, (size_t)nc * sizeof *q);
+          MF_CHECK(q != NULL, MF_ERR_MEMORY, "out of memory reading SVG style rules");
+          r->rules = q;
+          r->cap_rules = nc;
+        }
+        r->rules[r->n_rules++] = u;
+      }
+      sel = comma ? comma + 1 : open;
+    }
+    p = close + 1;
+  }
+  return 0;
+}
+
+/* Every <style> element of the document (anywhere, <defs> included), before the drawing is read. */
+static int css_collect(sr *r, const xmlNode *n, int depth) {
+  for (const xmlNode *c = n->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE || (c->ns && strcmp((const char *)c->ns->href, SVG_NS) != 0)) continue;
+    if (strcmp((const char *)c->name, "style") == 0) {
+      xmlChar *t = xmlNodeGetContent(c);
+      MF_CHECK(t != NULL || !c->children, MF_ERR_MEMORY, "out of memory reading an SVG <style>");
+      int err = t ? css_parse(r, (const char *)t) : 0;
+      xmlFree(t);
+      MF_CALL(err);
+    } else if (depth < MAX_DEPTH) {
+      MF_CALL(css_collect(r, c, depth + 1));
+    }
   }
   return 0;
 }
@@ -384,9 +712,9 @@ static int add_seg(sr *r, const xform *m, double x0, double y0, double x1, doubl
   s->y1 = m->b * x1 + m->d * y1 + m->f;
   s->kind = (mf_edge_kind)kind;
   s->target = NAN;
-  if ((pt->has_opacity || pt->has_eopacity) && (kind == MF_EDGE_MOUNTAIN || kind == MF_EDGE_VALLEY))
+  if ((pt->has_opacity || pt->has_eopacity || pt->alpha < 1) && (kind == MF_EDGE_MOUNTAIN || kind == MF_EDGE_VALLEY))
     s->target = (kind == MF_EDGE_MOUNTAIN ? -1 : 1) * (pt->has_opacity ? pt->opacity : 1) *
-                (pt->has_eopacity ? pt->eopacity : 1) * MF_PI;
+                (pt->has_eopacity ? pt->eopacity : 1) * pt->alpha * MF_PI;
   s->line = r->line;
   snprintf(s->elem, sizeof s->elem, "%s", elem);
   return 0;
@@ -754,9 +1082,11 @@ int mf_svg_read_memory(const char *buf, size_t len, const char *name, mf_pattern
     MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <%.30s> is not an SVG drawing: the root element must be <svg>", r.file,
                  root ? node_line(root) : 1, root ? (const char *)root->name : "");
   MF_CALL_GOTO(root_units(&r, root));
+  MF_CALL_GOTO(css_collect(&r, root, 0));
   xform id = {1, 0, 0, 1, 0, 0};
   paint pt;
   memset(&pt, 0, sizeof pt);
+  pt.alpha = 1;
   r.line = node_line(root);
   snprintf(r.head, sizeof r.head, "<svg>");
   MF_CALL_GOTO(read_paint(&r, root, &pt));
@@ -773,6 +1103,7 @@ int mf_svg_read_memory(const char *buf, size_t len, const char *name, mf_pattern
   p = NULL;
 done:
   mf_free(r.s);
+  mf_free(r.rules);
   mf_pattern_destroy(&p);
   xmlFreeDoc(doc);
   xmlFreeParserCtxt(ctxt);

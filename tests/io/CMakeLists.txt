@@ -56,3 +56,9 @@ add_test(NAME sheet.formats COMMAND test_formats ${CMAKE_CURRENT_SOURCE_DIR}/she
 add_test(NAME sheet.convert COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/e2e_convert.sh $<TARGET_FILE:magfold>
          ${CMAKE_CURRENT_SOURCE_DIR}/sheet ${CMAKE_SOURCE_DIR}/patterns ${CMAKE_CURRENT_BINARY_DIR}/convert)
 set_tests_properties(sheet.formats sheet.convert PROPERTIES LABELS sheet TIMEOUT 120)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+# crease patterns drawn by others (sheet/cp, PROVENANCE.md) against an independent Python reader
+# (cp_ref.py): the tolerance model, crossings, opacity targets, CSS colours, messages
+add_test(NAME sheet.cp_real COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cp_real.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-cp-real)
+set_tests_properties(sheet.cp_real PROPERTIES LABELS "sheet;e2e" TIMEOUT 300)

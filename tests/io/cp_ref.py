@@ -32,6 +32,17 @@ NAMED = {"red": (255, 0, 0), "blue": (0, 0, 255), "black": (0, 0, 0), "yellow": 
          "purple": (128, 0, 128), "crimson": (220, 20, 60), "darkred": (139, 0, 0), "mediumblue": (0, 0, 205)}
 
 
+def alpha(s):
+    """The alpha of an rgba()/hsla() colour, else 1."""
+    m = re.match(r"(?:rgb|hsl)a?\(([^)]*)\)", s.strip().lower())
+    if not m:
+        return 1.0
+    parts = [p.strip() for p in m.group(1).replace("/", ",").split(",")]
+    if len(parts) < 4:
+        return 1.0
+    return float(parts[3][:-1]) / 100 if parts[3].endswith("%") else float(parts[3])
+
+
 def colour(s):
     s = s.strip().lower()
     if s in ("none", "transparent", ""):
@@ -205,8 +216,9 @@ def read_svg(path):
                 continue
             kind = kind_of(rgb)
             target = None
-            if kind in ("M", "V") and ("opacity" in props or "stroke-opacity" in props):
-                o = float(props.get("opacity", 1)) * float(props.get("stroke-opacity", 1))
+            a = alpha(props["stroke"])
+            if kind in ("M", "V") and ("opacity" in props or "stroke-opacity" in props or a < 1):
+                o = float(props.get("opacity", 1)) * float(props.get("stroke-opacity", 1)) * a
                 target = (-1 if kind == "M" else 1) * o * 180
             polys = []
             g = lambda k: float(c.get(k, 0) or 0)

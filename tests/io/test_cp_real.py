@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""sheet.cp_real: crease patterns drawn by other people (tests/io/sheet/cp, PROVENANCE.md) and
+two of magfold's own drawings are read as the independent reader cp_ref.py reads them:
+vertices, edges per assignment, faces (Euler's formula on the reference's planar graph) and
+target angles; the defects of issue 16 each on the file that showed it; files that are no
+crease patterns refused with one line and exit 2.
+
+    test_cp_real.py MAGFOLD SOURCE_DIR WORKDIR
+"""
+import os
+import re
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+sys.path.insert(0, HERE)
+import clitest  # noqa: E402
+import cp_ref  # noqa: E402
+
+t = clitest.Harness(sys.argv)
+OS = os.path.join(t.src, "tests", "io", "sheet", "cp", "origamisimulator")
+FOLD = os.path.join(t.src, "tests", "io", "sheet", "cp", "fold")
+OWN = os.path.join(t.src, "tests", "io", "sheet")
+REL = 3e-5  # MF_SHEET_SNAP_REL, the default drawing tolerance (docs/sheet-format.md)
+
+
+def info(path, *extra):
+    code, out, err = t.run("info", path, *extra)
+    if code != 0:
+        return code, None, err
+    m = re.search(r"(\d+) vertices, (\d+) edges: (\d+) boundary, (\d+) mountain, (\d+) valley, (\d+) flat, "
+                  r"(\d+) unassigned, (\d+) cut", out)
+    f = re.search(r"(\d+) faces? \(area", out)
+    v = [int(x) for x in m.groups()]
+    targets = []
+    table = out.split("creases (fold angle positive = valley)", 1)
+    if len(table) == 2:
+        for line in table[1].splitlines()[2:]:
+            cols = line.split()
+            if len(cols) < 9 or not cols[0].isdigit():
+                break
+            if cols[-1] != "-":
+                targets.append(float(cols[-1]))
+    return code, {"vertices": v[0], "edges": v[1], "count": dict(zip("BMVFUC", v[2:])), "faces": int(f.group(1)),
+                  "targets": sorted(targets), "out": out}, err
+
+
+def compare(path, faces_are_euler=True):
+    name = os.path.basename(path)
+    code, got, err = info(path)
+    t.check(code == 0, "%s: read (exit %d: %s)" % (name, code, err.strip()))
+    if code != 0:
+        return None
+    ref = cp_ref.summary(path, REL)
+    for k in ("vertices", "edges", "count"):
+        t.check(got[k] == ref[k], "%s: %s %s, the reference reader %s" % (name, k, got[k], ref[k]))
+    if faces_are_euler:
+        t.check(got["faces"] == ref["faces_euler"], "%s: %d faces, Euler's formula on the reference graph %d" % (
+            name, got["faces"], ref["faces_euler"]))
+    rt = sorted(round(x) for x in ref["targets"])
+    t.check([round(x) for x in got["targets"]] == rt, "%s: targets %s, the reference %s" % (
+        name, got["targets"][:8], rt[:8]))
+    return got
+
+
+# 1. the tolerance model: files refused or misread before (issue 16, defect 1), each against
+# the reference reader, and the counts the issue names checked by hand
+for f in ("simpleVertex", "miura-ori", "singlesquaretwist", "squaretwistManyAngles", "langOvalTessellation",
+          "reschTriTessellation", "miura_sharpangle", "frogBase", "opacityExamples"):
+    # opacityExamples: Euler gives 611 bounded faces at every tolerance from 1e-7 to 1e-4, magfold 610 inside
+    # the boundary loops; which face is left out is not checked independently, so faces are not compared
+    got = compare(os.path.join(OS, f + ".svg"), faces_are_euler=f != "opacityExamples")
+    if got and f == "simpleVertex":  # 4 boundary sides, 4 creases meeting at one vertex, one of them split by a T
+        t.check((got["vertices"], got["edges"], got["count"]["M"]) == (9, 12, 3),
+                "simpleVertex: 9 vertices, 12 edges, 3 mountain (got %s)" % ((got["vertices"], got["edges"],
+                                                                              got["count"]["M"]),))
+        t.check(re.search(r"drawing tolerance [\d.e-]+ mm: [1-9]\d* vertices merged", got["out"]) is not None,
+                "simpleVertex: info reports the merges")
+    if got and f == "miura_sharpangle":
+        t.check(got["edges"] == 612, "miura_sharpangle: 612 edges (got %d)" % got["edges"])
+    if got and f == "frogBase":
+        t.check(got["vertices"] == 29, "frogBase: 29 vertices (got %d)" % got["vertices"])
+    if got and f == "opacityExamples":  # no phantom creases: every crease at least 1 mm
+        lengths = [float(m) for m in re.findall(r"\s([\d.]+) mm\s+1 mm", got["out"])]
+        t.check(lengths and min(lengths) > 1, "opacityExamples: shortest crease %s mm" % (min(lengths) if lengths else None))
+
+# 2. exact crossings that round to one double are one vertex; 4. no false zero-length error;
+# 3. dense crossings
+for f in ("flappingBird", "openSinkBase", "waterbomb", "huffmanExtrudedBoxes"):
+    compare(os.path.join(OS, f + ".svg"))
+compare(os.path.join(OWN, "near-concurrent.svg"), faces_are_euler=False)  # its polygon leaves one face outside
+
+# 5. opacity x stroke-opacity x 180 deg (Origami Simulator's rule), mountain negative
+for f, want in (("cubeunwrapping", -90), ("waterbombBase", 90), ("honeycombKiri", 54)):
+    got = compare(os.path.join(OS, f + ".svg"), faces_are_euler=f != "honeycombKiri")  # kirigami: holes
+    if got:
+        t.check(want in [round(x) for x in got["targets"]], "%s: a target of %+d deg (got %s)" % (
+            f, want, sorted(set(got["targets"]))))
+
+# 6. CSS <style> (element, class, id selectors), keywords, hsl(), rgba() -- counted by hand
+got = compare(os.path.join(OWN, "css-colours.svg"))
+if got:
+    t.check((got["vertices"], got["edges"], got["faces"]) == (9, 16, 8), "css-colours: 9 vertices, 16 edges, 8 faces")
+    t.check(got["count"] == {"B": 8, "M": 4, "V": 2, "F": 0, "U": 2, "C": 0}, "css-colours: %s" % got["count"])
+    t.check(got["targets"] == [-45, -45, 90, 90], "css-colours: targets %s" % got["targets"])
+
+# --snap overrides the tolerance; at 1e-9 of the diagonal (the old snap) simpleVertex's M and V
+# creases, drawn 0.26 um apart, overlap, and that is refused in one line, not misread
+code, tight, err = info(os.path.join(OS, "simpleVertex.svg"), "--snap", "1e-9")
+t.check(code == 2 and "overlaps the edge of line 7" in err and len(err.strip().splitlines()) == 1,
+        "--snap 1e-9: simpleVertex refused with the overlap (%d: %s)" % (code, err.strip()))
+code, wide, err = info(os.path.join(OS, "simpleVertex.svg"), "--snap", "0.5mm")
+t.check(code == 0 and "drawing tolerance 0.5 mm" in wide["out"] and wide["vertices"] == 9,
+        "--snap 0.5mm: the tolerance printed, 9 vertices (%s)" % err.strip())
+code, out, err = t.run("info", os.path.join(OS, "simpleVertex.svg"), "--snap", "5furlongs")
+t.check(code == 1 and "--snap" in err, "--snap with a bad unit: usage error, exit 1 (%d: %s)" % (code, err.strip()))
+
+# 7. messages: folded forms named, curves refused with the line, one line each, exit 2
+for path, want in ((os.path.join(FOLD, "diagonal-folded.fold"), r":8: frame_classes holds \"foldedForm\""),
+                   (os.path.join(FOLD, "simple.fold"), r":7: frame_classes holds \"foldedForm\""),
+                   (os.path.join(OS, "Treble_Clef.svg"), r":23: <path> d uses the curve command"),
+                   (os.path.join(OS, "wavy_pleats.svg"), r":5: <path> d uses the curve command")):
+    code, out, err = t.run("info", path)
+    t.check(code == 2 and re.search(want, err) is not None and len(err.strip().splitlines()) == 1,
+            "%s: refused in one line (%d: %s)" % (os.path.basename(path), code, err.strip()))
+code, out, err = t.run("info", os.path.join(FOLD, "diagonal-cp.fold"))
+t.check(code == 0 and "4 vertices, 5 edges: 4 boundary, 0 mountain, 1 valley" in out, "diagonal-cp.fold read (%s)" % err)
+# check: crossing vertices have no line of their own; their warnings give the place
+code, out, err = t.run("check", os.path.join(OS, "flappingBird.svg"))
+t.check(code == 0 and ":0:" not in out, "check names no line 0: %s" % [x for x in out.splitlines() if ":0:" in x][:2])
+sys.exit(t.done())
