@@ -91,6 +91,24 @@ for f in ("flappingBird", "openSinkBase", "waterbomb", "huffmanExtrudedBoxes"):
     compare(os.path.join(OS, f + ".svg"))
 compare(os.path.join(OWN, "near-concurrent.svg"), faces_are_euler=False)  # its polygon leaves one face outside
 
+# 3. faces of 50 random chords of a square (tests/io/sheet/random-crossings.fold, seed 16): counted
+# from the chords alone -- K crossings, no three concurrent: V = 4 + 100 + K, E = 104 B + 50 + 2K,
+# F = E - V + 1 (Euler, one component). At the default tolerance the file is refused naming both
+# creases: chords 31 and 37 meet at 0.07 deg, so they run within 4 um of each other for 7 mm and
+# the crossings there merge M into V; a tight --snap reads it.
+import json  # noqa: E402
+rc = json.load(open(os.path.join(OWN, "random-crossings.fold")))
+P, chords = rc["vertices_coords"], rc["edges_vertices"][4:]
+K = sum(1 for i in range(len(chords)) for j in range(i + 1, len(chords))
+        if cp_ref.crossing(P[chords[i][0]], P[chords[i][1]], P[chords[j][0]], P[chords[j][1]]))
+code, got, err = info(os.path.join(OWN, "random-crossings.fold"), "--snap", "1e-9")
+t.check(code == 0 and (got["vertices"], got["edges"], got["count"]["B"], got["faces"]) ==
+        (104 + K, 154 + 2 * K, 104, 51 + K), "random-crossings: %d crossings, V E B F %s" % (
+            K, (got["vertices"], got["edges"], got["count"]["B"], got["faces"]) if got else err))
+code, out, err = t.run("info", os.path.join(OWN, "random-crossings.fold"))
+t.check(code == 2 and "become one between" in err and "but one is" in err, "random-crossings at the default "
+        "tolerance: the M/V merge refused (%d: %s)" % (code, err.strip()))
+
 # 5. opacity x stroke-opacity x 180 deg (Origami Simulator's rule), mountain negative
 for f, want in (("cubeunwrapping", -90), ("waterbombBase", 90), ("honeycombKiri", 54)):
     got = compare(os.path.join(OS, f + ".svg"), faces_are_euler=f != "honeycombKiri")  # kirigami: holes
