@@ -145,6 +145,7 @@ for path, want in ((os.path.join(FOLD, "diagonal-folded.fold"), r":8: frame_clas
 code, out, err = t.run("info", os.path.join(FOLD, "diagonal-cp.fold"))
 t.check(code == 0 and "4 vertices, 5 edges: 4 boundary, 0 mountain, 1 valley" in out, "diagonal-cp.fold read (%s)" % err)
 # check: crossing vertices have no line of their own; their warnings give the place
-code, out, err = t.run("check", os.path.join(OS, "flappingBird.svg"))
-t.check(code == 0 and ":0:" not in out, "check names no line 0: %s" % [x for x in out.splitlines() if ":0:" in x][:2])
+code, out, err = t.run("check", os.path.join(OS, "birdBase.svg"))
+t.check(code == 0 and ":0:" not in out and "birdBase.svg: (266.7, 266.7) mm: warning: vertex v12" in out,
+        "check: the crossing at the centre of birdBase named by its place, not line 0: %s" % out.splitlines()[:3])
 sys.exit(t.done())
