@@ -3,7 +3,8 @@
  *
  * Mapping: vertices_coords [x, y] in frame_unit (mm, cm, m, um, in, pt, nm; "unit" or
  * absent = mm); edges_vertices (0-based); edges_assignment B M V F U C; edges_foldAngle in
- * degrees, valley positive (the target angle of a crease; for frames the folded angle);
+ * degrees, valley positive (the target angle of a crease; for frames the folded angle); J (FOLD
+ * 1.2, join) is read as F;
  * faces_vertices (CCW). magfold's own data (materials, substrate, crease widths, targets,
  * vertex ids, patches, supports, field, gravity, effects) lives under "magfold:" keys so
  * that pattern XML -> FOLD -> pattern XML is lossless: numbers are written as the shortest
@@ -302,8 +303,9 @@ static int read_geometry(fr *r, int root, mf_sheet *s, int *faces_given) {
       snprintf(what, sizeof what, "edges_assignment[%d]", i);
       MF_CALL(want_type(r, ca, what, MF_JSTR));
       const char *a = mf_jdoc_str(&r->d, ca);
-      if (strlen(a) != 1 || mf_edge_kind_from_letter(a[0], &e.kind) != 0)
-        return FBAD(r, ca, what, "= \"%.20s\" unknown; expected B, M, V, F, U or C", a);
+      if (strcmp(a, "J") == 0 || strcmp(a, "j") == 0) e.kind = MF_EDGE_FLAT; /* FOLD 1.2 join: faces joined, no fold */
+      else if (strlen(a) != 1 || mf_edge_kind_from_letter(a[0], &e.kind) != 0)
+        return FBAD(r, ca, what, "= \"%.20s\" unknown; expected B, M, V, F, U, C or J", a);
       ca = N(r, ca)->next;
     }
     double angle = NAN;

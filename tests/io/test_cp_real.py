@@ -144,6 +144,9 @@ for path, want in ((os.path.join(FOLD, "diagonal-folded.fold"), r":8: frame_clas
             "%s: refused in one line (%d: %s)" % (os.path.basename(path), code, err.strip()))
 code, out, err = t.run("info", os.path.join(FOLD, "diagonal-cp.fold"))
 t.check(code == 0 and "4 vertices, 5 edges: 4 boundary, 0 mountain, 1 valley" in out, "diagonal-cp.fold read (%s)" % err)
+code, got, err = info(os.path.join(OWN, "join.fold"))  # a J diagonal crossing a V one: J is read as F
+t.check(code == 0 and got["count"] == {"B": 4, "M": 0, "V": 2, "F": 2, "U": 0, "C": 0} and got["faces"] == 4,
+        "join.fold: J read as F (%s)" % (got["count"] if got else err))
 # check: crossing vertices have no line of their own; their warnings give the place
 code, out, err = t.run("check", os.path.join(OS, "birdBase.svg"))
 t.check(code == 0 and ":0:" not in out and "birdBase.svg: (266.7, 266.7) mm: warning: vertex v12" in out,
