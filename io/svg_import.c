@@ -1003,7 +1003,7 @@ static int build_sheet(sr *r, mf_pattern *p) {
       if (o->kind != e.kind)
         MF_CHECK_GOTO(0, MF_ERR_INPUT, "%s:%d: <%s> draws the segment of line %d again in another crease colour (%c, not %c)",
                       r->file, g->line, g->elem, o->line, mf_edge_kind_letter(e.kind), mf_edge_kind_letter(o->kind));
-      continue; /* drawn twice in the same colour */
+      /* drawn twice in the same colour: kept, for mf_sheet_snap to drop (with the later target) */
     }
     int k;
     MF_CALL_GOTO(mf_sheet_add_edge(s, &e, &k));

@@ -175,7 +175,7 @@ typedef struct {
 
 /** The tolerance model of drawings (docs/sheet-format.md, "Tolerance"): vertices closer than
  *  tol (m, > 0) merge into the lowest-numbered one (transitively), edges whose ends merged
- *  are dropped, an edge drawn twice is kept once, and a vertex within tol of another edge's
+ *  are dropped, an edge drawn twice is kept once (the last drawing's target), and a vertex within tol of another edge's
  *  interior moves onto it (mf_sheet_build then splits that edge exactly). Two edges of
  *  different assignments that a merge would make one are refused (MF_ERR_INPUT, naming both
  *  lines, `source` the file name). Call before mf_sheet_build, on a sheet without faces; the

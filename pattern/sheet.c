@@ -689,8 +689,10 @@ static int snap_apply_merge(mf_sheet *s, const int *rep, int *newidx) {
   return 0;
 }
 
-/* Edges whose ends merged are dropped, edges drawn twice kept once; two of different
- * assignments between the same vertices are refused. */
+/* Edges whose ends merged are dropped, edges drawn twice kept once (at the first one's place,
+ * with the last one's target: later overwrites earlier, as in the FOLD library's
+ * filter.remapField that Origami Simulator's import uses); two of different assignments
+ * between the same vertices are refused. */
 static int snap_edges(mf_sheet *s, const char *src) {
   int err = 0, ne = s->n_edges, n = 0, nk = 0;
   snap_pair *q = NULL;
@@ -723,6 +725,7 @@ static int snap_edges(mf_sheet *s, const char *src) {
                    src, b->line, 1e3 * x[0], 1e3 * x[1], 1e3 * y[0], 1e3 * y[1], a->line, 1e3 * s->snap.tol,
                    mf_edge_kind_letter(b->kind), mf_edge_kind_letter(a->kind));
     }
+    s->edges[first].target = b->target; /* the later drawing's target, as FOLD's removeDuplicateEdges keeps */
     drop[q[k].e] = 1;
   }
   for (int e = 0; e < ne; ++e) {

@@ -62,3 +62,7 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME sheet.cp_real COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cp_real.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-cp-real)
 set_tests_properties(sheet.cp_real PROPERTIES LABELS "sheet;e2e" TIMEOUT 300)
+# every SVG of sheet/cp: read as cp_ref.py reads it, or refused in one line for a listed reason
+add_test(NAME sheet.cp_corpus COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cp_real.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-cp-corpus --corpus)
+set_tests_properties(sheet.cp_corpus PROPERTIES LABELS "sheet;e2e;slow" TIMEOUT 900)

@@ -345,7 +345,7 @@ def graph(segs, tol):
             e = (min(p, q), max(p, q))
             if e in edges and edges[e] != kind:
                 raise ValueError("overlapping segments of assignments %s and %s" % (edges[e], kind))
-            edges[e] = kind
+            edges[e] = kind  # drawn twice: the later drawing's target (FOLD's filter.remapField: later overwrites)
             if tgt is not None:
                 targets[e] = tgt
     verts = {v for e in edges for v in e}

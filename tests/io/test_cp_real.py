@@ -18,7 +18,8 @@ sys.path.insert(0, HERE)
 import clitest  # noqa: E402
 import cp_ref  # noqa: E402
 
-t = clitest.Harness(sys.argv)
+CORPUS = "--corpus" in sys.argv
+t = clitest.Harness([a for a in sys.argv if a != "--corpus"])
 OS = os.path.join(t.src, "tests", "io", "sheet", "cp", "origamisimulator")
 FOLD = os.path.join(t.src, "tests", "io", "sheet", "cp", "fold")
 OWN = os.path.join(t.src, "tests", "io", "sheet")
@@ -40,7 +41,7 @@ def info(path, *extra):
             cols = line.split()
             if len(cols) < 9 or not cols[0].isdigit():
                 break
-            if cols[-1] != "-":
+            if cols[-1] != "-" and cols[-2] in ("mountain", "valley"):  # F creases show their target 0
                 targets.append(float(cols[-1]))
     return code, {"vertices": v[0], "edges": v[1], "count": dict(zip("BMVFUC", v[2:])), "faces": int(f.group(1)),
                   "targets": sorted(targets), "out": out}, err
@@ -59,10 +60,56 @@ def compare(path, faces_are_euler=True):
         t.check(got["faces"] == ref["faces_euler"], "%s: %d faces, Euler's formula on the reference graph %d" % (
             name, got["faces"], ref["faces_euler"]))
     rt = sorted(round(x) for x in ref["targets"])
-    t.check([round(x) for x in got["targets"]] == rt, "%s: targets %s, the reference %s" % (
-        name, got["targets"][:8], rt[:8]))
+    gt = [round(x) for x in got["targets"]]
+    t.check(gt == rt, "%s: %d targets %s, the reference %d %s" % (name, len(gt), sorted(set(gt)), len(rt), sorted(set(rt))))
     return got
 
+
+# The corpus (sheet.cp_corpus): every SVG of tests/io/sheet/cp either read as the reference reads
+# it, or refused in one line (exit 2) for the reason given here. The reasons are what is known,
+# not excuses: the entries marked "open" are defects of magfold or of the reference still to
+# settle (docs/sheet-format.md, "Not done yet").
+KNOWN = {
+    "Treble_Clef.svg": (r":23: <path> d uses the curve command", "curves"),
+    "scale.svg": (r":10: <path> d uses the curve command", "curves"),
+    "wavy_pleats.svg": (r":5: <path> d uses the curve command", "curves"),
+    "huffmanTower.svg": (r"become one between .* but one is", "M and B within the tolerance; the reference also refuses"),
+    "langCardinal.svg": (r"are joined by crossings closer than", "dense design, no tolerance gap; the reference refuses"),
+    "langKnlDragon.svg": (r"are joined by crossings closer than", "dense design, no tolerance gap; the reference refuses"),
+    "langOrchid.svg": (r"lies at the same point as", "dense design, no tolerance gap; the reference refuses"),
+    "traditionalCrane.svg": (r"become one between .* but one is", "V and M within the tolerance; the reference refuses"),
+    "curvedcrease2.svg": (r"the boundary \(B\) edges do not close", "open: black lines inside the sheet; the reference "
+                          "reads 46/95/50"),
+    "langRattanWeave.svg": (r"<face> overlaps the face of line 0", "open: the faces of its dense crossings fail "
+                            "(issue 16, defect 3); the reference reads 422/606/185"),
+}
+READ_BUT_REFERENCE_REFUSES = {  # open: magfold reads, the reference finds M/V overlapping within the tolerance
+    "huffmanWaterbomb.svg", "langHoneycomb.svg"}
+NO_FACE_CHECK = {"opacityExamples.svg", "honeycombKiri.svg"}
+if CORPUS:
+    n_read = n_refused = 0
+    for f in sorted(os.listdir(OS)):
+        if not f.endswith(".svg"):
+            continue
+        path = os.path.join(OS, f)
+        if f in KNOWN:
+            code, out, err = t.run("info", path)
+            t.check(code == 2 and re.search(KNOWN[f][0], err) is not None and len(err.strip().splitlines()) == 1,
+                    "%s: refused in one line (%s) (%d: %s)" % (f, KNOWN[f][1], code, err.strip()[:200]))
+            n_refused += 1
+        elif f in READ_BUT_REFERENCE_REFUSES:
+            code, out, err = t.run("info", path)
+            t.check(code == 0, "%s: read (%s)" % (f, err.strip()))
+            try:
+                cp_ref.summary(path, REL)
+                t.check(False, "%s: the reference now reads it: compare" % f)
+            except ValueError:
+                pass
+        else:
+            compare(path, faces_are_euler=f not in NO_FACE_CHECK)
+            n_read += 1
+    print("corpus: %d SVG files compared with the reference, %d refused as listed" % (n_read, n_refused))
+    sys.exit(t.done())
 
 # 1. the tolerance model: files refused or misread before (issue 16, defect 1), each against
 # the reference reader, and the counts the issue names checked by hand
