@@ -106,8 +106,20 @@ if CORPUS:
             except ValueError:
                 pass
         else:
-            compare(path, faces_are_euler=f not in NO_FACE_CHECK)
+            got = compare(path, faces_are_euler=f not in NO_FACE_CHECK)
             n_read += 1
+            if got:  # SVG -> FOLD -> SVG -> XML keeps the graph, the assignments and the targets
+                prev = path
+                for ext in ("fold", "svg", "xml"):
+                    out_path = os.path.join(t.work, "%s.%s" % (f[:-4], ext))
+                    code, out, err = t.run("convert", prev, "-o", out_path)
+                    t.check(code == 0, "%s -> .%s: %s" % (f, ext, err.strip()))
+                    code, back, err = info(out_path)
+                    t.check(code == 0 and all(back[k] == got[k] for k in ("vertices", "edges", "count", "faces", "targets")),
+                            "%s -> .%s: the same graph, assignments and targets (%s)" % (
+                                f, ext, err.strip() or {k: (back[k], got[k]) for k in ("vertices", "edges", "count", "faces")
+                                                        if back[k] != got[k]}))
+                    prev = out_path
     print("corpus: %d SVG files compared with the reference, %d refused as listed" % (n_read, n_refused))
     sys.exit(t.done())
 
