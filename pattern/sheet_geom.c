@@ -132,6 +132,21 @@ static int loop_vertices(const mf_geom_partition *P, int l, const int *vmap, int
     if (n == 0 || out[n - 1] != v) out[n++] = v; /* merged vertices appear once */
   }
   while (n > 1 && out[n - 1] == out[0]) --n;
+  /* a spike x, b, x (a sliver whose two sides merged into one edge) is cut off: x, ... */
+  for (int changed = 1; changed && n >= 3;) {
+    changed = 0;
+    for (int i = 0; i < n && n >= 3; ++i)
+      if (out[i] == out[(i + 2) % n]) {
+        int a = (i + 1) % n, b = (i + 2) % n; /* remove positions a and b */
+        int k = 0;
+        for (int j = 0; j < n; ++j)
+          if (j != a && j != b) out[k++] = out[j];
+        n = k;
+        while (n > 1 && out[n - 1] == out[0]) --n;
+        changed = 1;
+        break;
+      }
+  }
   return n;
 }
 
@@ -593,6 +608,7 @@ done:
 static int build_constraints(build_ws *w) {
   int err = 0, nseg = 0;
   const mf_sheet *s = w->s;
+  pair_map loc = {NULL, NULL, 0}; /* the directed sides of one face */
   char what[400];
   int nv = mf_sheet_n_vertices(s), nf = mf_sheet_n_faces(s), ne = mf_sheet_n_edges(s);
   int nfv_total = 0;
@@ -620,16 +636,26 @@ static int build_constraints(build_ws *w) {
     const int *v;
     int n;
     mf_sheet_face(s, f, &v, &n);
+    pm_free(&loc);
+    MF_CALL_GOTO(pm_init(&loc, (size_t)n));
+    for (int i = 0; i < n; ++i) pm_put(&loc, v[i], v[(i + 1) % n], 1, NULL);
     for (int i = 0; i < n; ++i) {
       int a = v[i], b = v[(i + 1) % n], old;
       if (a == b) continue;
+      used[a] = 1;
+      if (pm_get(&loc, b, a) >= 0) continue; /* a bridge or a slit, run both ways: not a side with the face on its left */
       pm_put(&w->dirmap, a, b, f, &old);
       if (old != f) {
-        where(w->src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
-        MF_FAIL_GOTO(MF_ERR_INPUT, "%s overlaps the face of line %d (both run along the side %s-%s the same way)", what,
-                     mf_sheet_face_line(s, old), mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b));
+        if (w->given_faces) {
+          where(w->src, mf_sheet_face_line(s, f), "<face>", what, sizeof what);
+          MF_FAIL_GOTO(MF_ERR_INPUT, "%s overlaps the face of line %d (both run along the side %s-%s the same way)", what,
+                       mf_sheet_face_line(s, old), mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b));
+        }
+        MF_FAIL_GOTO(MF_ERR_INPUT, "%s: faces %d and %d computed from the edges both run along the side %s-%s the same "
+                     "way: the crossings near there do not give a planar partition at the tolerance %.3g mm (try a "
+                     "smaller --snap)", w->src, old, f, mf_sheet_vertex_id(s, a), mf_sheet_vertex_id(s, b),
+                     1e3 * fmax(2 * w->snap, mf_sheet_snap_get(s).tol));
       }
-      used[a] = 1;
     }
   }
   if (w->given_faces) /* the sides of given faces are constraints, except bridges and slits (run both ways in one loop) */
@@ -637,9 +663,12 @@ static int build_constraints(build_ws *w) {
       const int *v;
       int n, old;
       mf_sheet_face(s, f, &v, &n);
+      pm_free(&loc);
+      MF_CALL_GOTO(pm_init(&loc, (size_t)n));
+      for (int i = 0; i < n; ++i) pm_put(&loc, v[i], v[(i + 1) % n], 1, NULL);
       for (int i = 0; i < n; ++i) {
         int a = v[i], b = v[(i + 1) % n];
-        if (a == b || pm_get(&w->dirmap, b, a) == f) continue;
+        if (a == b || pm_get(&loc, b, a) >= 0) continue;
         int lo2 = a < b ? a : b, hi2 = a < b ? b : a;
         if (pm_get(&w->conmap, lo2, hi2) >= 0) continue;
         pm_put(&w->conmap, lo2, hi2, 1, &old);
@@ -649,6 +678,7 @@ static int build_constraints(build_ws *w) {
       }
     }
 done:
+  pm_free(&loc);
   w->nseg = nseg;
   return err;
 }

@@ -80,8 +80,9 @@ KNOWN = {
     "traditionalCrane.svg": (r"become one between .* but one is", "V and M within the tolerance; the reference refuses"),
     "curvedcrease2.svg": (r"the boundary \(B\) edges do not close", "open: black lines inside the sheet; the reference "
                           "reads 46/95/50"),
-    "langRattanWeave.svg": (r"<face> overlaps the face of line 0", "open: the faces of its dense crossings fail "
-                            "(issue 16, defect 3); the reference reads 422/606/185"),
+    "langRattanWeave.svg": (r"face 94: its triangles cover", "open: a dense design without a tolerance gap; at 3e-5 "
+                            "its faces do not tile (issue 16, defect 3), at 1e-6 and 1e-5 merges join M and V; the "
+                            "reference reads it at 3e-5 only (422/606/185)"),
 }
 READ_BUT_REFERENCE_REFUSES = {  # open: magfold reads, the reference finds M/V overlapping within the tolerance
     "huffmanWaterbomb.svg", "langHoneycomb.svg"}
