@@ -2,11 +2,15 @@
  *
  * The colour convention of the common origami simulators (Ghassaei's Origami Simulator):
  * stroke red = mountain, blue = valley, black = boundary, yellow or grey = flat facet crease,
- * magenta = unassigned, green = cut; stroke-opacity x 180 deg = target angle of a mountain
- * or valley crease (no stroke-opacity: no target). Colours are classified by hue (within
- * 30 deg of the named hue, saturated) or, for unsaturated strokes, by lightness (dark =
- * boundary, mid grey = flat); white, cyan and other hues are refused. Elements without a
- * stroke (stroke="none" or none inherited) are not creases and are skipped, as are text and
+ * magenta = unassigned, green = cut; opacity (the element's own) x stroke-opacity (inherited)
+ * x the alpha of an rgba()/hsla() stroke x 180 deg = target angle of a mountain or valley
+ * crease, as Origami Simulator's importer reads it (none of them: no target). Colours are
+ * classified by hue (within 30 deg of the named hue, saturated) or, for unsaturated strokes,
+ * by lightness (dark = boundary, mid grey = flat); white, cyan and other hues are refused.
+ * Colours: #rgb, #rrggbb, rgb(), rgba(), hsl(), hsla(), the 147 SVG keywords; from
+ * presentation attributes, <style> sheets (simple selectors: element, .class, #id, by
+ * specificity then order) and style attributes, in CSS's order. Elements without a stroke
+ * (stroke="none" or none inherited) are not creases and are skipped, as are text and
  * metadata.
  *
  * Geometry: <line>, <polyline>, <polygon>, <rect> (no rounded corners), <path> with
@@ -18,8 +22,9 @@
  * Units: user units are mm when the root has width="..mm" (or cm, in) and a viewBox (the
  * scale is width / viewBox width), else px = 25.4/96 mm. The SVG y axis points down; the
  * sheet's y = -y_svg, so the drawing seen from the sheet's top (+z) looks as drawn; the
- * sheet is shifted so that its bounding box starts at (0, 0). Endpoints closer than 1e-6 of
- * the drawing's size are merged; crossings are split by mf_sheet_build.
+ * sheet is shifted so that its bounding box starts at (0, 0). The drawing tolerance
+ * (mf_sheet_snap, mf_sheet_import_snap: 3e-5 of the diagonal or --snap) merges ends, snaps
+ * ends onto creases and drops micro-segments; crossings are split by mf_sheet_build.
  *
  * Parsing: libxml2 without network, DTD loading or entity substitution; a document that
  * declares entities is refused. The SVG has no materials: the pattern gets the defaults of

@@ -6,7 +6,11 @@
  *     Epeck, with the kernel's snapping: vertices closer than 1e-9 of the sheet's size merge,
  *     a vertex that close to an edge lands on it). Edges that cross, overlap or touch another
  *     edge's interior (T-junctions) are split there; the new vertices are appended after the
- *     sheet's own (whose indices never change) and named v<index>. The pieces of an edge
+ *     sheet's own (whose indices never change) and named v<index>. Vertices of the
+ *     arrangement closer than the merge distance (twice the snap, or an imported drawing's
+ *     tolerance, mf_sheet_snap) are one: crossings of nearly concurrent creases, and exact
+ *     crossings that round to one double; pieces whose ends became one are dropped, sliver
+ *     faces too. The pieces of an edge
  *     replace it in place, in order along it, so crease numbers shift only when a crease is
  *     split. Overlapping edges of different assignments are refused.
  *  2. Faces, when the sheet has none: the bounded faces of the arrangement that lie inside
