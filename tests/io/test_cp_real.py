@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""sheet.cp_real: crease patterns drawn by other people (tests/io/sheet/cp, PROVENANCE.md) and
+two of magfold's own drawings are read as the independent reader cp_ref.py reads them:
+vertices, edges per assignment, faces (Euler's formula on the reference's planar graph) and
+target angles; the defects of issue 16 each on the file that showed it; files that are no
+crease patterns refused with one line and exit 2.
+
+    test_cp_real.py MAGFOLD SOURCE_DIR WORKDIR
+"""
+import os
+import re
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+sys.path.insert(0, HERE)
+import clitest  # noqa: E402
+import cp_ref  # noqa: E402
+
+CORPUS = "--corpus" in sys.argv
+t = clitest.Harness([a for a in sys.argv if a != "--corpus"])
+OS = os.path.join(t.src, "tests", "io", "sheet", "cp", "origamisimulator")
+FOLD = os.path.join(t.src, "tests", "io", "sheet", "cp", "fold")
+OWN = os.path.join(t.src, "tests", "io", "sheet")
+REL = 3e-5  # MF_SHEET_SNAP_REL, the default drawing tolerance (docs/sheet-format.md)
+
+
+def info(path, *extra):
+    code, out, err = t.run("info", path, *extra)
+    if code != 0:
+        return code, None, err
+    m = re.search(r"(\d+) vertices, (\d+) edges: (\d+) boundary, (\d+) mountain, (\d+) valley, (\d+) flat, "
+                  r"(\d+) unassigned, (\d+) cut", out)
+    f = re.search(r"(\d+) faces? \(area", out)
+    v = [int(x) for x in m.groups()]
+    targets = []
+    table = out.split("creases (fold angle positive = valley)", 1)
+    if len(table) == 2:
+        for line in table[1].splitlines()[2:]:
+            cols = line.split()
+            if len(cols) < 9 or not cols[0].isdigit():
+                break
+            if cols[-1] != "-" and cols[-2] in ("mountain", "valley"):  # F creases show their target 0
+                targets.append(float(cols[-1]))
+    return code, {"vertices": v[0], "edges": v[1], "count": dict(zip("BMVFUC", v[2:])), "faces": int(f.group(1)),
+                  "targets": sorted(targets), "out": out}, err
+
+
+def compare(path, faces_are_euler=True):
+    name = os.path.basename(path)
+    code, got, err = info(path)
+    t.check(code == 0, "%s: read (exit %d: %s)" % (name, code, err.strip()))
+    if code != 0:
+        return None
+    ref = cp_ref.summary(path, REL)
+    for k in ("vertices", "edges", "count"):
+        t.check(got[k] == ref[k], "%s: %s %s, the reference reader %s" % (name, k, got[k], ref[k]))
+    if faces_are_euler:
+        t.check(got["faces"] == ref["faces_euler"], "%s: %d faces, Euler's formula on the reference graph %d" % (
+            name, got["faces"], ref["faces_euler"]))
+    rt = sorted(round(x) for x in ref["targets"])
+    gt = [round(x) for x in got["targets"]]
+    t.check(gt == rt, "%s: %d targets %s, the reference %d %s" % (name, len(gt), sorted(set(gt)), len(rt), sorted(set(rt))))
+    return got
+
+
+# The corpus (sheet.cp_corpus): every SVG of tests/io/sheet/cp either read as the reference reads
+# it, or refused in one line (exit 2) for the reason given here. The reasons are what is known,
+# not excuses: the entries marked "open" are defects of magfold or of the reference still to
+# settle (docs/sheet-format.md, "Not done yet").
+KNOWN = {
+    "Treble_Clef.svg": (r":23: <path> d uses the curve command", "curves"),
+    "scale.svg": (r":10: <path> d uses the curve command", "curves"),
+    "wavy_pleats.svg": (r":5: <path> d uses the curve command", "curves"),
+    "huffmanTower.svg": (r"become one between .* but one is", "M and B within the tolerance; the reference also refuses"),
+    "langCardinal.svg": (r"are joined by crossings closer than", "dense design, no tolerance gap; the reference refuses"),
+    "langKnlDragon.svg": (r"are joined by crossings closer than", "dense design, no tolerance gap; the reference refuses"),
+    "langOrchid.svg": (r"lies at the same point as", "dense design, no tolerance gap; the reference refuses"),
+    "traditionalCrane.svg": (r"become one between .* but one is", "V and M within the tolerance; the reference refuses"),
+    "curvedcrease2.svg": (r"the boundary \(B\) edges do not close", "open: black lines inside the sheet; the reference "
+                          "reads 46/95/50"),
+    "langRattanWeave.svg": (r"face 94: its triangles cover", "open: a dense design without a tolerance gap; at 3e-5 "
+                            "its faces do not tile (issue 16, defect 3), at 1e-6 and 1e-5 merges join M and V; the "
+                            "reference reads it at 3e-5 only (422/606/185)"),
+}
+READ_BUT_REFERENCE_REFUSES = {  # open: magfold reads, the reference finds M/V overlapping within the tolerance
+    "huffmanWaterbomb.svg", "langHoneycomb.svg"}
+NO_FACE_CHECK = {"opacityExamples.svg", "honeycombKiri.svg"}
+if CORPUS:
+    n_read = n_refused = 0
+    for f in sorted(os.listdir(OS)):
+        if not f.endswith(".svg"):
+            continue
+        path = os.path.join(OS, f)
+        if f in KNOWN:
+            code, out, err = t.run("info", path)
+            t.check(code == 2 and re.search(KNOWN[f][0], err) is not None and len(err.strip().splitlines()) == 1,
+                    "%s: refused in one line (%s) (%d: %s)" % (f, KNOWN[f][1], code, err.strip()[:200]))
+            n_refused += 1
+        elif f in READ_BUT_REFERENCE_REFUSES:
+            code, out, err = t.run("info", path)
+            t.check(code == 0, "%s: read (%s)" % (f, err.strip()))
+            try:
+                cp_ref.summary(path, REL)
+                t.check(False, "%s: the reference now reads it: compare" % f)
+            except ValueError:
+                pass
+        else:
+            got = compare(path, faces_are_euler=f not in NO_FACE_CHECK)
+            n_read += 1
+            if got:  # SVG -> FOLD -> SVG -> XML keeps the graph, the assignments and the targets
+                prev = path
+                for ext in ("fold", "svg", "xml"):
+                    out_path = os.path.join(t.work, "%s.%s" % (f[:-4], ext))
+                    code, out, err = t.run("convert", prev, "-o", out_path)
+                    t.check(code == 0, "%s -> .%s: %s" % (f, ext, err.strip()))
+                    code, back, err = info(out_path)
+                    t.check(code == 0 and all(back[k] == got[k] for k in ("vertices", "edges", "count", "faces", "targets")),
+                            "%s -> .%s: the same graph, assignments and targets (%s)" % (
+                                f, ext, err.strip() or {k: (back[k], got[k]) for k in ("vertices", "edges", "count", "faces")
+                                                        if back[k] != got[k]}))
+                    prev = out_path
+    print("corpus: %d SVG files compared with the reference, %d refused as listed" % (n_read, n_refused))
+    sys.exit(t.done())
+
+# 1. the tolerance model: files refused or misread before (issue 16, defect 1), each against
+# the reference reader, and the counts the issue names checked by hand
+for f in ("simpleVertex", "miura-ori", "singlesquaretwist", "squaretwistManyAngles", "langOvalTessellation",
+          "reschTriTessellation", "miura_sharpangle", "frogBase", "opacityExamples"):
+    # opacityExamples: Euler gives 611 bounded faces at every tolerance from 1e-7 to 1e-4, magfold 610 inside
+    # the boundary loops; which face is left out is not checked independently, so faces are not compared
+    got = compare(os.path.join(OS, f + ".svg"), faces_are_euler=f != "opacityExamples")
+    if got and f == "simpleVertex":  # 4 boundary sides, 4 creases meeting at one vertex, one of them split by a T
+        t.check((got["vertices"], got["edges"], got["count"]["M"]) == (9, 12, 3),
+                "simpleVertex: 9 vertices, 12 edges, 3 mountain (got %s)" % ((got["vertices"], got["edges"],
+                                                                              got["count"]["M"]),))
+        t.check(re.search(r"drawing tolerance [\d.e-]+ mm: [1-9]\d* vertices merged", got["out"]) is not None,
+                "simpleVertex: info reports the merges")
+    if got and f == "miura_sharpangle":
+        t.check(got["edges"] == 612, "miura_sharpangle: 612 edges (got %d)" % got["edges"])
+    if got and f == "frogBase":
+        t.check(got["vertices"] == 29, "frogBase: 29 vertices (got %d)" % got["vertices"])
+    if got and f == "opacityExamples":  # no phantom creases: every crease at least 1 mm
+        lengths = [float(m) for m in re.findall(r"\s([\d.]+) mm\s+1 mm", got["out"])]
+        t.check(lengths and min(lengths) > 1, "opacityExamples: shortest crease %s mm" % (min(lengths) if lengths else None))
+
+# 2. exact crossings that round to one double are one vertex; 4. no false zero-length error;
+# 3. dense crossings
+for f in ("flappingBird", "openSinkBase", "waterbomb", "huffmanExtrudedBoxes"):
+    compare(os.path.join(OS, f + ".svg"))
+compare(os.path.join(OWN, "near-concurrent.svg"), faces_are_euler=False)  # its polygon leaves one face outside
+
+# 3. faces of 50 random chords of a square (tests/io/sheet/random-crossings.fold, seed 16): counted
+# from the chords alone -- K crossings, no three concurrent: V = 4 + 100 + K, E = 104 B + 50 + 2K,
+# F = E - V + 1 (Euler, one component). At the default tolerance the file is refused naming both
+# creases: chords 31 and 37 meet at 0.07 deg, so they run within 4 um of each other for 7 mm and
+# the crossings there merge M into V; a tight --snap reads it.
+import json  # noqa: E402
+rc = json.load(open(os.path.join(OWN, "random-crossings.fold")))
+P, chords = rc["vertices_coords"], rc["edges_vertices"][4:]
+K = sum(1 for i in range(len(chords)) for j in range(i + 1, len(chords))
+        if cp_ref.crossing(P[chords[i][0]], P[chords[i][1]], P[chords[j][0]], P[chords[j][1]]))
+code, got, err = info(os.path.join(OWN, "random-crossings.fold"), "--snap", "1e-9")
+t.check(code == 0 and (got["vertices"], got["edges"], got["count"]["B"], got["faces"]) ==
+        (104 + K, 154 + 2 * K, 104, 51 + K), "random-crossings: %d crossings, V E B F %s" % (
+            K, (got["vertices"], got["edges"], got["count"]["B"], got["faces"]) if got else err))
+code, out, err = t.run("info", os.path.join(OWN, "random-crossings.fold"))
+t.check(code == 2 and "become one between" in err and "but one is" in err, "random-crossings at the default "
+        "tolerance: the M/V merge refused (%d: %s)" % (code, err.strip()))
+
+# 5. opacity x stroke-opacity x 180 deg (Origami Simulator's rule), mountain negative
+for f, want in (("cubeunwrapping", -90), ("waterbombBase", 90), ("honeycombKiri", 54)):
+    got = compare(os.path.join(OS, f + ".svg"), faces_are_euler=f != "honeycombKiri")  # kirigami: holes
+    if got:
+        t.check(want in [round(x) for x in got["targets"]], "%s: a target of %+d deg (got %s)" % (
+            f, want, sorted(set(got["targets"]))))
+
+# 6. CSS <style> (element, class, id selectors), keywords, hsl(), rgba() -- counted by hand
+got = compare(os.path.join(OWN, "css-colours.svg"))
+if got:
+    t.check((got["vertices"], got["edges"], got["faces"]) == (9, 16, 8), "css-colours: 9 vertices, 16 edges, 8 faces")
+    t.check(got["count"] == {"B": 8, "M": 4, "V": 2, "F": 0, "U": 2, "C": 0}, "css-colours: %s" % got["count"])
+    t.check(got["targets"] == [-45, -45, 90, 90], "css-colours: targets %s" % got["targets"])
+
+# --snap overrides the tolerance; at 1e-9 of the diagonal (the old snap) simpleVertex's M and V
+# creases, drawn 0.26 um apart, overlap, and that is refused in one line, not misread
+code, tight, err = info(os.path.join(OS, "simpleVertex.svg"), "--snap", "1e-9")
+t.check(code == 2 and "overlaps the edge of line 7" in err and len(err.strip().splitlines()) == 1,
+        "--snap 1e-9: simpleVertex refused with the overlap (%d: %s)" % (code, err.strip()))
+code, wide, err = info(os.path.join(OS, "simpleVertex.svg"), "--snap", "0.5mm")
+t.check(code == 0 and "drawing tolerance 0.5 mm" in wide["out"] and wide["vertices"] == 9,
+        "--snap 0.5mm: the tolerance printed, 9 vertices (%s)" % err.strip())
+code, out, err = t.run("info", os.path.join(OS, "simpleVertex.svg"), "--snap", "5furlongs")
+t.check(code == 1 and "--snap" in err, "--snap with a bad unit: usage error, exit 1 (%d: %s)" % (code, err.strip()))
+
+# 7. messages: folded forms named, curves refused with the line, one line each, exit 2
+for path, want in ((os.path.join(FOLD, "diagonal-folded.fold"), r":8: frame_classes holds \"foldedForm\""),
+                   (os.path.join(FOLD, "simple.fold"), r":7: frame_classes holds \"foldedForm\""),
+                   (os.path.join(OS, "Treble_Clef.svg"), r":23: <path> d uses the curve command"),
+                   (os.path.join(OS, "wavy_pleats.svg"), r":5: <path> d uses the curve command")):
+    code, out, err = t.run("info", path)
+    t.check(code == 2 and re.search(want, err) is not None and len(err.strip().splitlines()) == 1,
+            "%s: refused in one line (%d: %s)" % (os.path.basename(path), code, err.strip()))
+code, out, err = t.run("info", os.path.join(FOLD, "diagonal-cp.fold"))
+t.check(code == 0 and "4 vertices, 5 edges: 4 boundary, 0 mountain, 1 valley" in out, "diagonal-cp.fold read (%s)" % err)
+code, got, err = info(os.path.join(OWN, "join.fold"))  # a J diagonal crossing a V one: J is read as F
+t.check(code == 0 and got["count"] == {"B": 4, "M": 0, "V": 2, "F": 2, "U": 0, "C": 0} and got["faces"] == 4,
+        "join.fold: J read as F (%s)" % (got["count"] if got else err))
+# check: crossing vertices have no line of their own; their warnings give the place
+code, out, err = t.run("check", os.path.join(OS, "birdBase.svg"))
+t.check(code == 0 and ":0:" not in out and "birdBase.svg: (266.7, 266.7) mm: warning: vertex v12" in out,
+        "check: the crossing at the centre of birdBase named by its place, not line 0: %s" % out.splitlines()[:3])
+sys.exit(t.done())
