@@ -28,6 +28,9 @@ int mf_canvas_ext_is(const char *path, const char *ext) {
   return !*dot && !*ext;
 }
 
+/* bytes of memory a picture may need beyond its image: three times the measured 2.7 MB */
+#define CANVAS_ROOM (8.0 * 1048576.0)
+
 int mf_canvas_open(mf_canvas *c, const char *path, double w, double h, unsigned flags) {
   int err = 0, plain = (flags & MF_CANVAS_PLAIN) != 0;
   memset(c, 0, sizeof *c);
@@ -49,6 +52,15 @@ int mf_canvas_open(mf_canvas *c, const char *path, double w, double h, unsigned 
   c->cr = cairo_create(c->surface);
   MF_CHECK_GOTO(cairo_status(c->cr) == CAIRO_STATUS_SUCCESS, MF_ERR_MEMORY, "%s: cannot draw: %s", path,
                 cairo_status_to_string(cairo_status(c->cr)));
+  /* Drawing the first picture of a run loads fontconfig's cache and the faces (measured: the
+   * address space grows by 2.7 MB between opening and closing accordion4's fold plot, 0.6 MB
+   * for a second picture), and encoding a PNG allocates zlib's state (about 0.4 MB). With less
+   * room than that an allocation fails inside those libraries, some of which crash then
+   * instead of returning an error (a SIGSEGV in a longjmp at ulimit -v 102 MB, 2.8 MB left):
+   * a picture is not started with less than CANVAS_ROOM left. */
+  double room = mf_memory_headroom(NULL);
+  MF_CHECK_GOTO(room >= CANVAS_ROOM, MF_ERR_MEMORY, "%s: cannot draw: %.1f MB of memory left, a picture needs about %.0f MB "
+                "beyond its image", path, room / 1048576.0, CANVAS_ROOM / 1048576.0);
   if (!plain) cairo_set_antialias(c->cr, CAIRO_ANTIALIAS_BEST);
   cairo_set_source_rgb(c->cr, 1, 1, 1);
   cairo_paint(c->cr);
@@ -75,7 +87,12 @@ int mf_canvas_close(mf_canvas *c, const char *path, int ok) {
     }
     cairo_surface_destroy(c->surface);
   }
-  if (ok && st != CAIRO_STATUS_SUCCESS)
+  /* libpng reports its own allocation failures as a PNG error: with our stream's writes all
+   * done (no write error on the file), that is what fails while encoding a picture we made */
+  int png_oom = st == CAIRO_STATUS_PNG_ERROR && c->f && !ferror(c->f);
+  if (ok && png_oom)
+    err = MF_ERROR(MF_ERR_MEMORY, "%s: cannot write the picture: libpng failed while encoding it (out of memory)", path);
+  else if (ok && st != CAIRO_STATUS_SUCCESS)
     err = MF_ERROR(st == CAIRO_STATUS_WRITE_ERROR ? MF_ERR_IO
                    : st == CAIRO_STATUS_NO_MEMORY ? MF_ERR_MEMORY : MF_ERR_INTERNAL,
                    "%s: cannot write the picture: %s", path, cairo_status_to_string(st));

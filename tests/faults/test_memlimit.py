@@ -34,8 +34,9 @@ for limit in (150, 250, 350, 1000):
         check(rc == 0, f"FE simulate of a single hinge fits in {limit} MB (got {rc})")
 
 # pictures under a tightening limit: either the complete picture (the same bytes as without a
-# limit) and exit 0, or exit 3 "out of memory" and no picture: never "wrote" over a picture that
-# lost curves. The range brackets where cairo's allocations start to fail (about 101-105 MB
+# limit) and exit 0, or exit 3 "out of memory" and no picture that lost curves: never "wrote"
+# over a partial picture. A picture is refused before drawing when less than 8 MB are left
+# (io/plot_util.c: libraries that crash instead of failing below that). The range brackets where cairo's allocations start to fail (about 101-105 MB
 # here, with ~95 MB of libraries mapped; below that the loader itself cannot start magfold,
 # exit 127); every limit in it must be clean.
 acc4 = os.path.join(T.src, "patterns", "accordion4.xml")
@@ -55,8 +56,11 @@ for limit in range(90, 132, 2):
         outcomes["written"] += 1
     else:
         lines = se.strip().splitlines()
-        check(rc in (3, 127) and not os.path.exists(png) and (rc == 127 or "out of memory" in lines[-1]),
-              f"plot under {limit} MB: exit 3 'out of memory' and no picture (got {rc}: {se.strip()[-200:]})")
+        # the fold plot may be complete when the shape picture after it is refused: then it is
+        # the full picture (written before the failure, as converged rows are), never a part
+        partial = os.path.exists(png) and open(png, "rb").read() != full
+        check(rc in (3, 127) and not partial and (rc == 127 or "out of memory" in lines[-1]),
+              f"plot under {limit} MB: exit 3 'out of memory' and no partial picture (got {rc}: {se.strip()[-200:]})")
         outcomes["refused"] += 1
     check(not [f for f in os.listdir(T.work) if ".tmp." in f], f"plot under {limit} MB: no temporary files")
 print(f"pictures under 90-130 MB: {outcomes['written']} complete, {outcomes['refused']} refused")
