@@ -69,7 +69,7 @@ static void noise_order(const mf_table *rec, int cb, int *ord, int *run_end, int
 /* Robust noise from third differences along B of each observable column, within each run of
  * noise_order: for white noise var(D3 y) = 20 sigma^2; the median of |D3 y| is
  * 0.6745 sqrt(20) sigma. */
-static double estimate_noise(const mf_table *rec, int *samples) {
+static double estimate_noise(const mf_table *rec) {
   int cb = mf_table_col(rec, "B_mT"), n = rec->n_rows, cnt = 0, n_runs = 0;
   double *d = (double *)mf_malloc((size_t)(n * rec->n_cols + 1) * sizeof(double));
   int *ord = (int *)mf_malloc((size_t)(2 * n + 1) * sizeof(int));   /* a turning row is in two runs */
@@ -99,7 +99,6 @@ static double estimate_noise(const mf_table *rec, int *samples) {
     qsort(d, (size_t)cnt, sizeof *d, cmp_double);
     sigma = d[cnt / 2] / (0.6745 * sqrt(20.0));
   }
-  *samples = cnt;
 done:
   mf_free(d);
   mf_free(ord);
@@ -562,7 +561,7 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
   /* noise */
   if (o.noise > 0) d->noise = o.noise;
   else if (weighted) d->noise = 1.0;        /* residuals are in units of sd */
-  else { d->noise = estimate_noise(rec, &d->noise_samples); d->noise_estimated = 1; }
+  else { d->noise = estimate_noise(rec); d->noise_estimated = 1; }
   if (!weighted && sd_noise(rec) > 0 && o.noise <= 0) { d->noise = sd_noise(rec); d->noise_estimated = 0; }
   /* 2. locate */
   MF_CALL_GOTO(mf_residuals(d->baseline_prediction, rec, NULL, NULL, NULL, &n, NULL));

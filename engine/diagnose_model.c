@@ -363,30 +363,20 @@ void diag_units_of(mf_diagnosis *d, int weighted) {
 }
 
 /* the chi2 test of assess_model on an rms alone (no residual structure) */
-/* The margin over the noise a miss must exceed (rms > floor * noise). A stated noise (--noise,
- * _sd columns) is trusted to 25 %. An estimate is the median of m third differences: the
- * median-absolute estimate of sigma has a relative standard error of about 1.17 / sqrt(m) for m
- * independent values (its efficiency is 37 %), and neighbouring third differences of white
- * noise are correlated (-0.75, 0.3, -0.05 at lags 1-3), which halves the independent count:
- * 1.64 / sqrt(m). The floor is three such errors above the estimate, and at least 1.5 (the
- * margin under which the baseline counts as a fit). */
-static double noise_floor(const mf_diagnosis *d) {
-  if (!d->noise_estimated) return 1.25;
-  double rel = d->noise_samples > 0 ? 1.64 / sqrt((double)d->noise_samples) : 1.0;
-  return fmax(1.5, 1.0 + 3.0 * rel);
-}
-
 static int fits_noise(const mf_diagnosis *d, double rms, int np_model) {
   if (!(d->noise > 0) || d->n_points <= np_model) return 1;
   double ndof = (double)(d->n_points - np_model), chi2 = rms * rms * d->n_points / (d->noise * d->noise);
-  return chi2 <= ndof + 3.0 * sqrt(2.0 * ndof) || rms <= noise_floor(d) * d->noise;
+  return chi2 <= ndof + 3.0 * sqrt(2.0 * ndof) || rms <= (d->noise_estimated ? 1.5 : 1.25) * d->noise;
 }
 
 /* Does the best model (prediction pred, np_model parameters) still miss clearly?
  * chi2 = rss / noise^2 against its distribution for pure noise, chi2(n_dof) with mean n_dof and
  * sd sqrt(2 n_dof): a miss needs chi2 > n_dof + 3 sqrt(2 n_dof) (p ~ 0.002 for the n here) and
- * either rms > floor * noise (noise_floor: the uncertainty of the noise itself) or a strongly
- * structured residual (runs z < -4). */
+ * either rms > floor * noise or a strongly structured residual (runs z < -4). The floor stands
+ * for the uncertainty of the noise itself: an estimate from third differences of ~80 points
+ * scatters by ~15 % and overestimates on curved responses, so a miss must exceed 1.5 times it
+ * (the same margin under which the baseline counts as a fit); a stated noise (--noise, _sd
+ * columns) is trusted to 25 %. */
 static int assess_model(mf_diagnosis *d, const mf_table *rec, const mf_table *pred, int np_model, double *res_obs_rms) {
   int err = 0, n = 0, *col = NULL, *row = NULL;
   double *r = NULL;
@@ -403,7 +393,7 @@ static int assess_model(mf_diagnosis *d, const mf_table *rec, const mf_table *pr
     double ndof = (double)(n - np_model), rms = sqrt(rss / n);
     d->chi2 = rss / (d->noise * d->noise);
     d->chi2_limit = ndof + 3.0 * sqrt(2.0 * ndof);
-    double floor = noise_floor(d);
+    double floor = d->noise_estimated ? 1.5 : 1.25;
     d->unexplained = d->chi2 > d->chi2_limit && (rms > floor * d->noise || (isfinite(d->runs_z) && d->runs_z < -4.0));
     d->unexplained_by = d->unexplained ? 1 : 0;
   }

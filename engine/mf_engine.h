@@ -292,7 +292,6 @@ typedef struct {
   int n_points;
   double noise;               /**< estimated (or given) noise */
   int noise_estimated;        /**< 1: from the data's third differences, 0: from _sd or given */
-  int noise_samples;          /**< third differences the estimate is the median of (0: not estimated) */
   char baseline_param[16];
   double baseline_value, baseline_sigma, baseline_rms, baseline_bic;
   mf_table *baseline_prediction;
