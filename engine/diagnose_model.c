@@ -743,10 +743,12 @@ static void explain_more(mf_diagnosis *d) {
       snprintf(why, sizeof why, "the best model still misses it (rms %.3g %s against noise %.3g%s; chi2 %.0f > %.0f for "
                "pure noise; runs z %.1f)", d->model_rms, d->rms_units, d->noise, d->noise_estimated ? ", estimated" : "",
                d->chi2, d->chi2_limit, d->runs_z);
-    snprintf(d->explanation, sizeof d->explanation,
-             "unexplained: no effect of the catalog, alone or combined, explains the recording with confidence: %s. Where "
-             "the residual sits: %s.%s%s", why, d->residual_where, cl,
-             d->model_form_suspect ? " The MEK's rigid-link idealisation may be the cause: rerun with --engine fe." : "");
+    int len = snprintf(d->explanation, sizeof d->explanation,
+                       "unexplained: no effect of the catalog, alone or combined, explains the recording with confidence: "
+                       "%s. Where the residual sits: %s.%s%s", why, d->residual_where, cl,
+                       d->model_form_suspect ? " The MEK's rigid-link idealisation may be the cause: rerun with --engine fe."
+                                             : "");
+    if (len >= (int)sizeof d->explanation) d->explanation[sizeof d->explanation - 1] = '\0';  /* cut, still a string */
     return;
   }
   if (d->n_effects < 2) {
