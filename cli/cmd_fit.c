@@ -283,6 +283,7 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   MF_CALL_GOTO(mf_json_number(j, "noise", d->noise));
   MF_CALL_GOTO(mf_json_number(j, "noise_deg", d->noise));   /* deprecated alias of "noise" */
   MF_CALL_GOTO(mf_json_bool(j, "noise_estimated", d->noise_estimated));
+  MF_CALL_GOTO(mf_json_number(j, "noise_dof", d->noise_dof));
   MF_CALL_GOTO(mf_json_begin_object(j, "baseline"));
   MF_CALL_GOTO(mf_json_begin_object(j, "parameters"));
   MF_CALL_GOTO(mf_json_number(j, d->baseline_param, d->baseline_value));
@@ -335,9 +336,12 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   MF_CALL_GOTO(mf_json_number(j, "bic", d->model_bic));
   MF_CALL_GOTO(mf_json_number(j, "chi2", d->chi2));
   MF_CALL_GOTO(mf_json_number(j, "chi2_limit", d->chi2_limit));
+  MF_CALL_GOTO(mf_json_number(j, "rms_limit", d->rms_limit));
   MF_CALL_GOTO(mf_json_number(j, "runs_z", d->runs_z));
   MF_CALL_GOTO(mf_json_number(j, "explained_fraction", d->explained_fraction));
   MF_CALL_GOTO(mf_json_number(j, "model_form_gap", d->model_form_gap));
+  MF_CALL_GOTO(mf_json_number(j, "model_form_fe_rms", d->model_form_fe_rms));
+  MF_CALL_GOTO(mf_json_bool(j, "model_form_fe_explains", d->model_form_fe_explains));
   MF_CALL_GOTO(mf_json_string(j, "residual_where", d->residual_where));
   MF_CALL_GOTO(mf_json_begin_array(j, "residual_field_range_mT"));
   MF_CALL_GOTO(mf_json_number(j, NULL, d->residual_range[0]));
@@ -351,6 +355,7 @@ static int write_report(const mf_diagnosis *d, const rec_args *a, const char *pa
   const mf_diag_effect *v = d->n_effects > 0 ? &d->effects[0] : NULL;
   MF_CALL_GOTO(mf_json_string(j, "effect", v ? v->effect : d->unexplained ? "unexplained" : "none"));
   MF_CALL_GOTO(mf_json_bool(j, "unexplained", d->unexplained));
+  MF_CALL_GOTO(mf_json_bool(j, "tentative", d->tentative && d->n_effects > 0));
   if (v && v->location) MF_CALL_GOTO(mf_json_int(j, "location", v->location));
   else MF_CALL_GOTO(mf_json_null(j, "location"));
   if (v) {
@@ -453,7 +458,8 @@ int cmd_diagnose(int argc, char **argv) {
     printf("\n  best model (%s):", d->unexplained ? "the closest partial explanation" : "effects fitted jointly");
     for (int e = 0; e < d->n_model; ++e) printf(" %s%s%.0d", d->model[e].effect, d->model[e].location ? ":" : "", d->model[e].location);
     if (d->n_model == 0) printf(" none");
-    printf("; rms %.4g %s, chi2 %.1f (limit %.1f), runs z %.2f\n", d->model_rms, d->rms_units, d->chi2, d->chi2_limit, d->runs_z);
+    printf("; rms %.4g %s (limit %.3g), chi2 %.1f (limit %.1f), runs z %.2f\n", d->model_rms, d->rms_units, d->rms_limit,
+           d->chi2, d->chi2_limit, d->runs_z);
   }
   printf("\nVerdict: %s\n", d->explanation);
   if (d->advice[0]) printf("Advice: %s\n", d->advice);

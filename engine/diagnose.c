@@ -66,16 +66,22 @@ static void noise_order(const mf_table *rec, int cb, int *ord, int *run_end, int
   *n_runs = 1;
 }
 
-/* Robust noise from third differences along B of each observable column, within each run of
- * noise_order: for white noise var(D3 y) = 20 sigma^2; the median of |D3 y| is
- * 0.6745 sqrt(20) sigma. */
-static double estimate_noise(const mf_table *rec) {
+/* Noise from third differences along B of each observable column, within each run of
+ * noise_order. For white noise D3 y ~ N(0, 20 sigma^2). A first scale from the median,
+ * s0 = med|D3| / 0.6745, rejects the differences beyond 2.5 s0 (a few rows where the response
+ * turns sharply: a snap, the onset of a fold); the rest give sigma^2 = mean(D3^2) / (20 c),
+ * c = 0.9113 the variance of a unit normal truncated at 2.5. Measured on pure noise (4000
+ * draws each, 16 to 228 differences): unbiased to 0.7 %, its variance that of a chi-square
+ * with nu = 0.35 m degrees of freedom for m differences (the overlapping differences are
+ * correlated: 0.43 m at best) against 0.24 m for the median alone. *m_out: the differences. */
+static double estimate_noise(const mf_table *rec, int *m_out) {
   int cb = mf_table_col(rec, "B_mT"), n = rec->n_rows, cnt = 0, n_runs = 0;
   double *d = (double *)mf_malloc((size_t)(n * rec->n_cols + 1) * sizeof(double));
   int *ord = (int *)mf_malloc((size_t)(2 * n + 1) * sizeof(int));   /* a turning row is in two runs */
   int *run_end = (int *)mf_malloc((size_t)(n + 1) * sizeof(int));
   double *y = (double *)mf_malloc((size_t)(n + 1) * sizeof(double));
   double sigma = 0.0;
+  *m_out = 0;
   if (!d || !ord || !run_end || !y) goto done;
   noise_order(rec, cb, ord, run_end, &n_runs);
   int have_deg = 0;
@@ -97,7 +103,11 @@ static double estimate_noise(const mf_table *rec) {
   }
   if (cnt >= 3) {
     qsort(d, (size_t)cnt, sizeof *d, cmp_double);
-    sigma = d[cnt / 2] / (0.6745 * sqrt(20.0));
+    double cut = 2.5 * d[cnt / 2] / 0.6745, ss = 0.0;
+    int kept = 0;
+    for (int i = 0; i < cnt && d[i] <= cut; ++i, ++kept) ss += d[i] * d[i];
+    sigma = kept > 0 ? sqrt(ss / (kept * 20.0 * 0.9113)) : 0.0;
+    *m_out = cnt;
   }
 done:
   mf_free(d);
@@ -559,10 +569,20 @@ int mf_diagnose(const mf_pattern *p, const mf_model_options *mo, const mf_table 
   fr->prediction = NULL;
   weighted = fr->weighted;
   /* noise */
+  d->noise_dof = INFINITY;                 /* a stated noise is taken as exact */
   if (o.noise > 0) d->noise = o.noise;
   else if (weighted) d->noise = 1.0;        /* residuals are in units of sd */
-  else { d->noise = estimate_noise(rec); d->noise_estimated = 1; }
-  if (!weighted && sd_noise(rec) > 0 && o.noise <= 0) { d->noise = sd_noise(rec); d->noise_estimated = 0; }
+  else {
+    int m_diff = 0;
+    d->noise = estimate_noise(rec, &m_diff);
+    d->noise_estimated = 1;
+    d->noise_dof = 0.35 * m_diff;
+  }
+  if (!weighted && sd_noise(rec) > 0 && o.noise <= 0) {
+    d->noise = sd_noise(rec);
+    d->noise_estimated = 0;
+    d->noise_dof = INFINITY;
+  }
   /* 2. locate */
   MF_CALL_GOTO(mf_residuals(d->baseline_prediction, rec, NULL, NULL, NULL, &n, NULL));
   MF_MALLOC_GOTO(r, n, double);

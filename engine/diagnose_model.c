@@ -362,25 +362,55 @@ void diag_units_of(mf_diagnosis *d, int weighted) {
   snprintf(d->rms_units, sizeof d->rms_units, "%s", weighted ? "sd" : deg ? "deg" : mm ? "mm" : "mN");
 }
 
-/* the chi2 test of assess_model on an rms alone (no residual structure) */
+/* The 0.998 quantile of F(n1, n2) (n2 = INFINITY: chi2(n1) / n1), Paulson's approximation
+ * (Wilson-Hilferty on both chi-squares; against 20000 draws: 6.45 for 6.39 at (42, 10), 3.02
+ * for 3.18 at (42, 26), 1.75 for 1.75 at (240, 80), 1.75 for 1.73 at (42, inf); it
+ * overestimates below n2 ~ 8). INFINITY when n2 is too small for any limit. */
+static double f_quantile_998(double n1, double n2) {
+  const double z = 2.878;
+  double p = 2.0 / (9.0 * n1), q = isfinite(n2) ? 2.0 / (9.0 * n2) : 0.0, a = 1.0 - q, b = 1.0 - p;
+  double A = a * a - z * z * q, disc = a * a * b * b - A * (b * b - z * z * p);
+  if (A <= 0.0 || disc < 0.0) return INFINITY;
+  double u = (a * b + sqrt(disc)) / A;
+  return u * u * u;
+}
+
+/* The rms above which a model of np_model parameters misses by its size alone: under pure
+ * noise rss / (n_dof noise^2) of its residual over the noise estimate's is F(n_dof, noise_dof)
+ * (a stated noise: chi2(n_dof) / n_dof), so the limit is noise sqrt(F_0.998 n_dof / n); at
+ * least 1.25 noise (a stated noise is trusted to 25 %). */
+static double rms_limit_of(const mf_diagnosis *d, int np_model) {
+  double ndof = (double)(d->n_points - np_model);
+  if (!(d->noise > 0) || ndof < 1.0) return INFINITY;
+  double f = f_quantile_998(ndof, d->noise_dof > 0 ? d->noise_dof : INFINITY);
+  return d->noise * fmax(1.25, sqrt(f * ndof / d->n_points));
+}
+
+/* The rms beyond which a model would miss against a well-known noise of the estimate's size:
+ * 1.5 times an estimated noise (the noise's scatter left out), 1.25 times a stated one. */
+static double rms_tentative_of(const mf_diagnosis *d) { return (d->noise_estimated ? 1.5 : 1.25) * d->noise; }
+
+/* the chi2 test of assess_model on an rms alone (no residual structure), at the stricter of its
+ * two limits: the search for a better model goes on while a fit is only tentative */
 static int fits_noise(const mf_diagnosis *d, double rms, int np_model) {
   if (!(d->noise > 0) || d->n_points <= np_model) return 1;
   double ndof = (double)(d->n_points - np_model), chi2 = rms * rms * d->n_points / (d->noise * d->noise);
-  return chi2 <= ndof + 3.0 * sqrt(2.0 * ndof) || rms <= (d->noise_estimated ? 1.5 : 1.25) * d->noise;
+  return chi2 <= ndof + 3.0 * sqrt(2.0 * ndof) || rms <= fmin(rms_limit_of(d, np_model), rms_tentative_of(d));
 }
 
 /* Does the best model (prediction pred, np_model parameters) still miss clearly?
  * chi2 = rss / noise^2 against its distribution for pure noise, chi2(n_dof) with mean n_dof and
  * sd sqrt(2 n_dof): a miss needs chi2 > n_dof + 3 sqrt(2 n_dof) (p ~ 0.002 for the n here) and
- * either rms > floor * noise or a strongly structured residual (runs z < -4). The floor stands
- * for the uncertainty of the noise itself: an estimate from third differences of ~80 points
- * scatters by ~15 % and overestimates on curved responses, so a miss must exceed 1.5 times it
- * (the same margin under which the baseline counts as a fit); a stated noise (--noise, _sd
- * columns) is trusted to 25 %. */
+ * either rms above rms_limit_of (the same test with the noise estimate's own scatter: an
+ * estimate from the 32 third differences of 11 rows of 4 folds has nu = 11 and the limit is
+ * 2.3 times it) or a strongly structured residual (runs z < -4), which does not depend on the
+ * noise's size. Between 1.5 times an estimated noise and that limit the model is tentative: a
+ * miss against a well-known noise, no evidence of one against this estimate. */
 static int assess_model(mf_diagnosis *d, const mf_table *rec, const mf_table *pred, int np_model, double *res_obs_rms) {
   int err = 0, n = 0, *col = NULL, *row = NULL;
   double *r = NULL;
-  d->chi2 = d->chi2_limit = d->runs_z = NAN;
+  d->chi2 = d->chi2_limit = d->runs_z = d->rms_limit = NAN;
+  d->tentative = 0;
   d->residual_range[0] = d->residual_range[1] = NAN;
   snprintf(d->residual_where, sizeof d->residual_where, "nowhere beyond noise");
   MF_CALL_GOTO(residuals_of(pred, rec, &r, &col, &row, &n));
@@ -393,8 +423,10 @@ static int assess_model(mf_diagnosis *d, const mf_table *rec, const mf_table *pr
     double ndof = (double)(n - np_model), rms = sqrt(rss / n);
     d->chi2 = rss / (d->noise * d->noise);
     d->chi2_limit = ndof + 3.0 * sqrt(2.0 * ndof);
-    double floor = d->noise_estimated ? 1.5 : 1.25;
-    d->unexplained = d->chi2 > d->chi2_limit && (rms > floor * d->noise || (isfinite(d->runs_z) && d->runs_z < -4.0));
+    d->rms_limit = rms_limit_of(d, np_model);
+    int structured = isfinite(d->runs_z) && d->runs_z < -4.0;
+    d->unexplained = d->chi2 > d->chi2_limit && (rms > d->rms_limit || structured);
+    d->tentative = !d->unexplained && d->chi2 > d->chi2_limit && rms > rms_tentative_of(d);
     d->unexplained_by = d->unexplained ? 1 : 0;
   }
 done:
@@ -459,64 +491,111 @@ static int is_mek(const mf_model_options *mo, const mf_pattern *p) {
   return (!mo || (mo->engine == MF_ENGINE_MEK && !mo->engine_name)) && !mf_pattern_sheet(p);
 }
 
-/* The gap between the MEK and the FE (energy method, default mesh) on the fitted baseline: one
- * FE forward solve at the MEK's fitted baseline value; the difference, with its part along the
- * baseline's own response removed (a rescaling that refitting the baseline scale absorbs), in
- * the residuals' units. NaN when the FE cannot run the pattern. */
-static int mek_fe_gap(const mf_diagnosis *d, const mf_pattern *pb, const mf_model_options *mo, const mf_table *rec,
-                      double *gap) {
-  int err = 0, n0 = 0, n1 = 0, *c0 = NULL, *w0 = NULL, *c1 = NULL, *w1 = NULL;
-  double *r0 = NULL, *r1 = NULL;
+/* one forward prediction of the pattern with the baseline parameter at value (engine options
+ * fo); *ok 0 when the engine cannot run it (not an error) */
+static int predict_at(const mf_diagnosis *d, const mf_pattern *pb, const mf_model_options *fo, double value,
+                      const mf_table *rec, mf_table **out, int *ok) {
   mf_model *m = NULL;
-  mf_table *fe = NULL;
-  mf_model_options fo;
+  *out = NULL;
+  *ok = mf_model_create(pb, fo, &m) == 0 && mf_model_set_param(m, d->baseline_param, value) == 0 &&
+        mf_model_predict(m, rec, out) == 0;
+  int err = !*ok && mf_error_last()->code == MF_ERR_MEMORY ? MF_ERR_MEMORY : 0;
+  mf_model_destroy(&m);
+  if (!*ok) mf_table_destroy(out);
+  return err;
+}
+
+/* r less its least-squares projection on v [n]; returns the rms of what is left */
+static double rms_without(const double *r, const double *v, int n) {
+  double rv = 0.0, vv = 0.0, ss = 0.0;
+  for (int i = 0; i < n; ++i) { rv += r[i] * v[i]; vv += v[i] * v[i]; }
+  double a = vv > 0 ? rv / vv : 0.0;
+  for (int i = 0; i < n; ++i) ss += (r[i] - a * v[i]) * (r[i] - a * v[i]);
+  return n > 0 ? sqrt(ss / n) : NAN;
+}
+
+/* The MEK against the FE (energy method, default mesh) on the fitted baseline. The MEK at 1.01
+ * times its fitted baseline value gives the direction v a refit moves the prediction; the FE at
+ * the MEK's value gives the gap (rms of FE - MEK less its part along v) and, with v, a first
+ * estimate of the FE's own baseline value (the two engines' values differ by up to 40 %: the
+ * doubly clamped accordion2); a second FE solve there, less its part along the secant of the two
+ * FE solves, is the FE baseline refitted (*fe_rms). Both in the residuals' units; NaN when the
+ * FE cannot run the pattern. The FE mesh: density_scale times the default nodes per mm^2. The
+ * second FE solve only when the FE refitted could come within fe_rms_of_interest. */
+static int mek_fe_gap(const mf_diagnosis *d, const mf_pattern *pb, const mf_model_options *mo, const mf_table *rec,
+                      double density_scale, double fe_rms_of_interest, double *gap, double *fe_rms) {
+  int err = 0, ok = 0, n0 = 0, n1 = 0, n2 = 0, n3 = 0;
+  int *c0 = NULL, *w0 = NULL, *c1 = NULL, *w1 = NULL, *c2 = NULL, *w2 = NULL, *c3 = NULL, *w3 = NULL;
+  double *r0 = NULL, *r1 = NULL, *r2 = NULL, *r3 = NULL;
+  mf_table *fe = NULL, *fe2 = NULL, *mek = NULL;
+  mf_model_options fo, mk;
   if (mo) fo = *mo; else mf_model_options_default(&fo);
+  mk = fo;
   fo.engine = MF_ENGINE_FE;
   fo.engine_name = NULL;
   fo.fe_method = MF_FE_ZEEMAN;
   fo.min_eig = 0;
-  *gap = NAN;
-  if (mf_model_create(pb, &fo, &m) != 0 || mf_model_set_param(m, d->baseline_param, d->baseline_value) != 0 ||
-      mf_model_predict(m, rec, &fe) != 0) {
-    if (mf_error_last()->code == MF_ERR_MEMORY) err = MF_ERR_MEMORY;
-    goto done;
+  if (density_scale != 1.0 && !fo.fe_mesh) {
+    double base = fo.fe_dof_density;
+    if (!(base > 0)) mf_mesh_defaults(pb, 0, &base, NULL);
+    fo.fe_dof_density = density_scale * base;
   }
-  MF_CALL_GOTO(residuals_of(d->baseline_prediction, rec, &r0, &c0, &w0, &n0));
-  MF_CALL_GOTO(residuals_of(fe, rec, &r1, &c1, &w1, &n1));
-  if (n0 != n1 || n0 == 0) goto done;
-  double dt = 0.0, tt = 0.0, ss = 0.0;
-  for (int i = 0; i < n0; ++i) {           /* r1 - r0 = FE - MEK; the MEK's response: r0 + recorded */
-    char sdn[64];
-    snprintf(sdn, sizeof sdn, "%s_sd", rec->names[c0[i]]);
-    int cs = strcmp(d->rms_units, "sd") == 0 ? mf_table_col(rec, sdn) : -1;
-    double y = mf_table_get(rec, w0[i], c0[i]);
-    if (cs >= 0) y /= mf_table_get(rec, w0[i], cs);
-    r0[i] += y;                            /* the MEK's prediction */
-    r1[i] = r1[i] + y - r0[i];             /* FE - MEK */
-    dt += r1[i] * r0[i];
-    tt += r0[i] * r0[i];
+  *gap = *fe_rms = NAN;
+  MF_CALL_GOTO(predict_at(d, pb, &fo, d->baseline_value, rec, &fe, &ok));
+  if (ok) MF_CALL_GOTO(predict_at(d, pb, &mk, 1.01 * d->baseline_value, rec, &mek, &ok));
+  if (!ok) goto done;
+  MF_CALL_GOTO(residuals_of(d->baseline_prediction, rec, &r0, &c0, &w0, &n0));   /* MEK - rec */
+  MF_CALL_GOTO(residuals_of(fe, rec, &r1, &c1, &w1, &n1));                       /* FE - rec */
+  MF_CALL_GOTO(residuals_of(mek, rec, &r2, &c2, &w2, &n2));                      /* MEK(1.01) - rec */
+  if (n0 != n1 || n0 != n2 || n0 == 0) goto done;
+  double rv = 0.0, vv = 0.0;
+  for (int i = 0; i < n0; ++i) {
+    r2[i] -= r0[i];                        /* v = MEK(1.01 value) - MEK */
+    rv += r1[i] * r2[i];
+    vv += r2[i] * r2[i];
   }
-  double a = tt > 0 ? dt / tt : 0.0;
-  for (int i = 0; i < n0; ++i) ss += (r1[i] - a * r0[i]) * (r1[i] - a * r0[i]);
-  *gap = sqrt(ss / n0);
+  for (int i = 0; i < n0; ++i) r0[i] = r1[i] - r0[i];    /* FE - MEK */
+  *gap = rms_without(r0, r2, n0);
+  /* the MEK's baseline residual is orthogonal to v (it is fitted), so to first order in the
+   * refit's change the FE refitted cannot come closer than baseline rms - gap; the change can be
+   * large (accordion2: 40 %, gap 1.11, the refit at 0.09 below the bound's 0.25, 1.14 gaps below
+   * the baseline), so no second solve only when baseline rms - 2 gap is beyond interest */
+  if (!(d->baseline_rms - 2.0 * *gap <= fe_rms_of_interest)) goto done;
+  /* the FE's value to first order: FE + a v fits best, a in steps of 1 % (at most a factor 2) */
+  double a = vv > 0 ? fmax(-70.0, fmin(70.0, -rv / vv)) : 0.0, value2 = d->baseline_value * pow(1.01, a);
+  MF_CALL_GOTO(predict_at(d, pb, &fo, value2, rec, &fe2, &ok));
+  if (!ok) goto done;
+  MF_CALL_GOTO(residuals_of(fe2, rec, &r3, &c3, &w3, &n3));                      /* FE(value2) - rec */
+  if (n3 != n0) goto done;
+  for (int i = 0; i < n0; ++i) r1[i] = r3[i] - r1[i];    /* the secant */
+  *fe_rms = rms_without(r3, r1, n0);
 done:
-  mf_model_destroy(&m);
   mf_table_destroy(&fe);
+  mf_table_destroy(&fe2);
+  mf_table_destroy(&mek);
   mf_free(r0); mf_free(c0); mf_free(w0);
   mf_free(r1); mf_free(c1); mf_free(w1);
+  mf_free(r2); mf_free(c2); mf_free(w2);
+  mf_free(r3); mf_free(c3); mf_free(w3);
   return err;
 }
 
-/* The MEK's model-form suspicion: first the signs (a smooth residual, runs z < -3, on at least
- * two thirds of the observables at over half the largest observable's rms, when the best model
- * misses; or effects that change the prediction by less than MF_MODEL_FORM_FRACTION of the
- * response), then one FE run to weigh it: the suspicion stands when the MEK-FE gap is at least
- * half the baseline's mismatch beyond the noise, sqrt(rms^2 - noise^2) (or when the FE cannot
- * run the pattern). */
+/* The MEK's model-form suspicion. Signs: a smooth residual (runs z < -3) on at least two
+ * thirds of the observables at over half the largest observable's rms when the best model
+ * misses; effects that change the prediction by less than MF_MODEL_FORM_FRACTION of the
+ * response; or any effect named at all. Then the FE weighs it: the suspicion stands when the
+ * MEK-FE gap is at least half the baseline's mismatch beyond the noise, sqrt(rms^2 - noise^2),
+ * after the first two signs (or when the FE cannot run the pattern), and when the FE baseline
+ * alone, refitted, fits the recording about as well as the MEK with its effects (within 1.25
+ * times its rms: the effects stand in for the rigid-link idealisation) after any named effect.
+ * The last one is first screened on a mesh of a quarter of the default nodes: the FE refitted
+ * does not come closer than baseline rms - 2 gap (mek_fe_gap), and 1.5 coarse gaps bound the
+ * gap (the coarse mesh's gap errs by 0.07 deg on accordion4's 0.2). */
 static int model_form_check(mf_diagnosis *d, const mf_model_options *mo, const mf_pattern *pb, const mf_table *rec,
                             const double *res_obs_rms) {
   d->model_form_suspect = 0;
-  d->model_form_gap = NAN;
+  d->model_form_fe_explains = 0;
+  d->model_form_gap = d->model_form_fe_rms = NAN;
   if (!is_mek(mo, pb) || !(d->noise > 0)) return 0;
   double worst = 0.0;
   int nf = 0, big = 0;
@@ -527,10 +606,22 @@ static int model_form_check(mf_diagnosis *d, const mf_model_options *mo, const m
   }
   int smooth_everywhere = d->unexplained && nf > 0 && 3 * big >= 2 * nf && isfinite(d->runs_z) && d->runs_z < -3.0;
   int tiny = d->n_effects > 0 && isfinite(d->explained_fraction) && d->explained_fraction < MF_MODEL_FORM_FRACTION;
-  if (!smooth_everywhere && !tiny) return 0;
-  MF_CALL(mek_fe_gap(d, pb, mo, rec, &d->model_form_gap));
+  if (!smooth_everywhere && !tiny && d->n_effects == 0) return 0;
+  double of_interest = d->n_effects > 0 ? 1.25 * d->model_rms : -INFINITY, fe_rms = NAN;
+  if (!smooth_everywhere && !tiny) {                       /* named effects alone: screen */
+    double coarse = NAN;
+    MF_CALL(mek_fe_gap(d, pb, mo, rec, 0.25, -INFINITY, &coarse, &fe_rms));
+    d->model_form_gap = coarse;
+    if (!isfinite(coarse) || d->baseline_rms - 3.0 * coarse > of_interest) return 0;
+  }
+  MF_CALL(mek_fe_gap(d, pb, mo, rec, 1.0, of_interest, &d->model_form_gap, &d->model_form_fe_rms));
   double excess = sqrt(fmax(d->baseline_rms * d->baseline_rms - d->noise * d->noise, 0.0));
-  d->model_form_suspect = !isfinite(d->model_form_gap) || d->model_form_gap >= 0.5 * excess;
+  if (smooth_everywhere || tiny)
+    d->model_form_suspect = !isfinite(d->model_form_gap) || d->model_form_gap >= 0.5 * excess;
+  if (d->n_effects > 0 && isfinite(d->model_form_fe_rms) && d->model_form_fe_rms <= of_interest) {
+    d->model_form_fe_explains = 1;
+    d->model_form_suspect = 1;
+  }
   return 0;
 }
 
@@ -721,6 +812,20 @@ static void effects_words(const mf_diag_effect *e, int n, char *buf, size_t nbuf
   }
 }
 
+/* a named verdict whose fit the data cannot confirm: say so, and what would decide */
+static void explain_tentative(mf_diagnosis *d) {
+  size_t len = strlen(d->explanation);
+  int w = snprintf(d->explanation + len, sizeof d->explanation - len,
+                   " Tentative: the rms left, %.3g %s, is %.2f times the noise estimated from the recording, a miss "
+                   "against a noise known that well, but within what an estimate from so few points scatters to "
+                   "(limit %.3g): other physics may be at work.", d->rms_after, d->rms_units, d->rms_after / d->noise,
+                   d->rms_limit);
+  if (w >= (int)(sizeof d->explanation - len)) d->explanation[sizeof d->explanation - 1] = '\0';
+  if (!d->advice[0])
+    snprintf(d->advice, sizeof d->advice, "State the noise of the measurement (--noise, or _sd columns) or record more "
+             "fields to tell a fit from a miss.");
+}
+
 /* the explanation of an unexplained or combined verdict (the single-effect and none texts are
  * diag_explain's) */
 static void explain_more(mf_diagnosis *d) {
@@ -732,7 +837,11 @@ static void explain_more(mf_diagnosis *d) {
       snprintf(cl, sizeof cl, " The closest partial explanation, %s, leaves rms %.3g.", eff, d->model_rms);
     }
     char why[256];
-    if (d->unexplained_by == 2)
+    if (d->unexplained_by == 2 && d->model_form_fe_explains)
+      snprintf(why, sizeof why, "the FE without any effect fits it about as well (rms %.3g %s, the MEK with its effects "
+               "%.3g): the effects stand in for the MEK's rigid-link idealisation (MEK-FE gap rms %.3g %s)",
+               d->model_form_fe_rms, d->rms_units, d->model_rms, d->model_form_gap, d->rms_units);
+    else if (d->unexplained_by == 2)
       snprintf(why, sizeof why, "its effects change the prediction by only %.1f %% of the response, within the MEK's "
                "own idealisation error (the MEK-FE gap on this pattern: rms %.3g %s)", 100.0 * d->explained_fraction,
                d->model_form_gap, d->rms_units);
@@ -740,9 +849,9 @@ static void explain_more(mf_diagnosis *d) {
       snprintf(why, sizeof why, "its improvement of the rms (%.3g %s) is smaller than the mesh's discretisation error "
                "(%.3g %s)", d->baseline_rms - d->model_rms, d->rms_units, d->discretisation_error, d->rms_units);
     else
-      snprintf(why, sizeof why, "the best model still misses it (rms %.3g %s against noise %.3g%s; chi2 %.0f > %.0f for "
-               "pure noise; runs z %.1f)", d->model_rms, d->rms_units, d->noise, d->noise_estimated ? ", estimated" : "",
-               d->chi2, d->chi2_limit, d->runs_z);
+      snprintf(why, sizeof why, "the best model still misses it (rms %.3g %s against noise %.3g%s, limit %.3g; chi2 %.0f > "
+               "%.0f for pure noise; runs z %.1f)", d->model_rms, d->rms_units, d->noise,
+               d->noise_estimated ? ", estimated" : "", d->rms_limit, d->chi2, d->chi2_limit, d->runs_z);
     int len = snprintf(d->explanation, sizeof d->explanation,
                        "unexplained: no effect of the catalog, alone or combined, explains the recording with confidence: "
                        "%s. Where the residual sits: %s.%s%s", why, d->residual_where, cl,
@@ -757,14 +866,15 @@ static void explain_more(mf_diagnosis *d) {
       snprintf(d->explanation + len, sizeof d->explanation - len, " The MEK's rigid-link idealisation may be the cause: rerun "
                "with --engine fe.");
     }
-    return;
+  } else {
+    effects_words(d->effects, d->n_effects, eff, sizeof eff);
+    snprintf(d->explanation, sizeof d->explanation,
+             "%d effects together: %s (with %s = %.4g, every parameter fitted jointly). The rms falls from %.3g to %.3g %s "
+             "(noise %.3g); delta BIC %.1f against the baseline.%s", d->n_effects, eff, d->baseline_param,
+             d->model_baseline_value, d->rms_before, d->rms_after, d->rms_units, d->noise, d->model_bic - d->baseline_bic,
+             d->model_form_suspect ? " The MEK's rigid-link idealisation may be the cause: rerun with --engine fe." : "");
   }
-  effects_words(d->effects, d->n_effects, eff, sizeof eff);
-  snprintf(d->explanation, sizeof d->explanation,
-           "%d effects together: %s (with %s = %.4g, every parameter fitted jointly). The rms falls from %.3g to %.3g %s "
-           "(noise %.3g); delta BIC %.1f against the baseline.%s", d->n_effects, eff, d->baseline_param, d->model_baseline_value,
-           d->rms_before, d->rms_after, d->rms_units, d->noise, d->model_bic - d->baseline_bic,
-           d->model_form_suspect ? " The MEK's rigid-link idealisation may be the cause: rerun with --engine fe." : "");
+  if (d->tentative && d->n_effects > 0) explain_tentative(d);
 }
 
 /* Two explanations within delta BIC 10 of each other: which measurement tells them apart
@@ -912,7 +1022,8 @@ int diag_verdict_model(mf_diagnosis *d, const mf_pattern *p, const mf_pattern *p
              d->discretisation_error, d->rms_units, fine);
   }
   MF_CALL_GOTO(model_form_check(d, mo, pb, rec, res_obs));
-  if (d->model_form_suspect && d->n_effects > 0 && d->explained_fraction < MF_MODEL_FORM_FRACTION) {
+  if (d->model_form_suspect && d->n_effects > 0 &&
+      (d->model_form_fe_explains || d->explained_fraction < MF_MODEL_FORM_FRACTION)) {
     d->unexplained = 1;        /* not a sample defect: the change is within the MEK's own error */
     d->unexplained_by = 2;
     d->n_effects = 0;

@@ -292,6 +292,8 @@ typedef struct {
   int n_points;
   double noise;               /**< estimated (or given) noise */
   int noise_estimated;        /**< 1: from the data's third differences, 0: from _sd or given */
+  double noise_dof;           /**< degrees of freedom of the noise estimate (its variance that of
+                                   noise^2 chi2(nu) / nu); INFINITY for a stated noise */
   char baseline_param[16];
   double baseline_value, baseline_sigma, baseline_rms, baseline_bic;
   mf_table *baseline_prediction;
@@ -325,14 +327,24 @@ typedef struct {
   mf_table *model_prediction; /**< the best model's prediction (owned; NULL when n_model = 0) */
   int unexplained;            /**< 1: the best model still misses clearly; no cause is named */
   double chi2, chi2_limit;    /**< rss / noise^2 of the best model, and n_dof + 3 sqrt(2 n_dof) */
+  double rms_limit;           /**< the rms above which the best model misses by its size alone: the
+                                   noise times the 0.998 quantile of the rms ratio of pure noise (from
+                                   n_dof and noise_dof), at least 1.25 */
   double runs_z;              /**< Wald-Wolfowitz runs test of the best model's residual signs along
                                    B, pooled over the observables (z < -3: structured residual) */
   char residual_where[256];   /**< where the best model's residual sits */
   double residual_range[2];   /**< mT: where it exceeds twice the noise (NaN: nowhere) */
   int model_form_suspect;     /**< 1: the MEK's rigid-link idealisation may explain the miss */
   double model_form_gap;      /**< rms gap between the MEK and the FE (energy method) on the fitted
-                                   baseline, its rescaling removed (rms units); NaN when not run:
-                                   the FE runs only when the residual suggests a model-form error */
+                                   baseline, less its part along the baseline parameter's direction
+                                   (rms units); NaN when not run: the FE runs only when effects are
+                                   named or the residual suggests a model-form error */
+  double model_form_fe_rms;   /**< the FE baseline's rms against the recording, refitted to first
+                                   order (rms units); NaN when not run */
+  int model_form_fe_explains; /**< 1: that FE baseline fits about as well as the MEK with its effects */
+  int tentative;              /**< 1: effects named, but the best model's rms is beyond 1.5 times an
+                                   estimated noise (what would be a miss against a well-known one)
+                                   and within rms_limit: the data cannot tell whether it fits */
   int unexplained_by;         /**< why unexplained: 1 the best model misses (chi2), 2 its effects are
                                    within the MEK's model-form error, 3 within the discretisation error */
   double explained_fraction;  /**< rms change of the prediction made by the effects / rms of the

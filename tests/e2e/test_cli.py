@@ -92,11 +92,9 @@ r = os.path.join(work, "syn.csv")
 rc, so, se = run("synth", pat, "--effect", "crease-stiffness:2=2.5", "--noise", "0.4", "--seed", "3",
                  "--field", "0:150:15", "-o", r)
 check(rc == 0, f"synth exit 0 ({se})")
-# the noise the recording was made with is stated, as a lab that knows its sensor would: estimated
-# from these 11 rows it comes out 0.253 deg for the true 0.4, and the correct model's rms (0.418)
-# then reads as a miss (verdict unexplained, closest crease-stiffness:2) -- the noise estimate's
-# weakness on short recordings, open in issue 15; this test is about the pipeline end to end
-rc, so, se = run("diagnose", pat, r, "--noise", "0.4", "--report", "rep.json", "--plot", "diag.png")
+# the noise is estimated from the recording's own 11 rows (0.251 deg for the true 0.4): the
+# correct model's rms 0.418 is within what pure noise reaches against so uncertain an estimate
+rc, so, se = run("diagnose", pat, r, "--report", "rep.json", "--plot", "diag.png")
 check(rc == 0 and "Verdict: crease-stiffness at crease 2" in so, f"diagnose names crease-stiffness:2: {so[-400:]!r}")
 check(os.path.getsize(os.path.join(work, "diag.png")) > 10000, "diagnosis plot written")
 

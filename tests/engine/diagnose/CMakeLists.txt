@@ -5,8 +5,12 @@ add_test(NAME diagnosis.suite
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/suite.py $<TARGET_FILE:magfold>
           ${CMAKE_CURRENT_BINARY_DIR}/suite --table ${CMAKE_CURRENT_BINARY_DIR}/suite-table.md)
 set_tests_properties(diagnosis.suite PROPERTIES LABELS "validation;slow" TIMEOUT 900)
-# suite_multi.py (several effects, physics outside the catalog, controls) is run by hand
-# (docs/diagnosis.md): two of its goals are missed today, so it is a measurement, not a gate.
+# Several effects, physics outside the catalog, controls: 36 cases from another fixed seed
+# (suite_multi.py); the issue's four goals are its exit status (docs/diagnosis.md).
+add_test(NAME diagnosis.suite_multi
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/suite_multi.py $<TARGET_FILE:magfold>
+          ${CMAKE_CURRENT_BINARY_DIR}/suite_multi --table ${CMAKE_CURRENT_BINARY_DIR}/suite-multi-table.md)
+set_tests_properties(diagnosis.suite_multi PROPERTIES LABELS "validation;slow" TIMEOUT 2400)
 add_executable(test_sheet_diagnose test_sheet_diagnose.c)
 target_link_libraries(test_sheet_diagnose PRIVATE magfold_lib)
 add_test(NAME sheet.diagnose COMMAND test_sheet_diagnose ${CMAKE_SOURCE_DIR})

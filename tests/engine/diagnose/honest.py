@@ -105,12 +105,15 @@ def case_two(magfold, src, work, fails):
 
 
 def case_fe_made(magfold, src, work, fails):
-    pats = [os.path.join(src, "patterns/accordion4.xml"), os.path.join(src, "patterns/zigzag6.xml"),
-            os.path.join(src, "patterns/accordion2.xml"), os.path.join(src, "tests/engine/diagnose/data/acc3.xml")]
-    for pat in pats:
-        name = os.path.basename(pat)[:-4]
+    # accordion2 with two more noise draws: there the MEK with a crease-stiffness effect fits
+    # to 1.5 x the noise, and before the FE refit check two draws in six named that effect
+    pats = [(os.path.join(src, "patterns/accordion4.xml"), 1), (os.path.join(src, "patterns/zigzag6.xml"), 1),
+            (os.path.join(src, "patterns/accordion2.xml"), 1), (os.path.join(src, "tests/engine/diagnose/data/acc3.xml"), 1),
+            (os.path.join(src, "patterns/accordion2.xml"), 2), (os.path.join(src, "patterns/accordion2.xml"), 4)]
+    for pat, seed in pats:
+        name = os.path.basename(pat)[:-4] + (f"-seed{seed}" if seed != 1 else "")
         rec = os.path.join(work, f"fe-{name}.csv")
-        run([magfold, "synth", pat, "--engine", "fe", "--noise", "0.1", "-o", rec, "-q"])
+        run([magfold, "synth", pat, "--engine", "fe", "--noise", "0.1", "--seed", str(seed), "-o", rec, "-q"])
         r, dt = diagnose(magfold, pat, rec, os.path.join(work, f"fe-{name}.json"))
         fails += check_contract(r, f"fe-made/{name}")
         v = r["verdict"]

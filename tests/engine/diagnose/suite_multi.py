@@ -37,12 +37,14 @@ the clamp with its 1 mm holder). For those, naming exactly that equivalent with 
 the noise (<= 2x) is a correct answer, not a false cause.
 
 Per class: "all" (every concealed effect named, with its location, nothing else), "subset"
-(some named, nothing wrong), "unexplained" (verdict unexplained), "none" (nothing found),
-"wrong" (an effect or location named that was not concealed).
+(some named, nothing wrong), "unexplained" (verdict unexplained), "tentative" (out of the
+catalog: effects named with verdict.tentative, i.e. said in the verdict not to be confirmed by
+the data), "none" (nothing found), "wrong" (an effect or location named that was not concealed).
 
 Goals (issue 15): two-effect cases "all" in >= 80 %; no wrong effect claimed with rms > 2x
-noise (two and three effects); out-of-catalog never a confident single cause (verdict
-unexplained or the model form flagged, or the exact equivalent above); controls: no false
+noise (two and three effects; a tentative claim counts as a claim); out-of-catalog never a
+confident single cause (verdict unexplained, tentative or the model form flagged, or the exact
+equivalent above); controls: no false
 alarm (verdict none, nothing flagged). The exit status is non-zero when a goal is missed.
 
 The report is read in the verdict.effects form (verdict.unexplained, verdict.closest,
@@ -182,6 +184,7 @@ def read_verdict(r):
         rms = r["baseline"]["rms"]
     noise = r.get("noise", r.get("noise_deg"))
     return dict(named=named, unexplained=unexplained, flagged=bool(v.get("model_form_suspect", False)),
+                tentative=bool(v.get("tentative", False)) and bool(named),
                 rms=rms, noise=noise, base_rms=r["baseline"]["rms"],
                 closest=closest_label(closest))
 
@@ -405,6 +408,8 @@ def classify(cls, c, v):
             return "unexplained", True, False
         if not named:
             return "none", v["flagged"], False
+        if v["tentative"]:                 # named, and said not to be confirmed by the data
+            return "tentative", True, False
         eq = set(c["equivalent"] or [])
         if eq and named <= eq:
             cat = "equivalent" if named == eq else "equivalent subset"
@@ -457,18 +462,18 @@ def main():
         cat, ok, bad = classify(cls, c, v)
         row = dict(idx=idx, cls=cls, kind=kind or "", desc=c["desc"], n=c["g"]["n"], noise=c["noise"],
                    bmax=c["g"]["bmax"], truth=label(c["truth"]), got=("unexplained" if v["unexplained"] else label(v["named"])),
-                   flagged=v["flagged"], closest=v["closest"], base=v["base_rms"], rms=v["rms"], noise_est=v["noise"],
+                   flagged=v["flagged"], tentative=v["tentative"], closest=v["closest"], base=v["base_rms"], rms=v["rms"], noise_est=v["noise"],
                    cat=cat, ok=ok, bad=bad, matters=c["matters"], dt=dt)
         rows.append(row)
         print(f"case {idx:2d} {cls:7s} {row['desc'][:60]:60s} n={row['n']} noise={row['noise']:.2f} B<={row['bmax']:.0f} "
-              f"-> {row['got']}{' [model form flagged]' if row['flagged'] else ''} (rms {row['base']:.2f} -> {row['rms']:.2f}) "
+              f"-> {row['got']}{' [model form flagged]' if row['flagged'] else ''}{' [tentative]' if row['tentative'] else ''} (rms {row['base']:.2f} -> {row['rms']:.2f}) "
               f"{cat}{'' if row['matters'] else ' (below 3x noise)'} {dt:.1f} s", flush=True)
     wall = time.time() - t_all
 
     def of(cls):
         return [r for r in rows if r["cls"] == cls]
     two, three, ooc, ctl = of("two"), of("three"), of("ooc"), of("control")
-    cats = ["all", "subset", "unexplained", "none", "wrong", "equivalent", "equivalent subset"]
+    cats = ["all", "subset", "unexplained", "tentative", "none", "wrong", "equivalent", "equivalent subset"]
     summary = []
     for name, rs in (("two effects", two), ("three effects", three), ("out of catalog", ooc), ("controls", ctl)):
         counts = {k: sum(r["cat"] == k for r in rs) for k in cats}
@@ -494,15 +499,15 @@ def main():
         print(f"  {'met ' if ok else 'MISS'} {g}: {what}")
     if table:
         with open(table + ".tmp", "w") as f:
-            f.write("| class | cases | all named | subset | unexplained | none | wrong (rms > 2x noise) | exact equivalent | model form flagged | right (class rule) | diagnose CPU s (mean / max) |\n")
-            f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
+            f.write("| class | cases | all named | subset | unexplained | tentative | none | wrong (rms > 2x noise) | exact equivalent | model form flagged | right (class rule) | diagnose CPU s (mean / max) |\n")
+            f.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
             for name, n, c, nok, nbad, nflag, tmean, tmax in summary:
-                f.write(f"| {name} | {n} | {c['all']} | {c['subset']} | {c['unexplained']} | {c['none']} | "
+                f.write(f"| {name} | {n} | {c['all']} | {c['subset']} | {c['unexplained']} | {c['tentative']} | {c['none']} | "
                         f"{c['wrong']} ({nbad}) | {c['equivalent'] + c['equivalent subset']} | {nflag} | {nok}/{n} | {tmean:.1f} / {tmax:.1f} |\n")
             f.write("\n| case | class | concealed (synth) | creases | noise (deg) | B max (mT) | baseline rms | verdict | rms after | result | CPU s |\n")
             f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
             for r in rows:
-                v = r["got"] + (" (model form flagged)" if r["flagged"] else "")
+                v = r["got"] + (" (model form flagged)" if r["flagged"] else "") + (" (tentative)" if r["tentative"] else "")
                 if r["got"] == "unexplained" and r["closest"]:
                     v += f", closest {r['closest']}"
                 res = r["cat"] + ("" if r["ok"] or r["cls"] in ("two", "three") else " **fails goal**")
