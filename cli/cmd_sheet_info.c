@@ -59,6 +59,10 @@ void cli_sheet_info(const mf_pattern *p, const mf_model *m) {
     printf("  drawing tolerance %.3g %s: %d vertices merged, %d ends snapped onto creases, %d segments dropped "
            "(shorter than it or drawn twice); largest move %.3g %s\n", st.tol / mpu, u, st.merged, st.snapped, st.dropped,
            st.max_move / mpu, u);
+  if (st.b_inside > 0)
+    printf("  %d boundary (B) line%s with the sheet on both sides read as unassigned (U) creases: the B lines do not "
+           "close into loops, and Origami Simulator joins the faces there by a hinge without stiffness\n", st.b_inside,
+           st.b_inside == 1 ? "" : "s");
   if (nf > 0) {
     printf("\nfaces\n  %5s %14s  %s\n", "face", "area", "vertices");
     for (int f = 0; f < nf; ++f) {
@@ -144,6 +148,9 @@ int cli_sheet_check(const mf_pattern *p, const char *src0, int *warnings) {
   if (st.tol > 0) {
     printf("%s: drawing tolerance %.3g mm: %d vertices merged, %d ends snapped onto creases, %d segments dropped\n", src0,
            st.tol * 1e3, st.merged, st.snapped, st.dropped);
+    if (st.b_inside > 0)
+      printf("%s: %d boundary (B) line%s with the sheet on both sides read as unassigned (U) creases, as Origami "
+             "Simulator reads them (the B lines do not close into loops)\n", src0, st.b_inside, st.b_inside == 1 ? "" : "s");
     if (st.max_move > 0.1 * st.tol) {
       printf("%s: warning: the drawing tolerance moved a point by %.3g mm, more than a tenth of the tolerance %.3g mm: check "
              "that the merges are intended (or give --snap)\n", src0, st.max_move * 1e3, st.tol * 1e3);

@@ -166,11 +166,14 @@ int mf_sheet_crease_edge(const mf_sheet *s, int k);
 
 /** What mf_sheet_snap did: the tolerance (m), vertices merged into another, crease ends put
  *  onto a crease they nearly touch, segments dropped as shorter than the tolerance (or
- *  drawn twice in one colour), and the largest distance a point moved (m). */
+ *  drawn twice in one colour), and the largest distance a point moved (m); and what
+ *  mf_sheet_build did with a drawing whose B edges do not close into loops: the B edges with
+ *  the sheet on both sides read as unassigned (U), as Origami Simulator reads them. */
 typedef struct {
   double tol;
   int merged, snapped, dropped;
   double max_move;
+  int b_inside;
 } mf_sheet_snap_stats;
 
 /** The tolerance model of drawings (docs/sheet-format.md, "Tolerance"): vertices closer than
@@ -183,6 +186,8 @@ typedef struct {
 int mf_sheet_snap(mf_sheet *s, double tol, const char *source);
 /** The statistics of the last mf_sheet_snap (all zero when it was not called). */
 mf_sheet_snap_stats mf_sheet_snap_get(const mf_sheet *s);
+/** Record how many B edges mf_sheet_build read as U (mf_sheet_snap_stats.b_inside). */
+void mf_sheet_snap_set_b_inside(mf_sheet *s, int n);
 /** Default tolerance of imported drawings, relative to the drawing's bounding-box diagonal. */
 #define MF_SHEET_SNAP_REL 3e-5
 

@@ -616,6 +616,10 @@ mf_sheet_snap_stats mf_sheet_snap_get(const mf_sheet *s) {
   return s ? s->snap : z;
 }
 
+void mf_sheet_snap_set_b_inside(mf_sheet *s, int n) {
+  if (s) s->snap.b_inside = n;
+}
+
 static int uf_find(int *p, int i) {
   while (p[i] != i) {
     p[i] = p[p[i]];

@@ -107,6 +107,7 @@ typedef struct {
   int piece_v[2];
   double t;        /* midpoint parameter along the original edge */
   int orig;
+  int pe;          /* the partition edge */
 } piece;
 
 static int cmp_piece(const void *a, const void *b) {
@@ -200,6 +201,8 @@ typedef struct {
   piece *pieces;                 /* [P->n_edges] */
   mf_sheet_edge *edges;          /* [P->n_edges] */
   int *inside, *queue;           /* faces from the arrangement: [nf + 1] inside / outside, the walk's queue */
+  int *fe_start, *fe;            /* [nf + 2], [2 P->n_edges]: the partition edges around each face (f + 1) */
+  int *edge_pe;                  /* [P->n_edges]: the partition edge of each sheet edge */
   int *loopbuf, *fverts;         /* loop vertices, a face's bridged loop */
   face_key *keys;                /* [faces inside] */
   pair_map dirmap, conmap, trimap; /* directed face sides -> face, constraints, directed triangle sides -> triangle */
@@ -221,6 +224,7 @@ static int build_done(build_ws *w, int err) {
   mf_free(w->vmap); mf_free(w->owner); mf_free(w->inside); mf_free(w->queue); mf_free(w->loopbuf);
   mf_free(w->fverts); mf_free(w->tri); mf_free(w->tri_face); mf_free(w->keep_tri); mf_free(w->keep_face);
   mf_free(w->seg); mf_free(w->used); mf_free(w->cdt_index); mf_free(w->cdt_vertex); mf_free(w->cxy); mf_free(w->farea);
+  mf_free(w->fe_start); mf_free(w->fe); mf_free(w->edge_pe);
   mf_free(w->pieces); mf_free(w->edges); mf_free(w->keys); mf_free(w->okind); mf_free(w->oline);
   return err;
 }
@@ -454,6 +458,7 @@ static int build_edges(build_ws *w) {
     double d[2] = {b[0] - a[0], b[1] - a[1]};
     double ta = (pa[0] - a[0]) * d[0] + (pa[1] - a[1]) * d[1], tb = (pb[0] - a[0]) * d[0] + (pb[1] - a[1]) * d[1];
     pieces[pe].orig = o;
+    pieces[pe].pe = pe;
     pieces[pe].t = 0.5 * (ta + tb);
     pieces[pe].piece_v[0] = ta <= tb ? vmap[va] : vmap[vb];
     pieces[pe].piece_v[1] = ta <= tb ? vmap[vb] : vmap[va];
@@ -470,6 +475,7 @@ static int build_edges(build_ws *w) {
                      what, x[0], x[1]);
       }
   MF_MALLOC_GOTO(w->edges, P->n_edges, mf_sheet_edge);
+  MF_MALLOC_GOTO(w->edge_pe, P->n_edges, int);
   MF_CALL_GOTO(pm_init(&pairs, (size_t)P->n_edges));
   for (int k = 0; k < P->n_edges; ++k) {
     int a = pieces[k].piece_v[0], b = pieces[k].piece_v[1], old;
@@ -490,6 +496,7 @@ static int build_edges(build_ws *w) {
     w->edges[ne] = *mf_sheet_edge_get(s, pieces[k].orig);
     w->edges[ne].v[0] = a;
     w->edges[ne].v[1] = b;
+    w->edge_pe[ne] = pieces[k].pe;
     ++ne;
   }
   if (!w->given_faces) MF_CALL_GOTO(mf_sheet_set_edges(s, w->edges, ne));
@@ -498,44 +505,120 @@ done:
   return err;
 }
 
+/* The partition edges around each face (index f + 1; 0 the unbounded face), slits included
+ * once: w->fe_start[nf + 2], w->fe. */
+static int build_face_edges(build_ws *w) {
+  int err = 0;
+  const mf_geom_partition *P = w->P;
+  int nf = P->n_faces, ne = P->n_edges;
+  MF_MALLOC_GOTO(w->fe_start, nf + 2, int);
+  MF_MALLOC_GOTO(w->fe, 2 * ne + 1, int);
+  for (int pe = 0; pe < ne; ++pe) {
+    int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
+    ++w->fe_start[l + 1];
+    if (r != l) ++w->fe_start[r + 1];
+  }
+  for (int f = 0; f <= nf; ++f) w->fe_start[f + 1] += w->fe_start[f];
+  MF_MALLOC_GOTO(w->queue, nf + 1, int);
+  memcpy(w->queue, w->fe_start, (size_t)(nf + 1) * sizeof(int)); /* the next free slot of each face */
+  for (int pe = 0; pe < ne; ++pe) {
+    int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
+    w->fe[w->queue[l]++] = pe;
+    if (r != l) w->fe[w->queue[r]++] = pe;
+  }
+done:
+  return err;
+}
+
+/* The B-toggle walk from the outside (w->inside); *contradiction receives the first partition
+ * edge across which a region came out both inside and outside, or -1. */
+static void inside_by_toggle(build_ws *w, int *contradiction) {
+  const mf_geom_partition *P = w->P;
+  const int *okind = w->okind;
+  int *inside = w->inside, *queue = w->queue, qh = 0, qt = 0;
+  *contradiction = -1;
+  inside[0] = 0;
+  queue[qt++] = 0;
+  while (qh < qt) {
+    int f = queue[qh++];
+    for (int k = w->fe_start[f]; k < w->fe_start[f + 1]; ++k) {
+      int pe = w->fe[k], l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
+      if (l == r) continue;
+      int o = l == f ? r : l;
+      int b = okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
+      int want = b ? !inside[f] : inside[f];
+      if (inside[o] < 0) {
+        inside[o] = want;
+        queue[qt++] = o;
+      } else if (inside[o] != want) {
+        *contradiction = pe;
+        return;
+      }
+    }
+  }
+}
+
+/* Origami Simulator's faces (js/pattern.js, removeBorderFaces): every bounded face with at least
+ * one side that is not B; a B edge with such a face on both sides is read as unassigned (U): in
+ * Origami Simulator it joins the two faces with no fold stiffness, a hinge, not a boundary.
+ * Taken only when every crease then has the sheet on both sides (*ok); else the drawing stays
+ * refused. */
+static int inside_by_sides(build_ws *w, int *ok) {
+  const mf_geom_partition *P = w->P;
+  const int *okind = w->okind;
+  int nf = P->n_faces, n_u = 0;
+  w->inside[0] = 0;
+  for (int f = 1; f <= nf; ++f) {
+    w->inside[f] = 0;
+    for (int k = w->fe_start[f]; k < w->fe_start[f + 1] && !w->inside[f]; ++k)
+      w->inside[f] = okind[P->edge_src[P->edge_src_start[w->fe[k]]]] != MF_EDGE_BOUNDARY;
+  }
+  *ok = 1;
+  for (int pe = 0; pe < P->n_edges && *ok; ++pe) {
+    int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
+    if (mf_edge_kind_folds((mf_edge_kind)okind[P->edge_src[P->edge_src_start[pe]]]) && w->inside[l] != w->inside[r])
+      *ok = 0;
+  }
+  if (!*ok) return 0;
+  int ne = mf_sheet_n_edges(w->s);
+  for (int e = 0; e < ne; ++e) {
+    w->edges[e] = *mf_sheet_edge_get(w->s, e);
+    int pe = w->edge_pe[e], l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
+    if (w->edges[e].kind == MF_EDGE_BOUNDARY && l != r && w->inside[l] == 1 && w->inside[r] == 1) {
+      w->edges[e].kind = MF_EDGE_UNASSIGNED;
+      ++n_u;
+    }
+  }
+  if (n_u == 0) return 0;
+  MF_CALL(mf_sheet_set_edges(w->s, w->edges, ne));
+  mf_sheet_snap_set_b_inside(w->s, n_u);
+  return 0;
+}
+
 /* 2a. Which faces of the arrangement lie inside the sheet (w->inside, index f + 1; 0 the
  * unbounded face): a walk from the outside in which a B edge toggles; without B edges every
- * bounded face. */
+ * bounded face. An imported drawing whose B edges do not close into loops gets Origami
+ * Simulator's faces when every crease has the sheet on both sides (inside_by_sides). */
 static int build_inside(build_ws *w) {
   int err = 0;
   const mf_geom_partition *P = w->P;
   const int *okind = w->okind;
-  int nf = P->n_faces, any_b = 0;
+  int nf = P->n_faces, any_b = 0, bad = -1;
   char what[400];
   MF_MALLOC_GOTO(w->inside, nf + 1, int);
-  MF_MALLOC_GOTO(w->queue, nf + 1, int);
-  int *inside = w->inside, *queue = w->queue;
+  MF_CALL_GOTO(build_face_edges(w));
+  int *inside = w->inside;
   for (int pe = 0; pe < P->n_edges; ++pe) any_b |= okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
   for (int f = 0; f <= nf; ++f) inside[f] = any_b ? -1 : (f > 0);
-  if (any_b) { /* walk from the outside: a B edge toggles */
-    int qh = 0, qt = 0;
-    inside[0] = 0;
-    queue[qt++] = 0;
-    while (qh < qt) {
-      int f = queue[qh++];
-      for (int pe = 0; pe < P->n_edges; ++pe) {
-        int l = P->edge_face[2 * pe] + 1, r = P->edge_face[2 * pe + 1] + 1;
-        if (l == r || (l != f && r != f)) continue;
-        int o = l == f ? r : l;
-        int b = okind[P->edge_src[P->edge_src_start[pe]]] == MF_EDGE_BOUNDARY;
-        int want = b ? !inside[f] : inside[f];
-        if (inside[o] < 0) {
-          inside[o] = want;
-          queue[qt++] = o;
-        } else if (inside[o] != want) {
-          int oe = P->edge_src[P->edge_src_start[pe]];
-          if (w->oline[oe] > 0) snprintf(what, sizeof what, "%s:%d: <crease>", w->src, w->oline[oe]);
-          else snprintf(what, sizeof what, "%s: edge %d", w->src, oe);
-          MF_FAIL_GOTO(MF_ERR_INPUT, "%s: the boundary (B) edges do not close into loops around the sheet: a region "
-                       "is both inside and outside here", what);
-        }
-      }
-    }
+  if (any_b) inside_by_toggle(w, &bad);
+  int sides_ok = 0;
+  if (bad >= 0 && mf_sheet_snap_get(w->s).tol > 0) MF_CALL_GOTO(inside_by_sides(w, &sides_ok));
+  if (bad >= 0 && !sides_ok) {
+    int oe = P->edge_src[P->edge_src_start[bad]];
+    if (w->oline[oe] > 0) snprintf(what, sizeof what, "%s:%d: <crease>", w->src, w->oline[oe]);
+    else snprintf(what, sizeof what, "%s: edge %d", w->src, oe);
+    MF_FAIL_GOTO(MF_ERR_INPUT, "%s: the boundary (B) edges do not close into loops around the sheet: a region "
+                 "is both inside and outside here", what);
   }
 done:
   return err;
@@ -592,13 +675,15 @@ static int build_faces(build_ws *w) {
       for (int i = 0; i < nh; ++i) fverts[nfv++] = loopbuf[i];
       fverts[nfv++] = loopbuf[0];
     }
-    for (int pe = 0; pe < P->n_edges; ++pe) /* a slit (the kernel leaves it out of the loops): ... anchor, p, q, p, (anchor) */
+    for (int j = w->fe_start[f + 1]; j < w->fe_start[f + 2]; ++j) { /* a slit (the kernel leaves it out of the loops): ... anchor, p, q, p, (anchor) */
+      int pe = w->fe[j];
       if (P->edge_face[2 * pe] == f && P->edge_face[2 * pe + 1] == f) {
         fverts[nfv++] = anchor;
         fverts[nfv++] = vmap[P->edge_v[2 * pe]];
         fverts[nfv++] = vmap[P->edge_v[2 * pe + 1]];
         fverts[nfv++] = vmap[P->edge_v[2 * pe]];
       }
+    }
     /* mf_sheet_add_face stores CCW; the outer loop is CCW and the bridged holes keep the sign */
     MF_CALL_GOTO(mf_sheet_add_face(s, fverts, nfv, 0, NULL));
   }

@@ -9,9 +9,10 @@ it is the reference the tests compare `magfold info` with.
                                     behind the default tolerance, docs/sheet-format.md)
 
 The planar graph: segment ends within tol merge (union-find), ends within tol of another
-segment's interior are put on it, crossings are split, and points of the result within tol
-merge again; faces from Euler's formula, F = E - V + C (bounded faces of a plane graph
-with C components). Colours: the assignment is chosen by hue as magfold's documentation
+segment's interior move onto it, crossings are split, and points of the result within tol
+merge again; faces traced from the angular order of the edges around each vertex (their
+number checked against Euler's formula, F = E - V + C bounded faces for C components), the
+sheet's faces chosen by the parity of the boundary (B) edges a ray crosses. Colours: the assignment is chosen by hue as magfold's documentation
 says (red M, blue V, black B, yellow/grey F, magenta U, green C).
 Standard library only; O(n^2) in the segments, for small files.
 """
@@ -308,6 +309,21 @@ def graph(segs, tol):
             ends.append((a, b, s[4], s[5]))
     used = sorted({v for e in ends for v in e[:2]})
     P = {v: pts[v] for v in used}
+    # an end within tol of a segment's interior moves onto the nearest such segment (its
+    # projection), all from the positions before any move; then crossings of the moved
+    # segments near that end are that end (they merge below)
+    moved = {}
+    for v in used:
+        best = None
+        for a, b, _, _ in ends:
+            if v in (a, b):
+                continue
+            t, dist = seg_param(P[v], P[a], P[b])
+            if 0 < t < 1 and dist <= tol and dist > 0 and (best is None or dist < best[0]):
+                best = (dist, (P[a][0] + t * (P[b][0] - P[a][0]), P[a][1] + t * (P[b][1] - P[a][1])))
+        if best:
+            moved[v] = best[1]
+    P.update(moved)
     # points on each segment: T-junction ends within tol, and crossings
     on = [[] for _ in ends]
     for k, (a, b, _, _) in enumerate(ends):
@@ -356,17 +372,114 @@ def graph(segs, tol):
     return verts, edges, targets, comps, allp
 
 
+def faces(edges, allp):
+    """The bounded faces of the plane graph: [(area, [(i, j) directed sides, face on the left])]
+    traced from the angular order of the edges around each vertex (a face's next side leaves v
+    along the edge clockwise after the one it came in on); the cycles of positive area."""
+    around = {}
+    for a, b in edges:
+        around.setdefault(a, []).append(b)
+        around.setdefault(b, []).append(a)
+    for v, nb in around.items():
+        nb.sort(key=lambda w: math.atan2(allp[w][1] - allp[v][1], allp[w][0] - allp[v][0]))
+    pos = {(v, w): k for v, nb in around.items() for k, w in enumerate(nb)}
+    seen, out = set(), []
+    for a, b in edges:
+        for h in ((a, b), (b, a)):
+            if h in seen:
+                continue
+            cyc, (u, v) = [], h
+            while (u, v) not in seen:
+                seen.add((u, v))
+                cyc.append((u, v))
+                nb = around[v]
+                u, v = v, nb[(pos[(v, u)] - 1) % len(nb)]
+            area = 0.5 * sum(allp[i][0] * allp[j][1] - allp[j][0] * allp[i][1] for i, j in cyc)
+            if area > 0:
+                out.append((area, cyc))
+    return out
+
+
+def inside_faces(edges, allp, fs):
+    """Which faces are the sheet's (magfold's rule, docs/sheet-format.md): crossing a boundary (B)
+    edge toggles inside and outside, by the parity of the B edges a ray from a point of the face
+    crosses; every face when there is no B edge. When the B edges do not close into loops (two
+    faces across a crease differ, or across a B edge agree), Origami Simulator's rule
+    (js/pattern.js removeBorderFaces): the faces with at least one side that is not B, and a B edge
+    with such a face on both sides is read as unassigned (U). Returns (inside flags, reassigned)."""
+    bedges = [(allp[a], allp[b]) for (a, b), k in edges.items() if k == "B"]
+    if not bedges:
+        return [True] * len(fs), {}
+
+    def parity(f):
+        (i, j) = f[1][0]
+        (x0, y0), (x1, y1) = allp[i], allp[j]
+        L = math.hypot(x1 - x0, y1 - y0)
+        e = 1e-7 * L
+        px, py = 0.5 * (x0 + x1) - e * (y1 - y0) / L, 0.5 * (y0 + y1) + e * (x1 - x0) / L  # just left of i -> j
+        n = 0
+        for (ax, ay), (bx, by) in bedges:
+            if (ay > py) != (by > py) and px < ax + (py - ay) * (bx - ax) / (by - ay):
+                n += 1
+        return n % 2 == 1
+
+    inside = [parity(f) for f in fs]
+    side = {}
+    for k, (_, cyc) in enumerate(fs):
+        for h in cyc:
+            side[h] = k
+    key = lambda a, b: (min(a, b), max(a, b))
+    ok = True
+    for (a, b), kind in edges.items():
+        l, r = side.get((a, b)), side.get((b, a))
+        il, ir = l is not None and inside[l], r is not None and inside[r]
+        if l is not None and l == r:
+            continue
+        if (il != ir) != (kind == "B"):
+            ok = False
+    if ok:
+        return inside, {}
+    inside = [any(edges[key(i, j)] != "B" for i, j in cyc) for _, cyc in fs]
+    for (a, b), kind in edges.items():  # taken only when every crease then has the sheet on both sides
+        l, r = side.get((a, b)), side.get((b, a))
+        if kind in "MVFU" and (l is not None and inside[l]) != (r is not None and inside[r]):
+            raise ValueError("the B edges do not close into loops, and a crease has the sheet on one side only")
+    re = {}
+    for (a, b), kind in edges.items():
+        l, r = side.get((a, b)), side.get((b, a))
+        if kind == "B" and l is not None and r is not None and l != r and inside[l] and inside[r]:
+            re[(a, b)] = "U"
+    return inside, re
+
+
+def unit_mm(path):
+    """mm per user unit: width with a unit over the viewBox width, else a CSS px (25.4/96 mm)."""
+    root = ET.parse(path).getroot()
+    w, vb = root.get("width"), root.get("viewBox")
+    m = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(mm|cm|in|pt|px|)\s*", w or "")
+    if not m or not vb:
+        return 25.4 / 96
+    per = {"mm": 1, "cm": 10, "in": 25.4, "pt": 25.4 / 72, "px": 25.4 / 96, "": 25.4 / 96}[m.group(2)]
+    vw = number_list(vb)[2]
+    return float(m.group(1)) * per / vw if vw > 0 and float(m.group(1)) > 0 else 25.4 / 96
+
+
 def summary(path, rel):
     segs = read_svg(path)
     xs = [s[i] for s in segs for i in (0, 2)]
     ys = [s[i] for s in segs for i in (1, 3)]
     diag = math.hypot(max(xs) - min(xs), max(ys) - min(ys))
-    verts, edges, targets, comps, _ = graph(segs, rel * diag)
+    verts, edges, targets, comps, allp = graph(segs, rel * diag)
+    fs = faces(edges, allp)
+    inside, re = inside_faces(edges, allp, fs)
+    edges.update(re)
     count = {k: 0 for k in "BMVFUC"}
     for k in edges.values():
         count[k] += 1
     return {"vertices": len(verts), "edges": len(edges), "count": count,
-            "faces_euler": len(edges) - len(verts) + comps, "targets": sorted(round(t, 6) for t in targets.values())}
+            "faces_euler": len(edges) - len(verts) + comps, "faces_traced": len(fs), "faces_inside": sum(inside),
+            "area_mm2": sum(a for (a, _), i in zip(fs, inside) if i) * unit_mm(path) ** 2,
+            "targets": sorted(round(t, 6) for t in targets.values())}
 
 
 def drift(path):

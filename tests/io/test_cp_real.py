@@ -32,7 +32,7 @@ def info(path, *extra):
         return code, None, err
     m = re.search(r"(\d+) vertices, (\d+) edges: (\d+) boundary, (\d+) mountain, (\d+) valley, (\d+) flat, "
                   r"(\d+) unassigned, (\d+) cut", out)
-    f = re.search(r"(\d+) faces? \(area", out)
+    f = re.search(r"(\d+) faces? \(area ([\d.e+-]+) mm\^2\)", out)
     v = [int(x) for x in m.groups()]
     targets = []
     table = out.split("creases (fold angle positive = valley)", 1)
@@ -44,10 +44,10 @@ def info(path, *extra):
             if cols[-1] != "-" and cols[-2] in ("mountain", "valley"):  # F creases show their target 0
                 targets.append(float(cols[-1]))
     return code, {"vertices": v[0], "edges": v[1], "count": dict(zip("BMVFUC", v[2:])), "faces": int(f.group(1)),
-                  "targets": sorted(targets), "out": out}, err
+                  "area": float(f.group(2)), "targets": sorted(targets), "out": out}, err
 
 
-def compare(path, faces_are_euler=True):
+def compare(path):
     name = os.path.basename(path)
     code, got, err = info(path)
     t.check(code == 0, "%s: read (exit %d: %s)" % (name, code, err.strip()))
@@ -56,9 +56,14 @@ def compare(path, faces_are_euler=True):
     ref = cp_ref.summary(path, REL)
     for k in ("vertices", "edges", "count"):
         t.check(got[k] == ref[k], "%s: %s %s, the reference reader %s" % (name, k, got[k], ref[k]))
-    if faces_are_euler:
-        t.check(got["faces"] == ref["faces_euler"], "%s: %d faces, Euler's formula on the reference graph %d" % (
-            name, got["faces"], ref["faces_euler"]))
+    # the reference's traced faces: as many as Euler's formula gives; the sheet's among them
+    # (by the parity of the B edges a ray crosses) are magfold's faces, with the same area
+    t.check(ref["faces_traced"] == ref["faces_euler"], "%s: the reference traced %d faces, Euler's formula says %d" % (
+        name, ref["faces_traced"], ref["faces_euler"]))
+    t.check(got["faces"] == ref["faces_inside"], "%s: %d faces, the reference %d inside the sheet (of %d bounded)" % (
+        name, got["faces"], ref["faces_inside"], ref["faces_traced"]))
+    t.check(abs(got["area"] - ref["area_mm2"]) <= 1e-5 * ref["area_mm2"], "%s: area %.6g mm^2, the reference %.6g" % (
+        name, got["area"], ref["area_mm2"]))
     rt = sorted(round(x) for x in ref["targets"])
     gt = [round(x) for x in got["targets"]]
     t.check(gt == rt, "%s: %d targets %s, the reference %d %s" % (name, len(gt), sorted(set(gt)), len(rt), sorted(set(rt))))
@@ -78,15 +83,10 @@ KNOWN = {
     "langKnlDragon.svg": (r"are joined by crossings closer than", "dense design, no tolerance gap; the reference refuses"),
     "langOrchid.svg": (r"lies at the same point as", "dense design, no tolerance gap; the reference refuses"),
     "traditionalCrane.svg": (r"become one between .* but one is", "V and M within the tolerance; the reference refuses"),
-    "curvedcrease2.svg": (r"the boundary \(B\) edges do not close", "open: black lines inside the sheet; the reference "
-                          "reads 46/95/50"),
     "langRattanWeave.svg": (r"face 94: its triangles cover", "open: a dense design without a tolerance gap; at 3e-5 "
                             "its faces do not tile (issue 16, defect 3), at 1e-6 and 1e-5 merges join M and V; the "
                             "reference reads it at 3e-5 only (422/606/185)"),
 }
-READ_BUT_REFERENCE_REFUSES = {  # open: magfold reads, the reference finds M/V overlapping within the tolerance
-    "huffmanWaterbomb.svg", "langHoneycomb.svg"}
-NO_FACE_CHECK = {"opacityExamples.svg", "honeycombKiri.svg"}
 if CORPUS:
     n_read = n_refused = 0
     for f in sorted(os.listdir(OS)):
@@ -98,16 +98,8 @@ if CORPUS:
             t.check(code == 2 and re.search(KNOWN[f][0], err) is not None and len(err.strip().splitlines()) == 1,
                     "%s: refused in one line (%s) (%d: %s)" % (f, KNOWN[f][1], code, err.strip()[:200]))
             n_refused += 1
-        elif f in READ_BUT_REFERENCE_REFUSES:
-            code, out, err = t.run("info", path)
-            t.check(code == 0, "%s: read (%s)" % (f, err.strip()))
-            try:
-                cp_ref.summary(path, REL)
-                t.check(False, "%s: the reference now reads it: compare" % f)
-            except ValueError:
-                pass
         else:
-            got = compare(path, faces_are_euler=f not in NO_FACE_CHECK)
+            got = compare(path)
             n_read += 1
             if got:  # SVG -> FOLD -> SVG -> XML keeps the graph, the assignments and the targets
                 prev = path
@@ -128,9 +120,8 @@ if CORPUS:
 # the reference reader, and the counts the issue names checked by hand
 for f in ("simpleVertex", "miura-ori", "singlesquaretwist", "squaretwistManyAngles", "langOvalTessellation",
           "reschTriTessellation", "miura_sharpangle", "frogBase", "opacityExamples"):
-    # opacityExamples: Euler gives 611 bounded faces at every tolerance from 1e-7 to 1e-4, magfold 610 inside
-    # the boundary loops; which face is left out is not checked independently, so faces are not compared
-    got = compare(os.path.join(OS, f + ".svg"), faces_are_euler=f != "opacityExamples")
+    # opacityExamples: 611 bounded faces (Euler's formula), one of them outside the boundary loops
+    got = compare(os.path.join(OS, f + ".svg"))
     if got and f == "simpleVertex":  # 4 boundary sides, 4 creases meeting at one vertex, one of them split by a T
         t.check((got["vertices"], got["edges"], got["count"]["M"]) == (9, 12, 3),
                 "simpleVertex: 9 vertices, 12 edges, 3 mountain (got %s)" % ((got["vertices"], got["edges"],
@@ -149,7 +140,7 @@ for f in ("simpleVertex", "miura-ori", "singlesquaretwist", "squaretwistManyAngl
 # 3. dense crossings
 for f in ("flappingBird", "openSinkBase", "waterbomb", "huffmanExtrudedBoxes"):
     compare(os.path.join(OS, f + ".svg"))
-compare(os.path.join(OWN, "near-concurrent.svg"), faces_are_euler=False)  # its polygon leaves one face outside
+compare(os.path.join(OWN, "near-concurrent.svg"))  # its polygon leaves one face outside
 
 # 3. faces of 50 random chords of a square (tests/io/sheet/random-crossings.fold, seed 16): counted
 # from the chords alone -- K crossings, no three concurrent: V = 4 + 100 + K, E = 104 B + 50 + 2K,
@@ -169,9 +160,21 @@ code, out, err = t.run("info", os.path.join(OWN, "random-crossings.fold"))
 t.check(code == 2 and "become one between" in err and "but one is" in err, "random-crossings at the default "
         "tolerance: the M/V merge refused (%d: %s)" % (code, err.strip()))
 
+# black lines inside the sheet (curvedcrease2: rulings between curved valleys, drawn black, that close
+# no loop around the sheet): Origami Simulator's faces, every face with a side that is not B, and the
+# B lines between two of them read as unassigned hinges (counted against the reference's traced faces)
+got = compare(os.path.join(OS, "curvedcrease2.svg"))
+if got:
+    t.check((got["count"]["B"], got["count"]["U"], got["count"]["V"], got["faces"]) == (10, 45, 40, 50) and
+            "45 boundary (B) lines with the sheet on both sides read as unassigned (U)" in got["out"],
+            "curvedcrease2: 10 B, 45 B read as U, 40 V, 50 faces, said (%s)" % ((got["count"], got["faces"]),))
+code, out, err = t.run("info", os.path.join(t.src, "tests", "io", "xml", "bad", "sheet-boundary-open.xml"))
+t.check(code == 2 and "do not close into loops" in err, "pattern XML: B edges that close no loop are still refused "
+        "(%d: %s)" % (code, err.strip()))
+
 # 5. opacity x stroke-opacity x 180 deg (Origami Simulator's rule), mountain negative
 for f, want in (("cubeunwrapping", -90), ("waterbombBase", 90), ("honeycombKiri", 54)):
-    got = compare(os.path.join(OS, f + ".svg"), faces_are_euler=f != "honeycombKiri")  # kirigami: holes
+    got = compare(os.path.join(OS, f + ".svg"))  # honeycombKiri, kirigami: its holes are bounded faces outside
     if got:
         t.check(want in [round(x) for x in got["targets"]], "%s: a target of %+d deg (got %s)" % (
             f, want, sorted(set(got["targets"]))))
