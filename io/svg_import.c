@@ -24,7 +24,9 @@
  * sheet's y = -y_svg, so the drawing seen from the sheet's top (+z) looks as drawn; the
  * sheet is shifted so that its bounding box starts at (0, 0). The drawing tolerance
  * (mf_sheet_snap, mf_sheet_import_snap: 3e-5 of the diagonal or --snap) merges ends, snaps
- * ends onto creases and drops micro-segments; crossings are split by mf_sheet_build.
+ * ends onto creases and drops micro-segments; crossings are split by mf_sheet_build. A drawing
+ * magfold wrote (data-magfold-version on <svg>) is exact, as a FOLD file with magfold:version:
+ * no drawing tolerance, so that reading it gives back the graph that was written.
  *
  * Parsing: libxml2 without network, DTD loading or entity substitution; a document that
  * declares entities is refused. The SVG has no materials: the pattern gets the defaults of
@@ -86,6 +88,7 @@ typedef struct {
   int xml_err, xml_line;
   char xml_msg[300];
   double unit_mm; /* mm per user unit */
+  int exact;      /* magfold's own drawing (data-magfold-version on <svg>): no drawing tolerance */
   struct css_rule *rules; /* of the <style> sheets */
   int n_rules, cap_rules;
 } sr;
@@ -1014,7 +1017,7 @@ static int build_sheet(sr *r, mf_pattern *p) {
     MF_CALL_GOTO(mf_sheet_add_edge(s, &e, &k));
     chain_add(&eh, mix2(e.v[0] < e.v[1] ? e.v[0] : e.v[1], e.v[0] < e.v[1] ? e.v[1] : e.v[0]), k);
   }
-  MF_CALL_GOTO(mf_sheet_snap(s, mf_sheet_import_snap(size), r->file));
+  if (!r->exact) MF_CALL_GOTO(mf_sheet_snap(s, mf_sheet_import_snap(size), r->file));
   MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
 done:
   chain_free(&grid);
@@ -1087,6 +1090,7 @@ int mf_svg_read_memory(const char *buf, size_t len, const char *name, mf_pattern
     MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <%.30s> is not an SVG drawing: the root element must be <svg>", r.file,
                  root ? node_line(root) : 1, root ? (const char *)root->name : "");
   MF_CALL_GOTO(root_units(&r, root));
+  r.exact = sattr(root, "data-magfold-version") != NULL;
   MF_CALL_GOTO(css_collect(&r, root, 0));
   xform id = {1, 0, 0, 1, 0, 0};
   paint pt;
@@ -1156,8 +1160,8 @@ static int write_svg(FILE *f, const mf_pattern *p) {
   fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
   fprintf(f, "<!-- magfold crease pattern (docs/sheet-format.md): red mountain, blue valley, black boundary, yellow flat, "
              "magenta unassigned, green cut; stroke-opacity x 180 deg = target angle. 1 user unit = 1 mm. -->\n");
-  fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.17gmm\" height=\"%.17gmm\" viewBox=\"0 0 %.17g %.17g\">\n", W,
-          H, W, H);
+  fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" data-magfold-version=\"1\" width=\"%.17gmm\" height=\"%.17gmm\" "
+             "viewBox=\"0 0 %.17g %.17g\">\n", W, H, W, H);
   fprintf(f, "  <g fill=\"none\" stroke-width=\"%.3g\" stroke-linecap=\"round\">\n", sw);
   for (int i = 0; i < mf_sheet_n_edges(s); ++i) {
     const mf_sheet_edge *e = mf_sheet_edge_get(s, i);
