@@ -8,10 +8,14 @@
 static long fail_countdown; /* 0: off; n: the n-th allocation from now fails */
 static long n_alloc, n_live;
 
+static long n_refused; /* allocations refused by the injection */
+
 static int should_fail(void) {
-  if (fail_countdown > 0 && --fail_countdown == 0) return 1;
+  if (fail_countdown > 0 && --fail_countdown == 0) return (int)++n_refused > 0;
   return 0;
 }
+
+long mf_alloc_refused(void) { return n_refused; }
 
 void mf_alloc_fail_after(long n) { fail_countdown = n > 0 ? n : 0; }
 long mf_alloc_count(void) { return n_alloc; }

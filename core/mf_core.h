@@ -83,6 +83,9 @@ char *mf_strdup(const char *s);
 /** Make the n-th allocation from now fail (n >= 1); 0 turns injection off.
  *  For tests (fault injection, as SQLite's faultsim). */
 void mf_alloc_fail_after(long n);
+/** Number of allocations the injection refused since the process started (a library that
+ *  recovers from a refused allocation on its own, as CHOLMOD's orderings do, is told by it). */
+long mf_alloc_refused(void);
 /** Number of allocations made since the process started (for tests). */
 long mf_alloc_count(void);
 /** Number of live blocks (allocated and not yet freed) (for leak tests). */

@@ -140,8 +140,13 @@ done:
 static int analyze(mf_sparse *s) {
   s->cc.supernodal = (s->options & MF_SPARSE_SPD) ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
   s->cc.final_ll = 0;
+  long refused = mf_alloc_refused();
   s->L = cholmod_analyze(s->A, &s->cc);
   MF_CHECK(s->L != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the %s failed (status %d)", s->name, s->cc.status);
+  if (mf_alloc_refused() != refused) { /* an ordering ran out of memory and CHOLMOD took another: still out of memory */
+    cholmod_free_factor(&s->L, &s->cc);
+    MF_FAIL(MF_ERR_MEMORY, "CHOLMOD analysis of the %s: out of memory", s->name);
+  }
   return 0;
 }
 

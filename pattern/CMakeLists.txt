@@ -1,4 +1,4 @@
-target_sources(magfold_lib PRIVATE pattern.c effect_catalog.c sheet.c sheet_geom.c sheet_lint.c)
+target_sources(magfold_lib PRIVATE pattern.c effect_catalog.c sheet.c sheet_geom.c sheet_lint.c pt_grid.c)
 # geometry kernel (CGAL, one C++ translation unit) and meshing (gmsh C API)
 find_package(CGAL REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmshc.h REQUIRED)

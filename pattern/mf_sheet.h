@@ -159,8 +159,10 @@ int mf_sheet_triangles(const mf_sheet *s, const int **tri, const int **tri_face,
 
 /** Number of creases (edges of kind M, V, F, U). */
 int mf_sheet_n_creases(const mf_sheet *s);
-/** Edge index of crease k (1-based), or -1. */
+/** Edge index of crease k (1-based), or -1. O(1) after the first call on an unchanged sheet. */
 int mf_sheet_crease_edge(const mf_sheet *s, int k);
+/** Crease number (1-based) of edge e, or 0 when the edge does not fold (B, C) or is no edge. */
+int mf_sheet_edge_crease(const mf_sheet *s, int e);
 
 /* ---- drawing tolerance (imported crease patterns) ---- */
 

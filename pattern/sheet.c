@@ -1,6 +1,7 @@
 /* The sheet model container (mf_sheet.h): plain records, validation, plain-C geometry.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mf_sheet.h"
+#include "pt_grid.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -29,7 +30,60 @@ struct mf_sheet {
   int *fixf, *fixf_line, n_fixf, cap_fixf;
   int *tri, *tri_face, n_tri;
   mf_sheet_snap_stats snap;
+  /* lookup tables kept up to date by every change: */
+  int *id_slot, id_cap;        /* open addressing over the vertex ids (load at most 1/2) */
+  int *crease_e, *edge_crease; /* crease k -> edge (k-1); edge -> crease k or 0 */
+  int crease_n, cap_crease;
 };
+
+/* ---- lookup tables ---- */
+
+static unsigned id_hash(const char *id) {
+  unsigned h = 2166136261u; /* FNV-1a */
+  for (; *id; ++id) h = (h ^ (unsigned char)*id) * 16777619u;
+  return h;
+}
+
+/* index vertex i under its id; of two vertices with one id the lower-numbered one is kept, as
+ * a scan in order finds it */
+static void id_put(mf_sheet *s, int i) {
+  if (!s->vtx[i].id[0]) return;
+  unsigned m = (unsigned)s->id_cap - 1, k = id_hash(s->vtx[i].id) & m;
+  for (; s->id_slot[k] >= 0; k = (k + 1) & m)
+    if (strcmp(s->vtx[s->id_slot[k]].id, s->vtx[i].id) == 0) {
+      if (i < s->id_slot[k]) s->id_slot[k] = i;
+      return;
+    }
+  s->id_slot[k] = i;
+}
+
+static void id_rebuild(mf_sheet *s) {
+  if (!s->id_slot) return;
+  for (int k = 0; k < s->id_cap; ++k) s->id_slot[k] = -1;
+  for (int i = 0; i < s->n_vtx; ++i) id_put(s, i);
+}
+
+/* room in the id index for n vertices */
+static int id_reserve(mf_sheet *s, int n) {
+  if (s->id_slot && 2 * n + 16 <= s->id_cap) return 0;
+  int cap = 64;
+  while (cap < 4 * n + 16) cap *= 2;
+  int *slot = (int *)mf_malloc((size_t)cap * sizeof(int));
+  MF_CHECK(slot != NULL, MF_ERR_MEMORY, "out of memory for the index of %d vertex ids", n);
+  mf_free(s->id_slot);
+  s->id_slot = slot;
+  s->id_cap = cap;
+  id_rebuild(s);
+  return 0;
+}
+
+static void crease_rebuild(mf_sheet *s) {
+  s->crease_n = 0;
+  for (int i = 0; i < s->n_edges; ++i) {
+    s->edge_crease[i] = mf_edge_kind_folds(s->edges[i].kind) ? ++s->crease_n : 0;
+    if (s->edge_crease[i]) s->crease_e[s->crease_n - 1] = i;
+  }
+}
 
 static int grow(void **arr, int *cap, int need, size_t item) {
   if (need <= *cap) return 0;
@@ -105,6 +159,9 @@ void mf_sheet_destroy(mf_sheet **ps) {
   mf_free(s->fixf_line);
   mf_free(s->tri);
   mf_free(s->tri_face);
+  mf_free(s->id_slot);
+  mf_free(s->crease_e);
+  mf_free(s->edge_crease);
   mf_free(s);
   *ps = NULL;
 }
@@ -127,10 +184,16 @@ int mf_sheet_clone(const mf_sheet *s, mf_sheet **out) {
   *q = *s;
   q->vtx = NULL; q->edges = NULL; q->face_ptr = q->face_v = q->face_line = NULL; q->patches = NULL;
   q->fixv = q->fixv_line = q->fixf = q->fixf_line = q->tri = q->tri_face = NULL;
+  q->id_slot = q->crease_e = q->edge_crease = NULL;
+  q->id_cap = q->cap_crease = 0;
   MF_CALL_GOTO(dup((void **)&q->vtx, s->vtx, s->n_vtx, sizeof *s->vtx));
   q->cap_vtx = s->n_vtx;
   MF_CALL_GOTO(dup((void **)&q->edges, s->edges, s->n_edges, sizeof *s->edges));
   q->cap_edges = s->n_edges;
+  MF_CALL_GOTO(dup((void **)&q->crease_e, s->crease_e, s->n_edges, sizeof(int)));
+  MF_CALL_GOTO(dup((void **)&q->edge_crease, s->edge_crease, s->n_edges, sizeof(int)));
+  q->cap_crease = s->n_edges;
+  MF_CALL_GOTO(id_reserve(q, q->n_vtx));
   MF_CALL_GOTO(dup((void **)&q->face_ptr, s->face_ptr, s->n_faces + 1, sizeof(int)));
   MF_CALL_GOTO(dup((void **)&q->face_v, s->face_v, s->face_ptr[s->n_faces], sizeof(int)));
   MF_CALL_GOTO(dup((void **)&q->face_line, s->face_line, s->n_faces, sizeof(int)));
@@ -175,12 +238,14 @@ int mf_sheet_add_vertex(mf_sheet *s, double x, double y, const char *id, int lin
   MF_CHECK(!id || strlen(id) < sizeof s->vtx[0].id, MF_ERR_INPUT, "vertex id \"%.40s...\" is longer than %zu characters",
            id ? id : "", sizeof s->vtx[0].id - 1);
   MF_CALL(grow((void **)&s->vtx, &s->cap_vtx, s->n_vtx + 1, sizeof *s->vtx));
+  MF_CALL(id_reserve(s, s->n_vtx + 1));
   sheet_vertex *v = &s->vtx[s->n_vtx];
   v->xy[0] = x;
   v->xy[1] = y;
   strcpy(v->id, id ? id : "");
   v->line = line;
   if (index) *index = s->n_vtx;
+  id_put(s, s->n_vtx);
   s->n_vtx++;
   return 0;
 }
@@ -196,13 +261,19 @@ int mf_sheet_set_vertex_id(mf_sheet *s, int i, const char *id) {
   MF_CHECK(i >= 0 && i < s->n_vtx, MF_ERR_USAGE, "vertex %d out of range (%d vertices)", i, s->n_vtx);
   MF_CHECK(id && strlen(id) < sizeof s->vtx[0].id, MF_ERR_INPUT, "vertex id \"%.40s...\" is longer than %zu characters",
            id ? id : "", sizeof s->vtx[0].id - 1);
+  int replaced = s->vtx[i].id[0] != '\0';
   strcpy(s->vtx[i].id, id);
+  if (replaced) id_rebuild(s); /* the old id leaves the index */
+  else id_put(s, i);
   return 0;
 }
 
 int mf_sheet_add_edge(mf_sheet *s, const mf_sheet_edge *e, int *index) {
   MF_CALL(grow((void **)&s->edges, &s->cap_edges, s->n_edges + 1, sizeof *s->edges));
+  MF_CALL(grow2(&s->crease_e, &s->edge_crease, &s->cap_crease, s->n_edges + 1));
   s->edges[s->n_edges] = *e;
+  s->edge_crease[s->n_edges] = mf_edge_kind_folds(e->kind) ? ++s->crease_n : 0;
+  if (s->edge_crease[s->n_edges]) s->crease_e[s->crease_n - 1] = s->n_edges;
   if (e->kind == MF_EDGE_FLAT && isnan(e->target)) s->edges[s->n_edges].target = 0.0;
   if (index) *index = s->n_edges;
   s->n_edges++;
@@ -212,6 +283,7 @@ int mf_sheet_add_edge(mf_sheet *s, const mf_sheet_edge *e, int *index) {
 int mf_sheet_set_edges(mf_sheet *s, const mf_sheet_edge *e, int n) {
   MF_CHECK(n >= 0, MF_ERR_USAGE, "mf_sheet_set_edges: n = %d", n);
   s->n_edges = 0;
+  s->crease_n = 0;
   for (int i = 0; i < n; ++i) MF_CALL(mf_sheet_add_edge(s, &e[i], NULL));
   return 0;
 }
@@ -330,9 +402,10 @@ const char *mf_sheet_vertex_id(const mf_sheet *s, int i) { return (i >= 0 && i <
 int mf_sheet_vertex_line(const mf_sheet *s, int i) { return (i >= 0 && i < s->n_vtx) ? s->vtx[i].line : 0; }
 
 int mf_sheet_find_vertex(const mf_sheet *s, const char *id) {
-  if (!id || !*id) return -1;
-  for (int i = 0; i < s->n_vtx; ++i)
-    if (strcmp(s->vtx[i].id, id) == 0) return i;
+  if (!id || !*id || !s->id_slot) return -1;
+  unsigned m = (unsigned)s->id_cap - 1, k = id_hash(id) & m;
+  for (; s->id_slot[k] >= 0; k = (k + 1) & m)
+    if (strcmp(s->vtx[s->id_slot[k]].id, id) == 0) return s->id_slot[k];
   return -1;
 }
 
@@ -374,17 +447,11 @@ int mf_sheet_triangles(const mf_sheet *s, const int **tri, const int **tri_face,
   return 0;
 }
 
-int mf_sheet_n_creases(const mf_sheet *s) {
-  int n = 0;
-  for (int i = 0; i < s->n_edges; ++i) n += mf_edge_kind_folds(s->edges[i].kind);
-  return n;
-}
+int mf_sheet_n_creases(const mf_sheet *s) { return s->crease_n; }
 
-int mf_sheet_crease_edge(const mf_sheet *s, int k) {
-  for (int i = 0; i < s->n_edges; ++i)
-    if (mf_edge_kind_folds(s->edges[i].kind) && --k == 0) return i;
-  return -1;
-}
+int mf_sheet_crease_edge(const mf_sheet *s, int k) { return k >= 1 && k <= s->crease_n ? s->crease_e[k - 1] : -1; }
+
+int mf_sheet_edge_crease(const mf_sheet *s, int e) { return e >= 0 && e < s->n_edges ? s->edge_crease[e] : 0; }
 
 /* ---- derived geometry ---- */
 
@@ -537,8 +604,59 @@ int mf_sheet_edge_faces(const mf_sheet *s, int e, int *left, int *right) {
 
 /* ---- validation ---- */
 
+static int validate_parts(const mf_sheet *s, const char *source, int n_materials, double metres_per_unit,
+                          const char *units, const int *dup);
+
+typedef struct {
+  int lo, hi, e;
+} edge_pair;
+
+static int cmp_edge_pair(const void *a, const void *b) {
+  const edge_pair *p = (const edge_pair *)a, *q = (const edge_pair *)b;
+  if (p->lo != q->lo) return p->lo < q->lo ? -1 : 1;
+  if (p->hi != q->hi) return p->hi < q->hi ? -1 : 1;
+  return (p->e > q->e) - (p->e < q->e);
+}
+
+/* dup[i]: the first edge before i joining the same two vertices, or -1 (by a sort, not a scan of
+ * every pair). Vertex indices are checked by the caller before use. */
+static int edge_duplicates(const mf_sheet *s, int *dup) {
+  int err = 0, n = s->n_edges;
+  edge_pair *q = NULL;
+  MF_MALLOC_GOTO(q, n, edge_pair);
+  for (int i = 0; i < n; ++i) {
+    const mf_sheet_edge *e = &s->edges[i];
+    q[i].lo = e->v[0] < e->v[1] ? e->v[0] : e->v[1];
+    q[i].hi = e->v[0] < e->v[1] ? e->v[1] : e->v[0];
+    q[i].e = i;
+    dup[i] = -1;
+  }
+  qsort(q, (size_t)n, sizeof *q, cmp_edge_pair);
+  for (int k = 1, first = 0; k < n; ++k) {
+    if (q[k].lo != q[first].lo || q[k].hi != q[first].hi) {
+      first = k;
+      continue;
+    }
+    dup[q[k].e] = q[first].e;
+  }
+done:
+  mf_free(q);
+  return err;
+}
+
 int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, double metres_per_unit,
                       const char *units) {
+  int err = 0, *dup = NULL;
+  MF_MALLOC_GOTO(dup, s->n_edges, int);
+  MF_CALL_GOTO(edge_duplicates(s, dup));
+  MF_CALL_GOTO(validate_parts(s, source, n_materials, metres_per_unit, units, dup));
+done:
+  mf_free(dup);
+  return err;
+}
+
+static int validate_parts(const mf_sheet *s, const char *source, int n_materials, double metres_per_unit,
+                          const char *units, const int *dup) {
   const char *src = source ? source : "";
   double mpu = metres_per_unit > 0 ? metres_per_unit : 1.0;
   const char *u = units ? units : "m";
@@ -571,12 +689,9 @@ int mf_sheet_validate(const mf_sheet *s, const char *source, int n_materials, do
       MF_FAIL(MF_ERR_INPUT,
               "%s:%d: <crease> needs a width (or a crease-width on <sheet>): its fold stiffness depends on it", src,
               e->line);
-    for (int j = 0; j < i; ++j) {
-      const mf_sheet_edge *g = &s->edges[j];
-      if ((g->v[0] == e->v[0] && g->v[1] == e->v[1]) || (g->v[0] == e->v[1] && g->v[1] == e->v[0]))
-        MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease> joins the same two vertices as the edge of line %d", src, e->line,
-                g->line);
-    }
+    if (dup[i] >= 0)
+      MF_FAIL(MF_ERR_INPUT, "%s:%d: <crease> joins the same two vertices as the edge of line %d", src, e->line,
+              s->edges[dup[i]].line);
   }
   for (int i = 0; i < s->n_patches; ++i) {
     const mf_sheet_patch *p = &s->patches[i];
@@ -656,24 +771,31 @@ static int cmp_snap_pair(const void *a, const void *b) {
   return (p->e > q->e) - (p->e < q->e);
 }
 
-/* Merge: rep[i] the lowest-numbered vertex of i's cluster (points closer than tol, transitively). */
+/* Merge: rep[i] the lowest-numbered vertex of i's cluster (points closer than tol, transitively),
+ * from a grid of cells tol wide (a point within tol lies in the 3 x 3 cells around). */
 static int snap_clusters(const mf_sheet *s, double tol, int *rep) {
   int err = 0, n = s->n_vtx;
-  snap_pt *p = NULL;
-  MF_MALLOC_GOTO(p, n, snap_pt);
+  double *xy = NULL;
+  mf_ptgrid g = {0};
+  MF_MALLOC_GOTO(xy, 2 * (size_t)n, double);
   for (int i = 0; i < n; ++i) {
-    p[i].x = s->vtx[i].xy[0];
-    p[i].y = s->vtx[i].xy[1];
-    p[i].i = i;
+    xy[2 * i] = s->vtx[i].xy[0];
+    xy[2 * i + 1] = s->vtx[i].xy[1];
     rep[i] = i;
   }
-  qsort(p, (size_t)n, sizeof *p, cmp_snap_pt);
-  for (int a = 0; a < n; ++a)
-    for (int b = a - 1; b >= 0 && p[a].x - p[b].x <= tol; --b)
-      if (hypot(p[a].x - p[b].x, p[a].y - p[b].y) <= tol) uf_union(rep, p[a].i, p[b].i);
+  MF_CALL_GOTO(mf_ptgrid_create(&g, xy, n, tol));
+  for (int a = 0; a < n; ++a) {
+    long long cx, cy;
+    mf_ptgrid_cell(&g, xy[2 * a], xy[2 * a + 1], &cx, &cy);
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (int b = mf_ptgrid_first(&g, cx + dx, cy + dy); b >= 0 && b < a; b = mf_ptgrid_next(&g, b, cx + dx, cy + dy))
+          if (hypot(xy[2 * a] - xy[2 * b], xy[2 * a + 1] - xy[2 * b + 1]) <= tol) uf_union(rep, a, b);
+  }
   for (int i = 0; i < n; ++i) rep[i] = uf_find(rep, i);
 done:
-  mf_free(p);
+  mf_ptgrid_free(&g);
+  mf_free(xy);
   return err;
 }
 
@@ -686,10 +808,11 @@ static int snap_apply_merge(mf_sheet *s, const int *rep, int *newidx) {
     s->vtx[nk++] = s->vtx[i];
   }
   for (int i = 0; i < s->n_vtx; ++i) newidx[i] = newidx[rep[i]];
+  s->n_vtx = nk;
+  id_rebuild(s); /* vertices renumbered */
   for (int e = 0; e < s->n_edges; ++e)
     for (int k = 0; k < 2; ++k) s->edges[e].v[k] = newidx[s->edges[e].v[k]];
   for (int k = 0; k < s->n_fixv; ++k) s->fixv[k] = newidx[s->fixv[k]];
-  s->n_vtx = nk;
   return 0;
 }
 
@@ -740,6 +863,7 @@ static int snap_edges(mf_sheet *s, const char *src) {
     s->edges[nk++] = s->edges[e];
   }
   s->n_edges = nk;
+  crease_rebuild(s);
 done:
   mf_free(q);
   mf_free(drop);

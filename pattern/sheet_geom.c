@@ -35,6 +35,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mf_geom.h"
 #include "mf_sheet.h"
+#include "pt_grid.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -290,17 +291,6 @@ static const char *vertex_name(const mf_sheet *s, int j, char *buf, size_t n) {
   return buf;
 }
 
-typedef struct {
-  double x, y;
-  int i;
-} xy_index;
-
-static int cmp_xy_index(const void *a, const void *b) {
-  const xy_index *p = (const xy_index *)a, *q = (const xy_index *)b;
-  if (p->x != q->x) return p->x < q->x ? -1 : 1;
-  return (p->y > q->y) - (p->y < q->y);
-}
-
 static int root_of(int *p, int i) {
   while (p[i] != i) {
     p[i] = p[p[i]];
@@ -313,25 +303,43 @@ static int root_of(int *p, int i) {
  * nearly concurrent creases, and exact crossings that round to one double. */
 static int cluster_partition(const mf_geom_partition *P, double tol, int *clu) {
   int err = 0, n = P->n_vertices;
-  xy_index *q = NULL;
-  MF_MALLOC_GOTO(q, n > 0 ? n : 1, xy_index);
-  for (int i = 0; i < n; ++i) {
-    q[i].x = P->xy[2 * i];
-    q[i].y = P->xy[2 * i + 1];
-    q[i].i = i;
-    clu[i] = i;
+  mf_ptgrid g = {0};
+  for (int i = 0; i < n; ++i) clu[i] = i;
+  MF_CALL_GOTO(mf_ptgrid_create(&g, P->xy, n, tol)); /* a point within tol: in the 3 x 3 cells around */
+  for (int a = 0; a < n; ++a) {
+    long long cx, cy;
+    mf_ptgrid_cell(&g, P->xy[2 * a], P->xy[2 * a + 1], &cx, &cy);
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (int b = mf_ptgrid_first(&g, cx + dx, cy + dy); b >= 0 && b < a; b = mf_ptgrid_next(&g, b, cx + dx, cy + dy))
+          if (hypot(P->xy[2 * a] - P->xy[2 * b], P->xy[2 * a + 1] - P->xy[2 * b + 1]) <= tol) {
+            int ra = root_of(clu, a), rb = root_of(clu, b);
+            if (ra != rb) clu[ra > rb ? ra : rb] = ra < rb ? ra : rb;
+          }
   }
-  qsort(q, (size_t)n, sizeof *q, cmp_xy_index);
-  for (int a = 0; a < n; ++a)
-    for (int b = a - 1; b >= 0 && q[a].x - q[b].x <= tol; --b)
-      if (hypot(q[a].x - q[b].x, q[a].y - q[b].y) <= tol) {
-        int ra = root_of(clu, q[a].i), rb = root_of(clu, q[b].i);
-        if (ra != rb) clu[ra > rb ? ra : rb] = ra < rb ? ra : rb;
-      }
   for (int i = 0; i < n; ++i) clu[i] = root_of(clu, i);
 done:
-  mf_free(q);
+  mf_ptgrid_free(&g);
   return err;
+}
+
+/* The sheet's own vertices within 2 snap of partition vertex i: the two lowest-numbered
+ * (*first, *second; -1 when none), from a grid of the originals (g, coordinates oxy). */
+static void originals_at(const mf_ptgrid *g, const double *oxy, double x, double y, double r, int *first, int *second) {
+  long long cx, cy;
+  *first = *second = -1;
+  mf_ptgrid_cell(g, x, y, &cx, &cy);
+  for (long long dx = -1; dx <= 1; ++dx)
+    for (long long dy = -1; dy <= 1; ++dy)
+      for (int j = mf_ptgrid_first(g, cx + dx, cy + dy); j >= 0; j = mf_ptgrid_next(g, j, cx + dx, cy + dy)) {
+        if (hypot(oxy[2 * j] - x, oxy[2 * j + 1] - y) > r) continue;
+        if (*first < 0 || j < *first) {
+          *second = *first;
+          *first = j;
+        } else if (*second < 0 || j < *second) {
+          *second = j;
+        }
+      }
 }
 
 /* Partition vertices -> sheet vertices (originals keep their index, new ones appended and
@@ -345,6 +353,8 @@ static int build_vertices(build_ws *w) {
   const char *src = w->src;
   char n1[64], n2[64];
   int *orig = NULL, *clu = NULL;
+  double *oxy = NULL;
+  mf_ptgrid og = {0};
   double tol = fmax(2 * w->snap, mf_sheet_snap_get(s).tol);
   MF_MALLOC_GOTO(w->vmap, P->n_vertices, int);
   MF_MALLOC_GOTO(w->owner, nv0, int);
@@ -359,27 +369,24 @@ static int build_vertices(build_ws *w) {
       MF_CALL_GOTO(mf_sheet_set_vertex_id(s, j, id));
     }
   for (int i = 0; i < nv0; ++i) owner[i] = -1;
+  MF_MALLOC_GOTO(oxy, 2 * (size_t)nv0, double);
+  for (int j = 0; j < nv0; ++j) mf_sheet_vertex(s, j, oxy + 2 * j);
+  MF_CALL_GOTO(mf_ptgrid_create(&og, oxy, nv0, 2 * w->snap));
   for (int i = 0; i < P->n_vertices; ++i) { /* the original at each partition vertex */
-    orig[i] = -1;
+    int j, j0;
     vmap[i] = -1;
-    double x = P->xy[2 * i], y = P->xy[2 * i + 1];
-    for (int j = 0; j < nv0; ++j) {
-      double p[2];
-      mf_sheet_vertex(s, j, p);
-      if (hypot(p[0] - x, p[1] - y) > 2 * w->snap) continue;
-      if (orig[i] >= 0) {
-        double q[2];
-        mf_sheet_vertex(s, orig[i], q);
-        double d = hypot(p[0] - q[0], p[1] - q[1]);
-        char how[80];
-        if (d == 0) snprintf(how, sizeof how, "lies at the same point as");
-        else snprintf(how, sizeof how, "lies within %.3g mm of", 1e3 * d);
-        MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> at (%.6g, %.6g) mm %s <vertex id=\"%s\"> (line %d), closer than "
-                     "the geometry's precision %.3g mm: merge the two", src, mf_sheet_vertex_line(s, j),
-                     vertex_name(s, j, n1, sizeof n1), 1e3 * p[0], 1e3 * p[1], how, vertex_name(s, orig[i], n2, sizeof n2),
-                     mf_sheet_vertex_line(s, orig[i]), 2e3 * w->snap);
-      }
-      orig[i] = j;
+    originals_at(&og, oxy, P->xy[2 * i], P->xy[2 * i + 1], 2 * w->snap, &j0, &j);
+    orig[i] = j0;
+    if (j >= 0) { /* two originals at one point: the second named, as a scan in order meets it */
+      const double *p = oxy + 2 * j, *q = oxy + 2 * j0;
+      double d = hypot(p[0] - q[0], p[1] - q[1]);
+      char how[80];
+      if (d == 0) snprintf(how, sizeof how, "lies at the same point as");
+      else snprintf(how, sizeof how, "lies within %.3g mm of", 1e3 * d);
+      MF_FAIL_GOTO(MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> at (%.6g, %.6g) mm %s <vertex id=\"%s\"> (line %d), closer than "
+                   "the geometry's precision %.3g mm: merge the two", src, mf_sheet_vertex_line(s, j),
+                   vertex_name(s, j, n1, sizeof n1), 1e3 * p[0], 1e3 * p[1], how, vertex_name(s, j0, n2, sizeof n2),
+                   mf_sheet_vertex_line(s, j0), 2e3 * w->snap);
     }
   }
   MF_CALL_GOTO(cluster_partition(P, tol, clu));
@@ -415,6 +422,8 @@ static int build_vertices(build_ws *w) {
     MF_CHECK_GOTO(owner[j] >= 0, MF_ERR_INPUT, "%s:%d: <vertex id=\"%s\"> is on no edge; every vertex must end a crease or a "
                   "boundary edge", src, mf_sheet_vertex_line(s, j), mf_sheet_vertex_id(s, j));
 done:
+  mf_ptgrid_free(&og);
+  mf_free(oxy);
   mf_free(orig);
   mf_free(clu);
   return err;
