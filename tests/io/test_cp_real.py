@@ -83,9 +83,10 @@ KNOWN = {
     "langKnlDragon.svg": (r"are joined by crossings closer than", "dense design, no tolerance gap; the reference refuses"),
     "langOrchid.svg": (r"lies at the same point as", "dense design, no tolerance gap; the reference refuses"),
     "traditionalCrane.svg": (r"become one between .* but one is", "V and M within the tolerance; the reference refuses"),
-    "langRattanWeave.svg": (r"face 94: its triangles cover", "open: a dense design without a tolerance gap; at 3e-5 "
-                            "its faces do not tile (issue 16, defect 3), at 1e-6 and 1e-5 merges join M and V; the "
-                            "reference reads it at 3e-5 only (422/606/185)"),
+    "langRattanWeave.svg": (r"face 94: its triangles cover", "open: magfold's graph is the reference's (422 vertices, "
+                            "606 edges, 185 faces), but face 94, four creases inside it have it on both sides, two ending 14 "
+                            "and 20 um short of the boundary; is stored as one loop with bridges from its first vertex, and the triangles "
+                            "given to it cover 368 mm^2 of its 324 mm^2 (the same from --snap 2e-5 to 5e-5)"),
 }
 if CORPUS:
     n_read = n_refused = 0
