@@ -2,6 +2,7 @@
  * crease numbering, clone, validation messages, and allocation-failure safety.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "mf_pattern.h"
@@ -187,8 +188,43 @@ static void test_alloc_failures(void) {
   CHECK(leaks == 0, "%d leaks under fault injection", leaks);
 }
 
+/* The lookup tables (vertex ids by hash, crease <-> edge) answer what a scan in order answers,
+ * through renaming, a second vertex with one id, replacing the edges, and a clone. */
+static void test_lookup_tables(void) {
+  mf_sheet *s = NULL, *c = NULL;
+  CHECK(build_l(&s) == 0, "build: %s", mf_error_last()->msg);
+  if (!s) return;
+  char id[16];
+  for (int i = 0; i < 7; ++i) {
+    snprintf(id, sizeof id, "p%d", i);
+    mf_sheet_set_vertex_id(s, i, id);
+  }
+  CHECK(mf_sheet_find_vertex(s, "p3") == 3 && mf_sheet_find_vertex(s, "p7") == -1 && mf_sheet_find_vertex(s, "") == -1,
+        "ids found: p3 at %d", mf_sheet_find_vertex(s, "p3"));
+  mf_sheet_set_vertex_id(s, 3, "q");
+  CHECK(mf_sheet_find_vertex(s, "p3") == -1 && mf_sheet_find_vertex(s, "q") == 3, "a replaced id leaves the index");
+  int k = -1;
+  mf_sheet_add_vertex(s, 1e-3, 1e-3, "q", 0, &k);
+  mf_sheet_add_vertex(s, 2e-3, 1e-3, "r", 0, NULL);
+  CHECK(k == 7 && mf_sheet_find_vertex(s, "q") == 3 && mf_sheet_find_vertex(s, "r") == 8,
+        "two vertices named q: the first (%d); r at %d", mf_sheet_find_vertex(s, "q"), mf_sheet_find_vertex(s, "r"));
+  mf_sheet_edge e[3] = {{{0, 1}, MF_EDGE_BOUNDARY, NAN, 0, 1, 0}, {{1, 2}, MF_EDGE_MOUNTAIN, NAN, 0, 2, 0},
+                        {{2, 0}, MF_EDGE_UNASSIGNED, NAN, 0, 3, 0}};
+  mf_sheet_set_edges(s, e, 3);
+  CHECK(mf_sheet_n_creases(s) == 2 && mf_sheet_crease_edge(s, 1) == 1 && mf_sheet_crease_edge(s, 2) == 2 &&
+            mf_sheet_crease_edge(s, 3) == -1 && mf_sheet_edge_crease(s, 0) == 0 && mf_sheet_edge_crease(s, 2) == 2 &&
+            mf_sheet_edge_crease(s, 3) == 0,
+        "creases after replacing the edges");
+  CHECK(mf_sheet_clone(s, &c) == 0 && mf_sheet_find_vertex(c, "r") == 8 && mf_sheet_crease_edge(c, 2) == 2,
+        "a clone has its own tables: %s", mf_error_last()->msg);
+  mf_sheet_destroy(&s);
+  CHECK(c && mf_sheet_find_vertex(c, "q") == 3, "the clone's tables outlive the original");
+  mf_sheet_destroy(&c);
+}
+
 int main(void) {
   test_build();
+  test_lookup_tables();
   test_validate();
   test_alloc_failures();
   return TEST_DONE();
