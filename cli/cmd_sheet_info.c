@@ -59,6 +59,9 @@ void cli_sheet_info(const mf_pattern *p, const mf_model *m) {
     printf("  drawing tolerance %.3g %s: %d vertices merged, %d ends snapped onto creases, %d segments dropped "
            "(shorter than it or drawn twice); largest move %.3g %s\n", st.tol / mpu, u, st.merged, st.snapped, st.dropped,
            st.max_move / mpu, u);
+  if (st.frame > 0)
+    printf("  crease pattern read from frame %d (file_frames[%d], frame_classes \"creasePattern\"): the key frame is a "
+           "folded form\n", st.frame, st.frame - 1);
   if (st.b_inside > 0)
     printf("  %d boundary (B) line%s with the sheet on both sides read as unassigned (U) creases: the B lines do not "
            "close into loops, and Origami Simulator joins the faces there by a hinge without stiffness\n", st.b_inside,
@@ -145,6 +148,9 @@ void cli_sheet_info(const mf_pattern *p, const mf_model *m) {
 int cli_sheet_check(const mf_pattern *p, const char *src0, int *warnings) {
   const mf_sheet *s = mf_pattern_sheet(p);
   mf_sheet_snap_stats st = mf_sheet_snap_get(s);
+  if (st.frame > 0)
+    printf("%s: note: crease pattern read from frame %d (file_frames[%d]): the key frame is a folded form\n", src0,
+           st.frame, st.frame - 1);
   if (st.tol > 0) {
     printf("%s: drawing tolerance %.3g mm: %d vertices merged, %d ends snapped onto creases, %d segments dropped\n", src0,
            st.tol * 1e3, st.merged, st.snapped, st.dropped);

@@ -54,10 +54,14 @@ int mf_sheet_import_defaults(mf_pattern *p, mf_sheet *s) {
 
 /* ---- reading ---- */
 
+#define FRAME_DEPTH_MAX 16 /* frames inherited through */
+
 typedef struct {
   const char *file;
   mf_jdoc d;
   double mpu;  /* metres per file unit */
+  int chain[FRAME_DEPTH_MAX]; /* the crease pattern's frame and the frames it inherits from, */
+  int nchain;                 /* nearest first (0: the key frame alone) */
 } fr;
 
 #define FBAD_MAX 1024 /* the length of mf_error.msg */
@@ -83,10 +87,27 @@ static const char *at_node(const fr *r, char buf[FBAD_MAX], int node, const char
 static const mf_jnode *N(const fr *r, int i) { return &r->d.v[i]; }
 
 /* member `key` of object o (-1 when absent); a repeated key is an error */
-static int member(const fr *r, int o, const char *key, int *out) {
+static int own_member(const fr *r, int o, const char *key, int *out) {
   int dup;
   *out = mf_jdoc_member(&r->d, o, key, &dup);
   if (dup >= 0) return FBAD(r, dup, key, "appears twice (first at line %d)", N(r, *out)->line);
+  return 0;
+}
+
+/* a frame property: vertices_*, edges_*, faces_*, frame_* */
+static int is_frame_key(const char *key) {
+  return strncmp(key, "vertices_", 9) == 0 || strncmp(key, "edges_", 6) == 0 || strncmp(key, "faces_", 6) == 0 ||
+         strncmp(key, "frame_", 6) == 0;
+}
+
+/* member `key` of object o; of the file (o = 0) a frame property is looked up in the crease
+ * pattern's frame, then in the frames it inherits from (frame_inherit) */
+static int member(const fr *r, int o, const char *key, int *out) {
+  if (o != 0 || r->nchain == 0 || !is_frame_key(key)) return own_member(r, o, key, out);
+  for (int i = 0; i < r->nchain; ++i) {
+    MF_CALL(own_member(r, r->chain[i], key, out));
+    if (*out >= 0) return 0;
+  }
   return 0;
 }
 
@@ -558,6 +579,66 @@ static int refuse_folded_form(fr *r) {
   return 0;
 }
 
+/* Whether the frame chain's frame_classes (nearest first) holds `cls`. */
+static int frame_has_class(const fr *r, const char *cls, int *has) {
+  int k;
+  *has = 0;
+  MF_CALL(member(r, 0, "frame_classes", &k));
+  if (k >= 0 && N(r, k)->type == MF_JARR)
+    for (int c = N(r, k)->first; c >= 0; c = N(r, c)->next)
+      if (N(r, c)->type == MF_JSTR && strcmp(mf_jdoc_str(&r->d, c), cls) == 0) *has = 1;
+  return 0;
+}
+
+/* The chain of frame i (0 the key frame, i >= 1 file_frames[i - 1]) through frame_inherit and
+ * frame_parent, into r->chain. */
+static int frame_chain(fr *r, int frames, int i) {
+  r->nchain = 0;
+  for (int depth = 0;; ++depth) {
+    int node = i == 0 ? 0 : child(r, frames, i - 1), inh, par;
+    if (depth == FRAME_DEPTH_MAX)
+      return FBAD(r, node, "frame_parent", "chain is longer than %d frames (or loops)", FRAME_DEPTH_MAX);
+    r->chain[r->nchain++] = node;
+    if (i == 0) return 0;
+    MF_CALL(own_member(r, node, "frame_inherit", &inh));
+    if (inh < 0 || N(r, inh)->type != MF_JBOOL || N(r, inh)->num != 1) return 0;
+    MF_CALL(own_member(r, node, "frame_parent", &par));
+    if (par < 0) return FBAD(r, inh, "frame_inherit", "is true but the frame has no frame_parent to inherit from");
+    if (N(r, par)->type != MF_JNUM || N(r, par)->num != floor(N(r, par)->num) || N(r, par)->num < 0 ||
+        N(r, par)->num > N(r, frames)->n)
+      return FBAD(r, par, "frame_parent", "must name a frame: 0 (the key frame) to %d", N(r, frames)->n);
+    i = (int)N(r, par)->num;
+  }
+}
+
+/* The frame that holds the crease pattern: the key frame unless it is a folded form (frame_classes
+ * "foldedForm", or a vertex with z != 0) and a frame of file_frames has frame_classes
+ * "creasePattern" (its own or inherited); *frame: 0, or the 1-based frame used. */
+static int select_frame(fr *r, int *frame) {
+  int frames, folded, cp;
+  *frame = 0;
+  r->nchain = 0;
+  MF_CALL(frame_has_class(r, "foldedForm", &folded));
+  if (!folded && refuse_folded_form(r) != 0) {
+    folded = 1;
+    mf_error_clear();
+  }
+  MF_CALL(own_member(r, 0, "file_frames", &frames));
+  if (!folded || frames < 0 || N(r, frames)->type != MF_JARR) return refuse_folded_form(r);
+  for (int i = 1; i <= N(r, frames)->n; ++i) {
+    int node = child(r, frames, i - 1);
+    if (N(r, node)->type != MF_JOBJ) return FBAD(r, node, "file_frames", "entry %d must be an object", i - 1);
+    MF_CALL(frame_chain(r, frames, i));
+    MF_CALL(frame_has_class(r, "creasePattern", &cp));
+    if (cp) {
+      *frame = i;
+      return refuse_folded_form(r); /* the frame itself must be flat */
+    }
+  }
+  r->nchain = 0;
+  return refuse_folded_form(r);
+}
+
 int mf_fold_read_memory(const char *buf, size_t len, const char *name, mf_pattern **out) {
   int err = 0, faces_given = 0, k;
   fr r;
@@ -591,8 +672,8 @@ int mf_fold_read_memory(const char *buf, size_t len, const char *name, mf_patter
     err = FBAD(&r, k, "magfold:version", "is not supported; this reader reads version 1");
     goto done;
   }
-  MF_CALL_GOTO(refuse_folded_form(&r));
-  MF_CALL_GOTO(member(&r, 0, "file_frames", &k)); /* frames are results: the key frame is the crease pattern */
+  int frame = 0;
+  MF_CALL_GOTO(select_frame(&r, &frame));
   MF_CALL_GOTO(mf_pattern_create(&p));
   MF_CALL_GOTO(mf_pattern_set_source(p, r.file));
   MF_CALL_GOTO(read_units(&r, 0, p));
@@ -607,6 +688,7 @@ int mf_fold_read_memory(const char *buf, size_t len, const char *name, mf_patter
   MF_CALL_GOTO(read_fix(&r, 0, s));
   MF_CALL_GOTO(member(&r, 0, "magfold:version", &k));
   if (k < 0 && !faces_given) MF_CALL_GOTO(snap_foreign(s, r.file)); /* a drawing from another tool */
+  mf_sheet_snap_set_frame(s, frame);
   MF_CALL_GOTO(mf_pattern_set_sheet(p, &s));
   MF_CALL_GOTO(read_field_gravity_effects(&r, 0, p));
   MF_CALL_GOTO(mf_sheet_build(mf_pattern_sheet_mutable(p), r.file));

@@ -176,6 +176,7 @@ typedef struct {
   int merged, snapped, dropped;
   double max_move;
   int b_inside;
+  int frame;      /**< FOLD: the frame the crease pattern was read from (0 = the key frame) */
 } mf_sheet_snap_stats;
 
 /** The tolerance model of drawings (docs/sheet-format.md, "Tolerance"): vertices closer than
@@ -190,6 +191,8 @@ int mf_sheet_snap(mf_sheet *s, double tol, const char *source);
 mf_sheet_snap_stats mf_sheet_snap_get(const mf_sheet *s);
 /** Record how many B edges mf_sheet_build read as U (mf_sheet_snap_stats.b_inside). */
 void mf_sheet_snap_set_b_inside(mf_sheet *s, int n);
+/** Record the FOLD frame the crease pattern came from (mf_sheet_snap_stats.frame). */
+void mf_sheet_snap_set_frame(mf_sheet *s, int frame);
 /** Default tolerance of imported drawings, relative to the drawing's bounding-box diagonal. */
 #define MF_SHEET_SNAP_REL 3e-5
 

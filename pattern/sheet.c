@@ -735,6 +735,10 @@ void mf_sheet_snap_set_b_inside(mf_sheet *s, int n) {
   if (s) s->snap.b_inside = n;
 }
 
+void mf_sheet_snap_set_frame(mf_sheet *s, int frame) {
+  if (s) s->snap.frame = frame;
+}
+
 static int uf_find(int *p, int i) {
   while (p[i] != i) {
     p[i] = p[p[i]];

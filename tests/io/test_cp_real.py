@@ -208,6 +208,21 @@ for path, want in ((os.path.join(FOLD, "diagonal-folded.fold"), r":8: frame_clas
             "%s: refused in one line (%d: %s)" % (os.path.basename(path), code, err.strip()))
 code, out, err = t.run("info", os.path.join(FOLD, "diagonal-cp.fold"))
 t.check(code == 0 and "4 vertices, 5 edges: 4 boundary, 0 mountain, 1 valley" in out, "diagonal-cp.fold read (%s)" % err)
+# FOLD frames: a folded key frame with the crease pattern in file_frames (frame_classes
+# "creasePattern"), read with a note; frame_inherit takes what the frame lacks from frame_parent,
+# nearest first (by hand: a 20 mm square, its diagonal V with the key frame's foldAngle 90; a 10 cm
+# square whose diagonal is M in frame 1, which frame 2 inherits, over the key frame's V)
+code, got, err = info(os.path.join(OWN, "frames-cp-in-frame.fold"))
+t.check(code == 0 and got["count"] == {"B": 4, "M": 0, "V": 1, "F": 0, "U": 0, "C": 0} and got["faces"] == 2 and
+        got["area"] == 400 and got["targets"] == [90.0] and
+        "crease pattern read from frame 1 (file_frames[0]" in got["out"], "frames-cp-in-frame.fold: read from frame 1 "
+        "with a note (%s)" % (((got["count"], got["area"], got["targets"]),) if got else err))
+code, out, err = t.run("info", os.path.join(OWN, "frames-inherit-chain.fold"))
+t.check(code == 0 and "1 mountain, 0 valley" in out and "2 faces (area 100 cm^2)" in out and
+        "read from frame 2 (file_frames[1]" in out, "frames-inherit-chain.fold: frame 2 inherits M from frame 1, cm from "
+        "the key frame (%s)" % (err.strip() or out[:300]))
+code, out, err = t.run("check", os.path.join(OWN, "frames-cp-in-frame.fold"))
+t.check("note: crease pattern read from frame 1" in out, "check names the frame (%s)" % out[:300])
 code, got, err = info(os.path.join(OWN, "join.fold"))  # a J diagonal crossing a V one: J is read as F
 t.check(code == 0 and got["count"] == {"B": 4, "M": 0, "V": 2, "F": 2, "U": 0, "C": 0} and got["faces"] == 4,
         "join.fold: J read as F (%s)" % (got["count"] if got else err))
