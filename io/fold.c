@@ -598,6 +598,7 @@ static int frame_chain(fr *r, int frames, int i) {
     int node = i == 0 ? 0 : child(r, frames, i - 1), inh, par;
     if (depth == FRAME_DEPTH_MAX)
       return FBAD(r, node, "frame_parent", "chain is longer than %d frames (or loops)", FRAME_DEPTH_MAX);
+    if (N(r, node)->type != MF_JOBJ) return FBAD(r, node, "file_frames", "entry %d must be an object", i - 1);
     r->chain[r->nchain++] = node;
     if (i == 0) return 0;
     MF_CALL(own_member(r, node, "frame_inherit", &inh));
