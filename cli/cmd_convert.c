@@ -1,4 +1,4 @@
-/* magfold convert IN -o OUT [--template PATTERN.xml]: pattern XML, FOLD and SVG crease
+/* magfold convert IN -o OUT [--template PATTERN.xml] [--add-patches]: pattern XML, FOLD and SVG crease
  * patterns into one another, the formats chosen by the file extensions (docs/cli.md).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "cli.h"
@@ -10,8 +10,10 @@
 int cmd_convert(int argc, char **argv) {
   if (cli_take_snap(&argc, argv)) return 1;
   const char *in = NULL, *out = NULL, *tpl = NULL;
+  int add_patches = 0, n_added = 0, n_skipped = 0;
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "-o") == 0 && i + 1 < argc) out = argv[++i];
+    else if (strcmp(argv[i], "--add-patches") == 0) add_patches = 1;
     else if (strcmp(argv[i], "--template") == 0 && i + 1 < argc) tpl = argv[++i];
     else if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--template") == 0)
       return cli_usage_error("convert: %s needs a file name", argv[i]);
@@ -31,6 +33,7 @@ int cmd_convert(int argc, char **argv) {
   err = mf_pattern_read_any(in, &p);
   if (!err && tpl) err = mf_pattern_read_any(tpl, &t);
   if (!err && t) err = mf_sheet_apply_template(&p, t);
+  if (!err && add_patches) err = mf_sheet_add_patches(p, &n_added, &n_skipped);
   if (!err && fo != MF_FORMAT_XML && !mf_pattern_sheet(p))
     err = MF_ERROR(MF_ERR_INPUT, "convert: %s is a strip pattern; only sheets convert to FOLD or SVG", in);
   if (!err) err = mf_pattern_write_any(p, out);
@@ -43,6 +46,9 @@ int cmd_convert(int argc, char **argv) {
              mf_sheet_n_faces(s) == 1 ? "" : "s", mf_sheet_n_patches(s), mf_sheet_n_patches(s) == 1 ? "" : "es");
     else
       printf("wrote %s\n", out);
+    if (add_patches)
+      printf("added %d patch%s magnetized to fold the creases as labelled under a field along +z; %d face%s without "
+             "(not convex, or no M/V side)\n", n_added, n_added == 1 ? "" : "es", n_skipped, n_skipped == 1 ? "" : "s");
   }
   mf_pattern_destroy(&p);
   mf_pattern_destroy(&t);

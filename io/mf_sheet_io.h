@@ -76,6 +76,13 @@ int mf_pattern_write_any(const mf_pattern *p, const char *path);
  *  (materials, substrate, crease width, patches, field, gravity, effects) from template t
  *  (a sheet, or a strip: its materials, thickness, field, effects). */
 int mf_sheet_apply_template(mf_pattern **p, const mf_pattern *t);
+/** Put one MAE patch on every convex face of p's (built) sheet, the face shrunk to half about
+ *  its centroid, magnetized in-plane so that a field along +z folds its creases the way they
+ *  are labelled (the sum over its M and V sides of the unit normal into the face, + for V, -
+ *  for M); a material "mae" (remanence 100 kA/m) is added when missing; the largest face is
+ *  fixed when nothing is; a field without values gets 0 to 100 mT along +z. Faces that are not
+ *  convex or have no M/V side get none (*n_skipped). */
+int mf_sheet_add_patches(mf_pattern *p, int *n_added, int *n_skipped);
 
 #ifdef __cplusplus
 }

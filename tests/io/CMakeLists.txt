@@ -70,3 +70,7 @@ set_tests_properties(sheet.cp_corpus PROPERTIES LABELS "sheet;e2e;slow" TIMEOUT 
 add_test(NAME sheet.svg_scale COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_svg_scale.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-svg-scale)
 set_tests_properties(sheet.svg_scale PROPERTIES LABELS "sheet;e2e" TIMEOUT 300)
+# convert --add-patches: every M/V crease of six corpus files folds with its label's sign
+add_test(NAME sheet.add_patches COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_add_patches.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-add-patches)
+set_tests_properties(sheet.add_patches PROPERTIES LABELS "sheet;e2e" TIMEOUT 300)
