@@ -6,7 +6,7 @@ graph comes out as counted by hand on generated grids.
 1. An n x n grid of 1 mm squares, every grid line drawn as n unit pieces in one <path> per
    colour (black boundary, odd lines red, even lines blue): (n+1)^2 vertices, 2n(n+1) edges
    (4n B, 2n per interior line), n^2 faces of 1 mm^2. n = 224: 100,800 segments, read by
-   `magfold convert` in under 10 s (measured 3.9 s; quadratic phases took > 60 s), and the
+   `magfold convert` in under 10 s (measured 2.9 to 3.9 s; before, 56.5 s), and the
    time for 4x the segments (n = 112 -> 224) at most 10x (n log n gives about 4.5x, n^2 16x).
 2. k horizontal and k vertical chords of a square, each one segment: the arrangement splits them
    at their k^2 crossings: 4 + 4k + k^2 vertices, 4(k + 1) + 2k(k + 1) edges, (k + 1)^2 faces.
