@@ -754,17 +754,6 @@ static void uf_union(int *p, int a, int b) {
 }
 
 typedef struct {
-  double x, y;
-  int i;
-} snap_pt;
-
-static int cmp_snap_pt(const void *a, const void *b) {
-  const snap_pt *p = (const snap_pt *)a, *q = (const snap_pt *)b;
-  if (p->x != q->x) return p->x < q->x ? -1 : 1;
-  return (p->y > q->y) - (p->y < q->y);
-}
-
-typedef struct {
   int lo, hi, e;
 } snap_pair;
 
@@ -875,44 +864,54 @@ done:
 }
 
 /* Snap: a vertex within tol of an edge's interior (not one of its ends) moves onto the
- * nearest such edge. Candidates from a sort by x: the vertices within the edge's x range
- * widened by tol. */
+ * nearest such edge (the first in edge order of equally near ones). Candidates from a grid of
+ * cells of side h >= 2 tol (about one vertex per cell): samples h/2 apart along the edge and the
+ * 3 x 3 cells around each; a vertex within tol of the edge is within tol + h/4 < h of the
+ * nearest sample, so in that block. O(total edge length / h + n). */
 static int snap_onto_edges(mf_sheet *s, double tol) {
   int err = 0, n = s->n_vtx;
-  snap_pt *p = NULL;
-  double *best = NULL, *to = NULL;
-  MF_MALLOC_GOTO(p, n, snap_pt);
+  double *best = NULL, *to = NULL, *xy = NULL;
+  int *seen = NULL;
+  mf_ptgrid g = {0};
   MF_MALLOC_GOTO(best, n, double);
   MF_MALLOC_GOTO(to, 2 * (size_t)n, double);
+  MF_MALLOC_GOTO(xy, 2 * (size_t)n, double);
+  MF_MALLOC_GOTO(seen, n, int);
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (int i = 0; i < n; ++i) {
-    p[i].x = s->vtx[i].xy[0];
-    p[i].y = s->vtx[i].xy[1];
-    p[i].i = i;
-    best[i] = INFINITY;
-  }
-  qsort(p, (size_t)n, sizeof *p, cmp_snap_pt);
-  for (int e = 0; e < s->n_edges; ++e) {
-    const mf_sheet_edge *g = &s->edges[e];
-    const double *a = s->vtx[g->v[0]].xy, *b = s->vtx[g->v[1]].xy;
-    double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey;
-    double x0 = fmin(a[0], b[0]) - tol, x1 = fmax(a[0], b[0]) + tol;
-    double y0 = fmin(a[1], b[1]) - tol, y1 = fmax(a[1], b[1]) + tol;
-    int lo = 0, hi = n;
-    while (lo < hi) { /* first point with x >= x0 */
-      int mid = (lo + hi) / 2;
-      if (p[mid].x < x0) lo = mid + 1;
-      else hi = mid;
+    for (int k = 0; k < 2; ++k) {
+      xy[2 * i + k] = s->vtx[i].xy[k];
+      lo[k] = fmin(lo[k], xy[2 * i + k]);
+      hi[k] = fmax(hi[k], xy[2 * i + k]);
     }
-    for (int k = lo; k < n && p[k].x <= x1; ++k) {
-      int v = p[k].i;
-      if (v == g->v[0] || v == g->v[1] || p[k].y < y0 || p[k].y > y1) continue;
-      double t = ((p[k].x - a[0]) * ex + (p[k].y - a[1]) * ey) / l2;
-      if (!(t > 0 && t < 1)) continue;
-      double qx = a[0] + t * ex, qy = a[1] + t * ey, d = hypot(qx - p[k].x, qy - p[k].y);
-      if (d > tol || d >= best[v]) continue;
-      best[v] = d;
-      to[2 * v] = qx;
-      to[2 * v + 1] = qy;
+    best[i] = INFINITY;
+    seen[i] = -1;
+  }
+  double h = fmax(2 * tol, fmax(hi[0] - lo[0], hi[1] - lo[1]) / sqrt((double)(n > 0 ? n : 1)));
+  MF_CALL_GOTO(mf_ptgrid_create(&g, xy, n, h));
+  for (int e = 0; e < s->n_edges; ++e) {
+    const mf_sheet_edge *ed = &s->edges[e];
+    const double *a = s->vtx[ed->v[0]].xy, *b = s->vtx[ed->v[1]].xy;
+    double ex = b[0] - a[0], ey = b[1] - a[1], l2 = ex * ex + ey * ey;
+    if (!(l2 > 0)) continue;
+    int ns = (int)ceil(sqrt(l2) / (0.5 * h)) + 1;
+    for (int j = 0; j <= ns; ++j) {
+      double u = (double)j / ns;
+      long long cx, cy;
+      mf_ptgrid_cell(&g, a[0] + u * ex, a[1] + u * ey, &cx, &cy);
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy)
+          for (int v = mf_ptgrid_first(&g, cx + dx, cy + dy); v >= 0; v = mf_ptgrid_next(&g, v, cx + dx, cy + dy)) {
+            if (v == ed->v[0] || v == ed->v[1] || seen[v] == e) continue;
+            seen[v] = e;
+            double t = ((xy[2 * v] - a[0]) * ex + (xy[2 * v + 1] - a[1]) * ey) / l2;
+            if (!(t > 0 && t < 1)) continue;
+            double qx = a[0] + t * ex, qy = a[1] + t * ey, d = hypot(qx - xy[2 * v], qy - xy[2 * v + 1]);
+            if (d > tol || d >= best[v]) continue;
+            best[v] = d;
+            to[2 * v] = qx;
+            to[2 * v + 1] = qy;
+          }
     }
   }
   for (int v = 0; v < n; ++v) {
@@ -923,9 +922,11 @@ static int snap_onto_edges(mf_sheet *s, double tol) {
     if (best[v] > s->snap.max_move) s->snap.max_move = best[v];
   }
 done:
-  mf_free(p);
+  mf_ptgrid_free(&g);
   mf_free(best);
   mf_free(to);
+  mf_free(xy);
+  mf_free(seen);
   return err;
 }
 

@@ -10,6 +10,8 @@ graph comes out as counted by hand on generated grids.
    time for 4x the segments (n = 112 -> 224) at most 10x (n log n gives about 4.5x, n^2 16x).
 2. k horizontal and k vertical chords of a square, each one segment: the arrangement splits them
    at their k^2 crossings: 4 + 4k + k^2 vertices, 4(k + 1) + 2k(k + 1) edges, (k + 1)^2 faces.
+3. The grid of 1. with each horizontal line one segment (T-junctions on long creases): the same
+   counts.
 
     test_svg_scale.py MAGFOLD SOURCE_DIR WORKDIR
 """
@@ -24,13 +26,16 @@ import clitest  # noqa: E402
 t = clitest.Harness(sys.argv)
 
 
-def grid_svg(path, n):
+def grid_svg(path, n, long_rows=False):
     def pieces(cond):
         d = []
         for i in range(n + 1):
             if cond(i):
+                if long_rows:  # horizontal line i as one segment: the pieces' ends lie on it (T-junctions)
+                    d.append("M0,%dL%d,%d" % (i, n, i))
                 for j in range(n):
-                    d.append("M%d,%dL%d,%d" % (j, i, j + 1, i))  # horizontal line i, piece j
+                    if not long_rows:
+                        d.append("M%d,%dL%d,%d" % (j, i, j + 1, i))  # horizontal line i, piece j
                     d.append("M%d,%dL%d,%d" % (i, j, i, j + 1))  # vertical line i, piece j
         return "".join(d)
     with open(path, "w") as f:
@@ -81,6 +86,17 @@ code, out, err = t.run("info", os.path.join(t.work, "grid112.svg"))
 n = 112
 t.check(code == 0 and "%d boundary, %d mountain, %d valley" % (4 * n, 2 * n * (n // 2), 2 * n * (n // 2 - 1)) in out and
         "%d faces (area %d mm^2)" % (n * n, n * n) in out, "grid 112: B, M, V and the faces' area by hand (%s)" % err.strip())
+
+# 3. the same grid with every horizontal line one segment: n (n + 1) vertical pieces end on the
+# interiors of n + 1 long lines (the arrangement splits them there); the same counts
+n = 160
+path = os.path.join(t.work, "rows%d.svg" % n)
+grid_svg(path, n, long_rows=True)
+code, out, dt = convert(path)
+want = ((n + 1) ** 2, 2 * n * (n + 1), 2 * n * (n + 1) - 4 * n, n * n)
+t.check(code == 0 and counts(out) == want, "grid %d with long rows (%d segments): V, E, creases, F %s, by hand %s (%s)" % (
+    n, n * (n + 1) + n + 1, counts(out), want, out.strip()[:200]))
+print("grid n = %d with long rows, %d segments: convert %.2f s" % (n, n * (n + 1) + n + 1, dt))
 
 k = 120
 path = os.path.join(t.work, "chords%d.svg" % k)
