@@ -1183,68 +1183,30 @@ static double structure_density(const mf_mesh *m) {
   return s.n_structure_nodes / (s.area_structure * 1e6);
 }
 
-int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out, mf_mesh_info *info) {
-  int err = 0, gmsh_up = 0;
-  mf_geom *g = NULL;
-  mf_geom_partition *part = NULL;
-  pieces_t ps = {NULL, 0};
-  groups_t gs = {NULL, 0, 0};
-  mf_mesh *m = NULL;
+/* What the gmsh part of mf_mesh_build works from (prepared in this process). */
+typedef struct {
+  const mf_pattern *p;
   mf_mesh_options o;
-  double t0 = mf_clock_seconds(), ratio[2], density, box[4];
-  MF_CHECK(p && out, MF_ERR_USAGE, "mf_mesh_build: no pattern or output pointer");
-  *out = NULL;
-  if (info) memset(info, 0, sizeof *info);
-  if (opt) o = *opt; else mf_mesh_options_default(&o);
-  const mf_strip *st = mf_pattern_strip(p);
-  MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no <strip>; only strips can be meshed", src_of(p));
-  MF_CHECK(st->length > 0 && st->thickness > 0, MF_ERR_INPUT, "%s:%d: <strip> length %g mm and thickness %g mm must be positive",
-           src_of(p), st->line, st->length * 1e3, st->thickness * 1e3);
-  MF_CHECK(o.order == 1 || o.order == 2, MF_ERR_USAGE, "mesh: order %d must be 1 or 2", o.order);
-  mf_mesh_defaults(p, o.quads, &density, ratio);
-  if (o.dof_density > 0) density = o.dof_density;
-  MF_CHECK(density > 0 && density < 1e5, MF_ERR_USAGE, "mesh: DoF density %g per mm^2 out of range", density);
-  if (o.air_ratio[0] > 0) ratio[0] = o.air_ratio[0];
-  if (o.air_ratio[1] > 0) ratio[1] = o.air_ratio[1];
-  if (o.interface_factor <= 0) o.interface_factor = 0.5;
-  if (o.crease_factor <= 0) o.crease_factor = 0.7;
-  if (o.growth <= 0) o.growth = 0.3;
-  MF_CALL_GOTO(mf_mesh_check_memory(p, density, MESH_BYTES_PER_NODE, "the mesh"));
-  double tol = 1e-9 * st->length;
-  MF_CALL_GOTO(check_patches(p, tol));
-  MF_CALL_GOTO(make_pieces(p, &o, ratio, tol, &ps, box));
+  const mf_geom_partition *part;
+  const pieces_t *ps;
+  const groups_t *gs;
+  double density, box[4];
+} gen_job;
 
-  /* the planar partition */
-  MF_CALL_GOTO(mf_geom_create(tol, &g));
-  for (int i = 0; i < ps.n; ++i) {
-    const piece_t *c = &ps.piece[i];
-    double xy[8] = {c->x0, c->y0, c->x1, c->y0, c->x1, c->y1, c->x0, c->y1};
-    MF_CALL_GOTO(mf_geom_add_polygon(g, xy, 4, i, c->name, NULL));
-  }
-  MF_CALL_GOTO(mf_geom_build(g, &part));
-  MF_CALL_GOTO(check_overlaps(p, part, &ps));
-  MF_CALL_GOTO(classify_edges(p, part, &ps, box, o.no_air, &gs));
-
-  double hs = h_from_density(density, o.order, o.quads);
-  double hfar = o.far_size > 0 ? o.far_size : fmax(hs, 0.125 * fmin(box[2] - box[0], box[3] - box[1]));
-  int ierr = 0;
-  MF_CALL_GOTO(mf_gmsh_load(&gmsh_));
-  gmshInitialize(0, NULL, 0, &ierr);
-  MF_CHECK_GOTO(!ierr, MF_ERR_INTERNAL, "mesh: gmsh could not be initialised");
-  gmsh_up = 1;
-  GMSH_OK(gmshOptionSetNumber("General.Terminal", 0, IERR));
-  GMSH_OK(gmshOptionSetNumber("General.Verbosity", 1, IERR));
-  GMSH_OK(gmshLoggerStart(IERR));
-  int pass;
-  double achieved = 0, h_prev = 0, d_prev = 0;
+/* The calibrated passes (and the layered one), with gmsh up: the mesh closest to the density. */
+static int generate_passes(gen_job *j, double hs, double hfar, mf_mesh **out, mf_mesh_info *info) {
+  int err = 0, pass;
+  const mf_pattern *p = j->p;
+  const mf_mesh_options *o = &j->o;
+  double achieved = 0, h_prev = 0, d_prev = 0, density = j->density;
+  mf_mesh *m = NULL, *best = NULL;
   hs *= 1.4; /* the refinements add about this much density (measured on the paper's strips) */
-  if (o.quads) hs *= 2; /* blossom full-quad recombination splits every element once */
-  mf_mesh *best = NULL;
+  if (o->quads) hs *= 2; /* blossom full-quad recombination splits every element once */
   double best_h = hs, best_d = 0;
   for (pass = 1; pass <= MESH_MAX_PASSES; ++pass) {
     mf_mesh_destroy(&m);
-    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, hs, hfar, 0, &m));
-    if (o.progress) o.progress(o.ctx, pass, MESH_MAX_PASSES);
+    MF_CALL_GOTO(mesh_pass(p, o, j->part, j->ps, j->gs, hs, hfar, 0, &m));
+    if (o->progress) o->progress(o->ctx, pass, MESH_MAX_PASSES);
     achieved = structure_density(m);
     if (!best || fabs(log(achieved / density)) < fabs(log(best_d / density))) {
       mf_mesh_destroy(&best);
@@ -1266,16 +1228,17 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   }
   mf_mesh_destroy(&m);
   m = best;
+  best = NULL;
   hs = best_h;
   achieved = best_d;
   int npass = pass > MESH_MAX_PASSES ? MESH_MAX_PASSES : pass, layered = 0;
-  double hl = o.layers > 0 ? mesh_thinnest(p) / o.layers : 0;
-  if (hl > 0 && hl < o.interface_factor * hs) {
-    /* the density's mesh has fewer than o.layers elements through the thinnest part */
-    MF_CALL_GOTO(mf_mesh_check_memory(p, mf_mesh_layer_density(p, o.layers), MESH_BYTES_PER_NODE, "the layered mesh"));
+  double hl = o->layers > 0 ? mesh_thinnest(p) / o->layers : 0;
+  if (hl > 0 && hl < o->interface_factor * hs) {
+    /* the density's mesh has fewer than o->layers elements through the thinnest part */
+    MF_CALL_GOTO(mf_mesh_check_memory(p, mf_mesh_layer_density(p, o->layers), MESH_BYTES_PER_NODE, "the layered mesh"));
     mf_mesh *lm = NULL;
-    MF_CALL_GOTO(mesh_pass(p, &o, part, &ps, &gs, hl, fmax(hfar, hl), 1, &lm));
-    if (o.progress) o.progress(o.ctx, MESH_MAX_PASSES, MESH_MAX_PASSES);
+    MF_CALL_GOTO(mesh_pass(p, o, j->part, j->ps, j->gs, hl, fmax(hfar, hl), 1, &lm));
+    if (o->progress) o->progress(o->ctx, MESH_MAX_PASSES, MESH_MAX_PASSES);
     mf_mesh_destroy(&m);
     m = lm;
     hs = hl;
@@ -1283,27 +1246,106 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
     layered = 1;
     npass++;
   }
-  if (info) {
-    info->h_structure = hs;
-    info->h_far = hfar;
-    memcpy(info->box, box, sizeof box);
-    info->dof_density = density;
-    info->achieved_density = achieved;
-    info->passes = npass;
-    info->layers = layered ? o.layers : 0;
-    info->h_layer = layered ? hl : 0;
-    info->n_faces = part->n_faces;
-  }
+  info->h_structure = hs;
+  info->h_far = hfar;
+  memcpy(info->box, j->box, sizeof j->box);
+  info->dof_density = density;
+  info->achieved_density = achieved;
+  info->passes = npass;
+  info->layers = layered ? o->layers : 0;
+  info->h_layer = layered ? hl : 0;
+  info->n_faces = j->part->n_faces;
   *out = m;
   m = NULL;
+done:
+  mf_mesh_destroy(&best);
+  mf_mesh_destroy(&m);
+  return err;
+}
+
+/* The gmsh part of mf_mesh_build (an mf_isolated_job's run: in the meshing process). */
+static int generate(void *arg, mf_mesh **out, mf_mesh_info *info) {
+  gen_job *j = (gen_job *)arg;
+  int err = 0, gmsh_up = 0, ierr = 0;
+  const mf_mesh_options *o = &j->o;
+  double hs = h_from_density(j->density, o->order, o->quads);
+  double hfar = o->far_size > 0 ? o->far_size : fmax(hs, 0.125 * fmin(j->box[2] - j->box[0], j->box[3] - j->box[1]));
+  MF_CALL_GOTO(mf_gmsh_load(&gmsh_));
+  gmshInitialize(0, NULL, 0, &ierr);
+  MF_CHECK_GOTO(!ierr, MF_ERR_INTERNAL, "mesh: gmsh could not be initialised");
+  gmsh_up = 1;
+  GMSH_OK(gmshOptionSetNumber("General.Terminal", 0, IERR));
+  GMSH_OK(gmshOptionSetNumber("General.Verbosity", 1, IERR));
+  GMSH_OK(gmshLoggerStart(IERR));
+  MF_CALL_GOTO(generate_passes(j, hs, hfar, out, info));
 done:
   if (gmsh_up) {
     int e2 = 0;
     gmshLoggerStop(&e2);
     gmshFinalize(&e2);
   }
+  return err;
+}
+
+int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out, mf_mesh_info *info) {
+  int err = 0;
+  mf_geom *g = NULL;
+  mf_geom_partition *part = NULL;
+  pieces_t ps = {NULL, 0};
+  groups_t gs = {NULL, 0, 0};
+  mf_mesh_options o;
+  mf_mesh_info got;
+  double t0 = mf_clock_seconds(), ratio[2], density;
+  gen_job job;
+  MF_CHECK(p && out, MF_ERR_USAGE, "mf_mesh_build: no pattern or output pointer");
+  *out = NULL;
+  memset(&got, 0, sizeof got);
+  if (info) memset(info, 0, sizeof *info);
+  if (opt) o = *opt; else mf_mesh_options_default(&o);
+  const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no <strip>; only strips can be meshed", src_of(p));
+  MF_CHECK(st->length > 0 && st->thickness > 0, MF_ERR_INPUT, "%s:%d: <strip> length %g mm and thickness %g mm must be positive",
+           src_of(p), st->line, st->length * 1e3, st->thickness * 1e3);
+  MF_CHECK(o.order == 1 || o.order == 2, MF_ERR_USAGE, "mesh: order %d must be 1 or 2", o.order);
+  mf_mesh_defaults(p, o.quads, &density, ratio);
+  if (o.dof_density > 0) density = o.dof_density;
+  MF_CHECK(density > 0 && density < 1e5, MF_ERR_USAGE, "mesh: DoF density %g per mm^2 out of range", density);
+  if (o.air_ratio[0] > 0) ratio[0] = o.air_ratio[0];
+  if (o.air_ratio[1] > 0) ratio[1] = o.air_ratio[1];
+  if (o.interface_factor <= 0) o.interface_factor = 0.5;
+  if (o.crease_factor <= 0) o.crease_factor = 0.7;
+  if (o.growth <= 0) o.growth = 0.3;
+  MF_CALL_GOTO(mf_mesh_check_memory(p, density, MESH_BYTES_PER_NODE, "the mesh"));
+  double tol = 1e-9 * st->length;
+  MF_CALL_GOTO(check_patches(p, tol));
+  MF_CALL_GOTO(make_pieces(p, &o, ratio, tol, &ps, job.box));
+
+  /* the planar partition */
+  MF_CALL_GOTO(mf_geom_create(tol, &g));
+  for (int i = 0; i < ps.n; ++i) {
+    const piece_t *c = &ps.piece[i];
+    double xy[8] = {c->x0, c->y0, c->x1, c->y0, c->x1, c->y1, c->x0, c->y1};
+    MF_CALL_GOTO(mf_geom_add_polygon(g, xy, 4, i, c->name, NULL));
+  }
+  MF_CALL_GOTO(mf_geom_build(g, &part));
+  MF_CALL_GOTO(check_overlaps(p, part, &ps));
+  MF_CALL_GOTO(classify_edges(p, part, &ps, job.box, o.no_air, &gs));
+
+  /* gmsh, in a process of its own (mesh_isolate.c) */
+  job.p = p;
+  job.o = o;
+  job.part = part;
+  job.ps = &ps;
+  job.gs = &gs;
+  job.density = density;
+  mf_isolated_job iso = {generate, &job, &job.o.progress, &job.o.ctx};
+  char what[512];
+  snprintf(what, sizeof what, "%s: the mesh at %g nodes/mm^2 (estimated: about %.3g structure nodes)", src_of(p), density,
+           mf_mesh_estimate_nodes(p, density));
+  MF_CALL_GOTO(mf_mesh_isolated(&iso, what, out, &got));
+  if (info) *info = got;
+done:
   if (info) info->seconds = mf_clock_seconds() - t0;
-  mf_mesh_destroy(&m);
   mf_geom_free_partition(&part);
   mf_geom_destroy(&g);
   mf_free(ps.piece);

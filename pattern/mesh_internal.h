@@ -27,4 +27,20 @@ struct mf_mesh {
   char **group_name;
 };
 
+/* A meshing job for mf_mesh_isolated: run(arg, out, info) makes the mesh (and fills info); the
+ * progress callback it calls is at *progress with its context at *progress_ctx (both may be
+ * NULL), and is replaced in the child by one that reports to the parent. */
+typedef struct {
+  int (*run)(void *arg, mf_mesh **out, mf_mesh_info *info);
+  void *arg;
+  int (**progress)(void *ctx, int pass, int max_passes);
+  void **progress_ctx;
+} mf_isolated_job;
+
+/* Run job in a child process (mesh_isolate.c) and return its mesh (*out: mf_mesh_destroy),
+ * info, or its error; progress reaches the job's callback in this process. A child that dies
+ * (gmsh aborting or crashing) is MF_ERR_MEMORY when a memory limit binds, else MF_ERR_INTERNAL,
+ * the message starting with what (the pattern's source). */
+int mf_mesh_isolated(const mf_isolated_job *job, const char *what, mf_mesh **out, mf_mesh_info *info);
+
 #endif
