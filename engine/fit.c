@@ -16,10 +16,134 @@ void mf_fit_options_default(mf_fit_options *o) {
   o->ctx = NULL;
 }
 
-int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
-  int err = 0, cb = mf_table_col(rec, "B_mT");
+/* A recording's fields as one sweep: the distinct values of B[0..n-1] (T) on each side of zero,
+ * from zero outwards (up: 0 <= u[0] < u[1] < ...; down: 0 > d[0] > d[1] > ...), and for each row
+ * its field's place: which[i] = k for up[k], -1 - k for down[k]. */
+typedef struct {
+  double *up, *down;
+  int n_up, n_down;
+  int *which;
+} field_sweep;
+
+static int cmp_field(const void *a, const void *b) {
+  double x = **(const double *const *)a, y = **(const double *const *)b;
+  return x < y ? -1 : x > y;
+}
+
+static void field_sweep_free(field_sweep *s) {
+  mf_free(s->up);
+  mf_free(s->down);
+  mf_free(s->which);
+  memset(s, 0, sizeof *s);
+}
+
+static int field_sweep_make(const double *B, int n, field_sweep *s) {
+  int err = 0, nu = 0, nd = 0;
+  const double **ord = NULL;
+  memset(s, 0, sizeof *s);
+  MF_MALLOC_GOTO(ord, n, const double *);
+  MF_MALLOC_GOTO(s->up, n, double);
+  MF_MALLOC_GOTO(s->down, n, double);
+  MF_MALLOC_GOTO(s->which, n, int);
+  for (int i = 0; i < n; ++i) ord[i] = &B[i];
+  qsort(ord, (size_t)n, sizeof *ord, cmp_field);                  /* by field, ascending */
+  for (int k = 0; k < n; ++k) {                                    /* up: 0 and above, ascending */
+    double b = *ord[k];
+    if (b < 0) continue;
+    if (nu == 0 || b != s->up[nu - 1]) s->up[nu++] = b;
+    s->which[ord[k] - B] = nu - 1;
+  }
+  for (int k = n - 1; k >= 0; --k) {                               /* down: below 0, descending */
+    double b = *ord[k];
+    if (b >= 0) continue;
+    if (nd == 0 || b != s->down[nd - 1]) s->down[nd++] = b;
+    s->which[ord[k] - B] = -nd;
+  }
+  s->n_up = nu;
+  s->n_down = nd;
+done:
+  mf_free(ord);
+  if (err) field_sweep_free(s);
+  return err;
+}
+
+/* 1 when every row of r was reached along one stable branch (no snap, bifurcation or unstable
+ * row): the equilibrium at each of its fields is then the one continuation from zero reaches
+ * in any order of the fields. */
+static int result_smooth(const mf_result *r) {
+  if (r->lost_stability_row >= 0) return 0;
+  for (int i = 0; i < r->n_rows; ++i)
+    if (r->event && r->event[i] != MF_EVENT_NONE) return 0;
+  return 1;
+}
+
+typedef struct {
+  mf_progress_fn fn;
+  void *ctx;
+  int done, total;
+} predict_progress;
+
+/* the progress of one of the sweeps, as rows of the whole prediction */
+static int sweep_progress(void *ctx, int done, int total) {
+  predict_progress *p = (predict_progress *)ctx;
+  (void)total;
+  return p->fn ? p->fn(p->ctx, p->done + done, p->total) : 0;
+}
+
+/* Solve the sorted sweeps of s; *smooth: both reached their fields along a stable branch. The
+ * tables have the rows of s->up and s->down (NULL when empty). */
+static int solve_sorted(mf_model *m, const field_sweep *s, predict_progress *pp, mf_table **tu, mf_table **td,
+                        int *smooth) {
+  int err = 0;
+  mf_result *r = NULL;
+  *smooth = 1;
+  *tu = *td = NULL;
+  if (s->n_up) {
+    MF_CALL_GOTO(mf_model_solve(m, s->up, s->n_up, pp->fn ? sweep_progress : NULL, pp, &r));
+    *smooth = result_smooth(r);
+    MF_CALL_GOTO(mf_result_to_table(r, tu));
+    mf_result_destroy(&r);
+    pp->done += s->n_up;
+  }
+  if (s->n_down && *smooth) {
+    MF_CALL_GOTO(mf_model_solve(m, s->down, s->n_down, pp->fn ? sweep_progress : NULL, pp, &r));
+    *smooth = result_smooth(r);
+    MF_CALL_GOTO(mf_result_to_table(r, td));
+  }
+done:
+  mf_result_destroy(&r);
+  return err;
+}
+
+/* The prediction with a row per recording row, from the sorted sweeps' tables. */
+static int expand_rows(const field_sweep *s, const mf_table *tu, const mf_table *td, int n, mf_table **out) {
+  int err = 0;
+  const mf_table *any = tu ? tu : td;
+  const char **names = NULL;
+  mf_table *t = NULL;
+  MF_MALLOC_GOTO(names, any->n_cols, const char *);
+  for (int j = 0; j < any->n_cols; ++j) names[j] = any->names[j];
+  MF_CALL_GOTO(mf_table_create(any->n_cols, names, &t));
+  for (int i = 0; i < n; ++i) {
+    int k = s->which[i];
+    const mf_table *from = k >= 0 ? tu : td;
+    MF_CALL_GOTO(mf_table_add_row(t, from->data + (size_t)(k >= 0 ? k : -1 - k) * (size_t)from->n_cols, 0));
+  }
+  *out = t;
+  t = NULL;
+done:
+  mf_table_destroy(&t);
+  mf_free(names);
+  return err;
+}
+
+int mf_model_predict_progress(mf_model *m, const mf_table *rec, mf_progress_fn progress, void *ctx, mf_table **out) {
+  int err = 0, cb = mf_table_col(rec, "B_mT"), smooth = 0;
   double *B = NULL;
   mf_result *r = NULL;
+  mf_table *tu = NULL, *td = NULL;
+  field_sweep s = {NULL, NULL, 0, 0, NULL};
+  predict_progress pp = {progress, ctx, 0, 0};
   *out = NULL;
   MF_CHECK(cb >= 0, MF_ERR_INPUT, "the recording has no B_mT column");
   MF_CHECK(!mf_model_options_of(m)->arc_length, MF_ERR_INPUT, "predictions at a recording's fields need field continuation: the "
@@ -29,12 +153,29 @@ int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
     B[i] = mf_table_get(rec, i, cb) * 1e-3;
     MF_CHECK_GOTO(isfinite(B[i]), MF_ERR_INPUT, "recording row %d (line %d): B_mT is empty", i + 1, rec->row_line[i]);
   }
-  MF_CALL_GOTO(mf_model_solve(m, B, rec->n_rows, NULL, NULL, &r));
+  if (rec->n_rows > 0) MF_CALL_GOTO(field_sweep_make(B, rec->n_rows, &s));
+  pp.total = s.n_up + s.n_down;
+  if (rec->n_rows > 0 && solve_sorted(m, &s, &pp, &tu, &td, &smooth) == 0 && smooth) {
+    MF_CALL_GOTO(expand_rows(&s, tu, td, rec->n_rows, out));
+    goto done;
+  }
+  /* a snap, a lost stability or a failure on the sorted sweep: the branch depends on the path,
+   * so the rows are continued in their recorded order */
+  pp.done = 0;
+  pp.total = rec->n_rows;
+  MF_CALL_GOTO(mf_model_solve(m, B, rec->n_rows, progress ? sweep_progress : NULL, &pp, &r));
   MF_CALL_GOTO(mf_result_to_table(r, out));
 done:
+  mf_table_destroy(&tu);
+  mf_table_destroy(&td);
+  field_sweep_free(&s);
   mf_result_destroy(&r);
   mf_free(B);
   return err;
+}
+
+int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
+  return mf_model_predict_progress(m, rec, NULL, NULL, out);
 }
 
 static int is_observable(const char *name) {

@@ -175,10 +175,16 @@ int mf_engine_info(int i, const char **name, const char **label, const char **ti
 
 /* ---- predictions and fitting (docs/physics.md) ---- */
 
-/** Predict the recording: solve at the recording's B_mT values in row order (continuation
- *  along the recorded path) and return a table in the recording format with one row per
- *  recording row. On a solver failure returns MF_ERR_SOLVER. */
+/** Predict the recording: the model at the recording's B_mT values, a table in the recording
+ *  format with one row per recording row. The rows differ only in their field, so the distinct
+ *  fields are solved as one sorted sweep on each side of zero (continuation from the rest state
+ *  outwards; a repeated field is solved once). When that sweep leaves a stable branch (a snap, a
+ *  bifurcation, an unstable row) or fails, the equilibrium depends on the path and the rows are
+ *  continued in their recorded order instead. On a solver failure returns MF_ERR_SOLVER. */
 int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out);
+/** mf_model_predict with progress (done and total in solved fields; may be NULL): for long
+ *  recordings. */
+int mf_model_predict_progress(mf_model *m, const mf_table *rec, mf_progress_fn progress, void *ctx, mf_table **out);
 
 /** Check a recording against what the model predicts, before any solve: every column is B_mT,
  *  an observable of the model (fold<k>_deg for k up to its creases, tip_x_mm, tip_y_mm,

@@ -8,6 +8,10 @@
  *    like 1/sqrt(n) when every field is recorded twice.
  * 4. at_bound: g fitted on patterns/bottom-face.xml to a recording whose gravity points the
  *    other way lands on its lower bound 0 and is flagged.
+ * 5. mf_model_predict solves the distinct fields as one sorted sweep: on accordion4 (one stable
+ *    branch) an up-and-down recording, a shuffled one and one through negative fields predict
+ *    what continuation in the recorded order (mf_model_solve) gives, to the solver's tolerance;
+ *    and on a rod through its buckling field.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -286,6 +290,76 @@ static void test_at_bound(void) {
   mf_pattern_destroy(&up);
 }
 
+/* ---- 5. the sorted sweep against continuation in the recorded order ---- */
+
+/* a recording of fields B [n] (T): the B_mT column only (mf_model_predict reads no other) */
+static mf_table *field_table(const double *B, int n) {
+  const char *names[] = {"B_mT"};
+  mf_table *t = NULL;
+  if (mf_table_create(1, names, &t) != 0) return NULL;
+  for (int i = 0; i < n; ++i) {
+    double v = B[i] * 1e3;
+    mf_table_add_row(t, &v, i + 2);
+  }
+  return t;
+}
+
+/* largest |difference| (deg, mm) of the fold and tip columns of the prediction and of the recorded-order
+ * solve at B [n]; -1 when either fails */
+static double predict_vs_path(mf_model *m, const double *B, int n) {
+  mf_table *rec = field_table(B, n), *pred = NULL, *path = NULL;
+  double worst = -1;
+  if (rec && mf_model_predict(m, rec, &pred) == 0 && synthesize(m, B, n, &path) == 0 && pred->n_rows == n &&
+      path->n_rows == n && pred->n_cols == path->n_cols) {
+    worst = 0;
+    for (int j = 0; j < pred->n_cols; ++j)
+      if (strncmp(pred->names[j], "fold", 4) == 0 || strncmp(pred->names[j], "tip_", 4) == 0)
+        for (int i = 0; i < n; ++i) worst = fmax(worst, fabs(mf_table_get(pred, i, j) - mf_table_get(path, i, j)));
+  } else printf("predict or solve failed: %s\n", mf_error_last()->msg);
+  mf_table_destroy(&rec);
+  mf_table_destroy(&pred);
+  mf_table_destroy(&path);
+  return worst;
+}
+
+static void test_sorted_sweep(mf_model *m) {
+  enum { N = 200 };
+  double B[N];
+  unsigned seed = 7;
+  int n = 0;
+  for (int k = 0; k <= 25; ++k) B[n++] = 4e-3 * k;                  /* 0 -> 100 mT -> 0, 4 mT steps */
+  for (int k = 24; k >= 0; --k) B[n++] = 4e-3 * k;
+  double d_updown = predict_vs_path(m, B, n);
+  for (int i = 0; i < N; ++i) {                                       /* 200 fields in 0..60 mT, at random */
+    seed = seed * 1103515245u + 12345u;
+    B[i] = 0.5e-3 * (double)((seed >> 8) % 121);
+  }
+  double d_shuffled = predict_vs_path(m, B, N);
+  for (int i = 0; i < N; ++i) B[i] = -30e-3 + 60e-3 * fabs(sin(0.37 * i)) * (i % 2 ? 1 : -1) * 0.5 + 15e-3;
+  double d_negative = predict_vs_path(m, B, N);
+  /* the continuation's scaled residual tolerance is 1e-11: states agree to ~1e-8 rad */
+  CHECK(d_updown >= 0 && d_updown < 1e-6, "51-row up-and-down recording: sorted sweep vs recorded order %.3g deg", d_updown);
+  CHECK(d_shuffled >= 0 && d_shuffled < 1e-6, "200 shuffled fields: sorted sweep vs recorded order %.3g deg", d_shuffled);
+  CHECK(d_negative >= 0 && d_negative < 1e-6, "200 fields either side of 0: sorted sweep vs recorded order %.3g deg",
+        d_negative);
+  printf("sorted sweep vs recorded order: %.3g, %.3g, %.3g deg\n", d_updown, d_shuffled, d_negative);
+
+  /* the Zhao rod in an antiparallel field buckles near 3 mT (a supercritical pitchfork: the
+   * stable branch stays smooth, so the sorted sweep applies); next to the buckling field the
+   * stiffness is small and the states agree less closely (5.9e-6 mm measured) */
+  mf_pattern *p = read_pattern("zhao2019-rod-reversal.xml");
+  mf_model *ms = make_model(p);
+  n = 0;
+  for (int k = 0; k <= 40; k += 2) B[n++] = 1e-3 * k;
+  for (int k = 38; k >= -20; k -= 2) B[n++] = 1e-3 * k;
+  for (int k = -18; k <= 10; k += 2) B[n++] = 1e-3 * k;
+  double d_path = ms ? predict_vs_path(ms, B, n) : -1;
+  CHECK(d_path >= 0 && d_path < 2e-5, "the buckling rod 0 -> 40 -> -20 -> 10 mT: sorted sweep vs recorded order "
+        "%.3g (mm, deg)", d_path);
+  mf_model_destroy(&ms);
+  mf_pattern_destroy(&p);
+}
+
 int main(void) {
   test_residuals_tables();
   mf_pattern *p = read_pattern("accordion4.xml");
@@ -300,6 +374,7 @@ int main(void) {
     test_residuals_synthesized(m, rec);
     test_fit_exact(m, rec, E);
     test_fit_sigma(m, E);
+    test_sorted_sweep(m);
   }
   test_at_bound();
   mf_table_destroy(&rec);
