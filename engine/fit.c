@@ -124,11 +124,17 @@ static int expand_rows(const field_sweep *s, const mf_table *tu, const mf_table 
   MF_MALLOC_GOTO(names, any->n_cols, const char *);
   for (int j = 0; j < any->n_cols; ++j) names[j] = any->names[j];
   MF_CALL_GOTO(mf_table_create(any->n_cols, names, &t));
+  size_t nc = (size_t)t->n_cols;
+  MF_MALLOC_GOTO(t->data, (size_t)n * nc, double);                 /* every row at once */
+  t->row_line = (int *)mf_calloc((size_t)n, sizeof *t->row_line);
+  MF_CHECK_GOTO(t->row_line != NULL, MF_ERR_MEMORY, "out of memory for a prediction of %d rows", n);
+  t->cap_rows = n;
   for (int i = 0; i < n; ++i) {
     int k = s->which[i];
     const mf_table *from = k >= 0 ? tu : td;
-    MF_CALL_GOTO(mf_table_add_row(t, from->data + (size_t)(k >= 0 ? k : -1 - k) * (size_t)from->n_cols, 0));
+    memcpy(t->data + (size_t)i * nc, from->data + (size_t)(k >= 0 ? k : -1 - k) * nc, nc * sizeof *t->data);
   }
+  t->n_rows = n;
   *out = t;
   t = NULL;
 done:
