@@ -67,7 +67,19 @@ static const struct {
     {"design", cmd_design},     {"convert", cmd_convert}, {"help", cmd_help},
 };
 
+/* The allocation hook's test interface (tests/faults/test_alloc.py): MF_TEST_ALLOC_FAIL=n makes
+ * the n-th mf_malloc of the run fail; MF_TEST_ALLOC_COUNT=1 prints the run's allocation count to
+ * stderr at exit ("allocations: N"). Neither changes anything when unset. */
+static void print_alloc_count(void) { fprintf(stderr, "allocations: %ld\n", mf_alloc_count()); }
+
+static void alloc_test_hooks(void) {
+  const char *n = getenv("MF_TEST_ALLOC_FAIL");
+  if (n && atol(n) > 0) mf_alloc_fail_after(atol(n));
+  if (getenv("MF_TEST_ALLOC_COUNT")) atexit(print_alloc_count);
+}
+
 int main(int argc, char **argv) {
+  alloc_test_hooks();
   if (openblas_set_num_threads && !getenv("OPENBLAS_NUM_THREADS")) openblas_set_num_threads(1);
   install_signal_handlers();
   route_standard_output(argc, argv);

@@ -327,19 +327,31 @@ typedef struct {
   int np, n;          /* parameters, residuals */
   double *scale;      /* parameter scales: p = u * scale */
   int evals;
+  int err;            /* an error that is not the model's (memory, internal): ends the fit */
 } fit_ctx;
+
+/* A failed evaluation: a solver failure or a parameter the model refuses is an infinite cost
+ * (the step is rejected); anything else (out of memory) is kept in c->err and ends the fit, so
+ * that it never turns into a different fit. */
+static double eval_failed(fit_ctx *c, int err) {
+  if (err != MF_ERR_SOLVER && err != MF_ERR_INPUT && !c->err) c->err = err;
+  return INFINITY;
+}
 
 /* r(u): residuals at scaled parameters u; returns 0.5 |r|^2 or INFINITY on a solver failure */
 static double eval_cost(fit_ctx *c, const double *u, double *r) {
   mf_table *pred = NULL;
   int n = 0;
+  int err = 0;
   c->evals++;
+  if (c->err) return INFINITY;
   for (int j = 0; j < c->np; ++j)
-    if (mf_model_set_param(c->m, c->names[j], u[j] * c->scale[j]) != 0) return INFINITY;
-  if (mf_model_predict(c->m, c->rec, &pred) != 0) { mf_table_destroy(&pred); return INFINITY; }
-  int err = mf_residuals(pred, c->rec, r, NULL, NULL, &n, NULL);
+    if ((err = mf_model_set_param(c->m, c->names[j], u[j] * c->scale[j])) != 0) return eval_failed(c, err);
+  if ((err = mf_model_predict(c->m, c->rec, &pred)) != 0) { mf_table_destroy(&pred); return eval_failed(c, err); }
+  err = mf_residuals(pred, c->rec, r, NULL, NULL, &n, NULL);
   mf_table_destroy(&pred);
-  if (err || n != c->n) return INFINITY;
+  if (err) return eval_failed(c, err);
+  if (n != c->n) return INFINITY;
   double s = 0.0;
   for (int i = 0; i < n; ++i) s += r[i] * r[i];
   return isfinite(s) ? 0.5 * s : INFINITY;
@@ -399,6 +411,15 @@ static void interval95(double v, double sigma, double lo, double hi, double *clo
   }
 }
 
+/* end the fit with an evaluation's error that is not the model's */
+#define FIT_FATAL(c)          \
+  do {                        \
+    if ((c).err) {            \
+      err = (c).err;          \
+      goto done;              \
+    }                         \
+  } while (0)
+
 int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, const mf_fit_options *opt,
            mf_fit_result **out) {
   int err = 0, n = 0, weighted = 0;
@@ -432,16 +453,19 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
     lo[j] /= scale[j];
     hi[j] /= scale[j];
   }
-  c.m = m; c.rec = rec; c.names = params; c.np = np; c.n = n; c.scale = scale; c.evals = 0;
+  c.m = m; c.rec = rec; c.names = params; c.np = np; c.n = n; c.scale = scale; c.evals = 0; c.err = 0;
   int keep_min_eig = mf_model_set_spectra(m, 0);      /* the fit needs states, not spectra */
   double cost = eval_cost(&c, u, r), cost0 = cost, lambda = 1e-3;
+  FIT_FATAL(c);
   MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the starting parameters: %s",
                 mf_error_last()->msg);
   int it = 0, need_jac = 1;
   for (it = 0; it < o.max_iter; ++it) {
     if (o.progress) o.progress(o.ctx, it, 0);
     if (need_jac) {
-      if (jacobian(&c, u, lo, hi, J, rp, rm, ut) != 0) break;
+      int jac_err = jacobian(&c, u, lo, hi, J, rp, rm, ut);
+      FIT_FATAL(c);
+      if (jac_err != 0) break;
       for (int a = 0; a < np; ++a) {
         gr[a] = 0.0;
         for (int i = 0; i < n; ++i) gr[a] += J[(size_t)i * np + a] * r[i];          /* J^T r */
@@ -462,6 +486,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
       dmax = fmax(dmax, fabs(ut[a] - u[a]) / fmax(fabs(u[a]), 1e-3));
     }
     double ct = eval_cost(&c, ut, rt);
+    FIT_FATAL(c);
     if (ct < cost) {
       double drop = cost - ct;
       memcpy(u, ut, (size_t)np * sizeof *u);
@@ -477,6 +502,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
   }
   /* final state, statistics */
   cost = eval_cost(&c, u, r);
+  FIT_FATAL(c);
   MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the fitted parameters");
   MF_MALLOC_GOTO(res, 1, mf_fit_result);
   res->n_params = np;
@@ -494,7 +520,9 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
   res->bic = (weighted ? res->rss : n * log(fmax(res->rss, 1e-300) / n)) + np * log((double)n);
   res->iterations = it;
   int jac_ok = jacobian(&c, u, lo, hi, J, rp, rm, ut) == 0;
+  FIT_FATAL(c);
   cost = eval_cost(&c, u, r);   /* leave the model at the fitted values */
+  FIT_FATAL(c);
   double s2 = (!weighted && n > np) ? res->rss / (n - np) : 1.0;
   for (int a = 0; a < np; ++a)
     for (int b = 0; b < np; ++b) {
