@@ -100,6 +100,8 @@ static int solve_sorted(mf_model *m, const field_sweep *s, predict_progress *pp,
   *tu = *td = NULL;
   if (s->n_up) {
     MF_CALL_GOTO(mf_model_solve(m, s->up, s->n_up, pp->fn ? sweep_progress : NULL, pp, &r));
+    MF_CHECK_GOTO(r->n_rows == s->n_up, MF_ERR_USAGE, "the prediction was cancelled after %d of %d fields", r->n_rows,
+                  s->n_up);
     *smooth = result_smooth(r);
     MF_CALL_GOTO(mf_result_to_table(r, tu));
     mf_result_destroy(&r);
@@ -107,6 +109,8 @@ static int solve_sorted(mf_model *m, const field_sweep *s, predict_progress *pp,
   }
   if (s->n_down && *smooth) {
     MF_CALL_GOTO(mf_model_solve(m, s->down, s->n_down, pp->fn ? sweep_progress : NULL, pp, &r));
+    MF_CHECK_GOTO(r->n_rows == s->n_down, MF_ERR_USAGE, "the prediction was cancelled after %d of %d fields",
+                  pp->done + r->n_rows, pp->total);
     *smooth = result_smooth(r);
     MF_CALL_GOTO(mf_result_to_table(r, td));
   }
@@ -161,9 +165,13 @@ int mf_model_predict_progress(mf_model *m, const mf_table *rec, mf_progress_fn p
   }
   if (rec->n_rows > 0) MF_CALL_GOTO(field_sweep_make(B, rec->n_rows, &s));
   pp.total = s.n_up + s.n_down;
-  if (rec->n_rows > 0 && solve_sorted(m, &s, &pp, &tu, &td, &smooth) == 0 && smooth) {
-    MF_CALL_GOTO(expand_rows(&s, tu, td, rec->n_rows, out));
-    goto done;
+  if (rec->n_rows > 0) {
+    int e = solve_sorted(m, &s, &pp, &tu, &td, &smooth);
+    if (e && e != MF_ERR_SOLVER) { err = e; goto done; }        /* out of memory, cancelled: not the path's */
+    if (!e && smooth) {
+      MF_CALL_GOTO(expand_rows(&s, tu, td, rec->n_rows, out));
+      goto done;
+    }
   }
   /* a snap, a lost stability or a failure on the sorted sweep: the branch depends on the path,
    * so the rows are continued in their recorded order */
