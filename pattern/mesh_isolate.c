@@ -189,10 +189,8 @@ static int get_error(int fd) {
 
 /* Read the child's records: progress to the job's callback, then the mesh (0) or the
  * child's error (its code); -1 when the child stopped before either. */
-static int read_records(int fd, const mf_isolated_job *job, int (*progress)(void *, int, int), void *pctx,
-                        mf_mesh **out, mf_mesh_info *info) {
+static int read_records(int fd, int (*progress)(void *, int, int), void *pctx, mf_mesh **out, mf_mesh_info *info) {
   int tag;
-  (void)job;
   for (;;) {
     if (get_int(fd, &tag)) return -1;
     if (tag == REC_PROGRESS) {
@@ -254,7 +252,7 @@ int mf_mesh_isolated(const mf_isolated_job *job, const char *what, mf_mesh **out
     child_main(fds[1], job);
   }
   close(fds[1]);
-  int rc = read_records(fds[0], job, progress, pctx, out, info);
+  int rc = read_records(fds[0], progress, pctx, out, info);
   close(fds[0]);
   if (rc != 0) kill(pid, SIGKILL);                      /* a child that cannot be heard stops */
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
