@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _DEFAULT_SOURCE /* dup, sigaction */
 #include "cli.h"
+#include "mf_mesh.h"
 
 #include <signal.h>
 #include <stdio.h>
@@ -69,13 +70,15 @@ static const struct {
 
 /* The allocation hook's test interface (tests/faults/test_alloc.py): MF_TEST_ALLOC_FAIL=n makes
  * the n-th mf_malloc of the run fail; MF_TEST_ALLOC_COUNT=1 prints the run's allocation count to
- * stderr at exit ("allocations: N"). Neither changes anything when unset. */
+ * stderr at exit ("allocations: N"); MF_TEST_NO_MESH_ESTIMATE=1 lets a mesh the memory estimate
+ * would refuse reach gmsh (tests/faults/test_meshmem.py). None changes anything when unset. */
 static void print_alloc_count(void) { fprintf(stderr, "allocations: %ld\n", mf_alloc_count()); }
 
 static void alloc_test_hooks(void) {
   const char *n = getenv("MF_TEST_ALLOC_FAIL");
   if (n && atol(n) > 0) mf_alloc_fail_after(atol(n));
   if (getenv("MF_TEST_ALLOC_COUNT")) atexit(print_alloc_count);
+  if (getenv("MF_TEST_NO_MESH_ESTIMATE")) mf_mesh_skip_memory_check(1);
 }
 
 int main(int argc, char **argv) {

@@ -472,6 +472,20 @@ static const mf_gmsh_api *gmsh_;
 #define MESH_BYTES_PER_NODE 1024.0
 #define GMSH_LIBRARY_BYTES 120e6   /* address space gmsh and OpenCASCADE map when first loaded */
 
+/* Meshing bytes per structure node with refinements at interface_factor and crease_factor:
+ * the first pass refines bands of elements that small before the calibration coarsens the
+ * bulk, and its peak grows as (0.5 / f)^2 (accordion4 at 13 nodes/mm^2, peak resident set over
+ * the f = 0.5 run per structure node, measured: f = 0.2 1.8 kB, 0.1 5.8 kB, 0.05 20 kB). Taken
+ * as 0.5 (0.5 / f)^2 kB, 1.7-2.5 times those, and at least MESH_BYTES_PER_NODE. */
+static double mesh_bytes_per_node(double interface_factor, double crease_factor) {
+  double f = fmin(interface_factor, crease_factor), r = 0.5 / f;
+  return fmax(MESH_BYTES_PER_NODE, 0.5 * r * r * 1024.0);
+}
+
+static int skip_memory_check_;
+
+void mf_mesh_skip_memory_check(int skip) { skip_memory_check_ = skip; }
+
 double mf_mesh_estimate_nodes(const mf_pattern *p, double density) {
   const mf_strip *st = mf_pattern_strip(p);
   if (!st) return 0;
@@ -484,6 +498,7 @@ double mf_mesh_estimate_nodes(const mf_pattern *p, double density) {
 int mf_mesh_check_memory(const mf_pattern *p, double density, double bytes_per_node, const char *what) {
   const char *which;
   const mf_gmsh_api *loaded = gmsh_;
+  if (skip_memory_check_) return 0;
   double nodes = mf_mesh_estimate_nodes(p, density);
   double need = nodes * bytes_per_node + (loaded ? 0.0 : GMSH_LIBRARY_BYTES);
   double room = mf_memory_headroom(&which);
@@ -1315,7 +1330,7 @@ int mf_mesh_build(const mf_pattern *p, const mf_mesh_options *opt, mf_mesh **out
   if (o.interface_factor <= 0) o.interface_factor = 0.5;
   if (o.crease_factor <= 0) o.crease_factor = 0.7;
   if (o.growth <= 0) o.growth = 0.3;
-  MF_CALL_GOTO(mf_mesh_check_memory(p, density, MESH_BYTES_PER_NODE, "the mesh"));
+  MF_CALL_GOTO(mf_mesh_check_memory(p, density, mesh_bytes_per_node(o.interface_factor, o.crease_factor), "the mesh"));
   double tol = 1e-9 * st->length;
   MF_CALL_GOTO(check_patches(p, tol));
   MF_CALL_GOTO(make_pieces(p, &o, ratio, tol, &ps, job.box));

@@ -147,6 +147,9 @@ double mf_mesh_estimate_nodes(const mf_pattern *p, double density);
  *  `density` that needs bytes_per_node per structure node (plus gmsh itself when it is not
  *  loaded yet) beyond what mf_memory_headroom leaves. what: "the mesh", "the FE model". */
 int mf_mesh_check_memory(const mf_pattern *p, double density, double bytes_per_node, const char *what);
+/** Tests only: skip (1) or make (0) mf_mesh_check_memory's refusal, so that a mesh too large for
+ *  the memory reaches gmsh (whose failure must still be clean). */
+void mf_mesh_skip_memory_check(int skip);
 
 /** Quality and size figures of a mesh. */
 typedef struct {
