@@ -16,10 +16,144 @@ void mf_fit_options_default(mf_fit_options *o) {
   o->ctx = NULL;
 }
 
-int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
-  int err = 0, cb = mf_table_col(rec, "B_mT");
+/* A recording's fields as one sweep: the distinct values of B[0..n-1] (T) on each side of zero,
+ * from zero outwards (up: 0 <= u[0] < u[1] < ...; down: 0 > d[0] > d[1] > ...), and for each row
+ * its field's place: which[i] = k for up[k], -1 - k for down[k]. */
+typedef struct {
+  double *up, *down;
+  int n_up, n_down;
+  int *which;
+} field_sweep;
+
+static int cmp_field(const void *a, const void *b) {
+  double x = **(const double *const *)a, y = **(const double *const *)b;
+  return x < y ? -1 : x > y;
+}
+
+static void field_sweep_free(field_sweep *s) {
+  mf_free(s->up);
+  mf_free(s->down);
+  mf_free(s->which);
+  memset(s, 0, sizeof *s);
+}
+
+static int field_sweep_make(const double *B, int n, field_sweep *s) {
+  int err = 0, nu = 0, nd = 0;
+  const double **ord = NULL;
+  memset(s, 0, sizeof *s);
+  MF_MALLOC_GOTO(ord, n, const double *);
+  MF_MALLOC_GOTO(s->up, n, double);
+  MF_MALLOC_GOTO(s->down, n, double);
+  MF_MALLOC_GOTO(s->which, n, int);
+  for (int i = 0; i < n; ++i) ord[i] = &B[i];
+  qsort(ord, (size_t)n, sizeof *ord, cmp_field);                  /* by field, ascending */
+  for (int k = 0; k < n; ++k) {                                    /* up: 0 and above, ascending */
+    double b = *ord[k];
+    if (b < 0) continue;
+    if (nu == 0 || b != s->up[nu - 1]) s->up[nu++] = b;
+    s->which[ord[k] - B] = nu - 1;
+  }
+  for (int k = n - 1; k >= 0; --k) {                               /* down: below 0, descending */
+    double b = *ord[k];
+    if (b >= 0) continue;
+    if (nd == 0 || b != s->down[nd - 1]) s->down[nd++] = b;
+    s->which[ord[k] - B] = -nd;
+  }
+  s->n_up = nu;
+  s->n_down = nd;
+done:
+  mf_free(ord);
+  if (err) field_sweep_free(s);
+  return err;
+}
+
+/* 1 when every row of r was reached along one stable branch (no snap, bifurcation or unstable
+ * row): the equilibrium at each of its fields is then the one continuation from zero reaches
+ * in any order of the fields. */
+static int result_smooth(const mf_result *r) {
+  if (r->lost_stability_row >= 0) return 0;
+  for (int i = 0; i < r->n_rows; ++i)
+    if (r->event && r->event[i] != MF_EVENT_NONE) return 0;
+  return 1;
+}
+
+typedef struct {
+  mf_progress_fn fn;
+  void *ctx;
+  int done, total;
+} predict_progress;
+
+/* the progress of one of the sweeps, as rows of the whole prediction */
+static int sweep_progress(void *ctx, int done, int total) {
+  predict_progress *p = (predict_progress *)ctx;
+  (void)total;
+  return p->fn ? p->fn(p->ctx, p->done + done, p->total) : 0;
+}
+
+/* Solve the sorted sweeps of s; *smooth: both reached their fields along a stable branch. The
+ * tables have the rows of s->up and s->down (NULL when empty). */
+static int solve_sorted(mf_model *m, const field_sweep *s, predict_progress *pp, mf_table **tu, mf_table **td,
+                        int *smooth) {
+  int err = 0;
+  mf_result *r = NULL;
+  *smooth = 1;
+  *tu = *td = NULL;
+  if (s->n_up) {
+    MF_CALL_GOTO(mf_model_solve(m, s->up, s->n_up, pp->fn ? sweep_progress : NULL, pp, &r));
+    MF_CHECK_GOTO(r->n_rows == s->n_up, MF_ERR_USAGE, "the prediction was cancelled after %d of %d fields", r->n_rows,
+                  s->n_up);
+    *smooth = result_smooth(r);
+    MF_CALL_GOTO(mf_result_to_table(r, tu));
+    mf_result_destroy(&r);
+    pp->done += s->n_up;
+  }
+  if (s->n_down && *smooth) {
+    MF_CALL_GOTO(mf_model_solve(m, s->down, s->n_down, pp->fn ? sweep_progress : NULL, pp, &r));
+    MF_CHECK_GOTO(r->n_rows == s->n_down, MF_ERR_USAGE, "the prediction was cancelled after %d of %d fields",
+                  pp->done + r->n_rows, pp->total);
+    *smooth = result_smooth(r);
+    MF_CALL_GOTO(mf_result_to_table(r, td));
+  }
+done:
+  mf_result_destroy(&r);
+  return err;
+}
+
+/* The prediction with a row per recording row, from the sorted sweeps' tables. */
+static int expand_rows(const field_sweep *s, const mf_table *tu, const mf_table *td, int n, mf_table **out) {
+  int err = 0;
+  const mf_table *any = tu ? tu : td;
+  const char **names = NULL;
+  mf_table *t = NULL;
+  MF_MALLOC_GOTO(names, any->n_cols, const char *);
+  for (int j = 0; j < any->n_cols; ++j) names[j] = any->names[j];
+  MF_CALL_GOTO(mf_table_create(any->n_cols, names, &t));
+  size_t nc = (size_t)t->n_cols;
+  MF_MALLOC_GOTO(t->data, (size_t)n * nc, double);                 /* every row at once */
+  t->row_line = (int *)mf_calloc((size_t)n, sizeof *t->row_line);
+  MF_CHECK_GOTO(t->row_line != NULL, MF_ERR_MEMORY, "out of memory for a prediction of %d rows", n);
+  t->cap_rows = n;
+  for (int i = 0; i < n; ++i) {
+    int k = s->which[i];
+    const mf_table *from = k >= 0 ? tu : td;
+    memcpy(t->data + (size_t)i * nc, from->data + (size_t)(k >= 0 ? k : -1 - k) * nc, nc * sizeof *t->data);
+  }
+  t->n_rows = n;
+  *out = t;
+  t = NULL;
+done:
+  mf_table_destroy(&t);
+  mf_free(names);
+  return err;
+}
+
+int mf_model_predict_progress(mf_model *m, const mf_table *rec, mf_progress_fn progress, void *ctx, mf_table **out) {
+  int err = 0, cb = mf_table_col(rec, "B_mT"), smooth = 0;
   double *B = NULL;
   mf_result *r = NULL;
+  mf_table *tu = NULL, *td = NULL;
+  field_sweep s = {NULL, NULL, 0, 0, NULL};
+  predict_progress pp = {progress, ctx, 0, 0};
   *out = NULL;
   MF_CHECK(cb >= 0, MF_ERR_INPUT, "the recording has no B_mT column");
   MF_CHECK(!mf_model_options_of(m)->arc_length, MF_ERR_INPUT, "predictions at a recording's fields need field continuation: the "
@@ -29,12 +163,33 @@ int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
     B[i] = mf_table_get(rec, i, cb) * 1e-3;
     MF_CHECK_GOTO(isfinite(B[i]), MF_ERR_INPUT, "recording row %d (line %d): B_mT is empty", i + 1, rec->row_line[i]);
   }
-  MF_CALL_GOTO(mf_model_solve(m, B, rec->n_rows, NULL, NULL, &r));
+  if (rec->n_rows > 0) MF_CALL_GOTO(field_sweep_make(B, rec->n_rows, &s));
+  pp.total = s.n_up + s.n_down;
+  if (rec->n_rows > 0) {
+    int e = solve_sorted(m, &s, &pp, &tu, &td, &smooth);
+    if (e && e != MF_ERR_SOLVER) { err = e; goto done; }        /* out of memory, cancelled: not the path's */
+    if (!e && smooth) {
+      MF_CALL_GOTO(expand_rows(&s, tu, td, rec->n_rows, out));
+      goto done;
+    }
+  }
+  /* a snap, a lost stability or a failure on the sorted sweep: the branch depends on the path,
+   * so the rows are continued in their recorded order */
+  pp.done = 0;
+  pp.total = rec->n_rows;
+  MF_CALL_GOTO(mf_model_solve(m, B, rec->n_rows, progress ? sweep_progress : NULL, &pp, &r));
   MF_CALL_GOTO(mf_result_to_table(r, out));
 done:
+  mf_table_destroy(&tu);
+  mf_table_destroy(&td);
+  field_sweep_free(&s);
   mf_result_destroy(&r);
   mf_free(B);
   return err;
+}
+
+int mf_model_predict(mf_model *m, const mf_table *rec, mf_table **out) {
+  return mf_model_predict_progress(m, rec, NULL, NULL, out);
 }
 
 static int is_observable(const char *name) {
@@ -180,19 +335,31 @@ typedef struct {
   int np, n;          /* parameters, residuals */
   double *scale;      /* parameter scales: p = u * scale */
   int evals;
+  int err;            /* an error that is not the model's (memory, internal): ends the fit */
 } fit_ctx;
+
+/* A failed evaluation: a solver failure or a parameter the model refuses is an infinite cost
+ * (the step is rejected); anything else (out of memory) is kept in c->err and ends the fit, so
+ * that it never turns into a different fit. */
+static double eval_failed(fit_ctx *c, int err) {
+  if (err != MF_ERR_SOLVER && err != MF_ERR_INPUT && !c->err) c->err = err;
+  return INFINITY;
+}
 
 /* r(u): residuals at scaled parameters u; returns 0.5 |r|^2 or INFINITY on a solver failure */
 static double eval_cost(fit_ctx *c, const double *u, double *r) {
   mf_table *pred = NULL;
   int n = 0;
+  int err = 0;
   c->evals++;
+  if (c->err) return INFINITY;
   for (int j = 0; j < c->np; ++j)
-    if (mf_model_set_param(c->m, c->names[j], u[j] * c->scale[j]) != 0) return INFINITY;
-  if (mf_model_predict(c->m, c->rec, &pred) != 0) { mf_table_destroy(&pred); return INFINITY; }
-  int err = mf_residuals(pred, c->rec, r, NULL, NULL, &n, NULL);
+    if ((err = mf_model_set_param(c->m, c->names[j], u[j] * c->scale[j])) != 0) return eval_failed(c, err);
+  if ((err = mf_model_predict(c->m, c->rec, &pred)) != 0) { mf_table_destroy(&pred); return eval_failed(c, err); }
+  err = mf_residuals(pred, c->rec, r, NULL, NULL, &n, NULL);
   mf_table_destroy(&pred);
-  if (err || n != c->n) return INFINITY;
+  if (err) return eval_failed(c, err);
+  if (n != c->n) return INFINITY;
   double s = 0.0;
   for (int i = 0; i < n; ++i) s += r[i] * r[i];
   return isfinite(s) ? 0.5 * s : INFINITY;
@@ -252,6 +419,15 @@ static void interval95(double v, double sigma, double lo, double hi, double *clo
   }
 }
 
+/* end the fit with an evaluation's error that is not the model's */
+#define FIT_FATAL(c)          \
+  do {                        \
+    if ((c).err) {            \
+      err = (c).err;          \
+      goto done;              \
+    }                         \
+  } while (0)
+
 int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, const mf_fit_options *opt,
            mf_fit_result **out) {
   int err = 0, n = 0, weighted = 0;
@@ -285,16 +461,19 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
     lo[j] /= scale[j];
     hi[j] /= scale[j];
   }
-  c.m = m; c.rec = rec; c.names = params; c.np = np; c.n = n; c.scale = scale; c.evals = 0;
+  c.m = m; c.rec = rec; c.names = params; c.np = np; c.n = n; c.scale = scale; c.evals = 0; c.err = 0;
   int keep_min_eig = mf_model_set_spectra(m, 0);      /* the fit needs states, not spectra */
   double cost = eval_cost(&c, u, r), cost0 = cost, lambda = 1e-3;
+  FIT_FATAL(c);
   MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the starting parameters: %s",
                 mf_error_last()->msg);
   int it = 0, need_jac = 1;
   for (it = 0; it < o.max_iter; ++it) {
     if (o.progress) o.progress(o.ctx, it, 0);
     if (need_jac) {
-      if (jacobian(&c, u, lo, hi, J, rp, rm, ut) != 0) break;
+      int jac_err = jacobian(&c, u, lo, hi, J, rp, rm, ut);
+      FIT_FATAL(c);
+      if (jac_err != 0) break;
       for (int a = 0; a < np; ++a) {
         gr[a] = 0.0;
         for (int i = 0; i < n; ++i) gr[a] += J[(size_t)i * np + a] * r[i];          /* J^T r */
@@ -315,6 +494,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
       dmax = fmax(dmax, fabs(ut[a] - u[a]) / fmax(fabs(u[a]), 1e-3));
     }
     double ct = eval_cost(&c, ut, rt);
+    FIT_FATAL(c);
     if (ct < cost) {
       double drop = cost - ct;
       memcpy(u, ut, (size_t)np * sizeof *u);
@@ -330,6 +510,7 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
   }
   /* final state, statistics */
   cost = eval_cost(&c, u, r);
+  FIT_FATAL(c);
   MF_CHECK_GOTO(isfinite(cost), MF_ERR_SOLVER, "the model has no solution at the fitted parameters");
   MF_MALLOC_GOTO(res, 1, mf_fit_result);
   res->n_params = np;
@@ -347,7 +528,9 @@ int mf_fit(mf_model *m, const mf_table *rec, const char *const *params, int np, 
   res->bic = (weighted ? res->rss : n * log(fmax(res->rss, 1e-300) / n)) + np * log((double)n);
   res->iterations = it;
   int jac_ok = jacobian(&c, u, lo, hi, J, rp, rm, ut) == 0;
+  FIT_FATAL(c);
   cost = eval_cost(&c, u, r);   /* leave the model at the fitted values */
+  FIT_FATAL(c);
   double s2 = (!weighted && n > np) ? res->rss / (n - np) : 1.0;
   for (int a = 0; a < np; ++a)
     for (int b = 0; b < np; ++b) {
