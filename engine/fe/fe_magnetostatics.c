@@ -281,6 +281,19 @@ int mf_ms_motion_rebase(mf_ms *ms, const double *u) {
   return 0;
 }
 
+/* K_e of the (unweighted) Laplacian of element e on the base configuration of the motion */
+static void motion_element(const mf_ms *ms, int e, double Ke[36]) {
+  const int *en = ms->en + 6 * e;
+  memset(Ke, 0, 36 * sizeof *Ke);
+  for (int q = 0; q < FE_NQ; ++q) {
+    double N[6], g[12], det;
+    if (elem_geom(en, ms->xb, fe_qp[q][0], fe_qp[q][1], N, g, &det)) continue;
+    double w = fe_qp[q][2] * det;
+    for (int a = 0; a < 6; ++a)
+      for (int c = 0; c < 6; ++c) Ke[a * 6 + c] += (g[2 * a] * g[2 * c] + g[2 * a + 1] * g[2 * c + 1]) * w;
+  }
+}
+
 int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
   int err = 0, n = ms->n_nodes, ne = ms->n_elem;
   double *b = NULL;
@@ -315,14 +328,7 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
     for (int a = 0; a < 6; ++a) { any_f |= ms->xfmap[en[a]] >= 0; any_x |= ms->xfixed[en[a]] != 0; }
     if (!any_f || !any_x) continue;
     double Ke[36];
-    memset(Ke, 0, sizeof Ke);
-    for (int q = 0; q < FE_NQ; ++q) {
-      double N[6], g[12], det;
-      if (elem_geom(en, ms->xb, fe_qp[q][0], fe_qp[q][1], N, g, &det)) continue;
-      double w = fe_qp[q][2] * det;
-      for (int a = 0; a < 6; ++a)
-        for (int c = 0; c < 6; ++c) Ke[a * 6 + c] += (g[2 * a] * g[2 * c] + g[2 * a + 1] * g[2 * c + 1]) * w;
-    }
+    motion_element(ms, e, Ke);
     for (int a = 0; a < 6; ++a) {
       int fa = ms->xfmap[en[a]];
       if (fa < 0) continue;
@@ -343,6 +349,44 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
         u[2 * i + d] = ms->xb[2 * i + d] - ms->X[2 * i + d] + b[(size_t)d * (size_t)ms->xn_free + (size_t)ms->xfmap[i]];
 done:
   mf_free(b);
+  return err;
+}
+
+int mf_ms_extend_adjoint(mf_ms *ms, double *f) {
+  int err = 0, n, ne;
+  double *z = NULL;
+  MF_CHECK(ms && f, MF_ERR_USAGE, "mf_ms_extend_adjoint: NULL argument");
+  MF_CHECK(ms->xfixed != NULL, MF_ERR_USAGE, "mf_ms_extend_adjoint: no extension yet (mf_ms_extend first)");
+  n = ms->n_nodes;
+  ne = ms->n_elem;
+  if (ms->xn_free == 0) return 0;
+  if (ms->xdirty) MF_CALL(motion_factor(ms));
+  size_t nf = (size_t)ms->xn_free;
+  z = mf_calloc(2 * nf, sizeof *z);
+  MF_CHECK(z != NULL, MF_ERR_MEMORY, "out of memory (mesh-motion adjoint)");
+  for (int i = 0; i < n; ++i)                                               /* z = K_mm^-1 f_m (K symmetric) */
+    if (ms->xfmap[i] >= 0)
+      for (int d = 0; d < 2; ++d) z[(size_t)d * nf + (size_t)ms->xfmap[i]] = f[2 * i + d];
+  MF_CALL_GOTO(mf_sparse_solve(ms->xK, 2, z, ms->xn_free));
+  for (int e = 0; e < ne; ++e) {                                            /* f_s -= K_sm z: E = -K_mm^-1 K_ms */
+    const int *en = ms->en + 6 * e;
+    int any_f = 0, any_x = 0;
+    for (int a = 0; a < 6; ++a) { any_f |= ms->xfmap[en[a]] >= 0; any_x |= ms->xfixed[en[a]] != 0; }
+    if (!any_f || !any_x) continue;
+    double Ke[36];
+    motion_element(ms, e, Ke);
+    for (int a = 0; a < 6; ++a) {
+      int fa = ms->xfmap[en[a]];
+      if (fa < 0) continue;
+      for (int c = 0; c < 6; ++c) {
+        int nc = en[c];
+        if (ms->xfmap[nc] >= 0 || !ms->xfixed[nc]) continue;
+        for (int d = 0; d < 2; ++d) f[2 * nc + d] -= Ke[a * 6 + c] * ms->xw[e] * z[(size_t)d * nf + (size_t)fa];
+      }
+    }
+  }
+done:
+  mf_free(z);
   return err;
 }
 

@@ -21,7 +21,6 @@ struct fe_mss {
   int n_full;          /* elements of the mesh (with air) */
   int *fe_of;          /* [n_full] FE element or -1 (air) */
   int *cls;            /* [n_full] 1 + material of a magnetic element, else 0 (interface tractions) */
-  int *emask;          /* [n_full] elements with a structure node: where forces are integrated */
   char *snode;         /* [n_nodes] node of the structure */
   double *m;           /* [2 n_full nq] magnetization per current area, A/m */
   double *u, *y;       /* [2 n] displacement of every node (air: extension), position */
@@ -52,7 +51,6 @@ int fe_mss_create(mf_fe *fe) {
                 "--method mss: the FE mesh has no air (mesh the pattern with an air box, not --no-air)");
   MF_CALL_GOTO(mf_ms_create(fe->mesh, &s->ms));
   MF_MALLOC_GOTO(s->fe_of, s->n_full, int);
-  MF_MALLOC_GOTO(s->emask, s->n_full, int);
   MF_MALLOC_GOTO(s->cls, s->n_full, int);
   MF_MALLOC_GOTO(s->snode, n, char);
   MF_MALLOC_GOTO(s->m, (size_t)s->n_full * (size_t)nq * 2, double);
@@ -70,8 +68,6 @@ int fe_mss_create(mf_fe *fe) {
     s->cls[fe->elem_full[e]] = (mt->M[0] != 0.0 || mt->M[1] != 0.0) ? 1 + fe->emat[e] : 0;
     for (int a = 0; a < 6; ++a) s->snode[fe->en[6 * e + a]] = 1;
   }
-  for (int e = 0; e < s->n_full; ++e)
-    for (int k = v.elem_start[e]; k < v.elem_start[e + 1]; ++k) s->emask[e] |= s->snode[v.elem_node[k]];
   /* the structure must not touch the box: its nodes move, the box does not */
   double box[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
   for (int i = 0; i < n; ++i) {
@@ -109,7 +105,7 @@ void fe_mss_destroy(mf_fe *fe) {
   struct fe_mss *s = fe->mss;
   if (!s) return;
   mf_ms_destroy(&s->ms);
-  mf_free(s->fe_of); mf_free(s->cls); mf_free(s->emask); mf_free(s->snode); mf_free(s->m); mf_free(s->u); mf_free(s->y);
+  mf_free(s->fe_of); mf_free(s->cls); mf_free(s->snode); mf_free(s->m); mf_free(s->u); mf_free(s->y);
   mf_free(s->fw); mf_free(s->f); mf_free(s->fn); mf_free(s->r); mf_free(s->rp); mf_free(s->row_iters); mf_free(s->row_u);
   mf_free(s);
   fe->mss = NULL;
@@ -185,7 +181,12 @@ static int forces(mf_fe *fe, double B, const double *x, double *out, char *why, 
   if (rc) return rc;
   double t0 = mf_clock_seconds();
   memset(s->fw, 0, (size_t)(2 * n) * sizeof *s->fw);
-  rc = mf_ms_maxwell_forces(s->ms, s->emask, s->self, s->fw);
+  /* f_a = - int sigma grad N_a over every element; the air nodes' share carried to the
+   * structure by the adjoint of the mesh motion: the air's stress weighed over the whole air, not
+   * the one layer of elements at the interface, whose flux of the magnet's large self-stress
+   * (mu0 M^2 / 2) is unbalanced by a mesh-dependent amount (docs/mss.md, the thin magnet) */
+  rc = mf_ms_maxwell_forces(s->ms, NULL, s->self, s->fw);
+  if (rc == 0) rc = mf_ms_extend_adjoint(s->ms, s->fw);
   s->t_field += mf_clock_seconds() - t0;
   if (rc) { snprintf(why, nwhy, "%s", mf_error_last()->msg); return MF_NOT_CONVERGED; }
   for (int i = 0; i < 2 * n; ++i) out[i] = s->snode[i / 2] ? fe->width * s->fw[i] : 0.0;

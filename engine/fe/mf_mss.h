@@ -50,6 +50,17 @@ int mf_ms_locate(const mf_ms *ms, const double x[2], double *xi, double *eta);
  *  the box. The fixed set is taken at the
  *  first call (factorized once) and must not change. */
 int mf_ms_extend(mf_ms *ms, const char *fixed, double *u);
+/** The adjoint of the extension (mf_ms_extend: its fixed set and current base): forces
+ *  f [2 n_nodes] (any unit) at the moving nodes are carried to the fixed ones, f_s += E^T f_m,
+ *  where u_m = E u_s is the extension (the moving nodes' entries are left as they are).
+ *  With f = - int sigma grad N_a over every element (mf_ms_maxwell_forces, emask NULL), the
+ *  result on the structure is the virtual work of the Maxwell stress for a virtual
+ *  displacement of the structure continued into the air as the mesh moves with it. In the
+ *  continuum any continuation gives the same force (div sigma = 0 in the air, zero on the box);
+ *  discretely the air's stress is then weighed over the whole air instead of the one layer of
+ *  elements at the interface (a volume form of the Maxwell stress integral, as Arkkio's method
+ *  for the torque of electric machines). */
+int mf_ms_extend_adjoint(mf_ms *ms, double *f);
 /** Make the configuration X + u (u [2 n_nodes], m, e.g. of the last mf_ms_extend) the base of
  *  later extensions: they then solve for the increment from it on its geometry (updated
  *  Lagrangian mesh motion, refactorized once per rebase); large rotations go farther before
@@ -83,7 +94,8 @@ int mf_ms_interface_forces(mf_ms *ms, const int *cls, double self, double *f);
  *  field of the magnetization: s = 1 the full Maxwell stress, s = 0 the interaction with the
  *  applied field only (no self-field); sigma(B_a) is uniform and drops out at every node off
  *  the box boundary. Summed over the nodes of a body, the force and torque on it; robust
- *  at corners, where the field is singular but area integrals converge. */
+ *  at corners, where the field is singular but area integrals converge. The share of the air
+ *  nodes: see mf_ms_extend_adjoint. */
 int mf_ms_maxwell_forces(const mf_ms *ms, const int *emask, double self, double *f);
 /** The interface edges found by the last mf_ms_interface_forces: count, and per edge its
  *  midpoint (m), normal (from the higher class) and traction (Pa) at the midpoint, for

@@ -567,27 +567,47 @@ static double tip_error(const double *a, const double *b, int i, double L) {
   return hypot(a[2 * i] - b[2 * i], a[2 * i + 1] - b[2 * i + 1]) / hypot(b[2 * i] - L, b[2 * i + 1]);
 }
 
+/* The self-field's resultant on the structure of a solved row: force (N) and torque about the
+ * origin (N m) of the Maxwell nodal forces at the self-field factor the model has, minus those at
+ * factor 0 (the applied field's part, whose torque *tapp is returned). */
+static int self_resultant(mf_model *m, const mf_result *r, int row, double F[2], double *T, double *tapp) {
+  mf_fe *fe = mf_model_fe(m);
+  double R[2][3] = {{0, 0, 0}, {0, 0, 0}}, s = 1.0;
+  int err = mf_model_get_param(m, "self-field", &s);
+  for (int k = 0; k < 2 && !err; ++k) {
+    if (k == 1) err = mf_model_set_param(m, "self-field", 0.0);
+    mf_fe_mss_view v;
+    if (!err) err = mf_fe_mss_state(fe, r, row, &v);
+    for (int i = 0; i < v.n_nodes && !err; ++i) {
+      const double *f = v.force + 2 * i, *x = v.xy + 2 * i;
+      R[k][0] += f[0]; R[k][1] += f[1]; R[k][2] += x[0] * f[1] - x[1] * f[0];
+    }
+  }
+  if (!err) err = mf_model_set_param(m, "self-field", s);
+  F[0] = R[0][0] - R[1][0]; F[1] = R[0][1] - R[1][1]; *T = R[0][2] - R[1][2]; *tapp = R[1][2];
+  return err;
+}
+
 /* The thin rod of Zhao et al. 2019 (0.84 mm, L/h = 20.5, mu0 M = 143 mT; the magnet's own Maxwell
  * stress mu0 M^2 / 2 = 8 kPa is 70 times the applied couple density M B at 1 mT). Checks: the
- * default MSS mesh has >= 4 elements through the thickness; in a field along M (no bending by
- * symmetry) its tip stays on the axis to 1 % of the bending in a perpendicular field; with the
- * self-field factor 0 it is within 1 % of a mesh 3 times finer; with the full Maxwell stress it is
- * closer to 16 layers (within 1 % of 24 layers in docs/mss.md) than the density-only (Table 3)
- * mesh is. The full-MSS differences are printed: the default's are not within 1 % (docs/mss.md,
- * the thin rod's convergence table). A subset of the pattern's fields (every 5 mT to 50) keeps
- * the test short. */
+ * default MSS mesh has >= 4 elements through the thickness; the full-MSS tip at every field of
+ * 5:50:5 mT is within 1 % of 16 layers (computed here; 16 layers are within 0.02 % of 24 in
+ * docs/mss.md); the self-field's resultant on the straight rod vanishes (an isolated magnet exerts
+ * no net force on itself: the forces' air share is weighed over the whole air, not the layer at
+ * the interface, where it was off by 1e-3 of mu0 M^2 h w / 2); in a field along M (no bending by
+ * symmetry) the tip stays on the axis to 1 % of the bending in a perpendicular field; with the
+ * self-field factor 0 the default is within 1 % of 12 layers. */
 static void test_thinrod(void) {
   mf_pattern *p = shipped("zhao2019-rod.xml");
   if (!p) return;
-  enum { NB = 11, NC = 3 };
-  double B[NB], L = mf_pattern_strip(p)->length;
+  enum { NB = 11 };
+  double B[NB], L = mf_pattern_strip(p)->length, S = 0.0;
   for (int i = 0; i < NB; ++i) B[i] = 5e-3 * i;
-  const int cmp[NC] = {1, 4, 10};                               /* 5, 20, 50 mT */
-  const int layers[3] = {0, 16, -1};                            /* default (4), reference, Table 3 only */
-  const char *name[3] = {"default", "16 layers", "Table 3 density only"};
-  double tip[3][2 * NB], tip0[2][2 * NB], secs;
-  int through[3] = {0, 0, 0}, nodes[3] = {0, 0, 0}, th = 0, nn = 0, err = 0;
-  for (int k = 0; k < 3 && !err; ++k) {
+  const int layers[2] = {0, 16};                                /* default (4), reference */
+  const char *name[2] = {"default", "16 layers"};
+  double tip[2][2 * NB], tip0[2][2 * NB], secs;
+  int through[2] = {0, 0}, nodes[2] = {0, 0}, th = 0, nn = 0, err = 0;
+  for (int k = 0; k < 2 && !err; ++k) {
     err = rod_sweep(p, layers[k], 1.0, B, NB, tip[k], &through[k], &nodes[k], &secs);
     if (!err)
       printf("thin rod, full MSS, %s: %d element(s) through the thickness, %d nodes, %.1f s CPU; tip (mm) at 5/20/50 mT: "
@@ -597,34 +617,56 @@ static void test_thinrod(void) {
   CHECK(err == 0, "full-MSS sweeps of the thin rod");
   if (err) { mf_pattern_destroy(&p); return; }
   CHECK(through[0] >= 4, "default MSS mesh: %d elements through the thickness, expected >= 4", through[0]);
-  for (int c = 0; c < NC; ++c) {
-    int i = cmp[c];
-    double e = tip_error(tip[0], tip[1], i, L), e0 = tip_error(tip[2], tip[1], i, L);
-    printf("thin rod, full MSS at %.0f mT: default vs 16 layers %.2f %%, Table 3 density only vs 16 layers %.2f %% "
-           "(the 1 %% goal is not met by the default: docs/mss.md)\n", B[i] * 1e3, 100 * e, 100 * e0);
-    CHECK(e < e0, "at %.0f mT the layered default (%.2f %%) is not closer to 16 layers than Table 3 alone (%.2f %%)",
-          B[i] * 1e3, 100 * e, 100 * e0);
+  double emax = 0.0;
+  for (int i = 1; i < NB; ++i) {
+    double e = tip_error(tip[0], tip[1], i, L);
+    emax = fmax(emax, e);
+    CHECK(e < 0.01, "full MSS at %.0f mT: the default mesh's tip is %.2f %% from 16 layers (goal 1 %%)", B[i] * 1e3, 100 * e);
+  }
+  printf("thin rod, full MSS: default vs 16 layers at most %.3f %% over 5..50 mT (goal 1 %%)\n", 100 * emax);
+  /* Newton's third law: the straight rod (0 mT) on the default mesh */
+  {
+    mf_model_options o = fe_options(MF_FE_MSS, 0.0);
+    mf_model *m = NULL;
+    mf_result *r = NULL;
+    double F[2] = {0, 0}, T = 0, tapp = 0, B0 = 0.0;
+    err = mf_model_create(p, &o, &m);
+    if (!err) err = mf_model_solve(m, &B0, 1, NULL, NULL, &r);
+    if (!err) err = self_resultant(m, r, 0, F, &T, &tapp);
+    CHECK(err == 0, "straight rod: %s", mf_error_last()->msg);
+    const mf_material *mt = mf_pattern_material(p, mf_pattern_strip(p)->material);
+    const mf_strip *st = mf_pattern_strip(p);
+    S = 0.5 * MF_MU0 * mt->remanence * mt->remanence * st->thickness * st->width;    /* mu0 M^2 h w / 2 (N) */
+    printf("thin rod, straight (0 mT): self-field resultant F = (%.2e, %.2e) N = %.1e of mu0 M^2 h w / 2 = %.3g N; "
+           "torque %.2e N m = %.1e of it times L\n", F[0], F[1], hypot(F[0], F[1]) / S, S, T, fabs(T) / (S * L));
+    CHECK(!err && hypot(F[0], F[1]) < 1e-5 * S, "self-field net force on the straight rod %.3e N (%.2e of %.3g N)",
+          hypot(F[0], F[1]), hypot(F[0], F[1]) / S, S);
+    CHECK(!err && fabs(T) < 1e-5 * S * L, "self-field net torque on the straight rod %.3e N m", T);
+    mf_result_destroy(&r);
+    mf_model_destroy(&m);
+    err = 0;
   }
   /* the applied-field part: self-field factor 0, default vs 12 layers */
   for (int k = 0; k < 2 && !err; ++k) err = rod_sweep(p, k ? 12 : 0, 0.0, B, NB, tip0[k], &th, &nn, &secs);
   CHECK(err == 0, "self-field-0 sweeps of the thin rod");
-  for (int c = 0; c < NC && !err; ++c) {
+  const int cmp[3] = {1, 4, 10};                               /* 5, 20, 50 mT */
+  for (int c = 0; c < 3 && !err; ++c) {
     double e = tip_error(tip0[0], tip0[1], cmp[c], L);
     printf("thin rod, MSS self-field 0 at %.0f mT: default vs 12 layers %.3f %%\n", B[cmp[c]] * 1e3, 100 * e);
     CHECK(e < 0.01, "self-field 0 at %.0f mT: default mesh %.3f %% from 12 layers", B[cmp[c]] * 1e3, 100 * e);
   }
   /* symmetry: the field along M bends nothing; the tip's offset from the axis on the default mesh
-   * (and on the Table 3 mesh) against the bending of the perpendicular field at 5 mT */
-  double par[2] = {1, 0}, Bp[2] = {0, 5e-3}, tp[2][4];
+   * against the bending of the perpendicular field at 5 mT */
+  double par[2] = {1, 0}, Bp[2] = {0, 5e-3}, tp[4];
   mf_pattern_set_field(p, par, &Bp[1], 1, 0);
-  for (int k = 0; k < 2 && !err; ++k) err = rod_sweep(p, k ? -1 : 0, 1.0, Bp, 2, tp[k], &th, &nn, &secs);
-  CHECK(err == 0, "sweeps in a field along the magnetization");
+  if (!err) err = rod_sweep(p, 0, 1.0, Bp, 2, tp, &th, &nn, &secs);
+  CHECK(err == 0, "sweep in a field along the magnetization");
   if (!err) {
     double bend = hypot(tip[0][2] - L, tip[0][3]);
-    printf("thin rod, field along M at 5 mT: tip off the axis by %.4f mm (default), %.4f mm (Table 3 density only); "
-           "bending at 5 mT across: %.3f mm\n", tp[0][3] * 1e3, tp[1][3] * 1e3, bend * 1e3);
-    CHECK(fabs(tp[0][3]) < 0.01 * bend, "field along M: the default mesh bends the rod by %.4f mm (%.2f %% of %.3f mm)",
-          tp[0][3] * 1e3, 100 * fabs(tp[0][3]) / bend, bend * 1e3);
+    printf("thin rod, field along M at 5 mT: tip off the axis by %.4f mm (default mesh); bending at 5 mT across: %.3f mm\n",
+           tp[3] * 1e3, bend * 1e3);
+    CHECK(fabs(tp[3]) < 0.01 * bend, "field along M: the default mesh bends the rod by %.4f mm (%.2f %% of %.3f mm)",
+          tp[3] * 1e3, 100 * fabs(tp[3]) / bend, bend * 1e3);
   }
   mf_pattern_destroy(&p);
 }
