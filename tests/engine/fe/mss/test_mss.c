@@ -594,7 +594,8 @@ static int self_resultant(mf_model *m, const mf_result *r, int row, double F[2],
  * 5:50:5 mT is within 1 % of 16 layers (computed here; 16 layers are within 0.02 % of 24 in
  * docs/mss.md); the self-field's resultant on the straight rod vanishes (an isolated magnet exerts
  * no net force on itself: the forces' air share is weighed over the whole air, not the layer at
- * the interface, where it was off by 1e-3 of mu0 M^2 h w / 2); in a field along M (no bending by
+ * the interface, where it was off by 1e-3 of mu0 M^2 h w / 2 and its torque by 0.4 % of the
+ * applied couple at 5 mT); in a field along M (no bending by
  * symmetry) the tip stays on the axis to 1 % of the bending in a perpendicular field; with the
  * self-field factor 0 the default is within 1 % of 12 layers. */
 static void test_thinrod(void) {
@@ -638,10 +639,13 @@ static void test_thinrod(void) {
     const mf_strip *st = mf_pattern_strip(p);
     S = 0.5 * MF_MU0 * mt->remanence * mt->remanence * st->thickness * st->width;    /* mu0 M^2 h w / 2 (N) */
     printf("thin rod, straight (0 mT): self-field resultant F = (%.2e, %.2e) N = %.1e of mu0 M^2 h w / 2 = %.3g N; "
-           "torque %.2e N m = %.1e of it times L\n", F[0], F[1], hypot(F[0], F[1]) / S, S, T, fabs(T) / (S * L));
+           "torque %.2e N m\n", F[0], F[1], hypot(F[0], F[1]) / S, S, T);
     CHECK(!err && hypot(F[0], F[1]) < 1e-5 * S, "self-field net force on the straight rod %.3e N (%.2e of %.3g N)",
           hypot(F[0], F[1]), hypot(F[0], F[1]) / S, S);
-    CHECK(!err && fabs(T) < 1e-5 * S * L, "self-field net torque on the straight rod %.3e N m", T);
+    /* against the applied couple M B h L w of the sweep's smallest field (5 mT): 0.1 % of it */
+    double Tref = mt->remanence * 5e-3 * st->thickness * L * st->width;
+    CHECK(!err && fabs(T) < 1e-3 * Tref, "self-field net torque on the straight rod %.3e N m (%.2e of the 5 mT couple %.3e)",
+          T, fabs(T) / Tref, Tref);
     mf_result_destroy(&r);
     mf_model_destroy(&m);
     err = 0;
