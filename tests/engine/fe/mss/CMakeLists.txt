@@ -21,8 +21,8 @@ add_test(NAME mss.reaction COMMAND test_mss reaction ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.reaction PROPERTIES LABELS "mss;validation")
 add_test(NAME mss.boxsize COMMAND test_mss boxsize ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.boxsize PROPERTIES LABELS "mss;validation")
-# the thin rod (patterns/zhao2019-rod.xml): the MSS default mesh's layers, its symmetry, the tip
-# against 16 layers computed here (~75 s CPU)
+# the thin rod (patterns/zhao2019-rod.xml): the MSS default mesh's layers, its tip within 1 % of
+# 16 layers computed here, Newton's third law, symmetry (~65 s CPU)
 add_test(NAME mss.thinrod COMMAND test_mss thinrod ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.thinrod PROPERTIES LABELS "mss;validation;slow" TIMEOUT 600)
 add_test(NAME mss.resolve COMMAND test_mss resolve ${CMAKE_SOURCE_DIR})

@@ -5,8 +5,8 @@
  *   boxsize   two-segment accordion: the reaction changes < 1 % past the default box
  *   cantilever  slender cantilever: MSS (full and applied-field-only) vs the energy method
  *   reaction  the paper's cantilever force test: the magnetic part of the reaction, MSS vs energy
- *   thinrod   patterns/zhao2019-rod.xml: the MSS default mesh's layers through the thickness, the
- *             symmetry of the self-field forces, the tip against finer layered meshes
+ *   thinrod   patterns/zhao2019-rod.xml: the MSS default mesh's layers through the thickness, its
+ *             tip within 1 % of 16 layers, Newton's third law and the symmetry of the self-field
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
