@@ -11,6 +11,8 @@ add_test(NAME mss.rect COMMAND test_mss rect ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.rect PROPERTIES LABELS "mss;validation")
 add_test(NAME mss.torque COMMAND test_mss torque ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.torque PROPERTIES LABELS "mss;validation")
+add_test(NAME mss.adjoint COMMAND test_mss adjoint ${CMAKE_SOURCE_DIR})
+set_tests_properties(mss.adjoint PROPERTIES LABELS "mss;unit")
 add_test(NAME mss.cantilever COMMAND test_mss cantilever ${CMAKE_SOURCE_DIR})
 set_tests_properties(mss.cantilever PROPERTIES LABELS "mss;validation")
 # the command line end to end: field lines, tractions and the reaction force of the two-segment accordion

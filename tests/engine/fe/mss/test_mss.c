@@ -2,6 +2,7 @@
  *   uniform   empty box, any field direction: the uniform field is reproduced exactly
  *   rect      uniformly magnetized rectangle vs its closed form (surface charges), refinement
  *   torque    rigid magnet: integrated interface tractions give F = 0 and T = (m x B_a) area
+ *   adjoint   the mesh motion's adjoint (the forces' air share) is the extension's transpose
  *   boxsize   two-segment accordion: the reaction changes < 1 % past the default box
  *   cantilever  slender cantilever: MSS (full and applied-field-only) vs the energy method
  *   reaction  the paper's cantilever force test: the magnetic part of the reaction, MSS vs energy
@@ -289,6 +290,68 @@ static void test_torque(void) {
       free(cls);
     }
   free(f);
+  mf_ms_destroy(&ms);
+  mf_mesh_destroy(&mesh);
+}
+
+/* ---------------------------------------------------------------- adjoint of the mesh motion */
+
+/* mf_ms_extend_adjoint is the transpose of the extension: <f, E u> = <E^T f, u> for random u at the
+ * fixed nodes (the magnet's) and f at the moving ones, to round-off; and the forces' air share it
+ * carries leaves the rigid magnet's resultant (F = 0, T = (m x B_a) area) as it was. */
+static void test_adjoint(void) {
+  double a = 2e-3, b = 1e-3, R = 40e-3;                        /* mss.torque's box: its images negligible */
+  mf_mesh *mesh = magnet_mesh(a, b, R, 0.1e-3, 1.2);
+  mf_mesh_data v;
+  mf_mesh_view(mesh, &v);
+  mf_ms *ms = NULL;
+  CHECK(mf_ms_create(mesh, &ms) == 0, "create");
+  int n = v.n_nodes, r = mf_mesh_find_region(mesh, "mae:1");
+  char *fixed = calloc((size_t)n, 1);
+  double *u = calloc(2 * (size_t)n, sizeof *u), *f = calloc(2 * (size_t)n, sizeof *f), *g = calloc(2 * (size_t)n, sizeof *g);
+  for (int e = 0; e < v.n_elements; ++e)
+    if (v.elem_region[e] == r)
+      for (int k = v.elem_start[e]; k < v.elem_start[e + 1]; ++k) fixed[v.elem_node[k]] = 1;
+  srand(7);
+  for (int i = 0; i < n; ++i) {
+    double x = v.xy[2 * i], y = v.xy[2 * i + 1];
+    int box = fabs(fabs(x) - R) < 1e-12 || fabs(fabs(y) - R) < 1e-12;
+    for (int d = 0; d < 2; ++d) {
+      double r1 = (double)rand() / RAND_MAX - 0.5;
+      if (fixed[i]) u[2 * i + d] = 1e-6 * r1;
+      else if (!box) f[2 * i + d] = g[2 * i + d] = r1;
+    }
+  }
+  CHECK(mf_ms_extend(ms, fixed, u) == 0, "extend: %s", mf_error_last()->msg);
+  CHECK(mf_ms_extend_adjoint(ms, g) == 0, "adjoint: %s", mf_error_last()->msg);
+  double lhs = 0.0, rhs = 0.0, scale = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 2; ++d) {
+      if (fixed[i]) { rhs += g[2 * i + d] * u[2 * i + d]; scale += fabs(g[2 * i + d] * u[2 * i + d]); }
+      else lhs += f[2 * i + d] * u[2 * i + d];
+    }
+  printf("adjoint: <f, E u> = %.12e, <E^T f, u> = %.12e, relative difference %.2e\n", lhs, rhs, fabs(lhs - rhs) / scale);
+  CHECK(fabs(lhs - rhs) <= 1e-10 * scale, "the adjoint is not the extension's transpose: %.6e vs %.6e", lhs, rhs);
+  /* the rigid magnet: forces over every element, the air's share carried to the magnet */
+  double M[2] = {3e5 * cos(0.7), 3e5 * sin(0.7)}, Ba[2] = {0.05 * cos(1.2), 0.05 * sin(1.2)};
+  int *cls;
+  double *m = magnetization(mesh, M, &cls);
+  CHECK(mf_ms_solve(ms, NULL, m, Ba) == 0, "solve: %s", mf_error_last()->msg);
+  for (int full = 0; full < 2; ++full) {
+    double F[2], T, F1[2], T1;
+    memset(f, 0, 2 * (size_t)n * sizeof *f);
+    CHECK(mf_ms_maxwell_forces(ms, NULL, full, f) == 0, "forces");
+    resultant(mesh, cls, f, F, &T);
+    CHECK(mf_ms_extend_adjoint(ms, f) == 0, "adjoint");
+    resultant(mesh, cls, f, F1, &T1);
+    double Texp = (M[0] * Ba[1] - M[1] * Ba[0]) * a * b, Fs = 3e5 * 0.05 * b, Ts = 3e5 * 0.05 * a * b;
+    printf("adjoint: rigid magnet, %s: torque error %.2e (ring) / %.2e (whole air), |F| / (M B b) %.1e / %.1e\n",
+           full ? "full MSS" : "applied only", fabs(T - Texp) / Ts, fabs(T1 - Texp) / Ts, hypot(F[0], F[1]) / Fs,
+           hypot(F1[0], F1[1]) / Fs);
+    CHECK(fabs(T1 - Texp) < 0.01 * Ts && hypot(F1[0], F1[1]) < 0.01 * Fs, "whole-air resultant off: T %.4e (exact %.4e), F %.3e",
+          T1, Texp, hypot(F1[0], F1[1]));
+  }
+  free(m); free(cls); free(fixed); free(u); free(f); free(g);
   mf_ms_destroy(&ms);
   mf_mesh_destroy(&mesh);
 }
@@ -692,6 +755,7 @@ int main(int argc, char **argv) {
   else if (strcmp(g, "resolve") == 0) test_resolve();
   else if (strcmp(g, "state") == 0) test_state();
   else if (strcmp(g, "thinrod") == 0) test_thinrod();
+  else if (strcmp(g, "adjoint") == 0) test_adjoint();
   else {
     fprintf(stderr, "test_mss: unknown group %s\n", g);
     return 2;
