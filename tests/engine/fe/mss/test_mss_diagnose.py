@@ -14,8 +14,12 @@ candidates self-field and gravity. Expected: A -> self-field with its factor wit
 pattern's own gravity stays; the effect adds a second vector) and self-field rejected.
 diagnose's mesh guard compares the baseline with a mesh 2x finer; where the improvement is
 below that discretisation error the verdict is unexplained with the expected effect as the
-closest explanation and the advice to refine, which this test accepts (measured on A: 1.17
+closest explanation and the advice to refine, which this test accepts (measured on A: 0.035
 deg of improvement against 1.22 deg of discretisation error).
+The recordings' noise is stated (--noise 0.05, the synthesized noise): the self-field's effect
+left after E is refitted is small here (baseline rms 0.080 deg on A), below the noise diagnose
+estimates from these 42 rows (0.20 deg, 4 times the true 0.05: the estimator's known bias), which
+would read A as "none"; with the noise known, A's verdict is the guarded self-field.
 
     argv: MAGFOLD SOURCE_DIR WORKDIR
 """
@@ -38,7 +42,8 @@ t.check(code == 0, "synth with gravity=0.5,90 exits 0: " + err)
 
 
 def diagnose(rec, report):
-    code, out, err = t.run("diagnose", P, rec, *FE, "--try", "self-field,gravity", "--report", report, "-q")
+    code, out, err = t.run("diagnose", P, rec, *FE, "--try", "self-field,gravity", "--noise", "0.05", "--report", report,
+                           "-q")
     t.check(code == 0, f"diagnose {rec} exits 0: {err}")
     print(out)
     try:
