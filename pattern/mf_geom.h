@@ -60,7 +60,10 @@ typedef struct {
   int n_loops;
   int *loop_start;       /**< [n_loops + 1]: signed edges of loop l are
                               loop_edge[loop_start[l] .. loop_start[l+1]) */
-  int *loop_edge;        /**< +(e+1): edge e traversed start -> end; -(e+1): end -> start */
+  int *loop_edge;        /**< +(e+1): edge e traversed start -> end; -(e+1): end -> start.
+                              Slits are left out, so where a slit joins two parts of a
+                              face's boundary (an island of edges tied to the outer loop
+                              by one edge) consecutive edges do not share a vertex */
   double *face_area;     /**< [n_faces]: area (outer minus holes), computed exactly then
                               rounded */
 } mf_geom_partition;

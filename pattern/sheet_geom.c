@@ -20,7 +20,9 @@
  *     holes is stored as one loop: each hole (clockwise) is joined to the outer loop by a
  *     bridge from the outer loop's first vertex traversed there and back, which leaves the
  *     shoelace area, the centroid and the winding-number point test exact. A crease that
- *     ends inside a face (a slit) appears in its loop there and back. Faces are put in a
+ *     ends inside a face (a slit) appears in its loop there and back, and so does a crease
+ *     with the face on both sides that joins two parts of its boundary (the boundary and an
+ *     island of creases): the loop follows it there and back. Faces are put in a
  *     canonical order (by smallest vertex, then its successor), each loop starting at its
  *     smallest vertex, so that building again from the written file gives the same faces.
  *     With faces given (<face>, FOLD faces_vertices) the faces are kept, and an edge that
@@ -129,33 +131,6 @@ static int cmp_face_key(const void *a, const void *b) {
   return p->f < q->f ? -1 : (p->f > q->f);
 }
 
-/* vertex sequence of signed loop l of the partition, mapped through vmap, into out (n) */
-static int loop_vertices(const mf_geom_partition *P, int l, const int *vmap, int *out) {
-  int n = 0;
-  for (int k = P->loop_start[l]; k < P->loop_start[l + 1]; ++k) {
-    int se = P->loop_edge[k], e = (se > 0 ? se : -se) - 1;
-    int v = vmap[P->edge_v[2 * e + (se > 0 ? 0 : 1)]];
-    if (n == 0 || out[n - 1] != v) out[n++] = v; /* merged vertices appear once */
-  }
-  while (n > 1 && out[n - 1] == out[0]) --n;
-  /* a spike x, b, x (a sliver whose two sides merged into one edge) is cut off: x, ... */
-  for (int changed = 1; changed && n >= 3;) {
-    changed = 0;
-    for (int i = 0; i < n && n >= 3; ++i)
-      if (out[i] == out[(i + 2) % n]) {
-        int a = (i + 1) % n, b = (i + 2) % n; /* remove positions a and b */
-        int k = 0;
-        for (int j = 0; j < n; ++j)
-          if (j != a && j != b) out[k++] = out[j];
-        n = k;
-        while (n > 1 && out[n - 1] == out[0]) --n;
-        changed = 1;
-        break;
-      }
-  }
-  return n;
-}
-
 /* ---- the build ---- */
 
 static int cmp_xy(const void *a, const void *b) {
@@ -205,6 +180,8 @@ typedef struct {
   int *fe_start, *fe;            /* [nf + 2], [2 P->n_edges]: the partition edges around each face (f + 1) */
   int *edge_pe;                  /* [P->n_edges]: the partition edge of each sheet edge */
   int *loopbuf, *fverts;         /* loop vertices, a face's bridged loop */
+  int *sl_start, *sl;            /* [P->n_vertices + 1], [2 slits]: the slits at each partition vertex */
+  int *sl_seen, *sl_to, *sl_queue, sl_stamp; /* [P->n_vertices] the search along slits (slit_path) */
   face_key *keys;                /* [faces inside] */
   pair_map dirmap, conmap, trimap; /* directed face sides -> face, constraints, directed triangle sides -> triangle */
   int *used, *seg, nseg;         /* [nv] vertex on an edge or face; [2 nseg] constraint segments */
@@ -226,6 +203,7 @@ static int build_done(build_ws *w, int err) {
   mf_free(w->fverts); mf_free(w->tri); mf_free(w->tri_face); mf_free(w->keep_tri); mf_free(w->keep_face);
   mf_free(w->seg); mf_free(w->used); mf_free(w->cdt_index); mf_free(w->cdt_vertex); mf_free(w->cxy); mf_free(w->farea);
   mf_free(w->fe_start); mf_free(w->fe); mf_free(w->edge_pe);
+  mf_free(w->sl_start); mf_free(w->sl); mf_free(w->sl_seen); mf_free(w->sl_to); mf_free(w->sl_queue);
   mf_free(w->pieces); mf_free(w->edges); mf_free(w->keys); mf_free(w->okind); mf_free(w->oline);
   return err;
 }
@@ -514,6 +492,109 @@ done:
   return err;
 }
 
+/* The slits of the arrangement (edges with one face on both sides) at each partition vertex
+ * (w->sl_start, w->sl) and the workspace of slit_path. */
+static int build_slits(build_ws *w) {
+  int err = 0;
+  const mf_geom_partition *P = w->P;
+  int nv = P->n_vertices;
+  MF_MALLOC_GOTO(w->sl_start, nv + 1, int);
+  MF_MALLOC_GOTO(w->sl_seen, nv, int);
+  MF_MALLOC_GOTO(w->sl_to, nv, int);
+  MF_MALLOC_GOTO(w->sl_queue, nv, int);
+  for (int pe = 0; pe < P->n_edges; ++pe)
+    if (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]) {
+      ++w->sl_start[P->edge_v[2 * pe] + 1];
+      ++w->sl_start[P->edge_v[2 * pe + 1] + 1];
+    }
+  for (int v = 0; v < nv; ++v) w->sl_start[v + 1] += w->sl_start[v];
+  MF_MALLOC_GOTO(w->sl, w->sl_start[nv] + 1, int);
+  memcpy(w->sl_queue, w->sl_start, (size_t)nv * sizeof(int)); /* the next free slot of each vertex */
+  for (int pe = 0; pe < P->n_edges; ++pe)
+    if (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]) {
+      w->sl[w->sl_queue[P->edge_v[2 * pe]]++] = pe;
+      w->sl[w->sl_queue[P->edge_v[2 * pe + 1]]++] = pe;
+    }
+done:
+  return err;
+}
+
+/* The path from partition vertex a to b along the slits of face f (a breadth-first search
+ * from b; the slits of one face form a forest, so the path is unique): its vertices from a
+ * on, b left out, appended to out at *n. 0, or MF_ERR_INTERNAL when there is none. */
+static int slit_path(build_ws *w, int f, int a, int b, int *out, int *n) {
+  const mf_geom_partition *P = w->P;
+  int qh = 0, qt = 0, stamp = ++w->sl_stamp;
+  w->sl_seen[b] = stamp;
+  w->sl_to[b] = -1;
+  w->sl_queue[qt++] = b;
+  while (qh < qt && w->sl_seen[a] != stamp) {
+    int v = w->sl_queue[qh++];
+    for (int k = w->sl_start[v]; k < w->sl_start[v + 1]; ++k) {
+      int pe = w->sl[k], u = P->edge_v[2 * pe] == v ? P->edge_v[2 * pe + 1] : P->edge_v[2 * pe];
+      if (P->edge_face[2 * pe] != f || w->sl_seen[u] == stamp) continue;
+      w->sl_seen[u] = stamp;
+      w->sl_to[u] = v; /* one step nearer b */
+      w->sl_queue[qt++] = u;
+    }
+  }
+  MF_CHECK(w->sl_seen[a] == stamp, MF_ERR_INTERNAL, "face %d: its boundary jumps from vertex %d to %d, which no slit "
+           "joins", f, a, b);
+  for (int v = a; v != b; v = w->sl_to[v]) out[(*n)++] = v;
+  return 0;
+}
+
+/* The sheet vertices around signed loop l of partition face f, mapped through w->vmap, into
+ * out (*n). The kernel leaves slits out of the loops; where a slit joins two parts of the
+ * face's boundary (a crease from the boundary to an island of creases) the loop jumps, and
+ * the path along the slits is put back, there and back like a bridge. */
+static int loop_vertices(build_ws *w, int f, int l, int *out, int *n_out) {
+  int err = 0, n = 0;
+  const mf_geom_partition *P = w->P;
+  const int *vmap = w->vmap;
+  int k0 = P->loop_start[l], k1 = P->loop_start[l + 1];
+  for (int k = k0; k < k1; ++k) {
+    int se = P->loop_edge[k], e = (se > 0 ? se : -se) - 1;
+    int sn = P->loop_edge[k + 1 < k1 ? k + 1 : k0], en = (sn > 0 ? sn : -sn) - 1;
+    int to = P->edge_v[2 * e + (se > 0 ? 1 : 0)], next = P->edge_v[2 * en + (sn > 0 ? 0 : 1)];
+    int m = n;
+    out[m++] = P->edge_v[2 * e + (se > 0 ? 0 : 1)];
+    if (to != next) MF_CALL_GOTO(slit_path(w, f, to, next, out, &m));
+    for (int i = n; i < m; ++i) { /* merged vertices appear once */
+      int v = vmap[out[i]];
+      if (n == 0 || out[n - 1] != v) out[n++] = v;
+    }
+  }
+  while (n > 1 && out[n - 1] == out[0]) --n;
+  /* a spike x, b, x (a sliver whose two sides merged into one edge) is cut off: x, ... */
+  for (int changed = 1; changed && n >= 3;) {
+    changed = 0;
+    for (int i = 0; i < n && n >= 3; ++i)
+      if (out[i] == out[(i + 2) % n]) {
+        int a = (i + 1) % n, b = (i + 2) % n; /* remove positions a and b */
+        int k = 0;
+        for (int j = 0; j < n; ++j)
+          if (j != a && j != b) out[k++] = out[j];
+        n = k;
+        while (n > 1 && out[n - 1] == out[0]) --n;
+        changed = 1;
+        break;
+      }
+  }
+done:
+  *n_out = n;
+  return err;
+}
+
+/* The position in out[n] from which a loop starts: its smallest vertex, then the smallest
+ * successor (a vertex on a slit that joins two parts of the boundary appears twice). */
+static int loop_first(const int *out, int n) {
+  int m = 0;
+  for (int i = 1; i < n; ++i)
+    if (out[i] < out[m] || (out[i] == out[m] && out[(i + 1) % n] < out[(m + 1) % n])) m = i;
+  return m;
+}
+
 /* The partition edges around each face (index f + 1; 0 the unbounded face), slits included
  * once: w->fe_start[nf + 2], w->fe. */
 static int build_face_edges(build_ws *w) {
@@ -647,8 +728,10 @@ static int build_faces(build_ws *w) {
       for (int l = P->face_loop_start[f]; l < P->face_loop_start[f + 1]; ++l)
         total += P->loop_start[l + 1] - P->loop_start[l] + 2;
     }
-  for (int pe = 0; pe < P->n_edges; ++pe) total += 4 * (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]);
+  /* a slit: 4 entries bridged from the anchor, and at most 2 on the paths put back into loops */
+  for (int pe = 0; pe < P->n_edges; ++pe) total += 6 * (P->edge_face[2 * pe] == P->edge_face[2 * pe + 1]);
   MF_CHECK_GOTO(nin > 0, MF_ERR_INPUT, "%s:%d: <sheet> its edges enclose no face", w->src, sheet_line(s));
+  MF_CALL_GOTO(build_slits(w));
   MF_MALLOC_GOTO(w->loopbuf, total + 1, int);
   MF_MALLOC_GOTO(w->fverts, total + 1, int);
   MF_MALLOC_GOTO(w->keys, nin, face_key);
@@ -657,12 +740,10 @@ static int build_faces(build_ws *w) {
   int nk = 0;
   for (int f = 0; f < nf; ++f) {
     if (inside[f + 1] != 1) continue;
-    int l0 = P->face_loop_start[f];
-    int n = loop_vertices(P, l0, vmap, loopbuf);
+    int l0 = P->face_loop_start[f], n;
+    MF_CALL_GOTO(loop_vertices(w, f, l0, loopbuf, &n));
     if (n < 3) continue; /* a sliver between crossings that merged */
-    int m = 0;
-    for (int i = 1; i < n; ++i)
-      if (loopbuf[i] < loopbuf[m]) m = i;
+    int m = loop_first(loopbuf, n);
     keys[nk].m = loopbuf[m];
     keys[nk].next = loopbuf[(m + 1) % n];
     keys[nk].f = f;
@@ -672,13 +753,14 @@ static int build_faces(build_ws *w) {
   MF_CALL_GOTO(mf_sheet_clear_faces(s));
   for (int k = 0; k < nk; ++k) {
     int f = keys[k].f, l0 = P->face_loop_start[f];
-    int n = loop_vertices(P, l0, vmap, loopbuf), m = 0, nfv = 0;
-    for (int i = 1; i < n; ++i)
-      if (loopbuf[i] < loopbuf[m]) m = i;
+    int n, m, nfv = 0;
+    MF_CALL_GOTO(loop_vertices(w, f, l0, loopbuf, &n));
+    m = loop_first(loopbuf, n);
     for (int i = 0; i < n; ++i) fverts[nfv++] = loopbuf[(m + i) % n];
     int anchor = fverts[0];
     for (int l = l0 + 1; l < P->face_loop_start[f + 1]; ++l) { /* a hole: ... anchor, h0 ... hk, h0, (anchor) */
-      int nh = loop_vertices(P, l, vmap, loopbuf);
+      int nh;
+      MF_CALL_GOTO(loop_vertices(w, f, l, loopbuf, &nh));
       if (nh < 3) continue;
       fverts[nfv++] = anchor;
       for (int i = 0; i < nh; ++i) fverts[nfv++] = loopbuf[i];
