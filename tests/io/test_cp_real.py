@@ -83,10 +83,6 @@ KNOWN = {
     "langKnlDragon.svg": (r"are joined by crossings closer than", "dense design, no tolerance gap; the reference refuses"),
     "langOrchid.svg": (r"lies at the same point as", "dense design, no tolerance gap; the reference refuses"),
     "traditionalCrane.svg": (r"become one between .* but one is", "V and M within the tolerance; the reference refuses"),
-    "langRattanWeave.svg": (r"face 94: its triangles cover", "open: magfold's graph is the reference's (422 vertices, "
-                            "606 edges, 185 faces), but face 94, four creases inside it have it on both sides, two ending 14 "
-                            "and 20 um short of the boundary; is stored as one loop with bridges from its first vertex, and the triangles "
-                            "given to it cover 368 mm^2 of its 324 mm^2 (the same from --snap 2e-5 to 5e-5)"),
 }
 if CORPUS:
     n_read = n_refused = 0
@@ -142,6 +138,29 @@ for f in ("simpleVertex", "miura-ori", "singlesquaretwist", "squaretwistManyAngl
 for f in ("flappingBird", "openSinkBase", "waterbomb", "huffmanExtrudedBoxes"):
     compare(os.path.join(OS, f + ".svg"))
 compare(os.path.join(OWN, "near-concurrent.svg"))  # its polygon leaves one face outside
+
+# a face whose boundary runs along creases with it on both sides: an island of creases joined to
+# the boundary by one crease, another floating (two islands joined by one crease), a crease ending
+# 14 um short of the boundary (tests/io/sheet/island-bridge.svg; counted by hand in the file; the
+# reference reader traces no face with holes, so it is not asked). Its faces' areas, each read back
+# from FOLD (faces_vertices given) and SVG.
+def face_areas(out):
+    table = out.split("\nfaces\n", 1)[1].split("\n\n", 1)[0].splitlines()[1:]
+    return sorted(float(line.split()[1]) for line in table)
+
+
+prev = os.path.join(OWN, "island-bridge.svg")
+for ext in ("svg", "fold", "svg"):
+    code, got, err = info(prev)
+    t.check(code == 0 and (got["vertices"], got["edges"], got["count"]["B"], got["faces"], got["area"]) ==
+            (19, 21, 5, 4, 10000) and face_areas(got["out"]) == [200, 200, 300, 9300],
+            "island-bridge (%s): 19 vertices, 21 edges (5 B), faces 200 200 300 9300 mm^2 (%s)" % (
+                os.path.basename(prev), err.strip() or ((got["vertices"], got["edges"], got["faces"]),
+                                                       face_areas(got["out"]))))
+    out_path = os.path.join(t.work, "island-bridge-%s.%s" % (ext, "fold" if ext == "svg" else "svg"))
+    code, out, err = t.run("convert", prev, "-o", out_path)
+    t.check(code == 0, "island-bridge -> %s: %s" % (os.path.basename(out_path), err.strip()))
+    prev = out_path
 
 # 3. faces of 50 random chords of a square (tests/io/sheet/random-crossings.fold, seed 16): counted
 # from the chords alone -- K crossings, no three concurrent: V = 4 + 100 + K, E = 104 B + 50 + 2K,
