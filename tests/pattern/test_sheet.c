@@ -164,6 +164,57 @@ static void test_validate(void) {
   mf_pattern_destroy(&q);
 }
 
+/* A 100 mm square holding a triangle of creases (area 200 mm^2) tied to the boundary by one
+ * valley crease, which the outer face has on both sides; its faces computed by mf_sheet_build.
+ * Vertices: 0-3 the corners, 4 (40,40) 5 (60,40) 6 (50,60) the triangle, 7 (50,0) on the
+ * boundary, 8 (50,40) on the triangle; edge 9 the tie, 7-8. */
+static int build_island(mf_sheet **out) {
+  int err = 0;
+  mf_sheet *s = NULL;
+  static const double xy[9][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}, {40, 40}, {60, 40}, {50, 60}, {50, 0}, {50, 40}};
+  static const int ev[10][2] = {{0, 7}, {7, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 8}, {8, 5}, {5, 6}, {6, 4}, {7, 8}};
+  MF_CALL_GOTO(mf_sheet_create(&s));
+  MF_CALL_GOTO(mf_sheet_set_substrate(s, 0.5e-3, 0, 2));
+  for (int i = 0; i < 9; ++i) MF_CALL_GOTO(mf_sheet_add_vertex(s, xy[i][0] * 1e-3, xy[i][1] * 1e-3, NULL, 3 + i, NULL));
+  for (int i = 0; i < 10; ++i) {
+    mf_sheet_edge e = {{ev[i][0], ev[i][1]}, i < 5 ? MF_EDGE_BOUNDARY : i < 9 ? MF_EDGE_MOUNTAIN : MF_EDGE_VALLEY, NAN, 0,
+                       20 + i, 0};
+    MF_CALL_GOTO(mf_sheet_add_edge(s, &e, NULL));
+  }
+  MF_CALL_GOTO(mf_sheet_build(s, "island.xml"));
+  *out = s;
+  s = NULL;
+done:
+  mf_sheet_destroy(&s);
+  return err;
+}
+
+/* The outer face's loop runs along the tie there and back: its area is the square's less the
+ * triangle's (by hand), the tie has it on both sides, points locate in the right face. */
+static void test_island(void) {
+  mf_sheet *s = NULL;
+  CHECK(build_island(&s) == 0, "build: %s", mf_error_last()->msg);
+  if (!s) return;
+  CHECK(mf_sheet_n_faces(s) == 2, "2 faces (got %d)", mf_sheet_n_faces(s));
+  if (mf_sheet_n_faces(s) != 2) goto done;
+  double a[2] = {0, 0};
+  mf_sheet_face_area(s, 0, &a[0], NULL);
+  mf_sheet_face_area(s, 1, &a[1], NULL);
+  int outer = a[0] > a[1] ? 0 : 1;
+  CHECK(fabs(a[outer] - 9800e-6) <= 1e-12 * 1e-2 && fabs(a[1 - outer] - 200e-6) <= 1e-12 * 1e-2,
+        "areas %g and %g m^2, by hand 9800e-6 and 200e-6", a[outer], a[1 - outer]);
+  int tie = -1, left = -2, right = -2;
+  for (int e = 0; e < mf_sheet_n_edges(s); ++e)
+    if (mf_sheet_edge_get(s, e)->kind == MF_EDGE_VALLEY) tie = e;
+  CHECK(tie >= 0 && mf_sheet_edge_faces(s, tie, &left, &right) == 0 && left == outer && right == outer,
+        "the tie has the outer face on both sides (%d, %d; outer %d)", left, right, outer);
+  CHECK(mf_sheet_locate_point(s, 55e-3, 10e-3) == outer && mf_sheet_locate_point(s, 45e-3, 30e-3) == outer &&
+            mf_sheet_locate_point(s, 50e-3, 45e-3) == 1 - outer,
+        "points beside the tie in the outer face, inside the triangle in the other");
+done:
+  mf_sheet_destroy(&s);
+}
+
 /* every allocation of build + triangulate + clone failing in turn: clean error, no leak */
 static void test_alloc_failures(void) {
   int failures = 0, leaks = 0;
@@ -185,6 +236,27 @@ static void test_alloc_failures(void) {
     if (!err) break;
   }
   CHECK(failures > 10, "fault injection reached %d allocations", failures);
+  CHECK(leaks == 0, "%d leaks under fault injection", leaks);
+}
+
+/* every allocation of mf_sheet_build on faces computed with a tie failing in turn */
+static void test_island_alloc_failures(void) {
+  int failures = 0, leaks = 0;
+  for (long n = 1; n < 2000; ++n) {
+    long live = mf_alloc_live();
+    mf_sheet *s = NULL;
+    mf_alloc_fail_after(n);
+    int err = build_island(&s);
+    mf_alloc_fail_after(0);
+    mf_sheet_destroy(&s);
+    if (err) {
+      failures++;
+      if (err != MF_ERR_MEMORY) CHECK(0, "allocation %ld: code %d, not memory", n, err);
+    }
+    if (mf_alloc_live() != live) leaks++;
+    if (!err) break;
+  }
+  CHECK(failures > 30, "fault injection reached %d allocations", failures);
   CHECK(leaks == 0, "%d leaks under fault injection", leaks);
 }
 
@@ -226,6 +298,8 @@ int main(void) {
   test_build();
   test_lookup_tables();
   test_validate();
+  test_island();
   test_alloc_failures();
+  test_island_alloc_failures();
   return TEST_DONE();
 }
