@@ -36,3 +36,8 @@ set_tests_properties(mss.state PROPERTIES LABELS "mss;unit")
 add_test(NAME mss.diagnose COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mss_diagnose.py $<TARGET_FILE:magfold>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/diagnose)
 set_tests_properties(mss.diagnose PROPERTIES LABELS "mss;validation;slow" TIMEOUT 900 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+# a recording made by the MSS at the default mesh, diagnosed on the coarse one: unexplained,
+# never gravity (the coarse mesh's error is not a sample's physics; ~2 min Release)
+add_test(NAME mss.diagnose_default COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mss_diagnose_default.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/diagnose_default)
+set_tests_properties(mss.diagnose_default PROPERTIES LABELS "mss;validation;slow" TIMEOUT 900 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
