@@ -344,7 +344,8 @@ typedef struct {
   double model_form_gap;      /**< rms gap between the MEK and the FE (energy method) on the fitted
                                    baseline, less its part along the baseline parameter's direction
                                    (rms units); NaN when not run: the FE runs only when effects are
-                                   named or the residual suggests a model-form error */
+                                   named or the residual suggests a model-form error; on a mesh of
+                                   a quarter of the default nodes when that screen settled it */
   double model_form_fe_rms;   /**< the FE baseline's rms against the recording, refitted to first
                                    order (rms units); NaN when not run */
   int model_form_fe_explains; /**< 1: that FE baseline fits about as well as the MEK with its effects */
