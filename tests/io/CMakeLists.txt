@@ -70,6 +70,11 @@ set_tests_properties(sheet.cp_corpus PROPERTIES LABELS "sheet;e2e;slow" TIMEOUT 
 add_test(NAME sheet.svg_scale COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_svg_scale.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-svg-scale)
 set_tests_properties(sheet.svg_scale PROPERTIES LABELS "sheet;e2e" TIMEOUT 300)
+# its absolute time bound is the release build's (a sanitized Debug build reads the 100k grid in
+# ~23 s): under the sanitizers only the growth with size is checked
+if(MF_SANITIZE)
+  set_tests_properties(sheet.svg_scale PROPERTIES ENVIRONMENT "MF_TEST_SANITIZED=1")
+endif()
 # convert --add-patches: every M/V crease of six corpus files folds with its label's sign
 add_test(NAME sheet.add_patches COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_add_patches.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-add-patches)

@@ -79,7 +79,10 @@ for n in (112, 224):
     t.check(code == 0 and counts(out) == want, "grid %d (%d segments): V, E, creases, F %s, by hand %s (%s)" % (
         n, 2 * n * (n + 1), counts(out), want, out.strip()[:200]))
     print("grid n = %d, %d segments: convert %.2f s" % (n, 2 * n * (n + 1), dt))
-t.check(times[224] < 10, "100,800 segments read in %.1f s (at most 10 s)" % times[224])
+if os.environ.get("MF_TEST_SANITIZED"):
+    print("sanitized build: the 10 s bound on 100,800 segments is the release build's, not checked here")
+else:
+    t.check(times[224] < 10, "100,800 segments read in %.1f s (at most 10 s)" % times[224])
 t.check(times[224] < 10 * times[112], "4x the segments took %.1fx the time (n log n: about 4.5x; at most 10x)" % (
     times[224] / times[112]))
 code, out, err = t.run("info", os.path.join(t.work, "grid112.svg"))
