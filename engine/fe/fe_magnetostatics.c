@@ -294,6 +294,37 @@ static void motion_element(const mf_ms *ms, int e, double Ke[36]) {
   }
 }
 
+/* The mesh motion's coupling K_mf of its free nodes to its fixed ones, element by element.
+ * free_v [2 xn_free]: x then y by free index; node_v [2 n_nodes]: by node.
+ * transpose 0: free_v -= K_mf (node_v - (xb - X)) at the fixed nodes (the increment from the base);
+ * transpose 1: node_v -= K_mf^T free_v at the fixed nodes. */
+static void motion_coupling(const mf_ms *ms, int transpose, double *free_v, double *node_v) {
+  size_t nf = (size_t)ms->xn_free;
+  for (int e = 0; e < ms->n_elem; ++e) {
+    const int *en = ms->en + 6 * e;
+    int any_f = 0, any_x = 0;
+    for (int a = 0; a < 6; ++a) { any_f |= ms->xfmap[en[a]] >= 0; any_x |= ms->xfixed[en[a]] != 0; }
+    if (!any_f || !any_x) continue;
+    double Ke[36];
+    motion_element(ms, e, Ke);
+    for (int a = 0; a < 6; ++a) {
+      int fa = ms->xfmap[en[a]];
+      if (fa < 0) continue;
+      for (int c = 0; c < 6; ++c) {
+        int nc = en[c];
+        if (ms->xfmap[nc] >= 0 || !ms->xfixed[nc]) continue;
+        for (int d = 0; d < 2; ++d) {
+          double k = Ke[a * 6 + c] * ms->xw[e];
+          size_t i = (size_t)d * nf + (size_t)fa;
+          int j = 2 * nc + d;
+          if (transpose) node_v[j] -= k * free_v[i];
+          else free_v[i] -= k * (node_v[j] - (ms->xb[j] - ms->X[j]));
+        }
+      }
+    }
+  }
+}
+
 int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
   int err = 0, n = ms->n_nodes, ne = ms->n_elem;
   double *b = NULL;
@@ -322,26 +353,7 @@ int mf_ms_extend(mf_ms *ms, const char *fixed, double *u) {
     if (ms->side[i] && !fixed[i]) u[2 * i] = u[2 * i + 1] = 0.0;
   b = mf_calloc(2 * (size_t)ms->xn_free, sizeof *b);           /* two right-hand sides, x and y */
   MF_CHECK_GOTO(b != NULL, MF_ERR_MEMORY, "out of memory (mesh motion)");
-  for (int e = 0; e < ne; ++e) {
-    const int *en = ms->en + 6 * e;
-    int any_f = 0, any_x = 0;
-    for (int a = 0; a < 6; ++a) { any_f |= ms->xfmap[en[a]] >= 0; any_x |= ms->xfixed[en[a]] != 0; }
-    if (!any_f || !any_x) continue;
-    double Ke[36];
-    motion_element(ms, e, Ke);
-    for (int a = 0; a < 6; ++a) {
-      int fa = ms->xfmap[en[a]];
-      if (fa < 0) continue;
-      for (int c = 0; c < 6; ++c) {
-        int nc = en[c];
-        if (ms->xfmap[nc] >= 0 || !ms->xfixed[nc]) continue;
-        for (int d = 0; d < 2; ++d) {
-          double du = u[2 * nc + d] - (ms->xb[2 * nc + d] - ms->X[2 * nc + d]);
-          b[(size_t)d * (size_t)ms->xn_free + (size_t)fa] -= Ke[a * 6 + c] * ms->xw[e] * du;
-        }
-      }
-    }
-  }
+  motion_coupling(ms, 0, b, u);
   MF_CALL_GOTO(mf_sparse_solve(ms->xK, 2, b, ms->xn_free));
   for (int i = 0; i < n; ++i)
     if (ms->xfmap[i] >= 0)
@@ -353,12 +365,11 @@ done:
 }
 
 int mf_ms_extend_adjoint(mf_ms *ms, double *f) {
-  int err = 0, n, ne;
+  int err = 0, n;
   double *z = NULL;
   MF_CHECK(ms && f, MF_ERR_USAGE, "mf_ms_extend_adjoint: NULL argument");
   MF_CHECK(ms->xfixed != NULL, MF_ERR_USAGE, "mf_ms_extend_adjoint: no extension yet (mf_ms_extend first)");
   n = ms->n_nodes;
-  ne = ms->n_elem;
   if (ms->xn_free == 0) return 0;
   if (ms->xdirty) MF_CALL(motion_factor(ms));
   size_t nf = (size_t)ms->xn_free;
@@ -368,23 +379,7 @@ int mf_ms_extend_adjoint(mf_ms *ms, double *f) {
     if (ms->xfmap[i] >= 0)
       for (int d = 0; d < 2; ++d) z[(size_t)d * nf + (size_t)ms->xfmap[i]] = f[2 * i + d];
   MF_CALL_GOTO(mf_sparse_solve(ms->xK, 2, z, ms->xn_free));
-  for (int e = 0; e < ne; ++e) {                                            /* f_s -= K_sm z: E = -K_mm^-1 K_ms */
-    const int *en = ms->en + 6 * e;
-    int any_f = 0, any_x = 0;
-    for (int a = 0; a < 6; ++a) { any_f |= ms->xfmap[en[a]] >= 0; any_x |= ms->xfixed[en[a]] != 0; }
-    if (!any_f || !any_x) continue;
-    double Ke[36];
-    motion_element(ms, e, Ke);
-    for (int a = 0; a < 6; ++a) {
-      int fa = ms->xfmap[en[a]];
-      if (fa < 0) continue;
-      for (int c = 0; c < 6; ++c) {
-        int nc = en[c];
-        if (ms->xfmap[nc] >= 0 || !ms->xfixed[nc]) continue;
-        for (int d = 0; d < 2; ++d) f[2 * nc + d] -= Ke[a * 6 + c] * ms->xw[e] * z[(size_t)d * nf + (size_t)fa];
-      }
-    }
-  }
+  motion_coupling(ms, 1, z, f);                                             /* f_s -= K_sm z: E = -K_mm^-1 K_ms */
 done:
   mf_free(z);
   return err;
