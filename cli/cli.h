@@ -77,7 +77,7 @@ typedef enum {
 } cli_model_verbs;
 
 /** Number of model options that take a value (the size of cli_model_args.value). */
-#define CLI_MODEL_N_VALUES 11
+#define CLI_MODEL_N_VALUES 13
 
 /** The model options of one command line: as given, and their checked values. */
 typedef struct {
@@ -89,6 +89,8 @@ typedef struct {
   int links;                             /**< --links (default 100) */
   int fe, plane_stress, follow_rotation, mss, arc_max_steps;
   int layers;                            /**< --layers N: N (N > 0) or -1 (--layers 0: none) */
+  int dim;                               /**< --dim 2 or 3 (0: not given, 2D) */
+  double size_mm;                        /**< --size MM: the 3D element size (0: from --layers) */
   double dof_density, air_box[2], mss_tol, arc_step;
 } cli_model_args;
 

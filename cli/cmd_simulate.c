@@ -283,7 +283,8 @@ static int sim_solve(sim_run *s) {
   MF_CALL(mf_model_create(s->p, &opt, &s->m));
   s->sheet = mf_model_is_sheet(s->m);
   cli_progress pg;
-  cli_progress_begin(&pg, a->model.arc_length ? "arc step" : s->fe ? "field (FE)" : "field", a->quiet);
+  cli_progress_begin(&pg, a->model.arc_length ? "arc step" : s->fe ? (a->model.dim == 3 ? "field (FE 3D)" : "field (FE)") : "field",
+                     a->quiet);
   s->solve_err = mf_model_solve(s->m, s->B, s->nB, pg.on ? cli_progress_update : NULL, &pg, &s->r);
   cli_progress_end(&pg);
   if (s->solve_err && !s->r) return s->solve_err;
@@ -306,7 +307,7 @@ static int sim_write(sim_run *s) {
   if (a->out && s->t->n_rows > 0) {   /* nothing converged: no file (a header alone is no recording) */
     char comment[512];
     snprintf(comment, sizeof comment, "magfold %s %s (engine %s%s%s)%s", a->verb ? a->verb : "simulate", a->pattern,
-             s->fe ? "fe" : s->sheet ? "sheet" : "mek",
+             s->fe ? (a->model.dim == 3 ? "fe, 3D" : "fe") : s->sheet ? "sheet" : "mek",
              mf_pattern_strip(s->p) && mf_pattern_n_patches(s->p) == 0 ? ", monolithic rod" : "",
              a->model.arc_length ? ", arc-length path: rows in path order" : "",
              s->solve_err ? "; SOLVER FAILED: only the converged rows" : "");
@@ -322,6 +323,10 @@ static int sim_write(sim_run *s) {
   if (s->mss && print) {
     char line[512];
     if (mf_mss_summary(s->m, line, sizeof line) == 0) printf("%s\n", line);
+  }
+  if (s->fe && a->model.dim == 3 && print) {
+    char line[512];
+    if (mf_model_summary(s->m, line, sizeof line) == 0) printf("%s\n", line);
   }
   if (a->vtu && r->n_rows > 0 && s->mss && print)
     printf("wrote %s/field.pvd (%d VTU steps of B, H and the Maxwell forces, air included)\n", a->vtu, r->n_rows);
@@ -357,6 +362,9 @@ static int sim_plots(sim_run *s) {
     int nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
     MF_CHECK(nr >= 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at);
     MF_CALL(mf_plot_mss_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
+    if (print) printf("wrote %s\n", a->plot);
+  } else if (a->plot && r->n_rows > 0 && fe && a->model.dim == 3) { /* FE 3D: the section z = 0 at the --at fields */
+    MF_CALL(write_shapes(s->m, r, a->at, a->plot, mf_pattern_name(p), print ? stdout : NULL));
     if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
     int rows[16], nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);

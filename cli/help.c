@@ -18,6 +18,7 @@ static const char usage_all[] =
     "           [--shape strip.png|svg] [--at B1,B2,...]\n"
     "           FE: [--plane strain|stress] [--magnetization follow=stretch|rotation]\n"
     "               [--dof-density D] [--vtu DIR]\n"
+    "               [--dim 3 [--size MM] [--layers N]] (the strip as a solid in 10-node tetrahedra)\n"
     "           strips and sheets: [--arc-length [--arc-step S] [--arc-max-steps N]] (through snap-through)\n"
     "           sheets: [--no-contact] (faces may pass through each other)\n"
     "           [--plot-folds folds.png|svg] (fold angles vs field; for sheets --plot is the sheet)\n"
@@ -88,6 +89,8 @@ static const char usage_simulate[] =
     "  --vtu DIR                  FE or sheets: VTU per field step and DIR/steps.pvd\n"
     "  FE: --plane strain|stress, --magnetization follow=stretch|rotation, --dof-density D,\n"
     "      --method zeeman|mss [--air-box RX,RY] [--mss-tol T] [--layers N]\n"
+    "  FE 3D: --dim 3 [--size MM] [--layers N]   the strip as a solid (10-node tetrahedra, energy method):\n"
+    "      element size MM, by default the thinnest layer / N (N = 2); docs/fe3d.md\n"
     "  strips and sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
     "  sheets: --no-contact       faces may pass through each other (default: contact at the thickness)\n"
     "  -q, --quiet                no progress on stderr\n";
@@ -111,7 +114,7 @@ static const char usage_fit[] =
     "  -o fitted.xml              the pattern with the fitted values\n"
     "  --plot F.png|F.svg         data and fit, one panel per observable\n"
     "  --engine mek|fe            the engine (default mek); FE: --plane strain|stress,\n"
-    "                             --dof-density D, --method zeeman|mss\n"
+    "                             --dof-density D, --method zeeman|mss, --dim 3 [--size MM]\n"
     "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
     "  -q, --quiet                no progress on stderr\n";
 
@@ -123,7 +126,7 @@ static const char usage_diagnose[] =
     "  --try NAME[,NAME...]       try only these catalog effects (magfold help effects)\n"
     "  --noise X                  the noise level, when known (default: _sd columns or estimated)\n"
     "  --engine mek|fe            the engine (default mek); FE: --plane strain|stress,\n"
-    "                             --dof-density D, --method zeeman|mss\n"
+    "                             --dof-density D, --method zeeman|mss, --dim 3 [--size MM]\n"
     "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
     "  -q, --quiet                no progress on stderr\n";
 
@@ -138,7 +141,7 @@ static const char usage_synth[] =
     "  --field FROM:TO:STEP       the sweep in mT (default the pattern's <field>)\n"
     "  --columns folds|tip|all    what is recorded (default folds, the tip for a rod)\n"
     "  --engine mek|fe            the engine (default mek); FE: --plane strain|stress,\n"
-    "                             --dof-density D, --method zeeman|mss\n"
+    "                             --dof-density D, --method zeeman|mss, --dim 3 [--size MM]\n"
     "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
     "  -q, --quiet                do not print what was written\n";
 

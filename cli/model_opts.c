@@ -16,7 +16,7 @@
 
 enum {
   OPT_ENGINE, OPT_PLANE, OPT_METHOD, OPT_MAGNETIZATION, OPT_DOF_DENSITY, OPT_AIR_BOX, OPT_MSS_TOL, OPT_ARC_STEP,
-  OPT_ARC_MAX_STEPS, OPT_LAYERS, OPT_LINKS, OPT_N
+  OPT_ARC_MAX_STEPS, OPT_LAYERS, OPT_LINKS, OPT_DIM, OPT_SIZE, OPT_N
 };
 
 #define SIM (1u << CLI_MODEL_SIMULATE)
@@ -40,6 +40,8 @@ static const struct {
     [OPT_ARC_MAX_STEPS] = {"--arc-max-steps", SIM, {NULL, NULL}},
     [OPT_LAYERS] = {"--layers", SIM, {NULL, NULL}},
     [OPT_LINKS] = {"--links", SIM | REC, {"--links needs a number", "--links needs a whole number"}},
+    [OPT_DIM] = {"--dim", SIM | REC, {NULL, "--dim needs 2 or 3 (with --engine fe)"}},
+    [OPT_SIZE] = {"--size", SIM | REC, {NULL, NULL}},
 };
 
 _Static_assert(OPT_N == CLI_MODEL_N_VALUES, "cli_model_args.value holds every option with a value");
@@ -113,6 +115,15 @@ static int model_value(cli_model_args *m, int k) {
       m->layers = n > 0 ? (int)n : -1;
       return 0;
     }
+    case OPT_DIM:
+      if (!is_one_of(v, "2", "3")) return cli_usage_error("--dim %s: expected 2 or 3", v);
+      m->dim = v[0] - '0';
+      return 0;
+    case OPT_SIZE:
+      m->size_mm = strtod(v, &end);
+      if (*end || !(m->size_mm > 0 && m->size_mm < 1e3))
+        return cli_usage_error("--size %s: expected the 3D element size in mm (0 to 1000)", v);
+      return 0;
     default: {                                                          /* OPT_LINKS */
       long n = strtol(v, &end, 10);
       if (rec && (*end || n < 1 || n > 1000000000)) return cli_usage_error("--links %s: expected a whole number", v);
@@ -156,6 +167,8 @@ int cli_model_check(cli_model_args *m) {
   int rc;
   if (m->verbs == CLI_MODEL_RECORDING) {
     if (m->mss && !m->fe) return cli_usage_error("--method mss needs --engine fe");
+    if (m->dim && !m->fe) return cli_usage_error("--dim needs --engine fe");
+    if (v[OPT_SIZE] && m->dim != 3) return cli_usage_error("--size needs --engine fe --dim 3");
     return 0;
   }
   if ((rc = given_value(m, OPT_ENGINE)) || (rc = given_value(m, OPT_PLANE)) || (rc = given_value(m, OPT_MAGNETIZATION)) ||
@@ -165,8 +178,18 @@ int cli_model_check(cli_model_args *m) {
     return cli_usage_error("--plane, --magnetization and --dof-density need --engine fe");
   if ((rc = given_value(m, OPT_METHOD))) return rc;
   if (v[OPT_METHOD] && !m->fe) return cli_usage_error("--method needs --engine fe");
-  if ((v[OPT_AIR_BOX] || v[OPT_MSS_TOL] || v[OPT_LAYERS]) && !m->mss)
-    return cli_usage_error("--air-box, --mss-tol and --layers need --engine fe --method mss");
+  if ((rc = given_value(m, OPT_DIM))) return rc;
+  if (v[OPT_DIM] && !m->fe) return cli_usage_error("--dim needs --engine fe");
+  if (m->dim == 3 && (v[OPT_DOF_DENSITY] || v[OPT_PLANE] || m->mss))
+    return cli_usage_error("--dof-density, --plane and --method mss are the 2D section's; --dim 3 takes --size and --layers");
+  if (v[OPT_SIZE] && m->dim != 3) return cli_usage_error("--size needs --engine fe --dim 3");
+  if ((rc = given_value(m, OPT_SIZE))) return rc;
+  if (m->dim == 3 && v[OPT_LAYERS]) {
+    if ((rc = given_value(m, OPT_LAYERS))) return rc;
+    if (m->layers < 0) return cli_usage_error("--layers 0: with --dim 3, give elements through the thinnest layer (1 to 64)");
+  }
+  if ((v[OPT_AIR_BOX] || v[OPT_MSS_TOL] || (v[OPT_LAYERS] && m->dim != 3)) && !m->mss)
+    return cli_usage_error("--air-box, --mss-tol and --layers need --engine fe --method mss (--layers also --dim 3)");
   if ((rc = given_value(m, OPT_AIR_BOX)) || (rc = given_value(m, OPT_MSS_TOL)) || (rc = given_value(m, OPT_LAYERS)))
     return rc;
   if ((v[OPT_ARC_STEP] || v[OPT_ARC_MAX_STEPS]) && !m->arc_length)
@@ -190,6 +213,11 @@ void cli_model_options(const cli_model_args *m, mf_model_options *mo) {
       mo->fe_air_box[1] = m->air_box[1];
       mo->fe_mss_tol = m->mss_tol;
       mo->fe_layers = m->layers;
+    }
+    if (m->dim == 3) {
+      mo->dim = 3;
+      mo->fe3d_size = 1e-3 * m->size_mm;
+      mo->fe_layers = m->layers > 0 ? m->layers : 0;
     }
   }
   if (m->arc_length) {

@@ -63,6 +63,10 @@ typedef struct {
                                 sheet size; strips: RMS rotation / 1 rad, FE: RMS displacement / strip
                                 thickness; and B / sweep span; default 0.02); adapted from there */
   int arc_max_steps;       /**< arc steps before the path stops short of the end (default 2000) */
+  /* FE dimension; zero = default */
+  int dim;                 /**< FE: 2 = a section in plane strain / stress (default, also 0), 3 = the strip as
+                                a solid in 10-node tetrahedra (docs/fe3d.md; the energy method) */
+  double fe3d_size;        /**< FE 3D: element size (m); 0 = the thinnest layer / fe_layers (2 when 0) */
   int no_contact;          /**< sheets: 1 = faces may pass through each other; 0 (default) = contact at the
                                 sheet's thickness (docs/sheet.md, "Contact") */
 } mf_model_options;
@@ -407,6 +411,32 @@ typedef struct {
 int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields *out);
 /** Free the arrays of fields and zero the struct; safe on a zeroed struct. */
 void mf_fe_fields_free(mf_fe_fields *f);
+
+/** Fields of one solved state of a 3D FE model (10-node tetrahedra). Arrays owned by the struct:
+ *  mf_fe3d_fields_free. */
+typedef struct {
+  int n_nodes, n_elements;
+  double *xyz;         /**< [3 n_nodes] reference positions, m (x along the strip, y through it, z across) */
+  double *u;           /**< [3 n_nodes] displacements, m */
+  int *conn;           /**< [10 n_elements] nodes in VTK_QUADRATIC_TETRA order */
+  int *region;         /**< [n_elements] 0 substrate, i = patch i */
+  double *sigma;       /**< [9 n_elements] elastic Cauchy stress P F^T / J (row-major 3x3), the mean over
+                            each element's quadrature points, Pa */
+  double *mref;        /**< [3 n_elements] written (reference) magnetization direction, unit (0 where not magnetic) */
+  double *mdir;        /**< [3 n_elements] current direction F M / |F M| at the element's centroid (0 where not magnetic) */
+  int *fixed;          /**< [n_nodes] 1 clamped, 0 free */
+  double field_dir[3]; /**< unit direction of the applied field */
+  double gravity[3];   /**< m/s^2: the body-force acceleration acting */
+  double B;            /**< T */
+} mf_fe3d_fields;
+
+/** Fields of row `row` of a result of a 3D FE model; MF_ERR_USAGE for any other model. */
+int mf_model_fields3d(const mf_model *m, const mf_result *r, int row, mf_fe3d_fields *out);
+/** Free the arrays of f and zero it; safe on a zeroed struct. */
+void mf_fe3d_fields_free(mf_fe3d_fields *f);
+/** One line about the model's discretisation and solver work so far, for reports (the 3D FE's
+ *  mesh, DoFs, Newton iterations and factorizations); MF_ERR_USAGE when the engine has none. */
+int mf_model_summary(const mf_model *m, char *line, size_t n);
 
 /* ---- the magnetic field of a Maxwell-stress model (pictures, VTU) ---- */
 

@@ -54,6 +54,8 @@ struct mf_engine_ops {
   const struct mf_sheet *(*sheet)(const void *impl);
   int (*field_view)(void *impl, const mf_result *r, int row, mf_field_view *out);
   int (*field_stats)(const void *impl, mf_field_stats *out);
+  int (*fields3d)(const void *impl, const mf_result *r, int row, mf_fe3d_fields *out);
+  int (*summary)(const void *impl, char *line, size_t n);
 };
 
 /** The common state every model has; the engine's own is behind impl. */
@@ -73,8 +75,8 @@ const mf_engine_ops *mf_engine_find(const char *name);
 /** The engine state of m when m runs engine `ops`, else NULL. */
 void *mf_model_impl(const mf_model *m, const mf_engine_ops *ops);
 
-/* built-in engines (engine/mek.c, engine/fe/fe_model.c, engine/sheet/bh_model.c) */
-extern const mf_engine_ops mf_mek_ops, mf_fe_ops, mf_fe_mss_ops, mf_sheet_ops;
+/* built-in engines (engine/mek.c, engine/fe/fe_model.c, engine/fe3d/fe3d_ops.c, engine/sheet/bh_model.c) */
+extern const mf_engine_ops mf_mek_ops, mf_fe_ops, mf_fe_mss_ops, mf_fe3d_ops, mf_sheet_ops;
 
 #ifdef __cplusplus
 }

@@ -33,6 +33,7 @@ static void register_builtins(void) {
   registry[n_registered++] = &mf_mek_ops;
   registry[n_registered++] = &mf_fe_ops;
   registry[n_registered++] = &mf_fe_mss_ops;
+  registry[n_registered++] = &mf_fe3d_ops;
   registry[n_registered++] = &mf_sheet_ops;
 }
 
@@ -76,7 +77,8 @@ void *mf_model_impl(const mf_model *m, const mf_engine_ops *ops) { return m && m
 static int select_engine(const mf_pattern *p, const mf_model_options *o, const mf_engine_ops **out) {
   const char *name = o->engine_name;
   if (!name) {
-    if (o->engine == MF_ENGINE_FE) name = o->fe_method == MF_FE_MSS ? "fe-mss" : "fe";
+    if (o->engine == MF_ENGINE_FE && o->dim == 3) name = "fe3d";
+    else if (o->engine == MF_ENGINE_FE) name = o->fe_method == MF_FE_MSS ? "fe-mss" : "fe";
     else if (o->engine == MF_ENGINE_MEK) name = mf_pattern_sheet(p) ? "sheet" : "mek";
     else MF_FAIL(MF_ERR_INPUT, "engine %d is not available in this build", (int)o->engine);
   }
@@ -227,6 +229,18 @@ int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields
   MF_CHECK(m && out, MF_ERR_USAGE, "mf_model_fields: NULL argument");
   MF_CHECK(m->ops->fields != NULL, MF_ERR_USAGE, "mf_model_fields: fields exist for the FE engine only");
   return m->ops->fields(m->impl, r, row, out);
+}
+
+int mf_model_fields3d(const mf_model *m, const mf_result *r, int row, mf_fe3d_fields *out) {
+  MF_CHECK(m && out, MF_ERR_USAGE, "mf_model_fields3d: NULL argument");
+  MF_CHECK(m->ops->fields3d != NULL, MF_ERR_USAGE, "mf_model_fields3d: fields exist for the 3D FE engine only");
+  return m->ops->fields3d(m->impl, r, row, out);
+}
+
+int mf_model_summary(const mf_model *m, char *line, size_t n) {
+  MF_CHECK(m && line && n > 0, MF_ERR_USAGE, "mf_model_summary: NULL argument");
+  MF_CHECK(m->ops->summary != NULL, MF_ERR_USAGE, "mf_model_summary: the %s engine has no summary", m->ops->name);
+  return m->ops->summary(m->impl, line, n);
 }
 
 int mf_model_is_sheet(const mf_model *m) { return m && m->ops->sheet_coords ? 1 : 0; }

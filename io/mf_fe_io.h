@@ -15,8 +15,13 @@ extern "C" {
  *  "magnetization_direction", cell data "region". Atomic (temporary file + rename). */
 int mf_fe_write_vtu(const mf_fe_fields *f, const char *path);
 
-/** Write every row of an FE result into DIR (created if missing) as step_NNNN.vtu and a
- *  collection DIR/steps.pvd with the field in mT as "timestep". */
+/** Write one 3D FE state as a VTK UnstructuredGrid (.vtu, ASCII XML, m, Pa): quadratic tetrahedra
+ *  (VTK type 24), point data "displacement", "fixed", cell data "region", "cauchy_stress" (3x3,
+ *  the element's mean), "magnetization_reference", "magnetization_direction". Atomic. */
+int mf_fe3d_write_vtu(const mf_fe3d_fields *f, const char *path);
+
+/** Write every row of an FE result (2D or 3D) into DIR (created if missing) as step_NNNN.vtu and
+ *  a collection DIR/steps.pvd with the field in mT as "timestep". */
 int mf_fe_write_sweep(const mf_model *m, const mf_result *r, const char *dir);
 
 /** Picture (PNG or SVG by the extension of @p path, atomic) of FE states f [n] (n >= 1): one

@@ -123,8 +123,42 @@ struct mf_fe3d {
   int *end_side;               /* [n_end] 1 above the face's reference centroid in y, -1 below, 0 on */
   double clamp_c[3];           /* reference centroid of the clamp face (m) */
   double end_ref_angle;        /* reference angle of the end face's top-minus-bottom vector */
+  /* parameters (mf_model's "E", "M", "g") and the effect catalog (fe3d_effects.c) */
+  fe3d_material *mat0;         /* [n_mat] the materials as read (mat = mat0 scaled by E / E0) */
+  double E0, E_young;          /* Pa: the substrate's Young's modulus, as read and now */
+  double M0, Mscale;           /* A/m: the first magnetic material's remanence; common factor */
+  double g0, g, g_angle;       /* m/s^2 as read, now; the gravity effect's direction (rad) */
+  int fx_gravity;              /* 1: the gravity effect (g, g_angle) replaces the pattern's vector */
+  int n_cfac;                  /* the pattern's creases */
+  double *crease_factor;       /* [n_cfac] factor on the moduli of crease k's bare substrate */
+  double *mat_mfac;            /* [n_mat] factor on material i's remanence */
+  int *ecrease;                /* [n_elem] crease of a bare substrate element, -1 */
+  /* fold observables: segment of each element (patch i and the substrate under it: i), creases */
+  int *eseg;                   /* [n_elem] segment, -1 (bare substrate) */
+  int n_creases;               /* creases between two patches (0 without patches) */
+  int *crease_a, *crease_b;    /* [n_creases] the segments left and right of crease k */
+  double thickness;            /* m: the substrate's */
   mf_fe3d_stats st;
 };
+
+/** The material of element e with the effects' factors (crease stiffness, patch magnetization)
+ *  and the common remanence factor; tmp is the storage when it differs from fe->mat. */
+const fe3d_material *fe3d_element_material(const mf_fe3d *fe, int e, fe3d_material *tmp);
+/** The gravity acting (m/s^2, the load factor included). */
+void fe3d_gravity_vector(const mf_fe3d *fe, double g[3]);
+/** Read the pattern's effects and set up their storage; free with fe3d_effects_destroy. */
+int fe3d_effects_create(mf_fe3d *fe, const mf_pattern *p);
+void fe3d_effects_destroy(mf_fe3d *fe);
+/** Segments of the fold observables and the creases between them (fe3d_observe.c). */
+int fe3d_segments_create(mf_fe3d *fe, const mf_pattern *p);
+/** Fold angles (rad) of the creases at displacement u: fold [n_creases]. */
+void fe3d_fold(const mf_fe3d *fe, const double *u, double *fold);
+/** The element containing reference point P [3] (m; the nearest one when P lies outside the
+ *  mesh) and P's reference coordinates xi [3] in it. */
+int fe3d_locate(const mf_fe3d *fe, const double P[3], double xi[3]);
+/** Reference point P [3] mapped by displacement u: x [3] (m) and the deformation gradient F [9]
+ *  there (may be NULL). */
+void fe3d_map_point(const mf_fe3d *fe, const double *u, const double P[3], double x[3], double F[9]);
 
 /** Assemble at field B (T) and displacement u [n_state]: energy *E (J), residual R [n_state] (N, fixed DoFs included), Rabs [n_state] the sum of the
  *  elements' |contributions| (may be NULL), and the free-free tangent into fe->K when tangent.

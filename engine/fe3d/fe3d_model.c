@@ -72,7 +72,15 @@ static int read_pattern(mf_fe3d *fe, const mf_pattern *p) {
   mf_pattern_gravity(p, g, NULL);
   fe->gravity[0] = g[0];
   fe->gravity[1] = g[1];
+  fe->g0 = fe->g = hypot(g[0], g[1]);
   fe->load = 1.0;
+  fe->thickness = st->thickness;
+  fe->E0 = fe->E_young = mf_material_youngs(mf_pattern_material(p, st->material));
+  fe->Mscale = 1.0;
+  for (int i = 0; i < mf_pattern_n_materials(p); ++i)
+    if (mf_pattern_material(p, i)->remanence > 0) { fe->M0 = mf_pattern_material(p, i)->remanence; break; }
+  MF_MALLOC_GOTO(fe->mat0, fe->n_mat, fe3d_material);
+  memcpy(fe->mat0, fe->mat, (size_t)fe->n_mat * sizeof *fe->mat);
 done:
   return err;
 }
@@ -234,6 +242,8 @@ int mf_fe3d_create(const mf_pattern *p, const mf_mesh3d *mesh, const mf_fe3d_opt
   MF_CALL_GOTO(read_elements(fe, &v));
   MF_CALL_GOTO(reference_scales(fe));
   MF_CALL_GOTO(setup_dofs(fe, &v));
+  MF_CALL_GOTO(fe3d_segments_create(fe, p));
+  MF_CALL_GOTO(fe3d_effects_create(fe, p));
   MF_CALL_GOTO(sparse_setup(fe));
   MF_MALLOC_GOTO(fe->R, fe->n_state, double);
   MF_MALLOC_GOTO(fe->Rabs, fe->n_state, double);
@@ -256,7 +266,9 @@ void mf_fe3d_destroy(mf_fe3d **pfe) {
   mf_fe3d *fe = *pfe;
   mf_sparse_destroy(&fe->K);
   mf_mesh3d_destroy(&fe->mesh);
-  mf_free(fe->en); mf_free(fe->emat); mf_free(fe->mat);
+  fe3d_effects_destroy(fe);
+  mf_free(fe->eseg); mf_free(fe->crease_a); mf_free(fe->crease_b);
+  mf_free(fe->en); mf_free(fe->emat); mf_free(fe->mat); mf_free(fe->mat0);
   mf_free(fe->fmap); mf_free(fe->fdof); mf_free(fe->edof);
   mf_free(fe->end_node); mf_free(fe->end_w); mf_free(fe->end_side);
   mf_free(fe->R); mf_free(fe->Rabs); mf_free(fe->Rt); mf_free(fe->Rabst); mf_free(fe->ut); mf_free(fe->du);
@@ -265,6 +277,7 @@ void mf_fe3d_destroy(mf_fe3d **pfe) {
 }
 
 int mf_fe3d_n_state(const mf_fe3d *fe) { return fe->n_state; }
+int mf_fe3d_n_creases(const mf_fe3d *fe) { return fe->n_creases; }
 void mf_fe3d_get_stats(const mf_fe3d *fe, mf_fe3d_stats *s) {
   *s = fe->st;
   s->nnz_L = mf_sparse_nnz_L(fe->K);
@@ -273,7 +286,8 @@ void mf_fe3d_get_stats(const mf_fe3d *fe, mf_fe3d_stats *s) {
 int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent) {
   double t0 = mf_clock_seconds();
   double Bv[3] = {B * fe->field_dir[0], B * fe->field_dir[1], B * fe->field_dir[2]};
-  double g[3] = {fe->load * fe->gravity[0], fe->load * fe->gravity[1], fe->load * fe->gravity[2]};
+  double g[3];
+  fe3d_gravity_vector(fe, g);
   double Ke[FE3D_NU * FE3D_NU];
   int rc = 0;
   *E = 0.0;
@@ -288,7 +302,8 @@ int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, 
         X[a][c] = fe->X[3 * n[a] + c];
         x[a][c] = X[a][c] + u[3 * n[a] + c];
       }
-    rc = fe3d_element(&fe->mat[fe->emat[e]], (const double(*)[3])X, (const double(*)[3])x, Bv, fe->opt.follow, g, &Ee,
+    fe3d_material tmp;
+    rc = fe3d_element(fe3d_element_material(fe, e, &tmp), (const double(*)[3])X, (const double(*)[3])x, Bv, fe->opt.follow, g, &Ee,
                       Re, tangent ? Ke : NULL);
     if (rc) break;
     *E += Ee;

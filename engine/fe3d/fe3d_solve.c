@@ -201,6 +201,7 @@ static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int 
   r->tip[2 * row] = tip[0];
   r->tip[2 * row + 1] = tip[1];
   r->tip_angle[row] = ang;
+  if (fe->n_creases > 0) fe3d_fold(fe, x, r->fold + (size_t)row * fe->n_creases);
   r->min_eig[row] = NAN;
   r->n_negative[row] = c->neg;
   r->iterations[row] = iters;
@@ -222,7 +223,10 @@ static void sweep_problem(sweep3 *c, const double *B, int n, mf_sweep_problem *p
   pb->nx = fe->n_state;
   pb->ctx = c;
   pb->set_load = set_load;
-  pb->ramp = fe->gravity[0] != 0.0 || fe->gravity[1] != 0.0 || fe->gravity[2] != 0.0;
+  double g[3];
+  fe->load = 1.0;
+  fe3d_gravity_vector(fe, g);
+  pb->ramp = g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0;
   pb->equilibrate = sweep_equilibrate;
   pb->judge = sweep_judge;
   pb->trial_accept = sweep_accept;
@@ -245,7 +249,7 @@ int mf_fe3d_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, 
   mf_sweep_stats st = {0, 0, 0};
   MF_CHECK(fe && out && n >= 0 && (n == 0 || B), MF_ERR_USAGE, "mf_fe3d_solve: bad arguments");
   *out = NULL;
-  MF_CALL_GOTO(mf_result_create(n, 0, fe->n_state, 0, 0, &r));
+  MF_CALL_GOTO(mf_result_create(n, fe->n_creases, fe->n_state, 0, 0, &r));
   MF_MALLOC_GOTO(x, fe->n_state, double);                                /* the rest state */
   sweep_problem(&c, B, n, &pb);
   err = mf_cont_sweep(&pb, x, B, n, progress, ctx, r, &st);

@@ -14,7 +14,9 @@
 
 #include "mf_private.h"
 
+#include "mf_effects.h"
 #include "mf_engine.h"
+#include "mf_shape.h"
 #include "mf_mesh3d.h"
 #include "mf_pattern.h"
 
@@ -61,6 +63,21 @@ int mf_fe3d_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, 
 /** Total energy E (J) and gradient g [3 n_nodes] (N; fixed DoFs included, may be NULL) at field B
  *  (T) and displacement u [3 n_nodes]. FE3D_INVERTED (16) when an element inverts. */
 int mf_fe3d_energy(mf_fe3d *fe, double B, const double *u, double *E, double *g);
+
+/** The model's parameters (mf_model_get_param's "E", "M", "g" and the effects', resolved by the
+ *  facade); as the 2D FE engine: E scales the substrate's moduli, M every remanence by a common
+ *  factor. */
+int mf_fe3d_get_param(const mf_fe3d *fe, const mf_param_ref *p, double *value);
+int mf_fe3d_set_param(mf_fe3d *fe, const mf_param_ref *p, double value);
+
+/** The shape view of row `row` (pictures): the substrate's mid-line at z = 0, the patches'
+ *  corners and arrows in the section z = 0, in the 2D engines' frame (relative to the start's
+ *  mid-thickness). p: the model's pattern. *out: mf_shape_free. */
+int mf_fe3d_shape(const mf_fe3d *fe, const mf_pattern *p, const mf_result *r, int row, mf_shape *out);
+/** Fields of row `row` for VTU (mf_fe3d_fields in mf_engine.h). */
+int mf_fe3d_get_fields(const mf_fe3d *fe, const mf_result *r, int row, mf_fe3d_fields *out);
+/** Number of creases with a fold observable (the pattern's creases when it has patches, else 0). */
+int mf_fe3d_n_creases(const mf_fe3d *fe);
 
 /** Number of state doubles (3 n_nodes). */
 int mf_fe3d_n_state(const mf_fe3d *fe);

@@ -21,3 +21,14 @@ set_tests_properties(fe3d.rod PROPERTIES LABELS "validation;fe;slow" TIMEOUT 600
 # the clamp's Poisson restraint at nu = 0.45: stiffer than the elastica by an end effect that halves as L/h doubles
 add_test(NAME fe3d.clamp_restraint COMMAND test_fe3d_rod clamp)
 set_tests_properties(fe3d.clamp_restraint PROPERTIES LABELS "validation;fe;slow" TIMEOUT 300)
+
+# the 3D engine through mf_model: the facade's choice, parameters and views; a wide strip vs the 2D plane-strain FE
+add_executable(test_fe3d_strips test_fe3d_strips.c)
+target_link_libraries(test_fe3d_strips PRIVATE magfold_lib)
+target_include_directories(test_fe3d_strips PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_options(test_fe3d_strips PRIVATE ${MF_C_WARNINGS})
+target_compile_definitions(test_fe3d_strips PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME fe3d.facade COMMAND test_fe3d_strips facade)
+set_tests_properties(fe3d.facade PROPERTIES LABELS "fe;unit")
+add_test(NAME fe3d.wide_strip COMMAND test_fe3d_strips wide)
+set_tests_properties(fe3d.wide_strip PROPERTIES LABELS "validation;fe;slow" TIMEOUT 900)

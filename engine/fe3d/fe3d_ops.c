@@ -1,0 +1,136 @@
+/* The 3D FE engine behind mf_model (`--engine fe --dim 3`): the strip meshed in 10-node
+ * tetrahedra (pattern/mf_mesh3d.h), solved by mf_fe3d (fe3d_model.c, fe3d_solve.c), its views
+ * (fe3d_observe.c). docs/fe3d.md.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "fe3d_internal.h"
+#include "../mf_engine_impl.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* the engine's state: the solver, its mesh's element size, the model's pattern (valid for the
+ * engine's lifetime) */
+typedef struct {
+  mf_fe3d *fe;
+  const mf_pattern *p;
+  double h;             /* m: the mesher's element size */
+  double mesh_seconds;
+} fe3d_engine;
+
+/* strips with a clamped start and a free end, the energy method, a field sweep */
+static int fe3d_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
+  const char *src = mf_pattern_source(p);
+  if (mf_pattern_sheet(p)) {
+    snprintf(why, n, "%s: the 3D FE engine takes strips only so far; a sheet pattern is solved by the sheet "
+             "(bar-and-hinge) engine (leave out --engine fe)", src);
+    return 0;
+  }
+  if (o->fe_method == MF_FE_MSS) {
+    snprintf(why, n, "%s: --method mss is 2D only (the 3D FE engine uses the energy method, --method zeeman)", src);
+    return 0;
+  }
+  if (o->fe_plane_stress) {
+    snprintf(why, n, "%s: --plane stress is a 2D section's assumption; with --dim 3 the strip's width is meshed", src);
+    return 0;
+  }
+  if (o->arc_length) {
+    snprintf(why, n, "%s: the 3D FE engine does not trace arc-length paths yet (--dim 2 does)", src);
+    return 0;
+  }
+  if (o->fe_mesh) {
+    snprintf(why, n, "%s: a 2D mesh cannot be given to the 3D FE engine", src);
+    return 0;
+  }
+  const mf_supports *s = mf_pattern_supports(p);
+  if (!s->clamp_start || s->clamp_end || s->displace) {
+    snprintf(why, n, "%s: the 3D FE engine takes a strip clamped at its start with a free end (no end supports yet)", src);
+    return 0;
+  }
+  return 1;
+}
+
+static int fe3d_ops_create(const mf_model *m, void **impl) {
+  int err = 0;
+  fe3d_engine *en = NULL;
+  mf_mesh3d *mesh = NULL;
+  mf_mesh3d_options mo;
+  mf_mesh3d_info info;
+  mf_fe3d_options fo;
+  MF_MALLOC_GOTO(en, 1, fe3d_engine);
+  mf_mesh3d_options_default(&mo);
+  if (m->opt.fe_layers > 0) mo.layers = m->opt.fe_layers;
+  if (m->opt.fe3d_size > 0) mo.h = m->opt.fe3d_size;
+  MF_CALL_GOTO(mf_mesh3d_build(m->pattern, &mo, &mesh, &info));
+  mf_fe3d_options_default(&fo);
+  fo.follow = m->opt.fe_follow != 0;
+  MF_CALL_GOTO(mf_fe3d_create(m->pattern, mesh, &fo, &en->fe));
+  en->p = m->pattern;
+  en->h = info.h;
+  en->mesh_seconds = info.seconds;
+  *impl = en;
+  en = NULL;
+done:
+  mf_mesh3d_destroy(&mesh);
+  if (en) mf_free(en);
+  return err;
+}
+
+static void fe3d_ops_destroy(void **impl) {
+  fe3d_engine *en = *impl;
+  if (!en) return;
+  mf_fe3d_destroy(&en->fe);
+  mf_free(en);
+  *impl = NULL;
+}
+
+static int fe3d_ops_solve(void *impl, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out) {
+  return mf_fe3d_solve(((fe3d_engine *)impl)->fe, B, n, progress, ctx, out);
+}
+static int fe3d_ops_n_creases(const void *impl) { return mf_fe3d_n_creases(((const fe3d_engine *)impl)->fe); }
+static int fe3d_ops_n_state(const void *impl) { return mf_fe3d_n_state(((const fe3d_engine *)impl)->fe); }
+static int fe3d_ops_has_force(const void *impl) { (void)impl; return 0; }
+static int fe3d_ops_get_param(const void *impl, const mf_param_ref *p, double *value) {
+  return mf_fe3d_get_param(((const fe3d_engine *)impl)->fe, p, value);
+}
+static int fe3d_ops_set_param(void *impl, const mf_param_ref *p, double value) {
+  return mf_fe3d_set_param(((fe3d_engine *)impl)->fe, p, value);
+}
+static int fe3d_ops_shape(const void *impl, const mf_result *r, int row, mf_shape *out) {
+  const fe3d_engine *en = impl;
+  return mf_fe3d_shape(en->fe, en->p, r, row, out);
+}
+static int fe3d_ops_fields(const void *impl, const mf_result *r, int row, mf_fe3d_fields *out) {
+  return mf_fe3d_get_fields(((const fe3d_engine *)impl)->fe, r, row, out);
+}
+
+static int fe3d_ops_summary(const void *impl, char *line, size_t n) {
+  const fe3d_engine *en = impl;
+  mf_fe3d_stats s;
+  mf_fe3d_get_stats(en->fe, &s);
+  snprintf(line, n, "3D FE: %d TET10 elements (h = %.3g mm, meshed in %.2f s), %ld DoFs (%ld free); %ld Newton iterations, "
+           "%ld factorizations (%ld shifted); assembly %.2f s, factorization %.2f s, solves %.2f s; L has %ld nonzeros",
+           s.n_elem, 1e3 * en->h, en->mesh_seconds, s.dofs, s.free_dofs, s.newton_iters, s.factorizations, s.shifted,
+           s.t_assemble, s.t_factor, s.t_solve, s.nnz_L);
+  return 0;
+}
+
+const mf_engine_ops mf_fe3d_ops = {
+    .name = "fe3d",
+    .label = "fe --dim 3",
+    .title = "FE 3D",
+    .accepts = fe3d_accepts,
+    .effects = MF_EFFECT_BIT(MF_EFFECT_GRAVITY) | MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) |
+               MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .create = fe3d_ops_create,
+    .destroy = fe3d_ops_destroy,
+    .solve = fe3d_ops_solve,
+    .n_creases = fe3d_ops_n_creases,
+    .n_state = fe3d_ops_n_state,
+    .has_force = fe3d_ops_has_force,
+    .get_param = fe3d_ops_get_param,
+    .set_param = fe3d_ops_set_param,
+    .shape = fe3d_ops_shape,
+    .fields3d = fe3d_ops_fields,
+    .summary = fe3d_ops_summary,
+};

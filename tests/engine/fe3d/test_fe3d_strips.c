@@ -1,0 +1,162 @@
+/* The 3D FE engine through mf_model (`--engine fe --dim 3`) against the 2D FE engine.
+ *
+ *   facade  the engine chosen by the options, its parameters (E, M, g) and views (shape,
+ *           fields, summary), the options it refuses (unit)
+ *   wide    a wide clamped strip (w = 20 h, L = 20 h, nu = 0.3, magnetized along its axis, field
+ *           across) against the 2D plane-strain FE at the same fields: tip y within 2 %
+ *
+ * Why the wide strip is near plane strain and not exactly: a plate bent to a radius R stays
+ * cylindrical (plane strain: modulus E / (1 - nu^2)) over its interior when Searle's parameter
+ * w^2 / (R h) is large; within a distance of about sqrt(R h) of its free edges it curves
+ * anticlastically, as a beam (modulus E). Here w^2 / (R h) is about 20 at the smallest field
+ * (R ~ 1.5 L), so the edges soften the strip by a fraction of the 1 - (1 - nu^2) = 9 % between
+ * the two moduli; the test states the measured difference and holds it to the issue's 2 %.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mf_engine.h"
+#include "mf_pattern.h"
+#include "build_pattern.h"
+#include "test_util.h"
+
+/* ---------------------------------------------------------------- facade */
+
+static void test_facade(void) {
+  double L = 8e-3, h = 1e-3, w = 2e-3, E = 9e5, M = 1e5, md[2] = {1, 0}, fd[2] = {0, 1};
+  mf_pattern *p = build_bare_strip(MF_MAT_NEO_HOOKEAN, E, 0.3, M, md, L, h, w, fd);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.dim = 3;
+  o.fe_layers = 1;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  int rc = mf_model_create(p, &o, &m);
+  CHECK(rc == 0, "create: %s", mf_error_last()->msg);
+  if (rc) goto done;
+  CHECK(strcmp(mf_model_engine_title(m), "FE 3D") == 0, "engine title %s", mf_model_engine_title(m));
+  double v = 0;
+  CHECK(mf_model_get_param(m, "E", &v) == 0 && fabs(v - E) < 1e-9 * E, "E = %g", v);
+  CHECK(mf_model_get_param(m, "M", &v) == 0 && fabs(v - M) < 1e-9 * M, "M = %g", v);
+  /* Lambda = 12 M B L^2 / (E h^2) = 1: the tip y/L near the elastica's 0.3017 on this short,
+   * coarse rod (L/h = 8: shear and the clamp's end effect, a few %) */
+  double B[2] = {0.0, E * h * h / (12.0 * M * L * L)};
+  rc = mf_model_solve(m, B, 2, NULL, NULL, &r);
+  CHECK(rc == 0 && r && r->n_rows == 2, "solve: %s", mf_error_last()->msg);
+  if (rc) goto done;
+  double y1 = r->tip[3] / L;
+  printf("facade: Lambda = 1 on a coarse L/h = 8 rod: tip y/L = %.4f (elastica 0.3017)\n", y1);
+  CHECK(fabs(y1 - 0.3017) < 0.05 * 0.3017, "tip y/L %.4f within 5 %% of the elastica on a short rod", y1);
+  /* M doubled: the same as the field doubled (the Zeeman energy is M B) */
+  mf_result *r2 = NULL;
+  CHECK(mf_model_set_param(m, "M", 2 * M) == 0, "set M");
+  double Bh[2] = {0.0, 0.5 * B[1]};
+  rc = mf_model_solve(m, Bh, 2, NULL, NULL, &r2);
+  CHECK(rc == 0 && r2 && fabs(r2->tip[3] - r->tip[3]) < 1e-6 * L, "M x 2 at B / 2: tip y %.9g vs %.9g", r2 ? r2->tip[3] : NAN,
+        r->tip[3]);
+  mf_result_destroy(&r2);
+  /* the views */
+  mf_shape s;
+  CHECK(mf_model_shape(m, r, 1, &s) == 0, "shape: %s", mf_error_last()->msg);
+  if (s.n_center > 1) {
+    const double *c = s.center + 2 * (s.n_center - 1);
+    printf("facade: shape end (%.4g, %.4g) mm vs tip (%.4g, %.4g) mm\n", 1e3 * c[0], 1e3 * c[1], 1e3 * r->tip[2], 1e3 * r->tip[3]);
+    /* the mid-line's end is the end face's centre point; the tip is the face's area mean: equal
+     * to the face's curvature (its deformation is nearly affine) */
+    CHECK(fabs(c[0] - r->tip[2]) < 2e-3 * L && fabs(c[1] - r->tip[3]) < 2e-3 * L, "shape end vs tip");
+    CHECK(fabs(s.center[0]) < 1e-12 && fabs(s.center[1]) < 1e-12, "shape starts at the clamp (%.2e, %.2e)", s.center[0],
+          s.center[1]);
+  }
+  mf_shape_free(&s);
+  mf_fe3d_fields f;
+  memset(&f, 0, sizeof f);
+  CHECK(mf_model_fields3d(m, r, 1, &f) == 0 && f.n_elements > 0, "fields: %s", mf_error_last()->msg);
+  int nfix = 0;
+  for (int i = 0; i < f.n_nodes; ++i) nfix += f.fixed[i];
+  double smax = 0;
+  for (int e = 0; e < f.n_elements; ++e) smax = fmax(smax, fabs(f.sigma[9 * e]));
+  /* the root's bending stress: 6 M_b / (w h^2) with the magnetic couple M_b = M B w h L (F-based
+   * energy: a tip load M A B; at the root M_b = M A B times the lever arm, x_tip ~ L) */
+  double sig_beam = 6.0 * M * B[1] * w * h * (r->tip[2]) / (w * h * h);
+  printf("facade: fields: %d nodes (%d fixed), %d elements, max |sigma_xx| %.3g kPa (root beam stress %.3g kPa)\n", f.n_nodes,
+         nfix, f.n_elements, 1e-3 * smax, 1e-3 * sig_beam);
+  CHECK(nfix > 0 && smax > 0.3 * sig_beam && smax < 3.0 * sig_beam, "stress at the scale of the root's bending stress");
+  mf_fe3d_fields_free(&f);
+  char line[512];
+  CHECK(mf_model_summary(m, line, sizeof line) == 0 && strstr(line, "TET10"), "summary");
+  printf("facade: %s\n", line);
+  mf_model_destroy(&m);
+  /* refused: plane stress, the Maxwell-stress method, arc-length, a sheet */
+  int refused = 0;
+  for (int k = 0; k < 3; ++k) {
+    mf_model_options b = o;
+    if (k == 0) b.fe_plane_stress = 1;
+    if (k == 1) b.fe_method = MF_FE_MSS;
+    if (k == 2) b.arc_length = 1;
+    refused += mf_model_create(p, &b, &m) == MF_ERR_INPUT;
+    mf_model_destroy(&m);
+  }
+  CHECK(refused == 3, "plane stress, mss, arc-length refused (%d of 3)", refused);
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
+/* ---------------------------------------------------------------- wide strip vs plane strain */
+
+static int solve_tips(const mf_pattern *p, const mf_model_options *o, const double *B, int n, double *y, double *secs) {
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double t0 = mf_clock_seconds();
+  int rc = mf_model_create(p, o, &m);
+  if (!rc) rc = mf_model_solve(m, B, n, NULL, NULL, &r);
+  if (!rc)
+    for (int k = 0; k < n; ++k) y[k] = r->tip[2 * k + 1];
+  if (!rc && o->dim == 3) {
+    char line[512];
+    if (mf_model_summary(m, line, sizeof line) == 0) printf("wide: %s\n", line);
+  }
+  *secs = mf_clock_seconds() - t0;
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  return rc;
+}
+
+static void test_wide(void) {
+  double h = 1e-3, L = 20 * h, w = 20 * h, nu = 0.3, E = 7.8e5, M = 1e5, md[2] = {1, 0}, fd[2] = {0, 1};
+  const double Lam[3] = {1, 2, 5};
+  double B[3], y2[3], y3[3], t2, t3;
+  for (int k = 0; k < 3; ++k) B[k] = Lam[k] * E * h * h / (12.0 * M * L * L);  /* the beam's Lambda (modulus E) */
+  mf_pattern *p = build_bare_strip(MF_MAT_NEO_HOOKEAN, E, nu, M, md, L, h, w, fd);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;                            /* 2D: plane strain, the default mesh */
+  int rc = solve_tips(p, &o, B, 3, y2, &t2);
+  CHECK(rc == 0, "2D plane strain: %s", mf_error_last()->msg);
+  o.dim = 3;
+  o.fe_layers = getenv("MF_LAYERS") ? atoi(getenv("MF_LAYERS")) : 1;
+  rc = rc ? rc : solve_tips(p, &o, B, 3, y3, &t3);
+  CHECK(rc == 0, "3D: %s", mf_error_last()->msg);
+  if (rc) goto done;
+  printf("wide strip w = 20 h, L = 20 h, nu = %.2f: 2D plane strain %.1f s, 3D (%d layer%s) %.1f s\n", nu, t2, o.fe_layers,
+         o.fe_layers == 1 ? "" : "s", t3);
+  printf("  Lambda (E)   y/L 2D plane strain   y/L 3D      3D vs 2D\n");
+  for (int k = 0; k < 3; ++k) {
+    double d = (y3[k] - y2[k]) / y2[k];
+    printf("  %5.1f        %.5f              %.5f     %+.2f %%\n", Lam[k], y2[k] / L, y3[k] / L, 100 * d);
+    CHECK(fabs(d) < 0.02, "Lambda %g: 3D vs plane strain %.2f %% (within 2 %%)", Lam[k], 100 * d);
+  }
+done:
+  mf_pattern_destroy(&p);
+}
+
+int main(int argc, char **argv) {
+  const char *which = argc > 1 ? argv[1] : "all";
+  if (!strcmp(which, "facade") || !strcmp(which, "all")) test_facade();
+  if (!strcmp(which, "wide") || !strcmp(which, "all")) test_wide();
+  return TEST_DONE();
+}
