@@ -3,14 +3,16 @@
  *   facade  the engine chosen by the options, its parameters (E, M, g) and views (shape,
  *           fields, summary), the options it refuses (unit)
  *   wide    a wide clamped strip (w = 20 h, L = 20 h, nu = 0.3, magnetized along its axis, field
- *           across) against the 2D plane-strain FE at the same fields: tip y within 2 %
+ *           across) against the 2D plane-strain FE at the same fields, Lambda = 0.2, 1, 2, 5
+ *           (the beam's Lambda = 12 M B L^2 / (E h^2)): tip y within 2 % for Lambda >= 1; softer
+ *           than plane strain by less and less as the field grows, never by the beam's 9.9 %
  *
  * Why the wide strip is near plane strain and not exactly: a plate bent to a radius R stays
  * cylindrical (plane strain: modulus E / (1 - nu^2)) over its interior when Searle's parameter
- * w^2 / (R h) is large; within a distance of about sqrt(R h) of its free edges it curves
- * anticlastically, as a beam (modulus E). Here w^2 / (R h) is about 20 at the smallest field
- * (R ~ 1.5 L), so the edges soften the strip by a fraction of the 1 - (1 - nu^2) = 9 % between
- * the two moduli; the test states the measured difference and holds it to the issue's 2 %.
+ * w^2 / (R h) is large; within a distance of order sqrt(R h) of its free edges it curves
+ * anticlastically, as a beam (modulus E). The edge zones' share of the width falls as the
+ * curvature grows, so the 3D strip is softer than plane strain at small fields (towards the
+ * beam's 1 / (1 - nu^2) - 1 = 9.9 % as B -> 0) and approaches it at large ones.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -128,28 +130,37 @@ static int solve_tips(const mf_pattern *p, const mf_model_options *o, const doub
 
 static void test_wide(void) {
   double h = 1e-3, L = 20 * h, w = 20 * h, nu = 0.3, E = 7.8e5, M = 1e5, md[2] = {1, 0}, fd[2] = {0, 1};
-  const double Lam[3] = {1, 2, 5};
-  double B[3], y2[3], y3[3], t2, t3;
-  for (int k = 0; k < 3; ++k) B[k] = Lam[k] * E * h * h / (12.0 * M * L * L);  /* the beam's Lambda (modulus E) */
+  const double Lam[4] = {0.2, 1, 2, 5};
+  double B[4], y2[4], y3[4], d[4], t2, t3;
+  for (int k = 0; k < 4; ++k) B[k] = Lam[k] * E * h * h / (12.0 * M * L * L);  /* the beam's Lambda (modulus E) */
   mf_pattern *p = build_bare_strip(MF_MAT_NEO_HOOKEAN, E, nu, M, md, L, h, w, fd);
   mf_model_options o;
   mf_model_options_default(&o);
   o.engine = MF_ENGINE_FE;                            /* 2D: plane strain, the default mesh */
-  int rc = solve_tips(p, &o, B, 3, y2, &t2);
+  int rc = solve_tips(p, &o, B, 4, y2, &t2);
   CHECK(rc == 0, "2D plane strain: %s", mf_error_last()->msg);
   o.dim = 3;
   o.fe_layers = getenv("MF_LAYERS") ? atoi(getenv("MF_LAYERS")) : 1;
-  rc = rc ? rc : solve_tips(p, &o, B, 3, y3, &t3);
+  rc = rc ? rc : solve_tips(p, &o, B, 4, y3, &t3);
   CHECK(rc == 0, "3D: %s", mf_error_last()->msg);
   if (rc) goto done;
   printf("wide strip w = 20 h, L = 20 h, nu = %.2f: 2D plane strain %.1f s, 3D (%d layer%s) %.1f s\n", nu, t2, o.fe_layers,
          o.fe_layers == 1 ? "" : "s", t3);
   printf("  Lambda (E)   y/L 2D plane strain   y/L 3D      3D vs 2D\n");
-  for (int k = 0; k < 3; ++k) {
-    double d = (y3[k] - y2[k]) / y2[k];
-    printf("  %5.1f        %.5f              %.5f     %+.2f %%\n", Lam[k], y2[k] / L, y3[k] / L, 100 * d);
-    CHECK(fabs(d) < 0.02, "Lambda %g: 3D vs plane strain %.2f %% (within 2 %%)", Lam[k], 100 * d);
+  for (int k = 0; k < 4; ++k) {
+    d[k] = (y3[k] - y2[k]) / y2[k];
+    printf("  %5.1f        %.5f              %.5f     %+.2f %%\n", Lam[k], y2[k] / L, y3[k] / L, 100 * d[k]);
   }
+  printf("  (small deflection, beam vs plate: 1 / (1 - nu^2) - 1 = %+.2f %%)\n", 100 * (1 / (1 - nu * nu) - 1));
+  /* the issue's bound where the strip is curved enough to be a plate (Searle's parameter
+   * w^2 / (R h) >~ 20): Lambda >= 1 */
+  for (int k = 1; k < 4; ++k) CHECK(fabs(d[k]) < 0.02, "Lambda %g: 3D vs plane strain %.2f %% (within 2 %%)", Lam[k], 100 * d[k]);
+  /* the anticlastic edges' signature: softer than plane strain, less so as the curvature grows,
+   * and never softer than the beam (modulus E) */
+  for (int k = 0; k < 4; ++k)
+    CHECK(d[k] > 0 && d[k] < 1 / (1 - nu * nu) - 1 && (k == 0 || d[k] < d[k - 1]),
+          "Lambda %g: %.2f %% between plate (0) and beam (%.1f %%), falling with the field", Lam[k], 100 * d[k],
+          100 * (1 / (1 - nu * nu) - 1));
 done:
   mf_pattern_destroy(&p);
 }
