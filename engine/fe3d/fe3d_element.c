@@ -1,5 +1,5 @@
 /* The P2 tetrahedron in displacement form: energy, residual and tangent of the hyperelastic
- * (or linear) material, the Zeeman energy and gravity, by the degree-4 rule (fe3d_shape.c).
+ * (or linear) material, the Zeeman energy and gravity, by the element's rule (fe3d_shape.c, degree 5).
  *   E = sum_q [W(F) + W_zeeman(F) - rho g.x] w_q det(dX/dxi)
  *   R_(a i) = sum_q [P_ij dN_a/dX_j - rho g_i N_a] w_q det
  *   K_(a i)(b k) = sum_q A_ijkl dN_a/dX_j dN_b/dX_l w_q det
@@ -28,7 +28,8 @@ static int reference_gradients(const double X[FE3D_NN][3], const double dNr[FE3D
   return 0;
 }
 
-/* K += B^T A B w: K_(a i)(b k) += A_ijkl dN_a,j dN_b,l w */
+/* K += B^T A B w: K_(a i)(b k) += A_ijkl dN_a,j dN_b,l w, the blocks b >= a only (K is symmetric:
+ * A has the major symmetry A_ijkl = A_klij); mirror_tangent fills the rest once per element */
 static void add_tangent(const double A[81], const double dNX[FE3D_NN][3], double w, double *K) {
   for (int a = 0; a < FE3D_NN; ++a)
     for (int i = 0; i < 3; ++i) {
@@ -39,10 +40,16 @@ static void add_tangent(const double A[81], const double dNX[FE3D_NN][3], double
           Ab[k][l] = (Ar[0] * dNX[a][0] + Ar[9] * dNX[a][1] + Ar[18] * dNX[a][2]) * w;
         }
       double *row = K + (size_t)(3 * a + i) * FE3D_NU;
-      for (int b = 0; b < FE3D_NN; ++b)
+      for (int b = a; b < FE3D_NN; ++b)
         for (int k = 0; k < 3; ++k)
           row[3 * b + k] += Ab[k][0] * dNX[b][0] + Ab[k][1] * dNX[b][1] + Ab[k][2] * dNX[b][2];
     }
+}
+
+/* the blocks b < a of K from the blocks a < b */
+static void mirror_tangent(double *K) {
+  for (int r = 0; r < FE3D_NU; ++r)
+    for (int c = 3 * (r / 3 + 1); c < FE3D_NU; ++c) K[(size_t)c * FE3D_NU + r] = K[(size_t)r * FE3D_NU + c];
 }
 
 int fe3d_element(const fe3d_material *m, const double X[FE3D_NN][3], const double x[FE3D_NN][3], const double B[3],
@@ -77,5 +84,6 @@ int fe3d_element(const fe3d_material *m, const double X[FE3D_NN][3], const doubl
                            m->rho * g[i] * N[a]) * w;
     if (K) add_tangent(A, dNX, w, K);
   }
+  if (K) mirror_tangent(K);
   return 0;
 }

@@ -16,10 +16,11 @@
 
 #define FE3D_NN 10               /* nodes of the quadratic tetrahedron */
 #define FE3D_NU 30               /* displacement DoFs per element */
-#define FE3D_QU 4                /* Gauss-Legendre points along the collapsed x direction */
-#define FE3D_QV 3                /* ... y */
-#define FE3D_QW 3                /* ... z */
-#define FE3D_NQ (FE3D_QU * FE3D_QV * FE3D_QW) /* 36 points, exact to degree 4 */
+#define FE3D_NQ 14               /* points of the element's rule (symmetric, degree 5) */
+#define FE3D_QU 4                /* the collapsed degree-4 rule (fe3d_tet_rule(4, 3, 3), 36 points): */
+#define FE3D_QV 3                /*   Gauss-Legendre points along the collapsed x, y, z directions; */
+#define FE3D_QW 3                /*   kept as an independent, generated check of the rule above */
+#define FE3D_NQ_COLLAPSED (FE3D_QU * FE3D_QV * FE3D_QW)
 #define FE3D_GL_MAX 16           /* largest Gauss-Legendre rule fe3d_gauss_legendre makes */
 
 /** Status (positive, like mf_status) of a material or element evaluation: J = det F <= 0 or not
@@ -59,7 +60,9 @@ void fe3d_gauss_legendre(int n, double *x, double *w);
  *  (1 - u)^2 (1 - v), all positive, summing to 1/6. q [nu nv nw][4] = (xi, eta, zeta, weight).
  *  Exact for total degree d when 2 nu - 1 >= d + 2, 2 nv - 1 >= d + 1, 2 nw - 1 >= d. */
 void fe3d_tet_rule(int nu, int nv, int nw, double (*q)[4]);
-/** The element's rule: fe3d_tet_rule(FE3D_QU, FE3D_QV, FE3D_QW), degree 4. q [FE3D_NQ][4]. */
+/** The element's rule: the symmetric 14-point rule of degree 5 (Witherden & Vincent 2015; orbits
+ *  S31, S31, S22 of the barycentric coordinates; fe3d_shape.c), positive weights summing to 1/6,
+ *  every point inside. q [FE3D_NQ][4] = (xi, eta, zeta, weight). */
 void fe3d_quadrature(double q[FE3D_NQ][4]);
 
 /** Energy density (J/m^3, per reference volume) of material m at F [9], first Piola stress

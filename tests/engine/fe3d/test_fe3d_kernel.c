@@ -1,6 +1,7 @@
 /* 3D FE kernel tests (engine/fe3d/). Usage: test_fe3d_kernel GROUP
  *   shape      P2 tetrahedron: partition of unity, Kronecker property, derivatives vs FD, VTK order
- *   quadrature collapsed rule: positive weights, every monomial of degree <= 4 exact
+ *   quadrature the 14-point rule: positive weights, points inside, every monomial of degree <= 5 exact,
+ *              degree 6 not; the collapsed 36-point rule (the generator) to degree 4
  *   material   P vs FD of W, A vs FD of P (hyperelastic NH/MR, linear, mixed and displacement
  *              forms), Zeeman (F- and R-based), J -> 0 and inverted F, small-strain limit
  *   element    residual vs FD of the energy, tangent vs FD of the residual, objectivity
@@ -109,22 +110,39 @@ static double monomial_error(const double (*q)[4], int nq, int d) {
   return e;
 }
 
-static void test_quadrature(void) {
-  double q[FE3D_NQ][4], wmin = 1.0, wsum = 0.0, emax = 0.0;
-  int inside = 1;
-  fe3d_quadrature(q);
-  for (int k = 0; k < FE3D_NQ; ++k) {
-    wmin = fmin(wmin, q[k][3]);
+/* min weight, |sum w - 1/6| and whether every point is strictly inside the tetrahedron */
+static void rule_bounds(const double (*q)[4], int nq, double *wmin, double *wsum_err, int *inside) {
+  double wsum = 0.0;
+  *wmin = 1.0;
+  *inside = 1;
+  for (int k = 0; k < nq; ++k) {
+    *wmin = fmin(*wmin, q[k][3]);
     wsum += q[k][3];
-    if (!(q[k][0] > 0 && q[k][1] > 0 && q[k][2] > 0 && q[k][0] + q[k][1] + q[k][2] < 1)) inside = 0;
+    if (!(q[k][0] > 0 && q[k][1] > 0 && q[k][2] > 0 && q[k][0] + q[k][1] + q[k][2] < 1)) *inside = 0;
   }
-  for (int d = 0; d <= 4; ++d) emax = fmax(emax, monomial_error((const double (*)[4])q, FE3D_NQ, d));
-  double e5 = monomial_error((const double (*)[4])q, FE3D_NQ, 5);
-  printf("quadrature: %d points, min weight %.3e, |sum w - 1/6| %.2e, degree <= 4 max rel error %.2e, degree 5 %.2e\n",
-         FE3D_NQ, wmin, fabs(wsum - 1.0 / 6.0), emax, e5);
-  CHECK(wmin > 0.0 && inside, "weights positive (%g) and points inside", wmin);
-  CHECK(emax < 1e-13, "degree <= 4 monomials: rel error %.3g", emax);
-  CHECK(e5 > 1e-8, "the rule is not exact at degree 5 (%.3g): the stated degree is the true one", e5);
+  *wsum_err = fabs(wsum - 1.0 / 6.0);
+}
+
+/* a rule claimed exact to degree deg: every monomial up to deg exact, degree deg + 1 not */
+static void check_rule_degree(const char *name, const double (*q)[4], int nq, int deg) {
+  double wmin, werr, emax = 0.0;
+  int inside;
+  rule_bounds(q, nq, &wmin, &werr, &inside);
+  for (int d = 0; d <= deg; ++d) emax = fmax(emax, monomial_error(q, nq, d));
+  double enext = monomial_error(q, nq, deg + 1);
+  printf("quadrature, %s: %d points, min weight %.3e, |sum w - 1/6| %.2e, degree <= %d max rel error %.2e, degree %d %.2e\n",
+         name, nq, wmin, werr, deg, emax, deg + 1, enext);
+  CHECK(wmin > 0.0 && inside, "%s: weights positive (%g) and points inside", name, wmin);
+  CHECK(emax < 1e-13, "%s: degree <= %d monomials: rel error %.3g", name, deg, emax);
+  CHECK(enext > 1e-8, "%s: not exact at degree %d (%.3g): the stated degree is the true one", name, deg + 1, enext);
+}
+
+static void test_quadrature(void) {
+  double q[FE3D_NQ][4], qc[FE3D_NQ_COLLAPSED][4];
+  fe3d_quadrature(q);
+  check_rule_degree("element rule", (const double (*)[4])q, FE3D_NQ, 5);
+  fe3d_tet_rule(FE3D_QU, FE3D_QV, FE3D_QW, qc);
+  check_rule_degree("collapsed 4x3x3", (const double (*)[4])qc, FE3D_NQ_COLLAPSED, 4);
   /* the generator at other sizes: 5 x 5 x 5 is exact to degree 8 (2 5 - 1 >= d + 2) */
   static double q5[125][4];
   fe3d_tet_rule(5, 5, 5, q5);
@@ -597,7 +615,7 @@ static void test_patch(void) {
   CHECK(nused == b.nn, "box: %d of %d nodes used", nused, b.nn);
   free(used);
   /* gravity: exact on the straight-sided box (X det J0 of degree 1); on the curved one below X is
-   * quadratic in xi and det J0 cubic, degree 5, beyond the rule: printed, not checked */
+   * quadratic in xi and det J0 cubic, degree 5: exact by the degree-5 rule as well */
   const double F0[9] = {1.08, 0.12, -0.05, -0.09, 0.96, 0.07, 0.04, -0.06, 1.03};
   double eg_straight = box_gravity_error(&b, F0, L);
   CHECK(eg_straight < 1e-12, "gravity energy of the straight box: rel %.3g", eg_straight);
@@ -609,9 +627,11 @@ static void test_patch(void) {
   fe3d_material m[3];
   mat_init(m);
   static const char *name[3] = {"neo-Hookean", "Mooney-Rivlin", "linear"};
+  double eg_curved = box_gravity_error(&b, F0, L);
   printf("patch gravity: -rho g.F0 int X dV: rel error %.1e straight-sided, %.1e curved (degree-5 integrand)\n",
-         eg_straight, box_gravity_error(&b, F0, L));
-  /* the curved-mesh gravity error is the rule's: int X dV by the 5x5x5 rule (degree 7) is exact */
+         eg_straight, eg_curved);
+  CHECK(eg_curved < 1e-12, "gravity energy of the curved box (degree 5, the rule's degree): rel %.3g", eg_curved);
+  /* int X dV on the curved box by the element's rule and by the 5x5x5 rule (degree 7): both exact */
   {
     static double q5[125][4];
     double q4[FE3D_NQ][4];
@@ -619,8 +639,9 @@ static void test_patch(void) {
     fe3d_quadrature(q4);
     double e4 = box_first_moment_error(&b, (const double (*)[4])q4, FE3D_NQ, L);
     double e7 = box_first_moment_error(&b, (const double (*)[4])q5, 125, L);
-    printf("patch int X dV on the curved box: rel error %.1e (36-point rule), %.1e (125-point rule)\n", e4, e7);
+    printf("patch int X dV on the curved box: rel error %.1e (the element's rule), %.1e (125-point rule)\n", e4, e7);
     CHECK(e7 < 1e-13, "int X dV on the curved box by the degree-7 rule: %.3g", e7);
+    CHECK(e4 < 1e-13, "int X dV on the curved box by the element's rule: %.3g", e4);
   }
   double M[3] = {6e4, 2e4, -4e4}, B[3] = {0.03, -0.02, 0.05}, zero[3] = {0, 0, 0};
   double *R = calloc((size_t)(3 * b.nn), sizeof(double));
