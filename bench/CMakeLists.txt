@@ -36,3 +36,8 @@ target_link_libraries(bench_mss PRIVATE magfold_lib)
 target_include_directories(bench_mss PRIVATE ${CMAKE_SOURCE_DIR}/engine)
 target_compile_options(bench_mss PRIVATE ${MF_C_WARNINGS})
 target_compile_definitions(bench_mss PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# 3D FE engine: the fe3d.rod sweep, LDL^T vs supernodal LL^T, one Newton iteration at ~50k-500k DoFs
+add_executable(bench_fe3d bench_fe3d.c)
+target_link_libraries(bench_fe3d PRIVATE magfold_lib)
+target_include_directories(bench_fe3d PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/tests/common)
+target_compile_options(bench_fe3d PRIVATE ${MF_C_WARNINGS})

@@ -1,4 +1,5 @@
-/* The sparse symmetric kernel on CHOLMOD (sparse.h): pattern, scatter, LDL^T, inertia, solves.
+/* The sparse symmetric kernel on CHOLMOD (sparse.h): pattern, scatter, LDL^T (or a supernodal
+ * LL^T first), inertia, solves.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "sparse.h"
 
@@ -16,7 +17,12 @@ struct mf_sparse {
   cholmod_common cc;         /* this matrix's own CHOLMOD state */
   int cc_started;
   cholmod_sparse *A;         /* upper triangle, sorted, packed */
-  cholmod_factor *L;         /* symbolic after create; numeric after a factorization */
+  cholmod_factor *L;         /* symbolic after create; numeric after a factorization (LLT_FIRST: the supernodal LL^T) */
+  cholmod_factor *Lldl;      /* LLT_FIRST: the simplicial LDL^T of the same ordering (NULL otherwise) */
+  cholmod_factor *cur;       /* the factor the last factorization is in (NULL: none) */
+  double lnz, fl;            /* of the chosen ordering (CHOLMOD's analysis) */
+  int ordering;              /* CHOLMOD_AMD, ... chosen */
+  long n_llt, n_llt_failed, n_ldl;
   int n_elem;
   int *elen;                 /* [n_elem] element lengths */
   size_t *moff;              /* [n_elem + 1] start of element e's elen[e]^2 slots in map */
@@ -136,17 +142,54 @@ done:
   return err;
 }
 
-/* CHOLMOD's symbolic analysis (ordering, elimination tree, column counts), once per pattern */
-static int analyze(mf_sparse *s) {
-  s->cc.supernodal = (s->options & MF_SPARSE_SPD) ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
-  s->cc.final_ll = 0;
+/* LLT_FIRST: CHOLMOD's supernodal switch (flops per nonzero of L; CHOLMOD's default 40). The
+ * 3D tangents of bench_fe3d (P2 strips): supernodal LL^T took 1.3 times the CPU of the simplicial
+ * LDL^T at 78 flops per entry (5.4k DoFs), 0.65-0.8 times at 143 (11k), 0.43 at 307 (40k). */
+#define LLT_SWITCH 100.0
+
+/* one cholmod_analyze(_p) into *L with the settings in s->cc; perm NULL: CHOLMOD's orderings */
+static int analyze_one(mf_sparse *s, int *perm, cholmod_factor **L) {
   long refused = mf_alloc_refused();
-  s->L = cholmod_analyze(s->A, &s->cc);
-  MF_CHECK(s->L != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the %s failed (status %d)", s->name, s->cc.status);
+  *L = perm ? cholmod_analyze_p(s->A, perm, NULL, 0, &s->cc) : cholmod_analyze(s->A, &s->cc);
+  MF_CHECK(*L != NULL, MF_ERR_MEMORY, "CHOLMOD analysis of the %s failed (status %d)", s->name, s->cc.status);
   if (mf_alloc_refused() != refused) { /* an ordering ran out of memory and CHOLMOD took another: still out of memory */
-    cholmod_free_factor(&s->L, &s->cc);
+    cholmod_free_factor(L, &s->cc);
     MF_FAIL(MF_ERR_MEMORY, "CHOLMOD analysis of the %s: out of memory", s->name);
   }
+  return 0;
+}
+
+/* MF_SPARSE_LLT_FIRST: the best of AMD, METIS and nested dissection for a supernodal LL^T (stopping
+ * at the first pivot <= 0) when the factorization has at least LLT_SWITCH flops per nonzero of L,
+ * then the simplicial LDL^T of the same permutation; below that, the simplicial LDL^T alone. */
+static int analyze_llt_first(mf_sparse *s) {
+  s->cc.nmethods = 3;
+  s->cc.method[0].ordering = CHOLMOD_AMD;
+  s->cc.method[1].ordering = CHOLMOD_METIS;
+  s->cc.method[2].ordering = CHOLMOD_NESDIS;
+  s->cc.supernodal = CHOLMOD_AUTO;
+  s->cc.supernodal_switch = LLT_SWITCH;
+  s->cc.quick_return_if_not_posdef = 1;
+  MF_CALL(analyze_one(s, NULL, &s->L));
+  s->ordering = s->cc.method[s->cc.selected].ordering;
+  s->lnz = s->cc.lnz;
+  s->fl = s->cc.fl;
+  if (!s->L->is_super) return 0;                            /* small: L is the simplicial LDL^T */
+  s->cc.nmethods = 1;
+  s->cc.method[0].ordering = CHOLMOD_GIVEN;
+  s->cc.supernodal = CHOLMOD_SIMPLICIAL;
+  return analyze_one(s, s->L->Perm, &s->Lldl);
+}
+
+/* CHOLMOD's symbolic analysis (ordering, elimination tree, column counts), once per pattern */
+static int analyze(mf_sparse *s) {
+  s->cc.final_ll = 0;                                       /* a simplicial factor stays LDL^T */
+  if (s->options & MF_SPARSE_LLT_FIRST) return analyze_llt_first(s);
+  s->cc.supernodal = (s->options & MF_SPARSE_SPD) ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
+  MF_CALL(analyze_one(s, NULL, &s->L));
+  s->ordering = s->cc.method[s->cc.selected].ordering;
+  s->lnz = s->cc.lnz;
+  s->fl = s->cc.fl;
   return 0;
 }
 
@@ -173,6 +216,8 @@ int mf_sparse_create_pattern(int n, int n_elem, const int *elem_ptr, const int *
   mf_sparse *s = NULL;
   MF_CHECK(out && n >= 0 && n_elem >= 0 && (n_elem == 0 || (elem_ptr && elem_len && elem_dof)), MF_ERR_USAGE,
            "mf_sparse_create_pattern: bad arguments");
+  MF_CHECK(!((options & MF_SPARSE_SPD) && (options & MF_SPARSE_LLT_FIRST)), MF_ERR_USAGE,
+           "mf_sparse_create_pattern: MF_SPARSE_SPD and MF_SPARSE_LLT_FIRST exclude each other");
   *out = NULL;
   for (int e = 0; e < n_elem; ++e)
     for (int a = 0; a < elem_len[e]; ++a)
@@ -207,6 +252,7 @@ void mf_sparse_destroy(mf_sparse **ps) {
     cholmod_free_dense(&s->Y, &s->cc);
     cholmod_free_dense(&s->E, &s->cc);
     cholmod_free_factor(&s->L, &s->cc);
+    cholmod_free_factor(&s->Lldl, &s->cc);
     cholmod_free_sparse(&s->A, &s->cc);
     cholmod_finish(&s->cc);
   }
@@ -250,18 +296,18 @@ void mf_sparse_pattern(const mf_sparse *s, const int **Ap, const int **Ai) {
 
 /* ---------------------------------------------------------------- factorization */
 
-/* the inertia of the numeric factor L (the policy in sparse.h) */
+/* the inertia of the numeric factor s->cur (the policy in sparse.h) */
 static void count_pivots(mf_sparse *s) {
-  int n = s->n, minor = (int)s->L->minor;
+  int n = s->n, minor = (int)s->cur->minor;
   s->n_neg = s->n_zero = 0;
   s->first_zero = n;
-  if (s->L->is_ll) {                                        /* LL^T: every computed pivot is > 0 */
+  if (s->cur->is_ll) {                                      /* LL^T: every computed pivot is > 0 */
     s->n_zero = minor < n ? n - minor : 0;
     s->first_zero = minor;
     return;
   }
-  const int *Lp = s->L->p;
-  const double *Lx = s->L->x;
+  const int *Lp = s->cur->p;
+  const double *Lx = s->cur->x;
   for (int j = 0; j < n; ++j) {
     double d = Lx[Lp[j]];
     if (d == 0.0 || !isfinite(d)) {
@@ -272,16 +318,59 @@ static void count_pivots(mf_sparse *s) {
   }
 }
 
-int mf_sparse_factor(mf_sparse *s, double shift) {
+/* the numeric factorization of A + shift I into L (its symbolic kind decides the method) */
+static int factor_into(mf_sparse *s, cholmod_factor *L, double shift) {
   double beta[2] = {shift, 0.0};
-  s->factored = 0;
-  s->n_neg = s->n_zero = s->first_zero = -1;
-  int ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cc);
+  int ok = cholmod_factorize_p(s->A, beta, NULL, 0, L, &s->cc);
   MF_CHECK(s->cc.status != CHOLMOD_OUT_OF_MEMORY, MF_ERR_MEMORY, "out of memory factoring the %s (%d unknowns)",
            s->name, s->n);
   MF_CHECK(ok, MF_ERR_INTERNAL, "CHOLMOD could not factor the %s (status %d)", s->name, s->cc.status);
+  return 0;
+}
+
+int mf_sparse_factor(mf_sparse *s, double shift) {
+  s->factored = 0;
+  s->cur = NULL;
+  s->n_neg = s->n_zero = s->first_zero = -1;
+  cholmod_factor *L = s->L;
+  if (s->Lldl) {
+    MF_CALL(factor_into(s, s->L, shift));
+    if ((int)s->L->minor >= s->n) s->n_llt++;
+    else {                                                  /* a pivot <= 0: the inertia by LDL^T */
+      s->n_llt_failed++;
+      s->n_ldl++;
+      L = s->Lldl;
+      MF_CALL(factor_into(s, L, shift));
+    }
+  } else {
+    MF_CALL(factor_into(s, L, shift));
+    if (s->options & MF_SPARSE_LLT_FIRST) s->n_ldl++;
+  }
+  s->cur = L;
   count_pivots(s);
   s->factored = 1;
+  return 0;
+}
+
+int mf_sparse_factor_posdef(mf_sparse *s, double shift, int *posdef) {
+  MF_CHECK(posdef && (s->options & MF_SPARSE_LLT_FIRST), MF_ERR_USAGE,
+           "%s: mf_sparse_factor_posdef needs MF_SPARSE_LLT_FIRST", s->name);
+  *posdef = 0;
+  if (!s->Lldl) {                                           /* small: the simplicial LDL^T alone */
+    MF_CALL(mf_sparse_factor(s, shift));
+    *posdef = s->n_neg == 0 && s->n_zero == 0;
+    return 0;
+  }
+  s->factored = 0;
+  s->cur = NULL;
+  s->n_neg = s->n_zero = s->first_zero = -1;
+  MF_CALL(factor_into(s, s->L, shift));
+  if ((int)s->L->minor < s->n) { s->n_llt_failed++; return 0; }
+  s->n_llt++;
+  s->cur = s->L;
+  count_pivots(s);
+  s->factored = 1;
+  *posdef = 1;
   return 0;
 }
 
@@ -292,11 +381,23 @@ void mf_sparse_inertia(const mf_sparse *s, int *n_neg, int *n_zero) {
 
 long mf_sparse_nnz_L(const mf_sparse *s) {
   if (!s->factored) return 0;
-  if (s->L->is_super) return (long)s->cc.lnz;
+  if (s->cur->is_super) return (long)s->lnz;
   long lnz = 0;
-  const int *Lnz = s->L->nz;
+  const int *Lnz = s->cur->nz;
   for (int j = 0; j < s->n; ++j) lnz += Lnz[j];
   return lnz;
+}
+
+void mf_sparse_get_info(const mf_sparse *s, mf_sparse_info *info) {
+  memset(info, 0, sizeof *info);
+  info->lnz = s->lnz;
+  info->flops = s->fl;
+  info->peak_bytes = (double)s->cc.memory_usage;
+  info->ordering = s->ordering;
+  info->supernodal = s->factored && s->cur->is_super;
+  info->n_llt = s->n_llt;
+  info->n_llt_failed = s->n_llt_failed;
+  info->n_ldl = s->n_ldl;
 }
 
 /* ---------------------------------------------------------------- solves */
@@ -316,7 +417,7 @@ int mf_sparse_solve(mf_sparse *s, int nrhs, double *b, int ldb) {
   B.x = b;
   B.xtype = CHOLMOD_REAL;
   B.dtype = CHOLMOD_DOUBLE;
-  int ok = cholmod_solve2(CHOLMOD_A, s->L, &B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cc);
+  int ok = cholmod_solve2(CHOLMOD_A, s->cur, &B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cc);
   MF_CHECK(ok || s->cc.status != CHOLMOD_OUT_OF_MEMORY, MF_ERR_MEMORY, "out of memory solving with the %s", s->name);
   MF_CHECK(ok, MF_ERR_INTERNAL, "CHOLMOD could not solve with the %s (status %d)", s->name, s->cc.status);
   const double *x = s->X->x;

@@ -38,7 +38,16 @@ enum {
   MF_SPARSE_SPD = 1,
   /** No scatter map (it takes elem_len^2 ints per element): for callers that place entries
    *  with mf_sparse_add or the pattern; mf_sparse_add_element is then not available. */
-  MF_SPARSE_NO_MAP = 2
+  MF_SPARSE_NO_MAP = 2,
+  /** For tangents that are positive definite most of the time (3D solids): one fill-reducing
+   *  ordering (the best of AMD, METIS and CHOLMOD's nested dissection by the flop count), two
+   *  symbolic analyses of it: a supernodal LL^T (BLAS) and the simplicial LDL^T.
+   *  mf_sparse_factor tries LL^T first and, when it meets a pivot <= 0, factors by LDL^T, whose
+   *  signs give the inertia: the inertia is that of MF_SPARSE_LDL either way (a complete LL^T has
+   *  0 negative and 0 zero pivots). mf_sparse_factor_posdef: the LL^T alone. Small systems (below
+   *  100 flops per nonzero of L, where the supernodal factorization was the slower, sparse.c)
+   *  keep the simplicial LDL^T alone. Not with MF_SPARSE_SPD. */
+  MF_SPARSE_LLT_FIRST = 4
 };
 
 /** The pattern of a symmetric n x n matrix assembled from n_elem elements: element e couples
@@ -70,6 +79,13 @@ double *mf_sparse_values(mf_sparse *s);
  *  numeric factorization ran, singular or not (see mf_sparse_inertia); MF_ERR_MEMORY when
  *  CHOLMOD runs out of memory (no factorization is then held). */
 int mf_sparse_factor(mf_sparse *s, double shift);
+/** MF_SPARSE_LLT_FIRST only: factor A + shift I by the supernodal LL^T alone. *posdef = 1 when
+ *  it completed (the factorization is then held: solves, inertia 0 negative, 0 zero), 0 when a
+ *  pivot was <= 0 (nothing is held: mf_sparse_inertia gives -1, a solve MF_ERR_USAGE). For
+ *  searches that need only "positive definite or not" (the shift of shifted Newton), at the cost of
+ *  the columns up to the failing one. A small system (simplicial LDL^T alone): mf_sparse_factor,
+ *  *posdef = no negative and no zero pivot. 0, MF_ERR_USAGE (another option), MF_ERR_MEMORY. */
+int mf_sparse_factor_posdef(mf_sparse *s, double shift, int *posdef);
 /** Of the last factorization: *n_neg negative and *n_zero zero pivots (header's policy), either
  *  may be NULL. With n_zero == 0, n_neg is the number of negative eigenvalues of A + shift I;
  *  with n_zero > 0 the factorization broke down and n_neg (the negative pivots met) is no inertia.
@@ -77,6 +93,18 @@ int mf_sparse_factor(mf_sparse *s, double shift);
 void mf_sparse_inertia(const mf_sparse *s, int *n_neg, int *n_zero);
 /** Nonzeros of the last factorization's L (0 before one). */
 long mf_sparse_nnz_L(const mf_sparse *s);
+
+/** The factorizations' figures, from CHOLMOD's common (cholmod_common: lnz, fl, memory_usage). */
+typedef struct {
+  double lnz;           /**< nonzeros of L by the chosen ordering (symbolic: no amalgamation zeros) */
+  double flops;         /**< flops of one LL^T by that ordering (CHOLMOD's fl; an LDL^T: fl - n) */
+  double peak_bytes;    /**< peak memory CHOLMOD allocated for this matrix (factors, workspace) */
+  int ordering;         /**< CHOLMOD_AMD (2), CHOLMOD_METIS (3), CHOLMOD_NESDIS (4), ... chosen */
+  int supernodal;       /**< the last factorization was a supernodal LL^T (1) or simplicial (0) */
+  long n_llt, n_llt_failed, n_ldl;  /**< LL^T factorizations completed, LL^T that met a pivot <= 0, LDL^T */
+} mf_sparse_info;
+/** The figures of s (valid after mf_sparse_create_pattern; the counts since then). */
+void mf_sparse_get_info(const mf_sparse *s, mf_sparse_info *info);
 
 /** Solve (A + shift I) X = B with the last factorization, in place: b [ldb nrhs], column k at
  *  b + k ldb, ldb >= n. MF_ERR_USAGE before a factorization, MF_ERR_SOLVER when it is singular,

@@ -204,7 +204,10 @@ static int sparse_setup(mf_fe3d *fe) {
   MF_MALLOC_GOTO(ptr, fe->n_elem, int);
   MF_MALLOC_GOTO(len, fe->n_elem, int);
   for (int e = 0; e < fe->n_elem; ++e) { ptr[e] = 30 * e; len[e] = 30; }
-  MF_CALL_GOTO(mf_sparse_create_pattern(fe->n_free, fe->n_elem, ptr, len, fe->edof, MF_SPARSE_LDL, "3D FE tangent", &fe->K));
+  double t0 = mf_clock_seconds();
+  MF_CALL_GOTO(mf_sparse_create_pattern(fe->n_free, fe->n_elem, ptr, len, fe->edof, MF_SPARSE_LLT_FIRST,
+                                        "3D FE tangent", &fe->K));
+  fe->st.t_analyze = mf_clock_seconds() - t0;
   fe->st.nnz_K = mf_sparse_nnz(fe->K);
 done:
   mf_free(ptr);
@@ -268,6 +271,15 @@ int mf_fe3d_n_state(const mf_fe3d *fe) { return fe->n_state; }
 void mf_fe3d_get_stats(const mf_fe3d *fe, mf_fe3d_stats *s) {
   *s = fe->st;
   s->nnz_L = mf_sparse_nnz_L(fe->K);
+  mf_sparse_info si;
+  mf_sparse_get_info(fe->K, &si);
+  s->lnz = si.lnz;
+  s->flops = si.flops;
+  s->cholmod_peak_bytes = si.peak_bytes;
+  s->ordering = si.ordering;
+  s->n_llt = si.n_llt;
+  s->n_llt_failed = si.n_llt_failed;
+  s->n_ldl = si.n_ldl;
 }
 
 int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent) {

@@ -38,11 +38,13 @@ static double scaled_residual(const mf_fe3d *fe, const double *R, const double *
   return r / (a + floor);
 }
 
-/* Factor the tangent; when it is not positive definite (negative or zero pivots), factor K + s I
- * with s ten-fold until it is, from a tenth of the last shift that worked (1e-8 of the largest
- * diagonal entry the first time): successive iterates need similar shifts, and starting from the
- * smallest one each time cost 5-6 factorizations per shifted step on the rod. *neg: the negative pivots
- * of the unshifted tangent (-1 when it broke down). 0, 1 (no shift helped), MF_ERR_MEMORY. */
+/* Factor the tangent (supernodal LL^T; the simplicial LDL^T for its inertia when LL^T meets a
+ * pivot <= 0, engine/sparse.h MF_SPARSE_LLT_FIRST); when it is not positive definite, factor
+ * K + s I by LL^T alone (only "positive definite or not" matters there) with s ten-fold until it
+ * is, from a tenth of the last shift that worked (1e-8 of the largest diagonal entry the first
+ * time): successive iterates need similar shifts, and starting from the smallest one each time cost
+ * 5-6 factorizations per shifted step on the rod. *neg: the negative pivots of the unshifted
+ * tangent (0 after a complete LL^T; -1 when it broke down). 0, 1 (no shift helped), MF_ERR_MEMORY. */
 static int factor_shifted(mf_fe3d *fe, int *neg) {
   double t0 = mf_clock_seconds();
   int rc = 0, nz = 0;
@@ -58,14 +60,13 @@ static int factor_shifted(mf_fe3d *fe, int *neg) {
     for (int j = 0; j < fe->n_free; ++j)
       if (Ap[j + 1] > Ap[j] && Ai[Ap[j + 1] - 1] == j) dmax = fmax(dmax, fabs(Ax[Ap[j + 1] - 1]));  /* rows sorted: diagonal last */
     double s = fmax(1e-8 * dmax, 0.1 * fe->shift);
-    int n2 = -1, z2 = 1, k = 0;
-    for (; k < FE3D_SHIFTS && (n2 != 0 || z2 != 0); ++k, s *= 10.0) {
-      MF_CALL(mf_sparse_factor(fe->K, s));
+    int pd = 0, k = 0;
+    for (; k < FE3D_SHIFTS && !pd; ++k, s *= 10.0) {
+      MF_CALL(mf_sparse_factor_posdef(fe->K, s, &pd));
       fe->st.factorizations++;
-      mf_sparse_inertia(fe->K, &n2, &z2);
     }
     fe->st.shifted++;
-    if (n2 != 0 || z2 != 0) rc = 1;
+    if (!pd) rc = 1;
     else fe->shift = s / 10.0;                                             /* the shift that worked */
   }
   fe->st.t_factor += mf_clock_seconds() - t0;

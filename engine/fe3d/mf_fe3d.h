@@ -38,6 +38,13 @@ typedef struct {
   int n_elem;
   long newton_iters, factorizations, shifted, line_cuts, trials, cutbacks;
   double t_assemble, t_factor, t_solve;
+  /* the tangent's factorizations (CHOLMOD, engine/sparse.h MF_SPARSE_LLT_FIRST): fill, flops and
+   * peak memory of the chosen ordering; supernodal LL^T completed / stopped at a pivot <= 0;
+   * simplicial LDL^T (the inertia of an indefinite tangent) */
+  double lnz, flops, cholmod_peak_bytes;
+  int ordering;      /**< CHOLMOD_AMD 2, CHOLMOD_METIS 3, CHOLMOD_NESDIS 4 */
+  long n_llt, n_llt_failed, n_ldl;
+  double t_analyze;  /**< s: the symbolic analyses (ordering included), once per model */
 } mf_fe3d_stats;
 
 /** A 3D model of strip pattern p on mesh (TET10 elements; the mesh is copied, the pattern is

@@ -300,6 +300,94 @@ static void test_spd_dense(void) {
   mf_sparse_destroy(&s);
 }
 
+/* the dense A = M I + J (J all ones) of test_spd_dense into s (one element over all M indices) */
+static void dense_assemble(mf_sparse *s, int m, double *Ke) {
+  for (int i = 0; i < m * m; ++i) Ke[i] = 1.0;
+  for (int i = 0; i < m; ++i) Ke[i * m + i] += m;
+  mf_sparse_zero(s);
+  mf_sparse_add_element(s, 0, Ke, m);
+}
+
+/* MF_SPARSE_LLT_FIRST on the dense A = M I + J (large enough for the supernodal LL^T: about M/1.5
+ * flops per nonzero of L): the eigenvalues are M (M - 1 times) and 2 M, so A - (M + 1/2) I has
+ * exactly M - 1 negative eigenvalues, which the LDL^T after the failed LL^T must count; A - s I
+ * solves to x from b = (M - s) x + (sum x) 1. */
+static void test_llt_first_dense(void) {
+  enum { M = 240 };
+  static int dof[M];
+  static double Ke[M * M], b[M], x[M];
+  int ptr[1] = {0}, len[1] = {M};
+  for (int i = 0; i < M; ++i) dof[i] = M - 1 - i;
+  mf_sparse *s = NULL;
+  CHECK(mf_sparse_create_pattern(M, 1, ptr, len, dof, MF_SPARSE_LLT_FIRST, "test dense", &s) == 0, "llt: pattern");
+  if (!s) return;
+  dense_assemble(s, M, Ke);
+  double sum = 0.0;
+  for (int i = 0; i < M; ++i) { x[i] = sin(0.3 * i); sum += x[i]; }
+  const double shift[2] = {0.0, -(M + 0.5)};
+  const int want_neg[2] = {0, M - 1};
+  for (int c = 0; c < 2; ++c) {
+    int neg = -9, zero = -9;
+    mf_sparse_info in;
+    CHECK(mf_sparse_factor(s, shift[c]) == 0, "llt: factor, shift %g", shift[c]);
+    mf_sparse_inertia(s, &neg, &zero);
+    mf_sparse_get_info(s, &in);
+    CHECK(neg == want_neg[c] && zero == 0, "llt: shift %g: %d negative (want %d), %d zero pivots", shift[c], neg,
+          want_neg[c], zero);
+    CHECK(in.supernodal == (c == 0) && in.n_llt == 1 && in.n_llt_failed == c && in.n_ldl == c,
+          "llt: shift %g: supernodal %d, %ld LL^T, %ld failed, %ld LDL^T", shift[c], in.supernodal, in.n_llt,
+          in.n_llt_failed, in.n_ldl);
+    for (int i = 0; i < M; ++i) b[i] = (M + shift[c]) * x[i] + sum;
+    CHECK(mf_sparse_solve(s, 1, b, M) == 0, "llt: solve, shift %g", shift[c]);
+    double err = 0.0;
+    for (int i = 0; i < M; ++i) err = fmax(err, fabs(b[i] - x[i]));
+    CHECK(err < 1e-10, "llt: shift %g: solve error %.2e", shift[c], err);
+  }
+  int pd = -1, neg = -9, zero = -9;
+  CHECK(mf_sparse_factor_posdef(s, -(M + 0.5), &pd) == 0 && pd == 0, "llt: posdef: A - (M + 1/2) I is not (%d)", pd);
+  mf_sparse_inertia(s, &neg, &zero);
+  CHECK(neg == -1 && zero == -1 && mf_sparse_solve(s, 1, b, M) == MF_ERR_USAGE, "llt: nothing held after a failed LL^T");
+  CHECK(mf_sparse_factor_posdef(s, 0.0, &pd) == 0 && pd == 1, "llt: posdef: A is (%d)", pd);
+  mf_sparse_info in;
+  mf_sparse_get_info(s, &in);
+  printf("llt: dense %d x %d: nnz L %.0f, %.3g flops (%.0f per nonzero), CHOLMOD peak %.2f MB, ordering %d\n", M, M,
+         in.lnz, in.flops, in.flops / in.lnz, in.peak_bytes / 1048576.0, in.ordering);
+  CHECK(in.lnz == M * (M + 1) / 2 && in.flops > 0 && in.peak_bytes > 0, "llt: figures (nnz L %.0f)", in.lnz);
+  mf_sparse_destroy(&s);
+  CHECK(mf_sparse_create_pattern(M, 1, ptr, len, dof, MF_SPARSE_LLT_FIRST | MF_SPARSE_SPD, "x", &s) == MF_ERR_USAGE,
+        "llt: not with MF_SPARSE_SPD");
+}
+
+/* LLT_FIRST: allocation failures at every point of the construction, the factorizations (LL^T,
+ * the LDL^T after a failed one) and a solve: MF_ERR_MEMORY, no leak */
+static void test_llt_alloc_failures(void) {
+  enum { M = 240 };
+  static int dof[M];
+  static double Ke[M * M], b[M];
+  int ptr[1] = {0}, len[1] = {M}, failures = 0, leaks = 0, k;
+  for (int i = 0; i < M; ++i) dof[i] = i;
+  for (k = 1; k < 400; ++k) {
+    long live = mf_alloc_live();
+    mf_sparse *s = NULL;
+    mf_alloc_fail_after(k);
+    int rc = mf_sparse_create_pattern(M, 1, ptr, len, dof, MF_SPARSE_LLT_FIRST, "test dense", &s);
+    if (!rc) {
+      dense_assemble(s, M, Ke);
+      for (int i = 0; i < M; ++i) b[i] = 1.0;
+      rc = mf_sparse_factor(s, 0.0);
+      if (!rc) rc = mf_sparse_factor(s, -(M + 0.5));
+      if (!rc) rc = mf_sparse_solve(s, 1, b, M);
+    }
+    mf_alloc_fail_after(0);
+    mf_sparse_destroy(&s);
+    if (rc == 0) break;
+    failures += rc == MF_ERR_MEMORY;
+    leaks += mf_alloc_live() != live;
+  }
+  CHECK(k > 1 && k < 400 && failures == k - 1 && leaks == 0, "llt alloc: %d of %d failures reported MF_ERR_MEMORY, %d leaks",
+        failures, k - 1, leaks);
+}
+
 /* the scatter map: entries of indices outside the system and of the lower triangle are not stored */
 static void test_scatter(void) {
   int ptr[2] = {0, 3}, len[2] = {3, 2}, dof[5] = {2, -1, 0, 0, 1};
@@ -356,6 +444,9 @@ int main(void) {
   test_inertia_spectrum();
   test_singular();
   test_spd_dense();
+  test_laplacian(MF_SPARSE_LLT_FIRST, "LLT_FIRST (small: simplicial)");
+  test_llt_first_dense();
+  test_llt_alloc_failures();
   test_scatter();
   test_alloc_failures();
   return TEST_DONE();
