@@ -119,20 +119,23 @@ def main():
     df.assemble(u[0] * ds(1))
     t_jit = time.time() - tj
     t0, c0 = time.time(), time.process_time()
-    its, rows, Bcur = 0, [], 0.0
+    its, rows, Bcur, per_row = 0, [], 0.0, []
     for B, scale in P["fields"]:
-        step = B - Bcur
+        step, n_row, halvings = B - Bcur, 0, 0
         while Bcur < B:
             Bt = min(B, Bcur + step)
             Bc.assign(Bt)
             n = newton(scale)
             if n is None:
                 step /= 2
+                halvings += 1
                 if step < 1e-6 * B:
                     raise RuntimeError("no convergence towards B = %g" % B)
                 continue
             its += n
+            n_row += n
             Bcur = Bt
+        per_row.append("%d%s" % (n_row, " (%d halvings)" % halvings if halvings else ""))
         tip = [df.assemble(u[k] * ds(1)) / area for k in range(2)]
         rows.append((B, (L + tip[0]) / L, tip[1] / L))  # magfold's tip: (L, 0) + the mean displacement
     t1, c1 = time.time(), time.process_time()
@@ -140,8 +143,8 @@ def main():
         f.write("dofs %d\nnewton %d\nwall %.4f\ncpu %.4f\nlu %s\nrows %d\n" % (V.dim(), its, t1 - t0, c1 - c0, lu, len(rows)))
         for r in rows:
             f.write("%.9g %.9g %.9g\n" % r)
-    print("FEniCS (%s): %d DoFs, %d Newton iterations, %.2f s wall, %.2f s CPU (form compilation %.1f s, not counted)"
-          % (lu, V.dim(), its, t1 - t0, c1 - c0, t_jit))
+    print("FEniCS (%s): %d DoFs, %d Newton iterations (per field: %s), %.2f s wall, %.2f s CPU (form compilation %.1f s, "
+          "not counted)" % (lu, V.dim(), its, ", ".join(per_row), t1 - t0, c1 - c0, t_jit))
 
 
 if __name__ == "__main__":

@@ -20,9 +20,14 @@
  * From the straight rod, the first Newton steps overshoot (the linearised rotation stretches the
  * fibres, membrane forces ~ (L/h)^2 times the load) and the residual falls slowly but steadily for
  * 15-25 iterations: at 15 the rod's sweep cut its first step back three times (166 iterations in
- * all), at 25 not once (124). */
+ * all), at 25 not once (124; both with the secant predictor and the monotone line search). */
 #define FE3D_STALL_ITER 25
 #define FE3D_STALL_RES 1e-3
+/* Non-monotone acceptance (Grippo, Lampariello, Lucidi, SIAM J. Numer. Anal. 23 (1986) 707, their
+ * M = 10): a trial lowering the scaled residual below the largest of the last 10 iterates' is taken.
+ * On the rod (fe3d.rod) the monotone test (M = 1) took 75 Newton iterations, M = 5 64, M = 10 62:
+ * the first steps of a rotating rod raise the residual before Newton's quadratic phase. */
+#define FE3D_NONMONO 10
 
 /* max over free DoFs of |R_i|, relative to the largest sum of |element contributions| to a free
  * DoF plus the floor: the imbalance against the largest internal force of the mesh. (Per DoF,
@@ -38,13 +43,34 @@ static double scaled_residual(const mf_fe3d *fe, const double *R, const double *
   return r / (a + floor);
 }
 
+/* The shift search on the assembled tangent: K + s I factored by LL^T alone (only "positive
+ * definite or not" matters there) with s ten-fold until it is, from a tenth of the last shift that
+ * worked (1e-8 of the largest diagonal entry the first time): successive iterates need similar
+ * shifts, and starting from the smallest one each time cost 5-6 factorizations per shifted step on
+ * the rod. 0, 1 (no shift helped), MF_ERR_MEMORY. */
+static int shift_search(mf_fe3d *fe) {
+  const int *Ap, *Ai;
+  const double *Ax = mf_sparse_values(fe->K);
+  mf_sparse_pattern(fe->K, &Ap, &Ai);
+  double dmax = 0.0;
+  for (int j = 0; j < fe->n_free; ++j)
+    if (Ap[j + 1] > Ap[j] && Ai[Ap[j + 1] - 1] == j) dmax = fmax(dmax, fabs(Ax[Ap[j + 1] - 1]));  /* rows sorted: diagonal last */
+  double s = fmax(1e-8 * dmax, 0.1 * fe->shift);
+  int pd = 0;
+  for (int k = 0; k < FE3D_SHIFTS && !pd; ++k, s *= 10.0) {
+    MF_CALL(mf_sparse_factor_posdef(fe->K, s, &pd));
+    fe->st.factorizations++;
+  }
+  fe->st.shifted++;
+  if (!pd) return 1;
+  fe->shift = s / 10.0;                                                    /* the shift that worked */
+  return 0;
+}
+
 /* Factor the tangent (supernodal LL^T; the simplicial LDL^T for its inertia when LL^T meets a
- * pivot <= 0, engine/sparse.h MF_SPARSE_LLT_FIRST); when it is not positive definite, factor
- * K + s I by LL^T alone (only "positive definite or not" matters there) with s ten-fold until it
- * is, from a tenth of the last shift that worked (1e-8 of the largest diagonal entry the first
- * time): successive iterates need similar shifts, and starting from the smallest one each time cost
- * 5-6 factorizations per shifted step on the rod. *neg: the negative pivots of the unshifted
- * tangent (0 after a complete LL^T; -1 when it broke down). 0, 1 (no shift helped), MF_ERR_MEMORY. */
+ * pivot <= 0, engine/sparse.h MF_SPARSE_LLT_FIRST; small systems LDL^T alone); when it is not
+ * positive definite, the shift search. *neg: the negative pivots of the unshifted tangent (0 after
+ * a complete LL^T; -1 when it broke down). 0, 1 (no shift helped), MF_ERR_MEMORY. */
 static int factor_shifted(mf_fe3d *fe, int *neg) {
   double t0 = mf_clock_seconds();
   int rc = 0, nz = 0;
@@ -52,30 +78,23 @@ static int factor_shifted(mf_fe3d *fe, int *neg) {
   fe->st.factorizations++;
   mf_sparse_inertia(fe->K, neg, &nz);
   if (nz > 0) *neg = -1;
-  if (*neg != 0) {
-    const int *Ap, *Ai;
-    const double *Ax = mf_sparse_values(fe->K);
-    mf_sparse_pattern(fe->K, &Ap, &Ai);
-    double dmax = 0.0;
-    for (int j = 0; j < fe->n_free; ++j)
-      if (Ap[j + 1] > Ap[j] && Ai[Ap[j + 1] - 1] == j) dmax = fmax(dmax, fabs(Ax[Ap[j + 1] - 1]));  /* rows sorted: diagonal last */
-    double s = fmax(1e-8 * dmax, 0.1 * fe->shift);
-    int pd = 0, k = 0;
-    for (; k < FE3D_SHIFTS && !pd; ++k, s *= 10.0) {
-      MF_CALL(mf_sparse_factor_posdef(fe->K, s, &pd));
-      fe->st.factorizations++;
-    }
-    fe->st.shifted++;
-    if (!pd) rc = 1;
-    else fe->shift = s / 10.0;                                             /* the shift that worked */
-  }
+  if (*neg != 0) rc = shift_search(fe);
   fe->st.t_factor += mf_clock_seconds() - t0;
   return rc;
 }
 
-/* The line search along du from u (energy fe->E, residual fe->R, scaled residual res): the first
- * of 1, 1/2, 1/4, ... whose trial does not invert an element and either decreases the energy
- * sufficiently (Armijo) or decreases the scaled residual. The second test is what converges
+/* du = -K^-1 R with the factorization held */
+static int newton_direction(mf_fe3d *fe) {
+  for (int k = 0; k < fe->n_free; ++k) fe->du[k] = -fe->R[fe->fdof[k]];
+  double t0 = mf_clock_seconds();
+  int rc = mf_sparse_solve(fe->K, 1, fe->du, fe->n_free);
+  fe->st.t_solve += mf_clock_seconds() - t0;
+  return rc;
+}
+
+/* The line search along du from u (energy fe->E, residual fe->R; res the reference scaled
+ * residual, FE3D_NONMONO): the first of 1, 1/2, 1/4, ... whose trial does not invert an element
+ * and either decreases the energy sufficiently (Armijo) or has a scaled residual below res. The second test is what converges
  * Newton's last steps: there the energy change is below its rounding (W = C10 (I1~ - 3) + ...
  * loses ~1e-16 of C10 per point to cancellation, far more than the change ~ R.du near the
  * solution), while the residual is computed without that cancellation. The full step is
@@ -118,9 +137,13 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
   if (rc == FE3D_INVERTED) { snprintf(why, nwhy, "an element of the start is inverted"); return MF_NOT_CONVERGED; }
   if (rc) return rc;
   int tangent_ok = 1;
+  double hist[FE3D_NONMONO] = {0};
   for (int it = 0;; ++it) {
     *res = scaled_residual(fe, fe->R, fe->Rabs);
     *iters = it;
+    hist[it % FE3D_NONMONO] = *res;
+    double ref = 0.0;                                                      /* the largest of the last residuals */
+    for (int k = 0; k < FE3D_NONMONO && k <= it; ++k) ref = fmax(ref, hist[k]);
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return MF_NOT_CONVERGED; }
     if (*res <= fe->opt.tol) {
       if (*neg < 0) {                                                      /* the inertia of the converged state */
@@ -142,13 +165,9 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
     int f = factor_shifted(fe, neg);
     if (f < 0) return f;
     if (f) { snprintf(why, nwhy, "the tangent stays singular under shifts"); return MF_NOT_CONVERGED; }
-    for (int k = 0; k < fe->n_free; ++k) fe->du[k] = -fe->R[fe->fdof[k]];
-    double t0 = mf_clock_seconds();
-    rc = mf_sparse_solve(fe->K, 1, fe->du, fe->n_free);
-    fe->st.t_solve += mf_clock_seconds() - t0;
-    if (rc) return rc;
+    MF_CALL(newton_direction(fe));
     fe->st.newton_iters++;
-    rc = line_search(fe, B, u, *res, &tangent_ok);
+    rc = line_search(fe, B, u, ref, &tangent_ok);
     if (rc == 1) { snprintf(why, nwhy, "the line search found no descent (inverted elements or energy increase)"); return MF_NOT_CONVERGED; }
     if (rc) return rc;
   }
@@ -213,9 +232,12 @@ static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int 
   return 0;
 }
 
-/* The 2D FE engine's sweep policy (engine/fe/fe_solve.c, sweep_problem): secant predictor, a
- * non-converged predicted trial retried from the state, steps doubling after each accepted one,
- * gravity ramped first starting with half of it. */
+/* The 2D FE engine's sweep policy (engine/fe/fe_solve.c, sweep_problem) but each field started
+ * from the last converged state, not the secant predictor: a non-converged trial retried, steps
+ * doubling after each accepted one, gravity ramped first starting with half of it. The secant's
+ * linear extrapolation of a rotating rod overshoots (fe3d.rod, Lambda 2 -> 5 -> 10: 43 and 38 Newton
+ * iterations, most of them shifted steps on the indefinite tangent of the overshoot); from the
+ * state the whole sweep took 75 iterations instead of 124 (monotone line search) and no shift. */
 static void sweep_problem(sweep3 *c, const double *B, int n, mf_sweep_problem *pb) {
   mf_fe3d *fe = c->fe;
   memset(pb, 0, sizeof *pb);
@@ -228,7 +250,7 @@ static void sweep_problem(sweep3 *c, const double *B, int n, mf_sweep_problem *p
   pb->judge = sweep_judge;
   pb->trial_accept = sweep_accept;
   pb->row = sweep_row;
-  pb->secant = 1;
+  pb->secant = 0;                                                          /* see above */
   pb->grow_after_cut = 1;
   pb->load_first = 0.5;
   double bscale = 0.0;
