@@ -24,9 +24,11 @@
 #define FE3D_STALL_ITER 25
 #define FE3D_STALL_RES 1e-3
 /* Non-monotone acceptance (Grippo, Lampariello, Lucidi, SIAM J. Numer. Anal. 23 (1986) 707, their
- * M = 10): a trial lowering the scaled residual below the largest of the last 10 iterates' is taken.
- * On the rod (fe3d.rod) the monotone test (M = 1) took 75 Newton iterations, M = 5 64, M = 10 62:
- * the first steps of a rotating rod raise the residual before Newton's quadratic phase. */
+ * M = 10): a trial is measured against the largest energy and the largest scaled residual of the
+ * last 10 iterates instead of the current ones. On the rod (fe3d.rod, F-based) the monotone tests
+ * (M = 1) took 75 Newton iterations, the residual's alone non-monotone 64 (M = 5) and 62 (M = 10),
+ * both 57 (M = 10): the first steps of a rotating rod raise energy and residual before Newton's
+ * quadratic phase (FEniCS's full steps, bench/fenics/compare3d.sh: 45). */
 #define FE3D_NONMONO 10
 
 /* max over free DoFs of |R_i|, relative to the largest sum of |element contributions| to a free
@@ -92,16 +94,17 @@ static int newton_direction(mf_fe3d *fe) {
   return rc;
 }
 
-/* The line search along du from u (energy fe->E, residual fe->R; res the reference scaled
- * residual, FE3D_NONMONO): the first of 1, 1/2, 1/4, ... whose trial does not invert an element
- * and either decreases the energy sufficiently (Armijo) or has a scaled residual below res. The second test is what converges
+/* The line search along du from u (energy fe->E, residual fe->R; Eref and res the reference energy
+ * and scaled residual, FE3D_NONMONO): the first of 1, 1/2, 1/4, ... whose trial does not invert an
+ * element and either has an energy sufficiently below Eref (Armijo: Eref + c a R.du) or a scaled
+ * residual below res. The second test is what converges
  * Newton's last steps: there the energy change is below its rounding (W = C10 (I1~ - 3) + ...
  * loses ~1e-16 of C10 per point to cancellation, far more than the change ~ R.du near the
  * solution), while the residual is computed without that cancellation. The full step is
  * evaluated with its tangent (normally it is taken and becomes the next iterate); shorter trials
  * without it, *tangent_ok = 0 then. On success the trial (state, E, R, Rabs) is the iterate.
  * 0, 1 when no step was found, or an error code. */
-static int line_search(mf_fe3d *fe, double B, double *u, double res, int *tangent_ok) {
+static int line_search(mf_fe3d *fe, double B, double *u, double res, double Eref, int *tangent_ok) {
   double slope = 0.0;
   for (int k = 0; k < fe->n_free; ++k) slope += fe->R[fe->fdof[k]] * fe->du[k];
   double alpha = 1.0;
@@ -111,7 +114,7 @@ static int line_search(mf_fe3d *fe, double B, double *u, double res, int *tangen
     int rc = fe3d_assemble(fe, B, fe->ut, &fe->Et, fe->Rt, fe->Rabst, ls == 0);
     if (rc == FE3D_INVERTED) { fe->st.line_cuts++; continue; }
     if (rc) return rc;
-    double dE = fe->Et - fe->E, rt = scaled_residual(fe, fe->Rt, fe->Rabst);
+    double dE = fe->Et - Eref, rt = scaled_residual(fe, fe->Rt, fe->Rabst);
     int ok = isfinite(dE) && isfinite(rt) && (dE <= FE3D_ARMIJO * alpha * slope || rt < res);
     if (ok) {
       memcpy(u, fe->ut, (size_t)fe->n_state * sizeof *u);
@@ -137,13 +140,14 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
   if (rc == FE3D_INVERTED) { snprintf(why, nwhy, "an element of the start is inverted"); return MF_NOT_CONVERGED; }
   if (rc) return rc;
   int tangent_ok = 1;
-  double hist[FE3D_NONMONO] = {0};
+  double hist[FE3D_NONMONO] = {0}, ehist[FE3D_NONMONO] = {0};
   for (int it = 0;; ++it) {
     *res = scaled_residual(fe, fe->R, fe->Rabs);
     *iters = it;
     hist[it % FE3D_NONMONO] = *res;
-    double ref = 0.0;                                                      /* the largest of the last residuals */
-    for (int k = 0; k < FE3D_NONMONO && k <= it; ++k) ref = fmax(ref, hist[k]);
+    ehist[it % FE3D_NONMONO] = fe->E;
+    double ref = 0.0, eref = -INFINITY;                                    /* the largest of the last residuals, energies */
+    for (int k = 0; k < FE3D_NONMONO && k <= it; ++k) { ref = fmax(ref, hist[k]); eref = fmax(eref, ehist[k]); }
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return MF_NOT_CONVERGED; }
     if (*res <= fe->opt.tol) {
       if (*neg < 0) {                                                      /* the inertia of the converged state */
@@ -167,7 +171,7 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
     if (f) { snprintf(why, nwhy, "the tangent stays singular under shifts"); return MF_NOT_CONVERGED; }
     MF_CALL(newton_direction(fe));
     fe->st.newton_iters++;
-    rc = line_search(fe, B, u, ref, &tangent_ok);
+    rc = line_search(fe, B, u, ref, eref, &tangent_ok);
     if (rc == 1) { snprintf(why, nwhy, "the line search found no descent (inverted elements or energy increase)"); return MF_NOT_CONVERGED; }
     if (rc) return rc;
   }
