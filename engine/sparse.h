@@ -40,7 +40,7 @@ enum {
    *  with mf_sparse_add or the pattern; mf_sparse_add_element is then not available. */
   MF_SPARSE_NO_MAP = 2,
   /** For tangents that are positive definite most of the time (3D solids): one fill-reducing
-   *  ordering (the best of AMD, METIS and CHOLMOD's nested dissection by the flop count), two
+   *  ordering (CHOLMOD's pick of AMD, METIS and its nested dissection, NESDIS), two
    *  symbolic analyses of it: a supernodal LL^T (BLAS) and the simplicial LDL^T.
    *  mf_sparse_factor tries LL^T first and, when it meets a pivot <= 0, factors by LDL^T, whose
    *  signs give the inertia: the inertia is that of MF_SPARSE_LDL either way (a complete LL^T has
