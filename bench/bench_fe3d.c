@@ -3,6 +3,7 @@
  * (assembly / factorization / solve) with memory on refined strip meshes.
  * Usage: bench_fe3d rod                  the rod of fe3d.rod (L/h = 40, w = 2 h, nu = 0.3, element
  *                                        size h, F-based Zeeman energy) at Lambda = 1, 2, 5, 10
+ *        bench_fe3d element              CPU time of one neo-Hookean element with its tangent (F- and R-based Zeeman)
  *        bench_fe3d factor [SIZE]        CPU time of one factorization of the rod's tangent, LDL^T vs LL^T
  *                                        (SIZE: element size / h; default the mesher's --layers 1)
  *        bench_fe3d scale [SIZE ...]     one Newton iteration on the rod meshed at SIZE (element size / h;
@@ -114,6 +115,35 @@ done:
   mf_mesh3d_destroy(&mesh);
   mf_pattern_destroy(&p);
   return rc;
+}
+
+/* ---------------------------------------------------------------- element */
+
+static int run_element(void) {
+  fe3d_material m;
+  memset(&m, 0, sizeof m);
+  m.model = FE3D_MAT_NH;
+  m.C10 = 1e5;
+  m.K = 1e7;
+  m.M[0] = 1e5;
+  double X[10][3], x[10][3], B[3] = {0, 0.01, 0}, g[3] = {0, 0, 0}, E, R[30], K[900];
+  for (int a = 0; a < 10; ++a)                                              /* a skewed, strained element */
+    for (int i = 0; i < 3; ++i) {
+      X[a][i] = 1e-3 * fe3d_ref_nodes[a][i] * (1 + 0.1 * i);
+      x[a][i] = X[a][i] * (1 + 0.02 * (a % 3)) + 1e-5 * i;
+    }
+  for (int f = 0; f < 2; ++f) {
+    double best = 1e9;
+    for (int rep = 0; rep < 5; ++rep) {
+      double c0 = cpu_now();
+      for (int r = 0; r < 4000; ++r)
+        if (fe3d_element(&m, (const double (*)[3])X, (const double (*)[3])x, B, f, g, &E, R, K)) return MF_ERR_INTERNAL;
+      best = fmin(best, (cpu_now() - c0) / 4000);
+    }
+    printf("element: neo-Hookean, %s Zeeman, residual and tangent, %d points: %.2f us CPU (best of 5 x 4000)\n",
+           f ? "R-based" : "F-based", FE3D_NQ, best * 1e6);
+  }
+  return 0;
 }
 
 /* ---------------------------------------------------------------- factor */
@@ -314,11 +344,12 @@ int main(int argc, char **argv) {
   const char *mode = argc > 1 ? argv[1] : "rod";
   int rc;
   if (!strcmp(mode, "rod")) rc = run_rod();
+  else if (!strcmp(mode, "element")) rc = run_element();
   else if (!strcmp(mode, "factor")) rc = run_factor(argc > 2 ? atof(argv[2]) : 0.0);
   else if (!strcmp(mode, "scale")) rc = run_scale(argc - 2, argv + 2);
   else if (!strcmp(mode, "export") && argc > 2) rc = run_export(argv[2]);
   else {
-    fprintf(stderr, "usage: bench_fe3d rod | factor | scale [SIZE ...] | export DIR\n");
+    fprintf(stderr, "usage: bench_fe3d rod | element | factor [SIZE] | scale [SIZE ...] | export DIR\n");
     return 2;
   }
   if (rc) fprintf(stderr, "bench_fe3d: error %d: %s\n", rc, mf_error_last()->msg);

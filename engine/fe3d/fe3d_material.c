@@ -46,6 +46,28 @@ static double hyper_invariants(const fe3d_material *m, double I1, double I2, dou
   return w;
 }
 
+/* A = dI^T W_II dI + W_I . d2I (the chain rule through I1, I2, J), for c >= r and mirrored (A is
+ * symmetric: A_(ij)(kl) = A_(kl)(ij)); WdI = W_II dI is formed once. */
+static void hyper_tangent(const double F[9], const double C[9], const double b[9], const double cof[9], double J,
+                          double I1, const double WI[3], const double WII[9], const double dI[3][9], double A[81]) {
+  double WdI[3][9];
+  for (int x = 0; x < 3; ++x)
+    for (int c = 0; c < 9; ++c) WdI[x][c] = WII[3 * x] * dI[0][c] + WII[3 * x + 1] * dI[1][c] + WII[3 * x + 2] * dI[2][c];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        for (int l = 0; l < 3; ++l) {
+          int r = IX(i, j), c = IX(k, l);
+          if (c < r) continue;
+          double s = dI[0][r] * WdI[0][c] + dI[1][r] * WdI[1][c] + dI[2][r] * WdI[2][c];   /* dI^T W_II dI */
+          double d2I1 = 2.0 * D(i, k) * D(j, l);
+          double d2I2 = 4.0 * F[r] * F[c] + 2.0 * I1 * D(i, k) * D(j, l) -
+                        2.0 * (D(i, k) * C[IX(l, j)] + F[IX(i, l)] * F[IX(k, j)] + b[IX(i, k)] * D(j, l));
+          double d2J = (cof[r] * cof[c] - cof[IX(i, l)] * cof[IX(k, j)]) / J;
+          A[9 * r + c] = A[9 * c + r] = s + WI[0] * d2I1 + WI[1] * d2I2 + WI[2] * d2J;
+        }
+}
+
 static int material_hyper(const fe3d_material *m, const double F[9], double p, int vol, double *W, double P[9],
                           double A[81], double *theta, double dtheta[9]) {
   double cof[9], C[9], FC[9], b[9];
@@ -77,21 +99,7 @@ static int material_hyper(const fe3d_material *m, const double F[9], double p, i
     dI[2][k] = cof[k];                                                      /* J F^-T */
     P[k] = WI[0] * dI[0][k] + WI[1] * dI[1][k] + WI[2] * dI[2][k];
   }
-  if (A)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        for (int k = 0; k < 3; ++k)
-          for (int l = 0; l < 3; ++l) {
-            int r = IX(i, j), c = IX(k, l);
-            double s = 0.0;
-            for (int x = 0; x < 3; ++x)
-              for (int y = 0; y < 3; ++y) s += WII[3 * x + y] * dI[x][r] * dI[y][c];   /* dI^T W_II dI */
-            double d2I1 = 2.0 * D(i, k) * D(j, l);
-            double d2I2 = 4.0 * F[r] * F[c] + 2.0 * I1 * D(i, k) * D(j, l) -
-                          2.0 * (D(i, k) * C[IX(l, j)] + F[IX(i, l)] * F[IX(k, j)] + b[IX(i, k)] * D(j, l));
-            double d2J = (cof[r] * cof[c] - cof[IX(i, l)] * cof[IX(k, j)]) / J;
-            A[AX(i, j, k, l)] = s + WI[0] * d2I1 + WI[1] * d2I2 + WI[2] * d2J;
-          }
+  if (A) hyper_tangent(F, C, b, cof, J, I1, WI, WII, (const double(*)[9])dI, A);
   if (theta) {
     *theta = J - 1.0;
     memcpy(dtheta, cof, 9 * sizeof *cof);
