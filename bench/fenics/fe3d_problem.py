@@ -99,7 +99,9 @@ def main():
         """Newton at the current field from u; iterations, or None (then u is restored)"""
         u0 = u.vector().copy()
         for it in range(41):
+            ta = time.process_time()
             df.assemble_system(Jac, -R, [bc0], A_tensor=A, b_tensor=b)
+            cost[0] += time.process_time() - ta
             r = b.norm("linf")
             if not math.isfinite(r):
                 break
@@ -107,12 +109,15 @@ def main():
                 return it
             if it == 40:
                 break
+            ts = time.process_time()
             solver.solve(A, dU.vector(), b)
+            cost[1] += time.process_time() - ts
             u.vector().axpy(1.0, dU.vector())
         u.vector()[:] = u0
         return None
 
     dU = df.Function(V)
+    cost = [0.0, 0.0]  # CPU s in assemble_system, in the LU solves (factorisation included)
     # form compilation (JIT) before the clock starts
     tj = time.time()
     df.assemble_system(Jac, -R, [bc0], A_tensor=A, b_tensor=b)
@@ -143,8 +148,9 @@ def main():
         f.write("dofs %d\nnewton %d\nwall %.4f\ncpu %.4f\nlu %s\nrows %d\n" % (V.dim(), its, t1 - t0, c1 - c0, lu, len(rows)))
         for r in rows:
             f.write("%.9g %.9g %.9g\n" % r)
-    print("FEniCS (%s): %d DoFs, %d Newton iterations (per field: %s), %.2f s wall, %.2f s CPU (form compilation %.1f s, "
-          "not counted)" % (lu, V.dim(), its, ", ".join(per_row), t1 - t0, c1 - c0, t_jit))
+    print("FEniCS (%s): %d DoFs, %d Newton iterations (per field: %s), %.2f s wall, %.2f s CPU (assembly %.2f, LU %.2f; "
+          "form compilation %.1f s, not counted)" % (lu, V.dim(), its, ", ".join(per_row), t1 - t0, c1 - c0, cost[0],
+                                                      cost[1], t_jit))
 
 
 if __name__ == "__main__":
