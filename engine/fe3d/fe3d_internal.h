@@ -91,6 +91,49 @@ int fe3d_polar(const double F[9], double R[9], double U[9], double s[3], double 
 int fe3d_element(const fe3d_material *m, const double X[FE3D_NN][3], const double x[FE3D_NN][3], const double B[3],
                  int follow, const double g[3], double *E, double R[FE3D_NU], double K[FE3D_NU * FE3D_NU]);
 
+/* ---- the shared per-point work of an element (fe3d_element.c) ---- */
+
+/** dN/dX [nn][3] and det(dX/dxi) at a point from the reference positions X [nn][3] and the
+ *  reference derivatives dNr [nn][3]; -1 (dNX not set) when det <= 0. */
+int fe3d_reference_gradients(int nn, const double (*X)[3], const double (*dNr)[3], double (*dNX)[3], double *det);
+/** One quadrature point of an nn-node element: shape values N [nn], gradients dNX [nn][3],
+ *  current positions x [nn][3], weight w = w_q det (m^3). ADDS the point's energy to *E, its
+ *  residual to R [3 nn] and tangent to K [(3 nn)^2] (any may be NULL), with the law, Zeeman
+ *  term and gravity of fe3d_element. 0 or FE3D_INVERTED. */
+int fe3d_point(const fe3d_material *m, int nn, const double *N, const double (*dNX)[3], const double (*x)[3], double w,
+               const double B[3], int follow, const double g[3], double *E, double *R, double *K);
+
+/* ---- the 18-node wedge (fe3d_wedge.c) ---- */
+
+#define FE3D_WN 18               /* nodes of the biquadratic-quadratic wedge */
+#define FE3D_WU 54               /* displacement DoFs per wedge */
+#define FE3D_WQT 6               /* points of the triangle rule (Dunavant, degree 4) */
+#define FE3D_WQL 3               /* Gauss-Legendre points through the thickness (degree 5) */
+#define FE3D_WQ (FE3D_WQT * FE3D_WQL) /* 18 points */
+
+/** Node order of the wedge: VTK_BIQUADRATIC_QUADRATIC_WEDGE (32) as VTK builds it: the bottom
+ *  triangle 0 1 2 (counter-clockwise seen from the top, zeta = 0), the top 3 4 5 (zeta = 1), the
+ *  edge nodes 6 (0-1) 7 (1-2) 8 (2-0) 9 (3-4) 10 (4-5) 11 (5-3) 12 (0-3) 13 (1-4) 14 (2-5), the
+ *  quadrilateral faces' centres 15 (0 1 4 3) 16 (1 2 5 4) 17 (2 0 3 5). Node a is the product of
+ *  the P2 triangle's function fe3d_wedge_tri[a] (0-2 vertices, 3-5 edges 0-1, 1-2, 2-0) and the
+ *  quadratic line's fe3d_wedge_line[a] (0: zeta = 0, 1: zeta = 1/2, 2: zeta = 1). */
+extern const int fe3d_wedge_tri[FE3D_WN];
+extern const int fe3d_wedge_line[FE3D_WN];
+/** Reference coordinates (xi, eta, zeta) of the 18 nodes: the triangle (0,0) (1,0) (0,1) times
+ *  0 <= zeta <= 1. */
+extern const double fe3d_wedge_ref_nodes[FE3D_WN][3];
+/** Shape functions at xi [3] of the reference wedge: N [18], dN [18][3] = dN_a/dxi_b. */
+void fe3d_wedge_shape(const double xi[3], double N[FE3D_WN], double dN[FE3D_WN][3]);
+/** The wedge's rule: Dunavant's 6-point degree-4 triangle rule times 3-point Gauss-Legendre in
+ *  zeta (degree 5), positive weights summing to 1/2. q [18][4] = (xi, eta, zeta, weight). */
+void fe3d_wedge_quadrature(double q[FE3D_WQ][4]);
+/** One 18-node wedge in displacement form, as fe3d_element: X, x [18][3] (m), E (J), R [54] (N),
+ *  K [54 x 54] (N/m), any output may be NULL. 0; FE3D_INVERTED; MF_ERR_INPUT when the reference
+ *  element has det dX/dxi <= 0 at a point. */
+int fe3d_wedge_element(const fe3d_material *m, const double X[FE3D_WN][3], const double x[FE3D_WN][3],
+                       const double B[3], int follow, const double g[3], double *E, double R[FE3D_WU],
+                       double K[FE3D_WU * FE3D_WU]);
+
 /* ---- the solver (fe3d_model.c: the model and its assembly; fe3d_solve.c: Newton and the sweep) ---- */
 
 #include "mf_fe3d.h"

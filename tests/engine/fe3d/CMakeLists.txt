@@ -21,3 +21,13 @@ set_tests_properties(fe3d.rod PROPERTIES LABELS "validation;fe;slow" TIMEOUT 600
 # the clamp's Poisson restraint at nu = 0.45: stiffer than the elastica by an end effect that halves as L/h doubles
 add_test(NAME fe3d.clamp_restraint COMMAND test_fe3d_rod clamp)
 set_tests_properties(fe3d.clamp_restraint PROPERTIES LABELS "validation;fe;slow" TIMEOUT 300)
+
+# the 18-node wedge (engine/fe3d/fe3d_wedge.c): shape, rule, element derivatives and spectrum, patch test
+add_executable(test_fe3d_wedge test_fe3d_wedge.c)
+target_link_libraries(test_fe3d_wedge PRIVATE magfold_lib)
+target_include_directories(test_fe3d_wedge PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_options(test_fe3d_wedge PRIVATE ${MF_C_WARNINGS})
+foreach(g shape quadrature element patch)
+  add_test(NAME fe3d.wedge_${g} COMMAND test_fe3d_wedge ${g})
+  set_tests_properties(fe3d.wedge_${g} PROPERTIES LABELS "fe;unit")
+endforeach()
