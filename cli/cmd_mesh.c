@@ -49,9 +49,16 @@ static void print_groups(const mf_mesh *m) {
 static void print_mesh3d(const mf_pattern *p, const char *path, const mf_mesh3d *m, const mf_mesh3d_info *info) {
   mf_mesh3d_data d;
   mf_mesh3d_view(m, &d);
-  printf("%s (%s): %s tetrahedra (3D)\n", mf_pattern_name(p), path, d.nodes_per_element == 10 ? "P2 (10-node)" : "P1");
-  printf("  sizes        %.3f mm everywhere (thinnest layer %.3f mm)\n", info->h * 1e3, info->thinnest * 1e3);
-  printf("  elements     %d in %d gmsh volumes\n", d.n_elements, info->volumes);
+  if (d.type == MF_ELEM3_WEDGE18) {   /* a sheet */
+    printf("%s (%s): 18-node wedges (3D sheet)\n", mf_pattern_name(p), path);
+    printf("  sizes        %.3f mm in the panels, %.3f mm in the creases; %d node levels (thinnest crease %.3f mm)\n",
+           info->h * 1e3, info->h_crease * 1e3, info->levels, info->thinnest * 1e3);
+    printf("  elements     %d over %d gmsh surfaces\n", d.n_elements, info->volumes);
+  } else {
+    printf("%s (%s): %s tetrahedra (3D)\n", mf_pattern_name(p), path, d.nodes_per_element == 10 ? "P2 (10-node)" : "P1");
+    printf("  sizes        %.3f mm everywhere (thinnest layer %.3f mm)\n", info->h * 1e3, info->thinnest * 1e3);
+    printf("  elements     %d in %d gmsh volumes\n", d.n_elements, info->volumes);
+  }
   printf("  nodes        %d; displacement DoFs %ld\n", d.n_nodes, 3L * d.n_nodes);
   printf("  regions      ");
   for (int r = 0; r < d.n_regions; ++r) {

@@ -126,6 +126,17 @@ static double tet_quality(const double *a, const double *b, const double *c, con
   return vol / (lrms * lrms * lrms / (6.0 * sqrt(2.0)));
 }
 
+/* a wedge's thickness over its base triangle's longest edge (the structured layers' aspect ratio) */
+static double wedge_quality(const double *xyz, const int *q) {
+  double lmax = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double *p0 = xyz + 3 * q[a], *p1 = xyz + 3 * q[(a + 1) % 3];
+    lmax = fmax(lmax, sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[1] - p0[1]) * (p1[1] - p0[1]) + (p1[2] - p0[2]) * (p1[2] - p0[2])));
+  }
+  const double *b = xyz + 3 * q[0], *t = xyz + 3 * q[3];
+  return sqrt((t[0] - b[0]) * (t[0] - b[0]) + (t[1] - b[1]) * (t[1] - b[1]) + (t[2] - b[2]) * (t[2] - b[2])) / lmax;
+}
+
 int mf_mesh3d_write_vtu(const mf_mesh3d *m, const char *path) {
   int err = 0;
   FILE *f = NULL;
@@ -133,7 +144,8 @@ int mf_mesh3d_write_vtu(const mf_mesh3d *m, const char *path) {
   mf_mesh3d_data d;
   MF_CHECK(m && path, MF_ERR_USAGE, "mf_mesh3d_write_vtu: no mesh or path");
   mf_mesh3d_view(m, &d);
-  int npe = d.nodes_per_element, quad = npe == 10;
+  /* TET10: gmsh's order permuted; WEDGE18: already VTK_BIQUADRATIC_QUADRATIC_WEDGE's (32) */
+  int npe = d.nodes_per_element, quad = npe == 10, wedge = d.type == MF_ELEM3_WEDGE18;
   MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
   fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
              "<UnstructuredGrid>\n<FieldData>\n");
@@ -150,13 +162,14 @@ int mf_mesh3d_write_vtu(const mf_mesh3d *m, const char *path) {
   fprintf(f, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
   for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%ld\n", (long)(e + 1) * npe);
   fprintf(f, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
-  for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%d\n", quad ? 24 : 10);   /* VTK_QUADRATIC_TETRA, VTK_TETRA */
+  for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%d\n", wedge ? 32 : quad ? 24 : 10);   /* VTK_QUADRATIC_TETRA, VTK_TETRA */
   fprintf(f, "</DataArray>\n</Cells>\n<CellData Scalars=\"region\">\n");
   fprintf(f, "<DataArray type=\"Int32\" Name=\"region\" format=\"ascii\">\n");
   for (int e = 0; e < d.n_elements; ++e) fprintf(f, "%d\n", d.elem_region[e]);
   fprintf(f, "</DataArray>\n<DataArray type=\"Float64\" Name=\"quality\" format=\"ascii\">\n");
   for (int e = 0; e < d.n_elements; ++e) {
     const int *q = d.elem_node + (size_t)e * (size_t)npe;
+    if (wedge) { fprintf(f, "%.6g\n", wedge_quality(d.xyz, q)); continue; }
     fprintf(f, "%.6g\n", tet_quality(d.xyz + 3 * q[0], d.xyz + 3 * q[1], d.xyz + 3 * q[2], d.xyz + 3 * q[3]));
   }
   vtu_end(f, d.region_name, d.n_regions);

@@ -21,7 +21,8 @@
   X(ModelMeshFieldSetNumbers) X(ModelMeshFieldSetAsBackgroundMesh) X(ModelMeshGenerate)            \
   X(ModelMeshSetOrder) X(ModelMeshGetNodes) X(ModelMeshGetElements)                           \
   X(ModelMeshSetTransfiniteCurve) X(ModelMeshSetTransfiniteSurface)                               \
-  X(ModelOccAddBox) X(ModelOccFragment) X(ModelOccSynchronize) X(ModelGetEntities)                 \
+  X(ModelOccAddBox) X(ModelOccAddPoint) X(ModelOccAddLine) X(ModelOccAddCurveLoop)                   \
+  X(ModelOccAddPlaneSurface) X(ModelOccFragment) X(ModelOccSynchronize) X(ModelGetEntities)                 \
   X(ModelGetBoundingBox) X(ModelGetAdjacencies) X(ModelMeshGetElementsByType)
 
 /* The functions, with the exact types of gmshc.h. */

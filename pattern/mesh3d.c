@@ -80,7 +80,8 @@ static int copy_names(char ***dst, const char *const *src, int n) {
 /* every index of d in range, names unique */
 static int check_data(const mf_mesh3d_data *d) {
   MF_CHECK((d->type == MF_ELEM3_TET4 && d->nodes_per_element == 4 && d->nodes_per_face == 3) ||
-               (d->type == MF_ELEM3_TET10 && d->nodes_per_element == 10 && d->nodes_per_face == 6),
+               (d->type == MF_ELEM3_TET10 && d->nodes_per_element == 10 && d->nodes_per_face == 6) ||
+               (d->type == MF_ELEM3_WEDGE18 && d->nodes_per_element == 18 && d->nodes_per_face == 9),
            MF_ERR_INPUT, "mesh3d: element type %d with %d nodes and %d per face", d->type, d->nodes_per_element,
            d->nodes_per_face);
   MF_CHECK(d->n_nodes >= 0 && d->n_elements >= 0 && d->n_faces >= 0 && d->n_regions >= 0 && d->n_groups >= 0,
@@ -91,9 +92,16 @@ static int check_data(const mf_mesh3d_data *d) {
   for (int e = 0; e < d->n_elements; ++e)
     MF_CHECK(d->elem_region[e] >= 0 && d->elem_region[e] < d->n_regions, MF_ERR_INPUT, "mesh3d: element %d: region %d",
              e, d->elem_region[e]);
-  for (long k = 0; k < (long)d->n_faces * d->nodes_per_face; ++k)
+  for (long k = 0; k < (long)d->n_faces * d->nodes_per_face; ++k) {
+    int slot = (int)(k % d->nodes_per_face), tri6 = d->type == MF_ELEM3_WEDGE18 && d->face_node[k - slot + 6] < 0;
+    if (tri6 && slot >= 6) {                                         /* a TRI6 in a QUAD9's slots */
+      MF_CHECK(d->face_node[k] == -1, MF_ERR_INPUT, "mesh3d: face %ld: slot %d of a triangle is %d, not -1",
+               k / d->nodes_per_face, slot, d->face_node[k]);
+      continue;
+    }
     MF_CHECK(d->face_node[k] >= 0 && d->face_node[k] < d->n_nodes, MF_ERR_INPUT, "mesh3d: face %ld: node %d",
              k / d->nodes_per_face, d->face_node[k]);
+  }
   for (int f = 0; f < d->n_faces; ++f)
     MF_CHECK(d->face_group[f] >= 0 && d->face_group[f] < d->n_groups, MF_ERR_INPUT, "mesh3d: face %d: group %d", f,
              d->face_group[f]);
@@ -495,6 +503,7 @@ int mf_mesh3d_build(const mf_pattern *p, const mf_mesh3d_options *opt, mf_mesh3d
   MF_CHECK(p && out, MF_ERR_USAGE, "mf_mesh3d_build: no pattern or output pointer");
   *out = NULL;
   const mf_strip *st = mf_pattern_strip(p);
+  if (!st && mf_pattern_sheet(p)) return mf_mesh3d_build_sheet(p, opt, out, info);
   MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no <strip>; only strips have a 3D mesh so far", src_of3(p));
   if (opt) j.o = *opt; else mf_mesh3d_options_default(&j.o);
   if (j.o.order == 0) j.o.order = 2;

@@ -207,7 +207,7 @@ static int get_mesh_fields(int fd, mf_mesh *m, mf_mesh_info *info) {
 /* the 3D mesh record after its tag: 0, -1 (the child stopped or sent nonsense), MF_ERR_MEMORY */
 static int get_mesh3_fields(int fd, mf_mesh3d *m, mf_mesh3d_info *info) {
   int rc;
-  if (get(fd, info, sizeof *info) || get_int(fd, &m->type) || get_count(fd, &m->npe, 10) || get_count(fd, &m->npf, 6) ||
+  if (get(fd, info, sizeof *info) || get_int(fd, &m->type) || get_count(fd, &m->npe, 18) || get_count(fd, &m->npf, 9) ||
       get_count(fd, &m->n_nodes, COUNT_MAX))
     return -1;
   if ((rc = get_array(fd, (void **)&m->xyz, 3 * (size_t)m->n_nodes, sizeof *m->xyz))) return rc;

@@ -27,7 +27,13 @@ extern "C" {
  *  2-0, 3-0, 3-2, 3-1 for TET10; corners, then 0-1, 1-2, 2-0 for TRI6). */
 typedef enum {
   MF_ELEM3_TET4 = 1,   /**< P1 tetrahedron (faces TRI3) */
-  MF_ELEM3_TET10 = 2   /**< P2 tetrahedron (faces TRI6) */
+  MF_ELEM3_TET10 = 2,  /**< P2 tetrahedron (faces TRI6) */
+  MF_ELEM3_WEDGE18 = 3 /**< biquadratic-quadratic wedge (sheets), VTK_BIQUADRATIC_QUADRATIC_WEDGE's order:
+                            bottom triangle 0 1 2 (counter-clockwise from above), top 3 4 5, edge
+                            nodes 0-1 1-2 2-0 3-4 4-5 5-3 0-3 1-4 2-5, centres of the quadrilaterals
+                            (0 1 4 3) (1 2 5 4) (2 0 3 5); faces in 9 slots: a QUAD9 (corners
+                            counter-clockwise seen from outside, edge nodes 0-1 1-2 2-3 3-0, centre) or
+                            a TRI6 with slots 6-8 = -1 */
 } mf_elem3_type;
 
 typedef struct mf_mesh3d mf_mesh3d;
@@ -56,7 +62,10 @@ typedef struct {
   int order;      /**< 1 or 2 (default 2) */
   int layers;     /**< elements through the thinnest layer (the substrate or a patch): the size
                        h = thinnest / layers, everywhere (default 2 at order 2, 4 at order 1) */
-  double h;       /**< m: the element size, overriding layers (0: from layers) */
+  double h;       /**< m: the element size, overriding layers (0: from layers). Sheets: the
+                       in-plane size in the panels (0: twice the panel thickness) */
+  int across;     /**< sheets: quadratic elements across the narrowest crease strip (default 2):
+                       the in-plane size in and near the creases is min(h, width / across) */
 } mf_mesh3d_options;
 
 void mf_mesh3d_options_default(mf_mesh3d_options *o);
@@ -65,15 +74,30 @@ void mf_mesh3d_options_default(mf_mesh3d_options *o);
 typedef struct {
   double h;          /**< m: the element size asked of gmsh */
   double thinnest;   /**< m: the thinnest layer */
-  int volumes;       /**< gmsh volumes after fragmentation */
+  int volumes;       /**< gmsh volumes after fragmentation (sheets: 2D surfaces) */
   double seconds;    /**< wall time */
+  double h_crease;   /**< m, sheets: the in-plane size in and near the crease strips */
+  int levels;        /**< sheets: node levels through the thickness (2 per quadratic layer + 1) */
 } mf_mesh3d_info;
 
-/** Mesh a strip pattern in 3D (its width the pattern's strip width; patches across the whole
+/** Mesh a strip pattern in 3D (a sheet pattern: mf_mesh3d_build_sheet) (its width the pattern's strip width; patches across the whole
  *  width). MF_ERR_INPUT for a pattern without a strip or with overlapping patches on a face,
  *  MF_ERR_MEMORY / MF_ERR_INTERNAL when gmsh fails (the message says which). *out:
  *  mf_mesh3d_destroy. info may be NULL. */
 int mf_mesh3d_build(const mf_pattern *p, const mf_mesh3d_options *o, mf_mesh3d **out, mf_mesh3d_info *info);
+
+/** Mesh a sheet pattern in 3D (docs/fe3d.md, "The mesh of a sheet"): its faces shrunk by half
+ *  their creases' widths and extruded to the sheet thickness t (0 <= z <= t), each crease's
+ *  strip to its own thickness t_c centred on the panels' mid-surface, patches on top
+ *  (t <= z <= t + thickness) over their face's shrunk panel; 18-node wedges, conforming, every
+ *  slab bound a node level, each gap cut into ceil(gap / (t / layers)) layers (layers default
+ *  2); in-plane size o->h (default 2 t) in the panels, min(h, narrowest width / across) in and
+ *  near the strips. Regions "panel:<f>" (0-based face), "crease:<k>" (1-based crease number),
+ *  "mae:<i>" (1-based patch); face groups "surface" (the outside), and with supports "support",
+ *  "fix:face:<f>" (the fixed panel's bottom faces), "fix:vertex:<id>" (the outside faces at the
+ *  vertex's column of nodes). MF_ERR_INPUT for cuts, non-convex faces, creases wider than their
+ *  faces, order 1. mf_mesh3d_build calls it for a pattern with a sheet. *out: mf_mesh3d_destroy. */
+int mf_mesh3d_build_sheet(const mf_pattern *p, const mf_mesh3d_options *o, mf_mesh3d **out, mf_mesh3d_info *info);
 
 /** Make a mesh from arrays (deep copy; every index checked). *out: mf_mesh3d_destroy. */
 int mf_mesh3d_create(const mf_mesh3d_data *d, mf_mesh3d **out);
