@@ -26,3 +26,11 @@ target_link_libraries(test_mesh3d PRIVATE magfold_lib)
 target_include_directories(test_mesh3d PRIVATE ${CMAKE_SOURCE_DIR}/io)
 add_test(NAME mesh.mesh3d COMMAND test_mesh3d ${CMAKE_SOURCE_DIR})
 set_tests_properties(mesh.mesh3d PROPERTIES LABELS "mesh;validation")
+
+# 3D meshes of sheets (pattern/mesh3d_sheet.c): region volumes, crease slab, conformity and bonds, layers, Miura
+add_executable(test_mesh3d_sheet test_mesh3d_sheet.c)
+target_link_libraries(test_mesh3d_sheet PRIVATE magfold_lib)
+target_include_directories(test_mesh3d_sheet PRIVATE ${CMAKE_SOURCE_DIR}/io)
+target_compile_options(test_mesh3d_sheet PRIVATE ${MF_C_WARNINGS})
+add_test(NAME mesh.mesh3d_sheet COMMAND test_mesh3d_sheet ${CMAKE_SOURCE_DIR})
+set_tests_properties(mesh.mesh3d_sheet PROPERTIES LABELS "mesh;validation")

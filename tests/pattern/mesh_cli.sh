@@ -49,7 +49,11 @@ grep -q 'Name="types"' rod3.vtu && awk '/Name="types"/{f=1;next} f&&/<\/DataArra
   grep -qx 24 && ok || no "rod3.vtu: cells are not all VTK_QUADRATIC_TETRA"
 "$M" mesh "$S/patterns/zhao2019-rod.xml" --dim 3 --quads > /dev/null 2> err.txt
 [ $? -eq 1 ] && ok || no "--dim 3 --quads is a usage error"
-"$M" mesh "$S/patterns/miura-sheet.xml" --dim 3 > /dev/null 2> err.txt
-[ $? -eq 2 ] && grep -q "no <strip>" err.txt && ok || no "--dim 3 on a sheet: $(cat err.txt)"
+# a sheet in 3D: 18-node wedges, VTK_BIQUADRATIC_QUADRATIC_WEDGE (32)
+"$M" mesh "$S/patterns/miura-sheet.xml" --dim 3 --vtu miura3.vtu > out.txt 2> err.txt
+[ $? -eq 0 ] && grep -q "18-node wedges (3D sheet)" out.txt && grep -q "crease:24" out.txt && ok ||
+  no "--dim 3 on a sheet: $(cat err.txt)"
+awk '/Name="types"/{f=1;next} f&&/<\/DataArray>/{exit} f{print}' miura3.vtu | sort -u | grep -qx 32 && ok ||
+  no "miura3.vtu: cells are not all VTK_BIQUADRATIC_QUADRATIC_WEDGE"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -6,7 +6,7 @@
  *     its box's, each interface's area is its patch's footprint, and the mesh conforms: every
  *     element face is either shared by exactly two elements or on the outside, and the outside
  *     faces are exactly the "surface" group;
- *  3. a pattern without a strip and bad options are refused.
+ *  3. a sheet is meshed by the sheet mesher (in wedges); bad options are refused.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -220,9 +220,11 @@ static void test_refusals(const char *src) {
   mf_pattern *p = read_pattern(src, "miura-sheet.xml");
   mf_mesh3d *m = NULL;
   if (p) {
-    int rc = mf_mesh3d_build(p, NULL, &m, NULL);
-    CHECK(rc == MF_ERR_INPUT && !m && strstr(mf_error_last()->msg, "no <strip>"), "a sheet: rc %d: %s", rc,
-          mf_error_last()->msg);
+    int rc = mf_mesh3d_build(p, NULL, &m, NULL);   /* a sheet goes to mf_mesh3d_build_sheet (test_mesh3d_sheet.c) */
+    mf_mesh3d_data d;
+    if (m) mf_mesh3d_view(m, &d);
+    CHECK(rc == 0 && m && d.type == MF_ELEM3_WEDGE18, "a sheet: rc %d: %s", rc, mf_error_last()->msg);
+    mf_mesh3d_destroy(&m);
     mf_pattern_destroy(&p);
   }
   p = read_pattern(src, "zhao2019-rod.xml");
