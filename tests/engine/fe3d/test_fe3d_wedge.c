@@ -5,6 +5,9 @@
  *              spectrum (no spurious zero-energy mode), inverted elements
  *   patch      a block of wedges (hexahedra cut in two, shared nodes, curved interior elements)
  *              under x = F0 X: interior residual, total energy, volume, Zeeman and gravity energy
+ *   sheet      the same on the 3D mesh of patterns/miura-sheet.xml (pattern/mesh3d_sheet.c): the
+ *              mesher's node order is the kernel's, every reference Jacobian positive, the
+ *              residual of a homogeneous deformation zero at every node off the outside
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -12,6 +15,8 @@
 #include <string.h>
 
 #include "fe3d/fe3d_internal.h"
+#include "mf_mesh3d.h"
+#include "mf_sheet_io.h"
 #include "test_util.h"
 
 #define NW FE3D_WN
@@ -429,6 +434,77 @@ static void test_patch(void) {
   wbox_free(&b);
 }
 
+/* ---------------------------------------------------------------- the sheet's mesh */
+
+static void test_sheet(void) {
+  char path[4096];
+  mf_pattern *p = NULL;
+  mf_mesh3d *m = NULL;
+  snprintf(path, sizeof path, "%s/patterns/miura-sheet.xml", MF_SOURCE_DIR);
+  CHECK(mf_pattern_read_any(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  CHECK(mf_mesh3d_build(p, NULL, &m, NULL) == 0, "mesh: %s", mf_error_last()->msg);
+  if (!m) { mf_pattern_destroy(&p); return; }
+  mf_mesh3d_data d;
+  mf_mesh3d_view(m, &d);
+  CHECK(d.type == MF_ELEM3_WEDGE18, "wedges");
+  fe3d_material ms[3];
+  mat_init(ms);
+  fe3d_material mm = ms[0];                                          /* neo-Hookean, one material everywhere */
+  mm.M[0] = 6e4; mm.M[1] = 2e4; mm.M[2] = -4e4;
+  const double F0[9] = {1.08, 0.12, -0.05, -0.09, 0.96, 0.07, 0.04, -0.06, 1.03};
+  double B[3] = {0.03, -0.02, 0.05}, zero[3] = {0, 0, 0}, Et = 0.0, Vt = 0.0, q[FE3D_WQ][4], dmin = INFINITY;
+  double *R = calloc(3 * (size_t)d.n_nodes, sizeof(double));
+  int *outside = calloc((size_t)d.n_nodes, sizeof(int)), rc = 0, g = mf_mesh3d_find_group(m, "surface");
+  fe3d_wedge_quadrature(q);
+  for (int f = 0; f < d.n_faces; ++f)
+    if (d.face_group[f] == g)
+      for (int a = 0; a < 9; ++a)
+        if (d.face_node[9 * f + a] >= 0) outside[d.face_node[9 * f + a]] = 1;
+  double t0 = mf_clock_seconds();
+  for (int e = 0; e < d.n_elements; ++e) {
+    double Xe[NW][3], xe[NW][3], Ee, Re[NU];
+    const int *en = d.elem_node + 18 * (size_t)e;
+    for (int a = 0; a < NW; ++a)
+      for (int i = 0; i < 3; ++i) Xe[a][i] = d.xyz[3 * en[a] + i];
+    for (int a = 0; a < NW; ++a)
+      for (int i = 0; i < 3; ++i) xe[a][i] = F0[3 * i] * Xe[a][0] + F0[3 * i + 1] * Xe[a][1] + F0[3 * i + 2] * Xe[a][2];
+    rc |= fe3d_wedge_element(&mm, (const double (*)[3])Xe, (const double (*)[3])xe, B, 1, zero, &Ee, Re, NULL);
+    Et += Ee;
+    for (int iq = 0; iq < FE3D_WQ; ++iq) {
+      double N[NW], dN[NW][3], dNX[NW][3], det;
+      fe3d_wedge_shape(q[iq], N, dN);
+      fe3d_reference_gradients(NW, (const double (*)[3])Xe, (const double (*)[3])dN, dNX, &det);
+      Vt += q[iq][3] * det;
+      dmin = fmin(dmin, det);
+    }
+    for (int a = 0; a < NW; ++a)
+      for (int i = 0; i < 3; ++i) R[3 * en[a] + i] += Re[3 * a + i];
+  }
+  double secs = mf_clock_seconds() - t0, rin = 0.0, rbd = 0.0, W, P[9], Wz = 0.0;
+  int nin = 0;
+  for (int k = 0; k < d.n_nodes; ++k) {
+    nin += !outside[k];
+    for (int i = 0; i < 3; ++i) {
+      if (outside[k]) rbd = fmax(rbd, fabs(R[3 * k + i]));
+      else rin = fmax(rin, fabs(R[3 * k + i]));
+    }
+  }
+  fe3d_material_eval(&mm, F0, 0, FE3D_VOL_DISP, &W, P, NULL, NULL, NULL);
+  fe3d_magnetic(F0, mm.M, B, 1, &Wz, P, NULL);
+  double eE = fabs(Et / ((W + Wz) * Vt) - 1);
+  printf("sheet (Miura 4x4): %d wedges, %d nodes (%d inside): smallest det dX/dxi %.3e mm^3, volume %.6f mm^3; "
+         "x = F0 X: max|R_inside| / max|R_outside| %.2e, |E / ((W + W_z) V) - 1| %.1e; %.2f s for the energies and "
+         "residuals of all wedges\n", d.n_elements, d.n_nodes, nin, dmin * 1e9, Vt * 1e9, rin / rbd, eE, secs);
+  CHECK(rc == 0 && dmin > 0, "every wedge of the sheet evaluates (rc %d, det %g)", rc, dmin);
+  CHECK(nin > 0 && rin < 1e-12 * rbd, "homogeneous state on the sheet: inside residual %.3g vs %.3g", rin, rbd);
+  CHECK(eE < 1e-12, "energy of the homogeneous state: %.3g", eE);
+  free(R);
+  free(outside);
+  mf_mesh3d_destroy(&m);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   const char *g = argc > 1 ? argv[1] : "all";
   int all = !strcmp(g, "all");
@@ -436,5 +512,6 @@ int main(int argc, char **argv) {
   if (all || !strcmp(g, "quadrature")) { rng = 2026; test_quadrature(); }
   if (all || !strcmp(g, "element")) { rng = 2026; test_element(); }
   if (all || !strcmp(g, "patch")) { rng = 2026; test_patch(); }
+  if (all || !strcmp(g, "sheet")) { rng = 2026; test_sheet(); }
   return TEST_DONE();
 }
