@@ -764,7 +764,7 @@ int mf_mesh3d_build_sheet(const mf_pattern *p, const mf_mesh3d_options *opt, mf_
            "not order %d", j.o.order);
   j.o.order = 2;
   if (j.o.layers <= 0) j.o.layers = 2;
-  if (j.o.across <= 0) j.o.across = 2;
+  if (j.o.across <= 0) j.o.across = 4;
   MF_CALL_GOTO(make_layout(&j));
   double w_min = INFINITY, area = 0.0, area_c = 0.0;
   for (int k = 0; k < j.ne; ++k) {

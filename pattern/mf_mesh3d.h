@@ -8,6 +8,10 @@
  * to the substrate, "surface": every face on the outside); a triangle appears once per group
  * it belongs to.
  *
+ * A sheet's mesh (mf_mesh3d_build_sheet) is in the sheet's frame instead (x, y in the flat sheet,
+ * z through the thickness, the panels in 0 <= z <= t), of 18-node wedges, with regions
+ * "panel:<f>", "crease:<k>", "mae:<i>" and quadrilateral or triangular faces (below).
+ *
  * mf_mesh3d_build makes one with gmsh's OpenCASCADE kernel (the substrate and the patches as
  * boxes, fragmented so that the interfaces conform), in a process of its own as the 2D
  * mesher (mesh_isolate.c). Nothing here prints.
@@ -64,7 +68,8 @@ typedef struct {
                        h = thinnest / layers, everywhere (default 2 at order 2, 4 at order 1) */
   double h;       /**< m: the element size, overriding layers (0: from layers). Sheets: the
                        in-plane size in the panels (0: twice the panel thickness) */
-  int across;     /**< sheets: quadratic elements across the narrowest crease strip (default 2):
+  int across;     /**< sheets: quadratic elements across the narrowest crease strip (default 4;
+                       at 2 a crease's fold stiffness comes out 19 % high at nu = 0.45, docs/fe3d.md):
                        the in-plane size in and near the creases is min(h, width / across) */
 } mf_mesh3d_options;
 
@@ -91,7 +96,8 @@ int mf_mesh3d_build(const mf_pattern *p, const mf_mesh3d_options *o, mf_mesh3d *
  *  strip to its own thickness t_c centred on the panels' mid-surface, patches on top
  *  (t <= z <= t + thickness) over their face's shrunk panel; 18-node wedges, conforming, every
  *  slab bound a node level, each gap cut into ceil(gap / (t / layers)) layers (layers default
- *  2); in-plane size o->h (default 2 t) in the panels, min(h, narrowest width / across) in and
+ *  2); in-plane size o->h (default 2 t) in the panels, min(h, narrowest width / across) (across
+ *  default 4) in and
  *  near the strips. Regions "panel:<f>" (0-based face), "crease:<k>" (1-based crease number),
  *  "mae:<i>" (1-based patch); face groups "surface" (the outside), and with supports "support",
  *  "fix:face:<f>" (the fixed panel's bottom faces), "fix:vertex:<id>" (the outside faces at the

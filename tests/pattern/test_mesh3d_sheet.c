@@ -259,7 +259,7 @@ static void test_flap(void) {
   int gfix = mf_mesh3d_find_group(m, "fix:face:0"), gsup = mf_mesh3d_find_group(m, "support");
   CHECK(gfix >= 0 && gsup >= 0 && fabs(group_area(&d, gfix) / (90 * mm2) - 1) < 1e-10,
         "fix:face:0 is the bottom of panel 0 (%g mm^2)", gfix >= 0 ? group_area(&d, gfix) / mm2 : 0.0);
-  /* in-plane sizes: the crease's triangles at most ~h_crease = w / 2 = 1 mm */
+  /* in-plane sizes: the crease's triangles near h_crease = w / 4 = 0.5 mm */
   {
     double sum = 0.0, lmax = 0.0;
     int n = 0;
@@ -272,7 +272,7 @@ static void test_flap(void) {
         }
     printf("flap crease triangles: mean edge %.3f mm, longest %.3f mm (h_crease %.3f mm)\n", sum / n * 1e3, lmax * 1e3,
            info.h_crease * 1e3);
-    CHECK(info.h_crease == 1e-3 && sum / n < 1.5 * info.h_crease && sum / n > 0.5 * info.h_crease,
+    CHECK(info.h_crease == 0.5e-3 && sum / n < 1.5 * info.h_crease && sum / n > 0.5 * info.h_crease,
           "crease edges %g vs %g", sum / n, info.h_crease);
   }
   /* the override: 4 layers per panel thickness -> 2 + 1 + 2 + 3 layers, 17 levels */

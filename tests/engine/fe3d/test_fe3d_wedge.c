@@ -8,6 +8,10 @@
  *   sheet      the same on the 3D mesh of patterns/miura-sheet.xml (pattern/mesh3d_sheet.c): the
  *              mesher's node order is the kernel's, every reference Jacobian positive, the
  *              residual of a homogeneous deformation zero at every node off the outside
+ *   crease     the fold stiffness of a thin crease slab between two thick panels (linear law,
+ *              panels prescribed: one fixed, one turned by a small angle about the crease's
+ *              centre line): against L D / w (nu = 0: pure bending is in the element's space,
+ *              so the energy is exact; nu = 0.45: the 3D end effects, printed and bounded)
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -505,6 +509,161 @@ static void test_sheet(void) {
   mf_pattern_destroy(&p);
 }
 
+/* ---------------------------------------------------------------- a crease's fold stiffness */
+
+static const char *flap_xml =
+    "<?xml version=\"1.0\"?>\n<pattern version=\"1\" name=\"flap\" units=\"mm\">\n"
+    "  <material id=\"s\" model=\"neo-hookean\" E=\"1e6\" nu=\"0.45\" density=\"1000\"/>\n"
+    "  <sheet thickness=\"0.5\" material=\"s\" crease-width=\"2\">\n"
+    "    <vertex id=\"a\" x=\"0\" y=\"0\"/> <vertex id=\"b\" x=\"10\" y=\"0\"/> <vertex id=\"c\" x=\"20\" y=\"0\"/>\n"
+    "    <vertex id=\"d\" x=\"20\" y=\"10\"/> <vertex id=\"e\" x=\"10\" y=\"10\"/> <vertex id=\"f\" x=\"0\" y=\"10\"/>\n"
+    "    <crease from=\"a\" to=\"b\" assignment=\"B\"/> <crease from=\"b\" to=\"c\" assignment=\"B\"/>\n"
+    "    <crease from=\"c\" to=\"d\" assignment=\"B\"/> <crease from=\"d\" to=\"e\" assignment=\"B\"/>\n"
+    "    <crease from=\"e\" to=\"f\" assignment=\"B\"/> <crease from=\"f\" to=\"a\" assignment=\"B\"/>\n"
+    "    <crease from=\"b\" to=\"e\" assignment=\"V\"/>\n"
+    "  </sheet>\n  <field direction=\"0 0 1\" sweep=\"0 10 5\"/>\n</pattern>\n";
+
+/* Cholesky of the SPD a [n n] in place (lower); 0 or -1 */
+static int cholesky(int n, double *a) {
+  for (int j = 0; j < n; ++j) {
+    double d = a[(size_t)j * n + j];
+    for (int k = 0; k < j; ++k) d -= a[(size_t)j * n + k] * a[(size_t)j * n + k];
+    if (!(d > 0)) return -1;
+    d = sqrt(d);
+    a[(size_t)j * n + j] = d;
+    for (int i = j + 1; i < n; ++i) {
+      double v = a[(size_t)i * n + j];
+      for (int k = 0; k < j; ++k) v -= a[(size_t)i * n + k] * a[(size_t)j * n + k];
+      a[(size_t)i * n + j] = v / d;
+    }
+  }
+  return 0;
+}
+
+static void chol_solve(int n, const double *L, double *b) {
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < i; ++k) b[i] -= L[(size_t)i * n + k] * b[k];
+    b[i] /= L[(size_t)i * n + i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    for (int k = i + 1; k < n; ++k) b[i] -= L[(size_t)k * n + i] * b[k];
+    b[i] /= L[(size_t)i * n + i];
+  }
+}
+
+/* the fold stiffness k (N m/rad) of crease:1 of mesh m with Poisson ratio nu, E = 1 MPa: every
+ * node of a panel element prescribed (panel x < 10 mm fixed, the other turned by theta about the
+ * line x = 10 mm, z = t/2), the slab's own nodes free; k = 2 E_total / theta^2 */
+static double fold_stiffness(const mf_mesh3d *m, double nu, int *nfree) {
+  mf_mesh3d_data d;
+  mf_mesh3d_view(m, &d);
+  fe3d_material mat;
+  memset(&mat, 0, sizeof mat);
+  mat.model = FE3D_MAT_LIN;
+  double E = 1e6, theta = 1e-3, zero[3] = {0, 0, 0}, t = 0.5e-3;
+  mat.G = E / (2 * (1 + nu));
+  mat.K = E / (3 * (1 - 2 * nu));
+  int rc = mf_mesh3d_find_region(m, "crease:1"), nn = d.n_nodes;
+  int *fidx = malloc(sizeof(int) * (size_t)nn), *presc = calloc((size_t)nn, sizeof(int)), nf = 0;
+  double *u = calloc(3 * (size_t)nn, sizeof(double));
+  for (int e = 0; e < d.n_elements; ++e)
+    if (d.elem_region[e] != rc)
+      for (int a = 0; a < NW; ++a) presc[d.elem_node[18 * (size_t)e + a]] = 1;
+  for (int k = 0; k < nn; ++k) {
+    fidx[k] = presc[k] ? -1 : nf++;
+    const double *X = d.xyz + 3 * k;
+    if (presc[k] && X[0] > 10e-3) {                                  /* u = theta e_y x (X - c) */
+      u[3 * k] = theta * (X[2] - 0.5 * t);
+      u[3 * k + 2] = -theta * (X[0] - 10e-3);
+    }
+  }
+  int n = 3 * nf;
+  double *A = calloc((size_t)n * (size_t)n, sizeof(double)), *b = calloc((size_t)n, sizeof(double));
+  static double K[NU * NU];
+  for (int e = 0; e < d.n_elements; ++e) {
+    if (d.elem_region[e] != rc) continue;
+    double Xe[NW][3];
+    const int *en = d.elem_node + 18 * (size_t)e;
+    for (int a = 0; a < NW; ++a)
+      for (int i = 0; i < 3; ++i) Xe[a][i] = d.xyz[3 * en[a] + i];
+    fe3d_wedge_element(&mat, (const double (*)[3])Xe, (const double (*)[3])Xe, zero, 0, zero, NULL, NULL, K);
+    for (int p = 0; p < NU; ++p) {
+      int fp = fidx[en[p / 3]];
+      if (fp < 0) continue;
+      for (int q = 0; q < NU; ++q) {
+        int fq = fidx[en[q / 3]];
+        if (fq >= 0) A[(size_t)(3 * fp + p % 3) * n + 3 * fq + q % 3] += K[NU * p + q];
+        else b[3 * fp + p % 3] -= K[NU * p + q] * u[3 * en[q / 3] + q % 3];   /* - K_fp u_p */
+      }
+    }
+  }
+  double k = NAN;
+  if (cholesky(n, A) == 0) {
+    chol_solve(n, A, b);
+    for (int i = 0; i < nn; ++i)
+      if (fidx[i] >= 0)
+        for (int c = 0; c < 3; ++c) u[3 * i + c] = b[3 * fidx[i] + c];
+    double Et = 0.0;                                                 /* the energy by the kernel at X + u */
+    for (int e = 0; e < d.n_elements; ++e) {
+      if (d.elem_region[e] != rc) continue;
+      double Xe[NW][3], xe[NW][3], Ee;
+      const int *en = d.elem_node + 18 * (size_t)e;
+      for (int a = 0; a < NW; ++a)
+        for (int i = 0; i < 3; ++i) { Xe[a][i] = d.xyz[3 * en[a] + i]; xe[a][i] = Xe[a][i] + u[3 * en[a] + i]; }
+      fe3d_wedge_element(&mat, (const double (*)[3])Xe, (const double (*)[3])xe, zero, 0, zero, &Ee, NULL, NULL);
+      Et += Ee;
+    }
+    k = 2 * Et / (theta * theta);
+  }
+  *nfree = n;
+  free(A); free(b); free(u); free(fidx); free(presc);
+  return k;
+}
+
+static void test_crease(void) {
+  const char *path = "fe3d_wedge_flap.xml";
+  FILE *f = fopen(path, "w");
+  mf_pattern *p = NULL;
+  CHECK(f != NULL, "write %s", path);
+  if (!f) return;
+  fputs(flap_xml, f);
+  fclose(f);
+  CHECK(mf_pattern_read_any(path, &p) == 0, "read %s: %s", path, mf_error_last()->msg);
+  if (!p) return;
+  const double L = 10e-3, w = 2e-3, tc = 0.075e-3, E = 1e6;
+  /* MF_LAYERS, MF_ACROSS (environment): one mesh of those options instead (a study, nothing asserted at nu > 0) */
+  const char *el = getenv("MF_LAYERS"), *ea = getenv("MF_ACROSS");
+  int study = el || ea;
+  double k45[2] = {0, 0};
+  for (int pass = 0; pass < (study ? 1 : 2); ++pass) {
+    mf_mesh3d *m = NULL;
+    mf_mesh3d_options o;
+    mf_mesh3d_options_default(&o);
+    if (pass) o.across = 2;                                          /* 1 mm triangles in the strip, not 0.5 mm */
+    if (study) { o.layers = el ? atoi(el) : 0; o.across = ea ? atoi(ea) : 0; }
+    CHECK(mf_mesh3d_build(p, &o, &m, NULL) == 0, "flap mesh: %s", mf_error_last()->msg);
+    if (!m) break;
+    for (int inu = 0; inu < 2; ++inu) {
+      double nu = inu ? 0.45 : 0.0, D = E * tc * tc * tc / (12 * (1 - nu * nu)), kth = L * D / w, t0 = mf_clock_seconds();
+      int n;
+      double k = fold_stiffness(m, nu, &n);
+      printf("crease fold stiffness, %s, nu = %.2f: %d free DoFs, k %.6e N m/rad vs L D / w %.6e: %+.2e (%.2f s)\n",
+             study ? "study" : pass ? "across 2" : "default mesh (across 4)", nu, n, k, kth, k / kth - 1,
+             mf_clock_seconds() - t0);
+      if (inu) k45[pass] = k / kth;
+      if (inu == 0)   /* pure bending is a quadratic field: exact on any mesh of straight wedges */
+        CHECK(fabs(k / kth - 1) < 1e-8, "nu = 0: k / (L D / w) - 1 = %.3g", k / kth - 1);
+      else if (!study && pass == 0) /* the free ends (anticlastic, at most 1 - nu^2 softer over ~w of L) and
+                                     * the clamped sections' Poisson restraint (stiffer) */
+        CHECK(fabs(k / kth - 1) < 0.1, "nu = 0.45: k / (L D / w) - 1 = %.3g", k / kth - 1);
+    }
+    mf_mesh3d_destroy(&m);
+  }
+  /* the coarser strip is stiffer (the clamps' boundary layer, of the slab's thickness, unresolved) */
+  if (!study) CHECK(k45[1] > k45[0], "nu = 0.45: across 2 (%.4f) stiffer than across 4 (%.4f)", k45[1], k45[0]);
+  mf_pattern_destroy(&p);
+}
+
 int main(int argc, char **argv) {
   const char *g = argc > 1 ? argv[1] : "all";
   int all = !strcmp(g, "all");
@@ -513,5 +672,6 @@ int main(int argc, char **argv) {
   if (all || !strcmp(g, "element")) { rng = 2026; test_element(); }
   if (all || !strcmp(g, "patch")) { rng = 2026; test_patch(); }
   if (all || !strcmp(g, "sheet")) { rng = 2026; test_sheet(); }
+  if (all || !strcmp(g, "crease")) { rng = 2026; test_crease(); }
   return TEST_DONE();
 }
