@@ -9,8 +9,7 @@
 #include <math.h>
 #include <string.h>
 
-/* dN/dX [10][3] and det(dX/dxi) at a point from the reference derivatives dNr [10][3] */
-static int reference_gradients(const double X[FE3D_NN][3], const double dNr[FE3D_NN][3], double dNX[FE3D_NN][3],
+int fe3d_reference_gradients(const double X[FE3D_NN][3], const double dNr[FE3D_NN][3], double dNX[FE3D_NN][3],
                                double *det) {
   double J0[9] = {0}, Ji[9];
   for (int a = 0; a < FE3D_NN; ++a)
@@ -28,8 +27,7 @@ static int reference_gradients(const double X[FE3D_NN][3], const double dNr[FE3D
   return 0;
 }
 
-/* K += B^T A B w: K_(a i)(b k) += A_ijkl dN_a,j dN_b,l w */
-static void add_tangent(const double A[81], const double dNX[FE3D_NN][3], double w, double *K) {
+void fe3d_add_tangent(const double A[81], const double dNX[FE3D_NN][3], double w, double *K, int ld) {
   for (int a = 0; a < FE3D_NN; ++a)
     for (int i = 0; i < 3; ++i) {
       double Ab[3][3];                                                      /* (A_ij.. dN_a,j)_(k l) */
@@ -38,7 +36,7 @@ static void add_tangent(const double A[81], const double dNX[FE3D_NN][3], double
           const double *Ar = A + 9 * (3 * i) + 3 * k + l;
           Ab[k][l] = (Ar[0] * dNX[a][0] + Ar[9] * dNX[a][1] + Ar[18] * dNX[a][2]) * w;
         }
-      double *row = K + (size_t)(3 * a + i) * FE3D_NU;
+      double *row = K + (size_t)(3 * a + i) * (size_t)ld;
       for (int b = 0; b < FE3D_NN; ++b)
         for (int k = 0; k < 3; ++k)
           row[3 * b + k] += Ab[k][0] * dNX[b][0] + Ab[k][1] * dNX[b][1] + Ab[k][2] * dNX[b][2];
@@ -55,7 +53,7 @@ int fe3d_element(const fe3d_material *m, const double X[FE3D_NN][3], const doubl
   for (int iq = 0; iq < FE3D_NQ; ++iq) {
     double N[FE3D_NN], dNr[FE3D_NN][3], dNX[FE3D_NN][3], det;
     fe3d_p2_shape(q[iq], N, dNr);
-    if (reference_gradients(X, dNr, dNX, &det))
+    if (fe3d_reference_gradients(X, dNr, dNX, &det))
       MF_FAIL(MF_ERR_INPUT, "3D element: reference Jacobian det %g <= 0 at point %d (inverted or degenerate mesh)",
               det, iq);
     double w = q[iq][3] * det, F[9] = {0}, xq[3] = {0, 0, 0};
@@ -75,7 +73,7 @@ int fe3d_element(const fe3d_material *m, const double X[FE3D_NN][3], const doubl
         for (int i = 0; i < 3; ++i)                                         /* R += (B^T P - N rho g) w */
           R[3 * a + i] += (P[3 * i] * dNX[a][0] + P[3 * i + 1] * dNX[a][1] + P[3 * i + 2] * dNX[a][2] -
                            m->rho * g[i] * N[a]) * w;
-    if (K) add_tangent(A, dNX, w, K);
+    if (K) fe3d_add_tangent(A, dNX, w, K, FE3D_NU);
   }
   return 0;
 }

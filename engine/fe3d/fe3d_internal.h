@@ -16,6 +16,8 @@
 
 #define FE3D_NN 10               /* nodes of the quadratic tetrahedron */
 #define FE3D_NU 30               /* displacement DoFs per element */
+#define FE3D_NPV 4               /* pressure DoFs per element of the mixed form (P1, the vertices) */
+#define FE3D_NM (FE3D_NU + FE3D_NPV) /* DoFs of the mixed element: [u (30), p (4)] */
 #define FE3D_QU 4                /* Gauss-Legendre points along the collapsed x direction */
 #define FE3D_QV 3                /* ... y */
 #define FE3D_QW 3                /* ... z */
@@ -91,6 +93,23 @@ int fe3d_polar(const double F[9], double R[9], double U[9], double s[3], double 
 int fe3d_element(const fe3d_material *m, const double X[FE3D_NN][3], const double x[FE3D_NN][3], const double B[3],
                  int follow, const double g[3], double *E, double R[FE3D_NU], double K[FE3D_NU * FE3D_NU]);
 
+/** dN/dX [10][3] and det(dX/dxi) at a point of the reference element X [10][3] from the reference
+ *  derivatives dNr [10][3]. 0, or -1 when det <= 0 (dNX not set). */
+int fe3d_reference_gradients(const double X[FE3D_NN][3], const double dNr[FE3D_NN][3], double dNX[FE3D_NN][3],
+                             double *det);
+/** K += B^T A B w, K_(a i)(b k) += A_ijkl dN_a,j dN_b,l w, into the leading 30 x 30 block of K
+ *  (row-major, leading dimension ld). */
+void fe3d_add_tangent(const double A[81], const double dNX[FE3D_NN][3], double w, double *K, int ld);
+
+/** The mixed (Taylor-Hood P2/P1) tetrahedron, perturbed Lagrangian: with the vertex pressures
+ *  p [4] (Pa) interpolated linearly, L = sum_q [W_iso(F) + p theta - p^2/(2K) + W_zeeman - rho g.x]
+ *  w_q det. Returns L (J), R [34] = (dL/dx [30] (N), dL/dp [4] = int N_c (theta - p/K) dV (m^3))
+ *  and the full symmetric Hessian K [34 x 34] (row-major; the pressure block is -int N_c N_d / K,
+ *  negative definite); any may be NULL. Arguments and statuses as fe3d_element. */
+int fe3d_element_mixed(const fe3d_material *m, const double X[FE3D_NN][3], const double x[FE3D_NN][3],
+                       const double p[FE3D_NPV], const double B[3], int follow, const double g[3], double *E,
+                       double R[FE3D_NM], double K[FE3D_NM * FE3D_NM]);
+
 /* ---- the solver (fe3d_model.c: the model and its assembly; fe3d_solve.c: Newton and the sweep) ---- */
 
 #include "mf_fe3d.h"
@@ -100,6 +119,7 @@ struct mf_fe3d {
   mf_fe3d_options opt;
   mf_mesh3d *mesh;             /* the model's copy */
   int n_nodes, n_elem, n_state, n_free;
+  int n_sys;                   /* order of the tangent: n_free (+ n_p in the mixed form) */
   const double *X;             /* [3 n_nodes] reference positions (the mesh's) */
   int *en;                     /* [10 n_elem] element nodes, gmsh order */
   int *emat;                   /* [n_elem] material: 0 substrate, i patch i */
@@ -112,8 +132,14 @@ struct mf_fe3d {
   int *fmap;                   /* [n_state] free index or -1 (fixed) */
   int *fdof;                   /* [n_free] state index of each free DoF */
   int *edof;                   /* [30 n_elem] free index of each element DoF (-1: fixed) */
-  mf_sparse *K;                /* the free-free tangent */
-  double *R, *Rabs, *Rt, *Rabst, *ut, *du;  /* workspace: [n_state] x 5, [n_free] */
+  mf_sparse *K;                /* the free-free tangent (mixed: [K_uu B^T; B -M_K], n_sys) */
+  /* the mixed form (fe3d_mixed.c): vertex pressures, eliminated exactly at each state */
+  int n_p;                     /* pressure DoFs (the elements' vertices), 0 in displacement form */
+  int *pidx;                   /* [n_nodes] pressure index or -1 */
+  int *medof;                  /* [34 n_elem] system index of each mixed element DoF (-1: fixed) */
+  mf_sparse *Mk;               /* int N_c N_d / K over the mesh (n_p), factored once */
+  double *p;                   /* [n_p] Pa: the pressures of the last assembled state */
+  double *R, *Rabs, *Rt, *Rabst, *ut, *du;  /* workspace: [n_state] x 5, [n_sys] */
   double shift;                /* N/m: the last shift that made the tangent positive definite */
   double E, Et;                /* J: the energy at the iterate, at the trial */
   /* observables: the end face's and the clamp face's area weights per node */
@@ -130,6 +156,19 @@ struct mf_fe3d {
  *  elements' |contributions| (may be NULL), and the free-free tangent into fe->K when tangent.
  *  0, FE3D_INVERTED, or an error code. */
 int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent);
+/** The mixed form's set-up (fe3d_mixed.c): vertex pressure numbering, the tangent's pattern
+ *  (n_sys = n_free + n_p), M_K assembled and factored. */
+int fe3d_mixed_setup(mf_fe3d *fe);
+/** fe3d_assemble in the mixed form: the pressures p = M_K^-1 int N theta(u) dV (the maximiser
+ *  of the Lagrangian at u, so dL/dp = 0), then E = L(u, p), R = dL/du (= the gradient of the
+ *  reduced energy), the mixed tangent. */
+int fe3d_mixed_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent);
+/** Factor the mixed tangent; when its displacement Schur complement is not positive definite
+ *  (more than n_p negative pivots, or a zero pivot), shift the displacement diagonal only, ten-fold
+ *  as factor_shifted. *neg: negative pivots of the unshifted tangent less n_p (-1: broke down).
+ *  0, 1 (no shift helped), or an error code. */
+int fe3d_mixed_factor(mf_fe3d *fe, int *neg);
+
 /** The tip point (x, y relative to the clamp face's centroid, m) and the end face's rotation about
  *  z (rad, in (-pi, pi]) at displacement u. */
 void fe3d_tip(const mf_fe3d *fe, const double *u, double tip[2], double *angle);

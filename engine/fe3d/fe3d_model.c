@@ -14,6 +14,7 @@ void mf_fe3d_options_default(mf_fe3d_options *o) {
   o->tol = 1e-9;
   o->max_iter = 40;
   o->max_cutbacks = 16;
+  o->mixed = 1;
 }
 
 /* The 2D FE engine's conversion (engine/fe/fe_model.c, material_from): Mooney-Rivlin keeps C10,
@@ -121,6 +122,37 @@ static void face_weights(const mf_mesh3d_data *v, int group, double *w, double *
   }
 }
 
+/* The clamp's fixed DoFs (fmap = -1): every component of the "clamp" face's nodes, or with
+ * opt.beam_clamp a statically determinate set that leaves the section free to contract: u_x on
+ * the face (the plane section, no rotation about y or z), u_y on its bottom edge (y = its minimum:
+ * the y translation and the rotation about x), u_z at that edge's node nearest the face's mid-width
+ * (the z translation). */
+static void clamp_dofs(mf_fe3d *fe, const mf_mesh3d_data *v, int gclamp) {
+  double ymin = INFINITY, zlo = INFINITY, zhi = -INFINITY, tol = 1e-9 * fe->h_ref, best = INFINITY;
+  int iz = -1;
+  for (int f = 0; f < v->n_faces; ++f)
+    if (v->face_group[f] == gclamp)
+      for (int j = 0; j < 6; ++j) {
+        const double *x = fe->X + 3 * v->face_node[6 * f + j];
+        ymin = fmin(ymin, x[1]);
+        zlo = fmin(zlo, x[2]);
+        zhi = fmax(zhi, x[2]);
+      }
+  for (int f = 0; f < v->n_faces; ++f)
+    if (v->face_group[f] == gclamp)
+      for (int j = 0; j < 6; ++j) {
+        int i = v->face_node[6 * f + j];
+        const double *x = fe->X + 3 * i;
+        fe->fmap[3 * i] = -1;
+        if (!fe->opt.beam_clamp) { fe->fmap[3 * i + 1] = fe->fmap[3 * i + 2] = -1; continue; }
+        if (fabs(x[1] - ymin) > tol) continue;
+        fe->fmap[3 * i + 1] = -1;
+        double dz = fabs(x[2] - 0.5 * (zlo + zhi));
+        if (dz < best) { best = dz; iz = i; }
+      }
+  if (iz >= 0) fe->fmap[3 * iz + 2] = -1;
+}
+
 /* the clamp (fixed), the free DoFs' map, the element DoF lists, the end face's weights */
 static int setup_dofs(mf_fe3d *fe, const mf_mesh3d_data *v) {
   int err = 0;
@@ -135,10 +167,7 @@ static int setup_dofs(mf_fe3d *fe, const mf_mesh3d_data *v) {
     for (int a = 0; a < 10; ++a) w[fe->en[10 * e + a]] = 1.0;
   for (int i = 0; i < fe->n_nodes; ++i)
     for (int c = 0; c < 3; ++c) fe->fmap[3 * i + c] = w[i] > 0 ? 0 : -1;
-  for (int f = 0; f < v->n_faces; ++f)
-    if (v->face_group[f] == gclamp)
-      for (int j = 0; j < 6; ++j)
-        for (int c = 0; c < 3; ++c) fe->fmap[3 * v->face_node[6 * f + j] + c] = -1;
+  clamp_dofs(fe, v, gclamp);
   for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = fe->fmap[i] == 0 ? fe->n_free++ : -1;
   MF_CHECK_GOTO(fe->n_free < fe->n_state, MF_ERR_INPUT, "3D FE: the \"clamp\" group fixes no node");
   MF_MALLOC_GOTO(fe->fdof, fe->n_free, int);
@@ -223,6 +252,9 @@ int mf_fe3d_create(const mf_pattern *p, const mf_mesh3d *mesh, const mf_fe3d_opt
   MF_CHECK_GOTO(fe->opt.tol > 0 && fe->opt.max_iter > 0 && fe->opt.max_cutbacks > 0, MF_ERR_USAGE,
                 "mf_fe3d_create: tol %g, max_iter %d, max_cutbacks %d must be positive", fe->opt.tol, fe->opt.max_iter,
                 fe->opt.max_cutbacks);
+  MF_CHECK_GOTO((fe->opt.mixed == 0 || fe->opt.mixed == 1) && (fe->opt.beam_clamp == 0 || fe->opt.beam_clamp == 1),
+                MF_ERR_USAGE, "mf_fe3d_create: mixed %d and beam_clamp %d must be 0 or 1", fe->opt.mixed,
+                fe->opt.beam_clamp);
   fe->opt.tol = fmax(fe->opt.tol, 1e-12);
   MF_CALL_GOTO(read_pattern(fe, p));
   mf_mesh3d_data v;
@@ -234,15 +266,18 @@ int mf_fe3d_create(const mf_pattern *p, const mf_mesh3d *mesh, const mf_fe3d_opt
   MF_CALL_GOTO(read_elements(fe, &v));
   MF_CALL_GOTO(reference_scales(fe));
   MF_CALL_GOTO(setup_dofs(fe, &v));
-  MF_CALL_GOTO(sparse_setup(fe));
+  fe->n_sys = fe->n_free;
+  if (fe->opt.mixed) MF_CALL_GOTO(fe3d_mixed_setup(fe));
+  else MF_CALL_GOTO(sparse_setup(fe));
   MF_MALLOC_GOTO(fe->R, fe->n_state, double);
   MF_MALLOC_GOTO(fe->Rabs, fe->n_state, double);
   MF_MALLOC_GOTO(fe->Rt, fe->n_state, double);
   MF_MALLOC_GOTO(fe->Rabst, fe->n_state, double);
   MF_MALLOC_GOTO(fe->ut, fe->n_state, double);
-  MF_MALLOC_GOTO(fe->du, fe->n_free, double);
+  MF_MALLOC_GOTO(fe->du, fe->n_sys, double);
   fe->st.dofs = fe->n_state;
   fe->st.free_dofs = fe->n_free;
+  fe->st.pressure_dofs = fe->n_p;
   fe->st.n_elem = fe->n_elem;
   *out = fe;
   fe = NULL;
@@ -255,6 +290,8 @@ void mf_fe3d_destroy(mf_fe3d **pfe) {
   if (!pfe || !*pfe) return;
   mf_fe3d *fe = *pfe;
   mf_sparse_destroy(&fe->K);
+  mf_sparse_destroy(&fe->Mk);
+  mf_free(fe->pidx); mf_free(fe->medof); mf_free(fe->p);
   mf_mesh3d_destroy(&fe->mesh);
   mf_free(fe->en); mf_free(fe->emat); mf_free(fe->mat);
   mf_free(fe->fmap); mf_free(fe->fdof); mf_free(fe->edof);
@@ -271,6 +308,7 @@ void mf_fe3d_get_stats(const mf_fe3d *fe, mf_fe3d_stats *s) {
 }
 
 int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent) {
+  if (fe->n_p) return fe3d_mixed_assemble(fe, B, u, E, R, Rabs, tangent);
   double t0 = mf_clock_seconds();
   double Bv[3] = {B * fe->field_dir[0], B * fe->field_dir[1], B * fe->field_dir[2]};
   double g[3] = {fe->load * fe->gravity[0], fe->load * fe->gravity[1], fe->load * fe->gravity[2]};

@@ -123,7 +123,7 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return MF_NOT_CONVERGED; }
     if (*res <= fe->opt.tol) {
       if (*neg < 0) {                                                      /* the inertia of the converged state */
-        int f = factor_shifted(fe, neg);
+        int f = fe->n_p ? fe3d_mixed_factor(fe, neg) : factor_shifted(fe, neg);
         if (f < 0) return f;
       }
       return 0;
@@ -138,12 +138,13 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
       if (rc == FE3D_INVERTED) MF_FAIL(MF_ERR_INTERNAL, "3D FE: an accepted iterate at B = %g T is inverted", B);
       if (rc) return rc;
     }
-    int f = factor_shifted(fe, neg);
+    int f = fe->n_p ? fe3d_mixed_factor(fe, neg) : factor_shifted(fe, neg);
     if (f < 0) return f;
     if (f) { snprintf(why, nwhy, "the tangent stays singular under shifts"); return MF_NOT_CONVERGED; }
     for (int k = 0; k < fe->n_free; ++k) fe->du[k] = -fe->R[fe->fdof[k]];
     double t0 = mf_clock_seconds();
-    rc = mf_sparse_solve(fe->K, 1, fe->du, fe->n_free);
+    for (int k = fe->n_free; k < fe->n_sys; ++k) fe->du[k] = 0.0;          /* dL/dp = 0: p eliminated */
+    rc = mf_sparse_solve(fe->K, 1, fe->du, fe->n_sys);
     fe->st.t_solve += mf_clock_seconds() - t0;
     if (rc) return rc;
     fe->st.newton_iters++;

@@ -28,13 +28,18 @@ typedef struct {
   int max_iter;      /**< Newton iterations per equilibrium (default 40) */
   int follow;        /**< Zeeman energy -(R M).B (1) instead of -(F M).B (0, default) */
   int max_cutbacks;  /**< the smallest field step is 2^-max_cutbacks of the largest field (default 16) */
+  int mixed;         /**< 1 (default): Taylor-Hood u-p form (P2 displacement, P1 vertex pressure, perturbed
+                          Lagrangian, pressures eliminated at each state); 0: displacement form */
+  int beam_clamp;    /**< 0 (default): the "clamp" face fixed; 1: a beam clamp: u_x = 0 on the face,
+                          u_y = 0 on its bottom edge (y = min), u_z = 0 at the node of that edge
+                          nearest the face's mid-width (the section free to contract) */
 } mf_fe3d_options;
 
 void mf_fe3d_options_default(mf_fe3d_options *o);
 
 /** Counts and timings (s, wall clock) since the model was made. */
 typedef struct {
-  long dofs, free_dofs, nnz_K, nnz_L;
+  long dofs, free_dofs, pressure_dofs, nnz_K, nnz_L; /* pressure_dofs: 0 in displacement form */
   int n_elem;
   long newton_iters, factorizations, shifted, line_cuts, trials, cutbacks;
   double t_assemble, t_factor, t_solve;

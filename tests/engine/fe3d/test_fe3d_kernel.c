@@ -704,6 +704,122 @@ static void test_patch(void) {
   box_free(&b);
 }
 
+/* ---------------------------------------------------------------- the mixed element */
+
+/* The Taylor-Hood element (fe3d_element_mixed): R = (dL/dx, dL/dp) vs central differences of L,
+ * the 34 x 34 Hessian vs central differences of R, each block against its own size; the pressure
+ * block -int N N / K; the patch test on the curved box with the exact pressure p = K theta(F0) at
+ * every vertex (interior displacement residual and every pressure residual zero, L = W(F0) V). */
+static void test_mixed(void) {
+  fe3d_material m[3];
+  mat_init(m);
+  double X[10][3], x[10][3], B[3] = {0.02, -0.04, 0.03}, g[3] = {0.0, -9.81, 2.0};
+  element_nodes(X);
+  deform(X, x, 0.05e-3);
+  static const char *name[3] = {"neo-Hookean", "Mooney-Rivlin", "linear"};
+  for (int im = 0; im < 3; ++im)
+    for (int follow = 0; follow < 2; ++follow) {
+      fe3d_material mm = m[im];
+      mm.M[0] = 8e4; mm.M[1] = -3e4; mm.M[2] = 5e4;
+      double pv[4], E, R[FE3D_NM], K[FE3D_NM * FE3D_NM], eR[2] = {0, 0}, sR[2] = {0, 0}, eK[3] = {0, 0, 0},
+             sK[3] = {0, 0, 0}, asym = 0, ps = 0.05 * mm.K;
+      for (int c = 0; c < 4; ++c) pv[c] = ps * (2 * urand() - 1);              /* pressures ~ K theta, theta ~ 0.05 */
+      int rc = fe3d_element_mixed(&mm, (const double (*)[3])X, (const double (*)[3])x, pv, B, follow, g, &E, R, K);
+      CHECK(rc == 0, "mixed element eval: %d", rc);
+      for (int k = 0; k < FE3D_NM; ++k) {
+        double xp[10][3], xm[10][3], pp[4], pm[4], Ep, Em, Rp[FE3D_NM], Rm[FE3D_NM];
+        double h = k < FE3D_NU ? 1e-9 : 1e-6 * ps;                              /* 1e-6 of the variable's size */
+        memcpy(xp, x, sizeof xp); memcpy(xm, x, sizeof xm); memcpy(pp, pv, sizeof pp); memcpy(pm, pv, sizeof pm);
+        if (k < FE3D_NU) { xp[k / 3][k % 3] += h; xm[k / 3][k % 3] -= h; }
+        else { pp[k - FE3D_NU] += h; pm[k - FE3D_NU] -= h; }
+        fe3d_element_mixed(&mm, (const double (*)[3])X, (const double (*)[3])xp, pp, B, follow, g, &Ep, Rp, NULL);
+        fe3d_element_mixed(&mm, (const double (*)[3])X, (const double (*)[3])xm, pm, B, follow, g, &Em, Rm, NULL);
+        int bk = k >= FE3D_NU;
+        eR[bk] = fmax(eR[bk], fabs((Ep - Em) / (2 * h) - R[k]));
+        sR[bk] = fmax(sR[bk], fabs(R[k]));
+        for (int l = 0; l < FE3D_NM; ++l) {
+          int bl = l >= FE3D_NU, blk = bk + bl;                                  /* 0 uu, 1 up, 2 pp */
+          eK[blk] = fmax(eK[blk], fabs((Rp[l] - Rm[l]) / (2 * h) - K[FE3D_NM * l + k]));
+          sK[blk] = fmax(sK[blk], fabs(K[FE3D_NM * l + k]));
+          asym = fmax(asym, fabs(K[FE3D_NM * l + k] - K[FE3D_NM * k + l]) / fmax(sK[blk], 1e-300));
+        }
+      }
+      printf("mixed element %-13s %s: |R-FD|/|R| u %.2e p %.2e; |K-FD|/|K| uu %.2e up %.2e pp %.2e; asym %.1e\n", name[im],
+             follow ? "R-Zeeman" : "F-Zeeman", eR[0] / sR[0], eR[1] / sR[1], eK[0] / sK[0], eK[1] / sK[1], eK[2] / sK[2], asym);
+      for (int b = 0; b < 2; ++b) CHECK(eR[b] < 1e-6 * sR[b], "%s follow %d: mixed residual block %d vs FD: %.3g", name[im], follow, b, eR[b] / sR[b]);
+      for (int b = 0; b < 3; ++b) CHECK(eK[b] < 1e-5 * sK[b], "%s follow %d: mixed tangent block %d vs FD: %.3g", name[im], follow, b, eK[b] / sK[b]);
+      CHECK(asym < 1e-12, "%s follow %d: mixed tangent symmetric: %.3g", name[im], follow, asym);
+      /* the pressure block is -int N_c N_d / K: on this element, -V/(20 K) (1 + delta_cd) when straight;
+       * here its sum is -V/K (partition of unity), V from the displacement residual's rule */
+      double spp = 0.0, V = 0.0, q[FE3D_NQ][4];
+      for (int c = 0; c < 4; ++c)
+        for (int d = 0; d < 4; ++d) spp += K[FE3D_NM * (FE3D_NU + c) + FE3D_NU + d];
+      fe3d_quadrature(q);
+      for (int iq = 0; iq < FE3D_NQ; ++iq) {
+        double N[10], dN[10][3], J0[9] = {0};
+        fe3d_p2_shape(q[iq], N, dN);
+        for (int a = 0; a < 10; ++a)
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) J0[3 * i + j] += X[a][i] * dN[a][j];
+        V += q[iq][3] * det3(J0);
+      }
+      CHECK(fabs(spp + V / mm.K) < 1e-12 * V / mm.K, "pressure block sum %.6g vs -V/K %.6g", spp, -V / mm.K);
+    }
+  /* patch test on the curved box */
+  box_mesh b;
+  double L = 2e-3;
+  box_build(&b, 2, L);
+  double hs = L / (2 * b.n);
+  for (int k = 0; k < b.nn; ++k)
+    if (b.interior[k])
+      for (int d = 0; d < 3; ++d) b.X[3 * k + d] += 0.08 * hs * (2 * urand() - 1);
+  const double F0[9] = {1.08, 0.12, -0.05, -0.09, 0.96, 0.07, 0.04, -0.06, 1.03};
+  double M[3] = {6e4, 2e4, -4e4}, zero[3] = {0, 0, 0};
+  double *R = calloc((size_t)(3 * b.nn), sizeof(double)), *Rp = calloc((size_t)b.nn, sizeof(double));
+  for (int im = 0; im < 3; ++im) {
+    fe3d_material mm = m[im];
+    memcpy(mm.M, M, sizeof M);
+    double W, P[9], th, dth[9];
+    fe3d_material_eval(&mm, F0, 0.0, FE3D_VOL_MIXED, &W, P, NULL, &th, dth);
+    double pex = mm.K * th, pv[4] = {pex, pex, pex, pex}, Et = 0.0;
+    memset(R, 0, sizeof(double) * 3 * (size_t)b.nn);
+    memset(Rp, 0, sizeof(double) * (size_t)b.nn);
+    int rc = 0;
+    for (int e = 0; e < b.ne; ++e) {
+      double Xe[10][3], xe[10][3], Ee, Re[FE3D_NM];
+      for (int a = 0; a < 10; ++a)
+        for (int i = 0; i < 3; ++i) Xe[a][i] = b.X[3 * b.en[10 * e + a] + i];
+      for (int a = 0; a < 10; ++a)
+        for (int i = 0; i < 3; ++i) xe[a][i] = F0[3 * i] * Xe[a][0] + F0[3 * i + 1] * Xe[a][1] + F0[3 * i + 2] * Xe[a][2];
+      rc |= fe3d_element_mixed(&mm, (const double (*)[3])Xe, (const double (*)[3])xe, pv, B, 0, zero, &Ee, Re, NULL);
+      Et += Ee;
+      for (int a = 0; a < 10; ++a)
+        for (int i = 0; i < 3; ++i) R[3 * b.en[10 * e + a] + i] += Re[3 * a + i];
+      for (int c = 0; c < 4; ++c) Rp[b.en[10 * e + c]] += Re[FE3D_NU + c];
+    }
+    CHECK(rc == 0, "mixed patch: element failed");
+    double rin = 0.0, rbd = 0.0, rp = 0.0, Wd, Pd[9], Wz = 0.0;
+    for (int k = 0; k < b.nn; ++k) {
+      rp = fmax(rp, fabs(Rp[k]));
+      for (int i = 0; i < 3; ++i) {
+        if (b.interior[k]) rin = fmax(rin, fabs(R[3 * k + i]));
+        else rbd = fmax(rbd, fabs(R[3 * k + i]));
+      }
+    }
+    fe3d_material_eval(&mm, F0, 0, FE3D_VOL_DISP, &Wd, Pd, NULL, NULL, NULL);
+    fe3d_magnetic(F0, M, B, 0, &Wz, NULL, NULL);
+    double V = L * L * L, Eex = (Wd + Wz) * V, rps = fabs(th) * V / b.ne;      /* a pressure residual's scale */
+    printf("mixed patch %-13s: p = K theta(F0) = %.6g Pa at every vertex: max|R_u,int|/max|R_u,bdry| %.2e, max|R_p| / "
+           "(|theta| V/elements) %.2e, |L - W_disp(F0) V|/E %.2e\n", name[im], pex, rin / rbd, rp / rps, fabs(Et - Eex) / fabs(Eex));
+    CHECK(rin < 1e-12 * rbd, "%s: mixed interior residual %.3g against boundary %.3g", name[im], rin, rbd);
+    CHECK(rp < 1e-12 * rps, "%s: pressure residual %.3g against %.3g", name[im], rp, rps);
+    CHECK(fabs(Et - Eex) < 1e-12 * fabs(Eex), "%s: mixed energy %.15g vs W(F0) V %.15g", name[im], Et, Eex);
+  }
+  free(R);
+  free(Rp);
+  box_free(&b);
+}
+
 int main(int argc, char **argv) {
   const char *g = argc > 1 ? argv[1] : "all";
   int all = !strcmp(g, "all");
@@ -713,5 +829,6 @@ int main(int argc, char **argv) {
   if (all || !strcmp(g, "material")) { rng = 2026; test_material(); test_magnetic(); }
   if (all || !strcmp(g, "element")) { rng = 2026; test_element(); }
   if (all || !strcmp(g, "patch")) { rng = 2026; test_patch(); }
+  if (all || !strcmp(g, "mixed")) { rng = 2026; test_mixed(); }
   return TEST_DONE();
 }
