@@ -21,3 +21,5 @@ set_tests_properties(fe3d.rod PROPERTIES LABELS "validation;fe;slow" TIMEOUT 600
 # the clamp's Poisson restraint at nu = 0.45: stiffer than the elastica by an end effect that halves as L/h doubles
 add_test(NAME fe3d.clamp_restraint COMMAND test_fe3d_rod clamp)
 set_tests_properties(fe3d.clamp_restraint PROPERTIES LABELS "validation;fe;slow" TIMEOUT 300)
+add_test(NAME fe3d.solver_gradient_mixed COMMAND test_fe3d_rod gradient_mixed)
+set_tests_properties(fe3d.solver_gradient_mixed PROPERTIES LABELS "fe;unit")

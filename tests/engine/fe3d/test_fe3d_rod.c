@@ -42,7 +42,40 @@ static double urand(void) {
   return (double)(rng >> 11) / 9007199254740992.0;
 }
 
-static void test_gradient(void) {
+/* the Newton step of the mixed form: with the tangent at u assembled and factored, the u part du
+ * of [K_uu B^T; B -M_K] (du, dp) = (b, 0) must satisfy Pi''(u) du = b for the reduced energy
+ * Pi(u) = L(u, p(u)): central differences of the assembled gradient along du against b (the
+ * tangent factored unshifted; *neg its negative pivots less the n_p of -M_K) */
+static double mixed_step_check(mf_fe3d *fe, double B, const double *u, double h, int *neg) {
+  int n = fe->n_state;
+  double *b = calloc((size_t)fe->n_sys, sizeof *b), *U = malloc((size_t)n * sizeof *U), *gp = malloc((size_t)n * sizeof *gp),
+         *gm = malloc((size_t)n * sizeof *gm), *du = malloc((size_t)fe->n_sys * sizeof *du), E, err = INFINITY, bmax = 0.0,
+         dmax = 0.0, e = 0.0;
+  int nz = 0;
+  if (fe3d_assemble(fe, B, u, &E, fe->R, NULL, 1) || mf_sparse_factor(fe->K, 0.0)) goto done;   /* unshifted */
+  mf_sparse_inertia(fe->K, neg, &nz);
+  if (nz) goto done;
+  *neg -= fe->n_p;
+  for (int k = 0; k < fe->n_free; ++k) { b[k] = urand() - 0.5; bmax = fmax(bmax, fabs(b[k])); }
+  memcpy(du, b, (size_t)fe->n_sys * sizeof *du);
+  int rc = mf_sparse_solve(fe->K, 1, du, fe->n_sys);
+  for (int k = 0; k < fe->n_free; ++k) dmax = fmax(dmax, fabs(du[k]));
+  double eps = 1e-5 * h / dmax;       /* a node moves by at most 1e-5 h: the rounding of g (~1e-16 of the
+                                       * element forces, divided by eps) stays below 1e-6 of b */
+  for (int sgn = 0; sgn < 2 && !rc; ++sgn) {
+    memcpy(U, u, (size_t)n * sizeof *U);
+    for (int k = 0; k < fe->n_free; ++k) U[fe->fdof[k]] += (sgn ? -eps : eps) * du[k];
+    rc = mf_fe3d_energy(fe, B, U, &E, sgn ? gm : gp);
+  }
+  for (int k = 0; k < fe->n_free && !rc; ++k) e = fmax(e, fabs((gp[fe->fdof[k]] - gm[fe->fdof[k]]) / (2 * eps) - b[k]));
+  if (!rc) err = e / bmax;
+done:
+  free(du);
+  free(b); free(U); free(gp); free(gm);
+  return err;
+}
+
+static void test_gradient(int mixed) {
   double L = 8e-3, h = 1e-3, w = 2e-3, E = 8.7e5, M = 1e5, md[2] = {1, 0}, fd[2] = {0.6, 0.8};
   mf_pattern *p = build_bare_strip(MF_MAT_NEO_HOOKEAN, E, 0.45, M, md, L, h, w, fd);
   mf_mesh3d *mesh = NULL;
@@ -52,9 +85,13 @@ static void test_gradient(void) {
   mf_mesh3d_options mo;
   mf_mesh3d_options_default(&mo);
   mo.layers = 1;
+  mf_fe3d_options fo;
+  mf_fe3d_options_default(&fo);
+  fo.mixed = mixed;
+  const char *form = mixed ? "mixed" : "displacement";
   int rc = mf_mesh3d_build(p, &mo, &mesh, NULL);
   CHECK(rc == 0, "gradient: mesh: %s", mf_error_last()->msg);
-  rc = rc ? rc : mf_fe3d_create(p, mesh, NULL, &fe);
+  rc = rc ? rc : mf_fe3d_create(p, mesh, &fo, &fe);
   CHECK(rc == 0, "gradient: create: %s", mf_error_last()->msg);
   if (rc) goto done;
   int n = mf_fe3d_n_state(fe);
@@ -80,8 +117,15 @@ static void test_gradient(void) {
     u[i] = ui;
     worst = fmax(worst, fabs((Ep - Em) / (2 * s) - g[i]) / gmax);
   }
-  printf("gradient: %d DoFs, max |FD - g| / max |g| over 40 DoFs %.2e\n", n, worst);
+  printf("gradient (%s form): %d DoFs (%d pressures), max |FD - g| / max |g| over 40 DoFs %.2e\n", form, n, fe->n_p, worst);
   CHECK(worst < 1e-6, "gradient vs FD: %.3e", worst);
+  if (mixed) {
+    int neg = -2;
+    double es = mixed_step_check(fe, B, u, h, &neg);
+    printf("mixed Newton step: |FD of g along du - b| / |b| %.2e (Pi'' du = b; %d negative pivots besides the %d of -M_K)\n",
+           es, neg, fe->n_p);
+    CHECK(es < 1e-5, "mixed step: Pi'' du vs b %.3e", es);
+  }
   /* at B = 0 the rest state is the equilibrium: no Newton iteration, tip at (L, 0) */
   double B0 = 0.0;
   rc = mf_fe3d_solve(fe, &B0, 1, NULL, NULL, &r);
@@ -105,7 +149,7 @@ static void test_gradient(void) {
     for (int phase = 0; phase < 2; ++phase) {
       long c0 = mf_alloc_count();
       mf_fe3d *fk = NULL;
-      if (mf_fe3d_create(p, mesh, NULL, &fk)) { bad++; break; }
+      if (mf_fe3d_create(p, mesh, &fo, &fk)) { bad++; break; }
       if (phase == 1) {
         c0 = mf_alloc_count();
         mf_fe3d_solve(fk, &B1, 1, NULL, NULL, &r1);
@@ -116,9 +160,9 @@ static void test_gradient(void) {
       for (long k = 1; k <= calls; ++k) {
         long live0 = mf_alloc_live();
         int err = 0;
-        if (phase == 1) err = mf_fe3d_create(p, mesh, NULL, &fk);
+        if (phase == 1) err = mf_fe3d_create(p, mesh, &fo, &fk);
         mf_alloc_fail_after(k);
-        if (phase == 0) err = mf_fe3d_create(p, mesh, NULL, &fk);
+        if (phase == 0) err = mf_fe3d_create(p, mesh, &fo, &fk);
         else if (!err) err = mf_fe3d_solve(fk, &B1, 1, NULL, NULL, &r1);
         mf_alloc_fail_after(0);
         if (err == MF_ERR_MEMORY && (phase == 1 || !fk)) failures++;
@@ -195,6 +239,8 @@ static void test_rod(void) {
     mf_fe3d_options fo;
     mf_fe3d_options_default(&fo);
     fo.follow = follow;
+    fo.mixed = getenv("MF_MIXED") ? atoi(getenv("MF_MIXED")) : 0;         /* the displacement form (the table) */
+    fo.beam_clamp = getenv("MF_BEAM") ? atoi(getenv("MF_BEAM")) : 0;
     t0 = mf_clock_seconds();
     rc = mf_fe3d_create(p, mesh, &fo, &fe);
     CHECK(rc == 0, "rod: create: %s", mf_error_last()->msg);
@@ -247,6 +293,7 @@ static double rod_tip_lambda1(double LH, double nu) {
   mf_mesh3d_options_default(&mo);
   mo.layers = 1;
   mf_fe3d_options_default(&fo);
+  fo.mixed = 0;                                                          /* the displacement form's end effect */
   if (p && mf_mesh3d_build(p, &mo, &mesh, NULL) == 0 && mf_fe3d_create(p, mesh, &fo, &fe) == 0 &&
       mf_fe3d_solve(fe, &B, 1, NULL, NULL, &r) == 0 && r && r->n_rows == 1)
     y = r->tip[1] / L;
@@ -273,7 +320,8 @@ static void test_clamp_restraint(void) {
 int main(int argc, char **argv) {
   const char *g = argc > 1 ? argv[1] : "all";
   int all = !strcmp(g, "all");
-  if (all || !strcmp(g, "gradient")) test_gradient();
+  if (all || !strcmp(g, "gradient")) test_gradient(0);
+  if (all || !strcmp(g, "gradient_mixed")) test_gradient(1);
   if (all || !strcmp(g, "rod")) test_rod();
   if (all || !strcmp(g, "clamp")) test_clamp_restraint();
   return TEST_DONE();
