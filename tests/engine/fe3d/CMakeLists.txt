@@ -23,3 +23,7 @@ add_test(NAME fe3d.clamp_restraint COMMAND test_fe3d_rod clamp)
 set_tests_properties(fe3d.clamp_restraint PROPERTIES LABELS "validation;fe;slow" TIMEOUT 300)
 add_test(NAME fe3d.solver_gradient_mixed COMMAND test_fe3d_rod gradient_mixed)
 set_tests_properties(fe3d.solver_gradient_mixed PROPERTIES LABELS "fe;unit")
+# near-incompressibility (nu = 0.4995) with the beam clamp: the mixed form within 1 % of the elastica, the displacement
+# form locked; the two forms converging together at nu = 0.3
+add_test(NAME fe3d.locking COMMAND test_fe3d_rod locking)
+set_tests_properties(fe3d.locking PROPERTIES LABELS "validation;fe;slow" TIMEOUT 900)

@@ -2,6 +2,10 @@
  *
  *   gradient  the assembled gradient vs central differences of the assembled energy, and the
  *             solve of a tiny rod converging at B = 0 in zero iterations (rest state)
+ *   gradient_mixed  the same in the mixed form, and its Newton step (the saddle-point solve) against
+ *             central differences of the gradient
+ *   locking   nu = 0.4995 with the beam clamp: mixed form vs elastica, the displacement form locked;
+ *             the two forms at nu = 0.3 (test_locking)
  *   rod       a narrow rod (w = 2 h, L/h = 40), magnetized along its axis, field across (along
  *             y), neo-Hookean, nu = 0.3, element size h, with the F- and the R-based Zeeman
  *             energy: tip y/L (asserted within 1 %), x/L and the end rotation (printed) against
@@ -317,6 +321,103 @@ static void test_clamp_restraint(void) {
   CHECK(e20 / e40 > 1.6 && e20 / e40 < 2.6, "the end effect falls as h/L: ratio %.2f (expected about 2)", e20 / e40);
 }
 
+/* ---------------------------------------------------------------- locking */
+
+/* One F-based sweep of the rod (h = 1 mm, w = 2 h, L/h, nu, neo-Hookean, G = 0.3 MPa, M = 100 kA/m,
+ * field across) at Lambda [n], element size h / layers, in the mixed or displacement form, with the
+ * full or the beam clamp, Newton tolerance tol: tip y/L per row into y [n] (NAN where the sweep
+ * stopped), the negative pivots of each row into neg [n]; prints the run's figures. */
+static void rod_sweep(double LH, double nu, int layers, int mixed, int beam, double tol, const double *Lam, int n,
+                      double *y, int *neg) {
+  double h = 1e-3, w = 2 * h, L = LH * h, G = 3e5, E = 2 * G * (1 + nu), M = 1e5, md[2] = {1, 0}, fd[2] = {0, 1}, B[8];
+  for (int k = 0; k < n; ++k) { B[k] = Lam[k] * E * h * h / (12.0 * M * L * L); y[k] = NAN; neg[k] = -1; }
+  mf_pattern *p = build_bare_strip(MF_MAT_NEO_HOOKEAN, E, nu, M, md, L, h, w, fd);
+  mf_mesh3d *mesh = NULL;
+  mf_fe3d *fe = NULL;
+  mf_result *r = NULL;
+  mf_mesh3d_options mo;
+  mf_fe3d_options fo;
+  mf_mesh3d_options_default(&mo);
+  mo.layers = layers;
+  mf_fe3d_options_default(&fo);
+  fo.mixed = mixed;
+  fo.beam_clamp = beam;
+  fo.tol = tol;
+  double t0 = mf_clock_seconds();
+  int rc = p ? mf_mesh3d_build(p, &mo, &mesh, NULL) : MF_ERR_MEMORY;
+  rc = rc ? rc : mf_fe3d_create(p, mesh, &fo, &fe);
+  CHECK(rc == 0, "rod L/h %g nu %g: %s", LH, nu, mf_error_last()->msg);
+  if (rc == 0) {
+    rc = mf_fe3d_solve(fe, B, n, NULL, NULL, &r);
+    mf_fe3d_stats s;
+    mf_fe3d_get_stats(fe, &s);
+    printf("  %s form, %s clamp, L/h = %g, nu = %g, %d layer(s), tol %.0e: %d TET10, %ld displacement DoFs, %ld pressures; "
+           "%ld Newton iterations, %ld factorizations (%ld shifted), %ld cut-backs, %.1f s; %s\n",
+           mixed ? "mixed" : "displacement", beam ? "beam" : "full", LH, nu, layers, tol, s.n_elem, s.dofs, s.pressure_dofs,
+           s.newton_iters, s.factorizations, s.shifted, s.cutbacks, mf_clock_seconds() - t0,
+           rc ? mf_error_last()->msg : "all rows converged");
+    for (int k = 0; r && k < r->n_rows; ++k) { y[k] = r->tip[2 * k + 1] / L; neg[k] = r->n_negative[k]; }
+  }
+  mf_error_clear();
+  mf_result_destroy(&r);
+  mf_fe3d_destroy(&fe);
+  mf_mesh3d_destroy(&mesh);
+  mf_pattern_destroy(&p);
+}
+
+/* Locking: the rod at nu = 0.4995 (K = 1000 G) with the beam clamp, against the elastica, at
+ * L/h = 20, element size h (one element through the thickness: the coarsest mesh, where locking
+ * shows most; L/h = 20 because a sweep at nu = 0.4995 takes ~170 Newton iterations per row). The
+ * mixed form within 1 % at every Lambda; the displacement form on the same mesh beside it, at
+ * tol 1e-6 (at the default 1e-9 it does not converge: its first field step stalls near a scaled
+ * residual of 1e-6), asserted stiffer than the elastica by more than 1 % and by more than 5 times
+ * the mixed form's error (measured docs/fe3d.md: 10 and 44 times at Lambda = 1, 2; 6.6 at 10).
+ * Then an independent check of the mixed form where the displacement form is good: nu = 0.3, full
+ * clamp, element sizes h and h/2: the two forms' tips approach each other (their difference at
+ * least halves when h halves; a P2 pair converging at first order at least, the rate the clamp's
+ * singular edge leaves). Environment: MF_LH (default 20); MF_LOCK_FULL=1: Lambda = 1, 2, 5, 10
+ * (default 1, 2) and also the displacement form at tol 1e-9 (docs/fe3d.md's table). */
+static void test_locking(void) {
+  const double Lam[4] = {1, 2, 5, 10};
+  ela_row rows[64], ref[4];
+  int full = getenv("MF_LOCK_FULL") && atoi(getenv("MF_LOCK_FULL")) == 1;
+  int nr = read_elastica(90.0, rows, 64), found = 0, n = full ? 4 : 2;
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < nr; ++i)
+      if (rows[i].Lambda == Lam[k]) { ref[k] = rows[i]; found++; }
+  CHECK(found == 4, "elastica table: %d of the 4 rows", found);
+  if (found != 4) return;
+  double LH = getenv("MF_LH") ? atof(getenv("MF_LH")) : 20.0, ym[4], yd[4] = {NAN, NAN, NAN, NAN}, ydl[4];
+  int nm[4], nd[4] = {-1, -1, -1, -1}, ndl[4];
+  printf("locking: nu = 0.4995, beam clamp, L/h = %g, element size h\n", LH);
+  rod_sweep(LH, 0.4995, 1, 1, 1, 1e-9, Lam, n, ym, nm);
+  if (full) rod_sweep(LH, 0.4995, 1, 0, 1, 1e-9, Lam, n, yd, nd);
+  rod_sweep(LH, 0.4995, 1, 0, 1, 1e-6, Lam, n, ydl, ndl);
+  for (int k = 0; k < n; ++k) {
+    double em = (ym[k] - ref[k].y) / ref[k].y, ed = (yd[k] - ref[k].y) / ref[k].y, edl = (ydl[k] - ref[k].y) / ref[k].y;
+    printf("locking Lambda %4.1f: elastica y/L %.4f; mixed %.5f (%+.3f %%, %d negative pivots); displacement %.5f (%+.3f %%), "
+           "at tol 1e-6 %.5f (%+.3f %%)\n", Lam[k], ref[k].y, ym[k], 100 * em, nm[k], yd[k], 100 * ed, ydl[k], 100 * edl);
+    CHECK(fabs(em) < 0.01, "mixed, nu = 0.4995, Lambda %g: tip y/L %.5f vs %.4f", Lam[k], ym[k], ref[k].y);
+    CHECK(nm[k] == 0, "mixed, Lambda %g: %d negative pivots at a stable state", Lam[k], nm[k]);
+    CHECK(edl < -0.01 && fabs(edl) > 5 * fabs(em), "displacement form locked at Lambda %g: %+.3f %% vs mixed %+.3f %%", Lam[k],
+          100 * edl, 100 * em);
+  }
+  double y3[2][2], e3[2];
+  int n3[2][2];
+  printf("mixed vs displacement form at nu = 0.3, full clamp, L/h = %g, Lambda = 1\n", LH);
+  for (int l = 0; l < 2; ++l) {
+    rod_sweep(LH, 0.3, l + 1, 1, 0, 1e-9, Lam, 1, &y3[l][0], &n3[l][0]);
+    rod_sweep(LH, 0.3, l + 1, 0, 0, 1e-9, Lam, 1, &y3[l][1], &n3[l][1]);
+    e3[l] = (y3[l][0] - y3[l][1]) / ref[0].y;
+    printf("nu = 0.3, element size h/%d: mixed %.5f (%+.3f %%), displacement %.5f (%+.3f %%) vs the elastica; "
+           "mixed - displacement %+.3f %% of it\n", l + 1, y3[l][0], 100 * (y3[l][0] - ref[0].y) / ref[0].y, y3[l][1],
+           100 * (y3[l][1] - ref[0].y) / ref[0].y, 100 * e3[l]);
+  }
+  printf("nu = 0.3: |mixed - displacement| falls by %.2f when h halves\n", fabs(e3[0] / e3[1]));
+  CHECK(isfinite(e3[0]) && isfinite(e3[1]) && fabs(e3[1]) < 0.5 * fabs(e3[0]), "nu = 0.3: the forms approach each other: "
+        "%+.3f %% at h, %+.3f %% at h/2", 100 * e3[0], 100 * e3[1]);
+}
+
 int main(int argc, char **argv) {
   const char *g = argc > 1 ? argv[1] : "all";
   int all = !strcmp(g, "all");
@@ -324,5 +425,6 @@ int main(int argc, char **argv) {
   if (all || !strcmp(g, "gradient_mixed")) test_gradient(1);
   if (all || !strcmp(g, "rod")) test_rod();
   if (all || !strcmp(g, "clamp")) test_clamp_restraint();
+  if (all || !strcmp(g, "locking")) test_locking();
   return TEST_DONE();
 }
