@@ -4,8 +4,10 @@
  * A model is a strip pattern and its 3D mesh (pattern/mf_mesh3d.h, P2 tetrahedra): per-element
  * materials (region "substrate": the strip's material, "mae:<i>": patch i's; the 2D FE engine's
  * conversion of E, nu or C10, C01, K), the remanence along the patch's (or the monolithic strip's)
- * magnetization (mx, my, 0), the "clamp" face's nodes fixed, every other node free. The state is
- * the displacement u [3 n_nodes] (m), node-major. Equilibria by Newton on the total energy with a
+ * magnetization (mx, my, 0), the "clamp" face's nodes fixed (or a beam clamp), every other node
+ * free. The state is the displacement u [3 n_nodes] (m), node-major. Mixed u-p form by default
+ * (Taylor-Hood P2/P1, the vertex pressures eliminated exactly at each state, so the total energy
+ * is the reduced L(u, p(u))) or the displacement form. Equilibria by Newton on the total energy with a
  * backtracking line search (steps cut back on inverted elements, shifted Newton on an indefinite
  * tangent), the field sweep by the shared driver (engine/continuation.h).
  * SPDX-License-Identifier: GPL-3.0-or-later */
@@ -60,11 +62,12 @@ void mf_fe3d_destroy(mf_fe3d **fe);
  *  area-weighted centroid relative to the clamp face's reference centroid (x, y in m; (L, 0) at
  *  rest), tip_angle = the rotation of the end face about z (rad), state = u [3 n_nodes], the
  *  Newton iterations and the number of negative pivots of the last unshifted tangent (n_negative,
- *  -1 when unknown). On MF_ERR_SOLVER *out holds the converged rows. */
+ *  -1 when unknown; mixed form: less the n_p pivots of the pressure block). On MF_ERR_SOLVER *out holds the converged rows. */
 int mf_fe3d_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
 
 /** Total energy E (J) and gradient g [3 n_nodes] (N; fixed DoFs included, may be NULL) at field B
- *  (T) and displacement u [3 n_nodes]. FE3D_INVERTED (16) when an element inverts. */
+ *  (T) and displacement u [3 n_nodes] (mixed form: the reduced energy L(u, p(u)), the pressures
+ *  eliminated). FE3D_INVERTED (16) when an element inverts. */
 int mf_fe3d_energy(mf_fe3d *fe, double B, const double *u, double *E, double *g);
 
 /** Number of state doubles (3 n_nodes). */
