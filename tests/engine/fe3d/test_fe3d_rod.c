@@ -79,6 +79,82 @@ done:
   return err;
 }
 
+/* The beam clamp on the rod's mesh: fixed are u_x of every clamp-face node (x = 0), u_y of the
+ * bottom edge's (y = 0) and u_z of one node of that edge, the one nearest mid-width (z = 0); the
+ * uniaxial field u = (e x, -n e y, -n e (z - z0)) with its free contraction is admissible (zero
+ * at every fixed DoF); no combination of the six rigid modes is admissible (their values at the
+ * fixed DoFs have a Gram matrix of rank 6: Cholesky pivots against the largest); the rest tangent
+ * has no negative or zero pivot besides the pressures' */
+static void check_beam_clamp(const mf_pattern *p, const mf_mesh3d *mesh, double h) {
+  mf_fe3d_options fo;
+  mf_fe3d_options_default(&fo);
+  fo.beam_clamp = 1;
+  mf_fe3d *fe = NULL;
+  double *u = NULL, E;
+  int rc = mf_fe3d_create(p, mesh, &fo, &fe);
+  CHECK(rc == 0, "beam clamp: create: %s", mf_error_last()->msg);
+  if (rc) return;
+  int n_face = 0, n_edge = 0, iz = -1, nz_fixed = 0, bad = 0, neg = -2;
+  double zbest = INFINITY, z0 = NAN, tol = 1e-9 * h;
+  for (int i = 0; i < fe->n_nodes; ++i) {
+    const double *X = fe->X + 3 * i;
+    if (fabs(X[0]) > tol) continue;
+    n_face++;
+    if (fabs(X[1]) > tol) continue;
+    n_edge++;
+    if (fabs(X[2]) < zbest) { zbest = fabs(X[2]); iz = i; }
+  }
+  for (int i = 0; i < fe->n_nodes; ++i)
+    if (fe->fmap[3 * i + 2] < 0) { nz_fixed++; z0 = fe->X[3 * i + 2]; if (fabs(z0) > zbest) bad++; }
+  for (int k = 0; k < fe->n_state; ++k)
+    if (fe->fmap[k] < 0) {
+      const double *X = fe->X + 3 * (k / 3);
+      double f[3] = {0.01 * X[0], -0.4 * 0.01 * X[1], -0.4 * 0.01 * (X[2] - z0)};
+      if (fabs(f[k % 3]) > 1e-12 * h) bad++;
+    }
+  double Gm[36] = {0}, pmin = INFINITY, pmax = 0.0;
+  for (int k = 0; k < fe->n_state; ++k)
+    if (fe->fmap[k] < 0) {
+      const double *X = fe->X + 3 * (k / 3);
+      double d[3] = {X[0] / h, X[1] / h - 0.5, X[2] / h}, r[6];              /* about (0, h/2, 0), in units of h */
+      int c = k % 3;
+      for (int m = 0; m < 3; ++m) r[m] = c == m;                            /* translations */
+      for (int m = 0; m < 3; ++m) {                                        /* rotations: (e_m x d)_c */
+        double e[3] = {m == 0, m == 1, m == 2};
+        double cr[3] = {e[1] * d[2] - e[2] * d[1], e[2] * d[0] - e[0] * d[2], e[0] * d[1] - e[1] * d[0]};
+        r[3 + m] = cr[c];
+      }
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b) Gm[6 * a + b] += r[a] * r[b];
+    }
+  for (int j = 0; j < 6; ++j) {                                            /* Cholesky in place */
+    for (int k = 0; k < j; ++k) Gm[6 * j + j] -= Gm[6 * j + k] * Gm[6 * j + k];
+    double piv = Gm[6 * j + j];
+    pmin = fmin(pmin, piv);
+    pmax = fmax(pmax, piv);
+    if (!(piv > 0.0)) break;
+    Gm[6 * j + j] = sqrt(piv);
+    for (int i = j + 1; i < 6; ++i) {
+      for (int k = 0; k < j; ++k) Gm[6 * i + j] -= Gm[6 * i + k] * Gm[6 * j + k];
+      Gm[6 * i + j] /= Gm[6 * j + j];
+    }
+  }
+  printf("beam clamp: the rigid modes at the fixed DoFs: Gram matrix's smallest / largest Cholesky pivot %.2e\n", pmin / pmax);
+  CHECK(pmin > 1e-6 * pmax, "beam clamp: a rigid mode is left (pivot ratio %.3g)", pmin / pmax);
+  u = calloc((size_t)fe->n_state, sizeof *u);
+  rc = fe3d_assemble(fe, 0.0, u, &E, fe->R, NULL, 1);
+  long shifted = fe->st.shifted;
+  int f = rc ? -1 : fe3d_mixed_factor(fe, &neg);
+  printf("beam clamp: %d fixed DoFs (%d face nodes' u_x, %d bottom-edge nodes' u_y, %d u_z at z = %.3g mm; nearest mid-width "
+         "%.3g mm); the uniaxial field with free contraction admissible (%d violations); rest tangent: %d negative pivots "
+         "besides the pressures, %s\n", fe->n_state - fe->n_free, n_face, n_edge, nz_fixed, 1e3 * z0, 1e3 * zbest, bad, neg,
+         fe->st.shifted == shifted ? "not shifted" : "shifted");
+  CHECK(fe->n_state - fe->n_free == n_face + n_edge + 1 && nz_fixed == 1 && iz >= 0 && bad == 0, "beam clamp DoFs");
+  CHECK(f == 0 && neg == 0 && fe->st.shifted == shifted, "beam clamp: the rest tangent is positive definite (%d)", neg);
+  free(u);
+  mf_fe3d_destroy(&fe);
+}
+
 static void test_gradient(int mixed) {
   double L = 8e-3, h = 1e-3, w = 2e-3, E = 8.7e5, M = 1e5, md[2] = {1, 0}, fd[2] = {0.6, 0.8};
   mf_pattern *p = build_bare_strip(MF_MAT_NEO_HOOKEAN, E, 0.45, M, md, L, h, w, fd);
@@ -129,6 +205,7 @@ static void test_gradient(int mixed) {
     printf("mixed Newton step: |FD of g along du - b| / |b| %.2e (Pi'' du = b; %d negative pivots besides the %d of -M_K)\n",
            es, neg, fe->n_p);
     CHECK(es < 1e-5, "mixed step: Pi'' du vs b %.3e", es);
+    check_beam_clamp(p, mesh, h);
   }
   /* at B = 0 the rest state is the equilibrium: no Newton iteration, tip at (L, 0) */
   double B0 = 0.0;
