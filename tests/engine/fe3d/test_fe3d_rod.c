@@ -22,7 +22,8 @@
  *
  * Environment (for the studies of docs/fe3d.md): MF_LH (L/h, default 40), MF_LAYERS (elements
  * through the thickness, default 1: size h), MF_NU (default 0.3), MF_SIZE (element size / h, overriding
- * MF_LAYERS), MF_FOLLOW (0 or 1: only that Zeeman energy).
+ * MF_LAYERS), MF_FOLLOW (0 or 1: only that Zeeman energy), MF_MIXED (1: the mixed form; default 0),
+ * MF_BEAM (1: the beam clamp), MF_TOL (Newton's tolerance).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -322,6 +323,7 @@ static void test_rod(void) {
     fo.follow = follow;
     fo.mixed = getenv("MF_MIXED") ? atoi(getenv("MF_MIXED")) : 0;         /* the displacement form (the table) */
     fo.beam_clamp = getenv("MF_BEAM") ? atoi(getenv("MF_BEAM")) : 0;
+    if (getenv("MF_TOL")) fo.tol = atof(getenv("MF_TOL"));
     t0 = mf_clock_seconds();
     rc = mf_fe3d_create(p, mesh, &fo, &fe);
     CHECK(rc == 0, "rod: create: %s", mf_error_last()->msg);
