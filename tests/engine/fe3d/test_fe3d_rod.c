@@ -469,7 +469,9 @@ static void test_locking(void) {
   double LH = getenv("MF_LH") ? atof(getenv("MF_LH")) : 20.0, ym[4], yd[4] = {NAN, NAN, NAN, NAN}, ydl[4];
   int nm[4], nd[4] = {-1, -1, -1, -1}, ndl[4];
   printf("locking: nu = 0.4995, beam clamp, L/h = %g, element size h\n", LH);
-  rod_sweep(LH, 0.4995, 1, 1, 1, 1e-9, Lam, n, ym, nm);
+  /* tol 1e-8: at K = 1000 G the scaled residual levels off near 1.3e-9 - 2.7e-9 (docs/fe3d.md),
+   * so the default 1e-9 is reached only by chance */
+  rod_sweep(LH, 0.4995, 1, 1, 1, 1e-8, Lam, n, ym, nm);
   if (full) rod_sweep(LH, 0.4995, 1, 0, 1, 1e-9, Lam, n, yd, nd);
   rod_sweep(LH, 0.4995, 1, 0, 1, 1e-6, Lam, n, ydl, ndl);
   for (int k = 0; k < n; ++k) {
