@@ -125,6 +125,7 @@ int mf_fe3d_set_param(mf_fe3d *fe, const mf_param_ref *p, double value) {
   case MF_PARAM_E:
     fe->E_young = value;
     scale_material(&fe->mat[0], &fe->mat0[0], value / fe->E0);
+    fe->mk_stale = 1;
     return 0;
   case MF_PARAM_M:
     MF_CHECK(fe->M0 > 0, MF_ERR_INPUT, "parameter M: the pattern has no magnetic material");
@@ -135,6 +136,7 @@ int mf_fe3d_set_param(mf_fe3d *fe, const mf_param_ref *p, double value) {
     double scale, *slot = effect_slot(fe, &p->effect, &scale);
     MF_CHECK(slot != NULL, MF_ERR_INTERNAL, "parameter of %s: not a 3D FE effect", p->effect.info->name);
     *slot = value * scale;
+    fe->mk_stale |= p->effect.info->id == MF_EFFECT_CREASE_STIFFNESS;   /* moduli: K as well */
     return 0;
   }
   }

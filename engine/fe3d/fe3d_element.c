@@ -28,11 +28,10 @@ int fe3d_reference_gradients(int nn, const double (*X)[3], const double (*dNr)[3
   return 0;
 }
 
-/* K += B^T A B w: K_(a i)(b k) += A_ijkl dN_a,j dN_b,l w (K is (3 nn) x (3 nn)), the blocks b >= a
- * only (K is symmetric: A has the major symmetry A_ijkl = A_klij); fe3d_mirror_tangent fills the
- * rest once per element */
-static void add_tangent(int nn, const double A[81], const double (*dNX)[3], double w, double *K) {
-  const int nu = 3 * nn;
+/* K += B^T A B w: K_(a i)(b k) += A_ijkl dN_a,j dN_b,l w (K is (3 nn) x (3 nn), leading dimension
+ * ld), every block or (upper) the blocks b >= a only: K is symmetric (A has the major symmetry
+ * A_ijkl = A_klij) and fe3d_mirror_tangent fills the rest once per element */
+static void tangent_blocks(int nn, const double A[81], const double (*dNX)[3], double w, double *K, int ld, int upper) {
   for (int a = 0; a < nn; ++a)
     for (int i = 0; i < 3; ++i) {
       double Ab[3][3];                                                      /* (A_ij.. dN_a,j)_(k l) */
@@ -41,11 +40,15 @@ static void add_tangent(int nn, const double A[81], const double (*dNX)[3], doub
           const double *Ar = A + 9 * (3 * i) + 3 * k + l;
           Ab[k][l] = (Ar[0] * dNX[a][0] + Ar[9] * dNX[a][1] + Ar[18] * dNX[a][2]) * w;
         }
-      double *row = K + (size_t)(3 * a + i) * (size_t)nu;
-      for (int b = a; b < nn; ++b)
+      double *row = K + (size_t)(3 * a + i) * (size_t)ld;
+      for (int b = upper ? a : 0; b < nn; ++b)
         for (int k = 0; k < 3; ++k)
           row[3 * b + k] += Ab[k][0] * dNX[b][0] + Ab[k][1] * dNX[b][1] + Ab[k][2] * dNX[b][2];
     }
+}
+
+void fe3d_add_tangent(const double A[81], const double dNX[FE3D_NN][3], double w, double *K, int ld) {
+  tangent_blocks(FE3D_NN, A, (const double(*)[3])dNX, w, K, ld, 0);
 }
 
 void fe3d_mirror_tangent(int nn, double *K) {
@@ -73,7 +76,7 @@ int fe3d_point(const fe3d_material *m, int nn, const double *N, const double (*d
       for (int i = 0; i < 3; ++i)                                           /* R += (B^T P - N rho g) w */
         R[3 * a + i] += (P[3 * i] * dNX[a][0] + P[3 * i + 1] * dNX[a][1] + P[3 * i + 2] * dNX[a][2] -
                          m->rho * g[i] * N[a]) * w;
-  if (K) add_tangent(nn, A, dNX, w, K);
+  if (K) tangent_blocks(nn, A, dNX, w, K, 3 * nn, 1);
   return 0;
 }
 

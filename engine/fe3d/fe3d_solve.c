@@ -88,8 +88,9 @@ static int factor_shifted(mf_fe3d *fe, int *neg) {
 /* du = -K^-1 R with the factorization held */
 static int newton_direction(mf_fe3d *fe) {
   for (int k = 0; k < fe->n_free; ++k) fe->du[k] = -fe->R[fe->fdof[k]];
+  for (int k = fe->n_free; k < fe->n_sys; ++k) fe->du[k] = 0.0;          /* mixed: dL/dp = 0, p eliminated */
   double t0 = mf_clock_seconds();
-  int rc = mf_sparse_solve(fe->K, 1, fe->du, fe->n_free);
+  int rc = mf_sparse_solve(fe->K, 1, fe->du, fe->n_sys);
   fe->st.t_solve += mf_clock_seconds() - t0;
   return rc;
 }
@@ -151,7 +152,7 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
     if (!isfinite(*res)) { snprintf(why, nwhy, "the residual is not finite"); return MF_NOT_CONVERGED; }
     if (*res <= fe->opt.tol) {
       if (*neg < 0) {                                                      /* the inertia of the converged state */
-        int f = factor_shifted(fe, neg);
+        int f = fe->n_p ? fe3d_mixed_factor(fe, neg) : factor_shifted(fe, neg);
         if (f < 0) return f;
       }
       return 0;
@@ -166,7 +167,7 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
       if (rc == FE3D_INVERTED) MF_FAIL(MF_ERR_INTERNAL, "3D FE: an accepted iterate at B = %g T is inverted", B);
       if (rc) return rc;
     }
-    int f = factor_shifted(fe, neg);
+    int f = fe->n_p ? fe3d_mixed_factor(fe, neg) : factor_shifted(fe, neg);
     if (f < 0) return f;
     if (f) { snprintf(why, nwhy, "the tangent stays singular under shifts"); return MF_NOT_CONVERGED; }
     MF_CALL(newton_direction(fe));

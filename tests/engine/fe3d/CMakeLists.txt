@@ -3,7 +3,7 @@ add_executable(test_fe3d_kernel test_fe3d_kernel.c)
 target_link_libraries(test_fe3d_kernel PRIVATE magfold_lib)
 target_include_directories(test_fe3d_kernel PRIVATE ${CMAKE_SOURCE_DIR}/engine)
 target_compile_options(test_fe3d_kernel PRIVATE ${MF_C_WARNINGS})
-foreach(g shape quadrature material element patch)
+foreach(g shape quadrature material element patch mixed)
   add_test(NAME fe3d.${g} COMMAND test_fe3d_kernel ${g})
   set_tests_properties(fe3d.${g} PROPERTIES LABELS "fe;unit")
 endforeach()
@@ -21,6 +21,12 @@ set_tests_properties(fe3d.rod PROPERTIES LABELS "validation;fe;slow" TIMEOUT 600
 # the clamp's Poisson restraint at nu = 0.45: stiffer than the elastica by an end effect that halves as L/h doubles
 add_test(NAME fe3d.clamp_restraint COMMAND test_fe3d_rod clamp)
 set_tests_properties(fe3d.clamp_restraint PROPERTIES LABELS "validation;fe;slow" TIMEOUT 300)
+add_test(NAME fe3d.solver_gradient_mixed COMMAND test_fe3d_rod gradient_mixed)
+set_tests_properties(fe3d.solver_gradient_mixed PROPERTIES LABELS "fe;unit")
+# near-incompressibility (nu = 0.4995) with the beam clamp: the mixed form within 1 % of the elastica, the displacement
+# form locked; the two forms converging together at nu = 0.3
+add_test(NAME fe3d.locking COMMAND test_fe3d_rod locking)
+set_tests_properties(fe3d.locking PROPERTIES LABELS "validation;fe;slow" TIMEOUT 900)
 
 # the 3D engine through mf_model: the facade's choice, parameters and views; a wide strip vs the 2D plane-strain FE
 add_executable(test_fe3d_strips test_fe3d_strips.c)
