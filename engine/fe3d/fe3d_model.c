@@ -7,14 +7,19 @@
 #include <stdio.h>
 #include <string.h>
 
-#define K_OVER_G_DEFAULT 1000.0  /* the 2D engine's bulk modulus when the pattern gives none (nu = 0.5) */
+#define K_OVER_G_DEFAULT 1000.0
+/* Above this K / G (nu > 0.484) the automatic choice is the mixed u-p form: the displacement form
+ * locks there (fe3d.locking: 1.6 - 2.6 % stiff at nu = 0.4995, element size h), below it the
+ * displacement form is as accurate (fe3d.locking at nu = 0.3: the forms within 0.13 %) and its
+ * positive definite tangent takes the supernodal Cholesky (the saddle tangent needs LDL^T). */
+#define FE3D_MIXED_K_OVER_G 30.0  /* the 2D engine's bulk modulus when the pattern gives none (nu = 0.5) */
 
 void mf_fe3d_options_default(mf_fe3d_options *o) {
   memset(o, 0, sizeof *o);
   o->tol = 1e-9;
   o->max_iter = 40;
   o->max_cutbacks = 16;
-  o->mixed = 1;
+  o->mixed = -1;
 }
 
 /* The 2D FE engine's conversion (engine/fe/fe_model.c, material_from): Mooney-Rivlin keeps C10,
@@ -263,8 +268,8 @@ int mf_fe3d_create(const mf_pattern *p, const mf_mesh3d *mesh, const mf_fe3d_opt
   MF_CHECK_GOTO(fe->opt.tol > 0 && fe->opt.max_iter > 0 && fe->opt.max_cutbacks > 0, MF_ERR_USAGE,
                 "mf_fe3d_create: tol %g, max_iter %d, max_cutbacks %d must be positive", fe->opt.tol, fe->opt.max_iter,
                 fe->opt.max_cutbacks);
-  MF_CHECK_GOTO((fe->opt.mixed == 0 || fe->opt.mixed == 1) && (fe->opt.beam_clamp == 0 || fe->opt.beam_clamp == 1),
-                MF_ERR_USAGE, "mf_fe3d_create: mixed %d and beam_clamp %d must be 0 or 1", fe->opt.mixed,
+  MF_CHECK_GOTO((fe->opt.mixed >= -1 && fe->opt.mixed <= 1) && (fe->opt.beam_clamp == 0 || fe->opt.beam_clamp == 1),
+                MF_ERR_USAGE, "mf_fe3d_create: mixed %d (-1, 0, 1) and beam_clamp %d (0, 1)", fe->opt.mixed,
                 fe->opt.beam_clamp);
   fe->opt.tol = fmax(fe->opt.tol, 1e-12);
   MF_CALL_GOTO(read_pattern(fe, p));
@@ -280,6 +285,11 @@ int mf_fe3d_create(const mf_pattern *p, const mf_mesh3d *mesh, const mf_fe3d_opt
   MF_CALL_GOTO(fe3d_segments_create(fe, p));
   MF_CALL_GOTO(fe3d_effects_create(fe, p));
   fe->n_sys = fe->n_free;
+  if (fe->opt.mixed < 0) {                                                /* automatic: by the largest K / G */
+    double kg = 0.0;
+    for (int i = 0; i < fe->n_mat; ++i) kg = fmax(kg, fe->mat[i].K / fe->mat[i].G);
+    fe->opt.mixed = kg > FE3D_MIXED_K_OVER_G;
+  }
   if (fe->opt.mixed) MF_CALL_GOTO(fe3d_mixed_setup(fe));
   else MF_CALL_GOTO(sparse_setup(fe));
   MF_MALLOC_GOTO(fe->R, fe->n_state, double);

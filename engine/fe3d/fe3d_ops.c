@@ -107,10 +107,14 @@ static int fe3d_ops_summary(const void *impl, char *line, size_t n) {
   const fe3d_engine *en = impl;
   mf_fe3d_stats s;
   mf_fe3d_get_stats(en->fe, &s);
-  snprintf(line, n, "3D FE: %d TET10 elements (h = %.3g mm, meshed in %.2f s), %ld DoFs (%ld free); %ld Newton iterations, "
-           "%ld factorizations (%ld shifted); assembly %.2f s, factorization %.2f s, solves %.2f s; L has %ld nonzeros",
-           s.n_elem, 1e3 * en->h, en->mesh_seconds, s.dofs, s.free_dofs, s.newton_iters, s.factorizations, s.shifted,
-           s.t_assemble, s.t_factor, s.t_solve, s.nnz_L);
+  char form[64];
+  if (s.pressure_dofs > 0) snprintf(form, sizeof form, "mixed u-p, %ld pressures", s.pressure_dofs);
+  else snprintf(form, sizeof form, "displacement form");
+  snprintf(line, n, "3D FE: %d TET10 elements (h = %.3g mm, meshed in %.2f s), %ld DoFs (%ld free; %s); %ld Newton "
+           "iterations, %ld factorizations (%ld shifted); assembly %.2f s, factorization %.2f s, solves %.2f s; L has %.3g "
+           "nonzeros, %.3g flops, CHOLMOD peak %.0f MB",
+           s.n_elem, 1e3 * en->h, en->mesh_seconds, s.dofs, s.free_dofs, form, s.newton_iters, s.factorizations, s.shifted,
+           s.t_assemble, s.t_factor, s.t_solve, (double)s.nnz_L, s.flops, s.cholmod_peak_bytes / 1048576.0);
   return 0;
 }
 

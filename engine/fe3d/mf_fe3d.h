@@ -32,8 +32,9 @@ typedef struct {
   int max_iter;      /**< Newton iterations per equilibrium (default 40) */
   int follow;        /**< Zeeman energy -(R M).B (1) instead of -(F M).B (0, default) */
   int max_cutbacks;  /**< the smallest field step is 2^-max_cutbacks of the largest field (default 16) */
-  int mixed;         /**< 1 (default): Taylor-Hood u-p form (P2 displacement, P1 vertex pressure, perturbed
-                          Lagrangian, pressures eliminated at each state); 0: displacement form */
+  int mixed;         /**< 1: Taylor-Hood u-p form (P2 displacement, P1 vertex pressure, perturbed
+                          Lagrangian, pressures eliminated at each state); 0: displacement form;
+                          -1 (default): mixed when a material's K / G exceeds 30 (nu > 0.484) */
   int beam_clamp;    /**< 0 (default): the "clamp" face fixed; 1: a beam clamp: u_x = 0 on the face,
                           u_y = 0 on its bottom edge (y = min), u_z = 0 at the node of that edge
                           nearest the face's mid-width (the section free to contract) */
