@@ -363,8 +363,10 @@ static int sim_plots(sim_run *s) {
     MF_CHECK(nr >= 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at);
     MF_CALL(mf_plot_mss_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
-  } else if (a->plot && r->n_rows > 0 && fe && a->model.dim == 3) { /* FE 3D: the section z = 0 at the --at fields */
-    MF_CALL(write_shapes(s->m, r, a->at, a->plot, mf_pattern_name(p), print ? stdout : NULL));
+  } else if (a->plot && r->n_rows > 0 && fe && a->model.dim == 3) { /* FE 3D: the deformed solid at the --at fields */
+    int rows[12], nr = pick_rows(r, a->at, rows, 12, print ? stdout : NULL);
+    MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
+    MF_CALL(mf_plot_fe3d_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
     int rows[16], nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);

@@ -26,3 +26,5 @@ target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_design.c)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sheet_plot.c ${CMAKE_CURRENT_SOURCE_DIR}/sheet_vtu.c)
 # Maxwell-surface-stress pictures and field VTU
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_field.c)
+# 3D FE pictures: the deformed solid
+target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/solid_plot.c)

@@ -82,3 +82,12 @@ endif()
 add_test(NAME sheet.add_patches COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_add_patches.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-add-patches)
 set_tests_properties(sheet.add_patches PROPERTIES LABELS "sheet;e2e" TIMEOUT 300)
+
+# 3D FE pictures (io/solid_plot.c): a short clamped rod straight and bent, PNG and SVG, the marks,
+# the rod's pixels read back (PNGs left to look at), label "io"
+add_executable(test_solid_plot test_solid_plot.c)
+target_link_libraries(test_solid_plot PRIVATE magfold_lib)
+target_compile_options(test_solid_plot PRIVATE ${MF_C_WARNINGS})
+target_include_directories(test_solid_plot PRIVATE ${PROJECT_SOURCE_DIR}/io ${PROJECT_SOURCE_DIR}/engine)
+add_test(NAME io.solid_plot COMMAND test_solid_plot ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(io.solid_plot PROPERTIES LABELS "io;fe")
