@@ -80,7 +80,7 @@ static const char usage_simulate[] =
     "  --field FROM:TO:STEP       the sweep in mT (default the pattern's <field>); STEP < 0 sweeps down\n"
     "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
     "  -o results.csv             results in the recording format\n"
-    "  --plot F.png|F.svg         fold angle vs field (FE: the deformed mesh; sheets: the folded sheet)\n"
+    "  --plot F.png|F.svg         fold angle vs field (FE: the deformed mesh, 3D the solid; sheets: the folded sheet)\n"
     "  --plot-folds F.png|F.svg   fold angles vs field, the rows joined in order\n"
     "  --shape F.png|F.svg        the deformed strip at the --at fields\n"
     "  --at B1,B2,...             the fields (mT) of the pictures (default: spread over the sweep)\n"

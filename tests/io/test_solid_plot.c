@@ -1,7 +1,8 @@
 /* The picture of 3D FE states (io/solid_plot.c, `simulate --engine fe --dim 3 --plot`): a short
  * clamped rod (L/h = 8, one layer of 10-node tetrahedra) magnetized along +x in a field along +y,
  * straight at B = 0 and bent up at Lambda = 12 M B L^2 / (E h^2) = 1. Checked: PNG and SVG written
- * (signature, <svg), the key (one direction, +x), the marks (clamp, scale bar; no gravity), and in
+ * (signature, <svg), the key (one direction, +x), the marks (clamp, scale bar; gravity only when it
+ * acts), states on two meshes refused, each allocation failing in turn cleanly, and in
  * the pixels read back: the rod is drawn, level at B = 0 and with its tip above the clamp's level
  * when bent, by the rise the solved tip gives in the view (x at full length, y at cos 30 deg).
  * The PNGs are left in the output folder to be looked at.
@@ -135,6 +136,40 @@ int main(int argc, char **argv) {
                rise / ext, want[k]);
   }
   CHECK(rp[0].x1 - rp[0].x0 > rp[1].x1 - rp[1].x0, "the bent rod is not drawn shorter than the straight one");
+  /* gravity marked when it acts (the fields of row 1 with g set); two meshes refused */
+  {
+    mf_fe3d_fields f[2];
+    memset(f, 0, sizeof f);
+    CHECK(mf_model_fields3d(m, r, 1, &f[0]) == 0 && mf_model_fields3d(m, r, 1, &f[1]) == 0, "fields: %s",
+          mf_error_last()->msg);
+    f[0].gravity[1] = -9.81;
+    snprintf(png, sizeof png, "%s/solid_rod_g.png", out);
+    mf_plot_notes_reset();
+    CHECK(mf_plot_fe3d(f, 1, "rod with g", png) == 0, "gravity picture: %s", mf_error_last()->msg);
+    CHECK(strstr(mf_plot_notes(), "gravity") != NULL, "gravity not drawn: %s", mf_plot_notes());
+    f[1].n_elements -= 1;
+    CHECK(mf_plot_fe3d(f, 2, "two meshes", png) == MF_ERR_USAGE && strstr(mf_error_last()->msg, "another mesh"),
+          "two meshes: %s", mf_error_last()->msg);
+    f[1].n_elements += 1;
+    /* each allocation of the picture made to fail in turn: MF_ERR_MEMORY, nothing leaked, no file */
+    long live = mf_alloc_live();
+    int n = 1, e = 0, clean = 1;
+    snprintf(png, sizeof png, "%s/solid_rod_fault.png", out);
+    for (; n < 100; ++n) {
+      remove(png);
+      mf_alloc_fail_after(n);
+      e = mf_plot_fe3d(f, 2, "faults", png);
+      mf_alloc_fail_after(0);
+      if (!e) break;
+      FILE *q = fopen(png, "rb");
+      if (e != MF_ERR_MEMORY || mf_alloc_live() != live || q) clean = 0;
+      if (q) fclose(q);
+    }
+    printf("allocation failures: %d allocations, each refused in turn: %s\n", n - 1, clean ? "clean" : "NOT clean");
+    CHECK(!e && n > 1 && clean, "allocation failures: %d, clean %d, last %s", n - 1, clean, mf_error_name(e));
+    mf_fe3d_fields_free(&f[0]);
+    mf_fe3d_fields_free(&f[1]);
+  }
 done:
   mf_result_destroy(&r);
   mf_model_destroy(&m);
