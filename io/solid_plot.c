@@ -224,17 +224,16 @@ static void face_side_path(cairo_t *cr, const view3 *v, const double *X, const b
   cairo_line_to(cr, x, y);
 }
 
-/* The sharp edges of the surface at positions X in one stroke: the undeformed solid faint and
- * dashed (ref = 1) or the deformed one. */
-static void draw_edges(cairo_t *cr, const view3 *v, const surface *s, const double *X, int ref) {
+/* The undeformed solid's sharp edges, faint and dashed, in one stroke (hidden ones too). */
+static void draw_reference_edges(cairo_t *cr, const view3 *v, const surface *s, const double *xyz) {
   cairo_new_path(cr);
   for (int i = 0; i < s->nf; ++i)
     for (int k = 0; k < 3; ++k)
-      if (s->f[i].sharp[k]) face_side_path(cr, v, X, &s->f[i], k, 1);
+      if (s->f[i].sharp[k]) face_side_path(cr, v, xyz, &s->f[i], k, 1);
   double dash[2] = {5.0, 4.0};
-  cairo_set_dash(cr, dash, ref ? 2 : 0, 0.0);
-  cairo_set_source_rgba(cr, 0.2, 0.2, 0.28, ref ? 0.45 : 0.9);
-  cairo_set_line_width(cr, ref ? 1.0 : 1.3);
+  cairo_set_dash(cr, dash, 2, 0.0);
+  cairo_set_source_rgba(cr, 0.2, 0.2, 0.28, 0.45);
+  cairo_set_line_width(cr, 1.0);
   cairo_stroke(cr);
   cairo_set_dash(cr, NULL, 0, 0.0);
 }
@@ -450,7 +449,7 @@ static void draw_state(cairo_t *cr, const view3 *v, const mf_fe3d_fields *f, con
                        subtri *t, int nreg, double *acc) {
   cairo_save(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  draw_edges(cr, v, s, f->xyz, 1);
+  draw_reference_edges(cr, v, s, f->xyz);
   state_positions(f, X);
   for (int side = 0; side < 2 && f->fixed; ++side) draw_clamp(cr, v, f, X, side);
   int n = surface_order(v, s, X, t);
