@@ -33,7 +33,8 @@
 /* ================================================================ the outer surface */
 
 /* A boundary face: corners 0-2 ordered so that (x1 - x0) x (x2 - x0) points out of the solid,
- * mid-side nodes 3 (0-1), 4 (1-2), 5 (2-0); its element; which sides are sharp edges. */
+ * mid-side nodes 3 (0-1), 4 (1-2), 5 (2-0); its element; which sides are edges of the solid (1) or
+ * borders of a region (2). */
 typedef struct {
   int n[6];
   int e;
@@ -126,8 +127,9 @@ done:
   return err;
 }
 
-/* The sharp sides of the boundary faces: a side whose two faces' reference normals differ by
- * more than 30 degrees (or with one face only). Sides hashed by their sorted corner pair. */
+/* The sharp sides of the boundary faces (1): a side whose two faces' reference normals differ by
+ * more than 30 degrees (or with one face only); else 2 where the two faces' elements lie in
+ * different regions (a patch's border). Sides hashed by their sorted corner pair. */
 static int surface_sharp(const mf_fe3d_fields *f, surface *s) {
   int err = 0, ns = 3 * s->nf, cap = 1;
   int *key = NULL, *side = NULL, *cnt = NULL;
@@ -152,6 +154,7 @@ static int surface_sharp(const mf_fe3d_fields *f, surface *s) {
     if (!cnt[h]) continue;
     int q0 = side[2 * h], q1 = cnt[h] >= 2 ? side[2 * h + 1] : -1;
     int sharp = q1 < 0 || cnt[h] > 2 || dot3(nrm + 3 * (q0 / 3), nrm + 3 * (q1 / 3)) < SHARP_COS;
+    if (!sharp && f->region[s->f[q0 / 3].e] != f->region[s->f[q1 / 3].e]) sharp = 2;   /* a patch's border */
     s->f[q0 / 3].sharp[q0 % 3] = (unsigned char)sharp;
     if (q1 >= 0) s->f[q1 / 3].sharp[q1 % 3] = (unsigned char)sharp;
   }
@@ -229,7 +232,7 @@ static void draw_reference_edges(cairo_t *cr, const view3 *v, const surface *s, 
   cairo_new_path(cr);
   for (int i = 0; i < s->nf; ++i)
     for (int k = 0; k < 3; ++k)
-      if (s->f[i].sharp[k]) face_side_path(cr, v, xyz, &s->f[i], k, 1);
+      if (s->f[i].sharp[k] == 1) face_side_path(cr, v, xyz, &s->f[i], k, 1);
   double dash[2] = {5.0, 4.0};
   cairo_set_dash(cr, dash, 2, 0.0);
   cairo_set_source_rgba(cr, 0.2, 0.2, 0.28, 0.45);
@@ -285,7 +288,8 @@ static void draw_subtri(cairo_t *cr, const view3 *v, const mf_fe3d_fields *f, co
     if (side < 0) continue;
     cairo_move_to(cr, P[k][0], P[k][1]);
     cairo_line_to(cr, P[(k + 1) % 3][0], P[(k + 1) % 3][1]);
-    if (b->sharp[side]) { cairo_set_source_rgba(cr, 0.1, 0.1, 0.15, 0.95); cairo_set_line_width(cr, 1.3); }
+    if (b->sharp[side] == 1) { cairo_set_source_rgba(cr, 0.1, 0.1, 0.15, 0.95); cairo_set_line_width(cr, 1.3); }
+    else if (b->sharp[side] == 2) { cairo_set_source_rgba(cr, 0.1, 0.1, 0.15, 0.6); cairo_set_line_width(cr, 0.9); }
     else { cairo_set_source_rgba(cr, 0.1, 0.1, 0.15, 0.13); cairo_set_line_width(cr, 0.5); }
     cairo_stroke(cr);
   }

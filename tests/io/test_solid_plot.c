@@ -2,7 +2,7 @@
  * clamped rod (L/h = 8, one layer of 10-node tetrahedra) magnetized along +x in a field along +y,
  * straight at B = 0 and bent up at Lambda = 12 M B L^2 / (E h^2) = 1. Checked: PNG and SVG written
  * (signature, <svg), the key (one direction, +x), the marks (clamp, scale bar; gravity only when it
- * acts), states on two meshes refused, each allocation failing in turn cleanly, and in
+ * acts), the key of two patches, states on two meshes refused, each allocation failing in turn cleanly, and in
  * the pixels read back: the rod is drawn, level at B = 0 and with its tip above the clamp's level
  * when bent, by the rise the solved tip gives in the view (x at full length, y at cos 30 deg).
  * The PNGs are left in the output folder to be looked at.
@@ -147,6 +147,23 @@ int main(int argc, char **argv) {
     mf_plot_notes_reset();
     CHECK(mf_plot_fe3d(f, 1, "rod with g", png) == 0, "gravity picture: %s", mf_error_last()->msg);
     CHECK(strstr(mf_plot_notes(), "gravity") != NULL, "gravity not drawn: %s", mf_plot_notes());
+    /* patches: the elements of centroid x in (L/4, L/2) made patch 1 (M along -x), beyond 3L/4
+     * patch 2 (+x), the rest not magnetic: the key lists the two directions */
+    for (int e = 0; e < f[0].n_elements; ++e) {
+      double xc = 0;
+      for (int k = 0; k < 4; ++k) xc += 0.25 * f[0].xyz[3 * f[0].conn[10 * e + k]];
+      int reg = xc > 0.25 * L && xc < 0.5 * L ? 1 : xc > 0.75 * L ? 2 : 0;
+      f[0].region[e] = reg;
+      for (int k = 0; k < 3; ++k) {
+        f[0].mref[3 * e + k] = reg == 0 ? 0.0 : (reg == 1 ? -1.0 : 1.0) * f[1].mref[3 * e + k];
+        f[0].mdir[3 * e + k] = reg == 0 ? 0.0 : (reg == 1 ? -1.0 : 1.0) * f[1].mdir[3 * e + k];
+      }
+    }
+    snprintf(png, sizeof png, "%s/solid_rod_patches.png", out);
+    CHECK(mf_plot_fe3d(f, 1, "two patches", png) == 0, "patches: %s", mf_error_last()->msg);
+    nk = mf_plot_last_key(key, 8);
+    CHECK(nk == 2 && ((key[0] < -0.999 && key[2] > 0.999) || (key[0] > 0.999 && key[2] < -0.999)),
+          "patches: key of %d directions, expected -x and +x", nk);
     f[1].n_elements -= 1;
     CHECK(mf_plot_fe3d(f, 2, "two meshes", png) == MF_ERR_USAGE && strstr(mf_error_last()->msg, "another mesh"),
           "two meshes: %s", mf_error_last()->msg);
