@@ -91,3 +91,6 @@ target_compile_options(test_solid_plot PRIVATE ${MF_C_WARNINGS})
 target_include_directories(test_solid_plot PRIVATE ${PROJECT_SOURCE_DIR}/io ${PROJECT_SOURCE_DIR}/engine)
 add_test(NAME io.solid_plot COMMAND test_solid_plot ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(io.solid_plot PROPERTIES LABELS "io;fe")
+add_test(NAME io.solid_plot_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/e2e_solid_plot.sh $<TARGET_FILE:magfold>
+         ${CMAKE_CURRENT_BINARY_DIR}/solid_cli)
+set_tests_properties(io.solid_plot_cli PROPERTIES LABELS "io;fe;cli" TIMEOUT 120)
