@@ -42,13 +42,14 @@ int mf_plot_fe_rows(const mf_model *m, const mf_result *r, const int *rows, int 
 
 /** Picture (PNG or SVG by the extension of @p path, atomic) of 3D FE states f [n] (1 to 12, one
  *  mesh): one panel per state on a common scale, the deformed solid seen obliquely (the bending
- *  plane x-y facing the viewer, tilted 30 degrees about x to show the top face and the width z: x at
- *  full length across the page, y up at cos 30 = 0.87 of it). The outer surface (element faces of one element only) is drawn as
- *  four flat Lambert-shaded triangles per 6-node face, far to near, filled by each element's written
- *  magnetization direction (mf_plot_mag_colour3; grey where not magnetic) with the key; the solid's
- *  edges dark, the undeformed ones faint and dashed; the clamped ends as hatched walls; the current
- *  magnetization as arrows; the field value and direction per panel, gravity when it acts, an axis
- *  triad and a scale bar (mm, true for lengths along x). The states are only read. */
+ *  plane x-y facing the viewer, tilted 30 degrees about x to show the top face and the width z:
+ *  x at full length across the page, y up at cos 30 = 0.87 of it). The outer surface (element
+ *  faces of one element only) is drawn as four flat Lambert-shaded triangles per 6-node face, far
+ *  to near, filled by each element's written magnetization direction (mf_plot_mag_colour3; grey
+ *  where not magnetic) with the key; the solid's edges dark, patch borders lighter, the undeformed
+ *  edges faint and dashed; the clamped ends as hatched walls; the current magnetization as arrows;
+ *  the field value and direction per panel, gravity when it acts, an axis triad and a scale bar
+ *  (mm, true for lengths along x). The states are only read. */
 int mf_plot_fe3d(const mf_fe3d_fields *f, int n, const char *title, const char *path);
 
 /** mf_plot_fe3d of rows [n] (0-based, 1 to 12) of the result r of the 3D FE model m. */
