@@ -114,8 +114,9 @@ static void print_table(const mf_result *r, const char *csv, FILE *f) {
     for (int k = 0; k < nc && k < 8; ++k) fprintf(f, "  %11.3f", z(r->fold[i * nc + k] * 180.0 / MF_PI, 3));
     if (tip) fprintf(f, "  %10.3f %10.3f", z(r->tip[2 * i] * 1e3, 3), z(r->tip[2 * i + 1] * 1e3, 3));
     if (r->has_force) fprintf(f, "  %10.4f", z(r->force[2 * i + r->force_component] * 1e3, 4));
-    if (isnan(r->min_eig[i]) && r->n_negative[i] >= 0)   /* the engine counts negative pivots only (3D FE) */
-      fprintf(f, "  %9s%s\n", r->n_negative[i] > 0 ? "neg. piv." : "stable", r->n_negative[i] > 0 ? " UNSTABLE" : "");
+    if (isnan(r->min_eig[i]))   /* the engine counts negative pivots only (3D FE); -1: no tangent factored */
+      fprintf(f, "  %9s%s\n", r->n_negative[i] > 0 ? "neg. piv." : r->n_negative[i] == 0 ? "stable" : "-",
+              r->n_negative[i] > 0 ? " UNSTABLE" : "");
     else
       fprintf(f, "  %9.3g%s\n", r->min_eig[i], r->n_negative[i] > 0 ? " UNSTABLE" : "");
   }
