@@ -52,7 +52,7 @@ foreach(g shape quadrature element patch sheet)
 endforeach()
 # a crease slab's fold stiffness against L D / w (dense solves of 700 and 3500 DoFs)
 add_test(NAME fe3d.wedge_crease COMMAND test_fe3d_wedge crease)
-set_tests_properties(fe3d.wedge_crease PROPERTIES LABELS "validation;fe" TIMEOUT 300)
+set_tests_properties(fe3d.wedge_crease PROPERTIES LABELS "validation;fe;slow" TIMEOUT 300)   # dense solves; the sanitizer stage has the wedge through fe3d.wedge_*
 # Zhao et al. 2019's cantilever in 3D against the digitized experiment
 add_test(NAME fe3d.zhao2019 COMMAND test_fe3d_strips zhao)
 set_tests_properties(fe3d.zhao2019 PROPERTIES LABELS "validation;fe;slow" TIMEOUT 900)
