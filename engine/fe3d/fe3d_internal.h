@@ -212,6 +212,13 @@ struct mf_fe3d {
   mf_fe3d_stats st;
 };
 
+/** Newton's convergence measure (fe3d_solve.c): max over free DoFs of |R_i| over the largest sum
+ *  of the elements' |contributions| to a free DoF plus 1e-5 G h^2. */
+double fe3d_scaled_residual(const mf_fe3d *fe, const double *R, const double *Rabs);
+/** Pseudo-arc-length continuation from the rest state through the fields' span (fe3d_arc.c);
+ *  as mf_fe3d_solve. */
+int fe3d_arc_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
+
 /** The material of element e with the effects' factors (crease stiffness, patch magnetization)
  *  and the common remanence factor; tmp is the storage when it differs from fe->mat. */
 const fe3d_material *fe3d_element_material(const mf_fe3d *fe, int e, fe3d_material *tmp);

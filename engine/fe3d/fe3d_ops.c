@@ -17,7 +17,7 @@ typedef struct {
   double mesh_seconds;
 } fe3d_engine;
 
-/* strips with a clamped start and a free end, the energy method, a field sweep */
+/* strips with a clamped start and a free end, the energy method (a field sweep or an arc-length path) */
 static int fe3d_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
   const char *src = mf_pattern_source(p);
   if (mf_pattern_sheet(p)) {
@@ -31,10 +31,6 @@ static int fe3d_accepts(const mf_pattern *p, const mf_model_options *o, char *wh
   }
   if (o->fe_plane_stress) {
     snprintf(why, n, "%s: --plane stress is a 2D section's assumption; with --dim 3 the strip's width is meshed", src);
-    return 0;
-  }
-  if (o->arc_length) {
-    snprintf(why, n, "%s: the 3D FE engine does not trace arc-length paths yet (--dim 2 does)", src);
     return 0;
   }
   if (o->fe_mesh) {
@@ -63,6 +59,9 @@ static int fe3d_ops_create(const mf_model *m, void **impl) {
   MF_CALL_GOTO(mf_mesh3d_build(m->pattern, &mo, &mesh, &info));
   mf_fe3d_options_default(&fo);
   fo.follow = m->opt.fe_follow != 0;
+  fo.arc_length = m->opt.arc_length != 0;
+  fo.arc_step = m->opt.arc_step;
+  fo.arc_max_steps = m->opt.arc_max_steps;
   MF_CALL_GOTO(mf_fe3d_create(m->pattern, mesh, &fo, &en->fe));
   en->p = m->pattern;
   en->h = info.h;

@@ -35,7 +35,7 @@
  * DoF plus the floor: the imbalance against the largest internal force of the mesh. (Per DoF,
  * |R_i| / Rabs_i would be dominated by the rounding of the element residuals, themselves sums of
  * cancelling quadrature-point terms, where a DoF's elements are nearly unstressed.) */
-static double scaled_residual(const mf_fe3d *fe, const double *R, const double *Rabs) {
+double fe3d_scaled_residual(const mf_fe3d *fe, const double *R, const double *Rabs) {
   double floor = FE3D_RES_FLOOR * fe->G_ref * fe->h_ref * fe->h_ref, r = 0.0, a = 0.0;
   for (int k = 0; k < fe->n_free; ++k) {
     int i = fe->fdof[k];
@@ -115,7 +115,7 @@ static int line_search(mf_fe3d *fe, double B, double *u, double res, double Eref
     int rc = fe3d_assemble(fe, B, fe->ut, &fe->Et, fe->Rt, fe->Rabst, ls == 0);
     if (rc == FE3D_INVERTED) { fe->st.line_cuts++; continue; }
     if (rc) return rc;
-    double dE = fe->Et - Eref, rt = scaled_residual(fe, fe->Rt, fe->Rabst);
+    double dE = fe->Et - Eref, rt = fe3d_scaled_residual(fe, fe->Rt, fe->Rabst);
     int ok = isfinite(dE) && isfinite(rt) && (dE <= FE3D_ARMIJO * alpha * slope || rt < res);
     if (ok) {
       memcpy(u, fe->ut, (size_t)fe->n_state * sizeof *u);
@@ -143,7 +143,7 @@ static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int
   int tangent_ok = 1;
   double hist[FE3D_NONMONO] = {0}, ehist[FE3D_NONMONO] = {0};
   for (int it = 0;; ++it) {
-    *res = scaled_residual(fe, fe->R, fe->Rabs);
+    *res = fe3d_scaled_residual(fe, fe->R, fe->Rabs);
     *iters = it;
     hist[it % FE3D_NONMONO] = *res;
     ehist[it % FE3D_NONMONO] = fe->E;
@@ -277,6 +277,7 @@ int mf_fe3d_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, 
   mf_sweep_stats st = {0, 0, 0};
   MF_CHECK(fe && out && n >= 0 && (n == 0 || B), MF_ERR_USAGE, "mf_fe3d_solve: bad arguments");
   *out = NULL;
+  if (fe->opt.arc_length) return fe3d_arc_solve(fe, B, n, progress, ctx, out);
   MF_CALL_GOTO(mf_result_create(n, fe->n_creases, fe->n_state, 0, 0, &r));
   MF_MALLOC_GOTO(x, fe->n_state, double);                                /* the rest state */
   sweep_problem(&c, B, n, &pb);

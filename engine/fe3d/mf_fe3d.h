@@ -35,6 +35,10 @@ typedef struct {
   int mixed;         /**< 1: Taylor-Hood u-p form (P2 displacement, P1 vertex pressure, perturbed
                           Lagrangian, pressures eliminated at each state); 0: displacement form;
                           -1 (default): mixed when a material's K / G exceeds 30 (nu > 0.484) */
+  int arc_length;    /**< 1: pseudo-arc-length continuation from the first field to the last (rows in path
+                          order, through limit points; engine/continuation.h); 0 (default): the sweep */
+  double arc_step;   /**< first arc step (RMS displacement / thickness with B / span; 0: 0.02) */
+  int arc_max_steps; /**< arc steps before the path stops short (0: 2000) */
   int beam_clamp;    /**< 0 (default): the "clamp" face fixed; 1: a beam clamp: u_x = 0 on the face,
                           u_y = 0 on its bottom edge (y = min), u_z = 0 at the node of that edge
                           nearest the face's mid-width (the section free to contract) */

@@ -1,7 +1,8 @@
 /* The 3D FE engine through mf_model (`--engine fe --dim 3`) against the 2D FE engine.
  *
  *   facade  the engine chosen by the options, its parameters (E, M, g) and views (shape,
- *           fields, summary), the options it refuses (unit)
+ *           fields, summary), an arc-length path landing on the sweep's state, the options it
+ *           refuses (unit)
  *   wide    a wide clamped strip (w = 20 h, L = 20 h, nu = 0.3, magnetized along its axis, field
  *           across) against the 2D plane-strain FE at the same fields, Lambda = 0.2, 1, 2, 5
  *           (the beam's Lambda = 12 M B L^2 / (E h^2)), element sizes h and h/2: tip y within 2 %
@@ -98,17 +99,38 @@ static void test_facade(void) {
   CHECK(mf_model_summary(m, line, sizeof line) == 0 && strstr(line, "TET10"), "summary");
   printf("facade: %s\n", line);
   mf_model_destroy(&m);
-  /* refused: plane stress, the Maxwell-stress method, arc-length, a sheet */
+  /* the arc-length path from 0 to the same field lands where the sweep went */
+  {
+    mf_model_options b = o;
+    b.arc_length = 1;
+    mf_result *ra = NULL;
+    double tipa = NAN;
+    rc = mf_model_create(p, &b, &m);
+    if (!rc) rc = mf_model_solve(m, B, 2, NULL, NULL, &ra);
+    CHECK(rc == 0 && ra && ra->n_rows >= 2, "arc-length: %s", mf_error_last()->msg);
+    if (rc == 0 && ra && ra->n_rows >= 2) {
+      int last = ra->n_rows - 1;
+      tipa = ra->tip[2 * last + 1];
+      printf("facade: arc-length path: %d points to B = %.4g mT (last %.4g mT), tip y %.9g vs the sweep's %.9g mm\n",
+             ra->n_rows, 1e3 * B[1], 1e3 * ra->B[last], 1e3 * tipa, 1e3 * r->tip[3]);
+      CHECK(fabs(ra->B[last] - B[1]) < 1e-12 && fabs(tipa - r->tip[3]) < 1e-5 * L, "arc-length lands on the sweep's state");
+      int mono = 1;
+      for (int k = 1; k < ra->n_rows; ++k) mono &= ra->B[k] > ra->B[k - 1] && ra->tip[2 * k + 1] > ra->tip[2 * k - 1];
+      CHECK(mono, "arc-length: B and the tip rise along the path (no limit point on this rod)");
+    }
+    mf_result_destroy(&ra);
+    mf_model_destroy(&m);
+  }
+  /* refused: plane stress, the Maxwell-stress method */
   int refused = 0;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 2; ++k) {
     mf_model_options b = o;
     if (k == 0) b.fe_plane_stress = 1;
     if (k == 1) b.fe_method = MF_FE_MSS;
-    if (k == 2) b.arc_length = 1;
     refused += mf_model_create(p, &b, &m) == MF_ERR_INPUT;
     mf_model_destroy(&m);
   }
-  CHECK(refused == 3, "plane stress, mss, arc-length refused (%d of 3)", refused);
+  CHECK(refused == 2, "plane stress, mss refused (%d of 2)", refused);
 done:
   mf_result_destroy(&r);
   mf_model_destroy(&m);
