@@ -56,3 +56,10 @@ set_tests_properties(fe3d.wedge_crease PROPERTIES LABELS "validation;fe;slow" TI
 # Zhao et al. 2019's cantilever in 3D against the digitized experiment
 add_test(NAME fe3d.zhao2019 COMMAND test_fe3d_strips zhao)
 set_tests_properties(fe3d.zhao2019 PROPERTIES LABELS "validation;fe;slow" TIMEOUT 900)
+# convergence rates of the P2 tetrahedron by a manufactured solution (linear elasticity, three gmsh meshes)
+add_executable(test_fe3d_mms test_fe3d_mms.c)
+target_link_libraries(test_fe3d_mms PRIVATE magfold_lib)
+target_include_directories(test_fe3d_mms PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_options(test_fe3d_mms PRIVATE ${MF_C_WARNINGS})
+add_test(NAME fe3d.mms COMMAND test_fe3d_mms)
+set_tests_properties(fe3d.mms PROPERTIES LABELS "validation;fe" TIMEOUT 300)
