@@ -105,7 +105,8 @@ static const char usage_mesh[] =
     "       magfold mesh PATTERN --dim 3 [--vtu mesh.vtu] [--order 1|2] [--layers N] [--size MM]\n"
     "  The strip's solid in tetrahedra (gmsh, OpenCASCADE; patches bonded, interfaces conforming):\n"
     "  size MM everywhere, by default the thinnest layer / N (N = 2 at order 2, 4 at order 1).\n"
-    "  See docs/fe3d.md.\n";
+    "  A sheet in 18-node wedges (crease strips as thinner slabs, patches on top): MM the panels'\n"
+    "  element size (default 2 x thickness), N layers per thickness (default 2). See docs/fe3d.md.\n";
 
 static const char usage_fit[] =
     "usage: magfold fit PATTERN RECORDING --param P[,P...] [options]\n"
