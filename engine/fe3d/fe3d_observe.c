@@ -13,6 +13,25 @@ static double det3(const double A[9]) {
   return A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) + A[2] * (A[3] * A[7] - A[4] * A[6]);
 }
 
+/* At xi of element e: the shape values N [10], det(dX/dxi) and (F not NULL) the deformation
+ * gradient F [9] = I + sum_a u_a (x) dN_a/dX of displacement u; through fe3d_reference_gradients,
+ * as the element routine (the reference elements are checked positive at creation) */
+static void point_kinematics(const mf_fe3d *fe, int e, const double *u, const double xi[3], double N[FE3D_NN],
+                             double F[9], double *det) {
+  const int *n = fe->en + 10 * e;
+  double X[FE3D_NN][3], dNr[FE3D_NN][3], dNX[FE3D_NN][3];
+  fe3d_p2_shape(xi, N, dNr);
+  for (int a = 0; a < FE3D_NN; ++a)
+    for (int c = 0; c < 3; ++c) X[a][c] = fe->X[3 * n[a] + c];
+  fe3d_reference_gradients(FE3D_NN, (const double(*)[3])X, (const double(*)[3])dNr, dNX, det);
+  if (!F) return;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      F[3 * i + j] = i == j;
+      for (int a = 0; a < FE3D_NN; ++a) F[3 * i + j] += u[3 * n[a] + i] * dNX[a][j];
+    }
+}
+
 /* patch i and the substrate elements whose centroid lies under it (along x) form segment i, as the
  * 2D mesh's "under:<i>" pieces; crease k lies between segments crease_a[k] and crease_b[k] */
 int fe3d_segments_create(mf_fe3d *fe, const mf_pattern *p) {
@@ -51,15 +70,14 @@ static double segment_rotation(const mf_fe3d *fe, int s, const double *u, const 
     if (fe->eseg[e] != s) continue;
     const int *n = fe->en + 10 * e;
     for (int k = 0; k < FE3D_NQ; ++k) {
-      double N[FE3D_NN], dN[FE3D_NN][3], p[3] = {0, 0, 0}, d[2] = {0, 0}, J[9] = {0};
-      fe3d_p2_shape(q[k], N, dN);
+      double N[FE3D_NN], p[3] = {0, 0, 0}, d[2] = {0, 0}, det;
+      point_kinematics(fe, e, u, q[k], N, NULL, &det);
       for (int a = 0; a < FE3D_NN; ++a)
         for (int i = 0; i < 3; ++i) {
           p[i] += N[a] * fe->X[3 * n[a] + i];
-          for (int j = 0; j < 3; ++j) J[3 * i + j] += fe->X[3 * n[a] + i] * dN[a][j];
           if (i < 2) d[i] += N[a] * u[3 * n[a] + i];
         }
-      double w = q[k][3] * det3(J), x[2] = {p[0] + d[0], p[1] + d[1]};
+      double w = q[k][3] * det, x[2] = {p[0] + d[0], p[1] + d[1]};
       V += w;
       X[0] += w * p[0]; X[1] += w * p[1]; U[0] += w * x[0]; U[1] += w * x[1];
       XxU += w * (p[0] * x[1] - p[1] * x[0]);
@@ -115,31 +133,13 @@ int fe3d_locate(const mf_fe3d *fe, const double P[3], double xi[3]) {
 }
 
 void fe3d_map_point(const mf_fe3d *fe, const double *u, const double P[3], double x[3], double F[9]) {
-  double xi[3], N[FE3D_NN], dN[FE3D_NN][3], J[9] = {0}, G[9] = {0};
+  double xi[3], N[FE3D_NN], det;
   int e = fe3d_locate(fe, P, xi);
   const int *n = fe->en + 10 * e;
-  fe3d_p2_shape(xi, N, dN);
+  point_kinematics(fe, e, u, xi, N, F, &det);
   for (int i = 0; i < 3; ++i) x[i] = P[i];
   for (int a = 0; a < FE3D_NN; ++a)
-    for (int i = 0; i < 3; ++i) {
-      x[i] += N[a] * u[3 * n[a] + i];
-      for (int j = 0; j < 3; ++j) {
-        J[3 * i + j] += fe->X[3 * n[a] + i] * dN[a][j];
-        G[3 * i + j] += u[3 * n[a] + i] * dN[a][j];
-      }
-    }
-  if (!F) return;
-  double d = det3(J), Ji[9];                                       /* adjugate / det */
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
-      Ji[3 * i + j] = (J[3 * i1 + j1] * J[3 * i2 + j2] - J[3 * i1 + j2] * J[3 * i2 + j1]) / d;
-    }
-  for (int i = 0; i < 3; ++i)                                      /* F = I + du/dxi J^-1 */
-    for (int j = 0; j < 3; ++j) {
-      F[3 * i + j] = i == j;
-      for (int k = 0; k < 3; ++k) F[3 * i + j] += G[3 * i + k] * Ji[3 * k + j];
-    }
+    for (int i = 0; i < 3; ++i) x[i] += N[a] * u[3 * n[a] + i];
 }
 
 /* ---------------------------------------------------------------- the shape view */
@@ -228,42 +228,15 @@ void mf_fe3d_fields_free(mf_fe3d_fields *f) {
  * magnetization direction at its centroid md [3] */
 static void element_fields(const mf_fe3d *fe, int e, const double *u, const double (*q)[4], double sigma[9],
                            double md[3]) {
-  const int *n = fe->en + 10 * e;
   fe3d_material tmp;
   const fe3d_material *m = fe3d_element_material(fe, e, &tmp);
-  double wsum = 0.0;
+  double wsum = 0.0, N[FE3D_NN], F[9], det;
   memset(sigma, 0, 9 * sizeof *sigma);
-  for (int k = 0; k <= FE3D_NQ; ++k) {                       /* the points, then the centroid (k = NQ) */
-    double xi[3] = {0.25, 0.25, 0.25}, N[FE3D_NN], dN[FE3D_NN][3], J[9] = {0}, G[9] = {0}, Ji[9], F[9], P[9], W;
-    if (k < FE3D_NQ) memcpy(xi, q[k], sizeof xi);
-    fe3d_p2_shape(xi, N, dN);
-    for (int a = 0; a < FE3D_NN; ++a)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          J[3 * i + j] += fe->X[3 * n[a] + i] * dN[a][j];
-          G[3 * i + j] += u[3 * n[a] + i] * dN[a][j];
-        }
-    double d = det3(J);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
-        Ji[3 * i + j] = (J[3 * i1 + j1] * J[3 * i2 + j2] - J[3 * i1 + j2] * J[3 * i2 + j1]) / d;
-      }
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        F[3 * i + j] = i == j;
-        for (int l = 0; l < 3; ++l) F[3 * i + j] += G[3 * i + l] * Ji[3 * l + j];
-      }
-    if (k == FE3D_NQ) {
-      double a[3] = {0, 0, 0}, na;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) a[i] += F[3 * i + j] * m->M[j];
-      na = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-      for (int i = 0; i < 3; ++i) md[i] = na > 0 ? a[i] / na : 0.0;
-      break;
-    }
+  for (int k = 0; k < FE3D_NQ; ++k) {
+    double P[9], W;
+    point_kinematics(fe, e, u, q[k], N, F, &det);
     if (fe3d_material_eval(m, F, 0.0, FE3D_VOL_DISP, &W, P, NULL, NULL, NULL) != 0) continue;
-    double Jf = det3(F), w = q[k][3] * d;
+    double Jf = det3(F), w = q[k][3] * det;
     for (int i = 0; i < 3; ++i)                               /* sigma = P F^T / J */
       for (int j = 0; j < 3; ++j) {
         double s = 0.0;
@@ -273,6 +246,13 @@ static void element_fields(const mf_fe3d *fe, int e, const double *u, const doub
     wsum += w;
   }
   for (int i = 0; i < 9; ++i) sigma[i] = wsum > 0 ? sigma[i] / wsum : 0.0;
+  const double centroid[3] = {0.25, 0.25, 0.25};
+  double a[3] = {0, 0, 0};
+  point_kinematics(fe, e, u, centroid, N, F, &det);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[i] += F[3 * i + j] * m->M[j];
+  double na = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  for (int i = 0; i < 3; ++i) md[i] = na > 0 ? a[i] / na : 0.0;
 }
 
 int mf_fe3d_get_fields(const mf_fe3d *fe, const mf_result *r, int row, mf_fe3d_fields *out) {
