@@ -412,14 +412,17 @@ int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields
 /** Free the arrays of fields and zero the struct; safe on a zeroed struct. */
 void mf_fe_fields_free(mf_fe_fields *f);
 
-/** Fields of one solved state of a 3D FE model (10-node tetrahedra). Arrays owned by the struct:
- *  mf_fe3d_fields_free. */
+/** Fields of one solved state of a 3D FE model (a strip's 10-node tetrahedra or a sheet's 18-node
+ *  wedges). Arrays owned by the struct: mf_fe3d_fields_free. */
 typedef struct {
   int n_nodes, n_elements;
-  double *xyz;         /**< [3 n_nodes] reference positions, m (x along the strip, y through it, z across) */
+  int nodes_per_element; /**< 10: VTK_QUADRATIC_TETRA (24); 18: VTK_BIQUADRATIC_QUADRATIC_WEDGE (32) */
+  int sheet;           /**< 0: a strip's frame (x along the strip, y through it, z across); 1: a sheet's
+                            (x, y in the flat sheet, z the normal of its top face) */
+  double *xyz;         /**< [3 n_nodes] reference positions, m */
   double *u;           /**< [3 n_nodes] displacements, m */
-  int *conn;           /**< [10 n_elements] nodes in VTK_QUADRATIC_TETRA order */
-  int *region;         /**< [n_elements] 0 substrate, i = patch i */
+  int *conn;           /**< [nodes_per_element n_elements] nodes in the VTK cell's order */
+  int *region;         /**< [n_elements] 0 substrate (a sheet's panels), i = patch i, -k a sheet's crease k */
   double *sigma;       /**< [9 n_elements] elastic Cauchy stress P F^T / J (row-major 3x3), the mean over
                             each element's quadrature points, Pa */
   double *mref;        /**< [3 n_elements] written (reference) magnetization direction, unit (0 where not magnetic) */

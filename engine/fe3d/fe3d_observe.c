@@ -266,6 +266,7 @@ int mf_fe3d_get_fields(const mf_fe3d *fe, const mf_result *r, int row, mf_fe3d_f
   fe3d_quadrature(q);
   out->n_nodes = nn;
   out->n_elements = ne;
+  out->nodes_per_element = FE3D_NN;
   out->B = r->B[row];
   for (int c = 0; c < 3; ++c) out->field_dir[c] = fe->field_dir[c];
   fe3d_gravity_vector(fe, out->gravity);
