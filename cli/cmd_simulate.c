@@ -26,7 +26,8 @@ typedef struct {
 static int write_vtu_set(mf_model *m, const mf_result *r, const char *dir, int sheet, int mss) {
   char *tmp = NULL;
   MF_CALL(mf_atomic_dir_begin(dir, &tmp));
-  int err = sheet ? mf_sheet_write_vtu(mf_model_sheet(m), r->state, r->B, r->n_rows, tmp) : mf_fe_write_sweep(m, r, tmp);
+  int err = sheet && mf_model_options_of(m)->dim != 3 ? mf_sheet_write_vtu(mf_model_sheet(m), r->state, r->B, r->n_rows, tmp)
+                                                      : mf_fe_write_sweep(m, r, tmp);    /* bar-and-hinge or 3D FE */
   if (!err && mss) err = mf_mss_write_sweep(m, r, tmp);
   int e2 = mf_atomic_dir_end(tmp, dir, err == 0);
   return err ? err : e2;
@@ -287,7 +288,7 @@ static int sim_solve(sim_run *s) {
   MF_CALL(mf_model_create(s->p, &opt, &s->m));
   s->sheet = mf_model_is_sheet(s->m);
   cli_progress pg;
-  cli_progress_begin(&pg, a->model.arc_length ? "arc step" : s->fe ? (a->model.dim == 3 ? "field (FE 3D)" : "field (FE)") : "field",
+  cli_progress_begin(&pg, a->model.arc_length ? "arc step" : s->fe ? (mf_model_options_of(s->m)->dim == 3 ? "field (FE 3D)" : "field (FE)") : "field",
                      a->quiet);
   s->solve_err = mf_model_solve(s->m, s->B, s->nB, pg.on ? cli_progress_update : NULL, &pg, &s->r);
   cli_progress_end(&pg);
@@ -311,7 +312,7 @@ static int sim_write(sim_run *s) {
   if (a->out && s->t->n_rows > 0) {   /* nothing converged: no file (a header alone is no recording) */
     char comment[512];
     snprintf(comment, sizeof comment, "magfold %s %s (engine %s%s%s)%s", a->verb ? a->verb : "simulate", a->pattern,
-             s->fe ? (a->model.dim == 3 ? "fe, 3D" : "fe") : s->sheet ? "sheet" : "mek",
+             s->fe ? (mf_model_options_of(s->m)->dim == 3 ? "fe, 3D" : "fe") : s->sheet ? "sheet" : "mek",
              mf_pattern_strip(s->p) && mf_pattern_n_patches(s->p) == 0 ? ", monolithic rod" : "",
              a->model.arc_length ? ", arc-length path: rows in path order" : "",
              s->solve_err ? "; SOLVER FAILED: only the converged rows" : "");
@@ -328,7 +329,7 @@ static int sim_write(sim_run *s) {
     char line[512];
     if (mf_mss_summary(s->m, line, sizeof line) == 0) printf("%s\n", line);
   }
-  if (s->fe && a->model.dim == 3 && print) {
+  if (s->fe && mf_model_options_of(s->m)->dim == 3 && print) {
     char line[512];
     if (mf_model_summary(s->m, line, sizeof line) == 0) printf("%s\n", line);
   }
@@ -367,7 +368,7 @@ static int sim_plots(sim_run *s) {
     MF_CHECK(nr >= 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at);
     MF_CALL(mf_plot_mss_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
-  } else if (a->plot && r->n_rows > 0 && fe && a->model.dim == 3) { /* FE 3D: the deformed solid at the --at fields */
+  } else if (a->plot && r->n_rows > 0 && fe && mf_model_options_of(s->m)->dim == 3) { /* FE 3D: the deformed solid at the --at fields */
     int rows[12], nr = pick_rows(r, a->at, rows, 12, print ? stdout : NULL);
     MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
     MF_CALL(mf_plot_fe3d_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));

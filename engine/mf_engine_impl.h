@@ -76,7 +76,7 @@ const mf_engine_ops *mf_engine_find(const char *name);
 void *mf_model_impl(const mf_model *m, const mf_engine_ops *ops);
 
 /* built-in engines (engine/mek.c, engine/fe/fe_model.c, engine/fe3d/fe3d_ops.c, engine/sheet/bh_model.c) */
-extern const mf_engine_ops mf_mek_ops, mf_fe_ops, mf_fe_mss_ops, mf_fe3d_ops, mf_sheet_ops;
+extern const mf_engine_ops mf_mek_ops, mf_fe_ops, mf_fe_mss_ops, mf_fe3d_ops, mf_fe3d_sheet_ops, mf_sheet_ops;
 
 #ifdef __cplusplus
 }

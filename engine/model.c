@@ -34,6 +34,7 @@ static void register_builtins(void) {
   registry[n_registered++] = &mf_fe_ops;
   registry[n_registered++] = &mf_fe_mss_ops;
   registry[n_registered++] = &mf_fe3d_ops;
+  registry[n_registered++] = &mf_fe3d_sheet_ops;
   registry[n_registered++] = &mf_sheet_ops;
 }
 
@@ -77,7 +78,8 @@ void *mf_model_impl(const mf_model *m, const mf_engine_ops *ops) { return m && m
 static int select_engine(const mf_pattern *p, const mf_model_options *o, const mf_engine_ops **out) {
   const char *name = o->engine_name;
   if (!name) {
-    if (o->engine == MF_ENGINE_FE && o->dim == 3) name = "fe3d";
+    if (o->engine == MF_ENGINE_FE && mf_pattern_sheet(p)) name = "fe3d-sheet";   /* a sheet's FE is 3D */
+    else if (o->engine == MF_ENGINE_FE && o->dim == 3) name = "fe3d";
     else if (o->engine == MF_ENGINE_FE) name = o->fe_method == MF_FE_MSS ? "fe-mss" : "fe";
     else if (o->engine == MF_ENGINE_MEK) name = mf_pattern_sheet(p) ? "sheet" : "mek";
     else MF_FAIL(MF_ERR_INPUT, "engine %d is not available in this build", (int)o->engine);
@@ -158,6 +160,7 @@ int mf_model_create(const mf_pattern *p, const mf_model_options *opt, mf_model *
   m->mesh = m->opt.fe_mesh;
   m->opt.fe_mesh = NULL;
   MF_CALL_GOTO(select_engine(p, &m->opt, &ops));
+  if (ops->fields3d) m->opt.dim = 3;                                      /* a sheet's FE is 3D without --dim 3 */
   MF_CALL_GOTO(check_pattern_effects(p, ops));
   MF_CALL_GOTO(mf_pattern_clone(p, &m->pattern));
   MF_CALL_GOTO(ops->create(m, &m->impl));

@@ -12,16 +12,13 @@
 #include <stdint.h>
 #include <string.h>
 
-int fe3d_effects_create(mf_fe3d *fe, const mf_pattern *p) {
+/* a strip's crease elements: the bare substrate (no patch above or under) between crease k's ends */
+static int strip_crease_elements(mf_fe3d *fe, const mf_pattern *p) {
   int err = 0, nc = 0;
   mf_crease *cr = NULL;
   MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
   fe->n_cfac = nc;
-  MF_MALLOC_GOTO(fe->crease_factor, nc > 0 ? nc : 1, double);
-  MF_MALLOC_GOTO(fe->mat_mfac, fe->n_mat, double);
   MF_MALLOC_GOTO(fe->ecrease, fe->n_elem, int);
-  for (int k = 0; k < nc; ++k) fe->crease_factor[k] = 1.0;
-  for (int i = 0; i < fe->n_mat; ++i) fe->mat_mfac[i] = 1.0;
   for (int e = 0; e < fe->n_elem; ++e) {
     fe->ecrease[e] = -1;
     if (fe->emat[e] != 0 || fe->eseg[e] >= 0) continue;                 /* patches and the substrate under them */
@@ -30,6 +27,19 @@ int fe3d_effects_create(mf_fe3d *fe, const mf_pattern *p) {
     for (int k = 0; k < nc; ++k)
       if (xc > cr[k].x0 && xc < cr[k].x1) fe->ecrease[e] = k;
   }
+done:
+  mf_free(cr);
+  return err;
+}
+
+int fe3d_effects_create(mf_fe3d *fe, const mf_pattern *p) {
+  int err = 0;
+  if (!fe->is_sheet) MF_CALL_GOTO(strip_crease_elements(fe, p));          /* a sheet's: fe3d_sheet_regions */
+  int nc = fe->n_cfac;
+  MF_MALLOC_GOTO(fe->crease_factor, nc > 0 ? nc : 1, double);
+  MF_MALLOC_GOTO(fe->mat_mfac, fe->n_mat, double);
+  for (int k = 0; k < nc; ++k) fe->crease_factor[k] = 1.0;
+  for (int i = 0; i < fe->n_mat; ++i) fe->mat_mfac[i] = 1.0;
   for (int i = 0; i < mf_pattern_n_effects(p); ++i) {
     const mf_effect *ef = mf_pattern_effect(p, i);
     const mf_effect_info *info = mf_effect_find(ef->name);
@@ -51,7 +61,6 @@ int fe3d_effects_create(mf_fe3d *fe, const mf_pattern *p) {
     }
   }
 done:
-  mf_free(cr);
   return err;
 }
 

@@ -162,10 +162,11 @@ int fe3d_element_mixed(const fe3d_material *m, const double X[FE3D_NN][3], const
 struct mf_fe3d {
   mf_fe3d_options opt;
   mf_mesh3d *mesh;             /* the model's copy */
+  int nn, nu;                  /* nodes, displacement DoFs per element: 10, 30 (TET10) or 18, 54 (WEDGE18) */
   int n_nodes, n_elem, n_state, n_free;
   int n_sys;                   /* order of the tangent: n_free (+ n_p in the mixed form) */
   const double *X;             /* [3 n_nodes] reference positions (the mesh's) */
-  int *en;                     /* [10 n_elem] element nodes, gmsh order */
+  int *en;                     /* [nn n_elem] element nodes (gmsh's order; wedges VTK's) */
   int *emat;                   /* [n_elem] material: 0 substrate, i patch i */
   int n_mat;
   fe3d_material *mat;          /* [n_mat] */
@@ -175,7 +176,7 @@ struct mf_fe3d {
   double G_ref, h_ref;         /* Pa, m: smallest shear modulus, (volume / elements)^(1/3) */
   int *fmap;                   /* [n_state] free index or -1 (fixed) */
   int *fdof;                   /* [n_free] state index of each free DoF */
-  int *edof;                   /* [30 n_elem] free index of each element DoF (-1: fixed) */
+  int *edof;                   /* [nu n_elem] free index of each element DoF (-1: fixed) */
   mf_sparse *K;                /* the free-free tangent (mixed: [K_uu B^T; B -M_K], n_sys) */
   /* the mixed form (fe3d_mixed.c): vertex pressures, eliminated exactly at each state */
   int n_p;                     /* pressure DoFs (the elements' vertices), 0 in displacement form */
@@ -210,6 +211,14 @@ struct mf_fe3d {
   int *crease_a, *crease_b;    /* [n_creases] the segments left and right of crease k */
   double thickness;            /* m: the substrate's */
   mf_fe3d_stats st;
+  /* a sheet (fe3d_sheet.c): panels, the creases' faces, the vertices' nodes */
+  int is_sheet;
+  int n_faces;                 /* the sheet's faces, each one panel region */
+  int *panel_ptr, *panel_node; /* [n_faces + 1], [panel_ptr[n_faces]]: the nodes of panel f */
+  int *crease_face;            /* [2 n_creases] the faces left and right of crease k (a -> b), -1 none */
+  int *crease_vert;            /* [2 n_creases] the vertices a, b of crease k */
+  int n_vert;
+  int *vert_node;              /* [n_vert] the node at vertex v on the mid-surface */
 };
 
 /** Newton's convergence measure (fe3d_solve.c): max over free DoFs of |R_i| over the largest sum
@@ -254,6 +263,32 @@ int fe3d_mixed_assemble(mf_fe3d *fe, double B, const double *u, double *E, doubl
  *  as factor_shifted. *neg: negative pivots of the unshifted tangent less n_p (-1: broke down).
  *  0, 1 (no shift helped), or an error code. */
 int fe3d_mixed_factor(mf_fe3d *fe, int *neg);
+
+/* ---- sheets (fe3d_sheet.c) ---- */
+
+/** Material imat of the pattern as the 2D FE engine converts it (fe3d_model.c), its remanence
+ *  along mdir [nd] (nd 2: (mx, my, 0); NULL: not magnetic). */
+int fe3d_material_from(const mf_pattern *p, int imat, const double *mdir, int nd, fe3d_material *out);
+
+/** The sheet pattern's materials (0 the sheet's, 1 + i patch i's with its remanence along its
+ *  magnetization), field direction, gravity and thickness. */
+int fe3d_sheet_read(mf_fe3d *fe, const mf_pattern *p);
+/** Element materials from the mesh's regions ("panel:<f>", "crease:<k>": 0, "mae:<i>": i) and
+ *  the creases' elements (fe->ecrease, with fe3d_effects_create's storage). */
+int fe3d_sheet_regions(mf_fe3d *fe, const mf_pattern *p, const mf_mesh3d_data *v);
+/** The supports: every DoF of the "fix:face:<f>" groups' nodes; for "fix:vertex:<id>" the node
+ *  of the vertex on the mid-surface. MF_ERR_INPUT when they would leave the sheet free to float. */
+int fe3d_sheet_supports(mf_fe3d *fe, const mf_pattern *p, const mf_mesh3d_data *v);
+/** Panels' nodes, creases' faces and vertices, vertices' nodes (the fold and vertex observables). */
+int fe3d_sheet_observables(mf_fe3d *fe, const mf_pattern *p, const mf_mesh3d_data *v);
+/** Fold angles (rad, valley positive) of the sheet's creases at u: the signed dihedral between
+ *  the best-fit planes of the two panels. fold [n_creases] (NaN: a crease with one face). */
+void fe3d_sheet_fold(const mf_fe3d *fe, const double *u, double *fold);
+/** Current positions xyz [3 n_vert] (m) of the sheet's vertices (their mid-surface nodes). */
+void fe3d_sheet_vertices(const mf_fe3d *fe, const double *u, double *xyz);
+void fe3d_sheet_destroy(mf_fe3d *fe);
+/** The free DoFs' numbering from fe->fmap (0 free, -1 fixed) and the element DoF lists. */
+int fe3d_number_dofs(mf_fe3d *fe);
 
 /** The tip point (x, y relative to the clamp face's centroid, m) and the end face's rotation about
  *  z (rad, in (-pi, pi]) at displacement u. */

@@ -24,9 +24,9 @@ void mf_fe3d_options_default(mf_fe3d_options *o) {
 
 /* The 2D FE engine's conversion (engine/fe/fe_model.c, material_from): Mooney-Rivlin keeps C10,
  * C01, K (K = 1000 G when not given); anything else is neo-Hookean with G = E / (2 (1 + nu)),
- * C10 = G / 2, K = E / (3 (1 - 2 nu)) (1000 G at nu = 0.5). mdir [2]: the remanence's direction
- * in the x-y plane, NULL when not magnetic here. */
-static int material_from(const mf_pattern *p, int imat, const double *mdir, fe3d_material *out) {
+ * C10 = G / 2, K = E / (3 (1 - 2 nu)) (1000 G at nu = 0.5). mdir [nd]: the remanence's direction
+ * (nd = 2: in the x-y plane), NULL when not magnetic here. */
+int fe3d_material_from(const mf_pattern *p, int imat, const double *mdir, int nd, fe3d_material *out) {
   const mf_material *m = mf_pattern_material(p, imat);
   MF_CHECK(m != NULL, MF_ERR_INPUT, "%s: material %d missing", mf_pattern_source(p), imat);
   memset(out, 0, sizeof *out);
@@ -46,10 +46,8 @@ static int material_from(const mf_pattern *p, int imat, const double *mdir, fe3d
            "%s:%d: material \"%s\": shear modulus %g Pa and bulk modulus %g Pa must be positive", mf_pattern_source(p),
            m->line, m->id, out->G, out->K);
   out->rho = m->density;
-  if (mdir && m->remanence > 0) {
-    out->M[0] = m->remanence * mdir[0];
-    out->M[1] = m->remanence * mdir[1];
-  }
+  if (mdir && m->remanence > 0)
+    for (int c = 0; c < nd; ++c) out->M[c] = m->remanence * mdir[c];
   return 0;
 }
 
@@ -65,10 +63,10 @@ static int read_pattern(mf_fe3d *fe, const mf_pattern *p) {
   int np = mf_pattern_n_patches(p);
   fe->n_mat = 1 + np;
   MF_MALLOC_GOTO(fe->mat, fe->n_mat, fe3d_material);
-  MF_CALL_GOTO(material_from(p, st->material, np == 0 ? st->magnetization : NULL, &fe->mat[0]));
+  MF_CALL_GOTO(fe3d_material_from(p, st->material, np == 0 ? st->magnetization : NULL, 2, &fe->mat[0]));
   for (int i = 0; i < np; ++i) {
     const mf_patch *q = mf_pattern_patch(p, i);
-    MF_CALL_GOTO(material_from(p, q->material, q->magnetization, &fe->mat[1 + i]));
+    MF_CALL_GOTO(fe3d_material_from(p, q->material, q->magnetization, 2, &fe->mat[1 + i]));
   }
   const mf_field *f = mf_pattern_field(p);
   fe->field_dir[0] = f->direction[0];
@@ -91,12 +89,30 @@ done:
   return err;
 }
 
-/* elements (TET10 only), their materials from the region names, and the reference scales */
+/* the elements: a strip's 10-node tetrahedra, a sheet's 18-node wedges */
+static int read_connectivity(mf_fe3d *fe, const mf_mesh3d_data *v) {
+  int err = 0;
+  if (fe->is_sheet)
+    MF_CHECK(v->type == MF_ELEM3_WEDGE18 && v->nodes_per_element == FE3D_WN, MF_ERR_INPUT,
+             "3D FE: the sheet's mesh has %d-node elements; the solver needs 18-node wedges", v->nodes_per_element);
+  else
+    MF_CHECK(v->type == MF_ELEM3_TET10 && v->nodes_per_element == 10 && v->nodes_per_face == 6, MF_ERR_INPUT,
+             "3D FE: the mesh has %d-node elements; the solver needs 10-node tetrahedra", v->nodes_per_element);
+  fe->nn = v->nodes_per_element;
+  fe->nu = 3 * fe->nn;
+  fe->n_elem = v->n_elements;
+  MF_CHECK(fe->n_elem > 0, MF_ERR_INPUT, "3D FE: the mesh has no element");
+  MF_MALLOC_GOTO(fe->en, (size_t)fe->nn * (size_t)fe->n_elem, int);
+  MF_MALLOC_GOTO(fe->emat, fe->n_elem, int);
+  memcpy(fe->en, v->elem_node, (size_t)fe->nn * (size_t)fe->n_elem * sizeof *fe->en);
+done:
+  return err;
+}
+
+/* a strip's element materials from the region names */
 static int read_elements(mf_fe3d *fe, const mf_mesh3d_data *v) {
   int err = 0;
   int *regmat = NULL;
-  MF_CHECK_GOTO(v->type == MF_ELEM3_TET10 && v->nodes_per_element == 10 && v->nodes_per_face == 6, MF_ERR_INPUT,
-                "3D FE: the mesh has %d-node elements; the solver needs 10-node tetrahedra", v->nodes_per_element);
   MF_MALLOC_GOTO(regmat, v->n_regions, int);
   for (int r = 0; r < v->n_regions; ++r) {
     int i = 0;
@@ -106,14 +122,7 @@ static int read_elements(mf_fe3d *fe, const mf_mesh3d_data *v) {
     MF_CHECK_GOTO(regmat[r] >= 0, MF_ERR_INPUT, "3D FE: mesh region \"%s\" is not the substrate or a patch of the pattern",
                   v->region_name[r]);
   }
-  fe->n_elem = v->n_elements;
-  MF_CHECK_GOTO(fe->n_elem > 0, MF_ERR_INPUT, "3D FE: the mesh has no element");
-  MF_MALLOC_GOTO(fe->en, 10 * (size_t)fe->n_elem, int);
-  MF_MALLOC_GOTO(fe->emat, fe->n_elem, int);
-  memcpy(fe->en, v->elem_node, 10 * (size_t)fe->n_elem * sizeof *fe->en);
   for (int e = 0; e < fe->n_elem; ++e) fe->emat[e] = regmat[v->elem_region[e]];
-  fe->G_ref = INFINITY;
-  for (int i = 0; i < fe->n_mat; ++i) fe->G_ref = fmin(fe->G_ref, fe->mat[i].G);
 done:
   mf_free(regmat);
   return err;
@@ -166,6 +175,36 @@ static void clamp_dofs(mf_fe3d *fe, const mf_mesh3d_data *v, int gclamp) {
   if (iz >= 0) fe->fmap[3 * iz + 2] = -1;
 }
 
+/* fe->fmap [n_state]: 0 (free) at the nodes of an element, -1 (fixed) at any other */
+static int dof_marks(mf_fe3d *fe) {
+  int err = 0;
+  fe->n_state = 3 * fe->n_nodes;
+  MF_MALLOC_GOTO(fe->fmap, fe->n_state, int);
+  for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = -1;
+  for (int e = 0; e < fe->n_elem; ++e)
+    for (int a = 0; a < fe->nn; ++a)
+      for (int c = 0; c < 3; ++c) fe->fmap[3 * fe->en[(size_t)fe->nn * e + a] + c] = 0;
+done:
+  return err;
+}
+
+int fe3d_number_dofs(mf_fe3d *fe) {
+  int err = 0;
+  fe->n_free = 0;
+  for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = fe->fmap[i] == 0 ? fe->n_free++ : -1;
+  MF_CHECK(fe->n_free < fe->n_state, MF_ERR_INPUT, "3D FE: the supports fix no node");
+  MF_CHECK(fe->n_free > 0, MF_ERR_INPUT, "3D FE: the supports fix every node");
+  MF_MALLOC_GOTO(fe->fdof, fe->n_free, int);
+  for (int i = 0; i < fe->n_state; ++i)
+    if (fe->fmap[i] >= 0) fe->fdof[fe->fmap[i]] = i;
+  MF_MALLOC_GOTO(fe->edof, (size_t)fe->nu * (size_t)fe->n_elem, int);
+  for (int e = 0; e < fe->n_elem; ++e)
+    for (int a = 0; a < fe->nn; ++a)
+      for (int c = 0; c < 3; ++c) fe->edof[(size_t)fe->nu * e + 3 * a + c] = fe->fmap[3 * fe->en[(size_t)fe->nn * e + a] + c];
+done:
+  return err;
+}
+
 /* the clamp (fixed), the free DoFs' map, the element DoF lists, the end face's weights */
 static int setup_dofs(mf_fe3d *fe, const mf_mesh3d_data *v) {
   int err = 0;
@@ -173,23 +212,9 @@ static int setup_dofs(mf_fe3d *fe, const mf_mesh3d_data *v) {
   int gclamp = mf_mesh3d_find_group(fe->mesh, "clamp"), gend = mf_mesh3d_find_group(fe->mesh, "end");
   MF_CHECK_GOTO(gclamp >= 0 && gend >= 0, MF_ERR_INPUT, "3D FE: the mesh has no \"%s\" face group",
                 gclamp < 0 ? "clamp" : "end");
-  fe->n_state = 3 * fe->n_nodes;
-  MF_MALLOC_GOTO(fe->fmap, fe->n_state, int);
   MF_MALLOC_GOTO(w, fe->n_nodes, double);
-  for (int e = 0; e < fe->n_elem; ++e)                                    /* nodes of no element: fixed */
-    for (int a = 0; a < 10; ++a) w[fe->en[10 * e + a]] = 1.0;
-  for (int i = 0; i < fe->n_nodes; ++i)
-    for (int c = 0; c < 3; ++c) fe->fmap[3 * i + c] = w[i] > 0 ? 0 : -1;
   clamp_dofs(fe, v, gclamp);
-  for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = fe->fmap[i] == 0 ? fe->n_free++ : -1;
-  MF_CHECK_GOTO(fe->n_free < fe->n_state, MF_ERR_INPUT, "3D FE: the \"clamp\" group fixes no node");
-  MF_MALLOC_GOTO(fe->fdof, fe->n_free, int);
-  for (int i = 0; i < fe->n_state; ++i)
-    if (fe->fmap[i] >= 0) fe->fdof[fe->fmap[i]] = i;
-  MF_MALLOC_GOTO(fe->edof, 30 * (size_t)fe->n_elem, int);
-  for (int e = 0; e < fe->n_elem; ++e)
-    for (int a = 0; a < 10; ++a)
-      for (int c = 0; c < 3; ++c) fe->edof[30 * e + 3 * a + c] = fe->fmap[3 * fe->en[10 * e + a] + c];
+  MF_CALL_GOTO(fe3d_number_dofs(fe));
   /* the clamp's reference centroid */
   double area = 0.0;
   memset(w, 0, (size_t)fe->n_nodes * sizeof *w);
@@ -224,11 +249,36 @@ done:
   return err;
 }
 
+/* a wedge's volume by its rule; MF_ERR_INPUT when det(dX/dxi) <= 0 at a point */
+static int wedge_volume(const mf_fe3d *fe, int e, double *vol) {
+  double q[FE3D_WQ][4], X[FE3D_WN][3];
+  const int *n = fe->en + (size_t)FE3D_WN * e;
+  fe3d_wedge_quadrature(q);
+  for (int a = 0; a < FE3D_WN; ++a)
+    for (int c = 0; c < 3; ++c) X[a][c] = fe->X[3 * n[a] + c];
+  *vol = 0.0;
+  for (int k = 0; k < FE3D_WQ; ++k) {
+    double N[FE3D_WN], dNr[FE3D_WN][3], dNX[FE3D_WN][3], det;
+    fe3d_wedge_shape(q[k], N, dNr);
+    MF_CHECK(fe3d_reference_gradients(FE3D_WN, (const double(*)[3])X, (const double(*)[3])dNr, dNX, &det) == 0,
+             MF_ERR_INPUT, "3D FE: wedge %d is inverted or degenerate (det %g at point %d)", e + 1, det, k + 1);
+    *vol += q[k][3] * det;
+  }
+  return 0;
+}
+
 /* the volume, the reference size h_ref, and a check that no reference element is inverted */
 static int reference_scales(mf_fe3d *fe) {
   double vol = 0.0;
-  for (int e = 0; e < fe->n_elem; ++e) {
-    const int *n = fe->en + 10 * e;
+  fe->G_ref = INFINITY;
+  for (int i = 0; i < fe->n_mat; ++i) fe->G_ref = fmin(fe->G_ref, fe->mat[i].G);
+  for (int e = 0; e < fe->n_elem && fe->nn == FE3D_WN; ++e) {
+    double ve;
+    MF_CALL(wedge_volume(fe, e, &ve));
+    vol += ve;
+  }
+  for (int e = 0; e < fe->n_elem && fe->nn == FE3D_NN; ++e) {
+    const int *n = fe->en + 10 * (size_t)e;
     const double *a = fe->X + 3 * n[0], *b = fe->X + 3 * n[1], *c = fe->X + 3 * n[2], *d = fe->X + 3 * n[3];
     double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, s[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
            t[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
@@ -245,7 +295,7 @@ static int sparse_setup(mf_fe3d *fe) {
   int *ptr = NULL, *len = NULL;
   MF_MALLOC_GOTO(ptr, fe->n_elem, int);
   MF_MALLOC_GOTO(len, fe->n_elem, int);
-  for (int e = 0; e < fe->n_elem; ++e) { ptr[e] = 30 * e; len[e] = 30; }
+  for (int e = 0; e < fe->n_elem; ++e) { ptr[e] = fe->nu * e; len[e] = fe->nu; }
   double t0 = mf_clock_seconds();
   MF_CALL_GOTO(mf_sparse_create_pattern(fe->n_free, fe->n_elem, ptr, len, fe->edof, MF_SPARSE_LLT_FIRST,
                                         "3D FE tangent", &fe->K));
@@ -272,24 +322,37 @@ int mf_fe3d_create(const mf_pattern *p, const mf_mesh3d *mesh, const mf_fe3d_opt
                 MF_ERR_USAGE, "mf_fe3d_create: mixed %d (-1, 0, 1) and beam_clamp %d (0, 1)", fe->opt.mixed,
                 fe->opt.beam_clamp);
   fe->opt.tol = fmax(fe->opt.tol, 1e-12);
-  MF_CALL_GOTO(read_pattern(fe, p));
+  fe->is_sheet = mf_pattern_sheet(p) != NULL;
+  MF_CALL_GOTO(fe->is_sheet ? fe3d_sheet_read(fe, p) : read_pattern(fe, p));
   mf_mesh3d_data v;
   mf_mesh3d_view(mesh, &v);
   MF_CALL_GOTO(mf_mesh3d_create(&v, &fe->mesh));
   mf_mesh3d_view(fe->mesh, &v);
   fe->n_nodes = v.n_nodes;
   fe->X = v.xyz;
-  MF_CALL_GOTO(read_elements(fe, &v));
+  MF_CALL_GOTO(read_connectivity(fe, &v));
+  MF_CALL_GOTO(fe->is_sheet ? fe3d_sheet_regions(fe, p, &v) : read_elements(fe, &v));
   MF_CALL_GOTO(reference_scales(fe));
-  MF_CALL_GOTO(setup_dofs(fe, &v));
-  MF_CALL_GOTO(fe3d_segments_create(fe, p));
-  MF_CALL_GOTO(fe3d_effects_create(fe, p));
+  MF_CALL_GOTO(dof_marks(fe));
+  if (fe->is_sheet) {
+    MF_CALL_GOTO(fe3d_sheet_supports(fe, p, &v));
+    MF_CALL_GOTO(fe3d_number_dofs(fe));
+    MF_CALL_GOTO(fe3d_sheet_observables(fe, p, &v));
+    MF_CALL_GOTO(fe3d_effects_create(fe, p));
+  } else {
+    MF_CALL_GOTO(setup_dofs(fe, &v));
+    MF_CALL_GOTO(fe3d_segments_create(fe, p));
+    MF_CALL_GOTO(fe3d_effects_create(fe, p));
+  }
   fe->n_sys = fe->n_free;
   if (fe->opt.mixed < 0) {                                                /* automatic: by the largest K / G */
     double kg = 0.0;
     for (int i = 0; i < fe->n_mat; ++i) kg = fmax(kg, fe->mat[i].K / fe->mat[i].G);
     fe->opt.mixed = kg > FE3D_MIXED_K_OVER_G;
   }
+  MF_CHECK_GOTO(!(fe->opt.mixed && fe->nn != FE3D_NN), MF_ERR_INPUT,
+                "%s: a material with K / G above %g (nu > 0.484) needs the mixed u-p form, which the 3D FE engine has "
+                "for tetrahedra only, not yet for a sheet's wedges", mf_pattern_source(p), FE3D_MIXED_K_OVER_G);
   if (fe->opt.mixed) MF_CALL_GOTO(fe3d_mixed_setup(fe));
   else MF_CALL_GOTO(sparse_setup(fe));
   MF_MALLOC_GOTO(fe->R, fe->n_state, double);
@@ -322,6 +385,7 @@ void mf_fe3d_destroy(mf_fe3d **pfe) {
   mf_free(fe->fmap); mf_free(fe->fdof); mf_free(fe->edof);
   mf_free(fe->end_node); mf_free(fe->end_w); mf_free(fe->end_side);
   mf_free(fe->R); mf_free(fe->Rabs); mf_free(fe->Rt); mf_free(fe->Rabst); mf_free(fe->ut); mf_free(fe->du);
+  fe3d_sheet_destroy(fe);
   mf_free(fe);
   *pfe = NULL;
 }
@@ -348,31 +412,35 @@ int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, 
   double Bv[3] = {B * fe->field_dir[0], B * fe->field_dir[1], B * fe->field_dir[2]};
   double g[3];
   fe3d_gravity_vector(fe, g);
-  double Ke[FE3D_NU * FE3D_NU];
-  int rc = 0;
+  double Ke[FE3D_WU * FE3D_WU];
+  int rc = 0, nn = fe->nn;
   *E = 0.0;
   memset(R, 0, (size_t)fe->n_state * sizeof *R);
   if (Rabs) memset(Rabs, 0, (size_t)fe->n_state * sizeof *Rabs);
   if (tangent) mf_sparse_zero(fe->K);
   for (int e = 0; e < fe->n_elem && !rc; ++e) {
-    const int *n = fe->en + 10 * e;
-    double X[FE3D_NN][3], x[FE3D_NN][3], Re[FE3D_NU], Ee = 0.0;
-    for (int a = 0; a < FE3D_NN; ++a)
+    const int *n = fe->en + (size_t)nn * e;
+    double X[FE3D_WN][3], x[FE3D_WN][3], Re[FE3D_WU], Ee = 0.0;
+    for (int a = 0; a < nn; ++a)
       for (int c = 0; c < 3; ++c) {
         X[a][c] = fe->X[3 * n[a] + c];
         x[a][c] = X[a][c] + u[3 * n[a] + c];
       }
     fe3d_material tmp;
-    rc = fe3d_element(fe3d_element_material(fe, e, &tmp), (const double(*)[3])X, (const double(*)[3])x, Bv, fe->opt.follow, g, &Ee,
-                      Re, tangent ? Ke : NULL);
+    const fe3d_material *m = fe3d_element_material(fe, e, &tmp);
+    if (nn == FE3D_NN)
+      rc = fe3d_element(m, (const double(*)[3])X, (const double(*)[3])x, Bv, fe->opt.follow, g, &Ee, Re, tangent ? Ke : NULL);
+    else
+      rc = fe3d_wedge_element(m, (const double(*)[3])X, (const double(*)[3])x, Bv, fe->opt.follow, g, &Ee, Re,
+                              tangent ? Ke : NULL);
     if (rc) break;
     *E += Ee;
-    for (int a = 0; a < FE3D_NN; ++a)
+    for (int a = 0; a < nn; ++a)
       for (int c = 0; c < 3; ++c) {
         R[3 * n[a] + c] += Re[3 * a + c];
         if (Rabs) Rabs[3 * n[a] + c] += fabs(Re[3 * a + c]);
       }
-    if (tangent) mf_sparse_add_element(fe->K, e, Ke, FE3D_NU);
+    if (tangent) mf_sparse_add_element(fe->K, e, Ke, fe->nu);
   }
   fe->st.t_assemble += mf_clock_seconds() - t0;
   return rc;
@@ -385,6 +453,7 @@ int mf_fe3d_energy(mf_fe3d *fe, double B, const double *u, double *E, double *g)
 }
 
 void fe3d_tip(const mf_fe3d *fe, const double *u, double tip[2], double *angle) {
+  if (fe->is_sheet) { tip[0] = tip[1] = *angle = NAN; return; }        /* a sheet has no tip */
   double c[3] = {0, 0, 0}, top[2] = {0, 0}, bot[2] = {0, 0}, wt = 0.0, wb = 0.0;
   for (int j = 0; j < fe->n_end; ++j) {
     int i = fe->end_node[j];

@@ -13,22 +13,25 @@ static double det3(const double A[9]) {
   return A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) + A[2] * (A[3] * A[7] - A[4] * A[6]);
 }
 
-/* At xi of element e: the shape values N [10], det(dX/dxi) and (F not NULL) the deformation
- * gradient F [9] = I + sum_a u_a (x) dN_a/dX of displacement u; through fe3d_reference_gradients,
- * as the element routine (the reference elements are checked positive at creation) */
-static void point_kinematics(const mf_fe3d *fe, int e, const double *u, const double xi[3], double N[FE3D_NN],
+/* At xi of element e (a tetrahedron's or a wedge's reference coordinates): the shape values
+ * N [nn], det(dX/dxi) and (F not NULL) the deformation gradient F [9] = I + sum_a u_a (x) dN_a/dX
+ * of displacement u; through fe3d_reference_gradients, as the element routines (the reference
+ * elements are checked positive at creation) */
+static void point_kinematics(const mf_fe3d *fe, int e, const double *u, const double xi[3], double N[FE3D_WN],
                              double F[9], double *det) {
-  const int *n = fe->en + 10 * e;
-  double X[FE3D_NN][3], dNr[FE3D_NN][3], dNX[FE3D_NN][3];
-  fe3d_p2_shape(xi, N, dNr);
-  for (int a = 0; a < FE3D_NN; ++a)
+  int nn = fe->nn;
+  const int *n = fe->en + (size_t)nn * e;
+  double X[FE3D_WN][3], dNr[FE3D_WN][3], dNX[FE3D_WN][3];
+  if (nn == FE3D_NN) fe3d_p2_shape(xi, N, dNr);
+  else fe3d_wedge_shape(xi, N, dNr);
+  for (int a = 0; a < nn; ++a)
     for (int c = 0; c < 3; ++c) X[a][c] = fe->X[3 * n[a] + c];
-  fe3d_reference_gradients(FE3D_NN, (const double(*)[3])X, (const double(*)[3])dNr, dNX, det);
+  fe3d_reference_gradients(nn, (const double(*)[3])X, (const double(*)[3])dNr, dNX, det);
   if (!F) return;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       F[3 * i + j] = i == j;
-      for (int a = 0; a < FE3D_NN; ++a) F[3 * i + j] += u[3 * n[a] + i] * dNX[a][j];
+      for (int a = 0; a < nn; ++a) F[3 * i + j] += u[3 * n[a] + i] * dNX[a][j];
     }
 }
 
@@ -70,7 +73,7 @@ static double segment_rotation(const mf_fe3d *fe, int s, const double *u, const 
     if (fe->eseg[e] != s) continue;
     const int *n = fe->en + 10 * e;
     for (int k = 0; k < FE3D_NQ; ++k) {
-      double N[FE3D_NN], p[3] = {0, 0, 0}, d[2] = {0, 0}, det;
+      double N[FE3D_WN], p[3] = {0, 0, 0}, d[2] = {0, 0}, det;
       point_kinematics(fe, e, u, q[k], N, NULL, &det);
       for (int a = 0; a < FE3D_NN; ++a)
         for (int i = 0; i < 3; ++i) {
@@ -90,6 +93,7 @@ static double segment_rotation(const mf_fe3d *fe, int s, const double *u, const 
 }
 
 void fe3d_fold(const mf_fe3d *fe, const double *u, double *fold) {
+  if (fe->is_sheet) { fe3d_sheet_fold(fe, u, fold); return; }
   double q[FE3D_NQ][4];
   fe3d_quadrature(q);
   for (int k = 0; k < fe->n_creases; ++k)
@@ -133,7 +137,7 @@ int fe3d_locate(const mf_fe3d *fe, const double P[3], double xi[3]) {
 }
 
 void fe3d_map_point(const mf_fe3d *fe, const double *u, const double P[3], double x[3], double F[9]) {
-  double xi[3], N[FE3D_NN], det;
+  double xi[3], N[FE3D_WN], det;
   int e = fe3d_locate(fe, P, xi);
   const int *n = fe->en + 10 * e;
   point_kinematics(fe, e, u, xi, N, F, &det);
@@ -224,15 +228,15 @@ void mf_fe3d_fields_free(mf_fe3d_fields *f) {
   memset(f, 0, sizeof *f);
 }
 
-/* element e's mean elastic Cauchy stress sigma [9] over its quadrature points and the current
+/* element e's mean elastic Cauchy stress sigma [9] over its nq quadrature points q and the current
  * magnetization direction at its centroid md [3] */
-static void element_fields(const mf_fe3d *fe, int e, const double *u, const double (*q)[4], double sigma[9],
+static void element_fields(const mf_fe3d *fe, int e, const double *u, const double (*q)[4], int nq, double sigma[9],
                            double md[3]) {
   fe3d_material tmp;
   const fe3d_material *m = fe3d_element_material(fe, e, &tmp);
-  double wsum = 0.0, N[FE3D_NN], F[9], det;
+  double wsum = 0.0, N[FE3D_WN], F[9], det;
   memset(sigma, 0, 9 * sizeof *sigma);
-  for (int k = 0; k < FE3D_NQ; ++k) {
+  for (int k = 0; k < nq; ++k) {
     double P[9], W;
     point_kinematics(fe, e, u, q[k], N, F, &det);
     if (fe3d_material_eval(m, F, 0.0, FE3D_VOL_DISP, &W, P, NULL, NULL, NULL) != 0) continue;
@@ -246,7 +250,8 @@ static void element_fields(const mf_fe3d *fe, int e, const double *u, const doub
     wsum += w;
   }
   for (int i = 0; i < 9; ++i) sigma[i] = wsum > 0 ? sigma[i] / wsum : 0.0;
-  const double centroid[3] = {0.25, 0.25, 0.25};
+  const double centroid_tet[3] = {0.25, 0.25, 0.25}, centroid_wedge[3] = {1.0 / 3.0, 1.0 / 3.0, 0.5};
+  const double *centroid = fe->nn == FE3D_NN ? centroid_tet : centroid_wedge;
   double a[3] = {0, 0, 0};
   point_kinematics(fe, e, u, centroid, N, F, &det);
   for (int i = 0; i < 3; ++i)
@@ -261,19 +266,21 @@ int mf_fe3d_get_fields(const mf_fe3d *fe, const mf_result *r, int row, mf_fe3d_f
            r ? r->n_rows : 0);
   memset(out, 0, sizeof *out);
   const double *u = r->state + (size_t)row * (size_t)fe->n_state;
-  int nn = fe->n_nodes, ne = fe->n_elem;
-  double q[FE3D_NQ][4];
-  fe3d_quadrature(q);
+  int nn = fe->n_nodes, ne = fe->n_elem, npe = fe->nn, nq = npe == FE3D_NN ? FE3D_NQ : FE3D_WQ;
+  double q[FE3D_WQ][4];
+  if (npe == FE3D_NN) fe3d_quadrature(q);
+  else fe3d_wedge_quadrature(q);
   out->n_nodes = nn;
   out->n_elements = ne;
-  out->nodes_per_element = FE3D_NN;
+  out->nodes_per_element = npe;
+  out->sheet = fe->is_sheet;
   out->B = r->B[row];
   for (int c = 0; c < 3; ++c) out->field_dir[c] = fe->field_dir[c];
   fe3d_gravity_vector(fe, out->gravity);
   MF_MALLOC_GOTO(out->xyz, 3 * (size_t)nn, double);
   MF_MALLOC_GOTO(out->u, 3 * (size_t)nn, double);
   MF_MALLOC_GOTO(out->fixed, nn, int);
-  MF_MALLOC_GOTO(out->conn, 10 * (size_t)ne, int);
+  MF_MALLOC_GOTO(out->conn, (size_t)npe * (size_t)ne, int);
   MF_MALLOC_GOTO(out->region, ne, int);
   MF_MALLOC_GOTO(out->sigma, 9 * (size_t)ne, double);
   MF_MALLOC_GOTO(out->mref, 3 * (size_t)ne, double);
@@ -284,10 +291,11 @@ int mf_fe3d_get_fields(const mf_fe3d *fe, const mf_result *r, int row, mf_fe3d_f
   for (int e = 0; e < ne; ++e) {
     const double *M = fe->mat[fe->emat[e]].M;
     double nm = sqrt(M[0] * M[0] + M[1] * M[1] + M[2] * M[2]);
-    for (int a = 0; a < FE3D_NN; ++a) out->conn[10 * e + a] = fe->en[10 * e + fe3d_vtk_from_gmsh[a]];
-    out->region[e] = fe->emat[e];
+    for (int a = 0; a < npe; ++a)                             /* the wedge's order is VTK's */
+      out->conn[(size_t)npe * e + a] = fe->en[(size_t)npe * e + (npe == FE3D_NN ? fe3d_vtk_from_gmsh[a] : a)];
+    out->region[e] = fe->is_sheet && fe->ecrease[e] >= 0 ? -(fe->ecrease[e] + 1) : fe->emat[e];
     for (int c = 0; c < 3; ++c) out->mref[3 * e + c] = nm > 0 ? M[c] / nm : 0.0;
-    element_fields(fe, e, u, (const double(*)[4])q, out->sigma + 9 * e, out->mdir + 3 * e);
+    element_fields(fe, e, u, (const double(*)[4])q, nq, out->sigma + 9 * e, out->mdir + 3 * e);
   }
 done:
   if (err) mf_fe3d_fields_free(out);

@@ -109,10 +109,10 @@ static int fe3d_ops_summary(const void *impl, char *line, size_t n) {
   char form[64];
   if (s.pressure_dofs > 0) snprintf(form, sizeof form, "mixed u-p, %ld pressures", s.pressure_dofs);
   else snprintf(form, sizeof form, "displacement form");
-  snprintf(line, n, "3D FE: %d TET10 elements (h = %.3g mm, meshed in %.2f s), %ld DoFs (%ld free; %s); %ld Newton "
+  snprintf(line, n, "3D FE: %d %s elements (h = %.3g mm, meshed in %.2f s), %ld DoFs (%ld free; %s); %ld Newton "
            "iterations, %ld factorizations (%ld shifted); assembly %.2f s, factorization %.2f s, solves %.2f s; L has %.3g "
            "nonzeros, %.3g flops, CHOLMOD peak %.0f MB",
-           s.n_elem, 1e3 * en->h, en->mesh_seconds, s.dofs, s.free_dofs, form, s.newton_iters, s.factorizations, s.shifted,
+           s.n_elem, mf_pattern_sheet(en->p) ? "WEDGE18" : "TET10", 1e3 * en->h, en->mesh_seconds, s.dofs, s.free_dofs, form, s.newton_iters, s.factorizations, s.shifted,
            s.t_assemble, s.t_factor, s.t_solve, (double)s.nnz_L, s.flops, s.cholmod_peak_bytes / 1048576.0);
   return 0;
 }
@@ -134,6 +134,61 @@ const mf_engine_ops mf_fe3d_ops = {
     .get_param = fe3d_ops_get_param,
     .set_param = fe3d_ops_set_param,
     .shape = fe3d_ops_shape,
+    .fields3d = fe3d_ops_fields,
+    .summary = fe3d_ops_summary,
+};
+
+/* ---------------------------------------------------------------- sheets: `--engine fe` on a crease pattern */
+
+static int fe3d_sheet_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
+  const char *src = mf_pattern_source(p);
+  if (!mf_pattern_sheet(p)) {
+    snprintf(why, n, "%s: the 3D FE engine of sheets takes a pattern with a <sheet>", src);
+    return 0;
+  }
+  if (o->fe_method == MF_FE_MSS) {
+    snprintf(why, n, "%s: --method mss is for 2D strips; a sheet's FE uses the energy method", src);
+    return 0;
+  }
+  if (o->fe_plane_stress) {
+    snprintf(why, n, "%s: --plane is a 2D strip's section; a sheet's FE is 3D", src);
+    return 0;
+  }
+  if (o->fe_mesh) {
+    snprintf(why, n, "%s: a 2D mesh cannot be given to a sheet's 3D FE", src);
+    return 0;
+  }
+  return 1;
+}
+
+static int fe3d_ops_coords(const void *impl, const mf_result *r, int row, double *xyz) {
+  const fe3d_engine *en = impl;
+  MF_CHECK(r->n_state == en->fe->n_state, MF_ERR_USAGE, "mf_model_sheet_coords: the result has %d unknowns per row, the model %d",
+           r->n_state, en->fe->n_state);
+  fe3d_sheet_vertices(en->fe, r->state + (size_t)row * (size_t)r->n_state, xyz);
+  return 0;
+}
+static int fe3d_ops_n_vertices(const void *impl) { return ((const fe3d_engine *)impl)->fe->n_vert; }
+static const struct mf_sheet *fe3d_ops_sheet(const void *impl) { return mf_pattern_sheet(((const fe3d_engine *)impl)->p); }
+
+const mf_engine_ops mf_fe3d_sheet_ops = {
+    .name = "fe3d-sheet",
+    .label = "fe (a sheet)",
+    .title = "FE 3D",
+    .accepts = fe3d_sheet_accepts,
+    .effects = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+    .create = fe3d_ops_create,
+    .destroy = fe3d_ops_destroy,
+    .solve = fe3d_ops_solve,
+    .n_creases = fe3d_ops_n_creases,
+    .n_state = fe3d_ops_n_state,
+    .has_force = fe3d_ops_has_force,
+    .get_param = fe3d_ops_get_param,
+    .set_param = fe3d_ops_set_param,
+    .sheet_coords = fe3d_ops_coords,
+    .n_vertices = fe3d_ops_n_vertices,
+    .sheet = fe3d_ops_sheet,
     .fields3d = fe3d_ops_fields,
     .summary = fe3d_ops_summary,
 };

@@ -63,3 +63,15 @@ target_include_directories(test_fe3d_mms PRIVATE ${CMAKE_SOURCE_DIR}/engine)
 target_compile_options(test_fe3d_mms PRIVATE ${MF_C_WARNINGS})
 add_test(NAME fe3d.mms COMMAND test_fe3d_mms)
 set_tests_properties(fe3d.mms PROPERTIES LABELS "validation;fe" TIMEOUT 300)
+
+# sheets in 3D (`--engine fe` on a crease pattern): the facade and its views; the single-crease flap against the
+# bar-and-hinge engine and the closed form of a magnetic hinge
+add_executable(test_fe3d_sheet test_fe3d_sheet.c)
+target_link_libraries(test_fe3d_sheet PRIVATE magfold_lib)
+target_include_directories(test_fe3d_sheet PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_options(test_fe3d_sheet PRIVATE ${MF_C_WARNINGS})
+target_compile_definitions(test_fe3d_sheet PRIVATE MF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME fe3d.sheet_facade COMMAND test_fe3d_sheet facade)
+set_tests_properties(fe3d.sheet_facade PROPERTIES LABELS "fe;unit")
+add_test(NAME fe3d.sheet_flap COMMAND test_fe3d_sheet flap)
+set_tests_properties(fe3d.sheet_flap PROPERTIES LABELS "validation;fe;slow" TIMEOUT 900)
