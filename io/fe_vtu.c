@@ -58,19 +58,23 @@ int mf_fe3d_write_vtu(const mf_fe3d_fields *d, const char *path) {
   FILE *f = NULL;
   char *tmp = NULL;
   MF_CHECK(d && path, MF_ERR_USAGE, "mf_fe3d_write_vtu: NULL argument");
+  int npe = d->nodes_per_element;
+  MF_CHECK(npe == 10 || npe == 18, MF_ERR_USAGE, "%s: %d nodes per element (10-node tetrahedra or 18-node wedges)",
+           path, npe);
   MF_CALL_GOTO(mf_atomic_open(path, &f, &tmp));
   fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
              "<UnstructuredGrid>\n<Piece NumberOfPoints=\"%d\" NumberOfCells=\"%d\">\n<Points>\n", d->n_nodes, d->n_elements);
   vec_array(f, "reference", 3, d->xyz, d->n_nodes, 3);
   fputs("</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n", f);
   for (int e = 0; e < d->n_elements; ++e) {
-    const int *c = d->conn + 10 * e;
-    for (int a = 0; a < 10; ++a) fprintf(f, "%d%c", c[a], a == 9 ? '\n' : ' ');
+    const int *c = d->conn + (size_t)npe * e;
+    for (int a = 0; a < npe; ++a) fprintf(f, "%d%c", c[a], a == npe - 1 ? '\n' : ' ');
   }
   fputs("</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n", f);
-  for (int e = 0; e < d->n_elements; ++e) fprintf(f, "%d\n", 10 * (e + 1));
+  for (int e = 0; e < d->n_elements; ++e) fprintf(f, "%d\n", npe * (e + 1));
   fputs("</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n", f);
-  for (int e = 0; e < d->n_elements; ++e) fputs("24\n", f);               /* VTK_QUADRATIC_TETRA */
+  for (int e = 0; e < d->n_elements; ++e)                     /* VTK_QUADRATIC_TETRA, VTK_BIQUADRATIC_QUADRATIC_WEDGE */
+    fputs(npe == 10 ? "24\n" : "32\n", f);
   fputs("</DataArray>\n</Cells>\n<PointData Vectors=\"displacement\">\n", f);
   vec_array(f, "displacement", 3, d->u, d->n_nodes, 3);
   fputs("<DataArray type=\"Int32\" Name=\"fixed\" format=\"ascii\">\n", f);

@@ -16,7 +16,8 @@ extern "C" {
 int mf_fe_write_vtu(const mf_fe_fields *f, const char *path);
 
 /** Write one 3D FE state as a VTK UnstructuredGrid (.vtu, ASCII XML, m, Pa): quadratic tetrahedra
- *  (VTK type 24), point data "displacement", "fixed", cell data "region", "cauchy_stress" (3x3,
+ *  (VTK type 24) or, for a sheet, biquadratic-quadratic wedges (type 32) by f->nodes_per_element
+ *  (10 or 18; else MF_ERR_USAGE), point data "displacement", "fixed", cell data "region", "cauchy_stress" (3x3,
  *  the element's mean), "magnetization_reference", "magnetization_direction". Atomic. */
 int mf_fe3d_write_vtu(const mf_fe3d_fields *f, const char *path);
 
