@@ -42,16 +42,26 @@ int mf_plot_fe_rows(const mf_model *m, const mf_result *r, const int *rows, int 
 /* ---- 3D FE pictures (io/solid_plot.c) ---- */
 
 /** Picture (PNG or SVG by the extension of @p path, atomic) of 3D FE states f [n] (1 to 12, one
- *  mesh): one panel per state on a common scale, the deformed solid seen obliquely (the bending
- *  plane x-y facing the viewer, tilted 30 degrees about x to show the top face and the width z:
- *  x at full length across the page, y up at cos 30 = 0.87 of it). The outer surface (element
- *  faces of one element only) is drawn as four flat Lambert-shaded triangles per 6-node face, far
- *  to near, filled by each element's written magnetization direction (mf_plot_mag_colour3; grey
- *  where not magnetic) with the key; the solid's edges dark, patch borders lighter, the undeformed
- *  edges faint and dashed; the clamped ends as hatched walls; the current magnetization as arrows;
- *  the field value and direction per panel, gravity when it acts, an axis triad and a scale bar
- *  (mm, true for lengths along x). The states are only read. */
+ *  mesh of 10-node tetrahedra or 18-node wedges): one panel per state on a common scale, the
+ *  deformed solid seen obliquely. A strip (f->sheet 0): the bending plane x-y facing the viewer,
+ *  tilted 30 degrees about x to show the top face and the width z (x at full length across the
+ *  page, y up at cos 30 = 0.87 of it); a sheet (1): from above at 32 degrees elevation, azimuth
+ *  -60 degrees, as mf_plot_sheet. The outer surface (element faces of one element only) is drawn
+ *  as four flat Lambert-shaded triangles per 6-node face (eight per 9-node quadrilateral), far to
+ *  near, filled by each element's written magnetization direction (mf_plot_mag_colour3; grey
+ *  where not magnetic, a sheet's crease strips a darker grey) with the key; the solid's edges
+ *  dark, region borders lighter, the undeformed edges faint and dashed; a strip's clamped ends as
+ *  hatched walls, a sheet's fixed nodes as hatched blocks beneath them; the current magnetization
+ *  as arrows; the field value and direction per panel, gravity when it acts, an axis triad and a
+ *  scale bar (mm, true for lengths parallel to the page: along x for a strip). The states are
+ *  only read. */
 int mf_plot_fe3d(const mf_fe3d_fields *f, int n, const char *title, const char *path);
+
+/** The outer surface mf_plot_fe3d draws of f's reference mesh: the element faces that belong to one
+ *  element only, as counts of 6-node triangles n_tri and 9-node quadrilaterals n_quad (a sheet's
+ *  wedges), and their total reference area (m^2: the flat triangles through the mid-side and
+ *  centre nodes the picture paints, 4 per triangle, 8 per quadrilateral). Outputs may be NULL. */
+int mf_plot_fe3d_surface(const mf_fe3d_fields *f, int *n_tri, int *n_quad, double *area);
 
 /** mf_plot_fe3d of rows [n] (0-based, 1 to 12) of the result r of the 3D FE model m. */
 int mf_plot_fe3d_rows(const mf_model *m, const mf_result *r, const int *rows, int n, const char *title, const char *path);

@@ -806,6 +806,34 @@ done:
   return err;
 }
 
+int mf_plot_fe3d_surface(const mf_fe3d_fields *f, int *n_tri, int *n_quad, double *area) {
+  int err = 0, nreg = 0, nt = 0, nq = 0;
+  double A = 0.0;
+  surface s = {NULL, 0};
+  MF_CHECK(f, MF_ERR_USAGE, "mf_plot_fe3d_surface: NULL fields");
+  MF_CALL(check_states(f, 1, "mf_plot_fe3d_surface", &nreg));
+  MF_CALL_GOTO(surface_faces(f, &s));
+  for (int i = 0; i < s.nf; ++i) {
+    const int (*sub)[3], (*sd)[3];
+    int ns = face_subs(&s.f[i], &sub, &sd);
+    if (s.f[i].nc == 3) ++nt; else ++nq;
+    for (int q = 0; q < ns; ++q) {                             /* |(b - a) x (c - a)| / 2 of each flat triangle */
+      const double *a = f->xyz + 3 * s.f[i].n[sub[q][0]], *b = f->xyz + 3 * s.f[i].n[sub[q][1]];
+      const double *c = f->xyz + 3 * s.f[i].n[sub[q][2]];
+      double p[3], r[3], x[3];
+      for (int k = 0; k < 3; ++k) { p[k] = b[k] - a[k]; r[k] = c[k] - a[k]; }
+      cross3(p, r, x);
+      A += 0.5 * sqrt(dot3(x, x));
+    }
+  }
+  if (n_tri) *n_tri = nt;
+  if (n_quad) *n_quad = nq;
+  if (area) *area = A;
+done:
+  mf_free(s.f);
+  return err;
+}
+
 int mf_plot_fe3d_rows(const mf_model *m, const mf_result *r, const int *rows, int n, const char *title, const char *path) {
   int err = 0, nf = 0;
   mf_fe3d_fields f[MAX_PANELS];

@@ -89,8 +89,12 @@ add_executable(test_solid_plot test_solid_plot.c)
 target_link_libraries(test_solid_plot PRIVATE magfold_lib)
 target_compile_options(test_solid_plot PRIVATE ${MF_C_WARNINGS})
 target_include_directories(test_solid_plot PRIVATE ${PROJECT_SOURCE_DIR}/io ${PROJECT_SOURCE_DIR}/engine)
-add_test(NAME io.solid_plot COMMAND test_solid_plot ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME io.solid_plot COMMAND test_solid_plot ${CMAKE_CURRENT_BINARY_DIR} strip)
 set_tests_properties(io.solid_plot PROPERTIES LABELS "io;fe")
+# the same for a sheet in 18-node wedges (a flap meshed by gmsh, folded by hand): the surface drawn
+# against the mesh's "surface" group, the VTU (type 32) read back, the patch's pixels
+add_test(NAME io.solid_plot_sheet COMMAND test_solid_plot ${CMAKE_CURRENT_BINARY_DIR} sheet)
+set_tests_properties(io.solid_plot_sheet PROPERTIES LABELS "io;fe;mesh")
 add_test(NAME io.solid_plot_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/e2e_solid_plot.sh $<TARGET_FILE:magfold>
          ${CMAKE_CURRENT_BINARY_DIR}/solid_cli)
 set_tests_properties(io.solid_plot_cli PROPERTIES LABELS "io;fe;cli" TIMEOUT 120)
