@@ -86,7 +86,10 @@ static void tri_normal(const double *x, int a, int b, int c, double *nrm) {
 static void face_normal(const double *x, const bface *b, double *nrm) {
   if (b->nc == 3) { tri_normal(x, b->n[0], b->n[1], b->n[2], nrm); return; }
   double p[3], q[3];
-  for (int k = 0; k < 3; ++k) { p[k] = x[3 * b->n[2] + k] - x[3 * b->n[0] + k]; q[k] = x[3 * b->n[3] + k] - x[3 * b->n[1] + k]; }
+  for (int k = 0; k < 3; ++k) {
+    p[k] = x[3 * b->n[2] + k] - x[3 * b->n[0] + k];
+    q[k] = x[3 * b->n[3] + k] - x[3 * b->n[1] + k];
+  }
   cross3(p, q, nrm);
   normalize3(nrm);
 }

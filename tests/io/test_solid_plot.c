@@ -11,14 +11,15 @@
  * fields filled by hand (the flap folded down by 60 degrees: the crease strip bent to an arc, the
  * rest rotated rigidly; regions panel 0, crease -k, patch i; panel 0's bottom fixed). Checked: the
  * outer surface the picture draws (triangles, quadrilaterals, area) against the mesh's "surface"
- * group and the area by hand; the VTU read back (counts, every cell of type 32, offsets); PNG and
+ * group and the area by hand; the VTU read back by libxml2 (counts, every cell of type 32, offsets); PNG and
  * SVG written, the key, the marks (support, no clamp), a 12-node element refused; the patch's
  * pixels folded / flat against the ratio of its box's projected areas in the documented view;
  * each allocation failing in turn cleanly.
  * Usage: test_solid_plot OUT_DIR [strip|sheet]   (default both)
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <cairo.h>
-#include <ctype.h>
+#include <libxml/parser.h>
+#include <libxml/tree.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -192,18 +193,13 @@ static void group_surface(const mf_mesh3d *m, int *nt, int *nq, double *A) {
   }
 }
 
-/* The VTU read back as text: the piece's counts, the cells' types (all 32?), the connectivity's
- * length and the last offset. */
-typedef struct { int points, cells, n_type32, n_other, n_conn, last_offset, xml_end; } vtu_counts;
+/* The VTU read back by libxml2 (well-formed XML): the piece's counts, the cells' types (how many
+ * 32), the connectivity's length and the last offset. */
+typedef struct { int points, cells, n_type32, n_other, n_conn, last_offset, parsed; } vtu_counts;
 
-static int array_ints(const char *text, const char *name, int *count, int *last, int want, int *n_want) {
-  char key[64];
-  snprintf(key, sizeof key, "Name=\"%s\"", name);
-  const char *p = strstr(text, key);
-  if (!p || !(p = strchr(p, '>'))) return -1;
-  ++p;
+/* the integers of a text: how many, the last, how many equal want */
+static void count_ints(const char *p, int *count, int *last, int want, int *n_want) {
   *count = 0;
-  if (n_want) *n_want = 0;
   for (;;) {
     char *end;
     long v = strtol(p, &end, 10);
@@ -213,33 +209,43 @@ static int array_ints(const char *text, const char *name, int *count, int *last,
     if (n_want && v == want) ++*n_want;
     p = end;
   }
-  return *p == '<' || isspace((unsigned char)*p) ? 0 : -1;
+}
+
+static void vtu_walk(xmlNode *n, vtu_counts *c) {
+  for (; n; n = n->next) {
+    if (n->type != XML_ELEMENT_NODE) continue;
+    xmlChar *a = xmlGetProp(n, (const xmlChar *)"Name");
+    if (!strcmp((const char *)n->name, "Piece")) {
+      xmlChar *np = xmlGetProp(n, (const xmlChar *)"NumberOfPoints"), *nc = xmlGetProp(n, (const xmlChar *)"NumberOfCells");
+      c->points = np ? atoi((const char *)np) : -1;
+      c->cells = nc ? atoi((const char *)nc) : -1;
+      xmlFree(np);
+      xmlFree(nc);
+    } else if (a && !strcmp((const char *)n->name, "DataArray")) {
+      xmlChar *t = xmlNodeGetContent(n);
+      int cnt = 0, last = 0;
+      if (!strcmp((const char *)a, "types")) {
+        count_ints((const char *)t, &cnt, NULL, 32, &c->n_type32);
+        c->n_other = cnt - c->n_type32;
+      }
+      if (!strcmp((const char *)a, "connectivity")) count_ints((const char *)t, &c->n_conn, NULL, 0, NULL);
+      if (!strcmp((const char *)a, "offsets")) { count_ints((const char *)t, &cnt, &last, 0, NULL); c->last_offset = last; }
+      xmlFree(t);
+    }
+    xmlFree(a);
+    vtu_walk(n->children, c);
+  }
 }
 
 static vtu_counts read_vtu(const char *path) {
   vtu_counts c;
   memset(&c, 0, sizeof c);
   c.points = c.cells = -1;
-  FILE *f = fopen(path, "rb");
-  if (!f) return c;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *text = malloc((size_t)n + 1);
-  if (text && fread(text, 1, (size_t)n, f) == (size_t)n) {
-    text[n] = 0;
-    const char *pc = strstr(text, "NumberOfPoints=\"");
-    if (pc) sscanf(pc, "NumberOfPoints=\"%d\" NumberOfCells=\"%d\"", &c.points, &c.cells);
-    int nt = 0, last = 0;
-    array_ints(text, "types", &nt, NULL, 32, &c.n_type32);
-    c.n_other = nt - c.n_type32;
-    array_ints(text, "connectivity", &c.n_conn, NULL, 0, NULL);
-    array_ints(text, "offsets", &nt, &last, 0, NULL);
-    c.last_offset = last;
-    c.xml_end = strstr(text, "</VTKFile>") != NULL;
-  }
-  free(text);
-  fclose(f);
+  xmlDoc *doc = xmlReadFile(path, NULL, XML_PARSE_NONET);
+  xmlNode *root = doc ? xmlDocGetRootElement(doc) : NULL;
+  c.parsed = root && !strcmp((const char *)root->name, "VTKFile");
+  if (root) vtu_walk(root, &c);
+  xmlFreeDoc(doc);
   return c;
 }
 
@@ -304,7 +310,8 @@ static void test_sheet(const char *out) {
   /* the outer surface the picture draws against the mesh's "surface" group and the hand count */
   {
     int nt = 0, nq = 0, gt = 0, gq = 0;
-    double A = 0, gA = 0, A_hand = (180 + 132 + 48 + 28 * 0.3 + 40 + 2 * 10 * (0.5 - 0.075) + 28 * 0.5 * 2 + 2 * 2 * 0.075) * mm2;
+    double A = 0, gA = 0;
+    double A_hand = (180 + 132 + 48 + 28 * 0.3 + 40 + 2 * 10 * (0.5 - 0.075) + 28 * 0.5 * 2 + 2 * 2 * 0.075) * mm2;
     CHECK(mf_plot_fe3d_surface(&f[0], &nt, &nq, &A) == 0, "surface: %s", mf_error_last()->msg);
     group_surface(m, &gt, &gq, &gA);
     printf("flap surface: %d TRI6 + %d QUAD9 faces, %.9f mm^2; the mesh's \"surface\" group %d + %d, %.9f mm^2; by "
@@ -316,10 +323,11 @@ static void test_sheet(const char *out) {
   snprintf(vtu, sizeof vtu, "%s/solid_flap.vtu", out);
   CHECK(mf_fe3d_write_vtu(&f[1], vtu) == 0, "vtu: %s", mf_error_last()->msg);
   vtu_counts vc = read_vtu(vtu);
-  printf("flap VTU: %d points, %d cells, %d of type 32 (%d other), %d connectivity entries, last offset %d\n",
-         vc.points, vc.cells, vc.n_type32, vc.n_other, vc.n_conn, vc.last_offset);
+  printf("flap VTU (parsed by libxml2: %s): %d points, %d cells, %d of type 32 (%d other), %d connectivity "
+         "entries, last offset %d\n",
+         vc.parsed ? "yes" : "no", vc.points, vc.cells, vc.n_type32, vc.n_other, vc.n_conn, vc.last_offset);
   CHECK(vc.points == f[1].n_nodes && vc.cells == f[1].n_elements && vc.n_type32 == vc.cells && vc.n_other == 0 &&
-        vc.n_conn == 18 * vc.cells && vc.last_offset == 18 * vc.cells && vc.xml_end, "VTU read back");
+        vc.n_conn == 18 * vc.cells && vc.last_offset == 18 * vc.cells && vc.parsed, "VTU read back");
   f[1].nodes_per_element = 12;
   CHECK(mf_fe3d_write_vtu(&f[1], vtu) == MF_ERR_USAGE && strstr(mf_error_last()->msg, "12 nodes per element"),
         "12 nodes per element refused: %s", mf_error_last()->msg);
@@ -365,7 +373,8 @@ static void test_sheet(const char *out) {
       if (e != MF_ERR_MEMORY || mf_alloc_live() != live || r) clean = 0;
       if (r) fclose(r);
     }
-    printf("flap picture, allocation failures: %d allocations, each refused in turn: %s\n", n - 1, clean ? "clean" : "NOT clean");
+    printf("flap picture, allocation failures: %d allocations, each refused in turn: %s\n", n - 1,
+           clean ? "clean" : "NOT clean");
     CHECK(!e && n > 1 && clean, "allocation failures: %d, clean %d, last %s", n - 1, clean, mf_error_name(e));
   }
 done:
