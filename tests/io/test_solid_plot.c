@@ -13,8 +13,9 @@
  * outer surface the picture draws (triangles, quadrilaterals, area) against the mesh's "surface"
  * group and the area by hand; the VTU read back by libxml2 (counts, every cell of type 32, offsets); PNG and
  * SVG written, the key, the marks (support, no clamp), a 12-node element refused; the patch's
- * pixels folded / flat against the ratio of its box's projected areas in the documented view;
- * each allocation failing in turn cleanly.
+ * pixels folded / flat against the ratio of its box's projected areas in the documented view, also
+ * with the flap mirrored in y (wedges of the other orientation); each allocation failing in turn
+ * cleanly.
  * Usage: test_solid_plot OUT_DIR [strip|sheet]   (default both)
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <cairo.h>
@@ -358,6 +359,24 @@ static void test_sheet(const char *out) {
          "\"%s\"\n", tp, px[0], px[1], got, want, mf_plot_notes());
   CHECK(px[0] > 2000 && px[1] > 2000, "patch pixels %ld, %ld", px[0], px[1]);
   CHECK(fabs(got / want - 1) < 0.05, "patch pixels folded / flat %.4f, projected areas %.4f", got, want);
+  /* the flap mirrored in y (every wedge then of the other orientation, its faces turned outwards
+   * by the picture): the same projected areas in the mirrored view, so the same ratio */
+  {
+    long pm[2];
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < f[k].n_nodes; ++i) f[k].xyz[3 * i + 1] = -f[k].xyz[3 * i + 1];
+    double edm[3] = {ed[0], -ed[1], ed[2]}, wm = patch_projected(theta, edm) / patch_projected(0.0, edm), gm;
+    snprintf(png, sizeof png, "%s/solid_flap_mirror.png", out);
+    CHECK(mf_plot_fe3d(f, 2, "flap mirrored in y", png) == 0, "mirrored flap: %s", mf_error_last()->msg);
+    patch_pixels(png, pm);
+    gm = (double)pm[1] / (double)pm[0];
+    printf("flap mirrored in y: patch pixels flat %ld, folded %ld: ratio %.4f (projected areas %.4f)\n", pm[0], pm[1],
+           gm, wm);
+    CHECK(pm[0] > 2000 && pm[1] > 2000 && fabs(gm / wm - 1) < 0.05, "mirrored: pixels %ld, %ld, ratio %.4f vs %.4f",
+          pm[0], pm[1], gm, wm);
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < f[k].n_nodes; ++i) f[k].xyz[3 * i + 1] = -f[k].xyz[3 * i + 1];
+  }
   /* each allocation of the sheet's picture failing in turn: MF_ERR_MEMORY, nothing leaked, no file */
   {
     long live = mf_alloc_live();
