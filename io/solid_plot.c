@@ -1,11 +1,14 @@
 /* Picture of 3D FE states with cairo (`simulate --engine fe --dim 3 --plot`): the deformed solid
- * of 10-node tetrahedra seen obliquely (the bending plane x-y facing the viewer, tilted about x
- * to show the top face and the width), one panel per state on a common scale. The outer surface is
- * the set of element faces that belong to one element only; each 6-node boundary triangle is drawn
- * as four flat triangles through its mid-side nodes, Lambert-shaded and painted far to near. Fill:
- * the written magnetization direction by the colour rule of every picture; the box edges of the
- * solid (the faces' sharp edges) drawn dark, patch borders lighter, the undeformed ones faint and
- * dashed; the clamps as hatched walls; the field, gravity, a scale bar and the magnetization key.
+ * of 10-node tetrahedra (a strip, seen with the bending plane x-y facing the viewer, tilted about
+ * x to show the top face and the width) or of 18-node wedges (a sheet, seen from above as
+ * io/sheet_plot.c sees it), one panel per state on a common scale. The outer surface is the set of
+ * element faces that belong to one element only; each 6-node boundary triangle is drawn as four
+ * flat triangles through its mid-side nodes (a 9-node quadrilateral as eight, through its edge
+ * nodes and centre), Lambert-shaded and painted far to near. Fill: the written magnetization
+ * direction by the colour rule of every picture, a sheet's crease strips a darker grey; the box
+ * edges of the solid (the faces' sharp edges) drawn dark, region borders lighter, the undeformed
+ * ones faint and dashed; a strip's clamps as hatched walls, a sheet's fixed nodes on hatched
+ * blocks; the field, gravity, a scale bar and the magnetization key.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #define _POSIX_C_SOURCE 200809L
 
