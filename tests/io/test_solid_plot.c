@@ -11,11 +11,11 @@
  * fields filled by hand (the flap folded down by 60 degrees: the crease strip bent to an arc, the
  * rest rotated rigidly; regions panel 0, crease -k, patch i; panel 0's bottom fixed). Checked: the
  * outer surface the picture draws (triangles, quadrilaterals, area) against the mesh's "surface"
- * group and the area by hand; the VTU read back by libxml2 (counts, every cell of type 32, offsets); PNG and
- * SVG written, the key, the marks (support, no clamp), a 12-node element refused; the patch's
- * pixels folded / flat against the ratio of its box's projected areas in the documented view, also
- * with the flap mirrored in y (wedges of the other orientation); each allocation failing in turn
- * cleanly.
+ * group and the area by hand; the VTU read back by libxml2 (counts, every cell of type 32,
+ * offsets); PNG and SVG written, the key, the marks (support, no clamp; gravity when it acts), a
+ * 12-node element refused; the patch's pixels folded / flat against the ratio of its box's
+ * projected areas in the documented view, also with the flap mirrored in y (wedges of the other
+ * orientation); each allocation failing in turn cleanly.
  * Usage: test_solid_plot OUT_DIR [strip|sheet]   (default both)
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <cairo.h>
@@ -359,6 +359,13 @@ static void test_sheet(const char *out) {
          "\"%s\"\n", tp, px[0], px[1], got, want, mf_plot_notes());
   CHECK(px[0] > 2000 && px[1] > 2000, "patch pixels %ld, %ld", px[0], px[1]);
   CHECK(fabs(got / want - 1) < 0.05, "patch pixels folded / flat %.4f, projected areas %.4f", got, want);
+  /* gravity (along -z) marked when it acts */
+  f[1].gravity[2] = -9.81;
+  snprintf(png, sizeof png, "%s/solid_flap_g.png", out);
+  mf_plot_notes_reset();
+  CHECK(mf_plot_fe3d(&f[1], 1, "flap with g", png) == 0 && strstr(mf_plot_notes(), "gravity"), "flap gravity: %s",
+        mf_plot_notes());
+  f[1].gravity[2] = 0.0;
   /* the flap mirrored in y (every wedge then of the other orientation, its faces turned outwards
    * by the picture): the same projected areas in the mirrored view, so the same ratio */
   {
