@@ -338,47 +338,69 @@ static int sim_write(sim_run *s) {
   return 0;
 }
 
+/* A sheet drawn through its vertices at the --at fields into each of paths [2] given (the
+ * bar-and-hinge state is the vertices; the 3D FE's are its vertices' nodes). */
+static int sheet_pictures(const sim_run *s, const char *const paths[2], int solid) {
+  const mf_result *r = s->r;
+  const mf_pattern *p = s->p;
+  int print = s->print, err = 0;
+  const char *at = s->a->at;
+  int rows[12], nr = pick_rows(r, at, rows, 12, print ? stdout : NULL);
+  MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", at ? at : "");
+  const double *xs[12];
+  double Bs[12], *vx = NULL;
+  int nv = mf_model_sheet_n_vertices(s->m);
+  if (solid) MF_MALLOC_GOTO(vx, (size_t)nr * 3 * (size_t)nv, double);
+  for (int i = 0; i < nr; ++i) {
+    xs[i] = r->state + (size_t)rows[i] * (size_t)r->n_state;
+    if (solid) {
+      MF_CALL_GOTO(mf_model_sheet_coords(s->m, r, rows[i], vx + (size_t)i * 3 * (size_t)nv));
+      xs[i] = vx + (size_t)i * 3 * (size_t)nv;
+    }
+    Bs[i] = r->B[rows[i]];
+  }
+  for (int j = 0; j < 2; ++j)
+    if (paths[j]) {
+      double g3[3] = {0, 0, 0};
+      if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;
+      MF_CALL_GOTO(mf_plot_sheet_g(mf_model_sheet(s->m), xs, Bs, nr, mf_pattern_field(p)->direction3, g3,
+                                   mf_pattern_name(p), paths[j]));
+      if (print) printf("wrote %s\n", paths[j]);
+    }
+done:
+  mf_free(vx);
+  return err;
+}
+
 /* --plot, --plot-folds and --shape: what each draws depends on the engine and the pattern. */
 static int sim_plots(sim_run *s) {
   const sim_args *a = s->a;
   const mf_result *r = s->r;
   const mf_pattern *p = s->p;
-  int print = s->print, fe = s->fe, mss = s->mss;
-  if ((a->plot || a->shape) && r->n_rows > 0 && s->sheet) { /* sheet: the folded sheet at the --at fields */
-    int rows[12], nr = pick_rows(r, a->at, rows, 12, print ? stdout : NULL);
-    MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
-    const double *xs[12];
-    double Bs[12];
-    for (int i = 0; i < nr; ++i) {
-      xs[i] = r->state + (size_t)rows[i] * (size_t)r->n_state;
-      Bs[i] = r->B[rows[i]];
-    }
-    const char *paths[2] = {a->plot, a->shape};
-    for (int j = 0; j < 2; ++j)
-      if (paths[j]) {
-        double g3[3] = {0, 0, 0};
-        if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;
-        MF_CALL(mf_plot_sheet_g(mf_model_sheet(s->m), xs, Bs, nr, mf_pattern_field(p)->direction3, g3,
-                                mf_pattern_name(p), paths[j]));
-        if (print) printf("wrote %s\n", paths[j]);
-      }
-  } else if (a->plot && r->n_rows > 0 && mss) { /* MSS: field lines, magnetization and tractions at the --at fields */
+  int print = s->print, fe = s->fe, mss = s->mss, solid = fe && mf_model_options_of(s->m)->dim == 3;
+  /* a sheet: the folded sheet through its vertices at the --at fields (with the 3D FE, --shape; its
+   * --plot is the solid, below) */
+  /* a sheet: the folded sheet through its vertices (with the 3D FE, --shape; its --plot is the solid, below) */
+  const char *paths[2] = {solid ? NULL : a->plot, a->shape};
+  if ((paths[0] || paths[1]) && r->n_rows > 0 && s->sheet) MF_CALL(sheet_pictures(s, paths, solid));
+  int plot = a->plot && r->n_rows > 0 && !(s->sheet && !solid);             /* --plot not drawn above */
+  if (plot && mss) { /* MSS: field lines, magnetization and tractions at the --at fields */
     int rows[16];
     int nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
     MF_CHECK(nr >= 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at);
     MF_CALL(mf_plot_mss_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
-  } else if (a->plot && r->n_rows > 0 && fe && mf_model_options_of(s->m)->dim == 3) { /* FE 3D: the deformed solid at the --at fields */
+  } else if (plot && solid) { /* FE 3D: the deformed solid (a strip's or a sheet's) at the --at fields */
     int rows[12], nr = pick_rows(r, a->at, rows, 12, print ? stdout : NULL);
     MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
     MF_CALL(mf_plot_fe3d_rows(s->m, r, rows, nr, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
-  } else if (a->plot && r->n_rows > 0 && fe) { /* FE: the deformed mesh at the --at fields and the folds */
+  } else if (plot && fe) { /* FE: the deformed mesh at the --at fields and the folds */
     int rows[16], nr = pick_rows(r, a->at, rows, 16, print ? stdout : NULL);
     MF_CHECK(nr > 0, MF_ERR_USAGE, "--at %s: expected B1,B2,... in mT", a->at ? a->at : "");
     MF_CALL(mf_plot_fe_rows(s->m, r, rows, nr, mf_pattern_field(p)->direction, s->t, s->rec, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
-  } else if (a->plot && r->n_rows > 0) {
+  } else if (plot) {
     MF_CALL(mf_plot_folds_path(s->t, s->rec, r->n_negative, mf_pattern_name(p), a->plot));
     if (print) printf("wrote %s\n", a->plot);
   }

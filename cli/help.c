@@ -76,7 +76,7 @@ static const char usage_check[] =
 
 static const char usage_simulate[] =
     "usage: magfold simulate PATTERN [options]\n"
-    "  --engine mek|fe            the engine (default mek; a <sheet> uses the bar-and-hinge engine)\n"
+    "  --engine mek|fe            the engine (default mek; a <sheet>: the bar-and-hinge engine, fe its 3D solid)\n"
     "  --field FROM:TO:STEP       the sweep in mT (default the pattern's <field>); STEP < 0 sweeps down\n"
     "  --links N                  rigid links of a monolithic magnetic strip (default 100)\n"
     "  -o results.csv             results in the recording format\n"
@@ -89,7 +89,8 @@ static const char usage_simulate[] =
     "  --vtu DIR                  FE or sheets: VTU per field step and DIR/steps.pvd\n"
     "  FE: --plane strain|stress, --magnetization follow=stretch|rotation, --dof-density D,\n"
     "      --method zeeman|mss [--air-box RX,RY] [--mss-tol T] [--layers N]\n"
-    "  FE 3D: --dim 3 [--size MM] [--layers N]   the strip as a solid (10-node tetrahedra, energy method):\n"
+    "  FE 3D: --dim 3 [--size MM] [--layers N]   the strip as a solid (10-node tetrahedra, energy method;\n"
+    "      a sheet's in 18-node wedges):\n"
     "      element size MM, by default the thinnest layer / N (N = 2); docs/fe3d.md\n"
     "  strips and sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
     "  sheets: --no-contact       faces may pass through each other (default: contact at the thickness)\n"

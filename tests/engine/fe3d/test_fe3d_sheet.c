@@ -154,6 +154,12 @@ done:
 
 /* k_eff = m B cos(rho) / rho: the hinge stiffness a row implies (N m / rad) */
 static double k_of(double m, double B, double rho) { return m * B * cos(rho) / rho; }
+/* the closed form's fold: the root of k rho = m B cos(rho) (Newton from rho = 0) */
+static double rho_of(double m, double B, double k) {
+  double r = 0.0, c = m * B / k;
+  for (int i = 0; i < 50; ++i) r -= (r - c * cos(r)) / (1.0 + c * sin(r));
+  return r;
+}
 
 static void test_flap(void) {
   const double E = 1e6, nu = 0.45, tc = 0.2e-3, L = 10e-3, M = 1e5, tp = 0.3e-3;
@@ -190,9 +196,9 @@ static void test_flap(void) {
           double ki = k_of(mm, B[i], r->fold[i]);
           kmin = fmin(kmin, ki);
           kmax = fmax(kmax, ki);
-          printf("flap w = 2 mm, %.0f mT: 3D FE fold %.3f deg (k_eff %.4e), bar and hinge %.3f deg, closed form with k_eff "
-                 "of 0.25 mT: %.3f deg\n",
-                 B[i] * 1e3, r->fold[i] * DEG, ki, rb->fold[i] * DEG, r->fold[i] * DEG * ki / kfe);
+          printf("flap w = 2 mm, %.0f mT: 3D FE fold %.3f deg (k_eff %.4e; the closed form with the k_eff of 0.25 mT %.3f "
+                 "deg), bar and hinge %.3f deg (the closed form with L D / w %.3f deg)\n",
+                 B[i] * 1e3, r->fold[i] * DEG, ki, rho_of(mm, B[i], kfe) * DEG, rb->fold[i] * DEG, rho_of(mm, B[i], k) * DEG);
         }
         printf("flap w = 2 mm: k_eff over 1 - 5 mT within %.2f %% of each other (%d Newton iterations in all)\n",
                100 * (kmax / kmin - 1), r->iterations[0] + r->iterations[1] + r->iterations[2] + r->iterations[3]);
