@@ -151,6 +151,12 @@ static int a_row(void *ctx, mf_result *r, int row, const double *x, const double
   if (fe->n_creases > 0) fe3d_fold(fe, x, r->fold + (size_t)row * fe->n_creases);
   memcpy(r->state + (size_t)row * fe->n_state, x, (size_t)fe->n_state * sizeof *x);
   r->min_eig[row] = NAN;
+  if (fe->has_force) {                                                     /* the reaction at the row's field */
+    double E;
+    MF_CHECK(fe3d_assemble(a->fe, r->B[row], x, &E, a->Rp, NULL, 0) == 0, MF_ERR_SOLVER,
+             "3D FE arc-length: the state at B = %.6g mT is inverted", r->B[row] * 1e3);
+    fe3d_supports_row(fe, r, row, a->Rp);
+  }
   return 0;
 }
 
@@ -174,6 +180,8 @@ static void arc_problem(arc3 *a, mf_cont_problem *pb) {
   pb->row = a_row;
   pb->n_creases = fe->n_creases;
   pb->n_state = fe->n_state;
+  pb->has_force = fe->has_force;
+  pb->force_component = fe->force_comp;
   pb->arc_step = fe->opt.arc_step;
   pb->max_steps = fe->opt.arc_max_steps;
   pb->max_cutbacks = fe->opt.max_cutbacks;

@@ -210,6 +210,13 @@ struct mf_fe3d {
   int *crease_a, *crease_b;    /* [n_creases] the segments left and right of crease k */
   double thickness;            /* m: the substrate's */
   mf_fe3d_stats st;
+  /* end supports (fe3d_supports.c): the "end" face's fixed components and their values */
+  int end_fix[3];              /* 1: component c of every end face node is fixed */
+  double end_val[3];           /* m: its prescribed value at full load (0 for a clamp's) */
+  int n_sup;                   /* the end face's nodes (every node of its faces), 0 without support */
+  int *sup_node;               /* [n_sup] */
+  double *presc;               /* [n_state] value of each fixed DoF at full load (m); NULL: all 0 */
+  int has_force, force_comp;   /* a reaction at the end (x or y fixed); its measured component */
 };
 
 /** Newton's convergence measure (fe3d_solve.c): max over free DoFs of |R_i| over the largest sum
@@ -254,6 +261,26 @@ int fe3d_mixed_assemble(mf_fe3d *fe, double B, const double *u, double *E, doubl
  *  as factor_shifted. *neg: negative pivots of the unshifted tangent less n_p (-1: broke down).
  *  0, 1 (no shift helped), or an error code. */
 int fe3d_mixed_factor(mf_fe3d *fe, int *neg);
+
+/* ---- end supports (fe3d_supports.c) ---- */
+
+/** The pattern's end supports into fe->end_fix, end_val, has_force, force_comp (no allocation). */
+int fe3d_supports_read(mf_fe3d *fe, const mf_pattern *p);
+/** Fix the end support's DoFs of the "end" face group gend's nodes in fe->fmap (-1) and store
+ *  their values (fe->presc, fe->sup_node; freed by fe3d_supports_destroy). Before the free DoFs
+ *  are numbered; nothing without an end support. */
+int fe3d_supports_dofs(mf_fe3d *fe, const mf_mesh3d_data *v, int gend);
+void fe3d_supports_destroy(mf_fe3d *fe);
+/** The Dirichlet values into u [n_state]: 0 on the clamps, load x the prescribed displacement. */
+void fe3d_supports_apply(const mf_fe3d *fe, double *u);
+/** 1 when a nonzero end displacement is prescribed (ramped with the load before the sweep). */
+int fe3d_supports_ramped(const mf_fe3d *fe);
+/** The reaction at the end from the residual R [n_state] (N, fixed DoFs included): force [2]
+ *  BY the structure ON the support, disp [2] the prescribed displacement now (m); NaN in a free
+ *  component. */
+void fe3d_supports_force(const mf_fe3d *fe, const double *R, double force[2], double disp[2]);
+/** The reaction's columns (force, disp, multiplier) of row `row` of r from the residual R. */
+void fe3d_supports_row(const mf_fe3d *fe, mf_result *r, int row, const double *R);
 
 /** The tip point (x, y relative to the clamp face's centroid, m) and the end face's rotation about
  *  z (rad, in (-pi, pi]) at displacement u. */

@@ -60,8 +60,7 @@ static int read_pattern(mf_fe3d *fe, const mf_pattern *p) {
   MF_CHECK_GOTO(st != NULL, MF_ERR_INPUT, "%s: the pattern has no strip", mf_pattern_source(p));
   MF_CHECK_GOTO(mf_pattern_supports(p)->clamp_start, MF_ERR_INPUT,
                 "%s: the 3D FE solver needs a clamp at the start of the strip", mf_pattern_source(p));
-  MF_CHECK_GOTO(!mf_pattern_supports(p)->clamp_end && !mf_pattern_supports(p)->displace, MF_ERR_INPUT,
-                "%s: the 3D FE solver has no end supports yet (a clamped or displaced end)", mf_pattern_source(p));
+  MF_CALL_GOTO(fe3d_supports_read(fe, p));
   int np = mf_pattern_n_patches(p);
   fe->n_mat = 1 + np;
   MF_MALLOC_GOTO(fe->mat, fe->n_mat, fe3d_material);
@@ -181,6 +180,7 @@ static int setup_dofs(mf_fe3d *fe, const mf_mesh3d_data *v) {
   for (int i = 0; i < fe->n_nodes; ++i)
     for (int c = 0; c < 3; ++c) fe->fmap[3 * i + c] = w[i] > 0 ? 0 : -1;
   clamp_dofs(fe, v, gclamp);
+  MF_CALL_GOTO(fe3d_supports_dofs(fe, v, gend));
   for (int i = 0; i < fe->n_state; ++i) fe->fmap[i] = fe->fmap[i] == 0 ? fe->n_free++ : -1;
   MF_CHECK_GOTO(fe->n_free < fe->n_state, MF_ERR_INPUT, "3D FE: the \"clamp\" group fixes no node");
   MF_MALLOC_GOTO(fe->fdof, fe->n_free, int);
@@ -321,6 +321,7 @@ void mf_fe3d_destroy(mf_fe3d **pfe) {
   mf_free(fe->en); mf_free(fe->emat); mf_free(fe->mat); mf_free(fe->mat0);
   mf_free(fe->fmap); mf_free(fe->fdof); mf_free(fe->edof);
   mf_free(fe->end_node); mf_free(fe->end_w); mf_free(fe->end_side);
+  fe3d_supports_destroy(fe);
   mf_free(fe->R); mf_free(fe->Rabs); mf_free(fe->Rt); mf_free(fe->Rabst); mf_free(fe->ut); mf_free(fe->du);
   mf_free(fe);
   *pfe = NULL;

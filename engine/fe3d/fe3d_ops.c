@@ -17,7 +17,7 @@ typedef struct {
   double mesh_seconds;
 } fe3d_engine;
 
-/* strips with a clamped start and a free end, the energy method (a field sweep or an arc-length path) */
+/* strips with a clamped start (the end free, clamped or displaced), the energy method (a field sweep or an arc-length path) */
 static int fe3d_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
   const char *src = mf_pattern_source(p);
   if (mf_pattern_sheet(p)) {
@@ -37,9 +37,8 @@ static int fe3d_accepts(const mf_pattern *p, const mf_model_options *o, char *wh
     snprintf(why, n, "%s: a 2D mesh cannot be given to the 3D FE engine", src);
     return 0;
   }
-  const mf_supports *s = mf_pattern_supports(p);
-  if (!s->clamp_start || s->clamp_end || s->displace) {
-    snprintf(why, n, "%s: the 3D FE engine takes a strip clamped at its start with a free end (no end supports yet)", src);
+  if (!mf_pattern_supports(p)->clamp_start) {
+    snprintf(why, n, "%s: the 3D FE engine takes a strip clamped at its start", src);
     return 0;
   }
   return 1;
@@ -87,7 +86,7 @@ static int fe3d_ops_solve(void *impl, const double *B, int n, mf_progress_fn pro
 }
 static int fe3d_ops_n_creases(const void *impl) { return mf_fe3d_n_creases(((const fe3d_engine *)impl)->fe); }
 static int fe3d_ops_n_state(const void *impl) { return mf_fe3d_n_state(((const fe3d_engine *)impl)->fe); }
-static int fe3d_ops_has_force(const void *impl) { (void)impl; return 0; }
+static int fe3d_ops_has_force(const void *impl) { return ((const fe3d_engine *)impl)->fe->has_force; }
 static int fe3d_ops_get_param(const void *impl, const mf_param_ref *p, double *value) {
   return mf_fe3d_get_param(((const fe3d_engine *)impl)->fe, p, value);
 }

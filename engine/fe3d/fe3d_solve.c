@@ -133,8 +133,7 @@ static int line_search(mf_fe3d *fe, double B, double *u, double res, double Eref
 /* Newton at field B from u (in place): 0, MF_NOT_CONVERGED (why says why), or an error code.
  * *neg: negative pivots of the last unshifted tangent factored (-1: none or broke down). */
 static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int *neg, char *why, size_t nwhy) {
-  for (int k = 0; k < fe->n_state; ++k)
-    if (fe->fmap[k] < 0) u[k] = 0.0;                                       /* the clamp */
+  fe3d_supports_apply(fe, u);                                              /* the clamps, the prescribed end */
   *iters = 0;
   *neg = -1;
   int rc = fe3d_assemble(fe, B, u, &fe->E, fe->R, fe->Rabs, 1);
@@ -223,6 +222,7 @@ static int sweep_row(void *ctx, mf_result *r, int row, double B, double *x, int 
   fe3d_tip(fe, x, tip, &ang);
   r->B[row] = B;
   r->energy[row] = E;
+  if (fe->has_force) fe3d_supports_row(fe, r, row, fe->Rt);
   r->tip[2 * row] = tip[0];
   r->tip[2 * row + 1] = tip[1];
   r->tip_angle[row] = ang;
@@ -254,7 +254,7 @@ static void sweep_problem(sweep3 *c, const double *B, int n, mf_sweep_problem *p
   double g[3];
   fe->load = 1.0;
   fe3d_gravity_vector(fe, g);
-  pb->ramp = g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0;
+  pb->ramp = g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0 || fe3d_supports_ramped(fe);
   pb->equilibrate = sweep_equilibrate;
   pb->judge = sweep_judge;
   pb->trial_accept = sweep_accept;
@@ -278,7 +278,7 @@ int mf_fe3d_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, 
   MF_CHECK(fe && out && n >= 0 && (n == 0 || B), MF_ERR_USAGE, "mf_fe3d_solve: bad arguments");
   *out = NULL;
   if (fe->opt.arc_length) return fe3d_arc_solve(fe, B, n, progress, ctx, out);
-  MF_CALL_GOTO(mf_result_create(n, fe->n_creases, fe->n_state, 0, 0, &r));
+  MF_CALL_GOTO(mf_result_create(n, fe->n_creases, fe->n_state, fe->has_force, fe->force_comp, &r));
   MF_MALLOC_GOTO(x, fe->n_state, double);                                /* the rest state */
   sweep_problem(&c, B, n, &pb);
   err = mf_cont_sweep(&pb, x, B, n, progress, ctx, r, &st);
