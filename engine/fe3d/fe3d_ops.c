@@ -17,7 +17,8 @@ typedef struct {
   double mesh_seconds;
 } fe3d_engine;
 
-/* strips with a clamped start (the end free, clamped or displaced), the energy method (a field sweep or an arc-length path) */
+/* strips with a clamped start (the end free, clamped or displaced), the energy method (a field sweep or an
+ * arc-length path) */
 static int fe3d_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
   const char *src = mf_pattern_source(p);
   if (mf_pattern_sheet(p)) {

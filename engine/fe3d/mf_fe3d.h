@@ -4,8 +4,9 @@
  * A model is a strip pattern and its 3D mesh (pattern/mf_mesh3d.h, P2 tetrahedra): per-element
  * materials (region "substrate": the strip's material, "mae:<i>": patch i's; the 2D FE engine's
  * conversion of E, nu or C10, C01, K), the remanence along the patch's (or the monolithic strip's)
- * magnetization (mx, my, 0), the "clamp" face's nodes fixed (or a beam clamp), every other node
- * free. The state is the displacement u [3 n_nodes] (m), node-major. Mixed u-p form by default
+ * magnetization (mx, my, 0), the "clamp" face's nodes fixed (or a beam clamp), an end support on
+ * the "end" face's nodes (a clamped end: all fixed; a displaced end: the given components
+ * prescribed, ramped with the load; fe3d_supports.c), every other node free. The state is the displacement u [3 n_nodes] (m), node-major. Mixed u-p form by default
  * (Taylor-Hood P2/P1, the vertex pressures eliminated exactly at each state, so the total energy
  * is the reduced L(u, p(u))) or the displacement form. Equilibria by Newton on the total energy with a
  * backtracking line search (steps cut back on inverted elements, shifted Newton on an indefinite
@@ -62,8 +63,7 @@ typedef struct {
 } mf_fe3d_stats;
 
 /** A 3D model of strip pattern p on mesh (TET10 elements; the mesh is copied, the pattern is
- *  read and not kept). MF_ERR_INPUT for a pattern without a strip or a clamp at its start, with
- *  an end support (clamped or displaced end: not supported yet), a mesh
+ *  read and not kept). MF_ERR_INPUT for a pattern without a strip or a clamp at its start, a mesh
  *  that is not TET10, lacks a "clamp" or "end" group, has a region other than "substrate" and
  *  "mae:<i>" of the pattern's patches, or an inverted reference element. *out: mf_fe3d_destroy.
  *  o may be NULL (defaults). */
@@ -76,7 +76,9 @@ void mf_fe3d_destroy(mf_fe3d **fe);
  *  area-weighted centroid relative to the clamp face's reference centroid (x, y in m; (L, 0) at
  *  rest), tip_angle = the rotation of the end face about z (rad), state = u [3 n_nodes], the
  *  Newton iterations and the number of negative pivots of the last unshifted tangent (n_negative,
- *  -1 when unknown; mixed form: less the n_p pivots of the pressure block). On MF_ERR_SOLVER *out holds the converged rows. */
+ *  -1 when unknown; mixed form: less the n_p pivots of the pressure block); with an end support
+ *  (has_force) the reaction force BY the strip ON the support (N) and the prescribed displacement
+ *  (m). On MF_ERR_SOLVER *out holds the converged rows. */
 int mf_fe3d_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, void *ctx, mf_result **out);
 
 /** Total energy E (J) and gradient g [3 n_nodes] (N; fixed DoFs included, may be NULL) at field B
