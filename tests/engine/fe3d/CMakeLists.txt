@@ -73,4 +73,4 @@ target_compile_definitions(test_fe3d_supports PRIVATE MF_SOURCE_DIR="${CMAKE_SOU
 add_test(NAME fe3d.supports COMMAND test_fe3d_supports supports)
 set_tests_properties(fe3d.supports PROPERTIES LABELS "fe;unit")
 add_test(NAME fe3d.snap_strip COMMAND test_fe3d_supports snap)
-set_tests_properties(fe3d.snap_strip PROPERTIES LABELS "validation;fe;slow" TIMEOUT 1800)
+set_tests_properties(fe3d.snap_strip PROPERTIES LABELS "validation;fe;slow" TIMEOUT 1800)   # 162 s (h = 1.25 mm, mixed u-p)

@@ -192,7 +192,9 @@ static void test_snap(void) {
   o.fe_plane_stress = 0;
   o.fe_dof_density = 0.0;
   o.dim = 3;
-  o.fe_layers = 1;   /* h = 1 mm: the substrate one element thick (docs/fe3d.md: the default h = 0.5 mm is ~30x slower) */
+  /* h = 1.25 mm: limit fields 0.25 % and 0.8 % below h = 1 mm's, half its time (docs/fe3d.md); the
+   * default h = 0.5 mm would take hours */
+  o.fe3d_size = 1.25e-3;
   rc = trace(p, &o, m_total, &d3, 1);
   CHECK(rc == 0, "3D: %s", rc ? mf_error_last()->msg : "");
   printf("snap: 3D: %d limit points: %.4f mT (%.3f deg), %.4f mT (%.3f deg); hysteresis %.3f mT (plane strain %.3f); "
