@@ -5,7 +5,8 @@
  * As in the 2D FE engine (engine/fe/fe_model.c, fe_dofs): a clamped end fixes every component of
  * every node of the end face; a displaced end prescribes the given components (x and/or y) on
  * every node of the face, a grip that leaves the other components free (the face slides across
- * and contracts, but stays plane and normal to x when x is given: no rotation about y or z). A
+ * and contracts, but stays plane and normal to x when x is given: no rotation about y or z; y
+ * alone does not hold the rotation about z, which moves the face's nodes in x: a pinned end). A
  * clamp with a displacement moves the clamped face rigidly by (dx, dy, 0). The prescribed values
  * enter the state scaled by the load factor (ramped from 0 to 1 at zero field with gravity). The
  * reaction is -sum dPi/du over the fixed DoFs of the end face in each component: the force BY

@@ -3,7 +3,8 @@
  *   supports  a bare strip (L = 8 h, w = 2 h, nu = 0.3, one element layer): a displaced end's
  *             reaction against the derivative of the equilibrium energy in the prescribed
  *             displacement (dPi_eq/dd = -force: the envelope theorem, independent of how the
- *             reaction is summed) and against E A d / L; a clamped end under gravity carrying
+ *             reaction is summed), in x against E A d / L, in y against the propped cantilever's
+ *             3 E I d / L^3; a clamped end under gravity carrying
  *             half the weight (symmetry); the engine reports a force (unit)
  *   snap      patterns/snap-strip.xml (a bistable strip, displaced end, gravity) in 3D with the
  *             arc-length path against the 2D FE in plane strain and plane stress: the limit
@@ -85,6 +86,24 @@ static void test_supports(void) {
      * near the ends (stiffer than E A / L by a few % at L = 8 h); the neo-Hookean's softening in
      * tension, ~ the strain d/L = 0.1 %, is smaller (at d/L = 1 % it was the larger: 0.9966 E A d / L) */
     CHECK(f < 0 && -f > EAL && -f < 1.10 * EAL, "force %.6g mN within [1, 1.10] x E A d / L", 1e3 * f);
+  }
+  /* a displaced end, y: every end face node at u_y = d, u_x free. A rotation of the face about z
+   * moves its nodes in x, not y (to first order), so this end is pinned, not guided: the propped
+   * cantilever's F = 3 E I d / L^3, less shear's 3 E I / (kappa G A L^2) = 1.2 % at L = 8 h, more by
+   * the plate's 1 / (1 - nu^2) = +9.9 % at most (w = 2 h: near the beam) and the clamp's restraint */
+  ok = 1;
+  for (int k = 0; k < 3 && ok; ++k) {
+    set_supports(p, 0, 0, 0.0, 1, d0 + (k - 1) * del);
+    ok = solve_rest(p, &o, &Ev[k], fv[k], dv[k], &has) == 0;
+    CHECK(ok, "displaced end y %d: %s", k, mf_error_last()->msg);
+  }
+  if (ok) {
+    double dPi = (Ev[2] - Ev[0]) / (2.0 * del), f = fv[1][1], F3 = 3.0 * E * w * h * h * h / 12.0 * d0 / (L * L * L);
+    printf("supports: displaced end y = %.3g mm: force %.6g uN, -dPi/dd %.6g uN (rel. %.2e); 3 E I d / L^3 = %.6g uN "
+           "(ratio %.4f)\n", 1e3 * d0, 1e6 * f, -1e6 * dPi, fabs(f + dPi) / fabs(dPi), 1e6 * F3, -f / F3);
+    CHECK(isnan(fv[1][0]) && fabs(dv[1][1] - d0) < 1e-15, "y prescribed, x free");
+    CHECK(fabs(f + dPi) < 1e-4 * fabs(dPi), "y: force = -dPi_eq/dd within 1e-4");
+    CHECK(f < 0 && -f > 0.95 * F3 && -f < 1.15 * F3, "y: force within [0.95, 1.15] x 3 E I d / L^3");
   }
   /* a clamped end under gravity: the end carries half the weight (symmetry up to the mesh) */
   {
