@@ -16,7 +16,9 @@
 #include <string.h>
 
 #include "mf_engine.h"
+#include "fe3d/mf_fe3d.h"
 #include "mf_io.h"
+#include "mf_mesh3d.h"
 #include "mf_pattern.h"
 #include "build_pattern.h"
 #include "test_util.h"
@@ -120,6 +122,41 @@ static void test_supports(void) {
       CHECK(fabs(fc[1] + 0.5 * W) < 0.01 * 0.5 * W, "the end carries half the weight within 1 %% (the mesh's asymmetry)");
     }
   }
+  mf_pattern_destroy(&p);
+}
+
+/* every allocation of a model with a displaced end made to fail in turn (the mesh built once):
+ * MF_ERR_MEMORY or a model, no block leaked */
+static void test_supports_alloc(void) {
+  double L = 8e-3, h = 1e-3, w = 2e-3, md[2] = {1, 0}, fd[2] = {0, 1};
+  mf_pattern *p = build_bare_strip(MF_MAT_NEO_HOOKEAN, 1e6, 0.3, 0.0, md, L, h, w, fd);
+  set_supports(p, 0, 1, 1e-3 * L, 1, 1e-3 * L);
+  mf_mesh3d_options mo;
+  mf_mesh3d_options_default(&mo);
+  mo.layers = 1;
+  mf_mesh3d *mesh = NULL;
+  mf_fe3d *fe = NULL;
+  CHECK(mf_mesh3d_build(p, &mo, &mesh, NULL) == 0, "mesh: %s", mf_error_last()->msg);
+  long live = mf_alloc_live(), c0 = mf_alloc_count();
+  int rc = mf_fe3d_create(p, mesh, NULL, &fe);
+  long calls = mf_alloc_count() - c0;
+  mf_fe3d_destroy(&fe);
+  CHECK(rc == 0, "create: %s", mf_error_last()->msg);
+  int failures = 0, made = 0, bad = 0;
+  for (long k = 1; k <= calls && rc == 0; ++k) {
+    mf_alloc_fail_after(k);
+    int e = mf_fe3d_create(p, mesh, NULL, &fe);
+    mf_alloc_fail_after(0);
+    if (e == MF_ERR_MEMORY && !fe) failures++;
+    else if (e == 0 && fe) made++;
+    else bad++;
+    mf_fe3d_destroy(&fe);
+  }
+  long leaked = mf_alloc_live() - live;
+  printf("supports: %ld allocations of mf_fe3d_create with a displaced end made to fail: %d MF_ERR_MEMORY, %d absorbed, "
+         "%d other, %ld blocks leaked\n", calls, failures, made, bad, leaked);
+  CHECK(calls > 0 && bad == 0 && leaked == 0 && failures > 0, "allocation failures clean");
+  mf_mesh3d_destroy(&mesh);
   mf_pattern_destroy(&p);
 }
 
@@ -238,7 +275,7 @@ static void test_snap(void) {
 
 int main(int argc, char **argv) {
   const char *which = argc > 1 ? argv[1] : "all";
-  if (!strcmp(which, "supports") || !strcmp(which, "all")) test_supports();
+  if (!strcmp(which, "supports") || !strcmp(which, "all")) { test_supports(); test_supports_alloc(); }
   if (!strcmp(which, "snap") || !strcmp(which, "all")) test_snap();
   return TEST_DONE();
 }
