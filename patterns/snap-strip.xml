@@ -2,7 +2,8 @@
 <!--
   snap-strip.xml - a bistable strip that snaps through: the single hinge of single-hinge.xml
   with its free end held 0.2 mm closer to the clamp (a roller: y and the rotation free), lying
-  in gravity along -y. Trace it with simulate's arc-length option (docs/cli.md); field
+  in gravity along -y. The FE engines (2D and 3D) prescribe x on every node of the end face:
+  y free, the face's rotation held (docs/fe.md, docs/fe3d.md). Trace it with simulate's arc-length option (docs/cli.md); field
   continuation without it stops at the snap.
 
   Not from a paper; numbers chosen so that the snap is easy to read.
