@@ -291,7 +291,8 @@ int fe3d_sheet_observables(mf_fe3d *fe, const mf_pattern *p, const mf_mesh3d_dat
 /** Fold angles (rad, valley positive) of the sheet's creases at u: the signed dihedral between
  *  the best-fit planes of the two panels. fold [n_creases] (NaN: a crease with one face). */
 void fe3d_sheet_fold(const mf_fe3d *fe, const double *u, double *fold);
-/** Current positions xyz [3 n_vert] (m) of the sheet's vertices (their mid-surface nodes). */
+/** Current positions xyz [3 n_vert] (m) of the sheet's vertices (their mid-surface nodes), in the
+ *  sheet's frame (the flat mid-surface at z = 0; the mesh's is at z = t / 2). */
 void fe3d_sheet_vertices(const mf_fe3d *fe, const double *u, double *xyz);
 void fe3d_sheet_destroy(mf_fe3d *fe);
 /** The free DoFs' numbering from fe->fmap (0 free, -1 fixed) and the element DoF lists. */

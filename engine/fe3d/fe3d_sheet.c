@@ -286,6 +286,8 @@ void fe3d_sheet_fold(const mf_fe3d *fe, const double *u, double *fold) {
 }
 
 void fe3d_sheet_vertices(const mf_fe3d *fe, const double *u, double *xyz) {
-  for (int v = 0; v < fe->n_vert; ++v)
+  for (int v = 0; v < fe->n_vert; ++v) {
     for (int c = 0; c < 3; ++c) xyz[3 * v + c] = fe->X[3 * fe->vert_node[v] + c] + u[3 * fe->vert_node[v] + c];
+    xyz[3 * v + 2] -= 0.5 * fe->thickness;               /* the flat sheet's mid-surface at z = 0, as the bar-and-hinge engine's */
+  }
 }

@@ -112,13 +112,13 @@ static void test_facade(void) {
   CHECK(r->fold[1] > 0 && rb->fold[1] > 0 && fabs(r->fold[1] / rb->fold[1] - 1) < 0.10, "fold %.4g vs %.4g deg",
         r->fold[1] * DEG, rb->fold[1] * DEG);
   CHECK(isnan(r->tip[0]), "a sheet has no tip");
-  /* the vertices: at rest on the mid-surface at the pattern's positions */
+  /* the vertices: at rest at the pattern's positions, the mid-surface at z = 0 */
   double xyz[18], xy[2];
   CHECK(mf_model_sheet_coords(m, r, 0, xyz) == 0, "sheet coords: %s", mf_error_last()->msg);
   double dv = 0;
   for (int v = 0; v < 6; ++v) {
     mf_sheet_vertex(mf_pattern_sheet(p), v, xy);
-    dv = fmax(dv, fmax(fabs(xyz[3 * v] - xy[0]), fmax(fabs(xyz[3 * v + 1] - xy[1]), fabs(xyz[3 * v + 2] - 0.25e-3))));
+    dv = fmax(dv, fmax(fabs(xyz[3 * v] - xy[0]), fmax(fabs(xyz[3 * v + 1] - xy[1]), fabs(xyz[3 * v + 2]))));
   }
   CHECK(dv < 1e-12, "rest vertices off the pattern's by %.3g m", dv);
   /* the fields: wedges, the crease strip as region -1, the fixed panel's nodes */

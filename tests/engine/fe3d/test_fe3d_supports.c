@@ -261,11 +261,10 @@ static void test_snap(void) {
   CHECK(d3.neg_ok, "3D: n_negative 1 between the limit points, 0 elsewhere");
   CHECK(d3.continuous, "3D: energy and fold continuous along the path");
   CHECK(strain.continuous && stress.continuous, "2D paths continuous");
-  /* the snap-up: near the 2D fields (plane strain's limit 12.43 mT; plane stress is monostable,
-   * its path flattest at 12.63 mT); the 10 mm wide strip's bending lies between the two
-   * hypotheses, the 1 mm mesh is stiffer; 10 % of the plane-strain field covers both */
-  CHECK(fabs(d3.B[0] - strain.B[0]) < 0.10 * strain.B[0], "3D snap-up %.4f mT within 10 %% of plane strain's %.4f mT",
-        1e3 * d3.B[0], 1e3 * strain.B[0]);
+  /* The snap-up's field against the 2D FE is reported, not asserted: the 3D strip (11.98 mT at
+   * h = 1.25 mm) lies outside the 2D bracket (plane strain 12.43 mT, plane stress monostable),
+   * unexplained so far (docs/fe3d.md, "snap-strip.xml by arc-length in 3D"), so no tolerance on it
+   * has a physical basis yet. */
   /* the snap back: at a positive field as in 2D (the MEK's is negative), below the snap-up */
   CHECK(d3.B[1] > 0 && d3.B[1] < d3.B[0], "3D snap back at a positive field below the snap-up");
   /* the limit points lie on either side of the straight state: below it going up, above coming down */

@@ -36,9 +36,13 @@ t.check(code == 0, "accordion4-sheet table: " + err)
 lines = [l.split() for l in out.splitlines() if l.strip() and l.split()[0] == "200.00"]
 t.check(len(lines) == 1 and [math.copysign(1, float(v)) for v in lines[0][1:5]] == [1, -1, 1, -1],
         "accordion4-sheet at 200 mT folds V M V M: %s" % lines)
-# a sheet pattern refuses the FE engine
-code, out, err = t.run("simulate", pat("waterbomb.xml"), "--engine", "fe")
-t.check(code == 2 and "sheet" in err, "--engine fe on a sheet: exit 2 naming the sheet (%d): %s" % (code, err))
+# --engine fe on a sheet is its 3D solid (tests/engine/fe3d/test_fe3d_sheet.c); what it cannot take is refused
+# before any solve: the 2D Maxwell-stress method, and a sheet whose 3D mesh would leave a face without a panel
+code, out, err = t.run("simulate", pat("waterbomb.xml"), "--engine", "fe", "--method", "mss")
+t.check(code == 2 and "mss" in err and "sheet" in err, "--engine fe --method mss on a sheet: exit 2 (%d): %s" % (code, err))
+code, out, err = t.run("simulate", pat("accordion4-sheet.xml"), "--engine", "fe")
+t.check(code == 2 and "face" in err, "--engine fe on accordion4-sheet (a face narrower than its creases' half-strips): "
+        "exit 2 naming the face (%d): %s" % (code, err))
 # --arc-length: the snap-through fold (tests/engine/sheet/data/snap-fold.xml) traced through both limit points
 snap = os.path.join(t.src, "tests", "engine", "sheet", "data", "snap-fold.xml")
 code, out, err = t.run("simulate", snap, "--arc-length", "-o", "snap-arc.csv", "--plot-folds", "snap-arc.png", "-q")
