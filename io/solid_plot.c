@@ -705,7 +705,13 @@ static void draw_key(cairo_t *cr, const view3 *v, const mf_fe3d_fields *f, doubl
   cairo_stroke(cr);
   cairo_set_dash(cr, NULL, 0, 0.0);
   cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-  mf_plot_text(cr, kx + 32, ky, "undeformed; arrows: current M direction", 0.0, 0.5);
+  /* the outline's label, shortened when a long magnetization key leaves no room before the scale
+   * bar (its length and its label, about 70 px, at the right) */
+  const char *outline[3] = {"undeformed; arrows: current M direction", "undeformed; arrows: M now", "undeformed"};
+  double room = FIG_W - PAD - fmin(0.25 * pw, 220.0) - 70 - (kx + 32);
+  int lab = 0;
+  while (lab < 2 && mf_plot_text_width(cr, outline[lab]) > room) ++lab;
+  mf_plot_text(cr, kx + 32, ky, outline[lab], 0.0, 0.5);
   mf_plot_scale_bar(cr, FIG_W - PAD, ky, v->s, fmin(0.25 * pw, 220.0), 15);
   view_dir(v, f->gravity, &gx, &gy);
   if (hypot(gx, gy) > 0.2) mf_plot_gravity(cr, FIG_W - PAD - fmin(0.25 * pw, 220.0) - 110, ky, 40, (double[2]){gx, gy}, 16);
