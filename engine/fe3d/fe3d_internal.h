@@ -277,6 +277,9 @@ int fe3d_mixed_factor(mf_fe3d *fe, int *neg);
  *  along mdir [nd] (nd 2: (mx, my, 0); NULL: not magnetic). */
 int fe3d_material_from(const mf_pattern *p, int imat, const double *mdir, int nd, fe3d_material *out);
 
+/** The parameters' reference values (mf_model's E of material `substrate`, M, the load) and
+ *  fe->mat0, the materials as read (fe->mat, n_mat set). */
+int fe3d_params_init(mf_fe3d *fe, const mf_pattern *p, int substrate);
 /** The sheet pattern's materials (0 the sheet's, 1 + i patch i's with its remanence along its
  *  magnetization), field direction, gravity and thickness. */
 int fe3d_sheet_read(mf_fe3d *fe, const mf_pattern *p);

@@ -76,9 +76,16 @@ static int read_pattern(mf_fe3d *fe, const mf_pattern *p) {
   fe->gravity[0] = g[0];
   fe->gravity[1] = g[1];
   fe->g0 = fe->g = hypot(g[0], g[1]);
-  fe->load = 1.0;
   fe->thickness = st->thickness;
-  fe->E0 = fe->E_young = mf_material_youngs(mf_pattern_material(p, st->material));
+  MF_CALL_GOTO(fe3d_params_init(fe, p, st->material));
+done:
+  return err;
+}
+
+int fe3d_params_init(mf_fe3d *fe, const mf_pattern *p, int substrate) {
+  int err = 0;
+  fe->load = 1.0;
+  fe->E0 = fe->E_young = mf_material_youngs(mf_pattern_material(p, substrate));
   fe->Mscale = 1.0;
   for (int i = 0; i < mf_pattern_n_materials(p); ++i)
     if (mf_pattern_material(p, i)->remanence > 0) { fe->M0 = mf_pattern_material(p, i)->remanence; break; }

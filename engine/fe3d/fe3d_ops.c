@@ -19,25 +19,23 @@ typedef struct {
 
 /* strips with a clamped start (the end free, clamped or displaced), the energy method (a field sweep or an
  * arc-length path) */
+/* the 2D FE's options, which a 3D model cannot take (body: "the strip" or "a sheet") */
+static int accepts_3d(const mf_pattern *p, const mf_model_options *o, const char *body, char *why, size_t n) {
+  const char *src = mf_pattern_source(p), *what = NULL;
+  if (o->fe_method == MF_FE_MSS) what = "--method mss is 2D only (the 3D FE engine uses the energy method, --method zeeman)";
+  else if (o->fe_plane_stress) what = "--plane is a 2D section's assumption";
+  else if (o->fe_mesh) what = "a 2D mesh cannot be given to the 3D FE engine";
+  if (what) snprintf(why, n, "%s: %s; in 3D %s is meshed as a solid", src, what, body);
+  return what == NULL;
+}
+
 static int fe3d_accepts(const mf_pattern *p, const mf_model_options *o, char *why, size_t n) {
   const char *src = mf_pattern_source(p);
   if (mf_pattern_sheet(p)) {
-    snprintf(why, n, "%s: the 3D FE engine takes strips only so far; a sheet pattern is solved by the sheet "
-             "(bar-and-hinge) engine (leave out --engine fe)", src);
+    snprintf(why, n, "%s: a sheet's 3D FE is the engine fe3d-sheet (--engine fe)", src);
     return 0;
   }
-  if (o->fe_method == MF_FE_MSS) {
-    snprintf(why, n, "%s: --method mss is 2D only (the 3D FE engine uses the energy method, --method zeeman)", src);
-    return 0;
-  }
-  if (o->fe_plane_stress) {
-    snprintf(why, n, "%s: --plane stress is a 2D section's assumption; with --dim 3 the strip's width is meshed", src);
-    return 0;
-  }
-  if (o->fe_mesh) {
-    snprintf(why, n, "%s: a 2D mesh cannot be given to the 3D FE engine", src);
-    return 0;
-  }
+  if (!accepts_3d(p, o, "the strip", why, n)) return 0;
   if (!mf_pattern_supports(p)->clamp_start) {
     snprintf(why, n, "%s: the 3D FE engine takes a strip clamped at its start", src);
     return 0;
@@ -146,19 +144,7 @@ static int fe3d_sheet_accepts(const mf_pattern *p, const mf_model_options *o, ch
     snprintf(why, n, "%s: the 3D FE engine of sheets takes a pattern with a <sheet>", src);
     return 0;
   }
-  if (o->fe_method == MF_FE_MSS) {
-    snprintf(why, n, "%s: --method mss is for 2D strips; a sheet's FE uses the energy method", src);
-    return 0;
-  }
-  if (o->fe_plane_stress) {
-    snprintf(why, n, "%s: --plane is a 2D strip's section; a sheet's FE is 3D", src);
-    return 0;
-  }
-  if (o->fe_mesh) {
-    snprintf(why, n, "%s: a 2D mesh cannot be given to a sheet's 3D FE", src);
-    return 0;
-  }
-  return 1;
+  return accepts_3d(p, o, "a sheet", why, n);
 }
 
 static int fe3d_ops_coords(const void *impl, const mf_result *r, int row, double *xyz) {

@@ -47,14 +47,8 @@ int fe3d_sheet_read(mf_fe3d *fe, const mf_pattern *p) {
   mf_pattern_gravity3(p, g, NULL);
   for (int c = 0; c < 3; ++c) fe->gravity[c] = g[c];
   fe->g0 = fe->g = sqrt(dot3(g, g));
-  fe->load = 1.0;
   fe->thickness = mf_sheet_thickness(sh);
-  fe->E0 = fe->E_young = mf_material_youngs(mf_pattern_material(p, mf_sheet_material(sh)));
-  fe->Mscale = 1.0;
-  for (int i = 0; i < mf_pattern_n_materials(p); ++i)
-    if (mf_pattern_material(p, i)->remanence > 0) { fe->M0 = mf_pattern_material(p, i)->remanence; break; }
-  MF_MALLOC_GOTO(fe->mat0, fe->n_mat, fe3d_material);
-  memcpy(fe->mat0, fe->mat, (size_t)fe->n_mat * sizeof *fe->mat);
+  MF_CALL_GOTO(fe3d_params_init(fe, p, mf_sheet_material(sh)));
 done:
   return err;
 }
