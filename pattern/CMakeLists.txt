@@ -5,7 +5,7 @@ find_path(GMSH_INCLUDE_DIR gmshc.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/geom_cgal.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mesh.c
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh_isolate.c   ${CMAKE_CURRENT_SOURCE_DIR}/gmsh_dl.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/mesh3d.c ${CMAKE_CURRENT_SOURCE_DIR}/mesh3d_sheet.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesh3d.c ${CMAKE_CURRENT_SOURCE_DIR}/mesh3d_sheet.c ${CMAKE_CURRENT_SOURCE_DIR}/mesh3d_magnet.c)
 # gmsh is loaded on first use (gmsh_dl.h), by its soname: nothing links it
 execute_process(COMMAND objdump -p ${GMSH_LIBRARY} OUTPUT_VARIABLE MF_GMSH_DYNAMIC ERROR_QUIET)
 string(REGEX MATCH "SONAME +([^ \n]+)" _ "${MF_GMSH_DYNAMIC}")

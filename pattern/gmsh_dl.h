@@ -23,7 +23,8 @@
   X(ModelMeshSetTransfiniteCurve) X(ModelMeshSetTransfiniteSurface)                               \
   X(ModelOccAddBox) X(ModelOccAddPoint) X(ModelOccAddLine) X(ModelOccAddCurveLoop)                   \
   X(ModelOccAddPlaneSurface) X(ModelOccFragment) X(ModelOccSynchronize) X(ModelGetEntities)                 \
-  X(ModelGetBoundingBox) X(ModelGetAdjacencies) X(ModelMeshGetElementsByType)
+  X(ModelGetBoundingBox) X(ModelGetAdjacencies) X(ModelMeshGetElementsByType) X(ModelOccAddSphere) X(ModelOccDilate) \
+  X(ModelMeshOptimize)
 
 /* The functions, with the exact types of gmshc.h. */
 typedef struct {

@@ -87,3 +87,14 @@ add_test(NAME fe3d.supports COMMAND test_fe3d_supports supports)
 set_tests_properties(fe3d.supports PROPERTIES LABELS "fe;unit")
 add_test(NAME fe3d.snap_strip COMMAND test_fe3d_supports snap)
 set_tests_properties(fe3d.snap_strip PROPERTIES LABELS "validation;fe;slow" TIMEOUT 1800)   # 162 s (h = 1.25 mm, mixed u-p)
+
+# 3D magnetostatics (engine/fe3d/fe3d_mag.c): the empty box, the sphere's and a prolate spheroid's demagnetising
+# factors against the closed forms, the box rule, a rigid magnet's Maxwell-stress torque
+add_executable(test_fe3d_mag test_fe3d_mag.c)
+target_link_libraries(test_fe3d_mag PRIVATE magfold_lib)
+target_include_directories(test_fe3d_mag PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_options(test_fe3d_mag PRIVATE ${MF_C_WARNINGS})
+foreach(g empty sphere box ellipsoid)
+  add_test(NAME fe3d.mag_${g} COMMAND test_fe3d_mag ${g})
+  set_tests_properties(fe3d.mag_${g} PROPERTIES LABELS "validation;fe;mss" TIMEOUT 300)
+endforeach()

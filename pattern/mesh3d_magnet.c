@@ -1,0 +1,332 @@
+/* A magnet inside an air box in 3D (mf_mesh3d_magnet.h): the magnet (an OpenCASCADE sphere, a
+ * sphere dilated into an ellipsoid, or a box) fragmented with the air box so that its surface
+ * conforms; the size field h in the magnet's bounding box and h + grading d at distance d from
+ * its surface, up to h_max; second order with the magnet's mid-edge nodes on the CAD surface
+ * (curved) unless straight elements are asked for.
+ * Classification after fragmentation: the volume whose bounding box is the air box's is the air,
+ * the other the magnet; a surface bounding two volumes is the interface, one bounding one the box.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include "mesh_internal.h"
+#include "gmsh_dl.h"
+#include "mf_mesh3d_magnet.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static const mf_gmsh_api *gm_;
+#define GM(name) gm_->name
+#define GM_OK(call)                                                                                       \
+  do {                                                                                                    \
+    int ierr_ = 0;                                                                                        \
+    call;                                                                                                 \
+    if (ierr_) GM_FAIL_GOTO(#call);                                                                       \
+  } while (0)
+#define IERRM (&ierr_)
+#define GM_FAIL_GOTO(what)                                                                                \
+  do {                                                                                                    \
+    char why_[1024];                                                                                      \
+    MF_FAIL_GOTO(MF_ERR_INTERNAL, "gmsh failed in %.60s: %s", (what), mf_gmsh_last_error(gm_, why_, sizeof why_)); \
+  } while (0)
+
+#define MM 1e3   /* gmsh works in mm */
+
+/* One meshing run; jm_free frees it. */
+typedef struct {
+  mf_mesh3d_magnet_options o;
+  int vol[2];                    /* gmsh volumes: magnet, air */
+  int *srf, *srf_group, nsrf;    /* surfaces, their group (0 interface, 1 box) */
+  size_t *ntags, n_ntags, ncoord;
+  double *coord;                 /* gmsh's nodes (mm) */
+  int *node_of;                  /* gmsh node tag -> node index */
+  size_t max_tag;
+  int *en, *er, ne, cap_e;       /* elements, regions */
+  int *fn, *fg, nf, cap_f;       /* faces, groups */
+} jobm;
+
+static void jm_free(jobm *j) {
+  if (j->ntags) GM(Free)(j->ntags);
+  if (j->coord) GM(Free)(j->coord);
+  mf_free(j->srf); mf_free(j->srf_group); mf_free(j->node_of);
+  mf_free(j->en); mf_free(j->er); mf_free(j->fn); mf_free(j->fg);
+}
+
+/* the magnet and the box into OpenCASCADE, fragmented */
+static int gm_geometry(jobm *j) {
+  int err = 0, obj[2], tool[2], *out = NULL, **map = NULL, tag = -1;
+  size_t nout = 0, *map_n = NULL, map_nn = 0;
+  const double *a = j->o.a, L = j->o.box * MM;
+  if (j->o.shape == MF_MAGNET3_BOX) {
+    GM_OK(tag = GM(ModelOccAddBox)(-a[0] * MM, -a[1] * MM, -a[2] * MM, 2 * a[0] * MM, 2 * a[1] * MM, 2 * a[2] * MM, -1, IERRM));
+  } else {
+    double r = a[0] * MM;
+    GM_OK(tag = GM(ModelOccAddSphere)(0, 0, 0, r, -1, -0.5 * MF_PI, 0.5 * MF_PI, 2 * MF_PI, IERRM));
+    if (j->o.shape == MF_MAGNET3_ELLIPSOID) {
+      int dt[2] = {3, tag};
+      GM_OK(GM(ModelOccDilate)(dt, 2, 0, 0, 0, 1.0, a[1] / a[0], a[2] / a[0], IERRM));
+    }
+  }
+  tool[0] = 3; tool[1] = tag;
+  GM_OK(tag = GM(ModelOccAddBox)(-L, -L, -L, 2 * L, 2 * L, 2 * L, -1, IERRM));
+  obj[0] = 3; obj[1] = tag;
+  GM_OK(GM(ModelOccFragment)(obj, 2, tool, 2, &out, &nout, &map, &map_n, &map_nn, -1, 1, 1, IERRM));
+  GM_OK(GM(ModelOccSynchronize)(IERRM));
+done:
+  if (out) GM(Free)(out);
+  for (size_t k = 0; map && k < map_nn; ++k) GM(Free)(map[k]);
+  if (map) GM(Free)(map);
+  if (map_n) GM(Free)(map_n);
+  return err;
+}
+
+/* which volume is the air (its bounding box the box's), which the magnet; the surfaces' groups */
+static int gm_classify(jobm *j) {
+  int err = 0, *dt = NULL, *up = NULL, *down = NULL;
+  size_t n = 0, nu = 0, nd = 0;
+  const double L = j->o.box * MM;
+  GM_OK(GM(ModelGetEntities)(&dt, &n, 3, IERRM));
+  MF_CHECK_GOTO(n == 4, MF_ERR_INTERNAL, "mesh3d magnet: %zu volumes after fragmentation, not 2", n / 2);
+  for (int v = 0; v < 2; ++v) {
+    double lo[3], hi[3];
+    GM_OK(GM(ModelGetBoundingBox)(3, dt[2 * v + 1], &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2], IERRM));
+    int is_air = hi[0] - lo[0] > 1.999 * L;
+    j->vol[is_air ? 1 : 0] = dt[2 * v + 1];
+  }
+  MF_CHECK_GOTO(j->vol[0] != j->vol[1], MF_ERR_INTERNAL, "mesh3d magnet: the magnet and the air are not told apart");
+  GM(Free)(dt);
+  dt = NULL;
+  GM_OK(GM(ModelGetEntities)(&dt, &n, 2, IERRM));
+  j->nsrf = (int)(n / 2);
+  MF_MALLOC_GOTO(j->srf, j->nsrf, int);
+  MF_MALLOC_GOTO(j->srf_group, j->nsrf, int);
+  for (int s = 0; s < j->nsrf; ++s) {
+    j->srf[s] = dt[2 * s + 1];
+    GM_OK(GM(ModelGetAdjacencies)(2, j->srf[s], &up, &nu, &down, &nd, IERRM));
+    j->srf_group[s] = nu == 2 ? 0 : 1;
+    if (up) { GM(Free)(up); up = NULL; }
+    if (down) { GM(Free)(down); down = NULL; }
+  }
+done:
+  if (dt) GM(Free)(dt);
+  if (up) GM(Free)(up);
+  if (down) GM(Free)(down);
+  return err;
+}
+
+/* the size fields: h in the magnet's bounding box, h + grading d outside, their minimum */
+static int gm_size_fields(jobm *j) {
+  int err = 0, fb, fd, ft, fm;
+  double *tags = NULL, fl[2];
+  const double h = j->o.h * MM, hmax = j->o.h_max * MM, big = 1e3 * j->o.box * MM;
+  const double *a = j->o.a;
+  GM_OK(fb = GM(ModelMeshFieldAdd)("Box", -1, IERRM));
+  GM_OK(GM(ModelMeshFieldSetNumber)(fb, "VIn", h, IERRM));
+  GM_OK(GM(ModelMeshFieldSetNumber)(fb, "VOut", big, IERRM));
+  const char *lo[3] = {"XMin", "YMin", "ZMin"}, *hi[3] = {"XMax", "YMax", "ZMax"};
+  for (int i = 0; i < 3; ++i) {
+    double ai = (j->o.shape == MF_MAGNET3_SPHERE ? a[0] : a[i]) * MM;
+    GM_OK(GM(ModelMeshFieldSetNumber)(fb, lo[i], -ai, IERRM));
+    GM_OK(GM(ModelMeshFieldSetNumber)(fb, hi[i], ai, IERRM));
+  }
+  int nint = 0;
+  MF_MALLOC_GOTO(tags, j->nsrf, double);
+  for (int s = 0; s < j->nsrf; ++s)
+    if (j->srf_group[s] == 0) tags[nint++] = j->srf[s];
+  GM_OK(fd = GM(ModelMeshFieldAdd)("Distance", -1, IERRM));
+  int ierr2 = 0;
+  GM(ModelMeshFieldSetNumbers)(fd, "SurfacesList", tags, (size_t)nint, &ierr2);
+  if (ierr2) {                                                             /* gmsh before 4.9 */
+    ierr2 = 0;
+    GM(ModelMeshFieldSetNumbers)(fd, "FacesList", tags, (size_t)nint, &ierr2);
+    if (ierr2) GM_FAIL_GOTO("Distance field on the magnet's surface");
+  }
+  GM_OK(ft = GM(ModelMeshFieldAdd)("Threshold", -1, IERRM));
+  GM_OK(GM(ModelMeshFieldSetNumber)(ft, "InField", fd, IERRM));
+  GM_OK(GM(ModelMeshFieldSetNumber)(ft, "LcMin", h, IERRM));
+  GM_OK(GM(ModelMeshFieldSetNumber)(ft, "LcMax", hmax, IERRM));
+  GM_OK(GM(ModelMeshFieldSetNumber)(ft, "DistMin", 0, IERRM));
+  GM_OK(GM(ModelMeshFieldSetNumber)(ft, "DistMax", (hmax - h) / j->o.grading, IERRM));
+  GM_OK(fm = GM(ModelMeshFieldAdd)("Min", -1, IERRM));
+  fl[0] = fb; fl[1] = ft;
+  GM_OK(GM(ModelMeshFieldSetNumbers)(fm, "FieldsList", fl, 2, IERRM));
+  GM_OK(GM(ModelMeshFieldSetAsBackgroundMesh)(fm, IERRM));
+done:
+  mf_free(tags);
+  return err;
+}
+
+/* gmsh's options and the mesh */
+static int gm_generate(jobm *j) {
+  int err = 0;
+  GM_OK(GM(OptionSetNumber)("Mesh.MeshSizeMin", j->o.h * MM, IERRM));
+  GM_OK(GM(OptionSetNumber)("Mesh.MeshSizeMax", j->o.h_max * MM, IERRM));
+  GM_OK(GM(OptionSetNumber)("Mesh.MeshSizeFromPoints", 0, IERRM));
+  GM_OK(GM(OptionSetNumber)("Mesh.MeshSizeFromCurvature", 0, IERRM));
+  GM_OK(GM(OptionSetNumber)("Mesh.MeshSizeExtendFromBoundary", 0, IERRM));
+  GM_OK(GM(OptionSetNumber)("Mesh.Algorithm3D", 1, IERRM));              /* Delaunay */
+  GM_OK(GM(OptionSetNumber)("Mesh.Optimize", 1, IERRM));
+  GM_OK(GM(OptionSetNumber)("Mesh.SecondOrderLinear", j->o.straight ? 1 : 0, IERRM));
+  GM_OK(GM(ModelMeshGenerate)(3, IERRM));
+  GM_OK(GM(ModelMeshSetOrder)(2, IERRM));
+  if (!j->o.straight) {                          /* untangle the curved elements at the surface */
+    GM_OK(GM(OptionSetNumber)("Mesh.HighOrderOptimize", 2, IERRM));
+    GM_OK(GM(ModelMeshOptimize)("HighOrder", 0, 1, NULL, 0, IERRM));
+  }
+done:
+  return err;
+}
+
+/* gmsh's nodes and the map from their tags */
+static int gm_nodes(jobm *j) {
+  int err = 0;
+  double *pc = NULL;
+  size_t npc = 0;
+  GM_OK(GM(ModelMeshGetNodes)(&j->ntags, &j->n_ntags, &j->coord, &j->ncoord, &pc, &npc, -1, -1, 0, 0, IERRM));
+  if (pc) GM(Free)(pc);
+  j->max_tag = 0;
+  for (size_t k = 0; k < j->n_ntags; ++k) j->max_tag = j->ntags[k] > j->max_tag ? j->ntags[k] : j->max_tag;
+  MF_MALLOC_GOTO(j->node_of, j->max_tag + 1, int);
+  for (size_t k = 0; k <= j->max_tag; ++k) j->node_of[k] = -1;
+  for (size_t k = 0; k < j->n_ntags; ++k) j->node_of[j->ntags[k]] = (int)k;
+done:
+  return err;
+}
+
+/* the elements of gmsh type `type' (npe nodes) in entity `tag' appended with value `value' */
+static int gm_collect(jobm *j, int type, int npe, int tag, int value, int **nodes, int **vals, int *n, int *cap) {
+  int err = 0;
+  size_t *et = NULL, net = 0, *nt = NULL, nnt = 0;
+  GM_OK(GM(ModelMeshGetElementsByType)(type, &et, &net, &nt, &nnt, tag, 0, 1, IERRM));
+  int add = (int)net;
+  if (*n + add > *cap) {
+    int nc = 2 * (*n + add) + 64;
+    int *p = (int *)mf_realloc(*nodes, (size_t)nc * (size_t)npe * sizeof(int));
+    MF_CHECK_GOTO(p != NULL, MF_ERR_MEMORY, "mesh3d magnet: out of memory");
+    *nodes = p;
+    p = (int *)mf_realloc(*vals, (size_t)nc * sizeof(int));
+    MF_CHECK_GOTO(p != NULL, MF_ERR_MEMORY, "mesh3d magnet: out of memory");
+    *vals = p;
+    *cap = nc;
+  }
+  for (int e = 0; e < add; ++e) {
+    for (int k = 0; k < npe; ++k) {
+      size_t t = nt[(size_t)e * (size_t)npe + (size_t)k];
+      MF_CHECK_GOTO(t <= j->max_tag && j->node_of[t] >= 0, MF_ERR_INTERNAL, "mesh3d magnet: element with unknown node %zu", t);
+      (*nodes)[(size_t)(*n + e) * (size_t)npe + (size_t)k] = j->node_of[t];
+    }
+    (*vals)[*n + e] = value;
+  }
+  *n += add;
+done:
+  if (et) GM(Free)(et);
+  if (nt) GM(Free)(nt);
+  return err;
+}
+
+/* the mesh from gmsh's (nodes in m) */
+static int gm_make(jobm *j, mf_mesh3d **out) {
+  int err = 0;
+  double *xyz = NULL;
+  for (int v = 0; v < 2; ++v) MF_CALL_GOTO(gm_collect(j, 11, 10, j->vol[v], v, &j->en, &j->er, &j->ne, &j->cap_e));
+  for (int s = 0; s < j->nsrf; ++s)
+    MF_CALL_GOTO(gm_collect(j, 9, 6, j->srf[s], j->srf_group[s], &j->fn, &j->fg, &j->nf, &j->cap_f));
+  MF_MALLOC_GOTO(xyz, 3 * j->n_ntags, double);
+  for (size_t k = 0; k < 3 * j->n_ntags; ++k) xyz[k] = j->coord[k] / MM;
+  const char *rn[2] = {"magnet", "air"}, *gn[2] = {"interface", "box"};
+  mf_mesh3d_data d;
+  memset(&d, 0, sizeof d);
+  d.n_nodes = (int)j->n_ntags;
+  d.xyz = xyz;
+  d.type = MF_ELEM3_TET10;
+  d.nodes_per_element = 10;
+  d.n_elements = j->ne;
+  d.elem_node = j->en;
+  d.elem_region = j->er;
+  d.n_regions = 2;
+  d.region_name = rn;
+  d.nodes_per_face = 6;
+  d.n_faces = j->nf;
+  d.face_node = j->fn;
+  d.face_group = j->fg;
+  d.n_groups = 2;
+  d.group_name = gn;
+  MF_CALL_GOTO(mf_mesh3d_create(&d, out));
+done:
+  mf_free(xyz);
+  return err;
+}
+
+/* the gmsh part (in the meshing process) */
+static int generate_magnet(void *arg, mf_mesh3d **out, mf_mesh3d_info *info) {
+  jobm *j = (jobm *)arg;
+  int err = 0, up = 0, ierr = 0;
+  MF_CALL_GOTO(mf_gmsh_load(&gm_));
+  GM(Initialize)(0, NULL, 0, &ierr);
+  MF_CHECK_GOTO(!ierr, MF_ERR_INTERNAL, "mesh3d magnet: gmsh could not be initialised");
+  up = 1;
+  GM_OK(GM(OptionSetNumber)("General.Terminal", 0, IERRM));
+  GM_OK(GM(OptionSetNumber)("General.Verbosity", 1, IERRM));
+  GM_OK(GM(LoggerStart)(IERRM));
+  GM_OK(GM(ModelAdd)("magfold-magnet", IERRM));
+  MF_CALL_GOTO(gm_geometry(j));
+  MF_CALL_GOTO(gm_classify(j));
+  MF_CALL_GOTO(gm_size_fields(j));
+  MF_CALL_GOTO(gm_generate(j));
+  MF_CALL_GOTO(gm_nodes(j));
+  MF_CALL_GOTO(gm_make(j, out));
+  info->h = j->o.h;
+  info->thinnest = 2 * fmin(j->o.a[0], fmin(j->o.a[1], j->o.a[2]));
+  info->volumes = 2;
+done:
+  jm_free(j);
+  if (up) {
+    int e2 = 0;
+    GM(LoggerStop)(&e2);
+    GM(Finalize)(&e2);
+  }
+  return err;
+}
+
+/* the options with their defaults, checked */
+static int magnet_options(const mf_mesh3d_magnet_options *in, mf_mesh3d_magnet_options *o) {
+  *o = *in;
+  MF_CHECK(o->shape >= MF_MAGNET3_SPHERE && o->shape <= MF_MAGNET3_BOX, MF_ERR_USAGE, "mesh3d magnet: shape %d", o->shape);
+  if (o->shape == MF_MAGNET3_SPHERE) o->a[1] = o->a[2] = o->a[0];
+  MF_CHECK(o->a[0] > 0 && o->a[1] > 0 && o->a[2] > 0, MF_ERR_INPUT,
+           "mesh3d magnet: semi-axes %g, %g, %g mm must be positive", o->a[0] * 1e3, o->a[1] * 1e3, o->a[2] * 1e3);
+  double amax = fmax(o->a[0], fmax(o->a[1], o->a[2])), amin = fmin(o->a[0], fmin(o->a[1], o->a[2]));
+  double reach = o->shape == MF_MAGNET3_BOX ? sqrt(o->a[0] * o->a[0] + o->a[1] * o->a[1] + o->a[2] * o->a[2]) : amax;
+  if (o->box <= 0) o->box = MF_MAGNET3_BOX_FACTOR * amax;
+  if (o->h <= 0) o->h = amin / 3;
+  if (o->grading <= 0) o->grading = 0.4;
+  if (o->h_max <= 0) o->h_max = o->box / 3;
+  o->h_max = fmax(o->h_max, o->h);
+  MF_CHECK(o->box >= amax + o->h && (o->shape != MF_MAGNET3_BOX || o->box > fmax(o->a[0], fmax(o->a[1], o->a[2]))),
+           MF_ERR_INPUT, "mesh3d magnet: the air box (half-edge %g mm) must hold the magnet (reach %g mm) with a margin of "
+           "the element size %g mm", o->box * 1e3, reach * 1e3, o->h * 1e3);
+  return 0;
+}
+
+int mf_mesh3d_build_magnet(const mf_mesh3d_magnet_options *opt, mf_mesh3d **out, mf_mesh3d_info *info) {
+  int err = 0;
+  jobm j;
+  mf_mesh3d_info got;
+  double t0 = mf_clock_seconds();
+  memset(&j, 0, sizeof j);
+  memset(&got, 0, sizeof got);
+  MF_CHECK(opt && out, MF_ERR_USAGE, "mf_mesh3d_build_magnet: NULL argument");
+  *out = NULL;
+  MF_CALL(magnet_options(opt, &j.o));
+  /* about 6 tetrahedra per cube of side h in the magnet's bounding box */
+  double est = 6.0 * 8 * j.o.a[0] * j.o.a[1] * j.o.a[2] / (j.o.h * j.o.h * j.o.h);
+  MF_CHECK(est < 2e7, MF_ERR_INPUT, "mesh3d magnet: element size %g mm would make about %.3g tetrahedra in the magnet",
+           j.o.h * 1e3, est);
+  mf_isolated_job3 iso = {generate_magnet, &j};
+  char what[256];
+  snprintf(what, sizeof what, "the 3D mesh of a magnet (size %g mm, box %g mm)", j.o.h * 1e3, j.o.box * 1e3);
+  MF_CALL_GOTO(mf_mesh3d_isolated(&iso, what, out, &got));
+  if (info) *info = got;
+done:
+  if (info) info->seconds = mf_clock_seconds() - t0;
+  return err;
+}

@@ -1,0 +1,315 @@
+/* 3D magnetostatics (engine/fe3d/fe3d_mag.c) against closed forms (docs/mss.md, "3D magnetostatics").
+ *
+ *   empty      M = 0 in a box: the uniform applied field, exactly (phi = 0 is the exact discrete solution)
+ *   sphere     a uniformly magnetized sphere: interior H = -M/3 (demagnetising factor 1/3), the
+ *              error at the default mesh and its convergence rate over three meshes
+ *   box        the air box's truncation error: the sphere's N as the box grows (phi = 0 and the dipole
+ *              condition), the box rule MF_MAGNET3_BOX_FACTOR
+ *   ellipsoid  a prolate spheroid's demagnetising factors against Osborn (1945) / Stoner (1945)
+ *   torque     a rigid magnet in a uniform field: Maxwell-stress force ~ 0 and torque m x B_a
+ *   explore    (not a ctest) a table of N against h, box, condition: MAG_SHAPE, MAG_H, MAG_BOX, ...
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fe3d/mf_fe3d_mag.h"
+#include "mf_mesh3d.h"
+#include "mf_mesh3d_magnet.h"
+#include "test_util.h"
+
+static const double A_ = 1e-3;      /* m: the magnet's (largest) semi-axis */
+static const double M0 = 1e5;       /* A/m (mu0 M = 0.126 T) */
+
+typedef struct {
+  double N[3];        /* demagnetising factors along x, y, z: -<H_d,i> / M for M along i */
+  double maxdev;      /* max over the magnet's quadrature points of |H_d - <H_d>| / M (M along z) */
+  double vol;         /* m^3: the discrete magnet's volume */
+  int nodes, elems;
+  double t_mesh, t_solve;
+} mag_row;
+
+static double now(void) { return mf_clock_seconds(); }
+
+static double g_scale = 0;   /* > 0: grading and h_max scale with h (h / (amin g_scale)) */
+
+static int build(int shape, const double a[3], double box, double h, int straight, mf_mesh3d **mesh, double *tm) {
+  mf_mesh3d_magnet_options o;
+  memset(&o, 0, sizeof o);
+  if (g_scale > 0) {
+    double amin = fmin(a[0], fmin(a[1], a[2])), s = h / (amin / g_scale);
+    o.grading = 0.4 * s;
+    o.h_max = (box > 0 ? box : MF_MAGNET3_BOX_FACTOR * fmax(a[0], fmax(a[1], a[2]))) / 3 * s;
+  }
+  o.shape = shape;
+  memcpy(o.a, a, sizeof o.a);
+  o.box = box;
+  o.h = h;
+  o.straight = straight;
+  double t0 = now();
+  int rc = mf_mesh3d_build_magnet(&o, mesh, NULL);
+  *tm = now() - t0;
+  if (rc) printf("mesh: %s\n", mf_error_last()->msg);
+  return rc;
+}
+
+/* the magnet's elements */
+static int *magnet_mask(const mf_mesh3d *mesh) {
+  mf_mesh3d_data v;
+  mf_mesh3d_view(mesh, &v);
+  int rm = mf_mesh3d_find_region(mesh, "magnet");
+  int *mask = calloc((size_t)v.n_elements, sizeof *mask);
+  for (int e = 0; e < v.n_elements; ++e) mask[e] = v.elem_region[e] == rm;
+  return mask;
+}
+
+/* m [3 ne nq]: M along unit direction d in the magnet, 0 in the air */
+static double *uniform_m(const int *mask, int ne, const double d[3]) {
+  int nq = mf_fe3d_mag_n_qp();
+  double *m = calloc(3 * (size_t)ne * (size_t)nq, sizeof *m);
+  for (int e = 0; e < ne; ++e)
+    for (int q = 0; q < nq && mask[e]; ++q)
+      for (int i = 0; i < 3; ++i) m[3 * ((size_t)e * nq + q) + i] = M0 * d[i];
+  return m;
+}
+
+/* N along the three axes (three solves on one factorization pattern) and the spread of H_d in the magnet */
+static int measure(const mf_mesh3d *mesh, mf_fe3d_mag_bc bc, mag_row *row) {
+  int rc = 0, nq = mf_fe3d_mag_n_qp();
+  mf_fe3d_mag *ms = NULL;
+  mf_mesh3d_data v;
+  mf_mesh3d_view(mesh, &v);
+  int *mask = magnet_mask(mesh);
+  double *m = NULL, t0 = now(), Ba[3] = {0, 0, 0};
+  row->nodes = v.n_nodes;
+  row->elems = v.n_elements;
+  rc = mf_fe3d_mag_create(mesh, bc, &ms);
+  for (int ax = 0; ax < 3 && !rc; ++ax) {
+    double d[3] = {0, 0, 0}, H[3];
+    d[ax] = 1.0;
+    free(m);
+    m = uniform_m(mask, v.n_elements, d);
+    rc = mf_fe3d_mag_solve(ms, NULL, m, Ba);
+    if (!rc) rc = mf_fe3d_mag_average(ms, mask, H, NULL, &row->vol);
+    if (rc) break;
+    row->N[ax] = -H[ax] / M0;
+    if (ax == 2) {
+      row->maxdev = 0;
+      for (int e = 0; e < v.n_elements; ++e)
+        for (int q = 0; q < nq && mask[e]; ++q) {
+          double h[3];
+          mf_fe3d_mag_field_qp(ms, e, q, h, NULL, NULL);
+          double dv = sqrt((h[0] - H[0]) * (h[0] - H[0]) + (h[1] - H[1]) * (h[1] - H[1]) + (h[2] - H[2]) * (h[2] - H[2]));
+          row->maxdev = fmax(row->maxdev, dv / M0);
+        }
+    }
+  }
+  if (rc) printf("solve: %s\n", mf_error_last()->msg);
+  row->t_solve = now() - t0;
+  mf_fe3d_mag_destroy(&ms);
+  free(mask);
+  free(m);
+  return rc;
+}
+
+/* the demagnetising factor of a prolate spheroid along its long axis (eccentricity e) */
+static double n_prolate(double c_over_a) {
+  double e = sqrt(1.0 - 1.0 / (c_over_a * c_over_a));
+  return (1 - e * e) / (e * e * e) * (atanh(e) - e);
+}
+
+static double envd(const char *k, double d) {
+  const char *s = getenv(k);
+  return s ? atof(s) : d;
+}
+
+/* ---------------------------------------------------------------- explore */
+
+static int run_explore(void) {
+  int shape = (int)envd("MAG_SHAPE", 0), bc = (int)envd("MAG_BC", 0), straight = (int)envd("MAG_STRAIGHT", 0);
+  double ratio = envd("MAG_RATIO", 2.0), boxf = envd("MAG_BOX", 6.0);
+  g_scale = envd("MAG_GSCALE", 0);
+  const char *hs = getenv("MAG_H");
+  double hlist[8] = {3, 4, 6};
+  int nh = 3;
+  if (hs) {
+    nh = 0;
+    char *p = NULL;
+    for (const char *s = hs; *s && nh < 8; s = p + 1) {
+      hlist[nh++] = strtod(s, &p);
+      if (*p != ',') break;
+    }
+  }
+  double a[3] = {A_, A_, A_};
+  if (shape == MF_MAGNET3_ELLIPSOID) { a[0] = a[1] = A_ / ratio; }
+  double amin = fmin(a[0], a[2]);
+  double Nz = shape == MF_MAGNET3_ELLIPSOID ? n_prolate(ratio) : 1.0 / 3.0, Nx = (1 - Nz) / 2;
+  if (shape == MF_MAGNET3_BOX) Nz = Nx = 1.0 / 3.0;
+  printf("shape %d bc %d straight %d box %g x a, exact N = %.6f, %.6f\n", shape, bc, straight, boxf, Nx, Nz);
+  printf("  amin/h   nodes    elems   Nx          Nz          err_x      err_z      maxdev   vol err   mesh s  solve s\n");
+  for (int k = 0; k < nh; ++k) {
+    mf_mesh3d *mesh = NULL;
+    mag_row r;
+    memset(&r, 0, sizeof r);
+    if (build(shape, a, boxf * A_, amin / hlist[k], straight, &mesh, &r.t_mesh)) return 1;
+    if (measure(mesh, (mf_fe3d_mag_bc)bc, &r)) return 1;
+    double vex = 4.0 / 3.0 * MF_PI * a[0] * a[1] * a[2];
+    if (shape == MF_MAGNET3_BOX) vex = 8 * a[0] * a[1] * a[2];
+    printf("  %5.2f  %7d  %7d  %.7f  %.7f  %+.2e  %+.2e  %.2e  %+.1e  %6.2f  %6.2f\n", hlist[k], r.nodes, r.elems, r.N[0],
+           r.N[2], r.N[0] / Nx - 1, r.N[2] / Nz - 1, r.maxdev, r.vol / vex - 1, r.t_mesh, r.t_solve);
+    mf_mesh3d_destroy(&mesh);
+  }
+  return 0;
+}
+
+/* ---------------------------------------------------------------- the tests */
+
+/* M = 0: phi = 0 exactly, B = B_a at every quadrature point and at located points, both conditions */
+static void run_empty(void) {
+  double a[3] = {A_, A_, A_}, tm, Ba[3] = {0.011, -0.023, 0.037};
+  mf_mesh3d *mesh = NULL;
+  if (build(MF_MAGNET3_SPHERE, a, 0, A_ / 2, 0, &mesh, &tm)) { CHECK(0, "mesh"); return; }
+  for (int bc = 0; bc < 2; ++bc) {
+    mf_fe3d_mag *ms = NULL;
+    int rc = mf_fe3d_mag_create(mesh, (mf_fe3d_mag_bc)bc, &ms);
+    if (!rc) rc = mf_fe3d_mag_solve(ms, NULL, NULL, Ba);
+    CHECK(rc == 0, "solve bc %d: %s", bc, mf_error_last()->msg);
+    if (rc) { mf_fe3d_mag_destroy(&ms); continue; }
+    mf_fe3d_mag_stats st;
+    mf_fe3d_mag_get_stats(ms, &st);
+    double pmax = 0, emax = 0, nb = sqrt(Ba[0] * Ba[0] + Ba[1] * Ba[1] + Ba[2] * Ba[2]);
+    for (long k = 0; k < st.n_nodes; ++k) pmax = fmax(pmax, fabs(mf_fe3d_mag_potential(ms)[k]));
+    for (int e = 0; e < st.n_elem; ++e)
+      for (int q = 0; q < mf_fe3d_mag_n_qp(); ++q) {
+        double B[3];
+        mf_fe3d_mag_field_qp(ms, e, q, NULL, B, NULL);
+        for (int i = 0; i < 3; ++i) emax = fmax(emax, fabs(B[i] - Ba[i]) / nb);
+      }
+    /* located points: the element found holds the point, the field there is B_a */
+    double lmax = 0, xmax = 0;
+    int found = 0;
+    srand(7);
+    for (int k = 0; k < 20; ++k) {
+      double p[3], xi[3], x[3], B[3];
+      for (int i = 0; i < 3; ++i) p[i] = (2.0 * rand() / RAND_MAX - 1.0) * 5.5 * A_;
+      int e = mf_fe3d_mag_locate(ms, p, xi);
+      if (e < 0) continue;
+      found++;
+      mf_fe3d_mag_field(ms, e, xi, NULL, B, x);
+      for (int i = 0; i < 3; ++i) { lmax = fmax(lmax, fabs(B[i] - Ba[i]) / nb); xmax = fmax(xmax, fabs(x[i] - p[i])); }
+    }
+    printf("empty box, bc %d: %ld nodes; max |phi| %.1e A, max |B - B_a| / |B_a| %.1e at the quadrature points, %.1e at "
+           "%d located points (position error %.1e m)\n", bc, st.n_nodes, pmax, emax, lmax, found, xmax);
+    CHECK(pmax == 0.0, "bc %d: phi = 0 exactly (max %.3g)", bc, pmax);
+    CHECK(emax < 1e-14 && lmax < 1e-14, "bc %d: B = B_a to round-off (%.3g, %.3g)", bc, emax, lmax);
+    CHECK(found == 20 && xmax < 1e-12, "bc %d: every point located (%d of 20), position error %.3g m", bc, found, xmax);
+    mf_fe3d_mag_destroy(&ms);
+  }
+  mf_mesh3d_destroy(&mesh);
+}
+
+/* one mesh of a series: h = amin / k with the air's grading and largest size scaled with h (a uniform
+ * refinement of the same graded mesh), or the defaults (scaled 0) */
+static int series_row(int shape, const double a[3], double box, double k, int scaled, mf_fe3d_mag_bc bc, mag_row *r) {
+  mf_mesh3d *mesh = NULL;
+  double amin = fmin(a[0], fmin(a[1], a[2]));
+  g_scale = scaled ? 3.0 : 0.0;
+  memset(r, 0, sizeof *r);
+  int rc = build(shape, a, box, amin / k, 0, &mesh, &r->t_mesh);
+  if (!rc) rc = measure(mesh, bc, r);
+  mf_mesh3d_destroy(&mesh);
+  g_scale = 0;
+  return rc;
+}
+
+static double err_max(const mag_row *r, const double N[3]) {
+  double e = 0;
+  for (int i = 0; i < 3; ++i) e = fmax(e, fabs(r->N[i] / N[i] - 1));
+  return e;
+}
+
+/* the sphere: N = 1/3 within 1 % at the default mesh; the rate over three meshes */
+static void run_sphere(void) {
+  double a[3] = {A_, A_, A_}, N[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+  mag_row d, s[3];
+  double ks[3] = {2, 3, 4};
+  int rc = series_row(MF_MAGNET3_SPHERE, a, 0, 3, 0, MF_FE3D_MAG_BC_DIPOLE, &d);
+  CHECK(rc == 0, "default mesh");
+  if (rc) return;
+  printf("sphere, default mesh (h = a/3, box 6a, dipole condition): %d nodes, N = %.6f %.6f %.6f, max error %.2e, "
+         "pointwise spread of H in the magnet %.2e M; mesh %.2f s, 3 solves %.2f s\n",
+         d.nodes, d.N[0], d.N[1], d.N[2], err_max(&d, N), d.maxdev, d.t_mesh, d.t_solve);
+  CHECK(err_max(&d, N) < 0.01, "sphere: N within 1 %% of 1/3 at the default mesh (%.3g)", err_max(&d, N));
+  printf("  a/h  nodes   max |N/N_exact - 1|  rate (h ~ nodes^-1/3)\n");
+  for (int k = 0; k < 3; ++k) {
+    rc = series_row(MF_MAGNET3_SPHERE, a, 0, ks[k], 1, MF_FE3D_MAG_BC_DIPOLE, &s[k]);
+    CHECK(rc == 0, "mesh a/%g", ks[k]);
+    if (rc) return;
+    double rate = k ? log(err_max(&s[k - 1], N) / err_max(&s[k], N)) / (log((double)s[k].nodes / s[k - 1].nodes) / 3) : NAN;
+    printf("  %3g  %6d  %.3e            %.2f\n", ks[k], s[k].nodes, err_max(&s[k], N), rate);
+    if (k) CHECK(err_max(&s[k], N) < err_max(&s[k - 1], N), "the error falls at refinement %d", k);
+  }
+  /* expected 4: the mean interior field is the magnetostatic energy (N M^2 V = int |grad phi_h|^2 for
+   * exact boundary data), whose error is |phi - phi_h|^2_H1 = O(h^2p), p = 2 (curved P2 elements) */
+  double rate = log(err_max(&s[1], N) / err_max(&s[2], N)) / (log((double)s[2].nodes / s[1].nodes) / 3);
+  CHECK(fabs(rate - 4.0) < 0.6, "sphere: convergence rate %.2f of N (expected 4)", rate);
+}
+
+/* the box: the truncation error of phi = 0 on the walls, isolated on each mesh against the dipole
+ * condition (exact for a sphere); its decay with the box and the rule */
+static void run_box(void) {
+  double a[3] = {A_, A_, A_}, L[4] = {3, 4.5, 6, 9}, dN[4];
+  printf("sphere, h = a/3: truncation of phi = 0 on the walls, dN = N(phi = 0) - N(dipole) on one mesh\n");
+  printf("  L/a   N(phi = 0)   N(dipole)    dN/N        dN/N (L/a)^3\n");
+  for (int k = 0; k < 4; ++k) {
+    mag_row z, p;
+    mf_mesh3d *mesh = NULL;
+    double tm;
+    int rc = build(MF_MAGNET3_SPHERE, a, L[k] * A_, A_ / 3, 0, &mesh, &tm);
+    if (!rc) rc = measure(mesh, MF_FE3D_MAG_BC_ZERO, &z);
+    if (!rc) rc = measure(mesh, MF_FE3D_MAG_BC_DIPOLE, &p);
+    mf_mesh3d_destroy(&mesh);
+    CHECK(rc == 0, "box %g", L[k]);
+    if (rc) return;
+    dN[k] = (z.N[2] - p.N[2]) / p.N[2];
+    printf("  %4.1f  %.7f    %.7f    %+.3e   %+.3f\n", L[k], z.N[2], p.N[2], dN[k], dN[k] * pow(L[k], 3));
+  }
+  /* expected: the walls act on the dipole field like images, dN ~ (a/L)^3 */
+  double slope = -log(dN[3] / dN[0]) / log(L[3] / L[0]);
+  printf("  decay exponent %.2f (expected 3); rule for phi = 0: L >= a (|c| / tol)^(1/3), c = dN/N (L/a)^3 at 9 a\n", slope);
+  CHECK(fabs(slope - 3.0) < 0.3, "truncation of phi = 0 decays as (a/L)^%.2f (expected 3)", slope);
+  double c0 = dN[0] * pow(L[0], 3), c3 = dN[3] * pow(L[3], 3);
+  CHECK(c0 < 0 && fabs(c3 / c0 - 1) < 0.05, "the law dN/N = c (a/L)^3 holds from 3 a to 9 a (c = %.3f, %.3f)", c0, c3);
+}
+
+/* a prolate spheroid c/a = 2: N along and across the axis against the closed form */
+static void run_ellipsoid(void) {
+  double ratio = 2.0, a[3] = {A_ / ratio, A_ / ratio, A_};
+  double Nz = n_prolate(ratio), Nx = 0.5 * (1 - Nz), N[3] = {Nx, Nx, Nz};
+  mag_row d, b;
+  int rc = series_row(MF_MAGNET3_ELLIPSOID, a, 0, 3, 0, MF_FE3D_MAG_BC_DIPOLE, &d);
+  if (!rc) rc = series_row(MF_MAGNET3_ELLIPSOID, a, 9 * A_, 3, 0, MF_FE3D_MAG_BC_DIPOLE, &b);
+  CHECK(rc == 0, "ellipsoid meshes");
+  if (rc) return;
+  printf("prolate spheroid c/a = %g (Osborn 1945: N_c = %.6f, N_a = %.6f), default mesh (h = a/3, box 6c, dipole): "
+         "%d nodes, N = %.6f %.6f %.6f, errors %+.2e %+.2e %+.2e; mesh %.2f s, 3 solves %.2f s\n", ratio, Nz, Nx,
+         d.nodes, d.N[0], d.N[1], d.N[2], d.N[0] / Nx - 1, d.N[1] / Nx - 1, d.N[2] / Nz - 1, d.t_mesh, d.t_solve);
+  printf("  box 9c: N = %.6f %.6f %.6f (change from 6c %.2e)\n", b.N[0], b.N[1], b.N[2], fabs(b.N[2] / d.N[2] - 1));
+  CHECK(err_max(&d, N) < 0.01, "spheroid: N within 1 %% of the closed form at the default mesh (%.3g)", err_max(&d, N));
+  CHECK(fabs(b.N[2] / d.N[2] - 1) < 3e-3, "spheroid: box 6c to 9c changes N_c by %.2e (< 0.3 %%)", fabs(b.N[2] / d.N[2] - 1));
+}
+
+int main(int argc, char **argv) {
+  const char *what = argc > 1 ? argv[1] : "explore";
+  if (strcmp(what, "explore") == 0) return run_explore();
+  else if (strcmp(what, "empty") == 0) run_empty();
+  else if (strcmp(what, "sphere") == 0) run_sphere();
+  else if (strcmp(what, "box") == 0) run_box();
+  else if (strcmp(what, "ellipsoid") == 0) run_ellipsoid();
+  else {
+    printf("unknown test %s\n", what);
+    CHECK(0, "unknown test %s", what);
+  }
+  return TEST_DONE();
+}
