@@ -300,6 +300,57 @@ static void run_ellipsoid(void) {
   CHECK(fabs(b.N[2] / d.N[2] - 1) < 3e-3, "spheroid: box 6c to 9c changes N_c by %.2e (< 0.3 %%)", fabs(b.N[2] / d.N[2] - 1));
 }
 
+/* a rigid spheroid (c/a = 2), M at 30 deg to its axis, in B_a = 50 mT across it: the Maxwell-stress force
+ * and torque summed over the magnet's nodes (full stress, self = 1; and the applied part, self = 0) against
+ * F = 0 and T = m x B_a, m = M V (V the discrete volume) */
+static void run_torque(void) {
+  double ratio = 2.0, a[3] = {A_ / ratio, A_ / ratio, A_}, tm, Ba[3] = {0.05, 0.02, 0.0};
+  double d[3] = {sin(MF_PI / 6), 0, cos(MF_PI / 6)};
+  mf_mesh3d *mesh = NULL;
+  mf_fe3d_mag *ms = NULL;
+  double *m = NULL, *f = NULL;
+  int *mask = NULL;
+  if (build(MF_MAGNET3_ELLIPSOID, a, 0, a[0] / 3, 0, &mesh, &tm)) { CHECK(0, "mesh"); return; }
+  mf_mesh3d_data v;
+  mf_mesh3d_view(mesh, &v);
+  mask = magnet_mask(mesh);
+  m = uniform_m(mask, v.n_elements, d);
+  f = calloc(3 * (size_t)v.n_nodes, sizeof *f);
+  char *mnode = calloc((size_t)v.n_nodes, 1);
+  for (int e = 0; e < v.n_elements; ++e)
+    for (int k = 0; k < 10 && mask[e]; ++k) mnode[v.elem_node[10 * e + k]] = 1;
+  int rc = mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_DIPOLE, &ms);
+  if (!rc) rc = mf_fe3d_mag_solve(ms, NULL, m, Ba);
+  CHECK(rc == 0, "solve: %s", mf_error_last()->msg);
+  double vol = 0;
+  if (!rc) mf_fe3d_mag_average(ms, mask, NULL, NULL, &vol);
+  double mom[3] = {M0 * d[0] * vol, M0 * d[1] * vol, M0 * d[2] * vol};
+  double T0[3] = {mom[1] * Ba[2] - mom[2] * Ba[1], mom[2] * Ba[0] - mom[0] * Ba[2], mom[0] * Ba[1] - mom[1] * Ba[0]};
+  double nT = sqrt(T0[0] * T0[0] + T0[1] * T0[1] + T0[2] * T0[2]), Fs = nT / A_;   /* force scale: T / a */
+  for (int self = 1; self >= 0 && !rc; --self) {
+    memset(f, 0, 3 * (size_t)v.n_nodes * sizeof *f);
+    rc = mf_fe3d_mag_maxwell_forces(ms, NULL, self, f);
+    double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+    for (int k = 0; k < v.n_nodes; ++k) {
+      if (!mnode[k]) continue;
+      const double *x = v.xyz + 3 * k, *fk = f + 3 * k;
+      for (int i = 0; i < 3; ++i) F[i] += fk[i];
+      T[0] += x[1] * fk[2] - x[2] * fk[1];
+      T[1] += x[2] * fk[0] - x[0] * fk[2];
+      T[2] += x[0] * fk[1] - x[1] * fk[0];
+    }
+    double eT = sqrt((T[0] - T0[0]) * (T[0] - T0[0]) + (T[1] - T0[1]) * (T[1] - T0[1]) + (T[2] - T0[2]) * (T[2] - T0[2])) / nT;
+    double eF = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) / Fs;
+    printf("rigid spheroid, self = %d: T = (%.4e, %.4e, %.4e) N m against m x B_a = (%.4e, %.4e, %.4e): error %.2e; "
+           "|F| / (|T| / a) = %.2e\n", self, T[0], T[1], T[2], T0[0], T0[1], T0[2], eT, eF);
+    CHECK(eT < 0.01, "self %d: torque within 1 %% of m x B_a (%.3g)", self, eT);
+    CHECK(eF < 0.01, "self %d: net force below 1 %% of |T| / a (%.3g)", self, eF);
+  }
+  mf_fe3d_mag_destroy(&ms);
+  mf_mesh3d_destroy(&mesh);
+  free(mask); free(m); free(f); free(mnode);
+}
+
 int main(int argc, char **argv) {
   const char *what = argc > 1 ? argv[1] : "explore";
   if (strcmp(what, "explore") == 0) return run_explore();
@@ -307,6 +358,7 @@ int main(int argc, char **argv) {
   else if (strcmp(what, "sphere") == 0) run_sphere();
   else if (strcmp(what, "box") == 0) run_box();
   else if (strcmp(what, "ellipsoid") == 0) run_ellipsoid();
+  else if (strcmp(what, "torque") == 0) run_torque();
   else {
     printf("unknown test %s\n", what);
     CHECK(0, "unknown test %s", what);
