@@ -7,6 +7,8 @@
  *              condition), the box rule MF_MAGNET3_BOX_FACTOR
  *   ellipsoid  a prolate spheroid's demagnetising factors against Osborn (1945) / Stoner (1945)
  *   torque     a rigid magnet in a uniform field: Maxwell-stress force ~ 0 and torque m x B_a
+ *   cube       a cube's N = 1/3 (symmetry) and its convergence, limited by the edges
+ *   mesh       the mesher: regions, groups, the curved surface, the volume, refusals
  *   explore    (not a ctest) a table of N against h, box, condition: MAG_SHAPE, MAG_H, MAG_BOX, ...
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
@@ -351,6 +353,78 @@ static void run_torque(void) {
   free(mask); free(m); free(f); free(mnode);
 }
 
+/* the cube: N = 1/3 by symmetry (N_x + N_y + N_z = 1 for any body, the three equal); its field is
+ * singular at the edges, so the rate is bounded below by the edges' (below) rather than 4 */
+static void run_cube(void) {
+  double a[3] = {A_, A_, A_}, N[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3}, ks[3] = {2, 3, 4};
+  mag_row s[3];
+  printf("cube, dipole condition, uniform refinement\n  a/h  nodes   N_x       N_y       N_z       max error  rate\n");
+  for (int k = 0; k < 3; ++k) {
+    int rc = series_row(MF_MAGNET3_BOX, a, 0, ks[k], 1, MF_FE3D_MAG_BC_DIPOLE, &s[k]);
+    CHECK(rc == 0, "mesh a/%g", ks[k]);
+    if (rc) return;
+    double rate = k ? log(err_max(&s[k - 1], N) / err_max(&s[k], N)) / (log((double)s[k].nodes / s[k - 1].nodes) / 3) : NAN;
+    printf("  %3g  %6d  %.6f  %.6f  %.6f  %.3e  %.2f\n", ks[k], s[k].nodes, s[k].N[0], s[k].N[1], s[k].N[2],
+           err_max(&s[k], N), rate);
+    if (k) CHECK(err_max(&s[k], N) < err_max(&s[k - 1], N), "the error falls at refinement %d", k);
+  }
+  /* at least the edges' rate: phi ~ r^(2/3) at an edge of exterior angle 3 pi / 2, so the energy error
+   * (N's) is O(h^(4/3)) asymptotically */
+  double rate = log(err_max(&s[1], N) / err_max(&s[2], N)) / (log((double)s[2].nodes / s[1].nodes) / 3);
+  CHECK(rate > 4.0 / 3.0 - 0.2, "cube: rate %.2f at least the edge singularity's 4/3", rate);
+  CHECK(err_max(&s[2], N) < 0.01, "cube: N within 1 %% at h = a/4 (%.3g)", err_max(&s[2], N));
+}
+
+/* the mesher: regions, groups, the surface's nodes on the exact sphere, the volume, refusals */
+static void run_mesh(void) {
+  double a[3] = {A_, A_, A_}, tm, L = 6 * A_;
+  for (int straight = 0; straight < 2; ++straight) {
+    mf_mesh3d *mesh = NULL;
+    if (build(MF_MAGNET3_SPHERE, a, 0, A_ / 3, straight, &mesh, &tm)) { CHECK(0, "mesh"); return; }
+    mf_mesh3d_data v;
+    mf_mesh3d_view(mesh, &v);
+    int gi = mf_mesh3d_find_group(mesh, "interface"), gb = mf_mesh3d_find_group(mesh, "box");
+    CHECK(mf_mesh3d_find_region(mesh, "magnet") >= 0 && mf_mesh3d_find_region(mesh, "air") >= 0, "regions magnet, air");
+    CHECK(gi >= 0 && gb >= 0 && v.type == MF_ELEM3_TET10, "groups interface, box; TET10");
+    double rdev[2] = {0, 0}, bdev = 0;                                        /* corners, mid-edge nodes */
+    for (int f = 0; f < v.n_faces; ++f)
+      for (int k = 0; k < 6; ++k) {
+        const double *x = v.xyz + 3 * v.face_node[6 * f + k];
+        if (v.face_group[f] == gi) rdev[k >= 3] = fmax(rdev[k >= 3], fabs(sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / A_ - 1));
+        if (v.face_group[f] == gb) bdev = fmax(bdev, fabs(fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2]))) / L - 1));
+      }
+    mf_fe3d_mag *ms = NULL;
+    int *mask = magnet_mask(mesh);
+    double vol = 0, B0[3] = {0, 0, 0};
+    int rc = mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_ZERO, &ms);
+    if (!rc) rc = mf_fe3d_mag_solve(ms, NULL, NULL, B0);
+    if (!rc) rc = mf_fe3d_mag_average(ms, mask, NULL, NULL, &vol);
+    double verr = vol / (4.0 / 3.0 * MF_PI * A_ * A_ * A_) - 1;
+    printf("mesh (%s): %d nodes, %d elements, %d faces; interface corners off the sphere by %.1e, mid-edge nodes by "
+           "%.1e (relative); box faces off the box by %.1e; magnet volume error %+.2e\n",
+           straight ? "straight" : "curved", v.n_nodes, v.n_elements, v.n_faces, rdev[0], rdev[1], bdev, verr);
+    CHECK(rc == 0 && rdev[0] < 1e-9 && bdev < 1e-12, "corners on the sphere and on the box");
+    if (!straight) CHECK(rdev[1] < 1e-9 && fabs(verr) < 1e-3, "curved: mid-edge nodes on the sphere, volume %.2e", verr);
+    else CHECK(rdev[1] > 1e-3 && verr < -1e-2, "straight: mid-edge nodes inside, volume short by %.2e", verr);
+    mf_fe3d_mag_destroy(&ms);
+    free(mask);
+    mf_mesh3d_destroy(&mesh);
+  }
+  mf_mesh3d_magnet_options o;
+  mf_mesh3d *mesh = NULL;
+  memset(&o, 0, sizeof o);
+  o.shape = MF_MAGNET3_ELLIPSOID;
+  o.a[0] = A_; o.a[1] = -A_; o.a[2] = A_;
+  CHECK(mf_mesh3d_build_magnet(&o, &mesh, NULL) == MF_ERR_INPUT &&
+            strstr(mf_error_last()->msg, "semi-axes 1, -1, 1 mm must be positive"), "refused: %s", mf_error_last()->msg);
+  o.a[1] = A_;
+  o.box = 1.05 * A_;
+  o.h = 0.2 * A_;
+  CHECK(mf_mesh3d_build_magnet(&o, &mesh, NULL) == MF_ERR_INPUT && strstr(mf_error_last()->msg, "must hold the magnet"),
+        "refused: %s", mf_error_last()->msg);
+  CHECK(mesh == NULL, "nothing made");
+}
+
 int main(int argc, char **argv) {
   const char *what = argc > 1 ? argv[1] : "explore";
   if (strcmp(what, "explore") == 0) return run_explore();
@@ -359,6 +433,8 @@ int main(int argc, char **argv) {
   else if (strcmp(what, "box") == 0) run_box();
   else if (strcmp(what, "ellipsoid") == 0) run_ellipsoid();
   else if (strcmp(what, "torque") == 0) run_torque();
+  else if (strcmp(what, "cube") == 0) run_cube();
+  else if (strcmp(what, "mesh") == 0) run_mesh();
   else {
     printf("unknown test %s\n", what);
     CHECK(0, "unknown test %s", what);
