@@ -417,6 +417,13 @@ int mf_sparse_solve(mf_sparse *s, int nrhs, double *b, int ldb) {
   B.x = b;
   B.xtype = CHOLMOD_REAL;
   B.dtype = CHOLMOD_DOUBLE;
+  if (s->cur->is_super) {
+    /* cholmod_solve2's supernodal branch allocates Y, then E, and tests the status once: E's
+     * allocation resets it, so a failed Y went on as NULL (a crash under fault injection). Y
+     * is made here with the dimensions it asks for (n x nrhs, real), which it then reuses. */
+    cholmod_ensure_dense(&s->Y, (size_t)s->n, (size_t)nrhs, (size_t)s->n, CHOLMOD_REAL, &s->cc);
+    MF_CHECK(s->Y != NULL && s->cc.status >= CHOLMOD_OK, MF_ERR_MEMORY, "out of memory solving with the %s", s->name);
+  }
   int ok = cholmod_solve2(CHOLMOD_A, s->cur, &B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cc);
   MF_CHECK(ok || s->cc.status != CHOLMOD_OUT_OF_MEMORY, MF_ERR_MEMORY, "out of memory solving with the %s", s->name);
   MF_CHECK(ok, MF_ERR_INTERNAL, "CHOLMOD could not solve with the %s (status %d)", s->name, s->cc.status);

@@ -9,6 +9,7 @@
  *   torque     a rigid magnet in a uniform field: Maxwell-stress force ~ 0 and torque m x B_a
  *   cube       a cube's N = 1/3 (symmetry) and its convergence, limited by the edges
  *   mesh       the mesher: regions, groups, the curved surface, the volume, refusals
+ *   alloc      every allocation of the solver made to fail in turn: a clean error, no leak
  *   explore    (not a ctest) a table of N against h, box, condition: MAG_SHAPE, MAG_H, MAG_BOX, ...
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
@@ -425,6 +426,49 @@ static void run_mesh(void) {
   CHECK(mesh == NULL, "nothing made");
 }
 
+/* every allocation of mf_fe3d_mag_create and of a solve made to fail in turn: MF_ERR_MEMORY (or, where
+ * CHOLMOD recovers on its own, the same potential), nothing leaks */
+static void run_alloc(void) {
+  double a[3] = {A_, A_, A_}, tm, Ba[3] = {0, 0, 0.01}, dz[3] = {0, 0, 1};
+  mf_mesh3d *mesh = NULL;
+  if (build(MF_MAGNET3_SPHERE, a, 4 * A_, A_ / 1.5, 0, &mesh, &tm)) { CHECK(0, "mesh"); return; }
+  mf_mesh3d_data v;
+  mf_mesh3d_view(mesh, &v);
+  int *mask = magnet_mask(mesh);
+  double *m = uniform_m(mask, v.n_elements, dz), *phi0 = malloc((size_t)v.n_nodes * sizeof *phi0);
+  mf_fe3d_mag *ms = NULL;
+  int failures = 0, same = 0, bad = 0;
+  CHECK(mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_DIPOLE, &ms) == 0 && mf_fe3d_mag_solve(ms, NULL, m, Ba) == 0, "reference");
+  memcpy(phi0, mf_fe3d_mag_potential(ms), (size_t)v.n_nodes * sizeof *phi0);
+  mf_fe3d_mag_destroy(&ms);
+  for (int phase = 0; phase < 2 && !bad; ++phase) {
+    long c0 = mf_alloc_count();
+    if (mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_DIPOLE, &ms)) { bad++; break; }
+    if (phase == 1) { c0 = mf_alloc_count(); mf_fe3d_mag_solve(ms, NULL, m, Ba); }
+    long calls = mf_alloc_count() - c0;
+    mf_fe3d_mag_destroy(&ms);
+    for (long k = 1; k <= calls; ++k) {
+      long live0 = mf_alloc_live();
+      int err = phase == 1 ? mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_DIPOLE, &ms) : 0;
+      mf_alloc_fail_after(k);
+      if (phase == 0) err = mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_DIPOLE, &ms);
+      else if (!err) err = mf_fe3d_mag_solve(ms, NULL, m, Ba);
+      mf_alloc_fail_after(0);
+      int equal = !err && ms && (phase == 0 || memcmp(phi0, mf_fe3d_mag_potential(ms), (size_t)v.n_nodes * sizeof *phi0) == 0);
+      if (err == MF_ERR_MEMORY && (phase == 1 || !ms)) failures++;
+      else if (equal) same++;
+      else if (bad++ < 3) printf("phase %d allocation %ld of %ld: error %d (%s)\n", phase, k, calls, err, mf_error_last()->msg);
+      mf_fe3d_mag_destroy(&ms);
+      if (mf_alloc_live() != live0) { bad++; printf("allocation %ld: %ld blocks leak\n", k, mf_alloc_live() - live0); break; }
+    }
+    printf("%s: each of %ld allocations made to fail\n", phase ? "a solve" : "mf_fe3d_mag_create", calls);
+  }
+  printf("allocation failures: %d MF_ERR_MEMORY, %d the same result, %d other\n", failures, same, bad);
+  CHECK(bad == 0 && failures > 0, "allocation failures: %d MF_ERR_MEMORY, %d the same, %d bad", failures, same, bad);
+  free(mask); free(m); free(phi0);
+  mf_mesh3d_destroy(&mesh);
+}
+
 int main(int argc, char **argv) {
   const char *what = argc > 1 ? argv[1] : "explore";
   if (strcmp(what, "explore") == 0) return run_explore();
@@ -435,6 +479,7 @@ int main(int argc, char **argv) {
   else if (strcmp(what, "torque") == 0) run_torque();
   else if (strcmp(what, "cube") == 0) run_cube();
   else if (strcmp(what, "mesh") == 0) run_mesh();
+  else if (strcmp(what, "alloc") == 0) run_alloc();
   else {
     printf("unknown test %s\n", what);
     CHECK(0, "unknown test %s", what);
