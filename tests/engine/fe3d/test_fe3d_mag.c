@@ -9,6 +9,7 @@
  *   torque     a rigid magnet in a uniform field: Maxwell-stress force ~ 0 and torque m x B_a
  *   cube       a cube's N = 1/3 (symmetry) and its convergence, limited by the edges
  *   mesh       the mesher: regions, groups, the curved surface, the volume, refusals
+ *   motion     a rigid motion of the configuration rotates the field; an inverted element is refused
  *   alloc      every allocation of the solver made to fail in turn: a clean error, no leak
  *   explore    (not a ctest) a table of N against h, box, condition: MAG_SHAPE, MAG_H, MAG_BOX, ...
  * SPDX-License-Identifier: GPL-3.0-or-later */
@@ -469,6 +470,70 @@ static void run_alloc(void) {
   mf_mesh3d_destroy(&mesh);
 }
 
+/* the configuration path (mf_fe3d_mag_solve with xyz): a rigid motion x -> R x + t of the mesh, with M
+ * and B_a rotated, rotates H at every quadrature point (the discrete problem is equivariant: to
+ * round-off), and an inverted element of a configuration is refused with its number */
+static void run_motion(void) {
+  double a[3] = {A_ / 2, A_ / 2, A_}, tm, Ba[3] = {0.02, -0.01, 0.03}, d[3] = {0.6, 0.0, 0.8};
+  mf_mesh3d *mesh = NULL;
+  if (build(MF_MAGNET3_ELLIPSOID, a, 0, A_ / 4, 0, &mesh, &tm)) { CHECK(0, "mesh"); return; }
+  mf_mesh3d_data v;
+  mf_mesh3d_view(mesh, &v);
+  int nq = mf_fe3d_mag_n_qp(), *mask = magnet_mask(mesh);
+  double c1 = cos(0.7), s1 = sin(0.7), c2 = cos(-1.1), s2 = sin(-1.1);
+  double Rz[9] = {c1, -s1, 0, s1, c1, 0, 0, 0, 1}, Rx[9] = {1, 0, 0, 0, c2, -s2, 0, s2, c2}, R[9] = {0};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) R[3 * i + j] += Rz[3 * i + k] * Rx[3 * k + j];
+  double t[3] = {3e-3, -1e-3, 2e-3}, dr[3] = {0, 0, 0}, Bar[3] = {0, 0, 0};
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) { dr[i] += R[3 * i + k] * d[k]; Bar[i] += R[3 * i + k] * Ba[k]; }
+  double *x = malloc(3 * (size_t)v.n_nodes * sizeof *x), *m0 = uniform_m(mask, v.n_elements, d);
+  double *mr = uniform_m(mask, v.n_elements, dr), *H0 = malloc(3 * (size_t)v.n_elements * nq * sizeof *H0);
+  for (int bc = 0; bc < 2; ++bc) {
+    for (int k = 0; k < v.n_nodes; ++k)
+      for (int i = 0; i < 3; ++i) {
+        x[3 * k + i] = t[i];
+        for (int j = 0; j < 3; ++j) x[3 * k + i] += R[3 * i + j] * v.xyz[3 * k + j];
+      }
+    mf_fe3d_mag *ms = NULL;
+    int rc = mf_fe3d_mag_create(mesh, (mf_fe3d_mag_bc)bc, &ms);
+    if (!rc) rc = mf_fe3d_mag_solve(ms, NULL, m0, Ba);
+    for (int e = 0; e < v.n_elements && !rc; ++e)
+      for (int q = 0; q < nq; ++q) mf_fe3d_mag_field_qp(ms, e, q, H0 + 3 * ((size_t)e * nq + q), NULL, NULL);
+    if (!rc) rc = mf_fe3d_mag_solve(ms, x, mr, Bar);
+    CHECK(rc == 0, "solves: %s", mf_error_last()->msg);
+    double dev = 0, hmax = 0;
+    for (int e = 0; e < v.n_elements && !rc; ++e)
+      for (int q = 0; q < nq; ++q) {
+        double H[3], RH[3] = {0, 0, 0};
+        const double *h0 = H0 + 3 * ((size_t)e * nq + q);
+        mf_fe3d_mag_field_qp(ms, e, q, H, NULL, NULL);
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 3; ++k) RH[i] += R[3 * i + k] * h0[k];
+        for (int i = 0; i < 3; ++i) { dev = fmax(dev, fabs(H[i] - RH[i])); hmax = fmax(hmax, fabs(RH[i])); }
+      }
+    printf("rigid motion, bc %d: max |H(R x + t) - R H(x)| / max |H| = %.1e\n", bc, dev / hmax);
+    CHECK(!rc && dev < 1e-9 * hmax, "bc %d: the field rotates with the configuration (%.3g)", bc, dev / hmax);
+    /* an element turned inside out: its fourth corner moved through the opposite face */
+    if (!rc) {
+      const int *en = v.elem_node + 10 * 0;
+      memcpy(x, v.xyz, 3 * (size_t)v.n_nodes * sizeof *x);
+      for (int i = 0; i < 3; ++i) {
+        double c = (v.xyz[3 * en[0] + i] + v.xyz[3 * en[1] + i] + v.xyz[3 * en[2] + i]) / 3;
+        x[3 * en[3] + i] = 2 * c - v.xyz[3 * en[3] + i];
+      }
+      rc = mf_fe3d_mag_solve(ms, x, m0, Ba);
+      CHECK(rc == MF_ERR_SOLVER && strstr(mf_error_last()->msg, "element 1 is inverted in the configuration"),
+            "inverted element refused: %s", mf_error_last()->msg);
+      CHECK(mf_fe3d_mag_average(ms, NULL, NULL, NULL, NULL) == MF_ERR_USAGE, "no field after a failed solve");
+    }
+    mf_fe3d_mag_destroy(&ms);
+  }
+  free(x); free(m0); free(mr); free(H0); free(mask);
+  mf_mesh3d_destroy(&mesh);
+}
+
 int main(int argc, char **argv) {
   const char *what = argc > 1 ? argv[1] : "explore";
   if (strcmp(what, "explore") == 0) return run_explore();
@@ -480,6 +545,7 @@ int main(int argc, char **argv) {
   else if (strcmp(what, "cube") == 0) run_cube();
   else if (strcmp(what, "mesh") == 0) run_mesh();
   else if (strcmp(what, "alloc") == 0) run_alloc();
+  else if (strcmp(what, "motion") == 0) run_motion();
   else {
     printf("unknown test %s\n", what);
     CHECK(0, "unknown test %s", what);
