@@ -295,15 +295,13 @@ static int magnet_options(const mf_mesh3d_magnet_options *in, mf_mesh3d_magnet_o
   MF_CHECK(o->a[0] > 0 && o->a[1] > 0 && o->a[2] > 0, MF_ERR_INPUT,
            "mesh3d magnet: semi-axes %g, %g, %g mm must be positive", o->a[0] * 1e3, o->a[1] * 1e3, o->a[2] * 1e3);
   double amax = fmax(o->a[0], fmax(o->a[1], o->a[2])), amin = fmin(o->a[0], fmin(o->a[1], o->a[2]));
-  double reach = o->shape == MF_MAGNET3_BOX ? sqrt(o->a[0] * o->a[0] + o->a[1] * o->a[1] + o->a[2] * o->a[2]) : amax;
   if (o->box <= 0) o->box = MF_MAGNET3_BOX_FACTOR * amax;
   if (o->h <= 0) o->h = amin / 3;
   if (o->grading <= 0) o->grading = 0.4;
   if (o->h_max <= 0) o->h_max = o->box / 3;
   o->h_max = fmax(o->h_max, o->h);
-  MF_CHECK(o->box >= amax + o->h && (o->shape != MF_MAGNET3_BOX || o->box > fmax(o->a[0], fmax(o->a[1], o->a[2]))),
-           MF_ERR_INPUT, "mesh3d magnet: the air box (half-edge %g mm) must hold the magnet (reach %g mm) with a margin of "
-           "the element size %g mm", o->box * 1e3, reach * 1e3, o->h * 1e3);
+  MF_CHECK(o->box >= amax + o->h, MF_ERR_INPUT, "mesh3d magnet: the air box (half-edge %g mm) must hold the magnet "
+           "(largest semi-axis %g mm) with a margin of the element size %g mm", o->box * 1e3, amax * 1e3, o->h * 1e3);
   return 0;
 }
 

@@ -62,8 +62,8 @@ int mf_fe3d_mag_field_qp(const mf_fe3d_mag *ms, int e, int q, double H[3], doubl
  *  volume mean of its quadrature values (exact for a magnetization uniform in the element). */
 int mf_fe3d_mag_field(const mf_fe3d_mag *ms, int e, const double xi[3], double H[3], double B[3], double x[3]);
 /** Element containing point x [3] of the configuration of the last solve and its local
- *  coordinates xi [3] (Newton on the isoparametric map from the straight-sided guess); -1 when
- *  no element holds it. */
+ *  coordinates xi [3] (Newton on the isoparametric map from the straight-sided guess; a linear
+ *  search over the elements); -1 when no element holds it. */
 int mf_fe3d_mag_locate(const mf_fe3d_mag *ms, const double x[3], double xi[3]);
 /** Volume means over the elements with emask[e] != 0 (NULL: all) of H [3] (A/m) and B [3] (T)
  *  and their volume *vol (m^3); any output may be NULL. Needs a solved state. */
@@ -73,7 +73,8 @@ int mf_fe3d_mag_average(const mf_fe3d_mag *ms, const int *emask, double H[3], do
  *  stress, f_a = - int sigma_s grad N_a dV over the elements with emask[e] != 0 (NULL: all), as
  *  mf_ms_maxwell_forces in 2D: sigma_s = sigma(B_a) + (1/mu0)(B_a (x) b + b (x) B_a - (B_a.b) I)
  *  + s sigma(b), b = B - B_a, sigma(B) = (1/mu0)(B (x) B - |B|^2 I / 2), s = self (1 the full
- *  stress, 0 the interaction with the applied field only). Summed over the nodes of a body, the
+ *  stress, 0 the interaction with the applied field only); the uniform sigma(B_a) is left out (it
+ *  drops out at every node off the box). Summed over the nodes of a body, the
  *  force on it (the flux of sigma through the layer of air elements around it); x_a x f_a summed,
  *  the torque. Needs a solved state. */
 int mf_fe3d_mag_maxwell_forces(const mf_fe3d_mag *ms, const int *emask, double self, double *f);
