@@ -42,6 +42,7 @@ typedef struct {
   size_t max_tag;
   int *en, *er, ne, cap_e;       /* elements, regions */
   int *fn, *fg, nf, cap_f;       /* faces, groups */
+  int n_straightened;            /* curved elements made less curved (uncurve_bad) */
 } jobm;
 
 static void jm_free(jobm *j) {
@@ -168,9 +169,11 @@ static int gm_generate(jobm *j) {
   GM_OK(GM(OptionSetNumber)("Mesh.SecondOrderLinear", j->o.straight ? 1 : 0, IERRM));
   GM_OK(GM(ModelMeshGenerate)(3, IERRM));
   GM_OK(GM(ModelMeshSetOrder)(2, IERRM));
-  if (!j->o.straight) {                          /* untangle the curved elements at the surface */
-    GM_OK(GM(OptionSetNumber)("Mesh.HighOrderOptimize", 2, IERRM));
-    GM_OK(GM(ModelMeshOptimize)("HighOrder", 0, 1, NULL, 0, IERRM));
+  if (!j->o.straight) {
+    /* gmsh's fast high-order optimizer first; that it misses its target is no error (uncurve_bad
+     * repairs what it leaves) */
+    int ierr2 = 0;
+    GM(ModelMeshOptimize)("HighOrder", 0, 1, NULL, 0, &ierr2);
   }
 done:
   return err;
@@ -223,15 +226,90 @@ done:
   return err;
 }
 
+/* TET10 edges in gmsh's order (nodes 4-9) */
+static const int tet10_edge[6][2] = {{0, 1}, {1, 2}, {2, 0}, {3, 0}, {3, 2}, {3, 1}};
+
+/* det(dx/dxi) of the TET10 with nodes en at barycentric point L [4] */
+static double tet10_det(const double *xyz, const int *en, const double L[4]) {
+  static const double dL[4][3] = {{-1, -1, -1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  double J[9] = {0};
+  for (int a = 0; a < 10; ++a) {
+    double g[3];
+    if (a < 4)
+      for (int b = 0; b < 3; ++b) g[b] = (4 * L[a] - 1) * dL[a][b];                 /* N = L (2 L - 1) */
+    else {
+      int p = tet10_edge[a - 4][0], q = tet10_edge[a - 4][1];
+      for (int b = 0; b < 3; ++b) g[b] = 4 * (L[p] * dL[q][b] + L[q] * dL[p][b]);  /* N = 4 L_p L_q */
+    }
+    const double *x = xyz + 3 * en[a];
+    for (int i = 0; i < 3; ++i)
+      for (int b = 0; b < 3; ++b) J[3 * i + b] += x[i] * g[b];
+  }
+  return J[0] * (J[4] * J[8] - J[5] * J[7]) - J[1] * (J[3] * J[8] - J[5] * J[6]) + J[2] * (J[3] * J[7] - J[4] * J[6]);
+}
+
+/* the smallest det J over the nodes, the faces' and the element's centroids, over the straight
+ * element's (the scaled Jacobian, 1 for a straight tetrahedron) */
+static double tet10_scaled_jacobian(const double *xyz, const int *en) {
+  static const double pts[15][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1},
+                                    {.5, .5, 0, 0}, {0, .5, .5, 0}, {.5, 0, .5, 0}, {.5, 0, 0, .5}, {0, 0, .5, .5}, {0, .5, 0, .5},
+                                    {0, 1. / 3, 1. / 3, 1. / 3}, {1. / 3, 0, 1. / 3, 1. / 3}, {1. / 3, 1. / 3, 0, 1. / 3},
+                                    {1. / 3, 1. / 3, 1. / 3, 0}, {.25, .25, .25, .25}};
+  const double *p0 = xyz + 3 * en[0];
+  double A[9];
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) A[3 * i + j] = xyz[3 * en[j + 1] + i] - p0[i];
+  double d0 = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) + A[2] * (A[3] * A[7] - A[4] * A[6]);
+  double m = INFINITY;
+  for (int k = 0; k < 15; ++k) m = fmin(m, tet10_det(xyz, en, pts[k]));
+  return d0 > 0 ? m / d0 : -1.0;
+}
+
+/* Curved elements whose Jacobian nearly vanishes (a thin element at the curved surface) are made
+ * less curved: their mid-edge nodes moved towards the edges' midpoints, x = m + t (x_gmsh - m), t
+ * halved from 1/2 until the element is valid, t = 0 (straight) at the end. The nodes are shared, so
+ * the mesh stays conforming and the neighbours change with them (hence three passes); the surface
+ * is then approximated less closely there. *n the elements changed. */
+#define CURVED_MIN_JACOBIAN 0.02
+static void uncurve_bad(double *xyz, const double *orig, const int *en, int ne, int *n) {
+  static const double ts[5] = {0.5, 0.25, 0.125, 0.0625, 0.0};
+  *n = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    int changed = 0;
+    for (int e = 0; e < ne; ++e) {
+      const int *n10 = en + 10 * e;
+      if (tet10_scaled_jacobian(xyz, n10) >= CURVED_MIN_JACOBIAN) continue;
+      for (int it = 0; it < 5; ++it) {
+        for (int k = 0; k < 6; ++k) {
+          int mid = n10[4 + k];
+          for (int i = 0; i < 3; ++i) {
+            double m = 0.5 * (xyz[3 * n10[tet10_edge[k][0]] + i] + xyz[3 * n10[tet10_edge[k][1]] + i]);
+            xyz[3 * mid + i] = m + ts[it] * (orig[3 * mid + i] - m);
+          }
+        }
+        if (tet10_scaled_jacobian(xyz, n10) >= CURVED_MIN_JACOBIAN) break;
+      }
+      changed++;
+    }
+    *n += changed;
+    if (!changed) break;
+  }
+}
+
 /* the mesh from gmsh's (nodes in m) */
 static int gm_make(jobm *j, mf_mesh3d **out) {
   int err = 0;
-  double *xyz = NULL;
+  double *xyz = NULL, *orig = NULL;
   for (int v = 0; v < 2; ++v) MF_CALL_GOTO(gm_collect(j, 11, 10, j->vol[v], v, &j->en, &j->er, &j->ne, &j->cap_e));
   for (int s = 0; s < j->nsrf; ++s)
     MF_CALL_GOTO(gm_collect(j, 9, 6, j->srf[s], j->srf_group[s], &j->fn, &j->fg, &j->nf, &j->cap_f));
   MF_MALLOC_GOTO(xyz, 3 * j->n_ntags, double);
   for (size_t k = 0; k < 3 * j->n_ntags; ++k) xyz[k] = j->coord[k] / MM;
+  if (!j->o.straight) {
+    MF_MALLOC_GOTO(orig, 3 * j->n_ntags, double);
+    memcpy(orig, xyz, 3 * j->n_ntags * sizeof *orig);
+    uncurve_bad(xyz, orig, j->en, j->ne, &j->n_straightened);
+  }
   const char *rn[2] = {"magnet", "air"}, *gn[2] = {"interface", "box"};
   mf_mesh3d_data d;
   memset(&d, 0, sizeof d);
@@ -253,6 +331,7 @@ static int gm_make(jobm *j, mf_mesh3d **out) {
   MF_CALL_GOTO(mf_mesh3d_create(&d, out));
 done:
   mf_free(xyz);
+  mf_free(orig);
   return err;
 }
 
@@ -277,6 +356,7 @@ static int generate_magnet(void *arg, mf_mesh3d **out, mf_mesh3d_info *info) {
   info->h = j->o.h;
   info->thinnest = 2 * fmin(j->o.a[0], fmin(j->o.a[1], j->o.a[2]));
   info->volumes = 2;
+  info->straightened = j->n_straightened;
 done:
   jm_free(j);
   if (up) {

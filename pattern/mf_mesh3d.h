@@ -83,6 +83,7 @@ typedef struct {
   double seconds;    /**< wall time */
   double h_crease;   /**< m, sheets: the in-plane size in and near the crease strips */
   int levels;        /**< sheets: node levels through the thickness (2 per quadratic layer + 1) */
+  int straightened;  /**< a magnet's mesh (mf_mesh3d_magnet.h): curved elements made less curved */
 } mf_mesh3d_info;
 
 /** Mesh a strip pattern in 3D (a sheet pattern: mf_mesh3d_build_sheet) (its width the pattern's strip width; patches across the whole

@@ -36,7 +36,9 @@ typedef struct {
   double grading;   /**< growth of the size with the distance d from the magnet, h + grading d (0: 0.4) */
   double h_max;     /**< m: the largest size, in the air far out (0: L / 3) */
   int straight;     /**< 1: straight-sided elements (mid-edge nodes at the edges' midpoints); 0 (default):
-                         curved, the mid-edge nodes of the magnet's surface on the exact surface */
+                         curved, the mid-edge nodes of the magnet's surface on the exact surface, except
+                         in the elements whose scaled Jacobian would fall below 0.02 (made less curved,
+                         their mid-edge nodes moved towards the chords, info->straightened) */
 } mf_mesh3d_magnet_options;
 
 /** Mesh the magnet and its air box. MF_ERR_INPUT for non-positive semi-axes or a box that does not

@@ -5,7 +5,7 @@
  *              error at the default mesh and its convergence rate over three meshes
  *   box        the air box's truncation error: the sphere's N as the box grows (phi = 0 and the dipole
  *              condition), the box rule MF_MAGNET3_BOX_FACTOR
- *   ellipsoid  a prolate spheroid's demagnetising factors against Osborn (1945) / Stoner (1945)
+ *   ellipsoid  spheroids' demagnetising factors (prolate c/a = 2, 4; oblate 1/2) against Osborn (1945) / Stoner (1945)
  *   torque     a rigid magnet in a uniform field: Maxwell-stress force ~ 0 and torque m x B_a
  *   cube       a cube's N = 1/3 (symmetry) and its convergence, limited by the edges
  *   mesh       the mesher: regions, groups, the curved surface, the volume, refusals
@@ -36,6 +36,7 @@ typedef struct {
 
 static double now(void) { return mf_clock_seconds(); }
 
+static int last_straightened = -1;   /* of the last mesh built */
 static double g_scale = 0;   /* > 0: grading and h_max scale with h (h / (amin g_scale)) */
 
 static int build(int shape, const double a[3], double box, double h, int straight, mf_mesh3d **mesh, double *tm) {
@@ -52,8 +53,10 @@ static int build(int shape, const double a[3], double box, double h, int straigh
   o.h = h;
   o.straight = straight;
   double t0 = now();
-  int rc = mf_mesh3d_build_magnet(&o, mesh, NULL);
+  mf_mesh3d_info info;
+  int rc = mf_mesh3d_build_magnet(&o, mesh, &info);
   *tm = now() - t0;
+  last_straightened = rc ? -1 : info.straightened;
   if (rc) printf("mesh: %s\n", mf_error_last()->msg);
   return rc;
 }
@@ -123,6 +126,17 @@ static double n_prolate(double c_over_a) {
   return (1 - e * e) / (e * e * e) * (atanh(e) - e);
 }
 
+/* the demagnetising factor of an oblate spheroid along its short axis c (c/a < 1) */
+static double n_oblate(double c_over_a) {
+  double q = sqrt(1.0 / (c_over_a * c_over_a) - 1.0);
+  return (1 + q * q) / (q * q * q) * (q - atan(q));
+}
+
+/* along the symmetry axis of a spheroid of axis ratio c/a (1: the sphere's 1/3) */
+static double n_spheroid(double c_over_a) {
+  return c_over_a > 1 ? n_prolate(c_over_a) : c_over_a < 1 ? n_oblate(c_over_a) : 1.0 / 3.0;
+}
+
 static double envd(const char *k, double d) {
   const char *s = getenv(k);
   return s ? atof(s) : d;
@@ -148,10 +162,10 @@ static int run_explore(void) {
   double a[3] = {A_, A_, A_};
   if (shape == MF_MAGNET3_ELLIPSOID) { a[0] = a[1] = A_ / ratio; }
   double amin = fmin(a[0], a[2]);
-  double Nz = shape == MF_MAGNET3_ELLIPSOID ? n_prolate(ratio) : 1.0 / 3.0, Nx = (1 - Nz) / 2;
+  double Nz = shape == MF_MAGNET3_ELLIPSOID ? n_spheroid(ratio) : 1.0 / 3.0, Nx = (1 - Nz) / 2;
   if (shape == MF_MAGNET3_BOX) Nz = Nx = 1.0 / 3.0;
   printf("shape %d bc %d straight %d box %g x a, exact N = %.6f, %.6f\n", shape, bc, straight, boxf, Nx, Nz);
-  printf("  amin/h   nodes    elems   Nx          Nz          err_x      err_z      maxdev   vol err   mesh s  solve s\n");
+  printf("  amin/h   nodes    elems   Nx          Nz          err_x      err_z      maxdev   vol err   mesh s  solve s  straight\n");
   for (int k = 0; k < nh; ++k) {
     mf_mesh3d *mesh = NULL;
     mag_row r;
@@ -160,8 +174,8 @@ static int run_explore(void) {
     if (measure(mesh, (mf_fe3d_mag_bc)bc, &r)) return 1;
     double vex = 4.0 / 3.0 * MF_PI * a[0] * a[1] * a[2];
     if (shape == MF_MAGNET3_BOX) vex = 8 * a[0] * a[1] * a[2];
-    printf("  %5.2f  %7d  %7d  %.7f  %.7f  %+.2e  %+.2e  %.2e  %+.1e  %6.2f  %6.2f\n", hlist[k], r.nodes, r.elems, r.N[0],
-           r.N[2], r.N[0] / Nx - 1, r.N[2] / Nz - 1, r.maxdev, r.vol / vex - 1, r.t_mesh, r.t_solve);
+    printf("  %5.2f  %7d  %7d  %.7f  %.7f  %+.2e  %+.2e  %.2e  %+.1e  %6.2f  %6.2f  %d\n", hlist[k], r.nodes, r.elems, r.N[0],
+           r.N[2], r.N[0] / Nx - 1, r.N[2] / Nz - 1, r.maxdev, r.vol / vex - 1, r.t_mesh, r.t_solve, last_straightened);
     mf_mesh3d_destroy(&mesh);
   }
   return 0;
@@ -302,6 +316,19 @@ static void run_ellipsoid(void) {
   printf("  box 9c: N = %.6f %.6f %.6f (change from 6c %.2e)\n", b.N[0], b.N[1], b.N[2], fabs(b.N[2] / d.N[2] - 1));
   CHECK(err_max(&d, N) < 0.01, "spheroid: N within 1 %% of the closed form at the default mesh (%.3g)", err_max(&d, N));
   CHECK(fabs(b.N[2] / d.N[2] - 1) < 3e-3, "spheroid: box 6c to 9c changes N_c by %.2e (< 0.3 %%)", fabs(b.N[2] / d.N[2] - 1));
+  /* a longer prolate one (c/a = 4) and an oblate one (c/a = 1/2: a = 2 mm, c = 1 mm), default meshes */
+  double ratios[2] = {4.0, 0.5};
+  for (int k = 0; k < 2; ++k) {
+    double r = ratios[k], ak[3] = {A_ / r, A_ / r, A_}, nz = n_spheroid(r), Nk[3] = {0.5 * (1 - nz), 0.5 * (1 - nz), nz};
+    mag_row e;
+    rc = series_row(MF_MAGNET3_ELLIPSOID, ak, 0, 3, 0, MF_FE3D_MAG_BC_DIPOLE, &e);
+    CHECK(rc == 0, "spheroid c/a = %g", r);
+    if (rc) return;
+    printf("%s spheroid c/a = %g (N_c = %.6f, N_a = %.6f), default mesh: %d nodes, N = %.6f %.6f %.6f, errors %+.2e "
+           "%+.2e %+.2e\n", r > 1 ? "prolate" : "oblate", r, nz, Nk[0], e.nodes, e.N[0], e.N[1], e.N[2], e.N[0] / Nk[0] - 1,
+           e.N[1] / Nk[1] - 1, e.N[2] / nz - 1);
+    CHECK(err_max(&e, Nk) < 0.01, "spheroid c/a = %g: N within 1 %% at the default mesh (%.3g)", r, err_max(&e, Nk));
+  }
 }
 
 /* a rigid spheroid (c/a = 2), M at 30 deg to its axis, in B_a = 50 mT across it: the Maxwell-stress force
