@@ -165,8 +165,8 @@ static int mag_moment(mf_fe3d_mag *ms, const double *m) {
       double w = ms->q[q][3] * det, a = sqrt(mq[0] * mq[0] + mq[1] * mq[1] + mq[2] * mq[2]);
       MF_CHECK(isfinite(a), MF_ERR_USAGE, "mf_fe3d_mag_solve: magnetization of element %d at point %d is not finite",
                e + 1, q);
-      for (int a2 = 0; a2 < FE3D_NN; ++a2)
-        for (int i = 0; i < 3; ++i) xq[i] += N[a2] * ms->x[3 * en[a2] + i];
+      for (int b = 0; b < FE3D_NN; ++b)
+        for (int i = 0; i < 3; ++i) xq[i] += N[b] * ms->x[3 * en[b] + i];
       vol += w;
       for (int i = 0; i < 3; ++i) { me[i] += mq[i] * w; c[i] += a * w * xq[i]; }
       wsum += a * w;
@@ -279,12 +279,12 @@ static int field_at(const mf_fe3d_mag *ms, int e, const double xi[3], const doub
 }
 
 int mf_fe3d_mag_field_qp(const mf_fe3d_mag *ms, int e, int q, double H[3], double B[3], double x[3]) {
-  if (!ms || e < 0 || e >= ms->n_elem || q < 0 || q >= FE3D_NQ) return -1;
+  if (!ms || !ms->solved || e < 0 || e >= ms->n_elem || q < 0 || q >= FE3D_NQ) return -1;
   return field_at(ms, e, ms->q[q], ms->m + 3 * ((size_t)e * FE3D_NQ + (size_t)q), H, B, x);
 }
 
 int mf_fe3d_mag_field(const mf_fe3d_mag *ms, int e, const double xi[3], double H[3], double B[3], double x[3]) {
-  if (!ms || e < 0 || e >= ms->n_elem) return -1;
+  if (!ms || !ms->solved || e < 0 || e >= ms->n_elem) return -1;
   return field_at(ms, e, xi, ms->mel + 3 * e, H, B, x);
 }
 

@@ -56,7 +56,8 @@ const double *mf_fe3d_mag_potential(const mf_fe3d_mag *ms);
 
 /** Fields at quadrature point q of element e on the configuration of the last solve: H [3]
  *  (A/m), B [3] = mu0 (H + M) (T) with M the magnetization given at that point, x [3] (m) its
- *  position; any output may be NULL. 0, or -1 on a degenerate element. */
+ *  position; any output may be NULL. 0, or -1 on a degenerate element, an index out of range or
+ *  no solved field (a failed last solve). */
 int mf_fe3d_mag_field_qp(const mf_fe3d_mag *ms, int e, int q, double H[3], double B[3], double x[3]);
 /** Fields at local point xi [3] of element e, as mf_fe3d_mag_field_qp, with M the element's
  *  volume mean of its quadrature values (exact for a magnetization uniform in the element). */
