@@ -3,6 +3,7 @@
  *   empty      M = 0 in a box: the uniform applied field, exactly (phi = 0 is the exact discrete solution)
  *   sphere     a uniformly magnetized sphere: interior H = -M/3 (demagnetising factor 1/3), the
  *              error at the default mesh and its convergence rate over three meshes
+ *   exterior   outside the sphere, the dipole field of its moment
  *   box        the air box's truncation error: the sphere's N as the box grows (phi = 0 and the dipole
  *              condition), the box rule MF_MAGNET3_BOX_FACTOR
  *   ellipsoid  spheroids' demagnetising factors (prolate c/a = 2, 4; oblate 1/2) against Osborn (1945) / Stoner (1945)
@@ -42,6 +43,7 @@ static double g_scale = 0;   /* > 0: grading and h_max scale with h (h / (amin g
 static int build(int shape, const double a[3], double box, double h, int straight, mf_mesh3d **mesh, double *tm) {
   mf_mesh3d_magnet_options o;
   memset(&o, 0, sizeof o);
+  if (getenv("MAG_GRADING")) o.grading = atof(getenv("MAG_GRADING"));
   if (g_scale > 0) {
     double amin = fmin(a[0], fmin(a[1], a[2])), s = h / (amin / g_scale);
     o.grading = 0.4 * s;
@@ -272,6 +274,64 @@ static void run_sphere(void) {
    * exact boundary data), whose error is |phi - phi_h|^2_H1 = O(h^2p), p = 2 (curved P2 elements) */
   double rate = log(err_max(&s[1], N) / err_max(&s[2], N)) / (log((double)s[2].nodes / s[1].nodes) / 3);
   CHECK(fabs(rate - 4.0) < 0.6, "sphere: convergence rate %.2f of N (expected 4)", rate);
+}
+
+/* rms over 40 located points of each radius (1.5 a, 2 a, 3 a) of |B - B_dip| / (mu0 m / (2 pi r^3)) (the
+ * dipole's largest |B| at r), B_dip = mu0 (3 (m.n) n - m) / (4 pi r^3), m = M V of the exact sphere */
+static int exterior_errors(const mf_mesh3d *mesh, double err[3], int *nodes) {
+  double dz[3] = {0, 0, 1}, B0[3] = {0, 0, 0}, radii[3] = {1.5, 2, 3};
+  mf_mesh3d_data v;
+  mf_mesh3d_view(mesh, &v);
+  *nodes = v.n_nodes;
+  int *mask = magnet_mask(mesh), found = 0;
+  double *m = uniform_m(mask, v.n_elements, dz);
+  mf_fe3d_mag *ms = NULL;
+  int rc = mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_DIPOLE, &ms);
+  if (!rc) rc = mf_fe3d_mag_solve(ms, NULL, m, B0);
+  double mz = M0 * 4.0 / 3.0 * MF_PI * A_ * A_ * A_;
+  for (int k = 0; k < 3 && !rc; ++k) {
+    double r = radii[k] * A_, c = MF_MU0 * mz / (4 * MF_PI * r * r * r), sum = 0;
+    srand(11 + k);
+    for (int p = 0; p < 40; ++p) {
+      double n[3], nn = 0, xi[3], B[3], de = 0;
+      for (int i = 0; i < 3; ++i) { n[i] = 2.0 * rand() / RAND_MAX - 1.0; nn += n[i] * n[i]; }
+      for (int i = 0; i < 3; ++i) n[i] /= sqrt(nn);
+      double x[3] = {r * n[0], r * n[1], r * n[2]};
+      int e = mf_fe3d_mag_locate(ms, x, xi);
+      if (e < 0 || mf_fe3d_mag_field(ms, e, xi, NULL, B, NULL)) continue;
+      found++;
+      for (int i = 0; i < 3; ++i) de += pow(B[i] - c * (3 * n[2] * n[i] - dz[i]), 2);
+      sum += de / (4 * c * c);
+    }
+    err[k] = sqrt(sum / 40);
+  }
+  if (rc) printf("solve: %s\n", mf_error_last()->msg);
+  mf_fe3d_mag_destroy(&ms);
+  free(mask); free(m);
+  return rc ? rc : found == 120 ? 0 : -1;
+}
+
+/* outside the sphere: the field is the dipole's; its error over a uniform refinement */
+static void run_exterior(void) {
+  double a[3] = {A_, A_, A_}, ks[3] = {3, 4.5, 6}, err[3][3], tm;
+  int nodes[3];
+  printf("sphere, outside: rms |B - B_dipole| / max |B_dipole| at r = 1.5, 2, 3 a (uniform refinement)\n");
+  for (int k = 0; k < 3; ++k) {
+    mf_mesh3d *mesh = NULL;
+    g_scale = 3.0;
+    int rc = build(MF_MAGNET3_SPHERE, a, 0, A_ / ks[k], 0, &mesh, &tm);
+    g_scale = 0;
+    if (!rc) rc = exterior_errors(mesh, err[k], &nodes[k]);
+    mf_mesh3d_destroy(&mesh);
+    CHECK(rc == 0, "a/%g: every point located and solved", ks[k]);
+    if (rc) return;
+    printf("  a/%-3g %6d nodes: %.2e %.2e %.2e\n", ks[k], nodes[k], err[k][0], err[k][1], err[k][2]);
+  }
+  for (int r = 0; r < 3; ++r) {
+    double rate = log(err[0][r] / err[2][r]) / log(ks[2] / ks[0]);
+    printf("  rate at r = %g a: %.2f (expected 2: the P1 gradient of P2)\n", r == 0 ? 1.5 : r == 1 ? 2.0 : 3.0, rate);
+    CHECK(fabs(rate - 2.0) < 0.6, "exterior field rate %.2f (expected 2)", rate);
+  }
 }
 
 /* the box: the truncation error of phi = 0 on the walls, isolated on each mesh against the dipole
@@ -567,6 +627,7 @@ int main(int argc, char **argv) {
   else if (strcmp(what, "empty") == 0) run_empty();
   else if (strcmp(what, "sphere") == 0) run_sphere();
   else if (strcmp(what, "box") == 0) run_box();
+  else if (strcmp(what, "exterior") == 0) run_exterior();
   else if (strcmp(what, "ellipsoid") == 0) run_ellipsoid();
   else if (strcmp(what, "torque") == 0) run_torque();
   else if (strcmp(what, "cube") == 0) run_cube();
