@@ -401,7 +401,7 @@ static void run_torque(void) {
   mf_fe3d_mag *ms = NULL;
   double *m = NULL, *f = NULL;
   int *mask = NULL;
-  if (build(MF_MAGNET3_ELLIPSOID, a, 0, a[0] / 3, 0, &mesh, &tm)) { CHECK(0, "mesh"); return; }
+  if (build(MF_MAGNET3_ELLIPSOID, a, 0, a[0] / envd("MAG_K", 3), 0, &mesh, &tm)) { CHECK(0, "mesh"); return; }
   mf_mesh3d_data v;
   mf_mesh3d_view(mesh, &v);
   mask = magnet_mask(mesh);
