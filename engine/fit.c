@@ -236,11 +236,19 @@ static const char *not_predicted(const mf_model *m, const char *name, char *why,
   return NULL;
 }
 
+/* whether column j has a value in any row (an all-empty column observes nothing: simulate's own
+ * output for a sheet carries the strip's tip columns empty) */
+static int column_observed(const mf_table *rec, int j) {
+  for (int i = 0; i < rec->n_rows; ++i)
+    if (isfinite(mf_table_get(rec, i, j))) return 1;
+  return 0;
+}
+
 int mf_recording_check(const mf_model *m, const mf_table *rec) {
   const char *file = rec->source[0] ? rec->source : "recording";
   int hl = rec->header_line, n_obs = 0;
   char why[160];
-  for (int j = 0; j < rec->n_cols; ++j) n_obs += is_observable(rec->names[j]);
+  for (int j = 0; j < rec->n_cols; ++j) n_obs += is_observable(rec->names[j]) && column_observed(rec, j);
   MF_CHECK(n_obs > 0, MF_ERR_INPUT, "%s:%d: no column the model can compare with (fold<k>_deg, tip_x_mm, tip_y_mm, "
            "tip_angle_deg, force_mN)", file, hl);
   for (int j = 0; j < rec->n_cols; ++j) {
@@ -254,7 +262,7 @@ int mf_recording_check(const mf_model *m, const mf_table *rec) {
       MF_CHECK(jb >= 0, MF_ERR_INPUT, "%s:%d: column \"%s\" is the standard deviation of \"%s\", which the recording "
                "does not have", file, hl, name, base);
     }
-    if (!sd && is_observable(name)) {
+    if (!sd && is_observable(name) && column_observed(rec, j)) {
       const char *no = not_predicted(m, name, why, sizeof why);
       MF_CHECK(!no, MF_ERR_INPUT, "%s:%d: column \"%s\": %s", file, hl, name, no);
     }

@@ -83,4 +83,34 @@ for flag, inside in (([], True), (["--no-contact"], False)):
     f1, f2 = (float(last[0][1]), float(last[0][2])) if len(last) == 1 else (float("nan"),) * 2
     ok = abs(f1) <= lim and abs(f2) <= lim and min(abs(f1), abs(f2)) > lim - 1 if inside else min(abs(f1), abs(f2)) > lim + 1
     t.check(ok, "zfold %s at 1 T: folds %.3f, %.3f deg (limit %.3f)" % (flag, f1, f2, lim))
+# simulate's CSV of a sheet is a recording that fit takes back (its empty tip columns observe
+# nothing); the flap with M halved, fitted to the file's folds, gets the file's M back (Gauss-Newton
+# on an exact model: 1e-6 of M); a value in a tip column is refused (a sheet has no tip)
+flap = pat("flap-sheet.xml")
+code, out, err = t.run("simulate", flap, "--field", "0:2:0.5", "-o", "flap.csv", "-q")
+t.check(code == 0, "flap: simulate exits 0 (%d): %s" % (code, err))
+with open(flap) as f:
+    half = f.read().replace('remanence="1e5"', 'remanence="5e4"')
+with open(os.path.join(t.work, "flap-half.xml"), "w") as f:
+    f.write(half)
+code, out, err = t.run("fit", os.path.join(t.work, "flap-half.xml"), "flap.csv", "--param", "M", "-o", "flap-fit.xml", "-q")
+t.check(code == 0, "fit of the flap's own CSV exits 0 (%d): %s" % (code, err))
+if code == 0:
+    with open(os.path.join(t.work, "flap-fit.xml")) as f:
+        fitted = f.read()
+    import re
+    m = re.search(r'id="mae"[^>]*remanence="([0-9.eE+-]+)"', fitted)
+    got = float(m.group(1)) if m else float("nan")
+    t.check(abs(got / 1e5 - 1) < 1e-6, "fitted M %.8g A/m vs 1e5 (the file's)" % got)
+with open(os.path.join(t.work, "flap.csv")) as f:
+    lines = f.read().splitlines()
+rows = [i for i, l in enumerate(lines) if l and not l.startswith("#")]
+head = lines[rows[0]].split(",")
+row = lines[rows[2]].split(",")
+row[head.index("tip_x_mm")] = "3.0"
+lines[rows[2]] = ",".join(row)
+with open(os.path.join(t.work, "flap-tip.csv"), "w") as f:
+    f.write("\n".join(lines) + "\n")
+code, out, err = t.run("fit", flap, "flap-tip.csv", "--param", "M", "-q")
+t.check(code == 2 and "no tip" in err and "flap-tip.csv:" in err, "a tip value in a sheet's recording: exit 2 (%d): %s" % (code, err))
 sys.exit(t.done())
