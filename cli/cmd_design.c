@@ -264,14 +264,16 @@ static void print_report(const design_args *a, const mf_pattern *in, const mf_de
          R->starts == 1 ? "" : "s");
 }
 
-/* --verify fe: the designed pattern through the finite-element engine (P2/P1, plane strain, the
- * Table 3 density) at the target fields; target vs MEK design vs FE per target. */
-static int verify_fe(const mf_pattern *designed, const mf_design_result *R) {
-  int err = 0, nB = 0, nt = R->n_targets;
+/* --verify fe: the designed pattern through the finite-element engine at the target fields (a
+ * strip: P2/P1, plane strain, the Table 3 density; a sheet: its 3D solid in 18-node wedges); target
+ * vs design vs FE per target. */
+static int verify_fe(const mf_pattern *designed, const mf_design_result *R, int quiet) {
+  int err = 0, nB = 0, nt = R->n_targets, sheet = mf_pattern_sheet(designed) != NULL;
   double *B = NULL;
   mf_model *m = NULL;
   mf_result *r = NULL;
   mf_model_options o;
+  cli_progress pg;
   MF_MALLOC_GOTO(B, nt, double);
   for (int j = 0; j < nt; ++j) {                                   /* the distinct target fields, ascending */
     int k = 0;
@@ -284,10 +286,14 @@ static int verify_fe(const mf_pattern *designed, const mf_design_result *R) {
   mf_model_options_default(&o);
   o.engine = MF_ENGINE_FE;
   MF_CALL_GOTO(mf_model_create(designed, &o, &m));
-  int solve_err = mf_model_solve(m, B, nB, NULL, NULL, &r);
+  cli_progress_begin(&pg, sheet ? "3D FE check, field step" : "FE check, field step", quiet);
+  int solve_err = mf_model_solve(m, B, nB, pg.on ? cli_progress_update : NULL, &pg, &r);
+  cli_progress_end(&pg);
   if (solve_err && !r) { err = solve_err; goto done; }
-  printf("\nFE check (finite elements, P2/P1 plane strain, Table 3 density, the written pattern):\n");
-  printf("%-8s %8s %12s %12s %12s %12s\n", "target", "B [mT]", "target", "MEK design", "FE", "FE - target");
+  if (sheet) printf("\n3D FE check (the written sheet as a solid in 18-node wedges, docs/fe3d.md \"Sheets in 3D\"):\n");
+  else printf("\nFE check (finite elements, P2/P1 plane strain, Table 3 density, the written pattern):\n");
+  printf("%-8s %8s %12s %12s %12s %12s\n", "target", "B [mT]", "target", sheet ? "b-h design" : "MEK design",
+         sheet ? "3D FE" : "FE", "FE - target");
   double worst = 0.0;
   for (int j = 0; j < nt; ++j) {
     const mf_design_target *t = &R->targets[j];
@@ -301,9 +307,14 @@ static int verify_fe(const mf_pattern *designed, const mf_design_result *R) {
            (fe - t->angle) / DEG);
     if (isfinite(fe)) worst = fmax(worst, fabs(fe - R->achieved[j]));
   }
-  printf("  largest FE - MEK difference %.3f deg (the MEK hinge is E I / L; the plane-strain FE bends with\n"
-         "  E' = E / (1 - nu^2) but its short creases are 22-45 %% more compliant than E' I / L, docs/fe.md: on accordion4\n"
-         "  the two nearly cancel, to a few per cent)\n", worst / DEG);
+  if (sheet)
+    printf("  largest 3D FE - bar-and-hinge difference %.3f deg (the 3D hinge turns at its roots in the panels,\n"
+           "  5-10 %% softer than L D / w, and a wide crease strip can twist, which a line hinge cannot: docs/fe3d.md)\n",
+           worst / DEG);
+  else
+    printf("  largest FE - MEK difference %.3f deg (the MEK hinge is E I / L; the plane-strain FE bends with\n"
+           "  E' = E / (1 - nu^2) but its short creases are 22-45 %% more compliant than E' I / L, docs/fe.md: on accordion4\n"
+           "  the two nearly cancel, to a few per cent)\n", worst / DEG);
   if (solve_err) {
     printf("  the FE found no equilibrium at every target field (%d of %d converged)\n", r->n_rows, nB);
     err = solve_err;
@@ -320,10 +331,11 @@ done:
 /* options that only mean something on a strip are refused on a sheet */
 static int sheet_options_ok(const design_args *a, const mf_pattern *p) {
   const char *bad = a->min_crease ? "--min-crease" : a->length ? "--length" : a->patch_thickness ? "--patch-thickness"
-                    : a->verify ? "--verify" : NULL;
+                    : a->verify && strcmp(a->verify, "mek") == 0 ? "--verify mek" : NULL;
   MF_CHECK(bad == NULL, MF_ERR_INPUT,
            "%s: %s applies to strips; on a sheet patches keep their shape, move within their faces (--margin MM) and the "
-           "design is verified by a full simulate sweep of the written pattern", mf_pattern_source(p), bad);
+           "design is verified by a full simulate sweep of the written pattern (--verify fe: also by its 3D solid)",
+           mf_pattern_source(p), bad);
   return 0;
 }
 
@@ -678,7 +690,7 @@ static int design_and_report(design_run *d, int *not_reached) {
     MF_CALL(write_plot(d->p, R, a->plot, title));
     printf("wrote %s\n", a->plot);
   }
-  if (a->verify && strcmp(a->verify, "fe") == 0) MF_CALL(verify_fe(R->pattern, R));
+  if (a->verify && strcmp(a->verify, "fe") == 0) MF_CALL(verify_fe(R->pattern, R, a->quiet));
   return 0;
 }
 

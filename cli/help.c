@@ -159,6 +159,7 @@ static const char usage_design[] =
     "  strips: --min-crease MM, --length MIN:MAX, --verify mek|fe,\n"
     "          --from-assignment [--patch-thickness MM]   patches from the crease labels\n"
     "  sheets: --margin MM        clearance of patches from their faces' edges\n"
+    "          --verify fe        also solve the written sheet as a 3D solid (minutes)\n"
     "  -q, --quiet                no progress on stderr\n"
     "  Exit 4 when a target is not reached (the closest design is written). See docs/design.md.\n";
 
