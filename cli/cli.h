@@ -51,6 +51,7 @@ typedef enum {
   CLI_OUT_JSON,     /**< .json */
   CLI_OUT_MSH,      /**< .msh */
   CLI_OUT_VTU,      /**< .vtu: one file */
+  CLI_OUT_HTML,     /**< .html: the 3D viewer */
   CLI_OUT_DIR       /**< a folder (made when missing) */
 } cli_out_kind;
 

@@ -137,6 +137,7 @@ static const struct {
     [CLI_OUT_JSON] = {{"json"}, "a report is JSON: use a .json name"},
     [CLI_OUT_MSH] = {{"msh"}, "a gmsh mesh: use a .msh name"},
     [CLI_OUT_VTU] = {{"vtu"}, "a VTU mesh: use a .vtu name"},
+    [CLI_OUT_HTML] = {{"html", "htm"}, "the 3D viewer is an HTML page: use a .html name"},
     [CLI_OUT_DIR] = {{NULL}, NULL},
 };
 

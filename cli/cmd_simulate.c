@@ -4,6 +4,7 @@
 #include "cli.h"
 #include "mf_fe_io.h"
 #include "mf_sheet_io.h"
+#include "mf_view_io.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -18,6 +19,7 @@ typedef struct {
   const char *vtu;                                           /* FE, sheets: VTU steps */
   const char *fold;                                          /* sheets: FOLD frames of the folded states */
   const char *plot_folds;                                    /* fold angles vs field (sheets: --plot is the sheet) */
+  const char *html;                                          /* the interactive 3D viewer of every step */
   const char *verb;                                          /* "demo" for the demo (NULL: simulate) */
 } sim_args;
 
@@ -68,6 +70,7 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     else if (strcmp(s, "--vtu") == 0) dst = &a->vtu;
     else if (strcmp(s, "--fold") == 0) dst = &a->fold;
     else if (strcmp(s, "--plot-folds") == 0) dst = &a->plot_folds;
+    else if (strcmp(s, "--html") == 0) dst = &a->html;
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
     else if (s[0] == '-' && s[1]) return cli_usage_error("simulate: unknown option %s", s);
     else if (!a->pattern) { a->pattern = s; continue; }
@@ -234,7 +237,8 @@ static int sim_read(sim_run *s) {
   const char *inputs[3] = {a->pattern, a->compare, NULL};
   const cli_output outs[] = {{"-o", a->out, CLI_OUT_CSV}, {"--plot", a->plot, CLI_OUT_PICTURE},
                              {"--shape", a->shape, CLI_OUT_PICTURE}, {"--fold", a->fold, CLI_OUT_FOLD},
-                             {"--plot-folds", a->plot_folds, CLI_OUT_PICTURE}, {"--vtu", a->vtu, CLI_OUT_DIR}};
+                             {"--plot-folds", a->plot_folds, CLI_OUT_PICTURE}, {"--vtu", a->vtu, CLI_OUT_DIR},
+                             {"--html", a->html, CLI_OUT_HTML}};
   if (a->field) MF_CALL_GOTO(cli_parse_sweep("--field", a->field, &s->B, &s->nB));   /* the arguments, then the outputs */
   for (size_t i = 0; i < sizeof outs / sizeof *outs; ++i)   /* an input named as output: refused before reading */
     if (outs[i].path) MF_CALL_GOTO(cli_check_output(outs[i].path, inputs));
@@ -372,6 +376,35 @@ done:
   return err;
 }
 
+/* --html: every solved row in the 3D viewer; a sheet through its vertices (the 3D FE's: its
+ * vertices' nodes), a strip through its shapes (MEK, FE, FE 3D). */
+static int write_html(const sim_run *s) {
+  const mf_result *r = s->r;
+  const mf_pattern *p = s->p;
+  int err = 0, ns = 0, n = r->n_rows;
+  double *xyz = NULL;
+  mf_shape *shapes = NULL;
+  mf_view_steps st = {n, r->B, r->n_creases, r->fold, mf_pattern_name(p), mf_model_engine_title(s->m)};
+  if (s->sheet) {
+    double g3[3] = {0, 0, 0};
+    int nv = mf_model_sheet_n_vertices(s->m);
+    if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;
+    MF_MALLOC_GOTO(xyz, (size_t)n * 3 * (size_t)nv, double);
+    for (int i = 0; i < n; ++i) MF_CALL_GOTO(mf_model_sheet_coords(s->m, r, i, xyz + (size_t)i * 3 * (size_t)nv));
+    MF_CALL_GOTO(mf_view_sheet_html(mf_model_sheet(s->m), xyz, mf_pattern_field(p)->direction3, g3, &st, s->a->html));
+  } else {
+    MF_MALLOC_GOTO(shapes, n, mf_shape);
+    for (; ns < n; ++ns) MF_CALL_GOTO(mf_model_shape(s->m, r, ns, &shapes[ns]));
+    MF_CALL_GOTO(mf_view_strip_html(p, shapes, &st, s->a->html));
+  }
+  if (s->print) printf("wrote %s (3D viewer, %d steps)\n", s->a->html, n);
+done:
+  for (int i = 0; i < ns; ++i) mf_shape_free(&shapes[i]);
+  mf_free(shapes);
+  mf_free(xyz);
+  return err;
+}
+
 /* --plot, --plot-folds and --shape: what each draws depends on the engine and the pattern. */
 static int sim_plots(sim_run *s) {
   const sim_args *a = s->a;
@@ -412,6 +445,7 @@ static int sim_plots(sim_run *s) {
     MF_CALL(write_shapes(s->m, r, a->at, a->shape, mf_pattern_name(p), print && !(a->plot && (fe || mss)) ? stdout : NULL));
     if (print) printf("wrote %s\n", a->shape);
   }
+  if (a->html && r->n_rows > 0) MF_CALL(write_html(s));
   return 0;
 }
 

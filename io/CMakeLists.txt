@@ -28,3 +28,13 @@ target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sheet_plot.c ${CM
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plot_field.c)
 # 3D FE pictures: the deformed solid
 target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/solid_plot.c)
+# the interactive 3D viewer (--html): its page template embedded in the library
+set(MF_VIEW_HTML ${CMAKE_SOURCE_DIR}/io/viewer/view.html)
+set(MF_VIEW_C ${CMAKE_BINARY_DIR}/generated/view_embed.c)
+set(IN ${MF_VIEW_HTML})
+set(OUT ${MF_VIEW_C})
+set(VAR mf_view_html_text)
+include(${CMAKE_SOURCE_DIR}/io/embed.cmake)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MF_VIEW_HTML})
+set_source_files_properties(${MF_VIEW_C} TARGET_DIRECTORY magfold_lib PROPERTIES COMPILE_OPTIONS -Wno-conversion)
+target_sources(magfold_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/html_view.c ${MF_VIEW_C})

@@ -1,0 +1,613 @@
+/* The interactive 3D viewer page: a scene (vertices per step, triangles, edges, arrows, supports)
+ * built from a sheet's vertices or a strip's shapes, written as JSON into the embedded page
+ * template. Positions and arrows are quantised to 16 bits in the bounding box of every step
+ * (base64); the topology is written once. Geometry only.
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mf_io.h"
+#include "mf_view_io.h"
+#include "plot_util.h"
+
+extern const char mf_view_html_text[];
+
+const char *mf_view_template(void) { return mf_view_html_text; }
+
+/* the page template's placeholder that the scene's JSON replaces */
+#define DATA_MARK "/*@MF_VIEW_DATA@*/"
+
+/* edge kinds of the scene, and their colours (those of the sheet picture, io/sheet_plot.c) */
+enum { LINE_BOUNDARY = 0, LINE_MOUNTAIN, LINE_VALLEY, LINE_FLAT, LINE_CUT, LINE_KINDS };
+static const unsigned LINE_RGB[LINE_KINDS] = {0x202020, 0xd62728, 0x1f5fbf, 0x7f7f7f, 0x2ca02c};
+static const char *const LINE_NAME[LINE_KINDS] = {"boundary", "mountain", "valley", "flat / unassigned", "cut"};
+
+#define MAX_STYLES 64
+
+/* A scene: nv vertices at nf steps, nt triangles each with a style (top and bottom colour), nl
+ * edges each with a kind, na arrows per step (base and tip), the supported vertices. */
+typedef struct {
+  int nv, nf, nt, nl, na, nfix;
+  double *xyz;     /* [nf][3 nv] m */
+  int *tri;        /* [3 nt] */
+  unsigned char *tri_style; /* [nt] */
+  int *line;       /* [2 nl] */
+  unsigned char *line_kind; /* [nl] */
+  double *arrow;   /* [nf][6 na] base xyz, tip xyz, m */
+  int *fixed;      /* [nfix] */
+  int n_styles;
+  unsigned style[MAX_STYLES][2]; /* 0xRRGGBB of the top and the bottom side */
+  char style_name[MAX_STYLES][48];
+  double field[3], gravity[3];
+  int up;          /* the axis that is up in the views: 1 y (strips), 2 z (sheets) */
+  const char *kind;
+} scene;
+
+static void scene_free(scene *sc) {
+  mf_free(sc->xyz);
+  mf_free(sc->tri);
+  mf_free(sc->tri_style);
+  mf_free(sc->line);
+  mf_free(sc->line_kind);
+  mf_free(sc->arrow);
+  mf_free(sc->fixed);
+  memset(sc, 0, sizeof *sc);
+}
+
+static int scene_alloc(scene *sc, int nv, int nf, int nt, int nl, int na, int nfix) {
+  int err = 0;
+  sc->nv = nv; sc->nf = nf; sc->nt = nt; sc->nl = nl; sc->na = na; sc->nfix = nfix;
+  MF_CHECK(nv > 0 && nf > 0 && nt > 0, MF_ERR_USAGE, "viewer: %d vertices, %d steps, %d triangles", nv, nf, nt);
+  MF_MALLOC_GOTO(sc->xyz, (size_t)nf * 3 * (size_t)nv, double);
+  MF_MALLOC_GOTO(sc->tri, 3 * (size_t)nt, int);
+  MF_MALLOC_GOTO(sc->tri_style, (size_t)nt, unsigned char);
+  MF_MALLOC_GOTO(sc->line, 2 * (size_t)nl + 1, int);
+  MF_MALLOC_GOTO(sc->line_kind, (size_t)nl + 1, unsigned char);
+  MF_MALLOC_GOTO(sc->arrow, (size_t)nf * 6 * (size_t)na + 1, double);
+  MF_MALLOC_GOTO(sc->fixed, (size_t)nfix + 1, int);
+done:
+  return err;
+}
+
+static unsigned rgb_hex(mf_rgb c) {
+  unsigned r = (unsigned)lround(255 * c.r), g = (unsigned)lround(255 * c.g), b = (unsigned)lround(255 * c.b);
+  return (r << 16) | (g << 8) | b;
+}
+
+/* the style of (top, bottom, name), added when new; -1 when the table is full */
+static int scene_style(scene *sc, unsigned top, unsigned bottom, const char *name) {
+  for (int i = 0; i < sc->n_styles; ++i)
+    if (sc->style[i][0] == top && sc->style[i][1] == bottom && strcmp(sc->style_name[i], name) == 0) return i;
+  if (sc->n_styles == MAX_STYLES) return -1;
+  sc->style[sc->n_styles][0] = top;
+  sc->style[sc->n_styles][1] = bottom;
+  snprintf(sc->style_name[sc->n_styles], sizeof sc->style_name[0], "%s", name);
+  return sc->n_styles++;
+}
+
+/* ================================================================ writing */
+
+static const char B64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+/* bytes as base64 in a JSON string */
+static void put_base64(FILE *f, const unsigned char *b, size_t n) {
+  fputc('"', f);
+  for (size_t i = 0; i < n; i += 3) {
+    unsigned v = (unsigned)b[i] << 16 | (i + 1 < n ? (unsigned)b[i + 1] << 8 : 0u) | (i + 2 < n ? b[i + 2] : 0u);
+    char q[4] = {B64[v >> 18 & 63], B64[v >> 12 & 63], i + 1 < n ? B64[v >> 6 & 63] : '=', i + 2 < n ? B64[v & 63] : '='};
+    fwrite(q, 1, 4, f);
+  }
+  fputc('"', f);
+}
+
+/* n non-negative integers as little-endian uint32 in base64 */
+static int put_u32(FILE *f, const int *v, size_t n) {
+  int err = 0;
+  unsigned char *b = NULL;
+  MF_MALLOC_GOTO(b, 4 * n + 1, unsigned char);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 4; ++k) b[4 * i + (size_t)k] = (unsigned char)((unsigned)v[i] >> (8 * k) & 255u);
+  put_base64(f, b, 4 * n);
+done:
+  mf_free(b);
+  return err;
+}
+
+/* n points p [3 n] quantised to 16 bits in the box lo + [0, span], little-endian, base64 */
+static int put_q16(FILE *f, const double *p, size_t n, const double lo[3], const double span[3]) {
+  int err = 0;
+  unsigned char *b = NULL;
+  MF_MALLOC_GOTO(b, 6 * n + 1, unsigned char);
+  for (size_t i = 0; i < 3 * n; ++i) {
+    double t = span[i % 3] > 0 ? (p[i] - lo[i % 3]) / span[i % 3] : 0.0;
+    long q = lround(65535.0 * fmin(fmax(t, 0.0), 1.0));
+    b[2 * i] = (unsigned char)(q & 255);
+    b[2 * i + 1] = (unsigned char)(q >> 8 & 255);
+  }
+  put_base64(f, b, 6 * n);
+done:
+  mf_free(b);
+  return err;
+}
+
+/* a JSON string: quotes, backslashes and control characters escaped, '<' as \u003c (no "</script>") */
+static void put_string(FILE *f, const char *s) {
+  fputc('"', f);
+  for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; ++c) {
+    if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
+    else if (*c < 0x20 || *c == '<' || *c == '>' || *c == '&') fprintf(f, "\\u%04x", *c);
+    else fputc(*c, f);
+  }
+  fputc('"', f);
+}
+
+static void put_doubles(FILE *f, const double *v, int n, double scale) {
+  fputc('[', f);
+  for (int i = 0; i < n; ++i) fprintf(f, "%s%.6g", i ? "," : "", isfinite(v[i]) ? v[i] * scale : 0.0);
+  fputc(']', f);
+}
+
+typedef struct {
+  const scene *sc;
+  const mf_view_steps *st;
+} page_ctx;
+
+/* the bounding box of every step's vertices and arrows */
+static void scene_box(const scene *sc, double lo[3], double span[3]) {
+  double hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  lo[0] = lo[1] = lo[2] = INFINITY;
+  size_t nx = (size_t)sc->nf * (size_t)sc->nv, na = (size_t)sc->nf * 2 * (size_t)sc->na;
+  for (size_t i = 0; i < nx + na; ++i) {
+    const double *p = i < nx ? sc->xyz + 3 * i : sc->arrow + 3 * (i - nx);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = fmin(lo[k], p[k]);
+      hi[k] = fmax(hi[k], p[k]);
+    }
+  }
+  for (int k = 0; k < 3; ++k) span[k] = hi[k] - lo[k];
+}
+
+static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
+  double lo[3], span[3];
+  scene_box(sc, lo, span);
+  MF_CHECK(isfinite(span[0] + span[1] + span[2]), MF_ERR_USAGE, "viewer: the steps have no finite coordinates");
+  fprintf(f, "{\"format\":\"magfold-view-1\",\"title\":");
+  put_string(f, st->title && *st->title ? st->title : "magfold");
+  fprintf(f, ",\"engine\":");
+  put_string(f, st->engine);
+  fprintf(f, ",\"kind\":\"%s\",\"up\":%d,\"nv\":%d,\"nf\":%d,\"nt\":%d,\"nl\":%d,\"na\":%d,\n\"box\":", sc->kind, sc->up,
+          sc->nv, sc->nf, sc->nt, sc->nl, sc->na);
+  double box[6] = {lo[0], lo[1], lo[2], span[0], span[1], span[2]};
+  put_doubles(f, box, 6, 1.0);
+  fprintf(f, ",\"field\":");
+  put_doubles(f, sc->field, 3, 1.0);
+  fprintf(f, ",\"gravity\":");
+  put_doubles(f, sc->gravity, 3, 1.0);
+  fprintf(f, ",\n\"B_mT\":");
+  put_doubles(f, st->B, st->n_frames, 1e3);
+  fprintf(f, ",\n\"nc\":%d,\"fold_deg\":", st->n_creases);
+  put_doubles(f, st->fold ? st->fold : st->B, st->fold ? st->n_frames * st->n_creases : 0, 180.0 / MF_PI);
+  fprintf(f, ",\n\"styles\":[");
+  for (int i = 0; i < sc->n_styles; ++i) {
+    fprintf(f, "%s[\"#%06x\",\"#%06x\",", i ? "," : "", sc->style[i][0], sc->style[i][1]);
+    put_string(f, sc->style_name[i]);
+    fputc(']', f);
+  }
+  fprintf(f, "],\"lineKinds\":[");
+  for (int i = 0; i < LINE_KINDS; ++i) {
+    fprintf(f, "%s[\"#%06x\",", i ? "," : "", LINE_RGB[i]);
+    put_string(f, LINE_NAME[i]);
+    fputc(']', f);
+  }
+  fprintf(f, "],\"arrowColour\":\"#e07b00\",\"fieldColour\":\"#7b2cbf\",\"gravityColour\":\"#1a7333\",\n\"fixed\":[");
+  for (int i = 0; i < sc->nfix; ++i) fprintf(f, "%s%d", i ? "," : "", sc->fixed[i]);
+  fprintf(f, "],\n\"triStyle\":");
+  put_base64(f, sc->tri_style, (size_t)sc->nt);
+  fprintf(f, ",\n\"lineKind\":");
+  put_base64(f, sc->line_kind, (size_t)sc->nl);
+  fprintf(f, ",\n\"tri\":");
+  MF_CALL(put_u32(f, sc->tri, 3 * (size_t)sc->nt));
+  fprintf(f, ",\n\"lines\":");
+  MF_CALL(put_u32(f, sc->line, 2 * (size_t)sc->nl));
+  fprintf(f, ",\n\"pos\":");
+  MF_CALL(put_q16(f, sc->xyz, (size_t)sc->nf * (size_t)sc->nv, lo, span));
+  fprintf(f, ",\n\"arrows\":");
+  MF_CALL(put_q16(f, sc->arrow, (size_t)sc->nf * 2 * (size_t)sc->na, lo, span));
+  fprintf(f, "}");
+  return 0;
+}
+
+/* the template up to its data mark, the scene, the rest of the template */
+static int page_body(FILE *f, const void *vctx) {
+  const page_ctx *c = vctx;
+  const char *t = mf_view_html_text, *mark = strstr(t, DATA_MARK);
+  MF_CHECK(mark != NULL, MF_ERR_INTERNAL, "viewer: the page template has no data mark %s", DATA_MARK);
+  fwrite(t, 1, (size_t)(mark - t), f);
+  MF_CALL(put_scene(f, c->sc, c->st));
+  fputs(mark + strlen(DATA_MARK), f);
+  return 0;
+}
+
+static int scene_write(const scene *sc, const mf_view_steps *st, const char *path) {
+  page_ctx c = {sc, st};
+  MF_CHECK(st->n_creases == 0 || st->fold, MF_ERR_USAGE, "viewer: %d creases without fold angles", st->n_creases);
+  return mf_atomic_write(path, page_body, &c);
+}
+
+/* ================================================================ sheets */
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void cross3(const double *a, const double *b, double *c) {
+  c[0] = a[1] * b[2] - a[2] * b[1]; c[1] = a[2] * b[0] - a[0] * b[2]; c[2] = a[0] * b[1] - a[1] * b[0];
+}
+static void unit3(double *a) {
+  double n = sqrt(dot3(a, a));
+  if (n > 0) for (int k = 0; k < 3; ++k) a[k] /= n;
+}
+
+/* barycentric coordinates of flat point p in flat triangle (a, b, c) */
+static void bary(const double *a, const double *b, const double *c, const double *p, double w[3]) {
+  double d = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  w[1] = ((p[0] - a[0]) * (c[1] - a[1]) - (p[1] - a[1]) * (c[0] - a[0])) / d;
+  w[2] = ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])) / d;
+  w[0] = 1.0 - w[1] - w[2];
+}
+
+/* the largest triangle of face f (the patch on it is mapped by its affine map), -1 when none */
+static int face_ref_tri(const int *tri, const int *tf, int nt, const double *X, int f) {
+  int best = -1;
+  double ba = -1.0;
+  for (int t = 0; t < nt; ++t) {
+    if (tf[t] != f) continue;
+    const int *v = tri + 3 * t;
+    double a = fabs((X[2 * v[1]] - X[2 * v[0]]) * (X[2 * v[2] + 1] - X[2 * v[0] + 1]) -
+                    (X[2 * v[1] + 1] - X[2 * v[0] + 1]) * (X[2 * v[2]] - X[2 * v[0]]));
+    if (a > ba) { ba = a; best = t; }
+  }
+  return best;
+}
+
+/* the flat (E) and folded (T) triads of triangle v: e1 along its first side, e3 its normal */
+static void triads(const double *X, const double *x, const int *v, double E[3][3], double T[3][3]) {
+  double vv[3];
+  E[0][0] = X[2 * v[1]] - X[2 * v[0]]; E[0][1] = X[2 * v[1] + 1] - X[2 * v[0] + 1]; E[0][2] = 0;
+  E[2][0] = 0; E[2][1] = 0; E[2][2] = 1;
+  unit3(E[0]);
+  cross3(E[2], E[0], E[1]);
+  for (int z = 0; z < 3; ++z) { T[0][z] = x[3 * v[1] + z] - x[3 * v[0] + z]; vv[z] = x[3 * v[2] + z] - x[3 * v[0] + z]; }
+  cross3(T[0], vv, T[2]);
+  unit3(T[0]);
+  unit3(T[2]);
+  cross3(T[2], T[0], T[1]);
+}
+
+/* a sheet's patch polygon: its centroid (flat) and signed area */
+static double patch_centroid(const mf_sheet_patch *pq, double cen[2]) {
+  double area = 0;
+  cen[0] = cen[1] = 0;
+  for (int j = 0; j < pq->n; ++j) {
+    int k = (j + 1) % pq->n;
+    double c = pq->xy[j][0] * pq->xy[k][1] - pq->xy[k][0] * pq->xy[j][1];
+    area += c;
+    cen[0] += (pq->xy[j][0] + pq->xy[k][0]) * c;
+    cen[1] += (pq->xy[j][1] + pq->xy[k][1]) * c;
+  }
+  if (area != 0) { cen[0] /= 3 * area; cen[1] /= 3 * area; }
+  return 0.5 * area;
+}
+
+static int edge_line_kind(mf_edge_kind k) {
+  switch (k) {
+    case MF_EDGE_MOUNTAIN: return LINE_MOUNTAIN;
+    case MF_EDGE_VALLEY: return LINE_VALLEY;
+    case MF_EDGE_FLAT: case MF_EDGE_UNASSIGNED: return LINE_FLAT;
+    case MF_EDGE_CUT: return LINE_CUT;
+    default: return LINE_BOUNDARY;
+  }
+}
+
+typedef struct {
+  const mf_sheet *s;
+  const int *tri, *tf;
+  int nt, nvs, np;
+  double *X;     /* [2 nvs] flat */
+  int *ref;      /* [np] each patch's reference triangle (-1: not drawn) */
+  double Ls;     /* m: the sheet's size from the origin */
+} sheet_ctx;
+
+/* the sheet's triangles (fixed faces in their own style) and the patches' fans */
+static int sheet_topology(scene *sc, const sheet_ctx *c) {
+  const mf_sheet *s = c->s;
+  int top = scene_style(sc, 0xbcd3ea, 0xe3c9a0, "sheet"), held = scene_style(sc, 0x8a97a6, 0xa3927a, "fixed face");
+  for (int t = 0; t < c->nt; ++t) {
+    int fixed = 0, nfix = 0;                                   /* a fixed face, or a triangle of fixed vertices */
+    for (int k = 0; k < mf_sheet_n_fixed_faces(s) && !fixed; ++k) fixed = mf_sheet_fixed_face(s, k, NULL) == c->tf[t];
+    for (int k = 0; k < mf_sheet_n_fixed_vertices(s); ++k)
+      for (int j = 0; j < 3; ++j) nfix += mf_sheet_fixed_vertex(s, k, NULL) == c->tri[3 * t + j];
+    fixed |= nfix >= 3;
+    memcpy(sc->tri + 3 * t, c->tri + 3 * t, 3 * sizeof(int));
+    sc->tri_style[t] = (unsigned char)(fixed ? held : top);
+  }
+  int v0 = c->nvs, t0 = c->nt;
+  for (int i = 0; i < c->np; ++i) {
+    const mf_sheet_patch *pq = mf_sheet_patch_get(s, i);
+    if (c->ref[i] < 0) continue;
+    unsigned col = rgb_hex(mf_plot_mag_colour3(pq->magnetization));
+    double cen[2];
+    int flip = patch_centroid(pq, cen) < 0;                    /* a clockwise polygon: its fan turned */
+    int st = scene_style(sc, col, rgb_hex(mf_rgb_mix(mf_plot_mag_colour3(pq->magnetization), mf_rgb_hex(0xe3c9a0), 0.6)),
+                         "patch");
+    MF_CHECK(st >= 0, MF_ERR_USAGE, "viewer: more than %d colours of patches", MAX_STYLES - 2);
+    for (int j = 0; j < pq->n; ++j) {                          /* a fan about the centroid (vertex v0 + n) */
+      int *T = sc->tri + 3 * t0;
+      T[0] = v0 + pq->n; T[1] = v0 + j; T[2] = v0 + (j + 1) % pq->n;
+      if (flip) { int x = T[1]; T[1] = T[2]; T[2] = x; }
+      sc->tri_style[t0++] = (unsigned char)st;
+    }
+    v0 += pq->n + 1;
+  }
+  for (int e = 0; e < sc->nl; ++e) {
+    const mf_sheet_edge *E = mf_sheet_edge_get(s, e);
+    sc->line[2 * e] = E->v[0];
+    sc->line[2 * e + 1] = E->v[1];
+    sc->line_kind[e] = (unsigned char)edge_line_kind(E->kind);
+  }
+  return 0;
+}
+
+/* step k: the sheet's vertices, the patches' points on their faces (lifted off the top side so
+ * they do not fight the face for depth), the magnetization arrows (as in mf_plot_sheet) */
+static void sheet_step(scene *sc, const sheet_ctx *c, const double *x, int k) {
+  double *P = sc->xyz + (size_t)k * 3 * (size_t)sc->nv, *A = sc->arrow + (size_t)k * 6 * (size_t)sc->na;
+  memcpy(P, x, 3 * (size_t)c->nvs * sizeof *P);
+  int v0 = c->nvs, a = 0;
+  for (int i = 0; i < c->np; ++i) {
+    const mf_sheet_patch *pq = mf_sheet_patch_get(c->s, i);
+    if (c->ref[i] < 0) continue;
+    const int *v = c->tri + 3 * c->ref[i];
+    double E[3][3], T[3][3], cen[2], w[3];
+    triads(c->X, x, v, E, T);
+    double area = patch_centroid(pq, cen), lift = 0.004 * c->Ls;
+    for (int j = 0; j <= pq->n; ++j) {
+      const double *q = j < pq->n ? pq->xy[j] : cen;
+      double *o = P + 3 * (v0 + j);
+      bary(c->X + 2 * v[0], c->X + 2 * v[1], c->X + 2 * v[2], q, w);
+      for (int z = 0; z < 3; ++z) o[z] = w[0] * x[3 * v[0] + z] + w[1] * x[3 * v[1] + z] + w[2] * x[3 * v[2] + z] + lift * T[2][z];
+    }
+    double m1 = dot3(pq->magnetization, E[0]), m2 = dot3(pq->magnetization, E[1]), m3 = dot3(pq->magnetization, E[2]);
+    double len = fmax(0.9 * sqrt(fabs(area)), 0.08 * c->Ls);
+    for (int z = 0; z < 3; ++z) {
+      A[6 * a + z] = P[3 * (v0 + pq->n) + z];
+      A[6 * a + 3 + z] = A[6 * a + z] + len * (m1 * T[0][z] + m2 * T[1][z] + m3 * T[2][z]);
+    }
+    a++;
+    v0 += pq->n + 1;
+  }
+}
+
+int mf_view_sheet_html(const mf_sheet *s, const double *xyz, const double fdir[3], const double *g,
+                       const mf_view_steps *steps, const char *path) {
+  int err = 0;
+  scene sc;
+  sheet_ctx c;
+  memset(&sc, 0, sizeof sc);
+  memset(&c, 0, sizeof c);
+  MF_CHECK(s && xyz && fdir && steps && steps->B && path, MF_ERR_USAGE, "mf_view_sheet_html: NULL argument");
+  MF_CHECK(steps->n_frames >= 1, MF_ERR_USAGE, "%s: no steps to show", path);
+  c.s = s;
+  mf_sheet_triangles(s, &c.tri, &c.tf, &c.nt);
+  MF_CHECK(c.nt > 0, MF_ERR_USAGE, "%s: the sheet is not triangulated", path);
+  c.nvs = mf_sheet_n_vertices(s);
+  c.np = mf_sheet_n_patches(s);
+  MF_MALLOC_GOTO(c.X, 2 * (size_t)c.nvs, double);
+  MF_MALLOC_GOTO(c.ref, (size_t)c.np + 1, int);
+  for (int i = 0; i < c.nvs; ++i) {
+    mf_sheet_vertex(s, i, c.X + 2 * i);
+    c.Ls = fmax(c.Ls, hypot(c.X[2 * i], c.X[2 * i + 1]));
+  }
+  int nv = c.nvs, nt = c.nt, na = 0;
+  for (int i = 0; i < c.np; ++i) {
+    const mf_sheet_patch *pq = mf_sheet_patch_get(s, i);
+    double cen[2];
+    c.ref[i] = face_ref_tri(c.tri, c.tf, c.nt, c.X, pq->face);
+    if (c.ref[i] >= 0 && patch_centroid(pq, cen) == 0) c.ref[i] = -1;
+    if (c.ref[i] < 0) continue;
+    nv += pq->n + 1;
+    nt += pq->n;
+    na++;
+  }
+  int nfix = mf_sheet_n_fixed_vertices(s);
+  for (int k = 0; k < mf_sheet_n_fixed_faces(s); ++k) {
+    const int *fv = NULL;
+    int n = 0;
+    mf_sheet_face(s, mf_sheet_fixed_face(s, k, NULL), &fv, &n);
+    nfix += n;
+  }
+  MF_CALL_GOTO(scene_alloc(&sc, nv, steps->n_frames, nt, mf_sheet_n_edges(s), na, nfix));
+  sc.kind = "sheet";
+  sc.up = 2;
+  memcpy(sc.field, fdir, sizeof sc.field);
+  if (g) memcpy(sc.gravity, g, sizeof sc.gravity);
+  nfix = 0;
+  for (int k = 0; k < mf_sheet_n_fixed_vertices(s); ++k) sc.fixed[nfix++] = mf_sheet_fixed_vertex(s, k, NULL);
+  for (int k = 0; k < mf_sheet_n_fixed_faces(s); ++k) {
+    const int *fv = NULL;
+    int n = 0;
+    mf_sheet_face(s, mf_sheet_fixed_face(s, k, NULL), &fv, &n);
+    for (int j = 0; j < n; ++j) sc.fixed[nfix++] = fv[j];
+  }
+  MF_CALL_GOTO(sheet_topology(&sc, &c));
+  for (int k = 0; k < steps->n_frames; ++k) sheet_step(&sc, &c, xyz + (size_t)k * 3 * (size_t)c.nvs, k);
+  MF_CALL_GOTO(scene_write(&sc, steps, path));
+done:
+  mf_free(c.X);
+  mf_free(c.ref);
+  scene_free(&sc);
+  return err;
+}
+
+/* ================================================================ strips */
+
+/* A strip's section at mid-line point i: 4 vertices (+n +z, +n -z, -n -z, -n +z), n the in-plane
+ * normal; a patch: 8 vertices (its 4 corners at +z, then at -z). */
+#define SEC 4
+
+typedef struct {
+  int nc;          /* mid-line points */
+  int np;          /* patches */
+  double width, length;
+  const mf_crease *creases;
+  int n_creases;
+  const mf_pattern *p;
+} strip_ctx;
+
+/* the label (LINE_*) of crease k (1-based), LINE_FLAT when unlabelled */
+static int crease_kind(const mf_pattern *p, int k) {
+  const mf_crease_label *l = mf_pattern_find_crease_label(p, k);
+  if (!l) return LINE_FLAT;
+  return l->assignment == MF_ASSIGN_MOUNTAIN ? LINE_MOUNTAIN : l->assignment == MF_ASSIGN_VALLEY ? LINE_VALLEY : LINE_FLAT;
+}
+
+/* the crease (index into c->creases) at reference arc length s, -1 for none */
+static int crease_at(const strip_ctx *c, double s) {
+  for (int k = 0; k < c->n_creases; ++k)
+    if (s >= c->creases[k].x0 && s <= c->creases[k].x1) return k;
+  return -1;
+}
+
+static void quad(scene *sc, int *t, int a, int b, int cc, int d, int style) {
+  int *T = sc->tri + 3 * *t;
+  T[0] = a; T[1] = b; T[2] = cc; T[3] = a; T[4] = cc; T[5] = d;
+  sc->tri_style[(*t)++] = (unsigned char)style;
+  sc->tri_style[(*t)++] = (unsigned char)style;
+}
+
+/* the band's quads (segments on a crease in the crease's colour, their long edges as lines), its
+ * end caps, the patches' boxes; s0: the reference arc length at each mid-line point of shape 0 */
+static int strip_topology(scene *sc, const strip_ctx *c, const mf_shape *sh0, const double *s0) {
+  mf_rgb band = sh0->magnetic_strip ? mf_plot_mag_colour(1, 0) : mf_plot_nonmagnetic();
+  int sub = scene_style(sc, rgb_hex(band), rgb_hex(band), "substrate"), t = 0, l = 0;
+  int crease_style[LINE_KINDS];
+  for (int k = 0; k < LINE_KINDS; ++k)
+    crease_style[k] = scene_style(sc, rgb_hex(mf_rgb_mix(mf_rgb_hex(LINE_RGB[k]), band, 0.35)),
+                                  rgb_hex(mf_rgb_mix(mf_rgb_hex(LINE_RGB[k]), band, 0.35)), LINE_NAME[k]);
+  for (int i = 0; i + 1 < c->nc; ++i) {
+    int a = SEC * i, b = SEC * (i + 1), k = sh0->magnetic_strip ? -1 : crease_at(c, 0.5 * (s0[i] + s0[i + 1]));
+    int kind = k >= 0 ? crease_kind(c->p, c->creases[k].index) : -1, st = kind >= 0 ? crease_style[kind] : sub;
+    for (int f = 0; f < SEC; ++f) quad(sc, &t, a + f, b + f, b + (f + 1) % SEC, a + (f + 1) % SEC, st);
+    if (kind >= 0) {
+      int e[2][2] = {{a + 0, b + 0}, {a + 3, b + 3}};                 /* the crease's top edges, both sides */
+      for (int j = 0; j < 2; ++j) {
+        sc->line[2 * l] = e[j][0];
+        sc->line[2 * l + 1] = e[j][1];
+        sc->line_kind[l++] = (unsigned char)kind;
+      }
+    }
+  }
+  int e = SEC * (c->nc - 1);
+  quad(sc, &t, 3, 2, 1, 0, sub);
+  quad(sc, &t, e + 0, e + 1, e + 2, e + 3, sub);
+  for (int q = 0; q < c->np; ++q) {
+    int v = SEC * c->nc + 8 * q, st = scene_style(sc, rgb_hex(mf_plot_mag_colour(sh0->patch_ref_dir[2 * q], sh0->patch_ref_dir[2 * q + 1])),
+                                                 rgb_hex(mf_plot_mag_colour(sh0->patch_ref_dir[2 * q], sh0->patch_ref_dir[2 * q + 1])), "patch");
+    MF_CHECK(st >= 0, MF_ERR_USAGE, "viewer: more than %d colours of patches", MAX_STYLES - LINE_KINDS - 1);
+    for (int f = 0; f < 4; ++f) quad(sc, &t, v + f, v + 4 + f, v + 4 + (f + 1) % 4, v + (f + 1) % 4, st);
+    quad(sc, &t, v + 0, v + 1, v + 2, v + 3, st);
+    quad(sc, &t, v + 7, v + 6, v + 5, v + 4, st);
+  }
+  sc->nl = l;
+  return 0;
+}
+
+/* the reference arc length of every mid-line point: the deformed one scaled to the strip's length */
+static void strip_arc(const mf_shape *sh, double length, double *s) {
+  s[0] = 0;
+  for (int i = 1; i < sh->n_center; ++i)
+    s[i] = s[i - 1] + hypot(sh->center[2 * i] - sh->center[2 * i - 2], sh->center[2 * i + 1] - sh->center[2 * i - 1]);
+  double L = s[sh->n_center - 1];
+  if (L > 0)
+    for (int i = 0; i < sh->n_center; ++i) s[i] *= length / L;
+}
+
+/* step k: the band's sections, the patches' boxes, the arrows on the front face (z = +w/2) */
+static void strip_step(scene *sc, const strip_ctx *c, const mf_shape *sh, int k) {
+  double *P = sc->xyz + (size_t)k * 3 * (size_t)sc->nv, *A = sc->arrow + (size_t)k * 6 * (size_t)sc->na;
+  double h = 0.5 * sh->thickness, w = 0.5 * c->width;
+  for (int i = 0; i < c->nc; ++i) {
+    int i0 = i > 0 ? i - 1 : i, i1 = i + 1 < c->nc ? i + 1 : i;
+    double tx = sh->center[2 * i1] - sh->center[2 * i0], ty = sh->center[2 * i1 + 1] - sh->center[2 * i0 + 1];
+    double tl = hypot(tx, ty), nx = tl > 0 ? -ty / tl : 0, ny = tl > 0 ? tx / tl : 1;
+    const double sn[SEC] = {1, 1, -1, -1}, sz[SEC] = {1, -1, -1, 1};
+    for (int j = 0; j < SEC; ++j) {
+      double *o = P + 3 * (SEC * i + j);
+      o[0] = sh->center[2 * i] + sn[j] * h * nx;
+      o[1] = sh->center[2 * i + 1] + sn[j] * h * ny;
+      o[2] = sz[j] * w;
+    }
+  }
+  for (int q = 0; q < c->np; ++q)
+    for (int j = 0; j < 8; ++j) {
+      double *o = P + 3 * (SEC * c->nc + 8 * q + j);
+      o[0] = sh->patch_corners[8 * q + 2 * (j % 4)];
+      o[1] = sh->patch_corners[8 * q + 2 * (j % 4) + 1];
+      o[2] = j < 4 ? w : -w;
+    }
+  double len = 0.08 * c->length;
+  for (int a = 0; a < sc->na; ++a) {
+    double *o = A + 6 * a;
+    o[0] = sh->arrow_base[2 * a]; o[1] = sh->arrow_base[2 * a + 1]; o[2] = 1.02 * w;
+    o[3] = o[0] + len * sh->arrow_dir[2 * a]; o[4] = o[1] + len * sh->arrow_dir[2 * a + 1]; o[5] = o[2];
+  }
+}
+
+int mf_view_strip_html(const mf_pattern *p, const mf_shape *shapes, const mf_view_steps *steps, const char *path) {
+  int err = 0;
+  scene sc;
+  strip_ctx c;
+  mf_crease *cr = NULL;
+  double *s0 = NULL;
+  memset(&sc, 0, sizeof sc);
+  memset(&c, 0, sizeof c);
+  MF_CHECK(p && shapes && steps && steps->B && path, MF_ERR_USAGE, "mf_view_strip_html: NULL argument");
+  const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK(st, MF_ERR_USAGE, "%s: the pattern has no strip", path);
+  MF_CHECK(steps->n_frames >= 1, MF_ERR_USAGE, "%s: no steps to show", path);
+  const mf_shape *sh0 = &shapes[0];
+  c.nc = sh0->n_center;
+  c.np = sh0->n_patches;
+  c.width = st->width;
+  c.length = st->length;
+  c.p = p;
+  MF_CHECK(c.nc >= 2, MF_ERR_USAGE, "%s: a strip of %d mid-line points", path, c.nc);
+  for (int k = 1; k < steps->n_frames; ++k)
+    MF_CHECK(shapes[k].n_center == c.nc && shapes[k].n_patches == c.np && shapes[k].n_arrows == sh0->n_arrows,
+             MF_ERR_USAGE, "%s: step %d has %d mid-line points and %d patches, step 1 %d and %d", path, k + 1,
+             shapes[k].n_center, shapes[k].n_patches, c.nc, c.np);
+  if (!sh0->magnetic_strip) MF_CALL_GOTO(mf_pattern_creases(p, &cr, &c.n_creases));
+  c.creases = cr;
+  MF_MALLOC_GOTO(s0, (size_t)c.nc, double);
+  strip_arc(sh0, c.length, s0);
+  int nv = SEC * c.nc + 8 * c.np, nt = 2 * SEC * (c.nc - 1) + 4 + 12 * c.np;
+  int nfix = SEC * (1 + (sh0->end_support != 0));
+  MF_CALL_GOTO(scene_alloc(&sc, nv, steps->n_frames, nt, 2 * (c.nc - 1), sh0->n_arrows, nfix));
+  sc.kind = "strip";
+  sc.up = 1;
+  sc.field[0] = sh0->field_dir[0];
+  sc.field[1] = sh0->field_dir[1];
+  sc.gravity[0] = sh0->gravity[0];
+  sc.gravity[1] = sh0->gravity[1];
+  for (int j = 0; j < SEC; ++j) {
+    sc.fixed[j] = j;                                             /* the clamp at the start */
+    if (sh0->end_support) sc.fixed[SEC + j] = SEC * (c.nc - 1) + j;
+  }
+  MF_CALL_GOTO(strip_topology(&sc, &c, sh0, s0));
+  for (int k = 0; k < steps->n_frames; ++k) strip_step(&sc, &c, &shapes[k], k);
+  MF_CALL_GOTO(scene_write(&sc, steps, path));
+done:
+  mf_free(cr);
+  mf_free(s0);
+  scene_free(&sc);
+  return err;
+}

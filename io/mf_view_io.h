@@ -1,0 +1,49 @@
+/* The interactive 3D viewer: one self-contained HTML file (WebGL, no network) with the folded
+ * structure at every field step of a sweep. Plain geometry in, a file out: no physics.
+ * docs/cli.md, "--html".
+ * SPDX-License-Identifier: GPL-3.0-or-later */
+#ifndef MF_VIEW_IO_H
+#define MF_VIEW_IO_H
+
+#include "mf_core.h"
+#include "mf_pattern.h"
+#include "mf_shape.h"
+#include "mf_sheet.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** What every viewer page shows beside the geometry: the field steps and the fold angles. */
+typedef struct {
+  int n_frames;         /**< field steps (rows), >= 1 */
+  const double *B;      /**< [n_frames] T: each step's field along the pattern's field direction */
+  int n_creases;        /**< creases of the model (may be 0) */
+  const double *fold;   /**< [n_frames * n_creases] rad, row-major (NULL when n_creases is 0) */
+  const char *title;    /**< the page's title (NULL: "magfold") */
+  const char *engine;   /**< the engine's title for the page ("MEK", "sheet", ...; may be NULL) */
+} mf_view_steps;
+
+/** A folded sheet at every step into an HTML viewer at path (written atomically): the triangles
+ *  (top side pale blue, bottom tan), edges coloured by assignment (the colours of mf_plot_sheet),
+ *  patches coloured by magnetization with arrows along their turned magnetization, fixed faces
+ *  and vertices, the field direction fdir [3] and gravity g [3] (m/s^2; NULL or zero: none).
+ *  s: the triangulated sheet; xyz [n_frames][3 n_vertices] m, sheet frame. */
+int mf_view_sheet_html(const mf_sheet *s, const double *xyz, const double fdir[3], const double *g,
+                       const mf_view_steps *steps, const char *path);
+
+/** A strip at every step into an HTML viewer at path (written atomically): each shape's
+ *  mid-line as a band of the strip's thickness extruded over its width (pattern frame: x along
+ *  the strip, y through it, z across), the bare-substrate creases coloured mountain / valley by
+ *  the pattern's labels, patches as boxes coloured by magnetization with their arrows, the
+ *  supports, the field and gravity. shapes [n_frames] (mf_model_shape of each row; equal counts of
+ *  mid-line points and patches); p: the pattern (strip width, creases and their labels). */
+int mf_view_strip_html(const mf_pattern *p, const mf_shape *shapes, const mf_view_steps *steps, const char *path);
+
+/** The viewer's page template (io/viewer/view.html, embedded at build time; a static string). */
+const char *mf_view_template(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
