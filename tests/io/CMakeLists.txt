@@ -98,3 +98,9 @@ set_tests_properties(io.solid_plot_sheet PROPERTIES LABELS "io;fe;mesh")
 add_test(NAME io.solid_plot_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/e2e_solid_plot.sh $<TARGET_FILE:magfold>
          ${CMAKE_CURRENT_BINARY_DIR}/solid_cli)
 set_tests_properties(io.solid_plot_cli PROPERTIES LABELS "io;fe;cli" TIMEOUT 120)
+# the 3D viewer page (simulate --html) in headless chromium (software WebGL): it loads without
+# errors, draws the sheet's and the strips' mountain and valley colours, #step=last draws another
+# picture; skipped without chromium (scripts/packages-viewer.txt)
+add_test(NAME io.viewer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-viewer)
+set_tests_properties(io.viewer PROPERTIES LABELS "io;e2e" TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -1,0 +1,243 @@
+#!/usr/bin/env python3
+"""The 3D viewer page (simulate --html, io/html_view.c, io/viewer/view.html) in a real browser:
+headless chromium with software WebGL loads each generated page without errors, draws a picture
+that is not blank and shows the mountain and valley colours, and a later step (#step=last) draws
+another picture. Also: the page is self-contained (no network), and the output options refuse a
+wrong extension. Skipped (exit 77) when no chromium is installed (scripts/packages-viewer.txt).
+usage: test_viewer.py MAGFOLD SOURCE_DIR WORKDIR"""
+import base64
+import json
+import os
+import re
+import select
+import shutil
+import struct
+import subprocess
+import sys
+import time
+import zlib
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import clitest  # noqa: E402
+
+T = clitest.Harness(sys.argv)
+src, work = T.src, T.work
+check, run = T.check, T.run
+
+browser = os.environ.get("MF_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
+if not browser:
+    print("SKIP: no chromium (scripts/setup.sh installs it from scripts/packages-viewer.txt)")
+    sys.exit(77)
+
+W, H = 900, 640
+
+
+class Browser:
+    """Headless chromium driven over the DevTools protocol on a pipe (--remote-debugging-pipe: the
+    browser reads NUL-terminated JSON on fd 3 and answers on fd 4): one browser for every page."""
+
+    def __init__(self):
+        to_b, self.w = os.pipe()
+        self.r, from_b = os.pipe()
+
+        def fds():   # via fresh descriptors: a pipe that is already fd 3 or 4 would keep its close-on-exec
+            a, b = os.dup(to_b), os.dup(from_b)
+            os.dup2(a, 3)
+            os.dup2(b, 4)
+        prof = os.path.join(work, "profile")
+        self.p = subprocess.Popen([browser, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+                                   "--enable-unsafe-swiftshader", "--hide-scrollbars", "--no-first-run",
+                                   "--disable-extensions", "--mute-audio", f"--user-data-dir={prof}",
+                                   "--remote-debugging-pipe", "about:blank"],
+                                  preexec_fn=fds, close_fds=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        os.close(to_b)
+        os.close(from_b)
+        self.buf, self.next_id, self.events, self.session = b"", 0, [], None
+        tid = self.call("Target.createTarget", url="about:blank")["targetId"]
+        self.session = self.call("Target.attachToTarget", targetId=tid, flatten=True)["sessionId"]
+        for m in ("Page.enable", "Runtime.enable", "Log.enable"):
+            self.call(m)
+        self.call("Emulation.setDeviceMetricsOverride", width=W, height=H, deviceScaleFactor=1, mobile=False)
+
+    def _read(self, deadline):
+        while b"\0" not in self.buf:
+            left = deadline - time.time()
+            if left <= 0 or not select.select([self.r], [], [], left)[0]:
+                raise TimeoutError("the browser did not answer")
+            chunk = os.read(self.r, 1 << 20)
+            if not chunk:
+                raise EOFError("the browser closed its pipe")
+            self.buf += chunk
+        msg, self.buf = self.buf.split(b"\0", 1)
+        return json.loads(msg)
+
+    def call(self, method, timeout=60, **params):
+        self.next_id += 1
+        msg = {"id": self.next_id, "method": method, "params": params}
+        if self.session:
+            msg["sessionId"] = self.session
+        os.write(self.w, json.dumps(msg).encode() + b"\0")
+        deadline = time.time() + timeout
+        while True:
+            m = self._read(deadline)
+            if m.get("id") == self.next_id:
+                if "error" in m:
+                    raise RuntimeError(f"{method}: {m['error']}")
+                return m.get("result", {})
+            self.events.append(m)
+
+    def wait_event(self, method, timeout=60):
+        deadline = time.time() + timeout
+        while True:
+            for i, m in enumerate(self.events):
+                if m.get("method") == method:
+                    return self.events.pop(i)
+            self.events.append(self._read(deadline))
+
+    def load(self, url):
+        """Open url afresh; returns the console errors and warnings, uncaught exceptions and error log entries."""
+        self.call("Page.navigate", url="about:blank")
+        self.wait_event("Page.loadEventFired")
+        self.events = []
+        self.call("Page.navigate", url=url)
+        self.wait_event("Page.loadEventFired")
+        self.call("Runtime.evaluate", expression="new Promise(r => requestAnimationFrame(() => setTimeout(r, 50)))",
+                  awaitPromise=True)
+        bad = []
+        for m in self.events:
+            p = m.get("params", {})
+            if m.get("method") == "Runtime.exceptionThrown":
+                bad.append(p.get("exceptionDetails", {}).get("text", "exception"))
+            elif m.get("method") == "Runtime.consoleAPICalled" and p.get("type") in ("error", "warning", "assert"):
+                bad.append(" ".join(str(a.get("value", a.get("description", ""))) for a in p.get("args", [])))
+            elif m.get("method") == "Log.entryAdded" and p.get("entry", {}).get("level") in ("error", "warning"):
+                text = p["entry"].get("text", "")
+                # ANGLE's notice that a read-back of the picture (the screenshot) stalled the pipeline
+                if "GL Driver Message (OpenGL, Performance" not in text:
+                    bad.append(text)
+        return bad
+
+    def eval(self, expr):
+        return self.call("Runtime.evaluate", expression=expr, returnByValue=True)["result"].get("value")
+
+    def screenshot(self, path):
+        data = self.call("Page.captureScreenshot", format="png")["data"]
+        with open(path, "wb") as f:
+            f.write(base64.b64decode(data))
+
+    def close(self):
+        try:
+            self.call("Browser.close", timeout=10)
+        except Exception:
+            pass
+        try:
+            self.p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.p.kill()
+
+
+def read_png(path):
+    """8-bit RGB or RGBA PNG, not interlaced, into rows of (r, g, b) tuples (the standard library only)."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat, w = 8, b"", 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, ctype, _, _, inter = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and ctype in (2, 6) and inter == 0, (depth, ctype, inter)
+            bpp = 3 if ctype == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, stride, prev, rows = zlib.decompress(idat), w * bpp, bytearray(w * bpp), []
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1: line[i] = (line[i] + a) & 255
+            elif f == 2: line[i] = (line[i] + b) & 255
+            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([tuple(line[x * bpp:x * bpp + 3]) for x in range(w)])
+        prev = line
+    return rows
+
+
+def near(px, rgb, tol=12):
+    return all(abs(px[k] - rgb[k]) <= tol for k in range(3))
+
+
+MOUNTAIN, VALLEY = (0xd6, 0x27, 0x28), (0x1f, 0x5f, 0xbf)   # io/sheet_plot.c's crease colours
+
+
+def stats(rows, top=50):
+    """Below the page's bar (top px): the fraction of non-white pixels, the mountain and valley pixels."""
+    n = ink = m = v = 0
+    for row in rows[top:]:
+        for px in row:
+            n += 1
+            ink += not near(px, (255, 255, 255), 6)
+            m += near(px, MOUNTAIN)
+            v += near(px, VALLEY)
+    return ink / n, m, v
+
+
+def page(name, pattern, *opts):
+    """Write NAME.html with simulate and check it in the browser; returns its size in bytes."""
+    html = os.path.join(work, name + ".html")
+    if os.path.exists(html):
+        os.remove(html)
+    rc, so, se = run("simulate", pattern, "--html", html, "-q", *opts)
+    check(rc == 0 and os.path.exists(html), f"{name}: simulate --html exits 0 ({rc}, {se!r})")
+    if rc != 0:
+        return 0
+    text = open(html, encoding="utf-8").read()
+    check(f"wrote {html} (3D viewer," in so, f"{name}: says what it wrote: {so[-200:]!r}")
+    # self-contained: no external script, style, image or fetch
+    ext = re.findall(r"""(?:src|href)\s*=\s*["'](?!#|data:)[^"']+|https?://(?!www\.w3\.org)|fetch\(|XMLHttpRequest""", text)
+    check(not ext, f"{name}: the page loads nothing from outside: {ext[:3]}")
+    url = "file://" + html
+    t0 = time.time()
+    shots, nf = {}, 0
+    for tag, frag in (("first", "#step=1"), ("last", "#step=last")):
+        bad = B.load(url + frag)
+        status = B.eval("document.getElementById('status').textContent") or "(no status element)"
+        check(status.startswith("ok "), f"{name} {frag}: the page ran to its end: {status!r}")
+        check(not bad, f"{name} {frag}: no console errors or warnings: {bad[:3]}")
+        nf = int(re.search(r"steps=(\d+)", status).group(1)) if status.startswith("ok ") else 0
+        want = 1 if tag == "first" else nf
+        check(f"step={want} " in status, f"{name}: {frag} shows step {want}: {status!r}")
+        png = os.path.join(work, f"{name}-{tag}.png")
+        B.screenshot(png)
+        shots[tag] = read_png(png)
+    print(f"{name}: {len(text)} bytes, {nf} steps, browser {time.time() - t0:.1f} s")
+    if len(shots) == 2:
+        a, b = shots["first"], shots["last"]
+        ink, m, v = stats(b)
+        check(0.01 < ink < 0.9, f"{name}: the last step's picture is neither blank nor full: {ink:.3f} of the pixels drawn")
+        check(m >= 20 and v >= 20, f"{name}: mountain and valley colours drawn: {m} and {v} pixels")
+        diff = sum(1 for ra, rb in zip(a[50:], b[50:]) for pa, pb in zip(ra, rb) if not near(pa, pb, 24))
+        check(diff > 0.002 * W * H, f"{name}: the first and the last step differ: {diff} pixels")
+    return len(text)
+
+
+B = Browser()
+sizes = {}
+sizes["miura"] = page("miura", os.path.join(src, "patterns", "miura-sheet.xml"))
+sizes["accordion"] = page("accordion", os.path.join(src, "patterns", "accordion4.xml"))
+sizes["accordion-fe"] = page("accordion-fe", os.path.join(src, "patterns", "accordion4.xml"), "--engine", "fe",
+                             "--field", "0:200:100")
+# a small page: the Miura sheet's 21 steps stay well under 200 kB
+check(0 < sizes["miura"] < 200_000, f"the Miura sheet's page is {sizes['miura']} bytes")
+
+B.close()
+# the option's output kind: .html only, checked before solving
+rc, so, se = run("simulate", os.path.join(src, "patterns", "accordion4.xml"), "--html", os.path.join(work, "v.png"))
+check(rc != 0 and "--html" in se and ".html" in se, f"--html with a .png name is refused: {rc} {se!r}")
+sys.exit(T.done())
