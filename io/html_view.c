@@ -487,8 +487,9 @@ static void quad(scene *sc, int *t, int a, int b, int cc, int d, int style) {
 /* the band's quads (segments on a crease in the crease's colour, their long edges as lines), its
  * end caps, the patches' boxes; s0: the reference arc length at each mid-line point of shape 0 */
 static int strip_topology(scene *sc, const strip_ctx *c, const mf_shape *sh0, const double *s0) {
-  mf_rgb band = sh0->magnetic_strip ? mf_plot_mag_colour(1, 0) : mf_plot_nonmagnetic();
-  int sub = scene_style(sc, rgb_hex(band), rgb_hex(band), "substrate"), t = 0, l = 0;
+  /* a monolithic magnet in the colour of mf_plot_shapes' band */
+  mf_rgb band = sh0->magnetic_strip ? mf_rgb_mix(mf_plot_mag_colour(1, 0), mf_rgb_hex(0xffffff), 0.2) : mf_plot_nonmagnetic();
+  int sub = scene_style(sc, rgb_hex(band), rgb_hex(band), sh0->magnetic_strip ? "magnetic strip" : "substrate"), t = 0, l = 0;
   int crease_style[LINE_KINDS];
   for (int k = 0; k < LINE_KINDS; ++k)
     crease_style[k] = scene_style(sc, rgb_hex(mf_rgb_mix(mf_rgb_hex(LINE_RGB[k]), band, 0.35)),
