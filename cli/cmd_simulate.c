@@ -376,8 +376,28 @@ done:
   return err;
 }
 
+/* --html of a 2D FE strip: the deformed mesh of every row, extruded over the width */
+static int write_html_fe(const sim_run *s, const mf_view_steps *st) {
+  int err = 0;
+  mf_fe_fields f;
+  mf_view_fe *v = NULL;
+  memset(&f, 0, sizeof f);
+  for (int i = 0; i < s->r->n_rows; ++i) {
+    MF_CALL_GOTO(mf_model_fields(s->m, s->r, i, &f));
+    if (i == 0) MF_CALL_GOTO(mf_view_fe_create(s->p, &f, mf_pattern_field(s->p)->direction, s->r->n_rows, &v));
+    MF_CALL_GOTO(mf_view_fe_set_step(v, i, &f));
+    mf_fe_fields_free(&f);
+  }
+  MF_CALL_GOTO(mf_view_fe_write_html(v, st, s->a->html));
+done:
+  mf_fe_fields_free(&f);
+  mf_view_fe_destroy(&v);
+  return err;
+}
+
 /* --html: every solved row in the 3D viewer; a sheet through its vertices (the 3D FE's: its
- * vertices' nodes), a strip through its shapes (MEK, FE, FE 3D). */
+ * vertices' nodes), a 2D FE strip through its mesh, a strip of the MEK or the 3D FE through its
+ * shapes. */
 static int write_html(const sim_run *s) {
   const mf_result *r = s->r;
   const mf_pattern *p = s->p;
@@ -392,6 +412,8 @@ static int write_html(const sim_run *s) {
     MF_MALLOC_GOTO(xyz, (size_t)n * 3 * (size_t)nv, double);
     for (int i = 0; i < n; ++i) MF_CALL_GOTO(mf_model_sheet_coords(s->m, r, i, xyz + (size_t)i * 3 * (size_t)nv));
     MF_CALL_GOTO(mf_view_sheet_html(mf_model_sheet(s->m), xyz, mf_pattern_field(p)->direction3, g3, &st, s->a->html));
+  } else if (s->fe && mf_model_options_of(s->m)->dim != 3) {   /* 2D FE: the deformed mesh */
+    MF_CALL_GOTO(write_html_fe(s, &st));
   } else {
     MF_MALLOC_GOTO(shapes, n, mf_shape);
     for (; ns < n; ++ns) MF_CALL_GOTO(mf_model_shape(s->m, r, ns, &shapes[ns]));

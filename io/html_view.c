@@ -42,6 +42,7 @@ typedef struct {
   char style_name[MAX_STYLES][48];
   double field[3], gravity[3];
   int up;          /* the axis that is up in the views: 1 y (strips), 2 z (sheets) */
+  int mirror;      /* > 0: the last `mirror` vertices are the first ones with z negated (not written) */
   const char *kind;
 } scene;
 
@@ -102,14 +103,15 @@ static void put_base64(FILE *f, const unsigned char *b, size_t n) {
   fputc('"', f);
 }
 
-/* n non-negative integers as little-endian uint32 in base64 */
-static int put_u32(FILE *f, const int *v, size_t n) {
+/* n non-negative integers as little-endian unsigned integers of w bytes (2 or 4) in base64 */
+static int put_uint(FILE *f, const int *v, size_t n, int w) {
   int err = 0;
   unsigned char *b = NULL;
-  MF_MALLOC_GOTO(b, 4 * n + 1, unsigned char);
+  size_t sw = (size_t)w;
+  MF_MALLOC_GOTO(b, sw * n + 1, unsigned char);
   for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 4; ++k) b[4 * i + (size_t)k] = (unsigned char)((unsigned)v[i] >> (8 * k) & 255u);
-  put_base64(f, b, 4 * n);
+    for (size_t k = 0; k < sw; ++k) b[sw * i + k] = (unsigned char)((unsigned)v[i] >> (8 * k) & 255u);
+  put_base64(f, b, sw * n);
 done:
   mf_free(b);
   return err;
@@ -169,6 +171,20 @@ static void scene_box(const scene *sc, double lo[3], double span[3]) {
   for (int k = 0; k < 3; ++k) span[k] = hi[k] - lo[k];
 }
 
+/* every step's vertices, without the mirrored ones */
+static int put_positions(FILE *f, const scene *sc, const double lo[3], const double span[3]) {
+  int err = 0;
+  size_t nw = (size_t)(sc->nv - sc->mirror), nv = (size_t)sc->nv;
+  double *p = NULL;
+  if (sc->mirror == 0) return put_q16(f, sc->xyz, (size_t)sc->nf * nv, lo, span);
+  MF_MALLOC_GOTO(p, (size_t)sc->nf * 3 * nw, double);
+  for (size_t k = 0; k < (size_t)sc->nf; ++k) memcpy(p + k * 3 * nw, sc->xyz + k * 3 * nv, 3 * nw * sizeof *p);
+  MF_CALL_GOTO(put_q16(f, p, (size_t)sc->nf * nw, lo, span));
+done:
+  mf_free(p);
+  return err;
+}
+
 static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   double lo[3], span[3];
   scene_box(sc, lo, span);
@@ -177,8 +193,8 @@ static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   put_string(f, st->title && *st->title ? st->title : "magfold");
   fprintf(f, ",\"engine\":");
   put_string(f, st->engine);
-  fprintf(f, ",\"kind\":\"%s\",\"up\":%d,\"nv\":%d,\"nf\":%d,\"nt\":%d,\"nl\":%d,\"na\":%d,\n\"box\":", sc->kind, sc->up,
-          sc->nv, sc->nf, sc->nt, sc->nl, sc->na);
+  fprintf(f, ",\"kind\":\"%s\",\"up\":%d,\"nv\":%d,\"mirror\":%d,\"nf\":%d,\"nt\":%d,\"nl\":%d,\"na\":%d,\n\"box\":",
+          sc->kind, sc->up, sc->nv, sc->mirror, sc->nf, sc->nt, sc->nl, sc->na);
   double box[6] = {lo[0], lo[1], lo[2], span[0], span[1], span[2]};
   put_doubles(f, box, 6, 1.0);
   fprintf(f, ",\"field\":");
@@ -207,12 +223,13 @@ static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   put_base64(f, sc->tri_style, (size_t)sc->nt);
   fprintf(f, ",\n\"lineKind\":");
   put_base64(f, sc->line_kind, (size_t)sc->nl);
-  fprintf(f, ",\n\"tri\":");
-  MF_CALL(put_u32(f, sc->tri, 3 * (size_t)sc->nt));
+  int w = sc->nv <= 65536 ? 2 : 4;                                 /* bytes per vertex index */
+  fprintf(f, ",\n\"indexBytes\":%d,\"tri\":", w);
+  MF_CALL(put_uint(f, sc->tri, 3 * (size_t)sc->nt, w));
   fprintf(f, ",\n\"lines\":");
-  MF_CALL(put_u32(f, sc->line, 2 * (size_t)sc->nl));
+  MF_CALL(put_uint(f, sc->line, 2 * (size_t)sc->nl, w));
   fprintf(f, ",\n\"pos\":");
-  MF_CALL(put_q16(f, sc->xyz, (size_t)sc->nf * (size_t)sc->nv, lo, span));
+  MF_CALL(put_positions(f, sc, lo, span));
   fprintf(f, ",\n\"arrows\":");
   MF_CALL(put_q16(f, sc->arrow, (size_t)sc->nf * 2 * (size_t)sc->na, lo, span));
   fprintf(f, "}");
@@ -611,4 +628,213 @@ done:
   mf_free(s0);
   scene_free(&sc);
   return err;
+}
+
+/* ================================================================ 2D FE strips */
+
+/* A 2D FE strip's scene: the mesh's corner nodes at the front (z = +w/2: vertex j) and the back
+ * (z = -w/2: vertex nb + j), the elements on both faces, the outline's walls between them. */
+struct mf_view_fe {
+  scene sc;
+  int nb;          /* corner nodes drawn */
+  int *node;       /* [nb] their FE node numbers */
+  int *vert;       /* [n_nodes] the vertex of an FE node, -1 for a mid-side node */
+  int n_nodes, n_elements, n_regions;
+  double width, length;
+};
+
+typedef struct { int a, b, e; } fe_edge;
+static int cmp_edge(const void *x, const void *y) {
+  const fe_edge *p = x, *q = y;
+  return p->a != q->a ? (p->a > q->a) - (p->a < q->a) : (p->b > q->b) - (p->b < q->b);
+}
+
+/* the element's corners counterclockwise in the reference plane */
+static void fe_corners(const mf_fe_fields *f, int e, int c[3]) {
+  const int *n = f->conn + 6 * e;
+  double ax = f->xy[2 * n[1]] - f->xy[2 * n[0]], ay = f->xy[2 * n[1] + 1] - f->xy[2 * n[0] + 1];
+  double bx = f->xy[2 * n[2]] - f->xy[2 * n[0]], by = f->xy[2 * n[2] + 1] - f->xy[2 * n[0] + 1];
+  int ccw = ax * by - ay * bx >= 0;
+  c[0] = n[0]; c[1] = ccw ? n[1] : n[2]; c[2] = ccw ? n[2] : n[1];
+}
+
+/* the edges that bound one element only: the outline (e: its element), *n of them at the front of ed */
+static int fe_outline(const mf_view_fe *v, const mf_fe_fields *f, fe_edge *ed, int *n) {
+  int m = 0, k = 0;
+  for (int e = 0; e < f->n_elements; ++e) {
+    int c[3];
+    fe_corners(f, e, c);
+    for (int j = 0; j < 3; ++j) {
+      int a = v->vert[c[j]], b = v->vert[c[(j + 1) % 3]];
+      ed[m].a = a < b ? a : b; ed[m].b = a < b ? b : a; ed[m].e = e;
+      ++m;
+    }
+  }
+  qsort(ed, (size_t)m, sizeof *ed, cmp_edge);
+  for (int i = 0; i < m;) {
+    int j = i + 1;
+    while (j < m && ed[j].a == ed[i].a && ed[j].b == ed[i].b) ++j;
+    if (j == i + 1) ed[k++] = ed[i];
+    i = j;
+  }
+  *n = k;
+  return 0;
+}
+
+/* the style of element e: a patch by its written magnetization, the substrate by the crease it lies
+ * in (by its reference centroid along the strip); *kind the crease's LINE_* or -1 */
+static int fe_style(scene *sc, const strip_ctx *c, const mf_fe_fields *f, int e, const int *styles, int *kind) {
+  const int *n = f->conn + 6 * e;
+  *kind = -1;
+  if (f->region[e] > 0) {
+    mf_rgb col = mf_plot_mag_colour(f->mref[2 * e], f->mref[2 * e + 1]);
+    return scene_style(sc, rgb_hex(col), rgb_hex(col), "patch");
+  }
+  double x = (f->xy[2 * n[0]] + f->xy[2 * n[1]] + f->xy[2 * n[2]]) / 3.0;
+  int k = crease_at(c, x);
+  if (k < 0) return styles[LINE_KINDS];
+  *kind = crease_kind(c->p, c->creases[k].index);
+  return styles[*kind];
+}
+
+static int fe_topology(mf_view_fe *v, const mf_pattern *p, const mf_fe_fields *f, const fe_edge *ed, int ne) {
+  scene *sc = &v->sc;
+  int err = 0, t = 0, l = 0, nb = v->nb, styles[LINE_KINDS + 1], *kind = NULL, nc = 0;
+  mf_crease *cr = NULL;
+  strip_ctx c;
+  memset(&c, 0, sizeof c);
+  MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  c.creases = cr;
+  c.n_creases = nc;
+  c.p = p;
+  mf_rgb band = mf_plot_nonmagnetic();
+  for (int k = 0; k < LINE_KINDS; ++k) {
+    unsigned col = rgb_hex(mf_rgb_mix(mf_rgb_hex(LINE_RGB[k]), band, 0.35));
+    styles[k] = scene_style(sc, col, col, LINE_NAME[k]);
+  }
+  styles[LINE_KINDS] = scene_style(sc, rgb_hex(band), rgb_hex(band), "substrate");
+  MF_MALLOC_GOTO(kind, f->n_elements, int);
+  for (int e = 0; e < f->n_elements; ++e) {
+    int cn[3], st = fe_style(sc, &c, f, e, styles, &kind[e]);
+    MF_CHECK_GOTO(st >= 0, MF_ERR_USAGE, "viewer: more than %d colours of patches", MAX_STYLES - LINE_KINDS - 1);
+    fe_corners(f, e, cn);
+    int *T = sc->tri + 3 * t;
+    T[0] = v->vert[cn[0]]; T[1] = v->vert[cn[1]]; T[2] = v->vert[cn[2]];          /* front */
+    T[3] = nb + T[0]; T[4] = nb + T[2]; T[5] = nb + T[1];                           /* back */
+    sc->tri_style[t++] = (unsigned char)st;
+    sc->tri_style[t++] = (unsigned char)st;
+  }
+  for (int i = 0; i < ne; ++i) {
+    int a = ed[i].a, b = ed[i].b;
+    quad(sc, &t, a, b, nb + b, nb + a, sc->tri_style[2 * ed[i].e]);
+    if (kind[ed[i].e] >= 0)
+      for (int side = 0; side < 2; ++side) {
+        sc->line[2 * l] = a + side * nb;
+        sc->line[2 * l + 1] = b + side * nb;
+        sc->line_kind[l++] = (unsigned char)kind[ed[i].e];
+      }
+  }
+  sc->nl = l;
+done:
+  mf_free(kind);
+  mf_free(cr);
+  return err;
+}
+
+int mf_view_fe_create(const mf_pattern *p, const mf_fe_fields *f0, const double field_dir[2], int n_frames,
+                      mf_view_fe **out) {
+  int err = 0, ne = 0;
+  mf_view_fe *v = NULL;
+  fe_edge *ed = NULL;
+  MF_CHECK(p && f0 && field_dir && out, MF_ERR_USAGE, "mf_view_fe_create: NULL argument");
+  *out = NULL;
+  const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK(st && f0->n_elements > 0 && n_frames >= 1, MF_ERR_USAGE, "mf_view_fe_create: no strip, mesh or steps");
+  MF_MALLOC_GOTO(v, 1, mf_view_fe);
+  v->n_nodes = f0->n_nodes;
+  v->n_elements = f0->n_elements;
+  v->width = st->width;
+  v->length = st->length;
+  MF_MALLOC_GOTO(v->vert, f0->n_nodes, int);
+  MF_MALLOC_GOTO(v->node, f0->n_nodes, int);
+  for (int i = 0; i < f0->n_nodes; ++i) v->vert[i] = -1;
+  for (int e = 0; e < f0->n_elements; ++e) {
+    for (int j = 0; j < 3; ++j) {
+      int n = f0->conn[6 * e + j];
+      if (v->vert[n] < 0) { v->vert[n] = v->nb; v->node[v->nb++] = n; }
+    }
+    v->n_regions = f0->region[e] > v->n_regions ? f0->region[e] : v->n_regions;
+  }
+  MF_MALLOC_GOTO(ed, 3 * (size_t)f0->n_elements, fe_edge);
+  MF_CALL_GOTO(fe_outline(v, f0, ed, &ne));
+  int nfix = 0;
+  for (int j = 0; j < v->nb; ++j) nfix += 2 * (f0->fixed[v->node[j]] != 0);
+  MF_CALL_GOTO(scene_alloc(&v->sc, 2 * v->nb, n_frames, 2 * f0->n_elements + 2 * ne, 2 * ne, v->n_regions, nfix));
+  v->sc.kind = "strip";
+  v->sc.up = 1;
+  v->sc.mirror = v->nb;                                          /* the back face: the front at -z */
+  v->sc.field[0] = field_dir[0];
+  v->sc.field[1] = field_dir[1];
+  v->sc.gravity[0] = f0->gravity[0];
+  v->sc.gravity[1] = f0->gravity[1];
+  nfix = 0;
+  for (int j = 0; j < v->nb; ++j)
+    if (f0->fixed[v->node[j]]) { v->sc.fixed[nfix++] = j; v->sc.fixed[nfix++] = v->nb + j; }
+  MF_CALL_GOTO(fe_topology(v, p, f0, ed, ne));
+  *out = v;
+  v = NULL;
+done:
+  mf_free(ed);
+  mf_view_fe_destroy(&v);
+  return err;
+}
+
+int mf_view_fe_set_step(mf_view_fe *v, int k, const mf_fe_fields *f) {
+  MF_CHECK(v && f && k >= 0 && k < v->sc.nf, MF_ERR_USAGE, "mf_view_fe_set_step: step %d of %d", k, v ? v->sc.nf : 0);
+  MF_CHECK(f->n_nodes == v->n_nodes && f->n_elements == v->n_elements, MF_ERR_USAGE,
+           "mf_view_fe_set_step: step %d has %d nodes and %d elements, the first %d and %d", k + 1, f->n_nodes,
+           f->n_elements, v->n_nodes, v->n_elements);
+  scene *sc = &v->sc;
+  double *P = sc->xyz + (size_t)k * 3 * (size_t)sc->nv, *A = sc->arrow + (size_t)k * 6 * (size_t)sc->na, w = 0.5 * v->width;
+  for (int j = 0; j < v->nb; ++j) {
+    int n = v->node[j];
+    for (int side = 0; side < 2; ++side) {
+      double *o = P + 3 * (j + side * v->nb);
+      o[0] = f->xy[2 * n] + f->u[2 * n];
+      o[1] = f->xy[2 * n + 1] + f->u[2 * n + 1];
+      o[2] = side ? -w : w;
+    }
+  }
+  for (int r = 1; r <= v->n_regions; ++r) {      /* each patch's arrow: from its centroid along its mean direction */
+    double cx = 0, cy = 0, mx = 0, my = 0, cnt = 0;
+    for (int e = 0; e < f->n_elements; ++e) {
+      if (f->region[e] != r) continue;
+      for (int j = 0; j < 3; ++j) {
+        int n = f->conn[6 * e + j];
+        cx += f->xy[2 * n] + f->u[2 * n]; cy += f->xy[2 * n + 1] + f->u[2 * n + 1];
+        mx += f->mdir[2 * n]; my += f->mdir[2 * n + 1];
+        cnt += 1;
+      }
+    }
+    double ml = hypot(mx, my), len = ml > 0 ? 0.08 * v->length / ml : 0, *o = A + 6 * (r - 1);
+    if (cnt > 0) { cx /= cnt; cy /= cnt; }
+    o[0] = cx; o[1] = cy; o[2] = 1.02 * w;
+    o[3] = cx + len * mx; o[4] = cy + len * my; o[5] = o[2];
+  }
+  return 0;
+}
+
+int mf_view_fe_write_html(const mf_view_fe *v, const mf_view_steps *steps, const char *path) {
+  MF_CHECK(v && steps && steps->B && path, MF_ERR_USAGE, "mf_view_fe_write_html: NULL argument");
+  MF_CHECK(steps->n_frames == v->sc.nf, MF_ERR_USAGE, "%s: %d steps for a viewer of %d", path, steps->n_frames, v->sc.nf);
+  return scene_write(&v->sc, steps, path);
+}
+
+void mf_view_fe_destroy(mf_view_fe **v) {
+  if (!v || !*v) return;
+  scene_free(&(*v)->sc);
+  mf_free((*v)->node);
+  mf_free((*v)->vert);
+  mf_free(*v);
+  *v = NULL;
 }

@@ -6,6 +6,7 @@
 #define MF_VIEW_IO_H
 
 #include "mf_core.h"
+#include "mf_engine.h"
 #include "mf_pattern.h"
 #include "mf_shape.h"
 #include "mf_sheet.h"
@@ -39,6 +40,20 @@ int mf_view_sheet_html(const mf_sheet *s, const double *xyz, const double fdir[3
  *  supports, the field and gravity. shapes [n_frames] (mf_model_shape of each row; equal counts of
  *  mid-line points and patches); p: the pattern (strip width, creases and their labels). */
 int mf_view_strip_html(const mf_pattern *p, const mf_shape *shapes, const mf_view_steps *steps, const char *path);
+
+/** A 2D FE strip's deformed mesh extruded over the strip's width, step by step: the P2 triangles
+ *  drawn through their corner nodes, coloured by region (substrate grey, the bare-substrate creases
+ *  mountain / valley by the pattern's labels, patches by their written magnetization), the crease
+ *  elements' outline, an arrow per patch along its mean current magnetization, the clamped nodes.
+ *  create: the topology from the fields of the first step f0 (mf_model_fields) for n_frames
+ *  steps; set_step: step k's positions from its fields (same mesh); write: the page, atomically. */
+typedef struct mf_view_fe mf_view_fe;
+int mf_view_fe_create(const mf_pattern *p, const mf_fe_fields *f0, const double field_dir[2], int n_frames,
+                      mf_view_fe **out);
+int mf_view_fe_set_step(mf_view_fe *v, int k, const mf_fe_fields *f);
+int mf_view_fe_write_html(const mf_view_fe *v, const mf_view_steps *steps, const char *path);
+/** Free the viewer and set *v to NULL; safe on NULL. */
+void mf_view_fe_destroy(mf_view_fe **v);
 
 /** The viewer's page template (io/viewer/view.html, embedded at build time; a static string). */
 const char *mf_view_template(void);

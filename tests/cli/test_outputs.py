@@ -36,6 +36,7 @@ cases = [
     ("simulate", [pat, "--shape", "s.jpg"], "--shape s.jpg", ".jpg", PIC),
     ("simulate", [pat, "--plot-folds", "p.gif"], "--plot-folds p.gif", ".gif", PIC),
     ("simulate", [sheet, "--fold", "f.json"], "--fold f.json", ".json", "FOLD frames: use a .fold name"),
+    ("simulate", [pat, "--html", "v.png"], "--html v.png", ".png", "the 3D viewer is an HTML page: use a .html name"),
     ("mesh", [pat, "-o", "m.vtk"], "-o m.vtk", ".vtk", "a gmsh mesh: use a .msh name"),
     ("mesh", [pat, "--vtu", "m.msh"], "--vtu m.msh", ".msh", "a VTU mesh: use a .vtu name"),
     ("mesh", [pat, "--plot", "m.jpg"], "--plot m.jpg", ".jpg", PIC),
