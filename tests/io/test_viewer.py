@@ -6,6 +6,7 @@ another picture. Also: the page is self-contained (no network), and the output o
 wrong extension. Skipped (exit 77) when no chromium is installed (scripts/packages-viewer.txt).
 usage: test_viewer.py MAGFOLD SOURCE_DIR WORKDIR"""
 import base64
+import collections
 import json
 import os
 import re
@@ -121,7 +122,7 @@ class Browser:
         return self.call("Runtime.evaluate", expression=expr, returnByValue=True)["result"].get("value")
 
     def screenshot(self, path):
-        data = self.call("Page.captureScreenshot", format="png")["data"]
+        data = self.call("Page.captureScreenshot", format="png", optimizeForSpeed=True)["data"]
         with open(path, "wb") as f:
             f.write(base64.b64decode(data))
 
@@ -137,7 +138,7 @@ class Browser:
 
 
 def read_png(path):
-    """8-bit RGB or RGBA PNG, not interlaced, into rows of (r, g, b) tuples (the standard library only)."""
+    """8-bit RGB or RGBA PNG, not interlaced, into rows of RGB bytes (the standard library only)."""
     data = open(path, "rb").read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n", path
     pos, idat, w = 8, b"", 0
@@ -151,22 +152,30 @@ def read_png(path):
         elif kind == b"IDAT":
             idat += body
         pos += 12 + n
-    raw, stride, prev, rows = zlib.decompress(idat), w * bpp, bytearray(w * bpp), []
+    raw, stride, prev, rows = zlib.decompress(idat), w * bpp, bytes(w * bpp), []
     for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0
-            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
-            if f == 1: line[i] = (line[i] + a) & 255
-            elif f == 2: line[i] = (line[i] + b) & 255
-            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append([tuple(line[x * bpp:x * bpp + 3]) for x in range(w)])
+        f, line = raw[y * (stride + 1)], raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)]
+        if f == 2:
+            line = bytes((x + u) & 255 for x, u in zip(line, prev))
+        elif f != 0:
+            line = bytearray(line)
+            for i in range(stride):
+                a = line[i - bpp] if i >= bpp else 0
+                b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+                if f == 1: line[i] = (line[i] + a) & 255
+                elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+                elif f == 4:
+                    p = a + b - c
+                    pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                    line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+            line = bytes(line)
         prev = line
+        rows.append(line if bpp == 3 else bytes(b for i, b in enumerate(line) if i % 4 != 3))
     return rows
+
+
+def pixels(row):
+    return zip(row[0::3], row[1::3], row[2::3])
 
 
 def near(px, rgb, tol=12):
@@ -178,14 +187,20 @@ MOUNTAIN, VALLEY = (0xd6, 0x27, 0x28), (0x1f, 0x5f, 0xbf)   # io/sheet_plot.c's 
 
 def stats(rows, top=50):
     """Below the page's bar (top px): the fraction of non-white pixels, the mountain and valley pixels."""
-    n = ink = m = v = 0
+    hist = collections.Counter()
     for row in rows[top:]:
-        for px in row:
-            n += 1
-            ink += not near(px, (255, 255, 255), 6)
-            m += near(px, MOUNTAIN)
-            v += near(px, VALLEY)
+        hist.update(pixels(row))
+    n = sum(hist.values())
+    ink = sum(c for px, c in hist.items() if not near(px, (255, 255, 255), 6))
+    m = sum(c for px, c in hist.items() if near(px, MOUNTAIN))
+    v = sum(c for px, c in hist.items() if near(px, VALLEY))
     return ink / n, m, v
+
+
+def differ(a, b, top=50):
+    """Pixels below the bar that differ by more than 24 in a channel."""
+    return sum(1 for ra, rb in zip(a[top:], b[top:]) if ra != rb
+               for pa, pb in zip(pixels(ra), pixels(rb)) if pa != pb and not near(pa, pb, 24))
 
 
 def page(name, pattern, *opts):
@@ -222,7 +237,7 @@ def page(name, pattern, *opts):
         ink, m, v = stats(b)
         check(0.01 < ink < 0.9, f"{name}: the last step's picture is neither blank nor full: {ink:.3f} of the pixels drawn")
         check(m >= 20 and v >= 20, f"{name}: mountain and valley colours drawn: {m} and {v} pixels")
-        diff = sum(1 for ra, rb in zip(a[50:], b[50:]) for pa, pb in zip(ra, rb) if not near(pa, pb, 24))
+        diff = differ(a, b)
         check(diff > 0.002 * W * H, f"{name}: the first and the last step differ: {diff} pixels")
     return len(text)
 
@@ -232,7 +247,7 @@ sizes = {}
 sizes["miura"] = page("miura", os.path.join(src, "patterns", "miura-sheet.xml"))
 sizes["accordion"] = page("accordion", os.path.join(src, "patterns", "accordion4.xml"))
 sizes["accordion-fe"] = page("accordion-fe", os.path.join(src, "patterns", "accordion4.xml"), "--engine", "fe",
-                             "--field", "0:200:100")
+                             "--field", "0:200:100", "--dof-density", "1")
 # a small page: the Miura sheet's 21 steps stay well under 200 kB
 check(0 < sizes["miura"] < 200_000, f"the Miura sheet's page is {sizes['miura']} bytes")
 
