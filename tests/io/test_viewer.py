@@ -248,6 +248,67 @@ sizes["miura"] = page("miura", os.path.join(src, "patterns", "miura-sheet.xml"))
 sizes["accordion"] = page("accordion", os.path.join(src, "patterns", "accordion4.xml"))
 sizes["accordion-fe"] = page("accordion-fe", os.path.join(src, "patterns", "accordion4.xml"), "--engine", "fe",
                              "--field", "0:200:100", "--dof-density", "1")
+
+
+def silhouette(rows, x0, x1, y0, y1):
+    """The set of (x, y) inside the drawn strip in the box [x0, x1) x [y0, y1): the pixels of a
+    patch or a crease (saturated) or of the substrate (mid grey), with everything they enclose (the
+    pixels not reachable from the box's border through other pixels: arrows drawn on a patch)."""
+    def ink(px):
+        hi, lo = max(px), min(px)
+        return (hi - lo > 60 and hi > 90) or (hi - lo <= 25 and 140 <= (hi + lo) / 2 <= 205)
+    w, h = x1 - x0, y1 - y0
+    inside = [[ink(px) for px in list(pixels(rows[y]))[x0:x1]] for y in range(y0, y1)]
+    seen = [[False] * w for _ in range(h)]
+    todo = [(x, y) for x in range(w) for y in (0, h - 1)] + [(x, y) for y in range(h) for x in (0, w - 1)]
+    while todo:
+        x, y = todo.pop()
+        if seen[y][x] or inside[y][x]:
+            continue
+        seen[y][x] = True
+        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            if 0 <= x + dx < w and 0 <= y + dy < h and not seen[y + dy][x + dx]:
+                todo.append((x + dx, y + dy))
+    fill = {(x, y) for y in range(h) for x in range(w) if not seen[y][x]}
+    # an opening by a 5 x 5 square drops what is thinner than the strip's band: antialiased text,
+    # hatching (the picture's clamp), the edges of the support marks
+    r = [(dx, dy) for dx in range(-2, 3) for dy in range(-2, 3)]
+    core = {(x, y) for x, y in fill if all((x + dx, y + dy) in fill for dx, dy in r)}
+    return {(x + dx, y + dy) for x, y in core for dx, dy in r}
+
+
+def overlap(a, b, grid=300):
+    """Intersection over union of two silhouettes, each moved and scaled (uniformly) so that its
+    bounding box starts at 0 and is `grid` cells wide; and each one's height / width."""
+    def norm(s):
+        xs, ys = [p[0] for p in s], [p[1] for p in s]
+        bx, by, bw = min(xs), min(ys), max(xs) - min(xs) + 1
+        return {(int((x - bx) * grid / bw), int((y - by) * grid / bw)) for x, y in s}, (max(ys) - by + 1) / bw
+    (na, ra), (nb, rb) = norm(a), norm(b)
+    return len(na & nb) / len(na | nb), ra, rb
+
+
+# the accordion at 200 mT: the viewer's side view against the strip picture (mf_plot_shapes) of
+# the same row; both in the strip frame (x right, y up)
+pat = os.path.join(src, "patterns", "accordion4.xml")
+shape_png = os.path.join(work, "accordion-200.png")
+rc, so, se = run("simulate", pat, "--shape", shape_png, "--at", "200", "-q")
+check(rc == 0, f"simulate --shape at 200 mT: {rc} {se!r}")
+bad = B.load("file://" + os.path.join(work, "accordion.html") + "#step=last&view=side")
+check(not bad and "B = 200.00 mT" in (B.eval("document.getElementById('info').textContent") or ""),
+      f"the accordion's last step is 200 mT: {bad}")
+view_png = os.path.join(work, "accordion-side.png")
+B.screenshot(view_png)
+if rc == 0:
+    ref = read_png(shape_png)
+    # the picture's drawing: below the title, above the magnetization key, left of the legend;
+    # the page's: below the bar, above the legend, left of the triad and the field arrows
+    s_ref = silhouette(ref, 0, len(ref[0]) // 3 - 250, 70, len(ref) - 60)
+    s_view = silhouette(read_png(view_png), 0, W - 200, 70, H - 40)
+    iou, r_ref, r_view = overlap(s_ref, s_view)
+    print(f"accordion at 200 mT: silhouette overlap {iou:.3f} (height / width {r_ref:.3f} picture, {r_view:.3f} viewer)")
+    check(iou >= 0.90, f"the viewer's side view of the accordion at 200 mT overlaps the strip picture: {iou:.3f}")
+
 # a small page: the Miura sheet's 21 steps stay well under 200 kB
 check(0 < sizes["miura"] < 200_000, f"the Miura sheet's page is {sizes['miura']} bytes")
 
