@@ -250,6 +250,42 @@ sizes["accordion-fe"] = page("accordion-fe", os.path.join(src, "patterns", "acco
                              "--field", "0:200:100", "--dof-density", "1")
 
 
+def scene(html):
+    """The page's data: the JSON between the data script's tags, and every step's vertices (m)."""
+    text = open(html, encoding="utf-8").read()
+    d = json.loads(re.search(r'<script id="mf-data" type="application/json">(.*?)</script>', text, re.S).group(1))
+    q = base64.b64decode(d["pos"])
+    nw = d["nv"] - d["mirror"]
+    box = d["box"]
+    vals = struct.unpack(f"<{len(q) // 2}H", q)
+    steps = [[[box[k] + vals[3 * (s * nw + i) + k] / 65535 * box[3 + k] for k in range(3)] for i in range(nw)]
+             for s in range(d["nf"])]
+    return d, steps
+
+
+# round trip: the page's vertices of every step against the FOLD frames of the same run (an
+# independent writer, io/fold.c; mm, printed to 6 significant digits) within the 16-bit step
+# of the bounding box; the fields and fold angles against the CSV
+miura = os.path.join(src, "patterns", "miura-sheet.xml")
+rc, so, se = run("simulate", miura, "--html", "rt.html", "--fold", "rt.fold", "-o", "rt.csv", "-q")
+check(rc == 0, f"--html with --fold and -o: {rc} {se!r}")
+if rc == 0:
+    d, steps = scene(os.path.join(work, "rt.html"))
+    frames = json.load(open(os.path.join(work, "rt.fold")))["file_frames"]
+    nvs = len(frames[0]["vertices_coords"])
+    q = max(d["box"][3:]) / 65535
+    err = max(abs(steps[s][i][k] - 1e-3 * frames[s]["vertices_coords"][i][k])
+              for s in range(len(frames)) for i in range(nvs) for k in range(3))
+    check(d["nf"] == len(frames) and err <= 0.5 * q + 1e-6 * max(d["box"][3:]),
+          f"the page's vertices = the FOLD frames' ({d['nf']} / {len(frames)} steps): {err:.3g} m, step {q:.3g} m")
+    rows = [l.split(",") for l in open(os.path.join(work, "rt.csv")) if l[0].isdigit() or l[0] == "-"]
+    nc = d["nc"]
+    e_b = max(abs(float(r[0]) - b) for r, b in zip(rows, d["B_mT"]))
+    e_f = max(abs(float(r[1 + k]) - d["fold_deg"][nc * s + k]) for s, r in enumerate(rows) for k in range(nc))
+    check(len(rows) == d["nf"] and e_b < 1e-4 and e_f < 1e-3, f"the page's B and folds = the CSV's: {e_b:.2g} mT, {e_f:.2g} deg")
+    print(f"round trip: {d['nf']} steps, vertices within {err:.2g} m (16-bit step {q:.2g} m), folds within {e_f:.2g} deg")
+
+
 def silhouette(rows, x0, x1, y0, y1):
     """The set of (x, y) inside the drawn strip in the box [x0, x1) x [y0, y1): the pixels of a
     patch or a crease (saturated) or of the substrate (mid grey), with everything they enclose (the
