@@ -395,9 +395,28 @@ done:
   return err;
 }
 
-/* --html: every solved row in the 3D viewer; a sheet through its vertices (the 3D FE's: its
- * vertices' nodes), a 2D FE strip through its mesh, a strip of the MEK or the 3D FE through its
- * shapes. */
+/* --html of a 3D FE solid (a strip's or a sheet's): its outer surface in every row */
+static int write_html_fe3d(const sim_run *s, const mf_view_steps *st) {
+  int err = 0;
+  mf_fe3d_fields f;
+  mf_view_fe *v = NULL;
+  memset(&f, 0, sizeof f);
+  for (int i = 0; i < s->r->n_rows; ++i) {
+    MF_CALL_GOTO(mf_model_fields3d(s->m, s->r, i, &f));
+    if (i == 0) MF_CALL_GOTO(mf_view_fe3d_create(s->p, &f, s->r->n_rows, &v));
+    MF_CALL_GOTO(mf_view_fe3d_set_step(v, i, &f));
+    mf_fe3d_fields_free(&f);
+  }
+  MF_CALL_GOTO(mf_view_fe_write_html(v, st, s->a->html));
+done:
+  mf_fe3d_fields_free(&f);
+  mf_view_fe_destroy(&v);
+  return err;
+}
+
+/* --html: every solved row in the 3D viewer; a 3D FE solid (strip or sheet) through its surface, a
+ * bar-and-hinge sheet through its vertices, a 2D FE strip through its mesh, an MEK strip through
+ * its shapes. */
 static int write_html(const sim_run *s) {
   const mf_result *r = s->r;
   const mf_pattern *p = s->p;
@@ -405,7 +424,9 @@ static int write_html(const sim_run *s) {
   double *xyz = NULL;
   mf_shape *shapes = NULL;
   mf_view_steps st = {n, r->B, r->n_creases, r->fold, mf_pattern_name(p), mf_model_engine_title(s->m)};
-  if (s->sheet) {
+  if (s->fe && mf_model_options_of(s->m)->dim == 3) {            /* 3D FE: the solid's surface */
+    MF_CALL_GOTO(write_html_fe3d(s, &st));
+  } else if (s->sheet) {
     double g3[3] = {0, 0, 0};
     int nv = mf_model_sheet_n_vertices(s->m);
     if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mf_fe_io.h"
 #include "mf_io.h"
 #include "mf_view_io.h"
 #include "plot_util.h"
@@ -641,6 +642,8 @@ struct mf_view_fe {
   int *vert;       /* [n_nodes] the vertex of an FE node, -1 for a mid-side node */
   int n_nodes, n_elements, n_regions;
   double width, length;
+  int dim;         /* 2: a section extruded, 3: a solid's surface */
+  double size;     /* m: the reference mesh's largest extent (3D arrows) */
 };
 
 typedef struct { int a, b, e; } fe_edge;
@@ -751,6 +754,7 @@ int mf_view_fe_create(const mf_pattern *p, const mf_fe_fields *f0, const double 
   const mf_strip *st = mf_pattern_strip(p);
   MF_CHECK(st && f0->n_elements > 0 && n_frames >= 1, MF_ERR_USAGE, "mf_view_fe_create: no strip, mesh or steps");
   MF_MALLOC_GOTO(v, 1, mf_view_fe);
+  v->dim = 2;
   v->n_nodes = f0->n_nodes;
   v->n_elements = f0->n_elements;
   v->width = st->width;
@@ -790,7 +794,7 @@ done:
 }
 
 int mf_view_fe_set_step(mf_view_fe *v, int k, const mf_fe_fields *f) {
-  MF_CHECK(v && f && k >= 0 && k < v->sc.nf, MF_ERR_USAGE, "mf_view_fe_set_step: step %d of %d", k, v ? v->sc.nf : 0);
+  MF_CHECK(v && f && v->dim == 2 && k >= 0 && k < v->sc.nf, MF_ERR_USAGE, "mf_view_fe_set_step: step %d of %d", k, v ? v->sc.nf : 0);
   MF_CHECK(f->n_nodes == v->n_nodes && f->n_elements == v->n_elements, MF_ERR_USAGE,
            "mf_view_fe_set_step: step %d has %d nodes and %d elements, the first %d and %d", k + 1, f->n_nodes,
            f->n_elements, v->n_nodes, v->n_elements);
@@ -837,4 +841,156 @@ void mf_view_fe_destroy(mf_view_fe **v) {
   mf_free((*v)->vert);
   mf_free(*v);
   *v = NULL;
+}
+
+/* ================================================================ 3D FE: the solid's surface */
+
+/* element e's reference corner centroid (4 tetrahedron or 6 wedge corners) */
+static void fe3d_centroid(const mf_fe3d_fields *f, const double *x, int e, double c[3]) {
+  int nc = f->nodes_per_element == 18 ? 6 : 4;
+  const int *n = f->conn + (size_t)f->nodes_per_element * (size_t)e;
+  c[0] = c[1] = c[2] = 0;
+  for (int j = 0; j < nc; ++j)
+    for (int k = 0; k < 3; ++k) c[k] += x[3 * n[j] + k] / nc;
+}
+
+/* the style and crease kind (LINE_*, -1 none) of element e */
+static int fe3d_style(scene *sc, const strip_ctx *c, const mf_sheet *sh, const mf_fe3d_fields *f, int e,
+                      const int *styles, int *kind) {
+  int r = f->region[e];
+  *kind = -1;
+  if (r > 0 || (r == 0 && dot3(f->mref + 3 * e, f->mref + 3 * e) > 0)) {   /* a patch, a monolithic magnet */
+    mf_rgb col = mf_plot_mag_colour3(f->mref + 3 * e);
+    return scene_style(sc, rgb_hex(col), rgb_hex(col), r > 0 ? "patch" : "magnetic strip");
+  }
+  if (r < 0 && sh) {                                             /* a sheet's crease strip */
+    int ed = mf_sheet_crease_edge(sh, -r);
+    *kind = ed >= 0 ? edge_line_kind(mf_sheet_edge_get(sh, ed)->kind) : LINE_FLAT;
+    return styles[*kind];
+  }
+  if (!sh && c->n_creases) {                                     /* a strip's bare substrate: on a crease? */
+    double x[3];
+    fe3d_centroid(f, f->xyz, e, x);
+    int k = crease_at(c, x[0]);
+    if (k >= 0) { *kind = crease_kind(c->p, c->creases[k].index); return styles[*kind]; }
+  }
+  return styles[LINE_KINDS];
+}
+
+static int fe3d_topology(mf_view_fe *v, const mf_pattern *p, const mf_fe3d_fields *f, const int *tri, const int *elem,
+                         const unsigned char *sharp, int nt) {
+  scene *sc = &v->sc;
+  int err = 0, l = 0, styles[LINE_KINDS + 1], nc = 0, *kind = NULL;
+  const mf_sheet *sh = f->sheet ? mf_pattern_sheet(p) : NULL;
+  mf_crease *cr = NULL;
+  strip_ctx c;
+  memset(&c, 0, sizeof c);
+  if (!sh && mf_pattern_strip(p)) MF_CALL_GOTO(mf_pattern_creases(p, &cr, &nc));
+  c.creases = cr;
+  c.n_creases = nc;
+  c.p = p;
+  mf_rgb base = mf_plot_nonmagnetic();
+  for (int k = 0; k < LINE_KINDS; ++k) {
+    unsigned col = rgb_hex(mf_rgb_mix(mf_rgb_hex(LINE_RGB[k]), sh ? mf_rgb_hex(0xbcd3ea) : base, 0.35));
+    styles[k] = scene_style(sc, col, col, LINE_NAME[k]);
+  }
+  styles[LINE_KINDS] = sh ? scene_style(sc, 0xbcd3ea, 0xe3c9a0, "sheet") : scene_style(sc, rgb_hex(base), rgb_hex(base), "substrate");
+  MF_MALLOC_GOTO(kind, f->n_elements, int);
+  for (int e = 0; e < f->n_elements; ++e) kind[e] = -2;        /* not yet styled */
+  for (int t = 0; t < nt; ++t) {
+    int e = elem[t], k;
+    int st = fe3d_style(sc, &c, sh, f, e, styles, &k);
+    MF_CHECK_GOTO(st >= 0, MF_ERR_USAGE, "viewer: more than %d colours of patches", MAX_STYLES - LINE_KINDS - 1);
+    kind[e] = k;
+    for (int j = 0; j < 3; ++j) sc->tri[3 * t + j] = v->vert[tri[3 * t + j]];
+    sc->tri_style[t] = (unsigned char)st;
+    for (int j = 0; j < 3; ++j) {
+      int lk = sharp[3 * t + j] == 1 ? LINE_BOUNDARY : sharp[3 * t + j] == 2 && k >= 0 ? k : -1;
+      if (lk < 0) continue;
+      sc->line[2 * l] = v->vert[tri[3 * t + j]];
+      sc->line[2 * l + 1] = v->vert[tri[3 * t + (j + 1) % 3]];
+      sc->line_kind[l++] = (unsigned char)lk;
+    }
+  }
+  sc->nl = l;
+done:
+  mf_free(kind);
+  mf_free(cr);
+  return err;
+}
+
+int mf_view_fe3d_create(const mf_pattern *p, const mf_fe3d_fields *f0, int n_frames, mf_view_fe **out) {
+  int err = 0, nt = 0, nl = 0, nfix = 0;
+  int *tri = NULL, *elem = NULL;
+  unsigned char *sharp = NULL;
+  mf_view_fe *v = NULL;
+  MF_CHECK(p && f0 && out && n_frames >= 1, MF_ERR_USAGE, "mf_view_fe3d_create: NULL argument or no steps");
+  *out = NULL;
+  MF_CALL_GOTO(mf_fe3d_surface_triangles(f0, &tri, &elem, &sharp, &nt));
+  MF_MALLOC_GOTO(v, 1, mf_view_fe);
+  v->dim = 3;
+  v->n_nodes = f0->n_nodes;
+  v->n_elements = f0->n_elements;
+  MF_MALLOC_GOTO(v->vert, f0->n_nodes, int);
+  MF_MALLOC_GOTO(v->node, f0->n_nodes, int);
+  for (int i = 0; i < f0->n_nodes; ++i) v->vert[i] = -1;
+  for (int t = 0; t < 3 * nt; ++t)
+    if (v->vert[tri[t]] < 0) { v->vert[tri[t]] = v->nb; v->node[v->nb++] = tri[t]; }
+  for (int t = 0; t < 3 * nt; ++t) nl += sharp[t] != 0;
+  for (int e = 0; e < f0->n_elements; ++e) v->n_regions = f0->region[e] > v->n_regions ? f0->region[e] : v->n_regions;
+  for (int j = 0; j < v->nb; ++j) nfix += f0->fixed[v->node[j]] != 0;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < f0->n_nodes; ++i)
+    for (int k = 0; k < 3; ++k) { lo[k] = fmin(lo[k], f0->xyz[3 * i + k]); hi[k] = fmax(hi[k], f0->xyz[3 * i + k]); }
+  v->size = fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
+  MF_CALL_GOTO(scene_alloc(&v->sc, v->nb, n_frames, nt, nl, v->n_regions, nfix));
+  v->sc.kind = f0->sheet ? "sheet" : "strip";
+  v->sc.up = f0->sheet ? 2 : 1;
+  memcpy(v->sc.field, f0->field_dir, sizeof v->sc.field);
+  memcpy(v->sc.gravity, f0->gravity, sizeof v->sc.gravity);
+  nfix = 0;
+  for (int j = 0; j < v->nb; ++j)
+    if (f0->fixed[v->node[j]]) v->sc.fixed[nfix++] = j;
+  MF_CALL_GOTO(fe3d_topology(v, p, f0, tri, elem, sharp, nt));
+  *out = v;
+  v = NULL;
+done:
+  mf_free(tri);
+  mf_free(elem);
+  mf_free(sharp);
+  mf_view_fe_destroy(&v);
+  return err;
+}
+
+int mf_view_fe3d_set_step(mf_view_fe *v, int k, const mf_fe3d_fields *f) {
+  MF_CHECK(v && f && v->dim == 3 && k >= 0 && k < v->sc.nf, MF_ERR_USAGE, "mf_view_fe3d_set_step: step %d of %d", k,
+           v ? v->sc.nf : 0);
+  MF_CHECK(f->n_nodes == v->n_nodes && f->n_elements == v->n_elements, MF_ERR_USAGE,
+           "mf_view_fe3d_set_step: step %d has %d nodes and %d elements, the first %d and %d", k + 1, f->n_nodes,
+           f->n_elements, v->n_nodes, v->n_elements);
+  scene *sc = &v->sc;
+  double *P = sc->xyz + (size_t)k * 3 * (size_t)sc->nv, *A = sc->arrow + (size_t)k * 6 * (size_t)sc->na;
+  for (int j = 0; j < v->nb; ++j)
+    for (int c = 0; c < 3; ++c) P[3 * j + c] = f->xyz[3 * v->node[j] + c] + f->u[3 * v->node[j] + c];
+  for (int r = 1; r <= v->n_regions; ++r) {      /* each patch's arrow: from its centroid along its mean direction */
+    double cen[3] = {0, 0, 0}, m[3] = {0, 0, 0}, cnt = 0, *o = A + 6 * (r - 1);
+    for (int e = 0; e < f->n_elements; ++e) {
+      if (f->region[e] != r) continue;
+      double x[3];
+      for (int j = 0; j < 3; ++j) x[j] = 0;
+      int nc = f->nodes_per_element == 18 ? 6 : 4;
+      for (int j = 0; j < nc; ++j) {
+        int n = f->conn[(size_t)f->nodes_per_element * (size_t)e + (size_t)j];
+        for (int c = 0; c < 3; ++c) x[c] += (f->xyz[3 * n + c] + f->u[3 * n + c]) / nc;
+      }
+      for (int c = 0; c < 3; ++c) { cen[c] += x[c]; m[c] += f->mdir[3 * e + c]; }
+      cnt += 1;
+    }
+    double ml = sqrt(dot3(m, m)), len = ml > 0 ? 0.08 * v->size / ml : 0;
+    for (int c = 0; c < 3; ++c) {
+      o[c] = cnt > 0 ? cen[c] / cnt : 0;
+      o[3 + c] = o[c] + len * m[c];
+    }
+  }
+  return 0;
 }

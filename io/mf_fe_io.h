@@ -63,6 +63,13 @@ int mf_plot_fe3d(const mf_fe3d_fields *f, int n, const char *title, const char *
  *  centre nodes the picture paints, 4 per triangle, 8 per quadrilateral). Outputs may be NULL. */
 int mf_plot_fe3d_surface(const mf_fe3d_fields *f, int *n_tri, int *n_quad, double *area);
 
+/** That outer surface as flat triangles through the nodes (4 per 6-node triangle, 8 per 9-node
+ *  quadrilateral), turned outwards in the reference configuration: *tri [3 *n] node numbers, *elem
+ *  [*n] the element of each, *sharp [3 *n] for side j (from corner j to j + 1) of each: 1 an edge of
+ *  the solid (faces meeting at more than 30 degrees), 2 a border between regions, 0 neither. The
+ *  arrays are the caller's (mf_free). */
+int mf_fe3d_surface_triangles(const mf_fe3d_fields *f, int **tri, int **elem, unsigned char **sharp, int *n);
+
 /** mf_plot_fe3d of rows [n] (0-based, 1 to 12) of the result r of the 3D FE model m. */
 int mf_plot_fe3d_rows(const mf_model *m, const mf_result *r, const int *rows, int n, const char *title, const char *path);
 

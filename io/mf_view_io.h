@@ -52,6 +52,14 @@ int mf_view_fe_create(const mf_pattern *p, const mf_fe_fields *f0, const double 
                       mf_view_fe **out);
 int mf_view_fe_set_step(mf_view_fe *v, int k, const mf_fe_fields *f);
 int mf_view_fe_write_html(const mf_view_fe *v, const mf_view_steps *steps, const char *path);
+/** The same for a 3D FE state (a strip's tetrahedra or a sheet's wedges, mf_model_fields3d): the
+ *  outer surface (mf_fe3d_surface_triangles) coloured by region (patches by their written
+ *  magnetization, a sheet's crease strips and a strip's bare-substrate creases mountain / valley),
+ *  the solid's edges dark, the creases' borders in their colour, an arrow per patch along its mean
+ *  current magnetization, the fixed nodes. s: the pattern's sheet (NULL for a strip). Written and
+ *  freed with mf_view_fe_write_html and mf_view_fe_destroy. */
+int mf_view_fe3d_create(const mf_pattern *p, const mf_fe3d_fields *f0, int n_frames, mf_view_fe **out);
+int mf_view_fe3d_set_step(mf_view_fe *v, int k, const mf_fe3d_fields *f);
 /** Free the viewer and set *v to NULL; safe on NULL. */
 void mf_view_fe_destroy(mf_view_fe **v);
 

@@ -846,6 +846,45 @@ done:
   return err;
 }
 
+int mf_fe3d_surface_triangles(const mf_fe3d_fields *f, int **tri, int **elem, unsigned char **sharp, int *n) {
+  int err = 0, nreg = 0, t = 0;
+  surface s = {NULL, 0};
+  MF_CHECK(f && tri && elem && sharp && n, MF_ERR_USAGE, "mf_fe3d_surface_triangles: NULL argument");
+  *tri = *elem = NULL;
+  *sharp = NULL;
+  *n = 0;
+  MF_CALL(check_states(f, 1, "mf_fe3d_surface_triangles", &nreg));
+  MF_CALL_GOTO(surface_faces(f, &s));
+  MF_CALL_GOTO(surface_sharp(f, &s));
+  int ns = surface_nsub(&s);
+  MF_MALLOC_GOTO(*tri, 3 * (size_t)ns, int);
+  MF_MALLOC_GOTO(*elem, ns, int);
+  MF_MALLOC_GOTO(*sharp, 3 * (size_t)ns, unsigned char);
+  for (int i = 0; i < s.nf; ++i) {
+    const bface *b = &s.f[i];
+    const int (*sub)[3], (*sd)[3];
+    int m = face_subs(b, &sub, &sd);
+    for (int q = 0; q < m; ++q, ++t) {
+      for (int j = 0; j < 3; ++j) {
+        (*tri)[3 * t + j] = b->n[sub[q][j]];
+        (*sharp)[3 * t + j] = sd[q][j] >= 0 ? b->sharp[sd[q][j]] : 0;
+      }
+      (*elem)[t] = b->e;
+    }
+  }
+  *n = t;
+done:
+  mf_free(s.f);
+  if (err) {
+    mf_free(*tri);
+    mf_free(*elem);
+    mf_free(*sharp);
+    *tri = *elem = NULL;
+    *sharp = NULL;
+  }
+  return err;
+}
+
 int mf_plot_fe3d_rows(const mf_model *m, const mf_result *r, const int *rows, int n, const char *title, const char *path) {
   int err = 0, nf = 0;
   mf_fe3d_fields f[MAX_PANELS];
