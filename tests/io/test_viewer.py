@@ -203,7 +203,7 @@ def differ(a, b, top=50):
                for pa, pb in zip(pixels(ra), pixels(rb)) if pa != pb and not near(pa, pb, 24))
 
 
-def page(name, pattern, *opts):
+def page(name, pattern, *opts, mv=True):
     """Write NAME.html with simulate and check it in the browser; returns its size in bytes."""
     html = os.path.join(work, name + ".html")
     if os.path.exists(html):
@@ -236,7 +236,8 @@ def page(name, pattern, *opts):
         a, b = shots["first"], shots["last"]
         ink, m, v = stats(b)
         check(0.01 < ink < 0.9, f"{name}: the last step's picture is neither blank nor full: {ink:.3f} of the pixels drawn")
-        check(m >= 20 and v >= 20, f"{name}: mountain and valley colours drawn: {m} and {v} pixels")
+        if mv:
+            check(m >= 20 and v >= 20, f"{name}: mountain and valley colours drawn: {m} and {v} pixels")
         diff = differ(a, b)
         check(diff > 0.002 * W * H, f"{name}: the first and the last step differ: {diff} pixels")
     return len(text)
@@ -345,6 +346,14 @@ if rc == 0:
     print(f"accordion at 200 mT: silhouette overlap {iou:.3f} (height / width {r_ref:.3f} picture, {r_view:.3f} viewer)")
     check(iou >= 0.90, f"the viewer's side view of the accordion at 200 mT overlaps the strip picture: {iou:.3f}")
 
+# the 3D FE: a short clamped magnetic rod (8 x 1 x 2 mm) in one layer of tetrahedra, its surface
+rod = T.write("rod.xml", """<pattern version="1" name="short rod" units="mm">
+  <material id="m" model="neo-hookean" E="900000" nu="0.3" remanence="100000" density="1000"/>
+  <strip length="8" thickness="1" width="2" material="m" magnetization="1 0"><clamp at="start"/></strip>
+  <field direction="0 1" sweep="0 10 10"/>
+</pattern>
+""")
+sizes["rod-fe3d"] = page("rod-fe3d", rod, "--engine", "fe", "--dim", "3", "--layers", "1", mv=False)
 # a small page: the Miura sheet's 21 steps stay well under 200 kB
 check(0 < sizes["miura"] < 200_000, f"the Miura sheet's page is {sizes['miura']} bytes")
 
