@@ -47,6 +47,11 @@ commands = [
     (["simulate", acc4, "--field", "0:200:20", "--plot", "folds.png", "--shape", "shape.png", "--plot-folds", "f.svg"],
      ["folds.png", "shape.png", "f.svg"], 1),
     (["fit", acc4, "rec.csv", "--param", "E", "--plot", "fit.png"], ["fit.png"], 7),
+    # the 3D viewer page of a strip (every allocation) and of a sheet (stride 0: only the page's own
+    # allocations, the run's last ones; a failure inside the sheet's solve keeps the rows converged
+    # so far, and their page is another one)
+    (["simulate", acc4, "--field", "0:200:20", "--html", "view.html"], ["view.html"], 1),
+    (["simulate", os.path.join(T.src, "patterns", "miura-sheet.xml"), "--html", "miura.html"], ["miura.html"], 0),
 ]
 totals = {"runs": 0, "complete": 0, "refused": 0}
 for args, pics, stride in commands:
@@ -58,7 +63,14 @@ for args, pics, stride in commands:
         continue
     n_alloc = int(m.group(1))
     full = {p: read(p) for p in pics}
-    for n in sorted(set(range(1, n_alloc + 2, stride)) | set(range(max(1, n_alloc - 40), n_alloc + 2))):
+    if stride:
+        todo = set(range(1, n_alloc + 2, stride)) | set(range(max(1, n_alloc - 40), n_alloc + 2))
+    else:                                            # the allocations the last option (2 arguments) adds
+        rc0, so0, se0 = run(args[:-2], {"MF_TEST_ALLOC_COUNT": "1"})
+        m0 = re.search(r"allocations: (\d+)", se0)
+        check(rc0 == 0 and m0, f"{args[0]}: the run without {args[-2]} ({rc0})")
+        todo = set(range(int(m0.group(1)) + 1, n_alloc + 2)) if m0 else set()
+    for n in sorted(todo):
         clear(pics)
         rc, so, se = run(args, {"MF_TEST_ALLOC_FAIL": str(n)})
         what = f"{args[0]} with allocation {n} of {n_alloc} failing"
