@@ -26,6 +26,7 @@ static const unsigned LINE_RGB[LINE_KINDS] = {0x202020, 0xd62728, 0x1f5fbf, 0x7f
 static const char *const LINE_NAME[LINE_KINDS] = {"boundary", "mountain", "valley", "flat / unassigned", "cut"};
 
 #define MAX_STYLES 64
+#define MAX_MARKS 48   /* support marks drawn at most (a 3D solid's clamp has hundreds of nodes) */
 
 /* A scene: nv vertices at nf steps, nt triangles each with a style (top and bottom colour), nl
  * edges each with a kind, na arrows per step (base and tip), the supported vertices. */
@@ -902,6 +903,14 @@ static int fe3d_topology(mf_view_fe *v, const mf_pattern *p, const mf_fe3d_field
     int st = fe3d_style(sc, &c, sh, f, e, styles, &k);
     MF_CHECK_GOTO(st >= 0, MF_ERR_USAGE, "viewer: more than %d colours of patches", MAX_STYLES - LINE_KINDS - 1);
     kind[e] = k;
+    int held = 1;                                                 /* a triangle of fixed nodes: a support's face */
+    for (int j = 0; j < 3; ++j) held &= f->fixed[tri[3 * t + j]] != 0;
+    if (held) {
+      unsigned top = rgb_hex(mf_rgb_mix(mf_rgb_hex(sc->style[st][0]), mf_rgb_hex(0x303030), 0.35));
+      unsigned bot = rgb_hex(mf_rgb_mix(mf_rgb_hex(sc->style[st][1]), mf_rgb_hex(0x303030), 0.35));
+      st = scene_style(sc, top, bot, "fixed face");
+      MF_CHECK_GOTO(st >= 0, MF_ERR_USAGE, "viewer: more than %d colours", MAX_STYLES);
+    }
     for (int j = 0; j < 3; ++j) sc->tri[3 * t + j] = v->vert[tri[3 * t + j]];
     sc->tri_style[t] = (unsigned char)st;
     for (int j = 0; j < 3; ++j) {
@@ -939,6 +948,7 @@ int mf_view_fe3d_create(const mf_pattern *p, const mf_fe3d_fields *f0, int n_fra
   for (int t = 0; t < 3 * nt; ++t) nl += sharp[t] != 0;
   for (int e = 0; e < f0->n_elements; ++e) v->n_regions = f0->region[e] > v->n_regions ? f0->region[e] : v->n_regions;
   for (int j = 0; j < v->nb; ++j) nfix += f0->fixed[v->node[j]] != 0;
+  if (nfix > MAX_MARKS) nfix = 0;                                /* many: shown by their faces alone */
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (int i = 0; i < f0->n_nodes; ++i)
     for (int k = 0; k < 3; ++k) { lo[k] = fmin(lo[k], f0->xyz[3 * i + k]); hi[k] = fmax(hi[k], f0->xyz[3 * i + k]); }
@@ -948,9 +958,8 @@ int mf_view_fe3d_create(const mf_pattern *p, const mf_fe3d_fields *f0, int n_fra
   v->sc.up = f0->sheet ? 2 : 1;
   memcpy(v->sc.field, f0->field_dir, sizeof v->sc.field);
   memcpy(v->sc.gravity, f0->gravity, sizeof v->sc.gravity);
-  nfix = 0;
-  for (int j = 0; j < v->nb; ++j)
-    if (f0->fixed[v->node[j]]) v->sc.fixed[nfix++] = j;
+  for (int j = 0, i = 0; j < v->nb && i < nfix; ++j)
+    if (f0->fixed[v->node[j]]) v->sc.fixed[i++] = j;
   MF_CALL_GOTO(fe3d_topology(v, p, f0, tri, elem, sharp, nt));
   *out = v;
   v = NULL;
