@@ -45,6 +45,8 @@ typedef struct {
   double field[3], gravity[3];
   int up;          /* the axis that is up in the views: 1 y (strips), 2 z (sheets) */
   int mirror;      /* > 0: the last `mirror` vertices are the first ones with z negated (not written) */
+  double *scalar;  /* [nf][nv] a value per vertex to colour by (NULL: none), in scalar_unit */
+  const char *scalar_name, *scalar_unit;
   const char *kind;
 } scene;
 
@@ -56,6 +58,7 @@ static void scene_free(scene *sc) {
   mf_free(sc->line_kind);
   mf_free(sc->arrow);
   mf_free(sc->fixed);
+  mf_free(sc->scalar);
   memset(sc, 0, sizeof *sc);
 }
 
@@ -187,6 +190,39 @@ done:
   return err;
 }
 
+/* the values to colour by: their range over every step, 16-bit steps of it (without the mirrored
+ * vertices, which repeat the first ones' values) */
+static int put_scalar(FILE *f, const scene *sc) {
+  int err = 0;
+  size_t nw = (size_t)(sc->nv - sc->mirror), nv = (size_t)sc->nv, n = (size_t)sc->nf * nw;
+  double lo = INFINITY, hi = -INFINITY;
+  unsigned char *b = NULL;
+  for (size_t k = 0; k < (size_t)sc->nf; ++k)
+    for (size_t i = 0; i < nw; ++i) {
+      double v = sc->scalar[k * nv + i];
+      if (isfinite(v)) { lo = fmin(lo, v); hi = fmax(hi, v); }
+    }
+  if (!(hi >= lo)) lo = hi = 0;
+  MF_MALLOC_GOTO(b, 2 * n + 1, unsigned char);
+  for (size_t k = 0; k < (size_t)sc->nf; ++k)
+    for (size_t i = 0; i < nw; ++i) {
+      double v = sc->scalar[k * nv + i], t = hi > lo && isfinite(v) ? (v - lo) / (hi - lo) : 0.0;
+      long q = lround(65535.0 * fmin(fmax(t, 0.0), 1.0));
+      b[2 * (k * nw + i)] = (unsigned char)(q & 255);
+      b[2 * (k * nw + i) + 1] = (unsigned char)(q >> 8 & 255);
+    }
+  fprintf(f, ",\n\"scalar\":{\"name\":");
+  put_string(f, sc->scalar_name);
+  fprintf(f, ",\"unit\":");
+  put_string(f, sc->scalar_unit);
+  fprintf(f, ",\"lo\":%.6g,\"hi\":%.6g,\"data\":", lo, hi);
+  put_base64(f, b, 2 * n);
+  fputc('}', f);
+done:
+  mf_free(b);
+  return err;
+}
+
 static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   double lo[3], span[3];
   scene_box(sc, lo, span);
@@ -232,6 +268,7 @@ static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   MF_CALL(put_uint(f, sc->line, 2 * (size_t)sc->nl, w));
   fprintf(f, ",\n\"pos\":");
   MF_CALL(put_positions(f, sc, lo, span));
+  if (sc->scalar) MF_CALL(put_scalar(f, sc));
   fprintf(f, ",\n\"arrows\":");
   MF_CALL(put_q16(f, sc->arrow, (size_t)sc->nf * 2 * (size_t)sc->na, lo, span));
   fprintf(f, "}");
@@ -632,6 +669,12 @@ done:
   return err;
 }
 
+/* the von Mises stress of a Cauchy stress s [9] (row-major 3 x 3), in its unit */
+static double von_mises(const double *s) {
+  double d1 = s[0] - s[4], d2 = s[4] - s[8], d3 = s[8] - s[0];
+  return sqrt(0.5 * (d1 * d1 + d2 * d2 + d3 * d3) + 3.0 * (s[1] * s[1] + s[5] * s[5] + s[2] * s[2]));
+}
+
 /* ================================================================ 2D FE strips */
 
 /* A 2D FE strip's scene: the mesh's corner nodes at the front (z = +w/2: vertex j) and the back
@@ -644,6 +687,7 @@ struct mf_view_fe {
   int n_nodes, n_elements, n_regions;
   double width, length;
   int dim;         /* 2: a section extruded, 3: a solid's surface */
+  int *surf_elem;  /* 3D: [nt] the element of each surface triangle */
   double size;     /* m: the reference mesh's largest extent (3D arrows) */
 };
 
@@ -778,6 +822,9 @@ int mf_view_fe_create(const mf_pattern *p, const mf_fe_fields *f0, const double 
   v->sc.kind = "strip";
   v->sc.up = 1;
   v->sc.mirror = v->nb;                                          /* the back face: the front at -z */
+  MF_MALLOC_GOTO(v->sc.scalar, (size_t)n_frames * (size_t)v->sc.nv, double);
+  v->sc.scalar_name = "von Mises stress";
+  v->sc.scalar_unit = "kPa";
   v->sc.field[0] = field_dir[0];
   v->sc.field[1] = field_dir[1];
   v->sc.gravity[0] = f0->gravity[0];
@@ -808,6 +855,7 @@ int mf_view_fe_set_step(mf_view_fe *v, int k, const mf_fe_fields *f) {
       o[0] = f->xy[2 * n] + f->u[2 * n];
       o[1] = f->xy[2 * n + 1] + f->u[2 * n + 1];
       o[2] = side ? -w : w;
+      if (sc->scalar) sc->scalar[(size_t)k * (size_t)sc->nv + (size_t)(j + side * v->nb)] = 1e-3 * von_mises(f->sigma + 9 * n);
     }
   }
   for (int r = 1; r <= v->n_regions; ++r) {      /* each patch's arrow: from its centroid along its mean direction */
@@ -839,6 +887,7 @@ void mf_view_fe_destroy(mf_view_fe **v) {
   if (!v || !*v) return;
   scene_free(&(*v)->sc);
   mf_free((*v)->node);
+  mf_free((*v)->surf_elem);
   mf_free((*v)->vert);
   mf_free(*v);
   *v = NULL;
@@ -956,6 +1005,11 @@ int mf_view_fe3d_create(const mf_pattern *p, const mf_fe3d_fields *f0, int n_fra
   MF_CALL_GOTO(scene_alloc(&v->sc, v->nb, n_frames, nt, nl, v->n_regions, nfix));
   v->sc.kind = f0->sheet ? "sheet" : "strip";
   v->sc.up = f0->sheet ? 2 : 1;
+  MF_MALLOC_GOTO(v->sc.scalar, (size_t)n_frames * (size_t)v->sc.nv, double);
+  v->sc.scalar_name = "von Mises stress";
+  v->sc.scalar_unit = "kPa";
+  MF_MALLOC_GOTO(v->surf_elem, nt, int);
+  memcpy(v->surf_elem, elem, (size_t)nt * sizeof *elem);
   memcpy(v->sc.field, f0->field_dir, sizeof v->sc.field);
   memcpy(v->sc.gravity, f0->gravity, sizeof v->sc.gravity);
   for (int j = 0, i = 0; j < v->nb && i < nfix; ++j)
@@ -981,6 +1035,19 @@ int mf_view_fe3d_set_step(mf_view_fe *v, int k, const mf_fe3d_fields *f) {
   double *P = sc->xyz + (size_t)k * 3 * (size_t)sc->nv, *A = sc->arrow + (size_t)k * 6 * (size_t)sc->na;
   for (int j = 0; j < v->nb; ++j)
     for (int c = 0; c < 3; ++c) P[3 * j + c] = f->xyz[3 * v->node[j] + c] + f->u[3 * v->node[j] + c];
+  if (sc->scalar && f->sigma) {                  /* a vertex's value: the mean over its surface triangles' elements */
+    double *S = sc->scalar + (size_t)k * (size_t)sc->nv;
+    int *cnt = mf_calloc((size_t)sc->nv, sizeof *cnt);
+    MF_CHECK(cnt != NULL, MF_ERR_MEMORY, "out of memory: %d vertex counts", sc->nv);
+    for (int j = 0; j < sc->nv; ++j) S[j] = 0;
+    for (int t = 0; t < sc->nt; ++t)
+      for (int j = 0; j < 3; ++j) {
+        S[sc->tri[3 * t + j]] += 1e-3 * von_mises(f->sigma + 9 * v->surf_elem[t]);
+        cnt[sc->tri[3 * t + j]]++;
+      }
+    for (int j = 0; j < sc->nv; ++j) S[j] = cnt[j] ? S[j] / cnt[j] : 0;
+    mf_free(cnt);
+  }
   for (int r = 1; r <= v->n_regions; ++r) {      /* each patch's arrow: from its centroid along its mean direction */
     double cen[3] = {0, 0, 0}, m[3] = {0, 0, 0}, cnt = 0, *o = A + 6 * (r - 1);
     for (int e = 0; e < f->n_elements; ++e) {

@@ -8,6 +8,7 @@ usage: test_viewer.py MAGFOLD SOURCE_DIR WORKDIR"""
 import base64
 import collections
 import json
+import math
 import os
 import re
 import select
@@ -287,6 +288,42 @@ if rc == 0:
     print(f"round trip: {d['nf']} steps, vertices within {err:.2g} m (16-bit step {q:.2g} m), folds within {e_f:.2g} deg")
 
 
+def vtu_array(path, name):
+    """The numbers of DataArray `name` of an ASCII VTU file."""
+    text = open(path).read()
+    m = re.search(r'<DataArray[^>]*Name="%s"[^>]*>([^<]*)</DataArray>' % name, text)
+    return [float(x) for x in m.group(1).split()]
+
+
+# the 2D FE's von Mises colours: the page's values (16-bit steps of their range over the steps)
+# against the von Mises stress of the VTU's nodal Cauchy stress (io/fe_vtu.c) at the mesh's corner
+# nodes, computed here
+rc, so, se = run("simulate", os.path.join(src, "patterns", "accordion4.xml"), "--engine", "fe", "--field", "0:200:200",
+                 "--dof-density", "1", "--html", "vm.html", "--vtu", "vm-vtu", "-q")
+check(rc == 0, f"--html with --vtu, 2D FE: {rc} {se!r}")
+if rc == 0:
+    d, _ = scene(os.path.join(work, "vm.html"))
+    sc = d["scalar"]
+    nw = d["nv"] - d["mirror"]
+    q = struct.unpack(f"<{len(base64.b64decode(sc['data'])) // 2}H", base64.b64decode(sc["data"]))
+    worst = 0.0
+    for k in range(d["nf"]):
+        vtu = os.path.join(work, "vm-vtu", f"step_{k:04d}.vtu")
+        conn, sig = vtu_array(vtu, "connectivity"), vtu_array(vtu, "cauchy_stress")
+        corners = sorted({int(conn[6 * e + j]) for e in range(len(conn) // 6) for j in range(3)})
+        def vm(n):
+            t = sig[9 * n:9 * n + 9]
+            return math.sqrt(0.5 * ((t[0] - t[4]) ** 2 + (t[4] - t[8]) ** 2 + (t[8] - t[0]) ** 2)
+                             + 3 * (t[1] ** 2 + t[5] ** 2 + t[2] ** 2)) / 1e3
+        want = sorted(vm(n) for n in corners)
+        got = sorted(sc["lo"] + v / 65535 * (sc["hi"] - sc["lo"]) for v in q[k * nw:(k + 1) * nw])
+        check(len(want) == len(got), f"step {k + 1}: {len(got)} values for {len(want)} corner nodes")
+        worst = max([worst] + [abs(a - b) for a, b in zip(want, got)])
+    tol = (sc["hi"] - sc["lo"]) / 65535 + 1e-5 * sc["hi"]
+    check(worst <= tol, f"the page's von Mises stress = the VTU's within {worst:.3g} kPa (16-bit step {tol:.3g})")
+    print(f"von Mises: {sc['lo']:.3g} .. {sc['hi']:.3g} kPa, the page's values within {worst:.2g} kPa of the VTU's")
+
+
 def silhouette(rows, x0, x1, y0, y1):
     """The set of (x, y) inside the drawn strip in the box [x0, x1) x [y0, y1): the pixels of a
     patch or a crease (saturated) or of the substrate (mid grey), with everything they enclose (the
@@ -346,6 +383,14 @@ if rc == 0:
     print(f"accordion at 200 mT: silhouette overlap {iou:.3f} (height / width {r_ref:.3f} picture, {r_view:.3f} viewer)")
     check(iou >= 0.90, f"the viewer's side view of the accordion at 200 mT overlaps the strip picture: {iou:.3f}")
 
+# the FE pages colour by the von Mises stress too (#colour=scalar): they run clean, the legend says so
+for name in ("accordion-fe",):
+    bad = B.load("file://" + os.path.join(work, name + ".html") + "#step=last&colour=scalar")
+    status = B.eval("document.getElementById('status').textContent") or ""
+    legend = B.eval("document.getElementById('legend').textContent") or ""
+    check(status.startswith("ok ") and not bad and "von Mises stress" in legend and "kPa" in legend,
+          f"{name} #colour=scalar: {status!r} {bad[:3]} {legend!r}")
+
 # the 3D FE: a short clamped magnetic rod (8 x 1 x 2 mm) in one layer of tetrahedra, its surface
 rod = T.write("rod.xml", """<pattern version="1" name="short rod" units="mm">
   <material id="m" model="neo-hookean" E="900000" nu="0.3" remanence="100000" density="1000"/>
@@ -354,6 +399,9 @@ rod = T.write("rod.xml", """<pattern version="1" name="short rod" units="mm">
 </pattern>
 """)
 sizes["rod-fe3d"] = page("rod-fe3d", rod, "--engine", "fe", "--dim", "3", "--layers", "1", mv=False)
+bad = B.load("file://" + os.path.join(work, "rod-fe3d.html") + "#step=last&colour=scalar")
+check(not bad and (B.eval("document.getElementById('status').textContent") or "").startswith("ok "),
+      f"rod-fe3d #colour=scalar runs clean: {bad[:3]}")
 # a small page: the Miura sheet's 21 steps stay well under 200 kB
 check(0 < sizes["miura"] < 200_000, f"the Miura sheet's page is {sizes['miura']} bytes")
 
