@@ -187,10 +187,12 @@ MOUNTAIN, VALLEY = (0xd6, 0x27, 0x28), (0x1f, 0x5f, 0xbf)   # io/sheet_plot.c's 
 
 
 def stats(rows, top=50):
-    """Below the page's bar (top px): the fraction of non-white pixels, the mountain and valley pixels."""
+    """Below the page's bar (top px), outside the fold-angle plot (the bottom right 300 x 220 px, in the
+    series colours, one of them the mountain red): the fraction of non-white pixels, the mountain and
+    valley pixels."""
     hist = collections.Counter()
-    for row in rows[top:]:
-        hist.update(pixels(row))
+    for y, row in enumerate(rows[top:], top):
+        hist.update(list(pixels(row))[:W - 300] if y >= H - 220 else pixels(row))
     n = sum(hist.values())
     ink = sum(c for px, c in hist.items() if not near(px, (255, 255, 255), 6))
     m = sum(c for px, c in hist.items() if near(px, MOUNTAIN))
@@ -372,6 +374,7 @@ bad = B.load("file://" + os.path.join(work, "accordion.html") + "#step=last&view
 check(not bad and "B = 200.00 mT" in (B.eval("document.getElementById('info').textContent") or ""),
       f"the accordion's last step is 200 mT: {bad}")
 view_png = os.path.join(work, "accordion-side.png")
+B.eval("document.getElementById('path').style.display = 'none'")   # the fold-angle plot over the scene
 B.screenshot(view_png)
 if rc == 0:
     ref = read_png(shape_png)
