@@ -47,10 +47,10 @@ commands = [
     (["simulate", acc4, "--field", "0:200:20", "--plot", "folds.png", "--shape", "shape.png", "--plot-folds", "f.svg"],
      ["folds.png", "shape.png", "f.svg"], 1),
     (["fit", acc4, "rec.csv", "--param", "E", "--plot", "fit.png"], ["fit.png"], 7),
-    # the 3D viewer page of a strip (every allocation) and of a sheet (stride 0: only the page's own
-    # allocations, the run's last ones; a failure inside the sheet's solve keeps the rows converged
-    # so far, and their page is another one)
-    (["simulate", acc4, "--field", "0:200:20", "--html", "view.html"], ["view.html"], 1),
+    # the 3D viewer page of a strip (every 5th allocation, every one of the last 40) and of a sheet
+    # (stride 0: only the page's own allocations, the run's last ones; a failure inside the sheet's
+    # solve keeps the rows converged so far, and their page is another one)
+    (["simulate", acc4, "--field", "0:200:20", "--html", "view.html"], ["view.html"], 5),
     (["simulate", os.path.join(T.src, "patterns", "miura-sheet.xml"), "--html", "miura.html"], ["miura.html"], 0),
 ]
 totals = {"runs": 0, "complete": 0, "refused": 0}
