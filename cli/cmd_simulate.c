@@ -440,7 +440,7 @@ static int write_html(const sim_run *s) {
     for (; ns < n; ++ns) MF_CALL_GOTO(mf_model_shape(s->m, r, ns, &shapes[ns]));
     MF_CALL_GOTO(mf_view_strip_html(p, shapes, &st, s->a->html));
   }
-  if (s->print) printf("wrote %s (3D viewer, %d steps)\n", s->a->html, n);
+  if (s->print) printf("wrote %s (3D viewer, %d step%s)\n", s->a->html, n, n == 1 ? "" : "s");
 done:
   for (int i = 0; i < ns; ++i) mf_shape_free(&shapes[i]);
   mf_free(shapes);
