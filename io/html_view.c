@@ -370,6 +370,7 @@ typedef struct {
   int nt, nvs, np;
   double *X;     /* [2 nvs] flat */
   int *ref;      /* [np] each patch's reference triangle (-1: not drawn) */
+  int *cnt;      /* [nvs] workspace of sheet_strain */
   double Ls;     /* m: the sheet's size from the origin */
 } sheet_ctx;
 
@@ -413,11 +414,30 @@ static int sheet_topology(scene *sc, const sheet_ctx *c) {
   return 0;
 }
 
+/* the strain of the triangles' edges at vertex i of step x (%): the mean over the triangle sides that
+ * end at it of |x_a - x_b| / |X_a - X_b| - 1 (a side shared by two triangles counts twice) */
+static void sheet_strain(const sheet_ctx *c, const double *x, double *S, int *cnt) {
+  for (int i = 0; i < c->nvs; ++i) { S[i] = 0; cnt[i] = 0; }
+  for (int t = 0; t < c->nt; ++t)
+    for (int j = 0; j < 3; ++j) {
+      int a = c->tri[3 * t + j], b = c->tri[3 * t + (j + 1) % 3];
+      double L0 = hypot(c->X[2 * a] - c->X[2 * b], c->X[2 * a + 1] - c->X[2 * b + 1]);
+      double d[3] = {x[3 * a] - x[3 * b], x[3 * a + 1] - x[3 * b + 1], x[3 * a + 2] - x[3 * b + 2]};
+      double e = L0 > 0 ? 100.0 * (sqrt(dot3(d, d)) / L0 - 1.0) : 0.0;
+      S[a] += e; S[b] += e;
+      cnt[a]++; cnt[b]++;
+    }
+  for (int i = 0; i < c->nvs; ++i) S[i] = cnt[i] ? S[i] / cnt[i] : 0;
+}
+
 /* step k: the sheet's vertices, the patches' points on their faces (lifted off the top side so
- * they do not fight the face for depth), the magnetization arrows (as in mf_plot_sheet) */
+ * they do not fight the face for depth), the magnetization arrows (as in mf_plot_sheet), the
+ * edge strain (a patch's points: interpolated in their face's triangle) */
 static void sheet_step(scene *sc, const sheet_ctx *c, const double *x, int k) {
   double *P = sc->xyz + (size_t)k * 3 * (size_t)sc->nv, *A = sc->arrow + (size_t)k * 6 * (size_t)sc->na;
+  double *S = sc->scalar + (size_t)k * (size_t)sc->nv;
   memcpy(P, x, 3 * (size_t)c->nvs * sizeof *P);
+  sheet_strain(c, x, S, c->cnt);
   int v0 = c->nvs, a = 0;
   for (int i = 0; i < c->np; ++i) {
     const mf_sheet_patch *pq = mf_sheet_patch_get(c->s, i);
@@ -431,6 +451,7 @@ static void sheet_step(scene *sc, const sheet_ctx *c, const double *x, int k) {
       double *o = P + 3 * (v0 + j);
       bary(c->X + 2 * v[0], c->X + 2 * v[1], c->X + 2 * v[2], q, w);
       for (int z = 0; z < 3; ++z) o[z] = w[0] * x[3 * v[0] + z] + w[1] * x[3 * v[1] + z] + w[2] * x[3 * v[2] + z] + lift * T[2][z];
+      S[v0 + j] = w[0] * S[v[0]] + w[1] * S[v[1]] + w[2] * S[v[2]];
     }
     double m1 = dot3(pq->magnetization, E[0]), m2 = dot3(pq->magnetization, E[1]), m3 = dot3(pq->magnetization, E[2]);
     double len = fmax(0.9 * sqrt(fabs(area)), 0.08 * c->Ls);
@@ -459,6 +480,7 @@ int mf_view_sheet_html(const mf_sheet *s, const double *xyz, const double fdir[3
   c.np = mf_sheet_n_patches(s);
   MF_MALLOC_GOTO(c.X, 2 * (size_t)c.nvs, double);
   MF_MALLOC_GOTO(c.ref, (size_t)c.np + 1, int);
+  MF_MALLOC_GOTO(c.cnt, c.nvs, int);
   for (int i = 0; i < c.nvs; ++i) {
     mf_sheet_vertex(s, i, c.X + 2 * i);
     c.Ls = fmax(c.Ls, hypot(c.X[2 * i], c.X[2 * i + 1]));
@@ -484,6 +506,9 @@ int mf_view_sheet_html(const mf_sheet *s, const double *xyz, const double fdir[3
   MF_CALL_GOTO(scene_alloc(&sc, nv, steps->n_frames, nt, mf_sheet_n_edges(s), na, nfix));
   sc.kind = "sheet";
   sc.up = 2;
+  MF_MALLOC_GOTO(sc.scalar, (size_t)steps->n_frames * (size_t)nv, double);
+  sc.scalar_name = "edge strain";
+  sc.scalar_unit = "%";
   memcpy(sc.field, fdir, sizeof sc.field);
   if (g) memcpy(sc.gravity, g, sizeof sc.gravity);
   nfix = 0;
@@ -500,6 +525,7 @@ int mf_view_sheet_html(const mf_sheet *s, const double *xyz, const double fdir[3
 done:
   mf_free(c.X);
   mf_free(c.ref);
+  mf_free(c.cnt);
   scene_free(&sc);
   return err;
 }

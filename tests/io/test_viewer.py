@@ -288,6 +288,31 @@ if rc == 0:
     e_f = max(abs(float(r[1 + k]) - d["fold_deg"][nc * s + k]) for s, r in enumerate(rows) for k in range(nc))
     check(len(rows) == d["nf"] and e_b < 1e-4 and e_f < 1e-3, f"the page's B and folds = the CSV's: {e_b:.2g} mT, {e_f:.2g} deg")
     print(f"round trip: {d['nf']} steps, vertices within {err:.2g} m (16-bit step {q:.2g} m), folds within {e_f:.2g} deg")
+    # the edge strain colours: recomputed here from the FOLD frames (mm to 6 digits: the strain to
+    # about 1e-3 %) on the page's own triangles of the sheet's vertices
+    fold = json.load(open(os.path.join(work, "rt.fold")))
+    ref = fold["vertices_coords"]
+    ib = base64.b64decode(d["tri"])
+    tri = struct.unpack(f"<{len(ib) // d['indexBytes']}{'H' if d['indexBytes'] == 2 else 'I'}", ib)
+    tris = [tri[3 * t:3 * t + 3] for t in range(d["nt"]) if max(tri[3 * t:3 * t + 3]) < nvs]
+    sc = d["scalar"]
+    sq = struct.unpack(f"<{len(base64.b64decode(sc['data'])) // 2}H", base64.b64decode(sc["data"]))
+    worst = 0.0
+    for k, fr in enumerate(frames):
+        x, acc = fr["vertices_coords"], [[0.0, 0] for _ in range(nvs)]
+        for t in tris:
+            for j in range(3):
+                a, b = t[j], t[(j + 1) % 3]
+                e = 100 * (math.dist(x[a], x[b]) / math.dist(ref[a][:2], ref[b][:2]) - 1)
+                for v in (a, b):
+                    acc[v][0] += e
+                    acc[v][1] += 1
+        for i in range(nvs):
+            got = sc["lo"] + sq[k * d["nv"] + i] / 65535 * (sc["hi"] - sc["lo"])
+            worst = max(worst, abs(got - acc[i][0] / max(acc[i][1], 1)))
+    check(sc["name"] == "edge strain" and worst < 2e-3,
+          f"the page's edge strain = the one of the FOLD frames: {worst:.2g} % (range {sc['lo']:.3g} .. {sc['hi']:.3g} %)")
+    print(f"edge strain: {sc['lo']:.3g} .. {sc['hi']:.3g} %, the page's within {worst:.2g} % of the FOLD frames'")
 
 
 def vtu_array(path, name):
