@@ -160,7 +160,7 @@ bad = [
     (["--target", "@40:fold3=10"], 2, r"design-flaps\.xml: target fold3: the sheet has 2 creases"),
     (["--target", "@40:fold1=190"], 2, r"design-flaps\.xml: target fold1 = 190 deg must lie strictly between"),
     (["--target", "@40:fold1=10", "--length", "5:10"], 2, r"design-flaps\.xml: --length applies to strips"),
-    (["--target", "@40:fold1=10", "--verify", "fe"], 2, r"design-flaps\.xml: --verify applies to strips"),
+    (["--target", "@40:fold1=10", "--verify", "mek"], 2, r"design-flaps\.xml: --verify mek applies to strips"),
     (["--target", "@40:fold1=10", "--margin", "-1"], 1, r"--margin -1: expected a clearance >= 0"),
     (["--target", "@40:fold1=10", "--margin", "3.5"], 2, r"design-flaps\.xml:%d: <patch> 1 is 3 mm from the boundary "
      r"(a1-a2|b2-b1) of its face 1; design keeps patches 3\.5 mm away" % PATCH1_LINE),
