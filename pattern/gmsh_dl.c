@@ -47,3 +47,65 @@ const char *mf_gmsh_last_error(const mf_gmsh_api *api, char *buf, size_t n) {
   if (msg) api->Free(msg);
   return buf;
 }
+
+#define DL_OK(call)                                                                                       \
+  do {                                                                                                    \
+    int ierr_ = 0;                                                                                        \
+    call;                                                                                                 \
+    if (ierr_) {                                                                                          \
+      char why_[1024];                                                                                    \
+      MF_FAIL_GOTO(MF_ERR_INTERNAL, "%s: gmsh failed in %.60s: %s", who, #call, mf_gmsh_last_error(api, why_, sizeof why_)); \
+    }                                                                                                     \
+  } while (0)
+
+int mf_gmsh_nodes(const mf_gmsh_api *api, const char *who, size_t **tags, size_t *ntags, double **coord, size_t *ncoord,
+                  int **node_of, size_t *max_tag) {
+  int err = 0;
+  double *pc = NULL;
+  size_t npc = 0;
+  DL_OK(api->ModelMeshGetNodes(tags, ntags, coord, ncoord, &pc, &npc, -1, -1, 0, 0, &ierr_));
+  if (pc) api->Free(pc);
+  *max_tag = 0;
+  for (size_t k = 0; k < *ntags; ++k) *max_tag = (*tags)[k] > *max_tag ? (*tags)[k] : *max_tag;
+  MF_MALLOC_GOTO(*node_of, *max_tag + 1, int);
+  for (size_t k = 0; k <= *max_tag; ++k) (*node_of)[k] = -1;
+  for (size_t k = 0; k < *ntags; ++k) (*node_of)[(*tags)[k]] = (int)k;
+done:
+  return err;
+}
+
+/* grow (*nodes, *vals) to hold `need' elements */
+static int collect_grow(const char *who, int npe, int need, int **nodes, int **vals, int *cap) {
+  if (need <= *cap) return 0;
+  int nc = 2 * need + 64;
+  int *a = (int *)mf_realloc(*nodes, (size_t)nc * (size_t)npe * sizeof(int));
+  MF_CHECK(a != NULL, MF_ERR_MEMORY, "%s: out of memory", who);
+  *nodes = a;
+  int *b = (int *)mf_realloc(*vals, (size_t)nc * sizeof(int));
+  MF_CHECK(b != NULL, MF_ERR_MEMORY, "%s: out of memory", who);
+  *vals = b;
+  *cap = nc;
+  return 0;
+}
+
+int mf_gmsh_collect(const mf_gmsh_api *api, const char *who, const int *node_of, size_t max_tag, int type, int npe,
+                    int tag, int value, int **nodes, int **vals, int *n, int *cap) {
+  int err = 0;
+  size_t *et = NULL, net = 0, *nt = NULL, nnt = 0;
+  DL_OK(api->ModelMeshGetElementsByType(type, &et, &net, &nt, &nnt, tag, 0, 1, &ierr_));
+  int add = (int)net;
+  MF_CALL_GOTO(collect_grow(who, npe, *n + add, nodes, vals, cap));
+  for (int e = 0; e < add; ++e) {
+    for (int k = 0; k < npe; ++k) {
+      size_t t = nt[(size_t)e * (size_t)npe + (size_t)k];
+      MF_CHECK_GOTO(t <= max_tag && node_of[t] >= 0, MF_ERR_INTERNAL, "%s: gmsh element with unknown node %zu", who, t);
+      (*nodes)[(size_t)(*n + e) * (size_t)npe + (size_t)k] = node_of[t];
+    }
+    (*vals)[*n + e] = value;
+  }
+  *n += add;
+done:
+  if (et) api->Free(et);
+  if (nt) api->Free(nt);
+  return err;
+}

@@ -41,4 +41,16 @@ int mf_gmsh_load(const mf_gmsh_api **api);
 /* gmsh's last error message (or "(no message)") copied into buf [n]; returns buf. */
 const char *mf_gmsh_last_error(const mf_gmsh_api *api, char *buf, size_t n);
 
+/* The nodes of gmsh's current mesh: *tags [*ntags] and *coord [*ncoord = 3 *ntags] (gmsh's,
+ * released with api->Free), and *node_of [*max_tag + 1] the index of each tag (-1: no node;
+ * mf_free). who: the mesher, for messages. 0 or an error code. */
+int mf_gmsh_nodes(const mf_gmsh_api *api, const char *who, size_t **tags, size_t *ntags, double **coord, size_t *ncoord,
+                  int **node_of, size_t *max_tag);
+
+/* Append the elements of gmsh type `type' (npe nodes each) in the entity `tag' to *nodes
+ * [npe per element, indices through node_of] and *vals [one `value' per element], *n of them
+ * held in arrays of *cap elements (grown by mf_realloc). 0 or an error code. */
+int mf_gmsh_collect(const mf_gmsh_api *api, const char *who, const int *node_of, size_t max_tag, int type, int npe,
+                    int tag, int value, int **nodes, int **vals, int *n, int *cap);
+
 #endif

@@ -361,49 +361,12 @@ done:
 
 /* gmsh's nodes, and the map from their tags */
 static int g3_nodes(job3 *j) {
-  int err = 0;
-  double *pc = NULL;
-  size_t npc = 0;
-  G3_OK(G3(ModelMeshGetNodes)(&j->ntags, &j->n_ntags, &j->coord, &j->ncoord, &pc, &npc, -1, -1, 0, 0, IERR3));
-  if (pc) G3(Free)(pc);
-  j->max_tag = 0;
-  for (size_t k = 0; k < j->n_ntags; ++k) j->max_tag = j->ntags[k] > j->max_tag ? j->ntags[k] : j->max_tag;
-  MF_MALLOC_GOTO(j->node_of, j->max_tag + 1, int);
-  for (size_t k = 0; k <= j->max_tag; ++k) j->node_of[k] = -1;
-  for (size_t k = 0; k < j->n_ntags; ++k) j->node_of[j->ntags[k]] = (int)k;
-done:
-  return err;
+  return mf_gmsh_nodes(g3_, "mesh3d", &j->ntags, &j->n_ntags, &j->coord, &j->ncoord, &j->node_of, &j->max_tag);
 }
 
 /* nodes of gmsh element type `type' in entity (dim, tag) appended to (*nodes, *regions) */
 static int g3_collect(job3 *j, int type, int npe, int tag, int value, int **nodes, int **vals, int *n, int *cap) {
-  int err = 0;
-  size_t *et = NULL, net = 0, *nt = NULL, nnt = 0;
-  G3_OK(G3(ModelMeshGetElementsByType)(type, &et, &net, &nt, &nnt, tag, 0, 1, IERR3));
-  int add = (int)net;
-  if (*n + add > *cap) {
-    int nc = 2 * (*n + add) + 64;
-    int *a = (int *)mf_realloc(*nodes, (size_t)nc * (size_t)npe * sizeof(int));
-    MF_CHECK_GOTO(a != NULL, MF_ERR_MEMORY, "mesh3d: out of memory");
-    *nodes = a;
-    int *b = (int *)mf_realloc(*vals, (size_t)nc * sizeof(int));
-    MF_CHECK_GOTO(b != NULL, MF_ERR_MEMORY, "mesh3d: out of memory");
-    *vals = b;
-    *cap = nc;
-  }
-  for (int e = 0; e < add; ++e) {
-    for (int k = 0; k < npe; ++k) {
-      size_t t = nt[(size_t)e * (size_t)npe + (size_t)k];
-      MF_CHECK_GOTO(t <= j->max_tag && j->node_of[t] >= 0, MF_ERR_INTERNAL, "mesh3d: gmsh element with unknown node %zu", t);
-      (*nodes)[(size_t)(*n + e) * (size_t)npe + (size_t)k] = j->node_of[t];
-    }
-    (*vals)[*n + e] = value;
-  }
-  *n += add;
-done:
-  if (et) G3(Free)(et);
-  if (nt) G3(Free)(nt);
-  return err;
+  return mf_gmsh_collect(g3_, "mesh3d", j->node_of, j->max_tag, type, npe, tag, value, nodes, vals, n, cap);
 }
 
 /* the tetrahedra of every volume and the triangles of every grouped surface */

@@ -181,49 +181,12 @@ done:
 
 /* gmsh's nodes and the map from their tags */
 static int gm_nodes(jobm *j) {
-  int err = 0;
-  double *pc = NULL;
-  size_t npc = 0;
-  GM_OK(GM(ModelMeshGetNodes)(&j->ntags, &j->n_ntags, &j->coord, &j->ncoord, &pc, &npc, -1, -1, 0, 0, IERRM));
-  if (pc) GM(Free)(pc);
-  j->max_tag = 0;
-  for (size_t k = 0; k < j->n_ntags; ++k) j->max_tag = j->ntags[k] > j->max_tag ? j->ntags[k] : j->max_tag;
-  MF_MALLOC_GOTO(j->node_of, j->max_tag + 1, int);
-  for (size_t k = 0; k <= j->max_tag; ++k) j->node_of[k] = -1;
-  for (size_t k = 0; k < j->n_ntags; ++k) j->node_of[j->ntags[k]] = (int)k;
-done:
-  return err;
+  return mf_gmsh_nodes(gm_, "mesh3d magnet", &j->ntags, &j->n_ntags, &j->coord, &j->ncoord, &j->node_of, &j->max_tag);
 }
 
 /* the elements of gmsh type `type' (npe nodes) in entity `tag' appended with value `value' */
 static int gm_collect(jobm *j, int type, int npe, int tag, int value, int **nodes, int **vals, int *n, int *cap) {
-  int err = 0;
-  size_t *et = NULL, net = 0, *nt = NULL, nnt = 0;
-  GM_OK(GM(ModelMeshGetElementsByType)(type, &et, &net, &nt, &nnt, tag, 0, 1, IERRM));
-  int add = (int)net;
-  if (*n + add > *cap) {
-    int nc = 2 * (*n + add) + 64;
-    int *p = (int *)mf_realloc(*nodes, (size_t)nc * (size_t)npe * sizeof(int));
-    MF_CHECK_GOTO(p != NULL, MF_ERR_MEMORY, "mesh3d magnet: out of memory");
-    *nodes = p;
-    p = (int *)mf_realloc(*vals, (size_t)nc * sizeof(int));
-    MF_CHECK_GOTO(p != NULL, MF_ERR_MEMORY, "mesh3d magnet: out of memory");
-    *vals = p;
-    *cap = nc;
-  }
-  for (int e = 0; e < add; ++e) {
-    for (int k = 0; k < npe; ++k) {
-      size_t t = nt[(size_t)e * (size_t)npe + (size_t)k];
-      MF_CHECK_GOTO(t <= j->max_tag && j->node_of[t] >= 0, MF_ERR_INTERNAL, "mesh3d magnet: element with unknown node %zu", t);
-      (*nodes)[(size_t)(*n + e) * (size_t)npe + (size_t)k] = j->node_of[t];
-    }
-    (*vals)[*n + e] = value;
-  }
-  *n += add;
-done:
-  if (et) GM(Free)(et);
-  if (nt) GM(Free)(nt);
-  return err;
+  return mf_gmsh_collect(gm_, "mesh3d magnet", j->node_of, j->max_tag, type, npe, tag, value, nodes, vals, n, cap);
 }
 
 /* TET10 edges in gmsh's order (nodes 4-9) */
