@@ -414,6 +414,22 @@ done:
   return err;
 }
 
+/* a sheet's bending energy per crease 1/2 k (rho - rho0)^2 (J) at every row into E [n_rows * nc] and
+ * the stiffness into kc [nc], from the model's hinge springs; a crease without one: NAN */
+static int crease_energies(const mf_model *m, const mf_result *r, double *E, double *kc) {
+  int nc = r->n_creases;
+  for (int k = 0; k < nc; ++k) {
+    double rest = 0.0;
+    MF_CALL(mf_model_crease_stiffness(m, k + 1, &kc[k]));
+    MF_CALL(mf_model_crease_rest(m, k + 1, &rest));
+    for (int i = 0; i < r->n_rows; ++i) {
+      double d = r->fold[(size_t)i * (size_t)nc + (size_t)k] - rest;
+      E[(size_t)i * (size_t)nc + (size_t)k] = 0.5 * kc[k] * d * d;
+    }
+  }
+  return 0;
+}
+
 /* --html: every solved row in the 3D viewer; a 3D FE solid (strip or sheet) through its surface, a
  * bar-and-hinge sheet through its vertices, a 2D FE strip through its mesh, an MEK strip through
  * its shapes. */
@@ -421,9 +437,9 @@ static int write_html(const sim_run *s) {
   const mf_result *r = s->r;
   const mf_pattern *p = s->p;
   int err = 0, ns = 0, n = r->n_rows;
-  double *xyz = NULL;
+  double *xyz = NULL, *energy = NULL, *kc = NULL;
   mf_shape *shapes = NULL;
-  mf_view_steps st = {n, r->B, r->n_creases, r->fold, mf_pattern_name(p), mf_model_engine_title(s->m)};
+  mf_view_steps st = {n, r->B, r->n_creases, r->fold, mf_pattern_name(p), mf_model_engine_title(s->m), NULL, NULL};
   if (s->fe && mf_model_options_of(s->m)->dim == 3) {            /* 3D FE: the solid's surface */
     MF_CALL_GOTO(write_html_fe3d(s, &st));
   } else if (s->sheet) {
@@ -432,6 +448,13 @@ static int write_html(const sim_run *s) {
     if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;
     MF_MALLOC_GOTO(xyz, (size_t)n * 3 * (size_t)nv, double);
     for (int i = 0; i < n; ++i) MF_CALL_GOTO(mf_model_sheet_coords(s->m, r, i, xyz + (size_t)i * 3 * (size_t)nv));
+    if (r->n_creases > 0 && r->n_creases == mf_sheet_n_creases(mf_model_sheet(s->m))) {
+      MF_MALLOC_GOTO(energy, (size_t)n * (size_t)r->n_creases, double);
+      MF_MALLOC_GOTO(kc, (size_t)r->n_creases, double);
+      MF_CALL_GOTO(crease_energies(s->m, r, energy, kc));
+      st.crease_energy = energy;
+      st.crease_k = kc;
+    }
     MF_CALL_GOTO(mf_view_sheet_html(mf_model_sheet(s->m), xyz, mf_pattern_field(p)->direction3, g3, &st, s->a->html));
   } else if (s->fe && mf_model_options_of(s->m)->dim != 3) {   /* 2D FE: the deformed mesh */
     MF_CALL_GOTO(write_html_fe(s, &st));
@@ -445,6 +468,8 @@ done:
   for (int i = 0; i < ns; ++i) mf_shape_free(&shapes[i]);
   mf_free(shapes);
   mf_free(xyz);
+  mf_free(energy);
+  mf_free(kc);
   return err;
 }
 

@@ -56,6 +56,7 @@ struct mf_engine_ops {
   int (*field_stats)(const void *impl, mf_field_stats *out);
   int (*fields3d)(const void *impl, const mf_result *r, int row, mf_fe3d_fields *out);
   int (*summary)(const void *impl, char *line, size_t n);
+  int (*crease_rest)(const void *impl, int k, double *rest);   /**< rad; NULL: no rest angle */
 };
 
 /** The common state every model has; the engine's own is behind impl. */

@@ -228,6 +228,15 @@ int mf_model_crease_stiffness(const mf_model *m, int k, double *stiffness) {
   return m->ops->crease_stiffness(m->impl, k, stiffness);
 }
 
+int mf_model_crease_rest(const mf_model *m, int k, double *rest) {
+  MF_CHECK(m && rest, MF_ERR_USAGE, "mf_model_crease_rest: NULL argument");
+  MF_CHECK(m->ops->crease_rest != NULL, MF_ERR_USAGE,
+           "crease rest angle: the %s engine has no hinge springs with a rest angle", mf_model_engine_title(m));
+  int nc = mf_model_n_creases(m);
+  MF_CHECK(k >= 1 && k <= nc, MF_ERR_USAGE, "crease %d: the model has %d crease%s", k, nc, nc == 1 ? "" : "s");
+  return m->ops->crease_rest(m->impl, k, rest);
+}
+
 int mf_model_fields(const mf_model *m, const mf_result *r, int row, mf_fe_fields *out) {
   MF_CHECK(m && out, MF_ERR_USAGE, "mf_model_fields: NULL argument");
   MF_CHECK(m->ops->fields != NULL, MF_ERR_USAGE, "mf_model_fields: fields exist for the FE engine only");

@@ -46,6 +46,7 @@ typedef struct {
   int up;          /* the axis that is up in the views: 1 y (strips), 2 z (sheets) */
   int mirror;      /* > 0: the last `mirror` vertices are the first ones with z negated (not written) */
   double *scalar;  /* [nf][nv] a value per vertex to colour by (NULL: none), in scalar_unit */
+  int *line_crease; /* [nl] the crease (1-based) of each edge, 0 none (NULL: no creases' energy) */
   const char *scalar_name, *scalar_unit;
   const char *kind;
 } scene;
@@ -59,6 +60,7 @@ static void scene_free(scene *sc) {
   mf_free(sc->arrow);
   mf_free(sc->fixed);
   mf_free(sc->scalar);
+  mf_free(sc->line_crease);
   memset(sc, 0, sizeof *sc);
 }
 
@@ -223,6 +225,24 @@ done:
   return err;
 }
 
+/* the creases' bending energy (J) of every step, their stiffness (N m/rad), each edge's crease, and
+ * the unit of the colour bar: mJ from 0.1 mJ up, uJ below */
+static void put_crease_energy(FILE *f, const scene *sc, const mf_view_steps *st) {
+  size_t n = (size_t)st->n_frames * (size_t)st->n_creases;
+  double hi = 0.0;
+  for (size_t i = 0; i < n; ++i)
+    if (isfinite(st->crease_energy[i])) hi = fmax(hi, st->crease_energy[i]);
+  int milli = hi >= 1e-4;
+  fprintf(f, ",\n\"creaseEnergy\":{\"name\":\"bending energy per crease\",\"unit\":\"%s\",\"scale\":%g,\"hi_J\":%.6g,\"k_Nm\":",
+          milli ? "mJ" : "uJ", milli ? 1e3 : 1e6, hi);
+  put_doubles(f, st->crease_k, st->n_creases, 1.0);
+  fprintf(f, ",\"E_J\":");
+  put_doubles(f, st->crease_energy, (int)n, 1.0);
+  fprintf(f, ",\"lineCrease\":[");
+  for (int e = 0; e < sc->nl; ++e) fprintf(f, "%s%d", e ? "," : "", sc->line_crease[e]);
+  fprintf(f, "]}");
+}
+
 static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   double lo[3], span[3];
   scene_box(sc, lo, span);
@@ -269,6 +289,7 @@ static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   fprintf(f, ",\n\"pos\":");
   MF_CALL(put_positions(f, sc, lo, span));
   if (sc->scalar) MF_CALL(put_scalar(f, sc));
+  if (sc->line_crease && st->crease_energy && st->crease_k && st->n_creases > 0) put_crease_energy(f, sc, st);
   fprintf(f, ",\n\"arrows\":");
   MF_CALL(put_q16(f, sc->arrow, (size_t)sc->nf * 2 * (size_t)sc->na, lo, span));
   fprintf(f, "}");
@@ -410,6 +431,7 @@ static int sheet_topology(scene *sc, const sheet_ctx *c) {
     sc->line[2 * e] = E->v[0];
     sc->line[2 * e + 1] = E->v[1];
     sc->line_kind[e] = (unsigned char)edge_line_kind(E->kind);
+    if (sc->line_crease) sc->line_crease[e] = mf_sheet_edge_crease(s, e);
   }
   return 0;
 }
@@ -509,6 +531,9 @@ int mf_view_sheet_html(const mf_sheet *s, const double *xyz, const double fdir[3
   MF_MALLOC_GOTO(sc.scalar, (size_t)steps->n_frames * (size_t)nv, double);
   sc.scalar_name = "edge strain";
   sc.scalar_unit = "%";
+  MF_CHECK_GOTO(!steps->crease_energy || steps->n_creases == mf_sheet_n_creases(s), MF_ERR_USAGE,
+                "%s: energies of %d creases for a sheet of %d", path, steps->n_creases, mf_sheet_n_creases(s));
+  if (steps->crease_energy) MF_MALLOC_GOTO(sc.line_crease, (size_t)sc.nl + 1, int);
   memcpy(sc.field, fdir, sizeof sc.field);
   if (g) memcpy(sc.gravity, g, sizeof sc.gravity);
   nfix = 0;

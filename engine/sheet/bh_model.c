@@ -926,6 +926,11 @@ static int bh_ops_crease_stiffness(const void *impl, int k, double *s) {
   *s = mf_bh_crease_stiffness(impl, k);
   return 0;
 }
+static int bh_ops_crease_rest(const void *impl, int k, double *rest) {
+  const mf_bh *bh = impl;
+  *rest = bh->crease_hinge[k - 1] < 0 ? NAN : bh->hinges[bh->crease_hinge[k - 1]].rho0;
+  return 0;
+}
 static int bh_ops_coords(const void *impl, const mf_result *r, int row, double *xyz) {
   int n = mf_bh_n_state(impl);
   MF_CHECK(r->n_state == n, MF_ERR_USAGE, "mf_model_sheet_coords: the result has %d unknowns per row, the sheet %d",
@@ -959,6 +964,7 @@ const mf_engine_ops mf_sheet_ops = {
     .set_param = bh_ops_set,
     .set_spectra = bh_ops_set_spectra,
     .crease_stiffness = bh_ops_crease_stiffness,
+    .crease_rest = bh_ops_crease_rest,
     .sheet_coords = bh_ops_coords,
     .sheet_contact = bh_ops_contact,
     .n_vertices = bh_ops_n_vertices,

@@ -315,6 +315,40 @@ if rc == 0:
     print(f"edge strain: {sc['lo']:.3g} .. {sc['hi']:.3g} %, the page's within {worst:.2g} % of the FOLD frames'")
 
 
+# the bending energy per crease (sheets): the page's energy of the flap's one crease at every step
+# = 1/2 k rho^2 recomputed here from the CSV's fold angle (rho0 = 0: the sheet engine's creases rest
+# flat) and the page's stiffness k (mf_model_crease_stiffness); k against the closed form of
+# patterns/flap-sheet.xml's comment, k = L D / w = 4.180e-6 N m/rad (4 digits: the rounding is at
+# most 1.2e-4 relative, so 1e-3 relative is a check of the formula, not of the rounding); the
+# energies are printed to 6 digits (5e-6 relative), the CSV's folds to 8 decimals of a degree: 1e-5
+flap = os.path.join(src, "patterns", "flap-sheet.xml")
+rc, so, se = run("simulate", flap, "--html", "be.html", "-o", "be.csv", "-q")
+check(rc == 0, f"--html with -o, flap sheet: {rc} {se!r}")
+if rc == 0:
+    d, _ = scene(os.path.join(work, "be.html"))
+    ce = d.get("creaseEnergy") or {"k_Nm": [0], "E_J": [], "lineCrease": [], "unit": "", "hi_J": 0}
+    k = ce["k_Nm"][0]
+    check(d["nc"] == 1 and abs(k / 4.180e-6 - 1) < 1e-3, f"the flap's crease stiffness = L D / w: {k:.5g} N m/rad (4.180e-6)")
+    rows = [l.split(",") for l in open(os.path.join(work, "be.csv")) if l[0].isdigit() or l[0] == "-"]
+    worst = max((abs(ce["E_J"][s] - 0.5 * k * math.radians(float(r[1])) ** 2) / max(ce["hi_J"], 1e-300)
+                 for s, r in enumerate(rows)), default=1.0)
+    check(len(rows) == d["nf"] and len(ce["E_J"]) == d["nf"] and worst < 1e-5,
+          f"the page's bending energy = 1/2 k rho^2 of the CSV's folds: {worst:.2g} of the largest {ce['hi_J']:.4g} J")
+    check(ce["unit"] == "uJ" and sum(1 for c in ce["lineCrease"] if c == 1) >= 1,
+          f"the energy in uJ on the crease's edges: {ce['unit']!r}, {sum(1 for c in ce['lineCrease'] if c)} edges")
+    print(f"bending energy: k {k:.5g} N m/rad, last step {ce['E_J'][-1]:.4g} J, within {worst:.2g} of 1/2 k rho^2")
+    bad = B.load("file://" + os.path.join(work, "be.html") + "#step=last&colour=energy&view=top")
+    status = B.eval("document.getElementById('status').textContent") or ""
+    leg = B.eval("document.getElementById('legend').textContent") or ""
+    check(status.startswith("ok ") and not bad, f"the energy colours: the page runs without errors: {status!r} {bad[:3]}")
+    check("bending energy per crease" in leg and "uJ" in leg, f"the energy colour bar says what and its unit: {leg!r}")
+    png = os.path.join(work, "be-last.png")
+    B.screenshot(png)
+    rows_px = read_png(png)
+    top = sum(1 for row in rows_px[50:H - 60] for px in pixels(row) if near(px, (0xfd, 0xe7, 0x25), 24))
+    check(top >= 20, f"the crease at its largest energy drawn in the colour map's top colour: {top} pixels")
+
+
 def vtu_array(path, name):
     """The numbers of DataArray `name` of an ASCII VTU file."""
     text = open(path).read()

@@ -60,3 +60,8 @@ target_link_libraries(test_sheet_closed PRIVATE magfold_lib)
 target_include_directories(test_sheet_closed PRIVATE ${CMAKE_SOURCE_DIR}/tests/common ${CMAKE_SOURCE_DIR}/io)
 add_test(NAME sheet.closed COMMAND test_sheet_closed ${CMAKE_SOURCE_DIR})
 set_tests_properties(sheet.closed PROPERTIES LABELS "sheet;validation")
+# the public crease-spring accessors (stiffness, rest angle) against patterns/flap-sheet.xml's closed form
+add_executable(test_sheet_crease_spring test_sheet_crease_spring.c)
+target_link_libraries(test_sheet_crease_spring PRIVATE magfold_lib)
+add_test(NAME sheet.crease_spring COMMAND test_sheet_crease_spring ${CMAKE_SOURCE_DIR})
+set_tests_properties(sheet.crease_spring PROPERTIES LABELS "sheet;unit")
