@@ -219,12 +219,18 @@ int mf_model_shape(const mf_model *m, const mf_result *r, int row, mf_shape *out
   return m->ops->shape(m->impl, r, row, out);
 }
 
+/* crease k (1-based) is one of the model's */
+static int crease_of_model(const mf_model *m, int k) {
+  int nc = mf_model_n_creases(m);
+  MF_CHECK(k >= 1 && k <= nc, MF_ERR_USAGE, "crease %d: the model has %d crease%s", k, nc, nc == 1 ? "" : "s");
+  return 0;
+}
+
 int mf_model_crease_stiffness(const mf_model *m, int k, double *stiffness) {
   MF_CHECK(m && stiffness, MF_ERR_USAGE, "mf_model_crease_stiffness: NULL argument");
   MF_CHECK(m->ops->crease_stiffness != NULL, MF_ERR_USAGE,
            "crease stiffness: the %s engine has no hinge springs (its creases are elements)", mf_model_engine_title(m));
-  int nc = mf_model_n_creases(m);
-  MF_CHECK(k >= 1 && k <= nc, MF_ERR_USAGE, "crease %d: the model has %d crease%s", k, nc, nc == 1 ? "" : "s");
+  MF_CALL(crease_of_model(m, k));
   return m->ops->crease_stiffness(m->impl, k, stiffness);
 }
 
@@ -232,8 +238,7 @@ int mf_model_crease_rest(const mf_model *m, int k, double *rest) {
   MF_CHECK(m && rest, MF_ERR_USAGE, "mf_model_crease_rest: NULL argument");
   MF_CHECK(m->ops->crease_rest != NULL, MF_ERR_USAGE,
            "crease rest angle: the %s engine has no hinge springs with a rest angle", mf_model_engine_title(m));
-  int nc = mf_model_n_creases(m);
-  MF_CHECK(k >= 1 && k <= nc, MF_ERR_USAGE, "crease %d: the model has %d crease%s", k, nc, nc == 1 ? "" : "s");
+  MF_CALL(crease_of_model(m, k));
   return m->ops->crease_rest(m->impl, k, rest);
 }
 
