@@ -376,7 +376,8 @@ done:
   return err;
 }
 
-/* --html of a 2D FE strip: the deformed mesh of every row, extruded over the width */
+/* --html of a 2D FE strip: the deformed mesh of every row, extruded over the width; with the
+ * Maxwell-stress method, the field on the section too */
 static int write_html_fe(const sim_run *s, const mf_view_steps *st) {
   int err = 0;
   mf_fe_fields f;
@@ -387,6 +388,11 @@ static int write_html_fe(const sim_run *s, const mf_view_steps *st) {
     if (i == 0) MF_CALL_GOTO(mf_view_fe_create(s->p, &f, mf_pattern_field(s->p)->direction, s->r->n_rows, &v));
     MF_CALL_GOTO(mf_view_fe_set_step(v, i, &f));
     mf_fe_fields_free(&f);
+    if (mf_model_options_of(s->m)->fe_method == MF_FE_MSS) {     /* |B| on the section */
+      mf_field_view fv;
+      MF_CALL_GOTO(mf_model_field_view(s->m, s->r, i, &fv));
+      MF_CALL_GOTO(mf_view_fe_set_field(v, i, &fv));
+    }
   }
   MF_CALL_GOTO(mf_view_fe_write_html(v, st, s->a->html));
 done:

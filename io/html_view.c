@@ -10,6 +10,7 @@
 
 #include "mf_fe_io.h"
 #include "mf_io.h"
+#include "mf_mesh.h"
 #include "mf_view_io.h"
 #include "plot_util.h"
 
@@ -27,6 +28,22 @@ static const char *const LINE_NAME[LINE_KINDS] = {"boundary", "mountain", "valle
 
 #define MAX_STYLES 64
 #define MAX_MARKS 48   /* support marks drawn at most (a 3D solid's clamp has hundreds of nodes) */
+
+/* The magnetic field on the section z = 0 of a 2D Maxwell-stress model: the field mesh's P2
+ * triangles near the structure, each drawn as its four linear sub-triangles through its six nodes,
+ * coloured by the nodal |B| of every step. nv == 0: none. */
+typedef struct {
+  int nv, nt, ne;     /* vertices (field-mesh nodes), sub-triangles, field elements in the window */
+  int n_nodes, n_elem;/* the field mesh's counts (the same at every step) */
+  int *node;          /* [nv] the field-mesh node of each vertex */
+  int *of;            /* [n_nodes] the vertex of a node, -1 outside the window */
+  int *elem;          /* [ne] the window's field elements */
+  int *tri;           /* [3 nt] */
+  double *xy;         /* [nf][2 nv] m, in the plane z = 0 */
+  double *B;          /* [nf][nv] |B| of the nodal mean B, mT */
+  double top;         /* mT: the colour bar's top, the largest element-centre |B| of the window over the steps */
+  unsigned char *set; /* [nf] 1 once the step is given */
+} view_section;
 
 /* A scene: nv vertices at nf steps, nt triangles each with a style (top and bottom colour), nl
  * edges each with a kind, na arrows per step (base and tip), the supported vertices. */
@@ -49,6 +66,7 @@ typedef struct {
   int *line_crease; /* [nl] the crease (1-based) of each edge, 0 none (NULL: no creases' energy) */
   const char *scalar_name, *scalar_unit;
   const char *kind;
+  view_section sec;
 } scene;
 
 static void scene_free(scene *sc) {
@@ -61,6 +79,13 @@ static void scene_free(scene *sc) {
   mf_free(sc->fixed);
   mf_free(sc->scalar);
   mf_free(sc->line_crease);
+  mf_free(sc->sec.node);
+  mf_free(sc->sec.of);
+  mf_free(sc->sec.elem);
+  mf_free(sc->sec.tri);
+  mf_free(sc->sec.xy);
+  mf_free(sc->sec.B);
+  mf_free(sc->sec.set);
   memset(sc, 0, sizeof *sc);
 }
 
@@ -124,18 +149,20 @@ done:
   return err;
 }
 
-/* n points p [3 n] quantised to 16 bits in the box lo + [0, span], little-endian, base64 */
-static int put_q16(FILE *f, const double *p, size_t n, const double lo[3], const double span[3]) {
+/* n points p [d n] (d components each, 2 or 3) quantised to 16 bits in the box lo + [0, span],
+ * little-endian, base64 */
+static int put_q16(FILE *f, const double *p, size_t n, int d, const double lo[3], const double span[3]) {
   int err = 0;
   unsigned char *b = NULL;
-  MF_MALLOC_GOTO(b, 6 * n + 1, unsigned char);
-  for (size_t i = 0; i < 3 * n; ++i) {
-    double t = span[i % 3] > 0 ? (p[i] - lo[i % 3]) / span[i % 3] : 0.0;
+  size_t sd = (size_t)d;
+  MF_MALLOC_GOTO(b, 2 * sd * n + 1, unsigned char);
+  for (size_t i = 0; i < sd * n; ++i) {
+    double t = span[i % sd] > 0 ? (p[i] - lo[i % sd]) / span[i % sd] : 0.0;
     long q = lround(65535.0 * fmin(fmax(t, 0.0), 1.0));
     b[2 * i] = (unsigned char)(q & 255);
     b[2 * i + 1] = (unsigned char)(q >> 8 & 255);
   }
-  put_base64(f, b, 6 * n);
+  put_base64(f, b, 2 * sd * n);
 done:
   mf_free(b);
   return err;
@@ -183,10 +210,10 @@ static int put_positions(FILE *f, const scene *sc, const double lo[3], const dou
   int err = 0;
   size_t nw = (size_t)(sc->nv - sc->mirror), nv = (size_t)sc->nv;
   double *p = NULL;
-  if (sc->mirror == 0) return put_q16(f, sc->xyz, (size_t)sc->nf * nv, lo, span);
+  if (sc->mirror == 0) return put_q16(f, sc->xyz, (size_t)sc->nf * nv, 3, lo, span);
   MF_MALLOC_GOTO(p, (size_t)sc->nf * 3 * nw, double);
   for (size_t k = 0; k < (size_t)sc->nf; ++k) memcpy(p + k * 3 * nw, sc->xyz + k * 3 * nv, 3 * nw * sizeof *p);
-  MF_CALL_GOTO(put_q16(f, p, (size_t)sc->nf * nw, lo, span));
+  MF_CALL_GOTO(put_q16(f, p, (size_t)sc->nf * nw, 3, lo, span));
 done:
   mf_free(p);
   return err;
@@ -243,6 +270,42 @@ static void put_crease_energy(FILE *f, const scene *sc, const mf_view_steps *st)
   fprintf(f, "]}");
 }
 
+/* the field's section: its triangles, every step's vertices (x, y: 16-bit steps of their own box) and
+ * |B| (16-bit steps of [0, top], clipped at the top), the colour ramp of the field pictures */
+static int put_section(FILE *f, const scene *sc) {
+  const view_section *S = &sc->sec;
+  int err = 0;
+  size_t n = (size_t)sc->nf * (size_t)S->nv;
+  double lo[3] = {INFINITY, INFINITY, 0.0}, hi[3] = {-INFINITY, -INFINITY, 0.0}, span[3];
+  unsigned stops[3];
+  unsigned char *b = NULL;
+  for (size_t i = 0; i < 2 * n; ++i) { lo[i % 2] = fmin(lo[i % 2], S->xy[i]); hi[i % 2] = fmax(hi[i % 2], S->xy[i]); }
+  for (int k = 0; k < 3; ++k) span[k] = hi[k] - lo[k];
+  mf_plot_field_colour(0.0, stops);
+  MF_MALLOC_GOTO(b, 2 * n + 1, unsigned char);
+  for (size_t i = 0; i < n; ++i) {
+    double t = S->top > 0 && isfinite(S->B[i]) ? S->B[i] / S->top : 0.0;
+    long q = lround(65535.0 * fmin(fmax(t, 0.0), 1.0));
+    b[2 * i] = (unsigned char)(q & 255);
+    b[2 * i + 1] = (unsigned char)(q >> 8 & 255);
+  }
+  int w = S->nv <= 65536 ? 2 : 4;
+  fprintf(f, ",\n\"section\":{\"name\":\"|B| on the section z = 0\",\"unit\":\"mT\",\"top\":%.6g,\"ramp\":[\"#%06x\",\"#%06x\",\"#%06x\"],"
+          "\"nv\":%d,\"nt\":%d,\"indexBytes\":%d,\"box\":", S->top, stops[0], stops[1], stops[2], S->nv, S->nt, w);
+  double box[6] = {lo[0], lo[1], lo[2], span[0], span[1], span[2]};
+  put_doubles(f, box, 6, 1.0);
+  fprintf(f, ",\"tri\":");
+  MF_CALL_GOTO(put_uint(f, S->tri, 3 * (size_t)S->nt, w));
+  fprintf(f, ",\"pos\":");
+  MF_CALL_GOTO(put_q16(f, S->xy, n, 2, lo, span));
+  fprintf(f, ",\"data\":");
+  put_base64(f, b, 2 * n);
+  fputc('}', f);
+done:
+  mf_free(b);
+  return err;
+}
+
 static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   double lo[3], span[3];
   scene_box(sc, lo, span);
@@ -289,9 +352,10 @@ static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   fprintf(f, ",\n\"pos\":");
   MF_CALL(put_positions(f, sc, lo, span));
   if (sc->scalar) MF_CALL(put_scalar(f, sc));
+  if (sc->sec.nv > 0) MF_CALL(put_section(f, sc));
   if (sc->line_crease && st->crease_energy && st->crease_k && st->n_creases > 0) put_crease_energy(f, sc, st);
   fprintf(f, ",\n\"arrows\":");
-  MF_CALL(put_q16(f, sc->arrow, (size_t)sc->nf * 2 * (size_t)sc->na, lo, span));
+  MF_CALL(put_q16(f, sc->arrow, (size_t)sc->nf * 2 * (size_t)sc->na, 3, lo, span));
   fprintf(f, "}");
   return 0;
 }
@@ -928,9 +992,122 @@ int mf_view_fe_set_step(mf_view_fe *v, int k, const mf_fe_fields *f) {
   return 0;
 }
 
+/* ---- the field on the section z = 0 (a Maxwell-stress model) ---- */
+
+/* the window around the structure: its reference bounding box widened by a quarter of its largest
+ * side on every side (the air that moves with it; the far air box is left out) */
+static void section_window(const mf_field_view *fv, const double *X, double w[4]) {
+  w[0] = w[1] = INFINITY;
+  w[2] = w[3] = -INFINITY;
+  for (int e = 0; e < fv->n_elem; ++e) {
+    if (fv->structure[e] < 0) continue;
+    for (int j = fv->elem_start[e]; j < fv->elem_start[e + 1]; ++j) {
+      const double *p = X + 2 * fv->elem_node[j];
+      w[0] = fmin(w[0], p[0]); w[1] = fmin(w[1], p[1]); w[2] = fmax(w[2], p[0]); w[3] = fmax(w[3], p[1]);
+    }
+  }
+  double m = 0.25 * fmax(w[2] - w[0], w[3] - w[1]);
+  w[0] -= m; w[1] -= m; w[2] += m; w[3] += m;
+}
+
+/* the section's elements (every corner in the window), vertices and sub-triangles, once */
+static int section_topology(view_section *S, const mf_field_view *fv, int nf) {
+  static const int sub[4][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}};   /* of the P2 triangle's nodes */
+  int err = 0;
+  double w[4];
+  mf_mesh_data d;
+  mf_mesh_view(fv->mesh, &d);
+  MF_CHECK(d.n_nodes == fv->n_nodes, MF_ERR_USAGE, "viewer: the field view's %d nodes, its mesh's %d", fv->n_nodes, d.n_nodes);
+  section_window(fv, d.xy, w);
+  S->n_nodes = fv->n_nodes;
+  S->n_elem = fv->n_elem;
+  MF_MALLOC_GOTO(S->of, fv->n_nodes, int);
+  MF_MALLOC_GOTO(S->elem, fv->n_elem, int);
+  for (int i = 0; i < fv->n_nodes; ++i) S->of[i] = -1;
+  for (int e = 0; e < fv->n_elem; ++e) {
+    const int *en = fv->elem_node + fv->elem_start[e];
+    int in = 1;
+    for (int j = 0; j < 3; ++j) {
+      const double *p = d.xy + 2 * en[j];
+      in &= p[0] >= w[0] && p[0] <= w[2] && p[1] >= w[1] && p[1] <= w[3];
+    }
+    if (!in) continue;
+    MF_CHECK_GOTO(fv->elem_start[e + 1] - fv->elem_start[e] == 6, MF_ERR_USAGE,
+                  "viewer: the field mesh's element %d has %d nodes (the section takes P2 triangles)", e,
+                  fv->elem_start[e + 1] - fv->elem_start[e]);
+    S->elem[S->ne++] = e;
+    for (int j = 0; j < 6; ++j)
+      if (S->of[en[j]] < 0) S->of[en[j]] = S->nv++;
+  }
+  MF_CHECK_GOTO(S->ne > 0, MF_ERR_USAGE, "viewer: no field element around the structure");
+  S->nt = 4 * S->ne;
+  MF_MALLOC_GOTO(S->node, S->nv, int);
+  MF_MALLOC_GOTO(S->tri, 3 * (size_t)S->nt, int);
+  MF_MALLOC_GOTO(S->xy, (size_t)nf * 2 * (size_t)S->nv, double);
+  MF_MALLOC_GOTO(S->B, (size_t)nf * (size_t)S->nv, double);
+  MF_MALLOC_GOTO(S->set, nf, unsigned char);
+  for (int i = 0; i < fv->n_nodes; ++i)
+    if (S->of[i] >= 0) S->node[S->of[i]] = i;
+  for (int k = 0; k < S->ne; ++k) {
+    const int *en = fv->elem_node + fv->elem_start[S->elem[k]];
+    for (int s = 0; s < 4; ++s)
+      for (int j = 0; j < 3; ++j) S->tri[3 * (4 * k + s) + j] = S->of[en[sub[s][j]]];
+  }
+done:
+  return err;
+}
+
+/* step k's section: the moved nodes, |B| of the mean B over every element of each node (as the
+ * field VTU's nodal B), the colour bar's top */
+static int section_step(view_section *S, int k, const mf_field_view *fv) {
+  static const double loc[6][2] = {{0, 0}, {1, 0}, {0, 1}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
+  int err = 0, *cnt = NULL;
+  double *Bs = NULL, *P = S->xy + (size_t)k * 2 * (size_t)S->nv, *Bk = S->B + (size_t)k * (size_t)S->nv;
+  MF_MALLOC_GOTO(Bs, 2 * (size_t)S->nv, double);
+  MF_MALLOC_GOTO(cnt, S->nv, int);
+  for (int e = 0; e < fv->n_elem; ++e) {
+    const int *en = fv->elem_node + fv->elem_start[e];
+    int ne = fv->elem_start[e + 1] - fv->elem_start[e];
+    for (int j = 0; j < ne && j < 6; ++j) {
+      double B[2];
+      int i = S->of[en[j]];
+      if (i < 0 || ne != 6 || mf_field_view_B(fv, e, loc[j][0], loc[j][1], B, NULL)) continue;
+      Bs[2 * i] += B[0]; Bs[2 * i + 1] += B[1];
+      cnt[i]++;
+    }
+  }
+  for (int i = 0; i < S->nv; ++i) {
+    int n = S->node[i];
+    P[2 * i] = fv->xy[2 * n]; P[2 * i + 1] = fv->xy[2 * n + 1];
+    Bk[i] = cnt[i] ? 1e3 * hypot(Bs[2 * i], Bs[2 * i + 1]) / cnt[i] : 0.0;
+  }
+  for (int j = 0; j < S->ne; ++j) {
+    double B[2];
+    if (mf_field_view_B(fv, S->elem[j], 1.0 / 3, 1.0 / 3, B, NULL) == 0) S->top = fmax(S->top, 1e3 * hypot(B[0], B[1]));
+  }
+  S->set[k] = 1;
+done:
+  mf_free(Bs);
+  mf_free(cnt);
+  return err;
+}
+
+int mf_view_fe_set_field(mf_view_fe *v, int k, const mf_field_view *fv) {
+  MF_CHECK(v && fv && fv->mesh && fv->xy && fv->structure && v->dim == 2 && k >= 0 && k < v->sc.nf, MF_ERR_USAGE,
+           "mf_view_fe_set_field: step %d of %d", k, v ? v->sc.nf : 0);
+  view_section *S = &v->sc.sec;
+  if (!S->of) MF_CALL(section_topology(S, fv, v->sc.nf));
+  MF_CHECK(fv->n_nodes == S->n_nodes && fv->n_elem == S->n_elem, MF_ERR_USAGE,
+           "mf_view_fe_set_field: step %d's field mesh has %d nodes and %d elements, the first %d and %d", k + 1,
+           fv->n_nodes, fv->n_elem, S->n_nodes, S->n_elem);
+  return section_step(S, k, fv);
+}
+
 int mf_view_fe_write_html(const mf_view_fe *v, const mf_view_steps *steps, const char *path) {
   MF_CHECK(v && steps && steps->B && path, MF_ERR_USAGE, "mf_view_fe_write_html: NULL argument");
   MF_CHECK(steps->n_frames == v->sc.nf, MF_ERR_USAGE, "%s: %d steps for a viewer of %d", path, steps->n_frames, v->sc.nf);
+  for (int k = 0; k < v->sc.nf && v->sc.sec.set; ++k)
+    MF_CHECK(v->sc.sec.set[k], MF_ERR_USAGE, "%s: the field of step %d was not given (mf_view_fe_set_field)", path, k + 1);
   return scene_write(&v->sc, steps, path);
 }
 

@@ -57,6 +57,14 @@ int mf_view_fe_create(const mf_pattern *p, const mf_fe_fields *f0, const double 
                       mf_view_fe **out);
 int mf_view_fe_set_step(mf_view_fe *v, int k, const mf_fe_fields *f);
 int mf_view_fe_write_html(const mf_view_fe *v, const mf_view_steps *steps, const char *path);
+/** Step k's magnetic field on the section z = 0 (the strip's mid-width plane), from a Maxwell-stress
+ *  model's mf_model_field_view of the same row: the field mesh's P2 triangles around the structure
+ *  (every corner within a quarter of the structure's largest side of its reference bounding box;
+ *  chosen at the first call), at their moved positions, coloured by |B| of the nodal mean B (mT,
+ *  as the field VTU's) up to the largest element-centre |B| of those triangles over the steps (the
+ *  --plot picture's bar; nodes above it take its top colour). The page's "|B| on the section"
+ *  colour map. Optional; once given, every step needs it, on the same field mesh. */
+int mf_view_fe_set_field(mf_view_fe *v, int k, const mf_field_view *fv);
 /** The same for a 3D FE state (a strip's tetrahedra or a sheet's wedges, mf_model_fields3d): the
  *  outer surface (mf_fe3d_surface_triangles) coloured by region (patches by their written
  *  magnetization, a sheet's crease strips and a strip's bare-substrate creases mountain / valley),

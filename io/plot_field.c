@@ -35,12 +35,8 @@ static double VY(const view_t *v, double y) { return v->oy - v->s * (y - v->cy);
 /* the four linear sub-triangles of a P2 triangle (local node indices) */
 static const int sub[4][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}};
 
-/* |B| colour: white to light blue to violet */
-static mf_rgb bcolour(double t) {
-  t = fmin(1.0, fmax(0.0, t));
-  mf_rgb a = mf_rgb_hex(0xffffff), b = mf_rgb_hex(0xbcd4f0), c = mf_rgb_hex(0x8d7bd0);
-  return t < 0.5 ? mf_rgb_mix(a, b, 2 * t) : mf_rgb_mix(b, c, 2 * t - 2 * 0.5);
-}
+/* |B| colour: white to light blue to violet, as every field picture */
+static mf_rgb bcolour(double t) { return mf_plot_field_colour(t, NULL); }
 
 /* the view of every panel: the deformed structures' common bounding box, widened (bb [4]) */
 static void common_view(const mf_fe_fields *f, int n, double *bb) {

@@ -142,6 +142,13 @@ mf_rgb mf_plot_hsl(double h, double s, double l) {
 
 mf_rgb mf_plot_nonmagnetic(void) { return mf_rgb_hex(0xbdbdbd); }
 
+mf_rgb mf_plot_field_colour(double t, unsigned stops[3]) {
+  static const unsigned S[3] = {0xffffff, 0xbcd4f0, 0x8d7bd0};
+  if (stops) memcpy(stops, S, sizeof S);
+  t = fmin(1.0, fmax(0.0, t));
+  return t < 0.5 ? mf_rgb_mix(mf_rgb_hex(S[0]), mf_rgb_hex(S[1]), 2 * t) : mf_rgb_mix(mf_rgb_hex(S[1]), mf_rgb_hex(S[2]), 2 * t - 1);
+}
+
 mf_rgb mf_plot_mag_colour(double dx, double dy) {
   static const double ang[] = {0, 90, 180, 270, 360}, hue[] = {0, 42, 215, 285, 360};
   if (!(hypot(dx, dy) > 0)) return mf_plot_nonmagnetic();

@@ -67,6 +67,10 @@ mf_rgb mf_plot_mag_colour(double dx, double dy);
 mf_rgb mf_plot_mag_colour3(const double d[3]);
 /** Key of 3D directions dirs [3 n] (sheets), as mf_plot_mag_key. */
 double mf_plot_mag_key3(cairo_t *cr, double x, double y, double fs, const double *dirs, int n);
+/** The |B| colour ramp of every field picture (MSS --plot, the viewer's section): t in [0, 1]
+ *  (clamped) from white through light blue to violet; the ramp's stops into stops [3] (0xRRGGBB;
+ *  may be NULL) for renderers that interpolate themselves. */
+mf_rgb mf_plot_field_colour(double t, unsigned stops[3]);
 /** Fill of non-magnetic material (substrate) in every picture. */
 mf_rgb mf_plot_nonmagnetic(void);
 /** Key label of direction (dx, dy): "M along +x", "M along −y", "M at 30°". */

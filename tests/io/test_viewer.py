@@ -2,7 +2,8 @@
 """The 3D viewer page (simulate --html, io/html_view.c, io/viewer/view.html) in a real browser:
 headless chromium with software WebGL loads each generated page without errors, draws a picture
 that is not blank and shows the mountain and valley colours, and a later step (#step=last) draws
-another picture. Also: the page is self-contained (no network), and the output options refuse a
+another picture; the colour maps (edge strain, bending energy per crease, von Mises stress, |B| on
+the section of a Maxwell-stress model) carry the values of the independent outputs. Also: the page is self-contained (no network), and the output options refuse a
 wrong extension. Skipped (exit 77) when no chromium is installed (scripts/packages-viewer.txt).
 usage: test_viewer.py MAGFOLD SOURCE_DIR WORKDIR"""
 import base64
@@ -383,6 +384,88 @@ if rc == 0:
     tol = (sc["hi"] - sc["lo"]) / 65535 + 1e-5 * sc["hi"]
     check(worst <= tol, f"the page's von Mises stress = the VTU's within {worst:.3g} kPa (16-bit step {tol:.3g})")
     print(f"von Mises: {sc['lo']:.3g} .. {sc['hi']:.3g} kPa, the page's values within {worst:.2g} kPa of the VTU's")
+
+
+# the Maxwell-stress method's |B| on the section z = 0: the page's section against the field VTU
+# (io/plot_field.c, nodal mean B) of the same run, node by node (matched by position within the
+# 16-bit steps), within the 16-bit step of the colour bar; and the physics: 25 mm and more from the
+# strip the section shows the applied 200 mT (the four patches' own field there, a 2D dipole
+# mu0 M l t / (2 pi r^2), is below 1 mT), within 2 %
+rc, so, se = run("simulate", os.path.join(src, "patterns", "accordion4.xml"), "--engine", "fe", "--method", "mss",
+                 "--field", "0:200:100", "--dof-density", "1", "--html", "mss.html", "--vtu", "mss-vtu", "-q")
+check(rc == 0, f"--html with --vtu, MSS: {rc} {se!r}")
+if rc == 0:
+    d, steps = scene(os.path.join(work, "mss.html"))
+    S = d.get("section") or {}
+    check(S.get("unit") == "mT" and S.get("nv", 0) > 100, f"the MSS page has a |B| section: {S.get('nv')} vertices")
+    if S.get("nv", 0) > 100:
+        nv, top, sb = S["nv"], S["top"], S["box"]
+        sp = struct.unpack(f"<{len(base64.b64decode(S['pos'])) // 2}H", base64.b64decode(S["pos"]))
+        sq = struct.unpack(f"<{len(base64.b64decode(S['data'])) // 2}H", base64.b64decode(S["data"]))
+        qs = max(sb[3:]) / 65535
+        def sec_xy(k, i):
+            return [sb[c] + sp[2 * (nv * k + i) + c] / 65535 * sb[3 + c] for c in range(2)]
+        worst, unmatched = 0.0, 0
+        for k in range(d["nf"]):
+            vtu = os.path.join(work, "mss-vtu", f"field_{k:04d}.vtu")
+            text = open(vtu).read()
+            pts = [float(x) for x in re.search(r"<Points><DataArray[^>]*>([^<]*)<", text).group(1).split()]
+            Bv = vtu_array(vtu, "B")
+            cell = 4 * qs
+            grid = collections.defaultdict(list)
+            for n in range(len(pts) // 3):
+                grid[(int(pts[3 * n] // cell), int(pts[3 * n + 1] // cell))].append(n)
+            for i in range(nv):
+                x, y = sec_xy(k, i)
+                best, bn = 2 * qs, -1
+                for gx in (-1, 0, 1):
+                    for gy in (-1, 0, 1):
+                        for n in grid.get((int(x // cell) + gx, int(y // cell) + gy), ()):
+                            dd = math.hypot(pts[3 * n] - x, pts[3 * n + 1] - y)
+                            if dd < best:
+                                best, bn = dd, n
+                if bn < 0:
+                    unmatched += 1
+                    continue
+                want = min(1e3 * math.hypot(Bv[3 * bn], Bv[3 * bn + 1]), top)
+                worst = max(worst, abs(sq[nv * k + i] / 65535 * top - want))
+        check(unmatched == 0, f"every section vertex is a node of the field VTU: {unmatched} not")
+        check(worst <= top / 65535 + 1e-6 * top, f"the page's |B| = the field VTU's within {worst:.3g} mT (16-bit step {top / 65535:.2g})")
+        # far from the strip (its first step's box: the sheet is flat, folds under 1 deg), the last step
+        xs = [p[0] for p in steps[0]]
+        ys = [p[1] for p in steps[0]]
+        far = [i for i in range(nv) if math.hypot(max(min(xs) - sec_xy(0, i)[0], 0, sec_xy(0, i)[0] - max(xs)),
+                                                  max(min(ys) - sec_xy(0, i)[1], 0, sec_xy(0, i)[1] - max(ys))) >= 0.025]
+        dev = max((abs(sq[nv * (d["nf"] - 1) + i] / 65535 * top / d["B_mT"][-1] - 1) for i in far), default=1.0)
+        check(len(far) >= 10 and dev < 0.02, f"25 mm and more from the strip the section shows the applied field: "
+              f"{len(far)} vertices within {100 * dev:.2f} % of {d['B_mT'][-1]:.0f} mT")
+        print(f"MSS section: {nv} vertices, {S['nt']} triangles, |B| to {top:.4g} mT, within {worst:.2g} mT of the VTU; "
+              f"far field within {100 * dev:.2f} % of the applied ({len(far)} vertices)")
+        # in the browser: with the field colours the side view is mostly the ramp's colour of the
+        # applied field (the air), at the first step (no applied field) it is not there, and without
+        # the field colours the section is not drawn
+        ramp = [tuple(int(c[1 + 2 * j:3 + 2 * j], 16) for j in range(3)) for c in S["ramp"]]
+        t = d["B_mT"][-1] / top
+        i0, f0 = (0, 2 * t) if t < 0.5 else (1, 2 * t - 1)
+        air = tuple(round(ramp[i0][j] + f0 * (ramp[i0 + 1][j] - ramp[i0][j])) for j in range(3))
+        share = {}
+        for frag in ("#step=last&colour=field&view=side", "#step=1&colour=field&view=side", "#step=last&view=side"):
+            bad = B.load("file://" + os.path.join(work, "mss.html") + frag)
+            status = B.eval("document.getElementById('status').textContent") or ""
+            check(status.startswith("ok ") and not bad, f"MSS {frag}: the page runs clean: {status!r} {bad[:3]}")
+            png = os.path.join(work, "mss-shot.png")
+            B.screenshot(png)
+            rows_px = read_png(png)
+            n_air = sum(1 for row in rows_px[50:H - 240] for px in pixels(row) if near(px, air, 10))
+            share[frag] = n_air / ((H - 290) * W)
+        leg = B.eval("document.getElementById('legend').textContent") or ""
+        a, b, c = share.values()
+        check(a > 0.25 and b < 0.01 and c < 0.01,
+              f"the applied field's colour {air} covers {a:.3f} of the picture with the field colours, {b:.4f} at 0 mT, {c:.4f} without")
+        B.load("file://" + os.path.join(work, "mss.html") + "#step=last&colour=field")
+        leg = B.eval("document.getElementById('legend').textContent") or ""
+        check("|B| on the section" in leg and "mT" in leg, f"the |B| colour bar says what and its unit: {leg!r}")
+        print(f"MSS section in the browser: the applied field's colour on {a:.3f} of the picture (0 mT: {b:.4f}, regions: {c:.4f})")
 
 
 def silhouette(rows, x0, x1, y0, y1):
