@@ -467,6 +467,13 @@ static int write_html(const sim_run *s) {
   } else {
     MF_MALLOC_GOTO(shapes, n, mf_shape);
     for (; ns < n; ++ns) MF_CALL_GOTO(mf_model_shape(s->m, r, ns, &shapes[ns]));
+    if (r->n_creases > 0 && r->n_creases == mf_model_n_creases(s->m)) {   /* MEK: the creases' springs */
+      MF_MALLOC_GOTO(energy, (size_t)n * (size_t)r->n_creases, double);
+      MF_MALLOC_GOTO(kc, (size_t)r->n_creases, double);
+      MF_CALL_GOTO(crease_energies(s->m, r, energy, kc));
+      st.crease_energy = energy;
+      st.crease_k = kc;
+    }
     MF_CALL_GOTO(mf_view_strip_html(p, shapes, &st, s->a->html));
   }
   if (s->print) printf("wrote %s (3D viewer, %d step%s)\n", s->a->html, n, n == 1 ? "" : "s");

@@ -278,6 +278,13 @@ static int mek_crease_stiffness(const void *impl, int k, double *stiffness) {
   return 0;
 }
 
+/* the creases' springs 1/2 k (theta_b - theta_a)^2 rest straight */
+static int mek_crease_rest(const void *impl, int k, double *rest) {
+  (void)impl; (void)k;
+  *rest = 0.0;
+  return 0;
+}
+
 static int mek_n_creases(const void *impl) { return ((const mf_mek *)impl)->n_creases; }
 static int mek_n_state(const void *impl) { return ((const mf_mek *)impl)->n_var; }
 static int mek_has_force(const void *impl) { return ((const mf_mek *)impl)->has_force; }
@@ -339,6 +346,7 @@ const mf_engine_ops mf_mek_ops = {
     .set_spectra = mek_set_spectra,
     .shape = mf_mek_shape,
     .crease_stiffness = mek_crease_stiffness,
+    .crease_rest = mek_crease_rest,
 };
 
 /* ---------------------------------------------------------------- kinematics */

@@ -148,8 +148,9 @@ int mf_model_shape(const mf_model *m, const mf_result *r, int row, mf_shape *out
  *  out of range. */
 int mf_model_crease_stiffness(const mf_model *m, int k, double *stiffness);
 /** Rest angle rho0 of crease k (1-based), rad: its hinge energy is 1/2 k (rho - rho0)^2 with k of
- *  mf_model_crease_stiffness and rho the fold angle of mf_result fold[]. The sheet engine's creases
- *  rest flat (0); MF_ERR_USAGE for an engine without hinge springs (MEK, FE) or a k out of range. */
+ *  mf_model_crease_stiffness and rho the fold angle of mf_result fold[]. The sheet engine's and the
+ *  MEK's creases rest flat (0); MF_ERR_USAGE for an engine without hinge springs (FE) or a k out of
+ *  range. */
 int mf_model_crease_rest(const mf_model *m, int k, double *rest);
 
 /** Number of creases, and the number of unknowns of a state. */

@@ -674,6 +674,7 @@ static int strip_topology(scene *sc, const strip_ctx *c, const mf_shape *sh0, co
       for (int j = 0; j < 2; ++j) {
         sc->line[2 * l] = e[j][0];
         sc->line[2 * l + 1] = e[j][1];
+        if (sc->line_crease) sc->line_crease[l] = c->creases[k].index;
         sc->line_kind[l++] = (unsigned char)kind;
       }
     }
@@ -773,6 +774,12 @@ int mf_view_strip_html(const mf_pattern *p, const mf_shape *shapes, const mf_vie
   for (int j = 0; j < SEC; ++j) {
     sc.fixed[j] = j;                                             /* the clamp at the start */
     if (sh0->end_support) sc.fixed[SEC + j] = SEC * (c.nc - 1) + j;
+  }
+  if (steps->crease_energy && steps->n_creases > 0) {          /* the creases' bending energy on their edges */
+    for (int k = 0; k < c.n_creases; ++k)
+      MF_CHECK_GOTO(c.creases[k].index >= 1 && c.creases[k].index <= steps->n_creases, MF_ERR_USAGE,
+                    "%s: crease %d of energies for %d creases", path, c.creases[k].index, steps->n_creases);
+    MF_MALLOC_GOTO(sc.line_crease, (size_t)sc.nl + 1, int);
   }
   MF_CALL_GOTO(strip_topology(&sc, &c, sh0, s0));
   for (int k = 0; k < steps->n_frames; ++k) strip_step(&sc, &c, &shapes[k], k);

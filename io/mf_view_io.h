@@ -23,9 +23,9 @@ typedef struct {
   const double *fold;   /**< [n_frames * n_creases] rad, row-major (NULL when n_creases is 0) */
   const char *title;    /**< the page's title (NULL: "magfold") */
   const char *engine;   /**< the engine's title for the page ("MEK", "sheet", ...; may be NULL) */
-  /** sheets only (NULL: none): each crease's bending energy 1/2 k (rho - rho0)^2 at each step,
-   *  [n_frames * n_creases] J row-major, and its stiffness k [n_creases] N m/rad; the page colours
-   *  each crease's edges by it (the "bending energy" colour map) */
+  /** sheets and MEK strips (NULL: none): each crease's bending energy 1/2 k (rho - rho0)^2 at each
+   *  step, [n_frames * n_creases] J row-major, and its stiffness k [n_creases] N m/rad; the page
+   *  colours each crease's edges by it (the "bending energy" colour map) */
   const double *crease_energy;
   const double *crease_k;
 } mf_view_steps;

@@ -350,6 +350,34 @@ if rc == 0:
     check(top >= 20, f"the crease at its largest energy drawn in the colour map's top colour: {top} pixels")
 
 
+# the MEK strip's creases: the page's stiffness of each crease against E I / L from the pattern's
+# numbers (patterns/accordion4.xml: E = 6 (C10 + C01) = 564 kPa, I = w t^3 / 12 of 15 x 3.18 mm,
+# L = 9.53 mm, the clamp's half crease 4.765 mm; printed to 6 digits: 1e-5), the energies 1/2 k
+# theta^2 of the page's own fold angles (printed to 6 digits), and the crease at its largest drawn
+# in the top colour
+d, _ = scene(os.path.join(work, "accordion.html"))
+ce = d.get("creaseEnergy") or {"k_Nm": [], "E_J": [], "hi_J": 0, "lineCrease": []}
+I = 0.015 * 3.18e-3 ** 3 / 12
+want = [564e3 * I / L for L in (4.765e-3, 9.53e-3, 9.53e-3, 9.53e-3)]
+ek = max((abs(k / w - 1) for k, w in zip(ce["k_Nm"], want)), default=1.0)
+check(len(ce["k_Nm"]) == 4 and ek < 1e-5, f"the MEK accordion's crease stiffness = E I / L: {ce['k_Nm']} ({ek:.2g})")
+nc = d["nc"]
+worst = max((abs(ce["E_J"][nc * s + k] - 0.5 * ce["k_Nm"][k] * math.radians(d["fold_deg"][nc * s + k]) ** 2)
+             / max(ce["hi_J"], 1e-300) for s in range(d["nf"]) for k in range(nc)), default=1.0)
+check(len(ce["E_J"]) == nc * d["nf"] and worst < 1e-4 and sorted(set(ce["lineCrease"])) == [1, 2, 3, 4],
+      f"the MEK page's energies = 1/2 k theta^2 of its folds: {worst:.2g} of the largest; creases on edges {sorted(set(ce['lineCrease']))}")
+print(f"MEK crease energy: k {ce['k_Nm'][0]:.5g}, {ce['k_Nm'][1]:.5g} N m/rad (E I / L within {ek:.2g}), largest {ce['hi_J']:.4g} J")
+bad = B.load("file://" + os.path.join(work, "accordion.html") + "#step=last&colour=energy")
+status = B.eval("document.getElementById('status').textContent") or ""
+leg = B.eval("document.getElementById('legend').textContent") or ""
+check(status.startswith("ok ") and not bad and "bending energy per crease" in leg and "mJ" in leg,
+      f"the MEK page's energy colours run clean, the bar says what: {status!r} {bad[:3]} {leg!r}")
+png = os.path.join(work, "acc-energy.png")
+B.screenshot(png)
+top = sum(1 for row in read_png(png)[50:H - 60] for px in pixels(row) if near(px, (0xfd, 0xe7, 0x25), 24))
+check(top >= 20, f"the MEK crease at its largest energy drawn in the top colour: {top} pixels")
+
+
 def vtu_array(path, name):
     """The numbers of DataArray `name` of an ASCII VTU file."""
     text = open(path).read()

@@ -3,8 +3,9 @@
  *  - patterns/flap-sheet.xml's one crease: k = L D / w = 4.180e-6 N m/rad, the closed form in the
  *    pattern's comment (given to 4 digits: its rounding is at most 1.2e-4 relative; asserted 1e-3);
  *    the rest angle 0 (the sheet engine's creases rest flat);
- *  - crease numbers out of range are refused, and so is the rest angle of the MEK (no hinge springs
- *    with a rest angle), whose stiffness the accessor does give.
+ *  - patterns/accordion4.xml in the MEK: k = E I / L of each bare-substrate crease (the closed form
+ *    from the pattern's numbers; to rounding), resting straight;
+ *  - crease numbers out of range are refused.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include <math.h>
 #include <stdio.h>
@@ -36,10 +37,15 @@ int main(int argc, char **argv) {
           "crease 0 and 2 of 1 refused");
     printf("flap-sheet: k %.6g N m/rad (closed form 4.180e-6), rest %g rad\n", k, rest);
   }
-  if (mek) {
-    double k = NAN, rest = 0;
-    CHECK(mf_model_crease_stiffness(mek, 1, &k) == 0 && k > 0, "MEK crease 1 stiffness %g N m/rad", k);
-    CHECK(mf_model_crease_rest(mek, 1, &rest) == MF_ERR_USAGE, "the MEK's rest angle refused");
+  if (mek) {   /* E I / L: E = 6 (C10 + C01) = 564 kPa (Mooney-Rivlin, small strain), I = w t^3 / 12
+                  (15 x 3.18 mm), L = 9.53 mm (crease 2), the clamp's half crease 4.765 mm (crease 1) */
+    double k1 = NAN, k2 = NAN, rest = NAN, x = 0, I = 0.015 * pow(3.18e-3, 3) / 12.0;
+    double want2 = 6.0 * (63000.0 + 31000.0) * I / 9.53e-3, want1 = 6.0 * (63000.0 + 31000.0) * I / 4.765e-3;
+    CHECK(mf_model_crease_stiffness(mek, 1, &k1) == 0 && fabs(k1 / want1 - 1) < 1e-12, "MEK crease 1 stiffness %.6g, E I / L %.6g", k1, want1);
+    CHECK(mf_model_crease_stiffness(mek, 2, &k2) == 0 && fabs(k2 / want2 - 1) < 1e-12, "MEK crease 2 stiffness %.6g, E I / L %.6g", k2, want2);
+    CHECK(mf_model_crease_rest(mek, 2, &rest) == 0 && rest == 0.0, "the MEK's creases rest straight: %g rad", rest);
+    CHECK(mf_model_crease_rest(mek, 5, &x) == MF_ERR_USAGE, "crease 5 of the accordion's 4 refused");
+    printf("accordion4 (MEK): k1 %.6g, k2 %.6g N m/rad (E I / L %.6g, %.6g), rest %g rad\n", k1, k2, want1, want2, rest);
   }
   mf_model_destroy(&m);
   mf_model_destroy(&mek);
