@@ -136,6 +136,8 @@ void mf_fe3d_mag_destroy(mf_fe3d_mag **pms) {
   if (!pms || !*pms) return;
   mf_fe3d_mag *ms = *pms;
   mf_sparse_destroy(&ms->K);
+  mf_sparse_destroy(&ms->xK);
+  mf_free(ms->xfixed); mf_free(ms->xfmap); mf_free(ms->xb); mf_free(ms->xw);
   mf_free(ms->X); mf_free(ms->x); mf_free(ms->en); mf_free(ms->fmap); mf_free(ms->phi); mf_free(ms->rhs);
   mf_free(ms->m); mf_free(ms->mel);
   mf_free(ms);

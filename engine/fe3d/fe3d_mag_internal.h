@@ -28,6 +28,14 @@ struct mf_fe3d_mag {
   mf_sparse *K;                /* the Laplacian on the free nodes (element e: its 10 nodes) */
   int solved;
   mf_fe3d_mag_stats st;
+  /* mesh motion (fe3d_mag_motion.c; NULL until the first extension) */
+  char *xfixed;                /* [n] the structure's nodes (prescribed) */
+  int *xfmap;                  /* [n] moving index, -1 fixed or on the box */
+  int xn_free, xdirty;
+  double *xb;                  /* [3 n] the base geometry of the motion (m) */
+  double *xw;                  /* [ne] the stiffening weights */
+  double vref;                 /* m^3: the mean element volume of the box */
+  mf_sparse *xK;               /* the weighted Laplacian on the moving nodes */
 };
 
 #endif

@@ -80,6 +80,28 @@ int mf_fe3d_mag_average(const mf_fe3d_mag *ms, const int *emask, double H[3], do
  *  the torque. Needs a solved state. */
 int mf_fe3d_mag_maxwell_forces(const mf_fe3d_mag *ms, const int *emask, double self, double *f);
 
+/* ---- mesh motion: the air follows the structure ---- */
+
+/** Harmonic extension (mesh motion): u [3 n_nodes] holds displacements (m) at the nodes with
+ *  fixed[i] != 0 (the structure); every other node off the box gets the solution of a Laplace
+ *  problem weighted by (mean element volume / element volume)^2 on the base geometry (Jacobian-
+ *  based stiffening: the small elements at the structure move nearly rigidly), the box's nodes 0.
+ *  The fixed set is taken at the first call (one symbolic analysis; a numeric factorization per
+ *  base) and must not change (MF_ERR_USAGE). MF_ERR_SOLVER when an element of the base is inverted. */
+int mf_fe3d_mag_extend(mf_fe3d_mag *ms, const char *fixed, double *u);
+/** The adjoint of the extension (its fixed set and current base): forces f [3 n_nodes] (any unit)
+ *  at the moving nodes are carried to the fixed ones, f_s += E^T f_m with u_m = E u_s the extension
+ *  (the moving nodes' entries are left as they are). With f = - int sigma grad N_a over every
+ *  element (mf_fe3d_mag_maxwell_forces, emask NULL) the result on the structure is the virtual work
+ *  of the Maxwell stress for a virtual displacement of the structure continued into the air as the
+ *  mesh moves with it: a volume form of the Maxwell stress integral (Arkkio's method), which weighs
+ *  the air's stress over the whole air instead of the one layer of elements at the interface. */
+int mf_fe3d_mag_extend_adjoint(mf_fe3d_mag *ms, double *f);
+/** Make X + u (u [3 n_nodes], m, e.g. of the last extension) the base of later extensions: they
+ *  then solve for the increment from it on its geometry (updated-Lagrangian mesh motion, one
+ *  refactorization per rebase), so large rotations go farther before an air element inverts. */
+int mf_fe3d_mag_motion_rebase(mf_fe3d_mag *ms, const double *u);
+
 /** Timings and counts (s, totals since creation). */
 typedef struct {
   long n_nodes, n_free, nnz_L;

@@ -11,6 +11,8 @@
  *   cube       a cube's N = 1/3 (symmetry) and its convergence, limited by the edges
  *   mesh       the mesher: regions, groups, the curved surface, the volume, refusals
  *   motion     a rigid motion of the configuration rotates the field; an inverted element is refused
+ *   extend     the air's mesh motion: its adjoint, the volume form of the force and torque, a 10 deg
+ *              rotation extended and rebased
  *   alloc      every allocation of the solver made to fail in turn: a clean error, no leak
  *   explore    (not a ctest) a table of N against h, box, condition: MAG_SHAPE, MAG_H, MAG_BOX, ...
  * SPDX-License-Identifier: GPL-3.0-or-later */
@@ -442,6 +444,111 @@ static void run_torque(void) {
   free(mask); free(m); free(f); free(mnode);
 }
 
+/* the mesh motion (mf_fe3d_mag_extend) with the rigid spheroid of `torque` as the structure:
+ *  - the adjoint: for any structure displacement u_s and forces f, f . E u_s (every node) equals
+ *    (E^T f)_s . u_s (mf_fe3d_mag_extend_adjoint), to rounding;
+ *  - the volume form of the force: the Maxwell forces of every element, the air nodes' share carried
+ *    to the magnet by the adjoint, summed over the magnet: force ~ 0 and torque m x B_a within 1 %
+ *    (the same bound as the layer sum of `torque`), for the full stress and the applied part;
+ *  - a rigid rotation of the magnet by 10 deg, extended and solved on the moved mesh: every element
+ *    stays valid, and the rebase takes it as the base of the next extension (an extension of the
+ *    same displacement from there moves no air node) */
+static void run_extend(void) {
+  double ratio = 2.0, a[3] = {A_ / ratio, A_ / ratio, A_}, tm, Ba[3] = {0.05, 0.02, 0.0};
+  double d[3] = {sin(MF_PI / 6), 0, cos(MF_PI / 6)};
+  mf_mesh3d *mesh = NULL;
+  mf_fe3d_mag *ms = NULL;
+  if (build(MF_MAGNET3_ELLIPSOID, a, 0, a[0] / 3, 0, &mesh, &tm)) { CHECK(0, "mesh"); return; }
+  mf_mesh3d_data v;
+  mf_mesh3d_view(mesh, &v);
+  int n = v.n_nodes, *mask = magnet_mask(mesh);
+  double *m = uniform_m(mask, v.n_elements, d), *u = calloc(3 * (size_t)n, sizeof *u), *f = calloc(3 * (size_t)n, sizeof *f);
+  double *f0 = calloc(3 * (size_t)n, sizeof *f0), *x = calloc(3 * (size_t)n, sizeof *x);
+  char *fixed = calloc((size_t)n, 1);
+  for (int e = 0; e < v.n_elements; ++e)
+    for (int k = 0; k < 10 && mask[e]; ++k) fixed[v.elem_node[10 * e + k]] = 1;
+  int rc = mf_fe3d_mag_create(mesh, MF_FE3D_MAG_BC_DIPOLE, &ms);
+  /* the adjoint identity on pseudo-random data */
+  unsigned seed = 12345u;
+  for (int i = 0; i < 3 * n; ++i) {
+    seed = seed * 1103515245u + 12345u;
+    double r = (double)(seed >> 8 & 0xffff) / 65535.0 - 0.5;
+    u[i] = fixed[i / 3] ? 1e-6 * r : 0.0;
+    f[i] = r;
+  }
+  memcpy(f0, f, 3 * (size_t)n * sizeof *f);
+  if (!rc) rc = mf_fe3d_mag_extend(ms, fixed, u);
+  if (!rc) rc = mf_fe3d_mag_extend_adjoint(ms, f);
+  CHECK(rc == 0, "extend: %s", mf_error_last()->msg);
+  double lhs = 0, rhs = 0, scale = 0, um = 0, us = 0, fa = 0;
+  for (int i = 0; i < 3 * n; ++i) {
+    if (fixed[i / 3]) { us = fmax(us, fabs(u[i])); fa = fmax(fa, fabs(f[i] - f0[i])); }
+    else um = fmax(um, fabs(u[i]));
+  }
+  printf("extension: the magnet's nodes moved up to %.3g um, the air's up to %.3g um; the adjoint added up to %.3g to a magnet node's force\n",
+         1e6 * us, 1e6 * um, fa);
+  CHECK(um > 0.05 * us && fa > 0, "the extension moves the air (%.3g of the magnet's motion) and the adjoint carries forces", um / us);
+  for (int i = 0; i < 3 * n; ++i) {
+    int on_box = 0;
+    for (int k = 0; k < 3; ++k) on_box |= fabs(fabs(v.xyz[3 * (i / 3) + k]) - MF_MAGNET3_BOX_FACTOR * A_) < 1e-12;
+    if (on_box) continue;
+    lhs += f0[i] * u[i];
+    scale += fabs(f0[i] * u[i]);
+    if (fixed[i / 3]) rhs += f[i] * u[i];
+  }
+  printf("extension adjoint: f . E u = %.12e, (E^T f) . u = %.12e, difference %.1e of sum |f u|\n", lhs, rhs, fabs(lhs - rhs) / scale);
+  CHECK(!rc && fabs(lhs - rhs) < 1e-10 * scale, "the adjoint of the extension (%.3g)", fabs(lhs - rhs) / scale);
+  /* the volume form of the force and torque on the rigid magnet */
+  double vol = 0;
+  memset(u, 0, 3 * (size_t)n * sizeof *u);
+  if (!rc) rc = mf_fe3d_mag_solve(ms, NULL, m, Ba);
+  if (!rc) mf_fe3d_mag_average(ms, mask, NULL, NULL, &vol);
+  double mom[3] = {M0 * d[0] * vol, M0 * d[1] * vol, M0 * d[2] * vol};
+  double T0[3] = {mom[1] * Ba[2] - mom[2] * Ba[1], mom[2] * Ba[0] - mom[0] * Ba[2], mom[0] * Ba[1] - mom[1] * Ba[0]};
+  double nT = sqrt(T0[0] * T0[0] + T0[1] * T0[1] + T0[2] * T0[2]);
+  for (int self = 1; self >= 0 && !rc; --self) {
+    double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+    memset(f, 0, 3 * (size_t)n * sizeof *f);
+    rc = mf_fe3d_mag_maxwell_forces(ms, NULL, self, f);
+    if (!rc) rc = mf_fe3d_mag_extend_adjoint(ms, f);
+    for (int k = 0; k < n && !rc; ++k) {
+      if (!fixed[k]) continue;
+      const double *p = v.xyz + 3 * k, *fk = f + 3 * k;
+      for (int i = 0; i < 3; ++i) F[i] += fk[i];
+      T[0] += p[1] * fk[2] - p[2] * fk[1];
+      T[1] += p[2] * fk[0] - p[0] * fk[2];
+      T[2] += p[0] * fk[1] - p[1] * fk[0];
+    }
+    double eT = sqrt((T[0] - T0[0]) * (T[0] - T0[0]) + (T[1] - T0[1]) * (T[1] - T0[1]) + (T[2] - T0[2]) * (T[2] - T0[2])) / nT;
+    double eF = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) / (nT / A_);
+    printf("volume form, self = %d: T = (%.4e, %.4e, %.4e) N m against m x B_a (%.4e, %.4e, %.4e): error %.2e; |F| / (|T| / a) = %.2e\n",
+           self, T[0], T[1], T[2], T0[0], T0[1], T0[2], eT, eF);
+    CHECK(eT < 0.01 && eF < 0.01, "self %d: volume-form torque within 1 %% (%.3g), force below 1 %% (%.3g)", self, eT, eF);
+  }
+  /* a rigid rotation by 10 deg about y, extended, solved, rebased */
+  double c = cos(MF_PI / 18), sn = sin(MF_PI / 18);
+  for (int k = 0; k < n; ++k) {
+    const double *p = v.xyz + 3 * k;
+    u[3 * k] = fixed[k] ? c * p[0] + sn * p[2] - p[0] : 0.0;
+    u[3 * k + 1] = 0.0;
+    u[3 * k + 2] = fixed[k] ? -sn * p[0] + c * p[2] - p[2] : 0.0;
+  }
+  if (!rc) rc = mf_fe3d_mag_extend(ms, fixed, u);
+  for (int i = 0; i < 3 * n; ++i) x[i] = v.xyz[i] + u[i];
+  if (!rc) rc = mf_fe3d_mag_solve(ms, x, m, Ba);
+  CHECK(rc == 0, "the magnet turned by 10 deg, the air extended: the moved mesh solves (%s)", rc ? mf_error_last()->msg : "ok");
+  if (!rc) rc = mf_fe3d_mag_motion_rebase(ms, u);
+  memcpy(f, u, 3 * (size_t)n * sizeof *f);
+  if (!rc) rc = mf_fe3d_mag_extend(ms, fixed, f);
+  double dmax = 0, umax = 0;
+  for (int i = 0; i < 3 * n; ++i) { dmax = fmax(dmax, fabs(f[i] - u[i])); umax = fmax(umax, fabs(u[i])); }
+  printf("rebased: the same displacement extended again moves the air by %.1e of the largest %.3g mm\n", dmax / umax, 1e3 * umax);
+  CHECK(!rc && dmax < 1e-9 * umax, "after the rebase the same displacement is a zero increment (%.3g)", dmax / umax);
+  mf_fe3d_mag_destroy(&ms);
+  mf_mesh3d_destroy(&mesh);
+  free(mask); free(m); free(u); free(f); free(f0); free(x); free(fixed);
+}
+
 /* the cube: N = 1/3 by symmetry (N_x + N_y + N_z = 1 for any body, the three equal); its field is
  * singular at the edges, so the rate is bounded below by the edges' (below) rather than 4 */
 static void run_cube(void) {
@@ -634,6 +741,7 @@ int main(int argc, char **argv) {
   else if (strcmp(what, "mesh") == 0) run_mesh();
   else if (strcmp(what, "alloc") == 0) run_alloc();
   else if (strcmp(what, "motion") == 0) run_motion();
+  else if (strcmp(what, "extend") == 0) run_extend();
   else {
     printf("unknown test %s\n", what);
     CHECK(0, "unknown test %s", what);
