@@ -8,6 +8,13 @@
  * the patch whose box holds its centre; a surface bounding two volumes is an interface; one
  * bounding one volume is on the outside ("surface"), and the substrate's planes x = 0 and
  * x = length are "clamp" and "end".
+ *
+ * With an air box (options.air > 0) the box is one more OpenCASCADE box in the fragmentation:
+ * the volume reaching outside the structure's bounding box is the air; a surface between the air
+ * and the structure is "surface" (and "clamp" / "end" as above), one bounding the air alone is
+ * "box". Sizes: gmsh Box fields, one per structure box, h inside and h + grading d at distance d
+ * outside (a linear transition layer of thickness (h_max - h) / grading), their minimum the
+ * background field: d to the nearest box is the distance to the structure.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mesh_internal.h"
 #include "gmsh_dl.h"
@@ -203,8 +210,11 @@ typedef struct {
   const mf_pattern *p;
   mf_mesh3d_options o;
   box_t *bx;
-  int nbox;
-  double h, thinnest;
+  int nbox;                              /* the structure's boxes, then the air box if any */
+  int nstruct;                           /* 1 + patches */
+  int air;                               /* the air region (nstruct), -1: no air */
+  double slo[3], shi[3];                 /* m: the structure's bounding box */
+  double h, thinnest, h_air;             /* m: sizes in the structure, largest in the air */
   int *vol_tag, *vol_region, nvol;       /* gmsh volumes and their regions */
   int *srf_tag, *srf_group0, *srf_group1, nsrf;  /* surfaces and up to two groups each (-1) */
   size_t *ntags, n_ntags, ncoord;
@@ -269,7 +279,15 @@ done:
   return err;
 }
 
-/* each volume's region: the box holding its centre */
+/* whether the CAD bounding box lo, hi (mm) reaches outside the structure's */
+static int reaches_out(const job3 *j, const double *lo, const double *hi) {
+  const double tol = 1e-6 * (j->shi[0] - j->slo[0]);
+  for (int k = 0; k < 3; ++k)
+    if (lo[k] / MM < j->slo[k] - tol || hi[k] / MM > j->shi[k] + tol) return 1;
+  return 0;
+}
+
+/* each volume's region: the air if it reaches outside the structure, else the box holding its centre */
 static int g3_volumes(job3 *j) {
   int err = 0, *dt = NULL;
   size_t n = 0;
@@ -283,7 +301,8 @@ static int g3_volumes(job3 *j) {
     G3_OK(G3(ModelGetBoundingBox)(3, dt[2 * v + 1], &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2], IERR3));
     double c[3] = {0.5 * (lo[0] + hi[0]) / MM, 0.5 * (lo[1] + hi[1]) / MM, 0.5 * (lo[2] + hi[2]) / MM};
     j->vol_region[v] = -1;
-    for (int i = 0; i < j->nbox && j->vol_region[v] < 0; ++i) {
+    if (j->air >= 0 && reaches_out(j, lo, hi)) j->vol_region[v] = j->air;
+    for (int i = 0; i < j->nstruct && j->vol_region[v] < 0; ++i) {
       const double *b = j->bx[i].b;
       if (c[0] > b[0] && c[0] < b[3] && c[1] > b[1] && c[1] < b[4] && c[2] > b[2] && c[2] < b[5]) j->vol_region[v] = j->bx[i].region;
     }
@@ -301,11 +320,26 @@ static int region_of_volume(const job3 *j, int tag) {
   return -1;
 }
 
-/* each surface's groups: interfaces (two volumes), the outside, clamp and end */
+/* "surface", and "clamp" / "end" for the substrate's planes x = 0 and x = L, of surface tag
+ * bounding the structure's volume vol */
+static int outer_groups(job3 *j, int tag, int vol, int *g0, int *g1) {
+  int err = 0;
+  const double L = j->bx[0].b[3], tol = 1e-6 * L * MM;
+  double lo[3], hi[3];
+  MF_CALL_GOTO(group_of(j, "surface", g0));
+  G3_OK(G3(ModelGetBoundingBox)(2, tag, &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2], IERR3));
+  int sub = region_of_volume(j, vol) == 0, plane_x = hi[0] - lo[0] < tol;
+  if (sub && plane_x && fabs(lo[0]) < tol) MF_CALL_GOTO(group_of(j, "clamp", g1));
+  if (sub && plane_x && fabs(lo[0] - L * MM) < tol) MF_CALL_GOTO(group_of(j, "end", g1));
+done:
+  return err;
+}
+
+/* each surface's groups: interfaces (two structure volumes), the outside (one structure volume,
+ * or with air the structure and the air), clamp and end, the air box's faces (the air alone) */
 static int g3_surfaces(job3 *j) {
   int err = 0, *dt = NULL, *up = NULL, *down = NULL;
   size_t n = 0, nu = 0, nd = 0;
-  const double L = j->bx[0].b[3], tol = 1e-6 * L * MM;
   char name[48];
   G3_OK(G3(ModelGetEntities)(&dt, &n, 2, IERR3));
   j->nsrf = (int)(n / 2);
@@ -316,19 +350,20 @@ static int g3_surfaces(job3 *j) {
     int tag = dt[2 * s + 1], g0 = -1, g1 = -1;
     j->srf_tag[s] = tag;
     G3_OK(G3(ModelGetAdjacencies)(2, tag, &up, &nu, &down, &nd, IERR3));
-    if (nu == 2) {   /* an interface: named after the patch (a patch meets the substrate only) */
-      int ra = region_of_volume(j, up[0]), rb = region_of_volume(j, up[1]);
+    int ra = nu > 0 ? region_of_volume(j, up[0]) : -1, rb = nu > 1 ? region_of_volume(j, up[1]) : -1;
+    int air_a = j->air >= 0 && ra == j->air, air_b = j->air >= 0 && rb == j->air;
+    if (nu == 2 && (air_a || air_b)) {   /* the structure's outside, bounding the air */
+      MF_CHECK_GOTO(!(air_a && air_b), MF_ERR_INTERNAL, "mesh3d: gmsh surface %d between two air volumes", tag);
+      MF_CALL_GOTO(outer_groups(j, tag, air_a ? up[1] : up[0], &g0, &g1));
+    } else if (nu == 2) {   /* an interface: named after the patch (a patch meets the substrate only) */
       int patch = ra > 0 ? ra : rb;
       if (ra > 0 && rb > 0) snprintf(name, sizeof name, "interface:%d-%d", ra < rb ? ra : rb, ra < rb ? rb : ra);
       else snprintf(name, sizeof name, "interface:%d", patch);
       MF_CALL_GOTO(group_of(j, name, &g0));
+    } else if (nu == 1 && air_a) {
+      MF_CALL_GOTO(group_of(j, "box", &g0));
     } else if (nu == 1) {
-      MF_CALL_GOTO(group_of(j, "surface", &g0));
-      double lo[3], hi[3];
-      G3_OK(G3(ModelGetBoundingBox)(2, tag, &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2], IERR3));
-      int sub = region_of_volume(j, up[0]) == 0, plane_x = hi[0] - lo[0] < tol;
-      if (sub && plane_x && fabs(lo[0]) < tol) MF_CALL_GOTO(group_of(j, "clamp", &g1));
-      if (sub && plane_x && fabs(lo[0] - L * MM) < tol) MF_CALL_GOTO(group_of(j, "end", &g1));
+      MF_CALL_GOTO(outer_groups(j, tag, up[0], &g0, &g1));
     }
     j->srf_group0[s] = g0;
     j->srf_group1[s] = g1;
@@ -342,11 +377,40 @@ done:
   return err;
 }
 
+/* the air's size field: per structure box, h inside and h + grading d at distance d outside,
+ * up to h_air; their minimum */
+static int g3_size_fields(job3 *j) {
+  int err = 0, fm;
+  double *fl = NULL;
+  const double h = j->h * MM, hmax = j->h_air * MM;
+  static const char *lo[3] = {"XMin", "YMin", "ZMin"}, *hi[3] = {"XMax", "YMax", "ZMax"};
+  MF_MALLOC_GOTO(fl, j->nstruct, double);
+  for (int i = 0; i < j->nstruct; ++i) {
+    int fb;
+    G3_OK(fb = G3(ModelMeshFieldAdd)("Box", -1, IERR3));
+    G3_OK(G3(ModelMeshFieldSetNumber)(fb, "VIn", h, IERR3));
+    G3_OK(G3(ModelMeshFieldSetNumber)(fb, "VOut", hmax, IERR3));
+    G3_OK(G3(ModelMeshFieldSetNumber)(fb, "Thickness", (hmax - h) / j->o.air_grading, IERR3));   /* VIn .. VOut over it */
+    for (int k = 0; k < 3; ++k) {
+      G3_OK(G3(ModelMeshFieldSetNumber)(fb, lo[k], j->bx[i].b[k] * MM, IERR3));
+      G3_OK(G3(ModelMeshFieldSetNumber)(fb, hi[k], j->bx[i].b[3 + k] * MM, IERR3));
+    }
+    fl[i] = fb;
+  }
+  G3_OK(fm = G3(ModelMeshFieldAdd)("Min", -1, IERR3));
+  G3_OK(G3(ModelMeshFieldSetNumbers)(fm, "FieldsList", fl, (size_t)j->nstruct, IERR3));
+  G3_OK(G3(ModelMeshFieldSetAsBackgroundMesh)(fm, IERR3));
+done:
+  mf_free(fl);
+  return err;
+}
+
 /* gmsh's options and the mesh */
 static int g3_generate(job3 *j) {
   int err = 0;
+  if (j->air >= 0) MF_CALL_GOTO(g3_size_fields(j));
   G3_OK(G3(OptionSetNumber)("Mesh.MeshSizeMin", j->h * MM, IERR3));
-  G3_OK(G3(OptionSetNumber)("Mesh.MeshSizeMax", j->h * MM, IERR3));
+  G3_OK(G3(OptionSetNumber)("Mesh.MeshSizeMax", (j->air >= 0 ? j->h_air : j->h) * MM, IERR3));
   G3_OK(G3(OptionSetNumber)("Mesh.MeshSizeFromPoints", 0, IERR3));
   G3_OK(G3(OptionSetNumber)("Mesh.MeshSizeFromCurvature", 0, IERR3));
   G3_OK(G3(OptionSetNumber)("Mesh.MeshSizeExtendFromBoundary", 0, IERR3));
@@ -387,7 +451,7 @@ done:
 
 /* the mesh from the collected arrays (nodes in m) */
 static int g3_make(job3 *j, mf_mesh3d **out) {
-  int err = 0, np = j->nbox - 1;
+  int err = 0, np = j->nbox - 1;   /* the regions 0 .. np: substrate, patches, air */
   double *xyz = NULL;
   char **rn = NULL;
   MF_MALLOC_GOTO(xyz, 3 * j->n_ntags, double);
@@ -396,6 +460,7 @@ static int g3_make(job3 *j, mf_mesh3d **out) {
   for (int i = 0; i <= np; ++i) {
     char buf[32];
     if (i == 0) snprintf(buf, sizeof buf, "substrate");
+    else if (i == j->air) snprintf(buf, sizeof buf, "air");
     else snprintf(buf, sizeof buf, "mae:%d", i);
     MF_CHECK_GOTO((rn[i] = mf_strdup(buf)) != NULL, MF_ERR_MEMORY, "mesh3d: out of memory");
   }
@@ -446,6 +511,10 @@ static int generate3(void *arg, mf_mesh3d **out, mf_mesh3d_info *info) {
   info->h = j->h;
   info->thinnest = j->thinnest;
   info->volumes = j->nvol;
+  if (j->air >= 0) {
+    info->air_h_max = j->h_air;
+    for (int e = 0; e < j->ne; ++e) info->air_elements += j->er[e] == j->air;
+  }
 done:
   job3_free(j);
   if (up) {
@@ -454,6 +523,45 @@ done:
     G3(Finalize)(&e2);
   }
   return err;
+}
+
+/* the structure's bounding box; with air, the air box (bx[nstruct], region nstruct) around it and
+ * the air's sizes. *est_air: about how many tetrahedra the air takes (6 per cube of the local
+ * size s(d) = min(h + grading d, h_max), integrated over the shells at distance d of the box) */
+static int air_box(job3 *j, double L, double *est_air) {
+  *est_air = 0.0;
+  for (int k = 0; k < 3; ++k) { j->slo[k] = j->bx[0].b[k]; j->shi[k] = j->bx[0].b[3 + k]; }
+  for (int i = 1; i < j->nstruct; ++i)
+    for (int k = 0; k < 3; ++k) { j->slo[k] = fmin(j->slo[k], j->bx[i].b[k]); j->shi[k] = fmax(j->shi[k], j->bx[i].b[3 + k]); }
+  j->air = -1;
+  if (j->o.air <= 0) return 0;
+  double m = j->o.air * L, e[3];
+  if (j->o.air_grading <= 0) j->o.air_grading = 0.4;
+  j->h_air = fmax(j->o.air_h_max > 0 ? j->o.air_h_max : 0.5 * L, j->h);
+  j->air = j->nstruct;
+  box_t *a = &j->bx[j->nstruct];
+  for (int k = 0; k < 3; ++k) { a->b[k] = j->slo[k] - m; a->b[3 + k] = j->shi[k] + m; e[k] = j->shi[k] - j->slo[k]; }
+  a->region = j->air;
+  const int steps = 400;
+  for (int s = 0; s < steps; ++s) {   /* midpoint rule in d: dV = d/dd [(a + 2d)(b + 2d)(c + 2d)] dd */
+    double d = (s + 0.5) * m / steps, size = fmin(j->h + j->o.air_grading * d, j->h_air);
+    double dV = 2 * ((e[1] + 2 * d) * (e[2] + 2 * d) + (e[0] + 2 * d) * (e[2] + 2 * d) + (e[0] + 2 * d) * (e[1] + 2 * d));
+    *est_air += 6.0 * dV * (m / steps) / (size * size * size);
+  }
+  return 0;
+}
+
+/* the options with their defaults, checked */
+static int build_options(const mf_mesh3d_options *opt, mf_mesh3d_options *o) {
+  if (opt) *o = *opt; else mf_mesh3d_options_default(o);
+  if (o->order == 0) o->order = 2;
+  MF_CHECK(o->order == 1 || o->order == 2, MF_ERR_USAGE, "mesh3d: order %d must be 1 or 2", o->order);
+  MF_CHECK(o->air >= 0 && o->air_grading >= 0 && o->air_h_max >= 0 && isfinite(o->air) && isfinite(o->air_h_max) &&
+               isfinite(o->air_grading),
+           MF_ERR_USAGE, "mesh3d: air box margin %g, grading %g and largest size %g mm must be finite and not negative",
+           o->air, o->air_grading, o->air_h_max * 1e3);
+  if (o->layers <= 0) o->layers = o->order == 2 ? 2 : 4;
+  return 0;
 }
 
 int mf_mesh3d_build(const mf_pattern *p, const mf_mesh3d_options *opt, mf_mesh3d **out, mf_mesh3d_info *info) {
@@ -466,27 +574,34 @@ int mf_mesh3d_build(const mf_pattern *p, const mf_mesh3d_options *opt, mf_mesh3d
   MF_CHECK(p && out, MF_ERR_USAGE, "mf_mesh3d_build: no pattern or output pointer");
   *out = NULL;
   const mf_strip *st = mf_pattern_strip(p);
+  MF_CHECK(!(opt && opt->air != 0 && !st), MF_ERR_USAGE, "%s: an air box (margin %g) is for strips only, not sheets",
+           src_of3(p), opt ? opt->air : 0.0);
   if (!st && mf_pattern_sheet(p)) return mf_mesh3d_build_sheet(p, opt, out, info);
   MF_CHECK(st != NULL, MF_ERR_INPUT, "%s: the pattern has no <strip>; only strips have a 3D mesh so far", src_of3(p));
-  if (opt) j.o = *opt; else mf_mesh3d_options_default(&j.o);
-  if (j.o.order == 0) j.o.order = 2;
-  MF_CHECK(j.o.order == 1 || j.o.order == 2, MF_ERR_USAGE, "mesh3d: order %d must be 1 or 2", j.o.order);
-  if (j.o.layers <= 0) j.o.layers = j.o.order == 2 ? 2 : 4;
+  MF_CALL(build_options(opt, &j.o));
   j.p = p;
-  j.nbox = 1 + mf_pattern_n_patches(p);
+  j.nstruct = 1 + mf_pattern_n_patches(p);
+  j.nbox = j.nstruct + (j.o.air > 0);
   MF_MALLOC_GOTO(j.bx, j.nbox, box_t);
   MF_CALL_GOTO(make_boxes(p, j.bx, &j.thinnest));
   j.h = j.o.h > 0 ? j.o.h : j.thinnest / j.o.layers;
+  double est_air = 0.0;
+  MF_CALL_GOTO(air_box(&j, st->length, &est_air));
   /* about 6 tetrahedra per cube of side h, 1.4 nodes per tetrahedron at order 2 */
   double vol = st->length * st->thickness * st->width, est = 6.0 * vol / (j.h * j.h * j.h);
-  for (int i = 1; i < j.nbox; ++i)
+  for (int i = 1; i < j.nstruct; ++i)
     est += 6.0 * (j.bx[i].b[3] - j.bx[i].b[0]) * (j.bx[i].b[4] - j.bx[i].b[1]) * (j.bx[i].b[5] - j.bx[i].b[2]) /
            (j.h * j.h * j.h);
+  est += est_air;
   MF_CHECK_GOTO(est < 2e7, MF_ERR_INPUT, "%s: a 3D mesh of element size %g mm would have about %.3g tetrahedra; a larger "
                 "size or fewer layers", src_of3(p), j.h * 1e3, est);
   mf_isolated_job3 iso = {generate3, &j};
   char what[512];
-  snprintf(what, sizeof what, "%s: the 3D mesh of size %g mm (about %.3g tetrahedra)", src_of3(p), j.h * 1e3, est);
+  if (j.air >= 0)
+    snprintf(what, sizeof what, "%s: the 3D mesh of size %g mm in an air box of margin %g L, sizes up to %g mm (about %.3g "
+             "tetrahedra)", src_of3(p), j.h * 1e3, j.o.air, j.h_air * 1e3, est);
+  else
+    snprintf(what, sizeof what, "%s: the 3D mesh of size %g mm (about %.3g tetrahedra)", src_of3(p), j.h * 1e3, est);
   MF_CALL_GOTO(mf_mesh3d_isolated(&iso, what, out, &got));
   if (info) *info = got;
 done:

@@ -6,7 +6,9 @@
  * 1-based as the 2D mesh's), and boundary triangles tagged with group names ("clamp": the
  * substrate's face x = 0, "end": its face x = length, "interface:<i>": patch i's face bonded
  * to the substrate, "surface": every face on the outside); a triangle appears once per group
- * it belongs to.
+ * it belongs to. With an air box (mf_mesh3d_options.air) the mesh also holds the air around the
+ * strip, region "air" after the others, its outer faces the group "box"; "surface", "clamp" and
+ * "end" still name the structure's faces (now shared with the air).
  *
  * A sheet's mesh (mf_mesh3d_build_sheet) is in the sheet's frame instead (x, y in the flat sheet,
  * z through the thickness, the panels in 0 <= z <= t), of 18-node wedges, with regions
@@ -71,6 +73,15 @@ typedef struct {
   int across;     /**< sheets: quadratic elements across the narrowest crease strip (default 4;
                        at 2 a crease's fold stiffness comes out 19 % high at nu = 0.45, docs/fe3d.md):
                        the in-plane size in and near the creases is min(h, width / across) */
+  double air;     /**< strips: the margin of an air box around the straight strip, as a multiple of
+                       its length L (0: no air). The box is the bounding box of the substrate and the
+                       patches widened by air L on all six sides, fragmented with them so that the
+                       structure's outer faces conform with the air; region "air" (the last), face
+                       group "box" (its six outer faces). Refused for sheets */
+  double air_grading; /**< strips with air: growth of the element size per unit distance d from the
+                       structure, size h + air_grading d in the air (default 0.4; dimensionless) */
+  double air_h_max;   /**< m, strips with air: the largest element size in the air (default L / 2,
+                       at least h) */
 } mf_mesh3d_options;
 
 void mf_mesh3d_options_default(mf_mesh3d_options *o);
@@ -84,6 +95,8 @@ typedef struct {
   double h_crease;   /**< m, sheets: the in-plane size in and near the crease strips */
   int levels;        /**< sheets: node levels through the thickness (2 per quadratic layer + 1) */
   int straightened;  /**< a magnet's mesh (mf_mesh3d_magnet.h): curved elements made less curved */
+  int air_elements;  /**< strips with an air box: the elements in the region "air" */
+  double air_h_max;  /**< m, strips with an air box: the largest size asked of gmsh in the air */
 } mf_mesh3d_info;
 
 /** Mesh a strip pattern in 3D (a sheet pattern: mf_mesh3d_build_sheet) (its width the pattern's strip width; patches across the whole
