@@ -27,6 +27,14 @@ target_include_directories(test_mesh3d PRIVATE ${CMAKE_SOURCE_DIR}/io)
 add_test(NAME mesh.mesh3d COMMAND test_mesh3d ${CMAKE_SOURCE_DIR})
 set_tests_properties(mesh.mesh3d PROPERTIES LABELS "mesh;validation")
 
+# An air box around a 3D strip mesh (mf_mesh3d_options.air): volumes, conformity with the air, box faces, sizes, no change without air
+add_executable(test_mesh3d_air test_mesh3d_air.c)
+target_link_libraries(test_mesh3d_air PRIVATE magfold_lib)
+target_include_directories(test_mesh3d_air PRIVATE ${CMAKE_SOURCE_DIR}/io)
+target_compile_options(test_mesh3d_air PRIVATE ${MF_C_WARNINGS})
+add_test(NAME mesh.mesh3d_air COMMAND test_mesh3d_air ${CMAKE_SOURCE_DIR})
+set_tests_properties(mesh.mesh3d_air PROPERTIES LABELS "mesh;validation")
+
 # 3D meshes of sheets (pattern/mesh3d_sheet.c): region volumes, crease slab, conformity and bonds, layers, Miura
 add_executable(test_mesh3d_sheet test_mesh3d_sheet.c)
 target_link_libraries(test_mesh3d_sheet PRIVATE magfold_lib)
