@@ -526,7 +526,7 @@ done:
 }
 
 /* the structure's bounding box; with air, the air box (bx[nstruct], region nstruct) around it and
- * the air's sizes. *est_air: about how many tetrahedra the air takes (6 per cube of the local
+ * the air's sizes (MF_ERR_INPUT for a margin below the element size). *est_air: about how many tetrahedra the air takes (6 per cube of the local
  * size s(d) = min(h + grading d, h_max), integrated over the shells at distance d of the box) */
 static int air_box(job3 *j, double L, double *est_air) {
   *est_air = 0.0;
@@ -536,6 +536,8 @@ static int air_box(job3 *j, double L, double *est_air) {
   j->air = -1;
   if (j->o.air <= 0) return 0;
   double m = j->o.air * L, e[3];
+  MF_CHECK(m >= j->h, MF_ERR_INPUT, "%s: the air box's margin %g L = %g mm must be at least the element size %g mm",
+           src_of3(j->p), j->o.air, m * 1e3, j->h * 1e3);
   if (j->o.air_grading <= 0) j->o.air_grading = 0.4;
   j->h_air = fmax(j->o.air_h_max > 0 ? j->o.air_h_max : 0.5 * L, j->h);
   j->air = j->nstruct;

@@ -77,7 +77,8 @@ typedef struct {
                        its length L (0: no air). The box is the bounding box of the substrate and the
                        patches widened by air L on all six sides, fragmented with them so that the
                        structure's outer faces conform with the air; region "air" (the last), face
-                       group "box" (its six outer faces). Refused for sheets */
+                       group "box" (its six outer faces). Refused for sheets and for
+                       a margin air L below the element size h */
   double air_grading; /**< strips with air: growth of the element size per unit distance d from the
                        structure, size h + air_grading d in the air (default 0.4; dimensionless) */
   double air_h_max;   /**< m, strips with air: the largest element size in the air (default L / 2,

@@ -383,6 +383,8 @@ static void test_refusals(const char *src) {
     o.air_grading = -0.4;
     CHECK(mf_mesh3d_build(p, &o, &m, NULL) == MF_ERR_USAGE && !m, "grading -0.4 refused: %s", mf_error_last()->msg);
     o.air_grading = 0;
+    o.air = 0.01;   /* a margin of 0.17 mm, below h = 0.42 mm */
+    CHECK(mf_mesh3d_build(p, &o, &m, NULL) == MF_ERR_INPUT && !m, "a margin below h refused: %s", mf_error_last()->msg);
     o.air = 5;
     o.air_h_max = 1e-6;   /* below h: h_max = h, the air as fine as the rod (about 5e8 tetrahedra) */
     CHECK(mf_mesh3d_build(p, &o, &m, NULL) == MF_ERR_INPUT && !m, "a too fine air refused: %s", mf_error_last()->msg);
