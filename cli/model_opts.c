@@ -180,8 +180,8 @@ int cli_model_check(cli_model_args *m) {
   if (v[OPT_METHOD] && !m->fe) return cli_usage_error("--method needs --engine fe");
   if ((rc = given_value(m, OPT_DIM))) return rc;
   if (v[OPT_DIM] && !m->fe) return cli_usage_error("--dim needs --engine fe");
-  if (m->dim == 3 && (v[OPT_DOF_DENSITY] || v[OPT_PLANE] || m->mss))
-    return cli_usage_error("--dof-density, --plane and --method mss are the 2D section's; --dim 3 takes --size and --layers");
+  if (m->dim == 3 && (v[OPT_DOF_DENSITY] || v[OPT_PLANE]))
+    return cli_usage_error("--dof-density and --plane are the 2D section's; --dim 3 takes --size and --layers");
   if (v[OPT_SIZE] && m->dim != 3) return cli_usage_error("--size needs --engine fe --dim 3");
   if ((rc = given_value(m, OPT_SIZE))) return rc;
   if (m->dim == 3 && v[OPT_LAYERS]) {

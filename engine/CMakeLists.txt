@@ -30,4 +30,4 @@ target_sources(magfold_lib PRIVATE sheet/bh_model.c sheet/bh_solve.c sheet/bh_ar
 # 3D FE: the P2 tetrahedron and the 18-node wedge, the strip solver and its engine ops (engine/fe3d/, docs/fe3d.md)
 target_sources(magfold_lib PRIVATE fe3d/fe3d_shape.c fe3d/fe3d_material.c fe3d/fe3d_element.c fe3d/fe3d_wedge.c
   fe3d/fe3d_model.c fe3d/fe3d_solve.c fe3d/fe3d_effects.c fe3d/fe3d_observe.c fe3d/fe3d_sheet.c fe3d/fe3d_ops.c fe3d/fe3d_mixed.c
-  fe3d/fe3d_arc.c fe3d/fe3d_supports.c fe3d/fe3d_mag.c fe3d/fe3d_mag_motion.c)
+  fe3d/fe3d_arc.c fe3d/fe3d_supports.c fe3d/fe3d_mag.c fe3d/fe3d_mag_motion.c fe3d/fe3d_mss.c)

@@ -104,6 +104,7 @@ static double *effect_slot(mf_fe3d *fe, const mf_effect_ref *r, double *scale) {
     return &fe->g;
   case MF_EFFECT_CREASE_STIFFNESS: return &fe->crease_factor[r->location - 1];
   case MF_EFFECT_PATCH_MAGNETIZATION: return &fe->mat_mfac[r->location];
+  case MF_EFFECT_SELF_FIELD: return fe3d_mss_self(fe);             /* NULL with the energy method */
   default: return NULL;
   }
 }
@@ -116,6 +117,8 @@ static void scale_material(fe3d_material *m, const fe3d_material *m0, double s) 
 }
 
 int mf_fe3d_get_param(const mf_fe3d *fe, const mf_param_ref *p, double *value) {
+  MF_CHECK(p->base != MF_PARAM_NONE || p->effect.info->id != MF_EFFECT_SELF_FIELD || fe->mss, MF_ERR_INPUT,
+           "parameter self-field needs the Maxwell-stress method (--engine fe --dim 3 --method mss)");
   switch (p->base) {
   case MF_PARAM_E: *value = fe->E_young; return 0;
   case MF_PARAM_M: *value = fe->M0 * fe->Mscale; return 0;
@@ -130,6 +133,8 @@ int mf_fe3d_get_param(const mf_fe3d *fe, const mf_param_ref *p, double *value) {
 }
 
 int mf_fe3d_set_param(mf_fe3d *fe, const mf_param_ref *p, double value) {
+  MF_CHECK(p->base != MF_PARAM_NONE || p->effect.info->id != MF_EFFECT_SELF_FIELD || fe->mss, MF_ERR_INPUT,
+           "parameter self-field needs the Maxwell-stress method (--engine fe --dim 3 --method mss)");
   switch (p->base) {
   case MF_PARAM_E:
     fe->E_young = value;

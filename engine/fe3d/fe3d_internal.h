@@ -159,6 +159,8 @@ int fe3d_element_mixed(const fe3d_material *m, const double X[FE3D_NN][3], const
 #include "mf_fe3d.h"
 #include "../sparse.h"
 
+typedef struct fe3d_mss fe3d_mss;
+
 struct mf_fe3d {
   mf_fe3d_options opt;
   mf_mesh3d *mesh;             /* the model's copy */
@@ -226,7 +228,35 @@ struct mf_fe3d {
   int *crease_vert;            /* [2 n_creases] the vertices a, b of crease k */
   int n_vert;
   int *vert_node;              /* [n_vert] the node at vertex v on the mid-surface */
+  /* the Maxwell-stress method (fe3d_mss.c; NULL: the energy method): no Zeeman couple, the
+   * magnetic load the nodal forces f_ext held fixed in each mechanics solve */
+  fe3d_mss *mss;
+  const double *f_ext;         /* [n_state] N (NULL: none): energy - f.u, residual - f */
 };
+
+/* ---- the Maxwell-stress method (fe3d_mss.c) ---- */
+
+/** The structure of a mesh with an air region (TET10; region "air", group "box"): *sub the mesh
+ *  of the other elements (nodes renumbered, the regions and groups but "air" and "box", the faces
+ *  of the structure), node_full [sub's nodes] and elem_full [sub's elements] their indices in
+ *  full (mf_malloc'ed; the caller owns them). MF_ERR_INPUT without air. */
+int fe3d_mss_split(const mf_mesh3d *full, mf_mesh3d **sub, int **node_full, int **elem_full);
+/** The Maxwell-stress coupling of model fe (made on the split's sub mesh) with the full mesh's
+ *  magnetostatics; takes node_full and elem_full (freed with it, also on failure); the self-field
+ *  effect of p; the staggered iteration's tolerance, relaxation and iterations from o (may be NULL). */
+int fe3d_mss_create(mf_fe3d *fe, const mf_pattern *p, const mf_mesh3d *full, int *node_full, int *elem_full,
+                    const mf_model_options *o);
+void fe3d_mss_destroy(mf_fe3d *fe);
+/** The staggered equilibrium at field B from u (in place), as fe3d_newton. */
+int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *res, int *neg, char *why, size_t nwhy);
+/** A sweep starts: the air's mesh at rest, no forces held. */
+void fe3d_mss_begin(mf_fe3d *fe);
+void fe3d_mss_get_stats(const mf_fe3d *fe, mf_fe3d_mss_stats *out);
+/** The self-field factor's storage (the parameter self-field); NULL with the energy method. */
+double *fe3d_mss_self(mf_fe3d *fe);
+/** Newton at field B from u (in place; fe3d_solve.c): 0, MF_NOT_CONVERGED (why says why), or an
+ *  error code; *neg the negative pivots of the last unshifted tangent (-1: none or broke down). */
+int fe3d_newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int *neg, char *why, size_t nwhy);
 
 /** Newton's convergence measure (fe3d_solve.c): max over free DoFs of |R_i| over the largest sum
  *  of the elements' |contributions| to a free DoF plus 1e-5 G h^2. */

@@ -386,6 +386,7 @@ void mf_fe3d_destroy(mf_fe3d **pfe) {
   mf_sparse_destroy(&fe->Mk);
   mf_free(fe->pidx); mf_free(fe->medof); mf_free(fe->p);
   mf_mesh3d_destroy(&fe->mesh);
+  fe3d_mss_destroy(fe);
   fe3d_effects_destroy(fe);
   mf_free(fe->eseg); mf_free(fe->crease_a); mf_free(fe->crease_b);
   mf_free(fe->en); mf_free(fe->emat); mf_free(fe->mat); mf_free(fe->mat0);
@@ -414,8 +415,8 @@ void mf_fe3d_get_stats(const mf_fe3d *fe, mf_fe3d_stats *s) {
   s->n_ldl = si.n_ldl;
 }
 
-int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent) {
-  if (fe->n_p) return fe3d_mixed_assemble(fe, B, u, E, R, Rabs, tangent);
+/* the displacement form's assembly (fe3d_assemble) */
+static int assemble_disp(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent) {
   double t0 = mf_clock_seconds();
   double Bv[3] = {B * fe->field_dir[0], B * fe->field_dir[1], B * fe->field_dir[2]};
   double g[3];
@@ -451,6 +452,22 @@ int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, 
     if (tangent) mf_sparse_add_element(fe->K, e, Ke, fe->nu);
   }
   fe->st.t_assemble += mf_clock_seconds() - t0;
+  return rc;
+}
+
+/* A load f held fixed (the Maxwell-stress method's nodal forces): energy - f.u, residual - f */
+static void external_load(const mf_fe3d *fe, const double *u, double *E, double *R, double *Rabs) {
+  for (int i = 0; i < fe->n_state; ++i) {
+    *E -= fe->f_ext[i] * u[i];
+    R[i] -= fe->f_ext[i];
+    if (Rabs) Rabs[i] += fabs(fe->f_ext[i]);
+  }
+}
+
+int fe3d_assemble(mf_fe3d *fe, double B, const double *u, double *E, double *R, double *Rabs, int tangent) {
+  double Bz = fe->mss ? 0.0 : B;                  /* the Maxwell-stress method: the field acts through f_ext */
+  int rc = fe->n_p ? fe3d_mixed_assemble(fe, Bz, u, E, R, Rabs, tangent) : assemble_disp(fe, Bz, u, E, R, Rabs, tangent);
+  if (rc == 0 && fe->f_ext) external_load(fe, u, E, R, Rabs);
   return rc;
 }
 

@@ -15,14 +15,21 @@ typedef struct {
   const mf_pattern *p;
   double h;             /* m: the mesher's element size */
   double mesh_seconds;
+  int air_elements;     /* the Maxwell-stress method's air (0: the energy method) */
 } fe3d_engine;
+
+/* the Maxwell-stress method's air box: its margin around the straight strip on every side, in strip
+ * lengths (mf_mesh3d_options.air); --air-box LX,LY sets the box's length to LX strip lengths (the
+ * margin (LX - 1) / 2 on every side; LY, the 2D section's height, is not used) */
+#define FE3D_MSS_AIR 1.0
 
 /* strips with a clamped start (the end free, clamped or displaced), the energy method (a field sweep or an
  * arc-length path) */
 /* the 2D FE's options, which a 3D model cannot take (body: "the strip" or "a sheet") */
 static int accepts_3d(const mf_pattern *p, const mf_model_options *o, const char *body, char *why, size_t n) {
   const char *src = mf_pattern_source(p), *what = NULL;
-  if (o->fe_method == MF_FE_MSS) what = "--method mss is 2D only (the 3D FE engine uses the energy method, --method zeeman)";
+  if (o->fe_method == MF_FE_MSS && mf_pattern_sheet(p)) what = "--method mss takes strips (a sheet's 3D FE uses the energy method)";
+  else if (o->fe_method == MF_FE_MSS && o->arc_length) what = "--method mss has no arc-length continuation";
   else if (o->fe_plane_stress) what = "--plane is a 2D section's assumption";
   else if (o->fe_mesh) what = "a 2D mesh cannot be given to the 3D FE engine";
   if (what) snprintf(why, n, "%s: %s; in 3D %s is meshed as a solid", src, what, body);
@@ -54,13 +61,25 @@ static int fe3d_ops_create(const mf_model *m, void **impl) {
   mf_mesh3d_options_default(&mo);
   if (m->opt.fe_layers > 0) mo.layers = m->opt.fe_layers;
   if (m->opt.fe3d_size > 0) mo.h = m->opt.fe3d_size;
+  int mss = m->opt.fe_method == MF_FE_MSS;
+  if (mss) mo.air = m->opt.fe_air_box[0] > 1 ? 0.5 * (m->opt.fe_air_box[0] - 1.0) : FE3D_MSS_AIR;   /* box length / L */
   MF_CALL_GOTO(mf_mesh3d_build(m->pattern, &mo, &mesh, &info));
   mf_fe3d_options_default(&fo);
   fo.follow = m->opt.fe_follow != 0;
   fo.arc_length = m->opt.arc_length != 0;
   fo.arc_step = m->opt.arc_step;
   fo.arc_max_steps = m->opt.arc_max_steps;
-  MF_CALL_GOTO(mf_fe3d_create(m->pattern, mesh, &fo, &en->fe));
+  if (mss) {                                     /* the structure's part of the mesh; the whole for the field */
+    mf_mesh3d *sub = NULL;
+    int *nfull = NULL, *efull = NULL;
+    MF_CALL_GOTO(fe3d_mss_split(mesh, &sub, &nfull, &efull));
+    err = mf_fe3d_create(m->pattern, sub, &fo, &en->fe);
+    mf_mesh3d_destroy(&sub);
+    if (err) { mf_free(nfull); mf_free(efull); goto done; }
+    MF_CALL_GOTO(fe3d_mss_create(en->fe, m->pattern, mesh, nfull, efull, &m->opt));
+    en->air_elements = info.air_elements;
+  } else
+    MF_CALL_GOTO(mf_fe3d_create(m->pattern, mesh, &fo, &en->fe));
   en->p = m->pattern;
   en->h = info.h;
   en->mesh_seconds = info.seconds;
@@ -112,6 +131,15 @@ static int fe3d_ops_summary(const void *impl, char *line, size_t n) {
            "nonzeros, %.3g flops, CHOLMOD peak %.0f MB",
            s.n_elem, mf_pattern_sheet(en->p) ? "WEDGE18" : "TET10", 1e3 * en->h, en->mesh_seconds, s.dofs, s.free_dofs, form, s.newton_iters, s.factorizations, s.shifted,
            s.t_assemble, s.t_factor, s.t_solve, (double)s.nnz_L, s.flops, s.cholmod_peak_bytes / 1048576.0);
+  if (en->fe->mss) {
+    mf_fe3d_mss_stats ms;
+    fe3d_mss_get_stats(en->fe, &ms);
+    size_t l = strlen(line);
+    snprintf(line + l, n > l ? n - l : 0, "; MSS: %d air elements, self-field %g, %ld staggered iterations in %d equilibria (max %d), "
+             "%d field solves on %d nodes, field %.2f s, mechanics %.2f s",
+             en->air_elements, ms.self, ms.staggered_iters, ms.equilibria, ms.max_staggered, ms.field_solves, ms.field_nodes,
+             ms.t_field, ms.t_mech);
+  }
   return 0;
 }
 
@@ -121,8 +149,9 @@ const mf_engine_ops mf_fe3d_ops = {
     .title = "FE 3D",
     .accepts = fe3d_accepts,
     .effects = MF_EFFECT_BIT(MF_EFFECT_GRAVITY) | MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) |
-               MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
-    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION),
+               MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION) | MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),
+    .always_on = MF_EFFECT_BIT(MF_EFFECT_CREASE_STIFFNESS) | MF_EFFECT_BIT(MF_EFFECT_PATCH_MAGNETIZATION) |
+                 MF_EFFECT_BIT(MF_EFFECT_SELF_FIELD),
     .create = fe3d_ops_create,
     .destroy = fe3d_ops_destroy,
     .solve = fe3d_ops_solve,

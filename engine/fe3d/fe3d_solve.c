@@ -130,9 +130,7 @@ static int line_search(mf_fe3d *fe, double B, double *u, double res, double Eref
   return 1;
 }
 
-/* Newton at field B from u (in place): 0, MF_NOT_CONVERGED (why says why), or an error code.
- * *neg: negative pivots of the last unshifted tangent factored (-1: none or broke down). */
-static int newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int *neg, char *why, size_t nwhy) {
+int fe3d_newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int *neg, char *why, size_t nwhy) {
   fe3d_supports_apply(fe, u);                                              /* the clamps, the prescribed end */
   *iters = 0;
   *neg = -1;
@@ -189,7 +187,8 @@ static void set_load(void *ctx, double t) { ((sweep3 *)ctx)->fe->load = t; }
 static int sweep_equilibrate(void *ctx, double B, double *x, int *iters, double *res, char *why, size_t nwhy) {
   sweep3 *c = ctx;
   c->trial_neg = -1;
-  int rc = newton(c->fe, B, x, iters, res, &c->trial_neg, why, nwhy);
+  int rc = c->fe->mss ? fe3d_mss_equilibrate(c->fe, B, x, iters, res, &c->trial_neg, why, nwhy)
+                      : fe3d_newton(c->fe, B, x, iters, res, &c->trial_neg, why, nwhy);
   if (rc == MF_ERR_MEMORY) MF_FAIL(MF_ERR_MEMORY, "3D FE: out of memory");
   return rc;
 }
@@ -277,9 +276,11 @@ int mf_fe3d_solve(mf_fe3d *fe, const double *B, int n, mf_progress_fn progress, 
   mf_sweep_stats st = {0, 0, 0};
   MF_CHECK(fe && out && n >= 0 && (n == 0 || B), MF_ERR_USAGE, "mf_fe3d_solve: bad arguments");
   *out = NULL;
+  MF_CHECK(!(fe->opt.arc_length && fe->mss), MF_ERR_INPUT, "--method mss: arc-length continuation is not available");
   if (fe->opt.arc_length) return fe3d_arc_solve(fe, B, n, progress, ctx, out);
   MF_CALL_GOTO(mf_result_create(n, fe->n_creases, fe->n_state, fe->has_force, fe->force_comp, &r));
   MF_MALLOC_GOTO(x, fe->n_state, double);                                /* the rest state */
+  if (fe->mss) fe3d_mss_begin(fe);
   sweep_problem(&c, B, n, &pb);
   err = mf_cont_sweep(&pb, x, B, n, progress, ctx, r, &st);
   fe->st.trials += st.trials;

@@ -62,6 +62,17 @@ typedef struct {
   double t_analyze;  /**< s: the symbolic analyses (ordering included), once per model */
 } mf_fe3d_stats;
 
+/** Counts and timings of the Maxwell-stress method's solves (totals since the model was made). */
+typedef struct {
+  long staggered_iters;  /**< mechanics solves of the staggered iteration */
+  int max_staggered;     /**< most staggered iterations of one equilibrium */
+  int equilibria;        /**< equilibria attempted (field steps and retries) */
+  int field_solves;
+  int field_nodes;       /**< nodes of the field mesh (structure and air) */
+  double self;           /**< the self-field factor */
+  double t_field, t_mech;/**< s: mesh motion, magnetostatics and forces; the mechanics */
+} mf_fe3d_mss_stats;
+
 /** A 3D model of strip pattern p on mesh (TET10 elements; the mesh is copied, the pattern is
  *  read and not kept). MF_ERR_INPUT for a pattern without a strip or a clamp at its start, a mesh
  *  that is not TET10, lacks a "clamp" or "end" group, has a region other than "substrate" and
