@@ -35,7 +35,7 @@ static const mf_effect_info catalog[MF_N_EFFECTS] = {
     [MF_EFFECT_SELF_FIELD] = {MF_EFFECT_SELF_FIELD, "self-field", MF_LOC_NONE, 1, {"factor", NULL}, {"", NULL}, {0.0, 0},
                               {10.0, 0}, {1.0, 0}, {0.0, 0},
                               "the magnets' own field acts on them (demagnetization, forces between the patches): the "
-                              "full Maxwell stress, left out by the energy method (FE, --method mss)",
+                              "full Maxwell stress, left out by the energy method (FE, --method mss; 2D or --dim 3)",
                               "--engine fe --method mss"},
     [MF_EFFECT_CREASE_STIFFNESS] = {MF_EFFECT_CREASE_STIFFNESS, "crease-stiffness", MF_LOC_CREASE, 1, {"factor", NULL},
                                     {"", NULL}, {0.001, 0}, {100.0, 0}, {1.0, 0}, {1.0, 0},

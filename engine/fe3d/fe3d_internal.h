@@ -252,6 +252,10 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
 /** A sweep starts: the air's mesh at rest, no forces held. */
 void fe3d_mss_begin(mf_fe3d *fe);
 void fe3d_mss_get_stats(const mf_fe3d *fe, mf_fe3d_mss_stats *out);
+/** The Maxwell forces f [n_state] (N) on the structure's nodes at displacement u and field B (the
+ *  air moved with u from the current base; the self-field factor of the model); MF_ERR_SOLVER
+ *  when the air inverts. */
+int fe3d_mss_forces(mf_fe3d *fe, double B, const double *u, double *f);
 /** The self-field factor's storage (the parameter self-field); NULL with the energy method. */
 double *fe3d_mss_self(mf_fe3d *fe);
 /** Newton at field B from u (in place; fe3d_solve.c): 0, MF_NOT_CONVERGED (why says why), or an

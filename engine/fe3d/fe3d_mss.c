@@ -236,6 +236,13 @@ static int forces(mf_fe3d *fe, double B, const double *u, double *out, char *why
   return 0;
 }
 
+int fe3d_mss_forces(mf_fe3d *fe, double B, const double *u, double *f) {
+  char why[512] = "";
+  int rc = forces(fe, B, u, f, why, sizeof why);
+  MF_CHECK(rc <= 0, MF_ERR_SOLVER, "3D Maxwell forces at B = %g mT: %s", 1e3 * B, why);
+  return rc;
+}
+
 static double dot(const double *a, const double *b, int n) {
   double d = 0.0;
   for (int i = 0; i < n; ++i) d += a[i] * b[i];

@@ -51,7 +51,7 @@ want = {
     "gravity": ("none", [("g", "m/s^2", "0", "[0, 100]"), ("angle", "deg", "0", "[-360, 360]")], "mek, fe, fe --method mss, fe --dim 3"),
     "crease-stiffness": ("crease", [("factor", "-", "1", "[0.001, 100]")], "mek, fe, fe --method mss, fe --dim 3, fe (a sheet), sheet"),
     "patch-magnetization": ("patch", [("factor", "-", "1", "[0, 10]")], "mek, fe, fe --dim 3, fe (a sheet), sheet"),
-    "self-field": ("none", [("factor", "-", "0", "[0, 10]")], "fe --method mss"),
+    "self-field": ("none", [("factor", "-", "0", "[0, 10]")], "fe --method mss, fe --dim 3"),
     "particle-rotation": ("none", [("kappa", "Pa", "inf", "[1, 1e+09]")], "mek"),
     "hinge-stiffening": ("none", [("beta", "1/rad^2", "0", "[0, 100]")], "mek"),
 }

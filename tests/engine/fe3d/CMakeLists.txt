@@ -98,3 +98,14 @@ foreach(g mesh empty sphere exterior box ellipsoid cube torque motion extend all
   add_test(NAME fe3d.mag_${g} COMMAND test_fe3d_mag ${g})
   set_tests_properties(fe3d.mag_${g} PROPERTIES LABELS "validation;fe;mss" TIMEOUT 300)
 endforeach()
+
+# the Maxwell-stress method in 3D (engine/fe3d/fe3d_mss.c): self-field 0 against the energy method (the
+# difference Timoshenko's shear deflection, as (h/L)^2), the self-field's forces internal
+add_executable(test_fe3d_mss test_fe3d_mss.c)
+target_link_libraries(test_fe3d_mss PRIVATE magfold_lib)
+target_include_directories(test_fe3d_mss PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_options(test_fe3d_mss PRIVATE ${MF_C_WARNINGS})
+foreach(g applied self)
+  add_test(NAME fe3d.mss_${g} COMMAND test_fe3d_mss ${g})
+  set_tests_properties(fe3d.mss_${g} PROPERTIES LABELS "validation;fe;mss" TIMEOUT 300)
+endforeach()

@@ -121,16 +121,16 @@ static void test_facade(void) {
     mf_result_destroy(&ra);
     mf_model_destroy(&m);
   }
-  /* refused: plane stress, the Maxwell-stress method */
+  /* refused: plane stress, the Maxwell-stress method's arc-length continuation */
   int refused = 0;
   for (int k = 0; k < 2; ++k) {
     mf_model_options b = o;
     if (k == 0) b.fe_plane_stress = 1;
-    if (k == 1) b.fe_method = MF_FE_MSS;
+    if (k == 1) { b.fe_method = MF_FE_MSS; b.arc_length = 1; }
     refused += mf_model_create(p, &b, &m) == MF_ERR_INPUT;
     mf_model_destroy(&m);
   }
-  CHECK(refused == 2, "plane stress, mss refused (%d of 2)", refused);
+  CHECK(refused == 2, "plane stress, mss with arc-length refused (%d of 2)", refused);
 done:
   mf_result_destroy(&r);
   mf_model_destroy(&m);
