@@ -87,6 +87,11 @@ static int model_value(cli_model_args *m, int k) {
         return cli_usage_error("--dof-density %s: expected nodes per mm^2 (0 to 1e5)", v);
       return 0;
     case OPT_AIR_BOX:
+      if (m->dim == 3) {                         /* a cube-like box: its length in strip lengths, air on every side */
+        if (sscanf(v, "%lf%c", &m->air_box[0], &c) != 1 || !(m->air_box[0] > 1 && m->air_box[0] < 1e3))
+          return cli_usage_error("--air-box %s: with --dim 3 expected RX (the box's length / the strip's, > 1)", v);
+        return 0;
+      }
       if (sscanf(v, "%lf,%lf%c", &m->air_box[0], &m->air_box[1], &c) != 2 ||
           !(m->air_box[0] > 1 && m->air_box[0] < 1e3 && m->air_box[1] > 1 && m->air_box[1] < 1e4))
         return cli_usage_error("--air-box %s: expected RX,RY (box / strip length > 1, box / thickness > 1)", v);

@@ -19,6 +19,8 @@
 #define MSS3_MAXIT_DEFAULT 60
 #define MSS3_OMEGA_MIN 0.05
 #define MSS3_OMEGA_MAX 1.5
+#define MSS3_INNER 1e-2       /* the mechanics' tolerance in a staggered step: this times the forces' change */
+#define MSS3_INNER_MAX 1e-5   /* and at most this (the first step: the change unknown) */
 
 struct fe3d_mss {
   mf_fe3d_mag *ms;
@@ -258,12 +260,16 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
   s->st.equilibria++;
   rc = forces(fe, B, u, s->f, why, nwhy);
   if (rc) return rc;
-  double omega = s->relax, floor = 1e-12 * fe->G_ref * fe->h_ref * fe->h_ref, change = INFINITY;
+  double omega = s->relax, floor = 1e-12 * fe->G_ref * fe->h_ref * fe->h_ref, change = INFINITY, tol = fe->opt.tol;
   for (int k = 1; k <= s->maxit; ++k) {
     int it = 0;
     fe->f_ext = s->f;
     double t0 = mf_clock_seconds();
+    /* the load is known to its relative change only: the mechanics solved to a hundredth of it
+     * (inexact staggering), to the model's tolerance once the forces have settled */
+    fe->opt.tol = fmax(tol, fmin(MSS3_INNER_MAX, MSS3_INNER * change));
     rc = fe3d_newton(fe, B, u, &it, res, neg, why, nwhy);
+    fe->opt.tol = tol;
     s->st.t_mech += mf_clock_seconds() - t0;
     *iters += it;
     s->st.staggered_iters++;
@@ -274,9 +280,18 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
     double nr = sqrt(dot(s->r, s->r, n)), nf = sqrt(dot(s->fn, s->fn, n));
     change = nr / (nf + floor);
     if (nr <= s->tol * (nf + floor)) {
-      /* converged: u is the equilibrium under forces within tol of its own; keep them (the row's
-       * reactions hold them) and make this air mesh the base of the next motion */
+      /* converged: u (solved to the model's tolerance under them, if it was not yet) is the
+       * equilibrium under forces within tol of its own; keep them (the row's reactions hold them)
+       * and make this air mesh the base of the next motion */
       memcpy(s->f, s->fn, (size_t)n * sizeof *s->f);
+      if (*res > tol) {
+        fe->f_ext = s->f;
+        t0 = mf_clock_seconds();
+        rc = fe3d_newton(fe, B, u, &it, res, neg, why, nwhy);
+        s->st.t_mech += mf_clock_seconds() - t0;
+        *iters += it;
+        if (rc) return rc;
+      }
       mf_fe3d_mag_motion_rebase(s->ms, s->uf);
       if (k > s->st.max_staggered) s->st.max_staggered = k;
       return 0;
