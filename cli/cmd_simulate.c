@@ -323,7 +323,8 @@ static int sim_write(sim_run *s) {
     MF_CALL(mf_table_write_csv(s->t, comment, a->out));
     if (print) printf("wrote %s (%d rows)\n", a->out, s->t->n_rows);
   }
-  s->mss = s->fe && a->model.mss;
+  /* the 2D Maxwell-stress outputs (field VTU, field pictures); a 3D one writes its solid's */
+  s->mss = s->fe && a->model.mss && mf_model_options_of(s->m)->dim != 3;
   if (a->vtu && r->n_rows > 0) MF_CALL(write_vtu_set(s->m, r, a->vtu, s->sheet, s->mss));
   if (a->vtu && r->n_rows > 0 && print) {
     printf("wrote %s/steps.pvd (%d VTU steps)\n", a->vtu, r->n_rows);

@@ -109,3 +109,8 @@ foreach(g applied self)
   add_test(NAME fe3d.mss_${g} COMMAND test_fe3d_mss ${g})
   set_tests_properties(fe3d.mss_${g} PROPERTIES LABELS "validation;fe;mss" TIMEOUT 300)
 endforeach()
+# the command line: simulate --dim 3 --method mss runs and says what it did
+add_test(NAME fe3d.mss_cli COMMAND magfold simulate ${CMAKE_CURRENT_SOURCE_DIR}/rod-mss.xml --engine fe --dim 3 --layers 1
+         --method mss --air-box 3 -q)
+set_tests_properties(fe3d.mss_cli PROPERTIES LABELS "fe;mss;e2e" TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "10.00 +7\\.6[0-9]+ +1\\.9[0-9]+ +stable.*MSS: [0-9]+ air elements, self-field 1, [0-9]+ staggered")
