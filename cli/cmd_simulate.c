@@ -446,7 +446,7 @@ static int write_html(const sim_run *s) {
   int err = 0, ns = 0, n = r->n_rows;
   double *xyz = NULL, *energy = NULL, *kc = NULL;
   mf_shape *shapes = NULL;
-  mf_view_steps st = {n, r->B, r->n_creases, r->fold, mf_pattern_name(p), mf_model_engine_title(s->m), NULL, NULL};
+  mf_view_steps st = {n, r->B, r->n_creases, r->fold, mf_pattern_name(p), mf_model_engine_title(s->m), NULL, NULL, r->n_negative};
   if (s->fe && mf_model_options_of(s->m)->dim == 3) {            /* 3D FE: the solid's surface */
     MF_CALL_GOTO(write_html_fe3d(s, &st));
   } else if (s->sheet) {

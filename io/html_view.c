@@ -324,6 +324,11 @@ static int put_scene(FILE *f, const scene *sc, const mf_view_steps *st) {
   put_doubles(f, sc->gravity, 3, 1.0);
   fprintf(f, ",\n\"B_mT\":");
   put_doubles(f, st->B, st->n_frames, 1e3);
+  if (st->n_negative) {
+    fprintf(f, ",\n\"unstable\":[");
+    for (int i = 0; i < st->n_frames; ++i) fprintf(f, "%s%d", i ? "," : "", st->n_negative[i] > 0);
+    fputc(']', f);
+  }
   fprintf(f, ",\n\"nc\":%d,\"fold_deg\":", st->n_creases);
   put_doubles(f, st->fold ? st->fold : st->B, st->fold ? st->n_frames * st->n_creases : 0, 180.0 / MF_PI);
   fprintf(f, ",\n\"styles\":[");

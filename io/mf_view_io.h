@@ -28,6 +28,9 @@ typedef struct {
    *  colours each crease's edges by it (the "bending energy" colour map) */
   const double *crease_energy;
   const double *crease_k;
+  /** each step's negative Hessian eigenvalues [n_frames] (NULL: unknown): the steps with some are
+   *  unstable equilibria (an arc-length path's), drawn dashed in the fold-vs-field plot */
+  const int *n_negative;
 } mf_view_steps;
 
 /** A folded sheet at every step into an HTML viewer at path (written atomically): the triangles

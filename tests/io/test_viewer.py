@@ -378,6 +378,29 @@ top = sum(1 for row in read_png(png)[50:H - 60] for px in pixels(row) if near(px
 check(top >= 20, f"the MEK crease at its largest energy drawn in the top colour: {top} pixels")
 
 
+# an arc-length path through two limit points (patterns/snap-strip.xml, MEK): the page marks a step
+# unstable exactly where the path runs back in B (a load-controlled fold: the branch between the
+# limit points is unstable), except within one step of a limit point (dB/ds ~ 0 there), and draws
+# those segments of the fold-vs-field plot dashed
+snap = os.path.join(src, "patterns", "snap-strip.xml")
+rc, so, se = run("simulate", snap, "--arc-length", "--html", "snap.html", "-o", "snap.csv", "-q")
+check(rc == 0, f"--arc-length --html: {rc} {se!r}")
+if rc == 0:
+    d, _ = scene(os.path.join(work, "snap.html"))
+    U = d.get("unstable") or []
+    Bs = [float(l.split(",")[0]) for l in open(os.path.join(work, "snap.csv")) if l[0].isdigit() or l[0] == "-"]
+    back = [i > 0 and Bs[i] < Bs[i - 1] for i in range(len(Bs))]
+    turns = [i for i in range(1, len(Bs)) if back[i] != back[i - 1]]
+    wrong = [i for i in range(len(Bs)) if bool(U[i] if i < len(U) else 0) != back[i] and min(abs(i - t) for t in turns) > 1]
+    check(len(U) == len(Bs) == d["nf"] and len(turns) == 2 and sum(U) > 5 and not wrong,
+          f"the unstable steps are the path's backward run between its 2 limit points: {sum(U)} of {len(U)}, turns {turns}, wrong {wrong[:5]}")
+    bad = B.load("file://" + os.path.join(work, "snap.html") + "#step=25")
+    dashed = int(B.eval("document.getElementById('path').getAttribute('data-dashed') || 0") or 0)
+    info = B.eval("document.getElementById('info').textContent") or ""
+    check(not bad and dashed > 0 and "unstable" in info, f"the path plot dashes {dashed} unstable segments, step 25 says unstable: {info!r} {bad[:3]}")
+    print(f"arc-length path: {len(U)} steps, {sum(U)} unstable (limit points at steps {turns}), {dashed} dashed segments")
+
+
 def vtu_array(path, name):
     """The numbers of DataArray `name` of an ASCII VTU file."""
     text = open(path).read()
