@@ -94,7 +94,7 @@ static const char usage_simulate[] =
     "      a sheet's in 18-node wedges):\n"
     "      element size MM, by default the thinnest layer / N (N = 2); docs/fe3d.md\n"
     "      --dim 3 --method mss [--air-box RX] [--mss-tol T]   strips: the Maxwell-stress method in an air\n"
-    "      box RX strip lengths long (default 3: one length of air on every side); docs/mss.md\n"
+    "      box RX strip lengths long (default 5: two lengths of air on every side); docs/mss.md\n"
     "  strips and sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
     "  sheets: --no-contact       faces may pass through each other (default: contact at the thickness)\n"
     "  -q, --quiet                no progress on stderr\n";
