@@ -19,8 +19,8 @@ typedef struct {
 } fe3d_engine;
 
 /* the Maxwell-stress method's air box: its margin around the straight strip on every side, in strip
- * lengths (mf_mesh3d_options.air); --air-box LX,LY sets the box's length to LX strip lengths (the
- * margin (LX - 1) / 2 on every side; LY, the 2D section's height, is not used) */
+ * lengths (mf_mesh3d_options.air); --air-box RX (mf_model_options.fe_air_box[0]) sets the box's
+ * length to RX strip lengths, the margin (RX - 1) / 2 on every side */
 #define FE3D_MSS_AIR 2.0   /* a cantilever bending to 90 deg squeezes the air of a 1 L margin (docs/mss.md) */
 
 /* strips with a clamped start (the end free, clamped or displaced), the energy method (a field sweep or an
