@@ -142,3 +142,14 @@ int mf_dense_solve(int n, double *A, double *b) {
   }
   return 0;
 }
+
+double mf_aitken(const double *r, const double *rp, int n, double omega, double lo, double hi) {
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < n; ++i) {
+    double d = r[i] - rp[i];
+    num += rp[i] * d;
+    den += d * d;
+  }
+  if (den > 0) omega = -omega * num / den;
+  return fmin(hi, fmax(lo, omega));
+}

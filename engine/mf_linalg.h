@@ -32,4 +32,9 @@ int mf_sym_eigen(int n, double *a, double *w);
  *  x returned in b). Returns -1 when singular. */
 int mf_dense_solve(int n, double *A, double *b);
 
+/** Aitken's relaxation factor of a fixed-point iteration (the staggered field-mechanics schemes):
+ *  from the last factor omega and the residuals r, rp [n] of this and the last iteration,
+ *  omega' = -omega rp.(r - rp) / |r - rp|^2 (omega unchanged when r = rp), clamped to [lo, hi]. */
+double mf_aitken(const double *r, const double *rp, int n, double omega, double lo, double hi);
+
 #endif

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "fe_internal.h"
+#include "../mf_linalg.h"
 #include "mf_mss.h"
 
 #define MSS_TOL_DEFAULT 1e-4
@@ -231,16 +232,7 @@ int fe_mss_newton(mf_fe *fe, double B, double *x, int *iters, double *res, int *
       if (k > s->max_iters) s->max_iters = k;
       return 0;
     }
-    if (have_r) {                                                           /* Aitken: omega = -omega r_p.(r - r_p) / |r - r_p|^2 */
-      double num = 0.0, den = 0.0;
-      for (int i = 0; i < n2; ++i) {
-        double d = s->r[i] - s->rp[i];
-        num += s->rp[i] * d;
-        den += d * d;
-      }
-      if (den > 0) omega = -omega * num / den;
-      omega = fmin(MSS_OMEGA_MAX, fmax(MSS_OMEGA_MIN, omega));
-    }
+    if (have_r) omega = mf_aitken(s->r, s->rp, n2, omega, MSS_OMEGA_MIN, MSS_OMEGA_MAX);
     for (int i = 0; i < n2; ++i) s->f[i] += omega * s->r[i];
     memcpy(s->rp, s->r, (size_t)n2 * sizeof *s->r);
     have_r = 1;

@@ -55,8 +55,7 @@ static int mag_box(mf_fe3d_mag *ms) {
   return 0;
 }
 
-/* the Laplacian's pattern on the free nodes and its symbolic analysis */
-static int mag_pattern(mf_fe3d_mag *ms) {
+int fe3d_mag_pattern(mf_fe3d_mag *ms, const int *fmap, int nf, const char *name, mf_sparse **out) {
   int err = 0, ne = ms->n_elem;
   int *ptr = NULL, *len = NULL, *fd = NULL;
   MF_MALLOC_GOTO(ptr, ne, int);
@@ -65,9 +64,9 @@ static int mag_pattern(mf_fe3d_mag *ms) {
   for (int e = 0; e < ne; ++e) {
     ptr[e] = FE3D_NN * e;
     len[e] = FE3D_NN;
-    for (int a = 0; a < FE3D_NN; ++a) fd[FE3D_NN * e + a] = ms->fmap[ms->en[FE3D_NN * e + a]];
+    for (int a = 0; a < FE3D_NN; ++a) fd[FE3D_NN * e + a] = fmap[ms->en[FE3D_NN * e + a]];
   }
-  MF_CALL_GOTO(mf_sparse_create_pattern(ms->n_free, ne, ptr, len, fd, MF_SPARSE_SPD, "3D magnetostatic matrix", &ms->K));
+  MF_CALL_GOTO(mf_sparse_create_pattern(nf, ne, ptr, len, fd, MF_SPARSE_SPD, name, out));
   ms->st.analyses++;
 done:
   mf_free(ptr);
@@ -121,7 +120,7 @@ int mf_fe3d_mag_create(const mf_mesh3d *mesh, mf_fe3d_mag_bc bc, mf_fe3d_mag **o
   MF_CALL_GOTO(mag_check_reference(ms));
   MF_CALL_GOTO(mag_box(ms));
   MF_MALLOC_GOTO(ms->rhs, ms->n_free, double);
-  MF_CALL_GOTO(mag_pattern(ms));
+  MF_CALL_GOTO(fe3d_mag_pattern(ms, ms->fmap, ms->n_free, "3D magnetostatic matrix", &ms->K));
   ms->st.n_nodes = n;
   ms->st.n_free = ms->n_free;
   ms->st.n_elem = ne;

@@ -38,4 +38,8 @@ struct mf_fe3d_mag {
   mf_sparse *xK;               /* the weighted Laplacian on the moving nodes */
 };
 
+/** The scalar P2 system's pattern on the nodes with fmap[i] >= 0 (nf of them) and its symbolic
+ *  analysis (one per call, counted in the statistics); name for the messages. */
+int fe3d_mag_pattern(mf_fe3d_mag *ms, const int *fmap, int nf, const char *name, mf_sparse **out);
+
 #endif

@@ -90,7 +90,6 @@ static void motion_coupling(const mf_fe3d_mag *ms, int transpose, double *free_v
 /* the moving nodes (neither fixed nor on the box), the base geometry and the pattern, once */
 static int motion_setup(mf_fe3d_mag *ms, const char *fixed) {
   int err = 0, n = ms->n_nodes, ne = ms->n_elem;
-  int *ptr = NULL, *len = NULL, *fd = NULL;
   ms->vref = (ms->box[3] - ms->box[0]) * (ms->box[4] - ms->box[1]) * (ms->box[5] - ms->box[2]) / ne;
   MF_MALLOC_GOTO(ms->xfmap, n, int);
   MF_MALLOC_GOTO(ms->xfixed, n, char);
@@ -101,20 +100,9 @@ static int motion_setup(mf_fe3d_mag *ms, const char *fixed) {
   ms->xn_free = 0;
   for (int i = 0; i < n; ++i) ms->xfmap[i] = (fixed[i] || ms->fmap[i] < 0) ? -1 : ms->xn_free++;
   if (ms->xn_free == 0) goto done;
-  MF_MALLOC_GOTO(ptr, ne, int);
-  MF_MALLOC_GOTO(len, ne, int);
-  MF_MALLOC_GOTO(fd, (size_t)ne * FE3D_NN, int);
-  for (int e = 0; e < ne; ++e) {
-    ptr[e] = FE3D_NN * e;
-    len[e] = FE3D_NN;
-    for (int a = 0; a < FE3D_NN; ++a) fd[FE3D_NN * e + a] = ms->xfmap[ms->en[FE3D_NN * e + a]];
-  }
-  MF_CALL_GOTO(mf_sparse_create_pattern(ms->xn_free, ne, ptr, len, fd, MF_SPARSE_SPD, "3D mesh-motion Laplacian", &ms->xK));
+  MF_CALL_GOTO(fe3d_mag_pattern(ms, ms->xfmap, ms->xn_free, "3D mesh-motion Laplacian", &ms->xK));
   ms->xdirty = 1;
 done:
-  mf_free(ptr);
-  mf_free(len);
-  mf_free(fd);
   return err;
 }
 

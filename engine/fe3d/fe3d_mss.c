@@ -10,6 +10,7 @@
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "fe3d_internal.h"
 #include "mf_fe3d_mag.h"
+#include "../mf_linalg.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -296,16 +297,7 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
       if (k > s->st.max_staggered) s->st.max_staggered = k;
       return 0;
     }
-    if (have_r) {                                                           /* Aitken: omega = -omega r_p.(r - r_p) / |r - r_p|^2 */
-      double num = 0.0, den = 0.0;
-      for (int i = 0; i < n; ++i) {
-        double d = s->r[i] - s->rp[i];
-        num += s->rp[i] * d;
-        den += d * d;
-      }
-      if (den > 0) omega = -omega * num / den;
-      omega = fmin(MSS3_OMEGA_MAX, fmax(MSS3_OMEGA_MIN, omega));
-    }
+    if (have_r) omega = mf_aitken(s->r, s->rp, n, omega, MSS3_OMEGA_MIN, MSS3_OMEGA_MAX);
     for (int i = 0; i < n; ++i) s->f[i] += omega * s->r[i];
     memcpy(s->rp, s->r, (size_t)n * sizeof *s->r);
     have_r = 1;
