@@ -421,20 +421,26 @@ done:
   return err;
 }
 
-/* a sheet's bending energy per crease 1/2 k (rho - rho0)^2 (J) at every row into E [n_rows * nc] and
- * the stiffness into kc [nc], from the model's hinge springs; a crease without one: NAN */
-static int crease_energies(const mf_model *m, const mf_result *r, double *E, double *kc) {
-  int nc = r->n_creases;
+/* the creases' bending energy 1/2 k (rho - rho0)^2 (J) at every row, *E [n_rows * nc], and their
+ * stiffness, *kc [nc], from the model's hinge springs (a sheet's or the MEK's; allocated, the
+ * caller frees), set as the viewer's steps' energies */
+static int crease_energies(const mf_model *m, const mf_result *r, mf_view_steps *st, double **E, double **kc) {
+  int err = 0, nc = r->n_creases;
+  MF_MALLOC_GOTO(*E, (size_t)r->n_rows * (size_t)nc, double);
+  MF_MALLOC_GOTO(*kc, (size_t)nc, double);
   for (int k = 0; k < nc; ++k) {
     double rest = 0.0;
-    MF_CALL(mf_model_crease_stiffness(m, k + 1, &kc[k]));
-    MF_CALL(mf_model_crease_rest(m, k + 1, &rest));
+    MF_CALL_GOTO(mf_model_crease_stiffness(m, k + 1, &(*kc)[k]));
+    MF_CALL_GOTO(mf_model_crease_rest(m, k + 1, &rest));
     for (int i = 0; i < r->n_rows; ++i) {
       double d = r->fold[(size_t)i * (size_t)nc + (size_t)k] - rest;
-      E[(size_t)i * (size_t)nc + (size_t)k] = 0.5 * kc[k] * d * d;
+      (*E)[(size_t)i * (size_t)nc + (size_t)k] = 0.5 * (*kc)[k] * d * d;
     }
   }
-  return 0;
+  st->crease_energy = *E;
+  st->crease_k = *kc;
+done:
+  return err;
 }
 
 /* --html: every solved row in the 3D viewer; a 3D FE solid (strip or sheet) through its surface, a
@@ -455,26 +461,16 @@ static int write_html(const sim_run *s) {
     if (mf_pattern_gravity3(p, g3, NULL) != 1) g3[0] = g3[1] = g3[2] = 0.0;
     MF_MALLOC_GOTO(xyz, (size_t)n * 3 * (size_t)nv, double);
     for (int i = 0; i < n; ++i) MF_CALL_GOTO(mf_model_sheet_coords(s->m, r, i, xyz + (size_t)i * 3 * (size_t)nv));
-    if (r->n_creases > 0 && r->n_creases == mf_sheet_n_creases(mf_model_sheet(s->m))) {
-      MF_MALLOC_GOTO(energy, (size_t)n * (size_t)r->n_creases, double);
-      MF_MALLOC_GOTO(kc, (size_t)r->n_creases, double);
-      MF_CALL_GOTO(crease_energies(s->m, r, energy, kc));
-      st.crease_energy = energy;
-      st.crease_k = kc;
-    }
+    if (r->n_creases > 0 && r->n_creases == mf_sheet_n_creases(mf_model_sheet(s->m)))
+      MF_CALL_GOTO(crease_energies(s->m, r, &st, &energy, &kc));
     MF_CALL_GOTO(mf_view_sheet_html(mf_model_sheet(s->m), xyz, mf_pattern_field(p)->direction3, g3, &st, s->a->html));
   } else if (s->fe && mf_model_options_of(s->m)->dim != 3) {   /* 2D FE: the deformed mesh */
     MF_CALL_GOTO(write_html_fe(s, &st));
   } else {
     MF_MALLOC_GOTO(shapes, n, mf_shape);
     for (; ns < n; ++ns) MF_CALL_GOTO(mf_model_shape(s->m, r, ns, &shapes[ns]));
-    if (r->n_creases > 0 && r->n_creases == mf_model_n_creases(s->m)) {   /* MEK: the creases' springs */
-      MF_MALLOC_GOTO(energy, (size_t)n * (size_t)r->n_creases, double);
-      MF_MALLOC_GOTO(kc, (size_t)r->n_creases, double);
-      MF_CALL_GOTO(crease_energies(s->m, r, energy, kc));
-      st.crease_energy = energy;
-      st.crease_k = kc;
-    }
+    if (r->n_creases > 0 && r->n_creases == mf_model_n_creases(s->m))     /* MEK: the creases' springs */
+      MF_CALL_GOTO(crease_energies(s->m, r, &st, &energy, &kc));
     MF_CALL_GOTO(mf_view_strip_html(p, shapes, &st, s->a->html));
   }
   if (s->print) printf("wrote %s (3D viewer, %d step%s)\n", s->a->html, n, n == 1 ? "" : "s");
