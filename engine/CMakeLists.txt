@@ -1,4 +1,4 @@
-target_sources(magfold_lib PRIVATE model.c mek.c mek_solve.c mek_shape.c effects.c fit.c diagnose.c diagnose_model.c linalg.c result.c continuation.c cont_sweep.c mek_arc.c)
+target_sources(magfold_lib PRIVATE model.c mek.c mek_solve.c mek_shape.c effects.c fit.c diagnose.c diagnose_model.c linalg.c iqn.c result.c continuation.c cont_sweep.c mek_arc.c)
 # FE engine: SuiteSparse CHOLMOD (+ OpenBLAS through it)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)

@@ -48,6 +48,9 @@ typedef struct {
   double fe_mss_relax;     /**< FE MSS: first relaxation factor of the staggered iteration, then
                                 Aitken's (default 1) */
   int fe_mss_max_iter;     /**< FE MSS: staggered iterations per field step (default 60) */
+  int fe_mss_accel;        /**< FE MSS in 3D: the staggered iteration's accelerator, MF_MSS_ACCEL_IQN
+                                (default: least-squares quasi-Newton, engine/iqn.c) or
+                                MF_MSS_ACCEL_AITKEN (Aitken's relaxation, the 2D method's) */
   int fe_layers;           /**< FE MSS: elements through the thinnest part (substrate or patch) when the
                                 density's mesh has fewer: the structure in structured layers
                                 (mf_mesh_options.layers); 0 = default (MF_FE_MSS_LAYERS when
@@ -72,6 +75,7 @@ typedef struct {
 } mf_model_options;
 
 enum { MF_FE_ZEEMAN = 0, MF_FE_MSS = 1 };
+enum { MF_MSS_ACCEL_IQN = 0, MF_MSS_ACCEL_AITKEN = 1 };
 
 void mf_model_options_default(mf_model_options *o);
 

@@ -37,4 +37,22 @@ int mf_dense_solve(int n, double *A, double *b);
  *  omega' = -omega rp.(r - rp) / |r - rp|^2 (omega unchanged when r = rp), clamped to [lo, hi]. */
 double mf_aitken(const double *r, const double *rp, int n, double omega, double lo, double hi);
 
+/** IQN-ILS, the least-squares quasi-Newton of a fixed point x = G(x) (engine/iqn.c): the
+ *  accelerator of the staggered field-mechanics schemes. */
+typedef struct mf_iqn mf_iqn;
+/** n unknowns, at most max_cols secant columns, those of the last `reuse` solves that added any kept. */
+int mf_iqn_create(int n, int max_cols, int reuse, mf_iqn **q);
+void mf_iqn_destroy(mf_iqn **q);
+/** Forget every column (a new sweep). */
+void mf_iqn_reset(mf_iqn *q);
+/** A new fixed-point solve: the last one's columns kept if it converged, dropped if not. */
+void mf_iqn_begin(mf_iqn *q, int last_converged);
+/** Forget every column but keep the last iterate (a stagnating solve starts its secants afresh). */
+void mf_iqn_restart(mf_iqn *q);
+/** From the iterate x [n] and its image xt = G(x) [n], the next iterate into x: x~ + W c, the
+ *  least-squares secant step, or x + omega (x~ - x) while no column is held. */
+int mf_iqn_step(mf_iqn *q, double *x, const double *xt, double omega);
+/** The columns held. */
+int mf_iqn_columns(const mf_iqn *q);
+
 #endif

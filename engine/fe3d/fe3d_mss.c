@@ -4,8 +4,10 @@
  * mesh motion make, the Maxwell forces of every element carried to the structure by the adjoint of
  * the mesh motion (the volume form), and the mechanics under those forces with the Zeeman body
  * couple off. Staggered as the 2D method (engine/fe/fe_mss.c): the mechanics' equilibrium under
- * fixed forces, the field and the forces of that state, again, the forces relaxed by Aitken's
- * factor, until they change by less than a tolerance. Magnetization per current volume F M / J
+ * fixed forces, the field and the forces of that state, again, the next forces from the
+ * least-squares quasi-Newton of the fixed point (engine/iqn.c; its secants of the last equilibria
+ * kept, restarted when the change stalls; Aitken's factor on request), until they change by less
+ * than a tolerance. Magnetization per current volume F M / J
  * (the energy method's moment F M dV0 over J dV0; R M / J with follow).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "fe3d_internal.h"
@@ -22,6 +24,10 @@
 #define MSS3_OMEGA_MAX 1.5
 #define MSS3_INNER 1e-2       /* the mechanics' tolerance in a staggered step: this times the forces' change */
 #define MSS3_INNER_MAX 1e-5   /* and at most this (the first step: the change unknown) */
+#define MSS3_IQN_COLS 40      /* the quasi-Newton's secant columns */
+#define MSS3_IQN_REUSE 4      /* of the last equilibria */
+#define MSS3_STALL 0.5        /* the secants restart when the change has not halved */
+#define MSS3_STALL_ITERS 4    /* in this many iterations */
 
 struct fe3d_mss {
   mf_fe3d_mag *ms;
@@ -34,6 +40,8 @@ struct fe3d_mss {
   double *f, *fn, *r, *rp;     /* [n_state] the held forces, the new ones, their change, the last change */
   double self, tol, relax;
   int maxit;
+  mf_iqn *iqn;                 /* the quasi-Newton of the forces (NULL: Aitken's relaxation) */
+  int last_ok;                 /* the last equilibrium converged */
   mf_fe3d_mss_stats st;
 };
 
@@ -143,6 +151,7 @@ int fe3d_mss_create(mf_fe3d *fe, const mf_pattern *p, const mf_mesh3d *full, int
   s->tol = o && o->fe_mss_tol > 0 ? o->fe_mss_tol : MSS3_TOL_DEFAULT;
   s->relax = o && o->fe_mss_relax > 0 ? o->fe_mss_relax : 1.0;
   s->maxit = o && o->fe_mss_max_iter > 0 ? o->fe_mss_max_iter : MSS3_MAXIT_DEFAULT;
+  if (!(o && o->fe_mss_accel == MF_MSS_ACCEL_AITKEN)) MF_CALL_GOTO(mf_iqn_create(fe->n_state, MSS3_IQN_COLS, MSS3_IQN_REUSE, &s->iqn));
   s->st.field_nodes = s->n_full;
   s->st.self = s->self;
   fe->mss = s;
@@ -158,6 +167,7 @@ void fe3d_mss_destroy(mf_fe3d *fe) {
   fe3d_mss *s = fe->mss;
   if (!s) return;
   mf_fe3d_mag_destroy(&s->ms);
+  mf_iqn_destroy(&s->iqn);
   mf_free(s->node_full); mf_free(s->elem_full); mf_free(s->fixed); mf_free(s->m);
   mf_free(s->Xf); mf_free(s->uf); mf_free(s->xf); mf_free(s->fw); mf_free(s->f); mf_free(s->fn); mf_free(s->r); mf_free(s->rp);
   mf_free(s);
@@ -256,9 +266,12 @@ static double dot(const double *a, const double *b, int n) {
 
 int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *res, int *neg, char *why, size_t nwhy) {
   fe3d_mss *s = fe->mss;
-  int n = fe->n_state, rc, have_r = 0;
+  int n = fe->n_state, rc, have_r = 0, k_best = 0;
+  double best = INFINITY;
   *iters = 0;
   s->st.equilibria++;
+  mf_iqn_begin(s->iqn, s->last_ok);
+  s->last_ok = 0;
   rc = forces(fe, B, u, s->f, why, nwhy);
   if (rc) return rc;
   double omega = s->relax, floor = 1e-12 * fe->G_ref * fe->h_ref * fe->h_ref, change = INFINITY, tol = fe->opt.tol;
@@ -295,7 +308,15 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
       }
       mf_fe3d_mag_motion_rebase(s->ms, s->uf);
       if (k > s->st.max_staggered) s->st.max_staggered = k;
+      s->last_ok = 1;
       return 0;
+    }
+    if (s->iqn) {
+      if (change < MSS3_STALL * best) { best = change; k_best = k; }
+      else if (k - k_best >= MSS3_STALL_ITERS) { mf_iqn_restart(s->iqn); best = change; k_best = k; s->st.restarts++; }
+      rc = mf_iqn_step(s->iqn, s->f, s->fn, s->relax);
+      if (rc) return rc;
+      continue;
     }
     if (have_r) omega = mf_aitken(s->r, s->rp, n, omega, MSS3_OMEGA_MIN, MSS3_OMEGA_MAX);
     for (int i = 0; i < n; ++i) s->f[i] += omega * s->r[i];
@@ -313,11 +334,13 @@ void fe3d_mss_begin(mf_fe3d *fe) {
   mf_fe3d_mag_motion_rebase(s->ms, s->uf);
   memset(s->f, 0, (size_t)fe->n_state * sizeof *s->f);
   fe->f_ext = NULL;
+  mf_iqn_reset(s->iqn);
+  s->last_ok = 1;
 }
 
 void fe3d_mss_get_stats(const mf_fe3d *fe, mf_fe3d_mss_stats *out) {
   memset(out, 0, sizeof *out);
-  if (fe->mss) { *out = fe->mss->st; out->self = fe->mss->self; }
+  if (fe->mss) { *out = fe->mss->st; out->self = fe->mss->self; out->aitken = fe->mss->iqn == NULL; }
 }
 
 double *fe3d_mss_self(mf_fe3d *fe) { return fe->mss ? &fe->mss->self : NULL; }

@@ -136,9 +136,10 @@ static int fe3d_ops_summary(const void *impl, char *line, size_t n) {
     fe3d_mss_get_stats(en->fe, &ms);
     size_t l = strlen(line);
     snprintf(line + l, n > l ? n - l : 0, "; MSS: %d air elements, self-field %g, %ld staggered iterations in %d equilibria (max %d), "
-             "%d field solves on %d nodes, field %.2f s, mechanics %.2f s",
-             en->air_elements, ms.self, ms.staggered_iters, ms.equilibria, ms.max_staggered, ms.field_solves, ms.field_nodes,
-             ms.t_field, ms.t_mech);
+             "%s, %d field solves on %d nodes, field %.2f s, mechanics %.2f s",
+             en->air_elements, ms.self, ms.staggered_iters, ms.equilibria, ms.max_staggered,
+             ms.aitken ? "Aitken's relaxation" : ms.restarts ? "quasi-Newton (restarted)" : "quasi-Newton", ms.field_solves,
+             ms.field_nodes, ms.t_field, ms.t_mech);
   }
   return 0;
 }

@@ -69,6 +69,8 @@ typedef struct {
   int equilibria;        /**< equilibria attempted (field steps and retries) */
   int field_solves;
   int field_nodes;       /**< nodes of the field mesh (structure and air) */
+  int restarts;          /**< the quasi-Newton's restarts on stagnation */
+  int aitken;            /**< 1: Aitken's relaxation, 0: the quasi-Newton (mf_model_options.fe_mss_accel) */
   double self;           /**< the self-field factor */
   double t_field, t_mech;/**< s: mesh motion, magnetostatics and forces; the mechanics */
 } mf_fe3d_mss_stats;

@@ -29,3 +29,10 @@ target_link_libraries(test_cont_sweep PRIVATE magfold_lib)
 target_include_directories(test_cont_sweep PRIVATE ${CMAKE_SOURCE_DIR}/engine)
 add_test(NAME unit.cont_sweep COMMAND test_cont_sweep)
 set_tests_properties(unit.cont_sweep PROPERTIES LABELS "unit")
+
+# the staggered schemes' quasi-Newton (engine/iqn.c) on affine fixed points with known answers
+add_executable(test_iqn test_iqn.c)
+target_link_libraries(test_iqn PRIVATE magfold_lib)
+target_include_directories(test_iqn PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+add_test(NAME unit.iqn COMMAND test_iqn)
+set_tests_properties(unit.iqn PROPERTIES LABELS "unit")

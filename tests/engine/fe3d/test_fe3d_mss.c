@@ -32,8 +32,11 @@ static const double H_ = 1e-3, W_ = 2e-3, E_ = 9e5, NU_ = 0.3, M_ = 1e5;
 
 /* a clamped rod L/h long in its air box (margin one length), split: the energy model a, the
  * Maxwell-stress model b (self-field factor self) on the same structure mesh */
-static int rod_models(double LH, int layers, double self, mf_pattern **p, mf_fe3d **a, mf_fe3d **b, int *n_air) {
+static int rod_models(double LH, int layers, double self, int accel, mf_pattern **p, mf_fe3d **a, mf_fe3d **b, int *n_air) {
   double md[2] = {1, 0}, fd[2] = {0, 1};
+  mf_model_options o;
+  memset(&o, 0, sizeof o);                         /* zero: the defaults */
+  o.fe_mss_accel = accel;
   mf_mesh3d *full = NULL, *sub = NULL;
   mf_mesh3d_options mo;
   mf_mesh3d_info info;
@@ -47,7 +50,7 @@ static int rod_models(double LH, int layers, double self, mf_pattern **p, mf_fe3
   if (!rc) rc = fe3d_mss_split(full, &sub, &nf, &ef);
   if (!rc) rc = mf_fe3d_create(*p, sub, NULL, a);
   if (!rc) rc = mf_fe3d_create(*p, sub, NULL, b);
-  if (!rc) { rc = fe3d_mss_create(*b, *p, full, nf, ef, NULL); nf = ef = NULL; }
+  if (!rc) { rc = fe3d_mss_create(*b, *p, full, nf, ef, &o); nf = ef = NULL; }
   if (!rc) *fe3d_mss_self(*b) = self;
   *n_air = info.air_elements;
   free(nf);
@@ -81,7 +84,7 @@ static void run_applied(void) {
       double B[2] = {0.0, 0.02 * E_ * H_ * H_ / (12 * M_ * L * L)}, ya[2], yb[2];
       mf_pattern *p = NULL;
       mf_fe3d *a = NULL, *b = NULL;
-      int n_air = 0, rc = rod_models(LH, layers, 0.0, &p, &a, &b, &n_air);
+      int n_air = 0, rc = rod_models(LH, layers, 0.0, MF_MSS_ACCEL_IQN, &p, &a, &b, &n_air);
       if (!rc) rc = tips(a, b, B, 2, ya, yb, NULL);
       CHECK(rc == 0, "L/h %g, %d layers: %s", LH, layers, mf_error_last()->msg);
       if (!rc) {
@@ -105,12 +108,43 @@ static void run_applied(void) {
   }
 }
 
+/* the same full-stress equilibrium with Aitken's relaxation instead of the quasi-Newton: the same
+ * fixed point (both stop at a force change of 1e-4 of the forces, which the self pressures
+ * dominate: 0.33 % of the Zhao rod's tip against 1e-6, docs/mss.md), in more iterations */
+static void accelerators(double LH) {
+  double L = LH * H_, B0 = E_ * H_ * H_ / (12 * M_ * L * L), B[6] = {0, 0.3 * B0, 0.6 * B0, 0.9 * B0, 1.2 * B0, 1.5 * B0};
+  double y[2][6], ya[6];
+  long its[2] = {0, 0};
+  int accel[2] = {MF_MSS_ACCEL_IQN, MF_MSS_ACCEL_AITKEN}, rc = 0;
+  for (int m = 0; m < 2 && !rc; ++m) {
+    mf_pattern *p = NULL;
+    mf_fe3d *a = NULL, *b = NULL;
+    mf_fe3d_mss_stats st;
+    int n_air = 0;
+    rc = rod_models(LH, 1, 1.0, accel[m], &p, &a, &b, &n_air);
+    if (!rc) rc = tips(a, b, B, 6, ya, y[m], NULL);
+    CHECK(rc == 0, "full MSS, accelerator %d: %s", accel[m], mf_error_last()->msg);
+    fe3d_mss_get_stats(b, &st);
+    its[m] = st.staggered_iters;
+    mf_fe3d_destroy(&a);
+    mf_fe3d_destroy(&b);
+    mf_pattern_destroy(&p);
+  }
+  if (rc) return;
+  double d = 0.0;
+  for (int i = 1; i < 6; ++i) d = fmax(d, fabs(y[1][i] / y[0][i] - 1));
+  printf("accelerators, L/h 8 rod swept to tip / L = %.2f in 5 steps: quasi-Newton %ld staggered iterations, Aitken %ld; "
+         "tips differ by %.2e at most\n", y[0][5] / L, its[0], its[1], d);
+  CHECK(d < 5e-3, "the same equilibria: the tips differ by %.3f %% (0.5 %%)", 100 * d);
+  CHECK(its[0] < its[1], "the quasi-Newton takes fewer staggered iterations: %ld vs %ld", its[0], its[1]);
+}
+
 static void run_self(void) {
   double LH = 8, L = LH * H_, B[2] = {0.0, 0.3 * E_ * H_ * H_ / (12 * M_ * L * L)}, ya[2], y1[2], y0[2];
   mf_pattern *p = NULL;
   mf_fe3d *a = NULL, *b = NULL;
   mf_result *r = NULL;
-  int n_air = 0, rc = rod_models(LH, 1, 1.0, &p, &a, &b, &n_air);
+  int n_air = 0, rc = rod_models(LH, 1, 1.0, MF_MSS_ACCEL_IQN, &p, &a, &b, &n_air);
   if (!rc) rc = tips(a, b, B, 2, ya, y1, &r);
   CHECK(rc == 0, "full MSS: %s", mf_error_last()->msg);
   if (rc) goto done;
@@ -148,6 +182,7 @@ static void run_self(void) {
         1e3 * y0[1]);
   printf("tip: energy method %.4f mm, MSS applied only %.4f mm, MSS full %.4f mm (%.2f %% less)\n", 1e3 * ya[1], 1e3 * y0[1],
          1e3 * y1[1], 100 * (1 - y1[1] / y0[1]));
+  accelerators(LH);
 done:
   mf_result_destroy(&r);
   mf_fe3d_destroy(&a);
