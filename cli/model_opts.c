@@ -99,7 +99,7 @@ static int model_value(cli_model_args *m, int k) {
     case OPT_MSS_TOL:
       m->mss_tol = strtod(v, &end);
       if (*end || !(m->mss_tol > 0 && m->mss_tol < 1))
-        return cli_usage_error("--mss-tol %s: expected a relative force change in (0, 1)", v);
+        return cli_usage_error("--mss-tol %s: expected a relative tolerance in (0, 1)", v);
       return 0;
     case OPT_ARC_STEP:
       m->arc_step = strtod(v, &end);

@@ -262,6 +262,11 @@ double *fe3d_mss_self(mf_fe3d *fe);
  *  error code; *neg the negative pivots of the last unshifted tangent (-1: none or broke down). */
 int fe3d_newton(mf_fe3d *fe, double B, double *u, int *iters, double *res, int *neg, char *why, size_t nwhy);
 
+/** The largest displacement (m) the free DoFs would take under the extra load f [n_state] (N) with
+ *  the last factorization of the tangent (after fe3d_newton: its last iterate's), K du = f (mixed:
+ *  the pressures' rows zero); fe->du is the workspace. *out: that maximum over the displacement
+ *  components. The staggered scheme's measure of a change of the held forces. */
+int fe3d_load_response(mf_fe3d *fe, const double *f, double *out);
 /** Newton's convergence measure (fe3d_solve.c): max over free DoFs of |R_i| over the largest sum
  *  of the elements' |contributions| to a free DoF plus 1e-5 G h^2. */
 double fe3d_scaled_residual(const mf_fe3d *fe, const double *R, const double *Rabs);

@@ -6,8 +6,11 @@
  * couple off. Staggered as the 2D method (engine/fe/fe_mss.c): the mechanics' equilibrium under
  * fixed forces, the field and the forces of that state, again, the next forces from the
  * least-squares quasi-Newton of the fixed point (engine/iqn.c; its secants of the last equilibria
- * kept, restarted when the change stalls; Aitken's factor on request), until they change by less
- * than a tolerance. Magnetization per current volume F M / J
+ * kept, restarted when the change stalls; Aitken's factor on request), until the forces' change
+ * would move the structure by less than a tolerance of its largest displacement (K^-1 df: the
+ * nodal force vector itself carries a part that depends on the air motion's base, the air
+ * elements' share of the magnet's surface traction handed back by the adjoint, O(1) in the vector
+ * and small in the response; docs/mss.md). Magnetization per current volume F M / J
  * (the energy method's moment F M dV0 over J dV0; R M / J with follow).
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "fe3d_internal.h"
@@ -26,6 +29,7 @@
 #define MSS3_INNER_MAX 1e-5   /* and at most this (the first step: the change unknown) */
 #define MSS3_IQN_COLS 40      /* the quasi-Newton's secant columns */
 #define MSS3_IQN_REUSE 4      /* of the last equilibria */
+#define MSS3_U_FLOOR 1e-6    /* the displacement scale's floor: this times the thinnest layer */
 #define MSS3_STALL 0.5        /* the secants restart when the change has not halved */
 #define MSS3_STALL_ITERS 4    /* in this many iterations */
 
@@ -256,6 +260,13 @@ int fe3d_mss_forces(mf_fe3d *fe, double B, const double *u, double *f) {
   return rc;
 }
 
+/* the largest displacement component of the free DoFs */
+static double max_abs(const double *u, const mf_fe3d *fe) {
+  double m = 0.0;
+  for (int k = 0; k < fe->n_free; ++k) m = fmax(m, fabs(u[fe->fdof[k]]));
+  return m;
+}
+
 static double dot(const double *a, const double *b, int n) {
   double d = 0.0;
   for (int i = 0; i < n; ++i) d += a[i] * b[i];
@@ -274,7 +285,7 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
   s->last_ok = 0;
   rc = forces(fe, B, u, s->f, why, nwhy);
   if (rc) return rc;
-  double omega = s->relax, floor = 1e-12 * fe->G_ref * fe->h_ref * fe->h_ref, change = INFINITY, tol = fe->opt.tol;
+  double omega = s->relax, floor = 1e-12 * fe->G_ref * fe->h_ref * fe->h_ref, change = INFINITY, move = INFINITY, tol = fe->opt.tol;
   for (int k = 1; k <= s->maxit; ++k) {
     int it = 0;
     fe->f_ext = s->f;
@@ -293,7 +304,10 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
     for (int i = 0; i < n; ++i) s->r[i] = s->fn[i] - s->f[i];
     double nr = sqrt(dot(s->r, s->r, n)), nf = sqrt(dot(s->fn, s->fn, n));
     change = nr / (nf + floor);
-    if (nr <= s->tol * (nf + floor)) {
+    rc = fe3d_load_response(fe, s->r, &move);                 /* how far the change would move the structure */
+    if (rc) return rc;
+    move /= max_abs(u, fe) + MSS3_U_FLOOR * fe->h_ref;
+    if (move <= s->tol) {
       /* converged: u (solved to the model's tolerance under them, if it was not yet) is the
        * equilibrium under forces within tol of its own; keep them (the row's reactions hold them)
        * and make this air mesh the base of the next motion */
@@ -312,8 +326,8 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
       return 0;
     }
     if (s->iqn) {
-      if (change < MSS3_STALL * best) { best = change; k_best = k; }
-      else if (k - k_best >= MSS3_STALL_ITERS) { mf_iqn_restart(s->iqn); best = change; k_best = k; s->st.restarts++; }
+      if (move < MSS3_STALL * best) { best = move; k_best = k; }
+      else if (k - k_best >= MSS3_STALL_ITERS) { mf_iqn_restart(s->iqn); best = move; k_best = k; s->st.restarts++; }
       rc = mf_iqn_step(s->iqn, s->f, s->fn, s->relax);
       if (rc) return rc;
       continue;
@@ -323,8 +337,8 @@ int fe3d_mss_equilibrate(mf_fe3d *fe, double B, double *u, int *iters, double *r
     memcpy(s->rp, s->r, (size_t)n * sizeof *s->r);
     have_r = 1;
   }
-  snprintf(why, nwhy, "the staggered field-mechanics iteration did not converge in %d iterations (force change %.2e > %.1e)",
-           s->maxit, change, s->tol);
+  snprintf(why, nwhy, "the staggered field-mechanics iteration did not converge in %d iterations (the forces' change would "
+           "move the structure by %.2e of its largest displacement > %.1e; force change %.2e)", s->maxit, move, s->tol, change);
   return MF_NOT_CONVERGED;
 }
 

@@ -95,6 +95,16 @@ static int newton_direction(mf_fe3d *fe) {
   return rc;
 }
 
+int fe3d_load_response(mf_fe3d *fe, const double *f, double *out) {
+  for (int k = 0; k < fe->n_free; ++k) fe->du[k] = f[fe->fdof[k]];
+  for (int k = fe->n_free; k < fe->n_sys; ++k) fe->du[k] = 0.0;
+  MF_CALL(mf_sparse_solve(fe->K, 1, fe->du, fe->n_sys));
+  double m = 0.0;
+  for (int k = 0; k < fe->n_free; ++k) m = fmax(m, fabs(fe->du[k]));  /* the free DoFs are displacements */
+  *out = m;
+  return 0;
+}
+
 /* The line search along du from u (energy fe->E, residual fe->R; Eref and res the reference energy
  * and scaled residual, FE3D_NONMONO): the first of 1, 1/2, 1/4, ... whose trial does not invert an
  * element and either has an energy sufficiently below Eref (Armijo: Eref + c a R.du) or a scaled

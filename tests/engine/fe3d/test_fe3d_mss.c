@@ -108,9 +108,9 @@ static void run_applied(void) {
   }
 }
 
-/* the same full-stress equilibrium with Aitken's relaxation instead of the quasi-Newton: the same
- * fixed point (both stop at a force change of 1e-4 of the forces, which the self pressures
- * dominate: 0.33 % of the Zhao rod's tip against 1e-6, docs/mss.md), in more iterations */
+/* the full-stress sweep with Aitken's relaxation instead of the quasi-Newton: the same equilibria
+ * (both stop when the forces' last change would move the structure by 1e-4 of its largest
+ * displacement: the tips agree to a few times that; asserted 0.5 %), in more iterations */
 static void accelerators(double LH) {
   double L = LH * H_, B0 = E_ * H_ * H_ / (12 * M_ * L * L), B[6] = {0, 0.3 * B0, 0.6 * B0, 0.9 * B0, 1.2 * B0, 1.5 * B0};
   double y[2][6], ya[6];
