@@ -8,6 +8,11 @@
  *                                        (SIZE: element size / h; default the mesher's --layers 1)
  *        bench_fe3d scale [SIZE ...]     one Newton iteration on the rod meshed at SIZE (element size / h;
  *                                        default 0.39 0.245 0.18: about 50k, 200k, 500k DoFs)
+ *        bench_fe3d mss [LAYERS] [ROWS]  the Maxwell-stress method in 3D on patterns/zhao2019-rod.xml at the
+ *                                        first ROWS fields of docs/data/zhao2019_perpendicular.csv (default
+ *                                        10: all 13 fail past 22 mT), LAYERS elements through the
+ *                                        thickness (default 1), self-field 1 and 0: tips, rms vs the
+ *                                        experiment, DoFs, staggered iterations, field and mechanics times
  *        bench_fe3d export DIR           the rod for bench/fenics/fe3d_problem.py: DIR/rod3d.problem (corner
  *                                        mesh, material, fields, tolerance scale per row) and DIR/rod3d.magfold
  * SPDX-License-Identifier: GPL-3.0-or-later */
@@ -21,6 +26,8 @@
 
 #include "build_pattern.h"
 #include "fe3d/fe3d_internal.h"
+#include "mf_engine.h"
+#include "mf_io.h"
 #include "mf_mesh3d.h"
 
 static double cpu_now(void) {
@@ -340,6 +347,77 @@ done:
   return rc;
 }
 
+/* ---------------------------------------------------------------- the 3D Maxwell stress on the Zhao rod */
+
+/* one sweep at the recording's first n fields with self-field factor self: tips (mm) into y, the
+ * weighted rms, the summary line */
+static int mss_sweep(const mf_table *rec, int n, int layers, double self, double *y, double *rms) {
+  char path[4096], line[1024];
+  mf_pattern *p = NULL;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  double B[64];
+  int cB = mf_table_col(rec, "B_mT"), cy = mf_table_col(rec, "tip_y_mm"), cs = mf_table_col(rec, "tip_y_mm_sd");
+  snprintf(path, sizeof path, "%s/patterns/zhao2019-rod.xml", MF_SOURCE_DIR);
+  int rc = mf_pattern_read(path, &p);
+  if (!rc && self != 1.0) {
+    mf_effect ef;
+    memset(&ef, 0, sizeof ef);
+    snprintf(ef.name, sizeof ef.name, "self-field");
+    ef.n_params = 1;
+    ef.params[0] = self;
+    rc = mf_pattern_add_effect(p, &ef);
+  }
+  for (int i = 0; i < n; ++i) B[i] = 1e-3 * mf_table_get(rec, i, cB);
+  mf_model_options o;
+  mf_model_options_default(&o);
+  o.engine = MF_ENGINE_FE;
+  o.dim = 3;
+  o.fe_method = MF_FE_MSS;
+  o.fe_layers = layers;
+  double t0 = mf_clock_seconds(), c0 = cpu_now();
+  if (!rc) rc = mf_model_create(p, &o, &m);
+  if (!rc) rc = mf_model_solve(m, B, n, NULL, NULL, &r);
+  double wall = mf_clock_seconds() - t0, cpu = cpu_now() - c0;
+  if (!rc) {
+    double s2 = 0.0;
+    for (int i = 0; i < n; ++i) {
+      y[i] = 1e3 * r->tip[2 * i + 1];
+      double d = (y[i] - mf_table_get(rec, i, cy)) / mf_table_get(rec, i, cs);
+      s2 += d * d;
+    }
+    *rms = sqrt(s2 / n);
+    if (mf_model_summary(m, line, sizeof line) == 0) printf("self-field %g: %s\n", self, line);
+    printf("self-field %g: %d fields in %.1f s wall, %.1f s CPU, peak RSS %.0f MB\n", self, n, wall, cpu, (double)peak_kb() / 1024.0);
+  }
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  mf_pattern_destroy(&p);
+  return rc;
+}
+
+static int run_mss(int layers, int n) {
+  char path[4096];
+  mf_table *rec = NULL;
+  double y1[64], y0[64], rms1 = NAN, rms0 = NAN;
+  snprintf(path, sizeof path, "%s/docs/data/zhao2019_perpendicular.csv", MF_SOURCE_DIR);
+  int rc = mf_recording_read(path, &rec);
+  if (rc) return rc;
+  if (n <= 0 || n > rec->n_rows) n = rec->n_rows;
+  printf("Zhao 2019 rod, 3D Maxwell stress, %d element(s) through the thickness, the recording's first %d fields\n", layers, n);
+  rc = mss_sweep(rec, n, layers, 1.0, y1, &rms1);
+  if (!rc) rc = mss_sweep(rec, n, layers, 0.0, y0, &rms0);
+  if (!rc) {
+    int cB = mf_table_col(rec, "B_mT"), cy = mf_table_col(rec, "tip_y_mm");
+    printf("  B (mT)   recorded   MSS full   MSS s = 0   (tip y, mm)\n");
+    for (int i = 0; i < n; ++i)
+      printf("  %7.3f  %8.3f  %9.3f  %10.3f\n", mf_table_get(rec, i, cB), mf_table_get(rec, i, cy), y1[i], y0[i]);
+    printf("weighted rms vs the experiment: full %.3f, s = 0 %.3f\n", rms1, rms0);
+  }
+  mf_table_destroy(&rec);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   const char *mode = argc > 1 ? argv[1] : "rod";
   int rc;
@@ -348,8 +426,9 @@ int main(int argc, char **argv) {
   else if (!strcmp(mode, "factor")) rc = run_factor(argc > 2 ? atof(argv[2]) : 0.0);
   else if (!strcmp(mode, "scale")) rc = run_scale(argc - 2, argv + 2);
   else if (!strcmp(mode, "export") && argc > 2) rc = run_export(argv[2]);
+  else if (!strcmp(mode, "mss")) rc = run_mss(argc > 2 ? atoi(argv[2]) : 1, argc > 3 ? atoi(argv[3]) : 10);
   else {
-    fprintf(stderr, "usage: bench_fe3d rod | element | factor [SIZE] | scale [SIZE ...] | export DIR\n");
+    fprintf(stderr, "usage: bench_fe3d rod | element | factor [SIZE] | scale [SIZE ...] | mss [LAYERS] [ROWS] | export DIR\n");
     return 2;
   }
   if (rc) fprintf(stderr, "bench_fe3d: error %d: %s\n", rc, mf_error_last()->msg);

@@ -79,10 +79,11 @@ static int parse_rec_args(const char *verb, int argc, char **argv, int need_rec,
   return 0;
 }
 
-/* "mek", "fe plane-strain", "fe plane-stress mss", ... */
+/* "MEK", "FE plane-strain", "FE plane-stress, Maxwell stress", "FE 3D", ... */
 static const char *engine_name(const rec_args *a, const mf_pattern *p) {
   const cli_model_args *m = &a->model;
   if (!m->fe) return p && mf_pattern_sheet(p) ? "sheet" : "MEK";
+  if (m->dim == 3) return m->mss ? "FE 3D, Maxwell stress" : "FE 3D";
   if (m->mss) return m->plane_stress ? "FE plane-stress, Maxwell stress" : "FE plane-strain, Maxwell stress";
   return m->plane_stress ? "FE plane-stress" : "FE plane-strain";
 }
@@ -433,9 +434,12 @@ int cmd_diagnose(int argc, char **argv) {
          "the noise is %.3g %s (%s).\n", d->baseline_param, d->baseline_value, d->baseline_sigma, d->baseline_rms,
          d->rms_units, d->noise, d->rms_units,
          d->noise_estimated ? "estimated from the data" : strcmp(d->rms_units, "sd") == 0 ? "residuals weighted by the _sd columns" : "from the _sd columns or --noise");
-  if (isfinite(d->discretisation_error))
+  if (isfinite(d->discretisation_error) && d->fine_dof_density > 0)
     printf("Discretisation error of the baseline (the same fit on a mesh 2x finer, %.3g nodes/mm^2%s): rms %.3g %s.\n",
            d->fine_dof_density, d->fine_layers > 0 ? ", twice the layers" : "", d->discretisation_error, d->rms_units);
+  else if (isfinite(d->discretisation_error))                     /* 3D: half the element size */
+    printf("Discretisation error of the baseline (the same fit with half the element size%s): rms %.3g %s.\n",
+           d->fine_layers > 0 ? ", twice the layers" : "", d->discretisation_error, d->rms_units);
   if (d->baseline_rms > 1.5 * d->noise)
     printf("The mismatch: %s, between %.4g and %.4g mT.\n", d->where, d->field_range[0], d->field_range[1]);
   else

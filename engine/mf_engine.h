@@ -81,6 +81,8 @@ void mf_model_options_default(mf_model_options *o);
 
 /** The FE Maxwell-stress default mesh: P2 elements through the thinnest part (docs/mss.md). */
 #define MF_FE_MSS_LAYERS 4
+/** The 3D FE engine's default elements through the thinnest layer (mf_model_options.fe_layers 0). */
+#define MF_FE3D_LAYERS 2
 
 /** Progress callback: done of total field steps; return non-zero to stop. */
 typedef int (*mf_progress_fn)(void *ctx, int done, int total);

@@ -59,7 +59,7 @@ static int fe3d_ops_create(const mf_model *m, void **impl) {
   mf_fe3d_options fo;
   MF_MALLOC_GOTO(en, 1, fe3d_engine);
   mf_mesh3d_options_default(&mo);
-  if (m->opt.fe_layers > 0) mo.layers = m->opt.fe_layers;
+  mo.layers = m->opt.fe_layers > 0 ? m->opt.fe_layers : MF_FE3D_LAYERS;
   if (m->opt.fe3d_size > 0) mo.h = m->opt.fe3d_size;
   int mss = m->opt.fe_method == MF_FE_MSS;
   if (mss) mo.air = m->opt.fe_air_box[0] > 1 ? 0.5 * (m->opt.fe_air_box[0] - 1.0) : FE3D_MSS_AIR;   /* box length / L */
