@@ -100,7 +100,8 @@ foreach(g mesh empty sphere exterior box ellipsoid cube torque motion extend all
 endforeach()
 
 # the Maxwell-stress method in 3D (engine/fe3d/fe3d_mss.c): self-field 0 against the energy method (the
-# difference Timoshenko's shear deflection, as (h/L)^2), the self-field's forces internal
+# difference Timoshenko's shear deflection, as (h/L)^2), the self-field's forces internal, the two
+# accelerators' equilibria; the air motion's base and the equilibrium on two meshes (slow: 15 s)
 add_executable(test_fe3d_mss test_fe3d_mss.c)
 target_link_libraries(test_fe3d_mss PRIVATE magfold_lib)
 target_include_directories(test_fe3d_mss PRIVATE ${CMAKE_SOURCE_DIR}/engine)
@@ -109,6 +110,8 @@ foreach(g applied self)
   add_test(NAME fe3d.mss_${g} COMMAND test_fe3d_mss ${g})
   set_tests_properties(fe3d.mss_${g} PROPERTIES LABELS "validation;fe;mss" TIMEOUT 300)
 endforeach()
+add_test(NAME fe3d.mss_rebase COMMAND test_fe3d_mss rebase)
+set_tests_properties(fe3d.mss_rebase PROPERTIES LABELS "validation;fe;mss;slow" TIMEOUT 300)
 # the command line: simulate --dim 3 --method mss runs and says what it did
 add_test(NAME fe3d.mss_cli COMMAND magfold simulate ${CMAKE_CURRENT_SOURCE_DIR}/rod-mss.xml --engine fe --dim 3 --layers 1
          --method mss --air-box 3 -q)

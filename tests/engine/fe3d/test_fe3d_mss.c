@@ -139,6 +139,69 @@ static void accelerators(double LH) {
   CHECK(its[0] < its[1], "the quasi-Newton takes fewer staggered iterations: %ld vs %ld", its[0], its[1]);
 }
 
+/* The air motion's base and the equilibrium. At one bent state the forces with the air's motion
+ * based on that state and on the undeformed mesh differ (the air elements' share of the magnet's
+ * surface traction, handed back by the base-dependent adjoint), by about the same fraction of |f|
+ * on both meshes: the nodal force vector is no measure of convergence (the stop test is the
+ * response). The equilibrium re-found from the other base moves by a discretisation error that
+ * falls with the mesh: 4.8e-3 of the largest displacement with one layer, 7.9e-4 with two
+ * (measured; O(h^2) expected of quadratic elements, asserted a fall by 4 at least). Fills the
+ * nodal difference d and the move du / |u|. */
+static int rebase_move(double LH, int layers, double *d, double *move) {
+  double L = LH * H_, B0 = E_ * H_ * H_ / (12 * M_ * L * L), B[6] = {0, 0.3 * B0, 0.6 * B0, 0.9 * B0, 1.2 * B0, 1.5 * B0};
+  mf_pattern *p = NULL;
+  mf_fe3d *a = NULL, *b = NULL;
+  mf_result *r = NULL;
+  double *u = NULL, *f1 = NULL, *f2 = NULL;
+  int n_air = 0, rc = rod_models(LH, layers, 1.0, MF_MSS_ACCEL_IQN, &p, &a, &b, &n_air);
+  if (!rc) rc = mf_fe3d_solve(b, B, 6, NULL, NULL, &r);
+  if (rc) goto done;
+  int n = b->n_state, its = 0, neg = 0;
+  double res = 0.0, t = 0.0, du = 0.0, um = 0.0;
+  char why[512] = "";
+  u = calloc((size_t)n, sizeof *u);
+  f1 = calloc((size_t)n, sizeof *f1);
+  f2 = calloc((size_t)n, sizeof *f2);
+  memcpy(u, r->state + 5 * (size_t)n, (size_t)n * sizeof *u);
+  rc = fe3d_mss_forces(b, B[5], u, f1);
+  fe3d_mss_begin(b);                                /* the air's motion from the undeformed mesh */
+  if (!rc) rc = fe3d_mss_forces(b, B[5], u, f2);
+  if (!rc) rc = fe3d_mss_equilibrate(b, B[5], u, &its, &res, &neg, why, sizeof why);
+  if (rc) goto done;
+  *d = 0.0;
+  for (int i = 0; i < n; ++i) { *d += (f1[i] - f2[i]) * (f1[i] - f2[i]); t += f1[i] * f1[i]; }
+  *d = sqrt(*d / t);
+  for (int k = 0; k < b->n_free; ++k) {
+    int i = b->fdof[k];
+    du = fmax(du, fabs(u[i] - r->state[5 * (size_t)n + i]));
+    um = fmax(um, fabs(u[i]));
+  }
+  *move = du / um;
+  printf("%d layer(s), tip / L = %.2f: the forces at one state from two air-motion bases differ by %.2e of |f|; the "
+         "equilibrium re-found from the undeformed base moved by %.2e of the largest displacement\n", layers,
+         r->tip[2 * 5 + 1] / L, *d, *move);
+done:
+  free(u);
+  free(f1);
+  free(f2);
+  mf_result_destroy(&r);
+  mf_fe3d_destroy(&a);
+  mf_fe3d_destroy(&b);
+  mf_pattern_destroy(&p);
+  return rc;
+}
+
+static void rebase_invariance(double LH) {
+  double d[2] = {NAN, NAN}, mv[2] = {NAN, NAN};
+  int rc = rebase_move(LH, 1, &d[0], &mv[0]);
+  if (!rc) rc = rebase_move(LH, 2, &d[1], &mv[1]);
+  CHECK(rc == 0, "rebase: %s", mf_error_last()->msg);
+  if (rc) return;
+  CHECK(d[0] > 1e-3 && d[1] > 1e-3 && fabs(d[1] / d[0] - 1) < 0.5, "the nodal forces' base dependence does not fall with the "
+        "mesh: %.2e, %.2e (measured 5.1e-3, 5.4e-3)", d[0], d[1]);
+  CHECK(mv[0] / mv[1] > 4.0, "the equilibrium's does: %.2e -> %.2e, a factor %.1f (O(h^2): 4)", mv[0], mv[1], mv[0] / mv[1]);
+}
+
 static void run_self(void) {
   double LH = 8, L = LH * H_, B[2] = {0.0, 0.3 * E_ * H_ * H_ / (12 * M_ * L * L)}, ya[2], y1[2], y0[2];
   mf_pattern *p = NULL;
@@ -194,6 +257,7 @@ int main(int argc, char **argv) {
   const char *what = argc > 1 ? argv[1] : "applied";
   if (strcmp(what, "applied") == 0) run_applied();
   else if (strcmp(what, "self") == 0) run_self();
+  else if (strcmp(what, "rebase") == 0) rebase_invariance(8);
   else CHECK(0, "unknown test %s", what);
   return TEST_DONE();
 }
