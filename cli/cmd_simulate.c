@@ -21,6 +21,7 @@ typedef struct {
   const char *plot_folds;                                    /* fold angles vs field (sheets: --plot is the sheet) */
   const char *html;                                          /* the interactive 3D viewer of every step */
   const char *verb;                                          /* "demo" for the demo (NULL: simulate) */
+  int mesh_error;                                            /* FE: the sweep again on a mesh 2x finer */
 } sim_args;
 
 /* The --vtu directory as one set: written into a new directory that then replaces dir whole,
@@ -72,6 +73,7 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     else if (strcmp(s, "--plot-folds") == 0) dst = &a->plot_folds;
     else if (strcmp(s, "--html") == 0) dst = &a->html;
     else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) { a->quiet = 1; continue; }
+    else if (strcmp(s, "--mesh-error") == 0) { a->mesh_error = 1; continue; }
     else if (s[0] == '-' && s[1]) return cli_usage_error("simulate: unknown option %s", s);
     else if (!a->pattern) { a->pattern = s; continue; }
     else return cli_usage_error("simulate: unexpected argument \"%s\"", s);
@@ -79,7 +81,12 @@ static int parse_sim_args(int argc, char **argv, sim_args *a) {
     *dst = argv[++i];
   }
   if (!a->pattern) return cli_usage_error("simulate needs a PATTERN file");
-  return cli_model_check(&a->model);
+  int rc = cli_model_check(&a->model);
+  if (rc) return rc;
+  if (a->mesh_error && !a->model.fe) return cli_usage_error("--mesh-error needs --engine fe (a mesh to refine)");
+  if (a->mesh_error && a->model.arc_length)
+    return cli_usage_error("--mesh-error and --arc-length: the two meshes' paths have no common rows to compare");
+  return 0;
 }
 
 /* arc-length path: the limit points (field, crease angles), bifurcation hints and the path's end */
@@ -343,6 +350,71 @@ static int sim_write(sim_run *s) {
   return 0;
 }
 
+/* the largest differences of the observables between two sweeps at the same fields (rows of r0) */
+typedef struct {
+  double tip, tip_B, tip_max, angle, fold, fold_B;   /* m, T, m, rad, rad, T */
+  int fold_crease;
+} mesh_diff;
+
+static void sweep_difference(const mf_result *r0, const mf_result *r1, mesh_diff *d) {
+  memset(d, 0, sizeof *d);
+  int n = r0->n_rows < r1->n_rows ? r0->n_rows : r1->n_rows, nc = r0->n_creases == r1->n_creases ? r0->n_creases : 0;
+  for (int i = 0; i < n; ++i) {
+    double dt = hypot(r1->tip[2 * i] - r0->tip[2 * i], r1->tip[2 * i + 1] - r0->tip[2 * i + 1]);
+    d->tip_max = fmax(d->tip_max, hypot(r0->tip[2 * i], r0->tip[2 * i + 1]));
+    if (dt > d->tip) { d->tip = dt; d->tip_B = r0->B[i]; }
+    d->angle = fmax(d->angle, fabs(r1->tip_angle[i] - r0->tip_angle[i]));
+    for (int c = 0; c < nc; ++c) {
+      double df = fabs(r1->fold[(size_t)nc * i + c] - r0->fold[(size_t)nc * i + c]);
+      if (df > d->fold) { d->fold = df; d->fold_B = r0->B[i]; d->fold_crease = c + 1; }
+    }
+  }
+}
+
+/* --mesh-error: the converged fields once more on a mesh 2x finer in each direction
+ * (mf_model_options_finer), the largest differences of the observables printed as the estimate of
+ * the discretisation error (of the coarser mesh's; the finer one's is about a quarter of it at
+ * second order). A failure of the finer sweep is a solver failure (exit 3), the outputs kept. */
+static int sim_mesh_error(sim_run *s) {
+  const sim_args *a = s->a;
+  if (!a->mesh_error || !s->r || s->r->n_rows == 0) return 0;
+  int err = 0, layers = 0;
+  double density = 0.0;
+  mf_model_options opt, fine;
+  mf_model *m = NULL;
+  mf_result *r = NULL;
+  char mesh[128];
+  cli_model_options(&a->model, &opt);
+  if (!mf_model_options_finer(s->p, &opt, &fine, &density, &layers)) {
+    if (s->print) printf("mesh error: not estimated (no finer mesh is defined for this model)\n");
+    return 0;
+  }
+  if (density > 0) snprintf(mesh, sizeof mesh, "%.3g nodes/mm^2%s", density, layers > 0 ? ", twice the layers" : "");
+  else snprintf(mesh, sizeof mesh, "half the element size%s", layers > 0 ? ", twice the layers" : "");
+  MF_CALL_GOTO(mf_model_create(s->p, &fine, &m));
+  cli_progress pg;
+  cli_progress_begin(&pg, "field (finer mesh)", a->quiet);
+  int rc = mf_model_solve(m, s->r->B, s->r->n_rows, pg.on ? cli_progress_update : NULL, &pg, &r);
+  cli_progress_end(&pg);
+  if (rc) {
+    MF_CHECK_GOTO(rc != MF_ERR_MEMORY, MF_ERR_MEMORY, "--mesh-error: %s", mf_error_last()->msg);
+    MF_FAIL_GOTO(MF_ERR_SOLVER, "--mesh-error: the sweep on the finer mesh (%s) failed: %s", mesh, mf_error_last()->msg);
+  }
+  mesh_diff d;
+  sweep_difference(s->r, r, &d);
+  if (s->print) {
+    printf("Discretisation error estimate (the sweep again on a mesh 2x finer, %s): tip up to %.3g mm (%.2g %% of its "
+           "distance from the start) at %.4g mT, tip angle up to %.3g deg", mesh, 1e3 * d.tip,
+           d.tip_max > 0 ? 100 * d.tip / d.tip_max : 0.0, 1e3 * d.tip_B, d.angle * 180 / MF_PI);
+    if (d.fold_crease > 0) printf(", folds up to %.3g deg (crease %d at %.4g mT)", d.fold * 180 / MF_PI, d.fold_crease, 1e3 * d.fold_B);
+    printf("\n");
+  }
+done:
+  mf_result_destroy(&r);
+  mf_model_destroy(&m);
+  return err;
+}
+
 /* A sheet drawn through its vertices at the --at fields into each of paths [2] given (the
  * bar-and-hinge state is the vertices; the 3D FE's are its vertices' nodes). */
 static int sheet_pictures(const sim_run *s, const char *const paths[2], int solid) {
@@ -558,6 +630,7 @@ static int run_simulation(const sim_args *a, int print) {
   MF_CALL_GOTO(sim_solve(&s));
   MF_CALL_GOTO(sim_write(&s));
   MF_CALL_GOTO(sim_plots(&s));
+  MF_CALL_GOTO(sim_mesh_error(&s));
   err = sim_partial(&s);
 done:
   return sim_done(&s, err);

@@ -95,6 +95,9 @@ static const char usage_simulate[] =
     "      element size MM, by default the thinnest layer / N (N = 2); docs/fe3d.md\n"
     "      --dim 3 --method mss [--air-box RX] [--mss-tol T]   strips: the Maxwell-stress method in an air\n"
     "      box RX strip lengths long (default 5: two lengths of air on every side); docs/mss.md\n"
+    "  FE: --mesh-error           the sweep again on a mesh 2x finer (2D 4x the density and twice the\n"
+    "      layers, 3D half the element size): the largest tip and fold differences, an estimate of the\n"
+    "      discretisation error (of the coarser mesh's)\n"
     "  strips and sheets: --arc-length [--arc-step S] [--arc-max-steps N]   through limit points\n"
     "  sheets: --no-contact       faces may pass through each other (default: contact at the thickness)\n"
     "  -q, --quiet                no progress on stderr\n";

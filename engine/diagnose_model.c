@@ -625,31 +625,8 @@ static int model_form_check(mf_diagnosis *d, const mf_model_options *mo, const m
   return 0;
 }
 
-/* The finer mesh's options of the discretisation-error estimate: 2x finer in each direction (4x
- * the nodes per mm^2, twice the layers of an MSS mesh); in 3D half the element size (twice the
- * layers). 0 when there is none (not FE, a given mesh, no density known). */
-static int fine_options(const mf_model_options *mo, const mf_pattern *pb, mf_model_options *fo, mf_diagnosis *d) {
-  if (!mo || mo->engine != MF_ENGINE_FE || mo->fe_mesh) return 0;
-  *fo = *mo;
-  if (mo->dim == 3) {
-    if (mo->fe3d_size > 0) fo->fe3d_size = 0.5 * mo->fe3d_size;
-    else d->fine_layers = fo->fe_layers = 2 * (mo->fe_layers > 0 ? mo->fe_layers : MF_FE3D_LAYERS);
-    return 1;
-  }
-  double base = mo->fe_dof_density;
-  if (!(base > 0)) mf_mesh_defaults(pb, 0, &base, NULL);
-  if (!(base > 0)) return 0;
-  fo->fe_dof_density = 4.0 * base;
-  d->fine_dof_density = fo->fe_dof_density;
-  /* an MSS mesh in layers through the thinnest part (the default, or asked for): twice the layers */
-  int layers = mo->fe_layers > 0 ? mo->fe_layers : mo->fe_layers == 0 && !(mo->fe_dof_density > 0) ? MF_FE_MSS_LAYERS : 0;
-  d->fine_layers = mo->fe_method == MF_FE_MSS && layers > 0 ? 2 * layers : 0;
-  if (d->fine_layers > 0) fo->fe_layers = d->fine_layers;
-  return 1;
-}
-
 /* The discretisation error of an FE baseline: the fitted baseline once more on the finer mesh of
- * fine_options, the rms difference of the two predictions in the residuals' units. One forward
+ * mf_model_options_finer, the rms difference of the two predictions in the residuals' units. One forward
  * solve; NaN when that mesh cannot be made or solved. */
 static int mesh_guard(mf_diagnosis *d, const mf_pattern *pb, const mf_model_options *mo, const mf_table *rec) {
   int err = 0, n0 = 0, n1 = 0, *c0 = NULL, *w0 = NULL, *c1 = NULL, *w1 = NULL;
@@ -660,7 +637,7 @@ static int mesh_guard(mf_diagnosis *d, const mf_pattern *pb, const mf_model_opti
   d->discretisation_error = NAN;
   d->fine_dof_density = 0.0;
   d->fine_layers = 0;
-  if (!fine_options(mo, pb, &fo, d)) return 0;
+  if (!mf_model_options_finer(pb, mo, &fo, &d->fine_dof_density, &d->fine_layers)) return 0;
   if (mf_model_create(pb, &fo, &m) != 0 || mf_model_set_param(m, d->baseline_param, d->baseline_value) != 0 ||
       mf_model_predict(m, rec, &fine) != 0) {
     if (mf_error_last()->code == MF_ERR_MEMORY) err = MF_ERR_MEMORY;

@@ -78,6 +78,13 @@ enum { MF_FE_ZEEMAN = 0, MF_FE_MSS = 1 };
 enum { MF_MSS_ACCEL_IQN = 0, MF_MSS_ACCEL_AITKEN = 1 };
 
 void mf_model_options_default(mf_model_options *o);
+/** The options of the same FE model on a mesh 2x finer in each direction, for discretisation-error
+ *  estimates (simulate --mesh-error, diagnose's mesh guard): 2D 4x the nodes per mm^2 (of o's
+ *  density or the pattern's default) and twice the layers of an MSS mesh; 3D half the element
+ *  size (twice the layers). *density (nodes/mm^2, 2D) and *layers: what was set, 0 otherwise.
+ *  1 when such a mesh is defined, 0 when not (not FE, a mesh given, no density known). */
+int mf_model_options_finer(const mf_pattern *p, const mf_model_options *o, mf_model_options *fine, double *density,
+                           int *layers);
 
 /** The FE Maxwell-stress default mesh: P2 elements through the thinnest part (docs/mss.md). */
 #define MF_FE_MSS_LAYERS 4

@@ -4,6 +4,7 @@
  * so an engine only builds, solves and stores.
  * SPDX-License-Identifier: GPL-3.0-or-later */
 #include "mf_engine_impl.h"
+#include "mf_mesh.h"
 #include "mf_sheet.h"
 
 #include <math.h>
@@ -19,6 +20,27 @@ void mf_model_options_default(mf_model_options *o) {
   o->max_cutbacks = 16;
   o->max_step_rad = 0.2;
   o->min_eig = 1;
+}
+
+int mf_model_options_finer(const mf_pattern *p, const mf_model_options *o, mf_model_options *fine, double *density,
+                           int *layers) {
+  *density = 0.0;
+  *layers = 0;
+  if (!o || o->engine != MF_ENGINE_FE || o->fe_mesh) return 0;
+  *fine = *o;
+  if (o->dim == 3) {                        /* the solid: half the element size, or twice the layers */
+    if (o->fe3d_size > 0) fine->fe3d_size = 0.5 * o->fe3d_size;
+    else *layers = fine->fe_layers = 2 * (o->fe_layers > 0 ? o->fe_layers : MF_FE3D_LAYERS);
+    return 1;
+  }
+  double base = o->fe_dof_density;
+  if (!(base > 0)) mf_mesh_defaults(p, 0, &base, NULL);
+  if (!(base > 0)) return 0;
+  *density = fine->fe_dof_density = 4.0 * base;
+  /* an MSS mesh in layers through the thinnest part (the default, or asked for): twice the layers */
+  int l = o->fe_layers > 0 ? o->fe_layers : o->fe_layers == 0 && !(o->fe_dof_density > 0) ? MF_FE_MSS_LAYERS : 0;
+  if (o->fe_method == MF_FE_MSS && l > 0) *layers = fine->fe_layers = 2 * l;
+  return 1;
 }
 
 /* ---------------------------------------------------------------- the registry */

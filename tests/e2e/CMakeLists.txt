@@ -26,3 +26,7 @@ set_tests_properties(e2e.arc_strip PROPERTIES LABELS e2e)
 add_test(NAME e2e.thickness COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_thickness.py
          $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-thickness)
 set_tests_properties(e2e.thickness PROPERTIES LABELS "e2e;sheet")
+# simulate --mesh-error against the finer sweep run by hand (2D, 3D, 2D Maxwell stress)
+add_test(NAME e2e.mesh_error COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mesh_error.py
+         $<TARGET_FILE:magfold> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-mesh-error)
+set_tests_properties(e2e.mesh_error PROPERTIES LABELS "e2e;fe" TIMEOUT 300)
